@@ -1,0 +1,186 @@
+r"""The LFD network: chambers (nodes) joined by valves (connectors), bellows elements in parallel.
+
+:class:`LFD` is the one object that owns a model's data, its solver tolerances and the entry
+points to simulate it. It is built from Python directly or from a configuration file
+(:func:`airspring.io.config.load_config`). All values are SI and all pressures absolute.
+
+Sign convention (MODEL.md): ``z`` is the spring compression (``z > 0`` shortens the spring);
+the force ``F > 0`` pushes back; a stiffness ``dF/dz`` is positive.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Sequence
+
+import numpy as np
+
+from .physics.elements import Element, Primitives, combine
+from .physics.gas import Gas
+from .physics.geometry import Chamber
+from .physics.valves import Valve
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Tolerances of the time integration and of the periodic steady state.
+
+    Parameters
+    ----------
+    rtol : float
+        Relative tolerance of the Rosenbrock integrator [-].
+    atol : float
+        Absolute tolerance, relative to each state's scale at rest (mass, energy) [-].
+    shooting_tol : float
+        Periodic steady state: largest residual of the one-period map, relative to the state scale [-].
+    max_newton : int
+        Newton iterations of the shooting method before giving up (reported as not converged).
+    warmup_cycles : int
+        Cycles integrated from rest before the Newton iterations start.
+    """
+
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    shooting_tol: float = 1e-9
+    max_newton: int = 12
+    warmup_cycles: int = 2
+    max_steps: int = 2_000_000
+
+
+@dataclass(frozen=True)
+class LFD:
+    r"""An n-chamber air spring air damper.
+
+    Parameters
+    ----------
+    chambers : sequence of Chamber
+    valves : sequence of Valve
+        ``between`` may name chambers or give their indices.
+    elements : sequence of Element
+        Bellows elements in parallel with the gas force (sections 4, 5).
+    gas : Gas
+    ambient_pressure : float
+        :math:`p_a` [Pa] (absolute).
+    ambient_temperature : float
+        :math:`T_a` [K].
+    initial_pressure : float
+        :math:`p_0` [Pa] (absolute) in every chamber at rest at z = 0.
+    initial_temperature : float
+        :math:`T_0` [K].
+    heat_transfer_coefficient : float
+        :math:`h` [W/(m^2 K)] of every chamber wall.
+    name : str
+    solver : SolverOptions
+    """
+
+    chambers: Sequence[Chamber]
+    valves: Sequence[Valve] = ()
+    elements: Sequence[Element] = ()
+    gas: Gas = field(default_factory=Gas)
+    ambient_pressure: float = 1e5
+    ambient_temperature: float = 293.15
+    initial_pressure: float = 1e5
+    initial_temperature: float = 293.15
+    heat_transfer_coefficient: float = 0.0
+    name: str = "LFD"
+    solver: SolverOptions = field(default_factory=SolverOptions)
+
+    def __post_init__(self):
+        chambers = tuple(self.chambers)
+        if not chambers:
+            raise ValueError("an LFD needs at least one chamber")
+        names = [c.name for c in chambers]
+        dup = {n for n in names if names.count(n) > 1}
+        if dup:
+            raise ValueError(f"chamber names must be unique; repeated: {sorted(dup)}")
+        valves = []
+        for v in self.valves:
+            ij = tuple(self._index(b, names) for b in v.between)
+            if len(ij) != 2 or ij[0] == ij[1]:
+                raise ValueError(f"valve between {list(v.between)}: expected two different chambers")
+            valves.append(replace(v, between=ij))
+        object.__setattr__(self, "chambers", chambers)
+        object.__setattr__(self, "valves", tuple(valves))
+        object.__setattr__(self, "elements", tuple(self.elements))
+        for key in ("ambient_pressure", "ambient_temperature", "initial_pressure", "initial_temperature"):
+            if not getattr(self, key) > 0:
+                raise ValueError(f"{key} = {getattr(self, key)}: expected a positive absolute value (SI)")
+        if self.heat_transfer_coefficient < 0:
+            raise ValueError(f"heat_transfer_coefficient = {self.heat_transfer_coefficient}: expected >= 0")
+
+    @staticmethod
+    def _index(b, names):
+        if isinstance(b, (int, np.integer)):
+            if not 0 <= b < len(names):
+                raise ValueError(f"valve names chamber index {b}; there are {len(names)} chambers")
+            return int(b)
+        if b not in names:
+            import difflib
+            close = difflib.get_close_matches(str(b), names, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ValueError(f"valve between: unknown chamber {b!r} (chambers: {names}){hint}")
+        return names.index(b)
+
+    # -- derived quantities ------------------------------------------------------------------
+    @property
+    def n_chambers(self) -> int:
+        return len(self.chambers)
+
+    @property
+    def chamber_names(self) -> list[str]:
+        return [c.name for c in self.chambers]
+
+    @property
+    def primitives(self) -> Primitives:
+        """Springs, Jenkins elements and Maxwell branches of all bellows elements together."""
+        return combine(self.elements)
+
+    def bearing_area(self, z: float = 0.0) -> float:
+        r""":math:`A_T(z) = \sum_i A_{T,i}(z)` [m^2] (eq. (2))."""
+        return float(sum(c.bearing_area(z) for c in self.chambers))
+
+    def static_force(self, z: float = 0.0) -> float:
+        r"""Gas force at rest at ``z`` [m] after isothermal settling, :math:`\sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)).
+
+        At z = 0 every chamber holds :math:`p_0`; elsewhere each chamber has kept its mass and
+        the initial temperature (slow, isothermal preload).
+        """
+        p = self.rest_pressures(z)
+        return float(sum((pi - self.ambient_pressure) * c.bearing_area(z) for pi, c in zip(p, self.chambers)))
+
+    def rest_pressures(self, z: float = 0.0) -> np.ndarray:
+        """Chamber pressures [Pa] at rest at ``z`` [m], isothermal from :math:`p_0` at z = 0."""
+        v0 = np.array([c.volume for c in self.chambers])
+        vz = np.array([c.volume_at(z) for c in self.chambers])
+        return self.initial_pressure * v0 / vz
+
+    def initial_masses(self) -> np.ndarray:
+        """Mass of gas [kg] in each chamber at :math:`p_0`, :math:`T_0`, z = 0."""
+        v0 = np.array([c.volume for c in self.chambers])
+        return self.initial_pressure * v0 / (self.gas.gas_constant * self.initial_temperature)
+
+    def check_stroke(self, z_lo: float, z_hi: float) -> None:
+        """Raise ValueError if a chamber volume reaches zero for compressions in [z_lo, z_hi] [m]."""
+        for c in self.chambers:
+            vmin = c.min_volume(z_lo, z_hi)
+            if not vmin > 0:
+                raise ValueError(
+                    f"chamber {c.name!r}: volume reaches {vmin * 1e3:.4g} L inside the excitation range "
+                    f"z = {z_lo * 1e3:.4g} mm .. {z_hi * 1e3:.4g} mm; expected a positive volume "
+                    f"(reduce the amplitude or offset, or enlarge the chamber)")
+
+    def replace(self, **changes) -> "LFD":
+        """A copy with some fields changed (``dataclasses.replace``)."""
+        return replace(self, **changes)
+
+    @staticmethod
+    def pressure_for_load(load: float, bearing_area: float, ambient_pressure: float) -> float:
+        r"""Load levelling: the absolute pressure that carries ``load`` [N] at z = 0.
+
+        .. math:: p_0 = p_a + F_0 / A_T(0)
+        """
+        if bearing_area == 0:
+            raise ValueError("load levelling needs a non-zero total bearing area at z = 0")
+        p0 = ambient_pressure + load / bearing_area
+        if not p0 > 0:
+            raise ValueError(f"load {load} N needs an absolute pressure {p0} Pa <= 0; expected a positive pressure")
+        return p0

@@ -1,0 +1,245 @@
+r"""Bellows elements in parallel with the gas force (paper sections 4, 5; Figures 7, 9; MODEL.md).
+
+Sign convention: an element force is positive when it pushes back against compression
+(``z > 0`` shortens the spring), like the gas force, so a stiffness is positive.
+
+Every element reduces to three primitives the kernels integrate:
+
+* a linear spring :math:`F = k z`;
+* Jenkins elements (stiffness :math:`k` in series with a slider :math:`F_s`), updated exactly
+  for a displacement increment, :math:`f \leftarrow \mathrm{clip}(f + k\,\Delta z, -F_s, F_s)`;
+* Maxwell branches (spring :math:`c` in series with a damper :math:`d = c\tau`),
+  :math:`\dot q = c\,\dot z - q/\tau`.
+
+Kinds are registered in :data:`ELEMENT_KINDS` under their configuration name.
+"""
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+from numba import njit
+
+
+@dataclass(frozen=True)
+class Primitives:
+    """What an element is made of: linear stiffness [N/m], Jenkins (k [N/m], F_s [N]), Maxwell (c [N/m], tau [s])."""
+
+    stiffness: float = 0.0
+    jenkins: tuple = ()
+    maxwell: tuple = ()
+
+    def __add__(self, other: "Primitives") -> "Primitives":
+        return Primitives(self.stiffness + other.stiffness, self.jenkins + other.jenkins,
+                          self.maxwell + other.maxwell)
+
+
+class Element(ABC):
+    """A bellows element: a connector between the spring's two ends, in parallel with the gas."""
+
+    kind: ClassVar[str]
+
+    @abstractmethod
+    def primitives(self) -> Primitives:
+        """The springs, Jenkins elements and Maxwell branches this element is made of."""
+
+
+def _check(kind, key, values, allow_zero=False):
+    arr = np.atleast_1d(np.asarray(values, dtype=float))
+    ok = (arr >= 0) if allow_zero else (arr > 0)
+    if arr.size == 0 or not np.all(np.isfinite(arr) & ok):
+        raise ValueError(f"element {kind}: {key} = {arr.tolist()}; expected "
+                         f"{'non-negative' if allow_zero else 'positive'} finite values")
+    return arr
+
+
+@dataclass(frozen=True)
+class Spring(Element):
+    """Linear spring, :math:`F = k z`. ``stiffness`` [N/m]."""
+
+    stiffness: float
+    kind: ClassVar[str] = "spring"
+
+    def __post_init__(self):
+        _check(self.kind, "stiffness", self.stiffness, allow_zero=True)
+
+    def primitives(self):
+        return Primitives(stiffness=float(self.stiffness))
+
+
+@dataclass(frozen=True)
+class Jenkins(Element):
+    r"""Jenkins element: stiffness ``stiffness`` [N/m] in series with a slider of ``slip_force`` [N].
+
+    It sticks truly (no velocity regularization); it slips once the spring force reaches
+    :math:`\pm F_s`. Closed forms for a harmonic amplitude :math:`a > F_s/k` (MODEL.md):
+    :math:`W_d = 4F_s(a - F_s/k)`, :math:`c_{dyn} = F_s/a`.
+    """
+
+    stiffness: float
+    slip_force: float
+    kind: ClassVar[str] = "jenkins"
+
+    def __post_init__(self):
+        _check(self.kind, "stiffness", self.stiffness)
+        _check(self.kind, "slip_force", self.slip_force, allow_zero=True)
+
+    def primitives(self):
+        return Primitives(jenkins=((float(self.stiffness), float(self.slip_force)),))
+
+
+#: Default pre-slip displacement of a Coulomb element [m] when no stiffness is given.
+COULOMB_PRESLIP = 1e-5
+
+
+@dataclass(frozen=True)
+class Coulomb(Element):
+    r"""Coulomb friction :math:`\pm F_c` (Figure 7), as a Jenkins element with an elastic pre-slip.
+
+    ``slip_force`` [N]; ``stiffness`` [N/m] defaults to :math:`F_c / 10\,\mu m`
+    (:data:`COULOMB_PRESLIP`), stiff enough to look rigid-plastic, finite so it sticks truly.
+    """
+
+    slip_force: float
+    stiffness: float | None = None
+    kind: ClassVar[str] = "coulomb"
+
+    def __post_init__(self):
+        _check(self.kind, "slip_force", self.slip_force)
+        if self.stiffness is not None:
+            _check(self.kind, "stiffness", self.stiffness)
+
+    def primitives(self):
+        k = self.stiffness if self.stiffness is not None else self.slip_force / COULOMB_PRESLIP
+        return Primitives(jenkins=((float(k), float(self.slip_force)),))
+
+
+@dataclass(frozen=True)
+class Masing(Element):
+    """Masing model: Jenkins elements in parallel (amplitude-dependent hysteresis), lists of equal length."""
+
+    stiffness: tuple
+    slip_force: tuple
+    kind: ClassVar[str] = "masing"
+
+    def __post_init__(self):
+        k = _check(self.kind, "stiffness", self.stiffness)
+        f = _check(self.kind, "slip_force", self.slip_force, allow_zero=True)
+        if k.size != f.size:
+            raise ValueError(f"element masing: {k.size} stiffness values but {f.size} slip_force values; "
+                             "expected lists of equal length")
+        object.__setattr__(self, "stiffness", tuple(k.tolist()))
+        object.__setattr__(self, "slip_force", tuple(f.tolist()))
+
+    def primitives(self):
+        return Primitives(jenkins=tuple(zip(self.stiffness, self.slip_force)))
+
+
+@dataclass(frozen=True)
+class Maxwell(Element):
+    r"""Generalized Maxwell model (Prony series): branches :math:`c_k`, :math:`\tau_k` in parallel with :math:`c_e`.
+
+    .. math::
+        K'(\omega) = c_e + \sum_k c_k \frac{\omega^2\tau_k^2}{1+\omega^2\tau_k^2}, \qquad
+        K''(\omega) = \sum_k c_k \frac{\omega\tau_k}{1+\omega^2\tau_k^2}
+
+    ``stiffness`` [N/m] and ``relaxation_time`` [s] are lists of equal length;
+    ``elastic_stiffness`` :math:`c_e` [N/m] defaults to 0.
+    """
+
+    stiffness: tuple
+    relaxation_time: tuple
+    elastic_stiffness: float = 0.0
+    kind: ClassVar[str] = "maxwell"
+
+    def __post_init__(self):
+        c = _check(self.kind, "stiffness", self.stiffness, allow_zero=True)
+        tau = _check(self.kind, "relaxation_time", self.relaxation_time)
+        if c.size != tau.size:
+            raise ValueError(f"element maxwell: {c.size} stiffness values but {tau.size} relaxation_time values; "
+                             "expected lists of equal length")
+        _check(self.kind, "elastic_stiffness", self.elastic_stiffness, allow_zero=True)
+        object.__setattr__(self, "stiffness", tuple(c.tolist()))
+        object.__setattr__(self, "relaxation_time", tuple(tau.tolist()))
+
+    def primitives(self):
+        return Primitives(stiffness=float(self.elastic_stiffness),
+                          maxwell=tuple(zip(self.stiffness, self.relaxation_time)))
+
+    def storage_stiffness(self, frequency):
+        """:math:`K'` [N/m] at ``frequency`` [Hz]."""
+        return maxwell_storage_stiffness(2 * np.pi * np.asarray(frequency, float), self.elastic_stiffness,
+                                         np.array(self.stiffness), np.array(self.relaxation_time))
+
+    def loss_stiffness(self, frequency):
+        """:math:`K''` [N/m] at ``frequency`` [Hz]."""
+        return maxwell_loss_stiffness(2 * np.pi * np.asarray(frequency, float),
+                                      np.array(self.stiffness), np.array(self.relaxation_time))
+
+
+#: Registry: configuration ``kind`` -> element class.
+ELEMENT_KINDS: dict[str, type[Element]] = {cls.kind: cls for cls in (Spring, Coulomb, Jenkins, Masing, Maxwell)}
+
+
+def combine(elements) -> Primitives:
+    """Sum the primitives of elements in parallel."""
+    total = Primitives()
+    for e in elements:
+        total = total + e.primitives()
+    return total
+
+
+def maxwell_storage_stiffness(omega, elastic, stiffness, tau):
+    r"""Storage stiffness :math:`K'(\omega)` [N/m] of a generalized Maxwell model; ``omega`` [rad/s]."""
+    w = np.asarray(omega, float)[..., None]
+    wt2 = (w * tau) ** 2
+    return elastic + np.sum(stiffness * wt2 / (1 + wt2), axis=-1)
+
+
+def maxwell_loss_stiffness(omega, stiffness, tau):
+    r"""Loss stiffness :math:`K''(\omega)` [N/m] of a generalized Maxwell model; ``omega`` [rad/s]."""
+    w = np.asarray(omega, float)[..., None]
+    wt = w * tau
+    return np.sum(stiffness * wt / (1 + wt ** 2), axis=-1)
+
+
+def jenkins_dissipation(amplitude, stiffness, slip_force):
+    r"""Closed form :math:`W_d = 4F_s(a - F_s/k)` [J] per cycle, 0 while it sticks (:math:`a \le F_s/k`)."""
+    a = np.asarray(amplitude, float)
+    return np.where(a > slip_force / stiffness, 4 * slip_force * (a - slip_force / stiffness), 0.0)
+
+
+def jenkins_dynamic_stiffness(amplitude, stiffness, slip_force):
+    r"""Closed form :math:`c_{dyn} = F_s/a` [N/m] (slipping), :math:`k` while it sticks."""
+    a = np.asarray(amplitude, float)
+    return np.where(a > slip_force / stiffness, slip_force / a, stiffness)
+
+
+@njit(cache=True)
+def jenkins_force(f0, z0, z, k, fs):
+    r"""Force [N] of a Jenkins element at ``z`` [m] after its state ``f0`` [N] at ``z0`` [m].
+
+    .. math:: f = \mathrm{clip}(f_0 + k (z - z_0), -F_s, F_s)
+
+    Exact for a monotone displacement path from ``z0`` to ``z`` (MODEL.md).
+    """
+    f = f0 + k * (z - z0)
+    if f > fs:
+        return fs
+    if f < -fs:
+        return -fs
+    return f
+
+
+@njit(cache=True)
+def maxwell_branch_update(q, c, tau, dt, dz):
+    r"""Exact update of a Maxwell branch force over a step with constant velocity (MODEL.md).
+
+    .. math:: q \leftarrow e^{-\Delta t/\tau} q + c\,\frac{\tau}{\Delta t}(1 - e^{-\Delta t/\tau})\,\Delta z
+    """
+    if dt <= 0.0:
+        return q + c * dz
+    e = np.exp(-dt / tau)
+    return e * q + c * tau / dt * (1.0 - e) * dz

@@ -1,0 +1,173 @@
+r"""Chamber geometry: areas as functions of the compression z, and the exact volume.
+
+Sign convention (MODEL.md): ``z`` is the spring compression, ``z > 0`` shortens the spring.
+Chamber :math:`i` has displacement area :math:`A_i(z)` with :math:`dV_i/dz = -A_i(z)`, so
+
+.. math:: V_i(z) = V_{i0} - \int_0^z A_i(\zeta)\, d\zeta
+
+An area may be negative (a chamber that grows on compression). Position-dependent areas
+(rolling-lobe bellows) are tables interpolated linearly between knots and held constant
+beyond the first and last knot; the volume is the exact integral of that interpolant.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+
+@dataclass(frozen=True)
+class AreaTable:
+    r"""An area [m^2] as a piecewise-linear function of the compression z [m].
+
+    Parameters
+    ----------
+    z : sequence of float
+        Strictly increasing knots [m]; a single knot means a constant area.
+    value : sequence of float
+        Area at the knots [m^2], same length as ``z``.
+    """
+
+    z: np.ndarray
+    value: np.ndarray
+    cumulative: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        z = np.atleast_1d(np.asarray(self.z, dtype=float))
+        v = np.atleast_1d(np.asarray(self.value, dtype=float))
+        if z.shape != v.shape or z.ndim != 1 or len(z) == 0:
+            raise ValueError(f"area table: z has {z.size} knots and value {v.size}; expected the same number (>= 1)")
+        if np.any(np.diff(z) <= 0):
+            raise ValueError(f"area table: z = {z.tolist()} m must be strictly increasing")
+        if not (np.all(np.isfinite(z)) and np.all(np.isfinite(v))):
+            raise ValueError("area table: knots and values must be finite")
+        object.__setattr__(self, "z", z)
+        object.__setattr__(self, "value", v)
+        object.__setattr__(self, "cumulative", table_cumulative(z, v))
+
+    @classmethod
+    def constant(cls, area: float) -> "AreaTable":
+        """A constant area [m^2]."""
+        return cls(np.array([0.0]), np.array([float(area)]))
+
+    @property
+    def is_constant(self) -> bool:
+        return len(self.z) == 1 or bool(np.all(self.value == self.value[0]))
+
+    def __call__(self, z):
+        """Area [m^2] at compression ``z`` [m] (scalar or array)."""
+        return np.interp(z, self.z, self.value)
+
+    def integral(self, z) -> np.ndarray:
+        r""":math:`\int_0^z A\, d\zeta` [m^3], exact for the interpolant (scalar or array)."""
+        zz = np.asarray(z, dtype=float)
+        out = np.array([table_integral(self.z, self.value, self.cumulative, len(self.z), float(q))
+                        for q in zz.ravel()])
+        return out.reshape(zz.shape) if zz.ndim else float(out[0])
+
+    def slope(self, z: float) -> float:
+        """dA/dz [m] at ``z`` (right-hand slope at a knot, 0 outside the table)."""
+        if len(self.z) == 1:
+            return 0.0
+        k = int(np.searchsorted(self.z, z, side="right")) - 1
+        if k < 0 or k >= len(self.z) - 1:
+            return 0.0
+        return float((self.value[k + 1] - self.value[k]) / (self.z[k + 1] - self.z[k]))
+
+
+def table_cumulative(z: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Integral of the interpolant from 0 to each knot [m^3] (helper for :func:`table_integral`)."""
+    out = np.empty(len(z))
+    for k in range(len(z)):
+        out[k] = _integral_from_scratch(z, v, z[k])
+    return out
+
+
+def _integral_from_scratch(z, v, x):
+    # Integral of the held-linear interpolant from 0 to x, by summing exact pieces.
+    if x == 0.0:
+        return 0.0
+    lo, hi, sign = (0.0, x, 1.0) if x > 0 else (x, 0.0, -1.0)
+    pts = np.unique(np.concatenate(([lo, hi], z[(z > lo) & (z < hi)])))
+    vals = np.interp(pts, z, v)
+    return sign * float(np.sum(0.5 * (vals[1:] + vals[:-1]) * np.diff(pts)))
+
+
+@njit(cache=True)
+def table_value(zt, vt, n, x):
+    """Piecewise-linear interpolation of ``vt`` over knots ``zt[:n]``, held beyond the ends."""
+    if n == 1 or x <= zt[0]:
+        return vt[0]
+    if x >= zt[n - 1]:
+        return vt[n - 1]
+    k = 0
+    while zt[k + 1] < x:
+        k += 1
+    w = (x - zt[k]) / (zt[k + 1] - zt[k])
+    return vt[k] + w * (vt[k + 1] - vt[k])
+
+
+@njit(cache=True)
+def table_integral(zt, vt, cum, n, x):
+    r"""Exact :math:`\int_0^x` of the interpolant of :func:`table_value`; ``cum`` from :func:`table_cumulative`."""
+    if n == 1:
+        return vt[0] * x
+    if x <= zt[0]:
+        return cum[0] + vt[0] * (x - zt[0])
+    if x >= zt[n - 1]:
+        return cum[n - 1] + vt[n - 1] * (x - zt[n - 1])
+    k = 0
+    while zt[k + 1] < x:
+        k += 1
+    vx = vt[k] + (x - zt[k]) / (zt[k + 1] - zt[k]) * (vt[k + 1] - vt[k])
+    return cum[k] + 0.5 * (vt[k] + vx) * (x - zt[k])
+
+
+@dataclass(frozen=True)
+class Chamber:
+    r"""A chamber of compressed air: the state-carrying node of the network.
+
+    Parameters
+    ----------
+    name : str
+    volume : float
+        Volume at z = 0, :math:`V_{i0}` [m^3], > 0.
+    displacement_area : AreaTable
+        :math:`A_i(z) = -dV_i/dz` [m^2]; negative for a chamber that grows on compression.
+    bearing_area : AreaTable
+        :math:`A_{T,i}(z)` [m^2], the area on which the gauge pressure carries load (eq. (17)).
+    wall_area : float
+        Heat-exchanging wall area :math:`A_{W,i}` [m^2], >= 0.
+    """
+
+    name: str
+    volume: float
+    displacement_area: AreaTable
+    bearing_area: AreaTable
+    wall_area: float = 0.0
+
+    def __post_init__(self):
+        if not self.volume > 0:
+            raise ValueError(f"chamber {self.name!r}: volume = {self.volume} m^3; expected > 0")
+        if self.wall_area < 0:
+            raise ValueError(f"chamber {self.name!r}: wall_area = {self.wall_area} m^2; expected >= 0")
+
+    def volume_at(self, z):
+        r""":math:`V_i(z) = V_{i0} - \int_0^z A_i\,d\zeta` [m^3]."""
+        return self.volume - self.displacement_area.integral(z)
+
+    def min_volume(self, z_lo: float, z_hi: float) -> float:
+        """Smallest volume [m^3] over the compression range [z_lo, z_hi] [m] (exact: V is piecewise quadratic)."""
+        a = self.displacement_area
+        pts = np.concatenate(([z_lo, z_hi], a.z[(a.z > z_lo) & (a.z < z_hi)]))
+        # V is concave/convex per piece; its extremes lie at knots, ends or where A = 0.
+        zero = []
+        for k in range(len(a.z) - 1):
+            v0, v1 = a.value[k], a.value[k + 1]
+            if v0 * v1 < 0:
+                zc = a.z[k] - v0 * (a.z[k + 1] - a.z[k]) / (v1 - v0)
+                if z_lo < zc < z_hi:
+                    zero.append(zc)
+        pts = np.concatenate((pts, zero))
+        return float(np.min(self.volume_at(pts)))

@@ -1,0 +1,29 @@
+r"""Heat transfer through the chamber wall (MODEL.md, chamber equations; paper eqs. (9), (10)).
+
+The wall has no thermal inertia (the paper neglects the heat capacity of the metal): the
+heat flow into chamber :math:`i` is Newton's law of cooling against the ambient.
+"""
+from numba import njit
+
+
+@njit(cache=True)
+def wall_heat_flow(h, wall_area, t_ambient, t_gas):
+    r"""Heat flow into the gas through the wall.
+
+    .. math:: \dot Q_i = h\, A_{W,i}\, (T_a - T_i)
+
+    Parameters
+    ----------
+    h : float
+        Overall heat transfer coefficient [W/(m^2 K)].
+    wall_area : float
+        Wall area :math:`A_{W,i}` [m^2].
+    t_ambient, t_gas : float
+        Ambient and gas temperature [K].
+
+    Returns
+    -------
+    float
+        :math:`\dot Q_i` [W], positive into the gas.
+    """
+    return h * wall_area * (t_ambient - t_gas)
