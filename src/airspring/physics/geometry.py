@@ -62,8 +62,8 @@ class AreaTable:
     def integral(self, z) -> np.ndarray:
         r""":math:`\int_0^z A\, d\zeta` [m^3], exact for the interpolant (scalar or array)."""
         zz = np.asarray(z, dtype=float)
-        out = np.array([table_integral(self.z, self.value, self.cumulative, len(self.z), float(q))
-                        for q in zz.ravel()])
+        z2, v2, c2 = self.z[None, :], self.value[None, :], self.cumulative[None, :]
+        out = np.array([table_integral(z2, v2, c2, 0, len(self.z), float(q)) for q in zz.ravel()])
         return out.reshape(zz.shape) if zz.ndim else float(out[0])
 
     def slope(self, z: float) -> float:
@@ -95,33 +95,36 @@ def _integral_from_scratch(z, v, x):
 
 
 @njit(cache=True)
-def table_value(zt, vt, n, x):
-    """Piecewise-linear interpolation of ``vt`` over knots ``zt[:n]``, held beyond the ends."""
-    if n == 1 or x <= zt[0]:
-        return vt[0]
-    if x >= zt[n - 1]:
-        return vt[n - 1]
+def table_value(zt, vt, row, n, x):
+    """Piecewise-linear interpolation of ``vt[row, :n]`` over knots ``zt[row, :n]``, held beyond the ends.
+
+    Tables are rows of 2-D arrays so that compiled callers pass them without creating views.
+    """
+    if n == 1 or x <= zt[row, 0]:
+        return vt[row, 0]
+    if x >= zt[row, n - 1]:
+        return vt[row, n - 1]
     k = 0
-    while zt[k + 1] < x:
+    while zt[row, k + 1] < x:
         k += 1
-    w = (x - zt[k]) / (zt[k + 1] - zt[k])
-    return vt[k] + w * (vt[k + 1] - vt[k])
+    w = (x - zt[row, k]) / (zt[row, k + 1] - zt[row, k])
+    return vt[row, k] + w * (vt[row, k + 1] - vt[row, k])
 
 
 @njit(cache=True)
-def table_integral(zt, vt, cum, n, x):
+def table_integral(zt, vt, cum, row, n, x):
     r"""Exact :math:`\int_0^x` of the interpolant of :func:`table_value`; ``cum`` from :func:`table_cumulative`."""
     if n == 1:
-        return vt[0] * x
-    if x <= zt[0]:
-        return cum[0] + vt[0] * (x - zt[0])
-    if x >= zt[n - 1]:
-        return cum[n - 1] + vt[n - 1] * (x - zt[n - 1])
+        return vt[row, 0] * x
+    if x <= zt[row, 0]:
+        return cum[row, 0] + vt[row, 0] * (x - zt[row, 0])
+    if x >= zt[row, n - 1]:
+        return cum[row, n - 1] + vt[row, n - 1] * (x - zt[row, n - 1])
     k = 0
-    while zt[k + 1] < x:
+    while zt[row, k + 1] < x:
         k += 1
-    vx = vt[k] + (x - zt[k]) / (zt[k + 1] - zt[k]) * (vt[k + 1] - vt[k])
-    return cum[k] + 0.5 * (vt[k] + vx) * (x - zt[k])
+    vx = vt[row, k] + (x - zt[row, k]) / (zt[row, k + 1] - zt[row, k]) * (vt[row, k + 1] - vt[row, k])
+    return cum[row, k] + 0.5 * (vt[row, k] + vx) * (x - zt[row, k])
 
 
 @dataclass(frozen=True)

@@ -114,7 +114,8 @@ def pressure_limiting_area(dp, opening_pressure, area_resilience, max_area, leak
 
 
 @njit(cache=True)
-def valve_mass_flow(code, par, area, p_i, t_i, p_j, t_j, kappa, gas_constant):
+def valve_mass_flow(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
+                    leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant):
     r"""Signed mass flow [kg/s] from chamber i to chamber j through one valve.
 
     Upstream is the chamber at the higher pressure (eqs. (11), (15), (16)).
@@ -123,23 +124,28 @@ def valve_mass_flow(code, par, area, p_i, t_i, p_j, t_j, kappa, gas_constant):
     ----------
     code : int
         Valve kind (:data:`ORIFICE`, :data:`LINEAR`, :data:`PRESSURE_LIMITING`).
-    par : ndarray
-        Parameters in the order of :data:`PARAMETER_LAYOUT` (SI).
     area : float
         Current valve area [m^2] of an orifice (the continuously variable valve passes a
         time-dependent value here); ignored by the other kinds.
+    alpha, pi_lam : float
+        Discharge coefficient [-] and laminar pressure ratio [-] (orifice, pressure-limiting).
+    conductance : float
+        :math:`G` [kg/(s Pa)] of a linear valve.
+    opening_pressure, area_resilience, max_area, leak_area : float
+        Pressure-limiting valve, [Pa], [m^2/Pa], [m^2], [m^2] (eq. (23)).
     p_i, t_i, p_j, t_j : float
         Pressures [Pa] and temperatures [K] of the two chambers.
+    kappa, gas_constant : float
     """
+    if code == LINEAR:
+        return conductance * (p_i - p_j)
     if p_i >= p_j:
         sign, pu, tu, pd = 1.0, p_i, t_i, p_j
     else:
         sign, pu, tu, pd = -1.0, p_j, t_j, p_i
-    if code == LINEAR:
-        return par[3] * (p_i - p_j)
     if code == PRESSURE_LIMITING:
-        area = pressure_limiting_area(pu - pd, par[4], par[5], par[6], par[7])
-    return sign * orifice_mass_flow(pu, tu, pd, area, par[1], kappa, gas_constant, par[2])
+        area = pressure_limiting_area(pu - pd, opening_pressure, area_resilience, max_area, leak_area)
+    return sign * orifice_mass_flow(pu, tu, pd, area, alpha, kappa, gas_constant, pi_lam)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,201 @@
+r"""Characteristics of an LFD under harmonic excitation (paper section 3.2, eq. (18), Figure 5).
+
+:func:`characterize` drives the model with :math:`z = z_{off} + \hat z \sin(2\pi f t)` and returns
+a :class:`HarmonicResult`: dynamic stiffness, dissipated energy and loss angle of the total
+force and of its gas and bellows parts, the force loop and the mean gas temperatures.
+
+Two protocols (MODEL.md): ``"periodic"`` (default) is the true periodic steady state,
+including the thermal balance of dissipation against wall heat transfer, found by Newton
+shooting; ``"cycles"`` is the rig protocol "N cycles from rest", whose last cycle is reported
+with its cycle-to-cycle change. Every result says which it is and whether it converged.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..excitation import Harmonic
+from ..numerics.kernels import layout, pack
+from ..numerics.shooting import periodic_steady_state
+from ..numerics.solve import Stats, advance, rest_state, state_scales
+from ..physics.elements import jenkins_force
+from .loops import loop_characteristics
+
+PROTOCOLS = ("periodic", "cycles")
+
+
+@dataclass
+class HarmonicResult:
+    r"""One harmonic operating point.
+
+    Attributes (SI): ``cdyn`` [N/m], ``wd`` [J], ``loss_angle`` [rad] of the total force;
+    ``cdyn_gas``, ``wd_gas``, ``loss_angle_gas`` and ``cdyn_elements``, ``wd_elements`` of
+    its parts; ``mean_temperature`` [K] per chamber over the cycle; ``converged`` and
+    ``residual`` (relative residual of the periodic map, or the relative change of c_dyn
+    over the last cycle for the ``"cycles"`` protocol); the loop ``time`` [s], ``z`` [m],
+    ``force``, ``force_gas``, ``force_elements`` [N], ``pressure`` [Pa] and
+    ``temperature`` [K] (arrays over one period).
+    """
+
+    amplitude: float
+    frequency: float
+    offset: float
+    protocol: str
+    cdyn: float
+    wd: float
+    loss_angle: float
+    cdyn_gas: float
+    wd_gas: float
+    loss_angle_gas: float
+    cdyn_elements: float
+    wd_elements: float
+    mean_temperature: np.ndarray
+    converged: bool
+    residual: float
+    iterations: int
+    energy_drift: float
+    chamber_names: list
+    time: np.ndarray = field(repr=False)
+    z: np.ndarray = field(repr=False)
+    force: np.ndarray = field(repr=False)
+    force_gas: np.ndarray = field(repr=False)
+    force_elements: np.ndarray = field(repr=False)
+    pressure: np.ndarray = field(repr=False)
+    temperature: np.ndarray = field(repr=False)
+    wd_loop: float = 0.0
+    state: np.ndarray = field(default=None, repr=False)
+    steps: int = 0
+
+    def summary(self) -> dict:
+        """Scalar characteristics with units in the keys (engineering units)."""
+        d = {"amplitude_mm": self.amplitude * 1e3, "frequency_hz": self.frequency,
+             "cdyn_n_per_mm": self.cdyn * 1e-3, "wd_j": self.wd,
+             "loss_angle_deg": np.degrees(self.loss_angle),
+             "cdyn_gas_n_per_mm": self.cdyn_gas * 1e-3, "wd_gas_j": self.wd_gas,
+             "cdyn_elements_n_per_mm": self.cdyn_elements * 1e-3, "wd_elements_j": self.wd_elements,
+             "converged": bool(self.converged), "residual": self.residual, "protocol": self.protocol}
+        for name, t in zip(self.chamber_names, self.mean_temperature):
+            d[f"t_mean_{name}_k"] = float(t)
+        return d
+
+    def to_pandas(self):
+        """The force loop as a DataFrame: time_s, displacement_mm, force_n, force_gas_n, force_elements_n, p_<chamber>_bar, t_<chamber>_k."""
+        import pandas as pd
+        d = {"time_s": self.time, "displacement_mm": self.z * 1e3, "force_n": self.force,
+             "force_gas_n": self.force_gas, "force_elements_n": self.force_elements}
+        for k, name in enumerate(self.chamber_names):
+            d[f"p_{name}_bar"] = self.pressure[:, k] * 1e-5
+            d[f"t_{name}_k"] = self.temperature[:, k]
+        return pd.DataFrame(d)
+
+    def plot(self, path=None, **kw):
+        """Figure 5 of the paper: force and displacement over time, and the hysteresis loop."""
+        from ..plotting import plot_loop
+        return plot_loop(self, path=path, **kw)
+
+
+def prime_jenkins(P, offset, amplitude):
+    """Jenkins histories at t = 0 of the periodic loop of :math:`z = z_{off} + \\hat z\\sin\\omega t`.
+
+    One exact pre-cycle from the unstressed state (z: offset -> top -> bottom -> offset) puts
+    every Jenkins element on its periodic (Masing) loop.
+    """
+    hist = np.zeros(P.nj + 1)
+    z0 = offset
+    for z in (offset + amplitude, offset - amplitude, offset):
+        for k in range(P.nj):
+            hist[k] = jenkins_force(hist[k], z0, z, P.jk[k], P.jf[k])
+        z0 = z
+    hist[P.nj] = offset
+    return hist
+
+
+def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=20, samples=200,
+                 x_guess=None) -> HarmonicResult:
+    """Characteristics of ``model`` driven harmonically.
+
+    Parameters
+    ----------
+    model : LFD
+    amplitude : float
+        :math:`\\hat z` [m].
+    frequency : float
+        [Hz].
+    offset : float
+        Static compression [m]; the gas starts from rest, isothermally preloaded to it.
+    protocol : {"periodic", "cycles"}
+        Periodic steady state (default), or ``cycles`` cycles from rest (test-rig protocol).
+    cycles : int
+        Number of cycles from rest for ``protocol="cycles"``.
+    samples : int
+        Samples of the recorded period.
+    x_guess : ndarray, optional
+        Periodic state of a neighbouring point (warm start of the shooting).
+    """
+    if protocol not in PROTOCOLS:
+        import difflib
+        close = difflib.get_close_matches(str(protocol), PROTOCOLS, n=1)
+        raise ValueError(f"protocol = {protocol!r}: expected one of {PROTOCOLS}"
+                         + (f"; did you mean {close[0]!r}?" if close else ""))
+    exc = Harmonic(amplitude, frequency, offset)
+    model.check_stroke(*exc.range)
+    P = pack(model, exc)
+    lay = layout(P.n, P.nq)
+    nd = lay["n_dynamic"]
+    opts = model.solver
+    prim = model.primitives
+    force_scale = max([abs(c) * amplitude for c, _ in prim.maxwell] + [1.0])
+    scales = state_scales(model, P, force_scale)
+    atol = opts.atol * scales
+    y_rest = rest_state(model, P)
+    T = exc.period
+    stats = Stats()
+    if protocol == "periodic":
+        hist0 = prime_jenkins(P, offset, amplitude)
+        sh = periodic_steady_state(P, hist0, y_rest, T, exc.stops(0.0, T), scales, opts, x_guess, stats)
+        y_start, converged, residual, iters, drift, h0 = sh.x, sh.converged, sh.residual, sh.iterations, \
+            sh.energy_drift, sh.h_last
+        t_begin = 0.0
+    else:
+        cycles = int(cycles)
+        if cycles < 2:
+            raise ValueError(f"cycles = {cycles}: expected at least 2 cycles from rest")
+        hist0 = np.zeros(P.nj + 1)
+        hist0[P.nj] = offset
+        y = y_rest.copy()
+        y, out_prev, h0 = advance(P, hist0, y, 0.0, (cycles - 1) * T, opts.rtol, atol, T / 50, T / 4,
+                                  exc.stops(0.0, (cycles - 1) * T),
+                                  t_out=(cycles - 2) * T + np.arange(samples) * T / samples,
+                                  max_steps=opts.max_steps, stats=stats)
+        y_start = y[:nd]
+        t_begin = (cycles - 1) * T
+        drift, iters = 0.0, 0
+    y = y_rest.copy()
+    y[:nd] = y_start
+    y[nd:] = 0.0
+    hist = hist0.copy()
+    t_out = t_begin + np.arange(samples) * T / samples
+    y_end, out, _ = advance(P, hist, y, t_begin, t_begin + T, opts.rtol, atol, h0, T / 4,
+                            exc.stops(t_begin, t_begin + T), t_out=t_out, max_steps=opts.max_steps, stats=stats)
+    n = P.n
+    z, zdot = out[:, 0], out[:, 1]
+    total = loop_characteristics(z, out[:, 2], zdot * T, amplitude)
+    gas = loop_characteristics(z, out[:, 3], zdot * T, amplitude)
+    elem = loop_characteristics(z, out[:, 4], zdot * T, amplitude)
+    if protocol == "cycles":
+        prev = loop_characteristics(out_prev[:, 0], out_prev[:, 2], out_prev[:, 1] * T, amplitude)
+        residual = abs(total.cdyn - prev.cdyn) / abs(total.cdyn)
+        converged = residual <= 1e-3
+    wd_gas = float(y_end[lay["w_gas"]])
+    wd_el = float(y_end[lay["w_elements"]])
+    return HarmonicResult(
+        amplitude=amplitude, frequency=frequency, offset=offset, protocol=protocol,
+        cdyn=total.cdyn, wd=wd_gas + wd_el, loss_angle=total.loss_angle,
+        cdyn_gas=gas.cdyn, wd_gas=wd_gas, loss_angle_gas=gas.loss_angle,
+        cdyn_elements=elem.cdyn, wd_elements=wd_el,
+        mean_temperature=out[:, 5 + n:5 + 2 * n].mean(axis=0), converged=bool(converged),
+        residual=float(residual), iterations=iters, energy_drift=drift, chamber_names=model.chamber_names,
+        time=t_out - t_begin, z=z, force=out[:, 2], force_gas=out[:, 3], force_elements=out[:, 4],
+        pressure=out[:, 5:5 + n], temperature=out[:, 5 + n:5 + 2 * n], wd_loop=total.wd,
+        state=y_start.copy(), steps=stats.accepted)

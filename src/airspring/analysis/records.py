@@ -1,0 +1,366 @@
+r"""Characteristics of measured force-displacement records (paper eq. (18), Figure 6; MODEL.md).
+
+A record (:class:`airspring.io.records.Record`) holds a few cycles of a sinusoidal excitation.
+:func:`analyze_record`
+
+1. finds the excitation: the strongest line of the displacement spectrum (Hann window,
+   zero-padded FFT), refined by a least-squares sine fit
+   :math:`z \approx z_0 + \hat z \sin(2\pi f t + \varphi)` (frequency by a bounded scalar search,
+   amplitude, phase and offset linear);
+2. cuts the whole cycles contained, starting at the first sample: the raw samples when the
+   sampling holds an integer number of samples per cycle (within 0.01 sample), otherwise a
+   cubic-spline resampling of each cycle at ``ceil(samples per cycle)`` uniform instants;
+3. evaluates each cycle with :func:`airspring.analysis.loops.loop_characteristics`:
+   :math:`c_{dyn} = (F_{max}-F_{min})/(2\hat z)` with the fitted :math:`\hat z` (less sensitive to
+   displacement noise than the sampled range), :math:`W_d = \oint F\,dz` by the closed
+   trapezoid, and the loss angle from the first harmonics;
+4. reports the mean and spread over the cycles and a ``drift`` flag.
+
+These are the characteristics of the recorded cycles (for the synthetic rig data: the periodic
+state; for a rig protocol "N cycles from rest", the cycles recorded), see MODEL.md.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.interpolate import CubicSpline
+from scipy.optimize import minimize_scalar
+
+from ..io.records import Record, RecordError, read_record
+from .loops import LoopCharacteristics, loop_characteristics
+
+__all__ = ["SineFit", "RecordAnalysis", "fit_sine", "analyze_record", "analyze_directory",
+           "amplitude_classes", "nominal_from_name"]
+
+
+@dataclass(frozen=True)
+class SineFit:
+    r"""Least-squares sine :math:`z_0 + \hat z\sin(2\pi f t + \varphi)`; ``line_fraction`` = share of the variance it explains."""
+
+    frequency: float
+    amplitude: float
+    phase: float
+    offset: float
+    line_fraction: float
+
+    def __call__(self, t):
+        """The fitted sine at times ``t`` [s]."""
+        return self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * np.asarray(t, float)
+                                                     + self.phase)
+
+
+def _linear_sine(t, z, f):
+    """Linear least squares of ``z`` on sin, cos, 1 at frequency ``f`` -> (coefficients, residual sum of squares)."""
+    w = 2 * np.pi * f * (t - t[0])
+    a = np.column_stack([np.sin(w), np.cos(w), np.ones_like(w)])
+    coef, *_ = np.linalg.lstsq(a, z, rcond=None)
+    r = z - a @ coef
+    return coef, float(r @ r)
+
+
+def fit_sine(time, z, name="<record>", min_line_fraction=0.8) -> SineFit:
+    """Find the dominant sinusoid of ``z`` [any unit] sampled at ``time`` [s].
+
+    Raises
+    ------
+    RecordError
+        Constant signal, or the strongest line explains less than ``min_line_fraction``
+        of the variance (no periodic excitation), or less than one full cycle recorded.
+    """
+    t = np.asarray(time, float)
+    z = np.asarray(z, float)
+    n = len(t)
+    dt = float((t[-1] - t[0]) / (n - 1))
+    duration = t[-1] - t[0] + dt
+    zc = z - z.mean()
+    var = float(zc @ zc)
+    if var <= 1e-24 * max(1.0, float(np.max(np.abs(z))) ** 2) * n:
+        raise RecordError(f"{name}: no periodic excitation: the displacement is constant")
+    # FFT on a uniform grid (interpolated if the sampling is not uniform)
+    tu = t[0] + dt * np.arange(n)
+    zu = zc if np.allclose(t, tu, rtol=0, atol=1e-2 * dt) else np.interp(tu, t, zc)
+    pad = 16
+    spec = np.abs(np.fft.rfft(zu * np.hanning(n), n=pad * n))
+    freqs = np.fft.rfftfreq(pad * n, dt)
+    valid = freqs >= 0.5 / duration
+    if not np.any(valid):
+        raise RecordError(f"{name}: no periodic excitation: too few samples for a spectrum")
+    f_peak = float(freqs[valid][np.argmax(spec[valid])])
+    lo, hi = max(f_peak - 0.5 / duration, 0.25 / duration), min(f_peak + 0.5 / duration, 0.5 / dt)
+    res = minimize_scalar(lambda f: _linear_sine(t, z, f)[1], bounds=(lo, hi), method="bounded",
+                          options={"xatol": 1e-10 * f_peak})
+    f = float(res.x)
+    (a, b, c), rss = _linear_sine(t, z, f)
+    fraction = 1.0 - rss / var
+    if f * duration < 1.0 - 1e-6:
+        raise RecordError(f"{name}: no periodic excitation: less than one full cycle recorded "
+                          f"({f * duration:.2f} cycles of {f:.4g} Hz in {duration:.4g} s)")
+    if fraction < min_line_fraction:
+        raise RecordError(f"{name}: no periodic excitation: the displacement spectrum has no dominant "
+                          f"line (the strongest, {f:.4g} Hz, explains {100 * fraction:.0f} % of the "
+                          f"variance; at least {100 * min_line_fraction:.0f} % needed)")
+    amplitude = float(np.hypot(a, b))
+    phase = float(np.arctan2(b, a) - 2 * np.pi * f * t[0])
+    return SineFit(frequency=f, amplitude=amplitude, phase=phase, offset=float(c), line_fraction=fraction)
+
+
+@dataclass(frozen=True)
+class RecordAnalysis:
+    """The characteristics of a record, per cycle and per record (SI units).
+
+    Attributes
+    ----------
+    name : str
+        The record's file name.
+    sine : SineFit
+        The excitation: frequency [Hz], amplitude [m], phase [rad], offset [m].
+    samples_per_cycle : float
+        Samples per excitation period in the record.
+    resampled : bool
+        Whether the cycles were resampled (non-integer samples per cycle or non-uniform time).
+    loops : list of LoopCharacteristics
+        One per whole cycle.
+    cycle_z, cycle_force : list of ndarray
+        The uniformly sampled cycles: compression [m] and force [N].
+    drift : bool
+        c_dyn or W_d changed between cycles by more than the tolerances (and than noise explains).
+    force_noise : float
+        Estimated force noise [N] (1 sigma).
+    synthetic : bool
+        The record's header says it is synthetic.
+    """
+
+    name: str
+    sine: SineFit
+    samples_per_cycle: float
+    resampled: bool
+    loops: list
+    cycle_z: list
+    cycle_force: list
+    drift: bool
+    force_noise: float = float("nan")
+    synthetic: bool = False
+
+    @property
+    def frequency(self) -> float:
+        """Excitation frequency [Hz]."""
+        return self.sine.frequency
+
+    @property
+    def amplitude(self) -> float:
+        """Excitation amplitude [m]."""
+        return self.sine.amplitude
+
+    @property
+    def offset(self) -> float:
+        """Mean displacement [m]."""
+        return self.sine.offset
+
+    @property
+    def cdyn(self) -> np.ndarray:
+        """Per-cycle dynamic stiffness [N/m]."""
+        return np.array([c.cdyn for c in self.loops])
+
+    @property
+    def wd(self) -> np.ndarray:
+        """Per-cycle dissipated energy [J]."""
+        return np.array([c.wd for c in self.loops])
+
+    @property
+    def loss_angle(self) -> np.ndarray:
+        """Per-cycle loss angle [rad]."""
+        return np.array([c.loss_angle for c in self.loops])
+
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per cycle: ``cycle, cdyn_n_per_mm, wd_j, loss_angle_deg``."""
+        return pd.DataFrame({"cycle": np.arange(1, len(self.loops) + 1),
+                             "cdyn_n_per_mm": self.cdyn * 1e-3, "wd_j": self.wd,
+                             "loss_angle_deg": np.rad2deg(self.loss_angle)})
+
+    def summary(self) -> dict:
+        """Per-record means (and spreads: sample standard deviation over the cycles, 0 for one cycle).
+
+        Keys: ``amplitude_mm, frequency_hz, offset_mm, cdyn_n_per_mm, wd_j, loss_angle_deg, cycles,
+        drift, cdyn_std_n_per_mm, wd_std_j, loss_angle_std_deg, samples_per_cycle, force_noise_n,
+        synthetic``.
+        """
+        def std(x):
+            return float(np.std(x, ddof=1)) if len(x) > 1 else 0.0
+        return {"amplitude_mm": self.amplitude * 1e3, "frequency_hz": self.frequency,
+                "offset_mm": self.offset * 1e3,
+                "cdyn_n_per_mm": float(np.mean(self.cdyn)) * 1e-3, "wd_j": float(np.mean(self.wd)),
+                "loss_angle_deg": float(np.rad2deg(np.mean(self.loss_angle))),
+                "cycles": len(self.loops), "drift": bool(self.drift),
+                "cdyn_std_n_per_mm": std(self.cdyn) * 1e-3, "wd_std_j": std(self.wd),
+                "loss_angle_std_deg": float(np.rad2deg(std(self.loss_angle))),
+                "samples_per_cycle": self.samples_per_cycle, "force_noise_n": self.force_noise,
+                "synthetic": self.synthetic}
+
+
+def _mean_dt(t):
+    """Mean sampling step [s] (robust to time stamps rounded to a few digits)."""
+    return float((t[-1] - t[0]) / (len(t) - 1))
+
+
+def _cycles(t, z, force, frequency):
+    """Cut the whole cycles from the first sample -> (list of z, list of force, samples per cycle, resampled).
+
+    Raw samples when the sampling is uniform and the grid of cycles drifts by less than half a
+    sample over the record; otherwise a cubic spline resampled at ``ceil(samples per cycle)``
+    instants per cycle (a cycle may end up to half a step after the last sample).
+    """
+    dt = _mean_dt(t)
+    period = 1.0 / frequency
+    spc = period / dt
+    span = t[-1] - t[0]
+    uniform = np.allclose(np.diff(t), dt, rtol=0, atol=1e-2 * dt)
+    n_int = int(round(spc))
+    m_int = len(t) // n_int if n_int > 0 else 0
+    if uniform and m_int >= 1 and abs(spc - n_int) * m_int < 0.5:
+        return ([z[k * n_int:(k + 1) * n_int] for k in range(m_int)],
+                [force[k * n_int:(k + 1) * n_int] for k in range(m_int)], spc, False)
+    n = int(np.ceil(spc))
+    m = max(int(np.floor((span + 0.5 * dt) / period - (n - 1) / n + 1e-9)) + 1, 0)
+    zs, fs = CubicSpline(t, z), CubicSpline(t, force)
+    tc = [t[0] + period * (k + np.arange(n) / n) for k in range(m)]
+    return [zs(x) for x in tc], [fs(x) for x in tc], spc, True
+
+
+def _force_noise(cycle_force):
+    """Force noise [N] (1 sigma): residual of each cycle beyond its first ``N // 10`` harmonics."""
+    ss, dof = 0.0, 0
+    for f in cycle_force:
+        n = len(f)
+        h = max(n // 10, 3)
+        spec = np.fft.rfft(f)
+        spec[: h + 1] = 0.0
+        r = np.fft.irfft(spec, n)
+        ss += float(r @ r)
+        dof += max(n - 2 * h - 1, 1)
+    return np.sqrt(ss / dof)
+
+
+def _noise_scatter(cycle_z, cycle_force, amplitude, sigma, n_trials=64):
+    """Std of per-cycle c_dyn [N/m] and W_d [J] due to force noise ``sigma`` [N] (Monte Carlo on the mean loop)."""
+    n = min(len(c) for c in cycle_force)
+    z = np.mean([c[:n] for c in cycle_z], axis=0)
+    f = np.mean([c[:n] for c in cycle_force], axis=0)
+    rng = np.random.default_rng(12345)
+    res = [loop_characteristics(z, f + sigma * rng.standard_normal(n), amplitude=amplitude)
+           for _ in range(n_trials)]
+    return float(np.std([r.cdyn for r in res])), float(np.std([r.wd for r in res]))
+
+
+def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_tolerance: float = 0.01,
+                   wd_tolerance: float = 0.02, drift_sigma: float = 4.0,
+                   min_line_fraction: float = 0.8) -> RecordAnalysis:
+    r"""Excitation and per-cycle characteristics of a measured record.
+
+    Parameters
+    ----------
+    record : Record
+        Time [s], compression [m], force [N].
+    min_samples_per_cycle : int
+        Fewest samples per excitation period accepted.
+    cdyn_tolerance, wd_tolerance : float
+        ``drift`` is set when the range (max - min) over the cycles of c_dyn exceeds
+        ``cdyn_tolerance`` times its mean, or that of W_d exceeds ``wd_tolerance`` times
+        :math:`\max(|\bar W_d|, 0.01\,\pi\hat z\hat F_1)` (the floor keeps an almost elastic
+        loop, W_d near 0, from flagging noise).
+    drift_sigma : float
+        ... and when that range also exceeds ``drift_sigma`` times the per-cycle scatter the
+        force noise alone would cause, so that noise is not taken for drift. The noise
+        :math:`\sigma_F` is estimated from each cycle's content above its first ``N // 10``
+        harmonics; the scatter by a Monte Carlo on the mean loop (64 trials, fixed seed).
+        The range of 3 normal values exceeds 4 sigma with a probability of about 1 %.
+    min_line_fraction : float
+        Share of the displacement variance the excitation sine must explain.
+
+    Raises
+    ------
+    RecordError
+        Naming the file: no periodic excitation (no dominant spectral line, or less than one
+        full cycle), fewer than ``min_samples_per_cycle`` samples per cycle.
+    """
+    name = record.name
+    t, z, force = (np.asarray(a, float) for a in (record.time, record.displacement, record.force))
+    sine = fit_sine(t, z, name, min_line_fraction)
+    spc = 1.0 / (sine.frequency * _mean_dt(t))
+    if spc < min_samples_per_cycle:
+        raise RecordError(f"{name}: too few samples per cycle: {spc:.1f} at {sine.frequency:.4g} Hz "
+                          f"(at least {min_samples_per_cycle} needed)")
+    zc, fc, spc, resampled = _cycles(t, z, force, sine.frequency)
+    if not zc:
+        raise RecordError(f"{name}: no periodic excitation: less than one full cycle recorded")
+    loops: list[LoopCharacteristics] = [loop_characteristics(a, b, amplitude=sine.amplitude)
+                                        for a, b in zip(zc, fc)]
+    cd = np.array([c.cdyn for c in loops])
+    wd = np.array([c.wd for c in loops])
+    sigma = _force_noise(fc)
+    wd_scale = max(abs(float(wd.mean())), 0.01 * np.pi * sine.amplitude * np.mean([c.f_amplitude for c in loops]))
+    drift = False
+    if len(loops) > 1:
+        s_cd, s_wd = _noise_scatter(zc, fc, sine.amplitude, sigma)
+        drift = bool(np.ptp(cd) > max(cdyn_tolerance * abs(cd.mean()), drift_sigma * s_cd)
+                     or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd))
+    return RecordAnalysis(name=name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
+                          loops=loops, cycle_z=list(zc), cycle_force=list(fc), drift=drift,
+                          force_noise=float(sigma), synthetic=record.synthetic)
+
+
+def amplitude_classes(amplitude, rtol: float = 0.02) -> np.ndarray:
+    """Group nearly equal amplitudes: each value -> the median of its group (groups split where consecutive sorted values differ by more than ``rtol``)."""
+    a = np.asarray(amplitude, float)
+    order = np.argsort(a)
+    groups = np.zeros(len(a), int)
+    g = 0
+    for i in range(1, len(a)):
+        if a[order[i]] > a[order[i - 1]] * (1 + rtol):
+            g += 1
+        groups[order[i]] = g
+    out = np.empty(len(a))
+    for k in range(g + 1 if len(a) else 0):
+        out[groups == k] = np.median(a[groups == k])
+    return out
+
+
+def analyze_directory(path, pattern: str = "*.csv", **options) -> pd.DataFrame:
+    """Analyze every record in a directory.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Directory of record CSV files.
+    pattern : str
+        Glob pattern of the files.
+    **options
+        Passed to :func:`analyze_record`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per record: ``file`` and the keys of :meth:`RecordAnalysis.summary`, plus
+        ``amplitude_class_mm`` (nearly equal amplitudes grouped), sorted by amplitude class,
+        then frequency.
+    """
+    path = Path(path)
+    files = sorted(path.glob(pattern))
+    if not files:
+        raise RecordError(f"{path}: no files matching {pattern!r}")
+    rows = [{"file": f.name, **analyze_record(read_record(f), **options).summary()} for f in files]
+    df = pd.DataFrame(rows)
+    df.insert(1, "amplitude_class_mm", amplitude_classes(df["amplitude_mm"].to_numpy()))
+    return df.sort_values(["amplitude_class_mm", "frequency_hz", "amplitude_mm"]).reset_index(drop=True)
+
+
+_NAME = re.compile(r"a(?P<a>[0-9.]+)mm_f(?P<f>[0-9.]+)hz", re.IGNORECASE)
+
+
+def nominal_from_name(name: str):
+    """Nominal amplitude [m] and frequency [Hz] from a file name like ``a1mm_f2hz.csv``, or None."""
+    m = _NAME.search(str(name))
+    return (float(m["a"]) * 1e-3, float(m["f"].rstrip("."))) if m else None

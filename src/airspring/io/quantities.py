@@ -1,0 +1,296 @@
+r"""Units at the edges: parse quantities with units to SI floats, and write them back.
+
+Users write quantities with their units (``"9 bar"``, ``"1.5 L"``, ``"20 degC"``,
+``"8 N/mm"``); the code works in SI. :func:`parse_quantity` converts once, at load time.
+
+One shared :class:`pint.UnitRegistry` serves the whole package (:func:`unit_registry`); it
+is created on first use because pint is slow to import. It computes with
+:class:`decimal.Decimal` magnitudes, so decimal unit prefixes convert exactly: ``"1.5 L"``
+gives exactly ``0.0015`` [m^3] and ``"20 degC"`` exactly ``293.15`` [K] (offset units are
+handled by splitting the number from the unit). A number written with its SI unit, as
+:func:`format_quantity` writes it, reads back to the identical float.
+"""
+from __future__ import annotations
+
+from decimal import Decimal
+import functools
+import json
+import math
+import numbers
+import re
+from typing import Any
+
+from .errors import ConfigError
+
+_REGISTRY = None
+
+#: Reference SI units the configuration uses, with a name and an example for messages.
+DIMENSION_NAMES = (
+    ("Pa", "a pressure", "9 bar"),
+    ("m^3", "a volume", "1.5 L"),
+    ("m^2", "an area", "200 cm^2"),
+    ("m", "a length", "40 mm"),
+    ("K", "a temperature", "20 degC"),
+    ("N", "a force", "6.4 kN"),
+    ("N/m", "a stiffness", "8 N/mm"),
+    ("s", "a time", "0.02 s"),
+    ("W/(m^2*K)", "a heat transfer coefficient", "20 W/(m^2*K)"),
+    ("J/(kg*K)", "a specific gas constant", "287.05 J/(kg*K)"),
+    ("kg/(s*Pa)", "a valve conductance", "1e-8 kg/(s*Pa)"),
+    ("m^2/Pa", "an area resilience", "1e-11 m^2/Pa"),
+    ("kg", "a mass", "2.5 kg"),
+    ("J", "an energy", "1.5 J"),
+    ("W", "a power", "10 W"),
+    ("Hz", "a frequency", "2 Hz"),
+    ("m/s", "a speed", "0.3 m/s"),
+    ("kg/s", "a mass flow", "1 g/s"),
+    ("kg/m^3", "a density", "1.2 kg/m^3"),
+)
+
+_NUMBER = re.compile(r"^\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*$")
+
+
+def unit_registry():
+    """The package's shared :class:`pint.UnitRegistry` (Decimal magnitudes), created on first call."""
+    global _REGISTRY
+    if _REGISTRY is None:
+        import pint
+        _REGISTRY = pint.UnitRegistry(non_int_type=Decimal)
+    return _REGISTRY
+
+
+@functools.lru_cache(maxsize=None)
+def _dimensionality_of(unit: str):
+    if unit in ("", "1", "dimensionless", "-"):
+        return unit_registry().Quantity(1, "dimensionless").dimensionality
+    return unit_registry().get_dimensionality(unit)
+
+
+def dimensionality(expected) -> Any:
+    """The pint dimensionality of ``expected``: a unit string (``"N/m"``, ``""`` for a plain number),
+    a dimension string (``"[length]**3"``), a pint unit or quantity, or a dimensionality itself."""
+    if isinstance(expected, str):
+        return _dimensionality_of(expected.strip())
+    if expected is None:
+        return _dimensionality_of("")
+    if hasattr(expected, "dimensionality"):
+        return expected.dimensionality
+    return expected
+
+
+def is_dimensionless(expected) -> bool:
+    """Whether ``expected`` (as for :func:`dimensionality`) means a plain number."""
+    return not dict(dimensionality(expected))
+
+
+@functools.lru_cache(maxsize=None)
+def _names() -> dict:
+    reg = unit_registry()
+    return {reg.get_dimensionality(u): (name, example) for u, name, example in DIMENSION_NAMES}
+
+
+def name_of(expected) -> str:
+    """Words for a dimension: ``"a pressure"``, ``"a plain number"``, else the pint dimensionality."""
+    dim = dimensionality(expected)
+    if not dict(dim):
+        return "a plain number"
+    known = _names().get(dim)
+    return known[0] if known else f"a quantity of dimension {dim}"
+
+
+def describe(expected) -> str:
+    """What a value should look like: ``'a volume (like "1.5 L")'``; ``"a plain number"`` if dimensionless."""
+    dim = dimensionality(expected)
+    known = _names().get(dim)
+    if not dict(dim) or not known:
+        return name_of(dim)
+    return f"{known[0]} (like {json.dumps(known[1])})"
+
+
+def parse_quantity(text, expected_dimension, key: str = "value") -> float:
+    """Parse a quantity with its unit to its SI value.
+
+    Parameters
+    ----------
+    text : str, float or pint.Quantity
+        ``"1.5 L"``, ``"20 degC"``, ``"8 N/mm"``, a pint quantity; a plain number only where
+        ``expected_dimension`` is dimensionless (a string such as ``"85 %"`` is accepted there too).
+    expected_dimension : str or dimensionality
+        A reference unit (``"Pa"``, ``"m^3"``, ``"W/(m^2*K)"``, ``""`` for a plain number) or a
+        pint dimensionality.
+    key : str
+        Key path named in error messages, e.g. ``"chamber[1].volume"``.
+
+    Returns
+    -------
+    float
+        The value in coherent SI base units [Pa, m^3, K, N/m, ...]; absolute for temperatures
+        (``"20 degC"`` -> 293.15 [K]).
+
+    Raises
+    ------
+    ConfigError
+        Missing unit, unknown unit, wrong dimension, not a number.
+    """
+    dim = dimensionality(expected_dimension)
+    want = describe(dim)
+    if isinstance(text, bool) or text is None:
+        raise ConfigError(f"expected {want}", key=key, value=text)
+    if isinstance(text, numbers.Real):
+        if not dict(dim):
+            return float(text)
+        raise ConfigError(f"missing unit; expected {want}", key=key, value=text)
+    if isinstance(text, (list, tuple, dict)):
+        kind = "a table" if isinstance(text, dict) else "a list"
+        raise ConfigError(f"expected a single value, {want}; got {kind}", key=key, value=text)
+    if hasattr(text, "to_base_units") and hasattr(text, "dimensionality"):
+        quantity = text
+    elif isinstance(text, str):
+        quantity = _parse_text(text, dim, key)
+        if quantity is None:  # a bare number
+            return float(text)
+    else:
+        raise ConfigError(f"expected {want}, got a {type(text).__name__}", key=key, value=repr(text))
+    if quantity.dimensionality != dim:
+        raise ConfigError(f"expected {want}, got {name_of(quantity.dimensionality)}", key=key, value=text)
+    try:
+        value = float(quantity.to_base_units().magnitude)
+    except Exception as exc:  # pint offset/conversion problems
+        raise ConfigError(f"cannot convert to SI ({exc}); expected {want}", key=key, value=text) from exc
+    if math.isnan(value):
+        raise ConfigError(f"expected {want}, got not-a-number", key=key, value=text)
+    return value
+
+
+def _parse_text(text: str, dim, key: str):
+    """A pint quantity from ``text``; None for a bare number where a plain number is expected."""
+    want = describe(dim)
+    reg = unit_registry()
+    match = _NUMBER.match(text)
+    try:
+        if match:
+            number, unit = match.group(1), match.group(2)
+            if not unit:
+                if not dict(dim):
+                    return None
+                raise ConfigError(f"missing unit; expected {want}", key=key, value=text)
+            return reg.Quantity(Decimal(number), unit)
+        quantity = reg.parse_expression(text)
+    except ConfigError:
+        raise
+    except Exception as exc:  # pint raises many kinds (UndefinedUnitError, DefinitionSyntaxError, ...)
+        name = type(exc).__name__
+        if name == "UndefinedUnitError":
+            raise ConfigError(f"unknown unit {_unit_names(exc)}; expected {want}", key=key, value=text) from exc
+        raise ConfigError(f"cannot read this as a quantity; expected {want}", key=key, value=text) from exc
+    if not hasattr(quantity, "dimensionality"):  # parse_expression gave a plain number
+        if not dict(dim):
+            return reg.Quantity(Decimal(str(quantity)), "dimensionless")
+        raise ConfigError(f"missing unit; expected {want}", key=key, value=text)
+    return quantity
+
+
+def _unit_names(exc) -> str:
+    names = getattr(exc, "unit_names", None) or getattr(exc, "args", ("?",))[:1]
+    if isinstance(names, str):
+        names = [names]
+    return ", ".join(json.dumps(str(n)) for n in names)
+
+
+def format_quantity(value: float, unit: str) -> str:
+    """An SI value with its SI unit, e.g. ``format_quantity(0.0015, "m^3") == "0.0015 m^3"``.
+
+    Written with ``repr`` precision: :func:`parse_quantity` reads it back to the identical float.
+    A dimensionless ``unit`` (``""``) gives the number alone.
+    """
+    text = repr(float(value))
+    return text if not unit else f"{text} {unit}"
+
+
+def to_unit(value: float, unit: str) -> float:
+    """An SI value [base units] expressed in ``unit`` (for display), e.g. ``to_unit(9e5, "bar") == 9.0``."""
+    reg = unit_registry()
+    base = reg.Quantity(Decimal(repr(float(value))), reg.Quantity(Decimal(1), unit).to_base_units().units)
+    return float(base.to(unit).magnitude)
+
+
+# -- TOML writing ----------------------------------------------------------------------------
+
+_BARE_KEY = re.compile(r"^[A-Za-z0-9_-]+$")
+
+
+def format_toml(data: dict) -> str:
+    """TOML text for a nested dict of strings, numbers, booleans, lists and tables.
+
+    Tables become ``[section]`` headers, lists of tables ``[[section]]``; a table inside an
+    array element is written inline (``{ z = [...], value = [...] }``).
+    """
+    lines: list[str] = []
+    _write_table(lines, data, ())
+    return "\n".join(lines).strip() + "\n"
+
+
+def _is_table_list(value) -> bool:
+    return isinstance(value, (list, tuple)) and bool(value) and all(isinstance(v, dict) for v in value)
+
+
+def _write_table(lines, table: dict, path: tuple, header: str | None = None):
+    only_subtables = table and all(isinstance(v, dict) or _is_table_list(v) for v in table.values())
+    if header and not only_subtables:
+        if lines:
+            lines.append("")
+        lines.append(header)
+    subtables = []
+    for key, value in table.items():
+        if value is None:
+            continue
+        if isinstance(value, dict) or _is_table_list(value):
+            subtables.append((key, value))
+        else:
+            lines.append(f"{_key(key)} = {_inline(value)}")
+    for key, value in subtables:
+        sub = path + (key,)
+        dotted = ".".join(_key(k) for k in sub)
+        if isinstance(value, dict):
+            _write_table(lines, value, sub, f"[{dotted}]")
+        else:
+            for element in value:
+                _write_array_element(lines, element, f"[[{dotted}]]")
+
+
+def _write_array_element(lines, element: dict, header: str):
+    if lines:
+        lines.append("")
+    lines.append(header)
+    for key, value in element.items():
+        if value is not None:
+            lines.append(f"{_key(key)} = {_inline(value)}")
+
+
+def _key(key) -> str:
+    key = str(key)
+    return key if _BARE_KEY.match(key) else json.dumps(key)
+
+
+def _inline(value) -> str:
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        v = float(value)
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(value, dict):
+        items = [f"{_key(k)} = {_inline(v)}" for k, v in value.items() if v is not None]
+        return "{ " + ", ".join(items) + " }" if items else "{}"
+    if hasattr(value, "tolist"):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_inline(v) for v in value) + "]"
+    raise TypeError(f"cannot write {type(value).__name__} {value!r} as TOML")

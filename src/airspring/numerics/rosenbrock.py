@@ -1,0 +1,245 @@
+r"""Compiled adaptive Rosenbrock integrator (Rodas4, Hairer & Wanner) for the LFD system.
+
+Rodas4 is a 6-stage, order-4, stiffly accurate and L-stable Rosenbrock method with an
+embedded order-3 solution for error control and a continuous (dense) output of order 3
+(Hairer & Wanner, *Solving ODEs II*, section IV.7; coefficients as in ``rodas.f`` and
+OrdinaryDiffEq.jl's ``Rodas4Tableau``). Each step needs one Jacobian (finite differences of
+the compiled right-hand side, plus :math:`\partial f/\partial t`), one LU decomposition and six
+solves -- no Newton iteration, so the non-smooth points of the valve law (choke, laminar
+region, flow reversal) cannot make it fail to converge; step-size control handles them.
+
+Everything runs in numba: one call of :func:`integrate` advances the system over a whole
+interval with no Python call per step. Steps land exactly on ``tstops`` (turning points of
+the excitation, table breakpoints), where the Jenkins histories are updated.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .kernels import system_accept, system_output, system_rhs
+from .linalg import lu_factor, lu_solve
+
+# Rodas4 tableau (transformed form: stages k_i solve (I/(h*gamma) - J) k_i = f(...) + h d_i f_t + sum C_ij k_j / h)
+GAMMA = 0.25
+A21 = 1.544
+A31, A32 = 0.9466785280815826, 0.2557011698983284
+A41, A42, A43 = 3.314825187068521, 2.896124015972201, 0.9986419139977817
+A51, A52, A53, A54 = 1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950
+C21 = -5.6688
+C31, C32 = -2.430093356833875, -0.2063599157091915
+C41, C42, C43 = -0.1073529058151375, -9.594562251023355, -20.47028614809616
+C51, C52, C53, C54 = 7.496443313967647, -10.24680431464352, -33.99990352819905, 11.70890893206160
+C61, C62, C63, C64, C65 = (8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136,
+                           -6.058818238834054)
+CC2, CC3, CC4 = 0.386, 0.21, 0.63
+D1, D2, D3, D4 = 0.25, -0.1043, 0.1035, -0.03620000000000023
+H21, H22, H23, H24, H25 = (10.12623508344586, -7.487995877610167, -34.80091861555747, -7.992771707568823,
+                           1.025137723295662)
+H31, H32, H33, H34, H35 = (-0.6762803392801253, 6.087714651680015, 16.43084320892478, 24.76722511418386,
+                           -6.594389125716872)
+
+#: status codes of :func:`integrate`
+OK, MAX_STEPS, STEP_TOO_SMALL = 0, 1, 2
+
+
+@njit(cache=True)
+def _error_norm(err, y, ynew, rtol, atol):
+    s = 0.0
+    n = len(y)
+    for i in range(n):
+        sk = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
+        r = err[i] / sk
+        s += r * r
+    return np.sqrt(s / n)
+
+
+@njit(cache=True)
+def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps):
+    """Integrate the system from ``t0`` to ``t1``.
+
+    Parameters
+    ----------
+    P : KernelParams
+    hist : ndarray
+        Jenkins histories, updated in place at every accepted step.
+    y0 : ndarray
+        State at ``t0`` (not modified).
+    rtol : float
+        Relative tolerance [-].
+    atol : ndarray
+        Absolute tolerance per state (in the state's unit).
+    h0, hmax : float
+        First trial step and largest step [s].
+    n_jac : int
+        The first ``n_jac`` states are the ones the right-hand side depends on (the rest are
+        quadratures): only their Jacobian columns are formed.
+    tstops : ndarray
+        Sorted times the steps must land on.
+    t_out : ndarray
+        Sorted output times in [t0, t1]; row k of ``out`` receives :func:`system_output` there.
+    max_steps : int
+
+    Returns
+    -------
+    (status, y, h, n_accepted, n_rejected, n_rhs)
+    """
+    n = len(y0)
+    y = y0.copy()
+    ynew = np.empty(n)
+    ytmp = np.empty(n)
+    f0 = np.empty(n)
+    ftmp = np.empty(n)
+    fx = np.empty(n)
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    k6 = np.empty(n)
+    jac = np.zeros((n, n))
+    e = np.empty((n, n))
+    piv = np.empty(n, dtype=np.int64)
+    row = np.empty(out.shape[1])
+    t = t0
+    h = min(h0, hmax, t1 - t0)
+    n_out = len(t_out)
+    ko = 0
+    while ko < n_out and t_out[ko] <= t0:
+        system_output(t0, y, P, hist, row)
+        out[ko, :] = row
+        ko += 1
+    ks = 0
+    while ks < len(tstops) and tstops[ks] <= t0 * (1 + 1e-15) + 1e-300:
+        ks += 1
+    nacc = 0
+    nrej = 0
+    nfev = 0
+    eps = 2.2e-16
+    reject_last = False
+    status = OK
+    while t < t1:
+        if nacc + nrej >= max_steps:
+            status = MAX_STEPS
+            break
+        # land on the next stop (or the end)
+        tnext = t1
+        if ks < len(tstops) and tstops[ks] < t1:
+            tnext = tstops[ks]
+        if t + h >= tnext - 1e-12 * abs(tnext):
+            h = tnext - t
+            landing = True
+        else:
+            landing = False
+        if h < 1e-14 * max(abs(t), 1.0):
+            status = STEP_TOO_SMALL
+            break
+        # Jacobian by forward differences (df/dy for the first n_jac states, and df/dt)
+        system_rhs(t, y, P, hist, f0)
+        for j in range(n_jac):
+            d = 1.5e-8 * max(abs(y[j]), atol[j] / rtol)
+            ytmp[:] = y
+            ytmp[j] += d
+            system_rhs(t, ytmp, P, hist, ftmp)
+            for i in range(n):
+                jac[i, j] = (ftmp[i] - f0[i]) / d
+        dt = 1.5e-8 * max(abs(t), h)
+        system_rhs(t + dt, y, P, hist, ftmp)
+        for i in range(n):
+            fx[i] = (ftmp[i] - f0[i]) / dt
+        nfev += n_jac + 2
+        while True:
+            fac = 1.0 / (h * GAMMA)
+            for i in range(n):
+                for j in range(n):
+                    e[i, j] = -jac[i, j]
+                e[i, i] += fac
+            ok = lu_factor(e, piv)
+            if ok:
+                for i in range(n):
+                    k1[i] = f0[i] + h * D1 * fx[i]
+                lu_solve(e, piv, k1)
+                for i in range(n):
+                    ytmp[i] = y[i] + A21 * k1[i]
+                system_rhs(t + CC2 * h, ytmp, P, hist, ftmp)
+                for i in range(n):
+                    k2[i] = ftmp[i] + h * D2 * fx[i] + C21 * k1[i] / h
+                lu_solve(e, piv, k2)
+                for i in range(n):
+                    ytmp[i] = y[i] + A31 * k1[i] + A32 * k2[i]
+                system_rhs(t + CC3 * h, ytmp, P, hist, ftmp)
+                for i in range(n):
+                    k3[i] = ftmp[i] + h * D3 * fx[i] + (C31 * k1[i] + C32 * k2[i]) / h
+                lu_solve(e, piv, k3)
+                for i in range(n):
+                    ytmp[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i]
+                system_rhs(t + CC4 * h, ytmp, P, hist, ftmp)
+                for i in range(n):
+                    k4[i] = ftmp[i] + h * D4 * fx[i] + (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) / h
+                lu_solve(e, piv, k4)
+                for i in range(n):
+                    ytmp[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]
+                system_rhs(t + h, ytmp, P, hist, ftmp)
+                for i in range(n):
+                    k5[i] = ftmp[i] + (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]) / h
+                lu_solve(e, piv, k5)
+                for i in range(n):
+                    ytmp[i] += k5[i]
+                system_rhs(t + h, ytmp, P, hist, ftmp)
+                for i in range(n):
+                    k6[i] = ftmp[i] + (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]) / h
+                lu_solve(e, piv, k6)
+                for i in range(n):
+                    ynew[i] = ytmp[i] + k6[i]
+                nfev += 5
+                err = _error_norm(k6, y, ynew, rtol, atol)
+            else:
+                err = np.inf
+            if not np.isfinite(err):
+                nrej += 1
+                h *= 0.25
+                landing = False
+                reject_last = True
+                if h < 1e-14 * max(abs(t), 1.0) or nacc + nrej >= max_steps:
+                    break
+                continue
+            fac = max(1.0 / 6.0, min(5.0, err ** 0.25 / 0.9))
+            hnew = h / fac
+            if err <= 1.0:
+                break
+            nrej += 1
+            reject_last = True
+            landing = False
+            h = hnew
+            if nacc + nrej >= max_steps:
+                break
+        if not np.isfinite(err) or err > 1.0:
+            status = STEP_TOO_SMALL if not (nacc + nrej >= max_steps) else MAX_STEPS
+            break
+        # dense output inside (t, t + h]
+        tn = tnext if landing else t + h
+        while ko < n_out and t_out[ko] <= tn:
+            th = (t_out[ko] - t) / h
+            if th > 1.0:
+                th = 1.0
+            th1 = 1.0 - th
+            for i in range(n):
+                c1 = H21 * k1[i] + H22 * k2[i] + H23 * k3[i] + H24 * k4[i] + H25 * k5[i]
+                c2 = H31 * k1[i] + H32 * k2[i] + H33 * k3[i] + H34 * k4[i] + H35 * k5[i]
+                ytmp[i] = th1 * y[i] + th * (ynew[i] + th1 * (c1 + th * c2))
+            system_output(t_out[ko], ytmp, P, hist, row)
+            out[ko, :] = row
+            ko += 1
+        t = tn
+        y[:] = ynew
+        system_accept(t, y, P, hist)
+        nacc += 1
+        if landing and ks < len(tstops) and tnext == tstops[ks]:
+            ks += 1
+        while ks < len(tstops) and tstops[ks] <= t:
+            ks += 1
+        if reject_last:
+            hnew = min(hnew, h)
+        reject_last = False
+        h = min(hnew, hmax)
+    return status, y, h, nacc, nrej, nfev

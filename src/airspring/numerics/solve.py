@@ -1,0 +1,67 @@
+"""Thin Python layer over the compiled integrator: rest state, tolerances, one call per interval."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .kernels import KernelParams, layout, n_outputs
+from .rosenbrock import OK, integrate
+
+_STATUS = {1: "too many steps", 2: "step size underflow (the solution may have left the physical range)"}
+
+
+class IntegrationError(RuntimeError):
+    """The integrator could not advance the solution."""
+
+
+@dataclass
+class Stats:
+    accepted: int = 0
+    rejected: int = 0
+    rhs_evaluations: int = 0
+
+    def add(self, acc, rej, nfev):
+        self.accepted += int(acc)
+        self.rejected += int(rej)
+        self.rhs_evaluations += int(nfev)
+
+
+def rest_state(model, P: KernelParams) -> np.ndarray:
+    """State at rest: every chamber at p0, T0 at z = 0 (mass), same mass and T0 at any offset; no stress in the bellows."""
+    lay = layout(P.n, P.nq)
+    y = np.zeros(lay["size"])
+    m = model.initial_masses()
+    y[lay["mass"]] = m
+    y[lay["energy"]] = m * model.gas.cv * model.initial_temperature
+    return y
+
+
+def state_scales(model, P: KernelParams, force_scale: float = 1.0) -> np.ndarray:
+    """Typical magnitude of every state, for absolute tolerances and finite-difference steps."""
+    lay = layout(P.n, P.nq)
+    s = np.empty(lay["size"])
+    m = model.initial_masses()
+    u = m * model.gas.cv * model.initial_temperature
+    s[lay["mass"]] = m.sum() / P.n
+    s[lay["energy"]] = u.sum() / P.n
+    s[lay["maxwell"]] = max(force_scale, 1e-3)
+    s[lay["n_dynamic"]:] = u.sum()
+    return s
+
+
+def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_steps=2_000_000, stats=None):
+    """Integrate from t0 to t1; returns (y1, out, h_last). Raises :class:`IntegrationError` on failure."""
+    lay = layout(P.n, P.nq)
+    if t_out is None:
+        t_out = np.zeros(0)
+    out = np.empty((len(t_out), n_outputs(P.n)))
+    status, y, h, acc, rej, nfev = integrate(P, hist, y0, float(t0), float(t1), float(rtol), atol, float(h0),
+                                             float(hmax), lay["n_dynamic"], np.asarray(tstops, float),
+                                             np.asarray(t_out, float), out, int(max_steps))
+    if stats is not None:
+        stats.add(acc, rej, nfev)
+    if status != OK:
+        raise IntegrationError(f"integration stopped at the interval [{t0:.6g}, {t1:.6g}] s: "
+                               f"{_STATUS.get(status, status)}")
+    return y, out, h
