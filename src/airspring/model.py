@@ -40,7 +40,7 @@ class SolverOptions:
 
     rtol: float = 1e-8
     atol: float = 1e-10
-    shooting_tol: float = 1e-9
+    shooting_tol: float = 1e-7
     max_newton: int = 12
     warmup_cycles: int = 2
     max_steps: int = 2_000_000

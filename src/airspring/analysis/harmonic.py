@@ -16,13 +16,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..excitation import Harmonic
-from ..numerics.kernels import layout, pack
+from ..numerics.kernels import layout, pack, update_jenkins
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import Stats, advance, rest_state, state_scales
-from ..physics.elements import jenkins_force
 from .loops import loop_characteristics
 
 PROTOCOLS = ("periodic", "cycles")
+#: "cycles" protocol: the last cycle counts as settled when c_dyn changed less than this over it
+CYCLE_TOL = 1e-3
 
 
 @dataclass
@@ -65,7 +66,9 @@ class HarmonicResult:
     temperature: np.ndarray = field(repr=False)
     wd_loop: float = 0.0
     state: np.ndarray = field(default=None, repr=False)
+    jacobian: np.ndarray = field(default=None, repr=False)
     steps: int = 0
+    periods: int = 0
 
     def summary(self) -> dict:
         """Scalar characteristics with units in the keys (engineering units)."""
@@ -102,17 +105,14 @@ def prime_jenkins(P, offset, amplitude):
     every Jenkins element on its periodic (Masing) loop.
     """
     hist = np.zeros(P.nj + 1)
-    z0 = offset
-    for z in (offset + amplitude, offset - amplitude, offset):
-        for k in range(P.nj):
-            hist[k] = jenkins_force(hist[k], z0, z, P.jk[k], P.jf[k])
-        z0 = z
     hist[P.nj] = offset
+    for z in (offset + amplitude, offset - amplitude, offset):
+        update_jenkins(z, P, hist)
     return hist
 
 
 def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=20, samples=200,
-                 x_guess=None) -> HarmonicResult:
+                 x_guess=None, jac_guess=None) -> HarmonicResult:
     """Characteristics of ``model`` driven harmonically.
 
     Parameters
@@ -130,8 +130,8 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
         Number of cycles from rest for ``protocol="cycles"``.
     samples : int
         Samples of the recorded period.
-    x_guess : ndarray, optional
-        Periodic state of a neighbouring point (warm start of the shooting).
+    x_guess, jac_guess : ndarray, optional
+        Periodic state and shooting Jacobian of a neighbouring point (warm start).
     """
     if protocol not in PROTOCOLS:
         import difflib
@@ -151,33 +151,30 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     y_rest = rest_state(model, P)
     T = exc.period
     stats = Stats()
+    t_out = np.arange(samples) * T / samples
+    jac = None
     if protocol == "periodic":
         hist0 = prime_jenkins(P, offset, amplitude)
-        sh = periodic_steady_state(P, hist0, y_rest, T, exc.stops(0.0, T), scales, opts, x_guess, stats)
-        y_start, converged, residual, iters, drift, h0 = sh.x, sh.converged, sh.residual, sh.iterations, \
-            sh.energy_drift, sh.h_last
+        sh = periodic_steady_state(P, hist0, y_rest, T, exc.stops(0.0, T), scales, opts, t_out,
+                                   x_guess, jac_guess, stats)
+        if not sh.converged and x_guess is not None:  # a misleading warm start: start again from rest
+            sh = periodic_steady_state(P, hist0, y_rest, T, exc.stops(0.0, T), scales, opts, t_out,
+                                       stats=stats)
+        y_start, converged, residual, iters, drift = sh.x, sh.converged, sh.residual, sh.iterations, sh.energy_drift
+        y_end, out, jac, periods = sh.y_end, sh.out, sh.jacobian, sh.periods
         t_begin = 0.0
     else:
         cycles = int(cycles)
         if cycles < 2:
             raise ValueError(f"cycles = {cycles}: expected at least 2 cycles from rest")
-        hist0 = np.zeros(P.nj + 1)
-        hist0[P.nj] = offset
-        y = y_rest.copy()
-        y, out_prev, h0 = advance(P, hist0, y, 0.0, (cycles - 1) * T, opts.rtol, atol, T / 50, T / 4,
-                                  exc.stops(0.0, (cycles - 1) * T),
-                                  t_out=(cycles - 2) * T + np.arange(samples) * T / samples,
-                                  max_steps=opts.max_steps, stats=stats)
-        y_start = y[:nd]
+        hist = np.zeros(P.nj + 1)
+        hist[P.nj] = offset
         t_begin = (cycles - 1) * T
-        drift, iters = 0.0, 0
-    y = y_rest.copy()
-    y[:nd] = y_start
-    y[nd:] = 0.0
-    hist = hist0.copy()
-    t_out = t_begin + np.arange(samples) * T / samples
-    y_end, out, _ = advance(P, hist, y, t_begin, t_begin + T, opts.rtol, atol, h0, T / 4,
-                            exc.stops(t_begin, t_begin + T), t_out=t_out, max_steps=opts.max_steps, stats=stats)
+        t_rec = np.concatenate(((cycles - 2) * T + t_out, t_begin + t_out))
+        y_end, both, _ = advance(P, hist, y_rest, 0.0, cycles * T, opts.rtol, atol, T / 50, T / 4,
+                                 exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, stats=stats)
+        out_prev, out = both[:samples], both[samples:]
+        y_start, drift, iters, periods = None, 0.0, 0, cycles
     n = P.n
     z, zdot = out[:, 0], out[:, 1]
     total = loop_characteristics(z, out[:, 2], zdot * T, amplitude)
@@ -186,9 +183,10 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     if protocol == "cycles":
         prev = loop_characteristics(out_prev[:, 0], out_prev[:, 2], out_prev[:, 1] * T, amplitude)
         residual = abs(total.cdyn - prev.cdyn) / abs(total.cdyn)
-        converged = residual <= 1e-3
-    wd_gas = float(y_end[lay["w_gas"]])
-    wd_el = float(y_end[lay["w_elements"]])
+        converged = residual <= CYCLE_TOL
+        wd_gas, wd_el = gas.wd, elem.wd  # the quadratures ran from rest: the last cycle from its samples
+    else:
+        wd_gas, wd_el = float(y_end[lay["w_gas"]]), float(y_end[lay["w_elements"]])
     return HarmonicResult(
         amplitude=amplitude, frequency=frequency, offset=offset, protocol=protocol,
         cdyn=total.cdyn, wd=wd_gas + wd_el, loss_angle=total.loss_angle,
@@ -196,6 +194,6 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
         cdyn_elements=elem.cdyn, wd_elements=wd_el,
         mean_temperature=out[:, 5 + n:5 + 2 * n].mean(axis=0), converged=bool(converged),
         residual=float(residual), iterations=iters, energy_drift=drift, chamber_names=model.chamber_names,
-        time=t_out - t_begin, z=z, force=out[:, 2], force_gas=out[:, 3], force_elements=out[:, 4],
+        time=t_out, z=z, force=out[:, 2], force_gas=out[:, 3], force_elements=out[:, 4],
         pressure=out[:, 5:5 + n], temperature=out[:, 5 + n:5 + 2 * n], wd_loop=total.wd,
-        state=y_start.copy(), steps=stats.accepted)
+        state=None if y_start is None else y_start.copy(), jacobian=jac, steps=stats.accepted, periods=periods)

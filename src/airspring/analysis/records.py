@@ -8,13 +8,19 @@ A record (:class:`airspring.io.records.Record`) holds a few cycles of a sinusoid
    :math:`z \approx z_0 + \hat z \sin(2\pi f t + \varphi)` (frequency by a bounded scalar search,
    amplitude, phase and offset linear);
 2. cuts the whole cycles contained, starting at the first sample: the raw samples when the
-   sampling holds an integer number of samples per cycle (within 0.01 sample), otherwise a
-   cubic-spline resampling of each cycle at ``ceil(samples per cycle)`` uniform instants;
+   sampling is uniform with an integer number of samples per cycle (the grid of cycles drifting
+   by less than half a sample over the record), otherwise a cubic-spline resampling of each
+   cycle at ``ceil(samples per cycle)`` uniform instants;
 3. evaluates each cycle with :func:`airspring.analysis.loops.loop_characteristics`:
    :math:`c_{dyn} = (F_{max}-F_{min})/(2\hat z)` with the fitted :math:`\hat z` (less sensitive to
    displacement noise than the sampled range), :math:`W_d = \oint F\,dz` by the closed
    trapezoid, and the loss angle from the first harmonics;
-4. reports the mean and spread over the cycles and a ``drift`` flag.
+4. reports the mean and spread over the cycles and a ``drift`` flag, and estimates the force
+   noise (the content of each cycle above its first ``N // 10`` harmonics).
+
+Noise: :math:`W_d` is linear in the force and is not biased by force noise; :math:`c_{dyn}` by
+eq. (18) takes the extremes of noisy samples and reads high, by about one noise sigma per peak
+(a few % when the loop is only tens of sigmas tall).
 
 These are the characteristics of the recorded cycles (for the synthetic rig data: the periodic
 state; for a rig protocol "N cycles from rest", the cycles recorded), see MODEL.md.
@@ -39,7 +45,11 @@ __all__ = ["SineFit", "RecordAnalysis", "fit_sine", "analyze_record", "analyze_d
 
 @dataclass(frozen=True)
 class SineFit:
-    r"""Least-squares sine :math:`z_0 + \hat z\sin(2\pi f t + \varphi)`; ``line_fraction`` = share of the variance it explains."""
+    r"""Least-squares sine :math:`z_0 + \hat z\sin(2\pi f t + \varphi)`.
+
+    ``frequency`` [Hz], ``amplitude`` and ``offset`` [unit of the signal], ``phase`` [rad],
+    ``line_fraction`` [-]: the share of the variance the sine explains.
+    """
 
     frequency: float
     amplitude: float
@@ -108,7 +118,7 @@ def fit_sine(time, z, name="<record>", min_line_fraction=0.8) -> SineFit:
     return SineFit(frequency=f, amplitude=amplitude, phase=phase, offset=float(c), line_fraction=fraction)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class RecordAnalysis:
     """The characteristics of a record, per cycle and per record (SI units).
 
@@ -270,13 +280,13 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
         ``drift`` is set when the range (max - min) over the cycles of c_dyn exceeds
         ``cdyn_tolerance`` times its mean, or that of W_d exceeds ``wd_tolerance`` times
         :math:`\max(|\bar W_d|, 0.01\,\pi\hat z\hat F_1)` (the floor keeps an almost elastic
-        loop, W_d near 0, from flagging noise).
+        loop, W_d near 0, from flagging noise) -- in either case only if that range also
+        exceeds ``drift_sigma`` standard deviations of the per-cycle value.
     drift_sigma : float
-        ... and when that range also exceeds ``drift_sigma`` times the per-cycle scatter the
-        force noise alone would cause, so that noise is not taken for drift. The noise
-        :math:`\sigma_F` is estimated from each cycle's content above its first ``N // 10``
-        harmonics; the scatter by a Monte Carlo on the mean loop (64 trials, fixed seed).
-        The range of 3 normal values exceeds 4 sigma with a probability of about 1 %.
+        Significance of a drift: the per-cycle scatter the force noise alone causes is found
+        by a Monte Carlo on the mean loop (64 trials, fixed seed) with the estimated noise, so
+        that noise is not taken for drift (the range of 3 normal values exceeds 4 sigma with a
+        probability of about 1 %). 0 applies the tolerances alone.
     min_line_fraction : float
         Share of the displacement variance the excitation sine must explain.
 
@@ -286,7 +296,7 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
         Naming the file: no periodic excitation (no dominant spectral line, or less than one
         full cycle), fewer than ``min_samples_per_cycle`` samples per cycle.
     """
-    name = record.name
+    name = str(record.path) if record.path is not None else record.name
     t, z, force = (np.asarray(a, float) for a in (record.time, record.displacement, record.force))
     sine = fit_sine(t, z, name, min_line_fraction)
     spc = 1.0 / (sine.frequency * _mean_dt(t))
@@ -307,13 +317,16 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
         s_cd, s_wd = _noise_scatter(zc, fc, sine.amplitude, sigma)
         drift = bool(np.ptp(cd) > max(cdyn_tolerance * abs(cd.mean()), drift_sigma * s_cd)
                      or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd))
-    return RecordAnalysis(name=name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
+    return RecordAnalysis(name=record.name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
                           loops=loops, cycle_z=list(zc), cycle_force=list(fc), drift=drift,
                           force_noise=float(sigma), synthetic=record.synthetic)
 
 
 def amplitude_classes(amplitude, rtol: float = 0.02) -> np.ndarray:
-    """Group nearly equal amplitudes: each value -> the median of its group (groups split where consecutive sorted values differ by more than ``rtol``)."""
+    """Group nearly equal amplitudes: each value -> the median of its group.
+
+    Groups split where consecutive sorted values differ by more than ``rtol`` (relative).
+    """
     a = np.asarray(amplitude, float)
     order = np.argsort(a)
     groups = np.zeros(len(a), int)

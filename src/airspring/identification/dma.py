@@ -11,12 +11,14 @@ are linear in the stiffnesses :math:`c_e, c_k` once the relaxation times :math:`
 spanning :math:`1/(2\pi f_{max})` to :math:`1/(2\pi f_{min})` widened by ``extend_decades`` on both
 sides (branches just outside the window still shape its edges), and solves a non-negative least
 squares problem (:func:`scipy.optimize.nnls`) for :math:`c_e \ge 0, c_k \ge 0` on the measured
-:math:`K'` and :math:`K'' = K'\tan\delta` jointly. Each equation is divided by its measured value,
-so both are fitted in relative terms (a relative error :math:`\epsilon` of :math:`K''` is, at fixed
-:math:`K'`, an error :math:`\epsilon\sin\delta\cos\delta` of the loss angle).
+:math:`K'` and :math:`K'' = K'\tan\delta` jointly. Each equation is divided by its expected error
+(relative for :math:`K'`; for :math:`K''` the loss angle error propagated,
+:math:`\sigma_{K''}/K'' = \sqrt{s^2 + (\sigma_\delta/\sin\delta\cos\delta)^2}`), so both are fitted
+in relative terms and weighted by how well they are measured: with 0.3 % and 0.05 deg at
+:math:`\delta \approx 10^\circ`, a :math:`K''` equation counts about half a :math:`K'` one.
 
-Branches of zero stiffness are dropped. The individual :math:`c_k, \tau_k` are not unique (the
-Prony problem is ill-conditioned); :math:`K'(f)` and :math:`K''(f)` inside the measured window are.
+Branches of zero stiffness (below 1e-9 of the total: round-off) are dropped. The individual
+:math:`c_k, \tau_k` are not unique (the Prony problem is ill-conditioned); :math:`K'(f)` and :math:`K''(f)` inside the measured window are.
 """
 from __future__ import annotations
 
@@ -55,7 +57,7 @@ def relaxation_time_grid(frequency_hz, n_per_decade: float = 2, extend_decades: 
     return np.logspace(lo, hi, max(n, 1))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class MaxwellFit:
     """Result of :func:`fit_maxwell` (SI units).
 
@@ -115,7 +117,10 @@ class MaxwellFit:
         return float(np.sqrt(np.mean(np.rad2deg(self.loss_angle() - self.loss_angle_measured) ** 2)))
 
     def to_toml_fragment(self) -> dict:
-        """The bellows configuration: ``{"bellows": {"maxwell": {...}, "spring": {...}}}`` (elastic part as a spring)."""
+        """The bellows configuration ``{"bellows": {"maxwell": {...}, "spring": {...}}}``.
+
+        Stiffnesses as ``"6 N/mm"``, times as ``"0.002 s"``; the elastic part is the spring.
+        """
         return {"bellows": {
             "maxwell": {"stiffness": [format_stiffness(c) for c in self.maxwell.stiffness],
                         "relaxation_time": [format_time(t) for t in self.maxwell.relaxation_time]},
@@ -157,7 +162,8 @@ class MaxwellFit:
 
 
 def fit_maxwell(frequency_hz, storage_n_per_m, loss_angle_rad, n_per_decade: float = 2,
-                extend_decades: float = 1, relaxation_times=None) -> MaxwellFit:
+                extend_decades: float = 1, relaxation_times=None, storage_noise: float = 0.003,
+                loss_angle_noise_deg: float = 0.05) -> MaxwellFit:
     r"""Fit a generalized Maxwell model to a DMA: storage stiffness and loss angle over frequency.
 
     Parameters
@@ -174,6 +180,13 @@ def fit_maxwell(frequency_hz, storage_n_per_m, loss_angle_rad, n_per_decade: flo
         Decades the grid of relaxation times extends beyond the measured window on each side.
     relaxation_times : array_like, optional
         An explicit grid [s] instead.
+    storage_noise : float
+        Relative 1-sigma error of :math:`K'` [-] (default 0.3 %, a typical DMA repeatability).
+    loss_angle_noise_deg : float
+        1-sigma error of :math:`\delta` [deg] (default 0.05 deg). With the previous one it sets
+        the weights: each equation is divided by its error, :math:`\sigma_{K'} = s K'` and
+        :math:`\sigma_{K''} = \sqrt{(s K'')^2 + (K'\sigma_\delta/\cos^2\delta)^2}`; only their
+        ratio matters.
 
     Returns
     -------
@@ -188,20 +201,24 @@ def fit_maxwell(frequency_hz, storage_n_per_m, loss_angle_rad, n_per_decade: flo
     if np.any(f <= 0) or np.any(k1 <= 0) or np.any(delta < 0) or np.any(delta >= np.pi / 2):
         raise ValueError("fit_maxwell: frequencies and storage stiffness must be positive, "
                          "loss angles in [0, pi/2)")
+    if storage_noise <= 0 or loss_angle_noise_deg <= 0:
+        raise ValueError("fit_maxwell: storage_noise and loss_angle_noise_deg must be positive")
+    loss_angle_noise = np.deg2rad(loss_angle_noise_deg)
     tau = (relaxation_time_grid(f, n_per_decade, extend_decades) if relaxation_times is None
            else np.asarray(relaxation_times, float))
     k2 = k1 * np.tan(delta)
+    # 1-sigma errors: K' relative; K'' = K' tan(delta) from both, d tan / tan = d delta / (sin cos)
+    sd_storage = storage_noise * k1
+    sd_loss = np.hypot(storage_noise * k2, loss_angle_noise * k1 / np.cos(delta) ** 2)
     wt = 2 * np.pi * f[:, None] * tau[None, :]
-    storage_rows = np.column_stack([np.ones_like(f), wt ** 2 / (1 + wt ** 2)]) / k1[:, None]
-    loss_rows = np.column_stack([np.zeros_like(f), wt / (1 + wt ** 2)])
-    # a loss angle of 0 measures K'' = 0: weight it by K' instead of dividing by 0
-    loss_rows = loss_rows / np.where(k2 > 0, k2, k1)[:, None]
+    storage_rows = np.column_stack([np.ones_like(f), wt ** 2 / (1 + wt ** 2)]) / sd_storage[:, None]
+    loss_rows = np.column_stack([np.zeros_like(f), wt / (1 + wt ** 2)]) / sd_loss[:, None]
     a = np.vstack([storage_rows, loss_rows])
-    b = np.concatenate([np.ones_like(f), np.where(k2 > 0, 1.0, 0.0)])
+    b = np.concatenate([k1 / sd_storage, k2 / sd_loss])
     scale = np.max(k1)  # unknowns in units of the largest stiffness: a well scaled NNLS
     x, _ = nnls(a * scale, b)
     x = x * scale
-    keep = x[1:] > 0
+    keep = x[1:] > 1e-9 * np.sum(x)  # NNLS leaves round-off where a branch is not wanted
     maxwell = Maxwell(tuple(x[1:][keep]) or (0.0,), tuple(tau[keep]) or (float(tau[0]),),
                       elastic_stiffness=float(x[0]))
     return MaxwellFit(maxwell=maxwell, frequency=f, storage_measured=k1, loss_angle_measured=delta,
@@ -209,6 +226,6 @@ def fit_maxwell(frequency_hz, storage_n_per_m, loss_angle_rad, n_per_decade: flo
 
 
 def fit_maxwell_record(dma, **options) -> MaxwellFit:
-    """:func:`fit_maxwell` on a :class:`airspring.io.records.DmaRecord` (from :func:`~airspring.io.records.read_dma`)."""
+    """:func:`fit_maxwell` on a :class:`~airspring.io.records.DmaRecord` (:func:`~airspring.io.records.read_dma`)."""
     return fit_maxwell(dma.frequency, dma.storage_stiffness, dma.loss_angle, **options)
 

@@ -16,9 +16,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 from pathlib import Path
-import re
-import tomllib
-from typing import Any
 
 import numpy as np
 
@@ -27,8 +24,9 @@ from ..physics.elements import ELEMENT_KINDS
 from ..physics.gas import Gas
 from ..physics.geometry import AreaTable, Chamber
 from ..physics.valves import VALVE_KINDS
-from .errors import ConfigError, array_of_tables, check_keys, did_you_mean, join_key, one_of, section
-from .quantities import describe, format_quantity, format_toml, parse_quantity
+from .errors import (ConfigError, array_of_tables, check_keys, did_you_mean, join_key, one_of, pick_kind,
+                     require_string, section)
+from .quantities import describe, format_toml, load_toml, parse_quantity, parse_quantity_lists, with_units
 
 __all__ = ["ConfigError", "load_config", "load_toml", "build_model", "model_to_dict", "model_to_toml",
            "fragment_to_toml", "merge_fragment", "QUANTITY_UNITS"]
@@ -54,28 +52,6 @@ _REQUIRED = object()
 
 
 # -- reading ---------------------------------------------------------------------------------
-
-def load_toml(path) -> dict:
-    """Read a TOML file to a dict, with :class:`ConfigError` for a missing file or bad syntax."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError("configuration file not found", source=str(p)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"cannot read the configuration file ({exc})", source=str(p)) from exc
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        where = re.search(r"line (\d+)", str(exc))
-        line = ""
-        if where:
-            n = int(where.group(1))
-            rows = text.splitlines()
-            if 0 < n <= len(rows):
-                line = f"; line {n} reads: {rows[n - 1].strip()!r}"
-        raise ConfigError(f"TOML syntax error: {exc}{line}", source=str(p)) from exc
-
 
 def load_config(path) -> LFD:
     """Load an LFD from a TOML configuration file.
@@ -130,14 +106,11 @@ def _build(data) -> LFD:
                 gas_constant=_qty(gas_t, "gas_constant", "gas", 287.05))
     amb = section(data, "ambient")
     check_keys(amb, ("pressure", "temperature"), "ambient")
-    p_a = _positive(amb, "pressure", "ambient", 1e5)
-    t_a = _positive(amb, "temperature", "ambient", 293.15)
+    p_a = _qty(amb, "pressure", "ambient", 1e5, bound=">0")
+    t_a = _qty(amb, "temperature", "ambient", 293.15, bound=">0")
     heat = section(data, "heat_transfer")
     check_keys(heat, ("coefficient",), "heat_transfer")
-    h = _qty(heat, "coefficient", "heat_transfer", 0.0)
-    if h < 0:
-        raise ConfigError("expected a heat transfer coefficient >= 0", key="heat_transfer.coefficient",
-                          value=heat["coefficient"])
+    h = _qty(heat, "coefficient", "heat_transfer", 0.0, bound=">=0")
     chambers = _chambers(data)
     names = [c.name for c in chambers]
     valves = [_valve(t, f"valve[{i}]", names) for i, t in enumerate(array_of_tables(data, "valve"))]
@@ -150,12 +123,9 @@ def _build(data) -> LFD:
 
 
 def _initial(data, chambers, p_a, t_a):
-    if "initial" not in data:
-        raise ConfigError(f"missing required section; expected [initial] with a pressure "
-                          f"({describe('Pa')}) or a load ({describe('N')})", key="initial")
     init = section(data, "initial")
     check_keys(init, ("pressure", "temperature", "load"), "initial")
-    t0 = _positive(init, "temperature", "initial", t_a)
+    t0 = _qty(init, "temperature", "initial", t_a, bound=">0")
     if "pressure" in init and "load" in init:
         raise ConfigError("give either pressure or load (load levelling), not both", key="initial",
                           value={"pressure": init["pressure"], "load": init["load"]})
@@ -167,33 +137,27 @@ def _initial(data, chambers, p_a, t_a):
         except ValueError as exc:
             raise ConfigError(str(exc), key="initial.load", value=init["load"]) from exc
     if "pressure" not in init:
-        raise ConfigError(f"missing required key; expected {describe('Pa')} (absolute), "
-                          f"or initial.load ({describe('N')}) for load levelling", key="initial.pressure")
-    return _positive(init, "pressure", "initial"), t0
+        raise ConfigError('missing required key; expected an absolute pressure like "9 bar" (or initial.load, '
+                          'a force like "6.4 kN", for load levelling)', key="initial.pressure")
+    return _qty(init, "pressure", "initial", bound=">0"), t0
 
 
 def _chambers(data) -> list[Chamber]:
-    if "chamber" not in data:
-        raise ConfigError("missing required section; expected at least one [[chamber]]", key="chamber")
     out = []
     for i, t in enumerate(array_of_tables(data, "chamber")):
         path = f"chamber[{i}]"
         check_keys(t, CHAMBER_KEYS, path)
-        name = _string(t, "name", path)
+        name = require_string(t, "name", path)
         for j, other in enumerate(out):
             if other.name == name:
                 raise ConfigError(f"expected a unique chamber name; chamber[{j}] has it already",
                                   key=f"{path}.name", value=name)
-        volume = _positive(t, "volume", path)
         disp = _area(t, "displacement_area", path)
-        bearing = _area(t, "bearing_area", path, default=disp)
-        wall = _qty(t, "wall_area", path, 0.0)
-        if wall < 0:
-            raise ConfigError(f"expected {describe('m^2')} >= 0", key=f"{path}.wall_area", value=t["wall_area"])
-        out.append(_make(Chamber, path, name=name, volume=volume, displacement_area=disp,
-                         bearing_area=bearing, wall_area=wall))
+        out.append(_make(Chamber, path, name=name, volume=_qty(t, "volume", path, bound=">0"),
+                         displacement_area=disp, bearing_area=_area(t, "bearing_area", path, default=disp),
+                         wall_area=_qty(t, "wall_area", path, 0.0, bound=">=0")))
     if not out:
-        raise ConfigError("expected at least one [[chamber]]", key="chamber", value=[])
+        raise ConfigError("missing required section; expected at least one [[chamber]]", key="chamber")
     return out
 
 
@@ -208,56 +172,41 @@ def _area(table, key, path, default=_REQUIRED) -> AreaTable:
     if not isinstance(value, dict):
         return _make(AreaTable.constant, full, area=parse_quantity(value, "m^2", full))
     check_keys(value, ("z", "value"), full)
-    z, v = _lists(value, ("z", "value"), full)
+    z, v = parse_quantity_lists(value, ("z", "value"), QUANTITY_UNITS, full)
+    if np.any(np.diff(z) <= 0):
+        raise ConfigError("expected strictly increasing knots", key=f"{full}.z", value=value["z"])
     return _make(AreaTable, full, z=np.array(z), value=np.array(v))
 
 
-def _lists(table, keys, path, allow_scalar=False) -> list[list[float]]:
-    """Parse equally long lists of quantities ``table[k]`` for ``k`` in ``keys`` (all required)."""
-    out = []
-    for k in keys:
-        full = f"{path}.{k}"
-        if k not in table:
-            raise ConfigError(f"missing required key; expected a list of {_plural(k)}", key=full)
-        items = table[k]
-        if allow_scalar and not isinstance(items, (list, tuple)):
-            items = [items]
-        if not isinstance(items, (list, tuple)) or not items:
-            raise ConfigError(f"expected a non-empty list of {_plural(k)}", key=full, value=items)
-        out.append([parse_quantity(x, QUANTITY_UNITS[k], f"{full}[{j}]") for j, x in enumerate(items)])
-    lengths = [len(x) for x in out]
-    if len(set(lengths)) > 1:
-        given = ", ".join(f"{k} has {n}" for k, n in zip(keys, lengths))
-        raise ConfigError(f"list lengths differ ({given}); expected lists of equal length", key=path,
-                          value={k: table[k] for k in keys})
-    return out
-
-
-def _plural(key) -> str:
-    return describe(QUANTITY_UNITS[key]).replace("a ", "", 1).replace("an ", "", 1) + " values"
+def _kwargs(cls, table, path, optional, skip=()) -> dict:
+    """Parse the dataclass fields of ``cls`` from ``table`` (tuple-typed fields as lists of equal length)."""
+    fields = [f for f in dataclasses.fields(cls) if f.name not in skip]
+    lists = [f.name for f in fields if str(f.type).startswith("tuple")]
+    given = [k for k in lists if k in table]
+    values = parse_quantity_lists(table, given, QUANTITY_UNITS, path, allow_scalar=True) if given else []
+    kwargs = {k: tuple(v) for k, v in zip(given, values)}
+    for f in fields:
+        full = f"{path}.{f.name}"
+        if f.name in table and f.name not in lists:
+            kwargs[f.name] = parse_quantity(table[f.name], QUANTITY_UNITS[f.name], full)
+        elif f.name not in table and f.name not in optional:
+            each = "a list of values, each " if f.name in lists else ""
+            raise ConfigError(f"missing required key; expected {each}{describe(QUANTITY_UNITS[f.name])}", key=full)
+    return kwargs
 
 
 def _valve(table, path, names):
-    if not isinstance(table, dict):
-        raise ConfigError("expected a table", key=path, value=table)
-    cls = VALVE_KINDS[_kind(table, path, VALVE_KINDS, "valve")]
+    cls = VALVE_KINDS[pick_kind(table, path, VALVE_KINDS, "valve")]
     fields = [f.name for f in dataclasses.fields(cls) if f.name != "between"]
     check_keys(table, ("between", "kind", *fields), path)
     between = _between(table, path, names)
-    kwargs: dict[str, Any] = {}
-    if "schedule" in table and "schedule" in fields:
-        t, a = _schedule(table["schedule"], f"{path}.schedule")
-        kwargs["schedule"] = (t, a)
-        kwargs["area"] = float(a[0])  # the area before the schedule starts (overridden if given)
-    for f in fields:
-        if f == "schedule":
-            continue
-        if f in table:
-            kwargs[f] = parse_quantity(table[f], QUANTITY_UNITS[f], f"{path}.{f}")
-        elif f not in OPTIONAL_VALVE_KEYS and f not in kwargs:
-            raise ConfigError(f"missing required key; expected {describe(QUANTITY_UNITS[f])}",
-                              key=f"{path}.{f}")
-    return _make(cls, path, between=tuple(between), **kwargs)
+    optional, extra = set(OPTIONAL_VALVE_KEYS), {}
+    if "schedule" in table:  # only kinds with a schedule field get here (check_keys)
+        extra["schedule"] = _schedule(table["schedule"], f"{path}.schedule")
+        extra["area"] = float(extra["schedule"][1][0])  # the area before the schedule starts
+        optional.add("area")
+    kwargs = {**extra, **_kwargs(cls, table, path, optional, skip=("between", "schedule"))}
+    return _make(cls, path, between=between, **kwargs)
 
 
 def _schedule(value, path):
@@ -265,7 +214,7 @@ def _schedule(value, path):
         raise ConfigError('expected a table { time = ["0 s", ...], area = ["2 mm^2", ...] }', key=path,
                           value=value)
     check_keys(value, ("time", "area"), path)
-    t, a = (np.array(x) for x in _lists(value, ("time", "area"), path))
+    t, a = (np.array(x) for x in parse_quantity_lists(value, ("time", "area"), QUANTITY_UNITS, path))
     if np.any(np.diff(t) <= 0):
         raise ConfigError("expected strictly increasing times", key=f"{path}.time", value=value["time"])
     if np.any(a < 0):
@@ -273,83 +222,46 @@ def _schedule(value, path):
     return t, a
 
 
-def _between(table, path, names):
-    key = f"{path}.between"
-    if "between" not in table:
-        raise ConfigError(f"missing required key; expected the names of two chambers, e.g. "
-                          f"{[*names[:2]]}".replace("'", '"'), key=key)
-    value = table["between"]
-    if not (isinstance(value, (list, tuple)) and len(value) == 2):
+def _between(table, path, names) -> tuple:
+    key, value = f"{path}.between", table.get("between")
+    if value is None:
+        raise ConfigError(f"missing required key; expected the names of two chambers ({', '.join(names)})", key=key)
+    if not (isinstance(value, list) and len(value) == 2 and all(isinstance(b, str) for b in value)):
         raise ConfigError("expected a list of two chamber names", key=key, value=value)
     for b in value:
-        if isinstance(b, bool) or not isinstance(b, (str, int)):
-            raise ConfigError("expected a list of two chamber names", key=key, value=value)
-        if isinstance(b, str) and b not in names:
+        if b not in names:
             raise ConfigError(f"unknown chamber {b!r}{did_you_mean(b, names)} (chambers: "
                               f"{', '.join(map(repr, names))})", key=key, value=value)
-        if isinstance(b, int) and not 0 <= b < len(names):
-            raise ConfigError(f"chamber index {b} out of range; there are {len(names)} chambers",
-                              key=key, value=value)
-    idx = [names.index(b) if isinstance(b, str) else b for b in value]
-    if idx[0] == idx[1]:
+    if value[0] == value[1]:
         raise ConfigError("expected two different chambers", key=key, value=value)
-    return value
-
-
-def _kind(table, path, registry, what) -> str:
-    if "kind" not in table:
-        raise ConfigError(f"missing required key; {one_of(registry)}", key=f"{path}.kind")
-    kind = table["kind"]
-    if kind not in registry:
-        raise ConfigError(f"unknown {what} kind{did_you_mean(kind, registry)} ({one_of(registry)})",
-                          key=f"{path}.kind", value=kind)
-    return kind
+    return tuple(value)
 
 
 def _elements(data) -> list:
     if "element" in data and "bellows" in data:
         raise ConfigError("give the bellows either as [[element]] tables or as a [bellows] table, not both",
                           key="bellows")
-    out = []
-    for i, t in enumerate(array_of_tables(data, "element")):
-        path = f"element[{i}]"
-        if not isinstance(t, dict):
-            raise ConfigError("expected a table", key=path, value=t)
-        out.append(_element(_kind(t, path, ELEMENT_KINDS, "element"), t, path, ("kind",)))
-    bellows = section(data, "bellows")
-    for kind, spec in bellows.items():
+    specs = [(pick_kind(t, f"element[{i}]", ELEMENT_KINDS, "element"), t, f"element[{i}]", ("kind",))
+             for i, t in enumerate(array_of_tables(data, "element"))]
+    for kind, spec in section(data, "bellows").items():
         path = f"bellows.{kind}"
         if kind not in ELEMENT_KINDS:
             raise ConfigError(f"unknown element kind{did_you_mean(kind, ELEMENT_KINDS)} "
                               f"({one_of(ELEMENT_KINDS)})", key=path, value=spec)
-        specs = spec if isinstance(spec, list) else [spec]
-        for j, t in enumerate(specs):
-            p = f"{path}[{j}]" if isinstance(spec, list) else path
+        many = isinstance(spec, list)  # [[bellows.jenkins]]: several of a kind
+        for j, t in enumerate(spec if many else [spec]):
             if not isinstance(t, dict):
-                raise ConfigError(f"expected a table of {kind} parameters", key=p, value=t)
-            out.append(_element(kind, t, p, ()))
+                raise ConfigError(f"expected a table of {kind} parameters", key=path, value=spec)
+            specs.append((kind, t, f"{path}[{j}]" if many else path, ()))
+    out = []
+    for kind, table, path, extra in specs:
+        cls = ELEMENT_KINDS[kind]
+        fields = dataclasses.fields(cls)
+        check_keys(table, (*extra, *(f.name for f in fields)), path)
+        optional = {f.name for f in fields if f.default is not dataclasses.MISSING
+                    or f.default_factory is not dataclasses.MISSING}
+        out.append(_make(cls, path, **_kwargs(cls, table, path, optional)))
     return out
-
-
-def _element(kind, table, path, extra):
-    cls = ELEMENT_KINDS[kind]
-    fields = dataclasses.fields(cls)
-    check_keys(table, (*extra, *(f.name for f in fields)), path)
-    list_keys = [f.name for f in fields if str(f.type).startswith(("tuple", "list"))]
-    kwargs = {}
-    given = [k for k in list_keys if k in table]
-    if given:
-        kwargs.update(zip(given, (tuple(x) for x in _lists(table, given, path, allow_scalar=True))))
-    for f in fields:
-        full = f"{path}.{f.name}"
-        if f.name in table:
-            if f.name not in list_keys:
-                kwargs[f.name] = parse_quantity(table[f.name], QUANTITY_UNITS[f.name], full)
-        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
-            want = describe(QUANTITY_UNITS[f.name])
-            raise ConfigError(f"missing required key; expected {'a list of values, each ' if f.name in list_keys else ''}"
-                              f"{want}", key=full)
-    return _make(cls, path, **kwargs)
 
 
 def _solver(table) -> SolverOptions:
@@ -371,29 +283,18 @@ def _solver(table) -> SolverOptions:
 
 # -- small helpers ---------------------------------------------------------------------------
 
-def _string(table, key, path) -> str:
-    if key not in table:
-        raise ConfigError("missing required key; expected a string", key=join_key(path, key))
-    if not isinstance(table[key], str) or not table[key]:
-        raise ConfigError("expected a non-empty string", key=join_key(path, key), value=table[key])
-    return table[key]
-
-
-def _qty(table, key, path, default=_REQUIRED) -> float:
+def _qty(table, key, path, default=_REQUIRED, bound=None) -> float:
+    """SI value of ``table[key]`` in the unit of ``key``; ``bound`` ``">0"`` or ``">=0"`` checks its sign."""
+    full, want = join_key(path, key), describe(QUANTITY_UNITS[key])
     if key not in table:
         if default is _REQUIRED:
-            raise ConfigError(f"missing required key; expected {describe(QUANTITY_UNITS[key])}",
-                              key=join_key(path, key))
+            raise ConfigError(f"missing required key; expected {want}", key=full)
         return default
-    return parse_quantity(table[key], QUANTITY_UNITS[key], join_key(path, key))
-
-
-def _positive(table, key, path, default=_REQUIRED) -> float:
-    value = _qty(table, key, path, default)
-    if not value > 0:
-        extra = " (absolute)" if key in ("pressure", "temperature") else ""
-        raise ConfigError(f"expected a positive {describe(QUANTITY_UNITS[key])[2:].lstrip()}{extra}",
-                          key=join_key(path, key), value=table.get(key, value))
+    value = parse_quantity(table[key], QUANTITY_UNITS[key], full)
+    if bound and not (value > 0 if bound == ">0" else value >= 0):
+        absolute = "(absolute) " if key in ("pressure", "temperature") else ""
+        sign = "positive" if bound == ">0" else "non-negative"
+        raise ConfigError(f"expected a {sign} {absolute}{want.split(' ', 1)[1]}", key=full, value=table[key])
     return value
 
 
@@ -407,70 +308,41 @@ def _make(factory, path, **kwargs):
 
 # -- writing ---------------------------------------------------------------------------------
 
-def _si(key, value) -> Any:
-    unit = QUANTITY_UNITS.get(key)
-    if unit is None or isinstance(value, (str, bool)) or value is None:
-        return value
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_si(key, v) for v in value]
-    return format_quantity(value, unit) if unit else float(value)
-
-
 def _area_out(table: AreaTable):
     if len(table.z) == 1 and table.z[0] == 0.0:
-        return _si("area", table.value[0])
-    return {"z": _si("z", table.z), "value": _si("value", table.value)}
+        return float(table.value[0])
+    return {"z": table.z, "value": table.value}
 
 
 def model_to_dict(model: LFD) -> dict:
     """The configuration dict of ``model``, every quantity as a string in its SI unit (exact round trip)."""
     names = model.chamber_names
-    out = {"name": model.name,
-           "gas": {"kappa": float(model.gas.kappa), "gas_constant": _si("gas_constant", model.gas.gas_constant)},
-           "ambient": {"pressure": _si("pressure", model.ambient_pressure),
-                       "temperature": _si("temperature", model.ambient_temperature)},
-           "initial": {"pressure": _si("pressure", model.initial_pressure),
-                       "temperature": _si("temperature", model.initial_temperature)},
-           "heat_transfer": {"coefficient": _si("coefficient", model.heat_transfer_coefficient)},
-           "solver": dataclasses.asdict(model.solver),
-           "chamber": [{"name": c.name, "volume": _si("volume", c.volume),
-                        "displacement_area": _area_out(c.displacement_area),
-                        "bearing_area": _area_out(c.bearing_area),
-                        "wall_area": _si("wall_area", c.wall_area)} for c in model.chambers]}
     valves = []
     for v in model.valves:
-        entry = {"between": [names[b] if isinstance(b, (int, np.integer)) else b for b in v.between],
-                 "kind": v.kind}
-        for f in dataclasses.fields(v):
-            value = getattr(v, f.name)
-            if f.name == "between" or value is None:
-                continue
-            if f.name == "schedule":
-                entry["schedule"] = {"time": _si("time", value[0]), "area": _si("area", value[1])}
-            else:
-                entry[f.name] = _si(f.name, value)
+        entry = {"between": [names[b] if isinstance(b, (int, np.integer)) else b for b in v.between], "kind": v.kind}
+        entry.update((f.name, getattr(v, f.name)) for f in dataclasses.fields(v) if f.name != "between")
+        if entry.get("schedule") is not None:
+            entry["schedule"] = {"time": entry["schedule"][0], "area": entry["schedule"][1]}
         valves.append(entry)
-    if valves:
-        out["valve"] = valves
-    elements = [{"kind": e.kind, **{f.name: _si(f.name, getattr(e, f.name)) for f in dataclasses.fields(e)
-                                    if getattr(e, f.name) is not None}} for e in model.elements]
-    if elements:
-        out["element"] = elements
-    return out
+    out = {"name": model.name,
+           "gas": {"kappa": model.gas.kappa, "gas_constant": model.gas.gas_constant},
+           "ambient": {"pressure": model.ambient_pressure, "temperature": model.ambient_temperature},
+           "initial": {"pressure": model.initial_pressure, "temperature": model.initial_temperature},
+           "heat_transfer": {"coefficient": model.heat_transfer_coefficient},
+           "solver": dataclasses.asdict(model.solver),
+           "chamber": [{"name": c.name, "volume": c.volume, "displacement_area": _area_out(c.displacement_area),
+                        "bearing_area": _area_out(c.bearing_area), "wall_area": c.wall_area}
+                       for c in model.chambers],
+           "valve": valves,
+           "element": [{"kind": e.kind, **{f.name: getattr(e, f.name) for f in dataclasses.fields(e)}}
+                       for e in model.elements]}
+    out = {k: v for k, v in out.items() if v != []}
+    return with_units(out, QUANTITY_UNITS)
 
 
 def model_to_toml(model: LFD) -> str:
     """TOML text of ``model``; ``build_model(tomllib.loads(model_to_toml(m)))`` reproduces every SI value."""
-    header = f"# airspring model {model.name!r}; SI units, absolute pressures.\n"
-    return header + format_toml(model_to_dict(model))
-
-
-def _with_units(value, key=None):
-    if isinstance(value, dict):
-        return {k: _with_units(v, k) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)) and any(isinstance(v, dict) for v in value):
-        return [_with_units(v, key) for v in value]
-    return _si(key, value) if key in QUANTITY_UNITS and QUANTITY_UNITS[key] else value
+    return f"# airspring model {model.name!r}: SI units, absolute pressures.\n" + format_toml(model_to_dict(model))
 
 
 def fragment_to_toml(fragment: dict) -> str:
@@ -480,7 +352,7 @@ def fragment_to_toml(fragment: dict) -> str:
     with their SI unit; strings with units are written as given. ``[valve]`` applies to every
     valve and ``[bellows]`` replaces the elements when merged (:func:`merge_fragment`).
     """
-    return format_toml(_with_units(fragment))
+    return format_toml(with_units(fragment, QUANTITY_UNITS))
 
 
 def merge_fragment(data: dict, fragment: dict) -> dict:

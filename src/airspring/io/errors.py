@@ -89,7 +89,7 @@ def _toml_like(value: Any) -> str:
         v = float(value)
         return repr(v) if math.isfinite(v) else ("nan" if math.isnan(v) else ("inf" if v > 0 else "-inf"))
     if isinstance(value, dict):
-        return "{ " + ", ".join(f"{k} = {_toml_like(v)}" for k, v in value.items()) + " }"
+        return "{ " + ", ".join(f"{k} = {_toml_like(v)}" for k, v in value.items()) + " }" if value else "{}"
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_like(v) for v in value) + "]"
     return str(value)
@@ -140,3 +140,23 @@ def array_of_tables(data: dict, key: str) -> list:
     if not isinstance(value, (list, tuple)) or not all(isinstance(t, dict) for t in value):
         raise ConfigError(f"expected an array of tables [[{key}]]", key=key, value=value)
     return list(value)
+
+
+def require_string(table: dict, key: str, path: str) -> str:
+    """``table[key]``, which must be a non-empty string."""
+    if key not in table:
+        raise ConfigError("missing required key; expected a string", key=join_key(path, key))
+    if not isinstance(table[key], str) or not table[key]:
+        raise ConfigError("expected a non-empty string", key=join_key(path, key), value=table[key])
+    return table[key]
+
+
+def pick_kind(table: dict, path: str, registry: dict, what: str) -> str:
+    """``table["kind"]``, which must be a key of ``registry`` (``what`` names the registry in messages)."""
+    if "kind" not in table:
+        raise ConfigError(f"missing required key; {one_of(registry)}", key=f"{path}.kind")
+    kind = table["kind"]
+    if not isinstance(kind, str) or kind not in registry:
+        raise ConfigError(f"unknown {what} kind{did_you_mean(kind, registry)} ({one_of(registry)})",
+                          key=f"{path}.kind", value=kind)
+    return kind

@@ -9,6 +9,9 @@ is created on first use because pint is slow to import. It computes with
 gives exactly ``0.0015`` [m^3] and ``"20 degC"`` exactly ``293.15`` [K] (offset units are
 handled by splitting the number from the unit). A number written with its SI unit, as
 :func:`format_quantity` writes it, reads back to the identical float.
+
+The TOML text helpers sit here too: :func:`load_toml` (file to dict, with file and line in
+its errors) and :func:`format_toml` (dict to text), used by :mod:`airspring.io.config`.
 """
 from __future__ import annotations
 
@@ -17,7 +20,9 @@ import functools
 import json
 import math
 import numbers
+from pathlib import Path
 import re
+import tomllib
 from typing import Any
 
 from .errors import ConfigError
@@ -144,7 +149,7 @@ def parse_quantity(text, expected_dimension, key: str = "value") -> float:
         kind = "a table" if isinstance(text, dict) else "a list"
         raise ConfigError(f"expected a single value, {want}; got {kind}", key=key, value=text)
     if hasattr(text, "to_base_units") and hasattr(text, "dimensionality"):
-        quantity = text
+        quantity = _own(text)
     elif isinstance(text, str):
         quantity = _parse_text(text, dim, key)
         if quantity is None:  # a bare number
@@ -190,6 +195,17 @@ def _parse_text(text: str, dim, key: str):
     return quantity
 
 
+def _own(quantity):
+    """A pint quantity of another registry in the shared one (exact decimal conversion), if it can be."""
+    reg = unit_registry()
+    if getattr(quantity, "_REGISTRY", None) is reg:
+        return quantity
+    try:
+        return reg.Quantity(Decimal(repr(float(quantity.magnitude))), str(quantity.units))
+    except Exception:  # odd magnitudes or units: keep the quantity of its own registry
+        return quantity
+
+
 def _unit_names(exc) -> str:
     names = getattr(exc, "unit_names", None) or getattr(exc, "args", ("?",))[:1]
     if isinstance(names, str):
@@ -214,7 +230,86 @@ def to_unit(value: float, unit: str) -> float:
     return float(base.to(unit).magnitude)
 
 
-# -- TOML writing ----------------------------------------------------------------------------
+def parse_quantity_lists(table: dict, keys, units: dict, path: str, allow_scalar: bool = False) -> list:
+    """Parse the lists ``table[k]`` (``k`` in ``keys``, all required) of quantities, of equal length.
+
+    Parameters
+    ----------
+    table : dict
+    keys : sequence of str
+    units : dict
+        Reference unit of each key (as for :func:`parse_quantity`).
+    path : str
+        Key path of ``table`` for messages; entries are named ``path.key[j]``.
+    allow_scalar : bool
+        Take a single value as a list of one.
+
+    Returns
+    -------
+    list of list of float
+        SI values, one list per key.
+    """
+    out = []
+    for k in keys:
+        full = f"{path}.{k}" if path else k
+        plural = f"values, each {describe(units[k])}"
+        if k not in table:
+            raise ConfigError(f"missing required key; expected a list of {plural}", key=full)
+        items = table[k]
+        if allow_scalar and not isinstance(items, (list, tuple)):
+            items = [items]
+        if not isinstance(items, (list, tuple)) or not items:
+            raise ConfigError(f"expected a non-empty list of {plural}", key=full, value=items)
+        out.append([parse_quantity(x, units[k], f"{full}[{j}]") for j, x in enumerate(items)])
+    lengths = [len(x) for x in out]
+    if len(set(lengths)) > 1:
+        given = ", ".join(f"{k} has {n}" for k, n in zip(keys, lengths))
+        raise ConfigError(f"list lengths differ ({given} entries); expected lists of equal length",
+                          key=path, value={k: table[k] for k in keys})
+    return out
+
+
+def with_units(value, units: dict, key: str | None = None):
+    """``value`` with every plain number under a dimensional key of ``units`` written as SI text.
+
+    ``with_units({"coefficient": 12.0}, {"coefficient": "W/(m^2*K)"}) == {"coefficient": "12.0 W/(m^2*K)"}``;
+    strings, booleans, dimensionless and unknown keys are kept; tables and lists are followed.
+    """
+    if isinstance(value, dict):
+        return {k: with_units(v, units, k) for k, v in value.items()}
+    if hasattr(value, "tolist"):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [with_units(v, units, key) for v in value]
+    unit = units.get(key)
+    if unit is None or isinstance(value, (str, bool)) or not isinstance(value, numbers.Real):
+        return value
+    return format_quantity(value, unit) if unit else float(value)
+
+
+# -- TOML text ----------------------------------------------------------------------------
+
+def load_toml(path) -> dict:
+    """Read a TOML file to a dict, with :class:`ConfigError` for a missing file or bad syntax."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError("configuration file not found", source=str(p)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"cannot read the configuration file ({exc})", source=str(p)) from exc
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        where = re.search(r"line (\d+)", str(exc))
+        line = ""
+        if where:
+            n = int(where.group(1))
+            rows = text.splitlines()
+            if 0 < n <= len(rows):
+                line = f"; line {n} reads: {rows[n - 1].strip()!r}"
+        raise ConfigError(f"TOML syntax error: {exc}{line}", source=str(p)) from exc
+
 
 _BARE_KEY = re.compile(r"^[A-Za-z0-9_-]+$")
 

@@ -35,7 +35,7 @@ class RecordError(ValueError):
     """A measured record that cannot be read or analysed; the message names the file and the problem."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Record:
     """A force-displacement record.
 
@@ -73,7 +73,7 @@ class Record:
         return len(self.time)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class DmaRecord:
     """A DMA table: ``frequency`` [Hz], ``storage_stiffness`` K' [N/m], ``loss_angle`` delta [rad].
 

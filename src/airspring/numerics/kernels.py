@@ -1,10 +1,12 @@
 r"""Compiled right-hand side, force and outputs of an LFD network (MODEL.md, eqs. (7)-(17)).
 
-The model is packed once into :class:`KernelParams` (plain arrays, SI) so that the compiled
-functions below never touch Python objects. The gas right-hand side :func:`gas_rhs` takes the
-compression ``z`` and its rate ``zdot`` as inputs (it does not know where they come from),
-so the same kernel serves a prescribed displacement (:func:`system_rhs`) and a
-force-coupled system whose mechanics provides ``z`` and ``zdot``.
+The model is packed once into :class:`KernelParams`: one float array ``f`` and one integer
+array ``i`` (SI values and a header of sizes and offsets). Compiled functions receive just
+these two arrays, which keeps a call cheap (numba reference-counts every array argument).
+
+The gas right-hand side :func:`gas_rhs` takes the compression ``z`` and its rate ``zdot`` as
+inputs (it does not know where they come from), so the same kernel serves a prescribed
+displacement (:func:`system_rhs`) and a force-coupled system whose mechanics provides them.
 
 State vector of the prescribed-displacement system (:func:`layout`)::
 
@@ -20,7 +22,7 @@ the integrator conserves them to round-off.
 Jenkins elements (Coulomb, Masing) are not ODE states: their history ``hist = [f_1..f_nj, z_0]``
 (forces at the compression ``z_0`` where the current step began) is updated exactly at the
 end of every accepted step, :math:`f \leftarrow \mathrm{clip}(f + k\,\Delta z, \pm F_s)`, so the
-right-hand side stays continuous and the integrator never stalls on a stick-slip switch.
+right-hand side stays continuous (Lipschitz) and the integrator never stalls on a stick-slip switch.
 """
 from __future__ import annotations
 
@@ -42,39 +44,43 @@ N_QUADRATURES = 4
 #: fixed output columns before the per-chamber pressures and temperatures
 OUTPUT_FIXED = ("z", "zdot", "force", "force_gas", "force_elements")
 
+# integer header: sizes, then offsets into f, then offsets into i
+(I_N, I_M, I_NQ, I_NJ, I_K, I_S, I_XKIND, I_NX,
+ I_OV0, I_OAW, I_ODZ, I_ODA, I_ODC, I_OBZ, I_OBA, I_OVP, I_OVST, I_OVSA, I_OJK, I_OJF, I_OMC, I_OMT, I_OXT, I_OXZ,
+ I_ODN, I_OBN, I_OVC, I_OVI, I_OVJ, I_OVSN, HEADER) = range(31)
+# fixed float slots
+F_KAPPA, F_R, F_PA, F_TA, F_H, F_KLIN, F_AMP, F_FREQ, F_OFF, F_PHASE, F_FIXED = range(11)
+
 
 class KernelParams(NamedTuple):
-    """The packed model (all SI). Built by :func:`pack`; read only by compiled code."""
+    """The packed model (all SI): float array ``f`` and integer array ``i``; built by :func:`pack`."""
 
-    n: int
-    nq: int
-    nj: int
-    gas: np.ndarray      # kappa, R, p_a, T_a, h
-    v0: np.ndarray       # (n,) volumes at z = 0 [m^3]
-    aw: np.ndarray       # (n,) wall areas [m^2]
-    dz: np.ndarray       # (n, K) displacement-area knots [m]
-    da: np.ndarray       # (n, K) displacement areas [m^2]
-    dc: np.ndarray       # (n, K) cumulative integrals [m^3]
-    dn: np.ndarray       # (n,) knot counts
-    bz: np.ndarray       # (n, K) bearing-area knots [m]
-    ba: np.ndarray       # (n, K) bearing areas [m^2]
-    bn: np.ndarray       # (n,) knot counts
-    vcode: np.ndarray    # (m,) valve kind codes
-    vi: np.ndarray       # (m,) first chamber
-    vj: np.ndarray       # (m,) second chamber
-    vpar: np.ndarray     # (m, 8) parameters (physics.valves.PARAMETER_LAYOUT)
-    vst: np.ndarray      # (m, S) schedule times [s]
-    vsa: np.ndarray      # (m, S) schedule areas [m^2]
-    vsn: np.ndarray      # (m,) schedule lengths (0: constant area)
-    k_lin: float         # linear bellows stiffness [N/m]
-    jk: np.ndarray       # (nj,) Jenkins stiffness [N/m]
-    jf: np.ndarray       # (nj,) Jenkins slip force [N]
-    mc: np.ndarray       # (nq,) Maxwell stiffness [N/m]
-    mt: np.ndarray       # (nq,) Maxwell relaxation time [s]
-    xkind: int           # HARMONIC or SAMPLED
-    xpar: np.ndarray     # amplitude [m], frequency [Hz], offset [m], phase [rad]
-    xt: np.ndarray       # sampled excitation: times [s]
-    xz: np.ndarray       # sampled excitation: compression [m]
+    f: np.ndarray
+    i: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return int(self.i[I_N])
+
+    @property
+    def nq(self) -> int:
+        return int(self.i[I_NQ])
+
+    @property
+    def nj(self) -> int:
+        return int(self.i[I_NJ])
+
+    @property
+    def heat_exchange(self) -> float:
+        """:math:`h \\sum_i A_{W,i}` [W/K]."""
+        o = self.i[I_OAW]
+        return float(self.f[F_H] * self.f[o:o + self.n].sum())
+
+    @property
+    def jenkins(self) -> tuple[np.ndarray, np.ndarray]:
+        """Stiffness [N/m] and slip force [N] of the Jenkins elements."""
+        nj = self.nj
+        return (self.f[self.i[I_OJK]:self.i[I_OJK] + nj], self.f[self.i[I_OJF]:self.i[I_OJF] + nj])
 
 
 def layout(n: int, nq: int) -> dict:
@@ -85,88 +91,105 @@ def layout(n: int, nq: int) -> dict:
             "size": q0 + N_QUADRATURES}
 
 
-def _tables(areas, width):
-    z = np.zeros((len(areas), width))
-    a = np.zeros((len(areas), width))
-    c = np.zeros((len(areas), width))
-    n = np.zeros(len(areas), dtype=np.int64)
-    for i, t in enumerate(areas):
-        k = len(t.z)
-        z[i, :k], a[i, :k], c[i, :k], n[i] = t.z, t.value, t.cumulative, k
-    return z, a, c, n
-
-
 def pack(model, excitation) -> KernelParams:
     """Pack an :class:`~airspring.model.LFD` and an excitation into :class:`KernelParams`.
 
-    ``excitation`` is an object with ``kernel_arrays()`` returning ``(kind, xpar, xt, xz)``
-    (see :mod:`airspring.excitation`), or None for a force-coupled use (z supplied by the caller).
+    ``excitation`` has ``kernel_arrays()`` returning ``(kind, xpar, xt, xz)`` (see
+    :mod:`airspring.excitation`), or is None for a force-coupled use (z supplied by the caller).
     """
     ch = model.chambers
-    width = max(max(len(c.displacement_area.z), len(c.bearing_area.z)) for c in ch)
-    dz, da, dc, dn = _tables([c.displacement_area for c in ch], width)
-    bz, ba, _, bn = _tables([c.bearing_area for c in ch], width)
-    m = len(model.valves)
+    n, m = len(ch), len(model.valves)
+    K = max(max(len(c.displacement_area.z), len(c.bearing_area.z)) for c in ch)
     sched = [v.area_schedule() for v in model.valves]
-    swidth = max([1] + [len(s[0]) for s in sched if s is not None])
-    vst = np.zeros((m, swidth))
-    vsa = np.zeros((m, swidth))
-    vsn = np.zeros(m, dtype=np.int64)
-    for k, s in enumerate(sched):
-        if s is not None:
-            vst[k, :len(s[0])], vsa[k, :len(s[0])], vsn[k] = s[0], s[1], len(s[0])
-    vpar = np.array([v.parameters() for v in model.valves]).reshape(m, N_VALVE_PARAMETERS)
+    S = max([1] + [len(s[0]) for s in sched if s is not None])
     prim = model.primitives
-    jk = np.array([j[0] for j in prim.jenkins], dtype=float)
-    jf = np.array([j[1] for j in prim.jenkins], dtype=float)
-    mc = np.array([q[0] for q in prim.maxwell], dtype=float)
-    mt = np.array([q[1] for q in prim.maxwell], dtype=float)
+    nj, nq = len(prim.jenkins), len(prim.maxwell)
     if excitation is None:
         xkind, xpar, xt, xz = HARMONIC, np.zeros(4), np.zeros(1), np.zeros(1)
     else:
         xkind, xpar, xt, xz = excitation.kernel_arrays()
+    nx = len(xt)
+    sizes = {"v0": n, "aw": n, "dz": n * K, "da": n * K, "dc": n * K, "bz": n * K, "ba": n * K,
+             "vp": m * N_VALVE_PARAMETERS, "vst": m * S, "vsa": m * S, "jk": nj, "jf": nj, "mc": nq, "mt": nq,
+             "xt": nx, "xz": nx}
+    off, pos = {}, F_FIXED
+    for key, size in sizes.items():
+        off[key], pos = pos, pos + size
+    f = np.zeros(pos)
+    isizes = {"dn": n, "bn": n, "vc": m, "vi": m, "vj": m, "vsn": m}
+    ioff, ipos = {}, HEADER
+    for key, size in isizes.items():
+        ioff[key], ipos = ipos, ipos + size
+    i = np.zeros(ipos, dtype=np.int64)
+    i[[I_N, I_M, I_NQ, I_NJ, I_K, I_S, I_XKIND, I_NX]] = [n, m, nq, nj, K, S, xkind, nx]
+    i[I_OV0:I_OXZ + 1] = [off[k] for k in sizes]
+    i[I_ODN:I_OVSN + 1] = [ioff[k] for k in isizes]
     g = model.gas
-    return KernelParams(
-        n=len(ch), nq=len(mc), nj=len(jk),
-        gas=np.array([g.kappa, g.gas_constant, model.ambient_pressure, model.ambient_temperature,
-                      model.heat_transfer_coefficient]),
-        v0=np.array([c.volume for c in ch]), aw=np.array([c.wall_area for c in ch]),
-        dz=dz, da=da, dc=dc, dn=dn, bz=bz, ba=ba, bn=bn,
-        vcode=np.array([v.code for v in model.valves], dtype=np.int64),
-        vi=np.array([v.between[0] for v in model.valves], dtype=np.int64),
-        vj=np.array([v.between[1] for v in model.valves], dtype=np.int64),
-        vpar=vpar, vst=vst, vsa=vsa, vsn=vsn,
-        k_lin=float(prim.stiffness), jk=jk, jf=jf, mc=mc, mt=mt,
-        xkind=int(xkind), xpar=np.asarray(xpar, float), xt=np.asarray(xt, float), xz=np.asarray(xz, float))
+    f[:F_FIXED] = [g.kappa, g.gas_constant, model.ambient_pressure, model.ambient_temperature,
+                   model.heat_transfer_coefficient, prim.stiffness, *np.asarray(xpar, float)]
+    f[off["v0"]:off["v0"] + n] = [c.volume for c in ch]
+    f[off["aw"]:off["aw"] + n] = [c.wall_area for c in ch]
+    for r, c in enumerate(ch):
+        d, b = c.displacement_area, c.bearing_area
+        f[off["dz"] + r * K: off["dz"] + r * K + len(d.z)] = d.z
+        f[off["da"] + r * K: off["da"] + r * K + len(d.z)] = d.value
+        f[off["dc"] + r * K: off["dc"] + r * K + len(d.z)] = d.cumulative
+        f[off["bz"] + r * K: off["bz"] + r * K + len(b.z)] = b.z
+        f[off["ba"] + r * K: off["ba"] + r * K + len(b.z)] = b.value
+        i[ioff["dn"] + r], i[ioff["bn"] + r] = len(d.z), len(b.z)
+    for k, v in enumerate(model.valves):
+        f[off["vp"] + k * N_VALVE_PARAMETERS: off["vp"] + (k + 1) * N_VALVE_PARAMETERS] = v.parameters()
+        i[ioff["vc"] + k], i[ioff["vi"] + k], i[ioff["vj"] + k] = v.code, v.between[0], v.between[1]
+        s = sched[k]
+        if s is not None:
+            f[off["vst"] + k * S: off["vst"] + k * S + len(s[0])] = s[0]
+            f[off["vsa"] + k * S: off["vsa"] + k * S + len(s[0])] = s[1]
+            i[ioff["vsn"] + k] = len(s[0])
+    f[off["jk"]:off["jk"] + nj] = [j[0] for j in prim.jenkins]
+    f[off["jf"]:off["jf"] + nj] = [j[1] for j in prim.jenkins]
+    f[off["mc"]:off["mc"] + nq] = [q[0] for q in prim.maxwell]
+    f[off["mt"]:off["mt"] + nq] = [q[1] for q in prim.maxwell]
+    f[off["xt"]:off["xt"] + nx] = xt
+    f[off["xz"]:off["xz"] + nx] = xz
+    return KernelParams(f, i)
 
 
 @njit(cache=True)
 def excitation(t, P):
     """Prescribed compression ``z`` [m] and rate ``zdot`` [m/s] at time ``t`` [s]."""
-    if P.xkind == HARMONIC:
-        w = 2.0 * math.pi * P.xpar[1]
-        ph = w * t + P.xpar[3]
-        return P.xpar[2] + P.xpar[0] * math.sin(ph), P.xpar[0] * w * math.cos(ph)
-    n = len(P.xt)
-    if t <= P.xt[0]:
-        return P.xz[0], 0.0
-    if t >= P.xt[n - 1]:
-        return P.xz[n - 1], 0.0
+    f, ip = P.f, P.i
+    if ip[I_XKIND] == HARMONIC:
+        w = 2.0 * math.pi * f[F_FREQ]
+        ph = w * t + f[F_PHASE]
+        return f[F_OFF] + f[F_AMP] * math.sin(ph), f[F_AMP] * w * math.cos(ph)
+    n, ot, oz = ip[I_NX], ip[I_OXT], ip[I_OXZ]
+    if t <= f[ot]:
+        return f[oz], 0.0
+    if t >= f[ot + n - 1]:
+        return f[oz + n - 1], 0.0
     lo, hi = 0, n - 1
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if P.xt[mid] <= t:
+        if f[ot + mid] <= t:
             lo = mid
         else:
             hi = mid
-    s = (P.xz[hi] - P.xz[lo]) / (P.xt[hi] - P.xt[lo])
-    return P.xz[lo] + s * (t - P.xt[lo]), s
+    s = (f[oz + hi] - f[oz + lo]) / (f[ot + hi] - f[ot + lo])
+    return f[oz + lo] + s * (t - f[ot + lo]), s
 
 
 @njit(cache=True)
-def chamber_volume(P, i, z):
-    r""":math:`V_i(z) = V_{i0} - \int_0^z A_i\,d\zeta` [m^3]."""
-    return P.v0[i] - table_integral(P.dz, P.da, P.dc, i, P.dn[i], z)
+def chamber_volume(f, ip, r, z):
+    r""":math:`V_r(z) = V_{r0} - \int_0^z A_r\,d\zeta` [m^3] of chamber ``r``."""
+    K = ip[I_K]
+    return f[ip[I_OV0] + r] - table_integral(f, ip[I_ODZ] + r * K, ip[I_ODA] + r * K, ip[I_ODC] + r * K,
+                                             ip[ip[I_ODN] + r], z)
+
+
+@njit(cache=True)
+def chamber_pressure(y, f, ip, r, z):
+    """Pressure [Pa] of chamber ``r`` (ideal gas, :math:`p = (\\kappa-1)U/V`)."""
+    return pressure_from_energy(y[ip[I_N] + r], chamber_volume(f, ip, r, z), f[F_KAPPA])
 
 
 @njit(cache=True)
@@ -181,51 +204,49 @@ def gas_rhs(t, y, z, zdot, P, dydt):
         \dot U_i = p_i A_i \dot z + c_p\Big(\sum_{in}\dot m\,T_{up} - \sum_{out}\dot m\,T_i\Big) + h A_{W,i}(T_a - T_i)
 
     (:math:`-p_i\,dV_i/dt = p_i A_i \dot z`). Flow through a valve carries the enthalpy of the
-    chamber at the higher pressure (eq. (11)). Pressures and temperatures of the chambers are
-    left in ``dydt``-independent scratch: the function returns the gas force
+    chamber at the higher pressure (eq. (11)). Returns the gas force
     :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)).
     """
-    # Array fields are read into locals once: attribute access on the parameter tuple inside
-    # loops costs far more in numba than the arithmetic.
-    n = P.n
-    gas, v0, aw = P.gas, P.v0, P.aw
-    dz, da, dc, dn, bz, ba, bn = P.dz, P.da, P.dc, P.dn, P.bz, P.ba, P.bn
-    vcode, vi, vj, vp, vst, vsa, vsn = P.vcode, P.vi, P.vj, P.vpar, P.vst, P.vsa, P.vsn
-    kappa, R, pa, ta, h = gas[0], gas[1], gas[2], gas[3], gas[4]
+    f, ip = P.f, P.i
+    n, K = ip[I_N], ip[I_K]
+    kappa, R, pa, ta, h = f[F_KAPPA], f[F_R], f[F_PA], f[F_TA], f[F_H]
     cv = R / (kappa - 1.0)
     cp = kappa * cv
     wpv = 0.0
     qin = 0.0
     force = 0.0
-    for i in range(n):
-        V = v0[i] - table_integral(dz, da, dc, i, dn[i], z)
-        p = pressure_from_energy(y[n + i], V, kappa)
-        T = temperature_from_energy(y[n + i], y[i], cv)
-        A = table_value(dz, da, i, dn[i], z)
-        dydt[i] = 0.0
+    for r in range(n):
+        p = chamber_pressure(y, f, ip, r, z)
+        T = temperature_from_energy(y[n + r], y[r], cv)
+        A = table_value(f, ip[I_ODZ] + r * K, ip[I_ODA] + r * K, ip[ip[I_ODN] + r], z)
+        dydt[r] = 0.0
         work = p * A * zdot
-        q = wall_heat_flow(h, aw[i], ta, T)
-        dydt[n + i] = work + q
+        q = wall_heat_flow(h, f[ip[I_OAW] + r], ta, T)
+        dydt[n + r] = work + q
         wpv += work
         qin += q
-        force += (p - pa) * table_value(bz, ba, i, bn[i], z)
-    for k in range(len(vcode)):
-        i, j = vi[k], vj[k]
-        pi_ = pressure_from_energy(y[n + i], v0[i] - table_integral(dz, da, dc, i, dn[i], z), kappa)
-        pj = pressure_from_energy(y[n + j], v0[j] - table_integral(dz, da, dc, j, dn[j], z), kappa)
-        ti = temperature_from_energy(y[n + i], y[i], cv)
-        tj = temperature_from_energy(y[n + j], y[j], cv)
-        area = vp[k, 0]
-        if vcode[k] == ORIFICE and vsn[k] > 0:
-            area = table_value(vst, vsa, k, vsn[k], t)
-        md = valve_mass_flow(vcode[k], area, vp[k, 1], vp[k, 2], vp[k, 3], vp[k, 4], vp[k, 5], vp[k, 6],
-                             vp[k, 7], pi_, ti, pj, tj, kappa, R)
-        tup = ti if md >= 0.0 else tj
-        dydt[i] -= md
-        dydt[j] += md
-        dydt[n + i] -= md * cp * tup
-        dydt[n + j] += md * cp * tup
-    iq = 2 * n + P.nq
+        force += (p - pa) * table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
+    S = ip[I_S]
+    for k in range(ip[I_M]):
+        a, b = ip[ip[I_OVI] + k], ip[ip[I_OVJ] + k]
+        pa_ = chamber_pressure(y, f, ip, a, z)
+        pb_ = chamber_pressure(y, f, ip, b, z)
+        ta_ = temperature_from_energy(y[n + a], y[a], cv)
+        tb_ = temperature_from_energy(y[n + b], y[b], cv)
+        code = ip[ip[I_OVC] + k]
+        o = ip[I_OVP] + k * N_VALVE_PARAMETERS
+        area = f[o]
+        ns = ip[ip[I_OVSN] + k]
+        if code == ORIFICE and ns > 0:
+            area = table_value(f, ip[I_OVST] + k * S, ip[I_OVSA] + k * S, ns, t)
+        md = valve_mass_flow(code, area, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
+                             pa_, ta_, pb_, tb_, kappa, R)
+        tup = ta_ if md >= 0.0 else tb_
+        dydt[a] -= md
+        dydt[b] += md
+        dydt[n + a] -= md * cp * tup
+        dydt[n + b] += md * cp * tup
+    iq = 2 * n + ip[I_NQ]
     dydt[iq] = wpv
     dydt[iq + 1] = qin
     return force
@@ -234,28 +255,38 @@ def gas_rhs(t, y, z, zdot, P, dydt):
 @njit(cache=True)
 def gas_force(y, z, P):
     r"""Gas force :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)); positive pushes back."""
-    n = P.n
-    gas, v0, dz, da, dc, dn, bz, ba, bn = P.gas, P.v0, P.dz, P.da, P.dc, P.dn, P.bz, P.ba, P.bn
-    kappa, pa = gas[0], gas[2]
-    f = 0.0
-    for i in range(n):
-        p = pressure_from_energy(y[n + i], v0[i] - table_integral(dz, da, dc, i, dn[i], z), kappa)
-        f += (p - pa) * table_value(bz, ba, i, bn[i], z)
-    return f
+    f, ip = P.f, P.i
+    n, K = ip[I_N], ip[I_K]
+    force = 0.0
+    for r in range(n):
+        p = chamber_pressure(y, f, ip, r, z)
+        force += (p - f[F_PA]) * table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
+    return force
 
 
 @njit(cache=True)
 def element_force(y, z, P, hist):
     """Force of the bellows elements [N]: linear spring, Jenkins elements (from ``hist``), Maxwell branches."""
-    f = P.k_lin * z
-    nj, jk, jf = P.nj, P.jk, P.jf
+    f, ip = P.f, P.i
+    force = f[F_KLIN] * z
+    nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
     z0 = hist[nj]
     for k in range(nj):
-        f += jenkins_force(hist[k], z0, z, jk[k], jf[k])
-    q0 = 2 * P.n
-    for k in range(P.nq):
-        f += y[q0 + k]
-    return f
+        force += jenkins_force(hist[k], z0, z, f[ok + k], f[of + k])
+    q0 = 2 * ip[I_N]
+    for k in range(ip[I_NQ]):
+        force += y[q0 + k]
+    return force
+
+
+@njit(cache=True)
+def elements_rhs(y, zdot, P, dydt):
+    r"""Maxwell branches :math:`\dot q_k = c_k \dot z - q_k/\tau_k` into ``dydt[2n:2n+nq]``."""
+    f, ip = P.f, P.i
+    q0 = 2 * ip[I_N]
+    oc, ot = ip[I_OMC], ip[I_OMT]
+    for k in range(ip[I_NQ]):
+        dydt[q0 + k] = f[oc + k] * zdot - y[q0 + k] / f[ot + k]
 
 
 @njit(cache=True)
@@ -263,24 +294,28 @@ def system_rhs(t, y, P, hist, dydt):
     """Right-hand side of the prescribed-displacement system (state layout in the module docstring)."""
     z, zdot = excitation(t, P)
     fg = gas_rhs(t, y, z, zdot, P, dydt)
-    q0 = 2 * P.n
-    mc, mt = P.mc, P.mt
-    for k in range(P.nq):
-        dydt[q0 + k] = mc[k] * zdot - y[q0 + k] / mt[k]
-    iq = q0 + P.nq
+    elements_rhs(y, zdot, P, dydt)
+    iq = 2 * P.i[I_N] + P.i[I_NQ]
     dydt[iq + 2] = fg * zdot
     dydt[iq + 3] = element_force(y, z, P, hist) * zdot
+
+
+@njit(cache=True)
+def update_jenkins(z, P, hist):
+    """Exact update of the Jenkins histories to the compression ``z`` [m] (end of an accepted step)."""
+    f, ip = P.f, P.i
+    nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
+    z0 = hist[nj]
+    for k in range(nj):
+        hist[k] = jenkins_force(hist[k], z0, z, f[ok + k], f[of + k])
+    hist[nj] = z
 
 
 @njit(cache=True)
 def system_accept(t, y, P, hist):
     """After an accepted step ending at ``t``: exact update of the Jenkins histories."""
     z, _ = excitation(t, P)
-    nj, jk, jf = P.nj, P.jk, P.jf
-    z0 = hist[nj]
-    for k in range(nj):
-        hist[k] = jenkins_force(hist[k], z0, z, jk[k], jf[k])
-    hist[nj] = z
+    update_jenkins(z, P, hist)
 
 
 def n_outputs(n: int) -> int:
@@ -294,9 +329,9 @@ def system_output(t, y, P, hist, row):
     fg = gas_force(y, z, P)
     fe = element_force(y, z, P, hist)
     row[0], row[1], row[2], row[3], row[4] = z, zdot, fg + fe, fg, fe
-    n = P.n
-    kappa, R = P.gas[0], P.gas[1]
-    cv = R / (kappa - 1.0)
-    for i in range(n):
-        row[5 + i] = pressure_from_energy(y[n + i], chamber_volume(P, i, z), kappa)
-        row[5 + n + i] = temperature_from_energy(y[n + i], y[i], cv)
+    f, ip = P.f, P.i
+    n = ip[I_N]
+    cv = f[F_R] / (f[F_KAPPA] - 1.0)
+    for r in range(n):
+        row[5 + r] = chamber_pressure(y, f, ip, r, z)
+        row[5 + n + r] = temperature_from_energy(y[n + r], y[r], cv)

@@ -1,14 +1,18 @@
 r"""Periodic steady state of a harmonically driven LFD by Newton shooting (MODEL.md, eq. (18)).
 
 The one-period map :math:`\Phi(x_0) = x(T)` of the dynamic states (masses, energies, Maxwell
-forces) is solved for :math:`\Phi(x) = x` with Newton's method: the monodromy matrix
-:math:`\partial\Phi/\partial x` by finite differences of compiled period integrations, a
-backtracking line search, and the conserved quantities handled explicitly. The total mass is
-conserved, so :math:`\Phi` has an eigenvalue 1 along it and the mass residuals sum to zero; one
-mass row is replaced by the constraint :math:`\sum_i m_i = M`. Without any heat exchange
-(``h A_W = 0``) the internal energy is conserved too except for the dissipation that heats the
-gas every cycle -- there is then no periodic state; the energy is fixed at its initial value
-(the state about which the linear theory is taken) and the drift per cycle is reported.
+forces) is solved for :math:`\Phi(x) = x`. The Jacobian :math:`\partial\Phi/\partial x - I` comes
+from finite differences of compiled period integrations (or is handed over from a neighbouring
+sweep point) and is then kept up to date by Broyden's rank-one updates, so a warm-started point
+costs a few period integrations; it is rebuilt by finite differences whenever a step fails to
+reduce the residual. A backtracking line search guards every step.
+
+Conserved quantities: the total mass is conserved, so :math:`\Phi` has an eigenvalue 1 along
+it and the mass residuals sum to zero; one mass row is replaced by :math:`\sum_i m_i = M`.
+Without any heat exchange (``h A_W = 0``) the internal energy is conserved too except for the
+dissipation that heats the gas every cycle -- there is then no periodic state; the energy is
+fixed at its initial value (the state about which the linear theory is taken) and the drift
+per cycle is reported.
 
 Why not cycle-to-cycle convergence: the wall time constant :math:`m c_v/(h A_W)` is seconds, so
 at 100 Hz it takes hundreds of cycles to settle (MODEL.md).
@@ -25,7 +29,11 @@ from .solve import advance
 
 @dataclass
 class ShootingResult:
-    """Periodic state ``x`` of the dynamic states and how it was reached."""
+    """Periodic state ``x`` of the dynamic states and how it was reached.
+
+    ``y_end`` and ``out`` are the end state (with the quadratures over the period) and the
+    recorded outputs of the last period integrated, which started from ``x``.
+    """
 
     x: np.ndarray
     converged: bool
@@ -33,10 +41,15 @@ class ShootingResult:
     iterations: int
     energy_drift: float      # J per cycle gained by the gas (adiabatic case), else 0
     h_last: float
+    jacobian: np.ndarray
+    y_end: np.ndarray
+    out: np.ndarray
+    periods: int
 
 
-def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, x_guess=None, stats=None):
-    """Newton shooting on the one-period map.
+def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, jac_guess=None,
+                          stats=None):
+    """Newton-Broyden shooting on the one-period map.
 
     Parameters
     ----------
@@ -52,31 +65,35 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, x_guess=
     scales : ndarray
         State scales (:func:`~airspring.numerics.solve.state_scales`).
     opts : SolverOptions
-    x_guess : ndarray, optional
-        Warm start (the periodic state of a neighbouring sweep point).
+    t_out : ndarray
+        Output times of the recorded period.
+    x_guess, jac_guess : ndarray, optional
+        Warm start: periodic state and scaled Jacobian of a neighbouring sweep point.
     """
     lay = layout(P.n, P.nq)
     nd = lay["n_dynamic"]
     n = P.n
     atol = opts.atol * scales
     sc = scales[:nd]
-    conserve_energy = P.gas[4] * np.sum(P.aw) == 0.0
+    conserve_energy = P.heat_exchange == 0.0
     h = [period / 50.0]
+    count = [0]
 
-    def phi(x):
+    def phi(x, record=False):
         y = y_rest.copy()
         y[:nd] = x
         y[nd:] = 0.0
-        y1, _, h[0] = advance(P, hist.copy(), y, 0.0, period, opts.rtol, atol, h[0], period / 4.0, stops,
-                              max_steps=opts.max_steps, stats=stats)
-        return y1[:nd]
+        y1, out, h[0] = advance(P, hist.copy(), y, 0.0, period, opts.rtol, atol, h[0], period / 4.0, stops,
+                                t_out=t_out if record else None, max_steps=opts.max_steps, stats=stats)
+        count[0] += 1
+        return y1, out
 
     x = y_rest[:nd].copy() if x_guess is None else np.array(x_guess, float)
     m_total = y_rest[lay["mass"]].sum()
     u_total = y_rest[lay["energy"]].sum()
     if x_guess is None:
         for _ in range(opts.warmup_cycles):
-            x = phi(x)
+            x = phi(x)[0][:nd]
     if conserve_energy:
         x[n:2 * n] *= u_total / x[n:2 * n].sum()
     skip = [0] + ([n] if conserve_energy else [])
@@ -84,45 +101,71 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, x_guess=
 
     def residual(x, fx):
         r = (fx - x) / sc
-        return float(np.max(np.abs(r[keep]))) if len(keep) else 0.0
+        return r, (float(np.max(np.abs(r[keep]))) if len(keep) else 0.0)
 
-    fx = phi(x)
-    res = residual(x, fx)
-    it = 0
-    eps = 1e-6
-    while res > opts.shooting_tol and it < opts.max_newton:
-        it += 1
+    def fd_jacobian(x, fx):
         jac = np.empty((nd, nd))
         for j in range(nd):
             xp = x.copy()
-            d = eps * sc[j]
+            d = 1e-6 * sc[j]
             xp[j] += d
-            jac[:, j] = (phi(xp) - fx) / d * sc[j] / sc
-        jac -= np.eye(nd)
-        rhs = -(fx - x) / sc
-        jac[0, :] = 0.0
-        jac[0, :n] = sc[:n] / m_total
-        rhs[0] = (m_total - x[:n].sum()) / m_total
+            jac[:, j] = (phi(xp)[0][:nd] - fx) / d * sc[j] / sc
+        return jac - np.eye(nd)
+
+    def constrained(jac, r, x):
+        a = jac.copy()
+        b = -r.copy()
+        a[0, :] = 0.0
+        a[0, :n] = sc[:n] / m_total
+        b[0] = (m_total - x[:n].sum()) / m_total
         if conserve_energy:
-            jac[n, :] = 0.0
-            jac[n, n:2 * n] = sc[n:2 * n] / u_total
-            rhs[n] = (u_total - x[n:2 * n].sum()) / u_total
+            a[n, :] = 0.0
+            a[n, n:2 * n] = sc[n:2 * n] / u_total
+            b[n] = (u_total - x[n:2 * n].sum()) / u_total
+        return a, b
+
+    y_end, out = phi(x, record=True)
+    fx = y_end[:nd]
+    r, res = residual(x, fx)
+    jac = None if jac_guess is None else np.array(jac_guess, float)
+    fresh = False
+    broyden = 0
+    it = 0
+    while res > opts.shooting_tol and it < opts.max_newton:
+        it += 1
+        if jac is None:
+            jac, fresh = fd_jacobian(x, fx), True
+        a, b = constrained(jac, r, x)
         try:
-            dx = np.linalg.solve(jac, rhs) * sc
+            dx_s = np.linalg.solve(a, b)
         except np.linalg.LinAlgError:
-            break
-        lam = 1.0
-        for _ in range(6):
-            xn = x + lam * dx
+            if fresh:
+                break
+            jac = None
+            continue
+        lam, accepted = 1.0, False
+        for _ in range(5):
+            xn = x + lam * dx_s * sc
             if np.all(xn[:2 * n] > 0):
-                fxn = phi(xn)
-                rn = residual(xn, fxn)
-                if rn < res or lam < 0.05:
+                yn, outn = phi(xn, record=True)
+                rn, resn = residual(xn, yn[:nd])
+                if resn < res:
+                    accepted = True
                     break
             lam *= 0.5
-        else:
-            break
-        x, fx, res = xn, fxn, rn
-    drift = float(fx[n:2 * n].sum() - x[n:2 * n].sum()) if conserve_energy else 0.0
+        if not accepted:
+            if fresh:
+                break            # even an exact Jacobian makes no progress: the integration noise floor
+            jac = None           # a stale (Broyden or neighbour's) Jacobian: rebuild it
+            continue
+        s = lam * dx_s
+        # Broyden's "good" update of the unconstrained Jacobian (scaled variables)
+        jac += np.outer((rn - r) - jac @ s, s) / (s @ s)
+        fresh = fresh and resn < 0.5 * res
+        broyden = 0 if fresh else broyden + 1
+        if broyden > 4:
+            jac = None           # slow progress on an updated Jacobian: rebuild it
+        x, r, res, y_end, out = xn, rn, resn, yn, outn
+    drift = float(y_end[n:2 * n].sum() - x[n:2 * n].sum()) if conserve_energy else 0.0
     return ShootingResult(x=x, converged=res <= opts.shooting_tol, residual=res, iterations=it,
-                          energy_drift=drift, h_last=h[0])
+                          energy_drift=drift, h_last=h[0], jacobian=jac, y_end=y_end, out=out, periods=count[0])

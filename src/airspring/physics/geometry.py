@@ -62,8 +62,9 @@ class AreaTable:
     def integral(self, z) -> np.ndarray:
         r""":math:`\int_0^z A\, d\zeta` [m^3], exact for the interpolant (scalar or array)."""
         zz = np.asarray(z, dtype=float)
-        z2, v2, c2 = self.z[None, :], self.value[None, :], self.cumulative[None, :]
-        out = np.array([table_integral(z2, v2, c2, 0, len(self.z), float(q)) for q in zz.ravel()])
+        n = len(self.z)
+        buf = np.concatenate((self.z, self.value, self.cumulative))
+        out = np.array([table_integral(buf, 0, n, 2 * n, n, float(q)) for q in zz.ravel()])
         return out.reshape(zz.shape) if zz.ndim else float(out[0])
 
     def slope(self, z: float) -> float:
@@ -95,36 +96,38 @@ def _integral_from_scratch(z, v, x):
 
 
 @njit(cache=True)
-def table_value(zt, vt, row, n, x):
-    """Piecewise-linear interpolation of ``vt[row, :n]`` over knots ``zt[row, :n]``, held beyond the ends.
+def table_value(buf, oz, ov, n, x):
+    """Piecewise-linear interpolation, held beyond the ends.
 
-    Tables are rows of 2-D arrays so that compiled callers pass them without creating views.
+    The knots are ``buf[oz:oz+n]`` and the values ``buf[ov:ov+n]``: tables live in one flat
+    array so that compiled callers pass them without creating views.
     """
-    if n == 1 or x <= zt[row, 0]:
-        return vt[row, 0]
-    if x >= zt[row, n - 1]:
-        return vt[row, n - 1]
+    if n == 1 or x <= buf[oz]:
+        return buf[ov]
+    if x >= buf[oz + n - 1]:
+        return buf[ov + n - 1]
     k = 0
-    while zt[row, k + 1] < x:
+    while buf[oz + k + 1] < x:
         k += 1
-    w = (x - zt[row, k]) / (zt[row, k + 1] - zt[row, k])
-    return vt[row, k] + w * (vt[row, k + 1] - vt[row, k])
+    w = (x - buf[oz + k]) / (buf[oz + k + 1] - buf[oz + k])
+    return buf[ov + k] + w * (buf[ov + k + 1] - buf[ov + k])
 
 
 @njit(cache=True)
-def table_integral(zt, vt, cum, row, n, x):
-    r"""Exact :math:`\int_0^x` of the interpolant of :func:`table_value`; ``cum`` from :func:`table_cumulative`."""
+def table_integral(buf, oz, ov, oc, n, x):
+    r"""Exact :math:`\int_0^x` of the interpolant of :func:`table_value`; ``buf[oc:oc+n]`` from :func:`table_cumulative`."""
     if n == 1:
-        return vt[row, 0] * x
-    if x <= zt[row, 0]:
-        return cum[row, 0] + vt[row, 0] * (x - zt[row, 0])
-    if x >= zt[row, n - 1]:
-        return cum[row, n - 1] + vt[row, n - 1] * (x - zt[row, n - 1])
+        return buf[ov] * x
+    if x <= buf[oz]:
+        return buf[oc] + buf[ov] * (x - buf[oz])
+    if x >= buf[oz + n - 1]:
+        return buf[oc + n - 1] + buf[ov + n - 1] * (x - buf[oz + n - 1])
     k = 0
-    while zt[row, k + 1] < x:
+    while buf[oz + k + 1] < x:
         k += 1
-    vx = vt[row, k] + (x - zt[row, k]) / (zt[row, k + 1] - zt[row, k]) * (vt[row, k + 1] - vt[row, k])
-    return cum[row, k] + 0.5 * (vt[row, k] + vx) * (x - zt[row, k])
+    z0, v0 = buf[oz + k], buf[ov + k]
+    vx = v0 + (x - z0) / (buf[oz + k + 1] - z0) * (buf[ov + k + 1] - v0)
+    return buf[oc + k] + 0.5 * (v0 + vx) * (x - z0)
 
 
 @dataclass(frozen=True)

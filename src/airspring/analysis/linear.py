@@ -1,0 +1,495 @@
+r"""Linear theory of the LFD (paper eqs. (1)-(6); MODEL.md "Linear theory").
+
+Small-amplitude linearization of the n-chamber model of MODEL.md about rest: every chamber at
+:math:`p_0, T_0`, compression :math:`z = 0`. With :math:`m_i = p_0 V_i/(R T_0)` and the
+perturbations :math:`\delta p_i, \delta T_i` the chamber equations (7)-(13) become
+
+.. math::
+    \dot{\delta p}_i &= \frac{\kappa p_0 A_i}{V_i}\dot z + \frac{\kappa R T_0}{V_i}\dot m_i
+        - \frac{(\kappa-1) h A_{W,i}}{V_i}\,\delta T_i \\
+    \dot{\delta T}_i &= \frac{p_0 A_i \dot z + R T_0 \dot m_i - h A_{W,i}\,\delta T_i}{m_i c_v}, \qquad
+    \dot m_i = \sum_j G_{ij} (\delta p_j - \delta p_i)
+
+(the upstream temperature of eq. (11) only enters at second order, since :math:`\dot m = 0` at rest), and
+the force (17) :math:`\delta F = \sum_i A_{T,i}\delta p_i + \sum_i (p_0 - p_a) A'_{T,i} z + F_{el}`.
+The valve conductances :math:`G` are the slopes :math:`d\dot m/d\Delta p` at :math:`\Delta p = 0`
+(:func:`valve_conductance`). Wall heat flows against :math:`T_a`; the linearization takes the wall
+at :math:`T_0`. If :math:`T_a \ne T_0` the rest state is no equilibrium (the gas drifts to
+:math:`T_a` with the thermal time constant); that drift, a forcing independent of :math:`z`, and its
+products with the perturbations are left out.
+
+All values SI; stiffness [N/m], frequency [Hz].
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy import integrate, linalg, optimize
+from scipy.sparse.csgraph import connected_components
+
+from ..physics.gas import critical_pressure_ratio
+from ..physics.valves import (LinearValve, OrificeValve, PressureLimitingValve, Valve, orifice_mass_flow,
+                              pressure_limiting_area)
+
+__all__ = ["c0", "c_inf", "Zener", "zener", "valve_conductance", "StateSpace", "state_space",
+           "complex_stiffness", "relaxation_frequencies", "first_harmonic_conductance",
+           "equivalent_conductances", "equivalent_conductance", "linear_summary"]
+
+
+# -- rest state -----------------------------------------------------------------------------------
+def _area(valve: Valve) -> float:
+    """Orifice area [m^2]; a continuously variable valve is frozen at its area at t = 0."""
+    sched = valve.area_schedule()
+    if sched is not None:
+        return float(np.interp(0.0, np.asarray(sched[0], float), np.asarray(sched[1], float)))
+    return float(getattr(valve, "area", 0.0))
+
+
+def valve_conductance(valve: Valve, model) -> float:
+    r"""Linearized conductance :math:`G = d\dot m/d\Delta p` at :math:`\Delta p = 0` [kg/(s Pa)].
+
+    * :class:`LinearValve`: its conductance :math:`G`.
+    * :class:`OrificeValve`: the slope of the laminar branch of eq. (14) (MODEL.md),
+      :math:`G = \dot m(\pi_{lam}) / ((1-\pi_{lam}) p_0)
+      = \alpha A_b \sqrt{2/(R T_0)}\,\psi(\pi_{lam})/(1-\pi_{lam})`, exact for :math:`\pi \ge \pi_{lam}`
+      (a continuously variable valve is taken at its area at t = 0).
+    * :class:`PressureLimitingValve` (eq. (23)): the same with the area at :math:`\Delta p = 0`,
+      :math:`A_{leak}` for :math:`\Delta p_{open} \ge 0` (:math:`d A_b/d\Delta p` multiplies a zero flow).
+
+    It does not depend on the rest pressure; ``model`` gives :math:`T_0` and the gas.
+    """
+    if isinstance(valve, LinearValve):
+        return float(valve.conductance)
+    gas, t0 = model.gas, model.initial_temperature
+    p = model.initial_pressure
+    if isinstance(valve, PressureLimitingValve):
+        area = pressure_limiting_area(0.0, valve.opening_pressure, valve.area_resilience, valve.max_area,
+                                      valve.leak_area)
+    elif isinstance(valve, OrificeValve):
+        area = _area(valve)
+    else:
+        raise NotImplementedError(f"valve kind {type(valve).__name__}: no linearization")
+    pil = valve.laminar_pressure_ratio
+    mdot = orifice_mass_flow(p, t0, p * pil, area, valve.discharge_coefficient, gas.kappa,
+                             gas.gas_constant, pil)
+    return float(mdot / ((1.0 - pil) * p))
+
+
+def _rest(model, z: float):
+    """Rest state at z: pressures [Pa] (isothermal settling, mass kept per valve-connected group),
+    volumes [m^3], displacement and bearing areas [m^2], dA_T/dz [m], conductances [kg/(s Pa)]."""
+    ch, n = model.chambers, model.n_chambers
+    g = np.array([valve_conductance(v, model) for v in model.valves])
+    adj = np.zeros((n, n))
+    for v, gk in zip(model.valves, g):
+        adj[v.between] = gk > 0
+    grp = connected_components(adj, directed=False)[1]
+    v0 = np.array([c.volume for c in ch])
+    vz = np.array([float(c.volume_at(z)) for c in ch])
+    if np.any(vz <= 0):
+        raise ValueError(f"z = {z} m: a chamber volume is not positive there")
+    p = np.array([model.initial_pressure * v0[grp == k].sum() / vz[grp == k].sum() for k in grp])
+    a = np.array([float(c.displacement_area(z)) for c in ch])
+    at = np.array([float(c.bearing_area(z)) for c in ch])
+    slope = np.array([c.bearing_area.slope(z) for c in ch])
+    return p, vz, a, at, slope, g
+
+
+def c0(model, z: float = 0.0) -> float:
+    r"""Soft (valve open, :math:`f \ll f_0`) adiabatic gas stiffness [N/m], eq. (1).
+
+    .. math:: c_0 = \frac{\kappa p_0 A_T A}{V} + (p_0 - p_a)\frac{dA_T}{dz}, \quad
+              A_T = \sum_i A_{T,i},\ A = \sum_i A_i,\ V = \sum_i V_i \quad (2)-(4)
+
+    Gas force only (bellows elements excluded). At :math:`z \ne 0` areas and volumes are taken at
+    ``z`` [m] and :math:`p_0` is the common pressure after isothermal settling,
+    :math:`p_0 V(0)/V(z)`.
+    """
+    _, vz, a, at, slope, _ = _rest(model, z)
+    p = model.initial_pressure * sum(c.volume for c in model.chambers) / vz.sum()
+    return float(model.gas.kappa * p * at.sum() * a.sum() / vz.sum() + (p - model.ambient_pressure) * slope.sum())
+
+
+def c_inf(model, z: float = 0.0) -> float:
+    r"""Stiff (valves closed, :math:`f \gg f_0`) adiabatic gas stiffness [N/m], eq. (5).
+
+    .. math:: c_\infty = \kappa p_0 \sum_i \frac{A_{T,i} A_i}{V_i} + (p_0 - p_a)\frac{dA_T}{dz}
+
+    Gas force only. At :math:`z \ne 0`, chamber pressures after isothermal settling within each
+    group of chambers joined by valves (each chamber's own :math:`p_i` in place of :math:`p_0`).
+    """
+    p, vz, a, at, slope, _ = _rest(model, z)
+    return float(model.gas.kappa * np.sum(p * at * a / vz) + np.sum((p - model.ambient_pressure) * slope))
+
+
+# -- Zener ----------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Zener:
+    r"""Two chambers joined by one valve: a standard linear solid (MODEL.md, eq. (6)).
+
+    .. math:: K(\omega) = c_0 + (c_\infty - c_0)\frac{i\omega\tau}{1 + i\omega\tau}
+
+    Attributes: ``c0``, ``c_inf`` [N/m], ``tau`` [s] (``inf`` for a closed valve), ``f0`` [Hz].
+    """
+
+    c0: float
+    c_inf: float
+    tau: float
+    f0: float
+
+    def stiffness(self, f):
+        """Complex stiffness :math:`K(2\\pi f)` [N/m] at frequency ``f`` [Hz]."""
+        f = np.asarray(f, float)
+        if math.isinf(self.tau):
+            return np.full(f.shape, complex(self.c_inf)) if f.ndim else complex(self.c_inf)
+        iwt = 2j * np.pi * f * self.tau
+        return self.c0 + (self.c_inf - self.c0) * iwt / (1.0 + iwt)
+
+    def dynamic_stiffness(self, f):
+        """:math:`|K|` [N/m] (eq. (18) for a linear response)."""
+        return np.abs(self.stiffness(f))
+
+    def dissipated_energy(self, f, amplitude):
+        r""":math:`W_d = \pi \hat z^2\,\mathrm{Im}\,K` [J] per cycle; ``amplitude`` :math:`\hat z` [m]."""
+        return np.pi * np.asarray(amplitude, float) ** 2 * np.imag(self.stiffness(f))
+
+    def loss_angle(self, f):
+        r"""Loss angle :math:`\delta = \arg K` [rad]."""
+        return np.angle(self.stiffness(f))
+
+    def wd_max(self, amplitude):
+        r""":math:`W_{d,max} = \frac{\pi}{2}(c_\infty - c_0)\hat z^2` [J], eq. (6), reached at :math:`f_0`."""
+        return 0.5 * np.pi * (self.c_inf - self.c0) * np.asarray(amplitude, float) ** 2
+
+    @property
+    def f_loss_max(self) -> float:
+        r"""Frequency of the largest loss angle, :math:`f_0\sqrt{c_0/c_\infty}` [Hz]."""
+        return self.f0 * math.sqrt(self.c0 / self.c_inf)
+
+    @property
+    def tan_delta_max(self) -> float:
+        r""":math:`\tan\delta_{max} = (c_\infty - c_0)/(2\sqrt{c_0 c_\infty})` [-]."""
+        return (self.c_inf - self.c0) / (2.0 * math.sqrt(self.c0 * self.c_inf))
+
+
+def _two_chamber(model):
+    if model.n_chambers != 2 or not model.valves:
+        raise ValueError(f"model {model.name!r}: the Zener formulas need two chambers joined by a valve; "
+                         f"it has {model.n_chambers} chambers and {len(model.valves)} valves "
+                         "(use state_space/complex_stiffness)")
+
+
+def zener(model, conductance: float | None = None) -> Zener:
+    r"""The Zener element of a two-chamber model, adiabatic chambers (eq. (6), MODEL.md).
+
+    .. math:: \tau = \frac{V_1 V_2}{\kappa R T_0 G (V_1 + V_2)}, \qquad f_0 = \frac{1}{2\pi\tau}
+
+    Parameters
+    ----------
+    model : LFD
+        Two chambers; valves in parallel between them add their conductances
+        (:func:`valve_conductance`). Wall heat transfer and bellows elements are ignored
+        (:func:`complex_stiffness` includes them).
+    conductance : float, optional
+        Override of :math:`G` [kg/(s Pa)], e.g. :func:`equivalent_conductance`.
+    """
+    _two_chamber(model)
+    g = sum(valve_conductance(v, model) for v in model.valves) if conductance is None else conductance
+    v1, v2 = (c.volume for c in model.chambers)
+    beta = model.gas.kappa * model.gas.gas_constant * model.initial_temperature * g
+    tau = v1 * v2 / (beta * (v1 + v2)) if beta > 0 else math.inf
+    return Zener(c0(model), c_inf(model), tau, 1.0 / (2.0 * np.pi * tau))
+
+
+# -- state space ----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class StateSpace:
+    r"""A linear state-space model :math:`\dot x = A x + B u`, :math:`F = C x + D u`.
+
+    Unpacks as ``A, B, C, D``. ``states`` names the states, ``input`` is ``"displacement"``
+    (:math:`u = z` [m]) or ``"velocity"`` (:math:`u = \dot z` [m/s]); the output is the force [N].
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    states: tuple
+    input: str
+
+    def __iter__(self):
+        return iter((self.A, self.B, self.C, self.D))
+
+    def transfer(self, frequency):
+        r""":math:`H(i\omega) = C (i\omega I - A)^{-1} B + D` at ``frequency`` [Hz] (array)."""
+        s = 2j * np.pi * np.atleast_1d(np.asarray(frequency, float))
+        n = self.A.shape[0]
+        h = np.full(s.shape, complex(self.D[0, 0]))
+        if n:
+            mats = s[:, None, None] * np.eye(n) - self.A
+            x = np.linalg.solve(mats, np.broadcast_to(self.B.astype(complex), (len(s), n, 1)))
+            h = h + (self.C @ x)[:, 0, 0]
+        return h
+
+
+def _system(model, z=0.0, elements=True, conductances=None):
+    """Physical linearization dx/dt = M x + b zdot, F = c x + d z; x = (dp_i, dT_i, q_k); also scales."""
+    gas, t0 = model.gas, model.initial_temperature
+    kap, r = gas.kappa, gas.gas_constant
+    p, vz, a, at, slope, g = _rest(model, z)
+    if conductances is not None:
+        g = np.asarray(conductances, float)
+    n = len(p)
+    lap = np.zeros((n, n))
+    for v, gk in zip(model.valves, g):
+        i, j = v.between
+        lap[i, i] += gk; lap[j, j] += gk; lap[i, j] -= gk; lap[j, i] -= gk
+    mcv = p * vz / (r * t0) * gas.cv
+    haw = model.heat_transfer_coefficient * np.array([c.wall_area for c in model.chambers])
+    prim = model.primitives if elements else None
+    maxw = list(prim.maxwell) if prim else []
+    nq = len(maxw)
+    m = np.zeros((2 * n + nq, 2 * n + nq))
+    m[:n, :n] = -(kap * r * t0 / vz)[:, None] * lap
+    m[:n, n:2 * n] = np.diag(-(kap - 1.0) * haw / vz)
+    m[n:2 * n, :n] = -(r * t0 / mcv)[:, None] * lap
+    m[n:2 * n, n:2 * n] = np.diag(-haw / mcv)
+    b = np.concatenate((kap * p * a / vz, p * a / mcv, [c for c, _ in maxw]))
+    for k, (_, tau) in enumerate(maxw):
+        m[2 * n + k, 2 * n + k] = -1.0 / tau
+    c = np.concatenate((at, np.zeros(n), np.ones(nq)))
+    d = float(np.sum((p - model.ambient_pressure) * slope))
+    if prim:
+        d += prim.stiffness + sum(k for k, _ in prim.jenkins)
+    names = model.chamber_names
+    labels = tuple([f"p[{s}]" for s in names] + [f"T[{s}]" for s in names] + [f"q[{k}]" for k in range(nq)])
+    scale = np.concatenate((np.full(n, model.initial_pressure), np.full(n, t0), np.ones(nq)))
+    return m, b, c, d, labels, scale
+
+
+def _reduce(m, b, c, d, scale):
+    """Minimal-rank realization with input z: the shifted state xi = x - b z stays in range(M).
+
+    dxi/dt = M xi + M b z keeps xi in the column space of M (mass conservation and unobservable
+    adiabatic temperatures are its complement), so with an orthonormal basis P of range(M) (in
+    states scaled by p0, T0): A = P^T M P, B = P^T M b, C = c P, D = c b + d. A is invertible.
+    """
+    ms = m * (1.0 / scale)[:, None] * scale[None, :]
+    bs, cs = b / scale, c * scale
+    u, sv, _ = linalg.svd(ms)
+    rank = int(np.sum(sv > sv[0] * 1e-13 * len(sv))) if sv.size and sv[0] > 0 else 0
+    pb = u[:, :rank]
+    return pb.T @ ms @ pb, (pb.T @ ms @ bs)[:, None], (cs @ pb)[None, :], np.array([[cs @ bs + d]]), pb, bs
+
+
+def state_space(model, z: float = 0.0, *, input: str = "displacement", elements: bool = True,
+                minimal: bool = False) -> StateSpace:
+    r"""Exact small-amplitude linearization of the full model about rest (module docstring).
+
+    States per chamber :math:`\delta p_i` [Pa], :math:`\delta T_i` [K], then one force
+    :math:`q_k` [N] per Maxwell branch (:math:`\dot q_k = c_k \dot z - q_k/\tau_k`). Bellows
+    springs add their stiffness to D; Jenkins, Coulomb and Masing elements are taken stuck
+    (their stiffness :math:`k`), the small-amplitude limit below slip (:math:`\hat z < F_s/k`).
+
+    Parameters
+    ----------
+    model : LFD
+    z : float
+        Compression [m] of the rest state (isothermal settling, see :func:`c_inf`).
+    input : {"displacement", "velocity"}
+        ``"displacement"`` (u = z): states :math:`\xi = x - b z` (x the physical perturbation,
+        b its response to a step in z), :math:`A = M`, :math:`B = M b`, :math:`D = c b + d`, so
+        :math:`D = c_\infty` plus the bellows' high-frequency stiffness. ``"velocity"`` (u = ż):
+        the physical states and z itself; D = 0.
+    elements : bool
+        Include the bellows elements (False: the gas force alone).
+    minimal : bool
+        Displacement input only: project onto range(M) (:func:`_reduce`), which removes the zero
+        eigenvalues of mass conservation and the unobservable adiabatic temperatures; the
+        states are then combinations of the scaled physical ones (named ``mode[k]``).
+    """
+    m, b, c, d, labels, scale = _system(model, z, elements)
+    if input == "velocity":
+        k = len(b)
+        a_ = np.zeros((k + 1, k + 1))
+        a_[:k, :k] = m
+        return StateSpace(a_, np.append(b, 1.0)[:, None], np.append(c, d)[None, :], np.zeros((1, 1)),
+                          labels + ("z",), input)
+    if input != "displacement":
+        raise ValueError(f"input = {input!r}: expected 'displacement' or 'velocity'")
+    if minimal:
+        a_, b_, c_, d_, pb, _ = _reduce(m, b, c, d, scale)
+        return StateSpace(a_, b_, c_, d_, tuple(f"mode[{k}]" for k in range(pb.shape[1])), input)
+    return StateSpace(m, (m @ b)[:, None], c[None, :], np.array([[c @ b + d]]), labels, input)
+
+
+def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True):
+    r"""Complex stiffness :math:`K(f) = \hat F/\hat z` [N/m] of the linearized model (:func:`state_space`).
+
+    Exact transfer function; :math:`f = 0` gives the static (isothermal if :math:`h > 0`)
+    stiffness. ``frequency`` [Hz], scalar or array; returns the same shape.
+    """
+    f = np.asarray(frequency, float)
+    k = state_space(model, z, elements=elements, minimal=True).transfer(f)
+    return k.reshape(f.shape) if f.ndim else complex(k[0])
+
+
+def relaxation_frequencies(model, z: float = 0.0, *, elements: bool = False) -> np.ndarray:
+    r"""Relaxation frequencies :math:`|\lambda_k|/(2\pi)` [Hz] of the linearized model, ascending.
+
+    The eigenvalues :math:`\lambda_k` of the minimal realization (real and negative for a passive
+    network): valve equalization (:math:`f_0` for two adiabatic chambers), wall heat exchange, and
+    with ``elements`` the Maxwell branches.
+    """
+    ss = state_space(model, z, elements=elements, minimal=True)
+    return np.sort(np.abs(np.linalg.eigvals(ss.A))) / (2 * np.pi) if ss.A.size else np.zeros(0)
+
+
+# -- describing function of the nonlinear valves ----------------------------------------------------
+def first_harmonic_conductance(valve: Valve, model, dp_amplitude: float) -> float:
+    r"""Describing-function conductance [kg/(s Pa)] of a valve at a pressure-difference amplitude.
+
+    .. math:: G_{eq}(\hat{\Delta p}) = \frac{1}{\pi\hat{\Delta p}}\int_0^{2\pi}
+              \dot m(\hat{\Delta p}\sin\theta)\sin\theta\,d\theta
+
+    the first harmonic of the full valve law (orifice with choked, subsonic and laminar flow;
+    pressure-limiting area) for a sinusoidal :math:`\Delta p` about the mean pressure :math:`p_0`
+    (:math:`p_{u,d} = p_0 \pm \Delta p/2`, :math:`T_u = T_0`). For :math:`\hat{\Delta p} \to 0` it is
+    :func:`valve_conductance`; well above the laminar range the orifice gives
+    :math:`N_{1/2}\,\alpha A_b\sqrt{2\rho_0/\hat{\Delta p}}` (:func:`airspring.analysis.scaling.describing_function_gain`).
+    """
+    if isinstance(valve, LinearValve) or dp_amplitude <= 0:
+        return valve_conductance(valve, model)
+    plv = isinstance(valve, PressureLimitingValve)
+    if not (plv or isinstance(valve, OrificeValve)):
+        raise NotImplementedError(f"valve kind {type(valve).__name__}: no describing function")
+    p0, t0, gas = model.initial_pressure, model.initial_temperature, model.gas
+    if dp_amplitude >= 2 * p0:
+        raise ValueError(f"pressure-difference amplitude {dp_amplitude} Pa exceeds 2 p0: no linear theory")
+    pil, pic = valve.laminar_pressure_ratio, critical_pressure_ratio(gas.kappa)
+    kinks = [2 * p0 * (1 - pil) / (1 + pil), 2 * p0 * (1 - pic) / (1 + pic)]
+    if plv:
+        kinks += [valve.opening_pressure]
+        if valve.area_resilience > 0:
+            kinks += [valve.opening_pressure + valve.max_area / valve.area_resilience]
+    pts = [math.asin(k / dp_amplitude) for k in kinks if 0 < k < dp_amplitude]
+    area = 0.0 if plv else _area(valve)
+
+    def integrand(th):
+        dp = dp_amplitude * math.sin(th)
+        a = pressure_limiting_area(dp, valve.opening_pressure, valve.area_resilience, valve.max_area,
+                                   valve.leak_area) if plv else area
+        return orifice_mass_flow(p0 + dp / 2, t0, p0 - dp / 2, a, valve.discharge_coefficient, gas.kappa,
+                                 gas.gas_constant, pil) * math.sin(th)
+
+    val, _ = integrate.quad(integrand, 0.0, math.pi / 2, points=pts or None, epsabs=0.0, epsrel=1e-12,
+                            limit=400)
+    return float(4.0 * val / (math.pi * dp_amplitude))
+
+
+def _pressure_response(model, conductances, frequency):
+    """Complex chamber-pressure amplitudes [Pa] per unit z amplitude (gas and heat, no elements)."""
+    m, b, c, d, _, scale = _system(model, 0.0, False, conductances)
+    a_, b_, _, _, pb, bs = _reduce(m, b, c, d, scale)
+    s = 2j * np.pi * frequency
+    y = np.linalg.solve(s * np.eye(a_.shape[0]) - a_, b_[:, 0]) if a_.size else np.zeros(0)
+    x = (pb @ y + bs) * scale
+    return x[:model.n_chambers]
+
+
+def equivalent_conductances(model, amplitude: float, frequency: float, *, rtol: float = 1e-12,
+                            max_iter: int = 500) -> np.ndarray:
+    r"""Amplitude-dependent describing-function conductances of all valves [kg/(s Pa)].
+
+    Fixed point :math:`G_k = G_{eq,k}(\hat z\,|\hat p_i - \hat p_j|(G))`: the pressure-difference
+    amplitude across each valve is the one the linear model (:func:`state_space`, gas and wall
+    heat, bellows excluded) predicts with the current conductances, and each nonlinear valve is
+    replaced by its first-harmonic conductance at that amplitude (:func:`first_harmonic_conductance`).
+    For two adiabatic chambers this is the Zener model with :math:`G = G_{eq}`.
+
+    Assumptions: :math:`\Delta p(t)` stays sinusoidal (the higher harmonics the valve creates
+    are dropped), pressures and temperatures stay near :math:`p_0, T_0` (mean-state drift from
+    rectified flow and dissipative heating ignored), the flow is quasi-steady. Linear valves
+    keep their conductance. For two chambers the loop gain of the iteration is
+    :math:`1/(2(1+\omega^2\tau^2)) \le 1/2`, so plain iteration converges.
+
+    Parameters
+    ----------
+    model : LFD
+    amplitude : float
+        Excitation amplitude :math:`\hat z` [m].
+    frequency : float
+        Excitation frequency [Hz].
+    """
+    g = np.array([valve_conductance(v, model) for v in model.valves])
+    for _ in range(max_iter):
+        p = _pressure_response(model, g, frequency)
+        new = np.array([first_harmonic_conductance(v, model, amplitude * abs(p[v.between[0]] - p[v.between[1]]))
+                        for v in model.valves])
+        if np.all(np.abs(new - g) <= rtol * np.abs(new)):
+            return new
+        g = new
+    raise RuntimeError(f"equivalent conductance: no fixed point after {max_iter} iterations")
+
+
+def equivalent_conductance(valve: Valve | int, model, amplitude: float, frequency: float) -> float:
+    r"""Describing-function conductance [kg/(s Pa)] of one valve (:func:`equivalent_conductances`).
+
+    ``valve`` is its index in ``model.valves`` or the valve object (chamber names or indices).
+    """
+    if not isinstance(valve, (int, np.integer)):
+        names = model.chamber_names
+        norm = replace(valve, between=tuple(model._index(b, names) for b in valve.between))
+        hits = [k for k, v in enumerate(model.valves) if v == norm]
+        if not hits:
+            raise ValueError(f"valve {valve!r} is not a valve of model {model.name!r}")
+        valve = hits[0]
+    return float(equivalent_conductances(model, amplitude, frequency)[valve])
+
+
+# -- summary --------------------------------------------------------------------------------------
+def _max_loss_stiffness(model) -> float:
+    """max over f of Im K(f) [N/m] of the gas part (state space), found numerically."""
+    fr = relaxation_frequencies(model)
+    fr = fr[fr > 0]
+    if fr.size == 0:
+        return 0.0
+    grid = np.logspace(np.log10(fr.min()) - 3, np.log10(fr.max()) + 3, 400)
+    im = np.imag(complex_stiffness(model, grid, elements=False))
+    k = int(np.argmax(im))
+    lo, hi = np.log10(grid[max(k - 1, 0)]), np.log10(grid[min(k + 1, len(grid) - 1)])
+    res = optimize.minimize_scalar(lambda lf: -np.imag(complex_stiffness(model, 10 ** lf, elements=False)),
+                                   bounds=(lo, hi), method="bounded", options={"xatol": 1e-10})
+    return float(max(-res.fun, im[k]))
+
+
+def linear_summary(model, amplitudes) -> dict:
+    r"""Linear-theory figures of a model for the CLI.
+
+    Returns a dict with ``c0``, ``c_inf`` [N/m] (eqs. (1), (5), gas only); ``tau`` [s] and ``f0``
+    [Hz] of the Zener element (two chambers; None otherwise); ``relaxation_frequencies`` [Hz]
+    (:func:`relaxation_frequencies`, any number of chambers, gas with wall heat);
+    ``amplitudes`` [m]; ``wd_max`` [J] per amplitude — the Zener value
+    :math:`\frac{\pi}{2}(c_\infty - c_0)\hat z^2` (eq. (6)) for two chambers, else
+    :math:`\pi\hat z^2 \max_f \mathrm{Im}\,K` of the adiabatic network (gas only, state space); and
+    ``f0_equivalent`` [Hz] per amplitude for two chambers with a nonlinear valve
+    (:func:`airspring.analysis.scaling.equivalent_tuning_frequency`), else None.
+    """
+    amps = [float(a) for a in np.atleast_1d(amplitudes)]
+    two = model.n_chambers == 2 and len(model.valves) > 0
+    out = {"c0": c0(model), "c_inf": c_inf(model), "tau": None, "f0": None,
+           "relaxation_frequencies": relaxation_frequencies(model).tolist(), "amplitudes": amps,
+           "wd_max": None, "f0_equivalent": None}
+    if two:
+        zn = zener(model)
+        out.update(tau=zn.tau, f0=zn.f0, wd_max=[float(zn.wd_max(a)) for a in amps])
+        if any(not isinstance(v, LinearValve) for v in model.valves):
+            from .scaling import equivalent_tuning_frequency
+            out["f0_equivalent"] = [equivalent_tuning_frequency(model, a) for a in amps]
+    else:
+        adiabatic = model.replace(heat_transfer_coefficient=0.0)
+        kmax = _max_loss_stiffness(adiabatic)
+        out["wd_max"] = [float(np.pi * a * a * kmax) for a in amps]
+    return out

@@ -1,0 +1,183 @@
+r"""Sweeps of harmonic characteristics over amplitude x frequency (x parameter sets), Figure 6.
+
+Work is split into chains: the frequencies of one (model, amplitude) in ascending order, so
+every point warm-starts its shooting from the periodic state of its neighbour. Chains run on
+all local cores by default (a process pool), or on any :class:`concurrent.futures.Executor`
+(a ``dask.distributed`` cluster through ``Client.get_executor()``). Results come back in input
+order; a point that fails is reported with its parameters and an ``error`` text and does not
+lose the others.
+"""
+from __future__ import annotations
+
+import os
+from concurrent.futures import Executor, ProcessPoolExecutor
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from .harmonic import characterize
+
+#: the columns every sweep table starts with
+COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged")
+
+
+def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset):
+    """Worker: one warm-started chain of frequencies; never raises for a failing point."""
+    rows = []
+    x_guess = jac_guess = None
+    for f in frequencies:
+        base = {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": float(f)}
+        try:
+            r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles,
+                             samples=samples, x_guess=x_guess, jac_guess=jac_guess)
+        except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            rows.append({**base, "converged": False, "error": f"{type(exc).__name__}: {exc}"})
+            x_guess = jac_guess = None
+            continue
+        ok = protocol == "periodic" and r.converged
+        x_guess, jac_guess = (r.state, r.jacobian) if ok else (None, None)
+        rows.append({**r.summary(), **base, "error": None})
+    return rows
+
+
+def _chunks(freqs, parts):
+    parts = max(1, min(parts, len(freqs)))
+    return [c for c in np.array_split(np.asarray(freqs, float), parts) if len(c)]
+
+
+@dataclass
+class SweepResult:
+    """A sweep table (one row per point) with the plot of Figure 6."""
+
+    table: "object"  # pandas.DataFrame
+
+    def to_pandas(self):
+        return self.table
+
+    @property
+    def all_converged(self) -> bool:
+        return bool(self.table["converged"].all())
+
+    def plot(self, path=None, by="amplitude_mm", **kw):
+        """Figure 6: c_dyn and W_d over log frequency, one curve per amplitude (or per ``by`` column)."""
+        from ..plotting import plot_sweep
+        return plot_sweep(self.table, path=path, by=by, **kw)
+
+
+def default_workers() -> int:
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
+
+
+def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol="periodic",
+          cycles=20, samples=200, offset=0.0, executor: Executor | None = None, workers: int | None = None,
+          progress: bool = True, models: Sequence | None = None) -> SweepResult:
+    """Characterize every (parameter set, amplitude, frequency).
+
+    Parameters
+    ----------
+    model : LFD
+        The model (ignored when ``models`` is given).
+    amplitudes : sequence of float
+        [m].
+    frequencies : sequence of float
+        [Hz].
+    protocol, cycles, samples, offset :
+        As :func:`~airspring.analysis.harmonic.characterize`.
+    executor : concurrent.futures.Executor, optional
+        Where to run the chains; default a local process pool of ``workers`` processes
+        (``workers=1`` runs in this process).
+    models : sequence of LFD, optional
+        A parameter study: one model per parameter set (column ``set`` indexes them).
+
+    Returns
+    -------
+    SweepResult
+        Table sorted by set, amplitude, frequency in the order given.
+    """
+    import pandas as pd
+
+    models = list(models) if models is not None else [model]
+    freqs = [float(f) for f in frequencies]
+    amps = [float(a) for a in amplitudes]
+    if not freqs or not amps:
+        raise ValueError("a sweep needs at least one amplitude and one frequency")
+    order = np.argsort(freqs, kind="stable")
+    sorted_f = [freqs[k] for k in order]
+    workers = workers or default_workers()
+    n_chains_per = max(1, -(-workers * 2 // max(1, len(amps) * len(models))))  # keep every worker busy
+    tasks = []
+    for s, m in enumerate(models):
+        for a in amps:
+            m.check_stroke(offset - a, offset + a)
+            for chunk in _chunks(sorted_f, n_chains_per if len(models) == 1 else 1):
+                tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset))
+    n_points = len(models) * len(amps) * len(freqs)
+    results = [None] * len(tasks)
+    bar = _progress(progress, n_points)
+    try:
+        if executor is None and workers == 1:
+            for k, t in enumerate(tasks):
+                results[k] = _run_chain(*t)
+                bar.advance(len(t[3]))
+        else:
+            _warm_compiled_code(models[0])
+            own = executor is None
+            ex = executor or ProcessPoolExecutor(max_workers=workers)
+            try:
+                futs = {ex.submit(_run_chain, *t): k for k, t in enumerate(tasks)}
+                from concurrent.futures import as_completed
+                for fut in as_completed(futs):
+                    k = futs[fut]
+                    try:
+                        results[k] = fut.result()
+                    except Exception as exc:  # a worker died or the cluster lost it: keep the other points
+                        m, s, a, fl = tasks[k][:4]
+                        results[k] = [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False,
+                                       "error": f"{type(exc).__name__}: {exc}"} for f in fl]
+                    bar.advance(len(tasks[k][3]))
+            finally:
+                if own:
+                    ex.shutdown()
+    finally:
+        bar.close()
+    rows = [r for chain in results for r in chain]
+    df = pd.DataFrame(rows)
+    for col in COLUMNS:
+        if col not in df:
+            df[col] = np.nan
+    rank = {f: k for k, f in enumerate(freqs)}
+    df["_f"] = df["frequency_hz"].map(rank)
+    df["_a"] = df["amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
+    df = df.sort_values(["set", "_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
+    df["converged"] = df["converged"].fillna(False).astype(bool)
+    rest = [c for c in df.columns if c not in COLUMNS]
+    return SweepResult(df[list(COLUMNS) + rest])
+
+
+def _warm_compiled_code(model):
+    """Load the compiled kernels in this process before forking workers (they inherit them)."""
+    characterize(model, 1e-4, 1.0, samples=16)
+
+
+class _progress:
+    """A rich progress bar over points (silent when ``enabled`` is False)."""
+
+    def __init__(self, enabled, total):
+        self._p = None
+        if enabled:
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn, TextColumn
+            import sys
+            from rich.console import Console
+            self._p = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                               console=Console(stderr=True), transient=True, disable=not sys.stderr.isatty())
+            self._p.start()
+            self._task = self._p.add_task("sweep", total=total)
+
+    def advance(self, k):
+        if self._p is not None:
+            self._p.advance(self._task, k)
+
+    def close(self):
+        if self._p is not None:
+            self._p.stop()

@@ -1,0 +1,62 @@
+r"""The tuning point of an LFD: frequency and value of the largest dissipated energy (paper eqs. (6), (20), (22)).
+
+For the linear (Zener) model the maximum of :math:`W_d(f)` lies at :math:`f_0 = 1/(2\pi\tau)`; for
+the turbulent orifice it moves with the amplitude. :func:`tuning_point` locates it on the
+simulated model: a coarse log-spaced scan, then golden-section search on :math:`\log f`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .harmonic import characterize
+
+
+@dataclass(frozen=True)
+class TuningPoint:
+    """``frequency`` [Hz] of the largest ``wd`` [J]; ``cdyn`` [N/m] there; ``converged`` if every point did and the bracket closed."""
+
+    frequency: float
+    wd: float
+    cdyn: float
+    converged: bool
+    evaluations: int
+
+
+def tuning_point(model, amplitude, f_lo=1e-2, f_hi=1e2, scan=9, rel_width=2e-3, **kw) -> TuningPoint:
+    """Locate the maximum of W_d over frequency for one amplitude [m] within [f_lo, f_hi] [Hz].
+
+    ``rel_width`` is the final bracket width in ln f (2e-3: the frequency to 0.1 %).
+    Extra keywords go to :func:`~airspring.analysis.harmonic.characterize`.
+    """
+    cache = {}
+    ok = [True]
+
+    def wd(lf):
+        if lf not in cache:
+            r = characterize(model, amplitude, math.exp(lf), **kw)
+            ok[0] &= r.converged
+            cache[lf] = r
+        return cache[lf].wd
+
+    grid = np.linspace(math.log(f_lo), math.log(f_hi), scan)
+    vals = [wd(g) for g in grid]
+    k = int(np.argmax(vals))
+    if k in (0, scan - 1):
+        r = cache[grid[k]]
+        return TuningPoint(r.frequency, r.wd, r.cdyn, False, len(cache))  # maximum at the edge: not bracketed
+    a, b = grid[k - 1], grid[k + 1]
+    g = (math.sqrt(5) - 1) / 2
+    c, d = b - g * (b - a), a + g * (b - a)
+    while b - a > rel_width:
+        if wd(c) > wd(d):
+            b, d = d, c
+            c = b - g * (b - a)
+        else:
+            a, c = c, d
+            d = a + g * (b - a)
+    best = max(cache, key=lambda lf: cache[lf].wd)
+    r = cache[best]
+    return TuningPoint(r.frequency, r.wd, r.cdyn, ok[0], len(cache))

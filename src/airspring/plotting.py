@@ -1,0 +1,72 @@
+"""Figures of the paper from result objects (matplotlib, Agg backend; display options only here).
+
+Computation stays in SI elsewhere; these functions convert to the engineering units of the
+paper's axes (mm, N/mm, J, Hz).
+"""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def _finish(fig, path):
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+    return fig
+
+
+def plot_loop(result, path=None, title=None):
+    """Figure 5: force and displacement over time (left) and the force-displacement hysteresis (right)."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    t = result.time
+    a1.plot(t, result.force, color="C3", label="force")
+    a1.set_xlabel("time in s")
+    a1.set_ylabel("force in N", color="C3")
+    b1 = a1.twinx()
+    b1.plot(t, result.z * 1e3, color="C0", label="displacement")
+    b1.set_ylabel("displacement in mm", color="C0")
+    zz = np.append(result.z, result.z[0]) * 1e3
+    a2.plot(zz, np.append(result.force, result.force[0]), color="C3", label="total")
+    if np.any(result.force_elements != 0):
+        a2.plot(zz, np.append(result.force_gas, result.force_gas[0]), color="C0", lw=0.8, label="gas")
+        a2.legend()
+    a2.set_xlabel("displacement in mm")
+    a2.set_ylabel("force in N")
+    status = "periodic steady state" if result.protocol == "periodic" else "cycles from rest"
+    conv = "converged" if result.converged else "NOT converged"
+    a2.set_title(f"c_dyn = {result.cdyn * 1e-3:.4g} N/mm, W_d = {result.wd:.4g} J, "
+                 f"δ = {np.degrees(result.loss_angle):.3g}°", fontsize=9)
+    fig.suptitle(title or f"{result.amplitude * 1e3:g} mm at {result.frequency:g} Hz ({status}, {conv})",
+                 fontsize=10)
+    return _finish(fig, path)
+
+
+def plot_sweep(table, path=None, by="amplitude_mm", title=None, label_fmt=None):
+    """Figure 6: c_dyn [N/mm] and W_d [J] over log frequency, one curve per value of ``by``.
+
+    Points that did not converge are drawn as open circles.
+    """
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    for k, (val, g) in enumerate(table.groupby(by, sort=False)):
+        g = g.sort_values("frequency_hz")
+        lab = label_fmt(val) if label_fmt else (f"{val:g} mm" if by == "amplitude_mm" else f"{by} = {val}")
+        ok = g["converged"].astype(bool)
+        a1.semilogx(g["frequency_hz"], g["cdyn_n_per_mm"], "-", color=f"C{k}", label=lab)
+        a2.semilogx(g["frequency_hz"], g["wd_j"], "-", color=f"C{k}", label=lab)
+        if (~ok).any():
+            a1.semilogx(g["frequency_hz"][~ok], g["cdyn_n_per_mm"][~ok], "o", mfc="none", color=f"C{k}")
+            a2.semilogx(g["frequency_hz"][~ok], g["wd_j"][~ok], "o", mfc="none", color=f"C{k}")
+    a1.set_ylabel("c_dyn in N/mm")
+    a2.set_ylabel("W_d in J")
+    a2.set_xlabel("frequency in Hz")
+    a1.legend()
+    for a in (a1, a2):
+        a.grid(True, which="both", alpha=0.3)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return _finish(fig, path)
