@@ -55,18 +55,23 @@ class Harmonic:
         k1 = int(np.floor((t1 - T / 4) / (T / 2)))
         return T / 4 + np.arange(k0, k1 + 1) * T / 2
 
-    def displacement(self, t):
+    def at(self, t):
+        """Compression [m] at times ``t`` [s]."""
         return self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * np.asarray(t))
 
 
 @dataclass(frozen=True)
 class Sampled:
-    """A sampled displacement history, interpolated linearly (piecewise-constant velocity).
+    """A sampled displacement history, interpolated by a cubic spline (continuous velocity).
+
+    A measured rig signal is smooth; a cubic spline (not-a-knot) keeps its velocity and
+    acceleration continuous, so the integrator needs no stop at every sample. The turning
+    points of the spline (roots of its derivative) are stops, where Jenkins elements are exact.
 
     Parameters
     ----------
     time : ndarray
-        Strictly increasing instants [s].
+        Strictly increasing instants [s] (>= 4 samples).
     displacement : ndarray
         Compression [m] at those instants. Held constant outside the record.
     """
@@ -77,8 +82,8 @@ class Sampled:
     def __post_init__(self):
         t = np.asarray(self.time, float)
         z = np.asarray(self.displacement, float)
-        if t.ndim != 1 or t.shape != z.shape or len(t) < 2:
-            raise ValueError("a sampled excitation needs matching 1-D time and displacement arrays (>= 2 samples)")
+        if t.ndim != 1 or t.shape != z.shape or len(t) < 4:
+            raise ValueError("a sampled excitation needs matching 1-D time and displacement arrays (>= 4 samples)")
         if np.any(np.diff(t) <= 0) or not np.all(np.isfinite(t) & np.isfinite(z)):
             raise ValueError("a sampled excitation needs finite values and strictly increasing time")
         object.__setattr__(self, "time", t)
@@ -86,14 +91,30 @@ class Sampled:
 
     @property
     def range(self) -> tuple[float, float]:
-        return float(self.displacement.min()), float(self.displacement.max())
+        v = self.at(np.concatenate((self.time, self._turning_points())))
+        return float(v.min()), float(v.max())
+
+    def _spline(self):
+        from scipy.interpolate import CubicSpline
+        return CubicSpline(self.time, self.displacement)
 
     def kernel_arrays(self):
-        return SAMPLED, np.zeros(4), self.time, self.displacement
+        """Knots and the spline coefficients per segment, ``z = c0 + c1 s + c2 s^2 + c3 s^3`` with ``s = t - t_k``."""
+        c = self._spline().c          # (4, n-1), highest power first
+        coef = np.zeros((len(self.time), 4))
+        coef[:-1] = c[::-1].T
+        return SAMPLED, np.zeros(4), self.time, coef.ravel()
+
+    def _turning_points(self) -> np.ndarray:
+        sp = self._spline()
+        return sp.derivative().roots(extrapolate=False)
 
     def stops(self, t0: float, t1: float) -> np.ndarray:
-        t = self.time
-        return t[(t > t0) & (t <= t1)]
+        """Turning points of the spline in (t0, t1] [s]."""
+        r = self._turning_points()
+        return np.sort(r[(r > t0) & (r <= t1)])
 
-    def displacement_at(self, t):
-        return np.interp(t, self.time, self.displacement)
+    def at(self, t):
+        """Compression [m] at times ``t`` [s] (the spline; held constant outside the record)."""
+        tt = np.clip(np.asarray(t, float), self.time[0], self.time[-1])
+        return self._spline()(tt)

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..excitation import Harmonic
-from ..numerics.kernels import layout, pack, update_jenkins
+from ..numerics.kernels import pack, update_jenkins
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 from .loops import loop_characteristics
@@ -141,7 +141,7 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     exc = Harmonic(amplitude, frequency, offset)
     model.check_stroke(*exc.range)
     P = pack(model, exc)
-    lay = layout(P.n, P.nq)
+    lay = P.layout
     nd = lay["n_dynamic"]
     opts = model.solver
     prim = model.primitives

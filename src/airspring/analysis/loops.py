@@ -37,13 +37,21 @@ def first_harmonic(x: np.ndarray) -> complex:
 
 
 def _peak(values: np.ndarray, largest: bool) -> float:
-    """Extreme of a periodic sampled signal, refined by a parabola through the extreme sample and its neighbours."""
+    """Extreme of a periodic sampled signal, refined by a parabola through the extreme sample and its neighbours.
+
+    Refined only at a strict local extreme whose parabola vertex lies within half a sample of
+    it: a flat top (a slipping friction element) or a noisy neighbourhood keeps the sample value.
+    """
     v = values if largest else -values
     k = int(np.argmax(v))
     n = len(v)
     a, b, c = v[(k - 1) % n], v[k], v[(k + 1) % n]
     den = a - 2 * b + c
-    peak = b - 0.125 * (a - c) ** 2 / den if den < 0 else b
+    peak = b
+    if a < b and c < b and den < 0:
+        shift = 0.5 * (a - c) / den
+        if abs(shift) <= 0.5:
+            peak = b - 0.125 * (a - c) ** 2 / den
     return float(peak if largest else -peak)
 
 

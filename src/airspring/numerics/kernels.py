@@ -47,9 +47,14 @@ OUTPUT_FIXED = ("z", "zdot", "force", "force_gas", "force_elements")
 # integer header: sizes, then offsets into f, then offsets into i
 (I_N, I_M, I_NQ, I_NJ, I_K, I_S, I_XKIND, I_NX,
  I_OV0, I_OAW, I_ODZ, I_ODA, I_ODC, I_OBZ, I_OBA, I_OVP, I_OVST, I_OVSA, I_OJK, I_OJF, I_OMC, I_OMT, I_OXT, I_OXZ,
- I_ODN, I_OBN, I_OVC, I_OVI, I_OVJ, I_OVSN, HEADER) = range(31)
+ I_ODN, I_OBN, I_OVC, I_OVI, I_OVJ, I_OVSN, I_MODE, I_IMECH, I_IQ, HEADER) = range(34)
 # fixed float slots
-F_KAPPA, F_R, F_PA, F_TA, F_H, F_KLIN, F_AMP, F_FREQ, F_OFF, F_PHASE, F_FIXED = range(11)
+F_KAPPA, F_R, F_PA, F_TA, F_H, F_KLIN, F_AMP, F_FREQ, F_OFF, F_PHASE, F_MASS, F_WEIGHT, F_FIXED = range(13)
+
+#: How the compression is obtained: prescribed by the excitation, or from a mass carried by the
+#: LFD whose base follows the excitation (force-coupled: ``z = u - x``, :math:`M\ddot x = F - W`).
+PRESCRIBED, MASS_ON_BASE = 0, 1
+MECHANICAL_STATES = {PRESCRIBED: 0, MASS_ON_BASE: 2}
 
 
 class KernelParams(NamedTuple):
@@ -71,6 +76,15 @@ class KernelParams(NamedTuple):
         return int(self.i[I_NJ])
 
     @property
+    def mode(self) -> int:
+        return int(self.i[I_MODE])
+
+    @property
+    def layout(self) -> dict:
+        """Index ranges of the state vector (:func:`layout`)."""
+        return layout(self.n, self.nq, self.mode)
+
+    @property
     def heat_exchange(self) -> float:
         """:math:`h \\sum_i A_{W,i}` [W/K]."""
         o = self.i[I_OAW]
@@ -83,19 +97,21 @@ class KernelParams(NamedTuple):
         return (self.f[self.i[I_OJK]:self.i[I_OJK] + nj], self.f[self.i[I_OJF]:self.i[I_OJF] + nj])
 
 
-def layout(n: int, nq: int) -> dict:
+def layout(n: int, nq: int, mode: int = PRESCRIBED) -> dict:
     """Index ranges of the state vector of :func:`system_rhs`."""
-    q0 = 2 * n + nq
-    return {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, q0),
-            "n_dynamic": q0, "w_pv": q0, "q_in": q0 + 1, "w_gas": q0 + 2, "w_elements": q0 + 3,
-            "size": q0 + N_QUADRATURES}
+    m0 = 2 * n + nq
+    q0 = m0 + MECHANICAL_STATES[mode]
+    return {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, m0),
+            "mechanics": slice(m0, q0), "n_dynamic": q0, "w_pv": q0, "q_in": q0 + 1, "w_gas": q0 + 2,
+            "w_elements": q0 + 3, "size": q0 + N_QUADRATURES}
 
 
-def pack(model, excitation) -> KernelParams:
+def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: float = 0.0) -> KernelParams:
     """Pack an :class:`~airspring.model.LFD` and an excitation into :class:`KernelParams`.
 
     ``excitation`` has ``kernel_arrays()`` returning ``(kind, xpar, xt, xz)`` (see
-    :mod:`airspring.excitation`), or is None for a force-coupled use (z supplied by the caller).
+    :mod:`airspring.excitation`): the compression itself (``mode=PRESCRIBED``) or the base
+    displacement under a carried ``mass`` [kg] of ``weight`` [N] (``mode=MASS_ON_BASE``).
     """
     ch = model.chambers
     n, m = len(ch), len(model.valves)
@@ -111,7 +127,7 @@ def pack(model, excitation) -> KernelParams:
     nx = len(xt)
     sizes = {"v0": n, "aw": n, "dz": n * K, "da": n * K, "dc": n * K, "bz": n * K, "ba": n * K,
              "vp": m * N_VALVE_PARAMETERS, "vst": m * S, "vsa": m * S, "jk": nj, "jf": nj, "mc": nq, "mt": nq,
-             "xt": nx, "xz": nx}
+             "xt": nx, "xz": len(xz)}
     off, pos = {}, F_FIXED
     for key, size in sizes.items():
         off[key], pos = pos, pos + size
@@ -124,9 +140,13 @@ def pack(model, excitation) -> KernelParams:
     i[[I_N, I_M, I_NQ, I_NJ, I_K, I_S, I_XKIND, I_NX]] = [n, m, nq, nj, K, S, xkind, nx]
     i[I_OV0:I_OXZ + 1] = [off[k] for k in sizes]
     i[I_ODN:I_OVSN + 1] = [ioff[k] for k in isizes]
+    lay = layout(n, nq, mode)
+    i[I_MODE], i[I_IMECH], i[I_IQ] = mode, lay["mechanics"].start, lay["w_pv"]
+    if mode == MASS_ON_BASE and not mass > 0:
+        raise ValueError(f"mass = {mass} kg: a force-coupled system needs a positive mass")
     g = model.gas
     f[:F_FIXED] = [g.kappa, g.gas_constant, model.ambient_pressure, model.ambient_temperature,
-                   model.heat_transfer_coefficient, prim.stiffness, *np.asarray(xpar, float)]
+                   model.heat_transfer_coefficient, prim.stiffness, *np.asarray(xpar, float), mass, weight]
     f[off["v0"]:off["v0"] + n] = [c.volume for c in ch]
     f[off["aw"]:off["aw"] + n] = [c.wall_area for c in ch]
     for r, c in enumerate(ch):
@@ -150,23 +170,26 @@ def pack(model, excitation) -> KernelParams:
     f[off["mc"]:off["mc"] + nq] = [q[0] for q in prim.maxwell]
     f[off["mt"]:off["mt"] + nq] = [q[1] for q in prim.maxwell]
     f[off["xt"]:off["xt"] + nx] = xt
-    f[off["xz"]:off["xz"] + nx] = xz
+    f[off["xz"]:off["xz"] + len(xz)] = xz
     return KernelParams(f, i)
 
 
 @njit(cache=True)
 def excitation(t, P):
-    """Prescribed compression ``z`` [m] and rate ``zdot`` [m/s] at time ``t`` [s]."""
+    """Excitation [m] and its rate [m/s] at time ``t`` [s]: harmonic, or a sampled cubic spline."""
     f, ip = P.f, P.i
     if ip[I_XKIND] == HARMONIC:
         w = 2.0 * math.pi * f[F_FREQ]
         ph = w * t + f[F_PHASE]
         return f[F_OFF] + f[F_AMP] * math.sin(ph), f[F_AMP] * w * math.cos(ph)
-    n, ot, oz = ip[I_NX], ip[I_OXT], ip[I_OXZ]
-    if t <= f[ot]:
-        return f[oz], 0.0
-    if t >= f[ot + n - 1]:
-        return f[oz + n - 1], 0.0
+    n, ot, oc = ip[I_NX], ip[I_OXT], ip[I_OXZ]
+    if t < f[ot]:
+        return f[oc], 0.0
+    if t > f[ot + n - 1]:
+        k = n - 2
+        s = f[ot + n - 1] - f[ot + k]
+        c = oc + 4 * k
+        return f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])), 0.0
     lo, hi = 0, n - 1
     while hi - lo > 1:
         mid = (lo + hi) // 2
@@ -174,8 +197,10 @@ def excitation(t, P):
             lo = mid
         else:
             hi = mid
-    s = (f[oz + hi] - f[oz + lo]) / (f[ot + hi] - f[ot + lo])
-    return f[oz + lo] + s * (t - f[ot + lo]), s
+    s = t - f[ot + lo]
+    c = oc + 4 * lo
+    return (f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])),
+            f[c + 1] + s * (2.0 * f[c + 2] + 3.0 * s * f[c + 3]))
 
 
 @njit(cache=True)
@@ -246,7 +271,7 @@ def gas_rhs(t, y, z, zdot, P, dydt):
         dydt[b] += md
         dydt[n + a] -= md * cp * tup
         dydt[n + b] += md * cp * tup
-    iq = 2 * n + ip[I_NQ]
+    iq = ip[I_IQ]
     dydt[iq] = wpv
     dydt[iq + 1] = qin
     return force
@@ -290,14 +315,34 @@ def elements_rhs(y, zdot, P, dydt):
 
 
 @njit(cache=True)
+def compression(t, y, P):
+    """Compression ``z`` [m] and its rate [m/s]: prescribed, or base minus carried mass (force-coupled)."""
+    u, udot = excitation(t, P)
+    if P.i[I_MODE] == MASS_ON_BASE:
+        im = P.i[I_IMECH]
+        return u - y[im], udot - y[im + 1]
+    return u, udot
+
+
+@njit(cache=True)
 def system_rhs(t, y, P, hist, dydt):
-    """Right-hand side of the prescribed-displacement system (state layout in the module docstring)."""
-    z, zdot = excitation(t, P)
+    r"""Right-hand side of the system (state layout in the module docstring and :func:`layout`).
+
+    Force-coupled (``MASS_ON_BASE``): the mass moves by :math:`\dot x = v`,
+    :math:`M \dot v = F_{gas} + F_{el} - W`.
+    """
+    z, zdot = compression(t, y, P)
     fg = gas_rhs(t, y, z, zdot, P, dydt)
     elements_rhs(y, zdot, P, dydt)
-    iq = 2 * P.i[I_N] + P.i[I_NQ]
+    fe = element_force(y, z, P, hist)
+    ip = P.i
+    if ip[I_MODE] == MASS_ON_BASE:
+        im = ip[I_IMECH]
+        dydt[im] = y[im + 1]
+        dydt[im + 1] = (fg + fe - P.f[F_WEIGHT]) / P.f[F_MASS]
+    iq = ip[I_IQ]
     dydt[iq + 2] = fg * zdot
-    dydt[iq + 3] = element_force(y, z, P, hist) * zdot
+    dydt[iq + 3] = fe * zdot
 
 
 @njit(cache=True)
@@ -312,9 +357,28 @@ def update_jenkins(z, P, hist):
 
 
 @njit(cache=True)
+def jacobian_signs(t, y, P, signs):
+    r"""Directions of the finite-difference perturbations for the Jacobian; returns the one of time.
+
+    A Jenkins element that slips has no tangent stiffness in the direction of motion but its
+    full stiffness against it; the Jacobian (and :math:`\partial f/\partial t`) must see the
+    former. So every perturbation is made in the direction that moves the compression the way
+    it is moving: for the carried mass (``z = u - x``) the position by ``-sign(zdot)`` and time
+    by ``sign(udot zdot)``. Gas and Maxwell states do not enter a Jenkins force: ``+1``.
+    """
+    signs[:] = 1.0
+    if P.i[I_MODE] == MASS_ON_BASE:
+        _, udot = excitation(t, P)
+        _, zdot = compression(t, y, P)
+        signs[P.i[I_IMECH]] = -1.0 if zdot >= 0.0 else 1.0
+        return 1.0 if udot * zdot >= 0.0 else -1.0
+    return 1.0
+
+
+@njit(cache=True)
 def system_accept(t, y, P, hist):
     """After an accepted step ending at ``t``: exact update of the Jenkins histories."""
-    z, _ = excitation(t, P)
+    z, _ = compression(t, y, P)
     update_jenkins(z, P, hist)
 
 
@@ -325,7 +389,7 @@ def n_outputs(n: int) -> int:
 @njit(cache=True)
 def system_output(t, y, P, hist, row):
     """Output row: z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K]."""
-    z, zdot = excitation(t, P)
+    z, zdot = compression(t, y, P)
     fg = gas_force(y, z, P)
     fe = element_force(y, z, P, hist)
     row[0], row[1], row[2], row[3], row[4] = z, zdot, fg + fe, fg, fe

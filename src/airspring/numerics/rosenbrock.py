@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .kernels import system_accept, system_output, system_rhs
+from .kernels import jacobian_signs, system_accept, system_output, system_rhs
 from .linalg import lu_factor, lu_solve
 
 # Rodas4 tableau (transformed form: stages k_i solve (I/(h*gamma) - J) k_i = f(...) + h d_i f_t + sum C_ij k_j / h)
@@ -100,6 +100,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     jac = np.zeros((n, n))
     e = np.empty((n, n))
     piv = np.empty(n, dtype=np.int64)
+    sgn = np.ones(n)
     row = np.empty(out.shape[1])
     t = t0
     h = min(h0, hmax, t1 - t0)
@@ -122,11 +123,14 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         if nacc + nrej >= max_steps:
             status = MAX_STEPS
             break
-        # land on the next stop (or the end)
+        # land on the next stop (or the end); a stop closer than round-off is passed
+        tiny = 1e-13 * max(abs(t), t1 - t0)
+        while ks < len(tstops) and tstops[ks] <= t + tiny:
+            ks += 1
         tnext = t1
         if ks < len(tstops) and tstops[ks] < t1:
             tnext = tstops[ks]
-        if t + h >= tnext - 1e-12 * abs(tnext):
+        if t + h >= tnext - tiny:
             h = tnext - t
             landing = True
         else:
@@ -136,14 +140,15 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
             break
         # Jacobian by forward differences (df/dy for the first n_jac states, and df/dt)
         system_rhs(t, y, P, hist, f0)
+        tsign = jacobian_signs(t, y, P, sgn)
         for j in range(n_jac):
-            d = 1.5e-8 * max(abs(y[j]), atol[j] / rtol)
+            d = sgn[j] * 1.5e-8 * max(abs(y[j]), atol[j] / rtol)
             ytmp[:] = y
             ytmp[j] += d
             system_rhs(t, ytmp, P, hist, ftmp)
             for i in range(n):
                 jac[i, j] = (ftmp[i] - f0[i]) / d
-        dt = 1.5e-8 * max(abs(t), h)
+        dt = tsign * 1.5e-8 * max(abs(t), h)
         system_rhs(t + dt, y, P, hist, ftmp)
         for i in range(n):
             fx[i] = (ftmp[i] - f0[i]) / dt

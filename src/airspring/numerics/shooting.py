@@ -23,7 +23,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernels import layout
 from .solve import advance
 
 
@@ -70,7 +69,7 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
     x_guess, jac_guess : ndarray, optional
         Warm start: periodic state and scaled Jacobian of a neighbouring sweep point.
     """
-    lay = layout(P.n, P.nq)
+    lay = P.layout
     nd = lay["n_dynamic"]
     n = P.n
     atol = opts.atol * scales

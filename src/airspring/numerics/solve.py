@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernels import KernelParams, layout, n_outputs
+from .kernels import KernelParams, n_outputs
 from .rosenbrock import OK, integrate
 
 _STATUS = {1: "too many steps", 2: "step size underflow (the solution may have left the physical range)"}
@@ -29,7 +29,7 @@ class Stats:
 
 def rest_state(model, P: KernelParams) -> np.ndarray:
     """State at rest: every chamber at p0, T0 at z = 0 (mass), same mass and T0 at any offset; no stress in the bellows."""
-    lay = layout(P.n, P.nq)
+    lay = P.layout
     y = np.zeros(lay["size"])
     m = model.initial_masses()
     y[lay["mass"]] = m
@@ -37,22 +37,25 @@ def rest_state(model, P: KernelParams) -> np.ndarray:
     return y
 
 
-def state_scales(model, P: KernelParams, force_scale: float = 1.0) -> np.ndarray:
+def state_scales(model, P: KernelParams, force_scale: float = 1.0, length_scale: float = 1e-3) -> np.ndarray:
     """Typical magnitude of every state, for absolute tolerances and finite-difference steps."""
-    lay = layout(P.n, P.nq)
+    lay = P.layout
     s = np.empty(lay["size"])
     m = model.initial_masses()
     u = m * model.gas.cv * model.initial_temperature
     s[lay["mass"]] = m.sum() / P.n
     s[lay["energy"]] = u.sum() / P.n
     s[lay["maxwell"]] = max(force_scale, 1e-3)
+    mech = np.arange(lay["mechanics"].start, lay["mechanics"].stop)
+    s[mech[0::2]] = length_scale             # positions [m]
+    s[mech[1::2]] = 2 * np.pi * 10 * length_scale  # velocities [m/s] (10 Hz motion of that size)
     s[lay["n_dynamic"]:] = u.sum()
     return s
 
 
 def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_steps=2_000_000, stats=None):
     """Integrate from t0 to t1; returns (y1, out, h_last). Raises :class:`IntegrationError` on failure."""
-    lay = layout(P.n, P.nq)
+    lay = P.layout
     if t_out is None:
         t_out = np.zeros(0)
     out = np.empty((len(t_out), n_outputs(P.n)))

@@ -1,0 +1,89 @@
+r"""Force-coupled simulation: the LFD carrying a mass over a moving base.
+
+The same compiled gas and element kernels as the prescribed-displacement characterization,
+with the compression now a result of the mechanics: base displacement :math:`u(t)` (the
+excitation), mass displacement :math:`x` (upwards), compression :math:`z = u - x` and
+
+.. math:: M \ddot x = F_{gas}(z) + F_{el}(z) - W
+
+with the weight :math:`W` [N] (by default the static force at z = 0, so that z = 0 is the
+equilibrium) and the mass :math:`M = W/g` unless given. Jenkins elements keep their exact
+per-step update, so stick-slip does not stall the integrator. This is the building block of
+the quarter-car model.
+"""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..numerics.kernels import MASS_ON_BASE, pack
+from ..numerics.solve import Stats, advance, rest_state, state_scales
+
+G = 9.80665  # standard gravity [m/s^2]
+
+
+@dataclass
+class CoupledResult:
+    """Time histories [SI] of a force-coupled run and the integrator's effort."""
+
+    time: np.ndarray = field(repr=False)
+    base: np.ndarray = field(repr=False)
+    x: np.ndarray = field(repr=False)
+    z: np.ndarray = field(repr=False)
+    force: np.ndarray = field(repr=False)
+    force_gas: np.ndarray = field(repr=False)
+    force_elements: np.ndarray = field(repr=False)
+    mass: float
+    weight: float
+    steps: int
+    rejected: int
+    rhs_evaluations: int
+    seconds: float
+
+    def to_pandas(self):
+        import pandas as pd
+        return pd.DataFrame({"time_s": self.time, "base_mm": self.base * 1e3, "mass_mm": self.x * 1e3,
+                             "displacement_mm": self.z * 1e3, "force_n": self.force,
+                             "force_gas_n": self.force_gas, "force_elements_n": self.force_elements})
+
+
+def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> CoupledResult:
+    """Simulate ``model`` carrying a mass whose base follows ``base`` (an excitation) from rest.
+
+    Parameters
+    ----------
+    model : LFD
+    base : Harmonic or Sampled
+        Base displacement :math:`u(t)` [m] (upwards compresses the spring).
+    t_end : float
+        [s]
+    t_out : ndarray, optional
+        Output instants [s]; default 1000 per second.
+    mass : float, optional
+        [kg]; default :math:`W/g`.
+    weight : float, optional
+        [N]; default the static force at z = 0.
+    """
+    weight = model.static_force(0.0) if weight is None else float(weight)
+    mass = weight / G if mass is None else float(mass)
+    P = pack(model, base, mode=MASS_ON_BASE, mass=mass, weight=weight)
+    opts = model.solver
+    t_out = np.linspace(0.0, t_end, int(1000 * t_end) + 1) if t_out is None else np.asarray(t_out, float)
+    prim = model.primitives
+    force_scale = max([abs(c) * 1e-3 for c, _ in prim.maxwell] + [1.0])
+    atol = opts.atol * state_scales(model, P, force_scale)
+    y0 = rest_state(model, P)
+    hist = np.zeros(P.nj + 1)
+    stats = Stats()
+    t0 = _time.perf_counter()
+    stops = base.stops(0.0, t_end)
+    _, out, _ = advance(P, hist, y0, 0.0, float(t_end), opts.rtol, atol, 1e-4, t_end / 20, stops,
+                        t_out=t_out, max_steps=opts.max_steps, stats=stats)
+    secs = _time.perf_counter() - t0
+    u = base.at(t_out)
+    z = out[:, 0]
+    return CoupledResult(time=t_out, base=u, x=u - z, z=z, force=out[:, 2], force_gas=out[:, 3],
+                         force_elements=out[:, 4], mass=mass, weight=weight, steps=stats.accepted,
+                         rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)

@@ -1,0 +1,284 @@
+"""Helpers of the command line interface (:mod:`airspring.cli`): user errors, option checks,
+number formatting, the model description of ``airspring check`` and all-or-nothing output.
+
+Units at the edges: options and printed numbers are in mm, Hz, N, N/mm, J, bar; everything
+handed to the library is SI.
+"""
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+from typing import Callable, Iterable, NoReturn
+
+import typer
+
+from .io.errors import ConfigError
+
+#: exit status of every user mistake (the same as typer's own usage errors)
+USAGE_EXIT = 2
+
+
+class UserError(Exception):
+    """A mistake in the command line: reported as one ``error:`` line, exit status 2."""
+
+
+def fail(message: str) -> NoReturn:
+    raise UserError(message)
+
+
+@contextlib.contextmanager
+def user_errors():
+    """Turn user mistakes into ``error: <message>`` on stderr and exit status 2, without a traceback.
+
+    User mistakes are :class:`UserError` (options), :class:`~airspring.io.errors.ConfigError`
+    (configuration), :class:`ValueError` (model validation, e.g. a chamber volume reaching
+    zero inside the excitation range) and :class:`OSError` (files and directories, including
+    :class:`FileNotFoundError`). Anything else is a bug and keeps its traceback.
+    """
+    try:
+        yield
+    except (UserError, ConfigError, ValueError, OSError) as exc:
+        text = " ".join(str(exc).split()) or type(exc).__name__
+        if isinstance(exc, OSError) and not isinstance(exc, ConfigError) and exc.filename and \
+                str(exc.filename) not in text:
+            text = f"{exc.filename}: {text}"
+        print(f"error: {text}", file=sys.stderr)
+        raise typer.Exit(USAGE_EXIT) from None
+
+
+def note(message: str) -> None:
+    """A progress or bookkeeping message (stderr; stdout carries the results)."""
+    print(message, file=sys.stderr, flush=True)
+
+
+# -- option checks ---------------------------------------------------------------------------
+
+def positive(name: str, value: float, unit: str) -> float:
+    if not (math.isfinite(value) and value > 0):
+        fail(f"{name} = {value:g} {unit}: expected a positive finite value")
+    return float(value)
+
+
+def finite(name: str, value: float, unit: str) -> float:
+    if not math.isfinite(value):
+        fail(f"{name} = {value:g} {unit}: expected a finite value")
+    return float(value)
+
+
+def distinct(name: str, values: Iterable[float], unit: str) -> list[float]:
+    out = []
+    for v in values:
+        if v in out:
+            fail(f"{name} = {v:g} {unit} is given twice; expected distinct values")
+        out.append(v)
+    return out
+
+
+def cycles_option(cycles: int | None) -> int | None:
+    if cycles is not None and cycles < 2:
+        fail(f"--cycles = {cycles}: expected at least 2 cycles from rest")
+    return cycles
+
+
+def protocol_text(cycles: int | None) -> str:
+    return "periodic steady state" if cycles is None else f"{cycles} cycles from rest (rig protocol)"
+
+
+def check_stroke(model, amplitudes_mm: Iterable[float], offset_mm: float) -> None:
+    """Fail early (ValueError) if a chamber volume reaches zero for an amplitude (mm) about the offset."""
+    for a in amplitudes_mm:
+        try:
+            model.check_stroke((offset_mm - a) * 1e-3, (offset_mm + a) * 1e-3)
+        except ValueError as exc:
+            where = f"--amplitude = {a:g} mm" + (f", --offset = {offset_mm:g} mm" if offset_mm else "")
+            raise ValueError(f"{where}: {exc}") from None
+
+
+# -- numbers ---------------------------------------------------------------------------------
+
+def num(x, digits: int = 6) -> str:
+    """A number for people: ``digits`` significant digits; None as ``n/a``."""
+    if x is None:
+        return "n/a"
+    x = float(x)
+    if math.isnan(x):
+        return "nan"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    return f"{x:.{digits}g}"
+
+
+def jsonable(value):
+    """Plain JSON values: numpy scalars and arrays to Python, non-finite floats to None."""
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if hasattr(value, "tolist"):  # numpy scalar or array
+        return jsonable(value.tolist())
+    if isinstance(value, bool) or value is None or isinstance(value, (int, str)):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    return str(value)
+
+
+def dumps(data: dict) -> str:
+    return json.dumps(jsonable(data), indent=2, allow_nan=False)
+
+
+# -- rich output -----------------------------------------------------------------------------
+
+def console():
+    """A rich console on stdout: no markup or highlighting of data; wide when not a terminal."""
+    from rich.console import Console
+    tty = sys.stdout.isatty()
+    return Console(highlight=False, markup=False, emoji=False, width=None if tty else 160)
+
+
+def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], right=()):
+    """A rich table of plain text cells (values as given, never read as markup)."""
+    from rich import box
+    from rich.table import Table
+    from rich.text import Text
+    from rich.console import Group
+    t = Table(box=box.SIMPLE_HEAD, pad_edge=False)
+    for k, c in enumerate(columns):
+        t.add_column(c, justify="right" if k in right else "left", no_wrap=k in right)
+    for r in rows:
+        t.add_row(*[Text(str(c)) for c in r])
+    return t if title is None else Group(Text(title), t)
+
+
+# -- the model description of ``airspring check`` ---------------------------------------------
+
+#: SI field of a valve or element -> (display unit, factor from SI)
+_DISPLAY = {
+    "area": ("mm^2", 1e6), "max_area": ("mm^2", 1e6), "leak_area": ("mm^2", 1e6),
+    "opening_pressure": ("bar", 1e-5), "area_resilience": ("mm^2/bar", 1e11),
+    "conductance": ("kg/(s Pa)", 1.0), "discharge_coefficient": ("", 1.0),
+    "laminar_pressure_ratio": ("", 1.0), "stiffness": ("N/mm", 1e-3), "slip_force": ("N", 1.0),
+    "relaxation_time": ("s", 1.0), "elastic_stiffness": ("N/mm", 1e-3),
+}
+
+
+def _field_text(name, value) -> str:
+    unit, factor = _DISPLAY.get(name, ("(SI)", 1.0))
+    if value is None:
+        return f"{name} default"
+    if isinstance(value, (tuple, list)):
+        shown = "[" + ", ".join(num(v * factor, 4) for v in value) + "]"
+    else:
+        shown = num(float(value) * factor, 6)
+    return f"{name} {shown}{' ' + unit if unit else ''}"
+
+
+def _component_text(obj, skip=("between",)) -> str:
+    parts = []
+    for f in dataclasses.fields(obj):
+        if f.name in skip:
+            continue
+        value = getattr(obj, f.name)
+        if f.name == "schedule":
+            if value is not None:
+                t, a = value
+                parts.append(f"schedule of {len(t)} points, {num(min(a) * 1e6, 4)}..{num(max(a) * 1e6, 4)} "
+                             f"mm^2 over {num(t[0], 4)}..{num(t[-1], 4)} s")
+            continue
+        parts.append(_field_text(f.name, value))
+    return ", ".join(parts)
+
+
+def _area_text(area_table) -> str:
+    value = num(float(area_table(0.0)) * 1e4, 6)
+    return value if len(area_table.z) == 1 else f"{value} at z = 0 (table, {len(area_table.z)} knots)"
+
+
+def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) -> list:
+    """Renderables for ``airspring check``: model data and its linear-theory figures."""
+    from rich.text import Text
+    k2c = 273.15
+    names = model.chamber_names
+    head = Text(f"{model.name}  ({config})\n"
+                f"gas: kappa {num(model.gas.kappa)}, R {num(model.gas.gas_constant)} J/(kg K); "
+                f"ambient {num(model.ambient_pressure * 1e-5)} bar (absolute), "
+                f"{num(model.ambient_temperature)} K ({num(model.ambient_temperature - k2c, 4)} degC); "
+                f"wall heat transfer {num(model.heat_transfer_coefficient)} W/(m^2 K)\n"
+                f"initial: {num(model.initial_pressure * 1e-5)} bar (absolute), "
+                f"{num(model.initial_temperature)} K ({num(model.initial_temperature - k2c, 4)} degC) at z = 0")
+    chambers = table("Chambers", ["name", "volume L", "displacement area cm^2", "bearing area cm^2",
+                                  "wall area cm^2"],
+                     [[c.name, num(c.volume * 1e3), _area_text(c.displacement_area), _area_text(c.bearing_area),
+                       num(c.wall_area * 1e4)] for c in model.chambers], right=(1, 2, 3, 4))
+    valves = table("Valves", ["#", "kind", "between", "parameters"],
+                   [[k, v.kind, " - ".join(names[b] for b in v.between), _component_text(v)]
+                    for k, v in enumerate(model.valves)]) if model.valves else Text("Valves: none")
+    elements = table("Bellows elements", ["#", "kind", "parameters"],
+                     [[k, e.kind, _component_text(e, skip=())] for k, e in enumerate(model.elements)]) \
+        if model.elements else Text("Bellows elements: none")
+    rows = [["static force at z = 0", num(model.static_force(0.0)), "N", "gas, sum (p0 - pa) A_T"],
+            ["c0 (valve open)", num(lin["c0"] * 1e-3), "N/mm", "eq. (1), adiabatic, gas only"],
+            ["c_inf (valve closed)", num(lin["c_inf"] * 1e-3), "N/mm", "eq. (5), adiabatic, gas only"]]
+    small = "linearized valve: small-amplitude laminar-limit value"
+    if lin["tau"] is not None:
+        rows += [["tau", num(lin["tau"]), "s", small], ["f0 = 1/(2 pi tau)", num(lin["f0"]), "Hz", small]]
+    else:
+        rows += [["tau, f0", "n/a", "", "Zener formulas need two chambers joined by a valve"]]
+    for a, f in zip(amplitudes_mm, lin["f0_equivalent"] or []):
+        rows.append([f"f0_equivalent at {num(a)} mm", num(f), "Hz",
+                     "describing function of the nonlinear valve, adiabatic"])
+    rows.append(["relaxation frequencies", ", ".join(num(f, 4) for f in lin["relaxation_frequencies"]) or "none",
+                 "Hz", "linearized network with wall heat"])
+    linear = table("Linear theory", ["quantity", "value", "unit", "note"], rows, right=(1,))
+    return [head, chambers, valves, elements, linear]
+
+
+# -- all-or-nothing output -------------------------------------------------------------------
+
+def check_out_dir(out: Path | None) -> None:
+    """Fail before any computation if ``out`` cannot become a directory (a file is in the way)."""
+    if out is None:
+        return
+    p = Path(os.path.abspath(out))
+    if p.exists() and not p.is_dir():
+        fail(f"--out {out}: exists and is not a directory")
+    for parent in p.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                fail(f"--out {out}: {parent} is not a directory")
+            break
+
+
+def write_outputs(out: Path, writers: dict[str, Callable[[Path], None]]) -> list[Path]:
+    """Write every file of ``writers`` (name -> function(path)) into ``out``, all or nothing.
+
+    The files are written into a fresh temporary directory next to ``out``, which is then
+    renamed to ``out`` (or, if ``out`` exists, whose files replace those of the same name).
+    On any failure the temporary directory is removed and ``out`` is left as it was.
+    """
+    target = Path(os.path.abspath(out))
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name or 'out'}.tmp-", dir=target.parent))
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)
+        for name, write in writers.items():
+            write(tmp / name)
+        if target.is_dir():
+            for name in writers:
+                os.replace(tmp / name, target / name)
+            tmp.rmdir()
+        else:
+            os.rename(tmp, target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return [Path(out) / name for name in writers]
