@@ -93,8 +93,8 @@ def test_harmonic_writes_loop(cfg, tmp_path):
     assert (out / "loop.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     summary = json.loads((out / "summary.json").read_text())
     assert summary["converged"] is True and summary["protocol"] == "periodic"
-    c = (loop["force_n"].max() - loop["force_n"].min()) / 2.0  # eq. (18) on the written loop, N/mm
-    assert summary["cdyn_n_per_mm"] == pytest.approx(c, rel=1e-9)
+    c = (loop["force_n"].max() - loop["force_n"].min()) / 2.0  # eq. (18) on the written samples, N/mm
+    assert summary["cdyn_n_per_mm"] == pytest.approx(c, rel=1e-4)  # the result refines the extrema
     assert re.search(rf"c_dyn\s+{summary['cdyn_n_per_mm']:.6g}\s", r.stdout)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["h"]  # no temporary directory left
 
@@ -129,6 +129,26 @@ def test_sweep_grid_into_existing_dir(cfg, tmp_path):
     table = pd.read_csv(tmp_path / "sweep.csv")
     assert table["frequency_hz"].tolist() == pytest.approx([1.0, 10 ** 0.5, 10.0], rel=1e-12)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt", "sweep.csv", "sweep.png"]
+
+
+def test_sweep_reports_failed_points(cfg, tmp_path, monkeypatch):
+    import airspring.analysis.sweep as sweep_module
+    real = sweep_module.characterize
+
+    def flaky(model, amplitude, frequency, **kw):
+        if frequency == 10.0:
+            raise RuntimeError("step size underflow")
+        return real(model, amplitude, frequency, **kw)
+
+    monkeypatch.setattr(sweep_module, "characterize", flaky)
+    out = tmp_path / "s"
+    r = run("sweep", cfg, "-a", 1, "-f", 1, "-f", 10, "--workers", 1, "--out", out)
+    assert r.exit_code == 0, r.stderr
+    assert "1 of 2 points converged" in r.stdout and "failed" in r.stdout
+    assert "point 1 mm, 10 Hz failed: RuntimeError: step size underflow" in r.stderr
+    table = pd.read_csv(out / "sweep.csv")
+    assert table["converged"].tolist() == [True, False]
+    assert table["error"].isna().tolist() == [True, False]
 
 
 def test_sweep_on_dask_scheduler(cfg):

@@ -143,11 +143,11 @@ def test_pleat_force_residual_at_noise(pleat_fit):
 def test_pleat_characteristics_reproduced(pleat_fit):
     tb = pleat_fit.table
     assert len(tb) == 7 and list(tb["amplitude_mm"]) == sorted(tb["amplitude_mm"])
-    # c_dyn by eq. (18) takes the extremes of noisy samples and reads high: by ~1 sigma per peak,
-    # 4 % at 0.05 mm where the loop is 30 N tall, 0.7 % at 3 mm. So the fitted loop is compared
-    # as a measurement would see it, with the record's noise added (mean of 32 trials per cycle).
-    assert np.all(np.abs(tb["cdyn_noisy_error_pct"]) < 2.0)
-    assert np.all(np.abs(tb["cdyn_error_pct"]) < 5.0)  # noise-free fitted loop: the bias above
+    # c_dyn by eq. (18) on raw noisy samples reads high (by ~1 sigma per peak: 4 % at 0.05 mm where
+    # the loop is 30 N tall); the smoothed estimate (cycle average, 20 harmonics) removes that bias.
+    # Fitted (noise-free) against measured: today within 0.9 %; 1.5 % allows the corners of the
+    # friction loop that 20 harmonics round off.
+    assert np.all(np.abs(tb["cdyn_error_pct"]) < 1.5)
     # W_d is linear in the force, so the noise does not bias it, but it scatters it: at 0.05 mm the
     # loop is almost elastic (W_d ~ 15 uJ, standard error ~6 uJ). 2 %, or 3 standard errors where
     # those are larger.

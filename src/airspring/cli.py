@@ -21,14 +21,19 @@ app = typer.Typer(name="airspring", add_completion=False, no_args_is_help=True, 
                   help="Thermo-fluid-dynamic simulation of air spring air damping systems (LFD). "
                        "Amplitudes in mm, frequencies in Hz; pressures absolute.")
 
-Config = Annotated[Path, typer.Argument(help="TOML configuration of the LFD (see examples/lfd_2chamber.toml).",
-                                        show_default=False)]
-Amplitudes = Annotated[Optional[list[float]], typer.Option("--amplitude", "-a", help="Amplitude in mm (repeatable).",
-                                                            show_default=False)]
-Cycles = Annotated[Optional[int], typer.Option(
-    "--cycles", help="Rig protocol: N cycles from rest (default: the periodic steady state).", show_default=False)]
-Out = Annotated[Optional[Path], typer.Option("--out", "-o", help="Directory for the output files.",
-                                             show_default=False)]
+
+def _opt(*names, metavar, help, **kw):
+    """A typer option with a metavar in engineering units and no default shown."""
+    return typer.Option(*names, metavar=metavar, help=help, show_default=kw.pop("show_default", False), **kw)
+
+
+Config = Annotated[Path, typer.Argument(metavar="CONFIG", show_default=False,
+                                        help="TOML configuration of the LFD (see examples/lfd_2chamber.toml).")]
+Amplitudes = Annotated[Optional[list[float]], _opt("--amplitude", "-a", metavar="MM",
+                                                    help="Amplitude in mm (repeatable).")]
+Cycles = Annotated[Optional[int], _opt("--cycles", metavar="N",
+                                       help="Rig protocol: N cycles from rest (default: the periodic steady state).")]
+Out = Annotated[Optional[Path], _opt("--out", "-o", metavar="DIR", help="Directory for the output files.")]
 #: amplitudes of ``check`` and ``linear`` when none is given [mm]
 DEFAULT_AMPLITUDES_MM = (1.0, 2.0, 3.0)
 
@@ -116,11 +121,10 @@ def linear(config: Config, amplitude: Amplitudes = None,
 
 @app.command()
 def harmonic(config: Config,
-             amplitude: Annotated[float, typer.Option("--amplitude", "-a", help="Amplitude in mm.",
-                                                      show_default=False)],
-             frequency: Annotated[float, typer.Option("--frequency", "-f", help="Frequency in Hz.",
-                                                      show_default=False)],
-             offset: Annotated[float, typer.Option("--offset", help="Static compression in mm.")] = 0.0,
+             amplitude: Annotated[float, _opt("--amplitude", "-a", metavar="MM", help="Amplitude in mm.")],
+             frequency: Annotated[float, _opt("--frequency", "-f", metavar="HZ", help="Frequency in Hz.")],
+             offset: Annotated[float, _opt("--offset", metavar="MM", help="Static compression in mm.",
+                                           show_default=True)] = 0.0,
              cycles: Cycles = None, out: Out = None):
     """One harmonic operating point: c_dyn, W_d, loss angle (eq. (18), Figure 5).
 
@@ -144,12 +148,10 @@ def harmonic(config: Config,
                    "cycles": cycles, "newton_iterations": r.iterations, "periods_integrated": r.periods}
         _print_harmonic(model, r, s, what, off)
         if out is not None:
-            import pandas as pd  # noqa: F401  (to_pandas)
-            from .plotting import plot_loop
             loop = r.to_pandas()
             files = write_outputs(out, {
                 "loop.csv": lambda p: loop.to_csv(p, index=False),
-                "loop.png": lambda p: plot_loop(r, path=p),
+                "loop.png": lambda p: r.plot(p),
                 "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8")})
             note("wrote " + ", ".join(map(str, files)))
 
@@ -209,21 +211,21 @@ def _dask_executor(stack, address: str):
 
 @app.command()
 def sweep(config: Config, amplitude: Amplitudes = None,
-          fmin: Annotated[Optional[float], typer.Option("--fmin", help="Lowest frequency in Hz.",
-                                                        show_default=False)] = None,
-          fmax: Annotated[Optional[float], typer.Option("--fmax", help="Highest frequency in Hz (included).",
-                                                        show_default=False)] = None,
-          points: Annotated[Optional[int], typer.Option("--points", help="Log-spaced frequencies from fmin to fmax.",
-                                                        show_default=False)] = None,
-          frequency: Annotated[Optional[list[float]], typer.Option(
-              "--frequency", "-f", help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points).",
-              show_default=False)] = None,
-          offset: Annotated[float, typer.Option("--offset", help="Static compression in mm.")] = 0.0,
+          fmin: Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest frequency in Hz.")] = None,
+          fmax: Annotated[Optional[float], _opt("--fmax", metavar="HZ",
+                                                help="Highest frequency in Hz (included).")] = None,
+          points: Annotated[Optional[int], _opt("--points", metavar="N",
+                                                help="Log-spaced frequencies from fmin to fmax.")] = None,
+          frequency: Annotated[Optional[list[float]], _opt(
+              "--frequency", "-f", metavar="HZ",
+              help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points).")] = None,
+          offset: Annotated[float, _opt("--offset", metavar="MM", help="Static compression in mm.",
+                                        show_default=True)] = 0.0,
           cycles: Cycles = None,
-          workers: Annotated[Optional[int], typer.Option("--workers", help="Local worker processes "
-                                                         "(default: all cores).", show_default=False)] = None,
-          scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="Address of a dask.distributed "
-                                                           "scheduler to run on.", show_default=False)] = None,
+          workers: Annotated[Optional[int], _opt("--workers", metavar="N",
+                                                 help="Local worker processes (default: all cores).")] = None,
+          scheduler: Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
+                                                   help="Address of a dask.distributed scheduler to run on.")] = None,
           out: Out = None):
     """c_dyn and W_d over amplitude x frequency (Figure 6).
 
@@ -243,7 +245,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         model = _load(config)
         check_stroke(model, amps, off)
         executor = _dask_executor(stack, scheduler) if scheduler else None
-        from .analysis.sweep import sweep as run_sweep
+        from .analysis.sweep import SweepResult, sweep as run_sweep
         what = protocol_text(cycles)
         note(f"sweeping {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} ({what}) ...")
@@ -253,10 +255,9 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         df = _sweep_table(result.table, amps, freqs)
         _print_sweep(df, amps, freqs, what)
         if out is not None:
-            from .plotting import plot_sweep
             title = f"{model.name}: {what}"
             files = write_outputs(out, {"sweep.csv": lambda p: df.to_csv(p, index=False),
-                                        "sweep.png": lambda p: plot_sweep(df, path=p, title=title)})
+                                        "sweep.png": lambda p: SweepResult(df).plot(p, title=title)})
             note("wrote " + ", ".join(map(str, files)))
 
 

@@ -11,7 +11,7 @@ import pandas as pd
 
 from .analysis.records import amplitude_classes
 
-__all__ = ["plot_record_sweep"]
+__all__ = ["plot_record_sweep", "plot_calibration"]
 
 
 def plot_record_sweep(df: pd.DataFrame, path, title: str, synthetic: bool | None = None):
@@ -71,4 +71,44 @@ def plot_record_sweep(df: pd.DataFrame, path, title: str, synthetic: bool | None
         ax.legend(title="amplitude")
     ax1.set_title(title)
     fig.savefig(Path(path), dpi=120)
+    return fig
+
+
+def plot_calibration(results, path=None, title=None):
+    """Figure 8 of the paper: measured and simulated c_dyn [N/mm] over log frequency, one panel per amplitude.
+
+    Parameters
+    ----------
+    results : sequence of CalibrationResult
+        Each drawn as a line (its ``label``), solid over the records it was fitted to and dotted
+        beyond; the measured points come from the first one's table.
+    path : str or os.PathLike, optional
+    title : str, optional
+        Defaults to one that says the measurements are synthetic when the records' table says so.
+    """
+    from matplotlib.figure import Figure
+
+    first = results[0].table
+    amps = sorted(first["amplitude_mm"].unique())
+    fig = Figure(figsize=(4.2 * len(amps), 4.2))
+    axes = [fig.add_subplot(1, len(amps), k + 1) for k in range(len(amps))]
+    for ax, a in zip(axes, amps):
+        meas = first[first["amplitude_mm"] == a].sort_values("frequency_hz")
+        ax.semilogx(meas["frequency_hz"], meas["cdyn_measured_n_per_mm"], "ko", mfc="none", label="measured")
+        for k, res in enumerate(results):
+            t = res.table[res.table["amplitude_mm"] == a].sort_values("frequency_hz")
+            fit = t["fitted"].to_numpy() if "fitted" in t else np.ones(len(t), bool)
+            ax.semilogx(t["frequency_hz"], t["cdyn_simulated_n_per_mm"], ":", color=f"C{k}")
+            ax.semilogx(t["frequency_hz"][fit], t["cdyn_simulated_n_per_mm"][fit], "-", color=f"C{k}",
+                        label=res.label or f"model {k + 1}")
+        ax.set_title(f"amplitude {a:.3g} mm", fontsize=10)
+        ax.set_xlabel("frequency in Hz")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("c_dyn in N/mm")
+    axes[0].legend(fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(Path(path), dpi=120)
     return fig

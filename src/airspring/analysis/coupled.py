@@ -71,9 +71,7 @@ def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> Coup
     P = pack(model, base, mode=MASS_ON_BASE, mass=mass, weight=weight)
     opts = model.solver
     t_out = np.linspace(0.0, t_end, int(1000 * t_end) + 1) if t_out is None else np.asarray(t_out, float)
-    prim = model.primitives
-    force_scale = max([abs(c) * 1e-3 for c, _ in prim.maxwell] + [1.0])
-    atol = opts.atol * state_scales(model, P, force_scale)
+    atol = opts.atol * state_scales(model, P)
     y0 = rest_state(model, P)
     hist = np.zeros(P.nj + 1)
     stats = Stats()

@@ -144,9 +144,7 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     lay = P.layout
     nd = lay["n_dynamic"]
     opts = model.solver
-    prim = model.primitives
-    force_scale = max([abs(c) * amplitude for c, _ in prim.maxwell] + [1.0])
-    scales = state_scales(model, P, force_scale)
+    scales = state_scales(model, P, amplitude)
     atol = opts.atol * scales
     y_rest = rest_state(model, P)
     T = exc.period

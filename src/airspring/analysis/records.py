@@ -154,6 +154,7 @@ class RecordAnalysis:
     drift: bool
     force_noise: float = float("nan")
     synthetic: bool = False
+    cdyn_smooth: float = float("nan")
 
     @property
     def frequency(self) -> float:
@@ -194,7 +195,11 @@ class RecordAnalysis:
     def summary(self) -> dict:
         """Per-record means (and spreads: sample standard deviation over the cycles, 0 for one cycle).
 
-        Keys: ``amplitude_mm, frequency_hz, offset_mm, cdyn_n_per_mm, wd_j, loss_angle_deg, cycles,
+        ``cdyn_n_per_mm`` is :func:`smoothed_cdyn` of the cycle-averaged loop; ``cdyn_raw_n_per_mm``
+        the mean of the per-cycle values of eq. (18) on the raw samples, which the force noise
+        biases upwards (the extremes of noisy samples overshoot by about one sigma each).
+
+        Keys: ``amplitude_mm, frequency_hz, offset_mm, cdyn_n_per_mm, cdyn_raw_n_per_mm, wd_j, loss_angle_deg, cycles,
         drift, cdyn_std_n_per_mm, wd_std_j, loss_angle_std_deg, samples_per_cycle, force_noise_n,
         synthetic``.
         """
@@ -202,7 +207,8 @@ class RecordAnalysis:
             return float(np.std(x, ddof=1)) if len(x) > 1 else 0.0
         return {"amplitude_mm": self.amplitude * 1e3, "frequency_hz": self.frequency,
                 "offset_mm": self.offset * 1e3,
-                "cdyn_n_per_mm": float(np.mean(self.cdyn)) * 1e-3, "wd_j": float(np.mean(self.wd)),
+                "cdyn_n_per_mm": self.cdyn_smooth * 1e-3, "cdyn_raw_n_per_mm": float(np.mean(self.cdyn)) * 1e-3,
+                "wd_j": float(np.mean(self.wd)),
                 "loss_angle_deg": float(np.rad2deg(np.mean(self.loss_angle))),
                 "cycles": len(self.loops), "drift": bool(self.drift),
                 "cdyn_std_n_per_mm": std(self.cdyn) * 1e-3, "wd_std_j": std(self.wd),
@@ -252,6 +258,27 @@ def _force_noise(cycle_force):
         ss += float(r @ r)
         dof += max(n - 2 * h - 1, 1)
     return np.sqrt(ss / dof)
+
+
+#: harmonics kept by :func:`smoothed_cdyn`
+SMOOTHING_HARMONICS = 20
+
+
+def smoothed_cdyn(cycle_force, amplitude, harmonics=SMOOTHING_HARMONICS) -> float:
+    r"""Eq. (18) on the cycle-averaged force, low-pass filtered to its first ``harmonics`` harmonics [N/m].
+
+    Averaging the cycles divides white noise by :math:`\sqrt{m}`; keeping :math:`H` of the
+    :math:`N/2` harmonics divides it by :math:`\sqrt{N/2H}` more. The extremes are taken on the
+    trigonometric interpolant sampled 20 times finer. A smooth loop (the gas, Maxwell) is
+    unchanged; the corners of a friction loop are rounded off a little (tested against
+    simulated records in ``tests/test_records.py``).
+    """
+    n = min(len(c) for c in cycle_force)
+    f = np.mean([np.asarray(c[:n], float) for c in cycle_force], axis=0)
+    spec = np.fft.rfft(f)
+    spec[min(harmonics, n // 8) + 1:] = 0.0
+    fine = np.fft.irfft(spec * 20, 20 * n)
+    return float((fine.max() - fine.min()) / (2.0 * amplitude))
 
 
 def _noise_scatter(cycle_z, cycle_force, amplitude, sigma, n_trials=64):
@@ -319,7 +346,8 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
                      or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd))
     return RecordAnalysis(name=record.name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
                           loops=loops, cycle_z=list(zc), cycle_force=list(fc), drift=drift,
-                          force_noise=float(sigma), synthetic=record.synthetic)
+                          force_noise=float(sigma), synthetic=record.synthetic,
+                          cdyn_smooth=smoothed_cdyn(fc, sine.amplitude))
 
 
 def amplitude_classes(amplitude, rtol: float = 0.02) -> np.ndarray:

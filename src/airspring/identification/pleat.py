@@ -176,11 +176,10 @@ class MasingFit:
         Slip displacements tried [m].
     table : pandas.DataFrame
         Per record (sorted by amplitude): ``file, amplitude_mm``; ``cdyn_measured_n_per_mm``,
-        ``cdyn_fitted_n_per_mm`` (the fitted force along the measured path, noise-free) and
-        ``cdyn_fitted_noisy_n_per_mm`` (the same with the record's force noise added, mean of
-        32 trials per cycle: eq. (18) on noisy samples reads high, by a few % where the loop
-        is only tens of noise sigmas tall), with ``cdyn_error_pct, cdyn_noisy_error_pct``
-        (fitted / measured - 1); ``wd_measured_j, wd_fitted_j, wd_error_pct`` and
+        ``cdyn_fitted_n_per_mm`` (the fitted force along the measured path, noise-free; both by
+        :func:`~airspring.analysis.records.smoothed_cdyn`, which keeps the force noise from
+        biasing eq. (18)), with ``cdyn_error_pct`` (fitted / measured - 1);
+        ``wd_measured_j, wd_fitted_j, wd_error_pct`` and
         ``wd_noise_se_j`` (standard error of the measured mean W_d due to the force noise);
         ``residual_rms_n`` and ``force_noise_n`` [N].
     residual_rms : float
@@ -250,20 +249,12 @@ class MasingFit:
         return fig
 
 
-def _through_noise(analysis, sigma, n_trials=32, seed=0):
-    """Mean c_dyn [N/m] of the analysed cycles with force noise ``sigma`` [N] added; standard error of the mean W_d [J].
-
-    c_dyn by eq. (18) picks the extremes of noisy samples and so reads high; this is what a
-    measurement of the fitted loop would show.
-    """
+def _wd_standard_error(analysis, sigma, n_trials=32, seed=0):
+    """Standard error [J] of the measured mean W_d due to force noise ``sigma`` [N] (Monte Carlo on the cycles)."""
     rng = np.random.default_rng(seed)
-    cd, wd = [], []
-    for z, f in zip(analysis.cycle_z, analysis.cycle_force):
-        for _ in range(n_trials):
-            lc = loop_characteristics(z, f + sigma * rng.standard_normal(len(f)), amplitude=analysis.amplitude)
-            cd.append(lc.cdyn)
-            wd.append(lc.wd)
-    return float(np.mean(cd)), float(np.std(wd)) / np.sqrt(len(analysis.cycle_z))
+    wd = [loop_characteristics(z, f + sigma * rng.standard_normal(len(f)), amplitude=analysis.amplitude).wd
+          for z, f in zip(analysis.cycle_z, analysis.cycle_force) for _ in range(n_trials)]
+    return float(np.std(wd)) / np.sqrt(len(analysis.cycle_z))
 
 
 def _as_records(records):
@@ -344,18 +335,16 @@ def fit_masing(records, maxwell: Maxwell | None = None, slip_grid=None, n_per_de
         an_fit = analyze_record(Record(rec.time, rec.displacement, model, rec.path, rec.header),
                                 **analysis_options)
         fit, meas = an_fit.summary(), an.summary()
-        cd_noisy, wd_se = _through_noise(an_fit, an.force_noise)
+        wd_se = _wd_standard_error(an_fit, an.force_noise)
         rows.append({"file": rec.name, "amplitude_mm": meas["amplitude_mm"],
                      "cdyn_measured_n_per_mm": meas["cdyn_n_per_mm"], "cdyn_fitted_n_per_mm": fit["cdyn_n_per_mm"],
-                     "cdyn_fitted_noisy_n_per_mm": cd_noisy * 1e-3,
                      "wd_measured_j": meas["wd_j"], "wd_fitted_j": fit["wd_j"], "wd_noise_se_j": wd_se,
                      "residual_rms_n": float(np.sqrt(np.mean(res ** 2))), "force_noise_n": meas["force_noise_n"]})
         loops.append((rec.name, rec.displacement, rec.force, model))
     table = pd.DataFrame(rows)
     cdm = table["cdyn_measured_n_per_mm"]
     table.insert(5, "cdyn_error_pct", 100 * (table["cdyn_fitted_n_per_mm"] / cdm - 1))
-    table.insert(6, "cdyn_noisy_error_pct", 100 * (table["cdyn_fitted_noisy_n_per_mm"] / cdm - 1))
-    table.insert(9, "wd_error_pct", 100 * (table["wd_fitted_j"] / table["wd_measured_j"] - 1))
+    table.insert(8, "wd_error_pct", 100 * (table["wd_fitted_j"] / table["wd_measured_j"] - 1))
     table = table.sort_values("amplitude_mm").reset_index(drop=True)
     c_e = maxwell.elastic_stiffness if maxwell is not None else 0.0
     branches = Maxwell(maxwell.stiffness, maxwell.relaxation_time) if maxwell is not None else None

@@ -37,15 +37,22 @@ def rest_state(model, P: KernelParams) -> np.ndarray:
     return y
 
 
-def state_scales(model, P: KernelParams, force_scale: float = 1.0, length_scale: float = 1e-3) -> np.ndarray:
-    """Typical magnitude of every state, for absolute tolerances and finite-difference steps."""
+def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarray:
+    """Typical magnitude of every state, for absolute tolerances and finite-difference steps.
+
+    Masses and energies: their values at rest. Maxwell branch forces: the force the LFD
+    carries (the static force, or the branches' stiffness times ``length_scale`` [m] if larger),
+    so that their absolute tolerance matches the precision of the total force. Mechanical
+    positions: ``length_scale``; velocities: that at 10 Hz.
+    """
     lay = P.layout
     s = np.empty(lay["size"])
     m = model.initial_masses()
     u = m * model.gas.cv * model.initial_temperature
     s[lay["mass"]] = m.sum() / P.n
     s[lay["energy"]] = u.sum() / P.n
-    s[lay["maxwell"]] = max(force_scale, 1e-3)
+    branches = sum(abs(c) for c, _ in model.primitives.maxwell) * length_scale
+    s[lay["maxwell"]] = max(abs(model.static_force(0.0)), branches, 1.0)
     mech = np.arange(lay["mechanics"].start, lay["mechanics"].stop)
     s[mech[0::2]] = length_scale             # positions [m]
     s[mech[1::2]] = 2 * np.pi * 10 * length_scale  # velocities [m/s] (10 Hz motion of that size)

@@ -1,0 +1,287 @@
+r"""Calibration of a whole LFD against test-rig records (paper section 4, Figure 8).
+
+"The existing model is calibrated based on an existing air spring air damping hardware": chosen
+parameters of the model -- valve discharge coefficient, heat transfer coefficient, bellows
+element parameters -- are fitted by nonlinear least squares to the measured dynamic stiffness
+and dissipated energy of a set of harmonic rig records (:func:`~airspring.analysis.records.analyze_directory`).
+
+Residuals are relative: :math:`(c_{sim} - c_{meas})/c_{meas}` and
+:math:`w\,(W_{sim} - W_{meas})/W_{meas}` per record. Parameters are fitted in log space (they are
+positive); confidence intervals come from the Jacobian at the optimum,
+:math:`\mathrm{cov} = s^2 (J^T J)^{-1}` with :math:`s^2` the residual variance. The simulated
+points are periodic steady states (the records are taken at the periodic state), each warm-started
+from its own solution at the previous parameter vector.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Callable
+
+import numpy as np
+
+from ..analysis.harmonic import characterize
+from ..physics.elements import Coulomb, Masing, Maxwell, Spring
+
+
+#: finite-difference step of the calibration Jacobian in log-parameter space (0.1 %)
+FD_STEP = 1e-3
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A calibratable parameter: how to read it from a model and how to set it (SI)."""
+
+    name: str
+    unit: str
+    get: Callable
+    set: Callable
+
+
+def _elements_of(model, cls):
+    return [e for e in model.elements if isinstance(e, cls)]
+
+
+def _replace_elements(model, cls, fn):
+    return model.replace(elements=tuple(fn(e) if isinstance(e, cls) else e for e in model.elements))
+
+
+def _need(model, cls, name):
+    if not _elements_of(model, cls):
+        raise ValueError(f"calibration parameter {name!r} needs a {cls.kind} element in the model")
+
+
+#: Registry of the parameters :func:`calibrate` can fit.
+PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
+    Parameter("discharge_coefficient", "",
+              lambda m: float(np.mean([v.discharge_coefficient for v in m.valves])),
+              lambda m, x: m.replace(valves=tuple(replace(v, discharge_coefficient=x) for v in m.valves))),
+    Parameter("heat_transfer_coefficient", "W/(m^2*K)",
+              lambda m: m.heat_transfer_coefficient,
+              lambda m, x: m.replace(heat_transfer_coefficient=x)),
+    Parameter("coulomb.slip_force", "N",
+              lambda m: float(_elements_of(m, Coulomb)[0].slip_force),
+              lambda m, x: _replace_elements(m, Coulomb, lambda e: replace(e, slip_force=x))),
+    Parameter("spring.stiffness", "N/m",
+              lambda m: float(_elements_of(m, Spring)[0].stiffness),
+              lambda m, x: _replace_elements(m, Spring, lambda e: replace(e, stiffness=x))),
+    Parameter("masing.scale", "",
+              lambda m: 1.0,
+              lambda m, x: _replace_elements(m, Masing, lambda e: Masing(tuple(np.array(e.stiffness) * x),
+                                                                         tuple(np.array(e.slip_force) * x)))),
+    Parameter("maxwell.scale", "",
+              lambda m: 1.0,
+              lambda m, x: _replace_elements(m, Maxwell, lambda e: Maxwell(tuple(np.array(e.stiffness) * x),
+                                                                           e.relaxation_time,
+                                                                           e.elastic_stiffness * x))),
+)}
+
+
+@dataclass
+class CalibrationResult:
+    """Fitted parameters with 95 % confidence intervals, the calibrated model and the residuals per record.
+
+    ``table`` has one row per record, the ones outside the fit window too (``fitted`` False):
+    measured and simulated c_dyn [N/mm] (and its gas and bellows parts) and W_d [J], errors in %.
+    """
+
+    names: list
+    values: np.ndarray
+    ci_low: np.ndarray
+    ci_high: np.ndarray
+    model: object
+    table: object          # pandas.DataFrame: record, measured, simulated, errors
+    cost: float
+    converged: bool
+    message: str
+    evaluations: int
+    label: str = ""
+    start: np.ndarray = field(default=None, repr=False)
+
+    def parameters(self) -> dict:
+        """name -> (value, low, high), SI."""
+        return {n: (float(v), float(a), float(b)) for n, v, a, b in
+                zip(self.names, self.values, self.ci_low, self.ci_high)}
+
+    def to_toml_fragment(self) -> dict:
+        """The fitted values as a configuration fragment (``airspring.io.config.merge_fragment``).
+
+        Discharge and heat transfer coefficients go to their sections; bellows parameters are
+        written out as the calibrated ``bellows`` elements.
+        """
+        frag: dict = {}
+        fitted = dict(zip(self.names, self.values))
+        if "discharge_coefficient" in fitted:
+            frag["valve"] = {"discharge_coefficient": float(f"{fitted['discharge_coefficient']:.6g}")}
+        if "heat_transfer_coefficient" in fitted:
+            frag["heat_transfer"] = {"coefficient": f"{fitted['heat_transfer_coefficient']:.6g} W/(m^2*K)"}
+        if set(fitted) - {"discharge_coefficient", "heat_transfer_coefficient"}:
+            frag["bellows"] = _bellows_fragment(self.model.elements)
+        return frag
+
+    def to_pandas(self):
+        return self.table
+
+    def plot(self, path=None, title=None):
+        """Figure 8: measured against simulated c_dyn over frequency, one panel per amplitude."""
+        from ..plotting_records import plot_calibration
+        return plot_calibration([self], path=path, title=title)
+
+
+def _bellows_fragment(elements) -> dict:
+    out: dict = {}
+    for e in elements:
+        if isinstance(e, Spring):
+            out["spring"] = {"stiffness": f"{e.stiffness:.6g} N/m"}
+        elif isinstance(e, Coulomb):
+            d = {"slip_force": f"{e.slip_force:.6g} N"}
+            if e.stiffness is not None:
+                d["stiffness"] = f"{e.stiffness:.6g} N/m"
+            out["coulomb"] = d
+        elif isinstance(e, Masing):
+            out["masing"] = {"stiffness": [f"{k:.6g} N/m" for k in e.stiffness],
+                             "slip_force": [f"{f:.6g} N" for f in e.slip_force]}
+        elif isinstance(e, Maxwell):
+            out["maxwell"] = {"stiffness": [f"{k:.6g} N/m" for k in e.stiffness],
+                              "relaxation_time": [f"{t:.6g} s" for t in e.relaxation_time]}
+            if e.elastic_stiffness:
+                out["maxwell"]["elastic_stiffness"] = f"{e.elastic_stiffness:.6g} N/m"
+    return out
+
+
+def simulate_records(model, records, cache=None):
+    """Simulated c_dyn [N/m], W_d [J] and convergence at every record's amplitude and frequency.
+
+    ``records`` is a table with ``amplitude_mm`` (or ``amplitude_class_mm``) and ``frequency_hz``;
+    ``cache`` (dict) keeps each point's periodic state for a warm start at the next call.
+    """
+    cache = {} if cache is None else cache
+    amp = records["amplitude_class_mm"] if "amplitude_class_mm" in records else records["amplitude_mm"]
+    order = np.lexsort((records["frequency_hz"].to_numpy(), amp.to_numpy()))
+    prev = None
+    res = [None] * len(records)
+    for k in order:
+        a, f = float(amp.iloc[k]) * 1e-3, float(records["frequency_hz"].iloc[k])
+        guess = cache.get(k) or prev
+        r = characterize(model, a, f, x_guess=guess[0] if guess else None, jac_guess=guess[1] if guess else None)
+        if r.converged:
+            cache[k] = (r.state, r.jacobian)
+            prev = cache[k]
+        res[k] = (r.cdyn, r.wd, r.converged, r.cdyn_gas, r.cdyn_elements)
+    out = np.array(res, dtype=float)
+    return out[:, 0], out[:, 1], out[:, 2].astype(bool), out[:, 3], out[:, 4]
+
+
+def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None, label="",
+              max_evaluations=60, progress=None) -> CalibrationResult:
+    """Fit ``parameters`` (names in :data:`PARAMETERS`) of ``model`` to rig ``records``.
+
+    Parameters
+    ----------
+    model : LFD
+        Starting model (its current values are the initial guess).
+    records : pandas.DataFrame
+        From :func:`~airspring.analysis.records.analyze_directory`: ``amplitude_mm``,
+        ``frequency_hz``, ``cdyn_n_per_mm``, ``wd_j``.
+    parameters : sequence of str
+    wd_weight : float
+        Weight of the W_d residuals against the c_dyn residuals.
+    fmin, fmax : float, optional
+        Use only records within [fmin, fmax] Hz (e.g. the paper's "above 0.8 Hz").
+    """
+    from scipy.optimize import least_squares
+
+    unknown = [p for p in parameters if p not in PARAMETERS]
+    if unknown:
+        import difflib
+        hints = [difflib.get_close_matches(p, PARAMETERS, n=1) for p in unknown]
+        hint = "; ".join(f"did you mean {h[0]!r}?" for h in hints if h)
+        raise ValueError(f"unknown calibration parameter(s) {unknown}: expected some of {sorted(PARAMETERS)}"
+                         + (f" ({hint})" if hint else ""))
+    for p in parameters:
+        if p.startswith("coulomb."):
+            _need(model, Coulomb, p)
+        elif p.startswith("spring."):
+            _need(model, Spring, p)
+        elif p.startswith("masing."):
+            _need(model, Masing, p)
+        elif p.startswith("maxwell."):
+            _need(model, Maxwell, p)
+    sel = records.copy()
+    if fmin is not None:
+        sel = sel[sel["frequency_hz"] >= fmin]
+    if fmax is not None:
+        sel = sel[sel["frequency_hz"] <= fmax]
+    sel = sel.reset_index(drop=True)
+    if len(sel) < len(parameters):
+        raise ValueError(f"{len(sel)} records in the frequency window for {len(parameters)} parameters")
+    c_meas = sel["cdyn_n_per_mm"].to_numpy() * 1e3
+    w_meas = sel["wd_j"].to_numpy()
+    w_scale = np.maximum(np.abs(w_meas), 1e-3 * np.max(np.abs(w_meas)))
+    x0 = np.log([PARAMETERS[p].get(model) for p in parameters])
+    cache: dict = {}
+    calls = [0]
+
+    def build(x):
+        m = model
+        for p, v in zip(parameters, np.exp(x)):
+            m = PARAMETERS[p].set(m, float(v))
+        return m
+
+    def residuals(x):
+        calls[0] += 1
+        c, w, ok, _, _ = simulate_records(build(x), sel, cache)
+        if progress is not None:
+            progress(calls[0])
+        return np.concatenate(((c - c_meas) / c_meas, wd_weight * (w - w_meas) / w_scale))
+
+    last = {}
+
+    def fun(x):
+        r = residuals(x)
+        last["x"], last["r"] = x.copy(), r
+        return r
+
+    def jac(x):
+        # forward differences with a fixed step of 0.1 % in every parameter (log space)
+        r0 = last["r"] if "x" in last and np.array_equal(last["x"], x) else residuals(x)
+        cols = []
+        for j in range(len(x)):
+            xp = x.copy()
+            xp[j] += FD_STEP
+            cols.append((residuals(xp) - r0) / FD_STEP)
+        return np.column_stack(cols)
+
+    sol = least_squares(fun, x0, jac=jac, x_scale=1.0, max_nfev=max_evaluations, method="trf")
+    m_fit = build(sol.x)
+    used = np.ones(len(records), dtype=bool)
+    if fmin is not None:
+        used &= records["frequency_hz"].to_numpy() >= fmin
+    if fmax is not None:
+        used &= records["frequency_hz"].to_numpy() <= fmax
+    everything = records.reset_index(drop=True)
+    c, w, ok, cg, ce = simulate_records(m_fit, everything)
+    dof = max(1, len(sol.fun) - len(x0))
+    s2 = float(sol.fun @ sol.fun) / dof
+    try:
+        cov = s2 * np.linalg.inv(sol.jac.T @ sol.jac)
+        sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    except np.linalg.LinAlgError:
+        sd = np.full(len(x0), np.inf)
+    import pandas as pd
+    c_all = everything["cdyn_n_per_mm"].to_numpy() * 1e3
+    w_all = everything["wd_j"].to_numpy()
+    table = pd.DataFrame({
+        "file": everything["file"] if "file" in everything else np.arange(len(everything)),
+        "amplitude_mm": (everything["amplitude_class_mm"] if "amplitude_class_mm" in everything
+                         else everything["amplitude_mm"]),
+        "frequency_hz": everything["frequency_hz"], "fitted": used,
+        "cdyn_measured_n_per_mm": c_all * 1e-3, "cdyn_simulated_n_per_mm": c * 1e-3,
+        "cdyn_gas_n_per_mm": cg * 1e-3, "cdyn_bellows_n_per_mm": ce * 1e-3,
+        "cdyn_error_pct": 100 * (c / c_all - 1),
+        "wd_measured_j": w_all, "wd_simulated_j": w, "wd_error_pct": 100 * (w / w_all - 1),
+        "converged": ok})
+    vals = np.exp(sol.x)
+    return CalibrationResult(names=list(parameters), values=vals, ci_low=np.exp(sol.x - 1.96 * sd),
+                             ci_high=np.exp(sol.x + 1.96 * sd), model=m_fit, table=table,
+                             cost=float(sol.cost), converged=bool(sol.success and ok[used].all()),
+                             message=str(sol.message), evaluations=calls[0], label=label, start=np.exp(x0))
