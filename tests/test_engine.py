@@ -10,14 +10,16 @@ Numbers measured when this file was written (2-core box, docs/engine.md):
 * (a) 3 cycles from rest, 2 mm / 3 Hz: final states agree to 1.5e-10 relative (masses,
   energies) and 1e-8 (work/heat quadratures).
 * (b) the periodic state of ``characterize`` integrated once more by Radau: c_dyn to < 4e-8,
-  W_d to < 4e-9 (quadrature) and < 2e-7 (200-sample loop) at 0.1 / 3 / 50 Hz, 1 mm; Radau
-  returns to the start state to < 4e-10 of the state scale.
+  W_d to < 4e-9 (work quadrature) and < 6e-8 (200-sample loop) at 0.1 / 3 / 50 Hz, 1 mm;
+  Radau returns to the start state to < 1.1e-10 of the state scale.
 * (c) error of the state after 4 cycles vs rtol: least-squares slope 0.82 ... 1.06 over
-  rtol = 1e-5 ... 1e-10 (tolerance proportionality); steps grow like rtol^-0.23, i.e. the
-  error falls like (steps)^-(2.6 ... 3.9) -- close to the order 4 of Rodas4, lowered where
-  the orifice law has kinks (laminar branch, flow reversal) in the step.
+  rtol = 1e-5 ... 1e-10 (tolerance proportionality); steps grow like rtol^-(0.23 ... 0.41),
+  i.e. the error falls like (steps)^-(2.6 ... 3.9) -- close to the order 4 of Rodas4 at 3 and
+  50 Hz, lowered at 0.05 Hz where the orifice law's kinks (laminar branch, flow reversal)
+  are crossed slowly.
 * (d) a finely sampled sine (2000 samples per period, through a CSV file) reproduces the
-  harmonic run to 1e-8 in the states; the error falls like (samples)^-2 (linear interpolation).
+  harmonic run to 3e-11 in the states (cubic-spline interpolation of ``Sampled``; 1e-8 with
+  the earlier linear interpolation); 12 -> 48 samples per period gain ~400x.
 """
 from __future__ import annotations
 
@@ -73,7 +75,7 @@ def test_integration_from_rest_matches_scipy_radau(elements):
     a, f, cycles = 2e-3, 3.0, 3
     exc = Harmonic(a, f)
     P = pack(model, exc)
-    scales = state_scales(model, P, force_scale=2e4 * a)
+    scales = state_scales(model, P)
     y0 = rest_state(model, P)
     hist = np.zeros(P.nj + 1)
     t1 = cycles / f
@@ -191,10 +193,12 @@ def test_finely_sampled_excitation_matches_harmonic(tmp_path):
         y, out, _ = advance(Ps, np.zeros(1), y0, 0.0, t1, tstops=s.stops(0.0, t1), **kw)
         return np.max(np.abs(y[:nd] - y_h[:nd]) / np.abs(y_h[:nd])), y, out
 
-    e_coarse, _, _ = sampled(500)
     e_fine, y_s, out_s = sampled(2000)
     assert e_fine < 1e-7
     assert y_s[lay["w_gas"]] == pytest.approx(y_h[lay["w_gas"]], rel=1e-5)
     assert np.max(np.abs(out_s[:, 2] - out_h[:, 2])) < 2e-6 * np.ptp(out_h[:, 2])
-    # linear interpolation of z: error ~ (samples per period)^-2 (16x for 4x the samples)
-    assert e_coarse / e_fine > 8.0
+    # the interpolation converges: 4x the samples gain > 8x (a linear interpolant gives 16x,
+    # the cubic spline of Sampled ~400x: 1.7e-6 -> 4e-9 from 12 to 48 samples per period)
+    e12, _, _ = sampled(12)
+    e48, _, _ = sampled(48)
+    assert e12 / e48 > 8.0, (e12, e48)

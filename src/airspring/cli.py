@@ -298,3 +298,6 @@ def _print_sweep(df, amps, freqs, what):
     for k in [k for k in range(n) if failed.iloc[k]][:10]:
         r = df.iloc[k]
         note(f"point {num(r['amplitude_mm'])} mm, {num(r['frequency_hz'])} Hz failed: {r['error']}")
+
+
+from . import cli_identify  # noqa: E402,F401  (registers the analyze and fit commands)

@@ -235,7 +235,7 @@ def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) ->
         rows.append([f"f0_equivalent at {num(a)} mm", num(f), "Hz",
                      "describing function of the nonlinear valve, adiabatic"])
     rows.append(["relaxation frequencies", ", ".join(num(f, 4) for f in lin["relaxation_frequencies"]) or "none",
-                 "Hz", "linearized network with wall heat"])
+                 "Hz", "linearized gas network (valves, wall heat)"])
     linear = table("Linear theory", ["quantity", "value", "unit", "note"], rows, right=(1,))
     return [head, chambers, valves, elements, linear]
 

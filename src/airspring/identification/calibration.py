@@ -14,6 +14,7 @@ from its own solution at the previous parameter vector.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field, replace
 from typing import Callable
 
@@ -103,19 +104,20 @@ class CalibrationResult:
                 zip(self.names, self.values, self.ci_low, self.ci_high)}
 
     def to_toml_fragment(self) -> dict:
-        """The fitted values as a configuration fragment (``airspring.io.config.merge_fragment``).
+        """The fitted values as a configuration fragment, SI numbers (``airspring.io.config.fragment_to_toml``
+        writes it with units; ``merge_fragment`` applies it to a configuration).
 
-        Discharge and heat transfer coefficients go to their sections; bellows parameters are
-        written out as the calibrated ``bellows`` elements.
+        Discharge and heat transfer coefficients go to their sections; when bellows parameters
+        were fitted, the calibrated elements replace the configuration's ``[[element]]`` list.
         """
         frag: dict = {}
         fitted = dict(zip(self.names, self.values))
         if "discharge_coefficient" in fitted:
-            frag["valve"] = {"discharge_coefficient": float(f"{fitted['discharge_coefficient']:.6g}")}
+            frag["valve"] = {"discharge_coefficient": float(fitted["discharge_coefficient"])}
         if "heat_transfer_coefficient" in fitted:
-            frag["heat_transfer"] = {"coefficient": f"{fitted['heat_transfer_coefficient']:.6g} W/(m^2*K)"}
+            frag["heat_transfer"] = {"coefficient": float(fitted["heat_transfer_coefficient"])}
         if set(fitted) - {"discharge_coefficient", "heat_transfer_coefficient"}:
-            frag["bellows"] = _bellows_fragment(self.model.elements)
+            frag["element"] = _element_entries(self.model.elements)
         return frag
 
     def to_pandas(self):
@@ -127,24 +129,16 @@ class CalibrationResult:
         return plot_calibration([self], path=path, title=title)
 
 
-def _bellows_fragment(elements) -> dict:
-    out: dict = {}
+def _element_entries(elements) -> list:
+    """``[[element]]`` entries of ``elements`` with SI numbers (``io.config.fragment_to_toml`` adds the units)."""
+    out = []
     for e in elements:
-        if isinstance(e, Spring):
-            out["spring"] = {"stiffness": f"{e.stiffness:.6g} N/m"}
-        elif isinstance(e, Coulomb):
-            d = {"slip_force": f"{e.slip_force:.6g} N"}
-            if e.stiffness is not None:
-                d["stiffness"] = f"{e.stiffness:.6g} N/m"
-            out["coulomb"] = d
-        elif isinstance(e, Masing):
-            out["masing"] = {"stiffness": [f"{k:.6g} N/m" for k in e.stiffness],
-                             "slip_force": [f"{f:.6g} N" for f in e.slip_force]}
-        elif isinstance(e, Maxwell):
-            out["maxwell"] = {"stiffness": [f"{k:.6g} N/m" for k in e.stiffness],
-                              "relaxation_time": [f"{t:.6g} s" for t in e.relaxation_time]}
-            if e.elastic_stiffness:
-                out["maxwell"]["elastic_stiffness"] = f"{e.elastic_stiffness:.6g} N/m"
+        entry = {"kind": e.kind}
+        for f in dataclasses.fields(e):
+            v = getattr(e, f.name)
+            if v is not None:
+                entry[f.name] = list(v) if isinstance(v, tuple) else float(v)
+        out.append(entry)
     return out
 
 

@@ -106,7 +106,7 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         jac = np.empty((nd, nd))
         for j in range(nd):
             xp = x.copy()
-            d = 1e-6 * sc[j]
+            d = 1e-4 * sc[j]
             xp[j] += d
             jac[:, j] = (phi(xp)[0][:nd] - fx) / d * sc[j] / sc
         return jac - np.eye(nd)

@@ -1,0 +1,275 @@
+"""``airspring analyze`` and ``airspring fit dma|pleat|lfd|figure8``: measured records and identification.
+
+Same conventions as :mod:`airspring.cli`: engineering units, results on stdout, one ``error:``
+line and exit status 2 for a user mistake, output files written all or nothing. Plots of data
+read from files whose header says "synthetic" say so in their titles.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from .cli import app
+from .cli_support import check_out_dir, console, dumps, fail, note, num, table, user_errors, write_outputs
+
+fit_app = typer.Typer(name="fit", no_args_is_help=True, rich_markup_mode=None,
+                      help="Identify the bellows (DMA, pleat test) and calibrate the whole LFD (rig records).")
+app.add_typer(fit_app, name="fit")
+
+Out = Annotated[Optional[Path], typer.Option("--out", "-o", metavar="DIR", show_default=False,
+                                             help="Directory for the output files.")]
+
+
+def _label(synthetic: bool, text: str) -> str:
+    return f"{text} (synthetic data)" if synthetic else text
+
+
+def _fragment_text(fragment: dict, source: str) -> str:
+    from .io.config import fragment_to_toml
+    return f"# {source}\n" + fragment_to_toml(fragment)
+
+
+# -- analyze ---------------------------------------------------------------------------------
+
+@app.command()
+def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_default=False,
+                                                 help="A rig record (CSV: time_s, displacement_mm, force_n) "
+                                                      "or a directory of them.")],
+            out: Out = None):
+    """Characteristics of measured records: c_dyn, W_d and loss angle per cycle and per record.
+
+    With --out DIR: for a file, cycles.csv and summary.json; for a directory, records.csv
+    and records.png (Figure-6 style: c_dyn and W_d over frequency, one curve per amplitude).
+    """
+    with user_errors():
+        check_out_dir(out)
+        if not path.exists():
+            fail(f"{path}: no such file or directory")
+        from .analysis.records import analyze_directory, analyze_record
+        from .io.records import read_record
+        if path.is_dir():
+            df = analyze_directory(path)
+            synthetic = bool(df["synthetic"].any()) if "synthetic" in df else False
+            rows = [[r["file"], num(r["amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["cdyn_n_per_mm"], 5),
+                     num(r["wd_j"], 4), num(r["loss_angle_deg"], 4), int(r["cycles"]), "yes" if r["drift"] else ""]
+                    for _, r in df.iterrows()]
+            console().print(table(_label(synthetic, f"{len(df)} records in {path}"),
+                                  ["file", "amplitude mm", "f Hz", "c_dyn N/mm", "W_d J", "loss angle deg",
+                                   "cycles", "drift"], rows, right=(1, 2, 3, 4, 5, 6)))
+            if out is not None:
+                from .plotting_records import plot_record_sweep
+                title = _label(synthetic, f"measured records: {path.name}")
+                files = write_outputs(out, {"records.csv": lambda p: df.to_csv(p, index=False),
+                                            "records.png": lambda p: plot_record_sweep(df, p, title)})
+                note("wrote " + ", ".join(map(str, files)))
+            return
+        rec = read_record(path)
+        an = analyze_record(rec)
+        s = an.summary()
+        cyc = an.to_pandas()
+        rows = [[int(r["cycle"]), num(r["cdyn_n_per_mm"], 5), num(r["wd_j"], 4), num(r["loss_angle_deg"], 4)]
+                for _, r in cyc.iterrows()]
+        out_c = console()
+        out_c.print(_label(rec.synthetic, f"{path}: {num(s['amplitude_mm'], 4)} mm at {num(s['frequency_hz'], 5)} Hz, "
+                                          f"{s['cycles']} cycles"))
+        out_c.print(table(None, ["cycle", "c_dyn N/mm (raw)", "W_d J", "loss angle deg"], rows, right=(0, 1, 2, 3)))
+        out_c.print(f"record: c_dyn {num(s['cdyn_n_per_mm'], 5)} N/mm (cycle-averaged, smoothed), "
+                    f"W_d {num(s['wd_j'], 4)} J, loss angle {num(s['loss_angle_deg'], 4)} deg, "
+                    f"force noise {num(s['force_noise_n'], 3)} N"
+                    + ("; DRIFT between cycles" if s["drift"] else "; no drift between cycles"))
+        if out is not None:
+            files = write_outputs(out, {"cycles.csv": lambda p: cyc.to_csv(p, index=False),
+                                        "summary.json": lambda p: p.write_text(dumps(s) + "\n", encoding="utf-8")})
+            note("wrote " + ", ".join(map(str, files)))
+
+
+# -- fit -------------------------------------------------------------------------------------
+
+@fit_app.command("dma")
+def fit_dma(path: Annotated[Path, typer.Argument(metavar="FILE", show_default=False,
+                                                 help="DMA table: frequency_hz, storage_stiffness_n_per_mm, "
+                                                      "loss_angle_deg.")],
+            out: Out = None):
+    """Generalized Maxwell model (Prony series) from a DMA by non-negative least squares.
+
+    With --out DIR: maxwell.toml (a bellows fragment the configuration accepts) and dma_fit.png.
+    """
+    with user_errors():
+        check_out_dir(out)
+        from .identification.dma import fit_maxwell_record
+        from .io.records import read_dma
+        dma = read_dma(path)
+        fit = fit_maxwell_record(dma)
+        m = fit.maxwell
+        rows = [[num(c * 1e-3, 5), num(t, 4)] for c, t in zip(m.stiffness, m.relaxation_time)]
+        out_c = console()
+        out_c.print(table(_label(dma.synthetic, f"Maxwell branches fitted to {path}"),
+                          ["stiffness N/mm", "relaxation time s"], rows, right=(0, 1)))
+        out_c.print(f"elastic stiffness {num(fit.elastic_stiffness * 1e-3, 5)} N/mm; fit error: storage stiffness "
+                    f"{num(100 * fit.storage_rms_error, 3)} % RMS, loss angle {num(fit.loss_angle_rms_error_deg, 3)} deg RMS")
+        if out is not None:
+            frag = _fragment_text(fit.to_toml_fragment(), f"generalized Maxwell model fitted to {path}")
+            files = write_outputs(out, {
+                "maxwell.toml": lambda p: p.write_text(frag, encoding="utf-8"),
+                "dma_fit.png": lambda p: fit.plot(p, title=_label(dma.synthetic, "DMA: generalized Maxwell fit"))})
+            note("wrote " + ", ".join(map(str, files)))
+
+
+@fit_app.command("pleat")
+def fit_pleat(path: Annotated[Path, typer.Argument(metavar="DIR", show_default=False,
+                                                   help="Directory of double rolling pleat test records.")],
+              dma: Annotated[Optional[Path], typer.Option("--dma", metavar="FILE", show_default=False,
+                                                          help="DMA table: fit the Maxwell part first and "
+                                                               "subtract it.")] = None,
+              out: Out = None):
+    """Masing model (Jenkins elements in parallel) from pleat-test loops by non-negative least squares.
+
+    With --out DIR: bellows.toml (spring + Masing [+ Maxwell]) and pleat_fit.png.
+    """
+    with user_errors():
+        check_out_dir(out)
+        fit, synthetic = _pleat(path, dma)
+        ms = fit.masing
+        rows = [[num(k * 1e-3, 5), num(f, 4), num(f / k * 1e3, 4)] for k, f in zip(ms.stiffness, ms.slip_force)]
+        out_c = console()
+        out_c.print(table(_label(synthetic, f"Masing elements fitted to {path}"),
+                          ["stiffness N/mm", "slip force N", "slip at mm"], rows, right=(0, 1, 2)))
+        out_c.print(f"spring {num(fit.spring_stiffness * 1e-3, 5)} N/mm; force residual {num(fit.residual_rms, 3)} N RMS "
+                    f"(noise {num(fit.noise, 3)} N)")
+        tb = fit.table
+        out_c.print(table("per record", ["amplitude mm", "c_dyn meas N/mm", "c_dyn fit N/mm", "W_d meas J", "W_d fit J"],
+                          [[num(r["amplitude_mm"], 4), num(r["cdyn_measured_n_per_mm"], 5), num(r["cdyn_fitted_n_per_mm"], 5),
+                            num(r["wd_measured_j"], 4), num(r["wd_fitted_j"], 4)] for _, r in tb.iterrows()],
+                          right=(0, 1, 2, 3, 4)))
+        if out is not None:
+            frag = _fragment_text(fit.to_toml_fragment(), f"bellows fitted to the pleat test {path}")
+            files = write_outputs(out, {
+                "bellows.toml": lambda p: p.write_text(frag, encoding="utf-8"),
+                "pleat_fit.png": lambda p: fit.plot(p, title=_label(synthetic, "pleat test: Masing fit"))})
+            note("wrote " + ", ".join(map(str, files)))
+
+
+def _pleat(path: Path, dma: Optional[Path]):
+    import glob
+    from .identification.dma import fit_maxwell_record
+    from .identification.pleat import fit_masing
+    from .io.records import read_dma, read_record
+    if not path.is_dir():
+        fail(f"{path}: expected a directory of pleat test records")
+    files = sorted(glob.glob(str(path / "*.csv")))
+    if not files:
+        fail(f"{path}: no *.csv records")
+    records = [read_record(f) for f in files]
+    maxwell = fit_maxwell_record(read_dma(dma)).maxwell if dma is not None else None
+    return fit_masing(records, maxwell=maxwell), any(r.synthetic for r in records)
+
+
+Params = Annotated[list[str], typer.Option("--param", "-p", metavar="NAME", show_default=False,
+                                           help="Parameter to fit (repeatable): discharge_coefficient, "
+                                                "heat_transfer_coefficient, coulomb.slip_force, spring.stiffness, "
+                                                "masing.scale, maxwell.scale.")]
+
+
+@fit_app.command("lfd")
+def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_default=False,
+                                                   help="TOML configuration of the LFD (with its bellows elements).")],
+            rig: Annotated[Path, typer.Argument(metavar="RIG_DIR", show_default=False,
+                                                help="Directory of harmonic rig records of the whole LFD.")],
+            param: Params,
+            fmin: Annotated[Optional[float], typer.Option("--fmin", metavar="HZ", show_default=False,
+                                                          help="Use only records at or above this frequency.")] = None,
+            fmax: Annotated[Optional[float], typer.Option("--fmax", metavar="HZ", show_default=False,
+                                                          help="Use only records at or below this frequency.")] = None,
+            out: Out = None):
+    """Calibrate chosen parameters of the whole LFD against rig records (least squares on c_dyn and W_d).
+
+    With --out DIR: calibrated.toml (fragment for the configuration), calibration.csv and
+    figure8.png (measured against simulated c_dyn over frequency, one panel per amplitude).
+    """
+    with user_errors():
+        check_out_dir(out)
+        from .analysis.records import analyze_directory
+        from .identification.calibration import calibrate
+        from .io.config import load_config
+        model = load_config(config)
+        if not rig.is_dir():
+            fail(f"{rig}: expected a directory of rig records")
+        records = analyze_directory(rig)
+        note(f"calibrating {', '.join(param)} on {len(records)} records ...")
+        res = calibrate(model, records, list(param), fmin=fmin, fmax=fmax, label=model.name,
+                        progress=lambda k: note(f"  evaluation {k}"))
+        synthetic = bool(records["synthetic"].any())
+        _print_calibration(res, synthetic)
+        if out is not None:
+            _write_calibrations(out, [res], synthetic, "calibrated.toml", config)
+
+
+@fit_app.command("figure8")
+def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_default=False,
+                                                       help="TOML configuration of the LFD (gas only).")],
+                rig: Annotated[Path, typer.Option("--rig", metavar="DIR", show_default=False,
+                                                  help="Directory of rig records.")],
+                dma: Annotated[Path, typer.Option("--dma", metavar="FILE", show_default=False, help="DMA table.")],
+                pleat: Annotated[Path, typer.Option("--pleat", metavar="DIR", show_default=False,
+                                                    help="Directory of pleat test records.")],
+                fmin: Annotated[float, typer.Option("--coulomb-fmin", metavar="HZ",
+                                                    help="Fit window of the Coulomb model (the paper: 0.8 Hz).")] = 0.8,
+                out: Out = None):
+    """The paper's Figure 8 and its remedy: gas + Coulomb friction calibrated above 0.8 Hz, against gas +
+    Maxwell (DMA) + Masing (pleat test) calibrated on all records.
+
+    With --out DIR: figure8.png, calibration_coulomb.csv, calibration_bellows.csv, calibrated.toml.
+    """
+    with user_errors():
+        check_out_dir(out)
+        from .analysis.records import analyze_directory
+        from .identification.calibration import calibrate
+        from .io.config import load_config
+        from .physics.elements import Coulomb, Spring
+        model = load_config(config).replace(elements=())
+        records = analyze_directory(rig)
+        fit, _ = _pleat(pleat, dma)
+        bellows = [Spring(fit.spring_stiffness)] + [e for e in (fit.masing, fit.maxwell) if e is not None]
+        note("calibrating gas + Coulomb friction above "
+             f"{num(fmin)} Hz, then gas + Maxwell + Masing on all {len(records)} records ...")
+        coul = calibrate(model.replace(elements=(Coulomb(20.0),)), records,
+                         ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
+                         fmin=fmin, label=f"gas + Coulomb (fitted > {fmin:g} Hz)")
+        full = calibrate(model.replace(elements=tuple(bellows)), records,
+                         ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing")
+        synthetic = bool(records["synthetic"].any())
+        for res in (coul, full):
+            _print_calibration(res, synthetic)
+        if out is not None:
+            _write_calibrations(out, [full, coul], synthetic, "calibrated.toml", config)
+
+
+def _print_calibration(res, synthetic):
+    out_c = console()
+    rows = [[n, num(v, 5), num(lo, 5), num(hi, 5)] for n, (v, lo, hi) in res.parameters().items()]
+    out_c.print(table(_label(synthetic, f"{res.label}: fitted parameters (SI) with 95 % confidence intervals"),
+                      ["parameter", "value", "low", "high"], rows, right=(1, 2, 3)))
+    t = res.table
+    out_c.print(table(None, ["amplitude mm", "f Hz", "fitted", "c_dyn meas N/mm", "c_dyn sim N/mm", "error %",
+                             "W_d meas J", "W_d sim J", "error %"],
+                      [[num(r["amplitude_mm"], 3), num(r["frequency_hz"], 3), "yes" if r["fitted"] else "",
+                        num(r["cdyn_measured_n_per_mm"], 5), num(r["cdyn_simulated_n_per_mm"], 5),
+                        num(r["cdyn_error_pct"], 3), num(r["wd_measured_j"], 4), num(r["wd_simulated_j"], 4),
+                        num(r["wd_error_pct"], 3)] for _, r in t.iterrows()], right=tuple(range(9))))
+    status = "converged" if res.converged else "NOT converged"
+    out_c.print(f"{res.label}: {status} after {res.evaluations} model evaluations ({res.message})")
+
+
+def _write_calibrations(out, results, synthetic, fragment_name, config):
+    from .plotting_records import plot_calibration
+    title = _label(synthetic, "Figure 8: measured and simulated dynamic stiffness")
+    writers = {"figure8.png": lambda p: plot_calibration(results, p, title=title)}
+    names = ["calibration.csv"] if len(results) == 1 else ["calibration_bellows.csv", "calibration_coulomb.csv"]
+    for name, res in zip(names, results):
+        writers[name] = (lambda r: (lambda p: r.table.to_csv(p, index=False)))(res)
+    frag = _fragment_text(results[0].to_toml_fragment(), f"{results[0].label}, calibrated from {config}")
+    writers[fragment_name] = lambda p: p.write_text(frag, encoding="utf-8")
+    files = write_outputs(out, writers)
+    note("wrote " + ", ".join(map(str, files)))

@@ -1,0 +1,121 @@
+"""Calibration of the whole LFD against the synthetic rig records (paper section 4, Figure 8).
+
+``../shared/data`` was generated from the reference LFD with alpha = 0.85, h = 12 W/(m^2 K) and a
+bellows of spring + Masing + Maxwell (truth.toml), plus noise. The records are synthetic.
+"""
+import glob
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from airspring.analysis.harmonic import characterize
+from airspring.analysis.records import analyze_directory
+from airspring.identification.calibration import calibrate
+from airspring.identification.dma import fit_maxwell_record
+from airspring.identification.pleat import fit_masing
+from airspring.io.config import build_model, load_toml, merge_fragment
+from airspring.io.records import read_dma, read_record
+from airspring.physics.elements import Coulomb, Spring
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT.parent / "shared" / "data"
+pytestmark = pytest.mark.skipif(not DATA.exists(), reason="../shared/data not present")
+
+
+def _reference():
+    return build_model(load_toml(ROOT / "examples" / "lfd_2chamber.toml"))
+
+
+def _truth():
+    truth = tomllib.loads((DATA / "truth.toml").read_text())
+    truth.pop("noise")
+    return build_model(merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"), truth))
+
+
+@pytest.fixture(scope="module")
+def rig():
+    return analyze_directory(DATA / "rig")
+
+
+@pytest.fixture(scope="module")
+def identified_bellows():
+    mx = fit_maxwell_record(read_dma(DATA / "dma" / "bellows_dma.csv"))
+    ms = fit_masing([read_record(p) for p in sorted(glob.glob(str(DATA / "pleat" / "*.csv")))], maxwell=mx.maxwell)
+    return [Spring(ms.spring_stiffness), ms.masing, ms.maxwell]
+
+
+@pytest.fixture(scope="module")
+def full(rig, identified_bellows):
+    """Gas + Maxwell (from the DMA) + Masing (from the pleat test); alpha and h fitted on all records."""
+    start = _reference().replace(elements=identified_bellows)
+    return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing")
+
+
+@pytest.fixture(scope="module")
+def coulomb(rig):
+    """The paper's model: gas + Coulomb friction, calibrated on the records above 0.8 Hz."""
+    start = _reference().replace(elements=[Coulomb(30.0)])
+    return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
+                     fmin=0.8, label="gas + Coulomb")
+
+
+def test_calibration_recovers_the_generating_parameters(full):
+    p = full.parameters()
+    assert full.converged
+    assert p["discharge_coefficient"][0] == pytest.approx(0.85, rel=0.05)
+    assert p["heat_transfer_coefficient"][0] == pytest.approx(12.0, rel=0.05)
+    # the confidence intervals are finite and ordered around the value
+    for v, lo, hi in p.values():
+        assert lo < v < hi and np.isfinite(hi)
+
+
+def test_full_bellows_model_matches_every_record(full):
+    assert np.all(np.abs(full.table["cdyn_error_pct"]) < 3.0)
+    assert full.table["converged"].all()
+
+
+def test_identified_bellows_quasi_static_stiffness(identified_bellows):
+    # the bellows alone at 0.1 Hz, at the rig amplitudes: identified (DMA + pleat) vs truth, within 3 %
+    ref = _reference()
+    truth = _truth()
+    for a in (0.3e-3, 1e-3, 2e-3, 3e-3):
+        got = characterize(ref.replace(elements=identified_bellows), a, 0.1).cdyn_elements
+        want = characterize(truth, a, 0.1).cdyn_elements
+        assert got == pytest.approx(want, rel=0.03)
+
+
+def test_coulomb_model_misses_the_quasi_static_stiffness(coulomb, rig):
+    # Figure 8: calibrated above 0.8 Hz it fits there, but at 0.1 Hz the measured stiffness is far
+    # above the simulated one (the paper: 45.4 vs 24.4 N/mm at 3 mm). At low frequency the open valve
+    # leaves only the soft gas spring (c0/kappa..c0, ~20-27 N/mm) and a Coulomb slider adds no
+    # stiffness once it slips (F_c/a), while the real bellows (Masing + Maxwell) stays stiff.
+    t = coulomb.table
+    slow = t[t["frequency_hz"] < 0.2]
+    ratio = slow["cdyn_measured_n_per_mm"] / slow["cdyn_simulated_n_per_mm"]
+    assert np.all(ratio > 1.5)
+    fitted = t[t["fitted"]]
+    assert np.median(np.abs(fitted["cdyn_error_pct"])) < 10.0
+    assert coulomb.parameters()["coulomb.slip_force"][0] > 0
+
+
+def test_fragment_round_trip(full, coulomb):
+    import tomllib
+    from airspring.io.config import fragment_to_toml
+    frag = tomllib.loads(fragment_to_toml(full.to_toml_fragment()))
+    data = merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"), frag)
+    m = build_model(data)
+    assert m.valves[0].discharge_coefficient == pytest.approx(full.values[0], rel=1e-5)
+    assert m.heat_transfer_coefficient == pytest.approx(full.values[1], rel=1e-5)
+    # a fitted bellows parameter writes the calibrated elements
+    frag = tomllib.loads(fragment_to_toml(coulomb.to_toml_fragment()))
+    m = build_model(merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"), frag))
+    assert m.elements[0].slip_force == pytest.approx(coulomb.values[2], rel=1e-5)
+
+
+def test_figure8_plot(full, coulomb, tmp_path):
+    from airspring.plotting_records import plot_calibration
+    path = tmp_path / "fig8.png"
+    plot_calibration([full, coulomb], path, title="Figure 8 (synthetic rig records)")
+    assert path.stat().st_size > 10_000
