@@ -50,13 +50,21 @@ def load_baseline():
     return mod
 
 
+def cpu_now():
+    """User + system CPU seconds of this process and its reaped children (pool workers, subprocesses)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
 def timed(fn, repeat):
-    times, out = [], None
+    """Run ``fn`` ``repeat`` times -> (last result, wall times, CPU times)."""
+    times, cpus, out = [], [], None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        c0, t0 = cpu_now(), time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
-    return out, times
+        cpus.append(cpu_now() - c0)
+    return out, times, cpus
 
 
 def rel_dev(a, b):
@@ -117,12 +125,15 @@ def main(argv=None) -> int:
     sweep(model, amps, freqs, workers=2, progress=False)
     prod = {}
     for w in (2, 1):
-        tab, times = timed(lambda: sweep(model, amps, freqs, workers=w, progress=False).table, args.repeat)
+        tab, times, cpus = timed(lambda: sweep(model, amps, freqs, workers=w, progress=False).table, args.repeat)
         prod[w] = tab
-        res[f"product_w{w}_s"] = min(times)
+        k = int(np.argmin(times))
+        res[f"product_w{w}_s"] = times[k]
+        res[f"product_w{w}_median_s"] = statistics.median(times)
+        res[f"product_w{w}_cpu_s"] = cpus[k]
         res[f"product_w{w}_all_s"] = times
-        print(f"airspring workers={w}: best {min(times):.3f} s  (runs {', '.join(f'{t:.3f}' for t in times)}), "
-              f"{tab['converged'].sum()}/{n} converged")
+        print(f"airspring workers={w}: best {times[k]:.3f} s (CPU {cpus[k]:.3f} s), median {statistics.median(times):.3f} s "
+              f"(runs {', '.join(f'{t:.3f}' for t in times)}), {tab['converged'].sum()}/{n} converged")
     res["product_converged"] = int(prod[1]["converged"].sum())
     res["workers_1_vs_2_max_rel_cdyn"] = rel_dev(prod[2]["cdyn_n_per_mm"], prod[1]["cdyn_n_per_mm"])
 
@@ -132,13 +143,27 @@ def main(argv=None) -> int:
     res["product_vs_tight_wd"] = rel_dev(prod[1]["wd_j"], tight["wd_j"])
     print(f"airspring default tolerances vs airspring rtol=1e-11: max rel. dev. c_dyn {res['product_vs_tight_cdyn']:.2e}, "
           f"W_d {res['product_vs_tight_wd']:.2e}")
+    # the product at the baseline's accuracy (rtol 1e-9 and shooting_tol 1e-8 give ~2e-6 / 3e-6, like the
+    # baseline at rtol 1e-9)
+    matched_model = model.replace(solver=SolverOptions(rtol=1e-9, atol=1e-11, shooting_tol=1e-8))
+    sweep(matched_model, amps, freqs, workers=1, progress=False)
+    for w in (2, 1):
+        tab, times, cpus = timed(lambda: sweep(matched_model, amps, freqs, workers=w, progress=False).table,
+                                 args.repeat)
+        res[f"matched_w{w}_s"] = min(times)
+        if w == 1:
+            res["matched_vs_tight_cdyn"] = rel_dev(tab["cdyn_n_per_mm"], tight["cdyn_n_per_mm"])
+            res["matched_vs_tight_wd"] = rel_dev(tab["wd_j"], tight["wd_j"])
+    print(f"airspring rtol=1e-9, shooting_tol=1e-8: best {res['matched_w2_s']:.3f} s (workers=2), "
+          f"{res['matched_w1_s']:.3f} s (workers=1); vs rtol=1e-11: c_dyn {res['matched_vs_tight_cdyn']:.2e}, "
+          f"W_d {res['matched_vs_tight_wd']:.2e}")
 
     if not args.no_baseline:
         base = load_baseline()
-        t0 = time.perf_counter()
+        c0, t0 = cpu_now(), time.perf_counter()
         rows = base.run_sweep(CONFIG, amps, freqs, rtol=args.baseline_rtol)
-        tb = time.perf_counter() - t0
-        res["baseline_s"] = tb
+        tb, cb = time.perf_counter() - t0, cpu_now() - c0
+        res["baseline_s"], res["baseline_cpu_s"] = tb, cb
         res["baseline_rtol"] = args.baseline_rtol
         res["baseline_converged"] = int(sum(r["converged"] for r in rows))
         b_cd = [r["cdyn_refined_n_per_mm"] for r in rows]
@@ -156,14 +181,17 @@ def main(argv=None) -> int:
         res["dev_wd_at"] = (float(p["amplitude_mm"][k]), float(p["frequency_hz"][k]))
         res["speedup_w2"] = tb / res["product_w2_s"]
         res["speedup_w1"] = tb / res["product_w1_s"]
-        print(f"baseline (scipy LSODA, rtol={args.baseline_rtol:g}): {tb:.2f} s, "
+        print(f"baseline (scipy LSODA, rtol={args.baseline_rtol:g}): {tb:.2f} s (CPU {cb:.2f} s), "
               f"{res['baseline_converged']}/{n} converged")
         print(f"max rel. deviation airspring vs baseline: c_dyn {res['dev_cdyn']:.2e} at {res['dev_cdyn_at']} "
               f"(vs the baseline's raw 200-sample extrema: {res['dev_cdyn_raw_samples']:.2e}), "
               f"W_d {res['dev_wd']:.2e} at {res['dev_wd_at']}")
         print(f"baseline vs airspring rtol=1e-11: c_dyn {res['baseline_vs_tight_cdyn']:.2e}, "
               f"W_d {res['baseline_vs_tight_wd']:.2e}")
-        print(f"speed-up over the baseline: {res['speedup_w2']:.1f}x (workers=2), {res['speedup_w1']:.1f}x (workers=1)")
+        res["speedup_matched_w2"] = tb / res["matched_w2_s"]
+        print(f"speed-up over the baseline: {res['speedup_w2']:.1f}x (workers=2), {res['speedup_w1']:.1f}x (workers=1); "
+              f"CPU time ratio (serial) {cb / res['product_w1_cpu_s']:.1f}x; at the baseline's accuracy "
+              f"{res['speedup_matched_w2']:.1f}x (workers=2)")
 
     with tempfile.TemporaryDirectory() as tmp:
         cmd, label = cli_command(amps_mm, fmin, fmax, points, Path(tmp) / "out")
@@ -182,6 +210,21 @@ def main(argv=None) -> int:
             res["cli_median_s"] = statistics.median(times)
             print(f"{label} whole process (warm cache): best {min(times):.2f} s, median {statistics.median(times):.2f} s "
                   f"(runs {', '.join(f'{t:.2f}' for t in times)})")
+            if "--out" in cmd:   # diagnostics: the same without the output files (no CSV/PNG), and the bare import
+                bare = cmd[:cmd.index("--out")]
+                tb_ = []
+                for _ in range(args.repeat):
+                    t0 = time.perf_counter()
+                    subprocess.run(bare, capture_output=True, text=True, env=env, cwd=ROOT, check=True)
+                    tb_.append(time.perf_counter() - t0)
+                ti = []
+                for _ in range(args.repeat):
+                    t0 = time.perf_counter()
+                    subprocess.run([sys.executable, "-c", "import airspring.cli"], env=env, cwd=ROOT, check=True)
+                    ti.append(time.perf_counter() - t0)
+                res["cli_no_out_s"], res["cli_import_s"] = min(tb_), min(ti)
+                print(f"  the same without --out (no CSV/PNG): best {min(tb_):.2f} s; "
+                      f"`python -c 'import airspring.cli'`: best {min(ti):.2f} s")
     res["loadavg_after"] = os.getloadavg()
 
     print("\ntargets:")
