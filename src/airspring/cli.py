@@ -300,4 +300,35 @@ def _print_sweep(df, amps, freqs, what):
         note(f"point {num(r['amplitude_mm'])} mm, {num(r['frequency_hz'])} Hz failed: {r['error']}")
 
 
+# -- simulate --------------------------------------------------------------------------------
+
+@app.command()
+def simulate(config: Config,
+             displacement: Annotated[Path, _opt("--displacement", "-d", metavar="CSV",
+                                                help="Displacement history: columns time_s, displacement_mm.")],
+             out: Out = None):
+    """Response to a measured or designed displacement history, from rest (cubic-spline interpolated).
+
+    With --out DIR: history.csv (time_s, displacement_mm, force_n, gas and bellows forces,
+    pressures, temperatures) and history.png.
+    """
+    with user_errors():
+        check_out_dir(out)
+        model = _load(config)
+        from .analysis.history import simulate as run
+        from .excitation import Sampled
+        from .io.records import read_displacement
+        t, z = read_displacement(displacement)
+        note(f"simulating {len(t)} samples over {num(t[-1] - t[0])} s ...")
+        r = run(model, Sampled(t, z))
+        df = r.to_pandas()
+        console().print(f"{displacement}: force {num(df['force_n'].min(), 6)} .. {num(df['force_n'].max(), 6)} N "
+                        f"(gas {num(df['force_gas_n'].min(), 6)} .. {num(df['force_gas_n'].max(), 6)} N), "
+                        f"{r.steps} integrator steps")
+        if out is not None:
+            files = write_outputs(out, {"history.csv": lambda p: df.to_csv(p, index=False),
+                                        "history.png": lambda p: r.plot(p, title=f"{model.name}: {displacement.name}")})
+            note("wrote " + ", ".join(map(str, files)))
+
+
 from . import cli_identify  # noqa: E402,F401  (registers the analyze and fit commands)

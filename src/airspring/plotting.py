@@ -70,3 +70,20 @@ def plot_sweep(table, path=None, by="amplitude_mm", title=None, label_fmt=None):
     if title:
         fig.suptitle(title, fontsize=10)
     return _finish(fig, path)
+
+
+def plot_history(result, path=None, title=None):
+    """Force and displacement over time (left) and force over displacement (right) of a displacement history."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    a1.plot(result.time, result.force, color="C3")
+    a1.set_xlabel("time in s")
+    a1.set_ylabel("force in N", color="C3")
+    b1 = a1.twinx()
+    b1.plot(result.time, result.z * 1e3, color="C0")
+    b1.set_ylabel("displacement in mm", color="C0")
+    a2.plot(result.z * 1e3, result.force, color="C3")
+    a2.set_xlabel("displacement in mm")
+    a2.set_ylabel("force in N")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return _finish(fig, path)

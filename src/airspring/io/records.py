@@ -144,6 +144,16 @@ def _read_table(path, required, min_rows=3):
     return {name: data[:, c] for c, name in enumerate(required)}, "\n".join(comments)
 
 
+def _increasing_time(path, t):
+    """``t`` if strictly increasing, else a RecordError naming the row."""
+    bad = np.flatnonzero(np.diff(t) <= 0)
+    if bad.size:
+        r = int(bad[0]) + 2
+        raise RecordError(f"{path}: time not strictly increasing at row {r} "
+                          f"(t = {t[r - 2]:.9g} s, then {t[r - 1]:.9g} s)")
+    return t
+
+
 def read_record(path) -> Record:
     """Read a force-displacement record ``time_s, displacement_mm, force_n``.
 
@@ -165,14 +175,29 @@ def read_record(path) -> Record:
     """
     path = Path(path)
     cols, header = _read_table(path, RECORD_COLUMNS)
-    t = cols["time_s"]
-    bad = np.flatnonzero(np.diff(t) <= 0)
-    if bad.size:
-        r = int(bad[0]) + 2
-        raise RecordError(f"{path}: time not strictly increasing at row {r} "
-                          f"(t = {t[r - 2]:.9g} s, then {t[r - 1]:.9g} s)")
+    t = _increasing_time(path, cols["time_s"])
     return Record(time=t, displacement=cols["displacement_mm"] * 1e-3, force=cols["force_n"],
                   path=path, header=header)
+
+
+def read_displacement(path):
+    """Read a displacement history ``time_s, displacement_mm`` (other columns ignored).
+
+    Returns
+    -------
+    (time [s], displacement [m]) : tuple of ndarray
+
+    Raises
+    ------
+    RecordError
+        As :func:`read_record`.
+    """
+    path = Path(path)
+    cols, _ = _read_table(path, ("time_s", "displacement_mm"))
+    t = _increasing_time(path, cols["time_s"])
+    if len(t) < 4:
+        raise RecordError(f"{path}: {len(t)} rows; a displacement history needs at least 4")
+    return t, cols["displacement_mm"] * 1e-3
 
 
 def read_dma(path) -> DmaRecord:

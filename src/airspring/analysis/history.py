@@ -1,0 +1,86 @@
+"""Response of an LFD to a displacement history (harmonic or sampled, e.g. read from CSV), from rest.
+
+The gas starts at rest at the history's first compression (isothermally preloaded from z = 0,
+like :func:`~airspring.analysis.harmonic.characterize`), the bellows unstressed. This is the
+"what does the rig measure for this stroke" computation; it does not look for a periodic state.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..numerics.kernels import pack
+from ..numerics.solve import Stats, advance, rest_state, state_scales
+
+
+@dataclass
+class HistoryResult:
+    """Time histories (SI) of the forces, pressures [Pa] and temperatures [K], and the integrator's effort."""
+
+    time: np.ndarray = field(repr=False)
+    z: np.ndarray = field(repr=False)
+    force: np.ndarray = field(repr=False)
+    force_gas: np.ndarray = field(repr=False)
+    force_elements: np.ndarray = field(repr=False)
+    pressure: np.ndarray = field(repr=False)
+    temperature: np.ndarray = field(repr=False)
+    chamber_names: list
+    steps: int
+
+    def to_pandas(self):
+        """time_s, displacement_mm, force_n, force_gas_n, force_elements_n, p_<chamber>_bar, t_<chamber>_k."""
+        import pandas as pd
+        d = {"time_s": self.time, "displacement_mm": self.z * 1e3, "force_n": self.force,
+             "force_gas_n": self.force_gas, "force_elements_n": self.force_elements}
+        for k, name in enumerate(self.chamber_names):
+            d[f"p_{name}_bar"] = self.pressure[:, k] * 1e-5
+            d[f"t_{name}_k"] = self.temperature[:, k]
+        return pd.DataFrame(d)
+
+    def plot(self, path=None, title=None):
+        """Force and displacement over time, and the force-displacement curve."""
+        from ..plotting import plot_history
+        return plot_history(self, path=path, title=title)
+
+
+def simulate(model, excitation, t_out=None) -> HistoryResult:
+    """Integrate ``model`` under ``excitation`` (:class:`~airspring.excitation.Harmonic` or ``Sampled``) from rest.
+
+    Parameters
+    ----------
+    model : LFD
+    excitation : Harmonic or Sampled
+    t_out : ndarray, optional
+        Output instants [s], from the start of the history on (a ``Sampled`` one starts at its
+        first sample, a ``Harmonic`` one at t = 0); default the samples of a ``Sampled``
+        excitation, or 200 per period over 10 periods of a ``Harmonic`` one.
+    """
+    if t_out is None:
+        if hasattr(excitation, "time"):
+            t_out = excitation.time
+        else:
+            t_out = np.arange(2001) * excitation.period / 200
+    t_out = np.asarray(t_out, float)
+    if t_out.ndim != 1 or len(t_out) < 2 or np.any(np.diff(t_out) <= 0):
+        raise ValueError("t_out: expected at least 2 strictly increasing output instants [s]")
+    model.check_stroke(*excitation.range)
+    P = pack(model, excitation)
+    t0 = float(excitation.time[0]) if hasattr(excitation, "time") else 0.0   # the history starts from rest here
+    t1 = float(t_out[-1])
+    if t_out[0] < t0:
+        raise ValueError(f"t_out starts at {t_out[0]:.6g} s, before the history ({t0:.6g} s)")
+    lo, hi = excitation.range
+    scales = state_scales(model, P, max(hi - lo, 1e-6))
+    y0 = rest_state(model, P)
+    hist = np.zeros(P.nj + 1)
+    hist[P.nj] = float(np.atleast_1d(excitation.at(t0))[0])   # unstressed bellows at the first compression
+    opts = model.solver
+    stats = Stats()
+    span = t1 - t0
+    _, out, _ = advance(P, hist, y0, t0, t1, opts.rtol, opts.atol * scales, span * 1e-4, span / 20,
+                        excitation.stops(t0, t1), t_out=t_out, max_steps=opts.max_steps, stats=stats)
+    n = P.n
+    return HistoryResult(time=t_out, z=out[:, 0], force=out[:, 2], force_gas=out[:, 3], force_elements=out[:, 4],
+                         pressure=out[:, 5:5 + n], temperature=out[:, 5 + n:5 + 2 * n],
+                         chamber_names=model.chamber_names, steps=stats.accepted)
