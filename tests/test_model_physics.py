@@ -31,7 +31,9 @@ def test_mass_is_conserved_to_round_off():
     P, y0, y1 = _run_from_rest(model, 3e-3, 5.0, cycles=4)
     lay = layout(P.n, P.nq)
     m0, m1 = y0[lay["mass"]].sum(), y1[lay["mass"]].sum()
-    assert abs(m1 - m0) / m0 < 1e-14  # (m, U) states: Rodas preserves the linear invariant exactly
+    # (m, U) states: Rodas preserves the linear invariant exactly in exact arithmetic; what is left is
+    # the round-off of ~2000 steps (each ~1e-16 relative)
+    assert abs(m1 - m0) / m0 < 1e-12
     # and mass did move between the chambers (the test is not vacuous)
     assert abs(y1[0] - y0[0]) / y0[0] > 1e-4
 

@@ -16,6 +16,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..numerics.shooting import set_jacobian_threads
 from .harmonic import characterize
 
 #: the columns every sweep table starts with
@@ -24,6 +25,9 @@ COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss
 
 def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset):
     """Worker: one warm-started chain of frequencies; never raises for a failing point."""
+    import multiprocessing
+    if multiprocessing.current_process().name != "MainProcess":
+        set_jacobian_threads(1)   # a worker process of a pool or cluster: the cores are taken by the others
     rows = []
     x_guess = jac_guess = None
     for f in frequencies:

@@ -36,7 +36,7 @@ from ..physics.elements import jenkins_force
 from ..physics.gas import pressure_from_energy, temperature_from_energy
 from ..physics.geometry import table_integral, table_value
 from ..physics.heat import wall_heat_flow
-from ..physics.valves import N_VALVE_PARAMETERS, ORIFICE, valve_mass_flow
+from ..physics.valves import N_VALVE_PARAMETERS, ORIFICE, valve_mass_flow, valve_mass_flow_partials
 
 HARMONIC, SAMPLED = 0, 1
 #: number of quadrature states at the end of the state vector
@@ -278,6 +278,81 @@ def gas_rhs(t, y, z, zdot, P, dydt):
 
 
 @njit(cache=True)
+def gas_jacobian(t, y, z, zdot, P, jac):
+    r"""Analytic partials of :func:`gas_rhs` (and of the gas-force quadrature) with respect to the masses and energies.
+
+    Fills the columns ``0..2n-1`` of ``jac`` (rows: masses, energies, quadratures ``W_pV``,
+    ``Q_in``, ``W_gas``), with :math:`\partial p/\partial U = (\kappa-1)/V`,
+    :math:`\partial T/\partial U = 1/(m c_v)`, :math:`\partial T/\partial m = -T/m` and the valve
+    partials of :func:`~airspring.physics.valves.valve_mass_flow_partials`. Checked against finite
+    differences in ``tests/test_jacobian.py``.
+    """
+    f, ip = P.f, P.i
+    n, K = ip[I_N], ip[I_K]
+    kappa, R, h = f[F_KAPPA], f[F_R], f[F_H]
+    cv = R / (kappa - 1.0)
+    cp = kappa * cv
+    iq = ip[I_IQ]
+    for c in range(2 * n):
+        for r in range(jac.shape[0]):
+            jac[r, c] = 0.0
+    for r in range(n):
+        V = chamber_volume(f, ip, r, z)
+        m, U = y[r], y[n + r]
+        T = temperature_from_energy(U, m, cv)
+        pU = (kappa - 1.0) / V
+        TU = 1.0 / (m * cv)
+        Tm = -T / m
+        A = table_value(f, ip[I_ODZ] + r * K, ip[I_ODA] + r * K, ip[ip[I_ODN] + r], z)
+        AT = table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
+        hA = h * f[ip[I_OAW] + r]
+        jac[n + r, n + r] += pU * A * zdot - hA * TU
+        jac[n + r, r] += -hA * Tm
+        jac[iq, n + r] += pU * A * zdot
+        jac[iq + 1, n + r] += -hA * TU
+        jac[iq + 1, r] += -hA * Tm
+        jac[iq + 2, n + r] += pU * AT * zdot
+    S = ip[I_S]
+    for k in range(ip[I_M]):
+        a, b = ip[ip[I_OVI] + k], ip[ip[I_OVJ] + k]
+        ma, Ua, mb, Ub = y[a], y[n + a], y[b], y[n + b]
+        pa_ = chamber_pressure(y, f, ip, a, z)
+        pb_ = chamber_pressure(y, f, ip, b, z)
+        ta_ = temperature_from_energy(Ua, ma, cv)
+        tb_ = temperature_from_energy(Ub, mb, cv)
+        code = ip[ip[I_OVC] + k]
+        o = ip[I_OVP] + k * N_VALVE_PARAMETERS
+        area = f[o]
+        ns = ip[ip[I_OVSN] + k]
+        if code == ORIFICE and ns > 0:
+            area = table_value(f, ip[I_OVST] + k * S, ip[I_OVSA] + k * S, ns, t)
+        md, d_pa, d_ta, d_pb, d_tb = valve_mass_flow_partials(
+            code, area, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
+            pa_, ta_, pb_, tb_, kappa, R)
+        pUa = (kappa - 1.0) / chamber_volume(f, ip, a, z)
+        pUb = (kappa - 1.0) / chamber_volume(f, ip, b, z)
+        TUa, Tma = 1.0 / (ma * cv), -ta_ / ma
+        TUb, Tmb = 1.0 / (mb * cv), -tb_ / mb
+        # d mdot / d [m_a, U_a, m_b, U_b]
+        g_ma, g_Ua = d_ta * Tma, d_pa * pUa + d_ta * TUa
+        g_mb, g_Ub = d_tb * Tmb, d_pb * pUb + d_tb * TUb
+        up_a = md >= 0.0
+        tup = ta_ if up_a else tb_
+        cols = (a, n + a, b, n + b)
+        gs = (g_ma, g_Ua, g_mb, g_Ub)
+        # d T_up / d [m_a, U_a, m_b, U_b]
+        dts = (Tma, TUa, 0.0, 0.0) if up_a else (0.0, 0.0, Tmb, TUb)
+        for q in range(4):
+            c = cols[q]
+            dm = gs[q]
+            de = cp * (tup * dm + md * dts[q])
+            jac[a, c] -= dm
+            jac[b, c] += dm
+            jac[n + a, c] -= de
+            jac[n + b, c] += de
+
+
+@njit(cache=True)
 def gas_force(y, z, P):
     r"""Gas force :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)); positive pushes back."""
     f, ip = P.f, P.i
@@ -373,6 +448,52 @@ def jacobian_signs(t, y, P, signs):
         signs[P.i[I_IMECH]] = -1.0 if zdot >= 0.0 else 1.0
         return 1.0 if udot * zdot >= 0.0 else -1.0
     return 1.0
+
+
+@njit(cache=True)
+def fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, c0, c1):
+    """Forward-difference columns ``c0..c1-1`` of the Jacobian of :func:`system_rhs` (perturbation directions from :func:`jacobian_signs`)."""
+    n = len(y)
+    for j in range(c0, c1):
+        d = signs[j] * 1.5e-8 * max(abs(y[j]), atol[j] / rtol)
+        ytmp[:] = y
+        ytmp[j] += d
+        system_rhs(t, ytmp, P, hist, ftmp)
+        for i in range(n):
+            jac[i, j] = (ftmp[i] - f0[i]) / d
+    return c1 - c0
+
+
+@njit(cache=True)
+def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
+    """Jacobian of :func:`system_rhs` over the dynamic states; returns the right-hand-side evaluations it used.
+
+    Masses, energies and Maxwell branches analytically (:func:`gas_jacobian`); the mechanical
+    states of a force-coupled system by direction-aware forward differences.
+    """
+    f, ip = P.f, P.i
+    n, nq = ip[I_N], ip[I_NQ]
+    z, zdot = compression(t, y, P)
+    gas_jacobian(t, y, z, zdot, P, jac)
+    iq = ip[I_IQ]
+    q0 = 2 * n
+    for k in range(nq):
+        c = q0 + k
+        for r in range(jac.shape[0]):
+            jac[r, c] = 0.0
+        jac[c, c] = -1.0 / f[ip[I_OMT] + k]
+        jac[iq + 3, c] = zdot
+    if ip[I_MODE] == MASS_ON_BASE:
+        im = ip[I_IMECH]
+        mass = f[F_MASS]
+        kappa, K = f[F_KAPPA], ip[I_K]
+        for r in range(n):
+            AT = table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
+            jac[im + 1, n + r] += (kappa - 1.0) / chamber_volume(f, ip, r, z) * AT / mass
+        for k in range(nq):
+            jac[im + 1, q0 + k] = 1.0 / mass
+        return fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, im, im + 2)
+    return 0
 
 
 @njit(cache=True)

@@ -3,13 +3,13 @@ r"""Compiled adaptive Rosenbrock integrator (Rodas4, Hairer & Wanner) for the LF
 Rodas4 is a 6-stage, order-4, stiffly accurate and L-stable Rosenbrock method with an
 embedded order-3 solution for error control and a continuous (dense) output of order 3
 (Hairer & Wanner, *Solving ODEs II*, section IV.7; coefficients as in ``rodas.f`` and
-OrdinaryDiffEq.jl's ``Rodas4Tableau``). Each step needs one Jacobian (finite differences of
-the compiled right-hand side, plus :math:`\partial f/\partial t`), one LU decomposition and six
-solves -- no Newton iteration, so the non-smooth points of the valve law (choke, laminar
+OrdinaryDiffEq.jl's ``Rodas4Tableau``). Each step needs one Jacobian (analytic for the gas and
+Maxwell states, forward differences for mechanical states, plus :math:`\partial f/\partial t` by a
+difference), one LU decomposition and six solves -- no Newton iteration, so the non-smooth points of the valve law (choke, laminar
 region, flow reversal) cannot make it fail to converge; step-size control handles them.
 
 Everything runs in numba: one call of :func:`integrate` advances the system over a whole
-interval with no Python call per step. Steps land exactly on ``tstops`` (turning points of
+interval with no Python call per step, and releases the GIL (threads can integrate in parallel). Steps land exactly on ``tstops`` (turning points of
 the excitation, table breakpoints), where the Jenkins histories are updated.
 """
 from __future__ import annotations
@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .kernels import jacobian_signs, system_accept, system_output, system_rhs
+from .kernels import fd_jacobian_columns, jacobian_signs, system_accept, system_jacobian, system_output, system_rhs
 from .linalg import lu_factor, lu_solve
 
 # Rodas4 tableau (transformed form: stages k_i solve (I/(h*gamma) - J) k_i = f(...) + h d_i f_t + sum C_ij k_j / h)
@@ -54,8 +54,8 @@ def _error_norm(err, y, ynew, rtol, atol):
     return np.sqrt(s / n)
 
 
-@njit(cache=True)
-def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps):
+@njit(cache=True, nogil=True)
+def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, analytic=True):
     """Integrate the system from ``t0`` to ``t1``.
 
     Parameters
@@ -79,6 +79,9 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     t_out : ndarray
         Sorted output times in [t0, t1]; row k of ``out`` receives :func:`system_output` there.
     max_steps : int
+    analytic : bool
+        Analytic Jacobian of the gas and Maxwell states (:func:`~airspring.numerics.kernels.system_jacobian`);
+        False: forward differences of all ``n_jac`` columns (the reference it is tested against).
 
     Returns
     -------
@@ -141,18 +144,15 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         # Jacobian by forward differences (df/dy for the first n_jac states, and df/dt)
         system_rhs(t, y, P, hist, f0)
         tsign = jacobian_signs(t, y, P, sgn)
-        for j in range(n_jac):
-            d = sgn[j] * 1.5e-8 * max(abs(y[j]), atol[j] / rtol)
-            ytmp[:] = y
-            ytmp[j] += d
-            system_rhs(t, ytmp, P, hist, ftmp)
-            for i in range(n):
-                jac[i, j] = (ftmp[i] - f0[i]) / d
+        if analytic:
+            nfev += system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, sgn)
+        else:
+            nfev += fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, sgn, 0, n_jac)
         dt = tsign * 1.5e-8 * max(abs(t), h)
         system_rhs(t + dt, y, P, hist, ftmp)
         for i in range(n):
             fx[i] = (ftmp[i] - f0[i]) / dt
-        nfev += n_jac + 2
+        nfev += 2
         while True:
             fac = 1.0 / (h * GAMMA)
             for i in range(n):

@@ -19,11 +19,26 @@ at 100 Hz it takes hundreds of cycles to settle (MODEL.md).
 """
 from __future__ import annotations
 
+import os
+import threading
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from .solve import advance
+
+
+#: relative finite-difference step of the shooting Jacobian (large enough to stay above the
+#: integration noise when a slow thermal mode makes the map nearly singular)
+FD_STEP = 1e-4
+
+_threads = {"n": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)}
+
+
+def set_jacobian_threads(n: int) -> None:
+    """Threads for the finite-difference columns of the shooting Jacobian (1 inside worker processes)."""
+    _threads["n"] = max(1, int(n))
 
 
 @dataclass
@@ -77,14 +92,20 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
     conserve_energy = P.heat_exchange == 0.0
     h = [period / 50.0]
     count = [0]
+    lock = threading.Lock()
 
-    def phi(x, record=False):
+    def phi(x, record=False, keep_step=True):
+        """One period from x. ``keep_step=False`` (parallel Jacobian columns) leaves the first-step
+        guess alone, so that every column starts alike and the result does not depend on timing."""
         y = y_rest.copy()
         y[:nd] = x
         y[nd:] = 0.0
-        y1, out, h[0] = advance(P, hist.copy(), y, 0.0, period, opts.rtol, atol, h[0], period / 4.0, stops,
-                                t_out=t_out if record else None, max_steps=opts.max_steps, stats=stats)
-        count[0] += 1
+        y1, out, h_last = advance(P, hist.copy(), y, 0.0, period, opts.rtol, atol, h[0], period / 4.0, stops,
+                                  t_out=t_out if record else None, max_steps=opts.max_steps, stats=stats)
+        with lock:
+            count[0] += 1
+            if keep_step:
+                h[0] = h_last
         return y1, out
 
     x = y_rest[:nd].copy() if x_guess is None else np.array(x_guess, float)
@@ -103,13 +124,18 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         return r, (float(np.max(np.abs(r[keep]))) if len(keep) else 0.0)
 
     def fd_jacobian(x, fx):
-        jac = np.empty((nd, nd))
-        for j in range(nd):
+        # one period integration per column; the compiled integrator releases the GIL, so the
+        # columns run in parallel threads
+        def column(j):
             xp = x.copy()
-            d = 1e-4 * sc[j]
-            xp[j] += d
-            jac[:, j] = (phi(xp)[0][:nd] - fx) / d * sc[j] / sc
-        return jac - np.eye(nd)
+            xp[j] += FD_STEP * sc[j]
+            return (phi(xp, keep_step=False)[0][:nd] - fx) / FD_STEP / sc
+        if _threads["n"] > 1:
+            with ThreadPoolExecutor(min(_threads["n"], nd)) as pool:
+                cols = list(pool.map(column, range(nd)))
+        else:
+            cols = [column(j) for j in range(nd)]
+        return np.column_stack(cols) - np.eye(nd)
 
     def constrained(jac, r, x):
         a = jac.copy()

@@ -1,7 +1,8 @@
 """Thin Python layer over the compiled integrator: rest state, tolerances, one call per interval."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+import threading
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -17,14 +18,18 @@ class IntegrationError(RuntimeError):
 
 @dataclass
 class Stats:
+    """Integrator effort, summed over calls (thread-safe)."""
+
     accepted: int = 0
     rejected: int = 0
     rhs_evaluations: int = 0
+    _lock: threading.Lock = field(default_factory=threading.Lock, repr=False, compare=False)
 
     def add(self, acc, rej, nfev):
-        self.accepted += int(acc)
-        self.rejected += int(rej)
-        self.rhs_evaluations += int(nfev)
+        with self._lock:
+            self.accepted += int(acc)
+            self.rejected += int(rej)
+            self.rhs_evaluations += int(nfev)
 
 
 def rest_state(model, P: KernelParams) -> np.ndarray:

@@ -274,3 +274,61 @@ def _positive(key, value, allow_zero=False):
     ok = value >= 0 if allow_zero else value > 0
     if not (np.isfinite(value) and ok):
         raise ValueError(f"valve {key} = {value}: expected a {'non-negative' if allow_zero else 'positive'} value")
+
+
+@njit(cache=True)
+def _orifice_partials(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam):
+    """Orifice flow from upstream to downstream and its partials (dm/dp_u, dm/dT_u, dm/dp_d)."""
+    if area <= 0.0 or p_up <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    pi = p_down / p_up
+    s = alpha * area * math.sqrt(2.0 / (gas_constant * t_up))
+    if pi >= pi_lam:
+        g = s * outflow_function(pi_lam, kappa) / (1.0 - pi_lam)
+        md = g * (p_up - p_down)
+        return md, g, -0.5 * md / t_up, -g
+    pic = critical_pressure_ratio(kappa)
+    psi = outflow_function(pi, kappa)
+    md = s * p_up * psi
+    if pi <= pic:
+        return md, s * psi, -0.5 * md / t_up, 0.0
+    dpsi = kappa / (kappa - 1.0) * ((2.0 / kappa) * pi ** (2.0 / kappa - 1.0)
+                                    - ((kappa + 1.0) / kappa) * pi ** (1.0 / kappa)) / (2.0 * psi)
+    return md, s * (psi - pi * dpsi), -0.5 * md / t_up, s * dpsi
+
+
+@njit(cache=True)
+def valve_mass_flow_partials(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
+                             leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant):
+    r""":func:`valve_mass_flow` and its partial derivatives, for the analytic Jacobian of the kernels.
+
+    Returns
+    -------
+    (mdot, d mdot/d p_i, d mdot/d T_i, d mdot/d p_j, d mdot/d T_j)
+        [kg/s], [kg/(s Pa)], [kg/(s K)], [kg/(s Pa)], [kg/(s K)]. Subsonic:
+        :math:`\partial\dot m/\partial p_u = S(\psi - \pi\psi')`, :math:`\partial\dot m/\partial p_d = S\psi'`
+        with :math:`S = \alpha A_b\sqrt{2/(R T_u)}`; choked: :math:`\psi' = 0`; laminar: linear in
+        :math:`p_u - p_d`; always :math:`\partial\dot m/\partial T_u = -\dot m/(2T_u)`. A pressure-limiting
+        valve adds :math:`(\dot m/A_b)\,s` where its opening grows with the pressure difference.
+    """
+    if code == LINEAR:
+        return conductance * (p_i - p_j), conductance, 0.0, -conductance, 0.0
+    forward = p_i >= p_j
+    if forward:
+        pu, tu, pd = p_i, t_i, p_j
+    else:
+        pu, tu, pd = p_j, t_j, p_i
+    dadp = 0.0
+    if code == PRESSURE_LIMITING:
+        opening = area_resilience * (pu - pd - opening_pressure)
+        area = leak_area + min(max_area, max(0.0, opening))
+        if 0.0 < opening < max_area:
+            dadp = area_resilience
+    md, d_pu, d_tu, d_pd = _orifice_partials(pu, tu, pd, area, alpha, kappa, gas_constant, pi_lam)
+    if dadp != 0.0:
+        per_area, _, _, _ = _orifice_partials(pu, tu, pd, 1.0, alpha, kappa, gas_constant, pi_lam)
+        d_pu += per_area * dadp
+        d_pd -= per_area * dadp
+    if forward:
+        return md, d_pu, d_tu, d_pd, 0.0
+    return -md, -d_pd, 0.0, -d_pu, -d_tu

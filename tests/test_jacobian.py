@@ -1,0 +1,54 @@
+"""The analytic Jacobian of the kernels against forward differences, in every flow regime."""
+import numpy as np
+import pytest
+
+from airspring.excitation import Harmonic
+from airspring.numerics.kernels import MASS_ON_BASE, fd_jacobian_columns, jacobian_signs, pack, system_jacobian, system_rhs
+from airspring.numerics.solve import rest_state, state_scales
+from airspring.physics.elements import Maxwell, Spring
+from airspring.physics.valves import LinearValve, PressureLimitingValve
+
+from helpers_models import reference
+
+
+def _state(model, P, dp_ratio, dT=0.0):
+    """A state with chamber 1 at p0 * (1 + dp_ratio) and T0 + dT (chamber 2 at p0, T0), Maxwell forces non-zero."""
+    y = rest_state(model, P)
+    n = P.n
+    y[0] *= (1 + dp_ratio) * 293.15 / (293.15 + dT)   # mass for the pressure at the higher temperature
+    y[n] *= (1 + dp_ratio)
+    lay = P.layout
+    y[lay["maxwell"]] = np.linspace(5.0, -3.0, P.nq) if P.nq else y[lay["maxwell"]]
+    return y
+
+
+VALVES = {"orifice": None,
+          "linear": LinearValve(between=("upper", "lower"), conductance=3e-9),
+          "limiting": PressureLimitingValve(between=("upper", "lower"), opening_pressure=2e3, area_resilience=2e-11,
+                                            max_area=5e-6, leak_area=1e-7)}
+
+
+@pytest.mark.parametrize("valve", list(VALVES))
+@pytest.mark.parametrize("dp_ratio", [-0.6, -0.2, -2e-4, 1e-4, 0.05, 0.9], ids=lambda x: f"dp{x}")
+@pytest.mark.parametrize("mode", ["prescribed", "mass"])
+def test_analytic_jacobian_matches_finite_differences(valve, dp_ratio, mode):
+    # dp_ratio covers reverse and forward choked (|dp| > 47 %), subsonic and laminar (|dp| < 0.1 %) flow
+    model = reference(valve=VALVES[valve], elements=[Spring(8e3), Maxwell((6e3, 2e3), (0.002, 0.2))])
+    kw = {"mode": MASS_ON_BASE, "mass": 600.0, "weight": 6400.0} if mode == "mass" else {}
+    P = pack(model, Harmonic(2e-3, 3.0), **kw)
+    y = _state(model, P, dp_ratio, dT=4.0)
+    n = len(y)
+    nd = P.layout["n_dynamic"]
+    hist = np.zeros(P.nj + 1)
+    atol = 1e-10 * state_scales(model, P)
+    signs = np.ones(n)
+    t = 0.03
+    jacobian_signs(t, y, P, signs)
+    f0 = np.empty(n)
+    system_rhs(t, y, P, hist, f0)
+    ja, jf = np.zeros((n, n)), np.zeros((n, n))
+    system_jacobian(t, y, P, hist, f0, ja, np.empty(n), np.empty(n), atol, 1e-8, signs)
+    fd_jacobian_columns(t, y, P, hist, f0, jf, np.empty(n), np.empty(n), atol, 1e-8, signs, 0, nd)
+    # forward differences with step 1.5e-8 relative: error ~1e-7 of the column scale
+    scale = np.maximum(np.abs(jf[:, :nd]).max(axis=0, keepdims=True), 1e-300)
+    assert np.max(np.abs(ja[:, :nd] - jf[:, :nd]) / scale) < 2e-5
