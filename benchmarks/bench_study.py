@@ -60,6 +60,7 @@ def main(argv=None) -> int:
     ap.add_argument("--sets", type=int, default=200)
     ap.add_argument("--frequencies", type=int, default=11, help="log-spaced frequencies 0.01-100 Hz per amplitude")
     ap.add_argument("--quick", action="store_true", help="20 sets")
+    ap.add_argument("--rounds", type=int, default=1, help="repeat the workers=1 / workers=2 pair (alternating order)")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
     if args.quick:
@@ -77,27 +78,38 @@ def main(argv=None) -> int:
           f"{len(os.sched_getaffinity(0))} cores, load {os.getloadavg()[0]:.2f}")
     # warm the numba cache in this process (the pool's workers fork from it)
     sweep(base, amps, freqs[:2], workers=1, progress=False)
-    res = {"sets": len(models), "frequencies": len(freqs), "points": n, "loadavg_before": os.getloadavg()}
+    res = {"sets": len(models), "frequencies": len(freqs), "points": n, "loadavg_before": os.getloadavg(),
+           "rounds": []}
     tables = {}
-    for w in (1, 2):
-        c0, t0 = os.times(), time.perf_counter()
-        tables[w] = sweep(None, amps, freqs, models=models, workers=w, progress=False).table
-        dt, c1 = time.perf_counter() - t0, os.times()
-        cpu = sum(c1[k] - c0[k] for k in range(4))     # user + system, this process and its (reaped) workers
-        res[f"w{w}_s"], res[f"w{w}_cpu_s"] = dt, cpu
-        ok = int(tables[w]["converged"].sum())
-        res[f"w{w}_converged"] = ok
-        print(f"workers={w}: {dt:.2f} s wall ({dt / n * 1e3:.2f} ms/point), {cpu:.2f} s CPU "
-              f"(CPU/wall {cpu / dt:.2f}), {ok}/{n} converged, {int(tables[w]['error'].notna().sum())} errors, "
-              f"load {os.getloadavg()[0]:.2f}")
+    for rnd in range(args.rounds):
+        order = (1, 2) if rnd % 2 == 0 else (2, 1)      # alternate, so a burst of foreign load hits both
+        rec = {}
+        for w in order:
+            c0, t0 = os.times(), time.perf_counter()
+            tables[w] = sweep(None, amps, freqs, models=models, workers=w, progress=False).table
+            dt, c1 = time.perf_counter() - t0, os.times()
+            cpu = sum(c1[k] - c0[k] for k in range(4))     # user + system, this process and its (reaped) workers
+            rec[f"w{w}_s"], rec[f"w{w}_cpu_s"], rec[f"w{w}_load"] = dt, cpu, os.getloadavg()[0]
+            ok = int(tables[w]["converged"].sum())
+            res[f"w{w}_converged"] = ok
+            print(f"round {rnd + 1} workers={w}: {dt:.2f} s wall ({dt / n * 1e3:.2f} ms/point), {cpu:.2f} s CPU "
+                  f"(CPU/wall {cpu / dt:.2f}), {ok}/{n} converged, {int(tables[w]['error'].notna().sum())} errors, "
+                  f"load {os.getloadavg()[0]:.2f}", flush=True)
+        rec["ratio"] = rec["w1_s"] / rec["w2_s"]
+        res["rounds"].append(rec)
+    res["w1_s"] = min(r["w1_s"] for r in res["rounds"])
+    res["w2_s"] = min(r["w2_s"] for r in res["rounds"])
     res["ratio"] = res["w1_s"] / res["w2_s"]
+    res["ratios"] = [r["ratio"] for r in res["rounds"]]
     same = np.allclose(tables[1]["cdyn_n_per_mm"], tables[2]["cdyn_n_per_mm"], rtol=1e-12, atol=0, equal_nan=True)
     res["identical"] = bool(same)
     res["loadavg_after"] = os.getloadavg()
     t = tables[1]
     wd = t.groupby("set")["wd_j"].max()
     print(f"W_d,max over the sets: {wd.min():.3f} ... {wd.max():.3f} J; results of 1 and 2 workers identical: {same}")
-    print(f"speed-up from 2 workers: {res['ratio']:.2f}x (target >= 1.7x: {'MET' if res['ratio'] >= 1.7 else 'MISSED'})")
+    print(f"speed-up from 2 workers (best wall times over {args.rounds} round(s)): {res['ratio']:.2f}x "
+          f"(per round: {', '.join(f'{r:.2f}' for r in res['ratios'])}; target >= 1.7x: "
+          f"{'MET' if res['ratio'] >= 1.7 else 'MISSED'})")
     print("  (CPU/wall of workers=2 well below 2 means the two cores were not both ours: other processes "
           "on the machine; compare the load average)")
     if args.json:

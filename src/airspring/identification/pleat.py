@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from numba import njit
+from .._jit import compiled
 from scipy.optimize import nnls
 
 from ..analysis.loops import loop_characteristics
@@ -49,7 +49,7 @@ __all__ = ["MasingFit", "fit_masing", "jenkins_unit_forces", "maxwell_path_force
            "harmonic_loop"]
 
 
-@njit(cache=True)
+@compiled
 def _jenkins_pass(z, u, f):
     """Unit-stiffness Jenkins forces along ``z`` from state ``f`` (modified in place) -> (forces, slipped)."""
     n, m = len(z), len(u)
@@ -101,7 +101,7 @@ def jenkins_unit_forces(time, z, slip, period):
     return _jenkins_pass(z, u, f)
 
 
-@njit(cache=True)
+@compiled
 def _maxwell_pass(t, z, c, tau, q):
     """Sum of Maxwell branch forces along (t, z) from state ``q`` (modified in place)."""
     out = np.empty(len(z))

@@ -30,13 +30,14 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from .._jit import compiled
 
 from ..physics.elements import jenkins_force
 from ..physics.gas import pressure_from_energy, temperature_from_energy
 from ..physics.geometry import table_integral, table_value
 from ..physics.heat import wall_heat_flow
-from ..physics.valves import N_VALVE_PARAMETERS, ORIFICE, valve_mass_flow, valve_mass_flow_partials
+from ..physics.gas import critical_pressure_ratio
+from ..physics.valves import N_VALVE_PARAMETERS, ORIFICE, psi_given_critical, valve_mass_flow_fast, valve_mass_flow_partials
 
 HARMONIC, SAMPLED = 0, 1
 #: number of quadrature states at the end of the state vector
@@ -49,7 +50,9 @@ OUTPUT_FIXED = ("z", "zdot", "force", "force_gas", "force_elements")
  I_OV0, I_OAW, I_ODZ, I_ODA, I_ODC, I_OBZ, I_OBA, I_OVP, I_OVST, I_OVSA, I_OJK, I_OJF, I_OMC, I_OMT, I_OXT, I_OXZ,
  I_ODN, I_OBN, I_OVC, I_OVI, I_OVJ, I_OVSN, I_MODE, I_IMECH, I_IQ, HEADER) = range(34)
 # fixed float slots
-F_KAPPA, F_R, F_PA, F_TA, F_H, F_KLIN, F_AMP, F_FREQ, F_OFF, F_PHASE, F_MASS, F_WEIGHT, F_FIXED = range(13)
+F_KAPPA, F_R, F_PA, F_TA, F_H, F_KLIN, F_AMP, F_FREQ, F_OFF, F_PHASE, F_MASS, F_WEIGHT, F_PIC, F_FIXED = range(14)
+#: per valve: the parameters of physics.valves.PARAMETER_LAYOUT, then psi(pi_lam)
+VALVE_BLOCK = N_VALVE_PARAMETERS + 1
 
 #: How the compression is obtained: prescribed by the excitation, or from a mass carried by the
 #: LFD whose base follows the excitation (force-coupled: ``z = u - x``, :math:`M\ddot x = F - W`).
@@ -126,7 +129,7 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
         xkind, xpar, xt, xz = excitation.kernel_arrays()
     nx = len(xt)
     sizes = {"v0": n, "aw": n, "dz": n * K, "da": n * K, "dc": n * K, "bz": n * K, "ba": n * K,
-             "vp": m * N_VALVE_PARAMETERS, "vst": m * S, "vsa": m * S, "jk": nj, "jf": nj, "mc": nq, "mt": nq,
+             "vp": m * VALVE_BLOCK, "vst": m * S, "vsa": m * S, "jk": nj, "jf": nj, "mc": nq, "mt": nq,
              "xt": nx, "xz": len(xz)}
     off, pos = {}, F_FIXED
     for key, size in sizes.items():
@@ -141,12 +144,13 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
     i[I_OV0:I_OXZ + 1] = [off[k] for k in sizes]
     i[I_ODN:I_OVSN + 1] = [ioff[k] for k in isizes]
     lay = layout(n, nq, mode)
+    g = model.gas
     i[I_MODE], i[I_IMECH], i[I_IQ] = mode, lay["mechanics"].start, lay["w_pv"]
     if mode == MASS_ON_BASE and not mass > 0:
         raise ValueError(f"mass = {mass} kg: a force-coupled system needs a positive mass")
-    g = model.gas
     f[:F_FIXED] = [g.kappa, g.gas_constant, model.ambient_pressure, model.ambient_temperature,
-                   model.heat_transfer_coefficient, prim.stiffness, *np.asarray(xpar, float), mass, weight]
+                   model.heat_transfer_coefficient, prim.stiffness, *np.asarray(xpar, float), mass, weight,
+                   critical_pressure_ratio(g.kappa)]
     f[off["v0"]:off["v0"] + n] = [c.volume for c in ch]
     f[off["aw"]:off["aw"] + n] = [c.wall_area for c in ch]
     for r, c in enumerate(ch):
@@ -158,7 +162,10 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
         f[off["ba"] + r * K: off["ba"] + r * K + len(b.z)] = b.value
         i[ioff["dn"] + r], i[ioff["bn"] + r] = len(d.z), len(b.z)
     for k, v in enumerate(model.valves):
-        f[off["vp"] + k * N_VALVE_PARAMETERS: off["vp"] + (k + 1) * N_VALVE_PARAMETERS] = v.parameters()
+        par = v.parameters()
+        o = off["vp"] + k * VALVE_BLOCK
+        f[o:o + N_VALVE_PARAMETERS] = par
+        f[o + N_VALVE_PARAMETERS] = psi_given_critical(par[2], g.kappa, critical_pressure_ratio(g.kappa))
         i[ioff["vc"] + k], i[ioff["vi"] + k], i[ioff["vj"] + k] = v.code, v.between[0], v.between[1]
         s = sched[k]
         if s is not None:
@@ -174,7 +181,7 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
     return KernelParams(f, i)
 
 
-@njit(cache=True)
+@compiled
 def excitation(t, P):
     """Excitation [m] and its rate [m/s] at time ``t`` [s]: harmonic, or a sampled cubic spline."""
     f, ip = P.f, P.i
@@ -203,7 +210,7 @@ def excitation(t, P):
             f[c + 1] + s * (2.0 * f[c + 2] + 3.0 * s * f[c + 3]))
 
 
-@njit(cache=True)
+@compiled
 def chamber_volume(f, ip, r, z):
     r""":math:`V_r(z) = V_{r0} - \int_0^z A_r\,d\zeta` [m^3] of chamber ``r``."""
     K = ip[I_K]
@@ -211,13 +218,13 @@ def chamber_volume(f, ip, r, z):
                                              ip[ip[I_ODN] + r], z)
 
 
-@njit(cache=True)
+@compiled
 def chamber_pressure(y, f, ip, r, z):
     """Pressure [Pa] of chamber ``r`` (ideal gas, :math:`p = (\\kappa-1)U/V`)."""
     return pressure_from_energy(y[ip[I_N] + r], chamber_volume(f, ip, r, z), f[F_KAPPA])
 
 
-@njit(cache=True)
+@compiled
 def gas_rhs(t, y, z, zdot, P, dydt):
     r"""Mass and energy balance of every chamber (eqs. (7)-(13)) for given ``z`` [m], ``zdot`` [m/s].
 
@@ -259,13 +266,13 @@ def gas_rhs(t, y, z, zdot, P, dydt):
         ta_ = temperature_from_energy(y[n + a], y[a], cv)
         tb_ = temperature_from_energy(y[n + b], y[b], cv)
         code = ip[ip[I_OVC] + k]
-        o = ip[I_OVP] + k * N_VALVE_PARAMETERS
+        o = ip[I_OVP] + k * VALVE_BLOCK
         area = f[o]
         ns = ip[ip[I_OVSN] + k]
         if code == ORIFICE and ns > 0:
             area = table_value(f, ip[I_OVST] + k * S, ip[I_OVSA] + k * S, ns, t)
-        md = valve_mass_flow(code, area, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
-                             pa_, ta_, pb_, tb_, kappa, R)
+        md = valve_mass_flow_fast(code, area, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
+                                  pa_, ta_, pb_, tb_, kappa, R, f[F_PIC], f[o + 8])
         tup = ta_ if md >= 0.0 else tb_
         dydt[a] -= md
         dydt[b] += md
@@ -277,7 +284,7 @@ def gas_rhs(t, y, z, zdot, P, dydt):
     return force
 
 
-@njit(cache=True)
+@compiled
 def gas_jacobian(t, y, z, zdot, P, jac):
     r"""Analytic partials of :func:`gas_rhs` (and of the gas-force quadrature) with respect to the masses and energies.
 
@@ -321,14 +328,14 @@ def gas_jacobian(t, y, z, zdot, P, jac):
         ta_ = temperature_from_energy(Ua, ma, cv)
         tb_ = temperature_from_energy(Ub, mb, cv)
         code = ip[ip[I_OVC] + k]
-        o = ip[I_OVP] + k * N_VALVE_PARAMETERS
+        o = ip[I_OVP] + k * VALVE_BLOCK
         area = f[o]
         ns = ip[ip[I_OVSN] + k]
         if code == ORIFICE and ns > 0:
             area = table_value(f, ip[I_OVST] + k * S, ip[I_OVSA] + k * S, ns, t)
         md, d_pa, d_ta, d_pb, d_tb = valve_mass_flow_partials(
             code, area, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
-            pa_, ta_, pb_, tb_, kappa, R)
+            pa_, ta_, pb_, tb_, kappa, R, f[F_PIC], f[o + 8])
         pUa = (kappa - 1.0) / chamber_volume(f, ip, a, z)
         pUb = (kappa - 1.0) / chamber_volume(f, ip, b, z)
         TUa, Tma = 1.0 / (ma * cv), -ta_ / ma
@@ -352,7 +359,7 @@ def gas_jacobian(t, y, z, zdot, P, jac):
             jac[n + b, c] += de
 
 
-@njit(cache=True)
+@compiled
 def gas_force(y, z, P):
     r"""Gas force :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)); positive pushes back."""
     f, ip = P.f, P.i
@@ -364,7 +371,7 @@ def gas_force(y, z, P):
     return force
 
 
-@njit(cache=True)
+@compiled
 def element_force(y, z, P, hist):
     """Force of the bellows elements [N]: linear spring, Jenkins elements (from ``hist``), Maxwell branches."""
     f, ip = P.f, P.i
@@ -379,7 +386,7 @@ def element_force(y, z, P, hist):
     return force
 
 
-@njit(cache=True)
+@compiled
 def elements_rhs(y, zdot, P, dydt):
     r"""Maxwell branches :math:`\dot q_k = c_k \dot z - q_k/\tau_k` into ``dydt[2n:2n+nq]``."""
     f, ip = P.f, P.i
@@ -389,7 +396,7 @@ def elements_rhs(y, zdot, P, dydt):
         dydt[q0 + k] = f[oc + k] * zdot - y[q0 + k] / f[ot + k]
 
 
-@njit(cache=True)
+@compiled
 def compression(t, y, P):
     """Compression ``z`` [m] and its rate [m/s]: prescribed, or base minus carried mass (force-coupled)."""
     u, udot = excitation(t, P)
@@ -399,7 +406,7 @@ def compression(t, y, P):
     return u, udot
 
 
-@njit(cache=True)
+@compiled
 def system_rhs(t, y, P, hist, dydt):
     r"""Right-hand side of the system (state layout in the module docstring and :func:`layout`).
 
@@ -420,7 +427,7 @@ def system_rhs(t, y, P, hist, dydt):
     dydt[iq + 3] = fe * zdot
 
 
-@njit(cache=True)
+@compiled
 def update_jenkins(z, P, hist):
     """Exact update of the Jenkins histories to the compression ``z`` [m] (end of an accepted step)."""
     f, ip = P.f, P.i
@@ -431,7 +438,7 @@ def update_jenkins(z, P, hist):
     hist[nj] = z
 
 
-@njit(cache=True)
+@compiled
 def jacobian_signs(t, y, P, signs):
     r"""Directions of the finite-difference perturbations for the Jacobian; returns the one of time.
 
@@ -450,7 +457,7 @@ def jacobian_signs(t, y, P, signs):
     return 1.0
 
 
-@njit(cache=True)
+@compiled
 def fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, c0, c1):
     """Forward-difference columns ``c0..c1-1`` of the Jacobian of :func:`system_rhs` (perturbation directions from :func:`jacobian_signs`)."""
     n = len(y)
@@ -464,7 +471,7 @@ def fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, c
     return c1 - c0
 
 
-@njit(cache=True)
+@compiled
 def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     """Jacobian of :func:`system_rhs` over the dynamic states; returns the right-hand-side evaluations it used.
 
@@ -496,7 +503,7 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     return 0
 
 
-@njit(cache=True)
+@compiled
 def system_accept(t, y, P, hist):
     """After an accepted step ending at ``t``: exact update of the Jenkins histories."""
     z, _ = compression(t, y, P)
@@ -507,7 +514,7 @@ def n_outputs(n: int) -> int:
     return len(OUTPUT_FIXED) + 2 * n
 
 
-@njit(cache=True)
+@compiled
 def system_output(t, y, P, hist, row):
     """Output row: z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K]."""
     z, zdot = compression(t, y, P)

@@ -1,8 +1,8 @@
 """Small dense linear algebra for the compiled integrator (LU with partial pivoting, in place)."""
-from numba import njit
+from .._jit import compiled
 
 
-@njit(cache=True)
+@compiled
 def lu_factor(a, piv):
     """Factor the square matrix ``a`` in place (Doolittle, partial pivoting); returns False if singular."""
     n = a.shape[0]
@@ -29,7 +29,7 @@ def lu_factor(a, piv):
     return True
 
 
-@njit(cache=True)
+@compiled
 def lu_solve(a, piv, b):
     """Solve ``a x = b`` in place in ``b`` with the factors of :func:`lu_factor`."""
     n = a.shape[0]

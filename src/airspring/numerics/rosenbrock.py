@@ -15,7 +15,7 @@ the excitation, table breakpoints), where the Jenkins histories are updated.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .._jit import compiled
 
 from .kernels import fd_jacobian_columns, jacobian_signs, system_accept, system_jacobian, system_output, system_rhs
 from .linalg import lu_factor, lu_solve
@@ -43,7 +43,7 @@ H31, H32, H33, H34, H35 = (-0.6762803392801253, 6.087714651680015, 16.4308432089
 OK, MAX_STEPS, STEP_TOO_SMALL = 0, 1, 2
 
 
-@njit(cache=True)
+@compiled
 def _error_norm(err, y, ynew, rtol, atol):
     s = 0.0
     n = len(y)
@@ -54,7 +54,7 @@ def _error_norm(err, y, ynew, rtol, atol):
     return np.sqrt(s / n)
 
 
-@njit(cache=True, nogil=True)
+@compiled(nogil=True)
 def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, analytic=True):
     """Integrate the system from ``t0`` to ``t1``.
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
-from numba import njit
+from .._jit import compiled
 
 
 @dataclass(frozen=True)
@@ -217,7 +217,7 @@ def jenkins_dynamic_stiffness(amplitude, stiffness, slip_force):
     return np.where(a > slip_force / stiffness, slip_force / a, stiffness)
 
 
-@njit(cache=True)
+@compiled
 def jenkins_force(f0, z0, z, k, fs):
     r"""Force [N] of a Jenkins element at ``z`` [m] after its state ``f0`` [N] at ``z0`` [m].
 
@@ -233,7 +233,7 @@ def jenkins_force(f0, z0, z, k, fs):
     return f
 
 
-@njit(cache=True)
+@compiled
 def maxwell_branch_update(q, c, tau, dt, dz):
     r"""Exact update of a Maxwell branch force over a step with constant velocity (MODEL.md).
 

@@ -3,10 +3,10 @@ r"""Heat transfer through the chamber wall (MODEL.md, chamber equations; paper e
 The wall has no thermal inertia (the paper neglects the heat capacity of the metal): the
 heat flow into chamber :math:`i` is Newton's law of cooling against the ambient.
 """
-from numba import njit
+from .._jit import compiled
 
 
-@njit(cache=True)
+@compiled
 def wall_heat_flow(h, wall_area, t_ambient, t_gas):
     r"""Heat flow into the gas through the wall.
 

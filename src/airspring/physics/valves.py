@@ -15,7 +15,7 @@ import math
 from typing import ClassVar
 
 import numpy as np
-from numba import njit
+from .._jit import compiled
 
 from .gas import critical_pressure_ratio
 
@@ -27,7 +27,7 @@ N_VALVE_PARAMETERS = len(PARAMETER_LAYOUT)
 ORIFICE, LINEAR, PRESSURE_LIMITING = 0, 1, 2
 
 
-@njit(cache=True)
+@compiled
 def outflow_function(pi, kappa):
     r"""Outflow function :math:`\psi(\pi)` of the isentropic nozzle (eq. (14)).
 
@@ -42,16 +42,22 @@ def outflow_function(pi, kappa):
     kappa : float
         Ratio of heat capacities [-].
     """
-    pic = critical_pressure_ratio(kappa)
+    return psi_given_critical(pi, kappa, critical_pressure_ratio(kappa))
+
+
+@compiled
+def psi_given_critical(pi, kappa, pic):
+    """:func:`outflow_function` with the critical ratio :math:`\\pi^*` given (one power instead of three)."""
     if pi < pic:
         pi = pic
-    arg = pi ** (2.0 / kappa) - pi ** ((kappa + 1.0) / kappa)
+    a = pi ** (1.0 / kappa)                      # pi^(2/k) = a^2, pi^((k+1)/k) = pi a
+    arg = a * (a - pi)
     if arg < 0.0:
         arg = 0.0
     return math.sqrt(kappa / (kappa - 1.0) * arg)
 
 
-@njit(cache=True)
+@compiled
 def orifice_mass_flow(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam):
     r"""Mass flow through an isentropic orifice with a laminar region near :math:`\pi = 1`.
 
@@ -83,16 +89,23 @@ def orifice_mass_flow(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_l
     float
         :math:`\dot m \ge 0` [kg/s] from upstream to downstream.
     """
+    pic = critical_pressure_ratio(kappa)
+    return _orifice(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_given_critical(pi_lam, kappa, pic))
+
+
+@compiled
+def _orifice(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_lam):
+    """:func:`orifice_mass_flow` with the constants :math:`\pi^*` and :math:`\psi(\pi_{lam})` given."""
     if area <= 0.0 or p_up <= 0.0:
         return 0.0
     pi = p_down / p_up
     scale = alpha * area * p_up * math.sqrt(2.0 / (gas_constant * t_up))
     if pi >= pi_lam:
-        return scale * outflow_function(pi_lam, kappa) * (1.0 - pi) / (1.0 - pi_lam)
-    return scale * outflow_function(pi, kappa)
+        return scale * psi_lam * (1.0 - pi) / (1.0 - pi_lam)
+    return scale * psi_given_critical(pi, kappa, pic)
 
 
-@njit(cache=True)
+@compiled
 def pressure_limiting_area(dp, opening_pressure, area_resilience, max_area, leak_area):
     r"""Open area of a pressure-limiting valve (eq. (23)).
 
@@ -113,7 +126,7 @@ def pressure_limiting_area(dp, opening_pressure, area_resilience, max_area, leak
     return leak_area + min(max_area, opening)
 
 
-@njit(cache=True)
+@compiled
 def valve_mass_flow(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
                     leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant):
     r"""Signed mass flow [kg/s] from chamber i to chamber j through one valve.
@@ -137,6 +150,16 @@ def valve_mass_flow(code, area, alpha, pi_lam, conductance, opening_pressure, ar
         Pressures [Pa] and temperatures [K] of the two chambers.
     kappa, gas_constant : float
     """
+    pic = critical_pressure_ratio(kappa)
+    return valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience,
+                                max_area, leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic,
+                                psi_given_critical(pi_lam, kappa, pic))
+
+
+@compiled
+def valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
+                         leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic, psi_lam):
+    """:func:`valve_mass_flow` with :math:`\pi^*` and :math:`\psi(\pi_{lam})` given (the kernels' hot path)."""
     if code == LINEAR:
         return conductance * (p_i - p_j)
     if p_i >= p_j:
@@ -145,7 +168,7 @@ def valve_mass_flow(code, area, alpha, pi_lam, conductance, opening_pressure, ar
         sign, pu, tu, pd = -1.0, p_j, t_j, p_i
     if code == PRESSURE_LIMITING:
         area = pressure_limiting_area(pu - pd, opening_pressure, area_resilience, max_area, leak_area)
-    return sign * orifice_mass_flow(pu, tu, pd, area, alpha, kappa, gas_constant, pi_lam)
+    return sign * _orifice(pu, tu, pd, area, alpha, kappa, gas_constant, pi_lam, pic, psi_lam)
 
 
 @dataclass(frozen=True)
@@ -276,31 +299,30 @@ def _positive(key, value, allow_zero=False):
         raise ValueError(f"valve {key} = {value}: expected a {'non-negative' if allow_zero else 'positive'} value")
 
 
-@njit(cache=True)
-def _orifice_partials(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam):
+@compiled
+def _orifice_partials(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_lam):
     """Orifice flow from upstream to downstream and its partials (dm/dp_u, dm/dT_u, dm/dp_d)."""
     if area <= 0.0 or p_up <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     pi = p_down / p_up
     s = alpha * area * math.sqrt(2.0 / (gas_constant * t_up))
     if pi >= pi_lam:
-        g = s * outflow_function(pi_lam, kappa) / (1.0 - pi_lam)
+        g = s * psi_lam / (1.0 - pi_lam)
         md = g * (p_up - p_down)
         return md, g, -0.5 * md / t_up, -g
-    pic = critical_pressure_ratio(kappa)
-    psi = outflow_function(pi, kappa)
+    psi = psi_given_critical(pi, kappa, pic)
     md = s * p_up * psi
     if pi <= pic:
         return md, s * psi, -0.5 * md / t_up, 0.0
-    dpsi = kappa / (kappa - 1.0) * ((2.0 / kappa) * pi ** (2.0 / kappa - 1.0)
-                                    - ((kappa + 1.0) / kappa) * pi ** (1.0 / kappa)) / (2.0 * psi)
+    a = pi ** (1.0 / kappa)
+    dpsi = kappa / (kappa - 1.0) * ((2.0 / kappa) * a * a / pi - ((kappa + 1.0) / kappa) * a) / (2.0 * psi)
     return md, s * (psi - pi * dpsi), -0.5 * md / t_up, s * dpsi
 
 
-@njit(cache=True)
+@compiled
 def valve_mass_flow_partials(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
-                             leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant):
-    r""":func:`valve_mass_flow` and its partial derivatives, for the analytic Jacobian of the kernels.
+                             leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic, psi_lam):
+    r""":func:`valve_mass_flow_fast` and its partial derivatives, for the analytic Jacobian of the kernels.
 
     Returns
     -------
@@ -324,9 +346,9 @@ def valve_mass_flow_partials(code, area, alpha, pi_lam, conductance, opening_pre
         area = leak_area + min(max_area, max(0.0, opening))
         if 0.0 < opening < max_area:
             dadp = area_resilience
-    md, d_pu, d_tu, d_pd = _orifice_partials(pu, tu, pd, area, alpha, kappa, gas_constant, pi_lam)
+    md, d_pu, d_tu, d_pd = _orifice_partials(pu, tu, pd, area, alpha, kappa, gas_constant, pi_lam, pic, psi_lam)
     if dadp != 0.0:
-        per_area, _, _, _ = _orifice_partials(pu, tu, pd, 1.0, alpha, kappa, gas_constant, pi_lam)
+        per_area = _orifice(pu, tu, pd, 1.0, alpha, kappa, gas_constant, pi_lam, pic, psi_lam)
         d_pu += per_area * dadp
         d_pd -= per_area * dadp
     if forward:

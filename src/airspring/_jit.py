@@ -1,0 +1,12 @@
+"""The one numba decorator of the package: cached to disk, NumPy error model (no Python
+zero-division checks in the hot loops: a division by zero gives inf/nan, which the integrator's
+error control rejects)."""
+from numba import njit
+
+
+def compiled(fn=None, **options):
+    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or ``@compiled(nogil=True)``."""
+    opts = {"cache": True, "error_model": "numpy", **options}
+    if fn is None:
+        return lambda f: njit(**opts)(f)
+    return njit(**opts)(fn)
