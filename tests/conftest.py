@@ -14,3 +14,19 @@ def reference_config_path() -> Path:
 def shared_dir() -> Path:
     """The ``../shared`` directory next to the repository root."""
     return Path(__file__).resolve().parents[1].parent / "shared"
+
+
+@pytest.fixture
+def cli():
+    """Run the ``airspring`` command in-process: ``cli(*args)`` -> click Result (stdout and stderr apart)."""
+    from typer.testing import CliRunner
+
+    from airspring.cli import app
+
+    def run(*args):
+        try:  # click < 8.2 mixes stderr into stdout unless told not to
+            runner = CliRunner(mix_stderr=False)
+        except TypeError:
+            runner = CliRunner()
+        return runner.invoke(app, [str(a) for a in args], catch_exceptions=False)
+    return run

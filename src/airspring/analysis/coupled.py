@@ -20,33 +20,28 @@ import numpy as np
 
 from ..numerics.kernels import MASS_ON_BASE, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
+from .history import HistoryResult
 
 G = 9.80665  # standard gravity [m/s^2]
 
 
 @dataclass
-class CoupledResult:
-    """Time histories [SI] of a force-coupled run and the integrator's effort."""
+class CoupledResult(HistoryResult):
+    """A :class:`~airspring.analysis.history.HistoryResult` with the base and mass motion [m] and the integrator's effort."""
 
-    time: np.ndarray = field(repr=False)
-    base: np.ndarray = field(repr=False)
-    x: np.ndarray = field(repr=False)
-    z: np.ndarray = field(repr=False)
-    force: np.ndarray = field(repr=False)
-    force_gas: np.ndarray = field(repr=False)
-    force_elements: np.ndarray = field(repr=False)
-    mass: float
-    weight: float
-    steps: int
-    rejected: int
-    rhs_evaluations: int
-    seconds: float
+    base: np.ndarray = field(default=None, repr=False)
+    x: np.ndarray = field(default=None, repr=False)
+    mass: float = 0.0
+    weight: float = 0.0
+    rejected: int = 0
+    rhs_evaluations: int = 0
+    seconds: float = 0.0
 
     def to_pandas(self):
-        import pandas as pd
-        return pd.DataFrame({"time_s": self.time, "base_mm": self.base * 1e3, "mass_mm": self.x * 1e3,
-                             "displacement_mm": self.z * 1e3, "force_n": self.force,
-                             "force_gas_n": self.force_gas, "force_elements_n": self.force_elements})
+        df = super().to_pandas()
+        df.insert(1, "base_mm", self.base * 1e3)
+        df.insert(2, "mass_mm", self.x * 1e3)
+        return df
 
 
 def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> CoupledResult:
@@ -82,6 +77,8 @@ def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> Coup
     secs = _time.perf_counter() - t0
     u = base.at(t_out)
     z = out[:, 0]
-    return CoupledResult(time=t_out, base=u, x=u - z, z=z, force=out[:, 2], force_gas=out[:, 3],
-                         force_elements=out[:, 4], mass=mass, weight=weight, steps=stats.accepted,
-                         rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)
+    n = P.n
+    return CoupledResult(time=t_out, z=z, force=out[:, 2], force_gas=out[:, 3], force_elements=out[:, 4],
+                         pressure=out[:, 5:5 + n], temperature=out[:, 5 + n:5 + 2 * n],
+                         chamber_names=model.chamber_names, steps=stats.accepted, base=u, x=u - z, mass=mass,
+                         weight=weight, rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)

@@ -19,6 +19,7 @@ from ..excitation import Harmonic
 from ..numerics.kernels import pack, update_jenkins
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import Stats, advance, rest_state, state_scales
+from .history import HistoryResult
 from .loops import loop_characteristics
 
 PROTOCOLS = ("periodic", "cycles")
@@ -26,9 +27,9 @@ PROTOCOLS = ("periodic", "cycles")
 CYCLE_TOL = 1e-3
 
 
-@dataclass
-class HarmonicResult:
-    r"""One harmonic operating point.
+@dataclass(kw_only=True)
+class HarmonicResult(HistoryResult):
+    r"""One harmonic operating point: the force history of one period with its characteristics.
 
     Attributes (SI): ``cdyn`` [N/m], ``wd`` [J], ``loss_angle`` [rad] of the total force;
     ``cdyn_gas``, ``wd_gas``, ``loss_angle_gas`` and ``cdyn_elements``, ``wd_elements`` of
@@ -56,18 +57,9 @@ class HarmonicResult:
     residual: float
     iterations: int
     energy_drift: float
-    chamber_names: list
-    time: np.ndarray = field(repr=False)
-    z: np.ndarray = field(repr=False)
-    force: np.ndarray = field(repr=False)
-    force_gas: np.ndarray = field(repr=False)
-    force_elements: np.ndarray = field(repr=False)
-    pressure: np.ndarray = field(repr=False)
-    temperature: np.ndarray = field(repr=False)
     wd_loop: float = 0.0
     state: np.ndarray = field(default=None, repr=False)
     jacobian: np.ndarray = field(default=None, repr=False)
-    steps: int = 0
     periods: int = 0
 
     def summary(self) -> dict:
@@ -81,16 +73,6 @@ class HarmonicResult:
         for name, t in zip(self.chamber_names, self.mean_temperature):
             d[f"t_mean_{name}_k"] = float(t)
         return d
-
-    def to_pandas(self):
-        """The force loop as a DataFrame: time_s, displacement_mm, force_n, force_gas_n, force_elements_n, p_<chamber>_bar, t_<chamber>_k."""
-        import pandas as pd
-        d = {"time_s": self.time, "displacement_mm": self.z * 1e3, "force_n": self.force,
-             "force_gas_n": self.force_gas, "force_elements_n": self.force_elements}
-        for k, name in enumerate(self.chamber_names):
-            d[f"p_{name}_bar"] = self.pressure[:, k] * 1e-5
-            d[f"t_{name}_k"] = self.temperature[:, k]
-        return pd.DataFrame(d)
 
     def plot(self, path=None, **kw):
         """Figure 5 of the paper: force and displacement over time, and the hysteresis loop."""

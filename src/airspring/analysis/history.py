@@ -14,6 +14,18 @@ from ..numerics.kernels import pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 
 
+def history_table(r):
+    """The time series of a result (``time, z, force, force_gas, force_elements, pressure, temperature,
+    chamber_names`` attributes, SI) as a DataFrame in engineering units."""
+    import pandas as pd
+    d = {"time_s": r.time, "displacement_mm": r.z * 1e3, "force_n": r.force,
+         "force_gas_n": r.force_gas, "force_elements_n": r.force_elements}
+    for k, name in enumerate(r.chamber_names):
+        d[f"p_{name}_bar"] = r.pressure[:, k] * 1e-5
+        d[f"t_{name}_k"] = r.temperature[:, k]
+    return pd.DataFrame(d)
+
+
 @dataclass
 class HistoryResult:
     """Time histories (SI) of the forces, pressures [Pa] and temperatures [K], and the integrator's effort."""
@@ -30,13 +42,7 @@ class HistoryResult:
 
     def to_pandas(self):
         """time_s, displacement_mm, force_n, force_gas_n, force_elements_n, p_<chamber>_bar, t_<chamber>_k."""
-        import pandas as pd
-        d = {"time_s": self.time, "displacement_mm": self.z * 1e3, "force_n": self.force,
-             "force_gas_n": self.force_gas, "force_elements_n": self.force_elements}
-        for k, name in enumerate(self.chamber_names):
-            d[f"p_{name}_bar"] = self.pressure[:, k] * 1e-5
-            d[f"t_{name}_k"] = self.temperature[:, k]
-        return pd.DataFrame(d)
+        return history_table(self)
 
     def plot(self, path=None, title=None):
         """Force and displacement over time, and the force-displacement curve."""

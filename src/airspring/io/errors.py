@@ -74,11 +74,17 @@ class ConfigError(ValueError):
 
 def format_value(value: Any, limit: int = 120) -> str:
     """A value as it would be written in TOML (strings in double quotes), cut to ``limit`` characters."""
-    text = _toml_like(value)
+    text = toml_inline(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def _toml_like(value: Any) -> str:
+def toml_inline(value: Any, strict: bool = False, key=lambda k: str(k)) -> str:
+    """A value written as an inline TOML value (strings in double quotes, tables ``{ k = v }``).
+
+    ``strict``: raise TypeError for a value TOML cannot hold (for writing files); otherwise fall
+    back to ``str(value)`` (for messages). ``key`` formats table keys. None entries of a table
+    are left out.
+    """
     if isinstance(value, str):
         return json.dumps(value, ensure_ascii=False)
     if isinstance(value, bool):
@@ -89,9 +95,14 @@ def _toml_like(value: Any) -> str:
         v = float(value)
         return repr(v) if math.isfinite(v) else ("nan" if math.isnan(v) else ("inf" if v > 0 else "-inf"))
     if isinstance(value, dict):
-        return "{ " + ", ".join(f"{k} = {_toml_like(v)}" for k, v in value.items()) + " }" if value else "{}"
+        items = [f"{key(k)} = {toml_inline(v, strict, key)}" for k, v in value.items() if v is not None]
+        return "{ " + ", ".join(items) + " }" if items else "{}"
+    if hasattr(value, "tolist"):
+        value = value.tolist()
     if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_toml_like(v) for v in value) + "]"
+        return "[" + ", ".join(toml_inline(v, strict, key) for v in value) + "]"
+    if strict:
+        raise TypeError(f"cannot write {type(value).__name__} {value!r} as TOML")
     return str(value)
 
 

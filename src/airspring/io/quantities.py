@@ -25,7 +25,7 @@ import re
 import tomllib
 from typing import Any
 
-from .errors import ConfigError
+from .errors import ConfigError, toml_inline
 
 _REGISTRY = None
 
@@ -368,24 +368,4 @@ def _key(key) -> str:
 
 
 def _inline(value) -> str:
-    if isinstance(value, str):
-        return json.dumps(value)
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, numbers.Integral):
-        return str(int(value))
-    if isinstance(value, numbers.Real):
-        v = float(value)
-        if math.isnan(v):
-            return "nan"
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        return repr(v)
-    if isinstance(value, dict):
-        items = [f"{_key(k)} = {_inline(v)}" for k, v in value.items() if v is not None]
-        return "{ " + ", ".join(items) + " }" if items else "{}"
-    if hasattr(value, "tolist"):
-        value = value.tolist()
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_inline(v) for v in value) + "]"
-    raise TypeError(f"cannot write {type(value).__name__} {value!r} as TOML")
+    return toml_inline(value, strict=True, key=_key)

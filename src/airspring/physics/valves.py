@@ -95,7 +95,7 @@ def orifice_mass_flow(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_l
 
 @compiled
 def _orifice(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_lam):
-    """:func:`orifice_mass_flow` with the constants :math:`\pi^*` and :math:`\psi(\pi_{lam})` given."""
+    r""":func:`orifice_mass_flow` with the constants :math:`\pi^*` and :math:`\psi(\pi_{lam})` given."""
     if area <= 0.0 or p_up <= 0.0:
         return 0.0
     pi = p_down / p_up
@@ -159,7 +159,7 @@ def valve_mass_flow(code, area, alpha, pi_lam, conductance, opening_pressure, ar
 @compiled
 def valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
                          leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic, psi_lam):
-    """:func:`valve_mass_flow` with :math:`\pi^*` and :math:`\psi(\pi_{lam})` given (the kernels' hot path)."""
+    r""":func:`valve_mass_flow` with :math:`\pi^*` and :math:`\psi(\pi_{lam})` given (the kernels' hot path)."""
     if code == LINEAR:
         return conductance * (p_i - p_j)
     if p_i >= p_j:
