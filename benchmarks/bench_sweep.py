@@ -99,6 +99,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=3, help="timed repetitions of the product sweeps (best is reported)")
     ap.add_argument("--baseline-rtol", type=float, default=1e-9)
     ap.add_argument("--no-baseline", action="store_true")
+    ap.add_argument("--baseline-repeat", type=int, default=1, help="timed repetitions of the baseline (best is reported)")
     ap.add_argument("--json", type=Path, default=None, help="write the measurements to this file")
     args = ap.parse_args(argv)
 
@@ -160,10 +161,15 @@ def main(argv=None) -> int:
 
     if not args.no_baseline:
         base = load_baseline()
-        c0, t0 = cpu_now(), time.perf_counter()
-        rows = base.run_sweep(CONFIG, amps, freqs, rtol=args.baseline_rtol)
-        tb, cb = time.perf_counter() - t0, cpu_now() - c0
-        res["baseline_s"], res["baseline_cpu_s"] = tb, cb
+        rows, tbs, cbs = timed(lambda: base.run_sweep(CONFIG, amps, freqs, rtol=args.baseline_rtol),
+                               args.baseline_repeat)
+        k = int(np.argmin(tbs))
+        tb, cb = tbs[k], cbs[k]
+        res["baseline_s"], res["baseline_cpu_s"], res["baseline_all_s"] = tb, cb, tbs
+        # the product again right after the baseline (foreign load on the shared box changes by the minute)
+        _, t_after, _ = timed(lambda: sweep(model, amps, freqs, workers=2, progress=False), args.repeat)
+        res["product_w2_after_baseline_s"] = min(t_after)
+        res["product_w2_s"] = min(res["product_w2_s"], min(t_after))
         res["baseline_rtol"] = args.baseline_rtol
         res["baseline_converged"] = int(sum(r["converged"] for r in rows))
         b_cd = [r["cdyn_refined_n_per_mm"] for r in rows]
@@ -181,8 +187,9 @@ def main(argv=None) -> int:
         res["dev_wd_at"] = (float(p["amplitude_mm"][k]), float(p["frequency_hz"][k]))
         res["speedup_w2"] = tb / res["product_w2_s"]
         res["speedup_w1"] = tb / res["product_w1_s"]
-        print(f"baseline (scipy LSODA, rtol={args.baseline_rtol:g}): {tb:.2f} s (CPU {cb:.2f} s), "
-              f"{res['baseline_converged']}/{n} converged")
+        print(f"baseline (scipy LSODA, rtol={args.baseline_rtol:g}): best {tb:.2f} s (CPU {cb:.2f} s; runs "
+              f"{', '.join(f'{t:.2f}' for t in tbs)}), {res['baseline_converged']}/{n} converged; airspring "
+              f"workers=2 right after: best {min(t_after):.3f} s")
         print(f"max rel. deviation airspring vs baseline: c_dyn {res['dev_cdyn']:.2e} at {res['dev_cdyn_at']} "
               f"(vs the baseline's raw 200-sample extrema: {res['dev_cdyn_raw_samples']:.2e}), "
               f"W_d {res['dev_wd']:.2e} at {res['dev_wd_at']}")
