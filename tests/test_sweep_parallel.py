@@ -8,8 +8,8 @@ sequence of floating-point operations wherever it runs, so the results are bit-i
 (asserted to 1e-12; measured 0). With one amplitude the chunking does change with the
 number of workers (1 chain with workers=1, 4 with workers=2), so some points start from a
 different guess and converge to a different point inside the shooting tolerance
-(``shooting_tol`` = 1e-7 of the state scale): measured 1.0e-6 in c_dyn and 2.0e-6 in W_d,
-asserted within 1e-5 (the slow thermal mode has a multiplier close to 1, which amplifies
+(``shooting_tol`` = 1e-7 of the state scale): measured 1.5e-6 in c_dyn and 2.4e-6 in W_d
+at 2 mm, asserted within 1e-5 (the slow thermal mode has a multiplier close to 1, which amplifies
 the state residual into the characteristics by up to ~1/(1 - mu)).
 """
 from __future__ import annotations

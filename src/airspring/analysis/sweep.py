@@ -24,25 +24,50 @@ COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss
 
 
 def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset):
-    """Worker: one warm-started chain of frequencies; never raises for a failing point."""
+    """Worker: one warm-started chain of frequencies; never raises for a failing point.
+
+    Each point starts from a secant prediction in log frequency through the periodic states
+    of the two previous points (the previous one alone for the second point), with the
+    shooting Jacobian of the previous point.
+    """
     import multiprocessing
     if multiprocessing.current_process().name != "MainProcess":
         set_jacobian_threads(1)   # a worker process of a pool or cluster: the cores are taken by the others
     rows = []
-    x_guess = jac_guess = None
+    done = []          # (log f, periodic state) of the converged points of the chain, latest last
+    jac_guess = None
     for f in frequencies:
         base = {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": float(f)}
+        x_guess = _predict(done, np.log(f), 2 * model.n_chambers)
         try:
             r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles,
                              samples=samples, x_guess=x_guess, jac_guess=jac_guess)
         except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
             rows.append({**base, "converged": False, "error": f"{type(exc).__name__}: {exc}"})
-            x_guess = jac_guess = None
+            done, jac_guess = [], None
             continue
-        ok = protocol == "periodic" and r.converged
-        x_guess, jac_guess = (r.state, r.jacobian) if ok else (None, None)
+        if protocol == "periodic" and r.converged:
+            done = (done + [(np.log(f), r.state)])[-2:]
+            jac_guess = r.jacobian
+        else:
+            done, jac_guess = [], None
         rows.append({**r.summary(), **base, "error": None})
     return rows
+
+
+def _predict(done, logf, n_positive):
+    """Secant extrapolation in log frequency of the last two periodic states (None without any).
+
+    Falls back to the last state if the extrapolated masses or energies (the first
+    ``n_positive`` entries) would not stay positive.
+    """
+    if not done:
+        return None
+    if len(done) == 1:
+        return done[-1][1]
+    (l1, x1), (l2, x2) = done[-2], done[-1]
+    x = x2 + (x2 - x1) * (logf - l2) / (l2 - l1)
+    return x if np.all(x[:n_positive] > 0) else x2
 
 
 def _chunks(freqs, parts):

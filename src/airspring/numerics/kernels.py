@@ -181,7 +181,7 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
     return KernelParams(f, i)
 
 
-@compiled
+@compiled(inline="always")
 def excitation(t, P):
     """Excitation [m] and its rate [m/s] at time ``t`` [s]: harmonic, or a sampled cubic spline."""
     f, ip = P.f, P.i
@@ -210,7 +210,7 @@ def excitation(t, P):
             f[c + 1] + s * (2.0 * f[c + 2] + 3.0 * s * f[c + 3]))
 
 
-@compiled
+@compiled(inline="always")
 def chamber_volume(f, ip, r, z):
     r""":math:`V_r(z) = V_{r0} - \int_0^z A_r\,d\zeta` [m^3] of chamber ``r``."""
     K = ip[I_K]
@@ -218,13 +218,13 @@ def chamber_volume(f, ip, r, z):
                                              ip[ip[I_ODN] + r], z)
 
 
-@compiled
+@compiled(inline="always")
 def chamber_pressure(y, f, ip, r, z):
     """Pressure [Pa] of chamber ``r`` (ideal gas, :math:`p = (\\kappa-1)U/V`)."""
     return pressure_from_energy(y[ip[I_N] + r], chamber_volume(f, ip, r, z), f[F_KAPPA])
 
 
-@compiled
+@compiled(inline="always")
 def gas_rhs(t, y, z, zdot, P, dydt):
     r"""Mass and energy balance of every chamber (eqs. (7)-(13)) for given ``z`` [m], ``zdot`` [m/s].
 
@@ -359,7 +359,7 @@ def gas_jacobian(t, y, z, zdot, P, jac):
             jac[n + b, c] += de
 
 
-@compiled
+@compiled(inline="always")
 def gas_force(y, z, P):
     r"""Gas force :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)); positive pushes back."""
     f, ip = P.f, P.i
@@ -371,7 +371,7 @@ def gas_force(y, z, P):
     return force
 
 
-@compiled
+@compiled(inline="always")
 def element_force(y, z, P, hist):
     """Force of the bellows elements [N]: linear spring, Jenkins elements (from ``hist``), Maxwell branches."""
     f, ip = P.f, P.i
@@ -386,7 +386,7 @@ def element_force(y, z, P, hist):
     return force
 
 
-@compiled
+@compiled(inline="always")
 def elements_rhs(y, zdot, P, dydt):
     r"""Maxwell branches :math:`\dot q_k = c_k \dot z - q_k/\tau_k` into ``dydt[2n:2n+nq]``."""
     f, ip = P.f, P.i
@@ -396,7 +396,7 @@ def elements_rhs(y, zdot, P, dydt):
         dydt[q0 + k] = f[oc + k] * zdot - y[q0 + k] / f[ot + k]
 
 
-@compiled
+@compiled(inline="always")
 def compression(t, y, P):
     """Compression ``z`` [m] and its rate [m/s]: prescribed, or base minus carried mass (force-coupled)."""
     u, udot = excitation(t, P)
@@ -427,7 +427,7 @@ def system_rhs(t, y, P, hist, dydt):
     dydt[iq + 3] = fe * zdot
 
 
-@compiled
+@compiled(inline="always")
 def update_jenkins(z, P, hist):
     """Exact update of the Jenkins histories to the compression ``z`` [m] (end of an accepted step)."""
     f, ip = P.f, P.i

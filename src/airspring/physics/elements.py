@@ -217,7 +217,7 @@ def jenkins_dynamic_stiffness(amplitude, stiffness, slip_force):
     return np.where(a > slip_force / stiffness, slip_force / a, stiffness)
 
 
-@compiled
+@compiled(inline="always")
 def jenkins_force(f0, z0, z, k, fs):
     r"""Force [N] of a Jenkins element at ``z`` [m] after its state ``f0`` [N] at ``z0`` [m].
 
@@ -233,7 +233,7 @@ def jenkins_force(f0, z0, z, k, fs):
     return f
 
 
-@compiled
+@compiled(inline="always")
 def maxwell_branch_update(q, c, tau, dt, dz):
     r"""Exact update of a Maxwell branch force over a step with constant velocity (MODEL.md).
 

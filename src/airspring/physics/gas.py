@@ -51,7 +51,7 @@ class Gas:
         return pressure / (self.gas_constant * temperature)
 
 
-@compiled
+@compiled(inline="always")
 def pressure_from_energy(internal_energy, volume, kappa):
     r"""Pressure of an ideal gas from its internal energy.
 
@@ -72,13 +72,13 @@ def pressure_from_energy(internal_energy, volume, kappa):
     return (kappa - 1.0) * internal_energy / volume
 
 
-@compiled
+@compiled(inline="always")
 def temperature_from_energy(internal_energy, mass, cv):
     r"""Temperature :math:`T = U/(m c_v)` [K] from internal energy [J], mass [kg], :math:`c_v` [J/(kg K)]."""
     return internal_energy / (mass * cv)
 
 
-@compiled
+@compiled(inline="always")
 def critical_pressure_ratio(kappa):
     r"""Critical (choking) pressure ratio of an isentropic nozzle (paper, section 3.1.4).
 

@@ -95,7 +95,7 @@ def _integral_from_scratch(z, v, x):
     return sign * float(np.sum(0.5 * (vals[1:] + vals[:-1]) * np.diff(pts)))
 
 
-@compiled
+@compiled(inline="always")
 def table_value(buf, oz, ov, n, x):
     """Piecewise-linear interpolation, held beyond the ends.
 
@@ -113,7 +113,7 @@ def table_value(buf, oz, ov, n, x):
     return buf[ov + k] + w * (buf[ov + k + 1] - buf[ov + k])
 
 
-@compiled
+@compiled(inline="always")
 def table_integral(buf, oz, ov, oc, n, x):
     r"""Exact :math:`\int_0^x` of the interpolant of :func:`table_value`; ``buf[oc:oc+n]`` from :func:`table_cumulative`."""
     if n == 1:

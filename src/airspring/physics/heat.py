@@ -6,7 +6,7 @@ heat flow into chamber :math:`i` is Newton's law of cooling against the ambient.
 from .._jit import compiled
 
 
-@compiled
+@compiled(inline="always")
 def wall_heat_flow(h, wall_area, t_ambient, t_gas):
     r"""Heat flow into the gas through the wall.
 

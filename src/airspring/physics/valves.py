@@ -45,7 +45,7 @@ def outflow_function(pi, kappa):
     return psi_given_critical(pi, kappa, critical_pressure_ratio(kappa))
 
 
-@compiled
+@compiled(inline="always")
 def psi_given_critical(pi, kappa, pic):
     """:func:`outflow_function` with the critical ratio :math:`\\pi^*` given (one power instead of three)."""
     if pi < pic:
@@ -93,7 +93,7 @@ def orifice_mass_flow(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_l
     return _orifice(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_given_critical(pi_lam, kappa, pic))
 
 
-@compiled
+@compiled(inline="always")
 def _orifice(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_lam):
     r""":func:`orifice_mass_flow` with the constants :math:`\pi^*` and :math:`\psi(\pi_{lam})` given."""
     if area <= 0.0 or p_up <= 0.0:
@@ -105,7 +105,7 @@ def _orifice(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, 
     return scale * psi_given_critical(pi, kappa, pic)
 
 
-@compiled
+@compiled(inline="always")
 def pressure_limiting_area(dp, opening_pressure, area_resilience, max_area, leak_area):
     r"""Open area of a pressure-limiting valve (eq. (23)).
 
@@ -156,7 +156,7 @@ def valve_mass_flow(code, area, alpha, pi_lam, conductance, opening_pressure, ar
                                 psi_given_critical(pi_lam, kappa, pic))
 
 
-@compiled
+@compiled(inline="always")
 def valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
                          leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic, psi_lam):
     r""":func:`valve_mass_flow` with :math:`\pi^*` and :math:`\psi(\pi_{lam})` given (the kernels' hot path)."""
@@ -299,7 +299,7 @@ def _positive(key, value, allow_zero=False):
         raise ValueError(f"valve {key} = {value}: expected a {'non-negative' if allow_zero else 'positive'} value")
 
 
-@compiled
+@compiled(inline="always")
 def _orifice_partials(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_lam):
     """Orifice flow from upstream to downstream and its partials (dm/dp_u, dm/dT_u, dm/dp_d)."""
     if area <= 0.0 or p_up <= 0.0:
@@ -319,7 +319,7 @@ def _orifice_partials(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_l
     return md, s * (psi - pi * dpsi), -0.5 * md / t_up, s * dpsi
 
 
-@compiled
+@compiled(inline="always")
 def valve_mass_flow_partials(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
                              leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic, psi_lam):
     r""":func:`valve_mass_flow_fast` and its partial derivatives, for the analytic Jacobian of the kernels.
