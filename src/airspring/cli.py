@@ -8,6 +8,8 @@ first, then the ``--out`` directory is written in one go.
 """
 from __future__ import annotations
 
+import atexit
+import gc
 import math
 from pathlib import Path
 from typing import Annotated, Optional
@@ -16,6 +18,10 @@ import typer
 
 from .cli_support import (check_out_dir, check_stroke, console, cycles_option, describe_model, distinct, dumps,
                           fail, finite, note, num, positive, protocol_text, table, user_errors, write_outputs)
+
+# A process that has loaded numba's compiled code spends 0.2-0.5 s in the final garbage collection
+# at exit; frozen objects are left out of it.
+atexit.register(gc.freeze)
 
 app = typer.Typer(name="airspring", add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Thermo-fluid-dynamic simulation of air spring air damping systems (LFD). "

@@ -89,7 +89,7 @@ def prime_jenkins(P, offset, amplitude):
     hist = np.zeros(P.nj + 1)
     hist[P.nj] = offset
     for z in (offset + amplitude, offset - amplitude, offset):
-        update_jenkins(z, P, hist)
+        update_jenkins(z, P.f, P.i, hist)
     return hist
 
 

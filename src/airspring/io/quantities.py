@@ -56,11 +56,19 @@ _NUMBER = re.compile(r"^\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*
 
 
 def unit_registry():
-    """The package's shared :class:`pint.UnitRegistry` (Decimal magnitudes), created on first call."""
+    """The package's shared :class:`pint.UnitRegistry` (Decimal magnitudes), created on first call.
+
+    pint's own cache of the parsed unit definitions (in the user cache directory) makes the
+    build about ten times faster after the first time; where it cannot be written the
+    registry is built without it.
+    """
     global _REGISTRY
     if _REGISTRY is None:
         import pint
-        _REGISTRY = pint.UnitRegistry(non_int_type=Decimal)
+        try:
+            _REGISTRY = pint.UnitRegistry(non_int_type=Decimal, cache_folder=":auto:")
+        except OSError:
+            _REGISTRY = pint.UnitRegistry(non_int_type=Decimal)
     return _REGISTRY
 
 

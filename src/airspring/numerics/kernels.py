@@ -182,9 +182,8 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
 
 
 @compiled(inline="always")
-def excitation(t, P):
+def excitation(t, f, ip):
     """Excitation [m] and its rate [m/s] at time ``t`` [s]: harmonic, or a sampled cubic spline."""
-    f, ip = P.f, P.i
     if ip[I_XKIND] == HARMONIC:
         w = 2.0 * math.pi * f[F_FREQ]
         ph = w * t + f[F_PHASE]
@@ -225,7 +224,7 @@ def chamber_pressure(y, f, ip, r, z):
 
 
 @compiled(inline="always")
-def gas_rhs(t, y, z, zdot, P, dydt):
+def gas_rhs(t, y, z, zdot, f, ip, dydt):
     r"""Mass and energy balance of every chamber (eqs. (7)-(13)) for given ``z`` [m], ``zdot`` [m/s].
 
     Writes :math:`\dot m_i`, :math:`\dot U_i` into ``dydt[0:2n]`` and the rates of the
@@ -239,7 +238,6 @@ def gas_rhs(t, y, z, zdot, P, dydt):
     chamber at the higher pressure (eq. (11)). Returns the gas force
     :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)).
     """
-    f, ip = P.f, P.i
     n, K = ip[I_N], ip[I_K]
     kappa, R, pa, ta, h = f[F_KAPPA], f[F_R], f[F_PA], f[F_TA], f[F_H]
     cv = R / (kappa - 1.0)
@@ -285,7 +283,7 @@ def gas_rhs(t, y, z, zdot, P, dydt):
 
 
 @compiled
-def gas_jacobian(t, y, z, zdot, P, jac):
+def gas_jacobian(t, y, z, zdot, f, ip, jac):
     r"""Analytic partials of :func:`gas_rhs` (and of the gas-force quadrature) with respect to the masses and energies.
 
     Fills the columns ``0..2n-1`` of ``jac`` (rows: masses, energies, quadratures ``W_pV``,
@@ -294,7 +292,6 @@ def gas_jacobian(t, y, z, zdot, P, jac):
     partials of :func:`~airspring.physics.valves.valve_mass_flow_partials`. Checked against finite
     differences in ``tests/test_jacobian.py``.
     """
-    f, ip = P.f, P.i
     n, K = ip[I_N], ip[I_K]
     kappa, R, h = f[F_KAPPA], f[F_R], f[F_H]
     cv = R / (kappa - 1.0)
@@ -360,9 +357,8 @@ def gas_jacobian(t, y, z, zdot, P, jac):
 
 
 @compiled(inline="always")
-def gas_force(y, z, P):
+def gas_force(y, z, f, ip):
     r"""Gas force :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)); positive pushes back."""
-    f, ip = P.f, P.i
     n, K = ip[I_N], ip[I_K]
     force = 0.0
     for r in range(n):
@@ -372,9 +368,8 @@ def gas_force(y, z, P):
 
 
 @compiled(inline="always")
-def element_force(y, z, P, hist):
+def element_force(y, z, f, ip, hist):
     """Force of the bellows elements [N]: linear spring, Jenkins elements (from ``hist``), Maxwell branches."""
-    f, ip = P.f, P.i
     force = f[F_KLIN] * z
     nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
     z0 = hist[nj]
@@ -387,9 +382,8 @@ def element_force(y, z, P, hist):
 
 
 @compiled(inline="always")
-def elements_rhs(y, zdot, P, dydt):
+def elements_rhs(y, zdot, f, ip, dydt):
     r"""Maxwell branches :math:`\dot q_k = c_k \dot z - q_k/\tau_k` into ``dydt[2n:2n+nq]``."""
-    f, ip = P.f, P.i
     q0 = 2 * ip[I_N]
     oc, ot = ip[I_OMC], ip[I_OMT]
     for k in range(ip[I_NQ]):
@@ -397,11 +391,11 @@ def elements_rhs(y, zdot, P, dydt):
 
 
 @compiled(inline="always")
-def compression(t, y, P):
+def compression(t, y, f, ip):
     """Compression ``z`` [m] and its rate [m/s]: prescribed, or base minus carried mass (force-coupled)."""
-    u, udot = excitation(t, P)
-    if P.i[I_MODE] == MASS_ON_BASE:
-        im = P.i[I_IMECH]
+    u, udot = excitation(t, f, ip)
+    if ip[I_MODE] == MASS_ON_BASE:
+        im = ip[I_IMECH]
         return u - y[im], udot - y[im + 1]
     return u, udot
 
@@ -413,24 +407,23 @@ def system_rhs(t, y, P, hist, dydt):
     Force-coupled (``MASS_ON_BASE``): the mass moves by :math:`\dot x = v`,
     :math:`M \dot v = F_{gas} + F_{el} - W`.
     """
-    z, zdot = compression(t, y, P)
-    fg = gas_rhs(t, y, z, zdot, P, dydt)
-    elements_rhs(y, zdot, P, dydt)
-    fe = element_force(y, z, P, hist)
-    ip = P.i
+    f, ip = P.f, P.i
+    z, zdot = compression(t, y, f, ip)
+    fg = gas_rhs(t, y, z, zdot, f, ip, dydt)
+    elements_rhs(y, zdot, f, ip, dydt)
+    fe = element_force(y, z, f, ip, hist)
     if ip[I_MODE] == MASS_ON_BASE:
         im = ip[I_IMECH]
         dydt[im] = y[im + 1]
-        dydt[im + 1] = (fg + fe - P.f[F_WEIGHT]) / P.f[F_MASS]
+        dydt[im + 1] = (fg + fe - f[F_WEIGHT]) / f[F_MASS]
     iq = ip[I_IQ]
     dydt[iq + 2] = fg * zdot
     dydt[iq + 3] = fe * zdot
 
 
 @compiled(inline="always")
-def update_jenkins(z, P, hist):
+def update_jenkins(z, f, ip, hist):
     """Exact update of the Jenkins histories to the compression ``z`` [m] (end of an accepted step)."""
-    f, ip = P.f, P.i
     nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
     z0 = hist[nj]
     for k in range(nj):
@@ -449,10 +442,11 @@ def jacobian_signs(t, y, P, signs):
     by ``sign(udot zdot)``. Gas and Maxwell states do not enter a Jenkins force: ``+1``.
     """
     signs[:] = 1.0
-    if P.i[I_MODE] == MASS_ON_BASE:
-        _, udot = excitation(t, P)
-        _, zdot = compression(t, y, P)
-        signs[P.i[I_IMECH]] = -1.0 if zdot >= 0.0 else 1.0
+    f, ip = P.f, P.i
+    if ip[I_MODE] == MASS_ON_BASE:
+        _, udot = excitation(t, f, ip)
+        _, zdot = compression(t, y, f, ip)
+        signs[ip[I_IMECH]] = -1.0 if zdot >= 0.0 else 1.0
         return 1.0 if udot * zdot >= 0.0 else -1.0
     return 1.0
 
@@ -480,8 +474,8 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     """
     f, ip = P.f, P.i
     n, nq = ip[I_N], ip[I_NQ]
-    z, zdot = compression(t, y, P)
-    gas_jacobian(t, y, z, zdot, P, jac)
+    z, zdot = compression(t, y, f, ip)
+    gas_jacobian(t, y, z, zdot, f, ip, jac)
     iq = ip[I_IQ]
     q0 = 2 * n
     for k in range(nq):
@@ -506,8 +500,8 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
 @compiled
 def system_accept(t, y, P, hist):
     """After an accepted step ending at ``t``: exact update of the Jenkins histories."""
-    z, _ = compression(t, y, P)
-    update_jenkins(z, P, hist)
+    z, _ = compression(t, y, P.f, P.i)
+    update_jenkins(z, P.f, P.i, hist)
 
 
 def n_outputs(n: int) -> int:
@@ -517,11 +511,11 @@ def n_outputs(n: int) -> int:
 @compiled
 def system_output(t, y, P, hist, row):
     """Output row: z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K]."""
-    z, zdot = compression(t, y, P)
-    fg = gas_force(y, z, P)
-    fe = element_force(y, z, P, hist)
-    row[0], row[1], row[2], row[3], row[4] = z, zdot, fg + fe, fg, fe
     f, ip = P.f, P.i
+    z, zdot = compression(t, y, f, ip)
+    fg = gas_force(y, z, f, ip)
+    fe = element_force(y, z, f, ip, hist)
+    row[0], row[1], row[2], row[3], row[4] = z, zdot, fg + fe, fg, fe
     n = ip[I_N]
     cv = f[F_R] / (f[F_KAPPA] - 1.0)
     for r in range(n):

@@ -18,7 +18,7 @@ import numpy as np
 from .._jit import compiled
 
 from .kernels import fd_jacobian_columns, jacobian_signs, system_accept, system_jacobian, system_output, system_rhs
-from .linalg import lu_factor, lu_solve
+from .linalg import lu_factor, solve_stage
 
 # Rodas4 tableau (transformed form: stages k_i solve (I/(h*gamma) - J) k_i = f(...) + h d_i f_t + sum C_ij k_j / h)
 GAMMA = 0.25
@@ -155,45 +155,45 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         nfev += 2
         while True:
             fac = 1.0 / (h * GAMMA)
-            for i in range(n):
-                for j in range(n):
+            for i in range(n_jac):
+                for j in range(n_jac):
                     e[i, j] = -jac[i, j]
                 e[i, i] += fac
-            ok = lu_factor(e, piv)
+            ok = lu_factor(e, piv, n_jac)
             if ok:
                 for i in range(n):
                     k1[i] = f0[i] + h * D1 * fx[i]
-                lu_solve(e, piv, k1)
+                solve_stage(e, piv, n_jac, jac, fac, k1)
                 for i in range(n):
                     ytmp[i] = y[i] + A21 * k1[i]
                 system_rhs(t + CC2 * h, ytmp, P, hist, ftmp)
                 for i in range(n):
                     k2[i] = ftmp[i] + h * D2 * fx[i] + C21 * k1[i] / h
-                lu_solve(e, piv, k2)
+                solve_stage(e, piv, n_jac, jac, fac, k2)
                 for i in range(n):
                     ytmp[i] = y[i] + A31 * k1[i] + A32 * k2[i]
                 system_rhs(t + CC3 * h, ytmp, P, hist, ftmp)
                 for i in range(n):
                     k3[i] = ftmp[i] + h * D3 * fx[i] + (C31 * k1[i] + C32 * k2[i]) / h
-                lu_solve(e, piv, k3)
+                solve_stage(e, piv, n_jac, jac, fac, k3)
                 for i in range(n):
                     ytmp[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i]
                 system_rhs(t + CC4 * h, ytmp, P, hist, ftmp)
                 for i in range(n):
                     k4[i] = ftmp[i] + h * D4 * fx[i] + (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) / h
-                lu_solve(e, piv, k4)
+                solve_stage(e, piv, n_jac, jac, fac, k4)
                 for i in range(n):
                     ytmp[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]
                 system_rhs(t + h, ytmp, P, hist, ftmp)
                 for i in range(n):
                     k5[i] = ftmp[i] + (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]) / h
-                lu_solve(e, piv, k5)
+                solve_stage(e, piv, n_jac, jac, fac, k5)
                 for i in range(n):
                     ytmp[i] += k5[i]
                 system_rhs(t + h, ytmp, P, hist, ftmp)
                 for i in range(n):
                     k6[i] = ftmp[i] + (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]) / h
-                lu_solve(e, piv, k6)
+                solve_stage(e, piv, n_jac, jac, fac, k6)
                 for i in range(n):
                     ynew[i] = ytmp[i] + k6[i]
                 nfev += 5
