@@ -1,16 +1,64 @@
-"""The one numba decorator of the package: cached to disk, NumPy error model (no Python
-zero-division checks in the hot loops: a division by zero gives inf/nan, which the integrator's
-error control rejects).
+"""The one numba decorator of the package, and where its compiled code is cached.
 
-Small laws and kernel helpers are marked ``@compiled(inline="always")``: inlined at numba's IR
-level into the entry points (``integrate``, ``system_rhs``, ...), so a call passes no arrays
-(each array argument of a real call costs reference counting). It halves the cost of the
-right-hand side and roughly doubles the cold compile (docs/engine.md)."""
+:func:`compiled` is ``numba.njit`` cached to disk with the NumPy error model (no Python
+zero-division checks in the hot loops: a division by zero gives inf/nan, which the
+integrator's error control rejects). Small laws and kernel helpers are marked
+``@compiled(inline="always")``: inlined at numba's IR level into the entry points
+(``integrate``, ``system_rhs``, ...), so a call passes no arrays (each array argument of a real
+call costs reference counting). It halves the cost of the right-hand side and roughly doubles
+the cold compile (docs/engine.md).
+
+Cache location. numba keys a cached function on its own source file only: after an edit of
+``physics/valves.py`` it would load a stale ``integrate`` that inlined the old valve law. So the
+cache lives in a directory named after a hash of every module with compiled code (and the numba
+version): ``$XDG_CACHE_HOME/airspring/numba-<hash>`` (``~/.cache`` by default). A user's own
+``NUMBA_CACHE_DIR`` is respected; where no cache directory can be written numba's default is kept.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+import numba
 from numba import njit
+
+#: package folders (and files) whose modules hold compiled code
+_COMPILED_SOURCES = ("physics", "numerics", "identification", "_jit.py")
+
+
+def _source_hash() -> str:
+    root = Path(__file__).resolve().parent
+    files = []
+    for entry in _COMPILED_SOURCES:
+        p = root / entry
+        files += sorted(p.glob("*.py")) if p.is_dir() else [p]
+    h = hashlib.sha1(numba.__version__.encode())
+    for f in files:
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _use_source_keyed_cache() -> None:
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "airspring"
+    target = base / f"numba-{_source_hash()}"
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+        probe = target / ".writable"
+        probe.touch()
+    except OSError:
+        return
+    numba.config.CACHE_DIR = str(target)
+
+
+_use_source_keyed_cache()
 
 
 def compiled(fn=None, **options):
-    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or ``@compiled(nogil=True)``."""
+    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or ``@compiled(inline="always")``."""
     opts = {"cache": True, "error_model": "numpy", **options}
     if fn is None:
         return lambda f: njit(**opts)(f)

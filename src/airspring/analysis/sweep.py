@@ -16,7 +16,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..numerics.shooting import set_jacobian_threads
+from ..numerics.shooting import jacobian_threads, set_jacobian_threads
 from .harmonic import characterize
 
 #: the columns every sweep table starts with
@@ -146,9 +146,10 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     bar = _progress(progress, n_points)
     try:
         if executor is None and workers == 1:
-            for k, t in enumerate(tasks):
-                results[k] = _run_chain(*t)
-                bar.advance(len(t[3]))
+            with jacobian_threads(1):   # one worker means one core
+                for k, t in enumerate(tasks):
+                    results[k] = _run_chain(*t)
+                    bar.advance(len(t[3]))
         else:
             _warm_compiled_code(models[0])
             own = executor is None

@@ -19,6 +19,7 @@ at 100 Hz it takes hundreds of cycles to settle (MODEL.md).
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import threading
 from concurrent.futures import ThreadPoolExecutor
@@ -39,6 +40,17 @@ _threads = {"n": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity"
 def set_jacobian_threads(n: int) -> None:
     """Threads for the finite-difference columns of the shooting Jacobian (1 inside worker processes)."""
     _threads["n"] = max(1, int(n))
+
+
+@contextlib.contextmanager
+def jacobian_threads(n: int):
+    """Use ``n`` threads for the shooting Jacobian inside the ``with`` block."""
+    old = _threads["n"]
+    set_jacobian_threads(n)
+    try:
+        yield
+    finally:
+        _threads["n"] = old
 
 
 @dataclass
