@@ -4,7 +4,6 @@ The element forces are reported apart from the gas force, so their closed forms 
 full LFD: ``cdyn_elements`` and ``wd_elements`` of :class:`HarmonicResult`.
 """
 import math
-import time
 
 import numpy as np
 import pytest

@@ -1,7 +1,6 @@
 """The valve laws against closed forms (MODEL.md "Valve flow"; paper eqs. (14)-(16), (23))."""
 import math
 
-import numpy as np
 import pytest
 
 from airspring.physics.gas import critical_pressure_ratio

@@ -124,7 +124,6 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     model.check_stroke(*exc.range)
     P = pack(model, exc)
     lay = P.layout
-    nd = lay["n_dynamic"]
     opts = model.solver
     scales = state_scales(model, P, amplitude)
     atol = opts.atol * scales

@@ -70,7 +70,8 @@ def valve_conductance(valve: Valve, model) -> float:
     elif isinstance(valve, OrificeValve):
         area = _area(valve)
     else:
-        raise NotImplementedError(f"valve kind {type(valve).__name__}: no linearization")
+        raise TypeError(f"valve kind {type(valve).__name__}: the linear theory knows orifice, linear and "
+                        "pressure-limiting valves")
     pil = valve.laminar_pressure_ratio
     mdot = orifice_mass_flow(p, t0, p * pil, area, valve.discharge_coefficient, gas.kappa,
                              gas.gas_constant, pil)
@@ -364,7 +365,8 @@ def first_harmonic_conductance(valve: Valve, model, dp_amplitude: float) -> floa
         return valve_conductance(valve, model)
     plv = isinstance(valve, PressureLimitingValve)
     if not (plv or isinstance(valve, OrificeValve)):
-        raise NotImplementedError(f"valve kind {type(valve).__name__}: no describing function")
+        raise TypeError(f"valve kind {type(valve).__name__}: a describing function exists for orifice and "
+                        "pressure-limiting valves")
     p0, t0, gas = model.initial_pressure, model.initial_temperature, model.gas
     if dp_amplitude >= 2 * p0:
         raise ValueError(f"pressure-difference amplitude {dp_amplitude} Pa exceeds 2 p0: no linear theory")

@@ -119,7 +119,6 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     nacc = 0
     nrej = 0
     nfev = 0
-    eps = 2.2e-16
     reject_last = False
     status = OK
     while t < t1:

@@ -165,8 +165,8 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
     fx = y_end[:nd]
     r, res = residual(x, fx)
     jac = None if jac_guess is None else np.array(jac_guess, float)
-    fresh = False
-    broyden = 0
+    fresh = False                # jac is the finite-difference Jacobian at the current x
+    slow = 0                     # consecutive steps that did not halve the residual
     it = 0
     while res > opts.shooting_tol and it < opts.max_newton:
         it += 1
@@ -198,9 +198,9 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         s = lam * dx_s
         # Broyden's "good" update of the unconstrained Jacobian (scaled variables)
         jac += np.outer((rn - r) - jac @ s, s) / (s @ s)
-        fresh = fresh and resn < 0.5 * res
-        broyden = 0 if fresh else broyden + 1
-        if broyden > 4:
+        fresh = False            # updated: no longer the finite-difference Jacobian at the current x
+        slow = 0 if resn < 0.5 * res else slow + 1
+        if slow > 4:
             jac = None           # slow progress on an updated Jacobian: rebuild it
         x, r, res, y_end, out = xn, rn, resn, yn, outn
     drift = float(y_end[n:2 * n].sum() - x[n:2 * n].sum()) if conserve_energy else 0.0

@@ -16,7 +16,7 @@ Kinds are registered in :data:`ELEMENT_KINDS` under their configuration name.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
