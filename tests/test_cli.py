@@ -278,3 +278,17 @@ def test_entry_point_process(cfg, tmp_path):
     assert p.stdout == "" and not out.exists()
     p = subprocess.run([sys.executable, "-m", "airspring", "--version"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0 and p.stdout.startswith("airspring ")
+
+
+def test_sweep_over_valve_area_figure_6b(cfg, tmp_path):
+    out = tmp_path / "o"
+    r = run("sweep", cfg, "-a", 2, "--valve-area", 2, "--valve-area", 8, "-f", 0.5, "-f", 5, "--out", out)
+    assert r.exit_code == 0, r.stderr
+    df = pd.read_csv(out / "sweep.csv")
+    assert list(df.columns[:6]) == SWEEP_COLUMNS and list(df["valve_area_mm2"]) == [2.0, 2.0, 8.0, 8.0]
+    # a larger valve moves the damping to higher frequencies: at 5 Hz the 8 mm^2 valve dissipates more
+    assert df["wd_j"].iloc[3] > df["wd_j"].iloc[1]
+    assert (out / "sweep.png").exists()
+    bad = run("sweep", cfg, "-a", 1, "-a", 2, "--valve-area", 4, "-f", 1, "--out", tmp_path / "bad")
+    assert bad.exit_code == 2 and "--valve-area sweeps one amplitude" in bad.stderr
+    assert not (tmp_path / "bad").exists()

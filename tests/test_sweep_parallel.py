@@ -130,3 +130,31 @@ def test_a_lost_task_is_reported_with_its_parameters(model, client):
     assert not lost["converged"].any()
     assert lost["error"].str.contains("OSError: worker lost").all()
     assert sorted(lost["frequency_hz"]) == sorted(FREQS)
+
+
+def test_figure6_sweep_of_the_bundled_example_converges_everywhere(reference_config_path):
+    # issue: "converges on every point of a 0.01-100 Hz sweep of each bundled configuration,
+    # including self-heating" (h = 20 W/(m^2 K), up to ~3 K warmer at 3 mm and 10 Hz)
+    from airspring.io.config import load_config
+    model = load_config(reference_config_path)
+    r = sweep(model, [1e-3, 2e-3, 3e-3], np.logspace(-2, 2, 41), workers=2, progress=False)
+    t = r.table
+    assert len(t) == 123 and t["converged"].all() and t["error"].isna().all()
+    assert (t["residual"] <= model.solver.shooting_tol).all()
+    assert (t.filter(like="t_mean_").max(axis=1) > 293.15 + 1.0).any()   # self-heating is in it
+
+
+def test_valve_area_sweep_figure_6b(reference_config_path, tmp_path):
+    # Figure 6b: the W_d maximum moves with the valve area (f0 ∝ A_b, eq. (22)) and keeps its height (eq. (20))
+    from airspring.analysis.sweep import valve_area_sweep
+    from airspring.io.config import load_config
+    model = load_config(reference_config_path)
+    freqs = np.logspace(-1, 1.5, 11)
+    r = valve_area_sweep(model, [2e-6, 4e-6, 8e-6], 2e-3, freqs, workers=1, progress=False)
+    t = r.table
+    assert list(t["valve_area_mm2"].unique()) == [2.0, 4.0, 8.0] and t["converged"].all()
+    peak = t.loc[t.groupby("valve_area_mm2")["wd_j"].idxmax()]
+    assert list(peak["frequency_hz"]) == sorted(peak["frequency_hz"])          # larger valve: higher f0
+    assert np.ptp(peak["wd_j"]) / peak["wd_j"].mean() < 0.1                    # the coarse grid's peaks
+    r.plot(tmp_path / "fig6b.png")
+    assert (tmp_path / "fig6b.png").stat().st_size > 10_000

@@ -232,8 +232,11 @@ def sweep(config: Config, amplitude: Amplitudes = None,
                                                  help="Local worker processes (default: all cores).")] = None,
           scheduler: Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
                                                    help="Address of a dask.distributed scheduler to run on.")] = None,
+          valve_area: Annotated[Optional[list[float]], _opt(
+              "--valve-area", metavar="MM2",
+              help="Orifice valve area in mm^2 (repeatable; one amplitude): Figure 6b.")] = None,
           out: Out = None):
-    """c_dyn and W_d over amplitude x frequency (Figure 6).
+    """c_dyn and W_d over amplitude x frequency (Figure 6), or valve area x frequency (Figure 6b).
 
     With --out DIR: sweep.csv (one row per point) and sweep.png (Figure 6).
     """
@@ -247,6 +250,10 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         cycles = cycles_option(cycles)
         if workers is not None and workers < 1:
             fail(f"--workers = {workers}: expected at least 1")
+        if valve_area:
+            areas = distinct("--valve-area", [positive("--valve-area", a, "mm^2") for a in valve_area], "mm^2")
+            if len(amps) != 1:
+                fail(f"--valve-area sweeps one amplitude; got {len(amps)} (--amplitude {', '.join(map(num, amps))})")
         check_out_dir(out)
         model = _load(config)
         check_stroke(model, amps, off)
@@ -256,14 +263,21 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         note(f"sweeping {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} ({what}) ...")
         kw = {"protocol": "periodic"} if cycles is None else {"protocol": "cycles", "cycles": cycles}
-        result = run_sweep(model, [a * 1e-3 for a in amps], freqs, offset=off * 1e-3, executor=executor,
-                           workers=workers, progress=True, **kw)
-        df = _sweep_table(result.table, amps, freqs)
-        _print_sweep(df, amps, freqs, what)
+        if valve_area:
+            from .analysis.sweep import valve_area_sweep
+            result = valve_area_sweep(model, [a * 1e-6 for a in areas], amps[0] * 1e-3, freqs, offset=off * 1e-3,
+                                      executor=executor, workers=workers, progress=True, **kw)
+            df = result.table.drop(columns=["set"])
+            _print_sweep(df, areas, freqs, what, group=("valve_area_mm2", "mm^2"))
+        else:
+            result = run_sweep(model, [a * 1e-3 for a in amps], freqs, offset=off * 1e-3, executor=executor,
+                               workers=workers, progress=True, **kw)
+            df = _sweep_table(result.table, amps, freqs)
+            _print_sweep(df, amps, freqs, what)
         if out is not None:
             title = f"{model.name}: {what}"
             files = write_outputs(out, {"sweep.csv": lambda p: df.to_csv(p, index=False),
-                                        "sweep.png": lambda p: SweepResult(df).plot(p, title=title)})
+                                        "sweep.png": lambda p: SweepResult(df, result.group).plot(p, title=title)})
             note("wrote " + ", ".join(map(str, files)))
 
 
@@ -280,7 +294,8 @@ def _sweep_table(df, amps, freqs):
     return df
 
 
-def _print_sweep(df, amps, freqs, what):
+def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
+    """The c_dyn / W_d table, one column pair per value of ``amps`` (amplitudes, or valve areas with ``group``)."""
     nf, rows = len(freqs), []
     failed = df["error"].notna() if "error" in df else df["converged"] & False
     for j, f in enumerate(freqs):
@@ -293,7 +308,8 @@ def _print_sweep(df, amps, freqs, what):
             mark = "" if r["converged"] else " *"
             row += [num(r["cdyn_n_per_mm"], 5) + mark, num(r["wd_j"], 4) + mark]
         rows.append(row)
-    cols = ["f Hz"] + [c for a in amps for c in (f"c_dyn N/mm {num(a)} mm", f"W_d J {num(a)} mm")]
+    unit = group[1]
+    cols = ["f Hz"] + [c for a in amps for c in (f"c_dyn N/mm {num(a)} {unit}", f"W_d J {num(a)} {unit}")]
     out = console()
     out.print(table(None, cols, rows, right=tuple(range(len(cols)))))
     n_conv, n = int(df["converged"].sum()), len(df)
@@ -303,7 +319,7 @@ def _print_sweep(df, amps, freqs, what):
     out.print(line)
     for k in [k for k in range(n) if failed.iloc[k]][:10]:
         r = df.iloc[k]
-        note(f"point {num(r['amplitude_mm'])} mm, {num(r['frequency_hz'])} Hz failed: {r['error']}")
+        note(f"point {num(r[group[0]])} {unit}, {num(r['frequency_hz'])} Hz failed: {r['error']}")
 
 
 # -- simulate --------------------------------------------------------------------------------

@@ -77,9 +77,14 @@ def _chunks(freqs, parts):
 
 @dataclass
 class SweepResult:
-    """A sweep table (one row per point) with the plot of Figure 6."""
+    """A sweep table (one row per point) with the plot of Figure 6.
+
+    ``group`` is the column whose values get one curve each in :meth:`plot`: the amplitude
+    (Figure 6a) or, for :func:`valve_area_sweep`, the valve area (Figure 6b).
+    """
 
     table: "object"  # pandas.DataFrame
+    group: str = "amplitude_mm"
 
     def to_pandas(self):
         return self.table
@@ -88,10 +93,41 @@ class SweepResult:
     def all_converged(self) -> bool:
         return bool(self.table["converged"].all())
 
-    def plot(self, path=None, by="amplitude_mm", **kw):
-        """Figure 6: c_dyn and W_d over log frequency, one curve per amplitude (or per ``by`` column)."""
+    def plot(self, path=None, by=None, **kw):
+        """Figure 6: c_dyn and W_d over log frequency, one curve per value of ``by`` (default :attr:`group`)."""
         from ..plotting import plot_sweep
+        by = by or self.group
+        if by == "valve_area_mm2" and "label_fmt" not in kw:
+            kw["label_fmt"] = lambda v: f"A_b = {v:g} mm^2"
         return plot_sweep(self.table, path=path, by=by, **kw)
+
+
+def with_valve_area(model, area: float):
+    """``model`` with the area of every orifice valve set to ``area`` [m^2] (a schedule removed)."""
+    from dataclasses import replace
+
+    from ..physics.valves import OrificeValve
+    valves = [replace(v, area=float(area), schedule=None) if isinstance(v, OrificeValve) else v
+              for v in model.valves]
+    if not any(isinstance(v, OrificeValve) for v in model.valves):
+        raise ValueError("a valve-area sweep needs at least one orifice valve in the model")
+    return model.replace(valves=tuple(valves))
+
+
+def valve_area_sweep(model, areas: Sequence[float], amplitude: float, frequencies: Sequence[float],
+                     **kw) -> SweepResult:
+    """Figure 6b: the sweep over frequency for several valve areas [m^2] at one amplitude [m].
+
+    Keywords as :func:`sweep`. The table gets a column ``valve_area_mm2``; :meth:`SweepResult.plot`
+    draws one curve per area.
+    """
+    areas = [float(a) for a in areas]
+    if not areas or min(areas) <= 0:
+        raise ValueError(f"valve areas {areas} m^2: expected at least one positive area")
+    res = sweep(model, [amplitude], frequencies, models=[with_valve_area(model, a) for a in areas], **kw)
+    table = res.table
+    table.insert(len(COLUMNS), "valve_area_mm2", [areas[int(k)] * 1e6 for k in table["set"]])
+    return SweepResult(table, group="valve_area_mm2")
 
 
 def default_workers() -> int:
