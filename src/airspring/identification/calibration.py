@@ -36,6 +36,7 @@ class Parameter:
     unit: str
     get: Callable
     set: Callable
+    needs: type | None = None   # the element kind the model must have
 
 
 def _elements_of(model, cls):
@@ -51,29 +52,40 @@ def _need(model, cls, name):
         raise ValueError(f"calibration parameter {name!r} needs a {cls.kind} element in the model")
 
 
-#: Registry of the parameters :func:`calibrate` can fit.
+def _discharge_coefficient(model):
+    alphas = [v.discharge_coefficient for v in model.valves if hasattr(v, "discharge_coefficient")]
+    if not alphas:
+        raise ValueError("calibration parameter 'discharge_coefficient' needs an orifice or pressure-limiting "
+                         "valve in the model")
+    return float(np.mean(alphas))
+
+
+#: Registry of the parameters :func:`calibrate` can fit (one alpha for all orifice-type valves).
 PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
-    Parameter("discharge_coefficient", "",
-              lambda m: float(np.mean([v.discharge_coefficient for v in m.valves])),
-              lambda m, x: m.replace(valves=tuple(replace(v, discharge_coefficient=x) for v in m.valves))),
+    Parameter("discharge_coefficient", "", _discharge_coefficient,
+              lambda m, x: m.replace(valves=tuple(replace(v, discharge_coefficient=x)
+                                                  if hasattr(v, "discharge_coefficient") else v
+                                                  for v in m.valves))),
     Parameter("heat_transfer_coefficient", "W/(m^2*K)",
               lambda m: m.heat_transfer_coefficient,
               lambda m, x: m.replace(heat_transfer_coefficient=x)),
     Parameter("coulomb.slip_force", "N",
               lambda m: float(_elements_of(m, Coulomb)[0].slip_force),
-              lambda m, x: _replace_elements(m, Coulomb, lambda e: replace(e, slip_force=x))),
+              lambda m, x: _replace_elements(m, Coulomb, lambda e: replace(e, slip_force=x)), Coulomb),
     Parameter("spring.stiffness", "N/m",
               lambda m: float(_elements_of(m, Spring)[0].stiffness),
-              lambda m, x: _replace_elements(m, Spring, lambda e: replace(e, stiffness=x))),
+              lambda m, x: _replace_elements(m, Spring, lambda e: replace(e, stiffness=x)), Spring),
     Parameter("masing.scale", "",
               lambda m: 1.0,
               lambda m, x: _replace_elements(m, Masing, lambda e: Masing(tuple(np.array(e.stiffness) * x),
-                                                                         tuple(np.array(e.slip_force) * x)))),
+                                                                         tuple(np.array(e.slip_force) * x))),
+              Masing),
     Parameter("maxwell.scale", "",
               lambda m: 1.0,
               lambda m, x: _replace_elements(m, Maxwell, lambda e: Maxwell(tuple(np.array(e.stiffness) * x),
                                                                            e.relaxation_time,
-                                                                           e.elastic_stiffness * x))),
+                                                                           e.elastic_stiffness * x)),
+              Maxwell),
 )}
 
 
@@ -192,14 +204,8 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
         raise ValueError(f"unknown calibration parameter(s) {unknown}: expected some of {sorted(PARAMETERS)}"
                          + (f" ({hint})" if hint else ""))
     for p in parameters:
-        if p.startswith("coulomb."):
-            _need(model, Coulomb, p)
-        elif p.startswith("spring."):
-            _need(model, Spring, p)
-        elif p.startswith("masing."):
-            _need(model, Masing, p)
-        elif p.startswith("maxwell."):
-            _need(model, Maxwell, p)
+        if PARAMETERS[p].needs is not None:
+            _need(model, PARAMETERS[p].needs, p)
     sel = records.copy()
     if fmin is not None:
         sel = sel[sel["frequency_hz"] >= fmin]
