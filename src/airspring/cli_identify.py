@@ -12,7 +12,7 @@ from typing import Annotated, Optional
 import typer
 
 from .cli import app
-from .cli_support import check_out_dir, console, dumps, fail, note, num, table, user_errors, write_outputs
+from .cli_support import check_out_dir, console, counting, dumps, fail, note, num, table, user_errors, write_outputs
 
 fit_app = typer.Typer(name="fit", no_args_is_help=True, rich_markup_mode=None,
                       help="Identify the bellows (DMA, pleat test) and calibrate the whole LFD (rig records).")
@@ -198,8 +198,8 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
             fail(f"{rig}: expected a directory of rig records")
         records = analyze_directory(rig)
         note(f"calibrating {', '.join(param)} on {len(records)} records ...")
-        res = calibrate(model, records, list(param), fmin=fmin, fmax=fmax, label=model.name,
-                        progress=lambda k: note(f"  evaluation {k}"))
+        with counting("calibrating") as advance:
+            res = calibrate(model, records, list(param), fmin=fmin, fmax=fmax, label=model.name, progress=advance)
         synthetic = bool(records["synthetic"].any())
         _print_calibration(res, synthetic)
         if out is not None:
@@ -234,11 +234,14 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
         bellows = [Spring(fit.spring_stiffness)] + [e for e in (fit.masing, fit.maxwell) if e is not None]
         note("calibrating gas + Coulomb friction above "
              f"{num(fmin)} Hz, then gas + Maxwell + Masing on all {len(records)} records ...")
-        coul = calibrate(model.replace(elements=(Coulomb(20.0),)), records,
-                         ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
-                         fmin=fmin, label=f"gas + Coulomb (fitted > {fmin:g} Hz)")
-        full = calibrate(model.replace(elements=tuple(bellows)), records,
-                         ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing")
+        with counting("gas + Coulomb") as advance:
+            coul = calibrate(model.replace(elements=(Coulomb(20.0),)), records,
+                             ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
+                             fmin=fmin, label=f"gas + Coulomb (fitted > {fmin:g} Hz)", progress=advance)
+        with counting("gas + Maxwell + Masing") as advance:
+            full = calibrate(model.replace(elements=tuple(bellows)), records,
+                             ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing",
+                             progress=advance)
         synthetic = bool(records["synthetic"].any())
         for res in (coul, full):
             _print_calibration(res, synthetic)

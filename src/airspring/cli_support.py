@@ -53,6 +53,19 @@ def user_errors():
         raise typer.Exit(USAGE_EXIT) from None
 
 
+@contextlib.contextmanager
+def counting(label: str):
+    """A transient spinner with a count on stderr (a terminal only); yields ``advance(k)`` to report ``k`` done."""
+    from rich.console import Console
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+    progress = Progress(SpinnerColumn(), TextColumn("{task.description}: {task.completed} model evaluations"),
+                        TimeElapsedColumn(), console=Console(stderr=True), transient=True,
+                        disable=not sys.stderr.isatty())
+    with progress:
+        task = progress.add_task(label, total=None)
+        yield lambda k: progress.update(task, completed=k)
+
+
 def note(message: str) -> None:
     """A progress or bookkeeping message (stderr; stdout carries the results)."""
     print(message, file=sys.stderr, flush=True)
