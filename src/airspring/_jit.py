@@ -43,13 +43,12 @@ def _source_hash() -> str:
 def _use_source_keyed_cache() -> None:
     if os.environ.get("NUMBA_CACHE_DIR"):
         return
-    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "airspring"
-    target = base / f"numba-{_source_hash()}"
     try:
+        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "airspring"
+        target = base / f"numba-{_source_hash()}"
         target.mkdir(parents=True, exist_ok=True)
-        probe = target / ".writable"
-        probe.touch()
-    except OSError:
+        (target / ".writable").touch()
+    except (OSError, RuntimeError, KeyError):   # no home directory, or nothing writable there
         return
     numba.config.CACHE_DIR = str(target)
 
