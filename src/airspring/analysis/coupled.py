@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..numerics.kernels import MASS_ON_BASE, pack
+from ..numerics.kernels import MASS_ON_BASE, output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 from .history import HistoryResult
 
@@ -76,9 +76,8 @@ def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> Coup
                         t_out=t_out, max_steps=opts.max_steps, stats=stats)
     secs = _time.perf_counter() - t0
     u = base.at(t_out)
-    z = out[:, 0]
-    n = P.n
-    return CoupledResult(time=t_out, z=z, force=out[:, 2], force_gas=out[:, 3], force_elements=out[:, 4],
-                         pressure=out[:, 5:5 + n], temperature=out[:, 5 + n:5 + 2 * n],
-                         chamber_names=model.chamber_names, steps=stats.accepted, base=u, x=u - z, mass=mass,
+    cols = output_fields(out, P.n)
+    cols.pop("zdot")
+    return CoupledResult(time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted, base=u,
+                         x=u - cols["z"], mass=mass,
                          weight=weight, rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..excitation import Harmonic
-from ..numerics.kernels import pack, update_jenkins
+from ..numerics.kernels import output_fields, pack, update_jenkins
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 from .history import HistoryResult
@@ -154,13 +154,14 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
                                  exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, stats=stats)
         out_prev, out = both[:samples], both[samples:]
         y_start, drift, iters, periods = None, 0.0, 0, cycles
-    n = P.n
-    z, zdot = out[:, 0], out[:, 1]
-    total = loop_characteristics(z, out[:, 2], zdot * T, amplitude)
-    gas = loop_characteristics(z, out[:, 3], zdot * T, amplitude)
-    elem = loop_characteristics(z, out[:, 4], zdot * T, amplitude)
+    cols = output_fields(out, P.n)
+    z, zdot = cols["z"], cols.pop("zdot")
+    total = loop_characteristics(z, cols["force"], zdot * T, amplitude)
+    gas = loop_characteristics(z, cols["force_gas"], zdot * T, amplitude)
+    elem = loop_characteristics(z, cols["force_elements"], zdot * T, amplitude)
     if protocol == "cycles":
-        prev = loop_characteristics(out_prev[:, 0], out_prev[:, 2], out_prev[:, 1] * T, amplitude)
+        p = output_fields(out_prev, P.n)
+        prev = loop_characteristics(p["z"], p["force"], p["zdot"] * T, amplitude)
         residual = abs(total.cdyn - prev.cdyn) / abs(total.cdyn)
         converged = residual <= CYCLE_TOL
         wd_gas, wd_el = gas.wd, elem.wd  # the quadratures ran from rest: the last cycle from its samples
@@ -171,8 +172,7 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
         cdyn=total.cdyn, wd=wd_gas + wd_el, loss_angle=total.loss_angle,
         cdyn_gas=gas.cdyn, wd_gas=wd_gas, loss_angle_gas=gas.loss_angle,
         cdyn_elements=elem.cdyn, wd_elements=wd_el,
-        mean_temperature=out[:, 5 + n:5 + 2 * n].mean(axis=0), converged=bool(converged),
+        mean_temperature=cols["temperature"].mean(axis=0), converged=bool(converged),
         residual=float(residual), iterations=iters, energy_drift=drift, chamber_names=model.chamber_names,
-        time=t_out, z=z, force=out[:, 2], force_gas=out[:, 3], force_elements=out[:, 4],
-        pressure=out[:, 5:5 + n], temperature=out[:, 5 + n:5 + 2 * n], wd_loop=total.wd,
+        time=t_out, **cols, wd_loop=total.wd,
         state=None if y_start is None else y_start.copy(), jacobian=jac, steps=stats.accepted, periods=periods)

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..numerics.kernels import pack
+from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 
 
@@ -86,7 +86,6 @@ def simulate(model, excitation, t_out=None) -> HistoryResult:
     span = t1 - t0
     _, out, _ = advance(P, hist, y0, t0, t1, opts.rtol, opts.atol * scales, span * 1e-4, span / 20,
                         excitation.stops(t0, t1), t_out=t_out, max_steps=opts.max_steps, stats=stats)
-    n = P.n
-    return HistoryResult(time=t_out, z=out[:, 0], force=out[:, 2], force_gas=out[:, 3], force_elements=out[:, 4],
-                         pressure=out[:, 5:5 + n], temperature=out[:, 5 + n:5 + 2 * n],
-                         chamber_names=model.chamber_names, steps=stats.accepted)
+    cols = output_fields(out, P.n)
+    cols.pop("zdot")
+    return HistoryResult(time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted)

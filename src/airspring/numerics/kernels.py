@@ -93,12 +93,6 @@ class KernelParams(NamedTuple):
         o = self.i[I_OAW]
         return float(self.f[F_H] * self.f[o:o + self.n].sum())
 
-    @property
-    def jenkins(self) -> tuple[np.ndarray, np.ndarray]:
-        """Stiffness [N/m] and slip force [N] of the Jenkins elements."""
-        nj = self.nj
-        return (self.f[self.i[I_OJK]:self.i[I_OJK] + nj], self.f[self.i[I_OJF]:self.i[I_OJF] + nj])
-
 
 def layout(n: int, nq: int, mode: int = PRESCRIBED) -> dict:
     """Index ranges of the state vector of :func:`system_rhs`."""
@@ -506,6 +500,16 @@ def system_accept(t, y, P, hist):
 
 def n_outputs(n: int) -> int:
     return len(OUTPUT_FIXED) + 2 * n
+
+
+def output_fields(out: np.ndarray, n: int) -> dict:
+    """The columns of :func:`system_output` rows by name: z, force, force_gas, force_elements [SI],
+    pressure and temperature (one column per chamber); zdot as well."""
+    k = len(OUTPUT_FIXED)
+    fields = {name: out[:, j] for j, name in enumerate(OUTPUT_FIXED)}
+    fields["pressure"] = out[:, k:k + n]
+    fields["temperature"] = out[:, k + n:k + 2 * n]
+    return fields
 
 
 @compiled

@@ -66,7 +66,6 @@ class ShootingResult:
     residual: float          # largest |Phi(x) - x| relative to the state scale
     iterations: int
     energy_drift: float      # J per cycle gained by the gas (adiabatic case), else 0
-    h_last: float
     jacobian: np.ndarray
     y_end: np.ndarray
     out: np.ndarray
@@ -205,4 +204,4 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         x, r, res, y_end, out = xn, rn, resn, yn, outn
     drift = float(y_end[n:2 * n].sum() - x[n:2 * n].sum()) if conserve_energy else 0.0
     return ShootingResult(x=x, converged=res <= opts.shooting_tol, residual=res, iterations=it,
-                          energy_drift=drift, h_last=h[0], jacobian=jac, y_end=y_end, out=out, periods=count[0])
+                          energy_drift=drift, jacobian=jac, y_end=y_end, out=out, periods=count[0])

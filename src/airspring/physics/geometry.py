@@ -51,10 +51,6 @@ class AreaTable:
         """A constant area [m^2]."""
         return cls(np.array([0.0]), np.array([float(area)]))
 
-    @property
-    def is_constant(self) -> bool:
-        return len(self.z) == 1 or bool(np.all(self.value == self.value[0]))
-
     def __call__(self, z):
         """Area [m^2] at compression ``z`` [m] (scalar or array)."""
         return np.interp(z, self.z, self.value)
