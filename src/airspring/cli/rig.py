@@ -1,131 +1,28 @@
-"""The ``airspring`` command: check a configuration, linear theory, one harmonic point, sweeps.
-
-Amplitudes in mm, frequencies in Hz, forces in N, stiffnesses in N/mm, energies in J, as
-engineers write them; the library underneath works in SI. Results go to stdout, progress and
-bookkeeping to stderr. Every user mistake prints one ``error: <message>`` line on stderr and
-exits with status 2, and a command that fails writes no output files: everything is computed
-first, then the ``--out`` directory is written in one go.
-"""
+"""``airspring harmonic``, ``sweep`` and ``simulate``: the virtual test rig."""
 from __future__ import annotations
 
-import atexit
-import gc
 import math
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
-from .cli_support import (check_out_dir, check_stroke, console, cycles_option, describe_model, distinct, dumps,
-                          fail, finite, note, num, positive, protocol_text, table, user_errors, write_outputs)
+from .options import Amplitudes, Config, Cycles, Out, _opt, amplitudes, load_model
+from .support import (check_out_dir, check_stroke, console, cycles_option, distinct, dumps, fail, finite, note, num,
+                      positive, protocol_text, table, user_errors, write_outputs)
 
-# A process that has loaded numba's compiled code spends 0.2-0.5 s in the final garbage collection
-# at exit; frozen objects are left out of it.
-atexit.register(gc.freeze)
-
-app = typer.Typer(name="airspring", add_completion=False, no_args_is_help=True, rich_markup_mode=None,
-                  help="Thermo-fluid-dynamic simulation of air spring air damping systems (LFD). "
-                       "Amplitudes in mm, frequencies in Hz; pressures absolute.")
+__all__ = ["harmonic", "sweep", "simulate", "register"]
 
 
-def _opt(*names, metavar, help, **kw):
-    """A typer option with a metavar in engineering units and no default shown."""
-    return typer.Option(*names, metavar=metavar, help=help, show_default=kw.pop("show_default", False), **kw)
-
-
-Config = Annotated[Path, typer.Argument(metavar="CONFIG", show_default=False,
-                                        help="TOML configuration of the LFD (see examples/lfd_2chamber.toml).")]
-Amplitudes = Annotated[Optional[list[float]], _opt("--amplitude", "-a", metavar="MM",
-                                                    help="Amplitude in mm (repeatable).")]
-Cycles = Annotated[Optional[int], _opt("--cycles", metavar="N",
-                                       help="Rig protocol: N cycles from rest (default: the periodic steady state).")]
-Out = Annotated[Optional[Path], _opt("--out", "-o", metavar="DIR", help="Directory for the output files.")]
-#: amplitudes of ``check`` and ``linear`` when none is given [mm]
-DEFAULT_AMPLITUDES_MM = (1.0, 2.0, 3.0)
-
-
-def _version(value: bool):
-    if value:
-        from . import __version__
-        typer.echo(f"airspring {__version__}")
-        raise typer.Exit()
-
-
-@app.callback()
-def main(version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
-                                               help="Print the version and exit.")] = False):
-    """Thermo-fluid-dynamic simulation of air spring air damping systems (LFD)."""
-
-
-def _load(config: Path):
-    from .io.config import load_config
-    return load_config(config)
-
-
-def _amplitudes(values, default=None) -> list[float]:
-    values = list(values or default or [])
-    return distinct("--amplitude", [positive("--amplitude", a, "mm") for a in values], "mm")
-
-
-# -- check -----------------------------------------------------------------------------------
-
-@app.command()
-def check(config: Config, amplitude: Amplitudes = None):
-    """Validate a configuration and print the model with its linear-theory figures.
-
-    f0_equivalent (nonlinear valves) is given for each --amplitude (default 1, 2, 3 mm).
-    """
-    with user_errors():
-        amps = _amplitudes(amplitude, DEFAULT_AMPLITUDES_MM)
-        model = _load(config)
-        from .analysis.linear import linear_summary
-        lin = linear_summary(model, [a * 1e-3 for a in amps])
-        out = console()
-        for part in describe_model(model, str(config), lin, amps):
-            out.print(part)
-        out.print("configuration OK")
-
-
-# -- linear ----------------------------------------------------------------------------------
-
-@app.command()
-def linear(config: Config, amplitude: Amplitudes = None,
-           json_: Annotated[bool, typer.Option("--json", help="Print one JSON object (keys carry units).")] = False):
-    """Linear theory: c0, c_inf, tau, f0 and W_d,max per amplitude (default 1, 2, 3 mm).
-
-    tau and f0 are those of the linearized valve (small-amplitude laminar limit); f0_equivalent
-    is the amplitude-dependent tuning frequency of a nonlinear valve (describing function).
-    """
-    with user_errors():
-        amps = _amplitudes(amplitude, DEFAULT_AMPLITUDES_MM)
-        model = _load(config)
-        from .analysis.linear import linear_summary
-        lin = linear_summary(model, [a * 1e-3 for a in amps])
-        data = {"model": model.name, "config": str(config),
-                "c0_n_per_mm": lin["c0"] * 1e-3, "c_inf_n_per_mm": lin["c_inf"] * 1e-3,
-                "tau_s": lin["tau"], "f0_hz": lin["f0"],
-                "relaxation_frequencies_hz": lin["relaxation_frequencies"],
-                "amplitude_mm": amps, "wd_max_j": lin["wd_max"], "f0_equivalent_hz": lin["f0_equivalent"]}
-        if json_:
-            typer.echo(dumps(data))
-            return
-        small = "linearized valve, small-amplitude laminar limit"
-        rows = [["c0 (valve open)", num(data["c0_n_per_mm"]), "N/mm", "eq. (1), adiabatic, gas only"],
-                ["c_inf (valve closed)", num(data["c_inf_n_per_mm"]), "N/mm", "eq. (5), adiabatic, gas only"],
-                ["tau", num(data["tau_s"]), "s", small], ["f0", num(data["f0_hz"]), "Hz", small]]
-        out = console()
-        out.print(table(f"Linear theory of {model.name}", ["quantity", "value", "unit", "note"], rows, right=(1,)))
-        how = ("Zener value (pi/2)(c_inf - c0) a^2, eq. (6)" if model.n_chambers == 2 and model.valves
-               else "pi a^2 max Im K of the adiabatic network")
-        f0e = lin["f0_equivalent"] or [None] * len(amps)
-        out.print(table("Per amplitude", ["amplitude mm", "W_d,max J", "f0_equivalent Hz"],
-                        [[num(a), num(w), num(f)] for a, w, f in zip(amps, lin["wd_max"], f0e)], right=(0, 1, 2)))
-        out.print(f"W_d,max: {how}; f0_equivalent: describing function of the nonlinear valve (adiabatic)")
+def register(app: typer.Typer) -> None:
+    """Add ``harmonic``, ``sweep`` and ``simulate`` to ``app``."""
+    app.command()(harmonic)
+    app.command()(sweep)
+    app.command()(simulate)
 
 
 # -- harmonic --------------------------------------------------------------------------------
 
-@app.command()
 def harmonic(config: Config,
              amplitude: Annotated[float, _opt("--amplitude", "-a", metavar="MM", help="Amplitude in mm.")],
              frequency: Annotated[float, _opt("--frequency", "-f", metavar="HZ", help="Frequency in Hz.")],
@@ -142,9 +39,9 @@ def harmonic(config: Config,
         off = finite("--offset", offset, "mm")
         cycles = cycles_option(cycles)
         check_out_dir(out)
-        model = _load(config)
+        model = load_model(config)
         check_stroke(model, [a], off)
-        from .analysis.harmonic import characterize
+        from ..analysis.harmonic import characterize
         what = protocol_text(cycles)
         note(f"computing {num(a)} mm at {num(f)} Hz ({what}) ...")
         kw = {"protocol": "periodic"} if cycles is None else {"protocol": "cycles", "cycles": cycles}
@@ -215,7 +112,6 @@ def _dask_executor(stack, address: str):
     return client.get_executor()
 
 
-@app.command()
 def sweep(config: Config, amplitude: Amplitudes = None,
           fmin: Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest frequency in Hz.")] = None,
           fmax: Annotated[Optional[float], _opt("--fmax", metavar="HZ",
@@ -242,7 +138,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
     """
     import contextlib
     with user_errors(), contextlib.ExitStack() as stack:
-        amps = _amplitudes(amplitude)
+        amps = amplitudes(amplitude)
         if not amps:
             fail("missing --amplitude: give at least one amplitude in mm")
         freqs = _frequencies(frequency, fmin, fmax, points)
@@ -255,16 +151,16 @@ def sweep(config: Config, amplitude: Amplitudes = None,
             if len(amps) != 1:
                 fail(f"--valve-area sweeps one amplitude; got {len(amps)} (--amplitude {', '.join(map(num, amps))})")
         check_out_dir(out)
-        model = _load(config)
+        model = load_model(config)
         check_stroke(model, amps, off)
         executor = _dask_executor(stack, scheduler) if scheduler else None
-        from .analysis.sweep import SweepResult, sweep as run_sweep
+        from ..analysis.sweep import SweepResult, sweep as run_sweep
         what = protocol_text(cycles)
         note(f"sweeping {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} ({what}) ...")
         kw = {"protocol": "periodic"} if cycles is None else {"protocol": "cycles", "cycles": cycles}
         if valve_area:
-            from .analysis.sweep import valve_area_sweep
+            from ..analysis.sweep import valve_area_sweep
             result = valve_area_sweep(model, [a * 1e-6 for a in areas], amps[0] * 1e-3, freqs, offset=off * 1e-3,
                                       executor=executor, workers=workers, progress=True, **kw)
             df = result.table.drop(columns=["set"])
@@ -324,7 +220,6 @@ def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
 
 # -- simulate --------------------------------------------------------------------------------
 
-@app.command()
 def simulate(config: Config,
              displacement: Annotated[Path, _opt("--displacement", "-d", metavar="CSV",
                                                 help="Displacement history: columns time_s, displacement_mm.")],
@@ -336,10 +231,10 @@ def simulate(config: Config,
     """
     with user_errors():
         check_out_dir(out)
-        model = _load(config)
-        from .analysis.history import simulate as run
-        from .excitation import Sampled
-        from .io.records import read_displacement
+        model = load_model(config)
+        from ..analysis.history import simulate as run
+        from ..excitation import Sampled
+        from ..io.records import read_displacement
         t, z = read_displacement(displacement)
         note(f"simulating {len(t)} samples over {num(t[-1] - t[0])} s ...")
         r = run(model, Sampled(t, z))
@@ -351,6 +246,3 @@ def simulate(config: Config,
             files = write_outputs(out, {"history.csv": lambda p: df.to_csv(p, index=False),
                                         "history.png": lambda p: r.plot(p, title=f"{model.name}: {displacement.name}")})
             note("wrote " + ", ".join(map(str, files)))
-
-
-from . import cli_identify  # noqa: E402,F401  (registers the analyze and fit commands)

@@ -1,6 +1,6 @@
 """``airspring analyze`` and ``airspring fit dma|pleat|lfd|figure8``: measured records and identification.
 
-Same conventions as :mod:`airspring.cli`: engineering units, results on stdout, one ``error:``
+Same conventions as the other sub-commands: engineering units, results on stdout, one ``error:``
 line and exit status 2 for a user mistake, output files written all or nothing. Plots of data
 read from files whose header says "synthetic" say so in their titles.
 """
@@ -11,15 +11,17 @@ from typing import Annotated, Optional
 
 import typer
 
-from .cli import app
-from .cli_support import check_out_dir, console, counting, dumps, fail, note, num, table, user_errors, write_outputs
+from .options import Out
+from .support import check_out_dir, console, counting, dumps, fail, note, num, table, user_errors, write_outputs
 
 fit_app = typer.Typer(name="fit", no_args_is_help=True, rich_markup_mode=None,
                       help="Identify the bellows (DMA, pleat test) and calibrate the whole LFD (rig records).")
-app.add_typer(fit_app, name="fit")
 
-Out = Annotated[Optional[Path], typer.Option("--out", "-o", metavar="DIR", show_default=False,
-                                             help="Directory for the output files.")]
+
+def register(app: typer.Typer) -> None:
+    """Add ``analyze`` and the ``fit`` group to ``app``."""
+    app.command()(analyze)
+    app.add_typer(fit_app, name="fit")
 
 
 def _label(synthetic: bool, text: str) -> str:
@@ -27,13 +29,12 @@ def _label(synthetic: bool, text: str) -> str:
 
 
 def _fragment_text(fragment: dict, source: str) -> str:
-    from .io.config import fragment_to_toml
+    from ..io.config import fragment_to_toml
     return f"# {source}\n" + fragment_to_toml(fragment)
 
 
 # -- analyze ---------------------------------------------------------------------------------
 
-@app.command()
 def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_default=False,
                                                  help="A rig record (CSV: time_s, displacement_mm, force_n) "
                                                       "or a directory of them.")],
@@ -47,8 +48,8 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
         check_out_dir(out)
         if not path.exists():
             fail(f"{path}: no such file or directory")
-        from .analysis.records import analyze_directory, analyze_record
-        from .io.records import read_record
+        from ..analysis.records import analyze_directory, analyze_record
+        from ..io.records import read_record
         if path.is_dir():
             df = analyze_directory(path)
             synthetic = bool(df["synthetic"].any()) if "synthetic" in df else False
@@ -59,7 +60,7 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
                                   ["file", "amplitude mm", "f Hz", "c_dyn N/mm", "W_d J", "loss angle deg",
                                    "cycles", "drift"], rows, right=(1, 2, 3, 4, 5, 6)))
             if out is not None:
-                from .plotting_records import plot_record_sweep
+                from ..plotting_records import plot_record_sweep
                 title = _label(synthetic, f"measured records: {path.name}")
                 files = write_outputs(out, {"records.csv": lambda p: df.to_csv(p, index=False),
                                             "records.png": lambda p: plot_record_sweep(df, p, title)})
@@ -98,8 +99,8 @@ def fit_dma(path: Annotated[Path, typer.Argument(metavar="FILE", show_default=Fa
     """
     with user_errors():
         check_out_dir(out)
-        from .identification.dma import fit_maxwell_record
-        from .io.records import read_dma
+        from ..identification.dma import fit_maxwell_record
+        from ..io.records import read_dma
         dma = read_dma(path)
         fit = fit_maxwell_record(dma)
         m = fit.maxwell
@@ -153,9 +154,9 @@ def fit_pleat(path: Annotated[Path, typer.Argument(metavar="DIR", show_default=F
 
 def _pleat(path: Path, dma: Optional[Path]):
     import glob
-    from .identification.dma import fit_maxwell_record
-    from .identification.pleat import fit_masing
-    from .io.records import read_dma, read_record
+    from ..identification.dma import fit_maxwell_record
+    from ..identification.pleat import fit_masing
+    from ..io.records import read_dma, read_record
     if not path.is_dir():
         fail(f"{path}: expected a directory of pleat test records")
     files = sorted(glob.glob(str(path / "*.csv")))
@@ -190,9 +191,9 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
     """
     with user_errors():
         check_out_dir(out)
-        from .analysis.records import analyze_directory
-        from .identification.calibration import calibrate
-        from .io.config import load_config
+        from ..analysis.records import analyze_directory
+        from ..identification.calibration import calibrate
+        from ..io.config import load_config
         model = load_config(config)
         if not rig.is_dir():
             fail(f"{rig}: expected a directory of rig records")
@@ -224,9 +225,9 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
     """
     with user_errors():
         check_out_dir(out)
-        from .analysis.records import analyze_directory
-        from .identification.calibration import calibrate
-        from .io.config import load_config
+        from ..analysis.records import analyze_directory
+        from ..identification.calibration import calibrate
+        from ..io.config import load_config
         from .physics.elements import Coulomb, Spring
         model = load_config(config).replace(elements=())
         records = analyze_directory(rig)
@@ -266,7 +267,7 @@ def _print_calibration(res, synthetic):
 
 
 def _write_calibrations(out, results, synthetic, fragment_name, config):
-    from .plotting_records import plot_calibration
+    from ..plotting_records import plot_calibration
     title = _label(synthetic, "Figure 8: measured and simulated dynamic stiffness")
     writers = {"figure8.png": lambda p: plot_calibration(results, p, title=title)}
     names = ["calibration.csv"] if len(results) == 1 else ["calibration_bellows.csv", "calibration_coulomb.csv"]

@@ -19,7 +19,7 @@ from typing import Callable, Iterable, NoReturn
 
 import typer
 
-from .io.errors import ConfigError
+from ..io.errors import ConfigError
 
 #: exit status of every user mistake (the same as typer's own usage errors)
 USAGE_EXIT = 2

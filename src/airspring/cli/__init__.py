@@ -1,0 +1,48 @@
+"""The ``airspring`` command, built from its sub-command modules.
+
+``model`` (check, linear), ``rig`` (harmonic, sweep, simulate), ``identify`` (analyze, fit ...).
+
+Amplitudes in mm, frequencies in Hz, forces in N, stiffnesses in N/mm, energies in J, as
+engineers write them; the library underneath works in SI. Results go to stdout, progress and
+bookkeeping to stderr. Every user mistake prints one ``error: <message>`` line on stderr and
+exits with status 2, and a command that fails writes no output files: everything is computed
+first, then the ``--out`` directory is written in one go.
+"""
+from __future__ import annotations
+
+import atexit
+import gc
+from typing import Annotated
+
+import typer
+
+
+# A process that has loaded numba's compiled code spends 0.2-0.5 s in the final garbage collection
+# at exit; frozen objects are left out of it.
+atexit.register(gc.freeze)
+
+app = typer.Typer(name="airspring", add_completion=False, no_args_is_help=True, rich_markup_mode=None,
+                  help="Thermo-fluid-dynamic simulation of air spring air damping systems (LFD). "
+                       "Amplitudes in mm, frequencies in Hz; pressures absolute.")
+
+
+def _version(value: bool):
+    if value:
+        from .. import __version__
+        typer.echo(f"airspring {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main(version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                               help="Print the version and exit.")] = False):
+    """Thermo-fluid-dynamic simulation of air spring air damping systems (LFD)."""
+
+
+# the sub-command modules, each with ``register(app)``; imported here, none imports this package back
+from . import identify, model, rig  # noqa: E402
+
+for _module in (model, rig, identify):
+    _module.register(app)
+
+__all__ = ["app"]

@@ -1,0 +1,71 @@
+"""``airspring check`` and ``airspring linear``: validate a configuration, the linear theory."""
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from .options import DEFAULT_AMPLITUDES_MM, Amplitudes, Config, amplitudes, load_model
+from .support import console, describe_model, dumps, num, table, user_errors
+
+__all__ = ["check", "linear", "register"]
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``check`` and ``linear`` to ``app``."""
+    app.command()(check)
+    app.command()(linear)
+
+
+# -- check -----------------------------------------------------------------------------------
+
+def check(config: Config, amplitude: Amplitudes = None):
+    """Validate a configuration and print the model with its linear-theory figures.
+
+    f0_equivalent (nonlinear valves) is given for each --amplitude (default 1, 2, 3 mm).
+    """
+    with user_errors():
+        amps = amplitudes(amplitude, DEFAULT_AMPLITUDES_MM)
+        model = load_model(config)
+        from ..analysis.linear import linear_summary
+        lin = linear_summary(model, [a * 1e-3 for a in amps])
+        out = console()
+        for part in describe_model(model, str(config), lin, amps):
+            out.print(part)
+        out.print("configuration OK")
+
+
+# -- linear ----------------------------------------------------------------------------------
+
+def linear(config: Config, amplitude: Amplitudes = None,
+           json_: Annotated[bool, typer.Option("--json", help="Print one JSON object (keys carry units).")] = False):
+    """Linear theory: c0, c_inf, tau, f0 and W_d,max per amplitude (default 1, 2, 3 mm).
+
+    tau and f0 are those of the linearized valve (small-amplitude laminar limit); f0_equivalent
+    is the amplitude-dependent tuning frequency of a nonlinear valve (describing function).
+    """
+    with user_errors():
+        amps = amplitudes(amplitude, DEFAULT_AMPLITUDES_MM)
+        model = load_model(config)
+        from ..analysis.linear import linear_summary
+        lin = linear_summary(model, [a * 1e-3 for a in amps])
+        data = {"model": model.name, "config": str(config),
+                "c0_n_per_mm": lin["c0"] * 1e-3, "c_inf_n_per_mm": lin["c_inf"] * 1e-3,
+                "tau_s": lin["tau"], "f0_hz": lin["f0"],
+                "relaxation_frequencies_hz": lin["relaxation_frequencies"],
+                "amplitude_mm": amps, "wd_max_j": lin["wd_max"], "f0_equivalent_hz": lin["f0_equivalent"]}
+        if json_:
+            typer.echo(dumps(data))
+            return
+        small = "linearized valve, small-amplitude laminar limit"
+        rows = [["c0 (valve open)", num(data["c0_n_per_mm"]), "N/mm", "eq. (1), adiabatic, gas only"],
+                ["c_inf (valve closed)", num(data["c_inf_n_per_mm"]), "N/mm", "eq. (5), adiabatic, gas only"],
+                ["tau", num(data["tau_s"]), "s", small], ["f0", num(data["f0_hz"]), "Hz", small]]
+        out = console()
+        out.print(table(f"Linear theory of {model.name}", ["quantity", "value", "unit", "note"], rows, right=(1,)))
+        how = ("Zener value (pi/2)(c_inf - c0) a^2, eq. (6)" if model.n_chambers == 2 and model.valves
+               else "pi a^2 max Im K of the adiabatic network")
+        f0e = lin["f0_equivalent"] or [None] * len(amps)
+        out.print(table("Per amplitude", ["amplitude mm", "W_d,max J", "f0_equivalent Hz"],
+                        [[num(a), num(w), num(f)] for a, w, f in zip(amps, lin["wd_max"], f0e)], right=(0, 1, 2)))
+        out.print(f"W_d,max: {how}; f0_equivalent: describing function of the nonlinear valve (adiabatic)")
