@@ -1,4 +1,4 @@
-"""Models built in Python for the physics tests (the reference LFD of ../shared/reference, and variants)."""
+"""Models built in Python for the physics tests (the reference LFD of examples/lfd_2chamber.toml, and variants)."""
 from airspring.model import LFD
 from airspring.physics.geometry import AreaTable, Chamber
 from airspring.physics.valves import LinearValve, OrificeValve

@@ -1,6 +1,6 @@
 """Calibration of the whole LFD against the synthetic rig records (paper section 4, Figure 8).
 
-``../shared/data`` was generated from the reference LFD with alpha = 0.85, h = 12 W/(m^2 K) and a
+``tests/data`` (synthetic) was generated from the reference LFD with alpha = 0.85, h = 12 W/(m^2 K) and a
 bellows of spring + Masing + Maxwell (truth.toml), plus noise. The records are synthetic.
 """
 import glob
@@ -20,8 +20,7 @@ from airspring.io.records import read_dma, read_record
 from airspring.physics.elements import Coulomb, Spring
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA = ROOT.parent / "shared" / "data"
-pytestmark = pytest.mark.skipif(not DATA.exists(), reason="../shared/data not present")
+DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)
 
 
 def _reference():

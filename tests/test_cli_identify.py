@@ -1,4 +1,4 @@
-"""``airspring analyze`` and ``airspring fit ...`` on the synthetic data of ../shared/data."""
+"""``airspring analyze`` and ``airspring fit ...`` on the synthetic data of tests/data."""
 from __future__ import annotations
 
 import tomllib
@@ -10,8 +10,7 @@ import pytest
 from airspring.io.config import build_model, load_toml, merge_fragment
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA = ROOT.parent / "shared" / "data"
-pytestmark = pytest.mark.skipif(not DATA.exists(), reason="../shared/data not present")
+DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)
 
 
 

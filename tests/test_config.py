@@ -20,8 +20,8 @@ def reference(reference_config_path):
 
 
 @pytest.fixture
-def truth(shared_dir):
-    frag = load_toml(shared_dir / "data" / "truth.toml")
+def truth(data_dir):
+    frag = load_toml(data_dir / "truth.toml")
     frag.pop("noise")  # noise levels of the synthetic data, not model parameters
     return frag
 

@@ -46,7 +46,7 @@ def test_coulomb_is_a_stiff_jenkins_element():
 
 
 def test_masing_is_the_sum_of_its_jenkins_elements():
-    ks, fs = (2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)   # the synthetic bellows of shared/data/truth.toml
+    ks, fs = (2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)   # the synthetic bellows of tests/data/truth.toml
     a = 0.5e-3
     r = characterize(reference(elements=[Masing(ks, fs), Spring(8e3)]), a, 0.5)
     wd = sum(float(jenkins_dissipation(a, k, f)) for k, f in zip(ks, fs))

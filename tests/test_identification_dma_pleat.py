@@ -1,6 +1,6 @@
 """Identification of the bellows: Maxwell model from the DMA, Masing model from the pleat tests.
 
-The shared data are synthetic (truth.toml): bellows = spring 8 N/mm + Masing (k = 200, 60,
+The bundled data in tests/data are synthetic (truth.toml): bellows = spring 8 N/mm + Masing (k = 200, 60,
 15 N/mm; F_s = 15, 25, 20 N) + Maxwell (c = 6, 4, 3, 2 N/mm; tau = 0.002, 0.02, 0.2, 2 s).
 Noise: DMA storage 0.3 %, loss angle 0.05 deg; pleat force 0.5 N, displacement 0.001 mm (1 sigma).
 """
@@ -14,9 +14,7 @@ from airspring.identification.pleat import bellows_force, jenkins_unit_forces, m
 from airspring.io.records import Record, read_dma
 from airspring.physics.elements import Masing, Maxwell, jenkins_dynamic_stiffness
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
-needs_data = pytest.mark.skipif(not (DATA / "dma" / "bellows_dma.csv").exists(),
-                                reason="shared synthetic data not available")
+DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)
 
 TRUTH_SPRING = 8e3
 TRUTH_MASING = Masing((200e3, 60e3, 15e3), (15.0, 25.0, 20.0))
@@ -49,7 +47,6 @@ def test_maxwell_exact_on_its_own_grid():
     assert fit.storage_rms_error < 1e-8 and fit.loss_angle_rms_error_deg < 1e-6
 
 
-@needs_data
 def test_dma_fit_within_noise(dma_fit):
     # The data carry 0.3 % (storage) and 0.05 deg (loss angle) noise; a fit with ~8 free branches on
     # 2 x 25 values leaves an RMS residual close to the noise. 2x the noise catches a model that
@@ -59,7 +56,6 @@ def test_dma_fit_within_noise(dma_fit):
     assert all(c > 0 for c in dma_fit.maxwell.stiffness)
 
 
-@needs_data
 def test_dma_fit_matches_truth(dma_fit):
     f = np.logspace(-1, np.log10(50), 60)
     k1 = dma_fit.storage_stiffness(f) / TRUTH_MAXWELL.storage_stiffness(f) - 1
@@ -75,7 +71,6 @@ def test_dma_fit_matches_truth(dma_fit):
     assert dma_fit.elastic_stiffness == pytest.approx(TRUTH_SPRING, rel=0.05)
 
 
-@needs_data
 def test_dma_toml_fragment_and_plot(dma_fit, tmp_path):
     frag = dma_fit.to_toml_fragment()["bellows"]
     assert set(frag) == {"maxwell", "spring"}
@@ -129,7 +124,6 @@ def test_masing_exact_on_its_own_grid():
 
 # --- pleat tests -------------------------------------------------------------------------------
 
-@needs_data
 def test_pleat_force_residual_at_noise(pleat_fit):
     # The residual holds the 0.5 N force noise and the force the 0.001 mm displacement noise causes
     # along the path (up to ~290 N/mm while the elements stick: ~0.3 N); grid and DMA-model
@@ -139,7 +133,6 @@ def test_pleat_force_residual_at_noise(pleat_fit):
     assert pleat_fit.masing is not None and len(pleat_fit.masing.stiffness) >= 3
 
 
-@needs_data
 def test_pleat_characteristics_reproduced(pleat_fit):
     tb = pleat_fit.table
     assert len(tb) == 7 and list(tb["amplitude_mm"]) == sorted(tb["amplitude_mm"])
@@ -156,7 +149,6 @@ def test_pleat_characteristics_reproduced(pleat_fit):
     assert np.all(np.abs(tb["wd_error_pct"][tb["amplitude_mm"] >= 0.1]) < 2.0)
 
 
-@needs_data
 def test_pleat_quasi_static_cdyn_matches_truth(pleat_fit):
     amps = pleat_fit.table["amplitude_mm"].to_numpy() * 1e-3
     truth = np.array([harmonic_loop(a, TRUTH_SPRING, TRUTH_MASING).cdyn for a in amps])
@@ -166,7 +158,6 @@ def test_pleat_quasi_static_cdyn_matches_truth(pleat_fit):
     assert pleat_fit.spring_stiffness == pytest.approx(TRUTH_SPRING, rel=0.05)
 
 
-@needs_data
 def test_pleat_without_maxwell_lumps_it(dma_fit):
     """Without the DMA model the Maxwell part at 0.5 Hz hides in spring and Masing: worse quasi-statics."""
     fit = fit_masing(DATA / "pleat")
@@ -176,7 +167,6 @@ def test_pleat_without_maxwell_lumps_it(dma_fit):
     assert fit.maxwell is None and "maxwell" not in fit.to_toml_fragment()["bellows"]
 
 
-@needs_data
 def test_pleat_toml_fragment_and_plot(pleat_fit, tmp_path):
     frag = pleat_fit.to_toml_fragment()["bellows"]
     assert set(frag) == {"spring", "masing", "maxwell"}

@@ -1,6 +1,6 @@
 """Linear theory (airspring.analysis.linear) against hand calculations and closed forms.
 
-Reference model: /work/shared/reference/lfd_2chamber.toml (examples/lfd_2chamber.toml), built by
+Reference model: examples/lfd_2chamber.toml, built by
 hand: kappa = 1.4, p0 = 9 bar, pa = 1 bar, T0 = 20 degC, A = A_T = (200, -120) cm^2,
 V = (1.5, 1.5) L, A_W = 800 cm^2 each, orifice 4 mm^2, alpha = 1, pi_lam = 0.999.
 Tolerances: 1e-12 where both sides are the same closed form evaluated differently (rounding only),

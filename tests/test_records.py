@@ -9,9 +9,8 @@ from airspring.io.records import Record, RecordError, read_dma, read_record
 from airspring.physics.elements import jenkins_dissipation, jenkins_force
 from airspring.plotting_records import plot_record_sweep
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)
 RIG = sorted((DATA / "rig").glob("*.csv"))
-needs_data = pytest.mark.skipif(not RIG, reason="shared synthetic data not available")
 
 
 def harmonic_record(amplitude=1e-3, frequency=2.0, samples_per_cycle=200, cycles=3, k=50e3, d=0.0,
@@ -94,9 +93,8 @@ def test_drift_flag_and_tables():
     assert s["amplitude_mm"] == pytest.approx(1.0, rel=1e-6)
 
 
-# --- the shared synthetic rig records ----------------------------------------------------------
+# --- the bundled synthetic rig records (tests/data) ----------------------------------------------------------
 
-@needs_data
 @pytest.mark.parametrize("path", RIG, ids=lambda p: p.name)
 def test_rig_records_recognized(path):
     rec = read_record(path)
@@ -110,7 +108,6 @@ def test_rig_records_recognized(path):
     assert 1.5 < res.force_noise < 2.5  # truth: 2 N (1 sigma)
 
 
-@needs_data
 def test_analyze_directory_and_sweep_plot(tmp_path):
     df = analyze_directory(DATA / "rig")
     assert len(df) == len(RIG)
@@ -125,7 +122,6 @@ def test_analyze_directory_and_sweep_plot(tmp_path):
         plot_record_sweep(df, tmp_path / "x.png", "rig data")
 
 
-@needs_data
 def test_read_dma_si_units():
     d = read_dma(DATA / "dma" / "bellows_dma.csv")
     assert d.frequency[0] == pytest.approx(0.1) and d.frequency[-1] == pytest.approx(50.0)
