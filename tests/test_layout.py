@@ -53,3 +53,14 @@ def test_cli_submodules_never_import_the_package_back():
             continue
         for node, mod, names in _imports(path):
             assert mod != "cli", f"cli/{path.name}:{node.lineno} imports the cli package ({names})"
+
+
+def test_import_selects_no_matplotlib_backend():
+    """Importing the package (plots included) leaves matplotlib's backend and pyplot alone."""
+    import subprocess
+    import sys
+    code = ("import sys, matplotlib; before = matplotlib.rcParams._get_backend_or_none(); "
+            "import airspring, airspring.plotting, airspring.plotting_records, airspring.identification; "
+            "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'; "
+            "assert matplotlib.rcParams._get_backend_or_none() == before, 'backend changed'")
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -1,28 +1,37 @@
-"""Figures of the paper from result objects (matplotlib, Agg backend; display options only here).
+"""Figures of the paper from result objects (display options only here).
 
 Computation stays in SI elsewhere; these functions convert to the engineering units of the
-paper's axes (mm, N/mm, J, Hz).
+paper's axes (mm, N/mm, J, Hz). Figures are built on matplotlib's object API
+(:class:`matplotlib.figure.Figure` with an Agg canvas for saving): importing airspring never
+selects a backend, and no pyplot state is touched, so the caller's interactive session keeps its own.
+A returned figure can be shown in a notebook as it is, or saved with ``fig.savefig``.
 """
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+__all__ = ["new_figure", "plot_loop", "plot_sweep", "plot_history"]
+
+
+def new_figure(nrows=1, ncols=1, figsize=(7, 5), **subplot_kw):
+    """A :class:`~matplotlib.figure.Figure` with an Agg canvas and its axes (``Figure.subplots``)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(nrows, ncols, **subplot_kw)
 
 
 def _finish(fig, path):
     fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=120)
-        plt.close(fig)
     return fig
 
 
 def plot_loop(result, path=None, title=None):
     """Figure 5: force and displacement over time (left) and the force-displacement hysteresis (right)."""
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (a1, a2) = new_figure(1, 2, figsize=(10, 4))
     t = result.time
     a1.plot(t, result.force, color="C3", label="force")
     a1.set_xlabel("time in s")
@@ -51,7 +60,7 @@ def plot_sweep(table, path=None, by="amplitude_mm", title=None, label_fmt=None):
 
     Points that did not converge are drawn as open circles.
     """
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    fig, (a1, a2) = new_figure(2, 1, figsize=(7, 7), sharex=True)
     for k, (val, g) in enumerate(table.groupby(by, sort=False)):
         g = g.sort_values("frequency_hz")
         lab = label_fmt(val) if label_fmt else (f"{val:g} mm" if by == "amplitude_mm" else f"{by} = {val}")
@@ -74,7 +83,7 @@ def plot_sweep(table, path=None, by="amplitude_mm", title=None, label_fmt=None):
 
 def plot_history(result, path=None, title=None):
     """Force and displacement over time (left) and force over displacement (right) of a displacement history."""
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (a1, a2) = new_figure(1, 2, figsize=(10, 4))
     a1.plot(result.time, result.force, color="C3")
     a1.set_xlabel("time in s")
     a1.set_ylabel("force in N", color="C3")
