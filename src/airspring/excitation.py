@@ -12,6 +12,8 @@ import numpy as np
 
 from .numerics.kernels import HARMONIC, SAMPLED
 
+__all__ = ["Harmonic", "Sampled", "Hermite"]
+
 
 @dataclass(frozen=True)
 class Harmonic:
@@ -118,3 +120,91 @@ class Sampled:
         """Compression [m] at times ``t`` [s] (the spline; held constant outside the record)."""
         tt = np.clip(np.asarray(t, float), self.time[0], self.time[-1])
         return self._spline()(tt)
+
+
+@dataclass(frozen=True)
+class Hermite:
+    r"""One cubic Hermite segment: the compression between two instants where it and its rate are known.
+
+    .. math::
+        z(t) = z_0 + \dot z_0 s + c_2 s^2 + c_3 s^3, \quad s = t - t_0, \quad h = t_1 - t_0,
+
+        c_2 = \frac{3 (z_1 - z_0)/h - 2 \dot z_0 - \dot z_1}{h}, \qquad
+        c_3 = \frac{\dot z_0 + \dot z_1 - 2 (z_1 - z_0)/h}{h^2}
+
+    so that :math:`z(t_1) = z_1`, :math:`\dot z(t_1) = \dot z_1`. It is the input of one
+    communication step of a co-simulation (:class:`~airspring.analysis.force_element.ForceElement`):
+    the excitation is a two-knot ``SAMPLED`` one whose segment coefficients are set directly.
+    Held at :math:`z_1` after :math:`t_1` and at :math:`z_0` before :math:`t_0`.
+
+    Parameters
+    ----------
+    t0, t1 : float
+        Start and end of the segment [s], ``t1 > t0``.
+    z0, zdot0, z1, zdot1 : float
+        Compression [m] and its rate [m/s] at both ends.
+
+    Examples
+    --------
+    >>> seg = Hermite(0.0, 1e-3, 0.0, 1.0, 1e-3, 1.0)   # constant velocity 1 m/s
+    >>> float(seg.at(0.5e-3))
+    0.0005
+    """
+
+    t0: float
+    t1: float
+    z0: float
+    zdot0: float
+    z1: float
+    zdot1: float
+
+    def __post_init__(self):
+        vals = (self.t0, self.t1, self.z0, self.zdot0, self.z1, self.zdot1)
+        if not all(np.isfinite(v) for v in vals):
+            raise ValueError(f"a Hermite segment needs finite times and values; got {vals}")
+        if not self.t1 > self.t0:
+            raise ValueError(f"a Hermite segment needs t1 > t0; got t0 = {self.t0} s, t1 = {self.t1} s")
+
+    def coefficients(self) -> np.ndarray:
+        """``[c0, c1, c2, c3]`` with ``z = c0 + c1 s + c2 s^2 + c3 s^3``, ``s = t - t0`` [m, m/s, m/s^2, m/s^3]."""
+        h = self.t1 - self.t0
+        slope = (self.z1 - self.z0) / h
+        return np.array([self.z0, self.zdot0, (3.0 * slope - 2.0 * self.zdot0 - self.zdot1) / h,
+                         (self.zdot0 + self.zdot1 - 2.0 * slope) / (h * h)])
+
+    def kernel_arrays(self):
+        coef = np.zeros(8)
+        coef[:4] = self.coefficients()
+        return SAMPLED, np.zeros(4), np.array([self.t0, self.t1]), coef
+
+    def _turning_points(self) -> np.ndarray:
+        """Roots of :math:`\\dot z = c_1 + 2 c_2 s + 3 c_3 s^2` inside (t0, t1) [s]."""
+        _, c1, c2, c3 = self.coefficients()
+        a, b, c = 3.0 * c3, 2.0 * c2, c1
+        h = self.t1 - self.t0
+        if abs(a) * h <= 1e-12 * (abs(b) + abs(c) / h):      # (almost) a parabola: one root
+            s = np.array([-c / b]) if b != 0.0 else np.zeros(0)
+        else:
+            disc = b * b - 4.0 * a * c
+            if disc < 0.0:
+                return np.zeros(0)
+            q = -0.5 * (b + np.copysign(np.sqrt(disc), b))   # the stable pair of roots
+            s = np.array([q / a] + ([c / q] if q != 0.0 else []))
+        s = s[(s > 1e-12 * h) & (s < h * (1.0 - 1e-12))]
+        return np.sort(self.t0 + s)
+
+    def stops(self, t0: float, t1: float) -> np.ndarray:
+        """Turning points of the segment in (t0, t1] [s]."""
+        r = self._turning_points()
+        return r[(r > t0) & (r <= t1)]
+
+    @property
+    def range(self) -> tuple[float, float]:
+        v = self.at(np.concatenate(([self.t0, self.t1], self._turning_points())))
+        return float(v.min()), float(v.max())
+
+    def at(self, t):
+        """Compression [m] at times ``t`` [s] (held constant outside the segment)."""
+        s = np.clip(np.asarray(t, float), self.t0, self.t1) - self.t0
+        c0, c1, c2, c3 = self.coefficients()
+        return c0 + s * (c1 + s * (c2 + s * c3))
