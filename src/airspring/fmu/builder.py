@@ -21,7 +21,9 @@ __all__ = ["build_fmu", "MODEL_IDENTIFIER"]
 #: modelIdentifier of the FMU (the name of its binary)
 MODEL_IDENTIFIER = "AirspringLFD"
 _SCRIPT = f'''"""airspring LFD force element (FMI 2.0 co-simulation, built by pythonfmu)."""
-from airspring.fmu.slave import LFDSlave
+from airspring.fmu.slave import LFDSlave, pin_module
+
+pin_module(__name__)
 
 
 class {MODEL_IDENTIFIER}(LFDSlave):

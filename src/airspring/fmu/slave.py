@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import base64
 import re
+import sys
 from dataclasses import replace
 from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement
@@ -45,6 +46,25 @@ UNITS = {"m": (0, 1, 0, 0), "m/s": (0, 1, -1, 0), "N": (1, 1, -2, 0), "Pa": (1, 
          "kg/(s.Pa)": (0, 1, 1, 0)}
 
 
+#: extra references to the namespace of the FMU's script module (see :func:`pin_module`)
+_PINNED: list = []
+
+
+def pin_module(name: str) -> None:
+    """Hold one more reference to the namespace of module ``name``.
+
+    pythonfmu 0.7's binary releases a reference to the namespace of the FMU's script module that
+    it does not own when it looks up the slave class (``findClass`` in ``PySlaveInstance.cpp``
+    decrefs the borrowed ``PyModule_GetDict``): without a spare reference the namespace is freed
+    after the first instantiation and the next one in the same process fails ("module has no
+    attribute"). The script pins its namespace on import and every instantiation pins it once
+    more, so the count never reaches zero (one list entry per instantiation is the cost).
+    """
+    module = sys.modules.get(name)
+    if module is not None:
+        _PINNED.append(module.__dict__)
+
+
 def _ident(name: str) -> str:
     return re.sub(r"\W", "_", str(name))
 
@@ -58,6 +78,7 @@ class LFDSlave(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        pin_module(type(self).__module__)
         from ..analysis.force_element import ForceElement
         from ..io.config import load_config
         self._base = load_config(Path(self.resources) / CONFIG_RESOURCE)
