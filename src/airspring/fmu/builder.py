@@ -10,6 +10,7 @@ docs/fmu.md.
 from __future__ import annotations
 
 import os
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -77,12 +78,11 @@ def build_fmu(model, out, fmi: int = 2) -> Path:
         finally:
             if str(src) in sys.path:
                 sys.path.remove(str(src))
-        partial = out.with_name(out.name + ".part")
-        os.replace(built, partial) if partial.parent == built.parent else _copy(built, partial)
-        os.replace(partial, out)
+        partial = out.with_name(f".{out.name}.part")   # same directory: the rename is atomic
+        try:
+            shutil.copyfile(built, partial)
+            os.replace(partial, out)
+        except BaseException:
+            partial.unlink(missing_ok=True)
+            raise
     return out
-
-
-def _copy(src: Path, dst: Path) -> None:
-    import shutil
-    shutil.copyfile(src, dst)

@@ -1,0 +1,44 @@
+"""``airspring fmu``: the configured LFD as an FMI 2.0 co-simulation FMU (docs/fmu.md)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from .options import Config, _opt, load_model
+from .support import fail, note, user_errors
+
+__all__ = ["fmu", "register"]
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``fmu`` to ``app``."""
+    app.command()(fmu)
+
+
+def fmu(config: Config,
+        out: Annotated[Path, _opt("--out", "-o", metavar="FILE.fmu", help="The FMU file to write.")],
+        fmi: Annotated[int, _opt("--fmi", metavar="2", help="FMI version (2: FMI 2.0 co-simulation).",
+                                 show_default=True)] = 2):
+    """Build an FMI co-simulation FMU of the LFD: inputs z [m], zdot [m/s]; outputs F [N] and observables.
+
+    The FMU runs in a Python with airspring installed (docs/fmu.md). Tunable parameters: valve
+    areas and discharge coefficients, heat-transfer coefficient; before initialization also the
+    initial pressure or the levelled load.
+    """
+    with user_errors():
+        if fmi != 2:
+            fail(f"--fmi {fmi}: expected 2 (FMI 2.0 co-simulation; FMI 3.0 is not supported yet)")
+        if out.suffix != ".fmu":
+            fail(f"--out {out}: expected a file name ending in .fmu")
+        if out.exists() and out.is_dir():
+            fail(f"--out {out}: is a directory; expected a file name ending in .fmu")
+        model = load_model(config)
+        try:
+            from ..fmu import build_fmu
+        except ImportError as exc:
+            fail(f"airspring fmu needs pythonfmu ({exc}); install it with: pip install 'airspring[fmu]'")
+        note(f"building the FMU of {model.name!r} ...")
+        path = build_fmu(model, out, fmi=fmi)
+        note(f"wrote {path}")
