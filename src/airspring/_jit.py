@@ -32,10 +32,10 @@ def _source_hash() -> str:
     files = []
     for entry in _COMPILED_SOURCES:
         p = root / entry
-        files += sorted(p.glob("*.py")) if p.is_dir() else [p]
+        files += sorted(p.rglob("*.py")) if p.is_dir() else [p]
     h = hashlib.sha1(numba.__version__.encode())
     for f in files:
-        h.update(f.name.encode())
+        h.update(str(f.relative_to(root)).encode())
         h.update(f.read_bytes())
     return h.hexdigest()[:16]
 

@@ -38,26 +38,33 @@ from ..physics.geometry import table_integral, table_value
 from ..physics.heat import wall_heat_flow
 from ..physics.gas import critical_pressure_ratio
 from ..physics.valves import N_VALVE_PARAMETERS, ORIFICE, psi_given_critical, valve_mass_flow_fast, valve_mass_flow_partials
+from . import mechanics as _mechanics
+from .header import *  # noqa: F401,F403  (the header slots I_*, F_* and the excitation kernel)
+from .header import (F_AMP, F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_TA, HARMONIC, HEADER, I_IMECH,
+                     I_IMQ, I_IQ, I_K, I_M, I_MODE, I_N, I_NDT, I_NJ, I_NQ, I_NX, I_OAW, I_OBA, I_OBN, I_OBZ, I_ODA,
+                     I_ODC, I_ODN, I_ODTF, I_ODTV, I_ODZ, I_OJF, I_OJK, I_OMC, I_OMF, I_OMT, I_OV0, I_OVC, I_OVI,
+                     I_OVJ, I_OVP, I_OVSA, I_OVSN, I_OVST, I_OXT, I_OXZ, I_S, I_XKIND, SAMPLED, excitation)
+from .mechanics import _dispatch as mech
 
-HARMONIC, SAMPLED = 0, 1
-#: number of quadrature states at the end of the state vector
+__all__ = ["KernelParams", "layout", "pack", "system_rhs", "system_jacobian", "system_output", "system_accept",
+           "jacobian_signs", "fd_jacobian_columns", "n_outputs", "output_fields", "update_jenkins",
+           "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
+
+#: number of quadrature states of the LFD at the end of the state vector (the mechanics may add its own)
 N_QUADRATURES = 4
-#: fixed output columns before the per-chamber pressures and temperatures
+#: fixed output columns before the per-chamber pressures and temperatures (then the mechanics' outputs)
 OUTPUT_FIXED = ("z", "zdot", "force", "force_gas", "force_elements")
-
-# integer header: sizes, then offsets into f, then offsets into i
-(I_N, I_M, I_NQ, I_NJ, I_K, I_S, I_XKIND, I_NX,
- I_OV0, I_OAW, I_ODZ, I_ODA, I_ODC, I_OBZ, I_OBA, I_OVP, I_OVST, I_OVSA, I_OJK, I_OJF, I_OMC, I_OMT, I_OXT, I_OXZ,
- I_ODN, I_OBN, I_OVC, I_OVI, I_OVJ, I_OVSN, I_MODE, I_IMECH, I_IQ, HEADER) = range(34)
-# fixed float slots
-F_KAPPA, F_R, F_PA, F_TA, F_H, F_KLIN, F_AMP, F_FREQ, F_OFF, F_PHASE, F_MASS, F_WEIGHT, F_PIC, F_FIXED = range(14)
 #: per valve: the parameters of physics.valves.PARAMETER_LAYOUT, then psi(pi_lam)
 VALVE_BLOCK = N_VALVE_PARAMETERS + 1
 
-#: How the compression is obtained: prescribed by the excitation, or from a mass carried by the
-#: LFD whose base follows the excitation (force-coupled: ``z = u - x``, :math:`M\ddot x = F - W`).
-PRESCRIBED, MASS_ON_BASE = 0, 1
-MECHANICAL_STATES = {PRESCRIBED: 0, MASS_ON_BASE: 2}
+#: How the compression is obtained (:mod:`airspring.numerics.mechanics`): prescribed by the excitation,
+#: from a mass carried by the LFD whose base follows the excitation (``z = u - x``), or a quarter car
+#: on a road (``z = z_eq + x_w - x_b``).
+PRESCRIBED = _mechanics.prescribed.CODE
+MASS_ON_BASE = _mechanics.mass_on_base.CODE
+QUARTER_CAR = _mechanics.quarter_car.CODE
+#: number of mechanical states per mode
+MECHANICAL_STATES = {code: s.n_states for code, s in _mechanics.MECHANICS.items()}
 
 
 class KernelParams(NamedTuple):
@@ -83,9 +90,18 @@ class KernelParams(NamedTuple):
         return int(self.i[I_MODE])
 
     @property
+    def mechanics(self):
+        """The :class:`~airspring.numerics.mechanics.MechanicsSpec` of the mode."""
+        return _mechanics.spec(self.mode)
+
+    @property
     def layout(self) -> dict:
         """Index ranges of the state vector (:func:`layout`)."""
         return layout(self.n, self.nq, self.mode)
+
+    @property
+    def n_outputs(self) -> int:
+        return n_outputs(self.n, self.mode)
 
     @property
     def heat_exchange(self) -> float:
@@ -95,21 +111,53 @@ class KernelParams(NamedTuple):
 
 
 def layout(n: int, nq: int, mode: int = PRESCRIBED) -> dict:
-    """Index ranges of the state vector of :func:`system_rhs`."""
+    """Index ranges of the state vector of :func:`system_rhs`.
+
+    ``mass``, ``energy``, ``maxwell``, ``mechanics`` (slices), ``n_dynamic`` (the states the
+    right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
+    then one index per quadrature of the mechanics (by its name) and every mechanical state by its
+    name (``mechanics.<name>``), and ``size``.
+    """
+    sp = _mechanics.spec(mode)
     m0 = 2 * n + nq
-    q0 = m0 + MECHANICAL_STATES[mode]
-    return {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, m0),
-            "mechanics": slice(m0, q0), "n_dynamic": q0, "w_pv": q0, "q_in": q0 + 1, "w_gas": q0 + 2,
-            "w_elements": q0 + 3, "size": q0 + N_QUADRATURES}
+    q0 = m0 + sp.n_states
+    out = {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, m0),
+           "mechanics": slice(m0, q0), "n_dynamic": q0, "w_pv": q0, "q_in": q0 + 1, "w_gas": q0 + 2,
+           "w_elements": q0 + 3}
+    for k, (name, _) in enumerate(sp.states):
+        out[f"mechanics.{name}"] = m0 + k
+    for k, name in enumerate(sp.quadratures):
+        out[name] = q0 + N_QUADRATURES + k
+    out["size"] = q0 + N_QUADRATURES + len(sp.quadratures)
+    return out
 
 
-def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: float = 0.0) -> KernelParams:
-    """Pack an :class:`~airspring.model.LFD` and an excitation into :class:`KernelParams`.
+def _damper_table(tables):
+    """One force-velocity table [m/s], [N] that is the sum of the given ones (all held beyond their ends).
+
+    Held piecewise-linear interpolants summed are piecewise linear on the union of the knots and
+    held beyond it, so the sum is exact.
+    """
+    if not tables:
+        return np.zeros(0), np.zeros(0)
+    v = np.unique(np.concatenate([np.asarray(t[0], float) for t in tables]))
+    force = sum(np.interp(v, np.asarray(t[0], float), np.asarray(t[1], float)) for t in tables)
+    return v, np.asarray(force, float)
+
+
+def pack(model, excitation, mode: int = PRESCRIBED, **mechanics) -> KernelParams:
+    """Pack an :class:`~airspring.model.LFD`, an excitation and the mechanics into :class:`KernelParams`.
 
     ``excitation`` has ``kernel_arrays()`` returning ``(kind, xpar, xt, xz)`` (see
-    :mod:`airspring.excitation`): the compression itself (``mode=PRESCRIBED``) or the base
-    displacement under a carried ``mass`` [kg] of ``weight`` [N] (``mode=MASS_ON_BASE``).
+    :mod:`airspring.excitation`): the compression itself (``mode=PRESCRIBED``), the base
+    displacement under a carried mass (``mode=MASS_ON_BASE``, keywords ``mass`` [kg] and
+    ``weight`` [N]) or the road height under a quarter car (``mode=QUARTER_CAR``, keywords
+    ``body_mass``, ``wheel_mass``, ``tire_stiffness``, ``tire_damping``, ``gravity``,
+    ``static_compression``). The keywords are the mechanics' ``FLOATS``
+    (:mod:`airspring.numerics.mechanics`).
     """
+    sp = _mechanics.spec(mode)
+    mech_f = sp.parameters(**mechanics)
     ch = model.chambers
     n, m = len(ch), len(model.valves)
     K = max(max(len(c.displacement_area.z), len(c.bearing_area.z)) for c in ch)
@@ -117,6 +165,7 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
     S = max([1] + [len(s[0]) for s in sched if s is not None])
     prim = model.primitives
     nj, nq = len(prim.jenkins), len(prim.maxwell)
+    dv, dfo = _damper_table(getattr(prim, "damper_tables", ()))
     if excitation is None:
         xkind, xpar, xt, xz = HARMONIC, np.zeros(4), np.zeros(1), np.zeros(1)
     else:
@@ -124,7 +173,7 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
     nx = len(xt)
     sizes = {"v0": n, "aw": n, "dz": n * K, "da": n * K, "dc": n * K, "bz": n * K, "ba": n * K,
              "vp": m * VALVE_BLOCK, "vst": m * S, "vsa": m * S, "jk": nj, "jf": nj, "mc": nq, "mt": nq,
-             "xt": nx, "xz": len(xz)}
+             "xt": nx, "xz": len(xz), "mf": len(mech_f), "dtv": len(dv), "dtf": len(dv)}
     off, pos = {}, F_FIXED
     for key, size in sizes.items():
         off[key], pos = pos, pos + size
@@ -135,16 +184,19 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
         ioff[key], ipos = ipos, ipos + size
     i = np.zeros(ipos, dtype=np.int64)
     i[[I_N, I_M, I_NQ, I_NJ, I_K, I_S, I_XKIND, I_NX]] = [n, m, nq, nj, K, S, xkind, nx]
-    i[I_OV0:I_OXZ + 1] = [off[k] for k in sizes]
+    i[I_OV0:I_OXZ + 1] = [off[k] for k in list(sizes)[:16]]
     i[I_ODN:I_OVSN + 1] = [ioff[k] for k in isizes]
     lay = layout(n, nq, mode)
     g = model.gas
-    i[I_MODE], i[I_IMECH], i[I_IQ] = mode, lay["mechanics"].start, lay["w_pv"]
-    if mode == MASS_ON_BASE and not mass > 0:
-        raise ValueError(f"mass = {mass} kg: a force-coupled system needs a positive mass")
+    i[I_MODE], i[I_IMECH], i[I_IQ] = sp.code, lay["mechanics"].start, lay["w_pv"]
+    i[I_OMF], i[I_IMQ] = off["mf"], lay["w_pv"] + N_QUADRATURES
+    i[I_NDT], i[I_ODTV], i[I_ODTF] = len(dv), off["dtv"], off["dtf"]
     f[:F_FIXED] = [g.kappa, g.gas_constant, model.ambient_pressure, model.ambient_temperature,
-                   model.heat_transfer_coefficient, prim.stiffness, *np.asarray(xpar, float), mass, weight,
-                   critical_pressure_ratio(g.kappa)]
+                   model.heat_transfer_coefficient, prim.stiffness, getattr(prim, "damping", 0.0),
+                   *np.asarray(xpar, float), critical_pressure_ratio(g.kappa)]
+    f[off["mf"]:off["mf"] + len(mech_f)] = mech_f
+    f[off["dtv"]:off["dtv"] + len(dv)] = dv
+    f[off["dtf"]:off["dtf"] + len(dv)] = dfo
     f[off["v0"]:off["v0"] + n] = [c.volume for c in ch]
     f[off["aw"]:off["aw"] + n] = [c.wall_area for c in ch]
     for r, c in enumerate(ch):
@@ -173,34 +225,6 @@ def pack(model, excitation, mode: int = PRESCRIBED, mass: float = 0.0, weight: f
     f[off["xt"]:off["xt"] + nx] = xt
     f[off["xz"]:off["xz"] + len(xz)] = xz
     return KernelParams(f, i)
-
-
-@compiled(inline="always")
-def excitation(t, f, ip):
-    """Excitation [m] and its rate [m/s] at time ``t`` [s]: harmonic, or a sampled cubic spline."""
-    if ip[I_XKIND] == HARMONIC:
-        w = 2.0 * math.pi * f[F_FREQ]
-        ph = w * t + f[F_PHASE]
-        return f[F_OFF] + f[F_AMP] * math.sin(ph), f[F_AMP] * w * math.cos(ph)
-    n, ot, oc = ip[I_NX], ip[I_OXT], ip[I_OXZ]
-    if t < f[ot]:
-        return f[oc], 0.0
-    if t > f[ot + n - 1]:
-        k = n - 2
-        s = f[ot + n - 1] - f[ot + k]
-        c = oc + 4 * k
-        return f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])), 0.0
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if f[ot + mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    s = t - f[ot + lo]
-    c = oc + 4 * lo
-    return (f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])),
-            f[c + 1] + s * (2.0 * f[c + 2] + 3.0 * s * f[c + 3]))
 
 
 @compiled(inline="always")
@@ -362,9 +386,15 @@ def gas_force(y, z, f, ip):
 
 
 @compiled(inline="always")
-def element_force(y, z, f, ip, hist):
-    """Force of the bellows elements [N]: linear spring, Jenkins elements (from ``hist``), Maxwell branches."""
-    force = f[F_KLIN] * z
+def element_force(y, z, zdot, f, ip, hist):
+    r"""Force of the bellows elements [N]: linear spring and damper, damper table, Jenkins elements (from ``hist``), Maxwell branches.
+
+    .. math:: F_{el} = k z + c\dot z + F_d(\dot z) + \sum_k f_k + \sum_k q_k
+    """
+    force = f[F_KLIN] * z + f[F_CLIN] * zdot
+    nd = ip[I_NDT]
+    if nd > 0:
+        force += table_value(f, ip[I_ODTV], ip[I_ODTF], nd, zdot)
     nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
     z0 = hist[nj]
     for k in range(nj):
@@ -386,30 +416,24 @@ def elements_rhs(y, zdot, f, ip, dydt):
 
 @compiled(inline="always")
 def compression(t, y, f, ip):
-    """Compression ``z`` [m] and its rate [m/s]: prescribed, or base minus carried mass (force-coupled)."""
-    u, udot = excitation(t, f, ip)
-    if ip[I_MODE] == MASS_ON_BASE:
-        im = ip[I_IMECH]
-        return u - y[im], udot - y[im + 1]
-    return u, udot
+    """Compression ``z`` [m] and its rate [m/s] from the mechanics of the mode (:mod:`airspring.numerics.mechanics`)."""
+    return mech.compression(t, y, f, ip)
 
 
 @compiled
 def system_rhs(t, y, P, hist, dydt):
     r"""Right-hand side of the system (state layout in the module docstring and :func:`layout`).
 
-    Force-coupled (``MASS_ON_BASE``): the mass moves by :math:`\dot x = v`,
-    :math:`M \dot v = F_{gas} + F_{el} - W`.
+    The mechanics (:mod:`airspring.numerics.mechanics`) gives the compression and moves by the
+    LFD force :math:`F = F_{gas} + F_{el}`; e.g. mass on base: :math:`\dot x = v`,
+    :math:`M \dot v = F - W`.
     """
     f, ip = P.f, P.i
-    z, zdot = compression(t, y, f, ip)
+    z, zdot = mech.compression(t, y, f, ip)
     fg = gas_rhs(t, y, z, zdot, f, ip, dydt)
     elements_rhs(y, zdot, f, ip, dydt)
-    fe = element_force(y, z, f, ip, hist)
-    if ip[I_MODE] == MASS_ON_BASE:
-        im = ip[I_IMECH]
-        dydt[im] = y[im + 1]
-        dydt[im + 1] = (fg + fe - f[F_WEIGHT]) / f[F_MASS]
+    fe = element_force(y, z, zdot, f, ip, hist)
+    mech.rhs(t, y, z, zdot, fg + fe, f, ip, dydt)
     iq = ip[I_IQ]
     dydt[iq + 2] = fg * zdot
     dydt[iq + 3] = fe * zdot
@@ -431,18 +455,13 @@ def jacobian_signs(t, y, P, signs):
 
     A Jenkins element that slips has no tangent stiffness in the direction of motion but its
     full stiffness against it; the Jacobian (and :math:`\partial f/\partial t`) must see the
-    former. So every perturbation is made in the direction that moves the compression the way
-    it is moving: for the carried mass (``z = u - x``) the position by ``-sign(zdot)`` and time
-    by ``sign(udot zdot)``. Gas and Maxwell states do not enter a Jenkins force: ``+1``.
+    former. So every perturbation of a mechanical state is made in the direction that moves the
+    compression the way it is moving (the mechanics' ``signs``; for the carried mass,
+    ``z = u - x``, the position by ``-sign(zdot)`` and time by ``sign(udot zdot)``). Gas and
+    Maxwell states do not enter a Jenkins force: ``+1``.
     """
     signs[:] = 1.0
-    f, ip = P.f, P.i
-    if ip[I_MODE] == MASS_ON_BASE:
-        _, udot = excitation(t, f, ip)
-        _, zdot = compression(t, y, f, ip)
-        signs[ip[I_IMECH]] = -1.0 if zdot >= 0.0 else 1.0
-        return 1.0 if udot * zdot >= 0.0 else -1.0
-    return 1.0
+    return mech.signs(t, y, P.f, P.i, signs)
 
 
 @compiled
@@ -461,14 +480,16 @@ def fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, c
 
 @compiled
 def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
-    """Jacobian of :func:`system_rhs` over the dynamic states; returns the right-hand-side evaluations it used.
+    r"""Jacobian of :func:`system_rhs` over the dynamic states; returns the right-hand-side evaluations it used.
 
-    Masses, energies and Maxwell branches analytically (:func:`gas_jacobian`); the mechanical
-    states of a force-coupled system by direction-aware forward differences.
+    Masses, energies and Maxwell branches analytically (:func:`gas_jacobian`), including how the
+    LFD force enters the mechanics (:math:`\partial F/\partial U_r = (\kappa-1)A_{T,r}/V_r`,
+    :math:`\partial F/\partial q_k = 1`, through the mechanics' ``force_partial``); the mechanical
+    states by direction-aware forward differences.
     """
     f, ip = P.f, P.i
     n, nq = ip[I_N], ip[I_NQ]
-    z, zdot = compression(t, y, f, ip)
+    z, zdot = mech.compression(t, y, f, ip)
     gas_jacobian(t, y, z, zdot, f, ip, jac)
     iq = ip[I_IQ]
     q0 = 2 * n
@@ -478,50 +499,54 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
             jac[r, c] = 0.0
         jac[c, c] = -1.0 / f[ip[I_OMT] + k]
         jac[iq + 3, c] = zdot
-    if ip[I_MODE] == MASS_ON_BASE:
-        im = ip[I_IMECH]
-        mass = f[F_MASS]
-        kappa, K = f[F_KAPPA], ip[I_K]
-        for r in range(n):
-            AT = table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
-            jac[im + 1, n + r] += (kappa - 1.0) / chamber_volume(f, ip, r, z) * AT / mass
-        for k in range(nq):
-            jac[im + 1, q0 + k] = 1.0 / mass
-        return fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, im, im + 2)
-    return 0
+    im = ip[I_IMECH]
+    if iq == im:      # no mechanical states
+        return 0
+    kappa, K = f[F_KAPPA], ip[I_K]
+    for r in range(n):
+        AT = table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
+        mech.force_partial(n + r, (kappa - 1.0) / chamber_volume(f, ip, r, z) * AT, f, ip, jac)
+    for k in range(nq):
+        mech.force_partial(q0 + k, 1.0, f, ip, jac)
+    return fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, im, iq)
 
 
 @compiled
 def system_accept(t, y, P, hist):
     """After an accepted step ending at ``t``: exact update of the Jenkins histories."""
-    z, _ = compression(t, y, P.f, P.i)
+    z, _ = mech.compression(t, y, P.f, P.i)
     update_jenkins(z, P.f, P.i, hist)
 
 
-def n_outputs(n: int) -> int:
-    return len(OUTPUT_FIXED) + 2 * n
+def n_outputs(n: int, mode: int = PRESCRIBED) -> int:
+    """Columns of a :func:`system_output` row: the fixed ones, p and T per chamber, the mechanics' outputs."""
+    return len(OUTPUT_FIXED) + 2 * n + len(_mechanics.spec(mode).outputs)
 
 
-def output_fields(out: np.ndarray, n: int) -> dict:
+def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED) -> dict:
     """The columns of :func:`system_output` rows by name: z, force, force_gas, force_elements [SI],
-    pressure and temperature (one column per chamber); zdot as well."""
+    pressure and temperature (one column per chamber); zdot as well; then the outputs of the
+    mechanics (e.g. ``body``, ``tire_force`` of the quarter car) under their names."""
     k = len(OUTPUT_FIXED)
     fields = {name: out[:, j] for j, name in enumerate(OUTPUT_FIXED)}
     fields["pressure"] = out[:, k:k + n]
     fields["temperature"] = out[:, k + n:k + 2 * n]
+    for j, name in enumerate(_mechanics.spec(mode).outputs):
+        fields[name] = out[:, k + 2 * n + j]
     return fields
 
 
 @compiled
 def system_output(t, y, P, hist, row):
-    """Output row: z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K]."""
+    """Output row: z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K], then the mechanics' outputs."""
     f, ip = P.f, P.i
-    z, zdot = compression(t, y, f, ip)
+    z, zdot = mech.compression(t, y, f, ip)
     fg = gas_force(y, z, f, ip)
-    fe = element_force(y, z, f, ip, hist)
+    fe = element_force(y, z, zdot, f, ip, hist)
     row[0], row[1], row[2], row[3], row[4] = z, zdot, fg + fe, fg, fe
     n = ip[I_N]
     cv = f[F_R] / (f[F_KAPPA] - 1.0)
     for r in range(n):
         row[5 + r] = chamber_pressure(y, f, ip, r, z)
         row[5 + n + r] = temperature_from_energy(y[n + r], y[r], cv)
+    mech.output(t, y, z, zdot, fg + fe, f, ip, row, 5 + 2 * n)

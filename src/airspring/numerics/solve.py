@@ -48,7 +48,8 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     Masses and energies: their values at rest. Maxwell branch forces: the force the LFD
     carries (the static force, or the branches' stiffness times ``length_scale`` [m] if larger),
     so that their absolute tolerance matches the precision of the total force. Mechanical
-    positions: ``length_scale``; velocities: that at 10 Hz.
+    states as the mechanics declares them (:meth:`~airspring.numerics.mechanics.MechanicsSpec.scales`):
+    positions ``length_scale``, velocities that at 10 Hz. Quadratures: the internal energy.
     """
     lay = P.layout
     s = np.empty(lay["size"])
@@ -58,9 +59,7 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     s[lay["energy"]] = u.sum() / P.n
     branches = sum(abs(c) for c, _ in model.primitives.maxwell) * length_scale
     s[lay["maxwell"]] = max(abs(model.static_force(0.0)), branches, 1.0)
-    mech = np.arange(lay["mechanics"].start, lay["mechanics"].stop)
-    s[mech[0::2]] = length_scale             # positions [m]
-    s[mech[1::2]] = 2 * np.pi * 10 * length_scale  # velocities [m/s] (10 Hz motion of that size)
+    s[lay["mechanics"]] = P.mechanics.scales(length_scale)   # positions [m], velocities [m/s]
     s[lay["n_dynamic"]:] = u.sum()
     return s
 
@@ -70,7 +69,7 @@ def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_s
     lay = P.layout
     if t_out is None:
         t_out = np.zeros(0)
-    out = np.empty((len(t_out), n_outputs(P.n)))
+    out = np.empty((len(t_out), n_outputs(P.n, P.mode)))
     status, y, h, acc, rej, nfev = integrate(P, hist, y0, float(t0), float(t1), float(rtol), atol, float(h0),
                                              float(hmax), lay["n_dynamic"], np.asarray(tstops, float),
                                              np.asarray(t_out, float), out, int(max_steps))

@@ -9,7 +9,8 @@ Every element reduces to three primitives the kernels integrate:
 * Jenkins elements (stiffness :math:`k` in series with a slider :math:`F_s`), updated exactly
   for a displacement increment, :math:`f \leftarrow \mathrm{clip}(f + k\,\Delta z, -F_s, F_s)`;
 * Maxwell branches (spring :math:`c` in series with a damper :math:`d = c\tau`),
-  :math:`\dot q = c\,\dot z - q/\tau`.
+  :math:`\dot q = c\,\dot z - q/\tau`;
+* viscous dampers, :math:`F = c\dot z` plus a force-velocity table :math:`F_d(\dot z)`.
 
 Kinds are registered in :data:`ELEMENT_KINDS` under their configuration name.
 """
@@ -25,15 +26,29 @@ from .._jit import compiled
 
 @dataclass(frozen=True)
 class Primitives:
-    """What an element is made of: linear stiffness [N/m], Jenkins (k [N/m], F_s [N]), Maxwell (c [N/m], tau [s])."""
+    """What an element is made of: linear stiffness [N/m], Jenkins (k [N/m], F_s [N]), Maxwell (c [N/m], tau [s]),
+    linear damping [N s/m] and force-velocity tables ((v [m/s], F [N]) pairs of arrays)."""
 
     stiffness: float = 0.0
     jenkins: tuple = ()
     maxwell: tuple = ()
+    damping: float = 0.0
+    damper_tables: tuple = ()
 
     def __add__(self, other: "Primitives") -> "Primitives":
         return Primitives(self.stiffness + other.stiffness, self.jenkins + other.jenkins,
-                          self.maxwell + other.maxwell)
+                          self.maxwell + other.maxwell, self.damping + other.damping,
+                          self.damper_tables + other.damper_tables)
+
+    @property
+    def damping_slope(self) -> float:
+        r"""Small-signal damping :math:`c + dF_d/d\dot z|_0` [N s/m] (the slope of every table at zero velocity)."""
+        c = self.damping
+        for v, f in self.damper_tables:
+            v, f = np.asarray(v, float), np.asarray(f, float)
+            k = int(np.clip(np.searchsorted(v, 0.0, side="right") - 1, 0, len(v) - 2))
+            c += (f[k + 1] - f[k]) / (v[k + 1] - v[k])
+        return float(c)
 
 
 class Element(ABC):
@@ -179,8 +194,70 @@ class Maxwell(Element):
                                       np.array(self.stiffness), np.array(self.relaxation_time))
 
 
+@dataclass(frozen=True)
+class Damper(Element):
+    r"""Viscous damper: :math:`F = c\,\dot z + F_d(\dot z)` [N], positive when it resists compression.
+
+    ``damping`` :math:`c` [N s/m] (default 0), and optionally a force-velocity table
+    ``velocity`` [m/s], ``force`` [N] interpolated linearly and held beyond its ends. A table
+    over :math:`\dot z \ge 0` only is taken odd-symmetric, :math:`F_d(-v) = -F_d(v)`; otherwise it
+    must span both signs. Dissipative: :math:`F_d(v)\,v \ge 0`.
+
+    Closed form for a linear damper under :math:`z = \hat z\sin\omega t`:
+    :math:`W_d = \pi c\,\omega\,\hat z^2` per cycle; complex stiffness :math:`i\omega c`.
+
+    References
+    ----------
+    docs/model.md, "Bellows elements".
+    """
+
+    damping: float = 0.0
+    velocity: tuple = ()
+    force: tuple = ()
+    kind: ClassVar[str] = "damper"
+
+    def __post_init__(self):
+        _check(self.kind, "damping", self.damping, allow_zero=True)
+        v = np.asarray(self.velocity, float).ravel()
+        f = np.asarray(self.force, float).ravel()
+        if v.size != f.size:
+            raise ValueError(f"element damper: {v.size} velocity values but {f.size} force values; "
+                             "expected lists of equal length")
+        if v.size:
+            if v.size < 2 or not np.all(np.isfinite(v) & np.isfinite(f)) or np.any(np.diff(v) <= 0):
+                raise ValueError(f"element damper: velocity = {v.tolist()}; expected at least 2 finite, "
+                                 "strictly increasing velocities")
+            if v[0] >= 0:       # one-sided: odd-symmetric
+                v, f = _odd(v, f)
+            if np.any(f * v < 0):
+                raise ValueError(f"element damper: force = {f.tolist()} N against "
+                                 "velocity: expected a dissipative table (F v >= 0)")
+        object.__setattr__(self, "velocity", tuple(v.tolist()))
+        object.__setattr__(self, "force", tuple(f.tolist()))
+
+    def primitives(self):
+        tables = ((self.velocity, self.force),) if self.velocity else ()
+        return Primitives(damping=float(self.damping), damper_tables=tables)
+
+
+def _odd(v, f):
+    """An odd-symmetric table from one over v >= 0 (a point at v = 0 must carry F = 0)."""
+    if v[0] == 0.0:
+        if f[0] != 0.0:
+            raise ValueError(f"element damper: force {f[0]} N at zero velocity; expected 0 for a one-sided "
+                             "(odd-symmetric) table")
+        v, f = v[1:], f[1:]
+    return np.concatenate((-v[::-1], [0.0], v)), np.concatenate((-f[::-1], [0.0], f))
+
+
+def damper_dissipation(amplitude, frequency, damping):
+    r"""Closed form :math:`W_d = \pi c\,\omega\,\hat z^2` [J] per cycle of a linear damper; ``frequency`` [Hz]."""
+    return np.pi * damping * 2 * np.pi * np.asarray(frequency, float) * np.asarray(amplitude, float) ** 2
+
+
 #: Registry: configuration ``kind`` -> element class.
-ELEMENT_KINDS: dict[str, type[Element]] = {cls.kind: cls for cls in (Spring, Coulomb, Jenkins, Masing, Maxwell)}
+ELEMENT_KINDS: dict[str, type[Element]] = {cls.kind: cls for cls in (Spring, Coulomb, Jenkins, Masing, Maxwell,
+                                                                      Damper)}
 
 
 def combine(elements) -> Primitives:

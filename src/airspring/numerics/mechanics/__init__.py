@@ -1,0 +1,116 @@
+r"""Pluggable mechanics: how the compression of the LFD comes about (prescribed, mass on base, quarter car).
+
+Each mechanics is one module of this package that declares, in one place,
+
+* ``NAME``, ``CODE`` (its integer mode in compiled code), ``STATES`` (``(name, kind)`` pairs,
+  kind ``"position"`` or ``"velocity"``, which sets the state's scale), ``FLOATS`` (the names of
+  its parameters in its float block, SI), ``DEFAULTS``, ``QUADRATURES`` and ``OUTPUTS`` (names
+  of extra quadrature states and output columns) and ``validate(params)``;
+* compiled functions with one signature for all mechanics: ``compression(t, y, f, ip) -> (z, zdot)``,
+  ``rhs(t, y, z, zdot, force, f, ip, dydt)`` (its state and quadrature rates given the LFD force),
+  ``force_partial(c, dF, f, ip, jac)`` (how :math:`\partial F/\partial y_c` enters its rows),
+  ``signs(t, y, f, ip, sgn)`` (directions of the finite-difference Jacobian columns of its states,
+  returns the one of time) and ``output(t, y, z, zdot, force, f, ip, row, k)``.
+
+Everything else is generated from these declarations: the packed layout and state scales
+(:func:`spec`, used by :func:`airspring.numerics.kernels.pack`, ``layout`` and
+:func:`airspring.numerics.solve.state_scales`) and the compiled dispatcher on the integer mode
+(``_dispatch.py``, written by :func:`generate_dispatcher`; numba cannot take Python objects,
+so the dispatch is an ``if`` chain on ``ip[I_MODE]`` in compiled code). A new mechanics (a half
+car, a rail bogie) is one new module listed in :data:`MODULES`, then
+``python -m airspring.numerics.mechanics`` regenerates the dispatcher (a test checks it is current).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import mass_on_base, prescribed, quarter_car
+
+__all__ = ["MechanicsSpec", "MODULES", "MECHANICS", "spec", "generate_dispatcher"]
+
+#: the mechanics modules, in the order of their codes
+MODULES = (prescribed, mass_on_base, quarter_car)
+#: compiled entry points every mechanics module provides (dispatched on the mode)
+FUNCTIONS = {"compression": "t, y, f, ip", "rhs": "t, y, z, zdot, force, f, ip, dydt",
+             "force_partial": "c, dF, f, ip, jac", "signs": "t, y, f, ip, sgn",
+             "output": "t, y, z, zdot, force, f, ip, row, k"}
+VELOCITY_SCALE_FREQUENCY = 10.0   # [Hz]: a velocity's scale is that of a motion of the length scale at 10 Hz
+
+
+@dataclass(frozen=True)
+class MechanicsSpec:
+    """The declarations of one mechanics module (see the package docstring)."""
+
+    name: str
+    code: int
+    states: tuple
+    floats: tuple
+    defaults: dict
+    quadratures: tuple
+    outputs: tuple
+    module: object
+
+    @property
+    def n_states(self) -> int:
+        return len(self.states)
+
+    def parameters(self, **given) -> np.ndarray:
+        """The float block [SI] from keyword parameters (defaults filled in, validated)."""
+        unknown = set(given) - set(self.floats)
+        if unknown:
+            raise TypeError(f"mechanics {self.name!r}: unknown parameters {sorted(unknown)}; "
+                            f"expected {list(self.floats)}")
+        params = {**self.defaults, **{k: float(v) for k, v in given.items()}}
+        missing = [k for k in self.floats if k not in params]
+        if missing:
+            raise TypeError(f"mechanics {self.name!r}: missing parameters {missing}")
+        self.module.validate(params)
+        return np.array([params[k] for k in self.floats], float)
+
+    def scales(self, length_scale: float) -> np.ndarray:
+        """Scale of every state: positions ``length_scale`` [m], velocities its 10 Hz rate [m/s]."""
+        v = 2 * np.pi * VELOCITY_SCALE_FREQUENCY * length_scale
+        return np.array([length_scale if kind == "position" else v for _, kind in self.states], float)
+
+
+def _spec(mod) -> MechanicsSpec:
+    return MechanicsSpec(mod.NAME, mod.CODE, tuple(mod.STATES), tuple(mod.FLOATS), dict(mod.DEFAULTS),
+                         tuple(mod.QUADRATURES), tuple(mod.OUTPUTS), mod)
+
+
+#: code -> MechanicsSpec
+MECHANICS = {mod.CODE: _spec(mod) for mod in MODULES}
+assert sorted(MECHANICS) == list(range(len(MODULES))), "mechanics codes must be 0..n-1 in MODULES order"
+
+
+def spec(mode) -> MechanicsSpec:
+    """The :class:`MechanicsSpec` of a mode (its code or its name)."""
+    if isinstance(mode, str):
+        for s in MECHANICS.values():
+            if s.name == mode:
+                return s
+        raise ValueError(f"mechanics {mode!r}: expected one of {[s.name for s in MECHANICS.values()]}")
+    try:
+        return MECHANICS[int(mode)]
+    except KeyError:
+        raise ValueError(f"mechanics mode {mode}: expected one of {sorted(MECHANICS)}") from None
+
+
+def generate_dispatcher() -> str:
+    """Source of ``_dispatch.py``: one compiled function per entry point, an ``if`` chain on the mode."""
+    lines = ['"""Generated by airspring.numerics.mechanics.generate_dispatcher from MODULES: do not edit;',
+             'run ``python -m airspring.numerics.mechanics`` after adding a mechanics."""',
+             "from ..._jit import compiled", "from ..header import I_MODE"]
+    lines += [f"from . import {m.__name__.rsplit('.', 1)[1]}" for m in MODULES]
+    for fn, args in FUNCTIONS.items():
+        lines += ["", "", '@compiled(inline="always")', f"def {fn}({args}):", "    mode = ip[I_MODE]"]
+        for m in MODULES[1:]:
+            lines += [f"    if mode == {m.CODE}:", f"        return {m.__name__.rsplit('.', 1)[1]}.{fn}({args})"]
+        lines += [f"    return {MODULES[0].__name__.rsplit('.', 1)[1]}.{fn}({args})"]
+    return "\n".join(lines) + "\n"
+
+
+DISPATCHER = Path(__file__).with_name("_dispatch.py")

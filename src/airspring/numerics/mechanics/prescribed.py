@@ -1,0 +1,53 @@
+r"""Prescribed mechanics: the excitation is the compression itself, :math:`z = u(t)` (the test rig).
+
+No mechanical states, parameters, quadratures or outputs. See :mod:`airspring.numerics.mechanics`
+for the interface every mechanics module implements.
+"""
+from __future__ import annotations
+
+from ..._jit import compiled
+from ..header import excitation
+
+__all__ = ["NAME", "CODE", "STATES", "FLOATS", "DEFAULTS", "QUADRATURES", "OUTPUTS", "validate"]
+
+NAME = "prescribed"
+CODE = 0
+STATES = ()
+FLOATS = ()
+DEFAULTS = {}
+QUADRATURES = ()
+OUTPUTS = ()
+
+
+def validate(params: dict) -> None:
+    """Nothing to check."""
+
+
+@compiled(inline="always")
+def compression(t, y, f, ip):
+    """:math:`z = u(t)`, :math:`\\dot z = \\dot u(t)`."""
+    return excitation(t, f, ip)
+
+
+@compiled(inline="always")
+def rhs(t, y, z, zdot, force, f, ip, dydt):
+    """No mechanical states."""
+    return
+
+
+@compiled(inline="always")
+def force_partial(c, dF, f, ip, jac):
+    """The LFD force enters no mechanical state."""
+    return
+
+
+@compiled(inline="always")
+def signs(t, y, f, ip, sgn):
+    """Time advances the compression the way the excitation moves: the Jacobian needs no direction."""
+    return 1.0
+
+
+@compiled(inline="always")
+def output(t, y, z, zdot, force, f, ip, row, k):
+    """No extra outputs."""
+    return
