@@ -107,7 +107,8 @@ class Sampled:
 
     def _turning_points(self) -> np.ndarray:
         sp = self._spline()
-        return sp.derivative().roots(extrapolate=False)
+        r = sp.derivative().roots(extrapolate=False)
+        return r[np.isfinite(r)]     # a segment with an identically zero derivative reports NaN
 
     def stops(self, t0: float, t1: float) -> np.ndarray:
         """Turning points of the spline in (t0, t1] [s]."""

@@ -23,36 +23,61 @@ from .harmonic import characterize
 COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged")
 
 
-def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset):
-    """Worker: one warm-started chain of frequencies; never raises for a failing point.
-
-    Each point starts from a secant prediction in log frequency through the periodic states
-    of the two previous points (the previous one alone for the second point), with the
-    shooting Jacobian of the previous point.
-    """
+def _in_worker() -> None:
+    """In a worker process of a pool or cluster the cores are taken by the others: one Jacobian thread."""
     import multiprocessing
     if multiprocessing.current_process().name != "MainProcess":
-        set_jacobian_threads(1)   # a worker process of a pool or cluster: the cores are taken by the others
+        set_jacobian_threads(1)
+
+
+#: what a failing point raises (reported in its row, never lost with the others)
+POINT_ERRORS = (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError)
+
+
+def warm_chain(solve, frequencies, n_positive, base):
+    """One warm-started chain of frequencies (ascending); never raises for a failing point.
+
+    ``solve(f, x_guess, jac_guess)`` returns ``(row, state, jacobian)``: the row of the table,
+    and the periodic state and shooting Jacobian to warm-start the next point (``None`` when the
+    point did not converge). Each point starts from a secant prediction in log frequency through
+    the states of the two previous points (:func:`_predict`, the first ``n_positive`` entries must
+    stay positive), with the Jacobian of the previous one. ``base(f)`` gives the identifying
+    columns of a row (also of a failing point, which gets ``converged = False`` and an ``error``).
+    """
+    _in_worker()
     rows = []
     done = []          # (log f, periodic state) of the converged points of the chain, latest last
     jac_guess = None
     for f in frequencies:
-        base = {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": float(f)}
-        x_guess = _predict(done, np.log(f), 2 * model.n_chambers)
+        x_guess = _predict(done, np.log(f), n_positive)
         try:
-            r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles,
-                             samples=samples, x_guess=x_guess, jac_guess=jac_guess)
-        except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            rows.append({**base, "converged": False, "error": f"{type(exc).__name__}: {exc}"})
+            row, state, jac = solve(float(f), x_guess, jac_guess)
+        except POINT_ERRORS as exc:
+            rows.append({**base(float(f)), "converged": False, "error": f"{type(exc).__name__}: {exc}"})
             done, jac_guess = [], None
             continue
-        if protocol == "periodic" and r.converged:
-            done = (done + [(np.log(f), r.state)])[-2:]
-            jac_guess = r.jacobian
+        if state is not None:
+            done = (done + [(np.log(f), state)])[-2:]
+            jac_guess = jac
         else:
             done, jac_guess = [], None
-        rows.append({**r.summary(), **base, "error": None})
+        rows.append({**row, **base(float(f)), "error": None})
     return rows
+
+
+def _characterize_point(model, amplitude, protocol, cycles, samples, offset, f, x_guess, jac_guess):
+    r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles,
+                     samples=samples, x_guess=x_guess, jac_guess=jac_guess)
+    ok = protocol == "periodic" and r.converged
+    return r.summary(), (r.state if ok else None), (r.jacobian if ok else None)
+
+
+def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset):
+    """Worker: one warm-started chain of frequencies of :func:`characterize` (:func:`warm_chain`)."""
+    from functools import partial
+    solve = partial(_characterize_point, model, amplitude, protocol, cycles, samples, offset)
+    return warm_chain(solve, frequencies, 2 * model.n_chambers,
+                      lambda f: {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": f})
 
 
 def _predict(done, logf, n_positive):
@@ -177,36 +202,12 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
             m.check_stroke(offset - a, offset + a)
             for chunk in _chunks(sorted_f, n_chains_per if len(models) == 1 else 1):
                 tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset))
-    n_points = len(models) * len(amps) * len(freqs)
-    results = [None] * len(tasks)
-    bar = _progress(progress, n_points)
-    try:
-        if executor is None and workers == 1:
-            with jacobian_threads(1):   # one worker means one core
-                for k, t in enumerate(tasks):
-                    results[k] = _run_chain(*t)
-                    bar.advance(len(t[3]))
-        else:
-            _warm_compiled_code(models[0])
-            own = executor is None
-            ex = executor or ProcessPoolExecutor(max_workers=workers)
-            try:
-                futs = {ex.submit(_run_chain, *t): k for k, t in enumerate(tasks)}
-                from concurrent.futures import as_completed
-                for fut in as_completed(futs):
-                    k = futs[fut]
-                    try:
-                        results[k] = fut.result()
-                    except Exception as exc:  # a worker died or the cluster lost it: keep the other points
-                        m, s, a, fl = tasks[k][:4]
-                        results[k] = [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False,
-                                       "error": f"{type(exc).__name__}: {exc}"} for f in fl]
-                    bar.advance(len(tasks[k][3]))
-            finally:
-                if own:
-                    ex.shutdown()
-    finally:
-        bar.close()
+    def failed(task, exc):
+        m, s, a, fl = task[:4]
+        return [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False,
+                 "error": f"{type(exc).__name__}: {exc}"} for f in fl]
+    results = run_tasks(_run_chain, tasks, lambda t: len(t[3]), failed, executor=executor, workers=workers,
+                        progress=progress, warm=lambda: _warm_compiled_code(models[0]))
     rows = [r for chain in results for r in chain]
     df = pd.DataFrame(rows)
     for col in COLUMNS:
@@ -221,6 +222,45 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     return SweepResult(df[list(COLUMNS) + rest])
 
 
+def run_tasks(fn, tasks, size, failed, *, executor=None, workers=1, progress=True, warm=None, label="sweep"):
+    """Run ``fn(*task)`` for every task (each returns a list of rows) -> the lists, in task order.
+
+    In this process for ``workers == 1`` and no executor (one core: one Jacobian thread), else on
+    ``executor`` or a local process pool of ``workers`` processes (``warm()`` first loads the
+    compiled code here, so that forked workers inherit it). ``size(task)`` is the task's number of
+    points (for the progress bar); a task whose worker dies becomes ``failed(task, exc)``.
+    """
+    results = [None] * len(tasks)
+    bar = _progress(progress, sum(size(t) for t in tasks), label)
+    try:
+        if executor is None and workers == 1:
+            with jacobian_threads(1):   # one worker means one core
+                for k, t in enumerate(tasks):
+                    results[k] = fn(*t)
+                    bar.advance(size(t))
+        else:
+            if warm is not None:
+                warm()
+            own = executor is None
+            ex = executor or ProcessPoolExecutor(max_workers=workers)
+            try:
+                futs = {ex.submit(fn, *t): k for k, t in enumerate(tasks)}
+                from concurrent.futures import as_completed
+                for fut in as_completed(futs):
+                    k = futs[fut]
+                    try:
+                        results[k] = fut.result()
+                    except Exception as exc:  # a worker died or the cluster lost it: keep the other points
+                        results[k] = failed(tasks[k], exc)
+                    bar.advance(size(tasks[k]))
+            finally:
+                if own:
+                    ex.shutdown()
+    finally:
+        bar.close()
+    return results
+
+
 def _warm_compiled_code(model):
     """Load the compiled kernels in this process before forking workers (they inherit them)."""
     characterize(model, 1e-4, 1.0, samples=16)
@@ -229,16 +269,16 @@ def _warm_compiled_code(model):
 class _progress:
     """A rich progress bar over points (silent when ``enabled`` is False)."""
 
-    def __init__(self, enabled, total):
+    def __init__(self, enabled, total, label="sweep"):
         self._p = None
         if enabled:
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn, TextColumn
             import sys
             from rich.console import Console
-            self._p = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+            self._p = Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                                console=Console(stderr=True), transient=True, disable=not sys.stderr.isatty())
             self._p.start()
-            self._task = self._p.add_task("sweep", total=total)
+            self._task = self._p.add_task(label, total=total)
 
     def advance(self, k):
         if self._p is not None:

@@ -39,9 +39,12 @@ QUANTITY_UNITS = {
     "discharge_coefficient": "", "laminar_pressure_ratio": "", "conductance": "kg/(s*Pa)",
     "opening_pressure": "Pa", "area_resilience": "m^2/Pa", "max_area": "m^2", "leak_area": "m^2",
     "stiffness": "N/m", "slip_force": "N", "relaxation_time": "s", "elastic_stiffness": "N/m",
+    "damping": "N*s/m", "velocity": "m/s", "force": "N",
+    # [vehicle] (io/vehicle_config.py)
+    "body_mass": "kg", "wheel_mass": "kg", "tire_stiffness": "N/m", "tire_damping": "N*s/m", "gravity": "m/s^2",
 }
 SECTIONS = ("name", "gas", "ambient", "initial", "heat_transfer", "chamber", "valve", "element",
-            "bellows", "solver")
+            "bellows", "solver", "vehicle")
 CHAMBER_KEYS = ("name", "volume", "displacement_area", "bearing_area", "wall_area")
 #: Valve fields that have a default; every other field of a valve kind must be given.
 OPTIONAL_VALVE_KEYS = ("discharge_coefficient", "laminar_pressure_ratio", "leak_area", "schedule")
@@ -136,6 +139,13 @@ def _initial(data, chambers, p_a, t_a):
             return LFD.pressure_for_load(load, area, p_a), t0
         except ValueError as exc:
             raise ConfigError(str(exc), key="initial.load", value=init["load"]) from exc
+    if "pressure" not in init and "vehicle" in data:   # levelled on the body of the quarter car
+        from .vehicle_config import body_weight
+        area = sum(c.bearing_area(0.0) for c in chambers)
+        try:
+            return LFD.pressure_for_load(body_weight(data), area, p_a), t0
+        except ValueError as exc:
+            raise ConfigError(str(exc), key="vehicle.body_mass", value=data["vehicle"].get("body_mass")) from exc
     if "pressure" not in init:
         raise ConfigError('missing required key; expected an absolute pressure like "9 bar" (or initial.load, '
                           'a force like "6.4 kN", for load levelling)', key="initial.pressure")

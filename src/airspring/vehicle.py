@@ -1,0 +1,663 @@
+r"""The LFD in the car: a quarter car on a road (docs/model.md, "Quarter car"; issue 7).
+
+Body mass :math:`M` above the LFD (gas force and every bellows element in parallel), wheel
+mass :math:`m` below it, a tire spring :math:`k_t` with optional damping :math:`c_t` that lifts
+off (the tire force never pulls). Positions from static equilibrium, upward positive; the
+compression is :math:`z = z_{eq} + x_w - x_b` (``z > 0`` compresses the spring, as everywhere in
+airspring); the *stroke* reported is :math:`x_w - x_b`, the compression from equilibrium.
+
+.. math::
+    M\ddot x_b = F(z, \dot z) - M g, \qquad
+    m\ddot x_w = F_t - F(z, \dot z) - m g, \qquad
+    F_t = \max\big(0, (M+m)g + k_t(u - x_w) + c_t(\dot u - \dot x_w)\big)
+
+The same compiled gas and element kernels and integrator as the test rig run it
+(:mod:`airspring.numerics.mechanics.quarter_car`); Jenkins elements stay exact per step.
+
+* :func:`ride`: a ride over a road from static equilibrium (:class:`RideResult`);
+* :func:`response`: the periodic steady state under a harmonic road :math:`u = a\sin 2\pi f t`
+  over amplitudes x frequencies, by shooting, warm-started along frequency and parallel like
+  :func:`~airspring.analysis.sweep.sweep` (:class:`ResponseResult`).
+
+References
+----------
+docs/model.md, "Quarter car"; M. Mitschke, H. Wallentowitz, *Dynamik der Kraftfahrzeuge*,
+Springer (the two-mass quarter-car model).
+"""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field, replace
+from typing import Sequence
+
+import numpy as np
+
+from .excitation import Harmonic
+from .numerics.kernels import QUARTER_CAR, output_fields, pack
+from .numerics.shooting import periodic_steady_state
+from .numerics.solve import Stats, advance, rest_state, state_scales
+
+__all__ = ["QuarterCar", "load_quarter_car", "ride", "RideResult", "response", "ResponseResult",
+           "STANDARD_GRAVITY", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
+
+#: standard gravity [m/s^2]
+STANDARD_GRAVITY = 9.80665
+#: largest step of a ride [s] (the road is resolved by the error control; this bounds the output interpolation)
+MAX_STEP = 0.01
+#: the static equilibrium must leave every chamber at least this fraction of its volume at z = 0
+MIN_VOLUME_FRACTION = 0.5
+
+
+@dataclass(frozen=True)
+class QuarterCar:
+    r"""A quarter car: the LFD between a body mass and a wheel mass, on a tire.
+
+    Parameters
+    ----------
+    lfd : LFD
+        The suspension (gas and bellows elements in parallel).
+    body_mass : float
+        :math:`M` [kg], the sprung mass on this corner.
+    wheel_mass : float
+        :math:`m` [kg].
+    tire_stiffness : float
+        :math:`k_t` [N/m].
+    tire_damping : float
+        :math:`c_t` [N s/m], default 0.
+    gravity : float
+        :math:`g` [m/s^2], default standard gravity.
+
+    Examples
+    --------
+    >>> from airspring.vehicle import load_quarter_car
+    >>> car = load_quarter_car("examples/quarter_car.toml")
+    >>> round(car.static_wheel_load)          # (M + m) g [N]
+    6423
+    >>> round(car.equilibrium_compression * 1e3, 6)   # levelled: z_eq = 0 mm
+    0.0
+    """
+
+    lfd: object
+    body_mass: float
+    wheel_mass: float
+    tire_stiffness: float
+    tire_damping: float = 0.0
+    gravity: float = STANDARD_GRAVITY
+
+    def __post_init__(self):
+        for key in ("body_mass", "wheel_mass", "tire_stiffness", "gravity"):
+            v = getattr(self, key)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"{key} = {v}: expected a positive finite value (SI)")
+        if not (np.isfinite(self.tire_damping) and self.tire_damping >= 0):
+            raise ValueError(f"tire_damping = {self.tire_damping} N*s/m: expected >= 0")
+
+    @classmethod
+    def levelled(cls, lfd, body_mass, wheel_mass, tire_stiffness, tire_damping=0.0, gravity=STANDARD_GRAVITY):
+        r"""The quarter car with the LFD's pressure set so that its static force at z = 0 carries :math:`Mg`.
+
+        :math:`p_0 = p_a + M g / A_T(0)` (:meth:`~airspring.model.LFD.pressure_for_load`).
+        """
+        p0 = lfd.pressure_for_load(body_mass * gravity, lfd.bearing_area(0.0), lfd.ambient_pressure)
+        return cls(lfd.replace(initial_pressure=p0), body_mass, wheel_mass, tire_stiffness, tire_damping, gravity)
+
+    @property
+    def static_wheel_load(self) -> float:
+        """:math:`(M + m) g` [N]."""
+        return (self.body_mass + self.wheel_mass) * self.gravity
+
+    @property
+    def body_weight(self) -> float:
+        """:math:`M g` [N]."""
+        return self.body_mass * self.gravity
+
+    def static_force(self, z: float) -> float:
+        r"""Static LFD force [N] at compression ``z`` [m]: the isothermally settled gas plus the bellows springs.
+
+        Jenkins elements are unstressed and Maxwell branches relaxed at equilibrium.
+        """
+        return self.lfd.static_force(z) + self.lfd.primitives.stiffness * z
+
+    @property
+    def equilibrium_compression(self) -> float:
+        r""":math:`z_{eq}` [m] where the static LFD force carries the body, :math:`F_s(z_{eq}) = M g`.
+
+        Raises ValueError if no such compression exists where every chamber keeps at least
+        :data:`MIN_VOLUME_FRACTION` of its volume (the pressure cannot carry the body).
+        """
+        return _equilibrium(self)
+
+    def replace(self, **changes) -> "QuarterCar":
+        return replace(self, **changes)
+
+    def pack(self, road_excitation):
+        """The compiled model of this car on a road excitation (height [m] over time [s])."""
+        return pack(self.lfd, road_excitation, mode=QUARTER_CAR, body_mass=self.body_mass,
+                    wheel_mass=self.wheel_mass, tire_stiffness=self.tire_stiffness,
+                    tire_damping=self.tire_damping, gravity=self.gravity,
+                    static_compression=self.equilibrium_compression)
+
+
+def _equilibrium(car) -> float:
+    from scipy.optimize import brentq
+    w = car.body_weight
+    if car.static_force(0.0) == w:
+        return 0.0
+    lo, hi = _volume_limits(car.lfd)
+    g = lambda z: car.static_force(z) - w   # noqa: E731
+    pts = np.linspace(lo, hi, 201)
+    vals = np.array([g(z) for z in pts])
+    k0 = int(np.argmin(np.abs(pts)))
+    # the root nearest to z = 0 of a sign change
+    cands = [k for k in range(len(pts) - 1) if np.sign(vals[k]) != np.sign(vals[k + 1])]
+    if not cands:
+        raise ValueError(
+            f"initial pressure {car.lfd.initial_pressure / 1e5:.4g} bar cannot carry the body: the static force "
+            f"ranges {vals.min():.4g} N .. {vals.max():.4g} N over the compressions "
+            f"{lo * 1e3:.3g} mm .. {hi * 1e3:.3g} mm that keep {MIN_VOLUME_FRACTION:.0%} of every chamber volume, "
+            f"but the body weighs {w:.4g} N; expected a pressure near "
+            f"{car.lfd.pressure_for_load(w, car.lfd.bearing_area(0.0), car.lfd.ambient_pressure) / 1e5:.4g} bar "
+            "(or leave the pressure out to level the LFD)")
+    k = min(cands, key=lambda k: abs(k - k0))
+    return float(brentq(g, pts[k], pts[k + 1], xtol=1e-15, rtol=1e-14))
+
+
+def _volume_limits(lfd):
+    """Compressions [m] between which every chamber keeps MIN_VOLUME_FRACTION of its volume at z = 0."""
+    from scipy.optimize import brentq
+    lo, hi = -1.0, 1.0
+    for c in lfd.chambers:
+        f = lambda z: c.volume_at(z) - MIN_VOLUME_FRACTION * c.volume   # noqa: E731
+        for sgn in (1.0, -1.0):
+            edge = sgn * 1.0
+            if f(edge) < 0:
+                r = brentq(f, 0.0, edge)
+                if sgn > 0:
+                    hi = min(hi, r)
+                else:
+                    lo = max(lo, r)
+    return lo, hi
+
+
+def load_quarter_car(path) -> QuarterCar:
+    """A :class:`QuarterCar` from a TOML configuration with a ``[vehicle]`` table.
+
+    Without ``pressure`` or ``load`` in ``[initial]`` the LFD is levelled on the body; with an
+    explicit pressure the static equilibrium compression must exist (else a ConfigError).
+    """
+    from .io.vehicle_config import load_quarter_car as _load
+    return _load(path)
+
+
+# -- ride -------------------------------------------------------------------------------------------
+@dataclass
+class RideResult:
+    """A ride of a :class:`QuarterCar` over a road (SI arrays, sampled at the constant rate ``fs``).
+
+    ``time`` [s], ``road`` (height) [m], ``body``, ``wheel`` (from static equilibrium) [m],
+    ``stroke`` :math:`x_w - x_b` [m], ``body_accel`` [m/s^2], ``wheel_load`` (tire force) [N],
+    ``tire_contact`` (bool); ``energy`` the terms of the energy balance [J] (:meth:`energy_balance`),
+    and the integrator's effort.
+    """
+
+    time: np.ndarray = field(repr=False)
+    road: np.ndarray = field(repr=False)
+    body: np.ndarray = field(repr=False)
+    wheel: np.ndarray = field(repr=False)
+    stroke: np.ndarray = field(repr=False)
+    body_accel: np.ndarray = field(repr=False)
+    wheel_load: np.ndarray = field(repr=False)
+    tire_contact: np.ndarray = field(repr=False)
+    static_wheel_load: float
+    speed: float
+    energy: dict = field(default_factory=dict)
+    steps: int = 0
+    rejected: int = 0
+    rhs_evaluations: int = 0
+    seconds: float = 0.0
+
+    @property
+    def fs(self) -> float:
+        """Output sampling rate [Hz]."""
+        return float((len(self.time) - 1) / (self.time[-1] - self.time[0]))
+
+    def to_pandas(self):
+        """``time_s, road_mm, body_mm, wheel_mm, stroke_mm, body_accel_m_s2, wheel_load_n, tire_contact``."""
+        import pandas as pd
+        return pd.DataFrame({"time_s": self.time, "road_mm": self.road * 1e3, "body_mm": self.body * 1e3,
+                             "wheel_mm": self.wheel * 1e3, "stroke_mm": self.stroke * 1e3,
+                             "body_accel_m_s2": self.body_accel, "wheel_load_n": self.wheel_load,
+                             "tire_contact": self.tire_contact.astype(int)})
+
+    def summary(self) -> dict:
+        """Comfort and road holding of the ride, with the integrator's effort.
+
+        ``body_accel_rms_m_s2``, ``body_accel_wk_rms_m_s2`` (ISO 2631-1 W_k weighted,
+        :func:`airspring.comfort.weighted_rms`), ``wheel_load_ratio_rms`` (standard deviation of
+        the tire force over the static wheel load), ``stroke_rms_mm`` (from equilibrium),
+        ``lift_off_fraction`` (of the samples), ``energy_residual_rel`` (energy balance closure).
+        """
+        from .comfort import weighted_rms
+        e = self.energy
+        return {"speed_km_h": self.speed * 3.6, "duration_s": float(self.time[-1] - self.time[0]),
+                "body_accel_rms_m_s2": float(np.sqrt(np.mean(self.body_accel ** 2))),
+                "body_accel_wk_rms_m_s2": weighted_rms(self.body_accel, self.fs, "Wk"),
+                "wheel_load_ratio_rms": float(np.std(self.wheel_load) / self.static_wheel_load),
+                "stroke_rms_mm": float(np.sqrt(np.mean(self.stroke ** 2)) * 1e3),
+                "lift_off_fraction": float(np.mean(~self.tire_contact)),
+                "energy_residual_rel": float(e.get("residual_j", np.nan) / max(abs(e.get("road_work_j", 0.0)), 1e-300)),
+                "steps": self.steps, "rejected": self.rejected, "rhs_evaluations": self.rhs_evaluations,
+                "seconds": self.seconds}
+
+    def energy_balance(self) -> dict:
+        r"""The energy balance of the ride [J] (exact up to the integration error):
+
+        .. math:: W_{road} = \Delta E_{kin} + \Delta E_{grav} + W_{tire} + W_{LFD}
+
+        ``road_work_j`` :math:`\int F_t\dot u\,dt`; ``kinetic_j``, ``gravity_j`` their changes;
+        ``tire_work_j`` :math:`\int F_t(\dot u - \dot x_w)dt` (the change of the tire's spring energy
+        plus its damping); ``lfd_work_j`` :math:`\int F\dot z\,dt` split into ``gas_work_j``
+        (:math:`= \Delta U + p_a\Delta V - Q_{in}` when bearing and displacement areas agree) and
+        ``elements_work_j``; ``gas_energy_change_j`` :math:`\Delta U`, ``heat_in_j`` :math:`Q_{in}`;
+        ``residual_j`` the left side minus the right side.
+        """
+        return dict(self.energy)
+
+    def plot(self, path=None, title=None):
+        """Welch PSDs (scipy.signal.welch) of the body acceleration and the wheel load; returns the Figure."""
+        from scipy import signal
+        from matplotlib.figure import Figure
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        fs = self.fs
+        nper = int(min(len(self.time), max(256, 2 ** int(np.log2(max(len(self.time) // 8, 2))))))
+        fa, pa = signal.welch(self.body_accel, fs=fs, nperseg=nper)
+        fw, pw = signal.welch(self.wheel_load, fs=fs, nperseg=nper)
+        fig = Figure(figsize=(8, 6))
+        FigureCanvasAgg(fig)
+        ax1, ax2 = fig.subplots(2, 1, sharex=True)
+        ax1.loglog(fa[1:], pa[1:])
+        ax1.set_ylabel("body acceleration PSD [(m/s²)²/Hz]")
+        ax2.loglog(fw[1:], pw[1:])
+        ax2.set_ylabel("wheel load PSD [N²/Hz]")
+        ax2.set_xlabel("frequency [Hz]")
+        for ax in (ax1, ax2):
+            ax.grid(True, which="both", alpha=0.3)
+        fig.suptitle(title or f"quarter car ride at {self.speed * 3.6:.4g} km/h (Welch PSD)")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+        return fig
+
+
+def _road_excitation(road, speed):
+    if not (np.isfinite(speed) and speed > 0):
+        raise ValueError(f"speed = {speed} m/s: expected a positive speed")
+    exc = road.excitation(speed)
+    duration = float(road.length) / speed
+    if not duration > 0:
+        raise ValueError(f"road length {road.length} m: expected a positive length")
+    return exc, duration
+
+
+def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0, progress: bool = False,
+         chunks: int = 40) -> RideResult:
+    r"""Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
+
+    Parameters
+    ----------
+    car : QuarterCar
+    road : object
+        Anything with ``.excitation(speed_m_s)`` returning a :class:`~airspring.excitation.Harmonic`
+        or :class:`~airspring.excitation.Sampled` of the road height [m] over time [s], and
+        ``.length`` [m] (the roads of :mod:`airspring.road`).
+    speed : float
+        [m/s], > 0.
+    t_out : ndarray, optional
+        Output instants [s], equally spaced from 0; default ``fs`` per second over the road.
+    fs : float
+        Output rate [Hz] when ``t_out`` is not given.
+    progress : bool
+        A progress bar on stderr (a terminal only); the ride is integrated in ``chunks`` calls
+        of the compiled integrator (no Python per step).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from airspring.excitation import Sampled
+    >>> class Bump:                       # a 1-cos bump, 20 mm high and 0.5 m long, 10 m of road
+    ...     length = 10.0
+    ...     def excitation(self, v):
+    ...         x = np.linspace(0, self.length, 2001)
+    ...         h = np.where((x > 2) & (x < 2.5), 0.01 * (1 - np.cos(2 * np.pi * (x - 2) / 0.5)), 0.0)
+    ...         return Sampled(x / v, h)
+    >>> r = ride(load_quarter_car("examples/quarter_car.toml"), Bump(), 10.0)
+    >>> bool(r.summary()["wheel_load_ratio_rms"] > 0)
+    True
+    """
+    exc, duration = _road_excitation(road, speed)
+    if t_out is None:
+        t_out = np.arange(int(np.floor(duration * fs)) + 1) / fs
+    t_out = np.asarray(t_out, float)
+    if t_out.ndim != 1 or len(t_out) < 2 or np.any(np.diff(t_out) <= 0) or t_out[0] < 0:
+        raise ValueError("t_out: expected at least 2 strictly increasing output instants >= 0 s")
+    P = car.pack(exc)
+    lfd, opts = car.lfd, car.lfd.solver
+    lay = P.layout
+    lo, hi = exc.range
+    scales = state_scales(lfd, P, max(hi - lo, 1e-3))
+    atol = opts.atol * scales
+    y = rest_state(lfd, P)
+    z_eq = car.equilibrium_compression
+    hist = np.zeros(P.nj + 1)
+    hist[P.nj] = z_eq
+    stats = Stats()
+    t_end = float(t_out[-1])
+    edges = np.linspace(0.0, t_end, max(1, int(chunks)) + 1)
+    first = np.searchsorted(t_out, edges, side="right")    # t_out[:first[k]] <= edges[k]
+    first[0] = 0
+    # no stops: the road's turning points are no turning points of the stroke (those are not known in
+    # advance); the Jenkins histories are updated exactly at the end of every accepted step
+    stops = np.zeros(0)
+    out = np.empty((len(t_out), P.n_outputs))
+    h = min(1e-3, t_end / 100)
+    bar = _bar(progress, len(edges) - 1, "ride")
+    t0 = _time.perf_counter()
+    y0 = y.copy()
+    try:
+        for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+            st = stops[(stops > a) & (stops <= b)]
+            y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, opts.rtol, atol, h, MAX_STEP, st,
+                                                       t_out=t_out[first[k]:first[k + 1]],
+                                                       max_steps=opts.max_steps, stats=stats)
+            bar.advance(1)
+    finally:
+        bar.close()
+    secs = _time.perf_counter() - t0
+    cols = output_fields(out, P.n, P.mode)
+    energy = _energy(car, lay, y0, y, cols, z_eq)
+    return RideResult(time=t_out, road=cols["road"], body=cols["body"], wheel=cols["wheel"],
+                      stroke=cols["z"] - z_eq, body_accel=cols["body_accel"], wheel_load=cols["tire_force"],
+                      tire_contact=cols["tire_contact"] > 0.5, static_wheel_load=car.static_wheel_load,
+                      speed=float(speed), energy=energy, steps=stats.accepted, rejected=stats.rejected,
+                      rhs_evaluations=stats.rhs_evaluations, seconds=secs)
+
+
+def _energy(car, lay, y0, y1, cols, z_eq) -> dict:
+    """Terms of the energy balance between the states ``y0`` and ``y1`` (see :meth:`RideResult.energy_balance`)."""
+    M, m, g = car.body_mass, car.wheel_mass, car.gravity
+    xb0, vb0, xw0, vw0 = y0[lay["mechanics"]]
+    xb1, vb1, xw1, vw1 = y1[lay["mechanics"]]
+    kin = 0.5 * M * (vb1 ** 2 - vb0 ** 2) + 0.5 * m * (vw1 ** 2 - vw0 ** 2)
+    grav = g * (M * (xb1 - xb0) + m * (xw1 - xw0))
+    w_road, w_tire = float(y1[lay["w_road"]]), float(y1[lay["w_tire"]])
+    w_gas, w_el = float(y1[lay["w_gas"]]), float(y1[lay["w_elements"]])
+    du = float(y1[lay["energy"]].sum() - y0[lay["energy"]].sum())
+    return {"road_work_j": w_road, "kinetic_j": float(kin), "gravity_j": float(grav), "tire_work_j": w_tire,
+            "lfd_work_j": w_gas + w_el, "gas_work_j": w_gas, "elements_work_j": w_el,
+            "gas_energy_change_j": du, "heat_in_j": float(y1[lay["q_in"]]), "volume_work_j": float(y1[lay["w_pv"]]),
+            "residual_j": float(w_road - (kin + grav + w_tire + w_gas + w_el))}
+
+
+class _bar:
+    """A rich progress bar over ``total`` chunks on stderr (a terminal only; silent when disabled)."""
+
+    def __init__(self, enabled, total, label):
+        self._p = None
+        import sys
+        if enabled and sys.stderr.isatty():
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+            self._p = Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                               console=Console(stderr=True), transient=True)
+            self._p.start()
+            self._task = self._p.add_task(label, total=total)
+
+    def advance(self, k):
+        if self._p is not None:
+            self._p.advance(self._task, k)
+
+    def close(self):
+        if self._p is not None:
+            self._p.stop()
+
+
+# -- harmonic road response ---------------------------------------------------------------------------
+#: the columns every response table starts with
+RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gain", "stroke_gain",
+                    "wheel_load_ratio", "body_accel_m_s2", "converged")
+#: samples of the recorded period (first harmonics by the DFT of one period: exact for band-limited signals)
+RESPONSE_SAMPLES = 128
+
+
+def first_harmonic(x, axis=0):
+    r"""Complex first-harmonic amplitude :math:`X_1 = \frac{2}{N}\sum_k x_k e^{-2\pi i k/N}` of one period of samples.
+
+    For :math:`x = A\sin(\omega t + \varphi)` sampled at :math:`t_k = kT/N`, :math:`|X_1| = A`.
+    """
+    x = np.asarray(x, float)
+    n = x.shape[axis]
+    w = np.exp(-2j * np.pi * np.arange(n) / n)
+    return 2.0 / n * np.tensordot(w, x, axes=([0], [axis]))
+
+
+def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None):
+    """Periodic steady state of ``car`` under ``u = amplitude sin(2 pi f t)`` -> (row, state, jacobian)."""
+    exc = Harmonic(amplitude, f)
+    P = car.pack(exc)
+    lfd = car.lfd
+    opts = lfd.solver if warmup is None else replace(lfd.solver, warmup_cycles=int(warmup))
+    lay = P.layout
+    scales = state_scales(lfd, P, amplitude)
+    y_rest = rest_state(lfd, P)
+    z_eq = car.equilibrium_compression
+    T = exc.period
+    t_out = np.arange(RESPONSE_SAMPLES) * T / RESPONSE_SAMPLES
+    stats = Stats()
+    hist = np.zeros(P.nj + 1)
+    hist[P.nj] = z_eq
+    if P.nj and x_guess is None:
+        # Jenkins histories on their periodic loop: run the warm-up cycles once with the histories
+        y_w, _, _ = advance(P, hist, y_rest, 0.0, max(opts.warmup_cycles, 2) * T, opts.rtol, opts.atol * scales,
+                            T / 50, T / 4, exc.stops(0.0, max(opts.warmup_cycles, 2) * T), stats=stats)
+        x_guess = y_w[:lay["n_dynamic"]]
+    sh = periodic_steady_state(P, hist, y_rest, T, exc.stops(0.0, T), scales, opts, t_out, x_guess, jac_guess,
+                               stats)
+    if not sh.converged and x_guess is not None and not P.nj:
+        sh = periodic_steady_state(P, hist, y_rest, T, exc.stops(0.0, T), scales, opts, t_out, stats=stats)
+    hist_ok = True
+    for _ in range(3 if P.nj else 0):   # the Jenkins histories at t = 0 must be those at t = T
+        h_end = hist.copy()
+        y = y_rest.copy()
+        y[:lay["n_dynamic"]] = sh.x
+        advance(P, h_end, y, 0.0, T, opts.rtol, opts.atol * scales, T / 50, T / 4, exc.stops(0.0, T), stats=stats)
+        hist_ok = np.allclose(h_end[:P.nj], hist[:P.nj], rtol=1e-6,
+                              atol=1e-6 * max(1.0, float(np.max(np.abs(h_end[:P.nj])))))
+        if hist_ok:
+            break
+        hist = h_end
+        sh = periodic_steady_state(P, hist, y_rest, T, exc.stops(0.0, T), scales, opts, t_out, sh.x, sh.jacobian,
+                                   stats)
+    cols = output_fields(sh.out, P.n, P.mode)
+    g = car.static_wheel_load
+    fb, fw = first_harmonic(cols["body"]), first_harmonic(cols["wheel"])
+    fz = first_harmonic(cols["z"])
+    ft = first_harmonic(cols["tire_force"])
+    fa = first_harmonic(cols["body_accel"])
+    converged = bool(sh.converged and hist_ok)
+    row = {"road_amplitude_mm": amplitude * 1e3, "frequency_hz": float(f),
+           "body_gain": abs(fb) / amplitude, "wheel_gain": abs(fw) / amplitude, "stroke_gain": abs(fz) / amplitude,
+           "wheel_load_ratio": abs(ft) / g, "body_accel_m_s2": abs(fa), "converged": converged,
+           "body_phase_deg": float(np.degrees(np.angle(fb / -1j))),
+           "stroke_amplitude_mm": abs(fz) * 1e3,
+           "wheel_load_min_n": float(cols["tire_force"].min()),
+           "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
+           "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods}
+    return row, (sh.x.copy() if converged else None), (sh.jacobian if converged else None)
+
+
+def _response_solve(car, amplitude, warmup, f, x_guess, jac_guess):
+    return _response_point(car, amplitude, f, x_guess, jac_guess, warmup)
+
+
+def _response_chain(car, amplitude, frequencies, warmup):
+    """Worker: one warm-started chain of frequencies (:func:`~airspring.analysis.sweep.warm_chain`)."""
+    from functools import partial
+    from .analysis.sweep import warm_chain
+    return warm_chain(partial(_response_solve, car, amplitude, warmup), frequencies, 2 * car.lfd.n_chambers,
+                      partial(_response_base, amplitude))
+
+
+def _response_base(amplitude, f):
+    return {"road_amplitude_mm": amplitude * 1e3, "frequency_hz": f}
+
+
+@dataclass
+class ResponseResult:
+    """The harmonic road response table (one row per road amplitude and frequency) with its plot."""
+
+    table: "object"   # pandas.DataFrame
+
+    def to_pandas(self):
+        return self.table
+
+    @property
+    def all_converged(self) -> bool:
+        return bool(self.table["converged"].all())
+
+    def summary(self) -> dict:
+        """Per road amplitude: the largest wheel-load ratio and body gain and their frequencies; convergence."""
+        out = {"points": int(len(self.table)), "converged": int(self.table["converged"].sum())}
+        for a, g in self.table.groupby("road_amplitude_mm", sort=False):
+            g = g[g["converged"]]
+            if len(g):
+                k, b = g["wheel_load_ratio"].idxmax(), g["body_gain"].idxmax()
+                out[f"{a:g}mm"] = {"wheel_load_ratio_max": float(g.loc[k, "wheel_load_ratio"]),
+                                   "wheel_load_ratio_max_hz": float(g.loc[k, "frequency_hz"]),
+                                   "body_gain_max": float(g.loc[b, "body_gain"]),
+                                   "body_gain_max_hz": float(g.loc[b, "frequency_hz"])}
+        return out
+
+    def plot(self, path=None, title=None):
+        """Body, wheel and stroke transmissibilities and the wheel-load ratio over log frequency, one curve per amplitude.
+
+        Points that did not converge are drawn as open markers.
+        """
+        from matplotlib.figure import Figure
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        fig = Figure(figsize=(9, 7))
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(2, 2, sharex=True).ravel()
+        keys = (("body_gain", "body / road"), ("wheel_gain", "wheel / road"), ("stroke_gain", "stroke / road"),
+                ("wheel_load_ratio", "dynamic wheel load / static"))
+        for a, g in self.table.groupby("road_amplitude_mm", sort=False):
+            for ax, (key, _) in zip(axes, keys):
+                line, = ax.loglog(g["frequency_hz"], g[key], "-", label=f"road {a:g} mm")
+                bad = ~g["converged"].astype(bool)
+                if bad.any():
+                    ax.loglog(g["frequency_hz"][bad], g[key][bad], "o", mfc="none", color=line.get_color())
+        for ax, (_, label) in zip(axes, keys):
+            ax.set_ylabel(label)
+            ax.grid(True, which="both", alpha=0.3)
+        for ax in axes[2:]:
+            ax.set_xlabel("frequency [Hz]")
+        axes[0].legend(fontsize=8)
+        fig.suptitle(title or "quarter car: harmonic road response (periodic steady state; open: not converged)")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+        return fig
+
+
+def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence[float], *, cycles: int | None = None,
+             executor=None, workers: int | None = None, progress: bool = True) -> ResponseResult:
+    r"""Periodic steady state of the whole quarter car under :math:`u = a\sin 2\pi f t` for every a, f.
+
+    Gas, thermal balance, bellows elements and mechanics together, by Newton-Broyden shooting on
+    the one-period map (:func:`~airspring.numerics.shooting.periodic_steady_state`), warm-started
+    along frequency and run on the sweep executors (:func:`~airspring.analysis.sweep.run_tasks`).
+
+    Parameters
+    ----------
+    car : QuarterCar
+    amplitudes : sequence of float
+        Road amplitudes :math:`a` [m].
+    frequencies : sequence of float
+        [Hz].
+    cycles : int, optional
+        Warm-up cycles from static equilibrium before the first shooting of a chain (default
+        the LFD's ``solver.warmup_cycles``).
+    executor, workers, progress :
+        As :func:`~airspring.analysis.sweep.sweep`.
+
+    Returns
+    -------
+    ResponseResult
+        Columns :data:`RESPONSE_COLUMNS` (gains: first-harmonic amplitude over the road amplitude;
+        ``wheel_load_ratio``: first-harmonic dynamic tire force over :math:`(M+m)g`;
+        ``body_accel_m_s2``: first-harmonic body acceleration), then ``lift_off``,
+        ``wheel_load_min_n``, ``residual``, ``iterations``, ``error``, in the order given.
+
+    Examples
+    --------
+    >>> car = load_quarter_car("examples/quarter_car.toml")
+    >>> r = response(car, [1e-3], [1.0, 12.0], workers=1, progress=False)
+    >>> bool(r.all_converged), list(r.table.columns[:3])
+    (True, ['road_amplitude_mm', 'frequency_hz', 'body_gain'])
+    """
+    import pandas as pd
+    from .analysis.sweep import _chunks, default_workers, run_tasks
+    freqs = [float(f) for f in frequencies]
+    amps = [float(a) for a in amplitudes]
+    if not freqs or not amps:
+        raise ValueError("a response needs at least one road amplitude and one frequency")
+    if min(amps) <= 0 or min(freqs) <= 0 or not np.all(np.isfinite(amps + freqs)):
+        raise ValueError(f"road amplitudes {amps} m and frequencies {freqs} Hz: expected positive values")
+    if cycles is not None and int(cycles) < 0:
+        raise ValueError(f"cycles = {cycles}: expected a non-negative number of warm-up cycles")
+    car.equilibrium_compression   # raises early if the LFD cannot carry the body
+    sorted_f = sorted(freqs)
+    workers = workers or default_workers()
+    per = max(1, -(-workers * 2 // len(amps)))
+    tasks = [(car, a, list(c), cycles) for a in amps for c in _chunks(sorted_f, per)]
+
+    def failed(task, exc):
+        return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False,
+                 "error": f"{type(exc).__name__}: {exc}"} for f in task[2]]
+    results = run_tasks(_response_chain, tasks, lambda t: len(t[2]), failed, executor=executor, workers=workers,
+                        progress=progress, warm=lambda: _response_point(car, amps[0], sorted_f[0]),
+                        label="response")
+    df = pd.DataFrame([r for chain in results for r in chain])
+    for col in RESPONSE_COLUMNS:
+        if col not in df:
+            df[col] = np.nan
+    df["_f"] = df["frequency_hz"].map({f: k for k, f in enumerate(freqs)})
+    df["_a"] = df["road_amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
+    df = df.sort_values(["_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
+    df["converged"] = df["converged"].fillna(False).astype(bool)
+    rest = [c for c in df.columns if c not in RESPONSE_COLUMNS]
+    return ResponseResult(df[list(RESPONSE_COLUMNS) + rest])
+
+
+def linear_response(car: QuarterCar, frequencies) -> dict:
+    r"""Exact small-amplitude quarter-car response with the LFD's complex stiffness :math:`K(f)`.
+
+    With :math:`K` from :func:`~airspring.analysis.linear.complex_stiffness` (gas and bellows,
+    at :math:`z_{eq}`) and :math:`k_t^* = k_t + i\omega c_t`:
+
+    .. math::
+        X_b = \frac{K}{K - \omega^2 M} X_w, \qquad
+        X_w\Big(k_t^* - \omega^2 m - \frac{\omega^2 M K}{K - \omega^2 M}\Big) = k_t^* U
+
+    Returns complex transfer functions per unit road amplitude: ``body``, ``wheel``, ``stroke``
+    (:math:`X_w - X_b`), ``tire_force`` [N/m] (:math:`k_t^*(U - X_w)`), and ``frequency``.
+    """
+    from .analysis.linear import complex_stiffness
+    f = np.atleast_1d(np.asarray(frequencies, float))
+    w = 2 * np.pi * f
+    K = np.asarray(complex_stiffness(car.lfd, f, car.equilibrium_compression))
+    M, m = car.body_mass, car.wheel_mass
+    kt = car.tire_stiffness + 1j * w * car.tire_damping
+    body_per_wheel = K / (K - w ** 2 * M)
+    xw = kt / (kt - w ** 2 * m - w ** 2 * M * body_per_wheel)
+    xb = body_per_wheel * xw
+    return {"frequency": f, "body": xb, "wheel": xw, "stroke": xw - xb, "tire_force": kt * (1 - xw)}
