@@ -207,9 +207,10 @@ def zener(model, conductance: float | None = None) -> Zener:
 # -- state space ----------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class StateSpace:
-    r"""A linear state-space model :math:`\dot x = A x + B u`, :math:`F = C x + D u`.
+    r"""A linear state-space model :math:`\dot x = A x + B u`, :math:`F = C x + D u + E\dot u`.
 
-    Unpacks as ``A, B, C, D``. ``states`` names the states, ``input`` is ``"displacement"``
+    Unpacks as ``A, B, C, D``; ``E`` [N s/m] is the feedthrough of the input's rate (the viscous
+    dampers with a displacement input, 0 otherwise). ``states`` names the states, ``input`` is ``"displacement"``
     (:math:`u = z` [m]) or ``"velocity"`` (:math:`u = \dot z` [m/s]); the output is the force [N].
     """
 
@@ -219,6 +220,7 @@ class StateSpace:
     D: np.ndarray
     states: tuple
     input: str
+    E: float = 0.0
 
     def __iter__(self):
         return iter((self.A, self.B, self.C, self.D))
@@ -227,7 +229,7 @@ class StateSpace:
         r""":math:`H(i\omega) = C (i\omega I - A)^{-1} B + D` at ``frequency`` [Hz] (array)."""
         s = 2j * np.pi * np.atleast_1d(np.asarray(frequency, float))
         n = self.A.shape[0]
-        h = np.full(s.shape, complex(self.D[0, 0]))
+        h = np.full(s.shape, complex(self.D[0, 0])) + s * self.E
         if n:
             mats = s[:, None, None] * np.eye(n) - self.A
             x = np.linalg.solve(mats, np.broadcast_to(self.B.astype(complex), (len(s), n, 1)))
@@ -312,22 +314,25 @@ def state_space(model, z: float = 0.0, *, input: str = "displacement", elements:
         states are then combinations of the scaled physical ones (named ``mode[k]``).
     """
     m, b, c, d, labels, scale = _system(model, z, elements)
+    damping = model.primitives.damping_slope if elements else 0.0
     if input == "velocity":
         k = len(b)
         a_ = np.zeros((k + 1, k + 1))
         a_[:k, :k] = m
-        return StateSpace(a_, np.append(b, 1.0)[:, None], np.append(c, d)[None, :], np.zeros((1, 1)),
+        return StateSpace(a_, np.append(b, 1.0)[:, None], np.append(c, d)[None, :], np.array([[damping]]),
                           labels + ("z",), input)
     if input != "displacement":
         raise ValueError(f"input = {input!r}: expected 'displacement' or 'velocity'")
     if minimal:
         a_, b_, c_, d_, pb, _ = _reduce(m, b, c, d, scale)
-        return StateSpace(a_, b_, c_, d_, tuple(f"mode[{k}]" for k in range(pb.shape[1])), input)
-    return StateSpace(m, (m @ b)[:, None], c[None, :], np.array([[c @ b + d]]), labels, input)
+        return StateSpace(a_, b_, c_, d_, tuple(f"mode[{k}]" for k in range(pb.shape[1])), input, damping)
+    return StateSpace(m, (m @ b)[:, None], c[None, :], np.array([[c @ b + d]]), labels, input, damping)
 
 
 def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True):
     r"""Complex stiffness :math:`K(f) = \hat F/\hat z` [N/m] of the linearized model (:func:`state_space`).
+
+    A linear damper :math:`c` adds :math:`i 2\pi f c`.
 
     Exact transfer function; :math:`f = 0` gives the static (isothermal if :math:`h > 0`)
     stiffness. ``frequency`` [Hz], scalar or array; returns the same shape.
