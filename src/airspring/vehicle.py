@@ -37,7 +37,7 @@ from .numerics.kernels import QUARTER_CAR, output_fields, pack
 from .numerics.shooting import periodic_steady_state
 from .numerics.solve import Stats, advance, rest_state, state_scales
 
-__all__ = ["QuarterCar", "load_quarter_car", "ride", "RideResult", "response", "ResponseResult",
+__all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
 
 #: standard gravity [m/s^2]
@@ -112,11 +112,18 @@ class QuarterCar:
         return self.body_mass * self.gravity
 
     def static_force(self, z: float) -> float:
-        r"""Static LFD force [N] at compression ``z`` [m]: the isothermally settled gas plus the bellows springs.
+        r"""Static LFD force [N] at compression ``z`` [m]: the settled gas plus the bellows springs.
 
-        Jenkins elements are unstressed and Maxwell branches relaxed at equilibrium.
+        Settled: isothermal at :math:`T_0`, every group of chambers joined by valves at one
+        pressure with the mass it holds at :math:`p_0`, z = 0 (:func:`settled_masses`). Jenkins
+        elements are unstressed and Maxwell branches relaxed at equilibrium.
         """
-        return self.lfd.static_force(z) + self.lfd.primitives.stiffness * z
+        lfd = self.lfd
+        m = settled_masses(lfd, z)
+        t0, r = lfd.initial_temperature, lfd.gas.gas_constant
+        f = sum((mi * r * t0 / c.volume_at(z) - lfd.ambient_pressure) * c.bearing_area(z)
+                for mi, c in zip(m, lfd.chambers))
+        return float(f + lfd.primitives.stiffness * z)
 
     @property
     def equilibrium_compression(self) -> float:
@@ -136,6 +143,30 @@ class QuarterCar:
                     wheel_mass=self.wheel_mass, tire_stiffness=self.tire_stiffness,
                     tire_damping=self.tire_damping, gravity=self.gravity,
                     static_compression=self.equilibrium_compression)
+
+
+def settled_masses(lfd, z: float) -> np.ndarray:
+    r"""Gas masses [kg] per chamber at rest at compression ``z`` [m] after the valves have equalized.
+
+    Every group of chambers joined by valves holds its mass at :math:`p_0`, :math:`T_0`, z = 0,
+    at one pressure :math:`p = p_0\sum V_{i}(0)/\sum V_i(z)` (isothermal). Exact for orifice and
+    linear valves; a pressure-limiting valve without leak settles within its opening pressure,
+    which is not modelled (it is taken as equalizing).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    n = lfd.n_chambers
+    ij = np.array([v.between for v in lfd.valves], int).reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(ij)), (ij[:, 0], ij[:, 1])), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    v0 = np.array([c.volume for c in lfd.chambers])
+    vz = np.array([float(c.volume_at(z)) for c in lfd.chambers])
+    m0 = lfd.initial_masses()
+    m = np.empty(n)
+    for g in np.unique(label):
+        k = label == g
+        m[k] = m0[k].sum() * vz[k] / vz[k].sum()
+    return m
 
 
 def _equilibrium(car) -> float:
@@ -346,8 +377,8 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     lo, hi = exc.range
     scales = state_scales(lfd, P, max(hi - lo, 1e-3))
     atol = opts.atol * scales
-    y = rest_state(lfd, P)
     z_eq = car.equilibrium_compression
+    y = _rest(car, P, z_eq)
     hist = np.zeros(P.nj + 1)
     hist[P.nj] = z_eq
     stats = Stats()
@@ -380,6 +411,16 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
                       tire_contact=cols["tire_contact"] > 0.5, static_wheel_load=car.static_wheel_load,
                       speed=float(speed), energy=energy, steps=stats.accepted, rejected=stats.rejected,
                       rhs_evaluations=stats.rhs_evaluations, seconds=secs)
+
+
+def _rest(car, P, z_eq):
+    """The state at static equilibrium: gas settled at z_eq (:func:`settled_masses`), bodies at rest, no stress."""
+    y = rest_state(car.lfd, P)
+    lay = P.layout
+    m = settled_masses(car.lfd, z_eq)
+    y[lay["mass"]] = m
+    y[lay["energy"]] = m * car.lfd.gas.cv * car.lfd.initial_temperature
+    return y
 
 
 def _energy(car, lay, y0, y1, cols, z_eq) -> dict:
@@ -448,8 +489,8 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
     opts = lfd.solver if warmup is None else replace(lfd.solver, warmup_cycles=int(warmup))
     lay = P.layout
     scales = state_scales(lfd, P, amplitude)
-    y_rest = rest_state(lfd, P)
     z_eq = car.equilibrium_compression
+    y_rest = _rest(car, P, z_eq)
     T = exc.period
     t_out = np.arange(RESPONSE_SAMPLES) * T / RESPONSE_SAMPLES
     stats = Stats()
