@@ -337,3 +337,38 @@ def test_cli_fmu_bad_options(cli, config_path, tmp_path, args, what):
     full = ["--out", tmp_path / "x.fmu", *args] if args[0] == "--fmi" else args
     res = cli("fmu", config_path, *full)
     assert res.exit_code == 2 and res.stderr.startswith(f"error: {what}")
+
+
+# -- a quarter car assembled around the FMU -------------------------------------------------------
+
+def _example():
+    """examples/fmu_fmpy.py as a module (its master loop is the one tested)."""
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[1] / "examples" / "fmu_fmpy.py"
+    spec = importlib.util.spec_from_file_location("fmu_fmpy_example", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_quarter_car_from_the_fmu_matches_vehicle_ride(tmp_path):
+    """Body and wheel integrated outside the FMU (RK4, the FMU's force linear across each 1 ms step)
+    against ``airspring.vehicle.ride`` (one compiled integration of the whole quarter car) on the
+    same synthetic road: body acceleration rms and wheel-load rms within 1 % (the issue's bound;
+    measured 5e-5: the explicit coupling lags by nothing but the FMU's prediction error)."""
+    from pathlib import Path
+    from airspring.fmu import build_fmu
+    from airspring.vehicle import load_quarter_car, ride
+    ex = _example()
+    car = load_quarter_car(Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
+    fmu_path = build_fmu(car.lfd, tmp_path / "qc.fmu")
+    road, speed = ex.SineRoad(10.0), 10.0
+    t, accel, load = ex.quarter_car_master(fmu_path, car, road, speed, dt=1e-3)
+    r = ride(car, road, speed)
+    assert len(t) == len(r.time) and np.allclose(t, r.time, atol=1e-9)
+    s = r.summary()
+    assert np.sqrt(np.mean(accel ** 2)) == pytest.approx(s["body_accel_rms_m_s2"], rel=1e-2)
+    assert np.std(load) / car.static_wheel_load == pytest.approx(s["wheel_load_ratio_rms"], rel=1e-2)
+    # and sample by sample: 1 % of the largest body acceleration
+    assert np.abs(accel - r.body_accel).max() < 1e-2 * np.abs(r.body_accel).max()
