@@ -6,6 +6,7 @@ kernels its arrays (:meth:`kernel_arrays`) and the times the integrator must ste
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -161,22 +162,20 @@ class Hermite:
 
     def __post_init__(self):
         vals = (self.t0, self.t1, self.z0, self.zdot0, self.z1, self.zdot1)
-        if not all(np.isfinite(v) for v in vals):
+        if not all(map(math.isfinite, vals)):
             raise ValueError(f"a Hermite segment needs finite times and values; got {vals}")
         if not self.t1 > self.t0:
             raise ValueError(f"a Hermite segment needs t1 > t0; got t0 = {self.t0} s, t1 = {self.t1} s")
 
-    def coefficients(self) -> np.ndarray:
-        """``[c0, c1, c2, c3]`` with ``z = c0 + c1 s + c2 s^2 + c3 s^3``, ``s = t - t0`` [m, m/s, m/s^2, m/s^3]."""
+    def coefficients(self) -> tuple:
+        """``(c0, c1, c2, c3)`` with ``z = c0 + c1 s + c2 s^2 + c3 s^3``, ``s = t - t0`` [m, m/s, m/s^2, m/s^3]."""
         h = self.t1 - self.t0
         slope = (self.z1 - self.z0) / h
-        return np.array([self.z0, self.zdot0, (3.0 * slope - 2.0 * self.zdot0 - self.zdot1) / h,
-                         (self.zdot0 + self.zdot1 - 2.0 * slope) / (h * h)])
+        return (self.z0, self.zdot0, (3.0 * slope - 2.0 * self.zdot0 - self.zdot1) / h,
+                (self.zdot0 + self.zdot1 - 2.0 * slope) / (h * h))
 
     def kernel_arrays(self):
-        coef = np.zeros(8)
-        coef[:4] = self.coefficients()
-        return SAMPLED, np.zeros(4), np.array([self.t0, self.t1]), coef
+        return SAMPLED, np.zeros(4), np.array([self.t0, self.t1]), np.array([*self.coefficients(), 0.0, 0.0, 0.0, 0.0])
 
     def _turning_points(self) -> np.ndarray:
         """Roots of :math:`\\dot z = c_1 + 2 c_2 s + 3 c_3 s^2` inside (t0, t1) [s]."""
@@ -184,15 +183,14 @@ class Hermite:
         a, b, c = 3.0 * c3, 2.0 * c2, c1
         h = self.t1 - self.t0
         if abs(a) * h <= 1e-12 * (abs(b) + abs(c) / h):      # (almost) a parabola: one root
-            s = np.array([-c / b]) if b != 0.0 else np.zeros(0)
+            roots = [-c / b] if b != 0.0 else []
         else:
             disc = b * b - 4.0 * a * c
             if disc < 0.0:
                 return np.zeros(0)
-            q = -0.5 * (b + np.copysign(np.sqrt(disc), b))   # the stable pair of roots
-            s = np.array([q / a] + ([c / q] if q != 0.0 else []))
-        s = s[(s > 1e-12 * h) & (s < h * (1.0 - 1e-12))]
-        return np.sort(self.t0 + s)
+            q = -0.5 * (b + math.copysign(math.sqrt(disc), b))   # the stable pair of roots
+            roots = [q / a] + ([c / q] if q != 0.0 else [])
+        return np.array(sorted(self.t0 + s for s in roots if 1e-12 * h < s < h * (1.0 - 1e-12)))
 
     def stops(self, t0: float, t1: float) -> np.ndarray:
         """Turning points of the segment in (t0, t1] [s]."""

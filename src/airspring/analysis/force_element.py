@@ -214,16 +214,16 @@ class ForceElement:
         hist = self._hist.copy()
         opts = self.model.solver
         try:
-            y, _, h = advance(self._P, hist, self._y, seg.t0, seg.t1, opts.rtol, self._atol, h0, dt,
-                              seg.stops(seg.t0, seg.t1), max_steps=opts.max_steps, stats=self.stats)
+            y, row, h = advance(self._P, hist, self._y, seg.t0, seg.t1, opts.rtol, self._atol, h0, dt,
+                                seg.stops(seg.t0, seg.t1), t_out=np.array([seg.t1]), max_steps=opts.max_steps,
+                                stats=self.stats)
         except IntegrationError as exc:
-            _set_segment(self._P, Hermite(self._t, self._t + 1.0, self._z, self._zdot, self._z, self._zdot))
             lo, hi = seg.range
             self.model.check_stroke(lo, hi)   # a clearer message if a chamber was squeezed to nothing
             raise exc
         self._y, self._hist, self._h = y, hist, h
         self._t, self._z, self._zdot = seg.t1, seg.z1, seg.zdot1
-        self._output = self._evaluate()
+        self._output = self._make_output(row)   # the row at t1 (the end of the last step, exactly)
         return self._output
 
     def step_extrapolated(self, t1: float, z: float, zdot: float) -> StepOutput:
@@ -266,12 +266,15 @@ class ForceElement:
         opts = self.model.solver
         _, row, _ = advance(self._P, self._hist, self._y, t, t, opts.rtol, self._atol, 1.0, 1.0, np.zeros(0),
                             t_out=np.array([t]))
+        return self._make_output(row)
+
+    def _make_output(self, row) -> StepOutput:
         cols = output_fields(row, self._P.n)
         p, T = cols["pressure"][0].copy(), cols["temperature"][0].copy()
-        return StepOutput(time=t, z=float(cols["z"][0]), zdot=float(cols["zdot"][0]),
+        return StepOutput(time=self._t, z=float(cols["z"][0]), zdot=float(cols["zdot"][0]),
                           force=float(cols["force"][0]), force_gas=float(cols["force_gas"][0]),
                           force_elements=float(cols["force_elements"][0]), pressure=p, temperature=T,
-                          mass_flow=self._mass_flows(t, p, T))
+                          mass_flow=self._mass_flows(self._t, p, T))
 
     def _mass_flows(self, t, p, T) -> np.ndarray:
         """Mass flow of each valve [kg/s] from the chamber states (the compiled valve law)."""
