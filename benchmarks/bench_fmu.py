@@ -13,6 +13,7 @@ Warm numba cache (one untimed run of each first); best of ``--repeat``.
 
     python benchmarks/bench_fmu.py
     python benchmarks/bench_fmu.py --repeat 1 --seconds 2     # quick
+    python benchmarks/bench_fmu.py --accuracy                 # and the error per communication step
 """
 from __future__ import annotations
 
@@ -84,11 +85,31 @@ def stepper_cost(model, n=2000, dt=1e-3):
     return (time.perf_counter() - t0) / n, fe.stats.accepted / n
 
 
+def accuracy(fmu_path, model, cases=((2.0, 5e-3), (5.0, 3e-3), (10.0, 1e-3)),
+             steps=(1e-4, 5e-4, 1e-3, 2e-3, 5e-3), duration=1.0):
+    """Largest |F_FMU - F_simulate| over the force range, per harmonic (Hz, m) and communication step [s].
+
+    Returns rows ``(f, a, dt, whole run, after the first 10 ms)``.
+    """
+    from airspring import Harmonic, simulate
+    ex = _example()
+    rows = []
+    for f, a in cases:
+        for dt in steps:
+            t, F = ex.harmonic_run(fmu_path, a, f, dt, duration)
+            ref = simulate(model, Harmonic(a, f), t_out=t)
+            e = np.abs(F - ref.force) / np.ptp(ref.force)
+            rows.append((f, a, dt, float(e.max()), float(e[t > 0.01].max())))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--seconds", type=float, default=10.0, help="length of the harmonic run and of the ride [s]")
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--accuracy", action="store_true",
+                    help="also the force error against airspring.simulate per communication step (harmonics 2-10 Hz)")
     args = ap.parse_args(argv)
     from airspring import Harmonic, simulate
     from airspring.fmu import build_fmu
@@ -123,6 +144,10 @@ def main(argv=None):
           f"airspring.simulate {res['harmonic_airspring_s']:.3f} s")
     print(f"{T:g} s quarter-car ride:      FMU master loop (1 ms) {res['ride_fmu_s']:.2f} s, "
           f"airspring.vehicle.ride {res['ride_airspring_s']:.3f} s")
+    if args.accuracy:
+        print("harmonic        dt [ms]   max |dF| / force range   (after the first 10 ms)")
+        for f, a, dt, e_all, e_late in accuracy(fmu_path, car.lfd):
+            print(f"{a * 1e3:g} mm {f:4g} Hz   {dt * 1e3:5.1f}     {e_all:9.2e}                {e_late:9.2e}")
     if args.json:
         args.json.write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
     return 0
