@@ -372,3 +372,84 @@ def test_quarter_car_from_the_fmu_matches_vehicle_ride(tmp_path):
     assert np.std(load) / car.static_wheel_load == pytest.approx(s["wheel_load_ratio_rms"], rel=1e-2)
     # and sample by sample: 1 % of the largest body acceleration
     assert np.abs(accel - r.body_accel).max() < 1e-2 * np.abs(r.body_accel).max()
+
+
+# -- FMI 3.0 (pythonfmu3) ---------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def fmu3_path(model, tmp_path_factory):
+    from airspring.fmu import build_fmu
+    return build_fmu(model, tmp_path_factory.mktemp("fmu3") / "lfd3.fmu", fmi=3)
+
+
+def test_fmu3_validates_with_units(fmu3_path):
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(fmu3_path)) == []
+    md = read_model_description(str(fmu3_path))
+    assert md.fmiVersion == "3.0" and md.coSimulation.canGetAndSetFMUstate
+    v = {x.name: x for x in md.modelVariables}
+    assert (v["time"].causality, v["z"].unit, v["F"].unit, v["p_upper"].unit) == ("independent", "m", "N", "Pa")
+    assert (v["valve_0_area"].variability, v["valve_0_area"].unit) == ("tunable", "m2")
+
+
+@pytest.mark.parametrize("dt", [1e-3, 5e-3])
+def test_fmu3_harmonic_matches_simulate(fmu3_path, model, dt):
+    """As the FMI 2.0 test: the same slave behind another FMI layer, so the same bound (0.1 %)."""
+    t = np.arange(0, 0.4 + dt / 2, dt)
+    ref = simulate(model, Harmonic(A, F_HZ), t_out=t)
+    r = _run_fmu(fmu3_path, t, *_harmonic_input(t), dt)
+    assert np.abs(r["F"] - ref.force).max() < 1e-3 * np.ptp(ref.force)
+
+
+def test_fmu3_rollback_reproduces_a_step(fmu3_path):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi3 import FMU3Slave
+    d = extract(str(fmu3_path))
+    md = read_model_description(d)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU3Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
+                    instanceName="rollback3")
+    fmu.instantiate()
+    fmu.enterInitializationMode(startTime=0.0)
+    fmu.setFloat64([vr["z"], vr["zdot"]], list(_harmonic_input(0.0)))
+    fmu.exitInitializationMode()
+    dt, t = 1e-3, 0.0
+    for _ in range(30):
+        fmu.setFloat64([vr["z"], vr["zdot"]], list(_harmonic_input(t)))
+        fmu.doStep(t, dt)
+        t += dt
+    state = fmu.getFMUState()
+    blob = fmu.serializeFMUState(state)
+    results = []
+    for restore in (None, lambda: fmu.setFMUState(state), lambda: fmu.setFMUState(fmu.deserializeFMUState(blob))):
+        if restore:
+            restore()
+        fmu.setFloat64([vr["z"], vr["zdot"]], list(_harmonic_input(t)))
+        fmu.doStep(t, dt)
+        results.append(fmu.getFloat64([vr["F"], vr["p_upper"], vr["mdot_0"]]))
+    fmu.freeFMUState(state)
+    fmu.terminate()
+    fmu.freeInstance()
+    assert results[0] == results[1] == results[2]
+
+
+def test_fmu3_bad_parameter_is_an_error_not_a_crash(fmu3_path):
+    from fmpy import simulate_fmu
+    from fmpy.fmi1 import FMICallException
+    messages = []
+    with pytest.raises(FMICallException, match="fmi3SetFloat64 failed"):
+        simulate_fmu(str(fmu3_path), stop_time=0.01, step_size=1e-3, start_values={"initial_pressure": -1.0},
+                     logger=lambda *a: messages.append(a[-1].decode()), debug_logging=True)
+    assert any("parameter initial_pressure = -1 Pa" in m for m in messages), messages
+    r = simulate_fmu(str(fmu3_path), stop_time=0.01, step_size=1e-3, output=["F"])
+    assert r["F"][-1] == pytest.approx(6400.0, rel=1e-9)
+
+
+def test_cli_fmu3_writes_a_valid_fmu(cli, config_path, tmp_path):
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+    out = tmp_path / "lfd3.fmu"
+    res = cli("fmu", config_path, "--out", out, "--fmi", "3")
+    assert res.exit_code == 0, res.stderr
+    assert validate_fmu(str(out)) == [] and read_model_description(str(out)).fmiVersion == "3.0"

@@ -11,7 +11,10 @@ PKG = Path(__file__).resolve().parents[1] / "src" / "airspring"
 #: File formats (io) sit beside the model they read and write; plotting beside the analyses whose results
 #: draw themselves (``result.plot()``); the command line on top.
 LAYERS = {"_jit": 0, "physics": 1, "numerics": 2, "excitation": 2, "model": 2, "io": 2, "analysis": 3,
-          "plotting": 3, "plotting_records": 3, "identification": 4, "__main__": 9, "cli": 9}
+          "plotting": 3, "plotting_records": 3, "identification": 4, "__main__": 9, "cli": 9,
+          # from the helpers' branches: comfort metrics beside the analyses, the vehicle on top of them,
+          # the FMU (an interface to other tools) on the analyses and the configuration
+          "comfort": 3, "vehicle": 4, "fmu": 5}
 
 
 def _imports(path: Path):

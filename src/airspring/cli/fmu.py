@@ -1,4 +1,4 @@
-"""``airspring fmu``: the configured LFD as an FMI 2.0 co-simulation FMU (docs/fmu.md)."""
+"""``airspring fmu``: the configured LFD as an FMI 2.0 or 3.0 co-simulation FMU (docs/fmu.md)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -19,8 +19,8 @@ def register(app: typer.Typer) -> None:
 
 def fmu(config: Config,
         out: Annotated[Path, _opt("--out", "-o", metavar="FILE.fmu", help="The FMU file to write.")],
-        fmi: Annotated[int, _opt("--fmi", metavar="2", help="FMI version (2: FMI 2.0 co-simulation).",
-                                 show_default=True)] = 2):
+        fmi: Annotated[int, _opt("--fmi", metavar="2|3", help="FMI version: 2 (FMI 2.0, pythonfmu) or 3 (FMI 3.0, "
+                                 "pythonfmu3); co-simulation.", show_default=True)] = 2):
     """Build an FMI co-simulation FMU of the LFD: inputs z [m], zdot [m/s]; outputs F [N] and observables.
 
     The FMU runs in a Python with airspring installed (docs/fmu.md). Tunable parameters: valve
@@ -28,17 +28,18 @@ def fmu(config: Config,
     initial pressure or the levelled load.
     """
     with user_errors():
-        if fmi != 2:
-            fail(f"--fmi {fmi}: expected 2 (FMI 2.0 co-simulation; FMI 3.0 is not supported yet)")
+        if fmi not in (2, 3):
+            fail(f"--fmi {fmi}: expected 2 (FMI 2.0) or 3 (FMI 3.0)")
         if out.suffix != ".fmu":
             fail(f"--out {out}: expected a file name ending in .fmu")
         if out.exists() and out.is_dir():
             fail(f"--out {out}: is a directory; expected a file name ending in .fmu")
         model = load_model(config)
-        try:
-            from ..fmu import build_fmu
-        except ImportError as exc:
-            fail(f"airspring fmu needs pythonfmu ({exc}); install it with: pip install 'airspring[fmu]'")
+        import importlib.util
+        from ..fmu import FMI_VERSIONS, build_fmu
+        package = FMI_VERSIONS[fmi].package
+        if importlib.util.find_spec(package) is None:
+            fail(f"--fmi {fmi} needs the package {package}; install it with: pip install 'airspring[fmu]'")
         note(f"building the FMU of {model.name!r} ...")
         path = build_fmu(model, out, fmi=fmi)
         note(f"wrote {path}")

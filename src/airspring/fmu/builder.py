@@ -1,11 +1,11 @@
-"""Build the FMU of an LFD configuration with pythonfmu (FMI 2.0 co-simulation).
+"""Build the FMU of an LFD configuration: FMI 2.0 with pythonfmu, FMI 3.0 with pythonfmu3 (co-simulation).
 
 The FMU holds the configuration (``resources/lfd.toml``, written from the loaded model in SI so
-it reads back exactly), a three-line script that names the slave class
-(:class:`~airspring.fmu.slave.LFDSlave`), pythonfmu's Python package and its binary. The binary
-runs the slave in the Python of the host process (or, in a host that is not Python, in the Python
-its ``libpython`` comes from), which must have airspring (and numpy, numba, ...) installed:
-docs/fmu.md.
+it reads back exactly), a short script that names the slave class
+(:class:`~airspring.fmu.fmi2.LFDSlave` or :class:`~airspring.fmu.fmi3.LFDSlave3`), the builder's
+Python package and its binary. The binary runs the slave in the Python of the host process (or,
+in a host that is not Python, in the Python its ``libpython`` comes from), which must have
+airspring (and numpy, numba, ...) installed: docs/fmu.md.
 """
 from __future__ import annotations
 
@@ -13,27 +13,57 @@ import os
 import shutil
 import sys
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
-from .slave import CONFIG_RESOURCE
+from .core import CONFIG_RESOURCE
 
-__all__ = ["build_fmu", "MODEL_IDENTIFIER"]
+__all__ = ["build_fmu", "MODEL_IDENTIFIER", "FMI_VERSIONS"]
 
 #: modelIdentifier of the FMU (the name of its binary)
 MODEL_IDENTIFIER = "AirspringLFD"
-_SCRIPT = f'''"""airspring LFD force element (FMI 2.0 co-simulation, built by pythonfmu)."""
-from airspring.fmu.slave import LFDSlave, pin_module
-
-pin_module(__name__)
 
 
-class {MODEL_IDENTIFIER}(LFDSlave):
-    """The LFD of resources/{CONFIG_RESOURCE}."""
-'''
+@dataclass(frozen=True)
+class _Version:
+    """One FMI version: the builder package, the slave class, the script module's name, the builder's options."""
+
+    label: str
+    package: str
+    slave: str
+    module: str
+    base: str
+    options: tuple
+
+    def script(self) -> str:
+        return (f'"""airspring LFD force element ({self.label} co-simulation, built by {self.package})."""\n'
+                f"from {self.package} import {self.base}\n"
+                f"from airspring.fmu.{self.slave.rsplit('.', 1)[0]} import {self.slave.rsplit('.', 1)[1]}, pin_module\n\n"
+                f"pin_module(__name__)\n\n\n"
+                f"class {MODEL_IDENTIFIER}({self.slave.rsplit('.', 1)[1]}, {self.base}):\n"
+                f'    """The LFD of resources/{CONFIG_RESOURCE}."""\n')
+
+    def build(self, script: Path, folder: Path, project_files: list) -> Path:
+        """Build into ``folder`` (both builders name the file after the model identifier); returns the file."""
+        import importlib
+        builder = importlib.import_module(self.package).FmuBuilder
+        builder.build_FMU(script, dest=folder, project_files=project_files, **dict(self.options))
+        return folder / f"{MODEL_IDENTIFIER}.fmu"
+
+
+#: the FMI versions ``build_fmu`` can write (registry: version -> how)
+FMI_VERSIONS = {
+    2: _Version("FMI 2.0", "pythonfmu", "fmi2.LFDSlave", "airspring_lfd_fmi2", "Fmi2Slave",
+                (("canGetAndSetFMUstate", True), ("canSerializeFMUstate", True),
+                 ("canHandleVariableCommunicationStepSize", True))),
+    3: _Version("FMI 3.0", "pythonfmu3", "fmi3.LFDSlave3", "airspring_lfd_fmi3", "Fmi3Slave",
+                (("canGetAndSetFMUState", True), ("canSerializeFMUState", True),
+                 ("canHandleVariableCommunicationStepSize", True))),
+}
 
 
 def build_fmu(model, out, fmi: int = 2) -> Path:
-    """Write the FMU of ``model`` to ``out`` (a ``.fmu`` path); returns the path.
+    """Write the co-simulation FMU of ``model`` to ``out`` (a ``.fmu`` path); returns the path.
 
     Parameters
     ----------
@@ -43,7 +73,7 @@ def build_fmu(model, out, fmi: int = 2) -> Path:
         The FMU file to write; written whole or not at all (built in a temporary directory, then
         moved into place).
     fmi : int
-        FMI version; 2 (pythonfmu).
+        FMI version: 2 (pythonfmu) or 3 (pythonfmu3).
 
     Examples
     --------
@@ -53,11 +83,10 @@ def build_fmu(model, out, fmi: int = 2) -> Path:
     >>> path.suffix
     '.fmu'
     """
-    from pythonfmu import FmuBuilder
-
     from ..io.config import model_to_toml
-    if fmi != 2:
-        raise ValueError(f"fmi = {fmi}: expected 2 (FMI 2.0 co-simulation)")
+    if fmi not in FMI_VERSIONS:
+        raise ValueError(f"fmi = {fmi}: expected one of {sorted(FMI_VERSIONS)} (FMI 2.0 or 3.0 co-simulation)")
+    version = FMI_VERSIONS[fmi]
     out = Path(out)
     if out.suffix != ".fmu":
         raise ValueError(f"{out}: expected a file name ending in .fmu")
@@ -67,16 +96,13 @@ def build_fmu(model, out, fmi: int = 2) -> Path:
         src, res = tmp / "src", tmp / "res"
         src.mkdir()
         res.mkdir()
-        script = src / "airspring_lfd_fmu.py"
-        script.write_text(_SCRIPT, encoding="utf-8")
+        script = src / f"{version.module}.py"
+        script.write_text(version.script(), encoding="utf-8")
         (res / CONFIG_RESOURCE).write_text(model_to_toml(model), encoding="utf-8")
-        built = tmp / f"{MODEL_IDENTIFIER}.fmu"
         try:
-            FmuBuilder.build_FMU(script, dest=built, project_files=[res / CONFIG_RESOURCE],
-                                 canGetAndSetFMUstate=True, canSerializeFMUstate=True,
-                                 canHandleVariableCommunicationStepSize=True)
+            built = version.build(script, tmp / "fmu", [res / CONFIG_RESOURCE])
         finally:
-            if str(src) in sys.path:
+            while str(src) in sys.path:
                 sys.path.remove(str(src))
         partial = out.with_name(f".{out.name}.part")   # same directory: the rename is atomic
         try:

@@ -1,0 +1,231 @@
+r"""What the FMU of an LFD does, independent of the FMI version: variables, parameters, steps, state.
+
+The slaves of :mod:`airspring.fmu.fmi2` (pythonfmu) and :mod:`airspring.fmu.fmi3` (pythonfmu3)
+inherit :class:`LFDCore` and only declare the variables in their FMI version's types. The FMU
+carries its configuration (``resources/lfd.toml``) and builds the model when it is
+instantiated. Each ``doStep`` advances :class:`~airspring.analysis.force_element.ForceElement`
+with the compiled kernels, their stiff solver and step control, from the current communication
+point to the next (:meth:`~airspring.analysis.force_element.ForceElement.step_extrapolated`:
+the inputs are the values at the current point, FMI semantics; the end of the step is
+predicted by a cubic through the last two inputs).
+
+Variables (SI; signs of docs/model.md: ``z > 0`` compresses the spring, ``F > 0`` pushes back):
+
+* inputs ``z`` [m], ``zdot`` [m/s];
+* outputs ``F``, ``F_gas``, ``F_bellows`` [N], ``p_<chamber>`` [Pa] (absolute), ``T_<chamber>``
+  [K], ``mdot_<k>`` [kg/s] (valve k, positive from its first chamber to its second);
+* parameters: per orifice valve ``valve_<k>_area`` [m2] and ``valve_<k>_discharge_coefficient``
+  [1], per linear valve ``valve_<k>_conductance`` [kg/(s.Pa)], per pressure-limiting valve its
+  discharge coefficient, ``heat_transfer_coefficient`` [W/(m2.K)] (tunable: they may change
+  between steps), ``initial_pressure`` [Pa], or ``load`` [N] with ``level_to_load`` (fixed:
+  before initialization only).
+
+A parameter out of range raises ValueError naming it: pythonfmu logs the exception and returns
+an error status (``fmi2Fatal`` / ``fmi3Fatal`` -- the builders turn every
+Python exception into it); the host process is not harmed. An integration that fails logs an
+error and makes ``doStep`` return ``Discard``.
+"""
+from __future__ import annotations
+
+import base64
+import math
+import re
+import sys
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Callable
+
+__all__ = ["LFDCore", "Variable", "CONFIG_RESOURCE", "UNITS", "pin_module"]
+
+#: name of the configuration file in the FMU's resources
+CONFIG_RESOURCE = "lfd.toml"
+#: SI units of the variables and their base-unit exponents (kg, m, s, K) for modelDescription.xml
+UNITS = {"m": (0, 1, 0, 0), "m/s": (0, 1, -1, 0), "N": (1, 1, -2, 0), "Pa": (1, -1, -2, 0), "K": (0, 0, 0, 1),
+         "kg/s": (1, 0, -1, 0), "m2": (0, 2, 0, 0), "1": (0, 0, 0, 0), "W/(m2.K)": (1, 0, -3, -1),
+         "kg/(s.Pa)": (0, 1, 1, 0)}
+#: extra references to the namespace of the FMU's script module (see :func:`pin_module`)
+_PINNED: list = []
+
+
+def pin_module(name: str) -> None:
+    """Hold one more reference to the namespace of module ``name``.
+
+    pythonfmu 0.7's binary releases a reference to the namespace of the FMU's script module that
+    it does not own when it looks up the slave class (``findClass`` in ``PySlaveInstance.cpp``
+    decrefs the borrowed ``PyModule_GetDict``): without a spare reference the namespace is freed
+    after the first instantiation and the next one in the same process fails ("module has no
+    attribute"), or a C host crashes. The script pins its namespace on import and every
+    instantiation pins it once more, so the count never reaches zero (one list entry per
+    instantiation is the cost).
+    """
+    module = sys.modules.get(name)
+    if module is not None:
+        _PINNED.append(module.__dict__)
+
+
+def _ident(name: str) -> str:
+    return re.sub(r"\W", "_", str(name))
+
+
+def _nonneg(v):
+    return None if math.isfinite(v) and v >= 0 else "expected a finite value >= 0"
+
+
+def _positive(v):
+    return None if math.isfinite(v) and v > 0 else "expected a finite value > 0"
+
+
+def _finite(v):
+    return None if math.isfinite(v) else "expected a finite value"
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One FMU variable, in no FMI version's types: ``kind`` is input, output, tunable or fixed (parameters)."""
+
+    name: str
+    unit: str | None
+    description: str
+    kind: str
+    getter: Callable
+    setter: Callable | None = None
+    boolean: bool = False
+
+
+class LFDCore:
+    """The LFD behind an FMU: call :meth:`_setup` from the slave's ``__init__``, then declare :meth:`_variables`."""
+
+    def _setup(self, resources) -> None:
+        from ..analysis.force_element import ForceElement
+        from ..io.config import load_config
+        pin_module(type(self).__module__)
+        self._base = load_config(Path(resources) / CONFIG_RESOURCE)
+        self._params, self._dirty, self._t0 = {}, False, 0.0
+        self.z, self.zdot, self.level_to_load = 0.0, 0.0, False
+        self._fe = ForceElement(self._base)
+        self._out = self._fe.output
+        self._vars = self._io_variables() + self._parameter_variables()
+
+    def _variables(self) -> list[Variable]:
+        return self._vars
+
+    # -- variables -----------------------------------------------------------------------------
+    def _io_variables(self) -> list[Variable]:
+        m = self._base
+        v = [Variable("z", "m", "compression of the spring (z > 0 shortens it), at the current communication point",
+                      "input", lambda: self.z, lambda x: self._set_input("z", x)),
+             Variable("zdot", "m/s", "rate of compression dz/dt at the current communication point", "input",
+                      lambda: self.zdot, lambda x: self._set_input("zdot", x)),
+             Variable("F", "N", "total force (gas + bellows), positive pushing back (compressive)", "output",
+                      lambda: self._out.force),
+             Variable("F_gas", "N", "gas force sum_i (p_i - p_a) A_T,i", "output", lambda: self._out.force_gas),
+             Variable("F_bellows", "N", "force of the bellows elements (springs, friction, Maxwell)", "output",
+                      lambda: self._out.force_elements)]
+        for i, name in enumerate(m.chamber_names):
+            v.append(Variable(f"p_{_ident(name)}", "Pa", f"absolute pressure of chamber {name!r}", "output",
+                              lambda i=i: self._out.pressure[i]))
+            v.append(Variable(f"T_{_ident(name)}", "K", f"gas temperature of chamber {name!r}", "output",
+                              lambda i=i: self._out.temperature[i]))
+        for k, valve in enumerate(m.valves):
+            a, b = m.chamber_names[valve.between[0]], m.chamber_names[valve.between[1]]
+            v.append(Variable(f"mdot_{k}", "kg/s", f"mass flow through valve {k} ({valve.kind}), positive from "
+                              f"{a!r} to {b!r}", "output", lambda k=k: self._out.mass_flow[k]))
+        return v
+
+    def _parameter(self, name, unit, description, value, check, kind="tunable") -> Variable:
+        self._params[name] = float(value)
+
+        def setter(x):
+            x = float(x)
+            problem = check(x)
+            if problem:
+                raise ValueError(f"parameter {name} = {x:g} {unit}: {problem}; the value is not taken")
+            self._params[name] = x
+            self._dirty = True
+        return Variable(name, unit, description, kind, lambda: self._params[name], setter)
+
+    def _parameter_variables(self) -> list[Variable]:
+        m = self._base
+        v = []
+        for k, valve in enumerate(m.valves):
+            for field, unit, what, check in (("area", "m2", "open area A_b", _nonneg),
+                                             ("discharge_coefficient", "1", "discharge coefficient alpha", _positive),
+                                             ("conductance", "kg/(s.Pa)", "conductance G", _nonneg)):
+                if hasattr(valve, field) and not (field == "area" and valve.area_schedule() is not None):
+                    v.append(self._parameter(f"valve_{k}_{field}", unit, f"valve {k} ({valve.kind}): {what}",
+                                             getattr(valve, field), check))
+        v.append(self._parameter("heat_transfer_coefficient", "W/(m2.K)",
+                                 "wall heat-transfer coefficient h of every chamber", m.heat_transfer_coefficient, _nonneg))
+        v.append(self._parameter("initial_pressure", "Pa", "absolute pressure of every chamber at rest at z = 0 "
+                                 "(unless level_to_load)", m.initial_pressure, _positive, "fixed"))
+        v.append(self._parameter("load", "N", "static load carried at z = 0; sets the initial pressure when "
+                                 "level_to_load", m.static_force(0.0), _finite, "fixed"))
+        v.append(Variable("level_to_load", None, "true: initial pressure p0 = p_a + load / A_T(0) (load levelling)",
+                          "fixed", lambda: self.level_to_load, lambda x: setattr(self, "level_to_load", bool(x)),
+                          boolean=True))
+        return v
+
+    def _set_input(self, name, x):
+        x = float(x)
+        if not math.isfinite(x):
+            raise ValueError(f"input {name} = {x}: expected a finite value")
+        setattr(self, name, x)
+
+    def _log_error(self, msg: str) -> None:
+        """Log ``msg`` with the error status of the slave's FMI version (the slave defines it)."""
+        raise NotImplementedError
+
+    # -- the model with the parameters -----------------------------------------------------------
+    def _model(self):
+        m, p = self._base, self._params
+        valves = []
+        for k, v in enumerate(m.valves):
+            changes = {f: p[f"valve_{k}_{f}"] for f in ("area", "discharge_coefficient", "conductance")
+                       if f"valve_{k}_{f}" in p}
+            valves.append(replace(v, **changes))
+        p0 = p["initial_pressure"]
+        if self.level_to_load:
+            p0 = m.pressure_for_load(p["load"], m.bearing_area(0.0), m.ambient_pressure)
+        return m.replace(valves=valves, heat_transfer_coefficient=p["heat_transfer_coefficient"], initial_pressure=p0)
+
+    # -- the steps -------------------------------------------------------------------------------
+    def _start(self, start_time: float) -> None:
+        self._t0 = float(start_time)
+
+    def _initialize(self) -> None:
+        from ..analysis.force_element import ForceElement
+        self._fe = ForceElement(self._model(), z0=self.z, zdot0=self.zdot, t0=self._t0)
+        self._out, self._dirty = self._fe.output, False
+
+    def _step(self, current_time: float, step_size: float) -> bool:
+        from ..analysis.force_element import IntegrationError
+        fe = self._fe
+        if abs(current_time - fe.time) > 1e-9 * max(1.0, abs(current_time)):
+            self._log_error(f"doStep at t = {current_time:.9g} s, but the FMU is at t = {fe.time:.9g} s; expected "
+                            f"consecutive steps (or a state set with SetFMUState)")
+            return False
+        try:
+            if self._dirty:
+                fe.set_model(self._model())
+                self._dirty = False
+            self._out = fe.step_extrapolated(fe.time + step_size, self.z, self.zdot)
+        except (IntegrationError, ValueError) as exc:
+            self._log_error(f"doStep from t = {current_time:.9g} s by {step_size:.6g} s failed: {exc}")
+            return False
+        return True
+
+    # -- state ---------------------------------------------------------------------------------
+    def _get_fmu_state(self):
+        return {"fe": base64.b64encode(self._fe.to_bytes()).decode("ascii"), "params": dict(self._params),
+                "level_to_load": bool(self.level_to_load), "z": self.z, "zdot": self.zdot, "dirty": self._dirty}
+
+    def _set_fmu_state(self, state):
+        params = dict(state["params"])
+        changed = params != self._params or bool(state["level_to_load"]) != bool(self.level_to_load)
+        self._params, self.level_to_load = params, bool(state["level_to_load"])
+        self.z, self.zdot, self._dirty = float(state["z"]), float(state["zdot"]), bool(state["dirty"])
+        if changed:
+            self._fe.set_model(self._model())
+        fe = self._fe
+        fe.restore(fe.from_bytes(base64.b64decode(state["fe"])))
+        self._out = fe.output
