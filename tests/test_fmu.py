@@ -453,3 +453,32 @@ def test_cli_fmu3_writes_a_valid_fmu(cli, config_path, tmp_path):
     res = cli("fmu", config_path, "--out", out, "--fmi", "3")
     assert res.exit_code == 0, res.stderr
     assert validate_fmu(str(out)) == [] and read_model_description(str(out)).fmiVersion == "3.0"
+
+
+# -- the attachments as inputs ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_fmu_attachment_inputs(model, tmp_path, fmi):
+    """Inputs x_top, v_top, x_bottom, v_bottom: moving the lower end up by z, or the upper end down
+    by z, is the compression z (both runs give the force of the compression FMU to round-off, the
+    same arithmetic); F_top = F and F_bottom = -F."""
+    from fmpy import simulate_fmu
+    from airspring.fmu import build_fmu
+    path = build_fmu(model, tmp_path / "att.fmu", fmi=fmi, inputs="attachments")
+    dt = 1e-3
+    t = np.arange(0, 0.2 + dt / 2, dt)
+    z, zdot = _harmonic_input(t)
+    zero = np.zeros_like(t)
+    ref = simulate(model, Harmonic(A, F_HZ), t_out=t)
+    runs = []
+    for xt, vt, xb, vb in ((zero, zero, z, zdot), (-z + 1e-3, -zdot, zero, zero)):
+        sig = np.array(list(zip(t, xt, vt, xb, vb)), dtype=[("time", float), ("x_top", float), ("v_top", float),
+                                                              ("x_bottom", float), ("v_bottom", float)])
+        offset = 1e-3 if xt[0] != 0 else 0.0        # the second run: z_offset cancels x_top's shift
+        runs.append(simulate_fmu(str(path), stop_time=0.2, step_size=dt, output_interval=dt, input=sig,
+                                 start_values={"z_offset": offset} if offset else {},
+                                 output=["F", "F_top", "F_bottom"]))
+    for r in runs:
+        assert np.abs(r["F"] - ref.force).max() < 1e-3 * np.ptp(ref.force)
+        assert np.array_equal(r["F_top"], r["F"]) and np.array_equal(r["F_bottom"], -r["F"])
+    assert np.abs(runs[0]["F"] - runs[1]["F"]).max() < 1e-9 * np.ptp(ref.force)

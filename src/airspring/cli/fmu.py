@@ -20,8 +20,11 @@ def register(app: typer.Typer) -> None:
 def fmu(config: Config,
         out: Annotated[Path, _opt("--out", "-o", metavar="FILE.fmu", help="The FMU file to write.")],
         fmi: Annotated[int, _opt("--fmi", metavar="2|3", help="FMI version: 2 (FMI 2.0, pythonfmu) or 3 (FMI 3.0, "
-                                 "pythonfmu3); co-simulation.", show_default=True)] = 2):
-    """Build an FMI co-simulation FMU of the LFD: inputs z [m], zdot [m/s]; outputs F [N] and observables.
+                                 "pythonfmu3); co-simulation.", show_default=True)] = 2,
+        inputs: Annotated[str, _opt("--inputs", metavar="compression|attachments",
+                                    help="compression: inputs z, zdot; attachments: x_top, v_top, x_bottom, "
+                                    "v_bottom (the two ends of the spring).", show_default=True)] = "compression"):
+    """Build an FMI co-simulation FMU of the LFD: inputs z [m], zdot [m/s] (or the two attachments); outputs F [N].
 
     The FMU runs in a Python with airspring installed (docs/fmu.md). Tunable parameters: valve
     areas and discharge coefficients, heat-transfer coefficient; before initialization also the
@@ -30,6 +33,9 @@ def fmu(config: Config,
     with user_errors():
         if fmi not in (2, 3):
             fail(f"--fmi {fmi}: expected 2 (FMI 2.0) or 3 (FMI 3.0)")
+        from ..fmu.core import INPUT_KINDS
+        if inputs not in INPUT_KINDS:
+            fail(f"--inputs {inputs}: expected one of {', '.join(INPUT_KINDS)}")
         if out.suffix != ".fmu":
             fail(f"--out {out}: expected a file name ending in .fmu")
         if out.exists() and out.is_dir():
@@ -41,5 +47,5 @@ def fmu(config: Config,
         if importlib.util.find_spec(package) is None:
             fail(f"--fmi {fmi} needs the package {package}; install it with: pip install 'airspring[fmu]'")
         note(f"building the FMU of {model.name!r} ...")
-        path = build_fmu(model, out, fmi=fmi)
+        path = build_fmu(model, out, fmi=fmi, inputs=inputs)
         note(f"wrote {path}")

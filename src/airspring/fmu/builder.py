@@ -16,7 +16,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from .core import CONFIG_RESOURCE
+from .core import CONFIG_RESOURCE, INPUT_KINDS
 
 __all__ = ["build_fmu", "MODEL_IDENTIFIER", "FMI_VERSIONS"]
 
@@ -35,13 +35,14 @@ class _Version:
     base: str
     options: tuple
 
-    def script(self) -> str:
+    def script(self, inputs: str) -> str:
         return (f'"""airspring LFD force element ({self.label} co-simulation, built by {self.package})."""\n'
                 f"from {self.package} import {self.base}\n"
                 f"from airspring.fmu.{self.slave.rsplit('.', 1)[0]} import {self.slave.rsplit('.', 1)[1]}, pin_module\n\n"
                 f"pin_module(__name__)\n\n\n"
                 f"class {MODEL_IDENTIFIER}({self.slave.rsplit('.', 1)[1]}, {self.base}):\n"
-                f'    """The LFD of resources/{CONFIG_RESOURCE}."""\n')
+                f'    """The LFD of resources/{CONFIG_RESOURCE}."""\n\n'
+                f"    inputs = {inputs!r}\n")
 
     def build(self, script: Path, folder: Path, project_files: list) -> Path:
         """Build into ``folder`` (both builders name the file after the model identifier); returns the file."""
@@ -62,7 +63,7 @@ FMI_VERSIONS = {
 }
 
 
-def build_fmu(model, out, fmi: int = 2) -> Path:
+def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
     """Write the co-simulation FMU of ``model`` to ``out`` (a ``.fmu`` path); returns the path.
 
     Parameters
@@ -74,6 +75,9 @@ def build_fmu(model, out, fmi: int = 2) -> Path:
         moved into place).
     fmi : int
         FMI version: 2 (pythonfmu) or 3 (pythonfmu3).
+    inputs : str
+        ``"compression"``: inputs ``z``, ``zdot``; ``"attachments"``: the displacements and
+        velocities of the two attachments (:data:`~airspring.fmu.core.INPUT_KINDS`).
 
     Examples
     --------
@@ -86,6 +90,8 @@ def build_fmu(model, out, fmi: int = 2) -> Path:
     from ..io.config import model_to_toml
     if fmi not in FMI_VERSIONS:
         raise ValueError(f"fmi = {fmi}: expected one of {sorted(FMI_VERSIONS)} (FMI 2.0 or 3.0 co-simulation)")
+    if inputs not in INPUT_KINDS:
+        raise ValueError(f"inputs = {inputs!r}: expected one of {sorted(INPUT_KINDS)}")
     version = FMI_VERSIONS[fmi]
     out = Path(out)
     if out.suffix != ".fmu":
@@ -96,8 +102,10 @@ def build_fmu(model, out, fmi: int = 2) -> Path:
         src, res = tmp / "src", tmp / "res"
         src.mkdir()
         res.mkdir()
-        script = src / f"{version.module}.py"
-        script.write_text(version.script(), encoding="utf-8")
+        # the module name says all the script says: a process caches modules by name, and a host may
+        # load FMUs of different versions or input kinds side by side (the configuration is a resource)
+        script = src / f"{version.module}_{inputs}.py"
+        script.write_text(version.script(inputs), encoding="utf-8")
         (res / CONFIG_RESOURCE).write_text(model_to_toml(model), encoding="utf-8")
         try:
             built = version.build(script, tmp / "fmu", [res / CONFIG_RESOURCE])

@@ -11,7 +11,12 @@ predicted by a cubic through the last two inputs).
 
 Variables (SI; signs of docs/model.md: ``z > 0`` compresses the spring, ``F > 0`` pushes back):
 
-* inputs ``z`` [m], ``zdot`` [m/s];
+* inputs ``z`` [m], ``zdot`` [m/s] (``inputs = "compression"``), or the displacements and
+  velocities of the two attachments along the spring axis, positive from the lower attachment
+  towards the upper one, ``x_top``, ``v_top``, ``x_bottom``, ``v_bottom`` [m, m/s] with
+  :math:`z = z_{offset} + x_{bottom} - x_{top}` (``inputs = "attachments"``; the parameter
+  ``z_offset`` [m] and the outputs ``F_top = F``, ``F_bottom = -F`` [N], the forces on the two
+  attachments in the same axis);
 * outputs ``F``, ``F_gas``, ``F_bellows`` [N], ``p_<chamber>`` [Pa] (absolute), ``T_<chamber>``
   [K], ``mdot_<k>`` [kg/s] (valve k, positive from its first chamber to its second);
 * parameters: per orifice valve ``valve_<k>_area`` [m2] and ``valve_<k>_discharge_coefficient``
@@ -35,7 +40,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
-__all__ = ["LFDCore", "Variable", "CONFIG_RESOURCE", "UNITS", "pin_module"]
+__all__ = ["LFDCore", "Variable", "CONFIG_RESOURCE", "UNITS", "INPUT_KINDS", "pin_module"]
 
 #: name of the configuration file in the FMU's resources
 CONFIG_RESOURCE = "lfd.toml"
@@ -92,19 +97,62 @@ class Variable:
     boolean: bool = False
 
 
+def _compression_inputs(core) -> list[Variable]:
+    return [Variable("z", "m", "compression of the spring (z > 0 shortens it), at the current communication point",
+                     "input", lambda: core._inputs["z"], lambda x: core._set_input("z", x)),
+            Variable("zdot", "m/s", "rate of compression dz/dt at the current communication point", "input",
+                     lambda: core._inputs["zdot"], lambda x: core._set_input("zdot", x))]
+
+
+def _attachment_inputs(core) -> list[Variable]:
+    axis = "along the spring axis, positive from the lower attachment towards the upper one"
+    v = [Variable(name, unit, f"{what} of the {end} attachment {axis}, at the current communication point", "input",
+                  lambda name=name: core._inputs[name], lambda x, name=name: core._set_input(name, x))
+         for name, unit, what, end in (("x_top", "m", "displacement", "upper"), ("v_top", "m/s", "velocity", "upper"),
+                                       ("x_bottom", "m", "displacement", "lower"),
+                                       ("v_bottom", "m/s", "velocity", "lower"))]
+    v.append(core._parameter("z_offset", "m", "compression when both attachments are at 0: "
+                             "z = z_offset + x_bottom - x_top", 0.0, _finite, "fixed"))
+    v += [Variable("F_top", "N", f"force on the upper attachment {axis} (= F)", "output", lambda: core._out.force),
+          Variable("F_bottom", "N", f"force on the lower attachment {axis} (= -F)", "output",
+                   lambda: -core._out.force)]
+    return v
+
+
+def _compression_of_inputs(core) -> tuple:
+    return core._inputs["z"], core._inputs["zdot"]
+
+
+def _compression_of_attachments(core) -> tuple:
+    i = core._inputs
+    return core._params["z_offset"] + i["x_bottom"] - i["x_top"], i["v_bottom"] - i["v_top"]
+
+
+#: how the host gives the motion (registry: name -> input names, their variables, the compression they make)
+INPUT_KINDS = {"compression": (("z", "zdot"), _compression_inputs, _compression_of_inputs),
+               "attachments": (("x_top", "v_top", "x_bottom", "v_bottom"), _attachment_inputs,
+                               _compression_of_attachments)}
+
+
 class LFDCore:
-    """The LFD behind an FMU: call :meth:`_setup` from the slave's ``__init__``, then declare :meth:`_variables`."""
+    """The LFD behind an FMU: call :meth:`_setup` from the slave's ``__init__``, then declare :meth:`_variables`.
+
+    The class attribute ``inputs`` (a key of :data:`INPUT_KINDS`) says how the host gives the motion.
+    """
+
+    inputs = "compression"
 
     def _setup(self, resources) -> None:
         from ..analysis.force_element import ForceElement
         from ..io.config import load_config
         pin_module(type(self).__module__)
         self._base = load_config(Path(resources) / CONFIG_RESOURCE)
-        self._params, self._dirty, self._t0 = {}, False, 0.0
-        self.z, self.zdot, self.level_to_load = 0.0, 0.0, False
+        self._params, self._dirty, self._t0, self.level_to_load = {}, False, 0.0, False
+        names, variables, self._compression = INPUT_KINDS[self.inputs]
+        self._inputs = dict.fromkeys(names, 0.0)
         self._fe = ForceElement(self._base)
         self._out = self._fe.output
-        self._vars = self._io_variables() + self._parameter_variables()
+        self._vars = variables(self) + self._io_variables() + self._parameter_variables()
 
     def _variables(self) -> list[Variable]:
         return self._vars
@@ -112,11 +160,7 @@ class LFDCore:
     # -- variables -----------------------------------------------------------------------------
     def _io_variables(self) -> list[Variable]:
         m = self._base
-        v = [Variable("z", "m", "compression of the spring (z > 0 shortens it), at the current communication point",
-                      "input", lambda: self.z, lambda x: self._set_input("z", x)),
-             Variable("zdot", "m/s", "rate of compression dz/dt at the current communication point", "input",
-                      lambda: self.zdot, lambda x: self._set_input("zdot", x)),
-             Variable("F", "N", "total force (gas + bellows), positive pushing back (compressive)", "output",
+        v = [Variable("F", "N", "total force (gas + bellows), positive pushing back (compressive)", "output",
                       lambda: self._out.force),
              Variable("F_gas", "N", "gas force sum_i (p_i - p_a) A_T,i", "output", lambda: self._out.force_gas),
              Variable("F_bellows", "N", "force of the bellows elements (springs, friction, Maxwell)", "output",
@@ -169,7 +213,7 @@ class LFDCore:
         x = float(x)
         if not math.isfinite(x):
             raise ValueError(f"input {name} = {x}: expected a finite value")
-        setattr(self, name, x)
+        self._inputs[name] = x
 
     def _log_error(self, msg: str) -> None:
         """Log ``msg`` with the error status of the slave's FMI version (the slave defines it)."""
@@ -194,7 +238,8 @@ class LFDCore:
 
     def _initialize(self) -> None:
         from ..analysis.force_element import ForceElement
-        self._fe = ForceElement(self._model(), z0=self.z, zdot0=self.zdot, t0=self._t0)
+        z, zdot = self._compression(self)
+        self._fe = ForceElement(self._model(), z0=z, zdot0=zdot, t0=self._t0)
         self._out, self._dirty = self._fe.output, False
 
     def _step(self, current_time: float, step_size: float) -> bool:
@@ -208,7 +253,7 @@ class LFDCore:
             if self._dirty:
                 fe.set_model(self._model())
                 self._dirty = False
-            self._out = fe.step_extrapolated(fe.time + step_size, self.z, self.zdot)
+            self._out = fe.step_extrapolated(fe.time + step_size, *self._compression(self))
         except (IntegrationError, ValueError) as exc:
             self._log_error(f"doStep from t = {current_time:.9g} s by {step_size:.6g} s failed: {exc}")
             return False
@@ -217,13 +262,13 @@ class LFDCore:
     # -- state ---------------------------------------------------------------------------------
     def _get_fmu_state(self):
         return {"fe": base64.b64encode(self._fe.to_bytes()).decode("ascii"), "params": dict(self._params),
-                "level_to_load": bool(self.level_to_load), "z": self.z, "zdot": self.zdot, "dirty": self._dirty}
+                "level_to_load": bool(self.level_to_load), "inputs": dict(self._inputs), "dirty": self._dirty}
 
     def _set_fmu_state(self, state):
         params = dict(state["params"])
         changed = params != self._params or bool(state["level_to_load"]) != bool(self.level_to_load)
         self._params, self.level_to_load = params, bool(state["level_to_load"])
-        self.z, self.zdot, self._dirty = float(state["z"]), float(state["zdot"]), bool(state["dirty"])
+        self._inputs, self._dirty = {k: float(x) for k, x in state["inputs"].items()}, bool(state["dirty"])
         if changed:
             self._fe.set_model(self._model())
         fe = self._fe
