@@ -142,6 +142,22 @@ def test_force_element_rollback_and_bytes(model):
         fe.from_bytes(data[:-8])
 
 
+def test_force_element_redoes_a_missed_step(model):
+    """The first extrapolated step holds the rate; when the next input shows the miss, that step is
+    redone onto the true input: the state at t1 is then exactly that of stepping with both ends known."""
+    z = lambda t: 0.5 * 40.0 * t ** 2             # noqa: E731 -- accelerating from rest: 40 m/s^2
+    v = lambda t: 40.0 * t                         # noqa: E731
+    dt = 2e-3
+    a = ForceElement(model)
+    a.step_extrapolated(dt, z(0.0), v(0.0))        # predicts z(dt) = 0 (rate 0 held)
+    assert a.output.z == 0.0
+    a.step_extrapolated(2 * dt, z(dt), v(dt))      # misses by 80 um: the first step is redone
+    b = ForceElement(model)
+    b.step(dt, z(dt), v(dt))
+    redone = a.state().before
+    assert redone.time == dt and np.array_equal(redone.y, b.state().y) and np.array_equal(redone.hist, b.state().hist)
+
+
 def test_force_element_set_model_keeps_the_state(model):
     """A closed valve after 0.1 s: the state carries on (same force at the switch) and the
     spring then stiffens towards c_inf (the force swing grows)."""
@@ -279,6 +295,35 @@ def test_fmu_rollback_reproduces_a_step(fmu_path):
     assert first == again == third        # bit for bit
 
 
+def test_fmu_parameter_changed_between_steps(fmu_path, model):
+    """A tunable parameter set in step mode (the valve closed after 50 ms) acts from the next step:
+    the FMU follows a ForceElement whose model is changed at the same instant."""
+    fmu, vr = _slave(fmu_path, "tune")
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setReal([vr["z"], vr["zdot"]], list(_harmonic_input(0.0)))
+    fmu.exitInitializationMode()
+    fe = ForceElement(model, zdot0=A * W)
+    closed = model.replace(valves=[model.valves[0].__class__(between=(0, 1), area=0.0)])
+    dt, got, want = 1e-3, [], []
+    for k in range(100):
+        t = k * dt
+        if k == 50:
+            fmu.setReal([vr["valve_0_area"]], [0.0])
+            fe.set_model(closed)
+        fmu.setReal([vr["z"], vr["zdot"]], list(_harmonic_input(t)))
+        fmu.doStep(t, dt)
+        got.append(fmu.getReal([vr["F"], vr["mdot_0"]]))
+        out = fe.step_extrapolated(t + dt, *_harmonic_input(t))
+        want.append((out.force, out.mass_flow[0]))
+    fmu.terminate()
+    fmu.freeInstance()
+    got, want = np.array(got), np.array(want)
+    # round-off apart (the FMU's model is read back from its TOML resource): 1e-9 of the force
+    assert np.abs(got[:, 0] - want[:, 0]).max() < 1e-9 * np.ptp(want[:, 0])
+    assert np.all(got[50:, 1] == 0.0) and np.all(np.abs(np.array(got)[1:50, 1]) > 0)
+
+
 def test_fmu_tunable_parameters_are_applied(fmu_path, model):
     """Valve area, heat transfer and the levelled load set in the host give the library's result
     for the model with those values (same tolerance as the harmonic test)."""
@@ -332,9 +377,10 @@ def test_cli_fmu_bad_config_same_error_as_check(cli, tmp_path):
     assert not out.parent.exists() or list(out.parent.iterdir()) == []
 
 
-@pytest.mark.parametrize("args, what", [(["--fmi", "4"], "--fmi 4"), (["--out", "lfd.zip"], "--out lfd.zip")])
+@pytest.mark.parametrize("args, what", [(["--fmi", "4"], "--fmi 4"), (["--inputs", "wheel"], "--inputs wheel"),
+                                       (["--out", "lfd.zip"], "--out lfd.zip")])
 def test_cli_fmu_bad_options(cli, config_path, tmp_path, args, what):
-    full = ["--out", tmp_path / "x.fmu", *args] if args[0] == "--fmi" else args
+    full = ["--out", tmp_path / "x.fmu", *args] if args[0] != "--out" else args
     res = cli("fmu", config_path, *full)
     assert res.exit_code == 2 and res.stderr.startswith(f"error: {what}")
 
