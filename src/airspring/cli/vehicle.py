@@ -1,0 +1,188 @@
+"""``airspring vehicle response`` and ``airspring vehicle ride``: the LFD in a quarter car (issue 7)."""
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from .options import Amplitudes, Config, Out, _opt, amplitudes
+from .support import check_out_dir, console, dumps, fail, note, num, positive, table, user_errors, write_outputs
+
+__all__ = ["response", "ride", "register", "read_road_csv"]
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``vehicle`` command group (``response``, ``ride``) to ``app``."""
+    group = typer.Typer(name="vehicle", no_args_is_help=True, add_completion=False, rich_markup_mode=None,
+                        help="The LFD in a quarter car ([vehicle] table): harmonic road response and rides.")
+    group.command()(response)
+    group.command()(ride)
+    app.add_typer(group, name="vehicle")
+
+
+def _load_car(config: Path):
+    from ..io.vehicle_config import load_quarter_car
+    return load_quarter_car(config)
+
+
+# -- response --------------------------------------------------------------------------------
+
+def response(config: Config, amplitude: Amplitudes = None,
+             fmin: Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest frequency in Hz.")] = None,
+             fmax: Annotated[Optional[float], _opt("--fmax", metavar="HZ",
+                                                   help="Highest frequency in Hz (included).")] = None,
+             points: Annotated[Optional[int], _opt("--points", metavar="N",
+                                                   help="Log-spaced frequencies from fmin to fmax.")] = None,
+             frequency: Annotated[Optional[list[float]], _opt(
+                 "--frequency", "-f", metavar="HZ",
+                 help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points).")] = None,
+             cycles: Annotated[Optional[int], _opt("--cycles", metavar="N",
+                                                   help="Warm-up cycles before the shooting "
+                                                        "(default: the configuration's solver.warmup_cycles).")] = None,
+             workers: Annotated[Optional[int], _opt("--workers", metavar="N",
+                                                    help="Local worker processes (default: all cores).")] = None,
+             scheduler: Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
+                                                      help="Address of a dask.distributed scheduler.")] = None,
+             out: Out = None):
+    """Periodic steady state of the quarter car under a harmonic road u = a sin(2 pi f t).
+
+    Body, wheel and stroke transmissibilities, the wheel-load ratio (dynamic tire force over the
+    static wheel load) and the body acceleration, first harmonics. With --out DIR: response.csv
+    and response.png.
+    """
+    from .rig import _dask_executor, _frequencies
+    with user_errors(), contextlib.ExitStack() as stack:
+        amps = amplitudes(amplitude)
+        if not amps:
+            fail("missing --amplitude: give at least one road amplitude in mm")
+        freqs = _frequencies(frequency, fmin, fmax, points)
+        if cycles is not None and cycles < 0:
+            fail(f"--cycles = {cycles}: expected a non-negative number of warm-up cycles")
+        if workers is not None and workers < 1:
+            fail(f"--workers = {workers}: expected at least 1")
+        check_out_dir(out)
+        car = _load_car(config)
+        executor = _dask_executor(stack, scheduler) if scheduler else None
+        from ..vehicle import response as run_response
+        note(f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
+             f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ...")
+        result = run_response(car, [a * 1e-3 for a in amps], freqs, cycles=cycles, executor=executor,
+                              workers=workers, progress=True)
+        df = result.table.copy()
+        df["road_amplitude_mm"] = [a for a in amps for _ in freqs]   # exactly as given
+        _print_response(df, car, config)
+        if out is not None:
+            title = f"{Path(config).stem}: quarter car, harmonic road (periodic steady state)"
+            files = write_outputs(out, {"response.csv": lambda p: df.to_csv(p, index=False),
+                                        "response.png": lambda p: type(result)(df).plot(p, title=title)})
+            note("wrote " + ", ".join(map(str, files)))
+
+
+def _print_response(df, car, config):
+    rows = []
+    for _, r in df.iterrows():
+        ok = bool(r["converged"])
+        mark = "" if ok else "  NOT CONVERGED" + (f" ({r['error']})" if isinstance(r.get("error"), str) else "")
+        rows.append([num(r["road_amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["body_gain"], 4),
+                     num(r["wheel_gain"], 4), num(r["stroke_gain"], 4), num(r["wheel_load_ratio"], 4),
+                     num(r["body_accel_m_s2"], 4), ("yes" if ok else "NO") + mark])
+    out = console()
+    out.print(table(f"{Path(config).stem}: M = {num(car.body_mass)} kg, m = {num(car.wheel_mass)} kg, "
+                    f"k_t = {num(car.tire_stiffness * 1e-3)} kN/m",
+                    ["road mm", "f Hz", "body/road", "wheel/road", "stroke/road", "wheel load ratio",
+                     "body accel m/s^2", "converged"], rows, right=range(7)))
+    bad = int((~df["converged"]).sum())
+    if bad:
+        out.print(f"warning: {bad} of {len(df)} points did not converge; their numbers are not a periodic state")
+    if "lift_off" in df and df["lift_off"].fillna(False).astype(bool).any():
+        out.print("note: the tire lifts off at some points (wheel_load_min_n = 0); the response is not linear there")
+
+
+# -- ride ------------------------------------------------------------------------------------
+
+class _CsvRoad:
+    """A measured road profile: heights [m] over distance [m], a spline in time at a given speed."""
+
+    def __init__(self, distance, height):
+        self.distance, self.height = distance, height
+        self.length = float(distance[-1] - distance[0])
+
+    def excitation(self, speed):
+        from ..excitation import Sampled
+        return Sampled((self.distance - self.distance[0]) / speed, self.height)
+
+
+def read_road_csv(path: Path):
+    """A road from a CSV file with the columns ``distance_m, height_mm`` (``#`` comment lines allowed).
+
+    Raises ValueError naming the file for a missing column, a non-numeric or NaN value, or
+    distances that do not increase.
+    """
+    try:
+        from ..road import read_road     # the library's reader (airspring.road), once it is there
+        return read_road(path)
+    except ImportError:
+        pass
+    import numpy as np
+    import pandas as pd
+    try:
+        df = pd.read_csv(path, comment="#", skipinitialspace=True)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise ValueError(f"--road {path}: cannot read a CSV table ({exc})") from None
+    df.columns = [str(c).strip() for c in df.columns]
+    missing = [c for c in ("distance_m", "height_mm") if c not in df.columns]
+    if missing:
+        raise ValueError(f"--road {path}: missing column{'s' * (len(missing) > 1)} {', '.join(missing)}; "
+                         f"expected the columns distance_m, height_mm (found: {', '.join(df.columns) or 'none'})")
+    x = pd.to_numeric(df["distance_m"], errors="coerce").to_numpy(float)
+    h = pd.to_numeric(df["height_mm"], errors="coerce").to_numpy(float)
+    for name, v in (("distance_m", x), ("height_mm", h)):
+        bad = np.flatnonzero(~np.isfinite(v))
+        if bad.size:
+            raise ValueError(f"--road {path}: column {name} has {bad.size} missing or non-numeric value(s) "
+                             f"(first at data row {bad[0] + 1}); expected finite numbers")
+    if len(x) < 4 or np.any(np.diff(x) <= 0):
+        raise ValueError(f"--road {path}: expected at least 4 rows with strictly increasing distance_m")
+    return _CsvRoad(x, h * 1e-3)
+
+
+def ride(config: Config,
+         road: Annotated[Path, _opt("--road", metavar="FILE.csv",
+                                    help="Road profile: CSV with the columns distance_m, height_mm.")],
+         speed: Annotated[float, _opt("--speed", metavar="KMH", help="Driving speed in km/h.")],
+         out: Out = None):
+    """A ride over a road profile from static equilibrium: comfort (ISO 2631-1 W_k) and road holding.
+
+    With --out DIR: ride.csv (time series), summary.json and ride_psd.png (Welch PSDs of the
+    body acceleration and the wheel load).
+    """
+    with user_errors():
+        v = positive("--speed", speed, "km/h") / 3.6
+        check_out_dir(out)
+        profile = read_road_csv(road)
+        car = _load_car(config)
+        from ..vehicle import ride as run_ride
+        duration = profile.length / v
+        note(f"riding {num(profile.length)} m at {num(speed)} km/h ({num(duration, 4)} s) ...")
+        r = run_ride(car, profile, v, progress=True)
+        s = r.summary()
+        summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed), **s,
+                   "static_wheel_load_n": car.static_wheel_load,
+                   "equilibrium_compression_mm": car.equilibrium_compression * 1e3,
+                   "energy_balance_j": r.energy_balance()}
+        rows = [["body acceleration rms", num(s["body_accel_rms_m_s2"], 4), "m/s^2"],
+                ["body acceleration W_k rms", num(s["body_accel_wk_rms_m_s2"], 4), "m/s^2"],
+                ["wheel load ratio rms", num(s["wheel_load_ratio_rms"], 4), ""],
+                ["stroke rms", num(s["stroke_rms_mm"], 4), "mm"],
+                ["lift-off fraction", num(s["lift_off_fraction"], 4), ""]]
+        console().print(table(f"{Path(config).stem} on {Path(road).name} at {num(speed)} km/h",
+                              ["", "value", "unit"], rows, right=(1,)))
+        if out is not None:
+            df = r.to_pandas()
+            files = write_outputs(out, {"ride.csv": lambda p: df.to_csv(p, index=False),
+                                        "summary.json": lambda p: p.write_text(dumps(summary) + "\n",
+                                                                               encoding="utf-8"),
+                                        "ride_psd.png": lambda p: r.plot(p)})
+            note("wrote " + ", ".join(map(str, files)))
