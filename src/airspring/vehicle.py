@@ -466,6 +466,11 @@ class _bar:
 #: the columns every response table starts with
 RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gain", "stroke_gain",
                     "wheel_load_ratio", "body_accel_m_s2", "converged")
+#: convergence of the periodic state: largest residual of the period map relative to the state scales
+#: (positions: the road amplitude). The LFD's own ``shooting_tol`` (1e-7) is below the integration
+#: noise of the lightly damped wheel-hop mode at rtol 1e-8; at 1e-6 the gains agree with those at
+#: rtol 1e-9 to 6 digits (benchmarks/README.md)
+RESPONSE_SHOOTING_TOL = 1e-6
 #: samples of the recorded period (first harmonics by the DFT of one period: exact for band-limited signals)
 RESPONSE_SAMPLES = 128
 
@@ -486,7 +491,9 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
     exc = Harmonic(amplitude, f)
     P = car.pack(exc)
     lfd = car.lfd
-    opts = lfd.solver if warmup is None else replace(lfd.solver, warmup_cycles=int(warmup))
+    opts = replace(lfd.solver, shooting_tol=max(lfd.solver.shooting_tol, RESPONSE_SHOOTING_TOL))
+    if warmup is not None:
+        opts = replace(opts, warmup_cycles=int(warmup))
     lay = P.layout
     scales = state_scales(lfd, P, amplitude)
     z_eq = car.equilibrium_compression
@@ -534,6 +541,15 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
            "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
            "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods}
     return row, (sh.x.copy() if converged else None), (sh.jacobian if converged else None)
+
+
+def _warm(car):
+    """Load the compiled kernels in this process (forked workers inherit them): a few steps of a ride."""
+    exc = Harmonic(1e-4, 1.0)
+    P = car.pack(exc)
+    y = _rest(car, P, car.equilibrium_compression)
+    advance(P, np.zeros(P.nj + 1), y, 0.0, 1e-3, 1e-6, 1e-6 * state_scales(car.lfd, P), 1e-4, 1e-3, np.zeros(0),
+            t_out=np.array([0.0, 1e-3]))
 
 
 def _response_solve(car, amplitude, warmup, f, x_guess, jac_guess):
@@ -630,6 +646,9 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     executor, workers, progress :
         As :func:`~airspring.analysis.sweep.sweep`.
 
+    A point counts as converged when the residual of the period map is below
+    :data:`RESPONSE_SHOOTING_TOL` of the state scales (and the Jenkins histories repeat).
+
     Returns
     -------
     ResponseResult
@@ -665,7 +684,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False,
                  "error": f"{type(exc).__name__}: {exc}"} for f in task[2]]
     results = run_tasks(_response_chain, tasks, lambda t: len(t[2]), failed, executor=executor, workers=workers,
-                        progress=progress, warm=lambda: _response_point(car, amps[0], sorted_f[0]),
+                        progress=progress, warm=lambda: _warm(car),
                         label="response")
     df = pd.DataFrame([r for chain in results for r in chain])
     for col in RESPONSE_COLUMNS:

@@ -1,0 +1,114 @@
+"""``airspring vehicle response`` and ``airspring vehicle ride``: outputs and clean user errors (exit 2, no output)."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CAR = ROOT / "examples" / "quarter_car.toml"
+
+
+@pytest.fixture
+def road_csv(tmp_path):
+    """A synthetic road: two 1 - cos bumps (5 and 3 mm) over 30 m, with a comment header."""
+    x = np.arange(0.0, 30.0, 0.05)
+    h = 2.5 * (1 - np.cos(2 * np.pi * np.clip((x - 5) / 0.8, 0, 1))) + 1.5 * (1 - np.cos(2 * np.pi * np.clip((x - 15) / 0.4, 0, 1)))
+    p = tmp_path / "road.csv"
+    p.write_text("# synthetic road (tests/test_vehicle_cli.py)\ndistance_m,height_mm\n"
+                 + "".join(f"{a:.3f},{b:.5f}\n" for a, b in zip(x, h)))
+    return p
+
+
+def test_ride_writes_the_time_series_and_the_summary(cli, road_csv, tmp_path):
+    out = tmp_path / "ride"
+    r = cli("vehicle", "ride", CAR, "--road", road_csv, "--speed", "40", "--out", out)
+    assert r.exit_code == 0, r.stderr
+    df = pd.read_csv(out / "ride.csv")
+    assert list(df.columns) == ["time_s", "road_mm", "body_mm", "wheel_mm", "stroke_mm", "body_accel_m_s2",
+                                "wheel_load_n", "tire_contact"]
+    # the duration is the road length over the speed (29.95 m at 40 km/h); 1 kHz output
+    assert df["time_s"].iloc[-1] == pytest.approx(29.95 / (40 / 3.6), abs=1e-3)
+    assert df["road_mm"].max() == pytest.approx(5.0, rel=1e-3)
+    s = json.loads((out / "summary.json").read_text())
+    for key in ("body_accel_rms_m_s2", "body_accel_wk_rms_m_s2", "wheel_load_ratio_rms", "stroke_rms_mm",
+                "lift_off_fraction"):
+        assert np.isfinite(s[key])
+    # the summary's numbers are those of the table (std of the tire force over the static load)
+    assert s["wheel_load_ratio_rms"] == pytest.approx(df["wheel_load_n"].std(ddof=0) / s["static_wheel_load_n"],
+                                                      rel=1e-6)
+    assert abs(s["energy_residual_rel"]) < 1e-5
+    assert (out / "ride_psd.png").stat().st_size > 0
+
+
+def test_response_writes_the_table_and_plot(cli, tmp_path):
+    out = tmp_path / "resp"
+    r = cli("vehicle", "response", CAR, "--amplitude", "0.5", "--frequency", "1", "--frequency", "12",
+            "--workers", "1", "--out", out)
+    assert r.exit_code == 0, r.stderr
+    df = pd.read_csv(out / "response.csv")
+    assert list(df.columns[:8]) == ["road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gain", "stroke_gain",
+                                    "wheel_load_ratio", "body_accel_m_s2", "converged"]
+    assert df["converged"].all() and list(df["frequency_hz"]) == [1.0, 12.0]
+    # body acceleration = (2 pi f)^2 x body amplitude for the first harmonic
+    np.testing.assert_allclose(df["body_accel_m_s2"], (2 * np.pi * df["frequency_hz"]) ** 2 * df["body_gain"] * 0.5e-3,
+                               rtol=1e-3)
+    assert (out / "response.png").stat().st_size > 0
+
+
+def _bad(cli, tmp_path, *args, match):
+    out = tmp_path / "out"
+    r = cli("vehicle", *args, "--out", out)
+    assert r.exit_code == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in r.stderr, r.stderr
+    assert match in lines[0], lines[0]
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("speed", ["0", "-30"])
+def test_ride_rejects_a_speed_not_positive(cli, road_csv, tmp_path, speed):
+    _bad(cli, tmp_path, "ride", CAR, "--road", road_csv, "--speed", speed, match="--speed")
+
+
+def test_ride_rejects_a_road_without_its_columns(cli, tmp_path):
+    p = tmp_path / "road.csv"
+    p.write_text("x_m,z_mm\n0,0\n1,0\n2,0\n3,0\n")
+    _bad(cli, tmp_path, "ride", CAR, "--road", p, "--speed", "50", match="distance_m, height_mm")
+
+
+def test_ride_rejects_a_road_with_nans(cli, tmp_path):
+    p = tmp_path / "road.csv"
+    p.write_text("distance_m,height_mm\n0,0\n1,nan\n2,0\n3,0\n4,0\n")
+    _bad(cli, tmp_path, "ride", CAR, "--road", p, "--speed", "50", match="height_mm")
+
+
+def test_ride_rejects_a_missing_road_file(cli, tmp_path):
+    _bad(cli, tmp_path, "ride", CAR, "--road", tmp_path / "nope.csv", "--speed", "50", match="nope.csv")
+
+
+def _weak(tmp_path):
+    text = CAR.read_text().replace('temperature = "20 degC"      # no pressure: levelled on the body',
+                                   'temperature = "20 degC"\npressure = "1.2 bar"')
+    p = tmp_path / "weak.toml"
+    p.write_text(text)
+    return p
+
+
+def test_a_body_the_lfd_cannot_carry_is_an_error(cli, road_csv, tmp_path):
+    cfg = _weak(tmp_path)
+    _bad(cli, tmp_path, "ride", cfg, "--road", road_csv, "--speed", "50", match="initial.pressure")
+    _bad(cli, tmp_path, "response", cfg, "--amplitude", "1", "--frequency", "2", match="cannot carry the body")
+
+
+def test_response_rejects_bad_options(cli, tmp_path):
+    _bad(cli, tmp_path, "response", CAR, "--frequency", "2", match="--amplitude")
+    _bad(cli, tmp_path, "response", CAR, "--amplitude", "1", match="frequencies")
+    _bad(cli, tmp_path, "response", CAR, "--amplitude", "-1", "--frequency", "2", match="--amplitude")
+    _bad(cli, tmp_path, "response", CAR, "--amplitude", "1", "--frequency", "2", "--workers", "0",
+         match="--workers")
+
+
+def test_a_configuration_without_vehicle_is_an_error(cli, reference_config_path, tmp_path):
+    _bad(cli, tmp_path, "response", reference_config_path, "--amplitude", "1", "--frequency", "2", match="[vehicle]")
