@@ -73,6 +73,12 @@ def main(argv=None) -> int:
           f"{r.steps} steps; W_k rms {r.summary()['body_accel_wk_rms_m_s2']:.4f} m/s^2 "
           f"(target < 0.3 s: {'MET' if best < 0.3 else 'MISSED'})")
 
+    tight = ride(car, road, speed, rtol=1e-9).summary()
+    dev = {k: abs(r.summary()[k] / tight[k] - 1) for k in ("body_accel_wk_rms_m_s2", "wheel_load_ratio_rms",
+                                                           "stroke_rms_mm", "body_accel_rms_m_s2")}
+    res["ride_vs_rtol_1e-9"] = dev
+    print("  deviation of the default ride (rtol 1e-6) from rtol 1e-9: "
+          + ", ".join(f"{k} {v:.1e}" for k, v in dev.items()))
     friction = car.replace(lfd=car.lfd.replace(elements=(Jenkins(3e5, 60.0), Masing((2e5, 1e5), (20.0, 40.0)))))
     ride(friction, road, speed)
     rf, bf, mf = timed(lambda: ride(friction, road, speed), args.repeat)

@@ -48,7 +48,7 @@ def _tire_energy(car, delta):
 
 def test_energy_balance_of_a_ride_over_a_bump_with_lift_off():
     car = _car(elements=[Spring(4e3)])
-    r = ride(car, Bump(height=0.06, width=0.4), speed=15.0)
+    r = ride(car, Bump(height=0.06, width=0.4), speed=15.0, rtol=1e-8)
     assert (~r.tire_contact).any(), "the bump must lift the wheel off (tests the lift-off branch)"
     e = r.energy_balance()
     # identity of the mechanics: W_road = dE_kin + dE_grav + W_tire + W_LFD, to the integration error
@@ -72,7 +72,7 @@ def test_quarter_car_stroke_replayed_on_the_rig_gives_the_same_force():
     # (airspring.analysis.history.simulate) must give the LFD force the body feels, M (a_b + g)
     elements = [Jenkins(2e5, 40.0), Maxwell((3e4,), (0.005,)), Spring(2e3)]
     car = _car(elements=elements)
-    r = ride(car, Bump(height=0.02, width=0.6), speed=8.0, fs=2000.0)
+    r = ride(car, Bump(height=0.02, width=0.6), speed=8.0, fs=2000.0, rtol=1e-8)
     rig = simulate(car.lfd, Sampled(r.time, r.stroke), t_out=r.time)
     f_body = car.body_mass * (r.body_accel + car.gravity)
     span = np.ptp(f_body)
@@ -85,7 +85,7 @@ def test_a_stiff_tire_makes_the_quarter_car_a_mass_on_base():
     a, f, t_end = 1e-3, 1.5, 2.0
     car = _car(elements=[Maxwell((2e4,), (0.02,))], tire_stiffness=1e9, wheel_mass=1.0)
     t = np.linspace(0.0, t_end, 2001)
-    r = ride(car, HarmonicRoad(a, f, t_end), speed=10.0, t_out=t)
+    r = ride(car, HarmonicRoad(a, f, t_end), speed=10.0, t_out=t, rtol=1e-8)
     mb = mass_on_base(car.lfd, Harmonic(a, f), t_end, t_out=t, mass=car.body_mass, weight=car.body_weight)
     # the tire deflects by F_dyn / k_t ~ 1e3 N / 1e9 N/m = 1e-6 m: 1e-3 of the road amplitude
     assert np.max(np.abs(r.body - mb.x)) < 3e-3 * a

@@ -1,4 +1,4 @@
-r"""The LFD in the car: a quarter car on a road (docs/model.md, "Quarter car"; issue 7).
+r"""The LFD in the car: a quarter car on a road (docs/model.md, section 11 "The vehicle"; issue 7).
 
 Body mass :math:`M` above the LFD (gas force and every bellows element in parallel), wheel
 mass :math:`m` below it, a tire spring :math:`k_t` with optional damping :math:`c_t` that lifts
@@ -21,7 +21,7 @@ The same compiled gas and element kernels and integrator as the test rig run it
 
 References
 ----------
-docs/model.md, "Quarter car"; M. Mitschke, H. Wallentowitz, *Dynamik der Kraftfahrzeuge*,
+docs/model.md, section 11 "The vehicle"; M. Mitschke, H. Wallentowitz, *Dynamik der Kraftfahrzeuge*,
 Springer (the two-mass quarter-car model).
 """
 from __future__ import annotations
@@ -38,10 +38,13 @@ from .numerics.shooting import periodic_steady_state
 from .numerics.solve import Stats, advance, rest_state, state_scales
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
-           "STANDARD_GRAVITY", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
+           "STANDARD_GRAVITY", "RIDE_RTOL", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
 
 #: standard gravity [m/s^2]
 STANDARD_GRAVITY = 9.80665
+#: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
+#: (benchmarks/bench_vehicle.py prints the deviation); the rig's 1e-8 is for characteristics
+RIDE_RTOL = 1e-6
 #: largest step of a ride [s] (the road is resolved by the error control; this bounds the output interpolation)
 MAX_STEP = 0.01
 #: the static equilibrium must leave every chamber at least this fraction of its volume at z = 0
@@ -331,7 +334,7 @@ def _road_excitation(road, speed):
 
 
 def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0, progress: bool = False,
-         chunks: int = 40) -> RideResult:
+         rtol: float | None = None, chunks: int = 40) -> RideResult:
     r"""Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 
     Parameters
@@ -350,6 +353,9 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     progress : bool
         A progress bar on stderr (a terminal only); the ride is integrated in ``chunks`` calls
         of the compiled integrator (no Python per step).
+    rtol : float, optional
+        Relative tolerance of the integration, default :data:`RIDE_RTOL`; the absolute
+        tolerances are ``rtol / 100`` of the state scales (as the LFD's 1e-8 / 1e-10).
 
     Examples
     --------
@@ -376,7 +382,10 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     lay = P.layout
     lo, hi = exc.range
     scales = state_scales(lfd, P, max(hi - lo, 1e-3))
-    atol = opts.atol * scales
+    rtol = RIDE_RTOL if rtol is None else float(rtol)
+    if not 0 < rtol < 1:
+        raise ValueError(f"rtol = {rtol}: expected a relative tolerance in (0, 1)")
+    atol = rtol / 100 * scales
     z_eq = car.equilibrium_compression
     y = _rest(car, P, z_eq)
     hist = np.zeros(P.nj + 1)
@@ -397,7 +406,7 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     try:
         for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
             st = stops[(stops > a) & (stops <= b)]
-            y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, opts.rtol, atol, h, MAX_STEP, st,
+            y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
                                                        t_out=t_out[first[k]:first[k + 1]],
                                                        max_steps=opts.max_steps, stats=stats)
             bar.advance(1)

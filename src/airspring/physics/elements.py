@@ -208,7 +208,7 @@ class Damper(Element):
 
     References
     ----------
-    docs/model.md, "Bellows elements".
+    docs/model.md, section 6 "Bellows elements".
     """
 
     damping: float = 0.0

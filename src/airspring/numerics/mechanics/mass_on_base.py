@@ -9,7 +9,7 @@ with the LFD force :math:`F` (gas and bellows) and the weight :math:`W` [N].
 
 References
 ----------
-docs/model.md, "Force-coupled simulation".
+docs/model.md, section 11 "The vehicle".
 """
 from __future__ import annotations
 

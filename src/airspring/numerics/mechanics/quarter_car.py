@@ -21,7 +21,7 @@ exactly (:math:`E_{grav} = g(M x_b + m x_w)`; :math:`W_{gas}`, :math:`W_{el}` th
 
 References
 ----------
-docs/model.md, "Quarter car"; Mitschke & Wallentowitz, *Dynamik der Kraftfahrzeuge*, ch. on the
+docs/model.md, section 11 "The vehicle"; Mitschke & Wallentowitz, *Dynamik der Kraftfahrzeuge*, ch. on the
 two-mass vehicle model.
 """
 from __future__ import annotations
