@@ -45,12 +45,24 @@ class SineSumRoad:
         return Sampled(self.x / speed, self.h)
 
 
+def cpu_now():
+    """User + system CPU seconds of this process and its reaped children (pool workers)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
+CPU = {}
+
+
 def timed(fn, repeat):
-    times, out = [], None
+    """Best and median wall time of ``repeat`` runs; the CPU time of the best run goes to CPU["last"]."""
+    times, cpus, out = [], [], None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        c0, t0 = cpu_now(), time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
+        cpus.append(cpu_now() - c0)
+    CPU["last"] = cpus[times.index(min(times))]
     return out, min(times), statistics.median(times)
 
 
@@ -68,8 +80,9 @@ def main(argv=None) -> int:
     road = SineSumRoad(15.0 * speed)
     ride(car, road, speed)                            # load the compiled code
     r, best, med = timed(lambda: ride(car, road, speed), args.repeat)
-    res.update(ride_s=best, ride_median_s=med, ride_steps=r.steps, ride_summary=r.summary())
-    print(f"15 s ride at 60 km/h, ISO 8608 class B (synthetic): best {best:.3f} s, median {med:.3f} s, "
+    res.update(ride_s=best, ride_median_s=med, ride_cpu_s=CPU["last"], ride_steps=r.steps, ride_summary=r.summary())
+    print(f"15 s ride at 60 km/h, ISO 8608 class B (synthetic): best {best:.3f} s (CPU {CPU['last']:.3f} s), "
+          f"median {med:.3f} s, "
           f"{r.steps} steps; W_k rms {r.summary()['body_accel_wk_rms_m_s2']:.4f} m/s^2 "
           f"(target < 0.3 s: {'MET' if best < 0.3 else 'MISSED'})")
 
@@ -83,7 +96,8 @@ def main(argv=None) -> int:
     ride(friction, road, speed)
     rf, bf, mf = timed(lambda: ride(friction, road, speed), args.repeat)
     res.update(ride_friction_s=bf, ride_friction_steps=rf.steps, friction_cost_ratio=bf / best)
-    print(f"the same ride with friction (Jenkins + 2-element Masing): best {bf:.3f} s, {rf.steps} steps "
+    print(f"the same ride with friction (Jenkins + 2-element Masing): best {bf:.3f} s (CPU {CPU['last']:.3f} s), "
+          f"{rf.steps} steps "
           f"({bf / best:.2f}x the ride without)")
 
     amps, freqs = [0.3e-3, 1e-3], np.geomspace(0.5, 30.0, 13)
@@ -92,10 +106,14 @@ def main(argv=None) -> int:
         tab, best, med = timed(lambda: response(car, amps, freqs, workers=w, progress=False).table, args.repeat)
         res[f"response_w{w}_s"], res[f"response_w{w}_median_s"] = best, med
         res[f"response_w{w}_converged"] = int(tab["converged"].sum())
-        print(f"response 2 amplitudes x 13 frequencies, workers={w}: best {best:.3f} s, median {med:.3f} s, "
-              f"{tab['converged'].sum()}/{len(tab)} converged"
+        res[f"response_w{w}_cpu_s"] = CPU["last"]
+        print(f"response 2 amplitudes x 13 frequencies, workers={w}: best {best:.3f} s (CPU {CPU['last']:.3f} s), "
+              f"median {med:.3f} s, {tab['converged'].sum()}/{len(tab)} converged, {tab['periods'].sum()} periods, "
+              f"{tab['steps'].sum()} steps"
               + (f" (target < 1 s on two cores: {'MET' if best < 1 else 'MISSED'})" if w == 2 else ""))
     res["load_after"] = os.getloadavg()[0]
+    print(f"load average before {res['load_before']:.1f}, after {res['load_after']:.1f} on {res['cores']} cores "
+          "(wall times on a loaded box are inflated; compare the CPU times)")
     if args.json:
         args.json.write_text(json.dumps(res, indent=2, default=str))
     return 0

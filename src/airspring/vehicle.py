@@ -548,7 +548,7 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
            "stroke_amplitude_mm": abs(fz) * 1e3,
            "wheel_load_min_n": float(cols["tire_force"].min()),
            "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
-           "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods}
+           "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
     return row, (sh.x.copy() if converged else None), (sh.jacobian if converged else None)
 
 
