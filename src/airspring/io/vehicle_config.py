@@ -13,7 +13,7 @@ With ``[vehicle]`` and neither ``pressure`` nor ``load`` in ``[initial]`` the LF
 its static force at z = 0 carries ``body_mass * gravity``
 (:func:`~airspring.io.config.build_model` calls :func:`body_weight`). With an explicit
 pressure (or load) the static equilibrium compression is found
-(:attr:`~airspring.vehicle.QuarterCar.equilibrium_compression`); a pressure that cannot carry
+(:attr:`~airspring.car.QuarterCar.equilibrium_compression`); a pressure that cannot carry
 the body is a :class:`~airspring.io.errors.ConfigError`.
 """
 from __future__ import annotations
@@ -50,8 +50,8 @@ def body_weight(data: dict) -> float:
 
 
 def build_quarter_car(data: dict, source: str = "<dict>"):
-    """A :class:`~airspring.vehicle.QuarterCar` from a parsed configuration with a ``[vehicle]`` table."""
-    from ..vehicle import QuarterCar
+    """A :class:`~airspring.car.QuarterCar` from a parsed configuration with a ``[vehicle]`` table."""
+    from ..car import QuarterCar
     from .config import build_model
     if "vehicle" not in data:
         raise ConfigError("missing required section; expected a [vehicle] table (body_mass, wheel_mass, "
@@ -75,7 +75,7 @@ def build_quarter_car(data: dict, source: str = "<dict>"):
 
 
 def load_quarter_car(path):
-    """A :class:`~airspring.vehicle.QuarterCar` from a TOML file (see the module docstring)."""
+    """A :class:`~airspring.car.QuarterCar` from a TOML file (see the module docstring)."""
     data = load_toml(path)
     if isinstance(data, dict) and "name" not in data:
         data = {"name": Path(path).stem, **data}
