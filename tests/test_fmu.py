@@ -158,6 +158,22 @@ def test_force_element_redoes_a_missed_step(model):
     assert redone.time == dt and np.array_equal(redone.y, b.state().y) and np.array_equal(redone.hist, b.state().hist)
 
 
+def test_force_element_failed_step_leaves_the_state(model):
+    """An input that squeezes the upper chamber to nothing (1.5 L over 200 cm^2: 75 mm) is refused
+    with the chamber named, and the element is as it was: the next good step gives what it would have."""
+    fe = ForceElement(model, zdot0=A * W)
+    for t in np.arange(0, 20) * 1e-3:
+        fe.step_extrapolated(t + 1e-3, *_harmonic_input(t))
+    before, t = fe.state(), fe.time
+    with pytest.raises(ValueError, match="chamber 'upper'"):
+        fe.step_extrapolated(t + 1e-3, 0.2, 0.0)
+    after = fe.state()
+    assert after.time == before.time and np.array_equal(after.y, before.y) and after.previous == before.previous
+    good = fe.step_extrapolated(t + 1e-3, *_harmonic_input(t)).force
+    fe.restore(before)
+    assert fe.step_extrapolated(t + 1e-3, *_harmonic_input(t)).force == good
+
+
 def test_force_element_set_model_keeps_the_state(model):
     """A closed valve after 0.1 s: the state carries on (same force at the switch) and the
     spring then stiffens towards c_inf (the force swing grows)."""
@@ -293,6 +309,24 @@ def test_fmu_rollback_reproduces_a_step(fmu_path):
     fmu.terminate()
     fmu.freeInstance()
     assert first == again == third        # bit for bit
+
+
+def test_fmu_failed_step_is_discarded(fmu_path):
+    """A compression beyond the stroke: doStep returns fmi2Discard (FMPy raises) with the reason
+    logged, and the FMU carries on from where it was when the master retries with a good input."""
+    from fmpy.fmi1 import FMICallException
+    fmu, vr = _slave(fmu_path, "discard")
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.setReal([vr["z"], vr["zdot"]], [0.2, 0.0])
+    with pytest.raises(FMICallException, match="discard"):
+        fmu.doStep(0.0, 1e-3)
+    fmu.setReal([vr["z"], vr["zdot"]], [0.0, 0.0])
+    fmu.doStep(0.0, 1e-3)
+    assert fmu.getReal([vr["F"]])[0] == pytest.approx(6400.0, rel=1e-9)
+    fmu.terminate()
+    fmu.freeInstance()
 
 
 def test_fmu_parameter_changed_between_steps(fmu_path, model):

@@ -245,17 +245,21 @@ class ForceElement:
         """
         z, zdot = float(z), float(zdot)
         current = (self._t, z, zdot)
-        b = self._before
-        if b is not None:
-            miss = max(abs(z - self._z), abs(zdot - self._zdot) * (self._t - b.time))
-            if miss > self.correction_tolerance:
+        snapshot = self.state()
+        try:
+            b = self._before
+            if b is not None and max(abs(z - self._z), abs(zdot - self._zdot) * (self._t - b.time)) \
+                    > self.correction_tolerance:
                 previous = self._previous
                 self._set(b)
                 self.step(current[0], z, zdot)
                 self._previous = previous
-        before = ForceElementState(self._t, self._z, self._zdot, self._h, self._y, self._hist, self._previous)
-        z1, zdot1 = extrapolate(self._previous, current, float(t1))
-        out = self.step(t1, z1, zdot1)
+            before = ForceElementState(self._t, self._z, self._zdot, self._h, self._y, self._hist, self._previous)
+            z1, zdot1 = extrapolate(self._previous, current, float(t1))
+            out = self.step(t1, z1, zdot1)
+        except (IntegrationError, ValueError):
+            self.restore(snapshot)     # a failed step leaves the element as it was
+            raise
         self._previous, self._before = current, before
         return out
 
