@@ -72,9 +72,106 @@ class ShootingResult:
     periods: int
 
 
+class PeriodMap:
+    r"""The one-period map :math:`\Phi(x) = x(T)` of the dynamic states, by the compiled integrator.
+
+    Every evaluation starts from ``x`` with the quadratures at zero and a copy of the Jenkins
+    histories ``hist`` (not modified), so :math:`\Phi` depends on ``x`` alone. The first-step
+    guess is carried from one evaluation to the next (``keep_step``), and :attr:`count` counts
+    the periods integrated (thread-safe: the Jacobian columns run in parallel threads).
+    """
+
+    def __init__(self, P, hist, y_rest, period, stops, atol, opts, t_out, stats=None):
+        self.P, self.hist, self.y_rest, self.period, self.stops = P, hist, y_rest, period, stops
+        self.atol, self.opts, self.t_out, self.stats = atol, opts, t_out, stats
+        self.nd = P.layout["n_dynamic"]
+        self.h = period / 50.0
+        self.count = 0
+        self._lock = threading.Lock()
+
+    def __call__(self, x, record=False, keep_step=True):
+        """One period from ``x`` -> (end state with the quadratures, recorded outputs or an empty array).
+
+        ``keep_step=False`` (parallel Jacobian columns) leaves the first-step guess alone, so that
+        every column starts alike and the result does not depend on timing.
+        """
+        y = self.y_rest.copy()
+        y[:self.nd] = x
+        y[self.nd:] = 0.0
+        opts = self.opts
+        y1, out, h_last = advance(self.P, self.hist.copy(), y, 0.0, self.period, opts.rtol, self.atol, self.h,
+                                  self.period / 4.0, self.stops, t_out=self.t_out if record else None,
+                                  max_steps=opts.max_steps, stats=self.stats)
+        with self._lock:
+            self.count += 1
+            if keep_step:
+                self.h = h_last
+        return y1, out
+
+    def jacobian(self, x, fx, sc):
+        r""":math:`\partial\Phi/\partial x - I` in the variables scaled by ``sc``, by forward differences.
+
+        One period integration per column; the compiled integrator releases the GIL, so the
+        columns run in parallel threads (:func:`set_jacobian_threads`).
+        """
+        nd = self.nd
+
+        def column(j):
+            xp = x.copy()
+            xp[j] += FD_STEP * sc[j]
+            return (self(xp, keep_step=False)[0][:nd] - fx) / FD_STEP / sc
+        if _threads["n"] > 1:
+            with ThreadPoolExecutor(min(_threads["n"], nd)) as pool:
+                cols = list(pool.map(column, range(nd)))
+        else:
+            cols = [column(j) for j in range(nd)]
+        return np.column_stack(cols) - np.eye(nd)
+
+
+@dataclass
+class _Constraints:
+    r"""Conserved quantities of the map: the total mass (always) and the internal energy (no heat exchange).
+
+    Their rows of the Newton system are replaced by :math:`\sum_i m_i = M` (and
+    :math:`\sum_i U_i = U`); the residual leaves them out (:meth:`residual`).
+    """
+
+    n: int
+    nd: int
+    m_total: float
+    u_total: float
+    energy: bool
+    sc: np.ndarray
+
+    @property
+    def keep(self) -> np.ndarray:
+        skip = [0] + ([self.n] if self.energy else [])
+        return np.array([k for k in range(self.nd) if k not in skip])
+
+    def residual(self, x, fx):
+        """Scaled residual :math:`(\\Phi(x) - x)/s` and its largest entry outside the replaced rows."""
+        r = (fx - x) / self.sc
+        keep = self.keep
+        return r, (float(np.max(np.abs(r[keep]))) if len(keep) else 0.0)
+
+    def system(self, jac, r, x):
+        """The Newton system ``a dx = b`` (scaled ``dx``) with the conservation rows."""
+        n, sc = self.n, self.sc
+        a = jac.copy()
+        b = -r.copy()
+        a[0, :] = 0.0
+        a[0, :n] = sc[:n] / self.m_total
+        b[0] = (self.m_total - x[:n].sum()) / self.m_total
+        if self.energy:
+            a[n, :] = 0.0
+            a[n, n:2 * n] = sc[n:2 * n] / self.u_total
+            b[n] = (self.u_total - x[n:2 * n].sum()) / self.u_total
+        return a, b
+
+
 def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, jac_guess=None,
                           stats=None):
-    """Newton-Broyden shooting on the one-period map.
+    """Newton-Broyden shooting on the one-period map (:class:`PeriodMap`).
 
     Parameters
     ----------
@@ -96,73 +193,33 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         Warm start: periodic state and scaled Jacobian of a neighbouring sweep point.
     """
     lay = P.layout
-    nd = lay["n_dynamic"]
-    n = P.n
-    atol = opts.atol * scales
-    sc = scales[:nd]
-    conserve_energy = P.heat_exchange == 0.0
-    h = [period / 50.0]
-    count = [0]
-    lock = threading.Lock()
-
-    def phi(x, record=False, keep_step=True):
-        """One period from x. ``keep_step=False`` (parallel Jacobian columns) leaves the first-step
-        guess alone, so that every column starts alike and the result does not depend on timing."""
-        y = y_rest.copy()
-        y[:nd] = x
-        y[nd:] = 0.0
-        y1, out, h_last = advance(P, hist.copy(), y, 0.0, period, opts.rtol, atol, h[0], period / 4.0, stops,
-                                  t_out=t_out if record else None, max_steps=opts.max_steps, stats=stats)
-        with lock:
-            count[0] += 1
-            if keep_step:
-                h[0] = h_last
-        return y1, out
-
+    nd, n = lay["n_dynamic"], P.n
+    phi = PeriodMap(P, hist, y_rest, period, stops, opts.atol * scales, opts, t_out, stats)
+    con = _Constraints(n, nd, y_rest[lay["mass"]].sum(), y_rest[lay["energy"]].sum(), P.heat_exchange == 0.0,
+                       scales[:nd])
     x = y_rest[:nd].copy() if x_guess is None else np.array(x_guess, float)
-    m_total = y_rest[lay["mass"]].sum()
-    u_total = y_rest[lay["energy"]].sum()
     if x_guess is None:
         for _ in range(opts.warmup_cycles):
             x = phi(x)[0][:nd]
-    if conserve_energy:
-        x[n:2 * n] *= u_total / x[n:2 * n].sum()
-    skip = [0] + ([n] if conserve_energy else [])
-    keep = np.array([k for k in range(nd) if k not in skip])
-
-    def residual(x, fx):
-        r = (fx - x) / sc
-        return r, (float(np.max(np.abs(r[keep]))) if len(keep) else 0.0)
-
-    def fd_jacobian(x, fx):
-        # one period integration per column; the compiled integrator releases the GIL, so the
-        # columns run in parallel threads
-        def column(j):
-            xp = x.copy()
-            xp[j] += FD_STEP * sc[j]
-            return (phi(xp, keep_step=False)[0][:nd] - fx) / FD_STEP / sc
-        if _threads["n"] > 1:
-            with ThreadPoolExecutor(min(_threads["n"], nd)) as pool:
-                cols = list(pool.map(column, range(nd)))
-        else:
-            cols = [column(j) for j in range(nd)]
-        return np.column_stack(cols) - np.eye(nd)
-
-    def constrained(jac, r, x):
-        a = jac.copy()
-        b = -r.copy()
-        a[0, :] = 0.0
-        a[0, :n] = sc[:n] / m_total
-        b[0] = (m_total - x[:n].sum()) / m_total
-        if conserve_energy:
-            a[n, :] = 0.0
-            a[n, n:2 * n] = sc[n:2 * n] / u_total
-            b[n] = (u_total - x[n:2 * n].sum()) / u_total
-        return a, b
-
+    if con.energy:
+        x[n:2 * n] *= con.u_total / x[n:2 * n].sum()
     y_end, out = phi(x, record=True)
-    fx = y_end[:nd]
-    r, res = residual(x, fx)
+    r, res = con.residual(x, y_end[:nd])
+    x, res, it, jac, y_end, out = _newton(phi, con, x, r, res, y_end, out, jac_guess, opts)
+    drift = float(y_end[n:2 * n].sum() - x[n:2 * n].sum()) if con.energy else 0.0
+    return ShootingResult(x=x, converged=res <= opts.shooting_tol, residual=res, iterations=it,
+                          energy_drift=drift, jacobian=jac, y_end=y_end, out=out, periods=phi.count)
+
+
+def _newton(phi, con, x, r, res, y_end, out, jac_guess, opts):
+    """Newton steps with Broyden updates and a backtracking line search -> (x, res, iterations, jac, y_end, out).
+
+    The Jacobian is rebuilt by finite differences when a step on an updated (or a neighbour's)
+    Jacobian fails, or after five steps that did not halve the residual; a failure on a fresh one
+    is the integration noise floor and ends the iteration.
+    """
+    nd, n, sc = con.nd, con.n, con.sc
+    fx = y_end[:nd]              # KEEP-OLD-BEHAVIOUR: the map at the start point (never updated)
     jac = None if jac_guess is None else np.array(jac_guess, float)
     fresh = False                # jac is the finite-difference Jacobian at the current x
     slow = 0                     # consecutive steps that did not halve the residual
@@ -170,8 +227,8 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
     while res > opts.shooting_tol and it < opts.max_newton:
         it += 1
         if jac is None:
-            jac, fresh = fd_jacobian(x, fx), True
-        a, b = constrained(jac, r, x)
+            jac, fresh = phi.jacobian(x, fx, sc), True
+        a, b = con.system(jac, r, x)
         try:
             dx_s = np.linalg.solve(a, b)
         except np.linalg.LinAlgError:
@@ -184,7 +241,7 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
             xn = x + lam * dx_s * sc
             if np.all(xn[:2 * n] > 0):
                 yn, outn = phi(xn, record=True)
-                rn, resn = residual(xn, yn[:nd])
+                rn, resn = con.residual(xn, yn[:nd])
                 if resn < res:
                     accepted = True
                     break
@@ -202,6 +259,4 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         if slow > 4:
             jac = None           # slow progress on an updated Jacobian: rebuild it
         x, r, res, y_end, out = xn, rn, resn, yn, outn
-    drift = float(y_end[n:2 * n].sum() - x[n:2 * n].sum()) if conserve_energy else 0.0
-    return ShootingResult(x=x, converged=res <= opts.shooting_tol, residual=res, iterations=it,
-                          energy_drift=drift, jacobian=jac, y_end=y_end, out=out, periods=count[0])
+    return x, res, it, jac, y_end, out
