@@ -219,7 +219,11 @@ def _newton(phi, con, x, r, res, y_end, out, jac_guess, opts):
     is the integration noise floor and ends the iteration.
     """
     nd, n, sc = con.nd, con.n, con.sc
-    fx = y_end[:nd]              # KEEP-OLD-BEHAVIOUR: the map at the start point (never updated)
+    # NOTE: the finite-difference Jacobian is taken about Phi at the *start* point (fx is never updated
+    # after a step), as before the PeriodMap refactor; differencing about Phi at the current x is the
+    # textbook form but measured 26 % more periods on the quarter-car response (bench_vehicle), so the
+    # behaviour is kept here and the choice left to a separate change
+    fx = y_end[:nd]
     jac = None if jac_guess is None else np.array(jac_guess, float)
     fresh = False                # jac is the finite-difference Jacobian at the current x
     slow = 0                     # consecutive steps that did not halve the residual
