@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from airspring.excitation import Harmonic
-from airspring.numerics.kernels import MASS_ON_BASE, fd_jacobian_columns, jacobian_signs, pack, system_jacobian, system_rhs
+from airspring.numerics.kernels import MASS_ON_BASE, QUARTER_CAR, fd_jacobian_columns, jacobian_signs, pack, system_jacobian, system_rhs
 from airspring.numerics.solve import rest_state, state_scales
 from airspring.physics.elements import Maxwell, Spring
 from airspring.physics.valves import LinearValve, PressureLimitingValve
@@ -30,11 +30,13 @@ VALVES = {"orifice": None,
 
 @pytest.mark.parametrize("valve", list(VALVES))
 @pytest.mark.parametrize("dp_ratio", [-0.6, -0.2, -2e-4, 1e-4, 0.05, 0.9], ids=lambda x: f"dp{x}")
-@pytest.mark.parametrize("mode", ["prescribed", "mass"])
+@pytest.mark.parametrize("mode", ["prescribed", "mass", "quarter_car"])
 def test_analytic_jacobian_matches_finite_differences(valve, dp_ratio, mode):
     # dp_ratio covers reverse and forward choked (|dp| > 47 %), subsonic and laminar (|dp| < 0.1 %) flow
     model = reference(valve=VALVES[valve], elements=[Spring(8e3), Maxwell((6e3, 2e3), (0.002, 0.2))])
-    kw = {"mode": MASS_ON_BASE, "mass": 600.0, "weight": 6400.0} if mode == "mass" else {}
+    kw = {"prescribed": {}, "mass": {"mode": MASS_ON_BASE, "mass": 600.0, "weight": 6400.0},
+          "quarter_car": {"mode": QUARTER_CAR, "body_mass": 600.0, "wheel_mass": 55.0, "tire_stiffness": 2.8e5,
+                          "tire_damping": 200.0}}[mode]
     P = pack(model, Harmonic(2e-3, 3.0), **kw)
     y = _state(model, P, dp_ratio, dT=4.0)
     n = len(y)
