@@ -107,3 +107,23 @@ def test_explicit_pressure_finds_the_static_equilibrium():
     assert z > 0 and car.static_force(z) == pytest.approx(700.0 * car.gravity, rel=1e-12)
     r = ride(car, Bump(height=1e-9), speed=10.0)   # a flat road: the car stays at rest at equilibrium
     assert np.max(np.abs(r.body)) < 1e-9 and np.max(np.abs(r.body_accel)) < 1e-6
+
+
+def test_periodic_response_with_friction_is_the_end_of_a_long_ride():
+    # the shooting (with the Jenkins histories iterated to their periodic loop) against brute force:
+    # 40 s of a harmonic road from equilibrium, the last period's first harmonics
+    from airspring.vehicle import first_harmonic, response
+    a, f = 1e-3, 6.0
+    car = _car(elements=[Jenkins(2e5, 30.0), Maxwell((3e4,), (0.005,))])
+    row = response(car, [a], [f], workers=1, progress=False).table.iloc[0]
+    assert row["converged"]
+    T, n = 1 / f, 128
+    t_end = 240 * T
+    t = t_end - T + np.arange(n) * T / n
+    r = ride(car, HarmonicRoad(a, f, t_end), speed=10.0, t_out=np.concatenate(([0.0], t)), rtol=1e-8)
+    body = abs(first_harmonic(r.body[1:])) / a
+    wlr = abs(first_harmonic(r.wheel_load[1:])) / car.static_wheel_load
+    # after 40 s the thermal transient (time constant m c_v / (h A_W) ~ 6 s) has decayed to e^-6 of its
+    # start, which itself is a few 1e-3 of the response: agreement to 2e-4
+    assert body == pytest.approx(row["body_gain"], rel=2e-4)
+    assert wlr == pytest.approx(row["wheel_load_ratio"], rel=2e-4)

@@ -315,6 +315,11 @@ RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gai
 #: noise of the lightly damped wheel-hop mode at rtol 1e-8; at 1e-6 the gains agree with those at
 #: rtol 1e-9 to 6 digits (benchmarks/README.md)
 RESPONSE_SHOOTING_TOL = 1e-6
+#: Jenkins elements: passes of (shooting, one period with the histories) until the forces at t = 0
+#: repeat after a period to JENKINS_TOL of the largest force (or 1 N). A stroke error of
+#: RESPONSE_SHOOTING_TOL x the amplitude moves a stuck element's force by k times that, ~1e-5 of its
+#: slip force in the cases tested: 1e-4 sits above that noise
+JENKINS_PASSES, JENKINS_TOL = 6, 1e-4
 #: samples of the recorded period (first harmonics by the DFT of one period: exact for band-limited signals)
 RESPONSE_SAMPLES = 128
 
@@ -347,28 +352,32 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
     stats = Stats()
     hist = np.zeros(P.nj + 1)
     hist[P.nj] = z_eq
+    im = lay["mechanics"].start
+    origin = _Origin(z_eq, im)
+    atol = opts.atol * scales
+    stops = exc.stops(0.0, T)
     if P.nj and x_guess is None:
-        # Jenkins histories on their periodic loop: run the warm-up cycles once with the histories
-        y_w, _, _ = advance(P, hist, y_rest, 0.0, max(opts.warmup_cycles, 2) * T, opts.rtol, opts.atol * scales,
-                            T / 50, T / 4, exc.stops(0.0, max(opts.warmup_cycles, 2) * T), stats=stats)
+        # Jenkins histories near their periodic loop: run the warm-up cycles once with the histories
+        nw = max(opts.warmup_cycles, 2)
+        y_w, _, _ = advance(P, hist, y_rest, 0.0, nw * T, opts.rtol, atol, T / 50, T / 4, exc.stops(0.0, nw * T),
+                            stats=stats)
         x_guess = y_w[:lay["n_dynamic"]]
-    sh = periodic_steady_state(P, hist, y_rest, T, exc.stops(0.0, T), scales, opts, t_out, x_guess, jac_guess,
-                               stats)
+    sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, x_guess, jac_guess, stats, origin)
     if not sh.converged and x_guess is not None and not P.nj:
-        sh = periodic_steady_state(P, hist, y_rest, T, exc.stops(0.0, T), scales, opts, t_out, stats=stats)
+        sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, stats=stats, origin=origin)
     hist_ok = True
-    for _ in range(3 if P.nj else 0):   # the Jenkins histories at t = 0 must be those at t = T
+    for _ in range(JENKINS_PASSES if P.nj else 0):   # the Jenkins forces at t = 0 must be those at t = T
         h_end = hist.copy()
+        h_end[P.nj] = origin(sh.x)
         y = y_rest.copy()
         y[:lay["n_dynamic"]] = sh.x
-        advance(P, h_end, y, 0.0, T, opts.rtol, opts.atol * scales, T / 50, T / 4, exc.stops(0.0, T), stats=stats)
-        hist_ok = np.allclose(h_end[:P.nj], hist[:P.nj], rtol=1e-6,
-                              atol=1e-6 * max(1.0, float(np.max(np.abs(h_end[:P.nj])))))
-        if hist_ok:
+        advance(P, h_end, y, 0.0, T, opts.rtol, atol, T / 50, T / 4, stops, stats=stats)
+        scale = max(1.0, float(np.max(np.abs(h_end[:P.nj]))))
+        hist_ok = bool(np.max(np.abs(h_end[:P.nj] - hist[:P.nj])) <= JENKINS_TOL * scale)
+        if hist_ok and sh.converged:
             break
         hist = h_end
-        sh = periodic_steady_state(P, hist, y_rest, T, exc.stops(0.0, T), scales, opts, t_out, sh.x, sh.jacobian,
-                                   stats)
+        sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, sh.x, sh.jacobian, stats, origin)
     cols = output_fields(sh.out, P.n, P.mode)
     g = car.static_wheel_load
     fb, fw = first_harmonic(cols["body"]), first_harmonic(cols["wheel"])
@@ -385,6 +394,16 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
            "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
            "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
     return row, (sh.x.copy() if converged else None), (sh.jacobian if converged else None)
+
+
+class _Origin:
+    """Compression at t = 0 of the quarter car's periodic state ``x``: :math:`z_{eq} + x_w - x_b` (picklable)."""
+
+    def __init__(self, z_eq, im):
+        self.z_eq, self.im = z_eq, im
+
+    def __call__(self, x):
+        return self.z_eq + float(x[self.im + 2] - x[self.im])
 
 
 def _warm(car):

@@ -76,13 +76,17 @@ class PeriodMap:
     r"""The one-period map :math:`\Phi(x) = x(T)` of the dynamic states, by the compiled integrator.
 
     Every evaluation starts from ``x`` with the quadratures at zero and a copy of the Jenkins
-    histories ``hist`` (not modified), so :math:`\Phi` depends on ``x`` alone. The first-step
+    histories ``hist`` (not modified), so :math:`\Phi` depends on ``x`` alone. With ``origin``
+    (a function of ``x`` giving the compression at t = 0, for mechanics whose start compression
+    is a state) the Jenkins forces of ``hist`` are taken at that compression, so that they do
+    not jump when ``x`` moves (a slipping element would make :math:`\Phi` kinked). The first-step
     guess is carried from one evaluation to the next (``keep_step``), and :attr:`count` counts
     the periods integrated (thread-safe: the Jacobian columns run in parallel threads).
     """
 
-    def __init__(self, P, hist, y_rest, period, stops, atol, opts, t_out, stats=None):
+    def __init__(self, P, hist, y_rest, period, stops, atol, opts, t_out, stats=None, origin=None):
         self.P, self.hist, self.y_rest, self.period, self.stops = P, hist, y_rest, period, stops
+        self.origin = origin
         self.atol, self.opts, self.t_out, self.stats = atol, opts, t_out, stats
         self.nd = P.layout["n_dynamic"]
         self.h = period / 50.0
@@ -99,7 +103,10 @@ class PeriodMap:
         y[:self.nd] = x
         y[self.nd:] = 0.0
         opts = self.opts
-        y1, out, h_last = advance(self.P, self.hist.copy(), y, 0.0, self.period, opts.rtol, self.atol, self.h,
+        hist = self.hist.copy()
+        if self.origin is not None and self.P.nj:
+            hist[self.P.nj] = self.origin(x)   # Jenkins forces held, relative to this start's compression
+        y1, out, h_last = advance(self.P, hist, y, 0.0, self.period, opts.rtol, self.atol, self.h,
                                   self.period / 4.0, self.stops, t_out=self.t_out if record else None,
                                   max_steps=opts.max_steps, stats=self.stats)
         with self._lock:
@@ -170,7 +177,7 @@ class _Constraints:
 
 
 def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, jac_guess=None,
-                          stats=None):
+                          stats=None, origin=None):
     """Newton-Broyden shooting on the one-period map (:class:`PeriodMap`).
 
     Parameters
@@ -191,10 +198,12 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         Output times of the recorded period.
     x_guess, jac_guess : ndarray, optional
         Warm start: periodic state and scaled Jacobian of a neighbouring sweep point.
+    origin : callable, optional
+        Compression [m] at t = 0 as a function of the dynamic states (:class:`PeriodMap`).
     """
     lay = P.layout
     nd, n = lay["n_dynamic"], P.n
-    phi = PeriodMap(P, hist, y_rest, period, stops, opts.atol * scales, opts, t_out, stats)
+    phi = PeriodMap(P, hist, y_rest, period, stops, opts.atol * scales, opts, t_out, stats, origin)
     con = _Constraints(n, nd, y_rest[lay["mass"]].sum(), y_rest[lay["energy"]].sum(), P.heat_exchange == 0.0,
                        scales[:nd])
     x = y_rest[:nd].copy() if x_guess is None else np.array(x_guess, float)
