@@ -132,7 +132,6 @@ def settled_masses(lfd, z: float) -> np.ndarray:
     ij = np.array([v.between for v in lfd.valves], int).reshape(-1, 2)
     graph = coo_matrix((np.ones(len(ij)), (ij[:, 0], ij[:, 1])), shape=(n, n))
     _, label = connected_components(graph, directed=False)
-    v0 = np.array([c.volume for c in lfd.chambers])
     vz = np.array([float(c.volume_at(z)) for c in lfd.chambers])
     m0 = lfd.initial_masses()
     m = np.empty(n)

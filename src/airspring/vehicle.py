@@ -32,7 +32,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .car import MIN_VOLUME_FRACTION, STANDARD_GRAVITY, QuarterCar, settled_masses
+from .car import STANDARD_GRAVITY, QuarterCar, settled_masses
 from .excitation import Harmonic
 from .numerics.kernels import output_fields
 from .numerics.shooting import periodic_steady_state

@@ -8,9 +8,14 @@ The gas right-hand side :func:`gas_rhs` takes the compression ``z`` and its rate
 inputs (it does not know where they come from), so the same kernel serves a prescribed
 displacement (:func:`system_rhs`) and a force-coupled system whose mechanics provides them.
 
-State vector of the prescribed-displacement system (:func:`layout`)::
+State vector (:func:`layout`)::
 
-    y = [m_1..m_n,  U_1..U_n,  q_1..q_nq,  W_pV, Q_in, W_gas, W_el]
+    y = [m_1..m_n,  U_1..U_n,  q_1..q_nq,  <mechanical states>,  W_pV, Q_in, W_gas, W_el,  <mechanical quadratures>]
+
+The mechanics (:mod:`airspring.numerics.mechanics`: prescribed, mass on base, quarter car) gives
+the compression from the excitation and its own states and moves by the LFD force; each declares
+its states, float slots, scales, quadratures and outputs in its own module, and the layout,
+:func:`pack` and the compiled dispatch on the mode are generated from those declarations.
 
 ``m_i`` mass [kg], ``U_i = m_i c_v T_i`` internal energy [J], ``q_k`` Maxwell branch forces [N];
 the last four are quadratures [J]: work done on the gas by the volume change
@@ -26,7 +31,6 @@ right-hand side stays continuous (Lipschitz) and the integrator never stalls on 
 """
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
@@ -40,10 +44,10 @@ from ..physics.gas import critical_pressure_ratio
 from ..physics.valves import N_VALVE_PARAMETERS, ORIFICE, psi_given_critical, valve_mass_flow_fast, valve_mass_flow_partials
 from . import mechanics as _mechanics
 from .header import *  # noqa: F401,F403  (the header slots I_*, F_* and the excitation kernel)
-from .header import (F_AMP, F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_TA, HARMONIC, HEADER, I_IMECH,
+from .header import (F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_TA, HARMONIC, HEADER, I_IMECH,
                      I_IMQ, I_IQ, I_K, I_M, I_MODE, I_N, I_NDT, I_NJ, I_NQ, I_NX, I_OAW, I_OBA, I_OBN, I_OBZ, I_ODA,
                      I_ODC, I_ODN, I_ODTF, I_ODTV, I_ODZ, I_OJF, I_OJK, I_OMC, I_OMF, I_OMT, I_OV0, I_OVC, I_OVI,
-                     I_OVJ, I_OVP, I_OVSA, I_OVSN, I_OVST, I_OXT, I_OXZ, I_S, I_XKIND, SAMPLED, excitation)
+                     I_OVJ, I_OVP, I_OVSA, I_OVSN, I_OVST, I_OXZ, I_S, I_XKIND, SAMPLED)
 from .mechanics import _dispatch as mech
 
 __all__ = ["KernelParams", "layout", "pack", "system_rhs", "system_jacobian", "system_output", "system_accept",
