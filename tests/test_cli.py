@@ -117,7 +117,7 @@ def test_sweep_writes_table(cfg, tmp_path):
     assert table["frequency_hz"].tolist() == [1.0, 10.0, 1.0, 10.0]
     assert table["converged"].all()
     assert (out / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "4 of 4 points converged (periodic steady state)" in r.stdout
+    assert "4 of 4 points converged, 4 of 4 valid (periodic steady state)" in r.stdout
     first = table.iloc[0]
     assert re.search(rf"^\s+1\s+{first['cdyn_n_per_mm']:.5g}\s+{first['wd_j']:.4g}\s", r.stdout, re.M)
 
@@ -143,11 +143,12 @@ def test_sweep_reports_failed_points(cfg, tmp_path, monkeypatch):
     monkeypatch.setattr(sweep_module, "characterize", flaky)
     out = tmp_path / "s"
     r = run("sweep", cfg, "-a", 1, "-f", 1, "-f", 10, "--workers", 1, "--out", out)
-    assert r.exit_code == 0, r.stderr
-    assert "1 of 2 points converged" in r.stdout and "failed" in r.stdout
+    assert r.exit_code == 3, r.stderr   # results written, but a point is missing: not a clean run
+    assert "1 of 2 points converged, 1 of 2 valid" in r.stdout and "failed" in r.stdout
     assert "point 1 mm, 10 Hz failed: RuntimeError: step size underflow" in r.stderr
     table = pd.read_csv(out / "sweep.csv")
     assert table["converged"].tolist() == [True, False]
+    assert table["valid"].tolist() == [True, False]
     assert table["error"].isna().tolist() == [True, False]
 
 
@@ -157,7 +158,7 @@ def test_sweep_on_dask_scheduler(cfg):
                                   dashboard_address=None) as cluster:
         r = run("sweep", cfg, "-a", 1, "-f", 1, "-f", 10, "--scheduler", cluster.scheduler_address)
     assert r.exit_code == 0, r.stderr
-    assert "2 of 2 points converged" in r.stdout
+    assert "2 of 2 points converged, 2 of 2 valid" in r.stdout
 
 
 def test_sweep_scheduler_without_dask(cfg, tmp_path, monkeypatch):

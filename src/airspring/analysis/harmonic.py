@@ -11,6 +11,7 @@ with its cycle-to-cycle change. Every result says which it is and whether it con
 """
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,13 +19,19 @@ import numpy as np
 from ..excitation import Harmonic
 from ..numerics.kernels import output_fields, pack, update_jenkins
 from ..numerics.shooting import periodic_steady_state
-from ..numerics.solve import Stats, advance, rest_state, state_scales
+from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
 from .history import HistoryResult
 from .loops import loop_characteristics
+from .continuation import rescue
+from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_balance, wd_roundoff
+
+__all__ = ["PROTOCOLS", "CYCLE_TOL", "HarmonicResult", "characterize", "prime_jenkins"]
 
 PROTOCOLS = ("periodic", "cycles")
 #: "cycles" protocol: the last cycle counts as settled when c_dyn changed less than this over it
 CYCLE_TOL = 1e-3
+#: "cycles" protocol: cycles from rest when none are given
+DEFAULT_CYCLES = 20
 
 
 @dataclass(kw_only=True)
@@ -35,7 +42,12 @@ class HarmonicResult(HistoryResult):
     ``cdyn_gas``, ``wd_gas``, ``loss_angle_gas`` and ``cdyn_elements``, ``wd_elements`` of
     its parts; ``mean_temperature`` [K] per chamber over the cycle; ``converged`` and
     ``residual`` (relative residual of the periodic map, or the relative change of c_dyn
-    over the last cycle for the ``"cycles"`` protocol); the loop ``time`` [s], ``z`` [m],
+    over the last cycle for the ``"cycles"`` protocol); ``valid`` and ``validity`` (why
+    not: a temperature, pressure or mass that cannot be physical, a negative W_d, a mean gas
+    temperature above ``max_temperature``; empty when valid); ``thermal`` the
+    :class:`~airspring.analysis.thermal.ThermalBalance` estimated when the periodic state was
+    not found or is not valid (else None); ``continuation`` how a failed shooting was rescued
+    (empty if it was not needed); the loop ``time`` [s], ``z`` [m],
     ``force``, ``force_gas``, ``force_elements`` [N], ``pressure`` [Pa] and
     ``temperature`` [K] (arrays over one period).
     """
@@ -61,6 +73,27 @@ class HarmonicResult(HistoryResult):
     state: np.ndarray = field(default=None, repr=False)
     jacobian: np.ndarray = field(default=None, repr=False)
     periods: int = 0
+    valid: bool = True
+    validity: str = ""
+    max_temperature: float = MAX_TEMPERATURE
+    thermal: ThermalBalance | None = field(default=None, repr=False)
+    continuation: str = ""
+
+    @property
+    def ok(self) -> bool:
+        """Converged and physically valid: a number that can be shown without a warning."""
+        return bool(self.converged and self.valid)
+
+    def warning(self) -> str:
+        """Why the characteristics must not be taken at face value (empty when :attr:`ok`)."""
+        parts = []
+        if not self.converged:
+            parts.append(f"not converged (residual {self.residual:.3g})")
+        if not self.valid:
+            parts.append(f"not valid: {self.validity}")
+        if parts and self.thermal is not None:
+            parts.append(self.thermal.text())
+        return "; ".join(parts)
 
     def summary(self) -> dict:
         """Scalar characteristics with units in the keys (engineering units)."""
@@ -69,9 +102,14 @@ class HarmonicResult(HistoryResult):
              "loss_angle_deg": np.degrees(self.loss_angle),
              "cdyn_gas_n_per_mm": self.cdyn_gas * 1e-3, "wd_gas_j": self.wd_gas,
              "cdyn_elements_n_per_mm": self.cdyn_elements * 1e-3, "wd_elements_j": self.wd_elements,
-             "converged": bool(self.converged), "residual": self.residual, "protocol": self.protocol}
+             "converged": bool(self.converged), "valid": bool(self.valid), "validity": self.validity,
+             "residual": self.residual, "protocol": self.protocol}
         for name, t in zip(self.chamber_names, self.mean_temperature):
             d[f"t_mean_{name}_k"] = float(t)
+        if self.thermal is not None:
+            d.update(self.thermal.summary())
+        if self.continuation:
+            d["continuation"] = self.continuation
         return d
 
     def plot(self, path=None, **kw):
@@ -93,86 +131,243 @@ def prime_jenkins(P, offset, amplitude):
     return hist
 
 
-def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=20, samples=200,
-                 x_guess=None, jac_guess=None) -> HarmonicResult:
-    """Characteristics of ``model`` driven harmonically.
 
-    Parameters
-    ----------
-    model : LFD
-    amplitude : float
-        :math:`\\hat z` [m].
-    frequency : float
-        [Hz].
-    offset : float
-        Static compression [m]; the gas starts from rest, isothermally preloaded to it.
-    protocol : {"periodic", "cycles"}
-        Periodic steady state (default), or ``cycles`` cycles from rest (test-rig protocol).
-    cycles : int
-        Number of cycles from rest for ``protocol="cycles"``.
-    samples : int
-        Samples of the recorded period.
-    x_guess, jac_guess : ndarray, optional
-        Periodic state and shooting Jacobian of a neighbouring point (warm start).
-    """
+
+# -- inputs ----------------------------------------------------------------------------------
+
+def _quantity(value, name, unit, what):
+    """A float in SI from a number (already SI) or a pint quantity / string with units; TypeError otherwise."""
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, str) or hasattr(value, "units"):
+        from ..io.quantities import parse_quantity
+        return parse_quantity(value, unit, key=name)
+    raise TypeError(f"{name} = {value!r}: expected {what} -- a number in SI units [{unit}] or a quantity with "
+                    f"units such as {dict(m='1 mm', Hz='2 Hz')[unit]!r} (one operating point; use "
+                    f"airspring.sweep for several)")
+
+
+def _inputs(amplitude, frequency, offset):
+    a = _quantity(amplitude, "amplitude", "m", "an amplitude")
+    f = _quantity(frequency, "frequency", "Hz", "a frequency")
+    off = _quantity(offset, "offset", "m", "a static compression")
+    if not np.isfinite(off):
+        raise ValueError(f"offset = {off!r} m: expected a finite static compression")
+    return a, f, off
+
+
+def _check_protocol(protocol, cycles):
+    """The protocol name, and the number of cycles from rest (None for the periodic state)."""
     if protocol not in PROTOCOLS:
         import difflib
         close = difflib.get_close_matches(str(protocol), PROTOCOLS, n=1)
         raise ValueError(f"protocol = {protocol!r}: expected one of {PROTOCOLS}"
                          + (f"; did you mean {close[0]!r}?" if close else ""))
-    exc = Harmonic(amplitude, frequency, offset)
-    model.check_stroke(*exc.range)
-    P = pack(model, exc)
-    lay = P.layout
-    opts = model.solver
-    scales = state_scales(model, P, amplitude)
-    atol = opts.atol * scales
-    y_rest = rest_state(model, P)
-    T = exc.period
-    stats = Stats()
-    t_out = np.arange(samples) * T / samples
-    jac = None
     if protocol == "periodic":
-        hist0 = prime_jenkins(P, offset, amplitude)
-        sh = periodic_steady_state(P, hist0, y_rest, T, exc.stops(0.0, T), scales, opts, t_out,
-                                   x_guess, jac_guess, stats)
-        if not sh.converged and x_guess is not None:  # a misleading warm start: start again from rest
-            sh = periodic_steady_state(P, hist0, y_rest, T, exc.stops(0.0, T), scales, opts, t_out,
-                                       stats=stats)
-        y_start, converged, residual, iters, drift = sh.x, sh.converged, sh.residual, sh.iterations, sh.energy_drift
-        y_end, out, jac, periods = sh.y_end, sh.out, sh.jacobian, sh.periods
-        t_begin = 0.0
-    else:
-        cycles = int(cycles)
-        if cycles < 2:
-            raise ValueError(f"cycles = {cycles}: expected at least 2 cycles from rest")
-        hist = np.zeros(P.nj + 1)
-        hist[P.nj] = offset
-        t_begin = (cycles - 1) * T
-        t_rec = np.concatenate(((cycles - 2) * T + t_out, t_begin + t_out))
-        y_end, both, _ = advance(P, hist, y_rest, 0.0, cycles * T, opts.rtol, atol, T / 50, T / 4,
-                                 exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, stats=stats)
-        out_prev, out = both[:samples], both[samples:]
-        y_start, drift, iters, periods = None, 0.0, 0, cycles
-    cols = output_fields(out, P.n)
+        if cycles is not None:
+            raise ValueError(f"cycles = {cycles!r} applies to protocol='cycles' (N cycles from rest); the "
+                             f"periodic steady state takes no number of cycles: pass protocol='cycles' or drop cycles")
+        return None
+    if cycles is None:
+        return DEFAULT_CYCLES
+    whole = isinstance(cycles, numbers.Integral) or (isinstance(cycles, numbers.Real) and float(cycles).is_integer())
+    if isinstance(cycles, bool) or not whole or cycles < 2:
+        raise ValueError(f"cycles = {cycles!r}: expected a whole number of at least 2 cycles from rest")
+    return int(cycles)
+
+
+# -- the protocols ---------------------------------------------------------------------------
+
+@dataclass
+class _Run:
+    """What a protocol hands to the characteristics builder: the recorded period and how it was reached."""
+
+    out: np.ndarray                  # outputs over the recorded period (samples x fields)
+    converged: bool
+    residual: float
+    wd_gas: float | None = None      # from the period quadratures; None: from the samples
+    wd_elements: float | None = None
+    iterations: int = 0
+    energy_drift: float = 0.0
+    state: np.ndarray | None = None
+    jacobian: np.ndarray | None = None
+    periods: int = 0
+    masses: tuple = ()
+    thermal: ThermalBalance | None = None
+    continuation: str = ""
+
+
+def _setup(model, exc):
+    P = pack(model, exc)
+    return P, state_scales(model, P, exc.amplitude), rest_state(model, P)
+
+
+class _Point:
+    """One operating point for the shooting: ``shoot(x_guess, jac_guess)`` and ``warm(cycles)``."""
+
+    def __init__(self, model, exc, t_out, stats):
+        self.model, self.exc, self.t_out, self.stats = model, exc, t_out, stats
+        self.P, self.scales, self.y_rest = _setup(model, exc)
+        self.hist0 = prime_jenkins(self.P, exc.offset, exc.amplitude)
+
+    def shoot(self, x_guess=None, jac_guess=None):
+        """The :class:`~airspring.numerics.shooting.ShootingResult`; None where the integration failed."""
+        T = self.exc.period
+        try:
+            return periodic_steady_state(self.P, self.hist0, self.y_rest, T, self.exc.stops(0.0, T), self.scales,
+                                         self.model.solver, self.t_out, x_guess, jac_guess, self.stats)
+        except IntegrationError:
+            return None
+
+    def warm(self, cycles):
+        """The dynamic states after ``cycles`` cycles from rest (None where the integration failed)."""
+        opts, T = self.model.solver, self.exc.period
+        try:
+            y, _, _ = advance(self.P, self.hist0.copy(), self.y_rest, 0.0, cycles * T, opts.rtol,
+                              opts.atol * self.scales, T / 50, T / 4, self.exc.stops(0.0, cycles * T),
+                              max_steps=opts.max_steps, stats=self.stats)
+        except IntegrationError:
+            return None
+        return y[:self.P.layout["n_dynamic"]].copy()
+
+
+def _from_shooting(sh, P, continuation="") -> _Run:
+    lay, n = P.layout, P.n
+    return _Run(out=sh.out, converged=bool(sh.converged), residual=float(sh.residual),
+                wd_gas=float(sh.y_end[lay["w_gas"]]), wd_elements=float(sh.y_end[lay["w_elements"]]),
+                iterations=sh.iterations, energy_drift=sh.energy_drift, state=sh.x.copy(), jacobian=sh.jacobian,
+                periods=sh.periods, masses=(sh.x[:n], sh.y_end[:n]), continuation=continuation)
+
+
+def _periodic(model, exc, t_out, stats, x_guess=None, jac_guess=None, max_temperature=MAX_TEMPERATURE) -> _Run:
+    """The periodic steady state by shooting; from rest again if a warm start misled it, and by
+    continuation (:func:`~airspring.analysis.continuation.rescue`) where it still fails but the
+    thermal balance says a plausible periodic state exists."""
+    point = _Point(model, exc, t_out, stats)
+    sh = point.shoot(x_guess, jac_guess)
+    if (sh is None or not sh.converged) and x_guess is not None:
+        sh = point.shoot()
+    if sh is not None and sh.converged:
+        return _from_shooting(sh, point.P)
+    balance = thermal_balance(model, exc.amplitude, exc.frequency, exc.offset, max_temperature=max_temperature)
+    how = ""
+    if balance.plausible:
+        rescued, how = rescue(lambda a: _Point(model, Harmonic(a, exc.frequency, exc.offset), t_out, stats),
+                              exc.amplitude, balance)
+        if rescued is not None:
+            sh, point = rescued
+    if sh is None:
+        raise IntegrationError(f"{exc.amplitude * 1e3:.4g} mm at {exc.frequency:.4g} Hz: no periodic state "
+                               f"found (the integration failed); {balance.text()}")
+    run = _from_shooting(sh, point.P, how)
+    run.thermal = balance
+    return run
+
+
+def _cycles(model, exc, t_out, stats, cycles) -> _Run:
+    """The rig protocol: ``cycles`` cycles from rest; the last one is recorded with the one before."""
+    P, scales, y_rest = _setup(model, exc)
+    opts, T, samples = model.solver, exc.period, len(t_out)
+    hist = np.zeros(P.nj + 1)
+    hist[P.nj] = exc.offset
+    t_rec = np.concatenate(((cycles - 2) * T + t_out, (cycles - 1) * T + t_out))
+    y_end, both, _ = advance(P, hist, y_rest, 0.0, cycles * T, opts.rtol, opts.atol * scales, T / 50, T / 4,
+                             exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, stats=stats)
+    out_prev, out = both[:samples], both[samples:]
+    p = output_fields(out_prev, P.n)
+    c = output_fields(out, P.n)
+    prev = loop_characteristics(p["z"], p["force"], p["zdot"] * T, exc.amplitude)
+    last = loop_characteristics(c["z"], c["force"], c["zdot"] * T, exc.amplitude)
+    residual = abs(last.cdyn - prev.cdyn) / abs(last.cdyn)
+    # the quadratures ran from rest: W_d of the last cycle comes from its samples (wd_gas None)
+    return _Run(out=out, converged=bool(residual <= CYCLE_TOL), residual=float(residual), periods=cycles,
+                masses=(y_end[:P.n],))
+
+
+# -- the characteristics ---------------------------------------------------------------------
+
+def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> HarmonicResult:
+    """Characteristics of the recorded period of ``run``, with their validity."""
+    T, a = exc.period, exc.amplitude
+    cols = output_fields(run.out, model.n_chambers)
     z, zdot = cols["z"], cols.pop("zdot")
-    total = loop_characteristics(z, cols["force"], zdot * T, amplitude)
-    gas = loop_characteristics(z, cols["force_gas"], zdot * T, amplitude)
-    elem = loop_characteristics(z, cols["force_elements"], zdot * T, amplitude)
-    if protocol == "cycles":
-        p = output_fields(out_prev, P.n)
-        prev = loop_characteristics(p["z"], p["force"], p["zdot"] * T, amplitude)
-        residual = abs(total.cdyn - prev.cdyn) / abs(total.cdyn)
-        converged = residual <= CYCLE_TOL
-        wd_gas, wd_el = gas.wd, elem.wd  # the quadratures ran from rest: the last cycle from its samples
-    else:
-        wd_gas, wd_el = float(y_end[lay["w_gas"]]), float(y_end[lay["w_elements"]])
+    total = loop_characteristics(z, cols["force"], zdot * T, a)
+    gas = loop_characteristics(z, cols["force_gas"], zdot * T, a)
+    elem = loop_characteristics(z, cols["force_elements"], zdot * T, a)
+    wd_gas = gas.wd if run.wd_gas is None else run.wd_gas
+    wd_el = elem.wd if run.wd_elements is None else run.wd_elements
+    mean_t = cols["temperature"].mean(axis=0)
+    valid, why = check_validity(model, temperature=cols["temperature"], pressure=cols["pressure"],
+                                mean_temperature=mean_t, masses=run.masses,
+                                wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
+                                roundoff=wd_roundoff(a, max(abs(total.f_max), abs(total.f_min), abs(gas.f_max),
+                                                            abs(gas.f_min))),
+                                periodic=protocol == "periodic", max_temperature=max_temperature)
     return HarmonicResult(
-        amplitude=amplitude, frequency=frequency, offset=offset, protocol=protocol,
+        amplitude=a, frequency=exc.frequency, offset=exc.offset, protocol=protocol,
         cdyn=total.cdyn, wd=wd_gas + wd_el, loss_angle=total.loss_angle,
         cdyn_gas=gas.cdyn, wd_gas=wd_gas, loss_angle_gas=gas.loss_angle,
-        cdyn_elements=elem.cdyn, wd_elements=wd_el,
-        mean_temperature=cols["temperature"].mean(axis=0), converged=bool(converged),
-        residual=float(residual), iterations=iters, energy_drift=drift, chamber_names=model.chamber_names,
-        time=t_out, **cols, wd_loop=total.wd,
-        state=None if y_start is None else y_start.copy(), jacobian=jac, steps=stats.accepted, periods=periods)
+        cdyn_elements=elem.cdyn, wd_elements=wd_el, mean_temperature=mean_t,
+        converged=run.converged, residual=run.residual, iterations=run.iterations, energy_drift=run.energy_drift,
+        chamber_names=model.chamber_names, time=t_out, **cols, wd_loop=total.wd,
+        state=run.state, jacobian=run.jacobian, steps=stats.accepted, periods=run.periods,
+        valid=bool(valid), validity=why, max_temperature=float(max_temperature), thermal=run.thermal,
+        continuation=run.continuation)
+
+
+def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=None, samples=200,
+                 x_guess=None, jac_guess=None, max_temperature=MAX_TEMPERATURE) -> HarmonicResult:
+    """Characteristics of ``model`` driven harmonically, with their convergence and validity.
+
+    Parameters
+    ----------
+    model : LFD
+    amplitude : float, str or pint.Quantity
+        :math:`\\hat z` [m] (a number is SI; ``"1 mm"`` or a pint quantity is converted).
+    frequency : float, str or pint.Quantity
+        [Hz].
+    offset : float, str or pint.Quantity
+        Static compression [m]; the gas starts from rest, isothermally preloaded to it.
+    protocol : {"periodic", "cycles"}
+        Periodic steady state (default), or ``cycles`` cycles from rest (test-rig protocol).
+    cycles : int, optional
+        Number of cycles from rest (>= 2, default 20); only with ``protocol="cycles"`` (a
+        ValueError with the periodic protocol, which takes no number of cycles).
+    samples : int
+        Samples of the recorded period.
+    x_guess, jac_guess : ndarray, optional
+        Periodic state and shooting Jacobian of a neighbouring point (warm start).
+    max_temperature : float
+        Upper bound [K] of a plausible mean gas temperature (default 423.15 K = 150 degC);
+        a result above it is flagged ``valid = False``.
+
+    Returns
+    -------
+    HarmonicResult
+        ``converged``/``residual`` and ``valid``/``validity`` say whether the numbers can be
+        used (:attr:`HarmonicResult.ok`, :meth:`HarmonicResult.warning`). Where the periodic
+        state is not found or not valid, ``thermal`` holds the thermal-balance diagnosis
+        (:func:`~airspring.analysis.thermal.thermal_balance`).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> r = asp.characterize(model, "1 mm", "2 Hz")
+    >>> r.converged, r.valid, round(r.cdyn * 1e-3)
+    (True, True, 303)
+    """
+    amplitude, frequency, offset = _inputs(amplitude, frequency, offset)
+    cycles = _check_protocol(protocol, cycles)
+    exc = Harmonic(amplitude, frequency, offset)
+    model.check_stroke(*exc.range)
+    t_out = np.arange(samples) * exc.period / samples
+    stats = Stats()
+    if protocol == "periodic":
+        run = _periodic(model, exc, t_out, stats, x_guess, jac_guess, max_temperature)
+    else:
+        run = _cycles(model, exc, t_out, stats, cycles)
+    r = _result(model, exc, protocol, run, t_out, stats, max_temperature)
+    if r.thermal is None and not r.ok:
+        r.thermal = thermal_balance(model, amplitude, frequency, offset, max_temperature=max_temperature)
+    return r

@@ -5,7 +5,8 @@ every point warm-starts its shooting from the periodic state of its neighbour. C
 all local cores by default (a process pool), or on any :class:`concurrent.futures.Executor`
 (a ``dask.distributed`` cluster through ``Client.get_executor()``). Results come back in input
 order; a point that fails is reported with its parameters and an ``error`` text and does not
-lose the others.
+lose the others. Every row says whether its point converged and whether it is physically
+valid (``valid``, with the reason in ``validity``; :func:`~airspring.analysis.thermal.check_validity`).
 """
 from __future__ import annotations
 
@@ -17,13 +18,18 @@ from typing import Sequence
 import numpy as np
 
 from ..numerics.shooting import jacobian_threads, set_jacobian_threads
-from .harmonic import characterize
+from .harmonic import _check_protocol, characterize
+from .thermal import MAX_TEMPERATURE
+
+__all__ = ["COLUMNS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area", "default_workers"]
 
 #: the columns every sweep table starts with
-COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged")
+COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged", "valid",
+           "validity")
 
 
-def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset):
+def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset,
+               max_temperature=MAX_TEMPERATURE):
     """Worker: one warm-started chain of frequencies; never raises for a failing point.
 
     Each point starts from a secant prediction in log frequency through the periodic states
@@ -41,9 +47,10 @@ def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, sampl
         x_guess = _predict(done, np.log(f), 2 * model.n_chambers)
         try:
             r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles,
-                             samples=samples, x_guess=x_guess, jac_guess=jac_guess)
+                             samples=samples, x_guess=x_guess, jac_guess=jac_guess, max_temperature=max_temperature)
         except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            rows.append({**base, "converged": False, "error": f"{type(exc).__name__}: {exc}"})
+            rows.append({**base, "converged": False, "valid": False, "validity": "the point failed (see error)",
+                         "error": f"{type(exc).__name__}: {exc}"})
             done, jac_guess = [], None
             continue
         if protocol == "periodic" and r.converged:
@@ -93,6 +100,22 @@ class SweepResult:
     def all_converged(self) -> bool:
         return bool(self.table["converged"].all())
 
+    @property
+    def all_valid(self) -> bool:
+        return bool(self.table["valid"].all())
+
+    @property
+    def ok(self) -> bool:
+        """Every point converged and is physically valid."""
+        return self.all_converged and self.all_valid
+
+    def counts(self) -> dict:
+        """Number of points: ``points``, ``converged``, ``valid``, ``failed`` (raised an error) and ``ok`` (both)."""
+        t = self.table
+        failed = t["error"].notna() if "error" in t else t["converged"] & False
+        return {"points": len(t), "converged": int(t["converged"].sum()), "valid": int(t["valid"].sum()),
+                "failed": int(failed.sum()), "ok": int((t["converged"] & t["valid"]).sum())}
+
     def plot(self, path=None, by=None, **kw):
         """Figure 6: c_dyn and W_d over log frequency, one curve per value of ``by`` (default :attr:`group`)."""
         from ..plotting import plot_sweep
@@ -135,8 +158,9 @@ def default_workers() -> int:
 
 
 def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol="periodic",
-          cycles=20, samples=200, offset=0.0, executor: Executor | None = None, workers: int | None = None,
-          progress: bool = True, models: Sequence | None = None) -> SweepResult:
+          cycles=None, samples=200, offset=0.0, executor: Executor | None = None, workers: int | None = None,
+          progress: bool = True, models: Sequence | None = None,
+          max_temperature: float = MAX_TEMPERATURE) -> SweepResult:
     """Characterize every (parameter set, amplitude, frequency).
 
     Parameters
@@ -147,8 +171,8 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
         [m].
     frequencies : sequence of float
         [Hz].
-    protocol, cycles, samples, offset :
-        As :func:`~airspring.analysis.harmonic.characterize`.
+    protocol, cycles, samples, offset, max_temperature :
+        As :func:`~airspring.analysis.harmonic.characterize` (``cycles`` only with ``protocol="cycles"``).
     executor : concurrent.futures.Executor, optional
         Where to run the chains; default a local process pool of ``workers`` processes
         (``workers=1`` runs in this process).
@@ -158,7 +182,8 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     Returns
     -------
     SweepResult
-        Table sorted by set, amplitude, frequency in the order given.
+        Table sorted by set, amplitude, frequency in the order given; ``converged``, ``valid``
+        and ``validity`` per point (:meth:`SweepResult.counts`).
     """
     import pandas as pd
 
@@ -167,6 +192,7 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     amps = [float(a) for a in amplitudes]
     if not freqs or not amps:
         raise ValueError("a sweep needs at least one amplitude and one frequency")
+    _check_protocol(protocol, cycles)      # a bad protocol or number of cycles fails here, not at every point
     order = np.argsort(freqs, kind="stable")
     sorted_f = [freqs[k] for k in order]
     workers = workers or default_workers()
@@ -176,7 +202,7 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
         for a in amps:
             m.check_stroke(offset - a, offset + a)
             for chunk in _chunks(sorted_f, n_chains_per if len(models) == 1 else 1):
-                tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset))
+                tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset, max_temperature))
     n_points = len(models) * len(amps) * len(freqs)
     results = [None] * len(tasks)
     bar = _progress(progress, n_points)
@@ -200,6 +226,7 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
                     except Exception as exc:  # a worker died or the cluster lost it: keep the other points
                         m, s, a, fl = tasks[k][:4]
                         results[k] = [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False,
+                                       "valid": False, "validity": "the point failed (see error)",
                                        "error": f"{type(exc).__name__}: {exc}"} for f in fl]
                     bar.advance(len(tasks[k][3]))
             finally:
@@ -217,6 +244,8 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     df["_a"] = df["amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
     df = df.sort_values(["set", "_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
     df["converged"] = df["converged"].fillna(False).astype(bool)
+    df["valid"] = df["valid"].fillna(False).astype(bool)
+    df["validity"] = df["validity"].fillna("").astype(str)
     rest = [c for c in df.columns if c not in COLUMNS]
     return SweepResult(df[list(COLUMNS) + rest])
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -11,7 +12,14 @@ from .options import Amplitudes, Config, Cycles, Out, _opt, amplitudes, load_mod
 from .support import (check_out_dir, check_stroke, console, cycles_option, distinct, dumps, fail, finite, note, num,
                       positive, protocol_text, table, user_errors, write_outputs)
 
-__all__ = ["harmonic", "sweep", "simulate", "register"]
+__all__ = ["harmonic", "sweep", "simulate", "register", "NOT_OK_EXIT"]
+
+#: exit status when results were written or printed but are not converged or not physically valid
+NOT_OK_EXIT = 3
+
+MaxTemperature = Annotated[float, _opt("--max-temperature", metavar="DEGC", show_default=True,
+                                       help="Largest plausible mean gas temperature in degC: a result above it is "
+                                            "flagged not valid (exit status 3).")]
 
 
 def register(app: typer.Typer) -> None:
@@ -28,15 +36,18 @@ def harmonic(config: Config,
              frequency: Annotated[float, _opt("--frequency", "-f", metavar="HZ", help="Frequency in Hz.")],
              offset: Annotated[float, _opt("--offset", metavar="MM", help="Static compression in mm.",
                                            show_default=True)] = 0.0,
-             cycles: Cycles = None, out: Out = None):
+             cycles: Cycles = None, max_temperature: MaxTemperature = 150.0, out: Out = None):
     """One harmonic operating point: c_dyn, W_d, loss angle (eq. (18), Figure 5).
 
     With --out DIR: loop.csv (the recorded period), loop.png (Figure 5) and summary.json.
+    Exit status 3 when the result is not converged or not physically valid (the reason and
+    the thermal balance are printed beside it).
     """
     with user_errors():
         a = positive("--amplitude", amplitude, "mm")
         f = positive("--frequency", frequency, "Hz")
         off = finite("--offset", offset, "mm")
+        t_max = _max_temperature(max_temperature)
         cycles = cycles_option(cycles)
         check_out_dir(out)
         model = load_model(config)
@@ -45,7 +56,11 @@ def harmonic(config: Config,
         what = protocol_text(cycles)
         note(f"computing {num(a)} mm at {num(f)} Hz ({what}) ...")
         kw = {"protocol": "periodic"} if cycles is None else {"protocol": "cycles", "cycles": cycles}
-        r = characterize(model, a * 1e-3, f, offset=off * 1e-3, **kw)
+        try:
+            r = characterize(model, a * 1e-3, f, offset=off * 1e-3, max_temperature=t_max, **kw)
+        except RuntimeError as exc:   # the integration left the physical range: nothing to show
+            print(f"no result: {' '.join(str(exc).split())}", file=sys.stderr)
+            raise typer.Exit(NOT_OK_EXIT) from None
         s = r.summary()
         summary = {"model": model.name, "config": str(config), "offset_mm": off, **s,
                    "cycles": cycles, "newton_iterations": r.iterations, "periods_integrated": r.periods}
@@ -57,6 +72,16 @@ def harmonic(config: Config,
                 "loop.png": lambda p: r.plot(p),
                 "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8")})
             note("wrote " + ", ".join(map(str, files)))
+    if not r.ok:
+        note(f"warning: {r.warning()}")
+        raise typer.Exit(NOT_OK_EXIT)
+
+
+def _max_temperature(degc: float) -> float:
+    """--max-temperature in degC -> K, above absolute zero."""
+    if not (math.isfinite(degc) and degc > -273.15):
+        fail(f"--max-temperature = {degc:g} degC: expected a finite temperature above -273.15 degC")
+    return degc + 273.15
 
 
 def _print_harmonic(model, r, s, what, off):
@@ -67,6 +92,8 @@ def _print_harmonic(model, r, s, what, off):
             ["loss angle", num(s["loss_angle_deg"]), num(math.degrees(r.loss_angle_gas)), "", "deg"]]
     title = f"{model.name}: {num(s['amplitude_mm'])} mm at {num(s['frequency_hz'])} Hz"
     title += f" about {num(off)} mm" if off else ""
+    flags = [t for t, bad in (("NOT CONVERGED", not r.converged), ("NOT VALID", not r.valid)) if bad]
+    title += f" [{', '.join(flags)}: see below]" if flags else ""
     out.print(table(title + f", {what}", ["", "total", "gas", "bellows", "unit"], rows, right=(1, 2, 3)))
     out.print(table("Mean gas temperature over the cycle", ["chamber", "K", "degC"],
                     [[n, num(t), num(t - 273.15, 4)] for n, t in zip(r.chamber_names, r.mean_temperature)],
@@ -74,6 +101,14 @@ def _print_harmonic(model, r, s, what, off):
     measure = ("relative residual of the periodic map" if r.protocol == "periodic"
                else "relative change of c_dyn over the last cycle")
     out.print(f"converged: {'yes' if r.converged else 'NO'} ({measure} {num(r.residual, 3)}; {what})")
+    out.print(f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC, positive "
+              f"temperatures, pressures and masses, W_d >= 0)" if r.valid else f"valid: NO ({r.validity})")
+    if r.continuation:
+        out.print(f"found by {r.continuation}")
+    if not r.ok:
+        out.print("WARNING: the numbers above are not a periodic state of plausible temperature; do not use them")
+        if r.thermal is not None:
+            out.print(r.thermal.text())
 
 
 # -- sweep -----------------------------------------------------------------------------------
@@ -131,10 +166,11 @@ def sweep(config: Config, amplitude: Amplitudes = None,
           valve_area: Annotated[Optional[list[float]], _opt(
               "--valve-area", metavar="MM2",
               help="Orifice valve area in mm^2 (repeatable; one amplitude): Figure 6b.")] = None,
-          out: Out = None):
+          max_temperature: MaxTemperature = 150.0, out: Out = None):
     """c_dyn and W_d over amplitude x frequency (Figure 6), or valve area x frequency (Figure 6b).
 
-    With --out DIR: sweep.csv (one row per point) and sweep.png (Figure 6).
+    With --out DIR: sweep.csv (one row per point) and sweep.png (Figure 6). Exit status 3 when
+    a point did not converge, is not physically valid or failed (the table marks and counts them).
     """
     import contextlib
     with user_errors(), contextlib.ExitStack() as stack:
@@ -143,6 +179,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
             fail("missing --amplitude: give at least one amplitude in mm")
         freqs = _frequencies(frequency, fmin, fmax, points)
         off = finite("--offset", offset, "mm")
+        t_max = _max_temperature(max_temperature)
         cycles = cycles_option(cycles)
         if workers is not None and workers < 1:
             fail(f"--workers = {workers}: expected at least 1")
@@ -162,12 +199,13 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         if valve_area:
             from ..analysis.sweep import valve_area_sweep
             result = valve_area_sweep(model, [a * 1e-6 for a in areas], amps[0] * 1e-3, freqs, offset=off * 1e-3,
-                                      executor=executor, workers=workers, progress=True, **kw)
+                                      executor=executor, workers=workers, progress=True, max_temperature=t_max,
+                                      **kw)
             df = result.table.drop(columns=["set"])
             _print_sweep(df, areas, freqs, what, group=("valve_area_mm2", "mm^2"))
         else:
             result = run_sweep(model, [a * 1e-3 for a in amps], freqs, offset=off * 1e-3, executor=executor,
-                               workers=workers, progress=True, **kw)
+                               workers=workers, progress=True, max_temperature=t_max, **kw)
             df = _sweep_table(result.table, amps, freqs)
             _print_sweep(df, amps, freqs, what)
         if out is not None:
@@ -175,6 +213,8 @@ def sweep(config: Config, amplitude: Amplitudes = None,
             files = write_outputs(out, {"sweep.csv": lambda p: df.to_csv(p, index=False),
                                         "sweep.png": lambda p: SweepResult(df, result.group).plot(p, title=title)})
             note("wrote " + ", ".join(map(str, files)))
+    if not result.ok:
+        raise typer.Exit(NOT_OK_EXIT)
 
 
 def _sweep_table(df, amps, freqs):
@@ -201,21 +241,35 @@ def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
             if failed.iloc[k * nf + j]:
                 row += ["failed", "failed"]
                 continue
-            mark = "" if r["converged"] else " *"
+            mark = ("" if r["converged"] else " *") + ("" if r["valid"] else " !")
             row += [num(r["cdyn_n_per_mm"], 5) + mark, num(r["wd_j"], 4) + mark]
         rows.append(row)
     unit = group[1]
     cols = ["f Hz"] + [c for a in amps for c in (f"c_dyn N/mm {num(a)} {unit}", f"W_d J {num(a)} {unit}")]
     out = console()
     out.print(table(None, cols, rows, right=tuple(range(len(cols)))))
-    n_conv, n = int(df["converged"].sum()), len(df)
-    line = f"{n_conv} of {n} points converged ({what})"
-    if n_conv < n:
-        line += "; * marks points that did not converge"
+    n_conv, n_valid, n = int(df["converged"].sum()), int(df["valid"].sum()), len(df)
+    line = f"{n_conv} of {n} points converged, {n_valid} of {n} valid ({what})"
+    marks = [m for m, bad in (("* marks points that did not converge", n_conv < n),
+                              ("! points that are not physically valid", n_valid < n)) if bad]
+    if marks:
+        line += "; " + ", ".join(marks)
     out.print(line)
+    if n_conv < n or n_valid < n:
+        out.print("WARNING: marked points are not periodic states of plausible temperature; do not use their numbers")
     for k in [k for k in range(n) if failed.iloc[k]][:10]:
         r = df.iloc[k]
         note(f"point {num(r[group[0]])} {unit}, {num(r['frequency_hz'])} Hz failed: {r['error']}")
+    bad = [k for k in range(n) if not failed.iloc[k] and not (df["converged"].iloc[k] and df["valid"].iloc[k])]
+    for k in bad[:10]:
+        r = df.iloc[k]
+        why = [w for w, c in (("not converged", not r["converged"]), (r["validity"], not r["valid"])) if c]
+        if isinstance(r.get("thermal_case"), str):
+            why.append(f"thermal balance: {r['thermal_case']}, equilibrium {num(r['thermal_equilibrium_k'], 4)} K, "
+                       f"rising {num(r['thermal_rise_k_per_cycle'], 3)} K per cycle from rest")
+        note(f"point {num(r[group[0]])} {unit}, {num(r['frequency_hz'])} Hz: {'; '.join(why)}")
+    if len(bad) > 10:
+        note(f"... and {len(bad) - 10} more points not converged or not valid (see the table)")
 
 
 # -- simulate --------------------------------------------------------------------------------
