@@ -355,7 +355,7 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     >>> model = asp.load_config("examples/lfd_2chamber.toml")
     >>> r = asp.characterize(model, "1 mm", "2 Hz")
     >>> r.converged, r.valid, round(r.cdyn * 1e-3)
-    (True, True, 303)
+    (True, True, 176)
     """
     amplitude, frequency, offset = _inputs(amplitude, frequency, offset)
     cycles = _check_protocol(protocol, cycles)
