@@ -87,3 +87,17 @@ def test_large_orifice_at_1khz(cli, cfg):
     r = cli("sweep", cfg, "-a", 3, "-f", 1000, "--valve-area", 1000, "--workers", 1)
     assert r.exit_code == NOT_OK, r.stderr
     assert "0 of 1 points converged, 0 of 1 valid" in r.stdout
+
+
+def test_integration_failure_is_no_result(cli, cfg, tmp_path, monkeypatch):
+    # where even the integration leaves the physical range, nothing is printed as a result
+    import airspring.analysis.harmonic as harmonic
+    from airspring.numerics.solve import IntegrationError
+
+    def broken(*a, **k):
+        raise IntegrationError("40 mm at 2 Hz: no periodic state found (the integration failed); thermal balance ...")
+    monkeypatch.setattr(harmonic, "characterize", broken)
+    r = cli("harmonic", cfg, "-a", 1, "-f", 2, "--out", tmp_path / "o")
+    assert r.exit_code == NOT_OK
+    assert r.stderr.splitlines()[-1].startswith("no result: 40 mm at 2 Hz: no periodic state found")
+    assert "c_dyn" not in r.stdout and not (tmp_path / "o").exists()

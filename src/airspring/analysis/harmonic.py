@@ -249,19 +249,28 @@ def _periodic(model, exc, t_out, stats, x_guess=None, jac_guess=None, max_temper
         sh = point.shoot()
     if sh is not None and sh.converged:
         return _from_shooting(sh, point.P)
-    balance = thermal_balance(model, exc.amplitude, exc.frequency, exc.offset, max_temperature=max_temperature)
+    balance = _balance(model, exc, max_temperature)
     how = ""
-    if balance.plausible:
+    if balance is not None and balance.plausible:
         rescued, how = rescue(lambda a: _Point(model, Harmonic(a, exc.frequency, exc.offset), t_out, stats),
                               exc.amplitude, balance)
         if rescued is not None:
             sh, point = rescued
     if sh is None:
+        why = balance.text() if balance is not None else "the cycles from rest failed too"
         raise IntegrationError(f"{exc.amplitude * 1e3:.4g} mm at {exc.frequency:.4g} Hz: no periodic state "
-                               f"found (the integration failed); {balance.text()}")
+                               f"found (the integration failed); {why}")
     run = _from_shooting(sh, point.P, how)
     run.thermal = balance
     return run
+
+
+def _balance(model, exc, max_temperature):
+    """The thermal balance of the point, None where even its cycles from rest cannot be integrated."""
+    try:
+        return thermal_balance(model, exc.amplitude, exc.frequency, exc.offset, max_temperature=max_temperature)
+    except IntegrationError:
+        return None
 
 
 def _cycles(model, exc, t_out, stats, cycles) -> _Run:
@@ -369,5 +378,5 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
         run = _cycles(model, exc, t_out, stats, cycles)
     r = _result(model, exc, protocol, run, t_out, stats, max_temperature)
     if r.thermal is None and not r.ok:
-        r.thermal = thermal_balance(model, amplitude, frequency, offset, max_temperature=max_temperature)
+        r.thermal = _balance(model, exc, max_temperature)
     return r

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+__all__ = ["LoopCharacteristics", "first_harmonic", "loop_characteristics"]
+
 
 @dataclass(frozen=True)
 class LoopCharacteristics:
