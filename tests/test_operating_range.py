@@ -142,6 +142,32 @@ def test_homotopy_in_amplitude(example, monkeypatch):
     assert plain.cdyn == pytest.approx(ref.cdyn, rel=1e-5) and plain.wd == pytest.approx(ref.wd, rel=1e-5)
 
 
+def test_homotopy_where_shooting_from_rest_stalls(example, monkeypatch):
+    # found by a scan of 1800 points (h 20 .. 2e5, 0.01 .. 1000 mm^2, 1 .. 67.5 mm, 1e-4 .. 1e3 Hz):
+    # 41 points, all large strokes through a nearly closed valve with a fast wall (h f ~ 6e3 .. 6e7),
+    # where Newton from rest stalls after one step with the default solver; the amplitude homotopy
+    # finds them all. One of them, checked three ways: it satisfies the periodic energy balance,
+    # lies between the secant bounds, and is the same state from another start of the homotopy.
+    model = with_valve_area(example.replace(heat_transfer_coefficient=2e3), 0.01e-6)
+    a, f = 67.5e-3, 10 ** 0.5
+    monkeypatch.setattr(continuation, "STRATEGIES", ())
+    assert not characterize(model, a, f).converged                     # today's failure, reproduced
+    monkeypatch.setattr(continuation, "STRATEGIES", (continuation._warmup, continuation._homotopy))
+    r = characterize(model, a, f)
+    assert r.ok and r.continuation.startswith("continuation in amplitude")
+    aw = np.array([c.wall_area for c in model.chambers])
+    removed = model.heat_transfer_coefficient * aw @ (r.mean_temperature - model.ambient_temperature)
+    assert r.wd_gas * f == pytest.approx(removed, rel=1e-4)
+    lo, hi = secant_bounds(model, r)
+    assert lo < r.cdyn < hi
+    monkeypatch.setattr(continuation, "START_FRACTION", 1 / 4)
+    other = characterize(model, a, f)
+    assert other.ok and other.continuation != r.continuation
+    # the same fixed point within the shooting tolerance (1e-7 of the state scale), amplified by the
+    # slow mass mode of the nearly closed valve: measured 2.7e-6 in c_dyn, 1.7e-6 in W_d
+    assert other.cdyn == pytest.approx(r.cdyn, rel=1e-5) and other.wd == pytest.approx(r.wd, rel=1e-5)
+
+
 def test_no_rescue_without_a_plausible_state(example, monkeypatch):
     # a thermal runaway is not "rescued" into a number: no continuation is attempted
     called = []
@@ -159,7 +185,7 @@ def test_no_rescue_without_a_plausible_state(example, monkeypatch):
 #: others < 345 K); with the example's 20 W/(m^2 K) the large strokes at 1 kHz run away (above).
 H_RANGE = 2e5
 AREAS_MM2 = (0.01, 4.0, 1000.0)
-FREQUENCIES = (1e-4, 0.1, 1.0, 30.0, 1e3)
+FREQUENCIES = (1e-4, 0.1, 1.0, 30.0, 300.0, 1e3)
 
 
 def _vanishing_stroke(model):
@@ -202,8 +228,9 @@ def secant_bounds(model, r):
 
 def test_periodic_state_over_the_operating_range(example):
     # corners and edges of the range: amplitudes 0.1 mm .. 90 % of the stroke at which the upper
-    # chamber would vanish (75 mm), 1e-4 .. 1e3 Hz, orifice areas 0.01 .. 1000 mm^2; 45 points
-    # from rest (about 3 s). Every point: converged, valid, W_d >= 0 beyond round-off, c_dyn between
+    # chamber would vanish (75 mm), 1e-4 .. 1e3 Hz, orifice areas 0.01 .. 1000 mm^2; 54 points
+    # from rest (about 4 s; at 300 Hz the largest stroke through 0.01 and 4 mm^2 needs the
+    # continuation in amplitude). Every point: converged, valid, W_d >= 0 beyond round-off, c_dyn between
     # the isothermal open-valve and the adiabatic closed-valve secant stiffness. Tolerance 1e-5 on the
     # bounds: at 1e-4 Hz through 1000 mm^2 c_dyn *is* the isothermal bound (measured -4e-7: the
     # refined 200-sample extrema and the shooting tolerance).

@@ -32,9 +32,9 @@ __all__ = ["MAX_TEMPERATURE", "ThermalBalance", "thermal_balance", "check_validi
 MAX_TEMPERATURE = 423.15
 #: the second run from rest starts this much hotter (relative), for the slope of W_d over temperature
 HEATED = 0.2
-#: "converging" needs the estimated equilibrium within this many cycles' worth of the search (K)
+#: highest temperature searched for an equilibrium [K]; none below it is a thermal runaway
 _T_SEARCH_MAX = 1e5
-#: relative round-off of a period quadrature of W_d against pi zhat F1 (rtol 1e-8 integrations; 100x margin)
+#: relative round-off of the period quadrature of W_d against 4 zhat |F|max (rtol 1e-8 integrations; 100x margin)
 WD_ROUNDOFF = 1e-6
 #: periodic state: the wall-weighted mean temperature may lie this far below T_a (relative) from sampling
 _BELOW_AMBIENT = 1e-3
@@ -136,9 +136,11 @@ def thermal_balance(model, amplitude, frequency, offset=0.0, cycles=4, samples=6
 
     The mean energy of the gas obeys :math:`m c_v\, d\bar T/dt = W_{d,gas}(\bar T) f - H(\bar T - T_a)`.
     The dissipation of the last cycle, extrapolated in temperature as
-    :math:`W_{d,gas}(T) = W_N (T/T_N)^\alpha` (``alpha`` fitted over the cycles), gives the
-    equilibrium: the first root of the net power above or below the present temperature,
-    stable where the net power falls through zero. None up to 1e5 K is a thermal runaway.
+    :math:`W_{d,gas}(T) = W_N (T/T_N)^\alpha`, gives the equilibrium: the first root of the net
+    power above or below the present temperature, where it falls through zero (stable). None up
+    to 1e5 K is a thermal runaway. :math:`\alpha` comes from a second run from rest with the gas
+    20 % hotter (same masses), whose last cycle sees the same start-up transient. The thermal
+    time constant at the root, :math:`m c_v / (H - f\,dW_{d,gas}/dT)`, gives ``settling_cycles``.
 
     Parameters
     ----------
@@ -146,7 +148,8 @@ def thermal_balance(model, amplitude, frequency, offset=0.0, cycles=4, samples=6
     amplitude, frequency, offset : float
         [m], [Hz], [m] as :func:`~airspring.analysis.harmonic.characterize`.
     cycles : int
-        Cycles from rest (>= 3; the first is a start-up transient and does not enter the fit).
+        Cycles from rest (>= 3); the last one is evaluated, its change from the one before is
+        the rate of rise.
     samples : int
         Samples per cycle of the mean temperature.
     max_temperature : float
