@@ -113,8 +113,16 @@ class HarmonicResult(HistoryResult):
         return d
 
     def plot(self, path=None, **kw):
-        """Figure 5 of the paper: force and displacement over time, and the hysteresis loop."""
+        """Figure 5 of the paper: force and displacement over time, and the hysteresis loop.
+
+        The title says when the result did not converge or is not valid.
+        """
         from ..plotting import plot_loop
+        if not self.ok and kw.get("title") is None:
+            status = "periodic steady state" if self.protocol == "periodic" else "cycles from rest"
+            flags = [t for t, bad in (("NOT converged", not self.converged), ("NOT VALID", not self.valid)) if bad]
+            kw["title"] = (f"{self.amplitude * 1e3:g} mm at {self.frequency:g} Hz ({status}, {', '.join(flags)}: "
+                           f"not a usable result)")
         return plot_loop(self, path=path, **kw)
 
 

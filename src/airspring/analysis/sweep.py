@@ -117,12 +117,19 @@ class SweepResult:
                 "failed": int(failed.sum()), "ok": int((t["converged"] & t["valid"]).sum())}
 
     def plot(self, path=None, by=None, **kw):
-        """Figure 6: c_dyn and W_d over log frequency, one curve per value of ``by`` (default :attr:`group`)."""
+        """Figure 6: c_dyn and W_d over log frequency, one curve per value of ``by`` (default :attr:`group`).
+
+        Points that did not converge or are not valid are drawn as open circles.
+        """
         from ..plotting import plot_sweep
         by = by or self.group
         if by == "valve_area_mm2" and "label_fmt" not in kw:
             kw["label_fmt"] = lambda v: f"A_b = {v:g} mm^2"
-        return plot_sweep(self.table, path=path, by=by, **kw)
+        table = self.table
+        if "valid" in table and not table["valid"].all():   # an invalid point is drawn like an unconverged one
+            table = table.assign(converged=table["converged"] & table["valid"])
+            kw["title"] = ((kw.get("title") or "") + " (open circles: not converged or not valid)").strip()
+        return plot_sweep(table, path=path, by=by, **kw)
 
 
 def with_valve_area(model, area: float):
