@@ -217,6 +217,7 @@ class _Point:
         self.model, self.exc, self.t_out, self.stats = model, exc, t_out, stats
         self.P, self.scales, self.y_rest = _setup(model, exc)
         self.hist0 = prime_jenkins(self.P, exc.offset, exc.amplitude)
+        self.error = ""          # the integrator's message of the last failed attempt
 
     def shoot(self, x_guess=None, jac_guess=None):
         """The :class:`~airspring.numerics.shooting.ShootingResult`; None where the integration failed."""
@@ -224,7 +225,8 @@ class _Point:
         try:
             return periodic_steady_state(self.P, self.hist0, self.y_rest, T, self.exc.stops(0.0, T), self.scales,
                                          self.model.solver, self.t_out, x_guess, jac_guess, self.stats)
-        except IntegrationError:
+        except IntegrationError as exc:
+            self.error = str(exc)
             return None
 
     def warm(self, cycles):
@@ -234,7 +236,8 @@ class _Point:
             y, _, _ = advance(self.P, self.hist0.copy(), self.y_rest, 0.0, cycles * T, opts.rtol,
                               opts.atol * self.scales, T / 50, T / 4, self.exc.stops(0.0, cycles * T),
                               max_steps=opts.max_steps, stats=self.stats)
-        except IntegrationError:
+        except IntegrationError as exc:
+            self.error = str(exc)
             return None
         return y[:self.P.layout["n_dynamic"]].copy()
 
@@ -267,7 +270,7 @@ def _periodic(model, exc, t_out, stats, x_guess=None, jac_guess=None, max_temper
     if sh is None:
         why = balance.text() if balance is not None else "the cycles from rest failed too"
         raise IntegrationError(f"{exc.amplitude * 1e3:.4g} mm at {exc.frequency:.4g} Hz: no periodic state "
-                               f"found (the integration failed); {why}")
+                               f"found ({point.error}); {why}")
     run = _from_shooting(sh, point.P, how)
     run.thermal = balance
     return run
