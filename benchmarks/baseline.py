@@ -1,6 +1,6 @@
 """Plain scipy baseline for the n-chamber air spring air damper (LFD).
 
-This is the "peer" a user would write by hand from ``shared/design/MODEL.md``:
+This is the "peer" a user would write by hand from the model document ``docs/model.md``:
 a Python right-hand side, ``scipy.integrate.solve_ivp(method="LSODA")`` and Newton
 shooting for the periodic steady state. It deliberately does **not** import the
 ``airspring`` package, so it can serve as an independent reference and as the
@@ -419,13 +419,9 @@ def run_sweep(config_path, amplitudes_m, frequencies_hz, **kwargs) -> list[dict]
 
 def default_config() -> Path:
     here = Path(__file__).resolve().parent
-    for cand in (
-        here.parent / "examples" / "lfd_2chamber.toml",
-        here.parent / "shared" / "reference" / "lfd_2chamber.toml",
-        here.parent.parent / "shared" / "reference" / "lfd_2chamber.toml",
-    ):
-        if cand.exists():
-            return cand
+    cand = here.parent / "examples" / "lfd_2chamber.toml"
+    if cand.exists():
+        return cand
     raise FileNotFoundError("reference config lfd_2chamber.toml not found; use --config")
 
 
