@@ -1,4 +1,4 @@
-r"""Rescue of a periodic state that Newton shooting did not find from rest (docs/model.md, periodic state).
+r"""Rescue of a periodic state that Newton shooting did not find from rest (docs/model.md, section 8).
 
 Used by :func:`~airspring.analysis.harmonic.characterize` only where the thermal balance
 (:func:`~airspring.analysis.thermal.thermal_balance`) says a periodic state of plausible

@@ -4,7 +4,7 @@ r"""Characteristics of an LFD under harmonic excitation (paper section 3.2, eq. 
 a :class:`HarmonicResult`: dynamic stiffness, dissipated energy and loss angle of the total
 force and of its gas and bellows parts, the force loop and the mean gas temperatures.
 
-Two protocols (MODEL.md): ``"periodic"`` (default) is the true periodic steady state,
+Two protocols (docs/model.md, section 8): ``"periodic"`` (default) is the true periodic steady state,
 including the thermal balance of dissipation against wall heat transfer, found by Newton
 shooting; ``"cycles"`` is the rig protocol "N cycles from rest", whose last cycle is reported
 with its cycle-to-cycle change. Every result says which it is and whether it converged.

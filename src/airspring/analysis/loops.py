@@ -1,4 +1,4 @@
-r"""Characteristics of one force-displacement loop (paper eq. (18), Figure 5; MODEL.md).
+r"""Characteristics of one force-displacement loop (paper eq. (18), Figure 5; docs/model.md, section 7).
 
 Works on uniformly sampled periods, simulated or measured. Conventions: ``z`` compression
 [m] (``z > 0`` shortens the spring), ``F`` force [N] (positive pushes back).

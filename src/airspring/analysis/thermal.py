@@ -2,7 +2,7 @@ r"""Thermal balance of a harmonically driven LFD and the physical validity of it
 
 Over one period of a periodic state the internal energy of the gas returns to its value, so
 the work done on the gas (its dissipation, :math:`W_{d,gas}`) leaves through the walls
-(docs/model.md, chamber equations):
+(docs/model.md, section 3, chamber equations):
 
 .. math:: W_{d,gas}\,f = \sum_i h A_{W,i} (\bar T_i - T_a) = H (\bar T_W - T_a)
 
@@ -14,7 +14,7 @@ and says which case it is; :func:`check_validity` flags a result that cannot be 
 
 References
 ----------
-docs/model.md, "Chamber equations" and "Characteristics under harmonic excitation".
+docs/model.md, sections 3 (chamber equations) and 8 (the periodic steady state, validity).
 """
 from __future__ import annotations
 
