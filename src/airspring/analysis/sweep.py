@@ -192,8 +192,6 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
         Table sorted by set, amplitude, frequency in the order given; ``converged``, ``valid``
         and ``validity`` per point (:meth:`SweepResult.counts`).
     """
-    import pandas as pd
-
     models = list(models) if models is not None else [model]
     freqs = [float(f) for f in frequencies]
     amps = [float(a) for a in amplitudes]
@@ -210,51 +208,64 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
             m.check_stroke(offset - a, offset + a)
             for chunk in _chunks(sorted_f, n_chains_per if len(models) == 1 else 1):
                 tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset, max_temperature))
-    n_points = len(models) * len(amps) * len(freqs)
-    results = [None] * len(tasks)
-    bar = _progress(progress, n_points)
+    bar = _progress(progress, len(models) * len(amps) * len(freqs))
     try:
-        if executor is None and workers == 1:
-            with jacobian_threads(1):   # one worker means one core
-                for k, t in enumerate(tasks):
-                    results[k] = _run_chain(*t)
-                    bar.advance(len(t[3]))
-        else:
-            _warm_compiled_code(models[0])
-            own = executor is None
-            ex = executor or ProcessPoolExecutor(max_workers=workers)
-            try:
-                futs = {ex.submit(_run_chain, *t): k for k, t in enumerate(tasks)}
-                from concurrent.futures import as_completed
-                for fut in as_completed(futs):
-                    k = futs[fut]
-                    try:
-                        results[k] = fut.result()
-                    except Exception as exc:  # a worker died or the cluster lost it: keep the other points
-                        m, s, a, fl = tasks[k][:4]
-                        results[k] = [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False,
-                                       "valid": False, "validity": "the point failed (see error)",
-                                       "error": f"{type(exc).__name__}: {exc}"} for f in fl]
-                    bar.advance(len(tasks[k][3]))
-            finally:
-                if own:
-                    ex.shutdown()
+        results = _execute(tasks, executor, workers, bar)
     finally:
         bar.close()
-    rows = [r for chain in results for r in chain]
+    return SweepResult(_table([r for chain in results for r in chain], amps, freqs))
+
+
+def _failed_chain(task, exc):
+    """The rows of a chain whose worker died or was lost, with the reason."""
+    m, s, a, fl = task[:4]
+    return [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False, "valid": False,
+             "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"} for f in fl]
+
+
+def _execute(tasks, executor, workers, bar):
+    """Rows of every chain of ``tasks``, in task order: in this process, on a local pool or on ``executor``."""
+    results = [None] * len(tasks)
+    if executor is None and workers == 1:
+        with jacobian_threads(1):   # one worker means one core
+            for k, t in enumerate(tasks):
+                results[k] = _run_chain(*t)
+                bar.advance(len(t[3]))
+        return results
+    from concurrent.futures import as_completed
+    _warm_compiled_code(tasks[0][0])
+    own = executor is None
+    ex = executor or ProcessPoolExecutor(max_workers=workers)
+    try:
+        futs = {ex.submit(_run_chain, *t): k for k, t in enumerate(tasks)}
+        for fut in as_completed(futs):
+            k = futs[fut]
+            try:
+                results[k] = fut.result()
+            except Exception as exc:  # a worker died or the cluster lost it: keep the other points
+                results[k] = _failed_chain(tasks[k], exc)
+            bar.advance(len(tasks[k][3]))
+    finally:
+        if own:
+            ex.shutdown()
+    return results
+
+
+def _table(rows, amps, freqs):
+    """The sweep table: :data:`COLUMNS` first, rows by set, amplitude and frequency in the order given."""
+    import pandas as pd
     df = pd.DataFrame(rows)
     for col in COLUMNS:
         if col not in df:
             df[col] = np.nan
-    rank = {f: k for k, f in enumerate(freqs)}
-    df["_f"] = df["frequency_hz"].map(rank)
+    df["_f"] = df["frequency_hz"].map({f: k for k, f in enumerate(freqs)})
     df["_a"] = df["amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
     df = df.sort_values(["set", "_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
     df["converged"] = df["converged"].fillna(False).astype(bool)
     df["valid"] = df["valid"].fillna(False).astype(bool)
     df["validity"] = df["validity"].fillna("").astype(str)
     rest = [c for c in df.columns if c not in COLUMNS]
-    return SweepResult(df[list(COLUMNS) + rest])
+    return df[list(COLUMNS) + rest]
 
 
 def _warm_compiled_code(model):
