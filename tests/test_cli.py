@@ -144,7 +144,7 @@ def test_sweep_reports_failed_points(cfg, tmp_path, monkeypatch):
     out = tmp_path / "s"
     r = run("sweep", cfg, "-a", 1, "-f", 1, "-f", 10, "--workers", 1, "--out", out)
     assert r.exit_code == 3, r.stderr   # results written, but a point is missing: not a clean run
-    assert "1 of 2 points converged, 1 of 2 valid" in r.stdout and "failed" in r.stdout
+    assert "1 of 2 points converged, 1 of 2 valid, 1 failed" in r.stdout
     assert "point 1 mm, 10 Hz failed: RuntimeError: step size underflow" in r.stderr
     table = pd.read_csv(out / "sweep.csv")
     assert table["converged"].tolist() == [True, False]

@@ -249,7 +249,9 @@ def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
     out = console()
     out.print(table(None, cols, rows, right=tuple(range(len(cols)))))
     n_conv, n_valid, n = int(df["converged"].sum()), int(df["valid"].sum()), len(df)
-    line = f"{n_conv} of {n} points converged, {n_valid} of {n} valid ({what})"
+    n_failed = int(failed.sum())
+    line = (f"{n_conv} of {n} points converged, {n_valid} of {n} valid"
+            + (f", {n_failed} failed" if n_failed else "") + f" ({what})")
     marks = [m for m, bad in (("* marks points that did not converge", n_conv < n),
                               ("! points that are not physically valid", n_valid < n)) if bad]
     if marks:
