@@ -26,56 +26,42 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy import integrate, linalg, optimize
+from scipy import linalg, optimize
 from scipy.sparse.csgraph import connected_components
 
-from ..physics.gas import critical_pressure_ratio
-from ..physics.valves import (LinearValve, OrificeValve, PressureLimitingValve, Valve, orifice_mass_flow,
-                              pressure_limiting_area)
+from ..physics.elements import LinearElement, linearize
+from ..physics.valves import DescribingFunctionRangeError, Valve
 
-__all__ = ["c0", "c_inf", "Zener", "zener", "valve_conductance", "StateSpace", "state_space",
+__all__ = ["c0", "c_inf", "Zener", "zener", "valve_conductance", "chamber_groups", "StateSpace", "state_space",
            "complex_stiffness", "relaxation_frequencies", "first_harmonic_conductance",
-           "equivalent_conductances", "equivalent_conductance", "linear_summary"]
+           "equivalent_conductances", "equivalent_conductance", "linear_summary", "DescribingFunctionRangeError"]
 
 
 # -- rest state -----------------------------------------------------------------------------------
-def _area(valve: Valve) -> float:
-    """Orifice area [m^2]; a continuously variable valve is frozen at its area at t = 0."""
-    sched = valve.area_schedule()
-    if sched is not None:
-        return float(np.interp(0.0, np.asarray(sched[0], float), np.asarray(sched[1], float)))
-    return float(getattr(valve, "area", 0.0))
-
-
 def valve_conductance(valve: Valve, model) -> float:
     r"""Linearized conductance :math:`G = d\dot m/d\Delta p` at :math:`\Delta p = 0` [kg/(s Pa)].
 
-    * :class:`LinearValve`: its conductance :math:`G`.
-    * :class:`OrificeValve`: the slope of the laminar branch of eq. (14) (MODEL.md),
-      :math:`G = \dot m(\pi_{lam}) / ((1-\pi_{lam}) p_0)
-      = \alpha A_b \sqrt{2/(R T_0)}\,\psi(\pi_{lam})/(1-\pi_{lam})`, exact for :math:`\pi \ge \pi_{lam}`
-      (a continuously variable valve is taken at its area at t = 0).
-    * :class:`PressureLimitingValve` (eq. (23)): the same with the area at :math:`\Delta p = 0`,
-      :math:`A_{leak}` for :math:`\Delta p_{open} \ge 0` (:math:`d A_b/d\Delta p` multiplies a zero flow).
-
-    It does not depend on the rest pressure; ``model`` gives :math:`T_0` and the gas.
+    The valve's kind computes it (:meth:`~airspring.physics.valves.Valve.small_signal_conductance`; from its
+    kernel law by default, :func:`~airspring.physics.valves.law_conductance`): a linear valve its
+    :math:`G`; an orifice the slope of the laminar branch of eq. (14),
+    :math:`\alpha A_b \sqrt{2/(R T_0)}\,\psi(\pi_{lam})/(1-\pi_{lam})` (a continuously variable
+    valve at its area at t = 0); a pressure-limiting valve the same with its open area at
+    :math:`\Delta p = 0`. ``model`` gives :math:`p_0`, :math:`T_0` and the gas.
     """
-    if isinstance(valve, LinearValve):
-        return float(valve.conductance)
-    gas, t0 = model.gas, model.initial_temperature
-    p = model.initial_pressure
-    if isinstance(valve, PressureLimitingValve):
-        area = pressure_limiting_area(0.0, valve.opening_pressure, valve.area_resilience, valve.max_area,
-                                      valve.leak_area)
-    elif isinstance(valve, OrificeValve):
-        area = _area(valve)
-    else:
-        raise TypeError(f"valve kind {type(valve).__name__}: the linear theory knows orifice, linear and "
-                        "pressure-limiting valves")
-    pil = valve.laminar_pressure_ratio
-    mdot = orifice_mass_flow(p, t0, p * pil, area, valve.discharge_coefficient, gas.kappa,
-                             gas.gas_constant, pil)
-    return float(mdot / ((1.0 - pil) * p))
+    return float(valve.small_signal_conductance(model.gas, model.initial_pressure, model.initial_temperature))
+
+
+def chamber_groups(model) -> np.ndarray:
+    """Group label of each chamber: chambers joined by valves (directly or through others) share one.
+
+    A chamber joined to nothing is a group of its own (a closed chamber). The topology counts,
+    not the conductance: a valve closed at rest (no leak) still joins its chambers once it opens.
+    """
+    n = model.n_chambers
+    adj = np.zeros((n, n))
+    for v in model.valves:
+        adj[v.between] = 1.0
+    return connected_components(adj, directed=False)[1]
 
 
 def _rest(model, z: float):
@@ -99,18 +85,24 @@ def _rest(model, z: float):
 
 
 def c0(model, z: float = 0.0) -> float:
-    r"""Soft (valve open, :math:`f \ll f_0`) adiabatic gas stiffness [N/m], eq. (1).
+    r"""Soft (valves open, :math:`f \ll f_0`) adiabatic gas stiffness [N/m], eq. (1), per group of chambers.
 
-    .. math:: c_0 = \frac{\kappa p_0 A_T A}{V} + (p_0 - p_a)\frac{dA_T}{dz}, \quad
-              A_T = \sum_i A_{T,i},\ A = \sum_i A_i,\ V = \sum_i V_i \quad (2)-(4)
+    .. math:: c_0 = \sum_g \frac{\kappa p_0 A_{T,g} A_g}{V_g} + (p_0 - p_a)\frac{dA_T}{dz}, \quad
+              A_{T,g} = \sum_{i\in g} A_{T,i},\ A_g = \sum_{i\in g} A_i,\ V_g = \sum_{i\in g} V_i \quad (2)-(4)
 
-    Gas force only (bellows elements excluded). At :math:`z \ne 0` areas and volumes are taken at
-    ``z`` [m] and :math:`p_0` is the common pressure after isothermal settling,
-    :math:`p_0 V(0)/V(z)`.
+    :math:`g` runs over the groups of chambers joined by valves (:func:`chamber_groups`): the open
+    valves equalize the pressure within a group, and a chamber joined to nothing stays closed
+    (its own :math:`\kappa p_0 A_{T,i} A_i/V_i`). One group (every chamber joined) gives eq. (1).
+    Gas force only (bellows elements excluded). At :math:`z \ne 0` areas and volumes are taken
+    at ``z`` [m] and each chamber's :math:`p_i` after isothermal settling (:func:`c_inf`); a
+    group then has :math:`A_{T,g} A_g / \sum_{i\in g} V_i/(\kappa p_i)`.
     """
-    _, vz, a, at, slope, _ = _rest(model, z)
-    p = model.initial_pressure * sum(c.volume for c in model.chambers) / vz.sum()
-    return float(model.gas.kappa * p * at.sum() * a.sum() / vz.sum() + (p - model.ambient_pressure) * slope.sum())
+    p, vz, a, at, slope, _ = _rest(model, z)
+    grp = chamber_groups(model)
+    kap = model.gas.kappa
+    gas = sum(at[grp == k].sum() * a[grp == k].sum() / np.sum(vz[grp == k] / (kap * p[grp == k]))
+              for k in np.unique(grp))
+    return float(gas + np.sum((p - model.ambient_pressure) * slope))
 
 
 def c_inf(model, z: float = 0.0) -> float:
@@ -249,8 +241,8 @@ def _system(model, z=0.0, elements=True, conductances=None):
         lap[i, i] += gk; lap[j, j] += gk; lap[i, j] -= gk; lap[j, i] -= gk
     mcv = p * vz / (r * t0) * gas.cv
     haw = model.heat_transfer_coefficient * np.array([c.wall_area for c in model.chambers])
-    prim = model.primitives if elements else None
-    maxw = list(prim.maxwell) if prim else []
+    lin = linearize(model.elements) if elements else LinearElement()
+    maxw = list(lin.branches)
     nq = len(maxw)
     m = np.zeros((2 * n + nq, 2 * n + nq))
     m[:n, :n] = -(kap * r * t0 / vz)[:, None] * lap
@@ -261,9 +253,7 @@ def _system(model, z=0.0, elements=True, conductances=None):
     for k, (_, tau) in enumerate(maxw):
         m[2 * n + k, 2 * n + k] = -1.0 / tau
     c = np.concatenate((at, np.zeros(n), np.ones(nq)))
-    d = float(np.sum((p - model.ambient_pressure) * slope))
-    if prim:
-        d += prim.stiffness + sum(k for k, _ in prim.jenkins)
+    d = float(np.sum((p - model.ambient_pressure) * slope)) + lin.stiffness
     names = model.chamber_names
     labels = tuple([f"p[{s}]" for s in names] + [f"T[{s}]" for s in names] + [f"q[{k}]" for k in range(nq)])
     scale = np.concatenate((np.full(n, model.initial_pressure), np.full(n, t0), np.ones(nq)))
@@ -350,45 +340,26 @@ def relaxation_frequencies(model, z: float = 0.0, *, elements: bool = False) -> 
 
 # -- describing function of the nonlinear valves ----------------------------------------------------
 def first_harmonic_conductance(valve: Valve, model, dp_amplitude: float) -> float:
-    r"""Describing-function conductance [kg/(s Pa)] of a valve at a pressure-difference amplitude.
+    r"""Describing-function conductance [kg/(s Pa)] of a valve at a pressure-difference amplitude [Pa].
 
     .. math:: G_{eq}(\hat{\Delta p}) = \frac{1}{\pi\hat{\Delta p}}\int_0^{2\pi}
               \dot m(\hat{\Delta p}\sin\theta)\sin\theta\,d\theta
 
-    the first harmonic of the full valve law (orifice with choked, subsonic and laminar flow;
-    pressure-limiting area) for a sinusoidal :math:`\Delta p` about the mean pressure :math:`p_0`
-    (:math:`p_{u,d} = p_0 \pm \Delta p/2`, :math:`T_u = T_0`). For :math:`\hat{\Delta p} \to 0` it is
-    :func:`valve_conductance`; well above the laminar range the orifice gives
-    :math:`N_{1/2}\,\alpha A_b\sqrt{2\rho_0/\hat{\Delta p}}` (:func:`airspring.analysis.scaling.describing_function_gain`).
+    the first harmonic of the full valve law for a sinusoidal :math:`\Delta p` about the mean
+    pressure :math:`p_0` (:math:`p_{u,d} = p_0 \pm \Delta p/2`, :math:`T_u = T_0`), computed by the
+    valve's kind (:meth:`~airspring.physics.valves.Valve.first_harmonic_conductance`; from its
+    kernel law by default, :func:`~airspring.physics.valves.law_first_harmonic_conductance`).
+    For :math:`\hat{\Delta p} \to 0` it is :func:`valve_conductance`; well above the laminar range
+    the orifice gives :math:`N_{1/2}\,\alpha A_b\sqrt{2\rho_0/\hat{\Delta p}}`
+    (:func:`airspring.analysis.scaling.describing_function_gain`).
+
+    Raises
+    ------
+    DescribingFunctionRangeError
+        (a ValueError) for :math:`\hat{\Delta p} \ge 2 p_0`.
     """
-    if isinstance(valve, LinearValve) or dp_amplitude <= 0:
-        return valve_conductance(valve, model)
-    plv = isinstance(valve, PressureLimitingValve)
-    if not (plv or isinstance(valve, OrificeValve)):
-        raise TypeError(f"valve kind {type(valve).__name__}: a describing function exists for orifice and "
-                        "pressure-limiting valves")
-    p0, t0, gas = model.initial_pressure, model.initial_temperature, model.gas
-    if dp_amplitude >= 2 * p0:
-        raise ValueError(f"pressure-difference amplitude {dp_amplitude} Pa exceeds 2 p0: no linear theory")
-    pil, pic = valve.laminar_pressure_ratio, critical_pressure_ratio(gas.kappa)
-    kinks = [2 * p0 * (1 - pil) / (1 + pil), 2 * p0 * (1 - pic) / (1 + pic)]
-    if plv:
-        kinks += [valve.opening_pressure]
-        if valve.area_resilience > 0:
-            kinks += [valve.opening_pressure + valve.max_area / valve.area_resilience]
-    pts = [math.asin(k / dp_amplitude) for k in kinks if 0 < k < dp_amplitude]
-    area = 0.0 if plv else _area(valve)
-
-    def integrand(th):
-        dp = dp_amplitude * math.sin(th)
-        a = pressure_limiting_area(dp, valve.opening_pressure, valve.area_resilience, valve.max_area,
-                                   valve.leak_area) if plv else area
-        return orifice_mass_flow(p0 + dp / 2, t0, p0 - dp / 2, a, valve.discharge_coefficient, gas.kappa,
-                                 gas.gas_constant, pil) * math.sin(th)
-
-    val, _ = integrate.quad(integrand, 0.0, math.pi / 2, points=pts or None, epsabs=0.0, epsrel=1e-12,
-                            limit=400)
-    return float(4.0 * val / (math.pi * dp_amplitude))
+    return float(valve.first_harmonic_conductance(model.gas, model.initial_pressure, model.initial_temperature,
+                                                  dp_amplitude))
 
 
 def _pressure_response(model, conductances, frequency):
@@ -487,7 +458,7 @@ def linear_summary(model, amplitudes) -> dict:
     if two:
         zn = zener(model)
         out.update(tau=zn.tau, f0=zn.f0, wd_max=[float(zn.wd_max(a)) for a in amps])
-        if any(not isinstance(v, LinearValve) for v in model.valves):
+        if any(v.nonlinear for v in model.valves):
             from .scaling import equivalent_tuning_frequency
             out["f0_equivalent"] = [equivalent_tuning_frequency(model, a) for a in amps]
     else:

@@ -48,8 +48,8 @@ import math
 import numpy as np
 from scipy import special
 
-from ..physics.valves import OrificeValve, PressureLimitingValve
-from .linear import _area, _two_chamber, c0, c_inf, first_harmonic_conductance, zener
+from ..physics.valves import KERNEL_LAWS, ORIFICE, PRESSURE_LIMITING
+from .linear import _two_chamber, c0, c_inf, first_harmonic_conductance, zener
 
 __all__ = ["describing_function_gain", "displacement_volume", "reduced_volume", "wd_max_law",
            "equivalent_tuning_frequency", "tuning_frequency_law", "tuning_frequency_pressure_limiting",
@@ -148,12 +148,13 @@ def equivalent_tuning_frequency(model, amplitude: float) -> float:
     return zener(model, conductance=g).f0
 
 
-def _valves_of(model, cls):
+def _law_parameters(model, code):
+    """Rest parameter vectors of the model's valves, which must all map onto the kernel law ``code``."""
     _two_chamber(model)
-    if not all(isinstance(v, cls) for v in model.valves):
-        raise ValueError(f"model {model.name!r}: this law is for {cls.kind} valves; valves are "
-                         f"{[v.kind for v in model.valves]}")
-    return model.valves
+    if not all(v.code == code for v in model.valves):
+        raise ValueError(f"model {model.name!r}: this law is for valves of the {KERNEL_LAWS[code]} law; valves are "
+                         f"{[f'{v.kind} ({KERNEL_LAWS[v.code]} law)' for v in model.valves]}")
+    return [v.rest_parameters() for v in model.valves]
 
 
 def _sound_speed(model):
@@ -175,7 +176,7 @@ def tuning_frequency_law(model, amplitude: float) -> float:
     :math:`\hat{\Delta p}` nears the laminar range and levels off at the laminar :math:`f_0` of
     :func:`~airspring.analysis.linear.zener` as :math:`\hat z \to 0`, where the law diverges.
     """
-    alpha_area = sum(v.discharge_coefficient * _area(v) for v in _valves_of(model, OrificeValve))
+    alpha_area = sum(p[1] * p[0] for p in _law_parameters(model, ORIFICE))     # alpha A_b
     dv = displacement_volume(model, amplitude)
     return float(ORIFICE_LAW_CONSTANT * alpha_area * _sound_speed(model) / math.sqrt(dv * reduced_volume(model)))
 
@@ -191,7 +192,7 @@ def tuning_frequency_pressure_limiting(model, amplitude: float) -> float:
     :math:`A_{max}`; these are ignored here, :func:`equivalent_tuning_frequency` includes them);
     valves in parallel add :math:`\alpha s`.
     """
-    alpha_s = sum(v.discharge_coefficient * v.area_resilience for v in _valves_of(model, PressureLimitingValve))
+    alpha_s = sum(p[1] * p[5] for p in _law_parameters(model, PRESSURE_LIMITING))    # alpha s
     dv, vr = displacement_volume(model, amplitude), reduced_volume(model)
     return float(PRESSURE_LIMITING_LAW_CONSTANT * model.gas.kappa * alpha_s * model.initial_pressure
                  * _sound_speed(model) * math.sqrt(dv / vr ** 3))

@@ -103,14 +103,13 @@ class SweepResult:
 
 
 def with_valve_area(model, area: float):
-    """``model`` with the area of every orifice valve set to ``area`` [m^2] (a schedule removed)."""
-    from dataclasses import replace
+    """``model`` with the area of every valve sized by an area set to ``area`` [m^2] (a schedule removed).
 
-    from ..physics.valves import OrificeValve
-    valves = [replace(v, area=float(area), schedule=None) if isinstance(v, OrificeValve) else v
-              for v in model.valves]
-    if not any(isinstance(v, OrificeValve) for v in model.valves):
-        raise ValueError("a valve-area sweep needs at least one orifice valve in the model")
+    Each valve's kind says whether it has an open area (``sized_by_area``) and sets it (``with_area``).
+    """
+    valves = [v.with_area(float(area)) if v.sized_by_area else v for v in model.valves]
+    if not any(v.sized_by_area for v in model.valves):
+        raise ValueError("a valve-area sweep needs at least one valve sized by its area (an orifice)")
     return model.replace(valves=tuple(valves))
 
 

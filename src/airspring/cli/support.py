@@ -182,8 +182,9 @@ _DISPLAY = {
 }
 
 
-def _field_text(name, value) -> str:
-    unit, factor = _DISPLAY.get(name, ("(SI)", 1.0))
+def _field_text(name, value, si_unit=None) -> str:
+    """``name value unit`` in display units; a field without one (a kind from outside) in its kind's SI unit."""
+    unit, factor = _DISPLAY.get(name, (si_unit if isinstance(si_unit, str) else "(SI)", 1.0))
     if value is None:
         return f"{name} default"
     if isinstance(value, (tuple, list)):
@@ -205,7 +206,7 @@ def _component_text(obj, skip=("between",)) -> str:
                 parts.append(f"schedule of {len(t)} points, {num(min(a) * 1e6, 4)}..{num(max(a) * 1e6, 4)} "
                              f"mm^2 over {num(t[0], 4)}..{num(t[-1], 4)} s")
             continue
-        parts.append(_field_text(f.name, value))
+        parts.append(_field_text(f.name, value, getattr(obj, "units", {}).get(f.name)))
     return ", ".join(parts)
 
 

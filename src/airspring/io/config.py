@@ -4,9 +4,13 @@ The format is that of ``examples/lfd_2chamber.toml``: top-level ``name``; sectio
 ``ambient``, ``initial``, ``heat_transfer``, ``solver``; arrays of tables ``[[chamber]]``,
 ``[[valve]]`` and ``[[element]]`` (or a ``[bellows]`` table whose keys are element kinds, as in
 ``truth.toml``). Every quantity carries its unit and is parsed to SI once, here
-(:func:`~airspring.io.quantities.parse_quantity`). Valve and element kinds come from the
-registries :data:`~airspring.physics.valves.VALVE_KINDS` and
-:data:`~airspring.physics.elements.ELEMENT_KINDS`; their fields are the dataclass fields.
+(:func:`~airspring.io.quantities.parse_quantity`); ``nan`` and ``inf`` are rejected with the key
+named. Valve and element kinds come from the registries
+:data:`~airspring.physics.valves.VALVE_KINDS` and :data:`~airspring.physics.elements.ELEMENT_KINDS`:
+their keys are the dataclass fields, each kind states their units (``units``) and which may be
+left out (``optional``; by default the fields with a default), so a kind registered from outside
+is read like the built-in ones. :func:`quantity_units` is the unit table of the whole format,
+built from :data:`QUANTITY_UNITS` (the sections' own keys) and the registered kinds.
 
 Problems raise :class:`~airspring.io.errors.ConfigError` naming the file, the key path
 (0-based indices, e.g. ``chamber[1].volume``), the value and what was expected.
@@ -15,6 +19,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import math
 from pathlib import Path
 
 import numpy as np
@@ -29,26 +34,65 @@ from .errors import (ConfigError, array_of_tables, check_keys, did_you_mean, joi
 from .quantities import describe, format_toml, load_toml, parse_quantity, parse_quantity_lists, with_units
 
 __all__ = ["ConfigError", "load_config", "load_toml", "build_model", "model_to_dict", "model_to_toml",
-           "fragment_to_toml", "merge_fragment", "QUANTITY_UNITS"]
+           "fragment_to_toml", "merge_fragment", "QUANTITY_UNITS", "quantity_units", "kind_units",
+           "optional_keys"]
 
-#: SI reference unit of every quantity key of the format ("" for a plain number).
+#: SI reference unit of the quantity keys of the sections ("" for a plain number); the keys of the
+#: valve and element kinds come from the kinds themselves (:func:`quantity_units`).
 QUANTITY_UNITS = {
     "kappa": "", "gas_constant": "J/(kg*K)", "pressure": "Pa", "temperature": "K", "load": "N",
     "coefficient": "W/(m^2*K)", "volume": "m^3", "displacement_area": "m^2", "bearing_area": "m^2",
-    "wall_area": "m^2", "z": "m", "value": "m^2", "area": "m^2", "time": "s",
-    "discharge_coefficient": "", "laminar_pressure_ratio": "", "conductance": "kg/(s*Pa)",
-    "opening_pressure": "Pa", "area_resilience": "m^2/Pa", "max_area": "m^2", "leak_area": "m^2",
-    "stiffness": "N/m", "slip_force": "N", "relaxation_time": "s", "elastic_stiffness": "N/m",
+    "wall_area": "m^2", "z": "m", "value": "m^2",
 }
 SECTIONS = ("name", "gas", "ambient", "initial", "heat_transfer", "chamber", "valve", "element",
             "bellows", "solver")
 CHAMBER_KEYS = ("name", "volume", "displacement_area", "bearing_area", "wall_area")
-#: Valve fields that have a default; every other field of a valve kind must be given.
-OPTIONAL_VALVE_KEYS = ("discharge_coefficient", "laminar_pressure_ratio", "leak_area", "schedule")
 _ARRAYS = ("chamber", "valve", "element")
 #: Keys of which one replaces the other when a fragment is merged.
 _EXCLUSIVE = (("pressure", "load"), ("area", "schedule"))
 _REQUIRED = object()
+
+
+# -- units and optional keys of the kinds ----------------------------------------------------
+
+def kind_units(cls) -> dict:
+    """SI unit of each configuration key of a valve or element kind, flattened (a nested table's keys too)."""
+    out = {}
+    for key, unit in cls.units.items():
+        if isinstance(unit, dict):
+            out.update(unit)
+        else:
+            out[key] = unit
+    return out
+
+
+def optional_keys(cls) -> set:
+    """Keys of a kind the configuration may leave out: ``cls.optional``, else the fields with a default."""
+    given = getattr(cls, "optional", None)
+    if given is not None:
+        return set(given)
+    return {f.name for f in dataclasses.fields(cls)
+            if f.default is not dataclasses.MISSING or f.default_factory is not dataclasses.MISSING}
+
+
+def quantity_units() -> dict:
+    """The unit table of the format: :data:`QUANTITY_UNITS` and the keys of every registered kind.
+
+    Raises
+    ------
+    TypeError
+        If two kinds give one key different units (a fragment's ``[valve]`` or ``[bellows]`` table
+        is written with one table for all kinds, so a key has one unit).
+    """
+    table, owner = dict(QUANTITY_UNITS), dict.fromkeys(QUANTITY_UNITS, "the configuration's sections")
+    for cls in (*VALVE_KINDS.values(), *ELEMENT_KINDS.values()):
+        for key, unit in kind_units(cls).items():
+            if key in table and table[key] != unit:
+                raise TypeError(f"kind {cls.kind!r}: key {key!r} in {unit!r}, but {owner[key]} use {table[key]!r}; "
+                                "expected one unit per key name")
+            table.setdefault(key, unit)
+            owner.setdefault(key, f"kind {cls.kind!r}")
+    return table
 
 
 # -- reading ---------------------------------------------------------------------------------
@@ -113,7 +157,7 @@ def _build(data) -> LFD:
     h = _qty(heat, "coefficient", "heat_transfer", 0.0, bound=">=0")
     chambers = _chambers(data)
     names = [c.name for c in chambers]
-    valves = [_valve(t, f"valve[{i}]", names) for i, t in enumerate(array_of_tables(data, "valve"))]
+    valves = [_valve(t, f"valve[{i}]", names, gas) for i, t in enumerate(array_of_tables(data, "valve"))]
     elements = _elements(data)
     p0, t0 = _initial(data, chambers, p_a, t_a)
     solver = _solver(section(data, "solver"))
@@ -179,42 +223,46 @@ def _area(table, key, path, default=_REQUIRED) -> AreaTable:
 
 
 def _kwargs(cls, table, path, optional, skip=()) -> dict:
-    """Parse the dataclass fields of ``cls`` from ``table`` (tuple-typed fields as lists of equal length)."""
+    """Parse the dataclass fields of ``cls`` from ``table`` in the kind's units (tuple-typed fields as
+    lists of equal length)."""
+    units = kind_units(cls)
     fields = [f for f in dataclasses.fields(cls) if f.name not in skip]
     lists = [f.name for f in fields if str(f.type).startswith("tuple")]
     given = [k for k in lists if k in table]
-    values = parse_quantity_lists(table, given, QUANTITY_UNITS, path, allow_scalar=True) if given else []
+    values = parse_quantity_lists(table, given, units, path, allow_scalar=True) if given else []
     kwargs = {k: tuple(v) for k, v in zip(given, values)}
     for f in fields:
         full = f"{path}.{f.name}"
         if f.name in table and f.name not in lists:
-            kwargs[f.name] = parse_quantity(table[f.name], QUANTITY_UNITS[f.name], full)
+            kwargs[f.name] = parse_quantity(table[f.name], units[f.name], full)
         elif f.name not in table and f.name not in optional:
             each = "a list of values, each " if f.name in lists else ""
-            raise ConfigError(f"missing required key; expected {each}{describe(QUANTITY_UNITS[f.name])}", key=full)
+            raise ConfigError(f"missing required key; expected {each}{describe(units[f.name])}", key=full)
     return kwargs
 
 
-def _valve(table, path, names):
+def _valve(table, path, names, gas):
     cls = VALVE_KINDS[pick_kind(table, path, VALVE_KINDS, "valve")]
     fields = [f.name for f in dataclasses.fields(cls) if f.name != "between"]
     check_keys(table, ("between", "kind", *fields), path)
     between = _between(table, path, names)
-    optional, extra = set(OPTIONAL_VALVE_KEYS), {}
+    optional, extra = optional_keys(cls), {}
     if "schedule" in table:  # only kinds with a schedule field get here (check_keys)
-        extra["schedule"] = _schedule(table["schedule"], f"{path}.schedule")
+        extra["schedule"] = _schedule(table["schedule"], f"{path}.schedule", cls.units["schedule"])
         extra["area"] = float(extra["schedule"][1][0])  # the area before the schedule starts
         optional.add("area")
     kwargs = {**extra, **_kwargs(cls, table, path, optional, skip=("between", "schedule"))}
-    return _make(cls, path, between=between, **kwargs)
+    valve = _make(cls, path, between=between, **kwargs)
+    _make(valve.check_gas, path, gas=gas)  # what the valve needs of the gas (laminar ratio above critical)
+    return valve
 
 
-def _schedule(value, path):
+def _schedule(value, path, units):
     if not isinstance(value, dict):
         raise ConfigError('expected a table { time = ["0 s", ...], area = ["2 mm^2", ...] }', key=path,
                           value=value)
     check_keys(value, ("time", "area"), path)
-    t, a = (np.array(x) for x in parse_quantity_lists(value, ("time", "area"), QUANTITY_UNITS, path))
+    t, a = (np.array(x) for x in parse_quantity_lists(value, ("time", "area"), units, path))
     if np.any(np.diff(t) <= 0):
         raise ConfigError("expected strictly increasing times", key=f"{path}.time", value=value["time"])
     if np.any(a < 0):
@@ -258,9 +306,7 @@ def _elements(data) -> list:
         cls = ELEMENT_KINDS[kind]
         fields = dataclasses.fields(cls)
         check_keys(table, (*extra, *(f.name for f in fields)), path)
-        optional = {f.name for f in fields if f.default is not dataclasses.MISSING
-                    or f.default_factory is not dataclasses.MISSING}
-        out.append(_make(cls, path, **_kwargs(cls, table, path, optional)))
+        out.append(_make(cls, path, **_kwargs(cls, table, path, optional_keys(cls))))
     return out
 
 
@@ -274,8 +320,8 @@ def _solver(table) -> SolverOptions:
         v, full = table[f.name], f"solver.{f.name}"
         integer = isinstance(f.default, int)
         ok = not isinstance(v, bool) and isinstance(v, int if integer else (int, float))
-        if not ok or not (v >= 0 if integer else v > 0):
-            raise ConfigError(f"expected a {'non-negative integer' if integer else 'positive number'}",
+        if not ok or not (v >= 0 if integer else 0 < v < math.inf):
+            raise ConfigError(f"expected a {'non-negative integer' if integer else 'positive finite number'}",
                               key=full, value=v)
         kwargs[f.name] = int(v) if integer else float(v)
     return _make(SolverOptions, "solver", **kwargs)
@@ -337,7 +383,7 @@ def model_to_dict(model: LFD) -> dict:
            "element": [{"kind": e.kind, **{f.name: getattr(e, f.name) for f in dataclasses.fields(e)}}
                        for e in model.elements]}
     out = {k: v for k, v in out.items() if v != []}
-    return with_units(out, QUANTITY_UNITS)
+    return with_units(out, quantity_units())
 
 
 def model_to_toml(model: LFD) -> str:
@@ -352,7 +398,7 @@ def fragment_to_toml(fragment: dict) -> str:
     with their SI unit; strings with units are written as given. ``[valve]`` applies to every
     valve and ``[bellows]`` replaces the elements when merged (:func:`merge_fragment`).
     """
-    return format_toml(with_units(fragment, QUANTITY_UNITS))
+    return format_toml(with_units(fragment, quantity_units()))
 
 
 def merge_fragment(data: dict, fragment: dict) -> dict:

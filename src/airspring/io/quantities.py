@@ -27,6 +27,10 @@ from typing import Any
 
 from .errors import ConfigError, toml_inline
 
+__all__ = ["DIMENSION_NAMES", "unit_registry", "dimensionality", "is_dimensionless", "name_of", "describe",
+           "parse_quantity", "format_quantity", "to_unit", "parse_quantity_lists", "with_units", "load_toml",
+           "format_toml"]
+
 _REGISTRY = None
 
 #: Reference SI units the configuration uses, with a name and an example for messages.
@@ -143,10 +147,25 @@ def parse_quantity(text, expected_dimension, key: str = "value") -> float:
     Raises
     ------
     ConfigError
-        Missing unit, unknown unit, wrong dimension, not a number.
+        Missing unit, unknown unit, wrong dimension, not a number, not finite (``nan``, ``inf``).
     """
     dim = dimensionality(expected_dimension)
     want = describe(dim)
+    return _finite(_parse_any(text, dim, want, key), want, key, text)
+
+
+def _finite(value: float, want: str, key: str, text) -> float:
+    """``value`` if finite; a NaN or an infinity in a quantity is never meant (a length, a pressure...)."""
+    if math.isnan(value):
+        raise ConfigError(f"expected {want}, got not-a-number", key=key, value=text)
+    if math.isinf(value):
+        raise ConfigError(f"expected {want} with a finite value, got {'-' if value < 0 else ''}infinity",
+                          key=key, value=text)
+    return value
+
+
+def _parse_any(text, dim, want: str, key: str) -> float:
+    """The SI value of ``text`` (any accepted form), not yet checked for being finite."""
     if isinstance(text, bool) or text is None:
         raise ConfigError(f"expected {want}", key=key, value=text)
     if isinstance(text, numbers.Real):
@@ -167,12 +186,9 @@ def parse_quantity(text, expected_dimension, key: str = "value") -> float:
     if quantity.dimensionality != dim:
         raise ConfigError(f"expected {want}, got {name_of(quantity.dimensionality)}", key=key, value=text)
     try:
-        value = float(quantity.to_base_units().magnitude)
+        return float(quantity.to_base_units().magnitude)
     except Exception as exc:  # pint offset/conversion problems
         raise ConfigError(f"cannot convert to SI ({exc}); expected {want}", key=key, value=text) from exc
-    if math.isnan(value):
-        raise ConfigError(f"expected {want}, got not-a-number", key=key, value=text)
-    return value
 
 
 def _parse_text(text: str, dim, key: str):

@@ -11,7 +11,15 @@ Every element reduces to three primitives the kernels integrate:
 * Maxwell branches (spring :math:`c` in series with a damper :math:`d = c\tau`),
   :math:`\dot q = c\,\dot z - q/\tau`.
 
-Kinds are registered in :data:`ELEMENT_KINDS` under their configuration name.
+**Kinds carry their own behaviour.** A kind is a frozen dataclass subclass of :class:`Element`,
+registered in :data:`ELEMENT_KINDS` under its configuration name with
+:func:`register_element_kind`. It reaches the compiled kernels through :meth:`Element.primitives`
+(a new kind from outside is any combination of the three primitives, e.g. a standard linear solid
+is a spring and one Maxwell branch), and carries the SI unit of each of its keys (``units``; keys
+with a default are optional in the configuration) and its small-amplitude linearization
+:meth:`Element.linearized` (a :class:`LinearElement`: the stiffness of its springs and stuck
+Jenkins elements and its relaxation branches), from which the linear theory builds the
+complex stiffness :math:`K(f)` of the bellows.
 """
 from __future__ import annotations
 
@@ -21,6 +29,12 @@ from typing import ClassVar
 
 import numpy as np
 from .._jit import compiled
+from .kinds import check_kind
+
+__all__ = ["Primitives", "LinearElement", "Element", "Spring", "Jenkins", "Coulomb", "Masing", "Maxwell",
+           "COULOMB_PRESLIP", "ELEMENT_KINDS", "register_element_kind", "unregister_element_kind", "combine",
+           "linearize", "maxwell_storage_stiffness", "maxwell_loss_stiffness", "jenkins_dissipation",
+           "jenkins_dynamic_stiffness", "jenkins_force", "maxwell_branch_update"]
 
 
 @dataclass(frozen=True)
@@ -36,14 +50,61 @@ class Primitives:
                           self.maxwell + other.maxwell)
 
 
+@dataclass(frozen=True)
+class LinearElement:
+    r"""Small-amplitude linearization of bellows elements: what they add to the complex stiffness.
+
+    .. math:: K_{el}(\omega) = k + \sum_k c_k \frac{i\omega\tau_k}{1 + i\omega\tau_k}
+
+    Parameters
+    ----------
+    stiffness : float
+        :math:`k` [N/m]: springs, and Jenkins elements taken stuck (amplitude below slip, :math:`\hat z < F_s/k`).
+    branches : tuple of (float, float)
+        Relaxation branches :math:`(c_k` [N/m], :math:`\tau_k` [s]), one state each in the linear theory.
+    """
+
+    stiffness: float = 0.0
+    branches: tuple = ()
+
+    def __add__(self, other: "LinearElement") -> "LinearElement":
+        return LinearElement(self.stiffness + other.stiffness, self.branches + other.branches)
+
+    def complex_stiffness(self, frequency):
+        """:math:`K_{el}` [N/m] at ``frequency`` [Hz] (scalar or array).
+
+        Examples
+        --------
+        >>> LinearElement(1000.0, ((500.0, 0.01),)).complex_stiffness(0.0)
+        (1000+0j)
+        """
+        f = np.asarray(frequency, float)
+        k = np.full(f.shape, complex(self.stiffness))
+        for c, tau in self.branches:
+            iwt = 2j * np.pi * f * tau
+            k = k + c * iwt / (1.0 + iwt)
+        return k if f.ndim else complex(k)
+
+
 class Element(ABC):
-    """A bellows element: a connector between the spring's two ends, in parallel with the gas."""
+    """A bellows element: a connector between the spring's two ends, in parallel with the gas.
+
+    A kind carries ``kind`` (its configuration name), ``units`` (the SI unit of each field, ``""``
+    for a plain number), :meth:`primitives` (how the kernels integrate it) and :meth:`linearized`.
+    """
 
     kind: ClassVar[str]
+    units: ClassVar[dict] = {}
 
     @abstractmethod
     def primitives(self) -> Primitives:
         """The springs, Jenkins elements and Maxwell branches this element is made of."""
+
+    def linearized(self) -> LinearElement:
+        """Small-amplitude contribution to :math:`K(f)`: springs and stuck Jenkins elements as a stiffness,
+        Maxwell branches as relaxation branches (from :meth:`primitives`; a kind may know better)."""
+        p = self.primitives()
+        return LinearElement(float(p.stiffness + sum(k for k, _ in p.jenkins)), tuple(p.maxwell))
 
 
 def _check(kind, key, values, allow_zero=False):
@@ -61,6 +122,7 @@ class Spring(Element):
 
     stiffness: float
     kind: ClassVar[str] = "spring"
+    units: ClassVar[dict] = {"stiffness": "N/m"}
 
     def __post_init__(self):
         _check(self.kind, "stiffness", self.stiffness, allow_zero=True)
@@ -81,6 +143,7 @@ class Jenkins(Element):
     stiffness: float
     slip_force: float
     kind: ClassVar[str] = "jenkins"
+    units: ClassVar[dict] = {"stiffness": "N/m", "slip_force": "N"}
 
     def __post_init__(self):
         _check(self.kind, "stiffness", self.stiffness)
@@ -105,6 +168,7 @@ class Coulomb(Element):
     slip_force: float
     stiffness: float | None = None
     kind: ClassVar[str] = "coulomb"
+    units: ClassVar[dict] = {"slip_force": "N", "stiffness": "N/m"}
 
     def __post_init__(self):
         _check(self.kind, "slip_force", self.slip_force)
@@ -123,6 +187,7 @@ class Masing(Element):
     stiffness: tuple
     slip_force: tuple
     kind: ClassVar[str] = "masing"
+    units: ClassVar[dict] = {"stiffness": "N/m", "slip_force": "N"}
 
     def __post_init__(self):
         k = _check(self.kind, "stiffness", self.stiffness)
@@ -153,6 +218,7 @@ class Maxwell(Element):
     relaxation_time: tuple
     elastic_stiffness: float = 0.0
     kind: ClassVar[str] = "maxwell"
+    units: ClassVar[dict] = {"stiffness": "N/m", "relaxation_time": "s", "elastic_stiffness": "N/m"}
 
     def __post_init__(self):
         c = _check(self.kind, "stiffness", self.stiffness, allow_zero=True)
@@ -179,8 +245,47 @@ class Maxwell(Element):
                                       np.array(self.stiffness), np.array(self.relaxation_time))
 
 
-#: Registry: configuration ``kind`` -> element class.
-ELEMENT_KINDS: dict[str, type[Element]] = {cls.kind: cls for cls in (Spring, Coulomb, Jenkins, Masing, Maxwell)}
+#: Registry: configuration ``kind`` -> element class (:func:`register_element_kind`).
+ELEMENT_KINDS: dict[str, type[Element]] = {}
+
+
+def register_element_kind(cls: type[Element]) -> type[Element]:
+    """Register an element kind under ``cls.kind`` (usable as a class decorator); returns ``cls``.
+
+    Checks that ``cls`` is a dataclass subclass of :class:`Element` with a unit for every field.
+
+    Examples
+    --------
+    >>> from dataclasses import dataclass
+    >>> from typing import ClassVar
+    >>> @dataclass(frozen=True)
+    ... class StandardLinearSolid(Element):
+    ...     static_stiffness: float
+    ...     dynamic_stiffness: float
+    ...     relaxation_time: float
+    ...     kind: ClassVar[str] = "sls_doc"
+    ...     units: ClassVar[dict] = {"static_stiffness": "N/m", "dynamic_stiffness": "N/m", "relaxation_time": "s"}
+    ...     def primitives(self):
+    ...         return Primitives(self.static_stiffness,
+    ...                           maxwell=((self.dynamic_stiffness - self.static_stiffness, self.relaxation_time),))
+    >>> register_element_kind(StandardLinearSolid).kind
+    'sls_doc'
+    >>> StandardLinearSolid(1e4, 3e4, 0.01).linearized().complex_stiffness(1e6).real.round(3)
+    np.float64(29999.999)
+    >>> unregister_element_kind("sls_doc")
+    """
+    check_kind(cls, Element, "element")
+    ELEMENT_KINDS[cls.kind] = cls
+    return cls
+
+
+def unregister_element_kind(kind: str) -> None:
+    """Remove a kind registered with :func:`register_element_kind`."""
+    ELEMENT_KINDS.pop(kind, None)
+
+
+for _cls in (Spring, Coulomb, Jenkins, Masing, Maxwell):
+    register_element_kind(_cls)
 
 
 def combine(elements) -> Primitives:
@@ -188,6 +293,14 @@ def combine(elements) -> Primitives:
     total = Primitives()
     for e in elements:
         total = total + e.primitives()
+    return total
+
+
+def linearize(elements) -> LinearElement:
+    """Sum the small-amplitude linearizations (:meth:`Element.linearized`) of elements in parallel."""
+    total = LinearElement()
+    for e in elements:
+        total = total + e.linearized()
     return total
 
 

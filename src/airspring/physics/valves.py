@@ -1,16 +1,44 @@
-r"""Valves: the stateless connectors between two chambers (MODEL.md "Valve flow"; paper eqs. (14)-(16), (22), (23)).
+r"""Valves: the stateless connectors between two chambers (docs/model.md "Valve flow"; paper eqs. (14)-(16), (22), (23)).
 
 Sign convention: :func:`valve_mass_flow` returns the mass flow [kg/s] from the valve's
 first chamber ``i`` to its second chamber ``j``; it is positive when ``p_i > p_j``. The
 flow carries the specific enthalpy :math:`c_p T_{up}` of the upstream chamber (eq. (11)).
 
-Every valve kind is a dataclass registered in :data:`VALVE_KINDS` under its configuration
-name; the compiled kernel dispatches on the integer :attr:`code` of the kind.
+**Kinds carry their own behaviour; laws reach the kernels.** The compiled kernels know a
+fixed set of *valve laws* (:data:`KERNEL_LAWS`): the isentropic orifice with a laminar core
+(:data:`ORIFICE`, with an optional area schedule), the linear valve (:data:`LINEAR`) and the
+pressure-limiting valve (:data:`PRESSURE_LIMITING`), each reading the parameter vector
+:data:`PARAMETER_LAYOUT`. Compiled code cannot dispatch on a Python class registered from
+outside, so a *kind* (a frozen dataclass subclass of :class:`Valve`, registered in
+:data:`VALVE_KINDS` with :func:`register_valve_kind`) maps itself onto one law: its class
+attribute ``code`` names the law and :meth:`Valve.parameters` fills the law's vector (an orifice
+given by its diameter fills the area :math:`\pi d^2/4`; a valve whose area follows time fills an
+area schedule). The kind also carries
+
+* the SI unit of each of its configuration keys (``units``) and which keys may be left out
+  (``optional``): the configuration's unit table is built from the registered kinds;
+* its linearizations, :meth:`Valve.small_signal_conductance` (small-signal :math:`d\dot m/d\Delta p` at
+  :math:`\Delta p = 0`) and :meth:`Valve.first_harmonic_conductance` (describing function at a
+  pressure-difference amplitude), computed by default from its law
+  (:func:`law_conductance`, :func:`law_first_harmonic_conductance`), so a new kind that reuses a
+  law gets them for free and may override them;
+* :meth:`Valve.check_gas` (what it needs of the gas, e.g. :math:`\pi_{lam} > \pi^*(\kappa)`)
+  and :meth:`Valve.with_area` (for valve-area sweeps).
+
+A kind whose physics no law expresses needs a new law in the kernels (a new ``code`` branch in
+:func:`valve_mass_flow_fast` and :func:`valve_mass_flow_partials`), not only a class.
+
+**Critical pressure ratio.** :math:`\pi^* = (2/(\kappa+1))^{\kappa/(\kappa-1)}`
+(:func:`~airspring.physics.gas.critical_pressure_ratio`) depends on the gas, which a valve does not
+know: a kind validates :math:`\pi_{lam}` against the smallest admissible critical ratio
+(:math:`\inf_{\kappa>1}\pi^* = 0`, so :math:`0 < \pi_{lam} < 1`), and the network
+(:class:`~airspring.model.LFD`, the configuration loader) against :math:`\pi^*(\kappa)` of its gas
+through :meth:`Valve.check_gas`.
 """
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 from typing import ClassVar
 
@@ -18,6 +46,7 @@ import numpy as np
 from .._jit import compiled
 
 from .gas import critical_pressure_ratio
+from .kinds import check_kind
 
 #: Layout of the per-valve parameter vector the kernels read.
 PARAMETER_LAYOUT = ("area", "discharge_coefficient", "laminar_pressure_ratio", "conductance",
@@ -25,6 +54,15 @@ PARAMETER_LAYOUT = ("area", "discharge_coefficient", "laminar_pressure_ratio", "
 N_VALVE_PARAMETERS = len(PARAMETER_LAYOUT)
 
 ORIFICE, LINEAR, PRESSURE_LIMITING = 0, 1, 2
+#: The valve laws of the compiled kernels: ``code`` -> name. A kind maps itself onto one of them.
+KERNEL_LAWS = {ORIFICE: "orifice", LINEAR: "linear", PRESSURE_LIMITING: "pressure_limiting"}
+
+__all__ = ["PARAMETER_LAYOUT", "N_VALVE_PARAMETERS", "ORIFICE", "LINEAR", "PRESSURE_LIMITING", "KERNEL_LAWS",
+           "outflow_function", "psi_given_critical", "orifice_mass_flow", "pressure_limiting_area",
+           "valve_mass_flow", "valve_mass_flow_fast", "valve_mass_flow_partials", "law_conductance",
+           "law_first_harmonic_conductance", "DescribingFunctionRangeError", "Valve", "OrificeValve",
+           "LinearValve", "PressureLimitingValve", "VALVE_KINDS", "register_valve_kind", "unregister_valve_kind",
+           "check_value", "check_orifice_coefficients"]
 
 
 @compiled
@@ -171,24 +209,181 @@ def valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressur
     return sign * _orifice(pu, tu, pd, area, alpha, kappa, gas_constant, pi_lam, pic, psi_lam)
 
 
+# -- the kernel's valve laws, evaluated from Python ---------------------------------------------
+
+def _law_area_at_rest(code, par):
+    """Open area [m^2] of an orifice-type law at Delta p = 0 (pressure-limiting: eq. (23) at 0)."""
+    if code == PRESSURE_LIMITING:
+        return pressure_limiting_area(0.0, par[4], par[5], par[6], par[7])
+    return par[0]
+
+
+def law_conductance(code: int, parameters, gas, pressure: float, temperature: float) -> float:
+    r"""Small-signal conductance :math:`G = d\dot m/d\Delta p` at :math:`\Delta p = 0` [kg/(s Pa)] of a kernel law.
+
+    * :data:`LINEAR`: the conductance :math:`G` itself.
+    * :data:`ORIFICE`: the slope of the laminar branch of eq. (14) (docs/model.md),
+      :math:`G = \dot m(\pi_{lam}) / ((1-\pi_{lam}) p_0)
+      = \alpha A_b \sqrt{2/(R T_0)}\,\psi(\pi_{lam})/(1-\pi_{lam})`, exact for :math:`\pi \ge \pi_{lam}`;
+      it does not depend on the pressure.
+    * :data:`PRESSURE_LIMITING` (eq. (23)): the same with the open area at :math:`\Delta p = 0`
+      (:math:`A_{leak}` for :math:`\Delta p_{open} \ge 0`; :math:`dA_b/d\Delta p` multiplies a zero flow).
+
+    Parameters
+    ----------
+    code : int
+        The law (:data:`KERNEL_LAWS`).
+    parameters : ndarray
+        The parameter vector (:data:`PARAMETER_LAYOUT`), SI.
+    gas : Gas
+    pressure, temperature : float
+        Rest state :math:`p_0` [Pa], :math:`T_0` [K].
+
+    Examples
+    --------
+    >>> from airspring.physics.gas import Gas
+    >>> g = law_conductance(LINEAR, [0, 1, 0.999, 2e-8, 0, 0, 0, 0], Gas(), 9e5, 293.15)
+    >>> float(g)
+    2e-08
+    """
+    par = np.asarray(parameters, float)
+    if code == LINEAR:
+        return float(par[3])
+    pil = par[2]
+    mdot = orifice_mass_flow(pressure, temperature, pressure * pil, _law_area_at_rest(code, par), par[1],
+                             gas.kappa, gas.gas_constant, pil)
+    return float(mdot / ((1.0 - pil) * pressure))
+
+
+class DescribingFunctionRangeError(ValueError):
+    """A pressure-difference amplitude of at least :math:`2 p_0`: no sinusoidal :math:`\\Delta p` about
+    :math:`p_0` keeps both chamber pressures positive, so no describing function exists.
+
+    ``dp_amplitude`` and ``limit`` [Pa] say by how much.
+    """
+
+    def __init__(self, message, dp_amplitude, limit):
+        super().__init__(message)
+        self.dp_amplitude, self.limit = dp_amplitude, limit
+
+
+def _law_kinks(code, par, pressure, kappa):
+    """Pressure differences [Pa] where the law changes branch (laminar, choked, valve opening and full open)."""
+    pil, pic = par[2], critical_pressure_ratio(kappa)
+    kinks = [2 * pressure * (1 - pil) / (1 + pil), 2 * pressure * (1 - pic) / (1 + pic)]
+    if code == PRESSURE_LIMITING:
+        kinks.append(par[4])
+        if par[5] > 0:
+            kinks.append(par[4] + par[6] / par[5])
+    return kinks
+
+
+def law_first_harmonic_conductance(code: int, parameters, gas, pressure: float, temperature: float,
+                                   dp_amplitude: float) -> float:
+    r"""Describing-function conductance [kg/(s Pa)] of a kernel law at a pressure-difference amplitude [Pa].
+
+    .. math:: G_{eq}(\hat{\Delta p}) = \frac{1}{\pi\hat{\Delta p}}\int_0^{2\pi}
+              \dot m(\hat{\Delta p}\sin\theta)\sin\theta\,d\theta
+
+    the first harmonic of the full law (orifice with choked, subsonic and laminar flow; the
+    pressure-limiting area) for a sinusoidal :math:`\Delta p` about the mean pressure :math:`p_0`
+    (:math:`p_{u,d} = p_0 \pm \Delta p/2`, :math:`T_u = T_0`); integrated with the law's kinks as
+    break points (relative tolerance 1e-12). :data:`LINEAR` and :math:`\hat{\Delta p} \to 0` give
+    :func:`law_conductance`.
+
+    Raises
+    ------
+    DescribingFunctionRangeError
+        For :math:`\hat{\Delta p} \ge 2 p_0` (a chamber pressure would turn negative).
+    """
+    par = np.asarray(parameters, float)
+    if code == LINEAR or dp_amplitude <= 0:
+        return law_conductance(code, par, gas, pressure, temperature)
+    if dp_amplitude >= 2 * pressure:
+        raise DescribingFunctionRangeError(
+            f"pressure-difference amplitude {dp_amplitude:.6g} Pa across the valve is at least 2 p0 = "
+            f"{2 * pressure:.6g} Pa: a sinusoidal pressure difference about p0 would drive a chamber pressure "
+            "below zero, so the valve has no describing function (linear theory) there", dp_amplitude, 2 * pressure)
+    from scipy import integrate
+    kappa, r, pil = gas.kappa, gas.gas_constant, par[2]
+    pts = [math.asin(k / dp_amplitude) for k in _law_kinks(code, par, pressure, kappa) if 0 < k < dp_amplitude]
+
+    def integrand(th):
+        dp = dp_amplitude * math.sin(th)
+        a = pressure_limiting_area(dp, par[4], par[5], par[6], par[7]) if code == PRESSURE_LIMITING else par[0]
+        return orifice_mass_flow(pressure + dp / 2, temperature, pressure - dp / 2, a, par[1], kappa, r,
+                                 pil) * math.sin(th)
+
+    val, _ = integrate.quad(integrand, 0.0, math.pi / 2, points=pts or None, epsabs=0.0, epsrel=1e-12, limit=400)
+    return float(4.0 * val / (math.pi * dp_amplitude))
+
+
+# -- the kinds -----------------------------------------------------------------------------------
+
 @dataclass(frozen=True)
 class Valve(ABC):
     """Base of the valve kinds: a connector between chambers ``between[0]`` and ``between[1]``.
 
     ``between`` holds chamber indices once the network is built (names in the configuration).
+    A kind carries its own behaviour (module docstring): ``kind`` (its configuration name),
+    ``units`` (the SI unit of each configuration key; a dict for a nested table),
+    ``optional`` (keys the configuration may leave out; by default those with a default), ``code`` and :meth:`parameters` (the
+    kernel law it maps onto), and the linearizations :meth:`small_signal_conductance` and
+    :meth:`first_harmonic_conductance` (from the law unless the kind knows better).
     """
 
     between: tuple
     code: ClassVar[int]
     kind: ClassVar[str]
+    units: ClassVar[dict] = {}
+    #: keys the configuration may leave out; None: the fields with a default
+    optional: ClassVar[tuple | None] = None
+    #: whether :meth:`with_area` sets the valve's open area (a valve-area sweep changes such valves)
+    sized_by_area: ClassVar[bool] = False
 
     @abstractmethod
     def parameters(self) -> np.ndarray:
         """The kernel parameter vector (:data:`PARAMETER_LAYOUT`), SI."""
 
     def area_schedule(self):
-        """``(t [s], area [m^2])`` table of a continuously variable valve, or None."""
+        """``(t [s], area [m^2])`` table of a continuously variable valve (:data:`ORIFICE` law), or None."""
         return None
+
+    def rest_parameters(self) -> np.ndarray:
+        """The parameter vector at rest, t = 0 (a continuously variable valve at its area at t = 0)."""
+        par = np.array(self.parameters(), float)
+        sched = self.area_schedule()
+        if sched is not None:
+            par[0] = float(np.interp(0.0, np.asarray(sched[0], float), np.asarray(sched[1], float)))
+        return par
+
+    @property
+    def nonlinear(self) -> bool:
+        """Whether the conductance depends on the pressure-difference amplitude (all laws but :data:`LINEAR`)."""
+        return self.code != LINEAR
+
+    def small_signal_conductance(self, gas, pressure: float, temperature: float) -> float:
+        r"""Small-signal conductance :math:`d\dot m/d\Delta p` at :math:`\Delta p = 0` [kg/(s Pa)] (:func:`law_conductance`)."""
+        return law_conductance(self.code, self.rest_parameters(), gas, pressure, temperature)
+
+    def first_harmonic_conductance(self, gas, pressure: float, temperature: float, dp_amplitude: float) -> float:
+        """Describing-function conductance [kg/(s Pa)] at ``dp_amplitude`` [Pa] (:func:`law_first_harmonic_conductance`)."""
+        return law_first_harmonic_conductance(self.code, self.rest_parameters(), gas, pressure, temperature,
+                                              dp_amplitude)
+
+    def check_gas(self, gas) -> None:
+        r"""Raise ValueError if the valve does not suit ``gas``: a laminar pressure ratio at or below the
+        critical ratio :math:`\pi^*(\kappa)` of that gas (the laminar branch would swallow the choked one)."""
+        if self.code == LINEAR:
+            return
+        pil, pic = float(self.parameters()[2]), critical_pressure_ratio(gas.kappa)
+        if not pic < pil < 1.0:
+            raise ValueError(f"valve laminar_pressure_ratio = {pil}: expected a ratio between the critical ratio "
+                             f"({pic:.4f} for kappa = {gas.kappa:g}) and 1")
+
+    def with_area(self, area: float) -> "Valve":
+        """This valve with its open area set to ``area`` [m^2] (kinds with :attr:`sized_by_area`)."""
+        raise ValueError(f"valve kind {self.kind!r} has no single open area to set")
 
 
 @dataclass(frozen=True)
@@ -200,9 +395,10 @@ class OrificeValve(Valve):
     area : float
         Valve area :math:`A_b` [m^2].
     discharge_coefficient : float
-        :math:`\alpha` [-], default 1.
+        :math:`\alpha` [-], in (0, 1], default 1.
     laminar_pressure_ratio : float
-        :math:`\pi_{lam}` [-], default 0.999.
+        :math:`\pi_{lam}` [-], default 0.999; in (0, 1) here, above the critical ratio
+        :math:`\pi^*(\kappa)` of the model's gas (checked by :meth:`Valve.check_gas`).
     schedule : tuple of ndarray, optional
         Continuously variable valve (Figure 6b, eq. (22)): times [s] and areas [m^2],
         interpolated linearly, held beyond the ends. Replaces ``area`` when given.
@@ -214,14 +410,14 @@ class OrificeValve(Valve):
     schedule: tuple | None = None
     code: ClassVar[int] = ORIFICE
     kind: ClassVar[str] = "orifice"
+    units: ClassVar[dict] = {"area": "m^2", "discharge_coefficient": "", "laminar_pressure_ratio": "",
+                             "schedule": {"time": "s", "area": "m^2"}}
+    optional: ClassVar[tuple] = ("discharge_coefficient", "laminar_pressure_ratio", "schedule")
+    sized_by_area: ClassVar[bool] = True
 
     def __post_init__(self):
-        _positive("area", self.area, allow_zero=True)
-        _positive("discharge_coefficient", self.discharge_coefficient)
-        pic = (2.0 / 2.4) ** 3.5
-        if not (pic < self.laminar_pressure_ratio < 1.0):
-            raise ValueError(f"valve laminar_pressure_ratio = {self.laminar_pressure_ratio}: expected a ratio "
-                             f"between the critical ratio ({pic:.3f}) and 1")
+        check_value("area", self.area, allow_zero=True)
+        check_orifice_coefficients(self.discharge_coefficient, self.laminar_pressure_ratio)
 
     def parameters(self):
         return np.array([self.area, self.discharge_coefficient, self.laminar_pressure_ratio,
@@ -229,6 +425,9 @@ class OrificeValve(Valve):
 
     def area_schedule(self):
         return self.schedule
+
+    def with_area(self, area):
+        return replace(self, area=float(area), schedule=None)
 
 
 @dataclass(frozen=True)
@@ -244,9 +443,11 @@ class LinearValve(Valve):
     conductance: float = 0.0
     code: ClassVar[int] = LINEAR
     kind: ClassVar[str] = "linear"
+    units: ClassVar[dict] = {"conductance": "kg/(s*Pa)"}
+    optional: ClassVar[tuple] = ()
 
     def __post_init__(self):
-        _positive("conductance", self.conductance, allow_zero=True)
+        check_value("conductance", self.conductance, allow_zero=True)
 
     def parameters(self):
         return np.array([0.0, 1.0, 0.999, self.conductance, 0.0, 0.0, 0.0, 0.0])
@@ -278,25 +479,94 @@ class PressureLimitingValve(Valve):
     laminar_pressure_ratio: float = 0.999
     code: ClassVar[int] = PRESSURE_LIMITING
     kind: ClassVar[str] = "pressure_limiting"
+    units: ClassVar[dict] = {"opening_pressure": "Pa", "area_resilience": "m^2/Pa", "max_area": "m^2",
+                             "leak_area": "m^2", "discharge_coefficient": "", "laminar_pressure_ratio": ""}
+    optional: ClassVar[tuple] = ("discharge_coefficient", "laminar_pressure_ratio", "leak_area")
 
     def __post_init__(self):
         for key in ("opening_pressure", "area_resilience", "max_area", "leak_area"):
-            _positive(key, getattr(self, key), allow_zero=True)
-        _positive("discharge_coefficient", self.discharge_coefficient)
+            check_value(key, getattr(self, key), allow_zero=True)
+        check_orifice_coefficients(self.discharge_coefficient, self.laminar_pressure_ratio)
 
     def parameters(self):
         return np.array([0.0, self.discharge_coefficient, self.laminar_pressure_ratio, 0.0,
                          self.opening_pressure, self.area_resilience, self.max_area, self.leak_area])
 
 
-#: Registry: configuration ``kind`` -> valve class.
-VALVE_KINDS: dict[str, type[Valve]] = {cls.kind: cls for cls in (OrificeValve, LinearValve, PressureLimitingValve)}
+# -- validation helpers of the kinds --------------------------------------------------------------
 
-
-def _positive(key, value, allow_zero=False):
+def check_value(key: str, value: float, allow_zero: bool = False) -> float:
+    """Raise ValueError unless ``value`` is finite and positive (non-negative with ``allow_zero``)."""
     ok = value >= 0 if allow_zero else value > 0
     if not (np.isfinite(value) and ok):
-        raise ValueError(f"valve {key} = {value}: expected a {'non-negative' if allow_zero else 'positive'} value")
+        raise ValueError(f"valve {key} = {value}: expected a {'non-negative' if allow_zero else 'positive'} "
+                         "finite value")
+    return float(value)
+
+
+def check_orifice_coefficients(discharge_coefficient: float, laminar_pressure_ratio: float) -> None:
+    r"""Validate :math:`0 < \alpha \le 1` and :math:`0 < \pi_{lam} < 1`.
+
+    A discharge coefficient above 1 is not physical: the jet's vena contracta is never wider than the
+    opening. The laminar ratio is checked here against the smallest admissible critical ratio,
+    :math:`\inf_{\kappa > 1}\pi^*(\kappa) = 0` (:math:`\pi^*` falls from :math:`e^{-1/2}` at
+    :math:`\kappa \to 1` towards 0); against :math:`\pi^*(\kappa)` of the model's gas where the
+    network is built (:meth:`Valve.check_gas`).
+    """
+    check_value("discharge_coefficient", discharge_coefficient)
+    if discharge_coefficient > 1.0:
+        raise ValueError(f"valve discharge_coefficient = {discharge_coefficient}: expected a value in (0, 1]; a "
+                         "discharge coefficient above 1 is not physical (the jet's vena contracta is never wider "
+                         "than the opening)")
+    if not (np.isfinite(laminar_pressure_ratio) and 0.0 < laminar_pressure_ratio < 1.0):
+        raise ValueError(f"valve laminar_pressure_ratio = {laminar_pressure_ratio}: expected a ratio between the "
+                         "critical ratio of the gas and 1")
+
+
+# -- the registry ---------------------------------------------------------------------------------
+
+#: Registry: configuration ``kind`` -> valve class (:func:`register_valve_kind`).
+VALVE_KINDS: dict[str, type[Valve]] = {}
+
+
+def register_valve_kind(cls: type[Valve]) -> type[Valve]:
+    """Register a valve kind under ``cls.kind`` (usable as a class decorator); returns ``cls``.
+
+    Checks what the configuration and the kernels need: a dataclass subclass of :class:`Valve`, a
+    kernel law ``code`` of :data:`KERNEL_LAWS`, and a unit in ``units`` for every field but ``between``.
+
+    Examples
+    --------
+    >>> import math
+    >>> from dataclasses import dataclass
+    >>> from typing import ClassVar
+    >>> @dataclass(frozen=True)
+    ... class RoundOrifice(Valve):
+    ...     diameter: float = 0.0
+    ...     code: ClassVar[int] = ORIFICE
+    ...     kind: ClassVar[str] = "round_orifice_doc"
+    ...     units: ClassVar[dict] = {"diameter": "m"}
+    ...     def parameters(self):
+    ...         return np.array([math.pi * self.diameter ** 2 / 4, 1.0, 0.999, 0, 0, 0, 0, 0])
+    >>> register_valve_kind(RoundOrifice) is RoundOrifice
+    True
+    >>> unregister_valve_kind("round_orifice_doc")
+    """
+    check_kind(cls, Valve, "valve", skip=("between",))
+    if cls.code not in KERNEL_LAWS:
+        raise TypeError(f"valve kind {cls.kind!r}: code = {cls.code!r}; expected a kernel law, one of "
+                        f"{', '.join(f'{c} ({n})' for c, n in KERNEL_LAWS.items())}")
+    VALVE_KINDS[cls.kind] = cls
+    return cls
+
+
+def unregister_valve_kind(kind: str) -> None:
+    """Remove a kind registered with :func:`register_valve_kind` (tests and plug-ins that clean up)."""
+    VALVE_KINDS.pop(kind, None)
+
+
+for _cls in (OrificeValve, LinearValve, PressureLimitingValve):
+    register_valve_kind(_cls)
 
 
 @compiled(inline="always")
