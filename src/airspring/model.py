@@ -97,6 +97,7 @@ class LFD:
             ij = tuple(self._index(b, names) for b in v.between)
             if len(ij) != 2 or ij[0] == ij[1]:
                 raise ValueError(f"valve between {list(v.between)}: expected two different chambers")
+            v.check_gas(self.gas)  # what the valve's kind needs of the gas (e.g. laminar ratio above critical)
             valves.append(replace(v, between=ij))
         object.__setattr__(self, "chambers", chambers)
         object.__setattr__(self, "valves", tuple(valves))
