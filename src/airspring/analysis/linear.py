@@ -441,7 +441,9 @@ def _max_loss_stiffness(model) -> float:
 def linear_summary(model, amplitudes) -> dict:
     r"""Linear-theory figures of a model for the CLI.
 
-    Returns a dict with ``c0``, ``c_inf`` [N/m] (eqs. (1), (5), gas only); ``tau`` [s] and ``f0``
+    Returns a dict with ``c0``, ``c_inf`` [N/m] (eqs. (1), (5), gas only; ``c0`` per group of chambers
+    joined by valves); ``groups`` (the chamber names of each group, :func:`chamber_groups`) and
+    ``closed_chambers`` (those joined to no other chamber); ``tau`` [s] and ``f0``
     [Hz] of the Zener element (two chambers; None otherwise); ``relaxation_frequencies`` [Hz]
     (:func:`relaxation_frequencies`, any number of chambers, gas with wall heat);
     ``amplitudes`` [m]; ``wd_max`` [J] per amplitude — the Zener value
@@ -452,7 +454,10 @@ def linear_summary(model, amplitudes) -> dict:
     """
     amps = [float(a) for a in np.atleast_1d(amplitudes)]
     two = model.n_chambers == 2 and len(model.valves) > 0
-    out = {"c0": c0(model), "c_inf": c_inf(model), "tau": None, "f0": None,
+    grp, names = chamber_groups(model), model.chamber_names
+    groups = [[names[i] for i in np.flatnonzero(grp == k)] for k in np.unique(grp)]
+    out = {"c0": c0(model), "c_inf": c_inf(model), "tau": None, "f0": None, "groups": groups,
+           "closed_chambers": [g[0] for g in groups if len(g) == 1 and model.n_chambers > 1],
            "relaxation_frequencies": relaxation_frequencies(model).tolist(), "amplitudes": amps,
            "wd_max": None, "f0_equivalent": None}
     if two:

@@ -48,7 +48,7 @@ import math
 import numpy as np
 from scipy import special
 
-from ..physics.valves import KERNEL_LAWS, ORIFICE, PRESSURE_LIMITING
+from ..physics.valves import KERNEL_LAWS, ORIFICE, PRESSURE_LIMITING, DescribingFunctionRangeError
 from .linear import _two_chamber, c0, c_inf, first_harmonic_conductance, zener
 
 __all__ = ["describing_function_gain", "displacement_volume", "reduced_volume", "wd_max_law",
@@ -140,11 +140,26 @@ def equivalent_tuning_frequency(model, amplitude: float) -> float:
     the full valve law; valves in parallel summed),
     :math:`f_0 = \kappa R T_0 G (V_1+V_2)/(2\pi V_1 V_2)`. This is the frequency where the
     describing-function :math:`W_d` peaks, at the Zener :math:`W_{d,max}`. Adiabatic chambers.
+
+    Raises
+    ------
+    DescribingFunctionRangeError
+        (a ValueError, with ``amplitude``) where :math:`\hat{\Delta p} \ge 2 p_0`, naming the largest
+        amplitude with a linear theory.
     """
     _two_chamber(model)
     (v1, v2), (a1, a2), _ = _geometry(model)
     dp = model.gas.kappa * model.initial_pressure * abs(a1 / v1 - a2 / v2) * amplitude / math.sqrt(2.0)
-    g = sum(first_harmonic_conductance(v, model, dp) for v in model.valves)
+    try:
+        g = sum(first_harmonic_conductance(v, model, dp) for v in model.valves)
+    except DescribingFunctionRangeError as exc:
+        largest = amplitude * exc.limit / dp          # dp is proportional to the amplitude
+        raise DescribingFunctionRangeError(
+            f"at the tuning frequency the linear theory puts a pressure-"
+            f"difference amplitude of {dp * 1e-5:.4g} bar across the valve (kappa p0 |A1/V1 - A2/V2| z/sqrt(2)), "
+            f"at least 2 p0 = {exc.limit * 1e-5:.4g} bar, where a sinusoidal pressure difference about p0 would "
+            "drive a chamber pressure below zero: the valve has no describing function (no f0_equivalent); the "
+            f"linear theory holds up to {largest * 1e3:.2f} mm here", dp, exc.limit, amplitude) from None
     return zener(model, conductance=g).f0
 
 

@@ -6,7 +6,7 @@ from typing import Annotated
 import typer
 
 from .options import DEFAULT_AMPLITUDES_MM, Amplitudes, Config, amplitudes, load_model
-from .support import console, describe_model, dumps, num, table, user_errors
+from .support import admissible_amplitude, console, describe_model, dumps, fail, num, table, user_errors
 
 __all__ = ["check", "linear", "register"]
 
@@ -15,6 +15,23 @@ def register(app: typer.Typer) -> None:
     """Add ``check`` and ``linear`` to ``app``."""
     app.command()(check)
     app.command()(linear)
+
+
+def _linear_summary(model, amplitudes_mm):
+    """:func:`~airspring.analysis.linear.linear_summary`; an amplitude beyond the linear theory is an
+    error that names the option, why, the largest amplitude with a linear theory and what still works."""
+    from ..analysis.linear import DescribingFunctionRangeError, linear_summary
+    try:
+        return linear_summary(model, [a * 1e-3 for a in amplitudes_mm])
+    except DescribingFunctionRangeError as exc:
+        if exc.amplitude is None:
+            raise
+        stroke = admissible_amplitude(model)
+        where = ("; its stroke has no limit from the chamber volumes" if stroke == float("inf") else
+                 f", up to the stroke at which a chamber volume vanishes ({num(stroke * 1e3, 4)} mm)")
+        fail(f"--amplitude = {num(exc.amplitude * 1e3)} mm: {exc.reason}; give a smaller --amplitude for the linear "
+             f"theory, or simulate this amplitude with the nonlinear `airspring harmonic`, which has no such "
+             f"limit{where}")
 
 
 # -- check -----------------------------------------------------------------------------------
@@ -27,8 +44,7 @@ def check(config: Config, amplitude: Amplitudes = None):
     with user_errors():
         amps = amplitudes(amplitude, DEFAULT_AMPLITUDES_MM)
         model = load_model(config)
-        from ..analysis.linear import linear_summary
-        lin = linear_summary(model, [a * 1e-3 for a in amps])
+        lin = _linear_summary(model, amps)
         out = console()
         for part in describe_model(model, str(config), lin, amps):
             out.print(part)
@@ -47,18 +63,20 @@ def linear(config: Config, amplitude: Amplitudes = None,
     with user_errors():
         amps = amplitudes(amplitude, DEFAULT_AMPLITUDES_MM)
         model = load_model(config)
-        from ..analysis.linear import linear_summary
-        lin = linear_summary(model, [a * 1e-3 for a in amps])
+        lin = _linear_summary(model, amps)
         data = {"model": model.name, "config": str(config),
                 "c0_n_per_mm": lin["c0"] * 1e-3, "c_inf_n_per_mm": lin["c_inf"] * 1e-3,
                 "tau_s": lin["tau"], "f0_hz": lin["f0"],
                 "relaxation_frequencies_hz": lin["relaxation_frequencies"],
-                "amplitude_mm": amps, "wd_max_j": lin["wd_max"], "f0_equivalent_hz": lin["f0_equivalent"]}
+                "amplitude_mm": amps, "wd_max_j": lin["wd_max"], "f0_equivalent_hz": lin["f0_equivalent"],
+                "chamber_groups": lin["groups"], "closed_chambers": lin["closed_chambers"]}
         if json_:
             typer.echo(dumps(data))
             return
         small = "linearized valve, small-amplitude laminar limit"
-        rows = [["c0 (valve open)", num(data["c0_n_per_mm"]), "N/mm", "eq. (1), adiabatic, gas only"],
+        c0_note = ("eq. (1) per group of joined chambers (" + " | ".join(" + ".join(g) for g in lin["groups"])
+                   + "), adiabatic, gas only" if len(lin["groups"]) > 1 else "eq. (1), adiabatic, gas only")
+        rows = [["c0 (valve open)", num(data["c0_n_per_mm"]), "N/mm", c0_note],
                 ["c_inf (valve closed)", num(data["c_inf_n_per_mm"]), "N/mm", "eq. (5), adiabatic, gas only"],
                 ["tau", num(data["tau_s"]), "s", small], ["f0", num(data["f0_hz"]), "Hz", small]]
         out = console()

@@ -114,6 +114,24 @@ def check_stroke(model, amplitudes_mm: Iterable[float], offset_mm: float) -> Non
             raise ValueError(f"{where}: {exc}") from None
 
 
+def admissible_amplitude(model, offset: float = 0.0, upper: float = 10.0) -> float:
+    """Largest amplitude [m] about ``offset`` [m] at which no chamber volume vanishes (bisection to
+    about 1e-15 m); ``inf`` if none vanishes within ``upper`` [m]."""
+    def ok(a):
+        try:
+            model.check_stroke(offset - a, offset + a)
+            return True
+        except ValueError:
+            return False
+    if ok(upper):
+        return math.inf
+    lo, hi = 0.0, upper
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
+
+
 # -- numbers ---------------------------------------------------------------------------------
 
 def num(x, digits: int = 6) -> str:
@@ -237,8 +255,11 @@ def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) ->
     elements = table("Bellows elements", ["#", "kind", "parameters"],
                      [[k, e.kind, _component_text(e, skip=())] for k, e in enumerate(model.elements)]) \
         if model.elements else Text("Bellows elements: none")
+    per_group = len(lin["groups"]) > 1
     rows = [["static force at z = 0", num(model.static_force(0.0)), "N", "gas, sum (p0 - pa) A_T"],
-            ["c0 (valve open)", num(lin["c0"] * 1e-3), "N/mm", "eq. (1), adiabatic, gas only"],
+            ["c0 (valve open)", num(lin["c0"] * 1e-3), "N/mm",
+             "eq. (1) per group of joined chambers, adiabatic, gas only" if per_group
+             else "eq. (1), adiabatic, gas only"],
             ["c_inf (valve closed)", num(lin["c_inf"] * 1e-3), "N/mm", "eq. (5), adiabatic, gas only"]]
     small = "linearized valve: small-amplitude laminar-limit value"
     if lin["tau"] is not None:
@@ -251,23 +272,63 @@ def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) ->
     rows.append(["relaxation frequencies", ", ".join(num(f, 4) for f in lin["relaxation_frequencies"]) or "none",
                  "Hz", "linearized gas network (valves, wall heat)"])
     linear = table("Linear theory", ["quantity", "value", "unit", "note"], rows, right=(1,))
-    return [head, chambers, valves, elements, linear]
+    return [head, chambers, valves, elements, *_groups_text(lin), linear]
+
+
+def _groups_text(lin) -> list:
+    """A note on chambers joined to nothing (closed chambers) and on how c0 treats the groups."""
+    from rich.text import Text
+    if len(lin["groups"]) < 2:
+        return []
+    groups = " | ".join(" + ".join(g) for g in lin["groups"])
+    closed = "".join(f"closed chamber {name!r}: joined to no other chamber by a valve, so it stays closed at "
+                     "every frequency (a legitimate design; the simulation treats it the same way)\n"
+                     for name in lin["closed_chambers"])
+    return [Text(f"{closed}chamber groups joined by valves: {groups}; c0 is the sum of the groups' "
+                 "open-valve stiffnesses, c_inf that of every chamber closed")]
 
 
 # -- all-or-nothing output -------------------------------------------------------------------
 
+def _tmp_prefix(target: Path) -> str:
+    """Prefix of the temporary directory :func:`write_outputs` writes into, next to ``target``."""
+    return f".{target.name or 'out'}.tmp-"
+
+
 def check_out_dir(out: Path | None) -> None:
-    """Fail before any computation if ``out`` cannot become a directory (a file is in the way)."""
+    """Fail before any computation if ``out`` cannot become the output directory, naming ``out`` as given.
+
+    Creates what :func:`write_outputs` will create (the missing parents, the temporary directory
+    next to ``out`` with a file in it, and ``out`` itself if it is missing), then removes all of it:
+    afterwards the file system is as it was.
+    """
     if out is None:
         return
     p = Path(os.path.abspath(out))
-    if p.exists() and not p.is_dir():
-        fail(f"--out {out}: exists and is not a directory")
-    for parent in p.parents:
-        if parent.exists():
-            if not parent.is_dir():
-                fail(f"--out {out}: {parent} is not a directory")
-            break
+    made = []
+    try:
+        if p.exists() and not p.is_dir():
+            fail(f"--out {out}: exists and is not a directory")
+        missing = [q for q in (p, *p.parents) if not q.exists()]
+        top = p.parents[len(missing) - 1] if missing else p
+        if not top.is_dir():
+            fail(f"--out {out}: {top} is not a directory")
+        for q in reversed(missing[1:]):      # the parents, outermost first
+            q.mkdir()
+            made.append(q)
+        tmp = Path(tempfile.mkdtemp(prefix=_tmp_prefix(p), dir=p.parent))
+        made.append(tmp)
+        probe = tmp / "probe"
+        probe.write_bytes(b"")
+        probe.unlink()
+        if not p.exists():
+            p.mkdir()
+            made.append(p)
+    except OSError as exc:
+        fail(f"--out {out}: the output directory cannot be created or written ({exc.strerror or exc})")
+    finally:
+        for q in reversed(made):         # directories only, innermost first
+            shutil.rmtree(q, ignore_errors=True)
 
 
 def write_outputs(out: Path, writers: dict[str, Callable[[Path], None]]) -> list[Path]:
@@ -275,11 +336,15 @@ def write_outputs(out: Path, writers: dict[str, Callable[[Path], None]]) -> list
 
     The files are written into a fresh temporary directory next to ``out``, which is then
     renamed to ``out`` (or, if ``out`` exists, whose files replace those of the same name).
-    On any failure the temporary directory is removed and ``out`` is left as it was.
+    On any failure the temporary directory is removed and ``out`` is left as it was; a file-system
+    error is a user error naming ``out`` as given (never the temporary path).
     """
     target = Path(os.path.abspath(out))
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name or 'out'}.tmp-", dir=target.parent))
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=_tmp_prefix(target), dir=target.parent))
+    except OSError as exc:
+        fail(f"--out {out}: the output directory cannot be created ({exc.strerror or exc})")
     try:
         umask = os.umask(0)
         os.umask(umask)
@@ -292,6 +357,9 @@ def write_outputs(out: Path, writers: dict[str, Callable[[Path], None]]) -> list
             tmp.rmdir()
         else:
             os.rename(tmp, target)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        fail(f"--out {out}: cannot write the output files ({exc.strerror or exc}); nothing was written")
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -56,6 +56,7 @@ DIMENSION_NAMES = (
     ("kg/m^3", "a density", "1.2 kg/m^3"),
 )
 
+_NON_FINITE = re.compile(r"^\s*([+-]?(?:inf(?:inity)?|nan))\b", re.IGNORECASE)
 _NUMBER = re.compile(r"^\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*$")
 
 
@@ -195,6 +196,9 @@ def _parse_text(text: str, dim, key: str):
     """A pint quantity from ``text``; None for a bare number where a plain number is expected."""
     want = describe(dim)
     reg = unit_registry()
+    special = _NON_FINITE.match(text)
+    if special:  # "inf bar", "-inf", "nan degC": never a meant quantity (pint cannot offset them either)
+        _finite(float(special.group(1)), want, key, text)
     match = _NUMBER.match(text)
     try:
         if match:

@@ -259,12 +259,13 @@ class DescribingFunctionRangeError(ValueError):
     """A pressure-difference amplitude of at least :math:`2 p_0`: no sinusoidal :math:`\\Delta p` about
     :math:`p_0` keeps both chamber pressures positive, so no describing function exists.
 
-    ``dp_amplitude`` and ``limit`` [Pa] say by how much.
+    ``reason`` is the message; ``dp_amplitude`` and ``limit`` [Pa] say by how much; ``amplitude`` [m] is
+    the excitation amplitude that led there, where an analysis knows it (else None; named in the message).
     """
 
-    def __init__(self, message, dp_amplitude, limit):
-        super().__init__(message)
-        self.dp_amplitude, self.limit = dp_amplitude, limit
+    def __init__(self, reason, dp_amplitude, limit, amplitude=None):
+        self.reason, self.dp_amplitude, self.limit, self.amplitude = reason, dp_amplitude, limit, amplitude
+        super().__init__(reason if amplitude is None else f"amplitude {amplitude * 1e3:.6g} mm: {reason}")
 
 
 def _law_kinks(code, par, pressure, kappa):

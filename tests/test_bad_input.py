@@ -1,0 +1,255 @@
+"""Issue 9, "bad input that gets through": each case as the user met it, on the CLI and in Python.
+
+Every user mistake: exit status 2, one ``error: ...`` line on stderr naming the key or option, the
+value and what was expected, no traceback, nothing computed or written.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import math
+
+import pytest
+
+from airspring import LFD
+from airspring.analysis import linear as L
+from airspring.io.config import ConfigError, build_model, load_toml
+from airspring.io.quantities import format_toml
+from airspring.physics.geometry import AreaTable, Chamber
+from airspring.physics.valves import LinearValve, OrificeValve, PressureLimitingValve
+
+
+@pytest.fixture
+def reference(reference_config_path):
+    return load_toml(reference_config_path)
+
+
+def _write(tmp_path, data, name="bad.toml"):
+    path = tmp_path / name
+    path.write_text(format_toml(data))
+    return path
+
+
+def _set(data, path, value):
+    d = data
+    for k in path[:-1]:
+        d = d[k]
+    d[path[-1]] = value
+    return data
+
+
+def _one_error_line(r):
+    assert r.exit_code == 2, (r.exit_code, r.stdout, r.stderr)
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), r.stderr
+    assert "Traceback" not in r.stderr
+    return lines[0]
+
+
+# -- inf in any quantity -------------------------------------------------------------------------
+
+INF_CASES = [
+    (("ambient", "pressure"), "inf bar", "ambient.pressure"),
+    (("initial", "pressure"), "inf bar", "initial.pressure"),
+    (("initial", "pressure"), "-inf bar", "initial.pressure"),
+    (("ambient", "temperature"), "inf K", "ambient.temperature"),
+    (("initial", "temperature"), "inf degC", "initial.temperature"),
+    (("heat_transfer", "coefficient"), "inf W/(m^2*K)", "heat_transfer.coefficient"),
+    (("gas", "kappa"), math.inf, "gas.kappa"),
+    (("gas", "kappa"), "inf", "gas.kappa"),
+    (("gas", "gas_constant"), "inf J/(kg*K)", "gas.gas_constant"),
+    (("chamber", 0, "volume"), "inf L", "chamber[0].volume"),
+    (("chamber", 1, "wall_area"), "inf cm^2", "chamber[1].wall_area"),
+    (("chamber", 0, "displacement_area"), "-inf cm^2", "chamber[0].displacement_area"),
+    (("chamber", 0, "bearing_area"), {"z": ["0 mm", "10 mm"], "value": ["200 cm^2", "inf cm^2"]},
+     "chamber[0].bearing_area.value[1]"),
+    (("valve", 0, "area"), "inf mm^2", "valve[0].area"),
+    (("valve", 0, "discharge_coefficient"), math.inf, "valve[0].discharge_coefficient"),
+    (("valve", 0, "schedule"), {"time": ["0 s", "1 s"], "area": ["1 mm^2", "inf mm^2"]}, "valve[0].schedule.area[1]"),
+    (("element",), [{"kind": "spring", "stiffness": "inf N/mm"}], "element[0].stiffness"),
+    (("element",), [{"kind": "maxwell", "stiffness": ["1 N/mm"], "relaxation_time": ["inf s"]}],
+     "element[0].relaxation_time[0]"),
+    (("solver",), {"rtol": math.inf}, "solver.rtol"),
+]
+
+
+@pytest.mark.parametrize("path, value, key", INF_CASES, ids=[c[2] + "=" + str(c[1]) for c in INF_CASES])
+def test_inf_is_rejected_at_load_with_the_key(reference, path, value, key):
+    data = _set(copy.deepcopy(reference), path, value)
+    if path[-1] == "schedule":
+        del data["valve"][0]["area"]
+    with pytest.raises(ConfigError) as err:
+        build_model(data, source="my.toml")
+    msg = str(err.value)
+    assert msg.startswith(f"my.toml: {key} = "), msg
+    assert "finite" in msg, msg
+
+
+@pytest.mark.parametrize("command", [("check",), ("linear",), ("harmonic", "-a", 1, "-f", 2)])
+def test_inf_on_the_cli(cli, reference, tmp_path, command):
+    # today: "configuration OK" with NaN results, "array must not contain infs or NaNs", or a traceback
+    for path, value, key in [(("ambient", "pressure"), "inf bar", "ambient.pressure"),
+                             (("chamber", 0, "volume"), "inf L", "chamber[0].volume"),
+                             (("gas", "kappa"), math.inf, "gas.kappa")]:
+        cfg = _write(tmp_path, _set(copy.deepcopy(reference), path, value))
+        out = tmp_path / "out"
+        extra = ("--out", out) if command[0] == "harmonic" else ()
+        line = _one_error_line(cli(command[0], cfg, *command[1:], *extra))
+        assert f"{key} = " in line and "finite" in line, line
+        assert not out.exists()
+
+
+# -- valve coefficients --------------------------------------------------------------------------
+
+def _pressure_limiting(reference, **extra):
+    data = copy.deepcopy(reference)
+    data["valve"] = [{"between": ["upper", "lower"], "kind": "pressure_limiting", "opening_pressure": "0.2 bar",
+                      "area_resilience": "2e-11 m^2/Pa", "max_area": "5 mm^2", "leak_area": "0.5 mm^2", **extra}]
+    return data
+
+
+@pytest.mark.parametrize("ratio, words", [(1.5, "and 1"), (1.0, "and 1"), (0.3, "critical ratio (0.5283 for kappa = 1.4)"),
+                                          (-0.1, "and 1")])
+def test_pressure_limiting_laminar_ratio_is_validated(cli, reference, tmp_path, ratio, words):
+    # today 1.5 passes `check`, then `harmonic` crashes
+    cfg = _write(tmp_path, _pressure_limiting(reference, laminar_pressure_ratio=ratio))
+    for command in (("check",), ("harmonic", "-a", 1, "-f", 2)):
+        line = _one_error_line(cli(*command[:1], cfg, *command[1:]))
+        assert "valve[0]" in line and f"laminar_pressure_ratio = {ratio}" in line and words in line, line
+
+
+def test_laminar_ratio_against_the_critical_ratio_of_the_models_gas(reference):
+    # pi* = (2/(kappa+1))^(kappa/(kappa-1)): 0.5283 for air, 0.4871 for a monatomic gas (kappa = 5/3);
+    # pi_lam = 0.5 suits the second gas but not the first
+    data = _set(copy.deepcopy(reference), ("valve", 0, "laminar_pressure_ratio"), 0.5)
+    with pytest.raises(ConfigError, match=r"critical ratio \(0\.5283 for kappa = 1\.4\)"):
+        build_model(data)
+    assert build_model(_set(data, ("gas", "kappa"), 5 / 3)).valves[0].laminar_pressure_ratio == 0.5
+    # the same check in Python, where the network (and so kappa) is known
+    ch = [Chamber("a", 1e-3, AreaTable.constant(0.01), AreaTable.constant(0.01))] * 1 + \
+         [Chamber("b", 1e-3, AreaTable.constant(0.0), AreaTable.constant(0.0))]
+    with pytest.raises(ValueError, match="critical ratio"):
+        LFD(ch, [OrificeValve(("a", "b"), area=1e-6, laminar_pressure_ratio=0.5)])
+
+
+@pytest.mark.parametrize("kind", ["orifice", "pressure_limiting"])
+def test_discharge_coefficient_above_one_is_not_physical(cli, reference, tmp_path, kind):
+    data = (_set(copy.deepcopy(reference), ("valve", 0, "discharge_coefficient"), 1.2) if kind == "orifice"
+            else _pressure_limiting(reference, discharge_coefficient=1.2))
+    line = _one_error_line(cli("check", _write(tmp_path, data)))
+    assert "valve[0]" in line and "discharge_coefficient = 1.2" in line and "not physical" in line, line
+    with pytest.raises(ValueError, match="not physical"):
+        (OrificeValve if kind == "orifice" else PressureLimitingValve)((0, 1), discharge_coefficient=1.01)
+    assert OrificeValve((0, 1), area=1e-6, discharge_coefficient=1.0).discharge_coefficient == 1.0  # 1 is the ideal nozzle
+
+
+# -- a chamber joined to nothing -----------------------------------------------------------------
+
+A3, V3 = 0.005, 0.5e-3        # the closed chamber: 50 cm^2, 0.5 L
+
+
+def _with_closed_chamber(reference):
+    data = copy.deepcopy(reference)
+    data["chamber"].append({"name": "closed", "volume": "0.5 L", "displacement_area": "50 cm^2",
+                            "wall_area": "100 cm^2"})
+    return data
+
+
+def test_closed_chamber_c0_per_group(reference):
+    m = build_model(_with_closed_chamber(reference))
+    kp = 1.4 * 9e5
+    c0_groups = kp * (0.02 - 0.012) ** 2 / 3e-3 + kp * A3 ** 2 / V3          # upper+lower joined, closed alone
+    lumped = kp * (0.02 - 0.012 + A3) ** 2 / (3e-3 + V3)                      # the old, wrong value: 60.84 N/mm
+    assert c0_groups == pytest.approx(89880.0, rel=1e-12)
+    assert L.c0(m) == pytest.approx(c0_groups, rel=1e-12)                    # closed forms, rounding only
+    assert L.c0(m) / lumped > 1.47
+    assert list(L.chamber_groups(m)) == [0, 0, 1]
+    # c0 is the f -> 0 limit of the exact linearization (adiabatic, so no isothermal drift)
+    adiabatic = m.replace(heat_transfer_coefficient=0.0)
+    assert L.complex_stiffness(adiabatic, 1e-7, elements=False).real == pytest.approx(c0_groups, rel=1e-9)
+
+
+def test_closed_chamber_c0_against_a_simulation(reference):
+    from airspring.analysis.harmonic import characterize
+    data = _with_closed_chamber(reference)
+    data["heat_transfer"]["coefficient"] = "0 W/(m^2*K)"
+    data["valve"] = [{"between": ["upper", "lower"], "kind": "linear", "conductance": "4e-7 kg/(s*Pa)"}]
+    m = build_model(data)
+    f = 0.05                                             # f0 of the valve ~10 Hz: f/f0 = 0.005
+    k = L.complex_stiffness(m, f, elements=False)
+    # 1e-3: the open-valve limit is reached up to (f/f0)^2 (c_inf/c0) ~ 2e-4 and the phase lag (~3e-4)
+    assert abs(k) == pytest.approx(L.c0(m), rel=1e-3)
+    for r in (characterize(m, 1e-4, f, protocol="cycles", cycles=3), characterize(m, 1e-4, f)):
+        # 0.1 mm: the gas nonlinearity (kappa A z/V ~ 2e-3) enters c_dyn at second order (~4e-6), the
+        # integrator and shooting tolerances below 1e-5 (measured: 6e-6 and 2e-5 off |K|)
+        assert r.converged
+        assert r.cdyn == pytest.approx(abs(k), rel=1e-4)
+        assert r.cdyn == pytest.approx(L.c0(m), rel=1e-3)       # the lumped c0 (60.84 N/mm) is 32 % off
+
+
+def test_check_says_the_chamber_is_closed(cli, reference, tmp_path):
+    r = cli("check", _write(tmp_path, _with_closed_chamber(reference)))
+    assert r.exit_code == 0, r.stderr
+    assert "closed chamber" in r.stdout and "'closed'" in r.stdout
+    assert "89.88" in r.stdout                           # c0 per group of joined chambers [N/mm]
+
+
+# -- --out that cannot be created -----------------------------------------------------------------
+
+def test_out_that_cannot_be_created_is_found_before_computing(cli, reference_config_path, tmp_path):
+    # a name of 250 characters is allowed, but the temporary directory next to it (".<name>.tmp-...")
+    # is not: today the computation runs and the message names the temporary path
+    out = tmp_path / ("x" * 250)
+    r = cli("harmonic", reference_config_path, "-a", 1, "-f", 2, "--out", out)
+    line = _one_error_line(r)
+    assert f"--out {out}" in line and ".tmp-" not in line, line
+    assert "computing" not in r.stderr                   # nothing computed
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_out_under_a_name_too_long(cli, reference_config_path, tmp_path):
+    out = tmp_path / ("y" * 300) / "sub"
+    r = cli("sweep", reference_config_path, "-a", 1, "-f", 1, "--out", out)
+    line = _one_error_line(r)
+    assert f"--out {out}" in line and "cannot be created" in line, line
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_out_probe_leaves_nothing_behind(cli, reference_config_path, tmp_path):
+    out = tmp_path / "a" / "b" / "c"
+    r = cli("harmonic", reference_config_path, "-a", 1, "-f", 2, "--cycles", 2, "--out", out)
+    assert r.exit_code == 0, r.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["loop.csv", "loop.png", "summary.json"]
+    assert sorted(p.name for p in (tmp_path / "a" / "b").iterdir()) == ["c"]     # no probe left
+
+
+def test_check_out_dir_removes_what_it_made(tmp_path):
+    from airspring.cli.support import check_out_dir
+    check_out_dir(tmp_path / "p" / "q" / "r")
+    assert list(tmp_path.iterdir()) == []
+
+
+# -- amplitudes beyond the linear theory ------------------------------------------------------------
+
+@pytest.mark.parametrize("command", ["check", "linear"])
+def test_amplitude_beyond_the_linear_theory(cli, reference_config_path, command):
+    line = _one_error_line(cli(command, reference_config_path, "-a", 100))
+    # the linear pressure-difference amplitude at the tuning frequency, kappa p0 |A1/V1 - A2/V2| z/sqrt(2),
+    # reaches 2 p0 = 18 bar at z = 2 sqrt(2)/(1.4 * 21.33 /m) = 94.70 mm
+    assert "--amplitude = 100 mm" in line and "2 p0 = 18 bar" in line and "94.70 mm" in line, line
+    assert "harmonic" in line and "75 mm" in line, line            # the stroke: upper chamber empty at 75 mm
+    r = cli(command, reference_config_path, "-a", 90)               # below the limit: fine
+    assert r.exit_code == 0, r.stderr
+
+
+def test_amplitude_limit_in_python(reference_config_path):
+    from airspring.analysis.scaling import equivalent_tuning_frequency
+    from airspring.io.config import load_config
+    m = load_config(reference_config_path)
+    with pytest.raises(ValueError, match="up to 94.70 mm") as err:
+        equivalent_tuning_frequency(m, 0.1)
+    assert err.value.amplitude == 0.1
+    assert math.isfinite(equivalent_tuning_frequency(m, 0.0946))
+    # a linear valve has no such limit (its conductance does not depend on the amplitude)
+    lin = m.replace(valves=[LinearValve((0, 1), conductance=1e-7)])
+    assert json.dumps(L.linear_summary(lin, [0.1])["f0_equivalent"]) == "null"
