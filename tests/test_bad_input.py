@@ -253,3 +253,20 @@ def test_amplitude_limit_in_python(reference_config_path):
     # a linear valve has no such limit (its conductance does not depend on the amplitude)
     lin = m.replace(valves=[LinearValve((0, 1), conductance=1e-7)])
     assert json.dumps(L.linear_summary(lin, [0.1])["f0_equivalent"]) == "null"
+
+
+def test_inf_in_the_python_api():
+    from airspring.physics.gas import Gas
+    c = AreaTable.constant
+    with pytest.raises(ValueError, match="gas.kappa = inf"):
+        Gas(kappa=math.inf)
+    with pytest.raises(ValueError, match="volume = inf"):
+        Chamber("a", math.inf, c(0.01), c(0.01))
+    with pytest.raises(ValueError, match="wall_area = inf"):
+        Chamber("a", 1e-3, c(0.01), c(0.01), math.inf)
+    ch = [Chamber("a", 1e-3, c(0.01), c(0.01))]
+    for key in ("initial_pressure", "ambient_temperature"):
+        with pytest.raises(ValueError, match=f"{key} = inf"):
+            LFD(ch, **{key: math.inf})
+    with pytest.raises(ValueError, match="heat_transfer_coefficient = inf"):
+        LFD(ch, heat_transfer_coefficient=math.inf)

@@ -123,7 +123,7 @@ def test_check_linear_harmonic_on_the_cli(cli, configs, tmp_path):
     new, old = configs
     r = cli("check", new)
     assert r.exit_code == 0, r.stderr
-    assert "round_orifice" in r.stdout and "diameter 0.0025 m" in r.stdout
+    assert "round_orifice" in r.stdout and "diameter 2.5 mm" in r.stdout
     assert "standard_linear_solid" in r.stdout and "configuration OK" in r.stdout
 
     lin = [json.loads(cli("linear", p, "--json").stdout) for p in (new, old)]

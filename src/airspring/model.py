@@ -103,10 +103,11 @@ class LFD:
         object.__setattr__(self, "valves", tuple(valves))
         object.__setattr__(self, "elements", tuple(self.elements))
         for key in ("ambient_pressure", "ambient_temperature", "initial_pressure", "initial_temperature"):
-            if not getattr(self, key) > 0:
-                raise ValueError(f"{key} = {getattr(self, key)}: expected a positive absolute value (SI)")
-        if self.heat_transfer_coefficient < 0:
-            raise ValueError(f"heat_transfer_coefficient = {self.heat_transfer_coefficient}: expected >= 0")
+            if not 0 < getattr(self, key) < np.inf:
+                raise ValueError(f"{key} = {getattr(self, key)}: expected a positive finite absolute value (SI)")
+        if not 0 <= self.heat_transfer_coefficient < np.inf:
+            raise ValueError(f"heat_transfer_coefficient = {self.heat_transfer_coefficient}: expected a finite "
+                             "value >= 0")
 
     @staticmethod
     def _index(b, names):

@@ -190,19 +190,17 @@ def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], r
 
 # -- the model description of ``airspring check`` ---------------------------------------------
 
-#: SI field of a valve or element -> (display unit, factor from SI)
+#: SI unit of a valve or element field (as its kind states it) -> (display unit, factor from SI)
 _DISPLAY = {
-    "area": ("mm^2", 1e6), "max_area": ("mm^2", 1e6), "leak_area": ("mm^2", 1e6),
-    "opening_pressure": ("bar", 1e-5), "area_resilience": ("mm^2/bar", 1e11),
-    "conductance": ("kg/(s Pa)", 1.0), "discharge_coefficient": ("", 1.0),
-    "laminar_pressure_ratio": ("", 1.0), "stiffness": ("N/mm", 1e-3), "slip_force": ("N", 1.0),
-    "relaxation_time": ("s", 1.0), "elastic_stiffness": ("N/mm", 1e-3),
+    "m^2": ("mm^2", 1e6), "Pa": ("bar", 1e-5), "m^2/Pa": ("mm^2/bar", 1e11), "kg/(s*Pa)": ("kg/(s Pa)", 1.0),
+    "": ("", 1.0), "N/m": ("N/mm", 1e-3), "N": ("N", 1.0), "s": ("s", 1.0), "m": ("mm", 1e3),
 }
 
 
 def _field_text(name, value, si_unit=None) -> str:
-    """``name value unit`` in display units; a field without one (a kind from outside) in its kind's SI unit."""
-    unit, factor = _DISPLAY.get(name, (si_unit if isinstance(si_unit, str) else "(SI)", 1.0))
+    """``name value unit`` in display units, from the SI unit the field's kind states (SI if none is known)."""
+    si_unit = si_unit if isinstance(si_unit, str) else None
+    unit, factor = _DISPLAY.get(si_unit, (f"{si_unit} (SI)" if si_unit else "(SI)", 1.0))
     if value is None:
         return f"{name} default"
     if isinstance(value, (tuple, list)):

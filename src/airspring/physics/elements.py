@@ -270,8 +270,9 @@ def register_element_kind(cls: type[Element]) -> type[Element]:
     ...                           maxwell=((self.dynamic_stiffness - self.static_stiffness, self.relaxation_time),))
     >>> register_element_kind(StandardLinearSolid).kind
     'sls_doc'
-    >>> StandardLinearSolid(1e4, 3e4, 0.01).linearized().complex_stiffness(1e6).real.round(3)
-    np.float64(29999.999)
+    >>> k = StandardLinearSolid(1e4, 3e4, 0.01).linearized().complex_stiffness(1e6)   # f >> 1/tau: k_d
+    >>> round(k.real, 3)
+    30000.0
     >>> unregister_element_kind("sls_doc")
     """
     check_kind(cls, Element, "element")

@@ -10,6 +10,8 @@ import math
 
 from .._jit import compiled
 
+__all__ = ["Gas", "pressure_from_energy", "temperature_from_energy", "critical_pressure_ratio"]
+
 
 @dataclass(frozen=True)
 class Gas:
@@ -27,10 +29,10 @@ class Gas:
     gas_constant: float = 287.05
 
     def __post_init__(self):
-        if not self.kappa > 1.0:
-            raise ValueError(f"gas.kappa = {self.kappa}: expected a ratio of heat capacities > 1")
-        if not self.gas_constant > 0.0:
-            raise ValueError(f"gas.gas_constant = {self.gas_constant} J/(kg*K): expected > 0")
+        if not 1.0 < self.kappa < math.inf:
+            raise ValueError(f"gas.kappa = {self.kappa}: expected a finite ratio of heat capacities > 1")
+        if not 0.0 < self.gas_constant < math.inf:
+            raise ValueError(f"gas.gas_constant = {self.gas_constant} J/(kg*K): expected a finite value > 0")
 
     @property
     def cv(self) -> float:

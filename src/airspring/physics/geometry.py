@@ -16,6 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from .._jit import compiled
 
+__all__ = ["AreaTable", "Chamber", "table_cumulative", "table_value", "table_integral"]
+
 
 @dataclass(frozen=True)
 class AreaTable:
@@ -150,10 +152,10 @@ class Chamber:
     wall_area: float = 0.0
 
     def __post_init__(self):
-        if not self.volume > 0:
-            raise ValueError(f"chamber {self.name!r}: volume = {self.volume} m^3; expected > 0")
-        if self.wall_area < 0:
-            raise ValueError(f"chamber {self.name!r}: wall_area = {self.wall_area} m^2; expected >= 0")
+        if not 0 < self.volume < np.inf:
+            raise ValueError(f"chamber {self.name!r}: volume = {self.volume} m^3; expected a finite value > 0")
+        if not 0 <= self.wall_area < np.inf:
+            raise ValueError(f"chamber {self.name!r}: wall_area = {self.wall_area} m^2; expected a finite value >= 0")
 
     def volume_at(self, z):
         r""":math:`V_i(z) = V_{i0} - \int_0^z A_i\,d\zeta` [m^3]."""
