@@ -54,7 +54,7 @@ class Primitives:
 class LinearElement:
     r"""Small-amplitude linearization of bellows elements: what they add to the complex stiffness.
 
-    .. math:: K_{el}(\omega) = k + \sum_k c_k \frac{i\omega\tau_k}{1 + i\omega\tau_k}
+    .. math:: K_{el}(\omega) = k + i\omega d + \sum_k c_k \frac{i\omega\tau_k}{1 + i\omega\tau_k}
 
     Parameters
     ----------
@@ -62,13 +62,17 @@ class LinearElement:
         :math:`k` [N/m]: springs, and Jenkins elements taken stuck (amplitude below slip, :math:`\hat z < F_s/k`).
     branches : tuple of (float, float)
         Relaxation branches :math:`(c_k` [N/m], :math:`\tau_k` [s]), one state each in the linear theory.
+    damping : float
+        :math:`d` [N s/m], a viscous feedthrough (small-signal slope of a damper), default 0.
     """
 
     stiffness: float = 0.0
     branches: tuple = ()
+    damping: float = 0.0
 
     def __add__(self, other: "LinearElement") -> "LinearElement":
-        return LinearElement(self.stiffness + other.stiffness, self.branches + other.branches)
+        return LinearElement(self.stiffness + other.stiffness, self.branches + other.branches,
+                             self.damping + other.damping)
 
     def complex_stiffness(self, frequency):
         """:math:`K_{el}` [N/m] at ``frequency`` [Hz] (scalar or array).
@@ -79,7 +83,7 @@ class LinearElement:
         (1000+0j)
         """
         f = np.asarray(frequency, float)
-        k = np.full(f.shape, complex(self.stiffness))
+        k = self.stiffness + 2j * np.pi * f * self.damping + np.zeros(f.shape)
         for c, tau in self.branches:
             iwt = 2j * np.pi * f * tau
             k = k + c * iwt / (1.0 + iwt)
@@ -104,7 +108,8 @@ class Element(ABC):
         """Small-amplitude contribution to :math:`K(f)`: springs and stuck Jenkins elements as a stiffness,
         Maxwell branches as relaxation branches (from :meth:`primitives`; a kind may know better)."""
         p = self.primitives()
-        return LinearElement(float(p.stiffness + sum(k for k, _ in p.jenkins)), tuple(p.maxwell))
+        return LinearElement(float(p.stiffness + sum(k for k, _ in p.jenkins)), tuple(p.maxwell),
+                             float(getattr(p, "damping_slope", 0.0)))   # dampers: where primitives carry them
 
 
 def _check(kind, key, values, allow_zero=False):
