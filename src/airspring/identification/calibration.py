@@ -37,6 +37,7 @@ class Parameter:
     get: Callable
     set: Callable
     needs: type | None = None   # the element kind the model must have
+    upper: float = float("inf")  # largest physical value (a discharge coefficient is at most 1)
 
 
 def _elements_of(model, cls):
@@ -65,7 +66,7 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
     Parameter("discharge_coefficient", "", _discharge_coefficient,
               lambda m, x: m.replace(valves=tuple(replace(v, discharge_coefficient=x)
                                                   if hasattr(v, "discharge_coefficient") else v
-                                                  for v in m.valves))),
+                                                  for v in m.valves)), upper=1.0),
     Parameter("heat_transfer_coefficient", "W/(m^2*K)",
               lambda m: m.heat_transfer_coefficient,
               lambda m, x: m.replace(heat_transfer_coefficient=x)),
@@ -218,6 +219,7 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
     w_meas = sel["wd_j"].to_numpy()
     w_scale = np.maximum(np.abs(w_meas), 1e-3 * np.max(np.abs(w_meas)))
     x0 = np.log([PARAMETERS[p].get(model) for p in parameters])
+    x_hi = np.log([PARAMETERS[p].upper for p in parameters])
     cache: dict = {}
     calls = [0]
 
@@ -242,16 +244,20 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
         return r
 
     def jac(x):
-        # forward differences with a fixed step of 0.1 % in every parameter (log space)
+        # one-sided differences with a fixed step of 0.1 % in every parameter (log space), backward
+        # where the forward step would leave the physical range (a discharge coefficient near 1)
         r0 = last["r"] if "x" in last and np.array_equal(last["x"], x) else residuals(x)
         cols = []
         for j in range(len(x)):
+            step = FD_STEP if x[j] + FD_STEP <= x_hi[j] else -FD_STEP
             xp = x.copy()
-            xp[j] += FD_STEP
-            cols.append((residuals(xp) - r0) / FD_STEP)
+            xp[j] += step
+            cols.append((residuals(xp) - r0) / step)
         return np.column_stack(cols)
 
-    sol = least_squares(fun, x0, jac=jac, x_scale=1.0, max_nfev=max_evaluations, method="trf")
+    bounded = bool(np.any(np.isfinite(x_hi)))
+    sol = least_squares(fun, x0, jac=jac, x_scale=1.0, max_nfev=max_evaluations, method="trf",
+                        bounds=(-np.inf, x_hi) if bounded else (-np.inf, np.inf))
     m_fit = build(sol.x)
     used = np.ones(len(records), dtype=bool)
     if fmin is not None:
