@@ -200,3 +200,22 @@ def test_registration_checks_what_the_configuration_and_kernels_need(outside_kin
         register_valve_kind(NewLaw)
     assert "no_units" not in VALVE_KINDS and "new_law" not in VALVE_KINDS
     assert "standard_linear_solid" in ELEMENT_KINDS
+
+
+def test_the_configuration_reads_the_kinds_units_and_optional_keys(configs):
+    from airspring.io.config import ConfigError, build_model, load_toml
+    data = load_toml(configs[0])
+    del data["valve"][0]["diameter"]
+    with pytest.raises(ConfigError, match=r'valve\[0\].diameter: missing required key; expected a length \(like "40 mm"\)'):
+        build_model(data)
+    data["valve"][0]["diameter"] = "2.5 bar"
+    with pytest.raises(ConfigError, match=r"expected a length .*got a pressure"):
+        build_model(data)
+    data["valve"][0]["diameter"] = "2.5 mm"
+    data["valve"][0]["discharge_coefficient"] = 1.5          # the kind's own check
+    with pytest.raises(ConfigError, match="not physical"):
+        build_model(data)
+    del data["element"][0]["relaxation_time"]
+    data["valve"][0]["discharge_coefficient"] = 0.8
+    with pytest.raises(ConfigError, match=r'element\[0\].relaxation_time: missing required key; expected a time'):
+        build_model(data)
