@@ -56,6 +56,15 @@ def chamber_groups(model) -> np.ndarray:
 
     A chamber joined to nothing is a group of its own (a closed chamber). The topology counts,
     not the conductance: a valve closed at rest (no leak) still joins its chambers once it opens.
+
+    Examples
+    --------
+    >>> from airspring import LFD
+    >>> from airspring.physics.geometry import AreaTable, Chamber
+    >>> from airspring.physics.valves import LinearValve
+    >>> c = [Chamber(n, 1e-3, AreaTable.constant(0.01), AreaTable.constant(0.01)) for n in "abc"]
+    >>> chamber_groups(LFD(c, [LinearValve(("a", "b"), conductance=1e-8)])).tolist()   # "c" is closed
+    [0, 0, 1]
     """
     n = model.n_chambers
     adj = np.zeros((n, n))

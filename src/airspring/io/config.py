@@ -83,6 +83,12 @@ def quantity_units() -> dict:
     TypeError
         If two kinds give one key different units (a fragment's ``[valve]`` or ``[bellows]`` table
         is written with one table for all kinds, so a key has one unit).
+
+    Examples
+    --------
+    >>> units = quantity_units()
+    >>> units["volume"], units["area_resilience"], units["slip_force"]
+    ('m^3', 'm^2/Pa', 'N')
     """
     table, owner = dict(QUANTITY_UNITS), dict.fromkeys(QUANTITY_UNITS, "the configuration's sections")
     for cls in (*VALVE_KINDS.values(), *ELEMENT_KINDS.values()):

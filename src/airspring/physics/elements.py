@@ -303,7 +303,13 @@ def combine(elements) -> Primitives:
 
 
 def linearize(elements) -> LinearElement:
-    """Sum the small-amplitude linearizations (:meth:`Element.linearized`) of elements in parallel."""
+    """Sum the small-amplitude linearizations (:meth:`Element.linearized`) of elements in parallel.
+
+    Examples
+    --------
+    >>> linearize([Spring(1000.0), Jenkins(500.0, 2.0), Maxwell((300.0,), (0.1,))])
+    LinearElement(stiffness=1500.0, branches=((300.0, 0.1),), damping=0.0)
+    """
     total = LinearElement()
     for e in elements:
         total = total + e.linearized()

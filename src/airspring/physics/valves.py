@@ -296,6 +296,14 @@ def law_first_harmonic_conductance(code: int, parameters, gas, pressure: float, 
     ------
     DescribingFunctionRangeError
         For :math:`\hat{\Delta p} \ge 2 p_0` (a chamber pressure would turn negative).
+
+    Examples
+    --------
+    >>> from airspring.physics.gas import Gas
+    >>> par = OrificeValve((0, 1), area=4e-6).parameters()
+    >>> g_small = law_first_harmonic_conductance(ORIFICE, par, Gas(), 9e5, 293.15, 500.0)   # laminar core
+    >>> bool(abs(g_small / law_conductance(ORIFICE, par, Gas(), 9e5, 293.15) - 1) < 1e-10)
+    True
     """
     par = np.asarray(parameters, float)
     if code == LINEAR or dp_amplitude <= 0:
