@@ -219,3 +219,14 @@ def test_the_configuration_reads_the_kinds_units_and_optional_keys(configs):
     data["valve"][0]["discharge_coefficient"] = 0.8
     with pytest.raises(ConfigError, match=r'element\[0\].relaxation_time: missing required key; expected a time'):
         build_model(data)
+
+
+def test_a_taken_name_is_refused(outside_kinds):
+    @dataclasses.dataclass(frozen=True)
+    class Impostor(RoundOrifice):
+        pass
+
+    with pytest.raises(ValueError, match="'round_orifice' is taken by .*RoundOrifice"):
+        register_valve_kind(Impostor)
+    register_valve_kind(RoundOrifice)                      # the same class again: fine
+    assert register_valve_kind(Impostor, replace=True) is Impostor and VALVE_KINDS["round_orifice"] is Impostor

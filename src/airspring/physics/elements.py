@@ -29,7 +29,7 @@ from typing import ClassVar
 
 import numpy as np
 from .._jit import compiled
-from .kinds import check_kind
+from .kinds import add_kind, check_kind
 
 __all__ = ["Primitives", "LinearElement", "Element", "Spring", "Jenkins", "Coulomb", "Masing", "Maxwell",
            "COULOMB_PRESLIP", "ELEMENT_KINDS", "register_element_kind", "unregister_element_kind", "combine",
@@ -254,8 +254,10 @@ class Maxwell(Element):
 ELEMENT_KINDS: dict[str, type[Element]] = {}
 
 
-def register_element_kind(cls: type[Element]) -> type[Element]:
+def register_element_kind(cls: type[Element], replace: bool = False) -> type[Element]:
     """Register an element kind under ``cls.kind`` (usable as a class decorator); returns ``cls``.
+
+    A name another class holds is refused unless ``replace``.
 
     Checks that ``cls`` is a dataclass subclass of :class:`Element` with a unit for every field.
 
@@ -281,7 +283,7 @@ def register_element_kind(cls: type[Element]) -> type[Element]:
     >>> unregister_element_kind("sls_doc")
     """
     check_kind(cls, Element, "element")
-    ELEMENT_KINDS[cls.kind] = cls
+    add_kind(ELEMENT_KINDS, cls, "element", replace)
     return cls
 
 

@@ -3,7 +3,16 @@ from __future__ import annotations
 
 import dataclasses
 
-__all__ = ["check_kind"]
+__all__ = ["check_kind", "add_kind"]
+
+
+def add_kind(registry: dict, cls, what: str, replace: bool) -> None:
+    """Put ``cls`` into ``registry`` under ``cls.kind``; another class under that name only with ``replace``."""
+    held = registry.get(cls.kind)
+    if held is not None and held is not cls and not replace:
+        raise ValueError(f"{what} kind {cls.kind!r} is taken by {held.__module__}.{held.__qualname__}; choose "
+                         "another name, or pass replace=True to replace it")
+    registry[cls.kind] = cls
 
 
 def check_kind(cls, base, what: str, skip=()) -> None:

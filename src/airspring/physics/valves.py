@@ -46,7 +46,7 @@ import numpy as np
 from .._jit import compiled
 
 from .gas import critical_pressure_ratio
-from .kinds import check_kind
+from .kinds import add_kind, check_kind
 
 #: Layout of the per-valve parameter vector the kernels read.
 PARAMETER_LAYOUT = ("area", "discharge_coefficient", "laminar_pressure_ratio", "conductance",
@@ -538,8 +538,10 @@ def check_orifice_coefficients(discharge_coefficient: float, laminar_pressure_ra
 VALVE_KINDS: dict[str, type[Valve]] = {}
 
 
-def register_valve_kind(cls: type[Valve]) -> type[Valve]:
+def register_valve_kind(cls: type[Valve], replace: bool = False) -> type[Valve]:
     """Register a valve kind under ``cls.kind`` (usable as a class decorator); returns ``cls``.
+
+    A name another class holds is refused unless ``replace``.
 
     Checks what the configuration and the kernels need: a dataclass subclass of :class:`Valve`, a
     kernel law ``code`` of :data:`KERNEL_LAWS`, and a unit in ``units`` for every field but ``between``.
@@ -565,7 +567,7 @@ def register_valve_kind(cls: type[Valve]) -> type[Valve]:
     if cls.code not in KERNEL_LAWS:
         raise TypeError(f"valve kind {cls.kind!r}: code = {cls.code!r}; expected a kernel law, one of "
                         f"{', '.join(f'{c} ({n})' for c, n in KERNEL_LAWS.items())}")
-    VALVE_KINDS[cls.kind] = cls
+    add_kind(VALVE_KINDS, cls, "valve", replace)
     return cls
 
 
