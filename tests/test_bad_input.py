@@ -217,7 +217,8 @@ def test_out_under_a_name_too_long(cli, reference_config_path, tmp_path):
 
 def test_out_probe_leaves_nothing_behind(cli, reference_config_path, tmp_path):
     out = tmp_path / "a" / "b" / "c"
-    r = cli("harmonic", reference_config_path, "-a", 1, "-f", 2, "--cycles", 5, "--out", out)  # 2 cycles: not converged, exit 3
+    # 5 cycles from rest: converged (2 are not, and an unconverged result exits with status 3)
+    r = cli("harmonic", reference_config_path, "-a", 1, "-f", 2, "--cycles", 5, "--out", out)
     assert r.exit_code == 0, r.stderr
     assert sorted(p.name for p in out.iterdir()) == ["loop.csv", "loop.png", "summary.json"]
     assert sorted(p.name for p in (tmp_path / "a" / "b").iterdir()) == ["c"]     # no probe left
