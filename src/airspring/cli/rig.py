@@ -267,7 +267,9 @@ def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
         r = df.iloc[k]
         why = [w for w, c in (("not converged", not r["converged"]), (r["validity"], not r["valid"])) if c]
         if isinstance(r.get("thermal_case"), str):
-            why.append(f"thermal balance: {r['thermal_case']}, equilibrium {num(r['thermal_equilibrium_k'], 4)} K, "
+            t_eq = r["thermal_equilibrium_k"]
+            eq = "no equilibrium" if not math.isfinite(t_eq) else f"equilibrium {num(t_eq, 4)} K"
+            why.append(f"thermal balance: {r['thermal_case']}, {eq}, "
                        f"rising {num(r['thermal_rise_k_per_cycle'], 3)} K per cycle from rest")
         note(f"point {num(r[group[0]])} {unit}, {num(r['frequency_hz'])} Hz: {'; '.join(why)}")
     if len(bad) > 10:
