@@ -7,7 +7,15 @@ force and of its gas and bellows parts, the force loop and the mean gas temperat
 Two protocols (docs/model.md, section 8): ``"periodic"`` (default) is the true periodic steady state,
 including the thermal balance of dissipation against wall heat transfer, found by Newton
 shooting; ``"cycles"`` is the rig protocol "N cycles from rest", whose last cycle is reported
-with its cycle-to-cycle change. Every result says which it is and whether it converged.
+with its cycle-to-cycle change. Every result says which it is, whether it converged and whether it
+is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where the periodic state
+is not found or not valid it carries the thermal balance of the point
+(:func:`~airspring.analysis.thermal.thermal_balance`), and where that balance says a plausible
+periodic state exists but Newton failed from rest, it is found by continuation
+(:func:`~airspring.analysis.continuation.rescue`).
+
+The code has one function per protocol (``_periodic``, ``_cycles``), each handing its recorded
+period to one builder of the characteristics and their validity (``_result``).
 """
 from __future__ import annotations
 
