@@ -87,3 +87,16 @@ def test_fit_lfd_calibrates_and_writes_figure8(tmp_path, cli):
     assert f"{alpha:.5g}" in r.stdout
     table = pd.read_csv(out / "calibration.csv")
     assert table["fitted"].sum() == 12
+
+
+def test_fit_dma_three_rows_says_the_branches_are_limited(tmp_path, cli):
+    # issue 9: 3 rows are 6 numbers; no silent 7-parameter fit
+    lines = (DATA / "dma" / "bellows_dma.csv").read_text().splitlines()
+    short = tmp_path / "three.csv"
+    short.write_text("\n".join(lines[:5]) + "\n")
+    r = cli("fit", "dma", short, "--out", tmp_path / "o")
+    assert r.exit_code == 0, r.stderr
+    assert "1 branches" in r.stdout
+    assert "limited by the data" in r.stderr and "3 frequencies" in r.stderr
+    frag = tomllib.loads((tmp_path / "o" / "maxwell.toml").read_text())
+    assert len(frag["bellows"]["maxwell"]["stiffness"]) == 1

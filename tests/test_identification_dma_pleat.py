@@ -48,27 +48,75 @@ def test_maxwell_exact_on_its_own_grid():
 
 
 def test_dma_fit_within_noise(dma_fit):
-    # The data carry 0.3 % (storage) and 0.05 deg (loss angle) noise; a fit with ~8 free branches on
-    # 2 x 25 values leaves an RMS residual close to the noise. 2x the noise catches a model that
-    # cannot follow the data (one branch per decade too few, no extension: 0.67 %, 0.25 deg).
-    assert dma_fit.storage_rms_error < 2 * 0.003
-    assert dma_fit.loss_angle_rms_error_deg < 2 * 0.05
+    # The data carry 0.3 % (storage) and 0.05 deg (loss angle) noise. The fit keeps the number of
+    # branches the corrected Akaike criterion picks (here the generating 4) and its residual is the
+    # noise: sqrt(chi^2/dof) ~ 1 +- 0.11 (41 dof); 1.3 is ~3 sigma of that. Before (a fixed grid of
+    # two per decade): 0.37 % / 0.087 deg, 1.2 / 1.7 x the noise.
+    assert dma_fit.n_branches == 4
+    assert dma_fit.noise_ratio < 1.3
+    assert dma_fit.storage_rms_error < 1.3 * 0.003
+    assert dma_fit.loss_angle_rms_error_deg < 1.3 * 0.05
     assert all(c > 0 for c in dma_fit.maxwell.stiffness)
+    assert dma_fit.notes == ()
 
 
 def test_dma_fit_matches_truth(dma_fit):
     f = np.logspace(-1, np.log10(50), 60)
     k1 = dma_fit.storage_stiffness(f) / TRUTH_MAXWELL.storage_stiffness(f) - 1
     k2 = dma_fit.loss_stiffness(f) / TRUTH_MAXWELL.loss_stiffness(f) - 1
-    # The grid's relaxation times are not the truth's: the branches differ, K'(f) and K''(f)
-    # inside the measured window must not. K' to 1 %; K'' (noisier: the loss angle's 0.05 deg are
-    # 0.5 % of K'' at 10 deg) to 1 % RMS, 2 % at worst (the truth's wiggles of one branch per decade).
-    assert np.max(np.abs(k1)) < 0.01
-    assert np.sqrt(np.mean(k2 ** 2)) < 0.01 and np.max(np.abs(k2)) < 0.02
-    # The elastic part is the static limit, an extrapolation below 0.1 Hz: the data cannot tell it
-    # from a branch slower than the window (the fit puts ~0.7 N/mm at tau ~ 5 s, the truth has
-    # 2 N/mm at 2 s). 5 % allows that trade-off; today 7.7 N/mm (-3.6 %).
-    assert dma_fit.elastic_stiffness == pytest.approx(TRUTH_SPRING, rel=0.05)
+    # K'(f) and K''(f) inside the measured window against the generating model: K' to 0.5 %
+    # (0.3 % noise on 25 points), K'' (its noise ~0.6 % from the loss angle's 0.05 deg at ~9 deg)
+    # to 0.5 % RMS, 1 % at worst. Today 0.15 %, 0.38 % and 0.72 %.
+    assert np.max(np.abs(k1)) < 0.005
+    assert np.sqrt(np.mean(k2 ** 2)) < 0.005 and np.max(np.abs(k2)) < 0.01
+    # The elastic part is the static limit: with the branches' times free the slow branch (2 s)
+    # is found and the elastic part is no longer confused with it; 2 % (today 8.007 N/mm, +0.1 %).
+    assert dma_fit.elastic_stiffness == pytest.approx(TRUTH_SPRING, rel=0.02)
+
+
+def _random_dma_table(seed, n_frequencies=25):
+    """A DMA table of a random 3-5 branch Maxwell series, times off any grid, 0.3 % / 0.05 deg noise."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(3, 6))
+    f = np.logspace(-1, np.log10(50), n_frequencies)
+    lo, hi = np.log10(1 / (2 * np.pi * f[-1])), np.log10(1 / (2 * np.pi * f[0]))
+    while True:  # times log-uniform inside the window, at least 0.4 decade apart (separable)
+        lt = np.sort(rng.uniform(lo, hi, n))
+        if np.all(np.diff(lt) > 0.4):
+            break
+    true = Maxwell(tuple(rng.uniform(1e3, 8e3, n)), tuple(10 ** lt), elastic_stiffness=rng.uniform(4e3, 10e3))
+    k1 = true.storage_stiffness(f)
+    delta = np.arctan2(true.loss_stiffness(f), k1)
+    noisy = (k1 * (1 + 0.003 * rng.standard_normal(f.size)), delta + np.deg2rad(0.05) * rng.standard_normal(f.size))
+    return f, noisy, true
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_dma_fit_reaches_the_noise_on_generated_tables(seed):
+    """Issue 8: 3-5 branches off any grid, 0.3 % / 0.05 deg noise, 25 frequencies 0.1-50 Hz."""
+    f, (k1, delta), true = _random_dma_table(seed)
+    fit = fit_maxwell(f, k1, delta)
+    # residual at the noise: sqrt(chi^2/dof) ~ 1 +- 0.12 (~38 dof), 1.3 ~ 2.5 sigma (40 seeds: 0.78-1.24)
+    assert fit.noise_ratio < 1.3
+    # the fitted curve against the noise-free one over the window: 0.5 % and 0.15 deg at worst
+    # (the issue's bound). Over 40 seeds the worst is 0.30 % and 0.14 deg; the worst points are the
+    # window's ends, where a branch just outside it can follow the last sample's noise.
+    ff = np.logspace(-1, np.log10(50), 200)
+    k_true = true.storage_stiffness(ff)
+    d_true = np.arctan2(true.loss_stiffness(ff), k_true)
+    assert np.max(np.abs(fit.storage_stiffness(ff) / k_true - 1)) < 0.005
+    assert np.max(np.abs(np.rad2deg(fit.loss_angle(ff) - d_true))) < 0.15
+    # no branch is invented where the data hold none: at most one more than the truth
+    assert fit.n_branches <= len(true.stiffness) + 1
+
+
+def test_dma_fit_with_three_rows_limits_the_branches():
+    """Issue 9: 3 rows are 6 numbers; the fit takes 1 branch (3 parameters) and says so."""
+    d = read_dma(DATA / "dma" / "bellows_dma.csv")
+    rows = slice(0, 9, 4)
+    fit = fit_maxwell(d.frequency[rows], d.storage_stiffness[rows], d.loss_angle[rows])
+    assert fit.n_branches == 1 and 2 * fit.n_branches + 1 <= 3
+    assert len(fit.notes) == 1 and "limited by the data" in fit.notes[0] and "3 frequencies" in fit.notes[0]
 
 
 def test_dma_toml_fragment_and_plot(dma_fit, tmp_path):

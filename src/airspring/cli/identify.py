@@ -108,8 +108,16 @@ def fit_dma(path: Annotated[Path, typer.Argument(metavar="FILE", show_default=Fa
         out_c = console()
         out_c.print(table(_label(dma.synthetic, f"Maxwell branches fitted to {path}"),
                           ["stiffness N/mm", "relaxation time s"], rows, right=(0, 1)))
-        out_c.print(f"elastic stiffness {num(fit.elastic_stiffness * 1e-3, 5)} N/mm; fit error: storage stiffness "
-                    f"{num(100 * fit.storage_rms_error, 3)} % RMS, loss angle {num(fit.loss_angle_rms_error_deg, 3)} deg RMS")
+        out_c.print(f"{fit.n_branches} branches (corrected Akaike criterion), elastic stiffness "
+                    f"{num(fit.elastic_stiffness * 1e-3, 5)} N/mm; fit error: storage stiffness "
+                    f"{num(100 * fit.storage_rms_error, 3)} % RMS, loss angle {num(fit.loss_angle_rms_error_deg, 3)} deg RMS; "
+                    f"residual/noise {num(fit.noise_ratio, 3)} (stated noise {num(100 * fit.storage_noise, 2)} %, "
+                    f"{num(fit.loss_angle_noise_deg, 2)} deg)")
+        for text in fit.notes:
+            note(f"note: {text}")
+        if not fit.noise_ratio <= 1.3:
+            note(f"warning: the fit does not reach the stated noise (residual/noise {num(fit.noise_ratio, 3)} > 1.3): "
+                 "the model cannot follow the data, or the noise is larger than stated")
         if out is not None:
             frag = _fragment_text(fit.to_toml_fragment(), f"generalized Maxwell model fitted to {path}")
             files = write_outputs(out, {
