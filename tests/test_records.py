@@ -4,13 +4,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from airspring.analysis.records import analyze_directory, analyze_record, nominal_from_name
+from airspring.analysis.harmonic import characterize
+from airspring.analysis.records import analyze_directory, analyze_record, nominal_from_name, smoothed_cdyn
 from airspring.io.records import Record, RecordError, read_dma, read_record
-from airspring.physics.elements import jenkins_dissipation, jenkins_force
+from airspring.physics.elements import Masing, Maxwell, Spring, jenkins_dissipation, jenkins_force
 from airspring.plotting_records import plot_record_sweep
+
+from helpers_models import reference
 
 DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)
 RIG = sorted((DATA / "rig").glob("*.csv"))
+#: a known bellows (the generating one of tests/data/truth.toml): spring + Masing + Maxwell
+KNOWN_BELLOWS = [Spring(8e3), Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
+                 Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0))]
 
 
 def harmonic_record(amplitude=1e-3, frequency=2.0, samples_per_cycle=200, cycles=3, k=50e3, d=0.0,
@@ -91,6 +97,57 @@ def test_drift_flag_and_tables():
     for key in ("amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "cycles", "drift"):
         assert key in s
     assert s["amplitude_mm"] == pytest.approx(1.0, rel=1e-6)
+
+
+# --- unbiased c_dyn with an honest interval: Monte Carlo on records made by the model ----------------
+
+MC_FREQUENCIES = (0.1, 1.0, 5.0)
+
+
+@pytest.fixture(scope="module")
+def small_amplitude_loops():
+    """Periodic loops of the reference LFD with a Masing + Maxwell bellows at 0.3 mm: (f, z, force, c_dyn)."""
+    model = reference(h=12.0, alpha=0.85, elements=KNOWN_BELLOWS)
+    out = []
+    for f in MC_FREQUENCIES:
+        r = characterize(model, 0.3e-3, f)
+        assert r.converged
+        out.append((f, r.z, r.force, r.cdyn))
+    return out
+
+
+def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitude_loops):
+    """Issue 8: 0.3 mm, 2 N force and 0.002 mm displacement noise (the rig data's), 3 cycles of 200 samples.
+
+    100 seeded records per frequency (0.1, 1 and 5 Hz: open valve, tuning region, closed valve).
+    """
+    rng = np.random.default_rng(8)
+    covered, raw_bias, smooth_bias = [], [], []
+    for f, z, force, truth in small_amplitude_loops:
+        n = len(z)
+        t = np.arange(3 * n) / (n * f)
+        est, se = [], []
+        for _ in range(100):
+            rec = Record(t, np.tile(z, 3) + 2e-6 * rng.standard_normal(3 * n),
+                         np.tile(force, 3) + 2.0 * rng.standard_normal(3 * n))
+            a = analyze_record(rec)
+            est.append(a.cdyn_record)
+            se.append(a.cdyn_se)
+            raw_bias.append(np.mean(a.cdyn) / truth - 1)
+            smooth_bias.append(smoothed_cdyn(a.cycle_force, a.amplitude) / truth - 1)
+        est, se = np.array(est), np.array(se)
+        # bias below 0.5 % (the issue's bound); the Monte Carlo mean carries ~0.07 % (0.7 % / sqrt(100)).
+        # 300 records each: +0.07, -0.03, +0.05 %.
+        assert abs(np.mean(est) / truth - 1) < 0.005
+        # the stated standard error is the scatter's (within 25 %: the sample std of 100 values is
+        # good to ~7 %)
+        assert np.mean(se) == pytest.approx(np.std(est), rel=0.25)
+        covered.extend(np.abs(est - truth) < 1.96 * se)
+    # 95 % intervals cover the truth in 90-99 % of the 300 records (binomial sd 1.3 %; 900 records: 94.9 %)
+    assert 0.90 <= np.mean(covered) <= 0.99
+    # the test can tell: eq. (18) on the raw samples reads 2.3-6.8 % high, the fixed 20-harmonic
+    # low-pass of earlier versions 0.1-0.7 %
+    assert np.mean(raw_bias) > 0.02 and np.mean(smooth_bias) > 0.003
 
 
 # --- the bundled synthetic rig records (tests/data) ----------------------------------------------------------

@@ -40,7 +40,7 @@ from ..io.records import Record, RecordError, read_record
 from .loops import LoopCharacteristics, loop_characteristics
 
 __all__ = ["SineFit", "RecordAnalysis", "fit_sine", "analyze_record", "analyze_directory",
-           "amplitude_classes", "nominal_from_name"]
+           "amplitude_classes", "nominal_from_name", "harmonic_count", "loop_model_cdyn", "smoothed_cdyn"]
 
 
 @dataclass(frozen=True)
@@ -48,7 +48,9 @@ class SineFit:
     r"""Least-squares sine :math:`z_0 + \hat z\sin(2\pi f t + \varphi)`.
 
     ``frequency`` [Hz], ``amplitude`` and ``offset`` [unit of the signal], ``phase`` [rad],
-    ``line_fraction`` [-]: the share of the variance the sine explains.
+    ``line_fraction`` [-]: the share of the variance the sine explains; ``residual_rms``
+    [unit of the signal]: RMS of what the sine leaves (the noise, for a clean excitation) and
+    ``samples`` the number of samples fitted.
     """
 
     frequency: float
@@ -56,6 +58,13 @@ class SineFit:
     phase: float
     offset: float
     line_fraction: float
+    residual_rms: float = float("nan")
+    samples: int = 0
+
+    @property
+    def amplitude_se(self) -> float:
+        r"""Standard error of the amplitude, :math:`\sigma\sqrt{2/N}` [unit of the signal] (white noise)."""
+        return float(self.residual_rms * np.sqrt(2.0 / self.samples)) if self.samples > 3 else float("nan")
 
     def __call__(self, t):
         """The fitted sine at times ``t`` [s]."""
@@ -115,7 +124,8 @@ def fit_sine(time, z, name="<record>", min_line_fraction=0.8) -> SineFit:
                           f"variance; at least {100 * min_line_fraction:.0f} % needed)")
     amplitude = float(np.hypot(a, b))
     phase = float(np.arctan2(b, a) - 2 * np.pi * f * t[0])
-    return SineFit(frequency=f, amplitude=amplitude, phase=phase, offset=float(c), line_fraction=fraction)
+    return SineFit(frequency=f, amplitude=amplitude, phase=phase, offset=float(c), line_fraction=fraction,
+                   residual_rms=float(np.sqrt(rss / max(n - 4, 1))), samples=n)
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,6 +152,12 @@ class RecordAnalysis:
         Estimated force noise [N] (1 sigma).
     synthetic : bool
         The record's header says it is synthetic.
+    cdyn_record : float
+        The record's c_dyn [N/m] by :func:`loop_model_cdyn` (unbiased by the force noise).
+    cdyn_se : float
+        Its standard error [N/m] (force noise and amplitude error).
+    harmonics : int
+        Harmonics of the loop model (:func:`harmonic_count`).
     """
 
     name: str
@@ -154,7 +170,9 @@ class RecordAnalysis:
     drift: bool
     force_noise: float = float("nan")
     synthetic: bool = False
-    cdyn_smooth: float = float("nan")
+    cdyn_record: float = float("nan")
+    cdyn_se: float = float("nan")
+    harmonics: int = 0
 
     @property
     def frequency(self) -> float:
@@ -195,19 +213,25 @@ class RecordAnalysis:
     def summary(self) -> dict:
         """Per-record means (and spreads: sample standard deviation over the cycles, 0 for one cycle).
 
-        ``cdyn_n_per_mm`` is :func:`smoothed_cdyn` of the cycle-averaged loop; ``cdyn_raw_n_per_mm``
+        ``cdyn_n_per_mm`` is :func:`loop_model_cdyn` (eq. (18) on a trigonometric loop model of all
+        cycles, harmonics by BIC) with its standard error ``cdyn_se_n_per_mm`` and 95 % interval
+        ``cdyn_ci_low_n_per_mm, cdyn_ci_high_n_per_mm`` (value +- 1.96 se); ``cdyn_raw_n_per_mm``
         the mean of the per-cycle values of eq. (18) on the raw samples, which the force noise
         biases upwards (the extremes of noisy samples overshoot by about one sigma each).
 
-        Keys: ``amplitude_mm, frequency_hz, offset_mm, cdyn_n_per_mm, cdyn_raw_n_per_mm, wd_j, loss_angle_deg, cycles,
-        drift, cdyn_std_n_per_mm, wd_std_j, loss_angle_std_deg, samples_per_cycle, force_noise_n,
-        synthetic``.
+        Keys: ``amplitude_mm, frequency_hz, offset_mm, cdyn_n_per_mm, cdyn_se_n_per_mm,
+        cdyn_ci_low_n_per_mm, cdyn_ci_high_n_per_mm, harmonics, cdyn_raw_n_per_mm, wd_j,
+        loss_angle_deg, cycles, drift, cdyn_std_n_per_mm, wd_std_j, loss_angle_std_deg,
+        samples_per_cycle, force_noise_n, synthetic``.
         """
         def std(x):
             return float(np.std(x, ddof=1)) if len(x) > 1 else 0.0
         return {"amplitude_mm": self.amplitude * 1e3, "frequency_hz": self.frequency,
                 "offset_mm": self.offset * 1e3,
-                "cdyn_n_per_mm": self.cdyn_smooth * 1e-3, "cdyn_raw_n_per_mm": float(np.mean(self.cdyn)) * 1e-3,
+                "cdyn_n_per_mm": self.cdyn_record * 1e-3, "cdyn_se_n_per_mm": self.cdyn_se * 1e-3,
+                "cdyn_ci_low_n_per_mm": (self.cdyn_record - 1.96 * self.cdyn_se) * 1e-3,
+                "cdyn_ci_high_n_per_mm": (self.cdyn_record + 1.96 * self.cdyn_se) * 1e-3,
+                "harmonics": self.harmonics, "cdyn_raw_n_per_mm": float(np.mean(self.cdyn)) * 1e-3,
                 "wd_j": float(np.mean(self.wd)),
                 "loss_angle_deg": float(np.rad2deg(np.mean(self.loss_angle))),
                 "cycles": len(self.loops), "drift": bool(self.drift),
@@ -267,11 +291,9 @@ SMOOTHING_HARMONICS = 20
 def smoothed_cdyn(cycle_force, amplitude, harmonics=SMOOTHING_HARMONICS) -> float:
     r"""Eq. (18) on the cycle-averaged force, low-pass filtered to its first ``harmonics`` harmonics [N/m].
 
-    Averaging the cycles divides white noise by :math:`\sqrt{m}`; keeping :math:`H` of the
-    :math:`N/2` harmonics divides it by :math:`\sqrt{N/2H}` more. The extremes are taken on the
-    trigonometric interpolant sampled 20 times finer. A smooth loop (the gas, Maxwell) is
-    unchanged; the corners of a friction loop are rounded off a little (tested against
-    simulated records in ``tests/test_records.py``).
+    The estimator of earlier versions, kept for comparison: with a fixed 20 harmonics the noise
+    left on the curve still lifts its extremes (+0.4 to +0.7 % at 0.3 mm with 2 N of noise);
+    :func:`loop_model_cdyn` chooses the harmonics by a criterion instead.
     """
     n = min(len(c) for c in cycle_force)
     f = np.mean([np.asarray(c[:n], float) for c in cycle_force], axis=0)
@@ -281,15 +303,111 @@ def smoothed_cdyn(cycle_force, amplitude, harmonics=SMOOTHING_HARMONICS) -> floa
     return float((fine.max() - fine.min()) / (2.0 * amplitude))
 
 
+def harmonic_count(cycle_force, max_harmonics: int | None = None) -> int:
+    r"""Harmonics :math:`H` of the loop model by the Bayesian information criterion.
+
+    The force of :math:`m` cycles of :math:`n` samples (:math:`N = mn`) is modelled as a
+    trigonometric polynomial of the excitation frequency, :math:`F(t) = a_0 + \sum_{h=1}^{H}
+    (a_h\cos h\omega t + b_h\sin h\omega t)`, fitted by least squares (the cycle average's first
+    :math:`H` Fourier coefficients). :math:`H` minimizes
+    :math:`\mathrm{BIC}(H) = N\ln(\mathrm{RSS}_H/N) + (2H+1)\ln N`, ``max_harmonics``
+    (default :math:`n/8`, at most 60) at most.
+
+    References
+    ----------
+    Schwarz, G. (1978): Estimating the dimension of a model. Annals of Statistics 6(2), 461-464.
+    """
+    n = min(len(c) for c in cycle_force)
+    f = np.array([np.asarray(c[:n], float) for c in cycle_force])
+    m, big_n = f.shape[0], f.size
+    spec = np.fft.rfft(f.mean(axis=0))
+    # sum of squares over all samples explained by harmonic h (h < n/2): 2 m |c_h|^2 / n
+    explained = 2.0 * m * np.abs(spec[1:]) ** 2 / n
+    total = float(np.sum((f - f.mean()) ** 2))
+    h_max = min(max(n // 8, 1), 60) if max_harmonics is None else int(max_harmonics)
+    rss = np.maximum(total - np.cumsum(explained[:h_max]), 1e-300)
+    h = np.arange(1, h_max + 1)
+    bic = big_n * np.log(rss / big_n) + (2 * h + 1) * np.log(big_n)
+    return int(h[np.argmin(bic)])
+
+
+#: harmonics of the c_dyn estimator (at most n/8): keeps the truncation (Gibbs) error of a
+#: friction loop's kinks below ~0.05 %
+CDYN_HARMONICS = 25
+#: parametric bootstrap draws of the noise bias and standard error of c_dyn
+CDYN_DRAWS = 100
+
+
+def _trig_ptp(spec, n, fine=10):
+    """Peak-to-peak [N] of the trigonometric polynomials ``spec`` (rfft rows), evaluated ``fine`` times finer."""
+    return np.ptp(np.fft.irfft(spec * fine, fine * n, axis=-1), axis=-1)
+
+
+def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amplitude_se=0.0,
+                    draws=CDYN_DRAWS, seed=0):
+    r"""Eq. (18) without the bias of noisy extremes: c_dyn [N/m], its standard error [N/m] and the loop model's harmonics.
+
+    .. math:: c_{dyn} = \frac{\max_t \tilde F(t) - \min_t \tilde F(t) - b}{2\hat z}
+
+    :math:`\hat z` is the amplitude of the displacement's fitted first harmonic; :math:`\tilde F`
+    the cycle-averaged force (the least-squares trigonometric polynomial of all cycles) to
+    ``harmonics`` harmonics (at most :math:`n/8`), fine enough that truncating a friction loop's
+    kinks costs less than ~0.05 %. Its extremes still carry noise, and the noise lifts them; that
+    bias :math:`b` is found by a parametric bootstrap on the **loop model** -- the smooth
+    trigonometric polynomial with :func:`harmonic_count` harmonics (BIC) --: ``draws`` copies of
+    the model with white noise of the estimated :math:`\sigma` [N] on the ``harmonics``
+    coefficients (:math:`\sigma^2 n/(2m)` per real part for :math:`m` cycles of :math:`n`
+    samples), :math:`b` = mean peak-to-peak of the copies less that of the model. The standard
+    error is the copies' spread, combined with the relative error ``amplitude_se``/:math:`\hat z`
+    of the amplitude. Fixed ``seed``: the same record gives the same numbers.
+
+    Monte Carlo on records of a model with Masing and Maxwell bellows (``tests/test_records.py``):
+    at 0.3 mm with 2 N of force noise the bias is below 0.15 % (the fixed 20-harmonic low-pass of
+    earlier versions read 0.4-0.7 % high, the raw samples' extremes several %) and the 95 %
+    interval covers the truth in 93-96 % of the records.
+
+    Returns
+    -------
+    (cdyn, se, harmonics) : (float, float, int)
+    """
+    n = min(len(c) for c in cycle_force)
+    m = len(cycle_force)
+    spec = np.fft.rfft(np.mean([np.asarray(c[:n], float) for c in cycle_force], axis=0))
+    h = max(1, min(int(harmonics), n // 8))
+    h_model = harmonic_count(cycle_force, max_harmonics=h)
+    estimate = spec.copy()
+    estimate[h + 1:] = 0.0
+    model = spec.copy()
+    model[h_model + 1:] = 0.0
+    rng = np.random.default_rng(seed)
+    sd = sigma * np.sqrt(n / (2.0 * m))
+    noise = np.zeros((draws, spec.size), complex)
+    noise[:, 1:h + 1] = sd * (rng.standard_normal((draws, h)) + 1j * rng.standard_normal((draws, h)))
+    copies = _trig_ptp(model + noise, n)
+    bias = float(np.mean(copies) - _trig_ptp(model, n))
+    cdyn = (float(_trig_ptp(estimate, n)) - bias) / (2.0 * amplitude)
+    se_rel = np.hypot(np.std(copies, ddof=1) / (2.0 * amplitude * abs(cdyn)) if cdyn else np.inf,
+                      amplitude_se / amplitude)
+    return float(cdyn), float(abs(cdyn) * se_rel), h_model
+
+
 def _noise_scatter(cycle_z, cycle_force, amplitude, sigma, n_trials=64):
-    """Std of per-cycle c_dyn [N/m] and W_d [J] due to force noise ``sigma`` [N] (Monte Carlo on the mean loop)."""
+    r"""Std of per-cycle c_dyn [N/m] and W_d [J] due to force noise ``sigma`` [N] (Monte Carlo on the mean loop).
+
+    Vectorized over the trials: eq. (18) on the sampled extremes and the closed trapezoid
+    :math:`\oint F\,dz`, as :func:`~airspring.analysis.loops.loop_characteristics` takes them on
+    a measured loop (without its parabolic refinement of the peaks: a spread, not a value).
+    """
     n = min(len(c) for c in cycle_force)
     z = np.mean([c[:n] for c in cycle_z], axis=0)
     f = np.mean([c[:n] for c in cycle_force], axis=0)
     rng = np.random.default_rng(12345)
-    res = [loop_characteristics(z, f + sigma * rng.standard_normal(n), amplitude=amplitude)
-           for _ in range(n_trials)]
-    return float(np.std([r.cdyn for r in res])), float(np.std([r.wd for r in res]))
+    trials = f + sigma * rng.standard_normal((n_trials, n))
+    cdyn = np.ptp(trials, axis=1) / (2.0 * amplitude)
+    closed = np.concatenate([trials, trials[:, :1]], axis=1)
+    dz = np.diff(np.append(z, z[0]))
+    wd = 0.5 * (closed[:, 1:] + closed[:, :-1]) @ dz
+    return float(np.std(cdyn)), float(np.std(wd))
 
 
 def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_tolerance: float = 0.01,
@@ -344,10 +462,11 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
         s_cd, s_wd = _noise_scatter(zc, fc, sine.amplitude, sigma)
         drift = bool(np.ptp(cd) > max(cdyn_tolerance * abs(cd.mean()), drift_sigma * s_cd)
                      or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd))
+    cdyn, cdyn_se, harmonics = loop_model_cdyn(fc, sine.amplitude, sigma, amplitude_se=sine.amplitude_se)
     return RecordAnalysis(name=record.name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
                           loops=loops, cycle_z=list(zc), cycle_force=list(fc), drift=drift,
                           force_noise=float(sigma), synthetic=record.synthetic,
-                          cdyn_smooth=smoothed_cdyn(fc, sine.amplitude))
+                          cdyn_record=cdyn, cdyn_se=cdyn_se, harmonics=harmonics)
 
 
 def amplitude_classes(amplitude, rtol: float = 0.02) -> np.ndarray:

@@ -54,11 +54,12 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
             df = analyze_directory(path)
             synthetic = bool(df["synthetic"].any()) if "synthetic" in df else False
             rows = [[r["file"], num(r["amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["cdyn_n_per_mm"], 5),
-                     num(r["wd_j"], 4), num(r["loss_angle_deg"], 4), int(r["cycles"]), "yes" if r["drift"] else ""]
+                     num(r["cdyn_se_n_per_mm"], 2), num(r["wd_j"], 4), num(r["loss_angle_deg"], 4), int(r["cycles"]),
+                     "yes" if r["drift"] else ""]
                     for _, r in df.iterrows()]
             console().print(table(_label(synthetic, f"{len(df)} records in {path}"),
-                                  ["file", "amplitude mm", "f Hz", "c_dyn N/mm", "W_d J", "loss angle deg",
-                                   "cycles", "drift"], rows, right=(1, 2, 3, 4, 5, 6)))
+                                  ["file", "amplitude mm", "f Hz", "c_dyn N/mm", "se N/mm", "W_d J", "loss angle deg",
+                                   "cycles", "drift"], rows, right=(1, 2, 3, 4, 5, 6, 7)))
             if out is not None:
                 from ..plotting_records import plot_record_sweep
                 title = _label(synthetic, f"measured records: {path.name}")
@@ -76,7 +77,9 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
         out_c.print(_label(rec.synthetic, f"{path}: {num(s['amplitude_mm'], 4)} mm at {num(s['frequency_hz'], 5)} Hz, "
                                           f"{s['cycles']} cycles"))
         out_c.print(table(None, ["cycle", "c_dyn N/mm (raw)", "W_d J", "loss angle deg"], rows, right=(0, 1, 2, 3)))
-        out_c.print(f"record: c_dyn {num(s['cdyn_n_per_mm'], 5)} N/mm (cycle-averaged, smoothed), "
+        out_c.print(f"record: c_dyn {num(s['cdyn_n_per_mm'], 5)} N/mm (standard error {num(s['cdyn_se_n_per_mm'], 2)}, "
+                    f"95 % interval {num(s['cdyn_ci_low_n_per_mm'], 5)}-{num(s['cdyn_ci_high_n_per_mm'], 5)}; "
+                    f"loop model of all cycles, noise bias removed), "
                     f"W_d {num(s['wd_j'], 4)} J, loss angle {num(s['loss_angle_deg'], 4)} deg, "
                     f"force noise {num(s['force_noise_n'], 3)} N"
                     + ("; DRIFT between cycles" if s["drift"] else "; no drift between cycles"))

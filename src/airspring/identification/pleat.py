@@ -177,7 +177,7 @@ class MasingFit:
     table : pandas.DataFrame
         Per record (sorted by amplitude): ``file, amplitude_mm``; ``cdyn_measured_n_per_mm``,
         ``cdyn_fitted_n_per_mm`` (the fitted force along the measured path, noise-free; both by
-        :func:`~airspring.analysis.records.smoothed_cdyn`, which keeps the force noise from
+        :func:`~airspring.analysis.records.loop_model_cdyn`, which keeps the force noise from
         biasing eq. (18)), with ``cdyn_error_pct`` (fitted / measured - 1);
         ``wd_measured_j, wd_fitted_j, wd_error_pct`` and
         ``wd_noise_se_j`` (standard error of the measured mean W_d due to the force noise);
