@@ -81,8 +81,9 @@ def test_fit_lfd_calibrates_and_writes_figure8(tmp_path, cli):
     assert r.exit_code == 0, r.stderr
     out = tmp_path / "o"
     assert {p.name for p in out.iterdir()} == {"calibrated.toml", "calibration.csv", "figure8.png"}
-    frag = tomllib.loads((out / "calibrated.toml").read_text())
-    alpha = frag["valve"]["discharge_coefficient"]
+    # calibrated.toml is the complete model: a configuration that loads as it is
+    model = build_model(tomllib.loads((out / "calibrated.toml").read_text()))
+    alpha = model.valves[0].discharge_coefficient
     assert 0.85 < alpha < 1.3
     assert f"{alpha:.5g}" in r.stdout
     table = pd.read_csv(out / "calibration.csv")
@@ -100,3 +101,81 @@ def test_fit_dma_three_rows_says_the_branches_are_limited(tmp_path, cli):
     assert "limited by the data" in r.stderr and "3 frequencies" in r.stderr
     frag = tomllib.loads((tmp_path / "o" / "maxwell.toml").read_text())
     assert len(frag["bellows"]["maxwell"]["stiffness"]) == 1
+
+
+# -- issue 9: bad input ------------------------------------------------------------------------
+
+@pytest.mark.parametrize("command", [("analyze",), ("fit", "dma")])
+def test_binary_file_is_named(tmp_path, cli, command):
+    bad = tmp_path / "scope_dump.csv"
+    bad.write_bytes(bytes(range(256)) * 8)
+    r = cli(*command, bad, "--out", tmp_path / "o")
+    assert r.exit_code == 2
+    assert r.stderr.count("error:") == 1 and "scope_dump.csv" in r.stderr and "not a text" in r.stderr
+    assert "Traceback" not in r.stderr + r.stdout
+    assert not (tmp_path / "o").exists()
+
+
+def _directory_with_one_bad(tmp_path, source, names, bad_name="zz_broken.csv"):
+    import shutil
+    d = tmp_path / "records"
+    d.mkdir()
+    for n in names:
+        shutil.copy(source / n, d / n)
+    (d / bad_name).write_text("time_s,displacement_mm,force_n\n0,0,1\n0.1,oops,2\n0.2,0,3\n")
+    return d
+
+
+def test_analyze_directory_with_a_bad_record_writes_the_good_ones_and_exits_3(tmp_path, cli):
+    d = _directory_with_one_bad(tmp_path, DATA / "rig", ["a1mm_f1hz.csv", "a1mm_f2hz.csv", "a3mm_f5hz.csv"])
+    (d / "still.csv").write_text("time_s,displacement_mm,force_n\n" + "".join(f"{k * 0.01},0,5\n" for k in range(300)))
+    r = cli("analyze", d, "--out", tmp_path / "o")
+    assert r.exit_code == 3, r.stderr
+    assert "zz_broken.csv" in r.stderr and "'oops'" in r.stderr
+    assert "still.csv" in r.stderr and "no periodic excitation" in r.stderr
+    assert "2 record(s) left out" in r.stderr
+    assert "Traceback" not in r.stderr + r.stdout
+    df = pd.read_csv(tmp_path / "o" / "records.csv")
+    assert sorted(df["file"]) == ["a1mm_f1hz.csv", "a1mm_f2hz.csv", "a3mm_f5hz.csv"]
+
+
+def test_fit_pleat_with_a_bad_record_exits_3(tmp_path, cli):
+    names = sorted(p.name for p in (DATA / "pleat").glob("*.csv"))
+    d = _directory_with_one_bad(tmp_path, DATA / "pleat", names)
+    r = cli("fit", "pleat", d, "--dma", DATA / "dma" / "bellows_dma.csv", "--out", tmp_path / "o")
+    assert r.exit_code == 3, r.stderr
+    assert "zz_broken.csv" in r.stderr and "1 record(s) left out" in r.stderr
+    frag = tomllib.loads((tmp_path / "o" / "bellows.toml").read_text())
+    assert sorted(frag["bellows"]) == ["masing", "maxwell", "spring"]
+
+
+def test_fit_lfd_with_a_bad_record_exits_3(tmp_path, cli):
+    d = _directory_with_one_bad(tmp_path, DATA / "rig", ["a1mm_f5hz.csv", "a1mm_f10hz.csv", "a1mm_f15hz.csv"])
+    r = cli("fit", "lfd", ROOT / "examples" / "lfd_2chamber.toml", d, "--param", "discharge_coefficient",
+            "--out", tmp_path / "o")
+    assert r.exit_code == 3, r.stderr
+    assert "zz_broken.csv" in r.stderr
+    assert len(pd.read_csv(tmp_path / "o" / "calibration.csv")) == 3
+    assert (tmp_path / "o" / "calibrated.toml").exists()
+
+
+def test_analyze_notes_a_displacement_in_metres(tmp_path, cli):
+    # a record whose displacement column holds metres: amplitude 0.001 "mm"; a note, not an error
+    lines = (DATA / "rig" / "a1mm_f2hz.csv").read_text().splitlines()
+    out = [lines[0], lines[1]]
+    for line in lines[2:]:
+        t, z, f = line.split(",")
+        out.append(f"{t},{float(z) * 1e-3:.9g},{f}")
+    p = tmp_path / "metres.csv"
+    p.write_text("\n".join(out) + "\n")
+    r = cli("analyze", p)
+    assert r.exit_code == 0, r.stderr
+    assert "note:" in r.stderr and "metres" in r.stderr
+    # and a force in kN
+    out = [lines[0], lines[1]] + [f"{ln.split(',')[0]},{ln.split(',')[1]},{float(ln.split(',')[2]) * 1e-3:.9g}"
+                                  for ln in lines[2:]]
+    p.write_text("\n".join(out) + "\n")
+    r = cli("analyze", p)
+    assert r.exit_code == 0 and "kN" in r.stderr
+    r = cli("analyze", DATA / "rig" / "a1mm_f2hz.csv")
+    assert "note:" not in r.stderr

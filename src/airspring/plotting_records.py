@@ -74,41 +74,53 @@ def plot_record_sweep(df: pd.DataFrame, path, title: str, synthetic: bool | None
     return fig
 
 
-def plot_calibration(results, path=None, title=None):
+def plot_calibration(results, path=None, title=None, curves=None):
     """Figure 8 of the paper: measured and simulated c_dyn [N/mm] over log frequency, one panel per amplitude.
 
     Parameters
     ----------
     results : sequence of CalibrationResult
-        Each drawn as a line (its ``label``), solid over the records it was fitted to and dotted
-        beyond; the measured points come from the first one's table.
+        Each drawn as a line (its ``label``); the measured points (markers) come from the first
+        one's table. Simulated points at the records' frequencies are small dots; the model's
+        curve comes from ``curves``.
     path : str or os.PathLike, optional
     title : str, optional
-        Defaults to one that says the measurements are synthetic when the records' table says so.
+        Must say "synthetic" when the records' table says so.
+    curves : sequence of pandas.DataFrame, optional
+        Per result, the model on a dense frequency grid
+        (:func:`~airspring.identification.calibration.simulated_curves`); default: computed here.
     """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    from .identification.calibration import simulated_curves
+
+    if curves is None:
+        curves = [simulated_curves(r) for r in results]
     first = results[0].table
     amps = sorted(first["amplitude_mm"].unique())
-    fig = Figure(figsize=(4.2 * len(amps), 4.2))
+    fig = Figure(figsize=(4.2 * len(amps), 4.4), constrained_layout=True)
+    FigureCanvasAgg(fig)
     axes = [fig.add_subplot(1, len(amps), k + 1) for k in range(len(amps))]
     for ax, a in zip(axes, amps):
         meas = first[first["amplitude_mm"] == a].sort_values("frequency_hz")
-        ax.semilogx(meas["frequency_hz"], meas["cdyn_measured_n_per_mm"], "ko", mfc="none", label="measured")
-        for k, res in enumerate(results):
-            t = res.table[res.table["amplitude_mm"] == a].sort_values("frequency_hz")
-            fit = t["fitted"].to_numpy() if "fitted" in t else np.ones(len(t), bool)
-            ax.semilogx(t["frequency_hz"], t["cdyn_simulated_n_per_mm"], ":", color=f"C{k}")
-            ax.semilogx(t["frequency_hz"][fit], t["cdyn_simulated_n_per_mm"][fit], "-", color=f"C{k}",
+        for k, (res, cv) in enumerate(zip(results, curves)):
+            g = cv[np.isclose(cv["amplitude_mm"], a)].sort_values("frequency_hz")
+            ok = g["converged"].to_numpy(bool)
+            ax.semilogx(g["frequency_hz"][ok], g["cdyn_n_per_mm"][ok], "-", color=f"C{k}",
                         label=res.label or f"model {k + 1}")
+            t = res.table[res.table["amplitude_mm"] == a]
+            fitted = t["fitted"].to_numpy(bool) if "fitted" in t else np.ones(len(t), bool)
+            ax.semilogx(t["frequency_hz"][fitted], t["cdyn_simulated_n_per_mm"][fitted], ".", color=f"C{k}", ms=5)
+            ax.semilogx(t["frequency_hz"][~fitted], t["cdyn_simulated_n_per_mm"][~fitted], "x", color=f"C{k}", ms=5)
+        ax.semilogx(meas["frequency_hz"], meas["cdyn_measured_n_per_mm"], "ko", mfc="none", ms=7, label="measured")
         ax.set_title(f"amplitude {a:.3g} mm", fontsize=10)
         ax.set_xlabel("frequency in Hz")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("c_dyn in N/mm")
-    axes[0].legend(fontsize=8)
+    axes[0].legend(fontsize=8, title="x: not fitted", title_fontsize=7)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
     if path is not None:
         fig.savefig(Path(path), dpi=120)
     return fig

@@ -39,7 +39,8 @@ from scipy.optimize import minimize_scalar
 from ..io.records import Record, RecordError, read_record
 from .loops import LoopCharacteristics, loop_characteristics
 
-__all__ = ["SineFit", "RecordAnalysis", "fit_sine", "analyze_record", "analyze_directory",
+__all__ = ["SineFit", "RecordAnalysis", "fit_sine", "analyze_record", "analyze_directory", "analyze_records",
+           "analyze_directory_partial", "sanity_notes", "PLAUSIBLE_AMPLITUDE", "PLAUSIBLE_CDYN",
            "amplitude_classes", "nominal_from_name", "harmonic_count", "loop_model_cdyn", "smoothed_cdyn"]
 
 
@@ -158,6 +159,9 @@ class RecordAnalysis:
         Its standard error [N/m] (force noise and amplitude error).
     harmonics : int
         Harmonics of the loop model (:func:`harmonic_count`).
+    notes : tuple of str
+        Sanity notes (not errors), e.g. a displacement or force that looks off by 1000
+        (:func:`sanity_notes`).
     """
 
     name: str
@@ -173,6 +177,7 @@ class RecordAnalysis:
     cdyn_record: float = float("nan")
     cdyn_se: float = float("nan")
     harmonics: int = 0
+    notes: tuple = ()
 
     @property
     def frequency(self) -> float:
@@ -222,7 +227,7 @@ class RecordAnalysis:
         Keys: ``amplitude_mm, frequency_hz, offset_mm, cdyn_n_per_mm, cdyn_se_n_per_mm,
         cdyn_ci_low_n_per_mm, cdyn_ci_high_n_per_mm, harmonics, cdyn_raw_n_per_mm, wd_j,
         loss_angle_deg, cycles, drift, cdyn_std_n_per_mm, wd_std_j, loss_angle_std_deg,
-        samples_per_cycle, force_noise_n, synthetic``.
+        samples_per_cycle, force_noise_n, synthetic, notes`` (the sanity notes joined by "; ").
         """
         def std(x):
             return float(np.std(x, ddof=1)) if len(x) > 1 else 0.0
@@ -238,7 +243,7 @@ class RecordAnalysis:
                 "cdyn_std_n_per_mm": std(self.cdyn) * 1e-3, "wd_std_j": std(self.wd),
                 "loss_angle_std_deg": float(np.rad2deg(std(self.loss_angle))),
                 "samples_per_cycle": self.samples_per_cycle, "force_noise_n": self.force_noise,
-                "synthetic": self.synthetic}
+                "synthetic": self.synthetic, "notes": "; ".join(self.notes)}
 
 
 def _mean_dt(t):
@@ -410,6 +415,35 @@ def _noise_scatter(cycle_z, cycle_force, amplitude, sigma, n_trials=64):
     return float(np.std(cdyn)), float(np.std(wd))
 
 
+#: plausible ranges of a rig or pleat record: amplitude [m], c_dyn [N/m]; outside, a note
+PLAUSIBLE_AMPLITUDE = (5e-6, 0.2)
+PLAUSIBLE_CDYN = (1e3, 1e8)
+
+
+def sanity_notes(amplitude: float, cdyn: float, mean_abs_force: float) -> tuple:
+    """Notes (not errors) on a record whose numbers look off by 1000: mm against m or um, N against kN.
+
+    ``amplitude`` [m] outside :data:`PLAUSIBLE_AMPLITUDE` (5 um to 200 mm) or ``cdyn`` [N/m]
+    outside :data:`PLAUSIBLE_CDYN` (1 N/mm to 100 kN/mm; air springs and bellows lie within).
+    """
+    notes = []
+    lo, hi = PLAUSIBLE_AMPLITUDE
+    if amplitude < lo:
+        notes.append(f"displacement amplitude {amplitude * 1e3:.3g} mm is tiny: is displacement_mm given in metres? "
+                     f"(x 1000 would be {amplitude * 1e6:.3g} mm)")
+    elif amplitude > hi:
+        notes.append(f"displacement amplitude {amplitude * 1e3:.4g} mm is huge: is displacement_mm given in "
+                     f"micrometres? (/ 1000 would be {amplitude:.3g} mm)")
+    lo, hi = PLAUSIBLE_CDYN
+    if 0 < abs(cdyn) < lo:
+        notes.append(f"c_dyn {cdyn * 1e-3:.3g} N/mm is very low (mean |force| {mean_abs_force:.3g} N): is force_n "
+                     f"given in kN?")
+    elif abs(cdyn) > hi:
+        notes.append(f"c_dyn {cdyn * 1e-3:.3g} N/mm is very high: is force_n given in mN, or displacement_mm in "
+                     f"metres?")
+    return tuple(notes)
+
+
 def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_tolerance: float = 0.01,
                    wd_tolerance: float = 0.02, drift_sigma: float = 4.0,
                    min_line_fraction: float = 0.8) -> RecordAnalysis:
@@ -463,10 +497,11 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
         drift = bool(np.ptp(cd) > max(cdyn_tolerance * abs(cd.mean()), drift_sigma * s_cd)
                      or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd))
     cdyn, cdyn_se, harmonics = loop_model_cdyn(fc, sine.amplitude, sigma, amplitude_se=sine.amplitude_se)
+    notes = sanity_notes(sine.amplitude, cdyn, float(np.mean(np.abs(force))))
     return RecordAnalysis(name=record.name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
                           loops=loops, cycle_z=list(zc), cycle_force=list(fc), drift=drift,
                           force_noise=float(sigma), synthetic=record.synthetic,
-                          cdyn_record=cdyn, cdyn_se=cdyn_se, harmonics=harmonics)
+                          cdyn_record=cdyn, cdyn_se=cdyn_se, harmonics=harmonics, notes=notes)
 
 
 def amplitude_classes(amplitude, rtol: float = 0.02) -> np.ndarray:
@@ -488,6 +523,24 @@ def amplitude_classes(amplitude, rtol: float = 0.02) -> np.ndarray:
     return out
 
 
+def analyze_records(records, **options) -> pd.DataFrame:
+    """Analyze records in memory (:class:`~airspring.io.records.Record`): the table of :func:`analyze_directory`.
+
+    ``file`` is each record's name (its file name, or ``record<k>`` for one built in memory).
+    """
+    rows = [{"file": r.name if r.path is not None else f"record{k}", **analyze_record(r, **options).summary()}
+            for k, r in enumerate(records)]
+    return _records_table(rows)
+
+
+def _records_table(rows) -> pd.DataFrame:
+    df = pd.DataFrame(rows)
+    if df.empty:
+        return df
+    df.insert(1, "amplitude_class_mm", amplitude_classes(df["amplitude_mm"].to_numpy()))
+    return df.sort_values(["amplitude_class_mm", "frequency_hz", "amplitude_mm"]).reset_index(drop=True)
+
+
 def analyze_directory(path, pattern: str = "*.csv", **options) -> pd.DataFrame:
     """Analyze every record in a directory.
 
@@ -506,15 +559,45 @@ def analyze_directory(path, pattern: str = "*.csv", **options) -> pd.DataFrame:
         One row per record: ``file`` and the keys of :meth:`RecordAnalysis.summary`, plus
         ``amplitude_class_mm`` (nearly equal amplitudes grouped), sorted by amplitude class,
         then frequency.
+
+    Raises
+    ------
+    RecordError
+        No matching file, or a record that cannot be read or analyzed (the first one; see
+        :func:`analyze_directory_partial` to analyze the good ones and collect the bad ones).
     """
     path = Path(path)
     files = sorted(path.glob(pattern))
     if not files:
         raise RecordError(f"{path}: no files matching {pattern!r}")
-    rows = [{"file": f.name, **analyze_record(read_record(f), **options).summary()} for f in files]
-    df = pd.DataFrame(rows)
-    df.insert(1, "amplitude_class_mm", amplitude_classes(df["amplitude_mm"].to_numpy()))
-    return df.sort_values(["amplitude_class_mm", "frequency_hz", "amplitude_mm"]).reset_index(drop=True)
+    return _records_table([{"file": f.name, **analyze_record(read_record(f), **options).summary()} for f in files])
+
+
+def analyze_directory_partial(path, pattern: str = "*.csv", **options):
+    """Analyze every record of a directory that can be analyzed; collect the others with their problem.
+
+    Returns
+    -------
+    (table, problems) : (pandas.DataFrame, list of str)
+        The table of :func:`analyze_directory` for the good records (empty when none is good)
+        and one message per bad record (each naming the file).
+
+    Raises
+    ------
+    RecordError
+        No matching file.
+    """
+    path = Path(path)
+    files = sorted(path.glob(pattern))
+    if not files:
+        raise RecordError(f"{path}: no files matching {pattern!r}")
+    rows, problems = [], []
+    for f in files:
+        try:
+            rows.append({"file": f.name, **analyze_record(read_record(f), **options).summary()})
+        except RecordError as exc:
+            problems.append(str(exc))
+    return _records_table(rows), problems
 
 
 _NAME = re.compile(r"a(?P<a>[0-9.]+)mm_f(?P<f>[0-9.]+)hz", re.IGNORECASE)

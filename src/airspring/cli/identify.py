@@ -48,10 +48,10 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
         check_out_dir(out)
         if not path.exists():
             fail(f"{path}: no such file or directory")
-        from ..analysis.records import analyze_directory, analyze_record
+        from ..analysis.records import analyze_record
         from ..io.records import read_record
         if path.is_dir():
-            df = analyze_directory(path)
+            df, problems = _analyze_good_records(path)
             synthetic = bool(df["synthetic"].any()) if "synthetic" in df else False
             rows = [[r["file"], num(r["amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["cdyn_n_per_mm"], 5),
                      num(r["cdyn_se_n_per_mm"], 2), num(r["wd_j"], 4), num(r["loss_angle_deg"], 4), int(r["cycles"]),
@@ -66,9 +66,12 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
                 files = write_outputs(out, {"records.csv": lambda p: df.to_csv(p, index=False),
                                             "records.png": lambda p: plot_record_sweep(df, p, title)})
                 note("wrote " + ", ".join(map(str, files)))
+            _exit_if_partial(problems)
             return
         rec = read_record(path)
         an = analyze_record(rec)
+        for text in an.notes:
+            note(f"note: {text}")
         s = an.summary()
         cyc = an.to_pandas()
         rows = [[int(r["cycle"]), num(r["cdyn_n_per_mm"], 5), num(r["wd_j"], 4), num(r["loss_angle_deg"], 4)]
@@ -142,7 +145,7 @@ def fit_pleat(path: Annotated[Path, typer.Argument(metavar="DIR", show_default=F
     """
     with user_errors():
         check_out_dir(out)
-        fit, synthetic = _pleat(path, dma)
+        fit, synthetic, _, problems = _pleat(path, dma)
         ms = fit.masing
         rows = [[num(k * 1e-3, 5), num(f, 4), num(f / k * 1e3, 4)] for k, f in zip(ms.stiffness, ms.slip_force)]
         out_c = console()
@@ -161,21 +164,34 @@ def fit_pleat(path: Annotated[Path, typer.Argument(metavar="DIR", show_default=F
                 "bellows.toml": lambda p: p.write_text(frag, encoding="utf-8"),
                 "pleat_fit.png": lambda p: fit.plot(p, title=_label(synthetic, "pleat test: Masing fit"))})
             note("wrote " + ", ".join(map(str, files)))
+    _exit_if_partial(problems)
 
 
 def _pleat(path: Path, dma: Optional[Path]):
-    import glob
+    """Fit the pleat tests of ``path`` (the good ones; the bad ones named on stderr) -> (fit, synthetic, DMA fit, problems)."""
+    from ..analysis.records import analyze_record
     from ..identification.dma import fit_maxwell_record
     from ..identification.pleat import fit_masing
-    from ..io.records import read_dma, read_record
+    from ..io.records import RecordError, read_dma, read_record
     if not path.is_dir():
         fail(f"{path}: expected a directory of pleat test records")
-    files = sorted(glob.glob(str(path / "*.csv")))
+    files = sorted(path.glob("*.csv"))
     if not files:
         fail(f"{path}: no *.csv records")
-    records = [read_record(f) for f in files]
-    maxwell = fit_maxwell_record(read_dma(dma)).maxwell if dma is not None else None
-    return fit_masing(records, maxwell=maxwell), any(r.synthetic for r in records)
+    records, problems = [], []
+    for f in files:
+        try:
+            rec = read_record(f)
+            analyze_record(rec)
+            records.append(rec)
+        except RecordError as exc:
+            problems.append(str(exc))
+            note(f"error: {exc}")
+    if not records:
+        fail(f"{path}: none of the {len(files)} pleat test records could be analyzed")
+    dma_fit = fit_maxwell_record(read_dma(dma)) if dma is not None else None
+    maxwell = dma_fit.maxwell if dma_fit is not None else None
+    return fit_masing(records, maxwell=maxwell), any(r.synthetic for r in records), dma_fit, problems
 
 
 Params = Annotated[list[str], typer.Option("--param", "-p", metavar="NAME", show_default=False,
@@ -197,25 +213,55 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
             out: Out = None):
     """Calibrate chosen parameters of the whole LFD against rig records (least squares on c_dyn and W_d).
 
-    With --out DIR: calibrated.toml (fragment for the configuration), calibration.csv and
-    figure8.png (measured against simulated c_dyn over frequency, one panel per amplitude).
+    With --out DIR: calibrated.toml (the complete calibrated model: a configuration), calibration.csv
+    and figure8.png (measured points and the model's c_dyn over a dense frequency grid, one panel per
+    amplitude). Records that cannot be analyzed are named on stderr and left out; the results of
+    the others are written and the exit status is 3.
     """
     with user_errors():
         check_out_dir(out)
-        from ..analysis.records import analyze_directory
         from ..identification.calibration import calibrate
         from ..io.config import load_config
         model = load_config(config)
         if not rig.is_dir():
             fail(f"{rig}: expected a directory of rig records")
-        records = analyze_directory(rig)
+        records, problems = _analyze_good_records(rig)
         note(f"calibrating {', '.join(param)} on {len(records)} records ...")
         with counting("calibrating") as advance:
             res = calibrate(model, records, list(param), fmin=fmin, fmax=fmax, label=model.name, progress=advance)
         synthetic = bool(records["synthetic"].any())
         _print_calibration(res, synthetic)
         if out is not None:
-            _write_calibrations(out, [res], synthetic, "calibrated.toml", config)
+            _write_calibrations(out, [res], synthetic, config)
+    _exit_if_partial(problems)
+
+
+def _analyze_good_records(directory: Path):
+    """Analyze the good records of ``directory``; name the bad ones on stderr -> (table, problems).
+
+    Fails (exit 2) when none is good.
+    """
+    from ..analysis.records import analyze_directory_partial
+    records, problems = analyze_directory_partial(directory)
+    for text in problems:
+        note(f"error: {text}")
+    for _, r in records.iterrows():
+        if r.get("notes"):
+            note(f"note: {r['file']}: {r['notes']}")
+    if records.empty:
+        fail(f"{directory}: none of the {len(problems)} records could be analyzed")
+    return records, problems
+
+
+#: exit status when results were written but some inputs were bad (named on stderr) -- docs/usage.md
+PARTIAL_EXIT = 3
+
+
+def _exit_if_partial(problems) -> None:
+    if problems:
+        note(f"{len(problems)} record(s) left out (named above); the results of the others were written: "
+             f"exit status {PARTIAL_EXIT}")
+        raise typer.Exit(PARTIAL_EXIT)
 
 
 @fit_app.command("figure8")
@@ -232,18 +278,24 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
     """The paper's Figure 8 and its remedy: gas + Coulomb friction calibrated above 0.8 Hz, against gas +
     Maxwell (DMA) + Masing (pleat test) calibrated on all records.
 
-    With --out DIR: figure8.png, calibration_coulomb.csv, calibration_bellows.csv, calibrated.toml.
+    The discharge and heat transfer coefficients of the second are fitted with the bellows held at
+    its identification, whose uncertainty is carried into their 95 % intervals.
+
+    With --out DIR: figure8.png, calibration_coulomb.csv, calibration_bellows.csv and
+    calibrated.toml (the complete gas + Maxwell + Masing model: a configuration).
     """
     with user_errors():
         check_out_dir(out)
-        from ..analysis.records import analyze_directory
-        from ..identification.calibration import calibrate
+        from ..identification.calibration import bellows_nuisance, calibrate
         from ..io.config import load_config
-        from .physics.elements import Coulomb, Spring
+        from ..physics.elements import Coulomb, Spring
         model = load_config(config).replace(elements=())
-        records = analyze_directory(rig)
-        fit, _ = _pleat(pleat, dma)
+        records, problems = _analyze_good_records(rig)
+        fit, _, dma_fit, bad_pleat = _pleat(pleat, dma)
+        problems = problems + bad_pleat
         bellows = [Spring(fit.spring_stiffness)] + [e for e in (fit.masing, fit.maxwell) if e is not None]
+        start = model.replace(elements=tuple(bellows))
+        nuisance = bellows_nuisance(start, dma_fit, fit)
         note("calibrating gas + Coulomb friction above "
              f"{num(fmin)} Hz, then gas + Maxwell + Masing on all {len(records)} records ...")
         with counting("gas + Coulomb") as advance:
@@ -251,14 +303,14 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
                              ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
                              fmin=fmin, label=f"gas + Coulomb (fitted > {fmin:g} Hz)", progress=advance)
         with counting("gas + Maxwell + Masing") as advance:
-            full = calibrate(model.replace(elements=tuple(bellows)), records,
-                             ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing",
-                             progress=advance)
+            full = calibrate(start, records, ["discharge_coefficient", "heat_transfer_coefficient"],
+                             label="gas + Maxwell + Masing", progress=advance, nuisance=nuisance)
         synthetic = bool(records["synthetic"].any())
         for res in (coul, full):
             _print_calibration(res, synthetic)
         if out is not None:
-            _write_calibrations(out, [full, coul], synthetic, "calibrated.toml", config)
+            _write_calibrations(out, [full, coul], synthetic, config)
+    _exit_if_partial(problems)
 
 
 def _print_calibration(res, synthetic):
@@ -266,6 +318,9 @@ def _print_calibration(res, synthetic):
     rows = [[n, num(v, 5), num(lo, 5), num(hi, 5)] for n, (v, lo, hi) in res.parameters().items()]
     out_c.print(table(_label(synthetic, f"{res.label}: fitted parameters (SI) with 95 % confidence intervals"),
                       ["parameter", "value", "low", "high"], rows, right=(1, 2, 3)))
+    if res.nuisance:
+        out_c.print("intervals include the identified bellows' uncertainty (relative 1 sigma: "
+                    + ", ".join(f"{k} {num(100 * v, 2)} %" for k, v in res.nuisance.items()) + ")")
     t = res.table
     out_c.print(table(None, ["amplitude mm", "f Hz", "fitted", "c_dyn meas N/mm", "c_dyn sim N/mm", "error %",
                              "W_d meas J", "W_d sim J", "error %"],
@@ -277,14 +332,18 @@ def _print_calibration(res, synthetic):
     out_c.print(f"{res.label}: {status} after {res.evaluations} model evaluations ({res.message})")
 
 
-def _write_calibrations(out, results, synthetic, fragment_name, config):
+def _write_calibrations(out, results, synthetic, config):
+    """figure8.png (dense curves, computed first), the tables and calibrated.toml (the first result's complete model)."""
+    from ..identification.calibration import simulated_curves
     from ..plotting_records import plot_calibration
     title = _label(synthetic, "Figure 8: measured and simulated dynamic stiffness")
-    writers = {"figure8.png": lambda p: plot_calibration(results, p, title=title)}
+    curves = [simulated_curves(r) for r in results]
+    writers = {"figure8.png": lambda p: plot_calibration(results, p, title=title, curves=curves)}
     names = ["calibration.csv"] if len(results) == 1 else ["calibration_bellows.csv", "calibration_coulomb.csv"]
     for name, res in zip(names, results):
         writers[name] = (lambda r: (lambda p: r.table.to_csv(p, index=False)))(res)
-    frag = _fragment_text(results[0].to_toml_fragment(), f"{results[0].label}, calibrated from {config}")
-    writers[fragment_name] = lambda p: p.write_text(frag, encoding="utf-8")
+    model_text = (f"# {results[0].label}, calibrated from {config}"
+                  + (" on synthetic records" if synthetic else "") + "\n" + results[0].to_toml())
+    writers["calibrated.toml"] = lambda p: p.write_text(model_text, encoding="utf-8")
     files = write_outputs(out, writers)
     note("wrote " + ", ".join(map(str, files)))

@@ -8,7 +8,18 @@ and dissipated energy of a set of harmonic rig records (:func:`~airspring.analys
 Residuals are relative: :math:`(c_{sim} - c_{meas})/c_{meas}` and
 :math:`w\,(W_{sim} - W_{meas})/W_{meas}` per record. Parameters are fitted in log space (they are
 positive); confidence intervals come from the Jacobian at the optimum,
-:math:`\mathrm{cov} = s^2 (J^T J)^{-1}` with :math:`s^2` the residual variance. The simulated
+:math:`\mathrm{cov} = s^2 (J^T J)^{-1}` with :math:`s^2` the residual variance.
+
+**Uncertainty of what is held fixed.** The bellows identified from the DMA and the pleat tests
+is not exact, and its errors move the fitted gas parameters. ``nuisance`` names parameters of
+the registry that stay at their values but carry a relative 1-sigma uncertainty
+:math:`\sigma_b` (e.g. ``{"masing.scale": 0.005}``); their effect is propagated to first order:
+with :math:`J_b` the residuals' sensitivity to them, the fitted parameters move by
+:math:`A\,\delta b`, :math:`A = -(J^TJ)^{-1}J^TJ_b`, and
+
+.. math:: \mathrm{cov} = s^2 (J^T J)^{-1} + A\,\mathrm{diag}(\sigma_b^2)\,A^T.
+
+:func:`bellows_nuisance` derives the :math:`\sigma_b` from the identification results. The simulated
 points are periodic steady states (the records are taken at the periodic state), each warm-started
 from its own solution at the previous parameter vector.
 """
@@ -22,6 +33,9 @@ import numpy as np
 
 from ..analysis.harmonic import characterize
 from ..physics.elements import Coulomb, Masing, Maxwell, Spring
+
+__all__ = ["Parameter", "PARAMETERS", "CalibrationResult", "calibrate", "simulate_records", "bellows_nuisance",
+           "simulated_curves", "FD_STEP"]
 
 
 #: finite-difference step of the calibration Jacobian in log-parameter space (0.1 %)
@@ -109,6 +123,14 @@ class CalibrationResult:
     evaluations: int
     label: str = ""
     start: np.ndarray = field(default=None, repr=False)
+    sd_fit: np.ndarray = field(default=None, repr=False)        # log-space 1-sigma from the residuals alone
+    sd_nuisance: np.ndarray = field(default=None, repr=False)   # log-space 1-sigma from the nuisance parameters
+    nuisance: dict = field(default_factory=dict)
+
+    def to_toml(self) -> str:
+        """The complete calibrated model as a configuration (``airspring check`` accepts it; SI units)."""
+        from ..io.config import model_to_toml
+        return model_to_toml(self.model)
 
     def parameters(self) -> dict:
         """name -> (value, low, high), SI."""
@@ -133,7 +155,19 @@ class CalibrationResult:
         return frag
 
     def to_pandas(self):
+        """The per-record table (measured against simulated)."""
         return self.table
+
+    def summary(self) -> dict:
+        """name -> value, 95 % interval and the share of the interval's variance the nuisance parameters cause."""
+        out = {}
+        for k, n in enumerate(self.names):
+            v, lo, hi = self.parameters()[n]
+            total = (self.sd_fit[k] ** 2 + self.sd_nuisance[k] ** 2) if self.sd_fit is not None else 0.0
+            share = float(self.sd_nuisance[k] ** 2 / total) if total > 0 else 0.0
+            out[n] = {"value": v, "ci_low": lo, "ci_high": hi, "nuisance_share": share}
+        out["converged"] = self.converged
+        return out
 
     def plot(self, path=None, title=None):
         """Figure 8: measured against simulated c_dyn over frequency, one panel per amplitude."""
@@ -152,6 +186,23 @@ def _element_entries(elements) -> list:
                 entry[f.name] = list(v) if isinstance(v, tuple) else float(v)
         out.append(entry)
     return out
+
+
+def simulated_curves(result, points_per_decade: float = 12):
+    """The calibrated model's c_dyn [N/mm] and W_d [J] on a dense frequency grid at each amplitude of ``result.table``.
+
+    The grid spans the records' frequencies, ``points_per_decade`` per decade, ends included.
+    Returns a DataFrame ``amplitude_mm, frequency_hz, cdyn_n_per_mm, wd_j, converged``.
+    """
+    import pandas as pd
+    t = result.table
+    f = t["frequency_hz"].to_numpy()
+    n = max(int(np.ceil(np.log10(f.max() / f.min()) * points_per_decade)) + 1, 2)
+    grid = np.logspace(np.log10(f.min()), np.log10(f.max()), n)
+    amps = np.unique(t["amplitude_mm"].to_numpy())
+    pts = pd.DataFrame({"amplitude_mm": np.repeat(amps, n), "frequency_hz": np.tile(grid, len(amps))})
+    c, w, ok, _, _ = simulate_records(result.model, pts)
+    return pts.assign(cdyn_n_per_mm=c * 1e-3, wd_j=w, converged=ok)
 
 
 def simulate_records(model, records, cache=None):
@@ -177,8 +228,63 @@ def simulate_records(model, records, cache=None):
     return out[:, 0], out[:, 1], out[:, 2].astype(bool), out[:, 3], out[:, 4]
 
 
+def _check_parameters(model, names):
+    unknown = [p for p in names if p not in PARAMETERS]
+    if unknown:
+        import difflib
+        hints = [difflib.get_close_matches(p, PARAMETERS, n=1) for p in unknown]
+        hint = "; ".join(f"did you mean {h[0]!r}?" for h in hints if h)
+        raise ValueError(f"unknown calibration parameter(s) {unknown}: expected some of {sorted(PARAMETERS)}"
+                         + (f" ({hint})" if hint else ""))
+    for p in names:
+        if PARAMETERS[p].needs is not None:
+            _need(model, PARAMETERS[p].needs, p)
+
+
+def _window(records, fmin, fmax):
+    used = np.ones(len(records), dtype=bool)
+    if fmin is not None:
+        used &= records["frequency_hz"].to_numpy() >= fmin
+    if fmax is not None:
+        used &= records["frequency_hz"].to_numpy() <= fmax
+    return used
+
+
+def _record_table(everything, used, sim):
+    import pandas as pd
+    c, w, ok, cg, ce = sim
+    c_all = everything["cdyn_n_per_mm"].to_numpy() * 1e3
+    w_all = everything["wd_j"].to_numpy()
+    return pd.DataFrame({
+        "file": everything["file"] if "file" in everything else np.arange(len(everything)),
+        "amplitude_mm": (everything["amplitude_class_mm"] if "amplitude_class_mm" in everything
+                         else everything["amplitude_mm"]),
+        "frequency_hz": everything["frequency_hz"], "fitted": used,
+        "cdyn_measured_n_per_mm": c_all * 1e-3, "cdyn_simulated_n_per_mm": c * 1e-3,
+        "cdyn_gas_n_per_mm": cg * 1e-3, "cdyn_bellows_n_per_mm": ce * 1e-3,
+        "cdyn_error_pct": 100 * (c / c_all - 1),
+        "wd_measured_j": w_all, "wd_simulated_j": w, "wd_error_pct": 100 * (w / w_all - 1),
+        "converged": ok})
+
+
+def _log_covariance(jac, fun, n_par, jac_nuisance, sigma_nuisance):
+    """Log-space 1-sigma of the fitted parameters: from the residuals, and from the nuisance parameters."""
+    dof = max(1, len(fun) - n_par)
+    s2 = float(fun @ fun) / dof
+    try:
+        inv = np.linalg.inv(jac.T @ jac)
+    except np.linalg.LinAlgError:
+        return np.full(n_par, np.inf), np.zeros(n_par)
+    sd_fit = np.sqrt(np.maximum(np.diag(s2 * inv), 0.0))
+    if jac_nuisance is None:
+        return sd_fit, np.zeros(n_par)
+    a = -inv @ jac.T @ jac_nuisance                      # d(fitted)/d(nuisance), first order
+    sd_nuis = np.sqrt(np.maximum(np.diag(a @ np.diag(np.asarray(sigma_nuisance) ** 2) @ a.T), 0.0))
+    return sd_fit, sd_nuis
+
+
 def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None, label="",
-              max_evaluations=60, progress=None) -> CalibrationResult:
+              max_evaluations=60, progress=None, nuisance=None) -> CalibrationResult:
     """Fit ``parameters`` (names in :data:`PARAMETERS`) of ``model`` to rig ``records``.
 
     Parameters
@@ -193,25 +299,16 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
         Weight of the W_d residuals against the c_dyn residuals.
     fmin, fmax : float, optional
         Use only records within [fmin, fmax] Hz (e.g. the paper's "above 0.8 Hz").
+    nuisance : dict, optional
+        Registry name -> relative 1-sigma [-] of a parameter held at its value (e.g. the
+        identified bellows, :func:`bellows_nuisance`); propagated into the intervals.
     """
     from scipy.optimize import least_squares
 
-    unknown = [p for p in parameters if p not in PARAMETERS]
-    if unknown:
-        import difflib
-        hints = [difflib.get_close_matches(p, PARAMETERS, n=1) for p in unknown]
-        hint = "; ".join(f"did you mean {h[0]!r}?" for h in hints if h)
-        raise ValueError(f"unknown calibration parameter(s) {unknown}: expected some of {sorted(PARAMETERS)}"
-                         + (f" ({hint})" if hint else ""))
-    for p in parameters:
-        if PARAMETERS[p].needs is not None:
-            _need(model, PARAMETERS[p].needs, p)
-    sel = records.copy()
-    if fmin is not None:
-        sel = sel[sel["frequency_hz"] >= fmin]
-    if fmax is not None:
-        sel = sel[sel["frequency_hz"] <= fmax]
-    sel = sel.reset_index(drop=True)
+    nuisance = dict(nuisance or {})
+    _check_parameters(model, list(parameters) + list(nuisance))
+    used = _window(records, fmin, fmax)
+    sel = records[used].reset_index(drop=True)
     if len(sel) < len(parameters):
         raise ValueError(f"{len(sel)} records in the frequency window for {len(parameters)} parameters")
     c_meas = sel["cdyn_n_per_mm"].to_numpy() * 1e3
@@ -221,15 +318,15 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
     cache: dict = {}
     calls = [0]
 
-    def build(x):
-        m = model
+    def build(x, base=model):
+        m = base
         for p, v in zip(parameters, np.exp(x)):
             m = PARAMETERS[p].set(m, float(v))
         return m
 
-    def residuals(x):
+    def residuals_of(m):
         calls[0] += 1
-        c, w, ok, _, _ = simulate_records(build(x), sel, cache)
+        c, w, ok, _, _ = simulate_records(m, sel, cache)
         if progress is not None:
             progress(calls[0])
         return np.concatenate(((c - c_meas) / c_meas, wd_weight * (w - w_meas) / w_scale))
@@ -237,51 +334,57 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
     last = {}
 
     def fun(x):
-        r = residuals(x)
+        r = residuals_of(build(x))
         last["x"], last["r"] = x.copy(), r
         return r
 
     def jac(x):
         # forward differences with a fixed step of 0.1 % in every parameter (log space)
-        r0 = last["r"] if "x" in last and np.array_equal(last["x"], x) else residuals(x)
+        r0 = last["r"] if "x" in last and np.array_equal(last["x"], x) else residuals_of(build(x))
         cols = []
         for j in range(len(x)):
             xp = x.copy()
             xp[j] += FD_STEP
-            cols.append((residuals(xp) - r0) / FD_STEP)
+            cols.append((residuals_of(build(xp)) - r0) / FD_STEP)
         return np.column_stack(cols)
 
     sol = least_squares(fun, x0, jac=jac, x_scale=1.0, max_nfev=max_evaluations, method="trf")
     m_fit = build(sol.x)
-    used = np.ones(len(records), dtype=bool)
-    if fmin is not None:
-        used &= records["frequency_hz"].to_numpy() >= fmin
-    if fmax is not None:
-        used &= records["frequency_hz"].to_numpy() <= fmax
+    jac_nuis = None
+    if nuisance:
+        r0 = residuals_of(m_fit)
+        cols = []
+        for name in nuisance:   # a nuisance parameter moved by FD_STEP (relative), the fitted ones held
+            par = PARAMETERS[name]
+            cols.append((residuals_of(par.set(m_fit, par.get(m_fit) * np.exp(FD_STEP))) - r0) / FD_STEP)
+        jac_nuis = np.column_stack(cols)
+    sd_fit, sd_nuis = _log_covariance(sol.jac, sol.fun, len(x0), jac_nuis, list(nuisance.values()))
+    sd = np.hypot(sd_fit, sd_nuis)
     everything = records.reset_index(drop=True)
-    c, w, ok, cg, ce = simulate_records(m_fit, everything)
-    dof = max(1, len(sol.fun) - len(x0))
-    s2 = float(sol.fun @ sol.fun) / dof
-    try:
-        cov = s2 * np.linalg.inv(sol.jac.T @ sol.jac)
-        sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    except np.linalg.LinAlgError:
-        sd = np.full(len(x0), np.inf)
-    import pandas as pd
-    c_all = everything["cdyn_n_per_mm"].to_numpy() * 1e3
-    w_all = everything["wd_j"].to_numpy()
-    table = pd.DataFrame({
-        "file": everything["file"] if "file" in everything else np.arange(len(everything)),
-        "amplitude_mm": (everything["amplitude_class_mm"] if "amplitude_class_mm" in everything
-                         else everything["amplitude_mm"]),
-        "frequency_hz": everything["frequency_hz"], "fitted": used,
-        "cdyn_measured_n_per_mm": c_all * 1e-3, "cdyn_simulated_n_per_mm": c * 1e-3,
-        "cdyn_gas_n_per_mm": cg * 1e-3, "cdyn_bellows_n_per_mm": ce * 1e-3,
-        "cdyn_error_pct": 100 * (c / c_all - 1),
-        "wd_measured_j": w_all, "wd_simulated_j": w, "wd_error_pct": 100 * (w / w_all - 1),
-        "converged": ok})
-    vals = np.exp(sol.x)
-    return CalibrationResult(names=list(parameters), values=vals, ci_low=np.exp(sol.x - 1.96 * sd),
-                             ci_high=np.exp(sol.x + 1.96 * sd), model=m_fit, table=table,
-                             cost=float(sol.cost), converged=bool(sol.success and ok[used].all()),
-                             message=str(sol.message), evaluations=calls[0], label=label, start=np.exp(x0))
+    sim = simulate_records(m_fit, everything)
+    return CalibrationResult(names=list(parameters), values=np.exp(sol.x), ci_low=np.exp(sol.x - 1.96 * sd),
+                             ci_high=np.exp(sol.x + 1.96 * sd), model=m_fit, table=_record_table(everything, used, sim),
+                             cost=float(sol.cost), converged=bool(sol.success and sim[2][used].all()),
+                             message=str(sol.message), evaluations=calls[0], label=label, start=np.exp(x0),
+                             sd_fit=sd_fit, sd_nuisance=sd_nuis, nuisance=nuisance)
+
+
+def bellows_nuisance(model, dma_fit=None, pleat_fit=None) -> dict:
+    r"""Relative 1-sigma uncertainties of the identified bellows, for :func:`calibrate`'s ``nuisance``.
+
+    ``maxwell.scale``: the DMA fit's RMS relative K' residual (the error of one measured point,
+    not of the mean: it covers a misfit of the model's shape as well as the noise);
+    ``masing.scale`` and ``spring.stiffness``: the RMS relative c_dyn error of the pleat-test fit
+    (fitted against measured per record), at least the DMA's. Only the kinds ``model`` has.
+    """
+    out = {}
+    dma = float(dma_fit.storage_rms_error) if dma_fit is not None else 0.0
+    if dma_fit is not None and _elements_of(model, Maxwell):
+        out["maxwell.scale"] = dma
+    if pleat_fit is not None:
+        pleat = max(float(np.sqrt(np.mean((pleat_fit.table["cdyn_error_pct"].to_numpy() / 100) ** 2))), dma)
+        if _elements_of(model, Masing):
+            out["masing.scale"] = pleat
+        if _elements_of(model, Spring):
+            out["spring.stiffness"] = pleat
+    return out

@@ -11,7 +11,7 @@ columns are ignored:
 Everything is returned in SI units (s, m, N, Hz, N/m, rad). Conventions as in
 :mod:`airspring.analysis.loops`: displacement is compression (``z > 0`` shortens the spring),
 force positive when it pushes back. Problems raise :class:`RecordError`, whose message names
-the file and what is wrong with it.
+the file and what is wrong with it (a binary or non-UTF-8 file included).
 """
 from __future__ import annotations
 
@@ -101,9 +101,18 @@ def _read_table(path, required, min_rows=3):
     """Read the required numeric columns of a CSV file -> (dict name -> ndarray, header text)."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8-sig")
+        raw = path.read_bytes()
     except OSError as exc:
         raise RecordError(f"{path}: cannot be read ({exc.strerror or exc})") from exc
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise RecordError(f"{path}: not a text (CSV) file: byte 0x{raw[exc.start]:02x} at offset {exc.start} is not "
+                          f"UTF-8 text (a binary file?); expected comma-separated columns "
+                          f"{', '.join(required)}") from None
+    if "\x00" in text:
+        raise RecordError(f"{path}: not a text (CSV) file: it contains NUL bytes (a binary file?); expected "
+                          f"comma-separated columns {', '.join(required)}")
     comments, names, rows = [], None, []
     for lineno, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
