@@ -179,3 +179,20 @@ def test_analyze_notes_a_displacement_in_metres(tmp_path, cli):
     assert r.exit_code == 0 and "kN" in r.stderr
     r = cli("analyze", DATA / "rig" / "a1mm_f2hz.csv")
     assert "note:" not in r.stderr
+
+
+def test_fit_figure8_writes_a_complete_model_that_check_accepts(tmp_path, cli):
+    # issue 8: the bellows identified from the DMA and the pleat tests are in calibrated.toml, and
+    # `airspring check` accepts it; Figure 8 is drawn from a dense frequency grid
+    out = tmp_path / "o"
+    r = cli("fit", "figure8", ROOT / "examples" / "lfd_2chamber.toml", "--rig", DATA / "rig",
+            "--dma", DATA / "dma" / "bellows_dma.csv", "--pleat", DATA / "pleat", "--out", out)
+    assert r.exit_code == 0, r.stderr
+    assert {p.name for p in out.iterdir()} == {"figure8.png", "calibration_bellows.csv", "calibration_coulomb.csv",
+                                              "calibrated.toml"}
+    assert "intervals include the identified bellows' uncertainty" in r.stdout
+    model = build_model(tomllib.loads((out / "calibrated.toml").read_text()))
+    assert sorted(e.kind for e in model.elements) == ["masing", "maxwell", "spring"]
+    check = cli("check", out / "calibrated.toml")
+    assert check.exit_code == 0 and "configuration OK" in check.stdout
+    assert (out / "figure8.png").stat().st_size > 20_000
