@@ -12,7 +12,7 @@ import pytest
 
 from airspring.analysis.harmonic import characterize
 from airspring.analysis.records import analyze_directory
-from airspring.identification.calibration import calibrate
+from airspring.identification.calibration import bellows_nuisance, calibrate
 from airspring.identification.dma import fit_maxwell_record
 from airspring.identification.pleat import fit_masing
 from airspring.io.config import build_model, load_toml, merge_fragment
@@ -39,17 +39,25 @@ def rig():
 
 
 @pytest.fixture(scope="module")
-def identified_bellows():
+def identification():
     mx = fit_maxwell_record(read_dma(DATA / "dma" / "bellows_dma.csv"))
     ms = fit_masing([read_record(p) for p in sorted(glob.glob(str(DATA / "pleat" / "*.csv")))], maxwell=mx.maxwell)
+    return mx, ms
+
+
+@pytest.fixture(scope="module")
+def identified_bellows(identification):
+    _, ms = identification
     return [Spring(ms.spring_stiffness), ms.masing, ms.maxwell]
 
 
 @pytest.fixture(scope="module")
-def full(rig, identified_bellows):
-    """Gas + Maxwell (from the DMA) + Masing (from the pleat test); alpha and h fitted on all records."""
+def full(rig, identified_bellows, identification):
+    """Gas + Maxwell (from the DMA) + Masing (from the pleat test); alpha and h fitted on all records,
+    the bellows' identification error propagated into their intervals (as `fit figure8` does)."""
     start = _reference().replace(elements=identified_bellows)
-    return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing")
+    return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing",
+                     nuisance=bellows_nuisance(start, *identification))
 
 
 @pytest.fixture(scope="module")
@@ -63,15 +71,18 @@ def coulomb(rig):
 def test_calibration_recovers_the_generating_parameters(full):
     p = full.parameters()
     assert full.converged
-    assert p["discharge_coefficient"][0] == pytest.approx(0.85, rel=0.05)
+    # issue 8's bounds: alpha within 2 %, h within 5 % (today 0.8498, -0.03 %, and 11.70, -2.5 %)
+    assert p["discharge_coefficient"][0] == pytest.approx(0.85, rel=0.02)
     assert p["heat_transfer_coefficient"][0] == pytest.approx(12.0, rel=0.05)
-    # the confidence intervals are finite and ordered around the value
-    for v, lo, hi in p.values():
+    # the confidence intervals are finite, ordered around the value, and contain the generating values
+    for (v, lo, hi), truth in zip(p.values(), (0.85, 12.0)):
         assert lo < v < hi and np.isfinite(hi)
+        assert lo < truth < hi
 
 
 def test_full_bellows_model_matches_every_record(full):
-    assert np.all(np.abs(full.table["cdyn_error_pct"]) < 3.0)
+    # within 1.5 % (issue 8; today 0.8 %: the records' own c_dyn noise is up to ~1 % at 0.3 mm, 0.1 Hz)
+    assert np.all(np.abs(full.table["cdyn_error_pct"]) < 1.5)
     assert full.table["converged"].all()
 
 
