@@ -125,7 +125,20 @@ def test_fragment_round_trip(full, coulomb):
 
 
 def test_figure8_plot(full, coulomb, tmp_path):
+    from airspring.identification.calibration import simulated_curves
     from airspring.plotting_records import plot_calibration
+    # the models' curves on a dense grid (12 per decade over 0.1-15 Hz: 28 points per amplitude
+    # against the 7 measured frequencies), not straight lines between the measured ones
+    curves = [simulated_curves(full), simulated_curves(coulomb)]
+    for cv in curves:
+        assert cv["converged"].all()
+        assert cv.groupby("amplitude_mm").size().min() >= 4 * full.table.groupby("amplitude_mm").size().max()
+    # on the dense grid the bellows model passes through its own values at the records' frequencies
+    dense = curves[0][np.isclose(curves[0]["amplitude_mm"], full.table["amplitude_mm"].iloc[0])]
+    row = full.table.iloc[0]
+    at = dense.iloc[int(np.argmin(np.abs(np.log(dense["frequency_hz"] / row["frequency_hz"]))))]
+    assert at["frequency_hz"] == pytest.approx(row["frequency_hz"], rel=1e-3)
+    assert at["cdyn_n_per_mm"] == pytest.approx(row["cdyn_simulated_n_per_mm"], rel=1e-3)
     path = tmp_path / "fig8.png"
-    plot_calibration([full, coulomb], path, title="Figure 8 (synthetic rig records)")
+    plot_calibration([full, coulomb], path, title="Figure 8 (synthetic rig records)", curves=curves)
     assert path.stat().st_size > 10_000

@@ -88,15 +88,15 @@ def plot_calibration(results, path=None, title=None, curves=None):
         Must say "synthetic" when the records' table says so.
     curves : sequence of pandas.DataFrame, optional
         Per result, the model on a dense frequency grid
-        (:func:`~airspring.identification.calibration.simulated_curves`); default: computed here.
+        (:func:`~airspring.identification.calibration.simulated_curves`;
+        :meth:`CalibrationResult.plot` passes them). Without them only the simulated points at the
+        records' frequencies are drawn (no straight lines between them).
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from .identification.calibration import simulated_curves
-
     if curves is None:
-        curves = [simulated_curves(r) for r in results]
+        curves = [None] * len(results)
     first = results[0].table
     amps = sorted(first["amplitude_mm"].unique())
     fig = Figure(figsize=(4.2 * len(amps), 4.4), constrained_layout=True)
@@ -105,10 +105,13 @@ def plot_calibration(results, path=None, title=None, curves=None):
     for ax, a in zip(axes, amps):
         meas = first[first["amplitude_mm"] == a].sort_values("frequency_hz")
         for k, (res, cv) in enumerate(zip(results, curves)):
-            g = cv[np.isclose(cv["amplitude_mm"], a)].sort_values("frequency_hz")
-            ok = g["converged"].to_numpy(bool)
-            ax.semilogx(g["frequency_hz"][ok], g["cdyn_n_per_mm"][ok], "-", color=f"C{k}",
-                        label=res.label or f"model {k + 1}")
+            if cv is not None:
+                g = cv[np.isclose(cv["amplitude_mm"], a)].sort_values("frequency_hz")
+                ok = g["converged"].to_numpy(bool)
+                ax.semilogx(g["frequency_hz"][ok], g["cdyn_n_per_mm"][ok], "-", color=f"C{k}",
+                            label=res.label or f"model {k + 1}")
+            else:
+                ax.semilogx([], [], ".", color=f"C{k}", label=res.label or f"model {k + 1}")
             t = res.table[res.table["amplitude_mm"] == a]
             fitted = t["fitted"].to_numpy(bool) if "fitted" in t else np.ones(len(t), bool)
             ax.semilogx(t["frequency_hz"][fitted], t["cdyn_simulated_n_per_mm"][fitted], ".", color=f"C{k}", ms=5)

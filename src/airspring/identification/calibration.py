@@ -170,9 +170,9 @@ class CalibrationResult:
         return out
 
     def plot(self, path=None, title=None):
-        """Figure 8: measured against simulated c_dyn over frequency, one panel per amplitude."""
+        """Figure 8: measured points and the model's c_dyn on a dense frequency grid, one panel per amplitude."""
         from ..plotting_records import plot_calibration
-        return plot_calibration([self], path=path, title=title)
+        return plot_calibration([self], path=path, title=title, curves=[simulated_curves(self)])
 
 
 def _element_entries(elements) -> list:
