@@ -246,3 +246,13 @@ def test_no_periodic_excitation(tmp_path):
     p = write_csv(tmp_path / "still.csv", t, np.zeros(500), np.ones(500))
     with pytest.raises(RecordError, match=r"still\.csv: no periodic excitation"):
         analyze_record(read_record(p))
+
+
+def test_docstring_examples_run():
+    import doctest
+
+    import airspring.analysis.records as records
+    import airspring.identification.dma as dma
+    for module in (records, dma):
+        result = doctest.testmod(module)
+        assert result.failed == 0 and result.attempted > 0, module.__name__

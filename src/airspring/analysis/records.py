@@ -374,6 +374,18 @@ def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amp
     Returns
     -------
     (cdyn, se, harmonics) : (float, float, int)
+
+    Examples
+    --------
+    A spring of 50 N/mm along 0.3 mm, three cycles of 200 samples with 2 N of noise:
+
+    >>> import numpy as np
+    >>> z = 0.3e-3 * np.sin(2 * np.pi * np.arange(200) / 200)
+    >>> rng = np.random.default_rng(1)
+    >>> cycles = [50e3 * z + 2.0 * rng.standard_normal(200) for _ in range(3)]
+    >>> cdyn, se, h = loop_model_cdyn(cycles, 0.3e-3, sigma=2.0)
+    >>> abs(cdyn / 50e3 - 1) < 3 * se / 50e3, h
+    (True, 1)
     """
     n = min(len(c) for c in cycle_force)
     m = len(cycle_force)
@@ -425,6 +437,13 @@ def sanity_notes(amplitude: float, cdyn: float, mean_abs_force: float) -> tuple:
 
     ``amplitude`` [m] outside :data:`PLAUSIBLE_AMPLITUDE` (5 um to 200 mm) or ``cdyn`` [N/m]
     outside :data:`PLAUSIBLE_CDYN` (1 N/mm to 100 kN/mm; air springs and bellows lie within).
+
+    Examples
+    --------
+    >>> sanity_notes(1e-3, 200e3, 6400.0)
+    ()
+    >>> sanity_notes(1e-6, 200e6, 6400.0)[0][:44]
+    'displacement amplitude 0.001 mm is tiny: is '
     """
     notes = []
     lo, hi = PLAUSIBLE_AMPLITUDE
