@@ -182,7 +182,8 @@ def _pleat(path: Path, dma: Optional[Path]):
     for f in files:
         try:
             rec = read_record(f)
-            analyze_record(rec)
+            for text in analyze_record(rec).notes:
+                note(f"note: {f.name}: {text}")
             records.append(rec)
         except RecordError as exc:
             problems.append(str(exc))

@@ -279,10 +279,11 @@ def aicc(chi2: float, parameters: int, equations: int) -> float:
 def _backward_elimination(f, grid, problem, scale):
     """Dense-grid NNLS, then drop branches one at a time (times refitted) -> list of (n, chi2, log tau, x)."""
     sd_storage, sd_loss, b = problem
-    x, _ = _nnls(_design(f, grid, sd_storage, sd_loss), b, scale)
-    lt = np.log10(grid[x[1:] > 1e-9 * np.sum(x)])
+    x, r = _nnls(_design(f, grid, sd_storage, sd_loss), b, scale)
+    active = x[1:] > 1e-9 * np.sum(x)
+    lt = np.log10(grid[active])
     bounds = (np.log10(grid[0]), np.log10(grid[-1]))
-    candidates = []
+    candidates = [] if lt.size else [(0, float(r @ r), lt, x[:1])]   # elastic only: nothing to eliminate
     while lt.size:
         lt, x, chi2 = _refit_times(f, lt, bounds, problem, scale)
         candidates.append((lt.size, chi2, lt, x))
@@ -356,6 +357,8 @@ def fit_maxwell(frequency_hz, storage_n_per_m, loss_angle_rad, n_per_decade: flo
         lt, x, chi2, candidates = np.log10(tau[keep]), np.concatenate([x[:1], x[1:][keep]]), float(r @ r), []
     else:
         tau = relaxation_time_grid(f, n_per_decade, extend_decades)
+        if max_branches is not None and int(max_branches) < 1:
+            raise ValueError(f"fit_maxwell: max_branches = {max_branches}; expected at least 1")
         limit = max(1, (f.size - 1) // 2) if max_branches is None else int(max_branches)
         candidates = _backward_elimination(f, tau, problem, scale)
         n_eq = 2 * f.size
