@@ -97,7 +97,7 @@ def test_fit_dma_three_rows_says_the_branches_are_limited(tmp_path, cli):
     short.write_text("\n".join(lines[:5]) + "\n")
     r = cli("fit", "dma", short, "--out", tmp_path / "o")
     assert r.exit_code == 0, r.stderr
-    assert "1 branches" in r.stdout
+    assert "1 branch (" in r.stdout
     assert "limited by the data" in r.stderr and "3 frequencies" in r.stderr
     frag = tomllib.loads((tmp_path / "o" / "maxwell.toml").read_text())
     assert len(frag["bellows"]["maxwell"]["stiffness"]) == 1

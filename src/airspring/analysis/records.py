@@ -375,6 +375,11 @@ def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amp
     -------
     (cdyn, se, harmonics) : (float, float, int)
 
+    References
+    ----------
+    docs/model.md, section 7 (eq. (18)); Efron, B. and Tibshirani, R. J. (1993): An Introduction
+    to the Bootstrap, ch. 6 and 10 (parametric bootstrap, bias estimation).
+
     Examples
     --------
     A spring of 50 N/mm along 0.3 mm, three cycles of 200 samples with 2 N of noise:

@@ -114,7 +114,8 @@ def fit_dma(path: Annotated[Path, typer.Argument(metavar="FILE", show_default=Fa
         out_c = console()
         out_c.print(table(_label(dma.synthetic, f"Maxwell branches fitted to {path}"),
                           ["stiffness N/mm", "relaxation time s"], rows, right=(0, 1)))
-        out_c.print(f"{fit.n_branches} branches (corrected Akaike criterion), elastic stiffness "
+        out_c.print(f"{fit.n_branches} branch{'' if fit.n_branches == 1 else 'es'} (corrected Akaike criterion), "
+                    f"elastic stiffness "
                     f"{num(fit.elastic_stiffness * 1e-3, 5)} N/mm; fit error: storage stiffness "
                     f"{num(100 * fit.storage_rms_error, 3)} % RMS, loss angle {num(fit.loss_angle_rms_error_deg, 3)} deg RMS; "
                     f"residual/noise {num(fit.noise_ratio, 3)} (stated noise {num(100 * fit.storage_noise, 2)} %, "

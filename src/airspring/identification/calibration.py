@@ -283,6 +283,16 @@ def _log_covariance(jac, fun, n_par, jac_nuisance, sigma_nuisance):
     return sd_fit, sd_nuis
 
 
+def _nuisance_jacobian(residuals_of, model, nuisance):
+    """Residuals' sensitivity to each nuisance parameter moved by FD_STEP (relative), the fitted ones held."""
+    r0 = residuals_of(model)
+    cols = []
+    for name in nuisance:
+        par = PARAMETERS[name]
+        cols.append((residuals_of(par.set(model, par.get(model) * np.exp(FD_STEP))) - r0) / FD_STEP)
+    return np.column_stack(cols)
+
+
 def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None, label="",
               max_evaluations=60, progress=None, nuisance=None) -> CalibrationResult:
     """Fit ``parameters`` (names in :data:`PARAMETERS`) of ``model`` to rig ``records``.
@@ -302,6 +312,15 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
     nuisance : dict, optional
         Registry name -> relative 1-sigma [-] of a parameter held at its value (e.g. the
         identified bellows, :func:`bellows_nuisance`); propagated into the intervals.
+
+    Returns
+    -------
+    CalibrationResult
+
+    References
+    ----------
+    The paper, section 4 (calibration against rig records, Figure 8); docs/model.md, sections 6-8;
+    docs/bellows.md (the method and its numbers).
     """
     from scipy.optimize import least_squares
 
@@ -350,14 +369,7 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
 
     sol = least_squares(fun, x0, jac=jac, x_scale=1.0, max_nfev=max_evaluations, method="trf")
     m_fit = build(sol.x)
-    jac_nuis = None
-    if nuisance:
-        r0 = residuals_of(m_fit)
-        cols = []
-        for name in nuisance:   # a nuisance parameter moved by FD_STEP (relative), the fitted ones held
-            par = PARAMETERS[name]
-            cols.append((residuals_of(par.set(m_fit, par.get(m_fit) * np.exp(FD_STEP))) - r0) / FD_STEP)
-        jac_nuis = np.column_stack(cols)
+    jac_nuis = _nuisance_jacobian(residuals_of, m_fit, nuisance) if nuisance else None
     sd_fit, sd_nuis = _log_covariance(sol.jac, sol.fun, len(x0), jac_nuis, list(nuisance.values()))
     sd = np.hypot(sd_fit, sd_nuis)
     everything = records.reset_index(drop=True)

@@ -335,6 +335,11 @@ def fit_maxwell(frequency_hz, storage_n_per_m, loss_angle_rad, n_per_decade: flo
     -------
     MaxwellFit
 
+    References
+    ----------
+    docs/model.md, section 6 (the generalized Maxwell element); docs/bellows.md (the method and
+    its numbers); Hurvich and Tsai (1989), see :func:`aicc`.
+
     Examples
     --------
     >>> import numpy as np
