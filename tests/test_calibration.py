@@ -56,8 +56,9 @@ def full(rig, identified_bellows, identification):
     """Gas + Maxwell (from the DMA) + Masing (from the pleat test); alpha and h fitted on all records,
     the bellows' identification error propagated into their intervals (as `fit figure8` does)."""
     start = _reference().replace(elements=identified_bellows)
+    nuisance = bellows_nuisance(start, *identification)
     return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing",
-                     nuisance=bellows_nuisance(start, *identification))
+                     nuisance=nuisance, model_error=max(nuisance.values()))
 
 
 @pytest.fixture(scope="module")
@@ -71,7 +72,7 @@ def coulomb(rig):
 def test_calibration_recovers_the_generating_parameters(full):
     p = full.parameters()
     assert full.converged
-    # issue 8's bounds: alpha within 2 %, h within 5 % (today 0.8498, -0.03 %, and 11.70, -2.5 %)
+    # issue 8's bounds: alpha within 2 %, h within 5 % (today 0.8499, -0.01 %, and 11.90, -0.8 %)
     assert p["discharge_coefficient"][0] == pytest.approx(0.85, rel=0.02)
     assert p["heat_transfer_coefficient"][0] == pytest.approx(12.0, rel=0.05)
     # the confidence intervals are finite, ordered around the value, and contain the generating values

@@ -3,7 +3,8 @@
 Truths (``SETS``): discharge coefficient 0.7 and 0.95, wall heat transfer 18 and 8 W/(m^2 K)
 (bundled: 0.85, 12), each with another bellows. The whole chain as a user runs it: DMA -> Maxwell, pleat tests -> spring +
 Masing (Maxwell subtracted), rig records -> discharge and heat transfer coefficients with the
-bellows held and its identification error propagated into the intervals. All data synthetic.
+bellows held, each record weighted by its measurement error and the bellows' relative error in
+quadrature, and the bellows' identification error propagated into the intervals. All data synthetic.
 
 Rig set: 3 amplitudes (0.3, 1, 3 mm) x 6 frequencies (0.1, 0.3, 1, 2, 5, 15 Hz) = 18 records (the
 bundled set has 4 x 7 = 28): the open-valve (thermal, h), tuning (alpha) and closed-valve regimes
@@ -43,8 +44,9 @@ def calibration(request):
     dma = fit_maxwell(*dma_table(spring, maxwell, seed=seed + 1))
     pleat = fit_masing(pleat_records(spring, masing, maxwell, PLEAT_AMPLITUDES, seed=seed + 2), maxwell=dma.maxwell)
     start = lfd(1.0, 20.0, [Spring(pleat.spring_stiffness), pleat.masing, pleat.maxwell])
-    res = calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"],
-                    nuisance=bellows_nuisance(start, dma, pleat), label="gas + Maxwell + Masing")
+    nuisance = bellows_nuisance(start, dma, pleat)
+    res = calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], nuisance=nuisance,
+                    model_error=max(nuisance.values()), label="gas + Maxwell + Masing")
     return res, rig, (alpha, h)
 
 
@@ -52,13 +54,13 @@ def test_gas_parameters_recovered_with_intervals_that_cover(calibration):
     res, _, (alpha, h) = calibration
     assert res.converged
     p = res.parameters()
-    # the issue's bounds: discharge coefficient within 2 %, heat transfer within 5 % (today -0.11 %
-    # and -2.9 % for alpha 0.7 / h 18; +0.1 % and +2.5 % for alpha 0.95 / h 8)
+    # the issue's bounds: discharge coefficient within 2 %, heat transfer within 5 % (today -0.08 %
+    # and -3.4 % for alpha 0.7 / h 18; +0.09 % and +1.3 % for alpha 0.95 / h 8)
     assert p["discharge_coefficient"][0] == pytest.approx(alpha, rel=0.02)
     assert p["heat_transfer_coefficient"][0] == pytest.approx(h, rel=0.05)
     # the 95 % intervals contain the truth; the bellows' identification error is in them (for
-    # alpha 0.7 / h 18 it is ~60 % of their variance, the intervals 1.55x wider than without it;
-    # for h 8 the thermal records depend less on the bellows: 0.4 %)
+    # alpha 0.7 / h 18 it is 76 % of h's variance, the interval 2x wider than without it; for
+    # alpha 0.95 / h 8, 35 % and 1.24x)
     for name, truth in (("discharge_coefficient", alpha), ("heat_transfer_coefficient", h)):
         v, lo, hi = p[name]
         assert lo < truth < hi, (name, v, lo, hi)

@@ -195,6 +195,19 @@ class RecordAnalysis:
         return self.sine.offset
 
     @property
+    def wd_se(self) -> float:
+        r"""Standard error of the mean W_d [J] due to the force noise.
+
+        :math:`W_d = \oint F\,dz` by the closed trapezoid is linear in the force samples,
+        :math:`W_d = \sum_k F_k\,(z_{k+1} - z_{k-1})/2`, so white noise :math:`\sigma` gives
+        :math:`\sigma\sqrt{\sum_k ((z_{k+1}-z_{k-1})/2)^2}` per cycle, divided by :math:`\sqrt m`
+        for the mean of :math:`m` cycles.
+        """
+        z = np.mean([c[:min(map(len, self.cycle_z))] for c in self.cycle_z], axis=0)
+        w = 0.5 * (np.roll(z, -1) - np.roll(z, 1))
+        return float(self.force_noise * np.sqrt(w @ w) / np.sqrt(len(self.cycle_z)))
+
+    @property
     def cdyn(self) -> np.ndarray:
         """Per-cycle dynamic stiffness [N/m]."""
         return np.array([c.cdyn for c in self.loops])
@@ -225,7 +238,7 @@ class RecordAnalysis:
         biases upwards (the extremes of noisy samples overshoot by about one sigma each).
 
         Keys: ``amplitude_mm, frequency_hz, offset_mm, cdyn_n_per_mm, cdyn_se_n_per_mm,
-        cdyn_ci_low_n_per_mm, cdyn_ci_high_n_per_mm, harmonics, cdyn_raw_n_per_mm, wd_j,
+        cdyn_ci_low_n_per_mm, cdyn_ci_high_n_per_mm, harmonics, cdyn_raw_n_per_mm, wd_j, wd_se_j,
         loss_angle_deg, cycles, drift, cdyn_std_n_per_mm, wd_std_j, loss_angle_std_deg,
         samples_per_cycle, force_noise_n, synthetic, notes`` (the sanity notes joined by "; ").
         """
@@ -237,7 +250,7 @@ class RecordAnalysis:
                 "cdyn_ci_low_n_per_mm": (self.cdyn_record - 1.96 * self.cdyn_se) * 1e-3,
                 "cdyn_ci_high_n_per_mm": (self.cdyn_record + 1.96 * self.cdyn_se) * 1e-3,
                 "harmonics": self.harmonics, "cdyn_raw_n_per_mm": float(np.mean(self.cdyn)) * 1e-3,
-                "wd_j": float(np.mean(self.wd)),
+                "wd_j": float(np.mean(self.wd)), "wd_se_j": self.wd_se,
                 "loss_angle_deg": float(np.rad2deg(np.mean(self.loss_angle))),
                 "cycles": len(self.loops), "drift": bool(self.drift),
                 "cdyn_std_n_per_mm": std(self.cdyn) * 1e-3, "wd_std_j": std(self.wd),

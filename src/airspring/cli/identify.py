@@ -281,7 +281,8 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
     Maxwell (DMA) + Masing (pleat test) calibrated on all records.
 
     The discharge and heat transfer coefficients of the second are fitted with the bellows held at
-    its identification, whose uncertainty is carried into their 95 % intervals.
+    its identification, whose uncertainty is carried into their 95 % intervals; each record is
+    weighted by its measurement error and the bellows' relative error in quadrature.
 
     With --out DIR: figure8.png, calibration_coulomb.csv, calibration_bellows.csv and
     calibrated.toml (the complete gas + Maxwell + Masing model: a configuration).
@@ -306,7 +307,8 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
                              fmin=fmin, label=f"gas + Coulomb (fitted > {fmin:g} Hz)", progress=advance)
         with counting("gas + Maxwell + Masing") as advance:
             full = calibrate(start, records, ["discharge_coefficient", "heat_transfer_coefficient"],
-                             label="gas + Maxwell + Masing", progress=advance, nuisance=nuisance)
+                             label="gas + Maxwell + Masing", progress=advance, nuisance=nuisance,
+                             model_error=max(nuisance.values(), default=None))
         synthetic = bool(records["synthetic"].any())
         for res in (coul, full):
             _print_calibration(res, synthetic)

@@ -293,8 +293,22 @@ def _nuisance_jacobian(residuals_of, model, nuisance):
     return np.column_stack(cols)
 
 
+def _relative_errors(sel, model_error):
+    """Relative 1-sigma of each record's c_dyn and W_d: its measurement error and ``model_error`` in quadrature.
+
+    Without standard errors in the table (or ``model_error`` None): ones (plain relative residuals).
+    """
+    n = len(sel)
+    if model_error is None or "cdyn_se_n_per_mm" not in sel or "wd_se_j" not in sel:
+        return np.ones(n), np.ones(n)
+    c = np.abs(sel["cdyn_n_per_mm"].to_numpy())
+    w = np.maximum(np.abs(sel["wd_j"].to_numpy()), 1e-3 * np.max(np.abs(sel["wd_j"].to_numpy())))
+    return (np.hypot(sel["cdyn_se_n_per_mm"].to_numpy() / c, model_error),
+            np.hypot(sel["wd_se_j"].to_numpy() / w, model_error))
+
+
 def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None, label="",
-              max_evaluations=60, progress=None, nuisance=None) -> CalibrationResult:
+              max_evaluations=60, progress=None, nuisance=None, model_error=None) -> CalibrationResult:
     """Fit ``parameters`` (names in :data:`PARAMETERS`) of ``model`` to rig ``records``.
 
     Parameters
@@ -312,6 +326,11 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
     nuisance : dict, optional
         Registry name -> relative 1-sigma [-] of a parameter held at its value (e.g. the
         identified bellows, :func:`bellows_nuisance`); propagated into the intervals.
+    model_error : float, optional
+        Relative 1-sigma [-] of what the model cannot follow; given (and the table has
+        ``cdyn_se_n_per_mm`` and ``wd_se_j``, as :func:`~airspring.analysis.records.analyze_directory`
+        writes), each residual is divided by its record's measurement error and this in quadrature
+        (weighted least squares); default: plain relative residuals, all records alike.
 
     Returns
     -------
@@ -333,6 +352,7 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
     c_meas = sel["cdyn_n_per_mm"].to_numpy() * 1e3
     w_meas = sel["wd_j"].to_numpy()
     w_scale = np.maximum(np.abs(w_meas), 1e-3 * np.max(np.abs(w_meas)))
+    sd_c, sd_w = _relative_errors(sel, model_error)
     x0 = np.log([PARAMETERS[p].get(model) for p in parameters])
     cache: dict = {}
     calls = [0]
@@ -348,7 +368,7 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
         c, w, ok, _, _ = simulate_records(m, sel, cache)
         if progress is not None:
             progress(calls[0])
-        return np.concatenate(((c - c_meas) / c_meas, wd_weight * (w - w_meas) / w_scale))
+        return np.concatenate(((c - c_meas) / c_meas / sd_c, wd_weight * (w - w_meas) / w_scale / sd_w))
 
     last = {}
 
