@@ -126,13 +126,15 @@ def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitud
     for f, z, force, truth in small_amplitude_loops:
         n = len(z)
         t = np.arange(3 * n) / (n * f)
-        est, se = [], []
+        est, se, wd, wd_se = [], [], [], []
         for _ in range(100):
             rec = Record(t, np.tile(z, 3) + 2e-6 * rng.standard_normal(3 * n),
                          np.tile(force, 3) + 2.0 * rng.standard_normal(3 * n))
             a = analyze_record(rec)
             est.append(a.cdyn_record)
             se.append(a.cdyn_se)
+            wd.append(np.mean(a.wd))
+            wd_se.append(a.wd_se)
             raw_bias.append(np.mean(a.cdyn) / truth - 1)
             smooth_bias.append(smoothed_cdyn(a.cycle_force, a.amplitude) / truth - 1)
         est, se = np.array(est), np.array(se)
@@ -142,6 +144,9 @@ def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitud
         # the stated standard error is the scatter's (within 25 %: the sample std of 100 values is
         # good to ~7 %)
         assert np.mean(se) == pytest.approx(np.std(est), rel=0.25)
+        # W_d's standard error (linear in the force noise: closed form) is its scatter too (300 records:
+        # 0.91-0.97 of it; the rest is the displacement noise, which the closed form leaves out)
+        assert np.mean(wd_se) == pytest.approx(np.std(wd), rel=0.25)
         covered.extend(np.abs(est - truth) < 1.96 * se)
     # 95 % intervals cover the truth in 90-99 % of the 300 records (binomial sd 1.3 %; 900 records: 94.9 %)
     assert 0.90 <= np.mean(covered) <= 0.99
