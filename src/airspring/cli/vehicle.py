@@ -23,8 +23,13 @@ def register(app: typer.Typer) -> None:
 
 
 def _load_car(config: Path):
+    """The quarter car of ``config``; reports its static equilibrium on stderr."""
     from ..io.vehicle_config import load_quarter_car
-    return load_quarter_car(config)
+    car = load_quarter_car(config)
+    z = car.equilibrium_compression
+    note(f"static equilibrium: compression {num(z * 1e3, 4)} mm, p0 = {num(car.lfd.initial_pressure * 1e-5, 5)} bar"
+         + (" (levelled on the body)" if z == 0.0 else "") + f", wheel load {num(car.static_wheel_load)} N")
+    return car
 
 
 # -- response --------------------------------------------------------------------------------
