@@ -1,15 +1,17 @@
 """The examples in the docstrings of the kinds' modules run and say what they print."""
 import doctest
 import importlib
+from pathlib import Path
 
 import pytest
 
 MODULES = ["airspring.physics.valves", "airspring.physics.elements", "airspring.io.config",
-           "airspring.analysis.linear"]
+           "airspring.analysis.linear", "airspring.car", "airspring.vehicle"]
 
 
 @pytest.mark.parametrize("name", MODULES)
-def test_docstring_examples(name):
+def test_docstring_examples(name, monkeypatch):
+    monkeypatch.chdir(Path(__file__).resolve().parents[1])   # examples name files of the repository
     result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
     assert result.failed == 0
     assert result.attempted > 0
