@@ -12,7 +12,7 @@ import pytest
 
 from airspring.analysis.harmonic import characterize
 from airspring.analysis.records import analyze_directory
-from airspring.identification.calibration import calibrate
+from airspring.identification.calibration import bellows_nuisance, calibrate
 from airspring.identification.dma import fit_maxwell_record
 from airspring.identification.pleat import fit_masing
 from airspring.io.config import build_model, load_toml, merge_fragment
@@ -39,17 +39,26 @@ def rig():
 
 
 @pytest.fixture(scope="module")
-def identified_bellows():
+def identification():
     mx = fit_maxwell_record(read_dma(DATA / "dma" / "bellows_dma.csv"))
     ms = fit_masing([read_record(p) for p in sorted(glob.glob(str(DATA / "pleat" / "*.csv")))], maxwell=mx.maxwell)
+    return mx, ms
+
+
+@pytest.fixture(scope="module")
+def identified_bellows(identification):
+    _, ms = identification
     return [Spring(ms.spring_stiffness), ms.masing, ms.maxwell]
 
 
 @pytest.fixture(scope="module")
-def full(rig, identified_bellows):
-    """Gas + Maxwell (from the DMA) + Masing (from the pleat test); alpha and h fitted on all records."""
+def full(rig, identified_bellows, identification):
+    """Gas + Maxwell (from the DMA) + Masing (from the pleat test); alpha and h fitted on all records,
+    the bellows' identification error propagated into their intervals (as `fit figure8` does)."""
     start = _reference().replace(elements=identified_bellows)
-    return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing")
+    nuisance = bellows_nuisance(start, *identification)
+    return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing",
+                     nuisance=nuisance, model_error=max(nuisance.values()))
 
 
 @pytest.fixture(scope="module")
@@ -63,15 +72,18 @@ def coulomb(rig):
 def test_calibration_recovers_the_generating_parameters(full):
     p = full.parameters()
     assert full.converged
-    assert p["discharge_coefficient"][0] == pytest.approx(0.85, rel=0.05)
+    # issue 8's bounds: alpha within 2 %, h within 5 % (today 0.8499, -0.01 %, and 11.90, -0.8 %)
+    assert p["discharge_coefficient"][0] == pytest.approx(0.85, rel=0.02)
     assert p["heat_transfer_coefficient"][0] == pytest.approx(12.0, rel=0.05)
-    # the confidence intervals are finite and ordered around the value
-    for v, lo, hi in p.values():
+    # the confidence intervals are finite, ordered around the value, and contain the generating values
+    for (v, lo, hi), truth in zip(p.values(), (0.85, 12.0)):
         assert lo < v < hi and np.isfinite(hi)
+        assert lo < truth < hi
 
 
 def test_full_bellows_model_matches_every_record(full):
-    assert np.all(np.abs(full.table["cdyn_error_pct"]) < 3.0)
+    # within 1.5 % (issue 8; today 0.8 %: the records' own c_dyn noise is up to ~1 % at 0.3 mm, 0.1 Hz)
+    assert np.all(np.abs(full.table["cdyn_error_pct"]) < 1.5)
     assert full.table["converged"].all()
 
 
@@ -114,7 +126,20 @@ def test_fragment_round_trip(full, coulomb):
 
 
 def test_figure8_plot(full, coulomb, tmp_path):
+    from airspring.identification.calibration import simulated_curves
     from airspring.plotting_records import plot_calibration
+    # the models' curves on a dense grid (12 per decade over 0.1-15 Hz: 28 points per amplitude
+    # against the 7 measured frequencies), not straight lines between the measured ones
+    curves = [simulated_curves(full), simulated_curves(coulomb)]
+    for cv in curves:
+        assert cv["converged"].all()
+        assert cv.groupby("amplitude_mm").size().min() >= 4 * full.table.groupby("amplitude_mm").size().max()
+    # on the dense grid the bellows model passes through its own values at the records' frequencies
+    dense = curves[0][np.isclose(curves[0]["amplitude_mm"], full.table["amplitude_mm"].iloc[0])]
+    row = full.table.iloc[0]
+    at = dense.iloc[int(np.argmin(np.abs(np.log(dense["frequency_hz"] / row["frequency_hz"]))))]
+    assert at["frequency_hz"] == pytest.approx(row["frequency_hz"], rel=1e-3)
+    assert at["cdyn_n_per_mm"] == pytest.approx(row["cdyn_simulated_n_per_mm"], rel=1e-3)
     path = tmp_path / "fig8.png"
-    plot_calibration([full, coulomb], path, title="Figure 8 (synthetic rig records)")
+    plot_calibration([full, coulomb], path, title="Figure 8 (synthetic rig records)", curves=curves)
     assert path.stat().st_size > 10_000

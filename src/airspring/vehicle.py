@@ -32,7 +32,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .car import MIN_VOLUME_FRACTION, STANDARD_GRAVITY, QuarterCar, settled_masses
+from .car import STANDARD_GRAVITY, QuarterCar, settled_masses
 from .excitation import Harmonic
 from .numerics.kernels import output_fields
 from .numerics.shooting import periodic_steady_state
@@ -388,6 +388,7 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
     row = {"road_amplitude_mm": amplitude * 1e3, "frequency_hz": float(f),
            "body_gain": abs(fb) / amplitude, "wheel_gain": abs(fw) / amplitude, "stroke_gain": abs(fz) / amplitude,
            "wheel_load_ratio": abs(ft) / g, "body_accel_m_s2": abs(fa), "converged": converged,
+           "valid": converged, "validity": "" if converged else "not converged: not a periodic state",
            "body_phase_deg": float(np.degrees(np.angle(fb / -1j))),
            "stroke_amplitude_mm": abs(fz) * 1e3,
            "wheel_load_min_n": float(cols["tire_force"].min()),
@@ -544,8 +545,9 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     tasks = [(car, a, list(c), cycles) for a in amps for c in _chunks(sorted_f, per)]
 
     def failed(task, exc):
-        return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False,
-                 "error": f"{type(exc).__name__}: {exc}"} for f in task[2]]
+        return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False, "valid": False,
+                 "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"}
+                for f in task[2]]
     results = run_tasks(_response_chain, tasks, lambda t: len(t[2]), failed, executor=executor, workers=workers,
                         progress=progress, warm=lambda: _warm(car),
                         label="response")

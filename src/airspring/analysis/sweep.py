@@ -5,7 +5,8 @@ every point warm-starts its shooting from the periodic state of its neighbour. C
 all local cores by default (a process pool), or on any :class:`concurrent.futures.Executor`
 (a ``dask.distributed`` cluster through ``Client.get_executor()``). Results come back in input
 order; a point that fails is reported with its parameters and an ``error`` text and does not
-lose the others.
+lose the others. Every row says whether its point converged and whether it is physically
+valid (``valid``, with the reason in ``validity``; :func:`~airspring.analysis.thermal.check_validity`).
 """
 from __future__ import annotations
 
@@ -17,67 +18,49 @@ from typing import Sequence
 import numpy as np
 
 from ..numerics.shooting import jacobian_threads, set_jacobian_threads
-from .harmonic import characterize
+from .harmonic import _check_protocol, characterize
+from .thermal import MAX_TEMPERATURE
+
+__all__ = ["COLUMNS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area", "default_workers",
+           "run_tasks", "warm_chain"]
 
 #: the columns every sweep table starts with
-COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged")
+COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged", "valid",
+           "validity")
 
 
-def _in_worker() -> None:
-    """In a worker process of a pool or cluster the cores are taken by the others: one Jacobian thread."""
+def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset,
+               max_temperature=MAX_TEMPERATURE):
+    """Worker: one warm-started chain of frequencies; never raises for a failing point.
+
+    Each point starts from a secant prediction in log frequency through the periodic states
+    of the two previous points (the previous one alone for the second point), with the
+    shooting Jacobian of the previous point.
+    """
     import multiprocessing
     if multiprocessing.current_process().name != "MainProcess":
-        set_jacobian_threads(1)
-
-
-#: what a failing point raises (reported in its row, never lost with the others)
-POINT_ERRORS = (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError)
-
-
-def warm_chain(solve, frequencies, n_positive, base):
-    """One warm-started chain of frequencies (ascending); never raises for a failing point.
-
-    ``solve(f, x_guess, jac_guess)`` returns ``(row, state, jacobian)``: the row of the table,
-    and the periodic state and shooting Jacobian to warm-start the next point (``None`` when the
-    point did not converge). Each point starts from a secant prediction in log frequency through
-    the states of the two previous points (:func:`_predict`, the first ``n_positive`` entries must
-    stay positive), with the Jacobian of the previous one. ``base(f)`` gives the identifying
-    columns of a row (also of a failing point, which gets ``converged = False`` and an ``error``).
-    """
-    _in_worker()
+        set_jacobian_threads(1)   # a worker process of a pool or cluster: the cores are taken by the others
     rows = []
     done = []          # (log f, periodic state) of the converged points of the chain, latest last
     jac_guess = None
     for f in frequencies:
-        x_guess = _predict(done, np.log(f), n_positive)
+        base = {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": float(f)}
+        x_guess = _predict(done, np.log(f), 2 * model.n_chambers)
         try:
-            row, state, jac = solve(float(f), x_guess, jac_guess)
-        except POINT_ERRORS as exc:
-            rows.append({**base(float(f)), "converged": False, "error": f"{type(exc).__name__}: {exc}"})
+            r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles,
+                             samples=samples, x_guess=x_guess, jac_guess=jac_guess, max_temperature=max_temperature)
+        except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            rows.append({**base, "converged": False, "valid": False, "validity": "the point failed (see error)",
+                         "error": f"{type(exc).__name__}: {exc}"})
             done, jac_guess = [], None
             continue
-        if state is not None:
-            done = (done + [(np.log(f), state)])[-2:]
-            jac_guess = jac
+        if protocol == "periodic" and r.converged:
+            done = (done + [(np.log(f), r.state)])[-2:]
+            jac_guess = r.jacobian
         else:
             done, jac_guess = [], None
-        rows.append({**row, **base(float(f)), "error": None})
+        rows.append({**r.summary(), **base, "error": None})
     return rows
-
-
-def _characterize_point(model, amplitude, protocol, cycles, samples, offset, f, x_guess, jac_guess):
-    r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles,
-                     samples=samples, x_guess=x_guess, jac_guess=jac_guess)
-    ok = protocol == "periodic" and r.converged
-    return r.summary(), (r.state if ok else None), (r.jacobian if ok else None)
-
-
-def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset):
-    """Worker: one warm-started chain of frequencies of :func:`characterize` (:func:`warm_chain`)."""
-    from functools import partial
-    solve = partial(_characterize_point, model, amplitude, protocol, cycles, samples, offset)
-    return warm_chain(solve, frequencies, 2 * model.n_chambers,
-                      lambda f: {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": f})
 
 
 def _predict(done, logf, n_positive):
@@ -118,24 +101,46 @@ class SweepResult:
     def all_converged(self) -> bool:
         return bool(self.table["converged"].all())
 
+    @property
+    def all_valid(self) -> bool:
+        return bool(self.table["valid"].all())
+
+    @property
+    def ok(self) -> bool:
+        """Every point converged and is physically valid."""
+        return self.all_converged and self.all_valid
+
+    def counts(self) -> dict:
+        """Number of points: ``points``, ``converged``, ``valid``, ``failed`` (raised an error) and ``ok`` (both)."""
+        t = self.table
+        failed = t["error"].notna() if "error" in t else t["converged"] & False
+        return {"points": len(t), "converged": int(t["converged"].sum()), "valid": int(t["valid"].sum()),
+                "failed": int(failed.sum()), "ok": int((t["converged"] & t["valid"]).sum())}
+
     def plot(self, path=None, by=None, **kw):
-        """Figure 6: c_dyn and W_d over log frequency, one curve per value of ``by`` (default :attr:`group`)."""
+        """Figure 6: c_dyn and W_d over log frequency, one curve per value of ``by`` (default :attr:`group`).
+
+        Points that did not converge or are not valid are drawn as open circles.
+        """
         from ..plotting import plot_sweep
         by = by or self.group
         if by == "valve_area_mm2" and "label_fmt" not in kw:
             kw["label_fmt"] = lambda v: f"A_b = {v:g} mm^2"
-        return plot_sweep(self.table, path=path, by=by, **kw)
+        table = self.table
+        if "valid" in table and not table["valid"].all():   # an invalid point is drawn like an unconverged one
+            table = table.assign(converged=table["converged"] & table["valid"])
+            kw["title"] = ((kw.get("title") or "") + " (open circles: not converged or not valid)").strip()
+        return plot_sweep(table, path=path, by=by, **kw)
 
 
 def with_valve_area(model, area: float):
-    """``model`` with the area of every orifice valve set to ``area`` [m^2] (a schedule removed)."""
-    from dataclasses import replace
+    """``model`` with the area of every valve sized by an area set to ``area`` [m^2] (a schedule removed).
 
-    from ..physics.valves import OrificeValve
-    valves = [replace(v, area=float(area), schedule=None) if isinstance(v, OrificeValve) else v
-              for v in model.valves]
-    if not any(isinstance(v, OrificeValve) for v in model.valves):
-        raise ValueError("a valve-area sweep needs at least one orifice valve in the model")
+    Each valve's kind says whether it has an open area (``sized_by_area``) and sets it (``with_area``).
+    """
+    valves = [v.with_area(float(area)) if v.sized_by_area else v for v in model.valves]
+    if not any(v.sized_by_area for v in model.valves):
+        raise ValueError("a valve-area sweep needs at least one valve sized by its area (an orifice)")
     return model.replace(valves=tuple(valves))
 
 
@@ -160,8 +165,9 @@ def default_workers() -> int:
 
 
 def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol="periodic",
-          cycles=20, samples=200, offset=0.0, executor: Executor | None = None, workers: int | None = None,
-          progress: bool = True, models: Sequence | None = None) -> SweepResult:
+          cycles=None, samples=200, offset=0.0, executor: Executor | None = None, workers: int | None = None,
+          progress: bool = True, models: Sequence | None = None,
+          max_temperature: float = MAX_TEMPERATURE) -> SweepResult:
     """Characterize every (parameter set, amplitude, frequency).
 
     Parameters
@@ -172,8 +178,8 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
         [m].
     frequencies : sequence of float
         [Hz].
-    protocol, cycles, samples, offset :
-        As :func:`~airspring.analysis.harmonic.characterize`.
+    protocol, cycles, samples, offset, max_temperature :
+        As :func:`~airspring.analysis.harmonic.characterize` (``cycles`` only with ``protocol="cycles"``).
     executor : concurrent.futures.Executor, optional
         Where to run the chains; default a local process pool of ``workers`` processes
         (``workers=1`` runs in this process).
@@ -183,15 +189,15 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     Returns
     -------
     SweepResult
-        Table sorted by set, amplitude, frequency in the order given.
+        Table sorted by set, amplitude, frequency in the order given; ``converged``, ``valid``
+        and ``validity`` per point (:meth:`SweepResult.counts`).
     """
-    import pandas as pd
-
     models = list(models) if models is not None else [model]
     freqs = [float(f) for f in frequencies]
     amps = [float(a) for a in amplitudes]
     if not freqs or not amps:
         raise ValueError("a sweep needs at least one amplitude and one frequency")
+    _check_protocol(protocol, cycles)      # a bad protocol or number of cycles fails here, not at every point
     order = np.argsort(freqs, kind="stable")
     sorted_f = [freqs[k] for k in order]
     workers = workers or default_workers()
@@ -201,64 +207,129 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
         for a in amps:
             m.check_stroke(offset - a, offset + a)
             for chunk in _chunks(sorted_f, n_chains_per if len(models) == 1 else 1):
-                tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset))
-    def failed(task, exc):
-        m, s, a, fl = task[:4]
-        return [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False,
-                 "error": f"{type(exc).__name__}: {exc}"} for f in fl]
-    results = run_tasks(_run_chain, tasks, lambda t: len(t[3]), failed, executor=executor, workers=workers,
-                        progress=progress, warm=lambda: _warm_compiled_code(models[0]))
-    rows = [r for chain in results for r in chain]
-    df = pd.DataFrame(rows)
-    for col in COLUMNS:
-        if col not in df:
-            df[col] = np.nan
-    rank = {f: k for k, f in enumerate(freqs)}
-    df["_f"] = df["frequency_hz"].map(rank)
-    df["_a"] = df["amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
-    df = df.sort_values(["set", "_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
-    df["converged"] = df["converged"].fillna(False).astype(bool)
-    rest = [c for c in df.columns if c not in COLUMNS]
-    return SweepResult(df[list(COLUMNS) + rest])
+                tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset, max_temperature))
+    bar = _progress(progress, len(models) * len(amps) * len(freqs))
+    try:
+        results = _execute(tasks, executor, workers, bar)
+    finally:
+        bar.close()
+    return SweepResult(_table([r for chain in results for r in chain], amps, freqs))
 
 
-def run_tasks(fn, tasks, size, failed, *, executor=None, workers=1, progress=True, warm=None, label="sweep"):
-    """Run ``fn(*task)`` for every task (each returns a list of rows) -> the lists, in task order.
+def _failed_chain(task, exc):
+    """The rows of a chain whose worker died or was lost, with the reason."""
+    m, s, a, fl = task[:4]
+    return [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False, "valid": False,
+             "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"} for f in fl]
+
+
+def _execute(tasks, executor, workers, bar):
+    """Rows of every chain of ``tasks``, in task order: in this process, on a local pool or on ``executor``."""
+    return _run_all(_run_chain, tasks, lambda t: len(t[3]), _failed_chain, executor, workers, bar,
+                    warm=lambda: _warm_compiled_code(tasks[0][0]))
+
+
+def _run_all(fn, tasks, size, failed, executor, workers, bar, warm=None):
+    """``fn(*task)`` for every task (each returns a list of rows) -> the lists, in task order.
 
     In this process for ``workers == 1`` and no executor (one core: one Jacobian thread), else on
     ``executor`` or a local process pool of ``workers`` processes (``warm()`` first loads the
     compiled code here, so that forked workers inherit it). ``size(task)`` is the task's number of
-    points (for the progress bar); a task whose worker dies becomes ``failed(task, exc)``.
+    points (for ``bar``); a task whose worker dies becomes ``failed(task, exc)``.
     """
     results = [None] * len(tasks)
+    if executor is None and workers == 1:
+        with jacobian_threads(1):   # one worker means one core
+            for k, t in enumerate(tasks):
+                results[k] = fn(*t)
+                bar.advance(size(t))
+        return results
+    from concurrent.futures import as_completed
+    if warm is not None:
+        warm()
+    own = executor is None
+    ex = executor or ProcessPoolExecutor(max_workers=workers)
+    try:
+        futs = {ex.submit(fn, *t): k for k, t in enumerate(tasks)}
+        for fut in as_completed(futs):
+            k = futs[fut]
+            try:
+                results[k] = fut.result()
+            except Exception as exc:  # a worker died or the cluster lost it: keep the other points
+                results[k] = failed(tasks[k], exc)
+            bar.advance(size(tasks[k]))
+    finally:
+        if own:
+            ex.shutdown()
+    return results
+
+
+def run_tasks(fn, tasks, size, failed, *, executor=None, workers=1, progress=True, warm=None, label="sweep"):
+    """The sweep executors for any chains (e.g. :func:`airspring.vehicle.response`): :func:`_run_all` with a progress bar.
+
+    ``fn(*task)`` returns the rows of one task (a module-level function, so that it pickles);
+    ``size(task)`` its number of points; ``failed(task, exc)`` the rows of a task whose worker died.
+    """
     bar = _progress(progress, sum(size(t) for t in tasks), label)
     try:
-        if executor is None and workers == 1:
-            with jacobian_threads(1):   # one worker means one core
-                for k, t in enumerate(tasks):
-                    results[k] = fn(*t)
-                    bar.advance(size(t))
-        else:
-            if warm is not None:
-                warm()
-            own = executor is None
-            ex = executor or ProcessPoolExecutor(max_workers=workers)
-            try:
-                futs = {ex.submit(fn, *t): k for k, t in enumerate(tasks)}
-                from concurrent.futures import as_completed
-                for fut in as_completed(futs):
-                    k = futs[fut]
-                    try:
-                        results[k] = fut.result()
-                    except Exception as exc:  # a worker died or the cluster lost it: keep the other points
-                        results[k] = failed(tasks[k], exc)
-                    bar.advance(size(tasks[k]))
-            finally:
-                if own:
-                    ex.shutdown()
+        return _run_all(fn, tasks, size, failed, executor, workers, bar, warm)
     finally:
         bar.close()
-    return results
+
+
+#: what a failing point raises (reported in its row, never lost with the others)
+POINT_ERRORS = (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError)
+
+
+def warm_chain(solve, frequencies, n_positive, base):
+    """One warm-started chain of frequencies (ascending) for any periodic analysis; never raises for a failing point.
+
+    ``solve(f, x_guess, jac_guess)`` returns ``(row, state, jacobian)``: the row of the table,
+    and the periodic state and shooting Jacobian to warm-start the next point (``None`` when the
+    point did not converge). Each point starts from a secant prediction in log frequency
+    (:func:`_predict`, the first ``n_positive`` entries must stay positive), with the Jacobian of
+    the previous one. ``base(f)`` gives the identifying columns of a row (also of a failing
+    point, which gets ``converged = False``, ``valid = False`` and an ``error``).
+    """
+    import multiprocessing
+    if multiprocessing.current_process().name != "MainProcess":
+        set_jacobian_threads(1)   # a worker process of a pool or cluster: the cores are taken by the others
+    rows = []
+    done = []          # (log f, periodic state) of the converged points of the chain, latest last
+    jac_guess = None
+    for f in frequencies:
+        x_guess = _predict(done, np.log(f), n_positive)
+        try:
+            row, state, jac = solve(float(f), x_guess, jac_guess)
+        except POINT_ERRORS as exc:
+            rows.append({**base(float(f)), "converged": False, "valid": False,
+                         "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"})
+            done, jac_guess = [], None
+            continue
+        if state is not None:
+            done = (done + [(np.log(f), state)])[-2:]
+            jac_guess = jac
+        else:
+            done, jac_guess = [], None
+        rows.append({**row, **base(float(f)), "error": None})
+    return rows
+
+
+def _table(rows, amps, freqs):
+    """The sweep table: :data:`COLUMNS` first, rows by set, amplitude and frequency in the order given."""
+    import pandas as pd
+    df = pd.DataFrame(rows)
+    for col in COLUMNS:
+        if col not in df:
+            df[col] = np.nan
+    df["_f"] = df["frequency_hz"].map({f: k for k, f in enumerate(freqs)})
+    df["_a"] = df["amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
+    df = df.sort_values(["set", "_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
+    df["converged"] = df["converged"].fillna(False).astype(bool)
+    df["valid"] = df["valid"].fillna(False).astype(bool)
+    df["validity"] = df["validity"].fillna("").astype(str)
+    rest = [c for c in df.columns if c not in COLUMNS]
+    return df[list(COLUMNS) + rest]
 
 
 def _warm_compiled_code(model):
