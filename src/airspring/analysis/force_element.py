@@ -18,7 +18,8 @@ the redone step reproduces the first bit for bit.
 Sign convention (docs/model.md): ``z > 0`` compresses the spring, ``F > 0`` pushes back.
 
 All the code that touches the kernels' packed layout is in this module
-(:func:`_set_segment`): the model is packed once (:func:`~airspring.numerics.kernels.pack`
+(:func:`_set_segment`: the excitation's offsets ``I_OXT``, ``I_OXZ`` of
+:mod:`airspring.numerics.header`): the model is packed once (:func:`~airspring.numerics.kernels.pack`
 costs about a millisecond), and each step only rewrites the eight excitation coefficients.
 """
 from __future__ import annotations
@@ -28,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..excitation import Hermite
-from ..numerics import kernels
+from ..numerics import header
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
 from ..physics.valves import valve_mass_flow
@@ -109,7 +110,7 @@ def extrapolate(previous, current, t):
 def _set_segment(P, segment: Hermite) -> None:
     """Write the excitation of ``segment`` into the packed model ``P`` in place (the one kernel-layout access)."""
     _, _, xt, xz = segment.kernel_arrays()
-    ot, oz = int(P.i[kernels.I_OXT]), int(P.i[kernels.I_OXZ])
+    ot, oz = int(P.i[header.I_OXT]), int(P.i[header.I_OXZ])
     P.f[ot:ot + 2] = xt
     P.f[oz:oz + 8] = xz
 
