@@ -1,6 +1,7 @@
 """The ``airspring`` command, built from its sub-command modules.
 
-``model`` (check, linear), ``rig`` (harmonic, sweep, simulate), ``identify`` (analyze, fit ...).
+``model`` (check, linear), ``rig`` (harmonic, sweep, simulate), ``identify`` (analyze, fit ...),
+``road`` (iso8608, sine, bump).
 
 Amplitudes in mm, frequencies in Hz, forces in N, stiffnesses in N/mm, energies in J, as
 engineers write them; the library underneath works in SI. Results go to stdout, progress and
@@ -40,9 +41,9 @@ def main(version: Annotated[bool, typer.Option("--version", callback=_version, i
 
 
 # the sub-command modules, each with ``register(app)``; imported here, none imports this package back
-from . import identify, model, rig  # noqa: E402
+from . import identify, model, rig, road  # noqa: E402
 
-for _module in (model, rig, identify):
+for _module in (model, rig, identify, road):
     _module.register(app)
 
 __all__ = ["app"]

@@ -1,0 +1,395 @@
+r"""Road profiles: the height of the road under the tire, against distance.
+
+A road is a height profile :math:`h(x)` [m] over the distance :math:`x` [m] along the lane
+(upward positive, zero mean for the random roads). Driven at the constant speed
+:math:`v` [m/s], it becomes the vertical excitation of the tire contact point,
+:math:`u(t) = h(v t)`, which the quarter car (:mod:`airspring.vehicle`) is driven with:
+:meth:`Road.excitation` returns it as an :mod:`airspring.excitation` history (``Sampled``,
+or ``Harmonic`` for a sine road) whose "displacement" is the road height [m].
+
+Kinds:
+
+* :func:`iso8608` -- a random road of an ISO 8608 class A..H, one-sided displacement PSD
+  :math:`G_d(n) = G_d(n_0) (n/n_0)^{-2}`, :math:`n_0 = 0.1` cycles/m;
+* :func:`sine` -- :math:`h = a \sin(2\pi x/\lambda)`;
+* :func:`bump` -- one :math:`1-\cos` obstacle on a flat road;
+* :func:`read_road` -- a measured profile (CSV ``distance_m, height_mm``).
+
+Files are CSV with the columns ``distance_m, height_mm`` (:meth:`Road.to_pandas`,
+:func:`write_road`); ``#`` comment lines are allowed.
+
+References
+----------
+.. [1] ISO 8608:2016, Mechanical vibration -- Road surface profiles -- Reporting of measured
+   data. Table 3 (classes by the displacement PSD at n0 = 0.1 cycles/m, waviness w = 2) and
+   Annex B (synthesis of a profile as a sum of harmonics of random phase).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .excitation import Harmonic, Sampled
+from .io.errors import did_you_mean
+
+__all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",
+           "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS"]
+
+#: reference spatial frequency of ISO 8608 [cycles/m]
+ISO8608_N0 = 0.1
+#: the geometric mean G_d(n0) [m^3] of each ISO 8608 class (x4 per class)
+ISO8608_CLASSES: dict[str, float] = {c: 16e-6 * 4.0 ** k for k, c in enumerate("ABCDEFGH")}
+#: the columns of a road file
+ROAD_COLUMNS = ("distance_m", "height_mm")
+
+
+class Road:
+    """What every road profile offers (a thin base class; see the kinds in the module docstring).
+
+    Subclasses define ``length`` [m], :meth:`height` and :meth:`excitation`.
+    """
+
+    length: float
+
+    def height(self, x) -> np.ndarray:  # pragma: no cover - abstract
+        """Road height [m] at the distances ``x`` [m]."""
+        raise NotImplementedError
+
+    def excitation(self, speed_m_s: float):  # pragma: no cover - abstract
+        """The height under the tire over time ``t = x / v`` [m] at the speed ``speed_m_s`` [m/s]."""
+        raise NotImplementedError
+
+    def duration(self, speed_m_s: float) -> float:
+        """Time [s] to drive the road at ``speed_m_s`` [m/s]."""
+        return self.length / _speed(speed_m_s)
+
+    def samples(self) -> tuple[np.ndarray, np.ndarray]:
+        """Distances [m] and heights [m] at which the profile is tabulated (files, plots)."""
+        x = np.linspace(0.0, self.length, int(np.ceil(self.length / self._step())) + 1)
+        return x, self.height(x)
+
+    def _step(self) -> float:
+        return self.length / 1000
+
+    def to_pandas(self):
+        """The profile as a DataFrame with the columns ``distance_m, height_mm``."""
+        import pandas as pd
+        x, h = self.samples()
+        return pd.DataFrame({"distance_m": x, "height_mm": h * 1e3})
+
+
+def _speed(speed_m_s: float) -> float:
+    if not (np.isfinite(speed_m_s) and speed_m_s > 0):
+        raise ValueError(f"speed = {speed_m_s} m/s: expected a positive speed")
+    return float(speed_m_s)
+
+
+@dataclass(frozen=True, eq=False)
+class SampledRoad(Road):
+    """A road given by samples, interpolated by a cubic spline (the one the excitation uses).
+
+    Parameters
+    ----------
+    distance : ndarray
+        Strictly increasing distances [m], starting anywhere (>= 4 samples); shifted to start at 0.
+    elevation : ndarray
+        Heights [m] there.
+    name : str
+        What it is (a file name, ``"ISO 8608 class C, seed 1"``...).
+    """
+
+    distance: np.ndarray
+    elevation: np.ndarray
+    name: str = "sampled road"
+    _spline: object = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        x = np.asarray(self.distance, float)
+        h = np.asarray(self.elevation, float)
+        if x.ndim != 1 or x.shape != h.shape or x.size < 4:
+            raise ValueError(f"{self.name}: expected matching 1-D distance and height arrays (>= 4 samples)")
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(h))):
+            raise ValueError(f"{self.name}: distances and heights must be finite")
+        if np.any(np.diff(x) <= 0):
+            raise ValueError(f"{self.name}: distance must be strictly increasing")
+        from scipy.interpolate import CubicSpline
+        object.__setattr__(self, "distance", x - x[0])
+        object.__setattr__(self, "elevation", h)
+        object.__setattr__(self, "_spline", CubicSpline(x - x[0], h))
+
+    @property
+    def length(self) -> float:
+        return float(self.distance[-1])
+
+    def height(self, x) -> np.ndarray:
+        """Height [m] at ``x`` [m] (the cubic spline through the samples; held outside the record)."""
+        return self._spline(np.clip(np.asarray(x, float), 0.0, self.length))
+
+    def samples(self):
+        return self.distance, self.elevation
+
+    def excitation(self, speed_m_s: float) -> Sampled:
+        """``Sampled(time = distance / v, displacement = height)`` [s, m]: the same cubic spline in time."""
+        return Sampled(self.distance / _speed(speed_m_s), self.elevation)
+
+
+@dataclass(frozen=True, eq=False)
+class SineRoad(Road):
+    r"""A sine road :math:`h(x) = a \sin(2\pi x / \lambda)`.
+
+    Parameters
+    ----------
+    wavelength : float
+        :math:`\lambda` [m], > 0.
+    amplitude : float
+        :math:`a` [m], > 0.
+    length : float
+        Length of the road [m], > 0.
+    """
+
+    wavelength: float
+    amplitude: float
+    length: float
+    name: str = "sine road"
+
+    def __post_init__(self):
+        for key in ("wavelength", "amplitude", "length"):
+            v = getattr(self, key)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"sine road: {key} = {v} m: expected a positive length")
+
+    def height(self, x) -> np.ndarray:
+        return self.amplitude * np.sin(2 * np.pi * np.asarray(x, float) / self.wavelength)
+
+    def _step(self) -> float:
+        return min(self.wavelength / 50, self.length / 20)
+
+    def excitation(self, speed_m_s: float) -> Harmonic:
+        r""":math:`u(t) = a \sin(2\pi (v/\lambda) t)` [m]: a harmonic of frequency :math:`v/\lambda` [Hz]."""
+        return Harmonic(self.amplitude, _speed(speed_m_s) / self.wavelength)
+
+
+def iso8608_psd(road_class: str, n) -> np.ndarray:
+    r"""The geometric mean displacement PSD of an ISO 8608 class, :math:`G_d(n) = G_d(n_0)(n/n_0)^{-2}`.
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` .. ``"H"``.
+    n : array_like
+        Spatial frequency [cycles/m], > 0.
+
+    Returns
+    -------
+    ndarray
+        One-sided :math:`G_d` [m^3] (m^2 per cycle/m).
+
+    References
+    ----------
+    ISO 8608:2016, Table 3 (A: 16e-6 m^3 at n0 = 0.1 cycles/m, x4 per class).
+
+    Examples
+    --------
+    >>> float(iso8608_psd("C", 0.1))
+    0.000256
+    """
+    g0 = _class_value(road_class)
+    return g0 * (np.asarray(n, float) / ISO8608_N0) ** -2
+
+
+def _class_value(road_class) -> float:
+    key = str(road_class).strip().upper()
+    if key not in ISO8608_CLASSES:
+        raise ValueError(f"road class {road_class!r}: expected one of {', '.join(ISO8608_CLASSES)}"
+                         f"{did_you_mean(str(road_class), ISO8608_CLASSES)}")
+    return ISO8608_CLASSES[key]
+
+
+def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None = None,
+            band: tuple[float, float] = (0.01, 10.0)) -> SampledRoad:
+    r"""A random road profile of an ISO 8608 class.
+
+    The profile is a sum of harmonics of random phase (ISO 8608 Annex B) on the frequency grid
+    of a discrete Fourier transform, :math:`n_k = k/(N\Delta x)`:
+
+    .. math::
+        h(x) = \sum_k \sqrt{2\,G_d(n_k)\,\Delta n}\,\cos(2\pi n_k x + \varphi_k),
+        \qquad \Delta n = \frac{1}{N \Delta x},
+
+    with :math:`\varphi_k` uniform on :math:`[0, 2\pi)` and only the :math:`n_k` inside
+    ``band``; its one-sided PSD is :math:`G_d(n)` there and zero outside. The lowest frequency
+    present is :math:`\max(\text{band}_0, 1/\text{length})`: a road shorter than 50 m has no
+    content below 1/length > 0.02 cycles/m.
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` .. ``"H"``.
+    length : float
+        Length [m], > 0.
+    step : float
+        Sample spacing :math:`\Delta x` [m]; the highest frequency is
+        :math:`\min(\text{band}_1, 1/(2\Delta x))`. Default 0.05 m (up to 10 cycles/m).
+    seed : int, optional
+        Seed of the ``numpy.random.Generator``; the same seed gives the same road.
+    band : (float, float)
+        Spatial frequencies [cycles/m] that carry the spectrum. Default 0.01 .. 10.
+
+    Returns
+    -------
+    SampledRoad
+
+    References
+    ----------
+    ISO 8608:2016, Table 3 and Annex B.
+
+    Examples
+    --------
+    >>> road = iso8608("C", 200.0, seed=1)
+    >>> road.length, len(road.distance)
+    (200.0, 4001)
+    """
+    _class_value(road_class)
+    for key, v in (("length", length), ("step", step)):
+        if not (np.isfinite(v) and v > 0):
+            raise ValueError(f"ISO 8608 road: {key} = {v} m: expected a positive length")
+    if step > length / 4:
+        raise ValueError(f"ISO 8608 road: step = {step} m: expected at most a quarter of the length {length} m")
+    lo, hi = band
+    if not (0 < lo < hi):
+        raise ValueError(f"ISO 8608 road: band = {band} cycles/m: expected 0 < low < high")
+    n_samples = int(round(length / step)) + 1
+    dn = 1.0 / (n_samples * step)
+    k = np.arange(n_samples // 2 + 1)
+    n = k * dn
+    inside = (n >= lo) & (n <= hi) & (k > 0)
+    if n_samples % 2 == 0:
+        inside[-1] = False                    # the Nyquist bin carries no phase
+    rng = np.random.default_rng(seed)
+    phase = rng.uniform(0.0, 2 * np.pi, size=n.size)
+    amplitude = np.zeros(n.size)
+    amplitude[inside] = np.sqrt(2 * iso8608_psd(road_class, n[inside]) * dn)
+    # irfft: x_j = (1/N) sum_k c_k e^{2 pi i k j / N} (Hermitian), so c_k = N a_k e^{i phi_k} / 2
+    spectrum = n_samples * amplitude * np.exp(1j * phase) / 2
+    h = np.fft.irfft(spectrum, n=n_samples)
+    x = np.arange(n_samples) * step
+    label = f"ISO 8608 class {str(road_class).strip().upper()}" + ("" if seed is None else f", seed {seed}")
+    return SampledRoad(x, h, name=label)
+
+
+def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
+    r"""A sine road :math:`h(x) = a \sin(2\pi x/\lambda)` (lengths [m]).
+
+    Examples
+    --------
+    >>> road = sine(wavelength=2.0, amplitude=0.001, length=100.0)
+    >>> road.excitation(20.0).frequency   # v / lambda [Hz]
+    10.0
+    """
+    return SineRoad(float(wavelength), float(amplitude), float(length))
+
+
+def bump(length: float, height: float, *, start: float = 5.0, run_out: float = 20.0,
+         step: float | None = None) -> SampledRoad:
+    r"""A single :math:`1-\cos` obstacle on a flat road.
+
+    .. math::
+        h(x) = \frac{H}{2}\left(1 - \cos\frac{2\pi (x - x_0)}{\ell}\right)
+        \quad (x_0 \le x \le x_0 + \ell), \qquad 0 \text{ elsewhere.}
+
+    Parameters
+    ----------
+    length : float
+        :math:`\ell` [m], the length of the obstacle, > 0.
+    height : float
+        :math:`H` [m], its height (negative: a pothole), nonzero.
+    start : float
+        :math:`x_0` [m], flat road before it (>= 0).
+    run_out : float
+        Flat road after it [m] (>= 0), for the car to settle.
+    step : float, optional
+        Sample spacing [m]; default :math:`\ell/40`. The cubic spline through the samples
+        (what the car is driven by) differs from the closed form by < 5e-4 H: it rings
+        slightly where the curvature of :math:`1-\cos` jumps, at the ends of the obstacle.
+
+    Returns
+    -------
+    SampledRoad
+
+    Examples
+    --------
+    >>> road = bump(0.5, 0.02, start=1.0, run_out=1.0)
+    >>> round(float(road.height(1.25)), 6), road.length
+    (0.02, 2.5)
+    """
+    for key, v in (("length", length), ("start", start + 1.0), ("run_out", run_out + 1.0)):
+        if not (np.isfinite(v) and v > 0):
+            raise ValueError(f"bump: {key} = {v if key == 'length' else v - 1.0} m: expected a "
+                             f"{'positive' if key == 'length' else 'non-negative'} length")
+    if not (np.isfinite(height) and height != 0):
+        raise ValueError(f"bump: height = {height} m: expected a nonzero height")
+    step = length / 40 if step is None else float(step)
+    if not (np.isfinite(step) and 0 < step <= length / 4):
+        raise ValueError(f"bump: step = {step} m: expected a positive step of at most length/4")
+    before = np.arange(0.0, start, step) if start > 0 else np.zeros(0)
+    over = start + np.linspace(0.0, length, int(np.ceil(length / step)) + 1)
+    n_after = int(np.ceil(run_out / step))
+    after = start + length + np.linspace(0.0, run_out, n_after + 1)[1:] if n_after else np.zeros(0)
+    x = np.concatenate((before[before < start], over, after))
+    h = np.where((x >= start) & (x <= start + length),
+                 0.5 * height * (1 - np.cos(2 * np.pi * (x - start) / length)), 0.0)
+    return SampledRoad(x, h, name=f"1-cos bump {length:g} m x {height * 1e3:g} mm")
+
+
+def read_road(path) -> SampledRoad:
+    """Read a measured road profile: a CSV file with the columns ``distance_m, height_mm``.
+
+    ``#`` comment lines and extra columns are allowed; distances strictly increasing (they
+    are shifted to start at 0); at least 4 rows.
+
+    Raises
+    ------
+    airspring.io.records.RecordError
+        A ValueError naming the file: not a text file, missing columns, a NaN or non-numeric
+        value (with its row), a distance that does not increase.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> p = os.path.join(tempfile.mkdtemp(), "road.csv")
+    >>> write_road(sine(2.0, 0.001, 4.0), p)
+    >>> read_road(p).length
+    4.0
+    """
+    from .io.records import RecordError, _read_table
+    path = Path(path)
+    try:
+        head = path.read_bytes()[:65536]
+    except OSError as exc:
+        raise RecordError(f"{path}: cannot be read ({exc.strerror or exc})") from exc
+    try:
+        if b"\x00" in head:
+            raise UnicodeDecodeError("utf-8", head, 0, 1, "NUL byte")
+        import codecs
+        codecs.getincrementaldecoder("utf-8")().decode(head, final=len(head) < 65536)
+    except UnicodeDecodeError:
+        raise RecordError(f"{path}: not a text CSV file (binary content); expected the columns "
+                          f"{', '.join(ROAD_COLUMNS)}") from None
+    cols, _ = _read_table(path, ROAD_COLUMNS, min_rows=4)
+    x = cols["distance_m"]
+    bad = np.flatnonzero(np.diff(x) <= 0)
+    if bad.size:
+        r = int(bad[0]) + 2
+        raise RecordError(f"{path}: distance_m not strictly increasing at row {r} "
+                          f"({x[r - 2]:.9g} m, then {x[r - 1]:.9g} m)")
+    return SampledRoad(x, cols["height_mm"] * 1e-3, name=path.name)
+
+
+def write_road(road: Road, path, header: str | None = None) -> None:
+    """Write ``road`` as CSV ``distance_m, height_mm`` (``header``: ``#`` comment lines first)."""
+    frame = road.to_pandas()
+    text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "")).splitlines())
+    text += frame.to_csv(index=False, float_format="%.9g", lineterminator="\n")
+    Path(path).write_text(text, encoding="utf-8")

@@ -1,0 +1,48 @@
+"""``airspring road``: the road files and their bad input."""
+import numpy as np
+import pytest
+
+from airspring.road import iso8608, read_road
+
+
+def test_road_iso8608_file_is_the_library_road(cli, tmp_path):
+    out = tmp_path / "c.csv"
+    r = cli("road", "iso8608", "--class", "C", "--length", "60", "--step", "0.1", "--seed", "5", "--out", out)
+    assert r.exit_code == 0, r.stderr
+    assert "ISO 8608 class C, seed 5" in r.stdout
+    back, lib = read_road(out), iso8608("C", 60.0, step=0.1, seed=5)
+    assert np.allclose(back.elevation, lib.elevation, rtol=1e-8, atol=1e-14)   # 9 digits in the file
+
+
+def test_road_sine_and_bump(cli, tmp_path):
+    r = cli("road", "sine", "--wavelength", "2", "--amplitude", "1.5", "--length", "10", "--out", tmp_path / "s.csv")
+    assert r.exit_code == 0, r.stderr
+    road = read_road(tmp_path / "s.csv")
+    assert road.height(0.5) == pytest.approx(1.5e-3, rel=1e-6)       # a quarter wavelength
+    r = cli("road", "bump", "--length", "0.4", "--height", "25", "--start", "1", "--run-out", "2",
+            "--out", tmp_path / "b.csv")
+    assert r.exit_code == 0, r.stderr
+    road = read_road(tmp_path / "b.csv")
+    assert road.length == pytest.approx(3.4) and road.height(1.2) == pytest.approx(0.025, rel=1e-6)
+
+
+@pytest.mark.parametrize("args,match", [
+    (["iso8608", "--class", "K", "--length", "10"], "road class 'K'"),
+    (["iso8608", "--class", "A", "--length", "-5"], "--length = -5 m"),
+    (["iso8608", "--class", "A", "--length", "10", "--step", "0"], "--step = 0 m"),
+    (["iso8608", "--class", "A", "--length", "10", "--seed", "-1"], "--seed = -1"),
+    (["sine", "--wavelength", "0", "--amplitude", "1", "--length", "10"], "--wavelength = 0 m"),
+    (["bump", "--length", "1", "--height", "0"], "--height = 0 mm"),
+    (["bump", "--length", "1", "--height", "10", "--start", "-1"], "--start = -1 m"),
+])
+def test_road_bad_input(cli, tmp_path, args, match):
+    out = tmp_path / "r.csv"
+    r = cli("road", *args, "--out", out)
+    assert r.exit_code == 2
+    assert r.stderr.startswith("error: ") and match in r.stderr and "Traceback" not in r.stderr
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_road_out_is_a_directory(cli, tmp_path):
+    r = cli("road", "sine", "--wavelength", "1", "--amplitude", "1", "--length", "5", "--out", tmp_path)
+    assert r.exit_code == 2 and "is a directory" in r.stderr
