@@ -1,0 +1,152 @@
+"""``airspring vehicle optimize``: the design search (NSGA-II) of a quarter car, comfort against judder.
+
+Registered on the ``vehicle`` group by :func:`add_to` (``cli/vehicle.py`` calls it).
+"""
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from .options import Config, _opt
+from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
+
+__all__ = ["add_to", "optimize"]
+
+
+def add_to(vehicle_app: typer.Typer) -> None:
+    """Register ``optimize`` on the ``vehicle`` typer group."""
+    vehicle_app.command("optimize")(optimize)
+
+
+def _dask_executor(stack, address: str):
+    from .rig import _dask_executor as dask_executor
+    return dask_executor(stack, address)
+
+
+def optimize(config: Config,
+             vary: Annotated[list[str], _opt("--vary", metavar="PATH=LOW:HIGH",
+                                             help="A configuration value and its bounds with units, e.g. "
+                                                  "valve[0].area=1mm^2:20mm^2 (repeatable).")],
+             road: Annotated[Path, _opt("--road", metavar="FILE.csv",
+                                        help="Road profile (CSV distance_m, height_mm; see airspring road).")],
+             speed: Annotated[float, _opt("--speed", metavar="KMH", help="Driving speed in km/h.")],
+             out: Annotated[Path, _opt("--out", "-o", metavar="DIR", help="Directory for the output files.")],
+             objective: Annotated[Optional[list[str]], _opt(
+                 "--objective", metavar="NAME",
+                 help="comfort, road_holding or judder (repeatable, at least two; default comfort and judder).")] = None,
+             population: Annotated[int, _opt("--population", metavar="N", help="NSGA-II population (default 12).")] = 12,
+             generations: Annotated[int, _opt("--generations", metavar="N",
+                                              help="Generations (default 5): population x generations designs.")] = 5,
+             judder_amplitude: Annotated[float, _opt("--judder-amplitude", metavar="MM",
+                                                     help="Road amplitude of the judder objective in mm "
+                                                          "(default 0.3).")] = 0.3,
+             judder_points: Annotated[int, _opt("--judder-points", metavar="N",
+                                                help="Log-spaced frequencies over 5-30 Hz of the judder objective "
+                                                     "(default 11).")] = 11,
+             seed: Annotated[int, _opt("--seed", metavar="N", help="Seed of the search (default 1).")] = 1,
+             workers: Annotated[Optional[int], _opt("--workers", metavar="N",
+                                                    help="Local worker processes (default: all cores).")] = None,
+             scheduler: Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
+                                                      help="Address of a dask.distributed scheduler.")] = None):
+    """Search the designs of a quarter car: comfort against road holding / micro juddering (NSGA-II).
+
+    Writes pareto.csv (one row per non-dominated design: varied values with units, objectives),
+    evaluations.csv (every design), pareto.png (the conflict diagram of the paper's Figure 1, the
+    starting design marked), best_<objective>.toml and knee.toml (complete configurations for
+    airspring vehicle response) and summary.json.
+    """
+    with user_errors(), contextlib.ExitStack() as stack:
+        args = _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude,
+                        seed, workers, scheduler)
+        if judder_points < 2:
+            fail(f"--judder-points = {judder_points}: expected at least 2")
+        import numpy as np
+        from ..optimize import JUDDER_BAND_HZ
+        freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
+        executor = _dask_executor(stack, scheduler) if scheduler else None
+        from ..optimize import optimize as run
+        note(f"design search: {len(args['variables'])} variable(s), {population} x {generations} designs, "
+             f"objectives {', '.join(args['objectives'])} ...")
+        result = run(args["base"], args["variables"], args["road"], speed / 3.6, objectives=args["objectives"],
+                     population=population, generations=generations, judder_amplitude=judder_amplitude * 1e-3,
+                     judder_frequencies=freqs, seed=seed, executor=executor, workers=workers, progress=True, source=str(config))
+        _report(result)
+        write_outputs(out, _writers(result, config))
+        note(f"wrote {out}/pareto.csv, evaluations.csv, pareto.png, summary.json and "
+             f"{', '.join(f'{n}.toml' for n in result.chosen())}")
+
+
+def _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude, seed,
+             workers, scheduler) -> dict:
+    """All options checked and the inputs loaded, before any computation."""
+    from ..design import parse_vary
+    from ..io.errors import ConfigError
+    from ..io.quantities import load_toml
+    from ..io.vehicle_config import build_quarter_car
+    from ..optimize import DEFAULT_OBJECTIVES, _objectives
+    from ..road import read_road
+    positive("--speed", speed, "km/h")
+    positive("--judder-amplitude", judder_amplitude, "mm")
+    if population < 2:
+        fail(f"--population = {population}: expected at least 2")
+    if generations < 1:
+        fail(f"--generations = {generations}: expected at least 1")
+    if workers is not None and workers < 1:
+        fail(f"--workers = {workers}: expected at least 1")
+    if workers is not None and scheduler:
+        fail("--workers and --scheduler: give one of them")
+    if seed < 0:
+        fail(f"--seed = {seed}: expected a non-negative integer")
+    if not vary:
+        fail("missing --vary: give at least one PATH=LOW:HIGH, e.g. valve[0].area=1mm^2:20mm^2")
+    try:
+        objectives = [o.name for o in _objectives(objective or DEFAULT_OBJECTIVES)]
+    except ValueError as exc:
+        fail(f"--objective: {exc}")
+    check_out_dir(out)
+    base = load_toml(config)
+    if isinstance(base, dict) and "name" not in base:
+        base = {"name": Path(config).stem, **base}
+    build_quarter_car(base, str(config))
+    variables = []
+    for text in vary:
+        try:
+            v = parse_vary(text, base)
+        except ConfigError as exc:
+            fail(f"--vary {text}: {exc}")
+        if any(v.path == w.path for w in variables):
+            fail(f"--vary {text}: {v.path} is varied twice")
+        variables.append(v)
+    return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives}
+
+
+def _report(result) -> None:
+    s = result.summary()
+    cols = [v.column for v in result.variables] + [o.column for o in result.objectives]
+    rows = []
+    start = result.start
+    rows.append(["start"] + [num(start[c], 5) for c in cols] + ["" if start["valid"] else f"invalid: {start['note']}"])
+    for name, r in result.chosen().items():
+        rows.append([name] + [num(r[c], 5) for c in cols] + [f"design {int(r['design'])}"])
+    out = console()
+    out.print(table(f"{s['designs_evaluated']} designs ({s['valid']} valid), {s['pareto_designs']} non-dominated, "
+                    f"{num(result.seconds, 3)} s", ["design"] + cols + ["note"], rows,
+                    right=tuple(range(1, len(cols) + 1))))
+    invalid = s["designs_evaluated"] - s["valid"]
+    if invalid:
+        note(f"warning: {invalid} design(s) invalid (not in the Pareto set): see the note column of evaluations.csv")
+    if not s["pareto_designs"]:
+        note("warning: no valid design: no Pareto set")
+
+
+def _writers(result, config) -> dict:
+    writers = {"pareto.csv": lambda p: result.to_pandas().to_csv(p, index=False),
+               "evaluations.csv": lambda p: result.evaluations.to_csv(p, index=False),
+               "pareto.png": lambda p: result.plot(p, title=f"{Path(config).name}: design search (NSGA-II)"),
+               "summary.json": lambda p: Path(p).write_text(dumps(result.summary()) + "\n")}
+    for name, row in result.chosen().items():
+        writers[f"{name}.toml"] = (lambda r: lambda p: Path(p).write_text(result.to_toml(r)))(row)
+    return writers

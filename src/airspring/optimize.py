@@ -1,0 +1,439 @@
+r"""The design search that cures micro juddering: comfort against road holding, NSGA-II.
+
+The paper's Figure 1 is the conflict of a suspension: ride comfort (small body acceleration)
+against driving safety (small wheel-load fluctuation). An LFD tuned for comfort damps too
+little at small road amplitudes, where the wheel-hop resonance (10-15 Hz) makes the wheel
+load fluctuate: micro juddering. :func:`optimize` varies configuration values of a quarter
+car (:mod:`airspring.design` paths such as ``valve[0].area``) between bounds and searches
+the Pareto set of the chosen objectives with pymoo's NSGA-II; every design is evaluated by the
+compiled quarter car (:mod:`airspring.vehicle`) on the sweep executors (a local process pool
+or any ``concurrent.futures.Executor``, e.g. dask).
+
+Objectives (all minimized; :data:`OBJECTIVES`):
+
+* ``comfort`` -- ISO 2631-1 :math:`W_k` weighted rms body acceleration [m/s^2] on the road;
+* ``road_holding`` -- wheel-load ratio rms on the road, :math:`\sigma(F_t)/((M+m)g)` [-];
+* ``judder`` -- the largest first-harmonic wheel-load ratio over 5-30 Hz under a small
+  harmonic road (default 0.3 mm): the micro-juddering peak [-].
+
+A design is *valid* when its ride ran and every point of its judder response converged;
+invalid designs are infeasible for NSGA-II (a constraint) and never enter the Pareto set.
+
+References
+----------
+.. [1] K. Deb, A. Pratap, S. Agarwal, T. Meyarivan, "A fast and elitist multiobjective genetic
+   algorithm: NSGA-II", IEEE Trans. Evol. Comp. 6 (2002) 182-197; pymoo (J. Blank, K. Deb,
+   IEEE Access 8, 2020).
+.. [2] docs/model.md, "Quarter car"; the paper, Figure 1 and section 5.
+"""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from .design import DesignVariable, get_value, set_value
+from .io.errors import did_you_mean
+
+__all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "evaluate_design", "optimize",
+           "OptimizationResult", "non_dominated", "knee_index"]
+
+#: the band of the judder objective [Hz] (the wheel-hop resonance and around it)
+JUDDER_BAND_HZ = (5.0, 30.0)
+#: frequencies of the judder response in that band
+JUDDER_POINTS = 11
+DEFAULT_OBJECTIVES = ("comfort", "judder")
+
+
+@dataclass(frozen=True)
+class Objective:
+    """One objective: its name, table column, axis label and where its value comes from."""
+
+    name: str
+    column: str
+    label: str
+    needs: str          # "ride" or "judder"
+    summary_key: str = ""
+
+    def value(self, ride_summary: dict | None, judder_table) -> float:
+        if self.needs == "ride":
+            return float(ride_summary[self.summary_key])
+        ok = judder_table[judder_table["converged"]]
+        return float(ok["wheel_load_ratio"].max())
+
+
+OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
+    Objective("comfort", "comfort_wk_rms_m_s2", "comfort: W_k weighted body acceleration rms [m/s²]", "ride",
+              "body_accel_wk_rms_m_s2"),
+    Objective("road_holding", "road_holding_wheel_load_ratio_rms",
+              "road holding: wheel-load ratio rms on the road [-]", "ride", "wheel_load_ratio_rms"),
+    Objective("judder", "judder_wheel_load_ratio_max",
+              "judder: largest wheel-load ratio 5-30 Hz, small harmonic road [-]", "judder"),
+)}
+
+
+def _objectives(names) -> list[Objective]:
+    out = []
+    for n in names:
+        if n not in OBJECTIVES:
+            raise ValueError(f"unknown objective {n!r}{did_you_mean(n, OBJECTIVES)}; expected one of "
+                             f"{', '.join(OBJECTIVES)}")
+        if OBJECTIVES[n] in out:
+            raise ValueError(f"objective {n!r} is given twice")
+        out.append(OBJECTIVES[n])
+    if len(out) < 2:
+        raise ValueError(f"objectives {list(names)}: a design search needs at least two objectives "
+                         f"(one of {', '.join(OBJECTIVES)} against another)")
+    return out
+
+
+def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: float, judder_amplitude: float,
+                    judder_frequencies: Sequence[float], source: str = "<design>") -> dict:
+    """Evaluate one configuration: the objective values, ``valid`` and a ``note`` (never raises for the design).
+
+    Parameters
+    ----------
+    data : dict
+        A complete quarter-car configuration (TOML dict with ``[vehicle]``).
+    objective_names : sequence of str
+        Keys of :data:`OBJECTIVES`.
+    road : airspring.road.Road
+    speed : float
+        [m/s].
+    judder_amplitude : float
+        Road amplitude of the judder response [m].
+    judder_frequencies : sequence of float
+        [Hz].
+    """
+    from .io.vehicle_config import build_quarter_car
+    from .vehicle import response, ride
+    objectives = [OBJECTIVES[n] for n in objective_names]
+    row = {o.column: np.nan for o in objectives}
+    t0 = _time.perf_counter()
+    try:
+        car = build_quarter_car(data, source)
+        summary = table = None
+        notes = []
+        if any(o.needs == "ride" for o in objectives):
+            summary = ride(car, road, speed).summary()
+            row["lift_off_fraction"] = summary["lift_off_fraction"]
+        if any(o.needs == "judder" for o in objectives):
+            table = response(car, [judder_amplitude], judder_frequencies, workers=1, progress=False).table
+            bad = int((~table["converged"]).sum())
+            if bad:
+                notes.append(f"{bad} of {len(table)} judder points did not converge")
+        for o in objectives:
+            row[o.column] = o.value(summary, table)
+        valid = not notes and all(np.isfinite(row[o.column]) for o in objectives)
+        row.update(valid=bool(valid), note="; ".join(notes))
+    except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        row.update(valid=False, note=f"{type(exc).__name__}: {' '.join(str(exc).split())}")
+    row["seconds"] = _time.perf_counter() - t0
+    return row
+
+
+def _evaluate_chunk(designs, objective_names, road, speed, amplitude, freqs):
+    """Worker: evaluate a list of (index, configuration) -> rows (a task of the sweep executors)."""
+    import multiprocessing
+    if multiprocessing.current_process().name != "MainProcess":
+        from .numerics.shooting import set_jacobian_threads
+        set_jacobian_threads(1)
+    return [{"design": k, **evaluate_design(d, objective_names, road, speed, amplitude, freqs,
+                                            source=f"<design {k}>")} for k, d in designs]
+
+
+def non_dominated(F: np.ndarray) -> np.ndarray:
+    """Indices of the rows of ``F`` (n x m, minimized) that no other row dominates (duplicates kept once)."""
+    F = np.asarray(F, float)
+    keep = []
+    for i in range(len(F)):
+        dominated = np.any(np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1))
+        duplicate = any(np.array_equal(F[i], F[j]) for j in keep)
+        if not dominated and not duplicate:
+            keep.append(i)
+    return np.array(keep, int)
+
+
+def knee_index(F: np.ndarray) -> int:
+    """The knee of a Pareto set: the point nearest the ideal point after scaling each objective to [0, 1]."""
+    F = np.asarray(F, float)
+    span = F.max(axis=0) - F.min(axis=0)
+    scaled = (F - F.min(axis=0)) / np.where(span > 0, span, 1.0)
+    return int(np.argmin(np.linalg.norm(scaled, axis=1)))
+
+
+@dataclass
+class OptimizationResult:
+    """The designs evaluated by :func:`optimize`, the Pareto set and the chosen designs.
+
+    Attributes
+    ----------
+    variables : list of DesignVariable
+    objectives : list of Objective
+    evaluations : pandas.DataFrame
+        One row per evaluated design: ``design``, ``generation``, the varied values (columns with
+        units, :attr:`DesignVariable.column`), the objectives, ``valid``, ``note``, ``seconds``.
+    start : dict
+        The row of the starting configuration (design 0).
+    base : dict
+        The starting configuration.
+    seconds : float
+        Wall time of the search.
+    """
+
+    variables: list
+    objectives: list
+    evaluations: object
+    start: dict
+    base: dict
+    seconds: float = 0.0
+    x_si: np.ndarray = field(default=None, repr=False)
+
+    @property
+    def pareto(self):
+        """The non-dominated valid designs, sorted by the first objective."""
+        ev = self.evaluations[self.evaluations["valid"]]
+        cols = [o.column for o in self.objectives]
+        idx = non_dominated(ev[cols].to_numpy()) if len(ev) else np.zeros(0, int)
+        return ev.iloc[idx].sort_values(cols[0]).reset_index(drop=True)
+
+    def to_pandas(self):
+        """The Pareto set (:attr:`pareto`): varied values with units, objectives, one row per design."""
+        p = self.pareto
+        return p[["design", "generation"] + [v.column for v in self.variables] +
+                 [o.column for o in self.objectives]]
+
+    def chosen(self) -> dict:
+        """``{"best_<objective>": row, ..., "knee": row}`` of the Pareto set."""
+        p = self.pareto
+        if not len(p):
+            return {}
+        cols = [o.column for o in self.objectives]
+        out = {f"best_{o.name}": p.loc[p[o.column].idxmin()].to_dict() for o in self.objectives}
+        out["knee"] = p.iloc[knee_index(p[cols].to_numpy())].to_dict()
+        return out
+
+    def config(self, row: dict) -> dict:
+        """The complete configuration of a design row (the starting one with the varied values set)."""
+        data = self.base
+        for k, v in enumerate(self.variables):
+            data = set_value(data, v.path, float(self.x_si[int(row["design"]), k]))
+        return data
+
+    def to_toml(self, row: dict) -> str:
+        """TOML text of a design (accepted by ``airspring vehicle response``), with its objectives."""
+        from .io.quantities import format_toml
+        lines = [f"# airspring vehicle optimize: design {int(row['design'])} (generation {int(row['generation'])})"]
+        lines += [f"#   {v.path} = {row[v.column]:.6g} {v.unit}" for v in self.variables]
+        lines += [f"#   {o.name}: {o.column} = {row[o.column]:.6g}" for o in self.objectives]
+        return "\n".join(lines) + "\n" + format_toml(self.config(row))
+
+    def summary(self) -> dict:
+        p = self.pareto
+        ev = self.evaluations
+        return {"designs_evaluated": int(len(ev)), "valid": int(ev["valid"].sum()), "pareto_designs": int(len(p)),
+                "seconds": self.seconds, "objectives": [o.name for o in self.objectives],
+                "start": {k: self.start.get(k) for k in [o.column for o in self.objectives] + ["valid", "note"]},
+                "chosen": {name: {c: r[c] for c in [v.column for v in self.variables] +
+                                  [o.column for o in self.objectives] + ["design"]}
+                           for name, r in self.chosen().items()}}
+
+    def plot(self, path=None, title=None):
+        """The conflict diagram (the paper's Figure 1): the first objective against each other one.
+
+        All valid designs (grey), the Pareto set (line), the starting design (star), the knee and
+        the extreme designs; returns the Figure.
+        """
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+        first, others = self.objectives[0], self.objectives[1:]
+        fig = Figure(figsize=(6.5 * len(others), 5.2))
+        FigureCanvasAgg(fig)
+        axes = np.atleast_1d(fig.subplots(1, len(others)))
+        ev, p, chosen = self.evaluations, self.pareto, self.chosen()
+        for ax, o in zip(axes, others):
+            ok = ev[ev["valid"]]
+            ax.plot(ok[first.column], ok[o.column], "o", color="0.75", ms=4, label="designs evaluated")
+            q = p.sort_values(first.column)
+            ax.plot(q[first.column], q[o.column], "-o", color="C0", ms=5, label="Pareto set")
+            if self.start.get("valid"):
+                ax.plot(self.start[first.column], self.start[o.column], "*", color="C3", ms=15,
+                        label="starting design")
+            for name, r in chosen.items():
+                marker = "D" if name == "knee" else "s"
+                ax.plot(r[first.column], r[o.column], marker, mfc="none", mec="k", ms=9)
+                ax.annotate(name.replace("_", " "), (r[first.column], r[o.column]), textcoords="offset points",
+                            xytext=(6, 6), fontsize=8)
+            ax.set_xlabel(first.label)
+            ax.set_ylabel(o.label)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+        fig.suptitle(title or f"design search: {len(ev)} designs, {len(p)} non-dominated (NSGA-II)")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+        return fig
+
+
+def _start_vector(base: dict, variables) -> np.ndarray:
+    """The starting values of the variables [SI] (a value left to its default starts mid-range), clipped."""
+    x = []
+    for v in variables:
+        value = get_value(base, v.path)
+        x.append(0.5 * (v.low + v.high) if value is None else min(max(value, v.low), v.high))
+    return np.array(x, float)
+
+
+def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float, *,
+             objectives: Sequence[str] = DEFAULT_OBJECTIVES, population: int = 12, generations: int = 5,
+             judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None, seed: int = 1,
+             executor=None, workers: int | None = None, progress: bool = True,
+             source: str = "<config>") -> OptimizationResult:
+    r"""Search the Pareto set of a quarter car's design by NSGA-II (pymoo).
+
+    Parameters
+    ----------
+    base : dict
+        The starting quarter-car configuration (a TOML dict with ``[vehicle]``).
+    variables : sequence of DesignVariable
+        What is varied (:func:`airspring.design.parse_vary`).
+    road : airspring.road.Road
+        The road of the ``comfort`` and ``road_holding`` objectives.
+    speed : float
+        [m/s], > 0.
+    objectives : sequence of str
+        At least two of :data:`OBJECTIVES`; default comfort against judder.
+    population, generations : int
+        NSGA-II population size and number of generations: ``population * generations``
+        designs are evaluated (the starting design is one of the first generation).
+    judder_amplitude : float
+        Road amplitude of the judder response [m] (default 0.3 mm).
+    judder_frequencies : sequence of float, optional
+        [Hz]; default 11 log-spaced over :data:`JUDDER_BAND_HZ`.
+    seed : int
+        Seed of the search (sampling, crossover, mutation): the same seed gives the same designs.
+    executor, workers, progress :
+        As :func:`~airspring.analysis.sweep.sweep` (designs run in parallel).
+
+    Returns
+    -------
+    OptimizationResult
+
+    Examples
+    --------
+    >>> from airspring.io.quantities import load_toml
+    >>> from airspring.design import parse_vary
+    >>> from airspring.road import iso8608
+    >>> base = load_toml("examples/quarter_car.toml")
+    >>> r = optimize(base, [parse_vary("valve[0].area=2mm^2:12mm^2", base)], iso8608("B", 20.0, seed=1), 20.0,
+    ...              population=4, generations=2, judder_frequencies=[8, 12, 16], workers=1, progress=False)
+    >>> len(r.evaluations)
+    8
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
+
+    objs = _objectives(objectives)
+    variables = list(variables)
+    if not variables:
+        raise ValueError("a design search needs at least one --vary")
+    if not (np.isfinite(speed) and speed > 0):
+        raise ValueError(f"speed = {speed} m/s: expected a positive speed")
+    if int(population) < 2 or int(generations) < 1:
+        raise ValueError(f"population = {population}, generations = {generations}: expected a population of at "
+                         f"least 2 and at least one generation")
+    if not (np.isfinite(judder_amplitude) and judder_amplitude > 0):
+        raise ValueError(f"judder amplitude = {judder_amplitude} m: expected a positive amplitude")
+    freqs = list(np.geomspace(*JUDDER_BAND_HZ, JUDDER_POINTS)) if judder_frequencies is None else \
+        [float(f) for f in judder_frequencies]
+    for v in variables:     # every bound must give a configuration that builds (clear error up front)
+        _check_bounds(base, v, source)
+    names = [o.name for o in objs]
+    xl, xu = np.array([v.low for v in variables]), np.array([v.high for v in variables])
+    runner = _Runner(base, variables, names, road, float(speed), float(judder_amplitude), freqs,
+                     executor, workers, progress)
+    t0 = _time.perf_counter()
+
+    class _Problem(Problem):
+        def __init__(self):
+            super().__init__(n_var=len(variables), n_obj=len(objs), n_ieq_constr=1, xl=xl, xu=xu)
+
+        def _evaluate(self, X, out, *args, **kwargs):
+            rows = runner.run(np.atleast_2d(X))
+            F = np.array([[r[o.column] if r["valid"] else 1e30 for o in objs] for r in rows], float)
+            out["F"] = F
+            out["G"] = np.array([[0.0 if r["valid"] else 1.0] for r in rows])
+
+    from scipy.stats import qmc
+    # the first generation: the starting design and a Latin hypercube over the bounds (seeded)
+    X0 = xl + (xu - xl) * qmc.LatinHypercube(d=len(variables), seed=int(seed)).random(int(population))
+    X0[0] = _start_vector(base, variables)
+    algorithm = NSGA2(pop_size=int(population), sampling=X0, eliminate_duplicates=True)
+    minimize(_Problem(), algorithm, ("n_gen", int(generations)), seed=int(seed), verbose=False)
+    return runner.result(objs, _time.perf_counter() - t0)
+
+
+def _check_bounds(base, v, source):
+    from .io.errors import ConfigError
+    from .io.vehicle_config import build_quarter_car
+    for label, value in (("LOW", v.low), ("HIGH", v.high)):
+        try:
+            build_quarter_car(set_value(base, v.path, value), source)
+        except ConfigError as exc:
+            raise ConfigError(f"the bound {label} = {v.display(value):g} {v.unit} gives an invalid configuration: "
+                              f"{exc.reason}", key=f"--vary {v.path}") from exc
+
+
+class _Runner:
+    """Evaluates populations on the sweep executors and keeps every evaluated design."""
+
+    def __init__(self, base, variables, names, road, speed, amplitude, freqs, executor, workers, progress):
+        from .analysis.sweep import default_workers
+        self.base, self.variables, self.names = base, variables, names
+        self.road, self.speed, self.amplitude, self.freqs = road, speed, amplitude, freqs
+        self.executor, self.workers = executor, workers or default_workers()
+        self.progress = progress
+        self.rows, self.x, self.generation = [], [], 0
+
+    def run(self, X: np.ndarray) -> list[dict]:
+        from .analysis.sweep import run_tasks
+        first = len(self.x)
+        designs = []
+        for k, x in enumerate(X):
+            data = self.base
+            for v, value in zip(self.variables, x):
+                data = set_value(data, v.path, float(value))
+            designs.append((first + k, data))
+            self.x.append(np.array(x, float))
+        parts = max(1, min(len(designs), self.workers if self.executor is None else len(designs)))
+        tasks = [(designs[k::parts], self.names, self.road, self.speed, self.amplitude, self.freqs)
+                 for k in range(parts)]
+
+        def failed(task, exc):
+            return [{"design": k, "valid": False, "note": f"{type(exc).__name__}: {exc}"} for k, _ in task[0]]
+        results = run_tasks(_evaluate_chunk, tasks, lambda t: len(t[0]), failed, executor=self.executor,
+                            workers=self.workers, progress=self.progress, label=f"generation {self.generation + 1}")
+        rows = sorted((r for chunk in results for r in chunk), key=lambda r: r["design"])
+        for r in rows:
+            r["generation"] = self.generation
+        self.rows += rows
+        self.generation += 1
+        return rows
+
+    def result(self, objs, seconds) -> OptimizationResult:
+        import pandas as pd
+        x = np.array(self.x)
+        frame = pd.DataFrame(self.rows)
+        for k, v in enumerate(self.variables):
+            frame.insert(2 + k, v.column, [v.display(val) for val in x[frame["design"].to_numpy(), k]])
+        for o in objs:
+            if o.column not in frame:
+                frame[o.column] = np.nan
+        frame["valid"] = frame["valid"].fillna(False).astype(bool)
+        frame["note"] = frame["note"].fillna("")
+        order = ["design", "generation"] + [v.column for v in self.variables] + [o.column for o in objs]
+        frame = frame[order + [c for c in frame.columns if c not in order]]
+        return OptimizationResult(self.variables, objs, frame, frame.iloc[0].to_dict(), self.base, seconds, x)
