@@ -3,8 +3,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import typer
-
 from airspring.design import parse_vary
 from airspring.io.quantities import load_toml
 from airspring.io.vehicle_config import build_quarter_car
@@ -87,22 +85,9 @@ def test_optimize_bad_input():
 # -- CLI -------------------------------------------------------------------------------------
 
 @pytest.fixture
-def vehicle_cli():
-    """``airspring vehicle optimize`` on a vehicle group of its own (as cli/vehicle.py registers it)."""
-    from typer.testing import CliRunner
-    from airspring.cli.vehicle_optimize import add_to
-    app = typer.Typer()
-    group = typer.Typer()
-    add_to(group)
-    app.add_typer(group, name="vehicle")
-
-    def run(*args):
-        try:
-            runner = CliRunner(mix_stderr=False)
-        except TypeError:
-            runner = CliRunner()
-        return runner.invoke(app, ["vehicle", "optimize", *[str(a) for a in args]], catch_exceptions=False)
-    return run
+def vehicle_cli(cli):
+    """``airspring vehicle optimize ...``."""
+    return lambda *args: cli("vehicle", "optimize", *args)
 
 
 @pytest.fixture
