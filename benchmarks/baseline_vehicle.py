@@ -235,9 +235,20 @@ def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=1e-7, warmup=5, max
         Mx[n - 1, :n] = 1.0
         b[n - 1] = mass - float(np.sum(y[:n]))
         step = np.linalg.solve(Mx * scale[None, :] / scale[:, None], b / scale) * scale
-        y = y + step
-        y1 = period(y)
-        res = float(np.max(np.abs(y1 - y) / scale))
+        lam = 1.0
+        while True:      # backtracking: a step that fails to integrate or grows the residual is halved
+            try:
+                y_try = y + lam * step
+                y1_try = period(y_try)
+                res_try = float(np.max(np.abs(y1_try - y_try) / scale))
+            except (RuntimeError, ValueError):
+                res_try = math.inf
+            if res_try < res or lam < 1.0 / 32.0:
+                break
+            lam *= 0.5
+        if not math.isfinite(res_try):
+            break
+        y, y1, res = y_try, y1_try, res_try
     sol = period(y, dense=True)
     t = np.arange(samples) * T / samples
     acc, ft, z, xb, xw, _ = outputs(t, sol.sol(t))
@@ -251,7 +262,15 @@ def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=1e-7, warmup=5, max
 
 
 def response(cfg, amplitudes, frequencies, **kw) -> list[dict]:
-    return [harmonic_point(cfg, a, f, **kw) for a in amplitudes for f in frequencies]
+    """``harmonic_point`` for every amplitude x frequency; a point that fails is ``converged=False``."""
+    rows = []
+    for a in amplitudes:
+        for f in frequencies:
+            try:
+                rows.append(harmonic_point(cfg, a, f, **kw))
+            except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
+                rows.append(dict(road_amplitude_mm=a * 1e3, frequency_hz=f, converged=False, error=str(exc)))
+    return rows
 
 
 def ride(cfg, time_s, road_m, rtol=1e-8, fs=500.0):

@@ -19,6 +19,7 @@ tolerances), "the same accuracy"; the speed-up is the peer's time there over air
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import sys
@@ -26,6 +27,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+print = functools.partial(print, flush=True)  # noqa: A001 (progress while it runs)
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -92,7 +95,8 @@ def main(argv=None) -> int:
         t_peer = time.perf_counter() - t0
         e = max(abs(r[k] / q[k] - 1) for r, q in zip(rows, ref) for k in ("body_gain", "wheel_load_ratio")
                 if r["converged"] and q["converged"])
-        print(f"  peer rtol {rtol:g}: {t_peer:.2f} s (one core), error {e:.2e}")
+        n_ok = sum(r["converged"] for r in rows)
+        print(f"  peer rtol {rtol:g}: {t_peer:.2f} s (one core), {n_ok}/{len(rows)} converged, error {e:.2e}")
         res[f"response_peer_{rtol:g}_s"], res[f"response_peer_{rtol:g}_error"] = t_peer, e
         if e <= max(e_air, 1e-12):
             res.update(response_peer_rtol=rtol, response_peer_s=t_peer, response_speedup=t_peer / t_air)
