@@ -75,11 +75,10 @@ def test_optimize_bad_input():
         optimize(base, v, road, 20.0, objectives=["judder"])
     with pytest.raises(ValueError, match="speed = -1"):
         optimize(base, v, road, -1.0)
-    # with an explicit pressure the LFD carries some bodies only: a bound beyond them is refused up front
-    data = {**base, "initial": {"pressure": "8.4 bar", "temperature": "20 degC"}}
-    with pytest.raises(ValueError, match=r"--vary vehicle.body_mass: the bound HIGH = 3000 kg gives an invalid "
-                                         r"configuration: initial pressure 8.4 bar cannot carry the body"):
-        optimize(data, [parse_vary("vehicle.body_mass=500kg:3000kg", data)], road, 20.0)
+    # every bound must give a valid configuration: refused before any evaluation
+    with pytest.raises(ValueError, match=r"--vary vehicle.wheel_mass: the bound LOW = 0 kg gives an invalid "
+                                         r"configuration: .*expected a positive mass"):
+        optimize(base, [parse_vary("vehicle.wheel_mass=0kg:50kg", base)], road, 20.0)
 
 
 # -- CLI -------------------------------------------------------------------------------------
