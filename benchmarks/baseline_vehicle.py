@@ -200,9 +200,14 @@ def rest_state(cfg: dict) -> tuple[np.ndarray, np.ndarray]:
     return y, s
 
 
-def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=1e-7, warmup=5, max_newton=15, samples=256):
-    """Periodic steady state under u = a sin(2 pi f t): first-harmonic gains (dict)."""
+def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=None, warmup=5, max_newton=15, samples=256):
+    """Periodic steady state under u = a sin(2 pi f t): first-harmonic gains (dict).
+
+    ``tol``: the shooting tolerance on the one-period residual relative to the state scales,
+    default ``10 * rtol`` (the integration error bounds what the shooting can reach).
+    """
     t0 = time.perf_counter()
+    tol = 10 * rtol if tol is None else tol
     w = 2 * math.pi * frequency
     rhs, outputs = make_rhs(cfg, lambda t: (amplitude * math.sin(w * t), amplitude * w * math.cos(w * t)))
     y, scale = rest_state(cfg)
