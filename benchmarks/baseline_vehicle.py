@@ -291,7 +291,8 @@ def ride(cfg, time_s, road_m, rtol=1e-8, fs=500.0):
     t_end = float(time_s[-1])
     rhs, outputs = make_rhs(cfg, lambda t: (float(sp(t)), float(dsp(t))))
     y, scale = rest_state(cfg)
-    t = np.arange(0.0, t_end, 1.0 / fs)
+    t = np.arange(int(np.floor(t_end * fs + 1e-9)) + 1) / fs
+    t = t[t <= t_end]
     sol = solve_ivp(rhs, (0.0, t_end), y, method="LSODA", rtol=rtol, atol=1e-2 * rtol * scale, t_eval=t)
     if sol.status != 0:
         raise RuntimeError(sol.message)
