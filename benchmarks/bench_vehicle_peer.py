@@ -12,7 +12,8 @@ Accuracy: the reference is the peer at rtol 1e-11. Errors: response -- the large
 of body gain and wheel-load ratio over the points both converged; ride -- the relative errors of
 the body acceleration rms, the W_k-weighted rms and the wheel-load ratio rms. The peer is timed at
 the loosest rtol (1e-6, 1e-7, 1e-8, 1e-9) whose errors are no larger than airspring's (default
-tolerances), "the same accuracy"; the speed-up is the peer's time there over airspring's.
+tolerances) up to a factor 2 (errors of the same size, "the same accuracy"; PEER_RTOLS are a
+decade apart); the speed-up is the peer's time there over airspring's.
 
     python benchmarks/bench_vehicle_peer.py [--repeat 3] [--json out.json]
 """
@@ -38,7 +39,9 @@ CONFIG = HERE.parent / "examples" / "quarter_car.toml"
 AMPS = (0.3e-3, 1e-3)
 FREQS = np.geomspace(0.5, 30.0, 13)
 SPEED = 60 / 3.6
-PEER_RTOLS = (1e-6, 1e-7, 1e-8, 1e-9)
+PEER_RTOLS = (1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
+#: errors within this factor of airspring's count as the same accuracy
+SAME = 2.0
 
 
 def best_of(fn, repeat):
@@ -98,7 +101,7 @@ def main(argv=None) -> int:
         n_ok = sum(r["converged"] for r in rows)
         print(f"  peer rtol {rtol:g}: {t_peer:.2f} s (one core), {n_ok}/{len(rows)} converged, error {e:.2e}")
         res[f"response_peer_{rtol:g}_s"], res[f"response_peer_{rtol:g}_error"] = t_peer, e
-        if e <= max(e_air, 1e-12):
+        if e <= SAME * max(e_air, 1e-12):
             res.update(response_peer_rtol=rtol, response_peer_s=t_peer, response_speedup=t_peer / t_air)
             break
     if "response_speedup" in res:
@@ -122,7 +125,7 @@ def main(argv=None) -> int:
         e = float(np.max(np.abs(ride_metrics(t, acc, ft, W) / m_ref - 1)))
         print(f"  peer rtol {rtol:g}: {t_peer:.2f} s, error {e:.2e}")
         res[f"ride_peer_{rtol:g}_s"], res[f"ride_peer_{rtol:g}_error"] = t_peer, e
-        if e <= max(e_ride, 1e-12):
+        if e <= SAME * max(e_ride, 1e-12):
             res.update(ride_peer_rtol=rtol, ride_peer_s=t_peer, ride_speedup=t_peer / t_ride)
             break
     if "ride_speedup" in res:
