@@ -144,3 +144,13 @@ def test_cli_bad_road_and_body(vehicle_cli, tmp_path):
     write_road(iso8608("A", 10.0, seed=1), good)
     r = vehicle_cli(weak, "--vary", "valve[0].area=1mm^2:2mm^2", "--road", good, "--speed", "50", "--out", out)
     assert r.exit_code == 2 and "weak.toml" in r.stderr and "initial.pressure" in r.stderr and not out.exists()
+
+
+def test_judder_counts_stalled_points_below_the_residual_tolerance():
+    import pandas as pd
+    from airspring.optimize import JUDDER_RESIDUAL_TOL, OBJECTIVES, _judder_usable
+    t = pd.DataFrame({"wheel_load_ratio": [0.01, 0.05, 0.9], "converged": [True, False, False],
+                      "residual": [5e-8, 0.5 * JUDDER_RESIDUAL_TOL, 2e-3]})
+    assert _judder_usable(t).tolist() == [True, True, False]
+    # the largest wheel-load ratio among the usable points (the 2e-3 point is left out)
+    assert OBJECTIVES["judder"].value(None, t) == 0.05

@@ -16,8 +16,9 @@ Objectives (all minimized; :data:`OBJECTIVES`):
 * ``judder`` -- the largest first-harmonic wheel-load ratio over 5-30 Hz under a small
   harmonic road (default 0.3 mm): the micro-juddering peak [-].
 
-A design is *valid* when its ride ran and every point of its judder response converged;
-invalid designs are infeasible for NSGA-II (a constraint) and never enter the Pareto set.
+A design is *valid* when its ride ran and every point of its judder response converged (or
+stalled below :data:`JUDDER_RESIDUAL_TOL`; the count of points the engine flags as unconverged
+and the largest residual are columns of the evaluations); invalid designs are infeasible for NSGA-II (a constraint) and never enter the Pareto set.
 
 References
 ----------
@@ -37,7 +38,7 @@ import numpy as np
 from .design import DesignVariable, get_value, set_value
 from .io.errors import did_you_mean
 
-__all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "evaluate_design", "optimize",
+__all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design", "optimize",
            "OptimizationResult", "non_dominated", "knee_index"]
 
 #: the band of the judder objective [Hz] (the wheel-hop resonance and around it)
@@ -45,6 +46,13 @@ JUDDER_BAND_HZ = (5.0, 30.0)
 #: frequencies of the judder response in that band
 JUDDER_POINTS = 11
 DEFAULT_OBJECTIVES = ("comfort", "judder")
+#: A judder point counts when the shooting converged or its residual (the largest one-period
+#: change of a state relative to its scale) is below this: ten times the engine's default
+#: shooting tolerance. Near the lightly damped wheel-hop resonance at small road amplitudes the
+#: shooting stalls at 1.5e-7 .. 3.3e-7 (the integration noise of rtol 1e-8), just above the
+#: tolerance 1e-7, while its first harmonics agree with the independent scipy peer to 1e-5
+#: (tests/test_baseline_vehicle.py); points above this residual make the design invalid.
+JUDDER_RESIDUAL_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -60,8 +68,15 @@ class Objective:
     def value(self, ride_summary: dict | None, judder_table) -> float:
         if self.needs == "ride":
             return float(ride_summary[self.summary_key])
-        ok = judder_table[judder_table["converged"]]
+        ok = judder_table[_judder_usable(judder_table)]
         return float(ok["wheel_load_ratio"].max())
+
+
+def _judder_usable(table):
+    """Points of a judder response whose periodic state is accurate: converged, or a shooting residual
+    below :data:`JUDDER_RESIDUAL_TOL` (see there)."""
+    residual = table["residual"] if "residual" in table else np.inf
+    return table["converged"].astype(bool) | (np.asarray(residual, float) <= JUDDER_RESIDUAL_TOL)
 
 
 OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
@@ -121,9 +136,12 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
             row["lift_off_fraction"] = summary["lift_off_fraction"]
         if any(o.needs == "judder" for o in objectives):
             table = response(car, [judder_amplitude], judder_frequencies, workers=1, progress=False).table
-            bad = int((~table["converged"]).sum())
+            row["judder_unconverged_points"] = int((~table["converged"].astype(bool)).sum())
+            row["judder_residual_max"] = float(np.nanmax(table["residual"])) if "residual" in table else np.nan
+            bad = int((~_judder_usable(table)).sum())
             if bad:
-                notes.append(f"{bad} of {len(table)} judder points did not converge")
+                notes.append(f"{bad} of {len(table)} judder points did not converge (residual above "
+                             f"{JUDDER_RESIDUAL_TOL:g})")
         for o in objectives:
             row[o.column] = o.value(summary, table)
         valid = not notes and all(np.isfinite(row[o.column]) for o in objectives)
