@@ -22,7 +22,7 @@ IMG = ROOT / "docs" / "img"
 LFD = ROOT / "examples" / "quarter_car.toml"
 CONVENTIONAL = ROOT / "examples" / "quarter_car_conventional.toml"
 AMPS_MM = (0.1, 0.3, 1.0)
-FREQS = np.geomspace(0.5, 30.0, 25)
+FREQS = np.unique(np.concatenate((np.geomspace(0.5, 30.0, 25), np.geomspace(11.0, 24.0, 25))))
 SPEED_KMH = 60.0
 from airspring.optimize import JUDDER_RESIDUAL_TOL  # noqa: E402
 

@@ -154,3 +154,17 @@ def test_judder_counts_stalled_points_below_the_residual_tolerance():
     assert _judder_usable(t).tolist() == [True, True, False]
     # the largest wheel-load ratio among the usable points (the 2e-3 point is left out)
     assert OBJECTIVES["judder"].value(None, t) == 0.05
+
+
+def test_judder_response_is_refined_at_its_peak():
+    from airspring.optimize import _judder_response, _judder_usable
+    from airspring.vehicle import load_quarter_car
+    t = _judder_response(load_quarter_car(EXAMPLE), 3e-4, np.geomspace(5.0, 30.0, 11))
+    assert len(t) == 11 + 2 + 2
+    f = t["frequency_hz"].to_numpy()
+    assert np.all(np.diff(f) > 0)
+    ok = t[_judder_usable(t)]
+    k = int(np.flatnonzero(f == ok.loc[ok["wheel_load_ratio"].idxmax(), "frequency_hz"])[0])
+    # two halvings of the 18 % log spacing beside the peak: neighbours within 4.6 %
+    neighbours = [f[j] for j in (k - 1, k + 1) if 0 <= j < len(f)]
+    assert all(max(g / f[k], f[k] / g) < 1.046 for g in neighbours)

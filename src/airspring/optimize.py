@@ -14,7 +14,8 @@ Objectives (all minimized; :data:`OBJECTIVES`):
 * ``comfort`` -- ISO 2631-1 :math:`W_k` weighted rms body acceleration [m/s^2] on the road;
 * ``road_holding`` -- wheel-load ratio rms on the road, :math:`\sigma(F_t)/((M+m)g)` [-];
 * ``judder`` -- the largest first-harmonic wheel-load ratio over 5-30 Hz under a small
-  harmonic road (default 0.3 mm): the micro-juddering peak [-].
+  harmonic road (default 0.3 mm): the micro-juddering peak [-]; 11 log-spaced frequencies,
+  refined twice at the midpoints beside the peak (4.5 % apart there).
 
 A design is *valid* when its ride ran and every point of its judder response converged (or
 stalled below :data:`JUDDER_RESIDUAL_TOL`; the count of points the engine flags as unconverged
@@ -43,8 +44,9 @@ __all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "J
 
 #: the band of the judder objective [Hz] (the wheel-hop resonance and around it)
 JUDDER_BAND_HZ = (5.0, 30.0)
-#: frequencies of the judder response in that band
+#: frequencies of the judder response in that band (log-spaced), and the refinements around its peak
 JUDDER_POINTS = 11
+JUDDER_REFINEMENTS = 2
 DEFAULT_OBJECTIVES = ("comfort", "judder")
 #: A judder point counts when the shooting converged or its residual (the largest one-period
 #: change of a state relative to its scale) is below this: ten times the engine's default
@@ -135,7 +137,7 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
             summary = ride(car, road, speed).summary()
             row["lift_off_fraction"] = summary["lift_off_fraction"]
         if any(o.needs == "judder" for o in objectives):
-            table = response(car, [judder_amplitude], judder_frequencies, workers=1, progress=False).table
+            table = _judder_response(car, judder_amplitude, judder_frequencies)
             row["judder_unconverged_points"] = int((~table["converged"].astype(bool)).sum())
             row["judder_residual_max"] = float(np.nanmax(table["residual"])) if "residual" in table else np.nan
             bad = int((~_judder_usable(table)).sum())
@@ -150,6 +152,28 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
         row.update(valid=False, note=f"{type(exc).__name__}: {' '.join(str(exc).split())}")
     row["seconds"] = _time.perf_counter() - t0
     return row
+
+
+def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS):
+    """The harmonic response over ``frequencies``, refined at the geometric midpoints beside its peak.
+
+    The wheel-hop resonance is sharp at small amplitudes (a 11-point grid over 5-30 Hz is 18 %
+    apart); each refinement adds the two midpoints around the largest usable wheel-load ratio,
+    halving the spacing there.
+    """
+    import pandas as pd
+    from .vehicle import response
+    table = response(car, [amplitude], sorted(frequencies), workers=1, progress=False).table
+    for _ in range(refinements):
+        ok = table[_judder_usable(table)].sort_values("frequency_hz")
+        f = table["frequency_hz"].sort_values().to_numpy()
+        if not len(ok) or len(f) < 2:
+            break
+        k = int(np.searchsorted(f, ok.loc[ok["wheel_load_ratio"].idxmax(), "frequency_hz"]))
+        new = [np.sqrt(f[j] * f[j + 1]) for j in (k - 1, k) if 0 <= j < len(f) - 1]
+        more = response(car, [amplitude], new, workers=1, progress=False).table
+        table = pd.concat([table, more], ignore_index=True).sort_values("frequency_hz").reset_index(drop=True)
+    return table
 
 
 def _evaluate_chunk(designs, objective_names, road, speed, amplitude, freqs):
