@@ -114,8 +114,8 @@ def search(numbers, road, quick):
                  progress=False, seed=1)
     numbers["search"] = {**r.summary(), "wall_s": time.perf_counter() - t0, "vary": list(VARY),
                          "road": "ISO 8608 class B, 150 m, seed 1 (synthetic)", "speed_km_h": SPEED_KMH}
-    r.plot(IMG / "vehicle_pareto.png", title=f"design search on the reference quarter car: {len(r.evaluations)} "
-                                               f"designs (NSGA-II), comfort against judder")
+    r.plot(IMG / "vehicle_pareto.png", title=f"reference quarter car: {len(r.evaluations)} designs (NSGA-II), "
+                                               f"class B road at {SPEED_KMH:g} km/h (synthetic)")
     return r
 
 

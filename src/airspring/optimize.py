@@ -308,11 +308,11 @@ class OptimizationResult:
                 ax.plot(r[first.column], r[o.column], marker, mfc="none", mec="k", ms=9)
                 ax.annotate(name.replace("_", " "), (r[first.column], r[o.column]), textcoords="offset points",
                             xytext=(6, 6), fontsize=8)
-            ax.set_xlabel(first.label)
-            ax.set_ylabel(o.label)
+            ax.set_xlabel(first.label, fontsize=9)
+            ax.set_ylabel(o.label, fontsize=9)
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8)
-        fig.suptitle(title or f"design search: {len(ev)} designs, {len(p)} non-dominated (NSGA-II)")
+        fig.suptitle(title or f"design search: {len(ev)} designs, {len(p)} non-dominated (NSGA-II)", fontsize=10)
         fig.tight_layout()
         if path is not None:
             fig.savefig(path, dpi=120)
