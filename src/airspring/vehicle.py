@@ -1,4 +1,4 @@
-r"""The LFD in the car: a quarter car on a road (docs/model.md, "Quarter car"; issue 7).
+r"""The LFD in the car: a quarter car on a road (docs/model.md, section 11 "The vehicle"; issue 7).
 
 Body mass :math:`M` above the LFD (gas force and every bellows element in parallel), wheel
 mass :math:`m` below it, a tire spring :math:`k_t` with optional damping :math:`c_t` that lifts
@@ -21,7 +21,7 @@ The same compiled gas and element kernels and integrator as the test rig run it
 
 References
 ----------
-docs/model.md, "Quarter car"; M. Mitschke, H. Wallentowitz, *Dynamik der Kraftfahrzeuge*,
+docs/model.md, section 11 "The vehicle"; M. Mitschke, H. Wallentowitz, *Dynamik der Kraftfahrzeuge*,
 Springer (the two-mass quarter-car model).
 """
 from __future__ import annotations
@@ -32,182 +32,20 @@ from typing import Sequence
 
 import numpy as np
 
+from .car import MIN_VOLUME_FRACTION, STANDARD_GRAVITY, QuarterCar, settled_masses
 from .excitation import Harmonic
-from .numerics.kernels import QUARTER_CAR, output_fields, pack
+from .numerics.kernels import output_fields
 from .numerics.shooting import periodic_steady_state
 from .numerics.solve import Stats, advance, rest_state, state_scales
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
-           "STANDARD_GRAVITY", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
+           "STANDARD_GRAVITY", "RIDE_RTOL", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
 
-#: standard gravity [m/s^2]
-STANDARD_GRAVITY = 9.80665
+#: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
+#: (benchmarks/bench_vehicle.py prints the deviation); the rig's 1e-8 is for characteristics
+RIDE_RTOL = 1e-6
 #: largest step of a ride [s] (the road is resolved by the error control; this bounds the output interpolation)
 MAX_STEP = 0.01
-#: the static equilibrium must leave every chamber at least this fraction of its volume at z = 0
-MIN_VOLUME_FRACTION = 0.5
-
-
-@dataclass(frozen=True)
-class QuarterCar:
-    r"""A quarter car: the LFD between a body mass and a wheel mass, on a tire.
-
-    Parameters
-    ----------
-    lfd : LFD
-        The suspension (gas and bellows elements in parallel).
-    body_mass : float
-        :math:`M` [kg], the sprung mass on this corner.
-    wheel_mass : float
-        :math:`m` [kg].
-    tire_stiffness : float
-        :math:`k_t` [N/m].
-    tire_damping : float
-        :math:`c_t` [N s/m], default 0.
-    gravity : float
-        :math:`g` [m/s^2], default standard gravity.
-
-    Examples
-    --------
-    >>> from airspring.vehicle import load_quarter_car
-    >>> car = load_quarter_car("examples/quarter_car.toml")
-    >>> round(car.static_wheel_load)          # (M + m) g [N]
-    6423
-    >>> round(car.equilibrium_compression * 1e3, 6)   # levelled: z_eq = 0 mm
-    0.0
-    """
-
-    lfd: object
-    body_mass: float
-    wheel_mass: float
-    tire_stiffness: float
-    tire_damping: float = 0.0
-    gravity: float = STANDARD_GRAVITY
-
-    def __post_init__(self):
-        for key in ("body_mass", "wheel_mass", "tire_stiffness", "gravity"):
-            v = getattr(self, key)
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"{key} = {v}: expected a positive finite value (SI)")
-        if not (np.isfinite(self.tire_damping) and self.tire_damping >= 0):
-            raise ValueError(f"tire_damping = {self.tire_damping} N*s/m: expected >= 0")
-
-    @classmethod
-    def levelled(cls, lfd, body_mass, wheel_mass, tire_stiffness, tire_damping=0.0, gravity=STANDARD_GRAVITY):
-        r"""The quarter car with the LFD's pressure set so that its static force at z = 0 carries :math:`Mg`.
-
-        :math:`p_0 = p_a + M g / A_T(0)` (:meth:`~airspring.model.LFD.pressure_for_load`).
-        """
-        p0 = lfd.pressure_for_load(body_mass * gravity, lfd.bearing_area(0.0), lfd.ambient_pressure)
-        return cls(lfd.replace(initial_pressure=p0), body_mass, wheel_mass, tire_stiffness, tire_damping, gravity)
-
-    @property
-    def static_wheel_load(self) -> float:
-        """:math:`(M + m) g` [N]."""
-        return (self.body_mass + self.wheel_mass) * self.gravity
-
-    @property
-    def body_weight(self) -> float:
-        """:math:`M g` [N]."""
-        return self.body_mass * self.gravity
-
-    def static_force(self, z: float) -> float:
-        r"""Static LFD force [N] at compression ``z`` [m]: the settled gas plus the bellows springs.
-
-        Settled: isothermal at :math:`T_0`, every group of chambers joined by valves at one
-        pressure with the mass it holds at :math:`p_0`, z = 0 (:func:`settled_masses`). Jenkins
-        elements are unstressed and Maxwell branches relaxed at equilibrium.
-        """
-        lfd = self.lfd
-        m = settled_masses(lfd, z)
-        t0, r = lfd.initial_temperature, lfd.gas.gas_constant
-        f = sum((mi * r * t0 / c.volume_at(z) - lfd.ambient_pressure) * c.bearing_area(z)
-                for mi, c in zip(m, lfd.chambers))
-        return float(f + lfd.primitives.stiffness * z)
-
-    @property
-    def equilibrium_compression(self) -> float:
-        r""":math:`z_{eq}` [m] where the static LFD force carries the body, :math:`F_s(z_{eq}) = M g`.
-
-        Raises ValueError if no such compression exists where every chamber keeps at least
-        :data:`MIN_VOLUME_FRACTION` of its volume (the pressure cannot carry the body).
-        """
-        return _equilibrium(self)
-
-    def replace(self, **changes) -> "QuarterCar":
-        return replace(self, **changes)
-
-    def pack(self, road_excitation):
-        """The compiled model of this car on a road excitation (height [m] over time [s])."""
-        return pack(self.lfd, road_excitation, mode=QUARTER_CAR, body_mass=self.body_mass,
-                    wheel_mass=self.wheel_mass, tire_stiffness=self.tire_stiffness,
-                    tire_damping=self.tire_damping, gravity=self.gravity,
-                    static_compression=self.equilibrium_compression)
-
-
-def settled_masses(lfd, z: float) -> np.ndarray:
-    r"""Gas masses [kg] per chamber at rest at compression ``z`` [m] after the valves have equalized.
-
-    Every group of chambers joined by valves holds its mass at :math:`p_0`, :math:`T_0`, z = 0,
-    at one pressure :math:`p = p_0\sum V_{i}(0)/\sum V_i(z)` (isothermal). Exact for orifice and
-    linear valves; a pressure-limiting valve without leak settles within its opening pressure,
-    which is not modelled (it is taken as equalizing).
-    """
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-    n = lfd.n_chambers
-    ij = np.array([v.between for v in lfd.valves], int).reshape(-1, 2)
-    graph = coo_matrix((np.ones(len(ij)), (ij[:, 0], ij[:, 1])), shape=(n, n))
-    _, label = connected_components(graph, directed=False)
-    v0 = np.array([c.volume for c in lfd.chambers])
-    vz = np.array([float(c.volume_at(z)) for c in lfd.chambers])
-    m0 = lfd.initial_masses()
-    m = np.empty(n)
-    for g in np.unique(label):
-        k = label == g
-        m[k] = m0[k].sum() * vz[k] / vz[k].sum()
-    return m
-
-
-def _equilibrium(car) -> float:
-    from scipy.optimize import brentq
-    w = car.body_weight
-    if car.static_force(0.0) == w:
-        return 0.0
-    lo, hi = _volume_limits(car.lfd)
-    g = lambda z: car.static_force(z) - w   # noqa: E731
-    pts = np.linspace(lo, hi, 201)
-    vals = np.array([g(z) for z in pts])
-    k0 = int(np.argmin(np.abs(pts)))
-    # the root nearest to z = 0 of a sign change
-    cands = [k for k in range(len(pts) - 1) if np.sign(vals[k]) != np.sign(vals[k + 1])]
-    if not cands:
-        raise ValueError(
-            f"initial pressure {car.lfd.initial_pressure / 1e5:.4g} bar cannot carry the body: the static force "
-            f"ranges {vals.min():.4g} N .. {vals.max():.4g} N over the compressions "
-            f"{lo * 1e3:.3g} mm .. {hi * 1e3:.3g} mm that keep {MIN_VOLUME_FRACTION:.0%} of every chamber volume, "
-            f"but the body weighs {w:.4g} N; expected a pressure near "
-            f"{car.lfd.pressure_for_load(w, car.lfd.bearing_area(0.0), car.lfd.ambient_pressure) / 1e5:.4g} bar "
-            "(or leave the pressure out to level the LFD)")
-    k = min(cands, key=lambda k: abs(k - k0))
-    return float(brentq(g, pts[k], pts[k + 1], xtol=1e-15, rtol=1e-14))
-
-
-def _volume_limits(lfd):
-    """Compressions [m] between which every chamber keeps MIN_VOLUME_FRACTION of its volume at z = 0."""
-    from scipy.optimize import brentq
-    lo, hi = -1.0, 1.0
-    for c in lfd.chambers:
-        f = lambda z: c.volume_at(z) - MIN_VOLUME_FRACTION * c.volume   # noqa: E731
-        for sgn in (1.0, -1.0):
-            edge = sgn * 1.0
-            if f(edge) < 0:
-                r = brentq(f, 0.0, edge)
-                if sgn > 0:
-                    hi = min(hi, r)
-                else:
-                    lo = max(lo, r)
-    return lo, hi
 
 
 def load_quarter_car(path) -> QuarterCar:
@@ -331,7 +169,7 @@ def _road_excitation(road, speed):
 
 
 def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0, progress: bool = False,
-         chunks: int = 40) -> RideResult:
+         rtol: float | None = None, chunks: int = 40) -> RideResult:
     r"""Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 
     Parameters
@@ -350,6 +188,9 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     progress : bool
         A progress bar on stderr (a terminal only); the ride is integrated in ``chunks`` calls
         of the compiled integrator (no Python per step).
+    rtol : float, optional
+        Relative tolerance of the integration, default :data:`RIDE_RTOL`; the absolute
+        tolerances are ``rtol / 100`` of the state scales (as the LFD's 1e-8 / 1e-10).
 
     Examples
     --------
@@ -376,7 +217,10 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     lay = P.layout
     lo, hi = exc.range
     scales = state_scales(lfd, P, max(hi - lo, 1e-3))
-    atol = opts.atol * scales
+    rtol = RIDE_RTOL if rtol is None else float(rtol)
+    if not 0 < rtol < 1:
+        raise ValueError(f"rtol = {rtol}: expected a relative tolerance in (0, 1)")
+    atol = rtol / 100 * scales
     z_eq = car.equilibrium_compression
     y = _rest(car, P, z_eq)
     hist = np.zeros(P.nj + 1)
@@ -397,7 +241,7 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     try:
         for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
             st = stops[(stops > a) & (stops <= b)]
-            y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, opts.rtol, atol, h, MAX_STEP, st,
+            y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
                                                        t_out=t_out[first[k]:first[k + 1]],
                                                        max_steps=opts.max_steps, stats=stats)
             bar.advance(1)
@@ -466,6 +310,11 @@ class _bar:
 #: the columns every response table starts with
 RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gain", "stroke_gain",
                     "wheel_load_ratio", "body_accel_m_s2", "converged")
+#: convergence of the periodic state: largest residual of the period map relative to the state scales
+#: (positions: the road amplitude). The LFD's own ``shooting_tol`` (1e-7) is below the integration
+#: noise of the lightly damped wheel-hop mode at rtol 1e-8; at 1e-6 the gains agree with those at
+#: rtol 1e-9 to 6 digits (benchmarks/README.md)
+RESPONSE_SHOOTING_TOL = 1e-6
 #: samples of the recorded period (first harmonics by the DFT of one period: exact for band-limited signals)
 RESPONSE_SAMPLES = 128
 
@@ -486,7 +335,9 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
     exc = Harmonic(amplitude, f)
     P = car.pack(exc)
     lfd = car.lfd
-    opts = lfd.solver if warmup is None else replace(lfd.solver, warmup_cycles=int(warmup))
+    opts = replace(lfd.solver, shooting_tol=max(lfd.solver.shooting_tol, RESPONSE_SHOOTING_TOL))
+    if warmup is not None:
+        opts = replace(opts, warmup_cycles=int(warmup))
     lay = P.layout
     scales = state_scales(lfd, P, amplitude)
     z_eq = car.equilibrium_compression
@@ -532,8 +383,17 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
            "stroke_amplitude_mm": abs(fz) * 1e3,
            "wheel_load_min_n": float(cols["tire_force"].min()),
            "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
-           "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods}
+           "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
     return row, (sh.x.copy() if converged else None), (sh.jacobian if converged else None)
+
+
+def _warm(car):
+    """Load the compiled kernels in this process (forked workers inherit them): a few steps of a ride."""
+    exc = Harmonic(1e-4, 1.0)
+    P = car.pack(exc)
+    y = _rest(car, P, car.equilibrium_compression)
+    advance(P, np.zeros(P.nj + 1), y, 0.0, 1e-3, 1e-6, 1e-6 * state_scales(car.lfd, P), 1e-4, 1e-3, np.zeros(0),
+            t_out=np.array([0.0, 1e-3]))
 
 
 def _response_solve(car, amplitude, warmup, f, x_guess, jac_guess):
@@ -630,6 +490,9 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     executor, workers, progress :
         As :func:`~airspring.analysis.sweep.sweep`.
 
+    A point counts as converged when the residual of the period map is below
+    :data:`RESPONSE_SHOOTING_TOL` of the state scales (and the Jenkins histories repeat).
+
     Returns
     -------
     ResponseResult
@@ -665,7 +528,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False,
                  "error": f"{type(exc).__name__}: {exc}"} for f in task[2]]
     results = run_tasks(_response_chain, tasks, lambda t: len(t[2]), failed, executor=executor, workers=workers,
-                        progress=progress, warm=lambda: _response_point(car, amps[0], sorted_f[0]),
+                        progress=progress, warm=lambda: _warm(car),
                         label="response")
     df = pd.DataFrame([r for chain in results for r in chain])
     for col in RESPONSE_COLUMNS:
