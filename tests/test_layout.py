@@ -12,7 +12,8 @@ PKG = Path(__file__).resolve().parents[1] / "src" / "airspring"
 #: draw themselves (``result.plot()``); the command line on top.
 LAYERS = {"_jit": 0, "physics": 1, "numerics": 2, "excitation": 2, "model": 2, "io": 2, "analysis": 3,
           "plotting": 3, "plotting_records": 3, "identification": 4,
-          "car": 2, "comfort": 3, "vehicle": 4, "__main__": 9, "cli": 9}
+          "car": 2, "comfort": 3, "vehicle": 4, "road": 2, "design": 2, "optimize": 5,
+          "__main__": 9, "cli": 9}
 
 
 def _imports(path: Path):
