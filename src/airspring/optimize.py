@@ -17,9 +17,9 @@ Objectives (all minimized; :data:`OBJECTIVES`):
   harmonic road (default 0.3 mm): the micro-juddering peak [-]; 11 log-spaced frequencies,
   refined twice at the midpoints beside the peak (4.5 % apart there).
 
-A design is *valid* when its ride ran and every point of its judder response converged (or
-stalled below :data:`JUDDER_RESIDUAL_TOL`; the count of points the engine flags as unconverged
-and the largest residual are columns of the evaluations); invalid designs are infeasible for NSGA-II (a constraint) and never enter the Pareto set.
+A design is *valid* when its ride ran and every point of its judder response converged (residual
+below :data:`JUDDER_RESIDUAL_TOL`; the count of points the engine flags as unconverged and the
+largest residual are columns of the evaluations); invalid designs are infeasible for NSGA-II (a constraint) and never enter the Pareto set.
 
 References
 ----------
@@ -49,11 +49,11 @@ JUDDER_POINTS = 11
 JUDDER_REFINEMENTS = 2
 DEFAULT_OBJECTIVES = ("comfort", "judder")
 #: A judder point counts when the shooting converged or its residual (the largest one-period
-#: change of a state relative to its scale) is below this: ten times the engine's default
-#: shooting tolerance. Near the lightly damped wheel-hop resonance at small road amplitudes the
-#: shooting stalls at 1.5e-7 .. 3.3e-7 (the integration noise of rtol 1e-8), just above the
-#: tolerance 1e-7, while its first harmonics agree with the independent scipy peer to 1e-5
-#: (tests/test_baseline_vehicle.py); points above this residual make the design invalid.
+#: change of a state relative to its scale) is below this -- the tolerance the engine's response
+#: uses too (``vehicle.RESPONSE_SHOOTING_TOL``; near the lightly damped wheel-hop resonance the
+#: shooting stalls at the integration noise of rtol 1e-8, 1.5e-7 .. 9e-7, where the first harmonics
+#: agree with the independent scipy peer to 1e-5, tests/test_baseline_vehicle.py). Points above
+#: it make the design invalid.
 JUDDER_RESIDUAL_TOL = 1e-6
 
 
