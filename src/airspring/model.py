@@ -97,15 +97,17 @@ class LFD:
             ij = tuple(self._index(b, names) for b in v.between)
             if len(ij) != 2 or ij[0] == ij[1]:
                 raise ValueError(f"valve between {list(v.between)}: expected two different chambers")
+            v.check_gas(self.gas)  # what the valve's kind needs of the gas (e.g. laminar ratio above critical)
             valves.append(replace(v, between=ij))
         object.__setattr__(self, "chambers", chambers)
         object.__setattr__(self, "valves", tuple(valves))
         object.__setattr__(self, "elements", tuple(self.elements))
         for key in ("ambient_pressure", "ambient_temperature", "initial_pressure", "initial_temperature"):
-            if not getattr(self, key) > 0:
-                raise ValueError(f"{key} = {getattr(self, key)}: expected a positive absolute value (SI)")
-        if self.heat_transfer_coefficient < 0:
-            raise ValueError(f"heat_transfer_coefficient = {self.heat_transfer_coefficient}: expected >= 0")
+            if not 0 < getattr(self, key) < np.inf:
+                raise ValueError(f"{key} = {getattr(self, key)}: expected a positive finite absolute value (SI)")
+        if not 0 <= self.heat_transfer_coefficient < np.inf:
+            raise ValueError(f"heat_transfer_coefficient = {self.heat_transfer_coefficient}: expected a finite "
+                             "value >= 0")
 
     @staticmethod
     def _index(b, names):
