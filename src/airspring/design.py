@@ -49,12 +49,13 @@ def parse_path(path: str) -> list[tuple[str, str | None]]:
 
 def unit_of(path: str) -> str:
     """The SI unit of the quantity at ``path`` (``""`` for a plain number)."""
-    from .io.config import QUANTITY_UNITS
+    from .io.config import quantity_units
     segments = parse_path(path)
     key = segments[-1][0]
     if segments[0][0] == "vehicle" and key in VEHICLE_UNITS:
         return VEHICLE_UNITS[key]
-    units = {**_EXTRA_UNITS, **QUANTITY_UNITS}
+    # the format's unit table: the sections' keys and those of every registered kind
+    units = {**_EXTRA_UNITS, **quantity_units()}
     if key not in units:
         raise ConfigError(f"not a quantity of the configuration{did_you_mean(key, units)}", key=str(path))
     return units[key]
