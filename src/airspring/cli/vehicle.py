@@ -19,6 +19,8 @@ def register(app: typer.Typer) -> None:
                         help="The LFD in a quarter car ([vehicle] table): harmonic road response and rides.")
     group.command()(response)
     group.command()(ride)
+    from .vehicle_optimize import add_to
+    add_to(group)               # vehicle optimize (the design search)
     app.add_typer(group, name="vehicle")
 
 
