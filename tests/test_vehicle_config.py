@@ -66,5 +66,10 @@ def test_missing_vehicle_keys_and_tables():
 def test_a_pressure_that_cannot_carry_the_body():
     d = _data()
     d["initial"]["pressure"] = "1.5 bar"
-    with pytest.raises(ConfigError, match=r"initial\.pressure.*cannot carry the body"):
+    with pytest.raises(ConfigError, match=r"initial\.pressure.*cannot carry the body") as err:
         build_quarter_car(d)
+    # the message quotes the static force itself (not its difference from the weight): with the valve
+    # equalized, F(z) = (p0 V(0)/V(z) - pa) A_T, A_T = 80 cm^2, V(z) = 3 L - 80 cm^2 z; the largest is at the
+    # compression limit where the upper chamber keeps half its volume (z = 37.5 mm)
+    fmax = (1.5e5 * 3e-3 / (3e-3 - 0.008 * 0.0375) - 1e5) * 0.008
+    assert f".. {fmax:.4g} N over the compressions" in str(err.value)

@@ -23,6 +23,8 @@ from pathlib import Path
 import numba
 from numba import njit
 
+__all__ = ["compiled"]
+
 #: package folders (and files) whose modules hold compiled code
 _COMPILED_SOURCES = ("physics", "numerics", "identification", "_jit.py")
 

@@ -156,7 +156,7 @@ def _equilibrium(car) -> float:
     if not cands:
         raise ValueError(
             f"initial pressure {car.lfd.initial_pressure / 1e5:.4g} bar cannot carry the body: the static force "
-            f"ranges {vals.min():.4g} N .. {vals.max():.4g} N over the compressions "
+            f"ranges {vals.min() + w:.4g} N .. {vals.max() + w:.4g} N over the compressions "
             f"{lo * 1e3:.3g} mm .. {hi * 1e3:.3g} mm that keep {MIN_VOLUME_FRACTION:.0%} of every chamber volume, "
             f"but the body weighs {w:.4g} N; expected a pressure near "
             f"{car.lfd.pressure_for_load(w, car.lfd.bearing_area(0.0), car.lfd.ambient_pressure) / 1e5:.4g} bar "

@@ -19,6 +19,8 @@ from .physics.gas import Gas
 from .physics.geometry import Chamber
 from .physics.valves import Valve
 
+__all__ = ["SolverOptions", "LFD"]
+
 
 @dataclass(frozen=True)
 class SolverOptions:

@@ -22,6 +22,8 @@ from ..numerics.kernels import MASS_ON_BASE, output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 from .history import HistoryResult
 
+__all__ = ["G", "CoupledResult", "mass_on_base"]
+
 G = 9.80665  # standard gravity [m/s^2]
 
 

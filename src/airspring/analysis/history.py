@@ -13,6 +13,8 @@ import numpy as np
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 
+__all__ = ["history_table", "HistoryResult", "simulate"]
+
 
 def history_table(r):
     """The time series of a result (``time, z, force, force_gas, force_elements, pressure, temperature,

@@ -13,6 +13,8 @@ import numpy as np
 
 from .harmonic import characterize
 
+__all__ = ["TuningPoint", "tuning_point"]
+
 
 @dataclass(frozen=True)
 class TuningPoint:

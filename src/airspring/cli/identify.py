@@ -14,6 +14,8 @@ import typer
 from .options import Out
 from .support import check_out_dir, console, counting, dumps, fail, note, num, table, user_errors, write_outputs
 
+__all__ = ["register", "analyze", "fit_dma", "fit_pleat", "fit_lfd", "PARTIAL_EXIT", "fit_figure8"]
+
 fit_app = typer.Typer(name="fit", no_args_is_help=True, rich_markup_mode=None,
                       help="Identify the bellows (DMA, pleat test) and calibrate the whole LFD (rig records).")
 

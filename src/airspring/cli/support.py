@@ -21,6 +21,10 @@ import typer
 
 from ..io.errors import ConfigError
 
+__all__ = ["USAGE_EXIT", "UserError", "fail", "user_errors", "counting", "note", "positive", "finite",
+           "distinct", "cycles_option", "protocol_text", "check_stroke", "admissible_amplitude", "num",
+           "jsonable", "dumps", "console", "table", "describe_model", "check_out_dir", "write_outputs"]
+
 #: exit status of every user mistake (the same as typer's own usage errors)
 USAGE_EXIT = 2
 

@@ -15,6 +15,9 @@ import math
 import numbers
 from typing import Any, Iterable
 
+__all__ = ["ConfigError", "format_value", "toml_inline", "did_you_mean", "one_of", "join_key",
+           "check_keys", "section", "array_of_tables", "require_string", "pick_kind"]
+
 _MISSING = object()
 
 

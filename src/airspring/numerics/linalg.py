@@ -6,6 +6,8 @@ leading ``m x m`` block is factored; the quadrature rows are solved by substitut
 """
 from .._jit import compiled
 
+__all__ = ["lu_factor", "lu_solve", "solve_stage"]
+
 
 @compiled
 def lu_factor(a, piv, m):

@@ -20,6 +20,8 @@ from .._jit import compiled
 from .kernels import fd_jacobian_columns, jacobian_signs, system_accept, system_jacobian, system_output, system_rhs
 from .linalg import lu_factor, solve_stage
 
+__all__ = ["integrate", "OK", "MAX_STEPS", "STEP_TOO_SMALL"]
+
 # Rodas4 tableau (transformed form: stages k_i solve (I/(h*gamma) - J) k_i = f(...) + h d_i f_t + sum C_ij k_j / h)
 GAMMA = 0.25
 A21 = 1.544

@@ -29,6 +29,9 @@ import numpy as np
 
 from .solve import advance
 
+__all__ = ["FD_STEP", "set_jacobian_threads", "jacobian_threads", "ShootingResult", "PeriodMap",
+           "periodic_steady_state"]
+
 
 #: relative finite-difference step of the shooting Jacobian (large enough to stay above the
 #: integration noise when a slow thermal mode makes the map nearly singular)

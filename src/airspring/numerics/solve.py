@@ -9,6 +9,8 @@ import numpy as np
 from .kernels import KernelParams, n_outputs
 from .rosenbrock import OK, integrate
 
+__all__ = ["IntegrationError", "Stats", "rest_state", "state_scales", "advance"]
+
 _STATUS = {1: "too many steps", 2: "step size underflow (the solution may have left the physical range)"}
 
 

@@ -6,3 +6,5 @@ plain functions so that the kernels in :mod:`airspring.numerics` call them witho
 interpreter; the dataclasses describe the network (chambers = state-carrying nodes,
 valves and bellows elements = stateless or history-carrying connectors).
 """
+
+__all__ = []

@@ -5,6 +5,8 @@ heat flow into chamber :math:`i` is Newton's law of cooling against the ambient.
 """
 from .._jit import compiled
 
+__all__ = ["wall_heat_flow"]
+
 
 @compiled(inline="always")
 def wall_heat_flow(h, wall_area, t_ambient, t_gas):

@@ -105,6 +105,7 @@ def generate_dispatcher() -> str:
              'run ``python -m airspring.numerics.mechanics`` after adding a mechanics."""',
              "from ..._jit import compiled", "from ..header import I_MODE"]
     lines += [f"from . import {m.__name__.rsplit('.', 1)[1]}" for m in MODULES]
+    lines += ["", "__all__ = [" + ", ".join(f'"{fn}"' for fn in FUNCTIONS) + "]"]
     for fn, args in FUNCTIONS.items():
         lines += ["", "", '@compiled(inline="always")', f"def {fn}({args}):", "    mode = ip[I_MODE]"]
         for m in MODULES[1:]:

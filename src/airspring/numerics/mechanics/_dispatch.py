@@ -6,6 +6,8 @@ from . import prescribed
 from . import mass_on_base
 from . import quarter_car
 
+__all__ = ["compression", "rhs", "force_partial", "signs", "output"]
+
 
 @compiled(inline="always")
 def compression(t, y, f, ip):
