@@ -19,7 +19,7 @@ The reference two-chamber LFD, built in Python (``examples/lfd_2chamber.toml`` i
 (26.88, 456.96)
 >>> r = asp.characterize(lfd, amplitude=1e-3, frequency=2.0)          # periodic steady state
 >>> r.converged, r.valid, round(r.cdyn * 1e-3, 1)                      # c_dyn in N/mm
-(True, True, 159.3)
+(True, True, 175.6)
 
 References
 ----------

@@ -1,8 +1,14 @@
-r"""Displacement histories that drive an LFD (MODEL.md, "Characteristics under harmonic excitation").
+r"""Displacement histories that drive an LFD (docs/model.md, section 7).
 
 Compression ``z`` [m], ``z > 0`` shortens the spring. Each excitation gives the compiled
 kernels its arrays (:meth:`kernel_arrays`) and the times the integrator must step onto
 (:meth:`stops`: turning points, sample instants), where the Jenkins histories are exact.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 7.
 """
 from __future__ import annotations
 

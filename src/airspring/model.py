@@ -4,8 +4,14 @@ r"""The LFD network: chambers (nodes) joined by valves (connectors), bellows ele
 points to simulate it. It is built from Python directly or from a configuration file
 (:func:`airspring.io.config.load_config`). All values are SI and all pressures absolute.
 
-Sign convention (MODEL.md): ``z`` is the spring compression (``z > 0`` shortens the spring);
+Sign convention (docs/model.md, section 1): ``z`` is the spring compression (``z > 0`` shortens the spring);
 the force ``F > 0`` pushes back; a stiffness ``dF/dz`` is positive.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 2, 5.
 """
 from __future__ import annotations
 

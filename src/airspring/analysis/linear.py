@@ -1,6 +1,6 @@
-r"""Linear theory of the LFD (paper eqs. (1)-(6); MODEL.md "Linear theory").
+r"""Linear theory of the LFD (paper eqs. (1)-(6); docs/model.md, section 9).
 
-Small-amplitude linearization of the n-chamber model of MODEL.md about rest: every chamber at
+Small-amplitude linearization of the n-chamber model of docs/model.md about rest: every chamber at
 :math:`p_0, T_0`, compression :math:`z = 0`. With :math:`m_i = p_0 V_i/(R T_0)` and the
 perturbations :math:`\delta p_i, \delta T_i` the chamber equations (7)-(13) become
 
@@ -19,6 +19,12 @@ at :math:`T_0`. If :math:`T_a \ne T_0` the rest state is no equilibrium (the gas
 products with the perturbations are left out.
 
 All values SI; stiffness [N/m], frequency [Hz].
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 9.
 """
 from __future__ import annotations
 
@@ -129,7 +135,7 @@ def c_inf(model, z: float = 0.0) -> float:
 # -- Zener ----------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Zener:
-    r"""Two chambers joined by one valve: a standard linear solid (MODEL.md, eq. (6)).
+    r"""Two chambers joined by one valve: a standard linear solid (docs/model.md, section 9; eq. (6)).
 
     .. math:: K(\omega) = c_0 + (c_\infty - c_0)\frac{i\omega\tau}{1 + i\omega\tau}
 
@@ -184,7 +190,7 @@ def _two_chamber(model):
 
 
 def zener(model, conductance: float | None = None) -> Zener:
-    r"""The Zener element of a two-chamber model, adiabatic chambers (eq. (6), MODEL.md).
+    r"""The Zener element of a two-chamber model, adiabatic chambers (eq. (6), docs/model.md, section 9).
 
     .. math:: \tau = \frac{V_1 V_2}{\kappa R T_0 G (V_1 + V_2)}, \qquad f_0 = \frac{1}{2\pi\tau}
 

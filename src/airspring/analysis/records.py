@@ -1,4 +1,4 @@
-r"""Characteristics of measured force-displacement records (paper eq. (18), Figure 6; MODEL.md).
+r"""Characteristics of measured force-displacement records (paper eq. (18), Figure 6; docs/model.md, section 7).
 
 A record (:class:`airspring.io.records.Record`) holds a few cycles of a sinusoidal excitation.
 :func:`analyze_record`
@@ -23,7 +23,13 @@ eq. (18) takes the extremes of noisy samples and reads high, by about one noise 
 (a few % when the loop is only tens of sigmas tall).
 
 These are the characteristics of the recorded cycles (for the synthetic rig data: the periodic
-state; for a rig protocol "N cycles from rest", the cycles recorded), see MODEL.md.
+state; for a rig protocol "N cycles from rest", the cycles recorded), see docs/model.md, section 8.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 7.
 """
 from __future__ import annotations
 

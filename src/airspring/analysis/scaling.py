@@ -1,4 +1,4 @@
-r"""Dimensional-analysis laws of the paper (eqs. (19)-(23); MODEL.md "Dimensional analysis").
+r"""Dimensional-analysis laws of the paper (eqs. (19)-(23); docs/model.md, section 10).
 
 The paper states the laws as proportionalities (the formulas were lost in the text extraction);
 here each one gets its constant from the two-chamber linear theory of :mod:`.linear`, so the
@@ -11,7 +11,7 @@ laws are estimates that can be checked against the simulation, not only trends.
 .. math:: \Delta V = \frac{\hat z}{2}\sum_i \left|A_i - \frac{A V_i}{V}\right|
           \;\overset{n=2}{=}\; \hat z\,\frac{|A_1 V_2 - A_2 V_1|}{V}.
 
-With the reduced volume :math:`V' = V_1 V_2/V` the two-chamber Zener value of MODEL.md,
+With the reduced volume :math:`V' = V_1 V_2/V` the two-chamber Zener value of docs/model.md (section 10),
 :math:`\frac{\pi}{2}\kappa p_0\hat z^2 (A_{T1}V_2 - A_{T2}V_1)(A_1V_2 - A_2V_1)/(V_1V_2V)`, is exactly
 
 .. math:: W_{d,max} = \frac{\pi}{2}\,\kappa\,p_0\,\frac{\Delta V\,\Delta V_T}{V'} \quad (20),
@@ -40,6 +40,12 @@ Both keep :math:`W_{d,max}` at the Zener value, since :math:`\omega\tau` rises m
 :math:`\hat{\Delta p} \ll p_0` (incompressible orifice law), well above the laminar range
 :math:`\hat{\Delta p} \gg 2(1-\pi_{lam})p_0`, adiabatic chambers, condition (19) of small amplitudes.
 :func:`equivalent_tuning_frequency` evaluates the same fixed point with the full valve law.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 10.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-r"""Generalized Maxwell model (Prony series) from a DMA of the bellows rubber (MODEL.md, section 5).
+r"""Generalized Maxwell model (Prony series) from a DMA of the bellows rubber (docs/model.md, section 6; paper section 5).
 
 The storage and loss stiffness of a generalized Maxwell model,
 
@@ -28,6 +28,12 @@ weighted residual sum :math:`\chi^2` compares the fit with the stated noise:
 
 Branches of zero stiffness (below 1e-9 of the total: round-off) are dropped. The individual
 :math:`c_k, \tau_k` are not unique (the Prony problem is ill-conditioned); :math:`K'(f)` and :math:`K''(f)` inside the measured window are.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 6.
 """
 from __future__ import annotations
 

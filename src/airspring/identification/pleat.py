@@ -1,4 +1,4 @@
-r"""Masing model of the bellows from double rolling pleat tests (MODEL.md, section 5).
+r"""Masing model of the bellows from double rolling pleat tests (docs/model.md, section 6; paper section 5).
 
 A pleat test records the bellows force alone along a sine of a few amplitudes. The bellows is
 modelled as a linear spring, a Masing model (Jenkins elements in parallel) and, optionally, a
@@ -28,6 +28,12 @@ frequency is lumped into the spring and the Masing elements.
 
 Elements that never slip in any record are springs as far as the data can tell; they are folded
 into :math:`k_{lin}`.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 6.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-r"""Compiled right-hand side, force and outputs of an LFD network (MODEL.md, eqs. (7)-(17)).
+r"""Compiled right-hand side, force and outputs of an LFD network (docs/model.md, sections 3-6; paper eqs. (7)-(17)).
 
 The model is packed once into :class:`KernelParams`: one float array ``f`` and one integer
 array ``i`` (SI values and a header of sizes and offsets). Compiled functions receive just
@@ -28,6 +28,12 @@ Jenkins elements (Coulomb, Masing) are not ODE states: their history ``hist = [f
 (forces at the compression ``z_0`` where the current step began) is updated exactly at the
 end of every accepted step, :math:`f \leftarrow \mathrm{clip}(f + k\,\Delta z, \pm F_s)`, so the
 right-hand side stays continuous (Lipschitz) and the integrator never stalls on a stick-slip switch.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 3-6.
 """
 from __future__ import annotations
 

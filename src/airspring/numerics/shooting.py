@@ -1,4 +1,4 @@
-r"""Periodic steady state of a harmonically driven LFD by Newton shooting (MODEL.md, eq. (18)).
+r"""Periodic steady state of a harmonically driven LFD by Newton shooting (docs/model.md, section 8; paper eq. (18)).
 
 The one-period map :math:`\Phi(x_0) = x(T)` of the dynamic states (masses, energies, Maxwell
 forces) is solved for :math:`\Phi(x) = x`. The Jacobian :math:`\partial\Phi/\partial x - I` comes
@@ -15,7 +15,13 @@ fixed at its initial value (the state about which the linear theory is taken) an
 per cycle is reported.
 
 Why not cycle-to-cycle convergence: the wall time constant :math:`m c_v/(h A_W)` is seconds, so
-at 100 Hz it takes hundreds of cycles to settle (MODEL.md).
+at 100 Hz it takes hundreds of cycles to settle (docs/model.md, section 8).
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 8.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-r"""Bellows elements in parallel with the gas force (paper sections 4, 5; Figures 7, 9; MODEL.md).
+r"""Bellows elements in parallel with the gas force (paper sections 4, 5; Figures 7, 9; docs/model.md, section 6).
 
 Sign convention: an element force is positive when it pushes back against compression
 (``z > 0`` shortens the spring), like the gas force, so a stiffness is positive.
@@ -21,6 +21,12 @@ with a default are optional in the configuration) and its small-amplitude linear
 :meth:`Element.linearized` (a :class:`LinearElement`: the stiffness of its springs and stuck
 Jenkins elements and its relaxation branches), from which the linear theory builds the
 complex stiffness :math:`K(f)` of the bellows.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 6.
 """
 from __future__ import annotations
 
@@ -156,7 +162,7 @@ class Jenkins(Element):
     r"""Jenkins element: stiffness ``stiffness`` [N/m] in series with a slider of ``slip_force`` [N].
 
     It sticks truly (no velocity regularization); it slips once the spring force reaches
-    :math:`\pm F_s`. Closed forms for a harmonic amplitude :math:`a > F_s/k` (MODEL.md):
+    :math:`\pm F_s`. Closed forms for a harmonic amplitude :math:`a > F_s/k` (docs/model.md, section 6):
     :math:`W_d = 4F_s(a - F_s/k)`, :math:`c_{dyn} = F_s/a`.
     """
 
@@ -427,7 +433,7 @@ def jenkins_force(f0, z0, z, k, fs):
 
     .. math:: f = \mathrm{clip}(f_0 + k (z - z_0), -F_s, F_s)
 
-    Exact for a monotone displacement path from ``z0`` to ``z`` (MODEL.md).
+    Exact for a monotone displacement path from ``z0`` to ``z`` (docs/model.md, section 6).
     """
     f = f0 + k * (z - z0)
     if f > fs:
@@ -439,7 +445,7 @@ def jenkins_force(f0, z0, z, k, fs):
 
 @compiled(inline="always")
 def maxwell_branch_update(q, c, tau, dt, dz):
-    r"""Exact update of a Maxwell branch force over a step with constant velocity (MODEL.md).
+    r"""Exact update of a Maxwell branch force over a step with constant velocity (docs/model.md, section 6).
 
     .. math:: q \leftarrow e^{-\Delta t/\tau} q + c\,\frac{\tau}{\Delta t}(1 - e^{-\Delta t/\tau})\,\Delta z
     """

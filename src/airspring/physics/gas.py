@@ -1,7 +1,13 @@
-r"""Ideal gas with constant heat capacities (MODEL.md, "Conventions"; paper eqs. (12), (13)).
+r"""Ideal gas with constant heat capacities (docs/model.md, section 2; paper eqs. (12), (13)).
 
 All functions take and return SI values: pressure [Pa], temperature [K], mass [kg],
 internal energy [J], volume [m^3].
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 2.
 """
 from __future__ import annotations
 

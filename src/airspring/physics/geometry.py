@@ -1,6 +1,6 @@
 r"""Chamber geometry: areas as functions of the compression z, and the exact volume.
 
-Sign convention (MODEL.md): ``z`` is the spring compression, ``z > 0`` shortens the spring.
+Sign convention (docs/model.md, section 1): ``z`` is the spring compression, ``z > 0`` shortens the spring.
 Chamber :math:`i` has displacement area :math:`A_i(z)` with :math:`dV_i/dz = -A_i(z)`, so
 
 .. math:: V_i(z) = V_{i0} - \int_0^z A_i(\zeta)\, d\zeta
@@ -8,6 +8,12 @@ Chamber :math:`i` has displacement area :math:`A_i(z)` with :math:`dV_i/dz = -A_
 An area may be negative (a chamber that grows on compression). Position-dependent areas
 (rolling-lobe bellows) are tables interpolated linearly between knots and held constant
 beyond the first and last knot; the volume is the exact integral of that interpolant.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 2.
 """
 from __future__ import annotations
 

@@ -1,7 +1,13 @@
-r"""Heat transfer through the chamber wall (MODEL.md, chamber equations; paper eqs. (9), (10)).
+r"""Heat transfer through the chamber wall (docs/model.md, section 3; paper eqs. (9), (10)).
 
 The wall has no thermal inertia (the paper neglects the heat capacity of the metal): the
 heat flow into chamber :math:`i` is Newton's law of cooling against the ambient.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 3.
 """
 from .._jit import compiled
 

@@ -34,6 +34,12 @@ know: a kind validates :math:`\pi_{lam}` against the smallest admissible critica
 (:math:`\inf_{\kappa>1}\pi^* = 0`, so :math:`0 < \pi_{lam} < 1`), and the network
 (:class:`~airspring.model.LFD`, the configuration loader) against :math:`\pi^*(\kappa)` of its gas
 through :meth:`Valve.check_gas`.
+
+References
+----------
+.. [1] W. A. Fongue, P. F. Pelz, J. Kieserling, "The dynamic performance of air spring air damping
+   systems by means of small excitations", ISMA 2012, pp. 3891-3904.
+.. [2] docs/model.md of this repository, section 4.
 """
 from __future__ import annotations
 
@@ -105,7 +111,7 @@ def orifice_mass_flow(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_l
         \dot m = \dot m(\pi_{lam}) \frac{1-\pi}{1-\pi_{lam}} \quad (\pi \ge \pi_{lam})
 
     The laminar branch regularizes the infinite conductance of the nozzle law at
-    :math:`\Delta p = 0` and is continuous at :math:`\pi_{lam}` (MODEL.md).
+    :math:`\Delta p = 0` and is continuous at :math:`\pi_{lam}` (docs/model.md, section 4).
 
     Parameters
     ----------
