@@ -53,6 +53,13 @@ def load_quarter_car(path) -> QuarterCar:
 
     Without ``pressure`` or ``load`` in ``[initial]`` the LFD is levelled on the body; with an
     explicit pressure the static equilibrium compression must exist (else a ConfigError).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> car = asp.load_quarter_car("examples/quarter_car.toml")      # levelled on the body
+    >>> car.body_mass, car.wheel_mass, round(float(car.lfd.initial_pressure) * 1e-5, 3), round(car.static_wheel_load, 1)
+    (600.0, 55.0, 8.355, 6423.4)
     """
     from .io.vehicle_config import load_quarter_car as _load
     return _load(path)

@@ -62,6 +62,14 @@ def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> Coup
         [kg]; default :math:`W/g`.
     weight : float, optional
         [N]; default the static force at z = 0.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> r = asp.mass_on_base(model, asp.Harmonic(1e-3, 1.0), 2.0)   # 1 mm base motion at 1 Hz, 2 s
+    >>> round(r.mass, 1)                                              # kg: the static force / g
+    652.6
     """
     weight = model.static_force(0.0) if weight is None else float(weight)
     mass = weight / G if mass is None else float(mass)

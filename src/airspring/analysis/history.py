@@ -63,6 +63,14 @@ def simulate(model, excitation, t_out=None) -> HistoryResult:
         Output instants [s], from the start of the history on (a ``Sampled`` one starts at its
         first sample, a ``Harmonic`` one at t = 0); default the samples of a ``Sampled``
         excitation, or 200 per period over 10 periods of a ``Harmonic`` one.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> h = asp.simulate(model, asp.Harmonic(1e-3, 2.0))         # 10 periods from rest
+    >>> len(h.time), round(float(h.force.min()), 1), round(float(h.force.max()), 1)
+    (2001, 6225.2, 6579.3)
     """
     if t_out is None:
         if hasattr(excitation, "time"):

@@ -111,6 +111,12 @@ def c0(model, z: float = 0.0) -> float:
     Gas force only (bellows elements excluded). At :math:`z \ne 0` areas and volumes are taken
     at ``z`` [m] and each chamber's :math:`p_i` after isothermal settling (:func:`c_inf`); a
     group then has :math:`A_{T,g} A_g / \sum_{i\in g} V_i/(\kappa p_i)`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> round(asp.c0(asp.load_config("examples/lfd_2chamber.toml")) * 1e-3, 2)   # N/mm
+    26.88
     """
     p, vz, a, at, slope, _ = _rest(model, z)
     grp = chamber_groups(model)
@@ -127,6 +133,12 @@ def c_inf(model, z: float = 0.0) -> float:
 
     Gas force only. At :math:`z \ne 0`, chamber pressures after isothermal settling within each
     group of chambers joined by valves (each chamber's own :math:`p_i` in place of :math:`p_0`).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> round(asp.c_inf(asp.load_config("examples/lfd_2chamber.toml")) * 1e-3, 2)   # N/mm
+    456.96
     """
     p, vz, a, at, slope, _ = _rest(model, z)
     return float(model.gas.kappa * np.sum(p * at * a / vz) + np.sum((p - model.ambient_pressure) * slope))
@@ -202,6 +214,13 @@ def zener(model, conductance: float | None = None) -> Zener:
         (:func:`complex_stiffness` includes them).
     conductance : float, optional
         Override of :math:`G` [kg/(s Pa)], e.g. :func:`equivalent_conductance`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> z = asp.zener(asp.load_config("examples/lfd_2chamber.toml"))
+    >>> round(z.tau * 1e3, 2), round(z.f0, 2), round(float(z.wd_max(1e-3)), 3)     # ms, Hz, J at 1 mm
+    (10.33, 15.41, 0.676)
     """
     _two_chamber(model)
     g = sum(valve_conductance(v, model) for v in model.valves) if conductance is None else conductance
@@ -341,6 +360,13 @@ def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True
 
     Exact transfer function; :math:`f = 0` gives the static (isothermal if :math:`h > 0`)
     stiffness. ``frequency`` [Hz], scalar or array; returns the same shape.
+
+    Examples
+    --------
+    >>> import numpy as np, airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> np.round(asp.complex_stiffness(model, [0.0, 15.41, 1e3]) * 1e-3, 1)   # N/mm: isothermal, f0, closed
+    array([ 19.2  +0.j , 241.9+215.1j, 456.9  +6.6j])
     """
     f = np.asarray(frequency, float)
     k = state_space(model, z, elements=elements, minimal=True).transfer(f)
@@ -353,6 +379,12 @@ def relaxation_frequencies(model, z: float = 0.0, *, elements: bool = False) -> 
     The eigenvalues :math:`\lambda_k` of the minimal realization (real and negative for a passive
     network): valve equalization (:math:`f_0` for two adiabatic chambers), wall heat exchange, and
     with ``elements`` the Maxwell branches.
+
+    Examples
+    --------
+    >>> import numpy as np, airspring as asp
+    >>> np.round(asp.relaxation_frequencies(asp.load_config("examples/lfd_2chamber.toml")), 4)   # walls, valve
+    array([ 0.0158,  0.0221, 15.4146])
     """
     ss = state_space(model, z, elements=elements, minimal=True)
     return np.sort(np.abs(np.linalg.eigvals(ss.A))) / (2 * np.pi) if ss.A.size else np.zeros(0)

@@ -152,6 +152,12 @@ def equivalent_tuning_frequency(model, amplitude: float) -> float:
     DescribingFunctionRangeError
         (a ValueError, with ``amplitude``) where :math:`\hat{\Delta p} \ge 2 p_0`, naming the largest
         amplitude with a linear theory.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> round(asp.equivalent_tuning_frequency(asp.load_config("examples/lfd_2chamber.toml"), 1e-3), 3)  # Hz at 1 mm
+    3.714
     """
     _two_chamber(model)
     (v1, v2), (a1, a2), _ = _geometry(model)

@@ -191,6 +191,17 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     SweepResult
         Table sorted by set, amplitude, frequency in the order given; ``converged``, ``valid``
         and ``validity`` per point (:meth:`SweepResult.counts`).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> s = asp.sweep(model, [1e-3], [0.1, 1.0, 10.0], workers=1, progress=False)
+    >>> print(s.table[["frequency_hz", "cdyn_n_per_mm", "converged", "valid"]].round(1).to_string(index=False))
+     frequency_hz  cdyn_n_per_mm  converged  valid
+              0.1           26.9       True   True
+              1.0           60.8       True   True
+             10.0          436.9       True   True
     """
     models = list(models) if models is not None else [model]
     freqs = [float(f) for f in frequencies]

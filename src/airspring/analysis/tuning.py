@@ -32,6 +32,13 @@ def tuning_point(model, amplitude, f_lo=1e-2, f_hi=1e2, scan=9, rel_width=2e-3, 
 
     ``rel_width`` is the final bracket width in ln f (2e-3: the frequency to 0.1 %).
     Extra keywords go to :func:`~airspring.analysis.harmonic.characterize`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> t = asp.tuning_point(asp.load_config("examples/lfd_2chamber.toml"), 1e-3)
+    >>> t.converged, round(t.frequency, 2), round(t.wd, 3)       # Hz, J: the largest W_d at 1 mm
+    (True, 3.82, 0.66)
     """
     cache = {}
     ok = [True]

@@ -117,6 +117,13 @@ def load_config(path) -> LFD:
     -------
     LFD
         All values SI [Pa, K, m^3, m^2, ...], pressures absolute.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> model.chamber_names, model.static_force()          # N, eq. (17)
+    (['upper', 'lower'], 6400.0)
     """
     data = load_toml(path)
     if isinstance(data, dict) and "name" not in data:

@@ -164,6 +164,14 @@ class Jenkins(Element):
     It sticks truly (no velocity regularization); it slips once the spring force reaches
     :math:`\pm F_s`. Closed forms for a harmonic amplitude :math:`a > F_s/k` (docs/model.md, section 6):
     :math:`W_d = 4F_s(a - F_s/k)`, :math:`c_{dyn} = F_s/a`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> r = asp.characterize(model.replace(elements=(asp.Jenkins(stiffness=2e5, slip_force=20.0),)), 1e-3, 1.0)
+    >>> round(r.cdyn_elements, 6), round(r.wd_elements, 6)    # F_s/a [N/m], 4 F_s (a - F_s/k) [J]
+    (20000.0, 0.072)
     """
 
     stiffness: float
@@ -238,6 +246,13 @@ class Maxwell(Element):
 
     ``stiffness`` [N/m] and ``relaxation_time`` [s] are lists of equal length;
     ``elastic_stiffness`` :math:`c_e` [N/m] defaults to 0.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> mx = asp.Maxwell(stiffness=(6e3, 4e3), relaxation_time=(0.002, 0.2), elastic_stiffness=8e3)
+    >>> mx.storage_stiffness([0.1, 10.0]).round(1), mx.loss_stiffness([0.1, 10.0]).round(1)   # N/m
+    (array([ 8062.2, 12068.1]), array([ 502.4, 1058.6]))
     """
 
     stiffness: tuple
