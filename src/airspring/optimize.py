@@ -125,7 +125,7 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
         [Hz].
     """
     from .io.vehicle_config import build_quarter_car
-    from .vehicle import response, ride
+    from .vehicle import ride
     objectives = [OBJECTIVES[n] for n in objective_names]
     row = {o.column: np.nan for o in objectives}
     t0 = _time.perf_counter()

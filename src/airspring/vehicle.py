@@ -37,6 +37,7 @@ from .excitation import Harmonic
 from .numerics.kernels import output_fields
 from .numerics.shooting import periodic_steady_state
 from .numerics.solve import Stats, advance, rest_state, state_scales
+from .analysis.progress import ProgressBar
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_RTOL", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
@@ -242,7 +243,7 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     stops = np.zeros(0)
     out = np.empty((len(t_out), P.n_outputs))
     h = min(1e-3, t_end / 100)
-    bar = _bar(progress, len(edges) - 1, "ride")
+    bar = ProgressBar(progress, len(edges) - 1, "ride")
     t0 = _time.perf_counter()
     y0 = y.copy()
     try:
@@ -288,29 +289,6 @@ def _energy(car, lay, y0, y1, cols, z_eq) -> dict:
             "lfd_work_j": w_gas + w_el, "gas_work_j": w_gas, "elements_work_j": w_el,
             "gas_energy_change_j": du, "heat_in_j": float(y1[lay["q_in"]]), "volume_work_j": float(y1[lay["w_pv"]]),
             "residual_j": float(w_road - (kin + grav + w_tire + w_gas + w_el))}
-
-
-class _bar:
-    """A rich progress bar over ``total`` chunks on stderr (a terminal only; silent when disabled)."""
-
-    def __init__(self, enabled, total, label):
-        self._p = None
-        import sys
-        if enabled and sys.stderr.isatty():
-            from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-            self._p = Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                               console=Console(stderr=True), transient=True)
-            self._p.start()
-            self._task = self._p.add_task(label, total=total)
-
-    def advance(self, k):
-        if self._p is not None:
-            self._p.advance(self._task, k)
-
-    def close(self):
-        if self._p is not None:
-            self._p.stop()
 
 
 # -- harmonic road response ---------------------------------------------------------------------------

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..numerics.shooting import jacobian_threads, set_jacobian_threads
 from .harmonic import _check_protocol, characterize
+from .progress import ProgressBar
 from .thermal import MAX_TEMPERATURE
 
 __all__ = ["COLUMNS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area", "default_workers",
@@ -219,7 +220,7 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
             m.check_stroke(offset - a, offset + a)
             for chunk in _chunks(sorted_f, n_chains_per if len(models) == 1 else 1):
                 tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset, max_temperature))
-    bar = _progress(progress, len(models) * len(amps) * len(freqs))
+    bar = ProgressBar(progress, len(models) * len(amps) * len(freqs), "sweep")
     try:
         results = _execute(tasks, executor, workers, bar)
     finally:
@@ -281,7 +282,7 @@ def run_tasks(fn, tasks, size, failed, *, executor=None, workers=1, progress=Tru
     ``fn(*task)`` returns the rows of one task (a module-level function, so that it pickles);
     ``size(task)`` its number of points; ``failed(task, exc)`` the rows of a task whose worker died.
     """
-    bar = _progress(progress, sum(size(t) for t in tasks), label)
+    bar = ProgressBar(progress, sum(size(t) for t in tasks), label)
     try:
         return _run_all(fn, tasks, size, failed, executor, workers, bar, warm)
     finally:
@@ -348,24 +349,3 @@ def _warm_compiled_code(model):
     characterize(model, 1e-4, 1.0, samples=16)
 
 
-class _progress:
-    """A rich progress bar over points (silent when ``enabled`` is False)."""
-
-    def __init__(self, enabled, total, label="sweep"):
-        self._p = None
-        if enabled:
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn, TextColumn
-            import sys
-            from rich.console import Console
-            self._p = Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                               console=Console(stderr=True), transient=True, disable=not sys.stderr.isatty())
-            self._p.start()
-            self._task = self._p.add_task(label, total=total)
-
-    def advance(self, k):
-        if self._p is not None:
-            self._p.advance(self._task, k)
-
-    def close(self):
-        if self._p is not None:
-            self._p.stop()

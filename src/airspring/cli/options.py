@@ -6,9 +6,10 @@ from typing import Annotated, Optional
 
 import typer
 
-from .support import distinct, positive
+from .support import distinct, fail, note, positive
 
-__all__ = ["Config", "Amplitudes", "Cycles", "Out", "DEFAULT_AMPLITUDES_MM", "amplitudes", "load_model"]
+__all__ = ["Config", "Amplitudes", "Cycles", "Out", "Fmin", "Fmax", "Points", "Frequencies", "Workers", "Scheduler",
+           "DEFAULT_AMPLITUDES_MM", "amplitudes", "load_model", "frequencies", "dask_executor", "workers_option"]
 
 
 def _opt(*names, metavar, help, **kw):
@@ -23,6 +24,14 @@ Amplitudes = Annotated[Optional[list[float]], _opt("--amplitude", "-a", metavar=
 Cycles = Annotated[Optional[int], _opt("--cycles", metavar="N",
                                        help="Rig protocol: N cycles from rest (default: the periodic steady state).")]
 Out = Annotated[Optional[Path], _opt("--out", "-o", metavar="DIR", help="Directory for the output files.")]
+Fmin = Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest frequency in Hz.")]
+Fmax = Annotated[Optional[float], _opt("--fmax", metavar="HZ", help="Highest frequency in Hz (included).")]
+Points = Annotated[Optional[int], _opt("--points", metavar="N", help="Log-spaced frequencies from fmin to fmax.")]
+Frequencies = Annotated[Optional[list[float]], _opt("--frequency", "-f", metavar="HZ",
+                                                     help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points).")]
+Workers = Annotated[Optional[int], _opt("--workers", metavar="N", help="Local worker processes (default: all cores).")]
+Scheduler = Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
+                                          help="Address of a dask.distributed scheduler to run on.")]
 #: amplitudes of ``check`` and ``linear`` when none is given [mm]
 DEFAULT_AMPLITUDES_MM = (1.0, 2.0, 3.0)
 
@@ -35,3 +44,46 @@ def load_model(config: Path):
 def amplitudes(values, default=None) -> list[float]:
     values = list(values or default or [])
     return distinct("--amplitude", [positive("--amplitude", a, "mm") for a in values], "mm")
+
+
+def frequencies(frequency, fmin, fmax, points) -> list[float]:
+    """The frequencies [Hz] of ``--frequency`` (repeatable) or of a log grid ``--fmin --fmax --points``."""
+    grid = {"--fmin": fmin, "--fmax": fmax, "--points": points}
+    given = [k for k, v in grid.items() if v is not None]
+    if frequency and given:
+        fail(f"give either --frequency or --fmin/--fmax/--points, not both (got --frequency and {given[0]})")
+    if frequency:
+        return distinct("--frequency", [positive("--frequency", f, "Hz") for f in frequency], "Hz")
+    if not given:
+        fail("missing frequencies: give --fmin HZ --fmax HZ --points N, or --frequency HZ (repeatable)")
+    missing = [k for k in grid if grid[k] is None]
+    if missing:
+        fail(f"missing {', '.join(missing)}: a frequency grid needs --fmin, --fmax and --points")
+    lo, hi = positive("--fmin", fmin, "Hz"), positive("--fmax", fmax, "Hz")
+    if not lo < hi:
+        fail(f"--fmin = {lo:g} Hz, --fmax = {hi:g} Hz: expected fmin < fmax")
+    if points < 2:
+        fail(f"--points = {points}: expected at least 2 points")
+    import numpy as np
+    return [float(x) for x in np.logspace(np.log10(lo), np.log10(hi), points)]
+
+
+def dask_executor(stack, address: str):
+    """A ``concurrent.futures`` executor on the dask scheduler at ``address`` (closed with ``stack``)."""
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        fail("--scheduler needs dask.distributed, which is not installed: pip install 'airspring[dask]'")
+    note(f"connecting to the dask scheduler at {address} ...")
+    try:
+        client = stack.enter_context(Client(address))
+    except (OSError, ValueError) as exc:
+        fail(f"--scheduler {address}: cannot connect to the dask scheduler ({exc})")
+    return client.get_executor()
+
+
+def workers_option(workers: int | None) -> int | None:
+    """``--workers``: at least 1 when given."""
+    if workers is not None and workers < 1:
+        fail(f"--workers = {workers}: expected at least 1")
+    return workers

@@ -8,7 +8,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import Amplitudes, Config, Cycles, Out, _opt, amplitudes, load_model
+from .options import (Amplitudes, Config, Cycles, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt,
+                      amplitudes, dask_executor, frequencies, load_model, workers_option)
 from .support import (check_out_dir, check_stroke, console, cycles_option, distinct, dumps, fail, finite, note, num,
                       positive, protocol_text, table, user_errors, write_outputs)
 
@@ -113,56 +114,12 @@ def _print_harmonic(model, r, s, what, off):
 
 # -- sweep -----------------------------------------------------------------------------------
 
-def _frequencies(frequency, fmin, fmax, points) -> list[float]:
-    grid = {"--fmin": fmin, "--fmax": fmax, "--points": points}
-    given = [k for k, v in grid.items() if v is not None]
-    if frequency and given:
-        fail(f"give either --frequency or --fmin/--fmax/--points, not both (got --frequency and {given[0]})")
-    if frequency:
-        return distinct("--frequency", [positive("--frequency", f, "Hz") for f in frequency], "Hz")
-    if not given:
-        fail("missing frequencies: give --fmin HZ --fmax HZ --points N, or --frequency HZ (repeatable)")
-    missing = [k for k in grid if grid[k] is None]
-    if missing:
-        fail(f"missing {', '.join(missing)}: a frequency grid needs --fmin, --fmax and --points")
-    lo, hi = positive("--fmin", fmin, "Hz"), positive("--fmax", fmax, "Hz")
-    if not lo < hi:
-        fail(f"--fmin = {lo:g} Hz, --fmax = {hi:g} Hz: expected fmin < fmax")
-    if points < 2:
-        fail(f"--points = {points}: expected at least 2 points")
-    import numpy as np
-    return [float(x) for x in np.logspace(np.log10(lo), np.log10(hi), points)]
-
-
-def _dask_executor(stack, address: str):
-    try:
-        from dask.distributed import Client
-    except ImportError:
-        fail("--scheduler needs dask.distributed, which is not installed: pip install 'airspring[dask]'")
-    note(f"connecting to the dask scheduler at {address} ...")
-    try:
-        client = stack.enter_context(Client(address))
-    except (OSError, ValueError) as exc:
-        fail(f"--scheduler {address}: cannot connect to the dask scheduler ({exc})")
-    return client.get_executor()
-
-
 def sweep(config: Config, amplitude: Amplitudes = None,
-          fmin: Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest frequency in Hz.")] = None,
-          fmax: Annotated[Optional[float], _opt("--fmax", metavar="HZ",
-                                                help="Highest frequency in Hz (included).")] = None,
-          points: Annotated[Optional[int], _opt("--points", metavar="N",
-                                                help="Log-spaced frequencies from fmin to fmax.")] = None,
-          frequency: Annotated[Optional[list[float]], _opt(
-              "--frequency", "-f", metavar="HZ",
-              help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points).")] = None,
+          fmin: Fmin = None, fmax: Fmax = None, points: Points = None, frequency: Frequencies = None,
           offset: Annotated[float, _opt("--offset", metavar="MM", help="Static compression in mm.",
                                         show_default=True)] = 0.0,
           cycles: Cycles = None,
-          workers: Annotated[Optional[int], _opt("--workers", metavar="N",
-                                                 help="Local worker processes (default: all cores).")] = None,
-          scheduler: Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
-                                                   help="Address of a dask.distributed scheduler to run on.")] = None,
+          workers: Workers = None, scheduler: Scheduler = None,
           valve_area: Annotated[Optional[list[float]], _opt(
               "--valve-area", metavar="MM2",
               help="Orifice valve area in mm^2 (repeatable; one amplitude): Figure 6b.")] = None,
@@ -177,12 +134,11 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         amps = amplitudes(amplitude)
         if not amps:
             fail("missing --amplitude: give at least one amplitude in mm")
-        freqs = _frequencies(frequency, fmin, fmax, points)
+        freqs = frequencies(frequency, fmin, fmax, points)
         off = finite("--offset", offset, "mm")
         t_max = _max_temperature(max_temperature)
         cycles = cycles_option(cycles)
-        if workers is not None and workers < 1:
-            fail(f"--workers = {workers}: expected at least 1")
+        workers_option(workers)
         if valve_area:
             areas = distinct("--valve-area", [positive("--valve-area", a, "mm^2") for a in valve_area], "mm^2")
             if len(amps) != 1:
@@ -190,7 +146,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         check_out_dir(out)
         model = load_model(config)
         check_stroke(model, amps, off)
-        executor = _dask_executor(stack, scheduler) if scheduler else None
+        executor = dask_executor(stack, scheduler) if scheduler else None
         from ..analysis.sweep import SweepResult, sweep as run_sweep
         what = protocol_text(cycles)
         note(f"sweeping {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "

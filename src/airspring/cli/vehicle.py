@@ -7,7 +7,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import Amplitudes, Config, Out, _opt, amplitudes
+from .options import (Amplitudes, Config, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt, amplitudes,
+                      dask_executor, frequencies, workers_option)
 from .support import check_out_dir, console, dumps, fail, note, num, positive, table, user_errors, write_outputs
 
 __all__ = ["response", "ride", "register", "read_road_csv"]
@@ -37,21 +38,11 @@ def _load_car(config: Path):
 # -- response --------------------------------------------------------------------------------
 
 def response(config: Config, amplitude: Amplitudes = None,
-             fmin: Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest frequency in Hz.")] = None,
-             fmax: Annotated[Optional[float], _opt("--fmax", metavar="HZ",
-                                                   help="Highest frequency in Hz (included).")] = None,
-             points: Annotated[Optional[int], _opt("--points", metavar="N",
-                                                   help="Log-spaced frequencies from fmin to fmax.")] = None,
-             frequency: Annotated[Optional[list[float]], _opt(
-                 "--frequency", "-f", metavar="HZ",
-                 help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points).")] = None,
+             fmin: Fmin = None, fmax: Fmax = None, points: Points = None, frequency: Frequencies = None,
              cycles: Annotated[Optional[int], _opt("--cycles", metavar="N",
                                                    help="Warm-up cycles before the shooting "
                                                         "(default: the configuration's solver.warmup_cycles).")] = None,
-             workers: Annotated[Optional[int], _opt("--workers", metavar="N",
-                                                    help="Local worker processes (default: all cores).")] = None,
-             scheduler: Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
-                                                      help="Address of a dask.distributed scheduler.")] = None,
+             workers: Workers = None, scheduler: Scheduler = None,
              out: Out = None):
     """Periodic steady state of the quarter car under a harmonic road u = a sin(2 pi f t).
 
@@ -59,19 +50,17 @@ def response(config: Config, amplitude: Amplitudes = None,
     static wheel load) and the body acceleration, first harmonics. With --out DIR: response.csv
     and response.png.
     """
-    from .rig import _dask_executor, _frequencies
     with user_errors(), contextlib.ExitStack() as stack:
         amps = amplitudes(amplitude)
         if not amps:
             fail("missing --amplitude: give at least one road amplitude in mm")
-        freqs = _frequencies(frequency, fmin, fmax, points)
+        freqs = frequencies(frequency, fmin, fmax, points)
         if cycles is not None and cycles < 0:
             fail(f"--cycles = {cycles}: expected a non-negative number of warm-up cycles")
-        if workers is not None and workers < 1:
-            fail(f"--workers = {workers}: expected at least 1")
+        workers_option(workers)
         check_out_dir(out)
         car = _load_car(config)
-        executor = _dask_executor(stack, scheduler) if scheduler else None
+        executor = dask_executor(stack, scheduler) if scheduler else None
         from ..vehicle import response as run_response
         note(f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ...")

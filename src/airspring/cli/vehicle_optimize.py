@@ -10,7 +10,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import Config, _opt
+from .options import Config, Scheduler, Workers, _opt, dask_executor
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -19,11 +19,6 @@ __all__ = ["add_to", "optimize"]
 def add_to(vehicle_app: typer.Typer) -> None:
     """Register ``optimize`` on the ``vehicle`` typer group."""
     vehicle_app.command("optimize")(optimize)
-
-
-def _dask_executor(stack, address: str):
-    from .rig import _dask_executor as dask_executor
-    return dask_executor(stack, address)
 
 
 def optimize(config: Config,
@@ -47,10 +42,7 @@ def optimize(config: Config,
                                                 help="Log-spaced frequencies over 5-30 Hz of the judder objective "
                                                      "(default 11).")] = 11,
              seed: Annotated[int, _opt("--seed", metavar="N", help="Seed of the search (default 1).")] = 1,
-             workers: Annotated[Optional[int], _opt("--workers", metavar="N",
-                                                    help="Local worker processes (default: all cores).")] = None,
-             scheduler: Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
-                                                      help="Address of a dask.distributed scheduler.")] = None):
+             workers: Workers = None, scheduler: Scheduler = None):
     """Search the designs of a quarter car: comfort against road holding / micro juddering (NSGA-II).
 
     Writes pareto.csv (one row per non-dominated design: varied values with units, objectives),
@@ -66,7 +58,7 @@ def optimize(config: Config,
         import numpy as np
         from ..optimize import JUDDER_BAND_HZ
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
-        executor = _dask_executor(stack, scheduler) if scheduler else None
+        executor = dask_executor(stack, scheduler) if scheduler else None
         from ..optimize import optimize as run
         note(f"design search: {len(args['variables'])} variable(s), {population} x {generations} designs, "
              f"objectives {', '.join(args['objectives'])} ...")
