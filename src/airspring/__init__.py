@@ -35,7 +35,7 @@ from .physics.valves import (VALVE_KINDS, LinearValve, OrificeValve, PressureLim
                              register_valve_kind)
 from .physics.elements import (ELEMENT_KINDS, Coulomb, Damper, Element, Jenkins, Masing, Maxwell, Spring,
                                register_element_kind)
-from .excitation import Harmonic, Sampled
+from .excitation import Harmonic, Hermite, Sampled
 # configuration files
 from .io.config import ConfigError, build_model, load_config, model_to_toml
 # analyses on the virtual test rig
@@ -44,6 +44,7 @@ from .analysis.sweep import SweepResult, sweep, valve_area_sweep
 from .analysis.history import HistoryResult, simulate
 from .analysis.coupled import CoupledResult, mass_on_base
 from .analysis.thermal import ThermalBalance, thermal_balance
+from .analysis.force_element import ForceElement
 # linear theory and dimensional analysis
 from .analysis.linear import (StateSpace, Zener, c0, c_inf, complex_stiffness, equivalent_conductance,
                               relaxation_frequencies, state_space, zener)
@@ -69,10 +70,10 @@ __all__ = [
     "LFD", "SolverOptions", "Gas", "AreaTable", "Chamber",
     "Valve", "OrificeValve", "LinearValve", "PressureLimitingValve", "VALVE_KINDS", "register_valve_kind",
     "Element", "Spring", "Coulomb", "Jenkins", "Masing", "Maxwell", "Damper", "ELEMENT_KINDS",
-    "register_element_kind", "Harmonic", "Sampled",
+    "register_element_kind", "Harmonic", "Sampled", "Hermite",
     "ConfigError", "load_config", "build_model", "model_to_toml",
     "characterize", "HarmonicResult", "sweep", "valve_area_sweep", "SweepResult", "simulate", "HistoryResult",
-    "mass_on_base", "CoupledResult", "thermal_balance", "ThermalBalance",
+    "mass_on_base", "CoupledResult", "thermal_balance", "ThermalBalance", "ForceElement",
     "c0", "c_inf", "zener", "Zener", "state_space", "StateSpace", "complex_stiffness", "relaxation_frequencies",
     "equivalent_conductance", "displacement_volume", "equivalent_tuning_frequency", "tuning_frequency_law",
     "wd_max_law", "tuning_point", "TuningPoint",
