@@ -27,60 +27,65 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository: the model, its conventions and closed forms.
 """
-# the model and its parts
-from .model import LFD, SolverOptions
-from .physics.gas import Gas
-from .physics.geometry import AreaTable, Chamber
-from .physics.valves import (VALVE_KINDS, LinearValve, OrificeValve, PressureLimitingValve, Valve,
-                             register_valve_kind)
-from .physics.elements import (ELEMENT_KINDS, Coulomb, Damper, Element, Jenkins, Masing, Maxwell, Spring,
-                               register_element_kind)
-from .excitation import Harmonic, Hermite, Sampled
-# configuration files
-from .io.config import ConfigError, build_model, load_config, model_to_toml
-# analyses on the virtual test rig
-from .analysis.harmonic import HarmonicResult, characterize
-from .analysis.sweep import SweepResult, sweep, valve_area_sweep
-from .analysis.history import HistoryResult, simulate
-from .analysis.coupled import CoupledResult, mass_on_base
-from .analysis.thermal import ThermalBalance, thermal_balance
-from .analysis.force_element import ForceElement
-# linear theory and dimensional analysis
-from .analysis.linear import (StateSpace, Zener, c0, c_inf, complex_stiffness, equivalent_conductance,
-                              relaxation_frequencies, state_space, zener)
-from .analysis.scaling import (displacement_volume, equivalent_tuning_frequency, tuning_frequency_law,
-                               wd_max_law)
-from .analysis.tuning import TuningPoint, tuning_point
-# measured records and identification
-from .io.records import read_dma, read_record
-from .analysis.records import RecordAnalysis, analyze_directory, analyze_record
-from .identification.dma import MaxwellFit, fit_maxwell
-from .identification.pleat import MasingFit, fit_masing
-from .identification.calibration import CalibrationResult, calibrate
-# the vehicle
-from .car import QuarterCar
-from .vehicle import RideResult, ResponseResult, load_quarter_car, response, ride
-from .road import Road, bump, iso8608, read_road, sine, write_road
-from .comfort import weighted_rms, weighting, weighting_filter
-from .design import DesignVariable, parse_vary
-from .optimize import OptimizationResult, optimize
+#: public name -> the module that defines it (imported on first use: ``import airspring`` stays light,
+#: so the command line starts fast; ``asp.NAME`` and ``from airspring import NAME`` work as usual)
+_EXPORTS = {
+    "LFD": ".model", "SolverOptions": ".model",
+    "Gas": ".physics.gas",
+    "AreaTable": ".physics.geometry", "Chamber": ".physics.geometry",
+    "VALVE_KINDS": ".physics.valves", "LinearValve": ".physics.valves", "OrificeValve": ".physics.valves",
+    "PressureLimitingValve": ".physics.valves", "Valve": ".physics.valves",
+    "register_valve_kind": ".physics.valves",
+    "ELEMENT_KINDS": ".physics.elements", "Coulomb": ".physics.elements", "Damper": ".physics.elements",
+    "Element": ".physics.elements", "Jenkins": ".physics.elements", "Masing": ".physics.elements",
+    "Maxwell": ".physics.elements", "Spring": ".physics.elements",
+    "register_element_kind": ".physics.elements",
+    "Harmonic": ".excitation", "Hermite": ".excitation", "Sampled": ".excitation",
+    "ConfigError": ".io.config", "build_model": ".io.config", "load_config": ".io.config",
+    "model_to_toml": ".io.config",
+    "HarmonicResult": ".analysis.harmonic", "characterize": ".analysis.harmonic",
+    "SweepResult": ".analysis.sweep", "sweep": ".analysis.sweep", "valve_area_sweep": ".analysis.sweep",
+    "HistoryResult": ".analysis.history", "simulate": ".analysis.history",
+    "CoupledResult": ".analysis.coupled", "mass_on_base": ".analysis.coupled",
+    "ThermalBalance": ".analysis.thermal", "thermal_balance": ".analysis.thermal",
+    "ForceElement": ".analysis.force_element",
+    "StateSpace": ".analysis.linear", "Zener": ".analysis.linear", "c0": ".analysis.linear",
+    "c_inf": ".analysis.linear", "complex_stiffness": ".analysis.linear",
+    "equivalent_conductance": ".analysis.linear", "relaxation_frequencies": ".analysis.linear",
+    "state_space": ".analysis.linear", "zener": ".analysis.linear",
+    "displacement_volume": ".analysis.scaling", "equivalent_tuning_frequency": ".analysis.scaling",
+    "tuning_frequency_law": ".analysis.scaling", "wd_max_law": ".analysis.scaling",
+    "TuningPoint": ".analysis.tuning", "tuning_point": ".analysis.tuning",
+    "read_dma": ".io.records", "read_record": ".io.records",
+    "RecordAnalysis": ".analysis.records", "analyze_directory": ".analysis.records",
+    "analyze_record": ".analysis.records",
+    "MaxwellFit": ".identification.dma", "fit_maxwell": ".identification.dma",
+    "MasingFit": ".identification.pleat", "fit_masing": ".identification.pleat",
+    "CalibrationResult": ".identification.calibration", "calibrate": ".identification.calibration",
+    "QuarterCar": ".car",
+    "RideResult": ".vehicle", "ResponseResult": ".vehicle", "load_quarter_car": ".vehicle",
+    "response": ".vehicle", "ride": ".vehicle",
+    "Road": ".road", "bump": ".road", "iso8608": ".road", "read_road": ".road", "sine": ".road",
+    "write_road": ".road",
+    "weighted_rms": ".comfort", "weighting": ".comfort", "weighting_filter": ".comfort",
+    "DesignVariable": ".design", "parse_vary": ".design",
+    "OptimizationResult": ".optimize", "optimize": ".optimize",
+}
 
 __version__ = "0.1.0"
-__all__ = [
-    "LFD", "SolverOptions", "Gas", "AreaTable", "Chamber",
-    "Valve", "OrificeValve", "LinearValve", "PressureLimitingValve", "VALVE_KINDS", "register_valve_kind",
-    "Element", "Spring", "Coulomb", "Jenkins", "Masing", "Maxwell", "Damper", "ELEMENT_KINDS",
-    "register_element_kind", "Harmonic", "Sampled", "Hermite",
-    "ConfigError", "load_config", "build_model", "model_to_toml",
-    "characterize", "HarmonicResult", "sweep", "valve_area_sweep", "SweepResult", "simulate", "HistoryResult",
-    "mass_on_base", "CoupledResult", "thermal_balance", "ThermalBalance", "ForceElement",
-    "c0", "c_inf", "zener", "Zener", "state_space", "StateSpace", "complex_stiffness", "relaxation_frequencies",
-    "equivalent_conductance", "displacement_volume", "equivalent_tuning_frequency", "tuning_frequency_law",
-    "wd_max_law", "tuning_point", "TuningPoint",
-    "read_record", "read_dma", "analyze_record", "analyze_directory", "RecordAnalysis",
-    "fit_maxwell", "MaxwellFit", "fit_masing", "MasingFit", "calibrate", "CalibrationResult",
-    "QuarterCar", "load_quarter_car", "ride", "RideResult", "response", "ResponseResult",
-    "Road", "iso8608", "sine", "bump", "read_road", "write_road", "weighting", "weighting_filter", "weighted_rms",
-    "DesignVariable", "parse_vary", "optimize", "OptimizationResult",
-    "__version__",
-]
+__all__ = [*_EXPORTS, "__version__"]
+
+
+def __getattr__(name):
+    """Import a public name on first use (PEP 562)."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'airspring' has no attribute {name!r}")
+    import importlib
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
