@@ -26,6 +26,7 @@ References
 """
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -45,7 +46,7 @@ ISO8608_CLASSES: dict[str, float] = {c: 16e-6 * 4.0 ** k for k, c in enumerate("
 ROAD_COLUMNS = ("distance_m", "height_mm")
 
 
-class Road:
+class Road(ABC):
     """What every road profile offers (a thin base class; see the kinds in the module docstring).
 
     Subclasses define ``length`` [m], :meth:`height` and :meth:`excitation`.
@@ -53,13 +54,13 @@ class Road:
 
     length: float
 
-    def height(self, x) -> np.ndarray:  # pragma: no cover - abstract
+    @abstractmethod
+    def height(self, x) -> np.ndarray:
         """Road height [m] at the distances ``x`` [m]."""
-        raise NotImplementedError
 
-    def excitation(self, speed_m_s: float):  # pragma: no cover - abstract
+    @abstractmethod
+    def excitation(self, speed_m_s: float):
         """The height under the tire over time ``t = x / v`` [m] at the speed ``speed_m_s`` [m/s]."""
-        raise NotImplementedError
 
     def duration(self, speed_m_s: float) -> float:
         """Time [s] to drive the road at ``speed_m_s`` [m/s]."""

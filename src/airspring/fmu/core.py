@@ -36,6 +36,7 @@ import base64
 import math
 import re
 import sys
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
@@ -134,7 +135,7 @@ INPUT_KINDS = {"compression": (("z", "zdot"), _compression_inputs, _compression_
                                _compression_of_attachments)}
 
 
-class LFDCore:
+class LFDCore(ABC):
     """The LFD behind an FMU: call :meth:`_setup` from the slave's ``__init__``, then declare :meth:`_variables`.
 
     The class attribute ``inputs`` (a key of :data:`INPUT_KINDS`) says how the host gives the motion.
@@ -215,9 +216,9 @@ class LFDCore:
             raise ValueError(f"input {name} = {x}: expected a finite value")
         self._inputs[name] = x
 
+    @abstractmethod
     def _log_error(self, msg: str) -> None:
         """Log ``msg`` with the error status of the slave's FMI version (the slave defines it)."""
-        raise NotImplementedError
 
     # -- the model with the parameters -----------------------------------------------------------
     def _model(self):
