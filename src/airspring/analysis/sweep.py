@@ -32,36 +32,22 @@ COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss
 
 def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset,
                max_temperature=MAX_TEMPERATURE):
-    """Worker: one warm-started chain of frequencies; never raises for a failing point.
+    """Worker: one warm-started chain of frequencies (:func:`warm_chain` over :func:`characterize`).
 
     Each point starts from a secant prediction in log frequency through the periodic states
     of the two previous points (the previous one alone for the second point), with the
-    shooting Jacobian of the previous point.
+    shooting Jacobian of the previous point; the rig protocol warm-starts nothing.
     """
-    import multiprocessing
-    if multiprocessing.current_process().name != "MainProcess":
-        set_jacobian_threads(1)   # a worker process of a pool or cluster: the cores are taken by the others
-    rows = []
-    done = []          # (log f, periodic state) of the converged points of the chain, latest last
-    jac_guess = None
-    for f in frequencies:
-        base = {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": float(f)}
-        x_guess = _predict(done, np.log(f), 2 * model.n_chambers)
-        try:
-            r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles,
-                             samples=samples, x_guess=x_guess, jac_guess=jac_guess, max_temperature=max_temperature)
-        except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            rows.append({**base, "converged": False, "valid": False, "validity": "the point failed (see error)",
-                         "error": f"{type(exc).__name__}: {exc}"})
-            done, jac_guess = [], None
-            continue
-        if protocol == "periodic" and r.converged:
-            done = (done + [(np.log(f), r.state)])[-2:]
-            jac_guess = r.jacobian
-        else:
-            done, jac_guess = [], None
-        rows.append({**r.summary(), **base, "error": None})
-    return rows
+    def solve(f, x_guess, jac_guess):
+        r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles, samples=samples,
+                         x_guess=x_guess, jac_guess=jac_guess, max_temperature=max_temperature)
+        warm = protocol == "periodic" and r.converged
+        return r.summary(), (r.state if warm else None), (r.jacobian if warm else None)
+
+    def base(f):
+        return {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": f}
+
+    return warm_chain(solve, frequencies, 2 * model.n_chambers, base)
 
 
 def _predict(done, logf, n_positive):
