@@ -46,3 +46,18 @@ def test_road_bad_input(cli, tmp_path, args, match):
 def test_road_out_is_a_directory(cli, tmp_path):
     r = cli("road", "sine", "--wavelength", "1", "--amplitude", "1", "--length", "5", "--out", tmp_path)
     assert r.exit_code == 2 and "is a directory" in r.stderr
+
+
+def test_road_file_in_a_new_directory(cli, tmp_path):
+    """--out names a file whose directories do not exist yet: they are made, as --out DIR does elsewhere."""
+    target = tmp_path / "new" / "sub" / "road.csv"
+    r = cli("road", "sine", "--wavelength", "5", "--amplitude", "1", "--length", "20", "--out", target)
+    assert r.exit_code == 0, r.stderr
+    assert target.read_text().count("\n") > 50
+
+
+def test_road_file_below_a_file_is_an_error(cli, tmp_path):
+    (tmp_path / "afile").write_text("x")
+    r = cli("road", "sine", "--wavelength", "5", "--amplitude", "1", "--length", "20",
+            "--out", tmp_path / "afile" / "road.csv")
+    assert r.exit_code == 2 and "is not a directory" in r.stderr

@@ -36,8 +36,12 @@ def _write(out: Path, road) -> None:
     target = Path(os.path.abspath(out))
     if target.is_dir():
         fail(f"--out {out}: is a directory; expected a file name like road.csv")
-    if not target.parent.is_dir():
-        fail(f"--out {out}: the directory {target.parent} does not exist")
+    for parent in (target.parent, *target.parent.parents):
+        if parent.exists():
+            if not parent.is_dir():
+                fail(f"--out {out}: {parent} is not a directory")
+            break
+    target.parent.mkdir(parents=True, exist_ok=True)   # like --out DIR of the other commands
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     os.close(fd)
     try:
