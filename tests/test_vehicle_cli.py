@@ -112,3 +112,28 @@ def test_response_rejects_bad_options(cli, tmp_path):
 
 def test_a_configuration_without_vehicle_is_an_error(cli, reference_config_path, tmp_path):
     _bad(cli, tmp_path, "response", reference_config_path, "--amplitude", "1", "--frequency", "2", match="[vehicle]")
+
+
+def test_response_points_that_are_not_a_periodic_state_exit_3(cli, tmp_path):
+    """At 1 mm road amplitude the periodic state at the wheel hop (17.2 Hz) is not found (the gas keeps heating
+    with the resonance): the row says so beside its numbers, the files are written, and the exit status is 3."""
+    out = tmp_path / "resp"
+    r = cli("vehicle", "response", CAR, "-a", "1", "-f", "5", "-f", "17.2", "--workers", "1", "--out", out)
+    assert r.exit_code == 3, r.stderr
+    assert "NOT CONVERGED" in r.stdout and "1 of 2 points did not converge" in r.stdout
+    df = pd.read_csv(out / "response.csv")
+    assert list(df["converged"]) == [True, False] and list(df["valid"]) == [True, False]
+    # the converged point is physically valid: the gas barely warms (mean temperature within 5 K of 20 degC)
+    # and the LFD dissipates
+    assert abs(df["t_mean_upper_k"].iloc[0] - 293.15) < 5 and df["wd_lfd_j"].iloc[0] > 0
+
+
+def test_response_point_above_the_temperature_bound_is_not_valid(tmp_path):
+    """The rig's validity checks apply to the quarter car: a bound below the periodic mean temperature flags it."""
+    import airspring as asp
+    car = asp.load_quarter_car(CAR)
+    ok = asp.response(car, [1e-3], [5.0], workers=1, progress=False).table.iloc[0]
+    t_mean = max(ok["t_mean_upper_k"], ok["t_mean_lower_k"])
+    low = asp.response(car, [1e-3], [5.0], workers=1, progress=False, max_temperature=t_mean - 0.01).table.iloc[0]
+    assert ok["valid"] and low["converged"] and not low["valid"]
+    assert "mean gas temperature" in low["validity"]

@@ -38,6 +38,7 @@ from .numerics.kernels import output_fields
 from .numerics.shooting import periodic_steady_state
 from .numerics.solve import Stats, advance, rest_state, state_scales
 from .analysis.progress import ProgressBar
+from .analysis.thermal import MAX_TEMPERATURE
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_RTOL", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
@@ -320,7 +321,7 @@ def first_harmonic(x, axis=0):
     return 2.0 / n * np.tensordot(w, x, axes=([0], [axis]))
 
 
-def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None):
+def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None, max_temperature=MAX_TEMPERATURE):
     """Periodic steady state of ``car`` under ``u = amplitude sin(2 pi f t)`` -> (row, state, jacobian)."""
     exc = Harmonic(amplitude, f)
     P = car.pack(exc)
@@ -370,16 +371,38 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
     ft = first_harmonic(cols["tire_force"])
     fa = first_harmonic(cols["body_accel"])
     converged = bool(sh.converged and hist_ok)
+    valid, validity = _validity(lfd, P, sh, cols, converged, max_temperature)
     row = {"road_amplitude_mm": amplitude * 1e3, "frequency_hz": float(f),
            "body_gain": abs(fb) / amplitude, "wheel_gain": abs(fw) / amplitude, "stroke_gain": abs(fz) / amplitude,
            "wheel_load_ratio": abs(ft) / g, "body_accel_m_s2": abs(fa), "converged": converged,
-           "valid": converged, "validity": "" if converged else "not converged: not a periodic state",
+           "valid": valid, "validity": validity,
+           **{f"t_mean_{name}_k": float(t) for name, t in zip(lfd.chamber_names, cols["temperature"].mean(axis=0))},
+           "wd_lfd_j": float(sh.y_end[P.layout["w_gas"]] + sh.y_end[P.layout["w_elements"]]),
            "body_phase_deg": float(np.degrees(np.angle(fb / -1j))),
            "stroke_amplitude_mm": abs(fz) * 1e3,
            "wheel_load_min_n": float(cols["tire_force"].min()),
            "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
            "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
     return row, (sh.x.copy() if converged else None), (sh.jacobian if converged else None)
+
+
+def _validity(lfd, P, sh, cols, converged, max_temperature) -> tuple[bool, str]:
+    """``(valid, reason)`` of a periodic state of the quarter car: converged, and physically possible by the
+    checks of the rig (:func:`~airspring.analysis.thermal.check_validity`: positive temperatures, pressures and
+    masses, the LFD dissipating, a mean gas temperature below ``max_temperature`` [K])."""
+    from .analysis.thermal import check_validity, wd_roundoff
+    lay = P.layout
+    wd_gas, wd_el = float(sh.y_end[lay["w_gas"]]), float(sh.y_end[lay["w_elements"]])
+    stroke = 0.5 * float(np.ptp(cols["z"]))
+    force = float(np.max(np.abs(cols["force"])))
+    ok, why = check_validity(lfd, temperature=cols["temperature"], pressure=cols["pressure"],
+                             mean_temperature=cols["temperature"].mean(axis=0),
+                             masses=(sh.x[lay["mass"]], sh.y_end[lay["mass"]]),
+                             wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
+                             roundoff=wd_roundoff(stroke, force), periodic=True, max_temperature=max_temperature)
+    if not converged:
+        return False, "not converged: not a periodic state" + (f"; {why}" if why else "")
+    return bool(ok), why
 
 
 class _Origin:
@@ -401,15 +424,15 @@ def _warm(car):
             t_out=np.array([0.0, 1e-3]))
 
 
-def _response_solve(car, amplitude, warmup, f, x_guess, jac_guess):
-    return _response_point(car, amplitude, f, x_guess, jac_guess, warmup)
+def _response_solve(car, amplitude, warmup, max_temperature, f, x_guess, jac_guess):
+    return _response_point(car, amplitude, f, x_guess, jac_guess, warmup, max_temperature)
 
 
-def _response_chain(car, amplitude, frequencies, warmup):
+def _response_chain(car, amplitude, frequencies, warmup, max_temperature=MAX_TEMPERATURE):
     """Worker: one warm-started chain of frequencies (:func:`~airspring.analysis.sweep.warm_chain`)."""
     from functools import partial
     from .analysis.sweep import warm_chain
-    return warm_chain(partial(_response_solve, car, amplitude, warmup), frequencies, 2 * car.lfd.n_chambers,
+    return warm_chain(partial(_response_solve, car, amplitude, warmup, max_temperature), frequencies, 2 * car.lfd.n_chambers,
                       partial(_response_base, amplitude))
 
 
@@ -432,9 +455,10 @@ class ResponseResult:
 
     def summary(self) -> dict:
         """Per road amplitude: the largest wheel-load ratio and body gain and their frequencies; convergence."""
-        out = {"points": int(len(self.table)), "converged": int(self.table["converged"].sum())}
+        out = {"points": int(len(self.table)), "converged": int(self.table["converged"].sum()),
+               "valid": int(self.table["valid"].sum())}
         for a, g in self.table.groupby("road_amplitude_mm", sort=False):
-            g = g[g["converged"]]
+            g = g[g["valid"]]
             if len(g):
                 k, b = g["wheel_load_ratio"].idxmax(), g["body_gain"].idxmax()
                 out[f"{a:g}mm"] = {"wheel_load_ratio_max": float(g.loc[k, "wheel_load_ratio"]),
@@ -475,7 +499,8 @@ class ResponseResult:
 
 
 def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence[float], *, cycles: int | None = None,
-             executor=None, workers: int | None = None, progress: bool = True) -> ResponseResult:
+             executor=None, workers: int | None = None, progress: bool = True,
+             max_temperature: float = MAX_TEMPERATURE) -> ResponseResult:
     r"""Periodic steady state of the whole quarter car under :math:`u = a\sin 2\pi f t` for every a, f.
 
     Gas, thermal balance, bellows elements and mechanics together, by Newton-Broyden shooting on
@@ -494,6 +519,8 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         the LFD's ``solver.warmup_cycles``).
     executor, workers, progress :
         As :func:`~airspring.analysis.sweep.sweep`.
+    max_temperature : float
+        Largest plausible mean gas temperature [K] (default 150 degC): a point above it is not valid.
 
     A point counts as converged when the residual of the period map is below
     :data:`RESPONSE_SHOOTING_TOL` of the state scales (and the Jenkins histories repeat).
@@ -527,7 +554,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     sorted_f = sorted(freqs)
     workers = workers or default_workers()
     per = max(1, -(-workers * 2 // len(amps)))
-    tasks = [(car, a, list(c), cycles) for a in amps for c in _chunks(sorted_f, per)]
+    tasks = [(car, a, list(c), cycles, max_temperature) for a in amps for c in _chunks(sorted_f, per)]
 
     def failed(task, exc):
         return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False, "valid": False,

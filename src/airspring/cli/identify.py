@@ -12,9 +12,10 @@ from typing import Annotated, Optional
 import typer
 
 from .options import Out
-from .support import check_out_dir, console, counting, dumps, fail, note, num, table, user_errors, write_outputs
+from .support import (NOT_OK_EXIT, check_out_dir, console, counting, dumps, fail, note, num, table, user_errors,
+                      write_outputs)
 
-__all__ = ["register", "analyze", "fit_dma", "fit_pleat", "fit_lfd", "PARTIAL_EXIT", "fit_figure8"]
+__all__ = ["register", "analyze", "fit_dma", "fit_pleat", "fit_lfd", "fit_figure8"]
 
 fit_app = typer.Typer(name="fit", no_args_is_help=True, rich_markup_mode=None,
                       help="Identify the bellows (DMA, pleat test) and calibrate the whole LFD (rig records).")
@@ -257,15 +258,11 @@ def _analyze_good_records(directory: Path):
     return records, problems
 
 
-#: exit status when results were written but some inputs were bad (named on stderr) -- docs/usage.md
-PARTIAL_EXIT = 3
-
-
 def _exit_if_partial(problems) -> None:
     if problems:
         note(f"{len(problems)} record(s) left out (named above); the results of the others were written: "
-             f"exit status {PARTIAL_EXIT}")
-        raise typer.Exit(PARTIAL_EXIT)
+             f"exit status {NOT_OK_EXIT}")
+        raise typer.Exit(NOT_OK_EXIT)
 
 
 @fit_app.command("figure8")

@@ -10,13 +10,11 @@ import typer
 
 from .options import (Amplitudes, Config, Cycles, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt,
                       amplitudes, dask_executor, frequencies, load_model, workers_option)
-from .support import (check_out_dir, check_stroke, console, cycles_option, distinct, dumps, fail, finite, note, num,
-                      positive, protocol_text, table, user_errors, write_outputs)
+from .support import (NOT_OK_EXIT, check_out_dir, check_stroke, console, cycles_option, distinct, dumps, fail, finite,
+                      note, num, positive, protocol_text, table, user_errors, write_outputs)
 
-__all__ = ["harmonic", "sweep", "simulate", "register", "NOT_OK_EXIT"]
+__all__ = ["harmonic", "sweep", "simulate", "register"]
 
-#: exit status when results were written or printed but are not converged or not physically valid
-NOT_OK_EXIT = 3
 
 MaxTemperature = Annotated[float, _opt("--max-temperature", metavar="DEGC", show_default=True,
                                        help="Largest plausible mean gas temperature in degC: a result above it is "

@@ -21,12 +21,15 @@ import typer
 
 from ..io.errors import ConfigError
 
-__all__ = ["USAGE_EXIT", "UserError", "fail", "user_errors", "counting", "note", "positive", "finite",
+__all__ = ["USAGE_EXIT", "NOT_OK_EXIT", "UserError", "fail", "user_errors", "counting", "note", "positive", "finite",
            "distinct", "cycles_option", "protocol_text", "check_stroke", "admissible_amplitude", "num",
            "jsonable", "dumps", "console", "table", "describe_model", "check_out_dir", "write_outputs"]
 
 #: exit status of every user mistake (the same as typer's own usage errors)
 USAGE_EXIT = 2
+#: exit status when results were computed and written or printed, but some are not converged, not
+#: physically valid, or missing (a bad input among good ones): the reasons are printed beside them
+NOT_OK_EXIT = 3
 
 
 class UserError(Exception):

@@ -9,7 +9,8 @@ import typer
 
 from .options import (Amplitudes, Config, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt, amplitudes,
                       dask_executor, frequencies, workers_option)
-from .support import check_out_dir, console, dumps, fail, note, num, positive, table, user_errors, write_outputs
+from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, note, num, positive, table, user_errors,
+                      write_outputs)
 
 __all__ = ["response", "ride", "register", "read_road_csv"]
 
@@ -68,19 +69,22 @@ def response(config: Config, amplitude: Amplitudes = None,
                               workers=workers, progress=True)
         df = result.table.copy()
         df["road_amplitude_mm"] = [a for a in amps for _ in freqs]   # exactly as given
-        _print_response(df, car, config)
+        not_ok = _print_response(df, car, config)
         if out is not None:
             title = f"{Path(config).stem}: quarter car, harmonic road (periodic steady state)"
             files = write_outputs(out, {"response.csv": lambda p: df.to_csv(p, index=False),
                                         "response.png": lambda p: type(result)(df).plot(p, title=title)})
             note("wrote " + ", ".join(map(str, files)))
+        if not_ok:
+            raise typer.Exit(NOT_OK_EXIT)
 
 
 def _print_response(df, car, config):
     rows = []
     for _, r in df.iterrows():
-        ok = bool(r["converged"])
-        mark = "" if ok else "  NOT CONVERGED" + (f" ({r['error']})" if isinstance(r.get("error"), str) else "")
+        ok = bool(r["converged"]) and bool(r["valid"])
+        mark = "" if ok else ("  NOT VALID: " if r["converged"] else "  NOT CONVERGED: ") + (
+            r["error"] if isinstance(r.get("error"), str) else str(r["validity"]))
         rows.append([num(r["road_amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["body_gain"], 4),
                      num(r["wheel_gain"], 4), num(r["stroke_gain"], 4), num(r["wheel_load_ratio"], 4),
                      num(r["body_accel_m_s2"], 4), ("yes" if ok else "NO") + mark])
@@ -88,10 +92,14 @@ def _print_response(df, car, config):
     out.print(table(f"{Path(config).stem}: M = {num(car.body_mass)} kg, m = {num(car.wheel_mass)} kg, "
                     f"k_t = {num(car.tire_stiffness * 1e-3)} kN/m",
                     ["road mm", "f Hz", "body/road", "wheel/road", "stroke/road", "wheel load ratio",
-                     "body accel m/s^2", "converged"], rows, right=range(7)))
+                     "body accel m/s^2", "converged, valid"], rows, right=range(7)))
     bad = int((~df["converged"]).sum())
     if bad:
         out.print(f"warning: {bad} of {len(df)} points did not converge; their numbers are not a periodic state")
+    invalid = int((df["converged"] & ~df["valid"].astype(bool)).sum())
+    if invalid:
+        out.print(f"warning: {invalid} of {len(df)} points are not physically valid (reasons beside them)")
+    return bad + invalid
     if "lift_off" in df and df["lift_off"].fillna(False).astype(bool).any():
         out.print("note: the tire lifts off at some points (wheel_load_min_n = 0); the response is not linear there")
 
