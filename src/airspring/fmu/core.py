@@ -141,6 +141,10 @@ class LFDCore(ABC):
     The class attribute ``inputs`` (a key of :data:`INPUT_KINDS`) says how the host gives the motion.
     """
 
+    #: what the FMU says of itself in modelDescription.xml (both FMI versions)
+    author = "airspring"
+    description = "Air spring air damper (LFD) force element: z, zdot in; force and observables out"
+
     inputs = "compression"
 
     def _setup(self, resources) -> None:

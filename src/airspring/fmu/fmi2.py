@@ -19,8 +19,6 @@ _KINDS = {"input": (Fmi2Causality.input, None), "output": (Fmi2Causality.output,
 class LFDSlave(LFDCore, Fmi2Slave):
     """The LFD as an FMI 2.0 co-simulation slave (subclassed in the FMU's script, which names the model)."""
 
-    author = "airspring"
-    description = "Air spring air damper (LFD) force element: z, zdot in; force and observables out"
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=1.0, step_size=1e-3)
 
     def __init__(self, **kwargs):
