@@ -90,7 +90,8 @@ def test_thermal_balance_predicts_the_periodic_temperature(example, amplitude, f
 
 
 def test_sweep_at_40mm_marks_and_counts(example):
-    # issue 9: "sweep -a 40 --fmin 0.01 --fmax 100 --points 9: 4 of 9 converged, one W_d = -0.0104 J"
+    # issue 9: "sweep -a 40 --fmin 0.01 --fmax 100 --points 9: 4 of 9 converged" (the W_d = -0.0104 J of an
+    # unconverged iterate there came from the old finite-difference Newton; the variational one ends elsewhere)
     s = asp.sweep(example, [40e-3], np.logspace(-2, 2, 9), workers=1, progress=False)
     t = s.table
     assert s.counts() == {"points": 9, "converged": 4, "valid": 4, "failed": 0, "ok": 4}
@@ -98,8 +99,8 @@ def test_sweep_at_40mm_marks_and_counts(example):
     assert (t["converged"] == t["valid"]).all()                  # every unconverged point is a runaway too
     assert (t.loc[~t["valid"], "validity"].str.len() > 0).all()
     assert (t.loc[~t["converged"], "thermal_case"] == "runaway").all()
-    negative = t["wd_j"] < 0
-    assert negative.any() and not t.loc[negative, "valid"].any()  # the negative W_d is never a valid number
+    # the W_d < 0 rule itself: tests/test_validity.py; here no number of an unconverged point is valid
+    assert not t.loc[~t["converged"], "valid"].any() and (t["residual"][~t["converged"]] > 1e-3).all()
 
 
 # -- energy balance of the periodic state --------------------------------------------------------
@@ -134,10 +135,11 @@ def test_warm_up_rescues_a_slow_thermal_mode(example):
 
 def test_homotopy_in_amplitude(example, monkeypatch):
     # continuation from a converged neighbour: the state at 3.75 mm (found from rest) followed up
-    # to 30 mm, every step warm-started from the previous one (the warm-up is switched off here)
+    # to 30 mm, every step warm-started from the previous one (the warm-up is switched off here;
+    # 3 Newton steps: 4 reach the state from rest, 2 are too few for the homotopy's steps as well)
     monkeypatch.setattr(continuation, "STRATEGIES", (continuation._homotopy,))
     ref = characterize(example, 30e-3, 0.5)
-    plain = characterize(_crippled(example, 4), 30e-3, 0.5)
+    plain = characterize(_crippled(example, 3), 30e-3, 0.5)
     assert plain.ok and plain.continuation.startswith("continuation in amplitude from 3.75 mm")
     assert plain.cdyn == pytest.approx(ref.cdyn, rel=1e-5) and plain.wd == pytest.approx(ref.wd, rel=1e-5)
 

@@ -115,17 +115,37 @@ def test_a_configuration_without_vehicle_is_an_error(cli, reference_config_path,
 
 
 def test_response_points_that_are_not_a_periodic_state_exit_3(cli, tmp_path):
-    """At 1 mm road amplitude the periodic state at the wheel hop (17.2 Hz) is not found (the gas keeps heating
-    with the resonance): the row says so beside its numbers, the files are written, and the exit status is 3."""
+    """A point whose periodic state is not found says so beside its numbers, the files are written, and the
+    exit status is 3. A solver allowed one Newton step per point (``[solver] max_newton = 1``) reaches the
+    state at 0.5 Hz (nearly quasi-static after the two warm-up cycles), not at the wheel hop."""
+    cfg = tmp_path / "one_newton_step.toml"
+    cfg.write_text(CAR.read_text() + "\n[solver]\nmax_newton = 1\n")
     out = tmp_path / "resp"
-    r = cli("vehicle", "response", CAR, "-a", "1", "-f", "5", "-f", "17.2", "--workers", "1", "--out", out)
+    r = cli("vehicle", "response", cfg, "-a", "1", "-f", "0.5", "-f", "17.2", "--workers", "1", "--out", out)
     assert r.exit_code == 3, r.stderr
     assert "NOT CONVERGED" in r.stdout and "1 of 2 points did not converge" in r.stdout
     df = pd.read_csv(out / "response.csv")
     assert list(df["converged"]) == [True, False] and list(df["valid"]) == [True, False]
+    assert df["residual"].iloc[1] > 1e-3
     # the converged point is physically valid: the gas barely warms (mean temperature within 5 K of 20 degC)
     # and the LFD dissipates
     assert abs(df["t_mean_upper_k"].iloc[0] - 293.15) < 5 and df["wd_lfd_j"].iloc[0] > 0
+
+
+def test_the_wheel_hop_at_1_mm_is_reached_in_smaller_frequency_steps():
+    """At 1 mm the wheel-hop peak sharpens (wheel-load ratio 0.12 at 17 Hz, 0.41 at 17.75 Hz, the gas 47 K
+    above ambient): from 15.2 Hz the prediction misses the state, the chain approaches it in smaller steps
+    (9 intermediate frequencies). The state is the one a chain of 0.25 Hz steps finds, within what the
+    shooting tolerance allows (1e-6 of the road amplitude in positions; measured 4e-8)."""
+    import airspring as asp
+    car = asp.load_quarter_car(CAR)
+    coarse = asp.response(car, [1e-3], [15.16, 17.748], workers=1, progress=False).table
+    fine = asp.response(car, [1e-3], np.append(np.arange(15.25, 17.7, 0.25), 17.748), workers=1,
+                        progress=False).table
+    assert coarse["converged"].all() and coarse["substeps"].iloc[1] > 0
+    assert fine["converged"].all() and (fine["substeps"] == 0).all()
+    assert coarse["wheel_load_ratio"].iloc[1] == pytest.approx(fine["wheel_load_ratio"].iloc[-1], rel=1e-5)
+    assert coarse["wheel_load_ratio"].iloc[1] > 0.4
 
 
 def test_response_point_above_the_temperature_bound_is_not_valid(tmp_path):

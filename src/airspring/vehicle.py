@@ -239,9 +239,10 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     edges = np.linspace(0.0, t_end, max(1, int(chunks)) + 1)
     first = np.searchsorted(t_out, edges, side="right")    # t_out[:first[k]] <= edges[k]
     first[0] = 0
-    # no stops: the road's turning points are no turning points of the stroke (those are not known in
-    # advance); the Jenkins histories are updated exactly at the end of every accepted step
-    stops = np.zeros(0)
+    # the steps land on the road's breakpoints (a spline's knots: its third derivative jumps there), not on
+    # its turning points: those are no turning points of the stroke (which are not known in advance); the
+    # Jenkins histories are updated exactly at the end of every accepted step
+    stops = exc.breakpoints(0.0, t_end)
     out = np.empty((len(t_out), P.n_outputs))
     h = min(1e-3, t_end / 100)
     bar = ProgressBar(progress, len(edges) - 1, "ride")
@@ -321,8 +322,8 @@ def first_harmonic(x, axis=0):
     return 2.0 / n * np.tensordot(w, x, axes=([0], [axis]))
 
 
-def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None, max_temperature=MAX_TEMPERATURE):
-    """Periodic steady state of ``car`` under ``u = amplitude sin(2 pi f t)`` -> (row, state, jacobian)."""
+def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperature=MAX_TEMPERATURE):
+    """Periodic steady state of ``car`` under ``u = amplitude sin(2 pi f t)`` -> (row, state)."""
     exc = Harmonic(amplitude, f)
     P = car.pack(exc)
     lfd = car.lfd
@@ -348,7 +349,7 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
         y_w, _, _ = advance(P, hist, y_rest, 0.0, nw * T, opts.rtol, atol, T / 50, T / 4, exc.stops(0.0, nw * T),
                             stats=stats)
         x_guess = y_w[:lay["n_dynamic"]]
-    sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, x_guess, jac_guess, stats, origin)
+    sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, x_guess, stats, origin)
     if not sh.converged and x_guess is not None and not P.nj:
         sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, stats=stats, origin=origin)
     hist_ok = True
@@ -363,7 +364,7 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
         if hist_ok and sh.converged:
             break
         hist = h_end
-        sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, sh.x, sh.jacobian, stats, origin)
+        sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, sh.x, stats, origin)
     cols = output_fields(sh.out, P.n, P.mode)
     g = car.static_wheel_load
     fb, fw = first_harmonic(cols["body"]), first_harmonic(cols["wheel"])
@@ -383,7 +384,7 @@ def _response_point(car, amplitude, f, x_guess=None, jac_guess=None, warmup=None
            "wheel_load_min_n": float(cols["tire_force"].min()),
            "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
            "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
-    return row, (sh.x.copy() if converged else None), (sh.jacobian if converged else None)
+    return row, (sh.x.copy() if converged else None)
 
 
 def _validity(lfd, P, sh, cols, converged, max_temperature) -> tuple[bool, str]:
@@ -424,8 +425,8 @@ def _warm(car):
             t_out=np.array([0.0, 1e-3]))
 
 
-def _response_solve(car, amplitude, warmup, max_temperature, f, x_guess, jac_guess):
-    return _response_point(car, amplitude, f, x_guess, jac_guess, warmup, max_temperature)
+def _response_solve(car, amplitude, warmup, max_temperature, f, x_guess):
+    return _response_point(car, amplitude, f, x_guess, warmup, max_temperature)
 
 
 def _response_chain(car, amplitude, frequencies, warmup, max_temperature=MAX_TEMPERATURE):
@@ -553,7 +554,9 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     car.equilibrium_compression   # raises early if the LFD cannot carry the body
     sorted_f = sorted(freqs)
     workers = workers or default_workers()
-    per = max(1, -(-workers * 2 // len(amps)))
+    # chains per amplitude: with a pool about two per worker (load balance); one worker runs each amplitude as
+    # one chain (a warm start is cheaper than a cold one and reaches more states)
+    per = max(1, -(-workers * 2 // len(amps))) if workers > 1 else 1
     tasks = [(car, a, list(c), cycles, max_temperature) for a in amps for c in _chunks(sorted_f, per)]
 
     def failed(task, exc):

@@ -32,7 +32,7 @@ def rescue(point, amplitude, balance):
     Parameters
     ----------
     point : callable
-        ``point(amplitude)`` -> an operating point with ``shoot(x_guess, jac_guess)`` (a
+        ``point(amplitude)`` -> an operating point with ``shoot(x_guess)`` (a
         ShootingResult, None where the integration failed) and ``warm(cycles)`` (the dynamic
         states after that many cycles from rest, or None).
     amplitude : float
@@ -54,7 +54,7 @@ def _warmup(point, amplitude, balance):
     cycles = int(min(MAX_WARMUP, max(MIN_WARMUP, math.ceil(2 * settle))))
     p = point(amplitude)
     x = p.warm(cycles)
-    sh = None if x is None else p.shoot(x, None)
+    sh = None if x is None else p.shoot(x)
     if sh is not None and sh.converged:
         return (sh, p), f"shooting after a warm-up of {cycles} cycles from rest"
     return None, f"a warm-up of {cycles} cycles did not help"
@@ -74,7 +74,7 @@ def _homotopy(point, amplitude, balance):
     while a < amplitude:
         nxt = min(amplitude, a * ratio)
         q = point(nxt)
-        new = q.shoot(sh.x, sh.jacobian)
+        new = q.shoot(sh.x)
         if new is not None and new.converged:
             a, sh, p, steps = nxt, new, q, steps + 1
             continue

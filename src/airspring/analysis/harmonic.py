@@ -219,7 +219,7 @@ def _setup(model, exc):
 
 
 class _Point:
-    """One operating point for the shooting: ``shoot(x_guess, jac_guess)`` and ``warm(cycles)``."""
+    """One operating point for the shooting: ``shoot(x_guess)`` and ``warm(cycles)``."""
 
     def __init__(self, model, exc, t_out, stats):
         self.model, self.exc, self.t_out, self.stats = model, exc, t_out, stats
@@ -227,12 +227,12 @@ class _Point:
         self.hist0 = prime_jenkins(self.P, exc.offset, exc.amplitude)
         self.error = ""          # the integrator's message of the last failed attempt
 
-    def shoot(self, x_guess=None, jac_guess=None):
+    def shoot(self, x_guess=None):
         """The :class:`~airspring.numerics.shooting.ShootingResult`; None where the integration failed."""
         T = self.exc.period
         try:
             return periodic_steady_state(self.P, self.hist0, self.y_rest, T, self.exc.stops(0.0, T), self.scales,
-                                         self.model.solver, self.t_out, x_guess, jac_guess, self.stats)
+                                         self.model.solver, self.t_out, x_guess, self.stats)
         except IntegrationError as exc:
             self.error = str(exc)
             return None
@@ -258,12 +258,12 @@ def _from_shooting(sh, P, continuation="") -> _Run:
                 periods=sh.periods, masses=(sh.x[:n], sh.y_end[:n]), continuation=continuation)
 
 
-def _periodic(model, exc, t_out, stats, x_guess=None, jac_guess=None, max_temperature=MAX_TEMPERATURE) -> _Run:
+def _periodic(model, exc, t_out, stats, x_guess=None, max_temperature=MAX_TEMPERATURE) -> _Run:
     """The periodic steady state by shooting; from rest again if a warm start misled it, and by
     continuation (:func:`~airspring.analysis.continuation.rescue`) where it still fails but the
     thermal balance says a plausible periodic state exists."""
     point = _Point(model, exc, t_out, stats)
-    sh = point.shoot(x_guess, jac_guess)
+    sh = point.shoot(x_guess)
     if (sh is None or not sh.converged) and x_guess is not None:
         sh = point.shoot()
     if sh is not None and sh.converged:
@@ -344,7 +344,7 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
 
 
 def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=None, samples=200,
-                 x_guess=None, jac_guess=None, max_temperature=MAX_TEMPERATURE) -> HarmonicResult:
+                 x_guess=None, max_temperature=MAX_TEMPERATURE) -> HarmonicResult:
     """Characteristics of ``model`` driven harmonically, with their convergence and validity.
 
     Parameters
@@ -363,8 +363,8 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
         ValueError with the periodic protocol, which takes no number of cycles).
     samples : int
         Samples of the recorded period.
-    x_guess, jac_guess : ndarray, optional
-        Periodic state and shooting Jacobian of a neighbouring point (warm start).
+    x_guess : ndarray, optional
+        Periodic state of a neighbouring point (warm start).
     max_temperature : float
         Upper bound [K] of a plausible mean gas temperature (default 423.15 K = 150 degC);
         a result above it is flagged ``valid = False``.
@@ -392,7 +392,7 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     t_out = np.arange(samples) * exc.period / samples
     stats = Stats()
     if protocol == "periodic":
-        run = _periodic(model, exc, t_out, stats, x_guess, jac_guess, max_temperature)
+        run = _periodic(model, exc, t_out, stats, x_guess, max_temperature)
     else:
         run = _cycles(model, exc, t_out, stats, cycles)
     r = _result(model, exc, protocol, run, t_out, stats, max_temperature)

@@ -35,14 +35,13 @@ def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, sampl
     """Worker: one warm-started chain of frequencies (:func:`warm_chain` over :func:`characterize`).
 
     Each point starts from a secant prediction in log frequency through the periodic states
-    of the two previous points (the previous one alone for the second point), with the
-    shooting Jacobian of the previous point; the rig protocol warm-starts nothing.
+    of the two previous points (the previous one alone for the second point); the rig
+    protocol warm-starts nothing.
     """
-    def solve(f, x_guess, jac_guess):
+    def solve(f, x_guess):
         r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles, samples=samples,
-                         x_guess=x_guess, jac_guess=jac_guess, max_temperature=max_temperature)
-        warm = protocol == "periodic" and r.converged
-        return r.summary(), (r.state if warm else None), (r.jacobian if warm else None)
+                         x_guess=x_guess, max_temperature=max_temperature)
+        return r.summary(), (r.state if protocol == "periodic" and r.converged else None)
 
     def base(f):
         return {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": f}
@@ -279,38 +278,82 @@ def run_tasks(fn, tasks, size, failed, *, executor=None, workers=1, progress=Tru
 POINT_ERRORS = (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError)
 
 
+#: intermediate frequencies tried, in turn, between the last converged point of a chain and a point that
+#: failed from its prediction: natural continuation in smaller steps (a resonance that sharpens with the
+#: amplitude -- the quarter car's wheel hop at 1 mm -- moves the periodic state too far for one step)
+SUBSTEPS = (3, 9)
+#: thermal diagnoses (:data:`~airspring.analysis.thermal.CASES`) under which no smaller step can find a state
+NO_STATE = ("runaway", "implausible")
+
+
 def warm_chain(solve, frequencies, n_positive, base):
     """One warm-started chain of frequencies (ascending) for any periodic analysis; never raises for a failing point.
 
-    ``solve(f, x_guess, jac_guess)`` returns ``(row, state, jacobian)``: the row of the table,
-    and the periodic state and shooting Jacobian to warm-start the next point (``None`` when the
-    point did not converge). Each point starts from a secant prediction in log frequency
-    (:func:`_predict`, the first ``n_positive`` entries must stay positive), with the Jacobian of
-    the previous one. ``base(f)`` gives the identifying columns of a row (also of a failing
-    point, which gets ``converged = False``, ``valid = False`` and an ``error``).
+    ``solve(f, x_guess)`` returns ``(row, state)``: the row of the table and the periodic state
+    to warm-start the next point (``None`` when the point did not converge). Each point starts
+    from a secant prediction in log frequency (:func:`_predict`, the first ``n_positive`` entries
+    must stay positive). A point that fails from there is approached again from the last converged
+    one in smaller steps (:data:`SUBSTEPS`), and a point still failing after the chain (the first
+    one of a chain, from rest) from the converged point above it, downward; its row's ``substeps``
+    says how many were needed. No point is approached again whose thermal diagnosis (a rig row's
+    ``thermal_case``) found that no plausible state exists. ``base(f)`` gives the identifying
+    columns of a row (also of a failing point, which gets ``converged = False``, ``valid = False``
+    and an ``error``).
     """
     import multiprocessing
     if multiprocessing.current_process().name != "MainProcess":
         set_jacobian_threads(1)   # a worker process of a pool or cluster: the cores are taken by the others
-    rows = []
+    freqs = [float(f) for f in frequencies]
+    rows, states = [], []
     done = []          # (log f, periodic state) of the converged points of the chain, latest last
-    jac_guess = None
-    for f in frequencies:
-        x_guess = _predict(done, np.log(f), n_positive)
-        try:
-            row, state, jac = solve(float(f), x_guess, jac_guess)
-        except POINT_ERRORS as exc:
-            rows.append({**base(float(f)), "converged": False, "valid": False,
-                         "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"})
-            done, jac_guess = [], None
-            continue
-        if state is not None:
-            done = (done + [(np.log(f), state)])[-2:]
-            jac_guess = jac
-        else:
-            done, jac_guess = [], None
-        rows.append({**row, **base(float(f)), "error": None})
+    for f in freqs:
+        row, state = _point(solve, f, base, _predict(done, np.log(f), n_positive))
+        if state is None and done and _retry(row):
+            row, state = _approach(solve, done, f, n_positive, base, row)
+        done = (done + [(np.log(f), state)])[-2:] if state is not None else []
+        rows.append(row)
+        states.append(state)
+    for k in range(len(freqs) - 2, -1, -1):
+        if states[k] is None and states[k + 1] is not None and _retry(rows[k]):
+            rows[k], states[k] = _approach(solve, [(np.log(freqs[k + 1]), states[k + 1])], freqs[k], n_positive,
+                                           base, rows[k])
     return rows
+
+
+def _retry(row) -> bool:
+    """Whether a failed point may be approached again: it was computed, and no diagnosis ruled a state out."""
+    return row["error"] is None and row.get("thermal_case") not in NO_STATE
+
+
+def _point(solve, f, base, guess):
+    """``solve`` one point -> (row with ``base(f)``, ``substeps`` 0 and ``error``, state); an error is kept in the row."""
+    try:
+        row, state = solve(f, guess)
+    except POINT_ERRORS as exc:
+        return {**base(f), "converged": False, "valid": False, "validity": "the point failed (see error)",
+                "substeps": 0, "error": f"{type(exc).__name__}: {exc}"}, None
+    return {**row, **base(f), "substeps": 0, "error": None}, state
+
+
+def _approach(solve, done, f, n_positive, base, row):
+    """Approach ``f`` from the last converged point of ``done`` in :data:`SUBSTEPS` smaller steps -> (row, state).
+
+    The first row that converged (its ``substeps`` the number of intermediate frequencies), else
+    the given failed ``row`` and None. The intermediate points are not kept.
+    """
+    lf = np.log(f)
+    for n_sub in SUBSTEPS:
+        chain = list(done)
+        for lg in np.linspace(chain[-1][0], lf, n_sub + 2)[1:-1]:
+            _, state = _point(solve, float(np.exp(lg)), base, _predict(chain, lg, n_positive))
+            if state is None:
+                break
+            chain = (chain + [(lg, state)])[-2:]
+        else:
+            new, state = _point(solve, f, base, _predict(chain, lf, n_positive))
+            if state is not None:
+                return {**new, "substeps": n_sub}, state
+    return row, None
 
 
 def _table(rows, amps, freqs):

@@ -219,10 +219,10 @@ def simulate_records(model, records, cache=None):
     res = [None] * len(records)
     for k in order:
         a, f = float(amp.iloc[k]) * 1e-3, float(records["frequency_hz"].iloc[k])
-        guess = cache.get(k) or prev
-        r = characterize(model, a, f, x_guess=guess[0] if guess else None, jac_guess=guess[1] if guess else None)
+        guess = cache.get(k, prev)
+        r = characterize(model, a, f, x_guess=guess)
         if r.converged:
-            cache[k] = (r.state, r.jacobian)
+            cache[k] = r.state
             prev = cache[k]
         res[k] = (r.cdyn, r.wd, r.converged, r.cdyn_gas, r.cdyn_elements)
     out = np.array(res, dtype=float)

@@ -18,7 +18,7 @@ import numpy as np
 from .._jit import compiled
 
 from .kernels import fd_jacobian_columns, jacobian_signs, system_accept, system_jacobian, system_output, system_rhs
-from .linalg import lu_factor, solve_stage
+from .linalg import lu_factor, propagate_variational, solve_stage
 
 __all__ = ["integrate", "OK", "MAX_STEPS", "STEP_TOO_SMALL"]
 
@@ -57,8 +57,8 @@ def _error_norm(err, y, ynew, rtol, atol):
 
 
 @compiled(nogil=True)
-def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, analytic=True):
-    """Integrate the system from ``t0`` to ``t1``.
+def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, mono, analytic=True):
+    r"""Integrate the system from ``t0`` to ``t1``.
 
     Parameters
     ----------
@@ -81,6 +81,10 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     t_out : ndarray
         Sorted output times in [t0, t1]; row k of ``out`` receives :func:`system_output` there.
     max_steps : int
+    mono : ndarray
+        ``(m, m)``: multiplied in place by the variational step of every accepted step
+        (:func:`~airspring.numerics.linalg.propagate_variational`), so that the identity becomes
+        :math:`\partial y(t_1)/\partial y(t_0)` of the first ``m`` states; ``(0, 0)``: not formed.
     analytic : bool
         Analytic Jacobian of the gas and Maxwell states (:func:`~airspring.numerics.kernels.system_jacobian`);
         False: forward differences of all ``n_jac`` columns (the reference it is tested against).
@@ -107,6 +111,10 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     piv = np.empty(n, dtype=np.int64)
     sgn = np.ones(n)
     row = np.empty(out.shape[1])
+    nm = mono.shape[0]
+    am = np.empty((nm, nm))
+    pm = np.empty(nm, dtype=np.int64)
+    wm = np.empty((nm, nm))
     t = t0
     h = min(h0, hmax, t1 - t0)
     n_out = len(t_out)
@@ -127,12 +135,13 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         if nacc + nrej >= max_steps:
             status = MAX_STEPS
             break
-        # land on the next stop (or the end); a stop closer than round-off is passed
-        tiny = 1e-13 * max(abs(t), t1 - t0)
+        # land on the next stop (or the end); a stop closer than round-off to the step's start or to the end
+        # is passed (above the step-size underflow bound below, so no landing leaves a step shorter than that)
+        tiny = 1e-13 * max(abs(t), t1 - t0, 1.0)
         while ks < len(tstops) and tstops[ks] <= t + tiny:
             ks += 1
         tnext = t1
-        if ks < len(tstops) and tstops[ks] < t1:
+        if ks < len(tstops) and tstops[ks] < t1 - tiny:
             tnext = tstops[ks]
         if t + h >= tnext - tiny:
             h = tnext - t
@@ -236,6 +245,8 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
             system_output(t_out[ko], ytmp, P, hist, row)
             out[ko, :] = row
             ko += 1
+        if nm:
+            propagate_variational(jac, tn - t, mono, am, pm, wm)
         t = tn
         y[:] = ynew
         system_accept(t, y, P, hist)

@@ -1,11 +1,14 @@
 r"""Periodic steady state of a harmonically driven LFD by Newton shooting (docs/model.md, section 8; paper eq. (18)).
 
 The one-period map :math:`\Phi(x_0) = x(T)` of the dynamic states (masses, energies, Maxwell
-forces) is solved for :math:`\Phi(x) = x`. The Jacobian :math:`\partial\Phi/\partial x - I` comes
-from finite differences of compiled period integrations (or is handed over from a neighbouring
-sweep point) and is then kept up to date by Broyden's rank-one updates, so a warm-started point
-costs a few period integrations; it is rebuilt by finite differences whenever a step fails to
-reduce the residual. A backtracking line search guards every step.
+forces, mechanical states) is solved for :math:`\Phi(x) = x` by Newton's method. Every period
+integration carries the variational equation :math:`\dot M = J M` along (one linearly implicit
+Euler step per integrator step, with the Jacobian the integrator has formed anyway), so each
+evaluation of :math:`\Phi` comes with its Jacobian :math:`\partial\Phi/\partial x` at no extra
+period: a point costs one period per Newton step. The variational Jacobian misses the kinks of
+friction elements that switch at state-dependent times; where a step on it fails, the Jacobian
+is formed once by finite differences of period integrations (one per state), and a step that
+fails on that too is the integration noise floor. A backtracking line search guards every step.
 
 Conserved quantities: the total mass is conserved, so :math:`\Phi` has an eigenvalue 1 along
 it and the mass residuals sum to zero; one mass row is replaced by :math:`\sum_i m_i = M`.
@@ -124,6 +127,28 @@ class PeriodMap:
                 self.h = h_last
         return y1, out
 
+    def linearized(self, x, sc):
+        r"""One recorded period from ``x`` with its Jacobian -> (end state, outputs, :math:`\partial\Phi/\partial x - I` scaled by ``sc``).
+
+        The Jacobian is the monodromy matrix of the variational equation integrated along the
+        period (:func:`~airspring.numerics.linalg.propagate_variational`), in the variables
+        :math:`x_j / s_j` like the finite-difference one of :meth:`jacobian`.
+        """
+        y = self.y_rest.copy()
+        y[:self.nd] = x
+        y[self.nd:] = 0.0
+        hist = self.hist.copy()
+        if self.origin is not None and self.P.nj:
+            hist[self.P.nj] = self.origin(x)
+        mono = np.eye(self.nd)
+        y1, out, h_last = advance(self.P, hist, y, 0.0, self.period, self.opts.rtol, self.atol, self.h,
+                                  self.period / 4.0, self.stops, t_out=self.t_out, max_steps=self.opts.max_steps,
+                                  stats=self.stats, mono=mono)
+        with self._lock:
+            self.count += 1
+            self.h = h_last
+        return y1, out, mono * (sc[None, :] / sc[:, None]) - np.eye(self.nd)
+
     def jacobian(self, x, fx, sc):
         r""":math:`\partial\Phi/\partial x - I` in the variables scaled by ``sc``, by forward differences.
 
@@ -185,9 +210,8 @@ class _Constraints:
         return a, b
 
 
-def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, jac_guess=None,
-                          stats=None, origin=None):
-    """Newton-Broyden shooting on the one-period map (:class:`PeriodMap`).
+def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, stats=None, origin=None):
+    """Newton shooting on the one-period map (:class:`PeriodMap`) with its variational Jacobian.
 
     Parameters
     ----------
@@ -205,8 +229,8 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
     opts : SolverOptions
     t_out : ndarray
         Output times of the recorded period.
-    x_guess, jac_guess : ndarray, optional
-        Warm start: periodic state and scaled Jacobian of a neighbouring sweep point.
+    x_guess : ndarray, optional
+        Warm start: the periodic state of a neighbouring sweep point.
     origin : callable, optional
         Compression [m] at t = 0 as a function of the dynamic states (:class:`PeriodMap`).
     """
@@ -221,64 +245,56 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
             x = phi(x)[0][:nd]
     if con.energy:
         x[n:2 * n] *= con.u_total / x[n:2 * n].sum()
-    y_end, out = phi(x, record=True)
+    y_end, out, jac = phi.linearized(x, scales[:nd])
     r, res = con.residual(x, y_end[:nd])
-    x, res, it, jac, y_end, out = _newton(phi, con, x, r, res, y_end, out, jac_guess, opts)
+    x, res, it, jac, y_end, out = _newton(phi, con, x, r, res, y_end, out, jac, opts)
     drift = float(y_end[n:2 * n].sum() - x[n:2 * n].sum()) if con.energy else 0.0
     return ShootingResult(x=x, converged=res <= opts.shooting_tol, residual=res, iterations=it,
                           energy_drift=drift, jacobian=jac, y_end=y_end, out=out, periods=phi.count)
 
 
-def _newton(phi, con, x, r, res, y_end, out, jac_guess, opts):
-    """Newton steps with Broyden updates and a backtracking line search -> (x, res, iterations, jac, y_end, out).
+def _newton(phi, con, x, r, res, y_end, out, jac, opts):
+    r"""Newton steps on the variational Jacobian with a backtracking line search -> (x, res, iterations, jac, y_end, out).
 
-    The Jacobian is rebuilt by finite differences when a step on an updated (or a neighbour's)
-    Jacobian fails, or after five steps that did not halve the residual; a failure on a fresh one
-    is the integration noise floor and ends the iteration.
+    Converged when the residual is within ``opts.shooting_tol``. With a slow thermal mode (a
+    Floquet multiplier :math:`\mu` near 1) a small residual can leave the state :math:`1/(1-\mu)`
+    times farther off, so the iteration goes on while the Newton step (the estimated distance to
+    the periodic state, in the state scales) exceeds the tolerance and a step still lowers the
+    residual; where it no longer does, the residual is at the integration's noise floor and the
+    state is kept. Every trial point is integrated with its Jacobian (:meth:`PeriodMap.linearized`),
+    so an accepted step brings the Jacobian of the next one. Where no step length reduces a residual
+    above the tolerance the Jacobian is formed by finite differences about the current point (friction
+    elements switch at state-dependent times, which the variational equation does not see); a
+    failure on that one too is the integration noise floor and ends the iteration.
     """
     nd, n, sc = con.nd, con.n, con.sc
-    # NOTE: the finite-difference Jacobian is taken about Phi at the *start* point (fx is never updated
-    # after a step), as before the PeriodMap refactor; differencing about Phi at the current x is the
-    # textbook form but measured 26 % more periods on the quarter-car response (bench_vehicle), so the
-    # behaviour is kept here and the choice left to a separate change
-    fx = y_end[:nd]
-    jac = None if jac_guess is None else np.array(jac_guess, float)
-    fresh = False                # jac is the finite-difference Jacobian at the current x
-    slow = 0                     # consecutive steps that did not halve the residual
+    finite_difference = False     # jac is the finite-difference Jacobian at the current x
     it = 0
-    while res > opts.shooting_tol and it < opts.max_newton:
-        it += 1
-        if jac is None:
-            jac, fresh = phi.jacobian(x, fx, sc), True
+    while it < opts.max_newton:
         a, b = con.system(jac, r, x)
         try:
             dx_s = np.linalg.solve(a, b)
         except np.linalg.LinAlgError:
-            if fresh:
-                break
-            jac = None
-            continue
-        lam, accepted = 1.0, False
-        for _ in range(5):
+            dx_s = None
+        if res <= opts.shooting_tol and dx_s is not None and np.max(np.abs(dx_s)) <= opts.shooting_tol:
+            break
+        it += 1
+        accepted = False
+        lam = 1.0
+        polish = res <= opts.shooting_tol      # converged; one full step toward the estimated state, if it helps
+        for _ in range(0 if dx_s is None else 1 if polish else 5):
             xn = x + lam * dx_s * sc
             if np.all(xn[:2 * n] > 0):
-                yn, outn = phi(xn, record=True)
+                yn, outn, jn = phi.linearized(xn, sc)
                 rn, resn = con.residual(xn, yn[:nd])
                 if resn < res:
                     accepted = True
                     break
             lam *= 0.5
         if not accepted:
-            if fresh:
-                break            # even an exact Jacobian makes no progress: the integration noise floor
-            jac = None           # a stale (Broyden or neighbour's) Jacobian: rebuild it
+            if finite_difference or polish:
+                break            # even a finite-difference Jacobian makes no progress: the integration noise floor
+            jac, finite_difference = phi.jacobian(x, y_end[:nd], sc), True
             continue
-        s = lam * dx_s
-        # Broyden's "good" update of the unconstrained Jacobian (scaled variables)
-        jac += np.outer((rn - r) - jac @ s, s) / (s @ s)
-        fresh = False            # updated: no longer the finite-difference Jacobian at the current x
-        slow = 0 if resn < 0.5 * res else slow + 1
-        if slow > 4:
-            jac = None           # slow progress on an updated Jacobian: rebuild it
-        x, r, res, y_end, out = xn, rn, resn, yn, outn
+        x, r, res, y_end, out, jac, finite_difference = xn, rn, resn, yn, outn, jn, False
     return x, res, it, jac, y_end, out
