@@ -49,9 +49,14 @@ def _curves(ax, table, key, style="-", label="", colors=None):
 def micro_judder(car, numbers):
     from airspring.vehicle import response
     t = response(car, [a * 1e-3 for a in AMPS_MM], FREQS, workers=2, progress=False).table
+    # the same 1 mm road swept down through the wheel hop: where the resonance has two stable states
+    down = response(car, [1e-3], FREQS[(FREQS > 15) & (FREQS < 21)], workers=2, progress=False,
+                    direction="down").table
     fig, (ax1, ax2) = _figure(2, 6.0)
     _curves(ax1, t, "body_gain")
     _curves(ax2, t, "wheel_load_ratio")
+    ax2.loglog(down["frequency_hz"], down["wheel_load_ratio"], "v--", ms=3, color=f"C{len(AMPS_MM) - 1}",
+               label="road 1 mm, swept down")
     ax1.set_ylabel("body / road (first harmonic)")
     ax2.set_ylabel("dynamic wheel load / static wheel load")
     for ax in (ax1, ax2):
@@ -63,6 +68,15 @@ def micro_judder(car, numbers):
     fig.tight_layout()
     fig.savefig(IMG / "vehicle_micro_judder.png", dpi=110)
     numbers["lfd_response"] = _peaks(t)
+    up = t[t["road_amplitude_mm"] == 1.0].set_index("frequency_hz")["wheel_load_ratio"]
+    dn = down.set_index("frequency_hz")
+    two = [f for f in dn.index if abs(dn.loc[f, "wheel_load_ratio"] / up[f] - 1) > 0.01]
+    numbers["hysteresis_1mm"] = {
+        "frequencies_with_two_states_hz": [float(f) for f in two],
+        "up": [float(up[f]) for f in two], "down": [float(dn.loc[f, "wheel_load_ratio"]) for f in two],
+        "floquet_max_up": float(t.loc[t["road_amplitude_mm"] == 1.0, "floquet_multiplier"].max()),
+        "floquet_max_down": float(dn["floquet_multiplier"].max()),
+        "converged_down": f"{int(dn['converged'].sum())}/{len(dn)}"}
     return t
 
 

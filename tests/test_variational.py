@@ -102,3 +102,40 @@ def test_monodromy_converges_to_the_finite_difference_jacobian(case, at_1e8, req
     # the total mass is conserved by the flow, and by its linearization exactly: sum_i dm_i(T)/dx_j = [j is a mass]
     n = P.n
     np.testing.assert_allclose(mono[:n].sum(axis=0), (np.arange(len(mono)) < n).astype(float), rtol=0, atol=1e-10)
+
+
+def test_floquet_multipliers_in_the_linear_limit_are_exp_of_the_eigenvalues_times_t():
+    # 0.01 mm road at 5 Hz under the reference quarter car: the periodic state is the static
+    # equilibrium plus a small oscillation, so its multipliers are exp(lambda T) of the system
+    # Jacobian at rest (the mass-conservation eigenvalue 0 left out, as floquet_multipliers leaves
+    # out the multiplier 1). Moduli agree to 1.9e-3 (measured; the variational Jacobian is first order
+    # in the step, 1.8e-3 of its largest entry, test above); the thermal pair splits under excitation
+    from dataclasses import replace
+    from airspring.numerics.kernels import jacobian_signs, system_jacobian, system_rhs
+    from airspring.numerics.shooting import floquet_multipliers, periodic_steady_state
+    from airspring.vehicle import _Origin
+    car = load_quarter_car(__import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
+    a, f = 1e-5, 5.0
+    exc = Harmonic(a, f)
+    P = car.pack(exc)
+    opts = replace(car.lfd.solver, shooting_tol=1e-8)
+    sc = state_scales(car.lfd, P, a)
+    z = car.equilibrium_compression
+    y_rest = _rest(car, P, z)
+    hist = np.zeros(P.nj + 1)
+    hist[P.nj] = z
+    T = exc.period
+    sh = periodic_steady_state(P, hist, y_rest, T, exc.stops(0.0, T), sc, opts, np.arange(64) * T / 64,
+                               origin=_Origin(z, P.layout["mechanics"].start))
+    assert sh.converged
+    mu = floquet_multipliers(sh.jacobian, P.n)
+    n, nd = len(y_rest), P.layout["n_dynamic"]
+    jac, f0, sgn = np.zeros((n, n)), np.empty(n), np.ones(n)
+    system_rhs(0.0, y_rest, P, hist, f0)
+    jacobian_signs(0.0, y_rest, P, sgn)
+    system_jacobian(0.0, y_rest, P, hist, f0, jac, np.empty(n), np.empty(n), opts.atol * sc, opts.rtol, sgn)
+    lam = np.linalg.eigvals(jac[:nd, :nd])
+    lam = lam[np.argsort(np.abs(lam))][1:]
+    assert len(mu) == nd - 1
+    np.testing.assert_allclose(np.sort(np.abs(mu)), np.sort(np.abs(np.exp(lam * T))), rtol=0, atol=5e-3)
+    assert np.abs(mu).max() < 1          # stable: the car settles into it

@@ -148,6 +148,26 @@ def test_the_wheel_hop_at_1_mm_is_reached_in_smaller_frequency_steps():
     assert coarse["wheel_load_ratio"].iloc[1] > 0.4
 
 
+def test_two_stable_states_at_the_wheel_hop_a_sweep_up_and_a_sweep_down():
+    """At 1 mm and 17.98 Hz the nonlinear wheel-hop resonance has two periodic states: a sweep up follows
+    the upper branch (wheel-load ratio 0.431), a sweep down the lower one (0.325). Both are stable (largest
+    Floquet multiplier 0.993 and 0.990, below 1 by 7-10x the ~1e-3 accuracy of the variational Jacobian):
+    the response of the car there depends on where it comes from (a jump with hysteresis)."""
+    import airspring as asp
+    car = asp.load_quarter_car(CAR)
+    freqs = [17.5, 17.75, 17.98, 18.25]
+    up = asp.response(car, [1e-3], freqs, workers=1, progress=False).table.set_index("frequency_hz")
+    down = asp.response(car, [1e-3], freqs, workers=1, progress=False, direction="down").table.set_index("frequency_hz")
+    assert up["converged"].all() and down["converged"].all()
+    assert up.loc[17.98, "wheel_load_ratio"] == pytest.approx(0.431, abs=2e-3)
+    assert down.loc[17.98, "wheel_load_ratio"] == pytest.approx(0.325, abs=2e-3)
+    assert up.loc[17.98, "floquet_multiplier"] < 0.998 and down.loc[17.98, "floquet_multiplier"] < 0.998
+    # away from the fold both directions find the same state
+    assert up.loc[18.25, "wheel_load_ratio"] == pytest.approx(down.loc[18.25, "wheel_load_ratio"], rel=1e-5)
+    with pytest.raises(ValueError, match="direction"):
+        asp.response(car, [1e-3], freqs, workers=1, progress=False, direction="sideways")
+
+
 def test_response_point_above_the_temperature_bound_is_not_valid(tmp_path):
     """The rig's validity checks apply to the quarter car: a bound below the periodic mean temperature flags it."""
     import airspring as asp
@@ -157,3 +177,14 @@ def test_response_point_above_the_temperature_bound_is_not_valid(tmp_path):
     low = asp.response(car, [1e-3], [5.0], workers=1, progress=False, max_temperature=t_mean - 0.01).table.iloc[0]
     assert ok["valid"] and low["converged"] and not low["valid"]
     assert "mean gas temperature" in low["validity"]
+
+
+def test_response_down_sweeps_the_lower_branch(cli, tmp_path):
+    out = tmp_path / "down"
+    r = cli("vehicle", "response", CAR, "-a", "1", "-f", "17.75", "-f", "17.98", "-f", "18.25", "--down",
+            "--workers", "1", "--out", out)
+    assert r.exit_code == 0, r.stderr
+    df = pd.read_csv(out / "response.csv")
+    assert list(df["frequency_hz"]) == [17.75, 17.98, 18.25]            # rows in the order given
+    assert df.loc[1, "wheel_load_ratio"] == pytest.approx(0.325, abs=2e-3)  # the lower branch (up: 0.431)
+    assert (df["floquet_multiplier"] < 1).all()

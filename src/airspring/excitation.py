@@ -78,8 +78,10 @@ class Sampled:
     """A sampled displacement history, interpolated by a cubic spline (continuous velocity).
 
     A measured rig signal is smooth; a cubic spline (not-a-knot) keeps its velocity and
-    acceleration continuous, so the integrator needs no stop at every sample. The turning
+    acceleration continuous, so the rig's integration needs no stop at every sample. The turning
     points of the spline (roots of its derivative) are stops, where Jenkins elements are exact.
+    Its third derivative jumps at the knots (:meth:`breakpoints`): a ride over a rough road,
+    whose tire force follows the spline directly, lands on them.
 
     Parameters
     ----------

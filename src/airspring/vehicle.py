@@ -35,7 +35,7 @@ import numpy as np
 from .car import STANDARD_GRAVITY, QuarterCar, settled_masses
 from .excitation import Harmonic
 from .numerics.kernels import output_fields
-from .numerics.shooting import periodic_steady_state
+from .numerics.shooting import floquet_multipliers, periodic_steady_state
 from .numerics.solve import Stats, advance, rest_state, state_scales
 from .analysis.progress import ProgressBar
 from .analysis.thermal import MAX_TEMPERATURE
@@ -383,6 +383,8 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
            "stroke_amplitude_mm": abs(fz) * 1e3,
            "wheel_load_min_n": float(cols["tire_force"].min()),
            "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
+           "floquet_multiplier": (float(np.abs(floquet_multipliers(sh.jacobian, P.n, P.heat_exchange == 0.0)).max())
+                                  if converged else float("nan")),
            "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
     return row, (sh.x.copy() if converged else None)
 
@@ -501,12 +503,13 @@ class ResponseResult:
 
 def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence[float], *, cycles: int | None = None,
              executor=None, workers: int | None = None, progress: bool = True,
-             max_temperature: float = MAX_TEMPERATURE) -> ResponseResult:
+             max_temperature: float = MAX_TEMPERATURE, direction: str = "up") -> ResponseResult:
     r"""Periodic steady state of the whole quarter car under :math:`u = a\sin 2\pi f t` for every a, f.
 
-    Gas, thermal balance, bellows elements and mechanics together, by Newton-Broyden shooting on
-    the one-period map (:func:`~airspring.numerics.shooting.periodic_steady_state`), warm-started
-    along frequency and run on the sweep executors (:func:`~airspring.analysis.sweep.run_tasks`).
+    Gas, thermal balance, bellows elements and mechanics together, by Newton shooting on the
+    one-period map (:func:`~airspring.numerics.shooting.periodic_steady_state`), warm-started
+    along frequency (:func:`~airspring.analysis.sweep.warm_chain`) and run on the sweep executors
+    (:func:`~airspring.analysis.sweep.run_tasks`).
 
     Parameters
     ----------
@@ -522,6 +525,10 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         As :func:`~airspring.analysis.sweep.sweep`.
     max_temperature : float
         Largest plausible mean gas temperature [K] (default 150 degC): a point above it is not valid.
+    direction : {"up", "down"}
+        The order in which each chain of frequencies is warm-started. Where the nonlinear
+        resonance has more than one periodic state (the wheel hop at 1 mm, docs/vehicle.md) a
+        sweep up follows the upper branch and a sweep down the lower one, as on a test rig.
 
     A point counts as converged when the residual of the period map is below
     :data:`RESPONSE_SHOOTING_TOL` of the state scales (and the Jenkins histories repeat).
@@ -532,7 +539,10 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         Columns :data:`RESPONSE_COLUMNS` (gains: first-harmonic amplitude over the road amplitude;
         ``wheel_load_ratio``: first-harmonic dynamic tire force over :math:`(M+m)g`;
         ``body_accel_m_s2``: first-harmonic body acceleration), then ``lift_off``,
-        ``wheel_load_min_n``, ``residual``, ``iterations``, ``error``, in the order given.
+        ``wheel_load_min_n``, ``floquet_multiplier`` (the largest modulus of the Floquet
+        multipliers of a converged state, :func:`~airspring.numerics.shooting.floquet_multipliers`:
+        below 1 the car settles into it; from the variational Jacobian, to about 1e-3),
+        ``residual``, ``iterations``, ``substeps``, ``error``, in the order given.
 
     Examples
     --------
@@ -552,7 +562,9 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     if cycles is not None and int(cycles) < 0:
         raise ValueError(f"cycles = {cycles}: expected a non-negative number of warm-up cycles")
     car.equilibrium_compression   # raises early if the LFD cannot carry the body
-    sorted_f = sorted(freqs)
+    if direction not in ("up", "down"):
+        raise ValueError(f"direction = {direction!r}: expected 'up' or 'down'")
+    sorted_f = sorted(freqs, reverse=direction == "down")
     workers = workers or default_workers()
     # chains per amplitude: with a pool about two per worker (load balance); one worker runs each amplitude as
     # one chain (a warm start is cheaper than a cold one and reaches more states)

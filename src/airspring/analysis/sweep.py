@@ -287,14 +287,14 @@ NO_STATE = ("runaway", "implausible")
 
 
 def warm_chain(solve, frequencies, n_positive, base):
-    """One warm-started chain of frequencies (ascending) for any periodic analysis; never raises for a failing point.
+    """One warm-started chain of frequencies (in the order given) for any periodic analysis; never raises for a failing point.
 
     ``solve(f, x_guess)`` returns ``(row, state)``: the row of the table and the periodic state
     to warm-start the next point (``None`` when the point did not converge). Each point starts
     from a secant prediction in log frequency (:func:`_predict`, the first ``n_positive`` entries
     must stay positive). A point that fails from there is approached again from the last converged
     one in smaller steps (:data:`SUBSTEPS`), and a point still failing after the chain (the first
-    one of a chain, from rest) from the converged point above it, downward; its row's ``substeps``
+    one of a chain, from rest) from the converged point after it, backward; its row's ``substeps``
     says how many were needed. No point is approached again whose thermal diagnosis (a rig row's
     ``thermal_case``) found that no plausible state exists. ``base(f)`` gives the identifying
     columns of a row (also of a failing point, which gets ``converged = False``, ``valid = False``

@@ -43,13 +43,16 @@ def response(config: Config, amplitude: Amplitudes = None,
              cycles: Annotated[Optional[int], _opt("--cycles", metavar="N",
                                                    help="Warm-up cycles before the shooting "
                                                         "(default: the configuration's solver.warmup_cycles).")] = None,
+             down: Annotated[bool, typer.Option("--down", help="Warm-start the frequencies from the highest down (a sweep "
+                                                       "down: where the resonance has two periodic states, the "
+                                                       "lower branch).")] = False,
              workers: Workers = None, scheduler: Scheduler = None,
              out: Out = None):
     """Periodic steady state of the quarter car under a harmonic road u = a sin(2 pi f t).
 
     Body, wheel and stroke transmissibilities, the wheel-load ratio (dynamic tire force over the
-    static wheel load) and the body acceleration, first harmonics. With --out DIR: response.csv
-    and response.png.
+    static wheel load) and the body acceleration, first harmonics, and the largest Floquet
+    multiplier (below 1: a stable state). With --out DIR: response.csv and response.png.
     """
     with user_errors(), contextlib.ExitStack() as stack:
         amps = amplitudes(amplitude)
@@ -66,7 +69,7 @@ def response(config: Config, amplitude: Amplitudes = None,
         note(f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ...")
         result = run_response(car, [a * 1e-3 for a in amps], freqs, cycles=cycles, executor=executor,
-                              workers=workers, progress=True)
+                              workers=workers, progress=True, direction="down" if down else "up")
         df = result.table.copy()
         df["road_amplitude_mm"] = [a for a in amps for _ in freqs]   # exactly as given
         not_ok = _print_response(df, car, config)

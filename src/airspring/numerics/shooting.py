@@ -39,7 +39,7 @@ import numpy as np
 from .solve import advance
 
 __all__ = ["FD_STEP", "set_jacobian_threads", "jacobian_threads", "ShootingResult", "PeriodMap",
-           "periodic_steady_state"]
+           "periodic_steady_state", "floquet_multipliers"]
 
 
 #: relative finite-difference step of the shooting Jacobian (large enough to stay above the
@@ -82,6 +82,25 @@ class ShootingResult:
     y_end: np.ndarray
     out: np.ndarray
     periods: int
+
+
+def floquet_multipliers(jacobian, n_masses, energy_conserved=False) -> np.ndarray:
+    r"""Floquet multipliers of a periodic state: the eigenvalues of :math:`\partial\Phi/\partial x` without the conserved ones.
+
+    ``jacobian`` is the scaled :math:`\partial\Phi/\partial x - I` of a :class:`ShootingResult`
+    (masses first, all with the same scale, then the energies). The total mass (and, without heat
+    exchange, the internal energy) is conserved, so :math:`e^T\,\partial\Phi/\partial x = e^T`
+    and the subspace :math:`e^T \delta x = 0` is invariant: the multipliers are those of the
+    map restricted to it (the conserved multiplier 1 is left out exactly). All of modulus below
+    1: the state is stable, a car near it settles into it.
+    """
+    m = np.asarray(jacobian, float) + np.eye(len(jacobian))
+    rows = [np.r_[np.ones(n_masses), np.zeros(len(m) - n_masses)]]
+    if energy_conserved:
+        rows.append(np.r_[np.zeros(n_masses), np.ones(n_masses), np.zeros(len(m) - 2 * n_masses)])
+    e = np.array(rows)
+    q = np.linalg.svd(e)[2][len(rows):].T          # orthonormal basis of e^T dx = 0
+    return np.linalg.eigvals(q.T @ m @ q)
 
 
 class PeriodMap:
