@@ -2,8 +2,9 @@ r"""Periodic steady state of a harmonically driven LFD by Newton shooting (docs/
 
 The one-period map :math:`\Phi(x_0) = x(T)` of the dynamic states (masses, energies, Maxwell
 forces, mechanical states) is solved for :math:`\Phi(x) = x` by Newton's method. Every period
-integration carries the variational equation :math:`\dot M = J M` along (one linearly implicit
-Euler step per integrator step, with the Jacobian the integrator has formed anyway), so each
+integration carries the variational equation :math:`\dot M = J M` along (one step of the
+L-stable two-stage SDIRK stability function per integrator step, with the Jacobian the
+integrator has formed anyway; :func:`~airspring.numerics.linalg.propagate_variational`), so each
 evaluation of :math:`\Phi` comes with its Jacobian :math:`\partial\Phi/\partial x` at no extra
 period: a point costs one period per Newton step. The variational Jacobian misses the kinks of
 friction elements that switch at state-dependent times; where a step on it fails, the Jacobian
@@ -130,6 +131,9 @@ class PeriodMap:
         ``keep_step=False`` (parallel Jacobian columns) leaves the first-step guess alone, so that
         every column starts alike and the result does not depend on timing.
         """
+        return self._period(x, record, keep_step, None)
+
+    def _period(self, x, record, keep_step, mono):
         y = self.y_rest.copy()
         y[:self.nd] = x
         y[self.nd:] = 0.0
@@ -139,7 +143,7 @@ class PeriodMap:
             hist[self.P.nj] = self.origin(x)   # Jenkins forces held, relative to this start's compression
         y1, out, h_last = advance(self.P, hist, y, 0.0, self.period, opts.rtol, self.atol, self.h,
                                   self.period / 4.0, self.stops, t_out=self.t_out if record else None,
-                                  max_steps=opts.max_steps, stats=self.stats)
+                                  max_steps=opts.max_steps, stats=self.stats, mono=mono)
         with self._lock:
             self.count += 1
             if keep_step:
@@ -153,19 +157,8 @@ class PeriodMap:
         period (:func:`~airspring.numerics.linalg.propagate_variational`), in the variables
         :math:`x_j / s_j` like the finite-difference one of :meth:`jacobian`.
         """
-        y = self.y_rest.copy()
-        y[:self.nd] = x
-        y[self.nd:] = 0.0
-        hist = self.hist.copy()
-        if self.origin is not None and self.P.nj:
-            hist[self.P.nj] = self.origin(x)
         mono = np.eye(self.nd)
-        y1, out, h_last = advance(self.P, hist, y, 0.0, self.period, self.opts.rtol, self.atol, self.h,
-                                  self.period / 4.0, self.stops, t_out=self.t_out, max_steps=self.opts.max_steps,
-                                  stats=self.stats, mono=mono)
-        with self._lock:
-            self.count += 1
-            self.h = h_last
+        y1, out = self._period(x, True, True, mono)
         return y1, out, mono * (sc[None, :] / sc[:, None]) - np.eye(self.nd)
 
     def jacobian(self, x, fx, sc):
@@ -312,7 +305,7 @@ def _newton(phi, con, x, r, res, y_end, out, jac, opts):
             lam *= 0.5
         if not accepted:
             if finite_difference or polish:
-                break            # even a finite-difference Jacobian makes no progress: the integration noise floor
+                break            # no gain from polishing, or none even on a finite-difference Jacobian: the noise floor
             jac, finite_difference = phi.jacobian(x, y_end[:nd], sc), True
             continue
         x, r, res, y_end, out, jac, finite_difference = xn, rn, resn, yn, outn, jn, False
