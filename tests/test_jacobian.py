@@ -54,3 +54,30 @@ def test_analytic_jacobian_matches_finite_differences(valve, dp_ratio, mode):
     # forward differences with step 1.5e-8 relative: error ~1e-7 of the column scale
     scale = np.maximum(np.abs(jf[:, :nd]).max(axis=0, keepdims=True), 1e-300)
     assert np.max(np.abs(ja[:, :nd] - jf[:, :nd]) / scale) < 2e-5
+
+
+@pytest.mark.parametrize("wheel, label", [(0.0, "in contact"), (0.05, "lifted off")])
+def test_quarter_car_wheel_columns_from_the_body_columns(wheel, label):
+    # the wheel's columns are derived (complete_jacobian: the LFD sees z and zdot only, plus the tire); against
+    # forward differences of every column, with the body and wheel moving, tire damping, in contact and with
+    # the wheel 50 mm above the road (F_t = 0: no tire terms, but W_tire still depends on v_w through F_t = 0)
+    model = reference(elements=[Spring(8e3), Maxwell((6e3,), (0.01,))])
+    P = pack(model, Harmonic(2e-3, 3.0), mode=QUARTER_CAR, body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5,
+             tire_damping=900.0)
+    y = _state(model, P, 0.02, dT=2.0)
+    im = P.layout["mechanics"].start
+    y[im:im + 4] = [1e-3, -0.05, wheel + 2e-3, 0.12]
+    n, nd = len(y), P.layout["n_dynamic"]
+    hist = np.zeros(P.nj + 1)
+    atol = 1e-10 * state_scales(model, P)
+    signs = np.ones(n)
+    t = 0.02
+    jacobian_signs(t, y, P, signs)
+    f0 = np.empty(n)
+    system_rhs(t, y, P, hist, f0)
+    ja, jf = np.zeros((n, n)), np.zeros((n, n))
+    used = system_jacobian(t, y, P, hist, f0, ja, np.empty(n), np.empty(n), atol, 1e-8, signs)
+    fd_jacobian_columns(t, y, P, hist, f0, jf, np.empty(n), np.empty(n), atol, 1e-8, signs, 0, nd)
+    assert used == 2                                      # two right-hand sides, not four
+    scale = np.maximum(np.abs(jf[:, im:im + 4]).max(axis=0, keepdims=True), 1e-300)
+    assert np.max(np.abs(ja[:, im:im + 4] - jf[:, im:im + 4]) / scale) < 2e-5

@@ -155,7 +155,8 @@ def test_two_stable_states_at_the_wheel_hop_a_sweep_up_and_a_sweep_down():
     the response of the car there depends on where it comes from (a jump with hysteresis)."""
     import airspring as asp
     car = asp.load_quarter_car(CAR)
-    freqs = [17.5, 17.75, 17.98, 18.25]
+    # each sweep starts from rest well outside the resonance (16 Hz up, 19 Hz down)
+    freqs = [16.0, 17.0, 17.5, 17.98, 18.5, 19.0]
     up = asp.response(car, [1e-3], freqs, workers=1, progress=False).table.set_index("frequency_hz")
     down = asp.response(car, [1e-3], freqs, workers=1, progress=False, direction="down").table.set_index("frequency_hz")
     assert up["converged"].all() and down["converged"].all()
@@ -163,7 +164,8 @@ def test_two_stable_states_at_the_wheel_hop_a_sweep_up_and_a_sweep_down():
     assert down.loc[17.98, "wheel_load_ratio"] == pytest.approx(0.325, abs=2e-3)
     assert up.loc[17.98, "floquet_multiplier"] < 0.998 and down.loc[17.98, "floquet_multiplier"] < 0.998
     # away from the fold both directions find the same state
-    assert up.loc[18.25, "wheel_load_ratio"] == pytest.approx(down.loc[18.25, "wheel_load_ratio"], rel=1e-5)
+    for f in (16.0, 18.5):
+        assert up.loc[f, "wheel_load_ratio"] == pytest.approx(down.loc[f, "wheel_load_ratio"], rel=1e-5)
     with pytest.raises(ValueError, match="direction"):
         asp.response(car, [1e-3], freqs, workers=1, progress=False, direction="sideways")
 
@@ -181,10 +183,10 @@ def test_response_point_above_the_temperature_bound_is_not_valid(tmp_path):
 
 def test_response_down_sweeps_the_lower_branch(cli, tmp_path):
     out = tmp_path / "down"
-    r = cli("vehicle", "response", CAR, "-a", "1", "-f", "17.75", "-f", "17.98", "-f", "18.25", "--down",
+    r = cli("vehicle", "response", CAR, "-a", "1", "-f", "17.5", "-f", "17.98", "-f", "19", "--down",
             "--workers", "1", "--out", out)
     assert r.exit_code == 0, r.stderr
     df = pd.read_csv(out / "response.csv")
-    assert list(df["frequency_hz"]) == [17.75, 17.98, 18.25]            # rows in the order given
+    assert list(df["frequency_hz"]) == [17.5, 17.98, 19.0]              # rows in the order given
     assert df.loc[1, "wheel_load_ratio"] == pytest.approx(0.325, abs=2e-3)  # the lower branch (up: 0.431)
     assert (df["floquet_multiplier"] < 1).all()

@@ -111,19 +111,21 @@ def test_explicit_pressure_finds_the_static_equilibrium():
 
 def test_periodic_response_with_friction_is_the_end_of_a_long_ride():
     # the shooting (with the Jenkins histories iterated to their periodic loop) against brute force:
-    # 40 s of a harmonic road from equilibrium, the last period's first harmonics
+    # 60 s of a harmonic road from equilibrium, the last period's first harmonics
     from airspring.vehicle import first_harmonic, response
     a, f = 1e-3, 6.0
     car = _car(elements=[Jenkins(2e5, 30.0), Maxwell((3e4,), (0.005,))])
     row = response(car, [a], [f], workers=1, progress=False).table.iloc[0]
     assert row["converged"]
     T, n = 1 / f, 128
-    t_end = 240 * T
+    t_end = 360 * T
     t = t_end - T + np.arange(n) * T / n
     r = ride(car, HarmonicRoad(a, f, t_end), speed=10.0, t_out=np.concatenate(([0.0], t)), rtol=1e-8)
     body = abs(first_harmonic(r.body[1:])) / a
     wlr = abs(first_harmonic(r.wheel_load[1:])) / car.static_wheel_load
-    # after 40 s the thermal transient (time constant m c_v / (h A_W) ~ 6 s) has decayed to e^-6 of its
-    # start, which itself is a few 1e-3 of the response: agreement to 2e-4
-    assert body == pytest.approx(row["body_gain"], rel=2e-4)
-    assert wlr == pytest.approx(row["wheel_load_ratio"], rel=2e-4)
+    # the thermal transient decays slowly: the body gain of the ride's last period moves by 1.3e-3 from
+    # 20 to 40 s and by 1.9e-4 from 40 to 60 s (a time constant of ~10 s), so after 60 s ~3e-5 of it is
+    # left; the friction ride itself is accurate to 1.3e-5 (rtol 1e-8 against 1e-9). Measured: 1.2e-5 in
+    # the body gain; agreement asserted to 1e-4 (at 40 s it was 2.0e-4, the transient)
+    assert body == pytest.approx(row["body_gain"], rel=1e-4)
+    assert wlr == pytest.approx(row["wheel_load_ratio"], rel=1e-4)

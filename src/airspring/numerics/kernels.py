@@ -495,7 +495,8 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     Masses, energies and Maxwell branches analytically (:func:`gas_jacobian`), including how the
     LFD force enters the mechanics (:math:`\partial F/\partial U_r = (\kappa-1)A_{T,r}/V_r`,
     :math:`\partial F/\partial q_k = 1`, through the mechanics' ``force_partial``); the mechanical
-    states by direction-aware forward differences.
+    states by direction-aware forward differences, as many as the mechanics' ``fd_columns``, the
+    others from those by its ``complete_jacobian`` (the quarter car's wheel from its body).
     """
     f, ip = P.f, P.i
     n, nq = ip[I_N], ip[I_NQ]
@@ -518,7 +519,9 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
         mech.force_partial(n + r, (kappa - 1.0) / chamber_volume(f, ip, r, z) * AT, f, ip, jac)
     for k in range(nq):
         mech.force_partial(q0 + k, 1.0, f, ip, jac)
-    return fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, im, iq)
+    nfev = fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, im, im + mech.fd_columns(ip))
+    mech.complete_jacobian(t, y, f, ip, jac)
+    return nfev
 
 
 @compiled

@@ -10,7 +10,9 @@ Each mechanics is one module of this package that declares, in one place,
   ``rhs(t, y, z, zdot, force, f, ip, dydt)`` (its state and quadrature rates given the LFD force),
   ``force_partial(c, dF, f, ip, jac)`` (how :math:`\partial F/\partial y_c` enters its rows),
   ``signs(t, y, f, ip, sgn)`` (directions of the finite-difference Jacobian columns of its states,
-  returns the one of time) and ``output(t, y, z, zdot, force, f, ip, row, k)``.
+  returns the one of time), ``output(t, y, z, zdot, force, f, ip, row, k)``, ``fd_columns(ip)``
+  (how many of its first states get finite-difference Jacobian columns) and
+  ``complete_jacobian(t, y, f, ip, jac)`` (the columns of the others, from those and its own terms).
 
 Everything else is generated from these declarations: the packed layout and state scales
 (:func:`spec`, used by :func:`airspring.numerics.kernels.pack`, ``layout`` and
@@ -36,7 +38,8 @@ MODULES = (prescribed, mass_on_base, quarter_car)
 #: compiled entry points every mechanics module provides (dispatched on the mode)
 FUNCTIONS = {"compression": "t, y, f, ip", "rhs": "t, y, z, zdot, force, f, ip, dydt",
              "force_partial": "c, dF, f, ip, jac", "signs": "t, y, f, ip, sgn",
-             "output": "t, y, z, zdot, force, f, ip, row, k"}
+             "output": "t, y, z, zdot, force, f, ip, row, k", "fd_columns": "ip",
+             "complete_jacobian": "t, y, f, ip, jac"}
 VELOCITY_SCALE_FREQUENCY = 10.0   # [Hz]: a velocity's scale is that of a motion of the length scale at 10 Hz
 
 

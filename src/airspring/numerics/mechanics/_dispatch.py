@@ -6,7 +6,7 @@ from . import prescribed
 from . import mass_on_base
 from . import quarter_car
 
-__all__ = ["compression", "rhs", "force_partial", "signs", "output"]
+__all__ = ["compression", "rhs", "force_partial", "signs", "output", "fd_columns", "complete_jacobian"]
 
 
 @compiled(inline="always")
@@ -57,3 +57,23 @@ def output(t, y, z, zdot, force, f, ip, row, k):
     if mode == 2:
         return quarter_car.output(t, y, z, zdot, force, f, ip, row, k)
     return prescribed.output(t, y, z, zdot, force, f, ip, row, k)
+
+
+@compiled(inline="always")
+def fd_columns(ip):
+    mode = ip[I_MODE]
+    if mode == 1:
+        return mass_on_base.fd_columns(ip)
+    if mode == 2:
+        return quarter_car.fd_columns(ip)
+    return prescribed.fd_columns(ip)
+
+
+@compiled(inline="always")
+def complete_jacobian(t, y, f, ip, jac):
+    mode = ip[I_MODE]
+    if mode == 1:
+        return mass_on_base.complete_jacobian(t, y, f, ip, jac)
+    if mode == 2:
+        return quarter_car.complete_jacobian(t, y, f, ip, jac)
+    return prescribed.complete_jacobian(t, y, f, ip, jac)

@@ -116,3 +116,41 @@ def output(t, y, z, zdot, force, f, ip, row, k):
     row[k + 5] = force / f[fo + BODY_MASS] - f[fo + GRAVITY]
     row[k + 6] = ft
     row[k + 7] = 1.0 if ft > 0.0 else 0.0
+
+
+@compiled(inline="always")
+def fd_columns(ip):
+    """Finite-difference columns for the body states only (:func:`complete_jacobian` derives the wheel's)."""
+    return 2
+
+
+@compiled(inline="always")
+def complete_jacobian(t, y, f, ip, jac):
+    r"""The wheel's Jacobian columns from the body's (differenced) and the tire.
+
+    The LFD sees the states only through :math:`z = z_{eq} + x_w - x_b` and :math:`\dot z = v_w - v_b`,
+    and the body has no other term, so the differenced body columns are
+    :math:`\partial f/\partial x_b = -\partial f/\partial z` and
+    :math:`\partial f/\partial v_b = -\partial f/\partial \dot z + e_{x_b}`. The wheel's are their
+    negatives plus its kinematics (:math:`\dot x_w = v_w`) and the tire: in contact
+    :math:`\partial F_t/\partial x_w = -k_t`, :math:`\partial F_t/\partial v_w = -c_t`, entering
+    :math:`\dot v_w = (F_t - F)/m - g`, :math:`\dot W_{road} = F_t\dot u` and
+    :math:`\dot W_{tire} = F_t(\dot u - v_w)`. Saves two right-hand sides per step (of about ten).
+    """
+    im, fo, iq = ip[I_IMECH], ip[I_OMF], ip[I_IMQ]
+    for r in range(jac.shape[0]):
+        jac[r, im + 2] = -jac[r, im]
+        jac[r, im + 3] = -jac[r, im + 1]
+    jac[im, im + 3] += 1.0           # dx_b/dt = v_b does not depend on v_w
+    jac[im + 2, im + 3] += 1.0       # dx_w/dt = v_w
+    ft, _, udot = tire_force(t, y, f, ip)
+    slip = udot - y[im + 3]
+    jac[iq + 1, im + 3] -= ft        # W_tire' = F_t (udot - v_w)
+    if ft > 0.0:
+        kt, ct, m = f[fo + TIRE_K], f[fo + TIRE_C], f[fo + WHEEL_MASS]
+        jac[im + 3, im + 2] -= kt / m
+        jac[iq, im + 2] -= kt * udot
+        jac[iq + 1, im + 2] -= kt * slip
+        jac[im + 3, im + 3] -= ct / m
+        jac[iq, im + 3] -= ct * udot
+        jac[iq + 1, im + 3] -= ct * slip
