@@ -48,12 +48,11 @@ JUDDER_BAND_HZ = (5.0, 30.0)
 JUDDER_POINTS = 11
 JUDDER_REFINEMENTS = 2
 DEFAULT_OBJECTIVES = ("comfort", "judder")
-#: A judder point counts when the shooting converged or its residual (the largest one-period
-#: change of a state relative to its scale) is below this -- the tolerance the engine's response
-#: uses too (``vehicle.RESPONSE_SHOOTING_TOL``; near the lightly damped wheel-hop resonance the
-#: shooting stalls at the integration noise of rtol 1e-8, 1.5e-7 .. 9e-7, where the first harmonics
-#: agree with the independent scipy peer to 1e-5, tests/test_baseline_vehicle.py). Points above
-#: it make the design invalid.
+#: A judder point counts when the shooting converged (``vehicle.RESPONSE_SHOOTING_TOL``) or its
+#: residual (the largest one-period change of a state relative to its scale) is below this: a
+#: shooting that stalls at the integration noise of rtol 1e-8 there still gives first harmonics that
+#: agree with the independent scipy peer to 1e-5 (tests/test_baseline_vehicle.py). Points above it
+#: make the design invalid.
 JUDDER_RESIDUAL_TOL = 1e-6
 
 

@@ -298,10 +298,11 @@ def _energy(car, lay, y0, y1, cols, z_eq) -> dict:
 RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gain", "stroke_gain",
                     "wheel_load_ratio", "body_accel_m_s2", "converged")
 #: convergence of the periodic state: largest residual of the period map relative to the state scales
-#: (positions: the road amplitude). The LFD's own ``shooting_tol`` (1e-7) is below the integration
-#: noise of the lightly damped wheel-hop mode at rtol 1e-8; at 1e-6 the gains agree with those at
-#: rtol 1e-9 to 6 digits (benchmarks/README.md)
-RESPONSE_SHOOTING_TOL = 1e-6
+#: (positions: the road amplitude). Measured on 2 x 13 points (0.3 and 1 mm, 0.5-30 Hz) against rtol
+#: 1e-10: at 1e-6 the first harmonics scatter by up to 1.2e-5 with where Newton stops (the body moves
+#: 0.4 % of the road at 30 Hz, so 1e-6 of the road is 2.5e-4 of it); at 3e-7 they are within 1.1e-6,
+#: the floor of the integration at rtol 1e-8, for 20 % more time; 1e-7 is no better (1.06e-6) at twice it
+RESPONSE_SHOOTING_TOL = 3e-7
 #: Jenkins elements: passes of (shooting, one period with the histories) until the forces at t = 0
 #: repeat after a period to JENKINS_TOL of the largest force (or 1 N). A stroke error of
 #: RESPONSE_SHOOTING_TOL x the amplitude moves a stuck element's force by k times that, ~1e-5 of its
