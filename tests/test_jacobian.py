@@ -81,3 +81,40 @@ def test_quarter_car_wheel_columns_from_the_body_columns(wheel, label):
     assert used == 2                                      # two right-hand sides, not four
     scale = np.maximum(np.abs(jf[:, im:im + 4]).max(axis=0, keepdims=True), 1e-300)
     assert np.max(np.abs(ja[:, im:im + 4] - jf[:, im:im + 4]) / scale) < 2e-5
+
+
+@pytest.mark.parametrize("road", ["harmonic", "sampled"])
+@pytest.mark.parametrize("wheel", [0.0, 0.05], ids=["contact", "lifted"])
+def test_quarter_car_time_derivative_is_the_tires(road, wheel):
+    # the quarter car's df/dt (system_time_partial: the road enters through the tire only) against a
+    # central difference in time, over a harmonic road and a sampled one (a spline's second derivative);
+    # with a valve area schedule the gas depends on time too and the difference is used (one evaluation)
+    from airspring.excitation import Sampled
+    from airspring.numerics.kernels import system_time_partial
+    model = reference(elements=[Spring(8e3)])
+    tt = np.linspace(0.0, 0.2, 41)
+    exc = Harmonic(2e-3, 7.0) if road == "harmonic" else Sampled(tt, 2e-3 * np.sin(40 * tt) + 1e-3 * np.cos(95 * tt))
+    kw = dict(mode=QUARTER_CAR, body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5, tire_damping=900.0)
+    P = pack(model, exc, **kw)
+    y = _state(model, P, 0.01)
+    im = P.layout["mechanics"].start
+    y[im:im + 4] = [1e-3, -0.05, wheel + 2e-3, 0.12]
+    n, t, hist = len(y), 0.0523, np.zeros(P.nj + 1)
+    f0, fx = np.empty(n), np.empty(n)
+    system_rhs(t, y, P, hist, f0)
+    assert system_time_partial(t, y, P, hist, f0, fx, np.empty(n), 1e-7) == 0     # analytic: no evaluation
+    d = 1e-6
+    fp, fm = np.empty(n), np.empty(n)
+    system_rhs(t + d, y, P, hist, fp)
+    system_rhs(t - d, y, P, hist, fm)
+    central = (fp - fm) / (2 * d)
+    scale = max(np.abs(central).max(), 1e-300)
+    assert np.max(np.abs(fx - central)) / scale < 1e-6
+    if wheel > 0:
+        assert np.all(fx[:im + 3] == 0) and fx[im + 3] == 0          # lifted off: the road does not reach the wheel
+    from airspring.physics.valves import OrificeValve
+    scheduled = model.replace(valves=[OrificeValve(between=("upper", "lower"), area=4e-6,
+                                                   schedule=(np.array([0.0, 1.0]), np.array([4e-6, 2e-6])))])
+    Ps = pack(scheduled, exc, **kw)
+    system_rhs(t, y, Ps, hist, f0)
+    assert system_time_partial(t, y, Ps, hist, f0, fx, np.empty(n), 1e-7) == 1

@@ -14,7 +14,7 @@ import math
 
 from .._jit import compiled
 
-__all__ = ["HARMONIC", "SAMPLED", "HEADER", "F_FIXED", "excitation"]
+__all__ = ["HARMONIC", "SAMPLED", "HEADER", "F_FIXED", "excitation", "excitation_acceleration"]
 
 HARMONIC, SAMPLED = 0, 1
 
@@ -53,3 +53,23 @@ def excitation(t, f, ip):
     c = oc + 4 * lo
     return (f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])),
             f[c + 1] + s * (2.0 * f[c + 2] + 3.0 * s * f[c + 3]))
+
+
+@compiled(inline="always")
+def excitation_acceleration(t, f, ip):
+    """Second time derivative of the excitation [m/s^2] at ``t`` [s] (0 outside a sampled record)."""
+    if ip[I_XKIND] == HARMONIC:
+        w = 2.0 * math.pi * f[F_FREQ]
+        return -f[F_AMP] * w * w * math.sin(w * t + f[F_PHASE])
+    n, ot, oc = ip[I_NX], ip[I_OXT], ip[I_OXZ]
+    if t < f[ot] or t > f[ot + n - 1]:
+        return 0.0
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if f[ot + mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    c = oc + 4 * lo
+    return 2.0 * f[c + 2] + 6.0 * (t - f[ot + lo]) * f[c + 3]

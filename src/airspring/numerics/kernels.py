@@ -57,7 +57,7 @@ from .header import (F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_
 from .mechanics import _dispatch as mech
 
 __all__ = ["KernelParams", "layout", "pack", "system_rhs", "system_jacobian", "system_output", "system_accept",
-           "jacobian_signs", "fd_jacobian_columns", "n_outputs", "output_fields", "update_jenkins",
+           "jacobian_signs", "fd_jacobian_columns", "system_time_partial", "n_outputs", "output_fields", "update_jenkins",
            "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
 
 #: number of quadrature states of the LFD at the end of the state vector (the mechanics may add its own)
@@ -522,6 +522,28 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     nfev = fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, im, im + mech.fd_columns(ip))
     mech.complete_jacobian(t, y, f, ip, jac)
     return nfev
+
+
+@compiled
+def system_time_partial(t, y, P, hist, f0, fx, ftmp, dt, analytic=True):
+    r""":math:`\partial f/\partial t` of :func:`system_rhs` into ``fx``; returns the right-hand-side evaluations it used.
+
+    The mechanics' own (``time_partial``: the quarter car, whose road enters through the tire only)
+    where nothing else depends on time explicitly -- no valve follows an area schedule; else (and
+    with ``analytic=False``) the forward difference over ``dt`` from ``f0 = f(t, y)``.
+    """
+    f, ip = P.f, P.i
+    if analytic:
+        scheduled = False
+        for k in range(ip[I_M]):
+            if ip[ip[I_OVSN] + k] > 0:
+                scheduled = True
+        if not scheduled and mech.time_partial(t, y, f, ip, fx):
+            return 0
+    system_rhs(t + dt, y, P, hist, ftmp)
+    for i in range(len(y)):
+        fx[i] = (ftmp[i] - f0[i]) / dt
+    return 1
 
 
 @compiled

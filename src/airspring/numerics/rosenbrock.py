@@ -17,7 +17,8 @@ from __future__ import annotations
 import numpy as np
 from .._jit import compiled
 
-from .kernels import fd_jacobian_columns, jacobian_signs, system_accept, system_jacobian, system_output, system_rhs
+from .kernels import (fd_jacobian_columns, jacobian_signs, system_accept, system_jacobian, system_output, system_rhs,
+                      system_time_partial)
 from .linalg import lu_factor, propagate_variational, solve_stage
 
 __all__ = ["integrate", "OK", "MAX_STEPS", "STEP_TOO_SMALL"]
@@ -151,18 +152,14 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         if h < 1e-14 * max(abs(t), 1.0):
             status = STEP_TOO_SMALL
             break
-        # Jacobian by forward differences (df/dy for the first n_jac states, and df/dt)
+        # Jacobian (df/dy for the first n_jac states) and df/dt
         system_rhs(t, y, P, hist, f0)
         tsign = jacobian_signs(t, y, P, sgn)
         if analytic:
             nfev += system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, sgn)
         else:
             nfev += fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, sgn, 0, n_jac)
-        dt = tsign * 1.5e-8 * max(abs(t), h)
-        system_rhs(t + dt, y, P, hist, ftmp)
-        for i in range(n):
-            fx[i] = (ftmp[i] - f0[i]) / dt
-        nfev += 2
+        nfev += 1 + system_time_partial(t, y, P, hist, f0, fx, ftmp, tsign * 1.5e-8 * max(abs(t), h), analytic)
         while True:
             fac = 1.0 / (h * GAMMA)
             for i in range(n_jac):

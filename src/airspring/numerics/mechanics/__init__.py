@@ -12,7 +12,9 @@ Each mechanics is one module of this package that declares, in one place,
   ``signs(t, y, f, ip, sgn)`` (directions of the finite-difference Jacobian columns of its states,
   returns the one of time), ``output(t, y, z, zdot, force, f, ip, row, k)``, ``fd_columns(ip)``
   (how many of its first states get finite-difference Jacobian columns) and
-  ``complete_jacobian(t, y, f, ip, jac)`` (the columns of the others, from those and its own terms).
+  ``complete_jacobian(t, y, f, ip, jac)`` (the columns of the others, from those and its own terms)
+  and ``time_partial(t, y, f, ip, fx)`` (:math:`\partial f/\partial t` where only the mechanics
+  depends on time explicitly; False where the integrator must difference it).
 
 Everything else is generated from these declarations: the packed layout and state scales
 (:func:`spec`, used by :func:`airspring.numerics.kernels.pack`, ``layout`` and
@@ -39,7 +41,7 @@ MODULES = (prescribed, mass_on_base, quarter_car)
 FUNCTIONS = {"compression": "t, y, f, ip", "rhs": "t, y, z, zdot, force, f, ip, dydt",
              "force_partial": "c, dF, f, ip, jac", "signs": "t, y, f, ip, sgn",
              "output": "t, y, z, zdot, force, f, ip, row, k", "fd_columns": "ip",
-             "complete_jacobian": "t, y, f, ip, jac"}
+             "complete_jacobian": "t, y, f, ip, jac", "time_partial": "t, y, f, ip, fx"}
 VELOCITY_SCALE_FREQUENCY = 10.0   # [Hz]: a velocity's scale is that of a motion of the length scale at 10 Hz
 
 

@@ -6,7 +6,7 @@ from . import prescribed
 from . import mass_on_base
 from . import quarter_car
 
-__all__ = ["compression", "rhs", "force_partial", "signs", "output", "fd_columns", "complete_jacobian"]
+__all__ = ["compression", "rhs", "force_partial", "signs", "output", "fd_columns", "complete_jacobian", "time_partial"]
 
 
 @compiled(inline="always")
@@ -77,3 +77,13 @@ def complete_jacobian(t, y, f, ip, jac):
     if mode == 2:
         return quarter_car.complete_jacobian(t, y, f, ip, jac)
     return prescribed.complete_jacobian(t, y, f, ip, jac)
+
+
+@compiled(inline="always")
+def time_partial(t, y, f, ip, fx):
+    mode = ip[I_MODE]
+    if mode == 1:
+        return mass_on_base.time_partial(t, y, f, ip, fx)
+    if mode == 2:
+        return quarter_car.time_partial(t, y, f, ip, fx)
+    return prescribed.time_partial(t, y, f, ip, fx)

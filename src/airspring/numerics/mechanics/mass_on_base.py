@@ -81,3 +81,9 @@ def fd_columns(ip):
 def complete_jacobian(t, y, f, ip, jac):
     """Nothing to complete: every column is differenced."""
     return None
+
+
+@compiled(inline="always")
+def time_partial(t, y, f, ip, fx):
+    """No analytic :math:`\\partial f/\\partial t`: the compression follows the excitation, so the gas depends on t."""
+    return False

@@ -27,7 +27,7 @@ two-mass vehicle model.
 from __future__ import annotations
 
 from ..._jit import compiled
-from ..header import I_IMECH, I_IMQ, I_OMF, excitation
+from ..header import I_IMECH, I_IMQ, I_OMF, excitation, excitation_acceleration
 
 __all__ = ["NAME", "CODE", "STATES", "FLOATS", "DEFAULTS", "QUADRATURES", "OUTPUTS", "validate",
            "tire_force"]
@@ -154,3 +154,23 @@ def complete_jacobian(t, y, f, ip, jac):
         jac[im + 3, im + 3] -= ct / m
         jac[iq, im + 3] -= ct * udot
         jac[iq + 1, im + 3] -= ct * slip
+
+
+@compiled(inline="always")
+def time_partial(t, y, f, ip, fx):
+    r""":math:`\partial f/\partial t` into ``fx`` (all other rows zero): the road enters through the tire only.
+
+    :math:`\dot F_t = k_t\dot u + c_t\ddot u` in contact (0 lifted off), entering
+    :math:`\dot v_w`, :math:`\dot W_{road} = F_t\dot u` and :math:`\dot W_{tire} = F_t(\dot u - v_w)`.
+    The LFD sees z and zdot, which are states here. Saves one right-hand side per step.
+    """
+    im, fo, iq = ip[I_IMECH], ip[I_OMF], ip[I_IMQ]
+    ft, _, udot = tire_force(t, y, f, ip)
+    uacc = excitation_acceleration(t, f, ip)
+    dft = (f[fo + TIRE_K] * udot + f[fo + TIRE_C] * uacc) if ft > 0.0 else 0.0
+    for r in range(len(fx)):
+        fx[r] = 0.0
+    fx[im + 3] = dft / f[fo + WHEEL_MASS]
+    fx[iq] = dft * udot + ft * uacc
+    fx[iq + 1] = dft * (udot - y[im + 3]) + ft * uacc
+    return True
