@@ -28,6 +28,20 @@ F_KAPPA, F_R, F_PA, F_TA, F_H, F_KLIN, F_CLIN, F_AMP, F_FREQ, F_OFF, F_PHASE, F_
 
 
 @compiled(inline="always")
+def _segment(t, f, ip):
+    """Index of the spline segment holding ``t`` inside a sampled record (bisection over the knots)."""
+    n, ot = ip[I_NX], ip[I_OXT]
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if f[ot + mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@compiled(inline="always")
 def excitation(t, f, ip):
     """Excitation [m] and its rate [m/s] at time ``t`` [s]: harmonic, or a sampled cubic spline."""
     if ip[I_XKIND] == HARMONIC:
@@ -42,13 +56,7 @@ def excitation(t, f, ip):
         s = f[ot + n - 1] - f[ot + k]
         c = oc + 4 * k
         return f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])), 0.0
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if f[ot + mid] <= t:
-            lo = mid
-        else:
-            hi = mid
+    lo = _segment(t, f, ip)
     s = t - f[ot + lo]
     c = oc + 4 * lo
     return (f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])),
@@ -64,12 +72,6 @@ def excitation_acceleration(t, f, ip):
     n, ot, oc = ip[I_NX], ip[I_OXT], ip[I_OXZ]
     if t < f[ot] or t > f[ot + n - 1]:
         return 0.0
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if f[ot + mid] <= t:
-            lo = mid
-        else:
-            hi = mid
+    lo = _segment(t, f, ip)
     c = oc + 4 * lo
     return 2.0 * f[c + 2] + 6.0 * (t - f[ot + lo]) * f[c + 3]
