@@ -296,7 +296,8 @@ def warm_chain(solve, frequencies, n_positive, base):
     one in smaller steps (:data:`SUBSTEPS`), and a point still failing after the chain (the first
     one of a chain, from rest) from the converged point after it, backward; its row's ``substeps``
     says how many were needed. No point is approached again whose thermal diagnosis (a rig row's
-    ``thermal_case``) found that no plausible state exists. ``base(f)`` gives the identifying
+    ``thermal_case``) found that no plausible state exists, nor one whose shooting converged but whose
+    Jenkins histories did not repeat (:func:`_retry`). ``base(f)`` gives the identifying
     columns of a row (also of a failing point, which gets ``converged = False``, ``valid = False``
     and an ``error``).
     """
@@ -321,8 +322,10 @@ def warm_chain(solve, frequencies, n_positive, base):
 
 
 def _retry(row) -> bool:
-    """Whether a failed point may be approached again: it was computed, and no diagnosis ruled a state out."""
-    return row["error"] is None and row.get("thermal_case") not in NO_STATE
+    """Whether a failed point may be approached again: it was computed, no diagnosis ruled a state out, and
+    not only the Jenkins histories failed to repeat (a vehicle row's ``jenkins_repeat``: smaller steps in
+    frequency do not change that)."""
+    return row["error"] is None and row.get("thermal_case") not in NO_STATE and row.get("jenkins_repeat", True)
 
 
 def _point(solve, f, base, guess):
