@@ -2,6 +2,7 @@
 run ``python -m airspring.numerics.mechanics`` after adding a mechanics."""
 from ..._jit import compiled
 from ..header import I_MODE
+from . import _defaults
 from . import prescribed
 from . import mass_on_base
 from . import quarter_car
@@ -63,27 +64,27 @@ def output(t, y, z, zdot, force, f, ip, row, k):
 def fd_columns(ip):
     mode = ip[I_MODE]
     if mode == 1:
-        return mass_on_base.fd_columns(ip)
+        return 2
     if mode == 2:
-        return quarter_car.fd_columns(ip)
-    return prescribed.fd_columns(ip)
+        return 2
+    return 0
 
 
 @compiled(inline="always")
 def complete_jacobian(t, y, f, ip, jac):
     mode = ip[I_MODE]
     if mode == 1:
-        return mass_on_base.complete_jacobian(t, y, f, ip, jac)
+        return _defaults.complete_jacobian(t, y, f, ip, jac)
     if mode == 2:
         return quarter_car.complete_jacobian(t, y, f, ip, jac)
-    return prescribed.complete_jacobian(t, y, f, ip, jac)
+    return _defaults.complete_jacobian(t, y, f, ip, jac)
 
 
 @compiled(inline="always")
 def time_partial(t, y, f, ip, fx):
     mode = ip[I_MODE]
     if mode == 1:
-        return mass_on_base.time_partial(t, y, f, ip, fx)
+        return _defaults.time_partial(t, y, f, ip, fx)
     if mode == 2:
         return quarter_car.time_partial(t, y, f, ip, fx)
-    return prescribed.time_partial(t, y, f, ip, fx)
+    return _defaults.time_partial(t, y, f, ip, fx)

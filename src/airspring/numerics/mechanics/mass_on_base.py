@@ -69,21 +69,3 @@ def signs(t, y, f, ip, sgn):
 def output(t, y, z, zdot, force, f, ip, row, k):
     """No extra outputs (the mass position is ``u - z``)."""
     return
-
-
-@compiled(inline="always")
-def fd_columns(ip):
-    """How many of its states (the first ones) get finite-difference Jacobian columns: all."""
-    return 2
-
-
-@compiled(inline="always")
-def complete_jacobian(t, y, f, ip, jac):
-    """Nothing to complete: every column is differenced."""
-    return None
-
-
-@compiled(inline="always")
-def time_partial(t, y, f, ip, fx):
-    """No analytic :math:`\\partial f/\\partial t`: the compression follows the excitation, so the gas depends on t."""
-    return False

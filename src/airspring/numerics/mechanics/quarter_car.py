@@ -39,6 +39,8 @@ FLOATS = ("body_mass", "wheel_mass", "tire_stiffness", "tire_damping", "gravity"
 BODY_MASS, WHEEL_MASS, TIRE_K, TIRE_C, GRAVITY, Z_EQ = range(len(FLOATS))
 DEFAULTS = {"tire_damping": 0.0, "gravity": 9.80665, "static_compression": 0.0}
 QUADRATURES = ("w_road", "w_tire")
+#: the states given finite-difference Jacobian columns: the body's (:func:`complete_jacobian` derives the wheel's)
+FD_STATES = 2
 #: extra output columns: road u [m], body and wheel displacement [m] and velocity [m/s],
 #: body acceleration [m/s^2], tire force [N], tire contact (1 or 0)
 OUTPUTS = ("road", "body", "body_velocity", "wheel", "wheel_velocity", "body_accel", "tire_force", "tire_contact")
@@ -116,12 +118,6 @@ def output(t, y, z, zdot, force, f, ip, row, k):
     row[k + 5] = force / f[fo + BODY_MASS] - f[fo + GRAVITY]
     row[k + 6] = ft
     row[k + 7] = 1.0 if ft > 0.0 else 0.0
-
-
-@compiled(inline="always")
-def fd_columns(ip):
-    """Finite-difference columns for the body states only (:func:`complete_jacobian` derives the wheel's)."""
-    return 2
 
 
 @compiled(inline="always")
