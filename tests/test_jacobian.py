@@ -56,17 +56,26 @@ def test_analytic_jacobian_matches_finite_differences(valve, dp_ratio, mode):
     assert np.max(np.abs(ja[:, :nd] - jf[:, :nd]) / scale) < 2e-5
 
 
+#: the quarter car of the two tests below: the reference tire with damping
+QUARTER = dict(mode=QUARTER_CAR, body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5, tire_damping=900.0)
+
+
+def _moving_quarter_car(model, exc, wheel, dp_ratio, dT=0.0):
+    """Packed quarter car and a state with the body and wheel moving, the wheel ``wheel`` [m] above its rest."""
+    P = pack(model, exc, **QUARTER)
+    y = _state(model, P, dp_ratio, dT)
+    im = P.layout["mechanics"].start
+    y[im:im + 4] = [1e-3, -0.05, wheel + 2e-3, 0.12]
+    return P, y, im
+
+
 @pytest.mark.parametrize("wheel, label", [(0.0, "in contact"), (0.05, "lifted off")])
 def test_quarter_car_wheel_columns_from_the_body_columns(wheel, label):
     # the wheel's columns are derived (complete_jacobian: the LFD sees z and zdot only, plus the tire); against
     # forward differences of every column, with the body and wheel moving, tire damping, in contact and with
     # the wheel 50 mm above the road (F_t = 0: no tire terms, but W_tire still depends on v_w through F_t = 0)
     model = reference(elements=[Spring(8e3), Maxwell((6e3,), (0.01,))])
-    P = pack(model, Harmonic(2e-3, 3.0), mode=QUARTER_CAR, body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5,
-             tire_damping=900.0)
-    y = _state(model, P, 0.02, dT=2.0)
-    im = P.layout["mechanics"].start
-    y[im:im + 4] = [1e-3, -0.05, wheel + 2e-3, 0.12]
+    P, y, im = _moving_quarter_car(model, Harmonic(2e-3, 3.0), wheel, 0.02, dT=2.0)
     n, nd = len(y), P.layout["n_dynamic"]
     hist = np.zeros(P.nj + 1)
     atol = 1e-10 * state_scales(model, P)
@@ -94,11 +103,7 @@ def test_quarter_car_time_derivative_is_the_tires(road, wheel):
     model = reference(elements=[Spring(8e3)])
     tt = np.linspace(0.0, 0.2, 41)
     exc = Harmonic(2e-3, 7.0) if road == "harmonic" else Sampled(tt, 2e-3 * np.sin(40 * tt) + 1e-3 * np.cos(95 * tt))
-    kw = dict(mode=QUARTER_CAR, body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5, tire_damping=900.0)
-    P = pack(model, exc, **kw)
-    y = _state(model, P, 0.01)
-    im = P.layout["mechanics"].start
-    y[im:im + 4] = [1e-3, -0.05, wheel + 2e-3, 0.12]
+    P, y, im = _moving_quarter_car(model, exc, wheel, 0.01)
     n, t, hist = len(y), 0.0523, np.zeros(P.nj + 1)
     f0, fx = np.empty(n), np.empty(n)
     system_rhs(t, y, P, hist, f0)
@@ -115,6 +120,6 @@ def test_quarter_car_time_derivative_is_the_tires(road, wheel):
     from airspring.physics.valves import OrificeValve
     scheduled = model.replace(valves=[OrificeValve(between=("upper", "lower"), area=4e-6,
                                                    schedule=(np.array([0.0, 1.0]), np.array([4e-6, 2e-6])))])
-    Ps = pack(scheduled, exc, **kw)
+    Ps = pack(scheduled, exc, **QUARTER)
     system_rhs(t, y, Ps, hist, f0)
     assert system_time_partial(t, y, Ps, hist, f0, fx, np.empty(n), 1e-7) == 1
