@@ -495,7 +495,7 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     Masses, energies and Maxwell branches analytically (:func:`gas_jacobian`), including how the
     LFD force enters the mechanics (:math:`\partial F/\partial U_r = (\kappa-1)A_{T,r}/V_r`,
     :math:`\partial F/\partial q_k = 1`, through the mechanics' ``force_partial``); the mechanical
-    states by direction-aware forward differences, as many as the mechanics' ``fd_columns``, the
+    states by direction-aware forward differences, as many as the mechanics' ``FD_STATES``, the
     others from those by its ``complete_jacobian`` (the quarter car's wheel from its body).
     """
     f, ip = P.f, P.i
