@@ -42,9 +42,9 @@ from typing import NamedTuple
 import numpy as np
 from .._jit import compiled
 
-from ..physics.elements import jenkins_force
+from ..physics.elements import jenkins_force, jenkins_stiffness
 from ..physics.gas import pressure_from_energy, temperature_from_energy
-from ..physics.geometry import table_integral, table_value
+from ..physics.geometry import table_integral, table_slope, table_value
 from ..physics.heat import wall_heat_flow
 from ..physics.gas import critical_pressure_ratio
 from ..physics.valves import N_VALVE_PARAMETERS, ORIFICE, psi_given_critical, valve_mass_flow_fast, valve_mass_flow_partials
@@ -57,7 +57,7 @@ from .header import (F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_
 from .mechanics import _dispatch as mech
 
 __all__ = ["KernelParams", "layout", "pack", "system_rhs", "system_jacobian", "system_output", "system_accept",
-           "jacobian_signs", "fd_jacobian_columns", "system_time_partial", "n_outputs", "output_fields", "update_jenkins",
+           "jacobian_signs", "fd_jacobian_columns", "system_derivatives", "n_outputs", "output_fields", "update_jenkins",
            "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
 
 #: number of quadrature states of the LFD at the end of the state vector (the mechanics may add its own)
@@ -311,23 +311,32 @@ def gas_rhs(t, y, z, zdot, f, ip, dydt):
 
 
 @compiled
-def gas_jacobian(t, y, z, zdot, f, ip, jac):
-    r"""Analytic partials of :func:`gas_rhs` (and of the gas-force quadrature) with respect to the masses and energies.
+def gas_jacobian(t, y, z, zdot, f, ip, jac, gz, gzd):
+    r"""Analytic partials of :func:`gas_rhs` (and of the gas-force quadrature) by the masses, the energies, z and zdot.
 
     Fills the columns ``0..2n-1`` of ``jac`` (rows: masses, energies, quadratures ``W_pV``,
     ``Q_in``, ``W_gas``), with :math:`\partial p/\partial U = (\kappa-1)/V`,
     :math:`\partial T/\partial U = 1/(m c_v)`, :math:`\partial T/\partial m = -T/m` and the valve
-    partials of :func:`~airspring.physics.valves.valve_mass_flow_partials`. Checked against finite
-    differences in ``tests/test_jacobian.py``.
+    partials of :func:`~airspring.physics.valves.valve_mass_flow_partials`; and the same rows of
+    ``gz`` and ``gzd`` with the partials by the compression and its rate (the rest of them is
+    left as it is): :math:`\partial p/\partial z = pA/V` (:math:`dV/dz = -A`), the area tables'
+    slopes (one-sided in the direction of :math:`\dot z`), the work :math:`pA\dot z` and the
+    force's work :math:`F_{gas}\dot z`. Returns :math:`\partial F_{gas}/\partial z` [N/m].
+    Checked against finite differences in ``tests/test_jacobian.py``.
     """
     n, K = ip[I_N], ip[I_K]
-    kappa, R, h = f[F_KAPPA], f[F_R], f[F_H]
+    kappa, R, h, pa = f[F_KAPPA], f[F_R], f[F_H], f[F_PA]
     cv = R / (kappa - 1.0)
     cp = kappa * cv
     iq = ip[I_IQ]
+    s = 1.0 if zdot >= 0.0 else -1.0
     for c in range(2 * n):
         for r in range(jac.shape[0]):
             jac[r, c] = 0.0
+    fz = 0.0
+    force = 0.0
+    wz = 0.0
+    wzd = 0.0
     for r in range(n):
         V = chamber_volume(f, ip, r, z)
         m, U = y[r], y[n + r]
@@ -344,12 +353,26 @@ def gas_jacobian(t, y, z, zdot, f, ip, jac):
         jac[iq + 1, n + r] += -hA * TU
         jac[iq + 1, r] += -hA * Tm
         jac[iq + 2, n + r] += pU * AT * zdot
+        p = pressure_from_energy(U, V, kappa)
+        pz = p * A / V
+        Az = table_slope(f, ip[I_ODZ] + r * K, ip[I_ODA] + r * K, ip[ip[I_ODN] + r], z, s)
+        ATz = table_slope(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z, s)
+        gz[r] = 0.0
+        gzd[r] = 0.0
+        gz[n + r] = (pz * A + p * Az) * zdot
+        gzd[n + r] = p * A
+        wz += gz[n + r]
+        wzd += p * A
+        fz += pz * AT + (p - pa) * ATz
+        force += (p - pa) * AT
     S = ip[I_S]
     for k in range(ip[I_M]):
         a, b = ip[ip[I_OVI] + k], ip[ip[I_OVJ] + k]
         ma, Ua, mb, Ub = y[a], y[n + a], y[b], y[n + b]
-        pa_ = chamber_pressure(y, f, ip, a, z)
-        pb_ = chamber_pressure(y, f, ip, b, z)
+        Va, Vb = chamber_volume(f, ip, a, z), chamber_volume(f, ip, b, z)
+        pUa = (kappa - 1.0) / Va
+        pUb = (kappa - 1.0) / Vb
+        pa_, pb_ = pressure_from_energy(Ua, Va, kappa), pressure_from_energy(Ub, Vb, kappa)
         ta_ = temperature_from_energy(Ua, ma, cv)
         tb_ = temperature_from_energy(Ub, mb, cv)
         code = ip[ip[I_OVC] + k]
@@ -361,8 +384,6 @@ def gas_jacobian(t, y, z, zdot, f, ip, jac):
         md, d_pa, d_ta, d_pb, d_tb = valve_mass_flow_partials(
             code, area, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
             pa_, ta_, pb_, tb_, kappa, R, f[F_PIC], f[o + 8])
-        pUa = (kappa - 1.0) / chamber_volume(f, ip, a, z)
-        pUb = (kappa - 1.0) / chamber_volume(f, ip, b, z)
         TUa, Tma = 1.0 / (ma * cv), -ta_ / ma
         TUb, Tmb = 1.0 / (mb * cv), -tb_ / mb
         # d mdot / d [m_a, U_a, m_b, U_b]
@@ -382,6 +403,84 @@ def gas_jacobian(t, y, z, zdot, f, ip, jac):
             jac[b, c] += dm
             jac[n + a, c] -= de
             jac[n + b, c] += de
+        # d mdot / dz through the pressures (the temperatures do not depend on z)
+        Aa = table_value(f, ip[I_ODZ] + a * K, ip[I_ODA] + a * K, ip[ip[I_ODN] + a], z)
+        Ab = table_value(f, ip[I_ODZ] + b * K, ip[I_ODA] + b * K, ip[ip[I_ODN] + b], z)
+        dmz = d_pa * pa_ * Aa / Va + d_pb * pb_ * Ab / Vb
+        gz[a] -= dmz
+        gz[b] += dmz
+        gz[n + a] -= cp * tup * dmz
+        gz[n + b] += cp * tup * dmz
+    gz[iq], gzd[iq] = wz, wzd
+    gz[iq + 1], gzd[iq + 1] = 0.0, 0.0
+    gz[iq + 2], gzd[iq + 2] = fz * zdot, force
+    return fz
+
+
+@compiled(inline="always")
+def schedule_rate(t, y, z, f, ip, fx):
+    r"""Adds to ``fx`` the explicit time rate of the valves that follow an area schedule.
+
+    The orifice law is proportional to its area, :math:`\dot m = A(t)\,g(p, T)`, so
+    :math:`\partial\dot m/\partial t = g\,dA/dt` (the schedule's slope, forward in time; :math:`g`
+    the flow per unit area), carrying the enthalpy of the upstream chamber as in :func:`gas_rhs`.
+    """
+    n, S = ip[I_N], ip[I_S]
+    kappa, R = f[F_KAPPA], f[F_R]
+    cp = kappa * R / (kappa - 1.0)
+    cv = R / (kappa - 1.0)
+    for k in range(ip[I_M]):
+        ns = ip[ip[I_OVSN] + k]
+        code = ip[ip[I_OVC] + k]
+        if code != ORIFICE or ns == 0:
+            continue
+        rate = table_slope(f, ip[I_OVST] + k * S, ip[I_OVSA] + k * S, ns, t, 1.0)
+        if rate == 0.0:
+            continue
+        a, b = ip[ip[I_OVI] + k], ip[ip[I_OVJ] + k]
+        pa_ = chamber_pressure(y, f, ip, a, z)
+        pb_ = chamber_pressure(y, f, ip, b, z)
+        ta_ = temperature_from_energy(y[n + a], y[a], cv)
+        tb_ = temperature_from_energy(y[n + b], y[b], cv)
+        o = ip[I_OVP] + k * VALVE_BLOCK
+        g = valve_mass_flow_fast(code, 1.0, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
+                                 pa_, ta_, pb_, tb_, kappa, R, f[F_PIC], f[o + 8])
+        dm = g * rate
+        tup = ta_ if g >= 0.0 else tb_
+        fx[a] -= dm
+        fx[b] += dm
+        fx[n + a] -= dm * cp * tup
+        fx[n + b] += dm * cp * tup
+
+
+@compiled(inline="always")
+def elements_partials(y, z, zdot, f, ip, hist, gz, gzd):
+    r"""Partials of the bellows elements by z and zdot: the Maxwell rows and ``W_el`` of ``gz``, ``gzd``.
+
+    :math:`\dot q_k = c_k\dot z - q_k/\tau_k`, :math:`F_{el} = kz + c\dot z + F_d(\dot z) + \sum f_k + \sum q_k`
+    with the Jenkins tangent stiffnesses (:func:`~airspring.physics.elements.jenkins_stiffness`,
+    in the direction of :math:`\dot z`), and :math:`\dot W_{el} = F_{el}\dot z`. Returns
+    :math:`(\partial F_{el}/\partial z, \partial F_{el}/\partial\dot z)` [N/m], [N s/m].
+    """
+    s = 1.0 if zdot >= 0.0 else -1.0
+    fz, fzd = f[F_KLIN], f[F_CLIN]
+    nd = ip[I_NDT]
+    if nd > 0:
+        fzd += table_slope(f, ip[I_ODTV], ip[I_ODTF], nd, zdot, 1.0)
+    nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
+    z0 = hist[nj]
+    for k in range(nj):
+        fz += jenkins_stiffness(hist[k], z0, z, f[ok + k], f[of + k], s)
+    q0 = 2 * ip[I_N]
+    oc = ip[I_OMC]
+    for k in range(ip[I_NQ]):
+        gz[q0 + k] = 0.0
+        gzd[q0 + k] = f[oc + k]
+    iq = ip[I_IQ]
+    fe = element_force(y, z, zdot, f, ip, hist)
+    gz[iq + 3] = fz * zdot
+    gzd[iq + 3] = fe + fzd * zdot
+    return fz, fzd
 
 
 @compiled(inline="always")
@@ -488,20 +587,23 @@ def fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, c
     return c1 - c0
 
 
-@compiled
-def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
-    r"""Jacobian of :func:`system_rhs` over the dynamic states; returns the right-hand-side evaluations it used.
+@compiled(inline="always")
+def _state_jacobian(t, y, P, hist, f0, jac, gz, gzd, atol, rtol, signs):
+    r"""The columns of :func:`system_jacobian`; returns (right-hand sides used, dF/dz, dF/dzdot).
 
-    Masses, energies and Maxwell branches analytically (:func:`gas_jacobian`), including how the
-    LFD force enters the mechanics (:math:`\partial F/\partial U_r = (\kappa-1)A_{T,r}/V_r`,
-    :math:`\partial F/\partial q_k = 1`, through the mechanics' ``force_partial``); the mechanical
-    states by direction-aware forward differences, as many as the mechanics' ``FD_STATES``, the
-    others from those by its ``complete_jacobian`` (the quarter car's wheel from its body).
+    Leaves :math:`\partial f/\partial z` and :math:`\partial f/\partial\dot z` of the LFD's rows in
+    ``gz`` and ``gzd`` (zero elsewhere) unless the mechanics' columns are differenced (they are
+    its work arrays then).
     """
     f, ip = P.f, P.i
     n, nq = ip[I_N], ip[I_NQ]
     z, zdot = mech.compression(t, y, f, ip)
-    gas_jacobian(t, y, z, zdot, f, ip, jac)
+    for r in range(len(y)):
+        gz[r] = 0.0
+        gzd[r] = 0.0
+    fz = gas_jacobian(t, y, z, zdot, f, ip, jac, gz, gzd)
+    ez, ezd = elements_partials(y, z, zdot, f, ip, hist, gz, gzd)
+    fz += ez
     iq = ip[I_IQ]
     q0 = 2 * n
     for k in range(nq):
@@ -512,38 +614,79 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
         jac[iq + 3, c] = zdot
     im = ip[I_IMECH]
     if iq == im:      # no mechanical states
-        return 0
+        return 0, fz, ezd
     kappa, K = f[F_KAPPA], ip[I_K]
     for r in range(n):
         AT = table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
         mech.force_partial(n + r, (kappa - 1.0) / chamber_volume(f, ip, r, z) * AT, f, ip, jac)
     for k in range(nq):
         mech.force_partial(q0 + k, 1.0, f, ip, jac)
-    nfev = fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, im, im + mech.fd_columns(ip))
-    mech.complete_jacobian(t, y, f, ip, jac)
+    if not mech.analytic(ip):
+        jacobian_signs(t, y, P, signs)
+        return fd_jacobian_columns(t, y, P, hist, f0, jac, gz, gzd, atol, rtol, signs, im, iq), fz, ezd
+    for c in range(im, iq):
+        a, b = mech.compression_gradient(c - im, t, y, f, ip)
+        for r in range(jac.shape[0]):
+            jac[r, c] = a * gz[r] + b * gzd[r]
+        mech.force_partial(c, a * fz + b * ezd, f, ip, jac)
+    mech.own_jacobian(t, y, f, ip, jac)
+    return 0, fz, ezd
+
+
+@compiled
+def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
+    r"""Jacobian of :func:`system_rhs` over the dynamic states; returns the right-hand-side evaluations it used.
+
+    Analytic: the masses, energies and Maxwell branches (:func:`gas_jacobian`), including how the
+    LFD force enters the mechanics (:math:`\partial F/\partial U_r = (\kappa-1)A_{T,r}/V_r`,
+    :math:`\partial F/\partial q_k = 1`, through the mechanics' ``force_partial``), and the
+    mechanical states by the chain rule: the LFD sees them only through :math:`z` and :math:`\dot z`,
+
+    .. math:: \frac{\partial f}{\partial y_c} = \frac{\partial f}{\partial z}\frac{\partial z}{\partial y_c}
+              + \frac{\partial f}{\partial\dot z}\frac{\partial\dot z}{\partial y_c} + (\text{the mechanics' own terms})
+
+    (:func:`gas_jacobian`, :func:`elements_partials`; the mechanics' ``compression_gradient`` and
+    ``own_jacobian``). A Jenkins element's tangent and a table's slope are taken in the direction
+    :math:`\dot z` moves, as the forward differences of :func:`jacobian_signs` see them. A mechanics
+    without ``compression_gradient`` gets direction-aware forward differences of its columns.
+    ``ytmp``, ``ftmp``: work arrays.
+    """
+    nfev, _, _ = _state_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs)
     return nfev
 
 
 @compiled
-def system_time_partial(t, y, P, hist, f0, fx, ftmp, dt, analytic=True):
-    r""":math:`\partial f/\partial t` of :func:`system_rhs` into ``fx``; returns the right-hand-side evaluations it used.
+def system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, signs, dt, analytic):
+    r""":func:`system_jacobian` into ``jac`` and :math:`\partial f/\partial t` into ``fx``; returns the right-hand sides used.
 
-    The mechanics' own (``time_partial``: the quarter car, whose road enters through the tire only)
-    where nothing else depends on time explicitly -- no valve follows an area schedule; else (and
-    with ``analytic=False``) the forward difference over ``dt`` from ``f0 = f(t, y)``.
+    :math:`\partial f/\partial t` is analytic where the mechanics gives ``compression_rate``:
+    :math:`\partial f/\partial t = f_z\,\partial z/\partial t + f_{\dot z}\,\partial\dot z/\partial t`
+    plus the valves' area schedules (:func:`schedule_rate`) and the mechanics' own terms
+    (``own_time_partial``: the quarter car's tire, which the road enters), e.g.
+    :math:`\partial z/\partial t = \dot u`, :math:`\partial\dot z/\partial t = \ddot u` on the rig.
+    Else a forward difference over ``dt`` [s] (> 0; in the direction of :func:`jacobian_signs`)
+    from ``f0 = f(t, y)``. ``analytic=False``: forward differences of every column and of time
+    (the reference the analytic parts are tested against).
     """
     f, ip = P.f, P.i
     if analytic:
-        scheduled = False
-        for k in range(ip[I_M]):
-            if ip[ip[I_OVSN] + k] > 0:
-                scheduled = True
-        if not scheduled and mech.time_partial(t, y, f, ip, fx):
-            return 0
-    system_rhs(t + dt, y, P, hist, ftmp)
+        nfev, fz, fzd = _state_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs)
+        if mech.analytic(ip):
+            zt, zdt = mech.compression_rate(t, y, f, ip)
+            for r in range(len(y)):
+                fx[r] = zt * ytmp[r] + zdt * ftmp[r]
+            z, _ = mech.compression(t, y, f, ip)
+            schedule_rate(t, y, z, f, ip, fx)
+            mech.own_time_partial(t, y, zt * fz + zdt * fzd, f, ip, fx)
+            return nfev
+    else:
+        jacobian_signs(t, y, P, signs)
+        nfev = fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, 0, ip[I_IQ])
+    d = jacobian_signs(t, y, P, signs) * dt
+    system_rhs(t + d, y, P, hist, ftmp)
     for i in range(len(y)):
-        fx[i] = (ftmp[i] - f0[i]) / dt
-    return 1
+        fx[i] = (ftmp[i] - f0[i]) / d
+    return nfev + 1
 
 
 @compiled

@@ -17,8 +17,7 @@ from __future__ import annotations
 import numpy as np
 from .._jit import compiled
 
-from .kernels import (fd_jacobian_columns, jacobian_signs, system_accept, system_jacobian, system_output, system_rhs,
-                      system_time_partial)
+from .kernels import system_accept, system_derivatives, system_output, system_rhs
 from .linalg import lu_factor, propagate_variational, solve_stage
 
 __all__ = ["integrate", "OK", "MAX_STEPS", "STEP_TOO_SMALL"]
@@ -154,12 +153,8 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
             break
         # Jacobian (df/dy for the first n_jac states) and df/dt
         system_rhs(t, y, P, hist, f0)
-        tsign = jacobian_signs(t, y, P, sgn)
-        if analytic:
-            nfev += system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, sgn)
-        else:
-            nfev += fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, sgn, 0, n_jac)
-        nfev += 1 + system_time_partial(t, y, P, hist, f0, fx, ftmp, tsign * 1.5e-8 * max(abs(t), h), analytic)
+        nfev += 1 + system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, sgn,
+                                       1.5e-8 * max(abs(t), h), analytic)
         while True:
             fac = 1.0 / (h * GAMMA)
             for i in range(n_jac):

@@ -41,7 +41,7 @@ from .kinds import add_kind, check_kind
 __all__ = ["Primitives", "LinearElement", "Element", "Spring", "Jenkins", "Coulomb", "Masing", "Maxwell",
            "COULOMB_PRESLIP", "ELEMENT_KINDS", "register_element_kind", "unregister_element_kind", "combine",
            "linearize", "maxwell_storage_stiffness", "maxwell_loss_stiffness", "jenkins_dissipation",
-           "jenkins_dynamic_stiffness", "jenkins_force", "maxwell_branch_update"]
+           "jenkins_dynamic_stiffness", "jenkins_force", "jenkins_stiffness", "maxwell_branch_update"]
 
 
 @dataclass(frozen=True)
@@ -456,6 +456,22 @@ def jenkins_force(f0, z0, z, k, fs):
     if f < -fs:
         return -fs
     return f
+
+
+@compiled(inline="always")
+def jenkins_stiffness(f0, z0, z, k, fs, s):
+    r"""Tangent stiffness [N/m] of :func:`jenkins_force` at ``z`` in the direction ``s`` of the motion.
+
+    .. math:: \partial f/\partial z = k \text{ while } |f_0 + k(z - z_0)| < F_s, \quad 0 \text{ while it slips}
+
+    At the slip force itself (the start of a step, after slipping) the one-sided derivative: 0
+    moving on in the slip direction, :math:`k` moving back (it sticks), as a forward difference
+    in the direction ``s`` (> 0: increasing z) sees it.
+    """
+    f = f0 + k * (z - z0)
+    if f > fs or f < -fs or (f == fs and s > 0.0) or (f == -fs and s <= 0.0):
+        return 0.0
+    return k
 
 
 @compiled(inline="always")

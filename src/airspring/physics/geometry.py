@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from .._jit import compiled
 
-__all__ = ["AreaTable", "Chamber", "table_cumulative", "table_value", "table_integral"]
+__all__ = ["AreaTable", "Chamber", "table_cumulative", "table_value", "table_slope", "table_integral"]
 
 
 @dataclass(frozen=True)
@@ -115,6 +115,29 @@ def table_value(buf, oz, ov, n, x):
         k += 1
     w = (x - buf[oz + k]) / (buf[oz + k + 1] - buf[oz + k])
     return buf[ov + k] + w * (buf[ov + k + 1] - buf[ov + k])
+
+
+@compiled(inline="always")
+def table_slope(buf, oz, ov, n, x, s):
+    """Derivative of :func:`table_value` at ``x``: the slope of the segment holding it, 0 where it is held.
+
+    At a knot (and at the ends) the one-sided derivative in the direction ``s`` (> 0: towards
+    larger ``x``, else smaller), as a forward difference in that direction would see it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> buf = np.array([0.0, 1.0, 3.0, 10.0, 20.0, 20.0])    # knots 0, 1, 3; values 10, 20, 20
+    >>> table_slope(buf, 0, 3, 3, 0.5, 1.0), table_slope(buf, 0, 3, 3, 1.0, 1.0), table_slope(buf, 0, 3, 3, 1.0, -1.0)
+    (10.0, 0.0, 10.0)
+    """
+    last = buf[oz + n - 1]
+    if n == 1 or x < buf[oz] or x > last or (x == buf[oz] and s <= 0.0) or (x == last and s > 0.0):
+        return 0.0
+    k = 0
+    while k < n - 2 and (buf[oz + k + 1] < x or (buf[oz + k + 1] == x and s > 0.0)):
+        k += 1
+    return (buf[ov + k + 1] - buf[ov + k]) / (buf[oz + k + 1] - buf[oz + k])
 
 
 @compiled(inline="always")

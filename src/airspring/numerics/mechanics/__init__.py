@@ -11,11 +11,15 @@ Each mechanics is one module of this package that declares, in one place,
   ``force_partial(c, dF, f, ip, jac)`` (how :math:`\partial F/\partial y_c` enters its rows),
   ``signs(t, y, f, ip, sgn)`` (directions of the finite-difference Jacobian columns of its states,
   returns the one of time) and ``output(t, y, z, zdot, force, f, ip, row, k)``;
-* optionally ``FD_STATES`` (how many of its first states get finite-difference Jacobian columns,
-  default all), ``complete_jacobian(t, y, f, ip, jac)`` (the columns of the others, from those and
-  its own terms) and ``time_partial(t, y, f, ip, fx)`` (:math:`\partial f/\partial t` where only
-  the mechanics depends on time explicitly; False where the integrator must difference it). The
-  defaults of the two functions are in ``_defaults.py``.
+* optionally, for an analytic Jacobian, ``compression_gradient(k, t, y, f, ip)`` (the partials
+  :math:`(\partial z/\partial y_k, \partial\dot z/\partial y_k)` by its state ``k``) and
+  ``compression_rate(t, y, f, ip)`` (the explicit :math:`(\partial z/\partial t, \partial\dot z/\partial t)`),
+  both or neither, with ``own_jacobian(t, y, f, ip, jac)`` and ``own_time_partial(t, y, dFdt, f, ip, fx)``
+  (what its rows depend on other than through the LFD force, and the LFD force's time rate
+  ``dFdt`` entering them; default nothing). The kernels then form the mechanical columns and
+  :math:`\partial f/\partial t` by the chain rule from the LFD's partials by z and zdot
+  (:func:`airspring.numerics.kernels.system_jacobian`); without them its columns and
+  :math:`\partial f/\partial t` are differenced. The defaults are in ``_defaults.py``.
 
 Everything else is generated from these declarations: the packed layout and state scales
 (:func:`spec`, used by :func:`airspring.numerics.kernels.pack`, ``layout`` and
@@ -41,11 +45,12 @@ MODULES = (prescribed, mass_on_base, quarter_car)
 #: compiled entry points every mechanics module provides (dispatched on the mode)
 FUNCTIONS = {"compression": "t, y, f, ip", "rhs": "t, y, z, zdot, force, f, ip, dydt",
              "force_partial": "c, dF, f, ip, jac", "signs": "t, y, f, ip, sgn",
-             "output": "t, y, z, zdot, force, f, ip, row, k", "fd_columns": "ip",
-             "complete_jacobian": "t, y, f, ip, jac", "time_partial": "t, y, f, ip, fx"}
-#: entry points a mechanics module may leave out: the default is in ``_defaults`` (``fd_columns`` is generated
-#: from ``FD_STATES``, default all of its states)
-OPTIONAL = ("complete_jacobian", "time_partial")
+             "output": "t, y, z, zdot, force, f, ip, row, k", "analytic": "ip",
+             "compression_gradient": "k, t, y, f, ip", "compression_rate": "t, y, f, ip",
+             "own_jacobian": "t, y, f, ip, jac", "own_time_partial": "t, y, dFdt, f, ip, fx"}
+#: entry points a mechanics module may leave out: the default is in ``_defaults`` (``analytic`` is generated:
+#: whether the module gives ``compression_gradient``)
+OPTIONAL = ("compression_gradient", "compression_rate", "own_jacobian", "own_time_partial")
 VELOCITY_SCALE_FREQUENCY = 10.0   # [Hz]: a velocity's scale is that of a motion of the length scale at 10 Hz
 
 
@@ -86,6 +91,9 @@ class MechanicsSpec:
 
 
 def _spec(mod) -> MechanicsSpec:
+    if hasattr(mod, "compression_gradient") != hasattr(mod, "compression_rate"):
+        raise TypeError(f"mechanics {mod.NAME!r}: give both compression_gradient and compression_rate "
+                        "(an analytic Jacobian) or neither (finite differences)")
     return MechanicsSpec(mod.NAME, mod.CODE, tuple(mod.STATES), tuple(mod.FLOATS), dict(mod.DEFAULTS),
                          tuple(mod.QUADRATURES), tuple(mod.OUTPUTS), mod)
 
@@ -110,8 +118,8 @@ def spec(mode) -> MechanicsSpec:
 
 def _call(mod, fn, args) -> str:
     """The expression a mode's branch of the dispatcher returns for entry point ``fn``."""
-    if fn == "fd_columns":
-        return str(int(getattr(mod, "FD_STATES", len(mod.STATES))))
+    if fn == "analytic":
+        return str(hasattr(mod, "compression_gradient"))
     owner = mod.__name__.rsplit(".", 1)[1] if hasattr(mod, fn) or fn not in OPTIONAL else "_defaults"
     return f"{owner}.{fn}({args})"
 

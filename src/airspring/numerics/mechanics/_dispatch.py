@@ -7,7 +7,7 @@ from . import prescribed
 from . import mass_on_base
 from . import quarter_car
 
-__all__ = ["compression", "rhs", "force_partial", "signs", "output", "fd_columns", "complete_jacobian", "time_partial"]
+__all__ = ["compression", "rhs", "force_partial", "signs", "output", "analytic", "compression_gradient", "compression_rate", "own_jacobian", "own_time_partial"]
 
 
 @compiled(inline="always")
@@ -61,30 +61,50 @@ def output(t, y, z, zdot, force, f, ip, row, k):
 
 
 @compiled(inline="always")
-def fd_columns(ip):
+def analytic(ip):
     mode = ip[I_MODE]
     if mode == 1:
-        return 2
+        return True
     if mode == 2:
-        return 2
-    return 0
+        return True
+    return True
 
 
 @compiled(inline="always")
-def complete_jacobian(t, y, f, ip, jac):
+def compression_gradient(k, t, y, f, ip):
     mode = ip[I_MODE]
     if mode == 1:
-        return _defaults.complete_jacobian(t, y, f, ip, jac)
+        return mass_on_base.compression_gradient(k, t, y, f, ip)
     if mode == 2:
-        return quarter_car.complete_jacobian(t, y, f, ip, jac)
-    return _defaults.complete_jacobian(t, y, f, ip, jac)
+        return quarter_car.compression_gradient(k, t, y, f, ip)
+    return prescribed.compression_gradient(k, t, y, f, ip)
 
 
 @compiled(inline="always")
-def time_partial(t, y, f, ip, fx):
+def compression_rate(t, y, f, ip):
     mode = ip[I_MODE]
     if mode == 1:
-        return _defaults.time_partial(t, y, f, ip, fx)
+        return mass_on_base.compression_rate(t, y, f, ip)
     if mode == 2:
-        return quarter_car.time_partial(t, y, f, ip, fx)
-    return _defaults.time_partial(t, y, f, ip, fx)
+        return quarter_car.compression_rate(t, y, f, ip)
+    return prescribed.compression_rate(t, y, f, ip)
+
+
+@compiled(inline="always")
+def own_jacobian(t, y, f, ip, jac):
+    mode = ip[I_MODE]
+    if mode == 1:
+        return mass_on_base.own_jacobian(t, y, f, ip, jac)
+    if mode == 2:
+        return quarter_car.own_jacobian(t, y, f, ip, jac)
+    return _defaults.own_jacobian(t, y, f, ip, jac)
+
+
+@compiled(inline="always")
+def own_time_partial(t, y, dFdt, f, ip, fx):
+    mode = ip[I_MODE]
+    if mode == 1:
+        return mass_on_base.own_time_partial(t, y, dFdt, f, ip, fx)
+    if mode == 2:
+        return quarter_car.own_time_partial(t, y, dFdt, f, ip, fx)
+    return _defaults.own_time_partial(t, y, dFdt, f, ip, fx)

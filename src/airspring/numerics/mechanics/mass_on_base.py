@@ -14,7 +14,7 @@ docs/model.md, section 11 "The vehicle".
 from __future__ import annotations
 
 from ..._jit import compiled
-from ..header import I_IMECH, I_OMF, excitation
+from ..header import I_IMECH, I_OMF, excitation, excitation_acceleration
 
 __all__ = ["NAME", "CODE", "STATES", "FLOATS", "DEFAULTS", "QUADRATURES", "OUTPUTS", "validate"]
 
@@ -69,3 +69,31 @@ def signs(t, y, f, ip, sgn):
 def output(t, y, z, zdot, force, f, ip, row, k):
     """No extra outputs (the mass position is ``u - z``)."""
     return
+
+
+@compiled(inline="always")
+def compression_gradient(k, t, y, f, ip):
+    """:math:`z = u - x`, :math:`\\dot z = \\dot u - v`: (-1, 0) for the position, (0, -1) for the velocity."""
+    if k == 0:
+        return -1.0, 0.0
+    return 0.0, -1.0
+
+
+@compiled(inline="always")
+def compression_rate(t, y, f, ip):
+    """:math:`(\\partial z/\\partial t, \\partial\\dot z/\\partial t) = (\\dot u, \\ddot u)`."""
+    _, udot = excitation(t, f, ip)
+    return udot, excitation_acceleration(t, f, ip)
+
+
+@compiled(inline="always")
+def own_jacobian(t, y, f, ip, jac):
+    """Adds :math:`\\partial\\dot x/\\partial v = 1`."""
+    im = ip[I_IMECH]
+    jac[im, im + 1] += 1.0
+
+
+@compiled(inline="always")
+def own_time_partial(t, y, dFdt, f, ip, fx):
+    """Adds the LFD force's rate: :math:`\\partial\\dot v/\\partial t = (\\partial F/\\partial t)/M`."""
+    fx[ip[I_IMECH] + 1] += dFdt / f[ip[I_OMF] + MASS]

@@ -6,7 +6,7 @@ for the interface every mechanics module implements.
 from __future__ import annotations
 
 from ..._jit import compiled
-from ..header import excitation
+from ..header import excitation, excitation_acceleration
 
 __all__ = ["NAME", "CODE", "STATES", "FLOATS", "DEFAULTS", "QUADRATURES", "OUTPUTS", "validate"]
 
@@ -51,3 +51,16 @@ def signs(t, y, f, ip, sgn):
 def output(t, y, z, zdot, force, f, ip, row, k):
     """No extra outputs."""
     return
+
+
+@compiled(inline="always")
+def compression_gradient(k, t, y, f, ip):
+    """No mechanical states."""
+    return 0.0, 0.0
+
+
+@compiled(inline="always")
+def compression_rate(t, y, f, ip):
+    """:math:`(\\partial z/\\partial t, \\partial\\dot z/\\partial t) = (\\dot u, \\ddot u)`."""
+    _, udot = excitation(t, f, ip)
+    return udot, excitation_acceleration(t, f, ip)

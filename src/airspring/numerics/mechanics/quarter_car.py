@@ -39,8 +39,6 @@ FLOATS = ("body_mass", "wheel_mass", "tire_stiffness", "tire_damping", "gravity"
 BODY_MASS, WHEEL_MASS, TIRE_K, TIRE_C, GRAVITY, Z_EQ = range(len(FLOATS))
 DEFAULTS = {"tire_damping": 0.0, "gravity": 9.80665, "static_compression": 0.0}
 QUADRATURES = ("w_road", "w_tire")
-#: the states given finite-difference Jacobian columns: the body's (:func:`complete_jacobian` derives the wheel's)
-FD_STATES = 2
 #: extra output columns: road u [m], body and wheel displacement [m] and velocity [m/s],
 #: body acceleration [m/s^2], tire force [N], tire contact (1 or 0)
 OUTPUTS = ("road", "body", "body_velocity", "wheel", "wheel_velocity", "body_accel", "tire_force", "tire_contact")
@@ -121,24 +119,37 @@ def output(t, y, z, zdot, force, f, ip, row, k):
 
 
 @compiled(inline="always")
-def complete_jacobian(t, y, f, ip, jac):
-    r"""The wheel's Jacobian columns from the body's (differenced) and the tire.
+def compression_gradient(k, t, y, f, ip):
+    r""":math:`(\partial z/\partial y_k, \partial\dot z/\partial y_k)` of state ``k`` (:math:`x_b, v_b, x_w, v_w`).
 
-    The LFD sees the states only through :math:`z = z_{eq} + x_w - x_b` and :math:`\dot z = v_w - v_b`,
-    and the body has no other term, so the differenced body columns are
-    :math:`\partial f/\partial x_b = -\partial f/\partial z` and
-    :math:`\partial f/\partial v_b = -\partial f/\partial \dot z + e_{x_b}`. The wheel's are their
-    negatives plus its kinematics (:math:`\dot x_w = v_w`) and the tire: in contact
-    :math:`\partial F_t/\partial x_w = -k_t`, :math:`\partial F_t/\partial v_w = -c_t`, entering
-    :math:`\dot v_w = (F_t - F)/m - g`, :math:`\dot W_{road} = F_t\dot u` and
-    :math:`\dot W_{tire} = F_t(\dot u - v_w)`. Saves two right-hand sides per step (of about ten).
+    :math:`z = z_{eq} + x_w - x_b`, :math:`\dot z = v_w - v_b`: the LFD sees the states only through these.
+    """
+    if k == 0:
+        return -1.0, 0.0
+    if k == 1:
+        return 0.0, -1.0
+    if k == 2:
+        return 1.0, 0.0
+    return 0.0, 1.0
+
+
+@compiled(inline="always")
+def compression_rate(t, y, f, ip):
+    r""":math:`(\partial z/\partial t, \partial\dot z/\partial t) = (0, 0)`: the road enters through the tire."""
+    return 0.0, 0.0
+
+
+@compiled(inline="always")
+def own_jacobian(t, y, f, ip, jac):
+    r"""Adds the partials not through the LFD force: the kinematics and the tire.
+
+    :math:`\dot x_b = v_b`, :math:`\dot x_w = v_w`, and in contact :math:`\partial F_t/\partial x_w = -k_t`,
+    :math:`\partial F_t/\partial v_w = -c_t`, entering :math:`\dot v_w = (F_t - F)/m - g`,
+    :math:`\dot W_{road} = F_t\dot u` and :math:`\dot W_{tire} = F_t(\dot u - v_w)`.
     """
     im, fo, iq = ip[I_IMECH], ip[I_OMF], ip[I_IMQ]
-    for r in range(jac.shape[0]):
-        jac[r, im + 2] = -jac[r, im]
-        jac[r, im + 3] = -jac[r, im + 1]
-    jac[im, im + 3] += 1.0           # dx_b/dt = v_b does not depend on v_w
-    jac[im + 2, im + 3] += 1.0       # dx_w/dt = v_w
+    jac[im, im + 1] += 1.0
+    jac[im + 2, im + 3] += 1.0
     ft, _, udot = tire_force(t, y, f, ip)
     slip = udot - y[im + 3]
     jac[iq + 1, im + 3] -= ft        # W_tire' = F_t (udot - v_w)
@@ -153,20 +164,17 @@ def complete_jacobian(t, y, f, ip, jac):
 
 
 @compiled(inline="always")
-def time_partial(t, y, f, ip, fx):
-    r""":math:`\partial f/\partial t` into ``fx`` (all other rows zero): the road enters through the tire only.
+def own_time_partial(t, y, dFdt, f, ip, fx):
+    r"""Adds to :math:`\partial f/\partial t` the LFD force's rate ``dFdt`` (0 here) and the tire's.
 
     :math:`\dot F_t = k_t\dot u + c_t\ddot u` in contact (0 lifted off), entering
     :math:`\dot v_w`, :math:`\dot W_{road} = F_t\dot u` and :math:`\dot W_{tire} = F_t(\dot u - v_w)`.
-    The LFD sees z and zdot, which are states here. Saves one right-hand side per step.
     """
     im, fo, iq = ip[I_IMECH], ip[I_OMF], ip[I_IMQ]
     ft, _, udot = tire_force(t, y, f, ip)
     uacc = excitation_acceleration(t, f, ip)
     dft = (f[fo + TIRE_K] * udot + f[fo + TIRE_C] * uacc) if ft > 0.0 else 0.0
-    for r in range(len(fx)):
-        fx[r] = 0.0
-    fx[im + 3] = dft / f[fo + WHEEL_MASS]
-    fx[iq] = dft * udot + ft * uacc
-    fx[iq + 1] = dft * (udot - y[im + 3]) + ft * uacc
-    return True
+    fx[im + 1] += dFdt / f[fo + BODY_MASS]
+    fx[im + 3] += (dft - dFdt) / f[fo + WHEEL_MASS]
+    fx[iq] += dft * udot + ft * uacc
+    fx[iq + 1] += dft * (udot - y[im + 3]) + ft * uacc
