@@ -131,11 +131,13 @@ def test_error_is_proportional_to_rtol(amplitude, frequency):
     A step-size controller that keeps the *local* error per step below rtol gives a global
     error proportional to rtol only on average: the accepted step sequence changes
     discretely with rtol and errors of different steps partly cancel, so a single pair
-    (rtol, rtol/100) can gain anything from ~8x to ~200x (measured: 7.7x at 3 Hz for
-    1e-6 -> 1e-8). A least-squares slope over six decades is the robust statement: it lies
-    at 0.82 ... 1.06. The number of steps grows like rtol^-(1/4) (the Rodas4 error estimate
-    is O(h^4)), so error ~ steps^-(~4): the method's order, somewhat lowered by the kinks of
-    the valve law.
+    (rtol, rtol/100) can gain anything from ~8x to ~200x. A least-squares slope over six
+    decades is the robust statement. With the steps landing on the kinks of the valve law
+    (flow reversal, laminar boundary) it lies at 1.02 ... 1.36, every error is below 0.09 rtol,
+    and the error falls with the number of steps at an order 2.6 ... 6.3 (Rodas4 is order 4;
+    the low end at 0.05 Hz). Without the landing the slopes were 0.90 ... 1.02, the errors up
+    to 1.9 rtol (50 Hz, rtol 1e-5) and the orders 2.4 ... 4.2: a step across a kink has a
+    local error of low order.
     """
     model = reference()
     exc = Harmonic(amplitude, frequency)
@@ -160,7 +162,8 @@ def test_error_is_proportional_to_rtol(amplitude, frequency):
         steps.append(n)
     slope = np.polyfit(np.log10(rtols), np.log10(errs), 1)[0]
     order = -np.polyfit(np.log10(steps), np.log10(errs), 1)[0]
-    assert 0.7 < slope < 1.3, (slope, errs)
+    assert slope > 0.9, (slope, errs)                          # no floor over six decades
+    assert all(e < 0.2 * r for e, r in zip(errs, rtols)), errs   # the tolerance is kept with margin
     assert order > 2.3, (order, steps, errs)
     assert errs[-1] < 1e-9
     assert errs[0] / errs[-1] > 1e3          # five decades of rtol buy at least three of accuracy

@@ -47,7 +47,8 @@ from ..physics.gas import pressure_from_energy, temperature_from_energy
 from ..physics.geometry import table_integral, table_slope, table_value
 from ..physics.heat import wall_heat_flow
 from ..physics.gas import critical_pressure_ratio
-from ..physics.valves import N_VALVE_PARAMETERS, ORIFICE, psi_given_critical, valve_mass_flow_fast, valve_mass_flow_partials
+from ..physics.valves import (LINEAR, N_VALVE_PARAMETERS, ORIFICE, PRESSURE_LIMITING, psi_given_critical,
+                              valve_mass_flow_fast, valve_mass_flow_partials)
 from . import mechanics as _mechanics
 from .header import *  # noqa: F401,F403  (the header slots I_*, F_* and the excitation kernel)
 from .header import (F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_TA, HARMONIC, HEADER, I_IMECH,
@@ -57,7 +58,7 @@ from .header import (F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_
 from .mechanics import _dispatch as mech
 
 __all__ = ["KernelParams", "layout", "pack", "system_rhs", "system_jacobian", "system_output", "system_accept",
-           "jacobian_signs", "fd_jacobian_columns", "system_derivatives", "n_outputs", "output_fields", "update_jenkins",
+           "jacobian_signs", "fd_jacobian_columns", "system_derivatives", "system_switches", "N_SWITCHES", "n_outputs", "output_fields", "update_jenkins",
            "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
 
 #: number of quadrature states of the LFD at the end of the state vector (the mechanics may add its own)
@@ -687,6 +688,46 @@ def system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, signs
     for i in range(len(y)):
         fx[i] = (ftmp[i] - f0[i]) / d
     return nfev + 1
+
+
+#: switching functions per valve (:func:`system_switches`): the flow reversal, the laminar boundary, the
+#: opening and the full opening
+N_SWITCHES = 4
+
+
+@compiled(inline="always")
+def system_switches(t, y, P, g):
+    r"""Switching functions of the valve laws into ``g`` (:data:`N_SWITCHES` per valve): where one changes
+    sign, the right-hand side has a kink (its derivative jumps), and the integrator lands a step there.
+
+    Per valve, with :math:`\pi = p_{min}/p_{max}` and :math:`\Delta p = p_{max} - p_{min}`:
+    :math:`g_0 = p_a - p_b` (the flow reverses: the enthalpy it carries switches from one chamber's
+    temperature to the other's), :math:`g_1 = \pi - \pi_{lam}` (the orifice law's laminar branch: its
+    slope in :math:`\pi` is twice the orifice law's there), and for a pressure-limiting valve (eq. (23))
+    :math:`g_2 = \Delta p - \Delta p_{open}` and :math:`g_3 = \Delta p - \Delta p_{open} - A_{max}/s` (where
+    its area starts to grow and where it is fully open). The switches a law does not have give 1.
+    """
+    f, ip = P.f, P.i
+    z, _ = mech.compression(t, y, f, ip)
+    for k in range(ip[I_M]):
+        j = N_SWITCHES * k
+        pa_ = chamber_pressure(y, f, ip, ip[ip[I_OVI] + k], z)
+        pb_ = chamber_pressure(y, f, ip, ip[ip[I_OVJ] + k], z)
+        g[j] = pa_ - pb_
+        g[j + 1] = 1.0
+        g[j + 2] = 1.0
+        g[j + 3] = 1.0
+        code = ip[ip[I_OVC] + k]
+        if code == LINEAR:
+            continue
+        hi, lo = (pa_, pb_) if pa_ >= pb_ else (pb_, pa_)
+        o = ip[I_OVP] + k * VALVE_BLOCK
+        if hi > 0.0:
+            g[j + 1] = lo / hi - f[o + 2]
+        if code == PRESSURE_LIMITING:
+            g[j + 2] = (hi - lo) - f[o + 4]
+            if f[o + 5] > 0.0:
+                g[j + 3] = (hi - lo) - f[o + 4] - f[o + 6] / f[o + 5]
 
 
 @compiled

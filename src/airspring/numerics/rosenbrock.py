@@ -3,10 +3,12 @@ r"""Compiled adaptive Rosenbrock integrator (Rodas4, Hairer & Wanner) for the LF
 Rodas4 is a 6-stage, order-4, stiffly accurate and L-stable Rosenbrock method with an
 embedded order-3 solution for error control and a continuous (dense) output of order 3
 (Hairer & Wanner, *Solving ODEs II*, section IV.7; coefficients as in ``rodas.f`` and
-OrdinaryDiffEq.jl's ``Rodas4Tableau``). Each step needs one Jacobian (analytic for the gas and
-Maxwell states, forward differences for mechanical states, plus :math:`\partial f/\partial t` by a
-difference), one LU decomposition and six solves -- no Newton iteration, so the non-smooth points of the valve law (choke, laminar
-region, flow reversal) cannot make it fail to converge; step-size control handles them.
+OrdinaryDiffEq.jl's ``Rodas4Tableau``). Each step needs one Jacobian and :math:`\partial f/\partial t`
+(analytic, :func:`~airspring.numerics.kernels.system_derivatives`), one LU decomposition and six
+solves -- no Newton iteration, so the non-smooth points of the valve law (choke, laminar region,
+flow reversal) cannot make it fail to converge. Where the solution crosses a kink of a valve law
+(the laminar boundary, a pressure-limiting valve's opening), the step is redone to end on it
+(``switches``), so that no step straddles a jump of the right-hand side's derivative.
 
 Everything runs in numba: one call of :func:`integrate` advances the system over a whole
 interval with no Python call per step, and releases the GIL (threads can integrate in parallel). Steps land exactly on ``tstops`` (turning points of
@@ -17,7 +19,8 @@ from __future__ import annotations
 import numpy as np
 from .._jit import compiled
 
-from .kernels import system_accept, system_derivatives, system_output, system_rhs
+from .header import I_M
+from .kernels import N_SWITCHES, system_accept, system_derivatives, system_output, system_rhs, system_switches
 from .linalg import lu_factor, propagate_variational, solve_stage
 
 __all__ = ["integrate", "OK", "MAX_STEPS", "STEP_TOO_SMALL"]
@@ -56,8 +59,58 @@ def _error_norm(err, y, ynew, rtol, atol):
     return np.sqrt(s / n)
 
 
+#: a step that crosses a valve-law kink (:func:`~airspring.numerics.kernels.system_switches`) is redone to end
+#: this fraction of it past the kink, so that the next step and its Jacobian start beyond the kink even where
+#: the dense output misplaces it slightly (the redone step straddles the kink by this fraction only: its error
+#: from it, ~(fraction h)^2, is nil); a kink within it of a step's end is left as it is
+SWITCH_MARGIN = 1e-3
+
+
+@compiled(inline="always")
+def _dense(th, y, ynew, k1, k2, k3, k4, k5, out):
+    """The order-3 continuous solution at ``t + th*h`` (Rodas4's dense output from the stages) into ``out``."""
+    th1 = 1.0 - th
+    for i in range(len(y)):
+        c1 = H21 * k1[i] + H22 * k2[i] + H23 * k3[i] + H24 * k4[i] + H25 * k5[i]
+        c2 = H31 * k1[i] + H32 * k2[i] + H33 * k3[i] + H34 * k4[i] + H35 * k5[i]
+        out[i] = th1 * y[i] + th * (ynew[i] + th1 * (c1 + th * c2))
+
+
+@compiled
+def _first_switch(P, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gtmp, ytmp):
+    r"""Where in the step a switching function first changes sign: the fraction :math:`\theta \in (0, 1)`, or 1.
+
+    ``gs``, ``ge``: the switching functions at the step's start and end. Each sign change is
+    located on the dense output by the Illinois variant of regula falsi (to :math:`10^{-10}` of
+    the step), on the far side of the kink, so that the next step and its Jacobian start beyond
+    it; the earliest one is returned.
+    """
+    first = 1.0
+    for k in range(len(gs)):
+        if not gs[k] * ge[k] < 0.0:
+            continue
+        a, b, ga, gb = 0.0, 1.0, gs[k], ge[k]
+        for _ in range(60):
+            c = b - gb * (b - a) / (gb - ga)
+            _dense(c, y, ynew, k1, k2, k3, k4, k5, ytmp)
+            system_switches(t + c * h, ytmp, P, gtmp)
+            gc = gtmp[k]
+            if gc * gb < 0.0:
+                a, ga = b, gb
+            else:
+                ga *= 0.5
+            b, gb = c, gc
+            if abs(b - a) < 1e-10 or gc == 0.0:
+                break
+        far = b if gb * ge[k] > 0.0 or gb == 0.0 else a     # just past the kink: the next step starts beyond it
+        if far < first:
+            first = far
+    return first
+
+
 @compiled(nogil=True)
-def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, mono, analytic=True):
+def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, mono, analytic=True,
+              switches=True):
     r"""Integrate the system from ``t0`` to ``t1``.
 
     Parameters
@@ -88,6 +141,12 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     analytic : bool
         Analytic Jacobian of the gas and Maxwell states (:func:`~airspring.numerics.kernels.system_jacobian`);
         False: forward differences of all ``n_jac`` columns (the reference it is tested against).
+    switches : bool
+        Land a step on every kink of a valve law the solution crosses
+        (:func:`~airspring.numerics.kernels.system_switches`; located on the dense output and the
+        step redone to end there), so that no step straddles a jump of the right-hand side's
+        derivative, which the error estimate misjudges. False: the kinks are left to the step
+        control (the reference the landing is tested against).
 
     Returns
     -------
@@ -115,6 +174,12 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     am = np.empty((nm, nm))
     pm = np.empty(nm, dtype=np.int64)
     wm = np.empty((nm, nm))
+    nsw = N_SWITCHES * P.i[I_M] if switches else 0
+    gs = np.empty(nsw)
+    ge = np.empty(nsw)
+    gtmp = np.empty(nsw)
+    if nsw:
+        system_switches(t0, y, P, gs)
     t = t0
     h = min(h0, hmax, t1 - t0)
     n_out = len(t_out)
@@ -155,6 +220,8 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         system_rhs(t, y, P, hist, f0)
         nfev += 1 + system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, sgn,
                                        1.5e-8 * max(abs(t), h), analytic)
+        redo = False
+        hprop = h
         while True:
             fac = 1.0 / (h * GAMMA)
             for i in range(n_jac):
@@ -207,16 +274,35 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
                 h *= 0.25
                 landing = False
                 reject_last = True
+                redo = False
                 if h < 1e-14 * max(abs(t), 1.0) or nacc + nrej >= max_steps:
                     break
                 continue
             fac = max(1.0 / 6.0, min(5.0, err ** 0.25 / 0.9))
             hnew = h / fac
             if err <= 1.0:
+                if nsw:
+                    system_switches(t + h, ynew, P, ge)
+                    crossed = False
+                    for k in range(nsw):
+                        if gs[k] * ge[k] < 0.0:
+                            crossed = True
+                    if crossed and not redo:
+                        # a valve-law kink inside the step: the step is redone to end on it
+                        theta = _first_switch(P, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gtmp, ytmp) + SWITCH_MARGIN
+                        if theta < 1.0:
+                            h *= theta
+                            hprop = hnew       # the next step starts from the proposal of the full one
+                            landing = False
+                            redo = True
+                            continue
+                    if redo:
+                        hnew = hprop
                 break
             nrej += 1
             reject_last = True
             landing = False
+            redo = False
             h = hnew
             if nacc + nrej >= max_steps:
                 break
@@ -226,14 +312,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         # dense output inside (t, t + h]
         tn = tnext if landing else t + h
         while ko < n_out and t_out[ko] <= tn:
-            th = (t_out[ko] - t) / h
-            if th > 1.0:
-                th = 1.0
-            th1 = 1.0 - th
-            for i in range(n):
-                c1 = H21 * k1[i] + H22 * k2[i] + H23 * k3[i] + H24 * k4[i] + H25 * k5[i]
-                c2 = H31 * k1[i] + H32 * k2[i] + H33 * k3[i] + H34 * k4[i] + H35 * k5[i]
-                ytmp[i] = th1 * y[i] + th * (ynew[i] + th1 * (c1 + th * c2))
+            _dense(min((t_out[ko] - t) / h, 1.0), y, ynew, k1, k2, k3, k4, k5, ytmp)
             system_output(t_out[ko], ytmp, P, hist, row)
             out[ko, :] = row
             ko += 1
@@ -242,6 +321,8 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         t = tn
         y[:] = ynew
         system_accept(t, y, P, hist)
+        for k in range(nsw):
+            gs[k] = ge[k]
         nacc += 1
         if landing and ks < len(tstops) and tnext == tstops[ks]:
             ks += 1

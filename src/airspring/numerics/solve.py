@@ -67,12 +67,13 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
 
 
 def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_steps=2_000_000, stats=None,
-            mono=None):
+            mono=None, switches=True):
     r"""Integrate from t0 to t1; returns (y1, out, h_last). Raises :class:`IntegrationError` on failure.
 
     ``mono``: an ``(n_dynamic, n_dynamic)`` array, multiplied in place by the linearized flow
     :math:`\partial y(t_1)/\partial y(t_0)` of the dynamic states (start it at the identity for the
     monodromy matrix of a period; :func:`~airspring.numerics.linalg.propagate_variational`).
+    ``switches=False``: no step lands on the valve laws' kinks (the integrator's ``switches``; for tests).
     """
     lay = P.layout
     if t_out is None:
@@ -82,7 +83,8 @@ def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_s
     out = np.empty((len(t_out), n_outputs(P.n, P.mode)))
     status, y, h, acc, rej, nfev = integrate(P, hist, y0, float(t0), float(t1), float(rtol), atol, float(h0),
                                              float(hmax), lay["n_dynamic"], np.asarray(tstops, float),
-                                             np.asarray(t_out, float), out, int(max_steps), mono)
+                                             np.asarray(t_out, float), out, int(max_steps), mono, True,
+                                             bool(switches))
     if stats is not None:
         stats.add(acc, rej, nfev)
     if status != OK:

@@ -1,0 +1,61 @@
+"""Steps land on the kinks of the valve laws (kernels.system_switches, the integrator's ``switches``).
+
+The orifice law's laminar branch (pi > pi_lam) has twice the slope in pi of the orifice law at pi_lam,
+the enthalpy a valve carries switches chambers where the flow reverses, and a pressure-limiting valve's
+area has kinks where it opens and where it is fully open. A Rodas4
+step across such a kink has a local error of low order that its embedded estimate misjudges. These
+tests integrate one period from the periodic state of a tight solve (rtol 1e-12) at the default
+rtol 1e-8 and compare the end state and the gas work with the tight period.
+"""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from airspring.analysis.harmonic import _setup, characterize
+from airspring.excitation import Harmonic
+from airspring.numerics.solve import advance
+from airspring.physics.valves import PressureLimitingValve
+
+from helpers_models import reference
+
+
+def _period_errors(model, amplitude, frequency):
+    """{switches: (relative error of W_gas, largest error of the dynamic states over their scales)} at rtol 1e-8."""
+    tight = model.replace(solver=dataclasses.replace(model.solver, rtol=1e-12, atol=1e-14, shooting_tol=1e-11))
+    x = characterize(tight, amplitude, frequency).state
+    exc = Harmonic(amplitude, frequency)
+    P, sc, y_rest = _setup(model, exc)
+    T, nd, lay = exc.period, P.layout["n_dynamic"], P.layout
+    y0 = y_rest.copy()
+    y0[:nd], y0[nd:] = x, 0.0
+
+    def period(rtol, switches):
+        return advance(P, np.zeros(P.nj + 1), y0, 0.0, T, rtol, rtol / 100 * sc, T / 50, T / 4, exc.stops(0.0, T),
+                       switches=switches)[0]
+
+    ref = period(1e-12, True)
+    out = {}
+    for switches in (True, False):
+        y = period(1e-8, switches)
+        out[switches] = (abs(y[lay["w_gas"]] / ref[lay["w_gas"]] - 1), np.max(np.abs(y[:nd] - ref[:nd]) / sc[:nd]))
+    return out
+
+
+def test_laminar_boundary_is_landed_on():
+    # the reference LFD at 2 mm, 3.98 Hz: its pressure ratio crosses pi_lam = 0.999 four times a period;
+    # measured W_gas 8.1e-9 and states 3.6e-11 with the landing, 9.0e-6 and 6.0e-7 across the kinks
+    err = _period_errors(reference(), 2e-3, 3.981071705534973)
+    assert err[True][0] < 5e-8 and err[True][1] < 1e-9
+    assert err[False][0] > 1e-6            # what the landing removes (the test can tell the two apart)
+
+
+@pytest.mark.parametrize("resilience, frequency", [(1e-9, 5.0), (3e-10, 2.0)])
+def test_pressure_limiting_kinks_are_landed_on(resilience, frequency):
+    # a pressure-limiting valve opening at 5 kPa and fully open 4 kPa or 13 kPa later: measured state errors
+    # 1.6e-10 and 8.4e-11 with the landing (2.8e-8 and 4.3e-9 across the kinks)
+    plv = PressureLimitingValve(between=("upper", "lower"), opening_pressure=5e3, area_resilience=resilience,
+                                max_area=4e-6, leak_area=2e-7)
+    err = _period_errors(reference(valve=plv), 2e-3, frequency)
+    assert err[True][1] < 3e-9
+    assert err[True][1] < 0.3 * err[False][1]
