@@ -60,3 +60,44 @@ def test_no_approach_where_smaller_steps_cannot_help(kw):
     rows = _chain(solve, [1.0, 1.4])
     assert [r["converged"] for r in rows] == [True, False] and rows[1]["substeps"] == 0
     assert solve.calls == [1.0, 1.4]
+
+
+class TwoBranches:
+    """An upper branch 2 exp(5 (f - 1)) that ends at a fold at 1.5 Hz, and a lower branch 1; the stand-in's
+    Newton reaches the upper branch from a guess within 12 % of it, else the lower one."""
+
+    def __init__(self):
+        self.calls = []
+
+    def __call__(self, f, x_guess):
+        self.calls.append(f)
+        up = 2 * np.exp(5 * (f - 1))
+        on_upper = f <= 1.5 and (x_guess is None or abs(float(x_guess[0]) / up - 1) < 0.12)
+        return {"converged": True, "valid": True}, np.array([up if on_upper else 1.0, 1.0])
+
+
+def test_a_point_that_left_the_branch_is_approached_again():
+    # 1.04 -> 1.2 Hz: the secant prediction (4.13) misses the upper branch (5.44) by 24 % and the direct
+    # step lands on the lower one, a jump (its miss is 4.5x the predicted change); three steps of 3.6 %
+    # stay on the upper branch
+    solve = TwoBranches()
+    rows = _chain(solve, [1.0, 1.02, 1.04, 1.2])
+    assert [r["substeps"] for r in rows] == [0, 0, 0, SUBSTEPS[0]]
+    assert len(solve.calls) == 4 + SUBSTEPS[0] + 1
+
+
+def test_a_sweep_follows_its_branch_to_the_fold():
+    from airspring.analysis.sweep import _jumped
+    solve = TwoBranches()
+
+    def with_state(f, guess):            # the state into the row, to read the branch off the table
+        row, x = solve(f, guess)
+        return {**row, "x": float(x[0])}, x
+
+    freqs = [1.0, 1.02, 1.04, 1.2, 1.3, 1.45, 1.6]
+    x = [r["x"] for r in _chain(with_state, freqs)]
+    assert x[:6] == pytest.approx([2 * np.exp(5 * (f - 1)) for f in freqs[:6]])     # the upper branch to 1.45 Hz
+    assert x[6] == 1.0                                       # past the fold only the lower branch is left
+    # a smooth step (miss 0.4 % of the state, a twentieth of the predicted change) is no jump
+    assert not _jumped([(0.0, np.array([2.0, 1.0])), (0.1, np.array([2.2, 1.0]))], np.array([2.4, 1.0]),
+                       np.array([2.41, 1.0]), 2)

@@ -282,6 +282,9 @@ POINT_ERRORS = (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError
 #: failed from its prediction: natural continuation in smaller steps (a resonance that sharpens with the
 #: amplitude -- the quarter car's wheel hop at 1 mm -- moves the periodic state too far for one step)
 SUBSTEPS = (3, 9)
+#: a converged point further from the chain's prediction than this many times the predicted change has
+#: jumped (:func:`_jumped`); below :data:`JUMP_FLOOR` (relative) no jump is seen
+JUMP, JUMP_FLOOR = 1.0, 0.05
 #: thermal diagnoses (:data:`~airspring.analysis.thermal.CASES`) under which no smaller step can find a state
 NO_STATE = ("runaway", "implausible")
 
@@ -295,7 +298,9 @@ def warm_chain(solve, frequencies, n_positive, base):
     must stay positive). A point that fails from there is approached again from the last converged
     one in smaller steps (:data:`SUBSTEPS`), and a point still failing after the chain (the first
     one of a chain, from rest) from the converged point after it, backward; its row's ``substeps``
-    says how many were needed. No point is approached again whose thermal diagnosis (a rig row's
+    says how many were needed. A point that converged but left the branch the chain follows
+    (:func:`_jumped`: a multi-valued response, e.g. a resonance that bends over) is approached in
+    smaller steps too, so that a sweep follows its branch up to the fold as a slow sweep on a rig would. No point is approached again whose thermal diagnosis (a rig row's
     ``thermal_case``) found that no plausible state exists, nor one whose shooting converged but whose
     Jenkins histories did not repeat (:func:`_retry`). ``base(f)`` gives the identifying
     columns of a row (also of a failing point, which gets ``converged = False``, ``valid = False``
@@ -308,9 +313,12 @@ def warm_chain(solve, frequencies, n_positive, base):
     rows, states = [], []
     done = []          # (log f, periodic state) of the converged points of the chain, latest last
     for f in freqs:
-        row, state = _point(solve, f, base, _predict(done, np.log(f), n_positive))
+        guess = _predict(done, np.log(f), n_positive)
+        row, state = _point(solve, f, base, guess)
         if state is None and done and _retry(row):
             row, state = _approach(solve, done, f, n_positive, base, row)
+        elif state is not None and _jumped(done, guess, state, n_positive):
+            row, state = _follow(solve, done, f, n_positive, base, row, state)
         done = (done + [(np.log(f), state)])[-2:] if state is not None else []
         rows.append(row)
         states.append(state)
@@ -319,6 +327,30 @@ def warm_chain(solve, frequencies, n_positive, base):
             rows[k], states[k] = _approach(solve, [(np.log(freqs[k + 1]), states[k + 1])], freqs[k], n_positive,
                                            base, rows[k])
     return rows
+
+
+def _jumped(done, guess, state, n_positive) -> bool:
+    """Whether a converged point left the branch the chain follows: its masses and energies (the first
+    ``n_positive`` entries) are further from the secant prediction than :data:`JUMP` times the
+    predicted change from the last point (and than :data:`JUMP_FLOOR` of themselves)."""
+    if len(done) < 2:
+        return False
+    prev = done[-1][1][:n_positive]
+    x, g = state[:n_positive], guess[:n_positive]
+    miss = np.max(np.abs(x - g) / np.abs(x))
+    step = np.max(np.abs(g - prev) / np.abs(prev))
+    return bool(miss > max(JUMP * step, JUMP_FLOOR))
+
+
+def _follow(solve, done, f, n_positive, base, row, state):
+    """A point that jumped (:func:`_jumped`), approached again in smaller steps -> (row, state).
+
+    Where the branch goes on to ``f`` the smaller steps stay on it and their state is taken (its
+    ``substeps`` the number of intermediate points); where it ends before ``f`` (a fold) they leave
+    it too and arrive where the direct step did. Where they fail, the direct result is kept.
+    """
+    new, other = _approach(solve, done, f, n_positive, base, row)
+    return (new, other) if other is not None else (row, state)
 
 
 def _retry(row) -> bool:
