@@ -137,9 +137,9 @@ def test_the_wheel_hop_at_1_mm_is_reached_in_smaller_frequency_steps():
     above ambient): from 15.2 Hz the prediction misses the state, the chain approaches it in smaller steps
     (9 intermediate frequencies). The state is the one a chain of 0.25 Hz steps finds, within what the
     shooting tolerance allows (1e-6 of the road amplitude in positions; measured 6e-10 in the wheel-load
-    ratio). That chain is
-    approached again only on the steep rise (0.12 at 17.0 Hz, 0.33 at 17.25 Hz), where its gas state
-    moves by more than 5 % against the prediction (sweep._jumped), and stays on the same branch."""
+    ratio). That chain is approached again only on the steep rise (0.12 at 17.0 Hz, 0.33 at 17.25 Hz),
+    where its gas state moves by more than 5 % against the prediction (sweep._jumped), and stays on
+    the same branch."""
     import airspring as asp
     car = asp.load_quarter_car(CAR)
     coarse = asp.response(car, [1e-3], [15.16, 17.748], workers=1, progress=False).table
