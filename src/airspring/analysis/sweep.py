@@ -300,7 +300,8 @@ def warm_chain(solve, frequencies, n_positive, base):
     one of a chain, from rest) from the converged point after it, backward; its row's ``substeps``
     says how many were needed. A point that converged but left the branch the chain follows
     (:func:`_jumped`: a multi-valued response, e.g. a resonance that bends over) is approached in
-    smaller steps too, so that a sweep follows its branch up to the fold as a slow sweep on a rig would. No point is approached again whose thermal diagnosis (a rig row's
+    smaller steps too, so that a sweep follows its branch up to the fold as a slow sweep on a rig
+    would. No point is approached again whose thermal diagnosis (a rig row's
     ``thermal_case``) found that no plausible state exists, nor one whose shooting converged but whose
     Jenkins histories did not repeat (:func:`_retry`). ``base(f)`` gives the identifying
     columns of a row (also of a failing point, which gets ``converged = False``, ``valid = False``

@@ -7,8 +7,9 @@ OrdinaryDiffEq.jl's ``Rodas4Tableau``). Each step needs one Jacobian and :math:`
 (analytic, :func:`~airspring.numerics.kernels.system_derivatives`), one LU decomposition and six
 solves -- no Newton iteration, so the non-smooth points of the valve law (choke, laminar region,
 flow reversal) cannot make it fail to converge. Where the solution crosses a kink of a valve law
-(the laminar boundary, a pressure-limiting valve's opening), the step is redone to end on it
-(``switches``), so that no step straddles a jump of the right-hand side's derivative.
+(the flow reversal, the laminar boundary, a pressure-limiting valve's opening), the step is redone
+to end just past it (``switches``), so that no step straddles a jump of the right-hand side's
+derivative.
 
 Everything runs in numba: one call of :func:`integrate` advances the system over a whole
 interval with no Python call per step, and releases the GIL (threads can integrate in parallel). Steps land exactly on ``tstops`` (turning points of
