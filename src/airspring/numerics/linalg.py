@@ -11,7 +11,12 @@ __all__ = ["lu_factor", "lu_solve", "solve_stage", "propagate_variational"]
 
 @compiled
 def lu_factor(a, piv, m):
-    """Factor ``a[:m, :m]`` in place (Doolittle, partial pivoting); returns False if singular."""
+    """Factor ``a[:m, :m]`` in place (Doolittle, partial pivoting); returns False if singular.
+
+    The diagonal holds the reciprocals :math:`1/u_{ii}` of U's diagonal, so that the solves
+    multiply instead of divide (a division on the back substitution's critical path costs several
+    multiplications).
+    """
     for k in range(m):
         p = k
         big = abs(a[k, k])
@@ -32,6 +37,7 @@ def lu_factor(a, piv, m):
             if f != 0.0:
                 for j in range(k + 1, m):
                     a[i, j] -= f * a[k, j]
+        a[k, k] = inv
     return True
 
 
@@ -51,7 +57,7 @@ def lu_solve(a, piv, b, m):
         s = b[i]
         for j in range(i + 1, m):
             s -= a[i, j] * b[j]
-        b[i] = s / a[i, i]
+        b[i] = s * a[i, i]
 
 
 @compiled
@@ -61,11 +67,12 @@ def solve_stage(a, piv, m, jac, fac, b):
     Rows ``i >= m`` (quadratures, zero Jacobian columns): :math:`k_i = (b_i + \sum_{j<m} J_{ij} k_j)/\mathrm{fac}`.
     """
     lu_solve(a, piv, b, m)
+    inv = 1.0 / fac
     for i in range(m, len(b)):
         s = b[i]
         for j in range(m):
             s += jac[i, j] * b[j]
-        b[i] = s / fac
+        b[i] = s * inv
 
 
 #: the diagonal coefficient of the two-stage L-stable Rosenbrock/SDIRK method (Alexander 1977)
@@ -93,7 +100,7 @@ def _lu_solve_rows(a, piv, x, m):
             if c != 0.0:
                 for j in range(nc):
                     x[i, j] -= c * x[k, j]
-        inv = 1.0 / a[i, i]
+        inv = a[i, i]                 # the reciprocal (lu_factor)
         for j in range(nc):
             x[i, j] *= inv
 
