@@ -1,4 +1,5 @@
-"""Steps land on the kinks of the valve laws (kernels.system_switches, the integrator's ``switches``).
+"""Steps land on the kinks of the valve laws and of the friction elements (kernels.system_switches, the
+integrator's ``switches``).
 
 The orifice law's laminar branch (pi > pi_lam) has twice the slope in pi of the orifice law at pi_lam,
 the enthalpy a valve carries switches chambers where the flow reverses, and a pressure-limiting valve's
@@ -59,3 +60,31 @@ def test_pressure_limiting_kinks_are_landed_on(resilience, frequency):
     err = _period_errors(reference(valve=plv), 2e-3, frequency)
     assert err[True][1] < 3e-9
     assert err[True][1] < 0.3 * err[False][1]
+
+
+def test_a_friction_car_lands_on_the_turning_points_of_the_stroke(monkeypatch):
+    # the Jenkins histories are updated exactly at the end of each step, which needs a monotone stroke
+    # within a step; on the quarter car the turning points are not known in advance, so zdot is a switching
+    # function (and each element's slip onset). 3 s of a 1 mm, 6 Hz road from rest, body against rtol 1e-11:
+    # measured 5.2e-7 of the road amplitude at the ride's default rtol 1e-6 with the landing, 8.1e-5 without
+    # (without it rtol 1e-11 is still 4.8e-7 and rtol 1e-12 1.2e-7 from the landed solution; landed, the two
+    # agree to 1.2e-11)
+    import airspring.numerics.solve as solve
+    from airspring.physics.elements import Jenkins, Maxwell, Spring
+    from airspring.vehicle import QuarterCar, ride
+    from test_vehicle_ride import HarmonicRoad
+
+    car = QuarterCar.levelled(reference(elements=[Jenkins(2e5, 40.0), Maxwell((3e4,), (0.005,)), Spring(2e3)]),
+                              body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5)
+    road, t = HarmonicRoad(1e-3, 6.0, 3.0), np.linspace(0.0, 3.0, 3001)
+
+    def body_error():
+        ref = ride(car, road, speed=10.0, t_out=t, rtol=1e-11).body
+        return np.max(np.abs(ride(car, road, speed=10.0, t_out=t).body - ref)) / 1e-3
+
+    landed = body_error()
+    integrate = solve.integrate
+    monkeypatch.setattr(solve, "integrate", lambda *a: integrate(*a[:-2], True, False))
+    straddled = body_error()
+    assert landed < 2e-6
+    assert straddled > 20 * landed

@@ -58,7 +58,7 @@ from .header import (F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_
 from .mechanics import _dispatch as mech
 
 __all__ = ["KernelParams", "layout", "pack", "system_rhs", "system_jacobian", "system_output", "system_accept",
-           "jacobian_signs", "fd_jacobian_columns", "system_derivatives", "system_switches", "N_SWITCHES", "n_outputs", "output_fields", "update_jenkins",
+           "jacobian_signs", "fd_jacobian_columns", "system_derivatives", "system_switches", "switch_count", "switch_floors", "N_SWITCHES", "n_outputs", "output_fields", "update_jenkins",
            "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
 
 #: number of quadrature states of the LFD at the end of the state vector (the mechanics may add its own)
@@ -696,38 +696,76 @@ N_SWITCHES = 4
 
 
 @compiled(inline="always")
-def system_switches(t, y, P, g):
-    r"""Switching functions of the valve laws into ``g`` (:data:`N_SWITCHES` per valve): where one changes
-    sign, the right-hand side has a kink (its derivative jumps), and the integrator lands a step there.
+def switch_count(ip):
+    """Number of switching functions of :func:`system_switches`: :data:`N_SWITCHES` per valve, and with
+    Jenkins elements one per element and one for the turning points of the compression."""
+    nj = ip[I_NJ]
+    return N_SWITCHES * ip[I_M] + (nj + 1 if nj > 0 else 0)
+
+
+@compiled(inline="always")
+def switch_floors(P, rtol, atol, floor):
+    """Below these magnitudes at both ends of a step a sign change of :func:`system_switches` is noise
+    (a motion that has died out, equal pressures at rest): ten times the relative tolerance, and for
+    :math:`\\dot z` ten times the absolute tolerance of the mechanics' first velocity."""
+    ip = P.i
+    for k in range(len(floor)):
+        floor[k] = 10.0 * rtol
+    nj = ip[I_NJ]
+    if nj > 0 and ip[I_IQ] != ip[I_IMECH]:
+        floor[N_SWITCHES * ip[I_M]] = 10.0 * atol[ip[I_IMECH] + 1]
+
+
+@compiled(inline="always")
+def system_switches(t, y, P, hist, g):
+    r"""Switching functions into ``g`` (:func:`switch_count` of them): where one changes sign the
+    right-hand side has a kink (its derivative jumps), and the integrator lands a step there.
 
     Per valve, with :math:`\pi = p_{min}/p_{max}` and :math:`\Delta p = p_{max} - p_{min}`:
-    :math:`g_0 = p_a - p_b` (the flow reverses: the enthalpy it carries switches from one chamber's
-    temperature to the other's), :math:`g_1 = \pi - \pi_{lam}` (the orifice law's laminar branch: its
-    slope in :math:`\pi` is twice the orifice law's there), and for a pressure-limiting valve (eq. (23))
-    :math:`g_2 = \Delta p - \Delta p_{open}` and :math:`g_3 = \Delta p - \Delta p_{open} - A_{max}/s` (where
-    its area starts to grow and where it is fully open). The switches a law does not have give 1.
+    :math:`g_0 = (p_a - p_b)/p_{max}` (the flow reverses: the enthalpy it carries switches from one
+    chamber's temperature to the other's), :math:`g_1 = \pi - \pi_{lam}` (the orifice law's laminar
+    branch: its slope in :math:`\pi` is twice the orifice law's there), and for a pressure-limiting valve
+    (eq. (23)) :math:`g_2 = (\Delta p - \Delta p_{open})/p_{max}` and
+    :math:`g_3 = (\Delta p - \Delta p_{open} - A_{max}/s)/p_{max}` (where its area starts to grow and where
+    it is fully open). The switches a law does not have give 1. All of these are relative: the
+    integrator ignores a sign change within its noise (:func:`switch_floors`).
+
+    With Jenkins elements (``hist``: their forces at the step's start): per element
+    :math:`1 - |f_0 + k(z - z_0)|/F_s` (it starts to slip), and :math:`\dot z` [m/s] where the mechanics has
+    states (the compression turns, and a slipping element sticks again; the exact update of the
+    histories needs a monotone compression within a step: on the rig the turning points of the
+    excitation are steps' stops already, so 1 there).
     """
     f, ip = P.f, P.i
-    z, _ = mech.compression(t, y, f, ip)
+    z, zdot = mech.compression(t, y, f, ip)
     for k in range(ip[I_M]):
         j = N_SWITCHES * k
         pa_ = chamber_pressure(y, f, ip, ip[ip[I_OVI] + k], z)
         pb_ = chamber_pressure(y, f, ip, ip[ip[I_OVJ] + k], z)
-        g[j] = pa_ - pb_
+        hi, lo = (pa_, pb_) if pa_ >= pb_ else (pb_, pa_)
+        pn = 1.0 / hi if hi > 0.0 else 1.0
+        g[j] = (pa_ - pb_) * pn
         g[j + 1] = 1.0
         g[j + 2] = 1.0
         g[j + 3] = 1.0
         code = ip[ip[I_OVC] + k]
         if code == LINEAR:
             continue
-        hi, lo = (pa_, pb_) if pa_ >= pb_ else (pb_, pa_)
         o = ip[I_OVP] + k * VALVE_BLOCK
         if hi > 0.0:
             g[j + 1] = lo / hi - f[o + 2]
         if code == PRESSURE_LIMITING:
-            g[j + 2] = (hi - lo) - f[o + 4]
+            g[j + 2] = ((hi - lo) - f[o + 4]) * pn
             if f[o + 5] > 0.0:
-                g[j + 3] = (hi - lo) - f[o + 4] - f[o + 6] / f[o + 5]
+                g[j + 3] = ((hi - lo) - f[o + 4] - f[o + 6] / f[o + 5]) * pn
+    nj = ip[I_NJ]
+    if nj > 0:
+        j = N_SWITCHES * ip[I_M]
+        g[j] = zdot if ip[I_IQ] != ip[I_IMECH] else 1.0
+        ok, of = ip[I_OJK], ip[I_OJF]
+        z0 = hist[nj]
+        for k in range(nj):
+            g[j + 1 + k] = 1.0 - abs(hist[k] + f[ok + k] * (z - z0)) / f[of + k]
 
 
 @compiled

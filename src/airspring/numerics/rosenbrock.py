@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 from .._jit import compiled
 
-from .header import I_M
-from .kernels import N_SWITCHES, system_accept, system_derivatives, system_output, system_rhs, system_switches
+from .header import I_NJ
+from .kernels import switch_count, switch_floors, system_accept, system_derivatives, system_output, system_rhs, system_switches
 from .linalg import lu_factor, propagate_variational, solve_stage
 
 __all__ = ["integrate", "OK", "MAX_STEPS", "STEP_TOO_SMALL"]
@@ -77,24 +77,31 @@ def _dense(th, y, ynew, k1, k2, k3, k4, k5, out):
         out[i] = th1 * y[i] + th * (ynew[i] + th1 * (c1 + th * c2))
 
 
+@compiled(inline="always")
+def _crossed(a, b, floor):
+    """A switching function changed sign over a step (from ``a`` to ``b``), by more than its noise ``floor``."""
+    return a * b < 0.0 and max(abs(a), abs(b)) > floor
+
+
 @compiled
-def _first_switch(P, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gtmp, ytmp):
+def _first_switch(P, hist, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gfloor, gtmp, ytmp):
     r"""Where in the step a switching function first changes sign: the fraction :math:`\theta \in (0, 1)`, or 1.
 
-    ``gs``, ``ge``: the switching functions at the step's start and end. Each sign change is
+    ``gs``, ``ge``: the switching functions at the step's start and end. Each sign change (above its
+    noise ``gfloor``, :func:`_crossed`) is
     located on the dense output by the Illinois variant of regula falsi (to :math:`10^{-10}` of
     the step), on the far side of the kink, so that the next step and its Jacobian start beyond
     it; the earliest one is returned.
     """
     first = 1.0
     for k in range(len(gs)):
-        if not gs[k] * ge[k] < 0.0:
+        if not _crossed(gs[k], ge[k], gfloor[k]):
             continue
         a, b, ga, gb = 0.0, 1.0, gs[k], ge[k]
         for _ in range(60):
             c = b - gb * (b - a) / (gb - ga)
             _dense(c, y, ynew, k1, k2, k3, k4, k5, ytmp)
-            system_switches(t + c * h, ytmp, P, gtmp)
+            system_switches(t + c * h, ytmp, P, hist, gtmp)
             gc = gtmp[k]
             if gc * gb < 0.0:
                 a, ga = b, gb
@@ -175,12 +182,14 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     am = np.empty((nm, nm))
     pm = np.empty(nm, dtype=np.int64)
     wm = np.empty((nm, nm))
-    nsw = N_SWITCHES * P.i[I_M] if switches else 0
+    nsw = switch_count(P.i) if switches else 0
     gs = np.empty(nsw)
     ge = np.empty(nsw)
     gtmp = np.empty(nsw)
+    gfloor = np.empty(nsw)
     if nsw:
-        system_switches(t0, y, P, gs)
+        system_switches(t0, y, P, hist, gs)
+        switch_floors(P, rtol, atol, gfloor)
     t = t0
     h = min(h0, hmax, t1 - t0)
     n_out = len(t_out)
@@ -283,22 +292,25 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
             hnew = h / fac
             if err <= 1.0:
                 if nsw:
-                    system_switches(t + h, ynew, P, ge)
+                    system_switches(t + h, ynew, P, hist, ge)
                     crossed = False
                     for k in range(nsw):
-                        if gs[k] * ge[k] < 0.0:
+                        if _crossed(gs[k], ge[k], gfloor[k]):
                             crossed = True
                     if crossed and not redo:
-                        # a valve-law kink inside the step: the step is redone to end on it
-                        theta = _first_switch(P, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gtmp, ytmp) + SWITCH_MARGIN
+                        # a kink inside the step (a valve law, a Jenkins element): the step is redone to end on it
+                        theta = _first_switch(P, hist, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gfloor, gtmp,
+                                               ytmp) + SWITCH_MARGIN
                         if theta < 1.0:
+                            # the next step starts from the proposal of the full one (not above it after a rejection)
+                            hprop = min(hnew, h) if reject_last else hnew
                             h *= theta
-                            hprop = hnew       # the next step starts from the proposal of the full one
                             landing = False
                             redo = True
                             continue
                     if redo:
                         hnew = hprop
+                        reject_last = False
                 break
             nrej += 1
             reject_last = True
@@ -322,8 +334,11 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         t = tn
         y[:] = ynew
         system_accept(t, y, P, hist)
-        for k in range(nsw):
-            gs[k] = ge[k]
+        if nsw and P.i[I_NJ]:
+            system_switches(t, y, P, hist, gs)       # the Jenkins switches start from the updated histories
+        else:
+            for k in range(nsw):
+                gs[k] = ge[k]
         nacc += 1
         if landing and ks < len(tstops) and tnext == tstops[ks]:
             ks += 1
