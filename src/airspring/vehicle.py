@@ -41,7 +41,7 @@ from .analysis.progress import ProgressBar
 from .analysis.thermal import MAX_TEMPERATURE
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
-           "STANDARD_GRAVITY", "RIDE_RTOL", "RESPONSE_SHOOTING_TOL", "RESPONSE_SHOOTING_TOL_FRICTION", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
+           "STANDARD_GRAVITY", "RIDE_RTOL", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
 
 #: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
 #: (benchmarks/bench_vehicle.py prints the deviation); the rig's 1e-8 is for characteristics
@@ -302,11 +302,10 @@ RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gai
 #: 1e-10: at 1e-6 the first harmonics scatter by up to 1.2e-5 with where Newton stops (the body moves
 #: 0.4 % of the road at 30 Hz, so 1e-6 of the road is 2.5e-4 of it); at 3e-7 they are within 1.1e-6,
 #: the floor of the integration at rtol 1e-8, for 20 % more time; 1e-7 is no better (1.06e-6) at twice it
+#: The same with Jenkins (friction) elements in the bellows: it had to be 1e-6 there (the shooting stalled
+#: at 3.5e-7 .. 8.3e-7) until the steps landed on the stroke's turning points and the elements' slip onsets;
+#: since, three friction cars converge at the same points with 3e-7 as with 1e-6 (2 x 13 points each)
 RESPONSE_SHOOTING_TOL = 3e-7
-#: the same with Jenkins (friction) elements in the bellows: their switches at step ends put the period
-#: map's noise floor near 1e-6 (0.3 mm road, 13 frequencies, Jenkins + Maxwell: the shooting stalled at
-#: 3.5e-7 .. 8.3e-7 at 5 of them), and the Jacobian there is a finite-difference one
-RESPONSE_SHOOTING_TOL_FRICTION = 1e-6
 #: Jenkins elements: passes of (shooting, one period with the histories) until the forces at t = 0
 #: repeat after a period to JENKINS_TOL of the largest force (or 1 N). A stroke error of
 #: RESPONSE_SHOOTING_TOL x the amplitude moves a stuck element's force by k times that, ~1e-5 of its
@@ -332,8 +331,7 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
     exc = Harmonic(amplitude, f)
     P = car.pack(exc)
     lfd = car.lfd
-    tol = RESPONSE_SHOOTING_TOL_FRICTION if P.nj else RESPONSE_SHOOTING_TOL
-    opts = replace(lfd.solver, shooting_tol=max(lfd.solver.shooting_tol, tol))
+    opts = replace(lfd.solver, shooting_tol=max(lfd.solver.shooting_tol, RESPONSE_SHOOTING_TOL))
     if warmup is not None:
         opts = replace(opts, warmup_cycles=int(warmup))
     lay = P.layout
@@ -540,8 +538,8 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         sweep up follows the upper branch and a sweep down the lower one, as on a test rig.
 
     A point counts as converged when the residual of the period map is below
-    :data:`RESPONSE_SHOOTING_TOL` of the state scales (:data:`RESPONSE_SHOOTING_TOL_FRICTION` with
-    Jenkins elements, whose histories must also repeat).
+    :data:`RESPONSE_SHOOTING_TOL` of the state scales (with Jenkins elements their histories must
+    also repeat).
 
     Returns
     -------
