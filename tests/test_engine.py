@@ -133,8 +133,8 @@ def test_error_is_proportional_to_rtol(amplitude, frequency):
     discretely with rtol and errors of different steps partly cancel, so a single pair
     (rtol, rtol/100) can gain anything from ~8x to ~200x. A least-squares slope over six
     decades is the robust statement. With the steps landing on the kinks of the valve law
-    (flow reversal, laminar boundary) it lies at 1.02 ... 1.36, every error is below 0.09 rtol,
-    and the error falls with the number of steps at an order 2.6 ... 6.3 (Rodas4 is order 4;
+    (flow reversal, laminar boundary) it lies at 1.03 ... 1.14, every error is below 0.092 rtol,
+    and the error falls with the number of steps at an order 2.5 ... 5.0 (Rodas4 is order 4;
     the low end at 0.05 Hz). Without the landing the slopes were 0.90 ... 1.02, the errors up
     to 1.9 rtol (50 Hz, rtol 1e-5) and the orders 2.4 ... 4.2: a step across a kink has a
     local error of low order.

@@ -45,7 +45,7 @@ def _period_errors(model, amplitude, frequency):
 
 def test_laminar_boundary_is_landed_on():
     # the reference LFD at 2 mm, 3.98 Hz: its pressure ratio crosses pi_lam = 0.999 four times a period;
-    # measured W_gas 8.1e-9 and states 3.6e-11 with the landing, 9.0e-6 and 6.0e-7 across the kinks
+    # measured W_gas 7.7e-9 and states 6.5e-11 with the landing, 9.0e-6 and 6.0e-7 across the kinks
     err = _period_errors(reference(), 2e-3, 3.981071705534973)
     assert err[True][0] < 5e-8 and err[True][1] < 1e-9
     assert err[False][0] > 1e-6            # what the landing removes (the test can tell the two apart)
@@ -54,7 +54,7 @@ def test_laminar_boundary_is_landed_on():
 @pytest.mark.parametrize("resilience, frequency", [(1e-9, 5.0), (3e-10, 2.0)])
 def test_pressure_limiting_kinks_are_landed_on(resilience, frequency):
     # a pressure-limiting valve opening at 5 kPa and fully open 4 kPa or 13 kPa later: measured state errors
-    # 1.6e-10 and 8.4e-11 with the landing (2.8e-8 and 4.3e-9 across the kinks)
+    # 2.0e-10 and 3.7e-11 with the landing (2.8e-8 and 9.9e-10 across the kinks)
     plv = PressureLimitingValve(between=("upper", "lower"), opening_pressure=5e3, area_resilience=resilience,
                                 max_area=4e-6, leak_area=2e-7)
     err = _period_errors(reference(valve=plv), 2e-3, frequency)
