@@ -105,10 +105,6 @@ def _lu_solve_rows(a, piv, x, m):
             x[i, j] *= inv
 
 
-#: the diagonal coefficient of the two-stage L-stable SDIRK method (Alexander 1977)
-VARIATIONAL_GAMMA = 1.0 - 0.5 ** 0.5
-
-
 @compiled
 def propagate_variational(jac, h, mono, a, piv, work):
     r"""One step of the variational equation :math:`\dot M = J M`, in place: :math:`M \leftarrow R(hJ) M`.
