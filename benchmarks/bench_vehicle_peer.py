@@ -10,10 +10,13 @@ Two tasks of issue 7 on the reference quarter car (examples/quarter_car.toml):
 
 Accuracy: the reference is the peer at rtol 1e-11. Errors: response -- the largest relative error
 of body gain and wheel-load ratio over the points both converged; ride -- the relative errors of
-the body acceleration rms, the W_k-weighted rms and the wheel-load ratio rms. The peer is timed at
-the loosest rtol (1e-6, 1e-7, 1e-8, 1e-9) whose errors are no larger than airspring's (default
-tolerances) up to a factor 2 (errors of the same size, "the same accuracy"; PEER_RTOLS are a
-decade apart); the speed-up is the peer's time there over airspring's.
+the body acceleration rms, the W_k-weighted rms and the wheel-load ratio rms, and, as a second
+measure, the rms of the time series' deviation (body acceleration, tire force, on the common
+1 kHz grid) over their standard deviation (an rms can be right by cancellation; the series cannot).
+The peer is timed at the loosest rtol (1e-6, 1e-7, 1e-8, 1e-9, 1e-10) whose errors are no larger
+than airspring's (default tolerances) up to a factor 2 -- for the ride in both measures -- (errors of
+the same size, "the same accuracy"; PEER_RTOLS are a decade apart); the speed-up is the peer's time
+there over airspring's.
 
     python benchmarks/bench_vehicle_peer.py [--repeat 3] [--json out.json]
 """
@@ -61,6 +64,13 @@ def response_error(table, ref) -> float:
             for key in ("body_gain", "wheel_load_ratio"):
                 err = max(err, abs(row[key] / r[key] - 1))
     return err
+
+
+def series_error(acc, ft, ref_acc, ref_ft) -> float:
+    """The larger of the rms deviations of body acceleration and tire force over their standard deviations."""
+    n = min(len(acc), len(ref_acc))
+    return max(float(np.sqrt(np.mean((acc[:n] - ref_acc[:n]) ** 2)) / np.std(ref_acc[:n])),
+               float(np.sqrt(np.mean((ft[:n] - ref_ft[:n]) ** 2)) / np.std(ref_ft[:n])))
 
 
 def ride_metrics(t, acc, ft, w):
@@ -114,18 +124,22 @@ def main(argv=None) -> int:
     r, t_ride = best_of(lambda: ride(car, road, SPEED), args.repeat)
     m_air = ride_metrics(r.time, r.body_accel, r.wheel_load, W)
     (t, acc, ft, *_), t_ref = peer.ride(cfg, road.distance / SPEED, road.elevation, rtol=1e-11, fs=1000.0)
-    m_ref = ride_metrics(t, acc, ft, W)
+    m_ref, ref_acc, ref_ft = ride_metrics(t, acc, ft, W), acc, ft
     e_ride = float(np.max(np.abs(m_air / m_ref - 1)))
-    res.update(ride_airspring_s=t_ride, ride_airspring_error=e_ride, ride_reference_s=t_ref,
-               ride_metrics_airspring=m_air.tolist(), ride_metrics_reference=m_ref.tolist())
-    print(f"15 s ride at 60 km/h, class B: airspring {t_ride:.3f} s, error {e_ride:.2e} (rms, W_k rms, wheel "
-          f"load rms vs the peer at rtol 1e-11, {t_ref:.1f} s)")
+    s_ride = series_error(r.body_accel, r.wheel_load, ref_acc, ref_ft)
+    res.update(ride_airspring_s=t_ride, ride_airspring_error=e_ride, ride_airspring_series_error=s_ride,
+               ride_reference_s=t_ref, ride_metrics_airspring=m_air.tolist(), ride_metrics_reference=m_ref.tolist(),
+               ride_steps=r.steps, ride_rejected=r.rejected)
+    print(f"15 s ride at 60 km/h, class B: airspring {t_ride:.3f} s ({r.steps} steps), error {e_ride:.2e} (rms, "
+          f"W_k rms, wheel load rms vs the peer at rtol 1e-11, {t_ref:.1f} s), time series {s_ride:.2e}")
     for rtol in PEER_RTOLS:
         (t, acc, ft, *_), t_peer = peer.ride(cfg, road.distance / SPEED, road.elevation, rtol=rtol, fs=1000.0)
         e = float(np.max(np.abs(ride_metrics(t, acc, ft, W) / m_ref - 1)))
-        print(f"  peer rtol {rtol:g}: {t_peer:.2f} s, error {e:.2e}")
+        se = series_error(acc, ft, ref_acc, ref_ft)
+        print(f"  peer rtol {rtol:g}: {t_peer:.2f} s, error {e:.2e}, time series {se:.2e}")
         res[f"ride_peer_{rtol:g}_s"], res[f"ride_peer_{rtol:g}_error"] = t_peer, e
-        if e <= SAME * max(e_ride, 1e-12):
+        res[f"ride_peer_{rtol:g}_series_error"] = se
+        if e <= SAME * max(e_ride, 1e-12) and se <= SAME * max(s_ride, 1e-12):
             res.update(ride_peer_rtol=rtol, ride_peer_s=t_peer, ride_speedup=t_peer / t_ride)
             break
     if "ride_speedup" in res:

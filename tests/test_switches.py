@@ -66,9 +66,9 @@ def test_a_friction_car_lands_on_the_turning_points_of_the_stroke(monkeypatch):
     # the Jenkins histories are updated exactly at the end of each step, which needs a monotone stroke
     # within a step; on the quarter car the turning points are not known in advance, so zdot is a switching
     # function (and each element's slip onset). 3 s of a 1 mm, 6 Hz road from rest, body against rtol 1e-11:
-    # measured 5.2e-7 of the road amplitude at the ride's default rtol 1e-6 with the landing, 8.1e-5 without
-    # (without it rtol 1e-11 is still 4.8e-7 and rtol 1e-12 1.2e-7 from the landed solution; landed, the two
-    # agree to 1.2e-11)
+    # measured at the ride's default rtol 1e-6 (Rodas5P) 2.3e-6 of the road amplitude with the landing, 1.0e-3
+    # without (Rodas4: 5.2e-7 and 1.5e-4; without the landing rtol 1e-11 is still 4.8e-7 and rtol 1e-12 1.2e-7
+    # from the landed solution; landed, the two agree to 1.2e-11)
     import airspring.numerics.solve as solve
     from airspring.physics.elements import Jenkins, Maxwell, Spring
     from airspring.vehicle import QuarterCar, ride
@@ -86,5 +86,5 @@ def test_a_friction_car_lands_on_the_turning_points_of_the_stroke(monkeypatch):
     integrate = solve.integrate
     monkeypatch.setattr(solve, "integrate", lambda *a: integrate(*a[:-2], True, False))
     straddled = body_error()
-    assert landed < 2e-6
-    assert straddled > 20 * landed
+    assert landed < 4e-6
+    assert straddled > 100 * landed

@@ -15,6 +15,7 @@ References
 """
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass, field, replace
 from typing import Sequence
 
@@ -25,7 +26,10 @@ from .physics.gas import Gas
 from .physics.geometry import Chamber
 from .physics.valves import Valve
 
-__all__ = ["SolverOptions", "LFD"]
+__all__ = ["SolverOptions", "LFD", "METHOD_NAMES"]
+
+#: the values of ``SolverOptions.method`` (the keys of :data:`airspring.numerics.rosenbrock.METHODS` and "auto")
+METHOD_NAMES = ("auto", "rodas4", "rodas5p")
 
 
 @dataclass(frozen=True)
@@ -44,6 +48,12 @@ class SolverOptions:
         Newton iterations of the shooting method before giving up (reported as not converged).
     warmup_cycles : int
         Cycles integrated from rest before the Newton iterations start.
+    max_steps : int
+        Steps of one integration before it gives up.
+    method : str
+        The Rosenbrock method (:mod:`airspring.numerics.rosenbrock`): ``"rodas4"``, ``"rodas5p"``
+        or ``"auto"`` (the default): Rodas4, but Rodas5P for a ride of the quarter car, whose rough
+        road makes the higher order pay (:data:`airspring.vehicle.RIDE_METHOD`, docs/engine.md).
     """
 
     rtol: float = 1e-8
@@ -52,6 +62,13 @@ class SolverOptions:
     max_newton: int = 12
     warmup_cycles: int = 2
     max_steps: int = 2_000_000
+    method: str = "auto"
+
+    def __post_init__(self):
+        if self.method not in METHOD_NAMES:
+            close = difflib.get_close_matches(str(self.method), METHOD_NAMES, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ValueError(f"method = {self.method!r}: expected one of {', '.join(METHOD_NAMES)}{hint}")
 
 
 @dataclass(frozen=True)
@@ -124,7 +141,6 @@ class LFD:
                 raise ValueError(f"valve names chamber index {b}; there are {len(names)} chambers")
             return int(b)
         if b not in names:
-            import difflib
             close = difflib.get_close_matches(str(b), names, n=1)
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise ValueError(f"valve between: unknown chamber {b!r} (chambers: {names}){hint}")

@@ -41,11 +41,23 @@ from .analysis.progress import ProgressBar
 from .analysis.thermal import MAX_TEMPERATURE
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
-           "STANDARD_GRAVITY", "RIDE_RTOL", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
+           "STANDARD_GRAVITY", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
 
 #: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
 #: (benchmarks/bench_vehicle.py prints the deviation); the rig's 1e-8 is for characteristics
 RIDE_RTOL = 1e-6
+#: the integrator of a ride where ``SolverOptions.method`` is ``"auto"``: the road enters the wheel's force
+#: directly, so the solution is only as smooth as the road's spline between its knots; Rodas5P (order 5) takes a
+#: third of Rodas4's steps there (docs/engine.md). The harmonic response keeps Rodas4: its shooting propagates
+#: the variational equation over each step to second order, which Rodas5P's longer steps would blur.
+RIDE_METHOD = "rodas5p"
+
+
+def ride_solver(opts):
+    """``opts`` with ``method = "auto"`` resolved to :data:`RIDE_METHOD` (an explicit method is kept)."""
+    return replace(opts, method=RIDE_METHOD) if opts.method == "auto" else opts
+
+
 #: largest step of a ride [s] (the road is resolved by the error control; this bounds the output interpolation)
 MAX_STEP = 0.01
 
@@ -222,7 +234,7 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     if t_out.ndim != 1 or len(t_out) < 2 or np.any(np.diff(t_out) <= 0) or t_out[0] < 0:
         raise ValueError("t_out: expected at least 2 strictly increasing output instants >= 0 s")
     P = car.pack(exc)
-    lfd, opts = car.lfd, car.lfd.solver
+    lfd, opts = car.lfd, ride_solver(car.lfd.solver)
     lay = P.layout
     lo, hi = exc.range
     scales = state_scales(lfd, P, max(hi - lo, 1e-3))
@@ -253,7 +265,7 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
             st = stops[(stops > a) & (stops <= b)]
             y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
                                                        t_out=t_out[first[k]:first[k + 1]],
-                                                       max_steps=opts.max_steps, stats=stats)
+                                                       max_steps=opts.max_steps, method=opts.method, stats=stats)
             bar.advance(1)
     finally:
         bar.close()
@@ -351,7 +363,7 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
         # Jenkins histories near their periodic loop: run the warm-up cycles once with the histories
         nw = max(opts.warmup_cycles, 2)
         y_w, _, _ = advance(P, hist, y_rest, 0.0, nw * T, opts.rtol, atol, T / 50, T / 4, exc.stops(0.0, nw * T),
-                            stats=stats)
+                            stats=stats, method=opts.method)
         x_guess = y_w[:lay["n_dynamic"]]
     sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, x_guess, stats, origin)
     if not sh.converged and x_guess is not None and not P.nj:
@@ -362,7 +374,7 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
         h_end[P.nj] = origin(sh.x)
         y = y_rest.copy()
         y[:lay["n_dynamic"]] = sh.x
-        advance(P, h_end, y, 0.0, T, opts.rtol, atol, T / 50, T / 4, stops, stats=stats)
+        advance(P, h_end, y, 0.0, T, opts.rtol, atol, T / 50, T / 4, stops, stats=stats, method=opts.method)
         scale = max(1.0, float(np.max(np.abs(h_end[:P.nj]))))
         hist_ok = bool(np.max(np.abs(h_end[:P.nj] - hist[:P.nj])) <= JENKINS_TOL * scale)
         if hist_ok and sh.converged:

@@ -83,7 +83,7 @@ def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> Coup
     t0 = _time.perf_counter()
     stops = base.stops(0.0, t_end)
     _, out, _ = advance(P, hist, y0, 0.0, float(t_end), opts.rtol, atol, 1e-4, t_end / 20, stops,
-                        t_out=t_out, max_steps=opts.max_steps, stats=stats)
+                        t_out=t_out, max_steps=opts.max_steps, method=opts.method, stats=stats)
     secs = _time.perf_counter() - t0
     u = base.at(t_out)
     cols = output_fields(out, P.n)

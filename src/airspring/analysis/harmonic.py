@@ -243,7 +243,7 @@ class _Point:
         try:
             y, _, _ = advance(self.P, self.hist0.copy(), self.y_rest, 0.0, cycles * T, opts.rtol,
                               opts.atol * self.scales, T / 50, T / 4, self.exc.stops(0.0, cycles * T),
-                              max_steps=opts.max_steps, stats=self.stats)
+                              max_steps=opts.max_steps, method=opts.method, stats=self.stats)
         except IntegrationError as exc:
             self.error = str(exc)
             return None
@@ -300,7 +300,7 @@ def _cycles(model, exc, t_out, stats, cycles) -> _Run:
     hist[P.nj] = exc.offset
     t_rec = np.concatenate(((cycles - 2) * T + t_out, (cycles - 1) * T + t_out))
     y_end, both, _ = advance(P, hist, y_rest, 0.0, cycles * T, opts.rtol, opts.atol * scales, T / 50, T / 4,
-                             exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, stats=stats)
+                             exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, method=opts.method, stats=stats)
     out_prev, out = both[:samples], both[samples:]
     p = output_fields(out_prev, P.n)
     c = output_fields(out, P.n)

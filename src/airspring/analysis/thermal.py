@@ -111,7 +111,7 @@ def _cycles_from_rest(model, exc, cycles, samples, heated=1.0):
         t0 = k * T
         y[nd:] = 0.0
         y, out, _ = advance(P, hist, y, t0, t0 + T, opts.rtol, atol, T / 50, T / 4, exc.stops(t0, t0 + T),
-                            t_out=t0 + np.arange(samples) * T / samples, max_steps=opts.max_steps)
+                            t_out=t0 + np.arange(samples) * T / samples, max_steps=opts.max_steps, method=opts.method)
         temps.append(float(output_fields(out, P.n)["temperature"].mean(axis=0) @ weights))
         work.append(float(y[lay["w_gas"]]))
         heat.append(float(y[lay["q_in"]]))

@@ -340,6 +340,11 @@ def _solver(table) -> SolverOptions:
         if f.name not in table:
             continue
         v, full = table[f.name], f"solver.{f.name}"
+        if isinstance(f.default, str):
+            if not isinstance(v, str):
+                raise ConfigError("expected a string", key=full, value=v)
+            kwargs[f.name] = v
+            continue
         integer = isinstance(f.default, int)
         ok = not isinstance(v, bool) and isinstance(v, int if integer else (int, float))
         if not ok or not (v >= 0 if integer else 0 < v < math.inf):

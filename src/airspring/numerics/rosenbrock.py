@@ -1,19 +1,43 @@
-r"""Compiled adaptive Rosenbrock integrator (Rodas4, Hairer & Wanner) for the LFD system.
+r"""Compiled adaptive Rosenbrock integrator (Rodas4, Rodas5P) for the LFD system.
 
-Rodas4 is a 6-stage, order-4, stiffly accurate and L-stable Rosenbrock method with an
-embedded order-3 solution for error control and a continuous (dense) output of order 3
-(Hairer & Wanner, *Solving ODEs II*, section IV.7; coefficients as in ``rodas.f`` and
-OrdinaryDiffEq.jl's ``Rodas4Tableau``). Each step needs one Jacobian and :math:`\partial f/\partial t`
-(analytic, :func:`~airspring.numerics.kernels.system_derivatives`), one LU decomposition and six
-solves -- no Newton iteration, so the non-smooth points of the valve law (choke, laminar region,
-flow reversal) cannot make it fail to converge. Where the solution crosses a kink of a valve law
-(the flow reversal, the laminar boundary, a pressure-limiting valve's opening), the step is redone
-to end just past it (``switches``), so that no step straddles a jump of the right-hand side's
-derivative.
+A Rosenbrock method advances :math:`y' = f(t, y)` by ``s`` linear stages per step, with one
+Jacobian :math:`J`, one :math:`\partial f/\partial t` (analytic,
+:func:`~airspring.numerics.kernels.system_derivatives`) and one LU decomposition of
+:math:`I/(h\gamma) - J` -- no Newton iteration, so the non-smooth points of the valve law (choke,
+laminar region, flow reversal) cannot make it fail to converge. In the transformed form
+(Hairer & Wanner, *Solving ODEs II*, section IV.7, eq. 7.25) stage ``i`` solves
+
+.. math::
+    \left(\frac{I}{h\gamma} - J\right) k_i = f\Big(t + c_i h,\; y + \sum_{j<i} a_{ij} k_j\Big)
+        + h\, d_i\, \frac{\partial f}{\partial t} + \frac{1}{h} \sum_{j<i} C_{ij} k_j ,
+
+and both methods are stiffly accurate: the last stages are evaluated at :math:`t + h`, each one's
+argument the previous one's plus the previous :math:`k` (:attr:`Tableau.chain`), the solution is
+the last argument plus :math:`k_s`, and :math:`k_s` itself is the difference to the embedded
+solution, the error estimate. The continuous (dense) output is a polynomial in the stages
+(:func:`_dense`).
+
+* **Rodas5P** (:data:`RODAS5P`): 8 stages, order 5, embedded order 4, L-stable,
+  dense output of order 4 (Steinebach, "Construction of Rosenbrock-Wanner method Rodas5P and
+  numerical benchmarks within the Julia Differential Equations package", *BIT Numer. Math.* 63,
+  27 (2023); its coefficients to 16 digits).
+* **Rodas4** (:data:`RODAS4`, the default: ``SolverOptions.method = "auto"``): 6 stages,
+  order 4, embedded order 3, dense output of order 3 (Hairer & Wanner, ``rodas.f``).
+
+The coefficients are :mod:`airspring.numerics.tableaus`; the stages are the generated
+:mod:`airspring.numerics._stages`. On a rough road the tire force follows the road's spline, and
+Rodas5P takes a third of Rodas4's steps at the same tolerance (the ride's default,
+:data:`airspring.vehicle.RIDE_METHOD`); on the test rig, with the orifice law's kinks and rtol 1e-8,
+Rodas4 is faster and more accurate (docs/engine.md, "Two methods").
+
+Where the solution crosses a kink of a valve law (the flow reversal, the laminar boundary, a
+pressure-limiting valve's opening), the step is redone to end just past it (``switches``), so
+that no step straddles a jump of the right-hand side's derivative.
 
 Everything runs in numba: one call of :func:`integrate` advances the system over a whole
-interval with no Python call per step, and releases the GIL (threads can integrate in parallel). Steps land exactly on ``tstops`` (turning points of
-the excitation, table breakpoints), where the Jenkins histories are updated.
+interval with no Python call per step, and releases the GIL (threads can integrate in parallel).
+Steps land exactly on ``tstops`` (turning points of the excitation, table breakpoints), where the
+Jenkins histories are updated.
 """
 from __future__ import annotations
 
@@ -22,28 +46,12 @@ from .._jit import compiled
 
 from .header import I_NJ
 from .kernels import switch_count, switch_floors, system_accept, system_derivatives, system_output, system_rhs, system_switches
-from .linalg import lu_factor, propagate_variational, solve_stage
+from .linalg import lu_factor, propagate_variational
+from .tableaus import METHODS, RODAS4, RODAS5P, Tableau
+from ._stages import stages_rodas4, stages_rodas5p
 
-__all__ = ["integrate", "OK", "MAX_STEPS", "STEP_TOO_SMALL"]
+__all__ = ["integrate", "Tableau", "RODAS4", "RODAS5P", "METHODS", "OK", "MAX_STEPS", "STEP_TOO_SMALL"]
 
-# Rodas4 tableau (transformed form: stages k_i solve (I/(h*gamma) - J) k_i = f(...) + h d_i f_t + sum C_ij k_j / h)
-GAMMA = 0.25
-A21 = 1.544
-A31, A32 = 0.9466785280815826, 0.2557011698983284
-A41, A42, A43 = 3.314825187068521, 2.896124015972201, 0.9986419139977817
-A51, A52, A53, A54 = 1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950
-C21 = -5.6688
-C31, C32 = -2.430093356833875, -0.2063599157091915
-C41, C42, C43 = -0.1073529058151375, -9.594562251023355, -20.47028614809616
-C51, C52, C53, C54 = 7.496443313967647, -10.24680431464352, -33.99990352819905, 11.70890893206160
-C61, C62, C63, C64, C65 = (8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136,
-                           -6.058818238834054)
-CC2, CC3, CC4 = 0.386, 0.21, 0.63
-D1, D2, D3, D4 = 0.25, -0.1043, 0.1035, -0.03620000000000023
-H21, H22, H23, H24, H25 = (10.12623508344586, -7.487995877610167, -34.80091861555747, -7.992771707568823,
-                           1.025137723295662)
-H31, H32, H33, H34, H35 = (-0.6762803392801253, 6.087714651680015, 16.43084320892478, 24.76722511418386,
-                           -6.594389125716872)
 
 #: status codes of :func:`integrate`
 OK, MAX_STEPS, STEP_TOO_SMALL = 0, 1, 2
@@ -68,13 +76,62 @@ SWITCH_MARGIN = 1e-3
 
 
 @compiled(inline="always")
-def _dense(th, y, ynew, k1, k2, k3, k4, k5, out):
-    """The order-3 continuous solution at ``t + th*h`` (Rodas4's dense output from the stages) into ``out``."""
+def _combine(out, base, K, w, s):
+    r"""``out = base + sum_{j<s} w[j] K[j]`` in one pass (``out`` may be ``base``; s <= 7, the stages before the last).
+
+    Spelled out per ``s`` so that every element is one fused expression: a loop over ``j`` per
+    element, or a pass over the vector per ``j``, costs up to 20 % more of a step.
+    """
+    n = len(out)
+    if s == 1:
+        w0 = w[0]
+        for i in range(n):
+            out[i] = base[i] + w0 * K[0, i]
+    elif s == 2:
+        w0, w1 = w[0], w[1]
+        for i in range(n):
+            out[i] = base[i] + w0 * K[0, i] + w1 * K[1, i]
+    elif s == 3:
+        w0, w1, w2 = w[0], w[1], w[2]
+        for i in range(n):
+            out[i] = base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i]
+    elif s == 4:
+        w0, w1, w2, w3 = w[0], w[1], w[2], w[3]
+        for i in range(n):
+            out[i] = base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i]
+    elif s == 5:
+        w0, w1, w2, w3, w4 = w[0], w[1], w[2], w[3], w[4]
+        for i in range(n):
+            out[i] = base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i] + w4 * K[4, i]
+    elif s == 6:
+        w0, w1, w2, w3, w4, w5 = w[0], w[1], w[2], w[3], w[4], w[5]
+        for i in range(n):
+            out[i] = (base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i] + w4 * K[4, i]
+                      + w5 * K[5, i])
+    elif s == 7:
+        w0, w1, w2, w3, w4, w5, w6 = w[0], w[1], w[2], w[3], w[4], w[5], w[6]
+        for i in range(n):
+            out[i] = (base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i] + w4 * K[4, i]
+                      + w5 * K[5, i] + w6 * K[6, i])
+    else:
+        w0, w1, w2, w3, w4, w5, w6, w7 = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
+        for i in range(n):
+            out[i] = (base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i] + w4 * K[4, i]
+                      + w5 * K[5, i] + w6 * K[6, i] + w7 * K[7, i])
+
+
+@compiled(inline="always")
+def _dense(th, y, ynew, K, H, w, out):
+    """The continuous solution at ``t + th*h`` (the tableau's ``dense`` rows ``H`` on the stages ``K``) into ``out``; ``w``: work (``s``)."""
     th1 = 1.0 - th
+    w1 = th * th1
+    w2 = w1 * th
+    w3 = w2 * th
+    for s in range(K.shape[0]):
+        w[s] = w1 * H[0, s] + w2 * H[1, s] + w3 * H[2, s]
     for i in range(len(y)):
-        c1 = H21 * k1[i] + H22 * k2[i] + H23 * k3[i] + H24 * k4[i] + H25 * k5[i]
-        c2 = H31 * k1[i] + H32 * k2[i] + H33 * k3[i] + H34 * k4[i] + H35 * k5[i]
-        out[i] = th1 * y[i] + th * (ynew[i] + th1 * (c1 + th * c2))
+        out[i] = th1 * y[i] + th * ynew[i]
+    _combine(out, out, K, w, K.shape[0])
 
 
 @compiled(inline="always")
@@ -84,7 +141,7 @@ def _crossed(a, b, floor):
 
 
 @compiled
-def _first_switch(P, hist, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gfloor, gtmp, ytmp):
+def _first_switch(P, hist, t, h, y, ynew, K, H, w, gs, ge, gfloor, gtmp, ytmp):
     r"""Where in the step a switching function first changes sign: the fraction :math:`\theta \in (0, 1)`, or 1.
 
     ``gs``, ``ge``: the switching functions at the step's start and end. Each sign change (above its
@@ -100,7 +157,7 @@ def _first_switch(P, hist, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gfloor, gt
         a, b, ga, gb = 0.0, 1.0, gs[k], ge[k]
         for _ in range(60):
             c = b - gb * (b - a) / (gb - ga)
-            _dense(c, y, ynew, k1, k2, k3, k4, k5, ytmp)
+            _dense(c, y, ynew, K, H, w, ytmp)
             system_switches(t + c * h, ytmp, P, hist, gtmp)
             gc = gtmp[k]
             if gc * gb < 0.0:
@@ -117,8 +174,8 @@ def _first_switch(P, hist, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gfloor, gt
 
 
 @compiled(nogil=True)
-def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, mono, analytic=True,
-              switches=True):
+def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, mono, tab,
+              analytic=True, switches=True):
     r"""Integrate the system from ``t0`` to ``t1``.
 
     Parameters
@@ -146,6 +203,8 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         ``(m, m)``: multiplied in place by the variational step of every accepted step
         (:func:`~airspring.numerics.linalg.propagate_variational`), so that the identity becomes
         :math:`\partial y(t_1)/\partial y(t_0)` of the first ``m`` states; ``(0, 0)``: not formed.
+    tab : Tableau
+        The method (:data:`RODAS5P`, :data:`RODAS4`).
     analytic : bool
         Analytic Jacobian of the gas and Maxwell states (:func:`~airspring.numerics.kernels.system_jacobian`);
         False: forward differences of all ``n_jac`` columns (the reference it is tested against).
@@ -167,12 +226,9 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     f0 = np.empty(n)
     ftmp = np.empty(n)
     fx = np.empty(n)
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    k5 = np.empty(n)
-    k6 = np.empty(n)
+    ns = len(tab.c)
+    K = np.empty((ns, n))
+    wst = np.empty(ns)
     jac = np.zeros((n, n))
     e = np.empty((n, n))
     piv = np.empty(n, dtype=np.int64)
@@ -233,50 +289,21 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         redo = False
         hprop = h
         while True:
-            fac = 1.0 / (h * GAMMA)
+            fac = 1.0 / (h * tab.gamma)
             for i in range(n_jac):
                 for j in range(n_jac):
                     e[i, j] = -jac[i, j]
                 e[i, i] += fac
             ok = lu_factor(e, piv, n_jac)
             if ok:
+                if tab.code == 0:
+                    stages_rodas4(P, hist, t, h, y, f0, fx, jac, e, piv, n_jac, fac, K, ytmp, ftmp)
+                else:
+                    stages_rodas5p(P, hist, t, h, y, f0, fx, jac, e, piv, n_jac, fac, K, ytmp, ftmp)
                 for i in range(n):
-                    k1[i] = f0[i] + h * D1 * fx[i]
-                solve_stage(e, piv, n_jac, jac, fac, k1)
-                for i in range(n):
-                    ytmp[i] = y[i] + A21 * k1[i]
-                system_rhs(t + CC2 * h, ytmp, P, hist, ftmp)
-                for i in range(n):
-                    k2[i] = ftmp[i] + h * D2 * fx[i] + C21 * k1[i] / h
-                solve_stage(e, piv, n_jac, jac, fac, k2)
-                for i in range(n):
-                    ytmp[i] = y[i] + A31 * k1[i] + A32 * k2[i]
-                system_rhs(t + CC3 * h, ytmp, P, hist, ftmp)
-                for i in range(n):
-                    k3[i] = ftmp[i] + h * D3 * fx[i] + (C31 * k1[i] + C32 * k2[i]) / h
-                solve_stage(e, piv, n_jac, jac, fac, k3)
-                for i in range(n):
-                    ytmp[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i]
-                system_rhs(t + CC4 * h, ytmp, P, hist, ftmp)
-                for i in range(n):
-                    k4[i] = ftmp[i] + h * D4 * fx[i] + (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) / h
-                solve_stage(e, piv, n_jac, jac, fac, k4)
-                for i in range(n):
-                    ytmp[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]
-                system_rhs(t + h, ytmp, P, hist, ftmp)
-                for i in range(n):
-                    k5[i] = ftmp[i] + (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]) / h
-                solve_stage(e, piv, n_jac, jac, fac, k5)
-                for i in range(n):
-                    ytmp[i] += k5[i]
-                system_rhs(t + h, ytmp, P, hist, ftmp)
-                for i in range(n):
-                    k6[i] = ftmp[i] + (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]) / h
-                solve_stage(e, piv, n_jac, jac, fac, k6)
-                for i in range(n):
-                    ynew[i] = ytmp[i] + k6[i]
-                nfev += 5
-                err = _error_norm(k6, y, ynew, rtol, atol)
+                    ynew[i] = ytmp[i] + K[ns - 1, i]
+                nfev += ns - 1
+                err = _error_norm(K[ns - 1], y, ynew, rtol, atol)
             else:
                 err = np.inf
             if not np.isfinite(err):
@@ -288,7 +315,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
                 if h < 1e-14 * max(abs(t), 1.0) or nacc + nrej >= max_steps:
                     break
                 continue
-            fac = max(1.0 / 6.0, min(5.0, err ** 0.25 / 0.9))
+            fac = max(1.0 / 6.0, min(5.0, err ** (1.0 / tab.error_order) / 0.9))
             hnew = h / fac
             if err <= 1.0:
                 if nsw:
@@ -299,7 +326,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
                             crossed = True
                     if crossed and not redo:
                         # a kink inside the step (a valve law, a Jenkins element): the step is redone to end on it
-                        theta = _first_switch(P, hist, t, h, y, ynew, k1, k2, k3, k4, k5, gs, ge, gfloor, gtmp,
+                        theta = _first_switch(P, hist, t, h, y, ynew, K, tab.dense, wst, gs, ge, gfloor, gtmp,
                                                ytmp) + SWITCH_MARGIN
                         if theta < 1.0:
                             # the next step starts from the proposal of the full one (not above it after a rejection)
@@ -325,7 +352,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         # dense output inside (t, t + h]
         tn = tnext if landing else t + h
         while ko < n_out and t_out[ko] <= tn:
-            _dense(min((t_out[ko] - t) / h, 1.0), y, ynew, k1, k2, k3, k4, k5, ytmp)
+            _dense(min((t_out[ko] - t) / h, 1.0), y, ynew, K, tab.dense, wst, ytmp)
             system_output(t_out[ko], ytmp, P, hist, row)
             out[ko, :] = row
             ko += 1

@@ -143,7 +143,7 @@ class PeriodMap:
             hist[self.P.nj] = self.origin(x)   # Jenkins forces held, relative to this start's compression
         y1, out, h_last = advance(self.P, hist, y, 0.0, self.period, opts.rtol, self.atol, self.h,
                                   self.period / 4.0, self.stops, t_out=self.t_out if record else None,
-                                  max_steps=opts.max_steps, stats=self.stats, mono=mono)
+                                  max_steps=opts.max_steps, method=opts.method, stats=self.stats, mono=mono)
         with self._lock:
             self.count += 1
             if keep_step:

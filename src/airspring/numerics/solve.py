@@ -7,9 +7,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .kernels import KernelParams, n_outputs
-from .rosenbrock import OK, integrate
+from .rosenbrock import METHODS, OK, integrate
 
-__all__ = ["IntegrationError", "Stats", "rest_state", "state_scales", "advance"]
+__all__ = ["IntegrationError", "Stats", "rest_state", "state_scales", "advance", "DEFAULT_METHOD"]
+
+#: the method of ``SolverOptions.method = "auto"`` (a ride chooses its own: :data:`airspring.vehicle.RIDE_METHOD`)
+DEFAULT_METHOD = "rodas4"
 
 _STATUS = {1: "too many steps", 2: "step size underflow (the solution may have left the physical range)"}
 
@@ -67,13 +70,15 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
 
 
 def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_steps=2_000_000, stats=None,
-            mono=None, switches=True):
+            mono=None, switches=True, method="auto"):
     r"""Integrate from t0 to t1; returns (y1, out, h_last). Raises :class:`IntegrationError` on failure.
 
     ``mono``: an ``(n_dynamic, n_dynamic)`` array, multiplied in place by the linearized flow
     :math:`\partial y(t_1)/\partial y(t_0)` of the dynamic states (start it at the identity for the
     monodromy matrix of a period; :func:`~airspring.numerics.linalg.propagate_variational`).
     ``switches=False``: no step lands on the valve laws' kinks (the integrator's ``switches``; for tests).
+    ``method``: a key of :data:`~airspring.numerics.rosenbrock.METHODS` or ``"auto"`` (:data:`DEFAULT_METHOD`;
+    ``SolverOptions.method``).
     """
     lay = P.layout
     if t_out is None:
@@ -83,7 +88,8 @@ def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_s
     out = np.empty((len(t_out), n_outputs(P.n, P.mode)))
     status, y, h, acc, rej, nfev = integrate(P, hist, y0, float(t0), float(t1), float(rtol), atol, float(h0),
                                              float(hmax), lay["n_dynamic"], np.asarray(tstops, float),
-                                             np.asarray(t_out, float), out, int(max_steps), mono, True,
+                                             np.asarray(t_out, float), out, int(max_steps), mono,
+                                             METHODS[DEFAULT_METHOD if method == "auto" else method], True,
                                              bool(switches))
     if stats is not None:
         stats.add(acc, rej, nfev)
