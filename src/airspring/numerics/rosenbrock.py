@@ -76,51 +76,6 @@ SWITCH_MARGIN = 1e-3
 
 
 @compiled(inline="always")
-def _combine(out, base, K, w, s):
-    r"""``out = base + sum_{j<s} w[j] K[j]`` in one pass (``out`` may be ``base``; s <= 7, the stages before the last).
-
-    Spelled out per ``s`` so that every element is one fused expression: a loop over ``j`` per
-    element, or a pass over the vector per ``j``, costs up to 20 % more of a step.
-    """
-    n = len(out)
-    if s == 1:
-        w0 = w[0]
-        for i in range(n):
-            out[i] = base[i] + w0 * K[0, i]
-    elif s == 2:
-        w0, w1 = w[0], w[1]
-        for i in range(n):
-            out[i] = base[i] + w0 * K[0, i] + w1 * K[1, i]
-    elif s == 3:
-        w0, w1, w2 = w[0], w[1], w[2]
-        for i in range(n):
-            out[i] = base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i]
-    elif s == 4:
-        w0, w1, w2, w3 = w[0], w[1], w[2], w[3]
-        for i in range(n):
-            out[i] = base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i]
-    elif s == 5:
-        w0, w1, w2, w3, w4 = w[0], w[1], w[2], w[3], w[4]
-        for i in range(n):
-            out[i] = base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i] + w4 * K[4, i]
-    elif s == 6:
-        w0, w1, w2, w3, w4, w5 = w[0], w[1], w[2], w[3], w[4], w[5]
-        for i in range(n):
-            out[i] = (base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i] + w4 * K[4, i]
-                      + w5 * K[5, i])
-    elif s == 7:
-        w0, w1, w2, w3, w4, w5, w6 = w[0], w[1], w[2], w[3], w[4], w[5], w[6]
-        for i in range(n):
-            out[i] = (base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i] + w4 * K[4, i]
-                      + w5 * K[5, i] + w6 * K[6, i])
-    else:
-        w0, w1, w2, w3, w4, w5, w6, w7 = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
-        for i in range(n):
-            out[i] = (base[i] + w0 * K[0, i] + w1 * K[1, i] + w2 * K[2, i] + w3 * K[3, i] + w4 * K[4, i]
-                      + w5 * K[5, i] + w6 * K[6, i] + w7 * K[7, i])
-
-
-@compiled(inline="always")
 def _dense(th, y, ynew, K, H, w, out):
     """The continuous solution at ``t + th*h`` (the tableau's ``dense`` rows ``H`` on the stages ``K``) into ``out``; ``w``: work (``s``)."""
     th1 = 1.0 - th
@@ -131,7 +86,10 @@ def _dense(th, y, ynew, K, H, w, out):
         w[s] = w1 * H[0, s] + w2 * H[1, s] + w3 * H[2, s]
     for i in range(len(y)):
         out[i] = th1 * y[i] + th * ynew[i]
-    _combine(out, out, K, w, K.shape[0])
+    for s in range(K.shape[0]):
+        ws = w[s]
+        for i in range(len(y)):
+            out[i] += ws * K[s, i]
 
 
 @compiled(inline="always")
