@@ -41,7 +41,8 @@ from .analysis.progress import ProgressBar
 from .analysis.thermal import MAX_TEMPERATURE
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
-           "STANDARD_GRAVITY", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS"]
+           "STANDARD_GRAVITY", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL", "first_harmonic",
+           "linear_response", "RESPONSE_COLUMNS"]
 
 #: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
 #: (benchmarks/bench_vehicle.py prints the deviation); the rig's 1e-8 is for characteristics

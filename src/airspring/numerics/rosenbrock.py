@@ -77,7 +77,10 @@ SWITCH_MARGIN = 1e-3
 
 @compiled(inline="always")
 def _dense(th, y, ynew, K, H, w, out):
-    """The continuous solution at ``t + th*h`` (the tableau's ``dense`` rows ``H`` on the stages ``K``) into ``out``; ``w``: work (``s``)."""
+    """The continuous solution at ``t + th*h`` into ``out``: the tableau's ``dense`` rows ``H`` on the stages ``K``.
+
+    ``w``: work (one weight per stage).
+    """
     th1 = 1.0 - th
     w1 = th * th1
     w2 = w1 * th
