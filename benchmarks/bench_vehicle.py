@@ -95,10 +95,12 @@ def main(argv=None) -> int:
     friction = car.replace(lfd=car.lfd.replace(elements=(Jenkins(3e5, 60.0), Masing((2e5, 1e5), (20.0, 40.0)))))
     ride(friction, road, speed)
     rf, bf, mf = timed(lambda: ride(friction, road, speed), args.repeat)
-    res.update(ride_friction_s=bf, ride_friction_steps=rf.steps, friction_cost_ratio=bf / best)
+    effort = rf.rhs_evaluations / r.rhs_evaluations
+    res.update(ride_friction_s=bf, ride_friction_steps=rf.steps, friction_cost_ratio=bf / best,
+               friction_effort_ratio=effort)
     print(f"the same ride with friction (Jenkins + 2-element Masing): best {bf:.3f} s (CPU {CPU['last']:.3f} s), "
-          f"{rf.steps} steps "
-          f"({bf / best:.2f}x the ride without)")
+          f"{rf.steps} steps, {rf.rejected} rejected "
+          f"({bf / best:.2f}x the ride without in time, {effort:.2f}x in right-hand sides)")
 
     amps, freqs = [0.3e-3, 1e-3], np.geomspace(0.5, 30.0, 13)
     response(car, amps, freqs, workers=1, progress=False)

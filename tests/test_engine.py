@@ -33,7 +33,7 @@ from airspring.excitation import Harmonic, Sampled
 from airspring.model import SolverOptions
 from airspring.numerics.kernels import layout, n_outputs, pack, system_output, system_rhs
 from airspring.numerics.solve import Stats, advance, rest_state, state_scales
-from airspring.physics.elements import Maxwell
+from airspring.physics.elements import Jenkins, Masing, Maxwell
 
 from helpers_models import reference
 
@@ -124,8 +124,9 @@ def test_periodic_state_matches_scipy_radau(frequency):
 
 # -- (c) convergence with the tolerance -------------------------------------------------------------
 
-@pytest.mark.parametrize("amplitude, frequency", [(2e-3, 3.0), (1e-3, 50.0), (3e-3, 0.3), (1e-3, 0.05)])
-def test_error_is_proportional_to_rtol(amplitude, frequency):
+@pytest.mark.parametrize("amplitude, frequency, friction", [(2e-3, 3.0, False), (1e-3, 50.0, False), (3e-3, 0.3, False),
+                                                         (1e-3, 0.05, False), (2e-3, 3.0, True)])
+def test_error_is_proportional_to_rtol(amplitude, frequency, friction):
     """Global error after 4 cycles from rest vs rtol, against an rtol = 1e-13 run.
 
     A step-size controller that keeps the *local* error per step below rtol gives a global
@@ -137,9 +138,10 @@ def test_error_is_proportional_to_rtol(amplitude, frequency):
     and the error falls with the number of steps at an order 2.5 ... 5.0 (Rodas4 is order 4;
     the low end at 0.05 Hz). Without the landing the slopes were 0.90 ... 1.02, the errors up
     to 1.9 rtol (50 Hz, rtol 1e-5) and the orders 2.4 ... 4.2: a step across a kink has a
-    local error of low order.
+    local error of low order. With friction (a Jenkins element and a two-element Masing bellows,
+    their slip onsets predicted and aimed at): errors 6.1e-8 ... 2.3e-13, within 0.006 rtol.
     """
-    model = reference()
+    model = reference(elements=[Jenkins(3e5, 60.0), Masing((2e5, 1e5), (20.0, 40.0))] if friction else ())
     exc = Harmonic(amplitude, frequency)
     P = pack(model, exc)
     scales = state_scales(model, P)

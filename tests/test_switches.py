@@ -66,7 +66,8 @@ def test_a_friction_car_lands_on_the_turning_points_of_the_stroke(monkeypatch):
     # the Jenkins histories are updated exactly at the end of each step, which needs a monotone stroke
     # within a step; on the quarter car the turning points are not known in advance, so zdot is a switching
     # function (and each element's slip onset). 3 s of a 1 mm, 6 Hz road from rest, body against rtol 1e-11:
-    # measured at the ride's default rtol 1e-6 (Rodas5P) 2.3e-6 of the road amplitude with the landing, 1.0e-3
+    # measured at the ride's default rtol 1e-6 (Rodas5P) 1.4e-6 of the road amplitude with the landing (2.3e-6
+    # before the friction kinks were predicted, rosenbrock._predicted_switch), 1.0e-3
     # without (Rodas4: 5.2e-7 and 1.5e-4; without the landing rtol 1e-11 is still 4.8e-7 and rtol 1e-12 1.2e-7
     # from the landed solution; landed, the two agree to 1.2e-11)
     import airspring.numerics.solve as solve
@@ -88,3 +89,72 @@ def test_a_friction_car_lands_on_the_turning_points_of_the_stroke(monkeypatch):
     straddled = body_error()
     assert landed < 4e-6
     assert straddled > 100 * landed
+
+
+def test_a_slip_onset_is_predicted_where_it_is():
+    # on the rig the stroke is the excitation's, so the Taylor path holds the exact slip onset: a Jenkins
+    # element of 2e5 N/m, 40 N from rest under 2 mm at 3 Hz slips at z = 0.2 mm; the prediction is found
+    # by scipy's brentq on the switching function itself, to the prediction's 1e-6 of the step
+    from scipy.optimize import brentq
+
+    from airspring.numerics.header import I_M
+    from airspring.numerics.kernels import N_SWITCHES, pack, switch_count, switch_floors, system_rhs, \
+        system_switches
+    from airspring.numerics.rosenbrock import _predicted_switch
+    from airspring.numerics.solve import rest_state, state_scales
+    from airspring.physics.elements import Jenkins
+
+    model = reference(elements=[Jenkins(2e5, 40.0)])
+    P = pack(model, Harmonic(2e-3, 3.0))
+    y, hist = rest_state(model, P), np.zeros(P.nj + 1)
+    n, nsw, k0 = len(y), switch_count(P.i), N_SWITCHES * P.i[I_M]
+    g0, gfloor, gtmp, f0 = np.empty(nsw), np.empty(nsw), np.empty(nsw), np.empty(n)
+    system_switches(0.0, y, P, hist, g0)
+    switch_floors(P, 1e-8, 1e-10 * state_scales(model, P), gfloor)
+    system_rhs(0.0, y, P, hist, f0)
+    h, z = 8e-3, np.zeros(n)
+
+    def slip(t):
+        system_switches(t, y, P, hist, gtmp)
+        return gtmp[k0 + 1]
+
+    exact = brentq(slip, 0.0, h, xtol=1e-15) / h
+    assert exact == pytest.approx(np.arcsin(0.1) / (2 * np.pi * 3.0) / h, rel=1e-12)   # z = 2 mm sin(wt) = 0.2 mm
+    theta = _predicted_switch(P, hist, 0.0, h, y, f0, z, np.zeros((n, n)), P.layout["n_dynamic"], np.zeros((3, n)),
+                              g0, gfloor, np.empty(nsw), gtmp, np.empty(n), k0)
+    assert theta == pytest.approx(exact, abs=1e-6)
+    # a step that ends before the onset has nothing predicted
+    assert _predicted_switch(P, hist, 0.0, 0.9 * exact * h, y, f0, z, np.zeros((n, n)), P.layout["n_dynamic"],
+                             np.zeros((3, n)), g0, gfloor, np.empty(nsw), gtmp, np.empty(n), k0) == 1.0
+
+
+def test_a_ride_with_friction_costs_about_what_it_costs_without():
+    # the reference quarter car, 4 s of a synthetic ISO 8608 class B road at 60 km/h, with and without a Jenkins
+    # element and a two-element Masing bellows (three elements: per stroke cycle two turning points and up to six
+    # slip onsets). The friction kinks are predicted before each step and the step aimed at them: measured
+    # 34 713 right-hand sides against 31 272 (1.11x), 392 rejected steps against 422. Before the prediction
+    # the steps were rejected across the kinks first: 48 855 (1.56x) and 1 474.
+    # Accuracy, body acceleration against rtol 1e-10 (rms over its std): 2.2e-5 with friction and 1.3e-5
+    # without at the ride's rtol 1e-6; at rtol 1e-8 2.7e-7 and 2.1e-7 (the aim's margin shrinks with rtol,
+    # rosenbrock.SWITCH_AIM; a fixed one of 5e-4 left 7.1e-7 against 2.1e-7 here)
+    from pathlib import Path
+
+    from airspring.physics.elements import Jenkins, Masing
+    from airspring.road import iso8608
+    from airspring.vehicle import load_quarter_car, ride
+
+    car = load_quarter_car(Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
+    friction = car.replace(lfd=car.lfd.replace(elements=(Jenkins(3e5, 60.0), Masing((2e5, 1e5), (20.0, 40.0)))))
+    speed = 60 / 3.6
+    road = iso8608("B", 4.0 * speed, seed=1)
+    runs = {}
+    for name, c in (("plain", car), ("friction", friction)):
+        ref = ride(c, road, speed, rtol=1e-10).body_accel
+        for rtol in (1e-6, 1e-8):
+            r = ride(c, road, speed, rtol=rtol)
+            runs[name, rtol] = (r, np.sqrt(np.mean((r.body_accel - ref) ** 2)) / np.std(ref))
+    plain, fric = runs["plain", 1e-6][0], runs["friction", 1e-6][0]
+    assert fric.rhs_evaluations < 1.2 * plain.rhs_evaluations
+    assert fric.rejected < 1.1 * plain.rejected
+    assert runs["friction", 1e-6][1] < 5e-5
+    assert runs["friction", 1e-8][1] < 2.0 * runs["plain", 1e-8][1]

@@ -31,8 +31,11 @@ Rodas5P takes a third of Rodas4's steps at the same tolerance (the ride's defaul
 Rodas4 is faster and more accurate (docs/engine.md, "Two methods").
 
 Where the solution crosses a kink of a valve law (the flow reversal, the laminar boundary, a
-pressure-limiting valve's opening), the step is redone to end just past it (``switches``), so
-that no step straddles a jump of the right-hand side's derivative.
+pressure-limiting valve's opening) or of a friction element (a Jenkins element's slip onset, the
+stroke's turning point), the step is redone to end just past it (``switches``), so that no step
+straddles a jump of the right-hand side's derivative. The friction kinks, which come several per
+stroke cycle on a quarter car, are also predicted before a step (:func:`_predicted_switch`), so that
+the step is aimed at the kink rather than rejected across it first.
 
 Everything runs in numba: one call of :func:`integrate` advances the system over a whole
 interval with no Python call per step, and releases the GIL (threads can integrate in parallel).
@@ -44,8 +47,8 @@ from __future__ import annotations
 import numpy as np
 from .._jit import compiled
 
-from .header import I_NJ
-from .kernels import switch_count, switch_floors, system_accept, system_derivatives, system_output, system_rhs, system_switches
+from .header import I_M, I_NJ
+from .kernels import N_SWITCHES, switch_count, switch_floors, system_accept, system_derivatives, system_output, system_rhs, system_switches
 from .linalg import lu_factor, propagate_variational
 from .tableaus import METHODS, RODAS4, RODAS5P, Tableau
 from ._stages import stages_rodas4, stages_rodas5p
@@ -70,9 +73,18 @@ def _error_norm(err, y, ynew, rtol, atol):
 
 #: a step that crosses a valve-law kink (:func:`~airspring.numerics.kernels.system_switches`) is redone to end
 #: this fraction of it past the kink, so that the next step and its Jacobian start beyond the kink even where
-#: the dense output misplaces it slightly (the redone step straddles the kink by this fraction only: its error
-#: from it, ~(fraction h)^2, is nil); a kink within it of a step's end is left as it is
+#: the dense output misplaces it slightly; a kink within it of a step's end is left as it is. The redone step
+#: straddles the kink by this fraction only; its error from it, ~fraction h^2 (:data:`SWITCH_AIM`), stays small
+#: because a step across a kink is accepted only once its rejections have shortened it
 SWITCH_MARGIN = 1e-3
+
+#: a step that a friction kink is predicted inside (:func:`_predicted_switch`) is shortened to end this fraction
+#: of it past the kink, at rtol >= 1e-6; the kink found within twice this of the step's end needs no redo. A
+#: straddle of a fraction a of a step h errs by ~a h^2 (the step's last stages see the other side of the kink),
+#: while h grows as rtol^(1/5): below rtol 1e-6 the fraction shrinks as (rtol/1e-6)^0.6 (:data:`AIM_EXPONENT`),
+#: so that the straddle's error stays in proportion to rtol
+SWITCH_AIM = 5e-4
+AIM_EXPONENT = 0.6
 
 
 @compiled(inline="always")
@@ -101,6 +113,39 @@ def _crossed(a, b, floor):
     return a * b < 0.0 and max(abs(a), abs(b)) > floor
 
 
+@compiled(inline="always")
+def _taylor(tau, y, D, out):
+    """The Taylor path :math:`y + \\tau\\dot y + \\tau^2\\ddot y/2 + \\tau^3 \\dddot y/6` at ``tau`` into ``out``
+    (``D``: the three derivatives, one per row)."""
+    for i in range(len(y)):
+        out[i] = y[i] + tau * (D[0, i] + tau * (0.5 * D[1, i] + tau * D[2, i] / 6.0))
+
+
+@compiled
+def _root(P, hist, t, h, y, ynew, K, H, w, D, k, ga, gb, tol, gtmp, ytmp):
+    """The sign change of switching function ``k`` over a step, from ``ga`` at its start to ``gb`` at its end,
+    by the Illinois variant of regula falsi to ``tol`` of the step: on the Taylor path ``D``
+    (:func:`_taylor`) where it has rows, else on the dense output (:func:`_dense`). Returns the last
+    bracket ``(a, b, g(b))`` as fractions of the step, ``b`` the latest point."""
+    a, b = 0.0, 1.0
+    for _ in range(60):
+        c = b - gb * (b - a) / (gb - ga)
+        if D.shape[0]:
+            _taylor(c * h, y, D, ytmp)
+        else:
+            _dense(c, y, ynew, K, H, w, ytmp)
+        system_switches(t + c * h, ytmp, P, hist, gtmp)
+        gc = gtmp[k]
+        if gc * gb < 0.0:
+            a, ga = b, gb
+        else:
+            ga *= 0.5
+        b, gb = c, gc
+        if abs(b - a) < tol or gc == 0.0:
+            break
+    return a, b, gb
+
+
 @compiled
 def _first_switch(P, hist, t, h, y, ynew, K, H, w, gs, ge, gfloor, gtmp, ytmp):
     r"""Where in the step a switching function first changes sign: the fraction :math:`\theta \in (0, 1)`, or 1.
@@ -108,29 +153,60 @@ def _first_switch(P, hist, t, h, y, ynew, K, H, w, gs, ge, gfloor, gtmp, ytmp):
     ``gs``, ``ge``: the switching functions at the step's start and end. Each sign change (above its
     noise ``gfloor``, :func:`_crossed`) is
     located on the dense output by the Illinois variant of regula falsi (to :math:`10^{-10}` of
-    the step), on the far side of the kink, so that the next step and its Jacobian start beyond
-    it; the earliest one is returned.
+    the step, :func:`_root`), on the far side of the kink, so that the next step and its Jacobian
+    start beyond it; the earliest one is returned.
     """
     first = 1.0
+    no_path = np.zeros((0, len(y)))
     for k in range(len(gs)):
         if not _crossed(gs[k], ge[k], gfloor[k]):
             continue
-        a, b, ga, gb = 0.0, 1.0, gs[k], ge[k]
-        for _ in range(60):
-            c = b - gb * (b - a) / (gb - ga)
-            _dense(c, y, ynew, K, H, w, ytmp)
-            system_switches(t + c * h, ytmp, P, hist, gtmp)
-            gc = gtmp[k]
-            if gc * gb < 0.0:
-                a, ga = b, gb
-            else:
-                ga *= 0.5
-            b, gb = c, gc
-            if abs(b - a) < 1e-10 or gc == 0.0:
-                break
+        a, b, gb = _root(P, hist, t, h, y, ynew, K, H, w, no_path, k, gs[k], ge[k], 1e-10, gtmp, ytmp)
         far = b if gb * ge[k] > 0.0 or gb == 0.0 else a     # just past the kink: the next step starts beyond it
         if far < first:
             first = far
+    return first
+
+
+@compiled
+def _predicted_switch(P, hist, t, h, y, f0, fx, jac, n_jac, D, gs, gfloor, gend, gtmp, ytmp, k0):
+    r"""Where in a step of ``h`` a switching function is predicted to change sign: the fraction, or 1.
+
+    The solution is taken on its Taylor path from the step's start,
+    :math:`y + \tau f + \tfrac{1}{2}\tau^2 \ddot y + \tfrac{1}{6}\tau^3 \dddot y`, with
+    :math:`\ddot y = J f + \partial f/\partial t` and :math:`\dddot y \approx J \ddot y` (exact for the
+    positions of the mechanics, whose rates are velocities; the first ``n_jac`` states, into the rows
+    of ``D``). Each sign change of :func:`~airspring.numerics.kernels.system_switches` on it (above its
+    noise floor at the start, :func:`_crossed`) from ``k0`` on -- the mechanics' switches: the
+    stroke's turning point and the Jenkins elements' slip onsets -- is located by the Illinois
+    variant of regula falsi to :math:`10^{-6}` of the step; the earliest is returned. It is a
+    prediction: the step it shortens is still checked for crossings on its own dense output
+    (:func:`_first_switch`).
+    ``gs``: the switching functions at the step's start, ``gfloor`` their noise floors; ``gend``
+    (their values at the path's end), ``gtmp``, ``ytmp``: work.
+
+    On the quarter car with friction, the slip onsets came out within 2e-4 of the step (10 to 90 %
+    of them), the turning points within 3e-3. The valve laws' kinks are not predicted: on the gas
+    states' path the laminar boundary came out up to 40 % of the step early or late, and the steps
+    aimed at valve kinks left an error floor at ~4e-11 on the rig at rtol 1e-10 (against 3e-13);
+    they are left to the check after the step, as before.
+    """
+    D[0, :] = f0
+    for r in (1, 2):
+        for i in range(n_jac):
+            acc = fx[i] if r == 1 else 0.0
+            for j in range(n_jac):
+                acc += jac[i, j] * D[r - 1, j]
+            D[r, i] = acc
+    _taylor(h, y, D, ytmp)
+    system_switches(t + h, ytmp, P, hist, gend)
+    first = 1.0
+    for k in range(k0, len(gs)):
+        if abs(gs[k]) <= gfloor[k] or not _crossed(gs[k], gend[k], gfloor[k]):
+            continue
+        _, b, _ = _root(P, hist, t, h, y, y, D, D, f0, D, k, gs[k], gend[k], 1e-6, gtmp, ytmp)
+        if b < first:
+            first = b
     return first
 
 
@@ -170,9 +246,10 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         Analytic Jacobian of the gas and Maxwell states (:func:`~airspring.numerics.kernels.system_jacobian`);
         False: forward differences of all ``n_jac`` columns (the reference it is tested against).
     switches : bool
-        Land a step on every kink of a valve law the solution crosses
+        Land a step on every kink of a valve law or a friction element the solution crosses
         (:func:`~airspring.numerics.kernels.system_switches`; located on the dense output and the
-        step redone to end there), so that no step straddles a jump of the right-hand side's
+        step redone to end there, friction kinks also predicted before the step,
+        :func:`_predicted_switch`), so that no step straddles a jump of the right-hand side's
         derivative, which the error estimate misjudges. False: the kinks are left to the step
         control (the reference the landing is tested against).
 
@@ -187,6 +264,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     f0 = np.empty(n)
     ftmp = np.empty(n)
     fx = np.empty(n)
+    D = np.zeros((3, n))
     ns = len(tab.c)
     K = np.empty((ns, n))
     wst = np.empty(ns)
@@ -207,6 +285,8 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     if nsw:
         system_switches(t0, y, P, hist, gs)
         switch_floors(P, rtol, atol, gfloor)
+    k0 = N_SWITCHES * P.i[I_M]                  # the first switching function of the mechanics (friction)
+    aim = SWITCH_AIM * min(1.0, (rtol / 1e-6) ** AIM_EXPONENT)
     t = t0
     h = min(h0, hmax, t1 - t0)
     n_out = len(t_out)
@@ -249,6 +329,15 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
                                        1.5e-8 * max(abs(t), h), analytic)
         redo = False
         hprop = h
+        # a kink predicted inside the step: the step is aimed to end just past it (not rejected across it first)
+        predicted = False
+        if nsw > k0:
+            theta = _predicted_switch(P, hist, t, h, y, f0, fx, jac, n_jac, D, gs, gfloor, ge, gtmp, ytmp, k0)
+            theta /= 1.0 - aim
+            if theta < 1.0:
+                h *= theta
+                landing = False
+                predicted = True
         while True:
             fac = 1.0 / (h * tab.gamma)
             for i in range(n_jac):
@@ -288,10 +377,13 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
                     if crossed and not redo:
                         # a kink inside the step (a valve law, a Jenkins element): the step is redone to end on it
                         theta = _first_switch(P, hist, t, h, y, ynew, K, tab.dense, wst, gs, ge, gfloor, gtmp,
-                                               ytmp) + SWITCH_MARGIN
+                                               ytmp) + (2.0 * aim if predicted else SWITCH_MARGIN)
                         if theta < 1.0:
                             # the next step starts from the proposal of the full one (not above it after a rejection)
-                            hprop = min(hnew, h) if reject_last else hnew
+                            if predicted:
+                                hprop = max(hnew, hprop)
+                            else:
+                                hprop = min(hnew, h) if reject_last else hnew
                             h *= theta
                             landing = False
                             redo = True
@@ -304,6 +396,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
             reject_last = True
             landing = False
             redo = False
+            predicted = False
             h = hnew
             if nacc + nrej >= max_steps:
                 break
@@ -334,6 +427,8 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
             ks += 1
         if reject_last:
             hnew = min(hnew, h)
+        elif predicted and not redo:
+            hnew = max(hnew, hprop)       # a step shortened to a kink keeps the proposal it was shortened from
         reject_last = False
         h = min(hnew, hmax)
     return status, y, h, nacc, nrej, nfev
