@@ -97,8 +97,7 @@ def test_a_slip_onset_is_predicted_where_it_is():
     # by scipy's brentq on the switching function itself, to the prediction's 1e-6 of the step
     from scipy.optimize import brentq
 
-    from airspring.numerics.header import I_M
-    from airspring.numerics.kernels import N_SWITCHES, pack, switch_count, switch_floors, system_rhs, \
+    from airspring.numerics.kernels import mechanics_switches, pack, switch_count, switch_floors, system_rhs, \
         system_switches
     from airspring.numerics.rosenbrock import _predicted_switch
     from airspring.numerics.solve import rest_state, state_scales
@@ -107,7 +106,7 @@ def test_a_slip_onset_is_predicted_where_it_is():
     model = reference(elements=[Jenkins(2e5, 40.0)])
     P = pack(model, Harmonic(2e-3, 3.0))
     y, hist = rest_state(model, P), np.zeros(P.nj + 1)
-    n, nsw, k0 = len(y), switch_count(P.i), N_SWITCHES * P.i[I_M]
+    n, nsw, k0 = len(y), switch_count(P.i), mechanics_switches(P.i)
     g0, gfloor, gtmp, f0 = np.empty(nsw), np.empty(nsw), np.empty(nsw), np.empty(n)
     system_switches(0.0, y, P, hist, g0)
     switch_floors(P, 1e-8, 1e-10 * state_scales(model, P), gfloor)

@@ -58,7 +58,7 @@ from .header import (F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_
 from .mechanics import _dispatch as mech
 
 __all__ = ["KernelParams", "layout", "pack", "system_rhs", "system_jacobian", "system_output", "system_accept",
-           "jacobian_signs", "fd_jacobian_columns", "system_derivatives", "system_switches", "switch_count", "switch_floors", "N_SWITCHES", "n_outputs", "output_fields", "update_jenkins",
+           "jacobian_signs", "fd_jacobian_columns", "system_derivatives", "system_switches", "switch_count", "mechanics_switches", "switch_floors", "N_SWITCHES", "n_outputs", "output_fields", "update_jenkins",
            "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
 
 #: number of quadrature states of the LFD at the end of the state vector (the mechanics may add its own)
@@ -696,11 +696,18 @@ N_SWITCHES = 4
 
 
 @compiled(inline="always")
+def mechanics_switches(ip):
+    """Index of the first switching function of the mechanics in :func:`system_switches` (after the valves'
+    :data:`N_SWITCHES` each): the compression's turning points, then one per Jenkins element."""
+    return N_SWITCHES * ip[I_M]
+
+
+@compiled(inline="always")
 def switch_count(ip):
     """Number of switching functions of :func:`system_switches`: :data:`N_SWITCHES` per valve, and with
     Jenkins elements one per element and one for the turning points of the compression."""
     nj = ip[I_NJ]
-    return N_SWITCHES * ip[I_M] + (nj + 1 if nj > 0 else 0)
+    return mechanics_switches(ip) + (nj + 1 if nj > 0 else 0)
 
 
 @compiled(inline="always")
@@ -713,7 +720,7 @@ def switch_floors(P, rtol, atol, floor):
         floor[k] = 10.0 * rtol
     nj = ip[I_NJ]
     if nj > 0 and ip[I_IQ] != ip[I_IMECH]:
-        floor[N_SWITCHES * ip[I_M]] = 10.0 * atol[ip[I_IMECH] + 1]
+        floor[mechanics_switches(ip)] = 10.0 * atol[ip[I_IMECH] + 1]
 
 
 @compiled(inline="always")
@@ -760,7 +767,7 @@ def system_switches(t, y, P, hist, g):
                 g[j + 3] = ((hi - lo) - f[o + 4] - f[o + 6] / f[o + 5]) * pn
     nj = ip[I_NJ]
     if nj > 0:
-        j = N_SWITCHES * ip[I_M]
+        j = mechanics_switches(ip)
         g[j] = zdot if ip[I_IQ] != ip[I_IMECH] else 1.0
         ok, of = ip[I_OJK], ip[I_OJF]
         z0 = hist[nj]

@@ -47,8 +47,8 @@ from __future__ import annotations
 import numpy as np
 from .._jit import compiled
 
-from .header import I_M, I_NJ
-from .kernels import N_SWITCHES, switch_count, switch_floors, system_accept, system_derivatives, system_output, system_rhs, system_switches
+from .header import I_NJ
+from .kernels import mechanics_switches, switch_count, switch_floors, system_accept, system_derivatives, system_output, system_rhs, system_switches
 from .linalg import lu_factor, propagate_variational
 from .tableaus import METHODS, RODAS4, RODAS5P, Tableau
 from ._stages import stages_rodas4, stages_rodas5p
@@ -182,6 +182,7 @@ def _predicted_switch(P, hist, t, h, y, f0, fx, jac, n_jac, D, gs, gfloor, gend,
     variant of regula falsi to :math:`10^{-6}` of the step; the earliest is returned. It is a
     prediction: the step it shortens is still checked for crossings on its own dense output
     (:func:`_first_switch`).
+
     ``gs``: the switching functions at the step's start, ``gfloor`` their noise floors; ``gend``
     (their values at the path's end), ``gtmp``, ``ytmp``: work.
 
@@ -285,7 +286,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     if nsw:
         system_switches(t0, y, P, hist, gs)
         switch_floors(P, rtol, atol, gfloor)
-    k0 = N_SWITCHES * P.i[I_M]                  # the first switching function of the mechanics (friction)
+    k0 = mechanics_switches(P.i)                # the friction's switching functions follow the valves'
     aim = SWITCH_AIM * min(1.0, (rtol / 1e-6) ** AIM_EXPONENT)
     t = t0
     h = min(h0, hmax, t1 - t0)
