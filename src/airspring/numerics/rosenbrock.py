@@ -122,15 +122,15 @@ def _taylor(tau, y, D, out):
 
 
 @compiled
-def _root(P, hist, t, h, y, ynew, K, H, w, D, k, ga, gb, tol, gtmp, ytmp):
+def _root(P, hist, t, h, y, ynew, K, H, w, D, on_path, k, ga, gb, tol, gtmp, ytmp):
     """The sign change of switching function ``k`` over a step, from ``ga`` at its start to ``gb`` at its end,
     by the Illinois variant of regula falsi to ``tol`` of the step: on the Taylor path ``D``
-    (:func:`_taylor`) where it has rows, else on the dense output (:func:`_dense`). Returns the last
+    (:func:`_taylor`) if ``on_path``, else on the dense output (:func:`_dense`). Returns the last
     bracket ``(a, b, g(b))`` as fractions of the step, ``b`` the latest point."""
     a, b = 0.0, 1.0
     for _ in range(60):
         c = b - gb * (b - a) / (gb - ga)
-        if D.shape[0]:
+        if on_path:
             _taylor(c * h, y, D, ytmp)
         else:
             _dense(c, y, ynew, K, H, w, ytmp)
@@ -157,11 +157,10 @@ def _first_switch(P, hist, t, h, y, ynew, K, H, w, gs, ge, gfloor, gtmp, ytmp):
     start beyond it; the earliest one is returned.
     """
     first = 1.0
-    no_path = np.zeros((0, len(y)))
     for k in range(len(gs)):
         if not _crossed(gs[k], ge[k], gfloor[k]):
             continue
-        a, b, gb = _root(P, hist, t, h, y, ynew, K, H, w, no_path, k, gs[k], ge[k], 1e-10, gtmp, ytmp)
+        a, b, gb = _root(P, hist, t, h, y, ynew, K, H, w, K, False, k, gs[k], ge[k], 1e-10, gtmp, ytmp)
         far = b if gb * ge[k] > 0.0 or gb == 0.0 else a     # just past the kink: the next step starts beyond it
         if far < first:
             first = far
@@ -205,7 +204,7 @@ def _predicted_switch(P, hist, t, h, y, f0, fx, jac, n_jac, D, gs, gfloor, gend,
     for k in range(k0, len(gs)):
         if abs(gs[k]) <= gfloor[k] or not _crossed(gs[k], gend[k], gfloor[k]):
             continue
-        _, b, _ = _root(P, hist, t, h, y, y, D, D, f0, D, k, gs[k], gend[k], 1e-6, gtmp, ytmp)
+        _, b, _ = _root(P, hist, t, h, y, y, D, D, f0, D, True, k, gs[k], gend[k], 1e-6, gtmp, ytmp)
         if b < first:
             first = b
     return first
