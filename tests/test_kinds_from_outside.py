@@ -22,7 +22,7 @@ from airspring.io.quantities import format_quantity
 from airspring.physics.elements import (ELEMENT_KINDS, Element, Primitives, register_element_kind,
                                         unregister_element_kind)
 from airspring.physics.valves import (ORIFICE, VALVE_KINDS, Valve, check_orifice_coefficients, check_value,
-                                      register_valve_kind, unregister_valve_kind)
+                                      law_parameters, register_valve_kind, unregister_valve_kind)
 
 D = 2.5e-3                 # orifice diameter [m]
 AREA = math.pi * D ** 2 / 4  # its area, as the kind computes it [m^2], 4.909 mm^2
@@ -47,8 +47,8 @@ class RoundOrifice(Valve):
         check_orifice_coefficients(self.discharge_coefficient, self.laminar_pressure_ratio)
 
     def parameters(self):
-        return np.array([math.pi * self.diameter ** 2 / 4, self.discharge_coefficient,
-                         self.laminar_pressure_ratio, 0.0, 0.0, 0.0, 0.0, 0.0])
+        return law_parameters(area=math.pi * self.diameter ** 2 / 4, discharge_coefficient=self.discharge_coefficient,
+                              laminar_pressure_ratio=self.laminar_pressure_ratio)
 
     def with_area(self, area):
         return dataclasses.replace(self, diameter=math.sqrt(4 * area / math.pi))

@@ -4,7 +4,7 @@ import pytest
 
 from airspring.excitation import Harmonic
 from airspring.numerics import mechanics
-from airspring.numerics.kernels import MASS_ON_BASE, PRESCRIBED, QUARTER_CAR, layout, pack
+from airspring.numerics.kernels import MASS_ON_BASE, MULTIBODY, PRESCRIBED, QUARTER_CAR, layout, pack
 from airspring.numerics.solve import state_scales
 
 from helpers_models import reference
@@ -19,7 +19,7 @@ def test_codes_and_names_are_unique_and_dense():
     codes = [m.CODE for m in mechanics.MODULES]
     assert codes == list(range(len(codes)))
     assert len({m.NAME for m in mechanics.MODULES}) == len(codes)
-    assert (PRESCRIBED, MASS_ON_BASE, QUARTER_CAR) == (0, 1, 2)
+    assert (PRESCRIBED, MASS_ON_BASE, QUARTER_CAR, MULTIBODY) == (0, 1, 2, 3)
 
 
 @pytest.mark.parametrize("mode, params", [(PRESCRIBED, {}), (MASS_ON_BASE, {"mass": 600.0, "weight": 6e3}),
@@ -37,7 +37,8 @@ def test_layout_and_scales_follow_the_declarations(mode, params):
         expected = 2e-3 if kind == "position" else 2 * np.pi * 10 * 2e-3
         assert s[lay["mechanics"].start + k] == pytest.approx(expected, rel=1e-15)
     # the float block holds the parameters with the defaults filled in, in FLOATS order
-    fo = P.i[mechanics.quarter_car.I_OMF]
+    from airspring.numerics._slots import SYS_MECH_FLOATS
+    fo = P.i[SYS_MECH_FLOATS]
     block = P.f[fo:fo + len(sp.floats)]
     assert np.allclose(block, [({**sp.defaults, **params})[k] for k in sp.floats])
 

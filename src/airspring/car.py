@@ -12,11 +12,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .numerics.kernels import QUARTER_CAR, pack
+from .physics.constants import STANDARD_GRAVITY
 
 __all__ = ["QuarterCar", "settled_masses", "STANDARD_GRAVITY", "MIN_VOLUME_FRACTION"]
 
-#: standard gravity [m/s^2]
-STANDARD_GRAVITY = 9.80665
 #: the static equilibrium must leave every chamber at least this fraction of its volume at z = 0
 MIN_VOLUME_FRACTION = 0.5
 

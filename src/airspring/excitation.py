@@ -19,7 +19,7 @@ import numpy as np
 
 from .numerics.kernels import HARMONIC, SAMPLED
 
-__all__ = ["Harmonic", "Sampled", "Hermite"]
+__all__ = ["Harmonic", "Sampled", "Hermite", "Tracks"]
 
 
 @dataclass(frozen=True)
@@ -233,3 +233,49 @@ class Hermite:
         s = np.clip(np.asarray(t, float), self.t0, self.t1) - self.t0
         c0, c1, c2, c3 = self.coefficients()
         return c0 + s * (c1 + s * (c2 + s * c3))
+
+
+@dataclass(frozen=True)
+class Tracks:
+    """Several sampled histories over the same instants: the left and right tracks of a road under a vehicle.
+
+    Each track is a :class:`Sampled` cubic spline; a mechanics reads track ``j`` through
+    :func:`~airspring.numerics.header.track_excitation` (a multibody contact on its track, delayed).
+    The first track is what a one-track mechanics sees.
+
+    Parameters
+    ----------
+    time : ndarray
+        Strictly increasing instants [s] (>= 4 samples).
+    displacements : sequence of ndarray
+        One history [m] per track at those instants.
+    """
+
+    time: np.ndarray
+    displacements: tuple
+
+    def __post_init__(self):
+        tracks = tuple(Sampled(self.time, d) for d in self.displacements)
+        if not tracks:
+            raise ValueError("a road of tracks needs at least one track")
+        object.__setattr__(self, "time", tracks[0].time)
+        object.__setattr__(self, "displacements", tuple(t.displacement for t in tracks))
+        object.__setattr__(self, "_tracks", tracks)
+
+    @property
+    def tracks(self) -> tuple:
+        """The tracks as :class:`Sampled` histories."""
+        return self._tracks
+
+    def kernel_arrays(self):
+        """The knots and every track's spline coefficients, track after track (4 per knot)."""
+        coef = [t.kernel_arrays()[3] for t in self._tracks]
+        return SAMPLED, np.zeros(4), self.time, np.concatenate(coef)
+
+    def at(self, t, track: int = 0):
+        """Height [m] of ``track`` at times ``t`` [s]."""
+        return self._tracks[track].at(t)
+
+    def breakpoints(self, t0: float, t1: float) -> np.ndarray:
+        """The splines' interior knots in (t0, t1) [s] (the same for every track)."""
+        return self._tracks[0].breakpoints(t0, t1)

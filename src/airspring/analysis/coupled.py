@@ -19,12 +19,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..numerics.kernels import MASS_ON_BASE, output_fields, pack
+from ..physics.constants import STANDARD_GRAVITY
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 from .history import HistoryResult
 
 __all__ = ["G", "CoupledResult", "mass_on_base"]
 
-G = 9.80665  # standard gravity [m/s^2]
+G = STANDARD_GRAVITY  # [m/s^2]
 
 
 @dataclass

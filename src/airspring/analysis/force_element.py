@@ -18,8 +18,8 @@ the redone step reproduces the first bit for bit.
 Sign convention (docs/model.md): ``z > 0`` compresses the spring, ``F > 0`` pushes back.
 
 All the code that touches the kernels' packed layout is in this module
-(:func:`_set_segment`: the excitation's offsets ``I_OXT``, ``I_OXZ`` of
-:mod:`airspring.numerics.header`): the model is packed once (:func:`~airspring.numerics.kernels.pack`
+(:func:`_set_segment`: the excitation's slots ``SYS_EXCITATION_TIMES``, ``SYS_EXCITATION_COEFFICIENTS``
+of :mod:`airspring.numerics.blocks`): the model is packed once (:func:`~airspring.numerics.kernels.pack`
 costs about a millisecond), and each step only rewrites the eight excitation coefficients.
 """
 from __future__ import annotations
@@ -29,10 +29,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..excitation import Hermite
-from ..numerics import header
+from ..numerics import _slots
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
-from ..physics.valves import valve_mass_flow
+from ..physics.valves import PARAMETER_LAYOUT, valve_mass_flow
 
 __all__ = ["ForceElement", "ForceElementState", "StepOutput", "IntegrationError", "extrapolate"]
 
@@ -110,7 +110,7 @@ def extrapolate(previous, current, t):
 def _set_segment(P, segment: Hermite) -> None:
     """Write the excitation of ``segment`` into the packed model ``P`` in place (the one kernel-layout access)."""
     _, _, xt, xz = segment.kernel_arrays()
-    ot, oz = int(P.i[header.I_OXT]), int(P.i[header.I_OXZ])
+    ot, oz = int(P.i[_slots.SYS_EXCITATION_TIMES]), int(P.i[_slots.SYS_EXCITATION_COEFFICIENTS])
     P.f[ot:ot + 2] = xt
     P.f[oz:oz + 8] = xz
 
@@ -286,9 +286,9 @@ class ForceElement:
         kappa, R = self._gas
         out = np.empty(len(self._valves))
         for k, (code, par, sched, i, j) in enumerate(self._valves):
-            area = float(np.interp(t, sched[0], sched[1])) if sched is not None else par[0]
-            out[k] = valve_mass_flow(code, area, par[1], par[2], par[3], par[4], par[5], par[6], par[7],
-                                     p[i], T[i], p[j], T[j], kappa, R)
+            law = dict(zip(PARAMETER_LAYOUT, par))
+            law["area"] = float(np.interp(t, sched[0], sched[1])) if sched is not None else law["area"]
+            out[k] = valve_mass_flow(code, *(law[name] for name in PARAMETER_LAYOUT), p[i], T[i], p[j], T[j], kappa, R)
         return out
 
     # -- rollback ------------------------------------------------------------------------------

@@ -1,33 +1,39 @@
-r"""Compiled right-hand side, force and outputs of an LFD network (docs/model.md, sections 3-6; paper eqs. (7)-(17)).
+r"""Compiled right-hand side, force and outputs of a system of struts on a mechanics (docs/model.md, sections 3-6; paper eqs. (7)-(17)).
 
-The model is packed once into :class:`KernelParams`: one float array ``f`` and one integer
-array ``i`` (SI values and a header of sizes and offsets). Compiled functions receive just
-these two arrays, which keeps a call cheap (numba reference-counts every array argument).
+A system (:mod:`airspring.numerics.blocks`) is one mechanics and one or more struts, each an LFD
+network attached to the mechanics by its own compression :math:`z_s` and rate :math:`\dot z_s`.
+It is packed once (:func:`pack_system`, :func:`pack` for one strut) into :class:`KernelParams`: one
+float array ``f`` and one integer array ``i`` (SI values, and the headers of the blocks, read by
+the named slots of :mod:`airspring.numerics.blocks`). Compiled functions receive just these two
+arrays, which keeps a call cheap (numba reference-counts every array argument).
 
-The gas right-hand side :func:`gas_rhs` takes the compression ``z`` and its rate ``zdot`` as
-inputs (it does not know where they come from), so the same kernel serves a prescribed
-displacement (:func:`system_rhs`) and a force-coupled system whose mechanics provides them.
+The strut kernels (:func:`gas_rhs`, :func:`gas_jacobian`, :func:`element_force`, ...) take the
+strut's header index ``sh`` (:func:`~airspring.numerics.header.strut_header`) and its compression
+``z`` and rate ``zdot`` as inputs (they do not know where they come from), so the same kernel
+serves a prescribed stroke, a quarter car and a full car.
 
-State vector (:func:`layout`)::
+State vector (:meth:`System.layout`)::
 
-    y = [m_1..m_n,  U_1..U_n,  q_1..q_nq,  <mechanical states>,  W_pV, Q_in, W_gas, W_el,  <mechanical quadratures>]
-
-The mechanics (:mod:`airspring.numerics.mechanics`: prescribed, mass on base, quarter car) gives
-the compression from the excitation and its own states and moves by the LFD force; each declares
-its states, float slots, scales, quadratures and outputs in its own module, and the layout,
-:func:`pack` and the compiled dispatch on the mode are generated from those declarations.
+    y = [ <strut 0: m_1..m_n, U_1..U_n, q_1..q_nq>, <strut 1: ...>, ..., <mechanical states>,
+          <strut 0: W_pV, Q_in, W_gas, W_el>, <strut 1: ...>, ..., <mechanical quadratures> ]
 
 ``m_i`` mass [kg], ``U_i = m_i c_v T_i`` internal energy [J], ``q_k`` Maxwell branch forces [N];
-the last four are quadratures [J]: work done on the gas by the volume change
-:math:`\int \sum_i p_i A_i \dot z\,dt`, heat into the gas :math:`\int \sum_i \dot Q_i\,dt`, and
-the mechanical work of the gas force and of the bellows elements, :math:`\int F\,\dot z\,dt`.
-With (m, U) as states the total mass and :math:`U - W_{pV} - Q_{in}` are linear invariants:
-the integrator conserves them to round-off.
+a strut's quadratures [J] (:data:`~airspring.numerics.blocks.STRUT_QUADRATURES`) are the work done
+on the gas by the volume change :math:`\int \sum_i p_i A_i \dot z\,dt`, the heat into the gas
+:math:`\int \sum_i \dot Q_i\,dt`, and the mechanical work of the gas force and of the bellows
+elements, :math:`\int F\,\dot z\,dt`. With (m, U) as states each strut's total mass and
+:math:`U - W_{pV} - Q_{in}` are linear invariants: the integrator conserves them to round-off.
 
-Jenkins elements (Coulomb, Masing) are not ODE states: their history ``hist = [f_1..f_nj, z_0]``
-(forces at the compression ``z_0`` where the current step began) is updated exactly at the
-end of every accepted step, :math:`f \leftarrow \mathrm{clip}(f + k\,\Delta z, \pm F_s)`, so the
-right-hand side stays continuous (Lipschitz) and the integrator never stalls on a stick-slip switch.
+The mechanics (:mod:`airspring.numerics.mechanics`) gives each strut's compression and moves by
+the struts' forces :math:`F_s = F_{gas,s} + F_{el,s}`; each declares its states, floats, scales,
+quadratures, outputs and number of struts in its own module, and the compiled dispatch on the
+mode is generated from those declarations.
+
+Jenkins elements (Coulomb, Masing) are not ODE states: each strut's history ``[f_1..f_nj, z_0]``
+(forces at the compression ``z_0`` where the current step began, at ``hist[ip[sh + ST_HISTORY]]``)
+is updated exactly at the end of every accepted step,
+:math:`f \leftarrow \mathrm{clip}(f + k\,\Delta z, \pm F_s)`, so the right-hand side stays
+continuous (Lipschitz) and the integrator never stalls on a stick-slip switch.
 
 References
 ----------
@@ -37,92 +43,230 @@ References
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 from .._jit import compiled
 
 from ..physics.elements import jenkins_force, jenkins_stiffness
-from ..physics.gas import pressure_from_energy, temperature_from_energy
+from ..physics.gas import critical_pressure_ratio, pressure_from_energy, temperature_from_energy
 from ..physics.geometry import table_integral, table_slope, table_value
 from ..physics.heat import wall_heat_flow
-from ..physics.gas import critical_pressure_ratio
-from ..physics.valves import (LINEAR, N_VALVE_PARAMETERS, ORIFICE, PRESSURE_LIMITING, psi_given_critical,
-                              valve_mass_flow_fast, valve_mass_flow_partials)
+from ..physics.valves import LINEAR, ORIFICE, PRESSURE_LIMITING, psi_given_critical, valve_mass_flow_fast, \
+    valve_mass_flow_partials
+from . import blocks
 from . import mechanics as _mechanics
-from .header import *  # noqa: F401,F403  (the header slots I_*, F_* and the excitation kernel)
-from .header import (F_CLIN, F_FIXED, F_H, F_KAPPA, F_KLIN, F_PA, F_PIC, F_R, F_TA, HARMONIC, HEADER, I_IMECH,
-                     I_IMQ, I_IQ, I_K, I_M, I_MODE, I_N, I_NDT, I_NJ, I_NQ, I_NX, I_OAW, I_OBA, I_OBN, I_OBZ, I_ODA,
-                     I_ODC, I_ODN, I_ODTF, I_ODTV, I_ODZ, I_OJF, I_OJK, I_OMC, I_OMF, I_OMT, I_OV0, I_OVC, I_OVI,
-                     I_OVJ, I_OVP, I_OVSA, I_OVSN, I_OVST, I_OXZ, I_S, I_XKIND, SAMPLED)
+from ._slots import (EX_SIZE, SF_AMBIENT_PRESSURE, SF_AMBIENT_TEMPERATURE, SF_CRITICAL_RATIO, SF_DAMPING,
+                     SF_GAS_CONSTANT, SF_HEAT_COEFFICIENT, SF_KAPPA, SF_STIFFNESS, SO_FORCE, SO_FORCE_ELEMENTS,
+                     SO_FORCE_GAS, SO_PRESSURE, SO_Z, SO_ZDOT, SQ_Q_IN, SQ_W_ELEMENTS, SQ_W_GAS, SQ_W_PV,
+                     ST_BEARING_AREA, ST_BEARING_KNOTS, ST_BEARING_Z, ST_CHAMBERS, ST_DAMPER_FORCE,
+                     ST_DAMPER_KNOTS, ST_DAMPER_VELOCITY, ST_DISPLACEMENT_AREA, ST_DISPLACEMENT_INTEGRAL,
+                     ST_DISPLACEMENT_KNOTS, ST_DISPLACEMENT_Z, ST_ENERGY, ST_FLOATS, ST_FRICTION_SWITCHES,
+                     ST_HISTORY, ST_JENKINS, ST_JENKINS_SLIP, ST_JENKINS_STIFFNESS, ST_MASS, ST_MAXWELL,
+                     ST_MAXWELL_FORCE, ST_MAXWELL_STIFFNESS_RATE, ST_MAXWELL_TAU, ST_OUTPUTS, ST_QUADRATURES,
+                     ST_SCHEDULE_AREA, ST_SCHEDULE_KNOTS, ST_SCHEDULE_STRIDE, ST_SCHEDULE_TIME, ST_SWITCHES,
+                     ST_TABLE_STRIDE, ST_VALVE_FROM, ST_VALVE_LAW, ST_VALVE_PARAMETERS, ST_VALVE_TO, ST_VALVES,
+                     ST_VOLUME, ST_WALL_AREA, ST_SIZE, SYS_EXCITATION_COEFFICIENTS, SYS_EXCITATION_KIND,
+                     SYS_EXCITATION_KNOTS, SYS_EXCITATION_TIMES, SYS_EXCITATION_TRACKS, SYS_JENKINS,
+                     SYS_MECH_FLOATS, SYS_MECH_INTS, SYS_MECH_OUTPUTS, SYS_MECH_QUADRATURES, SYS_MECH_STATES,
+                     SYS_MODE, SYS_N_DYNAMIC, SYS_STRUT_HEADERS, SYS_STRUTS, SYS_SIZE, SYS_SWITCHES,
+                     SYS_VALVE_SWITCHES, VP_AREA, VP_CONDUCTANCE, VP_DISCHARGE_COEFFICIENT, VP_LAMINAR_PRESSURE_RATIO,
+                     VP_LEAK_AREA, VP_MAX_AREA, VP_OPENING_PRESSURE, VP_AREA_RESILIENCE, VP_PSI_LAMINAR, VP_SIZE,
+                     VS_FULL_OPEN, VS_LAMINAR, VS_OPENING, VS_REVERSAL, VS_SIZE)
+from .header import HARMONIC, SAMPLED, excitation, excitation_acceleration, strut_header  # noqa: F401
 from .mechanics import _dispatch as mech
 
-__all__ = ["KernelParams", "layout", "pack", "system_rhs", "system_jacobian", "system_output", "system_accept",
-           "jacobian_signs", "fd_jacobian_columns", "system_derivatives", "system_switches", "switch_count", "mechanics_switches", "switch_floors", "N_SWITCHES", "n_outputs", "output_fields", "update_jenkins",
-           "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
+__all__ = ["KernelParams", "System", "StrutLayout", "layout", "pack", "pack_system", "system_rhs", "system_jacobian",
+           "system_output", "system_accept", "jacobian_signs", "fd_jacobian_columns", "system_derivatives",
+           "system_switches", "switch_count", "mechanics_switches", "switch_floors", "N_SWITCHES", "n_outputs",
+           "output_fields", "update_jenkins", "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "MULTIBODY",
+           "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
 
-#: number of quadrature states of the LFD at the end of the state vector (the mechanics may add its own)
-N_QUADRATURES = 4
-#: fixed output columns before the per-chamber pressures and temperatures (then the mechanics' outputs)
-OUTPUT_FIXED = ("z", "zdot", "force", "force_gas", "force_elements")
-#: per valve: the parameters of physics.valves.PARAMETER_LAYOUT, then psi(pi_lam)
-VALVE_BLOCK = N_VALVE_PARAMETERS + 1
+#: number of quadrature states of a strut (the mechanics may add its own)
+N_QUADRATURES = blocks.STRUT_QUADRATURES.size
+#: fixed output columns of a strut before its pressures and temperatures (then the mechanics' outputs)
+OUTPUT_FIXED = blocks.STRUT_OUTPUT.names[:SO_PRESSURE]
+#: switching functions per valve (:func:`system_switches`, :data:`~airspring.numerics.blocks.VALVE_SWITCHES`)
+N_SWITCHES = VS_SIZE
 
-#: How the compression is obtained (:mod:`airspring.numerics.mechanics`): prescribed by the excitation,
-#: from a mass carried by the LFD whose base follows the excitation (``z = u - x``), or a quarter car
-#: on a road (``z = z_eq + x_w - x_b``).
+#: How the compressions are obtained (:mod:`airspring.numerics.mechanics`): prescribed by the excitation,
+#: from a mass carried by the LFD whose base follows the excitation (``z = u - x``), a quarter car on a road
+#: (``z = z_eq + x_w - x_b``), or a multibody vehicle (a half car, a full car, a bogie: ``z_s = z_eq,s + g_s x``).
 PRESCRIBED = _mechanics.prescribed.CODE
 MASS_ON_BASE = _mechanics.mass_on_base.CODE
 QUARTER_CAR = _mechanics.quarter_car.CODE
-#: number of mechanical states per mode
-MECHANICAL_STATES = {code: s.n_states for code, s in _mechanics.MECHANICS.items()}
+MULTIBODY = _mechanics.multibody.CODE
 
 
 class KernelParams(NamedTuple):
-    """The packed model (all SI): float array ``f`` and integer array ``i``; built by :func:`pack`."""
+    """The packed system (all SI): float array ``f`` and integer array ``i``; built by :func:`pack_system`.
+
+    The properties ``n``, ``nq``, ``nj`` are those of the first strut; ``layout``, ``n_outputs`` and
+    ``mechanics`` those of a one-strut system on a fixed mechanics (:func:`layout`); a system of several
+    struts is described by its :class:`System`.
+    """
 
     f: np.ndarray
     i: np.ndarray
 
+    def _strut(self, slot: int) -> int:
+        return int(self.i[int(self.i[SYS_STRUT_HEADERS]) + slot])
+
     @property
     def n(self) -> int:
-        return int(self.i[I_N])
+        return self._strut(ST_CHAMBERS)
 
     @property
     def nq(self) -> int:
-        return int(self.i[I_NQ])
+        return self._strut(ST_MAXWELL)
 
     @property
     def nj(self) -> int:
-        return int(self.i[I_NJ])
+        return self._strut(ST_JENKINS)
 
     @property
     def mode(self) -> int:
-        return int(self.i[I_MODE])
+        return int(self.i[SYS_MODE])
 
     @property
     def mechanics(self):
         """The :class:`~airspring.numerics.mechanics.MechanicsSpec` of the mode."""
         return _mechanics.spec(self.mode)
 
+    def _one_strut(self, what):
+        if int(self.i[SYS_STRUTS]) != 1 or hasattr(self.mechanics.module, "build"):
+            raise TypeError(f"KernelParams.{what}: a system of {int(self.i[SYS_STRUTS])} strut(s) on the "
+                            f"{self.mechanics.name!r} mechanics is described by its System (pack_system)")
+
     @property
     def layout(self) -> dict:
         """Index ranges of the state vector (:func:`layout`)."""
+        self._one_strut("layout")
         return layout(self.n, self.nq, self.mode)
 
     @property
     def n_outputs(self) -> int:
+        self._one_strut("n_outputs")
         return n_outputs(self.n, self.mode)
 
     @property
     def heat_exchange(self) -> float:
-        """:math:`h \\sum_i A_{W,i}` [W/K]."""
-        o = self.i[I_OAW]
-        return float(self.f[F_H] * self.f[o:o + self.n].sum())
+        """:math:`h \\sum_i A_{W,i}` [W/K] of the first strut."""
+        o = self._strut(ST_WALL_AREA)
+        fo = self._strut(ST_FLOATS)
+        return float(self.f[fo + SF_HEAT_COEFFICIENT] * self.f[o:o + self.n].sum())
+
+
+@dataclass(frozen=True)
+class StrutLayout:
+    """Where one strut lives in the packed system: its sizes and its spans of y, hist and the output row."""
+
+    n: int                 # chambers
+    nq: int                # Maxwell branches
+    nj: int                # Jenkins elements
+    valves: int
+    states: slice          # its masses, energies and Maxwell forces in y
+    quadratures: int       # its first quadrature in y (STRUT_QUADRATURES)
+    history: slice         # its Jenkins histories in hist (forces, then z_0)
+    outputs: int           # its first output column (STRUT_OUTPUT, then p and T per chamber)
+
+    @property
+    def mass(self) -> slice:
+        return slice(self.states.start, self.states.start + self.n)
+
+    @property
+    def energy(self) -> slice:
+        return slice(self.states.start + self.n, self.states.start + 2 * self.n)
+
+    @property
+    def maxwell(self) -> slice:
+        return slice(self.states.start + 2 * self.n, self.states.stop)
+
+
+@dataclass(frozen=True)
+class System:
+    """A packed system: the arrays (:attr:`P`), the models of its struts, its mechanics block, and where everything is.
+
+    Built by :func:`pack_system`. ``layout`` names every span of the state vector: per strut ``s``
+    ``strut<s>.mass``, ``.energy``, ``.maxwell``, ``.w_pv``, ``.q_in``, ``.w_gas``, ``.w_elements``; the
+    mechanical states ``mechanics.<name>`` and quadratures by name; ``mechanics``, ``n_dynamic`` and ``size``.
+    """
+
+    P: KernelParams
+    models: tuple
+    mechanics: object      # a MechanicsBlock
+    struts: tuple          # StrutLayout per strut
+    n_dynamic: int
+    size: int
+
+    @property
+    def layout(self) -> dict:
+        m0 = self.struts[-1].states.stop
+        out = {"mechanics": slice(m0, m0 + len(self.mechanics.states)), "n_dynamic": self.n_dynamic,
+               "size": self.size}
+        for s, st in enumerate(self.struts):
+            out.update({f"strut{s}.mass": st.mass, f"strut{s}.energy": st.energy, f"strut{s}.maxwell": st.maxwell})
+            for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
+                out[f"strut{s}.{name}"] = st.quadratures + k
+        for k, (name, _) in enumerate(self.mechanics.states):
+            out[f"mechanics.{name}"] = m0 + k
+        q0 = self.struts[-1].quadratures + N_QUADRATURES
+        for k, name in enumerate(self.mechanics.quadratures):
+            out[name] = q0 + k
+        return out
+
+    @property
+    def n_outputs(self) -> int:
+        return len(self.output_names())
+
+    def output_names(self) -> list:
+        """Names of the columns of a :func:`system_output` row: ``strut<s>.<slot>`` (pressures and
+        temperatures per chamber name), then the mechanics' outputs."""
+        names = []
+        for s, (st, model) in enumerate(zip(self.struts, self.models)):
+            names += [f"strut{s}.{n}" for n in OUTPUT_FIXED]
+            names += [f"strut{s}.pressure.{c.name}" for c in model.chambers]
+            names += [f"strut{s}.temperature.{c.name}" for c in model.chambers]
+        return names + list(self.mechanics.outputs)
+
+    def history(self, z0) -> np.ndarray:
+        """Jenkins histories with no stress in the bellows, each strut's started at its compression ``z0[s]`` [m]."""
+        z0 = np.broadcast_to(np.asarray(z0, float), (len(self.struts),))
+        hist = np.zeros(sum(st.nj + 1 for st in self.struts))
+        for st, z in zip(self.struts, z0):
+            hist[st.history.stop - 1] = z
+        return hist
+
+    def rest_state(self) -> np.ndarray:
+        """Every strut's chambers at their initial pressure and temperature at z = 0, the mechanics at rest."""
+        y = np.zeros(self.size)
+        for st, model in zip(self.struts, self.models):
+            m = model.initial_masses()
+            y[st.mass] = m
+            y[st.energy] = m * model.gas.cv * model.initial_temperature
+        return y
+
+    def scales(self, length_scale: float = 1e-3) -> np.ndarray:
+        """Typical magnitude of every state (:func:`~airspring.numerics.solve.state_scales`, strut by strut)."""
+        s = np.empty(self.size)
+        energy = 0.0
+        for st, model in zip(self.struts, self.models):
+            m = model.initial_masses()
+            u = m * model.gas.cv * model.initial_temperature
+            s[st.mass] = m.sum() / st.n
+            s[st.energy] = u.sum() / st.n
+            branches = sum(abs(c) for c, _ in model.primitives.maxwell) * length_scale
+            s[st.maxwell] = max(abs(model.static_force(0.0)), branches, 1.0)
+            energy += u.sum()
+        lay = self.layout
+        s[lay["mechanics"]] = self.mechanics.scales(length_scale)
+        s[self.n_dynamic:] = energy
+        return s
 
 
 def layout(n: int, nq: int, mode: int = PRESCRIBED) -> dict:
-    """Index ranges of the state vector of :func:`system_rhs`.
+    """Index ranges of the state vector of a one-strut system on the fixed mechanics ``mode``.
 
     ``mass``, ``energy``, ``maxwell``, ``mechanics`` (slices), ``n_dynamic`` (the states the
     right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
@@ -133,8 +277,9 @@ def layout(n: int, nq: int, mode: int = PRESCRIBED) -> dict:
     m0 = 2 * n + nq
     q0 = m0 + sp.n_states
     out = {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, m0),
-           "mechanics": slice(m0, q0), "n_dynamic": q0, "w_pv": q0, "q_in": q0 + 1, "w_gas": q0 + 2,
-           "w_elements": q0 + 3}
+           "mechanics": slice(m0, q0), "n_dynamic": q0}
+    for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
+        out[name] = q0 + k
     for k, (name, _) in enumerate(sp.states):
         out[f"mechanics.{name}"] = m0 + k
     for k, name in enumerate(sp.quadratures):
@@ -156,8 +301,131 @@ def _damper_table(tables):
     return v, np.asarray(force, float)
 
 
+class _Arena:
+    """A growing packed array whose named blocks are appended and remembered by their offsets."""
+
+    def __init__(self, size: int, dtype):
+        self.parts, self.pos, self.dtype = [np.zeros(size, dtype)], size, dtype
+
+    def add(self, values) -> int:
+        values = np.asarray(values, self.dtype).ravel()
+        at = self.pos
+        self.parts.append(values)
+        self.pos += len(values)
+        return at
+
+    def array(self) -> np.ndarray:
+        out = np.concatenate(self.parts)
+        return out
+
+
+def _pad_rows(rows, width) -> np.ndarray:
+    """Tables of different lengths as one (len(rows), width) block, each row zero-padded."""
+    out = np.zeros((len(rows), width))
+    for r, row in enumerate(rows):
+        out[r, :len(row)] = row
+    return out
+
+
+def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> None:
+    """Append one LFD's floats and integers to the arenas; its header's offsets into ``hdr`` (STRUT slots)."""
+    ch, prim, g = model.chambers, model.primitives, model.gas
+    n, m = len(ch), len(model.valves)
+    K = max(max(len(c.displacement_area.z), len(c.bearing_area.z)) for c in ch)
+    sched = [v.area_schedule() for v in model.valves]
+    S = max([1] + [len(s[0]) for s in sched if s is not None])
+    dv, dfo = _damper_table(getattr(prim, "damper_tables", ()))
+    pic = critical_pressure_ratio(g.kappa)
+    strut_floats = {"kappa": g.kappa, "gas_constant": g.gas_constant, "ambient_pressure": model.ambient_pressure,
+                    "ambient_temperature": model.ambient_temperature,
+                    "heat_coefficient": model.heat_transfer_coefficient, "stiffness": prim.stiffness,
+                    "damping": getattr(prim, "damping", 0.0), "critical_ratio": pic}
+    valves = np.zeros((m, VP_SIZE))
+    for k, v in enumerate(model.valves):
+        par = np.asarray(v.parameters(), float)
+        valves[k, :len(par)] = par
+        valves[k, VP_PSI_LAMINAR] = psi_given_critical(par[VP_LAMINAR_PRESSURE_RATIO], g.kappa, pic)
+    d = [c.displacement_area for c in ch]
+    b = [c.bearing_area for c in ch]
+    hdr[[ST_CHAMBERS, ST_VALVES, ST_MAXWELL, ST_JENKINS, ST_TABLE_STRIDE, ST_SCHEDULE_STRIDE, ST_DAMPER_KNOTS]] = \
+        [n, m, len(prim.maxwell), len(prim.jenkins), K, S, len(dv)]
+    floats = {ST_FLOATS: [strut_floats[name] for name in blocks.STRUT_FLOATS.names],
+              ST_VOLUME: [c.volume for c in ch], ST_WALL_AREA: [c.wall_area for c in ch],
+              ST_DISPLACEMENT_Z: _pad_rows([t.z for t in d], K), ST_DISPLACEMENT_AREA: _pad_rows([t.value for t in d], K),
+              ST_DISPLACEMENT_INTEGRAL: _pad_rows([t.cumulative for t in d], K),
+              ST_BEARING_Z: _pad_rows([t.z for t in b], K), ST_BEARING_AREA: _pad_rows([t.value for t in b], K),
+              ST_VALVE_PARAMETERS: valves,
+              ST_SCHEDULE_TIME: _pad_rows([s[0] if s is not None else [] for s in sched], S),
+              ST_SCHEDULE_AREA: _pad_rows([s[1] if s is not None else [] for s in sched], S),
+              ST_JENKINS_STIFFNESS: [j[0] for j in prim.jenkins], ST_JENKINS_SLIP: [j[1] for j in prim.jenkins],
+              ST_MAXWELL_STIFFNESS_RATE: [q[0] for q in prim.maxwell], ST_MAXWELL_TAU: [q[1] for q in prim.maxwell],
+              ST_DAMPER_VELOCITY: dv, ST_DAMPER_FORCE: dfo}
+    for slot, values in floats.items():
+        hdr[slot] = fa.add(values)
+    ints = {ST_DISPLACEMENT_KNOTS: [len(t.z) for t in d], ST_BEARING_KNOTS: [len(t.z) for t in b],
+            ST_VALVE_LAW: [v.code for v in model.valves], ST_VALVE_FROM: [v.between[0] for v in model.valves],
+            ST_VALVE_TO: [v.between[1] for v in model.valves],
+            ST_SCHEDULE_KNOTS: [len(s[0]) if s is not None else 0 for s in sched]}
+    for slot, values in ints.items():
+        hdr[slot] = ia.add(values)
+
+
+def pack_system(models, excitation, mechanics) -> System:
+    """Pack struts (:class:`~airspring.model.LFD` s), an excitation and a mechanics block into a :class:`System`.
+
+    ``models``: one LFD per strut of the mechanics, in its strut order. ``excitation`` has
+    ``kernel_arrays()`` returning ``(kind, xpar, xt, xz)`` (see :mod:`airspring.excitation`; ``xz``
+    holds 4 spline coefficients per knot, track after track), or is None (at rest). ``mechanics``: a
+    :class:`~airspring.numerics.mechanics.MechanicsBlock` (:meth:`MechanicsSpec.block
+    <airspring.numerics.mechanics.MechanicsSpec.block>`).
+    """
+    models = tuple(models)
+    if len(models) != mechanics.struts:
+        raise ValueError(f"mechanics {mechanics.spec.name!r} carries {mechanics.struts} strut(s); "
+                         f"{len(models)} LFD model(s) given")
+    if excitation is None:
+        xkind, xpar, xt, xz = HARMONIC, np.zeros(EX_SIZE), np.zeros(1), np.zeros(1)
+    else:
+        xkind, xpar, xt, xz = excitation.kernel_arrays()
+    fa, ia = _Arena(EX_SIZE, float), _Arena(SYS_SIZE, np.int64)
+    fa.parts[0][:] = np.asarray(xpar, float)
+    sys_hdr = ia.parts[0]
+    ns = len(models)
+    sys_hdr[SYS_STRUTS], sys_hdr[SYS_MODE] = ns, mechanics.spec.code
+    sys_hdr[SYS_MECH_FLOATS] = fa.add(mechanics.floats)
+    sys_hdr[SYS_MECH_INTS] = ia.add(mechanics.ints)
+    sys_hdr[SYS_EXCITATION_KIND], sys_hdr[SYS_EXCITATION_KNOTS] = xkind, len(xt)
+    sys_hdr[SYS_EXCITATION_TRACKS] = max(1, len(xz) // (4 * len(xt)))
+    sys_hdr[SYS_EXCITATION_TIMES] = fa.add(xt)
+    sys_hdr[SYS_EXCITATION_COEFFICIENTS] = fa.add(xz)
+    headers = np.zeros((ns, ST_SIZE), np.int64)
+    for hdr, model in zip(headers, models):
+        _pack_strut(model, fa, ia, hdr)
+    struts, pos, q0, hpos, opos, sw = [], 0, 0, 0, 0, 0
+    sizes = [(len(mo.chambers), len(mo.primitives.maxwell), len(mo.primitives.jenkins), len(mo.valves))
+             for mo in models]
+    n_dyn = sum(2 * n + nq for n, nq, _, _ in sizes) + len(mechanics.states)
+    q0 = n_dyn
+    for hdr, (n, nq, nj, nv) in zip(headers, sizes):
+        hdr[ST_MASS], hdr[ST_ENERGY], hdr[ST_MAXWELL_FORCE] = pos, pos + n, pos + 2 * n
+        hdr[ST_QUADRATURES], hdr[ST_HISTORY], hdr[ST_OUTPUTS], hdr[ST_SWITCHES] = q0, hpos, opos, sw
+        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, pos + 2 * n + nq), q0, slice(hpos, hpos + nj + 1), opos))
+        pos, q0, hpos, opos, sw = pos + 2 * n + nq, q0 + N_QUADRATURES, hpos + nj + 1, opos + SO_PRESSURE + 2 * n, \
+            sw + N_SWITCHES * nv
+    sys_hdr[SYS_VALVE_SWITCHES] = sw
+    for hdr, (_, _, nj, _) in zip(headers, sizes):
+        hdr[ST_FRICTION_SWITCHES] = sw if nj > 0 else -1
+        sw += nj + 1 if nj > 0 else 0
+    sys_hdr[SYS_SWITCHES], sys_hdr[SYS_JENKINS] = sw, sum(nj for _, _, nj, _ in sizes)
+    sys_hdr[SYS_MECH_STATES], sys_hdr[SYS_N_DYNAMIC] = pos, n_dyn
+    sys_hdr[SYS_MECH_QUADRATURES], sys_hdr[SYS_MECH_OUTPUTS] = q0, opos
+    sys_hdr[SYS_STRUT_HEADERS] = ia.add(headers)
+    size = q0 + len(mechanics.quadratures)
+    return System(KernelParams(fa.array(), ia.array()), models, mechanics, tuple(struts), n_dyn, size)
+
+
 def pack(model, excitation, mode: int = PRESCRIBED, **mechanics) -> KernelParams:
-    """Pack an :class:`~airspring.model.LFD`, an excitation and the mechanics into :class:`KernelParams`.
+    """Pack one :class:`~airspring.model.LFD`, an excitation and a fixed mechanics into :class:`KernelParams`.
 
     ``excitation`` has ``kernel_arrays()`` returning ``(kind, xpar, xt, xz)`` (see
     :mod:`airspring.excitation`): the compression itself (``mode=PRESCRIBED``), the base
@@ -167,97 +435,90 @@ def pack(model, excitation, mode: int = PRESCRIBED, **mechanics) -> KernelParams
     ``static_compression``). The keywords are the mechanics' ``FLOATS``
     (:mod:`airspring.numerics.mechanics`).
     """
-    sp = _mechanics.spec(mode)
-    mech_f = sp.parameters(**mechanics)
-    ch = model.chambers
-    n, m = len(ch), len(model.valves)
-    K = max(max(len(c.displacement_area.z), len(c.bearing_area.z)) for c in ch)
-    sched = [v.area_schedule() for v in model.valves]
-    S = max([1] + [len(s[0]) for s in sched if s is not None])
-    prim = model.primitives
-    nj, nq = len(prim.jenkins), len(prim.maxwell)
-    dv, dfo = _damper_table(getattr(prim, "damper_tables", ()))
-    if excitation is None:
-        xkind, xpar, xt, xz = HARMONIC, np.zeros(4), np.zeros(1), np.zeros(1)
-    else:
-        xkind, xpar, xt, xz = excitation.kernel_arrays()
-    nx = len(xt)
-    sizes = {"v0": n, "aw": n, "dz": n * K, "da": n * K, "dc": n * K, "bz": n * K, "ba": n * K,
-             "vp": m * VALVE_BLOCK, "vst": m * S, "vsa": m * S, "jk": nj, "jf": nj, "mc": nq, "mt": nq,
-             "xt": nx, "xz": len(xz), "mf": len(mech_f), "dtv": len(dv), "dtf": len(dv)}
-    off, pos = {}, F_FIXED
-    for key, size in sizes.items():
-        off[key], pos = pos, pos + size
-    f = np.zeros(pos)
-    isizes = {"dn": n, "bn": n, "vc": m, "vi": m, "vj": m, "vsn": m}
-    ioff, ipos = {}, HEADER
-    for key, size in isizes.items():
-        ioff[key], ipos = ipos, ipos + size
-    i = np.zeros(ipos, dtype=np.int64)
-    i[[I_N, I_M, I_NQ, I_NJ, I_K, I_S, I_XKIND, I_NX]] = [n, m, nq, nj, K, S, xkind, nx]
-    i[I_OV0:I_OXZ + 1] = [off[k] for k in list(sizes)[:16]]
-    i[I_ODN:I_OVSN + 1] = [ioff[k] for k in isizes]
-    lay = layout(n, nq, mode)
-    g = model.gas
-    i[I_MODE], i[I_IMECH], i[I_IQ] = sp.code, lay["mechanics"].start, lay["w_pv"]
-    i[I_OMF], i[I_IMQ] = off["mf"], lay["w_pv"] + N_QUADRATURES
-    i[I_NDT], i[I_ODTV], i[I_ODTF] = len(dv), off["dtv"], off["dtf"]
-    f[:F_FIXED] = [g.kappa, g.gas_constant, model.ambient_pressure, model.ambient_temperature,
-                   model.heat_transfer_coefficient, prim.stiffness, getattr(prim, "damping", 0.0),
-                   *np.asarray(xpar, float), critical_pressure_ratio(g.kappa)]
-    f[off["mf"]:off["mf"] + len(mech_f)] = mech_f
-    f[off["dtv"]:off["dtv"] + len(dv)] = dv
-    f[off["dtf"]:off["dtf"] + len(dv)] = dfo
-    f[off["v0"]:off["v0"] + n] = [c.volume for c in ch]
-    f[off["aw"]:off["aw"] + n] = [c.wall_area for c in ch]
-    for r, c in enumerate(ch):
-        d, b = c.displacement_area, c.bearing_area
-        f[off["dz"] + r * K: off["dz"] + r * K + len(d.z)] = d.z
-        f[off["da"] + r * K: off["da"] + r * K + len(d.z)] = d.value
-        f[off["dc"] + r * K: off["dc"] + r * K + len(d.z)] = d.cumulative
-        f[off["bz"] + r * K: off["bz"] + r * K + len(b.z)] = b.z
-        f[off["ba"] + r * K: off["ba"] + r * K + len(b.z)] = b.value
-        i[ioff["dn"] + r], i[ioff["bn"] + r] = len(d.z), len(b.z)
-    for k, v in enumerate(model.valves):
-        par = v.parameters()
-        o = off["vp"] + k * VALVE_BLOCK
-        f[o:o + N_VALVE_PARAMETERS] = par
-        f[o + N_VALVE_PARAMETERS] = psi_given_critical(par[2], g.kappa, critical_pressure_ratio(g.kappa))
-        i[ioff["vc"] + k], i[ioff["vi"] + k], i[ioff["vj"] + k] = v.code, v.between[0], v.between[1]
-        s = sched[k]
-        if s is not None:
-            f[off["vst"] + k * S: off["vst"] + k * S + len(s[0])] = s[0]
-            f[off["vsa"] + k * S: off["vsa"] + k * S + len(s[0])] = s[1]
-            i[ioff["vsn"] + k] = len(s[0])
-    f[off["jk"]:off["jk"] + nj] = [j[0] for j in prim.jenkins]
-    f[off["jf"]:off["jf"] + nj] = [j[1] for j in prim.jenkins]
-    f[off["mc"]:off["mc"] + nq] = [q[0] for q in prim.maxwell]
-    f[off["mt"]:off["mt"] + nq] = [q[1] for q in prim.maxwell]
-    f[off["xt"]:off["xt"] + nx] = xt
-    f[off["xz"]:off["xz"] + len(xz)] = xz
-    return KernelParams(f, i)
+    return pack_system([model], excitation, _mechanics.spec(mode).block(**mechanics)).P
+
+
+# -- one strut: geometry, gas, valves, bellows elements ---------------------------------------------------------
+
+@compiled(inline="always")
+def chamber_volume(f, ip, sh, r, z):
+    r""":math:`V_r(z) = V_{r0} - \int_0^z A_r\,d\zeta` [m^3] of chamber ``r`` of the strut at ``sh``."""
+    K = ip[sh + ST_TABLE_STRIDE]
+    return f[ip[sh + ST_VOLUME] + r] - table_integral(
+        f, ip[sh + ST_DISPLACEMENT_Z] + r * K, ip[sh + ST_DISPLACEMENT_AREA] + r * K,
+        ip[sh + ST_DISPLACEMENT_INTEGRAL] + r * K, ip[ip[sh + ST_DISPLACEMENT_KNOTS] + r], z)
 
 
 @compiled(inline="always")
-def chamber_volume(f, ip, r, z):
-    r""":math:`V_r(z) = V_{r0} - \int_0^z A_r\,d\zeta` [m^3] of chamber ``r``."""
-    K = ip[I_K]
-    return f[ip[I_OV0] + r] - table_integral(f, ip[I_ODZ] + r * K, ip[I_ODA] + r * K, ip[I_ODC] + r * K,
-                                             ip[ip[I_ODN] + r], z)
+def displacement_area(f, ip, sh, r, z):
+    """Displacement area :math:`A_r(z) = -dV_r/dz` [m^2] of chamber ``r``."""
+    K = ip[sh + ST_TABLE_STRIDE]
+    return table_value(f, ip[sh + ST_DISPLACEMENT_Z] + r * K, ip[sh + ST_DISPLACEMENT_AREA] + r * K,
+                       ip[ip[sh + ST_DISPLACEMENT_KNOTS] + r], z)
 
 
 @compiled(inline="always")
-def chamber_pressure(y, f, ip, r, z):
+def displacement_slope(f, ip, sh, r, z, s):
+    """:math:`dA_r/dz` [m], one-sided in the direction ``s``."""
+    K = ip[sh + ST_TABLE_STRIDE]
+    return table_slope(f, ip[sh + ST_DISPLACEMENT_Z] + r * K, ip[sh + ST_DISPLACEMENT_AREA] + r * K,
+                       ip[ip[sh + ST_DISPLACEMENT_KNOTS] + r], z, s)
+
+
+@compiled(inline="always")
+def bearing_area(f, ip, sh, r, z):
+    """Bearing (force) area :math:`A_{T,r}(z)` [m^2] of chamber ``r``."""
+    K = ip[sh + ST_TABLE_STRIDE]
+    return table_value(f, ip[sh + ST_BEARING_Z] + r * K, ip[sh + ST_BEARING_AREA] + r * K,
+                       ip[ip[sh + ST_BEARING_KNOTS] + r], z)
+
+
+@compiled(inline="always")
+def bearing_slope(f, ip, sh, r, z, s):
+    """:math:`dA_{T,r}/dz` [m], one-sided in the direction ``s``."""
+    K = ip[sh + ST_TABLE_STRIDE]
+    return table_slope(f, ip[sh + ST_BEARING_Z] + r * K, ip[sh + ST_BEARING_AREA] + r * K,
+                       ip[ip[sh + ST_BEARING_KNOTS] + r], z, s)
+
+
+@compiled(inline="always")
+def chamber_pressure(y, f, ip, sh, r, z):
     """Pressure [Pa] of chamber ``r`` (ideal gas, :math:`p = (\\kappa-1)U/V`)."""
-    return pressure_from_energy(y[ip[I_N] + r], chamber_volume(f, ip, r, z), f[F_KAPPA])
+    return pressure_from_energy(y[ip[sh + ST_ENERGY] + r], chamber_volume(f, ip, sh, r, z),
+                                f[ip[sh + ST_FLOATS] + SF_KAPPA])
 
 
 @compiled(inline="always")
-def gas_rhs(t, y, z, zdot, f, ip, dydt):
-    r"""Mass and energy balance of every chamber (eqs. (7)-(13)) for given ``z`` [m], ``zdot`` [m/s].
+def chamber_temperature(y, ip, sh, r, cv):
+    """Temperature [K] of chamber ``r`` (:math:`T = U/(m c_v)`)."""
+    return temperature_from_energy(y[ip[sh + ST_ENERGY] + r], y[ip[sh + ST_MASS] + r], cv)
 
-    Writes :math:`\dot m_i`, :math:`\dot U_i` into ``dydt[0:2n]`` and the rates of the
-    quadratures :math:`W_{pV}`, :math:`Q_{in}` into ``dydt[2n+nq]``, ``dydt[2n+nq+1]``:
+
+@compiled(inline="always")
+def valve_area(t, f, ip, sh, k, code, o):
+    """Area [m^2] of valve ``k`` (its parameter block at ``o``): its schedule at ``t`` [s] for a scheduled orifice."""
+    ns = ip[ip[sh + ST_SCHEDULE_KNOTS] + k]
+    if code == ORIFICE and ns > 0:
+        S = ip[sh + ST_SCHEDULE_STRIDE]
+        return table_value(f, ip[sh + ST_SCHEDULE_TIME] + k * S, ip[sh + ST_SCHEDULE_AREA] + k * S, ns, t)
+    return f[o + VP_AREA]
+
+
+@compiled(inline="always")
+def valve_flow(code, area, f, o, pa_, ta_, pb_, tb_, kappa, R, pic):
+    """Mass flow [kg/s] through the valve whose parameter block is at ``f[o:]`` (:func:`~airspring.physics.valves.valve_mass_flow_fast`)."""
+    return valve_mass_flow_fast(code, area, f[o + VP_DISCHARGE_COEFFICIENT], f[o + VP_LAMINAR_PRESSURE_RATIO],
+                                f[o + VP_CONDUCTANCE], f[o + VP_OPENING_PRESSURE], f[o + VP_AREA_RESILIENCE],
+                                f[o + VP_MAX_AREA], f[o + VP_LEAK_AREA], pa_, ta_, pb_, tb_, kappa, R, pic,
+                                f[o + VP_PSI_LAMINAR])
+
+
+@compiled(inline="always")
+def gas_rhs(t, y, z, zdot, f, ip, sh, dydt):
+    r"""Mass and energy balance of every chamber of a strut (eqs. (7)-(13)) for given ``z`` [m], ``zdot`` [m/s].
+
+    Writes :math:`\dot m_i`, :math:`\dot U_i` into the strut's rows and the rates of its quadratures
+    :math:`W_{pV}`, :math:`Q_{in}`:
 
     .. math::
         \dot m_i = \sum_{in} \dot m - \sum_{out} \dot m, \qquad
@@ -267,55 +528,145 @@ def gas_rhs(t, y, z, zdot, f, ip, dydt):
     chamber at the higher pressure (eq. (11)). Returns the gas force
     :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)).
     """
-    n, K = ip[I_N], ip[I_K]
-    kappa, R, pa, ta, h = f[F_KAPPA], f[F_R], f[F_PA], f[F_TA], f[F_H]
+    n, fo = ip[sh + ST_CHAMBERS], ip[sh + ST_FLOATS]
+    im, ie = ip[sh + ST_MASS], ip[sh + ST_ENERGY]
+    kappa, R, pa, ta, h = (f[fo + SF_KAPPA], f[fo + SF_GAS_CONSTANT], f[fo + SF_AMBIENT_PRESSURE],
+                           f[fo + SF_AMBIENT_TEMPERATURE], f[fo + SF_HEAT_COEFFICIENT])
     cv = R / (kappa - 1.0)
     cp = kappa * cv
     wpv = 0.0
     qin = 0.0
     force = 0.0
     for r in range(n):
-        p = chamber_pressure(y, f, ip, r, z)
-        T = temperature_from_energy(y[n + r], y[r], cv)
-        A = table_value(f, ip[I_ODZ] + r * K, ip[I_ODA] + r * K, ip[ip[I_ODN] + r], z)
-        dydt[r] = 0.0
+        p = chamber_pressure(y, f, ip, sh, r, z)
+        T = chamber_temperature(y, ip, sh, r, cv)
+        A = displacement_area(f, ip, sh, r, z)
+        dydt[im + r] = 0.0
         work = p * A * zdot
-        q = wall_heat_flow(h, f[ip[I_OAW] + r], ta, T)
-        dydt[n + r] = work + q
+        q = wall_heat_flow(h, f[ip[sh + ST_WALL_AREA] + r], ta, T)
+        dydt[ie + r] = work + q
         wpv += work
         qin += q
-        force += (p - pa) * table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
-    S = ip[I_S]
-    for k in range(ip[I_M]):
-        a, b = ip[ip[I_OVI] + k], ip[ip[I_OVJ] + k]
-        pa_ = chamber_pressure(y, f, ip, a, z)
-        pb_ = chamber_pressure(y, f, ip, b, z)
-        ta_ = temperature_from_energy(y[n + a], y[a], cv)
-        tb_ = temperature_from_energy(y[n + b], y[b], cv)
-        code = ip[ip[I_OVC] + k]
-        o = ip[I_OVP] + k * VALVE_BLOCK
-        area = f[o]
-        ns = ip[ip[I_OVSN] + k]
-        if code == ORIFICE and ns > 0:
-            area = table_value(f, ip[I_OVST] + k * S, ip[I_OVSA] + k * S, ns, t)
-        md = valve_mass_flow_fast(code, area, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
-                                  pa_, ta_, pb_, tb_, kappa, R, f[F_PIC], f[o + 8])
+        force += (p - pa) * bearing_area(f, ip, sh, r, z)
+    pic = f[fo + SF_CRITICAL_RATIO]
+    for k in range(ip[sh + ST_VALVES]):
+        a, b = ip[ip[sh + ST_VALVE_FROM] + k], ip[ip[sh + ST_VALVE_TO] + k]
+        pa_ = chamber_pressure(y, f, ip, sh, a, z)
+        pb_ = chamber_pressure(y, f, ip, sh, b, z)
+        ta_ = chamber_temperature(y, ip, sh, a, cv)
+        tb_ = chamber_temperature(y, ip, sh, b, cv)
+        code = ip[ip[sh + ST_VALVE_LAW] + k]
+        o = ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE
+        md = valve_flow(code, valve_area(t, f, ip, sh, k, code, o), f, o, pa_, ta_, pb_, tb_, kappa, R, pic)
         tup = ta_ if md >= 0.0 else tb_
-        dydt[a] -= md
-        dydt[b] += md
-        dydt[n + a] -= md * cp * tup
-        dydt[n + b] += md * cp * tup
-    iq = ip[I_IQ]
-    dydt[iq] = wpv
-    dydt[iq + 1] = qin
+        dydt[im + a] -= md
+        dydt[im + b] += md
+        dydt[ie + a] -= md * cp * tup
+        dydt[ie + b] += md * cp * tup
+    iq = ip[sh + ST_QUADRATURES]
+    dydt[iq + SQ_W_PV] = wpv
+    dydt[iq + SQ_Q_IN] = qin
     return force
 
 
+@compiled(inline="always")
+def _clear_columns(jac, c0, c1):
+    for c in range(c0, c1):
+        for r in range(jac.shape[0]):
+            jac[r, c] = 0.0
+
+
+@compiled(inline="always")
+def _chamber_partials(y, z, zdot, f, ip, sh, jac, gz, gzd, r, s):
+    r"""One chamber's partials for :func:`gas_jacobian`: returns its :math:`\partial F_{gas}/\partial z`, force,
+    and work partials by z and zdot."""
+    n, fo = ip[sh + ST_CHAMBERS], ip[sh + ST_FLOATS]
+    im, ie, iq = ip[sh + ST_MASS], ip[sh + ST_ENERGY], ip[sh + ST_QUADRATURES]
+    kappa, R, h, pa = f[fo + SF_KAPPA], f[fo + SF_GAS_CONSTANT], f[fo + SF_HEAT_COEFFICIENT], f[fo + SF_AMBIENT_PRESSURE]
+    cv = R / (kappa - 1.0)
+    V = chamber_volume(f, ip, sh, r, z)
+    m, U = y[im + r], y[ie + r]
+    T = temperature_from_energy(U, m, cv)
+    pU = (kappa - 1.0) / V
+    TU = 1.0 / (m * cv)
+    Tm = -T / m
+    A = displacement_area(f, ip, sh, r, z)
+    AT = bearing_area(f, ip, sh, r, z)
+    hA = h * f[ip[sh + ST_WALL_AREA] + r]
+    jac[ie + r, ie + r] += pU * A * zdot - hA * TU
+    jac[ie + r, im + r] += -hA * Tm
+    jac[iq + SQ_W_PV, ie + r] += pU * A * zdot
+    jac[iq + SQ_Q_IN, ie + r] += -hA * TU
+    jac[iq + SQ_Q_IN, im + r] += -hA * Tm
+    jac[iq + SQ_W_GAS, ie + r] += pU * AT * zdot
+    p = pressure_from_energy(U, V, kappa)
+    pz = p * A / V
+    Az = displacement_slope(f, ip, sh, r, z, s)
+    ATz = bearing_slope(f, ip, sh, r, z, s)
+    gz[im + r] = 0.0
+    gzd[im + r] = 0.0
+    gz[ie + r] = (pz * A + p * Az) * zdot
+    gzd[ie + r] = p * A
+    return pz * AT + (p - pa) * ATz, (p - pa) * AT, gz[ie + r], p * A
+
+
+@compiled(inline="always")
+def _valve_partials(t, y, z, f, ip, sh, jac, gz, k):
+    """One valve's partials for :func:`gas_jacobian`: its flow's by the masses and energies of its two chambers,
+    and by z through their pressures."""
+    fo = ip[sh + ST_FLOATS]
+    im, ie = ip[sh + ST_MASS], ip[sh + ST_ENERGY]
+    kappa, R = f[fo + SF_KAPPA], f[fo + SF_GAS_CONSTANT]
+    cv = R / (kappa - 1.0)
+    cp = kappa * cv
+    a, b = ip[ip[sh + ST_VALVE_FROM] + k], ip[ip[sh + ST_VALVE_TO] + k]
+    ma, Ua, mb, Ub = y[im + a], y[ie + a], y[im + b], y[ie + b]
+    Va, Vb = chamber_volume(f, ip, sh, a, z), chamber_volume(f, ip, sh, b, z)
+    pUa = (kappa - 1.0) / Va
+    pUb = (kappa - 1.0) / Vb
+    pa_, pb_ = pressure_from_energy(Ua, Va, kappa), pressure_from_energy(Ub, Vb, kappa)
+    ta_ = temperature_from_energy(Ua, ma, cv)
+    tb_ = temperature_from_energy(Ub, mb, cv)
+    code = ip[ip[sh + ST_VALVE_LAW] + k]
+    o = ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE
+    md, d_pa, d_ta, d_pb, d_tb = valve_mass_flow_partials(
+        code, valve_area(t, f, ip, sh, k, code, o), f[o + VP_DISCHARGE_COEFFICIENT], f[o + VP_LAMINAR_PRESSURE_RATIO],
+        f[o + VP_CONDUCTANCE], f[o + VP_OPENING_PRESSURE], f[o + VP_AREA_RESILIENCE], f[o + VP_MAX_AREA],
+        f[o + VP_LEAK_AREA], pa_, ta_, pb_, tb_, kappa, R, f[fo + SF_CRITICAL_RATIO], f[o + VP_PSI_LAMINAR])
+    TUa, Tma = 1.0 / (ma * cv), -ta_ / ma
+    TUb, Tmb = 1.0 / (mb * cv), -tb_ / mb
+    # d mdot / d [m_a, U_a, m_b, U_b]
+    g_ma, g_Ua = d_ta * Tma, d_pa * pUa + d_ta * TUa
+    g_mb, g_Ub = d_tb * Tmb, d_pb * pUb + d_tb * TUb
+    up_a = md >= 0.0
+    tup = ta_ if up_a else tb_
+    cols = (im + a, ie + a, im + b, ie + b)
+    gs = (g_ma, g_Ua, g_mb, g_Ub)
+    # d T_up / d [m_a, U_a, m_b, U_b]
+    dts = (Tma, TUa, 0.0, 0.0) if up_a else (0.0, 0.0, Tmb, TUb)
+    for q in range(4):
+        c = cols[q]
+        dm = gs[q]
+        de = cp * (tup * dm + md * dts[q])
+        jac[im + a, c] -= dm
+        jac[im + b, c] += dm
+        jac[ie + a, c] -= de
+        jac[ie + b, c] += de
+    # d mdot / dz through the pressures (the temperatures do not depend on z)
+    Aa = displacement_area(f, ip, sh, a, z)
+    Ab = displacement_area(f, ip, sh, b, z)
+    dmz = d_pa * pa_ * Aa / Va + d_pb * pb_ * Ab / Vb
+    gz[im + a] -= dmz
+    gz[im + b] += dmz
+    gz[ie + a] -= cp * tup * dmz
+    gz[ie + b] += cp * tup * dmz
+
+
 @compiled
-def gas_jacobian(t, y, z, zdot, f, ip, jac, gz, gzd):
+def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
     r"""Analytic partials of :func:`gas_rhs` (and of the gas-force quadrature) by the masses, the energies, z and zdot.
 
-    Fills the columns ``0..2n-1`` of ``jac`` (rows: masses, energies, quadratures ``W_pV``,
+    Fills the strut's mass and energy columns of ``jac`` (rows: masses, energies, quadratures ``W_pV``,
     ``Q_in``, ``W_gas``), with :math:`\partial p/\partial U = (\kappa-1)/V`,
     :math:`\partial T/\partial U = 1/(m c_v)`, :math:`\partial T/\partial m = -T/m` and the valve
     partials of :func:`~airspring.physics.valves.valve_mass_flow_partials`; and the same rows of
@@ -325,138 +676,66 @@ def gas_jacobian(t, y, z, zdot, f, ip, jac, gz, gzd):
     force's work :math:`F_{gas}\dot z`. Returns :math:`\partial F_{gas}/\partial z` [N/m].
     Checked against finite differences in ``tests/test_jacobian.py``.
     """
-    n, K = ip[I_N], ip[I_K]
-    kappa, R, h, pa = f[F_KAPPA], f[F_R], f[F_H], f[F_PA]
-    cv = R / (kappa - 1.0)
-    cp = kappa * cv
-    iq = ip[I_IQ]
+    n, iq = ip[sh + ST_CHAMBERS], ip[sh + ST_QUADRATURES]
     s = 1.0 if zdot >= 0.0 else -1.0
-    for c in range(2 * n):
-        for r in range(jac.shape[0]):
-            jac[r, c] = 0.0
+    _clear_columns(jac, ip[sh + ST_MASS], ip[sh + ST_MASS] + 2 * n)
     fz = 0.0
     force = 0.0
     wz = 0.0
     wzd = 0.0
     for r in range(n):
-        V = chamber_volume(f, ip, r, z)
-        m, U = y[r], y[n + r]
-        T = temperature_from_energy(U, m, cv)
-        pU = (kappa - 1.0) / V
-        TU = 1.0 / (m * cv)
-        Tm = -T / m
-        A = table_value(f, ip[I_ODZ] + r * K, ip[I_ODA] + r * K, ip[ip[I_ODN] + r], z)
-        AT = table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
-        hA = h * f[ip[I_OAW] + r]
-        jac[n + r, n + r] += pU * A * zdot - hA * TU
-        jac[n + r, r] += -hA * Tm
-        jac[iq, n + r] += pU * A * zdot
-        jac[iq + 1, n + r] += -hA * TU
-        jac[iq + 1, r] += -hA * Tm
-        jac[iq + 2, n + r] += pU * AT * zdot
-        p = pressure_from_energy(U, V, kappa)
-        pz = p * A / V
-        Az = table_slope(f, ip[I_ODZ] + r * K, ip[I_ODA] + r * K, ip[ip[I_ODN] + r], z, s)
-        ATz = table_slope(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z, s)
-        gz[r] = 0.0
-        gzd[r] = 0.0
-        gz[n + r] = (pz * A + p * Az) * zdot
-        gzd[n + r] = p * A
-        wz += gz[n + r]
-        wzd += p * A
-        fz += pz * AT + (p - pa) * ATz
-        force += (p - pa) * AT
-    S = ip[I_S]
-    for k in range(ip[I_M]):
-        a, b = ip[ip[I_OVI] + k], ip[ip[I_OVJ] + k]
-        ma, Ua, mb, Ub = y[a], y[n + a], y[b], y[n + b]
-        Va, Vb = chamber_volume(f, ip, a, z), chamber_volume(f, ip, b, z)
-        pUa = (kappa - 1.0) / Va
-        pUb = (kappa - 1.0) / Vb
-        pa_, pb_ = pressure_from_energy(Ua, Va, kappa), pressure_from_energy(Ub, Vb, kappa)
-        ta_ = temperature_from_energy(Ua, ma, cv)
-        tb_ = temperature_from_energy(Ub, mb, cv)
-        code = ip[ip[I_OVC] + k]
-        o = ip[I_OVP] + k * VALVE_BLOCK
-        area = f[o]
-        ns = ip[ip[I_OVSN] + k]
-        if code == ORIFICE and ns > 0:
-            area = table_value(f, ip[I_OVST] + k * S, ip[I_OVSA] + k * S, ns, t)
-        md, d_pa, d_ta, d_pb, d_tb = valve_mass_flow_partials(
-            code, area, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
-            pa_, ta_, pb_, tb_, kappa, R, f[F_PIC], f[o + 8])
-        TUa, Tma = 1.0 / (ma * cv), -ta_ / ma
-        TUb, Tmb = 1.0 / (mb * cv), -tb_ / mb
-        # d mdot / d [m_a, U_a, m_b, U_b]
-        g_ma, g_Ua = d_ta * Tma, d_pa * pUa + d_ta * TUa
-        g_mb, g_Ub = d_tb * Tmb, d_pb * pUb + d_tb * TUb
-        up_a = md >= 0.0
-        tup = ta_ if up_a else tb_
-        cols = (a, n + a, b, n + b)
-        gs = (g_ma, g_Ua, g_mb, g_Ub)
-        # d T_up / d [m_a, U_a, m_b, U_b]
-        dts = (Tma, TUa, 0.0, 0.0) if up_a else (0.0, 0.0, Tmb, TUb)
-        for q in range(4):
-            c = cols[q]
-            dm = gs[q]
-            de = cp * (tup * dm + md * dts[q])
-            jac[a, c] -= dm
-            jac[b, c] += dm
-            jac[n + a, c] -= de
-            jac[n + b, c] += de
-        # d mdot / dz through the pressures (the temperatures do not depend on z)
-        Aa = table_value(f, ip[I_ODZ] + a * K, ip[I_ODA] + a * K, ip[ip[I_ODN] + a], z)
-        Ab = table_value(f, ip[I_ODZ] + b * K, ip[I_ODA] + b * K, ip[ip[I_ODN] + b], z)
-        dmz = d_pa * pa_ * Aa / Va + d_pb * pb_ * Ab / Vb
-        gz[a] -= dmz
-        gz[b] += dmz
-        gz[n + a] -= cp * tup * dmz
-        gz[n + b] += cp * tup * dmz
-    gz[iq], gzd[iq] = wz, wzd
-    gz[iq + 1], gzd[iq + 1] = 0.0, 0.0
-    gz[iq + 2], gzd[iq + 2] = fz * zdot, force
+        dfz, dforce, dwz, dwzd = _chamber_partials(y, z, zdot, f, ip, sh, jac, gz, gzd, r, s)
+        wz += dwz
+        wzd += dwzd
+        fz += dfz
+        force += dforce
+    for k in range(ip[sh + ST_VALVES]):
+        _valve_partials(t, y, z, f, ip, sh, jac, gz, k)
+    gz[iq + SQ_W_PV], gzd[iq + SQ_W_PV] = wz, wzd
+    gz[iq + SQ_Q_IN], gzd[iq + SQ_Q_IN] = 0.0, 0.0
+    gz[iq + SQ_W_GAS], gzd[iq + SQ_W_GAS] = fz * zdot, force
     return fz
 
 
 @compiled(inline="always")
-def schedule_rate(t, y, z, f, ip, fx):
-    r"""Adds to ``fx`` the explicit time rate of the valves that follow an area schedule.
+def schedule_rate(t, y, z, f, ip, sh, fx):
+    r"""Adds to ``fx`` the explicit time rate of the strut's valves that follow an area schedule.
 
     The orifice law is proportional to its area, :math:`\dot m = A(t)\,g(p, T)`, so
     :math:`\partial\dot m/\partial t = g\,dA/dt` (the schedule's slope, forward in time; :math:`g`
     the flow per unit area), carrying the enthalpy of the upstream chamber as in :func:`gas_rhs`.
     """
-    n, S = ip[I_N], ip[I_S]
-    kappa, R = f[F_KAPPA], f[F_R]
+    fo, S = ip[sh + ST_FLOATS], ip[sh + ST_SCHEDULE_STRIDE]
+    im, ie = ip[sh + ST_MASS], ip[sh + ST_ENERGY]
+    kappa, R = f[fo + SF_KAPPA], f[fo + SF_GAS_CONSTANT]
     cp = kappa * R / (kappa - 1.0)
     cv = R / (kappa - 1.0)
-    for k in range(ip[I_M]):
-        ns = ip[ip[I_OVSN] + k]
-        code = ip[ip[I_OVC] + k]
+    for k in range(ip[sh + ST_VALVES]):
+        ns = ip[ip[sh + ST_SCHEDULE_KNOTS] + k]
+        code = ip[ip[sh + ST_VALVE_LAW] + k]
         if code != ORIFICE or ns == 0:
             continue
-        rate = table_slope(f, ip[I_OVST] + k * S, ip[I_OVSA] + k * S, ns, t, 1.0)
+        rate = table_slope(f, ip[sh + ST_SCHEDULE_TIME] + k * S, ip[sh + ST_SCHEDULE_AREA] + k * S, ns, t, 1.0)
         if rate == 0.0:
             continue
-        a, b = ip[ip[I_OVI] + k], ip[ip[I_OVJ] + k]
-        pa_ = chamber_pressure(y, f, ip, a, z)
-        pb_ = chamber_pressure(y, f, ip, b, z)
-        ta_ = temperature_from_energy(y[n + a], y[a], cv)
-        tb_ = temperature_from_energy(y[n + b], y[b], cv)
-        o = ip[I_OVP] + k * VALVE_BLOCK
-        g = valve_mass_flow_fast(code, 1.0, f[o + 1], f[o + 2], f[o + 3], f[o + 4], f[o + 5], f[o + 6], f[o + 7],
-                                 pa_, ta_, pb_, tb_, kappa, R, f[F_PIC], f[o + 8])
+        a, b = ip[ip[sh + ST_VALVE_FROM] + k], ip[ip[sh + ST_VALVE_TO] + k]
+        pa_ = chamber_pressure(y, f, ip, sh, a, z)
+        pb_ = chamber_pressure(y, f, ip, sh, b, z)
+        ta_ = chamber_temperature(y, ip, sh, a, cv)
+        tb_ = chamber_temperature(y, ip, sh, b, cv)
+        o = ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE
+        g = valve_flow(code, 1.0, f, o, pa_, ta_, pb_, tb_, kappa, R, f[fo + SF_CRITICAL_RATIO])
         dm = g * rate
         tup = ta_ if g >= 0.0 else tb_
-        fx[a] -= dm
-        fx[b] += dm
-        fx[n + a] -= dm * cp * tup
-        fx[n + b] += dm * cp * tup
+        fx[im + a] -= dm
+        fx[im + b] += dm
+        fx[ie + a] -= dm * cp * tup
+        fx[ie + b] += dm * cp * tup
 
 
 @compiled(inline="always")
-def elements_partials(y, z, zdot, f, ip, hist, gz, gzd):
-    r"""Partials of the bellows elements by z and zdot: the Maxwell rows and ``W_el`` of ``gz``, ``gzd``.
+def elements_partials(y, z, zdot, f, ip, sh, hist, gz, gzd):
+    r"""Partials of the strut's bellows elements by z and zdot: its Maxwell rows and ``W_el`` of ``gz``, ``gzd``.
 
     :math:`\dot q_k = c_k\dot z - q_k/\tau_k`, :math:`F_{el} = kz + c\dot z + F_d(\dot z) + \sum f_k + \sum q_k`
     with the Jenkins tangent stiffnesses (:func:`~airspring.physics.elements.jenkins_stiffness`,
@@ -464,99 +743,113 @@ def elements_partials(y, z, zdot, f, ip, hist, gz, gzd):
     :math:`(\partial F_{el}/\partial z, \partial F_{el}/\partial\dot z)` [N/m], [N s/m].
     """
     s = 1.0 if zdot >= 0.0 else -1.0
-    fz, fzd = f[F_KLIN], f[F_CLIN]
-    nd = ip[I_NDT]
+    fo = ip[sh + ST_FLOATS]
+    fz, fzd = f[fo + SF_STIFFNESS], f[fo + SF_DAMPING]
+    nd = ip[sh + ST_DAMPER_KNOTS]
     if nd > 0:
-        fzd += table_slope(f, ip[I_ODTV], ip[I_ODTF], nd, zdot, 1.0)
-    nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
-    z0 = hist[nj]
+        fzd += table_slope(f, ip[sh + ST_DAMPER_VELOCITY], ip[sh + ST_DAMPER_FORCE], nd, zdot, 1.0)
+    nj, ok, of, oh = ip[sh + ST_JENKINS], ip[sh + ST_JENKINS_STIFFNESS], ip[sh + ST_JENKINS_SLIP], ip[sh + ST_HISTORY]
+    z0 = hist[oh + nj]
     for k in range(nj):
-        fz += jenkins_stiffness(hist[k], z0, z, f[ok + k], f[of + k], s)
-    q0 = 2 * ip[I_N]
-    oc = ip[I_OMC]
-    for k in range(ip[I_NQ]):
+        fz += jenkins_stiffness(hist[oh + k], z0, z, f[ok + k], f[of + k], s)
+    q0 = ip[sh + ST_MAXWELL_FORCE]
+    oc = ip[sh + ST_MAXWELL_STIFFNESS_RATE]
+    for k in range(ip[sh + ST_MAXWELL]):
         gz[q0 + k] = 0.0
         gzd[q0 + k] = f[oc + k]
-    iq = ip[I_IQ]
-    fe = element_force(y, z, zdot, f, ip, hist)
-    gz[iq + 3] = fz * zdot
-    gzd[iq + 3] = fe + fzd * zdot
+    iq = ip[sh + ST_QUADRATURES]
+    fe = element_force(y, z, zdot, f, ip, sh, hist)
+    gz[iq + SQ_W_ELEMENTS] = fz * zdot
+    gzd[iq + SQ_W_ELEMENTS] = fe + fzd * zdot
     return fz, fzd
 
 
 @compiled(inline="always")
-def gas_force(y, z, f, ip):
-    r"""Gas force :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] (eq. (17)); positive pushes back."""
-    n, K = ip[I_N], ip[I_K]
+def gas_force(y, z, f, ip, sh):
+    r"""Gas force :math:`F_{gas} = \sum_i (p_i - p_a) A_{T,i}(z)` [N] of a strut (eq. (17)); positive pushes back."""
+    pa = f[ip[sh + ST_FLOATS] + SF_AMBIENT_PRESSURE]
     force = 0.0
-    for r in range(n):
-        p = chamber_pressure(y, f, ip, r, z)
-        force += (p - f[F_PA]) * table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
+    for r in range(ip[sh + ST_CHAMBERS]):
+        p = chamber_pressure(y, f, ip, sh, r, z)
+        force += (p - pa) * bearing_area(f, ip, sh, r, z)
     return force
 
 
 @compiled(inline="always")
-def element_force(y, z, zdot, f, ip, hist):
-    r"""Force of the bellows elements [N]: linear spring and damper, damper table, Jenkins elements (from ``hist``), Maxwell branches.
+def element_force(y, z, zdot, f, ip, sh, hist):
+    r"""Force of a strut's bellows elements [N]: linear spring and damper, damper table, Jenkins elements (from ``hist``), Maxwell branches.
 
     .. math:: F_{el} = k z + c\dot z + F_d(\dot z) + \sum_k f_k + \sum_k q_k
     """
-    force = f[F_KLIN] * z + f[F_CLIN] * zdot
-    nd = ip[I_NDT]
+    fo = ip[sh + ST_FLOATS]
+    force = f[fo + SF_STIFFNESS] * z + f[fo + SF_DAMPING] * zdot
+    nd = ip[sh + ST_DAMPER_KNOTS]
     if nd > 0:
-        force += table_value(f, ip[I_ODTV], ip[I_ODTF], nd, zdot)
-    nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
-    z0 = hist[nj]
+        force += table_value(f, ip[sh + ST_DAMPER_VELOCITY], ip[sh + ST_DAMPER_FORCE], nd, zdot)
+    nj, ok, of, oh = ip[sh + ST_JENKINS], ip[sh + ST_JENKINS_STIFFNESS], ip[sh + ST_JENKINS_SLIP], ip[sh + ST_HISTORY]
+    z0 = hist[oh + nj]
     for k in range(nj):
-        force += jenkins_force(hist[k], z0, z, f[ok + k], f[of + k])
-    q0 = 2 * ip[I_N]
-    for k in range(ip[I_NQ]):
+        force += jenkins_force(hist[oh + k], z0, z, f[ok + k], f[of + k])
+    q0 = ip[sh + ST_MAXWELL_FORCE]
+    for k in range(ip[sh + ST_MAXWELL]):
         force += y[q0 + k]
     return force
 
 
 @compiled(inline="always")
-def elements_rhs(y, zdot, f, ip, dydt):
-    r"""Maxwell branches :math:`\dot q_k = c_k \dot z - q_k/\tau_k` into ``dydt[2n:2n+nq]``."""
-    q0 = 2 * ip[I_N]
-    oc, ot = ip[I_OMC], ip[I_OMT]
-    for k in range(ip[I_NQ]):
+def elements_rhs(y, zdot, f, ip, sh, dydt):
+    r"""Maxwell branches :math:`\dot q_k = c_k \dot z - q_k/\tau_k` into the strut's Maxwell rows."""
+    q0 = ip[sh + ST_MAXWELL_FORCE]
+    oc, ot = ip[sh + ST_MAXWELL_STIFFNESS_RATE], ip[sh + ST_MAXWELL_TAU]
+    for k in range(ip[sh + ST_MAXWELL]):
         dydt[q0 + k] = f[oc + k] * zdot - y[q0 + k] / f[ot + k]
 
 
 @compiled(inline="always")
-def compression(t, y, f, ip):
-    """Compression ``z`` [m] and its rate [m/s] from the mechanics of the mode (:mod:`airspring.numerics.mechanics`)."""
-    return mech.compression(t, y, f, ip)
+def update_strut_jenkins(z, f, ip, sh, hist):
+    """Exact update of a strut's Jenkins histories to the compression ``z`` [m] (end of an accepted step)."""
+    nj, ok, of, oh = ip[sh + ST_JENKINS], ip[sh + ST_JENKINS_STIFFNESS], ip[sh + ST_JENKINS_SLIP], ip[sh + ST_HISTORY]
+    z0 = hist[oh + nj]
+    for k in range(nj):
+        hist[oh + k] = jenkins_force(hist[oh + k], z0, z, f[ok + k], f[of + k])
+    hist[oh + nj] = z
+
+
+@compiled
+def update_jenkins(z, f, ip, hist):
+    """Exact update of the first strut's Jenkins histories to the compression ``z`` [m]."""
+    update_strut_jenkins(z, f, ip, strut_header(ip, 0), hist)
+
+
+# -- the system: every strut on the mechanics ---------------------------------------------------------------------
+
+@compiled(inline="always")
+def compression(s, t, y, f, ip):
+    """Compression ``z`` [m] of strut ``s`` and its rate [m/s] from the mechanics (:mod:`airspring.numerics.mechanics`)."""
+    return mech.compression(s, t, y, f, ip)
 
 
 @compiled
 def system_rhs(t, y, P, hist, dydt):
-    r"""Right-hand side of the system (state layout in the module docstring and :func:`layout`).
+    r"""Right-hand side of the system (state layout in the module docstring and :meth:`System.layout`).
 
-    The mechanics (:mod:`airspring.numerics.mechanics`) gives the compression and moves by the
-    LFD force :math:`F = F_{gas} + F_{el}`; e.g. mass on base: :math:`\dot x = v`,
+    The mechanics (:mod:`airspring.numerics.mechanics`) gives each strut's compression and moves by the
+    struts' forces :math:`F_s = F_{gas,s} + F_{el,s}`; e.g. mass on base: :math:`\dot x = v`,
     :math:`M \dot v = F - W`.
     """
     f, ip = P.f, P.i
-    z, zdot = mech.compression(t, y, f, ip)
-    fg = gas_rhs(t, y, z, zdot, f, ip, dydt)
-    elements_rhs(y, zdot, f, ip, dydt)
-    fe = element_force(y, z, zdot, f, ip, hist)
-    mech.rhs(t, y, z, zdot, fg + fe, f, ip, dydt)
-    iq = ip[I_IQ]
-    dydt[iq + 2] = fg * zdot
-    dydt[iq + 3] = fe * zdot
-
-
-@compiled(inline="always")
-def update_jenkins(z, f, ip, hist):
-    """Exact update of the Jenkins histories to the compression ``z`` [m] (end of an accepted step)."""
-    nj, ok, of = ip[I_NJ], ip[I_OJK], ip[I_OJF]
-    z0 = hist[nj]
-    for k in range(nj):
-        hist[k] = jenkins_force(hist[k], z0, z, f[ok + k], f[of + k])
-    hist[nj] = z
+    mech.rhs(t, y, f, ip, dydt)
+    for s in range(ip[SYS_STRUTS]):
+        sh = strut_header(ip, s)
+        z, zdot = mech.compression(s, t, y, f, ip)
+        fg = gas_rhs(t, y, z, zdot, f, ip, sh, dydt)
+        elements_rhs(y, zdot, f, ip, sh, dydt)
+        fe = element_force(y, z, zdot, f, ip, sh, hist)
+        mech.add_force(s, fg + fe, f, ip, dydt)
+        iq = ip[sh + ST_QUADRATURES]
+        dydt[iq + SQ_W_GAS] = fg * zdot
+        dydt[iq + SQ_W_ELEMENTS] = fe * zdot
+    mech.finish(t, y, f, ip, dydt)
 
 
 @compiled
@@ -589,62 +882,118 @@ def fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, c
 
 
 @compiled(inline="always")
-def _state_jacobian(t, y, P, hist, f0, jac, gz, gzd, atol, rtol, signs):
-    r"""The columns of :func:`system_jacobian`; returns (right-hand sides used, dF/dz, dF/dzdot).
+def _strut_rows(gz, gzd, jac, c, a, b, ip, sh):
+    """Column ``c`` of the strut's rows (its states and quadratures) by the chain rule: ``a gz + b gzd``."""
+    r0 = ip[sh + ST_MASS]
+    r1 = ip[sh + ST_MAXWELL_FORCE] + ip[sh + ST_MAXWELL]
+    for r in range(r0, r1):
+        jac[r, c] = a * gz[r] + b * gzd[r]
+    iq = ip[sh + ST_QUADRATURES]
+    for r in range(iq, iq + SQ_W_ELEMENTS + 1):
+        jac[r, c] = a * gz[r] + b * gzd[r]
 
-    Leaves :math:`\partial f/\partial z` and :math:`\partial f/\partial\dot z` of the LFD's rows in
+
+@compiled(inline="always")
+def _strut_jacobian(s, t, y, P, hist, jac, gz, gzd):
+    r"""Strut ``s``'s own columns (gas, Maxwell) and its partials by z and zdot into ``gz``, ``gzd``; how its force
+    enters the mechanics' rows. Returns (:math:`\partial F_s/\partial z`, :math:`\partial F_s/\partial\dot z`)."""
+    f, ip = P.f, P.i
+    sh = strut_header(ip, s)
+    z, zdot = mech.compression(s, t, y, f, ip)
+    fz = gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd)
+    ez, ezd = elements_partials(y, z, zdot, f, ip, sh, hist, gz, gzd)
+    fz += ez
+    iq, q0, ie = ip[sh + ST_QUADRATURES], ip[sh + ST_MAXWELL_FORCE], ip[sh + ST_ENERGY]
+    ot = ip[sh + ST_MAXWELL_TAU]
+    for k in range(ip[sh + ST_MAXWELL]):
+        c = q0 + k
+        for r in range(jac.shape[0]):
+            jac[r, c] = 0.0
+        jac[c, c] = -1.0 / f[ot + k]
+        jac[iq + SQ_W_ELEMENTS, c] = zdot
+    if ip[SYS_MECH_STATES] == ip[SYS_N_DYNAMIC]:      # no mechanical states
+        return fz, ezd
+    kappa = f[ip[sh + ST_FLOATS] + SF_KAPPA]
+    for r in range(ip[sh + ST_CHAMBERS]):
+        AT = bearing_area(f, ip, sh, r, z)
+        mech.force_partial(s, ie + r, (kappa - 1.0) / chamber_volume(f, ip, sh, r, z) * AT, f, ip, jac)
+    for k in range(ip[sh + ST_MAXWELL]):
+        mech.force_partial(s, q0 + k, 1.0, f, ip, jac)
+    return fz, ezd
+
+
+@compiled(inline="always")
+def _state_jacobian(t, y, P, hist, f0, jac, fx, gz, gzd, atol, rtol, signs, with_time):
+    r"""The columns of :func:`system_jacobian` (and, ``with_time``, the analytic :math:`\partial f/\partial t` into
+    ``fx``); returns the right-hand sides used.
+
+    Leaves :math:`\partial f/\partial z_s` and :math:`\partial f/\partial\dot z_s` of each strut's rows in
     ``gz`` and ``gzd`` (zero elsewhere) unless the mechanics' columns are differenced (they are
     its work arrays then).
     """
     f, ip = P.f, P.i
-    n, nq = ip[I_N], ip[I_NQ]
-    z, zdot = mech.compression(t, y, f, ip)
+    im, nd = ip[SYS_MECH_STATES], ip[SYS_N_DYNAMIC]
     for r in range(len(y)):
         gz[r] = 0.0
         gzd[r] = 0.0
-    fz = gas_jacobian(t, y, z, zdot, f, ip, jac, gz, gzd)
-    ez, ezd = elements_partials(y, z, zdot, f, ip, hist, gz, gzd)
-    fz += ez
-    iq = ip[I_IQ]
-    q0 = 2 * n
-    for k in range(nq):
-        c = q0 + k
-        for r in range(jac.shape[0]):
-            jac[r, c] = 0.0
-        jac[c, c] = -1.0 / f[ip[I_OMT] + k]
-        jac[iq + 3, c] = zdot
-    im = ip[I_IMECH]
-    if iq == im:      # no mechanical states
-        return 0, fz, ezd
-    kappa, K = f[F_KAPPA], ip[I_K]
-    for r in range(n):
-        AT = table_value(f, ip[I_OBZ] + r * K, ip[I_OBA] + r * K, ip[ip[I_OBN] + r], z)
-        mech.force_partial(n + r, (kappa - 1.0) / chamber_volume(f, ip, r, z) * AT, f, ip, jac)
-    for k in range(nq):
-        mech.force_partial(q0 + k, 1.0, f, ip, jac)
-    if not mech.analytic(ip):
+        if with_time:
+            fx[r] = 0.0
+    analytic = mech.analytic(ip)
+    if analytic:
+        _clear_columns(jac, im, nd)
+    for s in range(ip[SYS_STRUTS]):
+        fz, ezd = _strut_jacobian(s, t, y, P, hist, jac, gz, gzd)
+        if not analytic or im == nd:
+            if with_time:
+                _strut_time_partial(s, t, y, P, fx, gz, gzd, fz, ezd)
+            continue
+        sh = strut_header(ip, s)
+        for c in range(im, nd):
+            a, b = mech.compression_gradient(s, c - im, t, y, f, ip)
+            if a == 0.0 and b == 0.0:
+                continue
+            _strut_rows(gz, gzd, jac, c, a, b, ip, sh)
+            mech.force_partial(s, c, a * fz + b * ezd, f, ip, jac)
+        if with_time:
+            _strut_time_partial(s, t, y, P, fx, gz, gzd, fz, ezd)
+    if im == nd:
+        return 0
+    if not analytic:
         jacobian_signs(t, y, P, signs)
-        return fd_jacobian_columns(t, y, P, hist, f0, jac, gz, gzd, atol, rtol, signs, im, iq), fz, ezd
-    for c in range(im, iq):
-        a, b = mech.compression_gradient(c - im, t, y, f, ip)
-        for r in range(jac.shape[0]):
-            jac[r, c] = a * gz[r] + b * gzd[r]
-        mech.force_partial(c, a * fz + b * ezd, f, ip, jac)
+        return fd_jacobian_columns(t, y, P, hist, f0, jac, gz, gzd, atol, rtol, signs, im, nd)
     mech.own_jacobian(t, y, f, ip, jac)
-    return 0, fz, ezd
+    return 0
+
+
+@compiled(inline="always")
+def _strut_time_partial(s, t, y, P, fx, gz, gzd, fz, ezd):
+    """Strut ``s``'s part of the analytic :math:`\\partial f/\\partial t`: the chain rule through its explicit
+    compression rate, its valves' area schedules, and its force's rate entering the mechanics."""
+    f, ip = P.f, P.i
+    sh = strut_header(ip, s)
+    zt, zdt = mech.compression_rate(s, t, y, f, ip)
+    r0 = ip[sh + ST_MASS]
+    for r in range(r0, ip[sh + ST_MAXWELL_FORCE] + ip[sh + ST_MAXWELL]):
+        fx[r] = zt * gz[r] + zdt * gzd[r]
+    iq = ip[sh + ST_QUADRATURES]
+    for r in range(iq, iq + SQ_W_ELEMENTS + 1):
+        fx[r] = zt * gz[r] + zdt * gzd[r]
+    z, _ = mech.compression(s, t, y, f, ip)
+    schedule_rate(t, y, z, f, ip, sh, fx)
+    mech.force_rate(s, zt * fz + zdt * ezd, f, ip, fx)
 
 
 @compiled
 def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     r"""Jacobian of :func:`system_rhs` over the dynamic states; returns the right-hand-side evaluations it used.
 
-    Analytic: the masses, energies and Maxwell branches (:func:`gas_jacobian`), including how the
-    LFD force enters the mechanics (:math:`\partial F/\partial U_r = (\kappa-1)A_{T,r}/V_r`,
+    Analytic: the masses, energies and Maxwell branches of every strut (:func:`gas_jacobian`), including
+    how a strut's force enters the mechanics (:math:`\partial F/\partial U_r = (\kappa-1)A_{T,r}/V_r`,
     :math:`\partial F/\partial q_k = 1`, through the mechanics' ``force_partial``), and the
-    mechanical states by the chain rule: the LFD sees them only through :math:`z` and :math:`\dot z`,
+    mechanical states by the chain rule: a strut sees them only through its :math:`z_s` and :math:`\dot z_s`,
 
-    .. math:: \frac{\partial f}{\partial y_c} = \frac{\partial f}{\partial z}\frac{\partial z}{\partial y_c}
-              + \frac{\partial f}{\partial\dot z}\frac{\partial\dot z}{\partial y_c} + (\text{the mechanics' own terms})
+    .. math:: \frac{\partial f}{\partial y_c} = \sum_s \frac{\partial f}{\partial z_s}\frac{\partial z_s}{\partial y_c}
+              + \frac{\partial f}{\partial\dot z_s}\frac{\partial\dot z_s}{\partial y_c} + (\text{the mechanics' own terms})
 
     (:func:`gas_jacobian`, :func:`elements_partials`; the mechanics' ``compression_gradient`` and
     ``own_jacobian``). A Jenkins element's tangent and a table's slope are taken in the direction
@@ -652,8 +1001,7 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     without ``compression_gradient`` gets direction-aware forward differences of its columns.
     ``ytmp``, ``ftmp``: work arrays.
     """
-    nfev, _, _ = _state_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs)
-    return nfev
+    return _state_jacobian(t, y, P, hist, f0, jac, ftmp, ytmp, ftmp, atol, rtol, signs, False)
 
 
 @compiled
@@ -661,28 +1009,24 @@ def system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, signs
     r""":func:`system_jacobian` into ``jac`` and :math:`\partial f/\partial t` into ``fx``; returns the right-hand sides used.
 
     :math:`\partial f/\partial t` is analytic where the mechanics gives ``compression_rate``:
-    :math:`\partial f/\partial t = f_z\,\partial z/\partial t + f_{\dot z}\,\partial\dot z/\partial t`
-    plus the valves' area schedules (:func:`schedule_rate`) and the mechanics' own terms
-    (``own_time_partial``: the quarter car's tire, which the road enters), e.g.
-    :math:`\partial z/\partial t = \dot u`, :math:`\partial\dot z/\partial t = \ddot u` on the rig.
-    Else a forward difference over ``dt`` [s] (> 0; in the direction of :func:`jacobian_signs`)
-    from ``f0 = f(t, y)``. ``analytic=False``: forward differences of every column and of time
-    (the reference the analytic parts are tested against).
+    :math:`\partial f/\partial t = \sum_s f_{z_s}\,\partial z_s/\partial t + f_{\dot z_s}\,\partial\dot z_s/\partial t`
+    plus the valves' area schedules (:func:`schedule_rate`), the struts' force rates entering the
+    mechanics (``force_rate``) and the mechanics' own terms (``own_time_partial``: a tire, which the
+    road enters), e.g. :math:`\partial z/\partial t = \dot u`, :math:`\partial\dot z/\partial t = \ddot u`
+    on the rig. Else a forward difference over ``dt`` [s] (> 0; in the direction of
+    :func:`jacobian_signs`) from ``f0 = f(t, y)``. ``analytic=False``: forward differences of every
+    column and of time (the reference the analytic parts are tested against).
     """
     f, ip = P.f, P.i
     if analytic:
-        nfev, fz, fzd = _state_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs)
-        if mech.analytic(ip):
-            zt, zdt = mech.compression_rate(t, y, f, ip)
-            for r in range(len(y)):
-                fx[r] = zt * ytmp[r] + zdt * ftmp[r]
-            z, _ = mech.compression(t, y, f, ip)
-            schedule_rate(t, y, z, f, ip, fx)
-            mech.own_time_partial(t, y, zt * fz + zdt * fzd, f, ip, fx)
+        with_time = mech.analytic(ip)
+        nfev = _state_jacobian(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, signs, with_time)
+        if with_time:
+            mech.own_time_partial(t, y, f, ip, fx)
             return nfev
     else:
         jacobian_signs(t, y, P, signs)
-        nfev = fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, 0, ip[I_IQ])
+        nfev = fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, 0, ip[SYS_N_DYNAMIC])
     d = jacobian_signs(t, y, P, signs) * dt
     system_rhs(t + d, y, P, hist, ftmp)
     for i in range(len(y)):
@@ -690,37 +1034,63 @@ def system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, signs
     return nfev + 1
 
 
-#: switching functions per valve (:func:`system_switches`): the flow reversal, the laminar boundary, the
-#: opening and the full opening
-N_SWITCHES = 4
-
+# -- switching functions ------------------------------------------------------------------------------------------
 
 @compiled(inline="always")
 def mechanics_switches(ip):
-    """Index of the first switching function of the mechanics in :func:`system_switches` (after the valves'
-    :data:`N_SWITCHES` each): the compression's turning points, then one per Jenkins element."""
-    return N_SWITCHES * ip[I_M]
+    """Index of the first friction switching function in :func:`system_switches` (after every strut's valves'
+    :data:`N_SWITCHES` each): per strut with Jenkins elements the compression's turning point, then one per element."""
+    return ip[SYS_VALVE_SWITCHES]
 
 
 @compiled(inline="always")
 def switch_count(ip):
-    """Number of switching functions of :func:`system_switches`: :data:`N_SWITCHES` per valve, and with
-    Jenkins elements one per element and one for the turning points of the compression."""
-    nj = ip[I_NJ]
-    return mechanics_switches(ip) + (nj + 1 if nj > 0 else 0)
+    """Number of switching functions of :func:`system_switches`: :data:`N_SWITCHES` per valve, and per strut with
+    Jenkins elements one per element and one for the turning points of its compression."""
+    return ip[SYS_SWITCHES]
 
 
 @compiled(inline="always")
 def switch_floors(P, rtol, atol, floor):
     """Below these magnitudes at both ends of a step a sign change of :func:`system_switches` is noise
     (a motion that has died out, equal pressures at rest): ten times the relative tolerance, and for
-    :math:`\\dot z` ten times the absolute tolerance of the mechanics' first velocity."""
-    ip = P.i
+    a strut's :math:`\\dot z` ten times the mechanics' ``turning_floor`` (the absolute tolerance of its first velocity)."""
+    f, ip = P.f, P.i
     for k in range(len(floor)):
         floor[k] = 10.0 * rtol
-    nj = ip[I_NJ]
-    if nj > 0 and ip[I_IQ] != ip[I_IMECH]:
-        floor[mechanics_switches(ip)] = 10.0 * atol[ip[I_IMECH] + 1]
+    if ip[SYS_MECH_STATES] == ip[SYS_N_DYNAMIC]:
+        return
+    for s in range(ip[SYS_STRUTS]):
+        j = ip[strut_header(ip, s) + ST_FRICTION_SWITCHES]
+        if j >= 0:
+            floor[j] = 10.0 * mech.turning_floor(s, atol, f, ip)
+
+
+@compiled(inline="always")
+def _valve_switches(y, z, f, ip, sh, g):
+    """The strut's valves' switching functions into ``g`` (:func:`system_switches`)."""
+    j0 = ip[sh + ST_SWITCHES]
+    for k in range(ip[sh + ST_VALVES]):
+        j = j0 + N_SWITCHES * k
+        pa_ = chamber_pressure(y, f, ip, sh, ip[ip[sh + ST_VALVE_FROM] + k], z)
+        pb_ = chamber_pressure(y, f, ip, sh, ip[ip[sh + ST_VALVE_TO] + k], z)
+        hi, lo = (pa_, pb_) if pa_ >= pb_ else (pb_, pa_)
+        pn = 1.0 / hi if hi > 0.0 else 1.0
+        g[j + VS_REVERSAL] = (pa_ - pb_) * pn
+        g[j + VS_LAMINAR] = 1.0
+        g[j + VS_OPENING] = 1.0
+        g[j + VS_FULL_OPEN] = 1.0
+        code = ip[ip[sh + ST_VALVE_LAW] + k]
+        if code == LINEAR:
+            continue
+        o = ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE
+        if hi > 0.0:
+            g[j + VS_LAMINAR] = lo / hi - f[o + VP_LAMINAR_PRESSURE_RATIO]
+        if code == PRESSURE_LIMITING:
+            g[j + VS_OPENING] = ((hi - lo) - f[o + VP_OPENING_PRESSURE]) * pn
+            if f[o + VP_AREA_RESILIENCE] > 0.0:
+                g[j + VS_FULL_OPEN] = ((hi - lo) - f[o + VP_OPENING_PRESSURE]
+                                       - f[o + VP_MAX_AREA] / f[o + VP_AREA_RESILIENCE]) * pn
 
 
 @compiled(inline="always")
@@ -728,69 +1098,58 @@ def system_switches(t, y, P, hist, g):
     r"""Switching functions into ``g`` (:func:`switch_count` of them): where one changes sign the
     right-hand side has a kink (its derivative jumps), and the integrator lands a step there.
 
-    Per valve, with :math:`\pi = p_{min}/p_{max}` and :math:`\Delta p = p_{max} - p_{min}`:
-    :math:`g_0 = (p_a - p_b)/p_{max}` (the flow reverses: the enthalpy it carries switches from one
-    chamber's temperature to the other's), :math:`g_1 = \pi - \pi_{lam}` (the orifice law's laminar
-    branch: its slope in :math:`\pi` is twice the orifice law's there), and for a pressure-limiting valve
-    (eq. (23)) :math:`g_2 = (\Delta p - \Delta p_{open})/p_{max}` and
-    :math:`g_3 = (\Delta p - \Delta p_{open} - A_{max}/s)/p_{max}` (where its area starts to grow and where
+    Per valve (:data:`~airspring.numerics.blocks.VALVE_SWITCHES`), with :math:`\pi = p_{min}/p_{max}` and
+    :math:`\Delta p = p_{max} - p_{min}`: :math:`(p_a - p_b)/p_{max}` (the flow reverses: the enthalpy it
+    carries switches from one chamber's temperature to the other's), :math:`\pi - \pi_{lam}` (the orifice
+    law's laminar branch: its slope in :math:`\pi` is twice the orifice law's there), and for a
+    pressure-limiting valve (eq. (23)) :math:`(\Delta p - \Delta p_{open})/p_{max}` and
+    :math:`(\Delta p - \Delta p_{open} - A_{max}/s)/p_{max}` (where its area starts to grow and where
     it is fully open). The switches a law does not have give 1. All of these are relative: the
     integrator ignores a sign change within its noise (:func:`switch_floors`).
 
-    With Jenkins elements (``hist``: their forces at the step's start): per element
-    :math:`1 - |f_0 + k(z - z_0)|/F_s` (it starts to slip), and :math:`\dot z` [m/s] where the mechanics has
-    states (the compression turns, and a slipping element sticks again; the exact update of the
-    histories needs a monotone compression within a step: on the rig the turning points of the
-    excitation are steps' stops already, so 1 there).
+    After every strut's valves, per strut with Jenkins elements (``hist``: their forces at the step's
+    start): :math:`\dot z` [m/s] where the mechanics has states (the compression turns, and a slipping
+    element sticks again; the exact update of the histories needs a monotone compression within a step:
+    on the rig the turning points of the excitation are steps' stops already, so 1 there), then per
+    element :math:`1 - |f_0 + k(z - z_0)|/F_s` (it starts to slip).
     """
     f, ip = P.f, P.i
-    z, zdot = mech.compression(t, y, f, ip)
-    for k in range(ip[I_M]):
-        j = N_SWITCHES * k
-        pa_ = chamber_pressure(y, f, ip, ip[ip[I_OVI] + k], z)
-        pb_ = chamber_pressure(y, f, ip, ip[ip[I_OVJ] + k], z)
-        hi, lo = (pa_, pb_) if pa_ >= pb_ else (pb_, pa_)
-        pn = 1.0 / hi if hi > 0.0 else 1.0
-        g[j] = (pa_ - pb_) * pn
-        g[j + 1] = 1.0
-        g[j + 2] = 1.0
-        g[j + 3] = 1.0
-        code = ip[ip[I_OVC] + k]
-        if code == LINEAR:
+    moving = ip[SYS_MECH_STATES] != ip[SYS_N_DYNAMIC]
+    for s in range(ip[SYS_STRUTS]):
+        sh = strut_header(ip, s)
+        z, zdot = mech.compression(s, t, y, f, ip)
+        _valve_switches(y, z, f, ip, sh, g)
+        j = ip[sh + ST_FRICTION_SWITCHES]
+        if j < 0:
             continue
-        o = ip[I_OVP] + k * VALVE_BLOCK
-        if hi > 0.0:
-            g[j + 1] = lo / hi - f[o + 2]
-        if code == PRESSURE_LIMITING:
-            g[j + 2] = ((hi - lo) - f[o + 4]) * pn
-            if f[o + 5] > 0.0:
-                g[j + 3] = ((hi - lo) - f[o + 4] - f[o + 6] / f[o + 5]) * pn
-    nj = ip[I_NJ]
-    if nj > 0:
-        j = mechanics_switches(ip)
-        g[j] = zdot if ip[I_IQ] != ip[I_IMECH] else 1.0
-        ok, of = ip[I_OJK], ip[I_OJF]
-        z0 = hist[nj]
+        g[j] = zdot if moving else 1.0
+        nj, ok, of, oh = ip[sh + ST_JENKINS], ip[sh + ST_JENKINS_STIFFNESS], ip[sh + ST_JENKINS_SLIP], ip[sh + ST_HISTORY]
+        z0 = hist[oh + nj]
         for k in range(nj):
-            g[j + 1 + k] = 1.0 - abs(hist[k] + f[ok + k] * (z - z0)) / f[of + k]
+            g[j + 1 + k] = 1.0 - abs(hist[oh + k] + f[ok + k] * (z - z0)) / f[of + k]
 
 
 @compiled
 def system_accept(t, y, P, hist):
-    """After an accepted step ending at ``t``: exact update of the Jenkins histories."""
-    z, _ = mech.compression(t, y, P.f, P.i)
-    update_jenkins(z, P.f, P.i, hist)
+    """After an accepted step ending at ``t``: exact update of every strut's Jenkins histories."""
+    f, ip = P.f, P.i
+    for s in range(ip[SYS_STRUTS]):
+        z, _ = mech.compression(s, t, y, f, ip)
+        update_strut_jenkins(z, f, ip, strut_header(ip, s), hist)
 
+
+# -- outputs ------------------------------------------------------------------------------------------------------
 
 def n_outputs(n: int, mode: int = PRESCRIBED) -> int:
-    """Columns of a :func:`system_output` row: the fixed ones, p and T per chamber, the mechanics' outputs."""
+    """Columns of a :func:`system_output` row of a one-strut system: the fixed ones, p and T per chamber, the
+    mechanics' outputs."""
     return len(OUTPUT_FIXED) + 2 * n + len(_mechanics.spec(mode).outputs)
 
 
 def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED) -> dict:
-    """The columns of :func:`system_output` rows by name: z, force, force_gas, force_elements [SI],
-    pressure and temperature (one column per chamber); zdot as well; then the outputs of the
-    mechanics (e.g. ``body``, ``tire_force`` of the quarter car) under their names."""
+    """The columns of :func:`system_output` rows of a one-strut system by name: z, force, force_gas,
+    force_elements [SI], pressure and temperature (one column per chamber); zdot as well; then the outputs
+    of the mechanics (e.g. ``body``, ``tire_force`` of the quarter car) under their names."""
     k = len(OUTPUT_FIXED)
     fields = {name: out[:, j] for j, name in enumerate(OUTPUT_FIXED)}
     fields["pressure"] = out[:, k:k + n]
@@ -802,15 +1161,21 @@ def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED) -> dict:
 
 @compiled
 def system_output(t, y, P, hist, row):
-    """Output row: z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K], then the mechanics' outputs."""
+    """Output row: per strut z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K]
+    (:data:`~airspring.numerics.blocks.STRUT_OUTPUT`); then the mechanics' outputs."""
     f, ip = P.f, P.i
-    z, zdot = mech.compression(t, y, f, ip)
-    fg = gas_force(y, z, f, ip)
-    fe = element_force(y, z, zdot, f, ip, hist)
-    row[0], row[1], row[2], row[3], row[4] = z, zdot, fg + fe, fg, fe
-    n = ip[I_N]
-    cv = f[F_R] / (f[F_KAPPA] - 1.0)
-    for r in range(n):
-        row[5 + r] = chamber_pressure(y, f, ip, r, z)
-        row[5 + n + r] = temperature_from_energy(y[n + r], y[r], cv)
-    mech.output(t, y, z, zdot, fg + fe, f, ip, row, 5 + 2 * n)
+    for s in range(ip[SYS_STRUTS]):
+        sh = strut_header(ip, s)
+        z, zdot = mech.compression(s, t, y, f, ip)
+        fg = gas_force(y, z, f, ip, sh)
+        fe = element_force(y, z, zdot, f, ip, sh, hist)
+        k = ip[sh + ST_OUTPUTS]
+        row[k + SO_Z], row[k + SO_ZDOT], row[k + SO_FORCE] = z, zdot, fg + fe
+        row[k + SO_FORCE_GAS], row[k + SO_FORCE_ELEMENTS] = fg, fe
+        n = ip[sh + ST_CHAMBERS]
+        fo = ip[sh + ST_FLOATS]
+        cv = f[fo + SF_GAS_CONSTANT] / (f[fo + SF_KAPPA] - 1.0)
+        for r in range(n):
+            row[k + SO_PRESSURE + r] = chamber_pressure(y, f, ip, sh, r, z)
+            row[k + SO_PRESSURE + n + r] = chamber_temperature(y, ip, sh, r, cv)
+    mech.output(t, y, f, ip, row, ip[SYS_MECH_OUTPUTS])

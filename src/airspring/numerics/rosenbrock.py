@@ -47,7 +47,7 @@ from __future__ import annotations
 import numpy as np
 from .._jit import compiled
 
-from .header import I_NJ
+from ._slots import SYS_JENKINS
 from .kernels import mechanics_switches, switch_count, switch_floors, system_accept, system_derivatives, system_output, system_rhs, system_switches
 from .linalg import lu_factor, propagate_variational
 from .tableaus import METHODS, RODAS4, RODAS5P, Tableau
@@ -415,7 +415,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         t = tn
         y[:] = ynew
         system_accept(t, y, P, hist)
-        if nsw and P.i[I_NJ]:
+        if nsw and P.i[SYS_JENKINS]:
             system_switches(t, y, P, hist, gs)       # the Jenkins switches start from the updated histories
         else:
             for k in range(nsw):

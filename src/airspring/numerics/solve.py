@@ -6,7 +6,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .kernels import KernelParams, n_outputs
+from ._slots import SYS_N_DYNAMIC
+from .kernels import KernelParams
+from .kernels import n_outputs as _one_strut_outputs
 from .rosenbrock import METHODS, OK, integrate
 
 __all__ = ["IntegrationError", "Stats", "rest_state", "state_scales", "advance", "DEFAULT_METHOD"]
@@ -70,7 +72,7 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
 
 
 def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_steps=2_000_000, stats=None,
-            mono=None, switches=True, method="auto"):
+            mono=None, switches=True, method="auto", n_outputs=None):
     r"""Integrate from t0 to t1; returns (y1, out, h_last). Raises :class:`IntegrationError` on failure.
 
     ``mono``: an ``(n_dynamic, n_dynamic)`` array, multiplied in place by the linearized flow
@@ -78,16 +80,17 @@ def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_s
     monodromy matrix of a period; :func:`~airspring.numerics.linalg.propagate_variational`).
     ``switches=False``: no step lands on the valve laws' kinks (the integrator's ``switches``; for tests).
     ``method``: a key of :data:`~airspring.numerics.rosenbrock.METHODS` or ``"auto"`` (:data:`DEFAULT_METHOD`;
-    ``SolverOptions.method``).
+    ``SolverOptions.method``). ``n_outputs``: columns of an output row (a :class:`~airspring.numerics.kernels.System`'s
+    ``n_outputs``; default those of a one-strut system on a fixed mechanics).
     """
-    lay = P.layout
     if t_out is None:
         t_out = np.zeros(0)
     if mono is None:
         mono = np.zeros((0, 0))
-    out = np.empty((len(t_out), n_outputs(P.n, P.mode)))
+    columns = _one_strut_outputs(P.n, P.mode) if n_outputs is None else int(n_outputs)
+    out = np.empty((len(t_out), columns))
     status, y, h, acc, rej, nfev = integrate(P, hist, y0, float(t0), float(t1), float(rtol), atol, float(h0),
-                                             float(hmax), lay["n_dynamic"], np.asarray(tstops, float),
+                                             float(hmax), int(P.i[SYS_N_DYNAMIC]), np.asarray(tstops, float),
                                              np.asarray(t_out, float), out, int(max_steps), mono,
                                              METHODS[DEFAULT_METHOD if method == "auto" else method], True,
                                              bool(switches))

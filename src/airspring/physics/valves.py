@@ -58,17 +58,52 @@ from .kinds import add_kind, check_kind
 PARAMETER_LAYOUT = ("area", "discharge_coefficient", "laminar_pressure_ratio", "conductance",
                     "opening_pressure", "area_resilience", "max_area", "leak_area")
 N_VALVE_PARAMETERS = len(PARAMETER_LAYOUT)
+#: the slot of each parameter in the vector (:data:`PARAMETER_LAYOUT`)
+AREA, DISCHARGE_COEFFICIENT, LAMINAR_PRESSURE_RATIO, CONDUCTANCE, OPENING_PRESSURE, AREA_RESILIENCE, MAX_AREA, \
+    LEAK_AREA = (PARAMETER_LAYOUT.index(name) for name in (
+        "area", "discharge_coefficient", "laminar_pressure_ratio", "conductance", "opening_pressure",
+        "area_resilience", "max_area", "leak_area"))
 
 ORIFICE, LINEAR, PRESSURE_LIMITING = 0, 1, 2
 #: The valve laws of the compiled kernels: ``code`` -> name. A kind maps itself onto one of them.
 KERNEL_LAWS = {ORIFICE: "orifice", LINEAR: "linear", PRESSURE_LIMITING: "pressure_limiting"}
 
-__all__ = ["PARAMETER_LAYOUT", "N_VALVE_PARAMETERS", "ORIFICE", "LINEAR", "PRESSURE_LIMITING", "KERNEL_LAWS",
+__all__ = ["PARAMETER_LAYOUT", "N_VALVE_PARAMETERS", "law_parameters", "AREA", "DISCHARGE_COEFFICIENT",
+           "LAMINAR_PRESSURE_RATIO", "CONDUCTANCE", "OPENING_PRESSURE", "AREA_RESILIENCE", "MAX_AREA", "LEAK_AREA", "ORIFICE", "LINEAR", "PRESSURE_LIMITING", "KERNEL_LAWS",
            "outflow_function", "psi_given_critical", "orifice_mass_flow", "pressure_limiting_area",
            "valve_mass_flow", "valve_mass_flow_fast", "valve_mass_flow_partials", "law_conductance",
            "law_first_harmonic_conductance", "DescribingFunctionRangeError", "Valve", "OrificeValve",
            "LinearValve", "PressureLimitingValve", "VALVE_KINDS", "register_valve_kind", "unregister_valve_kind",
            "check_value", "check_orifice_coefficients"]
+
+
+def law_parameters(*, area: float = 0.0, discharge_coefficient: float = 1.0, laminar_pressure_ratio: float = 0.999,
+                   conductance: float = 0.0, opening_pressure: float = 0.0, area_resilience: float = 0.0,
+                   max_area: float = 0.0, leak_area: float = 0.0) -> np.ndarray:
+    r"""The parameter vector of a kernel law (:data:`PARAMETER_LAYOUT`), built by keyword, SI.
+
+    Parameters
+    ----------
+    area : float
+        Orifice area :math:`A_b` [m^2] (orifice law).
+    discharge_coefficient, laminar_pressure_ratio : float
+        :math:`\alpha` [-] and :math:`\pi_{lam}` [-] (orifice and pressure-limiting laws).
+    conductance : float
+        :math:`G` [kg/(s Pa)] (linear law).
+    opening_pressure, area_resilience, max_area, leak_area : float
+        :math:`\Delta p_{open}` [Pa], :math:`s` [m^2/Pa], :math:`A_{max}`, :math:`A_{leak}` [m^2]
+        (pressure-limiting law, eq. (23)).
+
+    Examples
+    --------
+    >>> law_parameters(area=4e-6)[AREA], law_parameters(conductance=2e-8)[CONDUCTANCE]
+    (np.float64(4e-06), np.float64(2e-08))
+    """
+    given = {"area": area, "discharge_coefficient": discharge_coefficient,
+             "laminar_pressure_ratio": laminar_pressure_ratio, "conductance": conductance,
+             "opening_pressure": opening_pressure, "area_resilience": area_resilience, "max_area": max_area,
+             "leak_area": leak_area}
+    return np.array([float(given[name]) for name in PARAMETER_LAYOUT])
 
 
 @compiled
@@ -220,8 +255,8 @@ def valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressur
 def _law_area_at_rest(code, par):
     """Open area [m^2] of an orifice-type law at Delta p = 0 (pressure-limiting: eq. (23) at 0)."""
     if code == PRESSURE_LIMITING:
-        return pressure_limiting_area(0.0, par[4], par[5], par[6], par[7])
-    return par[0]
+        return pressure_limiting_area(0.0, par[OPENING_PRESSURE], par[AREA_RESILIENCE], par[MAX_AREA], par[LEAK_AREA])
+    return par[AREA]
 
 
 def law_conductance(code: int, parameters, gas, pressure: float, temperature: float) -> float:
@@ -248,15 +283,16 @@ def law_conductance(code: int, parameters, gas, pressure: float, temperature: fl
     Examples
     --------
     >>> from airspring.physics.gas import Gas
-    >>> g = law_conductance(LINEAR, [0, 1, 0.999, 2e-8, 0, 0, 0, 0], Gas(), 9e5, 293.15)
+    >>> g = law_conductance(LINEAR, law_parameters(conductance=2e-8), Gas(), 9e5, 293.15)
     >>> float(g)
     2e-08
     """
     par = np.asarray(parameters, float)
     if code == LINEAR:
-        return float(par[3])
-    pil = par[2]
-    mdot = orifice_mass_flow(pressure, temperature, pressure * pil, _law_area_at_rest(code, par), par[1],
+        return float(par[CONDUCTANCE])
+    pil = par[LAMINAR_PRESSURE_RATIO]
+    mdot = orifice_mass_flow(pressure, temperature, pressure * pil, _law_area_at_rest(code, par),
+                             par[DISCHARGE_COEFFICIENT],
                              gas.kappa, gas.gas_constant, pil)
     return float(mdot / ((1.0 - pil) * pressure))
 
@@ -276,12 +312,12 @@ class DescribingFunctionRangeError(ValueError):
 
 def _law_kinks(code, par, pressure, kappa):
     """Pressure differences [Pa] where the law changes branch (laminar, choked, valve opening and full open)."""
-    pil, pic = par[2], critical_pressure_ratio(kappa)
+    pil, pic = par[LAMINAR_PRESSURE_RATIO], critical_pressure_ratio(kappa)
     kinks = [2 * pressure * (1 - pil) / (1 + pil), 2 * pressure * (1 - pic) / (1 + pic)]
     if code == PRESSURE_LIMITING:
-        kinks.append(par[4])
-        if par[5] > 0:
-            kinks.append(par[4] + par[6] / par[5])
+        kinks.append(par[OPENING_PRESSURE])
+        if par[AREA_RESILIENCE] > 0:
+            kinks.append(par[OPENING_PRESSURE] + par[MAX_AREA] / par[AREA_RESILIENCE])
     return kinks
 
 
@@ -320,13 +356,14 @@ def law_first_harmonic_conductance(code: int, parameters, gas, pressure: float, 
             f"{2 * pressure:.6g} Pa: a sinusoidal pressure difference about p0 would drive a chamber pressure "
             "below zero, so the valve has no describing function (linear theory) there", dp_amplitude, 2 * pressure)
     from scipy import integrate
-    kappa, r, pil = gas.kappa, gas.gas_constant, par[2]
+    kappa, r, pil = gas.kappa, gas.gas_constant, par[LAMINAR_PRESSURE_RATIO]
     pts = [math.asin(k / dp_amplitude) for k in _law_kinks(code, par, pressure, kappa) if 0 < k < dp_amplitude]
 
     def integrand(th):
         dp = dp_amplitude * math.sin(th)
-        a = pressure_limiting_area(dp, par[4], par[5], par[6], par[7]) if code == PRESSURE_LIMITING else par[0]
-        return orifice_mass_flow(pressure + dp / 2, temperature, pressure - dp / 2, a, par[1], kappa, r,
+        a = pressure_limiting_area(dp, par[OPENING_PRESSURE], par[AREA_RESILIENCE], par[MAX_AREA], par[LEAK_AREA]) \
+            if code == PRESSURE_LIMITING else par[AREA]
+        return orifice_mass_flow(pressure + dp / 2, temperature, pressure - dp / 2, a, par[DISCHARGE_COEFFICIENT], kappa, r,
                                  pil) * math.sin(th)
 
     val, _ = integrate.quad(integrand, 0.0, math.pi / 2, points=pts or None, epsabs=0.0, epsrel=1e-12, limit=400)
@@ -369,7 +406,7 @@ class Valve(ABC):
         par = np.array(self.parameters(), float)
         sched = self.area_schedule()
         if sched is not None:
-            par[0] = float(np.interp(0.0, np.asarray(sched[0], float), np.asarray(sched[1], float)))
+            par[AREA] = float(np.interp(0.0, np.asarray(sched[0], float), np.asarray(sched[1], float)))
         return par
 
     @property
@@ -391,7 +428,7 @@ class Valve(ABC):
         critical ratio :math:`\pi^*(\kappa)` of that gas (the laminar branch would swallow the choked one)."""
         if self.code == LINEAR:
             return
-        pil, pic = float(self.parameters()[2]), critical_pressure_ratio(gas.kappa)
+        pil, pic = float(self.parameters()[LAMINAR_PRESSURE_RATIO]), critical_pressure_ratio(gas.kappa)
         if not pic < pil < 1.0:
             raise ValueError(f"valve laminar_pressure_ratio = {pil}: expected a ratio between the critical ratio "
                              f"({pic:.4f} for kappa = {gas.kappa:g}) and 1")
@@ -435,8 +472,8 @@ class OrificeValve(Valve):
         check_orifice_coefficients(self.discharge_coefficient, self.laminar_pressure_ratio)
 
     def parameters(self):
-        return np.array([self.area, self.discharge_coefficient, self.laminar_pressure_ratio,
-                         0.0, 0.0, 0.0, 0.0, 0.0])
+        return law_parameters(area=self.area, discharge_coefficient=self.discharge_coefficient,
+                              laminar_pressure_ratio=self.laminar_pressure_ratio)
 
     def area_schedule(self):
         return self.schedule
@@ -465,7 +502,7 @@ class LinearValve(Valve):
         check_value("conductance", self.conductance, allow_zero=True)
 
     def parameters(self):
-        return np.array([0.0, 1.0, 0.999, self.conductance, 0.0, 0.0, 0.0, 0.0])
+        return law_parameters(conductance=self.conductance)
 
 
 @dataclass(frozen=True)
@@ -504,8 +541,10 @@ class PressureLimitingValve(Valve):
         check_orifice_coefficients(self.discharge_coefficient, self.laminar_pressure_ratio)
 
     def parameters(self):
-        return np.array([0.0, self.discharge_coefficient, self.laminar_pressure_ratio, 0.0,
-                         self.opening_pressure, self.area_resilience, self.max_area, self.leak_area])
+        return law_parameters(discharge_coefficient=self.discharge_coefficient,
+                              laminar_pressure_ratio=self.laminar_pressure_ratio,
+                              opening_pressure=self.opening_pressure, area_resilience=self.area_resilience,
+                              max_area=self.max_area, leak_area=self.leak_area)
 
 
 # -- validation helpers of the kinds --------------------------------------------------------------
@@ -564,7 +603,7 @@ def register_valve_kind(cls: type[Valve], replace: bool = False) -> type[Valve]:
     ...     kind: ClassVar[str] = "round_orifice_doc"
     ...     units: ClassVar[dict] = {"diameter": "m"}
     ...     def parameters(self):
-    ...         return np.array([math.pi * self.diameter ** 2 / 4, 1.0, 0.999, 0, 0, 0, 0, 0])
+    ...         return law_parameters(area=math.pi * self.diameter ** 2 / 4)
     >>> register_valve_kind(RoundOrifice) is RoundOrifice
     True
     >>> unregister_valve_kind("round_orifice_doc")

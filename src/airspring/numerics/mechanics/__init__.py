@@ -1,33 +1,48 @@
-r"""Pluggable mechanics: how the compression of the LFD comes about (prescribed, mass on base, quarter car).
+r"""Pluggable mechanics: how the struts' compressions come about (prescribed, mass on base, quarter car, multibody).
 
-Each mechanics is one module of this package that declares, in one place,
+A system is one mechanics carrying one or more struts (:mod:`airspring.numerics.blocks`). Each
+mechanics is one module of this package that declares, in one place,
 
 * ``NAME``, ``CODE`` (its integer mode in compiled code), ``STATES`` (``(name, kind)`` pairs,
   kind ``"position"`` or ``"velocity"``, which sets the state's scale), ``FLOATS`` (the names of
   its parameters in its float block, SI), ``DEFAULTS``, ``QUADRATURES`` and ``OUTPUTS`` (names
-  of extra quadrature states and output columns) and ``validate(params)``;
-* compiled functions with one signature for all mechanics: ``compression(t, y, f, ip) -> (z, zdot)``,
-  ``rhs(t, y, z, zdot, force, f, ip, dydt)`` (its state and quadrature rates given the LFD force),
-  ``force_partial(c, dF, f, ip, jac)`` (how :math:`\partial F/\partial y_c` enters its rows),
-  ``signs(t, y, f, ip, sgn)`` (directions of the finite-difference Jacobian columns of its states,
-  returns the one of time) and ``output(t, y, z, zdot, force, f, ip, row, k)``;
-* optionally, for an analytic Jacobian, ``compression_gradient(k, t, y, f, ip)`` (the partials
-  :math:`(\partial z/\partial y_k, \partial\dot z/\partial y_k)` by its state ``k``) and
-  ``compression_rate(t, y, f, ip)`` (the explicit :math:`(\partial z/\partial t, \partial\dot z/\partial t)`),
-  both or neither, with ``own_jacobian(t, y, f, ip, jac)`` and ``own_time_partial(t, y, dFdt, f, ip, fx)``
-  (what its rows depend on other than through the LFD force, and the LFD force's time rate
-  ``dFdt`` entering them; default nothing). The kernels then form the mechanical columns and
-  :math:`\partial f/\partial t` by the chain rule from the LFD's partials by z and zdot
+  of extra quadrature states and output columns), ``STRUTS`` (how many struts it carries) and
+  ``validate(params)``; a mechanics whose states and struts follow from its parameters (the
+  multibody vehicle) gives ``build(spec, **params)`` returning its :class:`MechanicsBlock` instead;
+* compiled functions with one signature for all mechanics (``s`` a strut's index, ``ip`` the
+  packed integers, whose :func:`~airspring.numerics.header.mechanics_offsets` give the mechanics'
+  spans of the state vector, of the quadratures and of the float and integer blocks):
+
+  - ``compression(s, t, y, f, ip) -> (z_s, zdot_s)``;
+  - ``rhs(t, y, f, ip, dydt)``: its states' rates and its quadratures' rates, with the generalized
+    forces *without* the struts' in the velocities' rows; ``add_force(s, force, f, ip, dydt)`` adds
+    strut ``s``'s force there, and ``finish(t, y, f, ip, dydt)`` turns the forces into
+    accelerations (so that one strut gives bit for bit the sums a hand-written right-hand side gives);
+  - ``force_partial(s, c, dF, f, ip, jac)`` (how :math:`\partial F_s/\partial y_c` enters its rows) and
+    ``force_rate(s, dFdt, f, ip, fx)`` (how an explicit time rate of :math:`F_s` enters them);
+  - ``signs(t, y, f, ip, sgn)`` (directions of the finite-difference Jacobian columns of its states,
+    returns the one of time) and ``output(t, y, f, ip, row, k)`` (its outputs into ``row[k:]``; the
+    struts' outputs are already in the row, :func:`~airspring.numerics.header.strut_output`);
+* optionally, for an analytic Jacobian, ``compression_gradient(s, k, t, y, f, ip)`` (the partials
+  :math:`(\partial z_s/\partial y_k, \partial\dot z_s/\partial y_k)` by its state ``k``) and
+  ``compression_rate(s, t, y, f, ip)`` (the explicit :math:`(\partial z_s/\partial t, \partial\dot z_s/\partial t)`),
+  both or neither, with ``own_jacobian(t, y, f, ip, jac)`` and ``own_time_partial(t, y, f, ip, fx)``
+  (what its rows depend on other than through the struts' forces; default nothing), and
+  ``turning_floor(s, atol, f, ip)`` (the noise of :math:`\dot z_s`, default the absolute tolerance
+  of its second state). The kernels then form the mechanical columns and :math:`\partial f/\partial t`
+  by the chain rule from each strut's partials by its z and zdot
   (:func:`airspring.numerics.kernels.system_jacobian`); without them its columns and
   :math:`\partial f/\partial t` are differenced. The defaults are in ``_defaults.py``.
 
 Everything else is generated from these declarations: the packed layout and state scales
-(:func:`spec`, used by :func:`airspring.numerics.kernels.pack`, ``layout`` and
+(:meth:`MechanicsSpec.block`, used by :func:`airspring.numerics.kernels.pack_system` and
 :func:`airspring.numerics.solve.state_scales`) and the compiled dispatcher on the integer mode
 (``_dispatch.py``, written by :func:`generate_dispatcher`; numba cannot take Python objects,
-so the dispatch is an ``if`` chain on ``ip[I_MODE]`` in compiled code). A new mechanics (a half
-car, a rail bogie) is one new module listed in :data:`MODULES`, then
-``python -m airspring.numerics.mechanics`` regenerates the dispatcher (a test checks it is current).
+so the dispatch is an ``if`` chain on ``ip[SYS_MODE]`` in compiled code). A new compiled mechanics
+is one new module listed in :data:`MODULES`, then ``python -m airspring.numerics.mechanics``
+regenerates the dispatcher (a test checks it is current). A new *vehicle* (a half car, a rail
+bogie) needs no code: it is a :class:`~airspring.numerics.mechanics.multibody.Multibody` built
+from outside the package (docs/kinds.md).
 """
 from __future__ import annotations
 
@@ -36,21 +51,22 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _defaults, mass_on_base, prescribed, quarter_car
+from . import _defaults, mass_on_base, multibody, prescribed, quarter_car
 
-__all__ = ["MechanicsSpec", "MODULES", "MECHANICS", "spec", "generate_dispatcher"]
+__all__ = ["MechanicsSpec", "MechanicsBlock", "MODULES", "MECHANICS", "spec", "generate_dispatcher"]
 
 #: the mechanics modules, in the order of their codes
-MODULES = (prescribed, mass_on_base, quarter_car)
+MODULES = (prescribed, mass_on_base, quarter_car, multibody)
 #: compiled entry points every mechanics module provides (dispatched on the mode)
-FUNCTIONS = {"compression": "t, y, f, ip", "rhs": "t, y, z, zdot, force, f, ip, dydt",
-             "force_partial": "c, dF, f, ip, jac", "signs": "t, y, f, ip, sgn",
-             "output": "t, y, z, zdot, force, f, ip, row, k", "analytic": "ip",
-             "compression_gradient": "k, t, y, f, ip", "compression_rate": "t, y, f, ip",
-             "own_jacobian": "t, y, f, ip, jac", "own_time_partial": "t, y, dFdt, f, ip, fx"}
+FUNCTIONS = {"compression": "s, t, y, f, ip", "rhs": "t, y, f, ip, dydt", "add_force": "s, force, f, ip, dydt",
+             "finish": "t, y, f, ip, dydt", "force_partial": "s, c, dF, f, ip, jac",
+             "force_rate": "s, dFdt, f, ip, fx", "signs": "t, y, f, ip, sgn", "output": "t, y, f, ip, row, k",
+             "analytic": "ip", "compression_gradient": "s, k, t, y, f, ip", "compression_rate": "s, t, y, f, ip",
+             "own_jacobian": "t, y, f, ip, jac", "own_time_partial": "t, y, f, ip, fx",
+             "turning_floor": "s, atol, f, ip"}
 #: entry points a mechanics module may leave out: the default is in ``_defaults`` (``analytic`` is generated:
 #: whether the module gives ``compression_gradient``)
-OPTIONAL = ("compression_gradient", "compression_rate", "own_jacobian", "own_time_partial")
+OPTIONAL = ("compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor")
 VELOCITY_SCALE_FREQUENCY = 10.0   # [Hz]: a velocity's scale is that of a motion of the length scale at 10 Hz
 
 
@@ -65,6 +81,7 @@ class MechanicsSpec:
     defaults: dict
     quadratures: tuple
     outputs: tuple
+    struts: int
     module: object
 
     @property
@@ -86,8 +103,46 @@ class MechanicsSpec:
 
     def scales(self, length_scale: float) -> np.ndarray:
         """Scale of every state: positions ``length_scale`` [m], velocities its 10 Hz rate [m/s]."""
-        v = 2 * np.pi * VELOCITY_SCALE_FREQUENCY * length_scale
-        return np.array([length_scale if kind == "position" else v for _, kind in self.states], float)
+        return _scales([kind for _, kind in self.states], np.ones(len(self.states)), length_scale)
+
+    def block(self, **given) -> "MechanicsBlock":
+        """This mechanics with its parameters: what :func:`~airspring.numerics.kernels.pack_system` lays out."""
+        if hasattr(self.module, "build"):
+            return self.module.build(self, **given)
+        return MechanicsBlock(self, self.states, self.quadratures, self.outputs, self.struts,
+                              self.parameters(**given), np.zeros(0, np.int64))
+
+
+def _scales(kinds, factors, length_scale) -> np.ndarray:
+    v = 2 * np.pi * VELOCITY_SCALE_FREQUENCY * length_scale
+    return np.array([(length_scale if kind == "position" else v) * k for kind, k in zip(kinds, factors)], float)
+
+
+@dataclass(frozen=True)
+class MechanicsBlock:
+    """One mechanics with its parameters: its named states, quadratures and outputs, how many struts it carries,
+    and its packed float and integer blocks (SI). ``scales``: a factor per state on the default scale of its kind."""
+
+    spec: MechanicsSpec
+    states: tuple
+    quadratures: tuple
+    outputs: tuple
+    struts: int
+    floats: np.ndarray
+    ints: np.ndarray
+    scales_factor: np.ndarray = None
+
+    def __post_init__(self):
+        factor = np.ones(len(self.states)) if self.scales_factor is None else self.scales_factor
+        for key, value in (("states", tuple(self.states)), ("quadratures", tuple(self.quadratures)),
+                           ("outputs", tuple(self.outputs)), ("struts", int(self.struts)),
+                           ("floats", np.asarray(self.floats, float)), ("ints", np.asarray(self.ints, np.int64)),
+                           ("scales_factor", np.asarray(factor, float))):
+            object.__setattr__(self, key, value)
+
+    def scales(self, length_scale: float) -> np.ndarray:
+        """Scale of every state: positions ``length_scale`` [m], velocities its 10 Hz rate [m/s], times its factor."""
+        return _scales([kind for _, kind in self.states], self.scales_factor, length_scale)
 
 
 def _spec(mod) -> MechanicsSpec:
@@ -95,7 +150,7 @@ def _spec(mod) -> MechanicsSpec:
         raise TypeError(f"mechanics {mod.NAME!r}: give both compression_gradient and compression_rate "
                         "(an analytic Jacobian) or neither (finite differences)")
     return MechanicsSpec(mod.NAME, mod.CODE, tuple(mod.STATES), tuple(mod.FLOATS), dict(mod.DEFAULTS),
-                         tuple(mod.QUADRATURES), tuple(mod.OUTPUTS), mod)
+                         tuple(mod.QUADRATURES), tuple(mod.OUTPUTS), int(mod.STRUTS), mod)
 
 
 #: code -> MechanicsSpec
@@ -128,11 +183,11 @@ def generate_dispatcher() -> str:
     """Source of ``_dispatch.py``: one compiled function per entry point, an ``if`` chain on the mode."""
     lines = ['"""Generated by airspring.numerics.mechanics.generate_dispatcher from MODULES: do not edit;',
              'run ``python -m airspring.numerics.mechanics`` after adding a mechanics."""',
-             "from ..._jit import compiled", "from ..header import I_MODE", "from . import _defaults"]
+             "from ..._jit import compiled", "from .._slots import SYS_MODE", "from . import _defaults"]
     lines += [f"from . import {m.__name__.rsplit('.', 1)[1]}" for m in MODULES]
     lines += ["", "__all__ = [" + ", ".join(f'"{fn}"' for fn in FUNCTIONS) + "]"]
     for fn, args in FUNCTIONS.items():
-        lines += ["", "", '@compiled(inline="always")', f"def {fn}({args}):", "    mode = ip[I_MODE]"]
+        lines += ["", "", '@compiled(inline="always")', f"def {fn}({args}):", "    mode = ip[SYS_MODE]"]
         for m in MODULES[1:]:
             lines += [f"    if mode == {m.CODE}:", f"        return {_call(m, fn, args)}"]
         lines += [f"    return {_call(MODULES[0], fn, args)}"]

@@ -5,29 +5,38 @@ without ``compression_gradient`` and ``compression_rate`` has its Jacobian colum
 :math:`\\partial f/\\partial t` differenced (they are never called then).
 """
 from ..._jit import compiled
+from ..header import mechanics_offsets
 
-__all__ = ["compression_gradient", "compression_rate", "own_jacobian", "own_time_partial"]
+__all__ = ["compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor"]
 
 
 @compiled(inline="always")
-def compression_gradient(k, t, y, f, ip):
+def compression_gradient(s, k, t, y, f, ip):
     """Not given: the mechanics' columns are differenced."""
     return 0.0, 0.0
 
 
 @compiled(inline="always")
-def compression_rate(t, y, f, ip):
+def compression_rate(s, t, y, f, ip):
     """Not given: :math:`\\partial f/\\partial t` is differenced."""
     return 0.0, 0.0
 
 
 @compiled(inline="always")
 def own_jacobian(t, y, f, ip, jac):
-    """No partials other than through the LFD force."""
+    """No partials other than through the LFD forces."""
     return None
 
 
 @compiled(inline="always")
-def own_time_partial(t, y, dFdt, f, ip, fx):
-    """The LFD force enters no mechanical row (and nothing else depends on time)."""
+def own_time_partial(t, y, f, ip, fx):
+    """Nothing but the LFD forces depends on time."""
     return None
+
+
+@compiled(inline="always")
+def turning_floor(s, atol, f, ip):
+    """Magnitude [m/s] below which a sign change of strut ``s``'s compression rate is noise: the absolute
+    tolerance of the mechanics' second state (its first velocity)."""
+    im, _, _, _ = mechanics_offsets(ip)
+    return atol[im + 1]
