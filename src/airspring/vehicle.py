@@ -37,6 +37,7 @@ from .excitation import Harmonic
 from .numerics.kernels import output_fields
 from .numerics.shooting import floquet_multipliers, periodic_steady_state
 from .numerics.solve import Stats, advance, rest_state, state_scales
+from .analysis.energy import NoPeriodicState, no_periodic_state, period_balance
 from .analysis.progress import ProgressBar
 from .analysis.thermal import MAX_TEMPERATURE
 
@@ -388,10 +389,13 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
     fz = first_harmonic(cols["z"])
     ft = first_harmonic(cols["tire_force"])
     fa = first_harmonic(cols["body_accel"])
-    converged = bool(sh.converged and hist_ok)
+    balance = period_balance(lfd, lay, sh.y_end, cols["z"], cols["pressure"])
+    converged = bool(sh.converged and hist_ok and balance.ok)
     valid, validity = _validity(lfd, P, sh, cols, converged, max_temperature)
     if sh.converged and not hist_ok:
         validity = validity.replace("not a periodic state", "the Jenkins histories do not repeat after a period")
+    elif sh.converged and not balance.ok:
+        validity = validity.replace("not a periodic state", balance.text())
     row = {"road_amplitude_mm": amplitude * 1e3, "frequency_hz": float(f),
            "body_gain": abs(fb) / amplitude, "wheel_gain": abs(fw) / amplitude, "stroke_gain": abs(fz) / amplitude,
            "wheel_load_ratio": abs(ft) / g, "body_accel_m_s2": abs(fa), "converged": converged,
@@ -405,7 +409,8 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
            "jenkins_repeat": hist_ok,
            "floquet_multiplier": (float(np.abs(floquet_multipliers(sh.jacobian, P.n, P.heat_exchange == 0.0)).max())
                                   if converged else float("nan")),
-           "residual": sh.residual, "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
+           "residual": sh.residual, **balance.summary(),
+           "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
     return row, (sh.x.copy() if converged else None)
 
 
@@ -551,8 +556,12 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         sweep up follows the upper branch and a sweep down the lower one, as on a test rig.
 
     A point counts as converged when the residual of the period map is below
-    :data:`RESPONSE_SHOOTING_TOL` of the state scales (with Jenkins elements their histories must
-    also repeat).
+    :data:`RESPONSE_SHOOTING_TOL` of the state scales and the state closes its cycle energy
+    balance (:func:`~airspring.analysis.energy.period_balance`: the work done on the gas over the
+    period equals the heat it lost); with Jenkins elements their histories must also repeat.
+    Where the LFD dissipates without a heat path no periodic state exists
+    (:func:`~airspring.analysis.energy.no_periodic_state`): no point is shot, each row says why
+    in ``error``.
 
     Returns
     -------
@@ -563,7 +572,9 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         ``wheel_load_min_n``, ``floquet_multiplier`` (the largest modulus of the Floquet
         multipliers of a converged state, :func:`~airspring.numerics.shooting.floquet_multipliers`:
         below 1 the car settles into it; from the variational Jacobian, to about 1e-3),
-        ``residual``, ``iterations``, ``substeps``, ``error``, in the order given.
+        ``residual``, ``energy_balance_residual``, ``energy_gain_j``, ``work_on_gas_j``,
+        ``heat_lost_j`` (:class:`~airspring.analysis.energy.CycleBalance`), ``iterations``,
+        ``substeps``, ``error``, in the order given.
 
     Examples
     --------
@@ -596,9 +607,12 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False, "valid": False,
                  "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"}
                 for f in task[2]]
-    results = run_tasks(_response_chain, tasks, lambda t: len(t[2]), failed, executor=executor, workers=workers,
-                        progress=progress, warm=lambda: _warm(car),
-                        label="response")
+    why = no_periodic_state(car.lfd)
+    if why:   # no periodic state to look for: every point says so, none is shot
+        results = [failed(t, NoPeriodicState(why)) for t in tasks]
+    else:
+        results = run_tasks(_response_chain, tasks, lambda t: len(t[2]), failed, executor=executor,
+                            workers=workers, progress=progress, warm=lambda: _warm(car), label="response")
     df = pd.DataFrame([r for chain in results for r in chain])
     for col in RESPONSE_COLUMNS:
         if col not in df:

@@ -12,7 +12,10 @@ is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where 
 is not found or not valid it carries the thermal balance of the point
 (:func:`~airspring.analysis.thermal.thermal_balance`), and where that balance says a plausible
 periodic state exists but Newton failed from rest, it is found by continuation
-(:func:`~airspring.analysis.continuation.rescue`).
+(:func:`~airspring.analysis.continuation.rescue`). Every periodic state is held to its own cycle
+energy balance (:mod:`~airspring.analysis.energy`: the work done on the gas over the period equals
+the heat it lost); one that misses it is not converged, and where a group of chambers dissipates
+without a heat path no periodic state is looked for (:class:`~airspring.analysis.energy.NoPeriodicState`).
 
 The code has one function per protocol (``_periodic``, ``_cycles``), each handing its recorded
 period to one builder of the characteristics and their validity (``_result``).
@@ -31,6 +34,7 @@ from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state
 from .history import HistoryResult
 from .loops import loop_characteristics
 from .continuation import rescue
+from .energy import CycleBalance, check_heat_path, gain_balance, period_balance, volume_work_scale
 from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_balance, wd_roundoff
 
 __all__ = ["PROTOCOLS", "CYCLE_TOL", "HarmonicResult", "characterize", "prime_jenkins"]
@@ -50,7 +54,10 @@ class HarmonicResult(HistoryResult):
     ``cdyn_gas``, ``wd_gas``, ``loss_angle_gas`` and ``cdyn_elements``, ``wd_elements`` of
     its parts; ``mean_temperature`` [K] per chamber over the cycle; ``converged`` and
     ``residual`` (relative residual of the periodic map, or the relative change of c_dyn
-    over the last cycle for the ``"cycles"`` protocol); ``valid`` and ``validity`` (why
+    over the last cycle for the ``"cycles"`` protocol); ``balance`` the cycle energy balance
+    (:class:`~airspring.analysis.energy.CycleBalance`; a periodic state that misses it is not
+    converged; for the ``"cycles"`` protocol the energy the gas gained over the last cycle, for
+    information) and ``balance_residual`` its relative residual; ``valid`` and ``validity`` (why
     not: a temperature, pressure or mass that cannot be physical, a negative W_d, a mean gas
     temperature above ``max_temperature``; empty when valid); ``thermal`` the
     :class:`~airspring.analysis.thermal.ThermalBalance` estimated when the periodic state was
@@ -86,6 +93,12 @@ class HarmonicResult(HistoryResult):
     max_temperature: float = MAX_TEMPERATURE
     thermal: ThermalBalance | None = field(default=None, repr=False)
     continuation: str = ""
+    balance: CycleBalance | None = field(default=None, repr=False)
+
+    @property
+    def balance_residual(self) -> float:
+        """Relative residual of the cycle energy balance (NaN where none was formed)."""
+        return float("nan") if self.balance is None else self.balance.residual
 
     @property
     def ok(self) -> bool:
@@ -97,6 +110,8 @@ class HarmonicResult(HistoryResult):
         parts = []
         if not self.converged:
             parts.append(f"not converged (residual {self.residual:.3g})")
+            if self.protocol == "periodic" and self.balance is not None and not self.balance.ok:
+                parts.append(self.balance.text())
         if not self.valid:
             parts.append(f"not valid: {self.validity}")
         if parts and self.thermal is not None:
@@ -112,6 +127,8 @@ class HarmonicResult(HistoryResult):
              "cdyn_elements_n_per_mm": self.cdyn_elements * 1e-3, "wd_elements_j": self.wd_elements,
              "converged": bool(self.converged), "valid": bool(self.valid), "validity": self.validity,
              "residual": self.residual, "protocol": self.protocol}
+        if self.balance is not None:
+            d.update(self.balance.summary())
         for name, t in zip(self.chamber_names, self.mean_temperature):
             d[f"t_mean_{name}_k"] = float(t)
         if self.thermal is not None:
@@ -211,6 +228,9 @@ class _Run:
     masses: tuple = ()
     thermal: ThermalBalance | None = None
     continuation: str = ""
+    y_end: np.ndarray | None = None   # end state with the quadratures over the period (periodic protocol)
+    layout: dict | None = None        # the state layout of y_end
+    energy_change: float | None = None  # the gas's energy gain over the recorded period [J] (cycles protocol)
 
 
 def _setup(model, exc):
@@ -255,7 +275,8 @@ def _from_shooting(sh, P, continuation="") -> _Run:
     return _Run(out=sh.out, converged=bool(sh.converged), residual=float(sh.residual),
                 wd_gas=float(sh.y_end[lay["w_gas"]]), wd_elements=float(sh.y_end[lay["w_elements"]]),
                 iterations=sh.iterations, energy_drift=sh.energy_drift, state=sh.x.copy(), jacobian=sh.jacobian,
-                periods=sh.periods, masses=(sh.x[:n], sh.y_end[:n]), continuation=continuation)
+                periods=sh.periods, masses=(sh.x[:n], sh.y_end[:n]), continuation=continuation, y_end=sh.y_end,
+                layout=lay)
 
 
 def _periodic(model, exc, t_out, stats, x_guess=None, max_temperature=MAX_TEMPERATURE) -> _Run:
@@ -293,7 +314,11 @@ def _balance(model, exc, max_temperature):
 
 
 def _cycles(model, exc, t_out, stats, cycles) -> _Run:
-    """The rig protocol: ``cycles`` cycles from rest; the last one is recorded with the one before."""
+    """The rig protocol: ``cycles`` cycles from rest; the last one is recorded with the one before.
+
+    The gas's energy gain over the last cycle is its energy at the end less that at the first sample
+    of the cycle, :math:`\sum_i p_i V_i/(\kappa - 1)`.
+    """
     P, scales, y_rest = _setup(model, exc)
     opts, T, samples = model.solver, exc.period, len(t_out)
     hist = np.zeros(P.nj + 1)
@@ -307,9 +332,11 @@ def _cycles(model, exc, t_out, stats, cycles) -> _Run:
     prev = loop_characteristics(p["z"], p["force"], p["zdot"] * T, exc.amplitude)
     last = loop_characteristics(c["z"], c["force"], c["zdot"] * T, exc.amplitude)
     residual = abs(last.cdyn - prev.cdyn) / abs(last.cdyn)
+    u_start = sum(c["pressure"][0, k] * ch.volume_at(c["z"][0]) for k, ch in enumerate(model.chambers))
+    gained = float(y_end[P.layout["energy"]].sum() - u_start / (model.gas.kappa - 1.0))
     # the quadratures ran from rest: W_d of the last cycle comes from its samples (wd_gas None)
     return _Run(out=out, converged=bool(residual <= CYCLE_TOL), residual=float(residual), periods=cycles,
-                masses=(y_end[:P.n],))
+                masses=(y_end[:P.n],), energy_change=gained)
 
 
 # -- the characteristics ---------------------------------------------------------------------
@@ -325,6 +352,10 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
     wd_gas = gas.wd if run.wd_gas is None else run.wd_gas
     wd_el = elem.wd if run.wd_elements is None else run.wd_elements
     mean_t = cols["temperature"].mean(axis=0)
+    if run.y_end is not None:
+        balance = period_balance(model, run.layout, run.y_end, z, cols["pressure"])
+    else:   # the rig protocol: the energy gained over the last cycle (W_pV + Q_in by the first law)
+        balance = gain_balance(run.energy_change, wd_gas + wd_el, volume_work_scale(model, z, cols["pressure"]))
     valid, why = check_validity(model, temperature=cols["temperature"], pressure=cols["pressure"],
                                 mean_temperature=mean_t, masses=run.masses,
                                 wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
@@ -336,11 +367,11 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
         cdyn=total.cdyn, wd=wd_gas + wd_el, loss_angle=total.loss_angle,
         cdyn_gas=gas.cdyn, wd_gas=wd_gas, loss_angle_gas=gas.loss_angle,
         cdyn_elements=elem.cdyn, wd_elements=wd_el, mean_temperature=mean_t,
-        converged=run.converged, residual=run.residual, iterations=run.iterations, energy_drift=run.energy_drift,
+        converged=bool(run.converged and (protocol != "periodic" or balance.ok)), residual=run.residual, iterations=run.iterations, energy_drift=run.energy_drift,
         chamber_names=model.chamber_names, time=t_out, **cols, wd_loop=total.wd,
         state=run.state, jacobian=run.jacobian, steps=stats.accepted, periods=run.periods,
         valid=bool(valid), validity=why, max_temperature=float(max_temperature), thermal=run.thermal,
-        continuation=run.continuation)
+        continuation=run.continuation, balance=balance)
 
 
 def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=None, samples=200,
@@ -369,6 +400,12 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
         Upper bound [K] of a plausible mean gas temperature (default 423.15 K = 150 degC);
         a result above it is flagged ``valid = False``.
 
+    Raises
+    ------
+    NoPeriodicState
+        ``protocol="periodic"`` where a group of chambers dissipates in its valves without a heat
+        path (:func:`~airspring.analysis.energy.no_periodic_state`), before any shooting.
+
     Returns
     -------
     HarmonicResult
@@ -392,6 +429,7 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     t_out = np.arange(samples) * exc.period / samples
     stats = Stats()
     if protocol == "periodic":
+        check_heat_path(model)      # no periodic state to look for: say so before any shooting
         run = _periodic(model, exc, t_out, stats, x_guess, max_temperature)
     else:
         run = _cycles(model, exc, t_out, stats, cycles)

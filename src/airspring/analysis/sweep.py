@@ -18,6 +18,7 @@ from typing import Sequence
 import numpy as np
 
 from ..numerics.shooting import jacobian_threads, set_jacobian_threads
+from .energy import NoPeriodicState, no_periodic_state
 from .harmonic import _check_protocol, characterize
 from .progress import ProgressBar
 from .thermal import MAX_TEMPERATURE
@@ -176,7 +177,11 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     -------
     SweepResult
         Table sorted by set, amplitude, frequency in the order given; ``converged``, ``valid``
-        and ``validity`` per point (:meth:`SweepResult.counts`).
+        and ``validity`` per point (:meth:`SweepResult.counts`), the cycle energy balance
+        (``energy_balance_residual``, ``energy_gain_j``, ``work_on_gas_j``, ``heat_lost_j``:
+        :class:`~airspring.analysis.energy.CycleBalance`). A parameter set without a periodic
+        state (:func:`~airspring.analysis.energy.no_periodic_state`) is not shot: its rows carry
+        the reason in ``error``.
 
     Examples
     --------
@@ -199,18 +204,22 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     sorted_f = [freqs[k] for k in order]
     workers = workers or default_workers()
     n_chains_per = max(1, -(-workers * 2 // max(1, len(amps) * len(models))))  # keep every worker busy
-    tasks = []
+    tasks, none = [], []
     for s, m in enumerate(models):
+        why = no_periodic_state(m) if protocol == "periodic" else ""
         for a in amps:
             m.check_stroke(offset - a, offset + a)
+            if why:   # no periodic state to look for: every point says so, none is shot
+                none += _failed_chain((m, s, a, sorted_f), NoPeriodicState(why))
+                continue
             for chunk in _chunks(sorted_f, n_chains_per if len(models) == 1 else 1):
                 tasks.append((m, s, a, list(chunk), protocol, cycles, samples, offset, max_temperature))
-    bar = ProgressBar(progress, len(models) * len(amps) * len(freqs), "sweep")
+    bar = ProgressBar(progress, sum(len(t[3]) for t in tasks), "sweep")
     try:
-        results = _execute(tasks, executor, workers, bar)
+        results = _execute(tasks, executor, workers, bar) if tasks else []
     finally:
         bar.close()
-    return SweepResult(_table([r for chain in results for r in chain], amps, freqs))
+    return SweepResult(_table([r for chain in results for r in chain] + none, amps, freqs))
 
 
 def _failed_chain(task, exc):

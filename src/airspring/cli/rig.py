@@ -100,6 +100,9 @@ def _print_harmonic(model, r, s, what, off):
     measure = ("relative residual of the periodic map" if r.protocol == "periodic"
                else "relative change of c_dyn over the last cycle")
     out.print(f"converged: {'yes' if r.converged else 'NO'} ({measure} {num(r.residual, 3)}; {what})")
+    if r.balance is not None:
+        out.print(r.balance.text() + ("" if r.protocol == "periodic" else
+                                      "; cycles from rest are not a periodic state: for information"))
     out.print(f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC, positive "
               f"temperatures, pressures and masses, W_d >= 0)" if r.valid else f"valid: NO ({r.validity})")
     if r.continuation:
@@ -211,6 +214,11 @@ def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
     if marks:
         line += "; " + ", ".join(marks)
     out.print(line)
+    if "energy_balance_residual" in df and df["energy_balance_residual"].notna().any():
+        from ..analysis.energy import BALANCE_TOL
+        worst = float(df["energy_balance_residual"].max())
+        out.print(f"cycle energy balance (work done on the gas = heat it lost): largest residual {num(worst, 3)} "
+                  f"(tolerance {num(BALANCE_TOL, 3)}{'; cycles from rest: for information' if 'cycles' in what else ''})")
     if n_conv < n or n_valid < n:
         out.print("WARNING: marked points are not periodic states of plausible temperature; do not use their numbers")
     for k in [k for k in range(n) if failed.iloc[k]][:10]:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import contextlib
+import math
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -90,12 +91,13 @@ def _print_response(df, car, config):
             r["error"] if isinstance(r.get("error"), str) else str(r["validity"]))
         rows.append([num(r["road_amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["body_gain"], 4),
                      num(r["wheel_gain"], 4), num(r["stroke_gain"], 4), num(r["wheel_load_ratio"], 4),
-                     num(r["body_accel_m_s2"], 4), ("yes" if ok else "NO") + mark])
+                     num(r["body_accel_m_s2"], 4), num(r.get("energy_balance_residual", math.nan), 2),
+                     ("yes" if ok else "NO") + mark])
     out = console()
     out.print(table(f"{Path(config).stem}: M = {num(car.body_mass)} kg, m = {num(car.wheel_mass)} kg, "
                     f"k_t = {num(car.tire_stiffness * 1e-3)} kN/m",
                     ["road mm", "f Hz", "body/road", "wheel/road", "stroke/road", "wheel load ratio",
-                     "body accel m/s^2", "converged, valid"], rows, right=range(7)))
+                     "body accel m/s^2", "energy balance", "converged, valid"], rows, right=range(8)))
     bad = int((~df["converged"]).sum())
     if bad:
         out.print(f"warning: {bad} of {len(df)} points did not converge; their numbers are not a periodic state")
