@@ -179,7 +179,8 @@ def test_closed_chamber_c0_against_a_simulation(reference):
     k = L.complex_stiffness(m, f, elements=False)
     # 1e-3: the open-valve limit is reached up to (f/f0)^2 (c_inf/c0) ~ 2e-4 and the phase lag (~3e-4)
     assert abs(k) == pytest.approx(L.c0(m), rel=1e-3)
-    for r in (characterize(m, 1e-4, f, protocol="cycles", cycles=3), characterize(m, 1e-4, f)):
+    # adiabatic with a valve: no periodic state; the rig protocol and the cycle at the energy at rest
+    for r in (characterize(m, 1e-4, f, protocol="cycles", cycles=3), characterize(m, 1e-4, f, protocol="fixed_energy")):
         # 0.1 mm: the gas nonlinearity (kappa A z/V ~ 2e-3) enters c_dyn at second order (~4e-6), the
         # integrator and shooting tolerances below 1e-5 (measured: 6e-6 and 2e-5 off |K|)
         assert r.converged

@@ -11,6 +11,10 @@ import pytest
 
 from airspring.analysis.scaling import fit_power_law, tuning_frequency_law
 from airspring.analysis.tuning import tuning_point
+
+#: adiabatic models (the paper's linear theory): the cycle at the gas's energy at rest -- without a heat
+#: path no periodic state exists, the dissipated work stays in the gas
+FIXED = "fixed_energy"
 from airspring.physics.valves import PressureLimitingValve
 
 from helpers_models import c0_closed, cinf_closed, reference
@@ -25,7 +29,7 @@ def zener_wd_max(a):
 
 @pytest.fixture(scope="module")
 def orifice_points():
-    return {(area, a): tuning_point(reference(h=0.0, area=area), a) for area in AREAS for a in AMPLITUDES
+    return {(area, a): tuning_point(reference(h=0.0, area=area), a, protocol=FIXED) for area in AREAS for a in AMPLITUDES
             if area == 4e-6 or a == 1e-3}
 
 
@@ -72,7 +76,7 @@ def test_pressure_limiting_valve():
         for a in (1e-3, 2e-3):
             v = PressureLimitingValve(between=("upper", "lower"), opening_pressure=0.0, area_resilience=s,
                                       max_area=1e-3, leak_area=1e-8)
-            pts[(s, a)] = tuning_point(reference(h=0.0, valve=v), a, f_lo=1e-2, f_hi=1e3)
+            pts[(s, a)] = tuning_point(reference(h=0.0, valve=v), a, f_lo=1e-2, f_hi=1e3, protocol=FIXED)
     exponent, _ = fit_power_law(res, [pts[(s, 1e-3)].frequency for s in res])
     assert exponent == pytest.approx(1.0, abs=0.02)
     for (s, a), tp in pts.items():

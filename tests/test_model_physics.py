@@ -76,7 +76,7 @@ def test_linear_valve_matches_zener(ratio):
     # c_dyn = |K|, W_d = pi a^2 Im K to 0.2 % (MODEL.md "Linear theory").
     a, f0 = 1e-4, 1.0
     model = linear_reference(f0=f0, h=0.0, solver=TIGHT)
-    r = characterize(model, a, ratio * f0)
+    r = characterize(model, a, ratio * f0, protocol="fixed_energy")   # adiabatic: the cycle at the energy at rest
     K = zener(ratio * f0, f0)
     assert r.converged
     assert r.cdyn == pytest.approx(abs(K), rel=2e-3)
@@ -89,8 +89,8 @@ def test_linear_valve_matches_zener(ratio):
 def test_open_and_closed_valve_limits(make):
     # f << f0: one soft spring, c0 (1); f >> f0: two parallel springs, c_inf (5); within 0.5 %
     model = make()
-    slow = characterize(model, 1e-3, 1e-3)
-    fast = characterize(model, 1e-3, 1e3)
+    slow = characterize(model, 1e-3, 1e-3, protocol="fixed_energy")   # adiabatic: no periodic state,
+    fast = characterize(model, 1e-3, 1e3, protocol="fixed_energy")    # the cycle at the energy at rest
     assert slow.cdyn == pytest.approx(c0_closed(), rel=5e-3)
     assert fast.cdyn == pytest.approx(cinf_closed(), rel=5e-3)
 

@@ -389,7 +389,7 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
     fz = first_harmonic(cols["z"])
     ft = first_harmonic(cols["tire_force"])
     fa = first_harmonic(cols["body_accel"])
-    balance = period_balance(lfd, lay, sh.y_end, cols["z"], cols["pressure"])
+    balance = period_balance(lfd, lay, sh.y_end, cols["z"], cols["pressure"], sh.residual)
     converged = bool(sh.converged and hist_ok and balance.ok)
     valid, validity = _validity(lfd, P, sh, cols, converged, max_temperature)
     if sh.converged and not hist_ok:

@@ -14,7 +14,9 @@ the work done on the gas by the volume change equals the heat it lost through th
 heat of the bellows and does not enter the gas). The integrator carries :math:`W_{pV}`,
 :math:`Q_{in}`, :math:`W_{gas}` and :math:`W_{el}` as quadratures of the state vector; a
 state whose :math:`|W_{pV} + Q_{in}|` exceeds :data:`BALANCE_TOL` of the work of its cycle
-is not a periodic state, whatever the residual of the period map says (:func:`cycle_balance`).
+is not a periodic state, whatever the residual of the period map says (:func:`cycle_balance`),
+unless the residual of its energies accounts for the gain (the period map's residual times the
+energy scale: a state found to that residual cannot resolve a smaller gain).
 
 Where a group of chambers joined by valves has no heat path (:math:`h \sum_{i\in g} A_{W,i} = 0`)
 and a valve open at rest throttles flow inside it, the throttling raises the gas's entropy every
@@ -33,10 +35,11 @@ __all__ = ["BALANCE_TOL", "CycleBalance", "NoPeriodicState", "cycle_balance", "g
            "volume_work_scale",
            "unheated_groups", "no_periodic_state", "check_heat_path"]
 
-#: largest relative residual :math:`|W_{pV} + Q_{in}|` / (work of the cycle) of a periodic state. The
-#: states of the reference LFD over 0.1-10 mm and 0.1-100 Hz close it to 3e-9 .. 2.6e-4 (the shooting
-#: resolves the energies to its tolerance of the state scale, about 1e-7 of the internal energy); a state
-#: without a heat path misses it by order 1 (the whole dissipation stays in the gas)
+#: largest relative residual :math:`|W_{pV} + Q_{in}|` / (work of the cycle) of a periodic state, beyond
+#: the gain its period-map residual accounts for. The states of the reference LFD over 0.1-10 mm and
+#: 0.1-100 Hz close it to 1.5e-9 .. 2.6e-4 (the shooting resolves the energies to its residual of the
+#: state scale, the internal energy); a state without a heat path misses it by order 1 (the whole
+#: dissipation stays in the gas: 3 mm at 2 Hz, 5.9 J of 5.9 J)
 BALANCE_TOL = 1e-2
 
 
@@ -54,7 +57,8 @@ class CycleBalance:
     by the bellows elements), ``work`` :math:`W_d = W_{gas} + W_{el}` (mechanical work done on the
     spring), ``residual`` :math:`|W_{pV} + Q_{in}|` over the work of the cycle (the largest of
     :math:`|W_{pV}|`, :math:`|Q_{in}|`, :math:`|W_d|` and the quadrature's round-off ``floor``),
-    ``tol`` the tolerance it is held to. ``work_on_gas``, ``heat_lost`` and ``elements`` are NaN
+    ``tol`` the tolerance it is held to, ``unresolved`` [J] the gain the state's periodicity residual
+    accounts for (added to the allowance ``tol`` times the work). ``work_on_gas``, ``heat_lost`` and ``elements`` are NaN
     where only the gain was measured (:func:`gain_balance`).
     """
 
@@ -65,11 +69,13 @@ class CycleBalance:
     work: float
     residual: float
     tol: float = BALANCE_TOL
+    scale: float = 0.0
+    unresolved: float = 0.0
 
     @property
     def ok(self) -> bool:
-        """The balance closes: the state can be periodic."""
-        return bool(np.isfinite(self.residual) and self.residual <= self.tol)
+        """The balance closes: the gain is within ``tol`` of the work, or what the periodicity residual leaves unresolved."""
+        return bool(np.isfinite(self.residual) and abs(self.gain) <= self.tol * self.scale + self.unresolved)
 
     def text(self) -> str:
         """One line: the terms of the balance and its residual against the tolerance."""
@@ -78,7 +84,8 @@ class CycleBalance:
                     f"(relative {self.residual:.3g})")
         s = (f"cycle energy balance: work done on the gas {self.work_on_gas:.4g} J, heat it lost "
              f"{self.heat_lost:.4g} J (elements dissipated {self.elements:.4g} J of W_d = {self.work:.4g} J), "
-             f"residual {self.residual:.3g} (tolerance {self.tol:.3g})")
+             f"residual {self.residual:.3g} (tolerance {self.tol:.3g}"
+             + (f" and {self.unresolved:.2g} J unresolved by the periodicity residual)" if self.unresolved else ")"))
         if not self.ok:
             s += ": the gas gains energy every cycle, not a periodic state"
         return s
@@ -89,7 +96,7 @@ class CycleBalance:
                 "work_on_gas_j": float(self.work_on_gas), "heat_lost_j": float(self.heat_lost)}
 
 
-def cycle_balance(w_pv, q_in, w_gas, w_el, floor=0.0, tol=BALANCE_TOL) -> CycleBalance:
+def cycle_balance(w_pv, q_in, w_gas, w_el, floor=0.0, tol=BALANCE_TOL, unresolved=0.0) -> CycleBalance:
     r"""The balance of one period from its quadratures [J] (module docstring).
 
     Parameters
@@ -101,13 +108,16 @@ def cycle_balance(w_pv, q_in, w_gas, w_el, floor=0.0, tol=BALANCE_TOL) -> CycleB
         is measured against it.
     tol : float
         Relative tolerance (:data:`BALANCE_TOL`).
+    unresolved : float
+        The gain [J] the state's periodicity residual accounts for (:func:`period_balance`).
     """
     w_pv, q_in, w_gas, w_el = (float(v) for v in (w_pv, q_in, w_gas, w_el))
     work = w_gas + w_el
     scale = max(abs(w_pv), abs(q_in), abs(work), float(floor))
     residual = abs(w_pv + q_in) / scale if scale > 0 else 0.0
     return CycleBalance(gain=w_pv + q_in, work_on_gas=w_pv, heat_lost=-q_in, elements=w_el, work=work,
-                        residual=residual if np.isfinite(residual) else float("inf"), tol=tol)
+                        residual=residual if np.isfinite(residual) else float("inf"), tol=tol, scale=scale,
+                        unresolved=float(unresolved))
 
 
 def gain_balance(gained, work, floor=0.0, tol=BALANCE_TOL) -> CycleBalance:
@@ -121,7 +131,7 @@ def gain_balance(gained, work, floor=0.0, tol=BALANCE_TOL) -> CycleBalance:
     scale = max(abs(gained), abs(work), float(floor))
     residual = abs(gained) / scale if scale > 0 else 0.0
     return CycleBalance(gain=gained, work_on_gas=float("nan"), heat_lost=float("nan"), elements=float("nan"), work=work,
-                        residual=residual if np.isfinite(residual) else float("inf"), tol=tol)
+                        residual=residual if np.isfinite(residual) else float("inf"), tol=tol, scale=scale)
 
 
 def volume_work_scale(model, z, pressure) -> float:
@@ -137,10 +147,20 @@ def volume_work_scale(model, z, pressure) -> float:
     return WD_ROUNDOFF * 4.0 * 0.5 * float(np.ptp(z)) * gross
 
 
-def period_balance(model, lay, y_end, z, pressure, tol=BALANCE_TOL) -> CycleBalance:
-    """:func:`cycle_balance` of a period integrated with its quadratures from zero (``y_end`` its end state, ``lay`` the layout)."""
+def period_balance(model, lay, y_end, z, pressure, periodicity=0.0, tol=BALANCE_TOL) -> CycleBalance:
+    """:func:`cycle_balance` of a period integrated with its quadratures from zero.
+
+    ``y_end`` is its end state and ``lay`` the state layout; ``z`` [m] and ``pressure`` [Pa] the
+    samples over the period; ``periodicity`` the residual of the period map relative to the state
+    scales (the energies' scale is the internal energy at rest,
+    :func:`~airspring.numerics.solve.state_scales`), so that the gain it accounts for is
+    ``periodicity`` times the gas's energy at rest -- where the energies were in the residual.
+    """
+    if model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers) == 0:
+        periodicity = 0.0      # the shooting holds the energy fixed and leaves it out of its residual
+    u_rest = float(model.initial_masses().sum() * model.gas.cv * model.initial_temperature)
     return cycle_balance(y_end[lay["w_pv"]], y_end[lay["q_in"]], y_end[lay["w_gas"]], y_end[lay["w_elements"]],
-                         floor=volume_work_scale(model, z, pressure), tol=tol)
+                         floor=volume_work_scale(model, z, pressure), tol=tol, unresolved=float(periodicity) * u_rest)
 
 
 def unheated_groups(model) -> list[list[str]]:

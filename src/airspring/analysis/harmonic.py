@@ -4,10 +4,13 @@ r"""Characteristics of an LFD under harmonic excitation (paper section 3.2, eq. 
 a :class:`HarmonicResult`: dynamic stiffness, dissipated energy and loss angle of the total
 force and of its gas and bellows parts, the force loop and the mean gas temperatures.
 
-Two protocols (docs/model.md, section 8): ``"periodic"`` (default) is the true periodic steady state,
+Three protocols (docs/model.md, section 8): ``"periodic"`` (default) is the true periodic steady state,
 including the thermal balance of dissipation against wall heat transfer, found by Newton
 shooting; ``"cycles"`` is the rig protocol "N cycles from rest", whose last cycle is reported
-with its cycle-to-cycle change. Every result says which it is, whether it converged and whether it
+with its cycle-to-cycle change; ``"fixed_energy"`` (a model without heat exchange only) is the
+cycle whose states repeat except the gas's total energy, held at its value at rest: the state
+about which the linear theory is taken (docs/model.md, section 9), not a periodic state -- the
+gas gains the dissipated work every cycle (``energy_drift``, and the ``balance`` says so). Every result says which it is, whether it converged and whether it
 is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where the periodic state
 is not found or not valid it carries the thermal balance of the point
 (:func:`~airspring.analysis.thermal.thermal_balance`), and where that balance says a plausible
@@ -39,7 +42,7 @@ from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_ba
 
 __all__ = ["PROTOCOLS", "CYCLE_TOL", "HarmonicResult", "characterize", "prime_jenkins"]
 
-PROTOCOLS = ("periodic", "cycles")
+PROTOCOLS = ("periodic", "cycles", "fixed_energy")
 #: "cycles" protocol: the last cycle counts as settled when c_dyn changed less than this over it
 CYCLE_TOL = 1e-3
 #: "cycles" protocol: cycles from rest when none are given
@@ -144,7 +147,8 @@ class HarmonicResult(HistoryResult):
         """
         from ..plotting import plot_loop
         if not self.ok and kw.get("title") is None:
-            status = "periodic steady state" if self.protocol == "periodic" else "cycles from rest"
+            status = {"periodic": "periodic steady state", "cycles": "cycles from rest"}.get(self.protocol,
+                                                                                             "fixed-energy cycle")
             flags = [t for t, bad in (("NOT converged", not self.converged), ("NOT VALID", not self.valid)) if bad]
             kw["title"] = (f"{self.amplitude * 1e3:g} mm at {self.frequency:g} Hz ({status}, {', '.join(flags)}: "
                            f"not a usable result)")
@@ -196,10 +200,10 @@ def _check_protocol(protocol, cycles):
         close = difflib.get_close_matches(str(protocol), PROTOCOLS, n=1)
         raise ValueError(f"protocol = {protocol!r}: expected one of {PROTOCOLS}"
                          + (f"; did you mean {close[0]!r}?" if close else ""))
-    if protocol == "periodic":
+    if protocol != "cycles":
         if cycles is not None:
             raise ValueError(f"cycles = {cycles!r} applies to protocol='cycles' (N cycles from rest); the "
-                             f"periodic steady state takes no number of cycles: pass protocol='cycles' or drop cycles")
+                             f"protocol {protocol!r} takes no number of cycles: pass protocol='cycles' or drop cycles")
         return None
     if cycles is None:
         return DEFAULT_CYCLES
@@ -353,7 +357,7 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
     wd_el = elem.wd if run.wd_elements is None else run.wd_elements
     mean_t = cols["temperature"].mean(axis=0)
     if run.y_end is not None:
-        balance = period_balance(model, run.layout, run.y_end, z, cols["pressure"])
+        balance = period_balance(model, run.layout, run.y_end, z, cols["pressure"], run.residual)
     else:   # the rig protocol: the energy gained over the last cycle (W_pV + Q_in by the first law)
         balance = gain_balance(run.energy_change, wd_gas + wd_el, volume_work_scale(model, z, cols["pressure"]))
     valid, why = check_validity(model, temperature=cols["temperature"], pressure=cols["pressure"],
@@ -361,13 +365,14 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
                                 wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
                                 roundoff=wd_roundoff(a, max(abs(total.f_max), abs(total.f_min), abs(gas.f_max),
                                                             abs(gas.f_min))),
-                                periodic=protocol == "periodic", max_temperature=max_temperature)
+                                periodic=protocol != "cycles", max_temperature=max_temperature)
     return HarmonicResult(
         amplitude=a, frequency=exc.frequency, offset=exc.offset, protocol=protocol,
         cdyn=total.cdyn, wd=wd_gas + wd_el, loss_angle=total.loss_angle,
         cdyn_gas=gas.cdyn, wd_gas=wd_gas, loss_angle_gas=gas.loss_angle,
         cdyn_elements=elem.cdyn, wd_elements=wd_el, mean_temperature=mean_t,
-        converged=bool(run.converged and (protocol != "periodic" or balance.ok)), residual=run.residual, iterations=run.iterations, energy_drift=run.energy_drift,
+        converged=bool(run.converged and (protocol != "periodic" or balance.ok)), residual=run.residual,
+        iterations=run.iterations, energy_drift=run.energy_drift,
         chamber_names=model.chamber_names, time=t_out, **cols, wd_loop=total.wd,
         state=run.state, jacobian=run.jacobian, steps=stats.accepted, periods=run.periods,
         valid=bool(valid), validity=why, max_temperature=float(max_temperature), thermal=run.thermal,
@@ -387,8 +392,9 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
         [Hz].
     offset : float, str or pint.Quantity
         Static compression [m]; the gas starts from rest, isothermally preloaded to it.
-    protocol : {"periodic", "cycles"}
-        Periodic steady state (default), or ``cycles`` cycles from rest (test-rig protocol).
+    protocol : {"periodic", "cycles", "fixed_energy"}
+        Periodic steady state (default), ``cycles`` cycles from rest (test-rig protocol), or the
+        cycle at the gas's energy at rest of a model without heat exchange (module docstring).
     cycles : int, optional
         Number of cycles from rest (>= 2, default 20); only with ``protocol="cycles"`` (a
         ValueError with the periodic protocol, which takes no number of cycles).
@@ -405,6 +411,8 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     NoPeriodicState
         ``protocol="periodic"`` where a group of chambers dissipates in its valves without a heat
         path (:func:`~airspring.analysis.energy.no_periodic_state`), before any shooting.
+    ValueError
+        ``protocol="fixed_energy"`` on a model with heat exchange (its energy is not conserved).
 
     Returns
     -------
@@ -430,9 +438,14 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     stats = Stats()
     if protocol == "periodic":
         check_heat_path(model)      # no periodic state to look for: say so before any shooting
-        run = _periodic(model, exc, t_out, stats, x_guess, max_temperature)
-    else:
+    elif protocol == "fixed_energy" and model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers) > 0:
+        raise ValueError(f"protocol = 'fixed_energy' holds the gas's energy at rest, which needs a model without heat "
+                         f"exchange; this one has h = {model.heat_transfer_coefficient:g} W/(m^2 K) on a wall area: "
+                         f"use protocol='periodic'")
+    if protocol == "cycles":
         run = _cycles(model, exc, t_out, stats, cycles)
+    else:
+        run = _periodic(model, exc, t_out, stats, x_guess, max_temperature)
     r = _result(model, exc, protocol, run, t_out, stats, max_temperature)
     if r.thermal is None and not r.ok:
         r.thermal = _balance(model, exc, max_temperature)

@@ -42,7 +42,7 @@ def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, sampl
     def solve(f, x_guess):
         r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles, samples=samples,
                          x_guess=x_guess, max_temperature=max_temperature)
-        return r.summary(), (r.state if protocol == "periodic" and r.converged else None)
+        return r.summary(), (r.state if protocol != "cycles" and r.converged else None)
 
     def base(f):
         return {"set": set_index, "amplitude_mm": amplitude * 1e3, "frequency_hz": f}
