@@ -318,7 +318,7 @@ def _balance(model, exc, max_temperature):
 
 
 def _cycles(model, exc, t_out, stats, cycles) -> _Run:
-    """The rig protocol: ``cycles`` cycles from rest; the last one is recorded with the one before.
+    r"""The rig protocol: ``cycles`` cycles from rest; the last one is recorded with the one before.
 
     The gas's energy gain over the last cycle is its energy at the end less that at the first sample
     of the cycle, :math:`\sum_i p_i V_i/(\kappa - 1)`.

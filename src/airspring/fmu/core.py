@@ -33,6 +33,7 @@ error and makes ``doStep`` return ``Discard``.
 from __future__ import annotations
 
 import base64
+import contextlib
 import math
 import re
 import sys
@@ -41,7 +42,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
-__all__ = ["LFDCore", "Variable", "CONFIG_RESOURCE", "UNITS", "INPUT_KINDS", "pin_module"]
+__all__ = ["LFDCore", "Variable", "CONFIG_RESOURCE", "UNITS", "INPUT_KINDS", "pin_module", "scipy_hidden"]
 
 #: name of the configuration file in the FMU's resources
 CONFIG_RESOURCE = "lfd.toml"
@@ -67,6 +68,34 @@ def pin_module(name: str) -> None:
     module = sys.modules.get(name)
     if module is not None:
         _PINNED.append(module.__dict__)
+
+
+@contextlib.contextmanager
+def scipy_hidden():
+    """Keep scipy out of the process while the FMU's runtime is first imported and built.
+
+    The runtime (configuration, model, compiled kernels, :class:`~airspring.analysis.force_element.ForceElement`)
+    needs numpy only, but two libraries import scipy on their own when they are imported: numba probes
+    ``scipy.linalg.cython_blas`` for its ``np.dot`` (our kernels use none) and pint probes ``scipy`` for
+    optional wrappers. ``scipy.linalg`` loads scipy's bundled gfortran and OpenBLAS runtimes, whose
+    finalizer aborts a C host at its exit ("free(): corrupted unsorted chunks", after the results are
+    complete). Inside the block ``import scipy`` raises ImportError (both probes take it as "not
+    installed"); afterwards scipy is importable again, on demand. Where scipy is already loaded (a Python
+    host such as FMPy) nothing changes.
+    """
+    if "scipy" in sys.modules:
+        yield
+        return
+    sys.modules["scipy"] = None
+    try:
+        try:
+            import numba.np.arraymath  # noqa: F401  (numba's BLAS probe runs on this import)
+        except ImportError:
+            pass
+        yield
+    finally:
+        if "scipy" in sys.modules and sys.modules["scipy"] is None:
+            del sys.modules["scipy"]
 
 
 def _ident(name: str) -> str:
@@ -148,14 +177,15 @@ class LFDCore(ABC):
     inputs = "compression"
 
     def _setup(self, resources) -> None:
-        from ..analysis.force_element import ForceElement
-        from ..io.config import load_config
         pin_module(type(self).__module__)
-        self._base = load_config(Path(resources) / CONFIG_RESOURCE)
+        with scipy_hidden():      # the runtime needs numpy only (scipy_hidden)
+            from ..analysis.force_element import ForceElement
+            from ..io.config import load_config
+            self._base = load_config(Path(resources) / CONFIG_RESOURCE)
+            self._fe = ForceElement(self._base)
         self._params, self._dirty, self._t0, self.level_to_load = {}, False, 0.0, False
         names, variables, self._compression = INPUT_KINDS[self.inputs]
         self._inputs = dict.fromkeys(names, 0.0)
-        self._fe = ForceElement(self._base)
         self._out = self._fe.output
         self._vars = variables(self) + self._io_variables() + self._parameter_variables()
 
