@@ -171,7 +171,7 @@ def test_vehicle_response_balance_and_no_heat_path():
     from airspring.vehicle import load_quarter_car, response
     car = load_quarter_car("examples/quarter_car.toml")
     r = response(car, [1e-3], [1.5], workers=1, progress=False).table
-    # measured 2e-6 (the response's shooting tolerance 3e-7 of the state scales)
+    # measured 5.8e-8 at 1 mm, 1.5 Hz (6e-7 at 12 Hz): the response shoots to 3e-7 of the state scales
     assert bool(r["converged"].iloc[0]) and r["energy_balance_residual"].iloc[0] < 1e-3
     cold = replace(car, lfd=_no_heat(car.lfd))
     r = response(cold, [1e-3], [1.5, 3.0], workers=1, progress=False).table
