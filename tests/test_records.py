@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 
 from airspring.analysis.harmonic import characterize
-from airspring.analysis.records import analyze_directory, analyze_record, nominal_from_name, smoothed_cdyn
+from airspring.analysis.records import (analyze_directory, analyze_record, loop_model_cdyn, nominal_from_name,
+                                       smoothed_cdyn)
 from airspring.io.records import Record, RecordError, read_dma, read_record
-from airspring.physics.elements import Masing, Maxwell, Spring, jenkins_dissipation, jenkins_force
+from airspring.physics.elements import Jenkins, Masing, Maxwell, Spring, jenkins_dissipation, jenkins_force
 from airspring.plotting_records import plot_record_sweep
 
 from helpers_models import reference
@@ -153,6 +154,64 @@ def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitud
     # the test can tell: eq. (18) on the raw samples reads 2.3-6.8 % high, the fixed 20-harmonic
     # low-pass of earlier versions 0.1-0.7 %
     assert np.mean(raw_bias) > 0.02 and np.mean(smooth_bias) > 0.003
+
+
+#: bellows whose loops have friction corners at 0.3 mm: a stiff Jenkins element (slips after 15 um of its
+#: 300 um stroke) and a Masing element with a stiff first branch; 25-50 N force amplitude at 0.1-1 Hz
+CORNER_BELLOWS = {"jenkins": [Spring(8e3), Jenkins(1e6, 15.0)],
+                  "masing": [Spring(8e3), Masing((1e6, 2e5, 6e4), (10.0, 15.0, 10.0))]}
+
+
+@pytest.fixture(scope="module")
+def corner_loops():
+    """Periodic loops at 0.3 mm of the reference LFD with each of :data:`CORNER_BELLOWS`: (name, f, z, force, c_dyn)."""
+    out = []
+    for name, bellows in CORNER_BELLOWS.items():
+        model = reference(h=12.0, alpha=0.85, elements=bellows)
+        for f in MC_FREQUENCIES:
+            r = characterize(model, 0.3e-3, f)
+            assert r.converged and r.valid
+            out.append((name, f, r.z, r.force, r.cdyn))
+    return out
+
+
+def test_small_amplitude_cdyn_of_cusp_loops_is_unbiased(corner_loops):
+    """0.3 mm, 2 N force and 0.002 mm displacement noise, 3 cycles of 200 samples, 100 seeded records per loop.
+
+    The loops turn sharply at the stroke's ends (the friction sticks): the loop model truncated at
+    BIC's harmonics rings there, and without the Fejér mean of the truncated model
+    (``taper=False``) c_dyn read high (measured on these records: +0.5 to +1.1 % at 0.1 and 1 Hz).
+    """
+    rng = np.random.default_rng(23)
+    bias, untapered, covered = [], [], []
+    for name, f, z, force, truth in corner_loops:
+        n = len(z)
+        t = np.arange(3 * n) / (n * f)
+        est, se, old = [], [], []
+        for _ in range(100):
+            rec = Record(t, np.tile(z, 3) + 2e-6 * rng.standard_normal(3 * n),
+                         np.tile(force, 3) + 2.0 * rng.standard_normal(3 * n))
+            a = analyze_record(rec)
+            est.append(a.cdyn_record)
+            se.append(a.cdyn_se)
+            old.append(loop_model_cdyn(a.cycle_force, a.amplitude, a.force_noise, taper=False)[0])
+        est, se = np.array(est), np.array(se)
+        b = np.mean(est) / truth - 1
+        # each loop within 0.75 %: the Monte Carlo mean of 100 records carries 0.03-0.13 % (1 sigma);
+        # measured -0.04 .. +0.47 % (200 records: +0.49 % at 0.1 Hz with the stiff Jenkins element, the
+        # largest residual; the Masing loops +0.13 .. +0.16 %)
+        assert abs(b) < 0.0075, (name, f, b)
+        assert np.mean(se) == pytest.approx(np.std(est), rel=0.25)
+        bias.append(b)
+        untapered.append(np.mean(old) / truth - 1)
+        covered.extend(np.abs(est - truth) < 1.96 * se)
+    # over the six loops within 0.3 %: measured +0.16 % (0.03 % of Monte Carlo error); untapered +0.51 %
+    assert abs(np.mean(bias)) < 0.003
+    # the test can tell: the estimator without the Fejér mean reads higher on the same records, by 0.35 %
+    # (+1.3 and +0.8 % at 0.1 Hz)
+    assert np.mean(untapered) - np.mean(bias) > 0.002
+    # 95 % intervals cover the truth in 90-99 % of the 600 records (binomial sd 0.9 %)
+    assert 0.90 <= np.mean(covered) <= 0.99
 
 
 # --- the bundled synthetic rig records (tests/data) ----------------------------------------------------------

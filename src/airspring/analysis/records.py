@@ -360,6 +360,21 @@ def harmonic_count(cycle_force, max_harmonics: int | None = None) -> int:
 CDYN_HARMONICS = 25
 #: parametric bootstrap draws of the noise bias and standard error of c_dyn
 CDYN_DRAWS = 100
+#: level of the test whether the harmonics beyond the loop model's carry content (a friction corner)
+CUT_CONTENT_LEVEL = 0.95
+
+
+def _cut_content(spec, h_model, h, sd) -> bool:
+    r"""Whether harmonics ``h_model+1 .. h`` of ``spec`` carry more than noise of ``sd`` per real part.
+
+    Under noise alone :math:`\sum_k |c_k|^2/\mathrm{sd}^2` is :math:`\chi^2` with :math:`2(h - h_{model})`
+    degrees of freedom; content is declared above its :data:`CUT_CONTENT_LEVEL` quantile.
+    """
+    if h <= h_model:
+        return False
+    from scipy.stats import chi2
+    stat = float(np.sum(np.abs(spec[h_model + 1:h + 1]) ** 2)) / sd ** 2
+    return bool(stat > chi2.ppf(CUT_CONTENT_LEVEL, 2 * (h - h_model)))
 
 
 def _trig_ptp(spec, n, fine=10):
@@ -368,7 +383,7 @@ def _trig_ptp(spec, n, fine=10):
 
 
 def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amplitude_se=0.0,
-                    draws=CDYN_DRAWS, seed=0):
+                    draws=CDYN_DRAWS, seed=0, taper=True):
     r"""Eq. (18) without the bias of noisy extremes: c_dyn [N/m], its standard error [N/m] and the loop model's harmonics.
 
     .. math:: c_{dyn} = \frac{\max_t \tilde F(t) - \min_t \tilde F(t) - b}{2\hat z}
@@ -385,10 +400,23 @@ def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amp
     error is the copies' spread, combined with the relative error ``amplitude_se``/:math:`\hat z`
     of the amplitude. Fixed ``seed``: the same record gives the same numbers.
 
-    Monte Carlo on records of a model with Masing and Maxwell bellows (``tests/test_records.py``):
-    at 0.3 mm with 2 N of force noise the bias is below 0.15 % (the fixed 20-harmonic low-pass of
-    earlier versions read 0.4-0.7 % high, the raw samples' extremes several %) and the 95 %
-    interval covers the truth in 93-96 % of the records.
+    Cusp-shaped loops (friction corners, where the force turns sharply at the stroke's ends): BIC
+    keeps fewer harmonics than the corner has (each further one lies below the noise), and the loop
+    model truncated there rings (Gibbs) about the corner -- its extremes become narrow ripples, whose
+    noise lift is half that of the true loop's flat slipping branch, so :math:`b` came out too small
+    and c_dyn read high (+0.5 to +1.1 % at 0.3 mm with 2 N of noise). Where the harmonics beyond the
+    loop model carry content together (a :math:`\chi^2` test of their power against the noise at
+    :data:`CUT_CONTENT_LEVEL`, :func:`_cut_content`) the loop model is taken as its Fejér (Cesàro)
+    mean, :math:`c_k (1 - k/(H+1))`: the truncation without ringing (a positive kernel, no
+    overshoot). A smooth loop (gas, springs, dampers: the harmonics beyond BIC's are noise) keeps the
+    plain truncation. ``taper=False`` gives the estimator without this step (for comparison).
+
+    Monte Carlo on records of the model (``tests/test_records.py``): at 0.3 mm with 2 N of force
+    noise the bias is below 0.15 % with Masing and Maxwell bellows; with stiff Jenkins or Masing
+    corners +0.17 % on average over 0.1-5 Hz and at most +0.5 % (a stiff Jenkins element at 0.1 Hz,
+    against +1.3 % without the Fejér mean: where the test misses the cut content the plain
+    truncation is kept). The fixed 20-harmonic low-pass of earlier versions read 0.4-0.7 % high, the
+    raw samples' extremes several %; the 95 % interval covers the truth in 90-98 % of the records.
 
     Returns
     -------
@@ -422,6 +450,8 @@ def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amp
     model[h_model + 1:] = 0.0
     rng = np.random.default_rng(seed)
     sd = sigma * np.sqrt(n / (2.0 * m))
+    if taper and sd > 0 and _cut_content(spec, h_model, h, sd):   # a corner the loop model cuts: no ringing
+        model = model * np.clip(1.0 - np.arange(model.size) / (h_model + 1.0), 0.0, 1.0)
     noise = np.zeros((draws, spec.size), complex)
     noise[:, 1:h + 1] = sd * (rng.standard_normal((draws, h)) + 1j * rng.standard_normal((draws, h)))
     copies = _trig_ptp(model + noise, n)
