@@ -29,7 +29,8 @@ def zener_wd_max(a):
 
 @pytest.fixture(scope="module")
 def orifice_points():
-    return {(area, a): tuning_point(reference(h=0.0, area=area), a, protocol=FIXED) for area in AREAS for a in AMPLITUDES
+    return {(area, a): tuning_point(reference(h=0.0, area=area), a, protocol=FIXED)
+            for area in AREAS for a in AMPLITUDES
             if area == 4e-6 or a == 1e-3}
 
 

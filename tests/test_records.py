@@ -117,6 +117,16 @@ def small_amplitude_loops():
     return out
 
 
+def _noisy_records(rng, z, force, f, count=100):
+    """``count`` records of 3 cycles of the loop ``z`` [m], ``force`` [N] at ``f`` [Hz] with 0.002 mm and 2 N of
+    white noise (the rig data's), each analyzed (:func:`analyze_record`)."""
+    n = len(z)
+    t = np.arange(3 * n) / (n * f)
+    for _ in range(count):
+        yield analyze_record(Record(t, np.tile(z, 3) + 2e-6 * rng.standard_normal(3 * n),
+                                    np.tile(force, 3) + 2.0 * rng.standard_normal(3 * n)))
+
+
 def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitude_loops):
     """Issue 8: 0.3 mm, 2 N force and 0.002 mm displacement noise (the rig data's), 3 cycles of 200 samples.
 
@@ -125,13 +135,8 @@ def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitud
     rng = np.random.default_rng(8)
     covered, raw_bias, smooth_bias = [], [], []
     for f, z, force, truth in small_amplitude_loops:
-        n = len(z)
-        t = np.arange(3 * n) / (n * f)
         est, se, wd, wd_se = [], [], [], []
-        for _ in range(100):
-            rec = Record(t, np.tile(z, 3) + 2e-6 * rng.standard_normal(3 * n),
-                         np.tile(force, 3) + 2.0 * rng.standard_normal(3 * n))
-            a = analyze_record(rec)
+        for a in _noisy_records(rng, z, force, f):
             est.append(a.cdyn_record)
             se.append(a.cdyn_se)
             wd.append(np.mean(a.wd))
@@ -185,13 +190,8 @@ def test_small_amplitude_cdyn_of_cusp_loops_is_unbiased(corner_loops):
     rng = np.random.default_rng(23)
     bias, untapered, covered = [], [], []
     for name, f, z, force, truth in corner_loops:
-        n = len(z)
-        t = np.arange(3 * n) / (n * f)
         est, se, old = [], [], []
-        for _ in range(100):
-            rec = Record(t, np.tile(z, 3) + 2e-6 * rng.standard_normal(3 * n),
-                         np.tile(force, 3) + 2.0 * rng.standard_normal(3 * n))
-            a = analyze_record(rec)
+        for a in _noisy_records(rng, z, force, f):
             est.append(a.cdyn_record)
             se.append(a.cdyn_se)
             old.append(loop_model_cdyn(a.cycle_force, a.amplitude, a.force_noise, taper=False)[0])

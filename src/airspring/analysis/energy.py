@@ -57,9 +57,9 @@ class CycleBalance:
     by the bellows elements), ``work`` :math:`W_d = W_{gas} + W_{el}` (mechanical work done on the
     spring), ``residual`` :math:`|W_{pV} + Q_{in}|` over the work of the cycle (the largest of
     :math:`|W_{pV}|`, :math:`|Q_{in}|`, :math:`|W_d|` and the quadrature's round-off ``floor``),
-    ``tol`` the tolerance it is held to, ``unresolved`` [J] the gain the state's periodicity residual
-    accounts for (added to the allowance ``tol`` times the work). ``work_on_gas``, ``heat_lost`` and ``elements`` are NaN
-    where only the gain was measured (:func:`gain_balance`).
+    ``scale`` [J] that work, ``tol`` the tolerance it is held to, ``unresolved`` [J] the gain the state's periodicity residual
+    accounts for (added to the allowance ``tol`` times the work). ``work_on_gas``, ``heat_lost`` and
+    ``elements`` are NaN where only the gain was measured (:func:`gain_balance`).
     """
 
     gain: float
@@ -74,7 +74,7 @@ class CycleBalance:
 
     @property
     def ok(self) -> bool:
-        """The balance closes: the gain is within ``tol`` of the work, or what the periodicity residual leaves unresolved."""
+        """The balance closes: the gain is within ``tol`` of the work plus what the periodicity residual leaves open."""
         return bool(np.isfinite(self.residual) and abs(self.gain) <= self.tol * self.scale + self.unresolved)
 
     def text(self) -> str:
@@ -83,11 +83,11 @@ class CycleBalance:
             return (f"energy balance of the cycle: the gas gained {self.gain:.4g} J over it, W_d = {self.work:.4g} J "
                     f"(relative {self.residual:.3g})")
         s = (f"cycle energy balance: work done on the gas {self.work_on_gas:.4g} J, heat it lost "
-             f"{self.heat_lost:.4g} J (elements dissipated {self.elements:.4g} J of W_d = {self.work:.4g} J), "
-             f"residual {self.residual:.3g} (tolerance {self.tol:.3g}"
-             + (f" and {self.unresolved:.2g} J unresolved by the periodicity residual)" if self.unresolved else ")"))
+             f"{self.heat_lost:.4g} J (W_d {self.work:.4g} J, elements {self.elements:.4g} J), residual "
+             f"{self.residual:.3g} (tolerance {self.tol:.3g})")
         if not self.ok:
-            s += ": the gas gains energy every cycle, not a periodic state"
+            s += (f": the gas gains {self.gain:.4g} J every cycle ({self.unresolved:.2g} J within the periodicity "
+                  f"residual), not a periodic state")
         return s
 
     def summary(self) -> dict:
@@ -121,7 +121,7 @@ def cycle_balance(w_pv, q_in, w_gas, w_el, floor=0.0, tol=BALANCE_TOL, unresolve
 
 
 def gain_balance(gained, work, floor=0.0, tol=BALANCE_TOL) -> CycleBalance:
-    """The balance of a cycle that is not claimed periodic (the rig protocol): the energy the gas ``gained`` over it [J].
+    """The balance of a cycle not claimed periodic (the rig protocol): the energy the gas ``gained`` over it [J].
 
     By the first law ``gained`` is :math:`W_{pV} + Q_{in}` of the cycle, whose terms are not integrated
     separately there (``work_on_gas`` and ``heat_lost`` NaN); the residual is measured against the
@@ -135,7 +135,7 @@ def gain_balance(gained, work, floor=0.0, tol=BALANCE_TOL) -> CycleBalance:
 
 
 def volume_work_scale(model, z, pressure) -> float:
-    r"""Round-off of the period quadrature of :math:`W_{pV}` [J]: ``WD_ROUNDOFF`` times :math:`4\hat z \max_t\sum_i|p_i A_i|`.
+    r"""Round-off of the quadrature of :math:`W_{pV}` [J]: ``WD_ROUNDOFF`` times :math:`4\hat z\max_t\sum_i|p_i A_i|`.
 
     ``z`` [m] and ``pressure`` [Pa] (one column per chamber) are samples over the period; the
     quadrature integrates :math:`\sum_i p_i A_i \dot z` (absolute pressures), whose static and

@@ -10,8 +10,8 @@ shooting; ``"cycles"`` is the rig protocol "N cycles from rest", whose last cycl
 with its cycle-to-cycle change; ``"fixed_energy"`` (a model without heat exchange only) is the
 cycle whose states repeat except the gas's total energy, held at its value at rest: the state
 about which the linear theory is taken (docs/model.md, section 9), not a periodic state -- the
-gas gains the dissipated work every cycle (``energy_drift``, and the ``balance`` says so). Every result says which it is, whether it converged and whether it
-is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where the periodic state
+gas gains the dissipated work every cycle (``energy_drift``, and the ``balance`` says so). Every
+result says which it is, whether it converged and whether it is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where the periodic state
 is not found or not valid it carries the thermal balance of the point
 (:func:`~airspring.analysis.thermal.thermal_balance`), and where that balance says a plausible
 periodic state exists but Newton failed from rest, it is found by continuation
@@ -20,7 +20,8 @@ energy balance (:mod:`~airspring.analysis.energy`: the work done on the gas over
 the heat it lost); one that misses it is not converged, and where a group of chambers dissipates
 without a heat path no periodic state is looked for (:class:`~airspring.analysis.energy.NoPeriodicState`).
 
-The code has one function per protocol (``_periodic``, ``_cycles``), each handing its recorded
+The code has one function per way of finding the cycle (``_periodic``, also for ``"fixed_energy"``;
+``_cycles``), each handing its recorded
 period to one builder of the characteristics and their validity (``_result``).
 """
 from __future__ import annotations

@@ -217,8 +217,9 @@ def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
     if "energy_balance_residual" in df and df["energy_balance_residual"].notna().any():
         from ..analysis.energy import BALANCE_TOL
         worst = float(df["energy_balance_residual"].max())
+        rig = "; cycles from rest: for information" if "cycles" in what else ""
         out.print(f"cycle energy balance (work done on the gas = heat it lost): largest residual {num(worst, 3)} "
-                  f"(tolerance {num(BALANCE_TOL, 3)}{'; cycles from rest: for information' if 'cycles' in what else ''})")
+                  f"(tolerance {num(BALANCE_TOL, 3)}{rig})")
     if n_conv < n or n_valid < n:
         out.print("WARNING: marked points are not periodic states of plausible temperature; do not use their numbers")
     for k in [k for k in range(n) if failed.iloc[k]][:10]:
