@@ -176,6 +176,7 @@ def test_vehicle_response_balance_and_no_heat_path():
     cold = replace(car, lfd=_no_heat(car.lfd))
     r = response(cold, [1e-3], [1.5, 3.0], workers=1, progress=False).table
     assert not r["converged"].any() and r["error"].str.contains("no periodic state exists").all()
+    assert r["error"].str.contains("vehicle ride").all() and not r["error"].str.contains("--cycles").any()
 
 
 # -- the command line -----------------------------------------------------------------------------

@@ -607,7 +607,8 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False, "valid": False,
                  "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"}
                 for f in task[2]]
-    why = no_periodic_state(car.lfd)
+    why = no_periodic_state(car.lfd, instead="a ride in time over a sine road (airspring road sine, then "
+                                             "airspring vehicle ride; airspring.vehicle.ride)")
     if why:   # no periodic state to look for: every point says so, none is shot
         results = [failed(t, NoPeriodicState(why)) for t in tasks]
     else:

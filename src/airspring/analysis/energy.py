@@ -33,7 +33,7 @@ from .thermal import WD_ROUNDOFF
 
 __all__ = ["BALANCE_TOL", "CycleBalance", "NoPeriodicState", "cycle_balance", "gain_balance", "period_balance",
            "volume_work_scale",
-           "unheated_groups", "no_periodic_state", "check_heat_path"]
+           "unheated_groups", "RIG_PROTOCOL", "no_periodic_state", "check_heat_path"]
 
 #: largest relative residual :math:`|W_{pV} + Q_{in}|` / (work of the cycle) of a periodic state, beyond
 #: the gain its period-map residual accounts for. The states of the reference LFD over 0.1-10 mm and
@@ -186,17 +186,23 @@ def unheated_groups(model) -> list[list[str]]:
     return out
 
 
-def no_periodic_state(model) -> str:
-    """Why no periodic state exists (:func:`unheated_groups`), with what to do instead; empty where one may."""
+#: what to compute instead of a periodic state that does not exist: the rig's cycles from rest
+RIG_PROTOCOL = "the rig protocol (N cycles from rest: --cycles N, protocol='cycles')"
+
+
+def no_periodic_state(model, instead=RIG_PROTOCOL) -> str:
+    """Why no periodic state exists (:func:`unheated_groups`), with what to do instead; empty where one may.
+
+    ``instead`` names the computation left without a heat path (default :data:`RIG_PROTOCOL`).
+    """
     groups = unheated_groups(model)
     if not groups:
         return ""
     names = "; ".join("(" + ", ".join(g) + ")" for g in groups)
     return (f"no periodic state exists: chamber group {names} dissipates in its valves but has no heat path "
             f"(heat transfer coefficient {model.heat_transfer_coefficient:g} W/(m^2 K) times its wall area is 0), "
-            f"so the gas gains the dissipated work every cycle; use the rig protocol (N cycles from rest: "
-            f"--cycles N, protocol='cycles') or give the group a heat path ([heat_transfer] coefficient > 0 and "
-            f"a wall_area on its chambers)")
+            f"so the gas gains the dissipated work every cycle; use {instead} or give the group a heat path "
+            f"([heat_transfer] coefficient > 0 and a wall_area on its chambers)")
 
 
 def check_heat_path(model) -> None:
