@@ -4,17 +4,24 @@ r"""Characteristics of an LFD under harmonic excitation (paper section 3.2, eq. 
 a :class:`HarmonicResult`: dynamic stiffness, dissipated energy and loss angle of the total
 force and of its gas and bellows parts, the force loop and the mean gas temperatures.
 
-Two protocols (docs/model.md, section 8): ``"periodic"`` (default) is the true periodic steady state,
+Three protocols (docs/model.md, section 8): ``"periodic"`` (default) is the true periodic steady state,
 including the thermal balance of dissipation against wall heat transfer, found by Newton
 shooting; ``"cycles"`` is the rig protocol "N cycles from rest", whose last cycle is reported
-with its cycle-to-cycle change. Every result says which it is, whether it converged and whether it
-is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where the periodic state
+with its cycle-to-cycle change; ``"fixed_energy"`` (a model without heat exchange only) is the
+cycle whose states repeat except the gas's total energy, held at its value at rest: the state
+about which the linear theory is taken (docs/model.md, section 9), not a periodic state -- the
+gas gains the dissipated work every cycle (``energy_drift``, and the ``balance`` says so). Every
+result says which it is, whether it converged and whether it is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where the periodic state
 is not found or not valid it carries the thermal balance of the point
 (:func:`~airspring.analysis.thermal.thermal_balance`), and where that balance says a plausible
 periodic state exists but Newton failed from rest, it is found by continuation
-(:func:`~airspring.analysis.continuation.rescue`).
+(:func:`~airspring.analysis.continuation.rescue`). Every periodic state is held to its own cycle
+energy balance (:mod:`~airspring.analysis.energy`: the work done on the gas over the period equals
+the heat it lost); one that misses it is not converged, and where a group of chambers dissipates
+without a heat path no periodic state is looked for (:class:`~airspring.analysis.energy.NoPeriodicState`).
 
-The code has one function per protocol (``_periodic``, ``_cycles``), each handing its recorded
+The code has one function per way of finding the cycle (``_periodic``, also for ``"fixed_energy"``;
+``_cycles``), each handing its recorded
 period to one builder of the characteristics and their validity (``_result``).
 """
 from __future__ import annotations
@@ -31,11 +38,12 @@ from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state
 from .history import HistoryResult
 from .loops import loop_characteristics
 from .continuation import rescue
+from .energy import CycleBalance, check_heat_path, gain_balance, period_balance, volume_work_scale
 from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_balance, wd_roundoff
 
 __all__ = ["PROTOCOLS", "CYCLE_TOL", "HarmonicResult", "characterize", "prime_jenkins"]
 
-PROTOCOLS = ("periodic", "cycles")
+PROTOCOLS = ("periodic", "cycles", "fixed_energy")
 #: "cycles" protocol: the last cycle counts as settled when c_dyn changed less than this over it
 CYCLE_TOL = 1e-3
 #: "cycles" protocol: cycles from rest when none are given
@@ -50,7 +58,10 @@ class HarmonicResult(HistoryResult):
     ``cdyn_gas``, ``wd_gas``, ``loss_angle_gas`` and ``cdyn_elements``, ``wd_elements`` of
     its parts; ``mean_temperature`` [K] per chamber over the cycle; ``converged`` and
     ``residual`` (relative residual of the periodic map, or the relative change of c_dyn
-    over the last cycle for the ``"cycles"`` protocol); ``valid`` and ``validity`` (why
+    over the last cycle for the ``"cycles"`` protocol); ``balance`` the cycle energy balance
+    (:class:`~airspring.analysis.energy.CycleBalance`; a periodic state that misses it is not
+    converged; for the ``"cycles"`` protocol the energy the gas gained over the last cycle, for
+    information) and ``balance_residual`` its relative residual; ``valid`` and ``validity`` (why
     not: a temperature, pressure or mass that cannot be physical, a negative W_d, a mean gas
     temperature above ``max_temperature``; empty when valid); ``thermal`` the
     :class:`~airspring.analysis.thermal.ThermalBalance` estimated when the periodic state was
@@ -86,6 +97,12 @@ class HarmonicResult(HistoryResult):
     max_temperature: float = MAX_TEMPERATURE
     thermal: ThermalBalance | None = field(default=None, repr=False)
     continuation: str = ""
+    balance: CycleBalance | None = field(default=None, repr=False)
+
+    @property
+    def balance_residual(self) -> float:
+        """Relative residual of the cycle energy balance (NaN where none was formed)."""
+        return float("nan") if self.balance is None else self.balance.residual
 
     @property
     def ok(self) -> bool:
@@ -97,6 +114,8 @@ class HarmonicResult(HistoryResult):
         parts = []
         if not self.converged:
             parts.append(f"not converged (residual {self.residual:.3g})")
+            if self.protocol == "periodic" and self.balance is not None and not self.balance.ok:
+                parts.append(self.balance.text())
         if not self.valid:
             parts.append(f"not valid: {self.validity}")
         if parts and self.thermal is not None:
@@ -112,6 +131,8 @@ class HarmonicResult(HistoryResult):
              "cdyn_elements_n_per_mm": self.cdyn_elements * 1e-3, "wd_elements_j": self.wd_elements,
              "converged": bool(self.converged), "valid": bool(self.valid), "validity": self.validity,
              "residual": self.residual, "protocol": self.protocol}
+        if self.balance is not None:
+            d.update(self.balance.summary())
         for name, t in zip(self.chamber_names, self.mean_temperature):
             d[f"t_mean_{name}_k"] = float(t)
         if self.thermal is not None:
@@ -127,7 +148,8 @@ class HarmonicResult(HistoryResult):
         """
         from ..plotting import plot_loop
         if not self.ok and kw.get("title") is None:
-            status = "periodic steady state" if self.protocol == "periodic" else "cycles from rest"
+            status = {"periodic": "periodic steady state", "cycles": "cycles from rest"}.get(self.protocol,
+                                                                                             "fixed-energy cycle")
             flags = [t for t, bad in (("NOT converged", not self.converged), ("NOT VALID", not self.valid)) if bad]
             kw["title"] = (f"{self.amplitude * 1e3:g} mm at {self.frequency:g} Hz ({status}, {', '.join(flags)}: "
                            f"not a usable result)")
@@ -179,10 +201,10 @@ def _check_protocol(protocol, cycles):
         close = difflib.get_close_matches(str(protocol), PROTOCOLS, n=1)
         raise ValueError(f"protocol = {protocol!r}: expected one of {PROTOCOLS}"
                          + (f"; did you mean {close[0]!r}?" if close else ""))
-    if protocol == "periodic":
+    if protocol != "cycles":
         if cycles is not None:
             raise ValueError(f"cycles = {cycles!r} applies to protocol='cycles' (N cycles from rest); the "
-                             f"periodic steady state takes no number of cycles: pass protocol='cycles' or drop cycles")
+                             f"protocol {protocol!r} takes no number of cycles: pass protocol='cycles' or drop cycles")
         return None
     if cycles is None:
         return DEFAULT_CYCLES
@@ -211,6 +233,9 @@ class _Run:
     masses: tuple = ()
     thermal: ThermalBalance | None = None
     continuation: str = ""
+    y_end: np.ndarray | None = None   # end state with the quadratures over the period (periodic protocol)
+    layout: dict | None = None        # the state layout of y_end
+    energy_change: float | None = None  # the gas's energy gain over the recorded period [J] (cycles protocol)
 
 
 def _setup(model, exc):
@@ -255,7 +280,8 @@ def _from_shooting(sh, P, continuation="") -> _Run:
     return _Run(out=sh.out, converged=bool(sh.converged), residual=float(sh.residual),
                 wd_gas=float(sh.y_end[lay["w_gas"]]), wd_elements=float(sh.y_end[lay["w_elements"]]),
                 iterations=sh.iterations, energy_drift=sh.energy_drift, state=sh.x.copy(), jacobian=sh.jacobian,
-                periods=sh.periods, masses=(sh.x[:n], sh.y_end[:n]), continuation=continuation)
+                periods=sh.periods, masses=(sh.x[:n], sh.y_end[:n]), continuation=continuation, y_end=sh.y_end,
+                layout=lay)
 
 
 def _periodic(model, exc, t_out, stats, x_guess=None, max_temperature=MAX_TEMPERATURE) -> _Run:
@@ -293,7 +319,11 @@ def _balance(model, exc, max_temperature):
 
 
 def _cycles(model, exc, t_out, stats, cycles) -> _Run:
-    """The rig protocol: ``cycles`` cycles from rest; the last one is recorded with the one before."""
+    r"""The rig protocol: ``cycles`` cycles from rest; the last one is recorded with the one before.
+
+    The gas's energy gain over the last cycle is its energy at the end less that at the first sample
+    of the cycle, :math:`\sum_i p_i V_i/(\kappa - 1)`.
+    """
     P, scales, y_rest = _setup(model, exc)
     opts, T, samples = model.solver, exc.period, len(t_out)
     hist = np.zeros(P.nj + 1)
@@ -307,9 +337,11 @@ def _cycles(model, exc, t_out, stats, cycles) -> _Run:
     prev = loop_characteristics(p["z"], p["force"], p["zdot"] * T, exc.amplitude)
     last = loop_characteristics(c["z"], c["force"], c["zdot"] * T, exc.amplitude)
     residual = abs(last.cdyn - prev.cdyn) / abs(last.cdyn)
+    u_start = sum(c["pressure"][0, k] * ch.volume_at(c["z"][0]) for k, ch in enumerate(model.chambers))
+    gained = float(y_end[P.layout["energy"]].sum() - u_start / (model.gas.kappa - 1.0))
     # the quadratures ran from rest: W_d of the last cycle comes from its samples (wd_gas None)
     return _Run(out=out, converged=bool(residual <= CYCLE_TOL), residual=float(residual), periods=cycles,
-                masses=(y_end[:P.n],))
+                masses=(y_end[:P.n],), energy_change=gained)
 
 
 # -- the characteristics ---------------------------------------------------------------------
@@ -325,22 +357,27 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
     wd_gas = gas.wd if run.wd_gas is None else run.wd_gas
     wd_el = elem.wd if run.wd_elements is None else run.wd_elements
     mean_t = cols["temperature"].mean(axis=0)
+    if run.y_end is not None:
+        balance = period_balance(model, run.layout, run.y_end, z, cols["pressure"], run.residual)
+    else:   # the rig protocol: the energy gained over the last cycle (W_pV + Q_in by the first law)
+        balance = gain_balance(run.energy_change, wd_gas + wd_el, volume_work_scale(model, z, cols["pressure"]))
     valid, why = check_validity(model, temperature=cols["temperature"], pressure=cols["pressure"],
                                 mean_temperature=mean_t, masses=run.masses,
                                 wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
                                 roundoff=wd_roundoff(a, max(abs(total.f_max), abs(total.f_min), abs(gas.f_max),
                                                             abs(gas.f_min))),
-                                periodic=protocol == "periodic", max_temperature=max_temperature)
+                                periodic=protocol != "cycles", max_temperature=max_temperature)
     return HarmonicResult(
         amplitude=a, frequency=exc.frequency, offset=exc.offset, protocol=protocol,
         cdyn=total.cdyn, wd=wd_gas + wd_el, loss_angle=total.loss_angle,
         cdyn_gas=gas.cdyn, wd_gas=wd_gas, loss_angle_gas=gas.loss_angle,
         cdyn_elements=elem.cdyn, wd_elements=wd_el, mean_temperature=mean_t,
-        converged=run.converged, residual=run.residual, iterations=run.iterations, energy_drift=run.energy_drift,
+        converged=bool(run.converged and (protocol != "periodic" or balance.ok)), residual=run.residual,
+        iterations=run.iterations, energy_drift=run.energy_drift,
         chamber_names=model.chamber_names, time=t_out, **cols, wd_loop=total.wd,
         state=run.state, jacobian=run.jacobian, steps=stats.accepted, periods=run.periods,
         valid=bool(valid), validity=why, max_temperature=float(max_temperature), thermal=run.thermal,
-        continuation=run.continuation)
+        continuation=run.continuation, balance=balance)
 
 
 def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=None, samples=200,
@@ -356,8 +393,9 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
         [Hz].
     offset : float, str or pint.Quantity
         Static compression [m]; the gas starts from rest, isothermally preloaded to it.
-    protocol : {"periodic", "cycles"}
-        Periodic steady state (default), or ``cycles`` cycles from rest (test-rig protocol).
+    protocol : {"periodic", "cycles", "fixed_energy"}
+        Periodic steady state (default), ``cycles`` cycles from rest (test-rig protocol), or the
+        cycle at the gas's energy at rest of a model without heat exchange (module docstring).
     cycles : int, optional
         Number of cycles from rest (>= 2, default 20); only with ``protocol="cycles"`` (a
         ValueError with the periodic protocol, which takes no number of cycles).
@@ -368,6 +406,14 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     max_temperature : float
         Upper bound [K] of a plausible mean gas temperature (default 423.15 K = 150 degC);
         a result above it is flagged ``valid = False``.
+
+    Raises
+    ------
+    NoPeriodicState
+        ``protocol="periodic"`` where a group of chambers dissipates in its valves without a heat
+        path (:func:`~airspring.analysis.energy.no_periodic_state`), before any shooting.
+    ValueError
+        ``protocol="fixed_energy"`` on a model with heat exchange (its energy is not conserved).
 
     Returns
     -------
@@ -392,9 +438,15 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     t_out = np.arange(samples) * exc.period / samples
     stats = Stats()
     if protocol == "periodic":
-        run = _periodic(model, exc, t_out, stats, x_guess, max_temperature)
-    else:
+        check_heat_path(model)      # no periodic state to look for: say so before any shooting
+    elif protocol == "fixed_energy" and model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers) > 0:
+        raise ValueError(f"protocol = 'fixed_energy' holds the gas's energy at rest, which needs a model without heat "
+                         f"exchange; this one has h = {model.heat_transfer_coefficient:g} W/(m^2 K) on a wall area: "
+                         f"use protocol='periodic'")
+    if protocol == "cycles":
         run = _cycles(model, exc, t_out, stats, cycles)
+    else:
+        run = _periodic(model, exc, t_out, stats, x_guess, max_temperature)
     r = _result(model, exc, protocol, run, t_out, stats, max_temperature)
     if r.thermal is None and not r.ok:
         r.thermal = _balance(model, exc, max_temperature)
