@@ -235,10 +235,15 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
         with counting("calibrating") as advance:
             res = calibrate(model, records, list(param), fmin=fmin, fmax=fmax, label=model.name, progress=advance)
         synthetic = bool(records["synthetic"].any())
-        _print_calibration(res, synthetic)
+        bad_fit = _print_calibration(res, synthetic)
         if out is not None:
             _write_calibrations(out, [res], synthetic, config)
+    if bad_fit:
+        note(f"warning: {res.label}: the fit does not follow the records ({bad_fit[-1]}); "
+             f"{_missing_hint(model)}; exit status {NOT_OK_EXIT}")
     _exit_if_partial(problems)
+    if bad_fit:
+        raise typer.Exit(NOT_OK_EXIT)
 
 
 def _analyze_good_records(directory: Path):
@@ -330,9 +335,26 @@ def _print_calibration(res, synthetic):
                       [[num(r["amplitude_mm"], 3), num(r["frequency_hz"], 3), "yes" if r["fitted"] else "",
                         num(r["cdyn_measured_n_per_mm"], 5), num(r["cdyn_simulated_n_per_mm"], 5),
                         num(r["cdyn_error_pct"], 3), num(r["wd_measured_j"], 4), num(r["wd_simulated_j"], 4),
-                        num(r["wd_error_pct"], 3)] for _, r in t.iterrows()], right=tuple(range(9))))
-    status = "converged" if res.converged else "NOT converged"
-    out_c.print(f"{res.label}: {status} after {res.evaluations} model evaluations ({res.message})")
+                        num(r["wd_error_pct"], 3)] for _, r in t.iterrows()], right=tuple(range(9)), key=2))
+    problems = res.problems()
+    noise = "" if res.noise_ratio != res.noise_ratio else \
+        f"; residuals {num(res.noise_ratio, 3)} times the records' noise (RMS over their standard errors)"
+    if not problems:
+        out_c.print(f"{res.label}: converged after {res.evaluations} model evaluations ({res.message}){noise}")
+    else:
+        out_c.print(f"{res.label}: NOT A GOOD FIT after {res.evaluations} model evaluations ({res.message}): "
+                    + "; ".join(problems))
+        out_c.print("WARNING: the fitted values above do not describe the records; do not use them as they are")
+    return problems
+
+
+def _missing_hint(model) -> str:
+    """What a fit that does not follow its records most likely lacks."""
+    if not model.elements:
+        return ("the configuration has no bellows elements, while rig records of a whole LFD carry the bellows' "
+                "force too: add them ([[element]] or [bellows]; `airspring fit dma` and `airspring fit pleat` "
+                "identify them), or fit a parameter that stands in for them")
+    return "fit more parameters (--param), or check the configuration's chambers and valves against the rig"
 
 
 def _write_calibrations(out, results, synthetic, config):

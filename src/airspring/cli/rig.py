@@ -201,7 +201,7 @@ def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
     unit = group[1]
     cols = ["f Hz"] + [c for a in amps for c in (f"c_dyn N/mm {num(a)} {unit}", f"W_d J {num(a)} {unit}")]
     out = console()
-    out.print(table(None, cols, rows, right=tuple(range(len(cols)))))
+    out.print(table(None, cols, rows, right=tuple(range(len(cols))), group=2))
     n_conv, n_valid, n = int(df["converged"].sum()), int(df["valid"].sum()), len(df)
     n_failed = int(failed.sum())
     line = (f"{n_conv} of {n} points converged, {n_valid} of {n} valid"

@@ -175,23 +175,96 @@ def dumps(data: dict) -> str:
 # -- rich output -----------------------------------------------------------------------------
 
 def console():
-    """A rich console on stdout: no markup or highlighting of data; wide when not a terminal."""
+    """A rich console on stdout: no markup or highlighting of data.
+
+    Its width is ``COLUMNS`` when that is set (as a terminal sets it, or a test), else the
+    terminal's, else 160 columns when stdout is not a terminal (a pipe or a file).
+    """
     from rich.console import Console
-    tty = sys.stdout.isatty()
-    return Console(highlight=False, markup=False, emoji=False, width=None if tty else 160)
+    columns = os.environ.get("COLUMNS", "").strip()
+    width = int(columns) if columns.isdigit() and int(columns) > 0 else (None if sys.stdout.isatty() else 160)
+    return Console(highlight=False, markup=False, emoji=False, width=width)
 
 
-def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], right=()):
-    """A rich table of plain text cells (values as given, never read as markup)."""
-    from rich import box
-    from rich.table import Table
-    from rich.text import Text
+class _FittedTable:
+    """A table that fits the console: whole when it does, else in blocks of columns, the key columns in each.
+
+    Numbers (right-aligned columns) are never cut: a block gets as many columns as fit at their full
+    width; a block of one column group that is still too wide wraps its text columns and folds its
+    numbers onto a second line (``overflow="fold"``) rather than eliding them. No column is dropped.
+    """
+
+    def __init__(self, columns, rows, right, key, group):
+        self.columns = list(columns)
+        self.rows = [[str(c) for c in r] for r in rows]
+        self.right = set(right)
+        self.key = min(key, len(self.columns))
+        self.group = max(1, group)
+
+    def _table(self, picked, fits=True):
+        from rich import box
+        from rich.table import Table
+        from rich.text import Text
+        t = Table(box=box.SIMPLE_HEAD, pad_edge=False)
+        for k in picked:
+            number = k in self.right
+            t.add_column(self.columns[k], justify="right" if number else "left", no_wrap=number and fits,
+                         overflow="fold")
+        for r in self.rows:
+            t.add_row(*[Text(r[k]) for k in picked])
+        return t
+
+    def blocks(self, console, options) -> list:
+        """The column indices of each block at the console's width (one block when the table fits)."""
+        from rich.measure import Measurement
+        width, wide = options.max_width, options.update(max_width=1 << 20)
+        every = list(range(len(self.columns)))
+        fits = lambda picked: Measurement.get(console, wide, self._table(picked)).maximum <= width  # noqa: E731
+        if fits(every):
+            return [every]
+        keys = every[:self.key]
+        rest = every[self.key:]
+        groups = [rest[i:i + self.group] for i in range(0, len(rest), self.group)]
+        out = []
+        for g in groups:
+            if out and fits(out[-1] + g):
+                out[-1] = out[-1] + g
+            else:
+                out.append(keys + g)
+        return out or [every]
+
+    def __rich_console__(self, console, options):
+        from rich.measure import Measurement
+        wide = options.update(max_width=1 << 20)
+        for picked in self.blocks(console, options):   # each table has a blank line above and below
+            fits = Measurement.get(console, wide, self._table(picked)).maximum <= options.max_width
+            yield self._table(picked, fits)
+
+
+def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], right=(), key: int = 1,
+          group: int = 1):
+    """A rich table of plain text cells (values as given, never read as markup) that fits the console.
+
+    Parameters
+    ----------
+    title : str or None
+        A line above the table.
+    columns : iterable of str
+        Column headers (with their units).
+    rows : iterable of iterables
+        The cells, shown as text.
+    right : iterable of int
+        Right-aligned columns (numbers): never wrapped, never cut.
+    key : int
+        The first ``key`` columns name a row: when the table is wider than the console it is printed
+        in blocks of columns, each with the key columns first.
+    group : int
+        The other columns come in groups of ``group`` that stay in one block (e.g. c_dyn and W_d of
+        one amplitude).
+    """
     from rich.console import Group
-    t = Table(box=box.SIMPLE_HEAD, pad_edge=False)
-    for k, c in enumerate(columns):
-        t.add_column(c, justify="right" if k in right else "left", no_wrap=k in right)
-    for r in rows:
-        t.add_row(*[Text(str(c)) for c in r])
+    from rich.text import Text
+    t = _FittedTable(columns, rows, right, key, group)
     return t if title is None else Group(Text(title), t)
 
 

@@ -95,7 +95,7 @@ def _print_response(df, car, config):
     out.print(table(f"{Path(config).stem}: M = {num(car.body_mass)} kg, m = {num(car.wheel_mass)} kg, "
                     f"k_t = {num(car.tire_stiffness * 1e-3)} kN/m",
                     ["road mm", "f Hz", "body/road", "wheel/road", "stroke/road", "wheel load ratio",
-                     "body accel m/s^2", "converged, valid"], rows, right=range(7)))
+                     "body accel m/s^2", "converged, valid"], rows, right=range(7), key=2))
     bad = int((~df["converged"]).sum())
     if bad:
         out.print(f"warning: {bad} of {len(df)} points did not converge; their numbers are not a periodic state")

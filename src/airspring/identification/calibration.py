@@ -8,7 +8,16 @@ and dissipated energy of a set of harmonic rig records (:func:`~airspring.analys
 Residuals are relative: :math:`(c_{sim} - c_{meas})/c_{meas}` and
 :math:`w\,(W_{sim} - W_{meas})/W_{meas}` per record. Parameters are fitted in log space (they are
 positive); confidence intervals come from the Jacobian at the optimum,
-:math:`\mathrm{cov} = s^2 (J^T J)^{-1}` with :math:`s^2` the residual variance.
+:math:`\mathrm{cov} = s^2 (J^T J)^{-1}` with :math:`s^2` the residual variance; an interval is cut at
+the parameter's physical limit (a discharge coefficient is at most 1).
+
+**Whether the fit is good.** A search that stops is not yet a fit that follows the records. Two
+more checks (:meth:`CalibrationResult.problems`): a parameter that ends on its bound (the data
+pull it beyond its physical range: the model lacks something the records show), and the
+*noise ratio*, the RMS over the fitted records of the residuals divided by the records' own
+standard errors (``cdyn_se_n_per_mm``, ``wd_se_j`` of the records' analysis). A model that
+explains the records up to their noise has a ratio about 1; above :data:`NOISE_RATIO_LIMIT` the
+residuals are systematic, not noise.
 
 **Uncertainty of what is held fixed.** The bellows identified from the DMA and the pleat tests
 is not exact, and its errors move the fitted gas parameters. ``nuisance`` names parameters of
@@ -35,11 +44,16 @@ from ..analysis.harmonic import characterize
 from ..physics.elements import Coulomb, Masing, Maxwell, Spring
 
 __all__ = ["Parameter", "PARAMETERS", "CalibrationResult", "calibrate", "simulate_records", "bellows_nuisance",
-           "simulated_curves", "FD_STEP"]
+           "simulated_curves", "FD_STEP", "NOISE_RATIO_LIMIT"]
 
 
 #: finite-difference step of the calibration Jacobian in log-parameter space (0.1 %)
 FD_STEP = 1e-3
+
+#: largest noise ratio (RMS of the residuals over the records' standard errors) of a fit that follows its
+#: records: a model right up to the noise has about 1 (the synthetic records fitted with their generating
+#: model give 0.95-1.1); ten times the noise is a systematic misfit, not a chance one
+NOISE_RATIO_LIMIT = 10.0
 
 
 @dataclass(frozen=True)
@@ -127,6 +141,21 @@ class CalibrationResult:
     sd_fit: np.ndarray = field(default=None, repr=False)        # log-space 1-sigma from the residuals alone
     sd_nuisance: np.ndarray = field(default=None, repr=False)   # log-space 1-sigma from the nuisance parameters
     nuisance: dict = field(default_factory=dict)
+    at_bound: tuple = ()                 # the fitted parameters that ended on their bound
+    noise_ratio: float = float("nan")    # RMS of the residuals over the records' standard errors (nan: none given)
+
+    def problems(self) -> list:
+        """Why the fit does not follow the records (empty: it does): no convergence, a parameter on its
+        bound, residuals above :data:`NOISE_RATIO_LIMIT` times the records' noise."""
+        out = [] if self.converged else [f"the search did not converge ({self.message})"]
+        for name in self.at_bound:
+            out.append(f"{name} ended on its bound {PARAMETERS[name].upper:g} (its largest physical value): "
+                       "the records pull it beyond what the model can be")
+        if self.noise_ratio > NOISE_RATIO_LIMIT:
+            out.append(f"the residuals are {self.noise_ratio:.3g} times the records' noise (RMS of the residuals "
+                       f"over the records' standard errors; a model that follows the records has about 1, "
+                       f"the limit is {NOISE_RATIO_LIMIT:g})")
+        return out
 
     def to_toml(self) -> str:
         """The complete calibrated model as a configuration (``airspring check`` accepts it; SI units)."""
@@ -168,6 +197,9 @@ class CalibrationResult:
             share = float(self.sd_nuisance[k] ** 2 / total) if total > 0 else 0.0
             out[n] = {"value": v, "ci_low": lo, "ci_high": hi, "nuisance_share": share}
         out["converged"] = self.converged
+        out["at_bound"] = list(self.at_bound)
+        out["noise_ratio"] = self.noise_ratio
+        out["problems"] = self.problems()
         return out
 
     def plot(self, path=None, title=None):
@@ -308,6 +340,16 @@ def _relative_errors(sel, model_error):
             np.hypot(sel["wd_se_j"].to_numpy() / w, model_error))
 
 
+def _noise_ratio(sel, c, w) -> float:
+    """RMS of the residuals of c_dyn [N/m] and W_d [J] over the records' standard errors (nan without them)."""
+    if "cdyn_se_n_per_mm" not in sel or "wd_se_j" not in sel:
+        return float("nan")
+    se = np.concatenate((sel["cdyn_se_n_per_mm"].to_numpy() * 1e3, sel["wd_se_j"].to_numpy()))
+    res = np.concatenate((c - sel["cdyn_n_per_mm"].to_numpy() * 1e3, w - sel["wd_j"].to_numpy()))
+    ok = np.isfinite(se) & (se > 0) & np.isfinite(res)
+    return float(np.sqrt(np.mean((res[ok] / se[ok]) ** 2))) if ok.any() else float("nan")
+
+
 def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None, label="",
               max_evaluations=60, progress=None, nuisance=None, model_error=None) -> CalibrationResult:
     """Fit ``parameters`` (names in :data:`PARAMETERS`) of ``model`` to rig ``records``.
@@ -400,11 +442,16 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
     sd = np.hypot(sd_fit, sd_nuis)
     everything = records.reset_index(drop=True)
     sim = simulate_records(m_fit, everything)
+    # on the bound: scipy's active constraint, or within 1e-6 of it in log space (trf keeps its iterates
+    # strictly inside, so a parameter pressed against the bound ends a hair below it)
+    at_bound = tuple(p for p, a, x, hi in zip(parameters, sol.active_mask, sol.x, x_hi) if a != 0 or hi - x < 1e-6)
     return CalibrationResult(names=list(parameters), values=np.exp(sol.x), ci_low=np.exp(sol.x - 1.96 * sd),
-                             ci_high=np.exp(sol.x + 1.96 * sd), model=m_fit, table=_record_table(everything, used, sim),
+                             ci_high=np.exp(np.minimum(sol.x + 1.96 * sd, x_hi)), model=m_fit,
+                             table=_record_table(everything, used, sim),
                              cost=float(sol.cost), converged=bool(sol.success and sim[2][used].all()),
                              message=str(sol.message), evaluations=calls[0], label=label, start=np.exp(x0),
-                             sd_fit=sd_fit, sd_nuisance=sd_nuis, nuisance=nuisance)
+                             sd_fit=sd_fit, sd_nuisance=sd_nuis, nuisance=nuisance, at_bound=at_bound,
+                             noise_ratio=_noise_ratio(sel, sim[0][used], sim[1][used]))
 
 
 def bellows_nuisance(model, dma_fit=None, pleat_fit=None) -> dict:
