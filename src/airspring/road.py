@@ -36,7 +36,7 @@ from .excitation import Harmonic, Sampled
 from .io.errors import did_you_mean
 
 __all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",
-           "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS"]
+           "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "MAX_GAP_STEPS"]
 
 #: reference spatial frequency of ISO 8608 [cycles/m]
 ISO8608_N0 = 0.1
@@ -44,6 +44,10 @@ ISO8608_N0 = 0.1
 ISO8608_CLASSES: dict[str, float] = {c: 16e-6 * 4.0 ** k for k, c in enumerate("ABCDEFGH")}
 #: the columns of a road file
 ROAD_COLUMNS = ("distance_m", "height_mm")
+#: longest step of a road file's distance_m, in median steps: a measured profile samples the road at one
+#: spacing (the roads written here too: iso8608, sine and bump are uniform); a step of a hundred spacings is
+#: missing data, across which the cubic spline would invent the road
+MAX_GAP_STEPS = 100.0
 
 
 class Road(ABC):
@@ -385,7 +389,22 @@ def read_road(path) -> SampledRoad:
         r = int(bad[0]) + 2
         raise RecordError(f"{path}: distance_m not strictly increasing at row {r} "
                           f"({x[r - 2]:.9g} m, then {x[r - 1]:.9g} m)")
+    _check_gaps(path, x)
     return SampledRoad(x, cols["height_mm"] * 1e-3, name=path.name)
+
+
+def _check_gaps(path, x) -> None:
+    """Refuse a step of ``distance_m`` longer than :data:`MAX_GAP_STEPS` median steps (a RecordError)."""
+    from .io.records import RecordError
+    steps = np.diff(x)
+    median = float(np.median(steps))
+    k = int(np.argmax(steps))
+    if steps[k] > MAX_GAP_STEPS * median:
+        raise RecordError(f"{path}: a gap of {steps[k]:.6g} m between distance_m = {x[k]:.9g} m and "
+                          f"{x[k + 1]:.9g} m (rows {k + 1} and {k + 2}), {steps[k] / median:.3g} times the median "
+                          f"step of {median:.6g} m; expected no step longer than {MAX_GAP_STEPS:g} median steps: the "
+                          "spline would bridge the gap with a road no sample supports (resample the profile, or "
+                          "split it where data are missing)")
 
 
 def write_road(road: Road, path, header: str | None = None) -> None:

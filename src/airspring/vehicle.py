@@ -41,7 +41,7 @@ from .analysis.progress import ProgressBar
 from .analysis.thermal import MAX_TEMPERATURE
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
-           "STANDARD_GRAVITY", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL", "first_harmonic",
+           "STANDARD_GRAVITY", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL", "first_harmonic",
            "linear_response", "RESPONSE_COLUMNS"]
 
 #: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
@@ -52,6 +52,8 @@ RIDE_RTOL = 1e-6
 #: third of Rodas4's steps there (docs/engine.md). The harmonic response keeps Rodas4: its shooting propagates
 #: the variational equation over each step to second order, which Rodas5P's longer steps would blur.
 RIDE_METHOD = "rodas5p"
+#: output rate [Hz] of a ride (its default ``fs``): the time series and the comfort figures are sampled at it
+RIDE_OUTPUT_RATE = 1000.0
 
 
 def ride_solver(opts):
@@ -190,7 +192,7 @@ def _road_excitation(road, speed):
     return exc, duration
 
 
-def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0, progress: bool = False,
+def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = RIDE_OUTPUT_RATE, progress: bool = False,
          rtol: float | None = None, chunks: int = 40) -> RideResult:
     r"""Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 

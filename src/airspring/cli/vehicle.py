@@ -72,9 +72,9 @@ def response(config: Config, amplitude: Amplitudes = None,
                               workers=workers, progress=True, direction="down" if down else "up")
         df = result.table.copy()
         df["road_amplitude_mm"] = [a for a in amps for _ in freqs]   # exactly as given
-        not_ok = _print_response(df, car, config)
+        not_ok = _print_response(df, car)
         if out is not None:
-            title = f"{Path(config).stem}: quarter car, harmonic road (periodic steady state)"
+            title = f"{car.lfd.name}: quarter car, harmonic road (periodic steady state)"
             files = write_outputs(out, {"response.csv": lambda p: df.to_csv(p, index=False),
                                         "response.png": lambda p: type(result)(df).plot(p, title=title)})
             note("wrote " + ", ".join(map(str, files)))
@@ -82,7 +82,7 @@ def response(config: Config, amplitude: Amplitudes = None,
             raise typer.Exit(NOT_OK_EXIT)
 
 
-def _print_response(df, car, config):
+def _print_response(df, car):
     rows = []
     for _, r in df.iterrows():
         ok = bool(r["converged"]) and bool(r["valid"])
@@ -92,7 +92,7 @@ def _print_response(df, car, config):
                      num(r["wheel_gain"], 4), num(r["stroke_gain"], 4), num(r["wheel_load_ratio"], 4),
                      num(r["body_accel_m_s2"], 4), ("yes" if ok else "NO") + mark])
     out = console()
-    out.print(table(f"{Path(config).stem}: M = {num(car.body_mass)} kg, m = {num(car.wheel_mass)} kg, "
+    out.print(table(f"{car.lfd.name}: M = {num(car.body_mass)} kg, m = {num(car.wheel_mass)} kg, "
                     f"k_t = {num(car.tire_stiffness * 1e-3)} kN/m",
                     ["road mm", "f Hz", "body/road", "wheel/road", "stroke/road", "wheel load ratio",
                      "body accel m/s^2", "converged, valid"], rows, right=range(7), key=2))
@@ -102,9 +102,9 @@ def _print_response(df, car, config):
     invalid = int((df["converged"] & ~df["valid"].astype(bool)).sum())
     if invalid:
         out.print(f"warning: {invalid} of {len(df)} points are not physically valid (reasons beside them)")
-    return bad + invalid
     if "lift_off" in df and df["lift_off"].fillna(False).astype(bool).any():
         out.print("note: the tire lifts off at some points (wheel_load_min_n = 0); the response is not linear there")
+    return bad + invalid
 
 
 # -- ride ------------------------------------------------------------------------------------
@@ -169,9 +169,14 @@ def ride(config: Config,
         v = positive("--speed", speed, "km/h") / 3.6
         check_out_dir(out)
         profile = read_road_csv(road)
-        car = _load_car(config)
-        from ..vehicle import ride as run_ride
+        from ..vehicle import RIDE_OUTPUT_RATE, ride as run_ride
         duration = profile.length / v
+        if duration * RIDE_OUTPUT_RATE < 1:     # the ride needs two output samples at least
+            fail(f"--road {road} ({num(profile.length, 4)} m) at --speed {num(speed)} km/h: the ride lasts "
+                 f"{num(duration * 1e3, 3)} ms, shorter than one output interval ({num(1e3 / RIDE_OUTPUT_RATE)} ms "
+                 f"at {num(RIDE_OUTPUT_RATE)} Hz); expected a road of at least {num(v / RIDE_OUTPUT_RATE, 3)} m "
+                 f"at this speed, or a lower --speed")
+        car = _load_car(config)
         note(f"riding {num(profile.length)} m at {num(speed)} km/h ({num(duration, 4)} s) ...")
         r = run_ride(car, profile, v, progress=True)
         s = r.summary()
@@ -184,12 +189,13 @@ def ride(config: Config,
                 ["wheel load ratio rms", num(s["wheel_load_ratio_rms"], 4), ""],
                 ["stroke rms", num(s["stroke_rms_mm"], 4), "mm"],
                 ["lift-off fraction", num(s["lift_off_fraction"], 4), ""]]
-        console().print(table(f"{Path(config).stem} on {Path(road).name} at {num(speed)} km/h",
+        title = f"{car.lfd.name} on {Path(road).name} at {num(speed)} km/h"
+        console().print(table(title,
                               ["", "value", "unit"], rows, right=(1,)))
         if out is not None:
             df = r.to_pandas()
             files = write_outputs(out, {"ride.csv": lambda p: df.to_csv(p, index=False),
                                         "summary.json": lambda p: p.write_text(dumps(summary) + "\n",
                                                                                encoding="utf-8"),
-                                        "ride_psd.png": lambda p: r.plot(p)})
+                                        "ride_psd.png": lambda p: r.plot(p, title=f"{title} (Welch PSD)")})
             note("wrote " + ", ".join(map(str, files)))

@@ -135,9 +135,10 @@ def _report(result) -> None:
 
 
 def _writers(result, config) -> dict:
+    name = result.base.get("name", Path(config).stem)    # the model's name (the file's stem when it has none)
     writers = {"pareto.csv": lambda p: result.to_pandas().to_csv(p, index=False),
                "evaluations.csv": lambda p: result.evaluations.to_csv(p, index=False),
-               "pareto.png": lambda p: result.plot(p, title=f"{Path(config).name}: design search (NSGA-II)"),
+               "pareto.png": lambda p: result.plot(p, title=f"{name}: design search (NSGA-II)"),
                "summary.json": lambda p: Path(p).write_text(dumps(result.summary()) + "\n")}
     for name, row in result.chosen().items():
         writers[f"{name}.toml"] = (lambda r: lambda p: Path(p).write_text(result.to_toml(r)))(row)

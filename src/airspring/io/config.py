@@ -198,8 +198,9 @@ def _initial(data, chambers, p_a, t_a):
     if "pressure" not in init and "vehicle" in data:   # levelled on the body of the quarter car
         from .vehicle_config import body_weight
         area = sum(c.bearing_area(0.0) for c in chambers)
+        weight = body_weight(data)     # a bad [vehicle] value is named under its own key there
         try:
-            return LFD.pressure_for_load(body_weight(data), area, p_a), t0
+            return LFD.pressure_for_load(weight, area, p_a), t0
         except ValueError as exc:
             raise ConfigError(str(exc), key="vehicle.body_mass", value=data["vehicle"].get("body_mass")) from exc
     if "pressure" not in init:
@@ -376,7 +377,8 @@ def _make(factory, path, **kwargs):
     try:
         return factory(**kwargs)
     except ValueError as exc:
-        raise ConfigError(str(exc), key=path or None) from exc
+        named = bool(path) and str(exc).startswith(f"{path}.")   # the message names its key already
+        raise ConfigError(str(exc), key=None if named else path or None) from exc
 
 
 # -- writing ---------------------------------------------------------------------------------

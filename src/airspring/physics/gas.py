@@ -16,7 +16,11 @@ import math
 
 from .._jit import compiled
 
-__all__ = ["Gas", "pressure_from_energy", "temperature_from_energy", "critical_pressure_ratio"]
+__all__ = ["Gas", "KAPPA_MAX", "pressure_from_energy", "temperature_from_energy", "critical_pressure_ratio"]
+
+#: largest ratio of heat capacities of an ideal gas, that of a monatomic one: c_v = 3/2 R, c_p = 5/2 R
+#: (translation only; every further degree of freedom adds R/2 to both and moves kappa towards 1)
+KAPPA_MAX = 5.0 / 3.0
 
 
 @dataclass(frozen=True)
@@ -35,8 +39,9 @@ class Gas:
     gas_constant: float = 287.05
 
     def __post_init__(self):
-        if not 1.0 < self.kappa < math.inf:
-            raise ValueError(f"gas.kappa = {self.kappa}: expected a finite ratio of heat capacities > 1")
+        if not 1.0 < self.kappa <= KAPPA_MAX:
+            raise ValueError(f"gas.kappa = {self.kappa}: expected a ratio of heat capacities 1 < kappa <= 5/3 "
+                             "(an ideal gas: 5/3 monatomic, 7/5 diatomic like air, towards 1 for many atoms)")
         if not 0.0 < self.gas_constant < math.inf:
             raise ValueError(f"gas.gas_constant = {self.gas_constant} J/(kg*K): expected a finite value > 0")
 
