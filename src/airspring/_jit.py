@@ -23,7 +23,7 @@ from pathlib import Path
 import numba
 from numba import njit
 
-__all__ = ["compiled"]
+__all__ = ["compiled", "kernels_cached"]
 
 #: package folders (and files) whose modules hold compiled code
 _COMPILED_SOURCES = ("physics", "numerics", "identification", "_jit.py")
@@ -56,6 +56,15 @@ def _use_source_keyed_cache() -> None:
 
 
 _use_source_keyed_cache()
+
+
+def kernels_cached() -> bool | None:
+    """Whether the integrator's compiled code is in the cache (False: the first computation compiles it, a
+    minute or two); None where it cannot be told (numba's default cache next to the sources)."""
+    where = numba.config.CACHE_DIR
+    if not where or not Path(where).is_dir():
+        return None
+    return any(Path(where).rglob("rosenbrock.integrate-*.nbi"))
 
 
 def compiled(fn=None, **options):

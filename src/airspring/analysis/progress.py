@@ -9,7 +9,12 @@ class ProgressBar:
 
     Silent when ``enabled`` is False or stderr is not a terminal (results go to stdout, a bar to a
     pipe would only be noise). ``advance(k)`` reports ``k`` more units done; ``close()`` removes it.
+    When the compiled kernels are not yet cached, the first bar of the process says, once, that
+    they are being compiled (the bar stands still until then).
     """
+
+    #: whether a bar of this process has said that the kernels are being compiled
+    compiling_said = False
 
     def __init__(self, enabled: bool, total: int, label: str):
         import sys
@@ -21,6 +26,16 @@ class ProgressBar:
                                console=Console(stderr=True), transient=True)
             self._p.start()
             self._task = self._p.add_task(label, total=total)
+            self._say_compiling()
+
+    def _say_compiling(self) -> None:
+        from .._jit import kernels_cached
+        if ProgressBar.compiling_said or kernels_cached() is not False:
+            return
+        ProgressBar.compiling_said = True
+        self._p.console.print("compiling the numerical kernels (numba; the first run after an install or an "
+                              "update, a minute or two; later runs load them from the cache): the bar starts "
+                              "when they are ready")
 
     def advance(self, k: int) -> None:
         if self._p is not None:

@@ -82,8 +82,12 @@ def dask_executor(stack, address: str):
     return client.get_executor()
 
 
-def workers_option(workers: int | None) -> int | None:
-    """``--workers``: at least 1 when given."""
+def workers_option(workers: int | None, scheduler: str | None = None) -> int | None:
+    """``--workers``: at least 1 when given, and not with ``--scheduler`` (the scheduler's cluster has its
+    own workers; one rule for every command that takes both)."""
     if workers is not None and workers < 1:
         fail(f"--workers = {workers}: expected at least 1")
+    if workers is not None and scheduler:
+        fail(f"--workers = {workers} and --scheduler {scheduler}: give one of them (--workers starts local "
+             "processes; with --scheduler the dask cluster's workers compute)")
     return workers

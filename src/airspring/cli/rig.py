@@ -136,7 +136,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         off = finite("--offset", offset, "mm")
         t_max = _max_temperature(max_temperature)
         cycles = cycles_option(cycles)
-        workers_option(workers)
+        workers_option(workers, scheduler)
         if valve_area:
             areas = distinct("--valve-area", [positive("--valve-area", a, "mm^2") for a in valve_area], "mm^2")
             if len(amps) != 1:

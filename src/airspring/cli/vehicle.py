@@ -61,7 +61,7 @@ def response(config: Config, amplitude: Amplitudes = None,
         freqs = frequencies(frequency, fmin, fmax, points)
         if cycles is not None and cycles < 0:
             fail(f"--cycles = {cycles}: expected a non-negative number of warm-up cycles")
-        workers_option(workers)
+        workers_option(workers, scheduler)
         check_out_dir(out)
         car = _load_car(config)
         executor = dask_executor(stack, scheduler) if scheduler else None

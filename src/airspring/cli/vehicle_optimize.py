@@ -10,7 +10,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import Config, Scheduler, Workers, _opt, dask_executor
+from .options import Config, Scheduler, Workers, _opt, dask_executor, workers_option
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -86,10 +86,7 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         fail(f"--population = {population}: expected at least 2")
     if generations < 1:
         fail(f"--generations = {generations}: expected at least 1")
-    if workers is not None and workers < 1:
-        fail(f"--workers = {workers}: expected at least 1")
-    if workers is not None and scheduler:
-        fail("--workers and --scheduler: give one of them")
+    workers_option(workers, scheduler)
     if seed < 0:
         fail(f"--seed = {seed}: expected a non-negative integer")
     if not vary:

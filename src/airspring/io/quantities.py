@@ -321,7 +321,7 @@ def load_toml(path) -> dict:
     """Read a TOML file to a dict, with :class:`ConfigError` for a missing file or bad syntax."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")   # a UTF-8 byte order mark is accepted, as by the CSV readers
     except FileNotFoundError:
         raise ConfigError("configuration file not found", source=str(p)) from None
     except (OSError, UnicodeDecodeError) as exc:
