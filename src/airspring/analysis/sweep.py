@@ -410,7 +410,14 @@ def _table(rows, amps, freqs):
 
 
 def _warm_compiled_code(model):
-    """Load the compiled kernels in this process before forking workers (they inherit them)."""
-    characterize(model, 1e-4, 1.0, samples=16)
+    """Load the compiled kernels in this process before forking workers (they inherit them).
+
+    The compiled code is loaded on the first call, whatever its outcome: a model the warm-up point
+    fails for (e.g. a small ``solver.max_steps``) is reported by the sweep's own points.
+    """
+    try:
+        characterize(model, 1e-4, 1.0, samples=16)
+    except RuntimeError:
+        pass
 
 

@@ -11,7 +11,7 @@ import typer
 from .options import (Amplitudes, Config, Cycles, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt,
                       amplitudes, dask_executor, frequencies, load_model, workers_option)
 from .support import (NOT_OK_EXIT, check_out_dir, check_stroke, console, cycles_option, distinct, dumps, fail, finite,
-                      note, num, positive, protocol_text, table, user_errors, write_outputs)
+                      integration_text, note, num, positive, protocol_text, table, user_errors, write_outputs)
 
 __all__ = ["harmonic", "sweep", "simulate", "register"]
 
@@ -58,7 +58,7 @@ def harmonic(config: Config,
         try:
             r = characterize(model, a * 1e-3, f, offset=off * 1e-3, max_temperature=t_max, **kw)
         except RuntimeError as exc:   # the integration left the physical range: nothing to show
-            print(f"no result: {' '.join(str(exc).split())}", file=sys.stderr)
+            print(f"no result: {integration_text(exc, model.solver)}", file=sys.stderr)
             raise typer.Exit(NOT_OK_EXIT) from None
         s = r.summary()
         summary = {"model": model.name, "config": str(config), "offset_mm": off, **s,
@@ -156,12 +156,12 @@ def sweep(config: Config, amplitude: Amplitudes = None,
                                       executor=executor, workers=workers, progress=True, max_temperature=t_max,
                                       **kw)
             df = result.table.drop(columns=["set"])
-            _print_sweep(df, areas, freqs, what, group=("valve_area_mm2", "mm^2"))
+            _print_sweep(df, areas, freqs, what, model.solver, group=("valve_area_mm2", "mm^2"))
         else:
             result = run_sweep(model, [a * 1e-3 for a in amps], freqs, offset=off * 1e-3, executor=executor,
                                workers=workers, progress=True, max_temperature=t_max, **kw)
             df = _sweep_table(result.table, amps, freqs)
-            _print_sweep(df, amps, freqs, what)
+            _print_sweep(df, amps, freqs, what, model.solver)
         if out is not None:
             title = f"{model.name}: {what}"
             files = write_outputs(out, {"sweep.csv": lambda p: df.to_csv(p, index=False),
@@ -184,7 +184,7 @@ def _sweep_table(df, amps, freqs):
     return df
 
 
-def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
+def _print_sweep(df, amps, freqs, what, solver, group=("amplitude_mm", "mm")):
     """The c_dyn / W_d table, one column pair per value of ``amps`` (amplitudes, or valve areas with ``group``)."""
     nf, rows = len(freqs), []
     failed = df["error"].notna() if "error" in df else df["converged"] & False
@@ -215,7 +215,8 @@ def _print_sweep(df, amps, freqs, what, group=("amplitude_mm", "mm")):
         out.print("WARNING: marked points are not periodic states of plausible temperature; do not use their numbers")
     for k in [k for k in range(n) if failed.iloc[k]][:10]:
         r = df.iloc[k]
-        note(f"point {num(r[group[0]])} {unit}, {num(r['frequency_hz'])} Hz failed: {r['error']}")
+        note(f"point {num(r[group[0]])} {unit}, {num(r['frequency_hz'])} Hz failed: "
+             f"{integration_text(r['error'], solver)}")
     bad = [k for k in range(n) if not failed.iloc[k] and not (df["converged"].iloc[k] and df["valid"].iloc[k])]
     for k in bad[:10]:
         r = df.iloc[k]

@@ -22,7 +22,7 @@ import typer
 from ..io.errors import ConfigError
 
 __all__ = ["USAGE_EXIT", "NOT_OK_EXIT", "UserError", "fail", "user_errors", "counting", "note", "positive", "finite",
-           "distinct", "cycles_option", "protocol_text", "check_stroke", "admissible_amplitude", "num",
+           "distinct", "integration_text", "cycles_option", "protocol_text", "check_stroke", "admissible_amplitude", "num",
            "jsonable", "dumps", "console", "table", "describe_model", "check_out_dir", "write_outputs"]
 
 #: exit status of every user mistake (the same as typer's own usage errors)
@@ -99,6 +99,16 @@ def distinct(name: str, values: Iterable[float], unit: str) -> list[float]:
             fail(f"{name} = {v:g} {unit} is given twice; expected distinct values")
         out.append(v)
     return out
+
+
+def integration_text(text, solver) -> str:
+    """The message of a failed integration, one line; where it ran out of steps, naming ``solver.max_steps``
+    (``solver``: the model's :class:`~airspring.model.SolverOptions`)."""
+    text = " ".join(str(text).split())
+    if "too many steps" in text:
+        text += (f" (more than solver.max_steps = {solver.max_steps} steps in one integration; raise "
+                 "solver.max_steps in the configuration if the model needs them)")
+    return text
 
 
 def cycles_option(cycles: int | None) -> int | None:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import contextlib
+import sys
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -9,8 +10,8 @@ import typer
 
 from .options import (Amplitudes, Config, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt, amplitudes,
                       dask_executor, frequencies, workers_option)
-from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, note, num, positive, table, user_errors,
-                      write_outputs)
+from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, integration_text, note, num, positive, table,
+                      user_errors, write_outputs)
 
 __all__ = ["response", "ride", "register", "read_road_csv"]
 
@@ -87,7 +88,7 @@ def _print_response(df, car):
     for _, r in df.iterrows():
         ok = bool(r["converged"]) and bool(r["valid"])
         mark = "" if ok else ("  NOT VALID: " if r["converged"] else "  NOT CONVERGED: ") + (
-            r["error"] if isinstance(r.get("error"), str) else str(r["validity"]))
+            integration_text(r["error"], car.lfd.solver) if isinstance(r.get("error"), str) else str(r["validity"]))
         rows.append([num(r["road_amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["body_gain"], 4),
                      num(r["wheel_gain"], 4), num(r["stroke_gain"], 4), num(r["wheel_load_ratio"], 4),
                      num(r["body_accel_m_s2"], 4), ("yes" if ok else "NO") + mark])
@@ -178,7 +179,11 @@ def ride(config: Config,
                  f"at this speed, or a lower --speed")
         car = _load_car(config)
         note(f"riding {num(profile.length)} m at {num(speed)} km/h ({num(duration, 4)} s) ...")
-        r = run_ride(car, profile, v, progress=True)
+        try:
+            r = run_ride(car, profile, v, progress=True)
+        except RuntimeError as exc:   # the integration could not go on: nothing to show
+            print(f"no result: {integration_text(exc, car.lfd.solver)}", file=sys.stderr)
+            raise typer.Exit(NOT_OK_EXIT) from None
         s = r.summary()
         summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed), **s,
                    "static_wheel_load_n": car.static_wheel_load,
