@@ -22,6 +22,14 @@ def new_figure(nrows=1, ncols=1, figsize=(7, 5), **subplot_kw):
     return fig, fig.subplots(nrows, ncols, **subplot_kw)
 
 
+def _few_x_ticks(*axes, nbins: int = 6) -> None:
+    """At most ``nbins`` intervals on the x axes of a half-width panel: labels such as ``-0.75`` do not run
+    into each other (matplotlib's default chooses up to 9 for the panel's width, not the labels')."""
+    from matplotlib.ticker import MaxNLocator
+    for ax in axes:
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=nbins, steps=[1, 2, 2.5, 5, 10]))
+
+
 def _finish(fig, path):
     fig.tight_layout()
     if path is not None:
@@ -46,6 +54,7 @@ def plot_loop(result, path=None, title=None):
         a2.legend()
     a2.set_xlabel("displacement in mm")
     a2.set_ylabel("force in N")
+    _few_x_ticks(a1, a2)
     status = "periodic steady state" if result.protocol == "periodic" else "cycles from rest"
     conv = "converged" if result.converged else "NOT converged"
     a2.set_title(f"c_dyn = {result.cdyn * 1e-3:.4g} N/mm, W_d = {result.wd:.4g} J, "
@@ -93,6 +102,7 @@ def plot_history(result, path=None, title=None):
     a2.plot(result.z * 1e3, result.force, color="C3")
     a2.set_xlabel("displacement in mm")
     a2.set_ylabel("force in N")
+    _few_x_ticks(a1, a2)
     if title:
         fig.suptitle(title, fontsize=10)
     return _finish(fig, path)
