@@ -271,3 +271,112 @@ def test_inf_in_the_python_api():
             LFD(ch, **{key: math.inf})
     with pytest.raises(ValueError, match="heat_transfer_coefficient = inf"):
         LFD(ch, heat_transfer_coefficient=math.inf)
+
+
+# -- errors under their own key ------------------------------------------------------------------
+
+CAR_PATH = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml"
+
+VEHICLE_CASES = [("tire_stiffness", "0 kN/m", "positive stiffness"), ("gravity", "-9.81 m/s^2", "positive"),
+                 ("wheel_mass", "55 N", "got a force"), ("body_mass", "-600 kg", "positive mass"),
+                 ("tire_damping", "-1 N*s/m", "non-negative")]
+
+
+@pytest.mark.parametrize("key, value, words", VEHICLE_CASES, ids=[c[0] for c in VEHICLE_CASES])
+def test_a_vehicle_value_is_named_under_its_own_key(cli, tmp_path, key, value, words):
+    # the car is levelled on its body (no initial pressure): the weight M g is read before the LFD is built,
+    # and a bad value of any [vehicle] key is named under that key, not under vehicle.body_mass
+    path = _write(tmp_path, _set(load_toml(CAR_PATH), ("vehicle", key), value))
+    line = _one_error_line(cli("vehicle", "response", path, "-a", 1, "-f", 1))
+    assert line.startswith(f'error: {path}: vehicle.{key} = "{value}": ') and words in line
+    assert line.count("vehicle.") == 1
+
+
+@pytest.mark.parametrize("length_m, speed", [(0.003, 50), (20.0, 1e9)], ids=["3 mm road", "speed 1e9"])
+def test_a_ride_shorter_than_one_output_interval_names_the_road_and_the_speed(cli, tmp_path, length_m, speed):
+    road = tmp_path / "road.csv"
+    road.write_text("distance_m,height_mm\n" + "".join(f"{length_m * k / 3:.9g},{k % 2}\n" for k in range(4)))
+    line = _one_error_line(cli("vehicle", "ride", CAR_PATH, "--road", road, "--speed", speed, "--out", tmp_path / "o"))
+    assert f"--road {road}" in line and f"--speed {speed:g} km/h" in line and "t_out" not in line
+    assert "shorter than one output interval (1 ms at 1000 Hz)" in line
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("kappa", [100, 1.0, 0.5, 1.67, 1.7])
+def test_kappa_outside_the_ideal_gas_range_is_named(cli, reference, tmp_path, kappa):
+    # an ideal gas has 1 < kappa <= 5/3 (monatomic: c_p/c_v = (5/2)/(3/2)); 1.67 is above 5/3 = 1.6667
+    path = _write(tmp_path, _set(reference, ("gas", "kappa"), kappa))
+    line = _one_error_line(cli("check", path))
+    assert line.startswith(f"error: {path}: gas.kappa = {float(kappa)!r}: ") and "1 < kappa <= 5/3" in line
+    assert "--amplitude" not in line
+
+
+def test_kappa_at_the_limits_of_the_ideal_gas(reference):
+    from airspring.physics.gas import KAPPA_MAX, Gas
+    assert KAPPA_MAX == 5 / 3
+    assert build_model(_set(reference, ("gas", "kappa"), 5 / 3)).gas.kappa == 5 / 3
+    assert build_model(_set(reference, ("gas", "kappa"), 1.0001)).gas.kappa == 1.0001
+    with pytest.raises(ValueError, match="1 < kappa <= 5/3"):
+        Gas(kappa=math.nextafter(5 / 3, 2.0))
+
+
+def _road_with_gap(path, gap_steps, step=0.05, n=200):
+    """A flat road sampled every ``step`` m with one step ``gap_steps`` times longer after row 100."""
+    x = [k * step for k in range(n)]
+    x = x[:100] + [v + (gap_steps - 1) * step for v in x[100:]]
+    path.write_text("distance_m,height_mm\n" + "".join(f"{v:.9g},0\n" for v in x))
+    return path
+
+
+def test_a_road_gap_longer_than_100_median_steps_is_refused(cli, tmp_path):
+    from airspring.road import MAX_GAP_STEPS, read_road
+    assert MAX_GAP_STEPS == 100
+    road = _road_with_gap(tmp_path / "gap.csv", 10000)     # a 500 m gap in a road sampled every 5 cm
+    line = _one_error_line(cli("vehicle", "ride", CAR_PATH, "--road", road, "--speed", 50))
+    assert f"{road}: a gap of 500 m" in line and "(rows 100 and 101)" in line
+    assert "1e+04 times the median step of 0.05 m" in line and "no step longer than 100 median steps" in line
+    # the limit itself: 100 median steps are read, 101 refused
+    # 199 steps of 5 cm, one of them 100 times as long: (198 + 100) x 0.05 m (1e-9: the 9 digits of the file)
+    assert read_road(_road_with_gap(tmp_path / "ok.csv", 100)).length == pytest.approx((198 + 100) * 0.05, 1e-9)
+    with pytest.raises(ValueError, match="101 times the median step"):
+        read_road(_road_with_gap(tmp_path / "bad.csv", 101))
+
+
+def test_a_utf8_bom_in_a_toml_file_is_accepted(cli, reference_config_path, tmp_path):
+    bom = tmp_path / "bom.toml"
+    bom.write_bytes(b"\xef\xbb\xbf" + reference_config_path.read_bytes())
+    plain = cli("check", reference_config_path)
+    r = cli("check", bom)
+    assert r.exit_code == 0, r.stderr
+    assert r.stdout.replace(str(bom), "X") == plain.stdout.replace(str(reference_config_path), "X")
+
+
+@pytest.mark.parametrize("command", [("harmonic", "-a", 1, "-f", 1), ("sweep", "-a", 1, "-f", 1, "--workers", 1),
+                                     ("vehicle ride",)], ids=["harmonic", "sweep", "vehicle ride"])
+def test_an_integration_out_of_steps_names_solver_max_steps(cli, tmp_path, command):
+    # three steps cannot integrate a period: the run ends with no result (exit 3) and says which key limits it
+    data = _set(load_toml(CAR_PATH), ("solver",), {"max_steps": 3})
+    path = _write(tmp_path, data)
+    if command[0] == "vehicle ride":
+        road = _road_with_gap(tmp_path / "road.csv", 1)
+        r = cli("vehicle", "ride", path, "--road", road, "--speed", 50)
+    else:
+        r = cli(command[0], path, *command[1:])
+    assert r.exit_code == 3, r.stderr
+    assert "too many steps (more than solver.max_steps = 3 steps in one integration" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize("command", [("sweep", "REF", "-a", 1, "-f", 1),
+                                     ("vehicle", "response", "CAR", "-a", 1, "-f", 1),
+                                     ("vehicle", "optimize", "CAR", "--vary", "valve[0].area=1mm^2:20mm^2",
+                                      "--road", "ROAD", "--speed", 50, "--out", "OUT")],
+                         ids=["sweep", "vehicle response", "vehicle optimize"])
+def test_workers_with_a_scheduler_is_one_rule(cli, reference_config_path, tmp_path, command):
+    road = _road_with_gap(tmp_path / "road.csv", 1)
+    subst = {"REF": reference_config_path, "CAR": CAR_PATH, "ROAD": road, "OUT": tmp_path / "o"}
+    args = [subst.get(a, a) if isinstance(a, str) else a for a in command]
+    line = _one_error_line(cli(*args, "--workers", 2, "--scheduler", "tcp://127.0.0.1:1"))
+    assert line == ("error: --workers = 2 and --scheduler tcp://127.0.0.1:1: give one of them (--workers starts "
+                    "local processes; with --scheduler the dask cluster's workers compute)")
+    assert not (tmp_path / "o").exists()

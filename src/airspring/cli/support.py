@@ -105,10 +105,8 @@ def integration_text(text, solver) -> str:
     """The message of a failed integration, one line; where it ran out of steps, naming ``solver.max_steps``
     (``solver``: the model's :class:`~airspring.model.SolverOptions`)."""
     text = " ".join(str(text).split())
-    if "too many steps" in text:
-        text += (f" (more than solver.max_steps = {solver.max_steps} steps in one integration; raise "
-                 "solver.max_steps in the configuration if the model needs them)")
-    return text
+    return text.replace("too many steps", f"too many steps (more than solver.max_steps = {solver.max_steps} steps "
+                        "in one integration; raise solver.max_steps in the configuration if the model needs them)", 1)
 
 
 def cycles_option(cycles: int | None) -> int | None:

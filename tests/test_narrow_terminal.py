@@ -1,0 +1,106 @@
+"""Every command that prints a table, on an 80- and a 60-column terminal (``COLUMNS``).
+
+A table wider than the terminal is printed in blocks of columns, the key columns (what names a row)
+repeated in each; nothing is cut. The check is exact: every whitespace-separated word of the output at
+200 columns (where every table fits whole) is also a word of the narrow output (a number cut to
+``1.2…`` or folded onto two lines would be a different word), no line is wider than the terminal, no
+ellipsis appears, and the exit status is the same.
+"""
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+LFD = ROOT / "examples" / "lfd_2chamber.toml"
+CAR = ROOT / "examples" / "quarter_car.toml"
+DATA = ROOT / "tests" / "data"
+WIDE = 200
+
+
+@pytest.fixture(scope="module")
+def road(tmp_path_factory):
+    """A sine road: 5 mm, 2 m wavelength, 10 m (a short ride)."""
+    x = np.arange(0.0, 10.0, 0.04)
+    p = tmp_path_factory.mktemp("road") / "road.csv"
+    p.write_text("distance_m,height_mm\n" + "".join(f"{a:.3f},{5 * np.sin(np.pi * a):.6f}\n" for a in x))
+    return p
+
+
+COMMANDS = {
+    "check": ["check", LFD],
+    "linear": ["linear", LFD],
+    "harmonic": ["harmonic", LFD, "-a", "1", "-f", "17.5"],
+    # the frequencies and amplitudes of a user's report: headers must keep their amplitude, numbers their digits
+    "sweep": ["sweep", LFD, "-a", "1", "-a", "2", "-a", "3", "-f", "0.0125", "-f", "1.259", "-f", "79.43",
+              "--workers", "1"],
+    "analyze directory": ["analyze", DATA / "rig"],
+    "analyze file": ["analyze", DATA / "rig" / "a1mm_f5hz.csv"],
+    "fit dma": ["fit", "dma", DATA / "dma" / "bellows_dma.csv"],
+    "fit pleat": ["fit", "pleat", DATA / "pleat"],
+    "fit lfd": ["fit", "lfd", LFD, DATA / "rig", "-p", "discharge_coefficient", "--fmin", "4"],
+    "vehicle response": ["vehicle", "response", CAR, "-a", "1", "-f", "1", "-f", "17.5", "--workers", "1"],
+    "vehicle ride": ["vehicle", "ride", CAR, "--road", "ROAD", "--speed", "50"],
+}
+
+
+def _run(cli, monkeypatch, args, columns):
+    monkeypatch.setenv("COLUMNS", str(columns))
+    return cli(*args)
+
+
+def _words(text):
+    """The words of ``text``, without the tables' header rules (whose length is the table's width)."""
+    return {w for w in text.split() if set(w) != {"─"}}
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_a_narrow_terminal_cuts_nothing(cli, monkeypatch, road, name):
+    args = [road if a == "ROAD" else a for a in COMMANDS[name]]
+    wide = _run(cli, monkeypatch, args, WIDE)
+    assert wide.exit_code in (0, 3), wide.stderr
+    assert "…" not in wide.stdout
+    for columns in (80, 60):
+        r = _run(cli, monkeypatch, args, columns)
+        assert r.exit_code == wide.exit_code, r.stderr
+        assert "Traceback" not in r.stderr
+        assert "…" not in r.stdout
+        assert max(len(line.rstrip()) for line in r.stdout.splitlines()) <= columns
+        missing = _words(wide.stdout) - _words(r.stdout)
+        assert not missing, f"{name} at COLUMNS={columns} lost {sorted(missing)[:10]}"
+
+
+def test_sweep_prints_one_block_per_amplitude_at_60_columns(cli, monkeypatch):
+    # f Hz + c_dyn + W_d of one amplitude is 38 columns wide, of two 73: at 60 columns each amplitude is a
+    # block of its own, its two columns together, the frequency column first in each
+    r = _run(cli, monkeypatch, COMMANDS["sweep"], 60)
+    assert r.exit_code in (0, 3), r.stderr
+    heads = [line.split() for line in r.stdout.splitlines() if line.strip().startswith("f Hz")]
+    assert heads == [["f", "Hz", "c_dyn", "N/mm", f"{a}", "mm", "W_d", "J", f"{a}", "mm"] for a in (1, 2, 3)]
+    for f in ("0.0125", "1.259", "79.43"):
+        assert len(re.findall(rf"^\s*{re.escape(f)}\s", r.stdout, flags=re.M)) == 3
+
+
+def test_response_keeps_its_flag_column(cli, monkeypatch):
+    # the converged/valid column comes in a block of its own with the road amplitude and the frequency
+    r = _run(cli, monkeypatch, COMMANDS["vehicle response"], 60)
+    assert r.exit_code in (0, 3), r.stderr
+    lines = r.stdout.splitlines()
+    head = [k for k, line in enumerate(lines) if "converged, valid" in line]
+    assert len(head) == 1 and lines[head[0]].split()[:4] == ["road", "mm", "f", "Hz"]
+    flags = [line.split()[2] for line in lines[head[0] + 2:head[0] + 4]]
+    assert all(f in ("yes", "NO") for f in flags) and len(flags) == 2
+
+
+def test_a_table_too_wide_for_one_column_folds_its_numbers():
+    # a single number longer than the terminal: folded onto two lines, every digit kept, in order
+    from rich.console import Console
+
+    from airspring.cli.support import table
+    digits = "1234567890" * 7
+    c = Console(width=40, record=True, highlight=False, markup=False)
+    c.print(table(None, ["key", "value"], [["a", digits]], right=(1,)))
+    text = c.export_text()
+    assert "…" not in text
+    assert "".join(re.findall(r"\d+", text.replace("a ", ""))) == digits
