@@ -293,3 +293,63 @@ def test_sweep_over_valve_area_figure_6b(cfg, tmp_path):
     bad = run("sweep", cfg, "-a", 1, "-a", 2, "--valve-area", 4, "-f", 1, "--out", tmp_path / "bad")
     assert bad.exit_code == 2 and "--valve-area sweeps one amplitude" in bad.stderr
     assert not (tmp_path / "bad").exists()
+
+
+@pytest.mark.parametrize("frequency", [0.0125, 17.5])
+def test_loop_plot_tick_labels_do_not_overlap(reference_config_path, frequency):
+    # the x tick labels of both panels of loop.png (time, displacement from -1 to 1 mm): their boxes as drawn
+    # at the saved size do not intersect
+    from airspring.analysis.harmonic import characterize
+    from airspring.io.config import load_config
+    fig = characterize(load_config(reference_config_path), 1e-3, frequency).plot()
+    fig.set_dpi(120)                           # as saved
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes[:2]:                    # the time panel and the loop panel (axes[2] is the twin)
+        lo, hi = ax.get_xlim()
+        shown = [t for t, x in zip(ax.get_xticklabels(), ax.get_xticks()) if lo <= x <= hi and t.get_text()]
+        boxes = sorted((t.get_window_extent(renderer) for t in shown), key=lambda b: b.x0)
+        assert len(boxes) >= 3
+        # a gap of 10 px at least between neighbours (about two characters at 10 pt)
+        assert all(b.x0 - a.x1 > 10 for a, b in zip(boxes, boxes[1:])), ax.get_xlabel()
+
+
+def test_the_first_progress_bar_says_the_kernels_compile(monkeypatch):
+    # a terminal, a cold cache: the first bar of the process says it once, the second says nothing
+    import io
+
+    from airspring import _jit
+    from airspring.analysis import progress
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    err = Terminal()
+    monkeypatch.setattr(sys, "stderr", err)
+    monkeypatch.setattr(_jit, "kernels_cached", lambda: False)
+    monkeypatch.setattr(progress.ProgressBar, "compiling_said", False)
+    for _ in range(2):
+        bar = progress.ProgressBar(True, 3, "sweep")
+        bar.advance(3)
+        bar.close()
+    assert err.getvalue().count("compiling the numerical kernels") == 1
+    # with the kernels cached, nothing is said
+    err.truncate(0)
+    monkeypatch.setattr(_jit, "kernels_cached", lambda: True)
+    monkeypatch.setattr(progress.ProgressBar, "compiling_said", False)
+    progress.ProgressBar(True, 3, "sweep").close()
+    assert "compiling" not in err.getvalue()
+
+
+def test_kernels_cached_reads_the_cache_directory(monkeypatch, tmp_path):
+    import numba
+
+    from airspring import _jit
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
+    assert _jit.kernels_cached() is False
+    (tmp_path / "numerics_x").mkdir()
+    (tmp_path / "numerics_x" / "rosenbrock.integrate-213.py311.nbi").write_bytes(b"")
+    assert _jit.kernels_cached() is True
+    monkeypatch.setattr(numba.config, "CACHE_DIR", "")
+    assert _jit.kernels_cached() is None

@@ -75,10 +75,11 @@ def test_fit_lfd_unknown_parameter_exits_2(tmp_path, cli):
 def test_fit_lfd_calibrates_and_writes_figure8(tmp_path, cli):
     # Plumbing of the command (the physics of the calibration is tested in test_calibration.py): gas only,
     # discharge coefficient alone, on the 12 records at 5 Hz and above. Without the bellows' stiffness the
-    # gas-only model settles at a larger alpha than the generating 0.85 (about 1.09).
+    # gas-only model wants a larger alpha than the generating 0.85 and ends on the bound 1: the results are
+    # written, but the fit is not a good one (exit 3, test_fit_lfd_says_a_fit_on_its_bound_is_not_good).
     r = cli("fit", "lfd", ROOT / "examples" / "lfd_2chamber.toml", DATA / "rig", "--param", "discharge_coefficient",
             "--fmin", 4, "--out", tmp_path / "o")
-    assert r.exit_code == 0, r.stderr
+    assert r.exit_code == 3, r.stderr
     out = tmp_path / "o"
     assert {p.name for p in out.iterdir()} == {"calibrated.toml", "calibration.csv", "figure8.png"}
     # calibrated.toml is the complete model: a configuration that loads as it is
@@ -88,6 +89,47 @@ def test_fit_lfd_calibrates_and_writes_figure8(tmp_path, cli):
     assert f"{alpha:.5g}" in r.stdout
     table = pd.read_csv(out / "calibration.csv")
     assert table["fitted"].sum() == 12
+
+
+def test_fit_lfd_says_a_fit_on_its_bound_is_not_good(tmp_path, cli):
+    # gas only against records of gas + bellows: alpha ends on its bound 1, the residuals are some 240 times
+    # the records' noise (the c_dyn errors up to 8 % against standard errors near 0.06 %): not "converged",
+    # exit 3, the bellows named as what is missing, and no interval beyond the bound
+    r = cli("fit", "lfd", ROOT / "examples" / "lfd_2chamber.toml", DATA / "rig", "--param", "discharge_coefficient",
+            "--fmin", 4)
+    assert r.exit_code == 3, r.stderr
+    text = " ".join(r.stdout.split())       # the console wraps long lines
+    assert "converged after" not in text and "NOT A GOOD FIT" in text
+    assert "discharge_coefficient ended on its bound 1 (its largest physical value)" in text
+    ratio = float(text.split("the residuals are ")[1].split(" times")[0])
+    assert 100 < ratio < 1000
+    assert "the configuration has no bellows elements" in r.stderr and "exit status 3" in r.stderr
+    row = [line.split() for line in r.stdout.splitlines() if line.split()[:1] == ["discharge_coefficient"]][0]
+    assert float(row[1]) == 1.0 and float(row[3]) <= 1.0      # value, low, high: the interval ends at the bound
+
+
+def _truth_config(tmp_path):
+    """The generating model of the rig records (reference configuration + truth.toml) as a configuration file."""
+    from airspring.io.config import model_to_toml
+    truth = tomllib.loads((DATA / "truth.toml").read_text())
+    truth.pop("noise")
+    model = build_model(merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"), truth))
+    path = tmp_path / "truth.toml"
+    path.write_text(model_to_toml(model))
+    return path
+
+
+def test_fit_lfd_with_the_generating_model_follows_the_records(tmp_path, cli):
+    # the records' own model: alpha back at 0.85 inside its interval, residuals at the records' noise (the
+    # ratio is about 1: 1.09 on these records; 2 would already say the model or the noise estimate is off)
+    r = cli("fit", "lfd", _truth_config(tmp_path), DATA / "rig", "--param", "discharge_coefficient", "--fmin", 4)
+    assert r.exit_code == 0, r.stderr
+    text = " ".join(r.stdout.split())
+    assert "converged after" in text and "NOT A GOOD FIT" not in text
+    ratio = float(text.split("residuals ")[-1].split(" times")[0])
+    assert 0.5 < ratio < 2
+    row = [line.split() for line in r.stdout.splitlines() if line.split()[:1] == ["discharge_coefficient"]][0]
+    assert float(row[2]) < 0.85 < float(row[3])
 
 
 def test_fit_dma_three_rows_says_the_branches_are_limited(tmp_path, cli):

@@ -194,3 +194,19 @@ def test_response_down_sweeps_the_lower_branch(cli, tmp_path):
     assert list(df["frequency_hz"]) == [17.5, 17.98, 19.0]              # rows in the order given
     assert df.loc[1, "wheel_load_ratio"] == pytest.approx(0.325, abs=2e-3)  # the lower branch (up: 0.431)
     assert (df["floquet_multiplier"] < 1).all()
+
+
+def test_titles_carry_the_models_name(cli, road_csv, tmp_path, monkeypatch):
+    # the table and the plots are titled with the configuration's name ("reference quarter car"), not the file's
+    from airspring import vehicle
+    titles = []
+    for cls in (vehicle.RideResult, vehicle.ResponseResult):
+        monkeypatch.setattr(cls, "plot", lambda self, path=None, title=None: titles.append(title))
+    r = cli("vehicle", "ride", CAR, "--road", road_csv, "--speed", "40", "--out", tmp_path / "ride")
+    assert r.exit_code == 0, r.stderr
+    assert r.stdout.startswith("reference quarter car on road.csv at 40 km/h")
+    r = cli("vehicle", "response", CAR, "-a", "0.5", "-f", "1", "--workers", "1", "--out", tmp_path / "resp")
+    assert r.exit_code == 0, r.stderr
+    assert r.stdout.startswith("reference quarter car: M = 600 kg")
+    assert titles == ["reference quarter car on road.csv at 40 km/h (Welch PSD)",
+                      "reference quarter car: quarter car, harmonic road (periodic steady state)"]
