@@ -42,6 +42,9 @@ COMMANDS = {
     "fit lfd": ["fit", "lfd", LFD, DATA / "rig", "-p", "discharge_coefficient", "--fmin", "4"],
     "vehicle response": ["vehicle", "response", CAR, "-a", "1", "-f", "1", "-f", "17.5", "--workers", "1"],
     "vehicle ride": ["vehicle", "ride", CAR, "--road", "ROAD", "--speed", "50"],
+    "vehicle optimize": ["vehicle", "optimize", CAR, "--vary", "valve[0].area=2mm^2:10mm^2", "--road", "ROAD",
+                         "--speed", "54", "--population", "3", "--generations", "1", "--judder-points", "2",
+                         "--workers", "1", "--out", "OUT"],
 }
 
 
@@ -51,13 +54,15 @@ def _run(cli, monkeypatch, args, columns):
 
 
 def _words(text):
-    """The words of ``text``, without the tables' header rules (whose length is the table's width)."""
+    """The words of ``text``, without the tables' header rules (whose length is the table's width) and the
+    seconds a design search took (its table's title)."""
+    text = re.sub(r"non-dominated,\s+\S+\s+s\b", "non-dominated, T s", text)
     return {w for w in text.split() if set(w) != {"─"}}
 
 
 @pytest.mark.parametrize("name", list(COMMANDS))
-def test_a_narrow_terminal_cuts_nothing(cli, monkeypatch, road, name):
-    args = [road if a == "ROAD" else a for a in COMMANDS[name]]
+def test_a_narrow_terminal_cuts_nothing(cli, monkeypatch, road, tmp_path, name):
+    args = [{"ROAD": road, "OUT": tmp_path / "out"}.get(a, a) if isinstance(a, str) else a for a in COMMANDS[name]]
     wide = _run(cli, monkeypatch, args, WIDE)
     assert wide.exit_code in (0, 3), wide.stderr
     assert "…" not in wide.stdout

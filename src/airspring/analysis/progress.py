@@ -1,7 +1,7 @@
 """A progress bar for computations that take more than a second (rich, on stderr, only on a terminal)."""
 from __future__ import annotations
 
-__all__ = ["ProgressBar"]
+__all__ = ["ProgressBar", "say_compiling"]
 
 
 class ProgressBar:
@@ -26,16 +26,7 @@ class ProgressBar:
                                console=Console(stderr=True), transient=True)
             self._p.start()
             self._task = self._p.add_task(label, total=total)
-            self._say_compiling()
-
-    def _say_compiling(self) -> None:
-        from .._jit import kernels_cached
-        if ProgressBar.compiling_said or kernels_cached() is not False:
-            return
-        ProgressBar.compiling_said = True
-        self._p.console.print("compiling the numerical kernels (numba; the first run after an install or an "
-                              "update, a minute or two; later runs load them from the cache): the bar starts "
-                              "when they are ready")
+            say_compiling(self._p.console, "the bar starts when they are ready")
 
     def advance(self, k: int) -> None:
         if self._p is not None:
@@ -44,3 +35,14 @@ class ProgressBar:
     def close(self) -> None:
         if self._p is not None:
             self._p.stop()
+
+
+def say_compiling(console, then: str) -> None:
+    """Print on ``console``, once per process and only when the compiled kernels are not cached, that they are
+    being compiled (``then``: what the user will see when they are)."""
+    from .._jit import kernels_cached
+    if ProgressBar.compiling_said or kernels_cached() is not False:
+        return
+    ProgressBar.compiling_said = True
+    console.print("compiling the numerical kernels (numba; the first run after an install or an update, a "
+                  f"minute or two; later runs load them from the cache): {then}")
