@@ -277,9 +277,9 @@ def test_inf_in_the_python_api():
 
 CAR_PATH = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml"
 
-VEHICLE_CASES = [("tire_stiffness", "0 kN/m", "positive stiffness"), ("gravity", "-9.81 m/s^2", "positive"),
+VEHICLE_CASES = [("tire_stiffness", "0 kN/m", "positive stiffness"), ("gravity", "-9.81 m/s^2", "positive acceleration"),
                  ("wheel_mass", "55 N", "got a force"), ("body_mass", "-600 kg", "positive mass"),
-                 ("tire_damping", "-1 N*s/m", "non-negative")]
+                 ("tire_damping", "-1 N*s/m", "non-negative damping coefficient")]
 
 
 @pytest.mark.parametrize("key, value, words", VEHICLE_CASES, ids=[c[0] for c in VEHICLE_CASES])

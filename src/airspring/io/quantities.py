@@ -52,7 +52,8 @@ DIMENSION_NAMES = (
     ("W", "a power", "10 W"),
     ("Hz", "a frequency", "2 Hz"),
     ("m/s", "a speed", "0.3 m/s"),
-    ("kg/s", "a mass flow", "1 g/s"),
+    ("m/s^2", "an acceleration", "9.81 m/s^2"),
+    ("kg/s", "a damping coefficient or a mass flow", "500 N*s/m"),
     ("kg/m^3", "a density", "1.2 kg/m^3"),
 )
 
