@@ -109,3 +109,44 @@ def test_a_table_too_wide_for_one_column_folds_its_numbers():
     text = c.export_text()
     assert "…" not in text
     assert "".join(re.findall(r"\d+", text.replace("a ", ""))) == digits
+
+
+def _render(width, *args, **kw):
+    from rich.console import Console
+
+    from airspring.cli.support import table
+    c = Console(width=width, record=True, highlight=False, markup=False)
+    c.print(table(None, *args, **kw))
+    return c.export_text()
+
+
+def test_text_columns_wrap_before_the_table_is_split():
+    # two 57-character text columns beside a number, at 70 columns: each text column can have 20 characters
+    # (at least 16), so the table stays one block, the number whole on the row's first line, the text wrapped;
+    # at 60 columns they would get 14 and the table is split instead
+    note = "a note of several words that is too long for the terminal"
+    text = _render(70, ["quantity", "value", "note", "more"], [["c_inf", "456.9612345", note, note]], right=(1,))
+    lines = [line.rstrip() for line in text.splitlines() if line.strip()]
+    assert lines[0].split() == ["quantity", "value", "note", "more"]
+    assert lines[2].split()[:2] == ["c_inf", "456.9612345"]
+    assert max(len(line) for line in lines) <= 70
+    words = " ".join(text.split())
+    assert words.count("456.9612345") == 1 and all(w in text.split() for w in note.split())
+    assert len([h for h in _render(60, ["quantity", "value", "note", "more"], [["c_inf", "4.5", note, note]],
+                                   right=(1,)).splitlines() if h.split()[:1] == ["quantity"]]) == 2
+
+
+def test_groups_stay_together_and_keys_repeat():
+    # key = 2 columns repeated in each block; group = 2 columns never split across blocks
+    cols = ["a mm", "f Hz"] + [f"{q} {k}" for k in range(4) for q in ("c_dyn N/mm", "W_d J")]
+    row = ["1", "2"] + [f"{k}.{k}{k}{k}{k}" for k in range(8)]
+    text = _render(60, cols, [row], right=range(10), key=2, group=2)
+    heads = [line.split() for line in text.splitlines() if line.strip().startswith("a mm")]
+    assert len(heads) > 1
+    for h in heads:
+        assert h[:4] == ["a", "mm", "f", "Hz"]
+        # after the keys: whole pairs "c_dyn N/mm k W_d J k"
+        pairs = h[4:]
+        assert len(pairs) % 6 == 0
+        for i in range(0, len(pairs), 6):
+            assert pairs[i] == "c_dyn" and pairs[i + 3] == "W_d" and pairs[i + 2] == pairs[i + 5]

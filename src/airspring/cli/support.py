@@ -197,44 +197,68 @@ def console():
     return Console(highlight=False, markup=False, emoji=False, width=width)
 
 
-class _FittedTable:
-    """A table that fits the console: whole when it does, else in blocks of columns, the key columns in each.
+#: narrowest a text column is wrapped to [characters] (its widest word, where that is wider)
+_TEXT_MIN = 16
 
-    Numbers (right-aligned columns) are never cut: a block gets as many columns as fit at their full
-    width; a block of one column group that is still too wide wraps its text columns and folds its
-    numbers onto a second line (``overflow="fold"``) rather than eliding them. No column is dropped.
+
+class _FittedTable:
+    """A table that fits the console: whole when it does, its text columns wrapped where that is enough,
+    else in blocks of columns with the key columns in each.
+
+    Numbers (right-aligned columns) are never cut or wrapped: a block gets as many columns as fit at
+    their full width, beside text columns at least :data:`_TEXT_MIN` characters (or their widest word)
+    wide. Only a block of one column group that is still too wide folds its numbers onto a second line
+    (``overflow="fold"``), every digit kept. No column is dropped.
     """
 
     def __init__(self, columns, rows, right, key, group):
+        from rich.cells import cell_len
         self.columns = list(columns)
         self.rows = [[str(c) for c in r] for r in rows]
         self.right = set(right)
         self.key = min(key, len(self.columns))
         self.group = max(1, group)
+        cells = [[c, *(r[k] for r in self.rows)] for k, c in enumerate(self.columns)]
+        self._max = [max(cell_len(line) for v in col for line in v.splitlines() or [""]) for col in cells]
+        self._word = [max([cell_len(w) for v in col for w in v.split()] or [0]) for col in cells]
 
-    def _table(self, picked, fits=True):
+    def _table(self, picked, widths=None, fits=True):
         from rich import box
         from rich.table import Table
         from rich.text import Text
+        widths = widths or {}
         t = Table(box=box.SIMPLE_HEAD, pad_edge=False)
         for k in picked:
             number = k in self.right
             t.add_column(self.columns[k], justify="right" if number else "left", no_wrap=number and fits,
-                         overflow="fold")
+                         overflow="fold", width=widths.get(k))
         for r in self.rows:
             t.add_row(*[Text(r[k]) for k in picked])
         return t
 
+    def _widths(self, console, options, picked):
+        """Widths of the text columns that make ``picked`` fit the console (``{}``: it fits as it is), or None
+        where it cannot fit without cutting a number or wrapping a text column below its least width."""
+        from rich.measure import Measurement
+        natural = Measurement.get(console, options.update(max_width=1 << 20), self._table(picked)).maximum
+        if natural <= options.max_width:
+            return {}
+        text = sorted((k for k in picked if k not in self.right), key=lambda k: self._max[k])
+        spare = options.max_width - natural + sum(self._max[k] for k in text)   # for the text columns
+        given = {}
+        for n, k in enumerate(text):        # the narrow ones whole, the others an equal share of what is left
+            given[k] = min(self._max[k], (spare - sum(given.values())) // (len(text) - n))
+        if not text or any(given[k] < min(self._max[k], max(self._word[k], _TEXT_MIN)) for k in text):
+            return None
+        return given
+
     def blocks(self, console, options) -> list:
         """The column indices of each block at the console's width (one block when the table fits)."""
-        from rich.measure import Measurement
-        width, wide = options.max_width, options.update(max_width=1 << 20)
         every = list(range(len(self.columns)))
-        fits = lambda picked: Measurement.get(console, wide, self._table(picked)).maximum <= width  # noqa: E731
+        fits = lambda picked: self._widths(console, options, picked) is not None  # noqa: E731
         if fits(every):
             return [every]
-        keys = every[:self.key]
-        rest = every[self.key:]
+        keys, rest = every[:self.key], every[self.key:]
         groups = [rest[i:i + self.group] for i in range(0, len(rest), self.group)]
         out = []
         for g in groups:
@@ -245,11 +269,9 @@ class _FittedTable:
         return out or [every]
 
     def __rich_console__(self, console, options):
-        from rich.measure import Measurement
-        wide = options.update(max_width=1 << 20)
         for picked in self.blocks(console, options):   # each table has a blank line above and below
-            fits = Measurement.get(console, wide, self._table(picked)).maximum <= options.max_width
-            yield self._table(picked, fits)
+            widths = self._widths(console, options, picked)
+            yield self._table(picked, fits=False) if widths is None else self._table(picked, widths)
 
 
 def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], right=(), key: int = 1,
