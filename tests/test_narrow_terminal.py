@@ -132,7 +132,7 @@ def test_text_columns_wrap_before_the_table_is_split():
     assert max(len(line) for line in lines) <= 70
     words = " ".join(text.split())
     assert words.count("456.9612345") == 1 and all(w in text.split() for w in note.split())
-    assert len([h for h in _render(60, ["quantity", "value", "note", "more"], [["c_inf", "4.5", note, note]],
+    assert len([h for h in _render(60, ["quantity", "value", "note", "more"], [["c_inf", "456.9612345", note, note]],
                                    right=(1,)).splitlines() if h.split()[:1] == ["quantity"]]) == 2
 
 
