@@ -6,6 +6,7 @@ repeated in each; nothing is cut. The check is exact: every whitespace-separated
 ``1.2…`` or folded onto two lines would be a different word), no line is wider than the terminal, no
 ellipsis appears, and the exit status is the same.
 """
+import io
 import re
 from pathlib import Path
 
@@ -104,7 +105,7 @@ def test_a_table_too_wide_for_one_column_folds_its_numbers():
 
     from airspring.cli.support import table
     digits = "1234567890" * 7
-    c = Console(width=40, record=True, highlight=False, markup=False)
+    c = Console(width=40, record=True, highlight=False, markup=False, file=io.StringIO())
     c.print(table(None, ["key", "value"], [["a", digits]], right=(1,)))
     text = c.export_text()
     assert "…" not in text
@@ -115,7 +116,7 @@ def _render(width, *args, **kw):
     from rich.console import Console
 
     from airspring.cli.support import table
-    c = Console(width=width, record=True, highlight=False, markup=False)
+    c = Console(width=width, record=True, highlight=False, markup=False, file=io.StringIO())
     c.print(table(None, *args, **kw))
     return c.export_text()
 
