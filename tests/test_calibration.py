@@ -87,6 +87,17 @@ def test_full_bellows_model_matches_every_record(full):
     assert full.table["converged"].all()
 
 
+def test_a_fit_that_follows_its_records_and_one_that_does_not(full, coulomb):
+    from airspring.identification.calibration import NOISE_RATIO_LIMIT
+    # the identified bellows explain the records up to their noise: RMS of residual / standard error about 1
+    # (1.05 here; a band of 0.5-2 leaves room for the chance of 56 residuals while excluding a misfit)
+    assert full.at_bound == () and 0.5 < full.noise_ratio < 2 and full.problems() == []
+    # Coulomb friction cannot follow the quasi-static stiffness (the paper's Figure 8): its residuals above
+    # 0.8 Hz are ~150 times the noise; the search itself converged, the fit is still not a good one
+    assert coulomb.converged and coulomb.noise_ratio > 10 * NOISE_RATIO_LIMIT
+    assert any("times the records' noise" in p for p in coulomb.problems())
+
+
 def test_identified_bellows_quasi_static_stiffness(identified_bellows):
     # the bellows alone at 0.1 Hz, at the rig amplitudes: identified (DMA + pleat) vs truth, within 3 %
     ref = _reference()
