@@ -22,7 +22,7 @@ import typer
 from ..io.errors import ConfigError
 
 __all__ = ["USAGE_EXIT", "NOT_OK_EXIT", "UserError", "fail", "user_errors", "counting", "note", "positive", "finite",
-           "distinct", "cycles_option", "protocol_text", "check_stroke", "admissible_amplitude", "num",
+           "distinct", "integration_text", "cycles_option", "protocol_text", "check_stroke", "admissible_amplitude", "num",
            "jsonable", "dumps", "console", "table", "describe_model", "check_out_dir", "write_outputs"]
 
 #: exit status of every user mistake (the same as typer's own usage errors)
@@ -70,6 +70,9 @@ def counting(label: str):
                         disable=not sys.stderr.isatty())
     with progress:
         task = progress.add_task(label, total=None)
+        if not progress.disable:
+            from ..analysis.progress import say_compiling
+            say_compiling(progress.console, "the count starts when they are ready")
         yield lambda k: progress.update(task, completed=k)
 
 
@@ -99,6 +102,14 @@ def distinct(name: str, values: Iterable[float], unit: str) -> list[float]:
             fail(f"{name} = {v:g} {unit} is given twice; expected distinct values")
         out.append(v)
     return out
+
+
+def integration_text(text, solver) -> str:
+    """The message of a failed integration, one line; where it ran out of steps, naming ``solver.max_steps``
+    (``solver``: the model's :class:`~airspring.model.SolverOptions`)."""
+    text = " ".join(str(text).split())
+    return text.replace("too many steps", f"too many steps (more than solver.max_steps = {solver.max_steps} steps "
+                        "in one integration; raise solver.max_steps in the configuration if the model needs them)", 1)
 
 
 def cycles_option(cycles: int | None) -> int | None:
@@ -175,23 +186,118 @@ def dumps(data: dict) -> str:
 # -- rich output -----------------------------------------------------------------------------
 
 def console():
-    """A rich console on stdout: no markup or highlighting of data; wide when not a terminal."""
+    """A rich console on stdout: no markup or highlighting of data.
+
+    Its width is ``COLUMNS`` when that is set (as a terminal sets it, or a test), else the
+    terminal's, else 160 columns when stdout is not a terminal (a pipe or a file).
+    """
     from rich.console import Console
-    tty = sys.stdout.isatty()
-    return Console(highlight=False, markup=False, emoji=False, width=None if tty else 160)
+    columns = os.environ.get("COLUMNS", "").strip()
+    width = int(columns) if columns.isdigit() and int(columns) > 0 else (None if sys.stdout.isatty() else 160)
+    return Console(highlight=False, markup=False, emoji=False, width=width)
 
 
-def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], right=()):
-    """A rich table of plain text cells (values as given, never read as markup)."""
-    from rich import box
-    from rich.table import Table
-    from rich.text import Text
+#: narrowest a text column is wrapped to [characters] (its widest word, where that is wider)
+_TEXT_MIN = 16
+
+
+class _FittedTable:
+    """A table that fits the console: whole when it does, its text columns wrapped where that is enough,
+    else in blocks of columns with the key columns in each.
+
+    Numbers (right-aligned columns) are never cut or wrapped: a block gets as many columns as fit at
+    their full width, beside text columns at least :data:`_TEXT_MIN` characters (or their widest word)
+    wide. Only a block of one column group that is still too wide folds its numbers onto a second line
+    (``overflow="fold"``), every digit kept. No column is dropped.
+    """
+
+    def __init__(self, columns, rows, right, key, group):
+        from rich.cells import cell_len
+        self.columns = list(columns)
+        self.rows = [[str(c) for c in r] for r in rows]
+        self.right = set(right)
+        self.key = min(key, len(self.columns))
+        self.group = max(1, group)
+        cells = [[c, *(r[k] for r in self.rows)] for k, c in enumerate(self.columns)]
+        self._max = [max(cell_len(line) for v in col for line in v.splitlines() or [""]) for col in cells]
+        self._word = [max([cell_len(w) for v in col for w in v.split()] or [0]) for col in cells]
+
+    def _table(self, picked, widths=None, fits=True):
+        from rich import box
+        from rich.table import Table
+        from rich.text import Text
+        widths = widths or {}
+        t = Table(box=box.SIMPLE_HEAD, pad_edge=False)
+        for k in picked:
+            number = k in self.right
+            t.add_column(self.columns[k], justify="right" if number else "left", no_wrap=number and fits,
+                         overflow="fold", width=widths.get(k))
+        for r in self.rows:
+            t.add_row(*[Text(r[k]) for k in picked])
+        return t
+
+    def _widths(self, console, options, picked):
+        """Widths of the text columns that make ``picked`` fit the console (``{}``: it fits as it is), or None
+        where it cannot fit without cutting a number or wrapping a text column below its least width."""
+        from rich.measure import Measurement
+        natural = Measurement.get(console, options.update(max_width=1 << 20), self._table(picked)).maximum
+        if natural <= options.max_width:
+            return {}
+        text = sorted((k for k in picked if k not in self.right), key=lambda k: self._max[k])
+        spare = options.max_width - natural + sum(self._max[k] for k in text)   # for the text columns
+        given = {}
+        for n, k in enumerate(text):        # the narrow ones whole, the others an equal share of what is left
+            given[k] = min(self._max[k], (spare - sum(given.values())) // (len(text) - n))
+        if not text or any(given[k] < min(self._max[k], max(self._word[k], _TEXT_MIN)) for k in text):
+            return None
+        return given
+
+    def blocks(self, console, options) -> list:
+        """The column indices of each block at the console's width (one block when the table fits)."""
+        every = list(range(len(self.columns)))
+        fits = lambda picked: self._widths(console, options, picked) is not None  # noqa: E731
+        if fits(every):
+            return [every]
+        keys, rest = every[:self.key], every[self.key:]
+        groups = [rest[i:i + self.group] for i in range(0, len(rest), self.group)]
+        out = []
+        for g in groups:
+            if out and fits(out[-1] + g):
+                out[-1] = out[-1] + g
+            else:
+                out.append(keys + g)
+        return out or [every]
+
+    def __rich_console__(self, console, options):
+        for picked in self.blocks(console, options):   # each table has a blank line above and below
+            widths = self._widths(console, options, picked)
+            yield self._table(picked, fits=False) if widths is None else self._table(picked, widths)
+
+
+def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], right=(), key: int = 1,
+          group: int = 1):
+    """A rich table of plain text cells (values as given, never read as markup) that fits the console.
+
+    Parameters
+    ----------
+    title : str or None
+        A line above the table.
+    columns : iterable of str
+        Column headers (with their units).
+    rows : iterable of iterables
+        The cells, shown as text.
+    right : iterable of int
+        Right-aligned columns (numbers): never wrapped, never cut.
+    key : int
+        The first ``key`` columns name a row: when the table is wider than the console it is printed
+        in blocks of columns, each with the key columns first.
+    group : int
+        The other columns come in groups of ``group`` that stay in one block (e.g. c_dyn and W_d of
+        one amplitude).
+    """
     from rich.console import Group
-    t = Table(box=box.SIMPLE_HEAD, pad_edge=False)
-    for k, c in enumerate(columns):
-        t.add_column(c, justify="right" if k in right else "left", no_wrap=k in right)
-    for r in rows:
-        t.add_row(*[Text(str(c)) for c in r])
+    from rich.text import Text
+    t = _FittedTable(columns, rows, right, key, group)
     return t if title is None else Group(Text(title), t)
 
 

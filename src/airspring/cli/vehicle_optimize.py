@@ -10,7 +10,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import Config, Scheduler, Workers, _opt, dask_executor
+from .options import Config, Scheduler, Workers, _opt, dask_executor, workers_option
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -86,10 +86,7 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         fail(f"--population = {population}: expected at least 2")
     if generations < 1:
         fail(f"--generations = {generations}: expected at least 1")
-    if workers is not None and workers < 1:
-        fail(f"--workers = {workers}: expected at least 1")
-    if workers is not None and scheduler:
-        fail("--workers and --scheduler: give one of them")
+    workers_option(workers, scheduler)
     if seed < 0:
         fail(f"--seed = {seed}: expected a non-negative integer")
     if not vary:
@@ -135,9 +132,10 @@ def _report(result) -> None:
 
 
 def _writers(result, config) -> dict:
+    name = result.base.get("name", Path(config).stem)    # the model's name (the file's stem when it has none)
     writers = {"pareto.csv": lambda p: result.to_pandas().to_csv(p, index=False),
                "evaluations.csv": lambda p: result.evaluations.to_csv(p, index=False),
-               "pareto.png": lambda p: result.plot(p, title=f"{Path(config).name}: design search (NSGA-II)"),
+               "pareto.png": lambda p: result.plot(p, title=f"{name}: design search (NSGA-II)"),
                "summary.json": lambda p: Path(p).write_text(dumps(result.summary()) + "\n")}
     for name, row in result.chosen().items():
         writers[f"{name}.toml"] = (lambda r: lambda p: Path(p).write_text(result.to_toml(r)))(row)

@@ -52,7 +52,8 @@ DIMENSION_NAMES = (
     ("W", "a power", "10 W"),
     ("Hz", "a frequency", "2 Hz"),
     ("m/s", "a speed", "0.3 m/s"),
-    ("kg/s", "a mass flow", "1 g/s"),
+    ("m/s^2", "an acceleration", "9.81 m/s^2"),
+    ("kg/s", "a damping coefficient or a mass flow", "500 N*s/m"),
     ("kg/m^3", "a density", "1.2 kg/m^3"),
 )
 
@@ -321,7 +322,7 @@ def load_toml(path) -> dict:
     """Read a TOML file to a dict, with :class:`ConfigError` for a missing file or bad syntax."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")   # a UTF-8 byte order mark is accepted, as by the CSV readers
     except FileNotFoundError:
         raise ConfigError("configuration file not found", source=str(p)) from None
     except (OSError, UnicodeDecodeError) as exc:
