@@ -26,6 +26,7 @@ References
 """
 from __future__ import annotations
 
+import numbers
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,7 +37,7 @@ from .excitation import Harmonic, Sampled
 from .io.errors import did_you_mean
 
 __all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",
-           "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS"]
+           "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "MAX_ROAD_SAMPLES"]
 
 #: reference spatial frequency of ISO 8608 [cycles/m]
 ISO8608_N0 = 0.1
@@ -44,6 +45,15 @@ ISO8608_N0 = 0.1
 ISO8608_CLASSES: dict[str, float] = {c: 16e-6 * 4.0 ** k for k, c in enumerate("ABCDEFGH")}
 #: the columns of a road file
 ROAD_COLUMNS = ("distance_m", "height_mm")
+#: most samples of a road profile (8 bytes each, several arrays of them while it is made: ~1 GB)
+MAX_ROAD_SAMPLES = 20_000_000
+
+
+def _check_samples(n: float, what: str) -> None:
+    """A ValueError when a road of ``n`` samples would exceed :data:`MAX_ROAD_SAMPLES` (``what`` names the inputs)."""
+    if not n <= MAX_ROAD_SAMPLES:
+        raise ValueError(f"{what}: {n:.4g} samples, more than the bound {MAX_ROAD_SAMPLES:.3g} (MAX_ROAD_SAMPLES); "
+                         f"expected a shorter road or a longer step")
 
 
 class Road(ABC):
@@ -68,7 +78,9 @@ class Road(ABC):
 
     def samples(self) -> tuple[np.ndarray, np.ndarray]:
         """Distances [m] and heights [m] at which the profile is tabulated (files, plots)."""
-        x = np.linspace(0.0, self.length, int(np.ceil(self.length / self._step())) + 1)
+        n = np.ceil(self.length / self._step()) + 1
+        _check_samples(n, f"{getattr(self, 'name', 'road')}: length = {self.length:g} m")
+        x = np.linspace(0.0, self.length, int(n))
         return x, self.height(x)
 
     def _step(self) -> float:
@@ -261,6 +273,9 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
     lo, hi = band
     if not (0 < lo < hi):
         raise ValueError(f"ISO 8608 road: band = {band} cycles/m: expected 0 < low < high")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
+        raise ValueError(f"ISO 8608 road: seed = {seed!r}: expected a non-negative whole number (or None)")
+    _check_samples(length / step + 1, f"ISO 8608 road: length = {length:g} m at step = {step:g} m")
     n_samples = int(round(length / step)) + 1
     dn = 1.0 / (n_samples * step)
     k = np.arange(n_samples // 2 + 1)
@@ -334,6 +349,8 @@ def bump(length: float, height: float, *, start: float = 5.0, run_out: float = 2
     step = length / 40 if step is None else float(step)
     if not (np.isfinite(step) and 0 < step <= length / 4):
         raise ValueError(f"bump: step = {step} m: expected a positive step of at most length/4")
+    _check_samples((start + length + run_out) / step + 1,
+                   f"bump: start + length + run_out = {start + length + run_out:g} m at step = {step:g} m")
     before = np.arange(0.0, start, step) if start > 0 else np.zeros(0)
     over = start + np.linspace(0.0, length, int(np.ceil(length / step)) + 1)
     n_after = int(np.ceil(run_out / step))

@@ -36,13 +36,16 @@ from .car import STANDARD_GRAVITY, QuarterCar, settled_masses
 from .excitation import Harmonic
 from .numerics.kernels import output_fields
 from .numerics.shooting import floquet_multipliers, periodic_steady_state
-from .numerics.solve import Stats, advance, rest_state, state_scales
+from .io.arguments import (optional_workers, positive_numbers, real_number, require_car, require_road,
+                           whole_number)
+from .numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
+from .analysis.harmonic import temperature_bound
 from .analysis.progress import ProgressBar
 from .analysis.thermal import MAX_TEMPERATURE
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL", "first_harmonic",
-           "linear_response", "RESPONSE_COLUMNS"]
+           "linear_response", "RESPONSE_COLUMNS", "RideStopped", "MAX_RIDE_SAMPLES"]
 
 #: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
 #: (benchmarks/bench_vehicle.py prints the deviation); the rig's 1e-8 is for characteristics
@@ -52,6 +55,8 @@ RIDE_RTOL = 1e-6
 #: third of Rodas4's steps there (docs/engine.md). The harmonic response keeps Rodas4: its shooting propagates
 #: the variational equation over each step to second order, which Rodas5P's longer steps would blur.
 RIDE_METHOD = "rodas5p"
+#: most output samples of a ride (``fs`` x its duration): 2e7 samples of 9 outputs are 1.4 GB
+MAX_RIDE_SAMPLES = 20_000_000
 
 
 def ride_solver(opts):
@@ -121,12 +126,16 @@ class RideResult:
                              "tire_contact": self.tire_contact.astype(int)})
 
     def summary(self) -> dict:
-        """Comfort and road holding of the ride, with the integrator's effort.
+        r"""Comfort and road holding of the ride, with the integrator's effort.
 
         ``body_accel_rms_m_s2``, ``body_accel_wk_rms_m_s2`` (ISO 2631-1 W_k weighted,
         :func:`airspring.comfort.weighted_rms`), ``wheel_load_ratio_rms`` (standard deviation of
-        the tire force over the static wheel load), ``stroke_rms_mm`` (from equilibrium),
-        ``lift_off_fraction`` (of the samples), ``energy_residual_rel`` (energy balance closure).
+        the tire force over the static wheel load), ``stroke_rms_mm`` (the rms of the stroke from
+        static equilibrium: the mean drift and the dynamic stroke together,
+        :math:`\sqrt{\bar s^2 + \sigma_s^2}`), ``stroke_mean_drift_mm`` (:math:`\bar s`, the mean
+        stroke from equilibrium: where the gas heats over the ride, the body lifts),
+        ``stroke_dynamic_rms_mm`` (:math:`\sigma_s`, the standard deviation of the stroke about its
+        mean), ``lift_off_fraction`` (of the samples), ``energy_residual_rel`` (energy balance closure).
         """
         from .comfort import weighted_rms
         e = self.energy
@@ -135,6 +144,8 @@ class RideResult:
                 "body_accel_wk_rms_m_s2": weighted_rms(self.body_accel, self.fs, "Wk"),
                 "wheel_load_ratio_rms": float(np.std(self.wheel_load) / self.static_wheel_load),
                 "stroke_rms_mm": float(np.sqrt(np.mean(self.stroke ** 2)) * 1e3),
+                "stroke_mean_drift_mm": float(np.mean(self.stroke) * 1e3),
+                "stroke_dynamic_rms_mm": float(np.std(self.stroke) * 1e3),
                 "lift_off_fraction": float(np.mean(~self.tire_contact)),
                 "energy_residual_rel": float(e.get("residual_j", np.nan) / max(abs(e.get("road_work_j", 0.0)), 1e-300)),
                 "steps": self.steps, "rejected": self.rejected, "rhs_evaluations": self.rhs_evaluations,
@@ -180,9 +191,27 @@ class RideResult:
         return fig
 
 
+class RideStopped(RuntimeError):
+    """A ride the integrator could not carry to the end of the road (a chamber volume vanished, mostly).
+
+    Attributes
+    ----------
+    time : float
+        Where the ride stopped [s] (the last instant integrated).
+    stroke : float
+        The stroke from equilibrium there [m] (at the last output sample).
+    result : RideResult or None
+        The ride up to ``time`` (None when fewer than two output samples were reached).
+    """
+
+    def __init__(self, message: str, time: float, stroke: float, result):
+        super().__init__(message)
+        self.time, self.stroke, self.result = float(time), float(stroke), result
+
+
 def _road_excitation(road, speed):
-    if not (np.isfinite(speed) and speed > 0):
-        raise ValueError(f"speed = {speed} m/s: expected a positive speed")
+    require_road(road)
+    speed = real_number(speed, "speed", "m/s", minimum=0.0)
     exc = road.excitation(speed)
     duration = float(road.length) / speed
     if not duration > 0:
@@ -228,8 +257,15 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     >>> bool(r.summary()["wheel_load_ratio_rms"] > 0)
     True
     """
+    require_car(car)
     exc, duration = _road_excitation(road, speed)
     if t_out is None:
+        fs = real_number(fs, "fs", "Hz", minimum=0.0)
+        n_out = duration * fs + 1
+        if n_out > MAX_RIDE_SAMPLES:
+            raise ValueError(f"fs = {fs:g} Hz over the {duration:.6g} s of the ride: {n_out:.4g} output samples, "
+                             f"more than the bound {MAX_RIDE_SAMPLES:.3g} (MAX_RIDE_SAMPLES); lower fs or shorten "
+                             f"the road")
         t_out = np.arange(int(np.floor(duration * fs)) + 1) / fs
     t_out = np.asarray(t_out, float)
     if t_out.ndim != 1 or len(t_out) < 2 or np.any(np.diff(t_out) <= 0) or t_out[0] < 0:
@@ -261,23 +297,72 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = 1000.0,
     bar = ProgressBar(progress, len(edges) - 1, "ride")
     t0 = _time.perf_counter()
     y0 = y.copy()
+    run = dict(P=P, hist=hist, rtol=rtol, atol=atol, stops=stops, opts=opts, stats=stats, t_out=t_out, out=out)
+    stopped = None
     try:
         for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
             st = stops[(stops > a) & (stops <= b)]
-            y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
-                                                       t_out=t_out[first[k]:first[k + 1]],
-                                                       max_steps=opts.max_steps, method=opts.method, stats=stats)
+            saved_y, saved_hist = y.copy(), hist.copy()
+            try:
+                y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
+                                                           t_out=t_out[first[k]:first[k + 1]],
+                                                           max_steps=opts.max_steps, method=opts.method, stats=stats)
+            except IntegrationError as exc:      # find the last output sample it reaches, one sample at a time
+                hist[:] = saved_hist
+                rows, y, t_reached, h, failed = _sample_by_sample(run, saved_y, a, first[k], first[k + 1], h)
+                if failed:
+                    stopped = (exc, rows, t_reached)
+                    break
             bar.advance(1)
     finally:
         bar.close()
     secs = _time.perf_counter() - t0
-    cols = output_fields(out, P.n, P.mode)
-    energy = _energy(car, lay, y0, y, cols, z_eq)
-    return RideResult(time=t_out, road=cols["road"], body=cols["body"], wheel=cols["wheel"],
-                      stroke=cols["z"] - z_eq, body_accel=cols["body_accel"], wheel_load=cols["tire_force"],
-                      tire_contact=cols["tire_contact"] > 0.5, static_wheel_load=car.static_wheel_load,
-                      speed=float(speed), energy=energy, steps=stats.accepted, rejected=stats.rejected,
-                      rhs_evaluations=stats.rhs_evaluations, seconds=secs)
+    n = len(t_out) if stopped is None else stopped[1]
+    cols = output_fields(out[:n], P.n, P.mode)
+    result = None if n < 2 else RideResult(
+        time=t_out[:n], road=cols["road"], body=cols["body"], wheel=cols["wheel"],
+        stroke=cols["z"] - z_eq, body_accel=cols["body_accel"], wheel_load=cols["tire_force"],
+        tire_contact=cols["tire_contact"] > 0.5, static_wheel_load=car.static_wheel_load,
+        speed=float(speed), energy=_energy(car, lay, y0, y, cols, z_eq), steps=stats.accepted,
+        rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)
+    if stopped is not None:
+        raise _stopped(car, stopped, cols, z_eq, t_end, result)
+    return result
+
+
+def _sample_by_sample(run, y, a, lo, hi, h):
+    """Integrate the output samples ``lo:hi`` from the state ``y`` at ``a``, one sample at a time.
+
+    Returns (rows done, state, time reached, step, whether it failed): a chunk the integrator failed
+    on is integrated again up to its last output sample it can reach.
+    """
+    t_out, out, P = run["t_out"], run["out"], run["P"]
+    start, t_prev = lo, a
+    for i in [i for i in range(lo, hi) if t_out[i] > a]:
+        st = run["stops"][(run["stops"] > t_prev) & (run["stops"] <= t_out[i])]
+        try:
+            y_new, out[start:i + 1], h = advance(P, run["hist"], y.copy(), t_prev, t_out[i], run["rtol"], run["atol"],
+                                                 h, MAX_STEP, st, t_out=t_out[start:i + 1],
+                                                 max_steps=run["opts"].max_steps, method=run["opts"].method,
+                                                 stats=run["stats"])
+        except IntegrationError:
+            return start, y, t_prev, h, True
+        y, start, t_prev = y_new, i + 1, float(t_out[i])
+    return start, y, t_prev, h, False
+
+
+def _stopped(car, stopped, cols, z_eq, t_end, result) -> RideStopped:
+    """The :class:`RideStopped` of a ride the integrator failed on: when, the stroke there, the emptiest chamber."""
+    exc, rows, t_reached = stopped
+    z = float(cols["z"][-1]) if rows else z_eq
+    left = [(c.volume_at(z) / c.volume, c.name) for c in car.lfd.chambers]
+    frac, name = min(left)
+    why = (f"chamber {name!r} is down to {frac * 100:.3g} % of its volume there: a chamber volume vanishes "
+           f"(reduce the road's height or the speed, or enlarge the chamber)" if frac < 0.05 else
+           f"the emptiest chamber, {name!r}, still has {frac * 100:.3g} % of its volume")
+    return RideStopped(f"the ride stopped at t = {t_reached:.6g} s of {t_end:.6g} s ({exc}): stroke "
+                       f"{(z - z_eq) * 1e3:.4g} mm from equilibrium (compression {z * 1e3:.4g} mm) at the last "
+                       f"output sample; {why}", t_reached, z - z_eq, result)
 
 
 def _rest(car, P, z_eq):
@@ -574,14 +659,13 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     """
     import pandas as pd
     from .analysis.sweep import _chunks, default_workers, run_tasks
-    freqs = [float(f) for f in frequencies]
-    amps = [float(a) for a in amplitudes]
-    if not freqs or not amps:
-        raise ValueError("a response needs at least one road amplitude and one frequency")
-    if min(amps) <= 0 or min(freqs) <= 0 or not np.all(np.isfinite(amps + freqs)):
-        raise ValueError(f"road amplitudes {amps} m and frequencies {freqs} Hz: expected positive values")
-    if cycles is not None and int(cycles) < 0:
-        raise ValueError(f"cycles = {cycles}: expected a non-negative number of warm-up cycles")
+    require_car(car)
+    freqs = positive_numbers(frequencies, "frequencies", "Hz")
+    amps = positive_numbers(amplitudes, "amplitudes", "m")
+    if cycles is not None:
+        whole_number(cycles, "cycles", 0)
+    workers = optional_workers(workers)
+    max_temperature = temperature_bound(max_temperature)
     car.equilibrium_compression   # raises early if the LFD cannot carry the body
     if direction not in ("up", "down"):
         raise ValueError(f"direction = {direction!r}: expected 'up' or 'down'")

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..excitation import Harmonic
+from ..io.arguments import real_number, require_model, whole_number
 from ..numerics.kernels import output_fields, pack, update_jenkins
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
@@ -33,13 +34,16 @@ from .loops import loop_characteristics
 from .continuation import rescue
 from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_balance, wd_roundoff
 
-__all__ = ["PROTOCOLS", "CYCLE_TOL", "HarmonicResult", "characterize", "prime_jenkins"]
+__all__ = ["PROTOCOLS", "CYCLE_TOL", "MIN_SAMPLES", "HarmonicResult", "characterize", "prime_jenkins",
+           "temperature_bound"]
 
 PROTOCOLS = ("periodic", "cycles")
 #: "cycles" protocol: the last cycle counts as settled when c_dyn changed less than this over it
 CYCLE_TOL = 1e-3
 #: "cycles" protocol: cycles from rest when none are given
 DEFAULT_CYCLES = 20
+#: fewest samples of the recorded period (``characterize(samples=...)``): the loop's DFT and its extremes
+MIN_SAMPLES = 16
 
 
 @dataclass(kw_only=True)
@@ -158,9 +162,10 @@ def _quantity(value, name, unit, what):
     if isinstance(value, str) or hasattr(value, "units"):
         from ..io.quantities import parse_quantity
         return parse_quantity(value, unit, key=name)
+    example = {"m": "1 mm", "Hz": "2 Hz", "K": "150 degC"}[unit]
     raise TypeError(f"{name} = {value!r}: expected {what} -- a number in SI units [{unit}] or a quantity with "
-                    f"units such as {dict(m='1 mm', Hz='2 Hz')[unit]!r} (one operating point; use "
-                    f"airspring.sweep for several)")
+                    f"units such as {example!r}" + ("" if unit == "K" else " (one operating point; use "
+                                                    "airspring.sweep for several)"))
 
 
 def _inputs(amplitude, frequency, offset):
@@ -170,6 +175,12 @@ def _inputs(amplitude, frequency, offset):
     if not np.isfinite(off):
         raise ValueError(f"offset = {off!r} m: expected a finite static compression")
     return a, f, off
+
+
+def temperature_bound(value) -> float:
+    """``max_temperature`` [K]: a number (K) or a quantity (``"150 degC"``), finite and above 0 K."""
+    t = _quantity(value, "max_temperature", "K", "a temperature")
+    return real_number(t, "max_temperature", "K", minimum=0.0)
 
 
 def _check_protocol(protocol, cycles):
@@ -385,8 +396,11 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     >>> r.converged, r.valid, round(r.cdyn * 1e-3)
     (True, True, 176)
     """
+    require_model(model)
     amplitude, frequency, offset = _inputs(amplitude, frequency, offset)
     cycles = _check_protocol(protocol, cycles)
+    samples = whole_number(samples, "samples", MIN_SAMPLES)
+    max_temperature = temperature_bound(max_temperature)
     exc = Harmonic(amplitude, frequency, offset)
     model.check_stroke(*exc.range)
     t_out = np.arange(samples) * exc.period / samples

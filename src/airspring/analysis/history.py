@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..io.arguments import require_model
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 
@@ -72,6 +73,7 @@ def simulate(model, excitation, t_out=None) -> HistoryResult:
     >>> len(h.time), round(float(h.force.min()), 1), round(float(h.force.max()), 1)
     (2001, 6225.2, 6579.3)
     """
+    require_model(model)
     if t_out is None:
         if hasattr(excitation, "time"):
             t_out = excitation.time

@@ -35,6 +35,7 @@ import numpy as np
 from scipy import linalg, optimize
 from scipy.sparse.csgraph import connected_components
 
+from ..io.arguments import require_model
 from ..physics.elements import LinearElement, linearize
 from ..physics.valves import DescribingFunctionRangeError, Valve
 
@@ -118,6 +119,7 @@ def c0(model, z: float = 0.0) -> float:
     >>> round(asp.c0(asp.load_config("examples/lfd_2chamber.toml")) * 1e-3, 2)   # N/mm
     26.88
     """
+    require_model(model)
     p, vz, a, at, slope, _ = _rest(model, z)
     grp = chamber_groups(model)
     kap = model.gas.kappa
@@ -140,6 +142,7 @@ def c_inf(model, z: float = 0.0) -> float:
     >>> round(asp.c_inf(asp.load_config("examples/lfd_2chamber.toml")) * 1e-3, 2)   # N/mm
     456.96
     """
+    require_model(model)
     p, vz, a, at, slope, _ = _rest(model, z)
     return float(model.gas.kappa * np.sum(p * at * a / vz) + np.sum((p - model.ambient_pressure) * slope))
 
@@ -222,6 +225,7 @@ def zener(model, conductance: float | None = None) -> Zener:
     >>> round(z.tau * 1e3, 2), round(z.f0, 2), round(float(z.wd_max(1e-3)), 3)     # ms, Hz, J at 1 mm
     (10.33, 15.41, 0.676)
     """
+    require_model(model)
     _two_chamber(model)
     g = sum(valve_conductance(v, model) for v in model.valves) if conductance is None else conductance
     v1, v2 = (c.volume for c in model.chambers)
@@ -337,6 +341,7 @@ def state_space(model, z: float = 0.0, *, input: str = "displacement", elements:
         eigenvalues of mass conservation and the unobservable adiabatic temperatures; the
         states are then combinations of the scaled physical ones (named ``mode[k]``).
     """
+    require_model(model)
     m, b, c, d, labels, scale = _system(model, z, elements)
     damping = linearize(model.elements).damping if elements else 0.0   # viscous dampers: E (displacement input)
     if input == "velocity":
@@ -368,6 +373,7 @@ def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True
     >>> np.round(asp.complex_stiffness(model, [0.0, 15.41, 1e3]) * 1e-3, 1)   # N/mm: isothermal, f0, closed
     array([ 19.2  +0.j , 241.9+215.1j, 456.9  +6.6j])
     """
+    require_model(model)
     f = np.asarray(frequency, float)
     k = state_space(model, z, elements=elements, minimal=True).transfer(f)
     return k.reshape(f.shape) if f.ndim else complex(k[0])
@@ -386,6 +392,7 @@ def relaxation_frequencies(model, z: float = 0.0, *, elements: bool = False) -> 
     >>> np.round(asp.relaxation_frequencies(asp.load_config("examples/lfd_2chamber.toml")), 4)   # walls, valve
     array([ 0.0158,  0.0221, 15.4146])
     """
+    require_model(model)
     ss = state_space(model, z, elements=elements, minimal=True)
     return np.sort(np.abs(np.linalg.eigvals(ss.A))) / (2 * np.pi) if ss.A.size else np.zeros(0)
 
@@ -448,6 +455,7 @@ def equivalent_conductances(model, amplitude: float, frequency: float, *, rtol: 
     frequency : float
         Excitation frequency [Hz].
     """
+    require_model(model)
     g = np.array([valve_conductance(v, model) for v in model.valves])
     for _ in range(max_iter):
         p = _pressure_response(model, g, frequency)
@@ -504,6 +512,7 @@ def linear_summary(model, amplitudes) -> dict:
     ``f0_equivalent`` [Hz] per amplitude for two chambers with a nonlinear valve
     (:func:`airspring.analysis.scaling.equivalent_tuning_frequency`), else None.
     """
+    require_model(model)
     amps = [float(a) for a in np.atleast_1d(amplitudes)]
     two = model.n_chambers == 2 and len(model.valves) > 0
     grp, names = chamber_groups(model), model.chamber_names

@@ -18,12 +18,13 @@ from typing import Sequence
 import numpy as np
 
 from ..numerics.shooting import jacobian_threads, set_jacobian_threads
-from .harmonic import _check_protocol, characterize
+from ..io.arguments import optional_workers, positive_numbers, real_number, require_model, whole_number
+from .harmonic import MIN_SAMPLES, _check_protocol, characterize, temperature_bound
 from .progress import ProgressBar
 from .thermal import MAX_TEMPERATURE
 
 __all__ = ["COLUMNS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area", "default_workers",
-           "run_tasks", "warm_chain"]
+           "run_tasks", "warm_chain", "end_with_parent"]
 
 #: the columns every sweep table starts with
 COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged", "valid",
@@ -137,9 +138,9 @@ def valve_area_sweep(model, areas: Sequence[float], amplitude: float, frequencie
     Keywords as :func:`sweep`. The table gets a column ``valve_area_mm2``; :meth:`SweepResult.plot`
     draws one curve per area.
     """
-    areas = [float(a) for a in areas]
-    if not areas or min(areas) <= 0:
-        raise ValueError(f"valve areas {areas} m^2: expected at least one positive area")
+    require_model(model)
+    areas = positive_numbers(areas, "areas", "m^2")
+    amplitude = real_number(amplitude, "amplitude", "m", minimum=0.0)
     res = sweep(model, [amplitude], frequencies, models=[with_valve_area(model, a) for a in areas], **kw)
     table = res.table
     table.insert(len(COLUMNS), "valve_area_mm2", [areas[int(k)] * 1e6 for k in table["set"]])
@@ -189,11 +190,14 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
               1.0           60.8       True   True
              10.0          436.9       True   True
     """
-    models = list(models) if models is not None else [model]
-    freqs = [float(f) for f in frequencies]
-    amps = [float(a) for a in amplitudes]
-    if not freqs or not amps:
-        raise ValueError("a sweep needs at least one amplitude and one frequency")
+    models = [require_model(m, f"models[{k}]") for k, m in enumerate(models)] if models is not None \
+        else [require_model(model)]
+    freqs = positive_numbers(frequencies, "frequencies", "Hz")
+    amps = positive_numbers(amplitudes, "amplitudes", "m")
+    offset = real_number(offset, "offset", "m")
+    workers = optional_workers(workers)
+    whole_number(samples, "samples", MIN_SAMPLES)
+    max_temperature = temperature_bound(max_temperature)
     _check_protocol(protocol, cycles)      # a bad protocol or number of cycles fails here, not at every point
     order = np.argsort(freqs, kind="stable")
     sorted_f = [freqs[k] for k in order]
@@ -245,7 +249,7 @@ def _run_all(fn, tasks, size, failed, executor, workers, bar, warm=None):
     if warm is not None:
         warm()
     own = executor is None
-    ex = executor or ProcessPoolExecutor(max_workers=workers)
+    ex = executor or ProcessPoolExecutor(max_workers=workers, initializer=end_with_parent, initargs=(os.getpid(),))
     try:
         futs = {ex.submit(fn, *t): k for k, t in enumerate(tasks)}
         for fut in as_completed(futs):
@@ -255,10 +259,52 @@ def _run_all(fn, tasks, size, failed, executor, workers, bar, warm=None):
             except Exception as exc:  # a worker died or the cluster lost it: keep the other points
                 results[k] = failed(tasks[k], exc)
             bar.advance(size(tasks[k]))
-    finally:
+    except BaseException:     # KeyboardInterrupt (SIGINT), SystemExit: the local workers end now, not after their chains
         if own:
-            ex.shutdown()
+            _stop_pool(ex)
+        raise
+    if own:
+        ex.shutdown()
     return results
+
+
+#: Linux ``prctl`` option: the signal a process gets when its parent ends
+_PR_SET_PDEATHSIG = 1
+
+
+def end_with_parent(parent: int) -> None:
+    """Initializer of a local worker process: it ends when the process ``parent`` (its pid) ends.
+
+    On Linux the kernel sends it SIGTERM when its parent ends, however the parent ends (SIGTERM,
+    SIGHUP, SIGKILL, a crash); elsewhere a daemon thread checks every 0.5 s that the parent is
+    still its parent.
+    """
+    import signal
+    try:
+        import ctypes
+        ok = ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM)) == 0
+    except (OSError, AttributeError):
+        ok = False
+    if os.getppid() != parent:       # the parent ended before the death signal was set up
+        os._exit(1)
+    if not ok:
+        import threading
+        import time
+
+        def watch():
+            while os.getppid() == parent:
+                time.sleep(0.5)
+            os._exit(1)
+        threading.Thread(target=watch, daemon=True, name="end-with-parent").start()
+
+
+def _stop_pool(ex: ProcessPoolExecutor) -> None:
+    """End a local pool at once: pending chains cancelled, the running workers terminated."""
+    processes = list((getattr(ex, "_processes", None) or {}).values())     # the pool's worker processes
+    ex.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
 
 
 def run_tasks(fn, tasks, size, failed, *, executor=None, workers=1, progress=True, warm=None, label="sweep"):

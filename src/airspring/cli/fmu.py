@@ -6,8 +6,8 @@ from typing import Annotated
 
 import typer
 
-from .options import Config, _opt, load_model
-from .support import fail, note, user_errors
+from .options import Config, _opt, load_model, out_path
+from .support import check_out_file, fail, note, user_errors
 
 __all__ = ["fmu", "register"]
 
@@ -18,7 +18,7 @@ def register(app: typer.Typer) -> None:
 
 
 def fmu(config: Config,
-        out: Annotated[Path, _opt("--out", "-o", metavar="FILE.fmu", help="The FMU file to write.")],
+        out: Annotated[Path, _opt("--out", "-o", metavar="FILE.fmu", parser=out_path, help="The FMU file to write.")],
         fmi: Annotated[int, _opt("--fmi", metavar="2|3", help="FMI version: 2 (FMI 2.0, pythonfmu) or 3 (FMI 3.0, "
                                  "pythonfmu3); co-simulation.", show_default=True)] = 2,
         inputs: Annotated[str, _opt("--inputs", metavar="compression|attachments",
@@ -38,8 +38,7 @@ def fmu(config: Config,
             fail(f"--inputs {inputs}: expected one of {', '.join(INPUT_KINDS)}")
         if out.suffix != ".fmu":
             fail(f"--out {out}: expected a file name ending in .fmu")
-        if out.exists() and out.is_dir():
-            fail(f"--out {out}: is a directory; expected a file name ending in .fmu")
+        check_out_file(out, "lfd.fmu")
         model = load_model(config)
         import importlib.util
         from ..fmu import FMI_VERSIONS, build_fmu

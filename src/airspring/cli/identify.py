@@ -17,6 +17,10 @@ from .support import (NOT_OK_EXIT, check_out_dir, console, counting, dumps, fail
 
 __all__ = ["register", "analyze", "fit_dma", "fit_pleat", "fit_lfd", "fit_figure8"]
 
+#: the files ``fit lfd`` and ``fit figure8`` may write into --out DIR
+CALIBRATION_FILES = ("figure8.png", "calibration.csv", "calibration_bellows.csv", "calibration_coulomb.csv",
+                     "calibrated.toml")
+
 fit_app = typer.Typer(name="fit", no_args_is_help=True, rich_markup_mode=None,
                       help="Identify the bellows (DMA, pleat test) and calibrate the whole LFD (rig records).")
 
@@ -48,7 +52,7 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
     and records.png (Figure-6 style: c_dyn and W_d over frequency, one curve per amplitude).
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, ("records.csv", "records.png", "cycles.csv", "summary.json"))
         if not path.exists():
             fail(f"{path}: no such file or directory")
         from ..analysis.records import analyze_record
@@ -107,7 +111,7 @@ def fit_dma(path: Annotated[Path, typer.Argument(metavar="FILE", show_default=Fa
     With --out DIR: maxwell.toml (a bellows fragment the configuration accepts) and dma_fit.png.
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, ("maxwell.toml", "dma_fit.png"))
         from ..identification.dma import fit_maxwell_record
         from ..io.records import read_dma
         dma = read_dma(path)
@@ -148,7 +152,7 @@ def fit_pleat(path: Annotated[Path, typer.Argument(metavar="DIR", show_default=F
     With --out DIR: bellows.toml (spring + Masing [+ Maxwell]) and pleat_fit.png.
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, ("bellows.toml", "pleat_fit.png"))
         fit, synthetic, _, problems = _pleat(path, dma)
         ms = fit.masing
         rows = [[num(k * 1e-3, 5), num(f, 4), num(f / k * 1e3, 4)] for k, f in zip(ms.stiffness, ms.slip_force)]
@@ -224,7 +228,7 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
     the others are written and the exit status is 3.
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, CALIBRATION_FILES)
         from ..identification.calibration import calibrate
         from ..io.config import load_config
         model = load_config(config)
@@ -287,7 +291,7 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
     calibrated.toml (the complete gas + Maxwell + Masing model: a configuration).
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, CALIBRATION_FILES)
         from ..identification.calibration import bellows_nuisance, calibrate
         from ..io.config import load_config
         from ..physics.elements import Coulomb, Spring

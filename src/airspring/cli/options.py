@@ -6,10 +6,11 @@ from typing import Annotated, Optional
 
 import typer
 
-from .support import distinct, fail, note, positive
+from .support import distinct, fail, note, num, positive
 
 __all__ = ["Config", "Amplitudes", "Cycles", "Out", "Fmin", "Fmax", "Points", "Frequencies", "Workers", "Scheduler",
-           "DEFAULT_AMPLITUDES_MM", "amplitudes", "load_model", "frequencies", "dask_executor", "workers_option"]
+           "DEFAULT_AMPLITUDES_MM", "MAX_POINTS", "SCHEDULER_WAIT_S", "amplitudes", "load_model", "frequencies",
+           "dask_executor", "workers_option", "out_path"]
 
 
 def _opt(*names, metavar, help, **kw):
@@ -23,7 +24,20 @@ Amplitudes = Annotated[Optional[list[float]], _opt("--amplitude", "-a", metavar=
                                                     help="Amplitude in mm (repeatable).")]
 Cycles = Annotated[Optional[int], _opt("--cycles", metavar="N",
                                        help="Rig protocol: N cycles from rest (default: the periodic steady state).")]
-Out = Annotated[Optional[Path], _opt("--out", "-o", metavar="DIR", help="Directory for the output files.")]
+def out_path(value) -> Path:
+    """The value of an ``--out`` option as a Path; an empty one is a usage error (exit status 2) naming it.
+
+    (A Path of ``""`` would be ``.``: ``--out ''`` would write into the working directory.)
+    """
+    if isinstance(value, Path):
+        return value
+    if not str(value).strip():
+        raise typer.BadParameter(f"got {str(value)!r}; expected a path (an empty one names no directory or file)")
+    return Path(value)
+
+
+Out = Annotated[Optional[Path], _opt("--out", "-o", metavar="DIR", parser=out_path,
+                                     help="Directory for the output files.")]
 Fmin = Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest frequency in Hz.")]
 Fmax = Annotated[Optional[float], _opt("--fmax", metavar="HZ", help="Highest frequency in Hz (included).")]
 Points = Annotated[Optional[int], _opt("--points", metavar="N", help="Log-spaced frequencies from fmin to fmax.")]
@@ -32,6 +46,8 @@ Frequencies = Annotated[Optional[list[float]], _opt("--frequency", "-f", metavar
 Workers = Annotated[Optional[int], _opt("--workers", metavar="N", help="Local worker processes (default: all cores).")]
 Scheduler = Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
                                           help="Address of a dask.distributed scheduler to run on.")]
+#: most frequencies of a ``--fmin --fmax --points`` grid
+MAX_POINTS = 10_000
 #: amplitudes of ``check`` and ``linear`` when none is given [mm]
 DEFAULT_AMPLITUDES_MM = (1.0, 2.0, 3.0)
 
@@ -64,12 +80,27 @@ def frequencies(frequency, fmin, fmax, points) -> list[float]:
         fail(f"--fmin = {lo:g} Hz, --fmax = {hi:g} Hz: expected fmin < fmax")
     if points < 2:
         fail(f"--points = {points}: expected at least 2 points")
+    if points > MAX_POINTS:
+        fail(f"--points = {points}: expected at most {MAX_POINTS} points (each is a periodic state to solve, "
+             f"~0.1-1 s per core); split the range into several runs")
     import numpy as np
     return [float(x) for x in np.logspace(np.log10(lo), np.log10(hi), points)]
 
 
-def dask_executor(stack, address: str):
-    """A ``concurrent.futures`` executor on the dask scheduler at ``address`` (closed with ``stack``)."""
+#: how long ``--scheduler`` waits for a first worker at a scheduler that has none [s]
+SCHEDULER_WAIT_S = 30.0
+
+
+def dask_executor(stack, address: str | None):
+    """A ``concurrent.futures`` executor on the dask scheduler at ``address`` (closed with ``stack``); None for None.
+
+    A scheduler without workers is given :data:`SCHEDULER_WAIT_S` for one to join (said on stderr),
+    then it is a user error naming ``--scheduler``; so is an empty address.
+    """
+    if address is None:
+        return None
+    if not address.strip():
+        fail(f"--scheduler {address!r}: expected the address of a dask scheduler (like tcp://host:8786)")
     try:
         from dask.distributed import Client
     except ImportError:
@@ -79,6 +110,13 @@ def dask_executor(stack, address: str):
         client = stack.enter_context(Client(address))
     except (OSError, ValueError) as exc:
         fail(f"--scheduler {address}: cannot connect to the dask scheduler ({exc})")
+    if not client.scheduler_info().get("workers"):
+        note(f"the dask scheduler at {address} has no workers; waiting up to {num(SCHEDULER_WAIT_S)} s for one ...")
+        try:
+            client.wait_for_workers(1, timeout=SCHEDULER_WAIT_S)
+        except (TimeoutError, OSError) as exc:
+            fail(f"--scheduler {address}: no dask worker joined the scheduler within {num(SCHEDULER_WAIT_S)} s "
+                 f"({type(exc).__name__}); start workers (dask worker {address}) or drop --scheduler")
     return client.get_executor()
 
 

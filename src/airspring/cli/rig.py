@@ -48,7 +48,7 @@ def harmonic(config: Config,
         off = finite("--offset", offset, "mm")
         t_max = _max_temperature(max_temperature)
         cycles = cycles_option(cycles)
-        check_out_dir(out)
+        check_out_dir(out, ("loop.csv", "loop.png", "summary.json"))
         model = load_model(config)
         check_stroke(model, [a], off)
         from ..analysis.harmonic import characterize
@@ -141,10 +141,10 @@ def sweep(config: Config, amplitude: Amplitudes = None,
             areas = distinct("--valve-area", [positive("--valve-area", a, "mm^2") for a in valve_area], "mm^2")
             if len(amps) != 1:
                 fail(f"--valve-area sweeps one amplitude; got {len(amps)} (--amplitude {', '.join(map(num, amps))})")
-        check_out_dir(out)
+        check_out_dir(out, ("sweep.csv", "sweep.png"))
         model = load_model(config)
         check_stroke(model, amps, off)
-        executor = dask_executor(stack, scheduler) if scheduler else None
+        executor = dask_executor(stack, scheduler)
         from ..analysis.sweep import SweepResult, sweep as run_sweep
         what = protocol_text(cycles)
         note(f"sweeping {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
@@ -242,7 +242,7 @@ def simulate(config: Config,
     pressures, temperatures) and history.png.
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, ("history.csv", "history.png"))
         model = load_model(config)
         from ..analysis.history import simulate as run
         from ..excitation import Sampled

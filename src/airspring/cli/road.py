@@ -13,15 +13,15 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import _opt
-from .support import fail, finite, num, positive, user_errors
+from .options import _opt, out_path
+from .support import check_out_file, fail, finite, num, positive, user_errors
 
 __all__ = ["register", "iso8608", "sine", "bump"]
 
 group = typer.Typer(name="road", no_args_is_help=True, add_completion=False, rich_markup_mode=None,
                     help="Write road profiles (CSV distance_m, height_mm): ISO 8608 random roads, sine roads, bumps.")
 
-OutFile = Annotated[Path, _opt("--out", "-o", metavar="FILE.csv", help="The road file to write.")]
+OutFile = Annotated[Path, _opt("--out", "-o", metavar="FILE.csv", parser=out_path, help="The road file to write.")]
 Length = Annotated[float, _opt("--length", metavar="M", help="Length of the road in m.")]
 
 
@@ -31,23 +31,24 @@ def register(app: typer.Typer) -> None:
 
 
 def _write(out: Path, road) -> None:
-    """Write the road file at once (a temporary file renamed onto ``out``): no partial file."""
+    """Write the road file at once (a temporary file renamed onto ``out``): no partial file.
+
+    ``out`` was checked by :func:`~airspring.cli.support.check_out_file` before the road was made.
+    """
     from ..road import write_road
-    target = Path(os.path.abspath(out))
-    if target.is_dir():
-        fail(f"--out {out}: is a directory; expected a file name like road.csv")
-    for parent in (target.parent, *target.parent.parents):
-        if parent.exists():
-            if not parent.is_dir():
-                fail(f"--out {out}: {parent} is not a directory")
-            break
-    target.parent.mkdir(parents=True, exist_ok=True)   # like --out DIR of the other commands
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    os.close(fd)
+    target = check_out_file(out, "road.csv")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        os.close(fd)
+    except OSError as exc:
+        fail(f"--out {out}: the file cannot be written there ({exc.strerror or exc})")
     try:
         write_road(road, tmp)
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, target)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        fail(f"--out {out}: cannot write the road file ({exc.strerror or exc}); nothing was written")
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -80,6 +81,11 @@ def iso8608(road_class: Annotated[str, _opt("--class", metavar="A..H", help="ISO
         if seed is not None and seed < 0:
             fail(f"--seed = {seed}: expected a non-negative integer")
         from .. import road as roads
+        samples = length / step + 1
+        if samples > roads.MAX_ROAD_SAMPLES:
+            fail(f"--length = {length:g} m at --step {step:g} m: {samples:.4g} samples, more than the bound "
+                 f"{roads.MAX_ROAD_SAMPLES:.3g}; give a shorter --length or a longer --step")
+        check_out_file(out, "road.csv")
         _write(out, roads.iso8608(road_class, length, step=step, seed=seed))
 
 
@@ -92,6 +98,7 @@ def sine(wavelength: Annotated[float, _opt("--wavelength", metavar="M", help="Wa
         positive("--wavelength", wavelength, "m")
         positive("--amplitude", amplitude, "mm")
         positive("--length", length, "m")
+        check_out_file(out, "road.csv")
         from .. import road as roads
         _write(out, roads.sine(wavelength, amplitude * 1e-3, length))
 
@@ -115,5 +122,6 @@ def bump(length: Annotated[float, _opt("--length", metavar="M", help="Length of 
                 fail(f"{name} = {v:g} m: expected a non-negative length")
         if step is not None:
             positive("--step", step, "m")
+        check_out_file(out, "road.csv")
         from .. import road as roads
         _write(out, roads.bump(length, height * 1e-3, start=start, run_out=run_out, step=step))

@@ -23,7 +23,8 @@ from ..io.errors import ConfigError
 
 __all__ = ["USAGE_EXIT", "NOT_OK_EXIT", "UserError", "fail", "user_errors", "counting", "note", "positive", "finite",
            "distinct", "cycles_option", "protocol_text", "check_stroke", "admissible_amplitude", "num",
-           "jsonable", "dumps", "console", "table", "describe_model", "check_out_dir", "write_outputs"]
+           "jsonable", "dumps", "console", "table", "describe_model", "check_out_dir", "check_out_file",
+           "write_outputs"]
 
 #: exit status of every user mistake (the same as typer's own usage errors)
 USAGE_EXIT = 2
@@ -300,12 +301,14 @@ def _tmp_prefix(target: Path) -> str:
     return f".{target.name or 'out'}.tmp-"
 
 
-def check_out_dir(out: Path | None) -> None:
+def check_out_dir(out: Path | None, names: Iterable[str] = ()) -> None:
     """Fail before any computation if ``out`` cannot become the output directory, naming ``out`` as given.
 
     Creates what :func:`write_outputs` will create (the missing parents, the temporary directory
-    next to ``out`` with a file in it, and ``out`` itself if it is missing), then removes all of it:
-    afterwards the file system is as it was.
+    next to ``out`` with a file in it, and ``out`` itself if it is missing), writes a file into an
+    existing ``out`` (a read-only directory fails here), and checks that none of the file ``names``
+    to be written is a directory there; then removes all of it: afterwards the file system is as
+    it was.
     """
     if out is None:
         return
@@ -314,6 +317,14 @@ def check_out_dir(out: Path | None) -> None:
     try:
         if p.exists() and not p.is_dir():
             fail(f"--out {out}: exists and is not a directory")
+        for name in names:
+            if (p / name).is_dir():
+                fail(f"--out {out}: {name} there is a directory; expected a regular file or none (the output "
+                     f"file {name} replaces it)")
+        if p.is_dir():
+            fd, probe_in = tempfile.mkstemp(prefix=_tmp_prefix(p), dir=p)
+            os.close(fd)
+            os.unlink(probe_in)
         missing = [q for q in (p, *p.parents) if not q.exists()]
         top = p.parents[len(missing) - 1] if missing else p
         if not top.is_dir():
@@ -334,6 +345,32 @@ def check_out_dir(out: Path | None) -> None:
     finally:
         for q in reversed(made):         # directories only, innermost first
             shutil.rmtree(q, ignore_errors=True)
+
+
+def check_out_file(out: Path, example: str) -> Path:
+    """Fail before any computation if the single output file ``out`` cannot be written, naming ``--out``.
+
+    ``out`` must not be a directory nor lie below a regular file; its missing parent directories
+    are created (as :func:`write_outputs` does for ``--out DIR``), and a temporary file is made
+    and removed next to it (a read-only directory fails here). ``example`` is a file name for
+    the message (``road.csv``). Returns ``out`` as an absolute path.
+    """
+    target = Path(os.path.abspath(out))
+    if target.is_dir():
+        fail(f"--out {out}: is a directory; expected a file name like {example}")
+    for parent in target.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                fail(f"--out {out}: {parent} is not a directory")
+            break
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        fail(f"--out {out}: the file cannot be written there ({exc.strerror or exc})")
+    return target
 
 
 def write_outputs(out: Path, writers: dict[str, Callable[[Path], None]]) -> list[Path]:
@@ -357,9 +394,7 @@ def write_outputs(out: Path, writers: dict[str, Callable[[Path], None]]) -> list
         for name, write in writers.items():
             write(tmp / name)
         if target.is_dir():
-            for name in writers:
-                os.replace(tmp / name, target / name)
-            tmp.rmdir()
+            _replace_all(tmp, target, list(writers))
         else:
             os.rename(tmp, target)
     except OSError as exc:
@@ -369,3 +404,33 @@ def write_outputs(out: Path, writers: dict[str, Callable[[Path], None]]) -> list
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return [Path(out) / name for name in writers]
+
+
+def _replace_all(tmp: Path, target: Path, names: list[str]) -> None:
+    """Move the files ``names`` from ``tmp`` into the existing directory ``target``, all or none.
+
+    The files of those names already in ``target`` are first moved aside into ``tmp/.old``; if any
+    move fails, everything moved is put back, so ``target`` is as it was, and the OSError is raised.
+    """
+    old = tmp / ".old"
+    old.mkdir()
+    aside, placed = [], []
+    try:
+        for name in names:
+            if (target / name).is_dir():
+                raise IsADirectoryError(21, f"{name} is a directory", str(target / name))
+            if os.path.lexists(target / name):
+                os.replace(target / name, old / name)
+                aside.append(name)
+        for name in names:
+            os.replace(tmp / name, target / name)
+            placed.append(name)
+    except OSError:
+        for name in placed:
+            with contextlib.suppress(OSError):
+                os.replace(target / name, tmp / name)
+        for name in aside:
+            with contextlib.suppress(OSError):
+                os.replace(old / name, target / name)
+        raise
+    shutil.rmtree(tmp, ignore_errors=True)

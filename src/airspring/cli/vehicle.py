@@ -62,9 +62,9 @@ def response(config: Config, amplitude: Amplitudes = None,
         if cycles is not None and cycles < 0:
             fail(f"--cycles = {cycles}: expected a non-negative number of warm-up cycles")
         workers_option(workers)
-        check_out_dir(out)
+        check_out_dir(out, ("response.csv", "response.png"))
         car = _load_car(config)
-        executor = dask_executor(stack, scheduler) if scheduler else None
+        executor = dask_executor(stack, scheduler)
         from ..vehicle import response as run_response
         note(f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ...")
@@ -163,29 +163,33 @@ def ride(config: Config,
     """A ride over a road profile from static equilibrium: comfort (ISO 2631-1 W_k) and road holding.
 
     With --out DIR: ride.csv (time series), summary.json and ride_psd.png (Welch PSDs of the
-    body acceleration and the wheel load).
+    body acceleration and the wheel load). Exit status 3 when the ride stopped before the end of
+    the road (a chamber volume vanished): the time and stroke where it stopped are printed, and
+    the ride up to there is written (summary.json: ``complete`` false, ``stopped_at_s``).
     """
     with user_errors():
         v = positive("--speed", speed, "km/h") / 3.6
-        check_out_dir(out)
+        check_out_dir(out, RIDE_FILES)
         profile = read_road_csv(road)
         car = _load_car(config)
-        from ..vehicle import ride as run_ride
+        from ..vehicle import RideStopped, ride as run_ride
         duration = profile.length / v
         note(f"riding {num(profile.length)} m at {num(speed)} km/h ({num(duration, 4)} s) ...")
-        r = run_ride(car, profile, v, progress=True)
+        try:
+            r, stopped = run_ride(car, profile, v, progress=True), None
+        except RideStopped as exc:
+            r, stopped = exc.result, exc
+            note(f"warning: {' '.join(str(exc).split())}")
+            if r is None:
+                note("no result: the ride stopped before two output samples")
+                raise typer.Exit(NOT_OK_EXIT) from None
         s = r.summary()
-        summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed), **s,
+        summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed),
+                   "complete": stopped is None, "stopped_at_s": None if stopped is None else stopped.time, **s,
                    "static_wheel_load_n": car.static_wheel_load,
                    "equilibrium_compression_mm": car.equilibrium_compression * 1e3,
                    "energy_balance_j": r.energy_balance()}
-        rows = [["body acceleration rms", num(s["body_accel_rms_m_s2"], 4), "m/s^2"],
-                ["body acceleration W_k rms", num(s["body_accel_wk_rms_m_s2"], 4), "m/s^2"],
-                ["wheel load ratio rms", num(s["wheel_load_ratio_rms"], 4), ""],
-                ["stroke rms", num(s["stroke_rms_mm"], 4), "mm"],
-                ["lift-off fraction", num(s["lift_off_fraction"], 4), ""]]
-        console().print(table(f"{Path(config).stem} on {Path(road).name} at {num(speed)} km/h",
-                              ["", "value", "unit"], rows, right=(1,)))
+        _print_ride(s, config, road, speed, stopped)
         if out is not None:
             df = r.to_pandas()
             files = write_outputs(out, {"ride.csv": lambda p: df.to_csv(p, index=False),
@@ -193,3 +197,28 @@ def ride(config: Config,
                                                                                encoding="utf-8"),
                                         "ride_psd.png": lambda p: r.plot(p)})
             note("wrote " + ", ".join(map(str, files)))
+    if stopped is not None:
+        raise typer.Exit(NOT_OK_EXIT)
+
+
+#: the files ``vehicle ride --out DIR`` writes
+RIDE_FILES = ("ride.csv", "summary.json", "ride_psd.png")
+
+
+def _print_ride(s, config, road, speed, stopped):
+    """The ride's summary table (with a warning line when the ride stopped early)."""
+    rows = [["body acceleration rms", num(s["body_accel_rms_m_s2"], 4), "m/s^2"],
+            ["body acceleration W_k rms", num(s["body_accel_wk_rms_m_s2"], 4), "m/s^2"],
+            ["wheel load ratio rms", num(s["wheel_load_ratio_rms"], 4), ""],
+            ["stroke rms from equilibrium", num(s["stroke_rms_mm"], 4), "mm"],
+            ["  mean stroke drift", num(s["stroke_mean_drift_mm"], 4), "mm"],
+            ["  dynamic stroke rms", num(s["stroke_dynamic_rms_mm"], 4), "mm"],
+            ["lift-off fraction", num(s["lift_off_fraction"], 4), ""]]
+    title = f"{Path(config).stem} on {Path(road).name} at {num(speed)} km/h"
+    if stopped is not None:
+        title += f" [STOPPED at {num(stopped.time, 5)} s: the ride up to there]"
+    out = console()
+    out.print(table(title, ["", "value", "unit"], rows, right=(1,)))
+    if stopped is not None:
+        out.print(f"WARNING: the ride did not reach the end of the road; the numbers cover 0 .. "
+                  f"{num(stopped.time, 5)} s only")

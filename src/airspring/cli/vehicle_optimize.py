@@ -58,7 +58,7 @@ def optimize(config: Config,
         import numpy as np
         from ..optimize import JUDDER_BAND_HZ
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
-        executor = dask_executor(stack, scheduler) if scheduler else None
+        executor = dask_executor(stack, scheduler)
         from ..optimize import optimize as run
         note(f"design search: {len(args['variables'])} variable(s), {population} x {generations} designs, "
              f"objectives {', '.join(args['objectives'])} ...")
@@ -98,7 +98,7 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         objectives = [o.name for o in _objectives(objective or DEFAULT_OBJECTIVES)]
     except ValueError as exc:
         fail(f"--objective: {exc}")
-    check_out_dir(out)
+    check_out_dir(out, ("pareto.csv", "evaluations.csv", "pareto.png", "summary.json"))
     base = load_toml(config)
     if isinstance(base, dict) and "name" not in base:
         base = {"name": Path(config).stem, **base}

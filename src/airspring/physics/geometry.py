@@ -157,6 +157,12 @@ def table_integral(buf, oz, ov, oc, n, x):
     return buf[oc + k] + 0.5 * (v0 + vx) * (x - z0)
 
 
+def _is_number(value) -> bool:
+    """A real number (not a bool): what a length, an area or a volume can be given as."""
+    import numbers
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
 @dataclass(frozen=True)
 class Chamber:
     r"""A chamber of compressed air: the state-carrying node of the network.
@@ -166,10 +172,12 @@ class Chamber:
     name : str
     volume : float
         Volume at z = 0, :math:`V_{i0}` [m^3], > 0.
-    displacement_area : AreaTable
-        :math:`A_i(z) = -dV_i/dz` [m^2]; negative for a chamber that grows on compression.
-    bearing_area : AreaTable
-        :math:`A_{T,i}(z)` [m^2], the area on which the gauge pressure carries load (eq. (17)).
+    displacement_area : AreaTable or float
+        :math:`A_i(z) = -dV_i/dz` [m^2]; negative for a chamber that grows on compression. A
+        number is a constant area (:meth:`AreaTable.constant`).
+    bearing_area : AreaTable or float
+        :math:`A_{T,i}(z)` [m^2], the area on which the gauge pressure carries load (eq. (17));
+        a number is a constant area.
     wall_area : float
         Heat-exchanging wall area :math:`A_{W,i}` [m^2], >= 0.
     """
@@ -181,6 +189,17 @@ class Chamber:
     wall_area: float = 0.0
 
     def __post_init__(self):
+        for key in ("displacement_area", "bearing_area"):
+            value = getattr(self, key)
+            if _is_number(value):
+                object.__setattr__(self, key, AreaTable.constant(float(value)))
+            elif not isinstance(value, AreaTable):
+                raise TypeError(f"chamber {self.name!r}: {key} = {value!r}: expected an AreaTable or a number "
+                                f"[m^2] (a constant area), got {type(value).__name__}")
+        for key in ("volume", "wall_area"):
+            if not _is_number(getattr(self, key)):
+                raise TypeError(f"chamber {self.name!r}: {key} = {getattr(self, key)!r}: expected a number "
+                                f"[{'m^3' if key == 'volume' else 'm^2'}], got {type(getattr(self, key)).__name__}")
         if not 0 < self.volume < np.inf:
             raise ValueError(f"chamber {self.name!r}: volume = {self.volume} m^3; expected a finite value > 0")
         if not 0 <= self.wall_area < np.inf:
