@@ -34,7 +34,7 @@ References
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -47,7 +47,8 @@ from .loops import LoopCharacteristics, loop_characteristics
 
 __all__ = ["SineFit", "RecordAnalysis", "fit_sine", "analyze_record", "analyze_directory", "analyze_records",
            "analyze_directory_partial", "sanity_notes", "PLAUSIBLE_AMPLITUDE", "PLAUSIBLE_CDYN",
-           "amplitude_classes", "nominal_from_name", "harmonic_count", "loop_model_cdyn", "smoothed_cdyn"]
+           "amplitude_classes", "nominal_from_name", "harmonic_count", "loop_model_cdyn", "smoothed_cdyn",
+           "passivity_notes", "ONE_CYCLE_NOTE"]
 
 
 @dataclass(frozen=True)
@@ -541,10 +542,52 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
                      or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd))
     cdyn, cdyn_se, harmonics = loop_model_cdyn(fc, sine.amplitude, sigma, amplitude_se=sine.amplitude_se)
     notes = sanity_notes(sine.amplitude, cdyn, float(np.mean(np.abs(force))))
-    return RecordAnalysis(name=record.name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
-                          loops=loops, cycle_z=list(zc), cycle_force=list(fc), drift=drift,
-                          force_noise=float(sigma), synthetic=record.synthetic,
-                          cdyn_record=cdyn, cdyn_se=cdyn_se, harmonics=harmonics, notes=notes)
+    if len(loops) == 1:
+        notes += (ONE_CYCLE_NOTE,)
+    an = RecordAnalysis(name=record.name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
+                        loops=loops, cycle_z=list(zc), cycle_force=list(fc), drift=drift,
+                        force_noise=float(sigma), synthetic=record.synthetic,
+                        cdyn_record=cdyn, cdyn_se=cdyn_se, harmonics=harmonics, notes=notes)
+    extra = passivity_notes(an)
+    return replace(an, notes=notes + extra) if extra else an
+
+
+#: the note of a record with one whole cycle: ``drift`` is False there because it cannot be judged
+ONE_CYCLE_NOTE = "one whole cycle recorded: drift between cycles cannot be judged (record at least 2 cycles)"
+
+
+def passivity_notes(an: RecordAnalysis, n_se: float = 4.0) -> tuple:
+    r"""Notes on a loop no passive element gives: :math:`W_d < 0`, or a force leading by more than 90 deg.
+
+    A passive spring-damper has a loss angle :math:`0 \le \delta \le 90^\circ` (:math:`W_d \ge 0`
+    and a positive storage stiffness). With the mean loss angle :math:`\bar\delta` (circular mean
+    over the cycles) and :math:`W_d` significant when beyond ``n_se`` standard errors
+    (:attr:`RecordAnalysis.wd_se`) and 0.1 % of :math:`\pi\hat z\hat F_1`:
+
+    * :math:`\bar\delta < -90^\circ`: the loop of a spring with its force sign reversed -- a
+      tension-positive force channel (compression-positive expected);
+    * :math:`-90^\circ \le \bar\delta < 0` with :math:`W_d < 0`: the force lags the displacement --
+      a delay of the force channel against the displacement channel;
+    * :math:`\bar\delta > 90^\circ` (by more than ``n_se`` standard errors and 1 deg): the force
+      leads by more than any passive element gives -- a delay of the displacement channel, or an
+      inertia force not compensated.
+    """
+    delta = float(np.degrees(np.angle(np.mean(np.exp(1j * an.loss_angle)))))
+    wd = float(np.mean(an.wd))
+    scale = np.pi * an.amplitude * float(np.mean([c.f_amplitude for c in an.loops]))
+    negative = wd < -max(n_se * an.wd_se, 1e-3 * scale)
+    if delta < -90.0:
+        return (f"W_d = {wd:.4g} J < 0 and loss angle {delta:.4g} deg: the loop of a spring whose force sign is "
+                f"reversed; is force_n tension-positive? (compression-positive expected: flip its sign)",)
+    if negative:
+        return (f"W_d = {wd:.4g} J < 0 (loss angle {delta:.4g} deg: the force lags the displacement), which no "
+                f"passive element gives: a delay of the force channel against the displacement channel?",)
+    spread = float(np.degrees(np.std(an.loss_angle, ddof=1) / np.sqrt(len(an.loops)))) if len(an.loops) > 1 else 0.0
+    if delta > 90.0 + max(n_se * spread, 1.0):     # a pure damper sits at 90 deg: noise may carry it a little over
+        return (f"loss angle {delta:.4g} deg: the force leads the displacement by more than the 90 deg any "
+                f"passive element gives (negative storage stiffness): a delay of the displacement channel, "
+                f"or an inertia force not compensated?",)
+    return ()
 
 
 def amplitude_classes(amplitude, rtol: float = 0.02) -> np.ndarray:

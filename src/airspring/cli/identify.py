@@ -6,14 +6,15 @@ read from files whose header says "synthetic" say so in their titles.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
 from .options import Out
-from .support import (NOT_OK_EXIT, check_out_dir, console, counting, dumps, fail, note, num, table, user_errors,
-                      write_outputs)
+from .support import (NOT_OK_EXIT, check_out_dir, console, counting, dumps, fail, note, num, positive, table,
+                      user_errors, write_outputs)
 
 __all__ = ["register", "analyze", "fit_dma", "fit_pleat", "fit_lfd", "fit_figure8"]
 
@@ -62,7 +63,7 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
             synthetic = bool(df["synthetic"].any()) if "synthetic" in df else False
             rows = [[r["file"], num(r["amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["cdyn_n_per_mm"], 5),
                      num(r["cdyn_se_n_per_mm"], 2), num(r["wd_j"], 4), num(r["loss_angle_deg"], 4), int(r["cycles"]),
-                     "yes" if r["drift"] else ""]
+                     "yes" if r["drift"] else ("n/a (1 cycle)" if int(r["cycles"]) < 2 else "")]
                     for _, r in df.iterrows()]
             console().print(table(_label(synthetic, f"{len(df)} records in {path}"),
                                   ["file", "amplitude mm", "f Hz", "c_dyn N/mm", "se N/mm", "W_d J", "loss angle deg",
@@ -92,7 +93,8 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
                     f"loop model of all cycles, noise bias removed), "
                     f"W_d {num(s['wd_j'], 4)} J, loss angle {num(s['loss_angle_deg'], 4)} deg, "
                     f"force noise {num(s['force_noise_n'], 3)} N"
-                    + ("; DRIFT between cycles" if s["drift"] else "; no drift between cycles"))
+                    + ("; DRIFT between cycles" if s["drift"] else
+                       "; drift cannot be judged from one cycle" if s["cycles"] < 2 else "; no drift between cycles"))
         if out is not None:
             files = write_outputs(out, {"cycles.csv": lambda p: cyc.to_csv(p, index=False),
                                         "summary.json": lambda p: p.write_text(dumps(s) + "\n", encoding="utf-8")})
@@ -228,6 +230,10 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
     the others are written and the exit status is 3.
     """
     with user_errors():
+        for k, name in enumerate(param):
+            if name in param[:k]:
+                fail(f"--param {name} is given twice; expected each parameter once")
+        _frequency_window(fmin, fmax)
         check_out_dir(out, CALIBRATION_FILES)
         from ..identification.calibration import calibrate
         from ..io.config import load_config
@@ -235,6 +241,7 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
         if not rig.is_dir():
             fail(f"{rig}: expected a directory of rig records")
         records, problems = _analyze_good_records(rig)
+        _records_in_window(records, fmin, fmax)
         note(f"calibrating {', '.join(param)} on {len(records)} records ...")
         with counting("calibrating") as advance:
             res = calibrate(model, records, list(param), fmin=fmin, fmax=fmax, label=model.name, progress=advance)
@@ -243,6 +250,25 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
         if out is not None:
             _write_calibrations(out, [res], synthetic, config)
     _exit_if_partial(problems)
+
+
+def _frequency_window(fmin, fmax) -> None:
+    """``--fmin`` and ``--fmax`` of ``fit lfd``: positive, and fmin <= fmax when both are given."""
+    for name, value in (("--fmin", fmin), ("--fmax", fmax)):
+        if value is not None:
+            positive(name, value, "Hz")
+    if fmin is not None and fmax is not None and fmin > fmax:
+        fail(f"--fmin = {fmin:g} Hz, --fmax = {fmax:g} Hz: expected fmin <= fmax")
+
+
+def _records_in_window(records, fmin, fmax) -> None:
+    """Fail naming ``--fmin``/``--fmax`` when no record lies inside the window (with the records' range)."""
+    f = records["frequency_hz"].to_numpy(float)
+    inside = (f >= (fmin if fmin is not None else -math.inf)) & (f <= (fmax if fmax is not None else math.inf))
+    if not inside.any():
+        given = " ".join(f"{k} {v:g} Hz" for k, v in (("--fmin", fmin), ("--fmax", fmax)) if v is not None)
+        fail(f"{given}: no record inside (the {len(f)} records lie at {num(f.min(), 4)} .. {num(f.max(), 4)} Hz); "
+             f"expected a window that keeps at least one record")
 
 
 def _analyze_good_records(directory: Path):

@@ -6,7 +6,8 @@ from typing import Annotated
 import typer
 
 from .options import DEFAULT_AMPLITUDES_MM, Amplitudes, Config, amplitudes, load_model
-from .support import admissible_amplitude, console, describe_model, dumps, fail, num, table, user_errors
+from .support import (admissible_amplitude, check_stroke, console, describe_model, dumps, fail, note, num, table,
+                      user_errors)
 
 __all__ = ["check", "linear", "register"]
 
@@ -34,17 +35,52 @@ def _linear_summary(model, amplitudes_mm):
              f"limit{where}")
 
 
+def _summary_for(model, amplitude):
+    """(amplitudes [mm], linear summary) for ``--amplitude`` as given, or for the defaults that apply.
+
+    Given amplitudes are checked against the stroke range (a chamber volume vanishing is an error
+    naming ``--amplitude``) and the linear theory's range. Without ``--amplitude`` the defaults
+    :data:`DEFAULT_AMPLITUDES_MM` are used, those beyond either range left out, and a note on
+    stderr says which defaults were used and which were left out and why.
+    """
+    if amplitude:
+        amps = amplitudes(amplitude)
+        check_stroke(model, amps, 0.0)
+        return amps, _linear_summary(model, amps)
+    from ..analysis.linear import DescribingFunctionRangeError, linear_summary
+    stroke = admissible_amplitude(model)
+    amps = [a for a in DEFAULT_AMPLITUDES_MM if a * 1e-3 < stroke]
+    dropped = [f"{num(a)} mm (beyond the stroke at which a chamber volume vanishes, {num(stroke * 1e3, 4)} mm)"
+               for a in DEFAULT_AMPLITUDES_MM if a not in amps]
+    while True:
+        try:
+            lin = linear_summary(model, [a * 1e-3 for a in amps])
+            break
+        except DescribingFunctionRangeError as exc:
+            if exc.amplitude is None:
+                raise
+            bad = min(amps, key=lambda a: abs(a - exc.amplitude * 1e3))
+            amps.remove(bad)
+            dropped.append(f"{num(bad)} mm ({exc.reason.split(':')[-1].strip()})")
+    text = f"no --amplitude given: the default amplitudes {', '.join(num(a) for a in DEFAULT_AMPLITUDES_MM)} mm"
+    if dropped:
+        note(f"note: {text}; left out: {'; '.join(dropped)}")
+    return amps, lin
+
+
 # -- check -----------------------------------------------------------------------------------
 
 def check(config: Config, amplitude: Amplitudes = None):
     """Validate a configuration and print the model with its linear-theory figures.
 
-    f0_equivalent (nonlinear valves) is given for each --amplitude (default 1, 2, 3 mm).
+    f0_equivalent (nonlinear valves) is given for each --amplitude (default 1, 2, 3 mm: those
+    inside the stroke range and the linear theory; a note names any left out). A given
+    --amplitude at which a chamber volume vanishes is an error.
     """
     with user_errors():
-        amps = amplitudes(amplitude, DEFAULT_AMPLITUDES_MM)
+        amplitudes(amplitude)
         model = load_model(config)
-        lin = _linear_summary(model, amps)
+        amps, lin = _summary_for(model, amplitude)
         out = console()
         for part in describe_model(model, str(config), lin, amps):
             out.print(part)
@@ -61,9 +97,9 @@ def linear(config: Config, amplitude: Amplitudes = None,
     is the amplitude-dependent tuning frequency of a nonlinear valve (describing function).
     """
     with user_errors():
-        amps = amplitudes(amplitude, DEFAULT_AMPLITUDES_MM)
+        amplitudes(amplitude)
         model = load_model(config)
-        lin = _linear_summary(model, amps)
+        amps, lin = _summary_for(model, amplitude)
         data = {"model": model.name, "config": str(config),
                 "c0_n_per_mm": lin["c0"] * 1e-3, "c_inf_n_per_mm": lin["c_inf"] * 1e-3,
                 "tau_s": lin["tau"], "f0_hz": lin["f0"],

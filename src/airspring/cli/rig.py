@@ -143,6 +143,10 @@ def sweep(config: Config, amplitude: Amplitudes = None,
                 fail(f"--valve-area sweeps one amplitude; got {len(amps)} (--amplitude {', '.join(map(num, amps))})")
         check_out_dir(out, ("sweep.csv", "sweep.png"))
         model = load_model(config)
+        if valve_area and not any(v.sized_by_area for v in model.valves):
+            kinds = ", ".join(f"valve[{k}] {v.kind}" for k, v in enumerate(model.valves)) or "no valve"
+            fail(f"--valve-area sets the area of the orifice valves, but {config} has none ({kinds}); expected a "
+                 f"configuration with a valve sized by its area (kind = \"orifice\")")
         check_stroke(model, amps, off)
         executor = dask_executor(stack, scheduler)
         from ..analysis.sweep import SweepResult, sweep as run_sweep
