@@ -267,7 +267,7 @@ def _records_in_window(records, fmin, fmax) -> None:
     inside = (f >= (fmin if fmin is not None else -math.inf)) & (f <= (fmax if fmax is not None else math.inf))
     if not inside.any():
         given = " ".join(f"{k} {v:g} Hz" for k, v in (("--fmin", fmin), ("--fmax", fmax)) if v is not None)
-        fail(f"{given}: no record inside (the {len(f)} records lie at {num(f.min(), 4)} .. {num(f.max(), 4)} Hz); "
+        fail(f"{given}: no record inside (the {len(f)} records lie at {num(f.min(), 3)} .. {num(f.max(), 3)} Hz); "
              f"expected a window that keeps at least one record")
 
 

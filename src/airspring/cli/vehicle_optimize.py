@@ -10,7 +10,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import Config, Scheduler, Workers, _opt, dask_executor
+from .options import MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, out_path
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -28,7 +28,8 @@ def optimize(config: Config,
              road: Annotated[Path, _opt("--road", metavar="FILE.csv",
                                         help="Road profile (CSV distance_m, height_mm; see airspring road).")],
              speed: Annotated[float, _opt("--speed", metavar="KMH", help="Driving speed in km/h.")],
-             out: Annotated[Path, _opt("--out", "-o", metavar="DIR", help="Directory for the output files.")],
+             out: Annotated[Path, _opt("--out", "-o", metavar="DIR", parser=out_path,
+                                       help="Directory for the output files.")],
              objective: Annotated[Optional[list[str]], _opt(
                  "--objective", metavar="NAME",
                  help="comfort, road_holding or judder (repeatable, at least two; default comfort and judder).")] = None,
@@ -53,8 +54,8 @@ def optimize(config: Config,
     with user_errors(), contextlib.ExitStack() as stack:
         args = _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude,
                         seed, workers, scheduler)
-        if judder_points < 2:
-            fail(f"--judder-points = {judder_points}: expected at least 2")
+        if not 2 <= judder_points <= MAX_POINTS:
+            fail(f"--judder-points = {judder_points}: expected 2 to {MAX_POINTS} frequencies")
         import numpy as np
         from ..optimize import JUDDER_BAND_HZ
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
