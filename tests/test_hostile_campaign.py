@@ -497,9 +497,10 @@ def _alive(pid):
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs /proc (Linux)")
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP], ids=lambda s: s.name)
 def test_workers_end_with_their_parent(tmp_path, sig):
+    """2000 frequencies on 2 workers: chains of minutes; the command and its workers end within seconds."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
     p = subprocess.Popen([sys.executable, "-m", "airspring", "sweep", str(REF), "-a", "1", "-a", "2",
-                          "--fmin", "0.1", "--fmax", "50", "--points", "60", "--workers", "2"],
+                          "--fmin", "0.1", "--fmax", "50", "--points", "2000", "--workers", "2"],
                          env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         deadline = time.time() + 240
@@ -510,7 +511,9 @@ def test_workers_end_with_their_parent(tmp_path, sig):
         assert len(kids) >= 2, "the pool did not start"
         time.sleep(1.0)
         os.kill(p.pid, sig)
-        p.wait(timeout=60)
+        t_sig = time.time()
+        p.wait(timeout=120)
+        assert time.time() - t_sig < 10.0, "the command did not end at once"      # not after its workers' chains
         t_end = time.time() + 3.0
         while time.time() < t_end and any(_alive(k) for k in kids):
             time.sleep(0.1)
