@@ -334,8 +334,9 @@ def test_check_without_amplitude_uses_the_defaults_that_apply(cli, files):
 
 
 @pytest.mark.parametrize("command", ["check", "linear"])
-def test_a_given_amplitude_beyond_the_stroke_is_an_error(cli, files, command):
-    _check(cli(command, files / "small.toml", "-a", 2), 2, "--amplitude = 2 mm", "chamber 'upper'")
+def test_a_given_amplitude_beyond_the_stroke_gets_a_note(cli, files, command):
+    r = cli(command, files / "small.toml", "-a", 2)
+    _check(r, 0, "note: --amplitude = 2 mm", "beyond the stroke", "1.5 mm")
 
 
 def test_linear_without_amplitude_on_a_short_stroke(cli, files):

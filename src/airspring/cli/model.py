@@ -6,7 +6,7 @@ from typing import Annotated
 import typer
 
 from .options import DEFAULT_AMPLITUDES_MM, Amplitudes, Config, amplitudes, load_model
-from .support import (admissible_amplitude, check_stroke, console, describe_model, dumps, fail, note, num, table,
+from .support import (admissible_amplitude, console, describe_model, dumps, fail, note, num, table,
                       user_errors)
 
 __all__ = ["check", "linear", "register"]
@@ -39,15 +39,19 @@ def _linear_summary(model, amplitudes_mm):
 def _summary_for(model, amplitude):
     """(amplitudes [mm], linear summary) for ``--amplitude`` as given, or for the defaults that apply.
 
-    Given amplitudes are checked against the stroke range (a chamber volume vanishing is an error
-    naming ``--amplitude``) and the linear theory's range. Without ``--amplitude`` the defaults
+    Given amplitudes are checked against the linear theory's range (an error naming ``--amplitude``);
+    one beyond the stroke at which a chamber volume vanishes gets a note. Without ``--amplitude`` the defaults
     :data:`DEFAULT_AMPLITUDES_MM` are used, those beyond either range left out, and a note on
     stderr says which defaults were used and which were left out and why.
     """
     if amplitude:
         amps = amplitudes(amplitude)
-        check_stroke(model, amps, 0.0)
-        return amps, _linear_summary(model, amps)
+        lin = _linear_summary(model, amps)
+        stroke = admissible_amplitude(model)
+        for a in (a for a in amps if a * 1e-3 >= stroke):
+            note(f"note: --amplitude = {num(a)} mm lies beyond the stroke at which a chamber volume vanishes "
+                 f"({num(stroke * 1e3, 4)} mm): the linear theory's figures there describe no motion the LFD can make")
+        return amps, lin
     from ..analysis.linear import DescribingFunctionRangeError, linear_summary
     stroke = admissible_amplitude(model)
     amps = [a for a in DEFAULT_AMPLITUDES_MM if a * 1e-3 < stroke]
@@ -76,7 +80,7 @@ def check(config: Config, amplitude: Amplitudes = None):
 
     f0_equivalent (nonlinear valves) is given for each --amplitude (default 1, 2, 3 mm: those
     inside the stroke range and the linear theory; a note names any left out). A given
-    --amplitude at which a chamber volume vanishes is an error.
+    --amplitude beyond the stroke range gets a note.
     """
     with user_errors():
         amplitudes(amplitude)
