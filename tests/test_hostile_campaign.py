@@ -433,9 +433,8 @@ def test_ride_over_a_bump_that_empties_a_chamber(cli, files, tmp_path):
 
 
 def test_ride_stopped_in_python_holds_the_ride_so_far():
-    from airspring.vehicle import RideStopped
     car = asp.load_quarter_car(CAR_OPT)
-    with pytest.raises(RideStopped) as info:
+    with pytest.raises(asp.RideStopped) as info:
         asp.ride(car, asp.bump(0.5, 0.5), 30 / 3.6)
     e = info.value
     assert e.result is not None and e.result.time[-1] <= e.time + 1e-12
@@ -548,7 +547,8 @@ API_CASES = [
     ("characterize(Path)", lambda m, c: asp.characterize(REF, 1e-3, 2.0), TypeError, "model = .*load_config"),
     ("characterize(car)", lambda m, c: asp.characterize(c, 1e-3, 2.0), TypeError, r"model = .*\.lfd"),
     ("sweep(path)", lambda m, c: asp.sweep("lfd.toml", [1e-3], [2.0], workers=1), TypeError, "model = "),
-    ("valve_area_sweep(path)", lambda m, c: asp.valve_area_sweep("lfd.toml", [1e-6], 1e-3, [2.0]), TypeError, "model = "),
+    ("valve_area_sweep(path)", lambda m, c: asp.valve_area_sweep("lfd.toml", [1e-6], 1e-3, [2.0]), TypeError,
+     "model = "),
     ("c0(path)", lambda m, c: asp.c0("lfd.toml"), TypeError, "model = "),
     ("c_inf(path)", lambda m, c: asp.c_inf("lfd.toml"), TypeError, "model = "),
     ("zener(path)", lambda m, c: asp.zener("lfd.toml"), TypeError, "model = "),

@@ -63,7 +63,7 @@ _EXPORTS = {
     "MasingFit": ".identification.pleat", "fit_masing": ".identification.pleat",
     "CalibrationResult": ".identification.calibration", "calibrate": ".identification.calibration",
     "QuarterCar": ".car",
-    "RideResult": ".vehicle", "ResponseResult": ".vehicle", "load_quarter_car": ".vehicle",
+    "RideResult": ".vehicle", "RideStopped": ".vehicle", "ResponseResult": ".vehicle", "load_quarter_car": ".vehicle",
     "response": ".vehicle", "ride": ".vehicle",
     "Road": ".road", "bump": ".road", "iso8608": ".road", "read_road": ".road", "sine": ".road",
     "write_road": ".road",

@@ -259,7 +259,7 @@ def _run_all(fn, tasks, size, failed, executor, workers, bar, warm=None):
             except Exception as exc:  # a worker died or the cluster lost it: keep the other points
                 results[k] = failed(tasks[k], exc)
             bar.advance(size(tasks[k]))
-    except BaseException:     # KeyboardInterrupt (SIGINT), SystemExit: the local workers end now, not after their chains
+    except BaseException:     # KeyboardInterrupt (SIGINT), SystemExit: the local workers end now
         if own:
             _stop_pool(ex)
         raise

@@ -31,7 +31,8 @@ def _linear_summary(model, amplitudes_mm):
         where = ("; its stroke has no limit from the chamber volumes" if stroke == float("inf") else
                  f", up to the stroke at which a chamber volume vanishes ({num(stroke * 1e3, 4)} mm)")
         fail(f"--amplitude = {num(exc.amplitude * 1e3)} mm: {exc.reason} (a limit set by gas.kappa = "
-             f"{num(model.gas.kappa)}, the initial pressure and the chambers); give a smaller --amplitude for the linear "
+             f"{num(model.gas.kappa)}, the initial pressure and the chambers); give a smaller --amplitude for the "
+             f"linear "
              f"theory, or simulate this amplitude with the nonlinear `airspring harmonic`, which has no such "
              f"limit{where}")
 
