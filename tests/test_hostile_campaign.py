@@ -470,7 +470,7 @@ def test_scheduler_without_workers_waits_then_exits_2(cli, monkeypatch, tmp_path
     from airspring.cli import options
     monkeypatch.setattr(options, "SCHEDULER_WAIT_S", 1.0)
     kept = _seed_out(tmp_path / "o", ["sweep.csv"])
-    with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=None) as cluster:
+    with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=":0") as cluster:
         t0 = time.perf_counter()
         r = cli("sweep", REF, "-a", 1, "-f", 2, "--scheduler", cluster.scheduler_address, "--out", tmp_path / "o")
         waited = time.perf_counter() - t0
@@ -495,7 +495,7 @@ def _alive(pid):
 
 
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs /proc (Linux)")
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP], ids=lambda s: s.name)
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGKILL], ids=lambda s: s.name)
 def test_workers_end_with_their_parent(tmp_path, sig):
     """2000 frequencies on 2 workers: chains of minutes; the command and its workers end within seconds."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
