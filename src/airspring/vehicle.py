@@ -55,7 +55,8 @@ RIDE_RTOL = 1e-6
 #: third of Rodas4's steps there (docs/engine.md). The harmonic response keeps Rodas4: its shooting propagates
 #: the variational equation over each step to second order, which Rodas5P's longer steps would blur.
 RIDE_METHOD = "rodas5p"
-#: most output samples of a ride (``fs`` x its duration): 2e7 samples of 9 outputs are 1.4 GB
+#: most output samples of a ride (``fs`` x its duration): 2e7 samples of the 17 outputs of the two-chamber car
+#: are 2.7 GB of float64
 MAX_RIDE_SAMPLES = 20_000_000
 
 
