@@ -55,9 +55,9 @@ RIDE_RTOL = 1e-6
 #: third of Rodas4's steps there (docs/engine.md). The harmonic response keeps Rodas4: its shooting propagates
 #: the variational equation over each step to second order, which Rodas5P's longer steps would blur.
 RIDE_METHOD = "rodas5p"
-#: most output samples of a ride (``fs`` x its duration): 2e7 samples of the 17 outputs of the two-chamber car
-#: are 2.7 GB of float64
-MAX_RIDE_SAMPLES = 20_000_000
+#: most output samples of a ride (``fs`` x its duration; 83 min at 1 kHz): 5e6 samples of the 17 outputs of the
+#: two-chamber car are 0.68 GB of float64
+MAX_RIDE_SAMPLES = 5_000_000
 
 
 def ride_solver(opts):
