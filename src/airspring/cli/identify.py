@@ -6,16 +6,21 @@ read from files whose header says "synthetic" say so in their titles.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
 from .options import Out
-from .support import (NOT_OK_EXIT, check_out_dir, console, counting, dumps, fail, note, num, table, user_errors,
-                      write_outputs)
+from .support import (NOT_OK_EXIT, check_out_dir, console, counting, dumps, fail, note, num, positive, table,
+                      user_errors, write_outputs)
 
 __all__ = ["register", "analyze", "fit_dma", "fit_pleat", "fit_lfd", "fit_figure8"]
+
+#: the files ``fit lfd`` and ``fit figure8`` may write into --out DIR
+CALIBRATION_FILES = ("figure8.png", "calibration.csv", "calibration_bellows.csv", "calibration_coulomb.csv",
+                     "calibrated.toml")
 
 fit_app = typer.Typer(name="fit", no_args_is_help=True, rich_markup_mode=None,
                       help="Identify the bellows (DMA, pleat test) and calibrate the whole LFD (rig records).")
@@ -48,7 +53,7 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
     and records.png (Figure-6 style: c_dyn and W_d over frequency, one curve per amplitude).
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, ("records.csv", "records.png", "cycles.csv", "summary.json"))
         if not path.exists():
             fail(f"{path}: no such file or directory")
         from ..analysis.records import analyze_record
@@ -58,7 +63,7 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
             synthetic = bool(df["synthetic"].any()) if "synthetic" in df else False
             rows = [[r["file"], num(r["amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["cdyn_n_per_mm"], 5),
                      num(r["cdyn_se_n_per_mm"], 2), num(r["wd_j"], 4), num(r["loss_angle_deg"], 4), int(r["cycles"]),
-                     "yes" if r["drift"] else ""]
+                     "yes" if r["drift"] else ("n/a (1 cycle)" if int(r["cycles"]) < 2 else "")]
                     for _, r in df.iterrows()]
             console().print(table(_label(synthetic, f"{len(df)} records in {path}"),
                                   ["file", "amplitude mm", "f Hz", "c_dyn N/mm", "se N/mm", "W_d J", "loss angle deg",
@@ -88,7 +93,8 @@ def analyze(path: Annotated[Path, typer.Argument(metavar="FILE_OR_DIR", show_def
                     f"loop model of all cycles, noise bias removed), "
                     f"W_d {num(s['wd_j'], 4)} J, loss angle {num(s['loss_angle_deg'], 4)} deg, "
                     f"force noise {num(s['force_noise_n'], 3)} N"
-                    + ("; DRIFT between cycles" if s["drift"] else "; no drift between cycles"))
+                    + ("; DRIFT between cycles" if s["drift"] else
+                       "; drift cannot be judged from one cycle" if s["cycles"] < 2 else "; no drift between cycles"))
         if out is not None:
             files = write_outputs(out, {"cycles.csv": lambda p: cyc.to_csv(p, index=False),
                                         "summary.json": lambda p: p.write_text(dumps(s) + "\n", encoding="utf-8")})
@@ -107,7 +113,7 @@ def fit_dma(path: Annotated[Path, typer.Argument(metavar="FILE", show_default=Fa
     With --out DIR: maxwell.toml (a bellows fragment the configuration accepts) and dma_fit.png.
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, ("maxwell.toml", "dma_fit.png"))
         from ..identification.dma import fit_maxwell_record
         from ..io.records import read_dma
         dma = read_dma(path)
@@ -148,7 +154,7 @@ def fit_pleat(path: Annotated[Path, typer.Argument(metavar="DIR", show_default=F
     With --out DIR: bellows.toml (spring + Masing [+ Maxwell]) and pleat_fit.png.
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, ("bellows.toml", "pleat_fit.png"))
         fit, synthetic, _, problems = _pleat(path, dma)
         ms = fit.masing
         rows = [[num(k * 1e-3, 5), num(f, 4), num(f / k * 1e3, 4)] for k, f in zip(ms.stiffness, ms.slip_force)]
@@ -224,13 +230,18 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
     the others are written and the exit status is 3.
     """
     with user_errors():
-        check_out_dir(out)
+        for k, name in enumerate(param):
+            if name in param[:k]:
+                fail(f"--param {name} is given twice; expected each parameter once")
+        _frequency_window(fmin, fmax)
+        check_out_dir(out, CALIBRATION_FILES)
         from ..identification.calibration import calibrate
         from ..io.config import load_config
         model = load_config(config)
         if not rig.is_dir():
             fail(f"{rig}: expected a directory of rig records")
         records, problems = _analyze_good_records(rig)
+        _records_in_window(records, fmin, fmax)
         note(f"calibrating {', '.join(param)} on {len(records)} records ...")
         with counting("calibrating") as advance:
             res = calibrate(model, records, list(param), fmin=fmin, fmax=fmax, label=model.name, progress=advance)
@@ -244,6 +255,25 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
     _exit_if_partial(problems)
     if bad_fit:
         raise typer.Exit(NOT_OK_EXIT)
+
+
+def _frequency_window(fmin, fmax) -> None:
+    """``--fmin`` and ``--fmax`` of ``fit lfd``: positive, and fmin <= fmax when both are given."""
+    for name, value in (("--fmin", fmin), ("--fmax", fmax)):
+        if value is not None:
+            positive(name, value, "Hz")
+    if fmin is not None and fmax is not None and fmin > fmax:
+        fail(f"--fmin = {fmin:g} Hz, --fmax = {fmax:g} Hz: expected fmin <= fmax")
+
+
+def _records_in_window(records, fmin, fmax) -> None:
+    """Fail naming ``--fmin``/``--fmax`` when no record lies inside the window (with the records' range)."""
+    f = records["frequency_hz"].to_numpy(float)
+    inside = (f >= (fmin if fmin is not None else -math.inf)) & (f <= (fmax if fmax is not None else math.inf))
+    if not inside.any():
+        given = " ".join(f"{k} {v:g} Hz" for k, v in (("--fmin", fmin), ("--fmax", fmax)) if v is not None)
+        fail(f"{given}: no record inside (the {len(f)} records lie at {num(f.min(), 3)} .. {num(f.max(), 3)} Hz); "
+             f"expected a window that keeps at least one record")
 
 
 def _analyze_good_records(directory: Path):
@@ -292,7 +322,7 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
     calibrated.toml (the complete gas + Maxwell + Masing model: a configuration).
     """
     with user_errors():
-        check_out_dir(out)
+        check_out_dir(out, CALIBRATION_FILES)
         from ..identification.calibration import bellows_nuisance, calibrate
         from ..io.config import load_config
         from ..physics.elements import Coulomb, Spring
