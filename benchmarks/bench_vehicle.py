@@ -10,7 +10,7 @@ without them").
 
 The road is an ISO 8608 class B profile (geometric mean G_d(n0) = 64e-6 m^3, n0 = 0.1 cycles/m,
 waviness 2) over 0.02..3 cycles/m, synthesized here as a sum of sines with seeded random phases
-(synthetic), or by ``airspring.road`` when that module exists.
+(synthetic), or by ``airspring.vehicle.road`` when that module exists.
 """
 from __future__ import annotations
 

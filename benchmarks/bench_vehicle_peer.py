@@ -5,7 +5,7 @@ Two tasks of issue 7 on the reference quarter car (examples/quarter_car.toml):
 * the harmonic road response, 2 road amplitudes (0.3, 1 mm) x 13 frequencies (0.5-30 Hz),
   periodic steady state by shooting: airspring ``response(..., workers=2)`` against the peer
   (serial, one core; its two-core time would be at best half);
-* a 15 s ride at 60 km/h over an ISO 8608 class B road (``airspring.road.iso8608``, seed 1,
+* a 15 s ride at 60 km/h over an ISO 8608 class B road (``airspring.vehicle.road.iso8608``, seed 1,
   synthetic): airspring ``ride`` against the peer (LSODA over the cubic spline of the same samples).
 
 Accuracy: the reference is the peer at rtol 1e-11. Errors: response -- the largest relative error
@@ -74,7 +74,7 @@ def series_error(acc, ft, ref_acc, ref_ft) -> float:
 
 
 def ride_metrics(t, acc, ft, w):
-    from airspring.comfort import weighted_rms
+    from airspring.vehicle.comfort import weighted_rms
     fs = (len(t) - 1) / (t[-1] - t[0])
     return np.array([np.sqrt(np.mean(acc ** 2)), weighted_rms(acc, fs, "Wk"), np.std(ft) / w])
 
@@ -84,7 +84,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
-    from airspring.road import iso8608
+    from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car, response, ride
 
     res = {"cores": len(os.sched_getaffinity(0)), "load_before": os.getloadavg()[0]}

@@ -24,7 +24,7 @@ CONVENTIONAL = ROOT / "examples" / "quarter_car_conventional.toml"
 AMPS_MM = (0.1, 0.3, 1.0)
 FREQS = np.unique(np.concatenate((np.geomspace(0.5, 30.0, 25), np.geomspace(11.0, 24.0, 25))))
 SPEED_KMH = 60.0
-from airspring.optimize import JUDDER_RESIDUAL_TOL  # noqa: E402
+from airspring.vehicle.optimize import JUDDER_RESIDUAL_TOL  # noqa: E402
 
 VARY = ("valve[0].area=0.5mm^2:16mm^2", "chamber[lower].volume=0.75L:3L")
 
@@ -117,9 +117,9 @@ def conventional(lfd_table, numbers):
 
 
 def search(numbers, road, quick):
-    from airspring.design import parse_vary
+    from airspring.vehicle.design import parse_vary
     from airspring.io.quantities import load_toml
-    from airspring.optimize import optimize
+    from airspring.vehicle.optimize import optimize
     base = load_toml(LFD)
     variables = [parse_vary(v, base) for v in VARY]
     pop, gen = (4, 3) if quick else (12, 5)
@@ -135,7 +135,7 @@ def search(numbers, road, quick):
 
 def cured(r, lfd_table, numbers, road):
     """The reference against the best-judder and knee designs: wheel-load ratio at small amplitudes; comfort."""
-    from airspring.io.vehicle_config import build_quarter_car
+    from airspring.vehicle.config import build_quarter_car
     from airspring.vehicle import load_quarter_car, response, ride
     chosen = r.chosen()
     if not chosen:
@@ -169,7 +169,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args(argv)
-    from airspring.road import iso8608
+    from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car
     IMG.mkdir(parents=True, exist_ok=True)
     numbers = {}

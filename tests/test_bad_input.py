@@ -330,7 +330,7 @@ def _road_with_gap(path, gap_steps, step=0.05, n=200):
 
 
 def test_a_road_gap_longer_than_100_median_steps_is_refused(cli, tmp_path):
-    from airspring.road import MAX_GAP_STEPS, read_road
+    from airspring.vehicle.road import MAX_GAP_STEPS, read_road
     assert MAX_GAP_STEPS == 100
     road = _road_with_gap(tmp_path / "gap.csv", 10000)     # a 500 m gap in a road sampled every 5 cm
     line = _one_error_line(cli("vehicle", "ride", CAR_PATH, "--road", road, "--speed", 50))

@@ -49,7 +49,7 @@ def test_harmonic_response_agrees_with_the_peer(peer):
 
 
 def test_ride_agrees_with_the_peer(peer):
-    from airspring.road import iso8608
+    from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car, ride
     cfg = peer.load_config(EXAMPLE)
     car = load_quarter_car(EXAMPLE)

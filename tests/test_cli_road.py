@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from airspring.road import iso8608, read_road
+from airspring.vehicle.road import iso8608, read_road
 
 
 def test_road_iso8608_file_is_the_library_road(cli, tmp_path):

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from airspring.comfort import psd, weighted_rms, weighting, weighting_filter
+from airspring.vehicle.comfort import psd, weighted_rms, weighting, weighting_filter
 
 # ISO 2631-1:1997 Table 3: the weighting factors x 1000 at the nominal one-third-octave
 # frequencies 0.1 ... 400 Hz, as printed (3 significant digits).

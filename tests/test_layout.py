@@ -7,13 +7,12 @@ import pytest
 
 PKG = Path(__file__).resolve().parents[1] / "src" / "airspring"
 
-#: layer of each top-level part of the package; a module may import only from its own layer or lower ones.
+#: layer of each top-level part of the package (one entry per sub-package); a module may import only from its own
+#: layer or lower ones.
 #: File formats (io) sit beside the model they read and write; plotting beside the analyses whose results
 #: draw themselves (``result.plot()``); the command line on top.
 LAYERS = {"_jit": 0, "physics": 1, "numerics": 2, "excitation": 2, "model": 2, "io": 2, "analysis": 3,
-          "plotting": 3, "plotting_records": 3, "identification": 4,
-          "car": 2, "comfort": 3, "vehicle": 4, "road": 2, "design": 2, "optimize": 5,
-          "fmu": 5, "__main__": 9, "cli": 9}
+          "plotting": 3, "plotting_records": 3, "identification": 4, "vehicle": 5, "fmu": 5, "__main__": 9, "cli": 9}
 
 
 def _imports(path: Path):

@@ -27,7 +27,7 @@ from airspring.numerics.tableaus import METHODS, RODAS4, RODAS5P, STAGES, genera
 from airspring.numerics.solve import DEFAULT_METHOD, advance, rest_state, state_scales
 from airspring.physics.elements import Maxwell
 from airspring.physics.geometry import AreaTable, Chamber
-from airspring.road import iso8608
+from airspring.vehicle.road import iso8608
 from airspring.vehicle import RIDE_METHOD, load_quarter_car, ride, ride_solver
 
 from helpers_models import reference

@@ -9,7 +9,7 @@ finite differences of its analytic Jacobian.
 import numpy as np
 import pytest
 
-from airspring.car import STANDARD_GRAVITY, QuarterCar
+from airspring.vehicle.car import STANDARD_GRAVITY, QuarterCar
 from airspring.excitation import Sampled, Tracks
 from airspring.numerics.kernels import MULTIBODY, QUARTER_CAR, pack, pack_system, system_derivatives, system_output, \
     system_rhs

@@ -3,11 +3,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from airspring.design import parse_vary
+from airspring.vehicle.design import parse_vary
 from airspring.io.quantities import load_toml
-from airspring.io.vehicle_config import build_quarter_car
-from airspring.optimize import knee_index, non_dominated, optimize
-from airspring.road import iso8608, write_road
+from airspring.vehicle.config import build_quarter_car
+from airspring.vehicle.optimize import knee_index, non_dominated, optimize
+from airspring.vehicle.road import iso8608, write_road
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml"
 # judder frequencies of the tiny runs: two points where the shooting of the reference car converges
@@ -148,7 +148,7 @@ def test_cli_bad_road_and_body(vehicle_cli, tmp_path):
 
 def test_judder_counts_stalled_points_below_the_residual_tolerance():
     import pandas as pd
-    from airspring.optimize import JUDDER_RESIDUAL_TOL, OBJECTIVES, _judder_usable
+    from airspring.vehicle.optimize import JUDDER_RESIDUAL_TOL, OBJECTIVES, _judder_usable
     t = pd.DataFrame({"wheel_load_ratio": [0.01, 0.05, 0.9], "converged": [True, False, False],
                       "residual": [5e-8, 0.5 * JUDDER_RESIDUAL_TOL, 2e-3]})
     assert _judder_usable(t).tolist() == [True, True, False]
@@ -157,7 +157,7 @@ def test_judder_counts_stalled_points_below_the_residual_tolerance():
 
 
 def test_judder_response_is_refined_at_its_peak():
-    from airspring.optimize import _judder_response, _judder_usable
+    from airspring.vehicle.optimize import _judder_response, _judder_usable
     from airspring.vehicle import load_quarter_car
     t = _judder_response(load_quarter_car(EXAMPLE), 3e-4, np.geomspace(5.0, 30.0, 11))
     assert len(t) == 11 + 2 + 2

@@ -5,7 +5,7 @@ from scipy.signal import welch
 
 from airspring.excitation import Harmonic, Sampled
 from airspring.io.records import RecordError
-from airspring.road import (ISO8608_CLASSES, bump, iso8608, iso8608_psd, read_road, sine, write_road)
+from airspring.vehicle.road import (ISO8608_CLASSES, bump, iso8608, iso8608_psd, read_road, sine, write_road)
 
 
 def test_iso8608_class_values():

@@ -139,7 +139,7 @@ def test_a_ride_with_friction_costs_about_what_it_costs_without():
     from pathlib import Path
 
     from airspring.physics.elements import Jenkins, Masing
-    from airspring.road import iso8608
+    from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car, ride
 
     car = load_quarter_car(Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")

@@ -14,7 +14,7 @@ from airspring.excitation import Harmonic
 from airspring.numerics.kernels import pack
 from airspring.numerics.linalg import VARIATIONAL_GAMMA, propagate_variational
 from airspring.numerics.solve import advance, rest_state, state_scales
-from airspring.vehicle import _rest, load_quarter_car
+from airspring.vehicle.dynamics import _rest, load_quarter_car
 
 from helpers_models import reference
 
@@ -113,7 +113,7 @@ def test_floquet_multipliers_in_the_linear_limit_are_exp_of_the_eigenvalues_time
     from dataclasses import replace
     from airspring.numerics.kernels import jacobian_signs, system_jacobian, system_rhs
     from airspring.numerics.shooting import floquet_multipliers, periodic_steady_state
-    from airspring.vehicle import _Origin
+    from airspring.vehicle.dynamics import _Origin
     car = load_quarter_car(__import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
     a, f = 1e-5, 5.0
     exc = Harmonic(a, f)

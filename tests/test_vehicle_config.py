@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 
 from airspring.io.config import ConfigError, load_config, load_toml
-from airspring.io.vehicle_config import build_quarter_car
+from airspring.vehicle.config import build_quarter_car
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -22,8 +22,12 @@ def test_the_bundled_quarter_car_is_the_reference_lfd_levelled_on_600_kg():
     assert car.static_force(0.0) == pytest.approx(600 * 9.80665, rel=1e-12)
     assert car.equilibrium_compression == 0.0
     assert [c.volume for c in car.lfd.chambers] == [c.volume for c in ref.chambers]
-    # load_config reads the same file as the levelled LFD
-    assert load_config(ROOT / "examples" / "quarter_car.toml").initial_pressure == car.lfd.initial_pressure
+    # airspring.load_config reads the same file as the levelled LFD; the LFD reader alone (io.config) knows no
+    # vehicle, and says where the levelling happens
+    import airspring as asp
+    assert asp.load_config(ROOT / "examples" / "quarter_car.toml").initial_pressure == car.lfd.initial_pressure
+    with pytest.raises(ConfigError, match=r"initial\.pressure: missing required key.*levelled on its body"):
+        load_config(ROOT / "examples" / "quarter_car.toml")
 
 
 def test_units_are_converted():

@@ -25,7 +25,7 @@ class Bump:
 
 
 class HarmonicRoad:
-    """u(t) = a sin(2 pi f t) as a road of the duration ``length / speed`` (a stand-in for airspring.road)."""
+    """u(t) = a sin(2 pi f t) as a road of the duration ``length / speed`` (a stand-in for airspring.vehicle.road)."""
 
     def __init__(self, amplitude, frequency, duration):
         self.a, self.f, self.duration = amplitude, frequency, duration

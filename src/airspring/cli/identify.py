@@ -236,7 +236,7 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
         _frequency_window(fmin, fmax)
         check_out_dir(out, CALIBRATION_FILES)
         from ..identification.calibration import calibrate
-        from ..io.config import load_config
+        from ..vehicle.config import load_config
         model = load_config(config)
         if not rig.is_dir():
             fail(f"{rig}: expected a directory of rig records")
@@ -324,7 +324,7 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
     with user_errors():
         check_out_dir(out, CALIBRATION_FILES)
         from ..identification.calibration import bellows_nuisance, calibrate
-        from ..io.config import load_config
+        from ..vehicle.config import load_config
         from ..physics.elements import Coulomb, Spring
         model = load_config(config).replace(elements=())
         records, problems = _analyze_good_records(rig)

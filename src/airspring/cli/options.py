@@ -53,7 +53,7 @@ DEFAULT_AMPLITUDES_MM = (1.0, 2.0, 3.0)
 
 
 def load_model(config: Path):
-    from ..io.config import load_config
+    from ..vehicle.config import load_config
     return load_config(config)
 
 

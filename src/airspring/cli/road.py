@@ -35,7 +35,7 @@ def _write(out: Path, road) -> None:
 
     ``out`` was checked by :func:`~airspring.cli.support.check_out_file` before the road was made.
     """
-    from ..road import write_road
+    from ..vehicle.road import write_road
     target = check_out_file(out, "road.csv")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)

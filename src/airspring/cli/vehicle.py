@@ -30,7 +30,7 @@ def register(app: typer.Typer) -> None:
 
 def _load_car(config: Path):
     """The quarter car of ``config``; reports its static equilibrium on stderr."""
-    from ..io.vehicle_config import load_quarter_car
+    from ..vehicle.config import load_quarter_car
     car = load_quarter_car(config)
     z = car.equilibrium_compression
     note(f"static equilibrium: compression {num(z * 1e3, 4)} mm, p0 = {num(car.lfd.initial_pressure * 1e-5, 5)} bar"
@@ -67,7 +67,7 @@ def response(config: Config, amplitude: Amplitudes = None,
         check_out_dir(out, ("response.csv", "response.png"))
         car = _load_car(config)
         executor = dask_executor(stack, scheduler)
-        from ..vehicle import response as run_response
+        from ..vehicle.dynamics import response as run_response
         note(f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ...")
         result = run_response(car, [a * 1e-3 for a in amps], freqs, cycles=cycles, executor=executor,
@@ -112,58 +112,42 @@ def _print_response(df, car):
 
 # -- ride ------------------------------------------------------------------------------------
 
-class _CsvRoad:
-    """A measured road profile: heights [m] over distance [m], a spline in time at a given speed."""
-
-    def __init__(self, distance, height):
-        self.distance, self.height = distance, height
-        self.length = float(distance[-1] - distance[0])
-
-    def excitation(self, speed):
-        from ..excitation import Sampled
-        return Sampled((self.distance - self.distance[0]) / speed, self.height)
-
-
 def read_road_csv(path: Path):
-    """A road from a CSV file with the columns ``distance_m, height_mm`` (``#`` comment lines allowed).
+    """A road from a CSV file (:func:`airspring.vehicle.road.read_road`: ``distance_m, height_mm`` or
+    ``distance_m, left_mm, right_mm``); ValueError naming the file for a bad one."""
+    from ..vehicle.road import read_road
+    return read_road(path)
 
-    Raises ValueError naming the file for a missing column, a non-numeric or NaN value, or
-    distances that do not increase.
-    """
+
+def _seat(text: str | None) -> tuple:
+    """``--seat X,Y`` [m] -> (X, Y); (0, 0) when not given."""
+    if text is None:
+        return 0.0, 0.0
+    parts = str(text).split(",")
     try:
-        from ..road import read_road     # the library's reader (airspring.road), once it is there
-        return read_road(path)
-    except ImportError:
-        pass
-    import numpy as np
-    import pandas as pd
-    try:
-        df = pd.read_csv(path, comment="#", skipinitialspace=True)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise ValueError(f"--road {path}: cannot read a CSV table ({exc})") from None
-    df.columns = [str(c).strip() for c in df.columns]
-    missing = [c for c in ("distance_m", "height_mm") if c not in df.columns]
-    if missing:
-        raise ValueError(f"--road {path}: missing column{'s' * (len(missing) > 1)} {', '.join(missing)}; "
-                         f"expected the columns distance_m, height_mm (found: {', '.join(df.columns) or 'none'})")
-    x = pd.to_numeric(df["distance_m"], errors="coerce").to_numpy(float)
-    h = pd.to_numeric(df["height_mm"], errors="coerce").to_numpy(float)
-    for name, v in (("distance_m", x), ("height_mm", h)):
-        bad = np.flatnonzero(~np.isfinite(v))
-        if bad.size:
-            raise ValueError(f"--road {path}: column {name} has {bad.size} missing or non-numeric value(s) "
-                             f"(first at data row {bad[0] + 1}); expected finite numbers")
-    if len(x) < 4 or np.any(np.diff(x) <= 0):
-        raise ValueError(f"--road {path}: expected at least 4 rows with strictly increasing distance_m")
-    return _CsvRoad(x, h * 1e-3)
+        x, y = (float(p) for p in parts)
+    except ValueError:
+        fail(f"--seat = {text!r}: expected X,Y in metres from the centre of gravity (X ahead, Y left), "
+             "like 0.3,0.4")
+    import math
+    if not (math.isfinite(x) and math.isfinite(y)):
+        fail(f"--seat = {text!r}: expected finite X,Y in metres")
+    return x, y
 
 
 def ride(config: Config,
          road: Annotated[Path, _opt("--road", metavar="FILE.csv",
                                     help="Road profile: CSV with the columns distance_m, height_mm.")],
          speed: Annotated[float, _opt("--speed", metavar="KMH", help="Driving speed in km/h.")],
+         seat: Annotated[Optional[str], _opt("--seat", metavar="X,Y",
+                                             help="Full car: seat point in m from the centre of gravity "
+                                                  "(X ahead, Y left) for the ISO 2631-1 values.")] = None,
          out: Out = None):
     """A ride over a road profile from static equilibrium: comfort (ISO 2631-1 W_k) and road holding.
+
+    A full car ([vehicle] kind = "full") rides on both tracks of the road (a one-track road drives
+    both sides alike), the rear wheels a wheelbase later; its summary gives heave, pitch and roll
+    accelerations, the ISO 2631-1 values at the seat point (--seat) and each corner's wheel load and stroke.
 
     With --out DIR: ride.csv (time series), summary.json and ride_psd.png (Welch PSDs of the
     body acceleration and the wheel load). Exit status 3 when the ride stopped before the end of
@@ -174,7 +158,13 @@ def ride(config: Config,
         v = positive("--speed", speed, "km/h") / 3.6
         check_out_dir(out, RIDE_FILES)
         profile = read_road_csv(road)
-        from ..vehicle import RIDE_OUTPUT_RATE, RideStopped, ride as run_ride
+        from ..vehicle.config import vehicle_kind_of
+        if vehicle_kind_of(config) == "full":
+            return _ride_full(config, road, profile, speed, v, _seat(seat), out)
+        if seat is not None:
+            fail(f"--seat {seat}: a seat point is for a full car ([vehicle] kind = \"full\"); {config} is a "
+                 "quarter car")
+        from ..vehicle.dynamics import RIDE_OUTPUT_RATE, RideStopped, ride as run_ride
         duration = profile.length / v
         if duration * RIDE_OUTPUT_RATE < 1:     # the ride needs two output samples at least
             fail(f"--road {road} ({num(profile.length, 4)} m) at --speed {num(speed)} km/h: the ride lasts "
@@ -215,6 +205,45 @@ def ride(config: Config,
 
 #: the files ``vehicle ride --out DIR`` writes
 RIDE_FILES = ("ride.csv", "summary.json", "ride_psd.png")
+#: the files of a full car's ride
+FULL_RIDE_FILES = ("ride.csv", "summary.json")
+
+
+def _ride_full(config, road, profile, speed, v, seat, out):
+    """``vehicle ride`` of a full car: the summary table per body and corner, ride.csv and summary.json."""
+    from ..vehicle.config import load_full_car
+    from ..vehicle.full_car import CORNERS
+    from ..vehicle.full_ride import full_ride
+    car = load_full_car(config)
+    note(f"full car: corner loads {num(car.corner_loads[0])} N front, {num(car.corner_loads[1])} N rear (levelled); "
+         f"riding {num(profile.length)} m at {num(speed)} km/h ({num(profile.length / v, 4)} s) ...")
+    try:
+        r = full_ride(car, profile, v, seat=seat)
+    except RuntimeError as exc:
+        print(f"no result: {integration_text(exc, car.front.lfd.solver)}", file=sys.stderr)
+        raise typer.Exit(NOT_OK_EXIT) from None
+    s = r.summary()
+    rows = [["heave acceleration rms", num(s["heave_accel_rms_m_s2"], 4), "m/s^2"],
+            ["pitch acceleration rms", num(s["pitch_accel_rms_rad_s2"], 4), "rad/s^2"],
+            ["roll acceleration rms", num(s["roll_accel_rms_rad_s2"], 4), "rad/s^2"],
+            [f"seat ({num(seat[0])}, {num(seat[1])}) m: W_k rms", num(s["seat_accel_wk_rms_m_s2"], 4), "m/s^2"],
+            ["pitch W_e rms", num(s["pitch_accel_we_rms_rad_s2"], 4), "rad/s^2"],
+            ["roll W_e rms", num(s["roll_accel_we_rms_rad_s2"], 4), "rad/s^2"],
+            ["total vibration value", num(s["total_vibration_value_m_s2"], 4), "m/s^2"],
+            ["lift-off fraction", num(s["lift_off_fraction"], 4), ""]]
+    for c in CORNERS:
+        rows += [[f"{c}: wheel load ratio rms", num(s[f"wheel_load_ratio_rms_{c}"], 4), ""],
+                 [f"{c}: mean stroke drift", num(s[f"stroke_mean_drift_mm_{c}"], 4), "mm"],
+                 [f"{c}: dynamic stroke rms", num(s[f"stroke_dynamic_rms_mm_{c}"], 4), "mm"]]
+    title = f"{car.name} on {Path(road).name} at {num(speed)} km/h"
+    console().print(table(title, ["", "value", "unit"], rows, right=(1,)))
+    summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed), "complete": True, **s,
+               "static_wheel_loads_n": dict(zip(CORNERS, map(float, car.static_wheel_loads)))}
+    if out is not None:
+        df = r.to_pandas()
+        files = write_outputs(out, {"ride.csv": lambda p: df.to_csv(p, index=False),
+                                    "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8")})
+        note("wrote " + ", ".join(map(str, files)))
 
 
 def _print_ride(s, title, stopped):

@@ -57,10 +57,10 @@ def optimize(config: Config,
         if not 2 <= judder_points <= MAX_POINTS:
             fail(f"--judder-points = {judder_points}: expected 2 to {MAX_POINTS} frequencies")
         import numpy as np
-        from ..optimize import JUDDER_BAND_HZ
+        from ..vehicle.optimize import JUDDER_BAND_HZ
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
         executor = dask_executor(stack, scheduler)
-        from ..optimize import optimize as run
+        from ..vehicle.optimize import optimize as run
         note(f"design search: {len(args['variables'])} variable(s), {population} x {generations} designs, "
              f"objectives {', '.join(args['objectives'])} ...")
         result = run(args["base"], args["variables"], args["road"], speed / 3.6, objectives=args["objectives"],
@@ -75,12 +75,12 @@ def optimize(config: Config,
 def _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude, seed,
              workers, scheduler) -> dict:
     """All options checked and the inputs loaded, before any computation."""
-    from ..design import parse_vary
+    from ..vehicle.design import parse_vary
     from ..io.errors import ConfigError
     from ..io.quantities import load_toml
-    from ..io.vehicle_config import build_quarter_car
-    from ..optimize import DEFAULT_OBJECTIVES, _objectives
-    from ..road import read_road
+    from ..vehicle.config import build_quarter_car
+    from ..vehicle.optimize import DEFAULT_OBJECTIVES, _objectives
+    from ..vehicle.road import read_road
     positive("--speed", speed, "km/h")
     positive("--judder-amplitude", judder_amplitude, "mm")
     if population < 2:

@@ -13,7 +13,7 @@ import numbers
 from typing import Any, Iterable
 
 __all__ = ["shown", "require_instance", "real_number", "whole_number", "positive_numbers", "optional_workers",
-           "require_model", "require_car", "require_road"]
+           "require_model"]
 
 
 def shown(value: Any, limit: int = 80) -> str:
@@ -83,21 +83,3 @@ def require_model(model, name: str = "model"):
     return require_instance(model, name, LFD, "an LFD (airspring.LFD)", hint)
 
 
-def require_car(car, name: str = "car"):
-    """``car`` if it is a :class:`~airspring.car.QuarterCar`; else a TypeError naming ``name``."""
-    from ..car import QuarterCar
-    hint = ("read a configuration with a [vehicle] table with airspring.load_quarter_car(path)"
-            if isinstance(car, (str, bytes)) or hasattr(car, "__fspath__") else
-            "an LFD alone is no car: put it in one with airspring.QuarterCar(lfd, body_mass=..., ...) or "
-            "load_quarter_car(path)")
-    return require_instance(car, name, QuarterCar, "a QuarterCar (airspring.QuarterCar)", hint)
-
-
-def require_road(road, name: str = "road"):
-    """``road`` if it has ``excitation(speed)`` and ``length``; else a TypeError naming ``name``."""
-    if not (callable(getattr(road, "excitation", None)) and hasattr(road, "length")):
-        hint = ("read a road file with airspring.read_road(path)" if isinstance(road, (str, bytes)) or
-                hasattr(road, "__fspath__") else "the roads of airspring.road: iso8608, sine, bump, read_road")
-        raise TypeError(f"{name} = {shown(road)}: expected a road (an object with .excitation(speed) and .length), "
-                        f"got {type(road).__name__} ({hint})")
-    return road

@@ -43,8 +43,6 @@ QUANTITY_UNITS = {
     "kappa": "", "gas_constant": "J/(kg*K)", "pressure": "Pa", "temperature": "K", "load": "N",
     "coefficient": "W/(m^2*K)", "volume": "m^3", "displacement_area": "m^2", "bearing_area": "m^2",
     "wall_area": "m^2", "z": "m", "value": "m^2",
-    # [vehicle] (io/vehicle_config.py)
-    "body_mass": "kg", "wheel_mass": "kg", "tire_stiffness": "N/m", "tire_damping": "N*s/m", "gravity": "m/s^2",
 }
 SECTIONS = ("name", "gas", "ambient", "initial", "heat_transfer", "chamber", "valve", "element",
             "bellows", "solver", "vehicle")
@@ -131,7 +129,7 @@ def load_config(path) -> LFD:
     return build_model(data, source=str(path))
 
 
-def build_model(data: dict, source: str = "<dict>") -> LFD:
+def build_model(data: dict, source: str = "<dict>", static_load: float | None = None) -> LFD:
     """Build an LFD from an already parsed configuration (a dict shaped like the TOML file).
 
     Parameters
@@ -140,6 +138,9 @@ def build_model(data: dict, source: str = "<dict>") -> LFD:
         Quantities as strings with units (``"9 bar"``) or pint quantities.
     source : str
         Where ``data`` came from, named in error messages (a file name).
+    static_load : float, optional
+        The load [N] the LFD carries at z = 0 where ``[initial]`` gives neither a pressure nor a load:
+        it is levelled on it (the body a vehicle puts on it: :mod:`airspring.vehicle.config`).
 
     Raises
     ------
@@ -147,12 +148,12 @@ def build_model(data: dict, source: str = "<dict>") -> LFD:
         For every invalid input, naming ``source``, the key path, the value and the expectation.
     """
     try:
-        return _build(data)
+        return _build(data, static_load)
     except ConfigError as exc:
         raise exc.with_source(source) from exc.__cause__
 
 
-def _build(data) -> LFD:
+def _build(data, static_load=None) -> LFD:
     if not isinstance(data, dict):
         raise ConfigError(f"expected a table of sections ({', '.join(SECTIONS)})", value=type(data).__name__)
     check_keys(data, SECTIONS, "")
@@ -174,14 +175,14 @@ def _build(data) -> LFD:
     names = [c.name for c in chambers]
     valves = [_valve(t, f"valve[{i}]", names, gas) for i, t in enumerate(array_of_tables(data, "valve"))]
     elements = _elements(data)
-    p0, t0 = _initial(data, chambers, p_a, t_a)
+    p0, t0 = _initial(data, chambers, p_a, t_a, static_load)
     solver = _solver(section(data, "solver"))
     return _make(LFD, "", chambers=chambers, valves=valves, elements=elements, gas=gas,
                  ambient_pressure=p_a, ambient_temperature=t_a, initial_pressure=p0,
                  initial_temperature=t0, heat_transfer_coefficient=h, name=name, solver=solver)
 
 
-def _initial(data, chambers, p_a, t_a):
+def _initial(data, chambers, p_a, t_a, static_load=None):
     init = section(data, "initial")
     check_keys(init, ("pressure", "temperature", "load"), "initial")
     t0 = _qty(init, "temperature", "initial", t_a, bound=">0")
@@ -195,17 +196,17 @@ def _initial(data, chambers, p_a, t_a):
             return LFD.pressure_for_load(load, area, p_a), t0
         except ValueError as exc:
             raise ConfigError(str(exc), key="initial.load", value=init["load"]) from exc
-    if "pressure" not in init and "vehicle" in data:   # levelled on the body of the quarter car
-        from .vehicle_config import body_weight
+    if "pressure" not in init and static_load is not None:   # levelled on the body a vehicle puts on it
         area = sum(c.bearing_area(0.0) for c in chambers)
-        weight = body_weight(data)     # a bad [vehicle] value is named under its own key there
         try:
-            return LFD.pressure_for_load(weight, area, p_a), t0
+            return LFD.pressure_for_load(static_load, area, p_a), t0
         except ValueError as exc:
-            raise ConfigError(str(exc), key="vehicle.body_mass", value=data["vehicle"].get("body_mass")) from exc
+            raise ConfigError(str(exc), key="initial.pressure") from exc
     if "pressure" not in init:
+        levelled = (" (a configuration with a [vehicle] table is levelled on its body by airspring.load_config "
+                    "and the vehicle loaders)") if "vehicle" in data else ""
         raise ConfigError('missing required key; expected an absolute pressure like "9 bar" (or initial.load, '
-                          'a force like "6.4 kN", for load levelling)', key="initial.pressure")
+                          f'a force like "6.4 kN", for load levelling){levelled}', key="initial.pressure")
     return _qty(init, "pressure", "initial", bound=">0"), t0
 
 

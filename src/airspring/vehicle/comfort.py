@@ -2,7 +2,7 @@ r"""Ride comfort: the ISO 2631-1 frequency weightings of whole-body vibration.
 
 A person seated on the body of a car feels the body acceleration through a frequency
 weighting: ``"Wk"`` for the vertical (z) direction at the seat, ``"Wd"`` for the horizontal
-(x, y) directions. Each weighting is the product of four analog filters (ISO 2631-1 Annex A,
+(x, y) directions, ``"We"`` for the rotations (roll, pitch, yaw; ISO 2631-1 Table A.2). Each weighting is the product of four analog filters (ISO 2631-1 Annex A,
 the same parameters in ISO 8041 Table 4), in the Laplace variable :math:`p = j 2\pi f`,
 :math:`\omega_i = 2\pi f_i`:
 
@@ -91,6 +91,7 @@ class Weighting:
 WEIGHTINGS: dict[str, Weighting] = {
     "Wk": Weighting("Wk", f1=0.4, f2=100.0, f3=12.5, f4=12.5, q4=0.63, f5=2.37, q5=0.91, f6=3.35, q6=0.91),
     "Wd": Weighting("Wd", f1=0.4, f2=100.0, f3=2.0, f4=2.0, q4=0.63),
+    "We": Weighting("We", f1=0.4, f2=100.0, f3=1.0, f4=1.0, q4=0.63),
 }
 
 
@@ -197,12 +198,12 @@ def weighted_rms(signal_values, fs: float, name: str = "Wk") -> float:
     fs : float
         Sampling rate [Hz].
     name : str
-        ``"Wk"`` (default) or ``"Wd"``.
+        ``"Wk"`` (default), ``"Wd"`` or ``"We"`` (rotational: the signal in rad/s^2).
 
     Returns
     -------
     float
-        :math:`a_w` [m/s^2], the rms of the signal filtered by :func:`weighting_filter`.
+        :math:`a_w` [m/s^2] (or [rad/s^2]), the rms of the signal filtered by :func:`weighting_filter`.
 
     Notes
     -----

@@ -17,19 +17,19 @@ import dataclasses
 import re
 from dataclasses import dataclass
 
-from .io.errors import ConfigError, did_you_mean
-from .io.quantities import describe, format_quantity, parse_quantity, to_unit
+from ..io.errors import ConfigError, did_you_mean
+from ..io.quantities import describe, format_quantity, parse_quantity, to_unit
+from . import parameters
 
 __all__ = ["DesignVariable", "VEHICLE_UNITS", "parse_path", "unit_of", "get_value", "set_value", "parse_vary",
            "column_name"]
 
-#: SI units of the ``[vehicle]`` keys of a quarter car
-VEHICLE_UNITS = {"body_mass": "kg", "wheel_mass": "kg", "tire_stiffness": "N/m", "tire_damping": "N*s/m",
-                 "gravity": "m/s^2"}
+#: SI units of the ``[vehicle]`` keys (:data:`airspring.vehicle.parameters.UNITS`)
+VEHICLE_UNITS = parameters.UNITS
 #: keys a section may hold even when the file leaves them out (defaults)
 _SECTION_KEYS = {"gas": ("kappa", "gas_constant"), "ambient": ("pressure", "temperature"),
                  "initial": ("pressure", "temperature", "load"), "heat_transfer": ("coefficient",),
-                 "vehicle": tuple(VEHICLE_UNITS)}
+                 "vehicle": tuple(p.key for p in parameters.QUARTER_CAR)}
 _EXTRA_UNITS = {"damping": "N*s/m"}
 _SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[([^\[\]]+)\])?$")
 
@@ -49,7 +49,7 @@ def parse_path(path: str) -> list[tuple[str, str | None]]:
 
 def unit_of(path: str) -> str:
     """The SI unit of the quantity at ``path`` (``""`` for a plain number)."""
-    from .io.config import quantity_units
+    from ..io.config import quantity_units
     segments = parse_path(path)
     key = segments[-1][0]
     if segments[0][0] == "vehicle" and key in VEHICLE_UNITS:
@@ -81,8 +81,8 @@ def _index(node, name, index, where, path):
 
 def _allowed_keys(table: dict, section: str) -> list[str]:
     """Keys the table holds or may hold: its own, its section's defaults, its kind's fields."""
-    from .physics.elements import ELEMENT_KINDS
-    from .physics.valves import VALVE_KINDS
+    from ..physics.elements import ELEMENT_KINDS
+    from ..physics.valves import VALVE_KINDS
     keys = list(table)
     keys += list(_SECTION_KEYS.get(section, ()))
     registry = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS}.get(section)
@@ -180,7 +180,7 @@ def column_name(path: str, unit: str) -> str:
 
 
 def _unit_text(text: str) -> str:
-    from .io.quantities import _NUMBER
+    from ..io.quantities import _NUMBER
     m = _NUMBER.match(text)
     return m.group(2) if m else ""
 

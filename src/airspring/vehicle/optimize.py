@@ -37,7 +37,7 @@ from typing import Sequence
 import numpy as np
 
 from .design import DesignVariable, get_value, set_value
-from .io.errors import did_you_mean
+from ..io.errors import did_you_mean
 
 __all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design", "optimize",
            "OptimizationResult", "non_dominated", "knee_index"]
@@ -123,8 +123,8 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
     judder_frequencies : sequence of float
         [Hz].
     """
-    from .io.vehicle_config import build_quarter_car
-    from .vehicle import ride
+    from .config import build_quarter_car
+    from .dynamics import ride
     objectives = [OBJECTIVES[n] for n in objective_names]
     row = {o.column: np.nan for o in objectives}
     t0 = _time.perf_counter()
@@ -161,7 +161,7 @@ def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS
     halving the spacing there.
     """
     import pandas as pd
-    from .vehicle import response
+    from .dynamics import response
     table = response(car, [amplitude], sorted(frequencies), workers=1, progress=False).table
     for _ in range(refinements):
         ok = table[_judder_usable(table)].sort_values("frequency_hz")
@@ -179,7 +179,7 @@ def _evaluate_chunk(designs, objective_names, road, speed, amplitude, freqs):
     """Worker: evaluate a list of (index, configuration) -> rows (a task of the sweep executors)."""
     import multiprocessing
     if multiprocessing.current_process().name != "MainProcess":
-        from .numerics.shooting import set_jacobian_threads
+        from ..numerics.shooting import set_jacobian_threads
         set_jacobian_threads(1)
     return [{"design": k, **evaluate_design(d, objective_names, road, speed, amplitude, freqs,
                                             source=f"<design {k}>")} for k, d in designs]
@@ -265,7 +265,7 @@ class OptimizationResult:
 
     def to_toml(self, row: dict) -> str:
         """TOML text of a design (accepted by ``airspring vehicle response``), with its objectives."""
-        from .io.quantities import format_toml
+        from ..io.quantities import format_toml
         lines = [f"# airspring vehicle optimize: design {int(row['design'])} (generation {int(row['generation'])})"]
         lines += [f"#   {v.path} = {row[v.column]:.6g} {v.unit}" for v in self.variables]
         lines += [f"#   {o.name}: {o.column} = {row[o.column]:.6g}" for o in self.objectives]
@@ -418,8 +418,8 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
 
 
 def _check_bounds(base, v, source):
-    from .io.errors import ConfigError
-    from .io.vehicle_config import build_quarter_car
+    from ..io.errors import ConfigError
+    from .config import build_quarter_car
     for label, value in (("LOW", v.low), ("HIGH", v.high)):
         try:
             build_quarter_car(set_value(base, v.path, value), source)
@@ -432,7 +432,7 @@ class _Runner:
     """Evaluates populations on the sweep executors and keeps every evaluated design."""
 
     def __init__(self, base, variables, names, road, speed, amplitude, freqs, executor, workers, progress):
-        from .analysis.sweep import default_workers
+        from ..analysis.sweep import default_workers
         self.base, self.variables, self.names = base, variables, names
         self.road, self.speed, self.amplitude, self.freqs = road, speed, amplitude, freqs
         self.executor, self.workers = executor, workers or default_workers()
@@ -440,7 +440,7 @@ class _Runner:
         self.rows, self.x, self.generation = [], [], 0
 
     def run(self, X: np.ndarray) -> list[dict]:
-        from .analysis.sweep import run_tasks
+        from ..analysis.sweep import run_tasks
         first = len(self.x)
         designs = []
         for k, x in enumerate(X):

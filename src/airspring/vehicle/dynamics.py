@@ -33,16 +33,17 @@ from typing import Sequence
 import numpy as np
 
 from .car import STANDARD_GRAVITY, QuarterCar, settled_masses
-from .excitation import Harmonic
-from .numerics.kernels import output_fields
-from .numerics.shooting import floquet_multipliers, periodic_steady_state
-from .io.arguments import (optional_workers, positive_numbers, real_number, require_car, require_road,
-                           whole_number)
-from .numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
-from .analysis.energy import NoPeriodicState, no_periodic_state, period_balance
-from .analysis.harmonic import temperature_bound
-from .analysis.progress import ProgressBar
-from .analysis.thermal import MAX_TEMPERATURE
+from ..excitation import Harmonic
+from ..numerics.kernels import output_fields
+from ..numerics.shooting import floquet_multipliers, periodic_steady_state
+from ..io.arguments import optional_workers, positive_numbers, real_number, whole_number
+from .car import require_car
+from .road import require_road
+from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
+from ..analysis.energy import NoPeriodicState, no_periodic_state, period_balance
+from ..analysis.harmonic import temperature_bound
+from ..analysis.progress import ProgressBar
+from ..analysis.thermal import MAX_TEMPERATURE
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL",
@@ -85,7 +86,7 @@ def load_quarter_car(path) -> QuarterCar:
     >>> car.body_mass, car.wheel_mass, round(float(car.lfd.initial_pressure) * 1e-5, 3), round(car.static_wheel_load, 1)
     (600.0, 55.0, 8.355, 6423.4)
     """
-    from .io.vehicle_config import load_quarter_car as _load
+    from .config import load_quarter_car as _load
     return _load(path)
 
 
@@ -506,7 +507,7 @@ def _validity(lfd, P, sh, cols, converged, max_temperature) -> tuple[bool, str]:
     """``(valid, reason)`` of a periodic state of the quarter car: converged, and physically possible by the
     checks of the rig (:func:`~airspring.analysis.thermal.check_validity`: positive temperatures, pressures and
     masses, the LFD dissipating, a mean gas temperature below ``max_temperature`` [K])."""
-    from .analysis.thermal import check_validity, wd_roundoff
+    from ..analysis.thermal import check_validity, wd_roundoff
     lay = P.layout
     wd_gas, wd_el = float(sh.y_end[lay["w_gas"]]), float(sh.y_end[lay["w_elements"]])
     stroke = 0.5 * float(np.ptp(cols["z"]))
@@ -547,7 +548,7 @@ def _response_solve(car, amplitude, warmup, max_temperature, f, x_guess):
 def _response_chain(car, amplitude, frequencies, warmup, max_temperature=MAX_TEMPERATURE):
     """Worker: one warm-started chain of frequencies (:func:`~airspring.analysis.sweep.warm_chain`)."""
     from functools import partial
-    from .analysis.sweep import warm_chain
+    from ..analysis.sweep import warm_chain
     return warm_chain(partial(_response_solve, car, amplitude, warmup, max_temperature), frequencies, 2 * car.lfd.n_chambers,
                       partial(_response_base, amplitude))
 
@@ -672,7 +673,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     (True, ['road_amplitude_mm', 'frequency_hz', 'body_gain'])
     """
     import pandas as pd
-    from .analysis.sweep import _chunks, default_workers, run_tasks
+    from ..analysis.sweep import _chunks, default_workers, run_tasks
     require_car(car)
     freqs = positive_numbers(frequencies, "frequencies", "Hz")
     amps = positive_numbers(amplitudes, "amplitudes", "m")
@@ -726,7 +727,7 @@ def linear_response(car: QuarterCar, frequencies) -> dict:
     Returns complex transfer functions per unit road amplitude: ``body``, ``wheel``, ``stroke``
     (:math:`X_w - X_b`), ``tire_force`` [N/m] (:math:`k_t^*(U - X_w)`), and ``frequency``.
     """
-    from .analysis.linear import complex_stiffness
+    from ..analysis.linear import complex_stiffness
     f = np.atleast_1d(np.asarray(frequencies, float))
     w = 2 * np.pi * f
     K = np.asarray(complex_stiffness(car.lfd, f, car.equilibrium_compression))

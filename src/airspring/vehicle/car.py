@@ -11,10 +11,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .numerics.kernels import QUARTER_CAR, pack
-from .physics.constants import STANDARD_GRAVITY
+from ..numerics.kernels import QUARTER_CAR, pack
+from ..io.arguments import require_instance
+from ..physics.constants import STANDARD_GRAVITY
+from . import parameters
 
-__all__ = ["QuarterCar", "settled_masses", "STANDARD_GRAVITY", "MIN_VOLUME_FRACTION"]
+__all__ = ["QuarterCar", "settled_masses", "STANDARD_GRAVITY", "MIN_VOLUME_FRACTION", "require_car"]
 
 #: the static equilibrium must leave every chamber at least this fraction of its volume at z = 0
 MIN_VOLUME_FRACTION = 0.5
@@ -57,12 +59,8 @@ class QuarterCar:
     gravity: float = STANDARD_GRAVITY
 
     def __post_init__(self):
-        for key in ("body_mass", "wheel_mass", "tire_stiffness", "gravity"):
-            v = getattr(self, key)
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"{key} = {v}: expected a positive finite value (SI)")
-        if not (np.isfinite(self.tire_damping) and self.tire_damping >= 0):
-            raise ValueError(f"tire_damping = {self.tire_damping} N*s/m: expected >= 0")
+        for p in parameters.QUARTER_CAR:           # the declared bounds
+            object.__setattr__(self, p.key, p.check(getattr(self, p.key)))
 
     @classmethod
     def levelled(cls, lfd, body_mass, wheel_mass, tire_stiffness, tire_damping=0.0, gravity=STANDARD_GRAVITY):
@@ -179,3 +177,12 @@ def _volume_limits(lfd):
                 else:
                     lo = max(lo, r)
     return lo, hi
+
+
+def require_car(car, name: str = "car"):
+    """``car`` if it is a :class:`QuarterCar`; else a TypeError naming ``name``."""
+    hint = ("read a configuration with a [vehicle] table with airspring.load_quarter_car(path)"
+            if isinstance(car, (str, bytes)) or hasattr(car, "__fspath__") else
+            "an LFD alone is no car: put it in one with airspring.QuarterCar(lfd, body_mass=..., ...) or "
+            "load_quarter_car(path)")
+    return require_instance(car, name, QuarterCar, "a QuarterCar (airspring.QuarterCar)", hint)

@@ -33,11 +33,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .excitation import Harmonic, Sampled
-from .io.errors import did_you_mean
+from ..excitation import Harmonic, Sampled
+from ..io.errors import did_you_mean
 
 __all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",
-           "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "MAX_GAP_STEPS", "MAX_ROAD_SAMPLES"]
+           "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "MAX_GAP_STEPS", "MAX_ROAD_SAMPLES",
+           "require_road"]
 
 #: reference spatial frequency of ISO 8608 [cycles/m]
 ISO8608_N0 = 0.1
@@ -386,7 +387,7 @@ def read_road(path) -> SampledRoad:
     >>> read_road(p).length
     4.0
     """
-    from .io.records import RecordError, _read_table
+    from ..io.records import RecordError, _read_table
     path = Path(path)
     try:
         head = path.read_bytes()[:65536]
@@ -413,7 +414,7 @@ def read_road(path) -> SampledRoad:
 
 def _check_gaps(path, x) -> None:
     """Refuse a step of ``distance_m`` longer than :data:`MAX_GAP_STEPS` median steps (a RecordError)."""
-    from .io.records import RecordError
+    from ..io.records import RecordError
     steps = np.diff(x)
     median = float(np.median(steps))
     k = int(np.argmax(steps))
@@ -431,3 +432,13 @@ def write_road(road: Road, path, header: str | None = None) -> None:
     text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "")).splitlines())
     text += frame.to_csv(index=False, float_format="%.9g", lineterminator="\n")
     Path(path).write_text(text, encoding="utf-8")
+
+
+def require_road(road, name: str = "road"):
+    """``road`` if it has ``excitation(speed)`` and ``length``; else a TypeError naming ``name``."""
+    if not (callable(getattr(road, "excitation", None)) and hasattr(road, "length")):
+        hint = ("read a road file with airspring.read_road(path)" if isinstance(road, (str, bytes)) or
+                hasattr(road, "__fspath__") else "the roads of airspring.vehicle.road: iso8608, sine, bump, read_road")
+        raise TypeError(f"{name} = {shown(road)}: expected a road (an object with .excitation(speed) and .length), "
+                        f"got {type(road).__name__} ({hint})")
+    return road

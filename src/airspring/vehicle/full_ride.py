@@ -1,0 +1,172 @@
+r"""The full car on the road: a ride from static equilibrium, and the comfort at a seat point.
+
+A ride integrates the :class:`~airspring.vehicle.full_car.FullCar` over a road at a constant speed
+(one compiled integration per chunk of the road, the steps landing on the road's spline knots at the
+front and, a wheelbase later, at the rear). The comfort at a seat point :math:`(X, Y)` [m] ahead of and
+left of the centre of gravity follows ISO 2631-1: the vertical acceleration there,
+:math:`\ddot z_s = \ddot x + X\ddot\theta + Y\ddot\varphi` (small angles), weighted by W_k, the pitch
+and roll accelerations weighted by W_e, and the total vibration value
+:math:`a_v = \sqrt{(k_z a_{wz})^2 + (k_{rx} a_{w,roll})^2 + (k_{ry} a_{w,pitch})^2}` with the seat's
+axis factors :math:`k_z = 1`, :math:`k_{rx} = 0.63` m/rad, :math:`k_{ry} = 0.40` m/rad (ISO 2631-1:1997,
+8.2.3 and Table 1).
+"""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..numerics.solve import Stats, advance
+from .comfort import weighted_rms
+from .full_car import CORNERS, FullCar
+from .road import require_road
+
+__all__ = ["FullRideResult", "full_ride", "AXIS_FACTORS"]
+
+#: ISO 2631-1 axis factors of a seated person for comfort: vertical [-], roll and pitch [m/rad]
+AXIS_FACTORS = {"z": 1.0, "roll": 0.63, "pitch": 0.40}
+#: largest step of a ride [s] and the tolerance of its integration (as the quarter car's)
+MAX_STEP, RIDE_RTOL = 0.01, 1e-6
+
+
+@dataclass
+class FullRideResult:
+    """The time series of a full-car ride (SI) and its summary.
+
+    ``outputs``: every output column of the packed system by name (``heave``, ``pitch_accel``,
+    ``strut2.z``, ``tire_force.rr``, ``road.fl``, ...; :meth:`~airspring.numerics.kernels.System.output_names`).
+    """
+
+    time: np.ndarray
+    outputs: dict
+    static_wheel_loads: np.ndarray
+    speed: float
+    seat: tuple = (0.0, 0.0)
+    steps: int = 0
+    rejected: int = 0
+    rhs_evaluations: int = 0
+    seconds: float = 0.0
+    name: str = field(default="full car")
+
+    @property
+    def fs(self) -> float:
+        return 1.0 / float(np.median(np.diff(self.time)))
+
+    def seat_acceleration(self, seat=None) -> np.ndarray:
+        """Vertical acceleration [m/s^2] at ``seat`` = (X, Y) [m] (default the result's seat point)."""
+        X, Y = self.seat if seat is None else seat
+        o = self.outputs
+        return o["heave_accel"] + X * o["pitch_accel"] + Y * o["roll_accel"]
+
+    def summary(self) -> dict:
+        """Body accelerations (rms, ISO 2631-1 weighted at the seat point, total vibration value), wheel-load
+        ratio rms, stroke mean drift and dynamic rms per corner, lift-off fraction."""
+        o, fs = self.outputs, self.fs
+        awz = weighted_rms(self.seat_acceleration(), fs, "Wk")
+        awp = weighted_rms(o["pitch_accel"], fs, "We")
+        awr = weighted_rms(o["roll_accel"], fs, "We")
+        k = AXIS_FACTORS
+        out = {"speed_km_h": self.speed * 3.6, "duration_s": float(self.time[-1] - self.time[0]),
+               "seat_x_m": float(self.seat[0]), "seat_y_m": float(self.seat[1]),
+               "heave_accel_rms_m_s2": _rms(o["heave_accel"]), "pitch_accel_rms_rad_s2": _rms(o["pitch_accel"]),
+               "roll_accel_rms_rad_s2": _rms(o["roll_accel"]), "seat_accel_wk_rms_m_s2": awz,
+               "pitch_accel_we_rms_rad_s2": awp, "roll_accel_we_rms_rad_s2": awr,
+               "total_vibration_value_m_s2": float(np.sqrt((k["z"] * awz) ** 2 + (k["roll"] * awr) ** 2
+                                                           + (k["pitch"] * awp) ** 2))}
+        contact = np.ones_like(self.time, dtype=bool)
+        for s, c in enumerate(CORNERS):
+            ft = o[f"tire_force.{c}"]
+            stroke = o[f"strut{s}.z"]
+            out[f"wheel_load_ratio_rms_{c}"] = float(np.std(ft) / self.static_wheel_loads[s])
+            out[f"stroke_mean_drift_mm_{c}"] = float(np.mean(stroke) * 1e3)
+            out[f"stroke_dynamic_rms_mm_{c}"] = float(np.std(stroke) * 1e3)
+            contact &= o[f"tire_contact.{c}"] > 0.5
+        out["lift_off_fraction"] = float(1.0 - contact.mean())
+        out.update(steps=self.steps, rejected=self.rejected, rhs_evaluations=self.rhs_evaluations, seconds=self.seconds)
+        return out
+
+    def to_pandas(self):
+        """The time series with units in the column names."""
+        import pandas as pd
+        o = self.outputs
+        cols = {"time_s": self.time, "heave_mm": o["heave"] * 1e3, "pitch_mrad": o["pitch"] * 1e3,
+                "roll_mrad": o["roll"] * 1e3, "heave_accel_m_s2": o["heave_accel"],
+                "pitch_accel_rad_s2": o["pitch_accel"], "roll_accel_rad_s2": o["roll_accel"],
+                "seat_accel_m_s2": self.seat_acceleration()}
+        for s, c in enumerate(CORNERS):
+            cols[f"road_{c}_mm"] = o[f"road.{c}"] * 1e3
+            cols[f"stroke_{c}_mm"] = o[f"strut{s}.z"] * 1e3
+            cols[f"lfd_force_{c}_n"] = o[f"strut{s}.force"]
+            cols[f"tire_force_{c}_n"] = o[f"tire_force.{c}"]
+            cols[f"tire_contact_{c}"] = o[f"tire_contact.{c}"] > 0.5
+        return pd.DataFrame(cols)
+
+
+def _rms(x) -> float:
+    return float(np.sqrt(np.mean(np.square(x))))
+
+
+def _road_excitation(car: FullCar, road, speed: float):
+    """(excitation, delay, right track index): a one-track road drives both sides alike."""
+    exc = road.excitation(speed)
+    two = getattr(exc, "tracks", None) is not None and len(exc.tracks) > 1
+    return exc, car.wheelbase / speed, (1 if two else 0)
+
+
+def full_ride(car: FullCar, road, speed: float, *, fs: float = 1000.0, seat=(0.0, 0.0), rtol: float | None = None,
+              chunks: int = 40) -> FullRideResult:
+    """Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
+
+    Parameters
+    ----------
+    car : FullCar
+    road : Road
+        A road of one track (both sides alike) or two (:func:`airspring.vehicle.road.iso8608` with
+        ``tracks=2``); the rear wheels meet it a wheelbase later.
+    speed : float
+        [m/s], > 0.
+    fs : float
+        Output rate [Hz].
+    seat : (float, float)
+        Seat point (X ahead of, Y left of the centre of gravity) [m] for the comfort figures.
+    rtol : float, optional
+        Relative tolerance (default :data:`RIDE_RTOL`).
+    """
+    require_road(road)
+    if not (np.isfinite(speed) and speed > 0):
+        raise ValueError(f"speed = {speed} m/s: expected a positive speed")
+    if not (np.isfinite(fs) and fs > 0):
+        raise ValueError(f"fs = {fs} Hz: expected a positive output rate")
+    exc, delay, right = _road_excitation(car, road, float(speed))
+    sysm = car.pack(exc, delay=delay, right_track=right)
+    duration = float(road.length) / speed
+    t_out = np.arange(0.0, duration, 1.0 / fs)
+    if len(t_out) < 2:
+        raise ValueError(f"road length {road.length} m at {speed} m/s: shorter than two output samples at {fs} Hz")
+    rtol = RIDE_RTOL if rtol is None else float(rtol)
+    lo, hi = exc.tracks[0].range if hasattr(exc, "tracks") else exc.range
+    atol = rtol / 100 * sysm.scales(max(hi - lo, 1e-3))
+    y = sysm.rest_state()
+    hist = sysm.history(0.0)
+    t_end = float(t_out[-1])
+    knots = exc.breakpoints(0.0, t_end)
+    stops = np.unique(np.concatenate([knots, knots + delay]))
+    stops = stops[(stops > 0) & (stops < t_end)]
+    edges = np.linspace(0.0, t_end, max(1, int(chunks)) + 1)
+    first = np.searchsorted(t_out, edges, side="right")
+    first[0] = 0
+    out = np.empty((len(t_out), sysm.n_outputs))
+    stats, h = Stats(), min(1e-3, t_end / 100)
+    opts = car.front.lfd.solver
+    t0 = _time.perf_counter()
+    for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        st = stops[(stops > a) & (stops <= b)]
+        y, out[first[k]:first[k + 1]], h = advance(sysm.P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
+                                                   t_out=t_out[first[k]:first[k + 1]], max_steps=opts.max_steps,
+                                                   method="rodas5p", stats=stats, n_outputs=sysm.n_outputs)
+    secs = _time.perf_counter() - t0
+    cols = {name: out[:, j] for j, name in enumerate(sysm.output_names())}
+    return FullRideResult(time=t_out, outputs=cols, static_wheel_loads=car.static_wheel_loads, speed=float(speed),
+                          seat=tuple(float(v) for v in seat), steps=stats.accepted, rejected=stats.rejected,
+                          rhs_evaluations=stats.rhs_evaluations, seconds=secs, name=car.name)

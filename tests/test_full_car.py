@@ -1,0 +1,92 @@
+"""The full car: four LFDs on a body in heave, pitch and roll (examples/full_car.toml), against exact limits."""
+import shutil
+
+import numpy as np
+import pytest
+
+from airspring.io.errors import ConfigError
+from airspring.numerics.kernels import system_output
+from airspring.vehicle.car import QuarterCar
+from airspring.vehicle.config import load_full_car
+from airspring.vehicle.full_car import FullCar
+from airspring.vehicle.full_ride import full_ride
+from airspring.vehicle.road import iso8608
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "full_car.toml"
+
+
+def test_the_example_rests_at_zero_on_levelled_struts():
+    car = load_full_car(EXAMPLE)
+    M, g, L, a = car.body_mass, car.gravity, car.wheelbase, car.a
+    front, rear = car.corner_loads
+    assert front == pytest.approx(M * g * (L - a) / L / 2, rel=1e-15)
+    assert 2 * front + 2 * rear == pytest.approx(M * g, rel=1e-14)           # the body's weight
+    assert 2 * front * a == pytest.approx(2 * rear * (L - a), rel=1e-14)    # no pitching moment
+    sysm = car.pack(None, delay=L / 15.0, right_track=0)            # a flat road
+    row = np.empty(sysm.n_outputs)
+    system_output(0.0, sysm.rest_state(), sysm.P, sysm.history(0.0), row)
+    names = sysm.output_names()
+    for s, load in enumerate((front, front, rear, rear)):
+        assert row[names.index(f"strut{s}.force")] == pytest.approx(load, rel=1e-9)    # levelled: LEVEL_RTOL
+    for dof in ("heave", "pitch", "roll", "wheel_fl", "wheel_rr"):
+        assert abs(row[names.index(f"{dof}_accel")]) < 1e-9 * g
+
+
+def test_with_pitch_inertia_m_a_b_the_front_corner_is_a_quarter_car():
+    # I_pitch = M a b and no anti-roll bars: the body is two point masses at the axles, M b / L at the front,
+    # and with both tracks alike each front corner carries a quarter car of body mass M b / (2 L) on the same
+    # front LFD, wheel and tire (exact: the rear struts' forces cancel in the front corner's acceleration)
+    car = load_full_car(EXAMPLE)
+    a, b, M = car.a, car.b, car.body_mass
+    dec = FullCar(body_mass=M, pitch_inertia=M * a * b, roll_inertia=car.roll_inertia, wheelbase=car.wheelbase,
+                  cg_to_front_axle=a, front=_replace(car.front, anti_roll_stiffness=0.0),
+                  rear=_replace(car.rear, anti_roll_stiffness=0.0))
+    road = iso8608("B", 60.0, seed=5)
+    speed = 15.0
+    r = full_ride(dec, road, speed, rtol=1e-8)
+    qc = QuarterCar(dec.front.lfd, body_mass=M * b / (2 * car.wheelbase), wheel_mass=dec.front.wheel_mass,
+                    tire_stiffness=dec.front.tire_stiffness, tire_damping=dec.front.tire_damping)
+    from airspring.vehicle.dynamics import ride
+    q = ride(qc, road, speed, rtol=1e-8)
+    o = r.outputs
+    corner = o["heave"] + a * o["pitch"] + dec.front.track / 2 * o["roll"]
+    n = min(len(q.time), len(r.time))
+    assert np.allclose(q.time[:n], r.time[:n])
+    assert np.ptp(q.body) > 5e-3                                             # the road moves the body (m)
+    # measured: the body corner within 2e-6 of its range and the tire force within 2e-6 of its range at rtol 1e-8
+    assert np.max(np.abs(corner[:n] - q.body[:n])) < 1e-5 * np.ptp(q.body)
+    assert np.max(np.abs(o["tire_force.fl"][:n] - q.wheel_load[:n])) < 1e-5 * np.ptp(q.wheel_load)
+    assert np.max(np.abs(o["roll"])) < 1e-12                                 # both tracks alike: no roll
+
+
+def _replace(axle, **kw):
+    import dataclasses
+    return dataclasses.replace(axle, **kw)
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("pitch_inertia", '"-2500 kg*m^2"', "vehicle.pitch_inertia"),
+    ("cg_to_front_axle", '"3.1 m"', "vehicle.cg_to_front_axle"),
+    ("track", '"0 m"', "vehicle.front.track"),
+    ("lfd", '"missing_lfd.toml"', "vehicle.front.lfd"),
+    ("kind", '"half"', "vehicle.kind"),
+])
+def test_bad_full_car_configurations_name_their_key(tmp_path, key, value, message):
+    for f in ("full_car_front_lfd.toml", "full_car_rear_lfd.toml"):
+        shutil.copy(ROOT / "examples" / f, tmp_path / f)
+    lines = EXAMPLE.read_text().splitlines()
+    in_front, out = False, []
+    for line in lines:
+        if line.startswith("["):
+            in_front = line.strip() == "[vehicle.front]"
+        body_key = key in ("pitch_inertia", "cg_to_front_axle", "kind")
+        if line.split("=")[0].strip() == key and (in_front or body_key) and not (body_key and in_front):
+            line = f"{key} = {value}"
+        out.append(line)
+    cfg = tmp_path / "car.toml"
+    cfg.write_text("\n".join(out) + "\n")
+    with pytest.raises(ConfigError, match=message.replace(".", r"\.")):
+        load_full_car(cfg)
