@@ -56,9 +56,10 @@ def test_with_pitch_inertia_m_a_b_the_front_corner_is_a_quarter_car():
     n = min(len(q.time), len(r.time))
     assert np.allclose(q.time[:n], r.time[:n])
     assert np.ptp(q.body) > 5e-3                                             # the road moves the body (m)
-    # measured: the body corner within 2e-6 of its range and the tire force within 2e-6 of its range at rtol 1e-8
-    assert np.max(np.abs(corner[:n] - q.body[:n])) < 1e-5 * np.ptp(q.body)
-    assert np.max(np.abs(o["tire_force.fl"][:n] - q.wheel_load[:n])) < 1e-5 * np.ptp(q.wheel_load)
+    # measured at rtol 1e-8: the body corner within 8.0e-8 of its range, the tire force within 1.1e-7 of its range
+    # (1.8e-5 and 3.1e-5 at rtol 1e-6: the two integrations' own errors); 1e-6 asserted
+    assert np.max(np.abs(corner[:n] - q.body[:n])) < 1e-6 * np.ptp(q.body)
+    assert np.max(np.abs(o["tire_force.fl"][:n] - q.wheel_load[:n])) < 1e-6 * np.ptp(q.wheel_load)
     assert np.max(np.abs(o["roll"])) < 1e-12                                 # both tracks alike: no roll
 
 
@@ -90,3 +91,39 @@ def test_bad_full_car_configurations_name_their_key(tmp_path, key, value, messag
     cfg.write_text("\n".join(out) + "\n")
     with pytest.raises(ConfigError, match=message.replace(".", r"\.")):
         load_full_car(cfg)
+
+
+def _linear_valves(lfd):
+    """The LFD with each orifice replaced by the linear valve of its small-signal conductance at rest."""
+    from airspring.physics.valves import LinearValve
+    names = [c.name for c in lfd.chambers]
+    valves = [LinearValve(between=(names[v.between[0]], names[v.between[1]]),
+                          conductance=v.small_signal_conductance(lfd.gas, lfd.initial_pressure, lfd.initial_temperature))
+              for v in lfd.valves]
+    return lfd.replace(valves=valves)
+
+
+@pytest.mark.parametrize("tracks", ["parallel", "opposite"])
+def test_small_amplitude_response_is_the_exact_linear_full_car(tracks):
+    # with linear valves the periodic state at 0.01 mm is the linear car (each strut's exact complex stiffness,
+    # the 7-DOF frequency response); the nonlinearity left (the gas law at 0.01 mm) is far below the 0.3 % asserted
+    from airspring.vehicle.full_response import full_linear_response, full_response
+    car = load_full_car(EXAMPLE)
+    lin = FullCar(**{**{k: getattr(car, k) for k in ("body_mass", "pitch_inertia", "roll_inertia", "wheelbase",
+                                                     "cg_to_front_axle")},
+                     "front": _replace(car.front, lfd=_linear_valves(car.front.lfd)),
+                     "rear": _replace(car.rear, lfd=_linear_valves(car.rear.lfd))})
+    freqs = [1.2, 3.0, 9.0, 14.0]
+    speed = 20.0
+    r = full_response(lin, [1e-5], freqs, speed=speed, tracks=tracks).table
+    ex = full_linear_response(lin, freqs, speed=speed, tracks=tracks)
+    assert r["converged"].all() and r["valid"].all()
+    # parallel tracks move heave and pitch (no roll); opposite ones roll (no heave, no pitch)
+    checks = [("body_heave_gain", "heave"), ("body_pitch_gain_rad_per_m", "pitch")] if tracks == "parallel" else \
+        [("body_roll_gain_rad_per_m", "roll")]
+    for column, dof in checks:
+        np.testing.assert_allclose(r[column], np.abs(ex[dof]), rtol=3e-3)
+    for s, c in enumerate(("fl", "fr", "rl", "rr")):
+        np.testing.assert_allclose(r[f"wheel_load_ratio_{c}"],
+                                   np.abs(ex["tire_forces"][:, s]) * 1e-5 / lin.static_wheel_loads[s], rtol=3e-3)
+        np.testing.assert_allclose(r[f"stroke_gain_{c}"], np.abs(ex["strokes"][:, s]), rtol=3e-3)

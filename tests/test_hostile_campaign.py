@@ -345,13 +345,11 @@ def test_linear_without_amplitude_on_a_short_stroke(cli, files):
     assert json.loads(r.stdout)["amplitude_mm"] == [1.0]
 
 
-def test_kappa_is_named_where_the_linear_theory_ends(cli, files):
-    r = cli("check", files / "kappa100.toml", "-a", 2)
-    _check(r, 2, "--amplitude = 2 mm", "gas.kappa = 100")
-
-
-def test_kappa_defaults_left_out_with_a_note(cli, files):
-    _check(cli("check", files / "kappa100.toml"), 0, "left out: 2 mm")
+@pytest.mark.parametrize("args", [("-a", 2), ()], ids=["amplitude", "defaults"])
+def test_kappa_outside_an_ideal_gas_is_named_when_the_file_is_read(cli, files, args):
+    # kappa = 100 is no ideal gas (1 < kappa <= 5/3): refused when the configuration is read, naming gas.kappa,
+    # whether or not an amplitude is asked for
+    _check(cli("check", files / "kappa100.toml", *args), 2, "gas.kappa = 100", "1 < kappa <= 5/3")
 
 
 # -- analyze: records that cannot be judged or no passive element gives ----------------------------

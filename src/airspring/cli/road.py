@@ -80,7 +80,7 @@ def iso8608(road_class: Annotated[str, _opt("--class", metavar="A..H", help="ISO
         positive("--step", step, "m")
         if seed is not None and seed < 0:
             fail(f"--seed = {seed}: expected a non-negative integer")
-        from .. import road as roads
+        from ..vehicle import road as roads
         samples = length / step + 1
         if samples > roads.MAX_ROAD_SAMPLES:
             fail(f"--length = {length:g} m at --step {step:g} m: {samples:.4g} samples, more than the bound "
@@ -99,7 +99,7 @@ def sine(wavelength: Annotated[float, _opt("--wavelength", metavar="M", help="Wa
         positive("--amplitude", amplitude, "mm")
         positive("--length", length, "m")
         check_out_file(out, "road.csv")
-        from .. import road as roads
+        from ..vehicle import road as roads
         _write(out, roads.sine(wavelength, amplitude * 1e-3, length))
 
 
@@ -123,5 +123,5 @@ def bump(length: Annotated[float, _opt("--length", metavar="M", help="Length of 
         if step is not None:
             positive("--step", step, "m")
         check_out_file(out, "road.csv")
-        from .. import road as roads
+        from ..vehicle import road as roads
         _write(out, roads.bump(length, height * 1e-3, start=start, run_out=run_out, step=step))

@@ -49,18 +49,33 @@ def response(config: Config, amplitude: Amplitudes = None,
                                                        "down: where the resonance has two periodic states, the "
                                                        "lower branch).")] = False,
              workers: Workers = None, scheduler: Scheduler = None,
+             speed: Annotated[Optional[float], _opt("--speed", metavar="KMH",
+                                                    help="Full car: driving speed in km/h (the rear wheels meet "
+                                                         "the road a wheelbase later).")] = None,
+             tracks: Annotated[Optional[str], _opt("--tracks", metavar="parallel|opposite",
+                                                   help="Full car: the right track equal to the left "
+                                                        "(heave, pitch) or opposite (roll).")] = None,
              out: Out = None):
     """Periodic steady state of the quarter car under a harmonic road u = a sin(2 pi f t).
 
     Body, wheel and stroke transmissibilities, the wheel-load ratio (dynamic tire force over the
     static wheel load) and the body acceleration, first harmonics, and the largest Floquet
     multiplier (below 1: a stable state). With --out DIR: response.csv and response.png.
+    A full car ([vehicle] kind = "full") takes --speed and --tracks: its response.csv has the body's
+    heave, pitch and roll gains and each corner's wheel-load ratio and stroke gain.
     """
     with user_errors(), contextlib.ExitStack() as stack:
         amps = amplitudes(amplitude)
         if not amps:
             fail("missing --amplitude: give at least one road amplitude in mm")
         freqs = frequencies(frequency, fmin, fmax, points)
+        from ..vehicle.config import vehicle_kind_of
+        if vehicle_kind_of(config) == "full":
+            return _response_full(config, amps, freqs, speed, tracks, down, workers, scheduler, out)
+        for name, value in (("--speed", speed), ("--tracks", tracks)):
+            if value is not None:
+                fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
+                     "(one track, no wheelbase)")
         if cycles is not None and cycles < 0:
             fail(f"--cycles = {cycles}: expected a non-negative number of warm-up cycles")
         workers_option(workers, scheduler)
@@ -82,6 +97,47 @@ def response(config: Config, amplitude: Amplitudes = None,
             note("wrote " + ", ".join(map(str, files)))
         if not_ok:
             raise typer.Exit(NOT_OK_EXIT)
+
+
+#: the files ``vehicle response --out DIR`` writes for a full car
+FULL_RESPONSE_FILES = ("response.csv",)
+
+
+def _response_full(config, amps, freqs, speed, tracks, down, workers, scheduler, out):
+    """``vehicle response`` of a full car: the table per body and corner, response.csv."""
+    from ..vehicle.config import load_full_car
+    from ..vehicle.full_car import CORNERS, TRACK_MODES
+    from ..vehicle.full_response import full_response
+    if speed is None:
+        fail("missing --speed: a full car's response needs the driving speed in km/h (the rear wheels' delay)")
+    v = positive("--speed", speed, "km/h") / 3.6
+    tracks = "parallel" if tracks is None else tracks
+    if tracks not in TRACK_MODES:
+        fail(f"--tracks {tracks}: expected one of {', '.join(TRACK_MODES)}")
+    for name, value in (("--down", down or None), ("--workers", workers), ("--scheduler", scheduler)):
+        if value is not None:
+            fail(f"{name}: not available for a full car's response yet (it sweeps upward in this process)")
+    check_out_dir(out, FULL_RESPONSE_FILES)
+    car = load_full_car(config)
+    note(f"full car, {tracks} tracks at {num(speed)} km/h: {len(amps)} x {len(freqs)} periodic states ...")
+    df = full_response(car, [a * 1e-3 for a in amps], freqs, speed=v, tracks=tracks).table
+    df["road_amplitude_mm"] = [a for a in amps for _ in freqs]
+    rows = []
+    for _, r in df.iterrows():
+        ok = bool(r["converged"]) and bool(r["valid"])
+        flag = "yes" if ok else ("NO  NOT VALID: " if r["converged"] else "NO  NOT CONVERGED: ") + str(r["validity"])
+        rows.append([num(r["road_amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["body_heave_gain"], 4),
+                     num(r["body_pitch_gain_rad_per_m"], 4), num(r["body_roll_gain_rad_per_m"], 4),
+                     num(r["body_accel_m_s2"], 4), *(num(r[f"wheel_load_ratio_{c}"], 4) for c in CORNERS), flag])
+    console().print(table(f"{car.name}: {tracks} tracks at {num(speed)} km/h",
+                          ["road mm", "f Hz", "heave/road", "pitch rad/m", "roll rad/m", "body accel m/s^2",
+                           *(f"wheel load ratio {c}" for c in CORNERS), "converged, valid"], rows,
+                          right=range(10), key=2))
+    if out is not None:
+        files = write_outputs(out, {"response.csv": lambda p: df.to_csv(p, index=False)})
+        note("wrote " + ", ".join(map(str, files)))
+    if not (df["converged"] & df["valid"].astype(bool)).all():
+        raise typer.Exit(NOT_OK_EXIT)
 
 
 def _print_response(df, car):
@@ -177,7 +233,7 @@ def ride(config: Config,
             r, stopped = run_ride(car, profile, v, progress=True), None
         except RideStopped as exc:
             r, stopped = exc.result, exc
-            note(f"warning: {' '.join(str(exc).split())}")
+            note(f"warning: {integration_text(exc, car.lfd.solver)}")
             if r is None:
                 note("no result: the ride stopped before two output samples")
                 raise typer.Exit(NOT_OK_EXIT) from None

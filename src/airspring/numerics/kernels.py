@@ -80,6 +80,7 @@ from .mechanics import _dispatch as mech
 __all__ = ["KernelParams", "System", "StrutLayout", "layout", "pack", "pack_system", "system_rhs", "system_jacobian",
            "system_output", "system_accept", "jacobian_signs", "fd_jacobian_columns", "system_derivatives",
            "system_switches", "switch_count", "mechanics_switches", "switch_floors", "N_SWITCHES", "n_outputs",
+           "output_count",
            "output_fields", "update_jenkins", "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "MULTIBODY",
            "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
 
@@ -1139,6 +1140,14 @@ def system_accept(t, y, P, hist):
 
 
 # -- outputs ------------------------------------------------------------------------------------------------------
+
+def output_count(P: KernelParams) -> int:
+    """Columns of a :func:`system_output` row of the packed system ``P``: every strut's, then the mechanics'
+    (its ``OUTPUTS``, or its ``output_count(ip)`` where they follow from its parameters)."""
+    module = _mechanics.spec(int(P.i[SYS_MODE])).module
+    own = module.output_count(P.i) if hasattr(module, "output_count") else len(module.OUTPUTS)
+    return int(P.i[SYS_MECH_OUTPUTS]) + int(own)
+
 
 def n_outputs(n: int, mode: int = PRESCRIBED) -> int:
     """Columns of a :func:`system_output` row of a one-strut system: the fixed ones, p and T per chamber, the

@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._slots import SYS_N_DYNAMIC
 from .solve import advance
 
 __all__ = ["FD_STEP", "set_jacobian_threads", "jacobian_threads", "ShootingResult", "PeriodMap",
@@ -120,7 +121,7 @@ class PeriodMap:
         self.P, self.hist, self.y_rest, self.period, self.stops = P, hist, y_rest, period, stops
         self.origin = origin
         self.atol, self.opts, self.t_out, self.stats = atol, opts, t_out, stats
-        self.nd = P.layout["n_dynamic"]
+        self.nd = int(P.i[SYS_N_DYNAMIC])
         self.h = period / 50.0
         self.count = 0
         self._lock = threading.Lock()
@@ -183,23 +184,39 @@ class PeriodMap:
 
 @dataclass
 class _Constraints:
-    r"""Conserved quantities of the map: the total mass (always) and the internal energy (no heat exchange).
+    r"""Conserved quantities of the map, per strut: its gas mass (always) and its internal energy (no heat exchange).
 
-    Their rows of the Newton system are replaced by :math:`\sum_i m_i = M` (and
-    :math:`\sum_i U_i = U`); the residual leaves them out (:meth:`residual`).
+    ``groups``: per strut ``(masses, energies, adiabatic)`` (slices of the dynamic states and whether it
+    exchanges no heat). Their first rows of the Newton system are replaced by :math:`\sum_i m_i = M_s` (and
+    :math:`\sum_i U_i = U_s`); the residual leaves them out (:meth:`residual`).
     """
 
-    n: int
+    groups: tuple
     nd: int
-    m_total: float
-    u_total: float
-    energy: bool
+    m_totals: tuple
+    u_totals: tuple
     sc: np.ndarray
 
     @property
+    def energy(self) -> bool:
+        """Whether any strut conserves its internal energy (no heat exchange)."""
+        return any(adiabatic for _, _, adiabatic in self.groups)
+
+    @property
+    def positive(self) -> np.ndarray:
+        """Indices of the states that must stay positive (every chamber's mass and energy)."""
+        return np.concatenate([np.r_[m, u] for m, u, _ in
+                               ((np.arange(g[0].start, g[0].stop), np.arange(g[1].start, g[1].stop), 0)
+                                for g in self.groups)])
+
+    @property
     def keep(self) -> np.ndarray:
-        skip = [0] + ([self.n] if self.energy else [])
-        return np.array([k for k in range(self.nd) if k not in skip])
+        skip = set()
+        for m, u, adiabatic in self.groups:
+            skip.add(m.start)
+            if adiabatic:
+                skip.add(u.start)
+        return np.array([k for k in range(self.nd) if k not in skip], int)
 
     def residual(self, x, fx):
         """Scaled residual :math:`(\\Phi(x) - x)/s` and its largest entry outside the replaced rows."""
@@ -209,20 +226,22 @@ class _Constraints:
 
     def system(self, jac, r, x):
         """The Newton system ``a dx = b`` (scaled ``dx``) with the conservation rows."""
-        n, sc = self.n, self.sc
+        sc = self.sc
         a = jac.copy()
         b = -r.copy()
-        a[0, :] = 0.0
-        a[0, :n] = sc[:n] / self.m_total
-        b[0] = (self.m_total - x[:n].sum()) / self.m_total
-        if self.energy:
-            a[n, :] = 0.0
-            a[n, n:2 * n] = sc[n:2 * n] / self.u_total
-            b[n] = (self.u_total - x[n:2 * n].sum()) / self.u_total
+        for (m, u, adiabatic), mt, ut in zip(self.groups, self.m_totals, self.u_totals):
+            a[m.start, :] = 0.0
+            a[m.start, m] = sc[m] / mt
+            b[m.start] = (mt - x[m].sum()) / mt
+            if adiabatic:
+                a[u.start, :] = 0.0
+                a[u.start, u] = sc[u] / ut
+                b[u.start] = (ut - x[u].sum()) / ut
         return a, b
 
 
-def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, stats=None, origin=None):
+def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, stats=None, origin=None,
+                          struts=None):
     """Newton shooting on the one-period map (:class:`PeriodMap`) with its variational Jacobian.
 
     Parameters
@@ -245,22 +264,29 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         Warm start: the periodic state of a neighbouring sweep point.
     origin : callable, optional
         Compression [m] at t = 0 as a function of the dynamic states (:class:`PeriodMap`).
+    struts : sequence of (slice, slice, bool), optional
+        Per strut its masses and energies in the state and whether it exchanges no heat (a
+        :class:`~airspring.numerics.kernels.System`'s struts); default the one strut of ``P``.
     """
-    lay = P.layout
-    nd, n = lay["n_dynamic"], P.n
+    nd = int(P.i[SYS_N_DYNAMIC])
+    if struts is None:
+        lay = P.layout
+        struts = ((lay["mass"], lay["energy"], P.heat_exchange == 0.0),)
+    struts = tuple(struts)
     phi = PeriodMap(P, hist, y_rest, period, stops, opts.atol * scales, opts, t_out, stats, origin)
-    con = _Constraints(n, nd, y_rest[lay["mass"]].sum(), y_rest[lay["energy"]].sum(), P.heat_exchange == 0.0,
-                       scales[:nd])
+    con = _Constraints(struts, nd, tuple(y_rest[m].sum() for m, _, _ in struts),
+                       tuple(y_rest[u].sum() for _, u, _ in struts), scales[:nd])
     x = y_rest[:nd].copy() if x_guess is None else np.array(x_guess, float)
     if x_guess is None:
         for _ in range(opts.warmup_cycles):
             x = phi(x)[0][:nd]
-    if con.energy:
-        x[n:2 * n] *= con.u_total / x[n:2 * n].sum()
+    for (_, u, adiabatic), ut in zip(struts, con.u_totals):
+        if adiabatic:
+            x[u] *= ut / x[u].sum()
     y_end, out, jac = phi.linearized(x, scales[:nd])
     r, res = con.residual(x, y_end[:nd])
     x, res, it, jac, y_end, out = _newton(phi, con, x, r, res, y_end, out, jac, opts)
-    drift = float(y_end[n:2 * n].sum() - x[n:2 * n].sum()) if con.energy else 0.0
+    drift = float(sum(y_end[u].sum() - x[u].sum() for _, u, adiabatic in struts if adiabatic))
     return ShootingResult(x=x, converged=res <= opts.shooting_tol, residual=res, iterations=it,
                           energy_drift=drift, jacobian=jac, y_end=y_end, out=out, periods=phi.count)
 
@@ -279,7 +305,7 @@ def _newton(phi, con, x, r, res, y_end, out, jac, opts):
     elements switch at state-dependent times, which the variational equation does not see); a
     failure on that one too is the integration noise floor and ends the iteration.
     """
-    nd, n, sc = con.nd, con.n, con.sc
+    nd, sc, positive = con.nd, con.sc, con.positive
     finite_difference = False     # jac is the finite-difference Jacobian at the current x
     it = 0
     while it < opts.max_newton:
@@ -296,7 +322,7 @@ def _newton(phi, con, x, r, res, y_end, out, jac, opts):
         polish = res <= opts.shooting_tol      # converged; one full step toward the estimated state, if it helps
         for _ in range(0 if dx_s is None else 1 if polish else 5):
             xn = x + lam * dx_s * sc
-            if np.all(xn[:2 * n] > 0):
+            if np.all(xn[positive] > 0):
                 yn, outn, jn = phi.linearized(xn, sc)
                 rn, resn = con.residual(xn, yn[:nd])
                 if resn < res:

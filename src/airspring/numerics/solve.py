@@ -7,8 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._slots import SYS_N_DYNAMIC
-from .kernels import KernelParams
-from .kernels import n_outputs as _one_strut_outputs
+from .kernels import KernelParams, output_count
 from .rosenbrock import METHODS, OK, integrate
 
 __all__ = ["IntegrationError", "Stats", "rest_state", "state_scales", "advance", "DEFAULT_METHOD"]
@@ -80,14 +79,14 @@ def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_s
     monodromy matrix of a period; :func:`~airspring.numerics.linalg.propagate_variational`).
     ``switches=False``: no step lands on the valve laws' kinks (the integrator's ``switches``; for tests).
     ``method``: a key of :data:`~airspring.numerics.rosenbrock.METHODS` or ``"auto"`` (:data:`DEFAULT_METHOD`;
-    ``SolverOptions.method``). ``n_outputs``: columns of an output row (a :class:`~airspring.numerics.kernels.System`'s
-    ``n_outputs``; default those of a one-strut system on a fixed mechanics).
+    ``SolverOptions.method``). ``n_outputs``: columns of an output row (default
+    :func:`~airspring.numerics.kernels.output_count` of ``P``).
     """
     if t_out is None:
         t_out = np.zeros(0)
     if mono is None:
         mono = np.zeros((0, 0))
-    columns = _one_strut_outputs(P.n, P.mode) if n_outputs is None else int(n_outputs)
+    columns = output_count(P) if n_outputs is None else int(n_outputs)
     out = np.empty((len(t_out), columns))
     status, y, h, acc, rej, nfev = integrate(P, hist, y0, float(t0), float(t1), float(rtol), atol, float(h0),
                                              float(hmax), int(P.i[SYS_N_DYNAMIC]), np.asarray(tstops, float),

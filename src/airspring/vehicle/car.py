@@ -1,9 +1,9 @@
 r"""The quarter car as a model: the LFD between a body and a wheel on a tire (docs/model.md, section 11).
 
-:class:`QuarterCar` owns the data (SI) and its static equilibrium; the analyses that run it
-(:func:`airspring.vehicle.ride`, :func:`airspring.vehicle.response`) live in
-:mod:`airspring.vehicle`. It sits in the model layer (beside :class:`~airspring.model.LFD`) so that
-the configuration reader (:mod:`airspring.io.vehicle_config`) can build it.
+:class:`QuarterCar` owns the data (SI), checked against the declared parameters
+(:mod:`airspring.vehicle.parameters`), and its static equilibrium; the analyses that run it
+(:func:`~airspring.vehicle.dynamics.ride`, :func:`~airspring.vehicle.dynamics.response`) live in
+:mod:`airspring.vehicle.dynamics`, the configuration reader in :mod:`airspring.vehicle.config`.
 """
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ class QuarterCar:
 
     Examples
     --------
-    >>> from airspring.io.vehicle_config import load_quarter_car
+    >>> from airspring.vehicle.config import load_quarter_car
     >>> car = load_quarter_car("examples/quarter_car.toml")
     >>> round(car.static_wheel_load)          # (M + m) g [N]
     6423

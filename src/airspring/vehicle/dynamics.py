@@ -1,4 +1,4 @@
-r"""The LFD in the car: a quarter car on a road (docs/model.md, section 11 "The vehicle"; issue 7).
+r"""The LFD in the car: a quarter car on a road (docs/model.md, section 11 "The vehicle").
 
 Body mass :math:`M` above the LFD (gas force and every bellows element in parallel), wheel
 mass :math:`m` below it, a tire spring :math:`k_t` with optional damping :math:`c_t` that lifts

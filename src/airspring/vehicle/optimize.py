@@ -6,7 +6,7 @@ little at small road amplitudes, where the wheel-hop resonance (10-15 Hz) makes 
 load fluctuate: micro juddering. :func:`optimize` varies configuration values of a quarter
 car (:mod:`airspring.design` paths such as ``valve[0].area``) between bounds and searches
 the Pareto set of the chosen objectives with pymoo's NSGA-II; every design is evaluated by the
-compiled quarter car (:mod:`airspring.vehicle`) on the sweep executors (a local process pool
+compiled quarter car (:mod:`airspring.vehicle.dynamics`) on the sweep executors (a local process pool
 or any ``concurrent.futures.Executor``, e.g. dask).
 
 Objectives (all minimized; :data:`OBJECTIVES`):

@@ -3,7 +3,7 @@ r"""Road profiles: the height of the road under the tire, against distance.
 A road is a height profile :math:`h(x)` [m] over the distance :math:`x` [m] along the lane
 (upward positive, zero mean for the random roads). Driven at the constant speed
 :math:`v` [m/s], it becomes the vertical excitation of the tire contact point,
-:math:`u(t) = h(v t)`, which the quarter car (:mod:`airspring.vehicle`) is driven with:
+:math:`u(t) = h(v t)`, which the quarter car (:mod:`airspring.vehicle.dynamics`) is driven with:
 :meth:`Road.excitation` returns it as an :mod:`airspring.excitation` history (``Sampled``,
 or ``Harmonic`` for a sine road) whose "displacement" is the road height [m].
 
@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ..excitation import Harmonic, Sampled
+from ..io.arguments import shown
 from ..io.errors import did_you_mean
 
 __all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",

@@ -42,12 +42,13 @@ import numpy as np
 from ..._jit import compiled
 from .._slots import (MB_CONTACT_DAMPING, MB_CONTACT_KINEMATICS, MB_CONTACT_STIFFNESS, MB_CONTACTS, MB_DAMPING,
                       MB_DELAY, MB_DOFS, MB_LOAD, MB_MASS, MB_PRELOAD, MB_SIGN, MB_STATIC_COMPRESSION,
-                      MB_STIFFNESS, MB_STRUT_KINEMATICS, MB_TRACK, MB_SIZE, SO_FORCE, SYS_STRUTS)
+                      MB_STIFFNESS, MB_STRUT_KINEMATICS, MB_TRACK, MB_SIZE, SO_FORCE, SYS_MECH_INTS,
+                      SYS_STRUTS)
 from ..blocks import MULTIBODY as _RECORD
 from ..header import mechanics_offsets, strut_output, track_excitation, track_excitation_acceleration
 
 __all__ = ["NAME", "CODE", "STATES", "FLOATS", "DEFAULTS", "QUADRATURES", "OUTPUTS", "STRUTS", "Multibody",
-           "validate", "build", "contact_force"]
+           "validate", "build", "contact_force", "output_count"]
 
 NAME = "multibody"
 CODE = 3
@@ -193,6 +194,13 @@ def build(spec, system: Multibody):
     scales = np.concatenate([1.0 / system.lengths, 1.0 / system.lengths])
     return MechanicsBlock(spec, system.states(), QUADRATURES, system.outputs(), system.struts.shape[0],
                           np.concatenate(floats), ints, scales)
+
+
+def output_count(ip) -> int:
+    """Output columns of the multibody: position, velocity and acceleration per coordinate, road, force and
+    contact per tire contact."""
+    ii = int(ip[SYS_MECH_INTS])
+    return 3 * int(ip[ii + MB_DOFS]) + 3 * int(ip[ii + MB_CONTACTS])
 
 
 @compiled(inline="always")
