@@ -383,50 +383,118 @@ def _trig_ptp(spec, n, fine=10):
     return np.ptp(np.fft.irfft(spec * fine, fine * n, axis=-1), axis=-1)
 
 
+#: half-width of the local fit about each force extreme, as a fraction of the cycle (22.5 deg of phase:
+#: inside the first stick of the stiffest friction corner tried, 14 samples of 200 after the turning point)
+CDYN_WINDOW = 1.0 / 16.0
+
+
+def _extreme_basis(x, knot):
+    """Columns of the local model: 1, x, x^2 and, with a ``knot`` (at x = 0), the one-sided (x_+)^2."""
+    cols = [np.ones_like(x), x, x * x]
+    if knot:
+        cols.append(np.maximum(x, 0.0) ** 2)
+    return np.column_stack(cols)
+
+
+def _local_extreme(g, centre, turning, half_width, sd, draws, rng):
+    r"""Largest value of the periodic curve ``g`` (one cycle, ``n`` samples) by a local fit about ``centre``.
+
+    The samples within ``half_width`` of ``centre`` [samples] are fitted by least squares by a
+    quadratic in time, with a second one-sided quadratic :math:`(t - t_r)_+^2` where a turning
+    point ``t_r`` of the stroke (one of ``turning``) lies inside: a curve continuous with its
+    slope there whose curvature may jump (a friction element that slips up to the turning point
+    and sticks after it). The extreme is the fitted curve's largest value on a grid 16 times finer
+    than the samples. ``draws`` copies of the fitted curve with white noise ``sd`` [N] on the
+    samples, refitted, give its noise lift (bias) and spread -> (value, bias, copies).
+    """
+    n = len(g)
+    lo, hi = int(np.floor(centre - half_width)), int(np.ceil(centre + half_width))
+    tr = [t + n * np.round((centre - t) / n) for t in turning]
+    inside = [t for t in tr if lo < t < hi]
+    knot = bool(inside)
+    t0 = inside[0] if knot else centre
+    if knot and min(t0 - lo, hi - t0) < 3:          # a knot at the window's edge: fit one side only
+        lo, hi = (int(np.ceil(t0)), hi) if t0 - lo < 3 else (lo, int(np.floor(t0)))
+        knot = False
+    idx = np.arange(lo, hi + 1)
+    x = (idx - t0) / half_width
+    pinv = np.linalg.pinv(_extreme_basis(x, knot))
+    fine = _extreme_basis(np.linspace(x[0], x[-1], 16 * len(x)), knot)
+    coef = pinv @ g[idx % n]
+    value = float(np.max(fine @ coef))
+    noise = sd * rng.standard_normal((len(idx), draws))
+    copies = np.max(fine @ (coef[:, None] + pinv @ noise), axis=0)
+    return value, float(np.mean(copies) - value), copies
+
+
+def _local_cdyn(mean_force, estimate, turning, amplitude, sd, draws, rng):
+    """Eq. (18) by :func:`_local_extreme` at the extremes of the trigonometric polynomial ``estimate`` -> (value, copies)."""
+    n = len(mean_force)
+    curve = np.fft.irfft(estimate * 10, 10 * n)
+    half = max(CDYN_WINDOW * n, 3.0)
+    turns = () if turning is None else (float(turning) % n, (float(turning) + 0.5 * n) % n)
+    hi, b_hi, c_hi = _local_extreme(mean_force, np.argmax(curve) / 10.0, turns, half, sd, draws, rng)
+    lo, b_lo, c_lo = _local_extreme(-mean_force, np.argmin(curve) / 10.0, turns, half, sd, draws, rng)
+    return (hi + lo - b_hi - b_lo) / (2.0 * amplitude), (c_hi + c_lo) / (2.0 * amplitude)
+
+
 def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amplitude_se=0.0,
-                    draws=CDYN_DRAWS, seed=0, taper=True):
+                    draws=CDYN_DRAWS, seed=0, taper=True, turning=None, method="local"):
     r"""Eq. (18) without the bias of noisy extremes: c_dyn [N/m], its standard error [N/m] and the loop model's harmonics.
 
-    .. math:: c_{dyn} = \frac{\max_t \tilde F(t) - \min_t \tilde F(t) - b}{2\hat z}
+    .. math:: c_{dyn} = \frac{\hat F_{max} - \hat F_{min} - b}{2\hat z}
 
-    :math:`\hat z` is the amplitude of the displacement's fitted first harmonic; :math:`\tilde F`
-    the cycle-averaged force (the least-squares trigonometric polynomial of all cycles) to
-    ``harmonics`` harmonics (at most :math:`n/8`), fine enough that truncating a friction loop's
-    kinks costs less than ~0.05 %. Its extremes still carry noise, and the noise lifts them; that
-    bias :math:`b` is found by a parametric bootstrap on the **loop model** -- the smooth
-    trigonometric polynomial with :func:`harmonic_count` harmonics (BIC) --: ``draws`` copies of
-    the model with white noise of the estimated :math:`\sigma` [N] on the ``harmonics``
-    coefficients (:math:`\sigma^2 n/(2m)` per real part for :math:`m` cycles of :math:`n`
-    samples), :math:`b` = mean peak-to-peak of the copies less that of the model. The standard
-    error is the copies' spread, combined with the relative error ``amplitude_se``/:math:`\hat z`
-    of the amplitude. Fixed ``seed``: the same record gives the same numbers.
+    :math:`\hat z` is the amplitude of the displacement's fitted first harmonic. ``method="local"``
+    (default): each extreme :math:`\hat F_{max}, \hat F_{min}` of the cycle-averaged force is the
+    largest (smallest) value of a least-squares fit of the samples within :data:`CDYN_WINDOW` of a
+    cycle (22.5 deg of phase) about it, located on the cycle average's first ``harmonics``
+    harmonics (at most :math:`n/8`). The local model is a quadratic in time,
 
-    Cusp-shaped loops (friction corners, where the force turns sharply at the stroke's ends): BIC
-    keeps fewer harmonics than the corner has (each further one lies below the noise), and the loop
-    model truncated there rings (Gibbs) about the corner -- its extremes become narrow ripples, whose
-    noise lift is half that of the true loop's flat slipping branch, so :math:`b` came out too small
-    and c_dyn read high (+0.5 to +1.1 % at 0.3 mm with 2 N of noise). Where the harmonics beyond the
-    loop model carry content together (a :math:`\chi^2` test of their power against the noise at
-    :data:`CUT_CONTENT_LEVEL`, :func:`_cut_content`) the loop model is taken as its Fejér (Cesàro)
-    mean, :math:`c_k (1 - k/(H+1))`: the truncation without ringing (a positive kernel, no
-    overshoot). A smooth loop (gas, springs, dampers: the harmonics beyond BIC's are noise) keeps the
-    plain truncation. ``taper=False`` gives the estimator without this step (for comparison).
+    .. math:: F(t) \approx a_0 + a_1 (t - t_r) + a_2 (t - t_r)^2 + a_3 (t - t_r)_+^2,
 
-    Monte Carlo on records of the model (``tests/test_records.py``): at 0.3 mm with 2 N of force
-    noise the bias is below 0.15 % with Masing and Maxwell bellows; with stiff Jenkins or Masing
-    corners +0.17 % on average over 0.1-5 Hz and at most +0.5 % (a stiff Jenkins element at 0.1 Hz,
-    against +1.3 % without the Fejér mean: where the test misses the cut content the plain
-    truncation is kept). The fixed 20-harmonic low-pass of earlier versions read 0.4-0.7 % high, the
-    raw samples' extremes several %; the 95 % interval covers the truth in 90-98 % of the records.
+    the last term only where a turning point :math:`t_r` of the stroke lies in the window
+    (``turning``: the sample position of the displacement's maximum in a cycle, the minimum half a
+    cycle later; ``None``: no knot): continuous with its slope at the turning point (the stroke's
+    velocity vanishes there), with a curvature that may jump -- the friction corner of a Jenkins or
+    Masing element that slips up to the turning point and sticks after it. A truncated Fourier
+    series cannot represent that corner without ringing; the local fit does, and it averages the
+    noise over the window's 25 samples per cycle, where the extreme of a 25-harmonic curve carries
+    the noise of about 6. The noise lift :math:`b` that remains (the fitted curve's maximum still
+    rises with the noise, most on a flat top) and the standard error come from a parametric
+    bootstrap on the fitted local curves: ``draws`` copies with white noise of
+    :math:`\sigma/\sqrt m` [N] on the cycle average of :math:`m` cycles, refitted; :math:`b` is
+    their mean extreme less the fitted one, the standard error their spread, combined with the
+    relative error ``amplitude_se``/:math:`\hat z` of the amplitude. Fixed ``seed``: the same
+    record gives the same numbers. The window lies within the first stick of the stiffest corner
+    tried (a Jenkins element of 1e6 N/m slipping at 15 N along 0.3 mm sticks over 14 samples of
+    200); a corner that sticks over less than the window (smaller amplitudes, stiffer friction)
+    bends the fit.
+
+    ``method="fourier"``: the estimator of earlier versions, for comparison: the extremes of the
+    cycle average's first ``harmonics`` harmonics, :math:`b` by the same bootstrap on the loop
+    model with :func:`harmonic_count` harmonics (BIC) -- where a :math:`\chi^2` test of the
+    harmonics beyond finds content (:func:`_cut_content`, a friction corner the truncation rings
+    about) on its Fejér mean :math:`c_k (1 - k/(H+1))` (``taper=False``: without that step).
+
+    Monte Carlo on records of the model (``tests/test_records.py``, 3 cycles of 200 samples at
+    0.3 mm with 2 N of force and 2 um of displacement noise, 0.1/1/5 Hz): the local estimator's
+    bias is within the Monte Carlo error (|bias| < 0.1 %, 0.02-0.1 % of error) on smooth loops
+    (Masing + Maxwell bellows) and on loops with stiff Jenkins or Masing corners alike, with a
+    standard error 15-35 % below the Fourier estimator's; the Fourier estimator read up to +0.5 %
+    high on the corner loops (a stiff Jenkins element at 0.1 Hz; +1.3 % without the Fejér mean),
+    the fixed 20-harmonic low-pass of :func:`smoothed_cdyn` 0.4-0.7 %, the raw samples' extremes
+    several %. The 95 % interval covers the truth in 92-97 % of the records.
 
     Returns
     -------
     (cdyn, se, harmonics) : (float, float, int)
+        ``harmonics``: those of the loop model by :func:`harmonic_count` (either method).
 
     References
     ----------
     docs/model.md, section 7 (eq. (18)); Efron, B. and Tibshirani, R. J. (1993): An Introduction
-    to the Bootstrap, ch. 6 and 10 (parametric bootstrap, bias estimation).
+    to the Bootstrap, ch. 6 and 10 (parametric bootstrap, bias estimation); Fan, J. and Gijbels, I.
+    (1996): Local Polynomial Modelling and Its Applications, ch. 3.
 
     Examples
     --------
@@ -436,31 +504,47 @@ def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amp
     >>> z = 0.3e-3 * np.sin(2 * np.pi * np.arange(200) / 200)
     >>> rng = np.random.default_rng(1)
     >>> cycles = [50e3 * z + 2.0 * rng.standard_normal(200) for _ in range(3)]
-    >>> cdyn, se, h = loop_model_cdyn(cycles, 0.3e-3, sigma=2.0)
+    >>> cdyn, se, h = loop_model_cdyn(cycles, 0.3e-3, sigma=2.0, turning=50)
     >>> abs(cdyn / 50e3 - 1) < 3 * se / 50e3, h
     (True, 1)
     """
+    if method not in ("local", "fourier"):
+        raise ValueError(f"loop_model_cdyn: method {method!r}: expected 'local' or 'fourier'")
     n = min(len(c) for c in cycle_force)
     m = len(cycle_force)
-    spec = np.fft.rfft(np.mean([np.asarray(c[:n], float) for c in cycle_force], axis=0))
+    mean_force = np.mean([np.asarray(c[:n], float) for c in cycle_force], axis=0)
+    spec = np.fft.rfft(mean_force)
     h = max(1, min(int(harmonics), n // 8))
     h_model = harmonic_count(cycle_force, max_harmonics=h)
     estimate = spec.copy()
     estimate[h + 1:] = 0.0
+    rng = np.random.default_rng(seed)
+    if method == "local":
+        value, copies = _local_cdyn(mean_force, estimate, turning, amplitude, sigma / np.sqrt(m), draws, rng)
+        cdyn = float(value)
+    else:
+        cdyn, copies = _fourier_cdyn(spec, estimate, n, (h, h_model), amplitude, sigma * np.sqrt(n / (2.0 * m)),
+                                     (draws, rng, taper))
+    se_rel = np.hypot(np.std(copies, ddof=1) / abs(cdyn) if cdyn else np.inf, amplitude_se / amplitude)
+    return float(cdyn), float(abs(cdyn) * se_rel), h_model
+
+
+def _fourier_cdyn(spec, estimate, n, harmonics, amplitude, sd, bootstrap):
+    """Eq. (18) on the truncated Fourier series ``estimate`` (of ``n`` samples), bootstrap on the loop model.
+
+    ``harmonics = (h, h_model)``, ``bootstrap = (draws, rng, taper)`` -> (value, copies) [N/m].
+    """
+    h, h_model = harmonics
+    draws, rng, taper = bootstrap
     model = spec.copy()
     model[h_model + 1:] = 0.0
-    rng = np.random.default_rng(seed)
-    sd = sigma * np.sqrt(n / (2.0 * m))
     if taper and sd > 0 and _cut_content(spec, h_model, h, sd):   # a corner the loop model cuts: no ringing
         model = model * np.clip(1.0 - np.arange(model.size) / (h_model + 1.0), 0.0, 1.0)
     noise = np.zeros((draws, spec.size), complex)
     noise[:, 1:h + 1] = sd * (rng.standard_normal((draws, h)) + 1j * rng.standard_normal((draws, h)))
     copies = _trig_ptp(model + noise, n)
     bias = float(np.mean(copies) - _trig_ptp(model, n))
-    cdyn = (float(_trig_ptp(estimate, n)) - bias) / (2.0 * amplitude)
-    se_rel = np.hypot(np.std(copies, ddof=1) / (2.0 * amplitude * abs(cdyn)) if cdyn else np.inf,
-                      amplitude_se / amplitude)
-    return float(cdyn), float(abs(cdyn) * se_rel), h_model
+    return (float(_trig_ptp(estimate, n)) - bias) / (2.0 * amplitude), copies / (2.0 * amplitude)
 
 
 def _noise_scatter(cycle_z, cycle_force, amplitude, sigma, n_trials=64):
@@ -570,7 +654,10 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
         s_cd, s_wd = _noise_scatter(zc, fc, sine.amplitude, sigma)
         drift = bool(np.ptp(cd) > max(cdyn_tolerance * abs(cd.mean()), drift_sigma * s_cd)
                      or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd))
-    cdyn, cdyn_se, harmonics = loop_model_cdyn(fc, sine.amplitude, sigma, amplitude_se=sine.amplitude_se)
+    # the stroke's maximum in a cycle cut from t[0]: phase 2 pi f t[0] + phase = pi/2
+    turning = ((0.5 * np.pi - 2 * np.pi * sine.frequency * t[0] - sine.phase) / (2 * np.pi)) % 1.0 * len(fc[0])
+    cdyn, cdyn_se, harmonics = loop_model_cdyn(fc, sine.amplitude, sigma, amplitude_se=sine.amplitude_se,
+                                               turning=turning)
     notes = sanity_notes(sine.amplitude, cdyn, float(np.mean(np.abs(force))))
     if len(loops) == 1:
         notes += (ONE_CYCLE_NOTE,)
