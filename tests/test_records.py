@@ -144,9 +144,10 @@ def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitud
             raw_bias.append(np.mean(a.cdyn) / truth - 1)
             smooth_bias.append(smoothed_cdyn(a.cycle_force, a.amplitude) / truth - 1)
         est, se = np.array(est), np.array(se)
-        # bias below 0.5 % (the issue's bound); the Monte Carlo mean carries ~0.07 % (0.7 % / sqrt(100)).
-        # 300 records each: +0.07, -0.03, +0.05 %.
-        assert abs(np.mean(est) / truth - 1) < 0.005
+        # bias below 0.3 %: a systematic residual of at most 0.1 % (1000 records each: -0.08, -0.01,
+        # -0.03 %) plus 3 sigma of the Monte Carlo mean of 100 records (0.02-0.055 %); measured here
+        # -0.13, +0.03, -0.01 %
+        assert abs(np.mean(est) / truth - 1) < 0.003
         # the stated standard error is the scatter's (within 25 %: the sample std of 100 values is
         # good to ~7 %)
         assert np.mean(se) == pytest.approx(np.std(est), rel=0.25)
@@ -181,37 +182,62 @@ def corner_loops():
 
 
 def test_small_amplitude_cdyn_of_cusp_loops_is_unbiased(corner_loops):
-    """0.3 mm, 2 N force and 0.002 mm displacement noise, 3 cycles of 200 samples, 100 seeded records per loop.
+    """0.3 mm, 2 N force and 0.002 mm displacement noise, 3 cycles of 200 samples, 400 seeded records per loop.
 
-    The loops turn sharply at the stroke's ends (the friction sticks): the loop model truncated at
-    BIC's harmonics rings there, and without the Fejér mean of the truncated model
-    (``taper=False``) c_dyn read high (measured on these records: +0.5 to +1.1 % at 0.1 and 1 Hz).
+    The loops turn sharply at the stroke's ends (the friction sticks): a Fourier series truncated at
+    any practical number of harmonics rings there or misjudges the noise lift of the flat slipping
+    top, and the Fourier estimator (``method="fourier"``) read high: +0.18 to +0.21 % at 0.1 and
+    1 Hz over 1000 records per loop, +0.5 to +1.3 % without its Fejér mean (``taper=False``). The
+    local fits with a knot at the turning point represent the corner.
     """
     rng = np.random.default_rng(23)
-    bias, untapered, covered = [], [], []
+    bias, fourier, untapered, covered = [], [], [], []
     for name, f, z, force, truth in corner_loops:
-        est, se, old = [], [], []
-        for a in _noisy_records(rng, z, force, f):
+        est, se, four, old = [], [], [], []
+        for a in _noisy_records(rng, z, force, f, count=400):
             est.append(a.cdyn_record)
             se.append(a.cdyn_se)
-            old.append(loop_model_cdyn(a.cycle_force, a.amplitude, a.force_noise, taper=False)[0])
+            four.append(loop_model_cdyn(a.cycle_force, a.amplitude, a.force_noise, method="fourier")[0])
+            old.append(loop_model_cdyn(a.cycle_force, a.amplitude, a.force_noise, method="fourier", taper=False)[0])
         est, se = np.array(est), np.array(se)
         b = np.mean(est) / truth - 1
-        # each loop within 0.75 %: the Monte Carlo mean of 100 records carries 0.03-0.13 % (1 sigma);
-        # measured -0.04 .. +0.47 % (200 records: +0.49 % at 0.1 Hz with the stiff Jenkins element, the
-        # largest residual; the Masing loops +0.13 .. +0.16 %)
-        assert abs(b) < 0.0075, (name, f, b)
-        assert np.mean(se) == pytest.approx(np.std(est), rel=0.25)
+        # each loop within 0.25 %: a systematic residual of at most 0.1 % (1000 records per loop:
+        # -0.07 .. +0.04 %, each within 2.8 Monte Carlo sigmas) plus 3 sigma of the Monte Carlo mean of
+        # 400 records (0.01-0.05 %: the stiff Jenkins loop at 0.1 Hz scatters 1.0 % per record); measured
+        # here +0.14 % (that loop), -0.00, -0.03 % (Jenkins at 1 and 5 Hz), +0.05, -0.02, -0.02 % (Masing)
+        assert abs(b) < 0.0025, (name, f, b)
+        # the stated standard error is the scatter's (within 15 %: the sample std of 400 values is good
+        # to ~4 %; 1000 records: se / std = 0.97-1.01)
+        assert np.mean(se) == pytest.approx(np.std(est), rel=0.15)
         bias.append(b)
+        fourier.append(np.mean(four) / truth - 1)
         untapered.append(np.mean(old) / truth - 1)
         covered.extend(np.abs(est - truth) < 1.96 * se)
-    # over the six loops within 0.3 %: measured +0.16 % (0.03 % of Monte Carlo error); untapered +0.51 %
-    assert abs(np.mean(bias)) < 0.003
-    # the test can tell: the estimator without the Fejér mean reads higher on the same records, by 0.35 %
-    # (+1.3 and +0.8 % at 0.1 Hz)
-    assert np.mean(untapered) - np.mean(bias) > 0.002
-    # 95 % intervals cover the truth in 90-99 % of the 600 records (binomial sd 0.9 %)
-    assert 0.90 <= np.mean(covered) <= 0.99
+    # over the six loops within 0.1 %: the Monte Carlo error of the mean is ~0.015 %; measured +0.02 %
+    assert abs(np.mean(bias)) < 0.001
+    # the test can tell: on the same records the Fourier estimator reads higher, by 0.16 % (+0.34 % on the
+    # stiff Jenkins loop at 0.1 Hz), without the Fejér mean by 0.49 % (+1.17 % there)
+    assert np.mean(fourier) - np.mean(bias) > 0.0008
+    assert np.mean(untapered) - np.mean(bias) > 0.003
+    # 95 % intervals cover the truth in 93-97 % of the 2400 records (binomial sd 0.45 %; measured 94.2 %,
+    # 6000 records: 95.0 %)
+    assert 0.93 <= np.mean(covered) <= 0.97
+
+
+def test_cdyn_of_a_friction_corner_matches_closed_form():
+    """Spring + Jenkins without noise: c_dyn = k + F_s/a exactly (the peaks lie at the corners, z = +-a).
+
+    The local fits meet the corner with its knot at the turning point found from the displacement's
+    phase; without the knot (``turning=None``) one quadratic across the corner misses it by > 1 %.
+    157.3 samples per cycle: the cubic-spline resampled cycles, with the turning point off the grid.
+    """
+    a, f, k, kj, fs = 1e-3, 0.5, 20e3, 200e3, 30.0
+    for samples_per_cycle in (200, 157.3):
+        res = analyze_record(harmonic_record(a, f, samples_per_cycle, 3, k=k, jenkins=(kj, fs), t0=0.3))
+        # measured -0.03 %: the quadratic's model error within the window (the stick lasts 25 of 200 samples)
+        assert res.cdyn_record / (k + fs / a) == pytest.approx(1.0, abs=1e-3)
+        plain = loop_model_cdyn(res.cycle_force, res.amplitude, res.force_noise)[0]
+        assert plain / (k + fs / a) - 1 > 0.01      # measured +1.4 and +1.8 %
 
 
 # --- the bundled synthetic rig records (tests/data) ----------------------------------------------------------

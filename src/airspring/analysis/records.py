@@ -20,7 +20,9 @@ A record (:class:`airspring.io.records.Record`) holds a few cycles of a sinusoid
 
 Noise: :math:`W_d` is linear in the force and is not biased by force noise; :math:`c_{dyn}` by
 eq. (18) takes the extremes of noisy samples and reads high, by about one noise sigma per peak
-(a few % when the loop is only tens of sigmas tall).
+(a few % when the loop is only tens of sigmas tall). The record's :math:`c_{dyn}`
+(:func:`loop_model_cdyn`) takes each extreme of the cycle average from a local fit about it, with
+the noise lift removed by a parametric bootstrap.
 
 These are the characteristics of the recorded cycles (for the synthetic rig data: the periodic
 state; for a rig protocol "N cycles from rest", the cycles recorded), see docs/model.md, section 8.
@@ -238,11 +240,12 @@ class RecordAnalysis:
     def summary(self) -> dict:
         """Per-record means (and spreads: sample standard deviation over the cycles, 0 for one cycle).
 
-        ``cdyn_n_per_mm`` is :func:`loop_model_cdyn` (eq. (18) on a trigonometric loop model of all
-        cycles, harmonics by BIC) with its standard error ``cdyn_se_n_per_mm`` and 95 % interval
-        ``cdyn_ci_low_n_per_mm, cdyn_ci_high_n_per_mm`` (value +- 1.96 se); ``cdyn_raw_n_per_mm``
-        the mean of the per-cycle values of eq. (18) on the raw samples, which the force noise
-        biases upwards (the extremes of noisy samples overshoot by about one sigma each).
+        ``cdyn_n_per_mm`` is :func:`loop_model_cdyn` (eq. (18) on local fits of the cycle average
+        about its extremes, noise bias removed; ``harmonics``: the loop model's, by BIC) with its
+        standard error ``cdyn_se_n_per_mm`` and 95 % interval ``cdyn_ci_low_n_per_mm,
+        cdyn_ci_high_n_per_mm`` (value +- 1.96 se); ``cdyn_raw_n_per_mm`` the mean of the per-cycle
+        values of eq. (18) on the raw samples, which the force noise biases upwards (the extremes
+        of noisy samples overshoot by about one sigma each).
 
         Keys: ``amplitude_mm, frequency_hz, offset_mm, cdyn_n_per_mm, cdyn_se_n_per_mm,
         cdyn_ci_low_n_per_mm, cdyn_ci_high_n_per_mm, harmonics, cdyn_raw_n_per_mm, wd_j, wd_se_j,
@@ -318,7 +321,7 @@ def smoothed_cdyn(cycle_force, amplitude, harmonics=SMOOTHING_HARMONICS) -> floa
 
     The estimator of earlier versions, kept for comparison: with a fixed 20 harmonics the noise
     left on the curve still lifts its extremes (+0.4 to +0.7 % at 0.3 mm with 2 N of noise);
-    :func:`loop_model_cdyn` chooses the harmonics by a criterion instead.
+    :func:`loop_model_cdyn` fits each extreme locally instead.
     """
     n = min(len(c) for c in cycle_force)
     f = np.mean([np.asarray(c[:n], float) for c in cycle_force], axis=0)
@@ -356,8 +359,9 @@ def harmonic_count(cycle_force, max_harmonics: int | None = None) -> int:
     return int(h[np.argmin(bic)])
 
 
-#: harmonics of the c_dyn estimator (at most n/8): keeps the truncation (Gibbs) error of a
-#: friction loop's kinks below ~0.05 %
+#: harmonics of the curve that locates the force extremes for :func:`loop_model_cdyn` (at most n/8; its
+#: ``method="fourier"`` takes the extremes there: the truncation (Gibbs) error of a friction loop's kinks
+#: below ~0.05 %)
 CDYN_HARMONICS = 25
 #: parametric bootstrap draws of the noise bias and standard error of c_dyn
 CDYN_DRAWS = 100
@@ -428,7 +432,10 @@ def _local_extreme(g, centre, turning, half_width, sd, draws, rng):
 
 
 def _local_cdyn(mean_force, estimate, turning, amplitude, sd, draws, rng):
-    """Eq. (18) by :func:`_local_extreme` at the extremes of the trigonometric polynomial ``estimate`` -> (value, copies)."""
+    """Eq. (18) by :func:`_local_extreme` about the extremes of the trigonometric polynomial ``estimate``.
+
+    Returns the bias-corrected value and the bootstrap copies [N/m].
+    """
     n = len(mean_force)
     curve = np.fft.irfft(estimate * 10, 10 * n)
     half = max(CDYN_WINDOW * n, 3.0)
