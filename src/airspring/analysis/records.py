@@ -465,8 +465,9 @@ def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amp
     velocity vanishes there), with a curvature that may jump -- the friction corner of a Jenkins or
     Masing element that slips up to the turning point and sticks after it. A truncated Fourier
     series cannot represent that corner without ringing; the local fit does, and it averages the
-    noise over the window's 25 samples per cycle, where the extreme of a 25-harmonic curve carries
-    the noise of about 6. The noise lift :math:`b` that remains (the fitted curve's maximum still
+    noise over the window's 25 samples per cycle: its value at the centre carries the noise of a
+    mean of about 11 samples (a quadratic's 9/4 variance factor), a 25-harmonic series' that of
+    about 4 (:math:`n/(2H+1)`). The noise lift :math:`b` that remains (the fitted curve's maximum still
     rises with the noise, most on a flat top) and the standard error come from a parametric
     bootstrap on the fitted local curves: ``draws`` copies with white noise of
     :math:`\sigma/\sqrt m` [N] on the cycle average of :math:`m` cycles, refitted; :math:`b` is
@@ -483,14 +484,17 @@ def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amp
     harmonics beyond finds content (:func:`_cut_content`, a friction corner the truncation rings
     about) on its Fejér mean :math:`c_k (1 - k/(H+1))` (``taper=False``: without that step).
 
-    Monte Carlo on records of the model (``tests/test_records.py``, 3 cycles of 200 samples at
-    0.3 mm with 2 N of force and 2 um of displacement noise, 0.1/1/5 Hz): the local estimator's
-    bias is within the Monte Carlo error (|bias| < 0.1 %, 0.02-0.1 % of error) on smooth loops
-    (Masing + Maxwell bellows) and on loops with stiff Jenkins or Masing corners alike, with a
-    standard error 15-35 % below the Fourier estimator's; the Fourier estimator read up to +0.5 %
-    high on the corner loops (a stiff Jenkins element at 0.1 Hz; +1.3 % without the Fejér mean),
-    the fixed 20-harmonic low-pass of :func:`smoothed_cdyn` 0.4-0.7 %, the raw samples' extremes
-    several %. The 95 % interval covers the truth in 92-97 % of the records.
+    Monte Carlo on records of the model (``tests/test_records.py``; 3 cycles of 200 samples at
+    0.3 mm with 2 N of force and 2 um of displacement noise, 1000 records at each of 0.1, 1 and
+    5 Hz, Monte Carlo errors 0.006-0.032 %): bias -0.08, -0.01, -0.03 % on smooth loops (Masing +
+    Maxwell bellows), +0.03, -0.07, -0.02 % with a stiff Jenkins element, +0.04, -0.02, -0.02 % with
+    a stiff Masing element (friction corners), with a standard error 15-35 % below the Fourier
+    estimator's. The -0.08 % of the smooth loop at 0.1 Hz (a flat top) is real: the window is
+    centred on the noisy curve's extreme, which the bootstrap of the fitted curve does not repeat.
+    The Fourier estimator read +0.18 to +0.21 % high on the corner loops at 0.1 and 1 Hz (+0.5 to
+    +1.3 % without the Fejér mean), the fixed 20-harmonic low-pass of :func:`smoothed_cdyn` 0.4-0.7 %,
+    the raw samples' extremes several %. The 95 % interval covers the truth in 93-96 % of the
+    records of each loop.
 
     Returns
     -------
