@@ -61,3 +61,44 @@ def test_road_file_below_a_file_is_an_error(cli, tmp_path):
     r = cli("road", "sine", "--wavelength", "5", "--amplitude", "1", "--length", "20",
             "--out", tmp_path / "afile" / "road.csv")
     assert r.exit_code == 2 and "is not a directory" in r.stderr
+
+
+def test_road_iso8608_two_tracks_file_is_the_library_road(cli, tmp_path):
+    out = tmp_path / "two.csv"
+    r = cli("road", "iso8608", "--class", "C", "--length", "60", "--step", "0.1", "--seed", "5", "--tracks", "2",
+            "--track-width", "1.5", "--out", out)
+    assert r.exit_code == 0, r.stderr
+    assert "two tracks 1.5 m apart" in r.stdout and "left rms" in r.stdout and "right rms" in r.stdout
+    assert out.read_text().splitlines()[1] == "distance_m,left_mm,right_mm"
+    back, lib = read_road(out), iso8608("C", 60.0, step=0.1, seed=5, tracks=2, track_width=1.5)
+    assert back.n_tracks == 2
+    assert np.allclose(back.elevation, lib.elevation, rtol=1e-8, atol=1e-14)   # 9 digits in the file
+    # the left track is the one-track road of the same seed; the default width is 1.6 m
+    one = read_road(_write(cli, tmp_path / "one.csv", "--tracks", "1"))
+    assert one.n_tracks == 1 and np.allclose(one.elevation, back.elevation[0], rtol=1e-8, atol=1e-14)
+    default = read_road(_write(cli, tmp_path / "d.csv", "--tracks", "2"))
+    assert np.allclose(default.elevation, iso8608("C", 60.0, step=0.1, seed=5, tracks=2).elevation,
+                       rtol=1e-8, atol=1e-14)
+
+
+def _write(cli, out, *args):
+    r = cli("road", "iso8608", "--class", "C", "--length", "60", "--step", "0.1", "--seed", "5", *args, "--out", out)
+    assert r.exit_code == 0, r.stderr
+    return out
+
+
+@pytest.mark.parametrize("args,match", [
+    (["--tracks", "3"], "--tracks = 3: expected 1 (one track) or 2"),
+    (["--tracks", "0"], "--tracks = 0: expected 1 (one track) or 2"),
+    (["--tracks", "2", "--track-width", "0"], "--track-width = 0 m"),
+    (["--tracks", "2", "--track-width", "-1.6"], "--track-width = -1.6 m"),
+    (["--tracks", "2", "--track-width", "nan"], "--track-width = nan m"),
+    (["--track-width", "1.6"], "--track-width = 1.6 m: only with --tracks 2"),
+])
+def test_road_two_tracks_bad_input(cli, tmp_path, args, match):
+    out = tmp_path / "r.csv"
+    r = cli("road", "iso8608", "--class", "C", "--length", "10", *args, "--out", out)
+    assert r.exit_code == 2
+    assert r.stderr.startswith("error: ") and match in r.stderr and "Traceback" not in r.stderr
+    assert r.stderr.count("\n") <= 1
+    assert not out.exists() and list(tmp_path.iterdir()) == []

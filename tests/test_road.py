@@ -1,11 +1,12 @@
 """Road profiles: ISO 8608 spectra, sine and bump closed forms, road files."""
 import numpy as np
 import pytest
-from scipy.signal import welch
+from scipy.signal import coherence, csd, welch
 
-from airspring.excitation import Harmonic, Sampled
+from airspring.excitation import Harmonic, Sampled, Tracks
 from airspring.io.records import RecordError
-from airspring.road import (ISO8608_CLASSES, bump, iso8608, iso8608_psd, read_road, sine, write_road)
+from airspring.road import (ISO8608_CLASSES, MAX_GAP_STEPS, SampledRoad, bump, isotropic_coherence, iso8608,
+                            iso8608_psd, read_road, sine, write_road)
 
 
 def test_iso8608_class_values():
@@ -144,3 +145,161 @@ def test_binary_road_file(tmp_path):
         read_road(p)
     with pytest.raises(RecordError, match="cannot be read"):
         read_road(tmp_path / "missing.csv")
+
+
+# -- roads of two tracks ------------------------------------------------------------------------------
+
+def test_one_track_road_unchanged_by_the_two_track_option():
+    # the one-track synthesis before two tracks existed gave these heights [m] for class C, 200 m, seed 1
+    # (the same draws and the same FFT: equal to the last bit)
+    road = iso8608("C", 200.0, seed=1)
+    assert road.elevation[[0, 1, 1000, 2500, 4000]].tolist() == [
+        -0.0062259945801918385, -0.006291847571253967, -0.0005792920730181598, 0.00021457272421344941,
+        -0.004953257269653645]
+    assert road.n_tracks == 1 and road.track_width is None and road.elevation.shape == (4001,)
+    assert isinstance(road.excitation(10.0), Sampled)
+    assert list(road.to_pandas().columns) == ["distance_m", "height_mm"]
+    two = iso8608("C", 200.0, seed=1, tracks=2)
+    # the left track is the one-track road of the same seed (its phases are drawn first), to the bit
+    assert np.array_equal(two.elevation[0], road.elevation)
+    assert np.array_equal(two.track(0).height(np.linspace(0, 200, 333)), road.height(np.linspace(0, 200, 333)))
+
+
+def test_isotropic_coherence_is_the_kamash_robson_integral():
+    # independent formulation: rho(n) = int (n^2+m^2)^(-3/2) cos(2 pi m B) dm / int (n^2+m^2)^(-3/2) dm, the
+    # cross-spectrum of two tracks B apart on an isotropic surface whose track PSD is ~ n^-2, by quadrature
+    from scipy.integrate import quad
+    B = 1.6
+    for n in (0.005, 0.03, 0.1, 0.2, 0.5):
+        num = quad(lambda m: (n * n + m * m) ** -1.5, 0, np.inf, weight="cos", wvar=2 * np.pi * B)[0]
+        den = quad(lambda m: (n * n + m * m) ** -1.5, 0, np.inf)[0]       # = 1/n^2
+        assert isotropic_coherence(n, B) == pytest.approx(num / den, rel=1e-7, abs=1e-10), n
+    # limits: 1 at n -> 0 (beta K1(beta) -> 1), and a function of n B only
+    assert isotropic_coherence(0.0, B) == 1.0 and isotropic_coherence(1e-9, B) == pytest.approx(1.0, abs=1e-15)
+    assert isotropic_coherence(0.2, 0.8) == pytest.approx(float(isotropic_coherence(0.1, 1.6)), rel=1e-14)
+    with pytest.raises(ValueError, match="track_width = 0"):
+        isotropic_coherence(0.1, 0.0)
+
+
+def test_two_track_synthesis_shares_rho_of_every_left_line():
+    # exact, any seed: on the synthesis grid the right line is rho_k (left line) + sqrt(1 - rho_k^2) a_k e^(i psi_k),
+    # so |R_k - rho_k L_k| = sqrt(1 - rho_k^2) |L_k| line by line (to the FFT's rounding)
+    step, B = 0.1, 1.3
+    road = iso8608("B", 400.0, step=step, seed=11, tracks=2, track_width=B)
+    left, right = (np.fft.rfft(h) for h in road.elevation)
+    n = np.fft.rfftfreq(road.elevation.shape[1], step)
+    rho = isotropic_coherence(n, B)
+    big = np.abs(left) > 1e-6 * np.abs(left).max()
+    assert big.sum() > 1000
+    assert np.allclose(np.abs(right - rho * left)[big], (np.sqrt(1 - rho ** 2) * np.abs(left))[big], rtol=1e-8)
+    assert np.all(np.abs(right[~big]) < 1e-6 * np.abs(left).max())     # outside the band: nothing in either
+
+
+@pytest.fixture(scope="module")
+def long_two_track_road():
+    # 50 km of class C at 0.1 m (500k samples per track): 200 m Welch segments give 499 segments (50 % overlap)
+    # at a resolution of 0.005 cycles/m, and every 0.005 cycles/m holds 250 lines of the synthesis
+    return iso8608("C", 50_000.0, step=0.1, seed=3, tracks=2, track_width=1.6)
+
+
+def test_two_track_psd_of_each_track_is_the_class(long_two_track_road):
+    # Welch (200 m Hann segments) of each track against the class curve, octave band powers. The left track
+    # has exact line amplitudes; the right track's line powers are random (mean a_k^2, the common and the
+    # independent part add with random phase) -- over the 1000 lines of the narrowest band the band power
+    # scatters by ~ 1/sqrt(1000) = 3 %; the Hann window leaks the steep n^-2 slope into 0.02-0.04 cycles/m
+    # by a few % on both tracks: 10 % as the one-track test (measured: left <= 4.0 % in 0.02-0.04 and
+    # <= 1.0 % above, right <= 2.3 %).
+    road, step = long_two_track_road, 0.1
+    for track in (0, 1):
+        n, s = welch(road.elevation[track], fs=1 / step, nperseg=2000, window="hann")
+        for lo, hi in zip([0.02, 0.04, 0.08, 0.16, 0.32, 0.64, 1.28], [0.04, 0.08, 0.16, 0.32, 0.64, 1.28, 2.56]):
+            m = (n >= lo) & (n < hi)
+            ratio = np.trapezoid(s[m], n[m]) / np.trapezoid(iso8608_psd("C", n[m]), n[m])
+            assert abs(ratio - 1) < 0.10, (track, lo, hi, ratio)
+
+
+def test_two_track_coherence_is_the_isotropic_model(long_two_track_road):
+    # scipy.signal.coherence (magnitude-squared, 499 segments of 200 m) against rho^2, octave-band means.
+    # Error budget of a band mean of rho^2: the spread of the synthesis, ~ 2 rho sqrt(1-rho^2)/sqrt(2 L dn)
+    # <= 0.006 for L = 50 km, dn >= 0.02 cycles/m; the estimator's bias ~ (1 - rho^2)^2 / 499 = 0.002 where
+    # rho -> 0; the Hann resolution (0.005 cycles/m) on the slope of rho^2, < 0.003 at 0.02 cycles/m.
+    # 0.02 is three times that budget (measured: |error| <= 0.0051 on this road, <= 0.012 over 6 other seeds).
+    road, step, B = long_two_track_road, 0.1, 1.6
+    n, c = coherence(*road.elevation, fs=1 / step, nperseg=2000)
+    _, p_lr = csd(*road.elevation, fs=1 / step, nperseg=2000)
+    _, p_ll = welch(road.elevation[0], fs=1 / step, nperseg=2000)
+    _, p_rr = welch(road.elevation[1], fs=1 / step, nperseg=2000)
+    rho = isotropic_coherence(n, B)
+    for lo, hi in [(0.02, 0.04), (0.04, 0.08), (0.08, 0.16), (0.16, 0.32), (0.32, 0.64)]:
+        m = (n >= lo) & (n < hi)
+        assert abs(c[m].mean() - (rho[m] ** 2).mean()) < 0.02, (lo, hi, c[m].mean(), (rho[m] ** 2).mean())
+        # the sign too (|.|^2 cannot see it): the normalised real cross-spectrum is rho, the imaginary ~ 0
+        # (no phase between the tracks of an isotropic surface); the same budget without the 1/K bias
+        q = p_lr[m] / np.sqrt(p_ll[m] * p_rr[m])
+        assert abs(q.real.mean() - rho[m].mean()) < 0.02 and abs(q.imag.mean()) < 0.02, (lo, hi)
+    # well beyond n B = 1 the tracks are independent
+    assert c[(n > 1.0) & (n < 2.0)].mean() < 0.01
+
+
+def test_two_track_road_excitation_height_and_errors():
+    road = iso8608("B", 60.0, seed=2, tracks=2, track_width=1.5)
+    assert road.n_tracks == 2 and road.track_width == 1.5 and road.elevation.shape == (2, 1201)
+    assert "two tracks 1.5 m apart" in road.name
+    v, x = 20.0, np.linspace(0, 60, 501)
+    exc = road.excitation(v)
+    assert isinstance(exc, Tracks) and len(exc.tracks) == 2
+    for j in (0, 1):
+        # the same cubic spline in x and in t = x / v, per track (to rounding)
+        assert np.allclose(exc.at(x / v, track=j), road.height(x, track=j), rtol=0, atol=1e-12)
+        assert np.allclose(road.height(x)[j], road.height(x, track=j), rtol=0, atol=0)
+        assert np.array_equal(road.track(j).elevation, road.elevation[j])
+    assert not np.allclose(road.elevation[0], road.elevation[1])
+    with pytest.raises(ValueError, match="track = 2"):
+        road.height(1.0, track=2)
+    with pytest.raises(ValueError, match="tracks = 3: expected 1 or 2"):
+        iso8608("B", 60.0, tracks=3)
+    with pytest.raises(ValueError, match="track_width = 0 m"):
+        iso8608("B", 60.0, tracks=2, track_width=0.0)
+    with pytest.raises(ValueError, match="3 tracks: expected 1 or 2"):
+        SampledRoad(np.arange(5.0), np.zeros((3, 5)))
+
+
+def test_two_track_road_file_round_trip(tmp_path):
+    road = iso8608("C", 30.0, step=0.1, seed=2, tracks=2)
+    p = tmp_path / "road2.csv"
+    write_road(road, p)
+    assert p.read_text().startswith("# ISO 8608 class C, seed 2, two tracks 1.6 m apart (isotropic)\n"
+                                    "distance_m,left_mm,right_mm\n")
+    back = read_road(p)
+    # 9 significant digits in the file
+    assert back.n_tracks == 2 and back.track_width is None        # the width is not in the file
+    assert np.allclose(back.distance, road.distance, rtol=1e-8, atol=1e-12)
+    assert np.allclose(back.elevation, road.elevation, rtol=1e-8, atol=1e-14)
+    assert list(back.to_pandas().columns) == ["distance_m", "left_mm", "right_mm"]
+    assert isinstance(back.excitation(10.0), Tracks)
+
+
+@pytest.mark.parametrize("text,match", [
+    ("distance_m,left_mm\n0,1\n1,2\n2,3\n3,4\n", r"bad\.csv: missing column\(s\) right_mm"),
+    ("distance_m,height_mm,left_mm,right_mm\n0,1,1,1\n1,2,2,2\n2,3,3,3\n3,4,4,4\n",
+     r"bad\.csv: both height_mm and left_mm, right_mm"),
+    ("distance_m,left_mm,right_mm\n0,1,1\n1,2,nan\n2,3,3\n3,4,4\n", r"bad\.csv: row 2 .*right_mm = 'nan'"),
+    ("distance_m,left_mm,right_mm\n0,1,1\n1,2,2\n1,3,3\n3,4,4\n", r"distance_m not strictly increasing at row 3"),
+])
+def test_bad_two_track_road_files(tmp_path, text, match):
+    p = tmp_path / "bad.csv"
+    p.write_text(text)
+    with pytest.raises(RecordError, match=match):
+        read_road(p)
+
+
+def test_two_track_road_file_gap_check(tmp_path):
+    # the gap check of one-track files holds for two tracks: MAX_GAP_STEPS median steps pass, more do not
+    def write(name, gap):
+        x = np.concatenate((np.arange(100) * 0.05, 4.95 + gap * 0.05 + np.arange(100) * 0.05))
+        p = tmp_path / name
+        p.write_text("distance_m,left_mm,right_mm\n" + "".join(f"{v:.6f},1,2\n" for v in x))
+        return p
+    assert read_road(write("ok.csv", MAX_GAP_STEPS)).n_tracks == 2
+    with pytest.raises(RecordError, match=r"bad\.csv: a gap of"):
+        read_road(write("bad.csv", MAX_GAP_STEPS + 1))

@@ -7,22 +7,39 @@ A road is a height profile :math:`h(x)` [m] over the distance :math:`x` [m] alon
 :meth:`Road.excitation` returns it as an :mod:`airspring.excitation` history (``Sampled``,
 or ``Harmonic`` for a sine road) whose "displacement" is the road height [m].
 
+A road has one track (one height per distance) or two: the left and the right wheel path
+at the lateral distance :math:`B` [m] (the vehicle's track width). The excitation of a
+two-track road is an :class:`airspring.excitation.Tracks` (left, then right, over the same
+instants); a one-track road's is as above.
+
 Kinds:
 
 * :func:`iso8608` -- a random road of an ISO 8608 class A..H, one-sided displacement PSD
-  :math:`G_d(n) = G_d(n_0) (n/n_0)^{-2}`, :math:`n_0 = 0.1` cycles/m;
+  :math:`G_d(n) = G_d(n_0) (n/n_0)^{-2}`, :math:`n_0 = 0.1` cycles/m; with ``tracks=2`` a left
+  and a right track with the coherence of an isotropic surface (:func:`isotropic_coherence`);
 * :func:`sine` -- :math:`h = a \sin(2\pi x/\lambda)`;
 * :func:`bump` -- one :math:`1-\cos` obstacle on a flat road;
-* :func:`read_road` -- a measured profile (CSV ``distance_m, height_mm``).
+* :func:`read_road` -- a measured profile (CSV ``distance_m, height_mm``, or
+  ``distance_m, left_mm, right_mm`` for two tracks).
 
-Files are CSV with the columns ``distance_m, height_mm`` (:meth:`Road.to_pandas`,
-:func:`write_road`); ``#`` comment lines are allowed.
+Files are CSV with the columns ``distance_m, height_mm`` (one track) or ``distance_m, left_mm,
+right_mm`` (two tracks) (:meth:`Road.to_pandas`, :func:`write_road`); ``#`` comment lines are
+allowed.
 
 References
 ----------
 .. [1] ISO 8608:2016, Mechanical vibration -- Road surface profiles -- Reporting of measured
    data. Table 3 (classes by the displacement PSD at n0 = 0.1 cycles/m, waviness w = 2) and
    Annex B (synthesis of a profile as a sum of harmonics of random phase).
+.. [2] A. M. A. Kamash, J. D. Robson, "The application of isotropy in road surface modelling",
+   Journal of Sound and Vibration 57(1), 89-100, 1978 (the cross-spectrum of two parallel tracks
+   of an isotropic surface from the spectrum of one track).
+.. [3] K. Bogsjö, "Coherence of road roughness in left and right wheel-path", Vehicle System
+   Dynamics 46(S1), 599-609, 2008 (its closed form for a PSD of waviness w; w = 2:
+   :math:`2\pi n B\,K_1(2\pi n B)`).
+.. [4] X. Liu, H. Wang, Y. Shan, T. He, "Construction of road roughness in left and right wheel
+   paths based on PSD and coherence function", Mechanical Systems and Signal Processing 60-61,
+   668-677, 2015 (a common part in both tracks and an independent perturbation of each).
 """
 from __future__ import annotations
 
@@ -32,18 +49,26 @@ from pathlib import Path
 
 import numpy as np
 
-from .excitation import Harmonic, Sampled
+from .excitation import Harmonic, Sampled, Tracks
 from .io.errors import did_you_mean
 
 __all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",
-           "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "MAX_GAP_STEPS"]
+           "isotropic_coherence", "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "TRACK_COLUMNS",
+           "TRACK_NAMES", "DEFAULT_TRACK_WIDTH", "MAX_GAP_STEPS"]
 
 #: reference spatial frequency of ISO 8608 [cycles/m]
 ISO8608_N0 = 0.1
 #: the geometric mean G_d(n0) [m^3] of each ISO 8608 class (x4 per class)
 ISO8608_CLASSES: dict[str, float] = {c: 16e-6 * 4.0 ** k for k, c in enumerate("ABCDEFGH")}
-#: the columns of a road file
+#: the columns of a road file of one track
 ROAD_COLUMNS = ("distance_m", "height_mm")
+#: the tracks of a two-track road, in order (looking in the direction of travel)
+TRACK_NAMES = ("left", "right")
+#: the columns of a road file of two tracks
+TRACK_COLUMNS = ("distance_m", "left_mm", "right_mm")
+#: lateral distance [m] between the left and the right track of a two-track road unless given: the track
+#: width of a mid-size car (1.5 .. 1.7 m)
+DEFAULT_TRACK_WIDTH = 1.6
 #: longest step of a road file's distance_m, in median steps: a measured profile samples the road at one
 #: spacing (the roads written here too: iso8608, sine and bump are uniform); a step of a hundred spacings is
 #: missing data, across which the cubic spline would invent the road
@@ -53,10 +78,15 @@ MAX_GAP_STEPS = 100.0
 class Road(ABC):
     """What every road profile offers (a thin base class; see the kinds in the module docstring).
 
-    Subclasses define ``length`` [m], :meth:`height` and :meth:`excitation`.
+    Subclasses define ``length`` [m], :meth:`height` and :meth:`excitation`; a road of several
+    tracks also ``n_tracks`` and ``track_width`` [m].
     """
 
     length: float
+    #: number of tracks (wheel paths): 1, or 2 (left, right)
+    n_tracks: int = 1
+    #: lateral distance [m] between the tracks of a two-track road (None: one track, or not known)
+    track_width: float | None = None
 
     @abstractmethod
     def height(self, x) -> np.ndarray:
@@ -79,10 +109,12 @@ class Road(ABC):
         return self.length / 1000
 
     def to_pandas(self):
-        """The profile as a DataFrame with the columns ``distance_m, height_mm``."""
+        """The profile as a DataFrame: ``distance_m, height_mm`` (one track) or ``distance_m, left_mm, right_mm``."""
         import pandas as pd
         x, h = self.samples()
-        return pd.DataFrame({"distance_m": x, "height_mm": h * 1e3})
+        if np.ndim(h) == 1:
+            return pd.DataFrame({"distance_m": x, "height_mm": h * 1e3})
+        return pd.DataFrame({"distance_m": x, **{f"{name}_mm": row * 1e3 for name, row in zip(TRACK_NAMES, h)}})
 
 
 def _speed(speed_m_s: float) -> float:
@@ -100,44 +132,83 @@ class SampledRoad(Road):
     distance : ndarray
         Strictly increasing distances [m], starting anywhere (>= 4 samples); shifted to start at 0.
     elevation : ndarray
-        Heights [m] there.
+        Heights [m] there: shape ``(N,)`` for one track, ``(2, N)`` for two (left, right).
     name : str
         What it is (a file name, ``"ISO 8608 class C, seed 1"``...).
+    track_width : float, optional
+        Lateral distance [m] between the two tracks, where known (a two-track road only).
     """
 
     distance: np.ndarray
     elevation: np.ndarray
     name: str = "sampled road"
+    track_width: float | None = None
     _spline: object = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         x = np.asarray(self.distance, float)
         h = np.asarray(self.elevation, float)
-        if x.ndim != 1 or x.shape != h.shape or x.size < 4:
-            raise ValueError(f"{self.name}: expected matching 1-D distance and height arrays (>= 4 samples)")
+        if h.ndim == 2 and h.shape[0] == 1:
+            h = h[0]
+        if x.ndim != 1 or h.ndim not in (1, 2) or h.shape[-1] != x.size or x.size < 4:
+            raise ValueError(f"{self.name}: expected a 1-D distance array and heights of the same length, one row "
+                             "per track (>= 4 samples)")
+        if h.ndim == 2 and h.shape[0] != len(TRACK_NAMES):
+            raise ValueError(f"{self.name}: {h.shape[0]} tracks: expected 1 or {len(TRACK_NAMES)} (left, right)")
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(h))):
             raise ValueError(f"{self.name}: distances and heights must be finite")
         if np.any(np.diff(x) <= 0):
             raise ValueError(f"{self.name}: distance must be strictly increasing")
+        if self.track_width is not None and not (h.ndim == 2 and np.isfinite(self.track_width)
+                                                 and self.track_width > 0):
+            raise ValueError(f"{self.name}: track_width = {self.track_width:g} m: expected a positive width, "
+                             "and only for a road of two tracks")
         from scipy.interpolate import CubicSpline
         object.__setattr__(self, "distance", x - x[0])
         object.__setattr__(self, "elevation", h)
-        object.__setattr__(self, "_spline", CubicSpline(x - x[0], h))
+        object.__setattr__(self, "_spline", CubicSpline(x - x[0], h, axis=h.ndim - 1))
 
     @property
     def length(self) -> float:
         return float(self.distance[-1])
 
-    def height(self, x) -> np.ndarray:
-        """Height [m] at ``x`` [m] (the cubic spline through the samples; held outside the record)."""
-        return self._spline(np.clip(np.asarray(x, float), 0.0, self.length))
+    @property
+    def n_tracks(self) -> int:
+        """Number of tracks: 1, or 2 (left, right)."""
+        return 1 if self.elevation.ndim == 1 else self.elevation.shape[0]
+
+    def height(self, x, track: int | None = None) -> np.ndarray:
+        """Height [m] at ``x`` [m] (the cubic spline through the samples; held outside the record).
+
+        ``track``: None, every track (a two-track road: one row per track); 0 (left), 1 (right).
+        """
+        h = self._spline(np.clip(np.asarray(x, float), 0.0, self.length))
+        if track is None:
+            return h
+        if track not in range(self.n_tracks):
+            raise ValueError(f"{self.name}: track = {track}: expected 0 .. {self.n_tracks - 1}")
+        return h if self.n_tracks == 1 else h[track]
+
+    def track(self, j: int) -> "SampledRoad":
+        """Track ``j`` (0 left, 1 right) as a one-track road (its heights, the same spline)."""
+        if j not in range(self.n_tracks):
+            raise ValueError(f"{self.name}: track = {j}: expected 0 .. {self.n_tracks - 1}")
+        if self.n_tracks == 1:
+            return self
+        return SampledRoad(self.distance, self.elevation[j], name=f"{self.name}, {TRACK_NAMES[j]} track")
 
     def samples(self):
         return self.distance, self.elevation
 
-    def excitation(self, speed_m_s: float) -> Sampled:
-        """``Sampled(time = distance / v, displacement = height)`` [s, m]: the same cubic spline in time."""
-        return Sampled(self.distance / _speed(speed_m_s), self.elevation)
+    def excitation(self, speed_m_s: float) -> Sampled | Tracks:
+        """The road over time ``t = distance / v`` [s] at the speed ``speed_m_s`` [m/s]: the same cubic splines.
+
+        One track: ``Sampled(time, height)``; two: ``Tracks(time, [left, right])`` [s, m].
+        """
+        time = self.distance / _speed(speed_m_s)
+        if self.n_tracks == 1:
+            return Sampled(time, self.elevation)
+        return Tracks(time, tuple(self.elevation))
 
 
 @dataclass(frozen=True, eq=False)
@@ -212,9 +283,64 @@ def _class_value(road_class) -> float:
     return ISO8608_CLASSES[key]
 
 
+def isotropic_coherence(n, track_width: float = DEFAULT_TRACK_WIDTH) -> np.ndarray:
+    r"""The left/right coherence of an isotropic road surface with the ISO 8608 PSD (waviness 2).
+
+    An isotropic surface has a two-dimensional spectrum that depends on :math:`|\kappa|` only.
+    Kamash and Robson [2]_ express the cross-spectrum of two parallel tracks :math:`B` apart
+    through it; for the one-track PSD :math:`G_d(n) \propto n^{-w}` it is real, and Bogsjö [3]_
+    gives it in closed form. For the ISO 8608 waviness :math:`w = 2`
+    (two-dimensional spectrum :math:`\propto |\kappa|^{-3}`):
+
+    .. math::
+        \rho(n) = \frac{G_{lr}(n)}{G_d(n)}
+                 = \frac{\int (n^2+m^2)^{-3/2} \cos(2\pi m B)\,dm}{\int (n^2+m^2)^{-3/2}\,dm}
+                 = \beta K_1(\beta), \qquad \beta = 2\pi n B,
+
+    with :math:`K_1` the modified Bessel function of the second kind. :math:`\rho` falls from 1
+    (:math:`n \to 0`: long waves lift both tracks alike) to 0.60 at :math:`nB = 0.16`, 0.11 at
+    :math:`nB = 0.5` and :math:`< 10^{-2}` beyond :math:`nB = 1`. The magnitude-squared coherence
+    (what :func:`scipy.signal.coherence` estimates) is :math:`\rho^2`.
+
+    This model is chosen over the empirical fits to measured roads (Ammon's, Sayers') because it
+    has no fitted parameter: it follows from isotropy and the class's own PSD exponent, so it
+    is consistent with the ISO 8608 spectrum each track keeps. Measured roads are often less
+    coherent at long wavelengths than an isotropic surface (crossfall, lane edges).
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequency [cycles/m], >= 0.
+    track_width : float
+        :math:`B` [m], the lateral distance between the tracks, > 0.
+
+    Returns
+    -------
+    ndarray
+        :math:`\rho(n)` in (0, 1] (dimensionless).
+
+    References
+    ----------
+    Kamash and Robson [2]_; Bogsjö [3]_ (module docstring).
+
+    Examples
+    --------
+    >>> round(float(isotropic_coherence(0.1, 1.6)), 4)    # beta = 1.005
+    0.5997
+    """
+    if not (np.isfinite(track_width) and track_width > 0):
+        raise ValueError(f"track_width = {track_width:g} m: expected a positive width")
+    from scipy.special import k1e
+    beta = 2 * np.pi * np.abs(np.asarray(n, float)) * track_width
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        rho = beta * k1e(beta) * np.exp(-beta)         # k1e(b) = exp(b) K_1(b): no overflow of K_1 near 0
+    return np.where(beta > 0, rho, 1.0)
+
+
 def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None = None,
-            band: tuple[float, float] = (0.01, 10.0)) -> SampledRoad:
-    r"""A random road profile of an ISO 8608 class.
+            band: tuple[float, float] = (0.01, 10.0), *, tracks: int = 1,
+            track_width: float = DEFAULT_TRACK_WIDTH) -> SampledRoad:
+    r"""A random road profile of an ISO 8608 class (one track, or a left and a right track).
 
     The profile is a sum of harmonics of random phase (ISO 8608 Annex B) on the frequency grid
     of a discrete Fourier transform, :math:`n_k = k/(N\Delta x)`:
@@ -227,6 +353,19 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
     ``band``; its one-sided PSD is :math:`G_d(n)` there and zero outside. The lowest frequency
     present is :math:`\max(\text{band}_0, 1/\text{length})`: a road shorter than 50 m has no
     content below 1/length > 0.02 cycles/m.
+
+    Two tracks (``tracks=2``): the left track is the one-track road of the same seed; the right
+    track shares, per spectral line, the part :math:`\rho_k` of the left line and adds an
+    independent line of random phase :math:`\psi_k` (drawn after the left phases):
+
+    .. math::
+        c^R_k = a_k \left(\rho_k e^{i\varphi_k} + \sqrt{1-\rho_k^2}\,e^{i\psi_k}\right),
+        \qquad \rho_k = \rho(n_k) \;(:func:`isotropic_coherence`),
+
+    so that over the random phases :math:`E|c^R_k|^2 = a_k^2` (the right track keeps the class
+    PSD) and :math:`E[c^L_k \overline{c^R_k}] = \rho_k a_k^2`: the cross-spectrum of an
+    isotropic surface, :math:`G_{lr} = \rho\,G_d`, magnitude-squared coherence :math:`\rho^2`
+    (a common and an independent part, as Liu et al. [4]_ construct the two wheel paths).
 
     Parameters
     ----------
@@ -241,10 +380,16 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
         Seed of the ``numpy.random.Generator``; the same seed gives the same road.
     band : (float, float)
         Spatial frequencies [cycles/m] that carry the spectrum. Default 0.01 .. 10.
+    tracks : int
+        1 (default) or 2 (left, right).
+    track_width : float
+        Lateral distance [m] between the two tracks (``tracks=2``), > 0. Default
+        :data:`DEFAULT_TRACK_WIDTH`.
 
     Returns
     -------
     SampledRoad
+        Heights of shape ``(N,)`` (one track) or ``(2, N)`` (left, right).
 
     References
     ----------
@@ -255,8 +400,15 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
     >>> road = iso8608("C", 200.0, seed=1)
     >>> road.length, len(road.distance)
     (200.0, 4001)
+    >>> two = iso8608("C", 200.0, seed=1, tracks=2)
+    >>> two.n_tracks, bool((two.elevation[0] == road.elevation).all())
+    (2, True)
     """
     _class_value(road_class)
+    if tracks not in (1, 2):
+        raise ValueError(f"ISO 8608 road: tracks = {tracks}: expected 1 or 2 (left, right)")
+    if tracks == 2 and not (np.isfinite(track_width) and track_width > 0):
+        raise ValueError(f"ISO 8608 road: track_width = {track_width:g} m: expected a positive width")
     for key, v in (("length", length), ("step", step)):
         if not (np.isfinite(v) and v > 0):
             raise ValueError(f"ISO 8608 road: {key} = {v} m: expected a positive length")
@@ -281,7 +433,13 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
     h = np.fft.irfft(spectrum, n=n_samples)
     x = np.arange(n_samples) * step
     label = f"ISO 8608 class {str(road_class).strip().upper()}" + ("" if seed is None else f", seed {seed}")
-    return SampledRoad(x, h, name=label)
+    if tracks == 1:
+        return SampledRoad(x, h, name=label)
+    own = rng.uniform(0.0, 2 * np.pi, size=n.size)   # after the left phases: the left track is the 1-track road
+    rho = isotropic_coherence(n, track_width)
+    right = np.fft.irfft(spectrum * (rho + np.sqrt(1 - rho ** 2) * np.exp(1j * (own - phase))), n=n_samples)
+    return SampledRoad(x, np.vstack((h, right)), name=f"{label}, two tracks {track_width:g} m apart (isotropic)",
+                       track_width=float(track_width))
 
 
 def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
@@ -349,10 +507,13 @@ def bump(length: float, height: float, *, start: float = 5.0, run_out: float = 2
 
 
 def read_road(path) -> SampledRoad:
-    """Read a measured road profile: a CSV file with the columns ``distance_m, height_mm``.
+    """Read a measured road profile: CSV ``distance_m, height_mm`` (one track) or ``distance_m, left_mm, right_mm``.
 
+    A file with a ``left_mm`` or a ``right_mm`` column is a road of two tracks (both needed; not
+    together with ``height_mm``); the track width is not in the file (``track_width`` None).
     ``#`` comment lines and extra columns are allowed; distances strictly increasing (they
-    are shifted to start at 0); at least 4 rows.
+    are shifted to start at 0); at least 4 rows; no gap longer than :data:`MAX_GAP_STEPS`
+    median steps.
 
     Raises
     ------
@@ -382,7 +543,8 @@ def read_road(path) -> SampledRoad:
     except UnicodeDecodeError:
         raise RecordError(f"{path}: not a text CSV file (binary content); expected the columns "
                           f"{', '.join(ROAD_COLUMNS)}") from None
-    cols, _ = _read_table(path, ROAD_COLUMNS, min_rows=4)
+    columns = _road_columns(path, head)
+    cols, _ = _read_table(path, columns, min_rows=4)
     x = cols["distance_m"]
     bad = np.flatnonzero(np.diff(x) <= 0)
     if bad.size:
@@ -390,7 +552,24 @@ def read_road(path) -> SampledRoad:
         raise RecordError(f"{path}: distance_m not strictly increasing at row {r} "
                           f"({x[r - 2]:.9g} m, then {x[r - 1]:.9g} m)")
     _check_gaps(path, x)
-    return SampledRoad(x, cols["height_mm"] * 1e-3, name=path.name)
+    heights = np.vstack([cols[c] for c in columns[1:]]) * 1e-3
+    return SampledRoad(x, heights, name=path.name)
+
+
+def _road_columns(path, head: bytes) -> tuple:
+    """:data:`ROAD_COLUMNS` or :data:`TRACK_COLUMNS`, by the header line of the file (its first 64 KiB)."""
+    from .io.records import RecordError
+    import csv
+    names = []
+    for line in head.decode("utf-8-sig", errors="ignore").splitlines():
+        if line.strip() and not line.strip().startswith("#"):
+            names = [f.strip() for f in next(csv.reader([line.strip()]))]
+            break
+    two = [c for c in TRACK_COLUMNS[1:] if c in names]
+    if two and ROAD_COLUMNS[1] in names:
+        raise RecordError(f"{path}: both {ROAD_COLUMNS[1]} and {', '.join(two)}: expected the columns "
+                          f"{', '.join(ROAD_COLUMNS)} (one track) or {', '.join(TRACK_COLUMNS)} (two tracks)")
+    return TRACK_COLUMNS if two else ROAD_COLUMNS
 
 
 def _check_gaps(path, x) -> None:
@@ -408,7 +587,10 @@ def _check_gaps(path, x) -> None:
 
 
 def write_road(road: Road, path, header: str | None = None) -> None:
-    """Write ``road`` as CSV ``distance_m, height_mm`` (``header``: ``#`` comment lines first)."""
+    """Write ``road`` as CSV ``distance_m, height_mm``, or ``distance_m, left_mm, right_mm`` for two tracks.
+
+    ``header``: ``#`` comment lines first (default: the road's name).
+    """
     frame = road.to_pandas()
     text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "")).splitlines())
     text += frame.to_csv(index=False, float_format="%.9g", lineterminator="\n")

@@ -1,8 +1,9 @@
 """``airspring road``: road profile files (ISO 8608 random roads, sine roads, 1-cos bumps).
 
 Every subcommand writes one CSV ``distance_m, height_mm`` (a ``#`` comment line saying what it
-is), accepted wherever a road is (``airspring vehicle ride --road FILE.csv``). Lengths in m,
-heights and amplitudes in mm.
+is), accepted wherever a road is (``airspring vehicle ride --road FILE.csv``); ``iso8608
+--tracks 2`` writes ``distance_m, left_mm, right_mm`` (two tracks ``--track-width`` apart).
+Lengths in m, heights and amplitudes in mm.
 """
 from __future__ import annotations
 
@@ -11,8 +12,10 @@ import tempfile
 from pathlib import Path
 from typing import Annotated, Optional
 
+import numpy as np
 import typer
 
+from ..road import DEFAULT_TRACK_WIDTH, TRACK_NAMES
 from .options import _opt
 from .support import fail, finite, num, positive, user_errors
 
@@ -52,9 +55,15 @@ def _write(out: Path, road) -> None:
         Path(tmp).unlink(missing_ok=True)
         raise
     x, h = road.samples()
-    typer.echo(f"{out}: {road.name}, {len(x)} samples over {num(road.length, 6)} m, "
-               f"height rms {num(float(h.std()) * 1e3, 4)} mm, range {num(float(h.min()) * 1e3, 4)}.."
-               f"{num(float(h.max()) * 1e3, 4)} mm")
+    if np.ndim(h) == 1:
+        typer.echo(f"{out}: {road.name}, {len(x)} samples over {num(road.length, 6)} m, "
+                   f"height rms {num(float(h.std()) * 1e3, 4)} mm, range {num(float(h.min()) * 1e3, 4)}.."
+                   f"{num(float(h.max()) * 1e3, 4)} mm")
+        return
+    tracks = ", ".join(f"{name} rms {num(float(row.std()) * 1e3, 4)} mm" for name, row in zip(TRACK_NAMES, h))
+    corr = float(np.corrcoef(h)[0, 1])
+    typer.echo(f"{out}: {road.name}, {len(x)} samples over {num(road.length, 6)} m, {tracks}, "
+               f"left/right correlation {num(corr, 3)}")
 
 
 def _umask() -> int:
@@ -68,19 +77,35 @@ def iso8608(road_class: Annotated[str, _opt("--class", metavar="A..H", help="ISO
             length: Length, out: OutFile,
             step: Annotated[float, _opt("--step", metavar="M", help="Sample spacing in m (default 0.05).")] = 0.05,
             seed: Annotated[Optional[int], _opt("--seed", metavar="N",
-                                                help="Random seed (the same seed gives the same road).")] = None):
+                                                help="Random seed (the same seed gives the same road).")] = None,
+            tracks: Annotated[int, _opt("--tracks", metavar="1|2",
+                                        help="1 (distance_m, height_mm) or 2 tracks (distance_m, left_mm, "
+                                             "right_mm) with the coherence of an isotropic road.")] = 1,
+            track_width: Annotated[Optional[float], _opt(
+                "--track-width", metavar="M",
+                help=f"Lateral distance of the two tracks in m (with --tracks 2; default {DEFAULT_TRACK_WIDTH:g}).")]
+            = None):
     """A random road of an ISO 8608 class: displacement PSD G_d(n0) (n/n0)^-2, n0 = 0.1 cycles/m.
 
     The spectrum is carried from 0.01 cycles/m (or 1/length, if higher) to 10 cycles/m (or the
-    Nyquist frequency 1/(2 step), if lower).
+    Nyquist frequency 1/(2 step), if lower). With --tracks 2 the left track is the one-track road
+    of the same seed; the right track has the same PSD and the left/right coherence of an
+    isotropic surface, 2 pi n B K1(2 pi n B) at the track width B (Kamash and Robson; Bogsjo).
     """
     with user_errors():
         positive("--length", length, "m")
         positive("--step", step, "m")
         if seed is not None and seed < 0:
             fail(f"--seed = {seed}: expected a non-negative integer")
+        if tracks not in (1, 2):
+            fail(f"--tracks = {tracks}: expected 1 (one track) or 2 (left and right)")
+        if track_width is not None:
+            positive("--track-width", track_width, "m")
+            if tracks == 1:
+                fail(f"--track-width = {track_width:g} m: only with --tracks 2 (a one-track road has no width)")
         from .. import road as roads
-        _write(out, roads.iso8608(road_class, length, step=step, seed=seed))
+        _write(out, roads.iso8608(road_class, length, step=step, seed=seed, tracks=tracks,
+                                  track_width=DEFAULT_TRACK_WIDTH if track_width is None else track_width))
 
 
 @group.command("sine")
