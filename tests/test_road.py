@@ -254,6 +254,10 @@ def test_two_track_road_excitation_height_and_errors():
         assert np.allclose(road.height(x)[j], road.height(x, track=j), rtol=0, atol=0)
         assert np.array_equal(road.track(j).elevation, road.elevation[j])
     assert not np.allclose(road.elevation[0], road.elevation[1])
+    # the range of the excitation spans both tracks (samples and turning points of both splines)
+    ranges = [t.range for t in exc.tracks]
+    assert exc.range == (min(r[0] for r in ranges), max(r[1] for r in ranges))
+    assert exc.range[0] <= road.elevation.min() and exc.range[1] >= road.elevation.max()
     with pytest.raises(ValueError, match="track = 2"):
         road.height(1.0, track=2)
     with pytest.raises(ValueError, match="tracks = 3: expected 1 or 2"):

@@ -267,6 +267,12 @@ class Tracks:
         """The tracks as :class:`Sampled` histories."""
         return self._tracks
 
+    @property
+    def range(self) -> tuple[float, float]:
+        """Lowest and highest height [m] of any track (samples and turning points of the splines)."""
+        lo, hi = zip(*(t.range for t in self._tracks))
+        return float(min(lo)), float(max(hi))
+
     def kernel_arrays(self):
         """The knots and every track's spline coefficients, track after track (4 per knot)."""
         coef = [t.kernel_arrays()[3] for t in self._tracks]

@@ -304,8 +304,8 @@ def isotropic_coherence(n, track_width: float = DEFAULT_TRACK_WIDTH) -> np.ndarr
 
     This model is chosen over the empirical fits to measured roads (Ammon's, Sayers') because it
     has no fitted parameter: it follows from isotropy and the class's own PSD exponent, so it
-    is consistent with the ISO 8608 spectrum each track keeps. Measured roads are often less
-    coherent at long wavelengths than an isotropic surface (crossfall, lane edges).
+    is consistent with the ISO 8608 spectrum each track keeps. A measured road departs from
+    isotropy where it has crossfall, ruts or lane edges.
 
     Parameters
     ----------
