@@ -130,6 +130,12 @@ def test_measured_road_with_comments_and_offset(tmp_path):
     ("distance_m,height_mm\n0,1\n1,nan\n2,3\n3,4\n", r"bad\.csv: row 2 .*height_mm = 'nan' is not a finite"),
     ("distance_m,height_mm\n0,1\n1,2\n1,3\n3,4\n", r"bad\.csv: distance_m not strictly increasing at row 3"),
     ("distance_m,height_mm\n0,1\n1,2\n", r"bad\.csv: 2 data row\(s\); at least 4"),
+    # two tracks: both columns needed, not beside height_mm; the row checks as for one track
+    ("distance_m,left_mm\n0,1\n1,2\n2,3\n3,4\n", r"bad\.csv: missing column\(s\) right_mm"),
+    ("distance_m,height_mm,left_mm,right_mm\n0,1,1,1\n1,2,2,2\n2,3,3,3\n3,4,4,4\n",
+     r"bad\.csv: both height_mm and left_mm, right_mm"),
+    ("distance_m,left_mm,right_mm\n0,1,1\n1,2,nan\n2,3,3\n3,4,4\n", r"bad\.csv: row 2 .*right_mm = 'nan'"),
+    ("distance_m,left_mm,right_mm\n0,1,1\n1,2,2\n1,3,3\n3,4,4\n", r"distance_m not strictly increasing at row 3"),
 ])
 def test_bad_road_files(tmp_path, text, match):
     p = tmp_path / "bad.csv"
@@ -281,20 +287,6 @@ def test_two_track_road_file_round_trip(tmp_path):
     assert np.allclose(back.elevation, road.elevation, rtol=1e-8, atol=1e-14)
     assert list(back.to_pandas().columns) == ["distance_m", "left_mm", "right_mm"]
     assert isinstance(back.excitation(10.0), Tracks)
-
-
-@pytest.mark.parametrize("text,match", [
-    ("distance_m,left_mm\n0,1\n1,2\n2,3\n3,4\n", r"bad\.csv: missing column\(s\) right_mm"),
-    ("distance_m,height_mm,left_mm,right_mm\n0,1,1,1\n1,2,2,2\n2,3,3,3\n3,4,4,4\n",
-     r"bad\.csv: both height_mm and left_mm, right_mm"),
-    ("distance_m,left_mm,right_mm\n0,1,1\n1,2,nan\n2,3,3\n3,4,4\n", r"bad\.csv: row 2 .*right_mm = 'nan'"),
-    ("distance_m,left_mm,right_mm\n0,1,1\n1,2,2\n1,3,3\n3,4,4\n", r"distance_m not strictly increasing at row 3"),
-])
-def test_bad_two_track_road_files(tmp_path, text, match):
-    p = tmp_path / "bad.csv"
-    p.write_text(text)
-    with pytest.raises(RecordError, match=match):
-        read_road(p)
 
 
 def test_two_track_road_file_gap_check(tmp_path):
