@@ -32,14 +32,14 @@ References
    data. Table 3 (classes by the displacement PSD at n0 = 0.1 cycles/m, waviness w = 2) and
    Annex B (synthesis of a profile as a sum of harmonics of random phase).
 .. [2] A. M. A. Kamash, J. D. Robson, "The application of isotropy in road surface modelling",
-   Journal of Sound and Vibration 57(1), 89-100, 1978 (the cross-spectrum of two parallel tracks
+   Journal of Sound and Vibration 57(1), 1978 (the cross-spectrum of two parallel tracks
    of an isotropic surface from the spectrum of one track).
 .. [3] K. Bogsjö, "Coherence of road roughness in left and right wheel-path", Vehicle System
-   Dynamics 46(S1), 599-609, 2008 (its closed form for a PSD of waviness w; w = 2:
-   :math:`2\pi n B\,K_1(2\pi n B)`).
+   Dynamics 46(S1), 2008 (the coherence of isotropic surfaces with a PSD of waviness w, against
+   measured roads).
 .. [4] X. Liu, H. Wang, Y. Shan, T. He, "Construction of road roughness in left and right wheel
    paths based on PSD and coherence function", Mechanical Systems and Signal Processing 60-61,
-   668-677, 2015 (a common part in both tracks and an independent perturbation of each).
+   2015 (a common part in both tracks and an independent perturbation of each).
 """
 from __future__ import annotations
 
@@ -288,9 +288,10 @@ def isotropic_coherence(n, track_width: float = DEFAULT_TRACK_WIDTH) -> np.ndarr
 
     An isotropic surface has a two-dimensional spectrum that depends on :math:`|\kappa|` only.
     Kamash and Robson [2]_ express the cross-spectrum of two parallel tracks :math:`B` apart
-    through it; for the one-track PSD :math:`G_d(n) \propto n^{-w}` it is real, and Bogsjö [3]_
-    gives it in closed form. For the ISO 8608 waviness :math:`w = 2`
-    (two-dimensional spectrum :math:`\propto |\kappa|^{-3}`):
+    through it; for the one-track PSD :math:`G_d(n) \propto n^{-w}` it is real (Bogsjö [3]_
+    compares it with measured roads). For the ISO 8608 waviness :math:`w = 2` (two-dimensional
+    spectrum :math:`\propto |\kappa|^{-3}`) the integral is the cosine transform
+    :math:`\int_0^\infty (1+u^2)^{-3/2}\cos(\beta u)\,du = \beta K_1(\beta)`:
 
     .. math::
         \rho(n) = \frac{G_{lr}(n)}{G_d(n)}
