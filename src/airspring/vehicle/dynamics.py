@@ -134,7 +134,7 @@ class RideResult:
         r"""Comfort and road holding of the ride, with the integrator's effort.
 
         ``body_accel_rms_m_s2``, ``body_accel_wk_rms_m_s2`` (ISO 2631-1 W_k weighted,
-        :func:`airspring.comfort.weighted_rms`), ``wheel_load_ratio_rms`` (standard deviation of
+        :func:`airspring.vehicle.comfort.weighted_rms`), ``wheel_load_ratio_rms`` (standard deviation of
         the tire force over the static wheel load), ``stroke_rms_mm`` (the rms of the stroke from
         static equilibrium: the mean drift and the dynamic stroke together,
         :math:`\sqrt{\bar s^2 + \sigma_s^2}`), ``stroke_mean_drift_mm`` (:math:`\bar s`, the mean
@@ -234,7 +234,7 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = RIDE_OU
     road : object
         Anything with ``.excitation(speed_m_s)`` returning a :class:`~airspring.excitation.Harmonic`
         or :class:`~airspring.excitation.Sampled` of the road height [m] over time [s], and
-        ``.length`` [m] (the roads of :mod:`airspring.road`).
+        ``.length`` [m] (the roads of :mod:`airspring.vehicle.road`).
     speed : float
         [m/s], > 0.
     t_out : ndarray, optional

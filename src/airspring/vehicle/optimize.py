@@ -4,7 +4,7 @@ The paper's Figure 1 is the conflict of a suspension: ride comfort (small body a
 against driving safety (small wheel-load fluctuation). An LFD tuned for comfort damps too
 little at small road amplitudes, where the wheel-hop resonance (10-15 Hz) makes the wheel
 load fluctuate: micro juddering. :func:`optimize` varies configuration values of a quarter
-car (:mod:`airspring.design` paths such as ``valve[0].area``) between bounds and searches
+car (:mod:`airspring.vehicle.design` paths such as ``valve[0].area``) between bounds and searches
 the Pareto set of the chosen objectives with pymoo's NSGA-II; every design is evaluated by the
 compiled quarter car (:mod:`airspring.vehicle.dynamics`) on the sweep executors (a local process pool
 or any ``concurrent.futures.Executor``, e.g. dask).
@@ -115,7 +115,7 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
         A complete quarter-car configuration (TOML dict with ``[vehicle]``).
     objective_names : sequence of str
         Keys of :data:`OBJECTIVES`.
-    road : airspring.road.Road
+    road : airspring.vehicle.road.Road
     speed : float
         [m/s].
     judder_amplitude : float
@@ -339,8 +339,8 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
     base : dict
         The starting quarter-car configuration (a TOML dict with ``[vehicle]``).
     variables : sequence of DesignVariable
-        What is varied (:func:`airspring.design.parse_vary`).
-    road : airspring.road.Road
+        What is varied (:func:`airspring.vehicle.design.parse_vary`).
+    road : airspring.vehicle.road.Road
         The road of the ``comfort`` and ``road_holding`` objectives.
     speed : float
         [m/s], > 0.
@@ -365,8 +365,8 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
     Examples
     --------
     >>> from airspring.io.quantities import load_toml
-    >>> from airspring.design import parse_vary
-    >>> from airspring.road import iso8608
+    >>> from airspring.vehicle.design import parse_vary
+    >>> from airspring.vehicle.road import iso8608
     >>> base = load_toml("examples/quarter_car.toml")
     >>> r = optimize(base, [parse_vary("valve[0].area=2mm^2:12mm^2", base)], iso8608("B", 20.0, seed=1), 20.0,
     ...              population=4, generations=2, judder_frequencies=[8, 12, 16], workers=1, progress=False)
