@@ -56,20 +56,31 @@ def load_config(path) -> dict:
     veh = raw["vehicle"]
     vehicle = dict(M=_q(veh["body_mass"]), m=_q(veh["wheel_mass"]), kt=_q(veh["tire_stiffness"]),
                    ct=_q(veh.get("tire_damping", 0.0)), g=_q(veh.get("gravity", G_STANDARD)))
-    init = raw.setdefault("initial", {})
+    cfg = load_lfd(raw, vehicle["M"] * vehicle["g"])
+    cfg.update(vehicle)
+    return cfg
+
+
+def load_lfd(raw: dict, load: float) -> dict:
+    """The LFD of the parsed TOML ``raw`` (SI), levelled on the static ``load`` [N] without an initial pressure.
+
+    baseline.py's reader plus the bellows elements; ``levelled`` says whether p_0 was set here:
+    p_0 = p_a + load / sum A_T,i.
+    """
+    raw = dict(raw, initial=dict(raw.get("initial", {})))
+    init = raw["initial"]
     levelled = "pressure" not in init
     if levelled:
         if "load" in init:
             raise NotImplementedError("the peer levels the LFD on the body only (no [initial] load)")
         AT = sum(_q(ch["bearing_area"]) for ch in raw["chamber"])
         p_a = _q(raw.get("ambient", {}).get("pressure", "1 bar"))
-        init["pressure"] = f"{p_a + vehicle['M'] * vehicle['g'] / AT} Pa"
+        init["pressure"] = f"{p_a + load / AT} Pa"
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:   # baseline.load_config reads a file: the levelled table
         levelled_path = Path(tmp) / "lfd.toml"
         levelled_path.write_text(_toml_dump(raw))
         cfg = _lfd.load_config(levelled_path)
-    cfg.update(vehicle)
     cfg["levelled"] = levelled
     spring, damping, maxwell_c, maxwell_tau = 0.0, 0.0, [], []
     elements = list(raw.get("element", []))
@@ -120,8 +131,14 @@ def _toml_dump(data: dict, prefix: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
-def make_rhs(cfg: dict, road):
-    """``rhs(t, y)`` and ``outputs(t, y)``; ``road(t) -> (u, udot)``."""
+def make_strut(cfg: dict, ig: int = 0, iq: int | None = None):
+    """One LFD as a strut of a vehicle: ``force(y, z, zdot)`` and ``derivs(y, z, zdot, p)``.
+
+    Its chamber states ``m_1..m_n, U_1..U_n`` are ``y[ig:ig + 2n]``, its Maxwell branch forces
+    ``y[iq:iq + nq]`` (default right after the chambers). ``force`` returns the strut force
+    F(z, zdot) [N] (gas + bellows) and the pressures [Pa]; ``derivs`` the time derivatives of the
+    chamber states and of the branch forces (two lists) at compression ``z`` [m] and rate ``zdot`` [m/s].
+    """
     kappa, R = cfg["kappa"], cfg["R"]
     cv, cp = R / (kappa - 1.0), kappa * R / (kappa - 1.0)
     km1 = kappa - 1.0
@@ -129,32 +146,27 @@ def make_rhs(cfg: dict, road):
     V0, A, AT = list(cfg["V0"]), list(cfg["A"]), list(cfg["AT"])
     hAW = [cfg["h"] * aw for aw in cfg["AW"]]
     n = len(V0)
-    M, m, kt, ct, g = cfg["M"], cfg["m"], cfg["kt"], cfg["ct"], cfg["g"]
     ks, cd = cfg["spring"], cfg["damping"]
     mc, mt = list(cfg["maxwell_c"]), list(cfg["maxwell_tau"])
     nq = len(mc)
-    W = (M + m) * g
+    iq = ig + 2 * n if iq is None else iq
     pi_star = (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
     e1, e2, kk = 2.0 / kappa, (kappa + 1.0) / kappa, kappa / (kappa - 1.0)
     psi_star = math.sqrt(kk * (pi_star ** e1 - pi_star ** e2))
     valves = [(v["i"], v["j"], v["alpha"] * v["area"] * math.sqrt(2.0 / R), v["pi_lam"],
                math.sqrt(kk * (v["pi_lam"] ** e1 - v["pi_lam"] ** e2)) / (1.0 - v["pi_lam"]))
               for v in cfg["valves"]]
-    ib = 2 * n
+    iU = ig + n
 
-    def lfd(y, z, zdot):
-        p = [km1 * y[n + k] / (V0[k] - A[k] * z) for k in range(n)]
+    def force(y, z, zdot):
+        p = [km1 * y[iU + k] / (V0[k] - A[k] * z) for k in range(n)]
         F = sum((p[k] - p_a) * AT[k] for k in range(n)) + ks * z + cd * zdot
         for k in range(nq):
-            F += y[ib + 4 + k]
+            F += y[iq + k]
         return F, p
 
-    def rhs(t, y):
-        xb, vb, xw, vw = y[ib], y[ib + 1], y[ib + 2], y[ib + 3]
-        z, zdot = xw - xb, vw - vb
-        u, udot = road(t)
-        F, p = lfd(y, z, zdot)
-        T = [y[n + k] / (y[k] * cv) for k in range(n)]
+    def derivs(y, z, zdot, p):
+        T = [y[iU + k] / (y[ig + k] * cv) for k in range(n)]
         dm = [0.0] * n
         dU = [p[k] * A[k] * zdot + hAW[k] * (T_a - T[k]) for k in range(n)]
         for i, j, cA, pl, slope in valves:
@@ -168,11 +180,28 @@ def make_rhs(cfg: dict, road):
             H = cp * mdot * T[u_]
             dU[u_] -= H
             dU[d_] += H
+        return dm + dU, [mc[k] * zdot - y[iq + k] / mt[k] for k in range(nq)]
+
+    return force, derivs
+
+
+def make_rhs(cfg: dict, road):
+    """``rhs(t, y)`` and ``outputs(t, y)``; ``road(t) -> (u, udot)``."""
+    n = len(cfg["V0"])
+    M, m, kt, ct, g = cfg["M"], cfg["m"], cfg["kt"], cfg["ct"], cfg["g"]
+    W = (M + m) * g
+    ib = 2 * n
+    lfd, strut_derivs = make_strut(cfg, 0, ib + 4)
+
+    def rhs(t, y):
+        xb, vb, xw, vw = y[ib], y[ib + 1], y[ib + 2], y[ib + 3]
+        z, zdot = xw - xb, vw - vb
+        u, udot = road(t)
+        F, p = lfd(y, z, zdot)
+        dgas, dq = strut_derivs(y, z, zdot, p)
         ft = W + kt * (u - xw) + ct * (udot - vw)
         ft = ft if ft > 0.0 else 0.0
-        out = dm + dU + [vb, F / M - g, vw, (ft - F) / m - g]
-        out += [mc[k] * zdot - y[ib + 4 + k] / mt[k] for k in range(nq)]
-        return out
+        return dgas + [vb, F / M - g, vw, (ft - F) / m - g] + dq
 
     def outputs(t, Y):
         """Body accel [m/s^2], tire force [N], stroke [m], body, wheel [m], road [m] at times t."""
