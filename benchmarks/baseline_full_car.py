@@ -28,7 +28,8 @@ States: per corner (fl, fr, rl, rr) its chambers' ``m_i, U_i`` and its Maxwell b
 
 Usage::
 
-    python benchmarks/baseline_full_car.py response --config examples/full_car.toml -a 1 -f 1 5 --speed 60 --tracks parallel opposite
+    python benchmarks/baseline_full_car.py response --config examples/full_car.toml -a 1 -f 1 5 --speed 60 \
+        --tracks parallel opposite
     python benchmarks/baseline_full_car.py ride --config examples/full_car.toml --road road.csv --speed 60 --seconds 15
 """
 from __future__ import annotations
@@ -191,7 +192,8 @@ def make_rhs(car: dict, road):
             rows.append((*body_accel(F), *ft, *z))
         R = np.array(rows).T
         return dict(heave_accel=R[0], pitch_accel=R[1], roll_accel=R[2], tire_force=R[3:7], stroke=R[7:11],
-                    heave=Y[im], pitch=Y[im + 2], roll=Y[im + 4], wheel=Y[iw], road=np.array([road(tk)[0] for tk in t]).T)
+                    heave=Y[im], pitch=Y[im + 2], roll=Y[im + 4], wheel=Y[iw],
+                    road=np.array([road(tk)[0] for tk in t]).T)
 
     return rhs, outputs
 
@@ -228,16 +230,14 @@ def harmonic_road(car: dict, amplitude: float, frequency: float, speed: float, t
 
 
 def _shoot(car, rhs, T, rtol, tol, warmup, max_newton):
-    """Newton shooting for y(T) = y(0): the state, its residual (relative to the scales), iterations."""
+    """Newton shooting for y(T) = y(0) (baseline_vehicle's, one mass constraint per strut).
+
+    Returns the state, its residual (relative to the scales), the iterations and the atol used.
+    """
     y, scale = rest_state(car)
     lay = _layout(car)
     atol = 1e-2 * rtol * scale
-    # one mass row per strut: its total mass is conserved, the row is replaced by that constraint
-    mass_rows = []
-    for c in range(4):
-        n = len(car["front" if c < 2 else "rear"]["lfd"]["V0"])
-        mass_rows.append((lay["ig"][c], n))
-    masses = [float(np.sum(y[ig:ig + n])) for ig, n in mass_rows]
+    mass_rows = [(lay["ig"][c], len(car["front" if c < 2 else "rear"]["lfd"]["V0"])) for c in range(4)]
 
     def period(y0):
         sol = solve_ivp(rhs, (0.0, T), y0, method="LSODA", rtol=rtol, atol=atol)
@@ -245,39 +245,7 @@ def _shoot(car, rhs, T, rtol, tol, warmup, max_newton):
             raise RuntimeError(sol.message)
         return sol.y[:, -1]
 
-    for _ in range(warmup):
-        y = period(y)
-    y1 = period(y)
-    res = float(np.max(np.abs(y1 - y) / scale))
-    it = 0
-    while res > tol and it < max_newton:
-        it += 1
-        J = np.empty((y.size, y.size))
-        for k in range(y.size):
-            yp = y.copy()
-            yp[k] += math.sqrt(rtol) * scale[k]
-            J[:, k] = (period(yp) - y1) / (math.sqrt(rtol) * scale[k])
-        A = J - np.eye(y.size)
-        rhs_b = -(y1 - y)
-        for (ig, n), mass in zip(mass_rows, masses):
-            A[ig + n - 1, :] = 0.0
-            A[ig + n - 1, ig:ig + n] = 1.0
-            rhs_b[ig + n - 1] = mass - float(np.sum(y[ig:ig + n]))
-        step = np.linalg.solve(A * scale[None, :] / scale[:, None], rhs_b / scale) * scale
-        lam = 1.0
-        while True:      # backtracking: a step that fails to integrate or grows the residual is halved
-            try:
-                y_try = y + lam * step
-                y1_try = period(y_try)
-                res_try = float(np.max(np.abs(y1_try - y_try) / scale))
-            except (RuntimeError, ValueError):
-                res_try = math.inf
-            if res_try < res or lam < 1.0 / 32.0:
-                break
-            lam *= 0.5
-        if not math.isfinite(res_try):
-            break
-        y, y1, res = y_try, y1_try, res_try
+    y, res, it = _qc.newton_shooting(period, y, scale, mass_rows, rtol, tol, warmup, max_newton)
     return y, res, it, atol
 
 
@@ -332,8 +300,13 @@ def read_road(path) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
     """
     path = Path(path)
     lines = [ln for ln in path.read_text(encoding="utf-8").splitlines() if ln.strip() and not ln.startswith("#")]
+    if not lines:
+        raise ValueError(f"{path}: no header line (expected distance_m, height_mm or distance_m, left_mm, right_mm)")
     names = [s.strip() for s in lines[0].split(",")]
-    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    try:
+        data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]]).reshape(len(lines) - 1, len(names))
+    except ValueError as exc:
+        raise ValueError(f"{path}: expected {len(names)} numbers per row ({exc})") from None
     col = {n: data[:, k] for k, n in enumerate(names)}
     if "distance_m" not in col or not ("height_mm" in col or {"left_mm", "right_mm"} <= col.keys()):
         raise ValueError(f"{path}: expected the columns distance_m, height_mm or distance_m, left_mm, right_mm; "
@@ -386,13 +359,8 @@ def ride(car, distance, left, right, speed, seconds=None, rtol=1e-8, fs=500.0):
 
     t_end = float(distance[-1]) / speed if seconds is None else min(seconds, float(distance[-1]) / speed)
     rhs, outputs = make_rhs(car, road)
-    y, scale = rest_state(car)
-    t = np.arange(int(np.floor(t_end * fs + 1e-9)) + 1) / fs
-    t = t[t <= t_end]
-    sol = solve_ivp(rhs, (0.0, t_end), y, method="LSODA", rtol=rtol, atol=1e-2 * rtol * scale, t_eval=t)
-    if sol.status != 0:
-        raise RuntimeError(sol.message)
-    return (t, outputs(t, sol.y)), time.perf_counter() - t0
+    t, Y = _qc.integrate_ride(rhs, *rest_state(car), t_end, rtol, fs)
+    return (t, outputs(t, Y)), time.perf_counter() - t0
 
 
 def ride_summary(car, out: dict) -> dict:
@@ -431,6 +399,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.speed <= 0:
         ap.error(f"--speed {args.speed}: expected > 0 km/h")
+    if min(args.amplitudes_mm) <= 0 or min(args.frequencies) <= 0:
+        ap.error("-a/--amplitudes-mm and -f/--frequencies: expected values > 0")
     try:
         car = load_config(args.config)
         if args.what == "ride":
@@ -441,7 +411,7 @@ def main(argv=None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     v = args.speed / 3.6
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     if args.what == "response":
         rows = []
         for r in response(car, [a * 1e-3 for a in args.amplitudes_mm], args.frequencies, v, args.tracks,
@@ -455,10 +425,11 @@ def main(argv=None) -> int:
         result = dict(seconds_ridden=float(t[-1]), **ride_summary(car, out))
         print(_fmt(result))
         ok = True
-    total = time.perf_counter() - t0
-    print(f"# total {total:.2f} s" + (f" ({total / len(result['rows']):.2f} s per point)" if "rows" in result else ""))
+    total, cpu = time.perf_counter() - t0, time.process_time() - c0
+    per = f" ({total / len(result['rows']):.2f} s per point)" if "rows" in result else ""
+    print(f"# total {total:.2f} s wall{per}, {cpu:.2f} s CPU (one core)")
     if args.json is not None:
-        args.json.write_text(json.dumps(dict(result, seconds=total, rtol=args.rtol), indent=1))
+        args.json.write_text(json.dumps(dict(result, seconds=total, cpu_seconds=cpu, rtol=args.rtol), indent=1))
     if not ok:
         print("warning: some points did not converge (converged=False)", file=sys.stderr)
     return 0 if ok else 3

@@ -229,6 +229,50 @@ def rest_state(cfg: dict) -> tuple[np.ndarray, np.ndarray]:
     return y, s
 
 
+def newton_shooting(period, y, scale, mass_rows, rtol, tol, warmup, max_newton):
+    """Newton shooting for ``period(y) = y`` from ``y`` after ``warmup`` periods: ``(y, residual, iterations)``.
+
+    Forward-difference monodromy matrix (step ``sqrt(rtol)`` of the state ``scale``), residual relative
+    to ``scale``, backtracking. ``mass_rows``: ``(first, count)`` of each LFD's chamber masses, whose
+    sum the flow conserves: the last of those rows is replaced by that constraint.
+    """
+    for _ in range(warmup):
+        y = period(y)
+    masses = [float(np.sum(y[i:i + n])) for i, n in mass_rows]
+    y1 = period(y)
+    res = float(np.max(np.abs(y1 - y) / scale))
+    it = 0
+    while res > tol and it < max_newton:
+        it += 1
+        J = np.empty((y.size, y.size))
+        for k in range(y.size):
+            yp = y.copy()
+            yp[k] += math.sqrt(rtol) * scale[k]
+            J[:, k] = (period(yp) - y1) / (math.sqrt(rtol) * scale[k])
+        Mx = J - np.eye(y.size)
+        b = -(y1 - y)
+        for (i, n), mass in zip(mass_rows, masses):
+            Mx[i + n - 1, :] = 0.0
+            Mx[i + n - 1, i:i + n] = 1.0
+            b[i + n - 1] = mass - float(np.sum(y[i:i + n]))
+        step = np.linalg.solve(Mx * scale[None, :] / scale[:, None], b / scale) * scale
+        lam = 1.0
+        while True:      # backtracking: a step that fails to integrate or grows the residual is halved
+            try:
+                y_try = y + lam * step
+                y1_try = period(y_try)
+                res_try = float(np.max(np.abs(y1_try - y_try) / scale))
+            except (RuntimeError, ValueError):
+                res_try = math.inf
+            if res_try < res or lam < 1.0 / 32.0:
+                break
+            lam *= 0.5
+        if not math.isfinite(res_try):
+            break
+        y, y1, res = y_try, y1_try, res_try
+    return y, res, it
+
+
 def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=None, warmup=5, max_newton=15, samples=256):
     """Periodic steady state under u = a sin(2 pi f t): first-harmonic gains (dict).
 
@@ -250,39 +294,7 @@ def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=None, warmup=5, max
             raise RuntimeError(sol.message)
         return sol if dense else sol.y[:, -1]
 
-    for _ in range(warmup):
-        y = period(y)
-    mass = float(np.sum(y[:n]))
-    y1 = period(y)
-    res = float(np.max(np.abs(y1 - y) / scale))
-    it = 0
-    while res > tol and it < max_newton:
-        it += 1
-        J = np.empty((y.size, y.size))
-        for k in range(y.size):
-            yp = y.copy()
-            yp[k] += math.sqrt(rtol) * scale[k]
-            J[:, k] = (period(yp) - y1) / (math.sqrt(rtol) * scale[k])
-        Mx = J - np.eye(y.size)
-        b = -(y1 - y)
-        Mx[n - 1, :] = 0.0
-        Mx[n - 1, :n] = 1.0
-        b[n - 1] = mass - float(np.sum(y[:n]))
-        step = np.linalg.solve(Mx * scale[None, :] / scale[:, None], b / scale) * scale
-        lam = 1.0
-        while True:      # backtracking: a step that fails to integrate or grows the residual is halved
-            try:
-                y_try = y + lam * step
-                y1_try = period(y_try)
-                res_try = float(np.max(np.abs(y1_try - y_try) / scale))
-            except (RuntimeError, ValueError):
-                res_try = math.inf
-            if res_try < res or lam < 1.0 / 32.0:
-                break
-            lam *= 0.5
-        if not math.isfinite(res_try):
-            break
-        y, y1, res = y_try, y1_try, res_try
+    y, res, it = newton_shooting(period, y, scale, [(0, n)], rtol, tol, warmup, max_newton)
     sol = period(y, dense=True)
     t = np.arange(samples) * T / samples
     acc, ft, z, xb, xw, _ = outputs(t, sol.sol(t))
@@ -319,13 +331,18 @@ def ride(cfg, time_s, road_m, rtol=1e-8, fs=500.0):
     dsp = sp.derivative()
     t_end = float(time_s[-1])
     rhs, outputs = make_rhs(cfg, lambda t: (float(sp(t)), float(dsp(t))))
-    y, scale = rest_state(cfg)
+    t, Y = integrate_ride(rhs, *rest_state(cfg), t_end, rtol, fs)
+    return (t, *outputs(t, Y)), time.perf_counter() - t0
+
+
+def integrate_ride(rhs, y, scale, t_end, rtol, fs):
+    """LSODA from ``y`` over [0, ``t_end``] (atol ``rtol / 100`` of ``scale``): the times at ``fs`` [Hz], the states."""
     t = np.arange(int(np.floor(t_end * fs + 1e-9)) + 1) / fs
     t = t[t <= t_end]
     sol = solve_ivp(rhs, (0.0, t_end), y, method="LSODA", rtol=rtol, atol=1e-2 * rtol * scale, t_eval=t)
     if sol.status != 0:
         raise RuntimeError(sol.message)
-    return (t, *outputs(t, sol.y)), time.perf_counter() - t0
+    return t, sol.y
 
 
 def main(argv=None) -> int:

@@ -65,7 +65,7 @@ def test_at_rest_it_stays_at_rest(peer, car):
 
 
 def _decoupled_toml(tmp_path, car):
-    """The example car with pitch inertia M a b, no anti-roll bars and a damped tire (the LFD files by absolute path)."""
+    """The example car with pitch inertia M a b, no anti-roll bars, damped tires (LFD files by absolute path)."""
     M, a, b = car["M"], car["a"], car["b"]
     text = f"""
 [vehicle]
