@@ -56,20 +56,31 @@ def load_config(path) -> dict:
     veh = raw["vehicle"]
     vehicle = dict(M=_q(veh["body_mass"]), m=_q(veh["wheel_mass"]), kt=_q(veh["tire_stiffness"]),
                    ct=_q(veh.get("tire_damping", 0.0)), g=_q(veh.get("gravity", G_STANDARD)))
-    init = raw.setdefault("initial", {})
+    cfg = load_lfd(raw, vehicle["M"] * vehicle["g"])
+    cfg.update(vehicle)
+    return cfg
+
+
+def load_lfd(raw: dict, load: float) -> dict:
+    """The LFD of the parsed TOML ``raw`` (SI), levelled on the static ``load`` [N] without an initial pressure.
+
+    baseline.py's reader plus the bellows elements; ``levelled`` says whether p_0 was set here:
+    p_0 = p_a + load / sum A_T,i.
+    """
+    raw = dict(raw, initial=dict(raw.get("initial", {})))
+    init = raw["initial"]
     levelled = "pressure" not in init
     if levelled:
         if "load" in init:
             raise NotImplementedError("the peer levels the LFD on the body only (no [initial] load)")
         AT = sum(_q(ch["bearing_area"]) for ch in raw["chamber"])
         p_a = _q(raw.get("ambient", {}).get("pressure", "1 bar"))
-        init["pressure"] = f"{p_a + vehicle['M'] * vehicle['g'] / AT} Pa"
+        init["pressure"] = f"{p_a + load / AT} Pa"
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:   # baseline.load_config reads a file: the levelled table
         levelled_path = Path(tmp) / "lfd.toml"
         levelled_path.write_text(_toml_dump(raw))
         cfg = _lfd.load_config(levelled_path)
-    cfg.update(vehicle)
     cfg["levelled"] = levelled
     spring, damping, maxwell_c, maxwell_tau = 0.0, 0.0, [], []
     elements = list(raw.get("element", []))
@@ -120,8 +131,14 @@ def _toml_dump(data: dict, prefix: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
-def make_rhs(cfg: dict, road):
-    """``rhs(t, y)`` and ``outputs(t, y)``; ``road(t) -> (u, udot)``."""
+def make_strut(cfg: dict, ig: int = 0, iq: int | None = None):
+    """One LFD as a strut of a vehicle: ``force(y, z, zdot)`` and ``derivs(y, z, zdot, p)``.
+
+    Its chamber states ``m_1..m_n, U_1..U_n`` are ``y[ig:ig + 2n]``, its Maxwell branch forces
+    ``y[iq:iq + nq]`` (default right after the chambers). ``force`` returns the strut force
+    F(z, zdot) [N] (gas + bellows) and the pressures [Pa]; ``derivs`` the time derivatives of the
+    chamber states and of the branch forces (two lists) at compression ``z`` [m] and rate ``zdot`` [m/s].
+    """
     kappa, R = cfg["kappa"], cfg["R"]
     cv, cp = R / (kappa - 1.0), kappa * R / (kappa - 1.0)
     km1 = kappa - 1.0
@@ -129,32 +146,27 @@ def make_rhs(cfg: dict, road):
     V0, A, AT = list(cfg["V0"]), list(cfg["A"]), list(cfg["AT"])
     hAW = [cfg["h"] * aw for aw in cfg["AW"]]
     n = len(V0)
-    M, m, kt, ct, g = cfg["M"], cfg["m"], cfg["kt"], cfg["ct"], cfg["g"]
     ks, cd = cfg["spring"], cfg["damping"]
     mc, mt = list(cfg["maxwell_c"]), list(cfg["maxwell_tau"])
     nq = len(mc)
-    W = (M + m) * g
+    iq = ig + 2 * n if iq is None else iq
     pi_star = (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
     e1, e2, kk = 2.0 / kappa, (kappa + 1.0) / kappa, kappa / (kappa - 1.0)
     psi_star = math.sqrt(kk * (pi_star ** e1 - pi_star ** e2))
     valves = [(v["i"], v["j"], v["alpha"] * v["area"] * math.sqrt(2.0 / R), v["pi_lam"],
                math.sqrt(kk * (v["pi_lam"] ** e1 - v["pi_lam"] ** e2)) / (1.0 - v["pi_lam"]))
               for v in cfg["valves"]]
-    ib = 2 * n
+    iU = ig + n
 
-    def lfd(y, z, zdot):
-        p = [km1 * y[n + k] / (V0[k] - A[k] * z) for k in range(n)]
+    def force(y, z, zdot):
+        p = [km1 * y[iU + k] / (V0[k] - A[k] * z) for k in range(n)]
         F = sum((p[k] - p_a) * AT[k] for k in range(n)) + ks * z + cd * zdot
         for k in range(nq):
-            F += y[ib + 4 + k]
+            F += y[iq + k]
         return F, p
 
-    def rhs(t, y):
-        xb, vb, xw, vw = y[ib], y[ib + 1], y[ib + 2], y[ib + 3]
-        z, zdot = xw - xb, vw - vb
-        u, udot = road(t)
-        F, p = lfd(y, z, zdot)
-        T = [y[n + k] / (y[k] * cv) for k in range(n)]
+    def derivs(y, z, zdot, p):
+        T = [y[iU + k] / (y[ig + k] * cv) for k in range(n)]
         dm = [0.0] * n
         dU = [p[k] * A[k] * zdot + hAW[k] * (T_a - T[k]) for k in range(n)]
         for i, j, cA, pl, slope in valves:
@@ -168,11 +180,28 @@ def make_rhs(cfg: dict, road):
             H = cp * mdot * T[u_]
             dU[u_] -= H
             dU[d_] += H
+        return dm + dU, [mc[k] * zdot - y[iq + k] / mt[k] for k in range(nq)]
+
+    return force, derivs
+
+
+def make_rhs(cfg: dict, road):
+    """``rhs(t, y)`` and ``outputs(t, y)``; ``road(t) -> (u, udot)``."""
+    n = len(cfg["V0"])
+    M, m, kt, ct, g = cfg["M"], cfg["m"], cfg["kt"], cfg["ct"], cfg["g"]
+    W = (M + m) * g
+    ib = 2 * n
+    lfd, strut_derivs = make_strut(cfg, 0, ib + 4)
+
+    def rhs(t, y):
+        xb, vb, xw, vw = y[ib], y[ib + 1], y[ib + 2], y[ib + 3]
+        z, zdot = xw - xb, vw - vb
+        u, udot = road(t)
+        F, p = lfd(y, z, zdot)
+        dgas, dq = strut_derivs(y, z, zdot, p)
         ft = W + kt * (u - xw) + ct * (udot - vw)
         ft = ft if ft > 0.0 else 0.0
-        out = dm + dU + [vb, F / M - g, vw, (ft - F) / m - g]
-        out += [mc[k] * zdot - y[ib + 4 + k] / mt[k] for k in range(nq)]
-        return out
+        return dgas + [vb, F / M - g, vw, (ft - F) / m - g] + dq
 
     def outputs(t, Y):
         """Body accel [m/s^2], tire force [N], stroke [m], body, wheel [m], road [m] at times t."""
@@ -200,6 +229,50 @@ def rest_state(cfg: dict) -> tuple[np.ndarray, np.ndarray]:
     return y, s
 
 
+def newton_shooting(period, y, scale, mass_rows, rtol, tol, warmup, max_newton):
+    """Newton shooting for ``period(y) = y`` from ``y`` after ``warmup`` periods: ``(y, residual, iterations)``.
+
+    Forward-difference monodromy matrix (step ``sqrt(rtol)`` of the state ``scale``), residual relative
+    to ``scale``, backtracking. ``mass_rows``: ``(first, count)`` of each LFD's chamber masses, whose
+    sum the flow conserves: the last of those rows is replaced by that constraint.
+    """
+    for _ in range(warmup):
+        y = period(y)
+    masses = [float(np.sum(y[i:i + n])) for i, n in mass_rows]
+    y1 = period(y)
+    res = float(np.max(np.abs(y1 - y) / scale))
+    it = 0
+    while res > tol and it < max_newton:
+        it += 1
+        J = np.empty((y.size, y.size))
+        for k in range(y.size):
+            yp = y.copy()
+            yp[k] += math.sqrt(rtol) * scale[k]
+            J[:, k] = (period(yp) - y1) / (math.sqrt(rtol) * scale[k])
+        Mx = J - np.eye(y.size)
+        b = -(y1 - y)
+        for (i, n), mass in zip(mass_rows, masses):
+            Mx[i + n - 1, :] = 0.0
+            Mx[i + n - 1, i:i + n] = 1.0
+            b[i + n - 1] = mass - float(np.sum(y[i:i + n]))
+        step = np.linalg.solve(Mx * scale[None, :] / scale[:, None], b / scale) * scale
+        lam = 1.0
+        while True:      # backtracking: a step that fails to integrate or grows the residual is halved
+            try:
+                y_try = y + lam * step
+                y1_try = period(y_try)
+                res_try = float(np.max(np.abs(y1_try - y_try) / scale))
+            except (RuntimeError, ValueError):
+                res_try = math.inf
+            if res_try < res or lam < 1.0 / 32.0:
+                break
+            lam *= 0.5
+        if not math.isfinite(res_try):
+            break
+        y, y1, res = y_try, y1_try, res_try
+    return y, res, it
+
+
 def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=None, warmup=5, max_newton=15, samples=256):
     """Periodic steady state under u = a sin(2 pi f t): first-harmonic gains (dict).
 
@@ -221,39 +294,7 @@ def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=None, warmup=5, max
             raise RuntimeError(sol.message)
         return sol if dense else sol.y[:, -1]
 
-    for _ in range(warmup):
-        y = period(y)
-    mass = float(np.sum(y[:n]))
-    y1 = period(y)
-    res = float(np.max(np.abs(y1 - y) / scale))
-    it = 0
-    while res > tol and it < max_newton:
-        it += 1
-        J = np.empty((y.size, y.size))
-        for k in range(y.size):
-            yp = y.copy()
-            yp[k] += math.sqrt(rtol) * scale[k]
-            J[:, k] = (period(yp) - y1) / (math.sqrt(rtol) * scale[k])
-        Mx = J - np.eye(y.size)
-        b = -(y1 - y)
-        Mx[n - 1, :] = 0.0
-        Mx[n - 1, :n] = 1.0
-        b[n - 1] = mass - float(np.sum(y[:n]))
-        step = np.linalg.solve(Mx * scale[None, :] / scale[:, None], b / scale) * scale
-        lam = 1.0
-        while True:      # backtracking: a step that fails to integrate or grows the residual is halved
-            try:
-                y_try = y + lam * step
-                y1_try = period(y_try)
-                res_try = float(np.max(np.abs(y1_try - y_try) / scale))
-            except (RuntimeError, ValueError):
-                res_try = math.inf
-            if res_try < res or lam < 1.0 / 32.0:
-                break
-            lam *= 0.5
-        if not math.isfinite(res_try):
-            break
-        y, y1, res = y_try, y1_try, res_try
+    y, res, it = newton_shooting(period, y, scale, [(0, n)], rtol, tol, warmup, max_newton)
     sol = period(y, dense=True)
     t = np.arange(samples) * T / samples
     acc, ft, z, xb, xw, _ = outputs(t, sol.sol(t))
@@ -290,13 +331,18 @@ def ride(cfg, time_s, road_m, rtol=1e-8, fs=500.0):
     dsp = sp.derivative()
     t_end = float(time_s[-1])
     rhs, outputs = make_rhs(cfg, lambda t: (float(sp(t)), float(dsp(t))))
-    y, scale = rest_state(cfg)
+    t, Y = integrate_ride(rhs, *rest_state(cfg), t_end, rtol, fs)
+    return (t, *outputs(t, Y)), time.perf_counter() - t0
+
+
+def integrate_ride(rhs, y, scale, t_end, rtol, fs):
+    """LSODA from ``y`` over [0, ``t_end``] (atol ``rtol / 100`` of ``scale``): the times at ``fs`` [Hz], the states."""
     t = np.arange(int(np.floor(t_end * fs + 1e-9)) + 1) / fs
     t = t[t <= t_end]
     sol = solve_ivp(rhs, (0.0, t_end), y, method="LSODA", rtol=rtol, atol=1e-2 * rtol * scale, t_eval=t)
     if sol.status != 0:
         raise RuntimeError(sol.message)
-    return (t, *outputs(t, sol.y)), time.perf_counter() - t0
+    return t, sol.y
 
 
 def main(argv=None) -> int:
