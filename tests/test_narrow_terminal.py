@@ -89,13 +89,15 @@ def test_sweep_prints_one_block_per_amplitude_at_60_columns(cli, monkeypatch):
 
 
 def test_response_keeps_its_flag_column(cli, monkeypatch):
-    # the converged/valid column comes in a block of its own with the road amplitude and the frequency
+    # the converged/valid column comes in a block with the road amplitude and the frequency (and the energy
+    # balance beside it), never dropped
     r = _run(cli, monkeypatch, COMMANDS["vehicle response"], 60)
     assert r.exit_code in (0, 3), r.stderr
     lines = r.stdout.splitlines()
     head = [k for k, line in enumerate(lines) if "converged, valid" in line]
     assert len(head) == 1 and lines[head[0]].split()[:4] == ["road", "mm", "f", "Hz"]
-    flags = [line.split()[2] for line in lines[head[0] + 2:head[0] + 4]]
+    at = lines[head[0]].index("converged, valid")        # a text column: its cells start under its header
+    flags = [line[at:].split()[0] for line in lines[head[0] + 2:head[0] + 4]]
     assert all(f in ("yes", "NO") for f in flags) and len(flags) == 2
 
 

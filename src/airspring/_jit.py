@@ -67,9 +67,17 @@ def kernels_cached() -> bool | None:
     return any(Path(where).rglob("rosenbrock.integrate-*.nbi"))
 
 
-def compiled(fn=None, **options):
-    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or ``@compiled(inline="always")``."""
+def compiled(fn=None, kernel: bool = False, **options):
+    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or ``@compiled(inline="always")``.
+
+    ``kernel=True`` compiles a function that allocates no array without NRT reference counting
+    (numba's ``_nrt=False``): the arrays it is given are borrowed from its caller. An inlined
+    dispatch on the mechanics (an ``if`` chain whose branches use the array arguments) otherwise costs
+    reference-count operations that numba cannot prune, ~33 ns a dispatch (docs/engine.md).
+    """
     opts = {"cache": True, "error_model": "numpy", **options}
+    if kernel:
+        opts["_nrt"] = False
     if fn is None:
         return lambda f: njit(**opts)(f)
     return njit(**opts)(fn)

@@ -74,10 +74,18 @@ def chamber_groups(model) -> np.ndarray:
     [0, 0, 1]
     """
     n = model.n_chambers
-    adj = np.zeros((n, n))
+    parent = list(range(n))              # union-find: a few chambers, so no graph library's set-up per call
+
+    def root(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
     for v in model.valves:
-        adj[v.between] = 1.0
-    return connected_components(adj, directed=False)[1]
+        a, b = root(v.between[0]), root(v.between[1])
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    labels = {}
+    return np.array([labels.setdefault(root(i), len(labels)) for i in range(n)], dtype=np.int32)
 
 
 def _rest(model, z: float):

@@ -663,7 +663,7 @@ def _valve_partials(t, y, z, f, ip, sh, jac, gz, k):
     gz[ie + b] += cp * tup * dmz
 
 
-@compiled
+@compiled(kernel=True)
 def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
     r"""Analytic partials of :func:`gas_rhs` (and of the gas-force quadrature) by the masses, the energies, z and zdot.
 
@@ -816,7 +816,7 @@ def update_strut_jenkins(z, f, ip, sh, hist):
     hist[oh + nj] = z
 
 
-@compiled
+@compiled(kernel=True)
 def update_jenkins(z, f, ip, hist):
     """Exact update of the first strut's Jenkins histories to the compression ``z`` [m]."""
     update_strut_jenkins(z, f, ip, strut_header(ip, 0), hist)
@@ -830,7 +830,7 @@ def compression(s, t, y, f, ip):
     return mech.compression(s, t, y, f, ip)
 
 
-@compiled
+@compiled(kernel=True)
 def system_rhs(t, y, P, hist, dydt):
     r"""Right-hand side of the system (state layout in the module docstring and :meth:`System.layout`).
 
@@ -853,7 +853,7 @@ def system_rhs(t, y, P, hist, dydt):
     mech.finish(t, y, f, ip, dydt)
 
 
-@compiled
+@compiled(kernel=True)
 def jacobian_signs(t, y, P, signs):
     r"""Directions of the finite-difference perturbations for the Jacobian; returns the one of time.
 
@@ -864,17 +864,19 @@ def jacobian_signs(t, y, P, signs):
     ``z = u - x``, the position by ``-sign(zdot)`` and time by ``sign(udot zdot)``). Gas and
     Maxwell states do not enter a Jenkins force: ``+1``.
     """
-    signs[:] = 1.0
+    for k in range(len(signs)):
+        signs[k] = 1.0
     return mech.signs(t, y, P.f, P.i, signs)
 
 
-@compiled
+@compiled(kernel=True)
 def fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, c0, c1):
     """Forward-difference columns ``c0..c1-1`` of the Jacobian of :func:`system_rhs` (perturbation directions from :func:`jacobian_signs`)."""
     n = len(y)
     for j in range(c0, c1):
         d = signs[j] * 1.5e-8 * max(abs(y[j]), atol[j] / rtol)
-        ytmp[:] = y
+        for k in range(n):
+            ytmp[k] = y[k]
         ytmp[j] += d
         system_rhs(t, ytmp, P, hist, ftmp)
         for i in range(n):
@@ -984,7 +986,7 @@ def _strut_time_partial(s, t, y, P, fx, gz, gzd, fz, ezd):
     mech.force_rate(s, zt * fz + zdt * ezd, f, ip, fx)
 
 
-@compiled
+@compiled(kernel=True)
 def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     r"""Jacobian of :func:`system_rhs` over the dynamic states; returns the right-hand-side evaluations it used.
 
@@ -1005,7 +1007,7 @@ def system_jacobian(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs):
     return _state_jacobian(t, y, P, hist, f0, jac, ftmp, ytmp, ftmp, atol, rtol, signs, False)
 
 
-@compiled
+@compiled(kernel=True)
 def system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, signs, dt, analytic):
     r""":func:`system_jacobian` into ``jac`` and :math:`\partial f/\partial t` into ``fx``; returns the right-hand sides used.
 
@@ -1094,7 +1096,7 @@ def _valve_switches(y, z, f, ip, sh, g):
                                        - f[o + VP_MAX_AREA] / f[o + VP_AREA_RESILIENCE]) * pn
 
 
-@compiled(inline="always")
+@compiled(kernel=True)
 def system_switches(t, y, P, hist, g):
     r"""Switching functions into ``g`` (:func:`switch_count` of them): where one changes sign the
     right-hand side has a kink (its derivative jumps), and the integrator lands a step there.
@@ -1130,7 +1132,7 @@ def system_switches(t, y, P, hist, g):
             g[j + 1 + k] = 1.0 - abs(hist[oh + k] + f[ok + k] * (z - z0)) / f[of + k]
 
 
-@compiled
+@compiled(kernel=True)
 def system_accept(t, y, P, hist):
     """After an accepted step ending at ``t``: exact update of every strut's Jenkins histories."""
     f, ip = P.f, P.i
@@ -1168,7 +1170,7 @@ def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED) -> dict:
     return fields
 
 
-@compiled
+@compiled(kernel=True)
 def system_output(t, y, P, hist, row):
     """Output row: per strut z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K]
     (:data:`~airspring.numerics.blocks.STRUT_OUTPUT`); then the mechanics' outputs."""

@@ -202,21 +202,17 @@ class _Constraints:
         """Whether any strut conserves its internal energy (no heat exchange)."""
         return any(adiabatic for _, _, adiabatic in self.groups)
 
-    @property
-    def positive(self) -> np.ndarray:
-        """Indices of the states that must stay positive (every chamber's mass and energy)."""
-        return np.concatenate([np.r_[m, u] for m, u, _ in
-                               ((np.arange(g[0].start, g[0].stop), np.arange(g[1].start, g[1].stop), 0)
-                                for g in self.groups)])
-
-    @property
-    def keep(self) -> np.ndarray:
+    def __post_init__(self):
         skip = set()
         for m, u, adiabatic in self.groups:
             skip.add(m.start)
             if adiabatic:
                 skip.add(u.start)
-        return np.array([k for k in range(self.nd) if k not in skip], int)
+        #: the rows the residual is measured on (not replaced by a conservation row)
+        self.keep = np.array([k for k in range(self.nd) if k not in skip], int)
+        #: the states that must stay positive (every chamber's mass and energy)
+        self.positive = np.concatenate([np.r_[np.arange(m.start, m.stop), np.arange(u.start, u.stop)]
+                                        for m, u, _ in self.groups])
 
     def residual(self, x, fx):
         """Scaled residual :math:`(\\Phi(x) - x)/s` and its largest entry outside the replaced rows."""

@@ -216,7 +216,7 @@ def _at(ip, slot):
     return fo + ip[ii + slot]
 
 
-@compiled(inline="always")
+@compiled
 def contact_force(k, t, y, f, ip):
     r"""Contact ``k``'s force [N] :math:`F_k = \max(0, P_k + k_k d_k + c_k\dot d_k)`, its road input
     :math:`w_k` [m] and rate [m/s], and its deflection rate :math:`\dot d_k` [m/s]."""
@@ -235,7 +235,7 @@ def contact_force(k, t, y, f, ip):
     return (ft if ft > 0.0 else 0.0), w, wdot, ddot
 
 
-@compiled(inline="always")
+@compiled
 def compression(s, t, y, f, ip):
     """:math:`z_s = z_{eq,s} + G_s\\cdot x`, :math:`\\dot z_s = G_s\\cdot v`."""
     im, _, _, _ = mechanics_offsets(ip)
@@ -249,7 +249,7 @@ def compression(s, t, y, f, ip):
     return z, zdot
 
 
-@compiled(inline="always")
+@compiled
 def _generalized_forces(t, y, f, ip, out, k0):
     """:math:`Q_0 - Kx - Cv + H^T F` into ``out[k0:k0+n]`` (stride 1); returns the quadrature rates."""
     im, _, _, _ = mechanics_offsets(ip)
@@ -274,7 +274,7 @@ def _generalized_forces(t, y, f, ip, out, k0):
     return wroad, wtire, wdamp
 
 
-@compiled(inline="always")
+@compiled
 def rhs(t, y, f, ip, dydt):
     """Kinematics, the generalized forces without the struts' (springs, dampers, load, tires), and the quadratures."""
     im, iq, _, _ = mechanics_offsets(ip)
@@ -287,7 +287,7 @@ def rhs(t, y, f, ip, dydt):
     dydt[iq + W_DAMPING] = wdamp
 
 
-@compiled(inline="always")
+@compiled
 def add_force(s, force, f, ip, dydt):
     """Strut ``s``'s force enters as :math:`-G_s F_s`."""
     im, _, _, _ = mechanics_offsets(ip)
@@ -297,7 +297,7 @@ def add_force(s, force, f, ip, dydt):
         dydt[im + n + d] -= f[og + d] * force
 
 
-@compiled(inline="always")
+@compiled
 def finish(t, y, f, ip, dydt):
     """:math:`\\dot v_d = Q_d/m_d`."""
     im, _, _, _ = mechanics_offsets(ip)
@@ -307,7 +307,7 @@ def finish(t, y, f, ip, dydt):
         dydt[im + n + d] = dydt[im + n + d] / f[om + d]
 
 
-@compiled(inline="always")
+@compiled
 def force_partial(s, c, dF, f, ip, jac):
     r"""Adds :math:`\partial\dot v_d/\partial y_c = -G_{sd}\,(\partial F_s/\partial y_c)/m_d`."""
     im, _, _, _ = mechanics_offsets(ip)
@@ -317,7 +317,7 @@ def force_partial(s, c, dF, f, ip, jac):
         jac[im + n + d, c] -= f[og + d] * dF / f[om + d]
 
 
-@compiled(inline="always")
+@compiled
 def force_rate(s, dFdt, f, ip, fx):
     """Adds strut ``s``'s explicit force rate into the velocities' rows."""
     im, _, _, _ = mechanics_offsets(ip)
@@ -327,13 +327,13 @@ def force_rate(s, dFdt, f, ip, fx):
         fx[im + n + d] -= f[og + d] * dFdt / f[om + d]
 
 
-@compiled(inline="always")
+@compiled
 def signs(t, y, f, ip, sgn):
     """Forward perturbations (the analytic Jacobian is used; the differenced one is a test reference)."""
     return 1.0
 
 
-@compiled(inline="always")
+@compiled
 def output(t, y, f, ip, row, k):
     """Per coordinate its position, velocity and acceleration; per contact road input, force and contact."""
     im, _, _, _ = mechanics_offsets(ip)
@@ -360,7 +360,7 @@ def output(t, y, f, ip, row, k):
         row[j + 2] = 1.0 if ft > 0.0 else 0.0
 
 
-@compiled(inline="always")
+@compiled
 def compression_gradient(s, k, t, y, f, ip):
     """:math:`(\\partial z_s/\\partial y_k, \\partial\\dot z_s/\\partial y_k)`: :math:`(G_{sk}, 0)` for a position,
     :math:`(0, G_{s,k-n})` for a velocity."""
@@ -371,13 +371,13 @@ def compression_gradient(s, k, t, y, f, ip):
     return 0.0, f[og + k - n]
 
 
-@compiled(inline="always")
+@compiled
 def compression_rate(s, t, y, f, ip):
     """:math:`(0, 0)`: the road enters through the tires."""
     return 0.0, 0.0
 
 
-@compiled(inline="always")
+@compiled
 def own_jacobian(t, y, f, ip, jac):
     r"""Adds the partials not through the struts' forces: kinematics, :math:`K`, :math:`C`, the tires in contact,
     and the quadratures (:math:`\dot W_{road} = \sum F_k\dot w_k`, :math:`\dot W_{tire} = \sum F_k\dot d_k`,
@@ -411,7 +411,7 @@ def own_jacobian(t, y, f, ip, jac):
             jac[iq + W_TIRE, im + n + j] += fv * ddot
 
 
-@compiled(inline="always")
+@compiled
 def own_time_partial(t, y, f, ip, fx):
     r"""Adds the tires' explicit time rates: :math:`\dot F_k = k_k\dot w_k + c_k\ddot w_k` in contact, entering the
     velocities' rows, :math:`\dot W_{road}` and :math:`\dot W_{tire}`."""
@@ -430,7 +430,7 @@ def own_time_partial(t, y, f, ip, fx):
         fx[iq + W_TIRE] += dft * ddot + ft * wacc
 
 
-@compiled(inline="always")
+@compiled
 def turning_floor(s, atol, f, ip):
     """:math:`\\sum_d |G_{sd}|` times the absolute tolerance of velocity ``d`` [m/s]: the noise of :math:`\\dot z_s`."""
     im, _, _, _ = mechanics_offsets(ip)
