@@ -77,16 +77,6 @@ __version__ = "0.1.0"
 __all__ = [*_EXPORTS, "__version__"]
 
 
-def __getattr__(name):
-    """Import a public name on first use (PEP 562)."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'airspring' has no attribute {name!r}")
-    import importlib
-    value = getattr(importlib.import_module(module, __name__), name)
-    globals()[name] = value
-    return value
+from ._exports import lazy_exports  # noqa: E402
 
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())

@@ -451,35 +451,38 @@ def chamber_volume(f, ip, sh, r, z):
 
 
 @compiled(inline="always")
+def _table(ip, sh, r, zslot, vslot, nslot):
+    """Where chamber ``r``'s table of the strut at ``sh`` is: (f index of its knots, of its values, its knot count)."""
+    K = ip[sh + ST_TABLE_STRIDE]
+    return ip[sh + zslot] + r * K, ip[sh + vslot] + r * K, ip[ip[sh + nslot] + r]
+
+
+@compiled(inline="always")
 def displacement_area(f, ip, sh, r, z):
     """Displacement area :math:`A_r(z) = -dV_r/dz` [m^2] of chamber ``r``."""
-    K = ip[sh + ST_TABLE_STRIDE]
-    return table_value(f, ip[sh + ST_DISPLACEMENT_Z] + r * K, ip[sh + ST_DISPLACEMENT_AREA] + r * K,
-                       ip[ip[sh + ST_DISPLACEMENT_KNOTS] + r], z)
+    oz, ov, n = _table(ip, sh, r, ST_DISPLACEMENT_Z, ST_DISPLACEMENT_AREA, ST_DISPLACEMENT_KNOTS)
+    return table_value(f, oz, ov, n, z)
 
 
 @compiled(inline="always")
 def displacement_slope(f, ip, sh, r, z, s):
     """:math:`dA_r/dz` [m], one-sided in the direction ``s``."""
-    K = ip[sh + ST_TABLE_STRIDE]
-    return table_slope(f, ip[sh + ST_DISPLACEMENT_Z] + r * K, ip[sh + ST_DISPLACEMENT_AREA] + r * K,
-                       ip[ip[sh + ST_DISPLACEMENT_KNOTS] + r], z, s)
+    oz, ov, n = _table(ip, sh, r, ST_DISPLACEMENT_Z, ST_DISPLACEMENT_AREA, ST_DISPLACEMENT_KNOTS)
+    return table_slope(f, oz, ov, n, z, s)
 
 
 @compiled(inline="always")
 def bearing_area(f, ip, sh, r, z):
     """Bearing (force) area :math:`A_{T,r}(z)` [m^2] of chamber ``r``."""
-    K = ip[sh + ST_TABLE_STRIDE]
-    return table_value(f, ip[sh + ST_BEARING_Z] + r * K, ip[sh + ST_BEARING_AREA] + r * K,
-                       ip[ip[sh + ST_BEARING_KNOTS] + r], z)
+    oz, ov, n = _table(ip, sh, r, ST_BEARING_Z, ST_BEARING_AREA, ST_BEARING_KNOTS)
+    return table_value(f, oz, ov, n, z)
 
 
 @compiled(inline="always")
 def bearing_slope(f, ip, sh, r, z, s):
     """:math:`dA_{T,r}/dz` [m], one-sided in the direction ``s``."""
-    K = ip[sh + ST_TABLE_STRIDE]
-    return table_slope(f, ip[sh + ST_BEARING_Z] + r * K, ip[sh + ST_BEARING_AREA] + r * K,
-                       ip[ip[sh + ST_BEARING_KNOTS] + r], z, s)
+    oz, ov, n = _table(ip, sh, r, ST_BEARING_Z, ST_BEARING_AREA, ST_BEARING_KNOTS)
+    return table_slope(f, oz, ov, n, z, s)
 
 
 @compiled(inline="always")
