@@ -19,6 +19,7 @@ import numpy as np
 
 from ..numerics.solve import Stats, advance
 from .comfort import weighted_rms
+from .dynamics import MAX_STEP, RIDE_RTOL, ride_solver
 from .full_car import CORNERS, FullCar
 from .road import require_road
 
@@ -26,8 +27,6 @@ __all__ = ["FullRideResult", "full_ride", "AXIS_FACTORS"]
 
 #: ISO 2631-1 axis factors of a seated person for comfort: vertical [-], roll and pitch [m/rad]
 AXIS_FACTORS = {"z": 1.0, "roll": 0.63, "pitch": 0.40}
-#: largest step of a ride [s] and the tolerance of its integration (as the quarter car's)
-MAX_STEP, RIDE_RTOL = 0.01, 1e-6
 
 
 @dataclass
@@ -131,7 +130,7 @@ def full_ride(car: FullCar, road, speed: float, *, fs: float = 1000.0, seat=(0.0
     seat : (float, float)
         Seat point (X ahead of, Y left of the centre of gravity) [m] for the comfort figures.
     rtol : float, optional
-        Relative tolerance (default :data:`RIDE_RTOL`).
+        Relative tolerance (default the quarter car's :data:`~airspring.vehicle.dynamics.RIDE_RTOL`).
     """
     require_road(road)
     if not (np.isfinite(speed) and speed > 0):
@@ -158,13 +157,13 @@ def full_ride(car: FullCar, road, speed: float, *, fs: float = 1000.0, seat=(0.0
     first[0] = 0
     out = np.empty((len(t_out), sysm.n_outputs))
     stats, h = Stats(), min(1e-3, t_end / 100)
-    opts = car.front.lfd.solver
+    opts = ride_solver(car.front.lfd.solver)      # the quarter car's rule: Rodas5P unless the file names one
     t0 = _time.perf_counter()
     for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
         st = stops[(stops > a) & (stops <= b)]
         y, out[first[k]:first[k + 1]], h = advance(sysm.P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
                                                    t_out=t_out[first[k]:first[k + 1]], max_steps=opts.max_steps,
-                                                   method="rodas5p", stats=stats, n_outputs=sysm.n_outputs)
+                                                   method=opts.method, stats=stats, n_outputs=sysm.n_outputs)
     secs = _time.perf_counter() - t0
     cols = {name: out[:, j] for j, name in enumerate(sysm.output_names())}
     return FullRideResult(time=t_out, outputs=cols, static_wheel_loads=car.static_wheel_loads, speed=float(speed),
