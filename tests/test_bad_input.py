@@ -1,4 +1,4 @@
-"""Issue 9, "bad input that gets through": each case as the user met it, on the CLI and in Python.
+"""Bad input that gets through: each case as the user met it, on the CLI and in Python.
 
 Every user mistake: exit status 2, one ``error: ...`` line on stderr naming the key or option, the
 value and what was expected, no traceback, nothing computed or written.

@@ -72,7 +72,7 @@ def coulomb(rig):
 def test_calibration_recovers_the_generating_parameters(full):
     p = full.parameters()
     assert full.converged
-    # issue 8's bounds: alpha within 2 %, h within 5 % (today 0.8499, -0.01 %, and 11.90, -0.8 %)
+    # the calibration's bounds: alpha within 2 %, h within 5 % (today 0.8499, -0.01 %, and 11.90, -0.8 %)
     assert p["discharge_coefficient"][0] == pytest.approx(0.85, rel=0.02)
     assert p["heat_transfer_coefficient"][0] == pytest.approx(12.0, rel=0.05)
     # the confidence intervals are finite, ordered around the value, and contain the generating values
@@ -82,7 +82,7 @@ def test_calibration_recovers_the_generating_parameters(full):
 
 
 def test_full_bellows_model_matches_every_record(full):
-    # within 1.5 % (issue 8; today 0.8 %: the records' own c_dyn noise is up to ~1 % at 0.3 mm, 0.1 Hz)
+    # within 1.5 % (today 0.8 %: the records' own c_dyn noise is up to ~1 % at 0.3 mm, 0.1 Hz)
     assert np.all(np.abs(full.table["cdyn_error_pct"]) < 1.5)
     assert full.table["converged"].all()
 

@@ -1,4 +1,4 @@
-"""Calibration on data generated in the tests from parameters other than the bundled truth (issue 8).
+"""Calibration on data generated in the tests from parameters other than the bundled truth.
 
 Truths (``SETS``): discharge coefficient 0.7 and 0.95, wall heat transfer 18 and 8 W/(m^2 K)
 (bundled: 0.85, 12), each with another bellows. The whole chain as a user runs it: DMA -> Maxwell, pleat tests -> spring +

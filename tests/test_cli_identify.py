@@ -133,7 +133,7 @@ def test_fit_lfd_with_the_generating_model_follows_the_records(tmp_path, cli):
 
 
 def test_fit_dma_three_rows_says_the_branches_are_limited(tmp_path, cli):
-    # issue 9: 3 rows are 6 numbers; no silent 7-parameter fit
+    # as a user met it: 3 rows are 6 numbers; no silent 7-parameter fit
     lines = (DATA / "dma" / "bellows_dma.csv").read_text().splitlines()
     short = tmp_path / "three.csv"
     short.write_text("\n".join(lines[:5]) + "\n")
@@ -145,7 +145,7 @@ def test_fit_dma_three_rows_says_the_branches_are_limited(tmp_path, cli):
     assert len(frag["bellows"]["maxwell"]["stiffness"]) == 1
 
 
-# -- issue 9: bad input ------------------------------------------------------------------------
+# -- bad input ---------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("command", [("analyze",), ("fit", "dma")])
 def test_binary_file_is_named(tmp_path, cli, command):
@@ -224,7 +224,7 @@ def test_analyze_notes_a_displacement_in_metres(tmp_path, cli):
 
 
 def test_fit_figure8_writes_a_complete_model_that_check_accepts(tmp_path, cli):
-    # issue 8: the bellows identified from the DMA and the pleat tests are in calibrated.toml, and
+    # the bellows identified from the DMA and the pleat tests are in calibrated.toml, and
     # `airspring check` accepts it; Figure 8 is drawn from a dense frequency grid
     out = tmp_path / "o"
     r = cli("fit", "figure8", ROOT / "examples" / "lfd_2chamber.toml", "--rig", DATA / "rig",

@@ -1,5 +1,5 @@
-"""``airspring harmonic`` and ``sweep`` never show an unconverged or invalid number without its warning
-(issue 9): such a result is printed and written with the reason and the thermal balance beside it, and
+"""``airspring harmonic`` and ``sweep`` never show an unconverged or invalid number without its warning:
+such a result is printed and written with the reason and the thermal balance beside it, and
 the command exits with status 3 (results written, but not converged or not valid)."""
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ def cfg(reference_config_path):
 
 
 def test_runaway_is_flagged_with_its_diagnosis(cli, cfg, tmp_path):
-    # issue 9: "-a 40 -f 2: not converged, 94.6 / 97.7 K, files written, exit 0"
+    # as a user met it: "-a 40 -f 2: not converged, 94.6 / 97.7 K, files written, exit 0"
     out = tmp_path / "h"
     r = cli("harmonic", cfg, "-a", 40, "-f", 2, "--out", out)
     assert r.exit_code == NOT_OK, r.stderr
@@ -40,7 +40,7 @@ def test_large_strokes_exit_3(cli, cfg, amplitude, frequency):
 
 
 def test_rig_protocol_at_40mm(cli, cfg):
-    # issue 9: "--cycles 20 shows 1343 K after 20 cycles and rising"
+    # as a user met it: "--cycles 20 shows 1343 K after 20 cycles and rising"
     r = cli("harmonic", cfg, "-a", 40, "-f", 2, "--cycles", 20)
     assert r.exit_code == NOT_OK, r.stderr
     assert "above the bound 423.1 K (150 degC)" in r.stdout
@@ -68,7 +68,7 @@ def test_good_point_exits_0(cli, cfg):
 
 
 def test_sweep_marks_counts_and_exits_3(cli, cfg, tmp_path):
-    # issue 9: "sweep -a 40 --fmin 0.01 --fmax 100 --points 9: 4 of 9 converged, one W_d = -0.0104 J"
+    # as a user met it: "sweep -a 40 --fmin 0.01 --fmax 100 --points 9: 4 of 9 converged, one W_d = -0.0104 J"
     out = tmp_path / "s"
     r = cli("sweep", cfg, "-a", 40, "--fmin", 0.01, "--fmax", 100, "--points", 9, "--workers", 1, "--out", out)
     assert r.exit_code == NOT_OK, r.stderr
@@ -83,7 +83,7 @@ def test_sweep_marks_counts_and_exits_3(cli, cfg, tmp_path):
 
 
 def test_large_orifice_at_1khz(cli, cfg):
-    # issue 9: "orifice 1000 mm^2 at 1000 Hz: not converged, 83 K" (3 mm)
+    # as a user met it: "orifice 1000 mm^2 at 1000 Hz: not converged, 83 K" (3 mm)
     r = cli("sweep", cfg, "-a", 3, "-f", 1000, "--valve-area", 1000, "--workers", 1)
     assert r.exit_code == NOT_OK, r.stderr
     assert "0 of 1 points converged, 0 of 1 valid" in r.stdout

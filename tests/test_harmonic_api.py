@@ -1,5 +1,5 @@
-"""The Python API of ``characterize``: inputs with units, clear errors for bad ones (issue 9), and the
-two protocols behind one builder of the characteristics (issue 10)."""
+"""The Python API of ``characterize``: inputs with units, clear errors for bad ones, and the
+two protocols behind one builder of the characteristics."""
 from __future__ import annotations
 
 import math

@@ -93,7 +93,7 @@ def _random_dma_table(seed, n_frequencies=25):
 
 @pytest.mark.parametrize("seed", range(10))
 def test_dma_fit_reaches_the_noise_on_generated_tables(seed):
-    """Issue 8: 3-5 branches off any grid, 0.3 % / 0.05 deg noise, 25 frequencies 0.1-50 Hz."""
+    """3-5 branches off any grid, 0.3 % / 0.05 deg noise, 25 frequencies 0.1-50 Hz."""
     f, (k1, delta), true = _random_dma_table(seed)
     fit = fit_maxwell(f, k1, delta)
     # residual at the noise: sqrt(chi^2/dof) ~ 1 +- 0.12 (~38 dof), 1.3 ~ 2.5 sigma (40 seeds: 0.78-1.24)
@@ -111,7 +111,7 @@ def test_dma_fit_reaches_the_noise_on_generated_tables(seed):
 
 
 def test_dma_fit_with_three_rows_limits_the_branches():
-    """Issue 9: 3 rows are 6 numbers; the fit takes 1 branch (3 parameters) and says so."""
+    """3 rows are 6 numbers; the fit takes 1 branch (3 parameters) and says so."""
     d = read_dma(DATA / "dma" / "bellows_dma.csv")
     rows = slice(0, 9, 4)
     fit = fit_maxwell(d.frequency[rows], d.storage_stiffness[rows], d.loss_angle[rows])

@@ -1,6 +1,6 @@
 """A valve kind and an element kind added from the outside, in this test alone (no package edit).
 
-Issue 10: a kind carries its own behaviour. Here a round orifice given by its diameter (it maps
+A kind carries its own behaviour. Here a round orifice given by its diameter (it maps
 itself onto the kernel's orifice law with the area pi d^2/4) and a standard linear solid element
 (a spring and one Maxwell branch) are registered, written into a configuration and run through
 ``airspring check``, ``linear`` and ``harmonic``. Each is compared with the equivalent built-in

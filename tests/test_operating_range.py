@@ -1,4 +1,4 @@
-"""The periodic state over the whole operating range, and the right diagnosis where it has none (issue 9).
+"""The periodic state over the whole operating range, and the right diagnosis where it has none.
 
 Where the bundled example has a periodic state of plausible temperature, ``characterize`` finds it;
 where it has none (the dissipation outgrows the wall heat transfer: thermal runaway) the result is
@@ -29,10 +29,10 @@ def _flagged(r, case):
     assert r.validity and r.thermal.text() in r.warning()
 
 
-# -- the cases of issue 9 ------------------------------------------------------------------------
+# -- the cases as users met them -----------------------------------------------------------------
 
 def test_40mm_2hz_is_a_thermal_runaway(example):
-    # issue 9: not converged (residual 0.07), 94.6 / 97.7 K printed as a result. The periodic map has
+    # as a user met it: not converged (residual 0.07), 94.6 / 97.7 K printed as a result. The periodic map has
     # no fixed point at any plausible temperature: 4 cycles from rest already rise by ~28 K per cycle
     # and the valve dissipates 5x what the walls remove.
     r = characterize(example, 40e-3, 2.0)
@@ -44,7 +44,7 @@ def test_40mm_2hz_is_a_thermal_runaway(example):
 
 
 def test_40mm_2hz_rig_protocol_shows_the_runaway(example):
-    # issue 9: "--cycles 20 shows 1343 K after 20 cycles and rising": the rig protocol integrates it
+    # as a user met it: "--cycles 20 shows 1343 K after 20 cycles and rising": the rig protocol integrates it
     # honestly; the result is flagged (mean temperature far above 150 degC) and still rising.
     r = characterize(example, 40e-3, 2.0, protocol="cycles", cycles=20)
     assert not r.valid and "above the bound" in r.validity
@@ -54,14 +54,14 @@ def test_40mm_2hz_rig_protocol_shows_the_runaway(example):
 
 @pytest.mark.parametrize("amplitude_mm, frequency", [(74.0, 50.0), (70.0, 10.0), (60.0, 5.0)])
 def test_large_strokes_without_a_periodic_state(example, amplitude_mm, frequency):
-    # issue 9: mean temperatures 2.3 K, 14.6 K, 28 K printed as results
+    # as a user met it: mean temperatures 2.3 K, 14.6 K, 28 K printed as results
     r = characterize(example, amplitude_mm * 1e-3, frequency)
     _flagged(r, "runaway")
     assert r.thermal.rise_per_cycle > 20.0
 
 
 def test_large_orifice_at_1khz(example):
-    # issue 9: orifice 1000 mm^2 at 1000 Hz, "not converged, 83 K" (3 mm)
+    # as a user met it: orifice 1000 mm^2 at 1000 Hz, "not converged, 83 K" (3 mm)
     r = characterize(with_valve_area(example, 1000e-6), 3e-3, 1000.0)
     _flagged(r, "runaway")
 
@@ -90,7 +90,7 @@ def test_thermal_balance_predicts_the_periodic_temperature(example, amplitude, f
 
 
 def test_sweep_at_40mm_marks_and_counts(example):
-    # issue 9: "sweep -a 40 --fmin 0.01 --fmax 100 --points 9: 4 of 9 converged" (the W_d = -0.0104 J of an
+    # as a user met it: "sweep -a 40 --fmin 0.01 --fmax 100 --points 9: 4 of 9 converged" (the W_d = -0.0104 J of an
     # unconverged iterate there came from the old finite-difference Newton; the variational one ends elsewhere)
     s = asp.sweep(example, [40e-3], np.logspace(-2, 2, 9), workers=1, progress=False)
     t = s.table

@@ -128,7 +128,7 @@ def _noisy_records(rng, z, force, f, count=100):
 
 
 def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitude_loops):
-    """Issue 8: 0.3 mm, 2 N force and 0.002 mm displacement noise (the rig data's), 3 cycles of 200 samples.
+    """0.3 mm, 2 N force and 0.002 mm displacement noise (the rig data's), 3 cycles of 200 samples.
 
     100 seeded records per frequency (0.1, 1 and 5 Hz: open valve, tuning region, closed valve).
     """

@@ -1,4 +1,4 @@
-"""``check_validity``: every reason a result cannot be physical, on hand-made loops (issue 9)."""
+"""``check_validity``: every reason a result cannot be physical, on hand-made loops."""
 from __future__ import annotations
 
 import numpy as np

@@ -33,7 +33,7 @@ def test_linear_limit_matches_the_two_mass_formulas(elements, tire_damping):
     table = response(car, [AMPLITUDE], FREQS, workers=1, progress=False).table
     assert table["converged"].all()
     lin = linear_response(car, FREQS)
-    # 0.2 % (issue 7): the nonlinearity at 0.01 mm is ~ z/L ~ 1e-4 (L ~ 75 mm of chamber length) and the
+    # 0.2 %: the nonlinearity at 0.01 mm is ~ z/L ~ 1e-4 (L ~ 75 mm of chamber length) and the
     # integration/shooting error ~1e-6 relative; a sign or coupling error is O(1)
     for col, key in (("body_gain", "body"), ("wheel_gain", "wheel"), ("stroke_gain", "stroke")):
         np.testing.assert_allclose(table[col], np.abs(lin[key]), rtol=2e-3, err_msg=col)

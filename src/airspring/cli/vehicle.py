@@ -1,4 +1,4 @@
-"""``airspring vehicle response`` and ``airspring vehicle ride``: the LFD in a quarter car (issue 7)."""
+"""``airspring vehicle response`` and ``airspring vehicle ride``: the LFD in a quarter car."""
 from __future__ import annotations
 
 import contextlib
