@@ -68,3 +68,9 @@ def test_a_bad_seat_point_is_named(cli, road, tmp_path, seat):
 
 def test_a_seat_point_on_a_quarter_car_is_named(cli, road):
     assert "--seat" in _error_line(cli("vehicle", "ride", QUARTER, "--road", road, "--speed", 50, "--seat", "0,0"))
+
+
+@pytest.mark.parametrize("command", [("check",), ("harmonic", "-a", 1, "-f", 2)])
+def test_an_lfd_command_on_a_full_car_names_where_its_lfds_are(cli, command):
+    line = _error_line(cli(command[0], CAR, *command[1:]))
+    assert "vehicle.kind" in line and "vehicle.front.lfd" in line

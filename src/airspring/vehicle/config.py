@@ -89,7 +89,19 @@ def _levels(data: dict) -> bool:
 
 
 def build_lfd(data: dict, source: str = "<dict>"):
-    """The LFD of a parsed configuration, levelled on its quarter car's body where ``[vehicle]`` asks for it."""
+    """The LFD of a parsed configuration, levelled on its quarter car's body where ``[vehicle]`` asks for it.
+
+    A full car's configuration holds no LFD of its own (its axles name their LFD files): a ConfigError says so.
+    """
+    if isinstance(data, dict) and "vehicle" in data and "chamber" not in data:
+        try:
+            full = vehicle_kind(data) == "full"
+        except ConfigError as exc:
+            raise exc.with_source(source) from None
+        if full:
+            raise ConfigError("a full car: its LFDs are the files of vehicle.front.lfd and vehicle.rear.lfd; give one "
+                              "of those to this command, or the car to airspring vehicle ride / response",
+                              key="vehicle.kind", value="full").with_source(source)
     if not _levels(data):
         return build_model(data, source=source)
     try:
