@@ -197,11 +197,6 @@ class _Constraints:
     u_totals: tuple
     sc: np.ndarray
 
-    @property
-    def energy(self) -> bool:
-        """Whether any strut conserves its internal energy (no heat exchange)."""
-        return any(adiabatic for _, _, adiabatic in self.groups)
-
     def __post_init__(self):
         skip = set()
         for m, u, adiabatic in self.groups:

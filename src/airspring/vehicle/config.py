@@ -56,10 +56,6 @@ def _read(table: dict, p: parameters.Parameter, where: str) -> float:
                           value=table[p.key]) from None
 
 
-def _table(data: dict, declared, where: str, extra=()) -> dict:
-    table = section(data, where) if "." not in where else data
-    check_keys(table, (*(p.key for p in declared), *extra), where)
-    return {p.key: _read(table, p, where) for p in declared}
 
 
 def vehicle_kind(data: dict) -> str:
@@ -74,7 +70,9 @@ def vehicle_kind(data: dict) -> str:
 def vehicle_parameters(data: dict) -> dict:
     """The quarter car's ``[vehicle]`` table in SI: body_mass, wheel_mass [kg], tire_stiffness [N/m],
     tire_damping [N s/m], gravity [m/s^2]."""
-    return _table(data, parameters.QUARTER_CAR, "vehicle", extra=("kind",) if "kind" in section(data, "vehicle") else ())
+    table = section(data, "vehicle")
+    check_keys(table, (*VEHICLE_KEYS, *(("kind",) if "kind" in table else ())), "vehicle")
+    return {p.key: _read(table, p, "vehicle") for p in parameters.QUARTER_CAR}
 
 
 def body_weight(data: dict) -> float:
