@@ -56,7 +56,11 @@ def test_pack_fills_every_block_by_name(valve):
     fo = ip[sh + _slots.ST_FLOATS]
     g = model.gas
     assert f[fo + _slots.SF_KAPPA] == g.kappa and f[fo + _slots.SF_GAS_CONSTANT] == g.gas_constant
-    assert f[fo + _slots.SF_HEAT_COEFFICIENT] == 17.0 and f[fo + _slots.SF_AMBIENT_PRESSURE] == model.ambient_pressure
+    assert f[fo + _slots.SF_AMBIENT_PRESSURE] == model.ambient_pressure
+    ho = ip[sh + _slots.ST_HEAT_PARAMETERS]
+    assert [f[ho + r * _slots.HT_SIZE + _slots.HT_COEFFICIENT] for r in range(2)] == [17.0, 17.0]
+    assert list(ip[ip[sh + _slots.ST_HEAT_LAW] + np.arange(2)]) == [0, 0]          # the constant law
+    assert ip[sh + _slots.ST_HEAT_STATES] == ip[sh + _slots.ST_STATES_END]           # no heat states, no walls
     assert ip[sh + _slots.ST_CHAMBERS] == 2 and ip[sh + _slots.ST_VALVES] == 1
     assert list(f[ip[sh + _slots.ST_VOLUME]:ip[sh + _slots.ST_VOLUME] + 2]) == [c.volume for c in model.chambers]
     o = ip[sh + _slots.ST_VALVE_PARAMETERS]

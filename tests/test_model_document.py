@@ -45,3 +45,21 @@ def test_reference_lfd_numbers(ref):
     assert fr[2] == pytest.approx(15.41, abs=5e-3)       # the valve mode, shifted slightly by the walls
     # isothermal limit with wall heat transfer: c0 / kappa = 19.2 N/mm
     assert complex_stiffness(ref, 0.0).real * 1e-3 == pytest.approx(26.88 / 1.4, abs=0.05)
+
+
+def test_conduction_numbers(ref):
+    """Section 3, heat-transfer laws: the reference chamber as a slab of still air."""
+    from airspring.physics.heat import conduction_admittance, conduction_realization
+    g, c = ref.gas, ref.chambers[0]
+    cp = g.kappa * g.cv
+    rho = ref.initial_pressure / (g.gas_constant * ref.initial_temperature)
+    a = 0.026 / (rho * cp)
+    ell = c.volume / c.wall_area
+    assert rho == pytest.approx(10.70, abs=5e-3)
+    assert a == pytest.approx(2.420e-6, abs=5e-10)
+    assert ell * 1e3 == pytest.approx(18.75, abs=5e-3)
+    assert ell * ell / a == pytest.approx(145.3, abs=0.05)
+    h0 = conduction_admittance(0.0, 0.026, "slab", c.volume, c.wall_area, ref.initial_masses()[0], cp)
+    assert h0.real == pytest.approx(0.3328, abs=5e-5)
+    assert ref.heat_transfer_coefficient * c.wall_area == pytest.approx(1.6, abs=5e-2)
+    assert [len(conduction_realization(k)[1]) for k in ("slab", "cylinder", "sphere")] == [13, 13, 12]

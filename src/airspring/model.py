@@ -24,6 +24,7 @@ import numpy as np
 from .physics.elements import Element, Primitives, combine
 from .physics.gas import Gas
 from .physics.geometry import Chamber
+from .physics.heat import CONSTANT, ConstantHeatTransfer, HeatTransfer
 from .physics.valves import Valve
 
 __all__ = ["SolverOptions", "LFD", "METHOD_NAMES"]
@@ -92,9 +93,13 @@ class LFD:
     initial_temperature : float
         :math:`T_0` [K].
     heat_transfer_coefficient : float
-        :math:`h` [W/(m^2 K)] of every chamber wall.
+        :math:`h` [W/(m^2 K)] of the constant heat-transfer law of every chamber wall (the default law).
     name : str
     solver : SolverOptions
+    heat_transfer : HeatTransfer, optional
+        The heat-transfer law of every chamber that has none of its own (:mod:`airspring.physics.heat`);
+        None: :class:`~airspring.physics.heat.ConstantHeatTransfer` with ``heat_transfer_coefficient``
+        (a constant law given here sets that coefficient).
     """
 
     chambers: Sequence[Chamber]
@@ -108,6 +113,7 @@ class LFD:
     heat_transfer_coefficient: float = 0.0
     name: str = "LFD"
     solver: SolverOptions = field(default_factory=SolverOptions)
+    heat_transfer: HeatTransfer | None = None
 
     def __post_init__(self):
         chambers = tuple(self.chambers)
@@ -133,6 +139,12 @@ class LFD:
         if not 0 <= self.heat_transfer_coefficient < np.inf:
             raise ValueError(f"heat_transfer_coefficient = {self.heat_transfer_coefficient}: expected a finite "
                              "value >= 0")
+        if isinstance(self.heat_transfer, ConstantHeatTransfer):
+            object.__setattr__(self, "heat_transfer_coefficient", float(self.heat_transfer.coefficient))
+            object.__setattr__(self, "heat_transfer", None)
+        elif self.heat_transfer is not None and not isinstance(self.heat_transfer, HeatTransfer):
+            raise TypeError(f"heat_transfer = {self.heat_transfer!r}: expected a HeatTransfer (airspring.physics.heat) "
+                            "or None")
 
     @staticmethod
     def _index(b, names):
@@ -154,6 +166,47 @@ class LFD:
     @property
     def chamber_names(self) -> list[str]:
         return [c.name for c in self.chambers]
+
+    def heat_law(self, i: int) -> HeatTransfer:
+        """The heat-transfer law of chamber ``i``: its own, else the LFD's, else the constant coefficient."""
+        own = self.chambers[i].heat_transfer
+        if own is not None:
+            return own
+        return self.heat_transfer if self.heat_transfer is not None else \
+            ConstantHeatTransfer(self.heat_transfer_coefficient)
+
+    def chamber_heat_conductances(self) -> np.ndarray:
+        r"""Steady heat flow per kelvin [W/K] from each chamber's gas to the ambient (at z = 0).
+
+        The law's :math:`H_i(0)`, in series with its wall's :math:`h_o A_o` where the wall stores heat.
+        """
+        out = np.zeros(self.n_chambers)
+        for i, c in enumerate(self.chambers):
+            g = self.heat_law(i).steady_conductance(c.volume, c.wall_area)
+            if c.wall is not None and g > 0:
+                go = c.wall.outer_conductance(c.wall_area)
+                g = g * go / (g + go)
+            out[i] = g
+        return out
+
+    def heat_conductance(self) -> float:
+        """Steady heat flow per kelvin [W/K] from the gas to the ambient, summed over the chambers."""
+        return float(self.chamber_heat_conductances().sum())
+
+    @property
+    def exchanges_heat(self) -> bool:
+        """Whether any chamber exchanges heat with the ambient (:meth:`heat_conductance` > 0)."""
+        return self.heat_conductance() > 0.0
+
+    @property
+    def wall_chambers(self) -> tuple:
+        """Indices of the chambers whose wall stores heat (its temperature a state)."""
+        return tuple(i for i, c in enumerate(self.chambers) if c.wall is not None)
+
+    @property
+    def heat_laws_constant(self) -> bool:
+        """Whether every chamber has the constant law and a wall held at ambient (the paper's model)."""
+        return all(self.heat_law(i).code == CONSTANT and c.wall is None for i, c in enumerate(self.chambers))
 
     @property
     def primitives(self) -> Primitives:

@@ -156,7 +156,7 @@ def period_balance(model, lay, y_end, z, pressure, periodicity=0.0, tol=BALANCE_
     :func:`~airspring.numerics.solve.state_scales`), so that the gain it accounts for is
     ``periodicity`` times the gas's energy at rest -- where the energies were in the residual.
     """
-    if model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers) == 0:
+    if not model.exchanges_heat:
         periodicity = 0.0      # the shooting holds the energy fixed and leaves it out of its residual
     u_rest = float(model.initial_masses().sum() * model.gas.cv * model.initial_temperature)
     return cycle_balance(y_end[lay["w_pv"]], y_end[lay["q_in"]], y_end[lay["w_gas"]], y_end[lay["w_elements"]],
@@ -167,17 +167,18 @@ def unheated_groups(model) -> list[list[str]]:
     """The chamber names of every group that a valve open at rest throttles inside and that has no heat path.
 
     A group is the chambers joined by valves (:func:`~airspring.analysis.linear.chamber_groups`);
-    it has a heat path where :math:`h \\sum_{i\\in g} A_{W,i} > 0`. A valve counts when its
+    it has a heat path where its chambers' steady heat conductances to the ambient sum to more than 0
+    (:meth:`~airspring.model.LFD.chamber_heat_conductances`; :math:`h \\sum_{i\\in g} A_{W,i}` for the constant law). A valve counts when its
     small-signal conductance at rest is positive (a pressure-limiting valve without leak may never
     open: the cycle balance of its state decides).
     """
     from .linear import chamber_groups
     groups = chamber_groups(model)
-    h = model.heat_transfer_coefficient
+    conductance = model.chamber_heat_conductances()
     out = []
     for g in np.unique(groups):
         members = np.flatnonzero(groups == g)
-        if h * sum(model.chambers[i].wall_area for i in members) > 0:
+        if conductance[members].sum() > 0:
             continue
         throttled = [v for v in model.valves if groups[v.between[0]] == g and
                      v.small_signal_conductance(model.gas, model.initial_pressure, model.initial_temperature) > 0]

@@ -60,7 +60,8 @@ class HarmonicResult(HistoryResult):
 
     Attributes (SI): ``cdyn`` [N/m], ``wd`` [J], ``loss_angle`` [rad] of the total force;
     ``cdyn_gas``, ``wd_gas``, ``loss_angle_gas`` and ``cdyn_elements``, ``wd_elements`` of
-    its parts; ``mean_temperature`` [K] per chamber over the cycle; ``converged`` and
+    its parts; ``mean_temperature`` [K] per chamber over the cycle (``mean_wall_temperature`` of the walls,
+    the ambient where a wall is held there); ``converged`` and
     ``residual`` (relative residual of the periodic map, or the relative change of c_dyn
     over the last cycle for the ``"cycles"`` protocol); ``balance`` the cycle energy balance
     (:class:`~airspring.analysis.energy.CycleBalance`; a periodic state that misses it is not
@@ -102,6 +103,11 @@ class HarmonicResult(HistoryResult):
     thermal: ThermalBalance | None = field(default=None, repr=False)
     continuation: str = ""
     balance: CycleBalance | None = field(default=None, repr=False)
+
+    @property
+    def mean_wall_temperature(self) -> np.ndarray:
+        """Wall temperature [K] per chamber averaged over the recorded period."""
+        return self.wall_temperature.mean(axis=0)
 
     @property
     def balance_residual(self) -> float:
@@ -388,7 +394,7 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
         chamber_names=model.chamber_names, time=t_out, **cols, wd_loop=total.wd,
         state=run.state, jacobian=run.jacobian, steps=stats.accepted, periods=run.periods,
         valid=bool(valid), validity=why, max_temperature=float(max_temperature), thermal=run.thermal,
-        continuation=run.continuation, balance=balance)
+        continuation=run.continuation, balance=balance, walls=model.wall_chambers)
 
 
 def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=None, samples=200,
@@ -453,9 +459,9 @@ def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", c
     stats = Stats()
     if protocol == "periodic":
         check_heat_path(model)      # no periodic state to look for: say so before any shooting
-    elif protocol == "fixed_energy" and model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers) > 0:
+    elif protocol == "fixed_energy" and model.exchanges_heat:
         raise ValueError(f"protocol = 'fixed_energy' holds the gas's energy at rest, which needs a model without heat "
-                         f"exchange; this one has h = {model.heat_transfer_coefficient:g} W/(m^2 K) on a wall area: "
+                         f"exchange; this one exchanges {model.heat_conductance():.4g} W/K with the ambient: "
                          f"use protocol='periodic'")
     if protocol == "cycles":
         run = _cycles(model, exc, t_out, stats, cycles)

@@ -26,12 +26,18 @@ def history_table(r):
     for k, name in enumerate(r.chamber_names):
         d[f"p_{name}_bar"] = r.pressure[:, k] * 1e-5
         d[f"t_{name}_k"] = r.temperature[:, k]
+    for k in getattr(r, "walls", ()):
+        d[f"t_wall_{r.chamber_names[k]}_k"] = r.wall_temperature[:, k]
     return pd.DataFrame(d)
 
 
 @dataclass
 class HistoryResult:
-    """Time histories (SI) of the forces, pressures [Pa] and temperatures [K], and the integrator's effort."""
+    """Time histories (SI) of the forces, pressures [Pa] and temperatures [K], and the integrator's effort.
+
+    ``wall_temperature`` [K] per chamber (the ambient where the wall is held there); ``walls`` the indices of
+    the chambers whose wall stores heat (their temperatures are states, and columns of :meth:`to_pandas`).
+    """
 
     time: np.ndarray = field(repr=False)
     z: np.ndarray = field(repr=False)
@@ -42,9 +48,12 @@ class HistoryResult:
     temperature: np.ndarray = field(repr=False)
     chamber_names: list
     steps: int
+    wall_temperature: np.ndarray = field(default=None, repr=False)
+    walls: tuple = ()
 
     def to_pandas(self):
-        """time_s, displacement_mm, force_n, force_gas_n, force_elements_n, p_<chamber>_bar, t_<chamber>_k."""
+        """time_s, displacement_mm, force_n, force_gas_n, force_elements_n, p_<chamber>_bar, t_<chamber>_k, and
+        t_wall_<chamber>_k for the walls that store heat."""
         return history_table(self)
 
     def plot(self, path=None, title=None):
@@ -100,4 +109,5 @@ def simulate(model, excitation, t_out=None) -> HistoryResult:
                         excitation.stops(t0, t1), t_out=t_out, max_steps=opts.max_steps, method=opts.method, stats=stats)
     cols = output_fields(out, P.n)
     cols.pop("zdot")
-    return HistoryResult(time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted)
+    return HistoryResult(time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted,
+                         walls=model.wall_chambers)

@@ -37,6 +37,7 @@ from scipy.sparse.csgraph import connected_components
 
 from ..io.arguments import require_model
 from ..physics.elements import LinearElement, linearize
+from ..physics.heat import CONSTANT
 from ..physics.valves import DescribingFunctionRangeError, Valve
 
 __all__ = ["c0", "c_inf", "Zener", "zener", "valve_conductance", "chamber_groups", "StateSpace", "state_space",
@@ -275,8 +276,14 @@ class StateSpace:
         return h
 
 
-def _system(model, z=0.0, elements=True, conductances=None):
-    """Physical linearization dx/dt = M x + b zdot, F = c x + d z; x = (dp_i, dT_i, q_k); also scales."""
+def _system(model, z=0.0, elements=True, conductances=None, admittances=None):
+    """Physical linearization dx/dt = M x + b zdot, F = c x + d z; x = (dp_i, dT_i, heat-law states, q_k); also scales.
+
+    The heat flow into chamber i is :math:`-Y_i \\delta T_i` with ``admittances`` :math:`Y_i` [W/K] where given
+    (complex: one frequency); otherwise each chamber's law as the kernels run it: the constant law's
+    :math:`h A_{W,i}`, the conduction law's realization and the walls that store heat as states
+    (:func:`_heat_blocks`).
+    """
     gas, t0 = model.gas, model.initial_temperature
     kap, r = gas.kappa, gas.gas_constant
     p, vz, a, at, slope, g = _rest(model, z)
@@ -288,24 +295,108 @@ def _system(model, z=0.0, elements=True, conductances=None):
         i, j = v.between
         lap[i, i] += gk; lap[j, j] += gk; lap[i, j] -= gk; lap[j, i] -= gk
     mcv = p * vz / (r * t0) * gas.cv
-    haw = model.heat_transfer_coefficient * np.array([c.wall_area for c in model.chambers])
+    blocks = [] if admittances is not None else _heat_blocks(model, p, vz)
+    nh = sum(len(bl[1]) for bl in blocks)
+    if admittances is not None:
+        haw = np.asarray(admittances)
+    else:
+        haw = np.array([model.heat_law(i).coefficient * c.wall_area if model.heat_law(i).code == CONSTANT
+                        and c.wall is None else 0.0 for i, c in enumerate(model.chambers)])
     lin = linearize(model.elements) if elements else LinearElement()
     maxw = list(lin.branches)
     nq = len(maxw)
-    m = np.zeros((2 * n + nq, 2 * n + nq))
+    size = 2 * n + nh + nq
+    m = np.zeros((size, size), dtype=np.result_type(haw, float))
     m[:n, :n] = -(kap * r * t0 / vz)[:, None] * lap
     m[:n, n:2 * n] = np.diag(-(kap - 1.0) * haw / vz)
     m[n:2 * n, :n] = -(r * t0 / mcv)[:, None] * lap
     m[n:2 * n, n:2 * n] = np.diag(-haw / mcv)
-    b = np.concatenate((kap * p * a / vz, p * a / mcv, [c for c, _ in maxw]))
+    labels_heat = _place_heat_blocks(m, blocks, n, kap, vz, mcv)
+    b = np.concatenate((kap * p * a / vz, p * a / mcv, np.zeros(nh), [c for c, _ in maxw]))
     for k, (_, tau) in enumerate(maxw):
-        m[2 * n + k, 2 * n + k] = -1.0 / tau
-    c = np.concatenate((at, np.zeros(n), np.ones(nq)))
+        m[2 * n + nh + k, 2 * n + nh + k] = -1.0 / tau
+    c = np.concatenate((at, np.zeros(n + nh), np.ones(nq)))
     d = float(np.sum((p - model.ambient_pressure) * slope)) + lin.stiffness
     names = model.chamber_names
-    labels = tuple([f"p[{s}]" for s in names] + [f"T[{s}]" for s in names] + [f"q[{k}]" for k in range(nq)])
-    scale = np.concatenate((np.full(n, model.initial_pressure), np.full(n, t0), np.ones(nq)))
+    labels = tuple([f"p[{s}]" for s in names] + [f"T[{s}]" for s in names] + labels_heat +
+                   [f"q[{k}]" for k in range(nq)])
+    scale = np.concatenate((np.full(n, model.initial_pressure), np.full(n, t0), np.full(nh, t0), np.ones(nq)))
     return m, b, c, d, labels, scale
+
+
+def _heat_blocks(model, p, vz) -> list:
+    """Per chamber whose law has states or whose wall stores heat: ``(i, names, A_h, q_h, q_T, e_h)``.
+
+    Its heat states h (the conduction law's :math:`\\xi_j`, then the wall's :math:`\\delta T_W`) obey
+    :math:`\\dot h = A_h h + e_h \\delta T_i`, and the heat flow into the gas is
+    :math:`Q_i = q_h \\cdot h + q_T \\delta T_i` (the kernels' law linearized at rest, :mod:`airspring.physics.heat`).
+    """
+    gas, t0 = model.gas, model.initial_temperature
+    cp = gas.kappa * gas.cv
+    out = []
+    for i, c in enumerate(model.chambers):
+        law = model.heat_law(i)
+        poles, residues = law.modes()
+        if not len(poles) and c.wall is None:
+            continue
+        mass = p[i] * vz[i] / (gas.gas_constant * t0)
+        if law.code == CONSTANT:
+            scale, steady, rate = law.coefficient * c.wall_area, 1.0, 0.0
+        else:
+            par = law.kernel_parameters()
+            scale = par["conductivity"] * c.wall_area ** 2 / (par["length_factor"] ** 2 * vz[i])
+            steady, rate = par["steady_nusselt"], scale / (mass * cp)
+        nm = len(poles)
+        k = len(poles) + (c.wall is not None)
+        total = scale * (steady + residues.sum())          # dQ/de, e = T_W - T
+        a_h, q_h, e_h = np.zeros((k, k)), np.zeros(k), np.zeros(k)
+        q_h[:nm] = -scale * residues
+        a_h[np.arange(nm), np.arange(nm)] = -rate * poles
+        e_h[:nm] = -rate * poles
+        names = [f"xi[{c.name}][{j}]" for j in range(nm)]
+        if c.wall is not None:
+            w = nm
+            q_h[w] = total
+            a_h[:nm, w] = rate * poles
+            cw, go = c.wall.heat_capacity, c.wall.outer_conductance(c.wall_area)
+            a_h[w, :] = -q_h / cw
+            a_h[w, w] -= go / cw
+            names.append(f"T_wall[{c.name}]")
+        out.append((i, names, a_h, q_h, -total, np.r_[e_h[:nm], [total / c.wall.heat_capacity]]
+                    if c.wall is not None else e_h))
+    return out
+
+
+def _place_heat_blocks(m, blocks, n, kap, vz, mcv) -> list:
+    """Write :func:`_heat_blocks` into the system matrix after the temperatures; returns their state names."""
+    at, names = 2 * n, []
+    for i, labels, a_h, q_h, q_t, e_h in blocks:
+        k = len(labels)
+        sl = slice(at, at + k)
+        m[sl, sl] = a_h
+        m[sl, n + i] = e_h
+        for row, factor in ((n + i, 1.0 / mcv[i]), (i, (kap - 1.0) / vz[i])):
+            m[row, sl] += factor * q_h
+            m[row, n + i] += factor * q_t
+        names += labels
+        at += k
+    return names
+
+
+def _exact_admittances(model, s, z=0.0) -> np.ndarray:
+    """Each chamber's exact heat admittance :math:`Y_i(s)` [W/K] at rest at ``z``: its law's :math:`H_i(s)`
+    (:meth:`~airspring.physics.heat.HeatTransfer.admittance`), in series with its wall where that stores heat."""
+    p, vz, *_ = _rest(model, z)
+    gas, t0 = model.gas, model.initial_temperature
+    out = np.zeros(model.n_chambers, complex)
+    for i, c in enumerate(model.chambers):
+        mass = p[i] * vz[i] / (gas.gas_constant * t0)
+        y = complex(model.heat_law(i).admittance(s, vz[i], c.wall_area, mass, gas.kappa * gas.cv))
+        if c.wall is not None and y != 0:
+            outer = c.wall.heat_capacity * s + c.wall.outer_conductance(c.wall_area)
+            y = y * outer / (outer + y)
+        out[i] = y
+    return out
 
 
 def _reduce(m, b, c, d, scale):
@@ -372,7 +463,9 @@ def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True
     A linear damper :math:`c` adds :math:`i 2\pi f c`.
 
     Exact transfer function; :math:`f = 0` gives the static (isothermal if :math:`h > 0`)
-    stiffness. ``frequency`` [Hz], scalar or array; returns the same shape.
+    stiffness. Where a chamber has a heat law other than the constant one, or a wall that stores heat,
+    its exact heat admittance :math:`H(i\\omega)` (:mod:`airspring.physics.heat`) is used at every
+    frequency (not the realization the time integration runs). ``frequency`` [Hz], scalar or array; returns the same shape.
 
     Examples
     --------
@@ -384,6 +477,14 @@ def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True
     require_model(model)
     f = np.asarray(frequency, float)
     k = state_space(model, z, elements=elements, minimal=True).transfer(f)
+    if not model.heat_laws_constant:      # the exact H(s) of the laws, frequency by frequency (f = 0: steady, exact)
+        damping = linearize(model.elements).damping if elements else 0.0
+        flat = np.atleast_1d(f).ravel()
+        for j, fj in enumerate(flat):
+            if fj > 0:
+                s = 2j * np.pi * fj
+                m, b, c, d, _, _ = _system(model, z, elements, admittances=_exact_admittances(model, s, z))
+                k[j] = s * (c @ np.linalg.solve(s * np.eye(len(b)) - m, b)) + d + s * damping
     return k.reshape(f.shape) if f.ndim else complex(k[0])
 
 
@@ -536,7 +637,8 @@ def linear_summary(model, amplitudes) -> dict:
             from .scaling import equivalent_tuning_frequency
             out["f0_equivalent"] = [equivalent_tuning_frequency(model, a) for a in amps]
     else:
-        adiabatic = model.replace(heat_transfer_coefficient=0.0)
+        adiabatic = model.replace(heat_transfer_coefficient=0.0, heat_transfer=None,
+                                  chambers=[replace(c, heat_transfer=None, wall=None) for c in model.chambers])
         kmax = _max_loss_stiffness(adiabatic)
         out["wd_max"] = [float(np.pi * a * a * kmax) for a in amps]
     return out

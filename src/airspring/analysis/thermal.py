@@ -169,7 +169,7 @@ def thermal_balance(model, amplitude, frequency, offset=0.0, cycles=4, samples=6
     temps, work, heat = _cycles_from_rest(model, exc, int(cycles), samples)
     hot_t, hot_w, _ = _cycles_from_rest(model, exc, int(cycles), samples, heated=1.0 + HEATED)
     f = exc.frequency
-    H = model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers)
+    H = model.heat_conductance()
     ta = model.ambient_temperature
     t_now, w_now = temps[-1], work[-1]
     alpha = _exponent(t_now, w_now, hot_t[-1], hot_w[-1])
@@ -266,7 +266,7 @@ def check_validity(model, *, temperature, pressure, mean_temperature, masses, wd
             reasons.append(f"W_d{part} = {w:.4g} J < 0 beyond round-off ({roundoff:.2g} J): a passive LFD only "
                            f"dissipates")
     aw = np.array([c.wall_area for c in model.chambers])
-    if periodic and model.heat_transfer_coefficient > 0 and aw.sum() > 0:
+    if periodic and model.exchanges_heat and aw.sum() > 0:
         tw = float(tm @ aw / aw.sum())
         ta = model.ambient_temperature
         if tw < ta * (1 - _BELOW_AMBIENT):

@@ -20,7 +20,7 @@ __all__ = ["register", "analyze", "fit_dma", "fit_pleat", "fit_lfd", "fit_figure
 
 #: the files ``fit lfd`` and ``fit figure8`` may write into --out DIR
 CALIBRATION_FILES = ("figure8.png", "calibration.csv", "calibration_bellows.csv", "calibration_coulomb.csv",
-                     "calibrated.toml")
+                     "calibrated.toml", "heat_laws.csv")
 
 fit_app = typer.Typer(name="fit", no_args_is_help=True, rich_markup_mode=None,
                       help="Identify the bellows (DMA, pleat test) and calibrate the whole LFD (rig records).")
@@ -207,7 +207,8 @@ def _pleat(path: Path, dma: Optional[Path]):
 
 Params = Annotated[list[str], typer.Option("--param", "-p", metavar="NAME", show_default=False,
                                            help="Parameter to fit (repeatable): discharge_coefficient, "
-                                                "heat_transfer_coefficient, coulomb.slip_force, spring.stiffness, "
+                                                "heat_transfer_coefficient, heat_transfer.conductivity, "
+                                                "coulomb.slip_force, spring.stiffness, "
                                                 "masing.scale, maxwell.scale.")]
 
 
@@ -221,13 +222,18 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
                                                           help="Use only records at or above this frequency.")] = None,
             fmax: Annotated[Optional[float], typer.Option("--fmax", metavar="HZ", show_default=False,
                                                           help="Use only records at or below this frequency.")] = None,
+            compare_heat_laws: Annotated[bool, typer.Option(
+                "--compare-heat-laws", help="Also calibrate each heat-transfer law (constant: its coefficient, "
+                                            "conduction: its conductivity) with the other parameters and rank "
+                                            "them by AICc of the residuals (heat_laws.csv).")] = False,
             out: Out = None):
     """Calibrate chosen parameters of the whole LFD against rig records (least squares on c_dyn and W_d).
 
     With --out DIR: calibrated.toml (the complete calibrated model: a configuration), calibration.csv
     and figure8.png (measured points and the model's c_dyn over a dense frequency grid, one panel per
     amplitude). Records that cannot be analyzed are named on stderr and left out; the results of
-    the others are written and the exit status is 3.
+    the others are written and the exit status is 3. With --compare-heat-laws also heat_laws.csv
+    (law, parameter, value, residual sum of squares, equations, AICc; best first).
     """
     with user_errors():
         for k, name in enumerate(param):
@@ -247,8 +253,11 @@ def fit_lfd(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_defaul
             res = calibrate(model, records, list(param), fmin=fmin, fmax=fmax, label=model.name, progress=advance)
         synthetic = bool(records["synthetic"].any())
         bad_fit = _print_calibration(res, synthetic)
+        extra = {}
+        if compare_heat_laws:
+            extra["heat_laws.csv"] = _compare_heat_laws(model, records, list(param), fmin, fmax, synthetic)
         if out is not None:
-            _write_calibrations(out, [res], synthetic, config)
+            _write_calibrations(out, [res], synthetic, config, extra)
     if bad_fit:
         note(f"warning: {res.label}: the fit does not follow the records ({bad_fit[-1]}); "
              f"{_missing_hint(model)}; exit status {NOT_OK_EXIT}")
@@ -387,7 +396,30 @@ def _missing_hint(model) -> str:
     return "fit more parameters (--param), or check the configuration's chambers and valves against the rig"
 
 
-def _write_calibrations(out, results, synthetic, config):
+def _compare_heat_laws(model, records, param, fmin, fmax, synthetic):
+    """Rank the heat-transfer laws by AICc (:func:`~airspring.identification.calibration.compare_heat_laws`);
+    prints the ranking, returns the writer of heat_laws.csv."""
+    import pandas as pd
+    from ..identification.calibration import compare_heat_laws
+    note("calibrating each heat-transfer law for --compare-heat-laws ...")
+    with counting("comparing heat laws") as advance:
+        try:
+            rows = compare_heat_laws(model, records, param, fmin=fmin, fmax=fmax, progress=advance)
+        except ValueError as exc:
+            fail(f"--compare-heat-laws: {exc}")
+    best = rows[0]["aicc"]
+    console().print(table(_label(synthetic, "heat-transfer laws ranked by AICc (lower is better)"),
+                          ["law", "parameter", "value (SI)", "RSS", "AICc", "dAICc", "converged"],
+                          [[r["law"], r["parameter"], num(r["value"], 5), num(r["rss"], 4), num(r["aicc"], 5),
+                            num(r["aicc"] - best, 3), "yes" if r["result"].converged else "NO"] for r in rows],
+                          right=(2, 3, 4, 5)))
+    console().print(f"better: the {rows[0]['law']} law (dAICc {num(rows[1]['aicc'] - best, 3)})")
+    frame = pd.DataFrame([{k: r[k] for k in ("law", "parameter", "value", "rss", "equations", "aicc")} |
+                          {"converged": r["result"].converged} for r in rows])
+    return lambda p: frame.to_csv(p, index=False)
+
+
+def _write_calibrations(out, results, synthetic, config, extra=None):
     """figure8.png (dense curves, computed first), the tables and calibrated.toml (the first result's complete model)."""
     from ..identification.calibration import simulated_curves
     from ..plotting_records import plot_calibration
@@ -400,5 +432,6 @@ def _write_calibrations(out, results, synthetic, config):
     model_text = (f"# {results[0].label}, calibrated from {config}"
                   + (" on synthetic records" if synthetic else "") + "\n" + results[0].to_toml())
     writers["calibrated.toml"] = lambda p: p.write_text(model_text, encoding="utf-8")
+    writers.update(extra or {})
     files = write_outputs(out, writers)
     note("wrote " + ", ".join(map(str, files)))

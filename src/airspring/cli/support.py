@@ -317,6 +317,8 @@ def _field_text(name, value, si_unit=None) -> str:
     unit, factor = _DISPLAY.get(si_unit, (f"{si_unit} (SI)" if si_unit else "(SI)", 1.0))
     if value is None:
         return f"{name} default"
+    if isinstance(value, str):
+        return f"{name} {value}"
     if isinstance(value, (tuple, list)):
         shown = "[" + ", ".join(num(v * factor, 4) for v in value) + "]"
     else:
@@ -345,6 +347,25 @@ def _area_text(area_table) -> str:
     return value if len(area_table.z) == 1 else f"{value} at z = 0 (table, {len(area_table.z)} knots)"
 
 
+def _heat_text(model) -> str:
+    """The heat-transfer laws of ``airspring check``: the LFD's, then each chamber's own law and wall."""
+    def law_text(law):
+        if law.kind == "constant":
+            return f"{num(law.coefficient)} W/(m^2 K)"
+        return f"{law.kind} ({_component_text(law, skip=())})"
+    from ..physics.heat import ConstantHeatTransfer
+    base = model.heat_transfer or ConstantHeatTransfer(model.heat_transfer_coefficient)
+    parts = [law_text(base)]
+    for c in model.chambers:
+        own = [f"law {law_text(c.heat_transfer)}"] if c.heat_transfer is not None else []
+        if c.wall is not None:
+            own.append(f"wall storing {num(c.wall.heat_capacity)} J/K, {num(c.wall.outer_coefficient)} W/(m^2 K) "
+                       "to the ambient")
+        if own:
+            parts.append(f"{c.name}: " + ", ".join(own))
+    return "; ".join(parts)
+
+
 def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) -> list:
     """Renderables for ``airspring check``: model data and its linear-theory figures."""
     from rich.text import Text
@@ -354,7 +375,7 @@ def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) ->
                 f"gas: kappa {num(model.gas.kappa)}, R {num(model.gas.gas_constant)} J/(kg K); "
                 f"ambient {num(model.ambient_pressure * 1e-5)} bar (absolute), "
                 f"{num(model.ambient_temperature)} K ({num(model.ambient_temperature - k2c, 4)} degC); "
-                f"wall heat transfer {num(model.heat_transfer_coefficient)} W/(m^2 K)\n"
+                f"wall heat transfer {_heat_text(model)}\n"
                 f"initial: {num(model.initial_pressure * 1e-5)} bar (absolute), "
                 f"{num(model.initial_temperature)} K ({num(model.initial_temperature - k2c, 4)} degC) at z = 0")
     chambers = table("Chambers", ["name", "volume L", "displacement area cm^2", "bearing area cm^2",

@@ -44,7 +44,8 @@ from ..analysis.harmonic import characterize
 from ..physics.elements import Coulomb, Masing, Maxwell, Spring
 
 __all__ = ["Parameter", "PARAMETERS", "CalibrationResult", "calibrate", "simulate_records", "bellows_nuisance",
-           "simulated_curves", "FD_STEP", "NOISE_RATIO_LIMIT"]
+           "simulated_curves", "FD_STEP", "NOISE_RATIO_LIMIT", "HEAT_LAW_PARAMETERS", "with_heat_law",
+           "aicc_least_squares", "compare_heat_laws"]
 
 
 #: finite-difference step of the calibration Jacobian in log-parameter space (0.1 %)
@@ -81,6 +82,15 @@ def _need(model, cls, name):
         raise ValueError(f"calibration parameter {name!r} needs a {cls.kind} element in the model")
 
 
+def _conduction(model):
+    """The LFD's conduction law (:class:`~airspring.physics.heat.ConductionHeatTransfer`), or ValueError."""
+    law = model.heat_transfer
+    if law is None or law.kind != "conduction":
+        raise ValueError("calibration parameter 'heat_transfer.conductivity' needs [heat_transfer] kind = "
+                         f"\"conduction\" in the model; it has the {(law.kind if law else 'constant')!r} law")
+    return law
+
+
 def _discharge_coefficient(model):
     alphas = [v.discharge_coefficient for v in model.valves if hasattr(v, "discharge_coefficient")]
     if not alphas:
@@ -98,6 +108,8 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
     Parameter("heat_transfer_coefficient", "W/(m^2*K)",
               lambda m: m.heat_transfer_coefficient,
               lambda m, x: m.replace(heat_transfer_coefficient=x)),
+    Parameter("heat_transfer.conductivity", "W/(m*K)", lambda m: _conduction(m).conductivity,
+              lambda m, x: m.replace(heat_transfer=_conduction(m).replace(conductivity=x))),
     Parameter("coulomb.slip_force", "N",
               lambda m: float(_elements_of(m, Coulomb)[0].slip_force),
               lambda m, x: _replace_elements(m, Coulomb, lambda e: replace(e, slip_force=x)), Coulomb),
@@ -180,7 +192,10 @@ class CalibrationResult:
             frag["valve"] = {"discharge_coefficient": float(fitted["discharge_coefficient"])}
         if "heat_transfer_coefficient" in fitted:
             frag["heat_transfer"] = {"coefficient": float(fitted["heat_transfer_coefficient"])}
-        if set(fitted) - {"discharge_coefficient", "heat_transfer_coefficient"}:
+        if "heat_transfer.conductivity" in fitted:
+            frag["heat_transfer"] = {"kind": "conduction",
+                                     "conductivity": float(fitted["heat_transfer.conductivity"])}
+        if set(fitted) - {"discharge_coefficient", "heat_transfer_coefficient", "heat_transfer.conductivity"}:
             frag["element"] = _element_entries(self.model.elements)
         return frag
 
@@ -473,3 +488,56 @@ def bellows_nuisance(model, dma_fit=None, pleat_fit=None) -> dict:
         if _elements_of(model, Spring):
             out["spring.stiffness"] = pleat
     return out
+
+
+#: the heat-transfer laws :func:`compare_heat_laws` fits, each by its one parameter
+HEAT_LAW_PARAMETERS = {"constant": "heat_transfer_coefficient", "conduction": "heat_transfer.conductivity"}
+
+
+def with_heat_law(model, kind: str):
+    """``model`` with every chamber on the heat law ``kind`` (``constant`` or ``conduction``), started where its
+    steady heat flow per kelvin equals the model's: :math:`h = \\hat h_0 \\lambda/\\ell` with the first
+    chamber's :math:`\\ell` (a slab for a constant model, the model's geometry for a conduction one)."""
+    from dataclasses import replace as _replace
+    from ..physics.heat import GEOMETRIES, ConductionHeatTransfer
+    if kind not in HEAT_LAW_PARAMETERS:
+        raise ValueError(f"heat law {kind!r}: expected one of {', '.join(HEAT_LAW_PARAMETERS)}")
+    c = model.chambers[0]
+    if c.wall_area <= 0:
+        raise ValueError(f"chamber {c.name!r} has no wall area: no heat law can be fitted")
+    law = model.heat_law(0)
+    geometry = law.geometry if law.kind == "conduction" else "slab"
+    cg, h0 = GEOMETRIES[geometry]
+    ell = cg * c.volume / c.wall_area
+    chambers = [_replace(ch, heat_transfer=None) for ch in model.chambers]
+    if kind == "constant":
+        h = law.coefficient if law.kind == "constant" else h0 * law.conductivity / ell
+        return model.replace(chambers=chambers, heat_transfer=None, heat_transfer_coefficient=float(h))
+    lam = law.conductivity if law.kind == "conduction" else model.heat_transfer_coefficient * ell / h0
+    return model.replace(chambers=chambers, heat_transfer=ConductionHeatTransfer(float(lam), geometry))
+
+
+def aicc_least_squares(rss: float, parameters: int, equations: int) -> float:
+    r"""Corrected Akaike criterion of a least-squares fit with unknown noise level [-]:
+    :math:`N \ln(\mathrm{RSS}/N) + 2p + 2p(p+1)/(N-p-1)` (Hurvich and Tsai 1989); lower is better."""
+    n, p = int(equations), int(parameters)
+    return float(n * np.log(rss / n) + 2 * p + 2 * p * (p + 1) / max(n - p - 1, 1))
+
+
+def compare_heat_laws(model, records, parameters, **kwargs) -> list:
+    """Calibrate ``model`` with each heat law of :data:`HEAT_LAW_PARAMETERS` (its parameter added to
+    ``parameters``, the others kept) on the same records and rank them by :func:`aicc_least_squares`.
+
+    Returns a list of dicts ``law``, ``parameter``, ``value``, ``rss`` (the residuals' sum of squares),
+    ``equations``, ``aicc``, ``result`` (the :class:`CalibrationResult`), best first.
+    """
+    rows = []
+    others = [p for p in parameters if p not in HEAT_LAW_PARAMETERS.values()]
+    for kind, name in HEAT_LAW_PARAMETERS.items():
+        res = calibrate(with_heat_law(model, kind), records, others + [name], **kwargs)
+        n = 2 * int(res.table["fitted"].sum())
+        rss = 2.0 * res.cost
+        rows.append({"law": kind, "parameter": name, "value": float(res.values[-1]), "rss": rss, "equations": n,
+                     "aicc": aicc_least_squares(rss, len(res.names), n), "result": res})
+    return sorted(rows, key=lambda r: r["aicc"])
+

@@ -28,6 +28,7 @@ from ..model import LFD, SolverOptions
 from ..physics.elements import ELEMENT_KINDS
 from ..physics.gas import Gas
 from ..physics.geometry import AreaTable, Chamber
+from ..physics.heat import HEAT_KINDS, Wall
 from ..physics.valves import VALVE_KINDS
 from .errors import (ConfigError, array_of_tables, check_keys, did_you_mean, join_key, one_of, pick_kind,
                      require_string, section)
@@ -42,11 +43,13 @@ __all__ = ["ConfigError", "load_config", "load_toml", "build_model", "model_to_d
 QUANTITY_UNITS = {
     "kappa": "", "gas_constant": "J/(kg*K)", "pressure": "Pa", "temperature": "K", "load": "N",
     "coefficient": "W/(m^2*K)", "volume": "m^3", "displacement_area": "m^2", "bearing_area": "m^2",
-    "wall_area": "m^2", "z": "m", "value": "m^2",
+    "wall_area": "m^2", "z": "m", "value": "m^2", "outer_coefficient": "W/(m^2*K)", "wall_heat_capacity": "J/K",
+    "outer_area": "m^2",
 }
 SECTIONS = ("name", "gas", "ambient", "initial", "heat_transfer", "chamber", "valve", "element",
             "bellows", "solver", "vehicle")
-CHAMBER_KEYS = ("name", "volume", "displacement_area", "bearing_area", "wall_area")
+CHAMBER_KEYS = ("name", "volume", "displacement_area", "bearing_area", "wall_area", "heat_transfer",
+                "wall_heat_capacity", "outer_coefficient", "outer_area")
 _ARRAYS = ("chamber", "valve", "element")
 #: Keys of which one replaces the other when a fragment is merged.
 _EXCLUSIVE = (("pressure", "load"), ("area", "schedule"))
@@ -91,7 +94,7 @@ def quantity_units() -> dict:
     ('m^3', 'm^2/Pa', 'N')
     """
     table, owner = dict(QUANTITY_UNITS), dict.fromkeys(QUANTITY_UNITS, "the configuration's sections")
-    for cls in (*VALVE_KINDS.values(), *ELEMENT_KINDS.values()):
+    for cls in (*VALVE_KINDS.values(), *ELEMENT_KINDS.values(), *HEAT_KINDS.values()):
         for key, unit in kind_units(cls).items():
             if key in table and table[key] != unit:
                 raise TypeError(f"kind {cls.kind!r}: key {key!r} in {unit!r}, but {owner[key]} use {table[key]!r}; "
@@ -169,9 +172,8 @@ def _build(data, static_load=None) -> LFD:
     p_a = _qty(amb, "pressure", "ambient", 1e5, bound=">0")
     t_a = _qty(amb, "temperature", "ambient", 293.15, bound=">0")
     heat = section(data, "heat_transfer")
-    check_keys(heat, ("coefficient",), "heat_transfer")
-    h = _qty(heat, "coefficient", "heat_transfer", 0.0, bound=">=0")
-    chambers = _chambers(data)
+    law = _heat_law(heat, "heat_transfer", extra=("outer_coefficient",))
+    chambers = _chambers(data, heat)
     names = [c.name for c in chambers]
     valves = [_valve(t, f"valve[{i}]", names, gas) for i, t in enumerate(array_of_tables(data, "valve"))]
     elements = _elements(data)
@@ -179,7 +181,7 @@ def _build(data, static_load=None) -> LFD:
     solver = _solver(section(data, "solver"))
     return _make(LFD, "", chambers=chambers, valves=valves, elements=elements, gas=gas,
                  ambient_pressure=p_a, ambient_temperature=t_a, initial_pressure=p0,
-                 initial_temperature=t0, heat_transfer_coefficient=h, name=name, solver=solver)
+                 initial_temperature=t0, heat_transfer=law, name=name, solver=solver)
 
 
 def _initial(data, chambers, p_a, t_a, static_load=None):
@@ -210,7 +212,48 @@ def _initial(data, chambers, p_a, t_a, static_load=None):
     return _qty(init, "pressure", "initial", bound=">0"), t0
 
 
-def _chambers(data) -> list[Chamber]:
+def _heat_law(table, path, extra=()):
+    """The heat-transfer law of ``table`` (``kind``: a key of :data:`~airspring.physics.heat.HEAT_KINDS`,
+    ``constant`` by default), its keys the kind's fields in the kind's units; ``extra`` keys are read elsewhere."""
+    kind = table.get("kind", "constant")
+    if not isinstance(kind, str) or kind not in HEAT_KINDS:
+        raise ConfigError(f"unknown heat-transfer kind{did_you_mean(kind, HEAT_KINDS)} ({one_of(HEAT_KINDS)})",
+                          key=join_key(path, "kind"), value=kind)
+    cls = HEAT_KINDS[kind]
+    fields = dataclasses.fields(cls)
+    check_keys(table, ("kind", *(f.name for f in fields), *extra), path)
+    words = tuple(f.name for f in fields if f.type in ("str", str))
+    kwargs = _kwargs(cls, table, path, optional_keys(cls), skip=words)
+    kwargs.update({w: require_string(table, w, path) for w in words if w in table})
+    try:
+        return cls(**kwargs)
+    except ValueError as exc:      # the kind's message begins with the key it refuses
+        key = str(exc).split(" = ", 1)[0]
+        raise ConfigError(str(exc), key=join_key(path, key) if key in kwargs else path) from exc
+
+
+def _wall(t, path, heat) -> Wall | None:
+    """A wall that stores heat where the chamber gives ``wall_heat_capacity`` (its outer coefficient its own or
+    ``[heat_transfer] outer_coefficient``); None otherwise."""
+    for key in ("outer_coefficient", "outer_area"):
+        if key in t and "wall_heat_capacity" not in t:
+            raise ConfigError("a wall without wall_heat_capacity is held at the ambient temperature; expected "
+                              "wall_heat_capacity with it", key=f"{path}.{key}", value=t[key])
+    if "wall_heat_capacity" not in t:
+        return None
+    where = t if "outer_coefficient" in t else heat
+    if "outer_coefficient" not in where:
+        raise ConfigError("a wall that stores heat needs outer_coefficient (here or in [heat_transfer]): the "
+                          "heat it takes leaves to the ambient through it", key=f"{path}.wall_heat_capacity",
+                          value=t["wall_heat_capacity"])
+    origin = path if where is t else "heat_transfer"
+    return _make(Wall, path, heat_capacity=_qty(t, "wall_heat_capacity", path, bound=">0"),
+                 outer_coefficient=_qty(where, "outer_coefficient", origin, bound=">0"),
+                 outer_area=_qty(t, "outer_area", path, None, bound=">0") if "outer_area" in t else None)
+
+
+def _chambers(data, heat=None) -> list[Chamber]:
+    heat = heat or {}
     out = []
     for i, t in enumerate(array_of_tables(data, "chamber")):
         path = f"chamber[{i}]"
@@ -221,11 +264,21 @@ def _chambers(data) -> list[Chamber]:
                 raise ConfigError(f"expected a unique chamber name; chamber[{j}] has it already",
                                   key=f"{path}.name", value=name)
         disp = _area(t, "displacement_area", path)
+        own = t.get("heat_transfer")
+        if own is not None and not isinstance(own, dict):
+            raise ConfigError("expected a table { kind = ..., ... } of a heat-transfer law", key=f"{path}.heat_transfer",
+                              value=own)
         out.append(_make(Chamber, path, name=name, volume=_qty(t, "volume", path, bound=">0"),
                          displacement_area=disp, bearing_area=_area(t, "bearing_area", path, default=disp),
-                         wall_area=_qty(t, "wall_area", path, 0.0, bound=">=0")))
+                         wall_area=_qty(t, "wall_area", path, 0.0, bound=">=0"),
+                         heat_transfer=None if own is None else _heat_law(own, f"{path}.heat_transfer"),
+                         wall=_wall(t, path, heat)))
     if not out:
         raise ConfigError("missing required section; expected at least one [[chamber]]", key="chamber")
+    if "outer_coefficient" in heat and not any(c.wall is not None for c in out):
+        raise ConfigError("no chamber has a wall that stores heat (wall_heat_capacity); expected "
+                          "wall_heat_capacity on a [[chamber]] with it", key="heat_transfer.outer_coefficient",
+                          value=heat["outer_coefficient"])
     return out
 
 
@@ -404,16 +457,31 @@ def model_to_dict(model: LFD) -> dict:
            "gas": {"kappa": model.gas.kappa, "gas_constant": model.gas.gas_constant},
            "ambient": {"pressure": model.ambient_pressure, "temperature": model.ambient_temperature},
            "initial": {"pressure": model.initial_pressure, "temperature": model.initial_temperature},
-           "heat_transfer": {"coefficient": model.heat_transfer_coefficient},
+           "heat_transfer": _law_out(model.heat_transfer) if model.heat_transfer is not None
+           else {"coefficient": model.heat_transfer_coefficient},
            "solver": dataclasses.asdict(model.solver),
-           "chamber": [{"name": c.name, "volume": c.volume, "displacement_area": _area_out(c.displacement_area),
-                        "bearing_area": _area_out(c.bearing_area), "wall_area": c.wall_area}
-                       for c in model.chambers],
+           "chamber": [_chamber_out(c) for c in model.chambers],
            "valve": valves,
            "element": [{"kind": e.kind, **{f.name: getattr(e, f.name) for f in dataclasses.fields(e)}}
                        for e in model.elements]}
     out = {k: v for k, v in out.items() if v != []}
     return with_units(out, quantity_units())
+
+
+def _law_out(law) -> dict:
+    return {"kind": law.kind, **{f.name: getattr(law, f.name) for f in dataclasses.fields(law)}}
+
+
+def _chamber_out(c) -> dict:
+    out = {"name": c.name, "volume": c.volume, "displacement_area": _area_out(c.displacement_area),
+           "bearing_area": _area_out(c.bearing_area), "wall_area": c.wall_area}
+    if c.heat_transfer is not None:
+        out["heat_transfer"] = _law_out(c.heat_transfer)
+    if c.wall is not None:
+        out.update(wall_heat_capacity=c.wall.heat_capacity, outer_coefficient=c.wall.outer_coefficient)
+        if c.wall.outer_area is not None:
+            out["outer_area"] = c.wall.outer_area
+    return out
 
 
 def model_to_toml(model: LFD) -> str:

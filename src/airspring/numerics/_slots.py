@@ -67,18 +67,28 @@ ST_HISTORY = 34  # index of the strut's Jenkins histories in hist (forces, then 
 ST_OUTPUTS = 35  # output column of the strut's first output (STRUT_OUTPUT)
 ST_SWITCHES = 36  # index of the strut's first valve switching function
 ST_FRICTION_SWITCHES = 37  # index of its turning point's switching function (slip onsets follow)
-ST_SIZE = 38
+ST_HEAT_LAW = 38  # ip index of the chambers' heat-transfer law codes (airspring.physics.heat)
+ST_HEAT_MODES = 39  # ip index of the chambers' numbers of heat-law states
+ST_HEAT_STATE = 40  # ip index of the chambers' first heat-law states, counted from heat_states
+ST_WALL_STATE = 41  # ip index of the chambers' wall temperatures, counted from wall_states (-1: held at ambient)
+ST_HEAT_PARAMETERS = 42  # f index of the chambers' heat-law blocks (HEAT_SIZE each)
+ST_HEAT_STRIDE = 43  # modes reserved per chamber in the heat-law pole and residue tables
+ST_HEAT_POLES = 44  # f index of the chambers' dimensionless heat-law poles
+ST_HEAT_RESIDUES = 45  # f index of their residues
+ST_HEAT_STATES = 46  # index of the strut's first heat-law state in y [K]
+ST_WALL_STATES = 47  # index of the strut's first wall temperature in y [K]
+ST_STATES_END = 48  # index past the strut's last state in y
+ST_SIZE = 49
 
 # strut floats (f[ip[sh + ST_FLOATS]:])
 SF_KAPPA = 0  # ratio of heat capacities [-]
 SF_GAS_CONSTANT = 1  # specific gas constant [J/(kg K)]
 SF_AMBIENT_PRESSURE = 2  # [Pa]
 SF_AMBIENT_TEMPERATURE = 3  # [K]
-SF_HEAT_COEFFICIENT = 4  # wall heat-transfer coefficient [W/(m^2 K)]
-SF_STIFFNESS = 5  # linear bellows spring [N/m]
-SF_DAMPING = 6  # linear bellows damper [N s/m]
-SF_CRITICAL_RATIO = 7  # critical pressure ratio pi*(kappa) [-]
-SF_SIZE = 8
+SF_STIFFNESS = 4  # linear bellows spring [N/m]
+SF_DAMPING = 5  # linear bellows damper [N s/m]
+SF_CRITICAL_RATIO = 6  # critical pressure ratio pi*(kappa) [-]
+SF_SIZE = 7
 
 # valve parameters (f[ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE:])
 VP_AREA = 0  # the law's area (airspring.physics.valves)
@@ -91,6 +101,15 @@ VP_MAX_AREA = 6  # the law's max area (airspring.physics.valves)
 VP_LEAK_AREA = 7  # the law's leak area (airspring.physics.valves)
 VP_PSI_LAMINAR = 8  # psi(pi_lam) of the orifice law [-]
 VP_SIZE = 9
+
+# chamber heat transfer (f[ip[sh + ST_HEAT_PARAMETERS] + r * HT_SIZE:])
+HT_COEFFICIENT = 0  # constant law: h [W/(m^2 K)]
+HT_CONDUCTIVITY = 1  # conduction law: effective conductivity [W/(m K)]
+HT_LENGTH_FACTOR = 2  # conduction law: c_g, the length l = c_g V / A_W [-]
+HT_STEADY_NUSSELT = 3  # conduction law: h_0 = H(0) l^2 / (lambda V) [-]
+HT_WALL_CAPACITY = 4  # heat capacity of a wall that stores heat [J/K]
+HT_OUTER_CONDUCTANCE = 5  # h_o A_o from such a wall to the ambient [W/K]
+HT_SIZE = 6
 
 # strut quadratures (y[ip[sh + ST_QUADRATURES]:])
 SQ_W_PV = 0  # work done on the gas by the volume change [J]
@@ -105,7 +124,7 @@ SO_ZDOT = 1  # compression rate [m/s]
 SO_FORCE = 2  # LFD force [N]
 SO_FORCE_GAS = 3  # gas force [N]
 SO_FORCE_ELEMENTS = 4  # force of the bellows elements [N]
-SO_PRESSURE = 5  # first chamber's pressure [Pa] (one column per chamber, then the temperatures [K])
+SO_PRESSURE = 5  # first chamber's pressure [Pa] (one column per chamber, then the gas and the wall temperatures [K])
 SO_SIZE = 6
 
 # switching functions of a valve
@@ -133,4 +152,4 @@ MB_SIGN = 13  # road input signs, +1 or -1 (contacts)
 MB_TRACK = 14  # ip index of the contacts' road tracks (contacts)
 MB_SIZE = 15
 
-__all__ = ["SYS_STRUTS", "SYS_STRUT_HEADERS", "SYS_MODE", "SYS_MECH_STATES", "SYS_MECH_QUADRATURES", "SYS_MECH_FLOATS", "SYS_MECH_INTS", "SYS_MECH_OUTPUTS", "SYS_N_DYNAMIC", "SYS_JENKINS", "SYS_VALVE_SWITCHES", "SYS_SWITCHES", "SYS_EXCITATION_KIND", "SYS_EXCITATION_KNOTS", "SYS_EXCITATION_TRACKS", "SYS_EXCITATION_TIMES", "SYS_EXCITATION_COEFFICIENTS", "SYS_SIZE", "EX_AMPLITUDE", "EX_FREQUENCY", "EX_OFFSET", "EX_PHASE", "EX_SIZE", "ST_CHAMBERS", "ST_VALVES", "ST_MAXWELL", "ST_JENKINS", "ST_TABLE_STRIDE", "ST_SCHEDULE_STRIDE", "ST_DAMPER_KNOTS", "ST_FLOATS", "ST_VOLUME", "ST_WALL_AREA", "ST_DISPLACEMENT_Z", "ST_DISPLACEMENT_AREA", "ST_DISPLACEMENT_INTEGRAL", "ST_BEARING_Z", "ST_BEARING_AREA", "ST_VALVE_PARAMETERS", "ST_SCHEDULE_TIME", "ST_SCHEDULE_AREA", "ST_JENKINS_STIFFNESS", "ST_JENKINS_SLIP", "ST_MAXWELL_STIFFNESS_RATE", "ST_MAXWELL_TAU", "ST_DAMPER_VELOCITY", "ST_DAMPER_FORCE", "ST_DISPLACEMENT_KNOTS", "ST_BEARING_KNOTS", "ST_VALVE_LAW", "ST_VALVE_FROM", "ST_VALVE_TO", "ST_SCHEDULE_KNOTS", "ST_MASS", "ST_ENERGY", "ST_MAXWELL_FORCE", "ST_QUADRATURES", "ST_HISTORY", "ST_OUTPUTS", "ST_SWITCHES", "ST_FRICTION_SWITCHES", "ST_SIZE", "SF_KAPPA", "SF_GAS_CONSTANT", "SF_AMBIENT_PRESSURE", "SF_AMBIENT_TEMPERATURE", "SF_HEAT_COEFFICIENT", "SF_STIFFNESS", "SF_DAMPING", "SF_CRITICAL_RATIO", "SF_SIZE", "VP_AREA", "VP_DISCHARGE_COEFFICIENT", "VP_LAMINAR_PRESSURE_RATIO", "VP_CONDUCTANCE", "VP_OPENING_PRESSURE", "VP_AREA_RESILIENCE", "VP_MAX_AREA", "VP_LEAK_AREA", "VP_PSI_LAMINAR", "VP_SIZE", "SQ_W_PV", "SQ_Q_IN", "SQ_W_GAS", "SQ_W_ELEMENTS", "SQ_SIZE", "SO_Z", "SO_ZDOT", "SO_FORCE", "SO_FORCE_GAS", "SO_FORCE_ELEMENTS", "SO_PRESSURE", "SO_SIZE", "VS_REVERSAL", "VS_LAMINAR", "VS_OPENING", "VS_FULL_OPEN", "VS_SIZE", "MB_DOFS", "MB_CONTACTS", "MB_MASS", "MB_LOAD", "MB_STIFFNESS", "MB_DAMPING", "MB_STRUT_KINEMATICS", "MB_STATIC_COMPRESSION", "MB_CONTACT_KINEMATICS", "MB_PRELOAD", "MB_CONTACT_STIFFNESS", "MB_CONTACT_DAMPING", "MB_DELAY", "MB_SIGN", "MB_TRACK", "MB_SIZE"]
+__all__ = ["SYS_STRUTS", "SYS_STRUT_HEADERS", "SYS_MODE", "SYS_MECH_STATES", "SYS_MECH_QUADRATURES", "SYS_MECH_FLOATS", "SYS_MECH_INTS", "SYS_MECH_OUTPUTS", "SYS_N_DYNAMIC", "SYS_JENKINS", "SYS_VALVE_SWITCHES", "SYS_SWITCHES", "SYS_EXCITATION_KIND", "SYS_EXCITATION_KNOTS", "SYS_EXCITATION_TRACKS", "SYS_EXCITATION_TIMES", "SYS_EXCITATION_COEFFICIENTS", "SYS_SIZE", "EX_AMPLITUDE", "EX_FREQUENCY", "EX_OFFSET", "EX_PHASE", "EX_SIZE", "ST_CHAMBERS", "ST_VALVES", "ST_MAXWELL", "ST_JENKINS", "ST_TABLE_STRIDE", "ST_SCHEDULE_STRIDE", "ST_DAMPER_KNOTS", "ST_FLOATS", "ST_VOLUME", "ST_WALL_AREA", "ST_DISPLACEMENT_Z", "ST_DISPLACEMENT_AREA", "ST_DISPLACEMENT_INTEGRAL", "ST_BEARING_Z", "ST_BEARING_AREA", "ST_VALVE_PARAMETERS", "ST_SCHEDULE_TIME", "ST_SCHEDULE_AREA", "ST_JENKINS_STIFFNESS", "ST_JENKINS_SLIP", "ST_MAXWELL_STIFFNESS_RATE", "ST_MAXWELL_TAU", "ST_DAMPER_VELOCITY", "ST_DAMPER_FORCE", "ST_DISPLACEMENT_KNOTS", "ST_BEARING_KNOTS", "ST_VALVE_LAW", "ST_VALVE_FROM", "ST_VALVE_TO", "ST_SCHEDULE_KNOTS", "ST_MASS", "ST_ENERGY", "ST_MAXWELL_FORCE", "ST_QUADRATURES", "ST_HISTORY", "ST_OUTPUTS", "ST_SWITCHES", "ST_FRICTION_SWITCHES", "ST_HEAT_LAW", "ST_HEAT_MODES", "ST_HEAT_STATE", "ST_WALL_STATE", "ST_HEAT_PARAMETERS", "ST_HEAT_STRIDE", "ST_HEAT_POLES", "ST_HEAT_RESIDUES", "ST_HEAT_STATES", "ST_WALL_STATES", "ST_STATES_END", "ST_SIZE", "SF_KAPPA", "SF_GAS_CONSTANT", "SF_AMBIENT_PRESSURE", "SF_AMBIENT_TEMPERATURE", "SF_STIFFNESS", "SF_DAMPING", "SF_CRITICAL_RATIO", "SF_SIZE", "VP_AREA", "VP_DISCHARGE_COEFFICIENT", "VP_LAMINAR_PRESSURE_RATIO", "VP_CONDUCTANCE", "VP_OPENING_PRESSURE", "VP_AREA_RESILIENCE", "VP_MAX_AREA", "VP_LEAK_AREA", "VP_PSI_LAMINAR", "VP_SIZE", "HT_COEFFICIENT", "HT_CONDUCTIVITY", "HT_LENGTH_FACTOR", "HT_STEADY_NUSSELT", "HT_WALL_CAPACITY", "HT_OUTER_CONDUCTANCE", "HT_SIZE", "SQ_W_PV", "SQ_Q_IN", "SQ_W_GAS", "SQ_W_ELEMENTS", "SQ_SIZE", "SO_Z", "SO_ZDOT", "SO_FORCE", "SO_FORCE_GAS", "SO_FORCE_ELEMENTS", "SO_PRESSURE", "SO_SIZE", "VS_REVERSAL", "VS_LAMINAR", "VS_OPENING", "VS_FULL_OPEN", "VS_SIZE", "MB_DOFS", "MB_CONTACTS", "MB_MASS", "MB_LOAD", "MB_STIFFNESS", "MB_DAMPING", "MB_STRUT_KINEMATICS", "MB_STATIC_COMPRESSION", "MB_CONTACT_KINEMATICS", "MB_PRELOAD", "MB_CONTACT_STIFFNESS", "MB_CONTACT_DAMPING", "MB_DELAY", "MB_SIGN", "MB_TRACK", "MB_SIZE"]

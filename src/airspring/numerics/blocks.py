@@ -25,9 +25,10 @@ The records:
   offset, phase);
 * :data:`STRUT` -- one strut's integer header: its counts and the offsets of its arrays in ``f``
   and ``ip``, its states, quadratures, Jenkins histories, output columns and switching functions;
-* :data:`STRUT_FLOATS` -- one strut's fixed floats (gas, ambient, wall heat, linear bellows);
+* :data:`STRUT_FLOATS` -- one strut's fixed floats (gas, ambient, linear bellows);
 * :data:`VALVE` -- one valve's parameter block (the law's keywords of
   :data:`airspring.physics.valves.PARAMETER_LAYOUT`, then :math:`\psi(\pi_{lam})`);
+* :data:`HEAT` -- one chamber's heat-transfer law and wall (:mod:`airspring.physics.heat`);
 * :data:`STRUT_OUTPUT` -- the fixed output columns of a strut (then its pressures and temperatures);
 * :data:`VALVE_SWITCHES` -- the switching functions of one valve.
 """
@@ -38,7 +39,7 @@ from pathlib import Path
 
 from ..physics.valves import PARAMETER_LAYOUT
 
-__all__ = ["Record", "SYSTEM", "EXCITATION", "STRUT", "STRUT_FLOATS", "VALVE", "STRUT_QUADRATURES", "STRUT_OUTPUT",
+__all__ = ["Record", "SYSTEM", "EXCITATION", "STRUT", "STRUT_FLOATS", "VALVE", "HEAT", "STRUT_QUADRATURES", "STRUT_OUTPUT",
            "VALVE_SWITCHES", "MULTIBODY", "RECORDS", "generate_slots", "SLOTS"]
 
 
@@ -135,6 +136,17 @@ STRUT = Record("strut header (ip[sh:])", "ST_", (
     ("outputs", "output column of the strut's first output (STRUT_OUTPUT)"),
     ("switches", "index of the strut's first valve switching function"),
     ("friction_switches", "index of its turning point's switching function (slip onsets follow)"),
+    ("heat_law", "ip index of the chambers' heat-transfer law codes (airspring.physics.heat)"),
+    ("heat_modes", "ip index of the chambers' numbers of heat-law states"),
+    ("heat_state", "ip index of the chambers' first heat-law states, counted from heat_states"),
+    ("wall_state", "ip index of the chambers' wall temperatures, counted from wall_states (-1: held at ambient)"),
+    ("heat_parameters", "f index of the chambers' heat-law blocks (HEAT_SIZE each)"),
+    ("heat_stride", "modes reserved per chamber in the heat-law pole and residue tables"),
+    ("heat_poles", "f index of the chambers' dimensionless heat-law poles"),
+    ("heat_residues", "f index of their residues"),
+    ("heat_states", "index of the strut's first heat-law state in y [K]"),
+    ("wall_states", "index of the strut's first wall temperature in y [K]"),
+    ("states_end", "index past the strut's last state in y"),
 ))
 
 STRUT_FLOATS = Record("strut floats (f[ip[sh + ST_FLOATS]:])", "SF_", (
@@ -142,7 +154,6 @@ STRUT_FLOATS = Record("strut floats (f[ip[sh + ST_FLOATS]:])", "SF_", (
     ("gas_constant", "specific gas constant [J/(kg K)]"),
     ("ambient_pressure", "[Pa]"),
     ("ambient_temperature", "[K]"),
-    ("heat_coefficient", "wall heat-transfer coefficient [W/(m^2 K)]"),
     ("stiffness", "linear bellows spring [N/m]"),
     ("damping", "linear bellows damper [N s/m]"),
     ("critical_ratio", "critical pressure ratio pi*(kappa) [-]"),
@@ -151,6 +162,16 @@ STRUT_FLOATS = Record("strut floats (f[ip[sh + ST_FLOATS]:])", "SF_", (
 VALVE = Record("valve parameters (f[ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE:])", "VP_", tuple(
     [(name, f"the law's {name.replace('_', ' ')} (airspring.physics.valves)") for name in PARAMETER_LAYOUT]
     + [("psi_laminar", "psi(pi_lam) of the orifice law [-]")]))
+
+#: one chamber's heat-transfer block (:mod:`airspring.physics.heat`): its law's parameters and its wall
+HEAT = Record("chamber heat transfer (f[ip[sh + ST_HEAT_PARAMETERS] + r * HT_SIZE:])", "HT_", (
+    ("coefficient", "constant law: h [W/(m^2 K)]"),
+    ("conductivity", "conduction law: effective conductivity [W/(m K)]"),
+    ("length_factor", "conduction law: c_g, the length l = c_g V / A_W [-]"),
+    ("steady_nusselt", "conduction law: h_0 = H(0) l^2 / (lambda V) [-]"),
+    ("wall_capacity", "heat capacity of a wall that stores heat [J/K]"),
+    ("outer_conductance", "h_o A_o from such a wall to the ambient [W/K]"),
+))
 
 #: the quadratures of a strut (:data:`STRUT` ``quadratures``): work on the gas by the volume change, heat into
 #: the gas, work of the gas force and of the bellows elements [J]
@@ -167,7 +188,7 @@ STRUT_OUTPUT = Record("strut outputs (row[ip[sh + ST_OUTPUTS]:])", "SO_", (
     ("force", "LFD force [N]"),
     ("force_gas", "gas force [N]"),
     ("force_elements", "force of the bellows elements [N]"),
-    ("pressure", "first chamber's pressure [Pa] (one column per chamber, then the temperatures [K])"),
+    ("pressure", "first chamber's pressure [Pa] (one column per chamber, then the gas and the wall temperatures [K])"),
 ))
 
 VALVE_SWITCHES = Record("switching functions of a valve", "VS_", (
@@ -197,7 +218,7 @@ MULTIBODY = Record("multibody integers (ip[ip[SYS_MECH_INTS]:])", "MB_", (
     ("track", "ip index of the contacts' road tracks (contacts)"),
 ))
 
-RECORDS = (SYSTEM, EXCITATION, STRUT, STRUT_FLOATS, VALVE, STRUT_QUADRATURES, STRUT_OUTPUT, VALVE_SWITCHES,
+RECORDS = (SYSTEM, EXCITATION, STRUT, STRUT_FLOATS, VALVE, HEAT, STRUT_QUADRATURES, STRUT_OUTPUT, VALVE_SWITCHES,
            MULTIBODY)
 
 

@@ -52,13 +52,13 @@ from .._jit import compiled
 from ..physics.elements import jenkins_force, jenkins_stiffness
 from ..physics.gas import critical_pressure_ratio, pressure_from_energy, temperature_from_energy
 from ..physics.geometry import table_integral, table_slope, table_value
-from ..physics.heat import wall_heat_flow
+from ..physics.heat import CONSTANT, wall_heat_flow
 from ..physics.valves import LINEAR, ORIFICE, PRESSURE_LIMITING, psi_given_critical, valve_mass_flow_fast, \
     valve_mass_flow_partials
 from . import blocks
 from . import mechanics as _mechanics
 from ._slots import (EX_SIZE, SF_AMBIENT_PRESSURE, SF_AMBIENT_TEMPERATURE, SF_CRITICAL_RATIO, SF_DAMPING,
-                     SF_GAS_CONSTANT, SF_HEAT_COEFFICIENT, SF_KAPPA, SF_STIFFNESS, SO_FORCE, SO_FORCE_ELEMENTS,
+                     SF_GAS_CONSTANT, SF_KAPPA, SF_STIFFNESS, SO_FORCE, SO_FORCE_ELEMENTS,
                      SO_FORCE_GAS, SO_PRESSURE, SO_Z, SO_ZDOT, SQ_Q_IN, SQ_W_ELEMENTS, SQ_W_GAS, SQ_W_PV,
                      ST_BEARING_AREA, ST_BEARING_KNOTS, ST_BEARING_Z, ST_CHAMBERS, ST_DAMPER_FORCE,
                      ST_DAMPER_KNOTS, ST_DAMPER_VELOCITY, ST_DISPLACEMENT_AREA, ST_DISPLACEMENT_INTEGRAL,
@@ -73,7 +73,10 @@ from ._slots import (EX_SIZE, SF_AMBIENT_PRESSURE, SF_AMBIENT_TEMPERATURE, SF_CR
                      SYS_MODE, SYS_N_DYNAMIC, SYS_STRUT_HEADERS, SYS_STRUTS, SYS_SIZE, SYS_SWITCHES,
                      SYS_VALVE_SWITCHES, VP_AREA, VP_CONDUCTANCE, VP_DISCHARGE_COEFFICIENT, VP_LAMINAR_PRESSURE_RATIO,
                      VP_LEAK_AREA, VP_MAX_AREA, VP_OPENING_PRESSURE, VP_AREA_RESILIENCE, VP_PSI_LAMINAR, VP_SIZE,
-                     VS_FULL_OPEN, VS_LAMINAR, VS_OPENING, VS_REVERSAL, VS_SIZE)
+                     VS_FULL_OPEN, VS_LAMINAR, VS_OPENING, VS_REVERSAL, VS_SIZE, HT_COEFFICIENT, HT_CONDUCTIVITY,
+                     HT_LENGTH_FACTOR, HT_OUTER_CONDUCTANCE, HT_SIZE, HT_STEADY_NUSSELT, HT_WALL_CAPACITY,
+                     ST_HEAT_LAW, ST_HEAT_MODES, ST_HEAT_PARAMETERS, ST_HEAT_POLES, ST_HEAT_RESIDUES, ST_HEAT_STATE,
+                     ST_HEAT_STATES, ST_HEAT_STRIDE, ST_STATES_END, ST_WALL_STATE, ST_WALL_STATES)
 from .header import HARMONIC, SAMPLED, excitation, excitation_acceleration, strut_header  # noqa: F401
 from .mechanics import _dispatch as mech
 
@@ -141,10 +144,20 @@ class KernelParams(NamedTuple):
                             f"{self.mechanics.name!r} mechanics is described by its System (pack_system)")
 
     @property
+    def n_heat(self) -> int:
+        """Heat-law states of the first strut (:mod:`airspring.physics.heat`)."""
+        return self._strut(ST_WALL_STATES) - self._strut(ST_HEAT_STATES)
+
+    @property
+    def n_walls(self) -> int:
+        """Wall temperatures that are states in the first strut."""
+        return self._strut(ST_STATES_END) - self._strut(ST_WALL_STATES)
+
+    @property
     def layout(self) -> dict:
         """Index ranges of the state vector (:func:`layout`)."""
         self._one_strut("layout")
-        return layout(self.n, self.nq, self.mode)
+        return layout(self.n, self.nq, self.mode, self.n_heat, self.n_walls)
 
     @property
     def n_outputs(self) -> int:
@@ -153,10 +166,22 @@ class KernelParams(NamedTuple):
 
     @property
     def heat_exchange(self) -> float:
-        """:math:`h \\sum_i A_{W,i}` [W/K] of the first strut."""
-        o = self._strut(ST_WALL_AREA)
-        fo = self._strut(ST_FLOATS)
-        return float(self.f[fo + SF_HEAT_COEFFICIENT] * self.f[o:o + self.n].sum())
+        """Steady heat flow per kelvin between the walls and the gas of the first strut, :math:`\\sum_i H_i(0)` [W/K]."""
+        return strut_heat_exchange(self.f, self.i, int(self.i[SYS_STRUT_HEADERS]))
+
+
+def strut_heat_exchange(f, ip, sh) -> float:
+    """:math:`\\sum_i H_i(0)` [W/K] of the strut whose header is at ``ip[sh]``: the steady heat flow per kelvin
+    between its walls and its gas (constant law :math:`h A_W`, conduction :math:`\\hat h_0 \\lambda A_W^2/(c_g^2 V)`)."""
+    total = 0.0
+    for r in range(int(ip[sh + ST_CHAMBERS])):
+        o = int(ip[sh + ST_HEAT_PARAMETERS]) + r * HT_SIZE
+        aw, v = float(f[ip[sh + ST_WALL_AREA] + r]), float(f[ip[sh + ST_VOLUME] + r])
+        if int(ip[ip[sh + ST_HEAT_LAW] + r]) == CONSTANT:
+            total += f[o + HT_COEFFICIENT] * aw
+        else:
+            total += f[o + HT_STEADY_NUSSELT] * f[o + HT_CONDUCTIVITY] * aw * aw / (f[o + HT_LENGTH_FACTOR] ** 2 * v)
+    return float(total)
 
 
 @dataclass(frozen=True)
@@ -167,10 +192,12 @@ class StrutLayout:
     nq: int                # Maxwell branches
     nj: int                # Jenkins elements
     valves: int
-    states: slice          # its masses, energies and Maxwell forces in y
+    states: slice          # its masses, energies, Maxwell forces, heat-law states and wall temperatures in y
     quadratures: int       # its first quadrature in y (STRUT_QUADRATURES)
     history: slice         # its Jenkins histories in hist (forces, then z_0)
     outputs: int           # its first output column (STRUT_OUTPUT, then p and T per chamber)
+    nh: int = 0            # heat-law states (airspring.physics.heat)
+    nw: int = 0            # wall temperatures that are states
 
     @property
     def mass(self) -> slice:
@@ -182,7 +209,15 @@ class StrutLayout:
 
     @property
     def maxwell(self) -> slice:
-        return slice(self.states.start + 2 * self.n, self.states.stop)
+        return slice(self.states.start + 2 * self.n, self.states.start + 2 * self.n + self.nq)
+
+    @property
+    def heat(self) -> slice:
+        return slice(self.maxwell.stop, self.maxwell.stop + self.nh)
+
+    @property
+    def wall(self) -> slice:
+        return slice(self.heat.stop, self.states.stop)
 
 
 @dataclass(frozen=True)
@@ -190,7 +225,8 @@ class System:
     """A packed system: the arrays (:attr:`P`), the models of its struts, its mechanics block, and where everything is.
 
     Built by :func:`pack_system`. ``layout`` names every span of the state vector: per strut ``s``
-    ``strut<s>.mass``, ``.energy``, ``.maxwell``, ``.w_pv``, ``.q_in``, ``.w_gas``, ``.w_elements``; the
+    ``strut<s>.mass``, ``.energy``, ``.maxwell``, ``.heat`` (the heat-law states [K]), ``.wall`` (the wall
+    temperatures that are states [K]), ``.w_pv``, ``.q_in``, ``.w_gas``, ``.w_elements``; the
     mechanical states ``mechanics.<name>`` and quadratures by name; ``mechanics``, ``n_dynamic`` and ``size``.
     """
 
@@ -207,7 +243,8 @@ class System:
         out = {"mechanics": slice(m0, m0 + len(self.mechanics.states)), "n_dynamic": self.n_dynamic,
                "size": self.size}
         for s, st in enumerate(self.struts):
-            out.update({f"strut{s}.mass": st.mass, f"strut{s}.energy": st.energy, f"strut{s}.maxwell": st.maxwell})
+            out.update({f"strut{s}.mass": st.mass, f"strut{s}.energy": st.energy, f"strut{s}.maxwell": st.maxwell,
+                        f"strut{s}.heat": st.heat, f"strut{s}.wall": st.wall})
             for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
                 out[f"strut{s}.{name}"] = st.quadratures + k
         for k, (name, _) in enumerate(self.mechanics.states):
@@ -222,13 +259,14 @@ class System:
         return len(self.output_names())
 
     def output_names(self) -> list:
-        """Names of the columns of a :func:`system_output` row: ``strut<s>.<slot>`` (pressures and
+        """Names of the columns of a :func:`system_output` row: ``strut<s>.<slot>`` (pressures, gas and wall
         temperatures per chamber name), then the mechanics' outputs."""
         names = []
         for s, (st, model) in enumerate(zip(self.struts, self.models)):
             names += [f"strut{s}.{n}" for n in OUTPUT_FIXED]
             names += [f"strut{s}.pressure.{c.name}" for c in model.chambers]
             names += [f"strut{s}.temperature.{c.name}" for c in model.chambers]
+            names += [f"strut{s}.wall_temperature.{c.name}" for c in model.chambers]
         return names + list(self.mechanics.outputs)
 
     def history(self, z0) -> np.ndarray:
@@ -246,6 +284,7 @@ class System:
             m = model.initial_masses()
             y[st.mass] = m
             y[st.energy] = m * model.gas.cv * model.initial_temperature
+            y[st.wall] = model.initial_temperature
         return y
 
     def scales(self, length_scale: float = 1e-3) -> np.ndarray:
@@ -259,6 +298,8 @@ class System:
             s[st.energy] = u.sum() / st.n
             branches = sum(abs(c) for c, _ in model.primitives.maxwell) * length_scale
             s[st.maxwell] = max(abs(model.static_force(0.0)), branches, 1.0)
+            s[st.heat] = model.initial_temperature
+            s[st.wall] = model.initial_temperature
             energy += u.sum()
         lay = self.layout
         s[lay["mechanics"]] = self.mechanics.scales(length_scale)
@@ -266,18 +307,20 @@ class System:
         return s
 
 
-def layout(n: int, nq: int, mode: int = PRESCRIBED) -> dict:
+def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0) -> dict:
     """Index ranges of the state vector of a one-strut system on the fixed mechanics ``mode``.
 
-    ``mass``, ``energy``, ``maxwell``, ``mechanics`` (slices), ``n_dynamic`` (the states the
+    ``mass``, ``energy``, ``maxwell``, ``heat`` (``nh`` heat-law states), ``wall`` (``nw`` wall
+    temperatures), ``mechanics`` (slices), ``n_dynamic`` (the states the
     right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
     then one index per quadrature of the mechanics (by its name) and every mechanical state by its
     name (``mechanics.<name>``), and ``size``.
     """
     sp = _mechanics.spec(mode)
-    m0 = 2 * n + nq
+    m0 = 2 * n + nq + nh + nw
     q0 = m0 + sp.n_states
-    out = {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, m0),
+    out = {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, 2 * n + nq),
+           "heat": slice(2 * n + nq, 2 * n + nq + nh), "wall": slice(2 * n + nq + nh, m0),
            "mechanics": slice(m0, q0), "n_dynamic": q0}
     for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
         out[name] = q0 + k
@@ -328,8 +371,9 @@ def _pad_rows(rows, width) -> np.ndarray:
     return out
 
 
-def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> None:
-    """Append one LFD's floats and integers to the arenas; its header's offsets into ``hdr`` (STRUT slots)."""
+def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
+    """Append one LFD's floats and integers to the arenas, its header's offsets into ``hdr`` (STRUT slots); returns
+    its numbers of heat-law states and of wall temperatures."""
     ch, prim, g = model.chambers, model.primitives, model.gas
     n, m = len(ch), len(model.valves)
     K = max(max(len(c.displacement_area.z), len(c.bearing_area.z)) for c in ch)
@@ -338,8 +382,7 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> None:
     dv, dfo = _damper_table(getattr(prim, "damper_tables", ()))
     pic = critical_pressure_ratio(g.kappa)
     strut_floats = {"kappa": g.kappa, "gas_constant": g.gas_constant, "ambient_pressure": model.ambient_pressure,
-                    "ambient_temperature": model.ambient_temperature,
-                    "heat_coefficient": model.heat_transfer_coefficient, "stiffness": prim.stiffness,
+                    "ambient_temperature": model.ambient_temperature, "stiffness": prim.stiffness,
                     "damping": getattr(prim, "damping", 0.0), "critical_ratio": pic}
     valves = np.zeros((m, VP_SIZE))
     for k, v in enumerate(model.valves):
@@ -361,14 +404,45 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> None:
               ST_JENKINS_STIFFNESS: [j[0] for j in prim.jenkins], ST_JENKINS_SLIP: [j[1] for j in prim.jenkins],
               ST_MAXWELL_STIFFNESS_RATE: [q[0] for q in prim.maxwell], ST_MAXWELL_TAU: [q[1] for q in prim.maxwell],
               ST_DAMPER_VELOCITY: dv, ST_DAMPER_FORCE: dfo}
+    heat = _heat_blocks(model)
+    floats.update({ST_HEAT_PARAMETERS: heat["parameters"], ST_HEAT_POLES: heat["poles"],
+                   ST_HEAT_RESIDUES: heat["residues"]})
     for slot, values in floats.items():
         hdr[slot] = fa.add(values)
     ints = {ST_DISPLACEMENT_KNOTS: [len(t.z) for t in d], ST_BEARING_KNOTS: [len(t.z) for t in b],
             ST_VALVE_LAW: [v.code for v in model.valves], ST_VALVE_FROM: [v.between[0] for v in model.valves],
             ST_VALVE_TO: [v.between[1] for v in model.valves],
-            ST_SCHEDULE_KNOTS: [len(s[0]) if s is not None else 0 for s in sched]}
+            ST_SCHEDULE_KNOTS: [len(s[0]) if s is not None else 0 for s in sched],
+            ST_HEAT_LAW: heat["law"], ST_HEAT_MODES: heat["modes"], ST_HEAT_STATE: heat["state"],
+            ST_WALL_STATE: heat["wall"]}
     for slot, values in ints.items():
         hdr[slot] = ia.add(values)
+    hdr[ST_HEAT_STRIDE] = heat["stride"]
+    return heat["n_heat"], heat["n_walls"]
+
+
+def _heat_blocks(model) -> dict:
+    """Each chamber's heat-transfer block (:data:`~airspring.numerics.blocks.HEAT`), its law's modes and wall state."""
+    n = model.n_chambers
+    params = np.zeros((n, HT_SIZE))
+    laws = [model.heat_law(r) for r in range(n)]
+    modes = [law.modes() for law in laws]
+    stride = max([1] + [len(p) for p, _ in modes])
+    counts = [len(p) for p, _ in modes]
+    walls, w = [], 0
+    for r, (c, law) in enumerate(zip(model.chambers, laws)):
+        block = law.kernel_parameters()
+        if c.wall is not None:
+            block = {**block, "wall_capacity": c.wall.heat_capacity,
+                     "outer_conductance": c.wall.outer_conductance(c.wall_area)}
+        for key, value in block.items():
+            params[r, blocks.HEAT.index(key)] = value
+        walls.append(w if c.wall is not None else -1)
+        w += c.wall is not None
+    return {"parameters": params, "law": [law.code for law in laws], "modes": counts,
+            "state": np.concatenate(([0], np.cumsum(counts)[:-1])).astype(int), "wall": walls, "stride": stride,
+            "poles": _pad_rows([p for p, _ in modes], stride), "residues": _pad_rows([k for _, k in modes], stride),
+            "n_heat": int(sum(counts)), "n_walls": w}
 
 
 def pack_system(models, excitation, mechanics) -> System:
@@ -400,18 +474,19 @@ def pack_system(models, excitation, mechanics) -> System:
     sys_hdr[SYS_EXCITATION_TIMES] = fa.add(xt)
     sys_hdr[SYS_EXCITATION_COEFFICIENTS] = fa.add(xz)
     headers = np.zeros((ns, ST_SIZE), np.int64)
-    for hdr, model in zip(headers, models):
-        _pack_strut(model, fa, ia, hdr)
+    thermal = [_pack_strut(model, fa, ia, hdr) for hdr, model in zip(headers, models)]
     struts, pos, q0, hpos, opos, sw = [], 0, 0, 0, 0, 0
     sizes = [(len(mo.chambers), len(mo.primitives.maxwell), len(mo.primitives.jenkins), len(mo.valves))
              for mo in models]
-    n_dyn = sum(2 * n + nq for n, nq, _, _ in sizes) + len(mechanics.states)
+    n_dyn = sum(2 * n + nq + nh + nw for (n, nq, _, _), (nh, nw) in zip(sizes, thermal)) + len(mechanics.states)
     q0 = n_dyn
-    for hdr, (n, nq, nj, nv) in zip(headers, sizes):
+    for hdr, (n, nq, nj, nv), (nh, nw) in zip(headers, sizes, thermal):
+        end = pos + 2 * n + nq + nh + nw
         hdr[ST_MASS], hdr[ST_ENERGY], hdr[ST_MAXWELL_FORCE] = pos, pos + n, pos + 2 * n
+        hdr[ST_HEAT_STATES], hdr[ST_WALL_STATES], hdr[ST_STATES_END] = pos + 2 * n + nq, pos + 2 * n + nq + nh, end
         hdr[ST_QUADRATURES], hdr[ST_HISTORY], hdr[ST_OUTPUTS], hdr[ST_SWITCHES] = q0, hpos, opos, sw
-        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, pos + 2 * n + nq), q0, slice(hpos, hpos + nj + 1), opos))
-        pos, q0, hpos, opos, sw = pos + 2 * n + nq, q0 + N_QUADRATURES, hpos + nj + 1, opos + SO_PRESSURE + 2 * n, \
+        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw))
+        pos, q0, hpos, opos, sw = end, q0 + N_QUADRATURES, hpos + nj + 1, opos + SO_PRESSURE + 3 * n, \
             sw + N_SWITCHES * nv
     sys_hdr[SYS_VALVE_SWITCHES] = sw
     for hdr, (_, _, nj, _) in zip(headers, sizes):
@@ -518,6 +593,57 @@ def valve_flow(code, area, f, o, pa_, ta_, pb_, tb_, kappa, R, pic):
 
 
 @compiled(inline="always")
+def wall_temperature(y, f, ip, sh, r):
+    """Wall temperature [K] of chamber ``r``: its state where the wall stores heat, else the ambient."""
+    w = ip[ip[sh + ST_WALL_STATE] + r]
+    if w < 0:
+        return f[ip[sh + ST_FLOATS] + SF_AMBIENT_TEMPERATURE]
+    return y[ip[sh + ST_WALL_STATES] + w]
+
+
+@compiled(inline="always")
+def _conduction_scales(y, z, f, ip, sh, r, cp):
+    r"""The conduction law's :math:`g = \lambda A_W^2/(c_g^2 V)` [W/K] and :math:`r = g/(m c_p)` [1/s] at the current state."""
+    o = ip[sh + ST_HEAT_PARAMETERS] + r * HT_SIZE
+    aw = f[ip[sh + ST_WALL_AREA] + r]
+    cg = f[o + HT_LENGTH_FACTOR]
+    g = f[o + HT_CONDUCTIVITY] * aw * aw / (cg * cg * chamber_volume(f, ip, sh, r, z))
+    return g, g / (y[ip[sh + ST_MASS] + r] * cp)
+
+
+@compiled(inline="always")
+def chamber_heat_rhs(y, z, f, ip, sh, r, T, cp, dydt):
+    r"""Heat flow [W] into the gas of chamber ``r`` at gas temperature ``T`` [K] (:mod:`airspring.physics.heat`); writes
+    the rates of its heat-law states and of its wall temperature where that is a state.
+
+    Constant law :math:`\dot Q = h A_W (T_W - T)`; conduction law
+    :math:`\dot Q = g[\hat h_0 e + \sum_j k_j (e - \xi_j)]`, :math:`\dot\xi_j = r\nu_j(e - \xi_j)`,
+    :math:`e = T_W - T`; a wall that stores heat :math:`C_W\dot T_W = -\dot Q - h_o A_o (T_W - T_a)`.
+    """
+    o = ip[sh + ST_HEAT_PARAMETERS] + r * HT_SIZE
+    tw = wall_temperature(y, f, ip, sh, r)
+    if ip[ip[sh + ST_HEAT_LAW] + r] == CONSTANT:
+        q = wall_heat_flow(f[o + HT_COEFFICIENT], f[ip[sh + ST_WALL_AREA] + r], tw, T)
+    else:
+        g, rate = _conduction_scales(y, z, f, ip, sh, r, cp)
+        e = tw - T
+        k0 = ip[sh + ST_HEAT_STATES] + ip[ip[sh + ST_HEAT_STATE] + r]
+        po = ip[sh + ST_HEAT_POLES] + r * ip[sh + ST_HEAT_STRIDE]
+        ro = ip[sh + ST_HEAT_RESIDUES] + r * ip[sh + ST_HEAT_STRIDE]
+        acc = f[o + HT_STEADY_NUSSELT] * e
+        for j in range(ip[ip[sh + ST_HEAT_MODES] + r]):
+            d = e - y[k0 + j]
+            acc += f[ro + j] * d
+            dydt[k0 + j] = rate * f[po + j] * d
+        q = g * acc
+    w = ip[ip[sh + ST_WALL_STATE] + r]
+    if w >= 0:
+        ta = f[ip[sh + ST_FLOATS] + SF_AMBIENT_TEMPERATURE]
+        dydt[ip[sh + ST_WALL_STATES] + w] = (-q - f[o + HT_OUTER_CONDUCTANCE] * (tw - ta)) / f[o + HT_WALL_CAPACITY]
+    return q
+
+
+@compiled(inline="always")
 def gas_rhs(t, y, z, zdot, f, ip, sh, dydt):
     r"""Mass and energy balance of every chamber of a strut (eqs. (7)-(13)) for given ``z`` [m], ``zdot`` [m/s].
 
@@ -534,8 +660,7 @@ def gas_rhs(t, y, z, zdot, f, ip, sh, dydt):
     """
     n, fo = ip[sh + ST_CHAMBERS], ip[sh + ST_FLOATS]
     im, ie = ip[sh + ST_MASS], ip[sh + ST_ENERGY]
-    kappa, R, pa, ta, h = (f[fo + SF_KAPPA], f[fo + SF_GAS_CONSTANT], f[fo + SF_AMBIENT_PRESSURE],
-                           f[fo + SF_AMBIENT_TEMPERATURE], f[fo + SF_HEAT_COEFFICIENT])
+    kappa, R, pa = f[fo + SF_KAPPA], f[fo + SF_GAS_CONSTANT], f[fo + SF_AMBIENT_PRESSURE]
     cv = R / (kappa - 1.0)
     cp = kappa * cv
     wpv = 0.0
@@ -547,7 +672,7 @@ def gas_rhs(t, y, z, zdot, f, ip, sh, dydt):
         A = displacement_area(f, ip, sh, r, z)
         dydt[im + r] = 0.0
         work = p * A * zdot
-        q = wall_heat_flow(h, f[ip[sh + ST_WALL_AREA] + r], ta, T)
+        q = chamber_heat_rhs(y, z, f, ip, sh, r, T, cp, dydt)
         dydt[ie + r] = work + q
         wpv += work
         qin += q
@@ -586,7 +711,7 @@ def _chamber_partials(y, z, zdot, f, ip, sh, jac, gz, gzd, r, s):
     and work partials by z and zdot."""
     n, fo = ip[sh + ST_CHAMBERS], ip[sh + ST_FLOATS]
     im, ie, iq = ip[sh + ST_MASS], ip[sh + ST_ENERGY], ip[sh + ST_QUADRATURES]
-    kappa, R, h, pa = f[fo + SF_KAPPA], f[fo + SF_GAS_CONSTANT], f[fo + SF_HEAT_COEFFICIENT], f[fo + SF_AMBIENT_PRESSURE]
+    kappa, R, pa = f[fo + SF_KAPPA], f[fo + SF_GAS_CONSTANT], f[fo + SF_AMBIENT_PRESSURE]
     cv = R / (kappa - 1.0)
     V = chamber_volume(f, ip, sh, r, z)
     m, U = y[im + r], y[ie + r]
@@ -596,7 +721,9 @@ def _chamber_partials(y, z, zdot, f, ip, sh, jac, gz, gzd, r, s):
     Tm = -T / m
     A = displacement_area(f, ip, sh, r, z)
     AT = bearing_area(f, ip, sh, r, z)
-    hA = h * f[ip[sh + ST_WALL_AREA] + r]
+    hA = 0.0
+    if ip[ip[sh + ST_HEAT_LAW] + r] == CONSTANT:
+        hA = f[ip[sh + ST_HEAT_PARAMETERS] + r * HT_SIZE + HT_COEFFICIENT] * f[ip[sh + ST_WALL_AREA] + r]
     jac[ie + r, ie + r] += pU * A * zdot - hA * TU
     jac[ie + r, im + r] += -hA * Tm
     jac[iq + SQ_W_PV, ie + r] += pU * A * zdot
@@ -666,6 +793,69 @@ def _valve_partials(t, y, z, f, ip, sh, jac, gz, k):
     gz[ie + b] += cp * tup * dmz
 
 
+@compiled(inline="always")
+def _heat_partials(y, z, f, ip, sh, jac, gz, r, cp, cv):
+    r"""Chamber ``r``'s heat-law and wall partials for :func:`gas_jacobian` (those of the constant law by the
+    gas state are in :func:`_chamber_partials`): the energy and ``Q_in`` rows by the law's states, the wall
+    temperature and z; the rows of the law's states and of the wall. Returns the heat flow's :math:`\partial/\partial z`."""
+    im, ie, iq = ip[sh + ST_MASS], ip[sh + ST_ENERGY], ip[sh + ST_QUADRATURES]
+    o = ip[sh + ST_HEAT_PARAMETERS] + r * HT_SIZE
+    w = ip[ip[sh + ST_WALL_STATE] + r]
+    iw = ip[sh + ST_WALL_STATES] + w
+    m, U = y[im + r], y[ie + r]
+    T = temperature_from_energy(U, m, cv)
+    TU, Tm = 1.0 / (m * cv), -T / m
+    qz = 0.0
+    if ip[ip[sh + ST_HEAT_LAW] + r] == CONSTANT:
+        q_tw = f[o + HT_COEFFICIENT] * f[ip[sh + ST_WALL_AREA] + r]
+        q_u, q_m = -q_tw * TU, -q_tw * Tm
+    else:
+        g, rate = _conduction_scales(y, z, f, ip, sh, r, cp)
+        V = chamber_volume(f, ip, sh, r, z)
+        A = displacement_area(f, ip, sh, r, z)
+        e = wall_temperature(y, f, ip, sh, r) - T
+        k0 = ip[sh + ST_HEAT_STATES] + ip[ip[sh + ST_HEAT_STATE] + r]
+        po = ip[sh + ST_HEAT_POLES] + r * ip[sh + ST_HEAT_STRIDE]
+        ro = ip[sh + ST_HEAT_RESIDUES] + r * ip[sh + ST_HEAT_STRIDE]
+        total = f[o + HT_STEADY_NUSSELT]
+        acc = total * e
+        for j in range(ip[ip[sh + ST_HEAT_MODES] + r]):
+            k, nu = f[ro + j], f[po + j]
+            d = e - y[k0 + j]
+            acc += k * d
+            total += k
+            rate_j = rate * nu
+            jac[ie + r, k0 + j] = -g * k
+            jac[iq + SQ_Q_IN, k0 + j] = -g * k
+            jac[k0 + j, k0 + j] = -rate_j
+            jac[k0 + j, ie + r] = -rate_j * TU
+            jac[k0 + j, im + r] = -rate_j * Tm - rate_j * d / m
+            if w >= 0:
+                jac[k0 + j, iw] = rate_j
+            gz[k0 + j] = rate_j * d * A / V
+        q_tw = g * total
+        q_u, q_m = -q_tw * TU, -q_tw * Tm
+        jac[ie + r, ie + r] += q_u
+        jac[ie + r, im + r] += q_m
+        jac[iq + SQ_Q_IN, ie + r] += q_u
+        jac[iq + SQ_Q_IN, im + r] += q_m
+        qz = g * acc * A / V
+        gz[ie + r] += qz
+    if w >= 0:
+        cw = f[o + HT_WALL_CAPACITY]
+        jac[ie + r, iw] = q_tw
+        jac[iq + SQ_Q_IN, iw] = q_tw
+        jac[iw, iw] = -(q_tw + f[o + HT_OUTER_CONDUCTANCE]) / cw
+        jac[iw, ie + r] = -q_u / cw
+        jac[iw, im + r] = -q_m / cw
+        if ip[ip[sh + ST_HEAT_LAW] + r] != CONSTANT:
+            k0 = ip[sh + ST_HEAT_STATES] + ip[ip[sh + ST_HEAT_STATE] + r]
+            for j in range(ip[ip[sh + ST_HEAT_MODES] + r]):
+                jac[iw, k0 + j] = -jac[ie + r, k0 + j] / cw
+        gz[iw] = -qz / cw
+    return qz
+
+
 @compiled(kernel=True)
 def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
     r"""Analytic partials of :func:`gas_rhs` (and of the gas-force quadrature) by the masses, the energies, z and zdot.
@@ -683,6 +873,7 @@ def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
     n, iq = ip[sh + ST_CHAMBERS], ip[sh + ST_QUADRATURES]
     s = 1.0 if zdot >= 0.0 else -1.0
     _clear_columns(jac, ip[sh + ST_MASS], ip[sh + ST_MASS] + 2 * n)
+    _clear_columns(jac, ip[sh + ST_HEAT_STATES], ip[sh + ST_STATES_END])
     fz = 0.0
     force = 0.0
     wz = 0.0
@@ -693,10 +884,16 @@ def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
         wzd += dwzd
         fz += dfz
         force += dforce
+    qz = 0.0
+    if ip[sh + ST_STATES_END] > ip[sh + ST_HEAT_STATES]:
+        fo = ip[sh + ST_FLOATS]
+        cv = f[fo + SF_GAS_CONSTANT] / (f[fo + SF_KAPPA] - 1.0)
+        for r in range(n):
+            qz += _heat_partials(y, z, f, ip, sh, jac, gz, r, f[fo + SF_KAPPA] * cv, cv)
     for k in range(ip[sh + ST_VALVES]):
         _valve_partials(t, y, z, f, ip, sh, jac, gz, k)
     gz[iq + SQ_W_PV], gzd[iq + SQ_W_PV] = wz, wzd
-    gz[iq + SQ_Q_IN], gzd[iq + SQ_Q_IN] = 0.0, 0.0
+    gz[iq + SQ_Q_IN], gzd[iq + SQ_Q_IN] = qz, 0.0
     gz[iq + SQ_W_GAS], gzd[iq + SQ_W_GAS] = fz * zdot, force
     return fz
 
@@ -891,7 +1088,7 @@ def fd_jacobian_columns(t, y, P, hist, f0, jac, ytmp, ftmp, atol, rtol, signs, c
 def _strut_rows(gz, gzd, jac, c, a, b, ip, sh):
     """Column ``c`` of the strut's rows (its states and quadratures) by the chain rule: ``a gz + b gzd``."""
     r0 = ip[sh + ST_MASS]
-    r1 = ip[sh + ST_MAXWELL_FORCE] + ip[sh + ST_MAXWELL]
+    r1 = ip[sh + ST_STATES_END]
     for r in range(r0, r1):
         jac[r, c] = a * gz[r] + b * gzd[r]
     iq = ip[sh + ST_QUADRATURES]
@@ -979,7 +1176,7 @@ def _strut_time_partial(s, t, y, P, fx, gz, gzd, fz, ezd):
     sh = strut_header(ip, s)
     zt, zdt = mech.compression_rate(s, t, y, f, ip)
     r0 = ip[sh + ST_MASS]
-    for r in range(r0, ip[sh + ST_MAXWELL_FORCE] + ip[sh + ST_MAXWELL]):
+    for r in range(r0, ip[sh + ST_STATES_END]):
         fx[r] = zt * gz[r] + zdt * gzd[r]
     iq = ip[sh + ST_QUADRATURES]
     for r in range(iq, iq + SQ_W_ELEMENTS + 1):
@@ -1155,28 +1352,30 @@ def output_count(P: KernelParams) -> int:
 
 
 def n_outputs(n: int, mode: int = PRESCRIBED) -> int:
-    """Columns of a :func:`system_output` row of a one-strut system: the fixed ones, p and T per chamber, the
-    mechanics' outputs."""
-    return len(OUTPUT_FIXED) + 2 * n + len(_mechanics.spec(mode).outputs)
+    """Columns of a :func:`system_output` row of a one-strut system: the fixed ones, p, T and the wall's T per
+    chamber, the mechanics' outputs."""
+    return len(OUTPUT_FIXED) + 3 * n + len(_mechanics.spec(mode).outputs)
 
 
 def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED) -> dict:
     """The columns of :func:`system_output` rows of a one-strut system by name: z, force, force_gas,
-    force_elements [SI], pressure and temperature (one column per chamber); zdot as well; then the outputs
-    of the mechanics (e.g. ``body``, ``tire_force`` of the quarter car) under their names."""
+    force_elements [SI], pressure, temperature and wall_temperature (one column per chamber; the ambient where
+    the wall is held there); zdot as well; then the outputs of the mechanics (e.g. ``body``, ``tire_force`` of
+    the quarter car) under their names."""
     k = len(OUTPUT_FIXED)
     fields = {name: out[:, j] for j, name in enumerate(OUTPUT_FIXED)}
     fields["pressure"] = out[:, k:k + n]
     fields["temperature"] = out[:, k + n:k + 2 * n]
+    fields["wall_temperature"] = out[:, k + 2 * n:k + 3 * n]
     for j, name in enumerate(_mechanics.spec(mode).outputs):
-        fields[name] = out[:, k + 2 * n + j]
+        fields[name] = out[:, k + 3 * n + j]
     return fields
 
 
 @compiled(kernel=True)
 def system_output(t, y, P, hist, row):
-    """Output row: per strut z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K]
-    (:data:`~airspring.numerics.blocks.STRUT_OUTPUT`); then the mechanics' outputs."""
+    """Output row: per strut z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K], the walls'
+    T_W,1..T_W,n [K] (:data:`~airspring.numerics.blocks.STRUT_OUTPUT`); then the mechanics' outputs."""
     f, ip = P.f, P.i
     for s in range(ip[SYS_STRUTS]):
         sh = strut_header(ip, s)
@@ -1192,4 +1391,5 @@ def system_output(t, y, P, hist, row):
         for r in range(n):
             row[k + SO_PRESSURE + r] = chamber_pressure(y, f, ip, sh, r, z)
             row[k + SO_PRESSURE + n + r] = chamber_temperature(y, ip, sh, r, cv)
+            row[k + SO_PRESSURE + 2 * n + r] = wall_temperature(y, f, ip, sh, r)
     mech.output(t, y, f, ip, row, ip[SYS_MECH_OUTPUTS])

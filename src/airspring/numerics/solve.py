@@ -39,12 +39,14 @@ class Stats:
 
 
 def rest_state(model, P: KernelParams) -> np.ndarray:
-    """State at rest: every chamber at p0, T0 at z = 0 (mass), same mass and T0 at any offset; no stress in the bellows."""
+    """State at rest: every chamber at p0, T0 at z = 0 (mass), same mass and T0 at any offset; no stress in the bellows,
+    heat-law states zero (no boundary layer) and walls that store heat at T0."""
     lay = P.layout
     y = np.zeros(lay["size"])
     m = model.initial_masses()
     y[lay["mass"]] = m
     y[lay["energy"]] = m * model.gas.cv * model.initial_temperature
+    y[lay["wall"]] = model.initial_temperature       # walls that store heat start at the gas's temperature
     return y
 
 
@@ -55,7 +57,8 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     carries (the static force, or the branches' stiffness times ``length_scale`` [m] if larger),
     so that their absolute tolerance matches the precision of the total force. Mechanical
     states as the mechanics declares them (:meth:`~airspring.numerics.mechanics.MechanicsSpec.scales`):
-    positions ``length_scale``, velocities that at 10 Hz. Quadratures: the internal energy.
+    positions ``length_scale``, velocities that at 10 Hz. Heat-law states and wall temperatures [K]: the
+    initial temperature. Quadratures: the internal energy.
     """
     lay = P.layout
     s = np.empty(lay["size"])
@@ -65,6 +68,8 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     s[lay["energy"]] = u.sum() / P.n
     branches = sum(abs(c) for c, _ in model.primitives.maxwell) * length_scale
     s[lay["maxwell"]] = max(abs(model.static_force(0.0)), branches, 1.0)
+    s[lay["heat"]] = model.initial_temperature         # temperatures [K]
+    s[lay["wall"]] = model.initial_temperature
     s[lay["mechanics"]] = P.mechanics.scales(length_scale)   # positions [m], velocities [m/s]
     s[lay["n_dynamic"]:] = u.sum()
     return s

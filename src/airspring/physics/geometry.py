@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from .._jit import compiled
+from .heat import HeatTransfer, Wall
 
 __all__ = ["AreaTable", "Chamber", "table_cumulative", "table_value", "table_slope", "table_integral"]
 
@@ -180,6 +181,10 @@ class Chamber:
         a number is a constant area.
     wall_area : float
         Heat-exchanging wall area :math:`A_{W,i}` [m^2], >= 0.
+    heat_transfer : HeatTransfer, optional
+        This chamber's heat-transfer law (:mod:`airspring.physics.heat`); None: the LFD's.
+    wall : Wall, optional
+        A wall that stores heat (its temperature a state); None: the wall is held at the ambient temperature.
     """
 
     name: str
@@ -187,6 +192,8 @@ class Chamber:
     displacement_area: AreaTable
     bearing_area: AreaTable
     wall_area: float = 0.0
+    heat_transfer: HeatTransfer | None = None
+    wall: Wall | None = None
 
     def __post_init__(self):
         for key in ("displacement_area", "bearing_area"):
@@ -204,6 +211,10 @@ class Chamber:
             raise ValueError(f"chamber {self.name!r}: volume = {self.volume} m^3; expected a finite value > 0")
         if not 0 <= self.wall_area < np.inf:
             raise ValueError(f"chamber {self.name!r}: wall_area = {self.wall_area} m^2; expected a finite value >= 0")
+        for key, cls in (("heat_transfer", HeatTransfer), ("wall", Wall)):
+            value = getattr(self, key)
+            if value is not None and not isinstance(value, cls):
+                raise TypeError(f"chamber {self.name!r}: {key} = {value!r}: expected a {cls.__name__} or None")
 
     def volume_at(self, z):
         r""":math:`V_i(z) = V_{i0} - \int_0^z A_i\,d\zeta` [m^3]."""

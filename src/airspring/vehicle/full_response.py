@@ -93,8 +93,9 @@ def _point(car: FullCar, amplitude, f, speed, sign, x_guess, max_temperature):
 
 
 def _adiabatic(model) -> bool:
-    """Whether an LFD exchanges no heat (:math:`h\\sum A_W = 0`): its internal energy is conserved by the map."""
-    return model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers) == 0.0
+    """Whether an LFD exchanges no heat (:meth:`~airspring.model.LFD.heat_conductance` 0): its internal energy is
+    conserved by the map."""
+    return not model.exchanges_heat
 
 
 def full_response(car: FullCar, amplitudes, frequencies, *, speed: float, tracks: str = "parallel",
