@@ -35,13 +35,25 @@ def harmonic(config: Config,
              frequency: Annotated[float, _opt("--frequency", "-f", metavar="HZ", help="Frequency in Hz.")],
              offset: Annotated[float, _opt("--offset", metavar="MM", help="Static compression in mm.",
                                            show_default=True)] = 0.0,
-             cycles: Cycles = None, max_temperature: MaxTemperature = 150.0, out: Out = None):
+             cycles: Cycles = None, max_temperature: MaxTemperature = 150.0,
+             duration: Annotated[Optional[float], _opt(
+                 "--duration", metavar="S", show_default=False,
+                 help="Rig protocol from rest for this long (as --cycles, by time): cycles.csv and duty.png, one "
+                      "row per cycle (or per --every S).")] = None,
+             every: Annotated[Optional[float], _opt("--every", metavar="S", show_default=False,
+                                                    help="With --duration: one recorded cycle per S seconds.")] = None,
+             out: Out = None):
     """One harmonic operating point: c_dyn, W_d, loss angle (eq. (18), Figure 5).
 
     With --out DIR: loop.csv (the recorded period), loop.png (Figure 5) and summary.json.
     Exit status 3 when the result is not converged or not physically valid (the reason and
-    the thermal balance are printed beside it).
+    the thermal balance are printed beside it). With --duration S the duty of a long run from
+    rest instead: cycles.csv (cycle, time_s, cdyn_n_per_mm, wd_j, power_w, t_mean_<chamber>_k and
+    t_wall_<chamber>_k of the walls that store heat), duty.png and summary.json; exit status 3
+    when a mean gas temperature exceeds --max-temperature (the time it was crossed is printed).
     """
+    if duration is not None or every is not None:
+        return _duty(config, amplitude, frequency, offset, cycles, max_temperature, duration, every, out)
     with user_errors():
         a = positive("--amplitude", amplitude, "mm")
         f = positive("--frequency", frequency, "Hz")
@@ -74,6 +86,70 @@ def harmonic(config: Config,
     if not r.ok:
         note(f"warning: {r.warning()}")
         raise typer.Exit(NOT_OK_EXIT)
+
+
+def _duty(config, amplitude, frequency, offset, cycles, max_temperature, duration, every, out):
+    """``harmonic --duration``: a long run from rest, cycle by cycle (:func:`~airspring.analysis.duty.duty`)."""
+    with user_errors():
+        if cycles is not None:
+            fail("--duration with --cycles: expected one of them (both give the rig protocol from rest)")
+        if duration is None:
+            fail(f"--every {every:g} s without --duration: expected --duration S with it")
+        a = positive("--amplitude", amplitude, "mm")
+        f = positive("--frequency", frequency, "Hz")
+        off = finite("--offset", offset, "mm")
+        d = positive("--duration", duration, "s")
+        if d * f < 1:
+            fail(f"--duration = {d:g} s is shorter than one cycle at {f:g} Hz; expected at least {num(1 / f, 4)} s")
+        if every is not None:
+            positive("--every", every, "s")
+        t_max = _max_temperature(max_temperature)
+        check_out_dir(out, ("cycles.csv", "duty.png", "summary.json"))
+        model = load_model(config)
+        check_stroke(model, [a], off)
+        from ..analysis.duty import duty
+        from ..analysis.progress import ProgressBar
+        n = max(1, int(round(d * f)))
+        note(f"running {num(a)} mm at {num(f)} Hz from rest for {num(d)} s ({n} cycles) ...")
+        bar = ProgressBar(True, n, "cycles")
+        seen = [0]
+
+        def advance(k):
+            bar.advance(k - seen[0])
+            seen[0] = k
+        try:
+            r = duty(model, a * 1e-3, f, d, offset=off * 1e-3, every=every, max_temperature=t_max, progress=advance)
+        except RuntimeError as exc:
+            print(f"no result: {integration_text(exc, model.solver)}", file=sys.stderr)
+            raise typer.Exit(NOT_OK_EXIT) from None
+        finally:
+            bar.close()
+        table_ = r.to_pandas()
+        summary = {"model": model.name, "config": str(config), "offset_mm": off, **r.summary()}
+        _print_duty(model, r, table_)
+        if out is not None:
+            files = write_outputs(out, {
+                "cycles.csv": lambda p: table_.to_csv(p, index=False),
+                "duty.png": lambda p: r.plot(p, title=f"{model.name}: {num(a)} mm at {num(f)} Hz from rest"),
+                "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8")})
+            note("wrote " + ", ".join(map(str, files)))
+    if not r.valid:
+        note(f"warning: not valid: {r.validity}")
+        raise typer.Exit(NOT_OK_EXIT)
+
+
+def _print_duty(model, r, frame):
+    """A few rows of the duty (start, quarters, end) and its validity."""
+    picks = sorted({0, len(frame) // 4, len(frame) // 2, 3 * len(frame) // 4, len(frame) - 1})
+    cols = [c for c in frame.columns if c.startswith("t_")]
+    rows = [[int(frame["cycle"][k]), num(frame["time_s"][k], 5), num(frame["cdyn_n_per_mm"][k], 5),
+             num(frame["wd_j"][k], 4), num(frame["power_w"][k], 4), *(num(frame[c][k], 5) for c in cols)]
+            for k in picks]
+    console().print(table(f"{model.name}: {num(r.amplitude * 1e3)} mm at {num(r.frequency)} Hz from rest, "
+                          f"{len(frame)} recorded cycles", ["cycle", "t s", "c_dyn N/mm", "W_d J", "power W", *cols],
+                          rows, right=tuple(range(5 + len(cols)))))
+    console().print(f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC)" if r.valid
+                    else f"valid: NO ({r.validity})")
 
 
 def _max_temperature(degc: float) -> float:
