@@ -65,7 +65,7 @@ def main(argv=None) -> int:
     resp = {}
     t_resp = 0.0
     for tracks in ("parallel", "opposite"):
-        r, t = _cpu(lambda: full_response(car, [1e-3], freqs, speed=speed, tracks=tracks).table)
+        r, t = _cpu(lambda: full_response(car, [1e-3], freqs, speed=speed, tracks=tracks, workers=1).table)
         resp[tracks], t_resp = r, t_resp + t
     points = [(tracks, f) for tracks in ("parallel", "opposite") for f in freqs[[3, 8]]][:args.peer_points]
     dev, t_points = [], 0.0

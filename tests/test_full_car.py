@@ -115,7 +115,7 @@ def test_small_amplitude_response_is_the_exact_linear_full_car(tracks):
                      "rear": _replace(car.rear, lfd=_linear_valves(car.rear.lfd))})
     freqs = [1.2, 3.0, 9.0, 14.0]
     speed = 20.0
-    r = full_response(lin, [1e-5], freqs, speed=speed, tracks=tracks).table
+    r = full_response(lin, [1e-5], freqs, speed=speed, tracks=tracks, workers=1).table
     ex = full_linear_response(lin, freqs, speed=speed, tracks=tracks)
     assert r["converged"].all() and r["valid"].all()
     # parallel tracks move heave and pitch (no roll); opposite ones roll (no heave, no pitch)

@@ -71,7 +71,12 @@ def response(config: Config, amplitude: Amplitudes = None,
         freqs = frequencies(frequency, fmin, fmax, points)
         from ..vehicle.config import vehicle_kind_of
         if vehicle_kind_of(config) == "full":
-            return _response_full(config, amps, freqs, speed, tracks, down, workers, scheduler, out)
+            if cycles is not None:
+                fail(f"--cycles {cycles}: not available for a full car's response (its shooting starts from the "
+                     "LFD files' solver.warmup_cycles)")
+            workers_option(workers, scheduler)
+            return _response_full(config, amps, freqs, speed, tracks, down, workers,
+                                  lambda: dask_executor(stack, scheduler), out)
         for name, value in (("--speed", speed), ("--tracks", tracks)):
             if value is not None:
                 fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
@@ -100,41 +105,47 @@ def response(config: Config, amplitude: Amplitudes = None,
 
 
 #: the files ``vehicle response --out DIR`` writes for a full car
-FULL_RESPONSE_FILES = ("response.csv",)
+FULL_RESPONSE_FILES = ("response.csv", "response.png")
 
 
-def _response_full(config, amps, freqs, speed, tracks, down, workers, scheduler, out):
-    """``vehicle response`` of a full car: the table per body and corner, response.csv."""
+def _response_full(config, amps, freqs, speed, tracks, down, workers, executor, out):
+    """``vehicle response`` of a full car: the table per body and corner, response.csv and response.png.
+
+    ``executor()`` opens the executor (a dask scheduler's client, or None for a local pool).
+    """
     from ..vehicle.config import load_full_car
     from ..vehicle.full_car import CORNERS, TRACK_MODES
-    from ..vehicle.full_response import full_response
+    from ..vehicle.full_response import FullResponseResult, full_response
     if speed is None:
         fail("missing --speed: a full car's response needs the driving speed in km/h (the rear wheels' delay)")
     v = positive("--speed", speed, "km/h") / 3.6
     tracks = "parallel" if tracks is None else tracks
     if tracks not in TRACK_MODES:
         fail(f"--tracks {tracks}: expected one of {', '.join(TRACK_MODES)}")
-    for name, value in (("--down", down or None), ("--workers", workers), ("--scheduler", scheduler)):
-        if value is not None:
-            fail(f"{name}: not available for a full car's response yet (it sweeps upward in this process)")
     check_out_dir(out, FULL_RESPONSE_FILES)
     car = load_full_car(config)
     note(f"full car, {tracks} tracks at {num(speed)} km/h: {len(amps)} x {len(freqs)} periodic states ...")
-    df = full_response(car, [a * 1e-3 for a in amps], freqs, speed=v, tracks=tracks).table
+    result = full_response(car, [a * 1e-3 for a in amps], freqs, speed=v, tracks=tracks, executor=executor(),
+                           workers=workers, progress=True, direction="down" if down else "up")
+    df = result.table
     df["road_amplitude_mm"] = [a for a in amps for _ in freqs]
     rows = []
     for _, r in df.iterrows():
         ok = bool(r["converged"]) and bool(r["valid"])
-        flag = "yes" if ok else ("NO  NOT VALID: " if r["converged"] else "NO  NOT CONVERGED: ") + str(r["validity"])
+        why = r["error"] if isinstance(r.get("error"), str) else r["validity"]
+        flag = "yes" if ok else ("NO  NOT VALID: " if r["converged"] else "NO  NOT CONVERGED: ") + str(why)
         rows.append([num(r["road_amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["body_heave_gain"], 4),
                      num(r["body_pitch_gain_rad_per_m"], 4), num(r["body_roll_gain_rad_per_m"], 4),
                      num(r["body_accel_m_s2"], 4), *(num(r[f"wheel_load_ratio_{c}"], 4) for c in CORNERS), flag])
-    console().print(table(f"{car.name}: {tracks} tracks at {num(speed)} km/h",
-                          ["road mm", "f Hz", "heave/road", "pitch rad/m", "roll rad/m", "body accel m/s^2",
-                           *(f"wheel load ratio {c}" for c in CORNERS), "converged, valid"], rows,
+    title = f"{car.name}: {tracks} tracks at {num(speed)} km/h"
+    console().print(table(title, ["road mm", "f Hz", "heave/road", "pitch rad/m", "roll rad/m", "body accel m/s^2",
+                                  *(f"wheel load ratio {c}" for c in CORNERS), "converged, valid"], rows,
                           right=range(10), key=2))
     if out is not None:
-        files = write_outputs(out, {"response.csv": lambda p: df.to_csv(p, index=False)})
+        shown = FullResponseResult(df, result.speed, tracks, car.name)
+        files = write_outputs(out, {"response.csv": lambda p: df.to_csv(p, index=False),
+                                    "response.png": lambda p: shown.plot(p, title=f"{title} (periodic steady "
+                                                                                  "state; open: not converged)")})
         note("wrote " + ", ".join(map(str, files)))
     if not (df["converged"] & df["valid"].astype(bool)).all():
         raise typer.Exit(NOT_OK_EXIT)
@@ -198,6 +209,10 @@ def ride(config: Config,
          seat: Annotated[Optional[str], _opt("--seat", metavar="X,Y",
                                              help="Full car: seat point in m from the centre of gravity "
                                                   "(X ahead, Y left) for the ISO 2631-1 values.")] = None,
+         tracks: Annotated[Optional[str], _opt("--tracks", metavar="parallel",
+                                               help="Full car: parallel drives both sides on the road's left "
+                                                    "track (default: the road's own tracks; a one-track road "
+                                                    "drives both sides alike).")] = None,
          out: Out = None):
     """A ride over a road profile from static equilibrium: comfort (ISO 2631-1 W_k) and road holding.
 
@@ -216,10 +231,11 @@ def ride(config: Config,
         profile = read_road_csv(road)
         from ..vehicle.config import vehicle_kind_of
         if vehicle_kind_of(config) == "full":
-            return _ride_full(config, road, profile, speed, v, _seat(seat), out)
-        if seat is not None:
-            fail(f"--seat {seat}: a seat point is for a full car ([vehicle] kind = \"full\"); {config} is a "
-                 "quarter car")
+            return _ride_full(config, road, profile, speed, v, _seat(seat), _ride_tracks(tracks, road, profile), out)
+        for name, value in (("--seat", seat), ("--tracks", tracks)):
+            if value is not None:
+                fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
+                     "(one track, no seat point)")
         from ..vehicle.dynamics import RIDE_OUTPUT_RATE, RideStopped, ride as run_ride
         duration = profile.length / v
         if duration * RIDE_OUTPUT_RATE < 1:     # the ride needs two output samples at least
@@ -262,10 +278,24 @@ def ride(config: Config,
 #: the files ``vehicle ride --out DIR`` writes
 RIDE_FILES = ("ride.csv", "summary.json", "ride_psd.png")
 #: the files of a full car's ride
-FULL_RIDE_FILES = ("ride.csv", "summary.json")
+FULL_RIDE_FILES = ("ride.csv", "summary.json", "ride_psd.png")
 
 
-def _ride_full(config, road, profile, speed, v, seat, out):
+def _ride_tracks(tracks, road, profile):
+    """``--tracks`` of a full car's ride -> None (the road's own tracks) or ``"parallel"``."""
+    if tracks is None or tracks == "parallel":
+        return tracks
+    two = getattr(profile, "n_tracks", 1) > 1
+    if tracks == "opposite":
+        fail(f"--tracks opposite: the ride follows --road {road} ("
+             + ("its two tracks; give no --tracks, or parallel for both sides on its left track)" if two else
+                "one track: it drives both sides alike; an opposite right track is for a harmonic road, "
+                "airspring vehicle response --tracks opposite)"))
+    fail(f"--tracks {tracks}: expected parallel (both sides on the road's left track), or no --tracks for the "
+         "road's own tracks")
+
+
+def _ride_full(config, road, profile, speed, v, seat, tracks, out):
     """``vehicle ride`` of a full car: the summary table per body and corner, ride.csv and summary.json."""
     from ..vehicle.config import load_full_car
     from ..vehicle.full_car import CORNERS
@@ -274,7 +304,7 @@ def _ride_full(config, road, profile, speed, v, seat, out):
     note(f"full car: corner loads {num(car.corner_loads[0])} N front, {num(car.corner_loads[1])} N rear (levelled); "
          f"riding {num(profile.length)} m at {num(speed)} km/h ({num(profile.length / v, 4)} s) ...")
     try:
-        r = full_ride(car, profile, v, seat=seat)
+        r = full_ride(car, profile, v, seat=seat, tracks=tracks)
     except RuntimeError as exc:
         print(f"no result: {integration_text(exc, car.front.lfd.solver)}", file=sys.stderr)
         raise typer.Exit(NOT_OK_EXIT) from None
@@ -293,12 +323,14 @@ def _ride_full(config, road, profile, speed, v, seat, out):
                  [f"{c}: dynamic stroke rms", num(s[f"stroke_dynamic_rms_mm_{c}"], 4), "mm"]]
     title = f"{car.name} on {Path(road).name} at {num(speed)} km/h"
     console().print(table(title, ["", "value", "unit"], rows, right=(1,)))
-    summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed), "complete": True, **s,
+    summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed), "complete": True,
+               "tracks": tracks or "road", **s,
                "static_wheel_loads_n": dict(zip(CORNERS, map(float, car.static_wheel_loads)))}
     if out is not None:
         df = r.to_pandas()
         files = write_outputs(out, {"ride.csv": lambda p: df.to_csv(p, index=False),
-                                    "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8")})
+                                    "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
+                                    "ride_psd.png": lambda p: r.plot(p, title=f"{title} (Welch PSD)")})
         note("wrote " + ", ".join(map(str, files)))
 
 

@@ -20,6 +20,7 @@ import numpy as np
 from ..analysis.energy import cycle_balance
 from ..analysis.thermal import MAX_TEMPERATURE
 from ..excitation import Harmonic
+from ..io.arguments import optional_workers
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import Stats
 from .dynamics import RESPONSE_SAMPLES, RESPONSE_SHOOTING_TOL, first_harmonic
@@ -27,6 +28,8 @@ from .full_car import CORNERS, TRACK_MODES, FullCar
 
 __all__ = ["FullResponseResult", "full_response", "full_linear_response", "FULL_RESPONSE_COLUMNS"]
 
+#: a curve below this fraction of its panel's largest value is round-off (the roll under parallel tracks): not drawn
+ROUND_OFF = 1e-9
 #: the columns of a full car's response table
 FULL_RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_heave_gain", "body_pitch_gain_rad_per_m",
                          "body_roll_gain_rad_per_m", "body_accel_m_s2",
@@ -49,6 +52,48 @@ class FullResponseResult:
     @property
     def converged(self) -> bool:
         return bool(self.table["converged"].all())
+
+    def plot(self, path=None, title=None):
+        """Body gains, and each corner's wheel-load ratio and stroke gain over log frequency; returns the Figure.
+
+        One colour per road amplitude, one line style per corner; points that did not converge are open markers.
+        """
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+        fig = Figure(figsize=(10, 7.5))
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(2, 2, sharex=True).ravel()
+        styles = dict(zip(CORNERS, ("-", "--", "-.", ":")))
+        panels = ((axes[0], [("body_heave_gain", "heave", "-")]),
+                  (axes[1], [("body_pitch_gain_rad_per_m", "pitch", "-"), ("body_roll_gain_rad_per_m", "roll", "--")]),
+                  (axes[2], [(f"wheel_load_ratio_{c}", c, styles[c]) for c in CORNERS]),
+                  (axes[3], [(f"stroke_gain_{c}", c, styles[c]) for c in CORNERS]))
+        for k, (a, g) in enumerate(self.table.groupby("road_amplitude_mm", sort=False)):
+            g = g.sort_values("frequency_hz")
+            bad = ~g["converged"].astype(bool)
+            for ax, curves in panels:
+                top = max(float(g[column].max()) for column, _, _ in curves)
+                for column, label, style in curves:
+                    if not float(g[column].max()) > ROUND_OFF * top:      # round-off (roll on parallel tracks)
+                        continue
+                    y = g[column].where(g[column] > 0)
+                    ax.loglog(g["frequency_hz"], y, style, color=f"C{k}", label=f"{label}, road {a:g} mm")
+                    if bad.any():
+                        ax.loglog(g["frequency_hz"][bad], y[bad], "o", mfc="none", color=f"C{k}")
+        labels = ("body heave / road", "body pitch, roll / road [rad/m]", "dynamic wheel load / static",
+                  "stroke / road")
+        for ax, label in zip(axes, labels):
+            ax.set_ylabel(label)
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=7)
+        for ax in axes[2:]:
+            ax.set_xlabel("frequency [Hz]")
+        fig.suptitle(title or f"{self.name}: {self.tracks} tracks at {self.speed * 3.6:.4g} km/h (periodic steady "
+                              "state; open: not converged)", fontsize=10)
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+        return fig
 
 
 def _point(car: FullCar, amplitude, f, speed, sign, x_guess, max_temperature):
@@ -97,8 +142,34 @@ def _adiabatic(model) -> bool:
     return model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers) == 0.0
 
 
+def _solve(car, amplitude, speed, sign, max_temperature, f, x_guess):
+    return _point(car, amplitude, f, speed, sign, x_guess, max_temperature)
+
+
+def _base(amplitude, f):
+    return {"road_amplitude_mm": amplitude * 1e3, "frequency_hz": f}
+
+
+def _chain(car, amplitude, frequencies, speed, sign, max_temperature):
+    """Worker: one warm-started chain of frequencies (:func:`~airspring.analysis.sweep.warm_chain`; the front
+    left strut's masses and energies are the entries its predictions keep positive)."""
+    from functools import partial
+    from ..analysis.sweep import warm_chain
+    return warm_chain(partial(_solve, car, amplitude, speed, sign, max_temperature), frequencies,
+                      2 * car.front.lfd.n_chambers, partial(_base, amplitude))
+
+
+def _warm(car, speed):
+    """Load the compiled kernels in this process (forked workers inherit them): a few steps of a ride."""
+    from ..numerics.solve import advance
+    sysm = car.pack(Harmonic(1e-4, 1.0), delay=car.wheelbase / speed, right_track=0)
+    advance(sysm.P, sysm.history(0.0), sysm.rest_state(), 0.0, 1e-3, 1e-6, 1e-6 * sysm.scales(1e-4), 1e-4, 1e-3,
+            np.zeros(0), t_out=np.array([0.0, 1e-3]), n_outputs=sysm.n_outputs)
+
+
 def full_response(car: FullCar, amplitudes, frequencies, *, speed: float, tracks: str = "parallel",
-                  max_temperature: float = MAX_TEMPERATURE) -> FullResponseResult:
+                  max_temperature: float = MAX_TEMPERATURE, executor=None, workers: int | None = None,
+                  progress: bool = False, direction: str = "up") -> FullResponseResult:
     """The periodic state of ``car`` under harmonic roads (module docstring).
 
     Parameters
@@ -107,32 +178,62 @@ def full_response(car: FullCar, amplitudes, frequencies, *, speed: float, tracks
     amplitudes : sequence of float
         Road amplitudes [m], > 0.
     frequencies : sequence of float
-        [Hz], > 0, swept upward for each amplitude (each state the warm start of the next).
+        [Hz], > 0, each amplitude's frequencies warm-started in turn
+        (:func:`~airspring.analysis.sweep.warm_chain`).
     speed : float
         Driving speed [m/s], > 0 (the rear wheels' delay L/v).
     tracks : {"parallel", "opposite"}
         The right track equal to the left, or opposite.
     max_temperature : float
         [K]: a state with a mean gas temperature above it is not valid.
+    executor, workers, progress :
+        As :func:`~airspring.analysis.sweep.sweep` (chains of frequencies on the sweep executors; default a
+        local pool of all cores, ``workers=1`` in this process).
+    direction : {"up", "down"}
+        The order each chain is warm-started in (:func:`airspring.vehicle.dynamics.response`).
+
+    Returns
+    -------
+    FullResponseResult
+        Rows by amplitude and frequency in the order given: :data:`FULL_RESPONSE_COLUMNS`, then the
+        diagnostics (``validity``, ``residual``, ``energy_balance_residual``, ``lift_off``, ``substeps``,
+        ``error``, ...).
     """
     import pandas as pd
+    from ..analysis.sweep import _chunks, default_workers, run_tasks
     if tracks not in TRACK_MODES:
         raise ValueError(f"tracks = {tracks!r}: expected one of {', '.join(TRACK_MODES)}")
     if not (np.isfinite(speed) and speed > 0):
         raise ValueError(f"speed = {speed} m/s: expected a positive speed")
+    if direction not in ("up", "down"):
+        raise ValueError(f"direction = {direction!r}: expected 'up' or 'down'")
     amps = [float(a) for a in amplitudes]
-    freqs = sorted(float(f) for f in frequencies)
+    freqs = [float(f) for f in frequencies]
     for name, values in (("amplitudes", amps), ("frequencies", freqs)):
         if not values or not all(np.isfinite(v) and v > 0 for v in values):
             raise ValueError(f"{name} = {values}: expected positive finite values")
+    workers = optional_workers(workers) or default_workers()
     sign = 1.0 if tracks == "parallel" else -1.0
-    rows = []
-    for a in amps:
-        guess = None
-        for f in freqs:
-            row, guess = _point(car, a, f, float(speed), sign, guess, max_temperature)
-            rows.append(row)
-    return FullResponseResult(pd.DataFrame(rows), float(speed), tracks, car.name)
+    ordered = sorted(freqs, reverse=direction == "down")
+    per = max(1, -(-workers * 2 // len(amps))) if workers > 1 else 1     # as the quarter car's response
+    tasks = [(car, a, list(c), float(speed), sign, max_temperature) for a in amps for c in _chunks(ordered, per)]
+
+    def failed(task, exc):
+        return [{**_base(task[1], f), "converged": False, "valid": False, "validity": "the point failed (see error)",
+                 "error": f"{type(exc).__name__}: {exc}"} for f in task[2]]
+    results = run_tasks(_chain, tasks, lambda t: len(t[2]), failed, executor=executor, workers=workers,
+                        progress=progress, warm=lambda: _warm(car, float(speed)), label="full-car response")
+    df = pd.DataFrame([r for chain in results for r in chain])
+    for col in FULL_RESPONSE_COLUMNS:
+        if col not in df:
+            df[col] = np.nan
+    df["_f"] = df["frequency_hz"].map({f: k for k, f in enumerate(freqs)})
+    df["_a"] = df["road_amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
+    df = df.sort_values(["_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
+    for col in ("converged", "valid"):
+        df[col] = df[col].fillna(False).astype(bool)
+    rest = [c for c in df.columns if c not in FULL_RESPONSE_COLUMNS]
+    return FullResponseResult(df[list(FULL_RESPONSE_COLUMNS) + rest], float(speed), tracks, car.name)
 
 
 def full_linear_response(car: FullCar, frequencies, *, speed: float, tracks: str = "parallel") -> dict:

@@ -23,7 +23,7 @@ from .dynamics import MAX_STEP, RIDE_RTOL, ride_solver
 from .full_car import CORNERS, FullCar
 from .road import require_road
 
-__all__ = ["FullRideResult", "full_ride", "AXIS_FACTORS"]
+__all__ = ["FullRideResult", "full_ride", "AXIS_FACTORS", "RIDE_TRACKS"]
 
 #: ISO 2631-1 axis factors of a seated person for comfort: vertical [-], roll and pitch [m/rad]
 AXIS_FACTORS = {"z": 1.0, "roll": 0.63, "pitch": 0.40}
@@ -85,6 +85,40 @@ class FullRideResult:
         out.update(steps=self.steps, rejected=self.rejected, rhs_evaluations=self.rhs_evaluations, seconds=self.seconds)
         return out
 
+    def plot(self, path=None, title=None):
+        """Welch PSDs (scipy.signal.welch) of the seat's vertical acceleration, the body's pitch and roll
+        accelerations and each corner's tire force; returns the Figure."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+        from scipy import signal
+        o, fs = self.outputs, self.fs
+        nper = int(min(len(self.time), max(256, 2 ** int(np.log2(max(len(self.time) // 8, 2))))))
+
+        def psd(x):
+            f, p = signal.welch(x, fs=fs, nperseg=nper)
+            return f[1:], p[1:]
+        fig = Figure(figsize=(8, 8))
+        FigureCanvasAgg(fig)
+        ax1, ax2, ax3 = fig.subplots(3, 1, sharex=True)
+        ax1.loglog(*psd(self.seat_acceleration()), label=f"seat ({self.seat[0]:g}, {self.seat[1]:g}) m")
+        ax1.loglog(*psd(o["heave_accel"]), "--", label="heave (centre of gravity)")
+        ax1.set_ylabel("vertical accel. [(m/s²)²/Hz]")
+        ax2.loglog(*psd(o["pitch_accel"]), label="pitch")
+        ax2.loglog(*psd(o["roll_accel"]), "--", label="roll")
+        ax2.set_ylabel("angular accel. [(rad/s²)²/Hz]")
+        for c, style in zip(CORNERS, ("-", "--", "-.", ":")):
+            ax3.loglog(*psd(o[f"tire_force.{c}"]), style, label=c)
+        ax3.set_ylabel("tire force [N²/Hz]")
+        ax3.set_xlabel("frequency [Hz]")
+        for ax in (ax1, ax2, ax3):
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=8)
+        fig.suptitle(title or f"{self.name}: ride at {self.speed * 3.6:.4g} km/h (Welch PSD)", fontsize=10)
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+        return fig
+
     def to_pandas(self):
         """The time series with units in the column names."""
         import pandas as pd
@@ -106,15 +140,26 @@ def _rms(x) -> float:
     return float(np.sqrt(np.mean(np.square(x))))
 
 
-def _road_excitation(car: FullCar, road, speed: float):
-    """(excitation, delay, right track index): a one-track road drives both sides alike."""
+#: how a ride's right wheels follow the road: its own right track (a two-track road; a one-track road drives both
+#: sides alike) or the left track (``parallel``)
+RIDE_TRACKS = (None, "parallel")
+
+
+def _road_excitation(car: FullCar, road, speed: float, tracks=None):
+    """(excitation, delay, right track index): a one-track road, or ``tracks = "parallel"``, drives both sides
+    alike."""
+    if tracks not in RIDE_TRACKS:
+        opposite = "; a one-track road's right side cannot be the opposite of its left: a ride follows the road " \
+                   "(a two-track road gives the right track)" if tracks == "opposite" else ""
+        raise ValueError(f"tracks = {tracks!r}: expected 'parallel' (both sides on the left track) or None (the "
+                         f"road's own tracks){opposite}")
     exc = road.excitation(speed)
     two = getattr(exc, "tracks", None) is not None and len(exc.tracks) > 1
-    return exc, car.wheelbase / speed, (1 if two else 0)
+    return exc, car.wheelbase / speed, (1 if two and tracks is None else 0)
 
 
 def full_ride(car: FullCar, road, speed: float, *, fs: float = 1000.0, seat=(0.0, 0.0), rtol: float | None = None,
-              chunks: int = 40) -> FullRideResult:
+              chunks: int = 40, tracks: str | None = None) -> FullRideResult:
     """Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 
     Parameters
@@ -131,13 +176,19 @@ def full_ride(car: FullCar, road, speed: float, *, fs: float = 1000.0, seat=(0.0
         Seat point (X ahead of, Y left of the centre of gravity) [m] for the comfort figures.
     rtol : float, optional
         Relative tolerance (default the quarter car's :data:`~airspring.vehicle.dynamics.RIDE_RTOL`).
+    chunks : int
+        Compiled integrations the ride is split into.
+    tracks : {None, "parallel"}
+        None: the road's own tracks (a one-track road drives both sides alike); ``"parallel"``: both sides on
+        the road's left track. An opposite right track is a harmonic road's (:func:`~airspring.vehicle.
+        full_response.full_response`): a ValueError here.
     """
     require_road(road)
     if not (np.isfinite(speed) and speed > 0):
         raise ValueError(f"speed = {speed} m/s: expected a positive speed")
     if not (np.isfinite(fs) and fs > 0):
         raise ValueError(f"fs = {fs} Hz: expected a positive output rate")
-    exc, delay, right = _road_excitation(car, road, float(speed))
+    exc, delay, right = _road_excitation(car, road, float(speed), tracks)
     sysm = car.pack(exc, delay=delay, right_track=right)
     duration = float(road.length) / speed
     t_out = np.arange(0.0, duration, 1.0 / fs)
