@@ -1,6 +1,7 @@
 """Options shared by the sub-commands (engineering units), and loading a configuration."""
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -10,7 +11,7 @@ from .support import distinct, fail, note, num, positive
 
 __all__ = ["Config", "Amplitudes", "Cycles", "Out", "Fmin", "Fmax", "Points", "Frequencies", "Workers", "Scheduler",
            "DEFAULT_AMPLITUDES_MM", "MAX_POINTS", "SCHEDULER_WAIT_S", "amplitudes", "load_model", "frequencies",
-           "dask_executor", "workers_option", "out_path"]
+           "dask_executor", "workers_option", "out_path", "seat_point"]
 
 
 def _opt(*names, metavar, help, **kw):
@@ -129,3 +130,18 @@ def workers_option(workers: int | None, scheduler: str | None = None) -> int | N
         fail(f"--workers = {workers} and --scheduler {scheduler}: give one of them (--workers starts local "
              "processes; with --scheduler the dask cluster's workers compute)")
     return workers
+
+
+def seat_point(text: str | None) -> tuple:
+    """``--seat X,Y`` [m] -> (X, Y); (0, 0) when not given."""
+    if text is None:
+        return 0.0, 0.0
+    parts = str(text).split(",")
+    try:
+        x, y = (float(p) for p in parts)
+    except ValueError:
+        fail(f"--seat = {text!r}: expected X,Y in metres from the centre of gravity (X ahead, Y left), "
+             "like 0.3,0.4")
+    if not (math.isfinite(x) and math.isfinite(y)):
+        fail(f"--seat = {text!r}: expected finite X,Y in metres")
+    return x, y

@@ -10,7 +10,7 @@ from typing import Annotated, Optional
 import typer
 
 from .options import (Amplitudes, Config, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt, amplitudes,
-                      dask_executor, frequencies, workers_option)
+                      dask_executor, frequencies, seat_point, workers_option)
 from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, integration_text, note, num, positive, table,
                       user_errors, write_outputs)
 
@@ -186,22 +186,6 @@ def read_road_csv(path: Path):
     return read_road(path)
 
 
-def _seat(text: str | None) -> tuple:
-    """``--seat X,Y`` [m] -> (X, Y); (0, 0) when not given."""
-    if text is None:
-        return 0.0, 0.0
-    parts = str(text).split(",")
-    try:
-        x, y = (float(p) for p in parts)
-    except ValueError:
-        fail(f"--seat = {text!r}: expected X,Y in metres from the centre of gravity (X ahead, Y left), "
-             "like 0.3,0.4")
-    import math
-    if not (math.isfinite(x) and math.isfinite(y)):
-        fail(f"--seat = {text!r}: expected finite X,Y in metres")
-    return x, y
-
-
 def ride(config: Config,
          road: Annotated[Path, _opt("--road", metavar="FILE.csv",
                                     help="Road profile: CSV with the columns distance_m, height_mm.")],
@@ -231,7 +215,7 @@ def ride(config: Config,
         profile = read_road_csv(road)
         from ..vehicle.config import vehicle_kind_of
         if vehicle_kind_of(config) == "full":
-            return _ride_full(config, road, profile, speed, v, _seat(seat), _ride_tracks(tracks, road, profile), out)
+            return _ride_full(config, road, profile, speed, v, seat_point(seat), _ride_tracks(tracks, road, profile), out)
         for name, value in (("--seat", seat), ("--tracks", tracks)):
             if value is not None:
                 fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "

@@ -1,4 +1,4 @@
-"""``airspring vehicle optimize``: the design search (NSGA-II) of a quarter car, comfort against judder.
+"""``airspring vehicle optimize``: the design search (NSGA-II) of a quarter or full car, comfort against judder.
 
 Registered on the ``vehicle`` group by :func:`add_to` (``cli/vehicle.py`` calls it).
 """
@@ -10,7 +10,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, out_path, workers_option
+from .options import (MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, out_path, seat_point,
+                      workers_option)
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -32,7 +33,9 @@ def optimize(config: Config,
                                        help="Directory for the output files.")],
              objective: Annotated[Optional[list[str]], _opt(
                  "--objective", metavar="NAME",
-                 help="comfort, road_holding or judder (repeatable, at least two; default comfort and judder).")] = None,
+                 help="comfort, road_holding or judder (repeatable, at least two; default comfort and judder); "
+                      "a full car also total_vibration, road_holding_front, road_holding_rear, judder_front, "
+                      "judder_rear.")] = None,
              population: Annotated[int, _opt("--population", metavar="N", help="NSGA-II population (default 12).")] = 12,
              generations: Annotated[int, _opt("--generations", metavar="N",
                                               help="Generations (default 5): population x generations designs.")] = 5,
@@ -43,8 +46,17 @@ def optimize(config: Config,
                                                 help="Log-spaced frequencies over 5-30 Hz of the judder objective "
                                                      "(default 11).")] = 11,
              seed: Annotated[int, _opt("--seed", metavar="N", help="Seed of the search (default 1).")] = 1,
+             seat: Annotated[Optional[str], _opt("--seat", metavar="X,Y",
+                                                 help="Full car: seat point in m from the centre of gravity "
+                                                      "(X ahead, Y left) of the comfort objectives.")] = None,
              workers: Workers = None, scheduler: Scheduler = None):
-    """Search the designs of a quarter car: comfort against road holding / micro juddering (NSGA-II).
+    """Search the designs of a vehicle: comfort against road holding / micro juddering (NSGA-II).
+
+    A full car ([vehicle] kind = "full") varies its front and rear designs: front.valve[0].area,
+    rear.chamber[lower].volume (paths in that axle's LFD file), vehicle.front.tire_damping; its
+    comfort is taken at the seat point (--seat), road holding and judder at its worst corner (or
+    axle: road_holding_front, judder_rear, ...). Its best_<objective>.toml and knee.toml hold the
+    axles' LFDs as tables ([vehicle.front.lfd]): each stands alone.
 
     Writes pareto.csv (one row per non-dominated design: varied values with units, objectives),
     evaluations.csv (every design), pareto.png (the conflict diagram of the paper's Figure 1, the
@@ -53,7 +65,7 @@ def optimize(config: Config,
     """
     with user_errors(), contextlib.ExitStack() as stack:
         args = _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude,
-                        seed, workers, scheduler)
+                        seed, workers, scheduler, seat)
         if not 2 <= judder_points <= MAX_POINTS:
             fail(f"--judder-points = {judder_points}: expected 2 to {MAX_POINTS} frequencies")
         import numpy as np
@@ -65,7 +77,8 @@ def optimize(config: Config,
              f"objectives {', '.join(args['objectives'])} ...")
         result = run(args["base"], args["variables"], args["road"], speed / 3.6, objectives=args["objectives"],
                      population=population, generations=generations, judder_amplitude=judder_amplitude * 1e-3,
-                     judder_frequencies=freqs, seed=seed, executor=executor, workers=workers, progress=True, source=str(config))
+                     judder_frequencies=freqs, seed=seed, executor=executor, workers=workers, progress=True,
+                     source=str(config), seat=args["seat"])
         _report(result)
         write_outputs(out, _writers(result, config))
         note(f"wrote {out}/pareto.csv, evaluations.csv, pareto.png, summary.json and "
@@ -73,12 +86,12 @@ def optimize(config: Config,
 
 
 def _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude, seed,
-             workers, scheduler) -> dict:
+             workers, scheduler, seat=None) -> dict:
     """All options checked and the inputs loaded, before any computation."""
     from ..vehicle.design import parse_vary
     from ..io.errors import ConfigError
     from ..io.quantities import load_toml
-    from ..vehicle.config import build_quarter_car
+    from ..vehicle.config import build_vehicle, inline_lfds, vehicle_kind_of
     from ..vehicle.optimize import DEFAULT_OBJECTIVES, _objectives
     from ..vehicle.road import read_road
     positive("--speed", speed, "km/h")
@@ -92,15 +105,20 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         fail(f"--seed = {seed}: expected a non-negative integer")
     if not vary:
         fail("missing --vary: give at least one PATH=LOW:HIGH, e.g. valve[0].area=1mm^2:20mm^2")
+    kind = vehicle_kind_of(config)
+    if kind != "full" and seat is not None:
+        fail(f"--seat {seat}: a seat point is for a full car ([vehicle] kind = \"full\"); {config} is a "
+             "quarter car")
     try:
-        objectives = [o.name for o in _objectives(objective or DEFAULT_OBJECTIVES)]
+        objectives = [o.name for o in _objectives(objective or DEFAULT_OBJECTIVES, kind)]
     except ValueError as exc:
         fail(f"--objective: {exc}")
     check_out_dir(out, ("pareto.csv", "evaluations.csv", "pareto.png", "summary.json"))
     base = load_toml(config)
     if isinstance(base, dict) and "name" not in base:
         base = {"name": Path(config).stem, **base}
-    build_quarter_car(base, str(config))
+    base = inline_lfds(base, Path(config).parent, str(config))
+    build_vehicle(base, str(config))
     variables = []
     for text in vary:
         try:
@@ -110,7 +128,8 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         if any(v.path == w.path for w in variables):
             fail(f"--vary {text}: {v.path} is varied twice")
         variables.append(v)
-    return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives}
+    return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives,
+            "seat": seat_point(seat)}
 
 
 def _report(result) -> None:

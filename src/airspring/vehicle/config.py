@@ -18,8 +18,9 @@ compression is found (:attr:`~airspring.vehicle.car.QuarterCar.equilibrium_compr
 pressure that cannot carry the body is a :class:`~airspring.io.errors.ConfigError`.
 
 A full car (``kind = "full"``, :func:`build_full_car`): the body in ``[vehicle]``, each axle in
-``[vehicle.front]`` and ``[vehicle.rear]`` with its LFD file (a path relative to the configuration),
-levelled on its corner's static body load unless that file gives a pressure. The keys, their units,
+``[vehicle.front]`` and ``[vehicle.rear]`` with its LFD file (a path relative to the configuration, or
+the LFD's configuration itself as the table ``[vehicle.front.lfd]``: :func:`inline_lfds`), levelled on
+its corner's static body load unless that file gives a pressure. The keys, their units,
 defaults and bounds are declared once in :mod:`airspring.vehicle.parameters`.
 """
 from __future__ import annotations
@@ -33,7 +34,7 @@ from . import parameters
 
 __all__ = ["VEHICLE_KEYS", "vehicle_parameters", "body_weight", "load_config", "build_lfd", "load_quarter_car",
            "build_quarter_car", "load_full_car", "build_full_car", "load_vehicle", "vehicle_kind",
-           "vehicle_kind_of"]
+           "vehicle_kind_of", "inline_lfds", "build_vehicle"]
 
 #: the keys of a quarter car's ``[vehicle]`` table
 VEHICLE_KEYS = tuple(p.key for p in parameters.QUARTER_CAR)
@@ -165,22 +166,56 @@ def load_quarter_car(path):
     return build_quarter_car(_named(load_toml(path), path), source=str(path))
 
 
-def _axle_lfd(table: dict, where: str, base: Path, load: float, source: str):
-    """The LFD of an axle's ``lfd`` file, levelled on ``load`` [N] unless the file gives a pressure."""
+def _axle_data(table: dict, where: str, base: Path) -> tuple:
+    """(configuration, source) of an axle's ``lfd``: the file it names (relative to ``base``) read, or its
+    table (an LFD configuration written in the car's file)."""
     key = join_key(where, "lfd")
     if "lfd" not in table:
         raise ConfigError("missing required key; expected the path of an LFD configuration file", key=key)
     name = table["lfd"]
+    if isinstance(name, dict):
+        return ({"name": f"{where.split('.')[-1]} LFD", **name}, key)
     if not isinstance(name, str) or not name.strip():
-        raise ConfigError("expected the path of an LFD configuration file", key=key, value=name)
+        raise ConfigError("expected the path of an LFD configuration file (or its table)", key=key, value=name)
     path = (base / name) if not Path(name).is_absolute() else Path(name)
     try:
         data = _named(load_toml(path), path)
     except ConfigError as exc:
         raise ConfigError(f"cannot read the LFD file {path}: {exc.reason}", key=key, value=name) from exc
+    return data, str(path)
+
+
+def _axle_lfd(table: dict, where: str, base: Path, load: float, source: str):
+    """The LFD of an axle's ``lfd`` (file or table), levelled on ``load`` [N] unless it gives a pressure."""
+    data, origin = _axle_data(table, where, base)
     init = section(data, "initial") if isinstance(data, dict) else {}
     levelled = "pressure" not in init and "load" not in init
-    return build_model(data, source=str(path), static_load=load if levelled else None)
+    return build_model(data, source=origin, static_load=load if levelled else None)
+
+
+def inline_lfds(data: dict, base=None, source: str = "<dict>") -> dict:
+    """A copy of a full car's configuration with each axle's ``lfd`` file read in as its table.
+
+    The copy stands alone (a design search varies ``front.valve[0].area`` in it and writes it whole);
+    ``base`` is the folder the files' paths are relative to (default the working directory). A
+    quarter car's configuration is returned as it is.
+    """
+    import copy
+    if not isinstance(data, dict) or "vehicle" not in data:
+        return data
+    try:
+        if vehicle_kind(data) != "full":
+            return data
+        out = copy.deepcopy(data)
+        base = Path(base) if base is not None else Path.cwd()
+        for where in ("front", "rear"):
+            table = section(section(out, "vehicle"), where)
+            if table and "lfd" in table and not isinstance(table["lfd"], dict):
+                lfd, _ = _axle_data(table, f"vehicle.{where}", base)
+                table["lfd"] = lfd
+    except ConfigError as exc:
+        raise exc.with_source(source) from exc.__cause__
+    return out
 
 
 def build_full_car(data: dict, source: str = "<dict>", base=None):
@@ -222,6 +257,16 @@ def build_full_car(data: dict, source: str = "<dict>", base=None):
     except ValueError as exc:
         raise ConfigError(str(exc), key="vehicle").with_source(source) from exc
     return car
+
+
+def build_vehicle(data: dict, source: str = "<dict>", base=None):
+    """The vehicle of a parsed configuration by its ``[vehicle] kind``: :func:`build_full_car` or
+    :func:`build_quarter_car`."""
+    try:
+        full = isinstance(data, dict) and "vehicle" in data and vehicle_kind(data) == "full"
+    except ConfigError as exc:
+        raise exc.with_source(source) from None
+    return build_full_car(data, source, base) if full else build_quarter_car(data, source)
 
 
 def load_full_car(path):

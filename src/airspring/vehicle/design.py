@@ -2,7 +2,9 @@ r"""Design variables: configuration values named by a path, with bounds in units
 
 A path names one quantity of a configuration (the dict of a TOML file), as error messages
 name it: ``valve[0].area``, ``chamber[lower].volume`` (an array of tables indexed by position
-or by ``name``), ``element[1].slip_force``, ``vehicle.tire_damping``, ``heat_transfer.coefficient``.
+or by ``name``), ``element[1].slip_force``, ``vehicle.tire_damping``, ``heat_transfer.coefficient``;
+in a full car ``front.valve[0].area`` or ``rear.chamber[lower].volume`` (that axle's LFD configuration,
+read in: :func:`~airspring.vehicle.config.inline_lfds`) and ``vehicle.front.tire_damping``.
 :func:`parse_vary` reads ``PATH=LOW:HIGH`` with units (``valve[0].area=1mm^2:20mm^2``) into a
 :class:`DesignVariable`; :func:`set_value` writes an SI value into a copy of the configuration
 (in the key's SI unit, read back exactly by the configuration reader).
@@ -47,11 +49,34 @@ def parse_path(path: str) -> list[tuple[str, str | None]]:
     return out
 
 
+def _axle_root(data, path: str) -> tuple:
+    """(the table ``path`` is read in, its segments there): a full car's ``front.X`` / ``rear.X`` is ``X`` in
+    that axle's LFD configuration (``vehicle.front.lfd`` as a table: :func:`~airspring.vehicle.config.inline_lfds`)."""
+    segments = parse_path(path)
+    head = segments[0]
+    full = isinstance(data, dict) and isinstance(data.get("vehicle"), dict) and data["vehicle"].get("kind") == "full"
+    if full and head[0] not in ("front", "rear", "vehicle"):
+        raise ConfigError("a full car's path starts with front. or rear. (a value of that axle's LFD, e.g. "
+                          f"front.{path}) or vehicle. (e.g. vehicle.front.tire_damping)", key=str(path))
+    if not (full and head in (("front", None), ("rear", None)) and len(segments) > 1):
+        return data, segments
+    axle = data["vehicle"].get(head[0])
+    if not isinstance(axle, dict) or "lfd" not in axle:
+        raise ConfigError(f"the full car has no vehicle.{head[0]}.lfd", key=str(path))
+    lfd = axle["lfd"]
+    if not isinstance(lfd, dict):
+        raise ConfigError(f"vehicle.{head[0]}.lfd is the file {lfd!r}: a design varies the LFD's configuration "
+                          "read in (airspring.vehicle.config.inline_lfds)", key=str(path))
+    return lfd, segments[1:]
+
+
 def unit_of(path: str) -> str:
     """The SI unit of the quantity at ``path`` (``""`` for a plain number)."""
     from ..io.config import quantity_units
     segments = parse_path(path)
     key = segments[-1][0]
+    if segments[0][0] in ("front", "rear") and len(segments) > 1:
+        segments = segments[1:]          # a full car's axle: a path in its LFD's configuration
     if segments[0][0] == "vehicle" and key in VEHICLE_UNITS:
         return VEHICLE_UNITS[key]
     # the format's unit table: the sections' keys and those of every registered kind
@@ -79,11 +104,16 @@ def _index(node, name, index, where, path):
     return tables[names.index(index)]
 
 
-def _allowed_keys(table: dict, section: str) -> list[str]:
-    """Keys the table holds or may hold: its own, its section's defaults, its kind's fields."""
+def _allowed_keys(table: dict, section: str, full: str = "") -> list[str]:
+    """Keys the table holds or may hold: its own, its section's defaults, its kind's fields (``full``: a full
+    car's ``"body"`` or ``"axle"`` table, whose keys are :data:`~airspring.vehicle.parameters.FULL_CAR` and
+    :data:`~airspring.vehicle.parameters.AXLE`)."""
     from ..physics.elements import ELEMENT_KINDS
     from ..physics.valves import VALVE_KINDS
     keys = list(table)
+    if full:
+        return list(dict.fromkeys(keys + [p.key for p in (parameters.FULL_CAR if full == "body" else
+                                                          parameters.AXLE)]))
     keys += list(_SECTION_KEYS.get(section, ()))
     registry = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS}.get(section)
     if registry and table.get("kind") in registry:
@@ -91,10 +121,18 @@ def _allowed_keys(table: dict, section: str) -> list[str]:
     return list(dict.fromkeys(keys))
 
 
+def _full_table(data, node, segments) -> str:
+    """``"body"`` or ``"axle"`` where ``node`` is a full car's ``[vehicle]`` or ``[vehicle.front|rear]`` table."""
+    vehicle = data.get("vehicle") if isinstance(data, dict) else None
+    if not (isinstance(vehicle, dict) and vehicle.get("kind") == "full" and segments[0] == ("vehicle", None)):
+        return ""
+    return "body" if node is vehicle else "axle" if len(segments) == 3 and segments[1][0] in ("front", "rear") else ""
+
+
 def _locate(data: dict, path: str, create: bool = False) -> tuple[dict, str]:
     """The table holding the last key of ``path``, and that key; ConfigError if there is none."""
-    segments = parse_path(path)
-    node, section = data, ""
+    root, segments = _axle_root(data, path)
+    node, section = root, ""
     for k, (name, index) in enumerate(segments[:-1]):
         section = section or name
         if index is not None:
@@ -104,13 +142,13 @@ def _locate(data: dict, path: str, create: bool = False) -> tuple[dict, str]:
             node[name] = {}
         if not isinstance(node.get(name), dict):
             options = [key for key, v in node.items() if isinstance(v, (dict, list))]
-            options += [key for key in _SECTION_KEYS if node is data and key not in options]
+            options += [key for key in _SECTION_KEYS if node is root and key not in options]
             raise ConfigError(f"no [{name}] table in the configuration{did_you_mean(name, options)}", key=path)
         node = node[name]
     key, index = segments[-1]
     if index is not None:
         raise ConfigError("the last part of a path names a key, not a table", key=path)
-    allowed = _allowed_keys(node, section or key)
+    allowed = _allowed_keys(node, section or key, _full_table(root, node, segments))
     if key not in allowed:
         raise ConfigError(f"unknown key{did_you_mean(key, allowed)} (this table has: {', '.join(allowed)})",
                           key=path)

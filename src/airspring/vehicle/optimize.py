@@ -17,6 +17,13 @@ Objectives (all minimized; :data:`OBJECTIVES`):
   harmonic road (default 0.3 mm): the micro-juddering peak [-]; 11 log-spaced frequencies,
   refined twice at the midpoints beside the peak (4.5 % apart there).
 
+A full car (``kind = "full"``; :data:`FULL_OBJECTIVES`) varies its front and rear designs
+(``front.valve[0].area``, ``rear.chamber[lower].volume``: paths in that axle's LFD; ``vehicle.front.track``)
+and is judged at a seat point: ``comfort`` (W_k of the seat's vertical acceleration) or
+``total_vibration`` (ISO 2631-1's total vibration value), ``road_holding`` and ``judder`` as the largest of
+its four corners (both tracks alike in the judder response, the rear a wheelbase later), or
+``road_holding_front`` / ``_rear``, ``judder_front`` / ``_rear`` of one axle's corners.
+
 A design is *valid* when its ride ran and every point of its judder response converged (residual
 below :data:`JUDDER_RESIDUAL_TOL`; the count of points the engine flags as unconverged and the
 largest residual are columns of the evaluations); invalid designs are infeasible for NSGA-II (a constraint) and never enter the Pareto set.
@@ -39,7 +46,7 @@ import numpy as np
 from .design import DesignVariable, get_value, set_value
 from ..io.errors import did_you_mean
 
-__all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design", "optimize",
+__all__ = ["Objective", "OBJECTIVES", "FULL_OBJECTIVES", "objectives_of", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design", "optimize",
            "OptimizationResult", "non_dominated", "knee_index"]
 
 #: the band of the judder objective [Hz] (the wheel-hop resonance and around it)
@@ -58,19 +65,25 @@ JUDDER_RESIDUAL_TOL = 1e-6
 
 @dataclass(frozen=True)
 class Objective:
-    """One objective: its name, table column, axis label and where its value comes from."""
+    """One objective: its name, table column, axis label and where its value comes from.
+
+    ``needs``: ``"ride"`` (the largest of the ride summary's ``keys``, or its ``summary_key``) or ``"judder"``
+    (the largest of the judder response's usable ``keys`` columns, default ``wheel_load_ratio``).
+    """
 
     name: str
     column: str
     label: str
     needs: str          # "ride" or "judder"
     summary_key: str = ""
+    keys: tuple = ()
 
     def value(self, ride_summary: dict | None, judder_table) -> float:
         if self.needs == "ride":
-            return float(ride_summary[self.summary_key])
+            return max(float(ride_summary[k]) for k in (self.keys or (self.summary_key,)))
         ok = judder_table[_judder_usable(judder_table)]
-        return float(ok["wheel_load_ratio"].max())
+        values = ok[list(self.keys or ("wheel_load_ratio",))].to_numpy(float)
+        return float(values.max()) if values.size else float("nan")
 
 
 def _judder_usable(table):
@@ -90,53 +103,91 @@ OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
 )}
 
 
-def _objectives(names) -> list[Objective]:
+def _corners(prefix, where=("fl", "fr", "rl", "rr")):
+    return tuple(f"{prefix}{c}" for c in where)
+
+
+_AXLES = {"": ("fl", "fr", "rl", "rr"), "_front": ("fl", "fr"), "_rear": ("rl", "rr")}
+#: the objectives of a full car (:func:`optimize` of a ``kind = "full"`` configuration): the comfort at the seat
+#: point (ISO 2631-1 W_k of its vertical acceleration; the total vibration value), and road holding and judder
+#: as the largest of the car's four corners, or of one axle's two
+FULL_OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
+    Objective("comfort", "comfort_seat_wk_rms_m_s2", "comfort: W_k weighted seat acceleration rms [m/s²]",
+              "ride", "seat_accel_wk_rms_m_s2"),
+    Objective("total_vibration", "total_vibration_value_m_s2",
+              "comfort: ISO 2631-1 total vibration value at the seat [m/s²]", "ride", "total_vibration_value_m_s2"),
+    *(Objective(f"road_holding{axle}", f"road_holding{axle}_wheel_load_ratio_rms_max",
+                f"road holding{axle.replace('_', ' ')}: largest corner wheel-load ratio rms [-]", "ride",
+                keys=_corners("wheel_load_ratio_rms_", where)) for axle, where in _AXLES.items()),
+    *(Objective(f"judder{axle}", f"judder{axle}_wheel_load_ratio_max",
+                f"judder{axle.replace('_', ' ')}: largest corner wheel-load ratio 5-30 Hz, small road [-]",
+                "judder", keys=_corners("wheel_load_ratio_", where)) for axle, where in _AXLES.items()),
+)}
+
+
+def objectives_of(kind: str) -> dict:
+    """:data:`OBJECTIVES` of a quarter car or :data:`FULL_OBJECTIVES` of a full car (``kind``)."""
+    return FULL_OBJECTIVES if kind == "full" else OBJECTIVES
+
+
+def _objectives(names, kind: str = "quarter") -> list[Objective]:
+    table = objectives_of(kind)
     out = []
     for n in names:
-        if n not in OBJECTIVES:
-            raise ValueError(f"unknown objective {n!r}{did_you_mean(n, OBJECTIVES)}; expected one of "
-                             f"{', '.join(OBJECTIVES)}")
-        if OBJECTIVES[n] in out:
+        if n not in table:
+            raise ValueError(f"unknown objective {n!r}{did_you_mean(n, table)}; expected one of "
+                             f"{', '.join(table)}" + (" (a full car's)" if kind == "full" else ""))
+        if table[n] in out:
             raise ValueError(f"objective {n!r} is given twice")
-        out.append(OBJECTIVES[n])
+        out.append(table[n])
     if len(out) < 2:
         raise ValueError(f"objectives {list(names)}: a design search needs at least two objectives "
-                         f"(one of {', '.join(OBJECTIVES)} against another)")
+                         f"(one of {', '.join(table)} against another)")
     return out
 
 
+def _kind(data) -> str:
+    from .config import vehicle_kind
+    return vehicle_kind(data) if isinstance(data, dict) and "vehicle" in data else "quarter"
+
+
 def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: float, judder_amplitude: float,
-                    judder_frequencies: Sequence[float], source: str = "<design>") -> dict:
+                    judder_frequencies: Sequence[float], source: str = "<design>", seat=(0.0, 0.0)) -> dict:
     """Evaluate one configuration: the objective values, ``valid`` and a ``note`` (never raises for the design).
 
     Parameters
     ----------
     data : dict
-        A complete quarter-car configuration (TOML dict with ``[vehicle]``).
+        A complete quarter-car configuration (TOML dict with ``[vehicle]``), or a full car's with its axles'
+        LFDs read in (:func:`~airspring.vehicle.config.inline_lfds`).
     objective_names : sequence of str
-        Keys of :data:`OBJECTIVES`.
+        Keys of :data:`OBJECTIVES` (a full car: :data:`FULL_OBJECTIVES`).
     road : airspring.vehicle.road.Road
     speed : float
         [m/s].
     judder_amplitude : float
-        Road amplitude of the judder response [m].
+        Road amplitude of the judder response [m] (a full car: both tracks alike).
     judder_frequencies : sequence of float
         [Hz].
+    seat : (float, float)
+        A full car's seat point [m] (:func:`~airspring.vehicle.full_ride.full_ride`).
     """
-    from .config import build_quarter_car
+    from .config import build_vehicle
     from .dynamics import ride
-    objectives = [OBJECTIVES[n] for n in objective_names]
+    from .full_ride import full_ride
+    kind = _kind(data)
+    objectives = [objectives_of(kind)[n] for n in objective_names]
     row = {o.column: np.nan for o in objectives}
     t0 = _time.perf_counter()
     try:
-        car = build_quarter_car(data, source)
+        car = build_vehicle(data, source)
         summary = table = None
         notes = []
         if any(o.needs == "ride" for o in objectives):
-            summary = ride(car, road, speed).summary()
+            summary = (full_ride(car, road, speed, seat=seat) if kind == "full" else ride(car, road, speed)).summary()
             row["lift_off_fraction"] = summary["lift_off_fraction"]
         if any(o.needs == "judder" for o in objectives):
-            table = _judder_response(car, judder_amplitude, judder_frequencies)
+            table = _judder_response(car, judder_amplitude, judder_frequencies, speed=speed)
             row["judder_unconverged_points"] = int((~table["converged"].astype(bool)).sum())
             row["judder_residual_max"] = float(np.nanmax(table["residual"])) if "residual" in table else np.nan
             bad = int((~_judder_usable(table)).sum())
@@ -153,36 +204,52 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
     return row
 
 
-def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS):
+def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS, speed=None):
     """The harmonic response over ``frequencies``, refined at the geometric midpoints beside its peak.
 
     The wheel-hop resonance is sharp at small amplitudes (a 11-point grid over 5-30 Hz is 18 %
     apart); each refinement adds the two midpoints around the largest usable wheel-load ratio,
-    halving the spacing there.
+    halving the spacing there. A full car (both tracks alike at ``speed`` [m/s]) is refined beside
+    the peak of each axle (its front and rear wheels hop at their own frequencies).
     """
     import pandas as pd
     from .dynamics import response
-    table = response(car, [amplitude], sorted(frequencies), workers=1, progress=False).table
+    from .full_car import FullCar
+    from .full_response import full_response
+    if isinstance(car, FullCar):
+        groups = (_corners("wheel_load_ratio_", ("fl", "fr")), _corners("wheel_load_ratio_", ("rl", "rr")))
+
+        def respond(freqs):
+            return full_response(car, [amplitude], freqs, speed=speed, tracks="parallel", workers=1).table
+    else:
+        groups = (("wheel_load_ratio",),)
+
+        def respond(freqs):
+            return response(car, [amplitude], freqs, workers=1, progress=False).table
+    table = respond(sorted(frequencies))
     for _ in range(refinements):
         ok = table[_judder_usable(table)].sort_values("frequency_hz")
         f = table["frequency_hz"].sort_values().to_numpy()
         if not len(ok) or len(f) < 2:
             break
-        k = int(np.searchsorted(f, ok.loc[ok["wheel_load_ratio"].idxmax(), "frequency_hz"]))
-        new = [np.sqrt(f[j] * f[j + 1]) for j in (k - 1, k) if 0 <= j < len(f) - 1]
-        more = response(car, [amplitude], new, workers=1, progress=False).table
+        new = set()
+        for cols in groups:
+            peak = ok[list(cols)].max(axis=1)
+            k = int(np.searchsorted(f, ok.loc[peak.idxmax(), "frequency_hz"]))
+            new |= {float(np.sqrt(f[j] * f[j + 1])) for j in (k - 1, k) if 0 <= j < len(f) - 1}
+        more = respond(sorted(new))
         table = pd.concat([table, more], ignore_index=True).sort_values("frequency_hz").reset_index(drop=True)
     return table
 
 
-def _evaluate_chunk(designs, objective_names, road, speed, amplitude, freqs):
+def _evaluate_chunk(designs, objective_names, road, speed, amplitude, freqs, seat=(0.0, 0.0)):
     """Worker: evaluate a list of (index, configuration) -> rows (a task of the sweep executors)."""
     import multiprocessing
     if multiprocessing.current_process().name != "MainProcess":
         from ..numerics.shooting import set_jacobian_threads
         set_jacobian_threads(1)
     return [{"design": k, **evaluate_design(d, objective_names, road, speed, amplitude, freqs,
-                                            source=f"<design {k}>")} for k, d in designs]
+                                            source=f"<design {k}>", seat=seat)} for k, d in designs]
 
 
 def non_dominated(F: np.ndarray) -> np.ndarray:
@@ -331,13 +398,16 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
              objectives: Sequence[str] = DEFAULT_OBJECTIVES, population: int = 12, generations: int = 5,
              judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None, seed: int = 1,
              executor=None, workers: int | None = None, progress: bool = True,
-             source: str = "<config>") -> OptimizationResult:
-    r"""Search the Pareto set of a quarter car's design by NSGA-II (pymoo).
+             source: str = "<config>", seat=(0.0, 0.0)) -> OptimizationResult:
+    r"""Search the Pareto set of a quarter car's or a full car's design by NSGA-II (pymoo).
 
     Parameters
     ----------
     base : dict
-        The starting quarter-car configuration (a TOML dict with ``[vehicle]``).
+        The starting configuration (a TOML dict with ``[vehicle]``): a quarter car, or a full car
+        (``kind = "full"``, its axles' LFD files read in, :func:`~airspring.vehicle.config.inline_lfds`;
+        paths still given are read relative to the working directory), whose variables are
+        ``front.valve[0].area``, ``rear.chamber[lower].volume``, ``vehicle.front.tire_damping``, ...
     variables : sequence of DesignVariable
         What is varied (:func:`airspring.vehicle.design.parse_vary`).
     road : airspring.vehicle.road.Road
@@ -345,7 +415,8 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
     speed : float
         [m/s], > 0.
     objectives : sequence of str
-        At least two of :data:`OBJECTIVES`; default comfort against judder.
+        At least two of :data:`OBJECTIVES` (a full car: :data:`FULL_OBJECTIVES`); default comfort
+        against judder.
     population, generations : int
         NSGA-II population size and number of generations: ``population * generations``
         designs are evaluated (the starting design is one of the first generation).
@@ -357,6 +428,10 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
         Seed of the search (sampling, crossover, mutation): the same seed gives the same designs.
     executor, workers, progress :
         As :func:`~airspring.analysis.sweep.sweep` (designs run in parallel).
+    source : str
+        Where ``base`` came from (named in errors).
+    seat : (float, float)
+        A full car's seat point [m] of the comfort objectives.
 
     Returns
     -------
@@ -377,7 +452,9 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize
 
-    objs = _objectives(objectives)
+    from .config import inline_lfds
+    base = inline_lfds(base, source=source)
+    objs = _objectives(objectives, _kind(base))
     variables = list(variables)
     if not variables:
         raise ValueError("a design search needs at least one --vary")
@@ -395,7 +472,7 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
     names = [o.name for o in objs]
     xl, xu = np.array([v.low for v in variables]), np.array([v.high for v in variables])
     runner = _Runner(base, variables, names, road, float(speed), float(judder_amplitude), freqs,
-                     executor, workers, progress)
+                     executor, workers, progress, tuple(float(c) for c in seat))
     t0 = _time.perf_counter()
 
     class _Problem(Problem):
@@ -419,10 +496,10 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
 
 def _check_bounds(base, v, source):
     from ..io.errors import ConfigError
-    from .config import build_quarter_car
+    from .config import build_vehicle
     for label, value in (("LOW", v.low), ("HIGH", v.high)):
         try:
-            build_quarter_car(set_value(base, v.path, value), source)
+            build_vehicle(set_value(base, v.path, value), source)
         except ConfigError as exc:
             raise ConfigError(f"the bound {label} = {v.display(value):g} {v.unit} gives an invalid configuration: "
                               f"{exc.reason}", key=f"--vary {v.path}") from exc
@@ -431,12 +508,12 @@ def _check_bounds(base, v, source):
 class _Runner:
     """Evaluates populations on the sweep executors and keeps every evaluated design."""
 
-    def __init__(self, base, variables, names, road, speed, amplitude, freqs, executor, workers, progress):
+    def __init__(self, base, variables, names, road, speed, amplitude, freqs, executor, workers, progress, seat):
         from ..analysis.sweep import default_workers
         self.base, self.variables, self.names = base, variables, names
         self.road, self.speed, self.amplitude, self.freqs = road, speed, amplitude, freqs
         self.executor, self.workers = executor, workers or default_workers()
-        self.progress = progress
+        self.progress, self.seat = progress, seat
         self.rows, self.x, self.generation = [], [], 0
 
     def run(self, X: np.ndarray) -> list[dict]:
@@ -450,7 +527,7 @@ class _Runner:
             designs.append((first + k, data))
             self.x.append(np.array(x, float))
         parts = max(1, min(len(designs), self.workers if self.executor is None else len(designs)))
-        tasks = [(designs[k::parts], self.names, self.road, self.speed, self.amplitude, self.freqs)
+        tasks = [(designs[k::parts], self.names, self.road, self.speed, self.amplitude, self.freqs, self.seat)
                  for k in range(parts)]
 
         def failed(task, exc):
