@@ -127,3 +127,68 @@ def test_small_amplitude_response_is_the_exact_linear_full_car(tracks):
         np.testing.assert_allclose(r[f"wheel_load_ratio_{c}"],
                                    np.abs(ex["tire_forces"][:, s]) * 1e-5 / lin.static_wheel_loads[s], rtol=3e-3)
         np.testing.assert_allclose(r[f"stroke_gain_{c}"], np.abs(ex["strokes"][:, s]), rtol=3e-3)
+
+
+@pytest.fixture(scope="module")
+def opposite_response():
+    from airspring.vehicle.full_response import full_response
+    car = load_full_car(EXAMPLE)
+    return car, full_response(car, [3e-4], [5.0, 8.0, 12.0, 16.0, 20.0, 25.0], speed=14.0, tracks="opposite",
+                              workers=1)
+
+
+def test_opposite_tracks_move_the_car_mirror_symmetrically(opposite_response):
+    # the car is left-right symmetric: under opposite tracks the right side moves as the mirror image of the
+    # left, the body only rolls. Measured: left and right 2.3e-8 apart, heave and pitch gains below 1.1e-9
+    # (the shootings' residuals, tolerance 3e-7, in a state whose scale is the road's 0.3 mm); 1e-6 asserted
+    _, r = opposite_response
+    t = r.table
+    assert t["converged"].all() and t["valid"].all()
+    for left, right in (("fl", "fr"), ("rl", "rr")):
+        for q in ("wheel_load_ratio", "stroke_gain"):
+            np.testing.assert_allclose(t[f"{q}_{left}"], t[f"{q}_{right}"], rtol=1e-6)
+    assert (t["body_heave_gain"] < 1e-6 * t["stroke_gain_fl"]).all()
+    assert (t["body_pitch_gain_rad_per_m"] < 1e-6 * t["body_roll_gain_rad_per_m"]).all()
+
+
+@pytest.mark.parametrize("how", [{"workers": 2}, {"workers": 1, "direction": "down"}])
+def test_response_on_a_pool_or_swept_down_is_the_same_state(opposite_response, how):
+    # a local pool of two splits the frequencies into chains with other warm starts, a sweep down starts them
+    # from the top: the same periodic states where the response is single-valued. Measured 7e-7 (pool) and
+    # 9e-7 (down), the spread of states each converged to the shooting tolerance 3e-7; 1e-5 asserted
+    from airspring.vehicle.full_response import full_response
+    car, ref = opposite_response
+    t = full_response(car, [3e-4], [5.0, 8.0, 12.0, 16.0, 20.0, 25.0], speed=14.0, tracks="opposite", **how).table
+    assert list(t["frequency_hz"]) == list(ref.table["frequency_hz"]) and t["converged"].all()
+    cols = [c for c in t.columns if c.startswith(("wheel_load_ratio_", "stroke_gain_", "body_roll"))]
+    np.testing.assert_allclose(t[cols].to_numpy(float), ref.table[cols].to_numpy(float), rtol=1e-5)
+
+
+def test_a_parallel_ride_on_two_tracks_is_the_one_track_ride_of_its_left(tmp_path):
+    # the left track of a two-track ISO 8608 road is the one-track road of the same seed: with tracks =
+    # "parallel" both sides follow it, the same equations on the same excitation values (exactly equal)
+    car = load_full_car(EXAMPLE)
+    one, two = iso8608("B", 30.0, seed=4), iso8608("B", 30.0, seed=4, tracks=2)
+    a, b = full_ride(car, one, 14.0), full_ride(car, two, 14.0, tracks="parallel")
+    for key in ("heave", "pitch", "tire_force.fl", "tire_force.rr", "strut3.z"):
+        np.testing.assert_array_equal(a.outputs[key], b.outputs[key])
+    assert np.max(np.abs(b.outputs["roll"])) < 1e-12                # both sides alike: no roll
+    both = full_ride(car, two, 14.0)
+    assert np.ptp(both.outputs["roll"]) > 1e-4                      # its own two tracks: the body rolls (rad)
+    fig = both.plot(tmp_path / "ride_psd.png")
+    assert (tmp_path / "ride_psd.png").stat().st_size > 10_000 and len(fig.axes) == 3
+
+
+@pytest.mark.parametrize("tracks", ["opposite", "sideways"])
+def test_a_ride_refuses_an_opposite_or_unknown_track(tracks):
+    with pytest.raises(ValueError, match=f"tracks = '{tracks}'"):
+        full_ride(load_full_car(EXAMPLE), iso8608("B", 10.0, seed=1), 14.0, tracks=tracks)
+
+
+def test_the_response_plot_has_the_body_and_every_corner(opposite_response, tmp_path):
+    _, r = opposite_response
+    fig = r.plot(tmp_path / "response.png")
+    assert (tmp_path / "response.png").stat().st_size > 10_000
+    labels = [line.get_label() for ax in fig.axes for line in ax.get_lines()]
+    assert "roll, road 0.3 mm" in labels and "rr, road 0.3 mm" in labels
+    assert "heave, road 0.3 mm" not in labels           # zero by symmetry under opposite tracks: its round-off not drawn

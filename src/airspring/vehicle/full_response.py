@@ -28,8 +28,9 @@ from .full_car import CORNERS, TRACK_MODES, FullCar
 
 __all__ = ["FullResponseResult", "full_response", "full_linear_response", "FULL_RESPONSE_COLUMNS"]
 
-#: a curve below this fraction of its panel's largest value is round-off (the roll under parallel tracks): not drawn
-ROUND_OFF = 1e-9
+#: the body gains a left-right symmetric car does not move under each track mode (their round-off is not drawn)
+SYMMETRIC_ZERO = {"parallel": ("body_roll_gain_rad_per_m",),
+                  "opposite": ("body_heave_gain", "body_pitch_gain_rad_per_m")}
 #: the columns of a full car's response table
 FULL_RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_heave_gain", "body_pitch_gain_rad_per_m",
                          "body_roll_gain_rad_per_m", "body_accel_m_s2",
@@ -72,9 +73,8 @@ class FullResponseResult:
             g = g.sort_values("frequency_hz")
             bad = ~g["converged"].astype(bool)
             for ax, curves in panels:
-                top = max(float(g[column].max()) for column, _, _ in curves)
                 for column, label, style in curves:
-                    if not float(g[column].max()) > ROUND_OFF * top:      # round-off (roll on parallel tracks)
+                    if column in SYMMETRIC_ZERO[self.tracks]:       # zero by symmetry: its round-off not drawn
                         continue
                     y = g[column].where(g[column] > 0)
                     ax.loglog(g["frequency_hz"], y, style, color=f"C{k}", label=f"{label}, road {a:g} mm")
