@@ -85,7 +85,11 @@ class FullResponseResult:
         for ax, label in zip(axes, labels):
             ax.set_ylabel(label)
             ax.grid(True, which="both", alpha=0.3)
-            ax.legend(fontsize=7)
+            if ax.get_lines():
+                ax.legend(fontsize=7)
+            else:
+                ax.text(0.5, 0.5, f"zero by symmetry ({self.tracks} tracks)", ha="center", va="center",
+                        transform=ax.transAxes)
         for ax in axes[2:]:
             ax.set_xlabel("frequency [Hz]")
         fig.suptitle(title or f"{self.name}: {self.tracks} tracks at {self.speed * 3.6:.4g} km/h (periodic steady "
