@@ -1,11 +1,12 @@
 """Remake the figures and numbers of docs/vehicle.md (micro juddering, the conventional suspension,
 the design search).
 
-    python docs/make_vehicle_figures.py [--quick]
+    python docs/make_vehicle_figures.py [--quick] [--full-car]
 
 Writes docs/img/vehicle_*.png, docs/img/vehicle_numbers.json and the design the search finds,
 examples/quarter_car_optimized.toml. Every road is synthetic (ISO 8608 random-phase synthesis,
-seeded). ``--quick`` runs a smaller search (12 designs) for a check of the script.
+seeded). ``--quick`` runs a smaller search (12 designs) for a check of the script; ``--full-car`` only
+the full car's wheel-load map per corner against the quarter car of that corner.
 """
 from __future__ import annotations
 
@@ -165,10 +166,103 @@ def cured(r, lfd_table, numbers, road):
                         "response": _peaks(t), "rides": rides}
 
 
+FULL_CAR = ROOT / "examples" / "full_car.toml"
+FULL_AMPS_MM = (0.3, 1.0)
+#: 0.5-30 Hz, denser through the wheel hops (16-22 Hz: 1 % apart, the peaks are sharp at 0.3 mm)
+FULL_FREQS = np.unique(np.concatenate((np.geomspace(0.5, 30.0, 25), np.geomspace(11.0, 24.0, 13),
+                                       np.geomspace(16.0, 22.0, 33))))
+#: the body modes' band and the wheel hops' band of the peaks in the table [Hz]
+BODY_BAND, HOP_BAND = (0.5, 8.0), (8.0, 30.0)
+
+
+def _corner_quarter_cars(car):
+    """The quarter car of each axle's corner: its LFD, wheel and tire under the corner's static body load."""
+    from airspring.vehicle.car import QuarterCar
+    out = {}
+    for where, axle, load in (("front", car.front, car.corner_loads[0]), ("rear", car.rear, car.corner_loads[1])):
+        out[where] = QuarterCar(axle.lfd, body_mass=load / car.gravity, wheel_mass=axle.wheel_mass,
+                                tire_stiffness=axle.tire_stiffness, tire_damping=axle.tire_damping,
+                                gravity=car.gravity)
+    return out
+
+
+def _peak(f, y, lo, hi):
+    """The largest wheel-load ratio ``y`` over ``f`` in [lo, hi] Hz and its frequency."""
+    band = (f >= lo) & (f <= hi)
+    k = int(np.argmax(np.where(band, y, -np.inf)))
+    return {"wheel_load_ratio": float(y[k]), "frequency_hz": float(f[k])}
+
+
+def full_car_judder(numbers):
+    """Each corner's wheel-load map of the full car (both tracks alike, and opposite) against its quarter car."""
+    from airspring.vehicle import response
+    from airspring.vehicle.config import load_full_car
+    from airspring.vehicle.full_response import full_response
+    car = load_full_car(FULL_CAR)
+    speed = SPEED_KMH / 3.6
+    amps = [a * 1e-3 for a in FULL_AMPS_MM]
+    full = {tr: full_response(car, amps, FULL_FREQS, speed=speed, tracks=tr, workers=2).table
+            for tr in ("parallel", "opposite")}
+    quarter = {w: response(qc, amps, FULL_FREQS, workers=2, progress=False).table
+               for w, qc in _corner_quarter_cars(car).items()}
+    fig, axes = _figure(2, 6.0)
+    out = {"speed_km_h": SPEED_KMH, "converged": {}, "peaks": {}}
+    for ax, (where, corner) in zip(axes, (("front", "fl"), ("rear", "rl"))):
+        for k, a in enumerate(FULL_AMPS_MM):
+            q = quarter[where][quarter[where]["road_amplitude_mm"] == a]
+            ax.loglog(q["frequency_hz"], q["wheel_load_ratio"], "-", color=f"C{k}", label=f"quarter car, {a:g} mm")
+            rows = {"quarter car": q.rename(columns={"wheel_load_ratio": "y"})}
+            for tr, style in (("parallel", "--"), ("opposite", ":")):
+                t = full[tr][full[tr]["road_amplitude_mm"] == a]
+                ax.loglog(t["frequency_hz"], t[f"wheel_load_ratio_{corner}"], style, color=f"C{k}",
+                          label=f"full car {corner}, {tr}, {a:g} mm")
+                rows[f"full car, {tr}"] = t.rename(columns={f"wheel_load_ratio_{corner}": "y"})
+            for name, t in rows.items():
+                f, y = t["frequency_hz"].to_numpy(), t["y"].to_numpy()
+                out["peaks"][f"{where} {a:g} mm, {name}"] = {"body_mode": _peak(f, y, *BODY_BAND),
+                                                             "wheel_hop": _peak(f, y, *HOP_BAND)}
+                out["converged"][f"{where} {a:g} mm, {name}"] = f"{int(t['converged'].sum())}/{len(t)}"
+        ax.set_title(f"{where} corner ({corner})", fontsize=10)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("dynamic wheel load / static (first harmonic)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"full car at {SPEED_KMH:g} km/h against the quarter car of each corner", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(IMG / "vehicle_full_car_judder.png", dpi=110)
+    numbers["full_car_judder"] = out
+    return out
+
+
+def _markdown(out) -> str:
+    lines = [f"| corner, road | model | {BODY_BAND[0]:g}-{BODY_BAND[1]:g} Hz: ratio @ Hz | "
+             f"{HOP_BAND[0]:g}-{HOP_BAND[1]:g} Hz: ratio @ Hz | converged |",
+             "|---|---|---|---|---|"]
+    for key, p in out["peaks"].items():
+        where, model = key.split(", ", 1)
+        b, w = p["body_mode"], p["wheel_hop"]
+        lines.append(f"| {where} | {model} | {b['wheel_load_ratio']:.3f} @ {b['frequency_hz']:.2f} | "
+                     f"{w['wheel_load_ratio']:.3f} @ {w['frequency_hz']:.1f} | {out['converged'][key]} |")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--full-car", action="store_true",
+                    help="only the full car's wheel-load maps against its corners' quarter cars "
+                         "(docs/img/vehicle_full_car_judder.png, vehicle_full_car_numbers.json)")
     args = ap.parse_args(argv)
+    if args.full_car:
+        from airspring.cli.support import dumps
+        IMG.mkdir(parents=True, exist_ok=True)
+        numbers = {}
+        t0 = time.perf_counter()
+        full_car_judder(numbers)
+        (IMG / "vehicle_full_car_numbers.json").write_text(dumps(numbers) + "\n")
+        print(_markdown(numbers["full_car_judder"]))
+        print(f"full car: {time.perf_counter() - t0:.1f} s", flush=True)
+        return 0
     from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car
     IMG.mkdir(parents=True, exist_ok=True)
