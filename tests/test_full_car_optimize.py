@@ -14,6 +14,7 @@ from airspring.vehicle.config import build_full_car, inline_lfds
 from airspring.vehicle.design import get_value, parse_vary, set_value
 from airspring.vehicle.optimize import evaluate_design, optimize
 from airspring.vehicle.road import iso8608, write_road
+from test_full_car_cli import _error_line
 
 ROOT = Path(__file__).resolve().parents[1]
 CAR = ROOT / "examples" / "full_car.toml"
@@ -111,12 +112,6 @@ def road(tmp_path):
     path = tmp_path / "road.csv"
     write_road(iso8608("B", 30.0, seed=4, tracks=2), path)
     return path
-
-
-def _error_line(r):
-    lines = [line for line in r.stderr.splitlines() if line.startswith("error:")]
-    assert r.exit_code == 2 and len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
-    return lines[0]
 
 
 def test_vehicle_optimize_of_a_full_car_writes_designs_that_stand_alone(cli, road, tmp_path):

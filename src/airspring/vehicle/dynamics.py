@@ -47,7 +47,7 @@ from ..analysis.thermal import MAX_TEMPERATURE
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL",
-           "first_harmonic", "linear_response", "RESPONSE_COLUMNS", "RideStopped", "MAX_RIDE_SAMPLES"]
+           "first_harmonic", "linear_response", "RESPONSE_COLUMNS", "RideStopped", "MAX_RIDE_SAMPLES", "response_table"]
 
 #: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
 #: (benchmarks/bench_vehicle.py prints the deviation); the rig's 1e-8 is for characteristics
@@ -672,7 +672,6 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     >>> bool(r.all_converged), list(r.table.columns[:3])
     (True, ['road_amplitude_mm', 'frequency_hz', 'body_gain'])
     """
-    import pandas as pd
     from ..analysis.sweep import _chunks, default_workers, run_tasks
     require_car(car)
     freqs = positive_numbers(frequencies, "frequencies", "Hz")
@@ -702,16 +701,23 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     else:
         results = run_tasks(_response_chain, tasks, lambda t: len(t[2]), failed, executor=executor,
                             workers=workers, progress=progress, warm=lambda: _warm(car), label="response")
+    return ResponseResult(response_table(results, RESPONSE_COLUMNS, amps, freqs))
+
+
+def response_table(results, columns, amplitudes, frequencies):
+    """The rows of every chain of a response as one table: ``columns`` first (NaN where no row has one), the
+    rows by road amplitude [m] and frequency [Hz] in the order given, ``converged`` a bool."""
+    import pandas as pd
     df = pd.DataFrame([r for chain in results for r in chain])
-    for col in RESPONSE_COLUMNS:
+    for col in columns:
         if col not in df:
             df[col] = np.nan
-    df["_f"] = df["frequency_hz"].map({f: k for k, f in enumerate(freqs)})
-    df["_a"] = df["road_amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
+    df["_f"] = df["frequency_hz"].map({f: k for k, f in enumerate(frequencies)})
+    df["_a"] = df["road_amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amplitudes)})
     df = df.sort_values(["_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
     df["converged"] = df["converged"].fillna(False).astype(bool)
-    rest = [c for c in df.columns if c not in RESPONSE_COLUMNS]
-    return ResponseResult(df[list(RESPONSE_COLUMNS) + rest])
+    rest = [c for c in df.columns if c not in columns]
+    return df[list(columns) + rest]
 
 
 def linear_response(car: QuarterCar, frequencies) -> dict:

@@ -23,7 +23,7 @@ from ..excitation import Harmonic
 from ..io.arguments import optional_workers
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import Stats
-from .dynamics import RESPONSE_SAMPLES, RESPONSE_SHOOTING_TOL, first_harmonic
+from .dynamics import RESPONSE_SAMPLES, RESPONSE_SHOOTING_TOL, first_harmonic, response_table
 from .full_car import CORNERS, TRACK_MODES, FullCar
 
 __all__ = ["FullResponseResult", "full_response", "full_linear_response", "FULL_RESPONSE_COLUMNS"]
@@ -203,7 +203,6 @@ def full_response(car: FullCar, amplitudes, frequencies, *, speed: float, tracks
         diagnostics (``validity``, ``residual``, ``energy_balance_residual``, ``lift_off``, ``substeps``,
         ``error``, ...).
     """
-    import pandas as pd
     from ..analysis.sweep import _chunks, default_workers, run_tasks
     if tracks not in TRACK_MODES:
         raise ValueError(f"tracks = {tracks!r}: expected one of {', '.join(TRACK_MODES)}")
@@ -227,17 +226,9 @@ def full_response(car: FullCar, amplitudes, frequencies, *, speed: float, tracks
                  "error": f"{type(exc).__name__}: {exc}"} for f in task[2]]
     results = run_tasks(_chain, tasks, lambda t: len(t[2]), failed, executor=executor, workers=workers,
                         progress=progress, warm=lambda: _warm(car, float(speed)), label="full-car response")
-    df = pd.DataFrame([r for chain in results for r in chain])
-    for col in FULL_RESPONSE_COLUMNS:
-        if col not in df:
-            df[col] = np.nan
-    df["_f"] = df["frequency_hz"].map({f: k for k, f in enumerate(freqs)})
-    df["_a"] = df["road_amplitude_mm"].map({a * 1e3: k for k, a in enumerate(amps)})
-    df = df.sort_values(["_a", "_f"]).drop(columns=["_f", "_a"]).reset_index(drop=True)
-    for col in ("converged", "valid"):
-        df[col] = df[col].fillna(False).astype(bool)
-    rest = [c for c in df.columns if c not in FULL_RESPONSE_COLUMNS]
-    return FullResponseResult(df[list(FULL_RESPONSE_COLUMNS) + rest], float(speed), tracks, car.name)
+    df = response_table(results, FULL_RESPONSE_COLUMNS, amps, freqs)
+    df["valid"] = df["valid"].fillna(False).astype(bool)
+    return FullResponseResult(df, float(speed), tracks, car.name)
 
 
 def full_linear_response(car: FullCar, frequencies, *, speed: float, tracks: str = "parallel") -> dict:
