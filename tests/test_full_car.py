@@ -151,11 +151,12 @@ def test_opposite_tracks_move_the_car_mirror_symmetrically(opposite_response):
     assert (t["body_pitch_gain_rad_per_m"] < 1e-6 * t["body_roll_gain_rad_per_m"]).all()
 
 
-@pytest.mark.parametrize("how", [{"workers": 2}, {"workers": 1, "direction": "down"}])
+@pytest.mark.parametrize("how", [{"workers": 2}, {"workers": 1, "direction": "down"}, {"workers": 1, "cycles": 0}])
 def test_response_on_a_pool_or_swept_down_is_the_same_state(opposite_response, how):
     # a local pool of two splits the frequencies into chains with other warm starts, a sweep down starts them
-    # from the top: the same periodic states where the response is single-valued. Measured 7e-7 (pool) and
-    # 9e-7 (down), the spread of states each converged to the shooting tolerance 3e-7; 1e-5 asserted
+    # from the top, no warm-up periods start the shooting from rest: the same periodic states where the response
+    # is single-valued. Measured 7e-7 (pool) and 9e-7 (down), the spread of states each converged to the shooting
+    # tolerance 3e-7; 1e-5 asserted
     from airspring.vehicle.full_response import full_response
     car, ref = opposite_response
     t = full_response(car, [3e-4], [5.0, 8.0, 12.0, 16.0, 20.0, 25.0], speed=14.0, tracks="opposite", **how).table
@@ -177,6 +178,15 @@ def test_a_parallel_ride_on_two_tracks_is_the_one_track_ride_of_its_left(tmp_pat
     assert np.ptp(both.outputs["roll"]) > 1e-4                      # its own two tracks: the body rolls (rad)
     fig = both.plot(tmp_path / "ride_psd.png")
     assert (tmp_path / "ride_psd.png").stat().st_size > 10_000 and len(fig.axes) == 3
+
+
+def test_bad_response_arguments_are_named():
+    from airspring.vehicle.full_response import full_response
+    car = load_full_car(EXAMPLE)
+    for kw, name in (({"cycles": -1}, "cycles"), ({"direction": "sideways"}, "direction"),
+                     ({"tracks": "crossed"}, "tracks"), ({"workers": 0}, "workers")):
+        with pytest.raises((ValueError, TypeError), match=name):
+            full_response(car, [1e-3], [2.0], speed=14.0, **kw)
 
 
 @pytest.mark.parametrize("tracks", ["opposite", "sideways"])

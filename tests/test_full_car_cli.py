@@ -143,7 +143,7 @@ def test_a_full_car_rides_one_track_in_parallel_and_plots(cli, tmp_path):
 def test_a_full_car_response_runs_on_workers_and_plots(cli, tmp_path):
     out = tmp_path / "resp"
     r = cli("vehicle", "response", CAR, "-a", 0.3, "-f", 8, "-f", 16, "--speed", 50, "--workers", 2, "--down",
-            "--out", out)
+            "--cycles", 2, "--out", out)
     assert r.exit_code == 0, r.stderr
     df = pd.read_csv(out / "response.csv")
     assert list(df["frequency_hz"]) == [8, 16] and df["converged"].all()     # rows in the order given
@@ -153,7 +153,7 @@ def test_a_full_car_response_runs_on_workers_and_plots(cli, tmp_path):
 @pytest.mark.parametrize("args, option", [
     (("--workers", 0), "--workers"),
     (("--workers", 2, "--scheduler", "tcp://localhost:1"), "--scheduler"),
-    (("--cycles", 3), "--cycles"),
+    (("--cycles", -1), "--cycles"),
 ])
 def test_bad_full_car_response_executor_options_are_named(cli, tmp_path, args, option):
     out = tmp_path / "resp"

@@ -71,18 +71,15 @@ def response(config: Config, amplitude: Amplitudes = None,
         freqs = frequencies(frequency, fmin, fmax, points)
         from ..vehicle.config import vehicle_kind_of
         if vehicle_kind_of(config) == "full":
-            if cycles is not None:
-                fail(f"--cycles {cycles}: not available for a full car's response (its shooting starts from the "
-                     "LFD files' solver.warmup_cycles)")
+            _cycles_option(cycles)
             workers_option(workers, scheduler)
-            return _response_full(config, amps, freqs, speed, tracks, down, workers,
+            return _response_full(config, amps, freqs, speed, tracks, down, cycles, workers,
                                   lambda: dask_executor(stack, scheduler), out)
         for name, value in (("--speed", speed), ("--tracks", tracks)):
             if value is not None:
                 fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
                      "(one track, no wheelbase)")
-        if cycles is not None and cycles < 0:
-            fail(f"--cycles = {cycles}: expected a non-negative number of warm-up cycles")
+        _cycles_option(cycles)
         workers_option(workers, scheduler)
         check_out_dir(out, ("response.csv", "response.png"))
         car = _load_car(config)
@@ -104,11 +101,16 @@ def response(config: Config, amplitude: Amplitudes = None,
             raise typer.Exit(NOT_OK_EXIT)
 
 
+def _cycles_option(cycles) -> None:
+    if cycles is not None and cycles < 0:
+        fail(f"--cycles = {cycles}: expected a non-negative number of warm-up cycles")
+
+
 #: the files ``vehicle response --out DIR`` writes for a full car
 FULL_RESPONSE_FILES = ("response.csv", "response.png")
 
 
-def _response_full(config, amps, freqs, speed, tracks, down, workers, executor, out):
+def _response_full(config, amps, freqs, speed, tracks, down, cycles, workers, executor, out):
     """``vehicle response`` of a full car: the table per body and corner, response.csv and response.png.
 
     ``executor()`` opens the executor (a dask scheduler's client, or None for a local pool).
@@ -126,7 +128,7 @@ def _response_full(config, amps, freqs, speed, tracks, down, workers, executor, 
     car = load_full_car(config)
     note(f"full car, {tracks} tracks at {num(speed)} km/h: {len(amps)} x {len(freqs)} periodic states ...")
     result = full_response(car, [a * 1e-3 for a in amps], freqs, speed=v, tracks=tracks, executor=executor(),
-                           workers=workers, progress=True, direction="down" if down else "up")
+                           workers=workers, progress=True, direction="down" if down else "up", cycles=cycles)
     df = result.table
     df["road_amplitude_mm"] = [a for a in amps for _ in freqs]
     rows = []

@@ -20,7 +20,7 @@ import numpy as np
 from ..analysis.energy import cycle_balance
 from ..analysis.thermal import MAX_TEMPERATURE
 from ..excitation import Harmonic
-from ..io.arguments import optional_workers
+from ..io.arguments import optional_workers, whole_number
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import Stats
 from .dynamics import RESPONSE_SAMPLES, RESPONSE_SHOOTING_TOL, first_harmonic, response_table
@@ -100,12 +100,14 @@ class FullResponseResult:
         return fig
 
 
-def _point(car: FullCar, amplitude, f, speed, sign, x_guess, max_temperature):
-    """Periodic state of ``car`` under a harmonic road of ``amplitude`` [m] at ``f`` [Hz] -> (row, state)."""
+def _point(car: FullCar, amplitude, f, speed, sign, x_guess, max_temperature, cycles=None):
+    """Periodic state of ``car`` under a harmonic road of ``amplitude`` [m] at ``f`` [Hz] -> (row, state)
+    (``cycles``: warm-up periods from rest before a shooting without a guess; default the front LFD's solver's)."""
     exc = Harmonic(amplitude, f)
     sysm = car.pack(exc, delay=car.wheelbase / speed, right_sign=sign, right_track=0)
     opts = car.front.lfd.solver
-    opts = replace(opts, shooting_tol=max(opts.shooting_tol, RESPONSE_SHOOTING_TOL))
+    opts = replace(opts, shooting_tol=max(opts.shooting_tol, RESPONSE_SHOOTING_TOL),
+                   warmup_cycles=opts.warmup_cycles if cycles is None else int(cycles))
     T = exc.period
     t_out = np.arange(RESPONSE_SAMPLES) * T / RESPONSE_SAMPLES
     struts = tuple((st.mass, st.energy, _adiabatic(m)) for st, m in zip(sysm.struts, sysm.models))
@@ -146,20 +148,20 @@ def _adiabatic(model) -> bool:
     return model.heat_transfer_coefficient * sum(c.wall_area for c in model.chambers) == 0.0
 
 
-def _solve(car, amplitude, speed, sign, max_temperature, f, x_guess):
-    return _point(car, amplitude, f, speed, sign, x_guess, max_temperature)
+def _solve(car, amplitude, speed, sign, max_temperature, cycles, f, x_guess):
+    return _point(car, amplitude, f, speed, sign, x_guess, max_temperature, cycles)
 
 
 def _base(amplitude, f):
     return {"road_amplitude_mm": amplitude * 1e3, "frequency_hz": f}
 
 
-def _chain(car, amplitude, frequencies, speed, sign, max_temperature):
+def _chain(car, amplitude, frequencies, speed, sign, max_temperature, cycles=None):
     """Worker: one warm-started chain of frequencies (:func:`~airspring.analysis.sweep.warm_chain`; the front
     left strut's masses and energies are the entries its predictions keep positive)."""
     from functools import partial
     from ..analysis.sweep import warm_chain
-    return warm_chain(partial(_solve, car, amplitude, speed, sign, max_temperature), frequencies,
+    return warm_chain(partial(_solve, car, amplitude, speed, sign, max_temperature, cycles), frequencies,
                       2 * car.front.lfd.n_chambers, partial(_base, amplitude))
 
 
@@ -173,7 +175,7 @@ def _warm(car, speed):
 
 def full_response(car: FullCar, amplitudes, frequencies, *, speed: float, tracks: str = "parallel",
                   max_temperature: float = MAX_TEMPERATURE, executor=None, workers: int | None = None,
-                  progress: bool = False, direction: str = "up") -> FullResponseResult:
+                  progress: bool = False, direction: str = "up", cycles: int | None = None) -> FullResponseResult:
     """The periodic state of ``car`` under harmonic roads (module docstring).
 
     Parameters
@@ -195,6 +197,9 @@ def full_response(car: FullCar, amplitudes, frequencies, *, speed: float, tracks
         local pool of all cores, ``workers=1`` in this process).
     direction : {"up", "down"}
         The order each chain is warm-started in (:func:`airspring.vehicle.dynamics.response`).
+    cycles : int, optional
+        Warm-up periods from rest before the first shooting of a chain (default the front LFD's
+        ``solver.warmup_cycles``).
 
     Returns
     -------
@@ -219,7 +224,10 @@ def full_response(car: FullCar, amplitudes, frequencies, *, speed: float, tracks
     sign = 1.0 if tracks == "parallel" else -1.0
     ordered = sorted(freqs, reverse=direction == "down")
     per = max(1, -(-workers * 2 // len(amps))) if workers > 1 else 1     # as the quarter car's response
-    tasks = [(car, a, list(c), float(speed), sign, max_temperature) for a in amps for c in _chunks(ordered, per)]
+    if cycles is not None:
+        whole_number(cycles, "cycles", 0)
+    tasks = [(car, a, list(c), float(speed), sign, max_temperature, cycles) for a in amps
+             for c in _chunks(ordered, per)]
 
     def failed(task, exc):
         return [{**_base(task[1], f), "converged": False, "valid": False, "validity": "the point failed (see error)",
