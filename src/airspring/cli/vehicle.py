@@ -61,8 +61,9 @@ def response(config: Config, amplitude: Amplitudes = None,
     Body, wheel and stroke transmissibilities, the wheel-load ratio (dynamic tire force over the
     static wheel load) and the body acceleration, first harmonics, and the largest Floquet
     multiplier (below 1: a stable state). With --out DIR: response.csv and response.png.
-    A full car ([vehicle] kind = "full") takes --speed and --tracks: its response.csv has the body's
-    heave, pitch and roll gains and each corner's wheel-load ratio and stroke gain.
+    A full car ([vehicle] kind = "full") takes --speed and --tracks (and --down, --cycles, --workers,
+    --scheduler as the quarter car): its response.csv has the body's heave, pitch and roll gains and
+    each corner's wheel-load ratio and stroke gain; response.png draws them.
     """
     with user_errors(), contextlib.ExitStack() as stack:
         amps = amplitudes(amplitude)
