@@ -262,10 +262,8 @@ def ride(config: Config,
         raise typer.Exit(NOT_OK_EXIT)
 
 
-#: the files ``vehicle ride --out DIR`` writes
+#: the files ``vehicle ride --out DIR`` writes (a quarter car's and a full car's)
 RIDE_FILES = ("ride.csv", "summary.json", "ride_psd.png")
-#: the files of a full car's ride
-FULL_RIDE_FILES = ("ride.csv", "summary.json", "ride_psd.png")
 
 
 def _ride_tracks(tracks, road, profile):
