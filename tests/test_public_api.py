@@ -36,7 +36,7 @@ EXPECTED = {
     "records and identification": ["read_record", "read_dma", "analyze_record", "analyze_directory",
                                    "fit_maxwell", "fit_masing", "calibrate"],
     "vehicle": ["QuarterCar", "load_quarter_car", "ride", "response", "iso8608", "read_road", "weighting",
-                "weighted_rms", "optimize"],
+                "weighted_rms", "optimize", "sensitivity", "SensitivityResult"],
 }
 
 

@@ -71,6 +71,7 @@ _EXPORTS = {
     "weighted_rms": ".vehicle.comfort", "weighting": ".vehicle.comfort", "weighting_filter": ".vehicle.comfort",
     "DesignVariable": ".vehicle.design", "parse_vary": ".vehicle.design",
     "OptimizationResult": ".vehicle.optimize", "optimize": ".vehicle.optimize",
+    "SensitivityResult": ".vehicle.sensitivity", "sensitivity": ".vehicle.sensitivity",
 }
 
 __version__ = "0.1.0"

@@ -1,8 +1,8 @@
 """The ``airspring`` command, built from its sub-command modules.
 
 ``model`` (check, linear), ``rig`` (harmonic, sweep, simulate), ``identify`` (analyze, fit ...),
-``vehicle`` (vehicle response, vehicle ride, vehicle optimize), ``road`` (iso8608, sine, bump),
-``fmu`` (the FMU of a configuration).
+``vehicle`` (vehicle response, vehicle ride, vehicle optimize), ``study`` (study sensitivity),
+``road`` (iso8608, sine, bump),``fmu`` (the FMU of a configuration).
 
 Amplitudes in mm, frequencies in Hz, forces in N, stiffnesses in N/mm, energies in J, as
 engineers write them; the library underneath works in SI. Results go to stdout, progress and
@@ -42,9 +42,9 @@ def main(version: Annotated[bool, typer.Option("--version", callback=_version, i
 
 
 # the sub-command modules, each with ``register(app)``; imported here, none imports this package back
-from . import fmu, identify, model, rig, road, vehicle  # noqa: E402
+from . import fmu, identify, model, rig, road, study, vehicle  # noqa: E402
 
-for _module in (model, rig, identify, vehicle, road, fmu):
+for _module in (model, rig, identify, vehicle, study, road, fmu):
     _module.register(app)
 
 __all__ = ["app"]

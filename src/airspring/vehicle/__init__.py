@@ -9,7 +9,8 @@ One sub-package for what puts the LFD into a car (the interfaces' layer below th
 * :mod:`~airspring.vehicle.road` -- road profiles (ISO 8608, sine, bump, measured);
 * :mod:`~airspring.vehicle.comfort` -- ISO 2631-1 weightings and weighted rms;
 * :mod:`~airspring.vehicle.dynamics` -- the quarter car on the road: ride, harmonic road response;
-* :mod:`~airspring.vehicle.design`, :mod:`~airspring.vehicle.optimize` -- design variables and the search.
+* :mod:`~airspring.vehicle.design`, :mod:`~airspring.vehicle.optimize` -- design variables and the search;
+* :mod:`~airspring.vehicle.sensitivity` -- global (Sobol') sensitivity of a metric to values varied together.
 
 The names of :mod:`~airspring.vehicle.dynamics` (``ride``, ``response``, ``RideResult``, ...) are also
 available here, imported on first use.

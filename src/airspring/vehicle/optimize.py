@@ -40,6 +40,7 @@ from .design import DesignVariable, get_value, set_value
 from ..io.errors import did_you_mean
 
 __all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design", "optimize",
+           "configurations", "evaluate_designs",
            "OptimizationResult", "non_dominated", "knee_index"]
 
 #: the band of the judder objective [Hz] (the wheel-hop resonance and around it)
@@ -183,6 +184,39 @@ def _evaluate_chunk(designs, objective_names, road, speed, amplitude, freqs):
         set_jacobian_threads(1)
     return [{"design": k, **evaluate_design(d, objective_names, road, speed, amplitude, freqs,
                                             source=f"<design {k}>")} for k, d in designs]
+
+
+def configurations(base: dict, variables: Sequence[DesignVariable], X, first: int = 0) -> list[tuple[int, dict]]:
+    """``(first + k, configuration)`` for every row ``k`` of ``X`` (values [SI] of ``variables``, set into ``base``)."""
+    designs = []
+    for k, x in enumerate(np.atleast_2d(np.asarray(X, float))):
+        data = base
+        for v, value in zip(variables, x):
+            data = set_value(data, v.path, float(value))
+        designs.append((first + k, data))
+    return designs
+
+
+def evaluate_designs(worker, designs, args, *, executor=None, workers=1, progress=True, label="designs",
+                     parts=None) -> list[dict]:
+    """The rows of ``worker(chunk, *args)`` over every ``(index, configuration)`` of ``designs``, by index.
+
+    The designs are dealt into ``parts`` chunks (default one per worker, one per design on an
+    ``executor``), run on the sweep executors (:func:`~airspring.analysis.sweep.run_tasks`, with a
+    progress bar); each row names its ``design``. A chunk whose worker died gives rows with
+    ``valid = False`` and the reason in ``note``.
+    """
+    from ..analysis.sweep import run_tasks
+    if parts is None:
+        parts = workers if executor is None else len(designs)
+    parts = max(1, min(len(designs), int(parts)))
+    tasks = [(designs[k::parts], *args) for k in range(parts)]
+
+    def failed(task, exc):
+        return [{"design": k, "valid": False, "note": f"{type(exc).__name__}: {exc}"} for k, _ in task[0]]
+    results = run_tasks(worker, tasks, lambda t: len(t[0]), failed, executor=executor, workers=workers,
+                        progress=progress, label=label)
+    return sorted((r for chunk in results for r in chunk), key=lambda r: r["design"])
 
 
 def non_dominated(F: np.ndarray) -> np.ndarray:
@@ -417,12 +451,15 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
     return runner.result(objs, _time.perf_counter() - t0)
 
 
-def _check_bounds(base, v, source):
+def _check_bounds(base, v, source, build=None):
+    """Every bound of ``v`` gives a configuration that ``build(data, source)`` accepts (default: a quarter car);
+    else a ConfigError naming ``--vary PATH``."""
     from ..io.errors import ConfigError
     from .config import build_quarter_car
+    build = build or build_quarter_car
     for label, value in (("LOW", v.low), ("HIGH", v.high)):
         try:
-            build_quarter_car(set_value(base, v.path, value), source)
+            build(set_value(base, v.path, value), source)
         except ConfigError as exc:
             raise ConfigError(f"the bound {label} = {v.display(value):g} {v.unit} gives an invalid configuration: "
                               f"{exc.reason}", key=f"--vary {v.path}") from exc
@@ -440,24 +477,13 @@ class _Runner:
         self.rows, self.x, self.generation = [], [], 0
 
     def run(self, X: np.ndarray) -> list[dict]:
-        from ..analysis.sweep import run_tasks
         first = len(self.x)
-        designs = []
-        for k, x in enumerate(X):
-            data = self.base
-            for v, value in zip(self.variables, x):
-                data = set_value(data, v.path, float(value))
-            designs.append((first + k, data))
-            self.x.append(np.array(x, float))
-        parts = max(1, min(len(designs), self.workers if self.executor is None else len(designs)))
-        tasks = [(designs[k::parts], self.names, self.road, self.speed, self.amplitude, self.freqs)
-                 for k in range(parts)]
-
-        def failed(task, exc):
-            return [{"design": k, "valid": False, "note": f"{type(exc).__name__}: {exc}"} for k, _ in task[0]]
-        results = run_tasks(_evaluate_chunk, tasks, lambda t: len(t[0]), failed, executor=self.executor,
-                            workers=self.workers, progress=self.progress, label=f"generation {self.generation + 1}")
-        rows = sorted((r for chunk in results for r in chunk), key=lambda r: r["design"])
+        designs = configurations(self.base, self.variables, X, first)
+        self.x += [np.array(x, float) for x in X]
+        rows = evaluate_designs(_evaluate_chunk, designs, (self.names, self.road, self.speed, self.amplitude,
+                                                          self.freqs),
+                                executor=self.executor, workers=self.workers, progress=self.progress,
+                                label=f"generation {self.generation + 1}")
         for r in rows:
             r["generation"] = self.generation
         self.rows += rows
