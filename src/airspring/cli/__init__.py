@@ -2,7 +2,7 @@
 
 ``model`` (check, linear), ``rig`` (harmonic, sweep, simulate), ``identify`` (analyze, fit ...),
 ``vehicle`` (vehicle response, vehicle ride, vehicle optimize), ``study`` (study sensitivity),
-``road`` (iso8608, sine, bump),``fmu`` (the FMU of a configuration).
+``road`` (iso8608, sine, bump), ``fmu`` (the FMU of a configuration).
 
 Amplitudes in mm, frequencies in Hz, forces in N, stiffnesses in N/mm, energies in J, as
 engineers write them; the library underneath works in SI. Results go to stdout, progress and
