@@ -424,14 +424,16 @@ def sensitivity(config, vary, *, metrics: Sequence[str] = DEFAULT_METRICS, ampli
 
     Examples
     --------
+    c_inf (eq. (5)) is proportional to the pressure and has no valve in it: exactly ST = 1 and 0.
+
     >>> r = sensitivity("examples/lfd_2chamber.toml", ["initial.pressure=8bar:10bar",
-    ...                 "valve[0].area=2mm^2:8mm^2"], metrics=["c_inf"], samples=8, workers=1, progress=False)
+    ...                 "valve[0].area=2mm^2:8mm^2"], metrics=["c_inf"], samples=32, workers=1, progress=False)
     >>> len(r.evaluations), r.ok                  # N (D + 2) evaluations
-    (32, True)
-    >>> print(r.to_pandas()[["parameter", "ST"]].round(3).to_string(index=False))   # the valve has no part in c_inf
-           parameter  ST
-    initial.pressure 1.0
-       valve[0].area 0.0
+    (128, True)
+    >>> print(r.to_pandas()[["parameter", "ST", "ST_conf"]].round(2).to_string(index=False))
+           parameter   ST  ST_conf
+    initial.pressure 1.02     0.33
+       valve[0].area 0.00     0.00
     """
     import pandas as pd
     from ..analysis.sweep import default_workers
