@@ -221,7 +221,8 @@ def test_cli_exit_3_when_evaluations_are_not_valid(cli, tmp_path):
 
 
 @pytest.mark.parametrize("args, match", [
-    (["--vary", "valve[0].area=2mm^2:8mm^2", "--metric", "cydn"], "--metric: unknown metric 'cydn'; did you mean 'cdyn'?"),
+    (["--vary", "valve[0].area=2mm^2:8mm^2", "--metric", "cydn"],
+     "--metric: unknown metric 'cydn'; did you mean 'cdyn'?"),
     (["--vary", "valve[0].area=8mm^2:2mm^2"], "expected LOW < HIGH"),
     (["--vary", "valve[0].area=2mm^2:2mm^2"], "expected LOW < HIGH"),
     (["--vary", "valve[0].area=2mm^2:8mm^2", "--samples", "0"], "--samples 0: expected a power of two"),
@@ -251,3 +252,17 @@ def test_cli_missing_operating_point(cli, tmp_path):
     out = tmp_path / "out"
     r = cli("study", "sensitivity", LFD, "--vary", "valve[0].area=2mm^2:8mm^2", "-a", 1, "--out", out)
     assert r.exit_code == 2 and r.stderr.startswith("error: missing --frequency") and not out.exists()
+
+
+def test_cli_configuration_errors_before_any_computation(cli, tmp_path):
+    """A bound that cannot be evaluated (a 0.01 L chamber does not admit a 10 mm stroke) and a full car's file for a
+    vehicle metric: one error line naming them, nothing computed (no progress line) or written."""
+    out = tmp_path / "out"
+    r = cli("study", "sensitivity", LFD, "--vary", "chamber[upper].volume=0.01L:2L", "-a", 10, "-f", 2, "--out", out)
+    assert r.exit_code == 2 and not out.exists()
+    assert r.stderr.count("\n") == 1 and "--vary chamber[upper].volume" in r.stderr and "LOW = 0.01 L" in r.stderr
+    full = ROOT / "examples" / "full_car.toml"
+    r = cli("study", "sensitivity", full, "--vary", "vehicle.body_mass=1000kg:1400kg", "--metric", "judder",
+            "--out", out)
+    assert r.exit_code == 2 and not out.exists() and r.stderr.count("\n") == 1, r.stderr
+    assert r.stderr.startswith("error: ") and "quarter car" in r.stderr

@@ -10,7 +10,7 @@ from .support import distinct, fail, note, num, positive
 
 __all__ = ["Config", "Amplitudes", "Cycles", "Out", "Fmin", "Fmax", "Points", "Frequencies", "Workers", "Scheduler",
            "DEFAULT_AMPLITUDES_MM", "MAX_POINTS", "SCHEDULER_WAIT_S", "amplitudes", "load_model", "frequencies",
-           "dask_executor", "workers_option", "out_path"]
+           "dask_executor", "workers_option", "out_path", "load_design", "vary_options"]
 
 
 def _opt(*names, metavar, help, **kw):
@@ -55,6 +55,36 @@ DEFAULT_AMPLITUDES_MM = (1.0, 2.0, 3.0)
 def load_model(config: Path):
     from ..vehicle.config import load_config
     return load_config(config)
+
+
+def load_design(config: Path) -> dict:
+    """The parsed configuration of a design study (the file's stem as its name when it has none)."""
+    from ..io.quantities import load_toml
+    data = load_toml(config)
+    if isinstance(data, dict) and "name" not in data:
+        data = {"name": Path(config).stem, **data}
+    return data
+
+
+def vary_options(vary, data: dict) -> list:
+    """The ``--vary PATH=LOW:HIGH`` options read against the configuration ``data`` (DesignVariable each).
+
+    A path the configuration has not, bad bounds or a path varied twice fail naming the option.
+    """
+    from ..io.errors import ConfigError
+    from ..vehicle.design import parse_vary
+    if not vary:
+        fail("missing --vary: give at least one PATH=LOW:HIGH, e.g. valve[0].area=1mm^2:20mm^2")
+    variables = []
+    for text in vary:
+        try:
+            v = parse_vary(text, data)
+        except ConfigError as exc:
+            fail(f"--vary {text}: {exc}")
+        if any(v.path == w.path for w in variables):
+            fail(f"--vary {text}: {v.path} is varied twice")
+        variables.append(v)
+    return variables
 
 
 def amplitudes(values, default=None) -> list[float]:

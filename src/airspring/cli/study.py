@@ -7,7 +7,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import Config, Scheduler, Workers, _opt, dask_executor, out_path, workers_option
+from .options import (Config, Scheduler, Workers, _opt, dask_executor, load_design, out_path, vary_options,
+                      workers_option)
 from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, note, num, positive, table, user_errors,
                       write_outputs)
 
@@ -104,9 +105,6 @@ def _checked(config, vary, out, metric, amplitude, frequency, road, speed, judde
              seed, workers, scheduler) -> dict:
     """All options checked and the inputs loaded, before any computation."""
     import numpy as np
-    from ..io.errors import ConfigError
-    from ..io.quantities import load_toml
-    from ..vehicle.design import parse_vary
     from ..vehicle.optimize import JUDDER_BAND_HZ
     from ..vehicle.sensitivity import DEFAULT_METRICS, _metrics, check_samples
     from .options import MAX_POINTS
@@ -135,38 +133,32 @@ def _checked(config, vary, out, metric, amplitude, frequency, road, speed, judde
     positive("--judder-amplitude", judder_amplitude, "mm")
     if not 2 <= judder_points <= MAX_POINTS:
         fail(f"--judder-points = {judder_points}: expected 2 to {MAX_POINTS} frequencies")
-    if not vary:
-        fail("missing --vary: give at least one PATH=LOW:HIGH, e.g. valve[0].area=1mm^2:20mm^2")
     check_out_dir(out, FILES)
-    data = load_toml(config)
-    if isinstance(data, dict) and "name" not in data:
-        data = {"name": Path(config).stem, **data}
+    data = load_design(config)
     vehicle = [m.name for m in metrics if m.vehicle]
     if vehicle and not (isinstance(data, dict) and isinstance(data.get("vehicle"), dict)):
         fail(f"--metric {vehicle[0]}: a vehicle metric needs a quarter car's configuration (a [vehicle] table); "
              f"{config} is an LFD: give a rig metric ({', '.join(rig or ['cdyn', 'wd', 'loss_angle'])}) or a "
              f"quarter car")
-    variables = []
-    for text in vary:
-        try:
-            var = parse_vary(text, data)
-        except ConfigError as exc:
-            fail(f"--vary {text}: {exc}")
-        if any(var.path == w.path for w in variables):
-            fail(f"--vary {text}: {var.path} is varied twice")
-        variables.append(var)
+    variables = vary_options(vary, data)
     from ..vehicle.road import read_road
-    return {"data": data, "variables": variables, "metrics": [m.name for m in metrics], "samples": n, "seed": s,
+    from ..vehicle.sensitivity import prepare
+    args = {"data": data, "variables": variables, "metrics": [m.name for m in metrics], "samples": n, "seed": s,
             "amplitude": a, "frequency": f, "speed": v, "road": read_road(road) if ride else None,
             "judder_frequencies": [float(x) for x in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
             if "judder" in needs else None}
+    # the configuration and every bound can be evaluated (a ConfigError naming them), before anything is computed
+    prepare(data, variables, metrics, a, f, args["road"], v, judder_amplitude * 1e-3, args["judder_frequencies"],
+            str(config))
+    return args
 
 
 def _used(name, value, metrics, unit, what) -> None:
     """An option that the chosen metrics need must be given, and one they do not use must not be."""
     if metrics and value is None:
-        fail(f"missing {name}: the metric{'s' * (len(metrics) > 1)} {', '.join(metrics)} need{'s' * (len(metrics) == 1)} "
-             f"it{f' (in {unit})' if unit else ''}")
+        verb = "needs" if len(metrics) == 1 else "need"
+        fail(f"missing {name}: the metric{'s' * (len(metrics) > 1)} {', '.join(metrics)} {verb} it"
+             + (f" (in {unit})" if unit else ""))
     if not metrics and value is not None:
         fail(f"{name} {value}: only {what} use it, and no such --metric is given")
 

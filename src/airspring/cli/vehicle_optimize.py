@@ -10,7 +10,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, out_path, workers_option
+from .options import (MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, load_design, out_path,
+                      vary_options, workers_option)
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -75,9 +76,6 @@ def optimize(config: Config,
 def _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude, seed,
              workers, scheduler) -> dict:
     """All options checked and the inputs loaded, before any computation."""
-    from ..vehicle.design import parse_vary
-    from ..io.errors import ConfigError
-    from ..io.quantities import load_toml
     from ..vehicle.config import build_quarter_car
     from ..vehicle.optimize import DEFAULT_OBJECTIVES, _objectives
     from ..vehicle.road import read_road
@@ -97,19 +95,9 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
     except ValueError as exc:
         fail(f"--objective: {exc}")
     check_out_dir(out, ("pareto.csv", "evaluations.csv", "pareto.png", "summary.json"))
-    base = load_toml(config)
-    if isinstance(base, dict) and "name" not in base:
-        base = {"name": Path(config).stem, **base}
+    base = load_design(config)
     build_quarter_car(base, str(config))
-    variables = []
-    for text in vary:
-        try:
-            v = parse_vary(text, base)
-        except ConfigError as exc:
-            fail(f"--vary {text}: {exc}")
-        if any(v.path == w.path for w in variables):
-            fail(f"--vary {text}: {v.path} is varied twice")
-        variables.append(v)
+    variables = vary_options(vary, base)
     return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives}
 
 

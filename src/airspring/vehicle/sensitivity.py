@@ -42,7 +42,6 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Sequence
 
 import numpy as np
@@ -52,7 +51,7 @@ from .design import DesignVariable, parse_vary
 from .optimize import JUDDER_BAND_HZ, JUDDER_POINTS, OBJECTIVES, configurations, evaluate_designs
 
 __all__ = ["Metric", "METRICS", "DEFAULT_METRICS", "CONF_LEVEL", "RESAMPLES", "INDEX_COLUMNS", "check_samples",
-           "saltelli_sample", "sobol_indices", "SensitivityResult", "sensitivity"]
+           "saltelli_sample", "sobol_indices", "SensitivityResult", "prepare", "sensitivity"]
 
 #: confidence level of the bootstrap intervals, and the number of bootstrap resamples
 CONF_LEVEL, RESAMPLES = 0.95, 1000
@@ -324,10 +323,8 @@ def _config(config, source):
     if isinstance(config, dict):
         return config, source
     from ..io.quantities import load_toml
-    data = load_toml(config)
-    if isinstance(data, dict) and "name" not in data:
-        data = {"name": Path(config).stem, **data}
-    return data, str(config)
+    from .config import _named
+    return _named(load_toml(config), config), str(config)
 
 
 def _variables(vary, data) -> list[DesignVariable]:
@@ -364,8 +361,8 @@ def _plan(data, metrics, amplitude, frequency, road, speed, judder_amplitude, ju
                               f"table); this one is {what}", source=source)
         if any(OBJECTIVES[n].needs == "ride" for n in vehicle):
             if road is None or speed is None:
-                raise ValueError(f"the vehicle metrics of a ride ({', '.join(n for n in vehicle if OBJECTIVES[n].needs == 'ride')}) "
-                                 "need a road and a speed")
+                ride = ", ".join(n for n in vehicle if OBJECTIVES[n].needs == "ride")
+                raise ValueError(f"the vehicle metrics of a ride ({ride}) need a road and a speed")
             speed = real_number(speed, "speed", "m/s", minimum=0.0)
         judder_amplitude = real_number(judder_amplitude, "judder_amplitude", "m", minimum=0.0)
     freqs = tuple(float(f) for f in (np.geomspace(*JUDDER_BAND_HZ, JUDDER_POINTS) if judder_frequencies is None
@@ -387,6 +384,27 @@ def _builder(plan: _Plan):
         if plan.needs(("ride", "judder")):
             _car(data, source)
     return build
+
+
+def prepare(config, vary, metrics, amplitude=None, frequency=None, road=None, speed=None, judder_amplitude=3e-4,
+            judder_frequencies=None, source="<config>"):
+    """The checked inputs of :func:`sensitivity` -> ``(data, source, variables, plan)``, before any evaluation.
+
+    Raises a ConfigError (or ValueError) for a configuration, a varied value or a bound that cannot
+    be evaluated: every bound of every variable builds (and, for the rig, admits the amplitude).
+    """
+    from .optimize import _check_bounds
+    metric_list = [m if isinstance(m, Metric) else METRICS.get(m) for m in metrics]
+    if any(m is None for m in metric_list):
+        metric_list = _metrics(metrics)
+    data, source = _config(config, source)
+    variables = _variables(vary, data)
+    plan = _plan(data, metric_list, amplitude, frequency, road, speed, judder_amplitude, judder_frequencies, source)
+    build = _builder(plan)
+    build(data, source)
+    for v in variables:       # every bound must give a configuration that can be evaluated (clear error up front)
+        _check_bounds(data, v, source, build)
+    return data, source, variables, plan
 
 
 def sensitivity(config, vary, *, metrics: Sequence[str] = DEFAULT_METRICS, amplitude: float | None = None,
@@ -445,14 +463,8 @@ def sensitivity(config, vary, *, metrics: Sequence[str] = DEFAULT_METRICS, ampli
     if seed < 0:
         raise ValueError(f"seed = {seed}: expected a non-negative integer")
     workers = optional_workers(workers) or default_workers()
-    data, source = _config(config, source)
-    variables = _variables(vary, data)
-    plan = _plan(data, metric_list, amplitude, frequency, road, speed, judder_amplitude, judder_frequencies, source)
-    from .optimize import _check_bounds
-    build = _builder(plan)
-    build(data, source)
-    for v in variables:       # every bound must give a configuration that can be evaluated (clear error up front)
-        _check_bounds(data, v, source, build)
+    data, source, variables, plan = prepare(config, vary, metric_list, amplitude, frequency, road, speed,
+                                            judder_amplitude, judder_frequencies, source)
     X = saltelli_sample(variables, n, seed)
     designs = configurations(data, variables, X)
     parts = max(workers, -(-len(designs) // CHUNK)) if executor is None else len(designs)
