@@ -129,11 +129,14 @@ def _commands(f):
                              ("response.csv", "response.png")),
         "vehicle-ride": (["vehicle", "ride", CAR, "--road", f / "road.csv", "--speed", 30],
                          ("ride.csv", "summary.json", "ride_psd.png")),
+        "study-sensitivity": (["study", "sensitivity", REF, "--vary", "valve[0].area=2mm^2:8mm^2", "-a", 1, "-f", 2,
+                               "--samples", 2, "--workers", 1],
+                              ("sensitivity.csv", "sensitivity.png", "evaluations.csv", "summary.json")),
     }
 
 
 COMMANDS = ["harmonic", "sweep", "simulate", "analyze-file", "analyze-dir", "fit-dma", "fit-pleat", "fit-lfd",
-            "fit-figure8", "vehicle-response", "vehicle-ride"]
+            "fit-figure8", "vehicle-response", "vehicle-ride", "study-sensitivity"]
 FILE_COMMANDS = {"road-iso8608": ["road", "iso8608", "--class", "C", "--length", 100],
                  "road-sine": ["road", "sine", "--wavelength", 2, "--amplitude", 5, "--length", 50],
                  "road-bump": ["road", "bump", "--length", 0.5, "--height", 20],

@@ -176,6 +176,8 @@ def test_samples_must_be_a_power_of_two(n):
     with pytest.raises(ValueError, match="power of two"):
         check_samples(n)
     assert check_samples(64) == 64
+    with pytest.raises(ValueError, match="at most 1048576"):       # bounded: refused at once, nothing allocated
+        check_samples(1 << 30)
 
 
 def test_library_bad_input():

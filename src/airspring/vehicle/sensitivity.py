@@ -50,13 +50,16 @@ from ..io.errors import ConfigError, did_you_mean
 from .design import DesignVariable, parse_vary
 from .optimize import JUDDER_BAND_HZ, JUDDER_POINTS, OBJECTIVES, configurations, evaluate_designs
 
-__all__ = ["Metric", "METRICS", "DEFAULT_METRICS", "CONF_LEVEL", "RESAMPLES", "INDEX_COLUMNS", "check_samples",
+__all__ = ["Metric", "METRICS", "DEFAULT_METRICS", "CONF_LEVEL", "RESAMPLES", "INDEX_COLUMNS", "MAX_SAMPLES",
+           "check_samples",
            "saltelli_sample", "sobol_indices", "SensitivityResult", "prepare", "sensitivity"]
 
 #: confidence level of the bootstrap intervals, and the number of bootstrap resamples
 CONF_LEVEL, RESAMPLES = 0.95, 1000
 #: the columns of :meth:`SensitivityResult.to_pandas`
 INDEX_COLUMNS = ("metric", "parameter", "S1", "S1_conf", "ST", "ST_conf")
+#: the largest base sample size (2^20)
+MAX_SAMPLES = 1 << 20
 #: evaluations per task of the executors (the progress bar moves task by task)
 CHUNK = 16
 
@@ -114,6 +117,9 @@ def check_samples(samples) -> int:
     if n < 2 or n & (n - 1):
         raise ValueError(f"samples = {n}: expected a power of two >= 2 (2, 4, 8, ..., 1024): the base sample size of "
                          f"SALib's Sobol' sampling, whose balance properties hold for N = 2^m")
+    if n > MAX_SAMPLES:
+        raise ValueError(f"samples = {n}: expected at most {MAX_SAMPLES} (2^20): N x (D + 2) evaluations, each a "
+                         f"model to build and solve")
     return n
 
 
