@@ -268,3 +268,32 @@ def test_cli_configuration_errors_before_any_computation(cli, tmp_path):
             "--out", out)
     assert r.exit_code == 2 and not out.exists() and r.stderr.count("\n") == 1, r.stderr
     assert r.stderr.startswith("error: ") and "quarter car" in r.stderr
+
+
+def test_an_executor_gives_the_same_indices_as_this_process():
+    """The evaluations on any concurrent.futures executor (one task each) are those computed here, in SALib's order."""
+    from concurrent.futures import ThreadPoolExecutor
+    vary = ["initial.pressure=8bar:10bar", "chamber[lower].volume=1L:2L"]
+    here = asp.sensitivity(LFD, vary, metrics=["c0", "c_inf"], samples=4, workers=1, progress=False)
+    with ThreadPoolExecutor(2) as ex:
+        there = asp.sensitivity(LFD, vary, metrics=["c0", "c_inf"], samples=4, executor=ex, progress=False)
+    pd.testing.assert_frame_equal(here.to_pandas(), there.to_pandas())
+    cols = ["design", "c0_n_per_mm", "c_inf_n_per_mm"]
+    pd.testing.assert_frame_equal(here.evaluations[cols], there.evaluations[cols])
+
+
+def test_cli_quarter_car_ride_metrics(cli, tmp_path):
+    """comfort and road_holding of a quarter car on a road at a speed (the ride of vehicle optimize)."""
+    from airspring.vehicle.road import iso8608, write_road
+    road = tmp_path / "road.csv"
+    write_road(iso8608("B", 20.0, seed=1), road)
+    out = tmp_path / "out"
+    r = cli("study", "sensitivity", CAR, "--vary", "valve[0].area=2mm^2:12mm^2", "--metric", "comfort",
+            "--metric", "road_holding", "--road", road, "--speed", 54, "--samples", 2, "--workers", 1, "--out", out)
+    assert r.exit_code == 0, r.stderr
+    t = pd.read_csv(out / "sensitivity.csv")
+    assert list(t["metric"]) == ["comfort", "road_holding"] and t[["S1", "ST"]].notna().all().all()
+    ev = pd.read_csv(out / "evaluations.csv")
+    assert len(ev) == 2 * 3 and ev["ok_vehicle"].all() and (ev["comfort_wk_rms_m_s2"] > 0).all()
+    s = json.loads((out / "summary.json").read_text())
+    assert s["speed_m_s"] == pytest.approx(15.0) and s["amplitude_mm"] is None
