@@ -198,13 +198,13 @@ def configurations(base: dict, variables: Sequence[DesignVariable], X, first: in
 
 
 def evaluate_designs(worker, designs, args, *, executor=None, workers=1, progress=True, label="designs",
-                     parts=None) -> list[dict]:
+                     parts=None, warm=None) -> list[dict]:
     """The rows of ``worker(chunk, *args)`` over every ``(index, configuration)`` of ``designs``, by index.
 
     The designs are dealt into ``parts`` chunks (default one per worker, one per design on an
     ``executor``), run on the sweep executors (:func:`~airspring.analysis.sweep.run_tasks`, with a
     progress bar); each row names its ``design``. A chunk whose worker died gives rows with
-    ``valid = False`` and the reason in ``note``.
+    ``valid = False`` and the reason in ``note``. ``warm()``, when given, runs here before a local pool starts.
     """
     from ..analysis.sweep import run_tasks
     if parts is None:
@@ -215,7 +215,7 @@ def evaluate_designs(worker, designs, args, *, executor=None, workers=1, progres
     def failed(task, exc):
         return [{"design": k, "valid": False, "note": f"{type(exc).__name__}: {exc}"} for k, _ in task[0]]
     results = run_tasks(worker, tasks, lambda t: len(t[0]), failed, executor=executor, workers=workers,
-                        progress=progress, label=label)
+                        progress=progress, label=label, warm=warm)
     return sorted((r for chunk in results for r in chunk), key=lambda r: r["design"])
 
 

@@ -195,21 +195,28 @@ def _evaluate_one(k, data, plan: _Plan) -> dict:
     from .optimize import evaluate_design
     row, notes, source = {"design": k}, [], f"<evaluation {k}>"
     t0 = _time.perf_counter()
+    def failed(exc, *kinds):
+        row.update({f"ok_{k}": False for k in kinds})
+        notes.append(f"{type(exc).__name__}: {' '.join(str(exc).split())}")
+    model = None
     if plan.needs(("rig", "linear")):
         try:
             model = _rig_model(data, source, plan)
-            if plan.needs(("linear",)):
-                row.update(c0_n_per_mm=c0(model) * 1e-3, c_inf_n_per_mm=c_inf(model) * 1e-3, ok_linear=True)
-            if plan.needs(("rig",)):
-                s = characterize(model, plan.amplitude, plan.frequency).summary()
-                row.update({m.column: s[m.column] for m in METRICS.values() if m.needs == "rig"})
-                row.update(converged=s["converged"], valid=s["valid"], ok_rig=bool(s["converged"] and s["valid"]))
-                if not row["ok_rig"]:
-                    notes.append("rig: " + "; ".join([w for w, bad in (("not converged", not s["converged"]),
-                                                                        (s["validity"], not s["valid"])) if bad]))
         except POINT_ERRORS as exc:
-            row.update(ok_rig=False, ok_linear=False)
-            notes.append(f"{type(exc).__name__}: {' '.join(str(exc).split())}")
+            failed(exc, "rig", "linear")
+    if model is not None and plan.needs(("linear",)):
+        row.update(c0_n_per_mm=c0(model) * 1e-3, c_inf_n_per_mm=c_inf(model) * 1e-3, ok_linear=True)
+    if model is not None and plan.needs(("rig",)):
+        try:
+            s = characterize(model, plan.amplitude, plan.frequency).summary()
+        except POINT_ERRORS as exc:
+            failed(exc, "rig")
+        else:
+            row.update({m.column: s[m.column] for m in METRICS.values() if m.needs == "rig"})
+            row.update(converged=s["converged"], valid=s["valid"], ok_rig=bool(s["converged"] and s["valid"]))
+            if not row["ok_rig"]:
+                notes.append("rig: " + "; ".join([w for w, bad in (("not converged", not s["converged"]),
+                                                                    (s["validity"], not s["valid"])) if bad]))
     if plan.needs(("ride", "judder")):
         names = [m for m in plan.metrics if METRICS[m].vehicle]
         r = evaluate_design(data, names, plan.road, plan.speed, plan.judder_amplitude, plan.judder_frequencies,
@@ -474,8 +481,12 @@ def sensitivity(config, vary, *, metrics: Sequence[str] = DEFAULT_METRICS, ampli
     X = saltelli_sample(variables, n, seed)
     designs = configurations(data, variables, X)
     parts = max(workers, -(-len(designs) // CHUNK)) if executor is None else len(designs)
+    warm = None
+    if plan.needs(("rig",)):        # the compiled kernels loaded here before the local workers fork (they inherit them)
+        from ..analysis.sweep import _warm_compiled_code
+        warm = lambda: _warm_compiled_code(_rig_model(data, source, plan))  # noqa: E731
     rows = evaluate_designs(_evaluate_chunk, designs, (plan,), executor=executor, workers=workers, progress=progress,
-                            label="sensitivity", parts=parts)
+                            label="sensitivity", parts=parts, warm=warm)
     ev = pd.DataFrame(rows)
     for k, v in enumerate(variables):
         ev.insert(1 + k, v.column, [v.display(x) for x in X[:, k]])
