@@ -10,7 +10,8 @@ from .support import distinct, fail, note, num, positive
 
 __all__ = ["Config", "Amplitudes", "Cycles", "Out", "Fmin", "Fmax", "Points", "Frequencies", "Workers", "Scheduler",
            "DEFAULT_AMPLITUDES_MM", "MAX_POINTS", "SCHEDULER_WAIT_S", "amplitudes", "load_model", "frequencies",
-           "dask_executor", "workers_option", "out_path", "load_design", "vary_options"]
+           "dask_executor", "workers_option", "out_path", "load_design", "vary_options", "JudderAmplitude",
+           "JudderPoints"]
 
 
 def _opt(*names, metavar, help, **kw):
@@ -46,6 +47,11 @@ Frequencies = Annotated[Optional[list[float]], _opt("--frequency", "-f", metavar
 Workers = Annotated[Optional[int], _opt("--workers", metavar="N", help="Local worker processes (default: all cores).")]
 Scheduler = Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
                                           help="Address of a dask.distributed scheduler to run on.")]
+JudderAmplitude = Annotated[float, _opt("--judder-amplitude", metavar="MM",
+                                        help="Road amplitude of judder (the largest wheel-load ratio over "
+                                             "5-30 Hz) in mm (default 0.3).")]
+JudderPoints = Annotated[int, _opt("--judder-points", metavar="N",
+                                   help="Log-spaced frequencies over 5-30 Hz of judder (default 11).")]
 #: most frequencies of a ``--fmin --fmax --points`` grid
 MAX_POINTS = 10_000
 #: amplitudes of ``check`` and ``linear`` when none is given [mm]

@@ -7,8 +7,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (Config, Scheduler, Workers, _opt, dask_executor, load_design, out_path, vary_options,
-                      workers_option)
+from .options import (Config, JudderAmplitude, JudderPoints, Scheduler, Workers, _opt, dask_executor, load_design,
+                      out_path, vary_options, workers_option)
 from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, note, num, positive, table, user_errors,
                       write_outputs)
 
@@ -46,11 +46,7 @@ def sensitivity(config: Config,
                                                           "distance_m, height_mm; see airspring road).")] = None,
                 speed: Annotated[Optional[float], _opt("--speed", metavar="KMH",
                                                        help="Driving speed in km/h (comfort, road_holding).")] = None,
-                judder_amplitude: Annotated[float, _opt("--judder-amplitude", metavar="MM",
-                                                        help="Road amplitude of judder in mm (default 0.3).")] = 0.3,
-                judder_points: Annotated[int, _opt("--judder-points", metavar="N",
-                                                   help="Log-spaced frequencies over 5-30 Hz of judder "
-                                                        "(default 11).")] = 11,
+                judder_amplitude: JudderAmplitude = 0.3, judder_points: JudderPoints = 11,
                 samples: Annotated[str, _opt("--samples", metavar="N",
                                              help="Base sample size N, a power of two (default 64): "
                                                   "N x (parameters + 2) evaluations.")] = "64",

@@ -10,8 +10,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, load_design, out_path,
-                      vary_options, workers_option)
+from .options import (MAX_POINTS, Config, JudderAmplitude, JudderPoints, Scheduler, Workers, _opt, dask_executor,
+                      load_design, out_path, vary_options, workers_option)
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -37,12 +37,7 @@ def optimize(config: Config,
              population: Annotated[int, _opt("--population", metavar="N", help="NSGA-II population (default 12).")] = 12,
              generations: Annotated[int, _opt("--generations", metavar="N",
                                               help="Generations (default 5): population x generations designs.")] = 5,
-             judder_amplitude: Annotated[float, _opt("--judder-amplitude", metavar="MM",
-                                                     help="Road amplitude of the judder objective in mm "
-                                                          "(default 0.3).")] = 0.3,
-             judder_points: Annotated[int, _opt("--judder-points", metavar="N",
-                                                help="Log-spaced frequencies over 5-30 Hz of the judder objective "
-                                                     "(default 11).")] = 11,
+             judder_amplitude: JudderAmplitude = 0.3, judder_points: JudderPoints = 11,
              seed: Annotated[int, _opt("--seed", metavar="N", help="Seed of the search (default 1).")] = 1,
              workers: Workers = None, scheduler: Scheduler = None):
     """Search the designs of a quarter car: comfort against road holding / micro juddering (NSGA-II).
