@@ -407,9 +407,7 @@ def prepare(config, vary, metrics, amplitude=None, frequency=None, road=None, sp
     be evaluated: every bound of every variable builds (and, for the rig, admits the amplitude).
     """
     from .optimize import _check_bounds
-    metric_list = [m if isinstance(m, Metric) else METRICS.get(m) for m in metrics]
-    if any(m is None for m in metric_list):
-        metric_list = _metrics(metrics)
+    metric_list = _metrics([m.name if isinstance(m, Metric) else m for m in metrics])
     data, source = _config(config, source)
     variables = _variables(vary, data)
     plan = _plan(data, metric_list, amplitude, frequency, road, speed, judder_amplitude, judder_frequencies, source)
