@@ -10,8 +10,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, out_path, seat_point,
-                      workers_option)
+from .options import (MAX_POINTS, Config, JudderAmplitude, JudderPoints, Scheduler, Workers, _opt, dask_executor,
+                      load_design, out_path, seat_point, vary_options, workers_option)
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -39,12 +39,7 @@ def optimize(config: Config,
              population: Annotated[int, _opt("--population", metavar="N", help="NSGA-II population (default 12).")] = 12,
              generations: Annotated[int, _opt("--generations", metavar="N",
                                               help="Generations (default 5): population x generations designs.")] = 5,
-             judder_amplitude: Annotated[float, _opt("--judder-amplitude", metavar="MM",
-                                                     help="Road amplitude of the judder objective in mm "
-                                                          "(default 0.3).")] = 0.3,
-             judder_points: Annotated[int, _opt("--judder-points", metavar="N",
-                                                help="Log-spaced frequencies over 5-30 Hz of the judder objective "
-                                                     "(default 11).")] = 11,
+             judder_amplitude: JudderAmplitude = 0.3, judder_points: JudderPoints = 11,
              seed: Annotated[int, _opt("--seed", metavar="N", help="Seed of the search (default 1).")] = 1,
              seat: Annotated[Optional[str], _opt("--seat", metavar="X,Y",
                                                  help="Full car: seat point in m from the centre of gravity "
@@ -88,10 +83,7 @@ def optimize(config: Config,
 def _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude, seed,
              workers, scheduler, seat=None) -> dict:
     """All options checked and the inputs loaded, before any computation."""
-    from ..vehicle.design import parse_vary
-    from ..io.errors import ConfigError
-    from ..io.quantities import load_toml
-    from ..vehicle.config import build_vehicle, inline_lfds, vehicle_kind_of
+    from ..vehicle.config import build_vehicle, inline_lfds
     from ..vehicle.optimize import DEFAULT_OBJECTIVES, _objectives
     from ..vehicle.road import read_road
     positive("--speed", speed, "km/h")
@@ -114,20 +106,9 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
     except ValueError as exc:
         fail(f"--objective: {exc}")
     check_out_dir(out, ("pareto.csv", "evaluations.csv", "pareto.png", "summary.json"))
-    base = load_toml(config)
-    if isinstance(base, dict) and "name" not in base:
-        base = {"name": Path(config).stem, **base}
-    base = inline_lfds(base, Path(config).parent, str(config))
+    base = inline_lfds(load_design(config), Path(config).parent, str(config))
     build_vehicle(base, str(config))
-    variables = []
-    for text in vary:
-        try:
-            v = parse_vary(text, base)
-        except ConfigError as exc:
-            fail(f"--vary {text}: {exc}")
-        if any(v.path == w.path for w in variables):
-            fail(f"--vary {text}: {v.path} is varied twice")
-        variables.append(v)
+    variables = vary_options(vary, base)
     return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives,
             "seat": seat_point(seat)}
 
