@@ -238,3 +238,19 @@ def test_fit_figure8_writes_a_complete_model_that_check_accepts(tmp_path, cli):
     check = cli("check", out / "calibrated.toml")
     assert check.exit_code == 0 and "configuration OK" in check.stdout
     assert (out / "figure8.png").stat().st_size > 20_000
+
+
+def test_fit_lfd_compare_heat_laws_prefers_the_law_that_made_the_records(tmp_path, cli):
+    # the synthetic records come from the constant law (h = 12 W/(m^2 K)); at 0.1 and 0.3 Hz, where the heat
+    # transfer shapes c_dyn, the constant law fits them to their noise and conduction cannot (its transition
+    # spreads over decades): the constant law ranks first by a wide AICc margin (147 on all 28 records)
+    import pandas as pd
+    r = cli("fit", "lfd", _truth_config(tmp_path), DATA / "rig", "--param", "discharge_coefficient", "--fmax", 0.3,
+            "--compare-heat-laws", "--out", tmp_path / "out")
+    assert r.exit_code == 0, r.stderr
+    assert "better: the constant law" in " ".join(r.stdout.split())
+    laws = pd.read_csv(tmp_path / "out" / "heat_laws.csv")
+    assert list(laws["law"]) == ["constant", "conduction"] and list(laws.columns) == \
+        ["law", "parameter", "value", "rss", "equations", "aicc", "converged"]
+    assert laws["aicc"][1] - laws["aicc"][0] > 10            # "very strong" evidence on the AICc scale
+    assert 10.0 < laws["value"][0] < 14.0                    # h back near the 12 W/(m^2 K) that made the records
