@@ -348,7 +348,8 @@ def integrate_ride(rhs, y, scale, t_end, rtol, fs):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("what", choices=["response", "ride"])
-    ap.add_argument("--config", type=Path, default=Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
+    ap.add_argument("--config", type=Path,
+                    default=Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
     ap.add_argument("--amplitudes-mm", type=float, nargs="+", default=[0.3, 1.0])
     ap.add_argument("--frequencies", type=float, nargs="+", default=list(np.logspace(np.log10(0.5), np.log10(30), 13)))
     ap.add_argument("--seconds", type=float, default=15.0)

@@ -65,12 +65,12 @@ def main(argv=None) -> int:
     resp = {}
     t_resp = 0.0
     for tracks in ("parallel", "opposite"):
-        r, t = _cpu(lambda: full_response(car, [1e-3], freqs, speed=speed, tracks=tracks).table)
+        r, t = _cpu(lambda tracks=tracks: full_response(car, [1e-3], freqs, speed=speed, tracks=tracks).table)
         resp[tracks], t_resp = r, t_resp + t
     points = [(tracks, f) for tracks in ("parallel", "opposite") for f in freqs[[3, 8]]][:args.peer_points]
     dev, t_points = [], 0.0
     for tracks, f in points:
-        row, t = _cpu(lambda: peer.harmonic_point(pc, 1e-3, f, speed, tracks=tracks, rtol=1e-8))
+        row, t = _cpu(lambda f=f, tracks=tracks: peer.harmonic_point(pc, 1e-3, f, speed, tracks=tracks, rtol=1e-8))
         t_points += t
         mine = resp[tracks].iloc[int(np.argmin(np.abs(freqs - f)))]
         for key in ("body_heave_gain", "wheel_load_ratio_fl", "wheel_load_ratio_rl"):

@@ -99,7 +99,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=3, help="timed repetitions of the product sweeps (best is reported)")
     ap.add_argument("--baseline-rtol", type=float, default=1e-9)
     ap.add_argument("--no-baseline", action="store_true")
-    ap.add_argument("--baseline-repeat", type=int, default=1, help="timed repetitions of the baseline (best is reported)")
+    ap.add_argument("--baseline-repeat", type=int, default=1,
+                    help="timed repetitions of the baseline (best is reported)")
     ap.add_argument("--json", type=Path, default=None, help="write the measurements to this file")
     args = ap.parse_args(argv)
 
@@ -126,14 +127,15 @@ def main(argv=None) -> int:
     sweep(model, amps, freqs, workers=2, progress=False)
     prod = {}
     for w in (2, 1):
-        tab, times, cpus = timed(lambda: sweep(model, amps, freqs, workers=w, progress=False).table, args.repeat)
+        tab, times, cpus = timed(lambda w=w: sweep(model, amps, freqs, workers=w, progress=False).table, args.repeat)
         prod[w] = tab
         k = int(np.argmin(times))
         res[f"product_w{w}_s"] = times[k]
         res[f"product_w{w}_median_s"] = statistics.median(times)
         res[f"product_w{w}_cpu_s"] = cpus[k]
         res[f"product_w{w}_all_s"] = times
-        print(f"airspring workers={w}: best {times[k]:.3f} s (CPU {cpus[k]:.3f} s), median {statistics.median(times):.3f} s "
+        print(f"airspring workers={w}: best {times[k]:.3f} s (CPU {cpus[k]:.3f} s), "
+              f"median {statistics.median(times):.3f} s "
               f"(runs {', '.join(f'{t:.3f}' for t in times)}), {tab['converged'].sum()}/{n} converged")
     res["product_converged"] = int(prod[1]["converged"].sum())
     res["workers_1_vs_2_max_rel_cdyn"] = rel_dev(prod[2]["cdyn_n_per_mm"], prod[1]["cdyn_n_per_mm"])
@@ -142,14 +144,15 @@ def main(argv=None) -> int:
     tight = sweep(tight_model, amps, freqs, workers=2, progress=False).table
     res["product_vs_tight_cdyn"] = rel_dev(prod[1]["cdyn_n_per_mm"], tight["cdyn_n_per_mm"])
     res["product_vs_tight_wd"] = rel_dev(prod[1]["wd_j"], tight["wd_j"])
-    print(f"airspring default tolerances vs airspring rtol=1e-11: max rel. dev. c_dyn {res['product_vs_tight_cdyn']:.2e}, "
+    print(f"airspring default tolerances vs airspring rtol=1e-11: max rel. dev. "
+          f"c_dyn {res['product_vs_tight_cdyn']:.2e}, "
           f"W_d {res['product_vs_tight_wd']:.2e}")
     # the product at the baseline's accuracy (rtol 1e-9 and shooting_tol 1e-8 give ~2e-6 / 3e-6, like the
     # baseline at rtol 1e-9)
     matched_model = model.replace(solver=SolverOptions(rtol=1e-9, atol=1e-11, shooting_tol=1e-8))
     sweep(matched_model, amps, freqs, workers=1, progress=False)
     for w in (2, 1):
-        tab, times, cpus = timed(lambda: sweep(matched_model, amps, freqs, workers=w, progress=False).table,
+        tab, times, cpus = timed(lambda w=w: sweep(matched_model, amps, freqs, workers=w, progress=False).table,
                                  args.repeat)
         res[f"matched_w{w}_s"] = min(times)
         if w == 1:
@@ -196,7 +199,8 @@ def main(argv=None) -> int:
         print(f"baseline vs airspring rtol=1e-11: c_dyn {res['baseline_vs_tight_cdyn']:.2e}, "
               f"W_d {res['baseline_vs_tight_wd']:.2e}")
         res["speedup_matched_w2"] = tb / res["matched_w2_s"]
-        print(f"speed-up over the baseline: {res['speedup_w2']:.1f}x (workers=2), {res['speedup_w1']:.1f}x (workers=1); "
+        print(f"speed-up over the baseline: {res['speedup_w2']:.1f}x (workers=2), "
+              f"{res['speedup_w1']:.1f}x (workers=1); "
               f"CPU time ratio (serial) {cb / res['product_w1_cpu_s']:.1f}x; at the baseline's accuracy "
               f"{res['speedup_matched_w2']:.1f}x (workers=2)")
 
@@ -215,7 +219,8 @@ def main(argv=None) -> int:
                 times.append(time.perf_counter() - t0)
             res["cli_label"], res["cli_s"], res["cli_all_s"] = label, min(times), times
             res["cli_median_s"] = statistics.median(times)
-            print(f"{label} whole process (warm cache): best {min(times):.2f} s, median {statistics.median(times):.2f} s "
+            print(f"{label} whole process (warm cache): best {min(times):.2f} s, "
+                  f"median {statistics.median(times):.2f} s "
                   f"(runs {', '.join(f'{t:.2f}' for t in times)})")
             if "--out" in cmd:   # diagnostics: the same without the output files (no CSV/PNG), and the bare import
                 bare = cmd[:cmd.index("--out")]

@@ -105,7 +105,7 @@ def main(argv=None) -> int:
     amps, freqs = [0.3e-3, 1e-3], np.geomspace(0.5, 30.0, 13)
     response(car, amps, freqs, workers=1, progress=False)
     for w in (2, 1):
-        tab, best, med = timed(lambda: response(car, amps, freqs, workers=w, progress=False).table, args.repeat)
+        tab, best, med = timed(lambda w=w: response(car, amps, freqs, workers=w, progress=False).table, args.repeat)
         res[f"response_w{w}_s"], res[f"response_w{w}_median_s"] = best, med
         res[f"response_w{w}_converged"] = int(tab["converged"].sum())
         res[f"response_w{w}_cpu_s"] = CPU["last"]

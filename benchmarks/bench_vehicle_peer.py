@@ -84,8 +84,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
-    from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car, response, ride
+    from airspring.vehicle.road import iso8608
 
     res = {"cores": len(os.sched_getaffinity(0)), "load_before": os.getloadavg()[0]}
     car = load_quarter_car(CONFIG)

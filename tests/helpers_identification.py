@@ -22,13 +22,16 @@ ROOT = Path(__file__).resolve().parents[1]
 RIG_NOISE = (2.0, 2e-6)          # force [N], displacement [m]
 PLEAT_NOISE = (0.5, 1e-6)
 DMA_NOISE = (0.003, 0.05)        # relative K', loss angle [deg]
+DMA_FREQUENCIES = np.logspace(-1, np.log10(50), 25)   # [Hz]
 HEADER = "synthetic record made by the tests from a known model"
 
 
 def lfd(alpha: float, h: float, elements=()):
-    """The reference configuration (examples/lfd_2chamber.toml) with discharge coefficient, wall heat transfer and bellows."""
+    """The reference configuration (examples/lfd_2chamber.toml) with discharge coefficient, wall heat transfer and
+    bellows."""
     data = merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"),
-                          {"valve": {"discharge_coefficient": alpha}, "heat_transfer": {"coefficient": f"{h} W/(m^2*K)"}})
+                          {"valve": {"discharge_coefficient": alpha},
+                           "heat_transfer": {"coefficient": f"{h} W/(m^2*K)"}})
     return build_model(data).replace(elements=tuple(elements))
 
 
@@ -62,7 +65,7 @@ def pleat_records(spring: float, masing: Masing, maxwell: Maxwell, amplitudes, s
     return out
 
 
-def dma_table(spring: float, maxwell: Maxwell, seed, frequencies=np.logspace(-1, np.log10(50), 25), noise=DMA_NOISE):
+def dma_table(spring: float, maxwell: Maxwell, seed, frequencies=DMA_FREQUENCIES, noise=DMA_NOISE):
     """(frequency [Hz], K' [N/m], loss angle [rad]) of spring + Maxwell, with noise."""
     rng = np.random.default_rng(seed)
     m = Maxwell(maxwell.stiffness, maxwell.relaxation_time, elastic_stiffness=spring)

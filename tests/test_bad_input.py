@@ -108,8 +108,8 @@ def _pressure_limiting(reference, **extra):
     return data
 
 
-@pytest.mark.parametrize("ratio, words", [(1.5, "and 1"), (1.0, "and 1"), (0.3, "critical ratio (0.5283 for kappa = 1.4)"),
-                                          (-0.1, "and 1")])
+@pytest.mark.parametrize("ratio, words", [(1.5, "and 1"), (1.0, "and 1"),
+                                          (0.3, "critical ratio (0.5283 for kappa = 1.4)"), (-0.1, "and 1")])
 def test_pressure_limiting_laminar_ratio_is_validated(cli, reference, tmp_path, ratio, words):
     # today 1.5 passes `check`, then `harmonic` crashes
     cfg = _write(tmp_path, _pressure_limiting(reference, laminar_pressure_ratio=ratio))
@@ -140,7 +140,8 @@ def test_discharge_coefficient_above_one_is_not_physical(cli, reference, tmp_pat
     assert "valve[0]" in line and "discharge_coefficient = 1.2" in line and "not physical" in line, line
     with pytest.raises(ValueError, match="not physical"):
         (OrificeValve if kind == "orifice" else PressureLimitingValve)((0, 1), discharge_coefficient=1.01)
-    assert OrificeValve((0, 1), area=1e-6, discharge_coefficient=1.0).discharge_coefficient == 1.0  # 1 is the ideal nozzle
+    # 1 is the ideal nozzle
+    assert OrificeValve((0, 1), area=1e-6, discharge_coefficient=1.0).discharge_coefficient == 1.0
 
 
 # -- a chamber joined to nothing -----------------------------------------------------------------
@@ -278,7 +279,8 @@ def test_inf_in_the_python_api():
 
 CAR_PATH = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml"
 
-VEHICLE_CASES = [("tire_stiffness", "0 kN/m", "positive stiffness"), ("gravity", "-9.81 m/s^2", "positive acceleration"),
+VEHICLE_CASES = [("tire_stiffness", "0 kN/m", "positive stiffness"),
+                 ("gravity", "-9.81 m/s^2", "positive acceleration"),
                  ("wheel_mass", "55 N", "got a force"), ("body_mass", "-600 kg", "positive mass"),
                  ("tire_damping", "-1 N*s/m", "non-negative damping coefficient")]
 

@@ -49,8 +49,8 @@ def test_harmonic_response_agrees_with_the_peer(peer):
 
 
 def test_ride_agrees_with_the_peer(peer):
-    from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car, ride
+    from airspring.vehicle.road import iso8608
     cfg = peer.load_config(EXAMPLE)
     car = load_quarter_car(EXAMPLE)
     v = 15.0

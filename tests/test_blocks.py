@@ -7,9 +7,14 @@ from airspring.numerics import _slots, blocks
 from airspring.numerics.header import strut_header
 from airspring.numerics.kernels import QUARTER_CAR, pack, pack_system
 from airspring.numerics.mechanics import spec
-from airspring.physics.valves import (PARAMETER_LAYOUT, LinearValve, OrificeValve, PressureLimitingValve,
-                                      law_parameters, psi_given_critical)
-
+from airspring.physics.valves import (
+    PARAMETER_LAYOUT,
+    LinearValve,
+    OrificeValve,
+    PressureLimitingValve,
+    law_parameters,
+    psi_given_critical,
+)
 from helpers_models import reference
 
 

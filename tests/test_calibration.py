@@ -124,6 +124,7 @@ def test_coulomb_model_misses_the_quasi_static_stiffness(coulomb, rig):
 
 def test_fragment_round_trip(full, coulomb):
     import tomllib
+
     from airspring.io.config import fragment_to_toml
     frag = tomllib.loads(fragment_to_toml(full.to_toml_fragment()))
     data = merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"), frag)

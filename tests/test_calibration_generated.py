@@ -1,8 +1,8 @@
 """Calibration on data generated in the tests from parameters other than the bundled truth.
 
 Truths (``SETS``): discharge coefficient 0.7 and 0.95, wall heat transfer 18 and 8 W/(m^2 K)
-(bundled: 0.85, 12), each with another bellows. The whole chain as a user runs it: DMA -> Maxwell, pleat tests -> spring +
-Masing (Maxwell subtracted), rig records -> discharge and heat transfer coefficients with the
+(bundled: 0.85, 12), each with another bellows. The whole chain as a user runs it: DMA -> Maxwell, pleat tests ->
+spring + Masing (Maxwell subtracted), rig records -> discharge and heat transfer coefficients with the
 bellows held, each record weighted by its measurement error and the bellows' relative error in
 quadrature, and the bellows' identification error propagated into the intervals. All data synthetic.
 
@@ -21,7 +21,6 @@ from airspring.identification.dma import fit_maxwell
 from airspring.identification.pleat import fit_masing
 from airspring.io.config import build_model
 from airspring.physics.elements import Masing, Maxwell, Spring
-
 from helpers_identification import bellows, dma_table, lfd, pleat_records, rig_records
 
 #: (discharge coefficient, heat transfer [W/(m^2 K)], spring [N/m], Masing, Maxwell, seed)

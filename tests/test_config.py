@@ -6,10 +6,17 @@ import tomllib
 import numpy as np
 import pytest
 
-from airspring.io.config import (ConfigError, build_model, fragment_to_toml, load_config, load_toml,
-                                 merge_fragment, model_to_dict, model_to_toml)
-from airspring.io.quantities import (describe, format_quantity, format_toml, parse_quantity, to_unit,
-                                     unit_registry)
+from airspring.io.config import (
+    ConfigError,
+    build_model,
+    fragment_to_toml,
+    load_config,
+    load_toml,
+    merge_fragment,
+    model_to_dict,
+    model_to_toml,
+)
+from airspring.io.quantities import describe, format_quantity, format_toml, parse_quantity, to_unit, unit_registry
 from airspring.physics.elements import Coulomb, Jenkins, Masing, Maxwell, Spring
 from airspring.physics.valves import LinearValve, OrificeValve, PressureLimitingValve
 
@@ -285,9 +292,11 @@ BAD = [
     ("missing name", _set(("chamber", 1, "name"), ...), ["chamber[1].name", "missing required key"]),
     ("missing chambers", _set(("chamber",), ...), ["chamber", "missing required section"]),
     ("single chamber table", _set(("chamber",), {"name": "a"}), ["chamber", "expected an array of tables"]),
-    ("non-positive volume", _set(("chamber", 0, "volume"), "-1 L"), ['chamber[0].volume = "-1 L"', 'expected a positive volume (like "1.5 L")']),
+    ("non-positive volume", _set(("chamber", 0, "volume"), "-1 L"),
+     ['chamber[0].volume = "-1 L"', 'expected a positive volume (like "1.5 L")']),
     ("zero volume", _set(("chamber", 0, "volume"), "0 L"), ['chamber[0].volume = "0 L"', "expected a positive volume"]),
-    ("negative wall", _set(("chamber", 0, "wall_area"), "-1 m^2"), ['chamber[0].wall_area = "-1 m^2"', "expected a non-negative area"]),
+    ("negative wall", _set(("chamber", 0, "wall_area"), "-1 m^2"),
+     ['chamber[0].wall_area = "-1 m^2"', "expected a non-negative area"]),
     ("duplicate chamber", _set(("chamber", 1, "name"), "upper"), ['chamber[1].name = "upper"', "unique"]),
     ("unknown chamber", _set(("valve", 0, "between"), ["upper", "lowr"]),
      ['valve[0].between = ["upper", "lowr"]', "unknown chamber 'lowr'", "did you mean 'lower'?"]),

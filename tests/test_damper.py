@@ -6,7 +6,6 @@ from airspring.analysis.harmonic import characterize
 from airspring.analysis.linear import complex_stiffness
 from airspring.io.config import build_model
 from airspring.physics.elements import Damper, damper_dissipation
-
 from helpers_models import reference
 
 A, F = 2e-3, 3.0
@@ -60,6 +59,7 @@ def test_bad_dampers_are_refused(kw, match):
 
 def test_damper_in_the_configuration():
     from pathlib import Path
+
     from airspring.io.config import load_toml
     data = load_toml(Path(__file__).resolve().parents[1] / "examples" / "lfd_2chamber.toml")
     data["element"] = [{"kind": "damper", "damping": "0.3 kN*s/m", "velocity": ["0 m/s", "1 m/s"],

@@ -1,10 +1,10 @@
 """Design variables: configuration paths, bounds with units, the setter round trip."""
 import pytest
 
-from airspring.vehicle.design import column_name, get_value, parse_vary, set_value
 from airspring.io.config import build_model
 from airspring.io.errors import ConfigError
 from airspring.io.quantities import load_toml
+from airspring.vehicle.design import column_name, get_value, parse_vary, set_value
 
 
 @pytest.fixture

@@ -11,13 +11,12 @@ import pytest
 
 from airspring.analysis.scaling import fit_power_law, tuning_frequency_law
 from airspring.analysis.tuning import tuning_point
+from airspring.physics.valves import PressureLimitingValve
+from helpers_models import c0_closed, cinf_closed, reference
 
 #: adiabatic models (the paper's linear theory): the cycle at the gas's energy at rest -- without a heat
 #: path no periodic state exists, the dissipated work stays in the gas
 FIXED = "fixed_energy"
-from airspring.physics.valves import PressureLimitingValve
-
-from helpers_models import c0_closed, cinf_closed, reference
 
 AMPLITUDES = (1e-3, 2e-3, 4e-3)
 AREAS = (2e-6, 4e-6, 8e-6)
@@ -51,7 +50,7 @@ def test_small_excitations_move_the_damping_to_higher_frequencies(orifice_points
 
 def test_dissipation_maximum_is_just_below_zener_and_independent_of_area(orifice_points):
     # eq. (20): W_d,max ∝ p0 dV^2 / V, independent of the valve area; 85 %..102 % of the Zener value (6)
-    for (area, a), tp in orifice_points.items():
+    for (_area, a), tp in orifice_points.items():
         assert tp.converged
         assert 0.85 < tp.wd / zener_wd_max(a) < 1.02
     wd = [orifice_points[(area, 1e-3)].wd for area in AREAS]
@@ -80,7 +79,7 @@ def test_pressure_limiting_valve():
             pts[(s, a)] = tuning_point(reference(h=0.0, valve=v), a, f_lo=1e-2, f_hi=1e3, protocol=FIXED)
     exponent, _ = fit_power_law(res, [pts[(s, 1e-3)].frequency for s in res])
     assert exponent == pytest.approx(1.0, abs=0.02)
-    for (s, a), tp in pts.items():
+    for (_s, a), tp in pts.items():
         assert tp.converged
         assert 0.85 < tp.wd / zener_wd_max(a) < 1.02
     for s in res:

@@ -13,10 +13,17 @@ from airspring.analysis.harmonic import characterize
 from airspring.excitation import Harmonic, Sampled
 from airspring.numerics.kernels import pack
 from airspring.numerics.solve import advance, rest_state, state_scales
-from airspring.physics.elements import (Coulomb, Jenkins, Masing, Maxwell, Spring, jenkins_dissipation,
-                                        jenkins_dynamic_stiffness, maxwell_loss_stiffness,
-                                        maxwell_storage_stiffness)
-
+from airspring.physics.elements import (
+    Coulomb,
+    Jenkins,
+    Masing,
+    Maxwell,
+    Spring,
+    jenkins_dissipation,
+    jenkins_dynamic_stiffness,
+    maxwell_loss_stiffness,
+    maxwell_storage_stiffness,
+)
 from helpers_models import reference
 
 K, FS = 2e5, 30.0   # Jenkins: 200 N/mm, 30 N -> slips beyond 0.15 mm

@@ -12,13 +12,11 @@ import pytest
 
 import airspring as asp
 from airspring.analysis import harmonic as H
-from airspring.analysis.energy import (BALANCE_TOL, NoPeriodicState, cycle_balance, no_periodic_state,
-                                       unheated_groups)
+from airspring.analysis.energy import BALANCE_TOL, NoPeriodicState, cycle_balance, no_periodic_state, unheated_groups
 from airspring.analysis.sweep import sweep
 from airspring.numerics.solve import Stats
 from airspring.physics.geometry import AreaTable, Chamber
 from airspring.physics.valves import LinearValve, PressureLimitingValve
-
 from helpers_models import reference
 
 EXAMPLE = "examples/lfd_2chamber.toml"
@@ -168,6 +166,7 @@ def test_sweep_table_carries_the_balance():
 
 def test_vehicle_response_balance_and_no_heat_path():
     from dataclasses import replace
+
     from airspring.vehicle import load_quarter_car, response
     car = load_quarter_car("examples/quarter_car.toml")
     r = response(car, [1e-3], [1.5], workers=1, progress=False).table

@@ -34,7 +34,6 @@ from airspring.model import SolverOptions
 from airspring.numerics.kernels import layout, n_outputs, pack, system_output, system_rhs
 from airspring.numerics.solve import Stats, advance, rest_state, state_scales
 from airspring.physics.elements import Jenkins, Masing, Maxwell
-
 from helpers_models import reference
 
 TIGHT = SolverOptions(rtol=1e-10, atol=1e-12, shooting_tol=1e-10)

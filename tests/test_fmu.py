@@ -438,6 +438,7 @@ def test_quarter_car_from_the_fmu_matches_vehicle_ride(tmp_path):
     same synthetic road: body acceleration rms and wheel-load rms within 1 % (the issue's bound;
     measured 5e-5: the explicit coupling lags by nothing but the FMU's prediction error)."""
     from pathlib import Path
+
     from airspring.fmu import build_fmu
     from airspring.vehicle import load_quarter_car, ride
     ex = _example()
@@ -543,6 +544,7 @@ def test_fmu_attachment_inputs(model, tmp_path, fmi):
     by z, is the compression z (both runs give the force of the compression FMU to round-off, the
     same arithmetic); F_top = F and F_bottom = -F."""
     from fmpy import simulate_fmu
+
     from airspring.fmu import build_fmu
     path = build_fmu(model, tmp_path / "att.fmu", fmi=fmi, inputs="attachments")
     dt = 1e-3

@@ -1,5 +1,6 @@
 """The full car: four LFDs on a body in heave, pitch and roll (examples/full_car.toml), against exact limits."""
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,8 +12,6 @@ from airspring.vehicle.config import load_full_car
 from airspring.vehicle.full_car import FullCar
 from airspring.vehicle.full_ride import full_ride
 from airspring.vehicle.road import iso8608
-
-from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "full_car.toml"
@@ -98,7 +97,8 @@ def _linear_valves(lfd):
     from airspring.physics.valves import LinearValve
     names = [c.name for c in lfd.chambers]
     valves = [LinearValve(between=(names[v.between[0]], names[v.between[1]]),
-                          conductance=v.small_signal_conductance(lfd.gas, lfd.initial_pressure, lfd.initial_temperature))
+                          conductance=v.small_signal_conductance(lfd.gas, lfd.initial_pressure,
+                                                                 lfd.initial_temperature))
               for v in lfd.valves]
     return lfd.replace(valves=valves)
 

@@ -12,7 +12,6 @@ import airspring as asp
 from airspring.analysis import harmonic
 from airspring.analysis.harmonic import characterize
 from airspring.io.errors import ConfigError
-
 from helpers_models import reference
 
 

@@ -3,13 +3,21 @@ import numpy as np
 import pytest
 
 from airspring.excitation import Harmonic
-from airspring.numerics.kernels import (MASS_ON_BASE, QUARTER_CAR, fd_jacobian_columns, jacobian_signs, pack,
-                                        system_derivatives, system_jacobian, system_output, system_rhs)
+from airspring.numerics.kernels import (
+    MASS_ON_BASE,
+    QUARTER_CAR,
+    fd_jacobian_columns,
+    jacobian_signs,
+    pack,
+    system_derivatives,
+    system_jacobian,
+    system_output,
+    system_rhs,
+)
 from airspring.numerics.solve import rest_state, state_scales
 from airspring.physics.elements import Coulomb, Damper, Masing, Maxwell, Spring
 from airspring.physics.geometry import AreaTable, Chamber
 from airspring.physics.valves import LinearValve, PressureLimitingValve
-
 from helpers_models import A1, A2, AW, V1, V2, reference
 
 
@@ -76,7 +84,8 @@ def test_analytic_jacobian_matches_finite_differences(valve, dp_ratio, mode):
 
 
 def _rich_model():
-    """The reference LFD with tabulated areas (knots inside the stroke) and every element kind, Jenkins ones included."""
+    """The reference LFD with tabulated areas (knots inside the stroke) and every element kind, Jenkins ones
+    included."""
     zk = np.array([-0.02, -0.004, 0.003, 0.02])
     up = AreaTable(zk, A1 * np.array([0.9, 0.97, 1.02, 1.1]))
     lo = AreaTable(zk, A2 * np.array([1.1, 1.0, 0.96, 0.9]))

@@ -19,10 +19,23 @@ import pytest
 from airspring.analysis import linear as L
 from airspring.io.config import load_config, model_to_toml, quantity_units
 from airspring.io.quantities import format_quantity
-from airspring.physics.elements import (ELEMENT_KINDS, Element, Primitives, register_element_kind,
-                                        unregister_element_kind)
-from airspring.physics.valves import (ORIFICE, VALVE_KINDS, Valve, check_orifice_coefficients, check_value,
-                                      law_parameters, register_valve_kind, unregister_valve_kind)
+from airspring.physics.elements import (
+    ELEMENT_KINDS,
+    Element,
+    Primitives,
+    register_element_kind,
+    unregister_element_kind,
+)
+from airspring.physics.valves import (
+    ORIFICE,
+    VALVE_KINDS,
+    Valve,
+    check_orifice_coefficients,
+    check_value,
+    law_parameters,
+    register_valve_kind,
+    unregister_valve_kind,
+)
 
 D = 2.5e-3                 # orifice diameter [m]
 AREA = math.pi * D ** 2 / 4  # its area, as the kind computes it [m^2], 4.909 mm^2
@@ -206,7 +219,8 @@ def test_the_configuration_reads_the_kinds_units_and_optional_keys(configs):
     from airspring.io.config import ConfigError, build_model, load_toml
     data = load_toml(configs[0])
     del data["valve"][0]["diameter"]
-    with pytest.raises(ConfigError, match=r'valve\[0\].diameter: missing required key; expected a length \(like "40 mm"\)'):
+    with pytest.raises(ConfigError,
+                       match=r'valve\[0\].diameter: missing required key; expected a length \(like "40 mm"\)'):
         build_model(data)
     data["valve"][0]["diameter"] = "2.5 bar"
     with pytest.raises(ConfigError, match=r"expected a length .*got a pressure"):

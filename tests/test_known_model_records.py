@@ -9,7 +9,6 @@ from airspring.analysis.harmonic import characterize
 from airspring.analysis.history import simulate
 from airspring.excitation import Harmonic, Sampled
 from airspring.physics.elements import Masing, Maxwell, Spring
-
 from helpers_models import reference
 
 BELLOWS = [Spring(8e3), Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
@@ -52,7 +51,8 @@ def test_sampled_history_matches_the_harmonic_rig_protocol():
 
 def test_simulate_cli_writes_the_history(tmp_path, reference_config_path, cli):
     t = np.linspace(0, 1, 401)
-    pd.DataFrame({"time_s": t, "displacement_mm": 2 * np.sin(2 * np.pi * 3 * t)}).to_csv(tmp_path / "d.csv", index=False)
+    pd.DataFrame({"time_s": t, "displacement_mm": 2 * np.sin(2 * np.pi * 3 * t)}).to_csv(tmp_path / "d.csv",
+                                                                                        index=False)
     res = cli("simulate", reference_config_path, "-d", tmp_path / "d.csv", "--out", tmp_path / "o")
     assert res.exit_code == 0, res.stderr
     df = pd.read_csv(tmp_path / "o" / "history.csv")

@@ -6,7 +6,6 @@ from airspring.excitation import Harmonic
 from airspring.numerics import mechanics
 from airspring.numerics.kernels import MASS_ON_BASE, MULTIBODY, PRESCRIBED, QUARTER_CAR, layout, pack
 from airspring.numerics.solve import state_scales
-
 from helpers_models import reference
 
 

@@ -23,13 +23,12 @@ from airspring.excitation import Harmonic
 from airspring.io.config import ConfigError, load_config
 from airspring.model import LFD, METHOD_NAMES, SolverOptions
 from airspring.numerics.kernels import layout, pack
-from airspring.numerics.tableaus import METHODS, RODAS4, RODAS5P, STAGES, generate_stages
 from airspring.numerics.solve import DEFAULT_METHOD, advance, rest_state, state_scales
+from airspring.numerics.tableaus import METHODS, RODAS4, RODAS5P, STAGES, generate_stages
 from airspring.physics.elements import Maxwell
 from airspring.physics.geometry import AreaTable, Chamber
-from airspring.vehicle.road import iso8608
 from airspring.vehicle import RIDE_METHOD, load_quarter_car, ride, ride_solver
-
+from airspring.vehicle.road import iso8608
 from helpers_models import reference
 
 

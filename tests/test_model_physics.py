@@ -9,7 +9,6 @@ from airspring.excitation import Harmonic
 from airspring.model import SolverOptions
 from airspring.numerics.kernels import layout, pack
 from airspring.numerics.solve import advance, rest_state, state_scales
-
 from helpers_models import KAPPA, T0, c0_closed, cinf_closed, linear_reference, reference
 
 TIGHT = SolverOptions(rtol=1e-10, atol=1e-12, shooting_tol=1e-11)

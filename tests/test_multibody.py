@@ -9,16 +9,20 @@ finite differences of its analytic Jacobian.
 import numpy as np
 import pytest
 
-from airspring.vehicle.car import STANDARD_GRAVITY, QuarterCar
 from airspring.excitation import Sampled, Tracks
-from airspring.numerics.kernels import MULTIBODY, QUARTER_CAR, pack, pack_system, system_derivatives, system_output, \
-    system_rhs
+from airspring.numerics.kernels import (
+    MULTIBODY,
+    QUARTER_CAR,
+    pack_system,
+    system_derivatives,
+    system_output,
+    system_rhs,
+)
 from airspring.numerics.mechanics import spec
 from airspring.numerics.mechanics.multibody import Multibody
 from airspring.numerics.solve import advance, rest_state, state_scales
 from airspring.physics.elements import Maxwell, Spring
-from airspring.physics.valves import OrificeValve
-
+from airspring.vehicle.car import STANDARD_GRAVITY, QuarterCar
 from helpers_models import reference
 
 M, MW, KT, CT = 600.0, 55.0, 2.8e5, 150.0        # quarter car: body, wheel [kg], tire [N/m], [N s/m]
@@ -66,7 +70,8 @@ def half_car(front_load, rear_load, wheelbase=2.8, a=1.2, pitch_inertia=1100.0, 
 
 
 def _levelled(model, load):
-    return model.replace(initial_pressure=model.pressure_for_load(load, model.bearing_area(0.0), model.ambient_pressure))
+    return model.replace(initial_pressure=model.pressure_for_load(load, model.bearing_area(0.0),
+                                                                  model.ambient_pressure))
 
 
 def _run(system_or_P, y0, hist, t1, rtol, exc_stops, t_out, n_outputs=None, scales=None):

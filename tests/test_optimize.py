@@ -3,9 +3,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from airspring.vehicle.design import parse_vary
+
 from airspring.io.quantities import load_toml
 from airspring.vehicle.config import build_quarter_car
+from airspring.vehicle.design import parse_vary
 from airspring.vehicle.optimize import knee_index, non_dominated, optimize
 from airspring.vehicle.road import iso8608, write_road
 
@@ -148,6 +149,7 @@ def test_cli_bad_road_and_body(vehicle_cli, tmp_path):
 
 def test_judder_counts_stalled_points_below_the_residual_tolerance():
     import pandas as pd
+
     from airspring.vehicle.optimize import JUDDER_RESIDUAL_TOL, OBJECTIVES, _judder_usable
     t = pd.DataFrame({"wheel_load_ratio": [0.01, 0.05, 0.9], "converged": [True, False, False],
                       "residual": [5e-8, 0.5 * JUDDER_RESIDUAL_TOL, 2e-3]})
@@ -157,8 +159,8 @@ def test_judder_counts_stalled_points_below_the_residual_tolerance():
 
 
 def test_judder_response_is_refined_at_its_peak():
-    from airspring.vehicle.optimize import _judder_response, _judder_usable
     from airspring.vehicle import load_quarter_car
+    from airspring.vehicle.optimize import _judder_response, _judder_usable
     t = _judder_response(load_quarter_car(EXAMPLE), 3e-4, np.geomspace(5.0, 30.0, 11))
     assert len(t) == 11 + 2 + 2
     f = t["frequency_hz"].to_numpy()

@@ -5,12 +5,16 @@ import numpy as np
 import pytest
 
 from airspring.analysis.harmonic import characterize
-from airspring.analysis.records import (analyze_directory, analyze_record, loop_model_cdyn, nominal_from_name,
-                                       smoothed_cdyn)
+from airspring.analysis.records import (
+    analyze_directory,
+    analyze_record,
+    loop_model_cdyn,
+    nominal_from_name,
+    smoothed_cdyn,
+)
 from airspring.io.records import Record, RecordError, read_dma, read_record
 from airspring.physics.elements import Jenkins, Masing, Maxwell, Spring, jenkins_dissipation, jenkins_force
 from airspring.plotting_records import plot_record_sweep
-
 from helpers_models import reference
 
 DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)

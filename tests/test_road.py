@@ -5,8 +5,18 @@ from scipy.signal import coherence, csd, welch
 
 from airspring.excitation import Harmonic, Sampled, Tracks
 from airspring.io.records import RecordError
-from airspring.vehicle.road import (ISO8608_CLASSES, MAX_GAP_STEPS, SampledRoad, bump, isotropic_coherence, iso8608,
-                                    iso8608_psd, read_road, sine, write_road)
+from airspring.vehicle.road import (
+    ISO8608_CLASSES,
+    MAX_GAP_STEPS,
+    SampledRoad,
+    bump,
+    iso8608,
+    iso8608_psd,
+    isotropic_coherence,
+    read_road,
+    sine,
+    write_road,
+)
 
 
 def test_iso8608_class_values():
@@ -177,8 +187,8 @@ def test_isotropic_coherence_is_the_kamash_robson_integral():
     from scipy.integrate import quad
     B = 1.6
     for n in (0.005, 0.03, 0.1, 0.2, 0.5):
-        num = quad(lambda m: (n * n + m * m) ** -1.5, 0, np.inf, weight="cos", wvar=2 * np.pi * B)[0]
-        den = quad(lambda m: (n * n + m * m) ** -1.5, 0, np.inf)[0]       # = 1/n^2
+        num = quad(lambda m, n=n: (n * n + m * m) ** -1.5, 0, np.inf, weight="cos", wvar=2 * np.pi * B)[0]
+        den = quad(lambda m, n=n: (n * n + m * m) ** -1.5, 0, np.inf)[0]       # = 1/n^2
         assert isotropic_coherence(n, B) == pytest.approx(num / den, rel=1e-7, abs=1e-10), n
     # limits: 1 at n -> 0 (beta K1(beta) -> 1), and a function of n B only
     assert isotropic_coherence(0.0, B) == 1.0 and isotropic_coherence(1e-9, B) == pytest.approx(1.0, abs=1e-15)

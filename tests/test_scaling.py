@@ -34,7 +34,8 @@ def plv_model(s=1e-10, **kw):
 
 def test_describing_function_gain():
     for n in (0.0, 0.5, 1.0, 1.5, 2.0):
-        quad = 2 / math.pi * integrate.quad(lambda t: math.sin(t) ** (n + 1), 0, math.pi, epsabs=0, epsrel=1e-13)[0]
+        quad = 2 / math.pi * integrate.quad(lambda t, n=n: math.sin(t) ** (n + 1), 0, math.pi,
+                                            epsabs=0, epsrel=1e-13)[0]
         assert S.describing_function_gain(n) == pytest.approx(quad, rel=1e-12)
     assert S.describing_function_gain(0.0) == pytest.approx(4 / math.pi, rel=1e-12)   # relay
     assert S.describing_function_gain(1.0) == pytest.approx(1.0, rel=1e-12)

@@ -21,7 +21,6 @@ import pytest
 
 from airspring.analysis.sweep import sweep
 from airspring.model import SolverOptions
-
 from helpers_models import reference
 
 distributed = pytest.importorskip("distributed")

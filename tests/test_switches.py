@@ -17,7 +17,6 @@ from airspring.analysis.harmonic import _setup, characterize
 from airspring.excitation import Harmonic
 from airspring.numerics.solve import advance
 from airspring.physics.valves import PressureLimitingValve
-
 from helpers_models import reference
 
 
@@ -97,8 +96,14 @@ def test_a_slip_onset_is_predicted_where_it_is():
     # by scipy's brentq on the switching function itself, to the prediction's 1e-6 of the step
     from scipy.optimize import brentq
 
-    from airspring.numerics.kernels import mechanics_switches, pack, switch_count, switch_floors, system_rhs, \
-        system_switches
+    from airspring.numerics.kernels import (
+        mechanics_switches,
+        pack,
+        switch_count,
+        switch_floors,
+        system_rhs,
+        system_switches,
+    )
     from airspring.numerics.rosenbrock import _predicted_switch
     from airspring.numerics.solve import rest_state, state_scales
     from airspring.physics.elements import Jenkins
@@ -139,8 +144,8 @@ def test_a_ride_with_friction_costs_about_what_it_costs_without():
     from pathlib import Path
 
     from airspring.physics.elements import Jenkins, Masing
-    from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car, ride
+    from airspring.vehicle.road import iso8608
 
     car = load_quarter_car(Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
     friction = car.replace(lfd=car.lfd.replace(elements=(Jenkins(3e5, 60.0), Masing((2e5, 1e5), (20.0, 40.0)))))

@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 
 from airspring.analysis.thermal import MAX_TEMPERATURE, check_validity, thermal_balance, wd_roundoff
-
 from helpers_models import reference
 
 N = 16

@@ -4,8 +4,15 @@ import math
 import pytest
 
 from airspring.physics.gas import critical_pressure_ratio
-from airspring.physics.valves import (LINEAR, ORIFICE, PRESSURE_LIMITING, orifice_mass_flow, outflow_function,
-                                      pressure_limiting_area, valve_mass_flow)
+from airspring.physics.valves import (
+    LINEAR,
+    ORIFICE,
+    PRESSURE_LIMITING,
+    orifice_mass_flow,
+    outflow_function,
+    pressure_limiting_area,
+    valve_mass_flow,
+)
 
 K, R = 1.4, 287.05
 PU, TU, AREA, ALPHA, PILAM = 9e5, 293.15, 4e-6, 0.85, 0.999

@@ -5,7 +5,6 @@ import pytest
 from airspring.analysis.history import simulate
 from airspring.excitation import Harmonic
 from airspring.physics.valves import OrificeValve
-
 from helpers_models import R, reference
 
 
@@ -17,7 +16,8 @@ def _masses(model, r):
 def test_constant_schedule_equals_fixed_area():
     exc = Harmonic(2e-3, 2.0)
     fixed = simulate(reference(area=4e-6), exc)
-    sched = OrificeValve(between=("upper", "lower"), area=4e-6, schedule=(np.array([0.0, 10.0]), np.array([4e-6, 4e-6])))
+    sched = OrificeValve(between=("upper", "lower"), area=4e-6,
+                         schedule=(np.array([0.0, 10.0]), np.array([4e-6, 4e-6])))
     table = simulate(reference(valve=sched), exc)
     assert np.max(np.abs(table.force - fixed.force)) < 1e-9 * np.max(np.abs(fixed.force))
 

@@ -15,7 +15,6 @@ from airspring.numerics.kernels import pack
 from airspring.numerics.linalg import VARIATIONAL_GAMMA, propagate_variational
 from airspring.numerics.solve import advance, rest_state, state_scales
 from airspring.vehicle.dynamics import _rest, load_quarter_car
-
 from helpers_models import reference
 
 
@@ -111,6 +110,7 @@ def test_floquet_multipliers_in_the_linear_limit_are_exp_of_the_eigenvalues_time
     # out the multiplier 1). Moduli agree to 1.9e-3 (measured; the variational Jacobian is first order
     # in the step, 1.8e-3 of its largest entry, test above); the thermal pair splits under excitation
     from dataclasses import replace
+
     from airspring.numerics.kernels import jacobian_signs, system_jacobian, system_rhs
     from airspring.numerics.shooting import floquet_multipliers, periodic_steady_state
     from airspring.vehicle.dynamics import _Origin

@@ -14,7 +14,8 @@ CAR = ROOT / "examples" / "quarter_car.toml"
 def road_csv(tmp_path):
     """A synthetic road: two 1 - cos bumps (5 and 3 mm) over 30 m, with a comment header."""
     x = np.arange(0.0, 30.0, 0.05)
-    h = 2.5 * (1 - np.cos(2 * np.pi * np.clip((x - 5) / 0.8, 0, 1))) + 1.5 * (1 - np.cos(2 * np.pi * np.clip((x - 15) / 0.4, 0, 1)))
+    h = (2.5 * (1 - np.cos(2 * np.pi * np.clip((x - 5) / 0.8, 0, 1)))
+         + 1.5 * (1 - np.cos(2 * np.pi * np.clip((x - 15) / 0.4, 0, 1))))
     p = tmp_path / "road.csv"
     p.write_text("# synthetic road (tests/test_vehicle_cli.py)\ndistance_m,height_mm\n"
                  + "".join(f"{a:.3f},{b:.5f}\n" for a, b in zip(x, h)))

@@ -12,7 +12,6 @@ import pytest
 from airspring.physics.elements import Damper, Maxwell, Spring
 from airspring.physics.valves import LinearValve
 from airspring.vehicle import QuarterCar, linear_response, response
-
 from helpers_models import reference
 
 AMPLITUDE = 1e-5     # 0.01 mm road

@@ -9,7 +9,6 @@ from airspring.physics.constants import STANDARD_GRAVITY
 from airspring.vehicle import config, design, parameters
 from airspring.vehicle.car import QuarterCar
 from airspring.vehicle.full_car import FullCar
-
 from helpers_models import reference
 
 

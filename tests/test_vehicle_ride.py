@@ -7,7 +7,6 @@ from airspring.analysis.history import simulate
 from airspring.excitation import Harmonic, Sampled
 from airspring.physics.elements import Jenkins, Maxwell, Spring
 from airspring.vehicle import QuarterCar, ride
-
 from helpers_models import reference
 
 
@@ -97,7 +96,7 @@ def test_ride_rejects_bad_input():
     with pytest.raises(ValueError, match="speed"):
         ride(car, Bump(), speed=0.0)
     with pytest.raises(ValueError, match="cannot carry"):
-        QuarterCar(reference().replace(initial_pressure=1.2e5), 600.0, 55.0, 2.8e5).equilibrium_compression
+        _ = QuarterCar(reference().replace(initial_pressure=1.2e5), 600.0, 55.0, 2.8e5).equilibrium_compression
 
 
 def test_explicit_pressure_finds_the_static_equilibrium():

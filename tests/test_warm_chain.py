@@ -2,8 +2,9 @@
 
 The stand-in "converges" at f when its guess stands for a frequency within 10 % of f, from rest only
 below 1.5 Hz. Its state is f^8 (a state that moves fast along frequency: the secant prediction in
-log f overshoots), so a large step misses where smaller ones arrive. So every behaviour of the chain is checked by counting: the points approached in smaller
-steps, the chain's first point approached backward, and the points not approached again.
+log f overshoots), so a large step misses where smaller ones arrive. So every behaviour of the chain is checked by
+counting: the points approached in smaller steps, the chain's first point approached backward, and the points not
+approached again.
 """
 import numpy as np
 import pytest

@@ -68,7 +68,8 @@ def kernels_cached() -> bool | None:
 
 
 def compiled(fn=None, kernel: bool = False, **options):
-    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or ``@compiled(inline="always")``.
+    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or
+    ``@compiled(inline="always")``.
 
     ``kernel=True`` compiles a function that allocates no array without NRT reference counting
     (numba's ``_nrt=False``): the arrays it is given are borrowed from its caller. An inlined

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..numerics.kernels import MASS_ON_BASE, output_fields, pack
-from ..physics.constants import STANDARD_GRAVITY
 from ..numerics.solve import Stats, advance, rest_state, state_scales
+from ..physics.constants import STANDARD_GRAVITY
 from .history import HistoryResult
 
 __all__ = ["G", "CoupledResult", "mass_on_base"]
@@ -30,7 +30,8 @@ G = STANDARD_GRAVITY  # [m/s^2]
 
 @dataclass
 class CoupledResult(HistoryResult):
-    """A :class:`~airspring.analysis.history.HistoryResult` with the base and mass motion [m] and the integrator's effort."""
+    """A :class:`~airspring.analysis.history.HistoryResult` with the base and mass motion [m] and the integrator's
+    effort."""
 
     base: np.ndarray = field(default=None, repr=False)
     x: np.ndarray = field(default=None, repr=False)

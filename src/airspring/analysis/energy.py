@@ -57,9 +57,9 @@ class CycleBalance:
     by the bellows elements), ``work`` :math:`W_d = W_{gas} + W_{el}` (mechanical work done on the
     spring), ``residual`` :math:`|W_{pV} + Q_{in}|` over the work of the cycle (the largest of
     :math:`|W_{pV}|`, :math:`|Q_{in}|`, :math:`|W_d|` and the quadrature's round-off ``floor``),
-    ``scale`` [J] that work, ``tol`` the tolerance it is held to, ``unresolved`` [J] the gain the state's periodicity residual
-    accounts for (added to the allowance ``tol`` times the work). ``work_on_gas``, ``heat_lost`` and
-    ``elements`` are NaN where only the gain was measured (:func:`gain_balance`).
+    ``scale`` [J] that work, ``tol`` the tolerance it is held to, ``unresolved`` [J] the gain the state's
+    periodicity residual accounts for (added to the allowance ``tol`` times the work). ``work_on_gas``,
+    ``heat_lost`` and ``elements`` are NaN where only the gain was measured (:func:`gain_balance`).
     """
 
     gain: float

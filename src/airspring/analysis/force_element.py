@@ -216,7 +216,8 @@ class ForceElement:
         opts = self.model.solver
         try:
             y, row, h = advance(self._P, hist, self._y, seg.t0, seg.t1, opts.rtol, self._atol, h0, dt,
-                                seg.stops(seg.t0, seg.t1), t_out=np.array([seg.t1]), max_steps=opts.max_steps, method=opts.method,
+                                seg.stops(seg.t0, seg.t1), t_out=np.array([seg.t1]), max_steps=opts.max_steps,
+                                method=opts.method,
                                 stats=self.stats)
         except IntegrationError as exc:
             lo, hi = seg.range

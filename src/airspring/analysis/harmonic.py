@@ -11,10 +11,10 @@ with its cycle-to-cycle change; ``"fixed_energy"`` (a model without heat exchang
 cycle whose states repeat except the gas's total energy, held at its value at rest: the state
 about which the linear theory is taken (docs/model.md, section 9), not a periodic state -- the
 gas gains the dissipated work every cycle (``energy_drift``, and the ``balance`` says so). Every
-result says which it is, whether it converged and whether it is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where the periodic state
-is not found or not valid it carries the thermal balance of the point
-(:func:`~airspring.analysis.thermal.thermal_balance`), and where that balance says a plausible
-periodic state exists but Newton failed from rest, it is found by continuation
+result says which it is, whether it converged and whether it is physically valid
+(:func:`~airspring.analysis.thermal.check_validity`); where the periodic state is not found or not valid it
+carries the thermal balance of the point (:func:`~airspring.analysis.thermal.thermal_balance`), and where that
+balance says a plausible periodic state exists but Newton failed from rest, it is found by continuation
 (:func:`~airspring.analysis.continuation.rescue`). Every periodic state is held to its own cycle
 energy balance (:mod:`~airspring.analysis.energy`: the work done on the gas over the period equals
 the heat it lost); one that misses it is not converged, and where a group of chambers dissipates
@@ -36,10 +36,10 @@ from ..io.arguments import real_number, require_model, whole_number
 from ..numerics.kernels import output_fields, pack, update_jenkins
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
-from .history import HistoryResult
-from .loops import loop_characteristics
 from .continuation import rescue
 from .energy import CycleBalance, check_heat_path, gain_balance, period_balance, volume_work_scale
+from .history import HistoryResult
+from .loops import loop_characteristics
 from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_balance, wd_roundoff
 
 __all__ = ["PROTOCOLS", "CYCLE_TOL", "MIN_SAMPLES", "HarmonicResult", "characterize", "prime_jenkins",
@@ -341,7 +341,8 @@ def _cycles(model, exc, t_out, stats, cycles) -> _Run:
     hist[P.nj] = exc.offset
     t_rec = np.concatenate(((cycles - 2) * T + t_out, (cycles - 1) * T + t_out))
     y_end, both, _ = advance(P, hist, y_rest, 0.0, cycles * T, opts.rtol, opts.atol * scales, T / 50, T / 4,
-                             exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, method=opts.method, stats=stats)
+                             exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, method=opts.method,
+                             stats=stats)
     out_prev, out = both[:samples], both[samples:]
     p = output_fields(out_prev, P.n)
     c = output_fields(out, P.n)

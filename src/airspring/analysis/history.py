@@ -97,7 +97,8 @@ def simulate(model, excitation, t_out=None) -> HistoryResult:
     stats = Stats()
     span = t1 - t0
     _, out, _ = advance(P, hist, y0, t0, t1, opts.rtol, opts.atol * scales, span * 1e-4, span / 20,
-                        excitation.stops(t0, t1), t_out=t_out, max_steps=opts.max_steps, method=opts.method, stats=stats)
+                        excitation.stops(t0, t1), t_out=t_out, max_steps=opts.max_steps, method=opts.method,
+                        stats=stats)
     cols = output_fields(out, P.n)
     cols.pop("zdot")
     return HistoryResult(time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted)

@@ -286,7 +286,10 @@ def _system(model, z=0.0, elements=True, conductances=None):
     lap = np.zeros((n, n))
     for v, gk in zip(model.valves, g):
         i, j = v.between
-        lap[i, i] += gk; lap[j, j] += gk; lap[i, j] -= gk; lap[j, i] -= gk
+        lap[i, i] += gk
+        lap[j, j] += gk
+        lap[i, j] -= gk
+        lap[j, i] -= gk
     mcv = p * vz / (r * t0) * gas.cv
     haw = model.heat_transfer_coefficient * np.array([c.wall_area for c in model.chambers])
     lin = linearize(model.elements) if elements else LinearElement()

@@ -32,7 +32,8 @@ class LoopCharacteristics:
 
 
 def first_harmonic(x: np.ndarray) -> complex:
-    r"""Complex first Fourier coefficient :math:`\hat x_1 = \frac{2}{N}\sum_k x_k e^{-2\pi i k/N}` of one uniformly sampled period."""
+    r"""Complex first Fourier coefficient :math:`\hat x_1 = \frac{2}{N}\sum_k x_k e^{-2\pi i k/N}` of one uniformly
+    sampled period."""
     n = len(x)
     k = np.arange(n)
     return complex(2.0 / n * np.sum(x * np.exp(-2j * np.pi * k / n)))
@@ -59,7 +60,8 @@ def _peak(values: np.ndarray, largest: bool) -> float:
 
 def loop_characteristics(z: np.ndarray, force: np.ndarray, zdot_times_period: np.ndarray | None = None,
                          amplitude: float | None = None) -> LoopCharacteristics:
-    r"""Characteristics of one period sampled uniformly (``N`` samples, the last sample one step before the period ends).
+    r"""Characteristics of one period sampled uniformly (``N`` samples, the last sample one step before the period
+    ends).
 
     Parameters
     ----------

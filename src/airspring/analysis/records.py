@@ -447,7 +447,8 @@ def _local_cdyn(mean_force, estimate, turning, amplitude, sd, draws, rng):
 
 def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amplitude_se=0.0,
                     draws=CDYN_DRAWS, seed=0, taper=True, turning=None, method="local"):
-    r"""Eq. (18) without the bias of noisy extremes: c_dyn [N/m], its standard error [N/m] and the loop model's harmonics.
+    r"""Eq. (18) without the bias of noisy extremes: c_dyn [N/m], its standard error [N/m] and the loop model's
+    harmonics.
 
     .. math:: c_{dyn} = \frac{\hat F_{max} - \hat F_{min} - b}{2\hat z}
 

@@ -17,8 +17,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ..numerics.shooting import jacobian_threads, set_jacobian_threads
 from ..io.arguments import optional_workers, positive_numbers, real_number, require_model, whole_number
+from ..numerics.shooting import jacobian_threads, set_jacobian_threads
 from .energy import NoPeriodicState, no_periodic_state
 from .harmonic import MIN_SAMPLES, _check_protocol, characterize, temperature_bound
 from .progress import ProgressBar
@@ -317,7 +317,8 @@ def _stop_pool(ex: ProcessPoolExecutor) -> None:
 
 
 def run_tasks(fn, tasks, size, failed, *, executor=None, workers=1, progress=True, warm=None, label="sweep"):
-    """The sweep executors for any chains (e.g. :func:`airspring.vehicle.response`): :func:`_run_all` with a progress bar.
+    """The sweep executors for any chains (e.g. :func:`airspring.vehicle.response`): :func:`_run_all` with a progress
+    bar.
 
     ``fn(*task)`` returns the rows of one task (a module-level function, so that it pickles);
     ``size(task)`` its number of points; ``failed(task, exc)`` the rows of a task whose worker died.
@@ -345,7 +346,8 @@ NO_STATE = ("runaway", "implausible")
 
 
 def warm_chain(solve, frequencies, n_positive, base):
-    """One warm-started chain of frequencies (in the order given) for any periodic analysis; never raises for a failing point.
+    """One warm-started chain of frequencies (in the order given) for any periodic analysis; never raises for a
+    failing point.
 
     ``solve(f, x_guess)`` returns ``(row, state)``: the row of the table and the periodic state
     to warm-start the next point (``None`` when the point did not converge). Each point starts
@@ -417,7 +419,8 @@ def _retry(row) -> bool:
 
 
 def _point(solve, f, base, guess):
-    """``solve`` one point -> (row with ``base(f)``, ``substeps`` 0 and ``error``, state); an error is kept in the row."""
+    """``solve`` one point -> (row with ``base(f)``, ``substeps`` 0 and ``error``, state); an error is kept in the
+    row."""
     try:
         row, state = solve(f, guess)
     except POINT_ERRORS as exc:

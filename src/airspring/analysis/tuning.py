@@ -18,7 +18,8 @@ __all__ = ["TuningPoint", "tuning_point"]
 
 @dataclass(frozen=True)
 class TuningPoint:
-    """``frequency`` [Hz] of the largest ``wd`` [J]; ``cdyn`` [N/m] there; ``converged`` if every point did and the bracket closed."""
+    """``frequency`` [Hz] of the largest ``wd`` [J]; ``cdyn`` [N/m] there; ``converged`` if every point did and the
+    bracket closed."""
 
     frequency: float
     wd: float

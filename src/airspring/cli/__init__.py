@@ -18,7 +18,6 @@ from typing import Annotated
 
 import typer
 
-
 # A process that has loaded numba's compiled code spends 0.2-0.5 s in the final garbage collection
 # at exit; frozen objects are left out of it.
 atexit.register(gc.freeze)

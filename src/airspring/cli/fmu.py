@@ -41,6 +41,7 @@ def fmu(config: Config,
         check_out_file(out, "lfd.fmu")
         model = load_model(config)
         import importlib.util
+
         from ..fmu import FMI_VERSIONS, build_fmu
         package = FMI_VERSIONS[fmi].package
         if importlib.util.find_spec(package) is None:

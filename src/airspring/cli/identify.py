@@ -13,8 +13,20 @@ from typing import Annotated, Optional
 import typer
 
 from .options import Out
-from .support import (NOT_OK_EXIT, check_out_dir, console, counting, dumps, fail, note, num, positive, table,
-                      user_errors, write_outputs)
+from .support import (
+    NOT_OK_EXIT,
+    check_out_dir,
+    console,
+    counting,
+    dumps,
+    fail,
+    note,
+    num,
+    positive,
+    table,
+    user_errors,
+    write_outputs,
+)
 
 __all__ = ["register", "analyze", "fit_dma", "fit_pleat", "fit_lfd", "fit_figure8"]
 
@@ -126,7 +138,8 @@ def fit_dma(path: Annotated[Path, typer.Argument(metavar="FILE", show_default=Fa
         out_c.print(f"{fit.n_branches} branch{'' if fit.n_branches == 1 else 'es'} (corrected Akaike criterion), "
                     f"elastic stiffness "
                     f"{num(fit.elastic_stiffness * 1e-3, 5)} N/mm; fit error: storage stiffness "
-                    f"{num(100 * fit.storage_rms_error, 3)} % RMS, loss angle {num(fit.loss_angle_rms_error_deg, 3)} deg RMS; "
+                    f"{num(100 * fit.storage_rms_error, 3)} % RMS, "
+                    f"loss angle {num(fit.loss_angle_rms_error_deg, 3)} deg RMS; "
                     f"residual/noise {num(fit.noise_ratio, 3)} (stated noise {num(100 * fit.storage_noise, 2)} %, "
                     f"{num(fit.loss_angle_noise_deg, 2)} deg)")
         for text in fit.notes:
@@ -161,12 +174,15 @@ def fit_pleat(path: Annotated[Path, typer.Argument(metavar="DIR", show_default=F
         out_c = console()
         out_c.print(table(_label(synthetic, f"Masing elements fitted to {path}"),
                           ["stiffness N/mm", "slip force N", "slip at mm"], rows, right=(0, 1, 2)))
-        out_c.print(f"spring {num(fit.spring_stiffness * 1e-3, 5)} N/mm; force residual {num(fit.residual_rms, 3)} N RMS "
+        out_c.print(f"spring {num(fit.spring_stiffness * 1e-3, 5)} N/mm; "
+                    f"force residual {num(fit.residual_rms, 3)} N RMS "
                     f"(noise {num(fit.noise, 3)} N)")
         tb = fit.table
-        out_c.print(table("per record", ["amplitude mm", "c_dyn meas N/mm", "c_dyn fit N/mm", "W_d meas J", "W_d fit J"],
-                          [[num(r["amplitude_mm"], 4), num(r["cdyn_measured_n_per_mm"], 5), num(r["cdyn_fitted_n_per_mm"], 5),
-                            num(r["wd_measured_j"], 4), num(r["wd_fitted_j"], 4)] for _, r in tb.iterrows()],
+        out_c.print(table("per record",
+                          ["amplitude mm", "c_dyn meas N/mm", "c_dyn fit N/mm", "W_d meas J", "W_d fit J"],
+                          [[num(r["amplitude_mm"], 4), num(r["cdyn_measured_n_per_mm"], 5),
+                            num(r["cdyn_fitted_n_per_mm"], 5), num(r["wd_measured_j"], 4), num(r["wd_fitted_j"], 4)]
+                           for _, r in tb.iterrows()],
                           right=(0, 1, 2, 3, 4)))
         if out is not None:
             frag = _fragment_text(fit.to_toml_fragment(), f"bellows fitted to the pleat test {path}")
@@ -178,7 +194,8 @@ def fit_pleat(path: Annotated[Path, typer.Argument(metavar="DIR", show_default=F
 
 
 def _pleat(path: Path, dma: Optional[Path]):
-    """Fit the pleat tests of ``path`` (the good ones; the bad ones named on stderr) -> (fit, synthetic, DMA fit, problems)."""
+    """Fit the pleat tests of ``path`` (the good ones; the bad ones named on stderr) -> (fit, synthetic, DMA fit,
+    problems)."""
     from ..analysis.records import analyze_record
     from ..identification.dma import fit_maxwell_record
     from ..identification.pleat import fit_masing
@@ -324,8 +341,8 @@ def fit_figure8(config: Annotated[Path, typer.Argument(metavar="CONFIG", show_de
     with user_errors():
         check_out_dir(out, CALIBRATION_FILES)
         from ..identification.calibration import bellows_nuisance, calibrate
-        from ..vehicle.config import load_config
         from ..physics.elements import Coulomb, Spring
+        from ..vehicle.config import load_config
         model = load_config(config).replace(elements=())
         records, problems = _analyze_good_records(rig)
         fit, _, dma_fit, bad_pleat = _pleat(pleat, dma)
@@ -388,7 +405,8 @@ def _missing_hint(model) -> str:
 
 
 def _write_calibrations(out, results, synthetic, config):
-    """figure8.png (dense curves, computed first), the tables and calibrated.toml (the first result's complete model)."""
+    """figure8.png (dense curves, computed first), the tables and calibrated.toml (the first result's complete
+    model)."""
     from ..identification.calibration import simulated_curves
     from ..plotting_records import plot_calibration
     title = _label(synthetic, "Figure 8: measured and simulated dynamic stiffness")

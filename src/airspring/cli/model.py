@@ -6,8 +6,7 @@ from typing import Annotated
 import typer
 
 from .options import DEFAULT_AMPLITUDES_MM, Amplitudes, Config, amplitudes, load_model
-from .support import (admissible_amplitude, console, describe_model, dumps, fail, note, num, table,
-                      user_errors)
+from .support import admissible_amplitude, console, describe_model, dumps, fail, note, num, table, user_errors
 
 __all__ = ["check", "linear", "register"]
 
@@ -65,7 +64,8 @@ def _summary_for(model, amplitude):
         except DescribingFunctionRangeError as exc:
             if exc.amplitude is None:
                 raise
-            bad = min(amps, key=lambda a: abs(a - exc.amplitude * 1e3))
+            at_mm = exc.amplitude * 1e3
+            bad = min(amps, key=lambda a: abs(a - at_mm))
             amps.remove(bad)
             dropped.append(f"{num(bad)} mm ({exc.reason.split(':')[-1].strip()})")
     text = f"no --amplitude given: the default amplitudes {', '.join(num(a) for a in DEFAULT_AMPLITUDES_MM)} mm"

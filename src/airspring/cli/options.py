@@ -42,7 +42,8 @@ Fmin = Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest freq
 Fmax = Annotated[Optional[float], _opt("--fmax", metavar="HZ", help="Highest frequency in Hz (included).")]
 Points = Annotated[Optional[int], _opt("--points", metavar="N", help="Log-spaced frequencies from fmin to fmax.")]
 Frequencies = Annotated[Optional[list[float]], _opt("--frequency", "-f", metavar="HZ",
-                                                     help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points).")]
+                                                     help="Frequency in Hz (repeatable; "
+                                                          "instead of --fmin/--fmax/--points).")]
 Workers = Annotated[Optional[int], _opt("--workers", metavar="N", help="Local worker processes (default: all cores).")]
 Scheduler = Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
                                           help="Address of a dask.distributed scheduler to run on.")]

@@ -8,10 +8,43 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (Amplitudes, Config, Cycles, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt,
-                      amplitudes, dask_executor, frequencies, load_model, workers_option)
-from .support import (NOT_OK_EXIT, check_out_dir, check_stroke, console, cycles_option, distinct, dumps, fail, finite,
-                      integration_text, note, num, positive, protocol_text, table, user_errors, write_outputs)
+from .options import (
+    Amplitudes,
+    Config,
+    Cycles,
+    Fmax,
+    Fmin,
+    Frequencies,
+    Out,
+    Points,
+    Scheduler,
+    Workers,
+    _opt,
+    amplitudes,
+    dask_executor,
+    frequencies,
+    load_model,
+    workers_option,
+)
+from .support import (
+    NOT_OK_EXIT,
+    check_out_dir,
+    check_stroke,
+    console,
+    cycles_option,
+    distinct,
+    dumps,
+    fail,
+    finite,
+    integration_text,
+    note,
+    num,
+    positive,
+    protocol_text,
+    table,
+    user_errors,
+    write_outputs,
+)
 
 __all__ = ["harmonic", "sweep", "simulate", "register"]
 
@@ -152,7 +185,8 @@ def sweep(config: Config, amplitude: Amplitudes = None,
                  f"configuration with a valve sized by its area (kind = \"orifice\")")
         check_stroke(model, amps, off)
         executor = dask_executor(stack, scheduler)
-        from ..analysis.sweep import SweepResult, sweep as run_sweep
+        from ..analysis.sweep import SweepResult
+        from ..analysis.sweep import sweep as run_sweep
         what = protocol_text(cycles)
         note(f"sweeping {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} ({what}) ...")

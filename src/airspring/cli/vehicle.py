@@ -9,10 +9,36 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (Amplitudes, Config, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt, amplitudes,
-                      dask_executor, frequencies, workers_option)
-from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, integration_text, note, num, positive, table,
-                      user_errors, write_outputs)
+from .options import (
+    Amplitudes,
+    Config,
+    Fmax,
+    Fmin,
+    Frequencies,
+    Out,
+    Points,
+    Scheduler,
+    Workers,
+    _opt,
+    amplitudes,
+    dask_executor,
+    frequencies,
+    workers_option,
+)
+from .support import (
+    NOT_OK_EXIT,
+    check_out_dir,
+    console,
+    dumps,
+    fail,
+    integration_text,
+    note,
+    num,
+    positive,
+    table,
+    user_errors,
+    write_outputs,
+)
 
 __all__ = ["response", "ride", "register", "read_road_csv"]
 
@@ -45,9 +71,9 @@ def response(config: Config, amplitude: Amplitudes = None,
              cycles: Annotated[Optional[int], _opt("--cycles", metavar="N",
                                                    help="Warm-up cycles before the shooting "
                                                         "(default: the configuration's solver.warmup_cycles).")] = None,
-             down: Annotated[bool, typer.Option("--down", help="Warm-start the frequencies from the highest down (a sweep "
-                                                       "down: where the resonance has two periodic states, the "
-                                                       "lower branch).")] = False,
+             down: Annotated[bool, typer.Option("--down", help="Warm-start the frequencies from the highest down "
+                                                       "(a sweep down: where the resonance has two periodic states, "
+                                                       "the lower branch).")] = False,
              workers: Workers = None, scheduler: Scheduler = None,
              speed: Annotated[Optional[float], _opt("--speed", metavar="KMH",
                                                     help="Full car: driving speed in km/h (the rear wheels meet "
@@ -220,7 +246,8 @@ def ride(config: Config,
         if seat is not None:
             fail(f"--seat {seat}: a seat point is for a full car ([vehicle] kind = \"full\"); {config} is a "
                  "quarter car")
-        from ..vehicle.dynamics import RIDE_OUTPUT_RATE, RideStopped, ride as run_ride
+        from ..vehicle.dynamics import RIDE_OUTPUT_RATE, RideStopped
+        from ..vehicle.dynamics import ride as run_ride
         duration = profile.length / v
         if duration * RIDE_OUTPUT_RATE < 1:     # the ride needs two output samples at least
             fail(f"--road {road} ({num(profile.length, 4)} m) at --speed {num(speed)} km/h: the ride lasts "

@@ -11,7 +11,7 @@ from typing import Annotated, Optional
 import typer
 
 from .options import MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, out_path, workers_option
-from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
+from .support import check_out_dir, console, dumps, fail, note, num, positive, table, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
 
@@ -32,8 +32,10 @@ def optimize(config: Config,
                                        help="Directory for the output files.")],
              objective: Annotated[Optional[list[str]], _opt(
                  "--objective", metavar="NAME",
-                 help="comfort, road_holding or judder (repeatable, at least two; default comfort and judder).")] = None,
-             population: Annotated[int, _opt("--population", metavar="N", help="NSGA-II population (default 12).")] = 12,
+                 help="comfort, road_holding or judder "
+                      "(repeatable, at least two; default comfort and judder).")] = None,
+             population: Annotated[int, _opt("--population", metavar="N",
+                                             help="NSGA-II population (default 12).")] = 12,
              generations: Annotated[int, _opt("--generations", metavar="N",
                                               help="Generations (default 5): population x generations designs.")] = 5,
              judder_amplitude: Annotated[float, _opt("--judder-amplitude", metavar="MM",
@@ -57,6 +59,7 @@ def optimize(config: Config,
         if not 2 <= judder_points <= MAX_POINTS:
             fail(f"--judder-points = {judder_points}: expected 2 to {MAX_POINTS} frequencies")
         import numpy as np
+
         from ..vehicle.optimize import JUDDER_BAND_HZ
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
         executor = dask_executor(stack, scheduler)
@@ -65,7 +68,8 @@ def optimize(config: Config,
              f"objectives {', '.join(args['objectives'])} ...")
         result = run(args["base"], args["variables"], args["road"], speed / 3.6, objectives=args["objectives"],
                      population=population, generations=generations, judder_amplitude=judder_amplitude * 1e-3,
-                     judder_frequencies=freqs, seed=seed, executor=executor, workers=workers, progress=True, source=str(config))
+                     judder_frequencies=freqs, seed=seed, executor=executor, workers=workers, progress=True,
+                     source=str(config))
         _report(result)
         write_outputs(out, _writers(result, config))
         note(f"wrote {out}/pareto.csv, evaluations.csv, pareto.png, summary.json and "
@@ -75,10 +79,10 @@ def optimize(config: Config,
 def _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude, seed,
              workers, scheduler) -> dict:
     """All options checked and the inputs loaded, before any computation."""
-    from ..vehicle.design import parse_vary
     from ..io.errors import ConfigError
     from ..io.quantities import load_toml
     from ..vehicle.config import build_quarter_car
+    from ..vehicle.design import parse_vary
     from ..vehicle.optimize import DEFAULT_OBJECTIVES, _objectives
     from ..vehicle.road import read_road
     positive("--speed", speed, "km/h")

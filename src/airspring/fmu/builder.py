@@ -38,7 +38,8 @@ class _Version:
     def script(self, inputs: str) -> str:
         return (f'"""airspring LFD force element ({self.label} co-simulation, built by {self.package})."""\n'
                 f"from {self.package} import {self.base}\n"
-                f"from airspring.fmu.{self.slave.rsplit('.', 1)[0]} import {self.slave.rsplit('.', 1)[1]}, pin_module\n\n"
+                f"from airspring.fmu.{self.slave.rsplit('.', 1)[0]} "
+                f"import {self.slave.rsplit('.', 1)[1]}, pin_module\n\n"
                 f"pin_module(__name__)\n\n\n"
                 f"class {MODEL_IDENTIFIER}({self.slave.rsplit('.', 1)[1]}, {self.base}):\n"
                 f'    """The LFD of resources/{CONFIG_RESOURCE}."""\n\n'

@@ -234,7 +234,8 @@ class LFDCore(ABC):
                     v.append(self._parameter(f"valve_{k}_{field}", unit, f"valve {k} ({valve.kind}): {what}",
                                              getattr(valve, field), check))
         v.append(self._parameter("heat_transfer_coefficient", "W/(m2.K)",
-                                 "wall heat-transfer coefficient h of every chamber", m.heat_transfer_coefficient, _nonneg))
+                                 "wall heat-transfer coefficient h of every chamber", m.heat_transfer_coefficient,
+                                 _nonneg))
         v.append(self._parameter("initial_pressure", "Pa", "absolute pressure of every chamber at rest at z = 0 "
                                  "(unless level_to_load)", m.initial_pressure, _positive, "fixed"))
         v.append(self._parameter("load", "N", "static load carried at z = 0; sets the initial pressure when "

@@ -48,9 +48,9 @@ class LFDSlave(LFDCore, Fmi2Slave):
     def do_step(self, current_time, step_size):
         return self._step(current_time, step_size)
 
-    def to_xml(self, model_options=dict()) -> Element:
+    def to_xml(self, model_options=None) -> Element:
         """pythonfmu's model description plus units (``UnitDefinitions``) and ``InitialUnknowns`` (the outputs)."""
-        root = super().to_xml(model_options)
+        root = super().to_xml({} if model_options is None else model_options)
         units = Element("UnitDefinitions")
         for name in sorted(set(self._units.values())):
             u = SubElement(units, "Unit", {"name": name})

@@ -1,7 +1,7 @@
 """The FMI 3.0 co-simulation slave of an LFD (pythonfmu3): :class:`~airspring.fmu.core.LFDCore` in FMI 3 types."""
 from __future__ import annotations
 
-from pythonfmu3 import Boolean, Fmi3Causality, Fmi3Slave, Fmi3Variability, Float64
+from pythonfmu3 import Boolean, Float64, Fmi3Causality, Fmi3Slave, Fmi3Variability
 from pythonfmu3.default_experiment import DefaultExperiment
 from pythonfmu3.enums import Fmi3Status
 from pythonfmu3.unit import Unit

@@ -1,4 +1,5 @@
-r"""Generalized Maxwell model (Prony series) from a DMA of the bellows rubber (docs/model.md, section 6; paper section 5).
+r"""Generalized Maxwell model (Prony series) from a DMA of the bellows rubber (docs/model.md, section 6; paper
+section 5).
 
 The storage and loss stiffness of a generalized Maxwell model,
 
@@ -27,7 +28,8 @@ weighted residual sum :math:`\chi^2` compares the fit with the stated noise:
 :attr:`MaxwellFit.noise_ratio` :math:`=\sqrt{\chi^2/\nu}` is about 1 for a fit that reaches it.
 
 Branches of zero stiffness (below 1e-9 of the total: round-off) are dropped. The individual
-:math:`c_k, \tau_k` are not unique (the Prony problem is ill-conditioned); :math:`K'(f)` and :math:`K''(f)` inside the measured window are.
+:math:`c_k, \tau_k` are not unique (the Prony problem is ill-conditioned); :math:`K'(f)` and :math:`K''(f)` inside
+the measured window are.
 
 References
 ----------
@@ -378,7 +380,8 @@ def fit_maxwell(frequency_hz, storage_n_per_m, loss_angle_rad, n_per_decade: flo
         _, chi2, lt, x = min(allowed, key=lambda c: aicc(c[1], 2 * c[0] + 1, n_eq))
         if candidates[0][0] > limit:
             why = "max_branches" if max_branches is not None else \
-                f"{f.size} frequencies ({n_eq} numbers) allow at most {limit} (2 per branch + 1 at most half the numbers)"
+                (f"{f.size} frequencies ({n_eq} numbers) allow at most {limit} "
+                 f"(2 per branch + 1 at most half the numbers)")
             notes.append(f"branches limited by the data: {why}; the dense-grid fit had {candidates[0][0]}, "
                          f"{lt.size} kept" + (f" ({best[0]} would fit best)" if best[0] > limit else ""))
         candidates = [(n, c2, aicc(c2, 2 * n + 1, n_eq)) for n, c2, _, _ in candidates]

@@ -42,9 +42,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from .._jit import compiled
 from scipy.optimize import nnls
 
+from .._jit import compiled
 from ..analysis.loops import loop_characteristics
 from ..analysis.records import analyze_record
 from ..io.records import Record, RecordError, read_record
@@ -244,7 +244,7 @@ class MasingFit:
             ax.grid(True, which="both", alpha=0.3)
             ax.legend()
         ax2.set_yscale("log")
-        for name, z, fm, ff in self.loops:
+        for _name, z, fm, ff in self.loops:
             line, = ax3.plot(z * 1e3, fm, ".", ms=1.5)
             ax3.plot(z * 1e3, ff, "-", lw=0.8, color=line.get_color())
         ax3.set_xlabel("compression z [mm]")

@@ -15,14 +15,14 @@ its errors) and :func:`format_toml` (dict to text), used by :mod:`airspring.io.c
 """
 from __future__ import annotations
 
-from decimal import Decimal
 import functools
 import json
 import math
 import numbers
-from pathlib import Path
 import re
 import tomllib
+from decimal import Decimal
+from pathlib import Path
 from typing import Any
 
 from .errors import ConfigError, toml_inline

@@ -11,8 +11,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..numerics.kernels import QUARTER_CAR, pack
 from ..io.arguments import require_instance
+from ..numerics.kernels import QUARTER_CAR, pack
 from ..physics.constants import STANDARD_GRAVITY
 from . import parameters
 
@@ -167,7 +167,8 @@ def _volume_limits(lfd):
     from scipy.optimize import brentq
     lo, hi = -1.0, 1.0
     for c in lfd.chambers:
-        f = lambda z: c.volume_at(z) - MIN_VOLUME_FRACTION * c.volume   # noqa: E731
+        def f(z, c=c):
+            return c.volume_at(z) - MIN_VOLUME_FRACTION * c.volume
         for sgn in (1.0, -1.0):
             edge = sgn * 1.0
             if f(edge) < 0:

@@ -2,9 +2,9 @@ r"""Ride comfort: the ISO 2631-1 frequency weightings of whole-body vibration.
 
 A person seated on the body of a car feels the body acceleration through a frequency
 weighting: ``"Wk"`` for the vertical (z) direction at the seat, ``"Wd"`` for the horizontal
-(x, y) directions, ``"We"`` for the rotations (roll, pitch, yaw; ISO 2631-1 Table A.2). Each weighting is the product of four analog filters (ISO 2631-1 Annex A,
-the same parameters in ISO 8041 Table 4), in the Laplace variable :math:`p = j 2\pi f`,
-:math:`\omega_i = 2\pi f_i`:
+(x, y) directions, ``"We"`` for the rotations (roll, pitch, yaw; ISO 2631-1 Table A.2). Each weighting is the
+product of four analog filters (ISO 2631-1 Annex A, the same parameters in ISO 8041 Table 4), in the Laplace
+variable :math:`p = j 2\pi f`, :math:`\omega_i = 2\pi f_i`:
 
 band limiting, a 2nd-order Butterworth high-pass at :math:`f_1` and low-pass at :math:`f_2`,
 

@@ -151,7 +151,7 @@ def build_quarter_car(data: dict, source: str = "<dict>"):
     except ConfigError as exc:
         raise exc.with_source(source) from exc.__cause__
     try:
-        car.equilibrium_compression
+        _ = car.equilibrium_compression
     except ValueError as exc:
         init = data.get("initial", {})
         key = "initial.load" if "load" in init else "initial.pressure"

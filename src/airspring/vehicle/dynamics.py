@@ -32,18 +32,17 @@ from typing import Sequence
 
 import numpy as np
 
-from .car import STANDARD_GRAVITY, QuarterCar, settled_masses
-from ..excitation import Harmonic
-from ..numerics.kernels import output_fields
-from ..numerics.shooting import floquet_multipliers, periodic_steady_state
-from ..io.arguments import optional_workers, positive_numbers, real_number, whole_number
-from .car import require_car
-from .road import require_road
-from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
 from ..analysis.energy import NoPeriodicState, no_periodic_state, period_balance
 from ..analysis.harmonic import temperature_bound
 from ..analysis.progress import ProgressBar
 from ..analysis.thermal import MAX_TEMPERATURE
+from ..excitation import Harmonic
+from ..io.arguments import optional_workers, positive_numbers, real_number, whole_number
+from ..numerics.kernels import output_fields
+from ..numerics.shooting import floquet_multipliers, periodic_steady_state
+from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
+from .car import STANDARD_GRAVITY, QuarterCar, require_car, settled_masses
+from .road import require_road
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL",
@@ -172,9 +171,9 @@ class RideResult:
 
     def plot(self, path=None, title=None):
         """Welch PSDs (scipy.signal.welch) of the body acceleration and the wheel load; returns the Figure."""
-        from scipy import signal
-        from matplotlib.figure import Figure
         from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+        from scipy import signal
         fs = self.fs
         nper = int(min(len(self.time), max(256, 2 ** int(np.log2(max(len(self.time) // 8, 2))))))
         fa, pa = signal.welch(self.body_accel, fs=fs, nperseg=nper)
@@ -548,8 +547,10 @@ def _response_solve(car, amplitude, warmup, max_temperature, f, x_guess):
 def _response_chain(car, amplitude, frequencies, warmup, max_temperature=MAX_TEMPERATURE):
     """Worker: one warm-started chain of frequencies (:func:`~airspring.analysis.sweep.warm_chain`)."""
     from functools import partial
+
     from ..analysis.sweep import warm_chain
-    return warm_chain(partial(_response_solve, car, amplitude, warmup, max_temperature), frequencies, 2 * car.lfd.n_chambers,
+    return warm_chain(partial(_response_solve, car, amplitude, warmup, max_temperature), frequencies,
+                      2 * car.lfd.n_chambers,
                       partial(_response_base, amplitude))
 
 
@@ -585,12 +586,13 @@ class ResponseResult:
         return out
 
     def plot(self, path=None, title=None):
-        """Body, wheel and stroke transmissibilities and the wheel-load ratio over log frequency, one curve per amplitude.
+        """Body, wheel and stroke transmissibilities and the wheel-load ratio over log frequency, one curve per
+        amplitude.
 
         Points that did not converge are drawn as open markers.
         """
-        from matplotlib.figure import Figure
         from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
         fig = Figure(figsize=(9, 7))
         FigureCanvasAgg(fig)
         axes = fig.subplots(2, 2, sharex=True).ravel()
@@ -673,6 +675,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     (True, ['road_amplitude_mm', 'frequency_hz', 'body_gain'])
     """
     import pandas as pd
+
     from ..analysis.sweep import _chunks, default_workers, run_tasks
     require_car(car)
     freqs = positive_numbers(frequencies, "frequencies", "Hz")
@@ -681,7 +684,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         whole_number(cycles, "cycles", 0)
     workers = optional_workers(workers)
     max_temperature = temperature_bound(max_temperature)
-    car.equilibrium_compression   # raises early if the LFD cannot carry the body
+    _ = car.equilibrium_compression   # raises early if the LFD cannot carry the body
     if direction not in ("up", "down"):
         raise ValueError(f"direction = {direction!r}: expected 'up' or 'down'")
     sorted_f = sorted(freqs, reverse=direction == "down")

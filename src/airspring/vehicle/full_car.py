@@ -132,7 +132,8 @@ class FullCar:
 
     def check_equilibrium(self) -> None:
         """ValueError unless each LFD carries its corner's load at z = 0 (it is levelled on it)."""
-        for where, axle, load in (("front", self.front, self.corner_loads[0]), ("rear", self.rear, self.corner_loads[1])):
+        for where, axle, load in (("front", self.front, self.corner_loads[0]),
+                                  ("rear", self.rear, self.corner_loads[1])):
             force = axle.lfd.static_force(0.0)
             if not abs(force - load) <= LEVEL_RTOL * load:
                 raise ValueError(f"vehicle.{where}.lfd: the LFD carries {force:.6g} N at z = 0, its corner's static "
@@ -156,8 +157,8 @@ class FullCar:
         """
         g, G = self.gravity, self.strut_kinematics()
         K = np.zeros((7, 7))
-        for axle, (l, r) in ((self.front, (0, 1)), (self.rear, (2, 3))):
-            d = G[l] - G[r]
+        for axle, (left, right) in ((self.front, (0, 1)), (self.rear, (2, 3))):
+            d = G[left] - G[right]
             K += axle.anti_roll_stiffness * np.outer(d, d)      # the bar: energy k (z_l - z_r)^2 / 2
         mf, mr = self.front.wheel_mass, self.rear.wheel_mass
         axles = (self.front, self.front, self.rear, self.rear)

@@ -19,7 +19,8 @@ Objectives (all minimized; :data:`OBJECTIVES`):
 
 A design is *valid* when its ride ran and every point of its judder response converged (residual
 below :data:`JUDDER_RESIDUAL_TOL`; the count of points the engine flags as unconverged and the
-largest residual are columns of the evaluations); invalid designs are infeasible for NSGA-II (a constraint) and never enter the Pareto set.
+largest residual are columns of the evaluations); invalid designs are infeasible for NSGA-II (a constraint) and
+never enter the Pareto set.
 
 References
 ----------
@@ -36,10 +37,11 @@ from typing import Sequence
 
 import numpy as np
 
-from .design import DesignVariable, get_value, set_value
 from ..io.errors import did_you_mean
+from .design import DesignVariable, get_value, set_value
 
-__all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design", "optimize",
+__all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design",
+           "optimize",
            "OptimizationResult", "non_dominated", "knee_index"]
 
 #: the band of the judder objective [Hz] (the wheel-hop resonance and around it)
@@ -161,6 +163,7 @@ def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS
     halving the spacing there.
     """
     import pandas as pd
+
     from .dynamics import response
     table = response(car, [amplitude], sorted(frequencies), workers=1, progress=False).table
     for _ in range(refinements):

@@ -46,7 +46,8 @@ QUARTER_CAR = (
 FULL_CAR = (
     Parameter("body_mass", "kg", None, ">0", "sprung mass of the whole body"),
     Parameter("pitch_inertia", "kg*m^2", None, ">0", "body's moment of inertia about the lateral axis through its CG"),
-    Parameter("roll_inertia", "kg*m^2", None, ">0", "body's moment of inertia about the longitudinal axis through its CG"),
+    Parameter("roll_inertia", "kg*m^2", None, ">0",
+              "body's moment of inertia about the longitudinal axis through its CG"),
     Parameter("wheelbase", "m", None, ">0", "distance of the axles"),
     Parameter("cg_to_front_axle", "m", None, ">0", "distance of the centre of gravity behind the front axle"),
     Parameter("gravity", "m/s^2", STANDARD_GRAVITY, ">0", "acceleration of gravity"),

@@ -578,8 +578,9 @@ def read_road(path) -> SampledRoad:
 
 def _road_columns(path, head: bytes) -> tuple:
     """:data:`ROAD_COLUMNS` or :data:`TRACK_COLUMNS`, by the header line of the file (its first 64 KiB)."""
-    from ..io.records import RecordError
     import csv
+
+    from ..io.records import RecordError
     names = []
     for line in head.decode("utf-8-sig", errors="ignore").splitlines():
         if line.strip() and not line.strip().startswith("#"):
