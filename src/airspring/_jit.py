@@ -52,7 +52,7 @@ def _use_source_keyed_cache() -> None:
         (target / ".writable").touch()
     except (OSError, RuntimeError, KeyError):   # no home directory, or nothing writable there
         return
-    numba.config.CACHE_DIR = str(target)
+    numba.config.CACHE_DIR = str(target)   # type: ignore[attr-defined]  # set by numba.config at import
 
 
 _use_source_keyed_cache()
@@ -61,7 +61,7 @@ _use_source_keyed_cache()
 def kernels_cached() -> bool | None:
     """Whether the integrator's compiled code is in the cache (False: the first computation compiles it, a
     minute or two); None where it cannot be told (numba's default cache next to the sources)."""
-    where = numba.config.CACHE_DIR
+    where = numba.config.CACHE_DIR   # type: ignore[attr-defined]
     if not where or not Path(where).is_dir():
         return None
     return any(Path(where).rglob("rosenbrock.integrate-*.nbi"))

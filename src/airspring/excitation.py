@@ -13,7 +13,7 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -253,6 +253,7 @@ class Tracks:
 
     time: np.ndarray
     displacements: tuple
+    _tracks: tuple = field(init=False, repr=False, compare=False)   # the Sampled splines, made from the two above
 
     def __post_init__(self):
         tracks = tuple(Sampled(self.time, d) for d in self.displacements)

@@ -33,8 +33,8 @@ class CoupledResult(HistoryResult):
     """A :class:`~airspring.analysis.history.HistoryResult` with the base and mass motion [m] and the integrator's
     effort."""
 
-    base: np.ndarray = field(default=None, repr=False)
-    x: np.ndarray = field(default=None, repr=False)
+    base: np.ndarray | None = field(default=None, repr=False)
+    x: np.ndarray | None = field(default=None, repr=False)
     mass: float = 0.0
     weight: float = 0.0
     rejected: int = 0

@@ -159,7 +159,7 @@ class ForceElement:
         self._hist[-1] = z0
         self._t, self._z, self._zdot, self._h = float(t0), float(z0), float(zdot0), 0.0
         self._previous = (np.nan, np.nan, np.nan)
-        self._before = None
+        self._before: ForceElementState | None = None
         #: an input farther than this [m] from the predicted end of the last step makes
         #: :meth:`step_extrapolated` redo that step onto the input (see there)
         self.correction_tolerance = 1e-6 * self.length_scale
@@ -323,7 +323,8 @@ class ForceElement:
     def from_bytes(self, data: bytes) -> ForceElementState:
         """The state serialized by :meth:`to_bytes` (pass it to :meth:`restore`); ValueError if it is not one."""
         a = np.frombuffer(data, dtype=float) if len(data) % 8 == 0 else np.zeros(0)
-        states, pos = [], 0
+        states: list[ForceElementState] = []
+        pos = 0
         while pos < len(a) and len(states) < 2:
             if len(a) - pos < _HEAD or a[pos] != _MAGIC or len(a) - pos < _HEAD + int(a[pos + 1]) + int(a[pos + 2]):
                 break

@@ -93,8 +93,8 @@ class HarmonicResult(HistoryResult):
     iterations: int
     energy_drift: float
     wd_loop: float = 0.0
-    state: np.ndarray = field(default=None, repr=False)
-    jacobian: np.ndarray = field(default=None, repr=False)
+    state: np.ndarray | None = field(default=None, repr=False)
+    jacobian: np.ndarray | None = field(default=None, repr=False)
     periods: int = 0
     valid: bool = True
     validity: str = ""

@@ -84,7 +84,7 @@ def chamber_groups(model) -> np.ndarray:
         a, b = root(v.between[0]), root(v.between[1])
         if a != b:
             parent[max(a, b)] = min(a, b)
-    labels = {}
+    labels: dict[int, int] = {}
     return np.array([labels.setdefault(root(i), len(labels)) for i in range(n)], dtype=np.int32)
 
 

@@ -660,7 +660,8 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
     cd = np.array([c.cdyn for c in loops])
     wd = np.array([c.wd for c in loops])
     sigma = _force_noise(fc)
-    wd_scale = max(abs(float(wd.mean())), 0.01 * np.pi * sine.amplitude * np.mean([c.f_amplitude for c in loops]))
+    wd_scale = max(abs(float(wd.mean())),
+                   0.01 * np.pi * sine.amplitude * float(np.mean([c.f_amplitude for c in loops])))
     drift = False
     if len(loops) > 1:
         s_cd, s_wd = _noise_scatter(zc, fc, sine.amplitude, sigma)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
@@ -23,6 +23,9 @@ from .energy import NoPeriodicState, no_periodic_state
 from .harmonic import MIN_SAMPLES, _check_protocol, characterize, temperature_bound
 from .progress import ProgressBar
 from .thermal import MAX_TEMPERATURE
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["COLUMNS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area", "default_workers",
            "run_tasks", "warm_chain", "end_with_parent"]
@@ -79,7 +82,7 @@ class SweepResult:
     (Figure 6a) or, for :func:`valve_area_sweep`, the valve area (Figure 6b).
     """
 
-    table: "object"  # pandas.DataFrame
+    table: pd.DataFrame
     group: str = "amplitude_mm"
 
     def to_pandas(self):

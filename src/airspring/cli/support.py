@@ -261,7 +261,7 @@ class _FittedTable:
             return [every]
         keys, rest = every[:self.key], every[self.key:]
         groups = [rest[i:i + self.group] for i in range(0, len(rest), self.group)]
-        out = []
+        out: list[list] = []
         for g in groups:
             if out and fits(out[-1] + g):
                 out[-1] = out[-1] + g
@@ -479,7 +479,7 @@ def check_out_file(out: Path, example: str) -> Path:
     return target
 
 
-def write_outputs(out: Path, writers: dict[str, Callable[[Path], None]]) -> list[Path]:
+def write_outputs(out: Path, writers: dict[str, Callable[[Path], object]]) -> list[Path]:
     """Write every file of ``writers`` (name -> function(path)) into ``out``, all or nothing.
 
     The files are written into a fresh temporary directory next to ``out``, which is then

@@ -105,7 +105,7 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
     if isinstance(base, dict) and "name" not in base:
         base = {"name": Path(config).stem, **base}
     build_quarter_car(base, str(config))
-    variables = []
+    variables: list = []
     for text in vary:
         try:
             v = parse_vary(text, base)

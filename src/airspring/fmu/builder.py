@@ -98,8 +98,8 @@ def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
     if out.suffix != ".fmu":
         raise ValueError(f"{out}: expected a file name ending in .fmu")
     out.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix="airspring_fmu_") as tmp:
-        tmp = Path(tmp)
+    with tempfile.TemporaryDirectory(prefix="airspring_fmu_") as tmp_name:
+        tmp = Path(tmp_name)
         src, res = tmp / "src", tmp / "res"
         src.mkdir()
         res.mkdir()

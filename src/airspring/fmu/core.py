@@ -183,7 +183,8 @@ class LFDCore(ABC):
             from ..io.config import load_config
             self._base = load_config(Path(resources) / CONFIG_RESOURCE)
             self._fe = ForceElement(self._base)
-        self._params, self._dirty, self._t0, self.level_to_load = {}, False, 0.0, False
+        self._params: dict[str, float] = {}
+        self._dirty, self._t0, self.level_to_load = False, 0.0, False
         names, variables, self._compression = INPUT_KINDS[self.inputs]
         self._inputs = dict.fromkeys(names, 0.0)
         self._out = self._fe.output

@@ -36,12 +36,17 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field, replace
-from typing import Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
 from ..analysis.harmonic import characterize
 from ..physics.elements import Coulomb, Masing, Maxwell, Spring
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ..model import LFD
 
 __all__ = ["Parameter", "PARAMETERS", "CalibrationResult", "calibrate", "simulate_records", "bellows_nuisance",
            "simulated_curves", "FD_STEP", "NOISE_RATIO_LIMIT"]
@@ -130,16 +135,16 @@ class CalibrationResult:
     values: np.ndarray
     ci_low: np.ndarray
     ci_high: np.ndarray
-    model: object
-    table: object          # pandas.DataFrame: record, measured, simulated, errors
+    model: LFD
+    table: pd.DataFrame    # record, measured, simulated, errors
     cost: float
     converged: bool
     message: str
     evaluations: int
     label: str = ""
-    start: np.ndarray = field(default=None, repr=False)
-    sd_fit: np.ndarray = field(default=None, repr=False)        # log-space 1-sigma from the residuals alone
-    sd_nuisance: np.ndarray = field(default=None, repr=False)   # log-space 1-sigma from the nuisance parameters
+    start: np.ndarray | None = field(default=None, repr=False)
+    sd_fit: np.ndarray | None = field(default=None, repr=False)        # log-space 1-sigma from the residuals alone
+    sd_nuisance: np.ndarray | None = field(default=None, repr=False)   # log-space 1-sigma from the nuisance parameters
     nuisance: dict = field(default_factory=dict)
     at_bound: tuple = ()                 # the fitted parameters that ended on their bound
     noise_ratio: float = float("nan")    # RMS of the residuals over the records' standard errors (nan: none given)
@@ -190,11 +195,13 @@ class CalibrationResult:
 
     def summary(self) -> dict:
         """name -> value, 95 % interval and the share of the interval's variance the nuisance parameters cause."""
-        out = {}
+        out: dict[str, Any] = {}
         for k, n in enumerate(self.names):
             v, lo, hi = self.parameters()[n]
-            total = (self.sd_fit[k] ** 2 + self.sd_nuisance[k] ** 2) if self.sd_fit is not None else 0.0
-            share = float(self.sd_nuisance[k] ** 2 / total) if total > 0 else 0.0
+            sd_fit, sd_nuisance, share = self.sd_fit, self.sd_nuisance, 0.0
+            if sd_fit is not None and sd_nuisance is not None:
+                total = sd_fit[k] ** 2 + sd_nuisance[k] ** 2
+                share = float(sd_nuisance[k] ** 2 / total) if total > 0 else 0.0
             out[n] = {"value": v, "ci_low": lo, "ci_high": hi, "nuisance_share": share}
         out["converged"] = self.converged
         out["at_bound"] = list(self.at_bound)

@@ -211,7 +211,7 @@ class MasingFit:
 
     def to_toml_fragment(self) -> dict:
         """``{"bellows": {"spring": ..., "masing": ..., "maxwell": ...}}`` (Maxwell branches only if one was given)."""
-        out = {"spring": {"stiffness": format_stiffness(self.spring_stiffness)}}
+        out: dict[str, dict] = {"spring": {"stiffness": format_stiffness(self.spring_stiffness)}}
         if self.masing is not None:
             out["masing"] = {"stiffness": [format_stiffness(k) for k in self.masing.stiffness],
                              "slip_force": [f"{f:.6g} N" for f in self.masing.slip_force]}
@@ -354,7 +354,7 @@ def fit_masing(records, maxwell: Maxwell | None = None, slip_grid=None, n_per_de
     table = table.sort_values("amplitude_mm").reset_index(drop=True)
     c_e = maxwell.elastic_stiffness if maxwell is not None else 0.0
     branches = Maxwell(maxwell.stiffness, maxwell.relaxation_time) if maxwell is not None else None
-    res_all = np.concatenate(res_all)
+    residuals = np.concatenate(res_all)
     return MasingFit(masing=masing, spring_stiffness=c_e + k_lin, residual_stiffness=k_lin, maxwell=branches,
-                     slip_grid=u, table=table, residual_rms=float(np.sqrt(np.mean(res_all ** 2))),
+                     slip_grid=u, table=table, residual_rms=float(np.sqrt(np.mean(residuals ** 2))),
                      noise=float(np.mean([a.force_noise for a in analyses])), loops=loops)

@@ -313,7 +313,7 @@ def with_units(value, units: dict, key: str | None = None):
     unit = units.get(key)
     if unit is None or isinstance(value, (str, bool)) or not isinstance(value, numbers.Real):
         return value
-    return format_quantity(value, unit) if unit else float(value)
+    return format_quantity(float(value), unit) if unit else float(value)
 
 
 # -- TOML text ----------------------------------------------------------------------------

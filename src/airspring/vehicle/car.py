@@ -8,6 +8,7 @@ r"""The quarter car as a model: the LFD between a body and a wheel on a tire (do
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,6 +16,9 @@ from ..io.arguments import require_instance
 from ..numerics.kernels import QUARTER_CAR, pack
 from ..physics.constants import STANDARD_GRAVITY
 from . import parameters
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["QuarterCar", "settled_masses", "STANDARD_GRAVITY", "MIN_VOLUME_FRACTION", "require_car"]
 
@@ -51,7 +55,7 @@ class QuarterCar:
     0.0
     """
 
-    lfd: object
+    lfd: LFD
     body_mass: float
     wheel_mass: float
     tire_stiffness: float

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -74,9 +75,9 @@ class Weighting:
                ([w4 ** 2 / w3, w4 ** 2], [1.0, w4 / self.q4, w4 ** 2], self.f4)]
         if self.f5 is not None:
             # H_s (w5/w6)^2 = (p^2 + w5/Q5 p + w5^2) / (p^2 + w6/Q6 p + w6^2)
-            w5, w6 = 2 * np.pi * self.f5, 2 * np.pi * self.f6
-            out.append(([1.0, w5 / self.q5, w5 ** 2], [1.0, w6 / self.q6, w6 ** 2],
-                        float(np.sqrt(self.f5 * self.f6))))
+            f6, q5, q6 = cast(float, self.f6), cast(float, self.q5), cast(float, self.q6)   # given with f5
+            w5, w6 = 2 * np.pi * self.f5, 2 * np.pi * f6
+            out.append(([1.0, w5 / q5, w5 ** 2], [1.0, w6 / q6, w6 ** 2], float(np.sqrt(self.f5 * f6))))
         return out
 
     def analog(self) -> tuple[np.ndarray, np.ndarray]:

@@ -85,7 +85,8 @@ def _allowed_keys(table: dict, section: str) -> list[str]:
     from ..physics.valves import VALVE_KINDS
     keys = list(table)
     keys += list(_SECTION_KEYS.get(section, ()))
-    registry = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS}.get(section)
+    registries: dict[str, dict] = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS}
+    registry = registries.get(section)
     if registry and table.get("kind") in registry:
         keys += [f.name for f in dataclasses.fields(registry[table["kind"]]) if f.name != "between"]
     return list(dict.fromkeys(keys))

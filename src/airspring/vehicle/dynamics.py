@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field, replace
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
@@ -43,6 +43,9 @@ from ..numerics.shooting import floquet_multipliers, periodic_steady_state
 from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
 from .car import STANDARD_GRAVITY, QuarterCar, require_car, settled_masses
 from .road import require_road
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL",
@@ -331,6 +334,7 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = RIDE_OU
         rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)
     if stopped is not None:
         raise _stopped(car, stopped, cols, z_eq, t_end, result)
+    assert result is not None     # not stopped: every one of the >= 2 instants of t_out (checked above) is computed
     return result
 
 
@@ -562,7 +566,7 @@ def _response_base(amplitude, f):
 class ResponseResult:
     """The harmonic road response table (one row per road amplitude and frequency) with its plot."""
 
-    table: "object"   # pandas.DataFrame
+    table: pd.DataFrame
 
     def to_pandas(self):
         return self.table
@@ -573,8 +577,9 @@ class ResponseResult:
 
     def summary(self) -> dict:
         """Per road amplitude: the largest wheel-load ratio and body gain and their frequencies; convergence."""
-        out = {"points": int(len(self.table)), "converged": int(self.table["converged"].sum()),
-               "valid": int(self.table["valid"].sum())}
+        out: dict[str, int | dict[str, float]] = {
+            "points": int(len(self.table)), "converged": int(self.table["converged"].sum()),
+            "valid": int(self.table["valid"].sum())}
         for a, g in self.table.groupby("road_amplitude_mm", sort=False):
             g = g[g["valid"]]
             if len(g):

@@ -20,6 +20,7 @@ Mitschke & Wallentowitz, *Dynamik der Kraftfahrzeuge*, the full-vehicle vertical
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,6 +29,9 @@ from ..numerics.mechanics import spec
 from ..numerics.mechanics.multibody import Multibody
 from ..physics.constants import STANDARD_GRAVITY
 from . import parameters
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["Axle", "FullCar", "CORNERS", "DOFS", "TRACK_MODES"]
 
@@ -59,7 +63,7 @@ class Axle:
         [N/m]: adds :math:`k(z_l - z_r)` to the left strut's force, subtracts it on the right.
     """
 
-    lfd: object
+    lfd: LFD
     wheel_mass: float
     tire_stiffness: float
     track: float
@@ -163,13 +167,14 @@ class FullCar:
         mf, mr = self.front.wheel_mass, self.rear.wheel_mass
         axles = (self.front, self.front, self.rear, self.rear)
         return Multibody(
-            dofs=DOFS, mass=[self.body_mass, self.pitch_inertia, self.roll_inertia, mf, mf, mr, mr], struts=G,
+            dofs=DOFS, mass=np.array([self.body_mass, self.pitch_inertia, self.roll_inertia, mf, mf, mr, mr]), struts=G,
             contacts=np.hstack([np.zeros((4, 3)), np.eye(4)]), preload=self.static_wheel_loads,
-            contact_stiffness=[a.tire_stiffness for a in axles], contact_damping=[a.tire_damping for a in axles],
-            stiffness=K, load=[-self.body_mass * g, 0.0, 0.0, -mf * g, -mf * g, -mr * g, -mr * g],
-            track=[0, right_track, 0, right_track], delay=[0.0, 0.0, delay, delay],
-            sign=[1.0, right_sign, 1.0, right_sign],
-            lengths=[1.0, self.wheelbase / 2, self.front.track / 2, 1.0, 1.0, 1.0, 1.0],
+            contact_stiffness=np.array([a.tire_stiffness for a in axles]),
+            contact_damping=np.array([a.tire_damping for a in axles]),
+            stiffness=K, load=np.array([-self.body_mass * g, 0.0, 0.0, -mf * g, -mf * g, -mr * g, -mr * g]),
+            track=np.array([0, right_track, 0, right_track]), delay=np.array([0.0, 0.0, delay, delay]),
+            sign=np.array([1.0, right_sign, 1.0, right_sign]),
+            lengths=np.array([1.0, self.wheelbase / 2, self.front.track / 2, 1.0, 1.0, 1.0, 1.0]),
             contact_names=CORNERS, strut_names=CORNERS)
 
     def pack(self, excitation, delay: float = 0.0, right_sign: float = 1.0, right_track: int = 1):

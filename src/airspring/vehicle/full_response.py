@@ -14,6 +14,7 @@ temperatures below ``max_temperature``).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,6 +25,9 @@ from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import Stats
 from .dynamics import RESPONSE_SAMPLES, RESPONSE_SHOOTING_TOL, first_harmonic
 from .full_car import CORNERS, TRACK_MODES, FullCar
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["FullResponseResult", "full_response", "full_linear_response", "FULL_RESPONSE_COLUMNS"]
 
@@ -38,7 +42,7 @@ FULL_RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_heave_gain",
 class FullResponseResult:
     """The response table of a full car (one row per amplitude and frequency) and how it was driven."""
 
-    table: object          # pandas DataFrame
+    table: pd.DataFrame
     speed: float
     tracks: str
     name: str = "full car"
@@ -66,9 +70,10 @@ def _point(car: FullCar, amplitude, f, speed, sign, x_guess, max_temperature):
                                x_guess, stats, struts=struts)
     cols = {name: sh.out[:, j] for j, name in enumerate(sysm.output_names())}
     lay = sysm.layout
-    balances = [cycle_balance(*(sh.y_end[lay[f"strut{s}.{q}"]] for q in ("w_pv", "q_in", "w_gas", "w_elements")),
-                              unresolved=sh.residual * float(scales[st.energy].sum()))
-                for s, st in enumerate(sysm.struts)]
+    balances = []
+    for s, st in enumerate(sysm.struts):
+        w_pv, q_in, w_gas, w_el = (sh.y_end[lay[f"strut{s}.{q}"]] for q in ("w_pv", "q_in", "w_gas", "w_elements"))
+        balances.append(cycle_balance(w_pv, q_in, w_gas, w_el, unresolved=sh.residual * float(scales[st.energy].sum())))
     temps = [v.mean() for k, v in cols.items() if ".temperature." in k]
     converged = bool(sh.converged and all(b.ok for b in balances))
     hot = max(temps) > max_temperature
@@ -157,7 +162,7 @@ def full_linear_response(car: FullCar, frequencies, *, speed: float, tracks: str
     f = np.atleast_1d(np.asarray(frequencies, float))
     ks = np.array([np.atleast_1d(complex_stiffness(m, f)) for m in car.lfds])        # (4, nf)
     G, H = mb.struts, mb.contacts
-    out = {"frequency": f, "heave": [], "pitch": [], "roll": [], "strokes": [], "tire_forces": []}
+    out: dict[str, list] = {"heave": [], "pitch": [], "roll": [], "strokes": [], "tire_forces": []}
     for j, fj in enumerate(f):
         w = 2 * np.pi * fj
         kt = mb.contact_stiffness + 1j * w * mb.contact_damping
@@ -170,4 +175,4 @@ def full_linear_response(car: FullCar, frequencies, *, speed: float, tracks: str
         out["roll"].append(X[2])
         out["strokes"].append(G @ X)
         out["tire_forces"].append(kt * (u - H @ X))
-    return {k: np.asarray(v) for k, v in out.items()}
+    return {"frequency": f, **{k: np.asarray(v) for k, v in out.items()}}

@@ -33,12 +33,15 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
 from ..io.errors import did_you_mean
 from .design import DesignVariable, get_value, set_value
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design",
            "optimize",
@@ -70,6 +73,8 @@ class Objective:
 
     def value(self, ride_summary: dict | None, judder_table) -> float:
         if self.needs == "ride":
+            if ride_summary is None:
+                raise ValueError(f"objective {self.name}: needs the summary of a ride")
             return float(ride_summary[self.summary_key])
         ok = judder_table[_judder_usable(judder_table)]
         return float(ok["wheel_load_ratio"].max())
@@ -128,7 +133,7 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
     from .config import build_quarter_car
     from .dynamics import ride
     objectives = [OBJECTIVES[n] for n in objective_names]
-    row = {o.column: np.nan for o in objectives}
+    row: dict[str, Any] = {o.column: np.nan for o in objectives}
     t0 = _time.perf_counter()
     try:
         car = build_quarter_car(data, source)
@@ -191,7 +196,7 @@ def _evaluate_chunk(designs, objective_names, road, speed, amplitude, freqs):
 def non_dominated(F: np.ndarray) -> np.ndarray:
     """Indices of the rows of ``F`` (n x m, minimized) that no other row dominates (duplicates kept once)."""
     F = np.asarray(F, float)
-    keep = []
+    keep: list[int] = []
     for i in range(len(F)):
         dominated = np.any(np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1))
         duplicate = any(np.array_equal(F[i], F[j]) for j in keep)
@@ -229,11 +234,11 @@ class OptimizationResult:
 
     variables: list
     objectives: list
-    evaluations: object
+    evaluations: pd.DataFrame
     start: dict
     base: dict
     seconds: float = 0.0
-    x_si: np.ndarray = field(default=None, repr=False)
+    x_si: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def pareto(self):
@@ -261,6 +266,8 @@ class OptimizationResult:
 
     def config(self, row: dict) -> dict:
         """The complete configuration of a design row (the starting one with the varied values set)."""
+        if self.x_si is None:
+            raise ValueError("config: the result holds no design values (x_si)")
         data = self.base
         for k, v in enumerate(self.variables):
             data = set_value(data, v.path, float(self.x_si[int(row["design"]), k]))

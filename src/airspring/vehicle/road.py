@@ -47,6 +47,7 @@ import numbers
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -157,7 +158,7 @@ class SampledRoad(Road):
     elevation: np.ndarray
     name: str = "sampled road"
     track_width: float | None = None
-    _spline: object = field(init=False, repr=False, compare=False)
+    _spline: Any = field(init=False, repr=False, compare=False)   # scipy's CubicSpline
 
     def __post_init__(self):
         x = np.asarray(self.distance, float)
@@ -183,11 +184,11 @@ class SampledRoad(Road):
         object.__setattr__(self, "_spline", CubicSpline(x - x[0], h, axis=h.ndim - 1))
 
     @property
-    def length(self) -> float:
+    def length(self) -> float:   # type: ignore[override]  # Road declares it; a sampled road derives it
         return float(self.distance[-1])
 
     @property
-    def n_tracks(self) -> int:
+    def n_tracks(self) -> int:   # type: ignore[override]  # Road's default 1; derived from the samples here
         """Number of tracks: 1, or 2 (left, right)."""
         return 1 if self.elevation.ndim == 1 else self.elevation.shape[0]
 
@@ -613,7 +614,7 @@ def write_road(road: Road, path, header: str | None = None) -> None:
     ``header``: ``#`` comment lines first (default: the road's name).
     """
     frame = road.to_pandas()
-    text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "")).splitlines())
+    text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "") or "").splitlines())
     text += frame.to_csv(index=False, float_format="%.9g", lineterminator="\n")
     Path(path).write_text(text, encoding="utf-8")
 
