@@ -19,7 +19,7 @@ import numpy as np
 
 from .numerics.kernels import HARMONIC, SAMPLED
 
-__all__ = ["Harmonic", "Sampled", "Hermite", "Tracks"]
+__all__ = ["Harmonic", "Sampled", "Hermite", "Tracks", "Excitation"]
 
 
 @dataclass(frozen=True)
@@ -286,3 +286,7 @@ class Tracks:
     def breakpoints(self, t0: float, t1: float) -> np.ndarray:
         """The splines' interior knots in (t0, t1) [s] (the same for every track)."""
         return self._tracks[0].breakpoints(t0, t1)
+
+
+#: a prescribed compression history of one strut (a vehicle's road of several tracks is a :class:`Tracks`)
+Excitation = Harmonic | Sampled | Hermite

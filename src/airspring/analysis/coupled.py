@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +23,12 @@ from ..numerics.kernels import MASS_ON_BASE, output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 from ..physics.constants import STANDARD_GRAVITY
 from .history import HistoryResult
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from ..excitation import Excitation
+    from ..model import LFD
 
 __all__ = ["G", "CoupledResult", "mass_on_base"]
 
@@ -48,7 +55,8 @@ class CoupledResult(HistoryResult):
         return df
 
 
-def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> CoupledResult:
+def mass_on_base(model: LFD, base: Excitation, t_end: float, t_out: npt.ArrayLike | None = None,
+                 mass: float | None = None, weight: float | None = None) -> CoupledResult:
     """Simulate ``model`` carrying a mass whose base follows ``base`` (an excitation) from rest.
 
     Parameters

@@ -25,6 +25,7 @@ costs about a millisecond), and each step only rewrites the eight excitation coe
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -33,6 +34,9 @@ from ..numerics import _slots
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
 from ..physics.valves import PARAMETER_LAYOUT, valve_mass_flow
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["ForceElement", "ForceElementState", "StepOutput", "IntegrationError", "extrapolate"]
 
@@ -145,7 +149,7 @@ class ForceElement:
     0.125
     """
 
-    def __init__(self, model, z0: float = 0.0, zdot0: float = 0.0, t0: float = 0.0, length_scale: float = 1e-2):
+    def __init__(self, model: LFD, z0: float = 0.0, zdot0: float = 0.0, t0: float = 0.0, length_scale: float = 1e-2):
         if not (np.isfinite(z0) and np.isfinite(zdot0) and np.isfinite(t0)):
             raise ValueError(f"z0 = {z0} m, zdot0 = {zdot0} m/s, t0 = {t0} s: expected finite values")
         if not length_scale > 0:

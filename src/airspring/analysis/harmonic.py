@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numbers
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -41,6 +42,9 @@ from .energy import CycleBalance, check_heat_path, gain_balance, period_balance,
 from .history import HistoryResult
 from .loops import loop_characteristics
 from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_balance, wd_roundoff
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["PROTOCOLS", "CYCLE_TOL", "MIN_SAMPLES", "HarmonicResult", "characterize", "prime_jenkins",
            "temperature_bound"]
@@ -392,8 +396,9 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
         continuation=run.continuation, balance=balance)
 
 
-def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=None, samples=200,
-                 x_guess=None, max_temperature=MAX_TEMPERATURE) -> HarmonicResult:
+def characterize(model: LFD, amplitude: float, frequency: float, offset: float = 0.0, protocol: str = "periodic",
+                 cycles: int | None = None, samples: int = 200, x_guess: np.ndarray | None = None,
+                 max_temperature: float = MAX_TEMPERATURE) -> HarmonicResult:
     """Characteristics of ``model`` driven harmonically, with their convergence and validity.
 
     Parameters

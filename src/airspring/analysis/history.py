@@ -7,12 +7,19 @@ like :func:`~airspring.analysis.harmonic.characterize`), the bellows unstressed.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..io.arguments import require_model
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from ..excitation import Excitation
+    from ..model import LFD
 
 __all__ = ["history_table", "HistoryResult", "simulate"]
 
@@ -53,7 +60,7 @@ class HistoryResult:
         return plot_history(self, path=path, title=title)
 
 
-def simulate(model, excitation, t_out=None) -> HistoryResult:
+def simulate(model: LFD, excitation: Excitation, t_out: npt.ArrayLike | None = None) -> HistoryResult:
     """Integrate ``model`` under ``excitation`` (:class:`~airspring.excitation.Harmonic` or ``Sampled``) from rest.
 
     Parameters
@@ -78,7 +85,7 @@ def simulate(model, excitation, t_out=None) -> HistoryResult:
         if hasattr(excitation, "time"):
             t_out = excitation.time
         else:
-            t_out = np.arange(2001) * excitation.period / 200
+            t_out = np.arange(2001) * excitation.period / 200   # type: ignore[union-attr]  # no time: a Harmonic
     t_out = np.asarray(t_out, float)
     if t_out.ndim != 1 or len(t_out) < 2 or np.any(np.diff(t_out) <= 0):
         raise ValueError("t_out: expected at least 2 strictly increasing output instants [s]")

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import linalg, optimize
@@ -38,6 +39,11 @@ from scipy.sparse.csgraph import connected_components
 from ..io.arguments import require_model
 from ..physics.elements import LinearElement, linearize
 from ..physics.valves import DescribingFunctionRangeError, Valve
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from ..model import LFD
 
 __all__ = ["c0", "c_inf", "Zener", "zener", "valve_conductance", "chamber_groups", "StateSpace", "state_space",
            "complex_stiffness", "relaxation_frequencies", "first_harmonic_conductance",
@@ -108,7 +114,7 @@ def _rest(model, z: float):
     return p, vz, a, at, slope, g
 
 
-def c0(model, z: float = 0.0) -> float:
+def c0(model: LFD, z: float = 0.0) -> float:
     r"""Soft (valves open, :math:`f \ll f_0`) adiabatic gas stiffness [N/m], eq. (1), per group of chambers.
 
     .. math:: c_0 = \sum_g \frac{\kappa p_0 A_{T,g} A_g}{V_g} + (p_0 - p_a)\frac{dA_T}{dz}, \quad
@@ -136,7 +142,7 @@ def c0(model, z: float = 0.0) -> float:
     return float(gas + np.sum((p - model.ambient_pressure) * slope))
 
 
-def c_inf(model, z: float = 0.0) -> float:
+def c_inf(model: LFD, z: float = 0.0) -> float:
     r"""Stiff (valves closed, :math:`f \gg f_0`) adiabatic gas stiffness [N/m], eq. (5).
 
     .. math:: c_\infty = \kappa p_0 \sum_i \frac{A_{T,i} A_i}{V_i} + (p_0 - p_a)\frac{dA_T}{dz}
@@ -212,7 +218,7 @@ def _two_chamber(model):
                          "(use state_space/complex_stiffness)")
 
 
-def zener(model, conductance: float | None = None) -> Zener:
+def zener(model: LFD, conductance: float | None = None) -> Zener:
     r"""The Zener element of a two-chamber model, adiabatic chambers (eq. (6), docs/model.md, section 9).
 
     .. math:: \tau = \frac{V_1 V_2}{\kappa R T_0 G (V_1 + V_2)}, \qquad f_0 = \frac{1}{2\pi\tau}
@@ -326,7 +332,7 @@ def _reduce(m, b, c, d, scale):
     return pb.T @ ms @ pb, (pb.T @ ms @ bs)[:, None], (cs @ pb)[None, :], np.array([[cs @ bs + d]]), pb, bs
 
 
-def state_space(model, z: float = 0.0, *, input: str = "displacement", elements: bool = True,
+def state_space(model: LFD, z: float = 0.0, *, input: str = "displacement", elements: bool = True,
                 minimal: bool = False) -> StateSpace:
     r"""Exact small-amplitude linearization of the full model about rest (module docstring).
 
@@ -369,7 +375,8 @@ def state_space(model, z: float = 0.0, *, input: str = "displacement", elements:
     return StateSpace(m, (m @ b)[:, None], c[None, :], np.array([[c @ b + d]]), labels, input, damping)
 
 
-def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True):
+def complex_stiffness(model: LFD, frequency: npt.ArrayLike, z: float = 0.0, *,
+                      elements: bool = True) -> complex | np.ndarray:
     r"""Complex stiffness :math:`K(f) = \hat F/\hat z` [N/m] of the linearized model (:func:`state_space`).
 
     A linear damper :math:`c` adds :math:`i 2\pi f c`.
@@ -390,7 +397,7 @@ def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True
     return k.reshape(f.shape) if f.ndim else complex(k[0])
 
 
-def relaxation_frequencies(model, z: float = 0.0, *, elements: bool = False) -> np.ndarray:
+def relaxation_frequencies(model: LFD, z: float = 0.0, *, elements: bool = False) -> np.ndarray:
     r"""Relaxation frequencies :math:`|\lambda_k|/(2\pi)` [Hz] of the linearized model, ascending.
 
     The eigenvalues :math:`\lambda_k` of the minimal realization (real and negative for a passive
@@ -478,7 +485,7 @@ def equivalent_conductances(model, amplitude: float, frequency: float, *, rtol: 
     raise RuntimeError(f"equivalent conductance: no fixed point after {max_iter} iterations")
 
 
-def equivalent_conductance(valve: Valve | int, model, amplitude: float, frequency: float) -> float:
+def equivalent_conductance(valve: Valve | int, model: LFD, amplitude: float, frequency: float) -> float:
     r"""Describing-function conductance [kg/(s Pa)] of one valve (:func:`equivalent_conductances`).
 
     ``valve`` is its index in ``model.valves`` or the valve object (chamber names or indices).
@@ -501,7 +508,7 @@ def _max_loss_stiffness(model) -> float:
     if fr.size == 0:
         return 0.0
     grid = np.logspace(np.log10(fr.min()) - 3, np.log10(fr.max()) + 3, 400)
-    im = np.imag(complex_stiffness(model, grid, elements=False))
+    im = np.imag(np.asarray(complex_stiffness(model, grid, elements=False)))
     k = int(np.argmax(im))
     lo, hi = np.log10(grid[max(k - 1, 0)]), np.log10(grid[min(k + 1, len(grid) - 1)])
     res = optimize.minimize_scalar(lambda lf: -np.imag(complex_stiffness(model, 10 ** lf, elements=False)),

@@ -35,9 +35,11 @@ References
 """
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -757,7 +759,7 @@ def _records_table(rows) -> pd.DataFrame:
     return df.sort_values(["amplitude_class_mm", "frequency_hz", "amplitude_mm"]).reset_index(drop=True)
 
 
-def analyze_directory(path, pattern: str = "*.csv", **options) -> pd.DataFrame:
+def analyze_directory(path: str | os.PathLike[str], pattern: str = "*.csv", **options: Any) -> pd.DataFrame:
     """Analyze every record in a directory.
 
     Parameters

@@ -50,12 +50,16 @@ References
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import special
 
 from ..physics.valves import KERNEL_LAWS, ORIFICE, PRESSURE_LIMITING, DescribingFunctionRangeError
 from .linear import _two_chamber, c0, c_inf, first_harmonic_conductance, zener
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["describing_function_gain", "displacement_volume", "reduced_volume", "wd_max_law",
            "equivalent_tuning_frequency", "tuning_frequency_law", "tuning_frequency_pressure_limiting",
@@ -89,7 +93,7 @@ def _geometry(model):
     return v, a, at
 
 
-def displacement_volume(model, amplitude: float, kind: str = "valve", bearing: bool = False) -> float:
+def displacement_volume(model: LFD, amplitude: float, kind: str = "valve", bearing: bool = False) -> float:
     r"""Displacement volume :math:`\Delta V` [m^3] swept by the amplitude (eq. (21)).
 
     Parameters
@@ -121,7 +125,7 @@ def reduced_volume(model) -> float:
     return v1 * v2 / (v1 + v2)
 
 
-def wd_max_law(model, amplitude: float) -> float:
+def wd_max_law(model: LFD, amplitude: float) -> float:
     r"""Largest dissipated energy per cycle [J], eq. (20), at the tuning frequency.
 
     Two chambers: :math:`W_{d,max} = \frac{\pi}{2}\kappa p_0 \Delta V\Delta V_T/V'`, equal to the
@@ -137,7 +141,7 @@ def wd_max_law(model, amplitude: float) -> float:
     return float(0.5 * np.pi * model.gas.kappa * model.initial_pressure * dv * dvt / reduced_volume(model))
 
 
-def equivalent_tuning_frequency(model, amplitude: float) -> float:
+def equivalent_tuning_frequency(model: LFD, amplitude: float) -> float:
     r"""Tuning frequency [Hz] of a two-chamber model with nonlinear valves, by describing function.
 
     At :math:`\omega\tau = 1` the Zener model gives the pressure-difference amplitude
@@ -188,7 +192,7 @@ def _sound_speed(model):
     return model.gas.speed_of_sound(model.initial_temperature)
 
 
-def tuning_frequency_law(model, amplitude: float) -> float:
+def tuning_frequency_law(model: LFD, amplitude: float) -> float:
     r"""Tuning frequency [Hz] of the turbulent orifice, eq. (22), with its derived constant.
 
     .. math:: f_0 = C_{22}\,\frac{\alpha A_b a_0}{\sqrt{\Delta V\,V'}}, \qquad

@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -26,6 +26,8 @@ from .thermal import MAX_TEMPERATURE
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from ..model import LFD
 
 __all__ = ["COLUMNS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area", "default_workers",
            "run_tasks", "warm_chain", "end_with_parent"]
@@ -135,8 +137,8 @@ def with_valve_area(model, area: float):
     return model.replace(valves=tuple(valves))
 
 
-def valve_area_sweep(model, areas: Sequence[float], amplitude: float, frequencies: Sequence[float],
-                     **kw) -> SweepResult:
+def valve_area_sweep(model: LFD, areas: Sequence[float], amplitude: float, frequencies: Sequence[float],
+                     **kw: Any) -> SweepResult:
     """Figure 6b: the sweep over frequency for several valve areas [m^2] at one amplitude [m].
 
     Keywords as :func:`sweep`. The table gets a column ``valve_area_mm2``; :meth:`SweepResult.plot`
@@ -155,8 +157,9 @@ def default_workers() -> int:
     return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
 
 
-def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol="periodic",
-          cycles=None, samples=200, offset=0.0, executor: Executor | None = None, workers: int | None = None,
+def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol: str = "periodic",
+          cycles: int | None = None, samples: int = 200, offset: float = 0.0, executor: Executor | None = None,
+          workers: int | None = None,
           progress: bool = True, models: Sequence | None = None,
           max_temperature: float = MAX_TEMPERATURE) -> SweepResult:
     """Characterize every (parameter set, amplitude, frequency).

@@ -19,12 +19,16 @@ docs/model.md, sections 3 (chamber equations) and 8 (the periodic steady state, 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..excitation import Harmonic
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import advance, rest_state, state_scales
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["MAX_TEMPERATURE", "ThermalBalance", "thermal_balance", "check_validity", "wd_roundoff"]
 
@@ -130,8 +134,8 @@ def _exponent(t1, w1, t2, w2):
     return alpha if np.isfinite(alpha) else 1.0
 
 
-def thermal_balance(model, amplitude, frequency, offset=0.0, cycles=4, samples=64,
-                    max_temperature=MAX_TEMPERATURE) -> ThermalBalance:
+def thermal_balance(model: LFD, amplitude: float, frequency: float, offset: float = 0.0, cycles: int = 4,
+                    samples: int = 64, max_temperature: float = MAX_TEMPERATURE) -> ThermalBalance:
     r"""Estimate where the balance of dissipation and wall heat transfer lies, from a few cycles from rest.
 
     The mean energy of the gas obeys :math:`m c_v\, d\bar T/dt = W_{d,gas}(\bar T) f - H(\bar T - T_a)`.

@@ -8,10 +8,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .harmonic import characterize
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["TuningPoint", "tuning_point"]
 
@@ -28,7 +32,8 @@ class TuningPoint:
     evaluations: int
 
 
-def tuning_point(model, amplitude, f_lo=1e-2, f_hi=1e2, scan=9, rel_width=2e-3, **kw) -> TuningPoint:
+def tuning_point(model: LFD, amplitude: float, f_lo: float = 1e-2, f_hi: float = 1e2, scan: int = 9,
+                 rel_width: float = 2e-3, **kw: Any) -> TuningPoint:
     """Locate the maximum of W_d over frequency for one amplitude [m] within [f_lo, f_hi] [Hz].
 
     ``rel_width`` is the final bracket width in ln f (2e-3: the frequency to 0.1 %).

@@ -259,11 +259,11 @@ def ride(config: Config,
         try:
             r, stopped = run_ride(car, profile, v, progress=True), None
         except RideStopped as exc:
-            r, stopped = exc.result, exc
             note(f"warning: {integration_text(exc, car.lfd.solver)}")
-            if r is None:
+            if exc.result is None:
                 note("no result: the ride stopped before two output samples")
                 raise typer.Exit(NOT_OK_EXIT) from None
+            r, stopped = exc.result, exc
         except RuntimeError as exc:   # the integration could not go on: nothing to show
             print(f"no result: {integration_text(exc, car.lfd.solver)}", file=sys.stderr)
             raise typer.Exit(NOT_OK_EXIT) from None

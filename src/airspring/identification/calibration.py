@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
@@ -357,8 +357,10 @@ def _noise_ratio(sel, c, w) -> float:
     return float(np.sqrt(np.mean((res[ok] / se[ok]) ** 2))) if ok.any() else float("nan")
 
 
-def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None, label="",
-              max_evaluations=60, progress=None, nuisance=None, model_error=None) -> CalibrationResult:
+def calibrate(model: LFD, records: pd.DataFrame, parameters: Sequence[str], *, wd_weight: float = 1.0,
+              fmin: float | None = None, fmax: float | None = None, label: str = "", max_evaluations: int = 60,
+              progress: Callable[[int], object] | None = None, nuisance: dict[str, float] | None = None,
+              model_error: float | None = None) -> CalibrationResult:
     """Fit ``parameters`` (names in :data:`PARAMETERS`) of ``model`` to rig ``records``.
 
     Parameters

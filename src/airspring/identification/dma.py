@@ -41,11 +41,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import least_squares, nnls
 
 from ..physics.elements import Maxwell, Spring
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["MaxwellFit", "fit_maxwell", "fit_maxwell_record", "relaxation_time_grid", "aicc", "format_stiffness",
            "format_time"]
@@ -302,8 +306,9 @@ def _backward_elimination(f, grid, problem, scale):
     return candidates
 
 
-def fit_maxwell(frequency_hz, storage_n_per_m, loss_angle_rad, n_per_decade: float = 10,
-                extend_decades: float = 1, relaxation_times=None, storage_noise: float = 0.003,
+def fit_maxwell(frequency_hz: npt.ArrayLike, storage_n_per_m: npt.ArrayLike, loss_angle_rad: npt.ArrayLike,
+                n_per_decade: float = 10, extend_decades: float = 1, relaxation_times: npt.ArrayLike | None = None,
+                storage_noise: float = 0.003,
                 loss_angle_noise_deg: float = 0.05, max_branches: int | None = None) -> MaxwellFit:
     r"""Fit a generalized Maxwell model to a DMA: storage stiffness and loss angle over frequency.
 

@@ -37,8 +37,10 @@ References
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Iterable
 
 import numpy as np
 import pandas as pd
@@ -50,6 +52,9 @@ from ..analysis.records import analyze_record
 from ..io.records import Record, RecordError, read_record
 from ..physics.elements import Masing, Maxwell, jenkins_force, maxwell_branch_update
 from .dma import format_stiffness
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["MasingFit", "fit_masing", "jenkins_unit_forces", "maxwell_path_force", "bellows_force",
            "harmonic_loop"]
@@ -276,8 +281,9 @@ def _as_records(records):
     return out
 
 
-def fit_masing(records, maxwell: Maxwell | None = None, slip_grid=None, n_per_decade: float = 24,
-               equal_weights: bool = False, **analysis_options) -> MasingFit:
+def fit_masing(records: str | os.PathLike[str] | Iterable[str | os.PathLike[str] | Record],
+               maxwell: Maxwell | None = None, slip_grid: npt.ArrayLike | None = None, n_per_decade: float = 24,
+               equal_weights: bool = False, **analysis_options: Any) -> MasingFit:
     r"""Fit spring + Masing elements to pleat-test records by non-negative least squares.
 
     Parameters

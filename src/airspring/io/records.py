@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -163,7 +164,7 @@ def _increasing_time(path, t):
     return t
 
 
-def read_record(path) -> Record:
+def read_record(path: str | os.PathLike[str]) -> Record:
     """Read a force-displacement record ``time_s, displacement_mm, force_n``.
 
     Parameters
@@ -209,7 +210,7 @@ def read_displacement(path):
     return t, cols["displacement_mm"] * 1e-3
 
 
-def read_dma(path) -> DmaRecord:
+def read_dma(path: str | os.PathLike[str]) -> DmaRecord:
     """Read a DMA table ``frequency_hz, storage_stiffness_n_per_mm, loss_angle_deg``.
 
     Parameters

@@ -39,9 +39,12 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["WEIGHTINGS", "Weighting", "weighting", "weighting_filter", "weighted_rms", "psd"]
 
@@ -106,7 +109,7 @@ def _get(name: str) -> Weighting:
                          f"{', '.join(map(repr, WEIGHTINGS))}{hint}") from None
 
 
-def weighting(name: str, frequency_hz) -> np.ndarray:
+def weighting(name: str, frequency_hz: npt.ArrayLike) -> np.ndarray:
     r"""The weighting factor :math:`|W(j 2\pi f)|` [-] of an ISO 2631-1 frequency weighting.
 
     Parameters
@@ -189,7 +192,7 @@ def weighting_filter(name: str, fs: float) -> np.ndarray:
     return np.vstack(sections)
 
 
-def weighted_rms(signal_values, fs: float, name: str = "Wk") -> float:
+def weighted_rms(signal_values: npt.ArrayLike, fs: float, name: str = "Wk") -> float:
     r"""The frequency-weighted rms :math:`a_w = \sqrt{\overline{a_w(t)^2}}` of an acceleration.
 
     Parameters

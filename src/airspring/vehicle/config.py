@@ -24,12 +24,19 @@ defaults and bounds are declared once in :mod:`airspring.vehicle.parameters`.
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..io.config import build_model
 from ..io.errors import ConfigError, check_keys, join_key, section
 from ..io.quantities import describe, load_toml, parse_quantity
 from . import parameters
+
+if TYPE_CHECKING:
+    from ..model import LFD
+    from .car import QuarterCar
+    from .full_car import FullCar
 
 __all__ = ["VEHICLE_KEYS", "vehicle_parameters", "body_weight", "load_config", "build_lfd", "load_quarter_car",
            "build_quarter_car", "load_full_car", "build_full_car", "load_vehicle", "vehicle_kind",
@@ -115,7 +122,7 @@ def build_lfd(data: dict, source: str = "<dict>"):
         raise
 
 
-def load_config(path):
+def load_config(path: str | os.PathLike[str]) -> LFD:
     """Load the LFD of a TOML configuration file (levelled on its quarter car's body where the file has a
     ``[vehicle]`` table and no initial pressure): :func:`airspring.io.config.load_config` for any airspring file.
 
@@ -160,7 +167,7 @@ def build_quarter_car(data: dict, source: str = "<dict>"):
     return car
 
 
-def load_quarter_car(path):
+def load_quarter_car(path: str | os.PathLike[str]) -> QuarterCar:
     """A :class:`~airspring.vehicle.car.QuarterCar` from a TOML file (see the module docstring)."""
     return build_quarter_car(_named(load_toml(path), path), source=str(path))
 
@@ -224,7 +231,7 @@ def build_full_car(data: dict, source: str = "<dict>", base=None):
     return car
 
 
-def load_full_car(path):
+def load_full_car(path: str | os.PathLike[str]) -> FullCar:
     """A :class:`~airspring.vehicle.full_car.FullCar` from a TOML file (``[vehicle] kind = "full"``)."""
     path = Path(path)
     return build_full_car(_named(load_toml(path), path), source=str(path), base=path.parent)
@@ -239,7 +246,7 @@ def vehicle_kind_of(path) -> str:
         raise exc.with_source(str(path)) from None
 
 
-def load_vehicle(path):
+def load_vehicle(path: str | os.PathLike[str]) -> QuarterCar | FullCar:
     """The vehicle of a configuration file: a :class:`~airspring.vehicle.car.QuarterCar` or a
     :class:`~airspring.vehicle.full_car.FullCar`, by its ``[vehicle] kind``."""
     data = _named(load_toml(path), path)

@@ -45,7 +45,12 @@ from .car import STANDARD_GRAVITY, QuarterCar, require_car, settled_masses
 from .road import require_road
 
 if TYPE_CHECKING:
+    from concurrent.futures import Executor
+
+    import numpy.typing as npt
     import pandas as pd
+
+    from .road import Road
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL",
@@ -211,7 +216,7 @@ class RideStopped(RuntimeError):
         The ride up to ``time`` (None when fewer than two output samples were reached).
     """
 
-    def __init__(self, message: str, time: float, stroke: float, result):
+    def __init__(self, message: str, time: float, stroke: float, result: RideResult | None):
         super().__init__(message)
         self.time, self.stroke, self.result = float(time), float(stroke), result
 
@@ -226,8 +231,9 @@ def _road_excitation(road, speed):
     return exc, duration
 
 
-def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = RIDE_OUTPUT_RATE, progress: bool = False,
-         rtol: float | None = None, chunks: int = 40) -> RideResult:
+def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | None = None,
+         fs: float = RIDE_OUTPUT_RATE, progress: bool = False, rtol: float | None = None,
+         chunks: int = 40) -> RideResult:
     r"""Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 
     Parameters
@@ -623,7 +629,7 @@ class ResponseResult:
 
 
 def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence[float], *, cycles: int | None = None,
-             executor=None, workers: int | None = None, progress: bool = True,
+             executor: Executor | None = None, workers: int | None = None, progress: bool = True,
              max_temperature: float = MAX_TEMPERATURE, direction: str = "up") -> ResponseResult:
     r"""Periodic steady state of the whole quarter car under :math:`u = a\sin 2\pi f t` for every a, f.
 

@@ -41,7 +41,11 @@ from ..io.errors import did_you_mean
 from .design import DesignVariable, get_value, set_value
 
 if TYPE_CHECKING:
+    from concurrent.futures import Executor
+
     import pandas as pd
+
+    from .road import Road
 
 __all__ = ["Objective", "OBJECTIVES", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ", "JUDDER_RESIDUAL_TOL", "evaluate_design",
            "optimize",
@@ -337,10 +341,10 @@ def _start_vector(base: dict, variables) -> np.ndarray:
     return np.array(x, float)
 
 
-def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float, *,
+def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed: float, *,
              objectives: Sequence[str] = DEFAULT_OBJECTIVES, population: int = 12, generations: int = 5,
              judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None, seed: int = 1,
-             executor=None, workers: int | None = None, progress: bool = True,
+             executor: Executor | None = None, workers: int | None = None, progress: bool = True,
              source: str = "<config>") -> OptimizationResult:
     r"""Search the Pareto set of a quarter car's design by NSGA-II (pymoo).
 

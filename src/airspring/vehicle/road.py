@@ -44,6 +44,7 @@ References
 from __future__ import annotations
 
 import numbers
+import os
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -527,7 +528,7 @@ def bump(length: float, height: float, *, start: float = 5.0, run_out: float = 2
     return SampledRoad(x, h, name=f"1-cos bump {length:g} m x {height * 1e3:g} mm")
 
 
-def read_road(path) -> SampledRoad:
+def read_road(path: str | os.PathLike[str]) -> SampledRoad:
     """Read a measured road profile: CSV ``distance_m, height_mm`` (one track) or ``distance_m, left_mm, right_mm``.
 
     A file with a ``left_mm`` or a ``right_mm`` column is a road of two tracks (both needed; not
@@ -608,7 +609,7 @@ def _check_gaps(path, x) -> None:
                           "split it where data are missing)")
 
 
-def write_road(road: Road, path, header: str | None = None) -> None:
+def write_road(road: Road, path: str | os.PathLike[str], header: str | None = None) -> None:
     """Write ``road`` as CSV ``distance_m, height_mm``, or ``distance_m, left_mm, right_mm`` for two tracks.
 
     ``header``: ``#`` comment lines first (default: the road's name).
