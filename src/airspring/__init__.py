@@ -53,7 +53,7 @@ _EXPORTS = {
     "c_inf": ".analysis.linear", "complex_stiffness": ".analysis.linear",
     "equivalent_conductance": ".analysis.linear", "relaxation_frequencies": ".analysis.linear",
     "state_space": ".analysis.linear", "zener": ".analysis.linear",
-    "displacement_volume": ".analysis.scaling", "equivalent_tuning_frequency": ".analysis.scaling",
+    "displacement_volume": ".analysis.scaling", "equivalent_tuning_frequency": ".analysis.linear",
     "tuning_frequency_law": ".analysis.scaling", "wd_max_law": ".analysis.scaling",
     "TuningPoint": ".analysis.tuning", "tuning_point": ".analysis.tuning",
     "read_dma": ".io.records", "read_record": ".io.records",

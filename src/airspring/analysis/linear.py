@@ -47,7 +47,8 @@ if TYPE_CHECKING:
 
 __all__ = ["c0", "c_inf", "Zener", "zener", "valve_conductance", "chamber_groups", "StateSpace", "state_space",
            "complex_stiffness", "relaxation_frequencies", "first_harmonic_conductance",
-           "equivalent_conductances", "equivalent_conductance", "linear_summary", "DescribingFunctionRangeError"]
+           "equivalent_conductances", "equivalent_conductance", "equivalent_tuning_frequency", "linear_summary",
+           "DescribingFunctionRangeError"]
 
 
 # -- rest state -----------------------------------------------------------------------------------
@@ -516,6 +517,45 @@ def _max_loss_stiffness(model) -> float:
     return float(max(-res.fun, im[k]))
 
 
+def equivalent_tuning_frequency(model: LFD, amplitude: float) -> float:
+    r"""Tuning frequency [Hz] of a two-chamber model with nonlinear valves, by describing function.
+
+    At :math:`\omega\tau = 1` the Zener model gives the pressure-difference amplitude
+    :math:`\hat{\Delta p} = \kappa p_0 |A_1/V_1 - A_2/V_2|\,\hat z/\sqrt 2`; with
+    :math:`G = G_{eq}(\hat{\Delta p})` (:func:`~airspring.analysis.linear.first_harmonic_conductance`,
+    the full valve law; valves in parallel summed),
+    :math:`f_0 = \kappa R T_0 G (V_1+V_2)/(2\pi V_1 V_2)`. This is the frequency where the
+    describing-function :math:`W_d` peaks, at the Zener :math:`W_{d,max}`. Adiabatic chambers.
+
+    Raises
+    ------
+    DescribingFunctionRangeError
+        (a ValueError, with ``amplitude``) where :math:`\hat{\Delta p} \ge 2 p_0`, naming the largest
+        amplitude with a linear theory.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> round(asp.equivalent_tuning_frequency(asp.load_config("examples/lfd_2chamber.toml"), 1e-3), 3)  # Hz at 1 mm
+    3.714
+    """
+    _two_chamber(model)
+    v1, v2 = (c.volume for c in model.chambers)
+    a1, a2 = (float(c.displacement_area(0.0)) for c in model.chambers)
+    dp = model.gas.kappa * model.initial_pressure * abs(a1 / v1 - a2 / v2) * amplitude / math.sqrt(2.0)
+    try:
+        g = sum(first_harmonic_conductance(v, model, dp) for v in model.valves)
+    except DescribingFunctionRangeError as exc:
+        largest = amplitude * exc.limit / dp          # dp is proportional to the amplitude
+        raise DescribingFunctionRangeError(
+            f"at the tuning frequency the linear theory puts a pressure-"
+            f"difference amplitude of {dp * 1e-5:.4g} bar across the valve (kappa p0 |A1/V1 - A2/V2| z/sqrt(2)), "
+            f"at least 2 p0 = {exc.limit * 1e-5:.4g} bar, where a sinusoidal pressure difference about p0 would "
+            "drive a chamber pressure below zero: the valve has no describing function (no f0_equivalent); the "
+            f"linear theory holds up to {largest * 1e3:.2f} mm here", dp, exc.limit, amplitude) from None
+    return zener(model, conductance=g).f0
+
+
 def linear_summary(model, amplitudes) -> dict:
     r"""Linear-theory figures of a model for the CLI.
 
@@ -528,7 +568,7 @@ def linear_summary(model, amplitudes) -> dict:
     :math:`\frac{\pi}{2}(c_\infty - c_0)\hat z^2` (eq. (6)) for two chambers, else
     :math:`\pi\hat z^2 \max_f \mathrm{Im}\,K` of the adiabatic network (gas only, state space); and
     ``f0_equivalent`` [Hz] per amplitude for two chambers with a nonlinear valve
-    (:func:`airspring.analysis.scaling.equivalent_tuning_frequency`), else None.
+    (:func:`equivalent_tuning_frequency`), else None.
     """
     require_model(model)
     amps = [float(a) for a in np.atleast_1d(amplitudes)]
@@ -543,7 +583,6 @@ def linear_summary(model, amplitudes) -> dict:
         zn = zener(model)
         out.update(tau=zn.tau, f0=zn.f0, wd_max=[float(zn.wd_max(a)) for a in amps])
         if any(v.nonlinear for v in model.valves):
-            from .scaling import equivalent_tuning_frequency
             out["f0_equivalent"] = [equivalent_tuning_frequency(model, a) for a in amps]
     else:
         adiabatic = model.replace(heat_transfer_coefficient=0.0)

@@ -55,8 +55,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import special
 
-from ..physics.valves import KERNEL_LAWS, ORIFICE, PRESSURE_LIMITING, DescribingFunctionRangeError
-from .linear import _two_chamber, c0, c_inf, first_harmonic_conductance, zener
+from ..physics.valves import KERNEL_LAWS, ORIFICE, PRESSURE_LIMITING
+from .linear import _two_chamber, c0, c_inf, equivalent_tuning_frequency  # the last: named here too, with the laws
 
 if TYPE_CHECKING:
     from ..model import LFD
@@ -139,44 +139,6 @@ def wd_max_law(model: LFD, amplitude: float) -> float:
     (v1, v2), (a1, a2), (t1, t2) = _geometry(model)
     dv, dvt = amplitude * (a1 * v2 - a2 * v1) / (v1 + v2), amplitude * (t1 * v2 - t2 * v1) / (v1 + v2)
     return float(0.5 * np.pi * model.gas.kappa * model.initial_pressure * dv * dvt / reduced_volume(model))
-
-
-def equivalent_tuning_frequency(model: LFD, amplitude: float) -> float:
-    r"""Tuning frequency [Hz] of a two-chamber model with nonlinear valves, by describing function.
-
-    At :math:`\omega\tau = 1` the Zener model gives the pressure-difference amplitude
-    :math:`\hat{\Delta p} = \kappa p_0 |A_1/V_1 - A_2/V_2|\,\hat z/\sqrt 2`; with
-    :math:`G = G_{eq}(\hat{\Delta p})` (:func:`~airspring.analysis.linear.first_harmonic_conductance`,
-    the full valve law; valves in parallel summed),
-    :math:`f_0 = \kappa R T_0 G (V_1+V_2)/(2\pi V_1 V_2)`. This is the frequency where the
-    describing-function :math:`W_d` peaks, at the Zener :math:`W_{d,max}`. Adiabatic chambers.
-
-    Raises
-    ------
-    DescribingFunctionRangeError
-        (a ValueError, with ``amplitude``) where :math:`\hat{\Delta p} \ge 2 p_0`, naming the largest
-        amplitude with a linear theory.
-
-    Examples
-    --------
-    >>> import airspring as asp
-    >>> round(asp.equivalent_tuning_frequency(asp.load_config("examples/lfd_2chamber.toml"), 1e-3), 3)  # Hz at 1 mm
-    3.714
-    """
-    _two_chamber(model)
-    (v1, v2), (a1, a2), _ = _geometry(model)
-    dp = model.gas.kappa * model.initial_pressure * abs(a1 / v1 - a2 / v2) * amplitude / math.sqrt(2.0)
-    try:
-        g = sum(first_harmonic_conductance(v, model, dp) for v in model.valves)
-    except DescribingFunctionRangeError as exc:
-        largest = amplitude * exc.limit / dp          # dp is proportional to the amplitude
-        raise DescribingFunctionRangeError(
-            f"at the tuning frequency the linear theory puts a pressure-"
-            f"difference amplitude of {dp * 1e-5:.4g} bar across the valve (kappa p0 |A1/V1 - A2/V2| z/sqrt(2)), "
-            f"at least 2 p0 = {exc.limit * 1e-5:.4g} bar, where a sinusoidal pressure difference about p0 would "
-            "drive a chamber pressure below zero: the valve has no describing function (no f0_equivalent); the "
-            f"linear theory holds up to {largest * 1e3:.2f} mm here", dp, exc.limit, amplitude) from None
-    return zener(model, conductance=g).f0
 
 
 def _law_parameters(model, code):
