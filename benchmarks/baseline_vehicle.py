@@ -1,6 +1,6 @@
 """Plain scipy peer of the quarter car with an LFD (the speed baseline of ``airspring vehicle``).
 
-What a chassis engineer would write by hand from MODEL.md and the issue: a Python right-hand
+What a chassis engineer would write by hand from docs/model.md and the task: a Python right-hand
 side, ``scipy.integrate.solve_ivp(method="LSODA")``, Newton shooting (finite-difference
 monodromy matrix) for the periodic steady state under a harmonic road, and a ride over a
 sampled road (cubic spline). It does **not** import ``airspring``; the LFD configuration is

@@ -1,10 +1,10 @@
-"""Quarter car speed (issue 7): a response sweep of 2 road amplitudes x 13 frequencies and a 15 s ride.
+"""Quarter car speed: a response sweep of 2 road amplitudes x 13 frequencies and a 15 s ride.
 
 Targets (compiled code cached): the sweep under 1 s on two cores (``workers=2``) and a 15 s ride
-under 0.3 s. The plain scipy peer of the same quarter car is H2's (``benchmarks/baseline_vehicle.py``
-once it exists); this file is the airspring side. Also measured: a force-coupled ride with friction
-(Jenkins/Masing) elements against the same ride without them (issue 7: "costs about what it costs
-without them").
+under 0.3 s. The plain scipy peer of the same quarter car is ``benchmarks/baseline_vehicle.py``
+(``bench_vehicle_peer.py`` runs both); this file is the airspring side. Also measured: a force-coupled ride
+with friction (Jenkins/Masing) elements against the same ride without them (the target: it costs about
+what it costs without them).
 
     python benchmarks/bench_vehicle.py [--repeat 3] [--json out.json]
 

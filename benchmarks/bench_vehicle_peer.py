@@ -1,6 +1,6 @@
 """airspring's quarter car against the plain scipy peer (benchmarks/baseline_vehicle.py), at the same accuracy.
 
-Two tasks of issue 7 on the reference quarter car (examples/quarter_car.toml):
+Two tasks on the reference quarter car (examples/quarter_car.toml):
 
 * the harmonic road response, 2 road amplitudes (0.3, 1 mm) x 13 frequencies (0.5-30 Hz),
   periodic steady state by shooting: airspring ``response(..., workers=2)`` against the peer

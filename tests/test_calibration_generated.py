@@ -53,7 +53,7 @@ def test_gas_parameters_recovered_with_intervals_that_cover(calibration):
     res, _, (alpha, h) = calibration
     assert res.converged
     p = res.parameters()
-    # the bounds: discharge coefficient within 2 %, heat transfer within 5 % (today -0.08 %
+    # the required bounds: discharge coefficient within 2 %, heat transfer within 5 % (measured -0.08 %
     # and -3.4 % for alpha 0.7 / h 18; +0.09 % and +1.3 % for alpha 0.95 / h 8)
     assert p["discharge_coefficient"][0] == pytest.approx(alpha, rel=0.02)
     assert p["heat_transfer_coefficient"][0] == pytest.approx(h, rel=0.05)

@@ -1,4 +1,4 @@
-"""Dimensional-analysis laws (paper eqs. (19)-(23), MODEL.md) measured on the simulated nonlinear model.
+"""Dimensional-analysis laws (paper eqs. (19)-(23), docs/model.md section 10) measured on the simulated nonlinear model.
 
 The tuning frequency f0 is located as the maximum of W_d over frequency (golden section on log f,
 to 0.1 %) on the adiabatic reference LFD (h = 0, as in the dimensional analysis). These are

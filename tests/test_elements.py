@@ -1,4 +1,4 @@
-"""Bellows elements in parallel with the gas (paper sections 4, 5; MODEL.md "Friction and elastomer").
+"""Bellows elements in parallel with the gas (paper sections 4, 5; docs/model.md, section 6).
 
 The element forces are reported apart from the gas force, so their closed forms are checked on a
 full LFD: ``cdyn_elements`` and ``wd_elements`` of :class:`HarmonicResult`.
@@ -31,7 +31,7 @@ K, FS = 2e5, 30.0   # Jenkins: 200 N/mm, 30 N -> slips beyond 0.15 mm
 
 @pytest.mark.parametrize("amplitude", [0.3e-3, 1e-3, 3e-3])
 def test_jenkins_closed_forms(amplitude):
-    # W_d = 4 F_s (a - F_s/k), c_dyn = F_s/a (MODEL.md), to 0.1 %
+    # W_d = 4 F_s (a - F_s/k), c_dyn = F_s/a (docs/model.md, section 6), to 0.1 %
     r = characterize(reference(elements=[Jenkins(K, FS)]), amplitude, 2.0)
     assert r.wd_elements == pytest.approx(float(jenkins_dissipation(amplitude, K, FS)), rel=1e-3)
     assert r.cdyn_elements == pytest.approx(float(jenkins_dynamic_stiffness(amplitude, K, FS)), rel=1e-3)
@@ -104,7 +104,7 @@ def test_force_coupled_and_prescribed_formulations_agree():
 
 
 def test_friction_does_not_stall_the_force_coupled_integrator():
-    # The issue: a discontinuous Jenkins RHS made LSODA grind for 15 min. With the exact per-step
+    # Why: a discontinuous Jenkins RHS made LSODA grind for 15 min. With the exact per-step
     # update the run with friction costs about what it costs without (steps within a factor 2).
     base = Harmonic(0.5e-3, 12.0)
     smooth = mass_on_base(reference(elements=BELLOWS[:1] + BELLOWS[2:]), base, 2.0)

@@ -215,7 +215,7 @@ def test_fmu_harmonic_matches_simulate(fmu_path, model, dt):
 
     The FMU gets z, zdot at the start of each step and predicts the end (cubic through the last
     two inputs; the rate held on the first step): measured errors 2e-7 (0.1 ms), 4e-6 (1 ms),
-    3e-4 (5 ms) of the force range, growing as h^3 (docs/fmu.md). The issue's bound: 0.1 %."""
+    3e-4 (5 ms) of the force range, growing as h^3 (docs/fmu.md). The required bound: 0.1 %."""
     T = 0.4
     t = np.arange(0, T + dt / 2, dt)
     ref = simulate(model, Harmonic(A, F_HZ), t_out=t)
@@ -435,7 +435,7 @@ def _example():
 def test_quarter_car_from_the_fmu_matches_vehicle_ride(tmp_path):
     """Body and wheel integrated outside the FMU (RK4, the FMU's force linear across each 1 ms step)
     against ``airspring.vehicle.ride`` (one compiled integration of the whole quarter car) on the
-    same synthetic road: body acceleration rms and wheel-load rms within 1 % (the issue's bound;
+    same synthetic road: body acceleration rms and wheel-load rms within 1 % (the required bound;
     measured 5e-5: the explicit coupling lags by nothing but the FMU's prediction error)."""
     from pathlib import Path
 

@@ -99,7 +99,7 @@ def test_dma_fit_reaches_the_noise_on_generated_tables(seed):
     # residual at the noise: sqrt(chi^2/dof) ~ 1 +- 0.12 (~38 dof), 1.3 ~ 2.5 sigma (40 seeds: 0.78-1.24)
     assert fit.noise_ratio < 1.3
     # the fitted curve against the noise-free one over the window: 0.5 % and 0.15 deg at worst
-    # (the bound). Over 40 seeds the worst is 0.30 % and 0.14 deg; the worst points are the
+    # (the required bound). Over 40 seeds the worst is 0.30 % and 0.14 deg; the worst points are the
     # window's ends, where a branch just outside it can follow the last sample's noise.
     ff = np.logspace(-1, np.log10(50), 200)
     k_true = true.storage_stiffness(ff)

@@ -145,7 +145,7 @@ def test_isothermal_limit_with_heat_transfer():
     k = L.complex_stiffness(m, np.array([1e-5, 1e-4, 1e-3]))
     err = np.abs(k - c_iso) / c_iso
     assert err[0] < 1e-3 and np.all(np.diff(err) > 0)
-    # thermal relaxations lie at 0.001-0.1 Hz (MODEL.md), below the valve's f0
+    # thermal relaxations lie at 0.001-0.1 Hz (docs/model.md, section 9), below the valve's f0
     fr = L.relaxation_frequencies(m)
     assert len(fr) == 3 and 1e-3 < fr[0] < fr[1] < 0.1 and fr[2] == pytest.approx(L.zener(m).f0, rel=2e-3)
     # with a valve 1000x wider, 1 Hz lies between the thermal (~0.02 Hz) and valve (~1.5e4 Hz)

@@ -1,4 +1,4 @@
-"""Physical invariants and closed forms of the simulated LFD (MODEL.md; paper eqs. (1)-(6), (7)-(18))."""
+"""Physical invariants and closed forms of the simulated LFD (docs/model.md; paper eqs. (1)-(6), (7)-(18))."""
 import math
 
 import numpy as np
@@ -56,7 +56,7 @@ def test_loop_integral_equals_work_quadrature():
 
 
 def test_wd_equals_first_harmonic_work():
-    # W_d = pi zhat F1 sin(delta): only the first harmonic of F does work (MODEL.md)
+    # W_d = pi zhat F1 sin(delta): only the first harmonic of F does work (docs/model.md, section 7)
     r = characterize(reference(), 3e-3, 2.0)
     n = len(r.force)
     f1 = abs(2.0 / n * np.sum(r.force * np.exp(-2j * np.pi * np.arange(n) / n)))
@@ -72,7 +72,7 @@ def zener(f, f0=1.0):
 @pytest.mark.parametrize("ratio", [0.01, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0])
 def test_linear_valve_matches_zener(ratio):
     # Linear valve, adiabatic, 0.1 mm (Delta V / V = 1.3e-3, nonlinear corrections ~ 1e-6):
-    # c_dyn = |K|, W_d = pi a^2 Im K to 0.2 % (MODEL.md "Linear theory").
+    # c_dyn = |K|, W_d = pi a^2 Im K to 0.2 % (docs/model.md, section 9).
     a, f0 = 1e-4, 1.0
     model = linear_reference(f0=f0, h=0.0, solver=TIGHT)
     r = characterize(model, a, ratio * f0, protocol="fixed_energy")   # adiabatic: the cycle at the energy at rest

@@ -23,7 +23,7 @@ def test_flat_namespace_exports_exist():
     assert not missing
 
 
-#: what a user builds and calls (issue: "the model and its parts, the analyses, records, identification")
+#: what a user builds and calls ("the model and its parts, the analyses, records, identification")
 EXPECTED = {
     "model and parts": ["LFD", "SolverOptions", "Chamber", "AreaTable", "Gas", "OrificeValve", "LinearValve",
                         "PressureLimitingValve", "Spring", "Coulomb", "Jenkins", "Masing", "Maxwell",

@@ -29,7 +29,7 @@ def test_iso8608_class_values():
 def test_iso8608_welch_psd_within_10_percent_in_every_octave_band():
     # 8 seeds of a 1 km class C road, Welch with 100 m Hann segments (resolution 0.01 cycles/m,
     # fine enough that leakage of the n^-2 slope stays out of the lowest band). The band powers
-    # of the mean estimate vs the integral of the class curve over the same bins: the issue's
+    # of the mean estimate vs the integral of the class curve over the same bins: the required
     # 10 % (measured: < 2 %).
     step = 0.05
     mean = 0.0

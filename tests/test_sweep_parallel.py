@@ -132,7 +132,7 @@ def test_a_lost_task_is_reported_with_its_parameters(model, client):
 
 
 def test_figure6_sweep_of_the_bundled_example_converges_everywhere(reference_config_path):
-    # issue: "converges on every point of a 0.01-100 Hz sweep of each bundled configuration,
+    # required: "converges on every point of a 0.01-100 Hz sweep of each bundled configuration,
     # including self-heating" (h = 20 W/(m^2 K), up to ~3 K warmer at 3 mm and 10 Hz)
     from airspring.io.config import load_config
     model = load_config(reference_config_path)
