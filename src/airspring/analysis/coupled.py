@@ -38,7 +38,35 @@ G = STANDARD_GRAVITY  # [m/s^2]
 @dataclass
 class CoupledResult(HistoryResult):
     """A :class:`~airspring.analysis.history.HistoryResult` with the base and mass motion [m] and the integrator's
-    effort."""
+    effort.
+
+    Attributes
+    ----------
+    time : ndarray
+        Output instants [s].
+    z : ndarray
+        Compression [m].
+    force, force_gas, force_elements : ndarray
+        Total force, the gas's and the bellows elements' [N].
+    pressure, temperature : ndarray
+        Absolute pressure [Pa] and temperature [K], one row per output instant and one column per
+        chamber (in ``chamber_names`` order).
+    chamber_names : list of str
+    steps : int
+        Accepted integrator steps.
+    base : ndarray
+        Base displacement :math:`u` [m].
+    x : ndarray
+        Displacement of the mass [m].
+    mass : float
+        [kg].
+    weight : float
+        [N].
+    rejected, rhs_evaluations : int
+        Rejected steps and right-hand-side evaluations of the integrator.
+    seconds : float
+        Wall time of the integration [s].
+    """
 
     base: np.ndarray | None = field(default=None, repr=False)
     x: np.ndarray | None = field(default=None, repr=False)

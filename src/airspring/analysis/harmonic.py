@@ -60,23 +60,66 @@ MIN_SAMPLES = 16
 
 @dataclass(kw_only=True)
 class HarmonicResult(HistoryResult):
-    r"""One harmonic operating point: the force history of one period with its characteristics.
+    r"""One harmonic operating point: the force history of one period with its characteristics (SI).
 
-    Attributes (SI): ``cdyn`` [N/m], ``wd`` [J], ``loss_angle`` [rad] of the total force;
-    ``cdyn_gas``, ``wd_gas``, ``loss_angle_gas`` and ``cdyn_elements``, ``wd_elements`` of
-    its parts; ``mean_temperature`` [K] per chamber over the cycle; ``converged`` and
-    ``residual`` (relative residual of the periodic map, or the relative change of c_dyn
-    over the last cycle for the ``"cycles"`` protocol); ``balance`` the cycle energy balance
-    (:class:`~airspring.analysis.energy.CycleBalance`; a periodic state that misses it is not
-    converged; for the ``"cycles"`` protocol the energy the gas gained over the last cycle, for
-    information) and ``balance_residual`` its relative residual; ``valid`` and ``validity`` (why
-    not: a temperature, pressure or mass that cannot be physical, a negative W_d, a mean gas
-    temperature above ``max_temperature``; empty when valid); ``thermal`` the
-    :class:`~airspring.analysis.thermal.ThermalBalance` estimated when the periodic state was
-    not found or is not valid (else None); ``continuation`` how a failed shooting was rescued
-    (empty if it was not needed); the loop ``time`` [s], ``z`` [m],
-    ``force``, ``force_gas``, ``force_elements`` [N], ``pressure`` [Pa] and
-    ``temperature`` [K] (arrays over one period).
+    Attributes
+    ----------
+    amplitude, offset : float
+        The compression :math:`z = offset + amplitude \sin 2\pi f t` [m].
+    frequency : float
+        [Hz].
+    protocol : {"periodic", "cycles", "fixed_energy"}
+        How the cycle was found (module docstring).
+    cdyn, wd, loss_angle : float
+        c_dyn [N/m], W_d [J] and loss angle [rad] of the total force (eq. (18)).
+    cdyn_gas, wd_gas, loss_angle_gas : float
+        The same of the gas force.
+    cdyn_elements, wd_elements : float
+        c_dyn [N/m] and W_d [J] of the bellows elements.
+    mean_temperature : ndarray
+        Mean gas temperature per chamber over the cycle [K].
+    converged : bool
+        The periodic state was found (and closes its cycle energy balance), or for ``"cycles"`` the
+        last cycle changed c_dyn by less than its tolerance.
+    residual : float
+        Relative residual of the periodic map, or the relative change of c_dyn over the last cycle
+        for the ``"cycles"`` protocol.
+    iterations : int
+        Newton iterations of the shooting (0 for ``"cycles"``).
+    energy_drift : float
+        Energy the gas gains per cycle [J] (``"fixed_energy"``: the dissipated work stays in the gas).
+    wd_loop : float
+        W_d [J] of the sampled force loop (a check of ``wd``, which comes from the quadratures).
+    state, jacobian : ndarray, optional
+        The state at the start of the period and the period map's Jacobian (warm starts).
+    periods : int
+        Periods integrated.
+    valid : bool
+        The state is physically possible.
+    validity : str
+        Why not: a temperature, pressure or mass that cannot be physical, a negative W_d, a mean gas
+        temperature above ``max_temperature``; empty when valid.
+    max_temperature : float
+        Largest plausible mean gas temperature [K].
+    thermal : ThermalBalance, optional
+        Estimated when the periodic state was not found or is not valid (else None).
+    continuation : str
+        How a failed shooting was rescued (empty if it was not needed).
+    balance : CycleBalance, optional
+        The cycle energy balance (:class:`~airspring.analysis.energy.CycleBalance`; a periodic state
+        that misses it is not converged; for the ``"cycles"`` protocol the energy the gas gained over
+        the last cycle, for information).
+    time : ndarray
+        The loop's instants over one period [s].
+    z : ndarray
+        Compression [m].
+    force, force_gas, force_elements : ndarray
+        Total force, the gas's and the bellows elements' [N].
+    pressure, temperature : ndarray
+        Absolute pressure [Pa] and temperature [K], one row per instant and one column per chamber.
+    chamber_names : list of str
+    steps : int
+        Accepted integrator steps.
     """
 
     amplitude: float

@@ -38,7 +38,23 @@ def history_table(r):
 
 @dataclass
 class HistoryResult:
-    """Time histories (SI) of the forces, pressures [Pa] and temperatures [K], and the integrator's effort."""
+    """Time histories (SI) of the forces, pressures [Pa] and temperatures [K], and the integrator's effort.
+
+    Attributes
+    ----------
+    time : ndarray
+        Output instants [s].
+    z : ndarray
+        Compression [m].
+    force, force_gas, force_elements : ndarray
+        Total force, the gas's and the bellows elements' [N].
+    pressure, temperature : ndarray
+        Absolute pressure [Pa] and temperature [K], one row per output instant and one column per
+        chamber (in ``chamber_names`` order).
+    chamber_names : list of str
+    steps : int
+        Accepted integrator steps.
+    """
 
     time: np.ndarray = field(repr=False)
     z: np.ndarray = field(repr=False)

@@ -128,6 +128,18 @@ def c0(model: LFD, z: float = 0.0) -> float:
     at ``z`` [m] and each chamber's :math:`p_i` after isothermal settling (:func:`c_inf`); a
     group then has :math:`A_{T,g} A_g / \sum_{i\in g} V_i/(\kappa p_i)`.
 
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    z : float
+        Compression [m] at which areas, volumes and pressures are taken (default 0).
+
+    Returns
+    -------
+    float
+        :math:`c_0` [N/m].
+
     Examples
     --------
     >>> import airspring as asp
@@ -151,6 +163,18 @@ def c_inf(model: LFD, z: float = 0.0) -> float:
     Gas force only. At :math:`z \ne 0`, chamber pressures after isothermal settling within each
     group of chambers joined by valves (each chamber's own :math:`p_i` in place of :math:`p_0`).
 
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    z : float
+        Compression [m] at which areas, volumes and pressures are taken (default 0).
+
+    Returns
+    -------
+    float
+        :math:`c_\infty` [N/m].
+
     Examples
     --------
     >>> import airspring as asp
@@ -169,7 +193,14 @@ class Zener:
 
     .. math:: K(\omega) = c_0 + (c_\infty - c_0)\frac{i\omega\tau}{1 + i\omega\tau}
 
-    Attributes: ``c0``, ``c_inf`` [N/m], ``tau`` [s] (``inf`` for a closed valve), ``f0`` [Hz].
+    Attributes
+    ----------
+    c0, c_inf : float
+        Soft and stiff stiffness [N/m] (eqs. (1), (5)).
+    tau : float
+        Relaxation time [s] (``inf`` for a closed valve).
+    f0 : float
+        Tuning frequency :math:`1/(2\pi\tau)` [Hz], where the dissipated energy is largest.
     """
 
     c0: float
@@ -254,9 +285,19 @@ def zener(model: LFD, conductance: float | None = None) -> Zener:
 class StateSpace:
     r"""A linear state-space model :math:`\dot x = A x + B u`, :math:`F = C x + D u + E\dot u`.
 
-    Unpacks as ``A, B, C, D``; ``E`` [N s/m] is the feedthrough of the input's rate (the viscous
-    dampers with a displacement input, 0 otherwise). ``states`` names the states, ``input`` is ``"displacement"``
-    (:math:`u = z` [m]) or ``"velocity"`` (:math:`u = \dot z` [m/s]); the output is the force [N].
+    Unpacks as ``A, B, C, D``; the output is the force [N].
+
+    Attributes
+    ----------
+    A, B, C, D : ndarray
+        The state-space matrices (SI: states in kg, J, N, ...; the input in m or m/s).
+    states : tuple of str
+        The states' names.
+    input : {"displacement", "velocity"}
+        :math:`u = z` [m] or :math:`u = \dot z` [m/s].
+    E : float
+        Feedthrough of the input's rate [N s/m] (the viscous dampers with a displacement input, 0
+        otherwise).
     """
 
     A: np.ndarray
@@ -385,6 +426,22 @@ def complex_stiffness(model: LFD, frequency: npt.ArrayLike, z: float = 0.0, *,
     Exact transfer function; :math:`f = 0` gives the static (isothermal if :math:`h > 0`)
     stiffness. ``frequency`` [Hz], scalar or array; returns the same shape.
 
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    frequency : float or array_like
+        [Hz].
+    z : float
+        Compression [m] of the operating point (default 0).
+    elements : bool
+        Include the bellows elements' linear parts (default True); False: the gas alone.
+
+    Returns
+    -------
+    complex or ndarray of complex
+        :math:`K(f)` [N/m], the shape of ``frequency``.
+
     Examples
     --------
     >>> import numpy as np, airspring as asp
@@ -404,6 +461,15 @@ def relaxation_frequencies(model: LFD, z: float = 0.0, *, elements: bool = False
     The eigenvalues :math:`\lambda_k` of the minimal realization (real and negative for a passive
     network): valve equalization (:math:`f_0` for two adiabatic chambers), wall heat exchange, and
     with ``elements`` the Maxwell branches.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    z : float
+        Compression [m] of the operating point (default 0).
+    elements : bool
+        Include the Maxwell branches of the bellows (default False: the gas alone).
 
     Examples
     --------
@@ -490,6 +556,22 @@ def equivalent_conductance(valve: Valve | int, model: LFD, amplitude: float, fre
     r"""Describing-function conductance [kg/(s Pa)] of one valve (:func:`equivalent_conductances`).
 
     ``valve`` is its index in ``model.valves`` or the valve object (chamber names or indices).
+
+    Parameters
+    ----------
+    valve : Valve or int
+        The valve, or its index in ``model.valves``.
+    model : LFD
+        The air spring air damping system.
+    amplitude : float
+        Compression amplitude :math:`\hat z` [m].
+    frequency : float
+        [Hz].
+
+    Returns
+    -------
+    float
+        :math:`G_{eq}` [kg/(s Pa)].
     """
     if not isinstance(valve, (int, np.integer)):
         names = model.chamber_names
@@ -526,6 +608,13 @@ def equivalent_tuning_frequency(model: LFD, amplitude: float) -> float:
     the full valve law; valves in parallel summed),
     :math:`f_0 = \kappa R T_0 G (V_1+V_2)/(2\pi V_1 V_2)`. This is the frequency where the
     describing-function :math:`W_d` peaks, at the Zener :math:`W_{d,max}`. Adiabatic chambers.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    amplitude : float
+        Compression amplitude :math:`\hat z` [m].
 
     Raises
     ------

@@ -133,6 +133,13 @@ def wd_max_law(model: LFD, amplitude: float) -> float:
     area and kind (module docstring); the signed :math:`\Delta V`'s (both positive for a piston LFD).
     Other chamber counts: :math:`\frac{\pi}{2}(c_\infty - c_0)\hat z^2`, an upper bound of the
     network's :math:`\pi\hat z^2\max\mathrm{Im}K` when :math:`A_{T,i} = A_i` (a sum of relaxations).
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    amplitude : float
+        Compression amplitude :math:`\hat z` [m].
     """
     if model.n_chambers != 2:
         return float(0.5 * np.pi * (c_inf(model) - c0(model)) * amplitude ** 2)
@@ -168,6 +175,13 @@ def tuning_frequency_law(model: LFD, amplitude: float) -> float:
     :math:`f_0` (:func:`equivalent_tuning_frequency`) lies below the law once
     :math:`\hat{\Delta p}` nears the laminar range and levels off at the laminar :math:`f_0` of
     :func:`~airspring.analysis.linear.zener` as :math:`\hat z \to 0`, where the law diverges.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    amplitude : float
+        Compression amplitude :math:`\hat z` [m].
     """
     alpha_area = sum(p[1] * p[0] for p in _law_parameters(model, ORIFICE))     # alpha A_b
     dv = displacement_volume(model, amplitude)

@@ -80,8 +80,13 @@ def _chunks(freqs, parts):
 class SweepResult:
     """A sweep table (one row per point) with the plot of Figure 6.
 
-    ``group`` is the column whose values get one curve each in :meth:`plot`: the amplitude
-    (Figure 6a) or, for :func:`valve_area_sweep`, the valve area (Figure 6b).
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per point (:func:`sweep`'s Returns).
+    group : str
+        The column whose values get one curve each in :meth:`plot`: the amplitude (Figure 6a) or,
+        for :func:`valve_area_sweep`, the valve area (Figure 6b).
     """
 
     table: pd.DataFrame
@@ -143,6 +148,19 @@ def valve_area_sweep(model: LFD, areas: Sequence[float], amplitude: float, frequ
 
     Keywords as :func:`sweep`. The table gets a column ``valve_area_mm2``; :meth:`SweepResult.plot`
     draws one curve per area.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    areas : sequence of float
+        Valve areas [m^2]: every valve of ``model`` is given each area in turn.
+    amplitude : float
+        Compression amplitude [m].
+    frequencies : sequence of float
+        [Hz].
+    **kw
+        As :func:`sweep`.
     """
     require_model(model)
     areas = positive_numbers(areas, "areas", "m^2")
@@ -177,6 +195,10 @@ def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float],
     executor : concurrent.futures.Executor, optional
         Where to run the chains; default a local process pool of ``workers`` processes
         (``workers=1`` runs in this process).
+    workers : int, optional
+        Processes of the local pool (default: the cores this process may use).
+    progress : bool
+        Show a progress bar on stderr (default True).
     models : sequence of LFD, optional
         A parameter study: one model per parameter set (column ``set`` indexes them).
 

@@ -52,13 +52,27 @@ CASES = {"converging": "converging to a plausible periodic state",
 class ThermalBalance:
     r"""Estimated thermal balance of an operating point (SI: K, W, J).
 
-    ``case`` is ``"converging"``, ``"implausible"`` (an equilibrium above ``max_temperature``)
-    or ``"runaway"`` (none). ``temperature`` and ``rise_per_cycle`` are the wall-weighted mean
-    gas temperature of the last cycle from rest and its change over that cycle;
-    ``dissipated_power`` :math:`W_{d,gas} f` and ``heat_removal`` :math:`H(\bar T_W - T_a)`
-    over that cycle; ``exponent`` :math:`\alpha` of the fitted :math:`W_{d,gas} \propto \bar T_W^\alpha`;
-    ``equilibrium_temperature`` the root of :math:`W_{d,gas}(T) f = H (T - T_a)` (NaN for a
-    runaway) and ``settling_cycles`` the thermal time constant at it in cycles.
+    Attributes
+    ----------
+    case : {"converging", "implausible", "runaway"}
+        An equilibrium below ``max_temperature``, one above it, or none.
+    cycles : int
+        Cycles integrated from rest.
+    temperature, rise_per_cycle : float
+        The wall-weighted mean gas temperature of the last cycle [K] and its change over that cycle
+        [K].
+    dissipated_power : float
+        :math:`W_{d,gas} f` over that cycle [W].
+    heat_removal : float
+        :math:`H(\bar T_W - T_a)` over that cycle [W].
+    exponent : float
+        :math:`\alpha` of the fitted :math:`W_{d,gas} \propto \bar T_W^\alpha` [-].
+    equilibrium_temperature : float
+        The root of :math:`W_{d,gas}(T) f = H (T - T_a)` [K] (NaN for a runaway).
+    settling_cycles : float
+        The thermal time constant at the equilibrium, in cycles.
+    max_temperature : float
+        Largest plausible mean gas temperature [K].
     """
 
     case: str

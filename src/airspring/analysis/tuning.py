@@ -22,8 +22,21 @@ __all__ = ["TuningPoint", "tuning_point"]
 
 @dataclass(frozen=True)
 class TuningPoint:
-    """``frequency`` [Hz] of the largest ``wd`` [J]; ``cdyn`` [N/m] there; ``converged`` if every point did and the
-    bracket closed."""
+    """The largest dissipated energy over frequency at one amplitude (:func:`tuning_point`).
+
+    Attributes
+    ----------
+    frequency : float
+        Where W_d is largest [Hz].
+    wd : float
+        That W_d [J].
+    cdyn : float
+        c_dyn there [N/m].
+    converged : bool
+        Every point evaluated converged and the bracket closed.
+    evaluations : int
+        Points characterized.
+    """
 
     frequency: float
     wd: float
@@ -38,6 +51,21 @@ def tuning_point(model: LFD, amplitude: float, f_lo: float = 1e-2, f_hi: float =
 
     ``rel_width`` is the final bracket width in ln f (2e-3: the frequency to 0.1 %).
     Extra keywords go to :func:`~airspring.analysis.harmonic.characterize`.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    amplitude : float
+        Compression amplitude [m].
+    f_lo, f_hi : float
+        Frequency bracket [Hz] searched for the maximum.
+    scan : int
+        Log-spaced frequencies evaluated first to bracket the maximum.
+    rel_width : float
+        Final bracket width in ln f [-].
+    **kw
+        Passed to :func:`~airspring.analysis.harmonic.characterize`.
 
     Examples
     --------

@@ -127,8 +127,37 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
 class CalibrationResult:
     """Fitted parameters with 95 % confidence intervals, the calibrated model and the residuals per record.
 
-    ``table`` has one row per record, the ones outside the fit window too (``fitted`` False):
-    measured and simulated c_dyn [N/mm] (and its gas and bellows parts) and W_d [J], errors in %.
+    Attributes
+    ----------
+    names : list of str
+        The fitted parameters (:data:`PARAMETERS`).
+    values, ci_low, ci_high : ndarray
+        Their values and 95 % confidence intervals [SI].
+    model : LFD
+        The calibrated model.
+    table : pandas.DataFrame
+        One row per record, the ones outside the fit window too (``fitted`` False): measured and
+        simulated c_dyn [N/mm] (and its gas and bellows parts) and W_d [J], errors in %.
+    cost : float
+        Half the sum of the squared (weighted) residuals at the solution [-].
+    converged : bool
+        The least-squares search ended on its convergence test and every record's simulation converged.
+    message : str
+        The search's own report.
+    evaluations : int
+        Model evaluations (each simulates every record).
+    label : str
+        A name for the result.
+    start : ndarray, optional
+        The starting values [SI].
+    sd_fit, sd_nuisance : ndarray, optional
+        Log-space 1-sigma of each value from the residuals alone and from the nuisance parameters.
+    nuisance : dict
+        Registry name -> relative 1-sigma [-] of the parameters held at their values.
+    at_bound : tuple of str
+        The fitted parameters that ended on their bound.
+    noise_ratio : float
+        RMS of the residuals over the records' standard errors (NaN: none given).
     """
 
     names: list
@@ -375,6 +404,12 @@ def calibrate(model: LFD, records: pd.DataFrame, parameters: Sequence[str], *, w
         Weight of the W_d residuals against the c_dyn residuals.
     fmin, fmax : float, optional
         Use only records within [fmin, fmax] Hz (e.g. the paper's "above 0.8 Hz").
+    label : str
+        A name for the result (plots, tables).
+    max_evaluations : int
+        Bound on the least-squares iterations (each simulates every record).
+    progress : callable, optional
+        Called with the number of model evaluations so far after each one.
     nuisance : dict, optional
         Registry name -> relative 1-sigma [-] of a parameter held at its value (e.g. the
         identified bellows, :func:`bellows_nuisance`); propagated into the intervals.

@@ -197,6 +197,8 @@ class MasingFit:
         RMS force residual over all samples [N].
     noise : float
         Force noise estimated from the records [N] (1 sigma).
+    loops : list
+        Per record: ``(name, compression [m], measured force [N], the fitted model)`` (for the plot).
     """
 
     masing: Masing | None
@@ -296,6 +298,8 @@ def fit_masing(records: str | os.PathLike[str] | Iterable[str | os.PathLike[str]
     slip_grid : array_like, optional
         Slip displacements :math:`u_j` [m]; default a log grid, ``n_per_decade`` per decade, from
         0.2 x the smallest to 2 x the largest amplitude.
+    n_per_decade : float
+        Slip displacements per decade of the default ``slip_grid``.
     equal_weights : bool
         Weight each record by the inverse of its RMS force so that every amplitude counts equally;
         default False: plain force residual (best for a noise equal on all records).

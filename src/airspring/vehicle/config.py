@@ -126,6 +126,15 @@ def load_config(path: str | os.PathLike[str]) -> LFD:
     """Load the LFD of a TOML configuration file (levelled on its quarter car's body where the file has a
     ``[vehicle]`` table and no initial pressure): :func:`airspring.io.config.load_config` for any airspring file.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML configuration file.
+
+    Returns
+    -------
+    LFD
+
     Examples
     --------
     >>> lfd = load_config("examples/quarter_car.toml")           # levelled on its 600 kg body
@@ -168,7 +177,17 @@ def build_quarter_car(data: dict, source: str = "<dict>"):
 
 
 def load_quarter_car(path: str | os.PathLike[str]) -> QuarterCar:
-    """A :class:`~airspring.vehicle.car.QuarterCar` from a TOML file (see the module docstring)."""
+    """A :class:`~airspring.vehicle.car.QuarterCar` from a TOML file (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML configuration file.
+
+    Returns
+    -------
+    QuarterCar
+    """
     return build_quarter_car(_named(load_toml(path), path), source=str(path))
 
 
@@ -232,7 +251,17 @@ def build_full_car(data: dict, source: str = "<dict>", base=None):
 
 
 def load_full_car(path: str | os.PathLike[str]) -> FullCar:
-    """A :class:`~airspring.vehicle.full_car.FullCar` from a TOML file (``[vehicle] kind = "full"``)."""
+    """A :class:`~airspring.vehicle.full_car.FullCar` from a TOML file (``[vehicle] kind = "full"``).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML configuration file.
+
+    Returns
+    -------
+    FullCar
+    """
     path = Path(path)
     return build_full_car(_named(load_toml(path), path), source=str(path), base=path.parent)
 
@@ -248,7 +277,17 @@ def vehicle_kind_of(path) -> str:
 
 def load_vehicle(path: str | os.PathLike[str]) -> QuarterCar | FullCar:
     """The vehicle of a configuration file: a :class:`~airspring.vehicle.car.QuarterCar` or a
-    :class:`~airspring.vehicle.full_car.FullCar`, by its ``[vehicle] kind``."""
+    :class:`~airspring.vehicle.full_car.FullCar`, by its ``[vehicle] kind``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML configuration file.
+
+    Returns
+    -------
+    QuarterCar or FullCar
+    """
     data = _named(load_toml(path), path)
     try:
         kind = vehicle_kind(data) if isinstance(data, dict) else "quarter"

@@ -192,6 +192,13 @@ def parse_vary(text: str, data: dict) -> DesignVariable:
     The path must name a quantity of ``data`` (see the module docstring); the bounds must carry
     the unit of its kind (a plain number only for a dimensionless value) with LOW < HIGH.
 
+    Parameters
+    ----------
+    text : str
+        ``PATH=LOW:HIGH``.
+    data : dict
+        The parsed configuration the path must name a value of.
+
     Examples
     --------
     >>> cfg = {"valve": [{"between": ["a", "b"], "kind": "orifice", "area": "4 mm^2"}]}

@@ -102,10 +102,32 @@ def load_quarter_car(path) -> QuarterCar:
 class RideResult:
     """A ride of a :class:`QuarterCar` over a road (SI arrays, sampled at the constant rate ``fs``).
 
-    ``time`` [s], ``road`` (height) [m], ``body``, ``wheel`` (from static equilibrium) [m],
-    ``stroke`` :math:`x_w - x_b` [m], ``body_accel`` [m/s^2], ``wheel_load`` (tire force) [N],
-    ``tire_contact`` (bool); ``energy`` the terms of the energy balance [J] (:meth:`energy_balance`),
-    and the integrator's effort.
+    Attributes
+    ----------
+    time : ndarray
+        Output instants [s].
+    road : ndarray
+        Road height under the tire [m].
+    body, wheel : ndarray
+        Body and wheel positions from static equilibrium [m].
+    stroke : ndarray
+        :math:`x_w - x_b` [m].
+    body_accel : ndarray
+        Body acceleration [m/s^2].
+    wheel_load : ndarray
+        Tire force [N].
+    tire_contact : ndarray of bool
+        Whether the tire touches the road.
+    static_wheel_load : float
+        :math:`(M + m) g` [N].
+    speed : float
+        [m/s].
+    energy : dict
+        The terms of the energy balance [J] (:meth:`energy_balance`).
+    steps, rejected, rhs_evaluations : int
+        The integrator's accepted and rejected steps and right-hand-side evaluations.
+    seconds : float
+        Wall time of the integration [s].
     """
 
     time: np.ndarray = field(repr=False)
@@ -208,6 +230,8 @@ class RideStopped(RuntimeError):
 
     Attributes
     ----------
+    message : str
+        Why the ride stopped.
     time : float
         Where the ride stopped [s] (the last instant integrated).
     stroke : float
@@ -255,6 +279,8 @@ def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | No
     rtol : float, optional
         Relative tolerance of the integration, default :data:`RIDE_RTOL`; the absolute
         tolerances are ``rtol / 100`` of the state scales (as the LFD's 1e-8 / 1e-10).
+    chunks : int
+        Calls of the compiled integrator the ride is split into (the progress bar's steps).
 
     Examples
     --------
@@ -570,7 +596,13 @@ def _response_base(amplitude, f):
 
 @dataclass
 class ResponseResult:
-    """The harmonic road response table (one row per road amplitude and frequency) with its plot."""
+    """The harmonic road response table (one row per road amplitude and frequency) with its plot.
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        The columns of :func:`response` (its Returns).
+    """
 
     table: pd.DataFrame
 
@@ -657,14 +689,6 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         resonance has more than one periodic state (the wheel hop at 1 mm, docs/vehicle.md) a
         sweep up follows the upper branch and a sweep down the lower one, as on a test rig.
 
-    A point counts as converged when the residual of the period map is below
-    :data:`RESPONSE_SHOOTING_TOL` of the state scales and the state closes its cycle energy
-    balance (:func:`~airspring.analysis.energy.period_balance`: the work done on the gas over the
-    period equals the heat it lost); with Jenkins elements their histories must also repeat.
-    Where the LFD dissipates without a heat path no periodic state exists
-    (:func:`~airspring.analysis.energy.no_periodic_state`): no point is shot, each row says why
-    in ``error``.
-
     Returns
     -------
     ResponseResult
@@ -677,6 +701,16 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         ``residual``, ``energy_balance_residual``, ``energy_gain_j``, ``work_on_gas_j``,
         ``heat_lost_j`` (:class:`~airspring.analysis.energy.CycleBalance`), ``iterations``,
         ``substeps``, ``error``, in the order given.
+
+    Notes
+    -----
+    A point counts as converged when the residual of the period map is below
+    :data:`RESPONSE_SHOOTING_TOL` of the state scales and the state closes its cycle energy
+    balance (:func:`~airspring.analysis.energy.period_balance`: the work done on the gas over the
+    period equals the heat it lost); with Jenkins elements their histories must also repeat.
+    Where the LFD dissipates without a heat path no periodic state exists
+    (:func:`~airspring.analysis.energy.no_periodic_state`): no point is shot, each row says why
+    in ``error``.
 
     Examples
     --------

@@ -79,6 +79,23 @@ class Axle:
 class FullCar:
     """A full car (module docstring). Lengths [m], masses [kg], inertias [kg m^2], gravity [m/s^2].
 
+    Parameters
+    ----------
+    body_mass : float
+        Sprung mass :math:`M` [kg].
+    pitch_inertia, roll_inertia : float
+        The body's moments of inertia about the lateral and the longitudinal axis through its CG [kg m^2].
+    wheelbase : float
+        :math:`L` [m].
+    cg_to_front_axle : float
+        Distance :math:`a` [m] from the CG back to the front axle (:math:`b = L - a` to the rear one).
+    front, rear : Axle
+        The axles: their LFD, wheels, tires, track width and anti-roll bar.
+    gravity : float
+        [m/s^2].
+    name : str
+        What the car is called (tables, plots).
+
     Examples
     --------
     >>> from airspring.vehicle.config import load_full_car

@@ -233,7 +233,9 @@ class OptimizationResult:
     base : dict
         The starting configuration.
     seconds : float
-        Wall time of the search.
+        Wall time of the search [s].
+    x_si : ndarray, optional
+        The varied values [SI] of every evaluated design, one row per ``design`` (:meth:`config`).
     """
 
     variables: list
@@ -371,6 +373,8 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed:
         Seed of the search (sampling, crossover, mutation): the same seed gives the same designs.
     executor, workers, progress :
         As :func:`~airspring.analysis.sweep.sweep` (designs run in parallel).
+    source : str
+        What ``base`` was read from (a file name), named in errors.
 
     Returns
     -------

@@ -465,6 +465,15 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
 def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
     r"""A sine road :math:`h(x) = a \sin(2\pi x/\lambda)` (lengths [m]).
 
+    Parameters
+    ----------
+    wavelength : float
+        :math:`\lambda` [m], > 0.
+    amplitude : float
+        :math:`a` [m], > 0.
+    length : float
+        Length of the road [m], > 0.
+
     Examples
     --------
     >>> road = sine(wavelength=2.0, amplitude=0.001, length=100.0)
@@ -536,6 +545,11 @@ def read_road(path: str | os.PathLike[str]) -> SampledRoad:
     ``#`` comment lines and extra columns are allowed; distances strictly increasing (they
     are shifted to start at 0); at least 4 rows; no gap longer than :data:`MAX_GAP_STEPS`
     median steps.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file.
 
     Raises
     ------
@@ -613,6 +627,15 @@ def write_road(road: Road, path: str | os.PathLike[str], header: str | None = No
     """Write ``road`` as CSV ``distance_m, height_mm``, or ``distance_m, left_mm, right_mm`` for two tracks.
 
     ``header``: ``#`` comment lines first (default: the road's name).
+
+    Parameters
+    ----------
+    road : Road
+        Any road profile (sampled at its own step).
+    path : str or os.PathLike
+        The CSV file written.
+    header : str, optional
+        Comment text (one ``#`` line per line; default the road's name).
     """
     frame = road.to_pandas()
     text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "") or "").splitlines())

@@ -1,0 +1,98 @@
+"""Every public callable of the flat namespace ``airspring`` documents every parameter (numpydoc).
+
+Like python-control's ``docstrings_test.py``: the signature of each function (a class: its constructor) is
+compared with the names its docstring documents in a numpydoc ``Parameters`` section (for a class also
+``Attributes``: a dataclass's fields are its constructor's parameters); ``a, b : float`` documents both and
+``**kw`` is documented as ``**kw``. Every public callable also carries type hints (PEP 484) on its parameters
+and, a function, on its result. The names listed in ``UNDOCUMENTED`` are known gaps; the test fails when one of
+them is documented, so that the entry goes with the gap.
+"""
+import inspect
+import warnings
+
+import pytest
+from numpydoc.docscrape import NumpyDocString
+
+import airspring
+
+#: public callable -> parameters its docstring does not document yet. The model's parts (valves, elements)
+#: live in the physics layer, the configuration writer in io/config.py: their docstrings are their owners'.
+#: The results' classes (built by the library, read by the user) are to get an Attributes section each.
+UNDOCUMENTED = {
+    "Valve": {"between"}, "LinearValve": {"between"}, "OrificeValve": {"between"},
+    "PressureLimitingValve": {"between"}, "register_valve_kind": {"replace"}, "register_element_kind": {"replace"},
+    "Coulomb": {"slip_force", "stiffness"}, "Damper": {"damping", "velocity", "force"},
+    "Jenkins": {"stiffness", "slip_force"}, "Masing": {"stiffness", "slip_force"},
+    "Maxwell": {"stiffness", "relaxation_time", "elastic_stiffness"}, "Spring": {"stiffness"},
+    "model_to_toml": {"model"},
+}
+
+NAMES = sorted(n for n in airspring.__all__ if callable(getattr(airspring, n)))
+
+
+def _target(obj):
+    """What the user calls: the function, or the class (its ``__init__``'s parameters)."""
+    return obj
+
+
+def _parameters(obj) -> list[inspect.Parameter]:
+    sig = inspect.signature(_target(obj))
+    return [p for name, p in sig.parameters.items() if name not in ("self", "cls")]
+
+
+def _documented(obj) -> set[str]:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")            # a section numpydoc cannot read fails the test
+        doc = NumpyDocString(inspect.getdoc(obj) or "")
+    sections = ["Parameters", "Other Parameters"] + (["Attributes"] if inspect.isclass(obj) else [])
+    names = set()
+    for section in sections:
+        for entry in doc[section]:
+            names.update(n.strip() for n in entry.name.split(","))
+    return names
+
+
+def _written(p: inspect.Parameter) -> str:
+    return {p.VAR_POSITIONAL: "*", p.VAR_KEYWORD: "**"}.get(p.kind, "") + p.name
+
+
+def test_the_flat_namespace_has_callables():
+    assert {"characterize", "sweep", "LFD", "ride", "optimize"} <= set(NAMES)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_every_parameter_is_documented(name):
+    obj = getattr(airspring, name)
+    documented = _documented(obj)
+    missing = {_written(p) for p in _parameters(obj)} - documented
+    missing = {m for m in missing if m.lstrip("*") not in documented}      # "kw" for "**kw" is accepted too
+    known = UNDOCUMENTED.get(name, set())
+    assert missing <= known, f"{name}: parameters not in the docstring's Parameters section: {sorted(missing - known)}"
+    assert known <= missing, f"{name}: now documented, remove from UNDOCUMENTED: {sorted(known - missing)}"
+    extra = documented - {p.name for p in _parameters(obj)} - {_written(p) for p in _parameters(obj)}
+    if not inspect.isclass(obj):                  # a class may document attributes that are no parameters
+        assert not extra, f"{name}: the docstring documents parameters it does not have: {sorted(extra)}"
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_every_parameter_has_a_type_hint(name):
+    obj = getattr(airspring, name)
+    bare = [p.name for p in _parameters(obj) if p.annotation is inspect.Parameter.empty]
+    assert not bare, f"{name}: parameters without a type hint: {bare}"
+    if not inspect.isclass(obj):
+        assert inspect.signature(obj).return_annotation is not inspect.Signature.empty, f"{name}: no return hint"
+
+
+def test_the_check_sees_a_missing_parameter():
+    def f(a: float, b: float) -> float:
+        """Sum.
+
+        Parameters
+        ----------
+        a : float
+            [m].
+        """
+        return a + b
+
+    assert _documented(f) == {"a"}
+    assert {p.name for p in _parameters(f)} - _documented(f) == {"b"}
