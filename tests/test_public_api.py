@@ -1,5 +1,7 @@
 """The public surface: ``__all__`` in every module, one flat namespace ``airspring``, one import to build a model."""
+import ast
 import importlib
+import inspect
 import pkgutil
 
 import pytest
@@ -16,6 +18,39 @@ def test_every_module_declares_all(name):
     assert hasattr(mod, "__all__"), f"{name} has no __all__"
     missing = [n for n in mod.__all__ if not hasattr(mod, n)]
     assert not missing, f"{name}.__all__ names what it does not define: {missing}"
+
+
+#: public functions and classes of the compiled engine that their module's ``__all__`` does not name: the
+#: mechanics modules' entry points (found by name by the generated dispatcher, numerics/mechanics) and the
+#: kernels' laws; left to the engine's owner. The test fails when one of them is named or made private.
+OUTSIDE_ALL = {
+    "airspring.numerics.kernels": {"chamber_volume", "displacement_area", "displacement_slope", "bearing_area",
+                                   "bearing_slope", "chamber_pressure", "chamber_temperature", "valve_area",
+                                   "valve_flow", "gas_rhs", "gas_jacobian", "schedule_rate", "elements_partials",
+                                   "gas_force", "element_force", "elements_rhs", "update_strut_jenkins",
+                                   "compression"},
+    **{f"airspring.numerics.mechanics.{m}": {"compression", "rhs", "add_force", "finish", "force_partial",
+                                             "force_rate", "signs", "output", "compression_gradient",
+                                             "compression_rate"} | extra
+       for m, extra in (("prescribed", set()), ("mass_on_base", {"own_jacobian"}),
+                        ("quarter_car", {"own_jacobian", "own_time_partial"}),
+                        ("multibody", {"own_jacobian", "own_time_partial", "turning_floor"}))},
+    "airspring.physics.elements": {"Damper", "damper_dissipation"},
+}
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_every_public_definition_is_in_all(name):
+    """A module's public functions and classes (defined there, not imported) are named in its ``__all__``."""
+    mod = importlib.import_module(name)
+    tree = ast.parse(inspect.getsource(mod))
+    public = {n.name for n in tree.body
+              if isinstance(n, (ast.FunctionDef, ast.ClassDef)) and not n.name.startswith("_")}
+    outside = public - set(mod.__all__)
+    known = OUTSIDE_ALL.get(name, set())
+    assert outside <= known, f"{name}: public definitions missing from __all__ (add them or make them private): " \
+                             f"{sorted(outside - known)}"
+    assert known <= outside, f"{name}: remove from OUTSIDE_ALL, now in __all__ or private: {sorted(known - outside)}"
 
 
 def test_flat_namespace_exports_exist():

@@ -46,4 +46,4 @@ from . import fmu, identify, model, rig, road, vehicle  # noqa: E402
 for _module in (model, rig, identify, vehicle, road, fmu):
     _module.register(app)
 
-__all__ = ["app"]
+__all__ = ["app", "main"]

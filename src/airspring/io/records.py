@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["RecordError", "Record", "DmaRecord", "read_record", "read_dma",
+__all__ = ["RecordError", "Record", "DmaRecord", "read_record", "read_dma", "read_displacement",
            "RECORD_COLUMNS", "DMA_COLUMNS"]
 
 #: Required columns of a force-displacement record.
