@@ -2,10 +2,10 @@
 
 Like python-control's ``docstrings_test.py``: the signature of each function (a class: its constructor) is
 compared with the names its docstring documents in a numpydoc ``Parameters`` section (for a class also
-``Attributes``: a dataclass's fields are its constructor's parameters); ``a, b : float`` documents both and
-``**kw`` is documented as ``**kw``. Every public callable also carries type hints (PEP 484) on its parameters
-and, a function, on its result. The names listed in ``UNDOCUMENTED`` are known gaps; the test fails when one of
-them is documented, so that the entry goes with the gap.
+``Attributes``, its own or its base classes': a dataclass's fields are its constructor's parameters);
+``a, b : float`` documents both and ``**kw`` is documented as ``**kw``. Every public callable also carries
+type hints (PEP 484) on its parameters and, a function, on its result. The names listed in ``UNDOCUMENTED``
+are known gaps; the test fails when one of them is documented, so that the entry goes with the gap.
 """
 import inspect
 import warnings
@@ -49,6 +49,10 @@ def _documented(obj) -> set[str]:
     for section in sections:
         for entry in doc[section]:
             names.update(n.strip() for n in entry.name.split(","))
+    if inspect.isclass(obj):                      # a subclass's fields may be documented by its bases
+        for base in obj.__mro__[1:]:
+            if base.__module__.startswith("airspring"):
+                names |= _documented(base)
     return names
 
 

@@ -42,18 +42,8 @@ class CoupledResult(HistoryResult):
 
     Attributes
     ----------
-    time : ndarray
-        Output instants [s].
-    z : ndarray
-        Compression [m].
-    force, force_gas, force_elements : ndarray
-        Total force, the gas's and the bellows elements' [N].
-    pressure, temperature : ndarray
-        Absolute pressure [Pa] and temperature [K], one row per output instant and one column per
-        chamber (in ``chamber_names`` order).
-    chamber_names : list of str
-    steps : int
-        Accepted integrator steps.
+    time, z, force, ... : ndarray
+        As :class:`~airspring.analysis.history.HistoryResult`.
     base : ndarray
         Base displacement :math:`u` [m].
     x : ndarray

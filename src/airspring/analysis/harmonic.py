@@ -109,17 +109,8 @@ class HarmonicResult(HistoryResult):
         The cycle energy balance (:class:`~airspring.analysis.energy.CycleBalance`; a periodic state
         that misses it is not converged; for the ``"cycles"`` protocol the energy the gas gained over
         the last cycle, for information).
-    time : ndarray
-        The loop's instants over one period [s].
-    z : ndarray
-        Compression [m].
-    force, force_gas, force_elements : ndarray
-        Total force, the gas's and the bellows elements' [N].
-    pressure, temperature : ndarray
-        Absolute pressure [Pa] and temperature [K], one row per instant and one column per chamber.
-    chamber_names : list of str
-    steps : int
-        Accepted integrator steps.
+    time, z, force, ... : ndarray
+        As :class:`~airspring.analysis.history.HistoryResult`, over one period.
     """
 
     amplitude: float

@@ -168,12 +168,12 @@ def c_inf(model: LFD, z: float = 0.0) -> float:
     model : LFD
         The air spring air damping system.
     z : float
-        Compression [m] at which areas, volumes and pressures are taken (default 0).
+        Compression [m] (default 0), as in :func:`c0`.
 
     Returns
     -------
     float
-        :math:`c_\infty` [N/m].
+        :math:`c_\infty` [N/m]; with ``z``, the stiffness about that compression.
 
     Examples
     --------
@@ -612,7 +612,7 @@ def equivalent_tuning_frequency(model: LFD, amplitude: float) -> float:
     Parameters
     ----------
     model : LFD
-        The air spring air damping system.
+        A two-chamber model with nonlinear valves.
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
 

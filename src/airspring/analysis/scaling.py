@@ -137,7 +137,7 @@ def wd_max_law(model: LFD, amplitude: float) -> float:
     Parameters
     ----------
     model : LFD
-        The air spring air damping system.
+        Any number of chambers (two: eq. (20); others: the Zener bound).
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
     """
@@ -179,7 +179,7 @@ def tuning_frequency_law(model: LFD, amplitude: float) -> float:
     Parameters
     ----------
     model : LFD
-        The air spring air damping system.
+        A two-chamber model with orifice valves.
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
     """

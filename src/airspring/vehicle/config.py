@@ -182,11 +182,7 @@ def load_quarter_car(path: str | os.PathLike[str]) -> QuarterCar:
     Parameters
     ----------
     path : str or os.PathLike
-        The TOML configuration file.
-
-    Returns
-    -------
-    QuarterCar
+        The TOML file, with a ``[vehicle]`` table.
     """
     return build_quarter_car(_named(load_toml(path), path), source=str(path))
 
@@ -256,11 +252,7 @@ def load_full_car(path: str | os.PathLike[str]) -> FullCar:
     Parameters
     ----------
     path : str or os.PathLike
-        The TOML configuration file.
-
-    Returns
-    -------
-    FullCar
+        The TOML file, with ``[vehicle] kind = "full"``.
     """
     path = Path(path)
     return build_full_car(_named(load_toml(path), path), source=str(path), base=path.parent)
@@ -282,11 +274,7 @@ def load_vehicle(path: str | os.PathLike[str]) -> QuarterCar | FullCar:
     Parameters
     ----------
     path : str or os.PathLike
-        The TOML configuration file.
-
-    Returns
-    -------
-    QuarterCar or FullCar
+        The TOML file, with a ``[vehicle]`` table of either kind.
     """
     data = _named(load_toml(path), path)
     try:

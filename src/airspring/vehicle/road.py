@@ -467,12 +467,8 @@ def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
 
     Parameters
     ----------
-    wavelength : float
-        :math:`\lambda` [m], > 0.
-    amplitude : float
-        :math:`a` [m], > 0.
-    length : float
-        Length of the road [m], > 0.
+    wavelength, amplitude, length : float
+        :math:`\lambda`, :math:`a` and the road's length [m], each > 0 (:class:`SineRoad`).
 
     Examples
     --------
