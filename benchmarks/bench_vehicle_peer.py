@@ -1,6 +1,6 @@
 """airspring's quarter car against the plain scipy peer (benchmarks/baseline_vehicle.py), at the same accuracy.
 
-Two tasks of issue 7 on the reference quarter car (examples/quarter_car.toml):
+Two tasks on the reference quarter car (examples/quarter_car.toml):
 
 * the harmonic road response, 2 road amplitudes (0.3, 1 mm) x 13 frequencies (0.5-30 Hz),
   periodic steady state by shooting: airspring ``response(..., workers=2)`` against the peer
@@ -84,8 +84,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
-    from airspring.vehicle.road import iso8608
     from airspring.vehicle import load_quarter_car, response, ride
+    from airspring.vehicle.road import iso8608
 
     res = {"cores": len(os.sched_getaffinity(0)), "load_before": os.getloadavg()[0]}
     car = load_quarter_car(CONFIG)

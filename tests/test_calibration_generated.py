@@ -1,8 +1,8 @@
 """Calibration on data generated in the tests from parameters other than the bundled truth.
 
 Truths (``SETS``): discharge coefficient 0.7 and 0.95, wall heat transfer 18 and 8 W/(m^2 K)
-(bundled: 0.85, 12), each with another bellows. The whole chain as a user runs it: DMA -> Maxwell, pleat tests -> spring +
-Masing (Maxwell subtracted), rig records -> discharge and heat transfer coefficients with the
+(bundled: 0.85, 12), each with another bellows. The whole chain as a user runs it: DMA -> Maxwell, pleat tests ->
+spring + Masing (Maxwell subtracted), rig records -> discharge and heat transfer coefficients with the
 bellows held, each record weighted by its measurement error and the bellows' relative error in
 quadrature, and the bellows' identification error propagated into the intervals. All data synthetic.
 
@@ -21,7 +21,6 @@ from airspring.identification.dma import fit_maxwell
 from airspring.identification.pleat import fit_masing
 from airspring.io.config import build_model
 from airspring.physics.elements import Masing, Maxwell, Spring
-
 from helpers_identification import bellows, dma_table, lfd, pleat_records, rig_records
 
 #: (discharge coefficient, heat transfer [W/(m^2 K)], spring [N/m], Masing, Maxwell, seed)
@@ -54,7 +53,7 @@ def test_gas_parameters_recovered_with_intervals_that_cover(calibration):
     res, _, (alpha, h) = calibration
     assert res.converged
     p = res.parameters()
-    # the issue's bounds: discharge coefficient within 2 %, heat transfer within 5 % (today -0.08 %
+    # the required bounds: discharge coefficient within 2 %, heat transfer within 5 % (measured -0.08 %
     # and -3.4 % for alpha 0.7 / h 18; +0.09 % and +1.3 % for alpha 0.95 / h 8)
     assert p["discharge_coefficient"][0] == pytest.approx(alpha, rel=0.02)
     assert p["heat_transfer_coefficient"][0] == pytest.approx(h, rel=0.05)

@@ -5,8 +5,18 @@ from scipy.signal import coherence, csd, welch
 
 from airspring.excitation import Harmonic, Sampled, Tracks
 from airspring.io.records import RecordError
-from airspring.vehicle.road import (ISO8608_CLASSES, MAX_GAP_STEPS, SampledRoad, bump, isotropic_coherence, iso8608,
-                                    iso8608_psd, read_road, sine, write_road)
+from airspring.vehicle.road import (
+    ISO8608_CLASSES,
+    MAX_GAP_STEPS,
+    SampledRoad,
+    bump,
+    iso8608,
+    iso8608_psd,
+    isotropic_coherence,
+    read_road,
+    sine,
+    write_road,
+)
 
 
 def test_iso8608_class_values():
@@ -19,7 +29,7 @@ def test_iso8608_class_values():
 def test_iso8608_welch_psd_within_10_percent_in_every_octave_band():
     # 8 seeds of a 1 km class C road, Welch with 100 m Hann segments (resolution 0.01 cycles/m,
     # fine enough that leakage of the n^-2 slope stays out of the lowest band). The band powers
-    # of the mean estimate vs the integral of the class curve over the same bins: the issue's
+    # of the mean estimate vs the integral of the class curve over the same bins: the required
     # 10 % (measured: < 2 %).
     step = 0.05
     mean = 0.0
@@ -177,8 +187,8 @@ def test_isotropic_coherence_is_the_kamash_robson_integral():
     from scipy.integrate import quad
     B = 1.6
     for n in (0.005, 0.03, 0.1, 0.2, 0.5):
-        num = quad(lambda m: (n * n + m * m) ** -1.5, 0, np.inf, weight="cos", wvar=2 * np.pi * B)[0]
-        den = quad(lambda m: (n * n + m * m) ** -1.5, 0, np.inf)[0]       # = 1/n^2
+        num = quad(lambda m, n=n: (n * n + m * m) ** -1.5, 0, np.inf, weight="cos", wvar=2 * np.pi * B)[0]
+        den = quad(lambda m, n=n: (n * n + m * m) ** -1.5, 0, np.inf)[0]       # = 1/n^2
         assert isotropic_coherence(n, B) == pytest.approx(num / den, rel=1e-7, abs=1e-10), n
     # limits: 1 at n -> 0 (beta K1(beta) -> 1), and a function of n B only
     assert isotropic_coherence(0.0, B) == 1.0 and isotropic_coherence(1e-9, B) == pytest.approx(1.0, abs=1e-15)

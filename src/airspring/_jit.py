@@ -52,7 +52,7 @@ def _use_source_keyed_cache() -> None:
         (target / ".writable").touch()
     except (OSError, RuntimeError, KeyError):   # no home directory, or nothing writable there
         return
-    numba.config.CACHE_DIR = str(target)
+    numba.config.CACHE_DIR = str(target)   # type: ignore[attr-defined]  # set by numba.config at import
 
 
 _use_source_keyed_cache()
@@ -61,14 +61,15 @@ _use_source_keyed_cache()
 def kernels_cached() -> bool | None:
     """Whether the integrator's compiled code is in the cache (False: the first computation compiles it, a
     minute or two); None where it cannot be told (numba's default cache next to the sources)."""
-    where = numba.config.CACHE_DIR
+    where = numba.config.CACHE_DIR   # type: ignore[attr-defined]
     if not where or not Path(where).is_dir():
         return None
     return any(Path(where).rglob("rosenbrock.integrate-*.nbi"))
 
 
 def compiled(fn=None, kernel: bool = False, **options):
-    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or ``@compiled(inline="always")``.
+    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or
+    ``@compiled(inline="always")``.
 
     ``kernel=True`` compiles a function that allocates no array without NRT reference counting
     (numba's ``_nrt=False``): the arrays it is given are borrowed from its caller. An inlined

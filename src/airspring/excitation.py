@@ -13,13 +13,13 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .numerics.kernels import HARMONIC, SAMPLED
 
-__all__ = ["Harmonic", "Sampled", "Hermite", "Tracks"]
+__all__ = ["Harmonic", "Sampled", "Hermite", "Tracks", "Excitation"]
 
 
 @dataclass(frozen=True)
@@ -253,6 +253,7 @@ class Tracks:
 
     time: np.ndarray
     displacements: tuple
+    _tracks: tuple = field(init=False, repr=False, compare=False)   # the Sampled splines, made from the two above
 
     def __post_init__(self):
         tracks = tuple(Sampled(self.time, d) for d in self.displacements)
@@ -285,3 +286,7 @@ class Tracks:
     def breakpoints(self, t0: float, t1: float) -> np.ndarray:
         """The splines' interior knots in (t0, t1) [s] (the same for every track)."""
         return self._tracks[0].breakpoints(t0, t1)
+
+
+#: a prescribed compression history of one strut (a vehicle's road of several tracks is a :class:`Tracks`)
+Excitation = Harmonic | Sampled | Hermite

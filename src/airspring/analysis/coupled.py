@@ -15,13 +15,20 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..numerics.kernels import MASS_ON_BASE, output_fields, pack
-from ..physics.constants import STANDARD_GRAVITY
 from ..numerics.solve import Stats, advance, rest_state, state_scales
+from ..physics.constants import STANDARD_GRAVITY
 from .history import HistoryResult
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from ..excitation import Excitation
+    from ..model import LFD
 
 __all__ = ["G", "CoupledResult", "mass_on_base"]
 
@@ -30,10 +37,29 @@ G = STANDARD_GRAVITY  # [m/s^2]
 
 @dataclass
 class CoupledResult(HistoryResult):
-    """A :class:`~airspring.analysis.history.HistoryResult` with the base and mass motion [m] and the integrator's effort."""
+    """A :class:`~airspring.analysis.history.HistoryResult` with the base and mass motion [m] and the integrator's
+    effort.
 
-    base: np.ndarray = field(default=None, repr=False)
-    x: np.ndarray = field(default=None, repr=False)
+    Attributes
+    ----------
+    time, z, force, ... : ndarray
+        As :class:`~airspring.analysis.history.HistoryResult`.
+    base : ndarray
+        Base displacement :math:`u` [m].
+    x : ndarray
+        Displacement of the mass [m].
+    mass : float
+        [kg].
+    weight : float
+        [N].
+    rejected, rhs_evaluations : int
+        Rejected steps and right-hand-side evaluations of the integrator.
+    seconds : float
+        Wall time of the integration [s].
+    """
+
+    base: np.ndarray | None = field(default=None, repr=False)
+    x: np.ndarray | None = field(default=None, repr=False)
     mass: float = 0.0
     weight: float = 0.0
     rejected: int = 0
@@ -47,7 +73,8 @@ class CoupledResult(HistoryResult):
         return df
 
 
-def mass_on_base(model, base, t_end, t_out=None, mass=None, weight=None) -> CoupledResult:
+def mass_on_base(model: LFD, base: Excitation, t_end: float, t_out: npt.ArrayLike | None = None,
+                 mass: float | None = None, weight: float | None = None) -> CoupledResult:
     """Simulate ``model`` carrying a mass whose base follows ``base`` (an excitation) from rest.
 
     Parameters

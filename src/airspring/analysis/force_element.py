@@ -25,6 +25,7 @@ costs about a millisecond), and each step only rewrites the eight excitation coe
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -33,6 +34,9 @@ from ..numerics import _slots
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
 from ..physics.valves import PARAMETER_LAYOUT, valve_mass_flow
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["ForceElement", "ForceElementState", "StepOutput", "IntegrationError", "extrapolate"]
 
@@ -145,7 +149,7 @@ class ForceElement:
     0.125
     """
 
-    def __init__(self, model, z0: float = 0.0, zdot0: float = 0.0, t0: float = 0.0, length_scale: float = 1e-2):
+    def __init__(self, model: LFD, z0: float = 0.0, zdot0: float = 0.0, t0: float = 0.0, length_scale: float = 1e-2):
         if not (np.isfinite(z0) and np.isfinite(zdot0) and np.isfinite(t0)):
             raise ValueError(f"z0 = {z0} m, zdot0 = {zdot0} m/s, t0 = {t0} s: expected finite values")
         if not length_scale > 0:
@@ -159,7 +163,7 @@ class ForceElement:
         self._hist[-1] = z0
         self._t, self._z, self._zdot, self._h = float(t0), float(z0), float(zdot0), 0.0
         self._previous = (np.nan, np.nan, np.nan)
-        self._before = None
+        self._before: ForceElementState | None = None
         #: an input farther than this [m] from the predicted end of the last step makes
         #: :meth:`step_extrapolated` redo that step onto the input (see there)
         self.correction_tolerance = 1e-6 * self.length_scale
@@ -216,7 +220,8 @@ class ForceElement:
         opts = self.model.solver
         try:
             y, row, h = advance(self._P, hist, self._y, seg.t0, seg.t1, opts.rtol, self._atol, h0, dt,
-                                seg.stops(seg.t0, seg.t1), t_out=np.array([seg.t1]), max_steps=opts.max_steps, method=opts.method,
+                                seg.stops(seg.t0, seg.t1), t_out=np.array([seg.t1]), max_steps=opts.max_steps,
+                                method=opts.method,
                                 stats=self.stats)
         except IntegrationError as exc:
             lo, hi = seg.range
@@ -322,7 +327,8 @@ class ForceElement:
     def from_bytes(self, data: bytes) -> ForceElementState:
         """The state serialized by :meth:`to_bytes` (pass it to :meth:`restore`); ValueError if it is not one."""
         a = np.frombuffer(data, dtype=float) if len(data) % 8 == 0 else np.zeros(0)
-        states, pos = [], 0
+        states: list[ForceElementState] = []
+        pos = 0
         while pos < len(a) and len(states) < 2:
             if len(a) - pos < _HEAD or a[pos] != _MAGIC or len(a) - pos < _HEAD + int(a[pos + 1]) + int(a[pos + 2]):
                 break

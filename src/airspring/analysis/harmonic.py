@@ -11,10 +11,10 @@ with its cycle-to-cycle change; ``"fixed_energy"`` (a model without heat exchang
 cycle whose states repeat except the gas's total energy, held at its value at rest: the state
 about which the linear theory is taken (docs/model.md, section 9), not a periodic state -- the
 gas gains the dissipated work every cycle (``energy_drift``, and the ``balance`` says so). Every
-result says which it is, whether it converged and whether it is physically valid (:func:`~airspring.analysis.thermal.check_validity`); where the periodic state
-is not found or not valid it carries the thermal balance of the point
-(:func:`~airspring.analysis.thermal.thermal_balance`), and where that balance says a plausible
-periodic state exists but Newton failed from rest, it is found by continuation
+result says which it is, whether it converged and whether it is physically valid
+(:func:`~airspring.analysis.thermal.check_validity`); where the periodic state is not found or not valid it
+carries the thermal balance of the point (:func:`~airspring.analysis.thermal.thermal_balance`), and where that
+balance says a plausible periodic state exists but Newton failed from rest, it is found by continuation
 (:func:`~airspring.analysis.continuation.rescue`). Every periodic state is held to its own cycle
 energy balance (:mod:`~airspring.analysis.energy`: the work done on the gas over the period equals
 the heat it lost); one that misses it is not converged, and where a group of chambers dissipates
@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numbers
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -36,11 +37,14 @@ from ..io.arguments import real_number, require_model, whole_number
 from ..numerics.kernels import output_fields, pack, update_jenkins
 from ..numerics.shooting import periodic_steady_state
 from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
-from .history import HistoryResult
-from .loops import loop_characteristics
 from .continuation import rescue
 from .energy import CycleBalance, check_heat_path, gain_balance, period_balance, volume_work_scale
+from .history import HistoryResult
+from .loops import loop_characteristics
 from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_balance, wd_roundoff
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["PROTOCOLS", "CYCLE_TOL", "MIN_SAMPLES", "HarmonicResult", "characterize", "prime_jenkins",
            "temperature_bound"]
@@ -56,24 +60,58 @@ MIN_SAMPLES = 16
 
 @dataclass(kw_only=True)
 class HarmonicResult(HistoryResult):
-    r"""One harmonic operating point: the force history of one period with its characteristics.
+    r"""One harmonic operating point: the force history of one period with its characteristics (SI).
 
-    Attributes (SI): ``cdyn`` [N/m], ``wd`` [J], ``loss_angle`` [rad] of the total force;
-    ``cdyn_gas``, ``wd_gas``, ``loss_angle_gas`` and ``cdyn_elements``, ``wd_elements`` of
-    its parts; ``mean_temperature`` [K] per chamber over the cycle (``mean_wall_temperature`` of the walls,
-    the ambient where a wall is held there); ``converged`` and
-    ``residual`` (relative residual of the periodic map, or the relative change of c_dyn
-    over the last cycle for the ``"cycles"`` protocol); ``balance`` the cycle energy balance
-    (:class:`~airspring.analysis.energy.CycleBalance`; a periodic state that misses it is not
-    converged; for the ``"cycles"`` protocol the energy the gas gained over the last cycle, for
-    information) and ``balance_residual`` its relative residual; ``valid`` and ``validity`` (why
-    not: a temperature, pressure or mass that cannot be physical, a negative W_d, a mean gas
-    temperature above ``max_temperature``; empty when valid); ``thermal`` the
-    :class:`~airspring.analysis.thermal.ThermalBalance` estimated when the periodic state was
-    not found or is not valid (else None); ``continuation`` how a failed shooting was rescued
-    (empty if it was not needed); the loop ``time`` [s], ``z`` [m],
-    ``force``, ``force_gas``, ``force_elements`` [N], ``pressure`` [Pa] and
-    ``temperature`` [K] (arrays over one period).
+    Attributes
+    ----------
+    amplitude, offset : float
+        The compression :math:`z = offset + amplitude \sin 2\pi f t` [m].
+    frequency : float
+        [Hz].
+    protocol : {"periodic", "cycles", "fixed_energy"}
+        How the cycle was found (module docstring).
+    cdyn, wd, loss_angle : float
+        c_dyn [N/m], W_d [J] and loss angle [rad] of the total force (eq. (18)).
+    cdyn_gas, wd_gas, loss_angle_gas : float
+        The same of the gas force.
+    cdyn_elements, wd_elements : float
+        c_dyn [N/m] and W_d [J] of the bellows elements.
+    mean_temperature : ndarray
+        Mean gas temperature per chamber over the cycle [K] (``mean_wall_temperature``: that of the walls,
+        the ambient where a wall is held there).
+    converged : bool
+        The periodic state was found (and closes its cycle energy balance), or for ``"cycles"`` the
+        last cycle changed c_dyn by less than its tolerance.
+    residual : float
+        Relative residual of the periodic map, or the relative change of c_dyn over the last cycle
+        for the ``"cycles"`` protocol.
+    iterations : int
+        Newton iterations of the shooting (0 for ``"cycles"``).
+    energy_drift : float
+        Energy the gas gains per cycle [J] (``"fixed_energy"``: the dissipated work stays in the gas).
+    wd_loop : float
+        W_d [J] of the sampled force loop (a check of ``wd``, which comes from the quadratures).
+    state, jacobian : ndarray, optional
+        The state at the start of the period and the period map's Jacobian (warm starts).
+    periods : int
+        Periods integrated.
+    valid : bool
+        The state is physically possible.
+    validity : str
+        Why not: a temperature, pressure or mass that cannot be physical, a negative W_d, a mean gas
+        temperature above ``max_temperature``; empty when valid.
+    max_temperature : float
+        Largest plausible mean gas temperature [K].
+    thermal : ThermalBalance, optional
+        Estimated when the periodic state was not found or is not valid (else None).
+    continuation : str
+        How a failed shooting was rescued (empty if it was not needed).
+    balance : CycleBalance, optional
+        The cycle energy balance (:class:`~airspring.analysis.energy.CycleBalance`; a periodic state
+        that misses it is not converged; for the ``"cycles"`` protocol the energy the gas gained over
+        the last cycle, for information).
+    time, z, force, ... : ndarray
+        As :class:`~airspring.analysis.history.HistoryResult`, over one period.
     """
 
     amplitude: float
@@ -94,8 +132,8 @@ class HarmonicResult(HistoryResult):
     iterations: int
     energy_drift: float
     wd_loop: float = 0.0
-    state: np.ndarray = field(default=None, repr=False)
-    jacobian: np.ndarray = field(default=None, repr=False)
+    state: np.ndarray | None = field(default=None, repr=False)
+    jacobian: np.ndarray | None = field(default=None, repr=False)
     periods: int = 0
     valid: bool = True
     validity: str = ""
@@ -347,7 +385,8 @@ def _cycles(model, exc, t_out, stats, cycles) -> _Run:
     hist[P.nj] = exc.offset
     t_rec = np.concatenate(((cycles - 2) * T + t_out, (cycles - 1) * T + t_out))
     y_end, both, _ = advance(P, hist, y_rest, 0.0, cycles * T, opts.rtol, opts.atol * scales, T / 50, T / 4,
-                             exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, method=opts.method, stats=stats)
+                             exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, method=opts.method,
+                             stats=stats)
     out_prev, out = both[:samples], both[samples:]
     p = output_fields(out_prev, P.n)
     c = output_fields(out, P.n)
@@ -397,8 +436,9 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
         continuation=run.continuation, balance=balance, walls=model.wall_chambers)
 
 
-def characterize(model, amplitude, frequency, offset=0.0, protocol="periodic", cycles=None, samples=200,
-                 x_guess=None, max_temperature=MAX_TEMPERATURE) -> HarmonicResult:
+def characterize(model: LFD, amplitude: float, frequency: float, offset: float = 0.0, protocol: str = "periodic",
+                 cycles: int | None = None, samples: int = 200, x_guess: np.ndarray | None = None,
+                 max_temperature: float = MAX_TEMPERATURE) -> HarmonicResult:
     """Characteristics of ``model`` driven harmonically, with their convergence and validity.
 
     Parameters

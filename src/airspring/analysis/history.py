@@ -7,12 +7,19 @@ like :func:`~airspring.analysis.harmonic.characterize`), the bellows unstressed.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..io.arguments import require_model
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from ..excitation import Excitation
+    from ..model import LFD
 
 __all__ = ["history_table", "HistoryResult", "simulate"]
 
@@ -35,8 +42,24 @@ def history_table(r):
 class HistoryResult:
     """Time histories (SI) of the forces, pressures [Pa] and temperatures [K], and the integrator's effort.
 
-    ``wall_temperature`` [K] per chamber (the ambient where the wall is held there); ``walls`` the indices of
-    the chambers whose wall stores heat (their temperatures are states, and columns of :meth:`to_pandas`).
+    Attributes
+    ----------
+    time : ndarray
+        Output instants [s].
+    z : ndarray
+        Compression [m].
+    force, force_gas, force_elements : ndarray
+        Total force, the gas's and the bellows elements' [N].
+    pressure, temperature : ndarray
+        Absolute pressure [Pa] and temperature [K], one row per output instant and one column per
+        chamber (in ``chamber_names`` order).
+    chamber_names : list of str
+    steps : int
+        Accepted integrator steps.
+    wall_temperature : ndarray
+        Wall temperature [K] per chamber (the ambient where the wall is held there).
+    walls : tuple of int
+        The chambers whose wall stores heat (their temperatures are states, and columns of :meth:`to_pandas`).
     """
 
     time: np.ndarray = field(repr=False)
@@ -62,7 +85,7 @@ class HistoryResult:
         return plot_history(self, path=path, title=title)
 
 
-def simulate(model, excitation, t_out=None) -> HistoryResult:
+def simulate(model: LFD, excitation: Excitation, t_out: npt.ArrayLike | None = None) -> HistoryResult:
     """Integrate ``model`` under ``excitation`` (:class:`~airspring.excitation.Harmonic` or ``Sampled``) from rest.
 
     Parameters
@@ -87,7 +110,7 @@ def simulate(model, excitation, t_out=None) -> HistoryResult:
         if hasattr(excitation, "time"):
             t_out = excitation.time
         else:
-            t_out = np.arange(2001) * excitation.period / 200
+            t_out = np.arange(2001) * excitation.period / 200   # type: ignore[union-attr]  # no time: a Harmonic
     t_out = np.asarray(t_out, float)
     if t_out.ndim != 1 or len(t_out) < 2 or np.any(np.diff(t_out) <= 0):
         raise ValueError("t_out: expected at least 2 strictly increasing output instants [s]")
@@ -106,7 +129,8 @@ def simulate(model, excitation, t_out=None) -> HistoryResult:
     stats = Stats()
     span = t1 - t0
     _, out, _ = advance(P, hist, y0, t0, t1, opts.rtol, opts.atol * scales, span * 1e-4, span / 20,
-                        excitation.stops(t0, t1), t_out=t_out, max_steps=opts.max_steps, method=opts.method, stats=stats)
+                        excitation.stops(t0, t1), t_out=t_out, max_steps=opts.max_steps, method=opts.method,
+                        stats=stats)
     cols = output_fields(out, P.n)
     cols.pop("zdot")
     return HistoryResult(time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted,

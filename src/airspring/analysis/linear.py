@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import linalg, optimize
@@ -40,9 +41,15 @@ from ..physics.elements import LinearElement, linearize
 from ..physics.heat import CONSTANT
 from ..physics.valves import DescribingFunctionRangeError, Valve
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from ..model import LFD
+
 __all__ = ["c0", "c_inf", "Zener", "zener", "valve_conductance", "chamber_groups", "StateSpace", "state_space",
            "complex_stiffness", "relaxation_frequencies", "first_harmonic_conductance",
-           "equivalent_conductances", "equivalent_conductance", "linear_summary", "DescribingFunctionRangeError"]
+           "equivalent_conductances", "equivalent_conductance", "equivalent_tuning_frequency", "linear_summary",
+           "DescribingFunctionRangeError"]
 
 
 # -- rest state -----------------------------------------------------------------------------------
@@ -85,7 +92,7 @@ def chamber_groups(model) -> np.ndarray:
         a, b = root(v.between[0]), root(v.between[1])
         if a != b:
             parent[max(a, b)] = min(a, b)
-    labels = {}
+    labels: dict[int, int] = {}
     return np.array([labels.setdefault(root(i), len(labels)) for i in range(n)], dtype=np.int32)
 
 
@@ -109,7 +116,7 @@ def _rest(model, z: float):
     return p, vz, a, at, slope, g
 
 
-def c0(model, z: float = 0.0) -> float:
+def c0(model: LFD, z: float = 0.0) -> float:
     r"""Soft (valves open, :math:`f \ll f_0`) adiabatic gas stiffness [N/m], eq. (1), per group of chambers.
 
     .. math:: c_0 = \sum_g \frac{\kappa p_0 A_{T,g} A_g}{V_g} + (p_0 - p_a)\frac{dA_T}{dz}, \quad
@@ -121,6 +128,18 @@ def c0(model, z: float = 0.0) -> float:
     Gas force only (bellows elements excluded). At :math:`z \ne 0` areas and volumes are taken
     at ``z`` [m] and each chamber's :math:`p_i` after isothermal settling (:func:`c_inf`); a
     group then has :math:`A_{T,g} A_g / \sum_{i\in g} V_i/(\kappa p_i)`.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    z : float
+        Compression [m] at which areas, volumes and pressures are taken (default 0).
+
+    Returns
+    -------
+    float
+        :math:`c_0` [N/m].
 
     Examples
     --------
@@ -137,13 +156,25 @@ def c0(model, z: float = 0.0) -> float:
     return float(gas + np.sum((p - model.ambient_pressure) * slope))
 
 
-def c_inf(model, z: float = 0.0) -> float:
+def c_inf(model: LFD, z: float = 0.0) -> float:
     r"""Stiff (valves closed, :math:`f \gg f_0`) adiabatic gas stiffness [N/m], eq. (5).
 
     .. math:: c_\infty = \kappa p_0 \sum_i \frac{A_{T,i} A_i}{V_i} + (p_0 - p_a)\frac{dA_T}{dz}
 
     Gas force only. At :math:`z \ne 0`, chamber pressures after isothermal settling within each
     group of chambers joined by valves (each chamber's own :math:`p_i` in place of :math:`p_0`).
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    z : float
+        Compression [m] (default 0), as in :func:`c0`.
+
+    Returns
+    -------
+    float
+        :math:`c_\infty` [N/m]; with ``z``, the stiffness about that compression.
 
     Examples
     --------
@@ -163,7 +194,14 @@ class Zener:
 
     .. math:: K(\omega) = c_0 + (c_\infty - c_0)\frac{i\omega\tau}{1 + i\omega\tau}
 
-    Attributes: ``c0``, ``c_inf`` [N/m], ``tau`` [s] (``inf`` for a closed valve), ``f0`` [Hz].
+    Attributes
+    ----------
+    c0, c_inf : float
+        Soft and stiff stiffness [N/m] (eqs. (1), (5)).
+    tau : float
+        Relaxation time [s] (``inf`` for a closed valve).
+    f0 : float
+        Tuning frequency :math:`1/(2\pi\tau)` [Hz], where the dissipated energy is largest.
     """
 
     c0: float
@@ -213,7 +251,7 @@ def _two_chamber(model):
                          "(use state_space/complex_stiffness)")
 
 
-def zener(model, conductance: float | None = None) -> Zener:
+def zener(model: LFD, conductance: float | None = None) -> Zener:
     r"""The Zener element of a two-chamber model, adiabatic chambers (eq. (6), docs/model.md, section 9).
 
     .. math:: \tau = \frac{V_1 V_2}{\kappa R T_0 G (V_1 + V_2)}, \qquad f_0 = \frac{1}{2\pi\tau}
@@ -248,9 +286,19 @@ def zener(model, conductance: float | None = None) -> Zener:
 class StateSpace:
     r"""A linear state-space model :math:`\dot x = A x + B u`, :math:`F = C x + D u + E\dot u`.
 
-    Unpacks as ``A, B, C, D``; ``E`` [N s/m] is the feedthrough of the input's rate (the viscous
-    dampers with a displacement input, 0 otherwise). ``states`` names the states, ``input`` is ``"displacement"``
-    (:math:`u = z` [m]) or ``"velocity"`` (:math:`u = \dot z` [m/s]); the output is the force [N].
+    Unpacks as ``A, B, C, D``; the output is the force [N].
+
+    Attributes
+    ----------
+    A, B, C, D : ndarray
+        The state-space matrices (SI: states in kg, J, N, ...; the input in m or m/s).
+    states : tuple of str
+        The states' names.
+    input : {"displacement", "velocity"}
+        :math:`u = z` [m] or :math:`u = \dot z` [m/s].
+    E : float
+        Feedthrough of the input's rate [N s/m] (the viscous dampers with a displacement input, 0
+        otherwise).
     """
 
     A: np.ndarray
@@ -293,7 +341,10 @@ def _system(model, z=0.0, elements=True, conductances=None, admittances=None):
     lap = np.zeros((n, n))
     for v, gk in zip(model.valves, g):
         i, j = v.between
-        lap[i, i] += gk; lap[j, j] += gk; lap[i, j] -= gk; lap[j, i] -= gk
+        lap[i, i] += gk
+        lap[j, j] += gk
+        lap[i, j] -= gk
+        lap[j, i] -= gk
     mcv = p * vz / (r * t0) * gas.cv
     blocks = [] if admittances is not None else _heat_blocks(model, p, vz)
     nh = sum(len(bl[1]) for bl in blocks)
@@ -414,7 +465,7 @@ def _reduce(m, b, c, d, scale):
     return pb.T @ ms @ pb, (pb.T @ ms @ bs)[:, None], (cs @ pb)[None, :], np.array([[cs @ bs + d]]), pb, bs
 
 
-def state_space(model, z: float = 0.0, *, input: str = "displacement", elements: bool = True,
+def state_space(model: LFD, z: float = 0.0, *, input: str = "displacement", elements: bool = True,
                 minimal: bool = False) -> StateSpace:
     r"""Exact small-amplitude linearization of the full model about rest (module docstring).
 
@@ -457,7 +508,8 @@ def state_space(model, z: float = 0.0, *, input: str = "displacement", elements:
     return StateSpace(m, (m @ b)[:, None], c[None, :], np.array([[c @ b + d]]), labels, input, damping)
 
 
-def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True):
+def complex_stiffness(model: LFD, frequency: npt.ArrayLike, z: float = 0.0, *,
+                      elements: bool = True) -> complex | np.ndarray:
     r"""Complex stiffness :math:`K(f) = \hat F/\hat z` [N/m] of the linearized model (:func:`state_space`).
 
     A linear damper :math:`c` adds :math:`i 2\pi f c`.
@@ -466,6 +518,22 @@ def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True
     stiffness. Where a chamber has a heat law other than the constant one, or a wall that stores heat,
     its exact heat admittance :math:`H(i\\omega)` (:mod:`airspring.physics.heat`) is used at every
     frequency (not the realization the time integration runs). ``frequency`` [Hz], scalar or array; returns the same shape.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    frequency : float or array_like
+        [Hz].
+    z : float
+        Compression [m] of the operating point (default 0).
+    elements : bool
+        Include the bellows elements' linear parts (default True); False: the gas alone.
+
+    Returns
+    -------
+    complex or ndarray of complex
+        :math:`K(f)` [N/m], the shape of ``frequency``.
 
     Examples
     --------
@@ -488,12 +556,21 @@ def complex_stiffness(model, frequency, z: float = 0.0, *, elements: bool = True
     return k.reshape(f.shape) if f.ndim else complex(k[0])
 
 
-def relaxation_frequencies(model, z: float = 0.0, *, elements: bool = False) -> np.ndarray:
+def relaxation_frequencies(model: LFD, z: float = 0.0, *, elements: bool = False) -> np.ndarray:
     r"""Relaxation frequencies :math:`|\lambda_k|/(2\pi)` [Hz] of the linearized model, ascending.
 
     The eigenvalues :math:`\lambda_k` of the minimal realization (real and negative for a passive
     network): valve equalization (:math:`f_0` for two adiabatic chambers), wall heat exchange, and
     with ``elements`` the Maxwell branches.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    z : float
+        Compression [m] of the operating point (default 0).
+    elements : bool
+        Include the Maxwell branches of the bellows (default False: the gas alone).
 
     Examples
     --------
@@ -576,10 +653,26 @@ def equivalent_conductances(model, amplitude: float, frequency: float, *, rtol: 
     raise RuntimeError(f"equivalent conductance: no fixed point after {max_iter} iterations")
 
 
-def equivalent_conductance(valve: Valve | int, model, amplitude: float, frequency: float) -> float:
+def equivalent_conductance(valve: Valve | int, model: LFD, amplitude: float, frequency: float) -> float:
     r"""Describing-function conductance [kg/(s Pa)] of one valve (:func:`equivalent_conductances`).
 
     ``valve`` is its index in ``model.valves`` or the valve object (chamber names or indices).
+
+    Parameters
+    ----------
+    valve : Valve or int
+        The valve, or its index in ``model.valves``.
+    model : LFD
+        The air spring air damping system.
+    amplitude : float
+        Compression amplitude :math:`\hat z` [m].
+    frequency : float
+        [Hz].
+
+    Returns
+    -------
+    float
+        :math:`G_{eq}` [kg/(s Pa)].
     """
     if not isinstance(valve, (int, np.integer)):
         names = model.chamber_names
@@ -599,12 +692,58 @@ def _max_loss_stiffness(model) -> float:
     if fr.size == 0:
         return 0.0
     grid = np.logspace(np.log10(fr.min()) - 3, np.log10(fr.max()) + 3, 400)
-    im = np.imag(complex_stiffness(model, grid, elements=False))
+    im = np.imag(np.asarray(complex_stiffness(model, grid, elements=False)))
     k = int(np.argmax(im))
     lo, hi = np.log10(grid[max(k - 1, 0)]), np.log10(grid[min(k + 1, len(grid) - 1)])
     res = optimize.minimize_scalar(lambda lf: -np.imag(complex_stiffness(model, 10 ** lf, elements=False)),
                                    bounds=(lo, hi), method="bounded", options={"xatol": 1e-10})
     return float(max(-res.fun, im[k]))
+
+
+def equivalent_tuning_frequency(model: LFD, amplitude: float) -> float:
+    r"""Tuning frequency [Hz] of a two-chamber model with nonlinear valves, by describing function.
+
+    At :math:`\omega\tau = 1` the Zener model gives the pressure-difference amplitude
+    :math:`\hat{\Delta p} = \kappa p_0 |A_1/V_1 - A_2/V_2|\,\hat z/\sqrt 2`; with
+    :math:`G = G_{eq}(\hat{\Delta p})` (:func:`~airspring.analysis.linear.first_harmonic_conductance`,
+    the full valve law; valves in parallel summed),
+    :math:`f_0 = \kappa R T_0 G (V_1+V_2)/(2\pi V_1 V_2)`. This is the frequency where the
+    describing-function :math:`W_d` peaks, at the Zener :math:`W_{d,max}`. Adiabatic chambers.
+
+    Parameters
+    ----------
+    model : LFD
+        A two-chamber model with nonlinear valves.
+    amplitude : float
+        Compression amplitude :math:`\hat z` [m].
+
+    Raises
+    ------
+    DescribingFunctionRangeError
+        (a ValueError, with ``amplitude``) where :math:`\hat{\Delta p} \ge 2 p_0`, naming the largest
+        amplitude with a linear theory.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> round(asp.equivalent_tuning_frequency(asp.load_config("examples/lfd_2chamber.toml"), 1e-3), 3)  # Hz at 1 mm
+    3.714
+    """
+    _two_chamber(model)
+    v1, v2 = (c.volume for c in model.chambers)
+    a1, a2 = (float(c.displacement_area(0.0)) for c in model.chambers)
+    dp = model.gas.kappa * model.initial_pressure * abs(a1 / v1 - a2 / v2) * amplitude / math.sqrt(2.0)
+    try:
+        g = sum(first_harmonic_conductance(v, model, dp) for v in model.valves)
+    except DescribingFunctionRangeError as exc:
+        largest = amplitude * exc.limit / dp          # dp is proportional to the amplitude
+        raise DescribingFunctionRangeError(
+            f"at the tuning frequency the linear theory puts a pressure-"
+            f"difference amplitude of {dp * 1e-5:.4g} bar across the valve (kappa p0 |A1/V1 - A2/V2| z/sqrt(2)), "
+            f"at least 2 p0 = {exc.limit * 1e-5:.4g} bar, where a sinusoidal pressure difference about p0 would "
+            "drive a chamber pressure below zero: the valve has no describing function (no f0_equivalent); the "
+            f"linear theory holds up to {largest * 1e3:.2f} mm here", dp, exc.limit, amplitude) from None
+    return zener(model, conductance=g).f0
 
 
 def linear_summary(model, amplitudes) -> dict:
@@ -619,7 +758,7 @@ def linear_summary(model, amplitudes) -> dict:
     :math:`\frac{\pi}{2}(c_\infty - c_0)\hat z^2` (eq. (6)) for two chambers, else
     :math:`\pi\hat z^2 \max_f \mathrm{Im}\,K` of the adiabatic network (gas only, state space); and
     ``f0_equivalent`` [Hz] per amplitude for two chambers with a nonlinear valve
-    (:func:`airspring.analysis.scaling.equivalent_tuning_frequency`), else None.
+    (:func:`equivalent_tuning_frequency`), else None.
     """
     require_model(model)
     amps = [float(a) for a in np.atleast_1d(amplitudes)]
@@ -634,7 +773,6 @@ def linear_summary(model, amplitudes) -> dict:
         zn = zener(model)
         out.update(tau=zn.tau, f0=zn.f0, wd_max=[float(zn.wd_max(a)) for a in amps])
         if any(v.nonlinear for v in model.valves):
-            from .scaling import equivalent_tuning_frequency
             out["f0_equivalent"] = [equivalent_tuning_frequency(model, a) for a in amps]
     else:
         adiabatic = model.replace(heat_transfer_coefficient=0.0, heat_transfer=None,

@@ -35,9 +35,11 @@ References
 """
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -447,7 +449,8 @@ def _local_cdyn(mean_force, estimate, turning, amplitude, sd, draws, rng):
 
 def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amplitude_se=0.0,
                     draws=CDYN_DRAWS, seed=0, taper=True, turning=None, method="local"):
-    r"""Eq. (18) without the bias of noisy extremes: c_dyn [N/m], its standard error [N/m] and the loop model's harmonics.
+    r"""Eq. (18) without the bias of noisy extremes: c_dyn [N/m], its standard error [N/m] and the loop model's
+    harmonics.
 
     .. math:: c_{dyn} = \frac{\hat F_{max} - \hat F_{min} - b}{2\hat z}
 
@@ -659,7 +662,8 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
     cd = np.array([c.cdyn for c in loops])
     wd = np.array([c.wd for c in loops])
     sigma = _force_noise(fc)
-    wd_scale = max(abs(float(wd.mean())), 0.01 * np.pi * sine.amplitude * np.mean([c.f_amplitude for c in loops]))
+    wd_scale = max(abs(float(wd.mean())),
+                   0.01 * np.pi * sine.amplitude * float(np.mean([c.f_amplitude for c in loops])))
     drift = False
     if len(loops) > 1:
         s_cd, s_wd = _noise_scatter(zc, fc, sine.amplitude, sigma)
@@ -755,7 +759,7 @@ def _records_table(rows) -> pd.DataFrame:
     return df.sort_values(["amplitude_class_mm", "frequency_hz", "amplitude_mm"]).reset_index(drop=True)
 
 
-def analyze_directory(path, pattern: str = "*.csv", **options) -> pd.DataFrame:
+def analyze_directory(path: str | os.PathLike[str], pattern: str = "*.csv", **options: Any) -> pd.DataFrame:
     """Analyze every record in a directory.
 
     Parameters

@@ -50,12 +50,16 @@ References
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import special
 
-from ..physics.valves import KERNEL_LAWS, ORIFICE, PRESSURE_LIMITING, DescribingFunctionRangeError
-from .linear import _two_chamber, c0, c_inf, first_harmonic_conductance, zener
+from ..physics.valves import KERNEL_LAWS, ORIFICE, PRESSURE_LIMITING
+from .linear import _two_chamber, c0, c_inf, equivalent_tuning_frequency  # the last: named here too, with the laws
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["describing_function_gain", "displacement_volume", "reduced_volume", "wd_max_law",
            "equivalent_tuning_frequency", "tuning_frequency_law", "tuning_frequency_pressure_limiting",
@@ -89,7 +93,7 @@ def _geometry(model):
     return v, a, at
 
 
-def displacement_volume(model, amplitude: float, kind: str = "valve", bearing: bool = False) -> float:
+def displacement_volume(model: LFD, amplitude: float, kind: str = "valve", bearing: bool = False) -> float:
     r"""Displacement volume :math:`\Delta V` [m^3] swept by the amplitude (eq. (21)).
 
     Parameters
@@ -121,7 +125,7 @@ def reduced_volume(model) -> float:
     return v1 * v2 / (v1 + v2)
 
 
-def wd_max_law(model, amplitude: float) -> float:
+def wd_max_law(model: LFD, amplitude: float) -> float:
     r"""Largest dissipated energy per cycle [J], eq. (20), at the tuning frequency.
 
     Two chambers: :math:`W_{d,max} = \frac{\pi}{2}\kappa p_0 \Delta V\Delta V_T/V'`, equal to the
@@ -129,50 +133,19 @@ def wd_max_law(model, amplitude: float) -> float:
     area and kind (module docstring); the signed :math:`\Delta V`'s (both positive for a piston LFD).
     Other chamber counts: :math:`\frac{\pi}{2}(c_\infty - c_0)\hat z^2`, an upper bound of the
     network's :math:`\pi\hat z^2\max\mathrm{Im}K` when :math:`A_{T,i} = A_i` (a sum of relaxations).
+
+    Parameters
+    ----------
+    model : LFD
+        Any number of chambers (two: eq. (20); others: the Zener bound).
+    amplitude : float
+        Compression amplitude :math:`\hat z` [m].
     """
     if model.n_chambers != 2:
         return float(0.5 * np.pi * (c_inf(model) - c0(model)) * amplitude ** 2)
     (v1, v2), (a1, a2), (t1, t2) = _geometry(model)
     dv, dvt = amplitude * (a1 * v2 - a2 * v1) / (v1 + v2), amplitude * (t1 * v2 - t2 * v1) / (v1 + v2)
     return float(0.5 * np.pi * model.gas.kappa * model.initial_pressure * dv * dvt / reduced_volume(model))
-
-
-def equivalent_tuning_frequency(model, amplitude: float) -> float:
-    r"""Tuning frequency [Hz] of a two-chamber model with nonlinear valves, by describing function.
-
-    At :math:`\omega\tau = 1` the Zener model gives the pressure-difference amplitude
-    :math:`\hat{\Delta p} = \kappa p_0 |A_1/V_1 - A_2/V_2|\,\hat z/\sqrt 2`; with
-    :math:`G = G_{eq}(\hat{\Delta p})` (:func:`~airspring.analysis.linear.first_harmonic_conductance`,
-    the full valve law; valves in parallel summed),
-    :math:`f_0 = \kappa R T_0 G (V_1+V_2)/(2\pi V_1 V_2)`. This is the frequency where the
-    describing-function :math:`W_d` peaks, at the Zener :math:`W_{d,max}`. Adiabatic chambers.
-
-    Raises
-    ------
-    DescribingFunctionRangeError
-        (a ValueError, with ``amplitude``) where :math:`\hat{\Delta p} \ge 2 p_0`, naming the largest
-        amplitude with a linear theory.
-
-    Examples
-    --------
-    >>> import airspring as asp
-    >>> round(asp.equivalent_tuning_frequency(asp.load_config("examples/lfd_2chamber.toml"), 1e-3), 3)  # Hz at 1 mm
-    3.714
-    """
-    _two_chamber(model)
-    (v1, v2), (a1, a2), _ = _geometry(model)
-    dp = model.gas.kappa * model.initial_pressure * abs(a1 / v1 - a2 / v2) * amplitude / math.sqrt(2.0)
-    try:
-        g = sum(first_harmonic_conductance(v, model, dp) for v in model.valves)
-    except DescribingFunctionRangeError as exc:
-        largest = amplitude * exc.limit / dp          # dp is proportional to the amplitude
-        raise DescribingFunctionRangeError(
-            f"at the tuning frequency the linear theory puts a pressure-"
-            f"difference amplitude of {dp * 1e-5:.4g} bar across the valve (kappa p0 |A1/V1 - A2/V2| z/sqrt(2)), "
-            f"at least 2 p0 = {exc.limit * 1e-5:.4g} bar, where a sinusoidal pressure difference about p0 would "
-            "drive a chamber pressure below zero: the valve has no describing function (no f0_equivalent); the "
-            f"linear theory holds up to {largest * 1e3:.2f} mm here", dp, exc.limit, amplitude) from None
-    return zener(model, conductance=g).f0
 
 
 def _law_parameters(model, code):
@@ -188,7 +161,7 @@ def _sound_speed(model):
     return model.gas.speed_of_sound(model.initial_temperature)
 
 
-def tuning_frequency_law(model, amplitude: float) -> float:
+def tuning_frequency_law(model: LFD, amplitude: float) -> float:
     r"""Tuning frequency [Hz] of the turbulent orifice, eq. (22), with its derived constant.
 
     .. math:: f_0 = C_{22}\,\frac{\alpha A_b a_0}{\sqrt{\Delta V\,V'}}, \qquad
@@ -202,6 +175,13 @@ def tuning_frequency_law(model, amplitude: float) -> float:
     :math:`f_0` (:func:`equivalent_tuning_frequency`) lies below the law once
     :math:`\hat{\Delta p}` nears the laminar range and levels off at the laminar :math:`f_0` of
     :func:`~airspring.analysis.linear.zener` as :math:`\hat z \to 0`, where the law diverges.
+
+    Parameters
+    ----------
+    model : LFD
+        A two-chamber model with orifice valves.
+    amplitude : float
+        Compression amplitude :math:`\hat z` [m].
     """
     alpha_area = sum(p[1] * p[0] for p in _law_parameters(model, ORIFICE))     # alpha A_b
     dv = displacement_volume(model, amplitude)

@@ -13,16 +13,21 @@ from __future__ import annotations
 import os
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
-from ..numerics.shooting import jacobian_threads, set_jacobian_threads
 from ..io.arguments import optional_workers, positive_numbers, real_number, require_model, whole_number
+from ..numerics.shooting import jacobian_threads, set_jacobian_threads
 from .energy import NoPeriodicState, no_periodic_state
 from .harmonic import MIN_SAMPLES, _check_protocol, characterize, temperature_bound
 from .progress import ProgressBar
 from .thermal import MAX_TEMPERATURE
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ..model import LFD
 
 __all__ = ["COLUMNS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area", "default_workers",
            "run_tasks", "warm_chain", "end_with_parent"]
@@ -75,11 +80,16 @@ def _chunks(freqs, parts):
 class SweepResult:
     """A sweep table (one row per point) with the plot of Figure 6.
 
-    ``group`` is the column whose values get one curve each in :meth:`plot`: the amplitude
-    (Figure 6a) or, for :func:`valve_area_sweep`, the valve area (Figure 6b).
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per point (:func:`sweep`'s Returns).
+    group : str
+        The column whose values get one curve each in :meth:`plot`: the amplitude (Figure 6a) or,
+        for :func:`valve_area_sweep`, the valve area (Figure 6b).
     """
 
-    table: "object"  # pandas.DataFrame
+    table: pd.DataFrame
     group: str = "amplitude_mm"
 
     def to_pandas(self):
@@ -132,12 +142,25 @@ def with_valve_area(model, area: float):
     return model.replace(valves=tuple(valves))
 
 
-def valve_area_sweep(model, areas: Sequence[float], amplitude: float, frequencies: Sequence[float],
-                     **kw) -> SweepResult:
+def valve_area_sweep(model: LFD, areas: Sequence[float], amplitude: float, frequencies: Sequence[float],
+                     **kw: Any) -> SweepResult:
     """Figure 6b: the sweep over frequency for several valve areas [m^2] at one amplitude [m].
 
     Keywords as :func:`sweep`. The table gets a column ``valve_area_mm2``; :meth:`SweepResult.plot`
     draws one curve per area.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    areas : sequence of float
+        Valve areas [m^2]: every valve of ``model`` is given each area in turn.
+    amplitude : float
+        Compression amplitude [m].
+    frequencies : sequence of float
+        [Hz].
+    **kw
+        As :func:`sweep`.
     """
     require_model(model)
     areas = positive_numbers(areas, "areas", "m^2")
@@ -152,8 +175,9 @@ def default_workers() -> int:
     return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
 
 
-def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol="periodic",
-          cycles=None, samples=200, offset=0.0, executor: Executor | None = None, workers: int | None = None,
+def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol: str = "periodic",
+          cycles: int | None = None, samples: int = 200, offset: float = 0.0, executor: Executor | None = None,
+          workers: int | None = None,
           progress: bool = True, models: Sequence | None = None,
           max_temperature: float = MAX_TEMPERATURE) -> SweepResult:
     """Characterize every (parameter set, amplitude, frequency).
@@ -171,6 +195,10 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     executor : concurrent.futures.Executor, optional
         Where to run the chains; default a local process pool of ``workers`` processes
         (``workers=1`` runs in this process).
+    workers : int, optional
+        Processes of the local pool (default: the cores this process may use).
+    progress : bool
+        Show a progress bar on stderr (default True).
     models : sequence of LFD, optional
         A parameter study: one model per parameter set (column ``set`` indexes them).
 
@@ -317,7 +345,8 @@ def _stop_pool(ex: ProcessPoolExecutor) -> None:
 
 
 def run_tasks(fn, tasks, size, failed, *, executor=None, workers=1, progress=True, warm=None, label="sweep"):
-    """The sweep executors for any chains (e.g. :func:`airspring.vehicle.response`): :func:`_run_all` with a progress bar.
+    """The sweep executors for any chains (e.g. :func:`airspring.vehicle.response`): :func:`_run_all` with a progress
+    bar.
 
     ``fn(*task)`` returns the rows of one task (a module-level function, so that it pickles);
     ``size(task)`` its number of points; ``failed(task, exc)`` the rows of a task whose worker died.
@@ -345,7 +374,8 @@ NO_STATE = ("runaway", "implausible")
 
 
 def warm_chain(solve, frequencies, n_positive, base):
-    """One warm-started chain of frequencies (in the order given) for any periodic analysis; never raises for a failing point.
+    """One warm-started chain of frequencies (in the order given) for any periodic analysis; never raises for a
+    failing point.
 
     ``solve(f, x_guess)`` returns ``(row, state)``: the row of the table and the periodic state
     to warm-start the next point (``None`` when the point did not converge). Each point starts
@@ -417,7 +447,8 @@ def _retry(row) -> bool:
 
 
 def _point(solve, f, base, guess):
-    """``solve`` one point -> (row with ``base(f)``, ``substeps`` 0 and ``error``, state); an error is kept in the row."""
+    """``solve`` one point -> (row with ``base(f)``, ``substeps`` 0 and ``error``, state); an error is kept in the
+    row."""
     try:
         row, state = solve(f, guess)
     except POINT_ERRORS as exc:

@@ -19,12 +19,16 @@ docs/model.md, sections 3 (chamber equations) and 8 (the periodic steady state, 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..excitation import Harmonic
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import advance, rest_state, state_scales
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["MAX_TEMPERATURE", "ThermalBalance", "thermal_balance", "check_validity", "wd_roundoff"]
 
@@ -48,13 +52,27 @@ CASES = {"converging": "converging to a plausible periodic state",
 class ThermalBalance:
     r"""Estimated thermal balance of an operating point (SI: K, W, J).
 
-    ``case`` is ``"converging"``, ``"implausible"`` (an equilibrium above ``max_temperature``)
-    or ``"runaway"`` (none). ``temperature`` and ``rise_per_cycle`` are the wall-weighted mean
-    gas temperature of the last cycle from rest and its change over that cycle;
-    ``dissipated_power`` :math:`W_{d,gas} f` and ``heat_removal`` :math:`H(\bar T_W - T_a)`
-    over that cycle; ``exponent`` :math:`\alpha` of the fitted :math:`W_{d,gas} \propto \bar T_W^\alpha`;
-    ``equilibrium_temperature`` the root of :math:`W_{d,gas}(T) f = H (T - T_a)` (NaN for a
-    runaway) and ``settling_cycles`` the thermal time constant at it in cycles.
+    Attributes
+    ----------
+    case : {"converging", "implausible", "runaway"}
+        An equilibrium below ``max_temperature``, one above it, or none.
+    cycles : int
+        Cycles integrated from rest.
+    temperature, rise_per_cycle : float
+        The wall-weighted mean gas temperature of the last cycle [K] and its change over that cycle
+        [K].
+    dissipated_power : float
+        :math:`W_{d,gas} f` over that cycle [W].
+    heat_removal : float
+        :math:`H(\bar T_W - T_a)` over that cycle [W].
+    exponent : float
+        :math:`\alpha` of the fitted :math:`W_{d,gas} \propto \bar T_W^\alpha` [-].
+    equilibrium_temperature : float
+        The root of :math:`W_{d,gas}(T) f = H (T - T_a)` [K] (NaN for a runaway).
+    settling_cycles : float
+        The thermal time constant at the equilibrium, in cycles.
+    max_temperature : float
+        Largest plausible mean gas temperature [K].
     """
 
     case: str
@@ -130,8 +148,8 @@ def _exponent(t1, w1, t2, w2):
     return alpha if np.isfinite(alpha) else 1.0
 
 
-def thermal_balance(model, amplitude, frequency, offset=0.0, cycles=4, samples=64,
-                    max_temperature=MAX_TEMPERATURE) -> ThermalBalance:
+def thermal_balance(model: LFD, amplitude: float, frequency: float, offset: float = 0.0, cycles: int = 4,
+                    samples: int = 64, max_temperature: float = MAX_TEMPERATURE) -> ThermalBalance:
     r"""Estimate where the balance of dissipation and wall heat transfer lies, from a few cycles from rest.
 
     The mean energy of the gas obeys :math:`m c_v\, d\bar T/dt = W_{d,gas}(\bar T) f - H(\bar T - T_a)`.

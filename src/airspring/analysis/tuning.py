@@ -8,17 +8,35 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .harmonic import characterize
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["TuningPoint", "tuning_point"]
 
 
 @dataclass(frozen=True)
 class TuningPoint:
-    """``frequency`` [Hz] of the largest ``wd`` [J]; ``cdyn`` [N/m] there; ``converged`` if every point did and the bracket closed."""
+    """The largest dissipated energy over frequency at one amplitude (:func:`tuning_point`).
+
+    Attributes
+    ----------
+    frequency : float
+        Where W_d is largest [Hz].
+    wd : float
+        That W_d [J].
+    cdyn : float
+        c_dyn there [N/m].
+    converged : bool
+        Every point evaluated converged and the bracket closed.
+    evaluations : int
+        Points characterized.
+    """
 
     frequency: float
     wd: float
@@ -27,11 +45,27 @@ class TuningPoint:
     evaluations: int
 
 
-def tuning_point(model, amplitude, f_lo=1e-2, f_hi=1e2, scan=9, rel_width=2e-3, **kw) -> TuningPoint:
+def tuning_point(model: LFD, amplitude: float, f_lo: float = 1e-2, f_hi: float = 1e2, scan: int = 9,
+                 rel_width: float = 2e-3, **kw: Any) -> TuningPoint:
     """Locate the maximum of W_d over frequency for one amplitude [m] within [f_lo, f_hi] [Hz].
 
     ``rel_width`` is the final bracket width in ln f (2e-3: the frequency to 0.1 %).
     Extra keywords go to :func:`~airspring.analysis.harmonic.characterize`.
+
+    Parameters
+    ----------
+    model : LFD
+        The air spring air damping system.
+    amplitude : float
+        Compression amplitude [m].
+    f_lo, f_hi : float
+        Frequency bracket [Hz] searched for the maximum.
+    scan : int
+        Log-spaced frequencies evaluated first to bracket the maximum.
+    rel_width : float
+        Final bracket width in ln f [-].
+    **kw
+        Passed to :func:`~airspring.analysis.harmonic.characterize`.
 
     Examples
     --------

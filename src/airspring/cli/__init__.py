@@ -18,7 +18,6 @@ from typing import Annotated
 
 import typer
 
-
 # A process that has loaded numba's compiled code spends 0.2-0.5 s in the final garbage collection
 # at exit; frozen objects are left out of it.
 atexit.register(gc.freeze)
@@ -47,4 +46,4 @@ from . import fmu, identify, model, rig, road, study, vehicle  # noqa: E402
 for _module in (model, rig, identify, vehicle, study, road, fmu):
     _module.register(app)
 
-__all__ = ["app"]
+__all__ = ["app", "main"]

@@ -45,9 +45,9 @@ def response(config: Config, amplitude: Amplitudes = None,
              cycles: Annotated[Optional[int], _opt("--cycles", metavar="N",
                                                    help="Warm-up cycles before the shooting "
                                                         "(default: the configuration's solver.warmup_cycles).")] = None,
-             down: Annotated[bool, typer.Option("--down", help="Warm-start the frequencies from the highest down (a sweep "
-                                                       "down: where the resonance has two periodic states, the "
-                                                       "lower branch).")] = False,
+             down: Annotated[bool, typer.Option("--down", help="Warm-start the frequencies from the highest down "
+                                                       "(a sweep down: where the resonance has two periodic states, "
+                                                       "the lower branch).")] = False,
              workers: Workers = None, scheduler: Scheduler = None,
              speed: Annotated[Optional[float], _opt("--speed", metavar="KMH",
                                                     help="Full car: driving speed in km/h (the rear wheels meet "
@@ -218,12 +218,14 @@ def ride(config: Config,
         profile = read_road_csv(road)
         from ..vehicle.config import vehicle_kind_of
         if vehicle_kind_of(config) == "full":
-            return _ride_full(config, road, profile, speed, v, seat_point(seat), _ride_tracks(tracks, road, profile), out)
+            return _ride_full(config, road, profile, speed, v, seat_point(seat), _ride_tracks(tracks, road, profile),
+                              out)
         for name, value in (("--seat", seat), ("--tracks", tracks)):
             if value is not None:
                 fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
                      "(one track, no seat point)")
-        from ..vehicle.dynamics import RIDE_OUTPUT_RATE, RideStopped, ride as run_ride
+        from ..vehicle.dynamics import RIDE_OUTPUT_RATE, RideStopped
+        from ..vehicle.dynamics import ride as run_ride
         duration = profile.length / v
         if duration * RIDE_OUTPUT_RATE < 1:     # the ride needs two output samples at least
             fail(f"--road {road} ({num(profile.length, 4)} m) at --speed {num(speed)} km/h: the ride lasts "
@@ -235,11 +237,11 @@ def ride(config: Config,
         try:
             r, stopped = run_ride(car, profile, v, progress=True), None
         except RideStopped as exc:
-            r, stopped = exc.result, exc
             note(f"warning: {integration_text(exc, car.lfd.solver)}")
-            if r is None:
+            if exc.result is None:
                 note("no result: the ride stopped before two output samples")
                 raise typer.Exit(NOT_OK_EXIT) from None
+            r, stopped = exc.result, exc
         except RuntimeError as exc:   # the integration could not go on: nothing to show
             print(f"no result: {integration_text(exc, car.lfd.solver)}", file=sys.stderr)
             raise typer.Exit(NOT_OK_EXIT) from None

@@ -36,7 +36,8 @@ def optimize(config: Config,
                  help="comfort, road_holding or judder (repeatable, at least two; default comfort and judder); "
                       "a full car also total_vibration, road_holding_front, road_holding_rear, judder_front, "
                       "judder_rear.")] = None,
-             population: Annotated[int, _opt("--population", metavar="N", help="NSGA-II population (default 12).")] = 12,
+             population: Annotated[int, _opt("--population", metavar="N",
+                                             help="NSGA-II population (default 12).")] = 12,
              generations: Annotated[int, _opt("--generations", metavar="N",
                                               help="Generations (default 5): population x generations designs.")] = 5,
              judder_amplitude: JudderAmplitude = 0.3, judder_points: JudderPoints = 11,
@@ -64,6 +65,7 @@ def optimize(config: Config,
         if not 2 <= judder_points <= MAX_POINTS:
             fail(f"--judder-points = {judder_points}: expected 2 to {MAX_POINTS} frequencies")
         import numpy as np
+
         from ..vehicle.optimize import JUDDER_BAND_HZ
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
         executor = dask_executor(stack, scheduler)

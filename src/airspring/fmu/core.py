@@ -183,7 +183,8 @@ class LFDCore(ABC):
             from ..io.config import load_config
             self._base = load_config(Path(resources) / CONFIG_RESOURCE)
             self._fe = ForceElement(self._base)
-        self._params, self._dirty, self._t0, self.level_to_load = {}, False, 0.0, False
+        self._params: dict[str, float] = {}
+        self._dirty, self._t0, self.level_to_load = False, 0.0, False
         names, variables, self._compression = INPUT_KINDS[self.inputs]
         self._inputs = dict.fromkeys(names, 0.0)
         self._out = self._fe.output
@@ -234,7 +235,8 @@ class LFDCore(ABC):
                     v.append(self._parameter(f"valve_{k}_{field}", unit, f"valve {k} ({valve.kind}): {what}",
                                              getattr(valve, field), check))
         v.append(self._parameter("heat_transfer_coefficient", "W/(m2.K)",
-                                 "wall heat-transfer coefficient h of every chamber", m.heat_transfer_coefficient, _nonneg))
+                                 "wall heat-transfer coefficient h of every chamber", m.heat_transfer_coefficient,
+                                 _nonneg))
         v.append(self._parameter("initial_pressure", "Pa", "absolute pressure of every chamber at rest at z = 0 "
                                  "(unless level_to_load)", m.initial_pressure, _positive, "fixed"))
         v.append(self._parameter("load", "N", "static load carried at z = 0; sets the initial pressure when "

@@ -36,12 +36,17 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field, replace
-from typing import Callable
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
 from ..analysis.harmonic import characterize
 from ..physics.elements import Coulomb, Masing, Maxwell, Spring
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ..model import LFD
 
 __all__ = ["Parameter", "PARAMETERS", "CalibrationResult", "calibrate", "simulate_records", "bellows_nuisance",
            "simulated_curves", "FD_STEP", "NOISE_RATIO_LIMIT", "HEAT_LAW_PARAMETERS", "with_heat_law",
@@ -134,24 +139,53 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
 class CalibrationResult:
     """Fitted parameters with 95 % confidence intervals, the calibrated model and the residuals per record.
 
-    ``table`` has one row per record, the ones outside the fit window too (``fitted`` False):
-    measured and simulated c_dyn [N/mm] (and its gas and bellows parts) and W_d [J], errors in %.
+    Attributes
+    ----------
+    names : list of str
+        The fitted parameters (:data:`PARAMETERS`).
+    values, ci_low, ci_high : ndarray
+        Their values and 95 % confidence intervals [SI].
+    model : LFD
+        The calibrated model.
+    table : pandas.DataFrame
+        One row per record, the ones outside the fit window too (``fitted`` False): measured and
+        simulated c_dyn [N/mm] (and its gas and bellows parts) and W_d [J], errors in %.
+    cost : float
+        Half the sum of the squared (weighted) residuals at the solution [-].
+    converged : bool
+        The least-squares search ended on its convergence test and every record's simulation converged.
+    message : str
+        The search's own report.
+    evaluations : int
+        Model evaluations (each simulates every record).
+    label : str
+        A name for the result.
+    start : ndarray, optional
+        The starting values [SI].
+    sd_fit, sd_nuisance : ndarray, optional
+        Log-space 1-sigma of each value from the residuals alone and from the nuisance parameters.
+    nuisance : dict
+        Registry name -> relative 1-sigma [-] of the parameters held at their values.
+    at_bound : tuple of str
+        The fitted parameters that ended on their bound.
+    noise_ratio : float
+        RMS of the residuals over the records' standard errors (NaN: none given).
     """
 
     names: list
     values: np.ndarray
     ci_low: np.ndarray
     ci_high: np.ndarray
-    model: object
-    table: object          # pandas.DataFrame: record, measured, simulated, errors
+    model: LFD
+    table: pd.DataFrame    # record, measured, simulated, errors
     cost: float
     converged: bool
     message: str
     evaluations: int
     label: str = ""
-    start: np.ndarray = field(default=None, repr=False)
-    sd_fit: np.ndarray = field(default=None, repr=False)        # log-space 1-sigma from the residuals alone
-    sd_nuisance: np.ndarray = field(default=None, repr=False)   # log-space 1-sigma from the nuisance parameters
+    start: np.ndarray | None = field(default=None, repr=False)
+    sd_fit: np.ndarray | None = field(default=None, repr=False)        # log-space 1-sigma from the residuals alone
+    sd_nuisance: np.ndarray | None = field(default=None, repr=False)   # log-space 1-sigma from the nuisance parameters
     nuisance: dict = field(default_factory=dict)
     at_bound: tuple = ()                 # the fitted parameters that ended on their bound
     noise_ratio: float = float("nan")    # RMS of the residuals over the records' standard errors (nan: none given)
@@ -205,11 +239,13 @@ class CalibrationResult:
 
     def summary(self) -> dict:
         """name -> value, 95 % interval and the share of the interval's variance the nuisance parameters cause."""
-        out = {}
+        out: dict[str, Any] = {}
         for k, n in enumerate(self.names):
             v, lo, hi = self.parameters()[n]
-            total = (self.sd_fit[k] ** 2 + self.sd_nuisance[k] ** 2) if self.sd_fit is not None else 0.0
-            share = float(self.sd_nuisance[k] ** 2 / total) if total > 0 else 0.0
+            sd_fit, sd_nuisance, share = self.sd_fit, self.sd_nuisance, 0.0
+            if sd_fit is not None and sd_nuisance is not None:
+                total = sd_fit[k] ** 2 + sd_nuisance[k] ** 2
+                share = float(sd_nuisance[k] ** 2 / total) if total > 0 else 0.0
             out[n] = {"value": v, "ci_low": lo, "ci_high": hi, "nuisance_share": share}
         out["converged"] = self.converged
         out["at_bound"] = list(self.at_bound)
@@ -365,8 +401,10 @@ def _noise_ratio(sel, c, w) -> float:
     return float(np.sqrt(np.mean((res[ok] / se[ok]) ** 2))) if ok.any() else float("nan")
 
 
-def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None, label="",
-              max_evaluations=60, progress=None, nuisance=None, model_error=None) -> CalibrationResult:
+def calibrate(model: LFD, records: pd.DataFrame, parameters: Sequence[str], *, wd_weight: float = 1.0,
+              fmin: float | None = None, fmax: float | None = None, label: str = "", max_evaluations: int = 60,
+              progress: Callable[[int], object] | None = None, nuisance: dict[str, float] | None = None,
+              model_error: float | None = None) -> CalibrationResult:
     """Fit ``parameters`` (names in :data:`PARAMETERS`) of ``model`` to rig ``records``.
 
     Parameters
@@ -381,6 +419,12 @@ def calibrate(model, records, parameters, *, wd_weight=1.0, fmin=None, fmax=None
         Weight of the W_d residuals against the c_dyn residuals.
     fmin, fmax : float, optional
         Use only records within [fmin, fmax] Hz (e.g. the paper's "above 0.8 Hz").
+    label : str
+        A name for the result (plots, tables).
+    max_evaluations : int
+        Bound on the least-squares iterations (each simulates every record).
+    progress : callable, optional
+        Called with the number of model evaluations so far after each one.
     nuisance : dict, optional
         Registry name -> relative 1-sigma [-] of a parameter held at its value (e.g. the
         identified bellows, :func:`bellows_nuisance`); propagated into the intervals.

@@ -37,19 +37,24 @@ References
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Iterable
 
 import numpy as np
 import pandas as pd
-from .._jit import compiled
 from scipy.optimize import nnls
 
+from .._jit import compiled
 from ..analysis.loops import loop_characteristics
 from ..analysis.records import analyze_record
 from ..io.records import Record, RecordError, read_record
 from ..physics.elements import Masing, Maxwell, jenkins_force, maxwell_branch_update
 from .dma import format_stiffness
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["MasingFit", "fit_masing", "jenkins_unit_forces", "maxwell_path_force", "bellows_force",
            "harmonic_loop"]
@@ -192,6 +197,8 @@ class MasingFit:
         RMS force residual over all samples [N].
     noise : float
         Force noise estimated from the records [N] (1 sigma).
+    loops : list
+        Per record: ``(name, compression [m], measured force [N], the fitted model)`` (for the plot).
     """
 
     masing: Masing | None
@@ -211,7 +218,7 @@ class MasingFit:
 
     def to_toml_fragment(self) -> dict:
         """``{"bellows": {"spring": ..., "masing": ..., "maxwell": ...}}`` (Maxwell branches only if one was given)."""
-        out = {"spring": {"stiffness": format_stiffness(self.spring_stiffness)}}
+        out: dict[str, dict] = {"spring": {"stiffness": format_stiffness(self.spring_stiffness)}}
         if self.masing is not None:
             out["masing"] = {"stiffness": [format_stiffness(k) for k in self.masing.stiffness],
                              "slip_force": [f"{f:.6g} N" for f in self.masing.slip_force]}
@@ -244,7 +251,7 @@ class MasingFit:
             ax.grid(True, which="both", alpha=0.3)
             ax.legend()
         ax2.set_yscale("log")
-        for name, z, fm, ff in self.loops:
+        for _name, z, fm, ff in self.loops:
             line, = ax3.plot(z * 1e3, fm, ".", ms=1.5)
             ax3.plot(z * 1e3, ff, "-", lw=0.8, color=line.get_color())
         ax3.set_xlabel("compression z [mm]")
@@ -276,8 +283,9 @@ def _as_records(records):
     return out
 
 
-def fit_masing(records, maxwell: Maxwell | None = None, slip_grid=None, n_per_decade: float = 24,
-               equal_weights: bool = False, **analysis_options) -> MasingFit:
+def fit_masing(records: str | os.PathLike[str] | Iterable[str | os.PathLike[str] | Record],
+               maxwell: Maxwell | None = None, slip_grid: npt.ArrayLike | None = None, n_per_decade: float = 24,
+               equal_weights: bool = False, **analysis_options: Any) -> MasingFit:
     r"""Fit spring + Masing elements to pleat-test records by non-negative least squares.
 
     Parameters
@@ -290,6 +298,8 @@ def fit_masing(records, maxwell: Maxwell | None = None, slip_grid=None, n_per_de
     slip_grid : array_like, optional
         Slip displacements :math:`u_j` [m]; default a log grid, ``n_per_decade`` per decade, from
         0.2 x the smallest to 2 x the largest amplitude.
+    n_per_decade : float
+        Slip displacements per decade of the default ``slip_grid``.
     equal_weights : bool
         Weight each record by the inverse of its RMS force so that every amplitude counts equally;
         default False: plain force residual (best for a noise equal on all records).
@@ -354,7 +364,7 @@ def fit_masing(records, maxwell: Maxwell | None = None, slip_grid=None, n_per_de
     table = table.sort_values("amplitude_mm").reset_index(drop=True)
     c_e = maxwell.elastic_stiffness if maxwell is not None else 0.0
     branches = Maxwell(maxwell.stiffness, maxwell.relaxation_time) if maxwell is not None else None
-    res_all = np.concatenate(res_all)
+    residuals = np.concatenate(res_all)
     return MasingFit(masing=masing, spring_stiffness=c_e + k_lin, residual_stiffness=k_lin, maxwell=branches,
-                     slip_grid=u, table=table, residual_rms=float(np.sqrt(np.mean(res_all ** 2))),
+                     slip_grid=u, table=table, residual_rms=float(np.sqrt(np.mean(residuals ** 2))),
                      noise=float(np.mean([a.force_noise for a in analyses])), loops=loops)

@@ -8,13 +8,17 @@ r"""The quarter car as a model: the LFD between a body and a wheel on a tire (do
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..numerics.kernels import QUARTER_CAR, pack
 from ..io.arguments import require_instance
+from ..numerics.kernels import QUARTER_CAR, pack
 from ..physics.constants import STANDARD_GRAVITY
 from . import parameters
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["QuarterCar", "settled_masses", "STANDARD_GRAVITY", "MIN_VOLUME_FRACTION", "require_car"]
 
@@ -51,7 +55,7 @@ class QuarterCar:
     0.0
     """
 
-    lfd: object
+    lfd: LFD
     body_mass: float
     wheel_mass: float
     tire_stiffness: float
@@ -167,7 +171,8 @@ def _volume_limits(lfd):
     from scipy.optimize import brentq
     lo, hi = -1.0, 1.0
     for c in lfd.chambers:
-        f = lambda z: c.volume_at(z) - MIN_VOLUME_FRACTION * c.volume   # noqa: E731
+        def f(z, c=c):
+            return c.volume_at(z) - MIN_VOLUME_FRACTION * c.volume
         for sgn in (1.0, -1.0):
             edge = sgn * 1.0
             if f(edge) < 0:

@@ -2,9 +2,9 @@ r"""Ride comfort: the ISO 2631-1 frequency weightings of whole-body vibration.
 
 A person seated on the body of a car feels the body acceleration through a frequency
 weighting: ``"Wk"`` for the vertical (z) direction at the seat, ``"Wd"`` for the horizontal
-(x, y) directions, ``"We"`` for the rotations (roll, pitch, yaw; ISO 2631-1 Table A.2). Each weighting is the product of four analog filters (ISO 2631-1 Annex A,
-the same parameters in ISO 8041 Table 4), in the Laplace variable :math:`p = j 2\pi f`,
-:math:`\omega_i = 2\pi f_i`:
+(x, y) directions, ``"We"`` for the rotations (roll, pitch, yaw; ISO 2631-1 Table A.2). Each weighting is the
+product of four analog filters (ISO 2631-1 Annex A, the same parameters in ISO 8041 Table 4), in the Laplace
+variable :math:`p = j 2\pi f`, :math:`\omega_i = 2\pi f_i`:
 
 band limiting, a 2nd-order Butterworth high-pass at :math:`f_1` and low-pass at :math:`f_2`,
 
@@ -39,8 +39,12 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["WEIGHTINGS", "Weighting", "weighting", "weighting_filter", "weighted_rms", "psd"]
 
@@ -74,9 +78,9 @@ class Weighting:
                ([w4 ** 2 / w3, w4 ** 2], [1.0, w4 / self.q4, w4 ** 2], self.f4)]
         if self.f5 is not None:
             # H_s (w5/w6)^2 = (p^2 + w5/Q5 p + w5^2) / (p^2 + w6/Q6 p + w6^2)
-            w5, w6 = 2 * np.pi * self.f5, 2 * np.pi * self.f6
-            out.append(([1.0, w5 / self.q5, w5 ** 2], [1.0, w6 / self.q6, w6 ** 2],
-                        float(np.sqrt(self.f5 * self.f6))))
+            f6, q5, q6 = cast(float, self.f6), cast(float, self.q5), cast(float, self.q6)   # given with f5
+            w5, w6 = 2 * np.pi * self.f5, 2 * np.pi * f6
+            out.append(([1.0, w5 / q5, w5 ** 2], [1.0, w6 / q6, w6 ** 2], float(np.sqrt(self.f5 * f6))))
         return out
 
     def analog(self) -> tuple[np.ndarray, np.ndarray]:
@@ -105,7 +109,7 @@ def _get(name: str) -> Weighting:
                          f"{', '.join(map(repr, WEIGHTINGS))}{hint}") from None
 
 
-def weighting(name: str, frequency_hz) -> np.ndarray:
+def weighting(name: str, frequency_hz: npt.ArrayLike) -> np.ndarray:
     r"""The weighting factor :math:`|W(j 2\pi f)|` [-] of an ISO 2631-1 frequency weighting.
 
     Parameters
@@ -188,7 +192,7 @@ def weighting_filter(name: str, fs: float) -> np.ndarray:
     return np.vstack(sections)
 
 
-def weighted_rms(signal_values, fs: float, name: str = "Wk") -> float:
+def weighted_rms(signal_values: npt.ArrayLike, fs: float, name: str = "Wk") -> float:
     r"""The frequency-weighted rms :math:`a_w = \sqrt{\overline{a_w(t)^2}}` of an acceleration.
 
     Parameters

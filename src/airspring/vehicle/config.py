@@ -25,12 +25,19 @@ defaults and bounds are declared once in :mod:`airspring.vehicle.parameters`.
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..io.config import build_model
 from ..io.errors import ConfigError, check_keys, join_key, section
 from ..io.quantities import describe, load_toml, parse_quantity
 from . import parameters
+
+if TYPE_CHECKING:
+    from ..model import LFD
+    from .car import QuarterCar
+    from .full_car import FullCar
 
 __all__ = ["VEHICLE_KEYS", "vehicle_parameters", "body_weight", "load_config", "build_lfd", "load_quarter_car",
            "build_quarter_car", "load_full_car", "build_full_car", "load_vehicle", "vehicle_kind",
@@ -116,9 +123,18 @@ def build_lfd(data: dict, source: str = "<dict>"):
         raise
 
 
-def load_config(path):
+def load_config(path: str | os.PathLike[str]) -> LFD:
     """Load the LFD of a TOML configuration file (levelled on its quarter car's body where the file has a
     ``[vehicle]`` table and no initial pressure): :func:`airspring.io.config.load_config` for any airspring file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML configuration file.
+
+    Returns
+    -------
+    LFD
 
     Examples
     --------
@@ -152,7 +168,7 @@ def build_quarter_car(data: dict, source: str = "<dict>"):
     except ConfigError as exc:
         raise exc.with_source(source) from exc.__cause__
     try:
-        car.equilibrium_compression
+        _ = car.equilibrium_compression
     except ValueError as exc:
         init = data.get("initial", {})
         key = "initial.load" if "load" in init else "initial.pressure"
@@ -161,8 +177,14 @@ def build_quarter_car(data: dict, source: str = "<dict>"):
     return car
 
 
-def load_quarter_car(path):
-    """A :class:`~airspring.vehicle.car.QuarterCar` from a TOML file (see the module docstring)."""
+def load_quarter_car(path: str | os.PathLike[str]) -> QuarterCar:
+    """A :class:`~airspring.vehicle.car.QuarterCar` from a TOML file (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file, with a ``[vehicle]`` table.
+    """
     return build_quarter_car(_named(load_toml(path), path), source=str(path))
 
 
@@ -269,8 +291,14 @@ def build_vehicle(data: dict, source: str = "<dict>", base=None):
     return build_full_car(data, source, base) if full else build_quarter_car(data, source)
 
 
-def load_full_car(path):
-    """A :class:`~airspring.vehicle.full_car.FullCar` from a TOML file (``[vehicle] kind = "full"``)."""
+def load_full_car(path: str | os.PathLike[str]) -> FullCar:
+    """A :class:`~airspring.vehicle.full_car.FullCar` from a TOML file (``[vehicle] kind = "full"``).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file, with ``[vehicle] kind = "full"``.
+    """
     path = Path(path)
     return build_full_car(_named(load_toml(path), path), source=str(path), base=path.parent)
 
@@ -284,9 +312,15 @@ def vehicle_kind_of(path) -> str:
         raise exc.with_source(str(path)) from None
 
 
-def load_vehicle(path):
+def load_vehicle(path: str | os.PathLike[str]) -> QuarterCar | FullCar:
     """The vehicle of a configuration file: a :class:`~airspring.vehicle.car.QuarterCar` or a
-    :class:`~airspring.vehicle.full_car.FullCar`, by its ``[vehicle] kind``."""
+    :class:`~airspring.vehicle.full_car.FullCar`, by its ``[vehicle] kind``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file, with a ``[vehicle]`` table of either kind.
+    """
     data = _named(load_toml(path), path)
     try:
         kind = vehicle_kind(data) if isinstance(data, dict) else "quarter"

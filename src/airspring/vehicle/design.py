@@ -115,7 +115,8 @@ def _allowed_keys(table: dict, section: str, full: str = "") -> list[str]:
         return list(dict.fromkeys(keys + [p.key for p in (parameters.FULL_CAR if full == "body" else
                                                           parameters.AXLE)]))
     keys += list(_SECTION_KEYS.get(section, ()))
-    registry = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS}.get(section)
+    registries: dict[str, dict] = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS}
+    registry = registries.get(section)
     if registry and table.get("kind") in registry:
         keys += [f.name for f in dataclasses.fields(registry[table["kind"]]) if f.name != "between"]
     return list(dict.fromkeys(keys))
@@ -228,6 +229,13 @@ def parse_vary(text: str, data: dict) -> DesignVariable:
 
     The path must name a quantity of ``data`` (see the module docstring); the bounds must carry
     the unit of its kind (a plain number only for a dimensionless value) with LOW < HIGH.
+
+    Parameters
+    ----------
+    text : str
+        ``PATH=LOW:HIGH``.
+    data : dict
+        The parsed configuration the path must name a value of.
 
     Examples
     --------

@@ -28,22 +28,29 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field, replace
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from .car import STANDARD_GRAVITY, QuarterCar, settled_masses
-from ..excitation import Harmonic
-from ..numerics.kernels import output_fields
-from ..numerics.shooting import floquet_multipliers, periodic_steady_state
-from ..io.arguments import optional_workers, positive_numbers, real_number, whole_number
-from .car import require_car
-from .road import require_road
-from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
 from ..analysis.energy import NoPeriodicState, no_periodic_state, period_balance
 from ..analysis.harmonic import temperature_bound
 from ..analysis.progress import ProgressBar
 from ..analysis.thermal import MAX_TEMPERATURE
+from ..excitation import Harmonic
+from ..io.arguments import optional_workers, positive_numbers, real_number, whole_number
+from ..numerics.kernels import output_fields
+from ..numerics.shooting import floquet_multipliers, periodic_steady_state
+from ..numerics.solve import IntegrationError, Stats, advance, rest_state, state_scales
+from .car import STANDARD_GRAVITY, QuarterCar, require_car, settled_masses
+from .road import require_road
+
+if TYPE_CHECKING:
+    from concurrent.futures import Executor
+
+    import numpy.typing as npt
+    import pandas as pd
+
+    from .road import Road
 
 __all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
            "STANDARD_GRAVITY", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL",
@@ -95,10 +102,32 @@ def load_quarter_car(path) -> QuarterCar:
 class RideResult:
     """A ride of a :class:`QuarterCar` over a road (SI arrays, sampled at the constant rate ``fs``).
 
-    ``time`` [s], ``road`` (height) [m], ``body``, ``wheel`` (from static equilibrium) [m],
-    ``stroke`` :math:`x_w - x_b` [m], ``body_accel`` [m/s^2], ``wheel_load`` (tire force) [N],
-    ``tire_contact`` (bool); ``energy`` the terms of the energy balance [J] (:meth:`energy_balance`),
-    and the integrator's effort.
+    Attributes
+    ----------
+    time : ndarray
+        Output instants [s].
+    road : ndarray
+        Road height under the tire [m].
+    body, wheel : ndarray
+        Body and wheel positions from static equilibrium [m].
+    stroke : ndarray
+        :math:`x_w - x_b` [m].
+    body_accel : ndarray
+        Body acceleration [m/s^2].
+    wheel_load : ndarray
+        Tire force [N].
+    tire_contact : ndarray of bool
+        Whether the tire touches the road.
+    static_wheel_load : float
+        :math:`(M + m) g` [N].
+    speed : float
+        [m/s].
+    energy : dict
+        The terms of the energy balance [J] (:meth:`energy_balance`).
+    steps, rejected, rhs_evaluations : int
+        The integrator's accepted and rejected steps and right-hand-side evaluations.
+    seconds : float
+        Wall time of the integration [s].
     """
 
     time: np.ndarray = field(repr=False)
@@ -172,9 +201,9 @@ class RideResult:
 
     def plot(self, path=None, title=None):
         """Welch PSDs (scipy.signal.welch) of the body acceleration and the wheel load; returns the Figure."""
-        from scipy import signal
-        from matplotlib.figure import Figure
         from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+        from scipy import signal
         fs = self.fs
         nper = int(min(len(self.time), max(256, 2 ** int(np.log2(max(len(self.time) // 8, 2))))))
         fa, pa = signal.welch(self.body_accel, fs=fs, nperseg=nper)
@@ -201,6 +230,8 @@ class RideStopped(RuntimeError):
 
     Attributes
     ----------
+    message : str
+        Why the ride stopped.
     time : float
         Where the ride stopped [s] (the last instant integrated).
     stroke : float
@@ -209,7 +240,7 @@ class RideStopped(RuntimeError):
         The ride up to ``time`` (None when fewer than two output samples were reached).
     """
 
-    def __init__(self, message: str, time: float, stroke: float, result):
+    def __init__(self, message: str, time: float, stroke: float, result: RideResult | None):
         super().__init__(message)
         self.time, self.stroke, self.result = float(time), float(stroke), result
 
@@ -224,8 +255,9 @@ def _road_excitation(road, speed):
     return exc, duration
 
 
-def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = RIDE_OUTPUT_RATE, progress: bool = False,
-         rtol: float | None = None, chunks: int = 40) -> RideResult:
+def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | None = None,
+         fs: float = RIDE_OUTPUT_RATE, progress: bool = False, rtol: float | None = None,
+         chunks: int = 40) -> RideResult:
     r"""Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 
     Parameters
@@ -247,6 +279,8 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = RIDE_OU
     rtol : float, optional
         Relative tolerance of the integration, default :data:`RIDE_RTOL`; the absolute
         tolerances are ``rtol / 100`` of the state scales (as the LFD's 1e-8 / 1e-10).
+    chunks : int
+        Calls of the compiled integrator the ride is split into (the progress bar's steps).
 
     Examples
     --------
@@ -332,6 +366,7 @@ def ride(car: QuarterCar, road, speed: float, *, t_out=None, fs: float = RIDE_OU
         rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)
     if stopped is not None:
         raise _stopped(car, stopped, cols, z_eq, t_end, result)
+    assert result is not None     # not stopped: every one of the >= 2 instants of t_out (checked above) is computed
     return result
 
 
@@ -548,8 +583,10 @@ def _response_solve(car, amplitude, warmup, max_temperature, f, x_guess):
 def _response_chain(car, amplitude, frequencies, warmup, max_temperature=MAX_TEMPERATURE):
     """Worker: one warm-started chain of frequencies (:func:`~airspring.analysis.sweep.warm_chain`)."""
     from functools import partial
+
     from ..analysis.sweep import warm_chain
-    return warm_chain(partial(_response_solve, car, amplitude, warmup, max_temperature), frequencies, 2 * car.lfd.n_chambers,
+    return warm_chain(partial(_response_solve, car, amplitude, warmup, max_temperature), frequencies,
+                      2 * car.lfd.n_chambers,
                       partial(_response_base, amplitude))
 
 
@@ -559,9 +596,15 @@ def _response_base(amplitude, f):
 
 @dataclass
 class ResponseResult:
-    """The harmonic road response table (one row per road amplitude and frequency) with its plot."""
+    """The harmonic road response table (one row per road amplitude and frequency) with its plot.
 
-    table: "object"   # pandas.DataFrame
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        The columns of :func:`response` (its Returns).
+    """
+
+    table: pd.DataFrame
 
     def to_pandas(self):
         return self.table
@@ -572,8 +615,9 @@ class ResponseResult:
 
     def summary(self) -> dict:
         """Per road amplitude: the largest wheel-load ratio and body gain and their frequencies; convergence."""
-        out = {"points": int(len(self.table)), "converged": int(self.table["converged"].sum()),
-               "valid": int(self.table["valid"].sum())}
+        out: dict[str, int | dict[str, float]] = {
+            "points": int(len(self.table)), "converged": int(self.table["converged"].sum()),
+            "valid": int(self.table["valid"].sum())}
         for a, g in self.table.groupby("road_amplitude_mm", sort=False):
             g = g[g["valid"]]
             if len(g):
@@ -585,12 +629,13 @@ class ResponseResult:
         return out
 
     def plot(self, path=None, title=None):
-        """Body, wheel and stroke transmissibilities and the wheel-load ratio over log frequency, one curve per amplitude.
+        """Body, wheel and stroke transmissibilities and the wheel-load ratio over log frequency, one curve per
+        amplitude.
 
         Points that did not converge are drawn as open markers.
         """
-        from matplotlib.figure import Figure
         from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
         fig = Figure(figsize=(9, 7))
         FigureCanvasAgg(fig)
         axes = fig.subplots(2, 2, sharex=True).ravel()
@@ -616,7 +661,7 @@ class ResponseResult:
 
 
 def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence[float], *, cycles: int | None = None,
-             executor=None, workers: int | None = None, progress: bool = True,
+             executor: Executor | None = None, workers: int | None = None, progress: bool = True,
              max_temperature: float = MAX_TEMPERATURE, direction: str = "up") -> ResponseResult:
     r"""Periodic steady state of the whole quarter car under :math:`u = a\sin 2\pi f t` for every a, f.
 
@@ -644,14 +689,6 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         resonance has more than one periodic state (the wheel hop at 1 mm, docs/vehicle.md) a
         sweep up follows the upper branch and a sweep down the lower one, as on a test rig.
 
-    A point counts as converged when the residual of the period map is below
-    :data:`RESPONSE_SHOOTING_TOL` of the state scales and the state closes its cycle energy
-    balance (:func:`~airspring.analysis.energy.period_balance`: the work done on the gas over the
-    period equals the heat it lost); with Jenkins elements their histories must also repeat.
-    Where the LFD dissipates without a heat path no periodic state exists
-    (:func:`~airspring.analysis.energy.no_periodic_state`): no point is shot, each row says why
-    in ``error``.
-
     Returns
     -------
     ResponseResult
@@ -665,6 +702,16 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         ``heat_lost_j`` (:class:`~airspring.analysis.energy.CycleBalance`), ``iterations``,
         ``substeps``, ``error``, in the order given.
 
+    Notes
+    -----
+    A point counts as converged when the residual of the period map is below
+    :data:`RESPONSE_SHOOTING_TOL` of the state scales and the state closes its cycle energy
+    balance (:func:`~airspring.analysis.energy.period_balance`: the work done on the gas over the
+    period equals the heat it lost); with Jenkins elements their histories must also repeat.
+    Where the LFD dissipates without a heat path no periodic state exists
+    (:func:`~airspring.analysis.energy.no_periodic_state`): no point is shot, each row says why
+    in ``error``.
+
     Examples
     --------
     >>> car = load_quarter_car("examples/quarter_car.toml")
@@ -672,6 +719,8 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     >>> bool(r.all_converged), list(r.table.columns[:3])
     (True, ['road_amplitude_mm', 'frequency_hz', 'body_gain'])
     """
+    import pandas as pd
+
     from ..analysis.sweep import _chunks, default_workers, run_tasks
     require_car(car)
     freqs = positive_numbers(frequencies, "frequencies", "Hz")
@@ -680,7 +729,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         whole_number(cycles, "cycles", 0)
     workers = optional_workers(workers)
     max_temperature = temperature_bound(max_temperature)
-    car.equilibrium_compression   # raises early if the LFD cannot carry the body
+    _ = car.equilibrium_compression   # raises early if the LFD cannot carry the body
     if direction not in ("up", "down"):
         raise ValueError(f"direction = {direction!r}: expected 'up' or 'down'")
     sorted_f = sorted(freqs, reverse=direction == "down")

@@ -20,6 +20,7 @@ Mitschke & Wallentowitz, *Dynamik der Kraftfahrzeuge*, the full-vehicle vertical
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,6 +29,9 @@ from ..numerics.mechanics import spec
 from ..numerics.mechanics.multibody import Multibody
 from ..physics.constants import STANDARD_GRAVITY
 from . import parameters
+
+if TYPE_CHECKING:
+    from ..model import LFD
 
 __all__ = ["Axle", "FullCar", "CORNERS", "DOFS", "TRACK_MODES"]
 
@@ -59,7 +63,7 @@ class Axle:
         [N/m]: adds :math:`k(z_l - z_r)` to the left strut's force, subtracts it on the right.
     """
 
-    lfd: object
+    lfd: LFD
     wheel_mass: float
     tire_stiffness: float
     track: float
@@ -74,6 +78,23 @@ class Axle:
 @dataclass(frozen=True)
 class FullCar:
     """A full car (module docstring). Lengths [m], masses [kg], inertias [kg m^2], gravity [m/s^2].
+
+    Parameters
+    ----------
+    body_mass : float
+        Sprung mass :math:`M` [kg].
+    pitch_inertia, roll_inertia : float
+        The body's moments of inertia about the lateral and the longitudinal axis through its CG [kg m^2].
+    wheelbase : float
+        :math:`L` [m].
+    cg_to_front_axle : float
+        Distance :math:`a` [m] from the CG back to the front axle (:math:`b = L - a` to the rear one).
+    front, rear : Axle
+        The axles: their LFD, wheels, tires, track width and anti-roll bar.
+    gravity : float
+        [m/s^2].
+    name : str
+        What the car is called (tables, plots).
 
     Examples
     --------
@@ -132,7 +153,8 @@ class FullCar:
 
     def check_equilibrium(self) -> None:
         """ValueError unless each LFD carries its corner's load at z = 0 (it is levelled on it)."""
-        for where, axle, load in (("front", self.front, self.corner_loads[0]), ("rear", self.rear, self.corner_loads[1])):
+        for where, axle, load in (("front", self.front, self.corner_loads[0]),
+                                  ("rear", self.rear, self.corner_loads[1])):
             force = axle.lfd.static_force(0.0)
             if not abs(force - load) <= LEVEL_RTOL * load:
                 raise ValueError(f"vehicle.{where}.lfd: the LFD carries {force:.6g} N at z = 0, its corner's static "
@@ -156,19 +178,20 @@ class FullCar:
         """
         g, G = self.gravity, self.strut_kinematics()
         K = np.zeros((7, 7))
-        for axle, (l, r) in ((self.front, (0, 1)), (self.rear, (2, 3))):
-            d = G[l] - G[r]
+        for axle, (left, right) in ((self.front, (0, 1)), (self.rear, (2, 3))):
+            d = G[left] - G[right]
             K += axle.anti_roll_stiffness * np.outer(d, d)      # the bar: energy k (z_l - z_r)^2 / 2
         mf, mr = self.front.wheel_mass, self.rear.wheel_mass
         axles = (self.front, self.front, self.rear, self.rear)
         return Multibody(
-            dofs=DOFS, mass=[self.body_mass, self.pitch_inertia, self.roll_inertia, mf, mf, mr, mr], struts=G,
+            dofs=DOFS, mass=np.array([self.body_mass, self.pitch_inertia, self.roll_inertia, mf, mf, mr, mr]), struts=G,
             contacts=np.hstack([np.zeros((4, 3)), np.eye(4)]), preload=self.static_wheel_loads,
-            contact_stiffness=[a.tire_stiffness for a in axles], contact_damping=[a.tire_damping for a in axles],
-            stiffness=K, load=[-self.body_mass * g, 0.0, 0.0, -mf * g, -mf * g, -mr * g, -mr * g],
-            track=[0, right_track, 0, right_track], delay=[0.0, 0.0, delay, delay],
-            sign=[1.0, right_sign, 1.0, right_sign],
-            lengths=[1.0, self.wheelbase / 2, self.front.track / 2, 1.0, 1.0, 1.0, 1.0],
+            contact_stiffness=np.array([a.tire_stiffness for a in axles]),
+            contact_damping=np.array([a.tire_damping for a in axles]),
+            stiffness=K, load=np.array([-self.body_mass * g, 0.0, 0.0, -mf * g, -mf * g, -mr * g, -mr * g]),
+            track=np.array([0, right_track, 0, right_track]), delay=np.array([0.0, 0.0, delay, delay]),
+            sign=np.array([1.0, right_sign, 1.0, right_sign]),
+            lengths=np.array([1.0, self.wheelbase / 2, self.front.track / 2, 1.0, 1.0, 1.0, 1.0]),
             contact_names=CORNERS, strut_names=CORNERS)
 
     def pack(self, excitation, delay: float = 0.0, right_sign: float = 1.0, right_track: int = 1):

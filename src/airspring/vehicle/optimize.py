@@ -26,7 +26,8 @@ its four corners (both tracks alike in the judder response, the rear a wheelbase
 
 A design is *valid* when its ride ran and every point of its judder response converged (residual
 below :data:`JUDDER_RESIDUAL_TOL`; the count of points the engine flags as unconverged and the
-largest residual are columns of the evaluations); invalid designs are infeasible for NSGA-II (a constraint) and never enter the Pareto set.
+largest residual are columns of the evaluations); invalid designs are infeasible for NSGA-II (a constraint) and
+never enter the Pareto set.
 
 References
 ----------
@@ -39,12 +40,19 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
-from .design import DesignVariable, get_value, set_value
 from ..io.errors import did_you_mean
+from .design import DesignVariable, get_value, set_value
+
+if TYPE_CHECKING:
+    from concurrent.futures import Executor
+
+    import pandas as pd
+
+    from .road import Road
 
 __all__ = ["Objective", "OBJECTIVES", "FULL_OBJECTIVES", "objectives_of", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ",
            "JUDDER_RESIDUAL_TOL", "evaluate_design", "optimize", "configurations", "evaluate_designs",
@@ -178,7 +186,7 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
     from .full_ride import full_ride
     kind = _kind(data)
     objectives = [objectives_of(kind)[n] for n in objective_names]
-    row = {o.column: np.nan for o in objectives}
+    row: dict[str, Any] = {o.column: np.nan for o in objectives}
     t0 = _time.perf_counter()
     try:
         car = build_vehicle(data, source)
@@ -214,6 +222,7 @@ def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS
     the peak of each axle (its front and rear wheels hop at their own frequencies).
     """
     import pandas as pd
+
     from .dynamics import response
     from .full_car import FullCar
     from .full_response import full_response
@@ -289,7 +298,7 @@ def evaluate_designs(worker, designs, args, *, executor=None, workers=1, progres
 def non_dominated(F: np.ndarray) -> np.ndarray:
     """Indices of the rows of ``F`` (n x m, minimized) that no other row dominates (duplicates kept once)."""
     F = np.asarray(F, float)
-    keep = []
+    keep: list[int] = []
     for i in range(len(F)):
         dominated = np.any(np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1))
         duplicate = any(np.array_equal(F[i], F[j]) for j in keep)
@@ -322,16 +331,18 @@ class OptimizationResult:
     base : dict
         The starting configuration.
     seconds : float
-        Wall time of the search.
+        Wall time of the search [s].
+    x_si : ndarray, optional
+        The varied values [SI] of every evaluated design, one row per ``design`` (:meth:`config`).
     """
 
     variables: list
     objectives: list
-    evaluations: object
+    evaluations: pd.DataFrame
     start: dict
     base: dict
     seconds: float = 0.0
-    x_si: np.ndarray = field(default=None, repr=False)
+    x_si: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def pareto(self):
@@ -359,6 +370,8 @@ class OptimizationResult:
 
     def config(self, row: dict) -> dict:
         """The complete configuration of a design row (the starting one with the varied values set)."""
+        if self.x_si is None:
+            raise ValueError("config: the result holds no design values (x_si)")
         data = self.base
         for k, v in enumerate(self.variables):
             data = set_value(data, v.path, float(self.x_si[int(row["design"]), k]))
@@ -428,10 +441,10 @@ def _start_vector(base: dict, variables) -> np.ndarray:
     return np.array(x, float)
 
 
-def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float, *,
+def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed: float, *,
              objectives: Sequence[str] = DEFAULT_OBJECTIVES, population: int = 12, generations: int = 5,
              judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None, seed: int = 1,
-             executor=None, workers: int | None = None, progress: bool = True,
+             executor: Executor | None = None, workers: int | None = None, progress: bool = True,
              source: str = "<config>", seat=(0.0, 0.0)) -> OptimizationResult:
     r"""Search the Pareto set of a quarter car's or a full car's design by NSGA-II (pymoo).
 
@@ -463,7 +476,7 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road, speed: float
     executor, workers, progress :
         As :func:`~airspring.analysis.sweep.sweep` (designs run in parallel).
     source : str
-        Where ``base`` came from (named in errors).
+        What ``base`` was read from (a file name), named in errors.
     seat : (float, float)
         A full car's seat point [m] of the comfort objectives.
 

@@ -44,9 +44,11 @@ References
 from __future__ import annotations
 
 import numbers
+import os
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -157,7 +159,7 @@ class SampledRoad(Road):
     elevation: np.ndarray
     name: str = "sampled road"
     track_width: float | None = None
-    _spline: object = field(init=False, repr=False, compare=False)
+    _spline: Any = field(init=False, repr=False, compare=False)   # scipy's CubicSpline
 
     def __post_init__(self):
         x = np.asarray(self.distance, float)
@@ -183,11 +185,11 @@ class SampledRoad(Road):
         object.__setattr__(self, "_spline", CubicSpline(x - x[0], h, axis=h.ndim - 1))
 
     @property
-    def length(self) -> float:
+    def length(self) -> float:   # type: ignore[override]  # Road declares it; a sampled road derives it
         return float(self.distance[-1])
 
     @property
-    def n_tracks(self) -> int:
+    def n_tracks(self) -> int:   # type: ignore[override]  # Road's default 1; derived from the samples here
         """Number of tracks: 1, or 2 (left, right)."""
         return 1 if self.elevation.ndim == 1 else self.elevation.shape[0]
 
@@ -463,6 +465,11 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
 def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
     r"""A sine road :math:`h(x) = a \sin(2\pi x/\lambda)` (lengths [m]).
 
+    Parameters
+    ----------
+    wavelength, amplitude, length : float
+        :math:`\lambda`, :math:`a` and the road's length [m], each > 0 (:class:`SineRoad`).
+
     Examples
     --------
     >>> road = sine(wavelength=2.0, amplitude=0.001, length=100.0)
@@ -526,7 +533,7 @@ def bump(length: float, height: float, *, start: float = 5.0, run_out: float = 2
     return SampledRoad(x, h, name=f"1-cos bump {length:g} m x {height * 1e3:g} mm")
 
 
-def read_road(path) -> SampledRoad:
+def read_road(path: str | os.PathLike[str]) -> SampledRoad:
     """Read a measured road profile: CSV ``distance_m, height_mm`` (one track) or ``distance_m, left_mm, right_mm``.
 
     A file with a ``left_mm`` or a ``right_mm`` column is a road of two tracks (both needed; not
@@ -534,6 +541,11 @@ def read_road(path) -> SampledRoad:
     ``#`` comment lines and extra columns are allowed; distances strictly increasing (they
     are shifted to start at 0); at least 4 rows; no gap longer than :data:`MAX_GAP_STEPS`
     median steps.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file.
 
     Raises
     ------
@@ -578,8 +590,9 @@ def read_road(path) -> SampledRoad:
 
 def _road_columns(path, head: bytes) -> tuple:
     """:data:`ROAD_COLUMNS` or :data:`TRACK_COLUMNS`, by the header line of the file (its first 64 KiB)."""
-    from ..io.records import RecordError
     import csv
+
+    from ..io.records import RecordError
     names = []
     for line in head.decode("utf-8-sig", errors="ignore").splitlines():
         if line.strip() and not line.strip().startswith("#"):
@@ -606,13 +619,22 @@ def _check_gaps(path, x) -> None:
                           "split it where data are missing)")
 
 
-def write_road(road: Road, path, header: str | None = None) -> None:
+def write_road(road: Road, path: str | os.PathLike[str], header: str | None = None) -> None:
     """Write ``road`` as CSV ``distance_m, height_mm``, or ``distance_m, left_mm, right_mm`` for two tracks.
 
     ``header``: ``#`` comment lines first (default: the road's name).
+
+    Parameters
+    ----------
+    road : Road
+        Any road profile (sampled at its own step).
+    path : str or os.PathLike
+        The CSV file written.
+    header : str, optional
+        Comment text (one ``#`` line per line; default the road's name).
     """
     frame = road.to_pandas()
-    text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "")).splitlines())
+    text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "") or "").splitlines())
     text += frame.to_csv(index=False, float_format="%.9g", lineterminator="\n")
     Path(path).write_text(text, encoding="utf-8")
 
