@@ -380,7 +380,8 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
     so that over the random phases :math:`E|c^R_k|^2 = a_k^2` (the right track keeps the class
     PSD) and :math:`E[c^L_k \overline{c^R_k}] = \rho_k a_k^2`: the cross-spectrum of an
     isotropic surface, :math:`G_{lr} = \rho\,G_d`, magnitude-squared coherence :math:`\rho^2`
-    (a common and an independent part, as Liu et al. [4]_ construct the two wheel paths).
+    (a common and an independent part, as Liu et al. construct the two wheel paths: reference [4] of
+    the module).
 
     Parameters
     ----------
