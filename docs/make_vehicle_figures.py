@@ -46,16 +46,18 @@ def _curves(ax, table, key, style="-", label="", colors=None):
             ax.loglog(g["frequency_hz"][bad], g[key][bad], "o", mfc="none", color=color)
 
 
-def micro_judder(car, numbers):
+def micro_judder(car, numbers, freqs=FREQS, amps_mm=AMPS_MM, workers=2):
+    """The micro-juddering map: body gain and wheel-load ratio over frequency per road amplitude, and the
+    1 mm road swept down through the wheel hop -> (response table, Figure); records its numbers."""
     from airspring.vehicle import response
-    t = response(car, [a * 1e-3 for a in AMPS_MM], FREQS, workers=2, progress=False).table
+    t = response(car, [a * 1e-3 for a in amps_mm], freqs, workers=workers, progress=False).table
     # the same 1 mm road swept down through the wheel hop: where the resonance has two stable states
-    down = response(car, [1e-3], FREQS[(FREQS > 15) & (FREQS < 21)], workers=2, progress=False,
+    down = response(car, [1e-3], freqs[(freqs > 15) & (freqs < 21)], workers=workers, progress=False,
                     direction="down").table
     fig, (ax1, ax2) = _figure(2, 6.0)
     _curves(ax1, t, "body_gain")
     _curves(ax2, t, "wheel_load_ratio")
-    ax2.loglog(down["frequency_hz"], down["wheel_load_ratio"], "v--", ms=3, color=f"C{len(AMPS_MM) - 1}",
+    ax2.loglog(down["frequency_hz"], down["wheel_load_ratio"], "v--", ms=3, color=f"C{list(amps_mm).index(1.0)}",
                label="road 1 mm, swept down")
     ax1.set_ylabel("body / road (first harmonic)")
     ax2.set_ylabel("dynamic wheel load / static wheel load")
@@ -66,7 +68,6 @@ def micro_judder(car, numbers):
     fig.suptitle("reference LFD on the reference quarter car: harmonic road (periodic steady state; "
                  "open markers: not converged)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(IMG / "vehicle_micro_judder.png", dpi=110)
     numbers["lfd_response"] = _peaks(t)
     up = t[t["road_amplitude_mm"] == 1.0].set_index("frequency_hz")["wheel_load_ratio"]
     dn = down.set_index("frequency_hz")
@@ -77,7 +78,7 @@ def micro_judder(car, numbers):
         "floquet_max_up": float(t.loc[t["road_amplitude_mm"] == 1.0, "floquet_multiplier"].max()),
         "floquet_max_down": float(dn["floquet_multiplier"].max()),
         "converged_down": f"{int(dn['converged'].sum())}/{len(dn)}"}
-    return t
+    return t, fig
 
 
 def _peaks(t) -> dict:
@@ -97,10 +98,11 @@ def _peaks(t) -> dict:
     return out
 
 
-def conventional(lfd_table, numbers):
+def conventional(lfd_table, numbers, freqs=FREQS, amps_mm=AMPS_MM, workers=2):
+    """The wheel-load ratio of the LFD against air spring + damper at the same body frequency -> (table, Figure)."""
     from airspring.vehicle import load_quarter_car, response
     car = load_quarter_car(CONVENTIONAL)
-    t = response(car, [a * 1e-3 for a in AMPS_MM], FREQS, workers=2, progress=False).table
+    t = response(car, [a * 1e-3 for a in amps_mm], freqs, workers=workers, progress=False).table
     fig, (ax,) = _figure(1, 7.5, 5.0)
     _curves(ax, lfd_table, "wheel_load_ratio", "-", "LFD, ")
     _curves(ax, t, "wheel_load_ratio", "--", "air spring + damper, ")
@@ -111,12 +113,12 @@ def conventional(lfd_table, numbers):
     ax.set_title("wheel-load ratio: LFD (solid) and a conventional suspension at the same body frequency "
                  "(dashed)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(IMG / "vehicle_lfd_vs_conventional.png", dpi=110)
     numbers["conventional_response"] = _peaks(t)
-    return t
+    return t, fig
 
 
-def search(numbers, road, quick):
+def search(numbers, road, quick, path=None, workers=2):
+    """The design search (NSGA-II) on ``road``; its conflict diagram saved to ``path`` -> OptimizationResult."""
     from airspring.vehicle.design import parse_vary
     from airspring.io.quantities import load_toml
     from airspring.vehicle.optimize import optimize
@@ -124,30 +126,29 @@ def search(numbers, road, quick):
     variables = [parse_vary(v, base) for v in VARY]
     pop, gen = (4, 3) if quick else (12, 5)
     t0 = time.perf_counter()
-    r = optimize(base, variables, road, SPEED_KMH / 3.6, population=pop, generations=gen, workers=2,
+    r = optimize(base, variables, road, SPEED_KMH / 3.6, population=pop, generations=gen, workers=workers,
                  progress=False, seed=1)
     numbers["search"] = {**r.summary(), "wall_s": time.perf_counter() - t0, "vary": list(VARY),
                          "road": "ISO 8608 class B, 150 m, seed 1 (synthetic)", "speed_km_h": SPEED_KMH}
-    r.plot(IMG / "vehicle_pareto.png", title=f"reference quarter car: {len(r.evaluations)} designs (NSGA-II), "
+    r.plot(path, title=f"reference quarter car: {len(r.evaluations)} designs (NSGA-II), "
                                                f"class B road at {SPEED_KMH:g} km/h (synthetic)")
     return r
 
 
-def cured(r, lfd_table, numbers, road):
-    """The reference against the best-judder and knee designs: wheel-load ratio at small amplitudes; comfort."""
+def cured(r, lfd_table, numbers, road, freqs=FREQS, amps=(0.1, 0.3, 1.0), workers=2):
+    """The reference against the knee design: wheel-load ratio at small amplitudes; comfort -> Figure
+    (None when the search found no Pareto set)."""
     from airspring.vehicle.config import build_quarter_car
     from airspring.vehicle import load_quarter_car, response, ride
     chosen = r.chosen()
     if not chosen:
-        return
+        return None
     pick = "knee"
-    (ROOT / "examples" / "quarter_car_optimized.toml").write_text(r.to_toml(chosen[pick]))
     fig, (ax,) = _figure(1, 7.5, 5.0)
-    amps = (0.1, 0.3, 1.0)
     ref = lfd_table[lfd_table["road_amplitude_mm"].isin(amps)]
     _curves(ax, ref, "wheel_load_ratio", "-", "reference, ")
     car = build_quarter_car(r.config(chosen[pick]), pick)
-    t = response(car, [a * 1e-3 for a in amps], FREQS, workers=2, progress=False).table
+    t = response(car, [a * 1e-3 for a in amps], freqs, workers=workers, progress=False).table
     _curves(ax, t, "wheel_load_ratio", "--", f"{pick} design, ")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("dynamic wheel load / static wheel load")
@@ -155,7 +156,6 @@ def cured(r, lfd_table, numbers, road):
     ax.legend(fontsize=7, ncol=2)
     ax.set_title(f"the design the search finds ({pick}, dashed) against the reference LFD (solid)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(IMG / "vehicle_cured.png", dpi=110)
     rides = {}
     for name, c in (("reference", load_quarter_car(LFD)), (pick, car), ("conventional", load_quarter_car(CONVENTIONAL))):
         s = ride(c, road, SPEED_KMH / 3.6).summary()
@@ -163,6 +163,7 @@ def cured(r, lfd_table, numbers, road):
                                          "stroke_rms_mm", "lift_off_fraction")}
     numbers["cured"] = {"design": pick, "values": {v.column: chosen[pick][v.column] for v in r.variables},
                         "response": _peaks(t), "rides": rides}
+    return fig
 
 
 def main(argv=None) -> int:
@@ -175,13 +176,18 @@ def main(argv=None) -> int:
     numbers = {}
     road = iso8608("B", 150.0, seed=1)
     t0 = time.perf_counter()
-    lfd_table = micro_judder(load_quarter_car(LFD), numbers)
+    lfd_table, fig = micro_judder(load_quarter_car(LFD), numbers)
+    fig.savefig(IMG / "vehicle_micro_judder.png", dpi=110)
     print(f"micro juddering: {time.perf_counter() - t0:.1f} s", flush=True)
-    conventional(lfd_table, numbers)
+    _, fig = conventional(lfd_table, numbers)
+    fig.savefig(IMG / "vehicle_lfd_vs_conventional.png", dpi=110)
     print(f"conventional: {time.perf_counter() - t0:.1f} s", flush=True)
-    r = search(numbers, road, args.quick)
+    r = search(numbers, road, args.quick, IMG / "vehicle_pareto.png")
     print(f"search: {time.perf_counter() - t0:.1f} s", flush=True)
-    cured(r, lfd_table, numbers, road)
+    fig = cured(r, lfd_table, numbers, road)
+    if fig is not None:
+        (ROOT / "examples" / "quarter_car_optimized.toml").write_text(r.to_toml(r.chosen()["knee"]))
+        fig.savefig(IMG / "vehicle_cured.png", dpi=110)
     print(f"cured: {time.perf_counter() - t0:.1f} s", flush=True)
     from airspring.cli.support import dumps
     (IMG / "vehicle_numbers.json").write_text(dumps(numbers) + "\n")

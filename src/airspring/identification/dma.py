@@ -198,8 +198,8 @@ class MaxwellFit:
                         "relaxation_time": [format_time(t) for t in self.maxwell.relaxation_time]},
             "spring": {"stiffness": format_stiffness(self.elastic_stiffness)}}}
 
-    def plot(self, path, title: str = "DMA: generalized Maxwell fit", reference: Maxwell | None = None):
-        """Measured vs fitted K' [N/mm] and loss angle [deg] over log frequency; saved to ``path``.
+    def plot(self, path=None, title: str = "DMA: generalized Maxwell fit", reference: Maxwell | None = None):
+        """Measured vs fitted K' [N/mm] and loss angle [deg] over log frequency; saved to ``path`` when given.
 
         ``title`` should say "synthetic" for synthetic data; ``reference`` (e.g. the truth) is
         drawn dashed. Returns the matplotlib Figure.
@@ -230,7 +230,8 @@ class MaxwellFit:
         for ax in (ax1, ax2):
             ax.grid(True, which="both", alpha=0.3)
             ax.legend()
-        fig.savefig(Path(path), dpi=120)
+        if path is not None:
+            fig.savefig(Path(path), dpi=120)
         return fig
 
 

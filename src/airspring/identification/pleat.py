@@ -220,8 +220,8 @@ class MasingFit:
                               "relaxation_time": [f"{t:.6g} s" for t in self.maxwell.relaxation_time]}
         return {"bellows": out}
 
-    def plot(self, path, title: str = "pleat test: Masing fit"):
-        """Measured vs fitted c_dyn and W_d over amplitude, and the loops; saved to ``path``. Returns the Figure.
+    def plot(self, path=None, title: str = "pleat test: Masing fit"):
+        """Measured vs fitted c_dyn and W_d over amplitude, and the loops; saved to ``path`` when given. Returns the Figure.
 
         ``title`` should say "synthetic" for synthetic data.
         """
@@ -251,7 +251,8 @@ class MasingFit:
         ax3.set_ylabel("bellows force [N] (dots measured, lines fit)")
         ax3.grid(True, alpha=0.3)
         fig.suptitle(f"{title} — force residual RMS {self.residual_rms:.2f} N (noise {self.noise:.2f} N)")
-        fig.savefig(Path(path), dpi=120)
+        if path is not None:
+            fig.savefig(Path(path), dpi=120)
         return fig
 
 
