@@ -10,7 +10,7 @@
 - ``reference/exit_status.md``: the exit statuses, from the constants the command line uses.
 - ``reference/api.rst``: the API reference, an autosummary of ``airspring.__all__``.
 
-The pages are written into ``docs/reference/`` on ``builder-inited`` (they are not kept in git).
+The pages are written into ``docs/reference/`` on ``config-inited`` (they are not kept in git).
 """
 from __future__ import annotations
 
@@ -347,7 +347,7 @@ def api_rst() -> str:
 
 # -- Sphinx ---------------------------------------------------------------------------------------
 
-def _write(app):
+def _write(app, config=None):
     OUT.mkdir(exist_ok=True)
     for name, make in (("cli.md", cli_markdown), ("configuration.md", configuration_markdown),
                        ("exit_status.md", exit_status_markdown), ("api.rst", api_rst)):
@@ -358,6 +358,7 @@ def _write(app):
 
 
 def setup(app):
-    """The Sphinx extension: write the generated pages before the sources are read."""
-    app.connect("builder-inited", _write, priority=100)   # before autosummary reads api.rst
+    """The Sphinx extension: write the generated pages before the sources are found."""
+    # on config-inited: before Sphinx looks for the sources, so that autosummary finds api.rst
+    app.connect("config-inited", _write)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
