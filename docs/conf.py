@@ -49,7 +49,7 @@ suppress_warnings = ["myst.xref_missing", "myst.header"]
 # -- API reference: autosummary + numpydoc ---------------------------------------------------------
 autosummary_generate = True
 autosummary_imported_members = True
-autodoc_default_options = {"members": True, "inherited-members": False, "show-inheritance": False}
+autodoc_default_options = {"members": True}
 autodoc_typehints = "none"  # numpydoc's Parameters sections carry the types (and the units)
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
@@ -84,3 +84,28 @@ html_theme_options = {
 html_static_path = []
 html_show_sourcelink = False
 html_copy_source = False
+
+
+# -- a dataclass's fields are its Parameters, documented once --------------------------------------
+def _dataclass_fields() -> set:
+    import dataclasses
+    names = set()
+    for name in airspring.__all__:
+        obj = getattr(airspring, name)
+        if isinstance(obj, type) and dataclasses.is_dataclass(obj):
+            names.update(f.name for f in dataclasses.fields(obj))
+    return names
+
+
+_FIELDS = _dataclass_fields()
+
+
+def _skip_fields(app, what, name, obj, skip, options):
+    """Leave out a class's data members that are dataclass fields (their Parameters entry says it)."""
+    if what == "class" and name in _FIELDS and not (callable(obj) or isinstance(obj, property)):
+        return True
+    return None
+
+
+def setup(app):
+    app.connect("autodoc-skip-member", _skip_fields)
