@@ -240,9 +240,10 @@ def configuration_markdown() -> str:
             unit += ", or a table `{ z = [...], value = [...] }` over the compression z [`m`]"
         rows.append((f"`{key}`", unit, default, _rst_to_myst(chamber.get(key, ""))))
     lines += ["## `[[chamber]]`", "", "One table per chamber (at least one).", ""] + _table(rows)
-    lines += ["## `[[valve]]`", "",
-              "One table per valve: `between`, the names of two chambers, and `kind` (default `orifice`), "
-              "then the keys of its kind. Kinds: " + ", ".join(f"`{k}`" for k in VALVE_KINDS) + ".", ""]
+    kinds = ", ".join(f"`{k}`" for k in VALVE_KINDS)
+    lines += ["## `[[valve]]`", "", "One table per valve: these two keys, then the keys of its kind.", ""]
+    lines += _table([("`between`", "– (two strings)", "required", "the names of the two chambers the valve joins"),
+                     ("`kind`", "– (a string)", "required", f"one of {kinds}: the tables below")])
     for kind, cls in VALVE_KINDS.items():
         lines += [f"### valve kind `{kind}`", "", _rst_to_myst(_summary(cls)), ""]
         lines += _table(_kind_rows(cls, units, skip=("between",)))
@@ -251,7 +252,9 @@ def configuration_markdown() -> str:
               "with its `kind`, or a `[bellows]` table whose keys are kinds (`[bellows.masing]`; "
               "`[[bellows.jenkins]]` for several of a kind). Keys that are lists (`stiffness`, "
               "`slip_force` of a Masing model; the branches of a Maxwell model) take lists of equal "
-              "length. Kinds: " + ", ".join(f"`{k}`" for k in ELEMENT_KINDS) + ".", ""]
+              "length.", ""]
+    lines += _table([("`kind`", "– (a string)", "required in `[[element]]`",
+                      "one of " + ", ".join(f"`{k}`" for k in ELEMENT_KINDS) + " (in `[bellows]` the table's name)")])
     for kind, cls in ELEMENT_KINDS.items():
         lines += [f"### element kind `{kind}`", "", _rst_to_myst(_summary(cls)), ""]
         lines += _table(_kind_rows(cls, units))
@@ -271,8 +274,10 @@ def _vehicle(parameters) -> list[str]:
                  f"{p.doc} ({'> 0' if p.bound == '>0' else '>= 0'})") for p in params]
     from airspring.vehicle.config import VEHICLE_KINDS
     return (["## `[vehicle]`", "",
-             "The vehicle around the LFD ([vehicle](../vehicle.md)). `kind` is one of "
-             + ", ".join(f'`"{k}"`' for k in VEHICLE_KINDS) + ' (default `"quarter"`).', "",
+             "The vehicle around the LFD ([vehicle](../vehicle.md)): a quarter car around this file's LFD, or a "
+             "full car of LFD files.", "",
+             *_table([("`kind`", "– (a string)", '`"quarter"`',
+                       "one of " + ", ".join(f'`"{k}"`' for k in VEHICLE_KINDS))]),
              "### a quarter car (`kind = \"quarter\"`)", "",
              "The LFD of the same file carries the body; without `initial.pressure` or `initial.load` it is "
              "levelled on `body_mass * gravity`.", ""]
