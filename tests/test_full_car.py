@@ -201,4 +201,4 @@ def test_the_response_plot_has_the_body_and_every_corner(opposite_response, tmp_
     assert (tmp_path / "response.png").stat().st_size > 10_000
     labels = [line.get_label() for ax in fig.axes for line in ax.get_lines()]
     assert "roll, road 0.3 mm" in labels and "rr, road 0.3 mm" in labels
-    assert "heave, road 0.3 mm" not in labels           # zero by symmetry under opposite tracks: its round-off not drawn
+    assert "heave, road 0.3 mm" not in labels   # zero by symmetry under opposite tracks: its round-off not drawn

@@ -13,9 +13,17 @@ from airspring.io.config import ConfigError, build_model, model_to_toml
 from airspring.model import LFD
 from airspring.numerics.kernels import pack
 from airspring.physics.geometry import Chamber
-from airspring.physics.heat import (GEOMETRIES, REALIZATION_RANGE, ConductionHeatTransfer, ConstantHeatTransfer,
-                                    HEAT_KINDS, Wall, conduction_admittance, conduction_realization,
-                                    mean_temperature_response)
+from airspring.physics.heat import (
+    GEOMETRIES,
+    HEAT_KINDS,
+    REALIZATION_RANGE,
+    ConductionHeatTransfer,
+    ConstantHeatTransfer,
+    Wall,
+    conduction_admittance,
+    conduction_realization,
+    mean_temperature_response,
+)
 from airspring.physics.valves import LinearValve
 
 V, A, AW, P0, T0, LAMBDA = 1.5e-3, 0.02, 0.08, 9e5, 293.15, 0.026
@@ -173,7 +181,8 @@ def test_walls_warm_to_the_balance_of_dissipation_and_outer_heat_flow():
     r = asp.characterize(model, 3e-3, 10.0)
     assert r.converged and r.valid
     tw = r.mean_wall_temperature[0]
-    assert r.mean_wall_temperature[1] == pytest.approx(model.ambient_temperature, rel=1e-14)   # held at ambient (mean of 200 equal samples)
+    # the lower wall is held at ambient (the mean of 200 equal samples)
+    assert r.mean_wall_temperature[1] == pytest.approx(model.ambient_temperature, rel=1e-14)
     assert "t_wall_upper_k" in r.to_pandas() and "t_wall_lower_k" not in r.to_pandas()
     ta = model.ambient_temperature
     out = 10.0 * ch[0].wall_area * (tw - ta) + 20.0 * ch[1].wall_area * (r.mean_temperature[1] - ta)
@@ -252,8 +261,8 @@ def test_heat_jacobian_matches_finite_differences(mode):
     """Every column (heat-law states, walls, gas, mechanics by the chain rule) and df/dt against forward
     differences (step 1.5e-8 relative: error ~1e-7 of the column scale), away from equilibrium: gas 4 K warmer,
     walls 3 and -2 K off, boundary-layer states non-zero."""
-    from test_jacobian import MODES, _assert_columns_close, _derivatives, _state
     from airspring.excitation import Harmonic
+    from test_jacobian import MODES, _assert_columns_close, _derivatives, _state
     model = _heated_reference()
     P = pack(model, Harmonic(2e-3, 3.0), **MODES[mode])
     y = _state(model, P, 0.05, dT=4.0)

@@ -70,7 +70,8 @@ class DutyResult:
                 f"({self.max_temperature - 273.15:.4g} degC) from t = {self.crossed_at:.4g} s on")
 
     def to_pandas(self):
-        """cycle, time_s, cdyn_n_per_mm, wd_j, power_w, t_mean_<chamber>_k, t_wall_<chamber>_k (walls that store heat)."""
+        """cycle, time_s, cdyn_n_per_mm, wd_j, power_w, t_mean_<chamber>_k, and t_wall_<chamber>_k of the walls
+        that store heat."""
         import pandas as pd
         d = {"cycle": self.cycle, "time_s": self.time, "cdyn_n_per_mm": self.cdyn * 1e-3, "wd_j": self.wd,
              "power_w": self.power}
@@ -150,7 +151,7 @@ def duty(model, amplitude: float, frequency: float, duration: float, *, offset: 
     n_cycles = max(1, int(round(duration * frequency)))
     stride = 1 if every is None else max(1, int(round(every * frequency)))
     t_rec = np.arange(samples) * T / samples
-    rows = {"cycle": [], "time": [], "cdyn": [], "wd": [], "mean_t": [], "wall_t": []}
+    rows: dict[str, list] = {"cycle": [], "time": [], "cdyn": [], "wd": [], "mean_t": [], "wall_t": []}
     done = 0
 
     def run(y, t0, t1, t_out=None):

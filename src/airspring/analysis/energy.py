@@ -168,9 +168,9 @@ def unheated_groups(model) -> list[list[str]]:
 
     A group is the chambers joined by valves (:func:`~airspring.analysis.linear.chamber_groups`);
     it has a heat path where its chambers' steady heat conductances to the ambient sum to more than 0
-    (:meth:`~airspring.model.LFD.chamber_heat_conductances`; :math:`h \\sum_{i\\in g} A_{W,i}` for the constant law). A valve counts when its
-    small-signal conductance at rest is positive (a pressure-limiting valve without leak may never
-    open: the cycle balance of its state decides).
+    (:meth:`~airspring.model.LFD.chamber_heat_conductances`; :math:`h \\sum_{i\\in g} A_{W,i}` for the constant
+    law). A valve counts when its small-signal conductance at rest is positive (a pressure-limiting valve
+    without leak may never open: the cycle balance of its state decides).
     """
     from .linear import chamber_groups
     groups = chamber_groups(model)

@@ -145,6 +145,8 @@ class HarmonicResult(HistoryResult):
     @property
     def mean_wall_temperature(self) -> np.ndarray:
         """Wall temperature [K] per chamber averaged over the recorded period."""
+        if self.wall_temperature is None:
+            raise ValueError("this result has no wall temperatures")
         return self.wall_temperature.mean(axis=0)
 
     @property

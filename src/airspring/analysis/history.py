@@ -71,7 +71,7 @@ class HistoryResult:
     temperature: np.ndarray = field(repr=False)
     chamber_names: list
     steps: int
-    wall_temperature: np.ndarray = field(default=None, repr=False)
+    wall_temperature: np.ndarray | None = field(default=None, repr=False)
     walls: tuple = ()
 
     def to_pandas(self):

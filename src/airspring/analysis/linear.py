@@ -517,7 +517,8 @@ def complex_stiffness(model: LFD, frequency: npt.ArrayLike, z: float = 0.0, *,
     Exact transfer function; :math:`f = 0` gives the static (isothermal if :math:`h > 0`)
     stiffness. Where a chamber has a heat law other than the constant one, or a wall that stores heat,
     its exact heat admittance :math:`H(i\\omega)` (:mod:`airspring.physics.heat`) is used at every
-    frequency (not the realization the time integration runs). ``frequency`` [Hz], scalar or array; returns the same shape.
+    frequency (not the realization the time integration runs). ``frequency`` [Hz], scalar or array; returns
+    the same shape.
 
     Parameters
     ----------

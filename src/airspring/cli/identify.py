@@ -417,6 +417,7 @@ def _compare_heat_laws(model, records, param, fmin, fmax, synthetic):
     """Rank the heat-transfer laws by AICc (:func:`~airspring.identification.calibration.compare_heat_laws`);
     prints the ranking, returns the writer of heat_laws.csv."""
     import pandas as pd
+
     from ..identification.calibration import compare_heat_laws
     note("calibrating each heat-transfer law for --compare-heat-laws ...")
     with counting("comparing heat laws") as advance:

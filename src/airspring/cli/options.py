@@ -83,7 +83,7 @@ def vary_options(vary, data: dict) -> list:
     from ..vehicle.design import parse_vary
     if not vary:
         fail("missing --vary: give at least one PATH=LOW:HIGH, e.g. valve[0].area=1mm^2:20mm^2")
-    variables = []
+    variables: list = []
     for text in vary:
         try:
             v = parse_vary(text, data)

@@ -7,10 +7,32 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (Config, JudderAmplitude, JudderPoints, Scheduler, Workers, _opt, dask_executor, load_design,
-                      out_path, vary_options, workers_option)
-from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, note, num, positive, table, user_errors,
-                      write_outputs)
+from .options import (
+    Config,
+    JudderAmplitude,
+    JudderPoints,
+    Scheduler,
+    Workers,
+    _opt,
+    dask_executor,
+    load_design,
+    out_path,
+    vary_options,
+    workers_option,
+)
+from .support import (
+    NOT_OK_EXIT,
+    check_out_dir,
+    console,
+    dumps,
+    fail,
+    note,
+    num,
+    positive,
+    table,
+    user_errors,
+    write_outputs,
+)
 
 __all__ = ["register", "sensitivity", "FILES"]
 
@@ -101,6 +123,7 @@ def _checked(config, vary, out, metric, amplitude, frequency, road, speed, judde
              seed, workers, scheduler) -> dict:
     """All options checked and the inputs loaded, before any computation."""
     import numpy as np
+
     from ..vehicle.optimize import JUDDER_BAND_HZ
     from ..vehicle.sensitivity import DEFAULT_METRICS, _metrics, check_samples
     from .options import MAX_POINTS

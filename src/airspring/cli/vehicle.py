@@ -9,10 +9,37 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (Amplitudes, Config, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt, amplitudes,
-                      dask_executor, frequencies, seat_point, workers_option)
-from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, integration_text, note, num, positive, table,
-                      user_errors, write_outputs)
+from .options import (
+    Amplitudes,
+    Config,
+    Fmax,
+    Fmin,
+    Frequencies,
+    Out,
+    Points,
+    Scheduler,
+    Workers,
+    _opt,
+    amplitudes,
+    dask_executor,
+    frequencies,
+    seat_point,
+    workers_option,
+)
+from .support import (
+    NOT_OK_EXIT,
+    check_out_dir,
+    console,
+    dumps,
+    fail,
+    integration_text,
+    note,
+    num,
+    positive,
+    table,
+    user_errors,
+    write_outputs,
+)
 
 __all__ = ["response", "ride", "register", "read_road_csv"]
 

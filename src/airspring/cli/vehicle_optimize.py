@@ -10,9 +10,22 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (MAX_POINTS, Config, JudderAmplitude, JudderPoints, Scheduler, Workers, _opt, dask_executor,
-                      load_design, out_path, seat_point, vary_options, workers_option)
-from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
+from .options import (
+    MAX_POINTS,
+    Config,
+    JudderAmplitude,
+    JudderPoints,
+    Scheduler,
+    Workers,
+    _opt,
+    dask_executor,
+    load_design,
+    out_path,
+    seat_point,
+    vary_options,
+    workers_option,
+)
+from .support import check_out_dir, console, dumps, fail, note, num, positive, table, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
 
@@ -85,7 +98,7 @@ def optimize(config: Config,
 def _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude, seed,
              workers, scheduler, seat=None) -> dict:
     """All options checked and the inputs loaded, before any computation."""
-    from ..vehicle.config import build_vehicle, inline_lfds
+    from ..vehicle.config import build_vehicle, inline_lfds, vehicle_kind_of
     from ..vehicle.optimize import DEFAULT_OBJECTIVES, _objectives
     from ..vehicle.road import read_road
     positive("--speed", speed, "km/h")

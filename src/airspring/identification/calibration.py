@@ -543,6 +543,7 @@ def with_heat_law(model, kind: str):
     steady heat flow per kelvin equals the model's: :math:`h = \\hat h_0 \\lambda/\\ell` with the first
     chamber's :math:`\\ell` (a slab for a constant model, the model's geometry for a conduction one)."""
     from dataclasses import replace as _replace
+
     from ..physics.heat import GEOMETRIES, ConductionHeatTransfer
     if kind not in HEAT_LAW_PARAMETERS:
         raise ValueError(f"heat law {kind!r}: expected one of {', '.join(HEAT_LAW_PARAMETERS)}")

@@ -228,7 +228,8 @@ class MasingFit:
         return {"bellows": out}
 
     def plot(self, path=None, title: str = "pleat test: Masing fit"):
-        """Measured vs fitted c_dyn and W_d over amplitude, and the loops; saved to ``path`` when given. Returns the Figure.
+        """Measured vs fitted c_dyn and W_d over amplitude, and the loops; saved to ``path`` when given.
+        Returns the Figure.
 
         ``title`` should say "synthetic" for synthetic data.
         """

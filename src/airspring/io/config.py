@@ -266,8 +266,8 @@ def _chambers(data, heat=None) -> list[Chamber]:
         disp = _area(t, "displacement_area", path)
         own = t.get("heat_transfer")
         if own is not None and not isinstance(own, dict):
-            raise ConfigError("expected a table { kind = ..., ... } of a heat-transfer law", key=f"{path}.heat_transfer",
-                              value=own)
+            raise ConfigError("expected a table { kind = ..., ... } of a heat-transfer law",
+                              key=f"{path}.heat_transfer", value=own)
         out.append(_make(Chamber, path, name=name, volume=_qty(t, "volume", path, bound=">0"),
                          displacement_area=disp, bearing_area=_area(t, "bearing_area", path, default=disp),
                          wall_area=_qty(t, "wall_area", path, 0.0, bound=">=0"),

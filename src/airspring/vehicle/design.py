@@ -134,7 +134,7 @@ def _locate(data: dict, path: str, create: bool = False) -> tuple[dict, str]:
     """The table holding the last key of ``path``, and that key; ConfigError if there is none."""
     root, segments = _axle_root(data, path)
     node, section = root, ""
-    for k, (name, index) in enumerate(segments[:-1]):
+    for name, index in segments[:-1]:
         section = section or name
         if index is not None:
             node = _index(node, name, index, section, path)

@@ -719,7 +719,6 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     >>> bool(r.all_converged), list(r.table.columns[:3])
     (True, ['road_amplitude_mm', 'frequency_hz', 'body_gain'])
     """
-    import pandas as pd
 
     from ..analysis.sweep import _chunks, default_workers, run_tasks
     require_car(car)

@@ -166,6 +166,7 @@ def _chain(car, amplitude, frequencies, speed, sign, max_temperature, cycles=Non
     """Worker: one warm-started chain of frequencies (:func:`~airspring.analysis.sweep.warm_chain`; the front
     left strut's masses and energies are the entries its predictions keep positive)."""
     from functools import partial
+
     from ..analysis.sweep import warm_chain
     return warm_chain(partial(_solve, car, amplitude, speed, sign, max_temperature, cycles), frequencies,
                       2 * car.front.lfd.n_chambers, partial(_base, amplitude))

@@ -89,6 +89,8 @@ class Objective:
 
     def value(self, ride_summary: dict | None, judder_table) -> float:
         if self.needs == "ride":
+            if ride_summary is None:
+                raise ValueError(f"objective {self.name}: needs the summary of a ride")
             return max(float(ride_summary[k]) for k in (self.keys or (self.summary_key,)))
         ok = judder_table[_judder_usable(judder_table)]
         values = ok[list(self.keys or ("wheel_load_ratio",))].to_numpy(float)

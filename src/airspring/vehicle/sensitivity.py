@@ -42,13 +42,16 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
 from ..io.errors import ConfigError, did_you_mean
 from .design import DesignVariable, parse_vary
 from .optimize import JUDDER_BAND_HZ, JUDDER_POINTS, OBJECTIVES, configurations, evaluate_designs
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["Metric", "METRICS", "DEFAULT_METRICS", "CONF_LEVEL", "RESAMPLES", "INDEX_COLUMNS", "MAX_SAMPLES",
            "check_samples",
@@ -208,6 +211,7 @@ def _evaluate_one(k, data, plan: _Plan) -> dict:
         row.update(c0_n_per_mm=c0(model) * 1e-3, c_inf_n_per_mm=c_inf(model) * 1e-3, ok_linear=True)
     if model is not None and plan.needs(("rig",)):
         try:
+            assert plan.amplitude is not None and plan.frequency is not None    # prepare() checked them
             s = characterize(model, plan.amplitude, plan.frequency).summary()
         except POINT_ERRORS as exc:
             failed(exc, "rig")
@@ -219,6 +223,7 @@ def _evaluate_one(k, data, plan: _Plan) -> dict:
                                                                     (s["validity"], not s["valid"])) if bad]))
     if plan.needs(("ride", "judder")):
         names = [m for m in plan.metrics if METRICS[m].vehicle]
+        assert plan.speed is not None                                      # prepare() checked it
         r = evaluate_design(data, names, plan.road, plan.speed, plan.judder_amplitude, plan.judder_frequencies,
                             source=source)
         r.pop("seconds", None)
@@ -271,8 +276,8 @@ class SensitivityResult:
 
     variables: list
     metrics: list
-    indices: object
-    evaluations: object
+    indices: pd.DataFrame
+    evaluations: pd.DataFrame
     samples: int
     seed: int
     notes: dict = field(default_factory=dict)
@@ -341,7 +346,7 @@ def _config(config, source):
 
 
 def _variables(vary, data) -> list[DesignVariable]:
-    out = []
+    out: list[DesignVariable] = []
     for v in vary:
         v = parse_vary(v, data) if isinstance(v, str) else v
         if not isinstance(v, DesignVariable):
@@ -465,6 +470,7 @@ def sensitivity(config, vary, *, metrics: Sequence[str] = DEFAULT_METRICS, ampli
        valve[0].area 0.00     0.00
     """
     import pandas as pd
+
     from ..analysis.sweep import default_workers
     from ..io.arguments import optional_workers
     t0 = _time.perf_counter()
