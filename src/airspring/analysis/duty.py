@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
@@ -27,6 +28,9 @@ from ..numerics.solve import Stats, advance, rest_state, state_scales
 from .loops import loop_characteristics
 from .thermal import MAX_TEMPERATURE
 
+if TYPE_CHECKING:
+    from ..model import LFD
+
 __all__ = ["DutyResult", "duty"]
 
 
@@ -34,11 +38,35 @@ __all__ = ["DutyResult", "duty"]
 class DutyResult:
     """Per recorded cycle of a long harmonic run from rest (SI arrays of equal length).
 
-    ``cycle`` (1-based), ``time`` [s] at its end, ``cdyn`` [N/m], ``wd`` [J], ``power`` [W],
-    ``mean_temperature`` [K] (cycles x chambers), ``wall_temperature`` [K] (cycles x chambers, the
-    ambient where a wall is held there); ``walls`` the chambers whose wall stores heat;
-    ``max_temperature`` [K] the validity bound and ``crossed_at`` [s] the end of the first cycle whose
-    mean gas temperature exceeded it (None: never), ``valid`` whether it never did.
+    Attributes
+    ----------
+    amplitude, frequency : float
+        The excitation [m], [Hz].
+    duration : float
+        Length of the run [s] (whole cycles).
+    chamber_names : list of str
+    cycle : ndarray
+        The recorded cycles (1-based).
+    time : ndarray
+        The end of each recorded cycle [s].
+    cdyn : ndarray
+        c_dyn of each recorded cycle [N/m] (eq. (18)).
+    wd : ndarray
+        W_d of each recorded cycle [J], from the force's work quadrature.
+    power : ndarray
+        Dissipated power :math:`W_d f` [W].
+    mean_temperature : ndarray
+        Mean gas temperature [K], cycles x chambers.
+    wall_temperature : ndarray
+        Mean wall temperature [K], cycles x chambers (the ambient where a wall is held there).
+    walls : tuple of int
+        The chambers whose wall stores heat.
+    max_temperature : float
+        Validity bound on the mean gas temperature [K].
+    crossed_at : float or None
+        End of the first cycle whose mean gas temperature exceeded the bound [s] (None: never).
+    steps : int
+        Accepted integrator steps.
     """
 
     amplitude: float
@@ -109,9 +137,9 @@ def _check(duration, frequency, every, samples):
                          f"{1 / frequency:g} s")
 
 
-def duty(model, amplitude: float, frequency: float, duration: float, *, offset: float = 0.0,
+def duty(model: LFD, amplitude: float, frequency: float, duration: float, *, offset: float = 0.0,
          every: float | None = None, samples: int = 64, max_temperature: float = MAX_TEMPERATURE,
-         progress=None) -> DutyResult:
+         progress: Callable[[int], None] | None = None) -> DutyResult:
     r"""A harmonic run from rest for ``duration`` [s], its cycles recorded one by one (module docstring).
 
     Parameters

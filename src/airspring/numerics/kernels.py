@@ -85,7 +85,8 @@ __all__ = ["KernelParams", "System", "StrutLayout", "layout", "pack", "pack_syst
            "system_switches", "switch_count", "mechanics_switches", "switch_floors", "N_SWITCHES", "n_outputs",
            "output_count",
            "output_fields", "update_jenkins", "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "MULTIBODY",
-           "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED"]
+           "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED", "chamber_heat_rhs", "strut_heat_exchange",
+           "wall_temperature"]
 
 #: number of quadrature states of a strut (the mechanics may add its own)
 N_QUADRATURES = blocks.STRUT_QUADRATURES.size

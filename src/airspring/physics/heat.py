@@ -210,7 +210,8 @@ class HeatTransfer(ABC):
     A kind carries its own behaviour: ``kind`` (its configuration name), ``units`` (the SI unit of
     each configuration key), ``optional``, ``code`` (the kernel law of :data:`HEAT_LAWS`),
     :meth:`kernel_parameters` (what the kernel reads), :meth:`admittance` (the exact small-signal
-    :math:`H(s)`, for the linear theory) and :meth:`steady_conductance`.
+    :math:`H(s)`, for the linear theory) and :meth:`steady_conductance`. A kind's parameters are its
+    dataclass fields (see each kind).
     """
 
     code: ClassVar[int]
@@ -349,8 +350,29 @@ HEAT_KINDS: dict[str, type[HeatTransfer]] = {}
 
 
 def register_heat_kind(cls: type[HeatTransfer], replace: bool = False) -> type[HeatTransfer]:
-    """Register a heat-transfer kind under ``cls.kind`` (a dataclass subclass of :class:`HeatTransfer` with a
-    kernel law ``code`` of :data:`HEAT_LAWS`); returns ``cls``. A name another class holds is refused unless ``replace``."""
+    """Register a heat-transfer kind under ``cls.kind``; returns ``cls``.
+
+    ``cls`` is a dataclass subclass of :class:`HeatTransfer` with a kernel law ``code`` of
+    :data:`HEAT_LAWS` and a unit in ``units`` for every field.
+
+    Parameters
+    ----------
+    replace : bool
+        Take a name another class holds (refused otherwise).
+
+    Returns
+    -------
+    type
+        ``cls``.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> sorted(asp.HEAT_KINDS)
+    ['conduction', 'constant']
+    >>> register_heat_kind(asp.ConstantHeatTransfer) is asp.ConstantHeatTransfer      # the same class again
+    True
+    """
     check_kind(cls, HeatTransfer, "heat-transfer")
     if cls.code not in HEAT_LAWS:
         raise TypeError(f"heat-transfer kind {cls.kind!r}: code = {cls.code!r}; expected a kernel law, one of "

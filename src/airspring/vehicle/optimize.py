@@ -447,7 +447,7 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed:
              objectives: Sequence[str] = DEFAULT_OBJECTIVES, population: int = 12, generations: int = 5,
              judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None, seed: int = 1,
              executor: Executor | None = None, workers: int | None = None, progress: bool = True,
-             source: str = "<config>", seat=(0.0, 0.0)) -> OptimizationResult:
+             source: str = "<config>", seat: tuple[float, float] = (0.0, 0.0)) -> OptimizationResult:
     r"""Search the Pareto set of a quarter car's or a full car's design by NSGA-II (pymoo).
 
     Parameters

@@ -51,7 +51,12 @@ from .design import DesignVariable, parse_vary
 from .optimize import JUDDER_BAND_HZ, JUDDER_POINTS, OBJECTIVES, configurations, evaluate_designs
 
 if TYPE_CHECKING:
+    import os
+    from concurrent.futures import Executor
+
     import pandas as pd
+
+    from .road import Road
 
 __all__ = ["Metric", "METRICS", "DEFAULT_METRICS", "CONF_LEVEL", "RESAMPLES", "INDEX_COLUMNS", "MAX_SAMPLES",
            "check_samples",
@@ -423,10 +428,11 @@ def prepare(config, vary, metrics, amplitude=None, frequency=None, road=None, sp
     return data, source, variables, plan
 
 
-def sensitivity(config, vary, *, metrics: Sequence[str] = DEFAULT_METRICS, amplitude: float | None = None,
-                frequency: float | None = None, road=None, speed: float | None = None,
+def sensitivity(config: str | os.PathLike[str] | dict, vary: Sequence[str | DesignVariable], *,
+                metrics: Sequence[str] = DEFAULT_METRICS, amplitude: float | None = None,
+                frequency: float | None = None, road: Road | None = None, speed: float | None = None,
                 judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None,
-                samples: int = 64, seed: int = 1, executor=None, workers: int | None = None,
+                samples: int = 64, seed: int = 1, executor: Executor | None = None, workers: int | None = None,
                 progress: bool = True, source: str = "<config>") -> SensitivityResult:
     r"""Sobol' first-order and total indices of ``metrics`` over configuration values varied uniformly together.
 
@@ -451,6 +457,8 @@ def sensitivity(config, vary, *, metrics: Sequence[str] = DEFAULT_METRICS, ampli
         Seed of the scrambled Sobol' sequence and of the bootstrap.
     executor, workers, progress :
         As :func:`~airspring.analysis.sweep.sweep` (evaluations run in parallel).
+    source : str
+        What ``config`` was read from when it is a dict (named in errors).
 
     Returns
     -------
