@@ -162,7 +162,6 @@ def _sections(model):
         ("gas", "gas_constant", Gas, "gas_constant", model.gas.gas_constant),
         ("ambient", "pressure", LFD, "ambient_pressure", model.ambient_pressure),
         ("ambient", "temperature", LFD, "ambient_temperature", model.ambient_temperature),
-        ("heat_transfer", "coefficient", LFD, "heat_transfer_coefficient", model.heat_transfer_coefficient),
     ]
 
 
@@ -217,6 +216,7 @@ def configuration_markdown() -> str:
                                                _rst_to_myst(_parameters(cls).get(field, ""))))
     for sec, rows in by_section.items():
         lines += [f"## `[{sec}]`", ""] + _table(rows)
+    lines += _heat(units)
     lfd = _parameters(model.__class__)
     lines += ["## `[initial]`", "",
               "The state at rest at z = 0: give `pressure`, or `load` (load levelling: the pressure whose "
@@ -231,7 +231,18 @@ def configuration_markdown() -> str:
     ])
     chamber = _parameters(Chamber)
     rows = []
+    walls = {"heat_transfer": ("– (a table)", "the LFD's", "this chamber's own heat-transfer law: a table like "
+                               "`[heat_transfer]` (`kind` and its keys)"),
+             "wall_heat_capacity": (_unit(units["wall_heat_capacity"]), "optional (the wall held at the ambient)",
+                                    "heat capacity of a wall that stores heat: its temperature becomes a state"),
+             "outer_coefficient": (_unit(units["outer_coefficient"]), "`heat_transfer.outer_coefficient`",
+                                   "with `wall_heat_capacity`: from the wall to the ambient"),
+             "outer_area": (_unit(units["outer_area"]), "`wall_area`",
+                            "with `wall_heat_capacity`: the area of the outer heat transfer")}
     for key in CHAMBER_KEYS:
+        if key in walls:
+            rows.append((f"`{key}`", *walls[key]))
+            continue
         f = {f.name: f for f in dataclasses.fields(Chamber)}[key]
         default = ("`displacement_area`" if key == "bearing_area" else
                    _fmt_default(f.default) if f.default is not dataclasses.MISSING else "required")
@@ -266,6 +277,23 @@ def configuration_markdown() -> str:
               "(plain numbers, no units).", ""] + _table(rows, ("key", "type", "default", "meaning"))
     lines += _vehicle(parameters)
     return "\n".join(lines) + "\n"
+
+
+def _heat(units) -> list[str]:
+    """``[heat_transfer]``: its kind, the outer coefficient of walls that store heat, and each kind's keys."""
+    from airspring.physics.heat import HEAT_KINDS
+    kinds = ", ".join(f"`{k}`" for k in HEAT_KINDS)
+    lines = ["## `[heat_transfer]`", "",
+             "The heat-transfer law of every chamber without its own (`[chamber.heat_transfer]`), "
+             "[the model](../model.md), section 3.", ""]
+    lines += _table([("`kind`", "– (a string)", '`"constant"`', f"one of {kinds}: the tables below"),
+                     ("`outer_coefficient`", _unit(units["outer_coefficient"]), "required with a wall that stores "
+                      "heat", "from such a wall (`wall_heat_capacity` of a chamber) to the ambient, over its area")])
+    for kind, cls in HEAT_KINDS.items():
+        lines += [f"### heat-transfer kind `{kind}`", "", _rst_to_myst(_summary(cls)), ""]
+        rows = _kind_rows(cls, units)
+        lines += _table([(k, "– (a string)" if k == "`geometry`" else u, d, m) for k, u, d, m in rows])
+    return lines
 
 
 def _vehicle(parameters) -> list[str]:

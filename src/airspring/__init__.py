@@ -74,6 +74,7 @@ _EXPORTS = {
     "weighted_rms": ".vehicle.comfort", "weighting": ".vehicle.comfort", "weighting_filter": ".vehicle.comfort",
     "DesignVariable": ".vehicle.design", "parse_vary": ".vehicle.design",
     "OptimizationResult": ".vehicle.optimize", "optimize": ".vehicle.optimize",
+    "DriveResult": ".vehicle.duty", "drive": ".vehicle.duty",
     "SensitivityResult": ".vehicle.sensitivity", "sensitivity": ".vehicle.sensitivity",
 }
 

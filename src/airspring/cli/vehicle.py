@@ -227,8 +227,19 @@ def ride(config: Config,
                                                help="Full car: parallel drives both sides on the road's left "
                                                     "track (default: the road's own tracks; a one-track road "
                                                     "drives both sides alike).")] = None,
+         duration: Annotated[Optional[float], _opt(
+             "--duration", metavar="MIN", show_default=False,
+             help="A long drive of this many minutes (the road repeated back and forth where shorter): "
+                  "duty.csv per window, the final thermal state in summary.json.")] = None,
+         every: Annotated[Optional[float], _opt("--every", metavar="S", show_default=False,
+                                                help="With --duration: window length in s (default 60).")] = None,
          out: Out = None):
     """A ride over a road profile from static equilibrium: comfort (ISO 2631-1 W_k) and road holding.
+
+    With --duration MIN a long drive instead (a quarter car): per window of --every S seconds the
+    W_k rms, the wheel-load ratio rms, the ride height change, the dynamic stroke and the mean gas
+    (and wall) temperatures, in duty.csv, duty.png and summary.json (the final thermal state); exit
+    status 3 when a mean gas temperature exceeds 150 degC on the way (the time it did is printed).
 
     A full car ([vehicle] kind = "full") rides on both tracks of the road (a one-track road drives
     both sides alike), the rear wheels a wheelbase later; its summary gives heave, pitch and roll
@@ -239,6 +250,8 @@ def ride(config: Config,
     the road (a chamber volume vanished): the time and stroke where it stopped are printed, and
     the ride up to there is written (summary.json: ``complete`` false, ``stopped_at_s``).
     """
+    if duration is not None or every is not None:
+        return _drive(config, road, speed, seat, tracks, duration, every, out)
     with user_errors():
         v = positive("--speed", speed, "km/h") / 3.6
         check_out_dir(out, RIDE_FILES)
@@ -307,6 +320,55 @@ def _ride_tracks(tracks, road, profile):
                 "airspring vehicle response --tracks opposite)"))
     fail(f"--tracks {tracks}: expected parallel (both sides on the road's left track), or no --tracks for the "
          "road's own tracks")
+
+
+def _drive(config, road, speed, seat, tracks, duration, every, out):
+    """``vehicle ride --duration``: a long drive of a quarter car, window by window
+    (:func:`~airspring.vehicle.duty.drive`)."""
+    with user_errors():
+        if duration is None:
+            fail(f"--every {every:g} s without --duration: expected --duration MIN with it")
+        v = positive("--speed", speed, "km/h") / 3.6
+        minutes = positive("--duration", duration, "min")
+        window = 60.0 if every is None else positive("--every", every, "s")
+        if minutes * 60.0 < window:
+            fail(f"--duration = {minutes:g} min is shorter than one window (--every {window:g} s)")
+        check_out_dir(out, ("duty.csv", "duty.png", "summary.json"))
+        profile = read_road_csv(road)
+        from ..vehicle.config import vehicle_kind_of
+        if vehicle_kind_of(config) == "full":
+            fail(f"--duration: a long drive is for a quarter car; {config} is a full car ([vehicle] kind = \"full\")")
+        for name, value in (("--seat", seat), ("--tracks", tracks)):
+            if value is not None:
+                fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car")
+        car = _load_car(config)
+        from ..vehicle.duty import drive
+        note(f"driving {num(minutes)} min at {num(speed)} km/h on {road} (repeated back and forth) ...")
+        try:
+            r = drive(car, profile, v, minutes * 60.0, every=window, progress=True)
+        except RuntimeError as exc:   # the integration could not go on (a chamber emptied): nothing to show
+            print(f"no result: {integration_text(exc, car.lfd.solver)}", file=sys.stderr)
+            raise typer.Exit(NOT_OK_EXIT) from None
+        frame = r.to_pandas()
+        summary = {"config": str(config), "road": str(road), **r.summary()}
+        picks = sorted({0, len(frame) // 2, len(frame) - 1})
+        cols = [c for c in frame.columns if c.startswith("t_")]
+        console().print(table(f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h", [
+            "t min", "W_k rms m/s^2", "wheel-load ratio rms", "ride height mm", *cols],
+            [[num(frame["time_min"][k], 4), num(frame["body_accel_wk_rms_m_s2"][k], 4),
+              num(frame["wheel_load_ratio_rms"][k], 4), num(frame["ride_height_mm"][k], 4),
+              *(num(frame[c][k], 5) for c in cols)] for k in picks], right=tuple(range(4 + len(cols)))))
+        console().print(f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC)"
+                        if r.valid else f"valid: NO ({r.validity})")
+        if out is not None:
+            files = write_outputs(out, {
+                "duty.csv": lambda p: frame.to_csv(p, index=False),
+                "duty.png": lambda p: r.plot(p, title=f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h"),
+                "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8")})
+            note("wrote " + ", ".join(map(str, files)))
+    if not r.valid:
+        note(f"warning: not valid: {r.validity}")
+        raise typer.Exit(NOT_OK_EXIT)
 
 
 def _ride_full(config, road, profile, speed, v, seat, tracks, out):

@@ -276,7 +276,7 @@ class ConstantHeatTransfer(HeatTransfer):
 
 @dataclass(frozen=True)
 class ConductionHeatTransfer(HeatTransfer):
-    r"""Unsteady conduction through the gas to the wall (module docstring).
+    r"""Unsteady conduction through the gas to the wall (:mod:`airspring.physics.heat`, docs/model.md section 3).
 
     Parameters
     ----------

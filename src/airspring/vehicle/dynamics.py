@@ -128,6 +128,9 @@ class RideResult:
         The integrator's accepted and rejected steps and right-hand-side evaluations.
     seconds : float
         Wall time of the integration [s].
+    temperature, wall_temperature : ndarray, optional
+        Mean gas and wall temperature [K] per output instant and chamber (the wall: the ambient where it is
+        held there).
     """
 
     time: np.ndarray = field(repr=False)
@@ -145,6 +148,8 @@ class RideResult:
     rejected: int = 0
     rhs_evaluations: int = 0
     seconds: float = 0.0
+    temperature: np.ndarray | None = field(default=None, repr=False)
+    wall_temperature: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def fs(self) -> float:
@@ -363,7 +368,8 @@ def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | No
         stroke=cols["z"] - z_eq, body_accel=cols["body_accel"], wheel_load=cols["tire_force"],
         tire_contact=cols["tire_contact"] > 0.5, static_wheel_load=car.static_wheel_load,
         speed=float(speed), energy=_energy(car, lay, y0, y, cols, z_eq), steps=stats.accepted,
-        rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)
+        rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs,
+        temperature=cols["temperature"], wall_temperature=cols["wall_temperature"])
     if stopped is not None:
         raise _stopped(car, stopped, cols, z_eq, t_end, result)
     assert result is not None     # not stopped: every one of the >= 2 instants of t_out (checked above) is computed

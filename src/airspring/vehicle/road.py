@@ -58,7 +58,7 @@ from ..io.errors import did_you_mean
 
 __all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",
            "isotropic_coherence", "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "TRACK_COLUMNS",
-           "TRACK_NAMES", "DEFAULT_TRACK_WIDTH", "MAX_GAP_STEPS", "MAX_ROAD_SAMPLES", "require_road"]
+           "TRACK_NAMES", "DEFAULT_TRACK_WIDTH", "MAX_GAP_STEPS", "MAX_ROAD_SAMPLES", "require_road", "repeated"]
 
 #: reference spatial frequency of ISO 8608 [cycles/m]
 ISO8608_N0 = 0.1
@@ -648,3 +648,48 @@ def require_road(road, name: str = "road"):
         raise TypeError(f"{name} = {shown(road)}: expected a road (an object with .excitation(speed) and .length), "
                         f"got {type(road).__name__} ({hint})")
     return road
+
+
+def repeated(road: Road, length: float) -> SampledRoad:
+    """``road`` driven for ``length`` [m]: the profile, then the profile backwards, and so on (so the height stays
+    continuous at every turn), cut at ``length``; its samples as the road's (:meth:`Road.samples`).
+
+    Parameters
+    ----------
+    road : Road
+    length : float
+        [m], > 0.
+
+    Returns
+    -------
+    SampledRoad
+
+    Examples
+    --------
+    >>> r = repeated(sine(wavelength=2.0, amplitude=0.01, length=3.0), 10.0)
+    >>> r.length, round(float(r.height(3.5)), 6) == round(float(r.height(2.5)), 6)       # mirrored at 3 m
+    (10.0, True)
+    """
+    require_road(road)
+    if not (np.isfinite(length) and length > 0):
+        raise ValueError(f"length = {length!r} m: expected a positive length")
+    x, h = road.samples()
+    h = np.atleast_2d(h)
+    span = float(x[-1] - x[0])
+    turns = int(np.ceil(length / span))
+    xs, hs = [x - x[0]], [h]
+    for k in range(1, turns):
+        xs.append(k * span + (x[1:] - x[0]))
+        hs.append((h[:, ::-1] if k % 2 else h)[:, 1:])
+    dist, elev = np.concatenate(xs), np.concatenate(hs, axis=1)
+    keep = dist <= length + 1e-12 * length
+    dist, elev = dist[keep], elev[:, keep]
+    if dist[-1] < length:                       # close exactly at the length asked for
+        dist = np.append(dist, length)
+        elev = np.concatenate([elev, [[float(np.interp(length, np.concatenate(xs), row))]
+                                      for row in np.concatenate(hs, axis=1)]], axis=1)
+    name = f"{getattr(road, 'name', 'road')}, repeated to {length:g} m"
+    if len(elev) == 1:
+        return SampledRoad(dist, elev[0], name=name)
+    return SampledRoad(dist, elev, name=name, track_width=road.track_width)
+

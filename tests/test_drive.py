@@ -1,0 +1,84 @@
+"""A long drive of the quarter car: the heated gas lifts the body as its equation of state says; the CLI.
+
+Where the body's load is carried at a pressure fixed by the load (p - p_a) A_T = W, the gas of the two chambers
+(joined by the valve, so at one pressure on the slow time scale) fills the volume
+V = V_0 - (A_1 + A_2) z = m R T / p: a mean temperature T above T_0 lifts the body by
+Delta h = V_0 (T / T_0 - 1) / (A_1 + A_2) (the net displacement area of the reference LFD, 80 cm^2).
+"""
+import numpy as np
+import pytest
+
+import airspring as asp
+from airspring.vehicle.duty import drive
+from airspring.vehicle.road import repeated, sine
+
+
+@pytest.fixture(scope="module")
+def hot_drive():
+    car = asp.load_quarter_car("examples/quarter_car.toml")
+    return car, drive(car, asp.iso8608("C", 200.0, seed=1), 100 / 3.6, 120.0, every=30.0)
+
+
+def test_the_heated_gas_lifts_the_body_by_its_equation_of_state(hot_drive):
+    """The ride height change of the last window (the gas 60 K warmer after two minutes, the body 77 mm up)
+    against V_0 (T/T_0 - 1)/(A_1 + A_2) with that window's mean gas temperature (the chambers' mean, weighted by
+    their masses at rest): within 1 % (measured 0.2 %; the rest is the mean force of a nonlinear spring under
+    an 8 mm rms stroke). The first window (its stroke 20 mm rms while the gas heats) reads 22 % lower: there the
+    mean of V = m R T / p is not m R mean(T) / p, so it is not asserted."""
+    car, r = hot_drive
+    lfd = car.lfd
+    v0 = sum(c.volume for c in lfd.chambers)
+    net = sum(float(c.displacement_area(0.0)) for c in lfd.chambers)
+    t_mean = r.mean_temperature @ (lfd.initial_masses() / lfd.initial_masses().sum())
+    predicted = v0 * (t_mean / lfd.initial_temperature - 1.0) / net
+    assert r.ride_height[-1] > 0.05 and t_mean[-1] - lfd.initial_temperature > 40     # a hot drive, not a flat one
+    assert r.ride_height[-1] == pytest.approx(predicted[-1], rel=0.01)
+
+
+def test_drive_columns_and_the_warming(hot_drive):
+    _, r = hot_drive
+    frame = r.to_pandas()
+    assert list(frame.columns) == ["time_min", "time_s", "body_accel_wk_rms_m_s2", "wheel_load_ratio_rms",
+                                   "ride_height_mm", "stroke_dynamic_rms_mm", "t_mean_upper_k", "t_mean_lower_k"]
+    assert list(frame["time_s"]) == [30.0, 60.0, 90.0, 120.0]
+    assert np.all(r.mean_temperature[-1] - r.mean_temperature[0] > 20)   # warmed (near its balance after 1 min)
+    assert r.valid and r.summary()["final_thermal_state"]["t_mean_upper_k"] == frame["t_mean_upper_k"].iloc[-1]
+
+
+def test_a_road_repeated_back_and_forth_is_continuous():
+    """The profile, then backwards: the height at L + d is that at L - d, and at 2L + d that at d (to 1e-7 m: the
+    repeated road interpolates the profile's samples, 5 mm apart on a 10 mm sine; measured 6e-9 m)."""
+    road = sine(wavelength=1.7, amplitude=0.01, length=5.0)
+    r = repeated(road, 12.0)
+    d = np.array([0.3, 1.1, 2.4])
+    np.testing.assert_allclose(r.height(5.0 + d), road.height(5.0 - d), atol=1e-7)
+    np.testing.assert_allclose(r.height(10.0 + d[:1]), road.height(d[:1]), atol=1e-7)
+    assert r.length == 12.0
+
+
+def test_drive_bad_arguments():
+    car = asp.load_quarter_car("examples/quarter_car.toml")
+    road = sine(wavelength=2.0, amplitude=0.005, length=20.0)
+    for kwargs, match in (({"duration": 5.0, "every": 10.0}, "shorter than one window"),
+                          ({"duration": -1.0}, "duration"), ({"duration": 10.0, "every": 0.0}, "every")):
+        with pytest.raises(ValueError, match=match):
+            drive(car, road, 10.0, **kwargs)
+
+
+def test_cli_drive_writes_its_duty_and_names_bad_options(tmp_path, cli):
+    road = tmp_path / "road.csv"
+    assert cli("road", "sine", "--wavelength", 3, "--amplitude", 5, "--length", 60, "--out", road).exit_code == 0
+    cfg = "examples/quarter_car.toml"
+    r = cli("vehicle", "ride", cfg, "--road", road, "--speed", 50, "--duration", 0.5, "--every", 10,
+            "--out", tmp_path / "o")
+    assert r.exit_code == 0, r.stderr
+    import pandas as pd
+    frame = pd.read_csv(tmp_path / "o" / "duty.csv")
+    assert list(frame["time_s"]) == [10.0, 20.0, 30.0] and (tmp_path / "o" / "duty.png").exists()
+    for args, what in ((("--every", 10), "--duration"), (("--duration", 0.1, "--every", 30), "shorter than one"),
+                       (("--duration", -1), "--duration"), (("--duration", 1, "--seat", "0,0"), "--seat")):
+        bad = cli("vehicle", "ride", cfg, "--road", road, "--speed", 50, *args, "--out", tmp_path / "bad")
+        assert bad.exit_code == 2 and what in bad.stderr and bad.stderr.count("error:") == 1, (args, bad.stderr)
+        assert not (tmp_path / "bad").exists()
+    full = cli("vehicle", "ride", "examples/full_car.toml", "--road", road, "--speed", 50, "--duration", 1)
+    assert full.exit_code == 2 and "quarter car" in full.stderr
