@@ -1,0 +1,53 @@
+"""The duty of long runs: a 30-minute rig run at 3 Hz and a 30-minute drive on an ISO 8608 class C road at
+100 km/h, each timed (CPU seconds of this process, one core) and summarised.
+
+    python benchmarks/bench_duty.py [--minutes 30]
+
+Prints one table row per case: what ran, CPU seconds, integrator steps, final mean gas (and wall) temperatures,
+c_dyn / ride-height change. The kernels are compiled (and cached) before the clock starts.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import airspring as asp
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _cpu(fn):
+    t = time.process_time()
+    out = fn()
+    return out, time.process_time() - t
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--minutes", type=float, default=30.0)
+    args = ap.parse_args(argv)
+    seconds = args.minutes * 60.0
+    lfd = asp.load_config(ROOT / "examples" / "lfd_2chamber.toml")
+    asp.duty(lfd, 3e-3, 3.0, 2.0)                                           # compile before timing
+    road = asp.iso8608("C", 500.0, seed=1)
+    print(f"| case | CPU s | steps | final mean gas temperature degC | final wall degC | change |")
+    print("|---|---|---|---|---|---|")
+    r, t = _cpu(lambda: asp.duty(lfd, 3e-3, 3.0, seconds, every=10.0))
+    print(f"| rig, reference LFD, 3 mm at 3 Hz, {args.minutes:g} min | {t:.2f} | {r.steps} | "
+          f"{', '.join(f'{x - 273.15:.1f}' for x in r.mean_temperature[-1])} | held at 20 | "
+          f"c_dyn {r.cdyn[0] * 1e-3:.1f} -> {r.cdyn[-1] * 1e-3:.1f} N/mm |")
+    for name in ("quarter_car.toml", "quarter_car_walls.toml"):
+        car = asp.load_quarter_car(ROOT / "examples" / name)
+        asp.drive(car, road, 100 / 3.6, 2.0, every=1.0)                     # compile before timing
+        d, t = _cpu(lambda car=car: asp.drive(car, road, 100 / 3.6, seconds, every=60.0))
+        walls = ", ".join(f"{x - 273.15:.1f}" for x in d.wall_temperature[-1]) if d.walls else "held at 20"
+        print(f"| ride, {name}, class C, 100 km/h, {args.minutes:g} min | {t:.2f} | {d.steps} | "
+              f"{', '.join(f'{x - 273.15:.1f}' for x in d.mean_temperature[-1])} | {walls} | "
+              f"ride height +{d.ride_height[-1] * 1e3:.1f} mm, W_k {d.body_accel_wk_rms[0]:.2f} -> "
+              f"{d.body_accel_wk_rms[-1]:.2f} m/s^2 |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
