@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["new_figure", "plot_loop", "plot_sweep", "plot_history", "plot_duty"]
+__all__ = ["new_figure", "plot_loop", "plot_sweep", "plot_history", "plot_duty", "plot_temperatures"]
 
 
 def new_figure(nrows=1, ncols=1, figsize=(7, 5), **subplot_kw):
@@ -90,20 +90,28 @@ def plot_sweep(table, path=None, by="amplitude_mm", title=None, label_fmt=None):
     return _finish(fig, path)
 
 
+def plot_temperatures(ax, result) -> None:
+    """Mean gas temperature per chamber, the walls that store heat dashed, over ``result.time`` in minutes
+    (a :class:`~airspring.analysis.duty.DutyResult` or :class:`~airspring.vehicle.duty.DriveResult`), the
+    validity bound where it was crossed."""
+    minutes = result.time / 60.0
+    for k, name in enumerate(result.chamber_names):
+        ax.plot(minutes, result.mean_temperature[:, k] - 273.15, label=f"gas {name}")
+    for k in result.walls:
+        ax.plot(minutes, result.wall_temperature[:, k] - 273.15, ls="--", label=f"wall {result.chamber_names[k]}")
+    if not result.valid:
+        ax.axhline(result.max_temperature - 273.15, color="k", lw=0.8, ls=":", label="bound")
+    ax.set_xlabel("time in min")
+    ax.set_ylabel("mean temperature in degC")
+    ax.legend(fontsize=8)
+
+
 def plot_duty(result, path=None, title=None):
     """A long run from rest (:class:`~airspring.analysis.duty.DutyResult`): gas and wall temperatures (left),
     c_dyn and W_d (right) over time."""
     fig, (a1, a2) = new_figure(1, 2, figsize=(10, 4))
     minutes = result.time / 60.0
-    for k, name in enumerate(result.chamber_names):
-        a1.plot(minutes, result.mean_temperature[:, k] - 273.15, label=f"gas {name}")
-    for k in result.walls:
-        a1.plot(minutes, result.wall_temperature[:, k] - 273.15, ls="--", label=f"wall {result.chamber_names[k]}")
-    if not result.valid:
-        a1.axhline(result.max_temperature - 273.15, color="k", lw=0.8, ls=":", label="bound")
-    a1.set_xlabel("time in min")
-    a1.set_ylabel("mean temperature in degC")
-    a1.legend(fontsize=8)
+    plot_temperatures(a1, result)
     a2.plot(minutes, result.cdyn * 1e-3, color="C3")
     a2.set_xlabel("time in min")
     a2.set_ylabel("c_dyn in N/mm", color="C3")

@@ -26,7 +26,7 @@ from ..io.arguments import require_model
 from ..numerics.kernels import output_fields, pack
 from ..numerics.solve import Stats, advance, rest_state, state_scales
 from .loops import loop_characteristics
-from .thermal import MAX_TEMPERATURE
+from .thermal import MAX_TEMPERATURE, TemperatureBound
 
 if TYPE_CHECKING:
     from ..model import LFD
@@ -35,7 +35,7 @@ __all__ = ["DutyResult", "duty"]
 
 
 @dataclass
-class DutyResult:
+class DutyResult(TemperatureBound):
     """Per recorded cycle of a long harmonic run from rest (SI arrays of equal length).
 
     Attributes
@@ -84,18 +84,6 @@ class DutyResult:
     max_temperature: float = MAX_TEMPERATURE
     crossed_at: float | None = None
     steps: int = 0
-
-    @property
-    def valid(self) -> bool:
-        return self.crossed_at is None
-
-    @property
-    def validity(self) -> str:
-        """Why not valid (empty when valid)."""
-        if self.crossed_at is None:
-            return ""
-        return (f"mean gas temperature above the bound {self.max_temperature:.4g} K "
-                f"({self.max_temperature - 273.15:.4g} degC) from t = {self.crossed_at:.4g} s on")
 
     def to_pandas(self):
         """cycle, time_s, cdyn_n_per_mm, wd_j, power_w, t_mean_<chamber>_k, and t_wall_<chamber>_k of the walls

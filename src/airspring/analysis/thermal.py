@@ -30,7 +30,8 @@ from ..numerics.solve import advance, rest_state, state_scales
 if TYPE_CHECKING:
     from ..model import LFD
 
-__all__ = ["MAX_TEMPERATURE", "ThermalBalance", "thermal_balance", "check_validity", "wd_roundoff"]
+__all__ = ["MAX_TEMPERATURE", "ThermalBalance", "thermal_balance", "check_validity", "wd_roundoff",
+           "TemperatureBound"]
 
 #: default upper bound of a plausible mean gas temperature [K] (150 degC)
 MAX_TEMPERATURE = 423.15
@@ -291,3 +292,25 @@ def check_validity(model, *, temperature, pressure, mean_temperature, masses, wd
             reasons.append(f"wall-weighted mean gas temperature {tw:.4g} K below the ambient {ta:.4g} K: "
                            f"impossible in a periodic state (the dissipated heat leaves through the walls)")
     return not reasons, "; ".join(reasons)
+
+
+class TemperatureBound:
+    """What a long run reports of its temperature bound: a mixin over ``max_temperature`` [K] and ``crossed_at``
+    [s] (when the mean gas temperature first exceeded it; None: never)."""
+
+    max_temperature: float
+    crossed_at: float | None
+
+    @property
+    def valid(self) -> bool:
+        """Whether the mean gas temperature stayed below ``max_temperature``."""
+        return self.crossed_at is None
+
+    @property
+    def validity(self) -> str:
+        """Why not valid (empty when valid)."""
+        if self.crossed_at is None:
+            return ""
+        return (f"mean gas temperature above the bound {self.max_temperature:.4g} K "
+                f"({self.max_temperature - 273.15:.4g} degC) from t = {self.crossed_at:.4g} s on")
+

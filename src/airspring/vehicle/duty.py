@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..analysis.thermal import MAX_TEMPERATURE
+from ..analysis.thermal import MAX_TEMPERATURE, TemperatureBound
 from .car import QuarterCar, require_car
 from .road import Road, repeated
 
@@ -33,7 +33,7 @@ DRIVE_OUTPUT_RATE = 500.0
 
 
 @dataclass
-class DriveResult:
+class DriveResult(TemperatureBound):
     """Per window of a long drive (SI arrays of equal length, one entry per window).
 
     Attributes
@@ -83,17 +83,6 @@ class DriveResult:
     steps: int = 0
     seconds: float = 0.0
 
-    @property
-    def valid(self) -> bool:
-        return self.crossed_at is None
-
-    @property
-    def validity(self) -> str:
-        if self.crossed_at is None:
-            return ""
-        return (f"mean gas temperature above the bound {self.max_temperature:.4g} K "
-                f"({self.max_temperature - 273.15:.4g} degC) from t = {self.crossed_at:.4g} s on")
-
     def to_pandas(self):
         """``duty.csv``: time_min, time_s, body_accel_wk_rms_m_s2, wheel_load_ratio_rms, ride_height_mm,
         stroke_dynamic_rms_mm, t_mean_<chamber>_k, and t_wall_<chamber>_k of the walls that store heat."""
@@ -121,16 +110,10 @@ class DriveResult:
 
     def plot(self, path=None, title=None):
         """Temperatures, ride height, comfort and road holding over the drive (``duty.png``)."""
-        from ..plotting import _finish, new_figure
+        from ..plotting import _finish, new_figure, plot_temperatures
         fig, (a1, a2) = new_figure(1, 2, figsize=(10, 4))
         minutes = self.time / 60.0
-        for k, name in enumerate(self.chamber_names):
-            a1.plot(minutes, self.mean_temperature[:, k] - 273.15, label=f"gas {name}")
-        for k in self.walls:
-            a1.plot(minutes, self.wall_temperature[:, k] - 273.15, ls="--", label=f"wall {self.chamber_names[k]}")
-        a1.set_xlabel("time in min")
-        a1.set_ylabel("mean temperature in degC")
-        a1.legend(fontsize=8)
+        plot_temperatures(a1, self)
         a2.plot(minutes, self.ride_height * 1e3, color="C3", label="ride height change")
         a2.set_xlabel("time in min")
         a2.set_ylabel("ride height change in mm", color="C3")
