@@ -48,12 +48,15 @@ import os
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..io.arguments import shown
 from ..io.errors import did_you_mean
+
+if TYPE_CHECKING:
+    from ..excitation import Harmonic, Sampled, Tracks
 
 __all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",
            "isotropic_coherence", "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "TRACK_COLUMNS",
@@ -220,7 +223,7 @@ class SampledRoad(Road):
 
         One track: ``Sampled(time, height)``; two: ``Tracks(time, [left, right])`` [s, m].
         """
-        from ..excitation import Sampled, Tracks   # (on use: the road module loads without the compiled code)
+        from ..excitation import Sampled, Tracks  # (on use: the road module loads without the compiled code)
         time = self.distance / _speed(speed_m_s)
         if self.n_tracks == 1:
             return Sampled(time, self.elevation)

@@ -228,8 +228,9 @@ def _evaluate_one(k, data, plan: _Plan) -> dict:
                                                                     (s["validity"], not s["valid"])) if bad]))
     if plan.needs(("ride", "judder")):
         names = [m for m in plan.metrics if METRICS[m].vehicle]
-        assert plan.speed is not None                                      # prepare() checked it
-        r = evaluate_design(data, names, plan.road, plan.speed, plan.judder_amplitude, plan.judder_frequencies,
+        # a quarter car's judder needs no speed (prepare() asks for one where a ride or a full car needs it)
+        speed = float("nan") if plan.speed is None else plan.speed
+        r = evaluate_design(data, names, plan.road, speed, plan.judder_amplitude, plan.judder_frequencies,
                             source=source)
         r.pop("seconds", None)
         valid, note = r.pop("valid"), r.pop("note")
