@@ -511,7 +511,7 @@ def sensitivity(config: str | os.PathLike[str] | dict, vary: Sequence[str | Desi
     records, notes, not_ok = [], {}, {}
     for m in metric_list:
         y = ev[m.column].to_numpy(float)
-        usable = ev[_ok_column(m)].fillna(False).astype(bool).to_numpy() & np.isfinite(y)
+        usable = ev[_ok_column(m)].eq(1).to_numpy() & np.isfinite(y)      # True (or 1.0), not NaN
         not_ok[m.name] = int((~usable).sum())
         idx = {k: np.full(len(variables), np.nan) for k in ("S1", "S1_conf", "ST", "ST_conf")}
         if not_ok[m.name]:
