@@ -50,7 +50,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..excitation import Harmonic, Sampled, Tracks
 from ..io.arguments import shown
 from ..io.errors import did_you_mean
 
@@ -214,11 +213,12 @@ class SampledRoad(Road):
     def samples(self):
         return self.distance, self.elevation
 
-    def excitation(self, speed_m_s: float) -> Sampled | Tracks:
+    def excitation(self, speed_m_s: float) -> "Sampled | Tracks":
         """The road over time ``t = distance / v`` [s] at the speed ``speed_m_s`` [m/s]: the same cubic splines.
 
         One track: ``Sampled(time, height)``; two: ``Tracks(time, [left, right])`` [s, m].
         """
+        from ..excitation import Sampled, Tracks   # (on use: the road module loads without the compiled code)
         time = self.distance / _speed(speed_m_s)
         if self.n_tracks == 1:
             return Sampled(time, self.elevation)
@@ -256,8 +256,9 @@ class SineRoad(Road):
     def _step(self) -> float:
         return min(self.wavelength / 50, self.length / 20)
 
-    def excitation(self, speed_m_s: float) -> Harmonic:
+    def excitation(self, speed_m_s: float) -> "Harmonic":
         r""":math:`u(t) = a \sin(2\pi (v/\lambda) t)` [m]: a harmonic of frequency :math:`v/\lambda` [Hz]."""
+        from ..excitation import Harmonic
         return Harmonic(self.amplitude, _speed(speed_m_s) / self.wavelength)
 
 
