@@ -379,5 +379,5 @@ def test_workers_with_a_scheduler_is_one_rule(cli, reference_config_path, tmp_pa
     args = [subst.get(a, a) if isinstance(a, str) else a for a in command]
     line = _one_error_line(cli(*args, "--workers", 2, "--scheduler", "tcp://127.0.0.1:1"))
     assert line == ("error: --workers = 2 and --scheduler tcp://127.0.0.1:1: give one of them (--workers starts "
-                    "local processes; with --scheduler the dask cluster's workers compute)")
+                    "local workers; with --scheduler the dask cluster's workers compute)")
     assert not (tmp_path / "o").exists()

@@ -314,42 +314,71 @@ def test_loop_plot_tick_labels_do_not_overlap(reference_config_path, frequency):
         assert all(b.x0 - a.x1 > 10 for a, b in zip(boxes, boxes[1:])), ax.get_xlabel()
 
 
-def test_the_first_progress_bar_says_the_kernels_compile(monkeypatch):
-    # a terminal, a cold cache: the first bar of the process says it once, the second says nothing
+def test_a_long_compilation_is_said_once_a_short_one_never(monkeypatch):
+    # numba's compile events (nested: a kernel's callees compile inside it) drive the notice: said once per
+    # process when a compilation outlasts the grace time, never for one that ends before it, never unless enabled
     import io
+    import time
 
-    from airspring import _jit
-    from airspring.analysis import progress
-
-    class Terminal(io.StringIO):
-        def isatty(self):
-            return True
-
-    err = Terminal()
+    from airspring import _notice
+    err = io.StringIO()
     monkeypatch.setattr(sys, "stderr", err)
-    monkeypatch.setattr(_jit, "kernels_cached", lambda: False)
-    monkeypatch.setattr(progress.ProgressBar, "compiling_said", False)
-    for _ in range(2):
-        bar = progress.ProgressBar(True, 3, "sweep")
-        bar.advance(3)
-        bar.close()
-    assert err.getvalue().count("compiling the numerical kernels") == 1
-    # with the kernels cached, nothing is said
-    err.truncate(0)
-    monkeypatch.setattr(_jit, "kernels_cached", lambda: True)
-    monkeypatch.setattr(progress.ProgressBar, "compiling_said", False)
-    progress.ProgressBar(True, 3, "sweep").close()
-    assert "compiling" not in err.getvalue()
+    monkeypatch.setattr(_notice, "GRACE_S", 0.05)
+    monkeypatch.setattr(_notice, "_state", {"enabled": False, "said": False, "depth": 0, "timer": None})
+    _notice.compile_started()
+    time.sleep(0.2)
+    _notice.compile_ended()
+    assert err.getvalue() == ""                       # not enabled (the library's default)
+    _notice.enable()
+    _notice.compile_started()
+    _notice.compile_ended()                           # over before the grace time: nothing said
+    time.sleep(0.2)
+    assert err.getvalue() == ""
+    for _ in range(2):                                # two long ones, the second nested in an outer one
+        _notice.compile_started()
+        _notice.compile_started()
+        time.sleep(0.3)                               # 6x the grace time: the timer thread has printed
+        _notice.compile_ended()
+        _notice.compile_ended()
+    assert err.getvalue() == _notice.NOTICE + "\n"
+    assert err.getvalue().startswith("compiling the kernels (first run after install or upgrade, about ")
 
 
-def test_kernels_cached_reads_the_cache_directory(monkeypatch, tmp_path):
+def _index(path, stamp, overloads):
+    """A numba cache index as numba writes it: its version, then (source stamp, overloads)."""
+    import pickle
+
+    import numba
+    with open(path, "wb") as f:
+        pickle.dump(numba.__version__, f, protocol=-1)
+        f.write(pickle.dumps((stamp, overloads), protocol=-1))
+
+
+def test_kernels_cached_reads_this_trees_fresh_index(monkeypatch, tmp_path):
+    import hashlib
+    import os
+    from pathlib import Path
+
     import numba
 
     from airspring import _jit
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
     assert _jit.kernels_cached() is False
-    (tmp_path / "numerics_x").mkdir()
-    (tmp_path / "numerics_x" / "rosenbrock.integrate-213.py311.nbi").write_bytes(b"")
+    source = Path(_jit.__file__).parent / "numerics" / "rosenbrock.py"
+    folder = os.path.dirname(os.path.abspath(source))
+    sub = tmp_path / f"numerics_{hashlib.sha1(folder.encode()).hexdigest()}"
+    sub.mkdir()
+    index = sub / f"rosenbrock.integrate-213.py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+    st = os.stat(source)
+    _index(index, (st.st_mtime + 1.0, st.st_size), {"sig": "data"})
+    assert _jit.kernels_cached() is False             # written for another version of the source: stale
+    _index(index, (st.st_mtime, st.st_size), {})
+    assert _jit.kernels_cached() is False             # fresh but empty
+    other = tmp_path / "numerics_0123"                # another source tree's folder
+    other.mkdir()
+    _index(other / index.name, (st.st_mtime, st.st_size), {"sig": "data"})
+    assert _jit.kernels_cached() is False
+    _index(index, (st.st_mtime, st.st_size), {"sig": "data"})
     assert _jit.kernels_cached() is True
     monkeypatch.setattr(numba.config, "CACHE_DIR", "")
     assert _jit.kernels_cached() is None

@@ -498,7 +498,8 @@ def test_workers_end_with_their_parent(tmp_path, sig):
     """2000 frequencies on 2 workers: chains of minutes; the command and its workers end within seconds."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
     p = subprocess.Popen([sys.executable, "-m", "airspring", "sweep", str(REF), "-a", "1", "-a", "2",
-                          "--fmin", "0.1", "--fmax", "50", "--points", "2000", "--workers", "2"],
+                          "--fmin", "0.1", "--fmax", "50", "--points", "2000", "--workers", "2",
+                          "--executor", "processes"],
                          env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         deadline = time.time() + 240

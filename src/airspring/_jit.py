@@ -13,15 +13,27 @@ Cache location. numba keys a cached function on its own source file only: after 
 cache lives in a directory named after a hash of every module with compiled code (and the numba
 version): ``$XDG_CACHE_HOME/airspring/numba-<hash>`` (``~/.cache`` by default). A user's own
 ``NUMBA_CACHE_DIR`` is respected; where no cache directory can be written numba's default is kept.
+
+Threads. Every compiled function releases the GIL while it runs (``nogil``): the integrator's entry
+points run in parallel on Python threads (a sweep's chains on a thread pool, no process start-up).
+
+Compile notice. numba's compile event (it fires when numba really compiles, not when it loads from
+the cache) is reported to :mod:`airspring._notice`, which says once per process, on stderr, that the
+kernels are compiling (the command line turns it on).
 """
 from __future__ import annotations
 
 import hashlib
 import os
+import pickle
+import sys
 from pathlib import Path
 
 import numba
 from numba import njit
+from numba.core import event
+
+from . import _notice
 
 __all__ = ["compiled", "kernels_cached"]
 
@@ -58,24 +70,64 @@ def _use_source_keyed_cache() -> None:
 _use_source_keyed_cache()
 
 
+class _CompileListener(event.Listener):
+    """numba's ``numba:compile`` event -> :mod:`airspring._notice` (a real compilation, nested ones inside it)."""
+
+    def on_start(self, event):
+        _notice.compile_started()
+
+    def on_end(self, event):
+        _notice.compile_ended()
+
+
+event.register("numba:compile", _CompileListener())
+
+#: the function whose cached code says whether the kernels are compiled: (module file, qualified name)
+_PROBE = (Path("numerics") / "rosenbrock.py", "integrate")
+
+
 def kernels_cached() -> bool | None:
-    """Whether the integrator's compiled code is in the cache (False: the first computation compiles it, a
-    minute or two); None where it cannot be told (numba's default cache next to the sources)."""
+    """Whether the integrator's compiled code of this source tree is in the cache and fresh (False: the first
+    computation compiles it, a minute or two); None where it cannot be told (numba's default cache).
+
+    Read as numba reads it: the index ``<module>.<name>-<line>.py<version>.nbi`` in the cache's folder of the
+    module's directory, written by this numba version, for the source file's current modification time and
+    size, with at least one compiled signature.
+    """
     where = numba.config.CACHE_DIR
-    if not where or not Path(where).is_dir():
+    if not where:
         return None
-    return any(Path(where).rglob("rosenbrock.integrate-*.nbi"))
+    source = os.path.join(os.path.dirname(os.path.abspath(__file__)), str(_PROBE[0]))
+    folder = os.path.dirname(source)
+    sub = f"{os.path.basename(folder)}_{hashlib.sha1(folder.encode()).hexdigest()}"
+    try:
+        st = os.stat(source)
+    except OSError:
+        return None
+    tag = f"py{sys.version_info[0]}{sys.version_info[1]}{getattr(sys, 'abiflags', '')}"
+    for index in (Path(where) / sub).glob(f"{Path(source).stem}.{_PROBE[1]}-*.{tag}.nbi"):
+        try:
+            with open(index, "rb") as f:
+                if pickle.load(f) != numba.__version__:
+                    continue
+                stamp, overloads = pickle.loads(f.read())
+        except Exception:      # unreadable or foreign: numba would not use it either
+            continue
+        if tuple(stamp) == (st.st_mtime, st.st_size) and overloads:
+            return True
+    return False
 
 
 def compiled(fn=None, kernel: bool = False, **options):
-    """``numba.njit(cache=True, error_model="numpy", **options)``; use as ``@compiled`` or ``@compiled(inline="always")``.
+    """``numba.njit(cache=True, error_model="numpy", nogil=True, **options)``; use as ``@compiled`` or
+    ``@compiled(inline="always")``.
 
     ``kernel=True`` compiles a function that allocates no array without NRT reference counting
     (numba's ``_nrt=False``): the arrays it is given are borrowed from its caller. An inlined
     dispatch on the mechanics (an ``if`` chain whose branches use the array arguments) otherwise costs
     reference-count operations that numba cannot prune, ~33 ns a dispatch (docs/engine.md).
     """
-    opts = {"cache": True, "error_model": "numpy", **options}
+    opts = {"cache": True, "error_model": "numpy", "nogil": True, **options}
     if kernel:
         opts["_nrt"] = False
     if fn is None:

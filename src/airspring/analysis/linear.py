@@ -32,7 +32,7 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy import linalg, optimize
+from scipy import linalg
 from scipy.sparse.csgraph import connected_components
 
 from ..io.arguments import require_model
@@ -501,6 +501,7 @@ def _max_loss_stiffness(model) -> float:
     im = np.imag(complex_stiffness(model, grid, elements=False))
     k = int(np.argmax(im))
     lo, hi = np.log10(grid[max(k - 1, 0)]), np.log10(grid[min(k + 1, len(grid) - 1)])
+    from scipy import optimize   # (here: scipy.optimize costs 0.2 s of start-up to every command that loads this module)
     res = optimize.minimize_scalar(lambda lf: -np.imag(complex_stiffness(model, 10 ** lf, elements=False)),
                                    bounds=(lo, hi), method="bounded", options={"xatol": 1e-10})
     return float(max(-res.fun, im[k]))

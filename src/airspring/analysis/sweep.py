@@ -2,16 +2,19 @@ r"""Sweeps of harmonic characteristics over amplitude x frequency (x parameter s
 
 Work is split into chains: the frequencies of one (model, amplitude) in ascending order, so
 every point warm-starts its shooting from the periodic state of its neighbour. Chains run on
-all local cores by default (a process pool), or on any :class:`concurrent.futures.Executor`
-(a ``dask.distributed`` cluster through ``Client.get_executor()``). Results come back in input
+all local cores by default (a thread pool: the compiled kernels release the GIL; or a process
+pool, ``executor="processes"``), or on any :class:`concurrent.futures.Executor` (a
+``dask.distributed`` cluster through ``Client.get_executor()``). Results come back in input
 order; a point that fails is reported with its parameters and an ``error`` text and does not
 lose the others. Every row says whether its point converged and whether it is physically
 valid (``valid``, with the reason in ``validity``; :func:`~airspring.analysis.thermal.check_validity`).
 """
 from __future__ import annotations
 
+import contextlib
 import os
-from concurrent.futures import Executor, ProcessPoolExecutor
+import threading
+from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -24,8 +27,12 @@ from .harmonic import MIN_SAMPLES, _check_protocol, characterize, temperature_bo
 from .progress import ProgressBar
 from .thermal import MAX_TEMPERATURE
 
-__all__ = ["COLUMNS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area", "default_workers",
-           "run_tasks", "warm_chain", "end_with_parent"]
+__all__ = ["COLUMNS", "LOCAL_EXECUTORS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area",
+           "default_workers", "local_executor", "run_tasks", "warm_chain", "end_with_parent", "Stopped"]
+
+#: the local executors by name (``executor=`` of :func:`sweep` and the other sweeps): a thread pool (the
+#: default: the compiled kernels release the GIL, nothing to start) or a pool of worker processes
+LOCAL_EXECUTORS = ("threads", "processes")
 
 #: the columns every sweep table starts with
 COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged", "valid",
@@ -168,9 +175,11 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
         [Hz].
     protocol, cycles, samples, offset, max_temperature :
         As :func:`~airspring.analysis.harmonic.characterize` (``cycles`` only with ``protocol="cycles"``).
-    executor : concurrent.futures.Executor, optional
-        Where to run the chains; default a local process pool of ``workers`` processes
-        (``workers=1`` runs in this process).
+    executor : {"threads", "processes"} or concurrent.futures.Executor, optional
+        Where to run the chains: a local pool of ``workers`` threads (the default, None) or
+        processes (:data:`LOCAL_EXECUTORS`; ``workers=1`` runs in this process), or any executor
+        (a dask cluster's). The results do not depend on it (the chains are the same for the same
+        ``workers``).
     models : sequence of LFD, optional
         A parameter study: one model per parameter set (column ``set`` indexes them).
 
@@ -201,6 +210,7 @@ def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, p
     amps = positive_numbers(amplitudes, "amplitudes", "m")
     offset = real_number(offset, "offset", "m")
     workers = optional_workers(workers)
+    executor = local_executor(executor)
     whole_number(samples, "samples", MIN_SAMPLES)
     max_temperature = temperature_bound(max_temperature)
     _check_protocol(protocol, cycles)      # a bad protocol or number of cycles fails here, not at every point
@@ -239,26 +249,57 @@ def _execute(tasks, executor, workers, bar):
                     warm=lambda: _warm_compiled_code(tasks[0][0]))
 
 
+def local_executor(executor):
+    """``executor=`` of the sweeps: None, a name of :data:`LOCAL_EXECUTORS` or a ``concurrent.futures.Executor``; else
+    a ValueError naming it."""
+    if executor is None or isinstance(executor, Executor) or executor in LOCAL_EXECUTORS:
+        return executor
+    raise ValueError(f"executor = {executor!r}: expected {' or '.join(map(repr, LOCAL_EXECUTORS))}, or a "
+                     "concurrent.futures.Executor (a dask cluster's: Client.get_executor())")
+
+
+class Stopped(Exception):
+    """A chain on a local thread pool ended early: the sweep was interrupted (Ctrl-C)."""
+
+
+#: set while the sweeps of this process are being interrupted: chains on local threads end at their next point
+_STOP = threading.Event()
+
+
 def _run_all(fn, tasks, size, failed, executor, workers, bar, warm=None):
     """``fn(*task)`` for every task (each returns a list of rows) -> the lists, in task order.
 
-    In this process for ``workers == 1`` and no executor (one core: one Jacobian thread), else on
-    ``executor`` or a local process pool of ``workers`` processes (``warm()`` first loads the
-    compiled code here, so that forked workers inherit it). ``size(task)`` is the task's number of
+    In this process for ``workers == 1`` and a local executor (one core: one Jacobian thread), else
+    on a local pool of ``workers`` threads (``executor`` None or ``"threads"``; one Jacobian thread
+    each) or processes (``"processes"``; ``warm()`` first loads the compiled code here, so that
+    forked workers inherit it), or on the given ``executor``. ``size(task)`` is the task's number of
     points (for ``bar``); a task whose worker dies becomes ``failed(task, exc)``.
     """
+    executor = local_executor(executor)
     results = [None] * len(tasks)
-    if executor is None and workers == 1:
+    local = executor is None or isinstance(executor, str)
+    if local and workers == 1:
         with jacobian_threads(1):   # one worker means one core
             for k, t in enumerate(tasks):
                 results[k] = fn(*t)
                 bar.advance(size(t))
         return results
-    from concurrent.futures import as_completed
-    if warm is not None:
+    threads = executor in (None, "threads")
+    if executor == "processes" and warm is not None:
         warm()
-    own = executor is None
-    ex = executor or ProcessPoolExecutor(max_workers=workers, initializer=end_with_parent, initargs=(os.getpid(),))
+    if threads:
+        ex = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="airspring-sweep")
+    elif local:
+        ex = ProcessPoolExecutor(max_workers=workers, initializer=end_with_parent, initargs=(os.getpid(),))
+    else:
+        ex = executor
+    with jacobian_threads(1) if threads else contextlib.nullcontext():    # the cores are taken by the chains
+        return _collect(ex, fn, tasks, size, failed, bar, results, own=local, threads=threads)
+
+
+def _collect(ex, fn, tasks, size, failed, bar, results, own, threads):
+    """Submit every task to ``ex`` and gather the rows in task order (an interrupt ends an own pool at once)."""
+    from concurrent.futures import as_completed
     try:
         futs = {ex.submit(fn, *t): k for k, t in enumerate(tasks)}
         for fut in as_completed(futs):
@@ -269,7 +310,11 @@ def _run_all(fn, tasks, size, failed, executor, workers, bar, warm=None):
                 results[k] = failed(tasks[k], exc)
             bar.advance(size(tasks[k]))
     except BaseException:     # KeyboardInterrupt (SIGINT), SystemExit: the local workers end now
-        if own:
+        if threads:
+            _STOP.set()       # the running chains end at their next point; the pending ones are cancelled
+            ex.shutdown(wait=True, cancel_futures=True)
+            _STOP.clear()
+        elif own:
             _stop_pool(ex)
         raise
     if own:
@@ -369,6 +414,8 @@ def warm_chain(solve, frequencies, n_positive, base):
     rows, states = [], []
     done = []          # (log f, periodic state) of the converged points of the chain, latest last
     for f in freqs:
+        if _STOP.is_set():
+            raise Stopped("the sweep was interrupted")
         guess = _predict(done, np.log(f), n_positive)
         row, state = _point(solve, f, base, guess)
         if state is None and done and _retry(row):

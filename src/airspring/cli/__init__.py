@@ -39,6 +39,8 @@ def _version(value: bool):
 def main(version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
                                                help="Print the version and exit.")] = False):
     """Thermo-fluid-dynamic simulation of air spring air damping systems (LFD)."""
+    from .. import _notice
+    _notice.enable()     # a first run's compilation of the kernels is said on stderr, once
 
 
 # the sub-command modules, each with ``register(app)``; imported here, none imports this package back

@@ -8,9 +8,9 @@ import typer
 
 from .support import distinct, fail, note, num, positive
 
-__all__ = ["Config", "Amplitudes", "Cycles", "Out", "Fmin", "Fmax", "Points", "Frequencies", "Workers", "Scheduler",
+__all__ = ["Config", "Amplitudes", "Cycles", "Out", "Fmin", "Fmax", "Points", "Frequencies", "Workers", "Executor", "Scheduler",
            "DEFAULT_AMPLITUDES_MM", "MAX_POINTS", "SCHEDULER_WAIT_S", "amplitudes", "load_model", "frequencies",
-           "dask_executor", "workers_option", "out_path"]
+           "dask_executor", "workers_option", "executor_option", "out_path"]
 
 
 def _opt(*names, metavar, help, **kw):
@@ -43,7 +43,12 @@ Fmax = Annotated[Optional[float], _opt("--fmax", metavar="HZ", help="Highest fre
 Points = Annotated[Optional[int], _opt("--points", metavar="N", help="Log-spaced frequencies from fmin to fmax.")]
 Frequencies = Annotated[Optional[list[float]], _opt("--frequency", "-f", metavar="HZ",
                                                      help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points).")]
-Workers = Annotated[Optional[int], _opt("--workers", metavar="N", help="Local worker processes (default: all cores).")]
+Workers = Annotated[Optional[str], _opt("--workers", metavar="N",
+                                        help="Local workers: threads, or processes with --executor processes "
+                                             "(default: all cores).")]
+Executor = Annotated[Optional[str], _opt("--executor", metavar="threads|processes",
+                                         help="What the local workers are: threads (default; the compiled kernels "
+                                              "release the GIL, nothing to start) or processes.")]
 Scheduler = Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
                                           help="Address of a dask.distributed scheduler to run on.")]
 #: most frequencies of a ``--fmin --fmax --points`` grid
@@ -120,12 +125,34 @@ def dask_executor(stack, address: str | None):
     return client.get_executor()
 
 
-def workers_option(workers: int | None, scheduler: str | None = None) -> int | None:
-    """``--workers``: at least 1 when given, and not with ``--scheduler`` (the scheduler's cluster has its
-    own workers; one rule for every command that takes both)."""
-    if workers is not None and workers < 1:
-        fail(f"--workers = {workers}: expected at least 1")
-    if workers is not None and scheduler:
-        fail(f"--workers = {workers} and --scheduler {scheduler}: give one of them (--workers starts local "
-             "processes; with --scheduler the dask cluster's workers compute)")
-    return workers
+def workers_option(workers: str | int | None, scheduler: str | None = None) -> int | None:
+    """``--workers`` as a whole number, at least 1 when given, and not with ``--scheduler`` (the scheduler's cluster
+    has its own workers; one rule for every command that takes both). Read here, not by the option parser, so that
+    ``--workers 1.5`` is one ``error:`` line like every other mistake."""
+    if workers is None:
+        return None
+    text = str(workers).strip()
+    try:
+        n = int(text)
+    except ValueError:
+        fail(f"--workers = {text!r}: expected a whole number of workers (at least 1)")
+    if n < 1:
+        fail(f"--workers = {n}: expected at least 1")
+    if scheduler:
+        fail(f"--workers = {n} and --scheduler {scheduler}: give one of them (--workers starts local workers; "
+             "with --scheduler the dask cluster's workers compute)")
+    return n
+
+
+def executor_option(executor: str | None, scheduler: str | None = None) -> str | None:
+    """``--executor``: one of :data:`~airspring.analysis.sweep.LOCAL_EXECUTORS` (None: the default, threads), not
+    with ``--scheduler``."""
+    if executor is None:
+        return None
+    kinds = ("threads", "processes")        # airspring.analysis.sweep.LOCAL_EXECUTORS (not imported: start-up)
+    if executor not in kinds:
+        fail(f"--executor = {executor!r}: expected {' or '.join(kinds)}")
+    if scheduler:
+        fail(f"--executor {executor} and --scheduler {scheduler}: give one of them (--executor chooses local "
+             "workers; with --scheduler the dask cluster's workers compute)")
+    return executor

@@ -8,8 +8,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (Amplitudes, Config, Cycles, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt,
-                      amplitudes, dask_executor, frequencies, load_model, workers_option)
+from .options import (Amplitudes, Config, Cycles, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, Executor, _opt,
+                      amplitudes, dask_executor, executor_option, frequencies, load_model, workers_option)
 from .support import (NOT_OK_EXIT, check_out_dir, check_stroke, console, cycles_option, distinct, dumps, fail, finite,
                       integration_text, note, num, positive, protocol_text, table, user_errors, write_outputs)
 
@@ -120,7 +120,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
           offset: Annotated[float, _opt("--offset", metavar="MM", help="Static compression in mm.",
                                         show_default=True)] = 0.0,
           cycles: Cycles = None,
-          workers: Workers = None, scheduler: Scheduler = None,
+          workers: Workers = None, executor: Executor = None, scheduler: Scheduler = None,
           valve_area: Annotated[Optional[list[float]], _opt(
               "--valve-area", metavar="MM2",
               help="Orifice valve area in mm^2 (repeatable; one amplitude): Figure 6b.")] = None,
@@ -139,7 +139,8 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         off = finite("--offset", offset, "mm")
         t_max = _max_temperature(max_temperature)
         cycles = cycles_option(cycles)
-        workers_option(workers, scheduler)
+        workers = workers_option(workers, scheduler)
+        kind = executor_option(executor, scheduler)
         if valve_area:
             areas = distinct("--valve-area", [positive("--valve-area", a, "mm^2") for a in valve_area], "mm^2")
             if len(amps) != 1:
@@ -151,7 +152,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
             fail(f"--valve-area sets the area of the orifice valves, but {config} has none ({kinds}); expected a "
                  f"configuration with a valve sized by its area (kind = \"orifice\")")
         check_stroke(model, amps, off)
-        executor = dask_executor(stack, scheduler)
+        executor = dask_executor(stack, scheduler) or kind
         from ..analysis.sweep import SweepResult, sweep as run_sweep
         what = protocol_text(cycles)
         note(f"sweeping {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "

@@ -71,9 +71,6 @@ def counting(label: str):
                         disable=not sys.stderr.isatty())
     with progress:
         task = progress.add_task(label, total=None)
-        if not progress.disable:
-            from ..analysis.progress import say_compiling
-            say_compiling(progress.console, "the count starts when they are ready")
         yield lambda k: progress.update(task, completed=k)
 
 

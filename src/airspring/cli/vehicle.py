@@ -9,8 +9,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import (Amplitudes, Config, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, _opt, amplitudes,
-                      dask_executor, frequencies, workers_option)
+from .options import (Amplitudes, Config, Fmax, Fmin, Frequencies, Out, Points, Scheduler, Workers, Executor, _opt, amplitudes,
+                      dask_executor, executor_option, frequencies, workers_option)
 from .support import (NOT_OK_EXIT, check_out_dir, console, dumps, fail, integration_text, note, num, positive, table,
                       user_errors, write_outputs)
 
@@ -48,7 +48,7 @@ def response(config: Config, amplitude: Amplitudes = None,
              down: Annotated[bool, typer.Option("--down", help="Warm-start the frequencies from the highest down (a sweep "
                                                        "down: where the resonance has two periodic states, the "
                                                        "lower branch).")] = False,
-             workers: Workers = None, scheduler: Scheduler = None,
+             workers: Workers = None, executor: Executor = None, scheduler: Scheduler = None,
              speed: Annotated[Optional[float], _opt("--speed", metavar="KMH",
                                                     help="Full car: driving speed in km/h (the rear wheels meet "
                                                          "the road a wheelbase later).")] = None,
@@ -71,17 +71,18 @@ def response(config: Config, amplitude: Amplitudes = None,
         freqs = frequencies(frequency, fmin, fmax, points)
         from ..vehicle.config import vehicle_kind_of
         if vehicle_kind_of(config) == "full":
-            return _response_full(config, amps, freqs, speed, tracks, down, workers, scheduler, out)
+            return _response_full(config, amps, freqs, speed, tracks, down, workers, executor, scheduler, out)
         for name, value in (("--speed", speed), ("--tracks", tracks)):
             if value is not None:
                 fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
                      "(one track, no wheelbase)")
         if cycles is not None and cycles < 0:
             fail(f"--cycles = {cycles}: expected a non-negative number of warm-up cycles")
-        workers_option(workers, scheduler)
+        workers = workers_option(workers, scheduler)
+        kind = executor_option(executor, scheduler)
         check_out_dir(out, ("response.csv", "response.png"))
         car = _load_car(config)
-        executor = dask_executor(stack, scheduler)
+        executor = dask_executor(stack, scheduler) or kind
         from ..vehicle.dynamics import response as run_response
         note(f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ...")
@@ -103,7 +104,7 @@ def response(config: Config, amplitude: Amplitudes = None,
 FULL_RESPONSE_FILES = ("response.csv",)
 
 
-def _response_full(config, amps, freqs, speed, tracks, down, workers, scheduler, out):
+def _response_full(config, amps, freqs, speed, tracks, down, workers, executor, scheduler, out):
     """``vehicle response`` of a full car: the table per body and corner, response.csv."""
     from ..vehicle.config import load_full_car
     from ..vehicle.full_car import CORNERS, TRACK_MODES
@@ -114,7 +115,8 @@ def _response_full(config, amps, freqs, speed, tracks, down, workers, scheduler,
     tracks = "parallel" if tracks is None else tracks
     if tracks not in TRACK_MODES:
         fail(f"--tracks {tracks}: expected one of {', '.join(TRACK_MODES)}")
-    for name, value in (("--down", down or None), ("--workers", workers), ("--scheduler", scheduler)):
+    for name, value in (("--down", down or None), ("--workers", workers), ("--executor", executor),
+                        ("--scheduler", scheduler)):
         if value is not None:
             fail(f"{name}: not available for a full car's response yet (it sweeps upward in this process)")
     check_out_dir(out, FULL_RESPONSE_FILES)

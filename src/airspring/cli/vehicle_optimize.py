@@ -10,7 +10,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import MAX_POINTS, Config, Scheduler, Workers, _opt, dask_executor, out_path, workers_option
+from .options import MAX_POINTS, Config, Executor, Scheduler, Workers, _opt, dask_executor, executor_option, out_path,
+                      workers_option
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
@@ -43,7 +44,7 @@ def optimize(config: Config,
                                                 help="Log-spaced frequencies over 5-30 Hz of the judder objective "
                                                      "(default 11).")] = 11,
              seed: Annotated[int, _opt("--seed", metavar="N", help="Seed of the search (default 1).")] = 1,
-             workers: Workers = None, scheduler: Scheduler = None):
+             workers: Workers = None, executor: Executor = None, scheduler: Scheduler = None):
     """Search the designs of a quarter car: comfort against road holding / micro juddering (NSGA-II).
 
     Writes pareto.csv (one row per non-dominated design: varied values with units, objectives),
@@ -54,12 +55,13 @@ def optimize(config: Config,
     with user_errors(), contextlib.ExitStack() as stack:
         args = _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude,
                         seed, workers, scheduler)
+        workers = args["workers"]
         if not 2 <= judder_points <= MAX_POINTS:
             fail(f"--judder-points = {judder_points}: expected 2 to {MAX_POINTS} frequencies")
         import numpy as np
         from ..vehicle.optimize import JUDDER_BAND_HZ
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
-        executor = dask_executor(stack, scheduler)
+        executor = dask_executor(stack, scheduler) or executor_option(executor, scheduler)
         from ..vehicle.optimize import optimize as run
         note(f"design search: {len(args['variables'])} variable(s), {population} x {generations} designs, "
              f"objectives {', '.join(args['objectives'])} ...")
@@ -87,7 +89,7 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         fail(f"--population = {population}: expected at least 2")
     if generations < 1:
         fail(f"--generations = {generations}: expected at least 1")
-    workers_option(workers, scheduler)
+    workers = workers_option(workers, scheduler)
     if seed < 0:
         fail(f"--seed = {seed}: expected a non-negative integer")
     if not vary:
@@ -110,7 +112,8 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         if any(v.path == w.path for w in variables):
             fail(f"--vary {text}: {v.path} is varied twice")
         variables.append(v)
-    return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives}
+    return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives,
+            "workers": workers}
 
 
 def _report(result) -> None:

@@ -6,7 +6,7 @@ little at small road amplitudes, where the wheel-hop resonance (10-15 Hz) makes 
 load fluctuate: micro juddering. :func:`optimize` varies configuration values of a quarter
 car (:mod:`airspring.vehicle.design` paths such as ``valve[0].area``) between bounds and searches
 the Pareto set of the chosen objectives with pymoo's NSGA-II; every design is evaluated by the
-compiled quarter car (:mod:`airspring.vehicle.dynamics`) on the sweep executors (a local process pool
+compiled quarter car (:mod:`airspring.vehicle.dynamics`) on the sweep executors (a local thread or process pool
 or any ``concurrent.futures.Executor``, e.g. dask).
 
 Objectives (all minimized; :data:`OBJECTIVES`):
@@ -449,7 +449,8 @@ class _Runner:
                 data = set_value(data, v.path, float(value))
             designs.append((first + k, data))
             self.x.append(np.array(x, float))
-        parts = max(1, min(len(designs), self.workers if self.executor is None else len(designs)))
+        local = self.executor is None or isinstance(self.executor, str)    # a local pool of self.workers
+        parts = max(1, min(len(designs), self.workers if local else len(designs)))
         tasks = [(designs[k::parts], self.names, self.road, self.speed, self.amplitude, self.freqs)
                  for k in range(parts)]
 
