@@ -10,8 +10,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from .options import MAX_POINTS, Config, Executor, Scheduler, Workers, _opt, dask_executor, executor_option, out_path,
-                      workers_option
+from .options import (MAX_POINTS, Config, Executor, Scheduler, Workers, _opt, dask_executor, executor_option,
+                      out_path, workers_option)
 from .support import check_out_dir, dumps, fail, note, num, positive, table, console, user_errors, write_outputs
 
 __all__ = ["add_to", "optimize"]
