@@ -30,3 +30,12 @@ def cli():
             runner = CliRunner()
         return runner.invoke(app, [str(a) for a in args], catch_exceptions=False)
     return run
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _compile_notice_said():
+    """The compile notice counts as said in the test process: the in-process commands' stderr is asserted line
+    by line, whichever test happens to compile first (the notice's own tests set its state themselves)."""
+    from airspring import _notice
+    _notice._state["said"] = True
+    yield
