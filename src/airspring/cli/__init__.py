@@ -14,14 +14,18 @@ from __future__ import annotations
 
 import atexit
 import gc
-from typing import Annotated
 
-import typer
-
-
+# A command's start-up creates about a million long-lived objects (typer, numba, scipy, pint): at the default
+# threshold (700 allocations) the collector runs through them thousands of times, ~0.14 s of the 1.8 s of CPU
+# of `airspring check` (benchmarks/README.md, warm command line); 50 000 leaves a collection every 50 000.
+gc.set_threshold(50_000, 20, 20)
 # A process that has loaded numba's compiled code spends 0.2-0.5 s in the final garbage collection
 # at exit; frozen objects are left out of it.
 atexit.register(gc.freeze)
+
+from typing import Annotated  # noqa: E402
+
+import typer  # noqa: E402
 
 app = typer.Typer(name="airspring", add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Thermo-fluid-dynamic simulation of air spring air damping systems (LFD). "
