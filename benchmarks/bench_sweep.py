@@ -22,6 +22,13 @@ frequencies 0.01 ... 100 Hz, periodic steady state (123 points).
     python benchmarks/bench_sweep.py               # full (baseline ~15 s)
     python benchmarks/bench_sweep.py --quick       # 1 and 3 mm x 9 frequencies
     python benchmarks/bench_sweep.py --json out.json
+    python benchmarks/bench_sweep.py --executors   # only: in this process, 2 threads, 2 processes
+
+``--executors`` times the sweep (default tolerances) in this process (``workers=1``), on 2 threads
+(``workers=2``, the default executor) and on 2 processes (``executor="processes"``, the pool started
+inside the timed call as a user gets it), the three alternating ``--repeat`` times; wall and CPU time
+(this process and its reaped children), and whether the tables agree bit for bit (2 workers and 1
+give different chains with fewer than 4 amplitudes: then within the shooting tolerance).
 """
 from __future__ import annotations
 
@@ -93,6 +100,32 @@ def cli_command(amps_mm, fmin, fmax, points, out_dir):
     return [sys.executable, "-c", code], "python -c sweep(...) (no CLI found)"
 
 
+def executors(model, amps, freqs, repeat) -> dict:
+    """The sweep in this process, on 2 threads and on 2 processes, alternating -> the measurements."""
+    from airspring.analysis.sweep import sweep
+    kinds = {"in this process (workers=1)": dict(workers=1), "2 threads (workers=2)": dict(workers=2),
+             "2 processes (workers=2, executor='processes')": dict(workers=2, executor="processes")}
+    walls, cpus, tables = {k: [] for k in kinds}, {k: [] for k in kinds}, {}
+    for _ in range(repeat):
+        for name, kw in kinds.items():
+            c0, t0 = cpu_now(), time.perf_counter()
+            tables[name] = sweep(model, amps, freqs, progress=False, **kw).table
+            walls[name].append(time.perf_counter() - t0)
+            cpus[name].append(cpu_now() - c0)
+    out, one = {}, None
+    for name in kinds:
+        w, c = statistics.median(walls[name]), statistics.median(cpus[name])
+        one = one or w
+        same = all((tables[name][k].to_numpy() == tables["2 threads (workers=2)"][k].to_numpy()).all()
+                   for k in ("cdyn_n_per_mm", "wd_j"))
+        dev = rel_dev(tables[name]["cdyn_n_per_mm"], tables["in this process (workers=1)"]["cdyn_n_per_mm"])
+        out[name] = {"wall_s": w, "cpu_s": c, "walls": walls[name], "cpus": cpus[name], "speedup": one / w,
+                     "same_bits_as_threads": bool(same), "max_rel_cdyn_vs_serial": dev}
+        print(f"{name:<48} wall {w:6.3f} s (median; runs {', '.join(f'{t:.2f}' for t in walls[name])})  "
+              f"CPU {c:6.3f} s  speed-up {one / w:4.2f}x  same bits as threads: {same}  vs serial c_dyn {dev:.1e}")
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="1 and 3 mm x 9 frequencies (baseline ~2 s)")
@@ -101,6 +134,7 @@ def main(argv=None) -> int:
     ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("--baseline-repeat", type=int, default=1, help="timed repetitions of the baseline (best is reported)")
     ap.add_argument("--json", type=Path, default=None, help="write the measurements to this file")
+    ap.add_argument("--executors", action="store_true", help="only the sweep in this process, on 2 threads, on 2 processes")
     args = ap.parse_args(argv)
 
     from airspring.analysis.sweep import sweep
@@ -124,6 +158,12 @@ def main(argv=None) -> int:
     sweep(model, amps, freqs, workers=1, progress=False)
     res["first_sweep_s"] = time.perf_counter() - t0
     sweep(model, amps, freqs, workers=2, progress=False)
+    if args.executors:
+        res["executors"] = executors(model, amps, freqs, args.repeat)
+        res["loadavg_after"] = os.getloadavg()
+        if args.json:
+            args.json.write_text(json.dumps(res, indent=2, default=str))
+        return 0
     prod = {}
     for w in (2, 1):
         tab, times, cpus = timed(lambda: sweep(model, amps, freqs, workers=w, progress=False).table, args.repeat)

@@ -344,6 +344,23 @@ def test_a_long_compilation_is_said_once_a_short_one_never(monkeypatch):
     assert err.getvalue().startswith("compiling the kernels (first run after install or upgrade, about ")
 
 
+def test_numba_compiling_reports_to_the_notice_and_loading_does_not(monkeypatch):
+    # the wiring of airspring._jit: numba's compile event, around a real compilation only (a function compiled
+    # once more for the same types, or loaded, fires nothing)
+    import numba
+
+    from airspring import _jit, _notice   # noqa: F401  (importing _jit registers the listener)
+    calls = []
+    monkeypatch.setattr(_notice, "compile_started", lambda: calls.append("start"))
+    monkeypatch.setattr(_notice, "compile_ended", lambda: calls.append("end"))
+
+    @numba.njit
+    def twice(x):
+        return 2.0 * x
+    assert twice(1.5) == 3.0 and calls == ["start", "end"]
+    assert twice(2.5) == 5.0 and calls == ["start", "end"]       # compiled for float64 already
+
+
 def _index(path, stamp, overloads):
     """A numba cache index as numba writes it: its version, then (source stamp, overloads)."""
     import pickle
