@@ -160,7 +160,7 @@ def default_workers() -> int:
 
 
 def sweep(model, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol="periodic",
-          cycles=None, samples=200, offset=0.0, executor: Executor | None = None, workers: int | None = None,
+          cycles=None, samples=200, offset=0.0, executor: Executor | str | None = None, workers: int | None = None,
           progress: bool = True, models: Sequence | None = None,
           max_temperature: float = MAX_TEMPERATURE) -> SweepResult:
     """Characterize every (parameter set, amplitude, frequency).
