@@ -42,6 +42,25 @@ def test_serial_threads_and_processes_give_the_same_bits():
             assert np.array_equal(t[col].to_numpy(), tables["serial"][col].to_numpy()), (name, col)
 
 
+def test_a_design_search_on_threads_evaluates_as_on_processes():
+    # the designs of a generation are split into the same chunks for the same workers: the same evaluations
+    from airspring.io.quantities import load_toml
+    from airspring.vehicle.design import parse_vary
+    from airspring.vehicle.optimize import optimize
+    from airspring.vehicle.road import iso8608
+    base = load_toml(ROOT / "examples" / "quarter_car.toml")
+    variables = [parse_vary("valve[0].area=2mm^2:10mm^2", base)]
+    road = iso8608("B", 20.0, seed=1)
+    runs = {kind: optimize(base, variables, road, 20.0, population=4, generations=1, judder_frequencies=[5.0, 25.0],
+                           workers=2, executor=kind, progress=False, seed=3).evaluations
+            for kind in ("threads", "processes")}
+    threads, processes = runs["threads"], runs["processes"]
+    assert len(threads) == 4 and threads["valid"].all()
+    assert list(threads.columns) == list(processes.columns)
+    for col in (c for c in threads.columns if c != "seconds"):    # (the evaluation's own time: not a result)
+        assert threads[col].equals(processes[col]), col
+
+
 def test_an_unknown_executor_is_named():
     with pytest.raises(ValueError, match=r"executor = 'fibers': expected 'threads' or 'processes'"):
         sweep(reference(), [1e-3], [1.0], executor="fibers", progress=False)
