@@ -73,6 +73,29 @@ def _one_error_line(r):
     return lines[0]
 
 
+def test_a_sweep_on_threads_ends_at_once_on_sigint():
+    # 2 x 2000 frequencies on 2 threads: chains of minutes; on SIGINT each thread ends after the point it computes
+    # (a second at most) and the command exits with 130 (interrupted), not after its chains
+    import signal
+    import time
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
+    p = subprocess.Popen([sys.executable, "-m", "airspring", "sweep", str(ROOT / "examples" / "lfd_2chamber.toml"),
+                          "-a", "1", "-a", "2", "--fmin", "0.1", "--fmax", "50", "--points", "2000", "--workers", "2"],
+                         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stderr.readline().startswith("sweeping 2 amplitudes x 2000 frequencies")
+        time.sleep(3.0)                                    # computing now
+        assert p.poll() is None
+        os.kill(p.pid, signal.SIGINT)
+        t_sig = time.time()
+        p.wait(timeout=60)
+        assert time.time() - t_sig < 10.0, "the command did not end at once"
+        assert p.returncode == 130
+    finally:
+        if p.poll() is None:
+            p.kill()
+
+
 #: command -> its arguments up to the workers' options (a sweep of the rig, a quarter car's response)
 COMMANDS = {"sweep": ["sweep", ROOT / "examples" / "lfd_2chamber.toml", "-a", 1, "-f", 1],
             "vehicle-response": ["vehicle", "response", ROOT / "examples" / "quarter_car.toml", "-a", 1, "-f", 1]}
