@@ -1,4 +1,4 @@
-"""``sweep`` gives the same table in this process, on a process pool and on a dask cluster.
+"""``sweep`` gives the same table in this process, on a local pool (threads by default) and on a dask cluster.
 
 How the work is split (``airspring.analysis.sweep``): one *chain* per (parameter set,
 amplitude) -- its frequencies in ascending order, each point warm-starting the shooting
