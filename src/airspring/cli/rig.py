@@ -12,6 +12,7 @@ from .options import (
     Amplitudes,
     Config,
     Cycles,
+    Executor,
     Fmax,
     Fmin,
     Frequencies,
@@ -22,6 +23,7 @@ from .options import (
     _opt,
     amplitudes,
     dask_executor,
+    executor_option,
     frequencies,
     load_model,
     workers_option,
@@ -229,7 +231,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
           offset: Annotated[float, _opt("--offset", metavar="MM", help="Static compression in mm.",
                                         show_default=True)] = 0.0,
           cycles: Cycles = None,
-          workers: Workers = None, scheduler: Scheduler = None,
+          workers: Workers = None, executor: Executor = None, scheduler: Scheduler = None,
           valve_area: Annotated[Optional[list[float]], _opt(
               "--valve-area", metavar="MM2",
               help="Orifice valve area in mm^2 (repeatable; one amplitude): Figure 6b.")] = None,
@@ -248,7 +250,8 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         off = finite("--offset", offset, "mm")
         t_max = _max_temperature(max_temperature)
         cycles = cycles_option(cycles)
-        workers_option(workers, scheduler)
+        n_workers = workers_option(workers, scheduler)
+        kind = executor_option(executor, scheduler)
         if valve_area:
             areas = distinct("--valve-area", [positive("--valve-area", a, "mm^2") for a in valve_area], "mm^2")
             if len(amps) != 1:
@@ -260,7 +263,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
             fail(f"--valve-area sets the area of the orifice valves, but {config} has none ({kinds}); expected a "
                  f"configuration with a valve sized by its area (kind = \"orifice\")")
         check_stroke(model, amps, off)
-        executor = dask_executor(stack, scheduler)
+        executor = dask_executor(stack, scheduler) or kind
         from ..analysis.sweep import SweepResult
         from ..analysis.sweep import sweep as run_sweep
         what = protocol_text(cycles)
@@ -270,13 +273,13 @@ def sweep(config: Config, amplitude: Amplitudes = None,
         if valve_area:
             from ..analysis.sweep import valve_area_sweep
             result = valve_area_sweep(model, [a * 1e-6 for a in areas], amps[0] * 1e-3, freqs, offset=off * 1e-3,
-                                      executor=executor, workers=workers, progress=True, max_temperature=t_max,
+                                      executor=executor, workers=n_workers, progress=True, max_temperature=t_max,
                                       **kw)
             df = result.table.drop(columns=["set"])
             _print_sweep(df, areas, freqs, what, model.solver, group=("valve_area_mm2", "mm^2"))
         else:
             result = run_sweep(model, [a * 1e-3 for a in amps], freqs, offset=off * 1e-3, executor=executor,
-                               workers=workers, progress=True, max_temperature=t_max, **kw)
+                               workers=n_workers, progress=True, max_temperature=t_max, **kw)
             df = _sweep_table(result.table, amps, freqs)
             _print_sweep(df, amps, freqs, what, model.solver)
         if out is not None:

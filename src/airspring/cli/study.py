@@ -96,7 +96,7 @@ def sensitivity(config: Config,
         result = run(args["data"], args["variables"], metrics=args["metrics"], amplitude=args["amplitude"],
                      frequency=args["frequency"], road=args["road"], speed=args["speed"],
                      judder_amplitude=judder_amplitude * 1e-3, judder_frequencies=args["judder_frequencies"],
-                     samples=n, seed=args["seed"], executor=executor, workers=workers, progress=True,
+                     samples=n, seed=args["seed"], executor=executor, workers=args["workers"], progress=True,
                      source=str(config))
         _report(result)
         summary = {"command": "airspring study sensitivity", "config": str(config),
@@ -138,7 +138,7 @@ def _checked(config, vary, out, metric, amplitude, frequency, road, speed, judde
     s = _integer("--seed", seed)
     if s < 0:
         fail(f"--seed = {s}: expected a non-negative integer")
-    workers_option(workers, scheduler)
+    n_workers = workers_option(workers, scheduler)
     needs = {m.needs for m in metrics}
     rig = [m.name for m in metrics if m.needs == "rig"]
     ride = [m.name for m in metrics if m.needs == "ride"]
@@ -165,7 +165,7 @@ def _checked(config, vary, out, metric, amplitude, frequency, road, speed, judde
     args = {"data": data, "variables": variables, "metrics": [m.name for m in metrics], "samples": n, "seed": s,
             "amplitude": a, "frequency": f, "speed": v, "road": read_road(road) if ride else None,
             "judder_frequencies": [float(x) for x in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
-            if "judder" in needs else None}
+            if "judder" in needs else None, "workers": n_workers}
     # the configuration and every bound can be evaluated (a ConfigError naming them), before anything is computed
     prepare(data, variables, metrics, a, f, args["road"], v, judder_amplitude * 1e-3, args["judder_frequencies"],
             str(config))

@@ -12,6 +12,7 @@ import typer
 from .options import (
     Amplitudes,
     Config,
+    Executor,
     Fmax,
     Fmin,
     Frequencies,
@@ -22,6 +23,7 @@ from .options import (
     _opt,
     amplitudes,
     dask_executor,
+    executor_option,
     frequencies,
     seat_point,
     workers_option,
@@ -75,7 +77,7 @@ def response(config: Config, amplitude: Amplitudes = None,
              down: Annotated[bool, typer.Option("--down", help="Warm-start the frequencies from the highest down "
                                                        "(a sweep down: where the resonance has two periodic states, "
                                                        "the lower branch).")] = False,
-             workers: Workers = None, scheduler: Scheduler = None,
+             workers: Workers = None, executor: Executor = None, scheduler: Scheduler = None,
              speed: Annotated[Optional[float], _opt("--speed", metavar="KMH",
                                                     help="Full car: driving speed in km/h (the rear wheels meet "
                                                          "the road a wheelbase later).")] = None,
@@ -100,23 +102,25 @@ def response(config: Config, amplitude: Amplitudes = None,
         from ..vehicle.config import vehicle_kind_of
         if vehicle_kind_of(config) == "full":
             _cycles_option(cycles)
-            workers_option(workers, scheduler)
-            return _response_full(config, amps, freqs, speed, tracks, down, cycles, workers,
-                                  lambda: dask_executor(stack, scheduler), out)
+            n_workers = workers_option(workers, scheduler)
+            kind = executor_option(executor, scheduler)
+            return _response_full(config, amps, freqs, speed, tracks, down, cycles, n_workers,
+                                  lambda: dask_executor(stack, scheduler) or kind, out)
         for name, value in (("--speed", speed), ("--tracks", tracks)):
             if value is not None:
                 fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
                      "(one track, no wheelbase)")
         _cycles_option(cycles)
-        workers_option(workers, scheduler)
+        n_workers = workers_option(workers, scheduler)
+        kind = executor_option(executor, scheduler)
         check_out_dir(out, ("response.csv", "response.png"))
         car = _load_car(config)
-        executor = dask_executor(stack, scheduler)
+        executor = dask_executor(stack, scheduler) or kind
         from ..vehicle.dynamics import response as run_response
         note(f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
              f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ...")
         result = run_response(car, [a * 1e-3 for a in amps], freqs, cycles=cycles, executor=executor,
-                              workers=workers, progress=True, direction="down" if down else "up")
+                              workers=n_workers, progress=True, direction="down" if down else "up")
         df = result.table.copy()
         df["road_amplitude_mm"] = [a for a in amps for _ in freqs]   # exactly as given
         not_ok = _print_response(df, car)

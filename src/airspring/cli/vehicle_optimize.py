@@ -13,12 +13,14 @@ import typer
 from .options import (
     MAX_POINTS,
     Config,
+    Executor,
     JudderAmplitude,
     JudderPoints,
     Scheduler,
     Workers,
     _opt,
     dask_executor,
+    executor_option,
     load_design,
     out_path,
     seat_point,
@@ -58,7 +60,7 @@ def optimize(config: Config,
              seat: Annotated[Optional[str], _opt("--seat", metavar="X,Y",
                                                  help="Full car: seat point in m from the centre of gravity "
                                                       "(X ahead, Y left) of the comfort objectives.")] = None,
-             workers: Workers = None, scheduler: Scheduler = None):
+             workers: Workers = None, executor: Executor = None, scheduler: Scheduler = None):
     """Search the designs of a vehicle: comfort against road holding / micro juddering (NSGA-II).
 
     A full car ([vehicle] kind = "full") varies its front and rear designs: front.valve[0].area,
@@ -81,13 +83,13 @@ def optimize(config: Config,
 
         from ..vehicle.optimize import JUDDER_BAND_HZ
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
-        executor = dask_executor(stack, scheduler)
+        executor = dask_executor(stack, scheduler) or executor_option(executor, scheduler)
         from ..vehicle.optimize import optimize as run
         note(f"design search: {len(args['variables'])} variable(s), {population} x {generations} designs, "
              f"objectives {', '.join(args['objectives'])} ...")
         result = run(args["base"], args["variables"], args["road"], speed / 3.6, objectives=args["objectives"],
                      population=population, generations=generations, judder_amplitude=judder_amplitude * 1e-3,
-                     judder_frequencies=freqs, seed=seed, executor=executor, workers=workers, progress=True,
+                     judder_frequencies=freqs, seed=seed, executor=executor, workers=args["workers"], progress=True,
                      source=str(config), seat=args["seat"])
         _report(result)
         write_outputs(out, _writers(result, config))
@@ -107,7 +109,7 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         fail(f"--population = {population}: expected at least 2")
     if generations < 1:
         fail(f"--generations = {generations}: expected at least 1")
-    workers_option(workers, scheduler)
+    workers = workers_option(workers, scheduler)
     if seed < 0:
         fail(f"--seed = {seed}: expected a non-negative integer")
     if not vary:
@@ -125,7 +127,7 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
     build_vehicle(base, str(config))
     variables = vary_options(vary, base)
     return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives,
-            "seat": seat_point(seat)}
+            "seat": seat_point(seat), "workers": workers}
 
 
 def _report(result) -> None:

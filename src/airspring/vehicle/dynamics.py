@@ -667,7 +667,7 @@ class ResponseResult:
 
 
 def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence[float], *, cycles: int | None = None,
-             executor: Executor | None = None, workers: int | None = None, progress: bool = True,
+             executor: Executor | str | None = None, workers: int | None = None, progress: bool = True,
              max_temperature: float = MAX_TEMPERATURE, direction: str = "up") -> ResponseResult:
     r"""Periodic steady state of the whole quarter car under :math:`u = a\sin 2\pi f t` for every a, f.
 

@@ -6,7 +6,7 @@ little at small road amplitudes, where the wheel-hop resonance (10-15 Hz) makes 
 load fluctuate: micro juddering. :func:`optimize` varies configuration values of a quarter
 car (:mod:`airspring.vehicle.design` paths such as ``valve[0].area``) between bounds and searches
 the Pareto set of the chosen objectives with pymoo's NSGA-II; every design is evaluated by the
-compiled quarter car (:mod:`airspring.vehicle.dynamics`) on the sweep executors (a local process pool
+compiled quarter car (:mod:`airspring.vehicle.dynamics`) on the sweep executors (a local thread or process pool
 or any ``concurrent.futures.Executor``, e.g. dask).
 
 Objectives (all minimized; :data:`OBJECTIVES`):
@@ -286,7 +286,7 @@ def evaluate_designs(worker, designs, args, *, executor=None, workers=1, progres
     """
     from ..analysis.sweep import run_tasks
     if parts is None:
-        parts = workers if executor is None else len(designs)
+        parts = workers if executor is None or isinstance(executor, str) else len(designs)
     parts = max(1, min(len(designs), int(parts)))
     tasks = [(designs[k::parts], *args) for k in range(parts)]
 
@@ -446,7 +446,7 @@ def _start_vector(base: dict, variables) -> np.ndarray:
 def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed: float, *,
              objectives: Sequence[str] = DEFAULT_OBJECTIVES, population: int = 12, generations: int = 5,
              judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None, seed: int = 1,
-             executor: Executor | None = None, workers: int | None = None, progress: bool = True,
+             executor: Executor | str | None = None, workers: int | None = None, progress: bool = True,
              source: str = "<config>", seat: tuple[float, float] = (0.0, 0.0)) -> OptimizationResult:
     r"""Search the Pareto set of a quarter car's or a full car's design by NSGA-II (pymoo).
 

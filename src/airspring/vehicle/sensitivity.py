@@ -433,7 +433,7 @@ def sensitivity(config: str | os.PathLike[str] | dict, vary: Sequence[str | Desi
                 metrics: Sequence[str] = DEFAULT_METRICS, amplitude: float | None = None,
                 frequency: float | None = None, road: Road | None = None, speed: float | None = None,
                 judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None,
-                samples: int = 64, seed: int = 1, executor: Executor | None = None, workers: int | None = None,
+                samples: int = 64, seed: int = 1, executor: Executor | str | None = None, workers: int | None = None,
                 progress: bool = True, source: str = "<config>") -> SensitivityResult:
     r"""Sobol' first-order and total indices of ``metrics`` over configuration values varied uniformly together.
 
