@@ -206,8 +206,8 @@ def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float],
     executor : {"threads", "processes"} or concurrent.futures.Executor, optional
         Where to run the chains: a local pool of ``workers`` processes (the default, None:
         :data:`DEFAULT_EXECUTOR`) or threads (:data:`LOCAL_EXECUTORS`; ``workers=1`` runs in this
-        process), or any executor (a dask cluster's). The results do not depend on it (the chains are the same for the same
-        ``workers``).
+        process), or any executor (a dask cluster's). The results do not depend on it (the chains
+        are the same for the same ``workers``).
     models : sequence of LFD, optional
         A parameter study: one model per parameter set (column ``set`` indexes them).
 
