@@ -12,8 +12,8 @@ PKG = Path(__file__).resolve().parents[1] / "src" / "airspring"
 #: File formats (io) sit beside the model they read and write; plotting beside the analyses whose results
 #: draw themselves (``result.plot()``); the command line on top.
 LAYERS = {"_jit": 0, "_exports": 0, "_notice": 0, "physics": 1, "numerics": 2, "excitation": 2, "model": 2, "io": 2,
-          "analysis": 3, "plotting": 3, "plotting_records": 3, "identification": 4, "vehicle": 5, "fmu": 5, "__main__": 9,
-          "cli": 9}
+          "analysis": 3, "plotting": 3, "plotting_records": 3, "identification": 4, "vehicle": 5, "fmu": 5,
+          "__main__": 9, "cli": 9}
 
 
 def _imports(path: Path):
