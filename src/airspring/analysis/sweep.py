@@ -208,6 +208,10 @@ def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float],
         :data:`DEFAULT_EXECUTOR`) or threads (:data:`LOCAL_EXECUTORS`; ``workers=1`` runs in this
         process), or any executor (a dask cluster's). The results do not depend on it (the chains
         are the same for the same ``workers``).
+    workers : int, optional
+        Workers of the local pool (default: the cores this process may use).
+    progress : bool
+        Show a progress bar on stderr (default True).
     models : sequence of LFD, optional
         A parameter study: one model per parameter set (column ``set`` indexes them).
 
