@@ -82,3 +82,23 @@ def test_cli_drive_writes_its_duty_and_names_bad_options(tmp_path, cli):
         assert not (tmp_path / "bad").exists()
     full = cli("vehicle", "ride", "examples/full_car.toml", "--road", road, "--speed", 50, "--duration", 1)
     assert full.exit_code == 2 and "quarter car" in full.stderr
+
+
+def test_a_drive_that_empties_a_chamber_says_so():
+    """A lower chamber of 0.8 L (empty at 67 mm of extension) under the hot duty that lifts the body some 75 mm:
+    the integration stops where the chamber empties and says so (RideStopped names it); a window whose
+    compressions take a chamber below 2 % of its volume makes a drive not valid, naming the chamber and when."""
+    from dataclasses import replace
+
+    from airspring.vehicle.duty import _collapsed
+    car = asp.load_quarter_car("examples/quarter_car.toml")
+    upper, lower = car.lfd.chambers
+    small = car.replace(lfd=car.lfd.replace(chambers=(upper, replace(lower, volume=0.8e-3))))
+    with pytest.raises(asp.RideStopped, match="chamber 'lower' is down to"):
+        drive(small, asp.iso8608("C", 200.0, seed=1), 100 / 3.6, 90.0, every=30.0)
+    z = np.concatenate([np.full(10, -0.01), np.full(10, -0.066)])          # 1.5 L lower chamber: 20 % then 47 %
+    windows = [slice(0, 10), slice(10, 20)]
+    assert _collapsed(car, z, windows, np.array([1.0, 2.0])) == ("", None)
+    z[15] = -0.124                                                          # 0.8 % left of the lower chamber
+    text, at = _collapsed(car, z, windows, np.array([1.0, 2.0]))
+    assert "chamber 'lower' down to less than 2%" in text and "t = 2 s" in text and at == 2.0

@@ -26,7 +26,7 @@ from ..analysis.thermal import MAX_TEMPERATURE, TemperatureBound
 from .car import QuarterCar, require_car
 from .road import Road, repeated
 
-__all__ = ["DriveResult", "drive", "DRIVE_OUTPUT_RATE"]
+__all__ = ["DriveResult", "drive", "DRIVE_OUTPUT_RATE", "COLLAPSE_SHARE"]
 
 #: output rate of a long drive [Hz]: the ride's (its W_k weighting is accurate to 1 % below f_s/20)
 DRIVE_OUTPUT_RATE = 500.0
@@ -61,6 +61,11 @@ class DriveResult(TemperatureBound):
         Validity bound on the mean gas temperature [K].
     crossed_at : float or None
         End of the first window whose mean gas temperature exceeded it [s] (None: never).
+    collapsed : str
+        Where a chamber's volume vanished (its name and the end of that window; empty: never): the model
+        has left its physical range there, and the windows from then on are no physical state.
+    collapsed_at : float or None
+        The end of that window [s] (None: never).
     steps : int
         Accepted integrator steps.
     seconds : float
@@ -80,8 +85,21 @@ class DriveResult(TemperatureBound):
     duration: float
     max_temperature: float = MAX_TEMPERATURE
     crossed_at: float | None = None
+    collapsed: str = ""
+    collapsed_at: float | None = None
     steps: int = 0
     seconds: float = 0.0
+
+    @property
+    def valid(self) -> bool:
+        """Neither a temperature bound crossed nor a chamber's volume vanished."""
+        return self.crossed_at is None and not self.collapsed
+
+    @property
+    def validity(self) -> str:
+        """Why not valid (empty when valid)."""
+        parts = [TemperatureBound.validity.fget(self)] + [self.collapsed]    # type: ignore[attr-defined]
+        return "; ".join(p for p in parts if p)
 
     def to_pandas(self):
         """``duty.csv``: time_min, time_s, body_accel_wk_rms_m_s2, wheel_load_ratio_rms, ride_height_mm,
@@ -106,6 +124,7 @@ class DriveResult(TemperatureBound):
                 "final_thermal_state": {k: float(v) for k, v in last.items() if k.startswith("t_")},
                 "ride_height_change_mm": float(last["ride_height_mm"] - first["ride_height_mm"]),
                 "valid": self.valid, "validity": self.validity, "max_temperature_crossed_at_s": self.crossed_at,
+                "chamber_emptied_at_s": self.collapsed_at,
                 "steps": self.steps, "seconds": self.seconds}
 
     def plot(self, path=None, title=None):
@@ -175,6 +194,7 @@ def drive(car: QuarterCar, road: Road, speed: float, duration: float, *, every: 
     mean_t = np.array([r.temperature[s].mean(axis=0) for s in sl])
     hot = np.flatnonzero(mean_t.max(axis=1) > max_temperature)
     time = np.array([(k + 1) * every for k in range(n_win)])
+    collapsed, collapsed_at = _collapsed(car, r.stroke + car.equilibrium_compression, sl, time)
     return DriveResult(time=time, body_accel_wk_rms=np.array([np.sqrt(np.mean(wk[s] ** 2)) for s in sl]),
                        wheel_load_ratio_rms=np.array([np.std(r.wheel_load[s]) / static for s in sl]),
                        ride_height=np.array([-np.mean(r.stroke[s]) for s in sl]),
@@ -182,4 +202,23 @@ def drive(car: QuarterCar, road: Road, speed: float, duration: float, *, every: 
                        wall_temperature=np.array([r.wall_temperature[s].mean(axis=0) for s in sl]),
                        chamber_names=car.lfd.chamber_names, walls=car.lfd.wall_chambers, speed=float(speed),
                        duration=float(t_end), max_temperature=float(max_temperature),
-                       crossed_at=float(time[hot[0]]) if hot.size else None, steps=r.steps, seconds=r.seconds)
+                       crossed_at=float(time[hot[0]]) if hot.size else None, collapsed=collapsed,
+                       collapsed_at=collapsed_at, steps=r.steps,
+                       seconds=r.seconds)
+
+
+#: a chamber below this share of its volume at z = 0 has left the model's range (its pressure is unbounded)
+COLLAPSE_SHARE = 0.02
+
+
+def _collapsed(car, z, windows, time) -> tuple[str, float | None]:
+    """Where the first chamber's volume fell below :data:`COLLAPSE_SHARE` of its volume at z = 0 over the
+    compressions ``z`` [m] of the windows, and the end of that window [s] (``""``, None: never)."""
+    for k, s in enumerate(windows):
+        lo, hi = float(np.min(z[s])), float(np.max(z[s]))
+        for c in car.lfd.chambers:
+            if c.min_volume(lo, hi) < COLLAPSE_SHARE * c.volume:
+                return (f"chamber {c.name!r} down to less than {COLLAPSE_SHARE:.0%} of its volume in the window "
+                        f"ending at t = {time[k]:.4g} s (compression {lo * 1e3:.4g} .. {hi * 1e3:.4g} mm): the "
+                        "drive left the model's range there (a real strut meets its stop)"), float(time[k])
+    return "", None
