@@ -91,11 +91,7 @@ class DutyResult(TemperatureBound):
         import pandas as pd
         d = {"cycle": self.cycle, "time_s": self.time, "cdyn_n_per_mm": self.cdyn * 1e-3, "wd_j": self.wd,
              "power_w": self.power}
-        for k, name in enumerate(self.chamber_names):
-            d[f"t_mean_{name}_k"] = self.mean_temperature[:, k]
-        for k in self.walls:
-            d[f"t_wall_{self.chamber_names[k]}_k"] = self.wall_temperature[:, k]
-        return pd.DataFrame(d)
+        return pd.DataFrame({**d, **self.temperature_columns()})
 
     def summary(self) -> dict:
         """The last recorded cycle and the validity, in engineering units."""

@@ -295,11 +295,22 @@ def check_validity(model, *, temperature, pressure, mean_temperature, masses, wd
 
 
 class TemperatureBound:
-    """What a long run reports of its temperature bound: a mixin over ``max_temperature`` [K] and ``crossed_at``
-    [s] (when the mean gas temperature first exceeded it; None: never)."""
+    """What a long run reports of its temperatures: a mixin over ``max_temperature`` [K], ``crossed_at`` [s] (when
+    the mean gas temperature first exceeded it; None: never) and the temperatures per chamber (windows x
+    chambers [K]); the annotations here are the dataclass fields of the results that use it."""
 
     max_temperature: float
     crossed_at: float | None
+    chamber_names: list
+    mean_temperature: np.ndarray
+    wall_temperature: np.ndarray
+    walls: tuple
+
+    def temperature_columns(self) -> dict:
+        """``t_mean_<chamber>_k`` per chamber and ``t_wall_<chamber>_k`` per wall that stores heat (arrays [K])."""
+        out = {f"t_mean_{name}_k": self.mean_temperature[:, k] for k, name in enumerate(self.chamber_names)}
+        out.update({f"t_wall_{self.chamber_names[k]}_k": self.wall_temperature[:, k] for k in self.walls})
+        return out
 
     @property
     def valid(self) -> bool:

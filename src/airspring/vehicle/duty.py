@@ -108,11 +108,7 @@ class DriveResult(TemperatureBound):
         d = {"time_min": self.time / 60.0, "time_s": self.time, "body_accel_wk_rms_m_s2": self.body_accel_wk_rms,
              "wheel_load_ratio_rms": self.wheel_load_ratio_rms, "ride_height_mm": self.ride_height * 1e3,
              "stroke_dynamic_rms_mm": self.stroke_dynamic_rms * 1e3}
-        for k, name in enumerate(self.chamber_names):
-            d[f"t_mean_{name}_k"] = self.mean_temperature[:, k]
-        for k in self.walls:
-            d[f"t_wall_{self.chamber_names[k]}_k"] = self.wall_temperature[:, k]
-        return pd.DataFrame(d)
+        return pd.DataFrame({**d, **self.temperature_columns()})
 
     def summary(self) -> dict:
         """The first and the last window and the final thermal state, in engineering units."""
