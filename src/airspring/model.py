@@ -21,11 +21,12 @@ from typing import Sequence
 
 import numpy as np
 
+from .physics.control import Controller
 from .physics.elements import Element, Primitives, combine
 from .physics.gas import Gas
 from .physics.geometry import Chamber
 from .physics.heat import CONSTANT, ConstantHeatTransfer, HeatTransfer
-from .physics.valves import Valve
+from .physics.valves import ORIFICE, Valve
 
 __all__ = ["SolverOptions", "LFD", "METHOD_NAMES"]
 
@@ -100,6 +101,9 @@ class LFD:
         The heat-transfer law of every chamber that has none of its own (:mod:`airspring.physics.heat`);
         None: :class:`~airspring.physics.heat.ConstantHeatTransfer` with ``heat_transfer_coefficient``
         (a constant law given here sets that coefficient).
+    controls : sequence of Controller
+        Semi-active control of orifice valves (:mod:`airspring.physics.control`): at most one controller per
+        valve; its area becomes a state driven by the controller (on a mechanics with a body, a vehicle).
     """
 
     chambers: Sequence[Chamber]
@@ -114,6 +118,7 @@ class LFD:
     name: str = "LFD"
     solver: SolverOptions = field(default_factory=SolverOptions)
     heat_transfer: HeatTransfer | None = None
+    controls: Sequence[Controller] = ()
 
     def __post_init__(self):
         chambers = tuple(self.chambers)
@@ -145,6 +150,27 @@ class LFD:
         elif self.heat_transfer is not None and not isinstance(self.heat_transfer, HeatTransfer):
             raise TypeError(f"heat_transfer = {self.heat_transfer!r}: expected a HeatTransfer (airspring.physics.heat) "
                             "or None")
+        object.__setattr__(self, "controls", self._check_controls(tuple(self.controls)))
+
+    def _check_controls(self, controls: tuple) -> tuple:
+        """Each controller drives its own orifice valve (with a fixed area: no schedule)."""
+        taken: set = set()
+        for c in controls:
+            if not isinstance(c, Controller):
+                raise TypeError(f"controls: {c!r} is not a Controller (airspring.physics.control)")
+            if not 0 <= c.valve < len(self.valves):
+                raise ValueError(f"control valve = {c.valve}: expected the index of a valve, 0 to "
+                                 f"{len(self.valves) - 1}" if self.valves else
+                                 f"control valve = {c.valve}: the LFD has no valve to control")
+            v = self.valves[c.valve]
+            if v.code != ORIFICE or v.area_schedule() is not None:
+                raise ValueError(f"control valve = {c.valve}: valve {c.valve} is a {v.kind!r} valve"
+                                 f"{' with an area schedule' if v.code == ORIFICE else ''}; expected an orifice "
+                                 "valve with a fixed area (its area is what the controller drives)")
+            if c.valve in taken:
+                raise ValueError(f"control valve = {c.valve}: driven by two controllers; expected one per valve")
+            taken.add(c.valve)
+        return controls
 
     @staticmethod
     def _index(b, names):

@@ -39,7 +39,7 @@ def fmu(config: Config,
         if out.suffix != ".fmu":
             fail(f"--out {out}: expected a file name ending in .fmu")
         check_out_file(out, "lfd.fmu")
-        model = load_model(config)
+        model = load_model(config, rig=True)
         import importlib.util
 
         from ..fmu import FMI_VERSIONS, build_fmu

@@ -104,7 +104,7 @@ def linear(config: Config, amplitude: Amplitudes = None,
     """
     with user_errors():
         amplitudes(amplitude)
-        model = load_model(config)
+        model = load_model(config, rig=True)
         amps, lin = _summary_for(model, amplitude)
         data = {"model": model.name, "config": str(config),
                 "c0_n_per_mm": lin["c0"] * 1e-3, "c_inf_n_per_mm": lin["c_inf"] * 1e-3,

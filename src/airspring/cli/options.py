@@ -60,9 +60,17 @@ MAX_POINTS = 10_000
 DEFAULT_AMPLITUDES_MM = (1.0, 2.0, 3.0)
 
 
-def load_model(config: Path):
+def load_model(config: Path, rig: bool = False):
+    """The LFD of ``config``; ``rig``: for the test rig, whose prescribed stroke measures no body, so a
+    ``[control]`` table is refused (ConfigError naming it)."""
+    from ..io.errors import ConfigError
     from ..vehicle.config import load_config
-    return load_config(config)
+    model = load_config(config)
+    if rig and getattr(model, "controls", ()):
+        raise ConfigError(f"{config}: a valve controller switches on the body's and the wheel's velocities, which the "
+                          "rig's prescribed stroke does not have; expected a vehicle command (airspring vehicle ride "
+                          "or response) or no [control] table", key="control")
+    return model
 
 
 def load_design(config: Path) -> dict:

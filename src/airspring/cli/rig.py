@@ -94,7 +94,7 @@ def harmonic(config: Config,
         t_max = _max_temperature(max_temperature)
         cycles = cycles_option(cycles)
         check_out_dir(out, ("loop.csv", "loop.png", "summary.json"))
-        model = load_model(config)
+        model = load_model(config, rig=True)
         check_stroke(model, [a], off)
         from ..analysis.harmonic import characterize
         what = protocol_text(cycles)
@@ -138,7 +138,7 @@ def _duty(config, amplitude, frequency, offset, cycles, max_temperature, duratio
             positive("--every", every, "s")
         t_max = _max_temperature(max_temperature)
         check_out_dir(out, ("cycles.csv", "duty.png", "summary.json"))
-        model = load_model(config)
+        model = load_model(config, rig=True)
         check_stroke(model, [a], off)
         from ..analysis.duty import duty
         from ..analysis.progress import ProgressBar
@@ -254,7 +254,7 @@ def sweep(config: Config, amplitude: Amplitudes = None,
             if len(amps) != 1:
                 fail(f"--valve-area sweeps one amplitude; got {len(amps)} (--amplitude {', '.join(map(num, amps))})")
         check_out_dir(out, ("sweep.csv", "sweep.png"))
-        model = load_model(config)
+        model = load_model(config, rig=True)
         if valve_area and not any(v.sized_by_area for v in model.valves):
             kinds = ", ".join(f"valve[{k}] {v.kind}" for k, v in enumerate(model.valves)) or "no valve"
             fail(f"--valve-area sets the area of the orifice valves, but {config} has none ({kinds}); expected a "
@@ -367,7 +367,7 @@ def simulate(config: Config,
     """
     with user_errors():
         check_out_dir(out, ("history.csv", "history.png"))
-        model = load_model(config)
+        model = load_model(config, rig=True)
         from ..analysis.history import simulate as run
         from ..excitation import Sampled
         from ..io.records import read_displacement

@@ -3,7 +3,8 @@ r"""Configuration files: TOML with units in, an :class:`~airspring.model.LFD` in
 The format is that of ``examples/lfd_2chamber.toml``: top-level ``name``; sections ``gas``,
 ``ambient``, ``initial``, ``heat_transfer``, ``solver``; arrays of tables ``[[chamber]]``,
 ``[[valve]]`` and ``[[element]]`` (or a ``[bellows]`` table whose keys are element kinds, as in
-``truth.toml``). Every quantity carries its unit and is parsed to SI once, here
+``truth.toml``); a ``[control]`` table, or an array of them ``[[control]]``, drives orifice valves'
+areas (:data:`~airspring.physics.control.CONTROL_KINDS`). Every quantity carries its unit and is parsed to SI once, here
 (:func:`~airspring.io.quantities.parse_quantity`); ``nan`` and ``inf`` are rejected with the key
 named. Valve and element kinds come from the registries
 :data:`~airspring.physics.valves.VALVE_KINDS` and :data:`~airspring.physics.elements.ELEMENT_KINDS`:
@@ -25,11 +26,12 @@ from pathlib import Path
 import numpy as np
 
 from ..model import LFD, SolverOptions
+from ..physics.control import CONTROL_KINDS
 from ..physics.elements import ELEMENT_KINDS
 from ..physics.gas import Gas
 from ..physics.geometry import AreaTable, Chamber
 from ..physics.heat import HEAT_KINDS, Wall
-from ..physics.valves import VALVE_KINDS
+from ..physics.valves import ORIFICE, VALVE_KINDS
 from .errors import (ConfigError, array_of_tables, check_keys, did_you_mean, join_key, one_of, pick_kind,
                      require_string, section)
 from .quantities import describe, format_toml, load_toml, parse_quantity, parse_quantity_lists, with_units
@@ -47,7 +49,7 @@ QUANTITY_UNITS = {
     "outer_area": "m^2",
 }
 SECTIONS = ("name", "gas", "ambient", "initial", "heat_transfer", "chamber", "valve", "element",
-            "bellows", "solver", "vehicle")
+            "bellows", "solver", "vehicle", "control")
 CHAMBER_KEYS = ("name", "volume", "displacement_area", "bearing_area", "wall_area", "heat_transfer",
                 "wall_heat_capacity", "outer_coefficient", "outer_area")
 _ARRAYS = ("chamber", "valve", "element")
@@ -179,9 +181,53 @@ def _build(data, static_load=None) -> LFD:
     elements = _elements(data)
     p0, t0 = _initial(data, chambers, p_a, t_a, static_load)
     solver = _solver(section(data, "solver"))
+    controls = _controls(data, valves)
     return _make(LFD, "", chambers=chambers, valves=valves, elements=elements, gas=gas,
                  ambient_pressure=p_a, ambient_temperature=t_a, initial_pressure=p0,
-                 initial_temperature=t0, heat_transfer=law, name=name, solver=solver)
+                 initial_temperature=t0, heat_transfer=law, name=name, solver=solver, controls=controls)
+
+
+def _controls(data, valves) -> list:
+    """The controllers of ``[control]`` (one table) or ``[[control]]`` (one per controlled valve)."""
+    value = data.get("control", [])
+    tables = [value] if isinstance(value, dict) else array_of_tables(data, "control")
+    single = isinstance(value, dict)
+    out, taken = [], {}
+    for i, table in enumerate(tables):
+        path = "control" if single else f"control[{i}]"
+        cls = CONTROL_KINDS[pick_kind(table, path, CONTROL_KINDS, "control")]
+        fields = [f.name for f in dataclasses.fields(cls)]
+        check_keys(table, ("kind", *fields), path)
+        valve = _control_valve(table, path, valves)
+        if valve in taken:
+            raise ConfigError(f"valve {valve} is driven by {taken[valve]} already; expected one controller per "
+                              "valve", key=f"{path}.valve", value=table["valve"])
+        taken[valve] = path
+        kwargs = _kwargs(cls, table, path, optional_keys(cls) - {"on_area", "off_area", "time_constant"},
+                         skip=("valve",))
+        for key in ("on_area", "off_area", "time_constant"):
+            if not 0.0 < kwargs[key] < math.inf:
+                raise ConfigError(f"expected a positive finite {describe(cls.units[key]).split(' ', 1)[1]}",
+                                  key=f"{path}.{key}", value=table[key])
+        out.append(_make(cls, path, valve=valve, **kwargs))
+    return out
+
+
+def _control_valve(table, path, valves) -> int:
+    """The index of the orifice valve a controller drives (``valve``: its 0-based index)."""
+    key = f"{path}.valve"
+    if "valve" not in table:
+        raise ConfigError("missing required key; expected the index of the orifice valve it drives", key=key)
+    k = table["valve"]
+    if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < len(valves):
+        raise ConfigError(f"expected the index of a valve, an integer from 0 to {len(valves) - 1}" if valves
+                          else "the LFD has no [[valve]] to control", key=key, value=k)
+    v = valves[k]
+    if v.code != ORIFICE or v.area_schedule() is not None:
+        sched = " with a schedule" if v.code == ORIFICE else ""
+        raise ConfigError(f"valve {k} is a {v.kind!r} valve{sched}; expected an orifice valve with a fixed area "
+                          "(its area is what the controller drives)", key=key, value=k)
+    return k
 
 
 def _initial(data, chambers, p_a, t_a, static_load=None):
@@ -465,7 +511,12 @@ def model_to_dict(model: LFD) -> dict:
            "element": [{"kind": e.kind, **{f.name: getattr(e, f.name) for f in dataclasses.fields(e)}}
                        for e in model.elements]}
     out = {k: v for k, v in out.items() if v != []}
-    return with_units(out, quantity_units())
+    out = with_units(out, quantity_units())
+    if model.controls:
+        out["control"] = [{"kind": c.kind, "valve": c.valve,
+                           **{f.name: f"{getattr(c, f.name)!r} {c.units[f.name]}".strip()
+                              for f in dataclasses.fields(c) if f.name != "valve"}} for c in model.controls]
+    return out
 
 
 def _law_out(law) -> dict:

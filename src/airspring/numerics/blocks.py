@@ -29,8 +29,10 @@ The records:
 * :data:`VALVE` -- one valve's parameter block (the law's keywords of
   :data:`airspring.physics.valves.PARAMETER_LAYOUT`, then :math:`\psi(\pi_{lam})`);
 * :data:`HEAT` -- one chamber's heat-transfer law and wall (:mod:`airspring.physics.heat`);
-* :data:`STRUT_OUTPUT` -- the fixed output columns of a strut (then its pressures and temperatures);
-* :data:`VALVE_SWITCHES` -- the switching functions of one valve.
+* :data:`CONTROL` -- one valve controller (:mod:`airspring.physics.control`);
+* :data:`STRUT_OUTPUT` -- the fixed output columns of a strut (then its pressures and temperatures, then its
+  controlled valves' areas and commands);
+* :data:`VALVE_SWITCHES` -- the switching functions of one valve (a controller has one: its signal).
 """
 from __future__ import annotations
 
@@ -39,7 +41,7 @@ from pathlib import Path
 
 from ..physics.valves import PARAMETER_LAYOUT
 
-__all__ = ["Record", "SYSTEM", "EXCITATION", "STRUT", "STRUT_FLOATS", "VALVE", "HEAT", "STRUT_QUADRATURES", "STRUT_OUTPUT",
+__all__ = ["Record", "SYSTEM", "EXCITATION", "STRUT", "STRUT_FLOATS", "VALVE", "HEAT", "CONTROL", "STRUT_QUADRATURES", "STRUT_OUTPUT",
            "VALVE_SWITCHES", "MULTIBODY", "RECORDS", "generate_slots", "SLOTS"]
 
 
@@ -146,6 +148,11 @@ STRUT = Record("strut header (ip[sh:])", "ST_", (
     ("heat_residues", "f index of their residues"),
     ("heat_states", "index of the strut's first heat-law state in y [K]"),
     ("wall_states", "index of the strut's first wall temperature in y [K]"),
+    ("controls", "number of controllers (airspring.physics.control)"),
+    ("valve_control", "ip index of the valves' controller indices (-1: the valve's own area)"),
+    ("control_parameters", "f index of the controllers' blocks (CONTROL_SIZE each)"),
+    ("control_switches", "index of the strut's first controller switching function"),
+    ("control_states", "index of the strut's first controlled valve area in y [m^2]"),
     ("states_end", "index past the strut's last state in y"),
 ))
 
@@ -171,6 +178,16 @@ HEAT = Record("chamber heat transfer (f[ip[sh + ST_HEAT_PARAMETERS] + r * HT_SIZ
     ("steady_nusselt", "conduction law: h_0 = H(0) l^2 / (lambda V) [-]"),
     ("wall_capacity", "heat capacity of a wall that stores heat [J/K]"),
     ("outer_conductance", "h_o A_o from such a wall to the ambient [W/K]"),
+))
+
+#: one controller's block (:mod:`airspring.physics.control`): its areas, its lag and its switching signal's weights
+CONTROL = Record("valve controller (f[ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE:])", "CT_", (
+    ("on_area", "area commanded while the signal is positive [m^2]"),
+    ("off_area", "area commanded otherwise [m^2]"),
+    ("time_constant", "the actuator's first-order lag tau [s]"),
+    ("w_bb", "the signal's weight of v_b^2 [-]"),
+    ("w_bw", "the signal's weight of v_b v_w [-]"),
+    ("w_ww", "the signal's weight of v_w^2 [-]"),
 ))
 
 #: the quadratures of a strut (:data:`STRUT` ``quadratures``): work on the gas by the volume change, heat into
@@ -218,7 +235,7 @@ MULTIBODY = Record("multibody integers (ip[ip[SYS_MECH_INTS]:])", "MB_", (
     ("track", "ip index of the contacts' road tracks (contacts)"),
 ))
 
-RECORDS = (SYSTEM, EXCITATION, STRUT, STRUT_FLOATS, VALVE, HEAT, STRUT_QUADRATURES, STRUT_OUTPUT, VALVE_SWITCHES,
+RECORDS = (SYSTEM, EXCITATION, STRUT, STRUT_FLOATS, VALVE, HEAT, CONTROL, STRUT_QUADRATURES, STRUT_OUTPUT, VALVE_SWITCHES,
            MULTIBODY)
 
 

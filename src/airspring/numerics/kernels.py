@@ -76,7 +76,9 @@ from ._slots import (EX_SIZE, SF_AMBIENT_PRESSURE, SF_AMBIENT_TEMPERATURE, SF_CR
                      VS_FULL_OPEN, VS_LAMINAR, VS_OPENING, VS_REVERSAL, VS_SIZE, HT_COEFFICIENT, HT_CONDUCTIVITY,
                      HT_LENGTH_FACTOR, HT_OUTER_CONDUCTANCE, HT_SIZE, HT_STEADY_NUSSELT, HT_WALL_CAPACITY,
                      ST_HEAT_LAW, ST_HEAT_MODES, ST_HEAT_PARAMETERS, ST_HEAT_POLES, ST_HEAT_RESIDUES, ST_HEAT_STATE,
-                     ST_HEAT_STATES, ST_HEAT_STRIDE, ST_STATES_END, ST_WALL_STATE, ST_WALL_STATES)
+                     ST_HEAT_STATES, ST_HEAT_STRIDE, ST_STATES_END, ST_WALL_STATE, ST_WALL_STATES, ST_CONTROLS,
+                     ST_VALVE_CONTROL, ST_CONTROL_PARAMETERS, ST_CONTROL_SWITCHES, ST_CONTROL_STATES, CT_SIZE,
+                     CT_ON_AREA, CT_OFF_AREA, CT_TIME_CONSTANT, CT_W_BB, CT_W_BW, CT_W_WW)
 from .header import HARMONIC, SAMPLED, excitation, excitation_acceleration, strut_header  # noqa: F401
 from .mechanics import _dispatch as mech
 
@@ -86,7 +88,7 @@ __all__ = ["KernelParams", "System", "StrutLayout", "layout", "pack", "pack_syst
            "output_count",
            "output_fields", "update_jenkins", "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "MULTIBODY",
            "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED", "chamber_heat_rhs", "strut_heat_exchange",
-           "wall_temperature"]
+           "wall_temperature", "control_rhs", "control_signal"]
 
 #: number of quadrature states of a strut (the mechanics may add its own)
 N_QUADRATURES = blocks.STRUT_QUADRATURES.size
@@ -152,18 +154,23 @@ class KernelParams(NamedTuple):
     @property
     def n_walls(self) -> int:
         """Wall temperatures that are states in the first strut."""
-        return self._strut(ST_STATES_END) - self._strut(ST_WALL_STATES)
+        return self._strut(ST_CONTROL_STATES) - self._strut(ST_WALL_STATES)
+
+    @property
+    def n_control(self) -> int:
+        """Controlled valve areas that are states in the first strut (:mod:`airspring.physics.control`)."""
+        return self._strut(ST_STATES_END) - self._strut(ST_CONTROL_STATES)
 
     @property
     def layout(self) -> dict:
         """Index ranges of the state vector (:func:`layout`)."""
         self._one_strut("layout")
-        return layout(self.n, self.nq, self.mode, self.n_heat, self.n_walls)
+        return layout(self.n, self.nq, self.mode, self.n_heat, self.n_walls, self.n_control)
 
     @property
     def n_outputs(self) -> int:
         self._one_strut("n_outputs")
-        return n_outputs(self.n, self.mode)
+        return n_outputs(self.n, self.mode, self.n_control)
 
     @property
     def heat_exchange(self) -> float:
@@ -199,6 +206,7 @@ class StrutLayout:
     outputs: int           # its first output column (STRUT_OUTPUT, then p and T per chamber)
     nh: int = 0            # heat-law states (airspring.physics.heat)
     nw: int = 0            # wall temperatures that are states
+    nc: int = 0            # controlled valve areas (airspring.physics.control)
 
     @property
     def mass(self) -> slice:
@@ -218,7 +226,11 @@ class StrutLayout:
 
     @property
     def wall(self) -> slice:
-        return slice(self.heat.stop, self.states.stop)
+        return slice(self.heat.stop, self.heat.stop + self.nw)
+
+    @property
+    def control(self) -> slice:
+        return slice(self.wall.stop, self.states.stop)
 
 
 @dataclass(frozen=True)
@@ -227,7 +239,7 @@ class System:
 
     Built by :func:`pack_system`. ``layout`` names every span of the state vector: per strut ``s``
     ``strut<s>.mass``, ``.energy``, ``.maxwell``, ``.heat`` (the heat-law states [K]), ``.wall`` (the wall
-    temperatures that are states [K]), ``.w_pv``, ``.q_in``, ``.w_gas``, ``.w_elements``; the
+    temperatures that are states [K]), ``.control`` (the controlled valves' areas [m^2]), ``.w_pv``, ``.q_in``, ``.w_gas``, ``.w_elements``; the
     mechanical states ``mechanics.<name>`` and quadratures by name; ``mechanics``, ``n_dynamic`` and ``size``.
     """
 
@@ -245,7 +257,7 @@ class System:
                "size": self.size}
         for s, st in enumerate(self.struts):
             out.update({f"strut{s}.mass": st.mass, f"strut{s}.energy": st.energy, f"strut{s}.maxwell": st.maxwell,
-                        f"strut{s}.heat": st.heat, f"strut{s}.wall": st.wall})
+                        f"strut{s}.heat": st.heat, f"strut{s}.wall": st.wall, f"strut{s}.control": st.control})
             for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
                 out[f"strut{s}.{name}"] = st.quadratures + k
         for k, (name, _) in enumerate(self.mechanics.states):
@@ -268,6 +280,8 @@ class System:
             names += [f"strut{s}.pressure.{c.name}" for c in model.chambers]
             names += [f"strut{s}.temperature.{c.name}" for c in model.chambers]
             names += [f"strut{s}.wall_temperature.{c.name}" for c in model.chambers]
+            names += [f"strut{s}.valve_area.{c.valve}" for c in model.controls]
+            names += [f"strut{s}.valve_command.{c.valve}" for c in model.controls]
         return names + list(self.mechanics.outputs)
 
     def history(self, z0) -> np.ndarray:
@@ -286,6 +300,7 @@ class System:
             y[st.mass] = m
             y[st.energy] = m * model.gas.cv * model.initial_temperature
             y[st.wall] = model.initial_temperature
+            y[st.control] = [c.off_area for c in model.controls]
         return y
 
     def scales(self, length_scale: float = 1e-3) -> np.ndarray:
@@ -301,6 +316,7 @@ class System:
             s[st.maxwell] = max(abs(model.static_force(0.0)), branches, 1.0)
             s[st.heat] = model.initial_temperature
             s[st.wall] = model.initial_temperature
+            s[st.control] = [max(c.on_area, c.off_area) for c in model.controls]
             energy += u.sum()
         lay = self.layout
         s[lay["mechanics"]] = self.mechanics.scales(length_scale)
@@ -308,20 +324,21 @@ class System:
         return s
 
 
-def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0) -> dict:
+def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc: int = 0) -> dict:
     """Index ranges of the state vector of a one-strut system on the fixed mechanics ``mode``.
 
     ``mass``, ``energy``, ``maxwell``, ``heat`` (``nh`` heat-law states), ``wall`` (``nw`` wall
-    temperatures), ``mechanics`` (slices), ``n_dynamic`` (the states the
+    temperatures), ``control`` (``nc`` controlled valve areas), ``mechanics`` (slices), ``n_dynamic`` (the states the
     right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
     then one index per quadrature of the mechanics (by its name) and every mechanical state by its
     name (``mechanics.<name>``), and ``size``.
     """
     sp = _mechanics.spec(mode)
-    m0 = 2 * n + nq + nh + nw
+    m0 = 2 * n + nq + nh + nw + nc
     q0 = m0 + sp.n_states
     out = {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, 2 * n + nq),
-           "heat": slice(2 * n + nq, 2 * n + nq + nh), "wall": slice(2 * n + nq + nh, m0),
+           "heat": slice(2 * n + nq, 2 * n + nq + nh), "wall": slice(2 * n + nq + nh, 2 * n + nq + nh + nw),
+           "control": slice(2 * n + nq + nh + nw, m0),
            "mechanics": slice(m0, q0), "n_dynamic": q0}
     for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
         out[name] = q0 + k
@@ -406,8 +423,9 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
               ST_MAXWELL_STIFFNESS_RATE: [q[0] for q in prim.maxwell], ST_MAXWELL_TAU: [q[1] for q in prim.maxwell],
               ST_DAMPER_VELOCITY: dv, ST_DAMPER_FORCE: dfo}
     heat = _heat_blocks(model)
+    controls = _control_blocks(model)
     floats.update({ST_HEAT_PARAMETERS: heat["parameters"], ST_HEAT_POLES: heat["poles"],
-                   ST_HEAT_RESIDUES: heat["residues"]})
+                   ST_HEAT_RESIDUES: heat["residues"], ST_CONTROL_PARAMETERS: controls})
     for slot, values in floats.items():
         hdr[slot] = fa.add(values)
     ints = {ST_DISPLACEMENT_KNOTS: [len(t.z) for t in d], ST_BEARING_KNOTS: [len(t.z) for t in b],
@@ -415,11 +433,29 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
             ST_VALVE_TO: [v.between[1] for v in model.valves],
             ST_SCHEDULE_KNOTS: [len(s[0]) if s is not None else 0 for s in sched],
             ST_HEAT_LAW: heat["law"], ST_HEAT_MODES: heat["modes"], ST_HEAT_STATE: heat["state"],
-            ST_WALL_STATE: heat["wall"]}
+            ST_WALL_STATE: heat["wall"], ST_VALVE_CONTROL: _valve_controls(model)}
     for slot, values in ints.items():
         hdr[slot] = ia.add(values)
     hdr[ST_HEAT_STRIDE] = heat["stride"]
+    hdr[ST_CONTROLS] = len(model.controls)
     return heat["n_heat"], heat["n_walls"]
+
+
+def _control_blocks(model) -> np.ndarray:
+    """Each controller's block (:data:`~airspring.numerics.blocks.CONTROL`)."""
+    out = np.zeros((len(model.controls), CT_SIZE))
+    for c, ctl in enumerate(model.controls):
+        out[c, [CT_ON_AREA, CT_OFF_AREA, CT_TIME_CONSTANT]] = ctl.on_area, ctl.off_area, ctl.time_constant
+        out[c, [CT_W_BB, CT_W_BW, CT_W_WW]] = ctl.weights()
+    return out
+
+
+def _valve_controls(model) -> list:
+    """Per valve the index of the controller that drives its area, -1 for none."""
+    which = [-1] * len(model.valves)
+    for c, ctl in enumerate(model.controls):
+        which[ctl.valve] = c
+    return which
 
 
 def _heat_blocks(model) -> dict:
@@ -456,6 +492,10 @@ def pack_system(models, excitation, mechanics) -> System:
     <airspring.numerics.mechanics.MechanicsSpec.block>`).
     """
     models = tuple(models)
+    if any(getattr(mo, "controls", ()) for mo in models) and not hasattr(mechanics.spec.module, "velocities"):
+        raise ValueError(f"control: the {mechanics.spec.name!r} mechanics measures no body and wheel velocities; "
+                         "expected a vehicle (a quarter car) for a valve controller: drop the [control] table "
+                         "to run this LFD on the rig")
     if len(models) != mechanics.struts:
         raise ValueError(f"mechanics {mechanics.spec.name!r} carries {mechanics.struts} strut(s); "
                          f"{len(models)} LFD model(s) given")
@@ -479,20 +519,26 @@ def pack_system(models, excitation, mechanics) -> System:
     struts, pos, q0, hpos, opos, sw = [], 0, 0, 0, 0, 0
     sizes = [(len(mo.chambers), len(mo.primitives.maxwell), len(mo.primitives.jenkins), len(mo.valves))
              for mo in models]
-    n_dyn = sum(2 * n + nq + nh + nw for (n, nq, _, _), (nh, nw) in zip(sizes, thermal)) + len(mechanics.states)
+    ncs = [len(mo.controls) for mo in models]
+    n_dyn = sum(2 * n + nq + nh + nw + nc for (n, nq, _, _), (nh, nw), nc in zip(sizes, thermal, ncs)) \
+        + len(mechanics.states)
     q0 = n_dyn
-    for hdr, (n, nq, nj, nv), (nh, nw) in zip(headers, sizes, thermal):
-        end = pos + 2 * n + nq + nh + nw
+    for hdr, (n, nq, nj, nv), (nh, nw), nc in zip(headers, sizes, thermal, ncs):
+        end = pos + 2 * n + nq + nh + nw + nc
         hdr[ST_MASS], hdr[ST_ENERGY], hdr[ST_MAXWELL_FORCE] = pos, pos + n, pos + 2 * n
         hdr[ST_HEAT_STATES], hdr[ST_WALL_STATES], hdr[ST_STATES_END] = pos + 2 * n + nq, pos + 2 * n + nq + nh, end
+        hdr[ST_CONTROL_STATES] = end - nc
         hdr[ST_QUADRATURES], hdr[ST_HISTORY], hdr[ST_OUTPUTS], hdr[ST_SWITCHES] = q0, hpos, opos, sw
-        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw))
-        pos, q0, hpos, opos, sw = end, q0 + N_QUADRATURES, hpos + nj + 1, opos + SO_PRESSURE + 3 * n, \
+        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw, nc))
+        pos, q0, hpos, opos, sw = end, q0 + N_QUADRATURES, hpos + nj + 1, opos + SO_PRESSURE + 3 * n + 2 * nc, \
             sw + N_SWITCHES * nv
     sys_hdr[SYS_VALVE_SWITCHES] = sw
     for hdr, (_, _, nj, _) in zip(headers, sizes):
         hdr[ST_FRICTION_SWITCHES] = sw if nj > 0 else -1
         sw += nj + 1 if nj > 0 else 0
+    for hdr, nc in zip(headers, ncs):
+        hdr[ST_CONTROL_SWITCHES] = sw
+        sw += nc
     sys_hdr[SYS_SWITCHES], sys_hdr[SYS_JENKINS] = sw, sum(nj for _, _, nj, _ in sizes)
     sys_hdr[SYS_MECH_STATES], sys_hdr[SYS_N_DYNAMIC] = pos, n_dyn
     sys_hdr[SYS_MECH_QUADRATURES], sys_hdr[SYS_MECH_OUTPUTS] = q0, opos
@@ -575,8 +621,12 @@ def chamber_temperature(y, ip, sh, r, cv):
 
 
 @compiled(inline="always")
-def valve_area(t, f, ip, sh, k, code, o):
-    """Area [m^2] of valve ``k`` (its parameter block at ``o``): its schedule at ``t`` [s] for a scheduled orifice."""
+def valve_area(t, y, f, ip, sh, k, code, o):
+    """Area [m^2] of valve ``k`` (its parameter block at ``o``): its schedule at ``t`` [s] for a scheduled orifice,
+    its area state for a controlled one (:func:`control_rhs`)."""
+    c = ip[ip[sh + ST_VALVE_CONTROL] + k]
+    if c >= 0:
+        return y[ip[sh + ST_CONTROL_STATES] + c]
     ns = ip[ip[sh + ST_SCHEDULE_KNOTS] + k]
     if code == ORIFICE and ns > 0:
         S = ip[sh + ST_SCHEDULE_STRIDE]
@@ -687,7 +737,7 @@ def gas_rhs(t, y, z, zdot, f, ip, sh, dydt):
         tb_ = chamber_temperature(y, ip, sh, b, cv)
         code = ip[ip[sh + ST_VALVE_LAW] + k]
         o = ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE
-        md = valve_flow(code, valve_area(t, f, ip, sh, k, code, o), f, o, pa_, ta_, pb_, tb_, kappa, R, pic)
+        md = valve_flow(code, valve_area(t, y, f, ip, sh, k, code, o), f, o, pa_, ta_, pb_, tb_, kappa, R, pic)
         tup = ta_ if md >= 0.0 else tb_
         dydt[im + a] -= md
         dydt[im + b] += md
@@ -762,7 +812,7 @@ def _valve_partials(t, y, z, f, ip, sh, jac, gz, k):
     code = ip[ip[sh + ST_VALVE_LAW] + k]
     o = ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE
     md, d_pa, d_ta, d_pb, d_tb = valve_mass_flow_partials(
-        code, valve_area(t, f, ip, sh, k, code, o), f[o + VP_DISCHARGE_COEFFICIENT], f[o + VP_LAMINAR_PRESSURE_RATIO],
+        code, valve_area(t, y, f, ip, sh, k, code, o), f[o + VP_DISCHARGE_COEFFICIENT], f[o + VP_LAMINAR_PRESSURE_RATIO],
         f[o + VP_CONDUCTANCE], f[o + VP_OPENING_PRESSURE], f[o + VP_AREA_RESILIENCE], f[o + VP_MAX_AREA],
         f[o + VP_LEAK_AREA], pa_, ta_, pb_, tb_, kappa, R, f[fo + SF_CRITICAL_RATIO], f[o + VP_PSI_LAMINAR])
     TUa, Tma = 1.0 / (ma * cv), -ta_ / ma
@@ -792,6 +842,15 @@ def _valve_partials(t, y, z, f, ip, sh, jac, gz, k):
     gz[im + b] += dmz
     gz[ie + a] -= cp * tup * dmz
     gz[ie + b] += cp * tup * dmz
+    c = ip[ip[sh + ST_VALVE_CONTROL] + k]
+    if c >= 0:
+        # the orifice law is proportional to its area: d mdot/dA = mdot(A = 1)
+        ca = ip[sh + ST_CONTROL_STATES] + c
+        g = valve_flow(code, 1.0, f, o, pa_, ta_, pb_, tb_, kappa, R, f[fo + SF_CRITICAL_RATIO])
+        jac[im + a, ca] -= g
+        jac[im + b, ca] += g
+        jac[ie + a, ca] -= g * cp * tup
+        jac[ie + b, ca] += g * cp * tup
 
 
 @compiled(inline="always")
@@ -868,7 +927,9 @@ def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
     ``gz`` and ``gzd`` with the partials by the compression and its rate (the rest of them is
     left as it is): :math:`\partial p/\partial z = pA/V` (:math:`dV/dz = -A`), the area tables'
     slopes (one-sided in the direction of :math:`\dot z`), the work :math:`pA\dot z` and the
-    force's work :math:`F_{gas}\dot z`. Returns :math:`\partial F_{gas}/\partial z` [N/m].
+    force's work :math:`F_{gas}\dot z`; a controlled valve's flow by its area state (the orifice law is
+    proportional to its area) and the area's lag :math:`-1/\tau` (its command is piecewise constant).
+    Returns :math:`\partial F_{gas}/\partial z` [N/m].
     Checked against finite differences in ``tests/test_jacobian.py``.
     """
     n, iq = ip[sh + ST_CHAMBERS], ip[sh + ST_QUADRATURES]
@@ -886,13 +947,16 @@ def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
         fz += dfz
         force += dforce
     qz = 0.0
-    if ip[sh + ST_STATES_END] > ip[sh + ST_HEAT_STATES]:
+    if ip[sh + ST_CONTROL_STATES] > ip[sh + ST_HEAT_STATES]:
         fo = ip[sh + ST_FLOATS]
         cv = f[fo + SF_GAS_CONSTANT] / (f[fo + SF_KAPPA] - 1.0)
         for r in range(n):
             qz += _heat_partials(y, z, f, ip, sh, jac, gz, r, f[fo + SF_KAPPA] * cv, cv)
     for k in range(ip[sh + ST_VALVES]):
         _valve_partials(t, y, z, f, ip, sh, jac, gz, k)
+    i0 = ip[sh + ST_CONTROL_STATES]
+    for c in range(ip[sh + ST_CONTROLS]):
+        jac[i0 + c, i0 + c] = -1.0 / f[ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE + CT_TIME_CONSTANT]
     gz[iq + SQ_W_PV], gzd[iq + SQ_W_PV] = wz, wzd
     gz[iq + SQ_Q_IN], gzd[iq + SQ_Q_IN] = qz, 0.0
     gz[iq + SQ_W_GAS], gzd[iq + SQ_W_GAS] = fz * zdot, force
@@ -1023,6 +1087,26 @@ def update_jenkins(z, f, ip, hist):
     update_strut_jenkins(z, f, ip, strut_header(ip, 0), hist)
 
 
+@compiled(inline="always")
+def control_signal(s, c, t, y, f, ip, sh):
+    r"""Switching signal :math:`w_{bb} v_b^2 + w_{bw} v_b v_w + w_{ww} v_w^2` [m^2/s^2] of controller ``c`` of strut ``s``
+    (:mod:`airspring.physics.control`), from the body and wheel velocities the mechanics measures."""
+    vb, vw = mech.velocities(s, t, y, f, ip)
+    o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
+    return f[o + CT_W_BB] * vb * vb + f[o + CT_W_BW] * vb * vw + f[o + CT_W_WW] * vw * vw
+
+
+@compiled(inline="always")
+def control_rhs(s, t, y, f, ip, sh, dydt):
+    r"""The controlled valves' areas: :math:`\dot A = (A_{cmd} - A)/\tau`, :math:`A_{cmd} = A_{on}` while the signal
+    (:func:`control_signal`) is positive, else :math:`A_{off}`."""
+    i0 = ip[sh + ST_CONTROL_STATES]
+    for c in range(ip[sh + ST_CONTROLS]):
+        o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
+        cmd = f[o + CT_ON_AREA] if control_signal(s, c, t, y, f, ip, sh) > 0.0 else f[o + CT_OFF_AREA]
+        dydt[i0 + c] = (cmd - y[i0 + c]) / f[o + CT_TIME_CONSTANT]
+
+
 # -- the system: every strut on the mechanics ---------------------------------------------------------------------
 
 @compiled(inline="always")
@@ -1051,6 +1135,7 @@ def system_rhs(t, y, P, hist, dydt):
         iq = ip[sh + ST_QUADRATURES]
         dydt[iq + SQ_W_GAS] = fg * zdot
         dydt[iq + SQ_W_ELEMENTS] = fe * zdot
+        control_rhs(s, t, y, f, ip, sh, dydt)
     mech.finish(t, y, f, ip, dydt)
 
 
@@ -1258,16 +1343,23 @@ def switch_count(ip):
 def switch_floors(P, rtol, atol, floor):
     """Below these magnitudes at both ends of a step a sign change of :func:`system_switches` is noise
     (a motion that has died out, equal pressures at rest): ten times the relative tolerance, and for
-    a strut's :math:`\\dot z` ten times the mechanics' ``turning_floor`` (the absolute tolerance of its first velocity)."""
+    a strut's :math:`\\dot z` ten times the mechanics' ``turning_floor`` (the absolute tolerance of its first velocity),
+    for a controller's signal (a product of two velocities) ten times that tolerance times the velocity's scale
+    (the tolerance over ``rtol``): a switch the integrator passed over unseen would change the area's rate
+    within a step whose stages do not see it."""
     f, ip = P.f, P.i
     for k in range(len(floor)):
         floor[k] = 10.0 * rtol
     if ip[SYS_MECH_STATES] == ip[SYS_N_DYNAMIC]:
         return
     for s in range(ip[SYS_STRUTS]):
-        j = ip[strut_header(ip, s) + ST_FRICTION_SWITCHES]
+        sh = strut_header(ip, s)
+        j = ip[sh + ST_FRICTION_SWITCHES]
         if j >= 0:
             floor[j] = 10.0 * mech.turning_floor(s, atol, f, ip)
+        v = mech.turning_floor(s, atol, f, ip)
+        for c in range(ip[sh + ST_CONTROLS]):
+            floor[ip[sh + ST_CONTROL_SWITCHES] + c] = 10.0 * v * v / rtol
 
 
 @compiled(inline="always")
@@ -1315,7 +1407,8 @@ def system_switches(t, y, P, hist, g):
     start): :math:`\dot z` [m/s] where the mechanics has states (the compression turns, and a slipping
     element sticks again; the exact update of the histories needs a monotone compression within a step:
     on the rig the turning points of the excitation are steps' stops already, so 1 there), then per
-    element :math:`1 - |f_0 + k(z - z_0)|/F_s` (it starts to slip).
+    element :math:`1 - |f_0 + k(z - z_0)|/F_s` (it starts to slip). Then per controller its signal
+    :func:`control_signal` [m^2/s^2]: its command switches where it changes sign.
     """
     f, ip = P.f, P.i
     moving = ip[SYS_MECH_STATES] != ip[SYS_N_DYNAMIC]
@@ -1323,6 +1416,9 @@ def system_switches(t, y, P, hist, g):
         sh = strut_header(ip, s)
         z, zdot = mech.compression(s, t, y, f, ip)
         _valve_switches(y, z, f, ip, sh, g)
+        jc = ip[sh + ST_CONTROL_SWITCHES]
+        for c in range(ip[sh + ST_CONTROLS]):
+            g[jc + c] = control_signal(s, c, t, y, f, ip, sh)
         j = ip[sh + ST_FRICTION_SWITCHES]
         if j < 0:
             continue
@@ -1352,31 +1448,35 @@ def output_count(P: KernelParams) -> int:
     return int(P.i[SYS_MECH_OUTPUTS]) + int(own)
 
 
-def n_outputs(n: int, mode: int = PRESCRIBED) -> int:
+def n_outputs(n: int, mode: int = PRESCRIBED, nc: int = 0) -> int:
     """Columns of a :func:`system_output` row of a one-strut system: the fixed ones, p, T and the wall's T per
-    chamber, the mechanics' outputs."""
-    return len(OUTPUT_FIXED) + 3 * n + len(_mechanics.spec(mode).outputs)
+    chamber, area and command per controlled valve (``nc``), the mechanics' outputs."""
+    return len(OUTPUT_FIXED) + 3 * n + 2 * nc + len(_mechanics.spec(mode).outputs)
 
 
-def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED) -> dict:
+def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED, nc: int = 0) -> dict:
     """The columns of :func:`system_output` rows of a one-strut system by name: z, force, force_gas,
     force_elements [SI], pressure, temperature and wall_temperature (one column per chamber; the ambient where
     the wall is held there); zdot as well; then the outputs of the mechanics (e.g. ``body``, ``tire_force`` of
-    the quarter car) under their names."""
+    the quarter car) under their names; ``valve_area`` and ``valve_command`` [m^2] (one column per controlled valve,
+    ``nc``)."""
     k = len(OUTPUT_FIXED)
     fields = {name: out[:, j] for j, name in enumerate(OUTPUT_FIXED)}
     fields["pressure"] = out[:, k:k + n]
     fields["temperature"] = out[:, k + n:k + 2 * n]
     fields["wall_temperature"] = out[:, k + 2 * n:k + 3 * n]
+    fields["valve_area"] = out[:, k + 3 * n:k + 3 * n + nc]
+    fields["valve_command"] = out[:, k + 3 * n + nc:k + 3 * n + 2 * nc]
     for j, name in enumerate(_mechanics.spec(mode).outputs):
-        fields[name] = out[:, k + 3 * n + j]
+        fields[name] = out[:, k + 3 * n + 2 * nc + j]
     return fields
 
 
 @compiled(kernel=True)
 def system_output(t, y, P, hist, row):
     """Output row: per strut z [m], zdot [m/s], F, F_gas, F_elements [N], p_1..p_n [Pa], T_1..T_n [K], the walls'
-    T_W,1..T_W,n [K] (:data:`~airspring.numerics.blocks.STRUT_OUTPUT`); then the mechanics' outputs."""
+    T_W,1..T_W,n [K] (:data:`~airspring.numerics.blocks.STRUT_OUTPUT`), its controlled valves' areas and commands
+    [m^2]; then the mechanics' outputs."""
     f, ip = P.f, P.i
     for s in range(ip[SYS_STRUTS]):
         sh = strut_header(ip, s)
@@ -1393,4 +1493,10 @@ def system_output(t, y, P, hist, row):
             row[k + SO_PRESSURE + r] = chamber_pressure(y, f, ip, sh, r, z)
             row[k + SO_PRESSURE + n + r] = chamber_temperature(y, ip, sh, r, cv)
             row[k + SO_PRESSURE + 2 * n + r] = wall_temperature(y, f, ip, sh, r)
+        nc, i0 = ip[sh + ST_CONTROLS], ip[sh + ST_CONTROL_STATES]
+        for c in range(nc):
+            o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
+            row[k + SO_PRESSURE + 3 * n + c] = y[i0 + c]
+            on = control_signal(s, c, t, y, f, ip, sh) > 0.0
+            row[k + SO_PRESSURE + 3 * n + nc + c] = f[o + CT_ON_AREA] if on else f[o + CT_OFF_AREA]
     mech.output(t, y, f, ip, row, ip[SYS_MECH_OUTPUTS])

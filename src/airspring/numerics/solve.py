@@ -40,13 +40,14 @@ class Stats:
 
 def rest_state(model, P: KernelParams) -> np.ndarray:
     """State at rest: every chamber at p0, T0 at z = 0 (mass), same mass and T0 at any offset; no stress in the bellows,
-    heat-law states zero (no boundary layer) and walls that store heat at T0."""
+    heat-law states zero (no boundary layer), walls that store heat at T0 and controlled valves at their off area."""
     lay = P.layout
     y = np.zeros(lay["size"])
     m = model.initial_masses()
     y[lay["mass"]] = m
     y[lay["energy"]] = m * model.gas.cv * model.initial_temperature
     y[lay["wall"]] = model.initial_temperature       # walls that store heat start at the gas's temperature
+    y[lay["control"]] = [c.off_area for c in model.controls]     # controlled valves at their off area
     return y
 
 
@@ -58,7 +59,7 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     so that their absolute tolerance matches the precision of the total force. Mechanical
     states as the mechanics declares them (:meth:`~airspring.numerics.mechanics.MechanicsSpec.scales`):
     positions ``length_scale``, velocities that at 10 Hz. Heat-law states and wall temperatures [K]: the
-    initial temperature. Quadratures: the internal energy.
+    initial temperature. Controlled valve areas: the larger of their on and off areas. Quadratures: the internal energy.
     """
     lay = P.layout
     s = np.empty(lay["size"])
@@ -70,6 +71,7 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     s[lay["maxwell"]] = max(abs(model.static_force(0.0)), branches, 1.0)
     s[lay["heat"]] = model.initial_temperature         # temperatures [K]
     s[lay["wall"]] = model.initial_temperature
+    s[lay["control"]] = [max(c.on_area, c.off_area) for c in model.controls]   # valve areas [m^2]
     s[lay["mechanics"]] = P.mechanics.scales(length_scale)   # positions [m], velocities [m/s]
     s[lay["n_dynamic"]:] = u.sum()
     return s

@@ -2,7 +2,8 @@ r"""Design variables: configuration values named by a path, with bounds in units
 
 A path names one quantity of a configuration (the dict of a TOML file), as error messages
 name it: ``valve[0].area``, ``chamber[lower].volume`` (an array of tables indexed by position
-or by ``name``), ``element[1].slip_force``, ``vehicle.tire_damping``, ``heat_transfer.coefficient``;
+or by ``name``), ``element[1].slip_force``, ``control.on_area`` (a valve controller's),
+``vehicle.tire_damping``, ``heat_transfer.coefficient``;
 in a full car ``front.valve[0].area`` or ``rear.chamber[lower].volume`` (that axle's LFD configuration,
 read in: :func:`~airspring.vehicle.config.inline_lfds`) and ``vehicle.front.tire_damping``.
 :func:`parse_vary` reads ``PATH=LOW:HIGH`` with units (``valve[0].area=1mm^2:20mm^2``) into a
@@ -79,8 +80,11 @@ def unit_of(path: str) -> str:
         segments = segments[1:]          # a full car's axle: a path in its LFD's configuration
     if segments[0][0] == "vehicle" and key in VEHICLE_UNITS:
         return VEHICLE_UNITS[key]
-    # the format's unit table: the sections' keys and those of every registered kind
+    # the format's unit table: the sections' keys and those of every registered kind (controllers' too)
+    from ..physics.control import CONTROL_KINDS
     units = {**_EXTRA_UNITS, **quantity_units()}
+    if segments[0][0] == "control":
+        units.update((k, u) for cls in CONTROL_KINDS.values() for k, u in cls.units.items() if k != "valve")
     if key not in units:
         raise ConfigError(f"not a quantity of the configuration{did_you_mean(key, units)}", key=str(path))
     return units[key]
@@ -108,6 +112,7 @@ def _allowed_keys(table: dict, section: str, full: str = "") -> list[str]:
     """Keys the table holds or may hold: its own, its section's defaults, its kind's fields (``full``: a full
     car's ``"body"`` or ``"axle"`` table, whose keys are :data:`~airspring.vehicle.parameters.FULL_CAR` and
     :data:`~airspring.vehicle.parameters.AXLE`)."""
+    from ..physics.control import CONTROL_KINDS
     from ..physics.elements import ELEMENT_KINDS
     from ..physics.valves import VALVE_KINDS
     keys = list(table)
@@ -115,7 +120,7 @@ def _allowed_keys(table: dict, section: str, full: str = "") -> list[str]:
         return list(dict.fromkeys(keys + [p.key for p in (parameters.FULL_CAR if full == "body" else
                                                           parameters.AXLE)]))
     keys += list(_SECTION_KEYS.get(section, ()))
-    registries: dict[str, dict] = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS}
+    registries: dict[str, dict] = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS, "control": CONTROL_KINDS}
     registry = registries.get(section)
     if registry and table.get("kind") in registry:
         keys += [f.name for f in dataclasses.fields(registry[table["kind"]]) if f.name != "between"]

@@ -131,6 +131,13 @@ class RideResult:
     temperature, wall_temperature : ndarray, optional
         Mean gas and wall temperature [K] per output instant and chamber (the wall: the ambient where it is
         held there).
+    valve_area, valve_command : ndarray, optional
+        Area and commanded area [m^2] of each controlled valve per output instant (one column per controller of
+        the LFD, :mod:`airspring.physics.control`).
+    controlled_valves : tuple of int
+        The indices of the valves those columns belong to.
+    body_velocity, wheel_velocity : ndarray, optional
+        [m/s], upward positive (what a valve controller measures).
     """
 
     time: np.ndarray = field(repr=False)
@@ -150,6 +157,11 @@ class RideResult:
     seconds: float = 0.0
     temperature: np.ndarray | None = field(default=None, repr=False)
     wall_temperature: np.ndarray | None = field(default=None, repr=False)
+    valve_area: np.ndarray | None = field(default=None, repr=False)
+    valve_command: np.ndarray | None = field(default=None, repr=False)
+    controlled_valves: tuple = ()
+    body_velocity: np.ndarray | None = field(default=None, repr=False)
+    wheel_velocity: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def fs(self) -> float:
@@ -157,12 +169,17 @@ class RideResult:
         return float((len(self.time) - 1) / (self.time[-1] - self.time[0]))
 
     def to_pandas(self):
-        """``time_s, road_mm, body_mm, wheel_mm, stroke_mm, body_accel_m_s2, wheel_load_n, tire_contact``."""
+        """``time_s, road_mm, body_mm, wheel_mm, stroke_mm, body_accel_m_s2, wheel_load_n, tire_contact``, then per
+        controlled valve ``k`` its area and commanded area ``valve<k>_area_mm2``, ``valve<k>_command_mm2``."""
         import pandas as pd
-        return pd.DataFrame({"time_s": self.time, "road_mm": self.road * 1e3, "body_mm": self.body * 1e3,
-                             "wheel_mm": self.wheel * 1e3, "stroke_mm": self.stroke * 1e3,
-                             "body_accel_m_s2": self.body_accel, "wheel_load_n": self.wheel_load,
-                             "tire_contact": self.tire_contact.astype(int)})
+        cols = {"time_s": self.time, "road_mm": self.road * 1e3, "body_mm": self.body * 1e3,
+                "wheel_mm": self.wheel * 1e3, "stroke_mm": self.stroke * 1e3,
+                "body_accel_m_s2": self.body_accel, "wheel_load_n": self.wheel_load,
+                "tire_contact": self.tire_contact.astype(int)}
+        for j, k in enumerate(self.controlled_valves):
+            cols[f"valve{k}_area_mm2"] = self.valve_area[:, j] * 1e6
+            cols[f"valve{k}_command_mm2"] = self.valve_command[:, j] * 1e6
+        return pd.DataFrame(cols)
 
     def summary(self) -> dict:
         r"""Comfort and road holding of the ride, with the integrator's effort.
@@ -362,14 +379,17 @@ def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | No
         bar.close()
     secs = _time.perf_counter() - t0
     n = len(t_out) if stopped is None else stopped[1]
-    cols = output_fields(out[:n], P.n, P.mode)
+    cols = output_fields(out[:n], P.n, P.mode, P.n_control)
     result = None if n < 2 else RideResult(
         time=t_out[:n], road=cols["road"], body=cols["body"], wheel=cols["wheel"],
         stroke=cols["z"] - z_eq, body_accel=cols["body_accel"], wheel_load=cols["tire_force"],
         tire_contact=cols["tire_contact"] > 0.5, static_wheel_load=car.static_wheel_load,
         speed=float(speed), energy=_energy(car, lay, y0, y, cols, z_eq), steps=stats.accepted,
         rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs,
-        temperature=cols["temperature"], wall_temperature=cols["wall_temperature"])
+        temperature=cols["temperature"], wall_temperature=cols["wall_temperature"],
+        valve_area=cols["valve_area"], valve_command=cols["valve_command"],
+        controlled_valves=tuple(c.valve for c in car.lfd.controls), body_velocity=cols["body_velocity"],
+        wheel_velocity=cols["wheel_velocity"])
     if stopped is not None:
         raise _stopped(car, stopped, cols, z_eq, t_end, result)
     assert result is not None     # not stopped: every one of the >= 2 instants of t_out (checked above) is computed
@@ -513,7 +533,7 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
             break
         hist = h_end
         sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, sh.x, stats, origin)
-    cols = output_fields(sh.out, P.n, P.mode)
+    cols = output_fields(sh.out, P.n, P.mode, P.n_control)
     g = car.static_wheel_load
     fb, fw = first_harmonic(cols["body"]), first_harmonic(cols["wheel"])
     fz = first_harmonic(cols["z"])

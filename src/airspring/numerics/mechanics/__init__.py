@@ -29,7 +29,9 @@ mechanics is one module of this package that declares, in one place,
   both or neither, with ``own_jacobian(t, y, f, ip, jac)`` and ``own_time_partial(t, y, f, ip, fx)``
   (what its rows depend on other than through the struts' forces; default nothing), and
   ``turning_floor(s, atol, f, ip)`` (the noise of :math:`\dot z_s`, default the absolute tolerance
-  of its second state). The kernels then form the mechanical columns and :math:`\partial f/\partial t`
+  of its second state), and ``velocities(s, t, y, f, ip)`` (the measured body and wheel velocities
+  :math:`(v_b, v_w)` [m/s], upward positive, at strut ``s``: what a valve controller switches on,
+  :mod:`airspring.physics.control`; a mechanics without it refuses a controller). The kernels then form the mechanical columns and :math:`\partial f/\partial t`
   by the chain rule from each strut's partials by its z and zdot
   (:func:`airspring.numerics.kernels.system_jacobian`); without them its columns and
   :math:`\partial f/\partial t` are differenced. The defaults are in ``_defaults.py``.
@@ -63,10 +65,11 @@ FUNCTIONS = {"compression": "s, t, y, f, ip", "rhs": "t, y, f, ip, dydt", "add_f
              "force_rate": "s, dFdt, f, ip, fx", "signs": "t, y, f, ip, sgn", "output": "t, y, f, ip, row, k",
              "analytic": "ip", "compression_gradient": "s, k, t, y, f, ip", "compression_rate": "s, t, y, f, ip",
              "own_jacobian": "t, y, f, ip, jac", "own_time_partial": "t, y, f, ip, fx",
-             "turning_floor": "s, atol, f, ip"}
+             "turning_floor": "s, atol, f, ip", "velocities": "s, t, y, f, ip"}
 #: entry points a mechanics module may leave out: the default is in ``_defaults`` (``analytic`` is generated:
 #: whether the module gives ``compression_gradient``)
-OPTIONAL = ("compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor")
+OPTIONAL = ("compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor",
+            "velocities")
 VELOCITY_SCALE_FREQUENCY = 10.0   # [Hz]: a velocity's scale is that of a motion of the length scale at 10 Hz
 
 

@@ -7,7 +7,8 @@ without ``compression_gradient`` and ``compression_rate`` has its Jacobian colum
 from ..._jit import compiled
 from ..header import mechanics_offsets
 
-__all__ = ["compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor"]
+__all__ = ["compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor",
+           "velocities"]
 
 
 @compiled(inline="always")
@@ -40,3 +41,10 @@ def turning_floor(s, atol, f, ip):
     tolerance of the mechanics' second state (its first velocity)."""
     im, _, _, _ = mechanics_offsets(ip)
     return atol[im + 1]
+
+
+@compiled(inline="always")
+def velocities(s, t, y, f, ip):
+    """Not given: no body and wheel velocities (:func:`~airspring.numerics.kernels.pack_system` refuses a
+    valve controller on such a mechanics)."""
+    return 0.0, 0.0

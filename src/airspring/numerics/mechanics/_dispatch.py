@@ -8,7 +8,7 @@ from . import mass_on_base
 from . import quarter_car
 from . import multibody
 
-__all__ = ["compression", "rhs", "add_force", "finish", "force_partial", "force_rate", "signs", "output", "analytic", "compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor"]
+__all__ = ["compression", "rhs", "add_force", "finish", "force_partial", "force_rate", "signs", "output", "analytic", "compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor", "velocities"]
 
 
 @compiled(inline="always")
@@ -177,3 +177,15 @@ def turning_floor(s, atol, f, ip):
     if mode == 3:
         return multibody.turning_floor(s, atol, f, ip)
     return _defaults.turning_floor(s, atol, f, ip)
+
+
+@compiled(inline="always")
+def velocities(s, t, y, f, ip):
+    mode = ip[SYS_MODE]
+    if mode == 1:
+        return _defaults.velocities(s, t, y, f, ip)
+    if mode == 2:
+        return quarter_car.velocities(s, t, y, f, ip)
+    if mode == 3:
+        return _defaults.velocities(s, t, y, f, ip)
+    return _defaults.velocities(s, t, y, f, ip)

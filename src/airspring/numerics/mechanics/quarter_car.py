@@ -32,7 +32,7 @@ from ..blocks import STRUT_OUTPUT
 from ..header import excitation, excitation_acceleration, mechanics_offsets, strut_output
 
 __all__ = ["NAME", "CODE", "STATES", "FLOATS", "DEFAULTS", "QUADRATURES", "OUTPUTS", "STRUTS", "validate",
-           "tire_force"]
+           "tire_force", "velocities"]
 
 NAME = "quarter_car"
 CODE = 2
@@ -207,3 +207,10 @@ def own_time_partial(t, y, f, ip, fx):
     fx[im + WHEEL_V] += dft / f[fo + WHEEL_MASS]
     fx[iq + W_ROAD] += dft * udot + ft * uacc
     fx[iq + W_TIRE] += dft * (udot - y[im + WHEEL_V]) + ft * uacc
+
+
+@compiled(inline="always")
+def velocities(s, t, y, f, ip):
+    """The body's and the wheel's velocities :math:`(v_b, v_w)` [m/s], upward positive (a valve controller's input)."""
+    im, _, _, _ = mechanics_offsets(ip)
+    return y[im + BODY_V], y[im + WHEEL_V]

@@ -1,0 +1,163 @@
+r"""Semi-active control of a valve: a controller drives an orifice valve's area from measured velocities.
+
+A controller (a frozen dataclass subclass of :class:`Controller`, registered in :data:`CONTROL_KINDS` with
+:func:`register_control_kind`) drives the area :math:`A` [m^2] of one orifice valve of an LFD through a
+first-order actuator lag,
+
+.. math:: \dot A = (A_{cmd} - A)/\tau, \qquad A_{cmd} = \begin{cases} A_{on} & s > 0 \\ A_{off} & s \le 0 \end{cases}
+
+switched by a signal :math:`s` of the body and wheel velocities :math:`v_b`, :math:`v_w` [m/s] (upward
+positive) that the mechanics measures. Compiled code cannot dispatch on a class registered from outside,
+so a kind maps itself onto the one signal the kernels know, a quadratic form
+
+.. math:: s = w_{bb} v_b^2 + w_{bw} v_b v_w + w_{ww} v_w^2
+
+(:meth:`Controller.weights`): on/off skyhook :math:`s = v_b (v_b - v_w)` (on while the body moves
+away from the relative motion's damping force: Karnopp's switching law), on/off groundhook
+:math:`s = -v_w (v_b - v_w)` (on while :math:`v_w (v_b - v_w) < 0`), and the hybrid
+:math:`s = \alpha s_{sky} + (1 - \alpha) s_{ground}`. Between two sign changes of :math:`s` the area
+relaxes exactly as :math:`A(t) = A_{cmd} + (A_0 - A_{cmd}) e^{-t/\tau}`; the integrator lands its steps
+on the sign changes (the controller's switching functions).
+
+References
+----------
+.. [1] D. Karnopp, M. J. Crosby, R. A. Harwood, "Vibration control using semi-active force generators",
+   J. Eng. Ind. 96 (1974), pp. 619-626.
+.. [2] M. Valasek et al., "Extended ground-hook -- new concept of semi-active control of truck's
+   suspension", Vehicle System Dynamics 27 (1997), pp. 289-303.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from .kinds import add_kind, check_kind
+
+__all__ = ["Controller", "Skyhook", "Groundhook", "Hybrid", "CONTROL_KINDS", "register_control_kind",
+           "unregister_control_kind", "switching_signal"]
+
+
+def _positive(key: str, value) -> float:
+    value = float(value)
+    if not (math.isfinite(value) and value > 0.0):
+        raise ValueError(f"control {key} = {value}: expected a positive finite value (SI)")
+    return value
+
+
+@dataclass(frozen=True)
+class Controller:
+    """Base of the controller kinds: drives the area of valve ``valve`` (its index in the LFD).
+
+    Parameters
+    ----------
+    valve : int
+        Index of the orifice valve it drives (0-based, in the LFD's valve order).
+    on_area : float
+        :math:`A_{on}` [m^2], the command while the signal is positive.
+    off_area : float
+        :math:`A_{off}` [m^2], the command otherwise (and the area at static equilibrium).
+    time_constant : float
+        :math:`\\tau` [s] of the actuator's first-order lag.
+    """
+
+    valve: int = 0
+    on_area: float = 0.0
+    off_area: float = 0.0
+    time_constant: float = 0.01
+    kind: ClassVar[str] = ""
+    units: ClassVar[dict] = {"valve": "", "on_area": "m^2", "off_area": "m^2", "time_constant": "s"}
+    optional: ClassVar[tuple] = ()
+
+    def __post_init__(self):
+        if isinstance(self.valve, bool) or not isinstance(self.valve, int) or self.valve < 0:
+            raise ValueError(f"control valve = {self.valve!r}: expected the index of an orifice valve (an integer "
+                             ">= 0)")
+        for key in ("on_area", "off_area", "time_constant"):
+            object.__setattr__(self, key, _positive(key, getattr(self, key)))
+
+    def weights(self) -> tuple:
+        """:math:`(w_{bb}, w_{bw}, w_{ww})` of the switching signal (module docstring)."""
+        raise NotImplementedError
+
+    def command(self, v_body: float, v_wheel: float) -> float:
+        """The commanded area [m^2] at the body and wheel velocities [m/s]."""
+        return self.on_area if switching_signal(self.weights(), v_body, v_wheel) > 0.0 else self.off_area
+
+
+def switching_signal(weights, v_body: float, v_wheel: float) -> float:
+    r""":math:`s = w_{bb} v_b^2 + w_{bw} v_b v_w + w_{ww} v_w^2` [m^2/s^2]."""
+    wbb, wbw, www = weights
+    return wbb * v_body * v_body + wbw * v_body * v_wheel + www * v_wheel * v_wheel
+
+
+@dataclass(frozen=True)
+class Skyhook(Controller):
+    r"""On/off skyhook: on while :math:`v_b (v_b - v_w) > 0`."""
+
+    kind: ClassVar[str] = "skyhook"
+
+    def weights(self):
+        return (1.0, -1.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Groundhook(Controller):
+    r"""On/off groundhook: on while :math:`v_w (v_b - v_w) < 0`."""
+
+    kind: ClassVar[str] = "groundhook"
+
+    def weights(self):
+        return (0.0, -1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class Hybrid(Controller):
+    r"""Hybrid: on while :math:`\alpha\,v_b (v_b - v_w) - (1 - \alpha)\,v_w (v_b - v_w) > 0`.
+
+    Parameters
+    ----------
+    weight : float
+        :math:`\alpha` in [0, 1]: 1 is the skyhook, 0 the groundhook (default 0.5).
+    """
+
+    weight: float = 0.5
+    kind: ClassVar[str] = "hybrid"
+    units: ClassVar[dict] = {**Controller.units, "weight": ""}
+    optional: ClassVar[tuple] = ("weight",)
+
+    def __post_init__(self):
+        super().__post_init__()
+        if not (math.isfinite(float(self.weight)) and 0.0 <= float(self.weight) <= 1.0):
+            raise ValueError(f"control weight = {self.weight}: expected a number in [0, 1] (1: skyhook, 0: groundhook)")
+        object.__setattr__(self, "weight", float(self.weight))
+
+    def weights(self):
+        a = self.weight
+        return (a, -1.0, 1.0 - a)
+
+
+#: Registry: configuration ``kind`` -> controller class (:func:`register_control_kind`).
+CONTROL_KINDS: dict[str, type[Controller]] = {}
+
+
+def register_control_kind(cls: type[Controller], replace: bool = False) -> type[Controller]:
+    """Register a controller kind under ``cls.kind`` (usable as a class decorator); returns ``cls``.
+
+    A kind is a dataclass subclass of :class:`Controller` with a ``kind`` name, a unit in ``units`` for
+    every field and :meth:`Controller.weights`; a name another class holds is refused unless ``replace``.
+    """
+    check_kind(cls, Controller, "control")
+    if cls.weights is Controller.weights:
+        raise TypeError(f"control kind {cls.kind!r}: expected a weights() method (the switching signal's weights)")
+    add_kind(CONTROL_KINDS, cls, "control", replace)
+    return cls
+
+
+def unregister_control_kind(kind: str) -> None:
+    """Remove a kind registered with :func:`register_control_kind`."""
+    CONTROL_KINDS.pop(kind, None)
+
+
+for _cls in (Skyhook, Groundhook, Hybrid):
+    register_control_kind(_cls)
