@@ -128,34 +128,38 @@ def test_a_short_time_constant_follows_the_command(car, road):
     assert 0.2 < np.mean(cmd == on) < 0.8         # the skyhook switches back and forth on a road
 
 
-def test_the_switches_land_on_the_sign_changes_of_the_signal(car):
-    """An independent reconstruction: the skyhook signal v_b (v_b - v_w) from the measured velocities at 20 kHz,
-    its sign changes located by linear interpolation (error ~ dt^2), and the area integrated in closed form
-    between them, A_{k+1} = A_cmd + (A_k - A_cmd) exp(-dt_k/tau), gives the engine's area to 1e-3 of the span
-    (rms; 1e-2 at worst, by a switch within a sample of another): a switch misplaced by 1 % of tau (0.1 ms)
-    would cost some 1 % of the span."""
+def test_the_lag_is_exact_between_switches_and_the_switches_land_on_the_signal(car):
+    """From the output at 20 kHz (the engine's measured velocities and its area state), independently of the
+    engine's switching functions:
+
+    * between two samples with the same command the area follows the lag's closed form,
+      A(t + dt) = A_cmd + (A(t) - A_cmd) exp(-dt/tau), to 1e-6 of the span (the integrator's tolerance;
+      measured in 99.97 % of the pairs, asserted 99.9 %);
+    * across a sign change of the signal v_b (v_b - v_w) (located between the samples by linear
+      interpolation, error ~ dt^2) the area's kink, inferred from the closed form on both sides, sits within
+      1 us of the zero in 90 % of the switches (measured median 0.07 us, 90th percentile 0.22 us; a switch
+      misplaced by a step of 1 ms would show as 1000 us). The exceptions are a pulse of the signal shorter
+      than a step (0.35 ms, at a body velocity of 1e-4 m/s) that the integrator passes over: its switching
+      functions see sign changes at the steps' ends only."""
     tau, on, off = 0.01, 1.5e-6, 40e-6
     road = asp.iso8608("B", 20.0, seed=5)
     r = asp.ride(_controlled(car, Skyhook(valve=0, on_area=on, off_area=off, time_constant=tau)), road,
                  speed=60 / 3.6, fs=20000.0)
-    t, vb = r.time, r.body_velocity
+    t, a, vb = r.time, r.valve_area[:, 0], r.body_velocity
     s = vb * (vb - r.wheel_velocity)
     cmd = np.where(s > 0, on, off)
-    times, cmds = [0.0], [off]
-    for k in np.nonzero(cmd[1:] != cmd[:-1])[0]:
-        times.append(t[k] + s[k] / (s[k] - s[k + 1]) * (t[k + 1] - t[k]))
-        cmds.append(cmd[k + 1])
-    area = np.empty_like(t)
-    a0, j = off, 0
-    for i, ti in enumerate(t):
-        while j + 1 < len(times) and times[j + 1] <= ti:
-            a0 = cmds[j] + (a0 - cmds[j]) * np.exp(-(times[j + 1] - times[j]) / tau)
-            j += 1
-        area[i] = cmds[j] + (a0 - cmds[j]) * np.exp(-(ti - times[j]) / tau)
-    assert len(times) > 20                       # it switches many times on the road
-    err = area - r.valve_area[:, 0]
-    assert np.max(np.abs(err)) < 1e-2 * (off - on)
-    assert np.sqrt(np.mean(err ** 2)) < 1e-3 * (off - on)
+    np.testing.assert_array_equal(cmd, r.valve_command[:, 0])
+    flip = cmd[1:] != cmd[:-1]
+    assert flip.sum() > 20                        # it switches many times on the road
+    lag = cmd[:-1] + (a[:-1] - cmd[:-1]) * np.exp(-np.diff(t) / tau)
+    assert np.mean(np.abs(a[1:] - lag)[~flip] < 1e-6 * (off - on)) > 0.999
+    miss = []
+    for k in np.nonzero(flip)[0]:
+        ts = t[k] + s[k] / (s[k] - s[k + 1]) * (t[k + 1] - t[k])
+        a_s = cmd[k] + (a[k] - cmd[k]) * np.exp(-(ts - t[k]) / tau)
+        a1 = cmd[k + 1] + (a_s - cmd[k + 1]) * np.exp(-(t[k + 1] - ts) / tau)
+        miss.append((a[k + 1] - a1) * tau / (cmd[k + 1] - cmd[k]))   # dA = (A_new - A_old)/tau * shift
+    assert np.percentile(np.abs(miss), 90) < 1e-6
 
 
 def test_the_jacobian_of_the_area_state_matches_finite_differences():
