@@ -268,3 +268,19 @@ def test_the_ride_csv_carries_the_valve_area(cli, tmp_path, road_csv):
     assert {"valve0_area_mm2", "valve0_command_mm2"} <= set(df.columns)
     assert df["valve0_area_mm2"].between(1.5 - 1e-9, 40 + 1e-9).all()
     assert set(np.round(df["valve0_command_mm2"], 9)) == {1.5, 40.0}
+
+
+def test_the_design_search_varies_the_controller(cli, tmp_path, road_csv):
+    """``--vary control.on_area=...`` reaches the controller: the evaluated designs differ in their on area and
+    the best design's configuration carries its on area in the [control] table."""
+    out = tmp_path / "opt"
+    r = cli("vehicle", "optimize", _car_file(tmp_path, SKYHOOK), "--vary", "control.on_area=1mm^2:10mm^2", "--road",
+            road_csv, "--speed", "50", "--objective", "comfort", "--objective", "road_holding", "--population", "4",
+            "--generations", "1", "--workers", "1", "--out", out)
+    assert r.exit_code == 0, r.stderr
+    ev = pd.read_csv(out / "evaluations.csv")
+    assert ev["control.on_area_mm2"].iloc[1:].between(1.0, 10.0).all()     # design 0 is the start, 1.5 mm^2
+    assert ev["comfort_wk_rms_m_s2"].nunique() > 1                           # the on area changes the ride
+    best = asp.load_quarter_car(out / "best_comfort.toml").lfd.controls[0]
+    row = ev.loc[ev["comfort_wk_rms_m_s2"].idxmin()]
+    assert best.on_area * 1e6 == pytest.approx(row["control.on_area_mm2"], rel=1e-12)

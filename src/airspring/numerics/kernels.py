@@ -1458,15 +1458,16 @@ def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED, nc: int = 0) 
     """The columns of :func:`system_output` rows of a one-strut system by name: z, force, force_gas,
     force_elements [SI], pressure, temperature and wall_temperature (one column per chamber; the ambient where
     the wall is held there); zdot as well; then the outputs of the mechanics (e.g. ``body``, ``tire_force`` of
-    the quarter car) under their names; ``valve_area`` and ``valve_command`` [m^2] (one column per controlled valve,
-    ``nc``)."""
+    the quarter car) under their names; with ``nc`` controlled valves ``valve_area`` and ``valve_command`` [m^2]
+    (one column per controlled valve)."""
     k = len(OUTPUT_FIXED)
     fields = {name: out[:, j] for j, name in enumerate(OUTPUT_FIXED)}
     fields["pressure"] = out[:, k:k + n]
     fields["temperature"] = out[:, k + n:k + 2 * n]
     fields["wall_temperature"] = out[:, k + 2 * n:k + 3 * n]
-    fields["valve_area"] = out[:, k + 3 * n:k + 3 * n + nc]
-    fields["valve_command"] = out[:, k + 3 * n + nc:k + 3 * n + 2 * nc]
+    if nc:
+        fields["valve_area"] = out[:, k + 3 * n:k + 3 * n + nc]
+        fields["valve_command"] = out[:, k + 3 * n + nc:k + 3 * n + 2 * nc]
     for j, name in enumerate(_mechanics.spec(mode).outputs):
         fields[name] = out[:, k + 3 * n + 2 * nc + j]
     return fields

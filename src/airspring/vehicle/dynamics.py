@@ -387,7 +387,7 @@ def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | No
         speed=float(speed), energy=_energy(car, lay, y0, y, cols, z_eq), steps=stats.accepted,
         rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs,
         temperature=cols["temperature"], wall_temperature=cols["wall_temperature"],
-        valve_area=cols["valve_area"], valve_command=cols["valve_command"],
+        valve_area=cols.get("valve_area"), valve_command=cols.get("valve_command"),
         controlled_valves=tuple(c.valve for c in car.lfd.controls), body_velocity=cols["body_velocity"],
         wheel_velocity=cols["wheel_velocity"])
     if stopped is not None:
