@@ -385,6 +385,10 @@ def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) ->
     valves = table("Valves", ["#", "kind", "between", "parameters"],
                    [[k, v.kind, " - ".join(names[b] for b in v.between), _component_text(v)]
                     for k, v in enumerate(model.valves)]) if model.valves else Text("Valves: none")
+    controls = [table("Valve controllers (on a vehicle; the linear theory below is of the valves' own areas)",
+                      ["valve", "kind", "parameters"],
+                      [[c.valve, c.kind, _component_text(c, skip=("valve",))] for c in model.controls])] \
+        if getattr(model, "controls", ()) else []
     elements = table("Bellows elements", ["#", "kind", "parameters"],
                      [[k, e.kind, _component_text(e, skip=())] for k, e in enumerate(model.elements)]) \
         if model.elements else Text("Bellows elements: none")
@@ -405,7 +409,7 @@ def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) ->
     rows.append(["relaxation frequencies", ", ".join(num(f, 4) for f in lin["relaxation_frequencies"]) or "none",
                  "Hz", "linearized gas network (valves, wall heat)"])
     linear = table("Linear theory", ["quantity", "value", "unit", "note"], rows, right=(1,))
-    return [head, chambers, valves, elements, *_groups_text(lin), linear]
+    return [head, chambers, valves, *controls, elements, *_groups_text(lin), linear]
 
 
 def _groups_text(lin) -> list:
