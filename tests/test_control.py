@@ -284,3 +284,21 @@ def test_the_design_search_varies_the_controller(cli, tmp_path, road_csv):
     best = asp.load_quarter_car(out / "best_comfort.toml").lfd.controls[0]
     row = ev.loc[ev["comfort_wk_rms_m_s2"].idxmin()]
     assert best.on_area * 1e6 == pytest.approx(row["control.on_area_mm2"], rel=1e-12)
+
+
+def test_a_kind_needs_its_weights_and_valid_parameters():
+    """A kind without weights() is refused at registration; bad parameters at construction, naming the key."""
+    @dataclass(frozen=True)
+    class NoWeights(Controller):
+        kind: ClassVar[str] = "no_weights_test"
+    with pytest.raises(TypeError, match="weights"):
+        register_control_kind(NoWeights)
+    assert "no_weights_test" not in CONTROL_KINDS
+    with pytest.raises(ValueError, match="time_constant"):
+        Skyhook(valve=0, on_area=1e-6, off_area=2e-6, time_constant=0.0)
+    with pytest.raises(ValueError, match="weight"):
+        asp.Hybrid(valve=0, on_area=1e-6, off_area=2e-6, weight=1.5)
+    with pytest.raises(ValueError, match="orifice"):
+        car = asp.load_quarter_car(CAR)
+        car.lfd.replace(valves=(asp.LinearValve(between=(0, 1), conductance=1e-8),),
+                        controls=(Skyhook(valve=0, on_area=1e-6, off_area=2e-6),))

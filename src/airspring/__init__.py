@@ -42,6 +42,8 @@ _EXPORTS = {
     "register_element_kind": ".physics.elements",
     "HEAT_KINDS": ".physics.heat", "HeatTransfer": ".physics.heat", "ConstantHeatTransfer": ".physics.heat",
     "ConductionHeatTransfer": ".physics.heat", "Wall": ".physics.heat", "register_heat_kind": ".physics.heat",
+    "CONTROL_KINDS": ".physics.control", "Controller": ".physics.control", "Skyhook": ".physics.control",
+    "Groundhook": ".physics.control", "Hybrid": ".physics.control", "register_control_kind": ".physics.control",
     "Harmonic": ".excitation", "Hermite": ".excitation", "Sampled": ".excitation",
     "ConfigError": ".io.config", "build_model": ".io.config", "load_config": ".vehicle.config",
     "model_to_toml": ".io.config",
