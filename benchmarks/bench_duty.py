@@ -31,7 +31,7 @@ def main(argv=None) -> int:
     lfd = asp.load_config(ROOT / "examples" / "lfd_2chamber.toml")
     asp.duty(lfd, 3e-3, 3.0, 2.0)                                           # compile before timing
     road = asp.iso8608("C", 500.0, seed=1)
-    print(f"| case | CPU s | steps | final mean gas temperature degC | final wall degC | change |")
+    print("| case | CPU s | steps | final mean gas temperature degC | final wall degC | change |")
     print("|---|---|---|---|---|---|")
     r, t = _cpu(lambda: asp.duty(lfd, 3e-3, 3.0, seconds, every=10.0))
     print(f"| rig, reference LFD, 3 mm at 3 Hz, {args.minutes:g} min | {t:.2f} | {r.steps} | "

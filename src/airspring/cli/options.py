@@ -66,7 +66,7 @@ def load_model(config: Path, rig: bool = False):
     from ..io.errors import ConfigError
     from ..vehicle.config import load_config
     model = load_config(config)
-    if rig and getattr(model, "controls", ()):
+    if rig and model.controls:
         raise ConfigError(f"{config}: a valve controller switches on the body's and the wheel's velocities, which the "
                           "rig's prescribed stroke does not have; expected a vehicle command (airspring vehicle ride "
                           "or response) or no [control] table", key="control")
