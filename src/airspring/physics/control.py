@@ -81,12 +81,26 @@ class Controller:
         raise NotImplementedError
 
     def command(self, v_body: float, v_wheel: float) -> float:
-        """The commanded area [m^2] at the body and wheel velocities [m/s]."""
+        """The commanded area [m^2] at the body and wheel velocities.
+
+        Parameters
+        ----------
+        v_body, v_wheel : float
+            [m/s], upward positive.
+        """
         return self.on_area if switching_signal(self.weights(), v_body, v_wheel) > 0.0 else self.off_area
 
 
 def switching_signal(weights, v_body: float, v_wheel: float) -> float:
-    r""":math:`s = w_{bb} v_b^2 + w_{bw} v_b v_w + w_{ww} v_w^2` [m^2/s^2]."""
+    r""":math:`s = w_{bb} v_b^2 + w_{bw} v_b v_w + w_{ww} v_w^2` [m^2/s^2].
+
+    Parameters
+    ----------
+    weights : tuple of float
+        :math:`(w_{bb}, w_{bw}, w_{ww})` [-].
+    v_body, v_wheel : float
+        [m/s], upward positive.
+    """
     wbb, wbw, www = weights
     return wbb * v_body * v_body + wbw * v_body * v_wheel + www * v_wheel * v_wheel
 
@@ -146,6 +160,11 @@ def register_control_kind(cls: type[Controller], replace: bool = False) -> type[
 
     A kind is a dataclass subclass of :class:`Controller` with a ``kind`` name, a unit in ``units`` for
     every field and :meth:`Controller.weights`; a name another class holds is refused unless ``replace``.
+
+    Parameters
+    ----------
+    replace : bool
+        Whether ``cls`` (the kind's class) may take a name another class holds.
     """
     check_kind(cls, Controller, "control")
     if cls.weights is Controller.weights:
@@ -155,7 +174,13 @@ def register_control_kind(cls: type[Controller], replace: bool = False) -> type[
 
 
 def unregister_control_kind(kind: str) -> None:
-    """Remove a kind registered with :func:`register_control_kind`."""
+    """Remove a kind registered with :func:`register_control_kind`.
+
+    Parameters
+    ----------
+    kind : str
+        Its configuration name.
+    """
     CONTROL_KINDS.pop(kind, None)
 
 
