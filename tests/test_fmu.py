@@ -564,3 +564,12 @@ def test_fmu_attachment_inputs(model, tmp_path, fmi):
         assert np.abs(r["F"] - ref.force).max() < 1e-3 * np.ptp(ref.force)
         assert np.array_equal(r["F_top"], r["F"]) and np.array_equal(r["F_bottom"], -r["F"])
     assert np.abs(runs[0]["F"] - runs[1]["F"]).max() < 1e-9 * np.ptp(ref.force)
+
+
+def test_an_fmu_of_the_conduction_law_is_refused_naming_it(tmp_path, cli):
+    # the FMU's runtime loads no scipy (a C host), with which the conduction law's realization is fitted: refused
+    # before anything is written, one error line naming the kind
+    out = tmp_path / "c.fmu"
+    r = cli("fmu", "examples/lfd_2chamber_conduction.toml", "--out", out)
+    assert r.exit_code == 2 and r.stderr.count("error:") == 1 and "'conduction'" in r.stderr, r.stderr
+    assert not out.exists()

@@ -93,6 +93,10 @@ def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
         raise ValueError(f"fmi = {fmi}: expected one of {sorted(FMI_VERSIONS)} (FMI 2.0 or 3.0 co-simulation)")
     if inputs not in INPUT_KINDS:
         raise ValueError(f"inputs = {inputs!r}: expected one of {sorted(INPUT_KINDS)}")
+    other = sorted({model.heat_law(i).kind for i in range(model.n_chambers)} - {"constant"})
+    if other:     # the runtime loads no scipy (a C host): the conduction law's realization is fitted with it
+        raise ValueError(f"heat_transfer kind = {other[0]!r}: the FMU runs the constant heat-transfer law only; "
+                         f"expected kind = \"constant\" in the configuration of an FMU")
     version = FMI_VERSIONS[fmi]
     out = Path(out)
     if out.suffix != ".fmu":
