@@ -131,8 +131,19 @@ def load_config(config_path) -> dict:
         )
 
     return dict(
-        kappa=kappa, R=R, p_a=p_a, T_a=T_a, p0=p0, T0=T0, h=h,
-        names=names, V0=V0, A=A, AT=AT, AW=AW, valves=valves,
+        kappa=kappa,
+        R=R,
+        p_a=p_a,
+        T_a=T_a,
+        p0=p0,
+        T0=T0,
+        h=h,
+        names=names,
+        V0=V0,
+        A=A,
+        AT=AT,
+        AW=AW,
+        valves=valves,
     )
 
 
@@ -170,8 +181,7 @@ def make_rhs(cfg: dict, amplitude: float, frequency: float):
     for v in cfg["valves"]:
         pl = v["pi_lam"]
         valves.append(
-            (v["i"], v["j"], v["alpha"] * v["area"] * math.sqrt(2.0 / R), pl,
-             psi_isentropic(pl) / (1.0 - pl))
+            (v["i"], v["j"], v["alpha"] * v["area"] * math.sqrt(2.0 / R), pl, psi_isentropic(pl) / (1.0 - pl))
         )
 
     km1 = kappa - 1.0
@@ -285,8 +295,7 @@ def run_point(
     def one_period(y0, dense=False):
         nonlocal n_periods
         n_periods += 1
-        sol = solve_ivp(rhs, (0.0, period), y0, method="LSODA", rtol=rtol,
-                        atol=atol, dense_output=dense)
+        sol = solve_ivp(rhs, (0.0, period), y0, method="LSODA", rtol=rtol, atol=atol, dense_output=dense)
         if sol.status != 0:
             raise RuntimeError(f"integration failed: {sol.message}")
         return sol if dense else sol.y[:, -1]
@@ -429,13 +438,18 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--config", type=Path, default=None)
     ap.add_argument("--amplitudes-mm", type=float, nargs="+", default=[1.0, 2.0, 3.0])
-    ap.add_argument("--frequencies", type=float, nargs="+", default=None,
-                    help="explicit frequencies [Hz] (default: 41 log-spaced 0.01-100 Hz)")
-    ap.add_argument("--points", type=int, default=None,
-                    help="use N of the 41 sweep frequencies (evenly spread, ends included)")
+    ap.add_argument(
+        "--frequencies",
+        type=float,
+        nargs="+",
+        default=None,
+        help="explicit frequencies [Hz] (default: 41 log-spaced 0.01-100 Hz)",
+    )
+    ap.add_argument(
+        "--points", type=int, default=None, help="use N of the 41 sweep frequencies (evenly spread, ends included)"
+    )
     ap.add_argument("--rtol", type=float, default=1e-10)
-    ap.add_argument("--atol-scale", type=float, default=None,
-                    help="atol = ATOL_SCALE * state scale (default rtol/100)")
+    ap.add_argument("--atol-scale", type=float, default=None, help="atol = ATOL_SCALE * state scale (default rtol/100)")
     args = ap.parse_args(argv)
 
     config = args.config or default_config()
@@ -448,19 +462,25 @@ def main(argv=None) -> int:
             freqs = freqs[idx]
     amps = [a * 1e-3 for a in args.amplitudes_mm]
 
-    print(f"# baseline (scipy LSODA, Python RHS), config {config}, rtol={args.rtol:g}, "
-          f"atol_scale={args.atol_scale if args.atol_scale is not None else args.rtol / 100:g}")
-    print(f"{'a[mm]':>6} {'f[Hz]':>10} {'c_dyn[N/mm]':>12} {'W_d[J]':>12} "
-          f"{'delta[deg]':>10} {'conv':>5} {'resid':>9} {'it':>3} {'s':>7}")
+    print(
+        f"# baseline (scipy LSODA, Python RHS), config {config}, rtol={args.rtol:g}, "
+        f"atol_scale={args.atol_scale if args.atol_scale is not None else args.rtol / 100:g}"
+    )
+    print(
+        f"{'a[mm]':>6} {'f[Hz]':>10} {'c_dyn[N/mm]':>12} {'W_d[J]':>12} "
+        f"{'delta[deg]':>10} {'conv':>5} {'resid':>9} {'it':>3} {'s':>7}"
+    )
     t0 = time.perf_counter()
     cfg = load_config(config)
     for a in amps:
         for f in freqs:
             r = run_point(config, a, f, rtol=args.rtol, atol_scale=args.atol_scale, cfg=cfg)
-            print(f"{a * 1e3:6.2f} {f:10.4g} {r['cdyn_n_per_mm']:12.6f} {r['wd_j']:12.6e} "
-                  f"{r['loss_angle_deg']:10.5f} {str(r['converged']):>5} "
-                  f"{r['residual']:9.1e} {r['newton_iterations']:3d} {r['seconds']:7.2f}",
-                  flush=True)
+            print(
+                f"{a * 1e3:6.2f} {f:10.4g} {r['cdyn_n_per_mm']:12.6f} {r['wd_j']:12.6e} "
+                f"{r['loss_angle_deg']:10.5f} {str(r['converged']):>5} "
+                f"{r['residual']:9.1e} {r['newton_iterations']:3d} {r['seconds']:7.2f}",
+                flush=True,
+            )
     total = time.perf_counter() - t0
     npts = len(amps) * len(freqs)
     print(f"# total wall time {total:.1f} s for {npts} points ({total / npts:.2f} s/point)")

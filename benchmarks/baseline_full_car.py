@@ -32,6 +32,7 @@ Usage::
         --tracks parallel opposite
     python benchmarks/baseline_full_car.py ride --config examples/full_car.toml --road road.csv --speed 60 --seconds 15
 """
+
 from __future__ import annotations
 
 import argparse
@@ -50,11 +51,20 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import baseline as _lfd  # noqa: E402  (the LFD peer: its chamber states and scales)
 import baseline_vehicle as _qc  # noqa: E402  (the quarter-car peer: LFD reader and strut right-hand side)
 
-__all__ = ["CORNERS", "load_config", "make_rhs", "rest_state", "harmonic_point", "response", "read_road",
-           "ride", "ride_summary", "main"]
+__all__ = [
+    "CORNERS",
+    "load_config",
+    "make_rhs",
+    "rest_state",
+    "harmonic_point",
+    "response",
+    "read_road",
+    "ride",
+    "ride_summary",
+    "main",
+]
 
-_lfd._UNITS.update({"kg*m^2": (1.0, 0.0), "kg m^2": (1.0, 0.0), "m": (1.0, 0.0), "mm": (1e-3, 0.0),
-                    "cm": (1e-2, 0.0)})
+_lfd._UNITS.update({"kg*m^2": (1.0, 0.0), "kg m^2": (1.0, 0.0), "m": (1.0, 0.0), "mm": (1e-3, 0.0), "cm": (1e-2, 0.0)})
 _q = _qc._q
 CORNERS = ("fl", "fr", "rl", "rr")
 #: the mechanical states after the struts' states
@@ -85,14 +95,20 @@ def load_config(path) -> dict:
         raw = tomllib.load(fh)
     veh = raw.get("vehicle")
     if not isinstance(veh, dict) or veh.get("kind") != "full":
-        raise ValueError(f"{path}: vehicle.kind: expected \"full\"")
-    car = dict(M=_positive(veh, "body_mass", "vehicle"), Ip=_positive(veh, "pitch_inertia", "vehicle"),
-               Ir=_positive(veh, "roll_inertia", "vehicle"), L=_positive(veh, "wheelbase", "vehicle"),
-               a=_positive(veh, "cg_to_front_axle", "vehicle"),
-               g=_positive(veh, "gravity", "vehicle", default=_qc.G_STANDARD))
+        raise ValueError(f'{path}: vehicle.kind: expected "full"')
+    car = dict(
+        M=_positive(veh, "body_mass", "vehicle"),
+        Ip=_positive(veh, "pitch_inertia", "vehicle"),
+        Ir=_positive(veh, "roll_inertia", "vehicle"),
+        L=_positive(veh, "wheelbase", "vehicle"),
+        a=_positive(veh, "cg_to_front_axle", "vehicle"),
+        g=_positive(veh, "gravity", "vehicle", default=_qc.G_STANDARD),
+    )
     if not car["a"] < car["L"]:
-        raise ValueError(f"vehicle.cg_to_front_axle = {veh['cg_to_front_axle']!r}: expected inside the "
-                         f"wheelbase ({veh['wheelbase']})")
+        raise ValueError(
+            f"vehicle.cg_to_front_axle = {veh['cg_to_front_axle']!r}: expected inside the "
+            f"wheelbase ({veh['wheelbase']})"
+        )
     car["b"] = car["L"] - car["a"]
     for axle, arm in (("front", car["b"]), ("rear", car["a"])):
         where = f"vehicle.{axle}"
@@ -110,11 +126,16 @@ def load_config(path) -> dict:
         if not lfd["levelled"]:
             raise NotImplementedError(f"{where}.lfd: the peer runs levelled LFDs only (no pressure in [initial])")
         m = _positive(t, "wheel_mass", where)
-        car[axle] = dict(lfd=lfd, m=m, kt=_positive(t, "tire_stiffness", where),
-                         ct=_positive(t, "tire_damping", where, default=0.0, strict=False),
-                         t=_positive(t, "track", where),
-                         k_arb=_positive(t, "anti_roll_stiffness", where, default=0.0, strict=False),
-                         W=W, P=W + m * car["g"])
+        car[axle] = dict(
+            lfd=lfd,
+            m=m,
+            kt=_positive(t, "tire_stiffness", where),
+            ct=_positive(t, "tire_damping", where, default=0.0, strict=False),
+            t=_positive(t, "track", where),
+            k_arb=_positive(t, "anti_roll_stiffness", where, default=0.0, strict=False),
+            W=W,
+            P=W + m * car["g"],
+        )
     return car
 
 
@@ -147,7 +168,7 @@ def make_rhs(car: dict, road):
 
     def corners(t, y):
         """Strut forces (with the bars), compressions, rates, pressures and tire forces."""
-        x, v, th, om, ph, oph = y[im:im + 6]
+        x, v, th, om, ph, oph = y[im : im + 6]
         u, ud = road(t)
         F, z, zd, p, ft = [0.0] * 4, [0.0] * 4, [0.0] * 4, [None] * 4, [0.0] * 4
         for k in range(4):
@@ -165,8 +186,11 @@ def make_rhs(car: dict, road):
         return F, z, zd, p, ft
 
     def body_accel(F):
-        return (sum(F) / M - g, (a * (F[0] + F[1]) - b * (F[2] + F[3])) / Ip,
-                (hf * (F[0] - F[1]) + hr * (F[2] - F[3])) / Ir)
+        return (
+            sum(F) / M - g,
+            (a * (F[0] + F[1]) - b * (F[2] + F[3])) / Ip,
+            (hf * (F[0] - F[1]) + hr * (F[2] - F[3])) / Ir,
+        )
 
     def rhs(t, y):
         F, z, zd, p, ft = corners(t, y)
@@ -174,12 +198,12 @@ def make_rhs(car: dict, road):
         for k in range(4):
             dgas, dq = struts[k][1](y, z[k], zd[k], p[k])
             ig, iq = lay["ig"][k], lay["iq"][k]
-            out[ig:ig + len(dgas)] = dgas
-            out[iq:iq + len(dq)] = dq
+            out[ig : ig + len(dgas)] = dgas
+            out[iq : iq + len(dq)] = dq
             out[iw[k]] = y[iw[k] + 1]
             out[iw[k] + 1] = (ft[k] - F[k]) / mw[k] - g
         acc = body_accel(F)
-        out[im:im + 6] = [y[im + 1], acc[0], y[im + 3], acc[1], y[im + 5], acc[2]]
+        out[im : im + 6] = [y[im + 1], acc[0], y[im + 3], acc[1], y[im + 5], acc[2]]
         return out
 
     def outputs(t, Y) -> dict:
@@ -191,9 +215,18 @@ def make_rhs(car: dict, road):
             F, z, _, _, ft = corners(tk, Y[:, k])
             rows.append((*body_accel(F), *ft, *z))
         R = np.array(rows).T
-        return dict(heave_accel=R[0], pitch_accel=R[1], roll_accel=R[2], tire_force=R[3:7], stroke=R[7:11],
-                    heave=Y[im], pitch=Y[im + 2], roll=Y[im + 4], wheel=Y[iw],
-                    road=np.array([road(tk)[0] for tk in t]).T)
+        return dict(
+            heave_accel=R[0],
+            pitch_accel=R[1],
+            roll_accel=R[2],
+            tire_force=R[3:7],
+            stroke=R[7:11],
+            heave=Y[im],
+            pitch=Y[im + 2],
+            roll=Y[im + 4],
+            wheel=Y[iw],
+            road=np.array([road(tk)[0] for tk in t]).T,
+        )
 
     return rhs, outputs
 
@@ -226,6 +259,7 @@ def harmonic_road(car: dict, amplitude: float, frequency: float, speed: float, t
         u = [amplitude * sf, sgn * amplitude * sf, amplitude * sr, sgn * amplitude * sr]
         ud = [amplitude * w * cf, sgn * amplitude * w * cf, amplitude * w * cr, sgn * amplitude * w * cr]
         return u, ud
+
     return road
 
 
@@ -249,8 +283,9 @@ def _shoot(car, rhs, T, rtol, tol, warmup, max_newton):
     return y, res, it, atol
 
 
-def harmonic_point(car, amplitude, frequency, speed, tracks="parallel", rtol=1e-8, tol=None, warmup=5,
-                   max_newton=15, samples=256) -> dict:
+def harmonic_point(
+    car, amplitude, frequency, speed, tracks="parallel", rtol=1e-8, tol=None, warmup=5, max_newton=15, samples=256
+) -> dict:
     """Periodic state under the harmonic road of ``harmonic_road``: first-harmonic amplitudes (dict).
 
     ``amplitude`` [m], ``frequency`` [Hz], ``speed`` [m/s]; ``tol`` the shooting tolerance on the
@@ -268,9 +303,15 @@ def harmonic_point(car, amplitude, frequency, speed, tracks="parallel", rtol=1e-
     e = 2.0 / samples * np.exp(-2j * math.pi * frequency * t)
     amp = lambda s: float(abs(np.sum(s * e)))  # noqa: E731
     P = [car["front"]["P"]] * 2 + [car["rear"]["P"]] * 2
-    row = dict(road_amplitude_mm=amplitude * 1e3, frequency_hz=frequency, tracks=tracks,
-               body_heave_gain=amp(o["heave"]) / amplitude, body_pitch_gain_rad_per_m=amp(o["pitch"]) / amplitude,
-               body_roll_gain_rad_per_m=amp(o["roll"]) / amplitude, body_accel_m_s2=amp(o["heave_accel"]))
+    row = dict(
+        road_amplitude_mm=amplitude * 1e3,
+        frequency_hz=frequency,
+        tracks=tracks,
+        body_heave_gain=amp(o["heave"]) / amplitude,
+        body_pitch_gain_rad_per_m=amp(o["pitch"]) / amplitude,
+        body_roll_gain_rad_per_m=amp(o["roll"]) / amplitude,
+        body_accel_m_s2=amp(o["heave_accel"]),
+    )
     for k, c in enumerate(CORNERS):
         row[f"wheel_load_ratio_{c}"] = amp(o["tire_force"][k]) / P[k]
     for k, c in enumerate(CORNERS):
@@ -288,8 +329,9 @@ def response(car, amplitudes, frequencies, speed, tracks=("parallel",), **kw) ->
                 try:
                     rows.append(harmonic_point(car, a, f, speed, tr, **kw))
                 except (RuntimeError, np.linalg.LinAlgError) as exc:
-                    rows.append(dict(road_amplitude_mm=a * 1e3, frequency_hz=f, tracks=tr, converged=False,
-                                     error=str(exc)))
+                    rows.append(
+                        dict(road_amplitude_mm=a * 1e3, frequency_hz=f, tracks=tr, converged=False, error=str(exc))
+                    )
     return rows
 
 
@@ -309,8 +351,10 @@ def read_road(path) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
         raise ValueError(f"{path}: expected {len(names)} numbers per row ({exc})") from None
     col = {n: data[:, k] for k, n in enumerate(names)}
     if "distance_m" not in col or not ("height_mm" in col or {"left_mm", "right_mm"} <= col.keys()):
-        raise ValueError(f"{path}: expected the columns distance_m, height_mm or distance_m, left_mm, right_mm; "
-                         f"found {', '.join(names)}")
+        raise ValueError(
+            f"{path}: expected the columns distance_m, height_mm or distance_m, left_mm, right_mm; "
+            f"found {', '.join(names)}"
+        )
     x = col["distance_m"]
     if x.size < 4 or np.any(np.diff(x) <= 0):
         raise ValueError(f"{path}: distance_m must increase strictly over at least 4 rows")
@@ -323,9 +367,10 @@ def read_road(path) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
 def _track(x, h):
     """``f(s) -> (h, dh/ds)`` of the cubic spline through (x, h), held outside [x_0, x_-1] (zero slope)."""
     from scipy.interpolate import CubicSpline
+
     sp = CubicSpline(x, h)
     knots = list(sp.x)
-    c = [list(col) for col in sp.c.T]          # per interval: c3, c2, c1, c0 in (s - x_i)
+    c = [list(col) for col in sp.c.T]  # per interval: c3, c2, c1, c0 in (s - x_i)
     lo, hi = knots[0], knots[-1]
 
     def f(s):
@@ -337,6 +382,7 @@ def _track(x, h):
         d = s - knots[i]
         c3, c2, c1, c0 = c[i]
         return ((c3 * d + c2) * d + c1) * d + c0, (3.0 * c3 * d + 2.0 * c2) * d + c1
+
     return f
 
 
@@ -367,9 +413,11 @@ def ride_summary(car, out: dict) -> dict:
     """rms of the body accelerations (standard deviations), wheel-load ratio rms (std of F_t / P),
     stroke rms (std) and lift-off fraction per corner."""
     P = [car["front"]["P"]] * 2 + [car["rear"]["P"]] * 2
-    s = dict(heave_accel_rms_m_s2=float(np.std(out["heave_accel"])),
-             pitch_accel_rms_rad_s2=float(np.std(out["pitch_accel"])),
-             roll_accel_rms_rad_s2=float(np.std(out["roll_accel"])))
+    s = dict(
+        heave_accel_rms_m_s2=float(np.std(out["heave_accel"])),
+        pitch_accel_rms_rad_s2=float(np.std(out["pitch_accel"])),
+        roll_accel_rms_rad_s2=float(np.std(out["roll_accel"])),
+    )
     for k, c in enumerate(CORNERS):
         s[f"wheel_load_ratio_rms_{c}"] = float(np.std(out["tire_force"][k]) / P[k])
     for k, c in enumerate(CORNERS):
@@ -391,8 +439,14 @@ def main(argv=None) -> int:
     ap.add_argument("--rtol", type=float, default=1e-8)
     ap.add_argument("--json", type=Path, default=None, help="also write the results to this JSON file")
     ap.add_argument("-a", "--amplitudes-mm", type=float, nargs="+", default=[1.0])
-    ap.add_argument("-f", "--frequencies", type=float, nargs="+",
-                    default=list(np.logspace(np.log10(0.5), np.log10(30.0), 12)), help="[Hz]")
+    ap.add_argument(
+        "-f",
+        "--frequencies",
+        type=float,
+        nargs="+",
+        default=list(np.logspace(np.log10(0.5), np.log10(30.0), 12)),
+        help="[Hz]",
+    )
     ap.add_argument("--tracks", nargs="+", choices=["parallel", "opposite"], default=["parallel"])
     ap.add_argument("--road", type=Path, help="road CSV (ride): distance_m, height_mm or distance_m, left_mm, right_mm")
     ap.add_argument("--seconds", type=float, default=None, help="ride duration [s] (default: the whole road)")
@@ -414,8 +468,9 @@ def main(argv=None) -> int:
     t0, c0 = time.perf_counter(), time.process_time()
     if args.what == "response":
         rows = []
-        for r in response(car, [a * 1e-3 for a in args.amplitudes_mm], args.frequencies, v, args.tracks,
-                          rtol=args.rtol):
+        for r in response(
+            car, [a * 1e-3 for a in args.amplitudes_mm], args.frequencies, v, args.tracks, rtol=args.rtol
+        ):
             print(_fmt(r), flush=True)
             rows.append(r)
         result = dict(rows=rows)

@@ -24,6 +24,7 @@ Usage::
     python benchmarks/baseline_vehicle.py response --config examples/quarter_car.toml
     python benchmarks/baseline_vehicle.py ride --config examples/quarter_car.toml --seconds 15
 """
+
 from __future__ import annotations
 
 import argparse
@@ -39,12 +40,22 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import baseline as _lfd  # noqa: E402  (the LFD peer: its TOML reader)
 
-_lfd._UNITS.update({
-    "kg": (1.0, 0.0), "g": (1e-3, 0.0),
-    "N/m": (1.0, 0.0), "kN/m": (1e3, 0.0), "N/mm": (1e3, 0.0),
-    "N*s/m": (1.0, 0.0), "Ns/m": (1.0, 0.0), "kN*s/m": (1e3, 0.0),
-    "m/s^2": (1.0, 0.0), "s": (1.0, 0.0), "ms": (1e-3, 0.0), "N": (1.0, 0.0),
-})
+_lfd._UNITS.update(
+    {
+        "kg": (1.0, 0.0),
+        "g": (1e-3, 0.0),
+        "N/m": (1.0, 0.0),
+        "kN/m": (1e3, 0.0),
+        "N/mm": (1e3, 0.0),
+        "N*s/m": (1.0, 0.0),
+        "Ns/m": (1.0, 0.0),
+        "kN*s/m": (1e3, 0.0),
+        "m/s^2": (1.0, 0.0),
+        "s": (1.0, 0.0),
+        "ms": (1e-3, 0.0),
+        "N": (1.0, 0.0),
+    }
+)
 _q = _lfd._q
 G_STANDARD = 9.80665
 
@@ -54,8 +65,13 @@ def load_config(path) -> dict:
     with open(path, "rb") as fh:
         raw = tomllib.load(fh)
     veh = raw["vehicle"]
-    vehicle = dict(M=_q(veh["body_mass"]), m=_q(veh["wheel_mass"]), kt=_q(veh["tire_stiffness"]),
-                   ct=_q(veh.get("tire_damping", 0.0)), g=_q(veh.get("gravity", G_STANDARD)))
+    vehicle = dict(
+        M=_q(veh["body_mass"]),
+        m=_q(veh["wheel_mass"]),
+        kt=_q(veh["tire_stiffness"]),
+        ct=_q(veh.get("tire_damping", 0.0)),
+        g=_q(veh.get("gravity", G_STANDARD)),
+    )
     cfg = load_lfd(raw, vehicle["M"] * vehicle["g"])
     cfg.update(vehicle)
     return cfg
@@ -77,7 +93,8 @@ def load_lfd(raw: dict, load: float) -> dict:
         p_a = _q(raw.get("ambient", {}).get("pressure", "1 bar"))
         init["pressure"] = f"{p_a + load / AT} Pa"
     import tempfile
-    with tempfile.TemporaryDirectory() as tmp:   # baseline.load_config reads a file: the levelled table
+
+    with tempfile.TemporaryDirectory() as tmp:  # baseline.load_config reads a file: the levelled table
         levelled_path = Path(tmp) / "lfd.toml"
         levelled_path.write_text(_toml_dump(raw))
         cfg = _lfd.load_config(levelled_path)
@@ -108,6 +125,7 @@ def load_lfd(raw: dict, load: float) -> dict:
 
 def _toml_dump(data: dict, prefix: str = "") -> str:
     """A minimal TOML writer for the LFD tables baseline.py reads (strings, numbers, arrays of tables)."""
+
     def val(v):
         if isinstance(v, str):
             return '"' + v.replace('"', '\\"') + '"'
@@ -116,6 +134,7 @@ def _toml_dump(data: dict, prefix: str = "") -> str:
         if isinstance(v, (list, tuple)):
             return "[" + ", ".join(val(x) for x in v) + "]"
         return repr(v)
+
     lines, tables = [], []
     for k, v in data.items():
         if isinstance(v, dict):
@@ -125,7 +144,7 @@ def _toml_dump(data: dict, prefix: str = "") -> str:
         else:
             lines.append(f"{k} = {val(v)}")
     for k, v, many in tables:
-        for t in (v if many else [v]):
+        for t in v if many else [v]:
             lines.append(f"[[{k}]]" if many else f"[{k}]")
             lines += [f"{kk} = {val(vv)}" for kk, vv in t.items() if not isinstance(vv, dict)]
     return "\n".join(lines) + "\n"
@@ -152,10 +171,17 @@ def make_strut(cfg: dict, ig: int = 0, iq: int | None = None):
     iq = ig + 2 * n if iq is None else iq
     pi_star = (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
     e1, e2, kk = 2.0 / kappa, (kappa + 1.0) / kappa, kappa / (kappa - 1.0)
-    psi_star = math.sqrt(kk * (pi_star ** e1 - pi_star ** e2))
-    valves = [(v["i"], v["j"], v["alpha"] * v["area"] * math.sqrt(2.0 / R), v["pi_lam"],
-               math.sqrt(kk * (v["pi_lam"] ** e1 - v["pi_lam"] ** e2)) / (1.0 - v["pi_lam"]))
-              for v in cfg["valves"]]
+    psi_star = math.sqrt(kk * (pi_star**e1 - pi_star**e2))
+    valves = [
+        (
+            v["i"],
+            v["j"],
+            v["alpha"] * v["area"] * math.sqrt(2.0 / R),
+            v["pi_lam"],
+            math.sqrt(kk * (v["pi_lam"] ** e1 - v["pi_lam"] ** e2)) / (1.0 - v["pi_lam"]),
+        )
+        for v in cfg["valves"]
+    ]
     iU = ig + n
 
     def force(y, z, zdot):
@@ -172,8 +198,7 @@ def make_strut(cfg: dict, ig: int = 0, iq: int | None = None):
         for i, j, cA, pl, slope in valves:
             u_, d_ = (i, j) if p[i] >= p[j] else (j, i)
             r = p[d_] / p[u_]
-            psi = slope * (1.0 - r) if r >= pl else (math.sqrt(kk * (r ** e1 - r ** e2)) if r > pi_star
-                                                      else psi_star)
+            psi = slope * (1.0 - r) if r >= pl else (math.sqrt(kk * (r**e1 - r**e2)) if r > pi_star else psi_star)
             mdot = cA * p[u_] / math.sqrt(T[u_]) * psi
             dm[u_] -= mdot
             dm[d_] += mdot
@@ -238,7 +263,7 @@ def newton_shooting(period, y, scale, mass_rows, rtol, tol, warmup, max_newton):
     """
     for _ in range(warmup):
         y = period(y)
-    masses = [float(np.sum(y[i:i + n])) for i, n in mass_rows]
+    masses = [float(np.sum(y[i : i + n])) for i, n in mass_rows]
     y1 = period(y)
     res = float(np.max(np.abs(y1 - y) / scale))
     it = 0
@@ -253,11 +278,11 @@ def newton_shooting(period, y, scale, mass_rows, rtol, tol, warmup, max_newton):
         b = -(y1 - y)
         for (i, n), mass in zip(mass_rows, masses):
             Mx[i + n - 1, :] = 0.0
-            Mx[i + n - 1, i:i + n] = 1.0
-            b[i + n - 1] = mass - float(np.sum(y[i:i + n]))
+            Mx[i + n - 1, i : i + n] = 1.0
+            b[i + n - 1] = mass - float(np.sum(y[i : i + n]))
         step = np.linalg.solve(Mx * scale[None, :] / scale[:, None], b / scale) * scale
         lam = 1.0
-        while True:      # backtracking: a step that fails to integrate or grows the residual is halved
+        while True:  # backtracking: a step that fails to integrate or grows the residual is halved
             try:
                 y_try = y + lam * step
                 y1_try = period(y_try)
@@ -301,10 +326,19 @@ def harmonic_point(cfg, amplitude, frequency, rtol=1e-8, tol=None, warmup=5, max
     e = 2.0 / samples * np.exp(-1j * w * t)
     amp = lambda x: float(abs(np.sum(x * e)))  # noqa: E731
     W = (cfg["M"] + cfg["m"]) * cfg["g"]
-    return dict(road_amplitude_mm=amplitude * 1e3, frequency_hz=frequency, body_gain=amp(xb) / amplitude,
-                wheel_gain=amp(xw) / amplitude, stroke_gain=amp(z) / amplitude, wheel_load_ratio=amp(ft) / W,
-                body_accel_m_s2=amp(acc), converged=res <= tol, residual=res, newton=it,
-                seconds=time.perf_counter() - t0)
+    return dict(
+        road_amplitude_mm=amplitude * 1e3,
+        frequency_hz=frequency,
+        body_gain=amp(xb) / amplitude,
+        wheel_gain=amp(xw) / amplitude,
+        stroke_gain=amp(z) / amplitude,
+        wheel_load_ratio=amp(ft) / W,
+        body_accel_m_s2=amp(acc),
+        converged=res <= tol,
+        residual=res,
+        newton=it,
+        seconds=time.perf_counter() - t0,
+    )
 
 
 def response(cfg, amplitudes, frequencies, **kw) -> list[dict]:
@@ -326,6 +360,7 @@ def ride(cfg, time_s, road_m, rtol=1e-8, fs=500.0):
     and the wall time.
     """
     from scipy.interpolate import CubicSpline
+
     t0 = time.perf_counter()
     sp = CubicSpline(time_s, road_m)
     dsp = sp.derivative()
@@ -348,8 +383,9 @@ def integrate_ride(rhs, y, scale, t_end, rtol, fs):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("what", choices=["response", "ride"])
-    ap.add_argument("--config", type=Path,
-                    default=Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
+    ap.add_argument(
+        "--config", type=Path, default=Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml"
+    )
     ap.add_argument("--amplitudes-mm", type=float, nargs="+", default=[0.3, 1.0])
     ap.add_argument("--frequencies", type=float, nargs="+", default=list(np.logspace(np.log10(0.5), np.log10(30), 13)))
     ap.add_argument("--seconds", type=float, default=15.0)
@@ -376,8 +412,10 @@ def main(argv=None) -> int:
         x = np.arange(N) * step
         (t, acc, ft, z, *_), wall = ride(cfg, x / v, h, rtol=args.rtol)
         W = (cfg["M"] + cfg["m"]) * cfg["g"]
-        print(f"ride {args.seconds} s at {args.speed_kmh} km/h: body accel rms {np.std(acc):.6g} m/s^2, "
-              f"wheel load ratio rms {np.std(ft) / W:.6g}, stroke rms {np.std(z) * 1e3:.6g} mm; {wall:.2f} s")
+        print(
+            f"ride {args.seconds} s at {args.speed_kmh} km/h: body accel rms {np.std(acc):.6g} m/s^2, "
+            f"wheel load ratio rms {np.std(ft) / W:.6g}, stroke rms {np.std(z) * 1e3:.6g} mm; {wall:.2f} s"
+        )
     return 0
 
 

@@ -15,6 +15,7 @@ Warm numba cache (one untimed run of each first); best of ``--repeat``.
     python benchmarks/bench_fmu.py --repeat 1 --seconds 2     # quick
     python benchmarks/bench_fmu.py --accuracy                 # and the error per communication step
 """
+
 from __future__ import annotations
 
 import argparse
@@ -52,11 +53,13 @@ def do_step_cost(fmu_path, n=2000, dt=1e-3):
     """Seconds per doStep round trip (setReal, doStep, getReal) with fmpy's FMU2Slave."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
+
     d = extract(str(fmu_path))
     md = read_model_description(d)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="bench")
+    fmu = FMU2Slave(
+        guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench"
+    )
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -77,6 +80,7 @@ def do_step_cost(fmu_path, n=2000, dt=1e-3):
 def stepper_cost(model, n=2000, dt=1e-3):
     """Seconds per ForceElement.step_extrapolated (the same steps without FMI) and integrator steps per call."""
     from airspring.analysis.force_element import ForceElement
+
     fe = ForceElement(model, zdot0=A * W)
     t0 = time.perf_counter()
     for k in range(n):
@@ -85,13 +89,15 @@ def stepper_cost(model, n=2000, dt=1e-3):
     return (time.perf_counter() - t0) / n, fe.stats.accepted / n
 
 
-def accuracy(fmu_path, model, cases=((2.0, 5e-3), (5.0, 3e-3), (10.0, 1e-3)),
-             steps=(1e-4, 5e-4, 1e-3, 2e-3, 5e-3), duration=1.0):
+def accuracy(
+    fmu_path, model, cases=((2.0, 5e-3), (5.0, 3e-3), (10.0, 1e-3)), steps=(1e-4, 5e-4, 1e-3, 2e-3, 5e-3), duration=1.0
+):
     """Largest |F_FMU - F_simulate| over the force range, per harmonic (Hz, m) and communication step [s].
 
     Returns rows ``(f, a, dt, whole run, after the first 10 ms)``.
     """
     from airspring import Harmonic, simulate
+
     ex = _example()
     rows = []
     for f, a in cases:
@@ -108,12 +114,16 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--seconds", type=float, default=10.0, help="length of the harmonic run and of the ride [s]")
     ap.add_argument("--json", type=Path)
-    ap.add_argument("--accuracy", action="store_true",
-                    help="also the force error against airspring.simulate per communication step (harmonics 2-10 Hz)")
+    ap.add_argument(
+        "--accuracy",
+        action="store_true",
+        help="also the force error against airspring.simulate per communication step (harmonics 2-10 Hz)",
+    )
     args = ap.parse_args(argv)
     from airspring import Harmonic, simulate
     from airspring.fmu import build_fmu
     from airspring.vehicle import load_quarter_car, ride
+
     ex = _example()
     car = load_quarter_car(ROOT / "examples" / "quarter_car.toml")
     tmp = Path(tempfile.mkdtemp(prefix="bench_fmu_"))
@@ -132,18 +142,24 @@ def main(argv=None):
     res["force_element_step_s"], res["integrator_steps_per_do_step"] = per, steps
     res["harmonic_fmu_s"] = _best(lambda: ex.harmonic_run(fmu_path, A, F_HZ, dt, T), args.repeat)
     res["harmonic_airspring_s"] = _best(lambda: simulate(car.lfd, Harmonic(A, F_HZ), t_out=t_out), args.repeat)
-    road = ex.SineRoad(10.0 * T)     # 10 m/s for T seconds
+    road = ex.SineRoad(10.0 * T)  # 10 m/s for T seconds
     ride(car, ex.SineRoad(5.0), 10.0)
     res["ride_fmu_s"] = _best(lambda: ex.quarter_car_master(fmu_path, car, road, 10.0, dt), args.repeat)
     res["ride_airspring_s"] = _best(lambda: ride(car, road, 10.0), args.repeat)
     print(f"build the FMU                      {res['build_fmu_s']:.2f} s")
-    print(f"one doStep at 1 ms (FMPy round trip) {res['do_step_s'] * 1e6:.0f} us  "
-          f"(ForceElement alone {res['force_element_step_s'] * 1e6:.0f} us, "
-          f"{res['integrator_steps_per_do_step']:.2f} integrator steps per doStep)")
-    print(f"{T:g} s harmonic 3 mm / 5 Hz:  FMU (simulate_fmu, 1 ms) {res['harmonic_fmu_s']:.2f} s, "
-          f"airspring.simulate {res['harmonic_airspring_s']:.3f} s")
-    print(f"{T:g} s quarter-car ride:      FMU master loop (1 ms) {res['ride_fmu_s']:.2f} s, "
-          f"airspring.vehicle.ride {res['ride_airspring_s']:.3f} s")
+    print(
+        f"one doStep at 1 ms (FMPy round trip) {res['do_step_s'] * 1e6:.0f} us  "
+        f"(ForceElement alone {res['force_element_step_s'] * 1e6:.0f} us, "
+        f"{res['integrator_steps_per_do_step']:.2f} integrator steps per doStep)"
+    )
+    print(
+        f"{T:g} s harmonic 3 mm / 5 Hz:  FMU (simulate_fmu, 1 ms) {res['harmonic_fmu_s']:.2f} s, "
+        f"airspring.simulate {res['harmonic_airspring_s']:.3f} s"
+    )
+    print(
+        f"{T:g} s quarter-car ride:      FMU master loop (1 ms) {res['ride_fmu_s']:.2f} s, "
+        f"airspring.vehicle.ride {res['ride_airspring_s']:.3f} s"
+    )
     if args.accuracy:
         print("harmonic        dt [ms]   max |dF| / force range   (after the first 10 ms)")
         for f, a, dt, e_all, e_late in accuracy(fmu_path, car.lfd):

@@ -10,6 +10,7 @@
 
     python benchmarks/bench_full_car.py [--peer-points 2] [--json out.json]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -41,10 +42,11 @@ def main(argv=None) -> int:
     import baseline_full_car as peer
     from airspring.vehicle.full_response import full_response
     from airspring.vehicle.full_ride import full_ride
+
     car = asp.load_full_car(CONFIG)
     road = asp.iso8608("B", 250.0, seed=1, tracks=2)
     speed = 60 / 3.6
-    full_ride(car, road, speed)                                       # loads the compiled code
+    full_ride(car, road, speed)  # loads the compiled code
     ride, t_ride = _cpu(lambda: full_ride(car, road, speed))
     ours = ride.summary()
     with tempfile.TemporaryDirectory() as tmp:
@@ -54,21 +56,28 @@ def main(argv=None) -> int:
         x, left, right, _ = peer.read_road(path)
         (res, _), t_peer = _cpu(lambda: peer.ride(pc, x, left, right, speed, seconds=15.0, rtol=1e-8))
     theirs = peer.ride_summary(pc, res[1])
-    keys = ["heave_accel_rms_m_s2", "pitch_accel_rms_rad_s2", "roll_accel_rms_rad_s2",
-            *(f"wheel_load_ratio_rms_{c}" for c in ("fl", "fr", "rl", "rr"))]
-    ours_std = {"heave_accel_rms_m_s2": float(np.std(ride.outputs["heave_accel"])),
-                "pitch_accel_rms_rad_s2": float(np.std(ride.outputs["pitch_accel"])),
-                "roll_accel_rms_rad_s2": float(np.std(ride.outputs["roll_accel"])),
-                **{k: ours[k] for k in keys[3:]}}
+    keys = [
+        "heave_accel_rms_m_s2",
+        "pitch_accel_rms_rad_s2",
+        "roll_accel_rms_rad_s2",
+        *(f"wheel_load_ratio_rms_{c}" for c in ("fl", "fr", "rl", "rr")),
+    ]
+    ours_std = {
+        "heave_accel_rms_m_s2": float(np.std(ride.outputs["heave_accel"])),
+        "pitch_accel_rms_rad_s2": float(np.std(ride.outputs["pitch_accel"])),
+        "roll_accel_rms_rad_s2": float(np.std(ride.outputs["roll_accel"])),
+        **{k: ours[k] for k in keys[3:]},
+    }
     ride_dev = max(abs(ours_std[k] / theirs[k] - 1) for k in keys)
     freqs = np.logspace(np.log10(0.5), np.log10(30.0), 12)
     resp = {}
     t_resp = 0.0
     for tracks in ("parallel", "opposite"):
-        r, t = _cpu(lambda tracks=tracks: full_response(car, [1e-3], freqs, speed=speed, tracks=tracks,
-                                                      workers=1).table)
+        r, t = _cpu(
+            lambda tracks=tracks: full_response(car, [1e-3], freqs, speed=speed, tracks=tracks, workers=1).table
+        )
         resp[tracks], t_resp = r, t_resp + t
-    points = [(tracks, f) for tracks in ("parallel", "opposite") for f in freqs[[3, 8]]][:args.peer_points]
+    points = [(tracks, f) for tracks in ("parallel", "opposite") for f in freqs[[3, 8]]][: args.peer_points]
     dev, t_points = [], 0.0
     for tracks, f in points:
         row, t = _cpu(lambda f=f, tracks=tracks: peer.harmonic_point(pc, 1e-3, f, speed, tracks=tracks, rtol=1e-8))
@@ -77,12 +86,18 @@ def main(argv=None) -> int:
         for key in ("body_heave_gain", "wheel_load_ratio_fl", "wheel_load_ratio_rl"):
             if key in row and abs(row[key]) > 1e-6:
                 dev.append(abs(mine[key] / row[key] - 1))
-    out = {"ride_cpu_s": t_ride, "ride_steps": ride.steps, "peer_ride_cpu_s": t_peer,
-           "ride_ratio": t_peer / t_ride, "ride_summary_max_rel_dev": ride_dev,
-           "response_2x12_cpu_s": t_resp, "response_converged": int(sum(r["converged"].sum() for r in resp.values())),
-           "peer_cpu_per_point_s": t_points / max(len(points), 1),
-           "response_ratio_per_point": (t_points / max(len(points), 1)) / (t_resp / 24),
-           "response_max_rel_dev": max(dev) if dev else float("nan")}
+    out = {
+        "ride_cpu_s": t_ride,
+        "ride_steps": ride.steps,
+        "peer_ride_cpu_s": t_peer,
+        "ride_ratio": t_peer / t_ride,
+        "ride_summary_max_rel_dev": ride_dev,
+        "response_2x12_cpu_s": t_resp,
+        "response_converged": int(sum(r["converged"].sum() for r in resp.values())),
+        "peer_cpu_per_point_s": t_points / max(len(points), 1),
+        "response_ratio_per_point": (t_points / max(len(points), 1)) / (t_resp / 24),
+        "response_max_rel_dev": max(dev) if dev else float("nan"),
+    }
     for k, v in out.items():
         print(f"{k:28s} {v:.4g}" if isinstance(v, float) else f"{k:28s} {v}")
     if args.json:

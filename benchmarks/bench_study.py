@@ -20,6 +20,7 @@ parallel ratio.
     python benchmarks/bench_study.py --quick            # 20 sets
     python benchmarks/bench_study.py --frequencies 41   # the full sweep per set
 """
+
 from __future__ import annotations
 
 import argparse
@@ -39,19 +40,25 @@ CONFIG = ROOT / "examples" / "lfd_2chamber.toml"
 def design(n: int, seed: int = 0) -> np.ndarray:
     """n x 3 points in [0, 1)^3: the first n of a scrambled Sobol sequence of 2^k points (scipy.stats.qmc)."""
     from scipy.stats import qmc
+
     k = max(0, int(np.ceil(np.log2(max(n, 1)))))
     return qmc.Sobol(d=3, scramble=True, seed=seed).random_base2(k)[:n]
 
 
 def study_models(base, n: int, seed: int = 0):
     u = design(n, seed)
-    area = 2e-6 * 4.0 ** u[:, 0]                # 2 ... 8 mm^2
+    area = 2e-6 * 4.0 ** u[:, 0]  # 2 ... 8 mm^2
     alpha = 0.6 + 0.4 * u[:, 1]
-    h = 5.0 * 10.0 ** u[:, 2]                   # 5 ... 50 W/(m^2 K)
+    h = 5.0 * 10.0 ** u[:, 2]  # 5 ... 50 W/(m^2 K)
     valve = base.valves[0]
-    models = [base.replace(valves=[dataclasses.replace(valve, area=float(a), discharge_coefficient=float(c))],
-                           heat_transfer_coefficient=float(hh), name=f"set {k}")
-              for k, (a, c, hh) in enumerate(zip(area, alpha, h))]
+    models = [
+        base.replace(
+            valves=[dataclasses.replace(valve, area=float(a), discharge_coefficient=float(c))],
+            heat_transfer_coefficient=float(hh),
+            name=f"set {k}",
+        )
+        for k, (a, c, hh) in enumerate(zip(area, alpha, h))
+    ]
     return models, np.column_stack([area, alpha, h])
 
 
@@ -74,27 +81,31 @@ def main(argv=None) -> int:
     amps = [1e-3, 2e-3, 3e-3]
     freqs = np.logspace(-2, 2, args.frequencies)
     n = len(models) * len(amps) * len(freqs)
-    print(f"# design study: {len(models)} sets x {len(amps)} amplitudes x {len(freqs)} frequencies = {n} points; "
-          f"{len(os.sched_getaffinity(0))} cores, load {os.getloadavg()[0]:.2f}")
+    print(
+        f"# design study: {len(models)} sets x {len(amps)} amplitudes x {len(freqs)} frequencies = {n} points; "
+        f"{len(os.sched_getaffinity(0))} cores, load {os.getloadavg()[0]:.2f}"
+    )
     # warm the numba cache in this process (the pool's workers fork from it)
     sweep(base, amps, freqs[:2], workers=1, progress=False)
-    res = {"sets": len(models), "frequencies": len(freqs), "points": n, "loadavg_before": os.getloadavg(),
-           "rounds": []}
+    res = {"sets": len(models), "frequencies": len(freqs), "points": n, "loadavg_before": os.getloadavg(), "rounds": []}
     tables = {}
     for rnd in range(args.rounds):
-        order = (1, 2) if rnd % 2 == 0 else (2, 1)      # alternate, so a burst of foreign load hits both
+        order = (1, 2) if rnd % 2 == 0 else (2, 1)  # alternate, so a burst of foreign load hits both
         rec = {}
         for w in order:
             c0, t0 = os.times(), time.perf_counter()
             tables[w] = sweep(None, amps, freqs, models=models, workers=w, progress=False).table
             dt, c1 = time.perf_counter() - t0, os.times()
-            cpu = sum(c1[k] - c0[k] for k in range(4))     # user + system, this process and its (reaped) workers
+            cpu = sum(c1[k] - c0[k] for k in range(4))  # user + system, this process and its (reaped) workers
             rec[f"w{w}_s"], rec[f"w{w}_cpu_s"], rec[f"w{w}_load"] = dt, cpu, os.getloadavg()[0]
             ok = int(tables[w]["converged"].sum())
             res[f"w{w}_converged"] = ok
-            print(f"round {rnd + 1} workers={w}: {dt:.2f} s wall ({dt / n * 1e3:.2f} ms/point), {cpu:.2f} s CPU "
-                  f"(CPU/wall {cpu / dt:.2f}), {ok}/{n} converged, {int(tables[w]['error'].notna().sum())} errors, "
-                  f"load {os.getloadavg()[0]:.2f}", flush=True)
+            print(
+                f"round {rnd + 1} workers={w}: {dt:.2f} s wall ({dt / n * 1e3:.2f} ms/point), {cpu:.2f} s CPU "
+                f"(CPU/wall {cpu / dt:.2f}), {ok}/{n} converged, {int(tables[w]['error'].notna().sum())} errors, "
+                f"load {os.getloadavg()[0]:.2f}",
+                flush=True,
+            )
         rec["ratio"] = rec["w1_s"] / rec["w2_s"]
         res["rounds"].append(rec)
     res["w1_s"] = min(r["w1_s"] for r in res["rounds"])
@@ -107,11 +118,15 @@ def main(argv=None) -> int:
     t = tables[1]
     wd = t.groupby("set")["wd_j"].max()
     print(f"W_d,max over the sets: {wd.min():.3f} ... {wd.max():.3f} J; results of 1 and 2 workers identical: {same}")
-    print(f"speed-up from 2 workers (best wall times over {args.rounds} round(s)): {res['ratio']:.2f}x "
-          f"(per round: {', '.join(f'{r:.2f}' for r in res['ratios'])}; target >= 1.7x: "
-          f"{'MET' if res['ratio'] >= 1.7 else 'MISSED'})")
-    print("  (CPU/wall of workers=2 well below 2 means the two cores were not both ours: other processes "
-          "on the machine; compare the load average)")
+    print(
+        f"speed-up from 2 workers (best wall times over {args.rounds} round(s)): {res['ratio']:.2f}x "
+        f"(per round: {', '.join(f'{r:.2f}' for r in res['ratios'])}; target >= 1.7x: "
+        f"{'MET' if res['ratio'] >= 1.7 else 'MISSED'})"
+    )
+    print(
+        "  (CPU/wall of workers=2 well below 2 means the two cores were not both ours: other processes "
+        "on the machine; compare the load average)"
+    )
     if args.json:
         args.json.write_text(json.dumps(res, indent=2, default=str))
     return 0

@@ -30,6 +30,7 @@ inside the timed call as a user gets it), the three alternating ``--repeat`` tim
 (this process and its reaped children), and whether the tables agree bit for bit (2 workers and 1
 give different chains with fewer than 4 amplitudes: then within the shooting tolerance).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -81,8 +82,11 @@ def rel_dev(a, b):
 
 def cli_command(amps_mm, fmin, fmax, points, out_dir):
     """The CLI command line, or a ``python -c`` equivalent (and a label) when there is no CLI."""
-    exe = shutil.which("airspring") or (str(Path(sys.executable).with_name("airspring"))
-                                        if Path(sys.executable).with_name("airspring").exists() else None)
+    exe = shutil.which("airspring") or (
+        str(Path(sys.executable).with_name("airspring"))
+        if Path(sys.executable).with_name("airspring").exists()
+        else None
+    )
     has_cli = importlib.util.find_spec("airspring.cli") is not None
     if exe and has_cli:
         cmd = [exe, "sweep", str(CONFIG)]
@@ -90,21 +94,27 @@ def cli_command(amps_mm, fmin, fmax, points, out_dir):
             cmd += ["--amplitude", f"{a:g}"]
         cmd += ["--fmin", f"{fmin:g}", "--fmax", f"{fmax:g}", "--points", str(points), "--out", str(out_dir)]
         return cmd, "CLI `airspring sweep`"
-    code = ("import numpy as np\n"
-            "from airspring.io.config import load_config\n"
-            "from airspring.analysis.sweep import sweep\n"
-            f"m = load_config({str(CONFIG)!r})\n"
-            f"r = sweep(m, {[a * 1e-3 for a in amps_mm]!r}, np.logspace(np.log10({fmin}), np.log10({fmax}), {points}),"
-            " progress=False)\n"
-            f"r.table.to_csv({str(Path(out_dir) / 'sweep.csv')!r}, index=False)\n")
+    code = (
+        "import numpy as np\n"
+        "from airspring.io.config import load_config\n"
+        "from airspring.analysis.sweep import sweep\n"
+        f"m = load_config({str(CONFIG)!r})\n"
+        f"r = sweep(m, {[a * 1e-3 for a in amps_mm]!r}, np.logspace(np.log10({fmin}), np.log10({fmax}), {points}),"
+        " progress=False)\n"
+        f"r.table.to_csv({str(Path(out_dir) / 'sweep.csv')!r}, index=False)\n"
+    )
     return [sys.executable, "-c", code], "python -c sweep(...) (no CLI found)"
 
 
 def executors(model, amps, freqs, repeat) -> dict:
     """The sweep in this process, on 2 threads and on 2 processes, alternating -> the measurements."""
     from airspring.analysis.sweep import sweep
-    kinds = {"in this process (workers=1)": dict(workers=1), "2 threads (workers=2)": dict(workers=2),
-             "2 processes (workers=2, executor='processes')": dict(workers=2, executor="processes")}
+
+    kinds = {
+        "in this process (workers=1)": dict(workers=1),
+        "2 threads (workers=2)": dict(workers=2),
+        "2 processes (workers=2, executor='processes')": dict(workers=2, executor="processes"),
+    }
     walls, cpus, tables = {k: [] for k in kinds}, {k: [] for k in kinds}, {}
     for _ in range(repeat):
         for name, kw in kinds.items():
@@ -116,13 +126,24 @@ def executors(model, amps, freqs, repeat) -> dict:
     for name in kinds:
         w, c = statistics.median(walls[name]), statistics.median(cpus[name])
         one = one or w
-        same = all((tables[name][k].to_numpy() == tables["2 threads (workers=2)"][k].to_numpy()).all()
-                   for k in ("cdyn_n_per_mm", "wd_j"))
+        same = all(
+            (tables[name][k].to_numpy() == tables["2 threads (workers=2)"][k].to_numpy()).all()
+            for k in ("cdyn_n_per_mm", "wd_j")
+        )
         dev = rel_dev(tables[name]["cdyn_n_per_mm"], tables["in this process (workers=1)"]["cdyn_n_per_mm"])
-        out[name] = {"wall_s": w, "cpu_s": c, "walls": walls[name], "cpus": cpus[name], "speedup": one / w,
-                     "same_bits_as_threads": bool(same), "max_rel_cdyn_vs_serial": dev}
-        print(f"{name:<48} wall {w:6.3f} s (median; runs {', '.join(f'{t:.2f}' for t in walls[name])})  "
-              f"CPU {c:6.3f} s  speed-up {one / w:4.2f}x  same bits as threads: {same}  vs serial c_dyn {dev:.1e}")
+        out[name] = {
+            "wall_s": w,
+            "cpu_s": c,
+            "walls": walls[name],
+            "cpus": cpus[name],
+            "speedup": one / w,
+            "same_bits_as_threads": bool(same),
+            "max_rel_cdyn_vs_serial": dev,
+        }
+        print(
+            f"{name:<48} wall {w:6.3f} s (median; runs {', '.join(f'{t:.2f}' for t in walls[name])})  "
+            f"CPU {c:6.3f} s  speed-up {one / w:4.2f}x  same bits as threads: {same}  vs serial c_dyn {dev:.1e}"
+        )
     return out
 
 
@@ -132,11 +153,13 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=3, help="timed repetitions of the product sweeps (best is reported)")
     ap.add_argument("--baseline-rtol", type=float, default=1e-9)
     ap.add_argument("--no-baseline", action="store_true")
-    ap.add_argument("--baseline-repeat", type=int, default=1,
-                    help="timed repetitions of the baseline (best is reported)")
+    ap.add_argument(
+        "--baseline-repeat", type=int, default=1, help="timed repetitions of the baseline (best is reported)"
+    )
     ap.add_argument("--json", type=Path, default=None, help="write the measurements to this file")
-    ap.add_argument("--executors", action="store_true",
-                    help="only the sweep in this process, on 2 threads, on 2 processes")
+    ap.add_argument(
+        "--executors", action="store_true", help="only the sweep in this process, on 2 threads, on 2 processes"
+    )
     args = ap.parse_args(argv)
 
     from airspring.analysis.sweep import sweep
@@ -150,11 +173,17 @@ def main(argv=None) -> int:
     amps = [a * 1e-3 for a in amps_mm]
     n = len(amps) * len(freqs)
     model = load_config(CONFIG)
-    res = {"points": n, "nproc": os.cpu_count(), "affinity": len(os.sched_getaffinity(0)),
-           "loadavg_before": os.getloadavg()}
+    res = {
+        "points": n,
+        "nproc": os.cpu_count(),
+        "affinity": len(os.sched_getaffinity(0)),
+        "loadavg_before": os.getloadavg(),
+    }
 
-    print(f"# Figure-6 sweep of {CONFIG.name}: {len(amps)} amplitudes x {points} frequencies = {n} points, "
-          f"periodic steady state; {len(os.sched_getaffinity(0))} cores, load {os.getloadavg()[0]:.2f}")
+    print(
+        f"# Figure-6 sweep of {CONFIG.name}: {len(amps)} amplitudes x {points} frequencies = {n} points, "
+        f"periodic steady state; {len(os.sched_getaffinity(0))} cores, load {os.getloadavg()[0]:.2f}"
+    )
     # warm the numba cache (and the OS page cache) in this process
     t0 = time.perf_counter()
     sweep(model, amps, freqs, workers=1, progress=False)
@@ -175,9 +204,11 @@ def main(argv=None) -> int:
         res[f"product_w{w}_median_s"] = statistics.median(times)
         res[f"product_w{w}_cpu_s"] = cpus[k]
         res[f"product_w{w}_all_s"] = times
-        print(f"airspring workers={w}: best {times[k]:.3f} s (CPU {cpus[k]:.3f} s), "
-              f"median {statistics.median(times):.3f} s "
-              f"(runs {', '.join(f'{t:.3f}' for t in times)}), {tab['converged'].sum()}/{n} converged")
+        print(
+            f"airspring workers={w}: best {times[k]:.3f} s (CPU {cpus[k]:.3f} s), "
+            f"median {statistics.median(times):.3f} s "
+            f"(runs {', '.join(f'{t:.3f}' for t in times)}), {tab['converged'].sum()}/{n} converged"
+        )
     res["product_converged"] = int(prod[1]["converged"].sum())
     res["workers_1_vs_2_max_rel_cdyn"] = rel_dev(prod[2]["cdyn_n_per_mm"], prod[1]["cdyn_n_per_mm"])
 
@@ -185,28 +216,34 @@ def main(argv=None) -> int:
     tight = sweep(tight_model, amps, freqs, workers=2, progress=False).table
     res["product_vs_tight_cdyn"] = rel_dev(prod[1]["cdyn_n_per_mm"], tight["cdyn_n_per_mm"])
     res["product_vs_tight_wd"] = rel_dev(prod[1]["wd_j"], tight["wd_j"])
-    print(f"airspring default tolerances vs airspring rtol=1e-11: max rel. dev. "
-          f"c_dyn {res['product_vs_tight_cdyn']:.2e}, "
-          f"W_d {res['product_vs_tight_wd']:.2e}")
+    print(
+        f"airspring default tolerances vs airspring rtol=1e-11: max rel. dev. "
+        f"c_dyn {res['product_vs_tight_cdyn']:.2e}, "
+        f"W_d {res['product_vs_tight_wd']:.2e}"
+    )
     # the product at the baseline's accuracy (rtol 1e-9 and shooting_tol 1e-8 give ~2e-6 / 3e-6, like the
     # baseline at rtol 1e-9)
     matched_model = model.replace(solver=SolverOptions(rtol=1e-9, atol=1e-11, shooting_tol=1e-8))
     sweep(matched_model, amps, freqs, workers=1, progress=False)
     for w in (2, 1):
-        tab, times, cpus = timed(lambda w=w: sweep(matched_model, amps, freqs, workers=w, progress=False).table,
-                                 args.repeat)
+        tab, times, cpus = timed(
+            lambda w=w: sweep(matched_model, amps, freqs, workers=w, progress=False).table, args.repeat
+        )
         res[f"matched_w{w}_s"] = min(times)
         if w == 1:
             res["matched_vs_tight_cdyn"] = rel_dev(tab["cdyn_n_per_mm"], tight["cdyn_n_per_mm"])
             res["matched_vs_tight_wd"] = rel_dev(tab["wd_j"], tight["wd_j"])
-    print(f"airspring rtol=1e-9, shooting_tol=1e-8: best {res['matched_w2_s']:.3f} s (workers=2), "
-          f"{res['matched_w1_s']:.3f} s (workers=1); vs rtol=1e-11: c_dyn {res['matched_vs_tight_cdyn']:.2e}, "
-          f"W_d {res['matched_vs_tight_wd']:.2e}")
+    print(
+        f"airspring rtol=1e-9, shooting_tol=1e-8: best {res['matched_w2_s']:.3f} s (workers=2), "
+        f"{res['matched_w1_s']:.3f} s (workers=1); vs rtol=1e-11: c_dyn {res['matched_vs_tight_cdyn']:.2e}, "
+        f"W_d {res['matched_vs_tight_wd']:.2e}"
+    )
 
     if not args.no_baseline:
         base = load_baseline()
-        rows, tbs, cbs = timed(lambda: base.run_sweep(CONFIG, amps, freqs, rtol=args.baseline_rtol),
-                               args.baseline_repeat)
+        rows, tbs, cbs = timed(
+            lambda: base.run_sweep(CONFIG, amps, freqs, rtol=args.baseline_rtol), args.baseline_repeat
+        )
         k = int(np.argmin(tbs))
         tb, cb = tbs[k], cbs[k]
         res["baseline_s"], res["baseline_cpu_s"], res["baseline_all_s"] = tb, cb, tbs
@@ -231,19 +268,27 @@ def main(argv=None) -> int:
         res["dev_wd_at"] = (float(p["amplitude_mm"][k]), float(p["frequency_hz"][k]))
         res["speedup_w2"] = tb / res["product_w2_s"]
         res["speedup_w1"] = tb / res["product_w1_s"]
-        print(f"baseline (scipy LSODA, rtol={args.baseline_rtol:g}): best {tb:.2f} s (CPU {cb:.2f} s; runs "
-              f"{', '.join(f'{t:.2f}' for t in tbs)}), {res['baseline_converged']}/{n} converged; airspring "
-              f"workers=2 right after: best {min(t_after):.3f} s")
-        print(f"max rel. deviation airspring vs baseline: c_dyn {res['dev_cdyn']:.2e} at {res['dev_cdyn_at']} "
-              f"(vs the baseline's raw 200-sample extrema: {res['dev_cdyn_raw_samples']:.2e}), "
-              f"W_d {res['dev_wd']:.2e} at {res['dev_wd_at']}")
-        print(f"baseline vs airspring rtol=1e-11: c_dyn {res['baseline_vs_tight_cdyn']:.2e}, "
-              f"W_d {res['baseline_vs_tight_wd']:.2e}")
+        print(
+            f"baseline (scipy LSODA, rtol={args.baseline_rtol:g}): best {tb:.2f} s (CPU {cb:.2f} s; runs "
+            f"{', '.join(f'{t:.2f}' for t in tbs)}), {res['baseline_converged']}/{n} converged; airspring "
+            f"workers=2 right after: best {min(t_after):.3f} s"
+        )
+        print(
+            f"max rel. deviation airspring vs baseline: c_dyn {res['dev_cdyn']:.2e} at {res['dev_cdyn_at']} "
+            f"(vs the baseline's raw 200-sample extrema: {res['dev_cdyn_raw_samples']:.2e}), "
+            f"W_d {res['dev_wd']:.2e} at {res['dev_wd_at']}"
+        )
+        print(
+            f"baseline vs airspring rtol=1e-11: c_dyn {res['baseline_vs_tight_cdyn']:.2e}, "
+            f"W_d {res['baseline_vs_tight_wd']:.2e}"
+        )
         res["speedup_matched_w2"] = tb / res["matched_w2_s"]
-        print(f"speed-up over the baseline: {res['speedup_w2']:.1f}x (workers=2), "
-              f"{res['speedup_w1']:.1f}x (workers=1); "
-              f"CPU time ratio (serial) {cb / res['product_w1_cpu_s']:.1f}x; at the baseline's accuracy "
-              f"{res['speedup_matched_w2']:.1f}x (workers=2)")
+        print(
+            f"speed-up over the baseline: {res['speedup_w2']:.1f}x (workers=2), "
+            f"{res['speedup_w1']:.1f}x (workers=1); "
+            f"CPU time ratio (serial) {cb / res['product_w1_cpu_s']:.1f}x; at the baseline's accuracy "
+            f"{res['speedup_matched_w2']:.1f}x (workers=2)"
+        )
 
     with tempfile.TemporaryDirectory() as tmp:
         cmd, label = cli_command(amps_mm, fmin, fmax, points, Path(tmp) / "out")
@@ -260,11 +305,13 @@ def main(argv=None) -> int:
                 times.append(time.perf_counter() - t0)
             res["cli_label"], res["cli_s"], res["cli_all_s"] = label, min(times), times
             res["cli_median_s"] = statistics.median(times)
-            print(f"{label} whole process (warm cache): best {min(times):.2f} s, "
-                  f"median {statistics.median(times):.2f} s "
-                  f"(runs {', '.join(f'{t:.2f}' for t in times)})")
-            if "--out" in cmd:   # diagnostics: the same without the output files (no CSV/PNG), and the bare import
-                bare = cmd[:cmd.index("--out")]
+            print(
+                f"{label} whole process (warm cache): best {min(times):.2f} s, "
+                f"median {statistics.median(times):.2f} s "
+                f"(runs {', '.join(f'{t:.2f}' for t in times)})"
+            )
+            if "--out" in cmd:  # diagnostics: the same without the output files (no CSV/PNG), and the bare import
+                bare = cmd[: cmd.index("--out")]
                 tb_ = []
                 for _ in range(args.repeat):
                     t0 = time.perf_counter()
@@ -276,16 +323,22 @@ def main(argv=None) -> int:
                     subprocess.run([sys.executable, "-c", "import airspring.cli"], env=env, cwd=ROOT, check=True)
                     ti.append(time.perf_counter() - t0)
                 res["cli_no_out_s"], res["cli_import_s"] = min(tb_), min(ti)
-                print(f"  the same without --out (no CSV/PNG): best {min(tb_):.2f} s; "
-                      f"`python -c 'import airspring.cli'`: best {min(ti):.2f} s")
+                print(
+                    f"  the same without --out (no CSV/PNG): best {min(tb_):.2f} s; "
+                    f"`python -c 'import airspring.cli'`: best {min(ti):.2f} s"
+                )
     res["loadavg_after"] = os.getloadavg()
 
     print("\ntargets:")
     if "speedup_w2" in res:
-        print(f"  sweep >= 50x faster than the baseline: {res['speedup_w2']:.1f}x "
-              f"{'MET' if res['speedup_w2'] >= 50 else 'MISSED'}")
-    print(f"  sweep < 1 s in-process (warm, workers=2): {res['product_w2_s']:.3f} s "
-          f"{'MET' if res['product_w2_s'] < 1 else 'MISSED'}")
+        print(
+            f"  sweep >= 50x faster than the baseline: {res['speedup_w2']:.1f}x "
+            f"{'MET' if res['speedup_w2'] >= 50 else 'MISSED'}"
+        )
+    print(
+        f"  sweep < 1 s in-process (warm, workers=2): {res['product_w2_s']:.3f} s "
+        f"{'MET' if res['product_w2_s'] < 1 else 'MISSED'}"
+    )
     if "cli_s" in res:
         print(f"  CLI whole process < 3 s: {res['cli_s']:.2f} s {'MET' if res['cli_s'] < 3 else 'MISSED'}")
     if args.quick:

@@ -12,6 +12,7 @@ The road is an ISO 8608 class B profile (geometric mean G_d(n0) = 64e-6 m^3, n0 
 waviness 2) over 0.02..3 cycles/m, synthesized here as a sum of sines with seeded random phases
 (synthetic), or by ``airspring.vehicle.road`` when that module exists.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -32,7 +33,7 @@ class SineSumRoad:
     """ISO 8608 class B road as a sum of sines (seeded; synthetic), sampled every ``step`` m."""
 
     def __init__(self, length, step=0.05, seed=1, gd0=64e-6):
-        n = np.arange(0.02, 3.0, 0.01)                  # spatial frequencies [cycles/m]
+        n = np.arange(0.02, 3.0, 0.01)  # spatial frequencies [cycles/m]
         dn = 0.01
         amp = np.sqrt(2 * gd0 * (n / 0.1) ** -2 * dn)
         phase = np.random.default_rng(seed).uniform(0, 2 * np.pi, n.size)
@@ -42,6 +43,7 @@ class SineSumRoad:
 
     def excitation(self, speed):
         from airspring.excitation import Sampled
+
         return Sampled(self.x / speed, self.h)
 
 
@@ -78,29 +80,38 @@ def main(argv=None) -> int:
     res = {"cores": len(os.sched_getaffinity(0)), "load_before": os.getloadavg()[0]}
     speed = 60 / 3.6
     road = SineSumRoad(15.0 * speed)
-    ride(car, road, speed)                            # load the compiled code
+    ride(car, road, speed)  # load the compiled code
     r, best, med = timed(lambda: ride(car, road, speed), args.repeat)
     res.update(ride_s=best, ride_median_s=med, ride_cpu_s=CPU["last"], ride_steps=r.steps, ride_summary=r.summary())
-    print(f"15 s ride at 60 km/h, ISO 8608 class B (synthetic): best {best:.3f} s (CPU {CPU['last']:.3f} s), "
-          f"median {med:.3f} s, "
-          f"{r.steps} steps; W_k rms {r.summary()['body_accel_wk_rms_m_s2']:.4f} m/s^2 "
-          f"(target < 0.3 s: {'MET' if best < 0.3 else 'MISSED'})")
+    print(
+        f"15 s ride at 60 km/h, ISO 8608 class B (synthetic): best {best:.3f} s (CPU {CPU['last']:.3f} s), "
+        f"median {med:.3f} s, "
+        f"{r.steps} steps; W_k rms {r.summary()['body_accel_wk_rms_m_s2']:.4f} m/s^2 "
+        f"(target < 0.3 s: {'MET' if best < 0.3 else 'MISSED'})"
+    )
 
     tight = ride(car, road, speed, rtol=1e-9).summary()
-    dev = {k: abs(r.summary()[k] / tight[k] - 1) for k in ("body_accel_wk_rms_m_s2", "wheel_load_ratio_rms",
-                                                           "stroke_rms_mm", "body_accel_rms_m_s2")}
+    dev = {
+        k: abs(r.summary()[k] / tight[k] - 1)
+        for k in ("body_accel_wk_rms_m_s2", "wheel_load_ratio_rms", "stroke_rms_mm", "body_accel_rms_m_s2")
+    }
     res["ride_vs_rtol_1e-9"] = dev
-    print("  deviation of the default ride (rtol 1e-6) from rtol 1e-9: "
-          + ", ".join(f"{k} {v:.1e}" for k, v in dev.items()))
+    print(
+        "  deviation of the default ride (rtol 1e-6) from rtol 1e-9: "
+        + ", ".join(f"{k} {v:.1e}" for k, v in dev.items())
+    )
     friction = car.replace(lfd=car.lfd.replace(elements=(Jenkins(3e5, 60.0), Masing((2e5, 1e5), (20.0, 40.0)))))
     ride(friction, road, speed)
     rf, bf, mf = timed(lambda: ride(friction, road, speed), args.repeat)
     effort = rf.rhs_evaluations / r.rhs_evaluations
-    res.update(ride_friction_s=bf, ride_friction_steps=rf.steps, friction_cost_ratio=bf / best,
-               friction_effort_ratio=effort)
-    print(f"the same ride with friction (Jenkins + 2-element Masing): best {bf:.3f} s (CPU {CPU['last']:.3f} s), "
-          f"{rf.steps} steps, {rf.rejected} rejected "
-          f"({bf / best:.2f}x the ride without in time, {effort:.2f}x in right-hand sides)")
+    res.update(
+        ride_friction_s=bf, ride_friction_steps=rf.steps, friction_cost_ratio=bf / best, friction_effort_ratio=effort
+    )
+    print(
+        f"the same ride with friction (Jenkins + 2-element Masing): best {bf:.3f} s (CPU {CPU['last']:.3f} s), "
+        f"{rf.steps} steps, {rf.rejected} rejected "
+        f"({bf / best:.2f}x the ride without in time, {effort:.2f}x in right-hand sides)"
+    )
 
     amps, freqs = [0.3e-3, 1e-3], np.geomspace(0.5, 30.0, 13)
     response(car, amps, freqs, workers=1, progress=False)
@@ -109,13 +120,17 @@ def main(argv=None) -> int:
         res[f"response_w{w}_s"], res[f"response_w{w}_median_s"] = best, med
         res[f"response_w{w}_converged"] = int(tab["converged"].sum())
         res[f"response_w{w}_cpu_s"] = CPU["last"]
-        print(f"response 2 amplitudes x 13 frequencies, workers={w}: best {best:.3f} s (CPU {CPU['last']:.3f} s), "
-              f"median {med:.3f} s, {tab['converged'].sum()}/{len(tab)} converged, {tab['periods'].sum()} periods, "
-              f"{tab['steps'].sum()} steps"
-              + (f" (target < 1 s on two cores: {'MET' if best < 1 else 'MISSED'})" if w == 2 else ""))
+        print(
+            f"response 2 amplitudes x 13 frequencies, workers={w}: best {best:.3f} s (CPU {CPU['last']:.3f} s), "
+            f"median {med:.3f} s, {tab['converged'].sum()}/{len(tab)} converged, {tab['periods'].sum()} periods, "
+            f"{tab['steps'].sum()} steps"
+            + (f" (target < 1 s on two cores: {'MET' if best < 1 else 'MISSED'})" if w == 2 else "")
+        )
     res["load_after"] = os.getloadavg()[0]
-    print(f"load average before {res['load_before']:.1f}, after {res['load_after']:.1f} on {res['cores']} cores "
-          "(wall times on a loaded box are inflated; compare the CPU times)")
+    print(
+        f"load average before {res['load_before']:.1f}, after {res['load_after']:.1f} on {res['cores']} cores "
+        "(wall times on a loaded box are inflated; compare the CPU times)"
+    )
     if args.json:
         args.json.write_text(json.dumps(res, indent=2, default=str))
     return 0

@@ -20,6 +20,7 @@ there over airspring's.
 
     python benchmarks/bench_vehicle_peer.py [--repeat 3] [--json out.json]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -69,14 +70,17 @@ def response_error(table, ref) -> float:
 def series_error(acc, ft, ref_acc, ref_ft) -> float:
     """The larger of the rms deviations of body acceleration and tire force over their standard deviations."""
     n = min(len(acc), len(ref_acc))
-    return max(float(np.sqrt(np.mean((acc[:n] - ref_acc[:n]) ** 2)) / np.std(ref_acc[:n])),
-               float(np.sqrt(np.mean((ft[:n] - ref_ft[:n]) ** 2)) / np.std(ref_ft[:n])))
+    return max(
+        float(np.sqrt(np.mean((acc[:n] - ref_acc[:n]) ** 2)) / np.std(ref_acc[:n])),
+        float(np.sqrt(np.mean((ft[:n] - ref_ft[:n]) ** 2)) / np.std(ref_ft[:n])),
+    )
 
 
 def ride_metrics(t, acc, ft, w):
     from airspring.vehicle.comfort import weighted_rms
+
     fs = (len(t) - 1) / (t[-1] - t[0])
-    return np.array([np.sqrt(np.mean(acc ** 2)), weighted_rms(acc, fs, "Wk"), np.std(ft) / w])
+    return np.array([np.sqrt(np.mean(acc**2)), weighted_rms(acc, fs, "Wk"), np.std(ft) / w])
 
 
 def main(argv=None) -> int:
@@ -93,21 +97,30 @@ def main(argv=None) -> int:
     W = car.static_wheel_load
 
     # -- response ---------------------------------------------------------------------------
-    response(car, AMPS, FREQS, workers=1, progress=False)            # compiled code loaded
+    response(car, AMPS, FREQS, workers=1, progress=False)  # compiled code loaded
     tab, t_air = best_of(lambda: response(car, AMPS, FREQS, workers=2, progress=False).table, args.repeat)
     ref = peer.response(cfg, AMPS, FREQS, rtol=1e-11, tol=1e-9)
     e_air = response_error(tab, ref)
-    res.update(response_airspring_s=t_air, response_airspring_error=e_air,
-               response_converged=f"{int(tab['converged'].sum())}/{len(tab)}",
-               response_reference_converged=f"{sum(r['converged'] for r in ref)}/{len(ref)}")
-    print(f"response 2 x 13, airspring workers=2: {t_air:.3f} s, {res['response_converged']} converged, "
-          f"error {e_air:.2e} vs the peer at rtol 1e-11 ({res['response_reference_converged']} converged)")
+    res.update(
+        response_airspring_s=t_air,
+        response_airspring_error=e_air,
+        response_converged=f"{int(tab['converged'].sum())}/{len(tab)}",
+        response_reference_converged=f"{sum(r['converged'] for r in ref)}/{len(ref)}",
+    )
+    print(
+        f"response 2 x 13, airspring workers=2: {t_air:.3f} s, {res['response_converged']} converged, "
+        f"error {e_air:.2e} vs the peer at rtol 1e-11 ({res['response_reference_converged']} converged)"
+    )
     for rtol in PEER_RTOLS:
         t0 = time.perf_counter()
         rows = peer.response(cfg, AMPS, FREQS, rtol=rtol)
         t_peer = time.perf_counter() - t0
-        e = max(abs(r[k] / q[k] - 1) for r, q in zip(rows, ref) for k in ("body_gain", "wheel_load_ratio")
-                if r["converged"] and q["converged"])
+        e = max(
+            abs(r[k] / q[k] - 1)
+            for r, q in zip(rows, ref)
+            for k in ("body_gain", "wheel_load_ratio")
+            if r["converged"] and q["converged"]
+        )
         n_ok = sum(r["converged"] for r in rows)
         print(f"  peer rtol {rtol:g}: {t_peer:.2f} s (one core), {n_ok}/{len(rows)} converged, error {e:.2e}")
         res[f"response_peer_{rtol:g}_s"], res[f"response_peer_{rtol:g}_error"] = t_peer, e
@@ -115,8 +128,10 @@ def main(argv=None) -> int:
             res.update(response_peer_rtol=rtol, response_peer_s=t_peer, response_speedup=t_peer / t_air)
             break
     if "response_speedup" in res:
-        print(f"  same accuracy: peer rtol {res['response_peer_rtol']:g}, speed-up {res['response_speedup']:.0f}x "
-              f"(against the peer on two cores at best {res['response_speedup'] / 2:.0f}x)")
+        print(
+            f"  same accuracy: peer rtol {res['response_peer_rtol']:g}, speed-up {res['response_speedup']:.0f}x "
+            f"(against the peer on two cores at best {res['response_speedup'] / 2:.0f}x)"
+        )
 
     # -- ride -------------------------------------------------------------------------------
     road = iso8608("B", 15.0 * SPEED, seed=1)
@@ -127,11 +142,20 @@ def main(argv=None) -> int:
     m_ref, ref_acc, ref_ft = ride_metrics(t, acc, ft, W), acc, ft
     e_ride = float(np.max(np.abs(m_air / m_ref - 1)))
     s_ride = series_error(r.body_accel, r.wheel_load, ref_acc, ref_ft)
-    res.update(ride_airspring_s=t_ride, ride_airspring_error=e_ride, ride_airspring_series_error=s_ride,
-               ride_reference_s=t_ref, ride_metrics_airspring=m_air.tolist(), ride_metrics_reference=m_ref.tolist(),
-               ride_steps=r.steps, ride_rejected=r.rejected)
-    print(f"15 s ride at 60 km/h, class B: airspring {t_ride:.3f} s ({r.steps} steps), error {e_ride:.2e} (rms, "
-          f"W_k rms, wheel load rms vs the peer at rtol 1e-11, {t_ref:.1f} s), time series {s_ride:.2e}")
+    res.update(
+        ride_airspring_s=t_ride,
+        ride_airspring_error=e_ride,
+        ride_airspring_series_error=s_ride,
+        ride_reference_s=t_ref,
+        ride_metrics_airspring=m_air.tolist(),
+        ride_metrics_reference=m_ref.tolist(),
+        ride_steps=r.steps,
+        ride_rejected=r.rejected,
+    )
+    print(
+        f"15 s ride at 60 km/h, class B: airspring {t_ride:.3f} s ({r.steps} steps), error {e_ride:.2e} (rms, "
+        f"W_k rms, wheel load rms vs the peer at rtol 1e-11, {t_ref:.1f} s), time series {s_ride:.2e}"
+    )
     for rtol in PEER_RTOLS:
         (t, acc, ft, *_), t_peer = peer.ride(cfg, road.distance / SPEED, road.elevation, rtol=rtol, fs=1000.0)
         e = float(np.max(np.abs(ride_metrics(t, acc, ft, W) / m_ref - 1)))

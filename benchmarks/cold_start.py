@@ -12,6 +12,7 @@ whole-process wall time is measured from outside (interpreter start to exit).
     python benchmarks/cold_start.py            # 1 cold + 3 warm runs
     python benchmarks/cold_start.py --warm 5 --json out.json
 """
+
 from __future__ import annotations
 
 import argparse
@@ -66,8 +67,10 @@ def main(argv=None) -> int:
     ap.add_argument("--warm", type=int, default=3, help="warm-cache runs")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
-    print(f"# numba cold start: one characterize() in a fresh process; {len(os.sched_getaffinity(0))} cores, "
-          f"load {os.getloadavg()[0]:.2f}")
+    print(
+        f"# numba cold start: one characterize() in a fresh process; {len(os.sched_getaffinity(0))} cores, "
+        f"load {os.getloadavg()[0]:.2f}"
+    )
     with tempfile.TemporaryDirectory(prefix="numba-cache-") as tmp:
         cold = run_child(tmp)
         nfiles, nbytes = cache_size(Path(tmp))
@@ -77,12 +80,17 @@ def main(argv=None) -> int:
     print(f"{'cold':>8} " + " ".join(f"{cold[k]:22.3f}" for k in keys))
     med = {k: statistics.median(w[k] for w in warm) for k in keys}
     print(f"{'warm':>8} " + " ".join(f"{med[k]:22.3f}" for k in keys) + f"   (median of {len(warm)})")
-    print(f"cache: {nfiles} files, {nbytes / 1e6:.1f} MB; compile cost ~ {cold['process_s'] - med['process_s']:.1f} s "
-          f"per fresh cache (cold/warm process {cold['process_s'] / med['process_s']:.1f}x)")
+    print(
+        f"cache: {nfiles} files, {nbytes / 1e6:.1f} MB; compile cost ~ {cold['process_s'] - med['process_s']:.1f} s "
+        f"per fresh cache (cold/warm process {cold['process_s'] / med['process_s']:.1f}x)"
+    )
     assert abs(cold["cdyn"] / warm[0]["cdyn"] - 1) < 1e-12, "cold and warm runs disagree"
     if args.json:
-        args.json.write_text(json.dumps({"cold": cold, "warm": warm, "warm_median": med, "cache_files": nfiles,
-                                         "cache_bytes": nbytes}, indent=2))
+        args.json.write_text(
+            json.dumps(
+                {"cold": cold, "warm": warm, "warm_median": med, "cache_files": nfiles, "cache_bytes": nbytes}, indent=2
+            )
+        )
     return 0
 
 

@@ -12,6 +12,7 @@ machine only ever adds time. The work (the same in both trees):
 
     python benchmarks/compare_trees.py BEFORE_TREE AFTER_TREE [--rounds 3]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,7 +24,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-_WORK = r'''
+_WORK = r"""
 import json, sys, time
 import numpy as np
 import airspring as asp
@@ -44,13 +45,12 @@ for name, job in jobs.items():
     job()
     out[name] = time.process_time() - t0
 print(json.dumps(out))
-'''
+"""
 
 
 def measure(tree: Path) -> dict:
     env = {**os.environ, "PYTHONPATH": str(tree / "src")}
-    res = subprocess.run([sys.executable, "-c", _WORK, str(tree)], env=env, capture_output=True, text=True,
-                         check=True)
+    res = subprocess.run([sys.executable, "-c", _WORK, str(tree)], env=env, capture_output=True, text=True, check=True)
     return json.loads(res.stdout.strip().splitlines()[-1])
 
 

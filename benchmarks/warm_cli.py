@@ -12,6 +12,7 @@ the load of the other processes, the CPU time hardly.
     python benchmarks/warm_cli.py --tree /path/to/other/checkout --tree .  # before / after
     python benchmarks/warm_cli.py --runs 9 --json out.json
 """
+
 from __future__ import annotations
 
 import argparse
@@ -37,8 +38,13 @@ def run(tree: Path, args: list[str]) -> tuple[float, float, int]:
     """One ``airspring`` process of ``tree`` -> (CPU s, wall s, exit status)."""
     env = {**os.environ, "PYTHONPATH": str(tree / "src"), "PYTHONWARNINGS": "ignore"}
     t0 = time.perf_counter()
-    p = subprocess.Popen([sys.executable, "-m", "airspring", *args], cwd=ROOT, env=env,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "airspring", *args],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     _, status, usage = os.wait4(p.pid, 0)
     wall = time.perf_counter() - t0
     p.returncode = os.waitstatus_to_exitcode(status)
@@ -52,12 +58,14 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
     trees = [t.resolve() for t in (args.tree or [ROOT])]
-    print(f"# warm command line: median of {args.runs} processes; {len(os.sched_getaffinity(0))} cores, "
-          f"load {os.getloadavg()[0]:.2f}")
+    print(
+        f"# warm command line: median of {args.runs} processes; {len(os.sched_getaffinity(0))} cores, "
+        f"load {os.getloadavg()[0]:.2f}"
+    )
     samples = {(str(t), c): [] for t in trees for c in COMMANDS}
     for t in trees:
         for cmd in COMMANDS.values():
-            _, _, rc = run(t, cmd)          # fills the compile cache of this tree
+            _, _, rc = run(t, cmd)  # fills the compile cache of this tree
             if rc != 0:
                 raise RuntimeError(f"{t}: airspring {' '.join(cmd)} exited with {rc}")
     for _ in range(args.runs):

@@ -5,6 +5,7 @@ references are generated from the CLI and the registered kinds when the site is 
 (``docs/_ext/generate.py``); the API reference is autosummary over ``airspring.__all__`` with
 numpydoc; the gallery (``docs/gallery/*.py``) is run by sphinx-gallery at every build.
 """
+
 from __future__ import annotations
 
 import os
@@ -89,6 +90,7 @@ html_copy_source = False
 # -- a dataclass's fields are its Parameters, documented once --------------------------------------
 def _dataclass_fields() -> set:
     import dataclasses
+
     names = set()
     for name in airspring.__all__:
         obj = getattr(airspring, name)

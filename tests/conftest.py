@@ -1,4 +1,5 @@
 """Fixtures: the reference configuration, the synthetic test data, the command line."""
+
 from pathlib import Path
 
 import pytest
@@ -29,6 +30,7 @@ def cli():
         except TypeError:
             runner = CliRunner()
         return runner.invoke(app, [str(a) for a in args], catch_exceptions=False)
+
     return run
 
 
@@ -37,5 +39,6 @@ def _compile_notice_said():
     """The compile notice counts as said in the test process: the in-process commands' stderr is asserted line
     by line, whichever test happens to compile first (the notice's own tests set its state themselves)."""
     from airspring import _notice
+
     _notice._state["said"] = True
     yield

@@ -5,6 +5,7 @@ sampled at 200 points per cycle over 3 cycles (rig), the bellows force alone at 
 points per cycle (pleat test), the closed-form storage stiffness and loss angle of spring +
 Maxwell (DMA), then seeded Gaussian noise at the bundled levels. Everything is synthetic.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -19,19 +20,20 @@ from airspring.physics.elements import Masing, Maxwell, Spring
 
 ROOT = Path(__file__).resolve().parents[1]
 #: noise levels of the bundled synthetic data (1 sigma)
-RIG_NOISE = (2.0, 2e-6)          # force [N], displacement [m]
+RIG_NOISE = (2.0, 2e-6)  # force [N], displacement [m]
 PLEAT_NOISE = (0.5, 1e-6)
-DMA_NOISE = (0.003, 0.05)        # relative K', loss angle [deg]
-DMA_FREQUENCIES = np.logspace(-1, np.log10(50), 25)   # [Hz]
+DMA_NOISE = (0.003, 0.05)  # relative K', loss angle [deg]
+DMA_FREQUENCIES = np.logspace(-1, np.log10(50), 25)  # [Hz]
 HEADER = "synthetic record made by the tests from a known model"
 
 
 def lfd(alpha: float, h: float, elements=()):
     """The reference configuration (examples/lfd_2chamber.toml) with discharge coefficient, wall heat transfer and
     bellows."""
-    data = merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"),
-                          {"valve": {"discharge_coefficient": alpha},
-                           "heat_transfer": {"coefficient": f"{h} W/(m^2*K)"}})
+    data = merge_fragment(
+        load_toml(ROOT / "examples" / "lfd_2chamber.toml"),
+        {"valve": {"discharge_coefficient": alpha}, "heat_transfer": {"coefficient": f"{h} W/(m^2*K)"}},
+    )
     return build_model(data).replace(elements=tuple(elements))
 
 
@@ -53,8 +55,17 @@ def rig_records(model, amplitudes, frequencies, seed, noise=RIG_NOISE, samples=2
     return out
 
 
-def pleat_records(spring: float, masing: Masing, maxwell: Maxwell, amplitudes, seed, frequency=0.5,
-                  noise=PLEAT_NOISE, samples=400, cycles=3):
+def pleat_records(
+    spring: float,
+    masing: Masing,
+    maxwell: Maxwell,
+    amplitudes,
+    seed,
+    frequency=0.5,
+    noise=PLEAT_NOISE,
+    samples=400,
+    cycles=3,
+):
     """Double rolling pleat tests: the bellows force alone (spring [N/m] + Masing + Maxwell) at ``frequency``."""
     rng = np.random.default_rng(seed)
     out = []
@@ -71,8 +82,11 @@ def dma_table(spring: float, maxwell: Maxwell, seed, frequencies=DMA_FREQUENCIES
     m = Maxwell(maxwell.stiffness, maxwell.relaxation_time, elastic_stiffness=spring)
     k1 = m.storage_stiffness(frequencies)
     delta = np.arctan2(m.loss_stiffness(frequencies), k1)
-    return (frequencies, k1 * (1 + noise[0] * rng.standard_normal(k1.size)),
-            delta + np.deg2rad(noise[1]) * rng.standard_normal(k1.size))
+    return (
+        frequencies,
+        k1 * (1 + noise[0] * rng.standard_normal(k1.size)),
+        delta + np.deg2rad(noise[1]) * rng.standard_normal(k1.size),
+    )
 
 
 def bellows(spring: float, masing: Masing, maxwell: Maxwell):

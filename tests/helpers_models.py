@@ -1,4 +1,5 @@
 """Models built in Python for the physics tests (the reference LFD of examples/lfd_2chamber.toml, and variants)."""
+
 from airspring.model import LFD
 from airspring.physics.geometry import AreaTable, Chamber
 from airspring.physics.valves import LinearValve, OrificeValve
@@ -14,8 +15,17 @@ def reference(h=20.0, area=4e-6, alpha=1.0, valve=None, elements=(), **kw):
     c = AreaTable.constant
     chambers = [Chamber("upper", V1, c(A1), c(A1), AW), Chamber("lower", V2, c(A2), c(A2), AW)]
     valve = valve or OrificeValve(between=("upper", "lower"), area=area, discharge_coefficient=alpha)
-    return LFD(chambers=chambers, valves=[valve], elements=elements, initial_pressure=P0, ambient_pressure=PA,
-               initial_temperature=T0, ambient_temperature=T0, heat_transfer_coefficient=h, **kw)
+    return LFD(
+        chambers=chambers,
+        valves=[valve],
+        elements=elements,
+        initial_pressure=P0,
+        ambient_pressure=PA,
+        initial_temperature=T0,
+        ambient_temperature=T0,
+        heat_transfer_coefficient=h,
+        **kw,
+    )
 
 
 def c0_closed():
@@ -31,6 +41,7 @@ def cinf_closed():
 def conductance_for_f0(f0):
     """Linear-valve conductance G [kg/(s Pa)] giving the Zener tuning frequency f0 [Hz]."""
     import math
+
     tau = 1.0 / (2 * math.pi * f0)
     return V1 * V2 / (KAPPA * R * T0 * tau * (V1 + V2))
 

@@ -3,6 +3,7 @@
 Every user mistake: exit status 2, one ``error: ...`` line on stderr naming the key or option, the
 value and what was expected, no traceback, nothing computed or written.
 """
+
 from __future__ import annotations
 
 import copy
@@ -61,14 +62,20 @@ INF_CASES = [
     (("chamber", 0, "volume"), "inf L", "chamber[0].volume"),
     (("chamber", 1, "wall_area"), "inf cm^2", "chamber[1].wall_area"),
     (("chamber", 0, "displacement_area"), "-inf cm^2", "chamber[0].displacement_area"),
-    (("chamber", 0, "bearing_area"), {"z": ["0 mm", "10 mm"], "value": ["200 cm^2", "inf cm^2"]},
-     "chamber[0].bearing_area.value[1]"),
+    (
+        ("chamber", 0, "bearing_area"),
+        {"z": ["0 mm", "10 mm"], "value": ["200 cm^2", "inf cm^2"]},
+        "chamber[0].bearing_area.value[1]",
+    ),
     (("valve", 0, "area"), "inf mm^2", "valve[0].area"),
     (("valve", 0, "discharge_coefficient"), math.inf, "valve[0].discharge_coefficient"),
     (("valve", 0, "schedule"), {"time": ["0 s", "1 s"], "area": ["1 mm^2", "inf mm^2"]}, "valve[0].schedule.area[1]"),
     (("element",), [{"kind": "spring", "stiffness": "inf N/mm"}], "element[0].stiffness"),
-    (("element",), [{"kind": "maxwell", "stiffness": ["1 N/mm"], "relaxation_time": ["inf s"]}],
-     "element[0].relaxation_time[0]"),
+    (
+        ("element",),
+        [{"kind": "maxwell", "stiffness": ["1 N/mm"], "relaxation_time": ["inf s"]}],
+        "element[0].relaxation_time[0]",
+    ),
     (("solver",), {"rtol": math.inf}, "solver.rtol"),
 ]
 
@@ -88,9 +95,11 @@ def test_inf_is_rejected_at_load_with_the_key(reference, path, value, key):
 @pytest.mark.parametrize("command", [("check",), ("linear",), ("harmonic", "-a", 1, "-f", 2)])
 def test_inf_on_the_cli(cli, reference, tmp_path, command):
     # today: "configuration OK" with NaN results, "array must not contain infs or NaNs", or a traceback
-    for path, value, key in [(("ambient", "pressure"), "inf bar", "ambient.pressure"),
-                             (("chamber", 0, "volume"), "inf L", "chamber[0].volume"),
-                             (("gas", "kappa"), math.inf, "gas.kappa")]:
+    for path, value, key in [
+        (("ambient", "pressure"), "inf bar", "ambient.pressure"),
+        (("chamber", 0, "volume"), "inf L", "chamber[0].volume"),
+        (("gas", "kappa"), math.inf, "gas.kappa"),
+    ]:
         cfg = _write(tmp_path, _set(copy.deepcopy(reference), path, value))
         out = tmp_path / "out"
         extra = ("--out", out) if command[0] == "harmonic" else ()
@@ -101,15 +110,26 @@ def test_inf_on_the_cli(cli, reference, tmp_path, command):
 
 # -- valve coefficients --------------------------------------------------------------------------
 
+
 def _pressure_limiting(reference, **extra):
     data = copy.deepcopy(reference)
-    data["valve"] = [{"between": ["upper", "lower"], "kind": "pressure_limiting", "opening_pressure": "0.2 bar",
-                      "area_resilience": "2e-11 m^2/Pa", "max_area": "5 mm^2", "leak_area": "0.5 mm^2", **extra}]
+    data["valve"] = [
+        {
+            "between": ["upper", "lower"],
+            "kind": "pressure_limiting",
+            "opening_pressure": "0.2 bar",
+            "area_resilience": "2e-11 m^2/Pa",
+            "max_area": "5 mm^2",
+            "leak_area": "0.5 mm^2",
+            **extra,
+        }
+    ]
     return data
 
 
-@pytest.mark.parametrize("ratio, words", [(1.5, "and 1"), (1.0, "and 1"),
-                                          (0.3, "critical ratio (0.5283 for kappa = 1.4)"), (-0.1, "and 1")])
+@pytest.mark.parametrize(
+    "ratio, words", [(1.5, "and 1"), (1.0, "and 1"), (0.3, "critical ratio (0.5283 for kappa = 1.4)"), (-0.1, "and 1")]
+)
 def test_pressure_limiting_laminar_ratio_is_validated(cli, reference, tmp_path, ratio, words):
     # today 1.5 passes `check`, then `harmonic` crashes
     cfg = _write(tmp_path, _pressure_limiting(reference, laminar_pressure_ratio=ratio))
@@ -126,16 +146,20 @@ def test_laminar_ratio_against_the_critical_ratio_of_the_models_gas(reference):
         build_model(data)
     assert build_model(_set(data, ("gas", "kappa"), 5 / 3)).valves[0].laminar_pressure_ratio == 0.5
     # the same check in Python, where the network (and so kappa) is known
-    ch = [Chamber("a", 1e-3, AreaTable.constant(0.01), AreaTable.constant(0.01))] * 1 + \
-         [Chamber("b", 1e-3, AreaTable.constant(0.0), AreaTable.constant(0.0))]
+    ch = [Chamber("a", 1e-3, AreaTable.constant(0.01), AreaTable.constant(0.01))] * 1 + [
+        Chamber("b", 1e-3, AreaTable.constant(0.0), AreaTable.constant(0.0))
+    ]
     with pytest.raises(ValueError, match="critical ratio"):
         LFD(ch, [OrificeValve(("a", "b"), area=1e-6, laminar_pressure_ratio=0.5)])
 
 
 @pytest.mark.parametrize("kind", ["orifice", "pressure_limiting"])
 def test_discharge_coefficient_above_one_is_not_physical(cli, reference, tmp_path, kind):
-    data = (_set(copy.deepcopy(reference), ("valve", 0, "discharge_coefficient"), 1.2) if kind == "orifice"
-            else _pressure_limiting(reference, discharge_coefficient=1.2))
+    data = (
+        _set(copy.deepcopy(reference), ("valve", 0, "discharge_coefficient"), 1.2)
+        if kind == "orifice"
+        else _pressure_limiting(reference, discharge_coefficient=1.2)
+    )
     line = _one_error_line(cli("check", _write(tmp_path, data)))
     assert "valve[0]" in line and "discharge_coefficient = 1.2" in line and "not physical" in line, line
     with pytest.raises(ValueError, match="not physical"):
@@ -146,23 +170,24 @@ def test_discharge_coefficient_above_one_is_not_physical(cli, reference, tmp_pat
 
 # -- a chamber joined to nothing -----------------------------------------------------------------
 
-A3, V3 = 0.005, 0.5e-3        # the closed chamber: 50 cm^2, 0.5 L
+A3, V3 = 0.005, 0.5e-3  # the closed chamber: 50 cm^2, 0.5 L
 
 
 def _with_closed_chamber(reference):
     data = copy.deepcopy(reference)
-    data["chamber"].append({"name": "closed", "volume": "0.5 L", "displacement_area": "50 cm^2",
-                            "wall_area": "100 cm^2"})
+    data["chamber"].append(
+        {"name": "closed", "volume": "0.5 L", "displacement_area": "50 cm^2", "wall_area": "100 cm^2"}
+    )
     return data
 
 
 def test_closed_chamber_c0_per_group(reference):
     m = build_model(_with_closed_chamber(reference))
     kp = 1.4 * 9e5
-    c0_groups = kp * (0.02 - 0.012) ** 2 / 3e-3 + kp * A3 ** 2 / V3          # upper+lower joined, closed alone
-    lumped = kp * (0.02 - 0.012 + A3) ** 2 / (3e-3 + V3)                      # the old, wrong value: 60.84 N/mm
+    c0_groups = kp * (0.02 - 0.012) ** 2 / 3e-3 + kp * A3**2 / V3  # upper+lower joined, closed alone
+    lumped = kp * (0.02 - 0.012 + A3) ** 2 / (3e-3 + V3)  # the old, wrong value: 60.84 N/mm
     assert c0_groups == pytest.approx(89880.0, rel=1e-12)
-    assert L.c0(m) == pytest.approx(c0_groups, rel=1e-12)                    # closed forms, rounding only
+    assert L.c0(m) == pytest.approx(c0_groups, rel=1e-12)  # closed forms, rounding only
     assert L.c0(m) / lumped > 1.47
     assert list(L.chamber_groups(m)) == [0, 0, 1]
     # c0 is the f -> 0 limit of the exact linearization (adiabatic, so no isothermal drift)
@@ -172,11 +197,12 @@ def test_closed_chamber_c0_per_group(reference):
 
 def test_closed_chamber_c0_against_a_simulation(reference):
     from airspring.analysis.harmonic import characterize
+
     data = _with_closed_chamber(reference)
     data["heat_transfer"]["coefficient"] = "0 W/(m^2*K)"
     data["valve"] = [{"between": ["upper", "lower"], "kind": "linear", "conductance": "4e-7 kg/(s*Pa)"}]
     m = build_model(data)
-    f = 0.05                                             # f0 of the valve ~10 Hz: f/f0 = 0.005
+    f = 0.05  # f0 of the valve ~10 Hz: f/f0 = 0.005
     k = L.complex_stiffness(m, f, elements=False)
     # 1e-3: the open-valve limit is reached up to (f/f0)^2 (c_inf/c0) ~ 2e-4 and the phase lag (~3e-4)
     assert abs(k) == pytest.approx(L.c0(m), rel=1e-3)
@@ -186,17 +212,18 @@ def test_closed_chamber_c0_against_a_simulation(reference):
         # integrator and shooting tolerances below 1e-5 (measured: 6e-6 and 2e-5 off |K|)
         assert r.converged
         assert r.cdyn == pytest.approx(abs(k), rel=1e-4)
-        assert r.cdyn == pytest.approx(L.c0(m), rel=1e-3)       # the lumped c0 (60.84 N/mm) is 32 % off
+        assert r.cdyn == pytest.approx(L.c0(m), rel=1e-3)  # the lumped c0 (60.84 N/mm) is 32 % off
 
 
 def test_check_says_the_chamber_is_closed(cli, reference, tmp_path):
     r = cli("check", _write(tmp_path, _with_closed_chamber(reference)))
     assert r.exit_code == 0, r.stderr
     assert "closed chamber" in r.stdout and "'closed'" in r.stdout
-    assert "89.88" in r.stdout                           # c0 per group of joined chambers [N/mm]
+    assert "89.88" in r.stdout  # c0 per group of joined chambers [N/mm]
 
 
 # -- --out that cannot be created -----------------------------------------------------------------
+
 
 def test_out_that_cannot_be_created_is_found_before_computing(cli, reference_config_path, tmp_path):
     # a name of 250 characters is allowed, but the temporary directory next to it (".<name>.tmp-...")
@@ -205,7 +232,7 @@ def test_out_that_cannot_be_created_is_found_before_computing(cli, reference_con
     r = cli("harmonic", reference_config_path, "-a", 1, "-f", 2, "--out", out)
     line = _one_error_line(r)
     assert f"--out {out}" in line and ".tmp-" not in line, line
-    assert "computing" not in r.stderr                   # nothing computed
+    assert "computing" not in r.stderr  # nothing computed
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
@@ -223,16 +250,18 @@ def test_out_probe_leaves_nothing_behind(cli, reference_config_path, tmp_path):
     r = cli("harmonic", reference_config_path, "-a", 1, "-f", 2, "--cycles", 5, "--out", out)
     assert r.exit_code == 0, r.stderr
     assert sorted(p.name for p in out.iterdir()) == ["loop.csv", "loop.png", "summary.json"]
-    assert sorted(p.name for p in (tmp_path / "a" / "b").iterdir()) == ["c"]     # no probe left
+    assert sorted(p.name for p in (tmp_path / "a" / "b").iterdir()) == ["c"]  # no probe left
 
 
 def test_check_out_dir_removes_what_it_made(tmp_path):
     from airspring.cli.support import check_out_dir
+
     check_out_dir(tmp_path / "p" / "q" / "r")
     assert list(tmp_path.iterdir()) == []
 
 
 # -- amplitudes beyond the linear theory ------------------------------------------------------------
+
 
 @pytest.mark.parametrize("command", ["check", "linear"])
 def test_amplitude_beyond_the_linear_theory(cli, reference_config_path, command):
@@ -240,14 +269,15 @@ def test_amplitude_beyond_the_linear_theory(cli, reference_config_path, command)
     # the linear pressure-difference amplitude at the tuning frequency, kappa p0 |A1/V1 - A2/V2| z/sqrt(2),
     # reaches 2 p0 = 18 bar at z = 2 sqrt(2)/(1.4 * 21.33 /m) = 94.70 mm
     assert "--amplitude = 100 mm" in line and "2 p0 = 18 bar" in line and "94.70 mm" in line, line
-    assert "harmonic" in line and "75 mm" in line, line            # the stroke: upper chamber empty at 75 mm
-    r = cli(command, reference_config_path, "-a", 90)               # below the limit: fine
+    assert "harmonic" in line and "75 mm" in line, line  # the stroke: upper chamber empty at 75 mm
+    r = cli(command, reference_config_path, "-a", 90)  # below the limit: fine
     assert r.exit_code == 0, r.stderr
 
 
 def test_amplitude_limit_in_python(reference_config_path):
     from airspring.analysis.scaling import equivalent_tuning_frequency
     from airspring.io.config import load_config
+
     m = load_config(reference_config_path)
     with pytest.raises(ValueError, match="up to 94.70 mm") as err:
         equivalent_tuning_frequency(m, 0.1)
@@ -260,6 +290,7 @@ def test_amplitude_limit_in_python(reference_config_path):
 
 def test_inf_in_the_python_api():
     from airspring.physics.gas import Gas
+
     c = AreaTable.constant
     with pytest.raises(ValueError, match="gas.kappa = inf"):
         Gas(kappa=math.inf)
@@ -279,10 +310,13 @@ def test_inf_in_the_python_api():
 
 CAR_PATH = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml"
 
-VEHICLE_CASES = [("tire_stiffness", "0 kN/m", "positive stiffness"),
-                 ("gravity", "-9.81 m/s^2", "positive acceleration"),
-                 ("wheel_mass", "55 N", "got a force"), ("body_mass", "-600 kg", "positive mass"),
-                 ("tire_damping", "-1 N*s/m", "non-negative damping coefficient")]
+VEHICLE_CASES = [
+    ("tire_stiffness", "0 kN/m", "positive stiffness"),
+    ("gravity", "-9.81 m/s^2", "positive acceleration"),
+    ("wheel_mass", "55 N", "got a force"),
+    ("body_mass", "-600 kg", "positive mass"),
+    ("tire_damping", "-1 N*s/m", "non-negative damping coefficient"),
+]
 
 
 @pytest.mark.parametrize("key, value, words", VEHICLE_CASES, ids=[c[0] for c in VEHICLE_CASES])
@@ -316,6 +350,7 @@ def test_kappa_outside_the_ideal_gas_range_is_named(cli, reference, tmp_path, ka
 
 def test_kappa_at_the_limits_of_the_ideal_gas(reference):
     from airspring.physics.gas import KAPPA_MAX, Gas
+
     assert KAPPA_MAX == 5 / 3
     assert build_model(_set(reference, ("gas", "kappa"), 5 / 3)).gas.kappa == 5 / 3
     assert build_model(_set(reference, ("gas", "kappa"), 1.0001)).gas.kappa == 1.0001
@@ -333,8 +368,9 @@ def _road_with_gap(path, gap_steps, step=0.05, n=200):
 
 def test_a_road_gap_longer_than_100_median_steps_is_refused(cli, tmp_path):
     from airspring.vehicle.road import MAX_GAP_STEPS, read_road
+
     assert MAX_GAP_STEPS == 100
-    road = _road_with_gap(tmp_path / "gap.csv", 10000)     # a 500 m gap in a road sampled every 5 cm
+    road = _road_with_gap(tmp_path / "gap.csv", 10000)  # a 500 m gap in a road sampled every 5 cm
     line = _one_error_line(cli("vehicle", "ride", CAR_PATH, "--road", road, "--speed", 50))
     assert f"{road}: a gap of 500 m" in line and "(rows 100 and 101)" in line
     assert "1e+04 times the median step of 0.05 m" in line and "no step longer than 100 median steps" in line
@@ -354,8 +390,11 @@ def test_a_utf8_bom_in_a_toml_file_is_accepted(cli, reference_config_path, tmp_p
     assert r.stdout.replace(str(bom), "X") == plain.stdout.replace(str(reference_config_path), "X")
 
 
-@pytest.mark.parametrize("command", [("harmonic", "-a", 1, "-f", 1), ("sweep", "-a", 1, "-f", 1, "--workers", 1),
-                                     ("vehicle ride",)], ids=["harmonic", "sweep", "vehicle ride"])
+@pytest.mark.parametrize(
+    "command",
+    [("harmonic", "-a", 1, "-f", 1), ("sweep", "-a", 1, "-f", 1, "--workers", 1), ("vehicle ride",)],
+    ids=["harmonic", "sweep", "vehicle ride"],
+)
 def test_an_integration_out_of_steps_names_solver_max_steps(cli, tmp_path, command):
     # three steps cannot integrate a period: the run ends with no result (exit 3) and says which key limits it
     data = _set(load_toml(CAR_PATH), ("solver",), {"max_steps": 3})
@@ -370,16 +409,34 @@ def test_an_integration_out_of_steps_names_solver_max_steps(cli, tmp_path, comma
     assert "Traceback" not in r.stderr
 
 
-@pytest.mark.parametrize("command", [("sweep", "REF", "-a", 1, "-f", 1),
-                                     ("vehicle", "response", "CAR", "-a", 1, "-f", 1),
-                                     ("vehicle", "optimize", "CAR", "--vary", "valve[0].area=1mm^2:20mm^2",
-                                      "--road", "ROAD", "--speed", 50, "--out", "OUT")],
-                         ids=["sweep", "vehicle response", "vehicle optimize"])
+@pytest.mark.parametrize(
+    "command",
+    [
+        ("sweep", "REF", "-a", 1, "-f", 1),
+        ("vehicle", "response", "CAR", "-a", 1, "-f", 1),
+        (
+            "vehicle",
+            "optimize",
+            "CAR",
+            "--vary",
+            "valve[0].area=1mm^2:20mm^2",
+            "--road",
+            "ROAD",
+            "--speed",
+            50,
+            "--out",
+            "OUT",
+        ),
+    ],
+    ids=["sweep", "vehicle response", "vehicle optimize"],
+)
 def test_workers_with_a_scheduler_is_one_rule(cli, reference_config_path, tmp_path, command):
     road = _road_with_gap(tmp_path / "road.csv", 1)
     subst = {"REF": reference_config_path, "CAR": CAR_PATH, "ROAD": road, "OUT": tmp_path / "o"}
     args = [subst.get(a, a) if isinstance(a, str) else a for a in command]
     line = _one_error_line(cli(*args, "--workers", 2, "--scheduler", "tcp://127.0.0.1:1"))
-    assert line == ("error: --workers = 2 and --scheduler tcp://127.0.0.1:1: give one of them (--workers starts "
-                    "local workers; with --scheduler the dask cluster's workers compute)")
+    assert line == (
+        "error: --workers = 2 and --scheduler tcp://127.0.0.1:1: give one of them (--workers starts "
+        "local workers; with --scheduler the dask cluster's workers compute)"
+    )
     assert not (tmp_path / "o").exists()

@@ -5,6 +5,7 @@ what is exact: the levelled rest state, the left/right mirror symmetry of the ca
 limit of a slow road, and the decoupling of the axles at pitch inertia M a b, where each corner is
 the quarter car of the quarter-car peer (an independent right-hand side).
 """
+
 import importlib.util
 import math
 import sys
@@ -16,7 +17,7 @@ from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "full_car.toml"
-V = 60 / 3.6          # [m/s]
+V = 60 / 3.6  # [m/s]
 
 
 def _load(name, file):
@@ -73,16 +74,16 @@ kind = "full"
 body_mass = "{M} kg"
 pitch_inertia = "{M * a * b!r} kg*m^2"
 roll_inertia = "600 kg*m^2"
-wheelbase = "{car['L']} m"
+wheelbase = "{car["L"]} m"
 cg_to_front_axle = "{a} m"
 [vehicle.front]
-lfd = "{(ROOT / 'examples' / 'full_car_front_lfd.toml').as_posix()}"
+lfd = "{(ROOT / "examples" / "full_car_front_lfd.toml").as_posix()}"
 wheel_mass = "48 kg"
 tire_stiffness = "270 kN/m"
 tire_damping = "150 N*s/m"
 track = "1.62 m"
 [vehicle.rear]
-lfd = "{(ROOT / 'examples' / 'full_car_rear_lfd.toml').as_posix()}"
+lfd = "{(ROOT / "examples" / "full_car_rear_lfd.toml").as_posix()}"
 wheel_mass = "45 kg"
 tire_stiffness = "260 kN/m"
 tire_damping = "150 N*s/m"
@@ -100,7 +101,7 @@ def test_at_pitch_inertia_mab_each_corner_is_the_quarter_car(peer, car, tmp_path
     qc = peer._qc
     full = peer.load_config(_decoupled_toml(tmp_path, car))
     x = np.arange(0.0, 40.0, 0.05)
-    h = np.where((x > 3.0) & (x < 3.5), 0.02 * (1 - np.cos(2 * np.pi * (x - 3.0) / 0.5)), 0.0)   # a bump [m]
+    h = np.where((x > 3.0) & (x < 3.5), 0.02 * (1 - np.cos(2 * np.pi * (x - 3.0) / 0.5)), 0.0)  # a bump [m]
     (t, o), _ = peer.ride(full, x, h, h, V, seconds=1.2, rtol=1e-10, fs=200.0)
     track = peer._track(x, h)
     for k, axle, share, shift in ((0, "front", full["b"], 0.0), (2, "rear", full["a"], full["L"])):
@@ -110,6 +111,7 @@ def test_at_pitch_inertia_mab_each_corner_is_the_quarter_car(peer, car, tmp_path
         def road(tt, shift=shift):
             u, du = track(V * tt - shift)
             return u, V * du
+
         rhs, outputs = qc.make_rhs(cfg, road)
         y, scale = qc.rest_state(cfg)
         sol = solve_ivp(rhs, (0.0, t[-1]), y, method="LSODA", rtol=1e-10, atol=1e-12 * scale, t_eval=t)
@@ -119,7 +121,7 @@ def test_at_pitch_inertia_mab_each_corner_is_the_quarter_car(peer, car, tmp_path
         assert np.max(np.abs(o["tire_force"][k] - ft)) < 1e-6 * ax["P"], axle
         assert np.max(np.abs(o["tire_force"][k + 1] - ft)) < 1e-6 * ax["P"], axle
         assert np.max(np.abs(o["stroke"][k] - z)) < 1e-6 * np.ptp(z), axle
-    assert np.ptp(o["tire_force"][2]) > 0.1 * full["rear"]["P"]        # the rear wheels did meet the bump
+    assert np.ptp(o["tire_force"][2]) > 0.1 * full["rear"]["P"]  # the rear wheels did meet the bump
     assert np.max(np.abs(o["roll_accel"])) < 1e-9 * np.max(np.abs(o["pitch_accel"]))
 
 

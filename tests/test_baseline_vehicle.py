@@ -4,6 +4,7 @@ The peer is an independent formulation (Python right-hand side, LSODA, its own s
 own TOML reader; it does not import airspring): where both describe the same car, the compiled
 engine and the peer must agree to the integration and shooting tolerances.
 """
+
 import importlib.util
 import sys
 from pathlib import Path
@@ -19,8 +20,9 @@ EXAMPLE = ROOT / "examples" / "quarter_car.toml"
 def peer():
     sys.path.insert(0, str(ROOT / "benchmarks"))
     try:
-        spec = importlib.util.spec_from_file_location("airspring_benchmark_baseline_vehicle",
-                                                      ROOT / "benchmarks" / "baseline_vehicle.py")
+        spec = importlib.util.spec_from_file_location(
+            "airspring_benchmark_baseline_vehicle", ROOT / "benchmarks" / "baseline_vehicle.py"
+        )
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
     finally:
@@ -37,6 +39,7 @@ def test_peer_levels_the_lfd_on_the_body(peer):
 
 def test_harmonic_response_agrees_with_the_peer(peer):
     from airspring.vehicle import load_quarter_car, response
+
     cfg = peer.load_config(EXAMPLE)
     car = load_quarter_car(EXAMPLE)
     rows = response(car, [1e-3], [1.0, 8.0], workers=1, progress=False).table
@@ -51,10 +54,11 @@ def test_harmonic_response_agrees_with_the_peer(peer):
 def test_ride_agrees_with_the_peer(peer):
     from airspring.vehicle import load_quarter_car, ride
     from airspring.vehicle.road import iso8608
+
     cfg = peer.load_config(EXAMPLE)
     car = load_quarter_car(EXAMPLE)
     v = 15.0
-    road = iso8608("B", 30.0, seed=4)     # 2 s at 54 km/h, synthetic
+    road = iso8608("B", 30.0, seed=4)  # 2 s at 54 km/h, synthetic
     r = ride(car, road, v)
     (t, acc, ft, z, xb, xw, u), _ = peer.ride(cfg, road.distance / v, road.elevation, rtol=1e-10, fs=1000.0)
     assert np.allclose(t, r.time)

@@ -1,4 +1,5 @@
 """The named slots of the packed system: declared once (numerics/blocks.py), generated, and filled by name."""
+
 import numpy as np
 import pytest
 
@@ -37,26 +38,41 @@ def test_every_slot_has_one_name_and_a_description():
 
 def test_the_valve_block_is_the_law_by_keyword():
     # the kernels read a valve's parameters through the VALVE slots, which are the law's keywords
-    assert blocks.VALVE.names[:len(PARAMETER_LAYOUT)] == PARAMETER_LAYOUT
+    assert blocks.VALVE.names[: len(PARAMETER_LAYOUT)] == PARAMETER_LAYOUT
     par = law_parameters(area=4e-6, leak_area=1e-7, opening_pressure=2e3)
     assert par[_slots.VP_AREA] == 4e-6 and par[_slots.VP_LEAK_AREA] == 1e-7 and par[_slots.VP_OPENING_PRESSURE] == 2e3
     assert par[_slots.VP_DISCHARGE_COEFFICIENT] == 1.0 and par[_slots.VP_LAMINAR_PRESSURE_RATIO] == 0.999
     with pytest.raises(TypeError):
-        law_parameters(4e-6)                       # keywords only
+        law_parameters(4e-6)  # keywords only
 
 
-@pytest.mark.parametrize("valve", [OrificeValve(("upper", "lower"), area=3e-6, discharge_coefficient=0.8),
-                                   LinearValve(("upper", "lower"), conductance=2e-9),
-                                   PressureLimitingValve(("upper", "lower"), opening_pressure=2e3,
-                                                         area_resilience=2e-11, max_area=5e-6, leak_area=1e-7)],
-                         ids=["orifice", "linear", "limiting"])
+@pytest.mark.parametrize(
+    "valve",
+    [
+        OrificeValve(("upper", "lower"), area=3e-6, discharge_coefficient=0.8),
+        LinearValve(("upper", "lower"), conductance=2e-9),
+        PressureLimitingValve(
+            ("upper", "lower"), opening_pressure=2e3, area_resilience=2e-11, max_area=5e-6, leak_area=1e-7
+        ),
+    ],
+    ids=["orifice", "linear", "limiting"],
+)
 def test_pack_fills_every_block_by_name(valve):
     model = reference(valve=valve, h=17.0)
-    P = pack(model, Harmonic(1e-3, 2.0, offset=2e-4), mode=QUARTER_CAR, body_mass=600.0, wheel_mass=55.0,
-             tire_stiffness=2.8e5)
+    P = pack(
+        model,
+        Harmonic(1e-3, 2.0, offset=2e-4),
+        mode=QUARTER_CAR,
+        body_mass=600.0,
+        wheel_mass=55.0,
+        tire_stiffness=2.8e5,
+    )
     f, ip = P.f, P.i
-    assert [f[getattr(_slots, blocks.EXCITATION.constant(k))] for k in ("amplitude", "frequency", "offset")] == \
-        [1e-3, 2.0, 2e-4]
+    assert [f[getattr(_slots, blocks.EXCITATION.constant(k))] for k in ("amplitude", "frequency", "offset")] == [
+        1e-3,
+        2.0,
+        2e-4,
+    ]
     sh = strut_header(ip, 0)
     fo = ip[sh + _slots.ST_FLOATS]
     g = model.gas
@@ -64,10 +80,10 @@ def test_pack_fills_every_block_by_name(valve):
     assert f[fo + _slots.SF_AMBIENT_PRESSURE] == model.ambient_pressure
     ho = ip[sh + _slots.ST_HEAT_PARAMETERS]
     assert [f[ho + r * _slots.HT_SIZE + _slots.HT_COEFFICIENT] for r in range(2)] == [17.0, 17.0]
-    assert list(ip[ip[sh + _slots.ST_HEAT_LAW] + np.arange(2)]) == [0, 0]          # the constant law
-    assert ip[sh + _slots.ST_HEAT_STATES] == ip[sh + _slots.ST_STATES_END]           # no heat states, no walls
+    assert list(ip[ip[sh + _slots.ST_HEAT_LAW] + np.arange(2)]) == [0, 0]  # the constant law
+    assert ip[sh + _slots.ST_HEAT_STATES] == ip[sh + _slots.ST_STATES_END]  # no heat states, no walls
     assert ip[sh + _slots.ST_CHAMBERS] == 2 and ip[sh + _slots.ST_VALVES] == 1
-    assert list(f[ip[sh + _slots.ST_VOLUME]:ip[sh + _slots.ST_VOLUME] + 2]) == [c.volume for c in model.chambers]
+    assert list(f[ip[sh + _slots.ST_VOLUME] : ip[sh + _slots.ST_VOLUME] + 2]) == [c.volume for c in model.chambers]
     o = ip[sh + _slots.ST_VALVE_PARAMETERS]
     for name, value in zip(PARAMETER_LAYOUT, valve.parameters()):
         assert f[o + blocks.VALVE.index(name)] == value, name
@@ -82,8 +98,15 @@ def test_pack_fills_every_block_by_name(valve):
 def test_struts_are_laid_out_one_after_another():
     # two struts on one (multibody) mechanics: each strut's header points to its own spans
     from airspring.numerics.mechanics.multibody import Multibody
-    mb = Multibody(dofs=("body", "wheel"), mass=[600.0, 55.0], struts=[[-1.0, 1.0], [-1.0, 1.0]],
-                   contacts=[[0.0, 1.0]], preload=[2 * 6e3], contact_stiffness=[2.8e5])
+
+    mb = Multibody(
+        dofs=("body", "wheel"),
+        mass=[600.0, 55.0],
+        struts=[[-1.0, 1.0], [-1.0, 1.0]],
+        contacts=[[0.0, 1.0]],
+        preload=[2 * 6e3],
+        contact_stiffness=[2.8e5],
+    )
     a, b = reference(), reference(area=9e-6)
     sysm = pack_system([a, b], Harmonic(1e-3, 2.0), spec("multibody").block(system=mb))
     ip = sysm.P.i
@@ -98,4 +121,4 @@ def test_struts_are_laid_out_one_after_another():
     assert ip[_slots.SYS_STRUTS] == 2 and ip[_slots.SYS_VALVE_SWITCHES] == 2 * blocks.VALVE_SWITCHES.size
     assert sysm.struts[1].states.start == sysm.struts[0].states.stop
     assert sysm.layout["mechanics"].start == sysm.struts[1].states.stop
-    assert np.array_equal(sysm.history([1e-3, 2e-3]), [1e-3, 2e-3])       # no Jenkins: z_0 per strut
+    assert np.array_equal(sysm.history([1e-3, 2e-3]), [1e-3, 2e-3])  # no Jenkins: z_0 per strut

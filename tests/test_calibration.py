@@ -3,6 +3,7 @@
 ``tests/data`` (synthetic) was generated from the reference LFD with alpha = 0.85, h = 12 W/(m^2 K) and a
 bellows of spring + Masing + Maxwell (truth.toml), plus noise. The records are synthetic.
 """
+
 import glob
 import tomllib
 from pathlib import Path
@@ -20,7 +21,7 @@ from airspring.io.records import read_dma, read_record
 from airspring.physics.elements import Coulomb, Spring
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)
+DATA = Path(__file__).resolve().parent / "data"  # synthetic (tests/data/README.md)
 
 
 def _reference():
@@ -57,16 +58,27 @@ def full(rig, identified_bellows, identification):
     the bellows' identification error propagated into their intervals (as `fit figure8` does)."""
     start = _reference().replace(elements=identified_bellows)
     nuisance = bellows_nuisance(start, *identification)
-    return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing",
-                     nuisance=nuisance, model_error=max(nuisance.values()))
+    return calibrate(
+        start,
+        rig,
+        ["discharge_coefficient", "heat_transfer_coefficient"],
+        label="gas + Maxwell + Masing",
+        nuisance=nuisance,
+        model_error=max(nuisance.values()),
+    )
 
 
 @pytest.fixture(scope="module")
 def coulomb(rig):
     """The paper's model: gas + Coulomb friction, calibrated on the records above 0.8 Hz."""
     start = _reference().replace(elements=[Coulomb(30.0)])
-    return calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
-                     fmin=0.8, label="gas + Coulomb")
+    return calibrate(
+        start,
+        rig,
+        ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
+        fmin=0.8,
+        label="gas + Coulomb",
+    )
 
 
 def test_calibration_recovers_the_generating_parameters(full):
@@ -89,6 +101,7 @@ def test_full_bellows_model_matches_every_record(full):
 
 def test_a_fit_that_follows_its_records_and_one_that_does_not(full, coulomb):
     from airspring.identification.calibration import NOISE_RATIO_LIMIT
+
     # the identified bellows explain the records up to their noise: RMS of residual / standard error about 1
     # (1.05 here; a band of 0.5-2 leaves room for the chance of 56 residuals while excluding a misfit)
     assert full.at_bound == () and 0.5 < full.noise_ratio < 2 and full.problems() == []
@@ -126,6 +139,7 @@ def test_fragment_round_trip(full, coulomb):
     import tomllib
 
     from airspring.io.config import fragment_to_toml
+
     frag = tomllib.loads(fragment_to_toml(full.to_toml_fragment()))
     data = merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"), frag)
     m = build_model(data)
@@ -140,6 +154,7 @@ def test_fragment_round_trip(full, coulomb):
 def test_figure8_plot(full, coulomb, tmp_path):
     from airspring.identification.calibration import simulated_curves
     from airspring.plotting_records import plot_calibration
+
     # the models' curves on a dense grid (12 per decade over 0.1-15 Hz: 28 points per amplitude
     # against the 7 measured frequencies), not straight lines between the measured ones
     curves = [simulated_curves(full), simulated_curves(coulomb)]

@@ -10,6 +10,7 @@ Rig set: 3 amplitudes (0.3, 1, 3 mm) x 6 frequencies (0.1, 0.3, 1, 2, 5, 15 Hz) 
 bundled set has 4 x 7 = 28): the open-valve (thermal, h), tuning (alpha) and closed-valve regimes
 at small and large amplitude (Masing) are all present, so both coefficients stay identifiable.
 """
+
 import tomllib
 
 import numpy as np
@@ -25,10 +26,22 @@ from helpers_identification import bellows, dma_table, lfd, pleat_records, rig_r
 
 #: (discharge coefficient, heat transfer [W/(m^2 K)], spring [N/m], Masing, Maxwell, seed)
 SETS = {
-    "alpha0.7_h18": (0.7, 18.0, 6e3, Masing((150e3, 45e3, 12e3), (12.0, 20.0, 25.0)),
-                     Maxwell((5e3, 3.5e3, 2.5e3, 1.5e3), (0.003, 0.03, 0.3, 3.0)), 81),
-    "alpha0.95_h8": (0.95, 8.0, 7e3, Masing((250e3, 70e3, 20e3), (18.0, 30.0, 30.0)),
-                     Maxwell((7e3, 5e3, 2e3), (0.005, 0.07, 1.0)), 5),
+    "alpha0.7_h18": (
+        0.7,
+        18.0,
+        6e3,
+        Masing((150e3, 45e3, 12e3), (12.0, 20.0, 25.0)),
+        Maxwell((5e3, 3.5e3, 2.5e3, 1.5e3), (0.003, 0.03, 0.3, 3.0)),
+        81,
+    ),
+    "alpha0.95_h8": (
+        0.95,
+        8.0,
+        7e3,
+        Masing((250e3, 70e3, 20e3), (18.0, 30.0, 30.0)),
+        Maxwell((7e3, 5e3, 2e3), (0.005, 0.07, 1.0)),
+        5,
+    ),
 }
 AMPLITUDES = (0.3e-3, 1e-3, 3e-3)
 FREQUENCIES = (0.1, 0.3, 1.0, 2.0, 5.0, 15.0)
@@ -44,8 +57,14 @@ def calibration(request):
     pleat = fit_masing(pleat_records(spring, masing, maxwell, PLEAT_AMPLITUDES, seed=seed + 2), maxwell=dma.maxwell)
     start = lfd(1.0, 20.0, [Spring(pleat.spring_stiffness), pleat.masing, pleat.maxwell])
     nuisance = bellows_nuisance(start, dma, pleat)
-    res = calibrate(start, rig, ["discharge_coefficient", "heat_transfer_coefficient"], nuisance=nuisance,
-                    model_error=max(nuisance.values()), label="gas + Maxwell + Masing")
+    res = calibrate(
+        start,
+        rig,
+        ["discharge_coefficient", "heat_transfer_coefficient"],
+        nuisance=nuisance,
+        model_error=max(nuisance.values()),
+        label="gas + Maxwell + Masing",
+    )
     return res, rig, (alpha, h)
 
 

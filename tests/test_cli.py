@@ -3,6 +3,7 @@
 Every user mistake must exit with status 2 and one ``error: ...`` line on stderr naming the
 key or option and its value, print no traceback and create no --out directory.
 """
+
 from __future__ import annotations
 
 import json
@@ -38,6 +39,7 @@ def cfg(reference_config_path):
 
 # -- results ---------------------------------------------------------------------------------
 
+
 def test_version():
     r = run("--version")
     assert r.exit_code == 0
@@ -67,8 +69,9 @@ def test_linear_json(cfg):
     assert data["c_inf_n_per_mm"] == pytest.approx(456.96, rel=1e-6)
     assert data["amplitude_mm"] == [1.0, 2.0]
     c0, cinf = 26.88e3, 456.96e3
-    assert data["wd_max_j"] == pytest.approx([0.5 * 3.141592653589793 * (cinf - c0) * a ** 2 for a in (1e-3, 2e-3)],
-                                             rel=1e-9)
+    assert data["wd_max_j"] == pytest.approx(
+        [0.5 * 3.141592653589793 * (cinf - c0) * a**2 for a in (1e-3, 2e-3)], rel=1e-9
+    )
     assert data["f0_hz"] == pytest.approx(1 / (2 * 3.141592653589793 * data["tau_s"]), rel=1e-12)
     assert len(data["f0_equivalent_hz"]) == 2 and data["f0_equivalent_hz"][0] > data["f0_equivalent_hz"][1]
 
@@ -127,12 +130,13 @@ def test_sweep_grid_into_existing_dir(cfg, tmp_path):
     r = run("sweep", cfg, "-a", 1, "--fmin", 1, "--fmax", 10, "--points", 3, "--workers", 1, "--out", tmp_path)
     assert r.exit_code == 0, r.stderr
     table = pd.read_csv(tmp_path / "sweep.csv")
-    assert table["frequency_hz"].tolist() == pytest.approx([1.0, 10 ** 0.5, 10.0], rel=1e-12)
+    assert table["frequency_hz"].tolist() == pytest.approx([1.0, 10**0.5, 10.0], rel=1e-12)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt", "sweep.csv", "sweep.png"]
 
 
 def test_sweep_reports_failed_points(cfg, tmp_path, monkeypatch):
     import airspring.analysis.sweep as sweep_module
+
     real = sweep_module.characterize
 
     def flaky(model, amplitude, frequency, **kw):
@@ -143,7 +147,7 @@ def test_sweep_reports_failed_points(cfg, tmp_path, monkeypatch):
     monkeypatch.setattr(sweep_module, "characterize", flaky)
     out = tmp_path / "s"
     r = run("sweep", cfg, "-a", 1, "-f", 1, "-f", 10, "--workers", 1, "--out", out)
-    assert r.exit_code == 3, r.stderr   # results written, but a point is missing: not a clean run
+    assert r.exit_code == 3, r.stderr  # results written, but a point is missing: not a clean run
     assert "1 of 2 points converged, 1 of 2 valid, 1 failed" in r.stdout
     assert "point 1 mm, 10 Hz failed: RuntimeError: step size underflow" in r.stderr
     table = pd.read_csv(out / "sweep.csv")
@@ -154,8 +158,9 @@ def test_sweep_reports_failed_points(cfg, tmp_path, monkeypatch):
 
 def test_sweep_on_dask_scheduler(cfg):
     distributed = pytest.importorskip("dask.distributed")
-    with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=2,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None
+    ) as cluster:
         r = run("sweep", cfg, "-a", 1, "-f", 1, "-f", 10, "--scheduler", cluster.scheduler_address)
     assert r.exit_code == 0, r.stderr
     assert "2 of 2 points converged, 2 of 2 valid" in r.stdout
@@ -171,6 +176,7 @@ def test_sweep_scheduler_without_dask(cfg, tmp_path, monkeypatch):
 
 # -- user errors -----------------------------------------------------------------------------
 
+
 def _edit(cfg, old, new):
     text = cfg.read_text()
     assert text.count(old) == 1
@@ -184,8 +190,11 @@ BAD_CONFIGS = {  # name: (old text, new text, what stderr must name)
     "missing unit": (UPPER, UPPER.replace('"1.5 L"', "1.5"), ["chamber[0].volume = 1.5", "missing unit"]),
     "wrong dimension": (LOWER, LOWER.replace("1.5 L", "1.5 bar"), ['chamber[1].volume = "1.5 bar"', "pressure"]),
     "non-positive volume": (LOWER, LOWER.replace("1.5 L", "-0.5 L"), ['chamber[1].volume = "-0.5 L"', "positive"]),
-    "unknown chamber": ('between = ["upper", "lower"]', 'between = ["upper", "lowr"]',
-                        ["valve[0].between", "lowr", "did you mean 'lower'"]),
+    "unknown chamber": (
+        'between = ["upper", "lower"]',
+        'between = ["upper", "lowr"]',
+        ["valve[0].between", "lowr", "did you mean 'lower'"],
+    ),
 }
 
 
@@ -272,8 +281,12 @@ def test_failed_write_leaves_nothing(cfg, tmp_path, monkeypatch):
 def test_entry_point_process(cfg, tmp_path):
     """The real process: exit status 2, one error line, no traceback; --version via python -m."""
     out = tmp_path / "out"
-    p = subprocess.run([sys.executable, "-m", "airspring", "harmonic", str(cfg), "-a", "-2", "-f", "1",
-                        "--out", str(out)], capture_output=True, text=True, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-m", "airspring", "harmonic", str(cfg), "-a", "-2", "-f", "1", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert p.returncode == 2
     assert p.stderr == "error: --amplitude = -2 mm: expected a positive finite value\n"
     assert p.stdout == "" and not out.exists()
@@ -301,11 +314,12 @@ def test_loop_plot_tick_labels_do_not_overlap(reference_config_path, frequency):
     # at the saved size do not intersect
     from airspring.analysis.harmonic import characterize
     from airspring.io.config import load_config
+
     fig = characterize(load_config(reference_config_path), 1e-3, frequency).plot()
-    fig.set_dpi(120)                           # as saved
+    fig.set_dpi(120)  # as saved
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
-    for ax in fig.axes[:2]:                    # the time panel and the loop panel (axes[2] is the twin)
+    for ax in fig.axes[:2]:  # the time panel and the loop panel (axes[2] is the twin)
         lo, hi = ax.get_xlim()
         shown = [t for t, x in zip(ax.get_xticklabels(), ax.get_xticks()) if lo <= x <= hi and t.get_text()]
         boxes = sorted((t.get_window_extent(renderer) for t in shown), key=lambda b: b.x0)
@@ -321,6 +335,7 @@ def test_a_long_compilation_is_said_once_a_short_one_never(monkeypatch):
     import time
 
     from airspring import _notice
+
     err = io.StringIO()
     monkeypatch.setattr(sys, "stderr", err)
     monkeypatch.setattr(_notice, "GRACE_S", 0.05)
@@ -328,16 +343,16 @@ def test_a_long_compilation_is_said_once_a_short_one_never(monkeypatch):
     _notice.compile_started()
     time.sleep(0.2)
     _notice.compile_ended()
-    assert err.getvalue() == ""                       # not enabled (the library's default)
+    assert err.getvalue() == ""  # not enabled (the library's default)
     _notice.enable()
     _notice.compile_started()
-    _notice.compile_ended()                           # over before the grace time: nothing said
+    _notice.compile_ended()  # over before the grace time: nothing said
     time.sleep(0.2)
     assert err.getvalue() == ""
-    for _ in range(2):                                # two long ones, the second nested in an outer one
+    for _ in range(2):  # two long ones, the second nested in an outer one
         _notice.compile_started()
         _notice.compile_started()
-        time.sleep(0.3)                               # 6x the grace time: the timer thread has printed
+        time.sleep(0.3)  # 6x the grace time: the timer thread has printed
         _notice.compile_ended()
         _notice.compile_ended()
     assert err.getvalue() == _notice.NOTICE + "\n"
@@ -350,6 +365,7 @@ def test_numba_compiling_reports_to_the_notice_and_loading_does_not(monkeypatch)
     import numba
 
     from airspring import _jit, _notice  # noqa: F401  (importing _jit registers the listener)
+
     calls = []
     monkeypatch.setattr(_notice, "compile_started", lambda: calls.append("start"))
     monkeypatch.setattr(_notice, "compile_ended", lambda: calls.append("end"))
@@ -357,8 +373,9 @@ def test_numba_compiling_reports_to_the_notice_and_loading_does_not(monkeypatch)
     @numba.njit
     def twice(x):
         return 2.0 * x
+
     assert twice(1.5) == 3.0 and calls == ["start", "end"]
-    assert twice(2.5) == 5.0 and calls == ["start", "end"]       # compiled for float64 already
+    assert twice(2.5) == 5.0 and calls == ["start", "end"]  # compiled for float64 already
 
 
 def _index(path, stamp, overloads):
@@ -366,6 +383,7 @@ def _index(path, stamp, overloads):
     import pickle
 
     import numba
+
     with open(path, "wb") as f:
         pickle.dump(numba.__version__, f, protocol=-1)
         f.write(pickle.dumps((stamp, overloads), protocol=-1))
@@ -379,6 +397,7 @@ def test_kernels_cached_reads_this_trees_fresh_index(monkeypatch, tmp_path):
     import numba
 
     from airspring import _jit
+
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
     assert _jit.kernels_cached() is False
     source = Path(_jit.__file__).parent / "numerics" / "rosenbrock.py"
@@ -388,10 +407,10 @@ def test_kernels_cached_reads_this_trees_fresh_index(monkeypatch, tmp_path):
     index = sub / f"rosenbrock.integrate-213.py{sys.version_info[0]}{sys.version_info[1]}.nbi"
     st = os.stat(source)
     _index(index, (st.st_mtime + 1.0, st.st_size), {"sig": "data"})
-    assert _jit.kernels_cached() is False             # written for another version of the source: stale
+    assert _jit.kernels_cached() is False  # written for another version of the source: stale
     _index(index, (st.st_mtime, st.st_size), {})
-    assert _jit.kernels_cached() is False             # fresh but empty
-    other = tmp_path / "numerics_0123"                # another source tree's folder
+    assert _jit.kernels_cached() is False  # fresh but empty
+    other = tmp_path / "numerics_0123"  # another source tree's folder
     other.mkdir()
     _index(other / index.name, (st.st_mtime, st.st_size), {"sig": "data"})
     assert _jit.kernels_cached() is False

@@ -1,6 +1,7 @@
 """``airspring harmonic`` and ``sweep`` never show an unconverged or invalid number without its warning:
 such a result is printed and written with the reason and the thermal balance beside it, and
 the command exits with status 3 (results written, but not converged or not valid)."""
+
 from __future__ import annotations
 
 import json
@@ -26,7 +27,7 @@ def test_runaway_is_flagged_with_its_diagnosis(cli, cfg, tmp_path):
     assert "WARNING: the numbers above are not a periodic state" in r.stdout
     assert "running away (thermal runaway" in r.stdout and "K per cycle" in r.stdout
     assert "warning: not converged" in r.stderr
-    summary = json.loads((out / "summary.json").read_text())   # written, and says so
+    summary = json.loads((out / "summary.json").read_text())  # written, and says so
     assert summary["converged"] is False and summary["valid"] is False and summary["validity"]
     assert summary["thermal_case"] == "runaway" and summary["thermal_rise_k_per_cycle"] > 10
     assert (out / "loop.csv").exists()
@@ -74,11 +75,19 @@ def test_sweep_marks_counts_and_exits_3(cli, cfg, tmp_path):
     assert r.exit_code == NOT_OK, r.stderr
     assert "4 of 9 points converged, 4 of 9 valid" in r.stdout
     assert "* marks points that did not converge, ! points that are not physically valid" in r.stdout
-    assert r.stdout.count(" * !") == 10          # 5 points x (c_dyn, W_d)
+    assert r.stdout.count(" * !") == 10  # 5 points x (c_dyn, W_d)
     assert r.stderr.count("thermal balance: runaway") == 5
     t = pd.read_csv(out / "sweep.csv")
-    assert list(t.columns[:8]) == ["amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg",
-                                   "converged", "valid", "validity"]
+    assert list(t.columns[:8]) == [
+        "amplitude_mm",
+        "frequency_hz",
+        "cdyn_n_per_mm",
+        "wd_j",
+        "loss_angle_deg",
+        "converged",
+        "valid",
+        "validity",
+    ]
     assert not t.loc[t["wd_j"] < 0, "valid"].any()
 
 
@@ -96,6 +105,7 @@ def test_integration_failure_is_no_result(cli, cfg, tmp_path, monkeypatch):
 
     def broken(*a, **k):
         raise IntegrationError("40 mm at 2 Hz: no periodic state found (the integration failed); thermal balance ...")
+
     monkeypatch.setattr(harmonic, "characterize", broken)
     r = cli("harmonic", cfg, "-a", 1, "-f", 2, "--out", tmp_path / "o")
     assert r.exit_code == NOT_OK

@@ -1,4 +1,5 @@
 """The configuration loader: units at the edges, validation messages, round trips."""
+
 import copy
 import dataclasses
 import tomllib
@@ -35,14 +36,32 @@ def truth(data_dir):
 
 # -- quantities --------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("text, unit, si", [
-    ("1.5 L", "m^3", 1.5e-3), ("200 cm^2", "m^2", 0.02), ("-120 cm^2", "m^2", -0.012),
-    ("4 mm^2", "m^2", 4e-6), ("9 bar", "Pa", 9e5), ("20 degC", "K", 293.15), ("68 degF", "K", 293.15),
-    ("293.15 K", "K", 293.15), ("8 N/mm", "N/m", 8000.0), ("6.4 kN", "N", 6400.0),
-    ("287.05 J/(kg*K)", "J/(kg*K)", 287.05), ("20 W/(m^2*K)", "W/(m^2*K)", 20.0),
-    ("1e-8 kg/(s*Pa)", "kg/(s*Pa)", 1e-8), ("2e-11 m^2/Pa", "m^2/Pa", 2e-11), ("2 ms", "s", 0.002),
-    ("-40 mm", "m", -0.04), (0.85, "", 0.85), ("0.85", "", 0.85), ("85 %", "", 0.85), (3, "", 3.0),
-])
+
+@pytest.mark.parametrize(
+    "text, unit, si",
+    [
+        ("1.5 L", "m^3", 1.5e-3),
+        ("200 cm^2", "m^2", 0.02),
+        ("-120 cm^2", "m^2", -0.012),
+        ("4 mm^2", "m^2", 4e-6),
+        ("9 bar", "Pa", 9e5),
+        ("20 degC", "K", 293.15),
+        ("68 degF", "K", 293.15),
+        ("293.15 K", "K", 293.15),
+        ("8 N/mm", "N/m", 8000.0),
+        ("6.4 kN", "N", 6400.0),
+        ("287.05 J/(kg*K)", "J/(kg*K)", 287.05),
+        ("20 W/(m^2*K)", "W/(m^2*K)", 20.0),
+        ("1e-8 kg/(s*Pa)", "kg/(s*Pa)", 1e-8),
+        ("2e-11 m^2/Pa", "m^2/Pa", 2e-11),
+        ("2 ms", "s", 0.002),
+        ("-40 mm", "m", -0.04),
+        (0.85, "", 0.85),
+        ("0.85", "", 0.85),
+        ("85 %", "", 0.85),
+        (3, "", 3.0),
+    ],
+)
 def test_parse_quantity_exact_si(text, unit, si):
     assert parse_quantity(text, unit, "k") == si
 
@@ -53,20 +72,24 @@ def test_parse_quantity_accepts_dimensionality_and_pint_quantities():
     assert parse_quantity("1.5 L", ureg.get_dimensionality("[length]**3"), "k") == 1.5e-3
     assert parse_quantity(ureg.Quantity(2, "bar"), "Pa", "k") == 2e5
     import pint
+
     other = pint.UnitRegistry()  # a user's own registry (float magnitudes)
     assert parse_quantity(other.Quantity(1.5, "L"), "m^3", "k") == 1.5e-3
     assert parse_quantity(other.Quantity(20, "degC"), "K", "k") == 293.15
 
 
-@pytest.mark.parametrize("text, unit, parts", [
-    ("1.5 bar", "m^3", ['chamber[1].volume = "1.5 bar"', 'expected a volume (like "1.5 L")', "got a pressure"]),
-    ("1.5", "m^3", ['"1.5"', "missing unit", "expected a volume"]),
-    (1.5, "m^3", ["= 1.5:", "missing unit"]),
-    ("1.5 lt", "m^3", ['unknown unit "lt"', "expected a volume"]),
-    ("2 mm", "", ["expected a plain number", "got a length"]),
-    (True, "Pa", ["= true", "expected a pressure"]),
-    (["1 L"], "m^3", ["expected a single value", "got a list"]),
-])
+@pytest.mark.parametrize(
+    "text, unit, parts",
+    [
+        ("1.5 bar", "m^3", ['chamber[1].volume = "1.5 bar"', 'expected a volume (like "1.5 L")', "got a pressure"]),
+        ("1.5", "m^3", ['"1.5"', "missing unit", "expected a volume"]),
+        (1.5, "m^3", ["= 1.5:", "missing unit"]),
+        ("1.5 lt", "m^3", ['unknown unit "lt"', "expected a volume"]),
+        ("2 mm", "", ["expected a plain number", "got a length"]),
+        (True, "Pa", ["= true", "expected a pressure"]),
+        (["1 L"], "m^3", ["expected a single value", "got a list"]),
+    ],
+)
 def test_parse_quantity_errors(text, unit, parts):
     with pytest.raises(ConfigError) as err:
         parse_quantity(text, unit, "chamber[1].volume")
@@ -85,6 +108,7 @@ def test_format_quantity_round_trips_exactly():
 
 
 # -- the reference file ------------------------------------------------------------------------
+
 
 def test_reference_file_loads_exactly(reference_config_path):
     m = load_config(reference_config_path)
@@ -123,8 +147,10 @@ def test_bearing_area_defaults_and_wall_area_default(reference):
 
 def test_area_table_volume_integral(reference):
     data = copy.deepcopy(reference)
-    data["chamber"][0]["displacement_area"] = {"z": ["-40 mm", "0 mm", "40 mm"],
-                                               "value": ["108 cm^2", "110 cm^2", "112 cm^2"]}
+    data["chamber"][0]["displacement_area"] = {
+        "z": ["-40 mm", "0 mm", "40 mm"],
+        "value": ["108 cm^2", "110 cm^2", "112 cm^2"],
+    }
     c = build_model(data).chambers[0]
     assert c.displacement_area(0.02) == pytest.approx(0.0111, rel=1e-12)
     assert c.volume_at(0.02) == pytest.approx(1.5e-3 - 0.02 * (0.011 + 0.0111) / 2, rel=1e-12)
@@ -139,17 +165,27 @@ def test_valve_kinds_schedule_elements_and_solver(reference):
     data["chamber"].append({"name": "reservoir", "volume": "0.5 L", "displacement_area": "0 m^2"})
     data["valve"] += [
         {"between": ["lower", "reservoir"], "kind": "linear", "conductance": "1e-8 kg/(s*Pa)"},
-        {"between": ["upper", "reservoir"], "kind": "pressure_limiting", "opening_pressure": "0.5 bar",
-         "area_resilience": "1e-11 m^2/Pa", "max_area": "10 mm^2", "leak_area": "0.1 mm^2"},
-        {"between": ["upper", "reservoir"], "kind": "orifice",
-         "schedule": {"time": ["0 s", "1 s"], "area": ["2 mm^2", "4 mm^2"]}},
+        {
+            "between": ["upper", "reservoir"],
+            "kind": "pressure_limiting",
+            "opening_pressure": "0.5 bar",
+            "area_resilience": "1e-11 m^2/Pa",
+            "max_area": "10 mm^2",
+            "leak_area": "0.1 mm^2",
+        },
+        {
+            "between": ["upper", "reservoir"],
+            "kind": "orifice",
+            "schedule": {"time": ["0 s", "1 s"], "area": ["2 mm^2", "4 mm^2"]},
+        },
     ]
-    data["element"] = [{"kind": "spring", "stiffness": "8 N/mm"},
-                       {"kind": "coulomb", "slip_force": "30 N"},
-                       {"kind": "jenkins", "stiffness": "100 N/mm", "slip_force": "20 N"},
-                       {"kind": "masing", "stiffness": ["200 N/mm", "60 N/mm"], "slip_force": ["15 N", "25 N"]},
-                       {"kind": "maxwell", "stiffness": ["6 N/mm"], "relaxation_time": ["20 ms"],
-                        "elastic_stiffness": "1 N/mm"}]
+    data["element"] = [
+        {"kind": "spring", "stiffness": "8 N/mm"},
+        {"kind": "coulomb", "slip_force": "30 N"},
+        {"kind": "jenkins", "stiffness": "100 N/mm", "slip_force": "20 N"},
+        {"kind": "masing", "stiffness": ["200 N/mm", "60 N/mm"], "slip_force": ["15 N", "25 N"]},
+        {"kind": "maxwell", "stiffness": ["6 N/mm"], "relaxation_time": ["20 ms"], "elastic_stiffness": "1 N/mm"},
+    ]
     data["solver"] = {"rtol": 1e-6, "max_newton": 20}
     m = build_model(data)
     lin, plv, sched = m.valves[1:]
@@ -183,6 +219,7 @@ def test_truth_bellows_parse_to_si(reference, truth):
 
 # -- round trips -------------------------------------------------------------------------------
 
+
 def _si(obj):
     """Every value of a model as nested plain data, arrays as lists (for exact comparison)."""
     if dataclasses.is_dataclass(obj):
@@ -202,21 +239,38 @@ def test_model_to_toml_round_trip_reference(reference_config_path):
 
 def test_model_to_toml_round_trip_everything(reference):
     data = copy.deepcopy(reference)
-    data["chamber"][0]["displacement_area"] = {"z": ["-40 mm", "0 mm", "40 mm"],
-                                               "value": ["108 cm^2", "110.3 cm^2", "112 cm^2"]}
+    data["chamber"][0]["displacement_area"] = {
+        "z": ["-40 mm", "0 mm", "40 mm"],
+        "value": ["108 cm^2", "110.3 cm^2", "112 cm^2"],
+    }
     data["chamber"][1]["bearing_area"] = {"z": ["5 mm"], "value": ["-1.3 dm^2"]}
-    data["chamber"].append({"name": "res \"3\"", "volume": "0.7 L", "displacement_area": "0 m^2"})
+    data["chamber"].append({"name": 'res "3"', "volume": "0.7 L", "displacement_area": "0 m^2"})
     data["valve"] += [
         {"between": ["lower", 'res "3"'], "kind": "linear", "conductance": "1.3e-8 kg/(s*Pa)"},
-        {"between": ["upper", 'res "3"'], "kind": "pressure_limiting", "opening_pressure": "0.37 bar",
-         "area_resilience": "1.1e-11 m^2/Pa", "max_area": "10 mm^2", "discharge_coefficient": 0.7},
-        {"between": ["upper", 'res "3"'], "kind": "orifice",
-         "schedule": {"time": ["0 s", "0.1 s"], "area": ["2 mm^2", "4.1 mm^2"]}},
+        {
+            "between": ["upper", 'res "3"'],
+            "kind": "pressure_limiting",
+            "opening_pressure": "0.37 bar",
+            "area_resilience": "1.1e-11 m^2/Pa",
+            "max_area": "10 mm^2",
+            "discharge_coefficient": 0.7,
+        },
+        {
+            "between": ["upper", 'res "3"'],
+            "kind": "orifice",
+            "schedule": {"time": ["0 s", "0.1 s"], "area": ["2 mm^2", "4.1 mm^2"]},
+        },
     ]
-    data["bellows"] = {"coulomb": {"slip_force": "31 N"}, "jenkins": [{"stiffness": "1 N/mm", "slip_force": "2 N"}],
-                       "masing": {"stiffness": ["200 N/mm"], "slip_force": ["15 N"]},
-                       "maxwell": {"stiffness": ["6 N/mm", "4 N/mm"], "relaxation_time": ["2 ms", "0.3 s"],
-                                   "elastic_stiffness": "7.7 N/mm"}}
+    data["bellows"] = {
+        "coulomb": {"slip_force": "31 N"},
+        "jenkins": [{"stiffness": "1 N/mm", "slip_force": "2 N"}],
+        "masing": {"stiffness": ["200 N/mm"], "slip_force": ["15 N"]},
+        "maxwell": {
+            "stiffness": ["6 N/mm", "4 N/mm"],
+            "relaxation_time": ["2 ms", "0.3 s"],
+            "elastic_stiffness": "7.7 N/mm",
+        },
+    }
     data["gas"]["kappa"] = 1.39
     data["ambient"]["temperature"] = "-3.3 degC"
     data["solver"] = {"shooting_tol": 3e-10, "warmup_cycles": 5}
@@ -227,9 +281,11 @@ def test_model_to_toml_round_trip_everything(reference):
 
 
 def test_fragment_to_toml_and_merge(reference):
-    fragment = {"valve": {"discharge_coefficient": 0.85}, "heat_transfer": {"coefficient": "12 W/(m^2*K)"},
-                "bellows": {"spring": {"stiffness": 8000.0},
-                            "masing": {"stiffness": [2e5, 6e4], "slip_force": ["15 N", 25.0]}}}
+    fragment = {
+        "valve": {"discharge_coefficient": 0.85},
+        "heat_transfer": {"coefficient": "12 W/(m^2*K)"},
+        "bellows": {"spring": {"stiffness": 8000.0}, "masing": {"stiffness": [2e5, 6e4], "slip_force": ["15 N", 25.0]}},
+    }
     text = fragment_to_toml(fragment)
     assert "[valve]" in text and "[bellows.masing]" in text and '"8000.0 N/m"' in text
     parsed = tomllib.loads(text)
@@ -264,8 +320,10 @@ def test_format_toml_shapes():
 
 # -- bad input ---------------------------------------------------------------------------------
 
+
 def _set(path, value):
     """A mutation of the reference dict: set (or with value ... delete) the entry at ``path``."""
+
     def mutate(d):
         *head, last = path
         for k in head:
@@ -274,73 +332,135 @@ def _set(path, value):
             del d[last]
         else:
             d[last] = value
+
     return mutate
 
 
 BAD = [
-    ("wrong dimension", _set(("chamber", 1, "volume"), "1.5 bar"),
-     ['chamber[1].volume = "1.5 bar"', 'expected a volume (like "1.5 L")', "got a pressure"]),
+    (
+        "wrong dimension",
+        _set(("chamber", 1, "volume"), "1.5 bar"),
+        ['chamber[1].volume = "1.5 bar"', 'expected a volume (like "1.5 L")', "got a pressure"],
+    ),
     ("missing unit", _set(("chamber", 0, "volume"), 1.5), ["chamber[0].volume = 1.5", "missing unit", "volume"]),
     ("missing unit str", _set(("initial", "pressure"), "9"), ['initial.pressure = "9"', "missing unit", "pressure"]),
     ("unknown unit", _set(("ambient", "pressure"), "1 barr"), ['ambient.pressure = "1 barr"', "unknown unit"]),
     ("unknown section", _set(("chambers",), []), ["chambers", "unknown section", "did you mean 'chamber'?"]),
-    ("unknown key", _set(("chamber", 0, "volum"), "1 L"),
-     ['chamber[0].volum = "1 L"', "unknown key", "did you mean 'volume'?"]),
+    (
+        "unknown key",
+        _set(("chamber", 0, "volum"), "1 L"),
+        ['chamber[0].volum = "1 L"', "unknown key", "did you mean 'volume'?"],
+    ),
     ("unknown gas key", _set(("gas", "kapa"), 1.4), ["gas.kapa = 1.4", "did you mean 'kappa'?"]),
-    ("missing key", _set(("chamber", 0, "volume"), ...),
-     ["chamber[0].volume", "missing required key", 'expected a volume (like "1.5 L")']),
+    (
+        "missing key",
+        _set(("chamber", 0, "volume"), ...),
+        ["chamber[0].volume", "missing required key", 'expected a volume (like "1.5 L")'],
+    ),
     ("missing name", _set(("chamber", 1, "name"), ...), ["chamber[1].name", "missing required key"]),
     ("missing chambers", _set(("chamber",), ...), ["chamber", "missing required section"]),
     ("single chamber table", _set(("chamber",), {"name": "a"}), ["chamber", "expected an array of tables"]),
-    ("non-positive volume", _set(("chamber", 0, "volume"), "-1 L"),
-     ['chamber[0].volume = "-1 L"', 'expected a positive volume (like "1.5 L")']),
+    (
+        "non-positive volume",
+        _set(("chamber", 0, "volume"), "-1 L"),
+        ['chamber[0].volume = "-1 L"', 'expected a positive volume (like "1.5 L")'],
+    ),
     ("zero volume", _set(("chamber", 0, "volume"), "0 L"), ['chamber[0].volume = "0 L"', "expected a positive volume"]),
-    ("negative wall", _set(("chamber", 0, "wall_area"), "-1 m^2"),
-     ['chamber[0].wall_area = "-1 m^2"', "expected a non-negative area"]),
+    (
+        "negative wall",
+        _set(("chamber", 0, "wall_area"), "-1 m^2"),
+        ['chamber[0].wall_area = "-1 m^2"', "expected a non-negative area"],
+    ),
     ("duplicate chamber", _set(("chamber", 1, "name"), "upper"), ['chamber[1].name = "upper"', "unique"]),
-    ("unknown chamber", _set(("valve", 0, "between"), ["upper", "lowr"]),
-     ['valve[0].between = ["upper", "lowr"]', "unknown chamber 'lowr'", "did you mean 'lower'?"]),
+    (
+        "unknown chamber",
+        _set(("valve", 0, "between"), ["upper", "lowr"]),
+        ['valve[0].between = ["upper", "lowr"]', "unknown chamber 'lowr'", "did you mean 'lower'?"],
+    ),
     ("same chamber", _set(("valve", 0, "between"), ["upper", "upper"]), ["valve[0].between", "two different"]),
     ("between shape", _set(("valve", 0, "between"), "upper"), ['valve[0].between = "upper"', "two chamber names"]),
-    ("unknown valve kind", _set(("valve", 0, "kind"), "orifise"),
-     ['valve[0].kind = "orifise"', "unknown valve kind", "did you mean 'orifice'?", "pressure_limiting"]),
+    (
+        "unknown valve kind",
+        _set(("valve", 0, "kind"), "orifise"),
+        ['valve[0].kind = "orifise"', "unknown valve kind", "did you mean 'orifice'?", "pressure_limiting"],
+    ),
     ("missing valve kind", _set(("valve", 0, "kind"), ...), ["valve[0].kind", "missing required key", "orifice"]),
     ("missing valve area", _set(("valve", 0, "area"), ...), ["valve[0].area", "missing required key", "area"]),
-    ("wrong valve key", _set(("valve", 0, "conductance"), "1e-8 kg/(s*Pa)"),
-     ["valve[0].conductance", "unknown key"]),
-    ("dimensionless with unit", _set(("valve", 0, "discharge_coefficient"), "1 mm"),
-     ['valve[0].discharge_coefficient = "1 mm"', "expected a plain number", "got a length"]),
-    ("physics error wrapped", _set(("valve", 0, "laminar_pressure_ratio"), 0.3),
-     ["valve[0]", "laminar_pressure_ratio = 0.3", "critical ratio"]),
-    ("unknown element kind", _set(("element",), [{"kind": "maxwel", "stiffness": ["1 N/mm"]}]),
-     ['element[0].kind = "maxwel"', "unknown element kind", "did you mean 'maxwell'?"]),
-    ("unknown bellows kind", _set(("bellows",), {"masng": {"stiffness": ["1 N/mm"], "slip_force": ["1 N"]}}),
-     ["bellows.masng", "unknown element kind", "did you mean 'masing'?"]),
-    ("list lengths", _set(("bellows",), {"masing": {"stiffness": ["1 N/mm", "2 N/mm"], "slip_force": ["1 N"]}}),
-     ["bellows.masing", "list lengths differ", "stiffness has 2", "slip_force has 1", "equal length"]),
-    ("element missing key", _set(("element",), [{"kind": "jenkins", "stiffness": "1 N/mm"}]),
-     ["element[0].slip_force", "missing required key", "a force"]),
-    ("element list unit", _set(("element",), [{"kind": "masing", "stiffness": ["1 N", "2 N/mm"],
-                                                "slip_force": ["1 N", "1 N"]}]),
-     ['element[0].stiffness[0] = "1 N"', "expected a stiffness", "got a force"]),
-    ("element and bellows", lambda d: d.update(element=[{"kind": "spring", "stiffness": "1 N/mm"}],
-                                               bellows={"spring": {"stiffness": "1 N/mm"}}),
-     ["bellows", "not both"]),
+    ("wrong valve key", _set(("valve", 0, "conductance"), "1e-8 kg/(s*Pa)"), ["valve[0].conductance", "unknown key"]),
+    (
+        "dimensionless with unit",
+        _set(("valve", 0, "discharge_coefficient"), "1 mm"),
+        ['valve[0].discharge_coefficient = "1 mm"', "expected a plain number", "got a length"],
+    ),
+    (
+        "physics error wrapped",
+        _set(("valve", 0, "laminar_pressure_ratio"), 0.3),
+        ["valve[0]", "laminar_pressure_ratio = 0.3", "critical ratio"],
+    ),
+    (
+        "unknown element kind",
+        _set(("element",), [{"kind": "maxwel", "stiffness": ["1 N/mm"]}]),
+        ['element[0].kind = "maxwel"', "unknown element kind", "did you mean 'maxwell'?"],
+    ),
+    (
+        "unknown bellows kind",
+        _set(("bellows",), {"masng": {"stiffness": ["1 N/mm"], "slip_force": ["1 N"]}}),
+        ["bellows.masng", "unknown element kind", "did you mean 'masing'?"],
+    ),
+    (
+        "list lengths",
+        _set(("bellows",), {"masing": {"stiffness": ["1 N/mm", "2 N/mm"], "slip_force": ["1 N"]}}),
+        ["bellows.masing", "list lengths differ", "stiffness has 2", "slip_force has 1", "equal length"],
+    ),
+    (
+        "element missing key",
+        _set(("element",), [{"kind": "jenkins", "stiffness": "1 N/mm"}]),
+        ["element[0].slip_force", "missing required key", "a force"],
+    ),
+    (
+        "element list unit",
+        _set(("element",), [{"kind": "masing", "stiffness": ["1 N", "2 N/mm"], "slip_force": ["1 N", "1 N"]}]),
+        ['element[0].stiffness[0] = "1 N"', "expected a stiffness", "got a force"],
+    ),
+    (
+        "element and bellows",
+        lambda d: d.update(
+            element=[{"kind": "spring", "stiffness": "1 N/mm"}], bellows={"spring": {"stiffness": "1 N/mm"}}
+        ),
+        ["bellows", "not both"],
+    ),
     ("pressure and load", _set(("initial", "load"), "6.4 kN"), ["initial", "pressure", "load", "not both"]),
     ("neither pressure nor load", _set(("initial", "pressure"), ...), ["initial.pressure", "missing", "load"]),
-    ("temperature absolute", _set(("initial", "temperature"), "-300 degC"),
-     ['initial.temperature = "-300 degC"', "expected a positive (absolute) temperature"]),
-    ("area table lengths", _set(("chamber", 0, "displacement_area"), {"z": ["0 mm", "1 mm"], "value": ["1 cm^2"]}),
-     ["chamber[0].displacement_area", "list lengths differ"]),
-    ("area table order", _set(("chamber", 0, "displacement_area"), {"z": ["1 mm", "0 mm"],
-                                                                     "value": ["1 cm^2", "1 cm^2"]}),
-     ['chamber[0].displacement_area.z = ["1 mm", "0 mm"]', "strictly increasing"]),
-    ("area table key", _set(("chamber", 0, "displacement_area"), {"z": ["1 mm"], "values": ["1 cm^2"]}),
-     ["chamber[0].displacement_area.values", "did you mean 'value'?"]),
-    ("schedule lengths", _set(("valve", 0, "schedule"), {"time": ["0 s", "1 s"], "area": ["1 mm^2"]}),
-     ["valve[0].schedule", "list lengths differ"]),
-    ("schedule order", _set(("valve", 0, "schedule"), {"time": ["1 s", "0 s"], "area": ["1 mm^2", "1 mm^2"]}),
-     ["valve[0].schedule.time", "increasing"]),
+    (
+        "temperature absolute",
+        _set(("initial", "temperature"), "-300 degC"),
+        ['initial.temperature = "-300 degC"', "expected a positive (absolute) temperature"],
+    ),
+    (
+        "area table lengths",
+        _set(("chamber", 0, "displacement_area"), {"z": ["0 mm", "1 mm"], "value": ["1 cm^2"]}),
+        ["chamber[0].displacement_area", "list lengths differ"],
+    ),
+    (
+        "area table order",
+        _set(("chamber", 0, "displacement_area"), {"z": ["1 mm", "0 mm"], "value": ["1 cm^2", "1 cm^2"]}),
+        ['chamber[0].displacement_area.z = ["1 mm", "0 mm"]', "strictly increasing"],
+    ),
+    (
+        "area table key",
+        _set(("chamber", 0, "displacement_area"), {"z": ["1 mm"], "values": ["1 cm^2"]}),
+        ["chamber[0].displacement_area.values", "did you mean 'value'?"],
+    ),
+    (
+        "schedule lengths",
+        _set(("valve", 0, "schedule"), {"time": ["0 s", "1 s"], "area": ["1 mm^2"]}),
+        ["valve[0].schedule", "list lengths differ"],
+    ),
+    (
+        "schedule order",
+        _set(("valve", 0, "schedule"), {"time": ["1 s", "0 s"], "area": ["1 mm^2", "1 mm^2"]}),
+        ["valve[0].schedule.time", "increasing"],
+    ),
     ("solver type", _set(("solver",), {"max_newton": 2.5}), ["solver.max_newton = 2.5", "integer"]),
     ("solver key", _set(("solver",), {"rtoll": 1e-6}), ["solver.rtoll", "did you mean 'rtol'?"]),
     ("name type", _set(("name",), 3), ["name = 3", "string"]),

@@ -1,4 +1,5 @@
 """The viscous damper element: closed forms of the dissipated energy, the table, the linear theory, the config."""
+
 import numpy as np
 import pytest
 
@@ -24,7 +25,7 @@ def test_linear_damper_dissipates_pi_c_omega_z2():
 
 
 def test_a_linear_table_is_the_linear_damper():
-    c, vmax = 800.0, 2 * np.pi * F * A * 1.5   # the table spans the velocity range (held beyond it)
+    c, vmax = 800.0, 2 * np.pi * F * A * 1.5  # the table spans the velocity range (held beyond it)
     one_sided = Damper(velocity=(0.0, vmax), force=(0.0, c * vmax))
     two_sided = Damper(velocity=(-vmax, 0.0, vmax), force=(-c * vmax, 0.0, c * vmax))
     assert one_sided.velocity == two_sided.velocity and one_sided.force == two_sided.force
@@ -47,11 +48,16 @@ def test_linear_theory_adds_i_omega_c():
     np.testing.assert_allclose(k1 - k0, 1j * 2 * np.pi * f * 700.0, rtol=1e-9)
 
 
-@pytest.mark.parametrize("kw, match", [({"damping": -1.0}, "non-negative"),
-                                       ({"velocity": (0.0, 1.0), "force": (0.0,)}, "equal length"),
-                                       ({"velocity": (0.0, 1.0), "force": (5.0, 10.0)}, "zero velocity"),
-                                       ({"velocity": (-1.0, 1.0), "force": (10.0, 10.0)}, "dissipative"),
-                                       ({"velocity": (1.0, 0.5), "force": (1.0, 2.0)}, "increasing")])
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        ({"damping": -1.0}, "non-negative"),
+        ({"velocity": (0.0, 1.0), "force": (0.0,)}, "equal length"),
+        ({"velocity": (0.0, 1.0), "force": (5.0, 10.0)}, "zero velocity"),
+        ({"velocity": (-1.0, 1.0), "force": (10.0, 10.0)}, "dissipative"),
+        ({"velocity": (1.0, 0.5), "force": (1.0, 2.0)}, "increasing"),
+    ],
+)
 def test_bad_dampers_are_refused(kw, match):
     with pytest.raises(ValueError, match=match):
         Damper(**kw)
@@ -61,9 +67,11 @@ def test_damper_in_the_configuration():
     from pathlib import Path
 
     from airspring.io.config import load_toml
+
     data = load_toml(Path(__file__).resolve().parents[1] / "examples" / "lfd_2chamber.toml")
-    data["element"] = [{"kind": "damper", "damping": "0.3 kN*s/m", "velocity": ["0 m/s", "1 m/s"],
-                        "force": ["0 N", "0.8 kN"]}]
+    data["element"] = [
+        {"kind": "damper", "damping": "0.3 kN*s/m", "velocity": ["0 m/s", "1 m/s"], "force": ["0 N", "0.8 kN"]}
+    ]
     e = build_model(data).elements[0]
     assert e.damping == pytest.approx(300.0) and e.force == (-800.0, 0.0, 800.0)
     assert e.velocity == (-1.0, 0.0, 1.0)

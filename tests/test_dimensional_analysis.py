@@ -4,6 +4,7 @@ The tuning frequency f0 is located as the maximum of W_d over frequency (golden 
 to 0.1 %) on the adiabatic reference LFD (h = 0, as in the dimensional analysis). These are
 checks the model must pass; the model itself takes no shortcut from them.
 """
+
 import math
 
 import numpy as np
@@ -23,14 +24,17 @@ AREAS = (2e-6, 4e-6, 8e-6)
 
 
 def zener_wd_max(a):
-    return math.pi / 2 * (cinf_closed() - c0_closed()) * a * a   # eq. (6)
+    return math.pi / 2 * (cinf_closed() - c0_closed()) * a * a  # eq. (6)
 
 
 @pytest.fixture(scope="module")
 def orifice_points():
-    return {(area, a): tuning_point(reference(h=0.0, area=area), a, protocol=FIXED)
-            for area in AREAS for a in AMPLITUDES
-            if area == 4e-6 or a == 1e-3}
+    return {
+        (area, a): tuning_point(reference(h=0.0, area=area), a, protocol=FIXED)
+        for area in AREAS
+        for a in AMPLITUDES
+        if area == 4e-6 or a == 1e-3
+    }
 
 
 def test_tuning_frequency_is_proportional_to_the_valve_area(orifice_points):
@@ -74,8 +78,9 @@ def test_pressure_limiting_valve():
     pts = {}
     for s in res:
         for a in (1e-3, 2e-3):
-            v = PressureLimitingValve(between=("upper", "lower"), opening_pressure=0.0, area_resilience=s,
-                                      max_area=1e-3, leak_area=1e-8)
+            v = PressureLimitingValve(
+                between=("upper", "lower"), opening_pressure=0.0, area_resilience=s, max_area=1e-3, leak_area=1e-8
+            )
             pts[(s, a)] = tuning_point(reference(h=0.0, valve=v), a, f_lo=1e-2, f_hi=1e3, protocol=FIXED)
     exponent, _ = fit_power_law(res, [pts[(s, 1e-3)].frequency for s in res])
     assert exponent == pytest.approx(1.0, abs=0.02)
@@ -84,4 +89,4 @@ def test_pressure_limiting_valve():
         assert 0.85 < tp.wd / zener_wd_max(a) < 1.02
     for s in res:
         ratio = pts[(s, 2e-3)].frequency / pts[(s, 1e-3)].frequency
-        assert 1.3 < ratio < 1.5   # ~ sqrt(2)
+        assert 1.3 < ratio < 1.5  # ~ sqrt(2)

@@ -4,6 +4,7 @@ The pages are generated from the command line and the configuration reader, so t
 them against what a user meets independently of that generation: the options each command's own
 ``--help`` prints, and the keys of the bundled configuration files.
 """
+
 from __future__ import annotations
 
 import re
@@ -31,10 +32,25 @@ def config_page() -> str:
     return generate.configuration_markdown()
 
 
-COMMANDS = [["check"], ["linear"], ["harmonic"], ["sweep"], ["simulate"], ["analyze"], ["fmu"],
-            ["fit", "dma"], ["fit", "pleat"], ["fit", "lfd"], ["fit", "figure8"],
-            ["vehicle", "response"], ["vehicle", "ride"], ["vehicle", "optimize"],
-            ["road", "iso8608"], ["road", "sine"], ["road", "bump"]]
+COMMANDS = [
+    ["check"],
+    ["linear"],
+    ["harmonic"],
+    ["sweep"],
+    ["simulate"],
+    ["analyze"],
+    ["fmu"],
+    ["fit", "dma"],
+    ["fit", "pleat"],
+    ["fit", "lfd"],
+    ["fit", "figure8"],
+    ["vehicle", "response"],
+    ["vehicle", "ride"],
+    ["vehicle", "optimize"],
+    ["road", "iso8608"],
+    ["road", "sine"],
+    ["road", "bump"],
+]
 
 
 @pytest.mark.parametrize("command", COMMANDS, ids=" ".join)
@@ -77,7 +93,7 @@ def test_every_key_of_the_bundled_configurations_is_documented(config_page, path
     """Every key of a bundled configuration has a row in the configuration reference (its section's
     table, or the table of its kind)."""
     data = load_toml(path)
-    data.pop("noise", None)            # truth.toml's note on the noise levels, not a model key
+    data.pop("noise", None)  # truth.toml's note on the noise levels, not a model key
     missing = []
     for section, key in _keys(data):
         if section == "" and key == "name":
@@ -92,7 +108,8 @@ def test_configuration_defaults_are_the_readers(config_page):
     """The defaults shown are those the reader applies (a model built from a minimal file): the ones
     a user leaves out of examples/lfd_2chamber.toml's [gas], [ambient] and [heat_transfer]."""
     from airspring.io.config import build_model
+
     model = build_model(generate._MINIMAL)
     assert f"| `kappa` | – (a number) | `{model.gas.kappa:g}` |" in config_page
     assert f"| `pressure` | `Pa` | `{model.ambient_pressure:g}` |" in config_page
-    assert model.ambient_pressure == 1e5 and model.gas.kappa == 1.4   # air at standard conditions
+    assert model.ambient_pressure == 1e5 and model.gas.kappa == 1.4  # air at standard conditions

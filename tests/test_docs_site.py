@@ -12,6 +12,7 @@ The test extra brings the docs extra (Sphinx, Playwright); Chromium is the syste
 what to install: like every test of this repository it does not skip (``conftest.py``). Without a
 built site it builds one first (``docs/build``: a few minutes).
 """
+
 from __future__ import annotations
 
 import importlib.util
@@ -28,8 +29,15 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 SITE = ROOT / "site"
-CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+CHROMIUM_FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 #: page -> (a text its title must contain, whether it must show a figure)
 PAGES = {
@@ -59,8 +67,13 @@ def site() -> Path:
     if importlib.util.find_spec("sphinx") is None or importlib.util.find_spec("playwright") is None:
         _unavailable("Sphinx or Playwright is not installed: pip install -e '.[test]' (it brings the docs extra)")
     if not (SITE / "index.html").exists():
-        run = subprocess.run([str(ROOT / "docs" / "build")], cwd=ROOT, capture_output=True, text=True,
-                             env={**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), *sys.path])})
+        run = subprocess.run(
+            [str(ROOT / "docs" / "build")],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            env={**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), *sys.path])},
+        )
         assert run.returncode == 0, f"docs/build failed:\n{run.stdout[-4000:]}\n{run.stderr[-4000:]}"
     return SITE
 
@@ -68,10 +81,12 @@ def site() -> Path:
 @pytest.fixture(scope="module")
 def browser_page(site):
     from playwright.sync_api import sync_playwright
+
     executable = _chromium()
     with tempfile.TemporaryDirectory() as profile, sync_playwright() as pw:
-        context = pw.chromium.launch_persistent_context(profile, executable_path=executable, headless=True,
-                                                        args=CHROMIUM_FLAGS)
+        context = pw.chromium.launch_persistent_context(
+            profile, executable_path=executable, headless=True, args=CHROMIUM_FLAGS
+        )
         try:
             yield context.new_page()
         finally:
@@ -103,7 +118,7 @@ def _broken_local_links(links, site: Path) -> list[str]:
     for url in dict.fromkeys(links):
         parts = urlsplit(url)
         if parts.scheme != "file":
-            continue            # http(s): outside the site (e.g. MathJax from its CDN), not checked here
+            continue  # http(s): outside the site (e.g. MathJax from its CDN), not checked here
         target = Path(unquote(parts.path))
         if target.is_dir():
             target = target / "index.html"

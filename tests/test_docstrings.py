@@ -7,6 +7,7 @@ compared with the names its docstring documents in a numpydoc ``Parameters`` sec
 type hints (PEP 484) on its parameters and, a function, on its result. The names listed in ``UNDOCUMENTED``
 are known gaps; the test fails when one of them is documented, so that the entry goes with the gap.
 """
+
 import inspect
 import warnings
 
@@ -19,11 +20,18 @@ import airspring
 #: live in the physics layer, the configuration writer in io/config.py: their docstrings are their owners'.
 #: The results' classes (built by the library, read by the user) are to get an Attributes section each.
 UNDOCUMENTED = {
-    "Valve": {"between"}, "LinearValve": {"between"}, "OrificeValve": {"between"},
-    "PressureLimitingValve": {"between"}, "register_valve_kind": {"replace"}, "register_element_kind": {"replace"},
-    "Coulomb": {"slip_force", "stiffness"}, "Damper": {"damping", "velocity", "force"},
-    "Jenkins": {"stiffness", "slip_force"}, "Masing": {"stiffness", "slip_force"},
-    "Maxwell": {"stiffness", "relaxation_time", "elastic_stiffness"}, "Spring": {"stiffness"},
+    "Valve": {"between"},
+    "LinearValve": {"between"},
+    "OrificeValve": {"between"},
+    "PressureLimitingValve": {"between"},
+    "register_valve_kind": {"replace"},
+    "register_element_kind": {"replace"},
+    "Coulomb": {"slip_force", "stiffness"},
+    "Damper": {"damping", "velocity", "force"},
+    "Jenkins": {"stiffness", "slip_force"},
+    "Masing": {"stiffness", "slip_force"},
+    "Maxwell": {"stiffness", "relaxation_time", "elastic_stiffness"},
+    "Spring": {"stiffness"},
     "model_to_toml": {"model"},
 }
 
@@ -42,14 +50,14 @@ def _parameters(obj) -> list[inspect.Parameter]:
 
 def _documented(obj) -> set[str]:
     with warnings.catch_warnings():
-        warnings.simplefilter("error")            # a section numpydoc cannot read fails the test
+        warnings.simplefilter("error")  # a section numpydoc cannot read fails the test
         doc = NumpyDocString(inspect.getdoc(obj) or "")
     sections = ["Parameters", "Other Parameters"] + (["Attributes"] if inspect.isclass(obj) else [])
     names = set()
     for section in sections:
         for entry in doc[section]:
             names.update(n.strip() for n in entry.name.split(","))
-    if inspect.isclass(obj):                      # a subclass's fields may be documented by its bases
+    if inspect.isclass(obj):  # a subclass's fields may be documented by its bases
         for base in obj.__mro__[1:]:
             if base.__module__.startswith("airspring"):
                 names |= _documented(base)
@@ -69,12 +77,12 @@ def test_every_parameter_is_documented(name):
     obj = getattr(airspring, name)
     documented = _documented(obj)
     missing = {_written(p) for p in _parameters(obj)} - documented
-    missing = {m for m in missing if m.lstrip("*") not in documented}      # "kw" for "**kw" is accepted too
+    missing = {m for m in missing if m.lstrip("*") not in documented}  # "kw" for "**kw" is accepted too
     known = UNDOCUMENTED.get(name, set())
     assert missing <= known, f"{name}: parameters not in the docstring's Parameters section: {sorted(missing - known)}"
     assert known <= missing, f"{name}: now documented, remove from UNDOCUMENTED: {sorted(known - missing)}"
     extra = documented - {p.name for p in _parameters(obj)} - {_written(p) for p in _parameters(obj)}
-    if not inspect.isclass(obj):                  # a class may document attributes that are no parameters
+    if not inspect.isclass(obj):  # a class may document attributes that are no parameters
         assert not extra, f"{name}: the docstring documents parameters it does not have: {sorted(extra)}"
 
 

@@ -5,6 +5,7 @@ Where the body's load is carried at a pressure fixed by the load (p - p_a) A_T =
 V = V_0 - (A_1 + A_2) z = m R T / p: a mean temperature T above T_0 lifts the body by
 Delta h = V_0 (T / T_0 - 1) / (A_1 + A_2) (the net displacement area of the reference LFD, 80 cm^2).
 """
+
 import numpy as np
 import pytest
 
@@ -31,17 +32,25 @@ def test_the_heated_gas_lifts_the_body_by_its_equation_of_state(hot_drive):
     net = sum(float(c.displacement_area(0.0)) for c in lfd.chambers)
     t_mean = r.mean_temperature @ (lfd.initial_masses() / lfd.initial_masses().sum())
     predicted = v0 * (t_mean / lfd.initial_temperature - 1.0) / net
-    assert r.ride_height[-1] > 0.05 and t_mean[-1] - lfd.initial_temperature > 40     # a hot drive, not a flat one
+    assert r.ride_height[-1] > 0.05 and t_mean[-1] - lfd.initial_temperature > 40  # a hot drive, not a flat one
     assert r.ride_height[-1] == pytest.approx(predicted[-1], rel=0.01)
 
 
 def test_drive_columns_and_the_warming(hot_drive):
     _, r = hot_drive
     frame = r.to_pandas()
-    assert list(frame.columns) == ["time_min", "time_s", "body_accel_wk_rms_m_s2", "wheel_load_ratio_rms",
-                                   "ride_height_mm", "stroke_dynamic_rms_mm", "t_mean_upper_k", "t_mean_lower_k"]
+    assert list(frame.columns) == [
+        "time_min",
+        "time_s",
+        "body_accel_wk_rms_m_s2",
+        "wheel_load_ratio_rms",
+        "ride_height_mm",
+        "stroke_dynamic_rms_mm",
+        "t_mean_upper_k",
+        "t_mean_lower_k",
+    ]
     assert list(frame["time_s"]) == [30.0, 60.0, 90.0, 120.0]
-    assert np.all(r.mean_temperature[-1] - r.mean_temperature[0] > 20)   # warmed (near its balance after 1 min)
+    assert np.all(r.mean_temperature[-1] - r.mean_temperature[0] > 20)  # warmed (near its balance after 1 min)
     assert r.valid and r.summary()["final_thermal_state"]["t_mean_upper_k"] == frame["t_mean_upper_k"].iloc[-1]
 
 
@@ -59,8 +68,11 @@ def test_a_road_repeated_back_and_forth_is_continuous():
 def test_drive_bad_arguments():
     car = asp.load_quarter_car("examples/quarter_car.toml")
     road = sine(wavelength=2.0, amplitude=0.005, length=20.0)
-    for kwargs, match in (({"duration": 5.0, "every": 10.0}, "shorter than one window"),
-                          ({"duration": -1.0}, "duration"), ({"duration": 10.0, "every": 0.0}, "every")):
+    for kwargs, match in (
+        ({"duration": 5.0, "every": 10.0}, "shorter than one window"),
+        ({"duration": -1.0}, "duration"),
+        ({"duration": 10.0, "every": 0.0}, "every"),
+    ):
         with pytest.raises(ValueError, match=match):
             drive(car, road, 10.0, **kwargs)
 
@@ -69,14 +81,20 @@ def test_cli_drive_writes_its_duty_and_names_bad_options(tmp_path, cli):
     road = tmp_path / "road.csv"
     assert cli("road", "sine", "--wavelength", 3, "--amplitude", 5, "--length", 60, "--out", road).exit_code == 0
     cfg = "examples/quarter_car.toml"
-    r = cli("vehicle", "ride", cfg, "--road", road, "--speed", 50, "--duration", 0.5, "--every", 10,
-            "--out", tmp_path / "o")
+    r = cli(
+        "vehicle", "ride", cfg, "--road", road, "--speed", 50, "--duration", 0.5, "--every", 10, "--out", tmp_path / "o"
+    )
     assert r.exit_code == 0, r.stderr
     import pandas as pd
+
     frame = pd.read_csv(tmp_path / "o" / "duty.csv")
     assert list(frame["time_s"]) == [10.0, 20.0, 30.0] and (tmp_path / "o" / "duty.png").exists()
-    for args, what in ((("--every", 10), "--duration"), (("--duration", 0.1, "--every", 30), "shorter than one"),
-                       (("--duration", -1), "--duration"), (("--duration", 1, "--seat", "0,0"), "--seat")):
+    for args, what in (
+        (("--every", 10), "--duration"),
+        (("--duration", 0.1, "--every", 30), "shorter than one"),
+        (("--duration", -1), "--duration"),
+        (("--duration", 1, "--seat", "0,0"), "--seat"),
+    ):
         bad = cli("vehicle", "ride", cfg, "--road", road, "--speed", 50, *args, "--out", tmp_path / "bad")
         assert bad.exit_code == 2 and what in bad.stderr and bad.stderr.count("error:") == 1, (args, bad.stderr)
         assert not (tmp_path / "bad").exists()
@@ -91,14 +109,15 @@ def test_a_drive_that_empties_a_chamber_says_so():
     from dataclasses import replace
 
     from airspring.vehicle.duty import _collapsed
+
     car = asp.load_quarter_car("examples/quarter_car.toml")
     upper, lower = car.lfd.chambers
     small = car.replace(lfd=car.lfd.replace(chambers=(upper, replace(lower, volume=0.8e-3))))
     with pytest.raises(asp.RideStopped, match="chamber 'lower' is down to"):
         drive(small, asp.iso8608("C", 200.0, seed=1), 100 / 3.6, 90.0, every=30.0)
-    z = np.concatenate([np.full(10, -0.01), np.full(10, -0.066)])          # 1.5 L lower chamber: 20 % then 47 %
+    z = np.concatenate([np.full(10, -0.01), np.full(10, -0.066)])  # 1.5 L lower chamber: 20 % then 47 %
     windows = [slice(0, 10), slice(10, 20)]
     assert _collapsed(car, z, windows, np.array([1.0, 2.0])) == ("", None)
-    z[15] = -0.124                                                          # 0.8 % left of the lower chamber
+    z[15] = -0.124  # 0.8 % left of the lower chamber
     text, at = _collapsed(car, z, windows, np.array([1.0, 2.0]))
     assert "chamber 'lower' down to less than 2%" in text and "t = 2 s" in text and at == 2.0

@@ -4,6 +4,7 @@ The independent program integrates the chamber equations (docs/model.md, section
 linear valve, with walls that store heat, by scipy's Radau from rest: nothing of airspring's packing, kernels
 or integrator is shared.
 """
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -21,8 +22,15 @@ H, G, C1, C2, HO = 20.0, 8e-8, 150.0, 90.0, 10.0
 
 def _model():
     ch = [Chamber("upper", V1, A1, A1, AW, wall=Wall(C1, HO)), Chamber("lower", V2, A2, A2, AW, wall=Wall(C2, HO))]
-    return LFD(chambers=ch, valves=[LinearValve(between=("upper", "lower"), conductance=G)], initial_pressure=P0,
-               ambient_pressure=1e5, initial_temperature=T0, ambient_temperature=T0, heat_transfer_coefficient=H)
+    return LFD(
+        chambers=ch,
+        valves=[LinearValve(between=("upper", "lower"), conductance=G)],
+        initial_pressure=P0,
+        ambient_pressure=1e5,
+        initial_temperature=T0,
+        ambient_temperature=T0,
+        heat_transfer_coefficient=H,
+    )
 
 
 def _brute_force(amplitude, frequency, t_end, t_eval):
@@ -38,7 +46,7 @@ def _brute_force(amplitude, frequency, t_end, t_eval):
         z, zdot = amplitude * np.sin(w * t), amplitude * w * np.cos(w * t)
         v = vol - area * z
         p, temp = (kappa - 1) * u / v, u / (m * cv)
-        md = G * (p[0] - p[1])                    # from upper to lower
+        md = G * (p[0] - p[1])  # from upper to lower
         tup = temp[0] if md >= 0 else temp[1]
         q = H * AW * (tw - temp)
         dm = np.array([-md, md])
@@ -47,9 +55,16 @@ def _brute_force(amplitude, frequency, t_end, t_eval):
         return np.concatenate((dm, du, dtw))
 
     m0 = P0 * vol / (R * T0)
-    sol = solve_ivp(rhs, (0.0, t_end), np.concatenate((m0, m0 * cv * T0, [T0, T0])), method="Radau", rtol=1e-10,
-                    atol=np.concatenate((m0 * 1e-12, m0 * cv * T0 * 1e-12, [1e-9, 1e-9])), t_eval=t_eval,
-                    max_step=1 / (20 * frequency))
+    sol = solve_ivp(
+        rhs,
+        (0.0, t_end),
+        np.concatenate((m0, m0 * cv * T0, [T0, T0])),
+        method="Radau",
+        rtol=1e-10,
+        atol=np.concatenate((m0 * 1e-12, m0 * cv * T0 * 1e-12, [1e-9, 1e-9])),
+        t_eval=t_eval,
+        max_step=1 / (20 * frequency),
+    )
     m, u, tw = sol.y[:2], sol.y[2:4], sol.y[4:]
     return u / (m * cv), tw
 
@@ -66,7 +81,7 @@ def test_a_long_run_matches_an_independent_brute_force_program():
     temp, tw = _brute_force(a, f, t_end, instants)
     gas = temp.reshape(2, len(r.time), 64).mean(axis=2).T
     wall = tw.reshape(2, len(r.time), 64).mean(axis=2).T
-    assert gas[-1].min() - T0 > 5.0 and wall[-1].min() - T0 > 1.5     # a real warming, not a flat line
+    assert gas[-1].min() - T0 > 5.0 and wall[-1].min() - T0 > 1.5  # a real warming, not a flat line
     np.testing.assert_allclose(r.mean_temperature, gas, atol=1e-4)
     np.testing.assert_allclose(r.wall_temperature, wall, atol=1e-4)
 
@@ -94,9 +109,15 @@ def test_a_bound_crossed_is_reported_with_its_time():
     assert r.crossed_at == pytest.approx(r.time[first]) and "from t = " in r.validity
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"duration": 0.1}, "less than one cycle"), ({"duration": -1.0}, "duration"),
-    ({"duration": 10.0, "every": 0.0}, "every"), ({"duration": 10.0, "samples": 4}, "samples")])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"duration": 0.1}, "less than one cycle"),
+        ({"duration": -1.0}, "duration"),
+        ({"duration": 10.0, "every": 0.0}, "every"),
+        ({"duration": 10.0, "samples": 4}, "samples"),
+    ],
+)
 def test_duty_bad_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
         duty(_model(), 1e-3, 2.0, **kwargs)
@@ -104,17 +125,32 @@ def test_duty_bad_arguments(kwargs, match):
 
 def test_cli_duration_writes_the_cycles_and_refuses_cycles_with_it(tmp_path, cli):
     from airspring.io.config import model_to_toml
+
     cfg = tmp_path / "walls.toml"
     cfg.write_text(model_to_toml(_model()))
     r = cli("harmonic", cfg, "-a", 2, "-f", 2, "--duration", 20, "--every", 5, "--out", tmp_path / "o")
     assert r.exit_code == 0, r.stderr
     import pandas as pd
+
     frame = pd.read_csv(tmp_path / "o" / "cycles.csv")
-    assert list(frame.columns) == ["cycle", "time_s", "cdyn_n_per_mm", "wd_j", "power_w", "t_mean_upper_k",
-                                   "t_mean_lower_k", "t_wall_upper_k", "t_wall_lower_k"]
+    assert list(frame.columns) == [
+        "cycle",
+        "time_s",
+        "cdyn_n_per_mm",
+        "wd_j",
+        "power_w",
+        "t_mean_upper_k",
+        "t_mean_lower_k",
+        "t_wall_upper_k",
+        "t_wall_lower_k",
+    ]
     assert list(frame["time_s"]) == [5.0, 10.0, 15.0, 20.0] and (tmp_path / "o" / "duty.png").exists()
-    for args, what in ((("--duration", 20, "--cycles", 5), "--cycles"), (("--every", 5), "--duration"),
-                       (("--duration", 0.1), "shorter than one cycle"), (("--duration", -3), "--duration")):
+    for args, what in (
+        (("--duration", 20, "--cycles", 5), "--cycles"),
+        (("--every", 5), "--duration"),
+        (("--duration", 0.1), "shorter than one cycle"),
+        (("--duration", -3), "--duration"),
+    ):
         r = cli("harmonic", cfg, "-a", 2, "-f", 2, *args, "--out", tmp_path / "bad")
         assert r.exit_code == 2 and what in r.stderr and r.stderr.count("error:") == 1, (args, r.stderr)
         assert not (tmp_path / "bad").exists()

@@ -3,6 +3,7 @@
 The element forces are reported apart from the gas force, so their closed forms are checked on a
 full LFD: ``cdyn_elements`` and ``wd_elements`` of :class:`HarmonicResult`.
 """
+
 import math
 
 import numpy as np
@@ -26,7 +27,7 @@ from airspring.physics.elements import (
 )
 from helpers_models import reference
 
-K, FS = 2e5, 30.0   # Jenkins: 200 N/mm, 30 N -> slips beyond 0.15 mm
+K, FS = 2e5, 30.0  # Jenkins: 200 N/mm, 30 N -> slips beyond 0.15 mm
 
 
 @pytest.mark.parametrize("amplitude", [0.3e-3, 1e-3, 3e-3])
@@ -53,7 +54,7 @@ def test_coulomb_is_a_stiff_jenkins_element():
 
 
 def test_masing_is_the_sum_of_its_jenkins_elements():
-    ks, fs = (2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)   # the synthetic bellows of tests/data/truth.toml
+    ks, fs = (2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)  # the synthetic bellows of tests/data/truth.toml
     a = 0.5e-3
     r = characterize(reference(elements=[Masing(ks, fs), Spring(8e3)]), a, 0.5)
     wd = sum(float(jenkins_dissipation(a, k, f)) for k, f in zip(ks, fs))
@@ -79,8 +80,11 @@ def test_maxwell_storage_and_loss_stiffness(frequency):
     assert r.wd_elements == pytest.approx(math.pi * a * a * float(maxwell_loss_stiffness(w, c, tau)), rel=1e-3)
 
 
-BELLOWS = [Spring(8e3), Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
-           Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0))]
+BELLOWS = [
+    Spring(8e3),
+    Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
+    Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0)),
+]
 
 
 def test_force_coupled_and_prescribed_formulations_agree():
@@ -90,13 +94,14 @@ def test_force_coupled_and_prescribed_formulations_agree():
     base = Harmonic(2e-3, 3.0)
     t = np.linspace(0, 1.0, 20001)
     fc = mass_on_base(model, base, 1.0, t_out=t)
-    assert np.ptp(fc.z) > 1e-3        # the mass does move against the base: a real coupled response
+    assert np.ptp(fc.z) > 1e-3  # the mass does move against the base: a real coupled response
     exc = Sampled(t, fc.z)
     P = pack(model, exc)
     y0 = rest_state(model, P)
     hist = np.zeros(P.nj + 1)
-    _, out, _ = advance(P, hist, y0, 0.0, 1.0, 1e-9, 1e-12 * state_scales(model, P), 1e-4, 0.01,
-                        exc.stops(0, 1.0), t_out=t)
+    _, out, _ = advance(
+        P, hist, y0, 0.0, 1.0, 1e-9, 1e-12 * state_scales(model, P), 1e-4, 0.01, exc.stops(0, 1.0), t_out=t
+    )
     scale = np.ptp(fc.force)
     # linear interpolation of z between 50 us samples: |dz| ~ z'' dt^2/8 ~ 1e-10 m, negligible
     assert np.max(np.abs(out[:, 3] - fc.force_gas)) / scale < 1e-4

@@ -5,6 +5,7 @@ the volume change equals the heat it lost through its walls, :math:`W_{pV} + Q_{
 that misses it is not a periodic state; a group of chambers whose valve dissipates without a heat
 path has none at all (the dissipated work stays in the gas every cycle).
 """
+
 import json
 
 import numpy as np
@@ -27,11 +28,13 @@ def _no_heat(model):
 
 
 def _no_walls(model):
-    return model.replace(chambers=[Chamber(c.name, c.volume, c.displacement_area, c.bearing_area, 0.0)
-                                   for c in model.chambers])
+    return model.replace(
+        chambers=[Chamber(c.name, c.volume, c.displacement_area, c.bearing_area, 0.0) for c in model.chambers]
+    )
 
 
 # -- the balance -----------------------------------------------------------------------------------
+
 
 def test_cycle_balance_of_given_quadratures():
     # work 2 J on the gas, 2 J lost: closed; 1 J lost: half of the work stays in the gas, 1 J of the
@@ -56,7 +59,7 @@ def test_periodic_states_close_their_balance(a, f):
     r = asp.characterize(asp.load_config(EXAMPLE), a, f)
     assert r.converged and r.valid and r.balance.ok
     assert r.balance_residual < 3e-4
-    assert r.balance.work_on_gas == pytest.approx(r.wd_gas, rel=1e-6)      # A_T = A: W_pV = W_gas
+    assert r.balance.work_on_gas == pytest.approx(r.wd_gas, rel=1e-6)  # A_T = A: W_pV = W_gas
     s = r.summary()
     assert s["energy_balance_residual"] == r.balance_residual and s["heat_lost_j"] > 0
 
@@ -69,7 +72,7 @@ def test_a_state_that_violates_the_balance_is_not_converged():
     t_out = np.arange(200) * exc.period / 200
     stats = Stats()
     run = H._periodic(model, exc, t_out, stats)
-    assert run.converged and run.residual < 1e-7          # the period map alone calls it periodic
+    assert run.converged and run.residual < 1e-7  # the period map alone calls it periodic
     r = H._result(model, exc, "periodic", run, t_out, stats, H.MAX_TEMPERATURE)
     assert not r.converged and not r.ok and not r.balance.ok
     # the whole dissipation stays in the gas: gain = W_d (5.9 J) to the quadratures' precision
@@ -83,11 +86,12 @@ def test_rig_protocol_reports_the_gain_of_its_last_cycle():
     # from the states (energies at the cycle's ends) against W_d from the samples: to 1e-3 (sampled loop)
     r = asp.characterize(_no_heat(asp.load_config(EXAMPLE)), 3e-3, 2.0, protocol="cycles", cycles=4)
     assert r.balance.gain == pytest.approx(r.wd, rel=1e-3)
-    assert r.converged       # the rig protocol's own criterion (c_dyn settled); the balance informs
+    assert r.converged  # the rig protocol's own criterion (c_dyn settled); the balance informs
     assert "energy_balance_residual" in r.summary()
 
 
 # -- no heat path ---------------------------------------------------------------------------------
+
 
 def test_groups_without_heat_path():
     m = asp.load_config(EXAMPLE)
@@ -124,8 +128,13 @@ def test_groups_without_dissipation_or_without_open_valve_are_not_refused():
 def test_closed_adiabatic_chamber_has_a_periodic_state_that_closes_its_balance():
     # isentropic compression: no heat, no dissipation, W_pV = 0 over the cycle
     area = AreaTable.constant
-    m = asp.LFD([Chamber("a", 1e-3, area(0.01), area(0.01), 0.0)], [], initial_pressure=5e5, ambient_pressure=1e5,
-                heat_transfer_coefficient=0.0)
+    m = asp.LFD(
+        [Chamber("a", 1e-3, area(0.01), area(0.01), 0.0)],
+        [],
+        initial_pressure=5e5,
+        ambient_pressure=1e5,
+        heat_transfer_coefficient=0.0,
+    )
     r = asp.characterize(m, 1e-3, 2.0)
     assert r.converged and r.valid and r.balance.ok
     # |W_pV| and W_d are round-off of their quadratures (4 zhat |p A| 1e-6 = 0.1 J bounds them; measured 1e-11)
@@ -135,6 +144,7 @@ def test_closed_adiabatic_chamber_has_a_periodic_state_that_closes_its_balance()
 def test_characterize_refuses_before_any_shooting(monkeypatch):
     def never(*a, **k):
         raise AssertionError("shooting attempted")
+
     monkeypatch.setattr(H, "periodic_steady_state", never)
     for m in (_no_heat(asp.load_config(EXAMPLE)), _no_walls(asp.load_config(EXAMPLE))):
         with pytest.raises(NoPeriodicState, match="no periodic state exists.*upper, lower.*--cycles"):
@@ -150,6 +160,7 @@ def test_sweep_rows_say_no_periodic_state_without_shooting(monkeypatch):
 
     def never(*a, **k):
         raise AssertionError("a point was computed")
+
     monkeypatch.setattr(S, "characterize", never)
     s = sweep(_no_heat(asp.load_config(EXAMPLE)), [1e-3, 2e-3], [1.0, 2.0, 5.0], workers=1, progress=False)
     t = s.table
@@ -168,6 +179,7 @@ def test_vehicle_response_balance_and_no_heat_path():
     from dataclasses import replace
 
     from airspring.vehicle import load_quarter_car, response
+
     car = load_quarter_car("examples/quarter_car.toml")
     r = response(car, [1e-3], [1.5], workers=1, progress=False).table
     # measured 5.8e-8 at 1 mm, 1.5 Hz (6e-7 at 12 Hz): the response shoots to 3e-7 of the state scales
@@ -180,9 +192,11 @@ def test_vehicle_response_balance_and_no_heat_path():
 
 # -- the command line -----------------------------------------------------------------------------
 
+
 def _no_heat_config(tmp_path, reference_config_path):
-    text = reference_config_path.read_text(encoding="utf-8").replace('coefficient = "20 W/(m^2*K)"',
-                                                                      'coefficient = "0 W/(m^2*K)"')
+    text = reference_config_path.read_text(encoding="utf-8").replace(
+        'coefficient = "20 W/(m^2*K)"', 'coefficient = "0 W/(m^2*K)"'
+    )
     assert '"0 W/(m^2*K)"' in text
     p = tmp_path / "no_heat.toml"
     p.write_text(text, encoding="utf-8")
@@ -197,7 +211,7 @@ def test_cli_harmonic_without_heat_path_exits_3(cli, tmp_path, reference_config_
     assert "converged: yes" not in r.stdout
     r = cli("sweep", cfg, "-a", 1, "--frequency", 1, "--frequency", 2, "--workers", 1)
     assert r.exit_code == 3 and "0 of 2 points converged" in r.stdout and "no periodic state exists" in r.stderr
-    r = cli("harmonic", cfg, "-a", 3, "-f", 2, "--cycles", 4)       # the rig protocol is what is left
+    r = cli("harmonic", cfg, "-a", 3, "-f", 2, "--cycles", 4)  # the rig protocol is what is left
     assert r.exit_code == 0 and "gained" in r.stdout
 
 

@@ -21,6 +21,7 @@ Numbers measured when this file was written (2-core box, docs/engine.md):
   harmonic run to 3e-11 in the states (cubic-spline interpolation of ``Sampled``; 1e-8 with
   the earlier linear interpolation); 12 -> 48 samples per period gain ~400x.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -41,16 +42,19 @@ TIGHT = SolverOptions(rtol=1e-10, atol=1e-12, shooting_tol=1e-10)
 
 def scipy_rhs(P, hist):
     """The compiled right-hand side as a ``fun(t, y)`` for scipy (Jenkins histories frozen)."""
+
     def fun(t, y):
         dydt = np.empty_like(y)
         system_rhs(t, y, P, hist, dydt)
         return dydt
+
     return fun
 
 
 def radau(P, hist, y0, t1, scales, dense=False):
-    sol = solve_ivp(scipy_rhs(P, hist), (0.0, t1), y0, method="Radau", rtol=1e-10, atol=1e-13 * scales,
-                    dense_output=dense)
+    sol = solve_ivp(
+        scipy_rhs(P, hist), (0.0, t1), y0, method="Radau", rtol=1e-10, atol=1e-13 * scales, dense_output=dense
+    )
     assert sol.status == 0, sol.message
     return sol
 
@@ -67,8 +71,10 @@ def outputs(P, hist, t, states):
 
 # -- (a) one integration from rest ------------------------------------------------------------------
 
-@pytest.mark.parametrize("elements", [(), (Maxwell(stiffness=(2e4, 1e4), relaxation_time=(0.01, 0.3)),)],
-                         ids=["gas", "gas+maxwell"])
+
+@pytest.mark.parametrize(
+    "elements", [(), (Maxwell(stiffness=(2e4, 1e4), relaxation_time=(0.01, 0.3)),)], ids=["gas", "gas+maxwell"]
+)
 def test_integration_from_rest_matches_scipy_radau(elements):
     model = reference(elements=elements)
     a, f, cycles = 2e-3, 3.0, 3
@@ -83,7 +89,7 @@ def test_integration_from_rest_matches_scipy_radau(elements):
     lay = layout(P.n, P.nq)
     nd = lay["n_dynamic"]
     # the states really moved (the comparison is not of two copies of the rest state)
-    assert np.max(np.abs(ref[:2 * P.n] - y0[:2 * P.n]) / y0[:2 * P.n]) > 1e-3
+    assert np.max(np.abs(ref[: 2 * P.n] - y0[: 2 * P.n]) / y0[: 2 * P.n]) > 1e-3
     np.testing.assert_allclose(y1[:nd], ref[:nd], rtol=1e-7, atol=0.0)
     # quadratures: W_pV, Q_in, W_gas (+ W_elements with the Maxwell element); rtol relative to |value|
     for key in ("w_pv", "q_in", "w_gas", "w_elements"):
@@ -91,6 +97,7 @@ def test_integration_from_rest_matches_scipy_radau(elements):
 
 
 # -- (b) periodic steady state ----------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("frequency", [0.1, 3.0, 50.0])
 def test_periodic_state_matches_scipy_radau(frequency):
@@ -116,15 +123,18 @@ def test_periodic_state_matches_scipy_radau(frequency):
     out = outputs(P, hist, t, sol.sol(t))
     loop = loop_characteristics(out[:, 0], out[:, 2], out[:, 1] * T, a)
     assert loop.cdyn == pytest.approx(r.cdyn, rel=1e-6)
-    assert loop.wd == pytest.approx(r.wd_loop, rel=1e-6)          # same 200-sample definition
+    assert loop.wd == pytest.approx(r.wd_loop, rel=1e-6)  # same 200-sample definition
     assert sol.y[lay["w_gas"], -1] == pytest.approx(r.wd, rel=1e-6)  # the work quadrature over the period
     np.testing.assert_allclose(out[:, 2], r.force, rtol=0, atol=1e-6 * np.ptp(r.force))
 
 
 # -- (c) convergence with the tolerance -------------------------------------------------------------
 
-@pytest.mark.parametrize("amplitude, frequency, friction", [(2e-3, 3.0, False), (1e-3, 50.0, False), (3e-3, 0.3, False),
-                                                         (1e-3, 0.05, False), (2e-3, 3.0, True)])
+
+@pytest.mark.parametrize(
+    "amplitude, frequency, friction",
+    [(2e-3, 3.0, False), (1e-3, 50.0, False), (3e-3, 0.3, False), (1e-3, 0.05, False), (2e-3, 3.0, True)],
+)
 def test_error_is_proportional_to_rtol(amplitude, frequency, friction):
     """Global error after 4 cycles from rest vs rtol, against an rtol = 1e-13 run.
 
@@ -150,8 +160,19 @@ def test_error_is_proportional_to_rtol(amplitude, frequency, friction):
 
     def run(rtol):
         st = Stats()
-        y, _, _ = advance(P, np.zeros(P.nj + 1), y0, 0.0, t1, rtol, 1e-2 * rtol * scales, 1e-3 / frequency,
-                          0.25 / frequency, exc.stops(0.0, t1), stats=st)
+        y, _, _ = advance(
+            P,
+            np.zeros(P.nj + 1),
+            y0,
+            0.0,
+            t1,
+            rtol,
+            1e-2 * rtol * scales,
+            1e-3 / frequency,
+            0.25 / frequency,
+            exc.stops(0.0, t1),
+            stats=st,
+        )
         return y[:nd], st.accepted
 
     y_ref, _ = run(1e-13)
@@ -163,14 +184,15 @@ def test_error_is_proportional_to_rtol(amplitude, frequency, friction):
         steps.append(n)
     slope = np.polyfit(np.log10(rtols), np.log10(errs), 1)[0]
     order = -np.polyfit(np.log10(steps), np.log10(errs), 1)[0]
-    assert slope > 0.9, (slope, errs)                          # no floor over six decades
-    assert all(e < 0.2 * r for e, r in zip(errs, rtols)), errs   # the tolerance is kept with margin
+    assert slope > 0.9, (slope, errs)  # no floor over six decades
+    assert all(e < 0.2 * r for e, r in zip(errs, rtols)), errs  # the tolerance is kept with margin
     assert order > 2.3, (order, steps, errs)
     assert errs[-1] < 1e-9
-    assert errs[0] / errs[-1] > 1e3          # five decades of rtol buy at least three of accuracy
+    assert errs[0] / errs[-1] > 1e3  # five decades of rtol buy at least three of accuracy
 
 
 # -- (d) sampled excitation -------------------------------------------------------------------------
+
 
 def test_finely_sampled_excitation_matches_harmonic(tmp_path):
     model = reference()
@@ -188,9 +210,10 @@ def test_finely_sampled_excitation_matches_harmonic(tmp_path):
 
     def sampled(per_period):
         t = np.linspace(0.0, t1, per_period * cycles + 1)
-        path = tmp_path / f"z_{per_period}.csv"          # a CSV record, as a user would give it
-        np.savetxt(path, np.column_stack([t, a * np.sin(2 * np.pi * f * t)]), delimiter=",", header="time_s,z_m",
-                   fmt="%.17g")
+        path = tmp_path / f"z_{per_period}.csv"  # a CSV record, as a user would give it
+        np.savetxt(
+            path, np.column_stack([t, a * np.sin(2 * np.pi * f * t)]), delimiter=",", header="time_s,z_m", fmt="%.17g"
+        )
         data = np.loadtxt(path, delimiter=",")
         s = Sampled(data[:, 0], data[:, 1])
         Ps = pack(model, s)

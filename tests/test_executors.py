@@ -7,6 +7,7 @@ the same floating-point operations wherever it runs: the tables are asserted equ
 tolerance). Also: the options that choose the workers, checked before any computation (one ``error:``
 line, exit status 2), and the compile notice of a first run (a fresh compile cache, slow).
 """
+
 from __future__ import annotations
 
 import os
@@ -30,10 +31,12 @@ VALUES = ("cdyn_n_per_mm", "wd_j", "loss_angle_deg", "energy_balance_residual")
 
 def test_serial_threads_and_processes_give_the_same_bits():
     model = reference()
-    tables = {"serial": sweep(model, AMPS4, FREQS, workers=1, progress=False).table,
-              "threads": sweep(model, AMPS4, FREQS, workers=2, progress=False).table,
-              "processes": sweep(model, AMPS4, FREQS, workers=2, executor="processes", progress=False).table}
-    with ThreadPoolExecutor(1) as one:     # a given executor, the same chains one after the other
+    tables = {
+        "serial": sweep(model, AMPS4, FREQS, workers=1, progress=False).table,
+        "threads": sweep(model, AMPS4, FREQS, workers=2, progress=False).table,
+        "processes": sweep(model, AMPS4, FREQS, workers=2, executor="processes", progress=False).table,
+    }
+    with ThreadPoolExecutor(1) as one:  # a given executor, the same chains one after the other
         tables["given"] = sweep(model, AMPS4, FREQS, workers=2, executor=one, progress=False).table
     for name, t in tables.items():
         assert t["converged"].all() and t["valid"].all() and t["error"].isna().all(), name
@@ -47,16 +50,30 @@ def test_a_design_search_on_threads_evaluates_as_on_processes():
     from airspring.vehicle.design import parse_vary
     from airspring.vehicle.optimize import optimize
     from airspring.vehicle.road import iso8608
+
     base = load_toml(ROOT / "examples" / "quarter_car.toml")
     variables = [parse_vary("valve[0].area=2mm^2:10mm^2", base)]
     road = iso8608("B", 20.0, seed=1)
-    runs = {kind: optimize(base, variables, road, 20.0, population=4, generations=1, judder_frequencies=[5.0, 25.0],
-                           workers=2, executor=kind, progress=False, seed=3).evaluations
-            for kind in ("threads", "processes")}
+    runs = {
+        kind: optimize(
+            base,
+            variables,
+            road,
+            20.0,
+            population=4,
+            generations=1,
+            judder_frequencies=[5.0, 25.0],
+            workers=2,
+            executor=kind,
+            progress=False,
+            seed=3,
+        ).evaluations
+        for kind in ("threads", "processes")
+    }
     threads, processes = runs["threads"], runs["processes"]
     assert len(threads) == 4 and threads["valid"].all()
     assert list(threads.columns) == list(processes.columns)
-    for col in (c for c in threads.columns if c != "seconds"):    # (the evaluation's own time: not a result)
+    for col in (c for c in threads.columns if c != "seconds"):  # (the evaluation's own time: not a result)
         assert threads[col].equals(processes[col]), col
 
 
@@ -77,13 +94,36 @@ def test_a_sweep_on_threads_ends_at_once_on_sigint():
     # (a second at most) and the command exits with 130 (interrupted), not after its chains
     import signal
     import time
+
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-    p = subprocess.Popen([sys.executable, "-m", "airspring", "sweep", str(ROOT / "examples" / "lfd_2chamber.toml"),
-                          "-a", "1", "-a", "2", "--fmin", "0.1", "--fmax", "50", "--points", "2000", "--workers", "2"],
-                         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "airspring",
+            "sweep",
+            str(ROOT / "examples" / "lfd_2chamber.toml"),
+            "-a",
+            "1",
+            "-a",
+            "2",
+            "--fmin",
+            "0.1",
+            "--fmax",
+            "50",
+            "--points",
+            "2000",
+            "--workers",
+            "2",
+        ],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         assert p.stderr.readline().startswith("sweeping 2 amplitudes x 2000 frequencies")
-        time.sleep(3.0)                                    # computing now
+        time.sleep(3.0)  # computing now
         assert p.poll() is None
         os.kill(p.pid, signal.SIGINT)
         t_sig = time.time()
@@ -96,14 +136,21 @@ def test_a_sweep_on_threads_ends_at_once_on_sigint():
 
 
 #: command -> its arguments up to the workers' options (a sweep of the rig, a quarter car's response)
-COMMANDS = {"sweep": ["sweep", ROOT / "examples" / "lfd_2chamber.toml", "-a", 1, "-f", 1],
-            "vehicle-response": ["vehicle", "response", ROOT / "examples" / "quarter_car.toml", "-a", 1, "-f", 1]}
+COMMANDS = {
+    "sweep": ["sweep", ROOT / "examples" / "lfd_2chamber.toml", "-a", 1, "-f", 1],
+    "vehicle-response": ["vehicle", "response", ROOT / "examples" / "quarter_car.toml", "-a", 1, "-f", 1],
+}
 
 
-@pytest.mark.parametrize("value, words", [("0", "--workers = 0: expected at least 1"),
-                                          ("-2", "--workers = -2: expected at least 1"),
-                                          ("1.5", "--workers = '1.5': expected a whole number"),
-                                          ("two", "--workers = 'two': expected a whole number")])
+@pytest.mark.parametrize(
+    "value, words",
+    [
+        ("0", "--workers = 0: expected at least 1"),
+        ("-2", "--workers = -2: expected at least 1"),
+        ("1.5", "--workers = '1.5': expected a whole number"),
+        ("two", "--workers = 'two': expected a whole number"),
+    ],
+)
 @pytest.mark.parametrize("command", COMMANDS)
 def test_bad_workers_are_one_error_line(cli, tmp_path, command, value, words):
     out = tmp_path / "out"
@@ -125,8 +172,17 @@ def test_a_first_run_says_once_that_the_kernels_compile():
     # an empty compile cache: `airspring harmonic` compiles the integrator (a minute or more) and says so once,
     # on stderr, before its result; the same command again (cache filled) says nothing
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-    cmd = [sys.executable, "-m", "airspring", "harmonic", str(ROOT / "examples" / "lfd_2chamber.toml"),
-           "-a", "1", "-f", "2"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "airspring",
+        "harmonic",
+        str(ROOT / "examples" / "lfd_2chamber.toml"),
+        "-a",
+        "1",
+        "-f",
+        "2",
+    ]
     with tempfile.TemporaryDirectory(prefix="numba-cache-") as cache:
         env["NUMBA_CACHE_DIR"] = cache
         first = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=1200)
@@ -135,4 +191,4 @@ def test_a_first_run_says_once_that_the_kernels_compile():
     said = [ln for ln in first.stderr.splitlines() if ln.startswith("compiling the kernels")]
     assert said == ["compiling the kernels (first run after install or upgrade, about 120 s) ..."], first.stderr
     assert "compiling" not in again.stderr
-    assert first.stdout == again.stdout          # the same result from the compiled and the cached code
+    assert first.stdout == again.stdout  # the same result from the compiled and the cached code

@@ -4,6 +4,7 @@ References are independent integrations of the same model on the same input: the
 :func:`airspring.simulate` (one integration over the whole history, the exact harmonic or the
 cubic spline of a sampled record) and the ``airspring simulate`` command on a CSV record.
 """
+
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
@@ -45,7 +46,7 @@ stiffness = ["20 N/mm", "10 N/mm"]
 relaxation_time = ["10 ms", "100 ms"]
 elastic_stiffness = "5 N/mm"
 """
-A, F_HZ = 3e-3, 5.0          # harmonic input: 3 mm at 5 Hz
+A, F_HZ = 3e-3, 5.0  # harmonic input: 3 mm at 5 Hz
 W = 2 * np.pi * F_HZ
 
 
@@ -65,6 +66,7 @@ def model(config_path):
 def fmu_path(model, tmp_path_factory):
     """The FMU of the model, built once for this module."""
     from airspring.fmu import build_fmu
+
     return build_fmu(model, tmp_path_factory.mktemp("fmu") / "lfd.fmu")
 
 
@@ -74,17 +76,26 @@ def _harmonic_input(t):
 
 def _run_fmu(fmu_path, t, z, zdot, dt, start_values=None, output=("F",)):
     from fmpy import simulate_fmu
+
     sig = np.array(list(zip(t, z, zdot)), dtype=[("time", float), ("z", float), ("zdot", float)])
-    return simulate_fmu(str(fmu_path), stop_time=float(t[-1]), step_size=dt, output_interval=dt, input=sig,
-                        start_values=start_values or {}, output=list(output))
+    return simulate_fmu(
+        str(fmu_path),
+        stop_time=float(t[-1]),
+        step_size=dt,
+        output_interval=dt,
+        input=sig,
+        start_values=start_values or {},
+        output=list(output),
+    )
 
 
 # -- the library stepper ------------------------------------------------------------------------
 
+
 def test_extrapolate_is_exact_for_a_cubic():
     # the Hermite cubic through two samples of a cubic is that cubic
-    z = lambda t: 1 - 2 * t + 0.5 * t ** 2 + 0.25 * t ** 3          # noqa: E731
-    v = lambda t: -2 + t + 0.75 * t ** 2                            # noqa: E731
+    z = lambda t: 1 - 2 * t + 0.5 * t**2 + 0.25 * t**3  # noqa: E731
+    v = lambda t: -2 + t + 0.75 * t**2  # noqa: E731
     zz, vv = extrapolate((0.2, z(0.2), v(0.2)), (0.5, z(0.5), v(0.5)), 0.9)
     assert zz == pytest.approx(z(0.9), rel=1e-12) and vv == pytest.approx(v(0.9), rel=1e-12)
 
@@ -119,6 +130,7 @@ def test_force_element_mass_flow_is_the_valve_law(model):
 
     def mass(o):
         return o.pressure[0] * ch.volume_at(o.z) / (model.gas.gas_constant * o.temperature[0])
+
     k = 100
     dmdt = (mass(outs[k + 1]) - mass(outs[k - 1])) / (2 * dt)
     assert outs[k].mass_flow[0] > 0
@@ -136,7 +148,7 @@ def test_force_element_rollback_and_bytes(model):
     again = fe.step_extrapolated(t + 1e-3, *_harmonic_input(t))
     fe.restore(fe.from_bytes(data))
     third = fe.step_extrapolated(t + 1e-3, *_harmonic_input(t))
-    assert first.force == again.force == third.force            # bit for bit
+    assert first.force == again.force == third.force  # bit for bit
     assert np.array_equal(first.pressure, third.pressure)
     with pytest.raises(ValueError, match="not a serialized state"):
         fe.from_bytes(data[:-8])
@@ -145,13 +157,13 @@ def test_force_element_rollback_and_bytes(model):
 def test_force_element_redoes_a_missed_step(model):
     """The first extrapolated step holds the rate; when the next input shows the miss, that step is
     redone onto the true input: the state at t1 is then exactly that of stepping with both ends known."""
-    z = lambda t: 0.5 * 40.0 * t ** 2             # noqa: E731 -- accelerating from rest: 40 m/s^2
-    v = lambda t: 40.0 * t                         # noqa: E731
+    z = lambda t: 0.5 * 40.0 * t**2  # noqa: E731 -- accelerating from rest: 40 m/s^2
+    v = lambda t: 40.0 * t  # noqa: E731
     dt = 2e-3
     a = ForceElement(model)
-    a.step_extrapolated(dt, z(0.0), v(0.0))        # predicts z(dt) = 0 (rate 0 held)
+    a.step_extrapolated(dt, z(0.0), v(0.0))  # predicts z(dt) = 0 (rate 0 held)
     assert a.output.z == 0.0
-    a.step_extrapolated(2 * dt, z(dt), v(dt))      # misses by 80 um: the first step is redone
+    a.step_extrapolated(2 * dt, z(dt), v(dt))  # misses by 80 um: the first step is redone
     b = ForceElement(model)
     b.step(dt, z(dt), v(dt))
     redone = a.state().before
@@ -191,9 +203,11 @@ def test_force_element_set_model_keeps_the_state(model):
 
 # -- the FMU ------------------------------------------------------------------------------------
 
+
 def test_validate_fmu_and_model_description(fmu_path):
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu
+
     assert validate_fmu(str(fmu_path)) == []
     md = read_model_description(str(fmu_path))
     v = {x.name: x for x in md.modelVariables}
@@ -202,8 +216,11 @@ def test_validate_fmu_and_model_description(fmu_path):
     assert (v["F"].causality, v["F"].unit) == ("output", "N")
     for name, unit in (("p_upper", "Pa"), ("T_lower", "K"), ("mdot_0", "kg/s"), ("F_gas", "N"), ("F_bellows", "N")):
         assert (v[name].causality, v[name].unit) == ("output", unit)
-    assert (v["valve_0_area"].variability, v["valve_0_area"].unit, float(v["valve_0_area"].start)) == \
-        ("tunable", "m2", 4e-6)
+    assert (v["valve_0_area"].variability, v["valve_0_area"].unit, float(v["valve_0_area"].start)) == (
+        "tunable",
+        "m2",
+        4e-6,
+    )
     assert v["heat_transfer_coefficient"].unit == "W/(m2.K)" and v["initial_pressure"].variability == "fixed"
     assert all(x.description for x in md.modelVariables)
     assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
@@ -229,12 +246,17 @@ def record(tmp_path_factory):
     """A synthetic smooth displacement record (three sines 1-6 Hz with seeded phases, rising from rest), 1 kHz."""
     rng = np.random.default_rng(11)
     t = np.arange(0, 0.4 + 5e-4, 1e-3)
-    ramp = 1 - np.exp(-(t / 0.05) ** 2)
-    z = ramp * sum(a * np.sin(2 * np.pi * f * t + p) for a, f, p in
-                   zip((2e-3, 1e-3, 0.5e-3), (1.3, 3.1, 6.0), rng.uniform(0, 2 * np.pi, 3)))
+    ramp = 1 - np.exp(-((t / 0.05) ** 2))
+    z = ramp * sum(
+        a * np.sin(2 * np.pi * f * t + p)
+        for a, f, p in zip((2e-3, 1e-3, 0.5e-3), (1.3, 3.1, 6.0), rng.uniform(0, 2 * np.pi, 3))
+    )
     p = tmp_path_factory.mktemp("rec") / "stroke.csv"
-    p.write_text("# synthetic displacement record\ntime_s,displacement_mm\n"
-                 + "".join(f"{a:.6f},{b * 1e3:.9f}\n" for a, b in zip(t, z)), encoding="utf-8")
+    p.write_text(
+        "# synthetic displacement record\ntime_s,displacement_mm\n"
+        + "".join(f"{a:.6f},{b * 1e3:.9f}\n" for a, b in zip(t, z)),
+        encoding="utf-8",
+    )
     return p
 
 
@@ -249,6 +271,7 @@ def test_fmu_csv_matches_cli_simulate(fmu_path, config_path, model, record, cli,
     every bellows stiffness, 5 % for the nonlinearity), and the step is redone once the next
     input arrives (ForceElement.step_extrapolated). After it: within 0.1 % of the force range."""
     import pandas as pd
+
     res = cli("simulate", config_path, "--displacement", record, "--out", tmp_path / "sim")
     assert res.exit_code == 0, res.stderr
     hist = pd.read_csv(tmp_path / "sim" / "history.csv")
@@ -257,25 +280,26 @@ def test_fmu_csv_matches_cli_simulate(fmu_path, config_path, model, record, cli,
     t = np.arange(0, 0.4 + dt / 2, dt)
     r = _run_fmu(fmu_path, t, spline(t), spline(t, 1), dt)
     ts, want = hist["time_s"].to_numpy(), hist["force_n"].to_numpy()
-    common = np.abs(ts / dt - np.round(ts / dt)) < 1e-6          # record samples that are communication points
-    got = np.interp(ts[common], r["time"], r["F"])              # taken at communication points: no interpolation
+    common = np.abs(ts / dt - np.round(ts / dt)) < 1e-6  # record samples that are communication points
+    got = np.interp(ts[common], r["time"], r["F"])  # taken at communication points: no interpolation
     err = np.abs(got - want[common])
     assert common.sum() >= 80
     later = ts[common] > 1.5 * dt
     assert err[later].max() < 1e-3 * np.ptp(want)
     from airspring.analysis.linear import linear_summary
-    k_max = linear_summary(model, [1e-3])["c_inf"] + 200e3 + 30e3 + 5e3   # gas (closed valve) + bellows [N/m]
+
+    k_max = linear_summary(model, [1e-3])["c_inf"] + 200e3 + 30e3 + 5e3  # gas (closed valve) + bellows [N/m]
     miss = abs(spline(dt) - spline(0.0) - spline(0.0, 1) * dt)
-    assert err[~later].max() <= 1.05 * k_max * miss + 1e-6 * np.ptp(want)   # t = 0 (and t = dt if a sample)
+    assert err[~later].max() <= 1.05 * k_max * miss + 1e-6 * np.ptp(want)  # t = 0 (and t = dt if a sample)
 
 
 def _slave(fmu_path, name="lfd"):
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
+
     d = extract(str(fmu_path))
     md = read_model_description(d)
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName=name)
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     fmu.instantiate()
     return fmu, {v.name: v.valueReference for v in md.modelVariables}
 
@@ -308,13 +332,14 @@ def test_fmu_rollback_reproduces_a_step(fmu_path):
     fmu.freeFMUstate(state)
     fmu.terminate()
     fmu.freeInstance()
-    assert first == again == third        # bit for bit
+    assert first == again == third  # bit for bit
 
 
 def test_fmu_failed_step_is_discarded(fmu_path):
     """A compression beyond the stroke: doStep returns fmi2Discard (FMPy raises) with the reason
     logged, and the FMU carries on from where it was when the master retries with a good input."""
     from fmpy.fmi1 import FMICallException
+
     fmu, vr = _slave(fmu_path, "discard")
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -363,35 +388,56 @@ def test_fmu_tunable_parameters_are_applied(fmu_path, model):
     for the model with those values (same tolerance as the harmonic test)."""
     dt, T = 1e-3, 0.2
     t = np.arange(0, T + dt / 2, dt)
-    changed = model.replace(valves=[model.valves[0].__class__(between=(0, 1), area=1e-6, discharge_coefficient=0.8)],
-                            heat_transfer_coefficient=0.0,
-                            initial_pressure=model.pressure_for_load(5000.0, model.bearing_area(0.0), 1e5))
+    changed = model.replace(
+        valves=[model.valves[0].__class__(between=(0, 1), area=1e-6, discharge_coefficient=0.8)],
+        heat_transfer_coefficient=0.0,
+        initial_pressure=model.pressure_for_load(5000.0, model.bearing_area(0.0), 1e5),
+    )
     ref = simulate(changed, Harmonic(A, F_HZ), t_out=t)
-    r = _run_fmu(fmu_path, t, *_harmonic_input(t), dt,
-                 start_values={"valve_0_area": 1e-6, "valve_0_discharge_coefficient": 0.8,
-                               "heat_transfer_coefficient": 0.0, "load": 5000.0, "level_to_load": True})
-    assert r["F"][0] == pytest.approx(5000.0, rel=1e-9)      # levelled: the load at rest
+    r = _run_fmu(
+        fmu_path,
+        t,
+        *_harmonic_input(t),
+        dt,
+        start_values={
+            "valve_0_area": 1e-6,
+            "valve_0_discharge_coefficient": 0.8,
+            "heat_transfer_coefficient": 0.0,
+            "load": 5000.0,
+            "level_to_load": True,
+        },
+    )
+    assert r["F"][0] == pytest.approx(5000.0, rel=1e-9)  # levelled: the load at rest
     assert np.abs(r["F"] - ref.force).max() < 1e-3 * np.ptp(ref.force)
 
 
-@pytest.mark.parametrize("name, value", [("valve_0_area", -1e-6), ("initial_pressure", 0.0),
-                                         ("valve_0_discharge_coefficient", float("nan"))])
+@pytest.mark.parametrize(
+    "name, value", [("valve_0_area", -1e-6), ("initial_pressure", 0.0), ("valve_0_discharge_coefficient", float("nan"))]
+)
 def test_fmu_bad_parameter_is_an_error_not_a_crash(fmu_path, name, value):
     """The host gets an error status (FMPy raises) and a logged message naming the parameter;
     the process carries on and can run the FMU again."""
     from fmpy import simulate_fmu
     from fmpy.fmi1 import FMICallException
+
     messages = []
     with pytest.raises(FMICallException, match="fmi2SetReal failed"):
-        simulate_fmu(str(fmu_path), stop_time=0.01, step_size=1e-3, start_values={name: value},
-                     logger=lambda *a: messages.append(a[-1].decode()), debug_logging=True)
+        simulate_fmu(
+            str(fmu_path),
+            stop_time=0.01,
+            step_size=1e-3,
+            start_values={name: value},
+            logger=lambda *a: messages.append(a[-1].decode()),
+            debug_logging=True,
+        )
     assert any(f"parameter {name} = " in m for m in messages), messages
     r = simulate_fmu(str(fmu_path), stop_time=0.01, step_size=1e-3, output=["F"])
-    assert r["F"][-1] == pytest.approx(6400.0, rel=1e-9)      # 8 bar over 80 cm^2 net bearing area at rest
+    assert r["F"][-1] == pytest.approx(6400.0, rel=1e-9)  # 8 bar over 80 cm^2 net bearing area at rest
 
 
 def test_cli_fmu_writes_a_valid_fmu(cli, config_path, tmp_path):
     from fmpy.validation import validate_fmu
+
     out = tmp_path / "sub" / "lfd.fmu"
     res = cli("fmu", config_path, "--out", out)
     assert res.exit_code == 0, res.stderr
@@ -411,8 +457,10 @@ def test_cli_fmu_bad_config_same_error_as_check(cli, tmp_path):
     assert not out.parent.exists() or list(out.parent.iterdir()) == []
 
 
-@pytest.mark.parametrize("args, what", [(["--fmi", "4"], "--fmi 4"), (["--inputs", "wheel"], "--inputs wheel"),
-                                       (["--out", "lfd.zip"], "--out lfd.zip")])
+@pytest.mark.parametrize(
+    "args, what",
+    [(["--fmi", "4"], "--fmi 4"), (["--inputs", "wheel"], "--inputs wheel"), (["--out", "lfd.zip"], "--out lfd.zip")],
+)
 def test_cli_fmu_bad_options(cli, config_path, tmp_path, args, what):
     full = ["--out", tmp_path / "x.fmu", *args] if args[0] != "--out" else args
     res = cli("fmu", config_path, *full)
@@ -421,10 +469,12 @@ def test_cli_fmu_bad_options(cli, config_path, tmp_path, args, what):
 
 # -- a quarter car assembled around the FMU -------------------------------------------------------
 
+
 def _example():
     """examples/fmu_fmpy.py as a module (its master loop is the one tested)."""
     import importlib.util
     from pathlib import Path
+
     path = Path(__file__).resolve().parents[1] / "examples" / "fmu_fmpy.py"
     spec = importlib.util.spec_from_file_location("fmu_fmpy_example", path)
     mod = importlib.util.module_from_spec(spec)
@@ -441,6 +491,7 @@ def test_quarter_car_from_the_fmu_matches_vehicle_ride(tmp_path):
 
     from airspring.fmu import build_fmu
     from airspring.vehicle import load_quarter_car, ride
+
     ex = _example()
     car = load_quarter_car(Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
     fmu_path = build_fmu(car.lfd, tmp_path / "qc.fmu")
@@ -449,7 +500,7 @@ def test_quarter_car_from_the_fmu_matches_vehicle_ride(tmp_path):
     r = ride(car, road, speed)
     assert len(t) == len(r.time) and np.allclose(t, r.time, atol=1e-9)
     s = r.summary()
-    assert np.sqrt(np.mean(accel ** 2)) == pytest.approx(s["body_accel_rms_m_s2"], rel=1e-2)
+    assert np.sqrt(np.mean(accel**2)) == pytest.approx(s["body_accel_rms_m_s2"], rel=1e-2)
     assert np.std(load) / car.static_wheel_load == pytest.approx(s["wheel_load_ratio_rms"], rel=1e-2)
     # and sample by sample: 1 % of the largest body acceleration
     assert np.abs(accel - r.body_accel).max() < 1e-2 * np.abs(r.body_accel).max()
@@ -457,15 +508,18 @@ def test_quarter_car_from_the_fmu_matches_vehicle_ride(tmp_path):
 
 # -- FMI 3.0 (pythonfmu3) ---------------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def fmu3_path(model, tmp_path_factory):
     from airspring.fmu import build_fmu
+
     return build_fmu(model, tmp_path_factory.mktemp("fmu3") / "lfd3.fmu", fmi=3)
 
 
 def test_fmu3_validates_with_units(fmu3_path):
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu
+
     assert validate_fmu(str(fmu3_path)) == []
     md = read_model_description(str(fmu3_path))
     assert md.fmiVersion == "3.0" and md.coSimulation.canGetAndSetFMUstate
@@ -486,11 +540,13 @@ def test_fmu3_harmonic_matches_simulate(fmu3_path, model, dt):
 def test_fmu3_rollback_reproduces_a_step(fmu3_path):
     from fmpy import extract, read_model_description
     from fmpy.fmi3 import FMU3Slave
+
     d = extract(str(fmu3_path))
     md = read_model_description(d)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU3Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="rollback3")
+    fmu = FMU3Slave(
+        guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="rollback3"
+    )
     fmu.instantiate()
     fmu.enterInitializationMode(startTime=0.0)
     fmu.setFloat64([vr["z"], vr["zdot"]], list(_harmonic_input(0.0)))
@@ -518,10 +574,17 @@ def test_fmu3_rollback_reproduces_a_step(fmu3_path):
 def test_fmu3_bad_parameter_is_an_error_not_a_crash(fmu3_path):
     from fmpy import simulate_fmu
     from fmpy.fmi1 import FMICallException
+
     messages = []
     with pytest.raises(FMICallException, match="fmi3SetFloat64 failed"):
-        simulate_fmu(str(fmu3_path), stop_time=0.01, step_size=1e-3, start_values={"initial_pressure": -1.0},
-                     logger=lambda *a: messages.append(a[-1].decode()), debug_logging=True)
+        simulate_fmu(
+            str(fmu3_path),
+            stop_time=0.01,
+            step_size=1e-3,
+            start_values={"initial_pressure": -1.0},
+            logger=lambda *a: messages.append(a[-1].decode()),
+            debug_logging=True,
+        )
     assert any("parameter initial_pressure = -1 Pa" in m for m in messages), messages
     r = simulate_fmu(str(fmu3_path), stop_time=0.01, step_size=1e-3, output=["F"])
     assert r["F"][-1] == pytest.approx(6400.0, rel=1e-9)
@@ -530,6 +593,7 @@ def test_fmu3_bad_parameter_is_an_error_not_a_crash(fmu3_path):
 def test_cli_fmu3_writes_a_valid_fmu(cli, config_path, tmp_path):
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu
+
     out = tmp_path / "lfd3.fmu"
     res = cli("fmu", config_path, "--out", out, "--fmi", "3")
     assert res.exit_code == 0, res.stderr
@@ -537,6 +601,7 @@ def test_cli_fmu3_writes_a_valid_fmu(cli, config_path, tmp_path):
 
 
 # -- the attachments as inputs ----------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_fmu_attachment_inputs(model, tmp_path, fmi):
@@ -546,6 +611,7 @@ def test_fmu_attachment_inputs(model, tmp_path, fmi):
     from fmpy import simulate_fmu
 
     from airspring.fmu import build_fmu
+
     path = build_fmu(model, tmp_path / "att.fmu", fmi=fmi, inputs="attachments")
     dt = 1e-3
     t = np.arange(0, 0.2 + dt / 2, dt)
@@ -554,12 +620,22 @@ def test_fmu_attachment_inputs(model, tmp_path, fmi):
     ref = simulate(model, Harmonic(A, F_HZ), t_out=t)
     runs = []
     for xt, vt, xb, vb in ((zero, zero, z, zdot), (-z + 1e-3, -zdot, zero, zero)):
-        sig = np.array(list(zip(t, xt, vt, xb, vb)), dtype=[("time", float), ("x_top", float), ("v_top", float),
-                                                              ("x_bottom", float), ("v_bottom", float)])
-        offset = 1e-3 if xt[0] != 0 else 0.0        # the second run: z_offset cancels x_top's shift
-        runs.append(simulate_fmu(str(path), stop_time=0.2, step_size=dt, output_interval=dt, input=sig,
-                                 start_values={"z_offset": offset} if offset else {},
-                                 output=["F", "F_top", "F_bottom"]))
+        sig = np.array(
+            list(zip(t, xt, vt, xb, vb)),
+            dtype=[("time", float), ("x_top", float), ("v_top", float), ("x_bottom", float), ("v_bottom", float)],
+        )
+        offset = 1e-3 if xt[0] != 0 else 0.0  # the second run: z_offset cancels x_top's shift
+        runs.append(
+            simulate_fmu(
+                str(path),
+                stop_time=0.2,
+                step_size=dt,
+                output_interval=dt,
+                input=sig,
+                start_values={"z_offset": offset} if offset else {},
+                output=["F", "F_top", "F_bottom"],
+            )
+        )
     for r in runs:
         assert np.abs(r["F"] - ref.force).max() < 1e-3 * np.ptp(ref.force)
         assert np.array_equal(r["F_top"], r["F"]) and np.array_equal(r["F_bottom"], -r["F"])

@@ -1,4 +1,5 @@
 """The full car: four LFDs on a body in heave, pitch and roll (examples/full_car.toml), against exact limits."""
+
 import shutil
 from pathlib import Path
 
@@ -22,14 +23,14 @@ def test_the_example_rests_at_zero_on_levelled_struts():
     M, g, L, a = car.body_mass, car.gravity, car.wheelbase, car.a
     front, rear = car.corner_loads
     assert front == pytest.approx(M * g * (L - a) / L / 2, rel=1e-15)
-    assert 2 * front + 2 * rear == pytest.approx(M * g, rel=1e-14)           # the body's weight
-    assert 2 * front * a == pytest.approx(2 * rear * (L - a), rel=1e-14)    # no pitching moment
-    sysm = car.pack(None, delay=L / 15.0, right_track=0)            # a flat road
+    assert 2 * front + 2 * rear == pytest.approx(M * g, rel=1e-14)  # the body's weight
+    assert 2 * front * a == pytest.approx(2 * rear * (L - a), rel=1e-14)  # no pitching moment
+    sysm = car.pack(None, delay=L / 15.0, right_track=0)  # a flat road
     row = np.empty(sysm.n_outputs)
     system_output(0.0, sysm.rest_state(), sysm.P, sysm.history(0.0), row)
     names = sysm.output_names()
     for s, load in enumerate((front, front, rear, rear)):
-        assert row[names.index(f"strut{s}.force")] == pytest.approx(load, rel=1e-9)    # levelled: LEVEL_RTOL
+        assert row[names.index(f"strut{s}.force")] == pytest.approx(load, rel=1e-9)  # levelled: LEVEL_RTOL
     for dof in ("heave", "pitch", "roll", "wheel_fl", "wheel_rr"):
         assert abs(row[names.index(f"{dof}_accel")]) < 1e-9 * g
 
@@ -40,40 +41,56 @@ def test_with_pitch_inertia_m_a_b_the_front_corner_is_a_quarter_car():
     # front LFD, wheel and tire (exact: the rear struts' forces cancel in the front corner's acceleration)
     car = load_full_car(EXAMPLE)
     a, b, M = car.a, car.b, car.body_mass
-    dec = FullCar(body_mass=M, pitch_inertia=M * a * b, roll_inertia=car.roll_inertia, wheelbase=car.wheelbase,
-                  cg_to_front_axle=a, front=_replace(car.front, anti_roll_stiffness=0.0),
-                  rear=_replace(car.rear, anti_roll_stiffness=0.0))
+    dec = FullCar(
+        body_mass=M,
+        pitch_inertia=M * a * b,
+        roll_inertia=car.roll_inertia,
+        wheelbase=car.wheelbase,
+        cg_to_front_axle=a,
+        front=_replace(car.front, anti_roll_stiffness=0.0),
+        rear=_replace(car.rear, anti_roll_stiffness=0.0),
+    )
     road = iso8608("B", 60.0, seed=5)
     speed = 15.0
     r = full_ride(dec, road, speed, rtol=1e-8)
-    qc = QuarterCar(dec.front.lfd, body_mass=M * b / (2 * car.wheelbase), wheel_mass=dec.front.wheel_mass,
-                    tire_stiffness=dec.front.tire_stiffness, tire_damping=dec.front.tire_damping)
+    qc = QuarterCar(
+        dec.front.lfd,
+        body_mass=M * b / (2 * car.wheelbase),
+        wheel_mass=dec.front.wheel_mass,
+        tire_stiffness=dec.front.tire_stiffness,
+        tire_damping=dec.front.tire_damping,
+    )
     from airspring.vehicle.dynamics import ride
+
     q = ride(qc, road, speed, rtol=1e-8)
     o = r.outputs
     corner = o["heave"] + a * o["pitch"] + dec.front.track / 2 * o["roll"]
     n = min(len(q.time), len(r.time))
     assert np.allclose(q.time[:n], r.time[:n])
-    assert np.ptp(q.body) > 5e-3                                             # the road moves the body (m)
+    assert np.ptp(q.body) > 5e-3  # the road moves the body (m)
     # measured at rtol 1e-8: the body corner within 8.0e-8 of its range, the tire force within 1.1e-7 of its range
     # (1.8e-5 and 3.1e-5 at rtol 1e-6: the two integrations' own errors); 1e-6 asserted
     assert np.max(np.abs(corner[:n] - q.body[:n])) < 1e-6 * np.ptp(q.body)
     assert np.max(np.abs(o["tire_force.fl"][:n] - q.wheel_load[:n])) < 1e-6 * np.ptp(q.wheel_load)
-    assert np.max(np.abs(o["roll"])) < 1e-12                                 # both tracks alike: no roll
+    assert np.max(np.abs(o["roll"])) < 1e-12  # both tracks alike: no roll
 
 
 def _replace(axle, **kw):
     import dataclasses
+
     return dataclasses.replace(axle, **kw)
 
 
-@pytest.mark.parametrize("key, value, message", [
-    ("pitch_inertia", '"-2500 kg*m^2"', "vehicle.pitch_inertia"),
-    ("cg_to_front_axle", '"3.1 m"', "vehicle.cg_to_front_axle"),
-    ("track", '"0 m"', "vehicle.front.track"),
-    ("lfd", '"missing_lfd.toml"', "vehicle.front.lfd"),
-    ("kind", '"half"', "vehicle.kind"),
-])
+@pytest.mark.parametrize(
+    "key, value, message",
+    [
+        ("pitch_inertia", '"-2500 kg*m^2"', "vehicle.pitch_inertia"),
+        ("cg_to_front_axle", '"3.1 m"', "vehicle.cg_to_front_axle"),
+        ("track", '"0 m"', "vehicle.front.track"),
+        ("lfd", '"missing_lfd.toml"', "vehicle.front.lfd"),
+        ("kind", '"half"', "vehicle.kind"),
+    ],
+)
 def test_bad_full_car_configurations_name_their_key(tmp_path, key, value, message):
     for f in ("full_car_front_lfd.toml", "full_car_rear_lfd.toml"):
         shutil.copy(ROOT / "examples" / f, tmp_path / f)
@@ -95,11 +112,15 @@ def test_bad_full_car_configurations_name_their_key(tmp_path, key, value, messag
 def _linear_valves(lfd):
     """The LFD with each orifice replaced by the linear valve of its small-signal conductance at rest."""
     from airspring.physics.valves import LinearValve
+
     names = [c.name for c in lfd.chambers]
-    valves = [LinearValve(between=(names[v.between[0]], names[v.between[1]]),
-                          conductance=v.small_signal_conductance(lfd.gas, lfd.initial_pressure,
-                                                                 lfd.initial_temperature))
-              for v in lfd.valves]
+    valves = [
+        LinearValve(
+            between=(names[v.between[0]], names[v.between[1]]),
+            conductance=v.small_signal_conductance(lfd.gas, lfd.initial_pressure, lfd.initial_temperature),
+        )
+        for v in lfd.valves
+    ]
     return lfd.replace(valves=valves)
 
 
@@ -108,33 +129,44 @@ def test_small_amplitude_response_is_the_exact_linear_full_car(tracks):
     # with linear valves the periodic state at 0.01 mm is the linear car (each strut's exact complex stiffness,
     # the 7-DOF frequency response); the nonlinearity left (the gas law at 0.01 mm) is far below the 0.3 % asserted
     from airspring.vehicle.full_response import full_linear_response, full_response
+
     car = load_full_car(EXAMPLE)
-    lin = FullCar(**{**{k: getattr(car, k) for k in ("body_mass", "pitch_inertia", "roll_inertia", "wheelbase",
-                                                     "cg_to_front_axle")},
-                     "front": _replace(car.front, lfd=_linear_valves(car.front.lfd)),
-                     "rear": _replace(car.rear, lfd=_linear_valves(car.rear.lfd))})
+    lin = FullCar(
+        **{
+            **{
+                k: getattr(car, k)
+                for k in ("body_mass", "pitch_inertia", "roll_inertia", "wheelbase", "cg_to_front_axle")
+            },
+            "front": _replace(car.front, lfd=_linear_valves(car.front.lfd)),
+            "rear": _replace(car.rear, lfd=_linear_valves(car.rear.lfd)),
+        }
+    )
     freqs = [1.2, 3.0, 9.0, 14.0]
     speed = 20.0
     r = full_response(lin, [1e-5], freqs, speed=speed, tracks=tracks, workers=1).table
     ex = full_linear_response(lin, freqs, speed=speed, tracks=tracks)
     assert r["converged"].all() and r["valid"].all()
     # parallel tracks move heave and pitch (no roll); opposite ones roll (no heave, no pitch)
-    checks = [("body_heave_gain", "heave"), ("body_pitch_gain_rad_per_m", "pitch")] if tracks == "parallel" else \
-        [("body_roll_gain_rad_per_m", "roll")]
+    checks = (
+        [("body_heave_gain", "heave"), ("body_pitch_gain_rad_per_m", "pitch")]
+        if tracks == "parallel"
+        else [("body_roll_gain_rad_per_m", "roll")]
+    )
     for column, dof in checks:
         np.testing.assert_allclose(r[column], np.abs(ex[dof]), rtol=3e-3)
     for s, c in enumerate(("fl", "fr", "rl", "rr")):
-        np.testing.assert_allclose(r[f"wheel_load_ratio_{c}"],
-                                   np.abs(ex["tire_forces"][:, s]) * 1e-5 / lin.static_wheel_loads[s], rtol=3e-3)
+        np.testing.assert_allclose(
+            r[f"wheel_load_ratio_{c}"], np.abs(ex["tire_forces"][:, s]) * 1e-5 / lin.static_wheel_loads[s], rtol=3e-3
+        )
         np.testing.assert_allclose(r[f"stroke_gain_{c}"], np.abs(ex["strokes"][:, s]), rtol=3e-3)
 
 
 @pytest.fixture(scope="module")
 def opposite_response():
     from airspring.vehicle.full_response import full_response
+
     car = load_full_car(EXAMPLE)
-    return car, full_response(car, [3e-4], [5.0, 8.0, 12.0, 16.0, 20.0, 25.0], speed=14.0, tracks="opposite",
-                              workers=1)
+    return car, full_response(car, [3e-4], [5.0, 8.0, 12.0, 16.0, 20.0, 25.0], speed=14.0, tracks="opposite", workers=1)
 
 
 def test_opposite_tracks_move_the_car_mirror_symmetrically(opposite_response):
@@ -158,6 +190,7 @@ def test_response_on_a_pool_or_swept_down_is_the_same_state(opposite_response, h
     # is single-valued. Measured 7e-7 (pool) and 9e-7 (down), the spread of states each converged to the shooting
     # tolerance 3e-7; 1e-5 asserted
     from airspring.vehicle.full_response import full_response
+
     car, ref = opposite_response
     t = full_response(car, [3e-4], [5.0, 8.0, 12.0, 16.0, 20.0, 25.0], speed=14.0, tracks="opposite", **how).table
     assert list(t["frequency_hz"]) == list(ref.table["frequency_hz"]) and t["converged"].all()
@@ -173,18 +206,23 @@ def test_a_parallel_ride_on_two_tracks_is_the_one_track_ride_of_its_left(tmp_pat
     a, b = full_ride(car, one, 14.0), full_ride(car, two, 14.0, tracks="parallel")
     for key in ("heave", "pitch", "tire_force.fl", "tire_force.rr", "strut3.z"):
         np.testing.assert_array_equal(a.outputs[key], b.outputs[key])
-    assert np.max(np.abs(b.outputs["roll"])) < 1e-12                # both sides alike: no roll
+    assert np.max(np.abs(b.outputs["roll"])) < 1e-12  # both sides alike: no roll
     both = full_ride(car, two, 14.0)
-    assert np.ptp(both.outputs["roll"]) > 1e-4                      # its own two tracks: the body rolls (rad)
+    assert np.ptp(both.outputs["roll"]) > 1e-4  # its own two tracks: the body rolls (rad)
     fig = both.plot(tmp_path / "ride_psd.png")
     assert (tmp_path / "ride_psd.png").stat().st_size > 10_000 and len(fig.axes) == 3
 
 
 def test_bad_response_arguments_are_named():
     from airspring.vehicle.full_response import full_response
+
     car = load_full_car(EXAMPLE)
-    for kw, name in (({"cycles": -1}, "cycles"), ({"direction": "sideways"}, "direction"),
-                     ({"tracks": "crossed"}, "tracks"), ({"workers": 0}, "workers")):
+    for kw, name in (
+        ({"cycles": -1}, "cycles"),
+        ({"direction": "sideways"}, "direction"),
+        ({"tracks": "crossed"}, "tracks"),
+        ({"workers": 0}, "workers"),
+    ):
         with pytest.raises((ValueError, TypeError), match=name):
             full_response(car, [1e-3], [2.0], speed=14.0, **kw)
 
@@ -201,4 +239,4 @@ def test_the_response_plot_has_the_body_and_every_corner(opposite_response, tmp_
     assert (tmp_path / "response.png").stat().st_size > 10_000
     labels = [line.get_label() for ax in fig.axes for line in ax.get_lines()]
     assert "roll, road 0.3 mm" in labels and "rr, road 0.3 mm" in labels
-    assert "heave, road 0.3 mm" not in labels   # zero by symmetry under opposite tracks: its round-off not drawn
+    assert "heave, road 0.3 mm" not in labels  # zero by symmetry under opposite tracks: its round-off not drawn

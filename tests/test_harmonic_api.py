@@ -1,5 +1,6 @@
 """The Python API of ``characterize``: inputs with units, clear errors for bad ones, and the
 two protocols behind one builder of the characteristics."""
+
 from __future__ import annotations
 
 import math
@@ -64,7 +65,7 @@ def test_cycles_must_be_whole(model):
         characterize(model, 1e-3, 2.0, protocol="cycles", cycles=2.5)
     with pytest.raises(ValueError, match=r"cycles = 1: expected a whole number of at least 2"):
         characterize(model, 1e-3, 2.0, protocol="cycles", cycles=1)
-    assert characterize(model, 1e-3, 2.0, protocol="cycles", cycles=5.0).periods == 5   # 5.0 is whole
+    assert characterize(model, 1e-3, 2.0, protocol="cycles", cycles=5.0).periods == 5  # 5.0 is whole
 
 
 def test_cycles_without_the_cycles_protocol(model):
@@ -86,6 +87,7 @@ def test_unknown_protocol(model):
 
 # -- one function per protocol, one builder of the characteristics -------------------------------
 
+
 def test_protocols_share_the_builder(model, monkeypatch):
     # both protocols hand their recorded period to the same builder (_result), which computes the
     # loop characteristics and the validity; the cycles protocol's W_d comes from its samples
@@ -95,6 +97,7 @@ def test_protocols_share_the_builder(model, monkeypatch):
     def spy(model, exc, protocol, run, *a):
         seen.append((protocol, run.wd_gas is None))
         return real(model, exc, protocol, run, *a)
+
     monkeypatch.setattr(harmonic, "_result", spy)
     characterize(model, 1e-3, 2.0)
     characterize(model, 1e-3, 2.0, protocol="cycles", cycles=3)

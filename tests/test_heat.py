@@ -5,6 +5,7 @@ kappa p0 A^2 / (V0 (1 + (kappa - 1) G)), G the mean-temperature response of the 
 sigma = i omega l^2 / a. The kernels run a passive rational realization of H(omega) (one state per pole),
 the linear theory runs the exact H; both are checked here against that formula.
 """
+
 import numpy as np
 import pytest
 
@@ -31,8 +32,14 @@ FREQUENCIES = (1e-4, 1e-3, 1e-2, 0.1, 1.0, 10.0, 30.0)
 
 
 def closed(geometry="slab", wall=None):
-    return LFD(chambers=[Chamber("c", V, A, A, AW, wall=wall)], initial_pressure=P0, ambient_pressure=1e5,
-               initial_temperature=T0, ambient_temperature=T0, heat_transfer=ConductionHeatTransfer(LAMBDA, geometry))
+    return LFD(
+        chambers=[Chamber("c", V, A, A, AW, wall=wall)],
+        initial_pressure=P0,
+        ambient_pressure=1e5,
+        initial_temperature=T0,
+        ambient_temperature=T0,
+        heat_transfer=ConductionHeatTransfer(LAMBDA, geometry),
+    )
 
 
 def closed_form(model, frequency, geometry):
@@ -41,11 +48,12 @@ def closed_form(model, frequency, geometry):
     cp = g.kappa * g.cv
     a = LAMBDA / (P0 / (g.gas_constant * T0) * cp)
     ell = GEOMETRIES[geometry][0] * V / AW
-    G = mean_temperature_response(2j * np.pi * np.asarray(frequency) * ell ** 2 / a, geometry)
+    G = mean_temperature_response(2j * np.pi * np.asarray(frequency) * ell**2 / a, geometry)
     return g.kappa * P0 * A * A / (V * (1 + (g.kappa - 1) * G))
 
 
 # -- the law's closed forms -----------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("geometry", list(GEOMETRIES))
 def test_mean_temperature_response_limits(geometry):
@@ -56,7 +64,7 @@ def test_mean_temperature_response_limits(geometry):
     assert (1 - mean_temperature_response(sigma, geometry).real) / sigma == pytest.approx(1 / h0, rel=1e-3)
     big = 1e8j
     c = mean_temperature_response(big, geometry) * np.sqrt(big)
-    assert c == pytest.approx(GEOMETRIES[geometry][0], rel=2e-4)   # next term O(1/sqrt(sigma)) = 1e-4
+    assert c == pytest.approx(GEOMETRIES[geometry][0], rel=2e-4)  # next term O(1/sqrt(sigma)) = 1e-4
 
 
 def test_admittance_steady_value_and_high_frequency_growth():
@@ -64,7 +72,7 @@ def test_admittance_steady_value_and_high_frequency_growth():
     omega^(1/2) and its phase tends to 45 degrees, so the loss angle falls as omega^(-1/2)."""
     m, cp = 10.0e-3, 1004.5
     h0 = conduction_admittance(0.0, LAMBDA, "slab", V, AW, m, cp)
-    assert h0.real == pytest.approx(3 * LAMBDA * AW ** 2 / V, rel=1e-12)
+    assert h0.real == pytest.approx(3 * LAMBDA * AW**2 / V, rel=1e-12)
     hi = conduction_admittance(np.array([2e6j, 8e6j]), LAMBDA, "slab", V, AW, m, cp)
     assert abs(hi[1]) / abs(hi[0]) == pytest.approx(2.0, rel=1e-3)
     assert np.degrees(np.angle(hi[1])) == pytest.approx(45.0, abs=0.05)
@@ -87,6 +95,7 @@ def test_realization_accuracy(geometry):
 
 
 # -- the kernels against the closed form ----------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("geometry", list(GEOMETRIES))
 def test_closed_chamber_periodic_state_matches_the_closed_form(geometry):
@@ -126,9 +135,15 @@ def test_linear_theory_uses_the_exact_admittance(geometry):
 
 def _two_chamber(law, wall=None):
     ch = [Chamber("upper", V, A, A, AW, wall=wall), Chamber("lower", V, -0.012, -0.012, AW)]
-    return LFD(chambers=ch, valves=[LinearValve(between=("upper", "lower"), conductance=3e-9)],
-               initial_pressure=P0, ambient_pressure=1e5, initial_temperature=T0, ambient_temperature=T0,
-               heat_transfer=law)
+    return LFD(
+        chambers=ch,
+        valves=[LinearValve(between=("upper", "lower"), conductance=3e-9)],
+        initial_pressure=P0,
+        ambient_pressure=1e5,
+        initial_temperature=T0,
+        ambient_temperature=T0,
+        heat_transfer=law,
+    )
 
 
 def test_lfd_with_a_linear_valve_matches_the_exact_linear_theory():
@@ -146,6 +161,7 @@ def test_lfd_with_a_linear_valve_matches_the_exact_linear_theory():
 
 # -- walls that store heat --------------------------------------------------------------------------------
 
+
 def test_wall_states_and_series_conductance():
     """A wall that stores heat is one state per chamber; its steady conductance is H(0) in series with h_o A_o,
     and the linear theory's wall is the exact series admittance (complex_stiffness vs closed form with
@@ -154,7 +170,7 @@ def test_wall_states_and_series_conductance():
     model = closed("slab", wall=wall)
     P = pack(model, None)
     assert P.n_walls == 1 and P.n_heat == len(conduction_realization("slab")[1])
-    h0 = 3 * LAMBDA * AW ** 2 / V
+    h0 = 3 * LAMBDA * AW**2 / V
     go = 12.0 * AW
     assert model.heat_conductance() == pytest.approx(h0 * go / (h0 + go), rel=1e-12)
     f = 0.01
@@ -163,7 +179,7 @@ def test_wall_states_and_series_conductance():
     cp = model.gas.kappa * model.gas.cv
     h = conduction_admittance(s, LAMBDA, "slab", V, AW, mass, cp)
     h_eff = h * (300.0 * s + go) / (300.0 * s + go + h)
-    g_eff = h_eff / (h_eff + s * mass * cp)          # G from H = s m c_p G / (1 - G)
+    g_eff = h_eff / (h_eff + s * mass * cp)  # G from H = s m c_p G / (1 - G)
     k = model.gas.kappa * P0 * A * A / (V * (1 + (model.gas.kappa - 1) * g_eff))
     assert asp.complex_stiffness(model, f) == pytest.approx(k, rel=1e-10)
 
@@ -175,8 +191,7 @@ def test_walls_warm_to_the_balance_of_dissipation_and_outer_heat_flow():
     wall = Wall(heat_capacity=200.0, outer_coefficient=10.0)
     model = asp.load_config("examples/lfd_2chamber.toml")
     ch = list(model.chambers)
-    ch[0] = Chamber(ch[0].name, ch[0].volume, ch[0].displacement_area, ch[0].bearing_area, ch[0].wall_area,
-                    wall=wall)
+    ch[0] = Chamber(ch[0].name, ch[0].volume, ch[0].displacement_area, ch[0].bearing_area, ch[0].wall_area, wall=wall)
     model = model.replace(chambers=ch)
     r = asp.characterize(model, 3e-3, 10.0)
     assert r.converged and r.valid
@@ -191,11 +206,14 @@ def test_walls_warm_to_the_balance_of_dissipation_and_outer_heat_flow():
 
 # -- configuration --------------------------------------------------------------------------------------------
 
-BASE = {"initial": {"pressure": "9 bar"},
-        "chamber": [{"name": "upper", "volume": "1.5 L", "displacement_area": "200 cm^2", "wall_area": "800 cm^2"},
-                    {"name": "lower", "volume": "1.5 L", "displacement_area": "-120 cm^2",
-                     "wall_area": "800 cm^2"}],
-        "valve": [{"between": ["upper", "lower"], "kind": "orifice", "area": "4 mm^2"}]}
+BASE = {
+    "initial": {"pressure": "9 bar"},
+    "chamber": [
+        {"name": "upper", "volume": "1.5 L", "displacement_area": "200 cm^2", "wall_area": "800 cm^2"},
+        {"name": "lower", "volume": "1.5 L", "displacement_area": "-120 cm^2", "wall_area": "800 cm^2"},
+    ],
+    "valve": [{"between": ["upper", "lower"], "kind": "orifice", "area": "4 mm^2"}],
+}
 
 
 def _config(heat=None, **chamber0):
@@ -208,8 +226,16 @@ def _config(heat=None, **chamber0):
 def test_configuration_round_trip_and_kinds():
     """[heat_transfer] kind = conduction with a per-chamber constant override and a wall reads and writes back."""
     import tomllib
-    data = _config({"kind": "conduction", "conductivity": "0.05 W/(m*K)", "geometry": "cylinder",
-                    "outer_coefficient": "15 W/(m^2*K)"}, wall_heat_capacity="400 J/K")
+
+    data = _config(
+        {
+            "kind": "conduction",
+            "conductivity": "0.05 W/(m*K)",
+            "geometry": "cylinder",
+            "outer_coefficient": "15 W/(m^2*K)",
+        },
+        wall_heat_capacity="400 J/K",
+    )
     data["chamber"][1]["heat_transfer"] = {"coefficient": "20 W/(m^2*K)"}
     model = build_model(data)
     assert model.heat_law(0) == ConductionHeatTransfer(0.05, "cylinder")
@@ -217,25 +243,30 @@ def test_configuration_round_trip_and_kinds():
     assert model.chambers[0].wall == Wall(400.0, 15.0)
     assert build_model(tomllib.loads(model_to_toml(model))) == model
     assert set(HEAT_KINDS) >= {"constant", "conduction"}
-    assert build_model(_config({"coefficient": "20 W/(m^2*K)"})) == asp.load_config("examples/lfd_2chamber.toml"). \
-        replace(name="LFD", initial_temperature=build_model(_config()).initial_temperature,
-                valves=build_model(_config()).valves)
+    assert build_model(_config({"coefficient": "20 W/(m^2*K)"})) == asp.load_config(
+        "examples/lfd_2chamber.toml"
+    ).replace(
+        name="LFD", initial_temperature=build_model(_config()).initial_temperature, valves=build_model(_config()).valves
+    )
 
 
-@pytest.mark.parametrize("heat, chamber, key", [
-    ({"kind": "conduction", "conductivity": "0.05 W/(m*K)", "geometry": "cube"}, {}, "heat_transfer"),
-    ({"kind": "conduction", "conductivity": "-1 W/(m*K)"}, {}, "heat_transfer.conductivity"),
-    ({"kind": "conduction", "conductivity": "0 W/(m*K)"}, {}, "heat_transfer.conductivity"),
-    ({"kind": "conductoin", "conductivity": "1 W/(m*K)"}, {}, "heat_transfer.kind"),
-    ({"kind": "conduction"}, {}, "heat_transfer.conductivity"),
-    ({"kind": "constant", "conductivity": "1 W/(m*K)"}, {}, "heat_transfer"),
-    ({"outer_coefficient": "10 W/(m^2*K)"}, {}, "heat_transfer.outer_coefficient"),
-    ({}, {"wall_heat_capacity": "400 J/K"}, "chamber[0].wall_heat_capacity"),
-    ({"outer_coefficient": "10 W/(m^2*K)"}, {"wall_heat_capacity": "0 J/K"}, "chamber[0].wall_heat_capacity"),
-    ({"outer_coefficient": "10 W/(m^2*K)"}, {"wall_heat_capacity": "-5 J/K"}, "chamber[0].wall_heat_capacity"),
-    ({}, {"outer_area": "0.1 m^2"}, "chamber[0].outer_area"),
-    ({"outer_coefficient": "10 W/(m^2*K)"}, {"wall_heat_capacity": "4 kg"}, "chamber[0].wall_heat_capacity"),
-])
+@pytest.mark.parametrize(
+    "heat, chamber, key",
+    [
+        ({"kind": "conduction", "conductivity": "0.05 W/(m*K)", "geometry": "cube"}, {}, "heat_transfer"),
+        ({"kind": "conduction", "conductivity": "-1 W/(m*K)"}, {}, "heat_transfer.conductivity"),
+        ({"kind": "conduction", "conductivity": "0 W/(m*K)"}, {}, "heat_transfer.conductivity"),
+        ({"kind": "conductoin", "conductivity": "1 W/(m*K)"}, {}, "heat_transfer.kind"),
+        ({"kind": "conduction"}, {}, "heat_transfer.conductivity"),
+        ({"kind": "constant", "conductivity": "1 W/(m*K)"}, {}, "heat_transfer"),
+        ({"outer_coefficient": "10 W/(m^2*K)"}, {}, "heat_transfer.outer_coefficient"),
+        ({}, {"wall_heat_capacity": "400 J/K"}, "chamber[0].wall_heat_capacity"),
+        ({"outer_coefficient": "10 W/(m^2*K)"}, {"wall_heat_capacity": "0 J/K"}, "chamber[0].wall_heat_capacity"),
+        ({"outer_coefficient": "10 W/(m^2*K)"}, {"wall_heat_capacity": "-5 J/K"}, "chamber[0].wall_heat_capacity"),
+        ({}, {"outer_area": "0.1 m^2"}, "chamber[0].outer_area"),
+        ({"outer_coefficient": "10 W/(m^2*K)"}, {"wall_heat_capacity": "4 kg"}, "chamber[0].wall_heat_capacity"),
+    ],
+)
 def test_bad_heat_configuration_names_the_key(heat, chamber, key):
     with pytest.raises(ConfigError) as err:
         build_model(_config(heat, **chamber))
@@ -244,15 +275,30 @@ def test_bad_heat_configuration_names_the_key(heat, chamber, key):
 
 # -- the analytic Jacobian of the heat laws and walls -----------------------------------------------------------
 
+
 def _heated_reference():
     """The reference LFD with conduction (cylinder) in the upper chamber and a wall that stores heat on each."""
     from helpers_models import reference
+
     model = reference(elements=[])
     ch = list(model.chambers)
-    ch[0] = Chamber(ch[0].name, ch[0].volume, ch[0].displacement_area, ch[0].bearing_area, ch[0].wall_area,
-                    heat_transfer=ConductionHeatTransfer(0.08, "cylinder"), wall=Wall(250.0, 9.0))
-    ch[1] = Chamber(ch[1].name, ch[1].volume, ch[1].displacement_area, ch[1].bearing_area, ch[1].wall_area,
-                    wall=Wall(120.0, 14.0, outer_area=0.05))
+    ch[0] = Chamber(
+        ch[0].name,
+        ch[0].volume,
+        ch[0].displacement_area,
+        ch[0].bearing_area,
+        ch[0].wall_area,
+        heat_transfer=ConductionHeatTransfer(0.08, "cylinder"),
+        wall=Wall(250.0, 9.0),
+    )
+    ch[1] = Chamber(
+        ch[1].name,
+        ch[1].volume,
+        ch[1].displacement_area,
+        ch[1].bearing_area,
+        ch[1].wall_area,
+        wall=Wall(120.0, 14.0, outer_area=0.05),
+    )
     return model.replace(chambers=ch, heat_transfer_coefficient=25.0)
 
 
@@ -263,6 +309,7 @@ def test_heat_jacobian_matches_finite_differences(mode):
     walls 3 and -2 K off, boundary-layer states non-zero."""
     from airspring.excitation import Harmonic
     from test_jacobian import MODES, _assert_columns_close, _derivatives, _state
+
     model = _heated_reference()
     P = pack(model, Harmonic(2e-3, 3.0), **MODES[mode])
     y = _state(model, P, 0.05, dT=4.0)
@@ -284,14 +331,16 @@ def test_energy_invariant_with_heat_states_and_walls():
     and the walls' energy C_W T_W changes by minus the heat they gave the gas and the ambient."""
     from airspring.excitation import Harmonic
     from airspring.numerics.solve import advance, rest_state, state_scales
+
     model = _heated_reference()
     P = pack(model, Harmonic(3e-3, 4.0))
     y0 = rest_state(model, P)
     lay = P.layout
     opts = model.solver
     hist = np.zeros(P.nj + 1)
-    y1, _, _ = advance(P, hist, y0.copy(), 0.0, 2.0, opts.rtol, opts.atol * state_scales(model, P), 1e-4, 0.05,
-                       np.zeros(0))
+    y1, _, _ = advance(
+        P, hist, y0.copy(), 0.0, 2.0, opts.rtol, opts.atol * state_scales(model, P), 1e-4, 0.05, np.zeros(0)
+    )
     u0, u1 = y0[lay["energy"]].sum(), y1[lay["energy"]].sum()
     assert u1 - u0 - y1[lay["w_pv"]] - y1[lay["q_in"]] == pytest.approx(0.0, abs=1e-9 * u0)
-    assert y1[lay["wall"]].min() > T0        # the walls took heat from the compressed, warmed gas
+    assert y1[lay["wall"]].min() > T0  # the walls took heat from the compressed, warmed gas

@@ -5,6 +5,7 @@ warning / note where the command goes on), no traceback, and that files already 
 survive a failed command unchanged. Each API case asserts the exception type and the argument it
 names, raised before any computation.
 """
+
 from __future__ import annotations
 
 import json
@@ -34,20 +35,22 @@ OLD = "an older file, which a failed command must leave as it is\n"
 
 # -- fixtures and checks ---------------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     """Inputs the cases need: a displacement history, a road, configurations with a flaw each."""
     d = tmp_path_factory.mktemp("inputs")
     t = np.linspace(0.0, 1.0, 201)
-    (d / "disp.csv").write_text("time_s,displacement_mm\n" + "".join(
-        f"{a:.6f},{b:.6f}\n" for a, b in zip(t, np.sin(2 * np.pi * 2 * t))))
+    (d / "disp.csv").write_text(
+        "time_s,displacement_mm\n" + "".join(f"{a:.6f},{b:.6f}\n" for a, b in zip(t, np.sin(2 * np.pi * 2 * t)))
+    )
     asp.write_road(asp.bump(0.5, 0.01, start=1.0, run_out=1.0), d / "road.csv")
     asp.write_road(asp.bump(0.5, 0.5), d / "bump500.csv")
     data = load_toml(REF)
     data["valve"] = [{"between": ["upper", "lower"], "kind": "linear", "conductance": "1e-9 kg/(s*Pa)"}]
     (d / "linear_valve.toml").write_text(format_toml(data))
     data = load_toml(REF)
-    data["chamber"][0]["volume"] = "0.03 L"         # 0.03 L / 200 cm^2: the upper chamber empties at 1.5 mm
+    data["chamber"][0]["volume"] = "0.03 L"  # 0.03 L / 200 cm^2: the upper chamber empties at 1.5 mm
     (d / "small.toml").write_text(format_toml(data))
     data = load_toml(REF)
     data["gas"]["kappa"] = 100
@@ -121,29 +124,67 @@ def _commands(f):
         "analyze-dir": (["analyze", RIG], ("records.csv", "records.png")),
         "fit-dma": (["fit", "dma", DMA], ("maxwell.toml", "dma_fit.png")),
         "fit-pleat": (["fit", "pleat", PLEAT, "--dma", DMA], ("bellows.toml", "pleat_fit.png")),
-        "fit-lfd": (["fit", "lfd", REF, RIG, "-p", "discharge_coefficient"], ("calibration.csv", "figure8.png",
-                                                                             "calibrated.toml")),
-        "fit-figure8": (["fit", "figure8", REF, "--rig", RIG, "--dma", DMA, "--pleat", PLEAT],
-                        ("figure8.png", "calibrated.toml")),
-        "vehicle-response": (["vehicle", "response", CAR, "-a", 1, "-f", 2, "--workers", 1],
-                             ("response.csv", "response.png")),
-        "vehicle-ride": (["vehicle", "ride", CAR, "--road", f / "road.csv", "--speed", 30],
-                         ("ride.csv", "summary.json", "ride_psd.png")),
-        "study-sensitivity": (["study", "sensitivity", REF, "--vary", "valve[0].area=2mm^2:8mm^2", "-a", 1, "-f", 2,
-                               "--samples", 2, "--workers", 1],
-                              ("sensitivity.csv", "sensitivity.png", "evaluations.csv", "summary.json")),
+        "fit-lfd": (
+            ["fit", "lfd", REF, RIG, "-p", "discharge_coefficient"],
+            ("calibration.csv", "figure8.png", "calibrated.toml"),
+        ),
+        "fit-figure8": (
+            ["fit", "figure8", REF, "--rig", RIG, "--dma", DMA, "--pleat", PLEAT],
+            ("figure8.png", "calibrated.toml"),
+        ),
+        "vehicle-response": (
+            ["vehicle", "response", CAR, "-a", 1, "-f", 2, "--workers", 1],
+            ("response.csv", "response.png"),
+        ),
+        "vehicle-ride": (
+            ["vehicle", "ride", CAR, "--road", f / "road.csv", "--speed", 30],
+            ("ride.csv", "summary.json", "ride_psd.png"),
+        ),
+        "study-sensitivity": (
+            [
+                "study",
+                "sensitivity",
+                REF,
+                "--vary",
+                "valve[0].area=2mm^2:8mm^2",
+                "-a",
+                1,
+                "-f",
+                2,
+                "--samples",
+                2,
+                "--workers",
+                1,
+            ],
+            ("sensitivity.csv", "sensitivity.png", "evaluations.csv", "summary.json"),
+        ),
     }
 
 
-COMMANDS = ["harmonic", "sweep", "simulate", "analyze-file", "analyze-dir", "fit-dma", "fit-pleat", "fit-lfd",
-            "fit-figure8", "vehicle-response", "vehicle-ride", "study-sensitivity"]
-FILE_COMMANDS = {"road-iso8608": ["road", "iso8608", "--class", "C", "--length", 100],
-                 "road-sine": ["road", "sine", "--wavelength", 2, "--amplitude", 5, "--length", 50],
-                 "road-bump": ["road", "bump", "--length", 0.5, "--height", 20],
-                 "fmu": ["fmu", REF]}
+COMMANDS = [
+    "harmonic",
+    "sweep",
+    "simulate",
+    "analyze-file",
+    "analyze-dir",
+    "fit-dma",
+    "fit-pleat",
+    "fit-lfd",
+    "fit-figure8",
+    "vehicle-response",
+    "vehicle-ride",
+    "study-sensitivity",
+]
+FILE_COMMANDS = {
+    "road-iso8608": ["road", "iso8608", "--class", "C", "--length", 100],
+    "road-sine": ["road", "sine", "--wavelength", 2, "--amplitude", 5, "--length", 50],
+    "road-bump": ["road", "bump", "--length", 0.5, "--height", 20],
+    "fmu": ["fmu", REF],
+}
 
 
 # -- output that is lost or lies -------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("command", COMMANDS)
 def test_an_output_name_taken_by_a_directory_fails_before_computing(cli, files, tmp_path, command):
@@ -187,12 +228,21 @@ def test_out_missing_below_a_read_only_directory(cli, files, read_only, command)
 
 @pytest.mark.parametrize("command", COMMANDS + list(FILE_COMMANDS) + ["vehicle-optimize"])
 def test_empty_out_is_rejected_naming_it(cli, files, tmp_path, command, monkeypatch):
-    monkeypatch.chdir(tmp_path)             # an empty --out must not write into the working directory
+    monkeypatch.chdir(tmp_path)  # an empty --out must not write into the working directory
     if command in FILE_COMMANDS:
         args = FILE_COMMANDS[command]
     elif command == "vehicle-optimize":
-        args = ["vehicle", "optimize", CAR, "--vary", "valve[0].area=1mm^2:20mm^2", "--road", files / "road.csv",
-                "--speed", 30]
+        args = [
+            "vehicle",
+            "optimize",
+            CAR,
+            "--vary",
+            "valve[0].area=1mm^2:20mm^2",
+            "--road",
+            files / "road.csv",
+            "--speed",
+            30,
+        ]
     else:
         args = _commands(files)[command][0]
     r = cli(*args, "--out", "")
@@ -203,8 +253,19 @@ def test_empty_out_is_rejected_naming_it(cli, files, tmp_path, command, monkeypa
 @pytest.mark.parametrize("command", ["sweep", "vehicle-response", "vehicle-optimize"])
 def test_empty_scheduler_is_rejected_naming_it(cli, files, tmp_path, command):
     if command == "vehicle-optimize":
-        args = ["vehicle", "optimize", CAR, "--vary", "valve[0].area=1mm^2:20mm^2", "--road", files / "road.csv",
-                "--speed", 30, "--out", tmp_path / "o"]
+        args = [
+            "vehicle",
+            "optimize",
+            CAR,
+            "--vary",
+            "valve[0].area=1mm^2:20mm^2",
+            "--road",
+            files / "road.csv",
+            "--speed",
+            30,
+            "--out",
+            tmp_path / "o",
+        ]
     elif command == "sweep":
         args = ["sweep", REF, "-a", 1, "-f", 2]
     else:
@@ -243,15 +304,16 @@ def test_a_failing_move_puts_every_old_file_back(tmp_path, monkeypatch):
     real = os.replace
 
     def replace(src, dst):
-        if Path(dst) == out / "b.png" and Path(src).parent.name != ".old":     # the new file, not the old one back
+        if Path(dst) == out / "b.png" and Path(src).parent.name != ".old":  # the new file, not the old one back
             raise PermissionError(13, "Permission denied", str(dst))
         return real(src, dst)
+
     monkeypatch.setattr(support.os, "replace", replace)
     with pytest.raises(support.UserError, match=r"--out .*nothing was written"):
         support.write_outputs(out, {"a.csv": lambda p: p.write_text("new"), "b.png": lambda p: p.write_text("new")})
     for p, text in kept.items():
         assert p.read_text() == text
-    assert sorted(q.name for q in tmp_path.iterdir()) == ["out"]       # no temporary directory left
+    assert sorted(q.name for q in tmp_path.iterdir()) == ["out"]  # no temporary directory left
 
 
 def test_a_complete_set_replaces_the_old_files_and_keeps_the_others(tmp_path):
@@ -265,6 +327,7 @@ def test_a_complete_set_replaces_the_old_files_and_keeps_the_others(tmp_path):
 
 # -- values that mean nothing, bounds ---------------------------------------------------------------
 
+
 @pytest.mark.parametrize("points", [10_001, 1_000_000_000])
 @pytest.mark.parametrize("command", ["sweep", "vehicle-response"])
 def test_points_bounded(cli, files, tmp_path, command, points):
@@ -273,18 +336,39 @@ def test_points_bounded(cli, files, tmp_path, command, points):
     t0 = time.perf_counter()
     r = cli(*args, "--fmin", 1, "--fmax", 10, "--points", points, "--out", tmp_path / "o")
     _check(r, 2, "--points", "10000", kept=kept)
-    assert time.perf_counter() - t0 < 30            # refused at once, not after building the grid
+    assert time.perf_counter() - t0 < 30  # refused at once, not after building the grid
 
 
 def test_judder_points_bounded(cli, files, tmp_path):
-    r = cli("vehicle", "optimize", CAR, "--vary", "valve[0].area=1mm^2:20mm^2", "--road", files / "road.csv",
-            "--speed", 30, "--out", tmp_path / "o", "--judder-points", 1_000_000)
+    r = cli(
+        "vehicle",
+        "optimize",
+        CAR,
+        "--vary",
+        "valve[0].area=1mm^2:20mm^2",
+        "--road",
+        files / "road.csv",
+        "--speed",
+        30,
+        "--out",
+        tmp_path / "o",
+        "--judder-points",
+        1_000_000,
+    )
     _check(r, 2, "--judder-points")
 
 
-@pytest.mark.parametrize("length, step, words", [
-    (1e12, None, ["--length", "bound"]), (1e9, 0.05, ["--length", "bound"]), (1e6, 1e-5, ["--step", "bound"]),
-    (math.inf, None, ["--length"]), (-5, None, ["--length"]), (100, 0, ["--step"])])
+@pytest.mark.parametrize(
+    "length, step, words",
+    [
+        (1e12, None, ["--length", "bound"]),
+        (1e9, 0.05, ["--length", "bound"]),
+        (1e6, 1e-5, ["--step", "bound"]),
+        (math.inf, None, ["--length"]),
+        (-5, None, ["--length"]),
+        (100, 0, ["--step"]),
+    ],
+)
 def test_iso8608_length_bounded_and_named(cli, tmp_path, length, step, words):
     extra = [] if step is None else ["--step", step]
     t0 = time.perf_counter()
@@ -294,8 +378,9 @@ def test_iso8608_length_bounded_and_named(cli, tmp_path, length, step, words):
 
 
 def test_iso8608_negative_seed(cli, tmp_path):
-    _check(cli("road", "iso8608", "--class", "C", "--length", 10, "--seed", -1, "--out", tmp_path / "r.csv"),
-           2, "--seed")
+    _check(
+        cli("road", "iso8608", "--class", "C", "--length", 10, "--seed", -1, "--out", tmp_path / "r.csv"), 2, "--seed"
+    )
 
 
 def test_bump_too_many_samples(cli, tmp_path):
@@ -303,17 +388,22 @@ def test_bump_too_many_samples(cli, tmp_path):
     _check(r, 2, "bound")
 
 
-@pytest.mark.parametrize("extra, words", [
-    (["-p", "discharge_coefficient", "-p", "discharge_coefficient"], ["--param discharge_coefficient", "twice"]),
-    (["-p", "discharge_coefficient", "-p", "heat_transfer_coefficient", "-p", "heat_transfer_coefficient"],
-     ["--param heat_transfer_coefficient", "twice"]),
-    (["-p", "discharge_coefficient", "--fmin", 10, "--fmax", 1], ["--fmin = 10 Hz", "--fmax = 1 Hz"]),
-    (["-p", "discharge_coefficient", "--fmin", 1000], ["--fmin 1000 Hz", "no record", "0.1 .. 15 Hz"]),
-    (["-p", "discharge_coefficient", "--fmax", 0.01], ["--fmax 0.01 Hz", "no record"]),
-    (["-p", "discharge_coefficient", "--fmin", 3, "--fmax", 4], ["--fmin 3 Hz --fmax 4 Hz", "no record"]),
-    (["-p", "discharge_coefficient", "--fmin", -1], ["--fmin"]),
-    (["-p", "discharge_coefficient", "--fmax", math.nan], ["--fmax"]),
-])
+@pytest.mark.parametrize(
+    "extra, words",
+    [
+        (["-p", "discharge_coefficient", "-p", "discharge_coefficient"], ["--param discharge_coefficient", "twice"]),
+        (
+            ["-p", "discharge_coefficient", "-p", "heat_transfer_coefficient", "-p", "heat_transfer_coefficient"],
+            ["--param heat_transfer_coefficient", "twice"],
+        ),
+        (["-p", "discharge_coefficient", "--fmin", 10, "--fmax", 1], ["--fmin = 10 Hz", "--fmax = 1 Hz"]),
+        (["-p", "discharge_coefficient", "--fmin", 1000], ["--fmin 1000 Hz", "no record", "0.1 .. 15 Hz"]),
+        (["-p", "discharge_coefficient", "--fmax", 0.01], ["--fmax 0.01 Hz", "no record"]),
+        (["-p", "discharge_coefficient", "--fmin", 3, "--fmax", 4], ["--fmin 3 Hz --fmax 4 Hz", "no record"]),
+        (["-p", "discharge_coefficient", "--fmin", -1], ["--fmin"]),
+        (["-p", "discharge_coefficient", "--fmax", math.nan], ["--fmax"]),
+    ],
+)
 def test_fit_lfd_options(cli, tmp_path, extra, words):
     kept = _seed_out(tmp_path / "o", ["calibration.csv"])
     r = cli("fit", "lfd", REF, RIG, *extra, "--out", tmp_path / "o")
@@ -323,8 +413,20 @@ def test_fit_lfd_options(cli, tmp_path, extra, words):
 
 def test_valve_area_without_an_orifice(cli, files, tmp_path):
     kept = _seed_out(tmp_path / "o", ["sweep.csv"])
-    r = cli("sweep", files / "linear_valve.toml", "-a", 1, "-f", 2, "--valve-area", 3, "--workers", 1,
-            "--out", tmp_path / "o")
+    r = cli(
+        "sweep",
+        files / "linear_valve.toml",
+        "-a",
+        1,
+        "-f",
+        2,
+        "--valve-area",
+        3,
+        "--workers",
+        1,
+        "--out",
+        tmp_path / "o",
+    )
     _check(r, 2, "--valve-area", "orifice", "valve[0] linear", kept=kept)
 
 
@@ -357,9 +459,13 @@ def test_kappa_outside_an_ideal_gas_is_named_when_the_file_is_read(cli, files, a
 
 # -- analyze: records that cannot be judged or no passive element gives ----------------------------
 
+
 def _record(path, t, z_mm, force, header="# synthetic record made by the tests\n"):
-    path.write_text(header + "time_s,displacement_mm,force_n\n" + "".join(
-        f"{a:.7f},{b:.7f},{c:.5f}\n" for a, b, c in zip(t, z_mm, force)))
+    path.write_text(
+        header
+        + "time_s,displacement_mm,force_n\n"
+        + "".join(f"{a:.7f},{b:.7f},{c:.5f}\n" for a, b, c in zip(t, z_mm, force))
+    )
     return path
 
 
@@ -373,7 +479,7 @@ def _sine_record(path, delta_deg, sign=1.0, cycles=3, n=200, f=2.0):
 def test_one_cycle_says_drift_cannot_be_judged(cli, tmp_path):
     lines = (RIG / "a1mm_f2hz.csv").read_text().splitlines()
     one = tmp_path / "one.csv"
-    one.write_text("\n".join(lines[:2 + 205]) + "\n")      # header, columns, one cycle of 200 samples and a few
+    one.write_text("\n".join(lines[: 2 + 205]) + "\n")  # header, columns, one cycle of 200 samples and a few
     r = cli("analyze", one)
     _check(r, 0, "drift cannot be judged from one cycle", stream="stdout")
     assert "no drift" not in r.stdout and "cannot be judged" in r.stderr
@@ -383,19 +489,22 @@ def test_one_cycle_in_a_directory_table(cli, tmp_path):
     d = tmp_path / "rig"
     d.mkdir()
     lines = (RIG / "a1mm_f2hz.csv").read_text().splitlines()
-    (d / "one.csv").write_text("\n".join(lines[:2 + 205]) + "\n")
+    (d / "one.csv").write_text("\n".join(lines[: 2 + 205]) + "\n")
     (d / "three.csv").write_text((RIG / "a1mm_f5hz.csv").read_text())
     r = cli("analyze", d)
     _check(r, 0, "n/a (1 cycle)", stream="stdout")
 
 
-@pytest.mark.parametrize("delta, sign, words", [
-    (30.0, -1.0, ["tension-positive", "W_d"]),        # the loop of a spring with its force sign reversed
-    (10.0, -1.0, ["tension-positive"]),
-    (-30.0, 1.0, ["W_d", "delay of the force channel"]),   # the force lags the displacement
-    (120.0, 1.0, ["leads the displacement", "delay of the displacement channel"]),
-    (170.0, 1.0, ["leads the displacement"]),
-])
+@pytest.mark.parametrize(
+    "delta, sign, words",
+    [
+        (30.0, -1.0, ["tension-positive", "W_d"]),  # the loop of a spring with its force sign reversed
+        (10.0, -1.0, ["tension-positive"]),
+        (-30.0, 1.0, ["W_d", "delay of the force channel"]),  # the force lags the displacement
+        (120.0, 1.0, ["leads the displacement", "delay of the displacement channel"]),
+        (170.0, 1.0, ["leads the displacement"]),
+    ],
+)
 def test_a_loop_no_passive_element_gives_is_noted(cli, tmp_path, delta, sign, words):
     r = cli("analyze", _sine_record(tmp_path / "r.csv", delta, sign))
     _check(r, 0, "note:", *words)
@@ -405,32 +514,34 @@ def test_a_loop_no_passive_element_gives_is_noted(cli, tmp_path, delta, sign, wo
 def test_a_passive_loop_gets_no_passivity_note(tmp_path, delta):
     """0 <= delta <= 90 deg is what springs and dampers give: no note (a pure damper sits at 90 deg)."""
     an = asp.analyze_record(asp.read_record(_sine_record(tmp_path / "r.csv", delta)))
-    assert abs(np.degrees(np.mean(an.loss_angle)) - delta) < 0.01     # the record's own phase, to 0.01 deg
+    assert abs(np.degrees(np.mean(an.loss_angle)) - delta) < 0.01  # the record's own phase, to 0.01 deg
     assert not [n for n in an.notes if "passive" in n or "tension" in n]
 
 
 def test_the_bundled_records_get_no_passivity_note():
     from airspring.analysis.records import analyze_directory
+
     df = analyze_directory(RIG)
     assert not df["notes"].str.contains("passive|tension|delay").any()
 
 
 # -- vehicle ride: a bump that empties a chamber, and its summary ------------------------------------
 
+
 def test_ride_over_a_bump_that_empties_a_chamber(cli, files, tmp_path):
     out = tmp_path / "o"
     kept = {**_seed_out(out, [])}
     r = cli("vehicle", "ride", CAR_OPT, "--road", files / "bump500.csv", "--speed", 30, "--out", out)
-    err = _check(r, 3, "the ride stopped at t =", "stroke", "chamber 'lower'", "a chamber volume vanishes",
-                 kept=kept)
+    err = _check(r, 3, "the ride stopped at t =", "stroke", "chamber 'lower'", "a chamber volume vanishes", kept=kept)
     assert "STOPPED" in r.stdout and "WARNING" in r.stdout
     s = json.loads((out / "summary.json").read_text())
     assert s["complete"] is False and 0 < s["stopped_at_s"] < 3.06
     t_stop = float(err.split("stopped at t = ")[1].split(" s")[0])
-    assert s["stopped_at_s"] == pytest.approx(t_stop, rel=1e-5)      # the printed time (6 digits)
+    assert s["stopped_at_s"] == pytest.approx(t_stop, rel=1e-5)  # the printed time (6 digits)
     import pandas as pd
+
     df = pd.read_csv(out / "ride.csv")
-    assert df["time_s"].iloc[-1] == pytest.approx(s["stopped_at_s"], abs=1.5e-3)   # the last sample (1 kHz)
+    assert df["time_s"].iloc[-1] == pytest.approx(s["stopped_at_s"], abs=1.5e-3)  # the last sample (1 kHz)
 
 
 def test_ride_stopped_in_python_holds_the_ride_so_far():
@@ -441,7 +552,7 @@ def test_ride_stopped_in_python_holds_the_ride_so_far():
     assert e.result is not None and e.result.time[-1] <= e.time + 1e-12
     z = car.equilibrium_compression + e.stroke
     left = min(c.volume_at(z) / c.volume for c in car.lfd.chambers)
-    assert 0 < left < 0.05          # the emptiest chamber is nearly empty where the ride stopped
+    assert 0 < left < 0.05  # the emptiest chamber is nearly empty where the ride stopped
     assert e.stroke == pytest.approx(e.result.stroke[-1], abs=1e-12)
 
 
@@ -450,8 +561,9 @@ def test_ride_summary_separates_the_drift_from_the_dynamic_stroke(files):
     r = asp.ride(car, asp.iso8608("B", 60.0, seed=3), 60 / 3.6)
     s = r.summary()
     # rms^2 = mean^2 + (population) variance, an identity: to round-off
-    assert s["stroke_rms_mm"] ** 2 == pytest.approx(s["stroke_mean_drift_mm"] ** 2 + s["stroke_dynamic_rms_mm"] ** 2,
-                                                    rel=1e-12)
+    assert s["stroke_rms_mm"] ** 2 == pytest.approx(
+        s["stroke_mean_drift_mm"] ** 2 + s["stroke_dynamic_rms_mm"] ** 2, rel=1e-12
+    )
     assert s["stroke_mean_drift_mm"] == pytest.approx(np.mean(r.stroke) * 1e3, rel=1e-12)
     assert s["stroke_dynamic_rms_mm"] == pytest.approx(np.std(r.stroke) * 1e3, rel=1e-12)
 
@@ -466,9 +578,11 @@ def test_ride_cli_prints_both_stroke_numbers(cli, files, tmp_path):
 
 # -- dask scheduler without workers, signals --------------------------------------------------------
 
+
 def test_scheduler_without_workers_waits_then_exits_2(cli, monkeypatch, tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     from airspring.cli import options
+
     monkeypatch.setattr(options, "SCHEDULER_WAIT_S", 1.0)
     kept = _seed_out(tmp_path / "o", ["sweep.csv"])
     with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=":0") as cluster:
@@ -500,10 +614,33 @@ def _alive(pid):
 def test_workers_end_with_their_parent(tmp_path, sig):
     """2000 frequencies on 2 workers: chains of minutes; the command and its workers end within seconds."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-    p = subprocess.Popen([sys.executable, "-m", "airspring", "sweep", str(REF), "-a", "1", "-a", "2",
-                          "--fmin", "0.1", "--fmax", "50", "--points", "2000", "--workers", "2",
-                          "--executor", "processes"],
-                         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    p = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "airspring",
+            "sweep",
+            str(REF),
+            "-a",
+            "1",
+            "-a",
+            "2",
+            "--fmin",
+            "0.1",
+            "--fmax",
+            "50",
+            "--points",
+            "2000",
+            "--workers",
+            "2",
+            "--executor",
+            "processes",
+        ],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     try:
         deadline = time.time() + 240
         kids = []
@@ -515,7 +652,7 @@ def test_workers_end_with_their_parent(tmp_path, sig):
         os.kill(p.pid, sig)
         t_sig = time.time()
         p.wait(timeout=120)
-        assert time.time() - t_sig < 10.0, "the command did not end at once"      # not after its workers' chains
+        assert time.time() - t_sig < 10.0, "the command did not end at once"  # not after its workers' chains
         t_end = time.time() + 3.0
         while time.time() < t_end and any(_alive(k) for k in kids):
             time.sleep(0.1)
@@ -531,6 +668,7 @@ def test_workers_end_with_their_parent(tmp_path, sig):
 
 
 # -- the Python API: arguments checked before any computation ---------------------------------------
+
 
 @pytest.fixture(scope="module")
 def model():
@@ -549,8 +687,12 @@ API_CASES = [
     ("characterize(Path)", lambda m, c: asp.characterize(REF, 1e-3, 2.0), TypeError, "model = .*load_config"),
     ("characterize(car)", lambda m, c: asp.characterize(c, 1e-3, 2.0), TypeError, r"model = .*\.lfd"),
     ("sweep(path)", lambda m, c: asp.sweep("lfd.toml", [1e-3], [2.0], workers=1), TypeError, "model = "),
-    ("valve_area_sweep(path)", lambda m, c: asp.valve_area_sweep("lfd.toml", [1e-6], 1e-3, [2.0]), TypeError,
-     "model = "),
+    (
+        "valve_area_sweep(path)",
+        lambda m, c: asp.valve_area_sweep("lfd.toml", [1e-6], 1e-3, [2.0]),
+        TypeError,
+        "model = ",
+    ),
     ("c0(path)", lambda m, c: asp.c0("lfd.toml"), TypeError, "model = "),
     ("c_inf(path)", lambda m, c: asp.c_inf("lfd.toml"), TypeError, "model = "),
     ("zener(path)", lambda m, c: asp.zener("lfd.toml"), TypeError, "model = "),
@@ -558,31 +700,63 @@ API_CASES = [
     ("complex_stiffness(path)", lambda m, c: asp.complex_stiffness("lfd.toml", 2.0), TypeError, "model = "),
     ("relaxation_frequencies(path)", lambda m, c: asp.relaxation_frequencies("lfd.toml"), TypeError, "model = "),
     ("simulate(path)", lambda m, c: asp.simulate("lfd.toml", asp.Harmonic(1e-3, 2.0)), TypeError, "model = "),
-    ("sweep(models=[path])", lambda m, c: asp.sweep(m, [1e-3], [2.0], models=[m, "x.toml"]), TypeError,
-     r"models\[1\] = "),
+    (
+        "sweep(models=[path])",
+        lambda m, c: asp.sweep(m, [1e-3], [2.0], models=[m, "x.toml"]),
+        TypeError,
+        r"models\[1\] = ",
+    ),
     ("ride(road path)", lambda m, c: asp.ride(c, "road.csv", 10.0), TypeError, "road = .*read_road"),
     ("ride(lfd)", lambda m, c: asp.ride(m, ROAD, 10.0), TypeError, "car = .*QuarterCar"),
     ("ride(car path)", lambda m, c: asp.ride(str(CAR), ROAD, 10.0), TypeError, "car = .*load_quarter_car"),
     ("response(lfd)", lambda m, c: asp.response(m, [1e-3], [2.0], workers=1), TypeError, "car = "),
-    ("Chamber(str area)", lambda m, c: asp.Chamber("u", 1.5e-3, "200 cm^2", 0.02, 0.08), TypeError,
-     "displacement_area"),
+    (
+        "Chamber(str area)",
+        lambda m, c: asp.Chamber("u", 1.5e-3, "200 cm^2", 0.02, 0.08),
+        TypeError,
+        "displacement_area",
+    ),
     ("Chamber(str volume)", lambda m, c: asp.Chamber("u", "1.5 L", 0.02, 0.02, 0.08), TypeError, "volume"),
     ("Chamber(None wall)", lambda m, c: asp.Chamber("u", 1.5e-3, 0.02, 0.02, None), TypeError, "wall_area"),
     ("samples=12.5", lambda m, c: asp.characterize(m, 1e-3, 2.0, samples=12.5), TypeError, "samples = 12.5"),
     ("samples=4", lambda m, c: asp.characterize(m, 1e-3, 2.0, samples=4), ValueError, "samples = 4"),
     ("samples='200'", lambda m, c: asp.characterize(m, 1e-3, 2.0, samples="200"), TypeError, "samples = "),
-    ("max_temperature=nan", lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature=math.nan), ValueError,
-     "max_temperature"),
-    ("max_temperature=-5", lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature=-5.0), ValueError,
-     "max_temperature"),
-    ("max_temperature='-5 K'", lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature="-5 K"), ValueError,
-     "max_temperature"),
-    ("max_temperature='150 bar'", lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature="150 bar"),
-     ValueError, "max_temperature"),
-    ("max_temperature=None", lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature=None), TypeError,
-     "max_temperature"),
-    ("sweep max_temperature=nan", lambda m, c: asp.sweep(m, [1e-3], [2.0], workers=1, max_temperature=math.nan),
-     ValueError, "max_temperature"),
+    (
+        "max_temperature=nan",
+        lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature=math.nan),
+        ValueError,
+        "max_temperature",
+    ),
+    (
+        "max_temperature=-5",
+        lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature=-5.0),
+        ValueError,
+        "max_temperature",
+    ),
+    (
+        "max_temperature='-5 K'",
+        lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature="-5 K"),
+        ValueError,
+        "max_temperature",
+    ),
+    (
+        "max_temperature='150 bar'",
+        lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature="150 bar"),
+        ValueError,
+        "max_temperature",
+    ),
+    (
+        "max_temperature=None",
+        lambda m, c: asp.characterize(m, 1e-3, 2.0, max_temperature=None),
+        TypeError,
+        "max_temperature",
+    ),
+    (
+        "sweep max_temperature=nan",
+        lambda m, c: asp.sweep(m, [1e-3], [2.0], workers=1, max_temperature=math.nan),
+        ValueError,
+        "max_temperature",
+    ),
     ("workers=0", lambda m, c: asp.sweep(m, [1e-3], [2.0], workers=0), ValueError, "workers = 0"),
     ("workers=-2", lambda m, c: asp.sweep(m, [1e-3], [2.0], workers=-2), ValueError, "workers"),
     ("workers=1.5", lambda m, c: asp.sweep(m, [1e-3], [2.0], workers=1.5), TypeError, "workers"),
@@ -590,17 +764,28 @@ API_CASES = [
     ("amplitudes=[]", lambda m, c: asp.sweep(m, [], [2.0], workers=1), ValueError, "amplitudes"),
     ("amplitudes=1e-3", lambda m, c: asp.sweep(m, 1e-3, [2.0], workers=1), TypeError, "amplitudes"),
     ("frequencies=[0, 1]", lambda m, c: asp.sweep(m, [1e-3], [0, 1], workers=1), ValueError, r"frequencies\[0\]"),
-    ("frequencies=[1, nan]", lambda m, c: asp.sweep(m, [1e-3], [1, math.nan], workers=1), ValueError,
-     r"frequencies\[1\]"),
+    (
+        "frequencies=[1, nan]",
+        lambda m, c: asp.sweep(m, [1e-3], [1, math.nan], workers=1),
+        ValueError,
+        r"frequencies\[1\]",
+    ),
     ("frequencies=[inf]", lambda m, c: asp.sweep(m, [1e-3], [math.inf], workers=1), ValueError, "frequencies"),
     ("frequencies='2 Hz'", lambda m, c: asp.sweep(m, [1e-3], "2 Hz", workers=1), TypeError, "frequencies"),
-    ("valve areas [0]", lambda m, c: asp.valve_area_sweep(m, [0.0], 1e-3, [2.0], workers=1), ValueError,
-     r"areas\[0\]"),
-    ("valve amplitude nan", lambda m, c: asp.valve_area_sweep(m, [1e-6], math.nan, [2.0], workers=1), ValueError,
-     "amplitude"),
+    ("valve areas [0]", lambda m, c: asp.valve_area_sweep(m, [0.0], 1e-3, [2.0], workers=1), ValueError, r"areas\[0\]"),
+    (
+        "valve amplitude nan",
+        lambda m, c: asp.valve_area_sweep(m, [1e-6], math.nan, [2.0], workers=1),
+        ValueError,
+        "amplitude",
+    ),
     ("sweep offset nan", lambda m, c: asp.sweep(m, [1e-3], [2.0], offset=math.nan, workers=1), ValueError, "offset"),
-    ("response frequencies [0]", lambda m, c: asp.response(c, [1e-3], [0.0], workers=1), ValueError,
-     r"frequencies\[0\]"),
+    (
+        "response frequencies [0]",
+        lambda m, c: asp.response(c, [1e-3], [0.0], workers=1),
+        ValueError,
+        r"frequencies\[0\]",
+    ),
     ("response workers 0", lambda m, c: asp.response(c, [1e-3], [2.0], workers=0), ValueError, "workers"),
     ("response cycles -1", lambda m, c: asp.response(c, [1e-3], [2.0], cycles=-1, workers=1), ValueError, "cycles"),
     ("ride fs=0", lambda m, c: asp.ride(c, ROAD, 10.0, fs=0), ValueError, "fs = 0"),
@@ -623,21 +808,29 @@ def test_api_arguments(model, car, case, call, error, match):
     t0 = time.perf_counter()
     with pytest.raises(error, match=match):
         call(model, car)
-    assert time.perf_counter() - t0 < 5.0       # refused before any computation
+    assert time.perf_counter() - t0 < 5.0  # refused before any computation
 
 
 def test_chamber_accepts_numbers_as_constant_areas(model):
     """What a user means by a float area: the same model as with AreaTable.constant, the same c0 and c_inf."""
     area = asp.AreaTable.constant
-    built = [asp.LFD(chambers=[asp.Chamber("upper", 1.5e-3, a(0.02), a(0.02), 0.08),
-                               asp.Chamber("lower", 1.5e-3, a(-0.012), a(-0.012), 0.08)],
-                     valves=[asp.OrificeValve(between=("upper", "lower"), area=4e-6)],
-                     initial_pressure=9e5, ambient_pressure=1e5, heat_transfer_coefficient=20.0)
-             for a in (area, float)]
+    built = [
+        asp.LFD(
+            chambers=[
+                asp.Chamber("upper", 1.5e-3, a(0.02), a(0.02), 0.08),
+                asp.Chamber("lower", 1.5e-3, a(-0.012), a(-0.012), 0.08),
+            ],
+            valves=[asp.OrificeValve(between=("upper", "lower"), area=4e-6)],
+            initial_pressure=9e5,
+            ambient_pressure=1e5,
+            heat_transfer_coefficient=20.0,
+        )
+        for a in (area, float)
+    ]
     assert asp.c0(built[1]) == asp.c0(built[0]) and asp.c_inf(built[1]) == asp.c_inf(built[0])
 
 
 def test_max_temperature_as_a_quantity(model):
-    """"150 degC" is 423.15 K: the same bound as the number (the default)."""
+    """ "150 degC" is 423.15 K: the same bound as the number (the default)."""
     r = asp.characterize(model, 1e-3, 2.0, max_temperature="150 degC")
     assert r.max_temperature == pytest.approx(423.15, abs=1e-9) and r.ok

@@ -4,6 +4,7 @@ The bundled data in tests/data are synthetic (truth.toml): bellows = spring 8 N/
 15 N/mm; F_s = 15, 25, 20 N) + Maxwell (c = 6, 4, 3, 2 N/mm; tau = 0.002, 0.02, 0.2, 2 s).
 Noise: DMA storage 0.3 %, loss angle 0.05 deg; pleat force 0.5 N, displacement 0.001 mm (1 sigma).
 """
+
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ from airspring.identification.pleat import bellows_force, jenkins_unit_forces, m
 from airspring.io.records import Record, read_dma
 from airspring.physics.elements import Masing, Maxwell, jenkins_dynamic_stiffness
 
-DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)
+DATA = Path(__file__).resolve().parent / "data"  # synthetic (tests/data/README.md)
 
 TRUTH_SPRING = 8e3
 TRUTH_MASING = Masing((200e3, 60e3, 15e3), (15.0, 25.0, 20.0))
@@ -34,13 +35,18 @@ def pleat_fit(dma_fit):
 
 # --- DMA -------------------------------------------------------------------------------------
 
+
 def test_maxwell_exact_on_its_own_grid():
     """Noise-free data of a Prony series whose times lie on the grid: recovered exactly."""
     f = np.logspace(-1, 1.7, 30)
     tau = np.logspace(-3, 1, 9)
     true = Maxwell((0, 5e3, 0, 2e3, 0, 0, 3e3, 0, 1e3), tau, elastic_stiffness=7e3)
-    fit = fit_maxwell(f, true.storage_stiffness(f), np.arctan2(true.loss_stiffness(f), true.storage_stiffness(f)),
-                      relaxation_times=tau)
+    fit = fit_maxwell(
+        f,
+        true.storage_stiffness(f),
+        np.arctan2(true.loss_stiffness(f), true.storage_stiffness(f)),
+        relaxation_times=tau,
+    )
     assert fit.elastic_stiffness == pytest.approx(7e3, rel=1e-6)
     assert fit.maxwell.relaxation_time == pytest.approx((tau[1], tau[3], tau[6], tau[8]))
     assert fit.maxwell.stiffness == pytest.approx((5e3, 2e3, 3e3, 1e3), rel=1e-6)
@@ -68,7 +74,7 @@ def test_dma_fit_matches_truth(dma_fit):
     # (0.3 % noise on 25 points), K'' (its noise ~0.6 % from the loss angle's 0.05 deg at ~9 deg)
     # to 0.5 % RMS, 1 % at worst. Today 0.15 %, 0.38 % and 0.72 %.
     assert np.max(np.abs(k1)) < 0.005
-    assert np.sqrt(np.mean(k2 ** 2)) < 0.005 and np.max(np.abs(k2)) < 0.01
+    assert np.sqrt(np.mean(k2**2)) < 0.005 and np.max(np.abs(k2)) < 0.01
     # The elastic part is the static limit: with the branches' times free the slow branch (2 s)
     # is found and the elastic part is no longer confused with it; 2 % (today 8.007 N/mm, +0.1 %).
     assert dma_fit.elastic_stiffness == pytest.approx(TRUTH_SPRING, rel=0.02)
@@ -84,7 +90,7 @@ def _random_dma_table(seed, n_frequencies=25):
         lt = np.sort(rng.uniform(lo, hi, n))
         if np.all(np.diff(lt) > 0.4):
             break
-    true = Maxwell(tuple(rng.uniform(1e3, 8e3, n)), tuple(10 ** lt), elastic_stiffness=rng.uniform(4e3, 10e3))
+    true = Maxwell(tuple(rng.uniform(1e3, 8e3, n)), tuple(10**lt), elastic_stiffness=rng.uniform(4e3, 10e3))
     k1 = true.storage_stiffness(f)
     delta = np.arctan2(true.loss_stiffness(f), k1)
     noisy = (k1 * (1 + 0.003 * rng.standard_normal(f.size)), delta + np.deg2rad(0.05) * rng.standard_normal(f.size))
@@ -133,23 +139,26 @@ def test_dma_toml_fragment_and_plot(dma_fit, tmp_path):
 
 # --- primitives along a path -------------------------------------------------------------------
 
+
 def test_path_primitives_are_periodic():
     n, T, a = 400, 2.0, 1e-3
     t = T * np.arange(3 * n) / n
     z = a * np.sin(2 * np.pi * t / T)
     phi, slipped = jenkins_unit_forces(t, z, np.array([1e-4, 5e-4, 2e-3]), T)
-    assert np.allclose(phi[:n], phi[n:2 * n]) and list(slipped) == [True, True, False]
+    assert np.allclose(phi[:n], phi[n : 2 * n]) and list(slipped) == [True, True, False]
     fm = maxwell_path_force(t, z, TRUTH_MAXWELL, T)
-    assert np.allclose(fm[:n], fm[2 * n:], atol=1e-9 * np.abs(fm).max())
+    assert np.allclose(fm[:n], fm[2 * n :], atol=1e-9 * np.abs(fm).max())
     # the steady harmonic response a (K' sin + K'' cos), to the step's accuracy
     w = 2 * np.pi / T
-    ref = a * (TRUTH_MAXWELL.storage_stiffness(1 / T) * np.sin(w * t)
-               + TRUTH_MAXWELL.loss_stiffness(1 / T) * np.cos(w * t))
+    ref = a * (
+        TRUTH_MAXWELL.storage_stiffness(1 / T) * np.sin(w * t) + TRUTH_MAXWELL.loss_stiffness(1 / T) * np.cos(w * t)
+    )
     assert np.max(np.abs(fm - ref)) < 2e-3 * np.abs(ref).max()
     # quasi-static loop of spring + Masing: the closed forms add up (all peaks at z = +-a)
     for amp in (5e-5, 3e-4, 1e-3, 3e-3):
-        cd = TRUTH_SPRING + np.sum(jenkins_dynamic_stiffness(amp, np.array(TRUTH_MASING.stiffness),
-                                                             np.array(TRUTH_MASING.slip_force)))
+        cd = TRUTH_SPRING + np.sum(
+            jenkins_dynamic_stiffness(amp, np.array(TRUTH_MASING.stiffness), np.array(TRUTH_MASING.slip_force))
+        )
         assert harmonic_loop(amp, TRUTH_SPRING, TRUTH_MASING).cdyn == pytest.approx(cd, rel=1e-3)
 
 
@@ -171,6 +180,7 @@ def test_masing_exact_on_its_own_grid():
 
 
 # --- pleat tests -------------------------------------------------------------------------------
+
 
 def test_pleat_force_residual_at_noise(pleat_fit):
     # The residual holds the 0.5 N force noise and the force the 0.001 mm displacement noise causes

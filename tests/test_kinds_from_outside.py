@@ -6,6 +6,7 @@ itself onto the kernel's orifice law with the area pi d^2/4) and a standard line
 ``airspring check``, ``linear`` and ``harmonic``. Each is compared with the equivalent built-in
 configuration (orifice of area pi d^2/4; spring + maxwell element) and with closed forms.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -37,9 +38,9 @@ from airspring.physics.valves import (
     unregister_valve_kind,
 )
 
-D = 2.5e-3                 # orifice diameter [m]
-AREA = math.pi * D ** 2 / 4  # its area, as the kind computes it [m^2], 4.909 mm^2
-KS, KD, TAU = 20e3, 50e3, 0.02   # standard linear solid: static and dynamic stiffness [N/m], relaxation time [s]
+D = 2.5e-3  # orifice diameter [m]
+AREA = math.pi * D**2 / 4  # its area, as the kind computes it [m^2], 4.909 mm^2
+KS, KD, TAU = 20e3, 50e3, 0.02  # standard linear solid: static and dynamic stiffness [N/m], relaxation time [s]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -60,8 +61,11 @@ class RoundOrifice(Valve):
         check_orifice_coefficients(self.discharge_coefficient, self.laminar_pressure_ratio)
 
     def parameters(self):
-        return law_parameters(area=math.pi * self.diameter ** 2 / 4, discharge_coefficient=self.discharge_coefficient,
-                              laminar_pressure_ratio=self.laminar_pressure_ratio)
+        return law_parameters(
+            area=math.pi * self.diameter**2 / 4,
+            discharge_coefficient=self.discharge_coefficient,
+            laminar_pressure_ratio=self.laminar_pressure_ratio,
+        )
 
     def with_area(self, area):
         return dataclasses.replace(self, diameter=math.sqrt(4 * area / math.pi))
@@ -78,8 +82,10 @@ class StandardLinearSolid(Element):
     units: ClassVar[dict] = {"static_stiffness": "N/m", "dynamic_stiffness": "N/m", "relaxation_time": "s"}
 
     def primitives(self):
-        return Primitives(stiffness=self.static_stiffness,
-                          maxwell=((self.dynamic_stiffness - self.static_stiffness, self.relaxation_time),))
+        return Primitives(
+            stiffness=self.static_stiffness,
+            maxwell=((self.dynamic_stiffness - self.static_stiffness, self.relaxation_time),),
+        )
 
 
 @pytest.fixture
@@ -96,20 +102,26 @@ def outside_kinds():
 def _config(reference_config_path, valve: str, element: str) -> str:
     text = reference_config_path.read_text()
     head, _ = text.split("[[valve]]")
-    return head + "[[valve]]\nbetween = [\"upper\", \"lower\"]\n" + valve + "\n" + element
+    return head + '[[valve]]\nbetween = ["upper", "lower"]\n' + valve + "\n" + element
 
 
 @pytest.fixture
 def configs(tmp_path, reference_config_path, outside_kinds):
     """The configuration with the new kinds, and the equivalent one with built-in kinds."""
-    new = _config(reference_config_path, f'kind = "round_orifice"\ndiameter = "{D * 1e3!r} mm"\n',
-                  "[[element]]\nkind = \"standard_linear_solid\"\n"
-                  f'static_stiffness = "{KS * 1e-3!r} N/mm"\ndynamic_stiffness = "{KD * 1e-3!r} N/mm"\n'
-                  f'relaxation_time = "{TAU * 1e3!r} ms"\n')
-    old = _config(reference_config_path, f'kind = "orifice"\narea = "{format_quantity(AREA, "m^2")}"\n',
-                  f'[[element]]\nkind = "spring"\nstiffness = "{format_quantity(KS, "N/m")}"\n\n'
-                  f'[[element]]\nkind = "maxwell"\nstiffness = ["{format_quantity(KD - KS, "N/m")}"]\n'
-                  f'relaxation_time = ["{format_quantity(TAU, "s")}"]\n')
+    new = _config(
+        reference_config_path,
+        f'kind = "round_orifice"\ndiameter = "{D * 1e3!r} mm"\n',
+        '[[element]]\nkind = "standard_linear_solid"\n'
+        f'static_stiffness = "{KS * 1e-3!r} N/mm"\ndynamic_stiffness = "{KD * 1e-3!r} N/mm"\n'
+        f'relaxation_time = "{TAU * 1e3!r} ms"\n',
+    )
+    old = _config(
+        reference_config_path,
+        f'kind = "orifice"\narea = "{format_quantity(AREA, "m^2")}"\n',
+        f'[[element]]\nkind = "spring"\nstiffness = "{format_quantity(KS, "N/m")}"\n\n'
+        f'[[element]]\nkind = "maxwell"\nstiffness = ["{format_quantity(KD - KS, "N/m")}"]\n'
+        f'relaxation_time = ["{format_quantity(TAU, "s")}"]\n',
+    )
     (tmp_path / "new.toml").write_text(new)
     (tmp_path / "old.toml").write_text(old)
     return tmp_path / "new.toml", tmp_path / "old.toml"
@@ -118,7 +130,7 @@ def configs(tmp_path, reference_config_path, outside_kinds):
 def test_the_new_kinds_load_with_their_units(configs):
     new, old = (load_config(p) for p in configs)
     (v,) = new.valves
-    assert isinstance(v, RoundOrifice) and v.diameter == pytest.approx(D, rel=1e-15)   # "2.5 mm" parsed exactly
+    assert isinstance(v, RoundOrifice) and v.diameter == pytest.approx(D, rel=1e-15)  # "2.5 mm" parsed exactly
     assert v.parameters()[0] == pytest.approx(AREA, rel=1e-15)
     assert new.elements == (StandardLinearSolid(KS, KD, TAU),)
     # the unit table of the format is built from the registered kinds
@@ -141,14 +153,14 @@ def test_check_linear_harmonic_on_the_cli(cli, configs, tmp_path):
 
     lin = [json.loads(cli("linear", p, "--json").stdout) for p in (new, old)]
     for key in ("c0_n_per_mm", "c_inf_n_per_mm", "tau_s", "f0_hz"):
-        assert lin[0][key] == pytest.approx(lin[1][key], rel=1e-12), key   # same law, same parameters
+        assert lin[0][key] == pytest.approx(lin[1][key], rel=1e-12), key  # same law, same parameters
     assert lin[0]["f0_equivalent_hz"] == pytest.approx(lin[1]["f0_equivalent_hz"], rel=1e-12)
     # f0 by hand: G = alpha A sqrt(2/(R T0)) psi(pi_lam)/(1 - pi_lam), tau = V1 V2/(kappa R T0 G (V1 + V2))
     k, r_, t0, pil = 1.4, 287.05, 293.15, 0.999
     psi = math.sqrt(k / (k - 1) * (pil ** (2 / k) - pil ** ((k + 1) / k)))
     g = AREA * math.sqrt(2 / (r_ * t0)) * psi / (1 - pil)
     tau = 1.5e-3 * 1.5e-3 / (k * r_ * t0 * g * 3e-3)
-    assert lin[0]["tau_s"] == pytest.approx(tau, rel=1e-12)                  # two closed forms, rounding only
+    assert lin[0]["tau_s"] == pytest.approx(tau, rel=1e-12)  # two closed forms, rounding only
 
     summaries = []
     for p, name in ((new, "hn"), (old, "ho")):
@@ -163,7 +175,7 @@ def test_check_linear_harmonic_on_the_cli(cli, configs, tmp_path):
     # the element part is linear: |K_el(5 Hz)| of the standard linear solid; the Maxwell force is
     # integrated to rtol 1e-8 and the loop extremes are refined, so 1e-6 is ample
     kel = StandardLinearSolid(KS, KD, TAU).linearized().complex_stiffness(5.0)
-    assert a["cdyn_elements_n_per_mm"] == pytest.approx(abs(kel) * 1e-3, rel=1e-6)   # measured 1.1e-8
+    assert a["cdyn_elements_n_per_mm"] == pytest.approx(abs(kel) * 1e-3, rel=1e-6)  # measured 1.1e-8
     assert a["wd_elements_j"] == pytest.approx(math.pi * 1e-6 * kel.imag, rel=1e-6)
 
 
@@ -173,16 +185,18 @@ def test_linear_theory_uses_the_kinds_own_linearization(configs):
     # the bellows' part of K(f) is the element's own linearization, k_s + (k_d - k_s) i w tau/(1 + i w tau)
     bellows = L.complex_stiffness(new, f) - L.complex_stiffness(new, f, elements=False)
     iwt = 2j * np.pi * f * TAU
-    np.testing.assert_allclose(bellows, KS + (KD - KS) * iwt / (1 + iwt), rtol=1e-9)   # linear solve vs closed form
+    np.testing.assert_allclose(bellows, KS + (KD - KS) * iwt / (1 + iwt), rtol=1e-9)  # linear solve vs closed form
     # the describing function of the round orifice is the orifice law's at the same area
     old = load_config(configs[1])
     for dp in (500.0, 2e4, 3e5):
         assert L.first_harmonic_conductance(new.valves[0], new, dp) == pytest.approx(
-            L.first_harmonic_conductance(old.valves[0], old, dp), rel=1e-12)
+            L.first_harmonic_conductance(old.valves[0], old, dp), rel=1e-12
+        )
 
 
 def test_with_area_of_the_new_kind(configs):
     from airspring.analysis.sweep import with_valve_area
+
     m = with_valve_area(load_config(configs[0]), 2e-6)
     assert m.valves[0].parameters()[0] == pytest.approx(2e-6, rel=1e-14)
 
@@ -217,21 +231,23 @@ def test_registration_checks_what_the_configuration_and_kernels_need(outside_kin
 
 def test_the_configuration_reads_the_kinds_units_and_optional_keys(configs):
     from airspring.io.config import ConfigError, build_model, load_toml
+
     data = load_toml(configs[0])
     del data["valve"][0]["diameter"]
-    with pytest.raises(ConfigError,
-                       match=r'valve\[0\].diameter: missing required key; expected a length \(like "40 mm"\)'):
+    with pytest.raises(
+        ConfigError, match=r'valve\[0\].diameter: missing required key; expected a length \(like "40 mm"\)'
+    ):
         build_model(data)
     data["valve"][0]["diameter"] = "2.5 bar"
     with pytest.raises(ConfigError, match=r"expected a length .*got a pressure"):
         build_model(data)
     data["valve"][0]["diameter"] = "2.5 mm"
-    data["valve"][0]["discharge_coefficient"] = 1.5          # the kind's own check
+    data["valve"][0]["discharge_coefficient"] = 1.5  # the kind's own check
     with pytest.raises(ConfigError, match="not physical"):
         build_model(data)
     del data["element"][0]["relaxation_time"]
     data["valve"][0]["discharge_coefficient"] = 0.8
-    with pytest.raises(ConfigError, match=r'element\[0\].relaxation_time: missing required key; expected a time'):
+    with pytest.raises(ConfigError, match=r"element\[0\].relaxation_time: missing required key; expected a time"):
         build_model(data)
 
 
@@ -242,5 +258,5 @@ def test_a_taken_name_is_refused(outside_kinds):
 
     with pytest.raises(ValueError, match="'round_orifice' is taken by .*RoundOrifice"):
         register_valve_kind(Impostor)
-    register_valve_kind(RoundOrifice)                      # the same class again: fine
+    register_valve_kind(RoundOrifice)  # the same class again: fine
     assert register_valve_kind(Impostor, replace=True) is Impostor and VALVE_KINDS["round_orifice"] is Impostor

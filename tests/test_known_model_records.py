@@ -1,4 +1,5 @@
 """A rig record made by the model itself, read back through ``airspring analyze``; displacement histories."""
+
 import json
 
 import numpy as np
@@ -11,10 +12,11 @@ from airspring.excitation import Harmonic, Sampled
 from airspring.physics.elements import Masing, Maxwell, Spring
 from helpers_models import reference
 
-BELLOWS = [Spring(8e3), Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
-           Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0))]
-
-
+BELLOWS = [
+    Spring(8e3),
+    Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
+    Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0)),
+]
 
 
 @pytest.mark.parametrize("amplitude, frequency", [(1e-3, 2.0), (0.3e-3, 0.3)])
@@ -51,8 +53,9 @@ def test_sampled_history_matches_the_harmonic_rig_protocol():
 
 def test_simulate_cli_writes_the_history(tmp_path, reference_config_path, cli):
     t = np.linspace(0, 1, 401)
-    pd.DataFrame({"time_s": t, "displacement_mm": 2 * np.sin(2 * np.pi * 3 * t)}).to_csv(tmp_path / "d.csv",
-                                                                                        index=False)
+    pd.DataFrame({"time_s": t, "displacement_mm": 2 * np.sin(2 * np.pi * 3 * t)}).to_csv(
+        tmp_path / "d.csv", index=False
+    )
     res = cli("simulate", reference_config_path, "-d", tmp_path / "d.csv", "--out", tmp_path / "o")
     assert res.exit_code == 0, res.stderr
     df = pd.read_csv(tmp_path / "o" / "history.csv")

@@ -1,5 +1,6 @@
 """The package layout: imports flow one way (physics <- numerics <- analysis <- interfaces), and the
 CLI sub-command modules never import the ``airspring.cli`` package that builds the app from them."""
+
 import ast
 from pathlib import Path
 
@@ -11,9 +12,24 @@ PKG = Path(__file__).resolve().parents[1] / "src" / "airspring"
 #: layer or lower ones.
 #: File formats (io) sit beside the model they read and write; plotting beside the analyses whose results
 #: draw themselves (``result.plot()``); the command line on top.
-LAYERS = {"_jit": 0, "_exports": 0, "_notice": 0, "physics": 1, "numerics": 2, "excitation": 2, "model": 2, "io": 2,
-          "analysis": 3, "plotting": 3, "plotting_records": 3, "identification": 4, "vehicle": 5, "fmu": 5,
-          "__main__": 9, "cli": 9}
+LAYERS = {
+    "_jit": 0,
+    "_exports": 0,
+    "_notice": 0,
+    "physics": 1,
+    "numerics": 2,
+    "excitation": 2,
+    "model": 2,
+    "io": 2,
+    "analysis": 3,
+    "plotting": 3,
+    "plotting_records": 3,
+    "identification": 4,
+    "vehicle": 5,
+    "fmu": 5,
+    "__main__": 9,
+    "cli": 9,
+}
 
 
 def _imports(path: Path):
@@ -24,7 +40,7 @@ def _imports(path: Path):
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom):
             if node.level:
-                base = pkg[:len(pkg) - node.level + 1] if node.level > 1 else pkg
+                base = pkg[: len(pkg) - node.level + 1] if node.level > 1 else pkg
                 mod = ".".join(base + ([node.module] if node.module else []))
                 yield node, mod, [a.name for a in node.names]
             elif node.module and node.module.startswith("airspring"):
@@ -35,8 +51,11 @@ def _top(mod: str) -> str:
     return mod.split(".")[0] if mod else ""
 
 
-@pytest.mark.parametrize("path", sorted(p for p in PKG.rglob("*.py") if p.parent != PKG or p.stem != "__init__"),
-                         ids=lambda p: str(p.relative_to(PKG)))
+@pytest.mark.parametrize(
+    "path",
+    sorted(p for p in PKG.rglob("*.py") if p.parent != PKG or p.stem != "__init__"),
+    ids=lambda p: str(p.relative_to(PKG)),
+)
 def test_imports_flow_one_way(path):
     here = _top(str(path.relative_to(PKG).with_suffix("")).replace("/", "."))
     if here not in LAYERS:
@@ -46,7 +65,8 @@ def test_imports_flow_one_way(path):
         if top in LAYERS and top != here:
             assert LAYERS[top] <= LAYERS[here], (
                 f"{path.relative_to(PKG)}:{node.lineno} imports {mod or names} (layer {LAYERS[top]}) "
-                f"from layer {LAYERS[here]}")
+                f"from layer {LAYERS[here]}"
+            )
 
 
 def test_cli_submodules_never_import_the_package_back():
@@ -61,10 +81,13 @@ def test_import_selects_no_matplotlib_backend():
     """Importing the package (plots included) leaves matplotlib's backend and pyplot alone."""
     import subprocess
     import sys
-    code = ("import sys, matplotlib; before = matplotlib.rcParams._get_backend_or_none(); "
-            "import airspring, airspring.plotting, airspring.plotting_records, airspring.identification; "
-            "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'; "
-            "assert matplotlib.rcParams._get_backend_or_none() == before, 'backend changed'")
+
+    code = (
+        "import sys, matplotlib; before = matplotlib.rcParams._get_backend_or_none(); "
+        "import airspring, airspring.plotting, airspring.plotting_records, airspring.identification; "
+        "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'; "
+        "assert matplotlib.rcParams._get_backend_or_none() == before, 'backend changed'"
+    )
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
@@ -84,12 +107,15 @@ def _import_graph() -> dict[str, set[str]]:
         targets = [(m, names) for _, m, names in _imports(path)]
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             if isinstance(node, ast.Import):
-                targets += [(a.name.removeprefix("airspring").lstrip("."), []) for a in node.names
-                            if a.name == "airspring" or a.name.startswith("airspring.")]
+                targets += [
+                    (a.name.removeprefix("airspring").lstrip("."), [])
+                    for a in node.names
+                    if a.name == "airspring" or a.name.startswith("airspring.")
+                ]
         for target, names in targets:
             if target in modules:
                 graph[mod].add(target)
-            for name in names:                  # from package import submodule
+            for name in names:  # from package import submodule
                 sub = f"{target}.{name}" if target else name
                 if sub in modules:
                     graph[mod].add(sub)
@@ -148,8 +174,8 @@ KNOWN_CIRCLES = [["numerics.mechanics", "numerics.mechanics.multibody"]]
 def test_no_import_circles_among_the_modules():
     """No module imports itself back through other modules, inside a sub-package or across them."""
     graph = _import_graph()
-    assert "analysis.linear" in graph["analysis.scaling"]      # the graph sees the package's own imports
-    assert "analysis.linear" in graph["cli.model"]             # ... and those inside functions
+    assert "analysis.linear" in graph["analysis.scaling"]  # the graph sees the package's own imports
+    assert "analysis.linear" in graph["cli.model"]  # ... and those inside functions
     circles = _circles(graph)
     new = [c for c in circles if c not in KNOWN_CIRCLES]
     assert not new, "import circles: " + "; ".join(" <-> ".join(c) for c in new)

@@ -6,6 +6,7 @@ V = (1.5, 1.5) L, A_W = 800 cm^2 each, orifice 4 mm^2, alpha = 1, pi_lam = 0.999
 Tolerances: 1e-12 where both sides are the same closed form evaluated differently (rounding only),
 1e-9 where a linear solve (state space) meets a closed form; looser ones are explained inline.
 """
+
 import math
 
 import numpy as np
@@ -30,10 +31,17 @@ def chambers(v=(V1, V2), a=(A1, A2), at=None, aw=AW):
 
 def model(valves=None, ch=None, h=0.0, elements=()):
     if valves is None:
-        valves = [OrificeValve(("upper", "lower"), area=4e-6, discharge_coefficient=1.0,
-                               laminar_pressure_ratio=0.999)]
-    return LFD(chambers() if ch is None else ch, valves, elements, ambient_pressure=PA, ambient_temperature=T0,
-               initial_pressure=P0, initial_temperature=T0, heat_transfer_coefficient=h)
+        valves = [OrificeValve(("upper", "lower"), area=4e-6, discharge_coefficient=1.0, laminar_pressure_ratio=0.999)]
+    return LFD(
+        chambers() if ch is None else ch,
+        valves,
+        elements,
+        ambient_pressure=PA,
+        ambient_temperature=T0,
+        initial_pressure=P0,
+        initial_temperature=T0,
+        heat_transfer_coefficient=h,
+    )
 
 
 def g_orifice(area=4e-6, alpha=1.0, pil=0.999):
@@ -47,10 +55,10 @@ def linear_model(g=None, **kw):
 
 def test_reference_c0_c_inf_by_hand():
     m = model()
-    c0 = KAPPA * P0 * (A1 + A2) ** 2 / (V1 + V2)             # eq. (1), A_T = A
-    cinf = KAPPA * P0 * (A1 ** 2 / V1 + A2 ** 2 / V2)         # eq. (5)
-    assert c0 == pytest.approx(26880.0, rel=1e-12)           # 26.88 N/mm
-    assert cinf == pytest.approx(456960.0, rel=1e-12)        # 456.96 N/mm
+    c0 = KAPPA * P0 * (A1 + A2) ** 2 / (V1 + V2)  # eq. (1), A_T = A
+    cinf = KAPPA * P0 * (A1**2 / V1 + A2**2 / V2)  # eq. (5)
+    assert c0 == pytest.approx(26880.0, rel=1e-12)  # 26.88 N/mm
+    assert cinf == pytest.approx(456960.0, rel=1e-12)  # 456.96 N/mm
     assert L.c0(m) == pytest.approx(c0, rel=1e-12)
     assert L.c_inf(m) == pytest.approx(cinf, rel=1e-12)
 
@@ -73,7 +81,7 @@ def test_zener_parameters_by_hand():
     tau = V1 * V2 / (KAPPA * R * T0 * g_orifice() * (V1 + V2))
     assert zn.tau == pytest.approx(tau, rel=1e-12)
     assert zn.f0 == pytest.approx(1 / (2 * math.pi * tau), rel=1e-12)
-    assert zn.f0 == pytest.approx(15.408, rel=1e-4)          # the reference LFD tunes near 15 Hz (laminar G)
+    assert zn.f0 == pytest.approx(15.408, rel=1e-4)  # the reference LFD tunes near 15 Hz (laminar G)
     assert zn.f_loss_max == pytest.approx(zn.f0 * math.sqrt(26880 / 456960), rel=1e-12)
     assert zn.tan_delta_max == pytest.approx((456960 - 26880) / (2 * math.sqrt(26880 * 456960)), rel=1e-12)
 
@@ -104,21 +112,23 @@ def test_peaks_of_dissipation_and_loss_angle():
     m, a = linear_model(), 1e-3
 
     def wd(lf):
-        return math.pi * a ** 2 * L.complex_stiffness(m, 10 ** lf).imag
+        return math.pi * a**2 * L.complex_stiffness(m, 10**lf).imag
 
     def delta(lf):
-        return np.angle(L.complex_stiffness(m, 10 ** lf))
+        return np.angle(L.complex_stiffness(m, 10**lf))
 
     lf0 = math.log10(zn.f0)
-    r = optimize.minimize_scalar(lambda x: -wd(x), bounds=(lf0 - 2, lf0 + 2), method="bounded",
-                                 options={"xatol": 1e-10})
+    r = optimize.minimize_scalar(
+        lambda x: -wd(x), bounds=(lf0 - 2, lf0 + 2), method="bounded", options={"xatol": 1e-10}
+    )
     # the maximum is flat: a location error e changes W_d by ~e^2, so 1e-6 on the location is safe
-    assert 10 ** r.x == pytest.approx(zn.f0, rel=1e-6)
+    assert 10**r.x == pytest.approx(zn.f0, rel=1e-6)
     assert -r.fun == pytest.approx(zn.wd_max(a), rel=1e-9)
-    assert zn.wd_max(a) == pytest.approx(math.pi / 2 * (456960 - 26880) * a ** 2, rel=1e-12)
-    r = optimize.minimize_scalar(lambda x: -delta(x), bounds=(lf0 - 3, lf0 + 1), method="bounded",
-                                 options={"xatol": 1e-10})
-    assert 10 ** r.x == pytest.approx(zn.f0 * math.sqrt(26880 / 456960), rel=1e-6)
+    assert zn.wd_max(a) == pytest.approx(math.pi / 2 * (456960 - 26880) * a**2, rel=1e-12)
+    r = optimize.minimize_scalar(
+        lambda x: -delta(x), bounds=(lf0 - 3, lf0 + 1), method="bounded", options={"xatol": 1e-10}
+    )
+    assert 10**r.x == pytest.approx(zn.f0 * math.sqrt(26880 / 456960), rel=1e-6)
     assert math.tan(-r.fun) == pytest.approx(zn.tan_delta_max, rel=1e-9)
 
 
@@ -128,8 +138,16 @@ def test_wd_max_equals_model_md_two_chamber_formula():
     m = model(ch=chambers(v, a, at))
     amp = 2e-3
     vt = v[0] + v[1]
-    formula = (math.pi / 2 * KAPPA * P0 * amp ** 2 * (at[0] * v[1] - at[1] * v[0]) * (a[0] * v[1] - a[1] * v[0])
-               / (v[0] * v[1] * vt))
+    formula = (
+        math.pi
+        / 2
+        * KAPPA
+        * P0
+        * amp**2
+        * (at[0] * v[1] - at[1] * v[0])
+        * (a[0] * v[1] - a[1] * v[0])
+        / (v[0] * v[1] * vt)
+    )
     assert L.zener(m).wd_max(amp) == pytest.approx(formula, rel=1e-12)
     # and the Zener form itself holds for A_T != A (state space vs closed form)
     f = np.logspace(-2, 2, 9) * L.zener(m).f0
@@ -138,7 +156,7 @@ def test_wd_max_equals_model_md_two_chamber_formula():
 
 def test_isothermal_limit_with_heat_transfer():
     m = linear_model(h=H)
-    c_iso = P0 * (A1 + A2) ** 2 / (V1 + V2)                   # c0 with kappa -> 1 (dA_T/dz = 0)
+    c_iso = P0 * (A1 + A2) ** 2 / (V1 + V2)  # c0 with kappa -> 1 (dA_T/dz = 0)
     assert c_iso == pytest.approx(L.c0(m) / KAPPA, rel=1e-12)
     assert L.complex_stiffness(m, 0.0).real == pytest.approx(c_iso, rel=1e-9)
     # thermal time constants m c_v/(h A_W) ~ 7 s: at 1e-5 Hz, omega tau ~ 5e-4 and K - c_iso = O(omega tau)
@@ -155,12 +173,15 @@ def test_isothermal_limit_with_heat_transfer():
 
 
 def three_chamber(h=0.0, slope=0.0):
-    ch = [Chamber("a", 1.0e-3, C(0.02), AreaTable([-0.1, 0.1], [0.02 - 0.1 * slope, 0.02 + 0.1 * slope]), AW),
-          Chamber("b", 2.0e-3, C(-0.012), C(-0.012), AW),
-          Chamber("c", 0.5e-3, C(0.004), C(0.004), AW)]
+    ch = [
+        Chamber("a", 1.0e-3, C(0.02), AreaTable([-0.1, 0.1], [0.02 - 0.1 * slope, 0.02 + 0.1 * slope]), AW),
+        Chamber("b", 2.0e-3, C(-0.012), C(-0.012), AW),
+        Chamber("c", 0.5e-3, C(0.004), C(0.004), AW),
+    ]
     valves = [LinearValve(("a", "b"), conductance=5e-7), LinearValve(("b", "c"), conductance=2e-8)]
-    return LFD(ch, valves, ambient_pressure=PA, initial_pressure=P0, initial_temperature=T0,
-               heat_transfer_coefficient=h)
+    return LFD(
+        ch, valves, ambient_pressure=PA, initial_pressure=P0, initial_temperature=T0, heat_transfer_coefficient=h
+    )
 
 
 def test_three_chamber_chain_extremes():
@@ -189,7 +210,7 @@ def test_three_chamber_chain_extremes():
 
 
 def test_position_dependent_bearing_area():
-    slope = 0.05                                              # dA_T,a/dz [m]
+    slope = 0.05  # dA_T,a/dz [m]
     m0, m = three_chamber(), three_chamber(slope=slope)
     assert L.c0(m) - L.c0(m0) == pytest.approx((P0 - PA) * slope, rel=1e-9)
     assert L.c_inf(m) - L.c_inf(m0) == pytest.approx((P0 - PA) * slope, rel=1e-9)
@@ -215,13 +236,13 @@ def test_bellows_elements_add_in_parallel():
     f = np.logspace(-3, 3, 25)
     w = 2 * np.pi * f
     mx = sum(c * 1j * w * t / (1 + 1j * w * t) for c, t in ((2e4, 0.01), (5e3, 1.0)))
-    expected = L.complex_stiffness(gas, f) + 1e4 + 3e4 + 4e3 + mx     # Jenkins stuck: its stiffness
+    expected = L.complex_stiffness(gas, f) + 1e4 + 3e4 + 4e3 + mx  # Jenkins stuck: its stiffness
     np.testing.assert_allclose(L.complex_stiffness(m, f), expected, rtol=1e-9)
     np.testing.assert_allclose(L.complex_stiffness(m, f, elements=False), L.complex_stiffness(gas, f), rtol=1e-12)
 
 
 def test_closed_valve_and_no_valve():
-    m = model([PressureLimitingValve((0, 1), area_resilience=1e-10, max_area=1.0)])   # no leak: G = 0
+    m = model([PressureLimitingValve((0, 1), area_resilience=1e-10, max_area=1.0)])  # no leak: G = 0
     zn = L.zener(m)
     assert math.isinf(zn.tau) and zn.f0 == 0.0
     assert L.complex_stiffness(m, 1.0) == pytest.approx(L.c_inf(m), rel=1e-12)
@@ -248,13 +269,14 @@ def test_first_harmonic_conductance_limits():
     # far above: N_1/2 alpha A sqrt(2 rho0 / dp); the laminar core (900 Pa of 40 kPa) and
     # compressibility (dp/p0 ~ 4 %) move it by about a percent
     rho0 = P0 / (R * T0)
-    n_half = 2 / math.pi * 1.7480383695280799                 # (2/pi) int_0^pi sin^1.5
+    n_half = 2 / math.pi * 1.7480383695280799  # (2/pi) int_0^pi sin^1.5
     sqrt_law = n_half * 4e-6 * math.sqrt(2 * rho0 / 4e4)
     assert L.first_harmonic_conductance(v, m, 4e4) == pytest.approx(sqrt_law, rel=1.5e-2)
     # an orifice of twice the area conducts exactly twice
     m2 = model([OrificeValve(("upper", "lower"), area=8e-6)])
     assert L.first_harmonic_conductance(m2.valves[0], m2, 4e4) == pytest.approx(
-        2 * L.first_harmonic_conductance(v, m, 4e4), rel=1e-10)
+        2 * L.first_harmonic_conductance(v, m, 4e4), rel=1e-10
+    )
 
 
 @pytest.mark.parametrize("amplitude, frequency", [(1e-3, 4.0), (3e-4, 20.0), (3e-3, 1.0)])
@@ -264,9 +286,9 @@ def test_equivalent_conductance_is_a_zener_fixed_point(amplitude, frequency):
     assert g == L.equivalent_conductance(0, m, amplitude, frequency)
     zn = L.zener(m, conductance=g)
     wt = 2 * math.pi * frequency * zn.tau
-    dp = KAPPA * P0 * abs(A1 / V1 - A2 / V2) * amplitude * wt / math.sqrt(1 + wt * wt)   # Zener |p1 - p2|
+    dp = KAPPA * P0 * abs(A1 / V1 - A2 / V2) * amplitude * wt / math.sqrt(1 + wt * wt)  # Zener |p1 - p2|
     assert g == pytest.approx(L.first_harmonic_conductance(m.valves[0], m, dp), rel=1e-9)
-    assert g < g_orifice()                                     # turbulent flow conducts less than laminar
+    assert g < g_orifice()  # turbulent flow conducts less than laminar
     lin = linear_model()
     assert L.equivalent_conductances(lin, amplitude, frequency) == pytest.approx([g_orifice()], rel=1e-12)
 
@@ -274,6 +296,7 @@ def test_equivalent_conductance_is_a_zener_fixed_point(amplitude, frequency):
 def test_reference_config_if_loader_exists():
     config = pytest.importorskip("airspring.io.config")
     import pathlib
+
     path = pathlib.Path(__file__).resolve().parents[1] / "examples" / "lfd_2chamber.toml"
     loaded = config.load_config(path)
     if not isinstance(loaded, LFD):

@@ -1,4 +1,5 @@
 """The pluggable mechanics: declarations generate the layout, the scales and the compiled dispatcher."""
+
 import numpy as np
 import pytest
 
@@ -21,9 +22,14 @@ def test_codes_and_names_are_unique_and_dense():
     assert (PRESCRIBED, MASS_ON_BASE, QUARTER_CAR, MULTIBODY) == (0, 1, 2, 3)
 
 
-@pytest.mark.parametrize("mode, params", [(PRESCRIBED, {}), (MASS_ON_BASE, {"mass": 600.0, "weight": 6e3}),
-                                          (QUARTER_CAR, {"body_mass": 600.0, "wheel_mass": 55.0,
-                                                         "tire_stiffness": 2.8e5})])
+@pytest.mark.parametrize(
+    "mode, params",
+    [
+        (PRESCRIBED, {}),
+        (MASS_ON_BASE, {"mass": 600.0, "weight": 6e3}),
+        (QUARTER_CAR, {"body_mass": 600.0, "wheel_mass": 55.0, "tire_stiffness": 2.8e5}),
+    ],
+)
 def test_layout_and_scales_follow_the_declarations(mode, params):
     model = reference()
     P = pack(model, Harmonic(1e-3, 2.0), mode=mode, **params)
@@ -37,15 +43,23 @@ def test_layout_and_scales_follow_the_declarations(mode, params):
         assert s[lay["mechanics"].start + k] == pytest.approx(expected, rel=1e-15)
     # the float block holds the parameters with the defaults filled in, in FLOATS order
     from airspring.numerics._slots import SYS_MECH_FLOATS
+
     fo = P.i[SYS_MECH_FLOATS]
-    block = P.f[fo:fo + len(sp.floats)]
+    block = P.f[fo : fo + len(sp.floats)]
     assert np.allclose(block, [({**sp.defaults, **params})[k] for k in sp.floats])
 
 
 def test_parameters_are_validated_by_name():
     with pytest.raises(TypeError, match="unknown parameters"):
-        pack(reference(), Harmonic(1e-3, 2.0), mode=QUARTER_CAR, body_mass=1.0, wheel_mass=1.0,
-             tire_stiffness=1.0, mass=3.0)
+        pack(
+            reference(),
+            Harmonic(1e-3, 2.0),
+            mode=QUARTER_CAR,
+            body_mass=1.0,
+            wheel_mass=1.0,
+            tire_stiffness=1.0,
+            mass=3.0,
+        )
     with pytest.raises(ValueError, match="tire_stiffness"):
         pack(reference(), Harmonic(1e-3, 2.0), mode=QUARTER_CAR, body_mass=1.0, wheel_mass=1.0, tire_stiffness=0.0)
     with pytest.raises(ValueError, match="positive mass"):

@@ -12,6 +12,7 @@ Numbers measured when this file was written (2-core box, docs/engine.md, "Two me
 * The reference quarter car's 15 s ride on a class B road (synthetic), rtol 1e-9: the two
   methods' comfort and road-holding numbers agree to 2e-9, the time series to 3e-7 of its rms.
 """
+
 from __future__ import annotations
 
 from dataclasses import replace
@@ -35,18 +36,24 @@ from helpers_models import reference
 def smooth_chamber() -> LFD:
     """One chamber (no valve, so no kink of a valve law), wall heat transfer and a Maxwell branch."""
     c = AreaTable.constant
-    return LFD(chambers=[Chamber("only", 1.5e-3, c(0.02), c(0.02), 0.08)], valves=[],
-               elements=[Maxwell(stiffness=(2e4,), relaxation_time=(0.01,))], initial_pressure=9e5,
-               ambient_pressure=1e5, initial_temperature=293.15, ambient_temperature=293.15,
-               heat_transfer_coefficient=20.0)
+    return LFD(
+        chambers=[Chamber("only", 1.5e-3, c(0.02), c(0.02), 0.08)],
+        valves=[],
+        elements=[Maxwell(stiffness=(2e4,), relaxation_time=(0.01,))],
+        initial_pressure=9e5,
+        ambient_pressure=1e5,
+        initial_temperature=293.15,
+        ambient_temperature=293.15,
+        heat_transfer_coefficient=20.0,
+    )
 
 
 def fixed_step_errors(method):
     """State and mid-step force errors of fixed steps T/ns, ns = 8 ... 64, against rtol 1e-13."""
     model = smooth_chamber()
     f = 3.0
-    T, t1 = 1 / f, 0.625 / f                  # 5/8 of a period: not where errors of a whole period cancel
-    exc = Harmonic(0.03, f)                   # 30 mm on 75 mm of gas column: strongly nonlinear
+    T, t1 = 1 / f, 0.625 / f  # 5/8 of a period: not where errors of a whole period cancel
+    exc = Harmonic(0.03, f)  # 30 mm on 75 mm of gas column: strongly nonlinear
     P = pack(model, exc)
     sc = state_scales(model, P)
     y0 = rest_state(model, P)
@@ -54,13 +61,15 @@ def fixed_step_errors(method):
     hist = np.zeros(P.nj + 1)
     es, eo = [], []
     for ns in (8, 16, 32, 64):
-        h = T / ns                            # the excitation's turning points T/4 and 3T/4 are step ends
+        h = T / ns  # the excitation's turning points T/4 and 3T/4 are step ends
         t_out = (np.arange(ns * 5 // 8) + 0.5) * h
-        y_ref, o_ref, _ = advance(P, hist, y0, 0.0, t1, 1e-13, 1e-15 * sc, T / 1000, T / 4, exc.stops(0.0, t1),
-                                  t_out=t_out, method=method)
+        y_ref, o_ref, _ = advance(
+            P, hist, y0, 0.0, t1, 1e-13, 1e-15 * sc, T / 1000, T / 4, exc.stops(0.0, t1), t_out=t_out, method=method
+        )
         # rtol 0.5 and an infinite atol: every step is accepted at hmax = h
-        y, o, _ = advance(P, hist, y0, 0.0, t1, 0.5, 1e30 * sc, h, h, exc.stops(0.0, t1), t_out=t_out,
-                          method=method, switches=False)
+        y, o, _ = advance(
+            P, hist, y0, 0.0, t1, 0.5, 1e30 * sc, h, h, exc.stops(0.0, t1), t_out=t_out, method=method, switches=False
+        )
         es.append(np.max(np.abs(y[:nd] - y_ref[:nd]) / sc[:nd]))
         eo.append(np.max(np.abs(o[:, 2] - o_ref[:, 2])) / np.ptp(o_ref[:, 2]))
     return np.array(es), np.array(eo)
@@ -96,9 +105,9 @@ def test_tableaus_are_consistent():
         assert tab.a.shape == tab.C.shape == (s, s) and tab.c.shape == tab.d.shape == (s,)
         gam = np.linalg.inv(np.eye(s) / tab.gamma - tab.C)
         alpha = tab.a @ gam
-        np.testing.assert_allclose(alpha.sum(axis=1)[:tab.chain], tab.c[:tab.chain], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(alpha.sum(axis=1)[: tab.chain], tab.c[: tab.chain], rtol=0, atol=1e-12)
         np.testing.assert_allclose(gam.sum(axis=1), tab.d, rtol=0, atol=1e-12)
-        assert np.all(tab.c[tab.chain - 1:] == 1.0) and np.all(tab.d[tab.chain - 1:] == 0.0)
+        assert np.all(tab.c[tab.chain - 1 :] == 1.0) and np.all(tab.d[tab.chain - 1 :] == 0.0)
     assert RODAS4.error_order == 4.0 and RODAS5P.error_order == 5.0
 
 
@@ -121,12 +130,13 @@ def test_both_methods_agree_on_the_ride():
     for key in ("body_accel_rms_m_s2", "body_accel_wk_rms_m_s2", "wheel_load_ratio_rms", "stroke_rms_mm"):
         assert sb[key] == pytest.approx(sa[key], rel=1e-7), key
     assert np.sqrt(np.mean((a.body_accel - b.body_accel) ** 2)) < 3e-6 * np.std(a.body_accel)
-    assert b.steps < a.steps / 2           # Rodas5P takes fewer than half of Rodas4's steps on a road
+    assert b.steps < a.steps / 2  # Rodas5P takes fewer than half of Rodas4's steps on a road
 
 
 def test_both_methods_agree_on_the_rig():
     """The reference LFD at 2 mm / 3 Hz, rtol 1e-10: the two methods' periodic states agree to 1e-8."""
     from airspring.analysis.harmonic import characterize
+
     tight = dict(rtol=1e-10, atol=1e-12, shooting_tol=1e-10)
     r4 = characterize(reference().replace(solver=SolverOptions(method="rodas4", **tight)), 2e-3, 3.0)
     r5 = characterize(reference().replace(solver=SolverOptions(method="rodas5p", **tight)), 2e-3, 3.0)
@@ -139,7 +149,7 @@ def test_method_names_and_the_automatic_choice():
     assert set(METHOD_NAMES) == {"auto", *METHODS}
     assert SolverOptions().method == "auto" and DEFAULT_METHOD == "rodas4" and RIDE_METHOD == "rodas5p"
     assert ride_solver(SolverOptions()).method == "rodas5p"
-    assert ride_solver(SolverOptions(method="rodas4")).method == "rodas4"     # an explicit choice is kept
+    assert ride_solver(SolverOptions(method="rodas4")).method == "rodas4"  # an explicit choice is kept
 
 
 def test_an_unknown_method_is_a_clear_error(tmp_path):
@@ -147,11 +157,17 @@ def test_an_unknown_method_is_a_clear_error(tmp_path):
         SolverOptions(method="rodas5")
     text = open("examples/lfd_2chamber.toml").read()
     cfg = tmp_path / "bad.toml"
-    cfg.write_text(text + '\n[solver]\nmethod = "rodas"\n' if "[solver]" not in text else
-                   text.replace("[solver]", '[solver]\nmethod = "rodas"', 1))
+    cfg.write_text(
+        text + '\n[solver]\nmethod = "rodas"\n'
+        if "[solver]" not in text
+        else text.replace("[solver]", '[solver]\nmethod = "rodas"', 1)
+    )
     with pytest.raises(ConfigError, match=r"solver.*expected one of auto, rodas4, rodas5p"):
         load_config(cfg)
-    cfg.write_text(text + '\n[solver]\nmethod = 4\n' if "[solver]" not in text else
-                   text.replace("[solver]", "[solver]\nmethod = 4", 1))
+    cfg.write_text(
+        text + "\n[solver]\nmethod = 4\n"
+        if "[solver]" not in text
+        else text.replace("[solver]", "[solver]\nmethod = 4", 1)
+    )
     with pytest.raises(ConfigError, match=r"solver.method.*expected a string"):
         load_config(cfg)

@@ -3,6 +3,7 @@
 Each number is quoted in the document to the digits it gives; the tolerance is half a unit of its
 last digit, so the document and the code cannot drift apart unnoticed.
 """
+
 import math
 
 import pytest
@@ -16,12 +17,13 @@ from airspring.physics.valves import orifice_mass_flow, outflow_function
 @pytest.fixture(scope="module")
 def ref():
     from pathlib import Path
+
     return asp.load_config(Path(__file__).resolve().parents[1] / "examples" / "lfd_2chamber.toml")
 
 
 def test_valve_numbers():
     assert critical_pressure_ratio(1.4) == pytest.approx(0.5283, abs=5e-5)
-    assert outflow_function(0.3, 1.4) == pytest.approx(0.4842, abs=5e-5)    # choked: psi(pi*)
+    assert outflow_function(0.3, 1.4) == pytest.approx(0.4842, abs=5e-5)  # choked: psi(pi*)
     assert outflow_function(0.999, 1.4) == pytest.approx(0.03161, abs=5e-6)
     # 4 mm^2 choked from 9 bar at 20 degC: 8.50 g/s
     assert orifice_mass_flow(9e5, 293.15, 1e5, 4e-6, 1.0, 1.4, 287.05, 0.999) == pytest.approx(8.50e-3, abs=5e-6)
@@ -42,7 +44,7 @@ def test_reference_lfd_numbers(ref):
     assert math.degrees(math.atan(zn.tan_delta_max)) == pytest.approx(62.7, abs=0.05)
     fr = relaxation_frequencies(ref)
     assert fr[:2] == pytest.approx([0.0158, 0.0221], abs=5e-5)
-    assert fr[2] == pytest.approx(15.41, abs=5e-3)       # the valve mode, shifted slightly by the walls
+    assert fr[2] == pytest.approx(15.41, abs=5e-3)  # the valve mode, shifted slightly by the walls
     # isothermal limit with wall heat transfer: c0 / kappa = 19.2 N/mm
     assert complex_stiffness(ref, 0.0).real * 1e-3 == pytest.approx(26.88 / 1.4, abs=0.05)
 
@@ -50,6 +52,7 @@ def test_reference_lfd_numbers(ref):
 def test_conduction_numbers(ref):
     """Section 3, heat-transfer laws: the reference chamber as a slab of still air."""
     from airspring.physics.heat import conduction_admittance, conduction_realization
+
     g, c = ref.gas, ref.chambers[0]
     cp = g.kappa * g.cv
     rho = ref.initial_pressure / (g.gas_constant * ref.initial_temperature)

@@ -1,4 +1,5 @@
 """Physical invariants and closed forms of the simulated LFD (docs/model.md; paper eqs. (1)-(6), (7)-(18))."""
+
 import math
 
 import numpy as np
@@ -42,7 +43,7 @@ def test_first_law_closes_over_cycles():
     model = reference(h=20.0)
     P, y0, y1 = _run_from_rest(model, 2e-3, 3.0, cycles=3)
     lay = layout(P.n, P.nq)
-    work_in = y1[lay["w_gas"]]                   # integral of F_gas dz over the cycles (eq. (17))
+    work_in = y1[lay["w_gas"]]  # integral of F_gas dz over the cycles (eq. (17))
     du = y1[lay["energy"]].sum() - y0[lay["energy"]].sum()
     heat_out = -y1[lay["q_in"]]
     assert work_in > 0 and heat_out > 0
@@ -75,7 +76,7 @@ def test_linear_valve_matches_zener(ratio):
     # c_dyn = |K|, W_d = pi a^2 Im K to 0.2 % (docs/model.md, section 9).
     a, f0 = 1e-4, 1.0
     model = linear_reference(f0=f0, h=0.0, solver=TIGHT)
-    r = characterize(model, a, ratio * f0, protocol="fixed_energy")   # adiabatic: the cycle at the energy at rest
+    r = characterize(model, a, ratio * f0, protocol="fixed_energy")  # adiabatic: the cycle at the energy at rest
     K = zener(ratio * f0, f0)
     assert r.converged
     assert r.cdyn == pytest.approx(abs(K), rel=2e-3)
@@ -83,13 +84,14 @@ def test_linear_valve_matches_zener(ratio):
     assert r.loss_angle == pytest.approx(np.angle(K), rel=2e-3)
 
 
-@pytest.mark.parametrize("make", [lambda: linear_reference(f0=1.0, h=0.0), lambda: reference(h=0.0)],
-                         ids=["linear", "orifice"])
+@pytest.mark.parametrize(
+    "make", [lambda: linear_reference(f0=1.0, h=0.0), lambda: reference(h=0.0)], ids=["linear", "orifice"]
+)
 def test_open_and_closed_valve_limits(make):
     # f << f0: one soft spring, c0 (1); f >> f0: two parallel springs, c_inf (5); within 0.5 %
     model = make()
-    slow = characterize(model, 1e-3, 1e-3, protocol="fixed_energy")   # adiabatic: no periodic state,
-    fast = characterize(model, 1e-3, 1e3, protocol="fixed_energy")    # the cycle at the energy at rest
+    slow = characterize(model, 1e-3, 1e-3, protocol="fixed_energy")  # adiabatic: no periodic state,
+    fast = characterize(model, 1e-3, 1e3, protocol="fixed_energy")  # the cycle at the energy at rest
     assert slow.cdyn == pytest.approx(c0_closed(), rel=5e-3)
     assert fast.cdyn == pytest.approx(cinf_closed(), rel=5e-3)
 
@@ -116,6 +118,7 @@ def test_self_heating_reaches_a_thermal_balance_at_high_frequency():
 
 def test_position_dependent_area_volume_is_exact_integral():
     from airspring.physics.geometry import AreaTable
+
     t = AreaTable(np.array([-0.04, 0.0, 0.04]), np.array([0.0108, 0.0110, 0.0112]))
     # integral of 0.0110 + 0.005 z from 0 to z = 0.011 z + 0.0025 z^2
     for z in (-0.03, 0.01, 0.04, 0.05):

@@ -6,6 +6,7 @@ vehicle without touching the compiled code (docs/kinds.md). It is checked agains
 quarter car (the same physics written as a different mechanics), its own energy balance, and
 finite differences of its analytic Jacobian.
 """
+
 import numpy as np
 import pytest
 
@@ -25,24 +26,33 @@ from airspring.physics.elements import Maxwell, Spring
 from airspring.vehicle.car import STANDARD_GRAVITY, QuarterCar
 from helpers_models import reference
 
-M, MW, KT, CT = 600.0, 55.0, 2.8e5, 150.0        # quarter car: body, wheel [kg], tire [N/m], [N s/m]
+M, MW, KT, CT = 600.0, 55.0, 2.8e5, 150.0  # quarter car: body, wheel [kg], tire [N/m], [N s/m]
 
 
 def _road(duration=2.0, n=401, seed=4):
     """A smooth synthetic road height [m] over time [s]: a few sines (amplitudes 2-5 mm, 1.1-9 Hz)."""
     t = np.linspace(0.0, duration, n)
     rng = np.random.default_rng(seed)
-    u = sum(a * np.sin(2 * np.pi * f * t + p) for a, f, p in zip((5e-3, 3e-3, 2e-3), (1.1, 4.3, 9.0),
-                                                                  rng.uniform(0, 2 * np.pi, 3)))
+    u = sum(
+        a * np.sin(2 * np.pi * f * t + p)
+        for a, f, p in zip((5e-3, 3e-3, 2e-3), (1.1, 4.3, 9.0), rng.uniform(0, 2 * np.pi, 3))
+    )
     return t, u - u[0]
 
 
 def _quarter_car_multibody(car):
     """The quarter car as a Multibody: z = x_w - x_b, d = u - x_w, gravity as the load."""
     g = car.gravity
-    return Multibody(dofs=("body", "wheel"), mass=[car.body_mass, car.wheel_mass], struts=[[-1.0, 1.0]],
-                     contacts=[[0.0, 1.0]], preload=[car.static_wheel_load], contact_stiffness=[car.tire_stiffness],
-                     contact_damping=[car.tire_damping], load=[-car.body_mass * g, -car.wheel_mass * g])
+    return Multibody(
+        dofs=("body", "wheel"),
+        mass=[car.body_mass, car.wheel_mass],
+        struts=[[-1.0, 1.0]],
+        contacts=[[0.0, 1.0]],
+        preload=[car.static_wheel_load],
+        contact_stiffness=[car.tire_stiffness],
+        contact_damping=[car.tire_damping],
+        load=[-car.body_mass * g, -car.wheel_mass * g],
+    )
 
 
 def half_car(front_load, rear_load, wheelbase=2.8, a=1.2, pitch_inertia=1100.0, delay=0.0, pitch_stiffness=0.0):
@@ -62,22 +72,43 @@ def half_car(front_load, rear_load, wheelbase=2.8, a=1.2, pitch_inertia=1100.0, 
     return Multibody(
         dofs=("heave", "pitch", "wheel_front", "wheel_rear"),
         mass=[mass, pitch_inertia, MW, MW],
-        struts=[[-1.0, -a, 1.0, 0.0], [-1.0, b, 0.0, 1.0]],        # z = x_wheel - (corner height)
+        struts=[[-1.0, -a, 1.0, 0.0], [-1.0, b, 0.0, 1.0]],  # z = x_wheel - (corner height)
         contacts=[[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]],
-        preload=[front_load + MW * g, rear_load + MW * g], contact_stiffness=[KT, KT], contact_damping=[CT, CT],
-        load=[-mass * g, 0.0, -MW * g, -MW * g], delay=[0.0, delay], stiffness=K,
-        lengths=[1.0, a, 1.0, 1.0], contact_names=("front", "rear"), strut_names=("front", "rear"))
+        preload=[front_load + MW * g, rear_load + MW * g],
+        contact_stiffness=[KT, KT],
+        contact_damping=[CT, CT],
+        load=[-mass * g, 0.0, -MW * g, -MW * g],
+        delay=[0.0, delay],
+        stiffness=K,
+        lengths=[1.0, a, 1.0, 1.0],
+        contact_names=("front", "rear"),
+        strut_names=("front", "rear"),
+    )
 
 
 def _levelled(model, load):
-    return model.replace(initial_pressure=model.pressure_for_load(load, model.bearing_area(0.0),
-                                                                  model.ambient_pressure))
+    return model.replace(
+        initial_pressure=model.pressure_for_load(load, model.bearing_area(0.0), model.ambient_pressure)
+    )
 
 
 def _run(system_or_P, y0, hist, t1, rtol, exc_stops, t_out, n_outputs=None, scales=None):
     atol = rtol / 100 * scales
-    y, out, _ = advance(system_or_P, hist, y0, 0.0, t1, rtol, atol, 1e-4, 2e-3, exc_stops, t_out=t_out,
-                        n_outputs=n_outputs, method="rodas5p")
+    y, out, _ = advance(
+        system_or_P,
+        hist,
+        y0,
+        0.0,
+        t1,
+        rtol,
+        atol,
+        1e-4,
+        2e-3,
+        exc_stops,
+        t_out=t_out,
+        n_outputs=n_outputs,
+        method="rodas5p",
+    )
     return y, out
 
 
@@ -100,9 +131,9 @@ def test_a_multibody_quarter_car_rides_as_the_compiled_quarter_car():
     names = sysm.output_names()
     ym0 = sysm.rest_state()
     _, out_m = _run(sysm.P, ym0, sysm.history(0.0), t[-1], 1e-9, stops, t_out, sysm.n_outputs, sysm.scales(1e-2))
-    a_q = out_q[:, P.n_outputs - 3]                                   # quarter car's body_accel column
+    a_q = out_q[:, P.n_outputs - 3]  # quarter car's body_accel column
     a_m = out_m[:, names.index("body_accel")]
-    assert np.ptp(a_q) > 1.0                                           # the road shakes the body (m/s^2)
+    assert np.ptp(a_q) > 1.0  # the road shakes the body (m/s^2)
     assert np.max(np.abs(a_m - a_q)) < 3e-8 * np.ptp(a_q)
     z_m = out_m[:, names.index("strut0.z")]
     assert np.max(np.abs(z_m - out_q[:, 0])) < 3e-8 * np.ptp(out_q[:, 0])
@@ -135,13 +166,13 @@ def test_half_car_closes_its_energy_balance():
     lay = sysm.layout
     x0, x1 = y0[lay["mechanics"]][:4], y1[lay["mechanics"]][:4]
     v0, v1 = y0[lay["mechanics"]][4:], y1[lay["mechanics"]][4:]
-    kinetic = 0.5 * hc.mass @ (v1 ** 2 - v0 ** 2)
+    kinetic = 0.5 * hc.mass @ (v1**2 - v0**2)
     potential = 0.5 * (x1 @ hc.stiffness @ x1 - x0 @ hc.stiffness @ x0) - hc.load @ (x1 - x0)
     struts = sum(y1[lay[f"strut{s}.w_gas"]] + y1[lay[f"strut{s}.w_elements"]] for s in range(2))
     w_road, w_tire, w_damp = (y1[lay[k]] for k in ("w_road", "w_tire", "w_damping"))
     residual = w_road - (kinetic + potential + struts + w_tire + w_damp)
     magnitude = abs(w_road) + abs(struts) + abs(w_tire) + abs(w_damp)
-    assert abs(w_road) > 1.0 and w_damp == 0.0 and abs(w_tire) > 0        # the road does work; no dampers here
+    assert abs(w_road) > 1.0 and w_damp == 0.0 and abs(w_tire) > 0  # the road does work; no dampers here
     assert abs(residual) < 3e-9 * magnitude
     names = sysm.output_names()
     # the rear wheel meets the road a wheelbase later: its road input is the front one delayed by L/v
@@ -172,16 +203,16 @@ def test_half_car_jacobian_and_time_derivative_are_exact():
     jac, fx, ja, fa = np.zeros((n, n)), np.zeros(n), np.zeros((n, n)), np.zeros(n)
     used = system_derivatives(tt, y, P, hist, f0, ja, fa, np.empty(n), np.empty(n), atol, rtol, np.ones(n), 1e-7, True)
     system_derivatives(tt, y, P, hist, f0, jac, fx, np.empty(n), np.empty(n), atol, rtol, np.ones(n), 1e-7, False)
-    assert used == 0                                          # analytic: no right-hand side
+    assert used == 0  # analytic: no right-hand side
     scale = np.maximum(np.abs(jac[:, :nd]).max(axis=0, keepdims=True), 1e-300)
-    assert np.max(np.abs(ja[:, :nd] - jac[:, :nd]) / scale) < 2e-5      # forward differences: truncation ~1e-7
+    assert np.max(np.abs(ja[:, :nd] - jac[:, :nd]) / scale) < 2e-5  # forward differences: truncation ~1e-7
     d = 1e-6
     fp, fm = np.empty(n), np.empty(n)
     system_rhs(tt + d, y, P, hist, fp)
     system_rhs(tt - d, y, P, hist, fm)
     central = (fp - fm) / (2 * d)
     assert np.max(np.abs(fa - central)) < 1e-6 * np.abs(central).max()
-    assert np.abs(fa[lay["mechanics"]]).max() > 0                       # the tires carry the road's rate
+    assert np.abs(fa[lay["mechanics"]]).max() > 0  # the tires carry the road's rate
 
 
 def test_a_system_names_every_span_once():
@@ -195,7 +226,7 @@ def test_a_system_names_every_span_once():
         elif key not in ("n_dynamic", "size") and not key.startswith("mechanics."):
             taken[v] += 1
     taken[lay["mechanics"]] += 1
-    assert np.all(taken == 1)                                   # every state in exactly one named span
+    assert np.all(taken == 1)  # every state in exactly one named span
     names = sysm.output_names()
     assert len(names) == len(set(names)) == sysm.n_outputs
     row = np.empty(sysm.n_outputs)
@@ -211,10 +242,17 @@ def test_a_mechanics_gets_as_many_struts_as_it_carries():
     car = QuarterCar.levelled(reference(), M, MW, KT)
     t, u = _road()
     with pytest.raises(ValueError, match="carries 1 strut"):
-        pack_system([car.lfd, car.lfd], Sampled(t, u), spec(QUARTER_CAR).block(body_mass=M, wheel_mass=MW,
-                                                                                 tire_stiffness=KT))
+        pack_system(
+            [car.lfd, car.lfd], Sampled(t, u), spec(QUARTER_CAR).block(body_mass=M, wheel_mass=MW, tire_stiffness=KT)
+        )
     with pytest.raises(ValueError, match="multibody mass"):
         Multibody(dofs=("a",), mass=[-1.0], struts=[[1.0]], contacts=[[1.0]], preload=[0.0], contact_stiffness=[1.0])
     with pytest.raises(ValueError, match="multibody struts: shape"):
-        Multibody(dofs=("a", "b"), mass=[1.0, 1.0], struts=[[1.0]], contacts=[[1.0, 0.0]], preload=[0.0],
-                  contact_stiffness=[1.0])
+        Multibody(
+            dofs=("a", "b"),
+            mass=[1.0, 1.0],
+            struts=[[1.0]],
+            contacts=[[1.0, 0.0]],
+            preload=[0.0],
+            contact_stiffness=[1.0],
+        )

@@ -6,6 +6,7 @@ repeated in each; nothing is cut. The check is exact: every whitespace-separated
 ``1.2…`` or folded onto two lines would be a different word), no line is wider than the terminal, no
 ellipsis appears, and the exit status is the same.
 """
+
 import io
 import re
 from pathlib import Path
@@ -34,8 +35,24 @@ COMMANDS = {
     "linear": ["linear", LFD],
     "harmonic": ["harmonic", LFD, "-a", "1", "-f", "17.5"],
     # the frequencies and amplitudes of a user's report: headers must keep their amplitude, numbers their digits
-    "sweep": ["sweep", LFD, "-a", "1", "-a", "2", "-a", "3", "-f", "0.0125", "-f", "1.259", "-f", "79.43",
-              "--workers", "1"],
+    "sweep": [
+        "sweep",
+        LFD,
+        "-a",
+        "1",
+        "-a",
+        "2",
+        "-a",
+        "3",
+        "-f",
+        "0.0125",
+        "-f",
+        "1.259",
+        "-f",
+        "79.43",
+        "--workers",
+        "1",
+    ],
     "analyze directory": ["analyze", DATA / "rig"],
     "analyze file": ["analyze", DATA / "rig" / "a1mm_f5hz.csv"],
     "fit dma": ["fit", "dma", DATA / "dma" / "bellows_dma.csv"],
@@ -43,9 +60,27 @@ COMMANDS = {
     "fit lfd": ["fit", "lfd", LFD, DATA / "rig", "-p", "discharge_coefficient", "--fmin", "4"],
     "vehicle response": ["vehicle", "response", CAR, "-a", "1", "-f", "1", "-f", "17.5", "--workers", "1"],
     "vehicle ride": ["vehicle", "ride", CAR, "--road", "ROAD", "--speed", "50"],
-    "vehicle optimize": ["vehicle", "optimize", CAR, "--vary", "valve[0].area=2mm^2:10mm^2", "--road", "ROAD",
-                         "--speed", "54", "--population", "3", "--generations", "1", "--judder-points", "2",
-                         "--workers", "1", "--out", "OUT"],
+    "vehicle optimize": [
+        "vehicle",
+        "optimize",
+        CAR,
+        "--vary",
+        "valve[0].area=2mm^2:10mm^2",
+        "--road",
+        "ROAD",
+        "--speed",
+        "54",
+        "--population",
+        "3",
+        "--generations",
+        "1",
+        "--judder-points",
+        "2",
+        "--workers",
+        "1",
+        "--out",
+        "OUT",
+    ],
 }
 
 
@@ -96,8 +131,8 @@ def test_response_keeps_its_flag_column(cli, monkeypatch):
     lines = r.stdout.splitlines()
     head = [k for k, line in enumerate(lines) if "converged, valid" in line]
     assert len(head) == 1 and lines[head[0]].split()[:4] == ["road", "mm", "f", "Hz"]
-    at = lines[head[0]].index("converged, valid")        # a text column: its cells start under its header
-    flags = [line[at:].split()[0] for line in lines[head[0] + 2:head[0] + 4]]
+    at = lines[head[0]].index("converged, valid")  # a text column: its cells start under its header
+    flags = [line[at:].split()[0] for line in lines[head[0] + 2 : head[0] + 4]]
     assert all(f in ("yes", "NO") for f in flags) and len(flags) == 2
 
 
@@ -106,6 +141,7 @@ def test_a_table_too_wide_for_one_column_folds_its_numbers():
     from rich.console import Console
 
     from airspring.cli.support import table
+
     digits = "1234567890" * 7
     c = Console(width=40, record=True, highlight=False, markup=False, file=io.StringIO())
     c.print(table(None, ["key", "value"], [["a", digits]], right=(1,)))
@@ -118,6 +154,7 @@ def _render(width, *args, **kw):
     from rich.console import Console
 
     from airspring.cli.support import table
+
     c = Console(width=width, record=True, highlight=False, markup=False, file=io.StringIO())
     c.print(table(None, *args, **kw))
     return c.export_text()
@@ -135,8 +172,18 @@ def test_text_columns_wrap_before_the_table_is_split():
     assert max(len(line) for line in lines) <= 70
     words = " ".join(text.split())
     assert words.count("456.9612345") == 1 and all(w in text.split() for w in note.split())
-    assert len([h for h in _render(60, ["quantity", "value", "note", "more"], [["c_inf", "456.9612345", note, note]],
-                                   right=(1,)).splitlines() if h.split()[:1] == ["quantity"]]) == 2
+    assert (
+        len(
+            [
+                h
+                for h in _render(
+                    60, ["quantity", "value", "note", "more"], [["c_inf", "456.9612345", note, note]], right=(1,)
+                ).splitlines()
+                if h.split()[:1] == ["quantity"]
+            ]
+        )
+        == 2
+    )
 
 
 def test_groups_stay_together_and_keys_repeat():

@@ -4,6 +4,7 @@ Where the bundled example has a periodic state of plausible temperature, ``chara
 where it has none (the dissipation outgrows the wall heat transfer: thermal runaway) the result is
 flagged not converged / not valid and the thermal balance says which case it is, with its numbers.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -19,6 +20,7 @@ from airspring.analysis.thermal import MAX_TEMPERATURE, thermal_balance, wd_roun
 @pytest.fixture(scope="module")
 def example():
     from pathlib import Path
+
     return asp.load_config(Path(__file__).resolve().parents[1] / "examples" / "lfd_2chamber.toml")
 
 
@@ -31,13 +33,14 @@ def _flagged(r, case):
 
 # -- the cases as users met them -----------------------------------------------------------------
 
+
 def test_40mm_2hz_is_a_thermal_runaway(example):
     # as a user met it: not converged (residual 0.07), 94.6 / 97.7 K printed as a result. The periodic map has
     # no fixed point at any plausible temperature: 4 cycles from rest already rise by ~28 K per cycle
     # and the valve dissipates 5x what the walls remove.
     r = characterize(example, 40e-3, 2.0)
     _flagged(r, "runaway")
-    assert "below the ambient" in r.validity        # 96 K mean: impossible in a periodic state
+    assert "below the ambient" in r.validity  # 96 K mean: impossible in a periodic state
     b = r.thermal
     assert b.rise_per_cycle > 10.0 and b.dissipated_power > 3 * b.heat_removal
     assert np.isnan(b.equilibrium_temperature)
@@ -85,7 +88,7 @@ def test_thermal_balance_predicts_the_periodic_temperature(example, amplitude, f
     b = thermal_balance(example, amplitude, frequency)
     r = characterize(example, amplitude, frequency)
     assert b.case == "converging" and r.ok and r.thermal is None
-    tw = r.mean_temperature.mean()       # equal wall areas: the wall-weighted mean
+    tw = r.mean_temperature.mean()  # equal wall areas: the wall-weighted mean
     assert b.equilibrium_temperature == pytest.approx(tw, rel=0.03)
 
 
@@ -96,7 +99,7 @@ def test_sweep_at_40mm_marks_and_counts(example):
     t = s.table
     assert s.counts() == {"points": 9, "converged": 4, "valid": 4, "failed": 0, "ok": 4}
     assert not s.ok
-    assert (t["converged"] == t["valid"]).all()                  # every unconverged point is a runaway too
+    assert (t["converged"] == t["valid"]).all()  # every unconverged point is a runaway too
     assert (t.loc[~t["valid"], "validity"].str.len() > 0).all()
     assert (t.loc[~t["converged"], "thermal_case"] == "runaway").all()
     # the W_d < 0 rule itself: tests/test_validity.py; here no number of an unconverged point is valid
@@ -104,6 +107,7 @@ def test_sweep_at_40mm_marks_and_counts(example):
 
 
 # -- energy balance of the periodic state --------------------------------------------------------
+
 
 @pytest.mark.parametrize("amplitude, frequency", [(1e-3, 2.0), (10e-3, 10.0), (30e-3, 0.5)])
 def test_periodic_energy_balance(example, amplitude, frequency):
@@ -117,6 +121,7 @@ def test_periodic_energy_balance(example, amplitude, frequency):
 
 
 # -- continuation where Newton fails ---------------------------------------------------------------
+
 
 def _crippled(model, newton):
     """The model with a shooting that cannot reach the periodic state from rest (few Newton steps, no warm-up)."""
@@ -151,9 +156,9 @@ def test_homotopy_where_shooting_from_rest_stalls(example, monkeypatch):
     # finds them all. One of them, checked three ways: it satisfies the periodic energy balance,
     # lies between the secant bounds, and is the same state from another start of the homotopy.
     model = with_valve_area(example.replace(heat_transfer_coefficient=2e3), 0.01e-6)
-    a, f = 67.5e-3, 10 ** 0.5
+    a, f = 67.5e-3, 10**0.5
     monkeypatch.setattr(continuation, "STRATEGIES", ())
-    assert not characterize(model, a, f).converged                     # today's failure, reproduced
+    assert not characterize(model, a, f).converged  # today's failure, reproduced
     monkeypatch.setattr(continuation, "STRATEGIES", (continuation._warmup, continuation._homotopy))
     r = characterize(model, a, f)
     assert r.ok and r.continuation.startswith("continuation in amplitude")
@@ -215,17 +220,21 @@ def secant_bounds(model, r):
     kappa, pa = model.gas.kappa, model.ambient_pressure
 
     def f_adiabatic(z):
-        return sum((pb * (c.volume_at(z0) / c.volume_at(z)) ** kappa - pa) * c.bearing_area(z)
-                   for c, pb in zip(ch, pbar))
+        return sum(
+            (pb * (c.volume_at(z0) / c.volume_at(z)) ** kappa - pa) * c.bearing_area(z) for c, pb in zip(ch, pbar)
+        )
 
-    mass_rt = model.initial_masses().sum() * model.gas.gas_constant * min(r.mean_temperature.min(),
-                                                                          model.ambient_temperature)
+    mass_rt = (
+        model.initial_masses().sum() * model.gas.gas_constant * min(r.mean_temperature.min(), model.ambient_temperature)
+    )
 
     def f_isothermal(z):
         return (mass_rt / sum(c.volume_at(z) for c in ch) - pa) * sum(c.bearing_area(z) for c in ch)
 
-    return ((f_isothermal(z0 + a) - f_isothermal(z0 - a)) / (2 * a),
-            (f_adiabatic(z0 + a) - f_adiabatic(z0 - a)) / (2 * a))
+    return (
+        (f_isothermal(z0 + a) - f_isothermal(z0 - a)) / (2 * a),
+        (f_adiabatic(z0 + a) - f_adiabatic(z0 - a)) / (2 * a),
+    )
 
 
 def test_periodic_state_over_the_operating_range(example):
@@ -248,9 +257,14 @@ def test_periodic_state_over_the_operating_range(example):
                 r = characterize(model, a, f)
                 lo, hi = secant_bounds(model, r)
                 tol = wd_roundoff(a, max(abs(r.force).max(), 1.0))
-                good = (r.converged and r.valid and r.wd >= -tol and r.wd_gas >= -tol
-                        and lo * (1 - 1e-5) <= r.cdyn <= hi * (1 + 1e-5)
-                        and r.mean_temperature.max() < MAX_TEMPERATURE)
+                good = (
+                    r.converged
+                    and r.valid
+                    and r.wd >= -tol
+                    and r.wd_gas >= -tol
+                    and lo * (1 - 1e-5) <= r.cdyn <= hi * (1 + 1e-5)
+                    and r.mean_temperature.max() < MAX_TEMPERATURE
+                )
                 if not good:
                     failures.append((area, a * 1e3, f, r.converged, r.validity, r.cdyn, lo, hi, r.wd))
     assert not failures, failures

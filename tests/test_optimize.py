@@ -1,4 +1,5 @@
 """The design search: Pareto sets, the knee, a tiny NSGA-II run, the CLI and its bad input."""
+
 from pathlib import Path
 
 import numpy as np
@@ -26,10 +27,19 @@ def test_non_dominated_and_knee_exact():
 @pytest.fixture(scope="module")
 def tiny():
     base = load_toml(EXAMPLE)
-    variables = [parse_vary("valve[0].area=2mm^2:10mm^2", base),
-                 parse_vary("chamber[lower].volume=1L:2.5L", base)]
-    return base, optimize(base, variables, iso8608("B", 20.0, seed=1), 20.0, population=4, generations=2,
-                          judder_frequencies=FREQS, workers=1, progress=False, seed=3)
+    variables = [parse_vary("valve[0].area=2mm^2:10mm^2", base), parse_vary("chamber[lower].volume=1L:2.5L", base)]
+    return base, optimize(
+        base,
+        variables,
+        iso8608("B", 20.0, seed=1),
+        20.0,
+        population=4,
+        generations=2,
+        judder_frequencies=FREQS,
+        workers=1,
+        progress=False,
+        seed=3,
+    )
 
 
 def test_tiny_optimization_pareto_set_is_non_dominated(tiny):
@@ -37,15 +47,16 @@ def test_tiny_optimization_pareto_set_is_non_dominated(tiny):
     ev = r.evaluations
     assert len(ev) == 8 and list(ev["generation"]) == [0] * 4 + [1] * 4
     # design 0 is the starting configuration
-    assert ev.loc[0, "valve[0].area_mm2"] == pytest.approx(4.0) and ev.loc[0, "chamber[lower].volume_l"] == \
-        pytest.approx(1.5)
+    assert ev.loc[0, "valve[0].area_mm2"] == pytest.approx(4.0) and ev.loc[
+        0, "chamber[lower].volume_l"
+    ] == pytest.approx(1.5)
     cols = ["comfort_wk_rms_m_s2", "judder_wheel_load_ratio_max"]
     p = r.to_pandas()
     assert len(p) >= 1 and list(p.columns[2:]) == ["valve[0].area_mm2", "chamber[lower].volume_l"] + cols
     valid = ev[ev["valid"]][cols].to_numpy()
-    for row in p[cols].to_numpy():      # no valid design dominates a Pareto design
+    for row in p[cols].to_numpy():  # no valid design dominates a Pareto design
         assert not np.any(np.all(valid <= row, axis=1) & np.any(valid < row, axis=1))
-    for row in valid:                   # every valid design is dominated by or equal to a Pareto design
+    for row in valid:  # every valid design is dominated by or equal to a Pareto design
         assert np.any(np.all(p[cols].to_numpy() <= row, axis=1))
     # the bounds hold
     assert ev["valve[0].area_mm2"].between(2 - 1e-9, 10 + 1e-9).all()
@@ -77,12 +88,16 @@ def test_optimize_bad_input():
     with pytest.raises(ValueError, match="speed = -1"):
         optimize(base, v, road, -1.0)
     # every bound must give a valid configuration: refused before any evaluation
-    with pytest.raises(ValueError, match=r"--vary vehicle.wheel_mass: the bound LOW = 0 kg gives an invalid "
-                                         r"configuration: .*expected a positive mass"):
+    with pytest.raises(
+        ValueError,
+        match=r"--vary vehicle.wheel_mass: the bound LOW = 0 kg gives an invalid "
+        r"configuration: .*expected a positive mass",
+    ):
         optimize(base, [parse_vary("vehicle.wheel_mass=0kg:50kg", base)], road, 20.0)
 
 
 # -- CLI -------------------------------------------------------------------------------------
+
 
 @pytest.fixture
 def vehicle_cli(cli):
@@ -99,29 +114,53 @@ def road_file(tmp_path):
 
 def test_cli_tiny_run(vehicle_cli, road_file, tmp_path):
     out = tmp_path / "out"
-    r = vehicle_cli(EXAMPLE, "--vary", "valve[0].area=2mm^2:10mm^2", "--road", road_file, "--speed", "54",
-                    "--population", "3", "--generations", "1", "--judder-points", "2", "--workers", "1",
-                    "--out", out)
+    r = vehicle_cli(
+        EXAMPLE,
+        "--vary",
+        "valve[0].area=2mm^2:10mm^2",
+        "--road",
+        road_file,
+        "--speed",
+        "54",
+        "--population",
+        "3",
+        "--generations",
+        "1",
+        "--judder-points",
+        "2",
+        "--workers",
+        "1",
+        "--out",
+        out,
+    )
     assert r.exit_code == 0, r.stderr
     names = {p.name for p in out.iterdir()}
     assert {"pareto.csv", "evaluations.csv", "pareto.png", "summary.json"} <= names
     import pandas as pd
+
     ev = pd.read_csv(out / "evaluations.csv")
     assert len(ev) == 3 and "valve[0].area_mm2" in ev.columns
     if (out / "knee.toml").exists():
         build_quarter_car(load_toml(out / "knee.toml"))
 
 
-@pytest.mark.parametrize("args,match", [
-    (["--vary", "valve[0].aera=1mm^2:2mm^2"], "--vary valve[0].aera=1mm^2:2mm^2: valve[0].aera: unknown key; "
-                                             "did you mean 'area'?"),
-    (["--vary", "valve[0].area=1bar:2bar"], "expected an area"),
-    (["--vary", "chamber[middle].volume=1L:2L"], "no [[chamber]] named 'middle'"),
-    (["--vary", "valve[0].area=1mm^2:2mm^2", "--speed", "0"], "--speed = 0 km/h"),
-    (["--vary", "valve[0].area=1mm^2:2mm^2", "--objective", "comfort", "--objective", "judr"],
-     "did you mean 'judder'"),
-    (["--vary", "valve[0].area=1mm^2:2mm^2", "--population", "1"], "--population = 1"),
-])
+@pytest.mark.parametrize(
+    "args,match",
+    [
+        (
+            ["--vary", "valve[0].aera=1mm^2:2mm^2"],
+            "--vary valve[0].aera=1mm^2:2mm^2: valve[0].aera: unknown key; did you mean 'area'?",
+        ),
+        (["--vary", "valve[0].area=1bar:2bar"], "expected an area"),
+        (["--vary", "chamber[middle].volume=1L:2L"], "no [[chamber]] named 'middle'"),
+        (["--vary", "valve[0].area=1mm^2:2mm^2", "--speed", "0"], "--speed = 0 km/h"),
+        (
+            ["--vary", "valve[0].area=1mm^2:2mm^2", "--objective", "comfort", "--objective", "judr"],
+            "did you mean 'judder'",
+        ),
+        (["--vary", "valve[0].area=1mm^2:2mm^2", "--population", "1"], "--population = 1"),
+    ],
+)
 def test_cli_bad_input(vehicle_cli, road_file, tmp_path, args, match):
     out = tmp_path / "out"
     full = ["--road", road_file, "--speed", "50", "--out", out] + args
@@ -140,7 +179,7 @@ def test_cli_bad_road_and_body(vehicle_cli, tmp_path):
     r = vehicle_cli(EXAMPLE, "--vary", "valve[0].area=1mm^2:2mm^2", "--road", bad, "--speed", "50", "--out", out)
     assert r.exit_code == 2 and "bad.csv: row 2" in r.stderr and not out.exists()
     weak = tmp_path / "weak.toml"
-    weak.write_text(EXAMPLE.read_text().replace('[initial]\n', '[initial]\npressure = "1.5 bar"\n'))
+    weak.write_text(EXAMPLE.read_text().replace("[initial]\n", '[initial]\npressure = "1.5 bar"\n'))
     good = tmp_path / "road.csv"
     write_road(iso8608("A", 10.0, seed=1), good)
     r = vehicle_cli(weak, "--vary", "valve[0].area=1mm^2:2mm^2", "--road", good, "--speed", "50", "--out", out)
@@ -151,8 +190,14 @@ def test_judder_counts_stalled_points_below_the_residual_tolerance():
     import pandas as pd
 
     from airspring.vehicle.optimize import JUDDER_RESIDUAL_TOL, OBJECTIVES, _judder_usable
-    t = pd.DataFrame({"wheel_load_ratio": [0.01, 0.05, 0.9], "converged": [True, False, False],
-                      "residual": [5e-8, 0.5 * JUDDER_RESIDUAL_TOL, 2e-3]})
+
+    t = pd.DataFrame(
+        {
+            "wheel_load_ratio": [0.01, 0.05, 0.9],
+            "converged": [True, False, False],
+            "residual": [5e-8, 0.5 * JUDDER_RESIDUAL_TOL, 2e-3],
+        }
+    )
     assert _judder_usable(t).tolist() == [True, True, False]
     # the largest wheel-load ratio among the usable points (the 2e-3 point is left out)
     assert OBJECTIVES["judder"].value(None, t) == 0.05
@@ -161,6 +206,7 @@ def test_judder_counts_stalled_points_below_the_residual_tolerance():
 def test_judder_response_is_refined_at_its_peak():
     from airspring.vehicle import load_quarter_car
     from airspring.vehicle.optimize import _judder_response, _judder_usable
+
     t = _judder_response(load_quarter_car(EXAMPLE), 3e-4, np.geomspace(5.0, 30.0, 11))
     assert len(t) == 11 + 2 + 2
     f = t["frequency_hz"].to_numpy()

@@ -1,5 +1,6 @@
 """The project's metadata has one source: the version is ``airspring.__version__``, which the packaging metadata
 reads, ``airspring --version`` prints, and the changelog and the citation file name."""
+
 import re
 import tomllib
 from pathlib import Path

@@ -1,4 +1,5 @@
 """Measured records: reading (io.records), per-cycle characteristics (analysis.records), sweep plot."""
+
 from pathlib import Path
 
 import numpy as np
@@ -17,15 +18,19 @@ from airspring.physics.elements import Jenkins, Masing, Maxwell, Spring, jenkins
 from airspring.plotting_records import plot_record_sweep
 from helpers_models import reference
 
-DATA = Path(__file__).resolve().parent / "data"   # synthetic (tests/data/README.md)
+DATA = Path(__file__).resolve().parent / "data"  # synthetic (tests/data/README.md)
 RIG = sorted((DATA / "rig").glob("*.csv"))
 #: a known bellows (the generating one of tests/data/truth.toml): spring + Masing + Maxwell
-KNOWN_BELLOWS = [Spring(8e3), Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
-                 Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0))]
+KNOWN_BELLOWS = [
+    Spring(8e3),
+    Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
+    Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0)),
+]
 
 
-def harmonic_record(amplitude=1e-3, frequency=2.0, samples_per_cycle=200, cycles=3, k=50e3, d=0.0,
-                    jenkins=None, t0=0.0):
+def harmonic_record(
+    amplitude=1e-3, frequency=2.0, samples_per_cycle=200, cycles=3, k=50e3, d=0.0, jenkins=None, t0=0.0
+):
     """F = k z + d zdot (+ a Jenkins element (kj, Fs), primed by one cycle) along z = a sin(w t)."""
     w = 2 * np.pi * frequency
     n = int(round(samples_per_cycle * cycles))
@@ -56,6 +61,7 @@ def write_csv(path, t, z_mm, f, header="# test record"):
 
 # --- closed forms ------------------------------------------------------------------------------
 
+
 def test_spring_damper_loop_matches_closed_forms():
     a, f, k, d = 1e-3, 2.0, 50e3, 2e3
     w = 2 * np.pi * f
@@ -65,7 +71,7 @@ def test_spring_damper_loop_matches_closed_forms():
     assert res.frequency == pytest.approx(f, rel=1e-6)
     assert s["cycles"] == 3 and not s["drift"] and not res.resampled
     assert np.all(np.abs(res.cdyn / np.hypot(k, d * w) - 1) < 5e-3)
-    assert np.all(np.abs(res.wd / (np.pi * d * w * a ** 2) - 1) < 5e-3)
+    assert np.all(np.abs(res.wd / (np.pi * d * w * a**2) - 1) < 5e-3)
     assert s["loss_angle_deg"] == pytest.approx(np.rad2deg(np.arctan2(d * w, k)), rel=5e-3)
 
 
@@ -85,7 +91,7 @@ def test_spring_jenkins_damper_loop_matches_closed_forms(samples_per_cycle):
     d = 1e3  # with a damper too: W_d is additive
     rec = harmonic_record(a, f, samples_per_cycle, 3, k=k, d=d, jenkins=(kj, fs))
     wd = analyze_record(rec).wd
-    assert np.all(np.abs(wd / (jenkins_dissipation(a, kj, fs) + np.pi * d * 2 * np.pi * f * a ** 2) - 1) < 5e-3)
+    assert np.all(np.abs(wd / (jenkins_dissipation(a, kj, fs) + np.pi * d * 2 * np.pi * f * a**2) - 1) < 5e-3)
 
 
 def test_drift_flag_and_tables():
@@ -127,8 +133,13 @@ def _noisy_records(rng, z, force, f, count=100):
     n = len(z)
     t = np.arange(3 * n) / (n * f)
     for _ in range(count):
-        yield analyze_record(Record(t, np.tile(z, 3) + 2e-6 * rng.standard_normal(3 * n),
-                                    np.tile(force, 3) + 2.0 * rng.standard_normal(3 * n)))
+        yield analyze_record(
+            Record(
+                t,
+                np.tile(z, 3) + 2e-6 * rng.standard_normal(3 * n),
+                np.tile(force, 3) + 2.0 * rng.standard_normal(3 * n),
+            )
+        )
 
 
 def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitude_loops):
@@ -168,8 +179,10 @@ def test_small_amplitude_cdyn_is_unbiased_and_its_interval_covers(small_amplitud
 
 #: bellows whose loops have friction corners at 0.3 mm: a stiff Jenkins element (slips after 15 um of its
 #: 300 um stroke) and a Masing element with a stiff first branch; 25-50 N force amplitude at 0.1-1 Hz
-CORNER_BELLOWS = {"jenkins": [Spring(8e3), Jenkins(1e6, 15.0)],
-                  "masing": [Spring(8e3), Masing((1e6, 2e5, 6e4), (10.0, 15.0, 10.0))]}
+CORNER_BELLOWS = {
+    "jenkins": [Spring(8e3), Jenkins(1e6, 15.0)],
+    "masing": [Spring(8e3), Masing((1e6, 2e5, 6e4), (10.0, 15.0, 10.0))],
+}
 
 
 @pytest.fixture(scope="module")
@@ -241,10 +254,11 @@ def test_cdyn_of_a_friction_corner_matches_closed_form():
         # measured -0.03 %: the quadratic's model error within the window (the stick lasts 25 of 200 samples)
         assert res.cdyn_record / (k + fs / a) == pytest.approx(1.0, abs=1e-3)
         plain = loop_model_cdyn(res.cycle_force, res.amplitude, res.force_noise)[0]
-        assert plain / (k + fs / a) - 1 > 0.01      # measured +1.4 and +1.8 %
+        assert plain / (k + fs / a) - 1 > 0.01  # measured +1.4 and +1.8 %
 
 
 # --- the bundled synthetic rig records (tests/data) ----------------------------------------------------------
+
 
 @pytest.mark.parametrize("path", RIG, ids=lambda p: p.name)
 def test_rig_records_recognized(path):
@@ -282,6 +296,7 @@ def test_read_dma_si_units():
 
 
 # --- bad records -------------------------------------------------------------------------------
+
 
 def _good(n=100):
     t = np.arange(n) * 0.01
@@ -347,6 +362,7 @@ def test_docstring_examples_run():
 
     import airspring.analysis.records as records
     import airspring.identification.dma as dma
+
     for module in (records, dma):
         result = doctest.testmod(module)
         assert result.failed == 0 and result.attempted > 0, module.__name__

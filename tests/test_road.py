@@ -1,4 +1,5 @@
 """Road profiles: ISO 8608 spectra, sine and bump closed forms, road files."""
+
 import numpy as np
 import pytest
 from scipy.signal import coherence, csd, welch
@@ -22,8 +23,8 @@ from airspring.vehicle.road import (
 def test_iso8608_class_values():
     # ISO 8608 Table 3: A 16e-6 m^3 at n0 = 0.1 cycles/m, x4 per class to H
     assert ISO8608_CLASSES["A"] == 16e-6 and ISO8608_CLASSES["D"] == pytest.approx(1024e-6)
-    assert ISO8608_CLASSES["H"] == pytest.approx(16e-6 * 4 ** 7)
-    assert iso8608_psd("B", 0.2) == pytest.approx(64e-6 / 4)      # waviness 2: (n/n0)^-2
+    assert ISO8608_CLASSES["H"] == pytest.approx(16e-6 * 4**7)
+    assert iso8608_psd("B", 0.2) == pytest.approx(64e-6 / 4)  # waviness 2: (n/n0)^-2
 
 
 def test_iso8608_welch_psd_within_10_percent_in_every_octave_band():
@@ -128,25 +129,32 @@ def test_road_file_round_trip(tmp_path):
 
 def test_measured_road_with_comments_and_offset(tmp_path):
     p = tmp_path / "measured.csv"
-    p.write_text("# laser profilometer, synthetic\nheight_mm,distance_m,quality\n"
-                 "1.0,10.0,1\n2.0,10.5,1\n-1.0,11.0,1\n0.5,11.5,1\n")
+    p.write_text(
+        "# laser profilometer, synthetic\nheight_mm,distance_m,quality\n"
+        "1.0,10.0,1\n2.0,10.5,1\n-1.0,11.0,1\n0.5,11.5,1\n"
+    )
     road = read_road(p)
-    assert road.length == pytest.approx(1.5)          # shifted to start at 0
+    assert road.length == pytest.approx(1.5)  # shifted to start at 0
     assert road.height(0.5) == pytest.approx(0.002)
 
 
-@pytest.mark.parametrize("text,match", [
-    ("distance_m,height\n0,1\n1,2\n2,3\n3,4\n", r"bad\.csv: missing column\(s\) height_mm"),
-    ("distance_m,height_mm\n0,1\n1,nan\n2,3\n3,4\n", r"bad\.csv: row 2 .*height_mm = 'nan' is not a finite"),
-    ("distance_m,height_mm\n0,1\n1,2\n1,3\n3,4\n", r"bad\.csv: distance_m not strictly increasing at row 3"),
-    ("distance_m,height_mm\n0,1\n1,2\n", r"bad\.csv: 2 data row\(s\); at least 4"),
-    # two tracks: both columns needed, not beside height_mm; the row checks as for one track
-    ("distance_m,left_mm\n0,1\n1,2\n2,3\n3,4\n", r"bad\.csv: missing column\(s\) right_mm"),
-    ("distance_m,height_mm,left_mm,right_mm\n0,1,1,1\n1,2,2,2\n2,3,3,3\n3,4,4,4\n",
-     r"bad\.csv: both height_mm and left_mm, right_mm"),
-    ("distance_m,left_mm,right_mm\n0,1,1\n1,2,nan\n2,3,3\n3,4,4\n", r"bad\.csv: row 2 .*right_mm = 'nan'"),
-    ("distance_m,left_mm,right_mm\n0,1,1\n1,2,2\n1,3,3\n3,4,4\n", r"distance_m not strictly increasing at row 3"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("distance_m,height\n0,1\n1,2\n2,3\n3,4\n", r"bad\.csv: missing column\(s\) height_mm"),
+        ("distance_m,height_mm\n0,1\n1,nan\n2,3\n3,4\n", r"bad\.csv: row 2 .*height_mm = 'nan' is not a finite"),
+        ("distance_m,height_mm\n0,1\n1,2\n1,3\n3,4\n", r"bad\.csv: distance_m not strictly increasing at row 3"),
+        ("distance_m,height_mm\n0,1\n1,2\n", r"bad\.csv: 2 data row\(s\); at least 4"),
+        # two tracks: both columns needed, not beside height_mm; the row checks as for one track
+        ("distance_m,left_mm\n0,1\n1,2\n2,3\n3,4\n", r"bad\.csv: missing column\(s\) right_mm"),
+        (
+            "distance_m,height_mm,left_mm,right_mm\n0,1,1,1\n1,2,2,2\n2,3,3,3\n3,4,4,4\n",
+            r"bad\.csv: both height_mm and left_mm, right_mm",
+        ),
+        ("distance_m,left_mm,right_mm\n0,1,1\n1,2,nan\n2,3,3\n3,4,4\n", r"bad\.csv: row 2 .*right_mm = 'nan'"),
+        ("distance_m,left_mm,right_mm\n0,1,1\n1,2,2\n1,3,3\n3,4,4\n", r"distance_m not strictly increasing at row 3"),
+    ],
+)
 def test_bad_road_files(tmp_path, text, match):
     p = tmp_path / "bad.csv"
     p.write_text(text)
@@ -165,13 +173,18 @@ def test_binary_road_file(tmp_path):
 
 # -- roads of two tracks ------------------------------------------------------------------------------
 
+
 def test_one_track_road_unchanged_by_the_two_track_option():
     # the one-track synthesis before two tracks existed gave these heights [m] for class C, 200 m, seed 1
     # (the same draws and the same FFT: equal to the last bit)
     road = iso8608("C", 200.0, seed=1)
     assert road.elevation[[0, 1, 1000, 2500, 4000]].tolist() == [
-        -0.0062259945801918385, -0.006291847571253967, -0.0005792920730181598, 0.00021457272421344941,
-        -0.004953257269653645]
+        -0.0062259945801918385,
+        -0.006291847571253967,
+        -0.0005792920730181598,
+        0.00021457272421344941,
+        -0.004953257269653645,
+    ]
     assert road.n_tracks == 1 and road.track_width is None and road.elevation.shape == (4001,)
     assert isinstance(road.excitation(10.0), Sampled)
     assert list(road.to_pandas().columns) == ["distance_m", "height_mm"]
@@ -185,10 +198,11 @@ def test_isotropic_coherence_is_the_kamash_robson_integral():
     # independent formulation: rho(n) = int (n^2+m^2)^(-3/2) cos(2 pi m B) dm / int (n^2+m^2)^(-3/2) dm, the
     # cross-spectrum of two tracks B apart on an isotropic surface whose track PSD is ~ n^-2, by quadrature
     from scipy.integrate import quad
+
     B = 1.6
     for n in (0.005, 0.03, 0.1, 0.2, 0.5):
         num = quad(lambda m, n=n: (n * n + m * m) ** -1.5, 0, np.inf, weight="cos", wvar=2 * np.pi * B)[0]
-        den = quad(lambda m, n=n: (n * n + m * m) ** -1.5, 0, np.inf)[0]       # = 1/n^2
+        den = quad(lambda m, n=n: (n * n + m * m) ** -1.5, 0, np.inf)[0]  # = 1/n^2
         assert isotropic_coherence(n, B) == pytest.approx(num / den, rel=1e-7, abs=1e-10), n
     # limits: 1 at n -> 0 (beta K1(beta) -> 1), and a function of n B only
     assert isotropic_coherence(0.0, B) == 1.0 and isotropic_coherence(1e-9, B) == pytest.approx(1.0, abs=1e-15)
@@ -207,8 +221,8 @@ def test_two_track_synthesis_shares_rho_of_every_left_line():
     rho = isotropic_coherence(n, B)
     big = np.abs(left) > 1e-6 * np.abs(left).max()
     assert big.sum() > 1000
-    assert np.allclose(np.abs(right - rho * left)[big], (np.sqrt(1 - rho ** 2) * np.abs(left))[big], rtol=1e-8)
-    assert np.all(np.abs(right[~big]) < 1e-6 * np.abs(left).max())     # outside the band: nothing in either
+    assert np.allclose(np.abs(right - rho * left)[big], (np.sqrt(1 - rho**2) * np.abs(left))[big], rtol=1e-8)
+    assert np.all(np.abs(right[~big]) < 1e-6 * np.abs(left).max())  # outside the band: nothing in either
 
 
 @pytest.fixture(scope="module")
@@ -288,11 +302,12 @@ def test_two_track_road_file_round_trip(tmp_path):
     road = iso8608("C", 30.0, step=0.1, seed=2, tracks=2)
     p = tmp_path / "road2.csv"
     write_road(road, p)
-    assert p.read_text().startswith("# ISO 8608 class C, seed 2, two tracks 1.6 m apart (isotropic)\n"
-                                    "distance_m,left_mm,right_mm\n")
+    assert p.read_text().startswith(
+        "# ISO 8608 class C, seed 2, two tracks 1.6 m apart (isotropic)\ndistance_m,left_mm,right_mm\n"
+    )
     back = read_road(p)
     # 9 significant digits in the file
-    assert back.n_tracks == 2 and back.track_width is None        # the width is not in the file
+    assert back.n_tracks == 2 and back.track_width is None  # the width is not in the file
     assert np.allclose(back.distance, road.distance, rtol=1e-8, atol=1e-12)
     assert np.allclose(back.elevation, road.elevation, rtol=1e-8, atol=1e-14)
     assert list(back.to_pandas().columns) == ["distance_m", "left_mm", "right_mm"]
@@ -306,6 +321,7 @@ def test_two_track_road_file_gap_check(tmp_path):
         p = tmp_path / name
         p.write_text("distance_m,left_mm,right_mm\n" + "".join(f"{v:.6f},1,2\n" for v in x))
         return p
+
     assert read_road(write("ok.csv", MAX_GAP_STEPS)).n_tracks == 2
     with pytest.raises(RecordError, match=r"bad\.csv: a gap of"):
         read_road(write("bad.csv", MAX_GAP_STEPS + 1))

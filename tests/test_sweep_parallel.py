@@ -12,6 +12,7 @@ different guess and converge to a different point inside the shooting tolerance
 at 2 mm, asserted within 1e-5 (the slow thermal mode has a multiplier close to 1, which amplifies
 the state residual into the characteristics by up to ~1/(1 - mu)).
 """
+
 from __future__ import annotations
 
 from concurrent.futures import Executor, Future
@@ -27,15 +28,15 @@ distributed = pytest.importorskip("distributed")
 
 #: deliberately unsorted: the table must come back in this order
 FREQS = [3.0, 0.05, 20.0, 0.5, 100.0, 1.0, 0.2, 8.0]
-AMPS4 = [1e-3, 3e-3, 1.5e-3, 2e-3]       # 4 amplitudes: the same chains for 1 and 2 workers
+AMPS4 = [1e-3, 3e-3, 1.5e-3, 2e-3]  # 4 amplitudes: the same chains for 1 and 2 workers
 VALUES = ("cdyn_n_per_mm", "wd_j", "loss_angle_deg")
 
 
 @pytest.fixture(scope="module")
 def client():
     from distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1, host="127.0.0.1",
-                           dashboard_address=None)
+
+    cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1, host="127.0.0.1", dashboard_address=None)
     c = Client(cluster)
     try:
         yield c
@@ -88,9 +89,11 @@ def test_parameter_study_keeps_the_good_set_when_one_cannot_be_integrated(model,
     # set 1 cannot be integrated: 5 steps are not enough for one period (IntegrationError per point)
     bad = model.replace(solver=SolverOptions(max_steps=5))
     amps = [1e-3]
-    tables = [sweep(None, amps, FREQS, models=[model, bad], workers=1, progress=False).table,
-              sweep(None, amps, FREQS, models=[model, bad], workers=2, progress=False).table,
-              sweep(None, amps, FREQS, models=[model, bad], executor=client.get_executor(), progress=False).table]
+    tables = [
+        sweep(None, amps, FREQS, models=[model, bad], workers=1, progress=False).table,
+        sweep(None, amps, FREQS, models=[model, bad], workers=2, progress=False).table,
+        sweep(None, amps, FREQS, models=[model, bad], executor=client.get_executor(), progress=False).table,
+    ]
     for t in tables:
         _check_order(t, 2, amps, FREQS)
         good, failed = t[t["set"] == 0], t[t["set"] == 1]
@@ -135,25 +138,27 @@ def test_figure6_sweep_of_the_bundled_example_converges_everywhere(reference_con
     # required: "converges on every point of a 0.01-100 Hz sweep of each bundled configuration,
     # including self-heating" (h = 20 W/(m^2 K), up to ~3 K warmer at 3 mm and 10 Hz)
     from airspring.io.config import load_config
+
     model = load_config(reference_config_path)
     r = sweep(model, [1e-3, 2e-3, 3e-3], np.logspace(-2, 2, 41), workers=2, progress=False)
     t = r.table
     assert len(t) == 123 and t["converged"].all() and t["error"].isna().all()
     assert (t["residual"] <= model.solver.shooting_tol).all()
-    assert (t.filter(like="t_mean_").max(axis=1) > 293.15 + 1.0).any()   # self-heating is in it
+    assert (t.filter(like="t_mean_").max(axis=1) > 293.15 + 1.0).any()  # self-heating is in it
 
 
 def test_valve_area_sweep_figure_6b(reference_config_path, tmp_path):
     # Figure 6b: the W_d maximum moves with the valve area (f0 ∝ A_b, eq. (22)) and keeps its height (eq. (20))
     from airspring.analysis.sweep import valve_area_sweep
     from airspring.io.config import load_config
+
     model = load_config(reference_config_path)
     freqs = np.logspace(-1, 1.5, 11)
     r = valve_area_sweep(model, [2e-6, 4e-6, 8e-6], 2e-3, freqs, workers=1, progress=False)
     t = r.table
     assert list(t["valve_area_mm2"].unique()) == [2.0, 4.0, 8.0] and t["converged"].all()
     peak = t.loc[t.groupby("valve_area_mm2")["wd_j"].idxmax()]
-    assert list(peak["frequency_hz"]) == sorted(peak["frequency_hz"])          # larger valve: higher f0
-    assert np.ptp(peak["wd_j"]) / peak["wd_j"].mean() < 0.1                    # the coarse grid's peaks
+    assert list(peak["frequency_hz"]) == sorted(peak["frequency_hz"])  # larger valve: higher f0
+    assert np.ptp(peak["wd_j"]) / peak["wd_j"].mean() < 0.1  # the coarse grid's peaks
     r.plot(tmp_path / "fig6b.png")
     assert (tmp_path / "fig6b.png").stat().st_size > 10_000

@@ -8,6 +8,7 @@ step across such a kink has a local error of low order that its embedded estimat
 tests integrate one period from the periodic state of a tight solve (rtol 1e-12) at the default
 rtol 1e-8 and compare the end state and the gas work with the tight period.
 """
+
 import dataclasses
 
 import numpy as np
@@ -31,8 +32,19 @@ def _period_errors(model, amplitude, frequency):
     y0[:nd], y0[nd:] = x, 0.0
 
     def period(rtol, switches):
-        return advance(P, np.zeros(P.nj + 1), y0, 0.0, T, rtol, rtol / 100 * sc, T / 50, T / 4, exc.stops(0.0, T),
-                       switches=switches)[0]
+        return advance(
+            P,
+            np.zeros(P.nj + 1),
+            y0,
+            0.0,
+            T,
+            rtol,
+            rtol / 100 * sc,
+            T / 50,
+            T / 4,
+            exc.stops(0.0, T),
+            switches=switches,
+        )[0]
 
     ref = period(1e-12, True)
     out = {}
@@ -47,15 +59,16 @@ def test_laminar_boundary_is_landed_on():
     # measured W_gas 7.7e-9 and states 6.5e-11 with the landing, 9.0e-6 and 6.0e-7 across the kinks
     err = _period_errors(reference(), 2e-3, 3.981071705534973)
     assert err[True][0] < 5e-8 and err[True][1] < 1e-9
-    assert err[False][0] > 1e-6            # what the landing removes (the test can tell the two apart)
+    assert err[False][0] > 1e-6  # what the landing removes (the test can tell the two apart)
 
 
 @pytest.mark.parametrize("resilience, frequency", [(1e-9, 5.0), (3e-10, 2.0)])
 def test_pressure_limiting_kinks_are_landed_on(resilience, frequency):
     # a pressure-limiting valve opening at 5 kPa and fully open 4 kPa or 13 kPa later: measured state errors
     # 2.0e-10 and 3.7e-11 with the landing (2.8e-8 and 9.9e-10 across the kinks)
-    plv = PressureLimitingValve(between=("upper", "lower"), opening_pressure=5e3, area_resilience=resilience,
-                                max_area=4e-6, leak_area=2e-7)
+    plv = PressureLimitingValve(
+        between=("upper", "lower"), opening_pressure=5e3, area_resilience=resilience, max_area=4e-6, leak_area=2e-7
+    )
     err = _period_errors(reference(valve=plv), 2e-3, frequency)
     assert err[True][1] < 3e-9
     assert err[True][1] < 0.3 * err[False][1]
@@ -74,8 +87,12 @@ def test_a_friction_car_lands_on_the_turning_points_of_the_stroke(monkeypatch):
     from airspring.vehicle import QuarterCar, ride
     from test_vehicle_ride import HarmonicRoad
 
-    car = QuarterCar.levelled(reference(elements=[Jenkins(2e5, 40.0), Maxwell((3e4,), (0.005,)), Spring(2e3)]),
-                              body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5)
+    car = QuarterCar.levelled(
+        reference(elements=[Jenkins(2e5, 40.0), Maxwell((3e4,), (0.005,)), Spring(2e3)]),
+        body_mass=600.0,
+        wheel_mass=55.0,
+        tire_stiffness=2.8e5,
+    )
     road, t = HarmonicRoad(1e-3, 6.0, 3.0), np.linspace(0.0, 3.0, 3001)
 
     def body_error():
@@ -123,13 +140,48 @@ def test_a_slip_onset_is_predicted_where_it_is():
         return gtmp[k0 + 1]
 
     exact = brentq(slip, 0.0, h, xtol=1e-15) / h
-    assert exact == pytest.approx(np.arcsin(0.1) / (2 * np.pi * 3.0) / h, rel=1e-12)   # z = 2 mm sin(wt) = 0.2 mm
-    theta = _predicted_switch(P, hist, 0.0, h, y, f0, z, np.zeros((n, n)), P.layout["n_dynamic"], np.zeros((3, n)),
-                              g0, gfloor, np.empty(nsw), gtmp, np.empty(n), k0)
+    assert exact == pytest.approx(np.arcsin(0.1) / (2 * np.pi * 3.0) / h, rel=1e-12)  # z = 2 mm sin(wt) = 0.2 mm
+    theta = _predicted_switch(
+        P,
+        hist,
+        0.0,
+        h,
+        y,
+        f0,
+        z,
+        np.zeros((n, n)),
+        P.layout["n_dynamic"],
+        np.zeros((3, n)),
+        g0,
+        gfloor,
+        np.empty(nsw),
+        gtmp,
+        np.empty(n),
+        k0,
+    )
     assert theta == pytest.approx(exact, abs=1e-6)
     # a step that ends before the onset has nothing predicted
-    assert _predicted_switch(P, hist, 0.0, 0.9 * exact * h, y, f0, z, np.zeros((n, n)), P.layout["n_dynamic"],
-                             np.zeros((3, n)), g0, gfloor, np.empty(nsw), gtmp, np.empty(n), k0) == 1.0
+    assert (
+        _predicted_switch(
+            P,
+            hist,
+            0.0,
+            0.9 * exact * h,
+            y,
+            f0,
+            z,
+            np.zeros((n, n)),
+            P.layout["n_dynamic"],
+            np.zeros((3, n)),
+            g0,
+            gfloor,
+            np.empty(nsw),
+            gtmp,
+            np.empty(n),
+            k0,
+        )
+        == 1.0
+    )
 
 
 def test_a_ride_with_friction_costs_about_what_it_costs_without():

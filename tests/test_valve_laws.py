@@ -1,4 +1,5 @@
 """The valve laws against closed forms (docs/model.md, section 4; paper eqs. (14)-(16), (23))."""
+
 import math
 
 import pytest

@@ -7,6 +7,7 @@ the function is second order and L-stable, the accumulated monodromy matrix conv
 central-difference Jacobian of tightly integrated periods as the steps shrink, and it conserves the
 total mass exactly as the flow does.
 """
+
 import numpy as np
 import pytest
 
@@ -39,13 +40,14 @@ def test_one_step_is_the_sdirk2_stability_function_of_hj():
 def test_the_step_is_second_order_and_l_stable():
     def r(z):
         return _r_closed_form(np.array([[z]]))[0, 0]
+
     # local error C z^3: halving z divides it by 8 (to 2 %)
     e1, e2 = abs(r(-0.02) - np.exp(-0.02)), abs(r(-0.01) - np.exp(-0.01))
     assert e1 / e2 == pytest.approx(8.0, rel=0.02)
     # a lightly damped mode (z = i omega h) keeps its amplitude to O((omega h)^4): 1 - |R| = 0.0037 y^4
     y = 0.035
     lam = np.linalg.eigvals(_r_closed_form(np.array([[0.0, y], [-y, 0.0]])))
-    assert 1 - np.abs(lam).max() == pytest.approx(0.0037 * y ** 4, rel=0.05)
+    assert 1 - np.abs(lam).max() == pytest.approx(0.0037 * y**4, rel=0.05)
     # a stiff mode (the laminar region of a valve) is damped, not reflected as by the trapezoidal rule
     assert abs(r(-1e8)) < 1e-7
 
@@ -114,6 +116,7 @@ def test_floquet_multipliers_in_the_linear_limit_are_exp_of_the_eigenvalues_time
     from airspring.numerics.kernels import jacobian_signs, system_jacobian, system_rhs
     from airspring.numerics.shooting import floquet_multipliers, periodic_steady_state
     from airspring.vehicle.dynamics import _Origin
+
     car = load_quarter_car(__import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "quarter_car.toml")
     a, f = 1e-5, 5.0
     exc = Harmonic(a, f)
@@ -125,8 +128,17 @@ def test_floquet_multipliers_in_the_linear_limit_are_exp_of_the_eigenvalues_time
     hist = np.zeros(P.nj + 1)
     hist[P.nj] = z
     T = exc.period
-    sh = periodic_steady_state(P, hist, y_rest, T, exc.stops(0.0, T), sc, opts, np.arange(64) * T / 64,
-                               origin=_Origin(z, P.layout["mechanics"].start))
+    sh = periodic_steady_state(
+        P,
+        hist,
+        y_rest,
+        T,
+        exc.stops(0.0, T),
+        sc,
+        opts,
+        np.arange(64) * T / 64,
+        origin=_Origin(z, P.layout["mechanics"].start),
+    )
     assert sh.converged
     mu = floquet_multipliers(sh.jacobian, P.n)
     n, nd = len(y_rest), P.layout["n_dynamic"]
@@ -138,4 +150,4 @@ def test_floquet_multipliers_in_the_linear_limit_are_exp_of_the_eigenvalues_time
     lam = lam[np.argsort(np.abs(lam))][1:]
     assert len(mu) == nd - 1
     np.testing.assert_allclose(np.sort(np.abs(mu)), np.sort(np.abs(np.exp(lam * T))), rtol=0, atol=5e-3)
-    assert np.abs(mu).max() < 1          # stable: the car settles into it
+    assert np.abs(mu).max() < 1  # stable: the car settles into it

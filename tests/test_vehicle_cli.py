@@ -1,4 +1,5 @@
 """``airspring vehicle response`` and ``airspring vehicle ride``: outputs and clean user errors (exit 2, no output)."""
+
 import json
 from pathlib import Path
 
@@ -14,11 +15,14 @@ CAR = ROOT / "examples" / "quarter_car.toml"
 def road_csv(tmp_path):
     """A synthetic road: two 1 - cos bumps (5 and 3 mm) over 30 m, with a comment header."""
     x = np.arange(0.0, 30.0, 0.05)
-    h = (2.5 * (1 - np.cos(2 * np.pi * np.clip((x - 5) / 0.8, 0, 1)))
-         + 1.5 * (1 - np.cos(2 * np.pi * np.clip((x - 15) / 0.4, 0, 1))))
+    h = 2.5 * (1 - np.cos(2 * np.pi * np.clip((x - 5) / 0.8, 0, 1))) + 1.5 * (
+        1 - np.cos(2 * np.pi * np.clip((x - 15) / 0.4, 0, 1))
+    )
     p = tmp_path / "road.csv"
-    p.write_text("# synthetic road (tests/test_vehicle_cli.py)\ndistance_m,height_mm\n"
-                 + "".join(f"{a:.3f},{b:.5f}\n" for a, b in zip(x, h)))
+    p.write_text(
+        "# synthetic road (tests/test_vehicle_cli.py)\ndistance_m,height_mm\n"
+        + "".join(f"{a:.3f},{b:.5f}\n" for a, b in zip(x, h))
+    )
     return p
 
 
@@ -27,34 +31,70 @@ def test_ride_writes_the_time_series_and_the_summary(cli, road_csv, tmp_path):
     r = cli("vehicle", "ride", CAR, "--road", road_csv, "--speed", "40", "--out", out)
     assert r.exit_code == 0, r.stderr
     df = pd.read_csv(out / "ride.csv")
-    assert list(df.columns) == ["time_s", "road_mm", "body_mm", "wheel_mm", "stroke_mm", "body_accel_m_s2",
-                                "wheel_load_n", "tire_contact"]
+    assert list(df.columns) == [
+        "time_s",
+        "road_mm",
+        "body_mm",
+        "wheel_mm",
+        "stroke_mm",
+        "body_accel_m_s2",
+        "wheel_load_n",
+        "tire_contact",
+    ]
     # the duration is the road length over the speed (29.95 m at 40 km/h); 1 kHz output
     assert df["time_s"].iloc[-1] == pytest.approx(29.95 / (40 / 3.6), abs=1e-3)
     assert df["road_mm"].max() == pytest.approx(5.0, rel=1e-3)
     s = json.loads((out / "summary.json").read_text())
-    for key in ("body_accel_rms_m_s2", "body_accel_wk_rms_m_s2", "wheel_load_ratio_rms", "stroke_rms_mm",
-                "lift_off_fraction"):
+    for key in (
+        "body_accel_rms_m_s2",
+        "body_accel_wk_rms_m_s2",
+        "wheel_load_ratio_rms",
+        "stroke_rms_mm",
+        "lift_off_fraction",
+    ):
         assert np.isfinite(s[key])
     # the summary's numbers are those of the table (std of the tire force over the static load)
-    assert s["wheel_load_ratio_rms"] == pytest.approx(df["wheel_load_n"].std(ddof=0) / s["static_wheel_load_n"],
-                                                      rel=1e-6)
+    assert s["wheel_load_ratio_rms"] == pytest.approx(
+        df["wheel_load_n"].std(ddof=0) / s["static_wheel_load_n"], rel=1e-6
+    )
     assert abs(s["energy_residual_rel"]) < 1e-5
     assert (out / "ride_psd.png").stat().st_size > 0
 
 
 def test_response_writes_the_table_and_plot(cli, tmp_path):
     out = tmp_path / "resp"
-    r = cli("vehicle", "response", CAR, "--amplitude", "0.5", "--frequency", "1", "--frequency", "12",
-            "--workers", "1", "--out", out)
+    r = cli(
+        "vehicle",
+        "response",
+        CAR,
+        "--amplitude",
+        "0.5",
+        "--frequency",
+        "1",
+        "--frequency",
+        "12",
+        "--workers",
+        "1",
+        "--out",
+        out,
+    )
     assert r.exit_code == 0, r.stderr
     df = pd.read_csv(out / "response.csv")
-    assert list(df.columns[:8]) == ["road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gain", "stroke_gain",
-                                    "wheel_load_ratio", "body_accel_m_s2", "converged"]
+    assert list(df.columns[:8]) == [
+        "road_amplitude_mm",
+        "frequency_hz",
+        "body_gain",
+        "wheel_gain",
+        "stroke_gain",
+        "wheel_load_ratio",
+        "body_accel_m_s2",
+        "converged",
+    ]
     assert df["converged"].all() and list(df["frequency_hz"]) == [1.0, 12.0]
     # body acceleration = (2 pi f)^2 x body amplitude for the first harmonic
-    np.testing.assert_allclose(df["body_accel_m_s2"], (2 * np.pi * df["frequency_hz"]) ** 2 * df["body_gain"] * 0.5e-3,
-                               rtol=1e-3)
+    np.testing.assert_allclose(
+        df["body_accel_m_s2"], (2 * np.pi * df["frequency_hz"]) ** 2 * df["body_gain"] * 0.5e-3, rtol=1e-3
+    )
     assert (out / "response.png").stat().st_size > 0
 
 
@@ -90,8 +130,10 @@ def test_ride_rejects_a_missing_road_file(cli, tmp_path):
 
 
 def _weak(tmp_path):
-    text = CAR.read_text().replace('temperature = "20 degC"      # no pressure: levelled on the body',
-                                   'temperature = "20 degC"\npressure = "1.2 bar"')
+    text = CAR.read_text().replace(
+        'temperature = "20 degC"      # no pressure: levelled on the body',
+        'temperature = "20 degC"\npressure = "1.2 bar"',
+    )
     p = tmp_path / "weak.toml"
     p.write_text(text)
     return p
@@ -107,8 +149,7 @@ def test_response_rejects_bad_options(cli, tmp_path):
     _bad(cli, tmp_path, "response", CAR, "--frequency", "2", match="--amplitude")
     _bad(cli, tmp_path, "response", CAR, "--amplitude", "1", match="frequencies")
     _bad(cli, tmp_path, "response", CAR, "--amplitude", "-1", "--frequency", "2", match="--amplitude")
-    _bad(cli, tmp_path, "response", CAR, "--amplitude", "1", "--frequency", "2", "--workers", "0",
-         match="--workers")
+    _bad(cli, tmp_path, "response", CAR, "--amplitude", "1", "--frequency", "2", "--workers", "0", match="--workers")
 
 
 def test_a_configuration_without_vehicle_is_an_error(cli, reference_config_path, tmp_path):
@@ -142,10 +183,10 @@ def test_the_wheel_hop_at_1_mm_is_reached_in_smaller_frequency_steps():
     where its gas state moves by more than 5 % against the prediction (sweep._jumped), and stays on
     the same branch."""
     import airspring as asp
+
     car = asp.load_quarter_car(CAR)
     coarse = asp.response(car, [1e-3], [15.16, 17.748], workers=1, progress=False).table
-    fine = asp.response(car, [1e-3], np.append(np.arange(15.25, 17.7, 0.25), 17.748), workers=1,
-                        progress=False).table
+    fine = asp.response(car, [1e-3], np.append(np.arange(15.25, 17.7, 0.25), 17.748), workers=1, progress=False).table
     assert coarse["converged"].all() and coarse["substeps"].iloc[1] > 0
     assert fine["converged"].all()
     assert fine.loc[fine["substeps"] > 0, "frequency_hz"].tolist() == [17.25]
@@ -159,6 +200,7 @@ def test_two_stable_states_at_the_wheel_hop_a_sweep_up_and_a_sweep_down():
     Floquet multiplier 0.993 and 0.990, below 1 by 7-10x the ~1e-3 accuracy of the variational Jacobian):
     the response of the car there depends on where it comes from (a jump with hysteresis)."""
     import airspring as asp
+
     car = asp.load_quarter_car(CAR)
     # each sweep starts from rest well outside the resonance (16 Hz up, 19 Hz down)
     freqs = [16.0, 17.0, 17.5, 17.98, 18.5, 19.0]
@@ -178,6 +220,7 @@ def test_two_stable_states_at_the_wheel_hop_a_sweep_up_and_a_sweep_down():
 def test_response_point_above_the_temperature_bound_is_not_valid(tmp_path):
     """The rig's validity checks apply to the quarter car: a bound below the periodic mean temperature flags it."""
     import airspring as asp
+
     car = asp.load_quarter_car(CAR)
     ok = asp.response(car, [1e-3], [5.0], workers=1, progress=False).table.iloc[0]
     t_mean = max(ok["t_mean_upper_k"], ok["t_mean_lower_k"])
@@ -188,11 +231,27 @@ def test_response_point_above_the_temperature_bound_is_not_valid(tmp_path):
 
 def test_response_down_sweeps_the_lower_branch(cli, tmp_path):
     out = tmp_path / "down"
-    r = cli("vehicle", "response", CAR, "-a", "1", "-f", "17.5", "-f", "17.98", "-f", "19", "--down",
-            "--workers", "1", "--out", out)
+    r = cli(
+        "vehicle",
+        "response",
+        CAR,
+        "-a",
+        "1",
+        "-f",
+        "17.5",
+        "-f",
+        "17.98",
+        "-f",
+        "19",
+        "--down",
+        "--workers",
+        "1",
+        "--out",
+        out,
+    )
     assert r.exit_code == 0, r.stderr
     df = pd.read_csv(out / "response.csv")
-    assert list(df["frequency_hz"]) == [17.5, 17.98, 19.0]              # rows in the order given
+    assert list(df["frequency_hz"]) == [17.5, 17.98, 19.0]  # rows in the order given
     assert df.loc[1, "wheel_load_ratio"] == pytest.approx(0.325, abs=2e-3)  # the lower branch (up: 0.431)
     assert (df["floquet_multiplier"] < 1).all()
 
@@ -200,6 +259,7 @@ def test_response_down_sweeps_the_lower_branch(cli, tmp_path):
 def test_titles_carry_the_models_name(cli, road_csv, tmp_path, monkeypatch):
     # the table and the plots are titled with the configuration's name ("reference quarter car"), not the file's
     from airspring import vehicle
+
     titles = []
     for cls in (vehicle.RideResult, vehicle.ResponseResult):
         monkeypatch.setattr(cls, "plot", lambda self, path=None, title=None: titles.append(title))
@@ -209,5 +269,7 @@ def test_titles_carry_the_models_name(cli, road_csv, tmp_path, monkeypatch):
     r = cli("vehicle", "response", CAR, "-a", "0.5", "-f", "1", "--workers", "1", "--out", tmp_path / "resp")
     assert r.exit_code == 0, r.stderr
     assert r.stdout.startswith("reference quarter car: M = 600 kg")
-    assert titles == ["reference quarter car on road.csv at 40 km/h (Welch PSD)",
-                      "reference quarter car: quarter car, harmonic road (periodic steady state)"]
+    assert titles == [
+        "reference quarter car on road.csv at 40 km/h (Welch PSD)",
+        "reference quarter car: quarter car, harmonic road (periodic steady state)",
+    ]

@@ -1,4 +1,5 @@
 """The [vehicle] table: levelling, explicit pressure, units and errors naming the key."""
+
 from pathlib import Path
 
 import pytest
@@ -25,6 +26,7 @@ def test_the_bundled_quarter_car_is_the_reference_lfd_levelled_on_600_kg():
     # airspring.load_config reads the same file as the levelled LFD; the LFD reader alone (io.config) knows no
     # vehicle, and says where the levelling happens
     import airspring as asp
+
     assert asp.load_config(ROOT / "examples" / "quarter_car.toml").initial_pressure == car.lfd.initial_pressure
     with pytest.raises(ConfigError, match=r"initial\.pressure: missing required key.*levelled on its body"):
         load_config(ROOT / "examples" / "quarter_car.toml")
@@ -46,9 +48,14 @@ def test_an_explicit_pressure_gives_the_equilibrium_compression():
     assert car.static_force(car.equilibrium_compression) == pytest.approx(car.body_weight, rel=1e-12)
 
 
-@pytest.mark.parametrize("change, key", [({"body_mass": "600 N"}, "vehicle.body_mass"),
-                                         ({"tire_stiffness": "-1 kN/m"}, "vehicle.tire_stiffness"),
-                                         ({"wheel_masss": "55 kg"}, "wheel_masss")])
+@pytest.mark.parametrize(
+    "change, key",
+    [
+        ({"body_mass": "600 N"}, "vehicle.body_mass"),
+        ({"tire_stiffness": "-1 kN/m"}, "vehicle.tire_stiffness"),
+        ({"wheel_masss": "55 kg"}, "wheel_masss"),
+    ],
+)
 def test_bad_vehicle_values_name_the_key(change, key):
     d = _data()
     d["vehicle"].update(change)

@@ -6,6 +6,7 @@ transmissibilities and the wheel-load ratio must equal the quarter-car formulas 
 complex stiffness K(f) from ``analysis.linear.complex_stiffness``
 (:func:`airspring.vehicle.linear_response`).
 """
+
 import numpy as np
 import pytest
 
@@ -14,19 +15,20 @@ from airspring.physics.valves import LinearValve
 from airspring.vehicle import QuarterCar, linear_response, response
 from helpers_models import reference
 
-AMPLITUDE = 1e-5     # 0.01 mm road
+AMPLITUDE = 1e-5  # 0.01 mm road
 FREQS = np.geomspace(0.5, 30.0, 9)
 
 
 def _car(elements=(), tire_damping=0.0):
     lfd = reference(h=20.0, valve=LinearValve(between=("upper", "lower"), conductance=3e-9), elements=elements)
-    return QuarterCar.levelled(lfd, body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5,
-                               tire_damping=tire_damping)
+    return QuarterCar.levelled(lfd, body_mass=600.0, wheel_mass=55.0, tire_stiffness=2.8e5, tire_damping=tire_damping)
 
 
-@pytest.mark.parametrize("elements, tire_damping", [((), 0.0),
-                                                    ((Spring(5e3), Maxwell((4e3,), (0.01,)), Damper(300.0)), 150.0)],
-                         ids=["gas only", "spring+maxwell+damper, damped tire"])
+@pytest.mark.parametrize(
+    "elements, tire_damping",
+    [((), 0.0), ((Spring(5e3), Maxwell((4e3,), (0.01,)), Damper(300.0)), 150.0)],
+    ids=["gas only", "spring+maxwell+damper, damped tire"],
+)
 def test_linear_limit_matches_the_two_mass_formulas(elements, tire_damping):
     car = _car(elements, tire_damping)
     table = response(car, [AMPLITUDE], FREQS, workers=1, progress=False).table
@@ -36,10 +38,12 @@ def test_linear_limit_matches_the_two_mass_formulas(elements, tire_damping):
     # integration/shooting error ~1e-6 relative; a sign or coupling error is O(1)
     for col, key in (("body_gain", "body"), ("wheel_gain", "wheel"), ("stroke_gain", "stroke")):
         np.testing.assert_allclose(table[col], np.abs(lin[key]), rtol=2e-3, err_msg=col)
-    np.testing.assert_allclose(table["wheel_load_ratio"], np.abs(lin["tire_force"]) * AMPLITUDE / car.static_wheel_load,
-                               rtol=2e-3)
-    np.testing.assert_allclose(table["body_accel_m_s2"], (2 * np.pi * FREQS) ** 2 * np.abs(lin["body"]) * AMPLITUDE,
-                               rtol=2e-3)
+    np.testing.assert_allclose(
+        table["wheel_load_ratio"], np.abs(lin["tire_force"]) * AMPLITUDE / car.static_wheel_load, rtol=2e-3
+    )
+    np.testing.assert_allclose(
+        table["body_accel_m_s2"], (2 * np.pi * FREQS) ** 2 * np.abs(lin["body"]) * AMPLITUDE, rtol=2e-3
+    )
 
 
 def test_linear_response_limits():

@@ -1,5 +1,6 @@
 """The vehicle's parameters are declared once (vehicle/parameters.py): the configuration, the design variables'
 units and the cars' checks follow the declaration, and there is one gravity constant."""
+
 import pytest
 
 from airspring.analysis import coupled
@@ -13,7 +14,7 @@ from helpers_models import reference
 
 
 def test_one_gravity_constant():
-    assert STANDARD_GRAVITY == 9.80665                         # ISO 80000-3
+    assert STANDARD_GRAVITY == 9.80665  # ISO 80000-3
     assert parameters.DEFAULTS["gravity"] is STANDARD_GRAVITY
     assert quarter_car_mechanics.DEFAULTS["gravity"] is STANDARD_GRAVITY
     assert coupled.G is STANDARD_GRAVITY
@@ -27,13 +28,14 @@ def test_the_configuration_and_the_design_units_follow_the_declaration():
         assert design.unit_of(f"vehicle.{p.key}") == p.unit == parameters.UNITS[p.key]
     data = {"vehicle": {"body_mass": "600 kg", "wheel_mass": "55 kg", "tire_stiffness": "280 kN/m"}}
     v = config.vehicle_parameters(data)
-    assert v["tire_damping"] == 0.0 and v["gravity"] == STANDARD_GRAVITY         # the declared defaults
+    assert v["tire_damping"] == 0.0 and v["gravity"] == STANDARD_GRAVITY  # the declared defaults
     with pytest.raises(ConfigError, match=r"vehicle\.tire_damping.*expected a non-negative"):
         config.vehicle_parameters({"vehicle": {**data["vehicle"], "tire_damping": "-1 N*s/m"}})
 
 
-@pytest.mark.parametrize("key, value", [("body_mass", 0.0), ("tire_stiffness", -1.0), ("tire_damping", -0.5),
-                                        ("gravity", float("nan"))])
+@pytest.mark.parametrize(
+    "key, value", [("body_mass", 0.0), ("tire_stiffness", -1.0), ("tire_damping", -0.5), ("gravity", float("nan"))]
+)
 def test_the_quarter_car_checks_the_declared_bounds(key, value):
     kw = {"body_mass": 600.0, "wheel_mass": 55.0, "tire_stiffness": 2.8e5, key: value}
     bound = next(p.bound for p in parameters.QUARTER_CAR if p.key == key)

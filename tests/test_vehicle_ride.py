@@ -1,4 +1,5 @@
 """Rides of the quarter car: energy balance, agreement with the rig (prescribed) and mass-on-base runs."""
+
 import numpy as np
 import pytest
 
@@ -42,7 +43,7 @@ def _car(elements=(), **kw):
 def _tire_energy(car, delta):
     """Spring energy [J] of a tire that lifts off, at the deflection delta = u - x_w from equilibrium."""
     f = np.maximum(car.static_wheel_load + car.tire_stiffness * delta, 0.0)
-    return f ** 2 / (2 * car.tire_stiffness)
+    return f**2 / (2 * car.tire_stiffness)
 
 
 def test_energy_balance_of_a_ride_over_a_bump_with_lift_off():
@@ -61,9 +62,10 @@ def test_energy_balance_of_a_ride_over_a_bump_with_lift_off():
     lfd = car.lfd
     z1 = r.stroke[-1]
     dv = sum(c.volume_at(z1) - c.volume for c in lfd.chambers)
-    assert e["gas_work_j"] == pytest.approx(e["gas_energy_change_j"] + lfd.ambient_pressure * dv - e["heat_in_j"],
-                                            abs=1e-6 * abs(e["road_work_j"]))
-    assert e["elements_work_j"] == pytest.approx(0.5 * 4e3 * z1 ** 2, rel=1e-5, abs=1e-9)
+    assert e["gas_work_j"] == pytest.approx(
+        e["gas_energy_change_j"] + lfd.ambient_pressure * dv - e["heat_in_j"], abs=1e-6 * abs(e["road_work_j"])
+    )
+    assert e["elements_work_j"] == pytest.approx(0.5 * 4e3 * z1**2, rel=1e-5, abs=1e-9)
 
 
 def test_quarter_car_stroke_replayed_on_the_rig_gives_the_same_force():
@@ -104,7 +106,7 @@ def test_explicit_pressure_finds_the_static_equilibrium():
     car = QuarterCar(reference(elements=[Spring(3e3)]), 700.0, 55.0, 2.8e5)
     z = car.equilibrium_compression
     assert z > 0 and car.static_force(z) == pytest.approx(700.0 * car.gravity, rel=1e-12)
-    r = ride(car, Bump(height=1e-9), speed=10.0)   # a flat road: the car stays at rest at equilibrium
+    r = ride(car, Bump(height=1e-9), speed=10.0)  # a flat road: the car stays at rest at equilibrium
     assert np.max(np.abs(r.body)) < 1e-9 and np.max(np.abs(r.body_accel)) < 1e-6
 
 
@@ -112,6 +114,7 @@ def test_periodic_response_with_friction_is_the_end_of_a_long_ride():
     # the shooting (with the Jenkins histories iterated to their periodic loop) against brute force:
     # 60 s of a harmonic road from equilibrium, the last period's first harmonics
     from airspring.vehicle import first_harmonic, response
+
     a, f = 1e-3, 6.0
     car = _car(elements=[Jenkins(2e5, 30.0), Maxwell((3e4,), (0.005,))])
     row = response(car, [a], [f], workers=1, progress=False).table.iloc[0]

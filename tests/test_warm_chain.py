@@ -6,6 +6,7 @@ log f overshoots), so a large step misses where smaller ones arrive. So every be
 counting: the points approached in smaller steps, the chain's first point approached backward, and the points not
 approached again.
 """
+
 import numpy as np
 import pytest
 
@@ -23,7 +24,7 @@ class Standin:
         row = {"converged": ok, "valid": ok, "jenkins_repeat": self.jenkins_repeat or ok}
         if self.thermal_case and not ok:
             row["thermal_case"] = self.thermal_case
-        return row, (np.array([f ** 8, 1.0]) if ok else None)    # positive, as masses are
+        return row, (np.array([f**8, 1.0]) if ok else None)  # positive, as masses are
 
 
 def _chain(solve, freqs):
@@ -32,15 +33,15 @@ def _chain(solve, freqs):
 
 def test_a_point_the_prediction_misses_is_reached_in_smaller_steps():
     solve = Standin()
-    rows = _chain(solve, [1.0, 1.05, 1.4])          # 1.05 -> 1.4 is 33 %: 3 steps of ~7.5 % reach it
+    rows = _chain(solve, [1.0, 1.05, 1.4])  # 1.05 -> 1.4 is 33 %: 3 steps of ~7.5 % reach it
     assert [r["converged"] for r in rows] == [True, True, True]
     assert [r["substeps"] for r in rows] == [0, 0, SUBSTEPS[0]]
-    assert len(solve.calls) == 3 + SUBSTEPS[0] + 1         # the three, the intermediate points, the miss again
+    assert len(solve.calls) == 3 + SUBSTEPS[0] + 1  # the three, the intermediate points, the miss again
 
 
 def test_the_second_refinement_and_a_point_beyond_reach():
     solve = Standin()
-    rows = _chain(solve, [1.0, 2.0, 30.0])          # 1 -> 2: 3 steps of 19 % miss, 9 of 7 % reach it; 2 -> 30 not
+    rows = _chain(solve, [1.0, 2.0, 30.0])  # 1 -> 2: 3 steps of 19 % miss, 9 of 7 % reach it; 2 -> 30 not
     assert [r["converged"] for r in rows] == [True, True, False]
     assert [r["substeps"] for r in rows] == [0, SUBSTEPS[1], 0]
 
@@ -89,16 +90,18 @@ def test_a_point_that_left_the_branch_is_approached_again():
 
 def test_a_sweep_follows_its_branch_to_the_fold():
     from airspring.analysis.sweep import _jumped
+
     solve = TwoBranches()
 
-    def with_state(f, guess):            # the state into the row, to read the branch off the table
+    def with_state(f, guess):  # the state into the row, to read the branch off the table
         row, x = solve(f, guess)
         return {**row, "x": float(x[0])}, x
 
     freqs = [1.0, 1.02, 1.04, 1.2, 1.3, 1.45, 1.6]
     x = [r["x"] for r in _chain(with_state, freqs)]
-    assert x[:6] == pytest.approx([2 * np.exp(5 * (f - 1)) for f in freqs[:6]])     # the upper branch to 1.45 Hz
-    assert x[6] == 1.0                                       # past the fold only the lower branch is left
+    assert x[:6] == pytest.approx([2 * np.exp(5 * (f - 1)) for f in freqs[:6]])  # the upper branch to 1.45 Hz
+    assert x[6] == 1.0  # past the fold only the lower branch is left
     # a smooth step (miss 0.4 % of the state, a twentieth of the predicted change) is no jump
-    assert not _jumped([(0.0, np.array([2.0, 1.0])), (0.1, np.array([2.2, 1.0]))], np.array([2.4, 1.0]),
-                       np.array([2.41, 1.0]), 2)
+    assert not _jumped(
+        [(0.0, np.array([2.0, 1.0])), (0.1, np.array([2.2, 1.0]))], np.array([2.4, 1.0]), np.array([2.41, 1.0]), 2
+    )

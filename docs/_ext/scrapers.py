@@ -5,6 +5,7 @@ canvas, never pyplot), so sphinx-gallery's own scraper, which asks pyplot for it
 see none. This one takes every new ``Figure`` an example's code block leaves in its namespace
 (``fig = result.plot()``), in the order they were made, and then pyplot's figures as usual.
 """
+
 from __future__ import annotations
 
 from pathlib import PurePosixPath
@@ -20,10 +21,10 @@ def figure_scraper(block, block_vars, gallery_conf, **kwargs):
     from sphinx_gallery.scrapers import figure_rst, matplotlib_scraper
 
     namespace = block_vars["example_globals"]
-    seen = namespace.setdefault(_SEEN_KEY, [])   # the figures themselves: ids could be reused
+    seen = namespace.setdefault(_SEEN_KEY, [])  # the figures themselves: ids could be reused
     figures = []
     for value in list(namespace.values()):
-        for fig in (value if isinstance(value, (list, tuple)) else (value,)):
+        for fig in value if isinstance(value, (list, tuple)) else (value,):
             if isinstance(fig, Figure) and fig not in seen and fig not in figures:
                 figures.append(fig)
     rst = []

@@ -7,6 +7,7 @@ The sweep of the README's first command (``airspring sweep examples/lfd_2chamber
 3 mm. The stiffness rises from the static :math:`c_0` to the closed-valve :math:`c_\\infty`
 around the tuning frequency, where the dissipated energy peaks. The model is the bundled example.
 """
+
 from pathlib import Path
 
 import numpy as np
@@ -17,11 +18,10 @@ import airspring as asp
 ROOT = Path("../..") if Path.cwd().name == "gallery" else Path(".")
 model = asp.load_config(ROOT / "examples" / "lfd_2chamber.toml")
 
-frequencies = np.logspace(-2, 2, 17)                 # [Hz]; the paper's figure has 41
+frequencies = np.logspace(-2, 2, 17)  # [Hz]; the paper's figure has 41
 result = asp.sweep(model, [1e-3, 2e-3, 3e-3], frequencies, workers=1, progress=False)
 table = result.table
-print(f"{int(table['converged'].sum())} of {len(table)} points converged, "
-      f"{int(table['valid'].sum())} valid")
+print(f"{int(table['converged'].sum())} of {len(table)} points converged, {int(table['valid'].sum())} valid")
 print(f"c0 = {asp.c0(model) * 1e-3:.1f} N/mm, c_inf = {asp.c_inf(model) * 1e-3:.1f} N/mm")
 
 # %%

@@ -11,6 +11,7 @@ near 1: small excitations move the damping to higher frequencies in just the way
 The laws' constants come from the linear theory (``airspring.tuning_frequency_law``,
 ``airspring.wd_max_law``); the model is the bundled example, no measured data.
 """
+
 import dataclasses
 from pathlib import Path
 
@@ -22,22 +23,33 @@ from airspring.plotting import new_figure
 # the repository: the site build runs this script in docs/gallery, a user from the repository root
 ROOT = Path("../..") if Path.cwd().name == "gallery" else Path(".")
 model = asp.load_config(ROOT / "examples" / "lfd_2chamber.toml")
-frequencies = np.logspace(-1, 2, 19)                          # [Hz]
+frequencies = np.logspace(-1, 2, 19)  # [Hz]
 
-amplitudes = [0.5e-3, 1e-3, 2e-3, 3e-3]                       # [m]
+amplitudes = [0.5e-3, 1e-3, 2e-3, 3e-3]  # [m]
 by_amplitude = asp.sweep(model, amplitudes, frequencies, workers=1, progress=False).table
-areas = [2e-6, 4e-6, 8e-6]                                    # [m^2]
+areas = [2e-6, 4e-6, 8e-6]  # [m^2]
 by_area = asp.valve_area_sweep(model, areas, 1e-3, frequencies, workers=1, progress=False).table
-print(f"{int(by_amplitude['converged'].sum() + by_area['converged'].sum())} of "
-      f"{len(by_amplitude) + len(by_area)} points converged")
+print(
+    f"{int(by_amplitude['converged'].sum() + by_area['converged'].sum())} of "
+    f"{len(by_amplitude) + len(by_area)} points converged"
+)
 
 # %%
 # Each curve divided by its own laws: f by f0 of eq. (22), W_d by W_d,max of eq. (20).
 fig, (ax_raw, ax_collapsed) = new_figure(1, 2, figsize=(11, 4.2))
-curves = [(f"{a * 1e3:g} mm, 4 mm^2", model, a, by_amplitude[by_amplitude["amplitude_mm"] == a * 1e3])
-          for a in amplitudes]
-curves += [(f"1 mm, {s * 1e6:g} mm^2", model.replace(valves=(dataclasses.replace(model.valves[0], area=s),)), 1e-3,
-            by_area[np.isclose(by_area["valve_area_mm2"], s * 1e6)]) for s in areas if s != 4e-6]
+curves = [
+    (f"{a * 1e3:g} mm, 4 mm^2", model, a, by_amplitude[by_amplitude["amplitude_mm"] == a * 1e3]) for a in amplitudes
+]
+curves += [
+    (
+        f"1 mm, {s * 1e6:g} mm^2",
+        model.replace(valves=(dataclasses.replace(model.valves[0], area=s),)),
+        1e-3,
+        by_area[np.isclose(by_area["valve_area_mm2"], s * 1e6)],
+    )
+    for s in areas
+    if s != 4e-6
+]
 for k, (label, m, a, g) in enumerate(curves):
     f0, wd_max = asp.tuning_frequency_law(m, a), asp.wd_max_law(m, a)
     ok = g["converged"].to_numpy(bool)

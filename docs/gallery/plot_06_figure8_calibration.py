@@ -15,6 +15,7 @@ noise added; they are not measurements of real hardware. Two calibrations of the
 This is ``airspring fit figure8`` (docs: the bellows page) on fewer records: the 1 mm and 3 mm
 records only, to keep the build short.
 """
+
 from pathlib import Path
 
 import airspring as asp
@@ -24,7 +25,7 @@ ROOT = Path("../..") if Path.cwd().name == "gallery" else Path(".")
 DATA = ROOT / "tests" / "data"
 gas = asp.load_config(ROOT / "examples" / "lfd_2chamber.toml").replace(elements=())
 
-records = asp.analyze_directory(DATA / "rig", pattern="a[13]mm_*.csv")      # the 1 mm and 3 mm records
+records = asp.analyze_directory(DATA / "rig", pattern="a[13]mm_*.csv")  # the 1 mm and 3 mm records
 print(f"{len(records)} synthetic rig records")
 
 # %%
@@ -36,14 +37,26 @@ bellows = (asp.Spring(pleat.spring_stiffness), pleat.masing, pleat.maxwell)
 
 # %%
 # The two calibrations.
-coulomb = asp.calibrate(gas.replace(elements=(asp.Coulomb(20.0),)), records,
-                        ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
-                        fmin=0.8, label="gas + Coulomb (fitted > 0.8 Hz)")
-full = asp.calibrate(gas.replace(elements=tuple(e for e in bellows if e is not None)), records,
-                     ["discharge_coefficient", "heat_transfer_coefficient"], label="gas + Maxwell + Masing")
+coulomb = asp.calibrate(
+    gas.replace(elements=(asp.Coulomb(20.0),)),
+    records,
+    ["discharge_coefficient", "heat_transfer_coefficient", "coulomb.slip_force"],
+    fmin=0.8,
+    label="gas + Coulomb (fitted > 0.8 Hz)",
+)
+full = asp.calibrate(
+    gas.replace(elements=tuple(e for e in bellows if e is not None)),
+    records,
+    ["discharge_coefficient", "heat_transfer_coefficient"],
+    label="gas + Maxwell + Masing",
+)
 for result in (coulomb, full):
-    print(result.label, {k: round(v[0], 4) for k, v in result.parameters().items()},
-          "problems:", result.problems() or "none")
+    print(
+        result.label,
+        {k: round(v[0], 4) for k, v in result.parameters().items()},
+        "problems:",
+        result.problems() or "none",
+    )
 
 # %%
 # Measured points and each calibrated model's c_dyn over a frequency grid.
@@ -51,5 +64,6 @@ from airspring.identification.calibration import simulated_curves  # noqa: E402
 from airspring.plotting_records import plot_calibration  # noqa: E402
 
 curves = [simulated_curves(r, points_per_decade=5) for r in (full, coulomb)]
-fig = plot_calibration([full, coulomb], curves=curves,
-                       title="Figure 8 (SYNTHETIC records): measured and simulated dynamic stiffness")
+fig = plot_calibration(
+    [full, coulomb], curves=curves, title="Figure 8 (SYNTHETIC records): measured and simulated dynamic stiffness"
+)

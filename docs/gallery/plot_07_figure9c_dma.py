@@ -10,6 +10,7 @@ form of the spring + Maxwell bellows of ``tests/data/truth.toml`` with noise add
 :math:`K'`, 0.05 deg on the loss angle), not a measurement; the generating model is drawn dashed.
 This is ``airspring fit dma``.
 """
+
 from pathlib import Path
 
 import airspring as asp
@@ -28,11 +29,10 @@ print(fit.to_pandas())
 # %%
 # The model that generated the synthetic table: the truth fragment on the reference configuration.
 truth = load_toml(DATA / "truth.toml")
-truth.pop("noise")                                    # the noise levels: a note, not a model key
+truth.pop("noise")  # the noise levels: a note, not a model key
 model = build_model(merge_fragment(load_toml(ROOT / "examples" / "lfd_2chamber.toml"), truth))
 spring = next(e for e in model.elements if isinstance(e, asp.Spring))
 branches = next(e for e in model.elements if isinstance(e, asp.Maxwell))
 generating = asp.Maxwell(branches.stiffness, branches.relaxation_time, elastic_stiffness=spring.stiffness)
 
-fig = fit.plot(title="Figure 9c: DMA of the bellows (SYNTHETIC data), generalized Maxwell fit",
-               reference=generating)
+fig = fit.plot(title="Figure 9c: DMA of the bellows (SYNTHETIC data), generalized Maxwell fit", reference=generating)

@@ -12,6 +12,7 @@ section 5. At 1 mm the wheel hop is nonlinear; swept down (dashed) it shows a se
 state. The road is a sine, no measured data. This is ``docs/make_vehicle_figures.py`` (the vehicle
 page's figures) on a coarser grid; ``airspring vehicle response`` computes the same.
 """
+
 import sys
 from pathlib import Path
 
@@ -25,10 +26,12 @@ sys.path.insert(0, str(ROOT / "docs"))
 import make_vehicle_figures as figures  # noqa: E402
 
 car = asp.load_quarter_car(ROOT / "examples" / "quarter_car.toml")
-frequencies = np.unique(np.concatenate((np.geomspace(0.5, 30.0, 9), np.geomspace(12.0, 22.0, 5))))   # [Hz]
+frequencies = np.unique(np.concatenate((np.geomspace(0.5, 30.0, 9), np.geomspace(12.0, 22.0, 5))))  # [Hz]
 numbers = {}
 table, fig = figures.micro_judder(car, numbers, freqs=frequencies, amps_mm=(0.3, 1.0), workers=1)
 print(f"{int(table['converged'].sum())} of {len(table)} periodic states converged")
 for amplitude, peak in numbers["lfd_response"].items():
-    print(f"road {amplitude}: wheel hop at {peak['wheel_hop_hz']:.1f} Hz, "
-          f"wheel-load ratio {peak['wheel_load_ratio_peak']:.3f} ({peak['wheel_load_ratio_peak_per_mm']:.3f} per mm)")
+    print(
+        f"road {amplitude}: wheel hop at {peak['wheel_hop_hz']:.1f} Hz, "
+        f"wheel-load ratio {peak['wheel_load_ratio_peak']:.3f} ({peak['wheel_load_ratio_peak_per_mm']:.3f} per mm)"
+    )

@@ -10,6 +10,7 @@ profile of random phase (seeded), not a measured road. ``airspring vehicle optim
 same; this is the vehicle page's search (``docs/make_vehicle_figures.py``) in its quick form, a
 few designs only, so its front is coarse.
 """
+
 import sys
 from pathlib import Path
 
@@ -20,15 +21,16 @@ ROOT = Path("../..") if Path.cwd().name == "gallery" else Path(".")
 sys.path.insert(0, str(ROOT / "docs"))
 import make_vehicle_figures as figures  # noqa: E402
 
-road = asp.iso8608("B", 150.0, seed=1)                 # synthetic class B road, 150 m
+road = asp.iso8608("B", 150.0, seed=1)  # synthetic class B road, 150 m
 numbers = {}
 result = figures.search(numbers, road, quick=True, workers=1)
 print({k: numbers["search"][k] for k in ("designs_evaluated", "valid", "pareto_designs")})
 print(result.pareto)
 
 # %%
-fig = result.plot(title=f"reference quarter car: {len(result.evaluations)} designs (NSGA-II), "
-                        "SYNTHETIC class B road at 60 km/h")
+fig = result.plot(
+    title=f"reference quarter car: {len(result.evaluations)} designs (NSGA-II), SYNTHETIC class B road at 60 km/h"
+)
 
 # %%
 # The cured design
@@ -37,12 +39,19 @@ fig = result.plot(title=f"reference quarter car: {len(result.evaluations)} desig
 # and the ride on the same synthetic road (``numbers["cured"]["rides"]``).
 import numpy as np  # noqa: E402
 
-frequencies = np.unique(np.concatenate((np.geomspace(0.5, 30.0, 7), np.geomspace(12.0, 22.0, 4))))   # [Hz]
+frequencies = np.unique(np.concatenate((np.geomspace(0.5, 30.0, 7), np.geomspace(12.0, 22.0, 4))))  # [Hz]
 amplitudes_mm = (0.3, 1.0)
-reference = asp.response(asp.load_quarter_car(ROOT / "examples" / "quarter_car.toml"),
-                         [a * 1e-3 for a in amplitudes_mm], frequencies, workers=1, progress=False).table
+reference = asp.response(
+    asp.load_quarter_car(ROOT / "examples" / "quarter_car.toml"),
+    [a * 1e-3 for a in amplitudes_mm],
+    frequencies,
+    workers=1,
+    progress=False,
+).table
 cured = figures.cured(result, reference, numbers, road, freqs=frequencies, amps=amplitudes_mm, workers=1)
 if cured is not None:
     for name, ride in numbers["cured"]["rides"].items():
-        print(f"{name}: W_k rms {ride['body_accel_wk_rms_m_s2']:.3f} m/s^2, "
-              f"wheel-load ratio rms {ride['wheel_load_ratio_rms']:.3f}")
+        print(
+            f"{name}: W_k rms {ride['body_accel_wk_rms_m_s2']:.3f} m/s^2, "
+            f"wheel-load ratio rms {ride['wheel_load_ratio_rms']:.3f}"
+        )

@@ -1,4 +1,5 @@
 """Public names imported on first use (PEP 562): the flat namespaces of the package and its sub-packages."""
+
 from __future__ import annotations
 
 import importlib
@@ -9,6 +10,7 @@ __all__ = ["lazy_exports"]
 def lazy_exports(package: str, exports: dict, namespace: dict):
     """``(__getattr__, __dir__)`` of a module whose public names (``exports``: name -> module, relative to
     ``package``) are imported on first use and kept in ``namespace`` (the module's globals)."""
+
     def __getattr__(name):
         module = exports.get(name)
         if module is None:
@@ -19,4 +21,5 @@ def lazy_exports(package: str, exports: dict, namespace: dict):
 
     def __dir__():
         return sorted(set(namespace) | set(exports))
+
     return __getattr__, __dir__

@@ -21,6 +21,7 @@ Compile notice. numba's compile event (it fires when numba really compiles, not 
 the cache) is reported to :mod:`airspring._notice`, which says once per process, on stderr, that the
 kernels are compiling (the command line turns it on).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -62,9 +63,9 @@ def _use_source_keyed_cache() -> None:
         target = base / f"numba-{_source_hash()}"
         target.mkdir(parents=True, exist_ok=True)
         (target / ".writable").touch()
-    except (OSError, RuntimeError, KeyError):   # no home directory, or nothing writable there
+    except (OSError, RuntimeError, KeyError):  # no home directory, or nothing writable there
         return
-    numba.config.CACHE_DIR = str(target)   # type: ignore[attr-defined]  # set by numba.config at import
+    numba.config.CACHE_DIR = str(target)  # type: ignore[attr-defined]  # set by numba.config at import
 
 
 _use_source_keyed_cache()
@@ -94,7 +95,7 @@ def kernels_cached() -> bool | None:
     module's directory, written by this numba version, for the source file's current modification time and
     size, with at least one compiled signature.
     """
-    where = numba.config.CACHE_DIR   # type: ignore[attr-defined]
+    where = numba.config.CACHE_DIR  # type: ignore[attr-defined]
     if not where:
         return None
     source = os.path.join(os.path.dirname(os.path.abspath(__file__)), str(_PROBE[0]))
@@ -111,7 +112,7 @@ def kernels_cached() -> bool | None:
                 if pickle.load(f) != numba.__version__:
                     continue
                 stamp, overloads = pickle.loads(f.read())
-        except Exception:      # unreadable or foreign: numba would not use it either
+        except Exception:  # unreadable or foreign: numba would not use it either
             continue
         if tuple(stamp) == (st.st_mtime, st.st_size) and overloads:
             return True

@@ -9,6 +9,7 @@ process (the few small laws ``airspring check`` compiles in about a second say n
 loads no numba, so the command line turns the notice on at no cost, before it knows whether a command
 will compile anything.
 """
+
 from __future__ import annotations
 
 import sys

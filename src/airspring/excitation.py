@@ -10,6 +10,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 7.
 """
+
 from __future__ import annotations
 
 import math
@@ -111,11 +112,12 @@ class Sampled:
 
     def _spline(self):
         from scipy.interpolate import CubicSpline
+
         return CubicSpline(self.time, self.displacement)
 
     def kernel_arrays(self):
         """Knots and the spline coefficients per segment, ``z = c0 + c1 s + c2 s^2 + c3 s^3`` with ``s = t - t_k``."""
-        c = self._spline().c          # (4, n-1), highest power first
+        c = self._spline().c  # (4, n-1), highest power first
         coef = np.zeros((len(self.time), 4))
         coef[:-1] = c[::-1].T
         return SAMPLED, np.zeros(4), self.time, coef.ravel()
@@ -123,7 +125,7 @@ class Sampled:
     def _turning_points(self) -> np.ndarray:
         sp = self._spline()
         r = sp.derivative().roots(extrapolate=False)
-        return r[np.isfinite(r)]     # a segment with an identically zero derivative reports NaN
+        return r[np.isfinite(r)]  # a segment with an identically zero derivative reports NaN
 
     def stops(self, t0: float, t1: float) -> np.ndarray:
         """Turning points of the spline in (t0, t1] [s]."""
@@ -193,8 +195,12 @@ class Hermite:
         """``(c0, c1, c2, c3)`` with ``z = c0 + c1 s + c2 s^2 + c3 s^3``, ``s = t - t0`` [m, m/s, m/s^2, m/s^3]."""
         h = self.t1 - self.t0
         slope = (self.z1 - self.z0) / h
-        return (self.z0, self.zdot0, (3.0 * slope - 2.0 * self.zdot0 - self.zdot1) / h,
-                (self.zdot0 + self.zdot1 - 2.0 * slope) / (h * h))
+        return (
+            self.z0,
+            self.zdot0,
+            (3.0 * slope - 2.0 * self.zdot0 - self.zdot1) / h,
+            (self.zdot0 + self.zdot1 - 2.0 * slope) / (h * h),
+        )
 
     def kernel_arrays(self):
         return SAMPLED, np.zeros(4), np.array([self.t0, self.t1]), np.array([*self.coefficients(), 0.0, 0.0, 0.0, 0.0])
@@ -204,13 +210,13 @@ class Hermite:
         _, c1, c2, c3 = self.coefficients()
         a, b, c = 3.0 * c3, 2.0 * c2, c1
         h = self.t1 - self.t0
-        if abs(a) * h <= 1e-12 * (abs(b) + abs(c) / h):      # (almost) a parabola: one root
+        if abs(a) * h <= 1e-12 * (abs(b) + abs(c) / h):  # (almost) a parabola: one root
             roots = [-c / b] if b != 0.0 else []
         else:
             disc = b * b - 4.0 * a * c
             if disc < 0.0:
                 return np.zeros(0)
-            q = -0.5 * (b + math.copysign(math.sqrt(disc), b))   # the stable pair of roots
+            q = -0.5 * (b + math.copysign(math.sqrt(disc), b))  # the stable pair of roots
             roots = [q / a] + ([c / q] if q != 0.0 else [])
         return np.array(sorted(self.t0 + s for s in roots if 1e-12 * h < s < h * (1.0 - 1e-12)))
 
@@ -253,7 +259,7 @@ class Tracks:
 
     time: np.ndarray
     displacements: tuple
-    _tracks: tuple = field(init=False, repr=False, compare=False)   # the Sampled splines, made from the two above
+    _tracks: tuple = field(init=False, repr=False, compare=False)  # the Sampled splines, made from the two above
 
     def __post_init__(self):
         tracks = tuple(Sampled(self.time, d) for d in self.displacements)

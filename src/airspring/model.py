@@ -13,6 +13,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 2, 5.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -142,14 +143,16 @@ class LFD:
             if not 0 < getattr(self, key) < np.inf:
                 raise ValueError(f"{key} = {getattr(self, key)}: expected a positive finite absolute value (SI)")
         if not 0 <= self.heat_transfer_coefficient < np.inf:
-            raise ValueError(f"heat_transfer_coefficient = {self.heat_transfer_coefficient}: expected a finite "
-                             "value >= 0")
+            raise ValueError(
+                f"heat_transfer_coefficient = {self.heat_transfer_coefficient}: expected a finite value >= 0"
+            )
         if isinstance(self.heat_transfer, ConstantHeatTransfer):
             object.__setattr__(self, "heat_transfer_coefficient", float(self.heat_transfer.coefficient))
             object.__setattr__(self, "heat_transfer", None)
         elif self.heat_transfer is not None and not isinstance(self.heat_transfer, HeatTransfer):
-            raise TypeError(f"heat_transfer = {self.heat_transfer!r}: expected a HeatTransfer (airspring.physics.heat) "
-                            "or None")
+            raise TypeError(
+                f"heat_transfer = {self.heat_transfer!r}: expected a HeatTransfer (airspring.physics.heat) or None"
+            )
         object.__setattr__(self, "controls", self._check_controls(tuple(self.controls)))
 
     def _check_controls(self, controls: tuple) -> tuple:
@@ -159,14 +162,18 @@ class LFD:
             if not isinstance(c, Controller):
                 raise TypeError(f"controls: {c!r} is not a Controller (airspring.physics.control)")
             if not 0 <= c.valve < len(self.valves):
-                raise ValueError(f"control valve = {c.valve}: expected the index of a valve, 0 to "
-                                 f"{len(self.valves) - 1}" if self.valves else
-                                 f"control valve = {c.valve}: the LFD has no valve to control")
+                raise ValueError(
+                    f"control valve = {c.valve}: expected the index of a valve, 0 to {len(self.valves) - 1}"
+                    if self.valves
+                    else f"control valve = {c.valve}: the LFD has no valve to control"
+                )
             v = self.valves[c.valve]
             if v.code != ORIFICE or v.area_schedule() is not None:
-                raise ValueError(f"control valve = {c.valve}: valve {c.valve} is a {v.kind!r} valve"
-                                 f"{' with an area schedule' if v.code == ORIFICE else ''}; expected an orifice "
-                                 "valve with a fixed area (its area is what the controller drives)")
+                raise ValueError(
+                    f"control valve = {c.valve}: valve {c.valve} is a {v.kind!r} valve"
+                    f"{' with an area schedule' if v.code == ORIFICE else ''}; expected an orifice "
+                    "valve with a fixed area (its area is what the controller drives)"
+                )
             if c.valve in taken:
                 raise ValueError(f"control valve = {c.valve}: driven by two controllers; expected one per valve")
             taken.add(c.valve)
@@ -198,8 +205,11 @@ class LFD:
         own = self.chambers[i].heat_transfer
         if own is not None:
             return own
-        return self.heat_transfer if self.heat_transfer is not None else \
-            ConstantHeatTransfer(self.heat_transfer_coefficient)
+        return (
+            self.heat_transfer
+            if self.heat_transfer is not None
+            else ConstantHeatTransfer(self.heat_transfer_coefficient)
+        )
 
     def chamber_heat_conductances(self) -> np.ndarray:
         r"""Steady heat flow per kelvin [W/K] from each chamber's gas to the ambient (at z = 0).
@@ -271,7 +281,8 @@ class LFD:
                 raise ValueError(
                     f"chamber {c.name!r}: volume reaches {vmin * 1e3:.4g} L inside the excitation range "
                     f"z = {z_lo * 1e3:.4g} mm .. {z_hi * 1e3:.4g} mm; expected a positive volume "
-                    f"(reduce the amplitude or offset, or enlarge the chamber)")
+                    f"(reduce the amplitude or offset, or enlarge the chamber)"
+                )
 
     def replace(self, **changes) -> "LFD":
         """A copy with some fields changed (``dataclasses.replace``)."""

@@ -6,6 +6,7 @@ paper's axes (mm, N/mm, J, Hz). Figures are built on matplotlib's object API
 selects a backend, and no pyplot state is touched, so the caller's interactive session keeps its own.
 A returned figure can be shown in a notebook as it is, or saved with ``fig.savefig``.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -17,6 +18,7 @@ def new_figure(nrows=1, ncols=1, figsize=(7, 5), **subplot_kw):
     """A :class:`~matplotlib.figure.Figure` with an Agg canvas and its axes (``Figure.subplots``)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+
     fig = Figure(figsize=figsize)
     FigureCanvasAgg(fig)
     return fig, fig.subplots(nrows, ncols, **subplot_kw)
@@ -26,6 +28,7 @@ def _few_x_ticks(*axes, nbins: int = 6) -> None:
     """At most ``nbins`` intervals on the x axes of a half-width panel: labels such as ``-0.75`` do not run
     into each other (matplotlib's default chooses up to 9 for the panel's width, not the labels')."""
     from matplotlib.ticker import MaxNLocator
+
     for ax in axes:
         ax.xaxis.set_major_locator(MaxNLocator(nbins=nbins, steps=[1, 2, 2.5, 5, 10]))
 
@@ -57,10 +60,11 @@ def plot_loop(result, path=None, title=None):
     _few_x_ticks(a1, a2)
     status = "periodic steady state" if result.protocol == "periodic" else "cycles from rest"
     conv = "converged" if result.converged else "NOT converged"
-    a2.set_title(f"c_dyn = {result.cdyn * 1e-3:.4g} N/mm, W_d = {result.wd:.4g} J, "
-                 f"δ = {np.degrees(result.loss_angle):.3g}°", fontsize=9)
-    fig.suptitle(title or f"{result.amplitude * 1e3:g} mm at {result.frequency:g} Hz ({status}, {conv})",
-                 fontsize=10)
+    a2.set_title(
+        f"c_dyn = {result.cdyn * 1e-3:.4g} N/mm, W_d = {result.wd:.4g} J, δ = {np.degrees(result.loss_angle):.3g}°",
+        fontsize=9,
+    )
+    fig.suptitle(title or f"{result.amplitude * 1e3:g} mm at {result.frequency:g} Hz ({status}, {conv})", fontsize=10)
     return _finish(fig, path)
 
 

@@ -2,6 +2,7 @@
 
 Uses matplotlib's Agg canvas directly (no pyplot state, no display needed).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -50,18 +51,27 @@ def plot_record_sweep(df: pd.DataFrame, path, title: str, synthetic: bool | None
     missing = sorted(need - set(df.columns))
     if missing or not ({"amplitude_mm", "amplitude_class_mm"} & set(df.columns)):
         raise ValueError(f"plot_record_sweep: missing columns {missing or ['amplitude_mm']}")
-    amp = (df["amplitude_class_mm"].to_numpy() if "amplitude_class_mm" in df.columns
-           else amplitude_classes(df["amplitude_mm"].to_numpy()))
+    amp = (
+        df["amplitude_class_mm"].to_numpy()
+        if "amplitude_class_mm" in df.columns
+        else amplitude_classes(df["amplitude_mm"].to_numpy())
+    )
     fig = Figure(figsize=(7, 7), constrained_layout=True)
     FigureCanvasAgg(fig)
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
     for a in np.unique(amp):
         g = df[amp == a].sort_values("frequency_hz")
         label = f"{a:.3g} mm"
-        ax1.errorbar(g["frequency_hz"], g["cdyn_n_per_mm"], yerr=g.get("cdyn_std_n_per_mm"),
-                     marker="o", ms=4, capsize=2, label=label)
-        ax2.errorbar(g["frequency_hz"], g["wd_j"], yerr=g.get("wd_std_j"), marker="o", ms=4,
-                     capsize=2, label=label)
+        ax1.errorbar(
+            g["frequency_hz"],
+            g["cdyn_n_per_mm"],
+            yerr=g.get("cdyn_std_n_per_mm"),
+            marker="o",
+            ms=4,
+            capsize=2,
+            label=label,
+        )
+        ax2.errorbar(g["frequency_hz"], g["wd_j"], yerr=g.get("wd_std_j"), marker="o", ms=4, capsize=2, label=label)
     ax1.set_xscale("log")
     ax1.set_ylabel("dynamic stiffness c_dyn [N/mm]")
     ax2.set_ylabel("dissipated energy W_d [J]")
@@ -108,8 +118,13 @@ def plot_calibration(results, path=None, title=None, curves=None):
             if cv is not None:
                 g = cv[np.isclose(cv["amplitude_mm"], a)].sort_values("frequency_hz")
                 ok = g["converged"].to_numpy(bool)
-                ax.semilogx(g["frequency_hz"][ok], g["cdyn_n_per_mm"][ok], "-", color=f"C{k}",
-                            label=res.label or f"model {k + 1}")
+                ax.semilogx(
+                    g["frequency_hz"][ok],
+                    g["cdyn_n_per_mm"][ok],
+                    "-",
+                    color=f"C{k}",
+                    label=res.label or f"model {k + 1}",
+                )
             else:
                 ax.semilogx([], [], ".", color=f"C{k}", label=res.label or f"model {k + 1}")
             t = res.table[res.table["amplitude_mm"] == a]

@@ -11,6 +11,7 @@ temperature exists. Two continuations, cheapest first:
    followed up to the requested amplitude in geometric steps, each warm-started from the
    state and shooting Jacobian of the previous one; a step that fails is shortened.
 """
+
 from __future__ import annotations
 
 import math

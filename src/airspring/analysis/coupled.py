@@ -11,6 +11,7 @@ equilibrium) and the mass :math:`M = W/g` unless given. Jenkins elements keep th
 per-step update, so stick-slip does not stall the integrator. This is the building block of
 the quarter-car model.
 """
+
 from __future__ import annotations
 
 import time as _time
@@ -73,8 +74,14 @@ class CoupledResult(HistoryResult):
         return df
 
 
-def mass_on_base(model: LFD, base: Excitation, t_end: float, t_out: npt.ArrayLike | None = None,
-                 mass: float | None = None, weight: float | None = None) -> CoupledResult:
+def mass_on_base(
+    model: LFD,
+    base: Excitation,
+    t_end: float,
+    t_out: npt.ArrayLike | None = None,
+    mass: float | None = None,
+    weight: float | None = None,
+) -> CoupledResult:
     """Simulate ``model`` carrying a mass whose base follows ``base`` (an excitation) from rest.
 
     Parameters
@@ -110,12 +117,36 @@ def mass_on_base(model: LFD, base: Excitation, t_end: float, t_out: npt.ArrayLik
     stats = Stats()
     t0 = _time.perf_counter()
     stops = base.stops(0.0, t_end)
-    _, out, _ = advance(P, hist, y0, 0.0, float(t_end), opts.rtol, atol, 1e-4, t_end / 20, stops,
-                        t_out=t_out, max_steps=opts.max_steps, method=opts.method, stats=stats)
+    _, out, _ = advance(
+        P,
+        hist,
+        y0,
+        0.0,
+        float(t_end),
+        opts.rtol,
+        atol,
+        1e-4,
+        t_end / 20,
+        stops,
+        t_out=t_out,
+        max_steps=opts.max_steps,
+        method=opts.method,
+        stats=stats,
+    )
     secs = _time.perf_counter() - t0
     u = base.at(t_out)
     cols = output_fields(out, P.n)
     cols.pop("zdot")
-    return CoupledResult(time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted, base=u,
-                         x=u - cols["z"], mass=mass,
-                         weight=weight, rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs)
+    return CoupledResult(
+        time=t_out,
+        **cols,
+        chamber_names=model.chamber_names,
+        steps=stats.accepted,
+        base=u,
+        x=u - cols["z"],
+        mass=mass,
+        weight=weight,
+        rejected=stats.rejected,
+        rhs_evaluations=stats.rhs_evaluations,
+        seconds=secs,
+    )

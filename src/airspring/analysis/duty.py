@@ -13,6 +13,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904 (section 3: the temperature rise).
 .. [2] docs/model.md of this repository, sections 3 and 8.
 """
+
 from __future__ import annotations
 
 import math
@@ -89,22 +90,35 @@ class DutyResult(TemperatureBound):
         """cycle, time_s, cdyn_n_per_mm, wd_j, power_w, t_mean_<chamber>_k, and t_wall_<chamber>_k of the walls
         that store heat."""
         import pandas as pd
-        d = {"cycle": self.cycle, "time_s": self.time, "cdyn_n_per_mm": self.cdyn * 1e-3, "wd_j": self.wd,
-             "power_w": self.power}
+
+        d = {
+            "cycle": self.cycle,
+            "time_s": self.time,
+            "cdyn_n_per_mm": self.cdyn * 1e-3,
+            "wd_j": self.wd,
+            "power_w": self.power,
+        }
         return pd.DataFrame({**d, **self.temperature_columns()})
 
     def summary(self) -> dict:
         """The last recorded cycle and the validity, in engineering units."""
         last = self.to_pandas().iloc[-1].to_dict()
-        return {"amplitude_mm": self.amplitude * 1e3, "frequency_hz": self.frequency, "duration_s": self.duration,
-                "cycles": int(self.cycle[-1]), "integration_steps": int(self.steps), **{
-                    f"final_{k}": float(v) for k, v in last.items() if k not in ("cycle",)},
-                "valid": self.valid, "validity": self.validity,
-                "max_temperature_crossed_at_s": self.crossed_at}
+        return {
+            "amplitude_mm": self.amplitude * 1e3,
+            "frequency_hz": self.frequency,
+            "duration_s": self.duration,
+            "cycles": int(self.cycle[-1]),
+            "integration_steps": int(self.steps),
+            **{f"final_{k}": float(v) for k, v in last.items() if k not in ("cycle",)},
+            "valid": self.valid,
+            "validity": self.validity,
+            "max_temperature_crossed_at_s": self.crossed_at,
+        }
 
     def plot(self, path=None, title=None):
         """Temperatures, c_dyn and W_d over time (``duty.png``)."""
         from ..plotting import plot_duty
+
         return plot_duty(self, path=path, title=title)
 
 
@@ -117,13 +131,24 @@ def _check(duration, frequency, every, samples):
     if int(samples) != samples or samples < 8:
         raise ValueError(f"samples = {samples!r}: expected a whole number of at least 8 per cycle")
     if duration * frequency < 1:
-        raise ValueError(f"duration = {duration:g} s at {frequency:g} Hz is less than one cycle; expected at least "
-                         f"{1 / frequency:g} s")
+        raise ValueError(
+            f"duration = {duration:g} s at {frequency:g} Hz is less than one cycle; expected at least "
+            f"{1 / frequency:g} s"
+        )
 
 
-def duty(model: LFD, amplitude: float, frequency: float, duration: float, *, offset: float = 0.0,
-         every: float | None = None, samples: int = 64, max_temperature: float = MAX_TEMPERATURE,
-         progress: Callable[[int], None] | None = None) -> DutyResult:
+def duty(
+    model: LFD,
+    amplitude: float,
+    frequency: float,
+    duration: float,
+    *,
+    offset: float = 0.0,
+    every: float | None = None,
+    samples: int = 64,
+    max_temperature: float = MAX_TEMPERATURE,
+    progress: Callable[[int], None] | None = None,
+) -> DutyResult:
     r"""A harmonic run from rest for ``duration`` [s], its cycles recorded one by one (module docstring).
 
     Parameters
@@ -167,8 +192,22 @@ def duty(model: LFD, amplitude: float, frequency: float, duration: float, *, off
     done = 0
 
     def run(y, t0, t1, t_out=None):
-        return advance(P, hist, y, t0, t1, opts.rtol, opts.atol * scales, T / 50, T / 4, exc.stops(t0, t1),
-                       t_out=t_out, max_steps=opts.max_steps, method=opts.method, stats=stats)
+        return advance(
+            P,
+            hist,
+            y,
+            t0,
+            t1,
+            opts.rtol,
+            opts.atol * scales,
+            T / 50,
+            T / 4,
+            exc.stops(t0, t1),
+            t_out=t_out,
+            max_steps=opts.max_steps,
+            method=opts.method,
+            stats=stats,
+        )
 
     work = (lay["w_gas"], lay["w_elements"])
     while done < n_cycles:
@@ -191,9 +230,20 @@ def duty(model: LFD, amplitude: float, frequency: float, duration: float, *, off
     mean_t = np.array(rows["mean_t"])
     hot = np.flatnonzero(mean_t.max(axis=1) > max_temperature)
     wd = np.array(rows["wd"])
-    return DutyResult(amplitude=amplitude, frequency=frequency, duration=n_cycles * T,
-                      chamber_names=model.chamber_names, cycle=np.array(rows["cycle"]), time=np.array(rows["time"]),
-                      cdyn=np.array(rows["cdyn"]), wd=wd, power=wd * frequency, mean_temperature=mean_t,
-                      wall_temperature=np.array(rows["wall_t"]), walls=model.wall_chambers,
-                      max_temperature=float(max_temperature),
-                      crossed_at=float(rows["time"][hot[0]]) if hot.size else None, steps=stats.accepted)
+    return DutyResult(
+        amplitude=amplitude,
+        frequency=frequency,
+        duration=n_cycles * T,
+        chamber_names=model.chamber_names,
+        cycle=np.array(rows["cycle"]),
+        time=np.array(rows["time"]),
+        cdyn=np.array(rows["cdyn"]),
+        wd=wd,
+        power=wd * frequency,
+        mean_temperature=mean_t,
+        wall_temperature=np.array(rows["wall_t"]),
+        walls=model.wall_chambers,
+        max_temperature=float(max_temperature),
+        crossed_at=float(rows["time"][hot[0]]) if hot.size else None,
+        steps=stats.accepted,
+    )

@@ -23,6 +23,7 @@ and a valve open at rest throttles flow inside it, the throttling raises the gas
 cycle and nothing can remove it: no periodic state exists (:func:`no_periodic_state`). The
 rig protocol (N cycles from rest) or a heat path are what is left to compute.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -31,9 +32,19 @@ import numpy as np
 
 from .thermal import WD_ROUNDOFF
 
-__all__ = ["BALANCE_TOL", "CycleBalance", "NoPeriodicState", "cycle_balance", "gain_balance", "period_balance",
-           "volume_work_scale",
-           "unheated_groups", "RIG_PROTOCOL", "no_periodic_state", "check_heat_path"]
+__all__ = [
+    "BALANCE_TOL",
+    "CycleBalance",
+    "NoPeriodicState",
+    "cycle_balance",
+    "gain_balance",
+    "period_balance",
+    "volume_work_scale",
+    "unheated_groups",
+    "RIG_PROTOCOL",
+    "no_periodic_state",
+    "check_heat_path",
+]
 
 #: largest relative residual :math:`|W_{pV} + Q_{in}|` / (work of the cycle) of a periodic state, beyond
 #: the gain its period-map residual accounts for. The states of the reference LFD over 0.1-10 mm and
@@ -80,20 +91,30 @@ class CycleBalance:
     def text(self) -> str:
         """One line: the terms of the balance and its residual against the tolerance."""
         if np.isnan(self.work_on_gas):
-            return (f"energy balance of the cycle: the gas gained {self.gain:.4g} J over it, W_d = {self.work:.4g} J "
-                    f"(relative {self.residual:.3g})")
-        s = (f"cycle energy balance: work done on the gas {self.work_on_gas:.4g} J, heat it lost "
-             f"{self.heat_lost:.4g} J (W_d {self.work:.4g} J, elements {self.elements:.4g} J), residual "
-             f"{self.residual:.3g} (tolerance {self.tol:.3g})")
+            return (
+                f"energy balance of the cycle: the gas gained {self.gain:.4g} J over it, W_d = {self.work:.4g} J "
+                f"(relative {self.residual:.3g})"
+            )
+        s = (
+            f"cycle energy balance: work done on the gas {self.work_on_gas:.4g} J, heat it lost "
+            f"{self.heat_lost:.4g} J (W_d {self.work:.4g} J, elements {self.elements:.4g} J), residual "
+            f"{self.residual:.3g} (tolerance {self.tol:.3g})"
+        )
         if not self.ok:
-            s += (f": the gas gains {self.gain:.4g} J every cycle ({self.unresolved:.2g} J within the periodicity "
-                  f"residual), not a periodic state")
+            s += (
+                f": the gas gains {self.gain:.4g} J every cycle ({self.unresolved:.2g} J within the periodicity "
+                f"residual), not a periodic state"
+            )
         return s
 
     def summary(self) -> dict:
         """The residual and the terms [J] under their column names."""
-        return {"energy_balance_residual": float(self.residual), "energy_gain_j": float(self.gain),
-                "work_on_gas_j": float(self.work_on_gas), "heat_lost_j": float(self.heat_lost)}
+        return {
+            "energy_balance_residual": float(self.residual),
+            "energy_gain_j": float(self.gain),
+            "work_on_gas_j": float(self.work_on_gas),
+            "heat_lost_j": float(self.heat_lost),
+        }
 
 
 def cycle_balance(w_pv, q_in, w_gas, w_el, floor=0.0, tol=BALANCE_TOL, unresolved=0.0) -> CycleBalance:
@@ -115,9 +136,17 @@ def cycle_balance(w_pv, q_in, w_gas, w_el, floor=0.0, tol=BALANCE_TOL, unresolve
     work = w_gas + w_el
     scale = max(abs(w_pv), abs(q_in), abs(work), float(floor))
     residual = abs(w_pv + q_in) / scale if scale > 0 else 0.0
-    return CycleBalance(gain=w_pv + q_in, work_on_gas=w_pv, heat_lost=-q_in, elements=w_el, work=work,
-                        residual=residual if np.isfinite(residual) else float("inf"), tol=tol, scale=scale,
-                        unresolved=float(unresolved))
+    return CycleBalance(
+        gain=w_pv + q_in,
+        work_on_gas=w_pv,
+        heat_lost=-q_in,
+        elements=w_el,
+        work=work,
+        residual=residual if np.isfinite(residual) else float("inf"),
+        tol=tol,
+        scale=scale,
+        unresolved=float(unresolved),
+    )
 
 
 def gain_balance(gained, work, floor=0.0, tol=BALANCE_TOL) -> CycleBalance:
@@ -130,8 +159,16 @@ def gain_balance(gained, work, floor=0.0, tol=BALANCE_TOL) -> CycleBalance:
     gained, work = float(gained), float(work)
     scale = max(abs(gained), abs(work), float(floor))
     residual = abs(gained) / scale if scale > 0 else 0.0
-    return CycleBalance(gain=gained, work_on_gas=float("nan"), heat_lost=float("nan"), elements=float("nan"), work=work,
-                        residual=residual if np.isfinite(residual) else float("inf"), tol=tol, scale=scale)
+    return CycleBalance(
+        gain=gained,
+        work_on_gas=float("nan"),
+        heat_lost=float("nan"),
+        elements=float("nan"),
+        work=work,
+        residual=residual if np.isfinite(residual) else float("inf"),
+        tol=tol,
+        scale=scale,
+    )
 
 
 def volume_work_scale(model, z, pressure) -> float:
@@ -157,10 +194,17 @@ def period_balance(model, lay, y_end, z, pressure, periodicity=0.0, tol=BALANCE_
     ``periodicity`` times the gas's energy at rest -- where the energies were in the residual.
     """
     if not model.exchanges_heat:
-        periodicity = 0.0      # the shooting holds the energy fixed and leaves it out of its residual
+        periodicity = 0.0  # the shooting holds the energy fixed and leaves it out of its residual
     u_rest = float(model.initial_masses().sum() * model.gas.cv * model.initial_temperature)
-    return cycle_balance(y_end[lay["w_pv"]], y_end[lay["q_in"]], y_end[lay["w_gas"]], y_end[lay["w_elements"]],
-                         floor=volume_work_scale(model, z, pressure), tol=tol, unresolved=float(periodicity) * u_rest)
+    return cycle_balance(
+        y_end[lay["w_pv"]],
+        y_end[lay["q_in"]],
+        y_end[lay["w_gas"]],
+        y_end[lay["w_elements"]],
+        floor=volume_work_scale(model, z, pressure),
+        tol=tol,
+        unresolved=float(periodicity) * u_rest,
+    )
 
 
 def unheated_groups(model) -> list[list[str]]:
@@ -173,6 +217,7 @@ def unheated_groups(model) -> list[list[str]]:
     without leak may never open: the cycle balance of its state decides).
     """
     from .linear import chamber_groups
+
     groups = chamber_groups(model)
     conductance = model.chamber_heat_conductances()
     out = []
@@ -180,8 +225,12 @@ def unheated_groups(model) -> list[list[str]]:
         members = np.flatnonzero(groups == g)
         if conductance[members].sum() > 0:
             continue
-        throttled = [v for v in model.valves if groups[v.between[0]] == g and
-                     v.small_signal_conductance(model.gas, model.initial_pressure, model.initial_temperature) > 0]
+        throttled = [
+            v
+            for v in model.valves
+            if groups[v.between[0]] == g
+            and v.small_signal_conductance(model.gas, model.initial_pressure, model.initial_temperature) > 0
+        ]
         if throttled:
             out.append([model.chamber_names[i] for i in members])
     return out
@@ -200,10 +249,12 @@ def no_periodic_state(model, instead=RIG_PROTOCOL) -> str:
     if not groups:
         return ""
     names = "; ".join("(" + ", ".join(g) + ")" for g in groups)
-    return (f"no periodic state exists: chamber group {names} dissipates in its valves but has no heat path "
-            f"(heat transfer coefficient {model.heat_transfer_coefficient:g} W/(m^2 K) times its wall area is 0), "
-            f"so the gas gains the dissipated work every cycle; use {instead} or give the group a heat path "
-            f"([heat_transfer] coefficient > 0 and a wall_area on its chambers)")
+    return (
+        f"no periodic state exists: chamber group {names} dissipates in its valves but has no heat path "
+        f"(heat transfer coefficient {model.heat_transfer_coefficient:g} W/(m^2 K) times its wall area is 0), "
+        f"so the gas gains the dissipated work every cycle; use {instead} or give the group a heat path "
+        f"([heat_transfer] coefficient > 0 and a wall_area on its chambers)"
+    )
 
 
 def check_heat_path(model) -> None:

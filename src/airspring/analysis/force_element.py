@@ -22,6 +22,7 @@ All the code that touches the kernels' packed layout is in this module
 of :mod:`airspring.numerics.blocks`): the model is packed once (:func:`~airspring.numerics.kernels.pack`
 costs about a millisecond), and each step only rewrites the eight excitation coefficients.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -41,7 +42,7 @@ if TYPE_CHECKING:
 __all__ = ["ForceElement", "ForceElementState", "StepOutput", "IntegrationError", "extrapolate"]
 
 _MAGIC = 0x41534645  # "ASFE": the header of a serialized state
-_HEAD = 10           # header length of a serialized state [float64 values]
+_HEAD = 10  # header length of a serialized state [float64 values]
 
 
 @dataclass(frozen=True)
@@ -115,8 +116,8 @@ def _set_segment(P, segment: Hermite) -> None:
     """Write the excitation of ``segment`` into the packed model ``P`` in place (the one kernel-layout access)."""
     _, _, xt, xz = segment.kernel_arrays()
     ot, oz = int(P.i[_slots.SYS_EXCITATION_TIMES]), int(P.i[_slots.SYS_EXCITATION_COEFFICIENTS])
-    P.f[ot:ot + 2] = xt
-    P.f[oz:oz + 8] = xz
+    P.f[ot : ot + 2] = xt
+    P.f[oz : oz + 8] = xz
 
 
 class ForceElement:
@@ -188,8 +189,10 @@ class ForceElement:
         old = self._P
         new = pack(model, None)
         if (new.n, new.nq, new.nj, len(model.valves)) != (old.n, old.nq, old.nj, len(self.model.valves)):
-            raise ValueError("set_model: the new model has another set of chambers, valves or bellows elements "
-                             "(a different state layout); build a new ForceElement instead")
+            raise ValueError(
+                "set_model: the new model has another set of chambers, valves or bellows elements "
+                "(a different state layout); build a new ForceElement instead"
+            )
         self._load(model)
         self._output = self._evaluate()
 
@@ -219,17 +222,29 @@ class ForceElement:
         hist = self._hist.copy()
         opts = self.model.solver
         try:
-            y, row, h = advance(self._P, hist, self._y, seg.t0, seg.t1, opts.rtol, self._atol, h0, dt,
-                                seg.stops(seg.t0, seg.t1), t_out=np.array([seg.t1]), max_steps=opts.max_steps,
-                                method=opts.method,
-                                stats=self.stats)
+            y, row, h = advance(
+                self._P,
+                hist,
+                self._y,
+                seg.t0,
+                seg.t1,
+                opts.rtol,
+                self._atol,
+                h0,
+                dt,
+                seg.stops(seg.t0, seg.t1),
+                t_out=np.array([seg.t1]),
+                max_steps=opts.max_steps,
+                method=opts.method,
+                stats=self.stats,
+            )
         except IntegrationError as exc:
             lo, hi = seg.range
-            self.model.check_stroke(lo, hi)   # a clearer message if a chamber was squeezed to nothing
+            self.model.check_stroke(lo, hi)  # a clearer message if a chamber was squeezed to nothing
             raise exc
         self._y, self._hist, self._h = y, hist, h
         self._t, self._z, self._zdot = seg.t1, seg.z1, seg.zdot1
-        self._output = self._make_output(row)   # the row at t1 (the end of the last step, exactly)
+        self._output = self._make_output(row)  # the row at t1 (the end of the last step, exactly)
         return self._output
 
     def step_extrapolated(self, t1: float, z: float, zdot: float) -> StepOutput:
@@ -254,8 +269,10 @@ class ForceElement:
         snapshot = self.state()
         try:
             b = self._before
-            if b is not None and max(abs(z - self._z), abs(zdot - self._zdot) * (self._t - b.time)) \
-                    > self.correction_tolerance:
+            if (
+                b is not None
+                and max(abs(z - self._z), abs(zdot - self._zdot) * (self._t - b.time)) > self.correction_tolerance
+            ):
                 previous = self._previous
                 self._set(b)
                 self.step(current[0], z, zdot)
@@ -264,7 +281,7 @@ class ForceElement:
             z1, zdot1 = extrapolate(self._previous, current, float(t1))
             out = self.step(t1, z1, zdot1)
         except (IntegrationError, ValueError):
-            self.restore(snapshot)     # a failed step leaves the element as it was
+            self.restore(snapshot)  # a failed step leaves the element as it was
             raise
         self._previous, self._before = current, before
         return out
@@ -274,17 +291,25 @@ class ForceElement:
         t = self._t
         _set_segment(self._P, Hermite(t, t + 1.0, self._z, self._zdot, self._z, self._zdot))
         opts = self.model.solver
-        _, row, _ = advance(self._P, self._hist, self._y, t, t, opts.rtol, self._atol, 1.0, 1.0, np.zeros(0),
-                            t_out=np.array([t]))
+        _, row, _ = advance(
+            self._P, self._hist, self._y, t, t, opts.rtol, self._atol, 1.0, 1.0, np.zeros(0), t_out=np.array([t])
+        )
         return self._make_output(row)
 
     def _make_output(self, row) -> StepOutput:
         cols = output_fields(row, self._P.n)
         p, T = cols["pressure"][0].copy(), cols["temperature"][0].copy()
-        return StepOutput(time=self._t, z=float(cols["z"][0]), zdot=float(cols["zdot"][0]),
-                          force=float(cols["force"][0]), force_gas=float(cols["force_gas"][0]),
-                          force_elements=float(cols["force_elements"][0]), pressure=p, temperature=T,
-                          mass_flow=self._mass_flows(self._t, p, T))
+        return StepOutput(
+            time=self._t,
+            z=float(cols["z"][0]),
+            zdot=float(cols["zdot"][0]),
+            force=float(cols["force"][0]),
+            force_gas=float(cols["force_gas"][0]),
+            force_elements=float(cols["force_elements"][0]),
+            pressure=p,
+            temperature=T,
+            mass_flow=self._mass_flows(self._t, p, T),
+        )
 
     def _mass_flows(self, t, p, T) -> np.ndarray:
         """Mass flow of each valve [kg/s] from the chamber states (the compiled valve law)."""
@@ -299,8 +324,9 @@ class ForceElement:
     # -- rollback ------------------------------------------------------------------------------
     def state(self) -> ForceElementState:
         """A copy of everything :meth:`step` depends on (restore it with :meth:`restore`)."""
-        return ForceElementState(self._t, self._z, self._zdot, self._h, self._y.copy(), self._hist.copy(),
-                                 self._previous, self._before)
+        return ForceElementState(
+            self._t, self._z, self._zdot, self._h, self._y.copy(), self._hist.copy(), self._previous, self._before
+        )
 
     def restore(self, state: ForceElementState) -> None:
         """Go back (or forward) to a snapshot taken by :meth:`state` of an element of the same model."""
@@ -320,9 +346,12 @@ class ForceElement:
         t, z, zdot, h, previous (3 values)]``, y, hist; then the same for ``state.before`` if any."""
         s = self.state() if state is None else state
         blocks = [s] if s.before is None else [s, s.before]
-        return b"".join(np.concatenate((np.array([_MAGIC, len(b.y), len(b.hist), b.time, b.z, b.zdot, b.h,
-                                                  *b.previous], float), b.y, b.hist)).tobytes()
-                        for b in blocks)
+        return b"".join(
+            np.concatenate(
+                (np.array([_MAGIC, len(b.y), len(b.hist), b.time, b.z, b.zdot, b.h, *b.previous], float), b.y, b.hist)
+            ).tobytes()
+            for b in blocks
+        )
 
     def from_bytes(self, data: bytes) -> ForceElementState:
         """The state serialized by :meth:`to_bytes` (pass it to :meth:`restore`); ValueError if it is not one."""
@@ -333,10 +362,18 @@ class ForceElement:
             if len(a) - pos < _HEAD or a[pos] != _MAGIC or len(a) - pos < _HEAD + int(a[pos + 1]) + int(a[pos + 2]):
                 break
             ny, nh = int(a[pos + 1]), int(a[pos + 2])
-            b = a[pos:pos + _HEAD + ny + nh]
-            states.append(ForceElementState(float(b[3]), float(b[4]), float(b[5]), float(b[6]),
-                                            b[_HEAD:_HEAD + ny].copy(), b[_HEAD + ny:].copy(),
-                                            tuple(float(v) for v in b[7:10])))
+            b = a[pos : pos + _HEAD + ny + nh]
+            states.append(
+                ForceElementState(
+                    float(b[3]),
+                    float(b[4]),
+                    float(b[5]),
+                    float(b[6]),
+                    b[_HEAD : _HEAD + ny].copy(),
+                    b[_HEAD + ny :].copy(),
+                    tuple(float(v) for v in b[7:10]),
+                )
+            )
             pos += len(b)
         if not states or pos != len(a) or states[0].y.shape != self._y.shape:
             raise ValueError("from_bytes: not a serialized state of this ForceElement")

@@ -24,6 +24,7 @@ The code has one function per way of finding the cycle (``_periodic``, also for 
 ``_cycles``), each handing its recorded
 period to one builder of the characteristics and their validity (``_result``).
 """
+
 from __future__ import annotations
 
 import numbers
@@ -46,8 +47,15 @@ from .thermal import MAX_TEMPERATURE, ThermalBalance, check_validity, thermal_ba
 if TYPE_CHECKING:
     from ..model import LFD
 
-__all__ = ["PROTOCOLS", "CYCLE_TOL", "MIN_SAMPLES", "HarmonicResult", "characterize", "prime_jenkins",
-           "temperature_bound"]
+__all__ = [
+    "PROTOCOLS",
+    "CYCLE_TOL",
+    "MIN_SAMPLES",
+    "HarmonicResult",
+    "characterize",
+    "prime_jenkins",
+    "temperature_bound",
+]
 
 PROTOCOLS = ("periodic", "cycles", "fixed_energy")
 #: "cycles" protocol: the last cycle counts as settled when c_dyn changed less than this over it
@@ -174,13 +182,22 @@ class HarmonicResult(HistoryResult):
 
     def summary(self) -> dict:
         """Scalar characteristics with units in the keys (engineering units)."""
-        d = {"amplitude_mm": self.amplitude * 1e3, "frequency_hz": self.frequency,
-             "cdyn_n_per_mm": self.cdyn * 1e-3, "wd_j": self.wd,
-             "loss_angle_deg": np.degrees(self.loss_angle),
-             "cdyn_gas_n_per_mm": self.cdyn_gas * 1e-3, "wd_gas_j": self.wd_gas,
-             "cdyn_elements_n_per_mm": self.cdyn_elements * 1e-3, "wd_elements_j": self.wd_elements,
-             "converged": bool(self.converged), "valid": bool(self.valid), "validity": self.validity,
-             "residual": self.residual, "protocol": self.protocol}
+        d = {
+            "amplitude_mm": self.amplitude * 1e3,
+            "frequency_hz": self.frequency,
+            "cdyn_n_per_mm": self.cdyn * 1e-3,
+            "wd_j": self.wd,
+            "loss_angle_deg": np.degrees(self.loss_angle),
+            "cdyn_gas_n_per_mm": self.cdyn_gas * 1e-3,
+            "wd_gas_j": self.wd_gas,
+            "cdyn_elements_n_per_mm": self.cdyn_elements * 1e-3,
+            "wd_elements_j": self.wd_elements,
+            "converged": bool(self.converged),
+            "valid": bool(self.valid),
+            "validity": self.validity,
+            "residual": self.residual,
+            "protocol": self.protocol,
+        }
         if self.balance is not None:
             d.update(self.balance.summary())
         for name, t in zip(self.chamber_names, self.mean_temperature):
@@ -197,12 +214,16 @@ class HarmonicResult(HistoryResult):
         The title says when the result did not converge or is not valid.
         """
         from ..plotting import plot_loop
+
         if not self.ok and kw.get("title") is None:
-            status = {"periodic": "periodic steady state", "cycles": "cycles from rest"}.get(self.protocol,
-                                                                                             "fixed-energy cycle")
+            status = {"periodic": "periodic steady state", "cycles": "cycles from rest"}.get(
+                self.protocol, "fixed-energy cycle"
+            )
             flags = [t for t, bad in (("NOT converged", not self.converged), ("NOT VALID", not self.valid)) if bad]
-            kw["title"] = (f"{self.amplitude * 1e3:g} mm at {self.frequency:g} Hz ({status}, {', '.join(flags)}: "
-                           f"not a usable result)")
+            kw["title"] = (
+                f"{self.amplitude * 1e3:g} mm at {self.frequency:g} Hz ({status}, {', '.join(flags)}: "
+                f"not a usable result)"
+            )
         return plot_loop(self, path=path, **kw)
 
 
@@ -219,9 +240,8 @@ def prime_jenkins(P, offset, amplitude):
     return hist
 
 
-
-
 # -- inputs ----------------------------------------------------------------------------------
+
 
 def _quantity(value, name, unit, what):
     """A float in SI from a number (already SI) or a pint quantity / string with units; TypeError otherwise."""
@@ -229,11 +249,14 @@ def _quantity(value, name, unit, what):
         return float(value)
     if isinstance(value, str) or hasattr(value, "units"):
         from ..io.quantities import parse_quantity
+
         return parse_quantity(value, unit, key=name)
     example = {"m": "1 mm", "Hz": "2 Hz", "K": "150 degC"}[unit]
-    raise TypeError(f"{name} = {value!r}: expected {what} -- a number in SI units [{unit}] or a quantity with "
-                    f"units such as {example!r}" + ("" if unit == "K" else " (one operating point; use "
-                                                    "airspring.sweep for several)"))
+    raise TypeError(
+        f"{name} = {value!r}: expected {what} -- a number in SI units [{unit}] or a quantity with "
+        f"units such as {example!r}"
+        + ("" if unit == "K" else " (one operating point; use airspring.sweep for several)")
+    )
 
 
 def _inputs(amplitude, frequency, offset):
@@ -255,13 +278,17 @@ def _check_protocol(protocol, cycles):
     """The protocol name, and the number of cycles from rest (None for the periodic state)."""
     if protocol not in PROTOCOLS:
         import difflib
+
         close = difflib.get_close_matches(str(protocol), PROTOCOLS, n=1)
-        raise ValueError(f"protocol = {protocol!r}: expected one of {PROTOCOLS}"
-                         + (f"; did you mean {close[0]!r}?" if close else ""))
+        raise ValueError(
+            f"protocol = {protocol!r}: expected one of {PROTOCOLS}" + (f"; did you mean {close[0]!r}?" if close else "")
+        )
     if protocol != "cycles":
         if cycles is not None:
-            raise ValueError(f"cycles = {cycles!r} applies to protocol='cycles' (N cycles from rest); the "
-                             f"protocol {protocol!r} takes no number of cycles: pass protocol='cycles' or drop cycles")
+            raise ValueError(
+                f"cycles = {cycles!r} applies to protocol='cycles' (N cycles from rest); the "
+                f"protocol {protocol!r} takes no number of cycles: pass protocol='cycles' or drop cycles"
+            )
         return None
     if cycles is None:
         return DEFAULT_CYCLES
@@ -273,14 +300,15 @@ def _check_protocol(protocol, cycles):
 
 # -- the protocols ---------------------------------------------------------------------------
 
+
 @dataclass
 class _Run:
     """What a protocol hands to the characteristics builder: the recorded period and how it was reached."""
 
-    out: np.ndarray                  # outputs over the recorded period (samples x fields)
+    out: np.ndarray  # outputs over the recorded period (samples x fields)
     converged: bool
     residual: float
-    wd_gas: float | None = None      # from the period quadratures; None: from the samples
+    wd_gas: float | None = None  # from the period quadratures; None: from the samples
     wd_elements: float | None = None
     iterations: int = 0
     energy_drift: float = 0.0
@@ -290,8 +318,8 @@ class _Run:
     masses: tuple = ()
     thermal: ThermalBalance | None = None
     continuation: str = ""
-    y_end: np.ndarray | None = None   # end state with the quadratures over the period (periodic protocol)
-    layout: dict | None = None        # the state layout of y_end
+    y_end: np.ndarray | None = None  # end state with the quadratures over the period (periodic protocol)
+    layout: dict | None = None  # the state layout of y_end
     energy_change: float | None = None  # the gas's energy gain over the recorded period [J] (cycles protocol)
 
 
@@ -307,14 +335,24 @@ class _Point:
         self.model, self.exc, self.t_out, self.stats = model, exc, t_out, stats
         self.P, self.scales, self.y_rest = _setup(model, exc)
         self.hist0 = prime_jenkins(self.P, exc.offset, exc.amplitude)
-        self.error = ""          # the integrator's message of the last failed attempt
+        self.error = ""  # the integrator's message of the last failed attempt
 
     def shoot(self, x_guess=None):
         """The :class:`~airspring.numerics.shooting.ShootingResult`; None where the integration failed."""
         T = self.exc.period
         try:
-            return periodic_steady_state(self.P, self.hist0, self.y_rest, T, self.exc.stops(0.0, T), self.scales,
-                                         self.model.solver, self.t_out, x_guess, self.stats)
+            return periodic_steady_state(
+                self.P,
+                self.hist0,
+                self.y_rest,
+                T,
+                self.exc.stops(0.0, T),
+                self.scales,
+                self.model.solver,
+                self.t_out,
+                x_guess,
+                self.stats,
+            )
         except IntegrationError as exc:
             self.error = str(exc)
             return None
@@ -323,22 +361,45 @@ class _Point:
         """The dynamic states after ``cycles`` cycles from rest (None where the integration failed)."""
         opts, T = self.model.solver, self.exc.period
         try:
-            y, _, _ = advance(self.P, self.hist0.copy(), self.y_rest, 0.0, cycles * T, opts.rtol,
-                              opts.atol * self.scales, T / 50, T / 4, self.exc.stops(0.0, cycles * T),
-                              max_steps=opts.max_steps, method=opts.method, stats=self.stats)
+            y, _, _ = advance(
+                self.P,
+                self.hist0.copy(),
+                self.y_rest,
+                0.0,
+                cycles * T,
+                opts.rtol,
+                opts.atol * self.scales,
+                T / 50,
+                T / 4,
+                self.exc.stops(0.0, cycles * T),
+                max_steps=opts.max_steps,
+                method=opts.method,
+                stats=self.stats,
+            )
         except IntegrationError as exc:
             self.error = str(exc)
             return None
-        return y[:self.P.layout["n_dynamic"]].copy()
+        return y[: self.P.layout["n_dynamic"]].copy()
 
 
 def _from_shooting(sh, P, continuation="") -> _Run:
     lay, n = P.layout, P.n
-    return _Run(out=sh.out, converged=bool(sh.converged), residual=float(sh.residual),
-                wd_gas=float(sh.y_end[lay["w_gas"]]), wd_elements=float(sh.y_end[lay["w_elements"]]),
-                iterations=sh.iterations, energy_drift=sh.energy_drift, state=sh.x.copy(), jacobian=sh.jacobian,
-                periods=sh.periods, masses=(sh.x[:n], sh.y_end[:n]), continuation=continuation, y_end=sh.y_end,
-                layout=lay)
+    return _Run(
+        out=sh.out,
+        converged=bool(sh.converged),
+        residual=float(sh.residual),
+        wd_gas=float(sh.y_end[lay["w_gas"]]),
+        wd_elements=float(sh.y_end[lay["w_elements"]]),
+        iterations=sh.iterations,
+        energy_drift=sh.energy_drift,
+        state=sh.x.copy(),
+        jacobian=sh.jacobian,
+        periods=sh.periods,
+        masses=(sh.x[:n], sh.y_end[:n]),
+        continuation=continuation,
+        y_end=sh.y_end,
+        layout=lay,
+    )
 
 
 def _periodic(model, exc, t_out, stats, x_guess=None, max_temperature=MAX_TEMPERATURE) -> _Run:
@@ -354,14 +415,16 @@ def _periodic(model, exc, t_out, stats, x_guess=None, max_temperature=MAX_TEMPER
     balance = _balance(model, exc, max_temperature)
     how = ""
     if balance is not None and balance.plausible:
-        rescued, how = rescue(lambda a: _Point(model, Harmonic(a, exc.frequency, exc.offset), t_out, stats),
-                              exc.amplitude, balance)
+        rescued, how = rescue(
+            lambda a: _Point(model, Harmonic(a, exc.frequency, exc.offset), t_out, stats), exc.amplitude, balance
+        )
         if rescued is not None:
             sh, point = rescued
     if sh is None:
         why = balance.text() if balance is not None else "the cycles from rest failed too"
-        raise IntegrationError(f"{exc.amplitude * 1e3:.4g} mm at {exc.frequency:.4g} Hz: no periodic state "
-                               f"found ({point.error}); {why}")
+        raise IntegrationError(
+            f"{exc.amplitude * 1e3:.4g} mm at {exc.frequency:.4g} Hz: no periodic state found ({point.error}); {why}"
+        )
     run = _from_shooting(sh, point.P, how)
     run.thermal = balance
     return run
@@ -386,9 +449,22 @@ def _cycles(model, exc, t_out, stats, cycles) -> _Run:
     hist = np.zeros(P.nj + 1)
     hist[P.nj] = exc.offset
     t_rec = np.concatenate(((cycles - 2) * T + t_out, (cycles - 1) * T + t_out))
-    y_end, both, _ = advance(P, hist, y_rest, 0.0, cycles * T, opts.rtol, opts.atol * scales, T / 50, T / 4,
-                             exc.stops(0.0, cycles * T), t_out=t_rec, max_steps=opts.max_steps, method=opts.method,
-                             stats=stats)
+    y_end, both, _ = advance(
+        P,
+        hist,
+        y_rest,
+        0.0,
+        cycles * T,
+        opts.rtol,
+        opts.atol * scales,
+        T / 50,
+        T / 4,
+        exc.stops(0.0, cycles * T),
+        t_out=t_rec,
+        max_steps=opts.max_steps,
+        method=opts.method,
+        stats=stats,
+    )
     out_prev, out = both[:samples], both[samples:]
     p = output_fields(out_prev, P.n)
     c = output_fields(out, P.n)
@@ -398,11 +474,18 @@ def _cycles(model, exc, t_out, stats, cycles) -> _Run:
     u_start = sum(c["pressure"][0, k] * ch.volume_at(c["z"][0]) for k, ch in enumerate(model.chambers))
     gained = float(y_end[P.layout["energy"]].sum() - u_start / (model.gas.kappa - 1.0))
     # the quadratures ran from rest: W_d of the last cycle comes from its samples (wd_gas None)
-    return _Run(out=out, converged=bool(residual <= CYCLE_TOL), residual=float(residual), periods=cycles,
-                masses=(y_end[:P.n],), energy_change=gained)
+    return _Run(
+        out=out,
+        converged=bool(residual <= CYCLE_TOL),
+        residual=float(residual),
+        periods=cycles,
+        masses=(y_end[: P.n],),
+        energy_change=gained,
+    )
 
 
 # -- the characteristics ---------------------------------------------------------------------
+
 
 def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> HarmonicResult:
     """Characteristics of the recorded period of ``run``, with their validity."""
@@ -417,30 +500,66 @@ def _result(model, exc, protocol, run: _Run, t_out, stats, max_temperature) -> H
     mean_t = cols["temperature"].mean(axis=0)
     if run.y_end is not None:
         balance = period_balance(model, run.layout, run.y_end, z, cols["pressure"], run.residual)
-    else:   # the rig protocol: the energy gained over the last cycle (W_pV + Q_in by the first law)
+    else:  # the rig protocol: the energy gained over the last cycle (W_pV + Q_in by the first law)
         balance = gain_balance(run.energy_change, wd_gas + wd_el, volume_work_scale(model, z, cols["pressure"]))
-    valid, why = check_validity(model, temperature=cols["temperature"], pressure=cols["pressure"],
-                                mean_temperature=mean_t, masses=run.masses,
-                                wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
-                                roundoff=wd_roundoff(a, max(abs(total.f_max), abs(total.f_min), abs(gas.f_max),
-                                                            abs(gas.f_min))),
-                                periodic=protocol != "cycles", max_temperature=max_temperature)
+    valid, why = check_validity(
+        model,
+        temperature=cols["temperature"],
+        pressure=cols["pressure"],
+        mean_temperature=mean_t,
+        masses=run.masses,
+        wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
+        roundoff=wd_roundoff(a, max(abs(total.f_max), abs(total.f_min), abs(gas.f_max), abs(gas.f_min))),
+        periodic=protocol != "cycles",
+        max_temperature=max_temperature,
+    )
     return HarmonicResult(
-        amplitude=a, frequency=exc.frequency, offset=exc.offset, protocol=protocol,
-        cdyn=total.cdyn, wd=wd_gas + wd_el, loss_angle=total.loss_angle,
-        cdyn_gas=gas.cdyn, wd_gas=wd_gas, loss_angle_gas=gas.loss_angle,
-        cdyn_elements=elem.cdyn, wd_elements=wd_el, mean_temperature=mean_t,
-        converged=bool(run.converged and (protocol != "periodic" or balance.ok)), residual=run.residual,
-        iterations=run.iterations, energy_drift=run.energy_drift,
-        chamber_names=model.chamber_names, time=t_out, **cols, wd_loop=total.wd,
-        state=run.state, jacobian=run.jacobian, steps=stats.accepted, periods=run.periods,
-        valid=bool(valid), validity=why, max_temperature=float(max_temperature), thermal=run.thermal,
-        continuation=run.continuation, balance=balance, walls=model.wall_chambers)
+        amplitude=a,
+        frequency=exc.frequency,
+        offset=exc.offset,
+        protocol=protocol,
+        cdyn=total.cdyn,
+        wd=wd_gas + wd_el,
+        loss_angle=total.loss_angle,
+        cdyn_gas=gas.cdyn,
+        wd_gas=wd_gas,
+        loss_angle_gas=gas.loss_angle,
+        cdyn_elements=elem.cdyn,
+        wd_elements=wd_el,
+        mean_temperature=mean_t,
+        converged=bool(run.converged and (protocol != "periodic" or balance.ok)),
+        residual=run.residual,
+        iterations=run.iterations,
+        energy_drift=run.energy_drift,
+        chamber_names=model.chamber_names,
+        time=t_out,
+        **cols,
+        wd_loop=total.wd,
+        state=run.state,
+        jacobian=run.jacobian,
+        steps=stats.accepted,
+        periods=run.periods,
+        valid=bool(valid),
+        validity=why,
+        max_temperature=float(max_temperature),
+        thermal=run.thermal,
+        continuation=run.continuation,
+        balance=balance,
+        walls=model.wall_chambers,
+    )
 
 
-def characterize(model: LFD, amplitude: float, frequency: float, offset: float = 0.0, protocol: str = "periodic",
-                 cycles: int | None = None, samples: int = 200, x_guess: np.ndarray | None = None,
-                 max_temperature: float = MAX_TEMPERATURE) -> HarmonicResult:
+def characterize(
+    model: LFD,
+    amplitude: float,
+    frequency: float,
+    offset: float = 0.0,
+    protocol: str = "periodic",
+    cycles: int | None = None,
+    samples: int = 200,
+    x_guess: np.ndarray | None = None,
+    max_temperature: float = MAX_TEMPERATURE,
+) -> HarmonicResult:
     """Characteristics of ``model`` driven harmonically, with their convergence and validity.
 
     Parameters
@@ -500,11 +619,13 @@ def characterize(model: LFD, amplitude: float, frequency: float, offset: float =
     t_out = np.arange(samples) * exc.period / samples
     stats = Stats()
     if protocol == "periodic":
-        check_heat_path(model)      # no periodic state to look for: say so before any shooting
+        check_heat_path(model)  # no periodic state to look for: say so before any shooting
     elif protocol == "fixed_energy" and model.exchanges_heat:
-        raise ValueError(f"protocol = 'fixed_energy' holds the gas's energy at rest, which needs a model without heat "
-                         f"exchange; this one exchanges {model.heat_conductance():.4g} W/K with the ambient: "
-                         f"use protocol='periodic'")
+        raise ValueError(
+            f"protocol = 'fixed_energy' holds the gas's energy at rest, which needs a model without heat "
+            f"exchange; this one exchanges {model.heat_conductance():.4g} W/K with the ambient: "
+            f"use protocol='periodic'"
+        )
     if protocol == "cycles":
         run = _cycles(model, exc, t_out, stats, cycles)
     else:

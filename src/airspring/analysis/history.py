@@ -4,6 +4,7 @@ The gas starts at rest at the history's first compression (isothermally preloade
 like :func:`~airspring.analysis.harmonic.characterize`), the bellows unstressed. This is the
 "what does the rig measure for this stroke" computation; it does not look for a periodic state.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -28,8 +29,14 @@ def history_table(r):
     """The time series of a result (``time, z, force, force_gas, force_elements, pressure, temperature,
     chamber_names`` attributes, SI) as a DataFrame in engineering units."""
     import pandas as pd
-    d = {"time_s": r.time, "displacement_mm": r.z * 1e3, "force_n": r.force,
-         "force_gas_n": r.force_gas, "force_elements_n": r.force_elements}
+
+    d = {
+        "time_s": r.time,
+        "displacement_mm": r.z * 1e3,
+        "force_n": r.force,
+        "force_gas_n": r.force_gas,
+        "force_elements_n": r.force_elements,
+    }
     for k, name in enumerate(r.chamber_names):
         d[f"p_{name}_bar"] = r.pressure[:, k] * 1e-5
         d[f"t_{name}_k"] = r.temperature[:, k]
@@ -82,6 +89,7 @@ class HistoryResult:
     def plot(self, path=None, title=None):
         """Force and displacement over time, and the force-displacement curve."""
         from ..plotting import plot_history
+
         return plot_history(self, path=path, title=title)
 
 
@@ -110,13 +118,13 @@ def simulate(model: LFD, excitation: Excitation, t_out: npt.ArrayLike | None = N
         if hasattr(excitation, "time"):
             t_out = excitation.time
         else:
-            t_out = np.arange(2001) * excitation.period / 200   # type: ignore[union-attr]  # no time: a Harmonic
+            t_out = np.arange(2001) * excitation.period / 200  # type: ignore[union-attr]  # no time: a Harmonic
     t_out = np.asarray(t_out, float)
     if t_out.ndim != 1 or len(t_out) < 2 or np.any(np.diff(t_out) <= 0):
         raise ValueError("t_out: expected at least 2 strictly increasing output instants [s]")
     model.check_stroke(*excitation.range)
     P = pack(model, excitation)
-    t0 = float(excitation.time[0]) if hasattr(excitation, "time") else 0.0   # the history starts from rest here
+    t0 = float(excitation.time[0]) if hasattr(excitation, "time") else 0.0  # the history starts from rest here
     t1 = float(t_out[-1])
     if t_out[0] < t0:
         raise ValueError(f"t_out starts at {t_out[0]:.6g} s, before the history ({t0:.6g} s)")
@@ -124,14 +132,28 @@ def simulate(model: LFD, excitation: Excitation, t_out: npt.ArrayLike | None = N
     scales = state_scales(model, P, max(hi - lo, 1e-6))
     y0 = rest_state(model, P)
     hist = np.zeros(P.nj + 1)
-    hist[P.nj] = float(np.atleast_1d(excitation.at(t0))[0])   # unstressed bellows at the first compression
+    hist[P.nj] = float(np.atleast_1d(excitation.at(t0))[0])  # unstressed bellows at the first compression
     opts = model.solver
     stats = Stats()
     span = t1 - t0
-    _, out, _ = advance(P, hist, y0, t0, t1, opts.rtol, opts.atol * scales, span * 1e-4, span / 20,
-                        excitation.stops(t0, t1), t_out=t_out, max_steps=opts.max_steps, method=opts.method,
-                        stats=stats)
+    _, out, _ = advance(
+        P,
+        hist,
+        y0,
+        t0,
+        t1,
+        opts.rtol,
+        opts.atol * scales,
+        span * 1e-4,
+        span / 20,
+        excitation.stops(t0, t1),
+        t_out=t_out,
+        max_steps=opts.max_steps,
+        method=opts.method,
+        stats=stats,
+    )
     cols = output_fields(out, P.n)
     cols.pop("zdot")
-    return HistoryResult(time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted,
-                         walls=model.wall_chambers)
+    return HistoryResult(
+        time=t_out, **cols, chamber_names=model.chamber_names, steps=stats.accepted, walls=model.wall_chambers
+    )

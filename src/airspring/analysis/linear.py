@@ -26,6 +26,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 9.
 """
+
 from __future__ import annotations
 
 import math
@@ -46,10 +47,24 @@ if TYPE_CHECKING:
 
     from ..model import LFD
 
-__all__ = ["c0", "c_inf", "Zener", "zener", "valve_conductance", "chamber_groups", "StateSpace", "state_space",
-           "complex_stiffness", "relaxation_frequencies", "first_harmonic_conductance",
-           "equivalent_conductances", "equivalent_conductance", "equivalent_tuning_frequency", "linear_summary",
-           "DescribingFunctionRangeError"]
+__all__ = [
+    "c0",
+    "c_inf",
+    "Zener",
+    "zener",
+    "valve_conductance",
+    "chamber_groups",
+    "StateSpace",
+    "state_space",
+    "complex_stiffness",
+    "relaxation_frequencies",
+    "first_harmonic_conductance",
+    "equivalent_conductances",
+    "equivalent_conductance",
+    "equivalent_tuning_frequency",
+    "linear_summary",
+    "DescribingFunctionRangeError",
+]
 
 
 # -- rest state -----------------------------------------------------------------------------------
@@ -82,12 +97,13 @@ def chamber_groups(model) -> np.ndarray:
     [0, 0, 1]
     """
     n = model.n_chambers
-    parent = list(range(n))              # union-find: a few chambers, so no graph library's set-up per call
+    parent = list(range(n))  # union-find: a few chambers, so no graph library's set-up per call
 
     def root(i):
         while parent[i] != i:
             i = parent[i]
         return i
+
     for v in model.valves:
         a, b = root(v.between[0]), root(v.between[1])
         if a != b:
@@ -151,8 +167,9 @@ def c0(model: LFD, z: float = 0.0) -> float:
     p, vz, a, at, slope, _ = _rest(model, z)
     grp = chamber_groups(model)
     kap = model.gas.kappa
-    gas = sum(at[grp == k].sum() * a[grp == k].sum() / np.sum(vz[grp == k] / (kap * p[grp == k]))
-              for k in np.unique(grp))
+    gas = sum(
+        at[grp == k].sum() * a[grp == k].sum() / np.sum(vz[grp == k] / (kap * p[grp == k])) for k in np.unique(grp)
+    )
     return float(gas + np.sum((p - model.ambient_pressure) * slope))
 
 
@@ -246,9 +263,11 @@ class Zener:
 
 def _two_chamber(model):
     if model.n_chambers != 2 or not model.valves:
-        raise ValueError(f"model {model.name!r}: the Zener formulas need two chambers joined by a valve; "
-                         f"it has {model.n_chambers} chambers and {len(model.valves)} valves "
-                         "(use state_space/complex_stiffness)")
+        raise ValueError(
+            f"model {model.name!r}: the Zener formulas need two chambers joined by a valve; "
+            f"it has {model.n_chambers} chambers and {len(model.valves)} valves "
+            "(use state_space/complex_stiffness)"
+        )
 
 
 def zener(model: LFD, conductance: float | None = None) -> Zener:
@@ -351,17 +370,23 @@ def _system(model, z=0.0, elements=True, conductances=None, admittances=None):
     if admittances is not None:
         haw = np.asarray(admittances)
     else:
-        haw = np.array([model.heat_law(i).coefficient * c.wall_area if model.heat_law(i).code == CONSTANT
-                        and c.wall is None else 0.0 for i, c in enumerate(model.chambers)])
+        haw = np.array(
+            [
+                model.heat_law(i).coefficient * c.wall_area
+                if model.heat_law(i).code == CONSTANT and c.wall is None
+                else 0.0
+                for i, c in enumerate(model.chambers)
+            ]
+        )
     lin = linearize(model.elements) if elements else LinearElement()
     maxw = list(lin.branches)
     nq = len(maxw)
     size = 2 * n + nh + nq
     m = np.zeros((size, size), dtype=np.result_type(haw, float))
     m[:n, :n] = -(kap * r * t0 / vz)[:, None] * lap
-    m[:n, n:2 * n] = np.diag(-(kap - 1.0) * haw / vz)
-    m[n:2 * n, :n] = -(r * t0 / mcv)[:, None] * lap
-    m[n:2 * n, n:2 * n] = np.diag(-haw / mcv)
+    m[:n, n : 2 * n] = np.diag(-(kap - 1.0) * haw / vz)
+    m[n : 2 * n, :n] = -(r * t0 / mcv)[:, None] * lap
+    m[n : 2 * n, n : 2 * n] = np.diag(-haw / mcv)
     labels_heat = _place_heat_blocks(m, blocks, n, kap, vz, mcv)
     b = np.concatenate((kap * p * a / vz, p * a / mcv, np.zeros(nh), [c for c, _ in maxw]))
     for k, (_, tau) in enumerate(maxw):
@@ -369,8 +394,9 @@ def _system(model, z=0.0, elements=True, conductances=None, admittances=None):
     c = np.concatenate((at, np.zeros(n + nh), np.ones(nq)))
     d = float(np.sum((p - model.ambient_pressure) * slope)) + lin.stiffness
     names = model.chamber_names
-    labels = tuple([f"p[{s}]" for s in names] + [f"T[{s}]" for s in names] + labels_heat +
-                   [f"q[{k}]" for k in range(nq)])
+    labels = tuple(
+        [f"p[{s}]" for s in names] + [f"T[{s}]" for s in names] + labels_heat + [f"q[{k}]" for k in range(nq)]
+    )
     scale = np.concatenate((np.full(n, model.initial_pressure), np.full(n, t0), np.full(nh, t0), np.ones(nq)))
     return m, b, c, d, labels, scale
 
@@ -395,11 +421,11 @@ def _heat_blocks(model, p, vz) -> list:
             scale, steady, rate = law.coefficient * c.wall_area, 1.0, 0.0
         else:
             par = law.kernel_parameters()
-            scale = par["conductivity"] * c.wall_area ** 2 / (par["length_factor"] ** 2 * vz[i])
+            scale = par["conductivity"] * c.wall_area**2 / (par["length_factor"] ** 2 * vz[i])
             steady, rate = par["steady_nusselt"], scale / (mass * cp)
         nm = len(poles)
         k = len(poles) + (c.wall is not None)
-        total = scale * (steady + residues.sum())          # dQ/de, e = T_W - T
+        total = scale * (steady + residues.sum())  # dQ/de, e = T_W - T
         a_h, q_h, e_h = np.zeros((k, k)), np.zeros(k), np.zeros(k)
         q_h[:nm] = -scale * residues
         a_h[np.arange(nm), np.arange(nm)] = -rate * poles
@@ -413,8 +439,9 @@ def _heat_blocks(model, p, vz) -> list:
             a_h[w, :] = -q_h / cw
             a_h[w, w] -= go / cw
             names.append(f"T_wall[{c.name}]")
-        out.append((i, names, a_h, q_h, -total, np.r_[e_h[:nm], [total / c.wall.heat_capacity]]
-                    if c.wall is not None else e_h))
+        out.append(
+            (i, names, a_h, q_h, -total, np.r_[e_h[:nm], [total / c.wall.heat_capacity]] if c.wall is not None else e_h)
+        )
     return out
 
 
@@ -465,8 +492,9 @@ def _reduce(m, b, c, d, scale):
     return pb.T @ ms @ pb, (pb.T @ ms @ bs)[:, None], (cs @ pb)[None, :], np.array([[cs @ bs + d]]), pb, bs
 
 
-def state_space(model: LFD, z: float = 0.0, *, input: str = "displacement", elements: bool = True,
-                minimal: bool = False) -> StateSpace:
+def state_space(
+    model: LFD, z: float = 0.0, *, input: str = "displacement", elements: bool = True, minimal: bool = False
+) -> StateSpace:
     r"""Exact small-amplitude linearization of the full model about rest (module docstring).
 
     States per chamber :math:`\delta p_i` [Pa], :math:`\delta T_i` [K], then one force
@@ -493,13 +521,14 @@ def state_space(model: LFD, z: float = 0.0, *, input: str = "displacement", elem
     """
     require_model(model)
     m, b, c, d, labels, scale = _system(model, z, elements)
-    damping = linearize(model.elements).damping if elements else 0.0   # viscous dampers: E (displacement input)
+    damping = linearize(model.elements).damping if elements else 0.0  # viscous dampers: E (displacement input)
     if input == "velocity":
         k = len(b)
         a_ = np.zeros((k + 1, k + 1))
         a_[:k, :k] = m
-        return StateSpace(a_, np.append(b, 1.0)[:, None], np.append(c, d)[None, :], np.array([[damping]]),
-                          labels + ("z",), input)
+        return StateSpace(
+            a_, np.append(b, 1.0)[:, None], np.append(c, d)[None, :], np.array([[damping]]), labels + ("z",), input
+        )
     if input != "displacement":
         raise ValueError(f"input = {input!r}: expected 'displacement' or 'velocity'")
     if minimal:
@@ -508,8 +537,9 @@ def state_space(model: LFD, z: float = 0.0, *, input: str = "displacement", elem
     return StateSpace(m, (m @ b)[:, None], c[None, :], np.array([[c @ b + d]]), labels, input, damping)
 
 
-def complex_stiffness(model: LFD, frequency: npt.ArrayLike, z: float = 0.0, *,
-                      elements: bool = True) -> complex | np.ndarray:
+def complex_stiffness(
+    model: LFD, frequency: npt.ArrayLike, z: float = 0.0, *, elements: bool = True
+) -> complex | np.ndarray:
     r"""Complex stiffness :math:`K(f) = \hat F/\hat z` [N/m] of the linearized model (:func:`state_space`).
 
     A linear damper :math:`c` adds :math:`i 2\pi f c`.
@@ -546,7 +576,7 @@ def complex_stiffness(model: LFD, frequency: npt.ArrayLike, z: float = 0.0, *,
     require_model(model)
     f = np.asarray(frequency, float)
     k = state_space(model, z, elements=elements, minimal=True).transfer(f)
-    if not model.heat_laws_constant:      # the exact H(s) of the laws, frequency by frequency (f = 0: steady, exact)
+    if not model.heat_laws_constant:  # the exact H(s) of the laws, frequency by frequency (f = 0: steady, exact)
         damping = linearize(model.elements).damping if elements else 0.0
         flat = np.atleast_1d(f).ravel()
         for j, fj in enumerate(flat):
@@ -604,8 +634,9 @@ def first_harmonic_conductance(valve: Valve, model, dp_amplitude: float) -> floa
     DescribingFunctionRangeError
         (a ValueError) for :math:`\hat{\Delta p} \ge 2 p_0`.
     """
-    return float(valve.first_harmonic_conductance(model.gas, model.initial_pressure, model.initial_temperature,
-                                                  dp_amplitude))
+    return float(
+        valve.first_harmonic_conductance(model.gas, model.initial_pressure, model.initial_temperature, dp_amplitude)
+    )
 
 
 def _pressure_response(model, conductances, frequency):
@@ -615,11 +646,12 @@ def _pressure_response(model, conductances, frequency):
     s = 2j * np.pi * frequency
     y = np.linalg.solve(s * np.eye(a_.shape[0]) - a_, b_[:, 0]) if a_.size else np.zeros(0)
     x = (pb @ y + bs) * scale
-    return x[:model.n_chambers]
+    return x[: model.n_chambers]
 
 
-def equivalent_conductances(model, amplitude: float, frequency: float, *, rtol: float = 1e-12,
-                            max_iter: int = 500) -> np.ndarray:
+def equivalent_conductances(
+    model, amplitude: float, frequency: float, *, rtol: float = 1e-12, max_iter: int = 500
+) -> np.ndarray:
     r"""Amplitude-dependent describing-function conductances of all valves [kg/(s Pa)].
 
     Fixed point :math:`G_k = G_{eq,k}(\hat z\,|\hat p_i - \hat p_j|(G))`: the pressure-difference
@@ -646,8 +678,12 @@ def equivalent_conductances(model, amplitude: float, frequency: float, *, rtol: 
     g = np.array([valve_conductance(v, model) for v in model.valves])
     for _ in range(max_iter):
         p = _pressure_response(model, g, frequency)
-        new = np.array([first_harmonic_conductance(v, model, amplitude * abs(p[v.between[0]] - p[v.between[1]]))
-                        for v in model.valves])
+        new = np.array(
+            [
+                first_harmonic_conductance(v, model, amplitude * abs(p[v.between[0]] - p[v.between[1]]))
+                for v in model.valves
+            ]
+        )
         if np.all(np.abs(new - g) <= rtol * np.abs(new)):
             return new
         g = new
@@ -697,8 +733,13 @@ def _max_loss_stiffness(model) -> float:
     k = int(np.argmax(im))
     lo, hi = np.log10(grid[max(k - 1, 0)]), np.log10(grid[min(k + 1, len(grid) - 1)])
     from scipy import optimize  # (here: scipy.optimize costs 0.2 s of start-up to every command that loads this module)
-    res = optimize.minimize_scalar(lambda lf: -np.imag(complex_stiffness(model, 10 ** lf, elements=False)),
-                                   bounds=(lo, hi), method="bounded", options={"xatol": 1e-10})
+
+    res = optimize.minimize_scalar(
+        lambda lf: -np.imag(complex_stiffness(model, 10**lf, elements=False)),
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-10},
+    )
     return float(max(-res.fun, im[k]))
 
 
@@ -738,13 +779,17 @@ def equivalent_tuning_frequency(model: LFD, amplitude: float) -> float:
     try:
         g = sum(first_harmonic_conductance(v, model, dp) for v in model.valves)
     except DescribingFunctionRangeError as exc:
-        largest = amplitude * exc.limit / dp          # dp is proportional to the amplitude
+        largest = amplitude * exc.limit / dp  # dp is proportional to the amplitude
         raise DescribingFunctionRangeError(
             f"at the tuning frequency the linear theory puts a pressure-"
             f"difference amplitude of {dp * 1e-5:.4g} bar across the valve (kappa p0 |A1/V1 - A2/V2| z/sqrt(2)), "
             f"at least 2 p0 = {exc.limit * 1e-5:.4g} bar, where a sinusoidal pressure difference about p0 would "
             "drive a chamber pressure below zero: the valve has no describing function (no f0_equivalent); the "
-            f"linear theory holds up to {largest * 1e3:.2f} mm here", dp, exc.limit, amplitude) from None
+            f"linear theory holds up to {largest * 1e3:.2f} mm here",
+            dp,
+            exc.limit,
+            amplitude,
+        ) from None
     return zener(model, conductance=g).f0
 
 
@@ -767,18 +812,29 @@ def linear_summary(model, amplitudes) -> dict:
     two = model.n_chambers == 2 and len(model.valves) > 0
     grp, names = chamber_groups(model), model.chamber_names
     groups = [[names[i] for i in np.flatnonzero(grp == k)] for k in np.unique(grp)]
-    out = {"c0": c0(model), "c_inf": c_inf(model), "tau": None, "f0": None, "groups": groups,
-           "closed_chambers": [g[0] for g in groups if len(g) == 1 and model.n_chambers > 1],
-           "relaxation_frequencies": relaxation_frequencies(model).tolist(), "amplitudes": amps,
-           "wd_max": None, "f0_equivalent": None}
+    out = {
+        "c0": c0(model),
+        "c_inf": c_inf(model),
+        "tau": None,
+        "f0": None,
+        "groups": groups,
+        "closed_chambers": [g[0] for g in groups if len(g) == 1 and model.n_chambers > 1],
+        "relaxation_frequencies": relaxation_frequencies(model).tolist(),
+        "amplitudes": amps,
+        "wd_max": None,
+        "f0_equivalent": None,
+    }
     if two:
         zn = zener(model)
         out.update(tau=zn.tau, f0=zn.f0, wd_max=[float(zn.wd_max(a)) for a in amps])
         if any(v.nonlinear for v in model.valves):
             out["f0_equivalent"] = [equivalent_tuning_frequency(model, a) for a in amps]
     else:
-        adiabatic = model.replace(heat_transfer_coefficient=0.0, heat_transfer=None,
-                                  chambers=[replace(c, heat_transfer=None, wall=None) for c in model.chambers])
+        adiabatic = model.replace(
+            heat_transfer_coefficient=0.0,
+            heat_transfer=None,
+            chambers=[replace(c, heat_transfer=None, wall=None) for c in model.chambers],
+        )
         kmax = _max_loss_stiffness(adiabatic)
         out["wd_max"] = [float(np.pi * a * a * kmax) for a in amps]
     return out

@@ -8,6 +8,7 @@ Works on uniformly sampled periods, simulated or measured. Conventions: ``z`` co
 * loss angle :math:`\delta`: phase by which the first harmonic of F leads that of z, so
   that :math:`W_d = \pi \hat z \hat F_1 \sin\delta` (exact for a harmonic ``z``).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -58,8 +59,9 @@ def _peak(values: np.ndarray, largest: bool) -> float:
     return float(peak if largest else -peak)
 
 
-def loop_characteristics(z: np.ndarray, force: np.ndarray, zdot_times_period: np.ndarray | None = None,
-                         amplitude: float | None = None) -> LoopCharacteristics:
+def loop_characteristics(
+    z: np.ndarray, force: np.ndarray, zdot_times_period: np.ndarray | None = None, amplitude: float | None = None
+) -> LoopCharacteristics:
     r"""Characteristics of one period sampled uniformly (``N`` samples, the last sample one step before the period
     ends).
 
@@ -95,5 +97,11 @@ def loop_characteristics(z: np.ndarray, force: np.ndarray, zdot_times_period: np
     delta = float(np.angle(f1 / z1)) if abs(z1) > 0 else float("nan")
     return LoopCharacteristics(
         cdyn=(fmax - fmin) / (2.0 * amplitude) if amplitude > 0 else float("nan"),
-        wd=wd, loss_angle=delta, z_amplitude=abs(z1), f_amplitude=abs(f1),
-        f_mean=float(np.mean(force)), f_max=fmax, f_min=fmin)
+        wd=wd,
+        loss_angle=delta,
+        z_amplitude=abs(z1),
+        f_amplitude=abs(f1),
+        f_mean=float(np.mean(force)),
+        f_max=fmax,
+        f_min=fmin,
+    )

@@ -1,4 +1,5 @@
 """A progress bar for computations that take more than a second (rich, on stderr, only on a terminal)."""
+
 from __future__ import annotations
 
 __all__ = ["ProgressBar"]
@@ -14,12 +15,20 @@ class ProgressBar:
 
     def __init__(self, enabled: bool, total: int, label: str):
         import sys
+
         self._p = None
         if enabled and sys.stderr.isatty():
             from rich.console import Console
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-            self._p = Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                               console=Console(stderr=True), transient=True)
+
+            self._p = Progress(
+                TextColumn(label),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeElapsedColumn(),
+                console=Console(stderr=True),
+                transient=True,
+            )
             self._p.start()
             self._task = self._p.add_task(label, total=total)
 

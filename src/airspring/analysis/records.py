@@ -33,6 +33,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 7.
 """
+
 from __future__ import annotations
 
 import os
@@ -49,10 +50,25 @@ from scipy.optimize import minimize_scalar
 from ..io.records import Record, RecordError, read_record
 from .loops import LoopCharacteristics, loop_characteristics
 
-__all__ = ["SineFit", "RecordAnalysis", "fit_sine", "analyze_record", "analyze_directory", "analyze_records",
-           "analyze_directory_partial", "sanity_notes", "PLAUSIBLE_AMPLITUDE", "PLAUSIBLE_CDYN",
-           "amplitude_classes", "nominal_from_name", "harmonic_count", "loop_model_cdyn", "smoothed_cdyn",
-           "passivity_notes", "ONE_CYCLE_NOTE"]
+__all__ = [
+    "SineFit",
+    "RecordAnalysis",
+    "fit_sine",
+    "analyze_record",
+    "analyze_directory",
+    "analyze_records",
+    "analyze_directory_partial",
+    "sanity_notes",
+    "PLAUSIBLE_AMPLITUDE",
+    "PLAUSIBLE_CDYN",
+    "amplitude_classes",
+    "nominal_from_name",
+    "harmonic_count",
+    "loop_model_cdyn",
+    "smoothed_cdyn",
+    "passivity_notes",
+    "ONE_CYCLE_NOTE",
+]
 
 
 @dataclass(frozen=True)
@@ -80,8 +96,7 @@ class SineFit:
 
     def __call__(self, t):
         """The fitted sine at times ``t`` [s]."""
-        return self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * np.asarray(t, float)
-                                                     + self.phase)
+        return self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * np.asarray(t, float) + self.phase)
 
 
 def _linear_sine(t, z, f):
@@ -122,22 +137,34 @@ def fit_sine(time, z, name="<record>", min_line_fraction=0.8) -> SineFit:
         raise RecordError(f"{name}: no periodic excitation: too few samples for a spectrum")
     f_peak = float(freqs[valid][np.argmax(spec[valid])])
     lo, hi = max(f_peak - 0.5 / duration, 0.25 / duration), min(f_peak + 0.5 / duration, 0.5 / dt)
-    res = minimize_scalar(lambda f: _linear_sine(t, z, f)[1], bounds=(lo, hi), method="bounded",
-                          options={"xatol": 1e-10 * f_peak})
+    res = minimize_scalar(
+        lambda f: _linear_sine(t, z, f)[1], bounds=(lo, hi), method="bounded", options={"xatol": 1e-10 * f_peak}
+    )
     f = float(res.x)
     (a, b, c), rss = _linear_sine(t, z, f)
     fraction = 1.0 - rss / var
     if f * duration < 1.0 - 1e-6:
-        raise RecordError(f"{name}: no periodic excitation: less than one full cycle recorded "
-                          f"({f * duration:.2f} cycles of {f:.4g} Hz in {duration:.4g} s)")
+        raise RecordError(
+            f"{name}: no periodic excitation: less than one full cycle recorded "
+            f"({f * duration:.2f} cycles of {f:.4g} Hz in {duration:.4g} s)"
+        )
     if fraction < min_line_fraction:
-        raise RecordError(f"{name}: no periodic excitation: the displacement spectrum has no dominant "
-                          f"line (the strongest, {f:.4g} Hz, explains {100 * fraction:.0f} % of the "
-                          f"variance; at least {100 * min_line_fraction:.0f} % needed)")
+        raise RecordError(
+            f"{name}: no periodic excitation: the displacement spectrum has no dominant "
+            f"line (the strongest, {f:.4g} Hz, explains {100 * fraction:.0f} % of the "
+            f"variance; at least {100 * min_line_fraction:.0f} % needed)"
+        )
     amplitude = float(np.hypot(a, b))
     phase = float(np.arctan2(b, a) - 2 * np.pi * f * t[0])
-    return SineFit(frequency=f, amplitude=amplitude, phase=phase, offset=float(c), line_fraction=fraction,
-                   residual_rms=float(np.sqrt(rss / max(n - 4, 1))), samples=n)
+    return SineFit(
+        frequency=f,
+        amplitude=amplitude,
+        phase=phase,
+        offset=float(c),
+        line_fraction=fraction,
+        residual_rms=float(np.sqrt(rss / max(n - 4, 1))),
+        samples=n,
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -214,7 +241,7 @@ class RecordAnalysis:
         :math:`\sigma\sqrt{\sum_k ((z_{k+1}-z_{k-1})/2)^2}` per cycle, divided by :math:`\sqrt m`
         for the mean of :math:`m` cycles.
         """
-        z = np.mean([c[:min(map(len, self.cycle_z))] for c in self.cycle_z], axis=0)
+        z = np.mean([c[: min(map(len, self.cycle_z))] for c in self.cycle_z], axis=0)
         w = 0.5 * (np.roll(z, -1) - np.roll(z, 1))
         return float(self.force_noise * np.sqrt(w @ w) / np.sqrt(len(self.cycle_z)))
 
@@ -235,9 +262,14 @@ class RecordAnalysis:
 
     def to_pandas(self) -> pd.DataFrame:
         """One row per cycle: ``cycle, cdyn_n_per_mm, wd_j, loss_angle_deg``."""
-        return pd.DataFrame({"cycle": np.arange(1, len(self.loops) + 1),
-                             "cdyn_n_per_mm": self.cdyn * 1e-3, "wd_j": self.wd,
-                             "loss_angle_deg": np.rad2deg(self.loss_angle)})
+        return pd.DataFrame(
+            {
+                "cycle": np.arange(1, len(self.loops) + 1),
+                "cdyn_n_per_mm": self.cdyn * 1e-3,
+                "wd_j": self.wd,
+                "loss_angle_deg": np.rad2deg(self.loss_angle),
+            }
+        )
 
     def summary(self) -> dict:
         """Per-record means (and spreads: sample standard deviation over the cycles, 0 for one cycle).
@@ -254,21 +286,33 @@ class RecordAnalysis:
         loss_angle_deg, cycles, drift, cdyn_std_n_per_mm, wd_std_j, loss_angle_std_deg,
         samples_per_cycle, force_noise_n, synthetic, notes`` (the sanity notes joined by "; ").
         """
+
         def std(x):
             return float(np.std(x, ddof=1)) if len(x) > 1 else 0.0
-        return {"amplitude_mm": self.amplitude * 1e3, "frequency_hz": self.frequency,
-                "offset_mm": self.offset * 1e3,
-                "cdyn_n_per_mm": self.cdyn_record * 1e-3, "cdyn_se_n_per_mm": self.cdyn_se * 1e-3,
-                "cdyn_ci_low_n_per_mm": (self.cdyn_record - 1.96 * self.cdyn_se) * 1e-3,
-                "cdyn_ci_high_n_per_mm": (self.cdyn_record + 1.96 * self.cdyn_se) * 1e-3,
-                "harmonics": self.harmonics, "cdyn_raw_n_per_mm": float(np.mean(self.cdyn)) * 1e-3,
-                "wd_j": float(np.mean(self.wd)), "wd_se_j": self.wd_se,
-                "loss_angle_deg": float(np.rad2deg(np.mean(self.loss_angle))),
-                "cycles": len(self.loops), "drift": bool(self.drift),
-                "cdyn_std_n_per_mm": std(self.cdyn) * 1e-3, "wd_std_j": std(self.wd),
-                "loss_angle_std_deg": float(np.rad2deg(std(self.loss_angle))),
-                "samples_per_cycle": self.samples_per_cycle, "force_noise_n": self.force_noise,
-                "synthetic": self.synthetic, "notes": "; ".join(self.notes)}
+
+        return {
+            "amplitude_mm": self.amplitude * 1e3,
+            "frequency_hz": self.frequency,
+            "offset_mm": self.offset * 1e3,
+            "cdyn_n_per_mm": self.cdyn_record * 1e-3,
+            "cdyn_se_n_per_mm": self.cdyn_se * 1e-3,
+            "cdyn_ci_low_n_per_mm": (self.cdyn_record - 1.96 * self.cdyn_se) * 1e-3,
+            "cdyn_ci_high_n_per_mm": (self.cdyn_record + 1.96 * self.cdyn_se) * 1e-3,
+            "harmonics": self.harmonics,
+            "cdyn_raw_n_per_mm": float(np.mean(self.cdyn)) * 1e-3,
+            "wd_j": float(np.mean(self.wd)),
+            "wd_se_j": self.wd_se,
+            "loss_angle_deg": float(np.rad2deg(np.mean(self.loss_angle))),
+            "cycles": len(self.loops),
+            "drift": bool(self.drift),
+            "cdyn_std_n_per_mm": std(self.cdyn) * 1e-3,
+            "wd_std_j": std(self.wd),
+            "loss_angle_std_deg": float(np.rad2deg(std(self.loss_angle))),
+            "samples_per_cycle": self.samples_per_cycle,
+            "force_noise_n": self.force_noise,
+            "synthetic": self.synthetic,
+            "notes": "; ".join(self.notes),
+        }
 
 
 def _mean_dt(t):
@@ -291,8 +335,12 @@ def _cycles(t, z, force, frequency):
     n_int = int(round(spc))
     m_int = len(t) // n_int if n_int > 0 else 0
     if uniform and m_int >= 1 and abs(spc - n_int) * m_int < 0.5:
-        return ([z[k * n_int:(k + 1) * n_int] for k in range(m_int)],
-                [force[k * n_int:(k + 1) * n_int] for k in range(m_int)], spc, False)
+        return (
+            [z[k * n_int : (k + 1) * n_int] for k in range(m_int)],
+            [force[k * n_int : (k + 1) * n_int] for k in range(m_int)],
+            spc,
+            False,
+        )
     n = int(np.ceil(spc))
     m = max(int(np.floor((span + 0.5 * dt) / period - (n - 1) / n + 1e-9)) + 1, 0)
     zs, fs = CubicSpline(t, z), CubicSpline(t, force)
@@ -328,7 +376,7 @@ def smoothed_cdyn(cycle_force, amplitude, harmonics=SMOOTHING_HARMONICS) -> floa
     n = min(len(c) for c in cycle_force)
     f = np.mean([np.asarray(c[:n], float) for c in cycle_force], axis=0)
     spec = np.fft.rfft(f)
-    spec[min(harmonics, n // 8) + 1:] = 0.0
+    spec[min(harmonics, n // 8) + 1 :] = 0.0
     fine = np.fft.irfft(spec * 20, 20 * n)
     return float((fine.max() - fine.min()) / (2.0 * amplitude))
 
@@ -380,7 +428,8 @@ def _cut_content(spec, h_model, h, sd) -> bool:
     if h <= h_model:
         return False
     from scipy.stats import chi2
-    stat = float(np.sum(np.abs(spec[h_model + 1:h + 1]) ** 2)) / sd ** 2
+
+    stat = float(np.sum(np.abs(spec[h_model + 1 : h + 1]) ** 2)) / sd**2
     return bool(stat > chi2.ppf(CUT_CONTENT_LEVEL, 2 * (h - h_model)))
 
 
@@ -419,7 +468,7 @@ def _local_extreme(g, centre, turning, half_width, sd, draws, rng):
     inside = [t for t in tr if lo < t < hi]
     knot = bool(inside)
     t0 = inside[0] if knot else centre
-    if knot and min(t0 - lo, hi - t0) < 3:          # a knot at the window's edge: fit one side only
+    if knot and min(t0 - lo, hi - t0) < 3:  # a knot at the window's edge: fit one side only
         lo, hi = (int(np.ceil(t0)), hi) if t0 - lo < 3 else (lo, int(np.floor(t0)))
         knot = False
     idx = np.arange(lo, hi + 1)
@@ -447,8 +496,18 @@ def _local_cdyn(mean_force, estimate, turning, amplitude, sd, draws, rng):
     return (hi + lo - b_hi - b_lo) / (2.0 * amplitude), (c_hi + c_lo) / (2.0 * amplitude)
 
 
-def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amplitude_se=0.0,
-                    draws=CDYN_DRAWS, seed=0, taper=True, turning=None, method="local"):
+def loop_model_cdyn(
+    cycle_force,
+    amplitude,
+    sigma,
+    harmonics=CDYN_HARMONICS,
+    amplitude_se=0.0,
+    draws=CDYN_DRAWS,
+    seed=0,
+    taper=True,
+    turning=None,
+    method="local",
+):
     r"""Eq. (18) without the bias of noisy extremes: c_dyn [N/m], its standard error [N/m] and the loop model's
     harmonics.
 
@@ -531,14 +590,15 @@ def loop_model_cdyn(cycle_force, amplitude, sigma, harmonics=CDYN_HARMONICS, amp
     h = max(1, min(int(harmonics), n // 8))
     h_model = harmonic_count(cycle_force, max_harmonics=h)
     estimate = spec.copy()
-    estimate[h + 1:] = 0.0
+    estimate[h + 1 :] = 0.0
     rng = np.random.default_rng(seed)
     if method == "local":
         value, copies = _local_cdyn(mean_force, estimate, turning, amplitude, sigma / np.sqrt(m), draws, rng)
         cdyn = float(value)
     else:
-        cdyn, copies = _fourier_cdyn(spec, estimate, n, (h, h_model), amplitude, sigma * np.sqrt(n / (2.0 * m)),
-                                     (draws, rng, taper))
+        cdyn, copies = _fourier_cdyn(
+            spec, estimate, n, (h, h_model), amplitude, sigma * np.sqrt(n / (2.0 * m)), (draws, rng, taper)
+        )
     se_rel = np.hypot(np.std(copies, ddof=1) / abs(cdyn) if cdyn else np.inf, amplitude_se / amplitude)
     return float(cdyn), float(abs(cdyn) * se_rel), h_model
 
@@ -551,11 +611,11 @@ def _fourier_cdyn(spec, estimate, n, harmonics, amplitude, sd, bootstrap):
     h, h_model = harmonics
     draws, rng, taper = bootstrap
     model = spec.copy()
-    model[h_model + 1:] = 0.0
-    if taper and sd > 0 and _cut_content(spec, h_model, h, sd):   # a corner the loop model cuts: no ringing
+    model[h_model + 1 :] = 0.0
+    if taper and sd > 0 and _cut_content(spec, h_model, h, sd):  # a corner the loop model cuts: no ringing
         model = model * np.clip(1.0 - np.arange(model.size) / (h_model + 1.0), 0.0, 1.0)
     noise = np.zeros((draws, spec.size), complex)
-    noise[:, 1:h + 1] = sd * (rng.standard_normal((draws, h)) + 1j * rng.standard_normal((draws, h)))
+    noise[:, 1 : h + 1] = sd * (rng.standard_normal((draws, h)) + 1j * rng.standard_normal((draws, h)))
     copies = _trig_ptp(model + noise, n)
     bias = float(np.mean(copies) - _trig_ptp(model, n))
     return (float(_trig_ptp(estimate, n)) - bias) / (2.0 * amplitude), copies / (2.0 * amplitude)
@@ -601,24 +661,35 @@ def sanity_notes(amplitude: float, cdyn: float, mean_abs_force: float) -> tuple:
     notes = []
     lo, hi = PLAUSIBLE_AMPLITUDE
     if amplitude < lo:
-        notes.append(f"displacement amplitude {amplitude * 1e3:.3g} mm is tiny: is displacement_mm given in metres? "
-                     f"(x 1000 would be {amplitude * 1e6:.3g} mm)")
+        notes.append(
+            f"displacement amplitude {amplitude * 1e3:.3g} mm is tiny: is displacement_mm given in metres? "
+            f"(x 1000 would be {amplitude * 1e6:.3g} mm)"
+        )
     elif amplitude > hi:
-        notes.append(f"displacement amplitude {amplitude * 1e3:.4g} mm is huge: is displacement_mm given in "
-                     f"micrometres? (/ 1000 would be {amplitude:.3g} mm)")
+        notes.append(
+            f"displacement amplitude {amplitude * 1e3:.4g} mm is huge: is displacement_mm given in "
+            f"micrometres? (/ 1000 would be {amplitude:.3g} mm)"
+        )
     lo, hi = PLAUSIBLE_CDYN
     if 0 < abs(cdyn) < lo:
-        notes.append(f"c_dyn {cdyn * 1e-3:.3g} N/mm is very low (mean |force| {mean_abs_force:.3g} N): is force_n "
-                     f"given in kN?")
+        notes.append(
+            f"c_dyn {cdyn * 1e-3:.3g} N/mm is very low (mean |force| {mean_abs_force:.3g} N): is force_n given in kN?"
+        )
     elif abs(cdyn) > hi:
-        notes.append(f"c_dyn {cdyn * 1e-3:.3g} N/mm is very high: is force_n given in mN, or displacement_mm in "
-                     f"metres?")
+        notes.append(
+            f"c_dyn {cdyn * 1e-3:.3g} N/mm is very high: is force_n given in mN, or displacement_mm in metres?"
+        )
     return tuple(notes)
 
 
-def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_tolerance: float = 0.01,
-                   wd_tolerance: float = 0.02, drift_sigma: float = 4.0,
-                   min_line_fraction: float = 0.8) -> RecordAnalysis:
+def analyze_record(
+    record: Record,
+    min_samples_per_cycle: int = 20,
+    cdyn_tolerance: float = 0.01,
+    wd_tolerance: float = 0.02,
+    drift_sigma: float = 4.0,
+    min_line_fraction: float = 0.8,
+) -> RecordAnalysis:
     r"""Excitation and per-cycle characteristics of a measured record.
 
     Parameters
@@ -652,34 +723,51 @@ def analyze_record(record: Record, min_samples_per_cycle: int = 20, cdyn_toleran
     sine = fit_sine(t, z, name, min_line_fraction)
     spc = 1.0 / (sine.frequency * _mean_dt(t))
     if spc < min_samples_per_cycle:
-        raise RecordError(f"{name}: too few samples per cycle: {spc:.1f} at {sine.frequency:.4g} Hz "
-                          f"(at least {min_samples_per_cycle} needed)")
+        raise RecordError(
+            f"{name}: too few samples per cycle: {spc:.1f} at {sine.frequency:.4g} Hz "
+            f"(at least {min_samples_per_cycle} needed)"
+        )
     zc, fc, spc, resampled = _cycles(t, z, force, sine.frequency)
     if not zc:
         raise RecordError(f"{name}: no periodic excitation: less than one full cycle recorded")
-    loops: list[LoopCharacteristics] = [loop_characteristics(a, b, amplitude=sine.amplitude)
-                                        for a, b in zip(zc, fc)]
+    loops: list[LoopCharacteristics] = [loop_characteristics(a, b, amplitude=sine.amplitude) for a, b in zip(zc, fc)]
     cd = np.array([c.cdyn for c in loops])
     wd = np.array([c.wd for c in loops])
     sigma = _force_noise(fc)
-    wd_scale = max(abs(float(wd.mean())),
-                   0.01 * np.pi * sine.amplitude * float(np.mean([c.f_amplitude for c in loops])))
+    wd_scale = max(
+        abs(float(wd.mean())), 0.01 * np.pi * sine.amplitude * float(np.mean([c.f_amplitude for c in loops]))
+    )
     drift = False
     if len(loops) > 1:
         s_cd, s_wd = _noise_scatter(zc, fc, sine.amplitude, sigma)
-        drift = bool(np.ptp(cd) > max(cdyn_tolerance * abs(cd.mean()), drift_sigma * s_cd)
-                     or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd))
+        drift = bool(
+            np.ptp(cd) > max(cdyn_tolerance * abs(cd.mean()), drift_sigma * s_cd)
+            or np.ptp(wd) > max(wd_tolerance * wd_scale, drift_sigma * s_wd)
+        )
     # the stroke's maximum in a cycle cut from t[0]: phase 2 pi f t[0] + phase = pi/2
     turning = ((0.5 * np.pi - 2 * np.pi * sine.frequency * t[0] - sine.phase) / (2 * np.pi)) % 1.0 * len(fc[0])
-    cdyn, cdyn_se, harmonics = loop_model_cdyn(fc, sine.amplitude, sigma, amplitude_se=sine.amplitude_se,
-                                               turning=turning)
+    cdyn, cdyn_se, harmonics = loop_model_cdyn(
+        fc, sine.amplitude, sigma, amplitude_se=sine.amplitude_se, turning=turning
+    )
     notes = sanity_notes(sine.amplitude, cdyn, float(np.mean(np.abs(force))))
     if len(loops) == 1:
         notes += (ONE_CYCLE_NOTE,)
-    an = RecordAnalysis(name=record.name, sine=sine, samples_per_cycle=float(spc), resampled=resampled,
-                        loops=loops, cycle_z=list(zc), cycle_force=list(fc), drift=drift,
-                        force_noise=float(sigma), synthetic=record.synthetic,
-                        cdyn_record=cdyn, cdyn_se=cdyn_se, harmonics=harmonics, notes=notes)
+    an = RecordAnalysis(
+        name=record.name,
+        sine=sine,
+        samples_per_cycle=float(spc),
+        resampled=resampled,
+        loops=loops,
+        cycle_z=list(zc),
+        cycle_force=list(fc),
+        drift=drift,
+        force_noise=float(sigma),
+        synthetic=record.synthetic,
+        cdyn_record=cdyn,
+        cdyn_se=cdyn_se,
+        harmonics=harmonics,
+        notes=notes,
+    )
     extra = passivity_notes(an)
     return replace(an, notes=notes + extra) if extra else an
 
@@ -709,16 +797,22 @@ def passivity_notes(an: RecordAnalysis, n_se: float = 4.0) -> tuple:
     scale = np.pi * an.amplitude * float(np.mean([c.f_amplitude for c in an.loops]))
     negative = wd < -max(n_se * an.wd_se, 1e-3 * scale)
     if delta < -90.0:
-        return (f"W_d = {wd:.4g} J < 0 and loss angle {delta:.4g} deg: the loop of a spring whose force sign is "
-                f"reversed; is force_n tension-positive? (compression-positive expected: flip its sign)",)
+        return (
+            f"W_d = {wd:.4g} J < 0 and loss angle {delta:.4g} deg: the loop of a spring whose force sign is "
+            f"reversed; is force_n tension-positive? (compression-positive expected: flip its sign)",
+        )
     if negative:
-        return (f"W_d = {wd:.4g} J < 0 (loss angle {delta:.4g} deg: the force lags the displacement), which no "
-                f"passive element gives: a delay of the force channel against the displacement channel?",)
+        return (
+            f"W_d = {wd:.4g} J < 0 (loss angle {delta:.4g} deg: the force lags the displacement), which no "
+            f"passive element gives: a delay of the force channel against the displacement channel?",
+        )
     spread = float(np.degrees(np.std(an.loss_angle, ddof=1) / np.sqrt(len(an.loops)))) if len(an.loops) > 1 else 0.0
-    if delta > 90.0 + max(n_se * spread, 1.0):     # a pure damper sits at 90 deg: noise may carry it a little over
-        return (f"loss angle {delta:.4g} deg: the force leads the displacement by more than the 90 deg any "
-                f"passive element gives (negative storage stiffness): a delay of the displacement channel, "
-                f"or an inertia force not compensated?",)
+    if delta > 90.0 + max(n_se * spread, 1.0):  # a pure damper sits at 90 deg: noise may carry it a little over
+        return (
+            f"loss angle {delta:.4g} deg: the force leads the displacement by more than the 90 deg any "
+            f"passive element gives (negative storage stiffness): a delay of the displacement channel, "
+            f"or an inertia force not compensated?",
+        )
     return ()
 
 
@@ -746,8 +840,10 @@ def analyze_records(records, **options) -> pd.DataFrame:
 
     ``file`` is each record's name (its file name, or ``record<k>`` for one built in memory).
     """
-    rows = [{"file": r.name if r.path is not None else f"record{k}", **analyze_record(r, **options).summary()}
-            for k, r in enumerate(records)]
+    rows = [
+        {"file": r.name if r.path is not None else f"record{k}", **analyze_record(r, **options).summary()}
+        for k, r in enumerate(records)
+    ]
     return _records_table(rows)
 
 

@@ -47,6 +47,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 10.
 """
+
 from __future__ import annotations
 
 import math
@@ -61,9 +62,18 @@ from .linear import _two_chamber, c0, c_inf, equivalent_tuning_frequency  # the 
 if TYPE_CHECKING:
     from ..model import LFD
 
-__all__ = ["describing_function_gain", "displacement_volume", "reduced_volume", "wd_max_law",
-           "equivalent_tuning_frequency", "tuning_frequency_law", "tuning_frequency_pressure_limiting",
-           "ORIFICE_LAW_CONSTANT", "PRESSURE_LIMITING_LAW_CONSTANT", "fit_power_law"]
+__all__ = [
+    "describing_function_gain",
+    "displacement_volume",
+    "reduced_volume",
+    "wd_max_law",
+    "equivalent_tuning_frequency",
+    "tuning_frequency_law",
+    "tuning_frequency_pressure_limiting",
+    "ORIFICE_LAW_CONSTANT",
+    "PRESSURE_LIMITING_LAW_CONSTANT",
+    "fit_power_law",
+]
 
 
 def describing_function_gain(exponent: float) -> float:
@@ -76,14 +86,15 @@ def describing_function_gain(exponent: float) -> float:
     :math:`N_{1/2} = 1.1128` (turbulent orifice), :math:`N_{3/2} = 0.9153`
     (pressure-limiting valve), :math:`N_1 = 1` [-].
     """
-    return float(2.0 / math.sqrt(math.pi) * math.exp(special.gammaln(exponent / 2 + 1)
-                                                     - special.gammaln(exponent / 2 + 1.5)))
+    return float(
+        2.0 / math.sqrt(math.pi) * math.exp(special.gammaln(exponent / 2 + 1) - special.gammaln(exponent / 2 + 1.5))
+    )
 
 
 #: :math:`2^{3/4} N_{1/2}/(2\pi)` [-], constant of the orifice law (22).
-ORIFICE_LAW_CONSTANT = 2 ** 0.75 * describing_function_gain(0.5) / (2 * math.pi)
+ORIFICE_LAW_CONSTANT = 2**0.75 * describing_function_gain(0.5) / (2 * math.pi)
 #: :math:`2^{1/4} N_{3/2}/(2\pi)` [-], constant of the pressure-limiting law (23).
-PRESSURE_LIMITING_LAW_CONSTANT = 2 ** 0.25 * describing_function_gain(1.5) / (2 * math.pi)
+PRESSURE_LIMITING_LAW_CONSTANT = 2**0.25 * describing_function_gain(1.5) / (2 * math.pi)
 
 
 def _geometry(model):
@@ -142,7 +153,7 @@ def wd_max_law(model: LFD, amplitude: float) -> float:
         Compression amplitude :math:`\hat z` [m].
     """
     if model.n_chambers != 2:
-        return float(0.5 * np.pi * (c_inf(model) - c0(model)) * amplitude ** 2)
+        return float(0.5 * np.pi * (c_inf(model) - c0(model)) * amplitude**2)
     (v1, v2), (a1, a2), (t1, t2) = _geometry(model)
     dv, dvt = amplitude * (a1 * v2 - a2 * v1) / (v1 + v2), amplitude * (t1 * v2 - t2 * v1) / (v1 + v2)
     return float(0.5 * np.pi * model.gas.kappa * model.initial_pressure * dv * dvt / reduced_volume(model))
@@ -152,8 +163,10 @@ def _law_parameters(model, code):
     """Rest parameter vectors of the model's valves, which must all map onto the kernel law ``code``."""
     _two_chamber(model)
     if not all(v.code == code for v in model.valves):
-        raise ValueError(f"model {model.name!r}: this law is for valves of the {KERNEL_LAWS[code]} law; valves are "
-                         f"{[f'{v.kind} ({KERNEL_LAWS[v.code]} law)' for v in model.valves]}")
+        raise ValueError(
+            f"model {model.name!r}: this law is for valves of the {KERNEL_LAWS[code]} law; valves are "
+            f"{[f'{v.kind} ({KERNEL_LAWS[v.code]} law)' for v in model.valves]}"
+        )
     return [v.rest_parameters() for v in model.valves]
 
 
@@ -183,7 +196,7 @@ def tuning_frequency_law(model: LFD, amplitude: float) -> float:
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
     """
-    alpha_area = sum(p[1] * p[0] for p in _law_parameters(model, ORIFICE))     # alpha A_b
+    alpha_area = sum(p[1] * p[0] for p in _law_parameters(model, ORIFICE))  # alpha A_b
     dv = displacement_volume(model, amplitude)
     return float(ORIFICE_LAW_CONSTANT * alpha_area * _sound_speed(model) / math.sqrt(dv * reduced_volume(model)))
 
@@ -199,10 +212,16 @@ def tuning_frequency_pressure_limiting(model, amplitude: float) -> float:
     :math:`A_{max}`; these are ignored here, :func:`equivalent_tuning_frequency` includes them);
     valves in parallel add :math:`\alpha s`.
     """
-    alpha_s = sum(p[1] * p[5] for p in _law_parameters(model, PRESSURE_LIMITING))    # alpha s
+    alpha_s = sum(p[1] * p[5] for p in _law_parameters(model, PRESSURE_LIMITING))  # alpha s
     dv, vr = displacement_volume(model, amplitude), reduced_volume(model)
-    return float(PRESSURE_LIMITING_LAW_CONSTANT * model.gas.kappa * alpha_s * model.initial_pressure
-                 * _sound_speed(model) * math.sqrt(dv / vr ** 3))
+    return float(
+        PRESSURE_LIMITING_LAW_CONSTANT
+        * model.gas.kappa
+        * alpha_s
+        * model.initial_pressure
+        * _sound_speed(model)
+        * math.sqrt(dv / vr**3)
+    )
 
 
 def fit_power_law(x, y) -> tuple[float, float]:

@@ -9,6 +9,7 @@ order; a point that fails is reported with its parameters and an ``error`` text 
 lose the others. Every row says whether its point converged and whether it is physically
 valid (``valid``, with the reason in ``validity``; :func:`~airspring.analysis.thermal.check_validity`).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -32,9 +33,21 @@ if TYPE_CHECKING:
 
     from ..model import LFD
 
-__all__ = ["COLUMNS", "LOCAL_EXECUTORS", "SweepResult", "sweep", "valve_area_sweep", "with_valve_area",
-           "DEFAULT_EXECUTOR", "default_workers", "local_executor", "run_tasks", "warm_chain", "end_with_parent",
-           "Stopped"]
+__all__ = [
+    "COLUMNS",
+    "LOCAL_EXECUTORS",
+    "SweepResult",
+    "sweep",
+    "valve_area_sweep",
+    "with_valve_area",
+    "DEFAULT_EXECUTOR",
+    "default_workers",
+    "local_executor",
+    "run_tasks",
+    "warm_chain",
+    "end_with_parent",
+    "Stopped",
+]
 
 #: the local executors by name (``executor=`` of :func:`sweep` and the other sweeps): a thread pool (the
 #: compiled kernels release the GIL, nothing to start) or a pool of worker processes
@@ -44,21 +57,41 @@ LOCAL_EXECUTORS = ("threads", "processes")
 DEFAULT_EXECUTOR = "processes"
 
 #: the columns every sweep table starts with
-COLUMNS = ("set", "amplitude_mm", "frequency_hz", "cdyn_n_per_mm", "wd_j", "loss_angle_deg", "converged", "valid",
-           "validity")
+COLUMNS = (
+    "set",
+    "amplitude_mm",
+    "frequency_hz",
+    "cdyn_n_per_mm",
+    "wd_j",
+    "loss_angle_deg",
+    "converged",
+    "valid",
+    "validity",
+)
 
 
-def _run_chain(model, set_index, amplitude, frequencies, protocol, cycles, samples, offset,
-               max_temperature=MAX_TEMPERATURE):
+def _run_chain(
+    model, set_index, amplitude, frequencies, protocol, cycles, samples, offset, max_temperature=MAX_TEMPERATURE
+):
     """Worker: one warm-started chain of frequencies (:func:`warm_chain` over :func:`characterize`).
 
     Each point starts from a secant prediction in log frequency through the periodic states
     of the two previous points (the previous one alone for the second point); the rig
     protocol warm-starts nothing.
     """
+
     def solve(f, x_guess):
-        r = characterize(model, amplitude, f, offset=offset, protocol=protocol, cycles=cycles, samples=samples,
-                         x_guess=x_guess, max_temperature=max_temperature)
+        r = characterize(
+            model,
+            amplitude,
+            f,
+            offset=offset,
+            protocol=protocol,
+            cycles=cycles,
+            samples=samples,
+            x_guess=x_guess,
+            max_temperature=max_temperature,
+        )
         return r.summary(), (r.state if protocol != "cycles" and r.converged else None)
 
     def base(f):
@@ -123,8 +156,13 @@ class SweepResult:
         """Number of points: ``points``, ``converged``, ``valid``, ``failed`` (raised an error) and ``ok`` (both)."""
         t = self.table
         failed = t["error"].notna() if "error" in t else t["converged"] & False
-        return {"points": len(t), "converged": int(t["converged"].sum()), "valid": int(t["valid"].sum()),
-                "failed": int(failed.sum()), "ok": int((t["converged"] & t["valid"]).sum())}
+        return {
+            "points": len(t),
+            "converged": int(t["converged"].sum()),
+            "valid": int(t["valid"].sum()),
+            "failed": int(failed.sum()),
+            "ok": int((t["converged"] & t["valid"]).sum()),
+        }
 
     def plot(self, path=None, by=None, **kw):
         """Figure 6: c_dyn and W_d over log frequency, one curve per value of ``by`` (default :attr:`group`).
@@ -132,11 +170,12 @@ class SweepResult:
         Points that did not converge or are not valid are drawn as open circles.
         """
         from ..plotting import plot_sweep
+
         by = by or self.group
         if by == "valve_area_mm2" and "label_fmt" not in kw:
             kw["label_fmt"] = lambda v: f"A_b = {v:g} mm^2"
         table = self.table
-        if "valid" in table and not table["valid"].all():   # an invalid point is drawn like an unconverged one
+        if "valid" in table and not table["valid"].all():  # an invalid point is drawn like an unconverged one
             table = table.assign(converged=table["converged"] & table["valid"])
             kw["title"] = ((kw.get("title") or "") + " (open circles: not converged or not valid)").strip()
         return plot_sweep(table, path=path, by=by, **kw)
@@ -153,8 +192,9 @@ def with_valve_area(model, area: float):
     return model.replace(valves=tuple(valves))
 
 
-def valve_area_sweep(model: LFD, areas: Sequence[float], amplitude: float, frequencies: Sequence[float],
-                     **kw: Any) -> SweepResult:
+def valve_area_sweep(
+    model: LFD, areas: Sequence[float], amplitude: float, frequencies: Sequence[float], **kw: Any
+) -> SweepResult:
     """Figure 6b: the sweep over frequency for several valve areas [m^2] at one amplitude [m].
 
     Keywords as :func:`sweep`. The table gets a column ``valve_area_mm2``; :meth:`SweepResult.plot`
@@ -186,11 +226,21 @@ def default_workers() -> int:
     return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
 
 
-def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float], *, protocol: str = "periodic",
-          cycles: int | None = None, samples: int = 200, offset: float = 0.0, executor: Executor | str | None = None,
-          workers: int | None = None,
-          progress: bool = True, models: Sequence | None = None,
-          max_temperature: float = MAX_TEMPERATURE) -> SweepResult:
+def sweep(
+    model: LFD,
+    amplitudes: Sequence[float],
+    frequencies: Sequence[float],
+    *,
+    protocol: str = "periodic",
+    cycles: int | None = None,
+    samples: int = 200,
+    offset: float = 0.0,
+    executor: Executor | str | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+    models: Sequence | None = None,
+    max_temperature: float = MAX_TEMPERATURE,
+) -> SweepResult:
     """Characterize every (parameter set, amplitude, frequency).
 
     Parameters
@@ -236,8 +286,11 @@ def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float],
               1.0           60.8       True   True
              10.0          436.9       True   True
     """
-    models = [require_model(m, f"models[{k}]") for k, m in enumerate(models)] if models is not None \
+    models = (
+        [require_model(m, f"models[{k}]") for k, m in enumerate(models)]
+        if models is not None
         else [require_model(model)]
+    )
     freqs = positive_numbers(frequencies, "frequencies", "Hz")
     amps = positive_numbers(amplitudes, "amplitudes", "m")
     offset = real_number(offset, "offset", "m")
@@ -245,7 +298,7 @@ def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float],
     executor = local_executor(executor)
     whole_number(samples, "samples", MIN_SAMPLES)
     max_temperature = temperature_bound(max_temperature)
-    _check_protocol(protocol, cycles)      # a bad protocol or number of cycles fails here, not at every point
+    _check_protocol(protocol, cycles)  # a bad protocol or number of cycles fails here, not at every point
     order = np.argsort(freqs, kind="stable")
     sorted_f = [freqs[k] for k in order]
     workers = workers or default_workers()
@@ -255,7 +308,7 @@ def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float],
         why = no_periodic_state(m) if protocol == "periodic" else ""
         for a in amps:
             m.check_stroke(offset - a, offset + a)
-            if why:   # no periodic state to look for: every point says so, none is shot
+            if why:  # no periodic state to look for: every point says so, none is shot
                 none += _failed_chain((m, s, a, sorted_f), NoPeriodicState(why))
                 continue
             for chunk in _chunks(sorted_f, n_chains_per if len(models) == 1 else 1):
@@ -271,14 +324,32 @@ def sweep(model: LFD, amplitudes: Sequence[float], frequencies: Sequence[float],
 def _failed_chain(task, exc):
     """The rows of a chain whose worker died or was lost, with the reason."""
     m, s, a, fl = task[:4]
-    return [{"set": s, "amplitude_mm": a * 1e3, "frequency_hz": f, "converged": False, "valid": False,
-             "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"} for f in fl]
+    return [
+        {
+            "set": s,
+            "amplitude_mm": a * 1e3,
+            "frequency_hz": f,
+            "converged": False,
+            "valid": False,
+            "validity": "the point failed (see error)",
+            "error": f"{type(exc).__name__}: {exc}",
+        }
+        for f in fl
+    ]
 
 
 def _execute(tasks, executor, workers, bar):
     """Rows of every chain of ``tasks``, in task order: in this process, on a local pool or on ``executor``."""
-    return _run_all(_run_chain, tasks, lambda t: len(t[3]), _failed_chain, executor, workers, bar,
-                    warm=lambda: _warm_compiled_code(tasks[0][0]))
+    return _run_all(
+        _run_chain,
+        tasks,
+        lambda t: len(t[3]),
+        _failed_chain,
+        executor,
+        workers,
+        bar,
+        warm=lambda: _warm_compiled_code(tasks[0][0]),
+    )
 
 
 def local_executor(executor):
@@ -286,8 +357,10 @@ def local_executor(executor):
     a ValueError naming it."""
     if executor is None or isinstance(executor, Executor) or executor in LOCAL_EXECUTORS:
         return executor
-    raise ValueError(f"executor = {executor!r}: expected {' or '.join(map(repr, LOCAL_EXECUTORS))}, or a "
-                     "concurrent.futures.Executor (a dask cluster's: Client.get_executor())")
+    raise ValueError(
+        f"executor = {executor!r}: expected {' or '.join(map(repr, LOCAL_EXECUTORS))}, or a "
+        "concurrent.futures.Executor (a dask cluster's: Client.get_executor())"
+    )
 
 
 class Stopped(Exception):
@@ -311,7 +384,7 @@ def _run_all(fn, tasks, size, failed, executor, workers, bar, warm=None):
     results = [None] * len(tasks)
     local = executor is None or isinstance(executor, str)
     if local and workers == 1:
-        with jacobian_threads(1):   # one worker means one core
+        with jacobian_threads(1):  # one worker means one core
             for k, t in enumerate(tasks):
                 results[k] = fn(*t)
                 bar.advance(size(t))
@@ -325,13 +398,14 @@ def _run_all(fn, tasks, size, failed, executor, workers, bar, warm=None):
         ex = ProcessPoolExecutor(max_workers=workers, initializer=end_with_parent, initargs=(os.getpid(),))
     else:
         ex = executor
-    with jacobian_threads(1) if threads else contextlib.nullcontext():    # the cores are taken by the chains
+    with jacobian_threads(1) if threads else contextlib.nullcontext():  # the cores are taken by the chains
         return _collect(ex, fn, tasks, size, failed, bar, results, own=local, threads=threads)
 
 
 def _collect(ex, fn, tasks, size, failed, bar, results, own, threads):
     """Submit every task to ``ex`` and gather the rows in task order (an interrupt ends an own pool at once)."""
     from concurrent.futures import as_completed
+
     try:
         futs = {ex.submit(fn, *t): k for k, t in enumerate(tasks)}
         for fut in as_completed(futs):
@@ -341,9 +415,9 @@ def _collect(ex, fn, tasks, size, failed, bar, results, own, threads):
             except Exception as exc:  # a worker died or the cluster lost it: keep the other points
                 results[k] = failed(tasks[k], exc)
             bar.advance(size(tasks[k]))
-    except BaseException:     # KeyboardInterrupt (SIGINT), SystemExit: the local workers end now
+    except BaseException:  # KeyboardInterrupt (SIGINT), SystemExit: the local workers end now
         if threads:
-            _STOP.set()       # the running chains end at their next point; the pending ones are cancelled
+            _STOP.set()  # the running chains end at their next point; the pending ones are cancelled
             ex.shutdown(wait=True, cancel_futures=True)
             _STOP.clear()
         elif own:
@@ -366,12 +440,14 @@ def end_with_parent(parent: int) -> None:
     still its parent.
     """
     import signal
+
     try:
         import ctypes
+
         ok = ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM)) == 0
     except (OSError, AttributeError):
         ok = False
-    if os.getppid() != parent:       # the parent ended before the death signal was set up
+    if os.getppid() != parent:  # the parent ended before the death signal was set up
         os._exit(1)
     if not ok:
         import threading
@@ -381,12 +457,13 @@ def end_with_parent(parent: int) -> None:
             while os.getppid() == parent:
                 time.sleep(0.5)
             os._exit(1)
+
         threading.Thread(target=watch, daemon=True, name="end-with-parent").start()
 
 
 def _stop_pool(ex: ProcessPoolExecutor) -> None:
     """End a local pool at once: pending chains cancelled, the running workers terminated."""
-    processes = list((getattr(ex, "_processes", None) or {}).values())     # the pool's worker processes
+    processes = list((getattr(ex, "_processes", None) or {}).values())  # the pool's worker processes
     ex.shutdown(wait=False, cancel_futures=True)
     for p in processes:
         if p.is_alive():
@@ -442,11 +519,12 @@ def warm_chain(solve, frequencies, n_positive, base):
     and an ``error``).
     """
     import multiprocessing
+
     if multiprocessing.current_process().name != "MainProcess":
-        set_jacobian_threads(1)   # a worker process of a pool or cluster: the cores are taken by the others
+        set_jacobian_threads(1)  # a worker process of a pool or cluster: the cores are taken by the others
     freqs = [float(f) for f in frequencies]
     rows, states = [], []
-    done = []          # (log f, periodic state) of the converged points of the chain, latest last
+    done = []  # (log f, periodic state) of the converged points of the chain, latest last
     for f in freqs:
         if _STOP.is_set():
             raise Stopped("the sweep was interrupted")
@@ -461,8 +539,9 @@ def warm_chain(solve, frequencies, n_positive, base):
         states.append(state)
     for k in range(len(freqs) - 2, -1, -1):
         if states[k] is None and states[k + 1] is not None and _retry(rows[k]):
-            rows[k], states[k] = _approach(solve, [(np.log(freqs[k + 1]), states[k + 1])], freqs[k], n_positive,
-                                           base, rows[k])
+            rows[k], states[k] = _approach(
+                solve, [(np.log(freqs[k + 1]), states[k + 1])], freqs[k], n_positive, base, rows[k]
+            )
     return rows
 
 
@@ -503,8 +582,14 @@ def _point(solve, f, base, guess):
     try:
         row, state = solve(f, guess)
     except POINT_ERRORS as exc:
-        return {**base(f), "converged": False, "valid": False, "validity": "the point failed (see error)",
-                "substeps": 0, "error": f"{type(exc).__name__}: {exc}"}, None
+        return {
+            **base(f),
+            "converged": False,
+            "valid": False,
+            "validity": "the point failed (see error)",
+            "substeps": 0,
+            "error": f"{type(exc).__name__}: {exc}",
+        }, None
     return {**row, **base(f), "substeps": 0, "error": None}, state
 
 
@@ -532,6 +617,7 @@ def _approach(solve, done, f, n_positive, base, row):
 def _table(rows, amps, freqs):
     """The sweep table: :data:`COLUMNS` first, rows by set, amplitude and frequency in the order given."""
     import pandas as pd
+
     df = pd.DataFrame(rows)
     for col in COLUMNS:
         if col not in df:
@@ -556,5 +642,3 @@ def _warm_compiled_code(model):
         characterize(model, 1e-4, 1.0, samples=16)
     except RuntimeError:
         pass
-
-

@@ -16,6 +16,7 @@ References
 ----------
 docs/model.md, sections 3 (chamber equations) and 8 (the periodic steady state, validity).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -30,8 +31,7 @@ from ..numerics.solve import advance, rest_state, state_scales
 if TYPE_CHECKING:
     from ..model import LFD
 
-__all__ = ["MAX_TEMPERATURE", "ThermalBalance", "thermal_balance", "check_validity", "wd_roundoff",
-           "TemperatureBound"]
+__all__ = ["MAX_TEMPERATURE", "ThermalBalance", "thermal_balance", "check_validity", "wd_roundoff", "TemperatureBound"]
 
 #: default upper bound of a plausible mean gas temperature [K] (150 degC)
 MAX_TEMPERATURE = 423.15
@@ -44,9 +44,11 @@ WD_ROUNDOFF = 1e-6
 #: periodic state: the wall-weighted mean temperature may lie this far below T_a (relative) from sampling
 _BELOW_AMBIENT = 1e-3
 
-CASES = {"converging": "converging to a plausible periodic state",
-         "implausible": "converging to an implausible temperature",
-         "runaway": "running away (thermal runaway: no equilibrium of dissipation and wall heat transfer)"}
+CASES = {
+    "converging": "converging to a plausible periodic state",
+    "implausible": "converging to an implausible temperature",
+    "runaway": "running away (thermal runaway: no equilibrium of dissipation and wall heat transfer)",
+}
 
 
 @dataclass(frozen=True)
@@ -93,9 +95,11 @@ class ThermalBalance:
 
     def text(self) -> str:
         """One line: the case with its numbers (K, K per cycle, W)."""
-        s = (f"thermal balance after {self.cycles} cycles from rest: {CASES[self.case]}; mean gas temperature "
-             f"{self.temperature:.4g} K rising {self.rise_per_cycle:.3g} K per cycle, dissipated "
-             f"{self.dissipated_power:.4g} W against {self.heat_removal:.4g} W removed through the walls")
+        s = (
+            f"thermal balance after {self.cycles} cycles from rest: {CASES[self.case]}; mean gas temperature "
+            f"{self.temperature:.4g} K rising {self.rise_per_cycle:.3g} K per cycle, dissipated "
+            f"{self.dissipated_power:.4g} W against {self.heat_removal:.4g} W removed through the walls"
+        )
         if self.case == "runaway":
             return s
         s += f"; estimated equilibrium {self.equilibrium_temperature:.4g} K"
@@ -104,11 +108,15 @@ class ThermalBalance:
         return s + f", reached in about {self.settling_cycles:.3g} cycles"
 
     def summary(self) -> dict:
-        return {"thermal_case": self.case, "thermal_temperature_k": self.temperature,
-                "thermal_rise_k_per_cycle": self.rise_per_cycle, "thermal_dissipated_w": self.dissipated_power,
-                "thermal_removed_w": self.heat_removal,
-                "thermal_equilibrium_k": self.equilibrium_temperature,
-                "thermal_settling_cycles": self.settling_cycles}
+        return {
+            "thermal_case": self.case,
+            "thermal_temperature_k": self.temperature,
+            "thermal_rise_k_per_cycle": self.rise_per_cycle,
+            "thermal_dissipated_w": self.dissipated_power,
+            "thermal_removed_w": self.heat_removal,
+            "thermal_equilibrium_k": self.equilibrium_temperature,
+            "thermal_settling_cycles": self.settling_cycles,
+        }
 
 
 def _cycles_from_rest(model, exc, cycles, samples, heated=1.0):
@@ -129,8 +137,21 @@ def _cycles_from_rest(model, exc, cycles, samples, heated=1.0):
     for k in range(cycles):
         t0 = k * T
         y[nd:] = 0.0
-        y, out, _ = advance(P, hist, y, t0, t0 + T, opts.rtol, atol, T / 50, T / 4, exc.stops(t0, t0 + T),
-                            t_out=t0 + np.arange(samples) * T / samples, max_steps=opts.max_steps, method=opts.method)
+        y, out, _ = advance(
+            P,
+            hist,
+            y,
+            t0,
+            t0 + T,
+            opts.rtol,
+            atol,
+            T / 50,
+            T / 4,
+            exc.stops(t0, t0 + T),
+            t_out=t0 + np.arange(samples) * T / samples,
+            max_steps=opts.max_steps,
+            method=opts.method,
+        )
         temps.append(float(output_fields(out, P.n)["temperature"].mean(axis=0) @ weights))
         work.append(float(y[lay["w_gas"]]))
         heat.append(float(y[lay["q_in"]]))
@@ -149,8 +170,15 @@ def _exponent(t1, w1, t2, w2):
     return alpha if np.isfinite(alpha) else 1.0
 
 
-def thermal_balance(model: LFD, amplitude: float, frequency: float, offset: float = 0.0, cycles: int = 4,
-                    samples: int = 64, max_temperature: float = MAX_TEMPERATURE) -> ThermalBalance:
+def thermal_balance(
+    model: LFD,
+    amplitude: float,
+    frequency: float,
+    offset: float = 0.0,
+    cycles: int = 4,
+    samples: int = 64,
+    max_temperature: float = MAX_TEMPERATURE,
+) -> ThermalBalance:
     r"""Estimate where the balance of dissipation and wall heat transfer lies, from a few cycles from rest.
 
     The mean energy of the gas obeys :math:`m c_v\, d\bar T/dt = W_{d,gas}(\bar T) f - H(\bar T - T_a)`.
@@ -199,20 +227,29 @@ def thermal_balance(model: LFD, amplitude: float, frequency: float, offset: floa
 
     t_eq = _equilibrium(net, t_now, ta)
     if np.isfinite(t_eq):
-        slope = H - alpha * max(w_now, 0.0) * (t_eq / t_now) ** alpha / t_eq * f   # -d(net)/dT > 0 at a stable root
+        slope = H - alpha * max(w_now, 0.0) * (t_eq / t_now) ** alpha / t_eq * f  # -d(net)/dT > 0 at a stable root
         settle = mcv * f / slope if slope > 0 else float("inf")
         case = "converging" if t_eq <= max_temperature else "implausible"
     else:
         settle, case = float("nan"), "runaway"
-    return ThermalBalance(case=case, cycles=int(cycles), temperature=float(t_now),
-                          rise_per_cycle=float(temps[-1] - temps[-2]), dissipated_power=float(w_now * f),
-                          heat_removal=float(-heat[-1] * f), exponent=alpha, equilibrium_temperature=float(t_eq),
-                          settling_cycles=float(settle), max_temperature=float(max_temperature))
+    return ThermalBalance(
+        case=case,
+        cycles=int(cycles),
+        temperature=float(t_now),
+        rise_per_cycle=float(temps[-1] - temps[-2]),
+        dissipated_power=float(w_now * f),
+        heat_removal=float(-heat[-1] * f),
+        exponent=alpha,
+        equilibrium_temperature=float(t_eq),
+        settling_cycles=float(settle),
+        max_temperature=float(max_temperature),
+    )
 
 
 def _equilibrium(net, t_now, ta):
     """The stable root of ``net`` nearest ``t_now`` in the direction it drives (NaN if none below 1e5 K)."""
     from scipy.optimize import brentq
+
     if net(t_now) >= 0:
         grid = np.geomspace(t_now, _T_SEARCH_MAX, 400)
     else:
@@ -235,8 +272,18 @@ def wd_roundoff(z_amplitude, f_peak):
     return WD_ROUNDOFF * 4.0 * abs(z_amplitude) * abs(f_peak)
 
 
-def check_validity(model, *, temperature, pressure, mean_temperature, masses, wd_parts, roundoff,
-                   periodic, max_temperature=MAX_TEMPERATURE) -> tuple[bool, str]:
+def check_validity(
+    model,
+    *,
+    temperature,
+    pressure,
+    mean_temperature,
+    masses,
+    wd_parts,
+    roundoff,
+    periodic,
+    max_temperature=MAX_TEMPERATURE,
+) -> tuple[bool, str]:
     r"""Is a result physically possible? Returns ``(valid, reason)``, the reason empty when valid.
 
     Invalid: a non-finite or non-positive temperature or pressure, a negative mass, a
@@ -268,8 +315,9 @@ def check_validity(model, *, temperature, pressure, mean_temperature, masses, wd
         if not (np.all(np.isfinite(tk)) and np.all(np.isfinite(pk))):
             reasons.append(f"chamber {name!r}: non-finite temperature or pressure")
         elif tk.min() <= 0 or pk.min() <= 0:
-            reasons.append(f"chamber {name!r}: temperature {tk.min():.4g} K, pressure {pk.min():.4g} Pa "
-                           f"(expected both positive)")
+            reasons.append(
+                f"chamber {name!r}: temperature {tk.min():.4g} K, pressure {pk.min():.4g} Pa (expected both positive)"
+            )
     for m in masses:
         if m is not None and np.any(np.asarray(m) < 0):
             k = int(np.argmin(m))
@@ -278,19 +326,24 @@ def check_validity(model, *, temperature, pressure, mean_temperature, masses, wd
     tm = np.asarray(mean_temperature, float)
     for name, tk in zip(names, tm):
         if tk > max_temperature:
-            reasons.append(f"chamber {name!r}: mean gas temperature {tk:.4g} K above the bound "
-                           f"{max_temperature:.4g} K ({max_temperature - 273.15:.4g} degC)")
+            reasons.append(
+                f"chamber {name!r}: mean gas temperature {tk:.4g} K above the bound "
+                f"{max_temperature:.4g} K ({max_temperature - 273.15:.4g} degC)"
+            )
     for part, w in wd_parts.items():
         if not np.isfinite(w) or w < -roundoff:
-            reasons.append(f"W_d{part} = {w:.4g} J < 0 beyond round-off ({roundoff:.2g} J): a passive LFD only "
-                           f"dissipates")
+            reasons.append(
+                f"W_d{part} = {w:.4g} J < 0 beyond round-off ({roundoff:.2g} J): a passive LFD only dissipates"
+            )
     aw = np.array([c.wall_area for c in model.chambers])
     if periodic and model.exchanges_heat and aw.sum() > 0:
         tw = float(tm @ aw / aw.sum())
         ta = model.ambient_temperature
         if tw < ta * (1 - _BELOW_AMBIENT):
-            reasons.append(f"wall-weighted mean gas temperature {tw:.4g} K below the ambient {ta:.4g} K: "
-                           f"impossible in a periodic state (the dissipated heat leaves through the walls)")
+            reasons.append(
+                f"wall-weighted mean gas temperature {tw:.4g} K below the ambient {ta:.4g} K: "
+                f"impossible in a periodic state (the dissipated heat leaves through the walls)"
+            )
     return not reasons, "; ".join(reasons)
 
 
@@ -322,6 +375,7 @@ class TemperatureBound:
         """Why not valid (empty when valid)."""
         if self.crossed_at is None:
             return ""
-        return (f"mean gas temperature above the bound {self.max_temperature:.4g} K "
-                f"({self.max_temperature - 273.15:.4g} degC) from t = {self.crossed_at:.4g} s on")
-
+        return (
+            f"mean gas temperature above the bound {self.max_temperature:.4g} K "
+            f"({self.max_temperature - 273.15:.4g} degC) from t = {self.crossed_at:.4g} s on"
+        )

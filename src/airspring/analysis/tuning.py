@@ -4,6 +4,7 @@ For the linear (Zener) model the maximum of :math:`W_d(f)` lies at :math:`f_0 = 
 the turbulent orifice it moves with the amplitude. :func:`tuning_point` locates it on the
 simulated model: a coarse log-spaced scan, then golden-section search on :math:`\log f`.
 """
+
 from __future__ import annotations
 
 import math
@@ -45,8 +46,15 @@ class TuningPoint:
     evaluations: int
 
 
-def tuning_point(model: LFD, amplitude: float, f_lo: float = 1e-2, f_hi: float = 1e2, scan: int = 9,
-                 rel_width: float = 2e-3, **kw: Any) -> TuningPoint:
+def tuning_point(
+    model: LFD,
+    amplitude: float,
+    f_lo: float = 1e-2,
+    f_hi: float = 1e2,
+    scan: int = 9,
+    rel_width: float = 2e-3,
+    **kw: Any,
+) -> TuningPoint:
     """Locate the maximum of W_d over frequency for one amplitude [m] within [f_lo, f_hi] [Hz].
 
     ``rel_width`` is the final bracket width in ln f (2e-3: the frequency to 0.1 %).

@@ -10,6 +10,7 @@ bookkeeping to stderr. Every user mistake prints one ``error: <message>`` line o
 exits with status 2, and a command that fails writes no output files: everything is computed
 first, then the ``--out`` directory is written in one go.
 """
+
 from __future__ import annotations
 
 import atexit
@@ -27,24 +28,34 @@ from typing import Annotated  # noqa: E402
 
 import typer  # noqa: E402
 
-app = typer.Typer(name="airspring", add_completion=False, no_args_is_help=True, rich_markup_mode=None,
-                  help="Thermo-fluid-dynamic simulation of air spring air damping systems (LFD). "
-                       "Amplitudes in mm, frequencies in Hz; pressures absolute.")
+app = typer.Typer(
+    name="airspring",
+    add_completion=False,
+    no_args_is_help=True,
+    rich_markup_mode=None,
+    help="Thermo-fluid-dynamic simulation of air spring air damping systems (LFD). "
+    "Amplitudes in mm, frequencies in Hz; pressures absolute.",
+)
 
 
 def _version(value: bool):
     if value:
         from .. import __version__
+
         typer.echo(f"airspring {__version__}")
         raise typer.Exit()
 
 
 @app.callback()
-def main(version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
-                                               help="Print the version and exit.")] = False):
+def main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+):
     """Thermo-fluid-dynamic simulation of air spring air damping systems (LFD)."""
     from .. import _notice
-    _notice.enable()     # a first run's compilation of the kernels is said on stderr, once
+
+    _notice.enable()  # a first run's compilation of the kernels is said on stderr, once
 
 
 # the sub-command modules, each with ``register(app)``; imported here, none imports this package back

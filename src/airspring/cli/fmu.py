@@ -1,4 +1,5 @@
 """``airspring fmu``: the configured LFD as an FMI 2.0 or 3.0 co-simulation FMU (docs/fmu.md)."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -17,13 +18,29 @@ def register(app: typer.Typer) -> None:
     app.command()(fmu)
 
 
-def fmu(config: Config,
-        out: Annotated[Path, _opt("--out", "-o", metavar="FILE.fmu", parser=out_path, help="The FMU file to write.")],
-        fmi: Annotated[int, _opt("--fmi", metavar="2|3", help="FMI version: 2 (FMI 2.0, pythonfmu) or 3 (FMI 3.0, "
-                                 "pythonfmu3); co-simulation.", show_default=True)] = 2,
-        inputs: Annotated[str, _opt("--inputs", metavar="compression|attachments",
-                                    help="compression: inputs z, zdot; attachments: x_top, v_top, x_bottom, "
-                                    "v_bottom (the two ends of the spring).", show_default=True)] = "compression"):
+def fmu(
+    config: Config,
+    out: Annotated[Path, _opt("--out", "-o", metavar="FILE.fmu", parser=out_path, help="The FMU file to write.")],
+    fmi: Annotated[
+        int,
+        _opt(
+            "--fmi",
+            metavar="2|3",
+            help="FMI version: 2 (FMI 2.0, pythonfmu) or 3 (FMI 3.0, pythonfmu3); co-simulation.",
+            show_default=True,
+        ),
+    ] = 2,
+    inputs: Annotated[
+        str,
+        _opt(
+            "--inputs",
+            metavar="compression|attachments",
+            help="compression: inputs z, zdot; attachments: x_top, v_top, x_bottom, "
+            "v_bottom (the two ends of the spring).",
+            show_default=True,
+        ),
+    ] = "compression",
+):
     """Build an FMI co-simulation FMU of the LFD: inputs z [m], zdot [m/s] (or the two attachments); outputs F [N].
 
     The FMU runs in a Python with airspring installed (docs/fmu.md). Tunable parameters: valve
@@ -34,6 +51,7 @@ def fmu(config: Config,
         if fmi not in (2, 3):
             fail(f"--fmi {fmi}: expected 2 (FMI 2.0) or 3 (FMI 3.0)")
         from ..fmu.core import INPUT_KINDS
+
         if inputs not in INPUT_KINDS:
             fail(f"--inputs {inputs}: expected one of {', '.join(INPUT_KINDS)}")
         if out.suffix != ".fmu":
@@ -43,6 +61,7 @@ def fmu(config: Config,
         import importlib.util
 
         from ..fmu import FMI_VERSIONS, build_fmu
+
         package = FMI_VERSIONS[fmi].package
         if importlib.util.find_spec(package) is None:
             fail(f"--fmi {fmi} needs the package {package}; install it with: pip install 'airspring[fmu]'")

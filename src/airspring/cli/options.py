@@ -1,4 +1,5 @@
 """Options shared by the sub-commands (engineering units), and loading a configuration."""
+
 from __future__ import annotations
 
 import math
@@ -9,10 +10,34 @@ import typer
 
 from .support import distinct, fail, note, num, positive
 
-__all__ = ["Config", "Amplitudes", "Cycles", "Out", "Fmin", "Fmax", "Points", "Frequencies", "Workers", "Executor",
-           "Scheduler", "DEFAULT_AMPLITUDES_MM", "MAX_POINTS", "SCHEDULER_WAIT_S", "amplitudes", "load_model",
-           "frequencies", "dask_executor", "workers_option", "executor_option", "out_path", "seat_point", "load_design",
-           "vary_options", "JudderAmplitude", "JudderPoints"]
+__all__ = [
+    "Config",
+    "Amplitudes",
+    "Cycles",
+    "Out",
+    "Fmin",
+    "Fmax",
+    "Points",
+    "Frequencies",
+    "Workers",
+    "Executor",
+    "Scheduler",
+    "DEFAULT_AMPLITUDES_MM",
+    "MAX_POINTS",
+    "SCHEDULER_WAIT_S",
+    "amplitudes",
+    "load_model",
+    "frequencies",
+    "dask_executor",
+    "workers_option",
+    "executor_option",
+    "out_path",
+    "seat_point",
+    "load_design",
+    "vary_options",
+    "JudderAmplitude",
+    "JudderPoints",
+]
 
 
 def _opt(*names, metavar, help, **kw):
@@ -20,12 +45,21 @@ def _opt(*names, metavar, help, **kw):
     return typer.Option(*names, metavar=metavar, help=help, show_default=kw.pop("show_default", False), **kw)
 
 
-Config = Annotated[Path, typer.Argument(metavar="CONFIG", show_default=False,
-                                        help="TOML configuration of the LFD (see examples/lfd_2chamber.toml).")]
-Amplitudes = Annotated[Optional[list[float]], _opt("--amplitude", "-a", metavar="MM",
-                                                    help="Amplitude in mm (repeatable).")]
-Cycles = Annotated[Optional[int], _opt("--cycles", metavar="N",
-                                       help="Rig protocol: N cycles from rest (default: the periodic steady state).")]
+Config = Annotated[
+    Path,
+    typer.Argument(
+        metavar="CONFIG", show_default=False, help="TOML configuration of the LFD (see examples/lfd_2chamber.toml)."
+    ),
+]
+Amplitudes = Annotated[
+    Optional[list[float]], _opt("--amplitude", "-a", metavar="MM", help="Amplitude in mm (repeatable).")
+]
+Cycles = Annotated[
+    Optional[int],
+    _opt("--cycles", metavar="N", help="Rig protocol: N cycles from rest (default: the periodic steady state)."),
+]
+
+
 def out_path(value) -> Path:
     """The value of an ``--out`` option as a Path; an empty one is a usage error (exit status 2) naming it.
 
@@ -38,27 +72,47 @@ def out_path(value) -> Path:
     return Path(value)
 
 
-Out = Annotated[Optional[Path], _opt("--out", "-o", metavar="DIR", parser=out_path,
-                                     help="Directory for the output files.")]
+Out = Annotated[
+    Optional[Path], _opt("--out", "-o", metavar="DIR", parser=out_path, help="Directory for the output files.")
+]
 Fmin = Annotated[Optional[float], _opt("--fmin", metavar="HZ", help="Lowest frequency in Hz.")]
 Fmax = Annotated[Optional[float], _opt("--fmax", metavar="HZ", help="Highest frequency in Hz (included).")]
 Points = Annotated[Optional[int], _opt("--points", metavar="N", help="Log-spaced frequencies from fmin to fmax.")]
-Frequencies = Annotated[Optional[list[float]], _opt("--frequency", "-f", metavar="HZ",
-                                                     help="Frequency in Hz (repeatable; "
-                                                          "instead of --fmin/--fmax/--points).")]
-Workers = Annotated[Optional[str], _opt("--workers", metavar="N",
-                                        help="Local workers: processes, or threads with --executor threads "
-                                             "(default: all cores).")]
-Executor = Annotated[Optional[str], _opt("--executor", metavar="threads|processes",
-                                         help="What the local workers are: processes (default) or threads (the "
-                                              "compiled kernels release the GIL, nothing to start).")]
-Scheduler = Annotated[Optional[str], _opt("--scheduler", metavar="ADDRESS",
-                                          help="Address of a dask.distributed scheduler to run on.")]
-JudderAmplitude = Annotated[float, _opt("--judder-amplitude", metavar="MM",
-                                        help="Road amplitude of judder (the largest wheel-load ratio over "
-                                             "5-30 Hz) in mm (default 0.3).")]
-JudderPoints = Annotated[int, _opt("--judder-points", metavar="N",
-                                   help="Log-spaced frequencies over 5-30 Hz of judder (default 11).")]
+Frequencies = Annotated[
+    Optional[list[float]],
+    _opt("--frequency", "-f", metavar="HZ", help="Frequency in Hz (repeatable; instead of --fmin/--fmax/--points)."),
+]
+Workers = Annotated[
+    Optional[str],
+    _opt(
+        "--workers",
+        metavar="N",
+        help="Local workers: processes, or threads with --executor threads (default: all cores).",
+    ),
+]
+Executor = Annotated[
+    Optional[str],
+    _opt(
+        "--executor",
+        metavar="threads|processes",
+        help="What the local workers are: processes (default) or threads (the "
+        "compiled kernels release the GIL, nothing to start).",
+    ),
+]
+Scheduler = Annotated[
+    Optional[str], _opt("--scheduler", metavar="ADDRESS", help="Address of a dask.distributed scheduler to run on.")
+]
+JudderAmplitude = Annotated[
+    float,
+    _opt(
+        "--judder-amplitude",
+        metavar="MM",
+        help="Road amplitude of judder (the largest wheel-load ratio over 5-30 Hz) in mm (default 0.3).",
+    ),
+]
+JudderPoints = Annotated[
+    int, _opt("--judder-points", metavar="N", help="Log-spaced frequencies over 5-30 Hz of judder (default 11).")
+]
 #: most frequencies of a ``--fmin --fmax --points`` grid
 MAX_POINTS = 10_000
 #: amplitudes of ``check`` and ``linear`` when none is given [mm]
@@ -70,17 +124,22 @@ def load_model(config: Path, rig: bool = False):
     ``[control]`` table is refused (ConfigError naming it)."""
     from ..io.errors import ConfigError
     from ..vehicle.config import load_config
+
     model = load_config(config)
     if rig and model.controls:
-        raise ConfigError(f"{config}: a valve controller switches on the body's and the wheel's velocities, which the "
-                          "rig's prescribed stroke does not have; expected a vehicle command (airspring vehicle ride "
-                          "or response) or no [control] table", key="control")
+        raise ConfigError(
+            f"{config}: a valve controller switches on the body's and the wheel's velocities, which the "
+            "rig's prescribed stroke does not have; expected a vehicle command (airspring vehicle ride "
+            "or response) or no [control] table",
+            key="control",
+        )
     return model
 
 
 def load_design(config: Path) -> dict:
     """The parsed configuration of a design study (the file's stem as its name when it has none)."""
     from ..io.quantities import load_toml
+
     data = load_toml(config)
     if isinstance(data, dict) and "name" not in data:
         data = {"name": Path(config).stem, **data}
@@ -94,6 +153,7 @@ def vary_options(vary, data: dict) -> list:
     """
     from ..io.errors import ConfigError
     from ..vehicle.design import parse_vary
+
     if not vary:
         fail("missing --vary: give at least one PATH=LOW:HIGH, e.g. valve[0].area=1mm^2:20mm^2")
     variables: list = []
@@ -132,9 +192,12 @@ def frequencies(frequency, fmin, fmax, points) -> list[float]:
     if points < 2:
         fail(f"--points = {points}: expected at least 2 points")
     if points > MAX_POINTS:
-        fail(f"--points = {points}: expected at most {MAX_POINTS} points (each is a periodic state to solve, "
-             f"~0.1-1 s per core); split the range into several runs")
+        fail(
+            f"--points = {points}: expected at most {MAX_POINTS} points (each is a periodic state to solve, "
+            f"~0.1-1 s per core); split the range into several runs"
+        )
     import numpy as np
+
     return [float(x) for x in np.logspace(np.log10(lo), np.log10(hi), points)]
 
 
@@ -166,8 +229,10 @@ def dask_executor(stack, address: str | None):
         try:
             client.wait_for_workers(1, timeout=SCHEDULER_WAIT_S)
         except (TimeoutError, OSError) as exc:
-            fail(f"--scheduler {address}: no dask worker joined the scheduler within {num(SCHEDULER_WAIT_S)} s "
-                 f"({type(exc).__name__}); start workers (dask worker {address}) or drop --scheduler")
+            fail(
+                f"--scheduler {address}: no dask worker joined the scheduler within {num(SCHEDULER_WAIT_S)} s "
+                f"({type(exc).__name__}); start workers (dask worker {address}) or drop --scheduler"
+            )
     return client.get_executor()
 
 
@@ -185,8 +250,10 @@ def workers_option(workers: str | int | None, scheduler: str | None = None) -> i
     if n < 1:
         fail(f"--workers = {n}: expected at least 1")
     if scheduler:
-        fail(f"--workers = {n} and --scheduler {scheduler}: give one of them (--workers starts local workers; "
-             "with --scheduler the dask cluster's workers compute)")
+        fail(
+            f"--workers = {n} and --scheduler {scheduler}: give one of them (--workers starts local workers; "
+            "with --scheduler the dask cluster's workers compute)"
+        )
     return n
 
 
@@ -195,12 +262,14 @@ def executor_option(executor: str | None, scheduler: str | None = None) -> str |
     with ``--scheduler``."""
     if executor is None:
         return None
-    kinds = ("threads", "processes")        # airspring.analysis.sweep.LOCAL_EXECUTORS (not imported: start-up)
+    kinds = ("threads", "processes")  # airspring.analysis.sweep.LOCAL_EXECUTORS (not imported: start-up)
     if executor not in kinds:
         fail(f"--executor = {executor!r}: expected {' or '.join(kinds)}")
     if scheduler:
-        fail(f"--executor {executor} and --scheduler {scheduler}: give one of them (--executor chooses local "
-             "workers; with --scheduler the dask cluster's workers compute)")
+        fail(
+            f"--executor {executor} and --scheduler {scheduler}: give one of them (--executor chooses local "
+            "workers; with --scheduler the dask cluster's workers compute)"
+        )
     return executor
 
 
@@ -212,8 +281,7 @@ def seat_point(text: str | None) -> tuple:
     try:
         x, y = (float(p) for p in parts)
     except ValueError:
-        fail(f"--seat = {text!r}: expected X,Y in metres from the centre of gravity (X ahead, Y left), "
-             "like 0.3,0.4")
+        fail(f"--seat = {text!r}: expected X,Y in metres from the centre of gravity (X ahead, Y left), like 0.3,0.4")
     if not (math.isfinite(x) and math.isfinite(y)):
         fail(f"--seat = {text!r}: expected finite X,Y in metres")
     return x, y

@@ -4,6 +4,7 @@ number formatting, the model description of ``airspring check`` and all-or-nothi
 Units at the edges: options and printed numbers are in mm, Hz, N, N/mm, J, bar; everything
 handed to the library is SI.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -21,10 +22,32 @@ import typer
 
 from ..io.errors import ConfigError
 
-__all__ = ["USAGE_EXIT", "NOT_OK_EXIT", "UserError", "fail", "user_errors", "counting", "note", "positive", "finite",
-           "distinct", "integration_text", "cycles_option", "protocol_text", "check_stroke", "admissible_amplitude",
-           "num", "jsonable", "dumps", "console", "table", "describe_model", "check_out_dir", "check_out_file",
-           "write_outputs"]
+__all__ = [
+    "USAGE_EXIT",
+    "NOT_OK_EXIT",
+    "UserError",
+    "fail",
+    "user_errors",
+    "counting",
+    "note",
+    "positive",
+    "finite",
+    "distinct",
+    "integration_text",
+    "cycles_option",
+    "protocol_text",
+    "check_stroke",
+    "admissible_amplitude",
+    "num",
+    "jsonable",
+    "dumps",
+    "console",
+    "table",
+    "describe_model",
+    "check_out_dir",
+    "check_out_file",
+    "write_outputs",
+]
 
 #: exit status of every user mistake (the same as typer's own usage errors)
 USAGE_EXIT = 2
@@ -54,8 +77,12 @@ def user_errors():
         yield
     except (UserError, ConfigError, ValueError, OSError) as exc:
         text = " ".join(str(exc).split()) or type(exc).__name__
-        if isinstance(exc, OSError) and not isinstance(exc, ConfigError) and exc.filename and \
-                str(exc.filename) not in text:
+        if (
+            isinstance(exc, OSError)
+            and not isinstance(exc, ConfigError)
+            and exc.filename
+            and str(exc.filename) not in text
+        ):
             text = f"{exc.filename}: {text}"
         print(f"error: {text}", file=sys.stderr)
         raise typer.Exit(USAGE_EXIT) from None
@@ -66,9 +93,15 @@ def counting(label: str):
     """A transient spinner with a count on stderr (a terminal only); yields ``advance(k)`` to report ``k`` done."""
     from rich.console import Console
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
-    progress = Progress(SpinnerColumn(), TextColumn("{task.description}: {task.completed} model evaluations"),
-                        TimeElapsedColumn(), console=Console(stderr=True), transient=True,
-                        disable=not sys.stderr.isatty())
+
+    progress = Progress(
+        SpinnerColumn(),
+        TextColumn("{task.description}: {task.completed} model evaluations"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        transient=True,
+        disable=not sys.stderr.isatty(),
+    )
     with progress:
         task = progress.add_task(label, total=None)
         yield lambda k: progress.update(task, completed=k)
@@ -80,6 +113,7 @@ def note(message: str) -> None:
 
 
 # -- option checks ---------------------------------------------------------------------------
+
 
 def positive(name: str, value: float, unit: str) -> float:
     if not (math.isfinite(value) and value > 0):
@@ -106,8 +140,12 @@ def integration_text(text, solver) -> str:
     """The message of a failed integration, one line; where it ran out of steps, naming ``solver.max_steps``
     (``solver``: the model's :class:`~airspring.model.SolverOptions`)."""
     text = " ".join(str(text).split())
-    return text.replace("too many steps", f"too many steps (more than solver.max_steps = {solver.max_steps} steps "
-                        "in one integration; raise solver.max_steps in the configuration if the model needs them)", 1)
+    return text.replace(
+        "too many steps",
+        f"too many steps (more than solver.max_steps = {solver.max_steps} steps "
+        "in one integration; raise solver.max_steps in the configuration if the model needs them)",
+        1,
+    )
 
 
 def cycles_option(cycles: int | None) -> int | None:
@@ -133,12 +171,14 @@ def check_stroke(model, amplitudes_mm: Iterable[float], offset_mm: float) -> Non
 def admissible_amplitude(model, offset: float = 0.0, upper: float = 10.0) -> float:
     """Largest amplitude [m] about ``offset`` [m] at which no chamber volume vanishes (bisection to
     about 1e-15 m); ``inf`` if none vanishes within ``upper`` [m]."""
+
     def ok(a):
         try:
             model.check_stroke(offset - a, offset + a)
             return True
         except ValueError:
             return False
+
     if ok(upper):
         return math.inf
     lo, hi = 0.0, upper
@@ -149,6 +189,7 @@ def admissible_amplitude(model, offset: float = 0.0, upper: float = 10.0) -> flo
 
 
 # -- numbers ---------------------------------------------------------------------------------
+
 
 def num(x, digits: int = 6) -> str:
     """A number for people: ``digits`` significant digits; None as ``n/a``."""
@@ -183,6 +224,7 @@ def dumps(data: dict) -> str:
 
 # -- rich output -----------------------------------------------------------------------------
 
+
 def console():
     """A rich console on stdout: no markup or highlighting of data.
 
@@ -190,6 +232,7 @@ def console():
     terminal's, else 160 columns when stdout is not a terminal (a pipe or a file).
     """
     from rich.console import Console
+
     columns = os.environ.get("COLUMNS", "").strip()
     width = int(columns) if columns.isdigit() and int(columns) > 0 else (None if sys.stdout.isatty() else 160)
     return Console(highlight=False, markup=False, emoji=False, width=width)
@@ -211,6 +254,7 @@ class _FittedTable:
 
     def __init__(self, columns, rows, right, key, group):
         from rich.cells import cell_len
+
         self.columns = list(columns)
         self.rows = [[str(c) for c in r] for r in rows]
         self.right = set(right)
@@ -224,12 +268,18 @@ class _FittedTable:
         from rich import box
         from rich.table import Table
         from rich.text import Text
+
         widths = widths or {}
         t = Table(box=box.SIMPLE_HEAD, pad_edge=False)
         for k in picked:
             number = k in self.right
-            t.add_column(self.columns[k], justify="right" if number else "left", no_wrap=number and fits,
-                         overflow="fold", width=widths.get(k))
+            t.add_column(
+                self.columns[k],
+                justify="right" if number else "left",
+                no_wrap=number and fits,
+                overflow="fold",
+                width=widths.get(k),
+            )
         for r in self.rows:
             t.add_row(*[Text(r[k]) for k in picked])
         return t
@@ -238,13 +288,14 @@ class _FittedTable:
         """Widths of the text columns that make ``picked`` fit the console (``{}``: it fits as it is), or None
         where it cannot fit without cutting a number or wrapping a text column below its least width."""
         from rich.measure import Measurement
+
         natural = Measurement.get(console, options.update(max_width=1 << 20), self._table(picked)).maximum
         if natural <= options.max_width:
             return {}
         text = sorted((k for k in picked if k not in self.right), key=lambda k: self._max[k])
-        spare = options.max_width - natural + sum(self._max[k] for k in text)   # for the text columns
+        spare = options.max_width - natural + sum(self._max[k] for k in text)  # for the text columns
         given = {}
-        for n, k in enumerate(text):        # the narrow ones whole, the others an equal share of what is left
+        for n, k in enumerate(text):  # the narrow ones whole, the others an equal share of what is left
             given[k] = min(self._max[k], (spare - sum(given.values())) // (len(text) - n))
         if not text or any(given[k] < min(self._max[k], max(self._word[k], _TEXT_MIN)) for k in text):
             return None
@@ -256,8 +307,8 @@ class _FittedTable:
         fits = lambda picked: self._widths(console, options, picked) is not None  # noqa: E731
         if fits(every):
             return [every]
-        keys, rest = every[:self.key], every[self.key:]
-        groups = [rest[i:i + self.group] for i in range(0, len(rest), self.group)]
+        keys, rest = every[: self.key], every[self.key :]
+        groups = [rest[i : i + self.group] for i in range(0, len(rest), self.group)]
         out: list[list] = []
         for g in groups:
             if out and fits(out[-1] + g):
@@ -267,13 +318,12 @@ class _FittedTable:
         return out or [every]
 
     def __rich_console__(self, console, options):
-        for picked in self.blocks(console, options):   # each table has a blank line above and below
+        for picked in self.blocks(console, options):  # each table has a blank line above and below
             widths = self._widths(console, options, picked)
             yield self._table(picked, fits=False) if widths is None else self._table(picked, widths)
 
 
-def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], right=(), key: int = 1,
-          group: int = 1):
+def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], right=(), key: int = 1, group: int = 1):
     """A rich table of plain text cells (values as given, never read as markup) that fits the console.
 
     Parameters
@@ -295,6 +345,7 @@ def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], r
     """
     from rich.console import Group
     from rich.text import Text
+
     t = _FittedTable(columns, rows, right, key, group)
     return t if title is None else Group(Text(title), t)
 
@@ -303,8 +354,15 @@ def table(title: str | None, columns: Iterable[str], rows: Iterable[Iterable], r
 
 #: SI unit of a valve or element field (as its kind states it) -> (display unit, factor from SI)
 _DISPLAY = {
-    "m^2": ("mm^2", 1e6), "Pa": ("bar", 1e-5), "m^2/Pa": ("mm^2/bar", 1e11), "kg/(s*Pa)": ("kg/(s Pa)", 1.0),
-    "": ("", 1.0), "N/m": ("N/mm", 1e-3), "N": ("N", 1.0), "s": ("s", 1.0), "m": ("mm", 1e3),
+    "m^2": ("mm^2", 1e6),
+    "Pa": ("bar", 1e-5),
+    "m^2/Pa": ("mm^2/bar", 1e11),
+    "kg/(s*Pa)": ("kg/(s Pa)", 1.0),
+    "": ("", 1.0),
+    "N/m": ("N/mm", 1e-3),
+    "N": ("N", 1.0),
+    "s": ("s", 1.0),
+    "m": ("mm", 1e3),
 }
 
 
@@ -332,8 +390,10 @@ def _component_text(obj, skip=("between",)) -> str:
         if f.name == "schedule":
             if value is not None:
                 t, a = value
-                parts.append(f"schedule of {len(t)} points, {num(min(a) * 1e6, 4)}..{num(max(a) * 1e6, 4)} "
-                             f"mm^2 over {num(t[0], 4)}..{num(t[-1], 4)} s")
+                parts.append(
+                    f"schedule of {len(t)} points, {num(min(a) * 1e6, 4)}..{num(max(a) * 1e6, 4)} "
+                    f"mm^2 over {num(t[0], 4)}..{num(t[-1], 4)} s"
+                )
             continue
         parts.append(_field_text(f.name, value, getattr(obj, "units", {}).get(f.name)))
     return ", ".join(parts)
@@ -346,18 +406,23 @@ def _area_text(area_table) -> str:
 
 def _heat_text(model) -> str:
     """The heat-transfer laws of ``airspring check``: the LFD's, then each chamber's own law and wall."""
+
     def law_text(law):
         if law.kind == "constant":
             return f"{num(law.coefficient)} W/(m^2 K)"
         return f"{law.kind} ({_component_text(law, skip=())})"
+
     from ..physics.heat import ConstantHeatTransfer
+
     base = model.heat_transfer or ConstantHeatTransfer(model.heat_transfer_coefficient)
     parts = [law_text(base)]
     for c in model.chambers:
         own = [f"law {law_text(c.heat_transfer)}"] if c.heat_transfer is not None else []
         if c.wall is not None:
-            own.append(f"wall storing {num(c.wall.heat_capacity)} J/K, {num(c.wall.outer_coefficient)} W/(m^2 K) "
-                       "to the ambient")
+            own.append(
+                f"wall storing {num(c.wall.heat_capacity)} J/K, {num(c.wall.outer_coefficient)} W/(m^2 K) "
+                "to the ambient"
+            )
         if own:
             parts.append(f"{c.name}: " + ", ".join(own))
     return "; ".join(parts)
@@ -366,45 +431,95 @@ def _heat_text(model) -> str:
 def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) -> list:
     """Renderables for ``airspring check``: model data and its linear-theory figures."""
     from rich.text import Text
+
     k2c = 273.15
     names = model.chamber_names
-    head = Text(f"{model.name}  ({config})\n"
-                f"gas: kappa {num(model.gas.kappa)}, R {num(model.gas.gas_constant)} J/(kg K); "
-                f"ambient {num(model.ambient_pressure * 1e-5)} bar (absolute), "
-                f"{num(model.ambient_temperature)} K ({num(model.ambient_temperature - k2c, 4)} degC); "
-                f"wall heat transfer {_heat_text(model)}\n"
-                f"initial: {num(model.initial_pressure * 1e-5)} bar (absolute), "
-                f"{num(model.initial_temperature)} K ({num(model.initial_temperature - k2c, 4)} degC) at z = 0")
-    chambers = table("Chambers", ["name", "volume L", "displacement area cm^2", "bearing area cm^2",
-                                  "wall area cm^2"],
-                     [[c.name, num(c.volume * 1e3), _area_text(c.displacement_area), _area_text(c.bearing_area),
-                       num(c.wall_area * 1e4)] for c in model.chambers], right=(1, 2, 3, 4))
-    valves = table("Valves", ["#", "kind", "between", "parameters"],
-                   [[k, v.kind, " - ".join(names[b] for b in v.between), _component_text(v)]
-                    for k, v in enumerate(model.valves)]) if model.valves else Text("Valves: none")
-    controls = [table("Valve controllers (on a vehicle; the linear theory below is of the valves' own areas)",
-                      ["valve", "kind", "parameters"],
-                      [[c.valve, c.kind, _component_text(c, skip=("valve",))] for c in model.controls])] \
-        if getattr(model, "controls", ()) else []
-    elements = table("Bellows elements", ["#", "kind", "parameters"],
-                     [[k, e.kind, _component_text(e, skip=())] for k, e in enumerate(model.elements)]) \
-        if model.elements else Text("Bellows elements: none")
+    head = Text(
+        f"{model.name}  ({config})\n"
+        f"gas: kappa {num(model.gas.kappa)}, R {num(model.gas.gas_constant)} J/(kg K); "
+        f"ambient {num(model.ambient_pressure * 1e-5)} bar (absolute), "
+        f"{num(model.ambient_temperature)} K ({num(model.ambient_temperature - k2c, 4)} degC); "
+        f"wall heat transfer {_heat_text(model)}\n"
+        f"initial: {num(model.initial_pressure * 1e-5)} bar (absolute), "
+        f"{num(model.initial_temperature)} K ({num(model.initial_temperature - k2c, 4)} degC) at z = 0"
+    )
+    chambers = table(
+        "Chambers",
+        ["name", "volume L", "displacement area cm^2", "bearing area cm^2", "wall area cm^2"],
+        [
+            [
+                c.name,
+                num(c.volume * 1e3),
+                _area_text(c.displacement_area),
+                _area_text(c.bearing_area),
+                num(c.wall_area * 1e4),
+            ]
+            for c in model.chambers
+        ],
+        right=(1, 2, 3, 4),
+    )
+    valves = (
+        table(
+            "Valves",
+            ["#", "kind", "between", "parameters"],
+            [
+                [k, v.kind, " - ".join(names[b] for b in v.between), _component_text(v)]
+                for k, v in enumerate(model.valves)
+            ],
+        )
+        if model.valves
+        else Text("Valves: none")
+    )
+    controls = (
+        [
+            table(
+                "Valve controllers (on a vehicle; the linear theory below is of the valves' own areas)",
+                ["valve", "kind", "parameters"],
+                [[c.valve, c.kind, _component_text(c, skip=("valve",))] for c in model.controls],
+            )
+        ]
+        if getattr(model, "controls", ())
+        else []
+    )
+    elements = (
+        table(
+            "Bellows elements",
+            ["#", "kind", "parameters"],
+            [[k, e.kind, _component_text(e, skip=())] for k, e in enumerate(model.elements)],
+        )
+        if model.elements
+        else Text("Bellows elements: none")
+    )
     per_group = len(lin["groups"]) > 1
-    rows = [["static force at z = 0", num(model.static_force(0.0)), "N", "gas, sum (p0 - pa) A_T"],
-            ["c0 (valve open)", num(lin["c0"] * 1e-3), "N/mm",
-             "eq. (1) per group of joined chambers, adiabatic, gas only" if per_group
-             else "eq. (1), adiabatic, gas only"],
-            ["c_inf (valve closed)", num(lin["c_inf"] * 1e-3), "N/mm", "eq. (5), adiabatic, gas only"]]
+    rows = [
+        ["static force at z = 0", num(model.static_force(0.0)), "N", "gas, sum (p0 - pa) A_T"],
+        [
+            "c0 (valve open)",
+            num(lin["c0"] * 1e-3),
+            "N/mm",
+            "eq. (1) per group of joined chambers, adiabatic, gas only"
+            if per_group
+            else "eq. (1), adiabatic, gas only",
+        ],
+        ["c_inf (valve closed)", num(lin["c_inf"] * 1e-3), "N/mm", "eq. (5), adiabatic, gas only"],
+    ]
     small = "linearized valve: small-amplitude laminar-limit value"
     if lin["tau"] is not None:
         rows += [["tau", num(lin["tau"]), "s", small], ["f0 = 1/(2 pi tau)", num(lin["f0"]), "Hz", small]]
     else:
         rows += [["tau, f0", "n/a", "", "Zener formulas need two chambers joined by a valve"]]
     for a, f in zip(amplitudes_mm, lin["f0_equivalent"] or []):
-        rows.append([f"f0_equivalent at {num(a)} mm", num(f), "Hz",
-                     "describing function of the nonlinear valve, adiabatic"])
-    rows.append(["relaxation frequencies", ", ".join(num(f, 4) for f in lin["relaxation_frequencies"]) or "none",
-                 "Hz", "linearized gas network (valves, wall heat)"])
+        rows.append(
+            [f"f0_equivalent at {num(a)} mm", num(f), "Hz", "describing function of the nonlinear valve, adiabatic"]
+        )
+    rows.append(
+        [
+            "relaxation frequencies",
+            ", ".join(num(f, 4) for f in lin["relaxation_frequencies"]) or "none",
+            "Hz",
+            "linearized gas network (valves, wall heat)",
+        ]
+    )
     linear = table("Linear theory", ["quantity", "value", "unit", "note"], rows, right=(1,))
     return [head, chambers, valves, *controls, elements, *_groups_text(lin), linear]
 
@@ -412,17 +527,25 @@ def describe_model(model, config: str, lin: dict, amplitudes_mm: list[float]) ->
 def _groups_text(lin) -> list:
     """A note on chambers joined to nothing (closed chambers) and on how c0 treats the groups."""
     from rich.text import Text
+
     if len(lin["groups"]) < 2:
         return []
     groups = " | ".join(" + ".join(g) for g in lin["groups"])
-    closed = "".join(f"closed chamber {name!r}: joined to no other chamber by a valve, so it stays closed at "
-                     "every frequency (a legitimate design; the simulation treats it the same way)\n"
-                     for name in lin["closed_chambers"])
-    return [Text(f"{closed}chamber groups joined by valves: {groups}; c0 is the sum of the groups' "
-                 "open-valve stiffnesses, c_inf that of every chamber closed")]
+    closed = "".join(
+        f"closed chamber {name!r}: joined to no other chamber by a valve, so it stays closed at "
+        "every frequency (a legitimate design; the simulation treats it the same way)\n"
+        for name in lin["closed_chambers"]
+    )
+    return [
+        Text(
+            f"{closed}chamber groups joined by valves: {groups}; c0 is the sum of the groups' "
+            "open-valve stiffnesses, c_inf that of every chamber closed"
+        )
+    ]
 
 
 # -- all-or-nothing output -------------------------------------------------------------------
+
 
 def _tmp_prefix(target: Path) -> str:
     """Prefix of the temporary directory :func:`write_outputs` writes into, next to ``target``."""
@@ -447,8 +570,10 @@ def check_out_dir(out: Path | None, names: Iterable[str] = ()) -> None:
             fail(f"--out {out}: exists and is not a directory")
         for name in names:
             if (p / name).is_dir():
-                fail(f"--out {out}: {name} there is a directory; expected a regular file or none (the output "
-                     f"file {name} replaces it)")
+                fail(
+                    f"--out {out}: {name} there is a directory; expected a regular file or none (the output "
+                    f"file {name} replaces it)"
+                )
         if p.is_dir():
             fd, probe_in = tempfile.mkstemp(prefix=_tmp_prefix(p), dir=p)
             os.close(fd)
@@ -457,7 +582,7 @@ def check_out_dir(out: Path | None, names: Iterable[str] = ()) -> None:
         top = p.parents[len(missing) - 1] if missing else p
         if not top.is_dir():
             fail(f"--out {out}: {top} is not a directory")
-        for q in reversed(missing[1:]):      # the parents, outermost first
+        for q in reversed(missing[1:]):  # the parents, outermost first
             q.mkdir()
             made.append(q)
         tmp = Path(tempfile.mkdtemp(prefix=_tmp_prefix(p), dir=p.parent))
@@ -471,7 +596,7 @@ def check_out_dir(out: Path | None, names: Iterable[str] = ()) -> None:
     except OSError as exc:
         fail(f"--out {out}: the output directory cannot be created or written ({exc.strerror or exc})")
     finally:
-        for q in reversed(made):         # directories only, innermost first
+        for q in reversed(made):  # directories only, innermost first
             shutil.rmtree(q, ignore_errors=True)
 
 

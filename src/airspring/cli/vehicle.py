@@ -1,4 +1,5 @@
 """``airspring vehicle response`` and ``airspring vehicle ride``: the LFD in a quarter car."""
+
 from __future__ import annotations
 
 import contextlib
@@ -48,43 +49,83 @@ __all__ = ["response", "ride", "register", "read_road_csv"]
 
 def register(app: typer.Typer) -> None:
     """Add the ``vehicle`` command group (``response``, ``ride``) to ``app``."""
-    group = typer.Typer(name="vehicle", no_args_is_help=True, add_completion=False, rich_markup_mode=None,
-                        help="The LFD in a quarter car ([vehicle] table): harmonic road response and rides.")
+    group = typer.Typer(
+        name="vehicle",
+        no_args_is_help=True,
+        add_completion=False,
+        rich_markup_mode=None,
+        help="The LFD in a quarter car ([vehicle] table): harmonic road response and rides.",
+    )
     group.command()(response)
     group.command()(ride)
     from .vehicle_optimize import add_to
-    add_to(group)               # vehicle optimize (the design search)
+
+    add_to(group)  # vehicle optimize (the design search)
     app.add_typer(group, name="vehicle")
 
 
 def _load_car(config: Path):
     """The quarter car of ``config``; reports its static equilibrium on stderr."""
     from ..vehicle.config import load_quarter_car
+
     car = load_quarter_car(config)
     z = car.equilibrium_compression
-    note(f"static equilibrium: compression {num(z * 1e3, 4)} mm, p0 = {num(car.lfd.initial_pressure * 1e-5, 5)} bar"
-         + (" (levelled on the body)" if z == 0.0 else "") + f", wheel load {num(car.static_wheel_load)} N")
+    note(
+        f"static equilibrium: compression {num(z * 1e3, 4)} mm, p0 = {num(car.lfd.initial_pressure * 1e-5, 5)} bar"
+        + (" (levelled on the body)" if z == 0.0 else "")
+        + f", wheel load {num(car.static_wheel_load)} N"
+    )
     return car
 
 
 # -- response --------------------------------------------------------------------------------
 
-def response(config: Config, amplitude: Amplitudes = None,
-             fmin: Fmin = None, fmax: Fmax = None, points: Points = None, frequency: Frequencies = None,
-             cycles: Annotated[Optional[int], _opt("--cycles", metavar="N",
-                                                   help="Warm-up cycles before the shooting "
-                                                        "(default: the configuration's solver.warmup_cycles).")] = None,
-             down: Annotated[bool, typer.Option("--down", help="Warm-start the frequencies from the highest down "
-                                                       "(a sweep down: where the resonance has two periodic states, "
-                                                       "the lower branch).")] = False,
-             workers: Workers = None, executor: Executor = None, scheduler: Scheduler = None,
-             speed: Annotated[Optional[float], _opt("--speed", metavar="KMH",
-                                                    help="Full car: driving speed in km/h (the rear wheels meet "
-                                                         "the road a wheelbase later).")] = None,
-             tracks: Annotated[Optional[str], _opt("--tracks", metavar="parallel|opposite",
-                                                   help="Full car: the right track equal to the left "
-                                                        "(heave, pitch) or opposite (roll).")] = None,
-             out: Out = None):
+
+def response(
+    config: Config,
+    amplitude: Amplitudes = None,
+    fmin: Fmin = None,
+    fmax: Fmax = None,
+    points: Points = None,
+    frequency: Frequencies = None,
+    cycles: Annotated[
+        Optional[int],
+        _opt(
+            "--cycles",
+            metavar="N",
+            help="Warm-up cycles before the shooting (default: the configuration's solver.warmup_cycles).",
+        ),
+    ] = None,
+    down: Annotated[
+        bool,
+        typer.Option(
+            "--down",
+            help="Warm-start the frequencies from the highest down "
+            "(a sweep down: where the resonance has two periodic states, "
+            "the lower branch).",
+        ),
+    ] = False,
+    workers: Workers = None,
+    executor: Executor = None,
+    scheduler: Scheduler = None,
+    speed: Annotated[
+        Optional[float],
+        _opt(
+            "--speed",
+            metavar="KMH",
+            help="Full car: driving speed in km/h (the rear wheels meet the road a wheelbase later).",
+        ),
+    ] = None,
+    tracks: Annotated[
+        Optional[str],
+        _opt(
+            "--tracks",
+            metavar="parallel|opposite",
+            help="Full car: the right track equal to the left (heave, pitch) or opposite (roll).",
+        ),
+    ] = None,
+    out: Out = None,
+):
     """Periodic steady state of the quarter car under a harmonic road u = a sin(2 pi f t).
 
     Body, wheel and stroke transmissibilities, the wheel-load ratio (dynamic tire force over the
@@ -100,16 +141,29 @@ def response(config: Config, amplitude: Amplitudes = None,
             fail("missing --amplitude: give at least one road amplitude in mm")
         freqs = frequencies(frequency, fmin, fmax, points)
         from ..vehicle.config import vehicle_kind_of
+
         if vehicle_kind_of(config) == "full":
             _cycles_option(cycles)
             n_workers = workers_option(workers, scheduler)
             kind = executor_option(executor, scheduler)
-            return _response_full(config, amps, freqs, speed, tracks, down, cycles, n_workers,
-                                  lambda: dask_executor(stack, scheduler) or kind, out)
+            return _response_full(
+                config,
+                amps,
+                freqs,
+                speed,
+                tracks,
+                down,
+                cycles,
+                n_workers,
+                lambda: dask_executor(stack, scheduler) or kind,
+                out,
+            )
         for name, value in (("--speed", speed), ("--tracks", tracks)):
             if value is not None:
-                fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
-                     "(one track, no wheelbase)")
+                fail(
+                    f'{name} {value}: for a full car ([vehicle] kind = "full"); {config} is a quarter car '
+                    "(one track, no wheelbase)"
+                )
         _cycles_option(cycles)
         n_workers = workers_option(workers, scheduler)
         kind = executor_option(executor, scheduler)
@@ -117,17 +171,33 @@ def response(config: Config, amplitude: Amplitudes = None,
         car = _load_car(config)
         executor = dask_executor(stack, scheduler) or kind
         from ..vehicle.dynamics import response as run_response
-        note(f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
-             f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ...")
-        result = run_response(car, [a * 1e-3 for a in amps], freqs, cycles=cycles, executor=executor,
-                              workers=n_workers, progress=True, direction="down" if down else "up")
+
+        note(
+            f"harmonic road response: {len(amps)} amplitude{'s' * (len(amps) > 1)} x {len(freqs)} "
+            f"frequenc{'ies' if len(freqs) > 1 else 'y'} (periodic steady state) ..."
+        )
+        result = run_response(
+            car,
+            [a * 1e-3 for a in amps],
+            freqs,
+            cycles=cycles,
+            executor=executor,
+            workers=n_workers,
+            progress=True,
+            direction="down" if down else "up",
+        )
         df = result.table.copy()
-        df["road_amplitude_mm"] = [a for a in amps for _ in freqs]   # exactly as given
+        df["road_amplitude_mm"] = [a for a in amps for _ in freqs]  # exactly as given
         not_ok = _print_response(df, car)
         if out is not None:
             title = f"{car.lfd.name}: quarter car, harmonic road (periodic steady state)"
-            files = write_outputs(out, {"response.csv": lambda p: df.to_csv(p, index=False),
-                                        "response.png": lambda p: type(result)(df).plot(p, title=title)})
+            files = write_outputs(
+                out,
+                {
+                    "response.csv": lambda p: df.to_csv(p, index=False),
+                    "response.png": lambda p: type(result)(df).plot(p, title=title),
+                },
+            )
             note("wrote " + ", ".join(map(str, files)))
         if not_ok:
             raise typer.Exit(NOT_OK_EXIT)
@@ -150,6 +220,7 @@ def _response_full(config, amps, freqs, speed, tracks, down, cycles, workers, ex
     from ..vehicle.config import load_full_car
     from ..vehicle.full_car import CORNERS, TRACK_MODES
     from ..vehicle.full_response import FullResponseResult, full_response
+
     if speed is None:
         fail("missing --speed: a full car's response needs the driving speed in km/h (the rear wheels' delay)")
     v = positive("--speed", speed, "km/h") / 3.6
@@ -159,8 +230,18 @@ def _response_full(config, amps, freqs, speed, tracks, down, cycles, workers, ex
     check_out_dir(out, FULL_RESPONSE_FILES)
     car = load_full_car(config)
     note(f"full car, {tracks} tracks at {num(speed)} km/h: {len(amps)} x {len(freqs)} periodic states ...")
-    result = full_response(car, [a * 1e-3 for a in amps], freqs, speed=v, tracks=tracks, executor=executor(),
-                           workers=workers, progress=True, direction="down" if down else "up", cycles=cycles)
+    result = full_response(
+        car,
+        [a * 1e-3 for a in amps],
+        freqs,
+        speed=v,
+        tracks=tracks,
+        executor=executor(),
+        workers=workers,
+        progress=True,
+        direction="down" if down else "up",
+        cycles=cycles,
+    )
     df = result.table
     df["road_amplitude_mm"] = [a for a in amps for _ in freqs]
     rows = []
@@ -168,18 +249,46 @@ def _response_full(config, amps, freqs, speed, tracks, down, cycles, workers, ex
         ok = bool(r["converged"]) and bool(r["valid"])
         why = r["error"] if isinstance(r.get("error"), str) else r["validity"]
         flag = "yes" if ok else ("NO  NOT VALID: " if r["converged"] else "NO  NOT CONVERGED: ") + str(why)
-        rows.append([num(r["road_amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["body_heave_gain"], 4),
-                     num(r["body_pitch_gain_rad_per_m"], 4), num(r["body_roll_gain_rad_per_m"], 4),
-                     num(r["body_accel_m_s2"], 4), *(num(r[f"wheel_load_ratio_{c}"], 4) for c in CORNERS), flag])
+        rows.append(
+            [
+                num(r["road_amplitude_mm"], 4),
+                num(r["frequency_hz"], 4),
+                num(r["body_heave_gain"], 4),
+                num(r["body_pitch_gain_rad_per_m"], 4),
+                num(r["body_roll_gain_rad_per_m"], 4),
+                num(r["body_accel_m_s2"], 4),
+                *(num(r[f"wheel_load_ratio_{c}"], 4) for c in CORNERS),
+                flag,
+            ]
+        )
     title = f"{car.name}: {tracks} tracks at {num(speed)} km/h"
-    console().print(table(title, ["road mm", "f Hz", "heave/road", "pitch rad/m", "roll rad/m", "body accel m/s^2",
-                                  *(f"wheel load ratio {c}" for c in CORNERS), "converged, valid"], rows,
-                          right=range(10), key=2))
+    console().print(
+        table(
+            title,
+            [
+                "road mm",
+                "f Hz",
+                "heave/road",
+                "pitch rad/m",
+                "roll rad/m",
+                "body accel m/s^2",
+                *(f"wheel load ratio {c}" for c in CORNERS),
+                "converged, valid",
+            ],
+            rows,
+            right=range(10),
+            key=2,
+        )
+    )
     if out is not None:
         shown = FullResponseResult(df, result.speed, tracks, car.name)
-        files = write_outputs(out, {"response.csv": lambda p: df.to_csv(p, index=False),
-                                    "response.png": lambda p: shown.plot(p, title=f"{title} (periodic steady "
-                                                                                  "state; open: not converged)")})
+        files = write_outputs(
+            out,
+            {
+                "response.csv": lambda p: df.to_csv(p, index=False),
+                "response.png": lambda p: shown.plot(p, title=f"{title} (periodic steady state; open: not converged)"),
+            },
+        )
         note("wrote " + ", ".join(map(str, files)))
     if not (df["converged"] & df["valid"].astype(bool)).all():
         raise typer.Exit(NOT_OK_EXIT)
@@ -189,17 +298,46 @@ def _print_response(df, car):
     rows = []
     for _, r in df.iterrows():
         ok = bool(r["converged"]) and bool(r["valid"])
-        mark = "" if ok else ("  NOT VALID: " if r["converged"] else "  NOT CONVERGED: ") + (
-            integration_text(r["error"], car.lfd.solver) if isinstance(r.get("error"), str) else str(r["validity"]))
-        rows.append([num(r["road_amplitude_mm"], 4), num(r["frequency_hz"], 4), num(r["body_gain"], 4),
-                     num(r["wheel_gain"], 4), num(r["stroke_gain"], 4), num(r["wheel_load_ratio"], 4),
-                     num(r["body_accel_m_s2"], 4), num(r.get("energy_balance_residual", math.nan), 2),
-                     ("yes" if ok else "NO") + mark])
+        mark = (
+            ""
+            if ok
+            else ("  NOT VALID: " if r["converged"] else "  NOT CONVERGED: ")
+            + (integration_text(r["error"], car.lfd.solver) if isinstance(r.get("error"), str) else str(r["validity"]))
+        )
+        rows.append(
+            [
+                num(r["road_amplitude_mm"], 4),
+                num(r["frequency_hz"], 4),
+                num(r["body_gain"], 4),
+                num(r["wheel_gain"], 4),
+                num(r["stroke_gain"], 4),
+                num(r["wheel_load_ratio"], 4),
+                num(r["body_accel_m_s2"], 4),
+                num(r.get("energy_balance_residual", math.nan), 2),
+                ("yes" if ok else "NO") + mark,
+            ]
+        )
     out = console()
-    out.print(table(f"{car.lfd.name}: M = {num(car.body_mass)} kg, m = {num(car.wheel_mass)} kg, "
-                    f"k_t = {num(car.tire_stiffness * 1e-3)} kN/m",
-                    ["road mm", "f Hz", "body/road", "wheel/road", "stroke/road", "wheel load ratio",
-                     "body accel m/s^2", "energy balance", "converged, valid"], rows, right=range(8), key=2))
+    out.print(
+        table(
+            f"{car.lfd.name}: M = {num(car.body_mass)} kg, m = {num(car.wheel_mass)} kg, "
+            f"k_t = {num(car.tire_stiffness * 1e-3)} kN/m",
+            [
+                "road mm",
+                "f Hz",
+                "body/road",
+                "wheel/road",
+                "stroke/road",
+                "wheel load ratio",
+                "body accel m/s^2",
+                "energy balance",
+                "converged, valid",
+            ],
+            rows,
+            right=range(8),
+            key=2,
+        )
+    )
     bad = int((~df["converged"]).sum())
     if bad:
         out.print(f"warning: {bad} of {len(df)} points did not converge; their numbers are not a periodic state")
@@ -213,31 +351,55 @@ def _print_response(df, car):
 
 # -- ride ------------------------------------------------------------------------------------
 
+
 def read_road_csv(path: Path):
     """A road from a CSV file (:func:`airspring.vehicle.road.read_road`: ``distance_m, height_mm`` or
     ``distance_m, left_mm, right_mm``); ValueError naming the file for a bad one."""
     from ..vehicle.road import read_road
+
     return read_road(path)
 
 
-def ride(config: Config,
-         road: Annotated[Path, _opt("--road", metavar="FILE.csv",
-                                    help="Road profile: CSV with the columns distance_m, height_mm.")],
-         speed: Annotated[float, _opt("--speed", metavar="KMH", help="Driving speed in km/h.")],
-         seat: Annotated[Optional[str], _opt("--seat", metavar="X,Y",
-                                             help="Full car: seat point in m from the centre of gravity "
-                                                  "(X ahead, Y left) for the ISO 2631-1 values.")] = None,
-         tracks: Annotated[Optional[str], _opt("--tracks", metavar="parallel",
-                                               help="Full car: parallel drives both sides on the road's left "
-                                                    "track (default: the road's own tracks; a one-track road "
-                                                    "drives both sides alike).")] = None,
-         duration: Annotated[Optional[float], _opt(
-             "--duration", metavar="MIN", show_default=False,
-             help="A long drive of this many minutes (the road repeated back and forth where shorter): "
-                  "duty.csv per window, the final thermal state in summary.json.")] = None,
-         every: Annotated[Optional[float], _opt("--every", metavar="S", show_default=False,
-                                                help="With --duration: window length in s (default 60).")] = None,
-         out: Out = None):
+def ride(
+    config: Config,
+    road: Annotated[
+        Path, _opt("--road", metavar="FILE.csv", help="Road profile: CSV with the columns distance_m, height_mm.")
+    ],
+    speed: Annotated[float, _opt("--speed", metavar="KMH", help="Driving speed in km/h.")],
+    seat: Annotated[
+        Optional[str],
+        _opt(
+            "--seat",
+            metavar="X,Y",
+            help="Full car: seat point in m from the centre of gravity (X ahead, Y left) for the ISO 2631-1 values.",
+        ),
+    ] = None,
+    tracks: Annotated[
+        Optional[str],
+        _opt(
+            "--tracks",
+            metavar="parallel",
+            help="Full car: parallel drives both sides on the road's left "
+            "track (default: the road's own tracks; a one-track road "
+            "drives both sides alike).",
+        ),
+    ] = None,
+    duration: Annotated[
+        Optional[float],
+        _opt(
+            "--duration",
+            metavar="MIN",
+            show_default=False,
+            help="A long drive of this many minutes (the road repeated back and forth where shorter): "
+            "duty.csv per window, the final thermal state in summary.json.",
+        ),
+    ] = None,
+    every: Annotated[
+        Optional[float],
+        _opt("--every", metavar="S", show_default=False, help="With --duration: window length in s (default 60)."),
+    ] = None,
+    out: Out = None,
+):
     """A ride over a road profile from static equilibrium: comfort (ISO 2631-1 W_k) and road holding.
 
     With --duration MIN a long drive instead (a quarter car): per window of --every S seconds the
@@ -261,21 +423,28 @@ def ride(config: Config,
         check_out_dir(out, RIDE_FILES)
         profile = read_road_csv(road)
         from ..vehicle.config import vehicle_kind_of
+
         if vehicle_kind_of(config) == "full":
-            return _ride_full(config, road, profile, speed, v, seat_point(seat), _ride_tracks(tracks, road, profile),
-                              out)
+            return _ride_full(
+                config, road, profile, speed, v, seat_point(seat), _ride_tracks(tracks, road, profile), out
+            )
         for name, value in (("--seat", seat), ("--tracks", tracks)):
             if value is not None:
-                fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car "
-                     "(one track, no seat point)")
+                fail(
+                    f'{name} {value}: for a full car ([vehicle] kind = "full"); {config} is a quarter car '
+                    "(one track, no seat point)"
+                )
         from ..vehicle.dynamics import RIDE_OUTPUT_RATE, RideStopped
         from ..vehicle.dynamics import ride as run_ride
+
         duration = profile.length / v
-        if duration * RIDE_OUTPUT_RATE < 1:     # the ride needs two output samples at least
-            fail(f"--road {road} ({num(profile.length, 4)} m) at --speed {num(speed)} km/h: the ride lasts "
-                 f"{num(duration * 1e3, 3)} ms, shorter than one output interval ({num(1e3 / RIDE_OUTPUT_RATE)} ms "
-                 f"at {num(RIDE_OUTPUT_RATE)} Hz); expected a road of at least {num(v / RIDE_OUTPUT_RATE, 3)} m "
-                 f"at this speed, or a lower --speed")
+        if duration * RIDE_OUTPUT_RATE < 1:  # the ride needs two output samples at least
+            fail(
+                f"--road {road} ({num(profile.length, 4)} m) at --speed {num(speed)} km/h: the ride lasts "
+                f"{num(duration * 1e3, 3)} ms, shorter than one output interval ({num(1e3 / RIDE_OUTPUT_RATE)} ms "
+                f"at {num(RIDE_OUTPUT_RATE)} Hz); expected a road of at least {num(v / RIDE_OUTPUT_RATE, 3)} m "
+                f"at this speed, or a lower --speed"
+            )
         car = _load_car(config)
         note(f"riding {num(profile.length)} m at {num(speed)} km/h ({num(duration, 4)} s) ...")
         try:
@@ -286,23 +455,33 @@ def ride(config: Config,
                 note("no result: the ride stopped before two output samples")
                 raise typer.Exit(NOT_OK_EXIT) from None
             r, stopped = exc.result, exc
-        except RuntimeError as exc:   # the integration could not go on: nothing to show
+        except RuntimeError as exc:  # the integration could not go on: nothing to show
             print(f"no result: {integration_text(exc, car.lfd.solver)}", file=sys.stderr)
             raise typer.Exit(NOT_OK_EXIT) from None
         s = r.summary()
-        summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed),
-                   "complete": stopped is None, "stopped_at_s": None if stopped is None else stopped.time, **s,
-                   "static_wheel_load_n": car.static_wheel_load,
-                   "equilibrium_compression_mm": car.equilibrium_compression * 1e3,
-                   "energy_balance_j": r.energy_balance()}
+        summary = {
+            "config": str(config),
+            "road": str(road),
+            "speed_km_h": float(speed),
+            "complete": stopped is None,
+            "stopped_at_s": None if stopped is None else stopped.time,
+            **s,
+            "static_wheel_load_n": car.static_wheel_load,
+            "equilibrium_compression_mm": car.equilibrium_compression * 1e3,
+            "energy_balance_j": r.energy_balance(),
+        }
         title = f"{car.lfd.name} on {Path(road).name} at {num(speed)} km/h"
         _print_ride(s, title, stopped)
         if out is not None:
             df = r.to_pandas()
-            files = write_outputs(out, {"ride.csv": lambda p: df.to_csv(p, index=False),
-                                        "summary.json": lambda p: p.write_text(dumps(summary) + "\n",
-                                                                               encoding="utf-8"),
-                                        "ride_psd.png": lambda p: r.plot(p, title=f"{title} (Welch PSD)")})
+            files = write_outputs(
+                out,
+                {
+                    "ride.csv": lambda p: df.to_csv(p, index=False),
+                    "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
+                    "ride_psd.png": lambda p: r.plot(p, title=f"{title} (Welch PSD)"),
+                },
+            )
             note("wrote " + ", ".join(map(str, files)))
     if stopped is not None:
         raise typer.Exit(NOT_OK_EXIT)
@@ -318,12 +497,19 @@ def _ride_tracks(tracks, road, profile):
         return tracks
     two = getattr(profile, "n_tracks", 1) > 1
     if tracks == "opposite":
-        fail(f"--tracks opposite: the ride follows --road {road} ("
-             + ("its two tracks; give no --tracks, or parallel for both sides on its left track)" if two else
-                "one track: it drives both sides alike; an opposite right track is for a harmonic road, "
-                "airspring vehicle response --tracks opposite)"))
-    fail(f"--tracks {tracks}: expected parallel (both sides on the road's left track), or no --tracks for the "
-         "road's own tracks")
+        fail(
+            f"--tracks opposite: the ride follows --road {road} ("
+            + (
+                "its two tracks; give no --tracks, or parallel for both sides on its left track)"
+                if two
+                else "one track: it drives both sides alike; an opposite right track is for a harmonic road, "
+                "airspring vehicle response --tracks opposite)"
+            )
+        )
+    fail(
+        f"--tracks {tracks}: expected parallel (both sides on the road's left track), or no --tracks for the "
+        "road's own tracks"
+    )
 
 
 def _drive(config, road, speed, seat, tracks, duration, every, out):
@@ -340,35 +526,56 @@ def _drive(config, road, speed, seat, tracks, duration, every, out):
         check_out_dir(out, ("duty.csv", "duty.png", "summary.json"))
         profile = read_road_csv(road)
         from ..vehicle.config import vehicle_kind_of
+
         if vehicle_kind_of(config) == "full":
-            fail(f"--duration: a long drive is for a quarter car; {config} is a full car ([vehicle] kind = \"full\")")
+            fail(f'--duration: a long drive is for a quarter car; {config} is a full car ([vehicle] kind = "full")')
         for name, value in (("--seat", seat), ("--tracks", tracks)):
             if value is not None:
-                fail(f"{name} {value}: for a full car ([vehicle] kind = \"full\"); {config} is a quarter car")
+                fail(f'{name} {value}: for a full car ([vehicle] kind = "full"); {config} is a quarter car')
         car = _load_car(config)
         from ..vehicle.duty import drive
+
         note(f"driving {num(minutes)} min at {num(speed)} km/h on {road} (repeated back and forth) ...")
         try:
             r = drive(car, profile, v, minutes * 60.0, every=window, progress=True)
-        except RuntimeError as exc:   # the integration could not go on (a chamber emptied): nothing to show
+        except RuntimeError as exc:  # the integration could not go on (a chamber emptied): nothing to show
             print(f"no result: {integration_text(exc, car.lfd.solver)}", file=sys.stderr)
             raise typer.Exit(NOT_OK_EXIT) from None
         frame = r.to_pandas()
         summary = {"config": str(config), "road": str(road), **r.summary()}
         picks = sorted({0, len(frame) // 2, len(frame) - 1})
         cols = [c for c in frame.columns if c.startswith("t_")]
-        console().print(table(f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h", [
-            "t min", "W_k rms m/s^2", "wheel-load ratio rms", "ride height mm", *cols],
-            [[num(frame["time_min"][k], 4), num(frame["body_accel_wk_rms_m_s2"][k], 4),
-              num(frame["wheel_load_ratio_rms"][k], 4), num(frame["ride_height_mm"][k], 4),
-              *(num(frame[c][k], 5) for c in cols)] for k in picks], right=tuple(range(4 + len(cols)))))
-        console().print(f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC)"
-                        if r.valid else f"valid: NO ({r.validity})")
+        console().print(
+            table(
+                f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h",
+                ["t min", "W_k rms m/s^2", "wheel-load ratio rms", "ride height mm", *cols],
+                [
+                    [
+                        num(frame["time_min"][k], 4),
+                        num(frame["body_accel_wk_rms_m_s2"][k], 4),
+                        num(frame["wheel_load_ratio_rms"][k], 4),
+                        num(frame["ride_height_mm"][k], 4),
+                        *(num(frame[c][k], 5) for c in cols),
+                    ]
+                    for k in picks
+                ],
+                right=tuple(range(4 + len(cols))),
+            )
+        )
+        console().print(
+            f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC)"
+            if r.valid
+            else f"valid: NO ({r.validity})"
+        )
         if out is not None:
-            files = write_outputs(out, {
-                "duty.csv": lambda p: frame.to_csv(p, index=False),
-                "duty.png": lambda p: r.plot(p, title=f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h"),
-                "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8")})
+            files = write_outputs(
+                out,
+                {
+                    "duty.csv": lambda p: frame.to_csv(p, index=False),
+                    "duty.png": lambda p: r.plot(p, title=f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h"),
+                    "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
+                },
+            )
             note("wrote " + ", ".join(map(str, files)))
     if not r.valid:
         note(f"warning: not valid: {r.validity}")
@@ -380,53 +587,74 @@ def _ride_full(config, road, profile, speed, v, seat, tracks, out):
     from ..vehicle.config import load_full_car
     from ..vehicle.full_car import CORNERS
     from ..vehicle.full_ride import full_ride
+
     car = load_full_car(config)
-    note(f"full car: corner loads {num(car.corner_loads[0])} N front, {num(car.corner_loads[1])} N rear (levelled); "
-         f"riding {num(profile.length)} m at {num(speed)} km/h ({num(profile.length / v, 4)} s) ...")
+    note(
+        f"full car: corner loads {num(car.corner_loads[0])} N front, {num(car.corner_loads[1])} N rear (levelled); "
+        f"riding {num(profile.length)} m at {num(speed)} km/h ({num(profile.length / v, 4)} s) ..."
+    )
     try:
         r = full_ride(car, profile, v, seat=seat, tracks=tracks)
     except RuntimeError as exc:
         print(f"no result: {integration_text(exc, car.front.lfd.solver)}", file=sys.stderr)
         raise typer.Exit(NOT_OK_EXIT) from None
     s = r.summary()
-    rows = [["heave acceleration rms", num(s["heave_accel_rms_m_s2"], 4), "m/s^2"],
-            ["pitch acceleration rms", num(s["pitch_accel_rms_rad_s2"], 4), "rad/s^2"],
-            ["roll acceleration rms", num(s["roll_accel_rms_rad_s2"], 4), "rad/s^2"],
-            [f"seat ({num(seat[0])}, {num(seat[1])}) m: W_k rms", num(s["seat_accel_wk_rms_m_s2"], 4), "m/s^2"],
-            ["pitch W_e rms", num(s["pitch_accel_we_rms_rad_s2"], 4), "rad/s^2"],
-            ["roll W_e rms", num(s["roll_accel_we_rms_rad_s2"], 4), "rad/s^2"],
-            ["total vibration value", num(s["total_vibration_value_m_s2"], 4), "m/s^2"],
-            ["lift-off fraction", num(s["lift_off_fraction"], 4), ""]]
+    rows = [
+        ["heave acceleration rms", num(s["heave_accel_rms_m_s2"], 4), "m/s^2"],
+        ["pitch acceleration rms", num(s["pitch_accel_rms_rad_s2"], 4), "rad/s^2"],
+        ["roll acceleration rms", num(s["roll_accel_rms_rad_s2"], 4), "rad/s^2"],
+        [f"seat ({num(seat[0])}, {num(seat[1])}) m: W_k rms", num(s["seat_accel_wk_rms_m_s2"], 4), "m/s^2"],
+        ["pitch W_e rms", num(s["pitch_accel_we_rms_rad_s2"], 4), "rad/s^2"],
+        ["roll W_e rms", num(s["roll_accel_we_rms_rad_s2"], 4), "rad/s^2"],
+        ["total vibration value", num(s["total_vibration_value_m_s2"], 4), "m/s^2"],
+        ["lift-off fraction", num(s["lift_off_fraction"], 4), ""],
+    ]
     for c in CORNERS:
-        rows += [[f"{c}: wheel load ratio rms", num(s[f"wheel_load_ratio_rms_{c}"], 4), ""],
-                 [f"{c}: mean stroke drift", num(s[f"stroke_mean_drift_mm_{c}"], 4), "mm"],
-                 [f"{c}: dynamic stroke rms", num(s[f"stroke_dynamic_rms_mm_{c}"], 4), "mm"]]
+        rows += [
+            [f"{c}: wheel load ratio rms", num(s[f"wheel_load_ratio_rms_{c}"], 4), ""],
+            [f"{c}: mean stroke drift", num(s[f"stroke_mean_drift_mm_{c}"], 4), "mm"],
+            [f"{c}: dynamic stroke rms", num(s[f"stroke_dynamic_rms_mm_{c}"], 4), "mm"],
+        ]
     title = f"{car.name} on {Path(road).name} at {num(speed)} km/h"
     console().print(table(title, ["", "value", "unit"], rows, right=(1,)))
-    summary = {"config": str(config), "road": str(road), "speed_km_h": float(speed), "complete": True,
-               "tracks": tracks or "road", **s,
-               "static_wheel_loads_n": dict(zip(CORNERS, map(float, car.static_wheel_loads)))}
+    summary = {
+        "config": str(config),
+        "road": str(road),
+        "speed_km_h": float(speed),
+        "complete": True,
+        "tracks": tracks or "road",
+        **s,
+        "static_wheel_loads_n": dict(zip(CORNERS, map(float, car.static_wheel_loads))),
+    }
     if out is not None:
         df = r.to_pandas()
-        files = write_outputs(out, {"ride.csv": lambda p: df.to_csv(p, index=False),
-                                    "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
-                                    "ride_psd.png": lambda p: r.plot(p, title=f"{title} (Welch PSD)")})
+        files = write_outputs(
+            out,
+            {
+                "ride.csv": lambda p: df.to_csv(p, index=False),
+                "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
+                "ride_psd.png": lambda p: r.plot(p, title=f"{title} (Welch PSD)"),
+            },
+        )
         note("wrote " + ", ".join(map(str, files)))
 
 
 def _print_ride(s, title, stopped):
     """The ride's summary table (with a warning line when the ride stopped early)."""
-    rows = [["body acceleration rms", num(s["body_accel_rms_m_s2"], 4), "m/s^2"],
-            ["body acceleration W_k rms", num(s["body_accel_wk_rms_m_s2"], 4), "m/s^2"],
-            ["wheel load ratio rms", num(s["wheel_load_ratio_rms"], 4), ""],
-            ["stroke rms from equilibrium", num(s["stroke_rms_mm"], 4), "mm"],
-            ["  mean stroke drift", num(s["stroke_mean_drift_mm"], 4), "mm"],
-            ["  dynamic stroke rms", num(s["stroke_dynamic_rms_mm"], 4), "mm"],
-            ["lift-off fraction", num(s["lift_off_fraction"], 4), ""]]
+    rows = [
+        ["body acceleration rms", num(s["body_accel_rms_m_s2"], 4), "m/s^2"],
+        ["body acceleration W_k rms", num(s["body_accel_wk_rms_m_s2"], 4), "m/s^2"],
+        ["wheel load ratio rms", num(s["wheel_load_ratio_rms"], 4), ""],
+        ["stroke rms from equilibrium", num(s["stroke_rms_mm"], 4), "mm"],
+        ["  mean stroke drift", num(s["stroke_mean_drift_mm"], 4), "mm"],
+        ["  dynamic stroke rms", num(s["stroke_dynamic_rms_mm"], 4), "mm"],
+        ["lift-off fraction", num(s["lift_off_fraction"], 4), ""],
+    ]
     if stopped is not None:
         title += f" [STOPPED at {num(stopped.time, 5)} s: the ride up to there]"
     out = console()
     out.print(table(title, ["", "value", "unit"], rows, right=(1,)))
     if stopped is not None:
-        out.print(f"WARNING: the ride did not reach the end of the road; the numbers cover 0 .. "
-                  f"{num(stopped.time, 5)} s only")
+        out.print(
+            f"WARNING: the ride did not reach the end of the road; the numbers cover 0 .. {num(stopped.time, 5)} s only"
+        )

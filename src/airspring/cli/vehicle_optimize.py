@@ -2,6 +2,7 @@
 
 Registered on the ``vehicle`` group by :func:`add_to` (``cli/vehicle.py`` calls it).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -37,30 +38,50 @@ def add_to(vehicle_app: typer.Typer) -> None:
     vehicle_app.command("optimize")(optimize)
 
 
-def optimize(config: Config,
-             vary: Annotated[list[str], _opt("--vary", metavar="PATH=LOW:HIGH",
-                                             help="A configuration value and its bounds with units, e.g. "
-                                                  "valve[0].area=1mm^2:20mm^2 (repeatable).")],
-             road: Annotated[Path, _opt("--road", metavar="FILE.csv",
-                                        help="Road profile (CSV distance_m, height_mm; see airspring road).")],
-             speed: Annotated[float, _opt("--speed", metavar="KMH", help="Driving speed in km/h.")],
-             out: Annotated[Path, _opt("--out", "-o", metavar="DIR", parser=out_path,
-                                       help="Directory for the output files.")],
-             objective: Annotated[Optional[list[str]], _opt(
-                 "--objective", metavar="NAME",
-                 help="comfort, road_holding or judder (repeatable, at least two; default comfort and judder); "
-                      "a full car also total_vibration, road_holding_front, road_holding_rear, judder_front, "
-                      "judder_rear.")] = None,
-             population: Annotated[int, _opt("--population", metavar="N",
-                                             help="NSGA-II population (default 12).")] = 12,
-             generations: Annotated[int, _opt("--generations", metavar="N",
-                                              help="Generations (default 5): population x generations designs.")] = 5,
-             judder_amplitude: JudderAmplitude = 0.3, judder_points: JudderPoints = 11,
-             seed: Annotated[int, _opt("--seed", metavar="N", help="Seed of the search (default 1).")] = 1,
-             seat: Annotated[Optional[str], _opt("--seat", metavar="X,Y",
-                                                 help="Full car: seat point in m from the centre of gravity "
-                                                      "(X ahead, Y left) of the comfort objectives.")] = None,
-             workers: Workers = None, executor: Executor = None, scheduler: Scheduler = None):
+def optimize(
+    config: Config,
+    vary: Annotated[
+        list[str],
+        _opt(
+            "--vary",
+            metavar="PATH=LOW:HIGH",
+            help="A configuration value and its bounds with units, e.g. valve[0].area=1mm^2:20mm^2 (repeatable).",
+        ),
+    ],
+    road: Annotated[
+        Path, _opt("--road", metavar="FILE.csv", help="Road profile (CSV distance_m, height_mm; see airspring road).")
+    ],
+    speed: Annotated[float, _opt("--speed", metavar="KMH", help="Driving speed in km/h.")],
+    out: Annotated[Path, _opt("--out", "-o", metavar="DIR", parser=out_path, help="Directory for the output files.")],
+    objective: Annotated[
+        Optional[list[str]],
+        _opt(
+            "--objective",
+            metavar="NAME",
+            help="comfort, road_holding or judder (repeatable, at least two; default comfort and judder); "
+            "a full car also total_vibration, road_holding_front, road_holding_rear, judder_front, "
+            "judder_rear.",
+        ),
+    ] = None,
+    population: Annotated[int, _opt("--population", metavar="N", help="NSGA-II population (default 12).")] = 12,
+    generations: Annotated[
+        int, _opt("--generations", metavar="N", help="Generations (default 5): population x generations designs.")
+    ] = 5,
+    judder_amplitude: JudderAmplitude = 0.3,
+    judder_points: JudderPoints = 11,
+    seed: Annotated[int, _opt("--seed", metavar="N", help="Seed of the search (default 1).")] = 1,
+    seat: Annotated[
+        Optional[str],
+        _opt(
+            "--seat",
+            metavar="X,Y",
+            help="Full car: seat point in m from the centre of gravity (X ahead, Y left) of the comfort objectives.",
+        ),
+    ] = None,
+    workers: Workers = None,
+    executor: Executor = None,
+    scheduler: Scheduler = None,
+):
     """Search the designs of a vehicle: comfort against road holding / micro juddering (NSGA-II).
 
     A full car ([vehicle] kind = "full") varies its front and rear designs: front.valve[0].area,
@@ -75,34 +96,80 @@ def optimize(config: Config,
     airspring vehicle response) and summary.json.
     """
     with user_errors(), contextlib.ExitStack() as stack:
-        args = _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude,
-                        seed, workers, scheduler, seat)
+        args = _checked(
+            config,
+            vary,
+            road,
+            speed,
+            out,
+            objective,
+            population,
+            generations,
+            judder_amplitude,
+            seed,
+            workers,
+            scheduler,
+            seat,
+        )
         if not 2 <= judder_points <= MAX_POINTS:
             fail(f"--judder-points = {judder_points}: expected 2 to {MAX_POINTS} frequencies")
         import numpy as np
 
         from ..vehicle.optimize import JUDDER_BAND_HZ
+
         freqs = [float(f) for f in np.geomspace(*JUDDER_BAND_HZ, judder_points)]
         executor = dask_executor(stack, scheduler) or executor_option(executor, scheduler)
         from ..vehicle.optimize import optimize as run
-        note(f"design search: {len(args['variables'])} variable(s), {population} x {generations} designs, "
-             f"objectives {', '.join(args['objectives'])} ...")
-        result = run(args["base"], args["variables"], args["road"], speed / 3.6, objectives=args["objectives"],
-                     population=population, generations=generations, judder_amplitude=judder_amplitude * 1e-3,
-                     judder_frequencies=freqs, seed=seed, executor=executor, workers=args["workers"], progress=True,
-                     source=str(config), seat=args["seat"])
+
+        note(
+            f"design search: {len(args['variables'])} variable(s), {population} x {generations} designs, "
+            f"objectives {', '.join(args['objectives'])} ..."
+        )
+        result = run(
+            args["base"],
+            args["variables"],
+            args["road"],
+            speed / 3.6,
+            objectives=args["objectives"],
+            population=population,
+            generations=generations,
+            judder_amplitude=judder_amplitude * 1e-3,
+            judder_frequencies=freqs,
+            seed=seed,
+            executor=executor,
+            workers=args["workers"],
+            progress=True,
+            source=str(config),
+            seat=args["seat"],
+        )
         _report(result)
         write_outputs(out, _writers(result, config))
-        note(f"wrote {out}/pareto.csv, evaluations.csv, pareto.png, summary.json and "
-             f"{', '.join(f'{n}.toml' for n in result.chosen())}")
+        note(
+            f"wrote {out}/pareto.csv, evaluations.csv, pareto.png, summary.json and "
+            f"{', '.join(f'{n}.toml' for n in result.chosen())}"
+        )
 
 
-def _checked(config, vary, road, speed, out, objective, population, generations, judder_amplitude, seed,
-             workers, scheduler, seat=None) -> dict:
+def _checked(
+    config,
+    vary,
+    road,
+    speed,
+    out,
+    objective,
+    population,
+    generations,
+    judder_amplitude,
+    seed,
+    workers,
+    scheduler,
+    seat=None,
+) -> dict:
     """All options checked and the inputs loaded, before any computation."""
     from ..vehicle.config import build_vehicle, inline_lfds, vehicle_kind_of
     from ..vehicle.optimize import DEFAULT_OBJECTIVES, _objectives
     from ..vehicle.road import read_road
+
     positive("--speed", speed, "km/h")
     positive("--judder-amplitude", judder_amplitude, "mm")
     if population < 2:
@@ -116,8 +183,7 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
         fail("missing --vary: give at least one PATH=LOW:HIGH, e.g. valve[0].area=1mm^2:20mm^2")
     kind = vehicle_kind_of(config)
     if kind != "full" and seat is not None:
-        fail(f"--seat {seat}: a seat point is for a full car ([vehicle] kind = \"full\"); {config} is a "
-             "quarter car")
+        fail(f'--seat {seat}: a seat point is for a full car ([vehicle] kind = "full"); {config} is a quarter car')
     try:
         objectives = [o.name for o in _objectives(objective or DEFAULT_OBJECTIVES, kind)]
     except ValueError as exc:
@@ -126,8 +192,14 @@ def _checked(config, vary, road, speed, out, objective, population, generations,
     base = inline_lfds(load_design(config), Path(config).parent, str(config))
     build_vehicle(base, str(config))
     variables = vary_options(vary, base)
-    return {"base": base, "variables": variables, "road": read_road(road), "objectives": objectives,
-            "seat": seat_point(seat), "workers": workers}
+    return {
+        "base": base,
+        "variables": variables,
+        "road": read_road(road),
+        "objectives": objectives,
+        "seat": seat_point(seat),
+        "workers": workers,
+    }
 
 
 def _report(result) -> None:
@@ -139,9 +211,15 @@ def _report(result) -> None:
     for name, r in result.chosen().items():
         rows.append([name] + [num(r[c], 5) for c in cols] + [f"design {int(r['design'])}"])
     out = console()
-    out.print(table(f"{s['designs_evaluated']} designs ({s['valid']} valid), {s['pareto_designs']} non-dominated, "
-                    f"{num(result.seconds, 3)} s", ["design"] + cols + ["note"], rows,
-                    right=tuple(range(1, len(cols) + 1))))
+    out.print(
+        table(
+            f"{s['designs_evaluated']} designs ({s['valid']} valid), {s['pareto_designs']} non-dominated, "
+            f"{num(result.seconds, 3)} s",
+            ["design"] + cols + ["note"],
+            rows,
+            right=tuple(range(1, len(cols) + 1)),
+        )
+    )
     invalid = s["designs_evaluated"] - s["valid"]
     if invalid:
         note(f"warning: {invalid} design(s) invalid (not in the Pareto set): see the note column of evaluations.csv")
@@ -150,11 +228,13 @@ def _report(result) -> None:
 
 
 def _writers(result, config) -> dict:
-    name = result.base.get("name", Path(config).stem)    # the model's name (the file's stem when it has none)
-    writers = {"pareto.csv": lambda p: result.to_pandas().to_csv(p, index=False),
-               "evaluations.csv": lambda p: result.evaluations.to_csv(p, index=False),
-               "pareto.png": lambda p: result.plot(p, title=f"{name}: design search (NSGA-II)"),
-               "summary.json": lambda p: Path(p).write_text(dumps(result.summary()) + "\n")}
+    name = result.base.get("name", Path(config).stem)  # the model's name (the file's stem when it has none)
+    writers = {
+        "pareto.csv": lambda p: result.to_pandas().to_csv(p, index=False),
+        "evaluations.csv": lambda p: result.evaluations.to_csv(p, index=False),
+        "pareto.png": lambda p: result.plot(p, title=f"{name}: design search (NSGA-II)"),
+        "summary.json": lambda p: Path(p).write_text(dumps(result.summary()) + "\n"),
+    }
     for name, row in result.chosen().items():
         writers[f"{name}.toml"] = (lambda r: lambda p: Path(p).write_text(result.to_toml(r)))(row)
     return writers

@@ -7,6 +7,7 @@ Python package and its binary. The binary runs the slave in the Python of the ho
 in a host that is not Python, in the Python its ``libpython`` comes from), which must have
 airspring (and numpy, numba, ...) installed: docs/fmu.md.
 """
+
 from __future__ import annotations
 
 import os
@@ -36,18 +37,21 @@ class _Version:
     options: tuple
 
     def script(self, inputs: str) -> str:
-        return (f'"""airspring LFD force element ({self.label} co-simulation, built by {self.package})."""\n'
-                f"from {self.package} import {self.base}\n"
-                f"from airspring.fmu.{self.slave.rsplit('.', 1)[0]} "
-                f"import {self.slave.rsplit('.', 1)[1]}, pin_module\n\n"
-                f"pin_module(__name__)\n\n\n"
-                f"class {MODEL_IDENTIFIER}({self.slave.rsplit('.', 1)[1]}, {self.base}):\n"
-                f'    """The LFD of resources/{CONFIG_RESOURCE}."""\n\n'
-                f"    inputs = {inputs!r}\n")
+        return (
+            f'"""airspring LFD force element ({self.label} co-simulation, built by {self.package})."""\n'
+            f"from {self.package} import {self.base}\n"
+            f"from airspring.fmu.{self.slave.rsplit('.', 1)[0]} "
+            f"import {self.slave.rsplit('.', 1)[1]}, pin_module\n\n"
+            f"pin_module(__name__)\n\n\n"
+            f"class {MODEL_IDENTIFIER}({self.slave.rsplit('.', 1)[1]}, {self.base}):\n"
+            f'    """The LFD of resources/{CONFIG_RESOURCE}."""\n\n'
+            f"    inputs = {inputs!r}\n"
+        )
 
     def build(self, script: Path, folder: Path, project_files: list) -> Path:
         """Build into ``folder`` (both builders name the file after the model identifier); returns the file."""
         import importlib
+
         builder = importlib.import_module(self.package).FmuBuilder
         builder.build_FMU(script, dest=folder, project_files=project_files, **dict(self.options))
         return folder / f"{MODEL_IDENTIFIER}.fmu"
@@ -55,12 +59,30 @@ class _Version:
 
 #: the FMI versions ``build_fmu`` can write (registry: version -> how)
 FMI_VERSIONS = {
-    2: _Version("FMI 2.0", "pythonfmu", "fmi2.LFDSlave", "airspring_lfd_fmi2", "Fmi2Slave",
-                (("canGetAndSetFMUstate", True), ("canSerializeFMUstate", True),
-                 ("canHandleVariableCommunicationStepSize", True))),
-    3: _Version("FMI 3.0", "pythonfmu3", "fmi3.LFDSlave3", "airspring_lfd_fmi3", "Fmi3Slave",
-                (("canGetAndSetFMUState", True), ("canSerializeFMUState", True),
-                 ("canHandleVariableCommunicationStepSize", True))),
+    2: _Version(
+        "FMI 2.0",
+        "pythonfmu",
+        "fmi2.LFDSlave",
+        "airspring_lfd_fmi2",
+        "Fmi2Slave",
+        (
+            ("canGetAndSetFMUstate", True),
+            ("canSerializeFMUstate", True),
+            ("canHandleVariableCommunicationStepSize", True),
+        ),
+    ),
+    3: _Version(
+        "FMI 3.0",
+        "pythonfmu3",
+        "fmi3.LFDSlave3",
+        "airspring_lfd_fmi3",
+        "Fmi3Slave",
+        (
+            ("canGetAndSetFMUState", True),
+            ("canSerializeFMUState", True),
+            ("canHandleVariableCommunicationStepSize", True),
+        ),
+    ),
 }
 
 
@@ -89,14 +111,17 @@ def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
     '.fmu'
     """
     from ..io.config import model_to_toml
+
     if fmi not in FMI_VERSIONS:
         raise ValueError(f"fmi = {fmi}: expected one of {sorted(FMI_VERSIONS)} (FMI 2.0 or 3.0 co-simulation)")
     if inputs not in INPUT_KINDS:
         raise ValueError(f"inputs = {inputs!r}: expected one of {sorted(INPUT_KINDS)}")
     other = sorted({model.heat_law(i).kind for i in range(model.n_chambers)} - {"constant"})
-    if other:     # the runtime loads no scipy (a C host): the conduction law's realization is fitted with it
-        raise ValueError(f"heat_transfer kind = {other[0]!r}: the FMU runs the constant heat-transfer law only; "
-                         f"expected kind = \"constant\" in the configuration of an FMU")
+    if other:  # the runtime loads no scipy (a C host): the conduction law's realization is fitted with it
+        raise ValueError(
+            f"heat_transfer kind = {other[0]!r}: the FMU runs the constant heat-transfer law only; "
+            f'expected kind = "constant" in the configuration of an FMU'
+        )
     version = FMI_VERSIONS[fmi]
     out = Path(out)
     if out.suffix != ".fmu":
@@ -117,7 +142,7 @@ def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
         finally:
             while str(src) in sys.path:
                 sys.path.remove(str(src))
-        partial = out.with_name(f".{out.name}.part")   # same directory: the rename is atomic
+        partial = out.with_name(f".{out.name}.part")  # same directory: the rename is atomic
         try:
             shutil.copyfile(built, partial)
             os.replace(partial, out)

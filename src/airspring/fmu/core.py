@@ -30,6 +30,7 @@ an error status (``fmi2Fatal`` / ``fmi3Fatal`` -- the builders turn every
 Python exception into it); the host process is not harmed. An integration that fails logs an
 error and makes ``doStep`` return ``Discard``.
 """
+
 from __future__ import annotations
 
 import base64
@@ -47,9 +48,18 @@ __all__ = ["LFDCore", "Variable", "CONFIG_RESOURCE", "UNITS", "INPUT_KINDS", "pi
 #: name of the configuration file in the FMU's resources
 CONFIG_RESOURCE = "lfd.toml"
 #: SI units of the variables and their base-unit exponents (kg, m, s, K) for modelDescription.xml
-UNITS = {"m": (0, 1, 0, 0), "m/s": (0, 1, -1, 0), "N": (1, 1, -2, 0), "Pa": (1, -1, -2, 0), "K": (0, 0, 0, 1),
-         "kg/s": (1, 0, -1, 0), "m2": (0, 2, 0, 0), "1": (0, 0, 0, 0), "W/(m2.K)": (1, 0, -3, -1),
-         "kg/(s.Pa)": (0, 1, 1, 0)}
+UNITS = {
+    "m": (0, 1, 0, 0),
+    "m/s": (0, 1, -1, 0),
+    "N": (1, 1, -2, 0),
+    "Pa": (1, -1, -2, 0),
+    "K": (0, 0, 0, 1),
+    "kg/s": (1, 0, -1, 0),
+    "m2": (0, 2, 0, 0),
+    "1": (0, 0, 0, 0),
+    "W/(m2.K)": (1, 0, -3, -1),
+    "kg/(s.Pa)": (0, 1, 1, 0),
+}
 #: extra references to the namespace of the FMU's script module (see :func:`pin_module`)
 _PINNED: list = []
 
@@ -128,24 +138,58 @@ class Variable:
 
 
 def _compression_inputs(core) -> list[Variable]:
-    return [Variable("z", "m", "compression of the spring (z > 0 shortens it), at the current communication point",
-                     "input", lambda: core._inputs["z"], lambda x: core._set_input("z", x)),
-            Variable("zdot", "m/s", "rate of compression dz/dt at the current communication point", "input",
-                     lambda: core._inputs["zdot"], lambda x: core._set_input("zdot", x))]
+    return [
+        Variable(
+            "z",
+            "m",
+            "compression of the spring (z > 0 shortens it), at the current communication point",
+            "input",
+            lambda: core._inputs["z"],
+            lambda x: core._set_input("z", x),
+        ),
+        Variable(
+            "zdot",
+            "m/s",
+            "rate of compression dz/dt at the current communication point",
+            "input",
+            lambda: core._inputs["zdot"],
+            lambda x: core._set_input("zdot", x),
+        ),
+    ]
 
 
 def _attachment_inputs(core) -> list[Variable]:
     axis = "along the spring axis, positive from the lower attachment towards the upper one"
-    v = [Variable(name, unit, f"{what} of the {end} attachment {axis}, at the current communication point", "input",
-                  lambda name=name: core._inputs[name], lambda x, name=name: core._set_input(name, x))
-         for name, unit, what, end in (("x_top", "m", "displacement", "upper"), ("v_top", "m/s", "velocity", "upper"),
-                                       ("x_bottom", "m", "displacement", "lower"),
-                                       ("v_bottom", "m/s", "velocity", "lower"))]
-    v.append(core._parameter("z_offset", "m", "compression when both attachments are at 0: "
-                             "z = z_offset + x_bottom - x_top", 0.0, _finite, "fixed"))
-    v += [Variable("F_top", "N", f"force on the upper attachment {axis} (= F)", "output", lambda: core._out.force),
-          Variable("F_bottom", "N", f"force on the lower attachment {axis} (= -F)", "output",
-                   lambda: -core._out.force)]
+    v = [
+        Variable(
+            name,
+            unit,
+            f"{what} of the {end} attachment {axis}, at the current communication point",
+            "input",
+            lambda name=name: core._inputs[name],
+            lambda x, name=name: core._set_input(name, x),
+        )
+        for name, unit, what, end in (
+            ("x_top", "m", "displacement", "upper"),
+            ("v_top", "m/s", "velocity", "upper"),
+            ("x_bottom", "m", "displacement", "lower"),
+            ("v_bottom", "m/s", "velocity", "lower"),
+        )
+    ]
+    v.append(
+        core._parameter(
+            "z_offset",
+            "m",
+            "compression when both attachments are at 0: z = z_offset + x_bottom - x_top",
+            0.0,
+            _finite,
+            "fixed",
+        )
+    )
+    v += [
+        Variable("F_top", "N", f"force on the upper attachment {axis} (= F)", "output", lambda: core._out.force),
+        Variable("F_bottom", "N", f"force on the lower attachment {axis} (= -F)", "output", lambda: -core._out.force),
+    ]
     return v
 
 
@@ -159,9 +203,10 @@ def _compression_of_attachments(core) -> tuple:
 
 
 #: how the host gives the motion (registry: name -> input names, their variables, the compression they make)
-INPUT_KINDS = {"compression": (("z", "zdot"), _compression_inputs, _compression_of_inputs),
-               "attachments": (("x_top", "v_top", "x_bottom", "v_bottom"), _attachment_inputs,
-                               _compression_of_attachments)}
+INPUT_KINDS = {
+    "compression": (("z", "zdot"), _compression_inputs, _compression_of_inputs),
+    "attachments": (("x_top", "v_top", "x_bottom", "v_bottom"), _attachment_inputs, _compression_of_attachments),
+}
 
 
 class LFDCore(ABC):
@@ -178,9 +223,10 @@ class LFDCore(ABC):
 
     def _setup(self, resources) -> None:
         pin_module(type(self).__module__)
-        with scipy_hidden():      # the runtime needs numpy only (scipy_hidden)
+        with scipy_hidden():  # the runtime needs numpy only (scipy_hidden)
             from ..analysis.force_element import ForceElement
             from ..io.config import load_config
+
             self._base = load_config(Path(resources) / CONFIG_RESOURCE)
             self._fe = ForceElement(self._base)
         self._params: dict[str, float] = {}
@@ -196,20 +242,53 @@ class LFDCore(ABC):
     # -- variables -----------------------------------------------------------------------------
     def _io_variables(self) -> list[Variable]:
         m = self._base
-        v = [Variable("F", "N", "total force (gas + bellows), positive pushing back (compressive)", "output",
-                      lambda: self._out.force),
-             Variable("F_gas", "N", "gas force sum_i (p_i - p_a) A_T,i", "output", lambda: self._out.force_gas),
-             Variable("F_bellows", "N", "force of the bellows elements (springs, friction, Maxwell)", "output",
-                      lambda: self._out.force_elements)]
+        v = [
+            Variable(
+                "F",
+                "N",
+                "total force (gas + bellows), positive pushing back (compressive)",
+                "output",
+                lambda: self._out.force,
+            ),
+            Variable("F_gas", "N", "gas force sum_i (p_i - p_a) A_T,i", "output", lambda: self._out.force_gas),
+            Variable(
+                "F_bellows",
+                "N",
+                "force of the bellows elements (springs, friction, Maxwell)",
+                "output",
+                lambda: self._out.force_elements,
+            ),
+        ]
         for i, name in enumerate(m.chamber_names):
-            v.append(Variable(f"p_{_ident(name)}", "Pa", f"absolute pressure of chamber {name!r}", "output",
-                              lambda i=i: self._out.pressure[i]))
-            v.append(Variable(f"T_{_ident(name)}", "K", f"gas temperature of chamber {name!r}", "output",
-                              lambda i=i: self._out.temperature[i]))
+            v.append(
+                Variable(
+                    f"p_{_ident(name)}",
+                    "Pa",
+                    f"absolute pressure of chamber {name!r}",
+                    "output",
+                    lambda i=i: self._out.pressure[i],
+                )
+            )
+            v.append(
+                Variable(
+                    f"T_{_ident(name)}",
+                    "K",
+                    f"gas temperature of chamber {name!r}",
+                    "output",
+                    lambda i=i: self._out.temperature[i],
+                )
+            )
         for k, valve in enumerate(m.valves):
             a, b = m.chamber_names[valve.between[0]], m.chamber_names[valve.between[1]]
-            v.append(Variable(f"mdot_{k}", "kg/s", f"mass flow through valve {k} ({valve.kind}), positive from "
-                              f"{a!r} to {b!r}", "output", lambda k=k: self._out.mass_flow[k]))
+            v.append(
+                Variable(
+                    f"mdot_{k}",
+                    "kg/s",
+                    f"mass flow through valve {k} ({valve.kind}), positive from {a!r} to {b!r}",
+                    "output",
+                    lambda k=k: self._out.mass_flow[k],
+                )
+            )
         return v
 
     def _parameter(self, name, unit, description, value, check, kind="tunable") -> Variable:
@@ -222,28 +301,68 @@ class LFDCore(ABC):
                 raise ValueError(f"parameter {name} = {x:g} {unit}: {problem}; the value is not taken")
             self._params[name] = x
             self._dirty = True
+
         return Variable(name, unit, description, kind, lambda: self._params[name], setter)
 
     def _parameter_variables(self) -> list[Variable]:
         m = self._base
         v = []
         for k, valve in enumerate(m.valves):
-            for field, unit, what, check in (("area", "m2", "open area A_b", _nonneg),
-                                             ("discharge_coefficient", "1", "discharge coefficient alpha", _positive),
-                                             ("conductance", "kg/(s.Pa)", "conductance G", _nonneg)):
+            for field, unit, what, check in (
+                ("area", "m2", "open area A_b", _nonneg),
+                ("discharge_coefficient", "1", "discharge coefficient alpha", _positive),
+                ("conductance", "kg/(s.Pa)", "conductance G", _nonneg),
+            ):
                 if hasattr(valve, field) and not (field == "area" and valve.area_schedule() is not None):
-                    v.append(self._parameter(f"valve_{k}_{field}", unit, f"valve {k} ({valve.kind}): {what}",
-                                             getattr(valve, field), check))
-        v.append(self._parameter("heat_transfer_coefficient", "W/(m2.K)",
-                                 "wall heat-transfer coefficient h of every chamber", m.heat_transfer_coefficient,
-                                 _nonneg))
-        v.append(self._parameter("initial_pressure", "Pa", "absolute pressure of every chamber at rest at z = 0 "
-                                 "(unless level_to_load)", m.initial_pressure, _positive, "fixed"))
-        v.append(self._parameter("load", "N", "static load carried at z = 0; sets the initial pressure when "
-                                 "level_to_load", m.static_force(0.0), _finite, "fixed"))
-        v.append(Variable("level_to_load", None, "true: initial pressure p0 = p_a + load / A_T(0) (load levelling)",
-                          "fixed", lambda: self.level_to_load, lambda x: setattr(self, "level_to_load", bool(x)),
-                          boolean=True))
+                    v.append(
+                        self._parameter(
+                            f"valve_{k}_{field}",
+                            unit,
+                            f"valve {k} ({valve.kind}): {what}",
+                            getattr(valve, field),
+                            check,
+                        )
+                    )
+        v.append(
+            self._parameter(
+                "heat_transfer_coefficient",
+                "W/(m2.K)",
+                "wall heat-transfer coefficient h of every chamber",
+                m.heat_transfer_coefficient,
+                _nonneg,
+            )
+        )
+        v.append(
+            self._parameter(
+                "initial_pressure",
+                "Pa",
+                "absolute pressure of every chamber at rest at z = 0 (unless level_to_load)",
+                m.initial_pressure,
+                _positive,
+                "fixed",
+            )
+        )
+        v.append(
+            self._parameter(
+                "load",
+                "N",
+                "static load carried at z = 0; sets the initial pressure when level_to_load",
+                m.static_force(0.0),
+                _finite,
+                "fixed",
+            )
+        )
+        v.append(
+            Variable(
+                "level_to_load",
+                None,
+                "true: initial pressure p0 = p_a + load / A_T(0) (load levelling)",
+                "fixed",
+                lambda: self.level_to_load,
+                lambda x: setattr(self, "level_to_load", bool(x)),
+                boolean=True,
+            )
+        )
         return v
 
     def _set_input(self, name, x):
@@ -261,8 +380,11 @@ class LFDCore(ABC):
         m, p = self._base, self._params
         valves = []
         for k, v in enumerate(m.valves):
-            changes = {f: p[f"valve_{k}_{f}"] for f in ("area", "discharge_coefficient", "conductance")
-                       if f"valve_{k}_{f}" in p}
+            changes = {
+                f: p[f"valve_{k}_{f}"]
+                for f in ("area", "discharge_coefficient", "conductance")
+                if f"valve_{k}_{f}" in p
+            }
             valves.append(replace(v, **changes))
         p0 = p["initial_pressure"]
         if self.level_to_load:
@@ -275,16 +397,20 @@ class LFDCore(ABC):
 
     def _initialize(self) -> None:
         from ..analysis.force_element import ForceElement
+
         z, zdot = self._compression(self)
         self._fe = ForceElement(self._model(), z0=z, zdot0=zdot, t0=self._t0)
         self._out, self._dirty = self._fe.output, False
 
     def _step(self, current_time: float, step_size: float) -> bool:
         from ..analysis.force_element import IntegrationError
+
         fe = self._fe
         if abs(current_time - fe.time) > 1e-9 * max(1.0, abs(current_time)):
-            self._log_error(f"doStep at t = {current_time:.9g} s, but the FMU is at t = {fe.time:.9g} s; expected "
-                            f"consecutive steps (or a state set with SetFMUState)")
+            self._log_error(
+                f"doStep at t = {current_time:.9g} s, but the FMU is at t = {fe.time:.9g} s; expected "
+                f"consecutive steps (or a state set with SetFMUState)"
+            )
             return False
         try:
             if self._dirty:
@@ -298,8 +424,13 @@ class LFDCore(ABC):
 
     # -- state ---------------------------------------------------------------------------------
     def _get_fmu_state(self):
-        return {"fe": base64.b64encode(self._fe.to_bytes()).decode("ascii"), "params": dict(self._params),
-                "level_to_load": bool(self.level_to_load), "inputs": dict(self._inputs), "dirty": self._dirty}
+        return {
+            "fe": base64.b64encode(self._fe.to_bytes()).decode("ascii"),
+            "params": dict(self._params),
+            "level_to_load": bool(self.level_to_load),
+            "inputs": dict(self._inputs),
+            "dirty": self._dirty,
+        }
 
     def _set_fmu_state(self, state):
         params = dict(state["params"])

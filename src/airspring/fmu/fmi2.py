@@ -1,4 +1,5 @@
 """The FMI 2.0 co-simulation slave of an LFD (pythonfmu 0.7): :class:`~airspring.fmu.core.LFDCore` in FMI 2 types."""
+
 from __future__ import annotations
 
 from xml.etree.ElementTree import Element, SubElement
@@ -11,9 +12,12 @@ from .core import UNITS, LFDCore, pin_module
 
 __all__ = ["LFDSlave", "pin_module"]
 
-_KINDS = {"input": (Fmi2Causality.input, None), "output": (Fmi2Causality.output, None),
-          "tunable": (Fmi2Causality.parameter, Fmi2Variability.tunable),
-          "fixed": (Fmi2Causality.parameter, Fmi2Variability.fixed)}
+_KINDS = {
+    "input": (Fmi2Causality.input, None),
+    "output": (Fmi2Causality.output, None),
+    "tunable": (Fmi2Causality.parameter, Fmi2Variability.tunable),
+    "fixed": (Fmi2Causality.parameter, Fmi2Variability.fixed),
+}
 
 
 class LFDSlave(LFDCore, Fmi2Slave):

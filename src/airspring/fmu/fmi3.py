@@ -1,4 +1,5 @@
 """The FMI 3.0 co-simulation slave of an LFD (pythonfmu3): :class:`~airspring.fmu.core.LFDCore` in FMI 3 types."""
+
 from __future__ import annotations
 
 from pythonfmu3 import Boolean, Float64, Fmi3Causality, Fmi3Slave, Fmi3Variability
@@ -10,10 +11,12 @@ from .core import UNITS, LFDCore, pin_module
 
 __all__ = ["LFDSlave3", "pin_module"]
 
-_KINDS = {"input": (Fmi3Causality.input, Fmi3Variability.continuous),
-          "output": (Fmi3Causality.output, Fmi3Variability.continuous),
-          "tunable": (Fmi3Causality.parameter, Fmi3Variability.tunable),
-          "fixed": (Fmi3Causality.parameter, Fmi3Variability.fixed)}
+_KINDS = {
+    "input": (Fmi3Causality.input, Fmi3Variability.continuous),
+    "output": (Fmi3Causality.output, Fmi3Variability.continuous),
+    "tunable": (Fmi3Causality.parameter, Fmi3Variability.tunable),
+    "fixed": (Fmi3Causality.parameter, Fmi3Variability.fixed),
+}
 
 
 class LFDSlave3(LFDCore, Fmi3Slave):
@@ -27,14 +30,20 @@ class LFDSlave3(LFDCore, Fmi3Slave):
         self.time = 0.0
         used = sorted({v.unit for v in self._variables() if v.unit is not None})
         self.register_units([Unit(u, **{k: e for k, e in zip(("kg", "m", "s", "K"), UNITS[u]) if e}) for u in used])
-        self.register_variable(Float64("time", causality=Fmi3Causality.independent,
-                                       variability=Fmi3Variability.continuous, description="simulation time",
-                                       unit="s", getter=lambda: self.time))
+        self.register_variable(
+            Float64(
+                "time",
+                causality=Fmi3Causality.independent,
+                variability=Fmi3Variability.continuous,
+                description="simulation time",
+                unit="s",
+                getter=lambda: self.time,
+            )
+        )
         self.register_units([Unit("s", s=1)])
         for v in self._variables():
             causality, variability = _KINDS[v.kind]
-            kw = {"causality": causality, "variability": variability, "description": v.description,
-                  "getter": v.getter}
+            kw = {"causality": causality, "variability": variability, "description": v.description, "getter": v.getter}
             if v.setter is not None:
                 kw["setter"] = v.setter
             if v.boolean:

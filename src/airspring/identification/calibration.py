@@ -32,6 +32,7 @@ with :math:`J_b` the residuals' sensitivity to them, the fitted parameters move 
 points are periodic steady states (the records are taken at the periodic state), each warm-started
 from its own solution at the previous parameter vector.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -48,9 +49,21 @@ if TYPE_CHECKING:
 
     from ..model import LFD
 
-__all__ = ["Parameter", "PARAMETERS", "CalibrationResult", "calibrate", "simulate_records", "bellows_nuisance",
-           "simulated_curves", "FD_STEP", "NOISE_RATIO_LIMIT", "HEAT_LAW_PARAMETERS", "with_heat_law",
-           "aicc_least_squares", "compare_heat_laws"]
+__all__ = [
+    "Parameter",
+    "PARAMETERS",
+    "CalibrationResult",
+    "calibrate",
+    "simulate_records",
+    "bellows_nuisance",
+    "simulated_curves",
+    "FD_STEP",
+    "NOISE_RATIO_LIMIT",
+    "HEAT_LAW_PARAMETERS",
+    "with_heat_law",
+    "aicc_least_squares",
+    "compare_heat_laws",
+]
 
 
 #: finite-difference step of the calibration Jacobian in log-parameter space (0.1 %)
@@ -70,7 +83,7 @@ class Parameter:
     unit: str
     get: Callable
     set: Callable
-    needs: type | None = None   # the element kind the model must have
+    needs: type | None = None  # the element kind the model must have
     upper: float = float("inf")  # largest physical value (a discharge coefficient is at most 1)
 
 
@@ -91,48 +104,85 @@ def _conduction(model):
     """The LFD's conduction law (:class:`~airspring.physics.heat.ConductionHeatTransfer`), or ValueError."""
     law = model.heat_transfer
     if law is None or law.kind != "conduction":
-        raise ValueError("calibration parameter 'heat_transfer.conductivity' needs [heat_transfer] kind = "
-                         f"\"conduction\" in the model; it has the {(law.kind if law else 'constant')!r} law")
+        raise ValueError(
+            "calibration parameter 'heat_transfer.conductivity' needs [heat_transfer] kind = "
+            f'"conduction" in the model; it has the {(law.kind if law else "constant")!r} law'
+        )
     return law
 
 
 def _discharge_coefficient(model):
     alphas = [v.discharge_coefficient for v in model.valves if hasattr(v, "discharge_coefficient")]
     if not alphas:
-        raise ValueError("calibration parameter 'discharge_coefficient' needs an orifice or pressure-limiting "
-                         "valve in the model")
+        raise ValueError(
+            "calibration parameter 'discharge_coefficient' needs an orifice or pressure-limiting valve in the model"
+        )
     return float(np.mean(alphas))
 
 
 #: Registry of the parameters :func:`calibrate` can fit (one alpha for all orifice-type valves).
-PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
-    Parameter("discharge_coefficient", "", _discharge_coefficient,
-              lambda m, x: m.replace(valves=tuple(replace(v, discharge_coefficient=x)
-                                                  if hasattr(v, "discharge_coefficient") else v
-                                                  for v in m.valves)), upper=1.0),
-    Parameter("heat_transfer_coefficient", "W/(m^2*K)",
-              lambda m: m.heat_transfer_coefficient,
-              lambda m, x: m.replace(heat_transfer_coefficient=x)),
-    Parameter("heat_transfer.conductivity", "W/(m*K)", lambda m: _conduction(m).conductivity,
-              lambda m, x: m.replace(heat_transfer=_conduction(m).replace(conductivity=x))),
-    Parameter("coulomb.slip_force", "N",
-              lambda m: float(_elements_of(m, Coulomb)[0].slip_force),
-              lambda m, x: _replace_elements(m, Coulomb, lambda e: replace(e, slip_force=x)), Coulomb),
-    Parameter("spring.stiffness", "N/m",
-              lambda m: float(_elements_of(m, Spring)[0].stiffness),
-              lambda m, x: _replace_elements(m, Spring, lambda e: replace(e, stiffness=x)), Spring),
-    Parameter("masing.scale", "",
-              lambda m: 1.0,
-              lambda m, x: _replace_elements(m, Masing, lambda e: Masing(tuple(np.array(e.stiffness) * x),
-                                                                         tuple(np.array(e.slip_force) * x))),
-              Masing),
-    Parameter("maxwell.scale", "",
-              lambda m: 1.0,
-              lambda m, x: _replace_elements(m, Maxwell, lambda e: Maxwell(tuple(np.array(e.stiffness) * x),
-                                                                           e.relaxation_time,
-                                                                           e.elastic_stiffness * x)),
-              Maxwell),
-)}
+PARAMETERS: dict[str, Parameter] = {
+    p.name: p
+    for p in (
+        Parameter(
+            "discharge_coefficient",
+            "",
+            _discharge_coefficient,
+            lambda m, x: m.replace(
+                valves=tuple(
+                    replace(v, discharge_coefficient=x) if hasattr(v, "discharge_coefficient") else v for v in m.valves
+                )
+            ),
+            upper=1.0,
+        ),
+        Parameter(
+            "heat_transfer_coefficient",
+            "W/(m^2*K)",
+            lambda m: m.heat_transfer_coefficient,
+            lambda m, x: m.replace(heat_transfer_coefficient=x),
+        ),
+        Parameter(
+            "heat_transfer.conductivity",
+            "W/(m*K)",
+            lambda m: _conduction(m).conductivity,
+            lambda m, x: m.replace(heat_transfer=_conduction(m).replace(conductivity=x)),
+        ),
+        Parameter(
+            "coulomb.slip_force",
+            "N",
+            lambda m: float(_elements_of(m, Coulomb)[0].slip_force),
+            lambda m, x: _replace_elements(m, Coulomb, lambda e: replace(e, slip_force=x)),
+            Coulomb,
+        ),
+        Parameter(
+            "spring.stiffness",
+            "N/m",
+            lambda m: float(_elements_of(m, Spring)[0].stiffness),
+            lambda m, x: _replace_elements(m, Spring, lambda e: replace(e, stiffness=x)),
+            Spring,
+        ),
+        Parameter(
+            "masing.scale",
+            "",
+            lambda m: 1.0,
+            lambda m, x: _replace_elements(
+                m, Masing, lambda e: Masing(tuple(np.array(e.stiffness) * x), tuple(np.array(e.slip_force) * x))
+            ),
+            Masing,
+        ),
+        Parameter(
+            "maxwell.scale",
+            "",
+            lambda m: 1.0,
+            lambda m, x: _replace_elements(
+                m,
+                Maxwell,
+                lambda e: Maxwell(tuple(np.array(e.stiffness) * x), e.relaxation_time, e.elastic_stiffness * x),
+            ),
+            Maxwell,
+        ),
+    )
+}
 
 
 @dataclass
@@ -177,41 +227,47 @@ class CalibrationResult:
     ci_low: np.ndarray
     ci_high: np.ndarray
     model: LFD
-    table: pd.DataFrame    # record, measured, simulated, errors
+    table: pd.DataFrame  # record, measured, simulated, errors
     cost: float
     converged: bool
     message: str
     evaluations: int
     label: str = ""
     start: np.ndarray | None = field(default=None, repr=False)
-    sd_fit: np.ndarray | None = field(default=None, repr=False)        # log-space 1-sigma from the residuals alone
-    sd_nuisance: np.ndarray | None = field(default=None, repr=False)   # log-space 1-sigma from the nuisance parameters
+    sd_fit: np.ndarray | None = field(default=None, repr=False)  # log-space 1-sigma from the residuals alone
+    sd_nuisance: np.ndarray | None = field(default=None, repr=False)  # log-space 1-sigma from the nuisance parameters
     nuisance: dict = field(default_factory=dict)
-    at_bound: tuple = ()                 # the fitted parameters that ended on their bound
-    noise_ratio: float = float("nan")    # RMS of the residuals over the records' standard errors (nan: none given)
+    at_bound: tuple = ()  # the fitted parameters that ended on their bound
+    noise_ratio: float = float("nan")  # RMS of the residuals over the records' standard errors (nan: none given)
 
     def problems(self) -> list:
         """Why the fit does not follow the records (empty: it does): no convergence, a parameter on its
         bound, residuals above :data:`NOISE_RATIO_LIMIT` times the records' noise."""
         out = [] if self.converged else [f"the search did not converge ({self.message})"]
         for name in self.at_bound:
-            out.append(f"{name} ended on its bound {PARAMETERS[name].upper:g} (its largest physical value): "
-                       "the records pull it beyond what the model can be")
+            out.append(
+                f"{name} ended on its bound {PARAMETERS[name].upper:g} (its largest physical value): "
+                "the records pull it beyond what the model can be"
+            )
         if self.noise_ratio > NOISE_RATIO_LIMIT:
-            out.append(f"the residuals are {self.noise_ratio:.3g} times the records' noise (RMS of the residuals "
-                       f"over the records' standard errors; a model that follows the records has about 1, "
-                       f"the limit is {NOISE_RATIO_LIMIT:g})")
+            out.append(
+                f"the residuals are {self.noise_ratio:.3g} times the records' noise (RMS of the residuals "
+                f"over the records' standard errors; a model that follows the records has about 1, "
+                f"the limit is {NOISE_RATIO_LIMIT:g})"
+            )
         return out
 
     def to_toml(self) -> str:
         """The complete calibrated model as a configuration (``airspring check`` accepts it; SI units)."""
         from ..io.config import model_to_toml
+
         return model_to_toml(self.model)
 
     def parameters(self) -> dict:
         """name -> (value, low, high), SI."""
-        return {n: (float(v), float(a), float(b)) for n, v, a, b in
-                zip(self.names, self.values, self.ci_low, self.ci_high)}
+        return {
+            n: (float(v), float(a), float(b)) for n, v, a, b in zip(self.names, self.values, self.ci_low, self.ci_high)
+        }
 
     def to_toml_fragment(self) -> dict:
         """The fitted values as a configuration fragment, SI numbers (``airspring.io.config.fragment_to_toml``
@@ -227,8 +283,7 @@ class CalibrationResult:
         if "heat_transfer_coefficient" in fitted:
             frag["heat_transfer"] = {"coefficient": float(fitted["heat_transfer_coefficient"])}
         if "heat_transfer.conductivity" in fitted:
-            frag["heat_transfer"] = {"kind": "conduction",
-                                     "conductivity": float(fitted["heat_transfer.conductivity"])}
+            frag["heat_transfer"] = {"kind": "conduction", "conductivity": float(fitted["heat_transfer.conductivity"])}
         if set(fitted) - {"discharge_coefficient", "heat_transfer_coefficient", "heat_transfer.conductivity"}:
             frag["element"] = _element_entries(self.model.elements)
         return frag
@@ -256,6 +311,7 @@ class CalibrationResult:
     def plot(self, path=None, title=None):
         """Figure 8: measured points and the model's c_dyn on a dense frequency grid, one panel per amplitude."""
         from ..plotting_records import plot_calibration
+
         return plot_calibration([self], path=path, title=title, curves=[simulated_curves(self)])
 
 
@@ -279,6 +335,7 @@ def simulated_curves(result, points_per_decade: float = 12):
     Returns a DataFrame ``amplitude_mm, frequency_hz, cdyn_n_per_mm, wd_j, converged``.
     """
     import pandas as pd
+
     t = result.table
     f = t["frequency_hz"].to_numpy()
     n = max(int(np.ceil(np.log10(f.max() / f.min()) * points_per_decade)) + 1, 2)
@@ -316,10 +373,13 @@ def _check_parameters(model, names):
     unknown = [p for p in names if p not in PARAMETERS]
     if unknown:
         import difflib
+
         hints = [difflib.get_close_matches(p, PARAMETERS, n=1) for p in unknown]
         hint = "; ".join(f"did you mean {h[0]!r}?" for h in hints if h)
-        raise ValueError(f"unknown calibration parameter(s) {unknown}: expected some of {sorted(PARAMETERS)}"
-                         + (f" ({hint})" if hint else ""))
+        raise ValueError(
+            f"unknown calibration parameter(s) {unknown}: expected some of {sorted(PARAMETERS)}"
+            + (f" ({hint})" if hint else "")
+        )
     for p in names:
         if PARAMETERS[p].needs is not None:
             _need(model, PARAMETERS[p].needs, p)
@@ -336,19 +396,29 @@ def _window(records, fmin, fmax):
 
 def _record_table(everything, used, sim):
     import pandas as pd
+
     c, w, ok, cg, ce = sim
     c_all = everything["cdyn_n_per_mm"].to_numpy() * 1e3
     w_all = everything["wd_j"].to_numpy()
-    return pd.DataFrame({
-        "file": everything["file"] if "file" in everything else np.arange(len(everything)),
-        "amplitude_mm": (everything["amplitude_class_mm"] if "amplitude_class_mm" in everything
-                         else everything["amplitude_mm"]),
-        "frequency_hz": everything["frequency_hz"], "fitted": used,
-        "cdyn_measured_n_per_mm": c_all * 1e-3, "cdyn_simulated_n_per_mm": c * 1e-3,
-        "cdyn_gas_n_per_mm": cg * 1e-3, "cdyn_bellows_n_per_mm": ce * 1e-3,
-        "cdyn_error_pct": 100 * (c / c_all - 1),
-        "wd_measured_j": w_all, "wd_simulated_j": w, "wd_error_pct": 100 * (w / w_all - 1),
-        "converged": ok})
+    return pd.DataFrame(
+        {
+            "file": everything["file"] if "file" in everything else np.arange(len(everything)),
+            "amplitude_mm": (
+                everything["amplitude_class_mm"] if "amplitude_class_mm" in everything else everything["amplitude_mm"]
+            ),
+            "frequency_hz": everything["frequency_hz"],
+            "fitted": used,
+            "cdyn_measured_n_per_mm": c_all * 1e-3,
+            "cdyn_simulated_n_per_mm": c * 1e-3,
+            "cdyn_gas_n_per_mm": cg * 1e-3,
+            "cdyn_bellows_n_per_mm": ce * 1e-3,
+            "cdyn_error_pct": 100 * (c / c_all - 1),
+            "wd_measured_j": w_all,
+            "wd_simulated_j": w,
+            "wd_error_pct": 100 * (w / w_all - 1),
+            "converged": ok,
+        }
+    )
 
 
 def _log_covariance(jac, fun, n_par, jac_nuisance, sigma_nuisance):
@@ -362,7 +432,7 @@ def _log_covariance(jac, fun, n_par, jac_nuisance, sigma_nuisance):
     sd_fit = np.sqrt(np.maximum(np.diag(s2 * inv), 0.0))
     if jac_nuisance is None:
         return sd_fit, np.zeros(n_par)
-    a = -inv @ jac.T @ jac_nuisance                      # d(fitted)/d(nuisance), first order
+    a = -inv @ jac.T @ jac_nuisance  # d(fitted)/d(nuisance), first order
     sd_nuis = np.sqrt(np.maximum(np.diag(a @ np.diag(np.asarray(sigma_nuisance) ** 2) @ a.T), 0.0))
     return sd_fit, sd_nuis
 
@@ -387,8 +457,10 @@ def _relative_errors(sel, model_error):
         return np.ones(n), np.ones(n)
     c = np.abs(sel["cdyn_n_per_mm"].to_numpy())
     w = np.maximum(np.abs(sel["wd_j"].to_numpy()), 1e-3 * np.max(np.abs(sel["wd_j"].to_numpy())))
-    return (np.hypot(sel["cdyn_se_n_per_mm"].to_numpy() / c, model_error),
-            np.hypot(sel["wd_se_j"].to_numpy() / w, model_error))
+    return (
+        np.hypot(sel["cdyn_se_n_per_mm"].to_numpy() / c, model_error),
+        np.hypot(sel["wd_se_j"].to_numpy() / w, model_error),
+    )
 
 
 def _noise_ratio(sel, c, w) -> float:
@@ -401,10 +473,20 @@ def _noise_ratio(sel, c, w) -> float:
     return float(np.sqrt(np.mean((res[ok] / se[ok]) ** 2))) if ok.any() else float("nan")
 
 
-def calibrate(model: LFD, records: pd.DataFrame, parameters: Sequence[str], *, wd_weight: float = 1.0,
-              fmin: float | None = None, fmax: float | None = None, label: str = "", max_evaluations: int = 60,
-              progress: Callable[[int], object] | None = None, nuisance: dict[str, float] | None = None,
-              model_error: float | None = None) -> CalibrationResult:
+def calibrate(
+    model: LFD,
+    records: pd.DataFrame,
+    parameters: Sequence[str],
+    *,
+    wd_weight: float = 1.0,
+    fmin: float | None = None,
+    fmax: float | None = None,
+    label: str = "",
+    max_evaluations: int = 60,
+    progress: Callable[[int], object] | None = None,
+    nuisance: dict[str, float] | None = None,
+    model_error: float | None = None,
+) -> CalibrationResult:
     """Fit ``parameters`` (names in :data:`PARAMETERS`) of ``model`` to rig ``records``.
 
     Parameters
@@ -493,8 +575,15 @@ def calibrate(model: LFD, records: pd.DataFrame, parameters: Sequence[str], *, w
         return np.column_stack(cols)
 
     bounded = bool(np.any(np.isfinite(x_hi)))
-    sol = least_squares(fun, x0, jac=jac, x_scale=1.0, max_nfev=max_evaluations, method="trf",
-                        bounds=(-np.inf, x_hi) if bounded else (-np.inf, np.inf))
+    sol = least_squares(
+        fun,
+        x0,
+        jac=jac,
+        x_scale=1.0,
+        max_nfev=max_evaluations,
+        method="trf",
+        bounds=(-np.inf, x_hi) if bounded else (-np.inf, np.inf),
+    )
     m_fit = build(sol.x)
     jac_nuis = _nuisance_jacobian(residuals_of, m_fit, nuisance) if nuisance else None
     sd_fit, sd_nuis = _log_covariance(sol.jac, sol.fun, len(x0), jac_nuis, list(nuisance.values()))
@@ -504,13 +593,25 @@ def calibrate(model: LFD, records: pd.DataFrame, parameters: Sequence[str], *, w
     # on the bound: scipy's active constraint, or within 1e-6 of it in log space (trf keeps its iterates
     # strictly inside, so a parameter pressed against the bound ends a hair below it)
     at_bound = tuple(p for p, a, x, hi in zip(parameters, sol.active_mask, sol.x, x_hi) if a != 0 or hi - x < 1e-6)
-    return CalibrationResult(names=list(parameters), values=np.exp(sol.x), ci_low=np.exp(sol.x - 1.96 * sd),
-                             ci_high=np.exp(np.minimum(sol.x + 1.96 * sd, x_hi)), model=m_fit,
-                             table=_record_table(everything, used, sim),
-                             cost=float(sol.cost), converged=bool(sol.success and sim[2][used].all()),
-                             message=str(sol.message), evaluations=calls[0], label=label, start=np.exp(x0),
-                             sd_fit=sd_fit, sd_nuisance=sd_nuis, nuisance=nuisance, at_bound=at_bound,
-                             noise_ratio=_noise_ratio(sel, sim[0][used], sim[1][used]))
+    return CalibrationResult(
+        names=list(parameters),
+        values=np.exp(sol.x),
+        ci_low=np.exp(sol.x - 1.96 * sd),
+        ci_high=np.exp(np.minimum(sol.x + 1.96 * sd, x_hi)),
+        model=m_fit,
+        table=_record_table(everything, used, sim),
+        cost=float(sol.cost),
+        converged=bool(sol.success and sim[2][used].all()),
+        message=str(sol.message),
+        evaluations=calls[0],
+        label=label,
+        start=np.exp(x0),
+        sd_fit=sd_fit,
+        sd_nuisance=sd_nuis,
+        nuisance=nuisance,
+        at_bound=at_bound,
+        noise_ratio=_noise_ratio(sel, sim[0][used], sim[1][used]),
+    )
 
 
 def bellows_nuisance(model, dma_fit=None, pleat_fit=None) -> dict:
@@ -545,6 +646,7 @@ def with_heat_law(model, kind: str):
     from dataclasses import replace as _replace
 
     from ..physics.heat import GEOMETRIES, ConductionHeatTransfer
+
     if kind not in HEAT_LAW_PARAMETERS:
         raise ValueError(f"heat law {kind!r}: expected one of {', '.join(HEAT_LAW_PARAMETERS)}")
     c = model.chambers[0]
@@ -582,7 +684,15 @@ def compare_heat_laws(model, records, parameters, **kwargs) -> list:
         res = calibrate(with_heat_law(model, kind), records, others + [name], **kwargs)
         n = 2 * int(res.table["fitted"].sum())
         rss = 2.0 * res.cost
-        rows.append({"law": kind, "parameter": name, "value": float(res.values[-1]), "rss": rss, "equations": n,
-                     "aicc": aicc_least_squares(rss, len(res.names), n), "result": res})
+        rows.append(
+            {
+                "law": kind,
+                "parameter": name,
+                "value": float(res.values[-1]),
+                "rss": rss,
+                "equations": n,
+                "aicc": aicc_least_squares(rss, len(res.names), n),
+                "result": res,
+            }
+        )
     return sorted(rows, key=lambda r: r["aicc"])
-

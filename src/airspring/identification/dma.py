@@ -37,6 +37,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 6.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -51,8 +52,15 @@ from ..physics.elements import Maxwell, Spring
 if TYPE_CHECKING:
     import numpy.typing as npt
 
-__all__ = ["MaxwellFit", "fit_maxwell", "fit_maxwell_record", "relaxation_time_grid", "aicc", "format_stiffness",
-           "format_time"]
+__all__ = [
+    "MaxwellFit",
+    "fit_maxwell",
+    "fit_maxwell_record",
+    "relaxation_time_grid",
+    "aicc",
+    "format_stiffness",
+    "format_time",
+]
 
 
 def format_stiffness(k: float) -> str:
@@ -144,18 +152,29 @@ class MaxwellFit:
 
     def summary(self) -> dict:
         """Scalars: branches, elastic stiffness [N/mm], RMS errors and their ratios to the noise, notes."""
-        return {"branches": self.n_branches, "elastic_stiffness_n_per_mm": self.elastic_stiffness * 1e-3,
-                "storage_rms_error_pct": 100 * self.storage_rms_error,
-                "loss_angle_rms_error_deg": self.loss_angle_rms_error_deg,
-                "noise_ratio": self.noise_ratio, "storage_noise_ratio": self.storage_noise_ratio,
-                "loss_angle_noise_ratio": self.loss_angle_noise_ratio, "chi2": self.chi2, "dof": self.dof,
-                "notes": list(self.notes)}
+        return {
+            "branches": self.n_branches,
+            "elastic_stiffness_n_per_mm": self.elastic_stiffness * 1e-3,
+            "storage_rms_error_pct": 100 * self.storage_rms_error,
+            "loss_angle_rms_error_deg": self.loss_angle_rms_error_deg,
+            "noise_ratio": self.noise_ratio,
+            "storage_noise_ratio": self.storage_noise_ratio,
+            "loss_angle_noise_ratio": self.loss_angle_noise_ratio,
+            "chi2": self.chi2,
+            "dof": self.dof,
+            "notes": list(self.notes),
+        }
 
     def to_pandas(self):
         """Branches: ``stiffness_n_per_mm, relaxation_time_s``."""
         import pandas as pd
-        return pd.DataFrame({"stiffness_n_per_mm": np.array(self.maxwell.stiffness) * 1e-3,
-                             "relaxation_time_s": np.array(self.maxwell.relaxation_time)})
+
+        return pd.DataFrame(
+            {
+                "stiffness_n_per_mm": np.array(self.maxwell.stiffness) * 1e-3,
+                "relaxation_time_s": np.array(self.maxwell.relaxation_time),
+            }
+        )
 
     @property
     def elastic_stiffness(self) -> float:
@@ -199,10 +218,15 @@ class MaxwellFit:
 
         Stiffnesses as ``"6 N/mm"``, times as ``"0.002 s"``; the elastic part is the spring.
         """
-        return {"bellows": {
-            "maxwell": {"stiffness": [format_stiffness(c) for c in self.maxwell.stiffness],
-                        "relaxation_time": [format_time(t) for t in self.maxwell.relaxation_time]},
-            "spring": {"stiffness": format_stiffness(self.elastic_stiffness)}}}
+        return {
+            "bellows": {
+                "maxwell": {
+                    "stiffness": [format_stiffness(c) for c in self.maxwell.stiffness],
+                    "relaxation_time": [format_time(t) for t in self.maxwell.relaxation_time],
+                },
+                "spring": {"stiffness": format_stiffness(self.elastic_stiffness)},
+            }
+        }
 
     def plot(self, path=None, title: str = "DMA: generalized Maxwell fit", reference: Maxwell | None = None):
         """Measured vs fitted K' [N/mm] and loss angle [deg] over log frequency; saved to ``path`` when given.
@@ -224,15 +248,22 @@ class MaxwellFit:
         ax2.plot(ff, np.rad2deg(self.loss_angle(ff)), "-", label="fit")
         if reference is not None:
             ax1.plot(ff, reference.storage_stiffness(ff) * 1e-3, "--", label="reference")
-            ax2.plot(ff, np.rad2deg(np.arctan2(reference.loss_stiffness(ff), reference.storage_stiffness(ff))),
-                     "--", label="reference")
+            ax2.plot(
+                ff,
+                np.rad2deg(np.arctan2(reference.loss_stiffness(ff), reference.storage_stiffness(ff))),
+                "--",
+                label="reference",
+            )
         ax1.set_xscale("log")
         ax1.set_ylabel("storage stiffness K' [N/mm]")
         ax2.set_ylabel("loss angle [deg]")
         ax2.set_xlabel("frequency [Hz]")
-        ax1.set_title(f"{title}\n{self.n_branches} branches; K' RMS error {100 * self.storage_rms_error:.2f} %, "
-                      f"loss angle RMS error {self.loss_angle_rms_error_deg:.3f} deg; residual/noise "
-                      f"{self.noise_ratio:.2f}", fontsize=10)
+        ax1.set_title(
+            f"{title}\n{self.n_branches} branches; K' RMS error {100 * self.storage_rms_error:.2f} %, "
+            f"loss angle RMS error {self.loss_angle_rms_error_deg:.3f} deg; residual/noise "
+            f"{self.noise_ratio:.2f}",
+            fontsize=10,
+        )
         for ax in (ax1, ax2):
             ax.grid(True, which="both", alpha=0.3)
             ax.legend()
@@ -253,8 +284,8 @@ def _weighted_problem(f, k1, delta, storage_noise, loss_angle_noise):
 def _design(f, tau, sd_storage, sd_loss):
     """Weighted design matrix: columns c_e, c_k; rows K' then K''."""
     wt = 2 * np.pi * f[:, None] * np.asarray(tau, float)[None, :]
-    storage_rows = np.column_stack([np.ones_like(f), wt ** 2 / (1 + wt ** 2)]) / sd_storage[:, None]
-    loss_rows = np.column_stack([np.zeros_like(f), wt / (1 + wt ** 2)]) / sd_loss[:, None]
+    storage_rows = np.column_stack([np.ones_like(f), wt**2 / (1 + wt**2)]) / sd_storage[:, None]
+    loss_rows = np.column_stack([np.zeros_like(f), wt / (1 + wt**2)]) / sd_loss[:, None]
     return np.vstack([storage_rows, loss_rows])
 
 
@@ -270,11 +301,11 @@ def _refit_times(f, log_tau, bounds, problem, scale):
     sd_storage, sd_loss, b = problem
 
     def residual(lt):
-        return _nnls(_design(f, 10.0 ** lt, sd_storage, sd_loss), b, scale)[1]
+        return _nnls(_design(f, 10.0**lt, sd_storage, sd_loss), b, scale)[1]
 
     lt = least_squares(residual, np.clip(log_tau, *bounds), bounds=bounds, x_scale=0.3, diff_step=1e-4).x
-    x, r = _nnls(_design(f, 10.0 ** lt, sd_storage, sd_loss), b, scale)
-    keep = x[1:] > 1e-6 * np.sum(x)        # a branch NNLS set to (nearly) zero is gone
+    x, r = _nnls(_design(f, 10.0**lt, sd_storage, sd_loss), b, scale)
+    keep = x[1:] > 1e-6 * np.sum(x)  # a branch NNLS set to (nearly) zero is gone
     return lt[keep], np.concatenate([x[:1], x[1:][keep]]), float(r @ r)
 
 
@@ -296,7 +327,7 @@ def _backward_elimination(f, grid, problem, scale):
     active = x[1:] > 1e-9 * np.sum(x)
     lt = np.log10(grid[active])
     bounds = (np.log10(grid[0]), np.log10(grid[-1]))
-    candidates = [] if lt.size else [(0, float(r @ r), lt, x[:1])]   # elastic only: nothing to eliminate
+    candidates = [] if lt.size else [(0, float(r @ r), lt, x[:1])]  # elastic only: nothing to eliminate
     while lt.size:
         lt, x, chi2 = _refit_times(f, lt, bounds, problem, scale)
         candidates.append((lt.size, chi2, lt, x))
@@ -307,10 +338,17 @@ def _backward_elimination(f, grid, problem, scale):
     return candidates
 
 
-def fit_maxwell(frequency_hz: npt.ArrayLike, storage_n_per_m: npt.ArrayLike, loss_angle_rad: npt.ArrayLike,
-                n_per_decade: float = 10, extend_decades: float = 1, relaxation_times: npt.ArrayLike | None = None,
-                storage_noise: float = 0.003,
-                loss_angle_noise_deg: float = 0.05, max_branches: int | None = None) -> MaxwellFit:
+def fit_maxwell(
+    frequency_hz: npt.ArrayLike,
+    storage_n_per_m: npt.ArrayLike,
+    loss_angle_rad: npt.ArrayLike,
+    n_per_decade: float = 10,
+    extend_decades: float = 1,
+    relaxation_times: npt.ArrayLike | None = None,
+    storage_noise: float = 0.003,
+    loss_angle_noise_deg: float = 0.05,
+    max_branches: int | None = None,
+) -> MaxwellFit:
     r"""Fit a generalized Maxwell model to a DMA: storage stiffness and loss angle over frequency.
 
     With the default (``relaxation_times`` not given): NNLS on a dense grid of relaxation times
@@ -385,16 +423,32 @@ def fit_maxwell(frequency_hz: npt.ArrayLike, storage_n_per_m: npt.ArrayLike, los
         allowed = [c for c in candidates if c[0] <= limit]
         _, chi2, lt, x = min(allowed, key=lambda c: aicc(c[1], 2 * c[0] + 1, n_eq))
         if candidates[0][0] > limit:
-            why = "max_branches" if max_branches is not None else \
-                (f"{f.size} frequencies ({n_eq} numbers) allow at most {limit} "
-                 f"(2 per branch + 1 at most half the numbers)")
-            notes.append(f"branches limited by the data: {why}; the dense-grid fit had {candidates[0][0]}, "
-                         f"{lt.size} kept" + (f" ({best[0]} would fit best)" if best[0] > limit else ""))
+            why = (
+                "max_branches"
+                if max_branches is not None
+                else (
+                    f"{f.size} frequencies ({n_eq} numbers) allow at most {limit} "
+                    f"(2 per branch + 1 at most half the numbers)"
+                )
+            )
+            notes.append(
+                f"branches limited by the data: {why}; the dense-grid fit had {candidates[0][0]}, "
+                f"{lt.size} kept" + (f" ({best[0]} would fit best)" if best[0] > limit else "")
+            )
         candidates = [(n, c2, aicc(c2, 2 * n + 1, n_eq)) for n, c2, _, _ in candidates]
-    maxwell = Maxwell(tuple(x[1:]) or (0.0,), tuple(10.0 ** lt) or (float(tau[0]),), elastic_stiffness=float(x[0]))
-    return MaxwellFit(maxwell=maxwell, frequency=f, storage_measured=k1, loss_angle_measured=delta,
-                      relaxation_times=tau, chi2=chi2, storage_noise=storage_noise,
-                      loss_angle_noise_deg=loss_angle_noise_deg, notes=tuple(notes), candidates=tuple(candidates))
+    maxwell = Maxwell(tuple(x[1:]) or (0.0,), tuple(10.0**lt) or (float(tau[0]),), elastic_stiffness=float(x[0]))
+    return MaxwellFit(
+        maxwell=maxwell,
+        frequency=f,
+        storage_measured=k1,
+        loss_angle_measured=delta,
+        relaxation_times=tau,
+        chi2=chi2,
+        storage_noise=storage_noise,
+        loss_angle_noise_deg=loss_angle_noise_deg,
+        notes=tuple(notes),
+        candidates=tuple(candidates),
+    )
 
 
 def _checked_table(frequency_hz, storage_n_per_m, loss_angle_rad, storage_noise, loss_angle_noise_deg):
@@ -402,11 +456,12 @@ def _checked_table(frequency_hz, storage_n_per_m, loss_angle_rad, storage_noise,
     k1 = np.asarray(storage_n_per_m, float)
     delta = np.asarray(loss_angle_rad, float)
     if not (f.shape == k1.shape == delta.shape and f.ndim == 1 and f.size >= 2):
-        raise ValueError(f"fit_maxwell: need matching 1-D arrays of at least 2 points; got shapes "
-                         f"{f.shape}, {k1.shape}, {delta.shape}")
+        raise ValueError(
+            f"fit_maxwell: need matching 1-D arrays of at least 2 points; got shapes "
+            f"{f.shape}, {k1.shape}, {delta.shape}"
+        )
     if np.any(f <= 0) or np.any(k1 <= 0) or np.any(delta < 0) or np.any(delta >= np.pi / 2):
-        raise ValueError("fit_maxwell: frequencies and storage stiffness must be positive, "
-                         "loss angles in [0, pi/2)")
+        raise ValueError("fit_maxwell: frequencies and storage stiffness must be positive, loss angles in [0, pi/2)")
     if storage_noise <= 0 or loss_angle_noise_deg <= 0:
         raise ValueError("fit_maxwell: storage_noise and loss_angle_noise_deg must be positive")
     return f, k1, delta
@@ -415,4 +470,3 @@ def _checked_table(frequency_hz, storage_n_per_m, loss_angle_rad, storage_noise,
 def fit_maxwell_record(dma, **options) -> MaxwellFit:
     """:func:`fit_maxwell` on a :class:`~airspring.io.records.DmaRecord` (:func:`~airspring.io.records.read_dma`)."""
     return fit_maxwell(dma.frequency, dma.storage_stiffness, dma.loss_angle, **options)
-

@@ -35,6 +35,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 6.
 """
+
 from __future__ import annotations
 
 import os
@@ -56,8 +57,7 @@ from .dma import format_stiffness
 if TYPE_CHECKING:
     import numpy.typing as npt
 
-__all__ = ["MasingFit", "fit_masing", "jenkins_unit_forces", "maxwell_path_force", "bellows_force",
-           "harmonic_loop"]
+__all__ = ["MasingFit", "fit_masing", "jenkins_unit_forces", "maxwell_path_force", "bellows_force", "harmonic_loop"]
 
 
 @compiled
@@ -143,8 +143,9 @@ def maxwell_path_force(time, z, maxwell: Maxwell, period: float) -> np.ndarray:
     return maxwell.elastic_stiffness * z + _maxwell_pass(t, z, c, tau, q)
 
 
-def bellows_force(time, z, period, spring_stiffness=0.0, masing: Masing | None = None,
-                  maxwell: Maxwell | None = None) -> np.ndarray:
+def bellows_force(
+    time, z, period, spring_stiffness=0.0, masing: Masing | None = None, maxwell: Maxwell | None = None
+) -> np.ndarray:
     """Force [N] of spring [N/m] + Masing + Maxwell along a periodic path (primed/periodic start)."""
     force = spring_stiffness * np.asarray(z, float)
     if masing is not None:
@@ -213,18 +214,21 @@ class MasingFit:
 
     def quasi_static_cdyn(self, amplitude) -> np.ndarray:
         """c_dyn [N/m] of the fitted spring + Masing model (Maxwell branches relaxed) at ``amplitude`` [m]."""
-        return np.array([harmonic_loop(a, self.spring_stiffness, self.masing).cdyn
-                         for a in np.atleast_1d(amplitude)])
+        return np.array([harmonic_loop(a, self.spring_stiffness, self.masing).cdyn for a in np.atleast_1d(amplitude)])
 
     def to_toml_fragment(self) -> dict:
         """``{"bellows": {"spring": ..., "masing": ..., "maxwell": ...}}`` (Maxwell branches only if one was given)."""
         out: dict[str, dict] = {"spring": {"stiffness": format_stiffness(self.spring_stiffness)}}
         if self.masing is not None:
-            out["masing"] = {"stiffness": [format_stiffness(k) for k in self.masing.stiffness],
-                             "slip_force": [f"{f:.6g} N" for f in self.masing.slip_force]}
+            out["masing"] = {
+                "stiffness": [format_stiffness(k) for k in self.masing.stiffness],
+                "slip_force": [f"{f:.6g} N" for f in self.masing.slip_force],
+            }
         if self.maxwell is not None:
-            out["maxwell"] = {"stiffness": [format_stiffness(c) for c in self.maxwell.stiffness],
-                              "relaxation_time": [f"{t:.6g} s" for t in self.maxwell.relaxation_time]}
+            out["maxwell"] = {
+                "stiffness": [format_stiffness(c) for c in self.maxwell.stiffness],
+                "relaxation_time": [f"{t:.6g} s" for t in self.maxwell.relaxation_time],
+            }
         return {"bellows": out}
 
     def plot(self, path=None, title: str = "pleat test: Masing fit"):
@@ -253,7 +257,7 @@ class MasingFit:
             ax.legend()
         ax2.set_yscale("log")
         for _name, z, fm, ff in self.loops:
-            line, = ax3.plot(z * 1e3, fm, ".", ms=1.5)
+            (line,) = ax3.plot(z * 1e3, fm, ".", ms=1.5)
             ax3.plot(z * 1e3, ff, "-", lw=0.8, color=line.get_color())
         ax3.set_xlabel("compression z [mm]")
         ax3.set_ylabel("bellows force [N] (dots measured, lines fit)")
@@ -267,8 +271,11 @@ class MasingFit:
 def _wd_standard_error(analysis, sigma, n_trials=32, seed=0):
     """Standard error [J] of the measured mean W_d due to force noise ``sigma`` [N] (Monte Carlo on the cycles)."""
     rng = np.random.default_rng(seed)
-    wd = [loop_characteristics(z, f + sigma * rng.standard_normal(len(f)), amplitude=analysis.amplitude).wd
-          for z, f in zip(analysis.cycle_z, analysis.cycle_force) for _ in range(n_trials)]
+    wd = [
+        loop_characteristics(z, f + sigma * rng.standard_normal(len(f)), amplitude=analysis.amplitude).wd
+        for z, f in zip(analysis.cycle_z, analysis.cycle_force)
+        for _ in range(n_trials)
+    ]
     return float(np.std(wd)) / np.sqrt(len(analysis.cycle_z))
 
 
@@ -285,9 +292,14 @@ def _as_records(records):
     return out
 
 
-def fit_masing(records: str | os.PathLike[str] | Iterable[str | os.PathLike[str] | Record],
-               maxwell: Maxwell | None = None, slip_grid: npt.ArrayLike | None = None, n_per_decade: float = 24,
-               equal_weights: bool = False, **analysis_options: Any) -> MasingFit:
+def fit_masing(
+    records: str | os.PathLike[str] | Iterable[str | os.PathLike[str] | Record],
+    maxwell: Maxwell | None = None,
+    slip_grid: npt.ArrayLike | None = None,
+    n_per_decade: float = 24,
+    equal_weights: bool = False,
+    **analysis_options: Any,
+) -> MasingFit:
     r"""Fit spring + Masing elements to pleat-test records by non-negative least squares.
 
     Parameters
@@ -339,25 +351,33 @@ def fit_masing(records: str | os.PathLike[str] | Iterable[str | os.PathLike[str]
     scale[scale == 0] = 1.0
     x, _ = nnls(a / scale, b)
     x = x / scale
-    k_lin, k_j = float(x[0]), x[1:1 + nu]
-    k_lin += float(np.sum(k_j[~slipped]))      # never slipped: a spring as far as the data tell
-    keep = (k_j > 1e-9 * np.sum(x[:1 + nu])) & slipped  # below: NNLS round-off
+    k_lin, k_j = float(x[0]), x[1 : 1 + nu]
+    k_lin += float(np.sum(k_j[~slipped]))  # never slipped: a spring as far as the data tell
+    keep = (k_j > 1e-9 * np.sum(x[: 1 + nu])) & slipped  # below: NNLS round-off
     masing = Masing(tuple(k_j[keep]), tuple(k_j[keep] * u[keep])) if np.any(keep) else None
     rows, loops, res_all = [], [], []
     for rec, an, fm in zip(recs, analyses, extra):
         period = 1.0 / an.frequency
         model = bellows_force(rec.time, rec.displacement, period, k_lin, masing) + fm
-        model = model + np.mean(rec.force - model)          # the record's offset, refitted
+        model = model + np.mean(rec.force - model)  # the record's offset, refitted
         res = rec.force - model
         res_all.append(res)
-        an_fit = analyze_record(Record(rec.time, rec.displacement, model, rec.path, rec.header),
-                                **analysis_options)
+        an_fit = analyze_record(Record(rec.time, rec.displacement, model, rec.path, rec.header), **analysis_options)
         fit, meas = an_fit.summary(), an.summary()
         wd_se = _wd_standard_error(an_fit, an.force_noise)
-        rows.append({"file": rec.name, "amplitude_mm": meas["amplitude_mm"],
-                     "cdyn_measured_n_per_mm": meas["cdyn_n_per_mm"], "cdyn_fitted_n_per_mm": fit["cdyn_n_per_mm"],
-                     "wd_measured_j": meas["wd_j"], "wd_fitted_j": fit["wd_j"], "wd_noise_se_j": wd_se,
-                     "residual_rms_n": float(np.sqrt(np.mean(res ** 2))), "force_noise_n": meas["force_noise_n"]})
+        rows.append(
+            {
+                "file": rec.name,
+                "amplitude_mm": meas["amplitude_mm"],
+                "cdyn_measured_n_per_mm": meas["cdyn_n_per_mm"],
+                "cdyn_fitted_n_per_mm": fit["cdyn_n_per_mm"],
+                "wd_measured_j": meas["wd_j"],
+                "wd_fitted_j": fit["wd_j"],
+                "wd_noise_se_j": wd_se,
+                "residual_rms_n": float(np.sqrt(np.mean(res**2))),
+                "force_noise_n": meas["force_noise_n"],
+            }
+        )
         loops.append((rec.name, rec.displacement, rec.force, model))
     table = pd.DataFrame(rows)
     cdm = table["cdyn_measured_n_per_mm"]
@@ -367,6 +387,14 @@ def fit_masing(records: str | os.PathLike[str] | Iterable[str | os.PathLike[str]
     c_e = maxwell.elastic_stiffness if maxwell is not None else 0.0
     branches = Maxwell(maxwell.stiffness, maxwell.relaxation_time) if maxwell is not None else None
     residuals = np.concatenate(res_all)
-    return MasingFit(masing=masing, spring_stiffness=c_e + k_lin, residual_stiffness=k_lin, maxwell=branches,
-                     slip_grid=u, table=table, residual_rms=float(np.sqrt(np.mean(residuals ** 2))),
-                     noise=float(np.mean([a.force_noise for a in analyses])), loops=loops)
+    return MasingFit(
+        masing=masing,
+        spring_stiffness=c_e + k_lin,
+        residual_stiffness=k_lin,
+        maxwell=branches,
+        slip_grid=u,
+        table=table,
+        residual_rms=float(np.sqrt(np.mean(residuals**2))),
+        noise=float(np.mean([a.force_noise for a in analyses])),
+        loops=loops,
+    )

@@ -16,6 +16,7 @@ built from :data:`QUANTITY_UNITS` (the sections' own keys) and the registered ki
 Problems raise :class:`~airspring.io.errors.ConfigError` naming the file, the key path
 (0-based indices, e.g. ``chamber[1].volume``), the value and what was expected.
 """
+
 from __future__ import annotations
 
 import copy
@@ -32,26 +33,78 @@ from ..physics.gas import Gas
 from ..physics.geometry import AreaTable, Chamber
 from ..physics.heat import HEAT_KINDS, Wall
 from ..physics.valves import ORIFICE, VALVE_KINDS
-from .errors import (ConfigError, array_of_tables, check_keys, did_you_mean, join_key, one_of, pick_kind,
-                     require_string, section)
+from .errors import (
+    ConfigError,
+    array_of_tables,
+    check_keys,
+    did_you_mean,
+    join_key,
+    one_of,
+    pick_kind,
+    require_string,
+    section,
+)
 from .quantities import describe, format_toml, load_toml, parse_quantity, parse_quantity_lists, with_units
 
-__all__ = ["ConfigError", "load_config", "load_toml", "build_model", "model_to_dict", "model_to_toml",
-           "fragment_to_toml", "merge_fragment", "QUANTITY_UNITS", "quantity_units", "kind_units",
-           "optional_keys"]
+__all__ = [
+    "ConfigError",
+    "load_config",
+    "load_toml",
+    "build_model",
+    "model_to_dict",
+    "model_to_toml",
+    "fragment_to_toml",
+    "merge_fragment",
+    "QUANTITY_UNITS",
+    "quantity_units",
+    "kind_units",
+    "optional_keys",
+]
 
 #: SI reference unit of the quantity keys of the sections ("" for a plain number); the keys of the
 #: valve and element kinds come from the kinds themselves (:func:`quantity_units`).
 QUANTITY_UNITS = {
-    "kappa": "", "gas_constant": "J/(kg*K)", "pressure": "Pa", "temperature": "K", "load": "N",
-    "coefficient": "W/(m^2*K)", "volume": "m^3", "displacement_area": "m^2", "bearing_area": "m^2",
-    "wall_area": "m^2", "z": "m", "value": "m^2", "outer_coefficient": "W/(m^2*K)", "wall_heat_capacity": "J/K",
+    "kappa": "",
+    "gas_constant": "J/(kg*K)",
+    "pressure": "Pa",
+    "temperature": "K",
+    "load": "N",
+    "coefficient": "W/(m^2*K)",
+    "volume": "m^3",
+    "displacement_area": "m^2",
+    "bearing_area": "m^2",
+    "wall_area": "m^2",
+    "z": "m",
+    "value": "m^2",
+    "outer_coefficient": "W/(m^2*K)",
+    "wall_heat_capacity": "J/K",
     "outer_area": "m^2",
 }
-SECTIONS = ("name", "gas", "ambient", "initial", "heat_transfer", "chamber", "valve", "element",
-            "bellows", "solver", "vehicle", "control")
-CHAMBER_KEYS = ("name", "volume", "displacement_area", "bearing_area", "wall_area", "heat_transfer",
-                "wall_heat_capacity", "outer_coefficient", "outer_area")
+SECTIONS = (
+    "name",
+    "gas",
+    "ambient",
+    "initial",
+    "heat_transfer",
+    "chamber",
+    "valve",
+    "element",
+    "bellows",
+    "solver",
+    "vehicle",
+    "control",
+)
+CHAMBER_KEYS = (
+    "name",
+    "volume",
+    "displacement_area",
+    "bearing_area",
+    "wall_area",
+    "heat_transfer",
+    "wall_heat_capacity",
+    "outer_coefficient",
+    "outer_area",
+)
 _ARRAYS = ("chamber", "valve", "element")
 #: Keys of which one replaces the other when a fragment is merged.
 _EXCLUSIVE = (("pressure", "load"), ("area", "schedule"))
@@ -59,6 +112,7 @@ _REQUIRED = object()
 
 
 # -- units and optional keys of the kinds ----------------------------------------------------
+
 
 def kind_units(cls) -> dict:
     """SI unit of each configuration key of a valve or element kind, flattened (a nested table's keys too)."""
@@ -76,8 +130,11 @@ def optional_keys(cls) -> set:
     given = getattr(cls, "optional", None)
     if given is not None:
         return set(given)
-    return {f.name for f in dataclasses.fields(cls)
-            if f.default is not dataclasses.MISSING or f.default_factory is not dataclasses.MISSING}
+    return {
+        f.name
+        for f in dataclasses.fields(cls)
+        if f.default is not dataclasses.MISSING or f.default_factory is not dataclasses.MISSING
+    }
 
 
 def quantity_units() -> dict:
@@ -99,14 +156,17 @@ def quantity_units() -> dict:
     for cls in (*VALVE_KINDS.values(), *ELEMENT_KINDS.values(), *HEAT_KINDS.values()):
         for key, unit in kind_units(cls).items():
             if key in table and table[key] != unit:
-                raise TypeError(f"kind {cls.kind!r}: key {key!r} in {unit!r}, but {owner[key]} use {table[key]!r}; "
-                                "expected one unit per key name")
+                raise TypeError(
+                    f"kind {cls.kind!r}: key {key!r} in {unit!r}, but {owner[key]} use {table[key]!r}; "
+                    "expected one unit per key name"
+                )
             table.setdefault(key, unit)
             owner.setdefault(key, f"kind {cls.kind!r}")
     return table
 
 
 # -- reading ---------------------------------------------------------------------------------
+
 
 def load_config(path) -> LFD:
     """Load an LFD from a TOML configuration file.
@@ -167,8 +227,9 @@ def _build(data, static_load=None) -> LFD:
         raise ConfigError("expected a string", key="name", value=name)
     gas_t = section(data, "gas")
     check_keys(gas_t, ("kappa", "gas_constant"), "gas")
-    gas = _make(Gas, "gas", kappa=_qty(gas_t, "kappa", "gas", 1.4),
-                gas_constant=_qty(gas_t, "gas_constant", "gas", 287.05))
+    gas = _make(
+        Gas, "gas", kappa=_qty(gas_t, "kappa", "gas", 1.4), gas_constant=_qty(gas_t, "gas_constant", "gas", 287.05)
+    )
     amb = section(data, "ambient")
     check_keys(amb, ("pressure", "temperature"), "ambient")
     p_a = _qty(amb, "pressure", "ambient", 1e5, bound=">0")
@@ -182,9 +243,22 @@ def _build(data, static_load=None) -> LFD:
     p0, t0 = _initial(data, chambers, p_a, t_a, static_load)
     solver = _solver(section(data, "solver"))
     controls = _controls(data, valves)
-    return _make(LFD, "", chambers=chambers, valves=valves, elements=elements, gas=gas,
-                 ambient_pressure=p_a, ambient_temperature=t_a, initial_pressure=p0,
-                 initial_temperature=t0, heat_transfer=law, name=name, solver=solver, controls=controls)
+    return _make(
+        LFD,
+        "",
+        chambers=chambers,
+        valves=valves,
+        elements=elements,
+        gas=gas,
+        ambient_pressure=p_a,
+        ambient_temperature=t_a,
+        initial_pressure=p0,
+        initial_temperature=t0,
+        heat_transfer=law,
+        name=name,
+        solver=solver,
+        controls=controls,
+    )
 
 
 def _controls(data, valves) -> list:
@@ -200,15 +274,22 @@ def _controls(data, valves) -> list:
         check_keys(table, ("kind", *fields), path)
         valve = _control_valve(table, path, valves)
         if valve in taken:
-            raise ConfigError(f"valve {valve} is driven by {taken[valve]} already; expected one controller per "
-                              "valve", key=f"{path}.valve", value=table["valve"])
+            raise ConfigError(
+                f"valve {valve} is driven by {taken[valve]} already; expected one controller per valve",
+                key=f"{path}.valve",
+                value=table["valve"],
+            )
         taken[valve] = path
-        kwargs = _kwargs(cls, table, path, optional_keys(cls) - {"on_area", "off_area", "time_constant"},
-                         skip=("valve",))
+        kwargs = _kwargs(
+            cls, table, path, optional_keys(cls) - {"on_area", "off_area", "time_constant"}, skip=("valve",)
+        )
         for key in ("on_area", "off_area", "time_constant"):
             if not 0.0 < kwargs[key] < math.inf:
-                raise ConfigError(f"expected a positive finite {describe(cls.units[key]).split(' ', 1)[1]}",
-                                  key=f"{path}.{key}", value=table[key])
+                raise ConfigError(
+                    f"expected a positive finite {describe(cls.units[key]).split(' ', 1)[1]}",
+                    key=f"{path}.{key}",
+                    value=table[key],
+                )
         out.append(_make(cls, path, valve=valve, **kwargs))
     return out
 
@@ -220,13 +301,22 @@ def _control_valve(table, path, valves) -> int:
         raise ConfigError("missing required key; expected the index of the orifice valve it drives", key=key)
     k = table["valve"]
     if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < len(valves):
-        raise ConfigError(f"expected the index of a valve, an integer from 0 to {len(valves) - 1}" if valves
-                          else "the LFD has no [[valve]] to control", key=key, value=k)
+        raise ConfigError(
+            f"expected the index of a valve, an integer from 0 to {len(valves) - 1}"
+            if valves
+            else "the LFD has no [[valve]] to control",
+            key=key,
+            value=k,
+        )
     v = valves[k]
     if v.code != ORIFICE or v.area_schedule() is not None:
         sched = " with a schedule" if v.code == ORIFICE else ""
-        raise ConfigError(f"valve {k} is a {v.kind!r} valve{sched}; expected an orifice valve with a fixed area "
-                          "(its area is what the controller drives)", key=key, value=k)
+        raise ConfigError(
+            f"valve {k} is a {v.kind!r} valve{sched}; expected an orifice valve with a fixed area "
+            "(its area is what the controller drives)",
+            key=key,
+            value=k,
+        )
     return k
 
 
@@ -235,8 +325,11 @@ def _initial(data, chambers, p_a, t_a, static_load=None):
     check_keys(init, ("pressure", "temperature", "load"), "initial")
     t0 = _qty(init, "temperature", "initial", t_a, bound=">0")
     if "pressure" in init and "load" in init:
-        raise ConfigError("give either pressure or load (load levelling), not both", key="initial",
-                          value={"pressure": init["pressure"], "load": init["load"]})
+        raise ConfigError(
+            "give either pressure or load (load levelling), not both",
+            key="initial",
+            value={"pressure": init["pressure"], "load": init["load"]},
+        )
     if "load" in init:
         load = _qty(init, "load", "initial")
         area = sum(c.bearing_area(0.0) for c in chambers)
@@ -244,17 +337,26 @@ def _initial(data, chambers, p_a, t_a, static_load=None):
             return LFD.pressure_for_load(load, area, p_a), t0
         except ValueError as exc:
             raise ConfigError(str(exc), key="initial.load", value=init["load"]) from exc
-    if "pressure" not in init and static_load is not None:   # levelled on the body a vehicle puts on it
+    if "pressure" not in init and static_load is not None:  # levelled on the body a vehicle puts on it
         area = sum(c.bearing_area(0.0) for c in chambers)
         try:
             return LFD.pressure_for_load(static_load, area, p_a), t0
         except ValueError as exc:
             raise ConfigError(str(exc), key="initial.pressure") from exc
     if "pressure" not in init:
-        levelled = (" (a configuration with a [vehicle] table is levelled on its body by airspring.load_config "
-                    "and the vehicle loaders)") if "vehicle" in data else ""
-        raise ConfigError('missing required key; expected an absolute pressure like "9 bar" (or initial.load, '
-                          f'a force like "6.4 kN", for load levelling){levelled}', key="initial.pressure")
+        levelled = (
+            (
+                " (a configuration with a [vehicle] table is levelled on its body by airspring.load_config "
+                "and the vehicle loaders)"
+            )
+            if "vehicle" in data
+            else ""
+        )
+        raise ConfigError(
+            'missing required key; expected an absolute pressure like "9 bar" (or initial.load, '
+            f'a force like "6.4 kN", for load levelling){levelled}',
+            key="initial.pressure",
+        )
     return _qty(init, "pressure", "initial", bound=">0"), t0
 
 
@@ -263,8 +365,11 @@ def _heat_law(table, path, extra=()):
     ``constant`` by default), its keys the kind's fields in the kind's units; ``extra`` keys are read elsewhere."""
     kind = table.get("kind", "constant")
     if not isinstance(kind, str) or kind not in HEAT_KINDS:
-        raise ConfigError(f"unknown heat-transfer kind{did_you_mean(kind, HEAT_KINDS)} ({one_of(HEAT_KINDS)})",
-                          key=join_key(path, "kind"), value=kind)
+        raise ConfigError(
+            f"unknown heat-transfer kind{did_you_mean(kind, HEAT_KINDS)} ({one_of(HEAT_KINDS)})",
+            key=join_key(path, "kind"),
+            value=kind,
+        )
     cls = HEAT_KINDS[kind]
     fields = dataclasses.fields(cls)
     check_keys(table, ("kind", *(f.name for f in fields), *extra), path)
@@ -273,7 +378,7 @@ def _heat_law(table, path, extra=()):
     kwargs.update({w: require_string(table, w, path) for w in words if w in table})
     try:
         return cls(**kwargs)
-    except ValueError as exc:      # the kind's message begins with the key it refuses
+    except ValueError as exc:  # the kind's message begins with the key it refuses
         key = str(exc).split(" = ", 1)[0]
         raise ConfigError(str(exc), key=join_key(path, key) if key in kwargs else path) from exc
 
@@ -283,19 +388,30 @@ def _wall(t, path, heat) -> Wall | None:
     ``[heat_transfer] outer_coefficient``); None otherwise."""
     for key in ("outer_coefficient", "outer_area"):
         if key in t and "wall_heat_capacity" not in t:
-            raise ConfigError("a wall without wall_heat_capacity is held at the ambient temperature; expected "
-                              "wall_heat_capacity with it", key=f"{path}.{key}", value=t[key])
+            raise ConfigError(
+                "a wall without wall_heat_capacity is held at the ambient temperature; expected "
+                "wall_heat_capacity with it",
+                key=f"{path}.{key}",
+                value=t[key],
+            )
     if "wall_heat_capacity" not in t:
         return None
     where = t if "outer_coefficient" in t else heat
     if "outer_coefficient" not in where:
-        raise ConfigError("a wall that stores heat needs outer_coefficient (here or in [heat_transfer]): the "
-                          "heat it takes leaves to the ambient through it", key=f"{path}.wall_heat_capacity",
-                          value=t["wall_heat_capacity"])
+        raise ConfigError(
+            "a wall that stores heat needs outer_coefficient (here or in [heat_transfer]): the "
+            "heat it takes leaves to the ambient through it",
+            key=f"{path}.wall_heat_capacity",
+            value=t["wall_heat_capacity"],
+        )
     origin = path if where is t else "heat_transfer"
-    return _make(Wall, path, heat_capacity=_qty(t, "wall_heat_capacity", path, bound=">0"),
-                 outer_coefficient=_qty(where, "outer_coefficient", origin, bound=">0"),
-                 outer_area=_qty(t, "outer_area", path, None, bound=">0") if "outer_area" in t else None)
+    return _make(
+        Wall,
+        path,
+        heat_capacity=_qty(t, "wall_heat_capacity", path, bound=">0"),
+        outer_coefficient=_qty(where, "outer_coefficient", origin, bound=">0"),
+        outer_area=_qty(t, "outer_area", path, None, bound=">0") if "outer_area" in t else None,
+    )
 
 
 def _chambers(data, heat=None) -> list[Chamber]:
@@ -307,24 +423,37 @@ def _chambers(data, heat=None) -> list[Chamber]:
         name = require_string(t, "name", path)
         for j, other in enumerate(out):
             if other.name == name:
-                raise ConfigError(f"expected a unique chamber name; chamber[{j}] has it already",
-                                  key=f"{path}.name", value=name)
+                raise ConfigError(
+                    f"expected a unique chamber name; chamber[{j}] has it already", key=f"{path}.name", value=name
+                )
         disp = _area(t, "displacement_area", path)
         own = t.get("heat_transfer")
         if own is not None and not isinstance(own, dict):
-            raise ConfigError("expected a table { kind = ..., ... } of a heat-transfer law",
-                              key=f"{path}.heat_transfer", value=own)
-        out.append(_make(Chamber, path, name=name, volume=_qty(t, "volume", path, bound=">0"),
-                         displacement_area=disp, bearing_area=_area(t, "bearing_area", path, default=disp),
-                         wall_area=_qty(t, "wall_area", path, 0.0, bound=">=0"),
-                         heat_transfer=None if own is None else _heat_law(own, f"{path}.heat_transfer"),
-                         wall=_wall(t, path, heat)))
+            raise ConfigError(
+                "expected a table { kind = ..., ... } of a heat-transfer law", key=f"{path}.heat_transfer", value=own
+            )
+        out.append(
+            _make(
+                Chamber,
+                path,
+                name=name,
+                volume=_qty(t, "volume", path, bound=">0"),
+                displacement_area=disp,
+                bearing_area=_area(t, "bearing_area", path, default=disp),
+                wall_area=_qty(t, "wall_area", path, 0.0, bound=">=0"),
+                heat_transfer=None if own is None else _heat_law(own, f"{path}.heat_transfer"),
+                wall=_wall(t, path, heat),
+            )
+        )
     if not out:
         raise ConfigError("missing required section; expected at least one [[chamber]]", key="chamber")
     if "outer_coefficient" in heat and not any(c.wall is not None for c in out):
-        raise ConfigError("no chamber has a wall that stores heat (wall_heat_capacity); expected "
-                          "wall_heat_capacity on a [[chamber]] with it", key="heat_transfer.outer_coefficient",
-                          value=heat["outer_coefficient"])
+        raise ConfigError(
+            "no chamber has a wall that stores heat (wall_heat_capacity); expected "
+            "wall_heat_capacity on a [[chamber]] with it",
+            key="heat_transfer.outer_coefficient",
+            value=heat["outer_coefficient"],
+        )
     return out
 
 
@@ -332,8 +461,9 @@ def _area(table, key, path, default=_REQUIRED) -> AreaTable:
     full = f"{path}.{key}"
     if key not in table:
         if default is _REQUIRED:
-            raise ConfigError(f"missing required key; expected {describe('m^2')} or a table "
-                              f"{{ z = [...], value = [...] }}", key=full)
+            raise ConfigError(
+                f"missing required key; expected {describe('m^2')} or a table {{ z = [...], value = [...] }}", key=full
+            )
         return default
     value = table[key]
     if not isinstance(value, dict):
@@ -382,8 +512,7 @@ def _valve(table, path, names, gas):
 
 def _schedule(value, path, units):
     if not isinstance(value, dict):
-        raise ConfigError('expected a table { time = ["0 s", ...], area = ["2 mm^2", ...] }', key=path,
-                          value=value)
+        raise ConfigError('expected a table { time = ["0 s", ...], area = ["2 mm^2", ...] }', key=path, value=value)
     check_keys(value, ("time", "area"), path)
     t, a = (np.array(x) for x in parse_quantity_lists(value, ("time", "area"), units, path))
     if np.any(np.diff(t) <= 0):
@@ -401,8 +530,11 @@ def _between(table, path, names) -> tuple:
         raise ConfigError("expected a list of two chamber names", key=key, value=value)
     for b in value:
         if b not in names:
-            raise ConfigError(f"unknown chamber {b!r}{did_you_mean(b, names)} (chambers: "
-                              f"{', '.join(map(repr, names))})", key=key, value=value)
+            raise ConfigError(
+                f"unknown chamber {b!r}{did_you_mean(b, names)} (chambers: {', '.join(map(repr, names))})",
+                key=key,
+                value=value,
+            )
     if value[0] == value[1]:
         raise ConfigError("expected two different chambers", key=key, value=value)
     return tuple(value)
@@ -410,15 +542,21 @@ def _between(table, path, names) -> tuple:
 
 def _elements(data) -> list:
     if "element" in data and "bellows" in data:
-        raise ConfigError("give the bellows either as [[element]] tables or as a [bellows] table, not both",
-                          key="bellows")
-    specs = [(pick_kind(t, f"element[{i}]", ELEMENT_KINDS, "element"), t, f"element[{i}]", ("kind",))
-             for i, t in enumerate(array_of_tables(data, "element"))]
+        raise ConfigError(
+            "give the bellows either as [[element]] tables or as a [bellows] table, not both", key="bellows"
+        )
+    specs = [
+        (pick_kind(t, f"element[{i}]", ELEMENT_KINDS, "element"), t, f"element[{i}]", ("kind",))
+        for i, t in enumerate(array_of_tables(data, "element"))
+    ]
     for kind, spec in section(data, "bellows").items():
         path = f"bellows.{kind}"
         if kind not in ELEMENT_KINDS:
-            raise ConfigError(f"unknown element kind{did_you_mean(kind, ELEMENT_KINDS)} "
-                              f"({one_of(ELEMENT_KINDS)})", key=path, value=spec)
+            raise ConfigError(
+                f"unknown element kind{did_you_mean(kind, ELEMENT_KINDS)} ({one_of(ELEMENT_KINDS)})",
+                key=path,
+                value=spec,
+            )
         many = isinstance(spec, list)  # [[bellows.jenkins]]: several of a kind
         for j, t in enumerate(spec if many else [spec]):
             if not isinstance(t, dict):
@@ -449,13 +587,15 @@ def _solver(table) -> SolverOptions:
         integer = isinstance(f.default, int)
         ok = not isinstance(v, bool) and isinstance(v, int if integer else (int, float))
         if not ok or not (v >= 0 if integer else 0 < v < math.inf):
-            raise ConfigError(f"expected a {'non-negative integer' if integer else 'positive finite number'}",
-                              key=full, value=v)
+            raise ConfigError(
+                f"expected a {'non-negative integer' if integer else 'positive finite number'}", key=full, value=v
+            )
         kwargs[f.name] = int(v) if integer else float(v)
     return _make(SolverOptions, "solver", **kwargs)
 
 
 # -- small helpers ---------------------------------------------------------------------------
+
 
 def _qty(table, key, path, default=_REQUIRED, bound=None) -> float:
     """SI value of ``table[key]`` in the unit of ``key``; ``bound`` ``">0"`` or ``">=0"`` checks its sign."""
@@ -477,11 +617,12 @@ def _make(factory, path, **kwargs):
     try:
         return factory(**kwargs)
     except ValueError as exc:
-        named = bool(path) and str(exc).startswith(f"{path}.")   # the message names its key already
+        named = bool(path) and str(exc).startswith(f"{path}.")  # the message names its key already
         raise ConfigError(str(exc), key=None if named else path or None) from exc
 
 
 # -- writing ---------------------------------------------------------------------------------
+
 
 def _area_out(table: AreaTable):
     if len(table.z) == 1 and table.z[0] == 0.0:
@@ -499,23 +640,36 @@ def model_to_dict(model: LFD) -> dict:
         if entry.get("schedule") is not None:
             entry["schedule"] = {"time": entry["schedule"][0], "area": entry["schedule"][1]}
         valves.append(entry)
-    out = {"name": model.name,
-           "gas": {"kappa": model.gas.kappa, "gas_constant": model.gas.gas_constant},
-           "ambient": {"pressure": model.ambient_pressure, "temperature": model.ambient_temperature},
-           "initial": {"pressure": model.initial_pressure, "temperature": model.initial_temperature},
-           "heat_transfer": _law_out(model.heat_transfer) if model.heat_transfer is not None
-           else {"coefficient": model.heat_transfer_coefficient},
-           "solver": dataclasses.asdict(model.solver),
-           "chamber": [_chamber_out(c) for c in model.chambers],
-           "valve": valves,
-           "element": [{"kind": e.kind, **{f.name: getattr(e, f.name) for f in dataclasses.fields(e)}}
-                       for e in model.elements]}
+    out = {
+        "name": model.name,
+        "gas": {"kappa": model.gas.kappa, "gas_constant": model.gas.gas_constant},
+        "ambient": {"pressure": model.ambient_pressure, "temperature": model.ambient_temperature},
+        "initial": {"pressure": model.initial_pressure, "temperature": model.initial_temperature},
+        "heat_transfer": _law_out(model.heat_transfer)
+        if model.heat_transfer is not None
+        else {"coefficient": model.heat_transfer_coefficient},
+        "solver": dataclasses.asdict(model.solver),
+        "chamber": [_chamber_out(c) for c in model.chambers],
+        "valve": valves,
+        "element": [
+            {"kind": e.kind, **{f.name: getattr(e, f.name) for f in dataclasses.fields(e)}} for e in model.elements
+        ],
+    }
     out = {k: v for k, v in out.items() if v != []}
     out = with_units(out, quantity_units())
     if model.controls:
-        out["control"] = [{"kind": c.kind, "valve": c.valve,
-                           **{f.name: f"{getattr(c, f.name)!r} {c.units[f.name]}".strip()
-                              for f in dataclasses.fields(c) if f.name != "valve"}} for c in model.controls]
+        out["control"] = [
+            {
+                "kind": c.kind,
+                "valve": c.valve,
+                **{
+                    f.name: f"{getattr(c, f.name)!r} {c.units[f.name]}".strip()
+                    for f in dataclasses.fields(c)
+                    if f.name != "valve"
+                },
+            }
+            for c in model.controls
+        ]
     return out
 
 
@@ -524,8 +678,13 @@ def _law_out(law) -> dict:
 
 
 def _chamber_out(c) -> dict:
-    out = {"name": c.name, "volume": c.volume, "displacement_area": _area_out(c.displacement_area),
-           "bearing_area": _area_out(c.bearing_area), "wall_area": c.wall_area}
+    out = {
+        "name": c.name,
+        "volume": c.volume,
+        "displacement_area": _area_out(c.displacement_area),
+        "bearing_area": _area_out(c.bearing_area),
+        "wall_area": c.wall_area,
+    }
     if c.heat_transfer is not None:
         out["heat_transfer"] = _law_out(c.heat_transfer)
     if c.wall is not None:
@@ -565,8 +724,11 @@ def merge_fragment(data: dict, fragment: dict) -> dict:
             out.pop("element", None)
             out[key] = copy.deepcopy(value)
         elif key in _ARRAYS and isinstance(value, dict) and not out.get(key):
-            raise ConfigError(f"the fragment's [{key}] table applies to every [[{key}]], but the "
-                              f"configuration has none", key=key, value=value)
+            raise ConfigError(
+                f"the fragment's [{key}] table applies to every [[{key}]], but the configuration has none",
+                key=key,
+                value=value,
+            )
         else:
             out[key] = _merge(out.get(key), value)
     return out

@@ -7,6 +7,7 @@ expected::
 
     lfd.toml: chamber[1].volume = "1.5 bar": expected a volume (like "1.5 L"), got a pressure
 """
+
 from __future__ import annotations
 
 import difflib
@@ -15,8 +16,19 @@ import math
 import numbers
 from typing import Any, Iterable
 
-__all__ = ["ConfigError", "format_value", "toml_inline", "did_you_mean", "one_of", "join_key",
-           "check_keys", "section", "array_of_tables", "require_string", "pick_kind"]
+__all__ = [
+    "ConfigError",
+    "format_value",
+    "toml_inline",
+    "did_you_mean",
+    "one_of",
+    "join_key",
+    "check_keys",
+    "section",
+    "array_of_tables",
+    "require_string",
+    "pick_kind",
+]
 
 _MISSING = object()
 
@@ -41,8 +53,7 @@ class ConfigError(ValueError):
         As passed; ``value`` is :data:`None` when none was given.
     """
 
-    def __init__(self, reason: str, *, key: str | None = None, value: Any = _MISSING,
-                 source: str | None = None):
+    def __init__(self, reason: str, *, key: str | None = None, value: Any = _MISSING, source: str | None = None):
         self.reason = reason
         self.key = key
         self.has_value = value is not _MISSING
@@ -122,6 +133,7 @@ def one_of(options: Iterable[str]) -> str:
 
 # -- checks on parsed TOML tables ------------------------------------------------------------
 
+
 def join_key(path: str, key: str) -> str:
     """``"chamber[0]" + "volume" -> "chamber[0].volume"``; a top-level key stays as it is."""
     return f"{path}.{key}" if path else key
@@ -133,8 +145,11 @@ def check_keys(table: dict, allowed: Iterable[str], path: str) -> None:
     for key in table:
         if key not in allowed:
             what = "key" if path else "section"
-            raise ConfigError(f"unknown {what}{did_you_mean(key, allowed)} ({one_of(allowed)})",
-                              key=join_key(path, key), value=table[key])
+            raise ConfigError(
+                f"unknown {what}{did_you_mean(key, allowed)} ({one_of(allowed)})",
+                key=join_key(path, key),
+                value=table[key],
+            )
 
 
 def section(data: dict, key: str) -> dict:
@@ -149,8 +164,12 @@ def array_of_tables(data: dict, key: str) -> list:
     """``data[key]`` as an array of tables (``[]`` when absent)."""
     value = data.get(key, [])
     if isinstance(value, dict):
-        raise ConfigError(f"expected an array of tables [[{key}]], got a single table [{key}] "
-                          f"(a [{key}] table is a fragment for merge_fragment)", key=key, value=value)
+        raise ConfigError(
+            f"expected an array of tables [[{key}]], got a single table [{key}] "
+            f"(a [{key}] table is a fragment for merge_fragment)",
+            key=key,
+            value=value,
+        )
     if not isinstance(value, (list, tuple)) or not all(isinstance(t, dict) for t in value):
         raise ConfigError(f"expected an array of tables [[{key}]]", key=key, value=value)
     return list(value)
@@ -171,6 +190,7 @@ def pick_kind(table: dict, path: str, registry: dict, what: str) -> str:
         raise ConfigError(f"missing required key; {one_of(registry)}", key=f"{path}.kind")
     kind = table["kind"]
     if not isinstance(kind, str) or kind not in registry:
-        raise ConfigError(f"unknown {what} kind{did_you_mean(kind, registry)} ({one_of(registry)})",
-                          key=f"{path}.kind", value=kind)
+        raise ConfigError(
+            f"unknown {what} kind{did_you_mean(kind, registry)} ({one_of(registry)})", key=f"{path}.kind", value=kind
+        )
     return kind

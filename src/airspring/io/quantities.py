@@ -13,6 +13,7 @@ handled by splitting the number from the unit). A number written with its SI uni
 The TOML text helpers sit here too: :func:`load_toml` (file to dict, with file and line in
 its errors) and :func:`format_toml` (dict to text), used by :mod:`airspring.io.config`.
 """
+
 from __future__ import annotations
 
 import functools
@@ -27,9 +28,21 @@ from typing import Any
 
 from .errors import ConfigError, toml_inline
 
-__all__ = ["DIMENSION_NAMES", "unit_registry", "dimensionality", "is_dimensionless", "name_of", "describe",
-           "parse_quantity", "format_quantity", "to_unit", "parse_quantity_lists", "with_units", "load_toml",
-           "format_toml"]
+__all__ = [
+    "DIMENSION_NAMES",
+    "unit_registry",
+    "dimensionality",
+    "is_dimensionless",
+    "name_of",
+    "describe",
+    "parse_quantity",
+    "format_quantity",
+    "to_unit",
+    "parse_quantity_lists",
+    "with_units",
+    "load_toml",
+    "format_toml",
+]
 
 _REGISTRY = None
 
@@ -71,6 +84,7 @@ def unit_registry():
     global _REGISTRY
     if _REGISTRY is None:
         import pint
+
         try:
             _REGISTRY = pint.UnitRegistry(non_int_type=Decimal, cache_folder=":auto:")
         except OSError:
@@ -161,8 +175,9 @@ def _finite(value: float, want: str, key: str, text) -> float:
     if math.isnan(value):
         raise ConfigError(f"expected {want}, got not-a-number", key=key, value=text)
     if math.isinf(value):
-        raise ConfigError(f"expected {want} with a finite value, got {'-' if value < 0 else ''}infinity",
-                          key=key, value=text)
+        raise ConfigError(
+            f"expected {want} with a finite value, got {'-' if value < 0 else ''}infinity", key=key, value=text
+        )
     return value
 
 
@@ -293,8 +308,11 @@ def parse_quantity_lists(table: dict, keys, units: dict, path: str, allow_scalar
     lengths = [len(x) for x in out]
     if len(set(lengths)) > 1:
         given = ", ".join(f"{k} has {n}" for k, n in zip(keys, lengths))
-        raise ConfigError(f"list lengths differ ({given} entries); expected lists of equal length",
-                          key=path, value={k: table[k] for k in keys})
+        raise ConfigError(
+            f"list lengths differ ({given} entries); expected lists of equal length",
+            key=path,
+            value={k: table[k] for k in keys},
+        )
     return out
 
 
@@ -318,11 +336,12 @@ def with_units(value, units: dict, key: str | None = None):
 
 # -- TOML text ----------------------------------------------------------------------------
 
+
 def load_toml(path) -> dict:
     """Read a TOML file to a dict, with :class:`ConfigError` for a missing file or bad syntax."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8-sig")   # a UTF-8 byte order mark is accepted, as by the CSV readers
+        text = p.read_text(encoding="utf-8-sig")  # a UTF-8 byte order mark is accepted, as by the CSV readers
     except FileNotFoundError:
         raise ConfigError("configuration file not found", source=str(p)) from None
     except (OSError, UnicodeDecodeError) as exc:

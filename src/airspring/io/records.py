@@ -13,6 +13,7 @@ Everything is returned in SI units (s, m, N, Hz, N/m, rad). Conventions as in
 force positive when it pushes back. Problems raise :class:`RecordError`, whose message names
 the file and what is wrong with it (a binary or non-UTF-8 file included).
 """
+
 from __future__ import annotations
 
 import csv
@@ -23,8 +24,16 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["RecordError", "Record", "DmaRecord", "read_record", "read_dma", "read_displacement",
-           "RECORD_COLUMNS", "DMA_COLUMNS"]
+__all__ = [
+    "RecordError",
+    "Record",
+    "DmaRecord",
+    "read_record",
+    "read_dma",
+    "read_displacement",
+    "RECORD_COLUMNS",
+    "DMA_COLUMNS",
+]
 
 #: Required columns of a force-displacement record.
 RECORD_COLUMNS = ("time_s", "displacement_mm", "force_n")
@@ -108,12 +117,16 @@ def _read_table(path, required, min_rows=3):
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise RecordError(f"{path}: not a text (CSV) file: byte 0x{raw[exc.start]:02x} at offset {exc.start} is not "
-                          f"UTF-8 text (a binary file?); expected comma-separated columns "
-                          f"{', '.join(required)}") from None
+        raise RecordError(
+            f"{path}: not a text (CSV) file: byte 0x{raw[exc.start]:02x} at offset {exc.start} is not "
+            f"UTF-8 text (a binary file?); expected comma-separated columns "
+            f"{', '.join(required)}"
+        ) from None
     if "\x00" in text:
-        raise RecordError(f"{path}: not a text (CSV) file: it contains NUL bytes (a binary file?); expected "
-                          f"comma-separated columns {', '.join(required)}")
+        raise RecordError(
+            f"{path}: not a text (CSV) file: it contains NUL bytes (a binary file?); expected "
+            f"comma-separated columns {', '.join(required)}"
+        )
     comments, names, rows = [], None, []
     for lineno, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
@@ -127,9 +140,11 @@ def _read_table(path, required, min_rows=3):
             names = fields
             missing = [c for c in required if c not in names]
             if missing:
-                raise RecordError(f"{path}: missing column(s) {', '.join(missing)}; "
-                                  f"found {', '.join(names) or 'none'} "
-                                  f"(expected {', '.join(required)})")
+                raise RecordError(
+                    f"{path}: missing column(s) {', '.join(missing)}; "
+                    f"found {', '.join(names) or 'none'} "
+                    f"(expected {', '.join(required)})"
+                )
             index = [names.index(c) for c in required]
             continue
         rows.append((lineno, fields))
@@ -140,16 +155,19 @@ def _read_table(path, required, min_rows=3):
     data = np.empty((len(rows), len(required)))
     for r, (lineno, fields) in enumerate(rows):
         if len(fields) != len(names):
-            raise RecordError(f"{path}: row {r + 1} (line {lineno}) has {len(fields)} fields; "
-                              f"the header has {len(names)}")
+            raise RecordError(
+                f"{path}: row {r + 1} (line {lineno}) has {len(fields)} fields; the header has {len(names)}"
+            )
         for c, i in enumerate(index):
             try:
                 value = float(fields[i])
             except ValueError:
                 value = None
             if value is None or not math.isfinite(value):
-                raise RecordError(f"{path}: row {r + 1} (line {lineno}): column {required[c]} = "
-                                  f"{fields[i]!r} is not a finite number (NaN, empty or non-numeric)")
+                raise RecordError(
+                    f"{path}: row {r + 1} (line {lineno}): column {required[c]} = "
+                    f"{fields[i]!r} is not a finite number (NaN, empty or non-numeric)"
+                )
             data[r, c] = value
     return {name: data[:, c] for c, name in enumerate(required)}, "\n".join(comments)
 
@@ -159,8 +177,9 @@ def _increasing_time(path, t):
     bad = np.flatnonzero(np.diff(t) <= 0)
     if bad.size:
         r = int(bad[0]) + 2
-        raise RecordError(f"{path}: time not strictly increasing at row {r} "
-                          f"(t = {t[r - 2]:.9g} s, then {t[r - 1]:.9g} s)")
+        raise RecordError(
+            f"{path}: time not strictly increasing at row {r} (t = {t[r - 2]:.9g} s, then {t[r - 1]:.9g} s)"
+        )
     return t
 
 
@@ -186,8 +205,7 @@ def read_record(path: str | os.PathLike[str]) -> Record:
     path = Path(path)
     cols, header = _read_table(path, RECORD_COLUMNS)
     t = _increasing_time(path, cols["time_s"])
-    return Record(time=t, displacement=cols["displacement_mm"] * 1e-3, force=cols["force_n"],
-                  path=path, header=header)
+    return Record(time=t, displacement=cols["displacement_mm"] * 1e-3, force=cols["force_n"], path=path, header=header)
 
 
 def read_displacement(path):
@@ -232,14 +250,17 @@ def read_dma(path: str | os.PathLike[str]) -> DmaRecord:
     path = Path(path)
     cols, header = _read_table(path, DMA_COLUMNS)
     f, k, d = cols["frequency_hz"], cols["storage_stiffness_n_per_mm"], cols["loss_angle_deg"]
-    for name, ok, what in (("frequency_hz", f > 0, "positive"),
-                           ("storage_stiffness_n_per_mm", k > 0, "positive"),
-                           ("loss_angle_deg", (d >= 0) & (d < 90), "in [0, 90)")):
+    for name, ok, what in (
+        ("frequency_hz", f > 0, "positive"),
+        ("storage_stiffness_n_per_mm", k > 0, "positive"),
+        ("loss_angle_deg", (d >= 0) & (d < 90), "in [0, 90)"),
+    ):
         if not np.all(ok):
             r = int(np.flatnonzero(~ok)[0]) + 1
             raise RecordError(f"{path}: row {r}: {name} = {cols[name][r - 1]:g}; expected {what}")
     order = np.argsort(f, kind="stable")
     if np.any(np.diff(f[order]) == 0):
         raise RecordError(f"{path}: repeated frequencies")
-    return DmaRecord(frequency=f[order], storage_stiffness=k[order] * 1e3,
-                     loss_angle=np.deg2rad(d[order]), path=path, header=header)
+    return DmaRecord(
+        frequency=f[order], storage_stiffness=k[order] * 1e3, loss_angle=np.deg2rad(d[order]), path=path, header=header
+    )

@@ -9,18 +9,41 @@ tracks of a road).
 
 This module sits below the kernels and the mechanics so that both can import it.
 """
+
 from __future__ import annotations
 
 import math
 
 from .._jit import compiled
-from ._slots import (EX_AMPLITUDE, EX_FREQUENCY, EX_OFFSET, EX_PHASE, SYS_EXCITATION_COEFFICIENTS,
-                     SYS_EXCITATION_KIND, SYS_EXCITATION_KNOTS, SYS_EXCITATION_TIMES, SYS_MECH_FLOATS,
-                     SYS_MECH_INTS, SYS_MECH_QUADRATURES, SYS_MECH_STATES, SYS_STRUT_HEADERS, ST_OUTPUTS, ST_SIZE)
+from ._slots import (
+    EX_AMPLITUDE,
+    EX_FREQUENCY,
+    EX_OFFSET,
+    EX_PHASE,
+    SYS_EXCITATION_COEFFICIENTS,
+    SYS_EXCITATION_KIND,
+    SYS_EXCITATION_KNOTS,
+    SYS_EXCITATION_TIMES,
+    SYS_MECH_FLOATS,
+    SYS_MECH_INTS,
+    SYS_MECH_QUADRATURES,
+    SYS_MECH_STATES,
+    SYS_STRUT_HEADERS,
+    ST_OUTPUTS,
+    ST_SIZE,
+)
 
-__all__ = ["HARMONIC", "SAMPLED", "excitation", "excitation_acceleration", "track_excitation",
-           "track_excitation_acceleration", "strut_header", "mechanics_offsets",
-           "strut_output"]
+__all__ = [
+    "HARMONIC",
+    "SAMPLED",
+    "excitation",
+    "excitation_acceleration",
+    "track_excitation",
+    "track_excitation_acceleration",
+    "strut_header",
+    "mechanics_offsets",
+    "strut_output",
+]
 
 HARMONIC, SAMPLED = 0, 1
 
@@ -77,8 +100,7 @@ def track_excitation(j, t, f, ip):
     lo = _segment(t, f, ip)
     s = t - f[ot + lo]
     c = oc + 4 * lo
-    return (f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])),
-            f[c + 1] + s * (2.0 * f[c + 2] + 3.0 * s * f[c + 3]))
+    return (f[c] + s * (f[c + 1] + s * (f[c + 2] + s * f[c + 3])), f[c + 1] + s * (2.0 * f[c + 2] + 3.0 * s * f[c + 3]))
 
 
 @compiled(inline="always")

@@ -41,6 +41,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 3-6.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -53,42 +54,178 @@ from ..physics.elements import jenkins_force, jenkins_stiffness
 from ..physics.gas import critical_pressure_ratio, pressure_from_energy, temperature_from_energy
 from ..physics.geometry import table_integral, table_slope, table_value
 from ..physics.heat import CONSTANT, wall_heat_flow
-from ..physics.valves import LINEAR, ORIFICE, PRESSURE_LIMITING, psi_given_critical, valve_mass_flow_fast, \
-    valve_mass_flow_partials
+from ..physics.valves import (
+    LINEAR,
+    ORIFICE,
+    PRESSURE_LIMITING,
+    psi_given_critical,
+    valve_mass_flow_fast,
+    valve_mass_flow_partials,
+)
 from . import blocks
 from . import mechanics as _mechanics
-from ._slots import (EX_SIZE, SF_AMBIENT_PRESSURE, SF_AMBIENT_TEMPERATURE, SF_CRITICAL_RATIO, SF_DAMPING,
-                     SF_GAS_CONSTANT, SF_KAPPA, SF_STIFFNESS, SO_FORCE, SO_FORCE_ELEMENTS,
-                     SO_FORCE_GAS, SO_PRESSURE, SO_Z, SO_ZDOT, SQ_Q_IN, SQ_W_ELEMENTS, SQ_W_GAS, SQ_W_PV,
-                     ST_BEARING_AREA, ST_BEARING_KNOTS, ST_BEARING_Z, ST_CHAMBERS, ST_DAMPER_FORCE,
-                     ST_DAMPER_KNOTS, ST_DAMPER_VELOCITY, ST_DISPLACEMENT_AREA, ST_DISPLACEMENT_INTEGRAL,
-                     ST_DISPLACEMENT_KNOTS, ST_DISPLACEMENT_Z, ST_ENERGY, ST_FLOATS, ST_FRICTION_SWITCHES,
-                     ST_HISTORY, ST_JENKINS, ST_JENKINS_SLIP, ST_JENKINS_STIFFNESS, ST_MASS, ST_MAXWELL,
-                     ST_MAXWELL_FORCE, ST_MAXWELL_STIFFNESS_RATE, ST_MAXWELL_TAU, ST_OUTPUTS, ST_QUADRATURES,
-                     ST_SCHEDULE_AREA, ST_SCHEDULE_KNOTS, ST_SCHEDULE_STRIDE, ST_SCHEDULE_TIME, ST_SWITCHES,
-                     ST_TABLE_STRIDE, ST_VALVE_FROM, ST_VALVE_LAW, ST_VALVE_PARAMETERS, ST_VALVE_TO, ST_VALVES,
-                     ST_VOLUME, ST_WALL_AREA, ST_SIZE, SYS_EXCITATION_COEFFICIENTS, SYS_EXCITATION_KIND,
-                     SYS_EXCITATION_KNOTS, SYS_EXCITATION_TIMES, SYS_EXCITATION_TRACKS, SYS_JENKINS,
-                     SYS_MECH_FLOATS, SYS_MECH_INTS, SYS_MECH_OUTPUTS, SYS_MECH_QUADRATURES, SYS_MECH_STATES,
-                     SYS_MODE, SYS_N_DYNAMIC, SYS_STRUT_HEADERS, SYS_STRUTS, SYS_SIZE, SYS_SWITCHES,
-                     SYS_VALVE_SWITCHES, VP_AREA, VP_CONDUCTANCE, VP_DISCHARGE_COEFFICIENT, VP_LAMINAR_PRESSURE_RATIO,
-                     VP_LEAK_AREA, VP_MAX_AREA, VP_OPENING_PRESSURE, VP_AREA_RESILIENCE, VP_PSI_LAMINAR, VP_SIZE,
-                     VS_FULL_OPEN, VS_LAMINAR, VS_OPENING, VS_REVERSAL, VS_SIZE, HT_COEFFICIENT, HT_CONDUCTIVITY,
-                     HT_LENGTH_FACTOR, HT_OUTER_CONDUCTANCE, HT_SIZE, HT_STEADY_NUSSELT, HT_WALL_CAPACITY,
-                     ST_HEAT_LAW, ST_HEAT_MODES, ST_HEAT_PARAMETERS, ST_HEAT_POLES, ST_HEAT_RESIDUES, ST_HEAT_STATE,
-                     ST_HEAT_STATES, ST_HEAT_STRIDE, ST_STATES_END, ST_WALL_STATE, ST_WALL_STATES, ST_CONTROLS,
-                     ST_VALVE_CONTROL, ST_CONTROL_PARAMETERS, ST_CONTROL_SWITCHES, ST_CONTROL_STATES, CT_SIZE,
-                     CT_ON_AREA, CT_OFF_AREA, CT_TIME_CONSTANT, CT_W_BB, CT_W_BW, CT_W_WW)
+from ._slots import (
+    EX_SIZE,
+    SF_AMBIENT_PRESSURE,
+    SF_AMBIENT_TEMPERATURE,
+    SF_CRITICAL_RATIO,
+    SF_DAMPING,
+    SF_GAS_CONSTANT,
+    SF_KAPPA,
+    SF_STIFFNESS,
+    SO_FORCE,
+    SO_FORCE_ELEMENTS,
+    SO_FORCE_GAS,
+    SO_PRESSURE,
+    SO_Z,
+    SO_ZDOT,
+    SQ_Q_IN,
+    SQ_W_ELEMENTS,
+    SQ_W_GAS,
+    SQ_W_PV,
+    ST_BEARING_AREA,
+    ST_BEARING_KNOTS,
+    ST_BEARING_Z,
+    ST_CHAMBERS,
+    ST_DAMPER_FORCE,
+    ST_DAMPER_KNOTS,
+    ST_DAMPER_VELOCITY,
+    ST_DISPLACEMENT_AREA,
+    ST_DISPLACEMENT_INTEGRAL,
+    ST_DISPLACEMENT_KNOTS,
+    ST_DISPLACEMENT_Z,
+    ST_ENERGY,
+    ST_FLOATS,
+    ST_FRICTION_SWITCHES,
+    ST_HISTORY,
+    ST_JENKINS,
+    ST_JENKINS_SLIP,
+    ST_JENKINS_STIFFNESS,
+    ST_MASS,
+    ST_MAXWELL,
+    ST_MAXWELL_FORCE,
+    ST_MAXWELL_STIFFNESS_RATE,
+    ST_MAXWELL_TAU,
+    ST_OUTPUTS,
+    ST_QUADRATURES,
+    ST_SCHEDULE_AREA,
+    ST_SCHEDULE_KNOTS,
+    ST_SCHEDULE_STRIDE,
+    ST_SCHEDULE_TIME,
+    ST_SWITCHES,
+    ST_TABLE_STRIDE,
+    ST_VALVE_FROM,
+    ST_VALVE_LAW,
+    ST_VALVE_PARAMETERS,
+    ST_VALVE_TO,
+    ST_VALVES,
+    ST_VOLUME,
+    ST_WALL_AREA,
+    ST_SIZE,
+    SYS_EXCITATION_COEFFICIENTS,
+    SYS_EXCITATION_KIND,
+    SYS_EXCITATION_KNOTS,
+    SYS_EXCITATION_TIMES,
+    SYS_EXCITATION_TRACKS,
+    SYS_JENKINS,
+    SYS_MECH_FLOATS,
+    SYS_MECH_INTS,
+    SYS_MECH_OUTPUTS,
+    SYS_MECH_QUADRATURES,
+    SYS_MECH_STATES,
+    SYS_MODE,
+    SYS_N_DYNAMIC,
+    SYS_STRUT_HEADERS,
+    SYS_STRUTS,
+    SYS_SIZE,
+    SYS_SWITCHES,
+    SYS_VALVE_SWITCHES,
+    VP_AREA,
+    VP_CONDUCTANCE,
+    VP_DISCHARGE_COEFFICIENT,
+    VP_LAMINAR_PRESSURE_RATIO,
+    VP_LEAK_AREA,
+    VP_MAX_AREA,
+    VP_OPENING_PRESSURE,
+    VP_AREA_RESILIENCE,
+    VP_PSI_LAMINAR,
+    VP_SIZE,
+    VS_FULL_OPEN,
+    VS_LAMINAR,
+    VS_OPENING,
+    VS_REVERSAL,
+    VS_SIZE,
+    HT_COEFFICIENT,
+    HT_CONDUCTIVITY,
+    HT_LENGTH_FACTOR,
+    HT_OUTER_CONDUCTANCE,
+    HT_SIZE,
+    HT_STEADY_NUSSELT,
+    HT_WALL_CAPACITY,
+    ST_HEAT_LAW,
+    ST_HEAT_MODES,
+    ST_HEAT_PARAMETERS,
+    ST_HEAT_POLES,
+    ST_HEAT_RESIDUES,
+    ST_HEAT_STATE,
+    ST_HEAT_STATES,
+    ST_HEAT_STRIDE,
+    ST_STATES_END,
+    ST_WALL_STATE,
+    ST_WALL_STATES,
+    ST_CONTROLS,
+    ST_VALVE_CONTROL,
+    ST_CONTROL_PARAMETERS,
+    ST_CONTROL_SWITCHES,
+    ST_CONTROL_STATES,
+    CT_SIZE,
+    CT_ON_AREA,
+    CT_OFF_AREA,
+    CT_TIME_CONSTANT,
+    CT_W_BB,
+    CT_W_BW,
+    CT_W_WW,
+)
 from .header import HARMONIC, SAMPLED, excitation, excitation_acceleration, strut_header  # noqa: F401
 from .mechanics import _dispatch as mech
 
-__all__ = ["KernelParams", "System", "StrutLayout", "layout", "pack", "pack_system", "system_rhs", "system_jacobian",
-           "system_output", "system_accept", "jacobian_signs", "fd_jacobian_columns", "system_derivatives",
-           "system_switches", "switch_count", "mechanics_switches", "switch_floors", "N_SWITCHES", "n_outputs",
-           "output_count",
-           "output_fields", "update_jenkins", "PRESCRIBED", "MASS_ON_BASE", "QUARTER_CAR", "MULTIBODY",
-           "N_QUADRATURES", "OUTPUT_FIXED", "HARMONIC", "SAMPLED", "chamber_heat_rhs", "strut_heat_exchange",
-           "wall_temperature", "control_rhs", "control_signal"]
+__all__ = [
+    "KernelParams",
+    "System",
+    "StrutLayout",
+    "layout",
+    "pack",
+    "pack_system",
+    "system_rhs",
+    "system_jacobian",
+    "system_output",
+    "system_accept",
+    "jacobian_signs",
+    "fd_jacobian_columns",
+    "system_derivatives",
+    "system_switches",
+    "switch_count",
+    "mechanics_switches",
+    "switch_floors",
+    "N_SWITCHES",
+    "n_outputs",
+    "output_count",
+    "output_fields",
+    "update_jenkins",
+    "PRESCRIBED",
+    "MASS_ON_BASE",
+    "QUARTER_CAR",
+    "MULTIBODY",
+    "N_QUADRATURES",
+    "OUTPUT_FIXED",
+    "HARMONIC",
+    "SAMPLED",
+    "chamber_heat_rhs",
+    "strut_heat_exchange",
+    "wall_temperature",
+    "control_rhs",
+    "control_signal",
+]
 
 #: number of quadrature states of a strut (the mechanics may add its own)
 N_QUADRATURES = blocks.STRUT_QUADRATURES.size
@@ -143,8 +280,10 @@ class KernelParams(NamedTuple):
 
     def _one_strut(self, what):
         if int(self.i[SYS_STRUTS]) != 1 or hasattr(self.mechanics.module, "build"):
-            raise TypeError(f"KernelParams.{what}: a system of {int(self.i[SYS_STRUTS])} strut(s) on the "
-                            f"{self.mechanics.name!r} mechanics is described by its System (pack_system)")
+            raise TypeError(
+                f"KernelParams.{what}: a system of {int(self.i[SYS_STRUTS])} strut(s) on the "
+                f"{self.mechanics.name!r} mechanics is described by its System (pack_system)"
+            )
 
     @property
     def n_heat(self) -> int:
@@ -196,17 +335,17 @@ def strut_heat_exchange(f, ip, sh) -> float:
 class StrutLayout:
     """Where one strut lives in the packed system: its sizes and its spans of y, hist and the output row."""
 
-    n: int                 # chambers
-    nq: int                # Maxwell branches
-    nj: int                # Jenkins elements
+    n: int  # chambers
+    nq: int  # Maxwell branches
+    nj: int  # Jenkins elements
     valves: int
-    states: slice          # its masses, energies, Maxwell forces, heat-law states and wall temperatures in y
-    quadratures: int       # its first quadrature in y (STRUT_QUADRATURES)
-    history: slice         # its Jenkins histories in hist (forces, then z_0)
-    outputs: int           # its first output column (STRUT_OUTPUT, then p and T per chamber)
-    nh: int = 0            # heat-law states (airspring.physics.heat)
-    nw: int = 0            # wall temperatures that are states
-    nc: int = 0            # controlled valve areas (airspring.physics.control)
+    states: slice  # its masses, energies, Maxwell forces, heat-law states and wall temperatures in y
+    quadratures: int  # its first quadrature in y (STRUT_QUADRATURES)
+    history: slice  # its Jenkins histories in hist (forces, then z_0)
+    outputs: int  # its first output column (STRUT_OUTPUT, then p and T per chamber)
+    nh: int = 0  # heat-law states (airspring.physics.heat)
+    nw: int = 0  # wall temperatures that are states
+    nc: int = 0  # controlled valve areas (airspring.physics.control)
 
     @property
     def mass(self) -> slice:
@@ -245,19 +384,26 @@ class System:
 
     P: KernelParams
     models: tuple
-    mechanics: object      # a MechanicsBlock
-    struts: tuple          # StrutLayout per strut
+    mechanics: object  # a MechanicsBlock
+    struts: tuple  # StrutLayout per strut
     n_dynamic: int
     size: int
 
     @property
     def layout(self) -> dict:
         m0 = self.struts[-1].states.stop
-        out = {"mechanics": slice(m0, m0 + len(self.mechanics.states)), "n_dynamic": self.n_dynamic,
-               "size": self.size}
+        out = {"mechanics": slice(m0, m0 + len(self.mechanics.states)), "n_dynamic": self.n_dynamic, "size": self.size}
         for s, st in enumerate(self.struts):
-            out.update({f"strut{s}.mass": st.mass, f"strut{s}.energy": st.energy, f"strut{s}.maxwell": st.maxwell,
-                        f"strut{s}.heat": st.heat, f"strut{s}.wall": st.wall, f"strut{s}.control": st.control})
+            out.update(
+                {
+                    f"strut{s}.mass": st.mass,
+                    f"strut{s}.energy": st.energy,
+                    f"strut{s}.maxwell": st.maxwell,
+                    f"strut{s}.heat": st.heat,
+                    f"strut{s}.wall": st.wall,
+                    f"strut{s}.control": st.control,
+                }
+            )
             for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
                 out[f"strut{s}.{name}"] = st.quadratures + k
         for k, (name, _) in enumerate(self.mechanics.states):
@@ -320,7 +466,7 @@ class System:
             energy += u.sum()
         lay = self.layout
         s[lay["mechanics"]] = self.mechanics.scales(length_scale)
-        s[self.n_dynamic:] = energy
+        s[self.n_dynamic :] = energy
         return s
 
 
@@ -336,10 +482,16 @@ def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc
     sp = _mechanics.spec(mode)
     m0 = 2 * n + nq + nh + nw + nc
     q0 = m0 + sp.n_states
-    out = {"mass": slice(0, n), "energy": slice(n, 2 * n), "maxwell": slice(2 * n, 2 * n + nq),
-           "heat": slice(2 * n + nq, 2 * n + nq + nh), "wall": slice(2 * n + nq + nh, 2 * n + nq + nh + nw),
-           "control": slice(2 * n + nq + nh + nw, m0),
-           "mechanics": slice(m0, q0), "n_dynamic": q0}
+    out = {
+        "mass": slice(0, n),
+        "energy": slice(n, 2 * n),
+        "maxwell": slice(2 * n, 2 * n + nq),
+        "heat": slice(2 * n + nq, 2 * n + nq + nh),
+        "wall": slice(2 * n + nq + nh, 2 * n + nq + nh + nw),
+        "control": slice(2 * n + nq + nh + nw, m0),
+        "mechanics": slice(m0, q0),
+        "n_dynamic": q0,
+    }
     for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
         out[name] = q0 + k
     for k, (name, _) in enumerate(sp.states):
@@ -385,7 +537,7 @@ def _pad_rows(rows, width) -> np.ndarray:
     """Tables of different lengths as one (len(rows), width) block, each row zero-padded."""
     out = np.zeros((len(rows), width))
     for r, row in enumerate(rows):
-        out[r, :len(row)] = row
+        out[r, : len(row)] = row
     return out
 
 
@@ -399,41 +551,75 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
     S = max([1] + [len(s[0]) for s in sched if s is not None])
     dv, dfo = _damper_table(getattr(prim, "damper_tables", ()))
     pic = critical_pressure_ratio(g.kappa)
-    strut_floats = {"kappa": g.kappa, "gas_constant": g.gas_constant, "ambient_pressure": model.ambient_pressure,
-                    "ambient_temperature": model.ambient_temperature, "stiffness": prim.stiffness,
-                    "damping": getattr(prim, "damping", 0.0), "critical_ratio": pic}
+    strut_floats = {
+        "kappa": g.kappa,
+        "gas_constant": g.gas_constant,
+        "ambient_pressure": model.ambient_pressure,
+        "ambient_temperature": model.ambient_temperature,
+        "stiffness": prim.stiffness,
+        "damping": getattr(prim, "damping", 0.0),
+        "critical_ratio": pic,
+    }
     valves = np.zeros((m, VP_SIZE))
     for k, v in enumerate(model.valves):
         par = np.asarray(v.parameters(), float)
-        valves[k, :len(par)] = par
+        valves[k, : len(par)] = par
         valves[k, VP_PSI_LAMINAR] = psi_given_critical(par[VP_LAMINAR_PRESSURE_RATIO], g.kappa, pic)
     d = [c.displacement_area for c in ch]
     b = [c.bearing_area for c in ch]
-    hdr[[ST_CHAMBERS, ST_VALVES, ST_MAXWELL, ST_JENKINS, ST_TABLE_STRIDE, ST_SCHEDULE_STRIDE, ST_DAMPER_KNOTS]] = \
-        [n, m, len(prim.maxwell), len(prim.jenkins), K, S, len(dv)]
-    floats = {ST_FLOATS: [strut_floats[name] for name in blocks.STRUT_FLOATS.names],
-              ST_VOLUME: [c.volume for c in ch], ST_WALL_AREA: [c.wall_area for c in ch],
-              ST_DISPLACEMENT_Z: _pad_rows([t.z for t in d], K), ST_DISPLACEMENT_AREA: _pad_rows([t.value for t in d], K),
-              ST_DISPLACEMENT_INTEGRAL: _pad_rows([t.cumulative for t in d], K),
-              ST_BEARING_Z: _pad_rows([t.z for t in b], K), ST_BEARING_AREA: _pad_rows([t.value for t in b], K),
-              ST_VALVE_PARAMETERS: valves,
-              ST_SCHEDULE_TIME: _pad_rows([s[0] if s is not None else [] for s in sched], S),
-              ST_SCHEDULE_AREA: _pad_rows([s[1] if s is not None else [] for s in sched], S),
-              ST_JENKINS_STIFFNESS: [j[0] for j in prim.jenkins], ST_JENKINS_SLIP: [j[1] for j in prim.jenkins],
-              ST_MAXWELL_STIFFNESS_RATE: [q[0] for q in prim.maxwell], ST_MAXWELL_TAU: [q[1] for q in prim.maxwell],
-              ST_DAMPER_VELOCITY: dv, ST_DAMPER_FORCE: dfo}
+    hdr[[ST_CHAMBERS, ST_VALVES, ST_MAXWELL, ST_JENKINS, ST_TABLE_STRIDE, ST_SCHEDULE_STRIDE, ST_DAMPER_KNOTS]] = [
+        n,
+        m,
+        len(prim.maxwell),
+        len(prim.jenkins),
+        K,
+        S,
+        len(dv),
+    ]
+    floats = {
+        ST_FLOATS: [strut_floats[name] for name in blocks.STRUT_FLOATS.names],
+        ST_VOLUME: [c.volume for c in ch],
+        ST_WALL_AREA: [c.wall_area for c in ch],
+        ST_DISPLACEMENT_Z: _pad_rows([t.z for t in d], K),
+        ST_DISPLACEMENT_AREA: _pad_rows([t.value for t in d], K),
+        ST_DISPLACEMENT_INTEGRAL: _pad_rows([t.cumulative for t in d], K),
+        ST_BEARING_Z: _pad_rows([t.z for t in b], K),
+        ST_BEARING_AREA: _pad_rows([t.value for t in b], K),
+        ST_VALVE_PARAMETERS: valves,
+        ST_SCHEDULE_TIME: _pad_rows([s[0] if s is not None else [] for s in sched], S),
+        ST_SCHEDULE_AREA: _pad_rows([s[1] if s is not None else [] for s in sched], S),
+        ST_JENKINS_STIFFNESS: [j[0] for j in prim.jenkins],
+        ST_JENKINS_SLIP: [j[1] for j in prim.jenkins],
+        ST_MAXWELL_STIFFNESS_RATE: [q[0] for q in prim.maxwell],
+        ST_MAXWELL_TAU: [q[1] for q in prim.maxwell],
+        ST_DAMPER_VELOCITY: dv,
+        ST_DAMPER_FORCE: dfo,
+    }
     heat = _heat_blocks(model)
     controls = _control_blocks(model)
-    floats.update({ST_HEAT_PARAMETERS: heat["parameters"], ST_HEAT_POLES: heat["poles"],
-                   ST_HEAT_RESIDUES: heat["residues"], ST_CONTROL_PARAMETERS: controls})
+    floats.update(
+        {
+            ST_HEAT_PARAMETERS: heat["parameters"],
+            ST_HEAT_POLES: heat["poles"],
+            ST_HEAT_RESIDUES: heat["residues"],
+            ST_CONTROL_PARAMETERS: controls,
+        }
+    )
     for slot, values in floats.items():
         hdr[slot] = fa.add(values)
-    ints = {ST_DISPLACEMENT_KNOTS: [len(t.z) for t in d], ST_BEARING_KNOTS: [len(t.z) for t in b],
-            ST_VALVE_LAW: [v.code for v in model.valves], ST_VALVE_FROM: [v.between[0] for v in model.valves],
-            ST_VALVE_TO: [v.between[1] for v in model.valves],
-            ST_SCHEDULE_KNOTS: [len(s[0]) if s is not None else 0 for s in sched],
-            ST_HEAT_LAW: heat["law"], ST_HEAT_MODES: heat["modes"], ST_HEAT_STATE: heat["state"],
-            ST_WALL_STATE: heat["wall"], ST_VALVE_CONTROL: _valve_controls(model)}
+    ints = {
+        ST_DISPLACEMENT_KNOTS: [len(t.z) for t in d],
+        ST_BEARING_KNOTS: [len(t.z) for t in b],
+        ST_VALVE_LAW: [v.code for v in model.valves],
+        ST_VALVE_FROM: [v.between[0] for v in model.valves],
+        ST_VALVE_TO: [v.between[1] for v in model.valves],
+        ST_SCHEDULE_KNOTS: [len(s[0]) if s is not None else 0 for s in sched],
+        ST_HEAT_LAW: heat["law"],
+        ST_HEAT_MODES: heat["modes"],
+        ST_HEAT_STATE: heat["state"],
+        ST_WALL_STATE: heat["wall"],
+        ST_VALVE_CONTROL: _valve_controls(model),
+    }
     for slot, values in ints.items():
         hdr[slot] = ia.add(values)
     hdr[ST_HEAT_STRIDE] = heat["stride"]
@@ -470,16 +656,27 @@ def _heat_blocks(model) -> dict:
     for r, (c, law) in enumerate(zip(model.chambers, laws)):
         block = law.kernel_parameters()
         if c.wall is not None:
-            block = {**block, "wall_capacity": c.wall.heat_capacity,
-                     "outer_conductance": c.wall.outer_conductance(c.wall_area)}
+            block = {
+                **block,
+                "wall_capacity": c.wall.heat_capacity,
+                "outer_conductance": c.wall.outer_conductance(c.wall_area),
+            }
         for key, value in block.items():
             params[r, blocks.HEAT.index(key)] = value
         walls.append(w if c.wall is not None else -1)
         w += c.wall is not None
-    return {"parameters": params, "law": [law.code for law in laws], "modes": counts,
-            "state": np.concatenate(([0], np.cumsum(counts)[:-1])).astype(int), "wall": walls, "stride": stride,
-            "poles": _pad_rows([p for p, _ in modes], stride), "residues": _pad_rows([k for _, k in modes], stride),
-            "n_heat": int(sum(counts)), "n_walls": w}
+    return {
+        "parameters": params,
+        "law": [law.code for law in laws],
+        "modes": counts,
+        "state": np.concatenate(([0], np.cumsum(counts)[:-1])).astype(int),
+        "wall": walls,
+        "stride": stride,
+        "poles": _pad_rows([p for p, _ in modes], stride),
+        "residues": _pad_rows([k for _, k in modes], stride),
+        "n_heat": int(sum(counts)),
+        "n_walls": w,
+    }
 
 
 def pack_system(models, excitation, mechanics) -> System:
@@ -493,12 +690,15 @@ def pack_system(models, excitation, mechanics) -> System:
     """
     models = tuple(models)
     if any(getattr(mo, "controls", ()) for mo in models) and not hasattr(mechanics.spec.module, "velocities"):
-        raise ValueError(f"control: the {mechanics.spec.name!r} mechanics measures no body and wheel velocities; "
-                         "expected a vehicle (a quarter car) for a valve controller: drop the [control] table "
-                         "to run this LFD on the rig")
+        raise ValueError(
+            f"control: the {mechanics.spec.name!r} mechanics measures no body and wheel velocities; "
+            "expected a vehicle (a quarter car) for a valve controller: drop the [control] table "
+            "to run this LFD on the rig"
+        )
     if len(models) != mechanics.struts:
-        raise ValueError(f"mechanics {mechanics.spec.name!r} carries {mechanics.struts} strut(s); "
-                         f"{len(models)} LFD model(s) given")
+        raise ValueError(
+            f"mechanics {mechanics.spec.name!r} carries {mechanics.struts} strut(s); {len(models)} LFD model(s) given"
+        )
     if excitation is None:
         xkind, xpar, xt, xz = HARMONIC, np.zeros(EX_SIZE), np.zeros(1), np.zeros(1)
     else:
@@ -517,11 +717,13 @@ def pack_system(models, excitation, mechanics) -> System:
     headers = np.zeros((ns, ST_SIZE), np.int64)
     thermal = [_pack_strut(model, fa, ia, hdr) for hdr, model in zip(headers, models)]
     struts, pos, q0, hpos, opos, sw = [], 0, 0, 0, 0, 0
-    sizes = [(len(mo.chambers), len(mo.primitives.maxwell), len(mo.primitives.jenkins), len(mo.valves))
-             for mo in models]
+    sizes = [
+        (len(mo.chambers), len(mo.primitives.maxwell), len(mo.primitives.jenkins), len(mo.valves)) for mo in models
+    ]
     ncs = [len(mo.controls) for mo in models]
-    n_dyn = sum(2 * n + nq + nh + nw + nc for (n, nq, _, _), (nh, nw), nc in zip(sizes, thermal, ncs)) \
-        + len(mechanics.states)
+    n_dyn = sum(2 * n + nq + nh + nw + nc for (n, nq, _, _), (nh, nw), nc in zip(sizes, thermal, ncs)) + len(
+        mechanics.states
+    )
     q0 = n_dyn
     for hdr, (n, nq, nj, nv), (nh, nw), nc in zip(headers, sizes, thermal, ncs):
         end = pos + 2 * n + nq + nh + nw + nc
@@ -530,8 +732,13 @@ def pack_system(models, excitation, mechanics) -> System:
         hdr[ST_CONTROL_STATES] = end - nc
         hdr[ST_QUADRATURES], hdr[ST_HISTORY], hdr[ST_OUTPUTS], hdr[ST_SWITCHES] = q0, hpos, opos, sw
         struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw, nc))
-        pos, q0, hpos, opos, sw = end, q0 + N_QUADRATURES, hpos + nj + 1, opos + SO_PRESSURE + 3 * n + 2 * nc, \
-            sw + N_SWITCHES * nv
+        pos, q0, hpos, opos, sw = (
+            end,
+            q0 + N_QUADRATURES,
+            hpos + nj + 1,
+            opos + SO_PRESSURE + 3 * n + 2 * nc,
+            sw + N_SWITCHES * nv,
+        )
     sys_hdr[SYS_VALVE_SWITCHES] = sw
     for hdr, (_, _, nj, _) in zip(headers, sizes):
         hdr[ST_FRICTION_SWITCHES] = sw if nj > 0 else -1
@@ -563,13 +770,19 @@ def pack(model, excitation, mode: int = PRESCRIBED, **mechanics) -> KernelParams
 
 # -- one strut: geometry, gas, valves, bellows elements ---------------------------------------------------------
 
+
 @compiled(inline="always")
 def chamber_volume(f, ip, sh, r, z):
     r""":math:`V_r(z) = V_{r0} - \int_0^z A_r\,d\zeta` [m^3] of chamber ``r`` of the strut at ``sh``."""
     K = ip[sh + ST_TABLE_STRIDE]
     return f[ip[sh + ST_VOLUME] + r] - table_integral(
-        f, ip[sh + ST_DISPLACEMENT_Z] + r * K, ip[sh + ST_DISPLACEMENT_AREA] + r * K,
-        ip[sh + ST_DISPLACEMENT_INTEGRAL] + r * K, ip[ip[sh + ST_DISPLACEMENT_KNOTS] + r], z)
+        f,
+        ip[sh + ST_DISPLACEMENT_Z] + r * K,
+        ip[sh + ST_DISPLACEMENT_AREA] + r * K,
+        ip[sh + ST_DISPLACEMENT_INTEGRAL] + r * K,
+        ip[ip[sh + ST_DISPLACEMENT_KNOTS] + r],
+        z,
+    )
 
 
 @compiled(inline="always")
@@ -610,8 +823,9 @@ def bearing_slope(f, ip, sh, r, z, s):
 @compiled(inline="always")
 def chamber_pressure(y, f, ip, sh, r, z):
     """Pressure [Pa] of chamber ``r`` (ideal gas, :math:`p = (\\kappa-1)U/V`)."""
-    return pressure_from_energy(y[ip[sh + ST_ENERGY] + r], chamber_volume(f, ip, sh, r, z),
-                                f[ip[sh + ST_FLOATS] + SF_KAPPA])
+    return pressure_from_energy(
+        y[ip[sh + ST_ENERGY] + r], chamber_volume(f, ip, sh, r, z), f[ip[sh + ST_FLOATS] + SF_KAPPA]
+    )
 
 
 @compiled(inline="always")
@@ -637,10 +851,25 @@ def valve_area(t, y, f, ip, sh, k, code, o):
 @compiled(inline="always")
 def valve_flow(code, area, f, o, pa_, ta_, pb_, tb_, kappa, R, pic):
     """Mass flow [kg/s] through the valve whose parameter block is at ``f[o:]`` (:func:`~airspring.physics.valves.valve_mass_flow_fast`)."""
-    return valve_mass_flow_fast(code, area, f[o + VP_DISCHARGE_COEFFICIENT], f[o + VP_LAMINAR_PRESSURE_RATIO],
-                                f[o + VP_CONDUCTANCE], f[o + VP_OPENING_PRESSURE], f[o + VP_AREA_RESILIENCE],
-                                f[o + VP_MAX_AREA], f[o + VP_LEAK_AREA], pa_, ta_, pb_, tb_, kappa, R, pic,
-                                f[o + VP_PSI_LAMINAR])
+    return valve_mass_flow_fast(
+        code,
+        area,
+        f[o + VP_DISCHARGE_COEFFICIENT],
+        f[o + VP_LAMINAR_PRESSURE_RATIO],
+        f[o + VP_CONDUCTANCE],
+        f[o + VP_OPENING_PRESSURE],
+        f[o + VP_AREA_RESILIENCE],
+        f[o + VP_MAX_AREA],
+        f[o + VP_LEAK_AREA],
+        pa_,
+        ta_,
+        pb_,
+        tb_,
+        kappa,
+        R,
+        pic,
+        f[o + VP_PSI_LAMINAR],
+    )
 
 
 @compiled(inline="always")
@@ -812,9 +1041,24 @@ def _valve_partials(t, y, z, f, ip, sh, jac, gz, k):
     code = ip[ip[sh + ST_VALVE_LAW] + k]
     o = ip[sh + ST_VALVE_PARAMETERS] + k * VP_SIZE
     md, d_pa, d_ta, d_pb, d_tb = valve_mass_flow_partials(
-        code, valve_area(t, y, f, ip, sh, k, code, o), f[o + VP_DISCHARGE_COEFFICIENT], f[o + VP_LAMINAR_PRESSURE_RATIO],
-        f[o + VP_CONDUCTANCE], f[o + VP_OPENING_PRESSURE], f[o + VP_AREA_RESILIENCE], f[o + VP_MAX_AREA],
-        f[o + VP_LEAK_AREA], pa_, ta_, pb_, tb_, kappa, R, f[fo + SF_CRITICAL_RATIO], f[o + VP_PSI_LAMINAR])
+        code,
+        valve_area(t, y, f, ip, sh, k, code, o),
+        f[o + VP_DISCHARGE_COEFFICIENT],
+        f[o + VP_LAMINAR_PRESSURE_RATIO],
+        f[o + VP_CONDUCTANCE],
+        f[o + VP_OPENING_PRESSURE],
+        f[o + VP_AREA_RESILIENCE],
+        f[o + VP_MAX_AREA],
+        f[o + VP_LEAK_AREA],
+        pa_,
+        ta_,
+        pb_,
+        tb_,
+        kappa,
+        R,
+        f[fo + SF_CRITICAL_RATIO],
+        f[o + VP_PSI_LAMINAR],
+    )
     TUa, Tma = 1.0 / (ma * cv), -ta_ / ma
     TUb, Tmb = 1.0 / (mb * cv), -tb_ / mb
     # d mdot / d [m_a, U_a, m_b, U_b]
@@ -1109,6 +1353,7 @@ def control_rhs(s, t, y, f, ip, sh, dydt):
 
 # -- the system: every strut on the mechanics ---------------------------------------------------------------------
 
+
 @compiled(inline="always")
 def compression(s, t, y, f, ip):
     """Compression ``z`` [m] of strut ``s`` and its rate [m/s] from the mechanics (:mod:`airspring.numerics.mechanics`)."""
@@ -1200,7 +1445,7 @@ def _strut_jacobian(s, t, y, P, hist, jac, gz, gzd):
             jac[r, c] = 0.0
         jac[c, c] = -1.0 / f[ot + k]
         jac[iq + SQ_W_ELEMENTS, c] = zdot
-    if ip[SYS_MECH_STATES] == ip[SYS_N_DYNAMIC]:      # no mechanical states
+    if ip[SYS_MECH_STATES] == ip[SYS_N_DYNAMIC]:  # no mechanical states
         return fz, ezd
     kappa = f[ip[sh + ST_FLOATS] + SF_KAPPA]
     for r in range(ip[sh + ST_CHAMBERS]):
@@ -1325,6 +1570,7 @@ def system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, signs
 
 # -- switching functions ------------------------------------------------------------------------------------------
 
+
 @compiled(inline="always")
 def mechanics_switches(ip):
     """Index of the first friction switching function in :func:`system_switches` (after every strut's valves'
@@ -1385,8 +1631,9 @@ def _valve_switches(y, z, f, ip, sh, g):
         if code == PRESSURE_LIMITING:
             g[j + VS_OPENING] = ((hi - lo) - f[o + VP_OPENING_PRESSURE]) * pn
             if f[o + VP_AREA_RESILIENCE] > 0.0:
-                g[j + VS_FULL_OPEN] = ((hi - lo) - f[o + VP_OPENING_PRESSURE]
-                                       - f[o + VP_MAX_AREA] / f[o + VP_AREA_RESILIENCE]) * pn
+                g[j + VS_FULL_OPEN] = (
+                    (hi - lo) - f[o + VP_OPENING_PRESSURE] - f[o + VP_MAX_AREA] / f[o + VP_AREA_RESILIENCE]
+                ) * pn
 
 
 @compiled(kernel=True)
@@ -1423,7 +1670,12 @@ def system_switches(t, y, P, hist, g):
         if j < 0:
             continue
         g[j] = zdot if moving else 1.0
-        nj, ok, of, oh = ip[sh + ST_JENKINS], ip[sh + ST_JENKINS_STIFFNESS], ip[sh + ST_JENKINS_SLIP], ip[sh + ST_HISTORY]
+        nj, ok, of, oh = (
+            ip[sh + ST_JENKINS],
+            ip[sh + ST_JENKINS_STIFFNESS],
+            ip[sh + ST_JENKINS_SLIP],
+            ip[sh + ST_HISTORY],
+        )
         z0 = hist[oh + nj]
         for k in range(nj):
             g[j + 1 + k] = 1.0 - abs(hist[oh + k] + f[ok + k] * (z - z0)) / f[of + k]
@@ -1439,6 +1691,7 @@ def system_accept(t, y, P, hist):
 
 
 # -- outputs ------------------------------------------------------------------------------------------------------
+
 
 def output_count(P: KernelParams) -> int:
     """Columns of a :func:`system_output` row of the packed system ``P``: every strut's, then the mechanics'
@@ -1462,12 +1715,12 @@ def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED, nc: int = 0) 
     (one column per controlled valve)."""
     k = len(OUTPUT_FIXED)
     fields = {name: out[:, j] for j, name in enumerate(OUTPUT_FIXED)}
-    fields["pressure"] = out[:, k:k + n]
-    fields["temperature"] = out[:, k + n:k + 2 * n]
-    fields["wall_temperature"] = out[:, k + 2 * n:k + 3 * n]
+    fields["pressure"] = out[:, k : k + n]
+    fields["temperature"] = out[:, k + n : k + 2 * n]
+    fields["wall_temperature"] = out[:, k + 2 * n : k + 3 * n]
     if nc:
-        fields["valve_area"] = out[:, k + 3 * n:k + 3 * n + nc]
-        fields["valve_command"] = out[:, k + 3 * n + nc:k + 3 * n + 2 * nc]
+        fields["valve_area"] = out[:, k + 3 * n : k + 3 * n + nc]
+        fields["valve_command"] = out[:, k + 3 * n + nc : k + 3 * n + 2 * nc]
     for j, name in enumerate(_mechanics.spec(mode).outputs):
         fields[name] = out[:, k + 3 * n + 2 * nc + j]
     return fields

@@ -4,6 +4,7 @@ The integrator's matrix :math:`E = I/(h\\gamma) - J` is block lower triangular: 
 states (the last ones) enter no right-hand side, so their Jacobian columns are zero. Only the
 leading ``m x m`` block is factored; the quadrature rows are solved by substitution.
 """
+
 from .._jit import compiled
 
 __all__ = ["lu_factor", "lu_solve", "solve_stage", "propagate_variational"]
@@ -76,7 +77,7 @@ def solve_stage(a, piv, m, jac, fac, b):
 
 
 #: the diagonal coefficient of the two-stage L-stable Rosenbrock/SDIRK method (Alexander 1977)
-VARIATIONAL_GAMMA = 1.0 - 0.5 ** 0.5
+VARIATIONAL_GAMMA = 1.0 - 0.5**0.5
 
 
 @compiled(inline="always")
@@ -100,7 +101,7 @@ def _lu_solve_rows(a, piv, x, m):
             if c != 0.0:
                 for j in range(nc):
                     x[i, j] -= c * x[k, j]
-        inv = a[i, i]                 # the reciprocal (lu_factor)
+        inv = a[i, i]  # the reciprocal (lu_factor)
         for j in range(nc):
             x[i, j] *= inv
 
@@ -130,7 +131,7 @@ def propagate_variational(jac, h, mono, a, piv, work):
         a[i, i] += 1.0
     if not lu_factor(a, piv, m):
         return False
-    for i in range(m):                       # work = (I + b J) M
+    for i in range(m):  # work = (I + b J) M
         for k in range(m):
             c = b * jac[i, k]
             if c != 0.0:

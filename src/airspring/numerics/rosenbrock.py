@@ -42,13 +42,23 @@ interval with no Python call per step, and releases the GIL (threads can integra
 Steps land exactly on ``tstops`` (turning points of the excitation, table breakpoints), where the
 Jenkins histories are updated.
 """
+
 from __future__ import annotations
 
 import numpy as np
 from .._jit import compiled
 
 from ._slots import SYS_JENKINS
-from .kernels import mechanics_switches, switch_count, switch_floors, system_accept, system_derivatives, system_output, system_rhs, system_switches
+from .kernels import (
+    mechanics_switches,
+    switch_count,
+    switch_floors,
+    system_accept,
+    system_derivatives,
+    system_output,
+    system_rhs,
+    system_switches,
+)
 from .linalg import lu_factor, propagate_variational
 from .tableaus import METHODS, RODAS4, RODAS5P, Tableau
 from ._stages import stages_rodas4, stages_rodas5p
@@ -161,7 +171,7 @@ def _first_switch(P, hist, t, h, y, ynew, K, H, w, gs, ge, gfloor, gtmp, ytmp):
         if not _crossed(gs[k], ge[k], gfloor[k]):
             continue
         a, b, gb = _root(P, hist, t, h, y, ynew, K, H, w, K, False, k, gs[k], ge[k], 1e-10, gtmp, ytmp)
-        far = b if gb * ge[k] > 0.0 or gb == 0.0 else a     # just past the kink: the next step starts beyond it
+        far = b if gb * ge[k] > 0.0 or gb == 0.0 else a  # just past the kink: the next step starts beyond it
         if far < first:
             first = far
     return first
@@ -211,8 +221,26 @@ def _predicted_switch(P, hist, t, h, y, f0, fx, jac, n_jac, D, gs, gfloor, gend,
 
 
 @compiled(nogil=True)
-def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, out, max_steps, mono, tab,
-              analytic=True, switches=True):
+def integrate(
+    P,
+    hist,
+    y0,
+    t0,
+    t1,
+    rtol,
+    atol,
+    h0,
+    hmax,
+    n_jac,
+    tstops,
+    t_out,
+    out,
+    max_steps,
+    mono,
+    tab,
+    analytic=True,
+    switches=True,
+):
     r"""Integrate the system from ``t0`` to ``t1``.
 
     Parameters
@@ -285,7 +313,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
     if nsw:
         system_switches(t0, y, P, hist, gs)
         switch_floors(P, rtol, atol, gfloor)
-    k0 = mechanics_switches(P.i)                # the friction's switching functions follow the valves'
+    k0 = mechanics_switches(P.i)  # the friction's switching functions follow the valves'
     aim = SWITCH_AIM * min(1.0, (rtol / 1e-6) ** AIM_EXPONENT)
     t = t0
     h = min(h0, hmax, t1 - t0)
@@ -325,8 +353,9 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
             break
         # Jacobian (df/dy for the first n_jac states) and df/dt
         system_rhs(t, y, P, hist, f0)
-        nfev += 1 + system_derivatives(t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, sgn,
-                                       1.5e-8 * max(abs(t), h), analytic)
+        nfev += 1 + system_derivatives(
+            t, y, P, hist, f0, jac, fx, ytmp, ftmp, atol, rtol, sgn, 1.5e-8 * max(abs(t), h), analytic
+        )
         redo = False
         hprop = h
         # a kink predicted inside the step: the step is aimed to end just past it (not rejected across it first)
@@ -376,8 +405,9 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
                             crossed = True
                     if crossed and not redo:
                         # a kink inside the step (a valve law, a Jenkins element): the step is redone to end on it
-                        theta = _first_switch(P, hist, t, h, y, ynew, K, tab.dense, wst, gs, ge, gfloor, gtmp,
-                                               ytmp) + (2.0 * aim if predicted else SWITCH_MARGIN)
+                        theta = _first_switch(P, hist, t, h, y, ynew, K, tab.dense, wst, gs, ge, gfloor, gtmp, ytmp) + (
+                            2.0 * aim if predicted else SWITCH_MARGIN
+                        )
                         if theta < 1.0:
                             # the next step starts from the proposal of the full one (not above it after a rejection)
                             if predicted:
@@ -416,7 +446,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         y[:] = ynew
         system_accept(t, y, P, hist)
         if nsw and P.i[SYS_JENKINS]:
-            system_switches(t, y, P, hist, gs)       # the Jenkins switches start from the updated histories
+            system_switches(t, y, P, hist, gs)  # the Jenkins switches start from the updated histories
         else:
             for k in range(nsw):
                 gs[k] = ge[k]
@@ -428,7 +458,7 @@ def integrate(P, hist, y0, t0, t1, rtol, atol, h0, hmax, n_jac, tstops, t_out, o
         if reject_last:
             hnew = min(hnew, h)
         elif predicted and not redo:
-            hnew = max(hnew, hprop)       # a step shortened to a kink keeps the proposal it was shortened from
+            hnew = max(hnew, hprop)  # a step shortened to a kink keeps the proposal it was shortened from
         reject_last = False
         h = min(hnew, hmax)
     return status, y, h, nacc, nrej, nfev

@@ -27,6 +27,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 8.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -40,8 +41,15 @@ import numpy as np
 from ._slots import SYS_N_DYNAMIC
 from .solve import advance
 
-__all__ = ["FD_STEP", "set_jacobian_threads", "jacobian_threads", "ShootingResult", "PeriodMap",
-           "periodic_steady_state", "floquet_multipliers"]
+__all__ = [
+    "FD_STEP",
+    "set_jacobian_threads",
+    "jacobian_threads",
+    "ShootingResult",
+    "PeriodMap",
+    "periodic_steady_state",
+    "floquet_multipliers",
+]
 
 
 #: relative finite-difference step of the shooting Jacobian (large enough to stay above the
@@ -77,9 +85,9 @@ class ShootingResult:
 
     x: np.ndarray
     converged: bool
-    residual: float          # largest |Phi(x) - x| relative to the state scale
+    residual: float  # largest |Phi(x) - x| relative to the state scale
     iterations: int
-    energy_drift: float      # J per cycle gained by the gas (adiabatic case), else 0
+    energy_drift: float  # J per cycle gained by the gas (adiabatic case), else 0
     jacobian: np.ndarray
     y_end: np.ndarray
     out: np.ndarray
@@ -101,7 +109,7 @@ def floquet_multipliers(jacobian, n_masses, energy_conserved=False) -> np.ndarra
     if energy_conserved:
         rows.append(np.r_[np.zeros(n_masses), np.ones(n_masses), np.zeros(len(m) - 2 * n_masses)])
     e = np.array(rows)
-    q = np.linalg.svd(e)[2][len(rows):].T          # orthonormal basis of e^T dx = 0
+    q = np.linalg.svd(e)[2][len(rows) :].T  # orthonormal basis of e^T dx = 0
     return np.linalg.eigvals(q.T @ m @ q)
 
 
@@ -136,15 +144,29 @@ class PeriodMap:
 
     def _period(self, x, record, keep_step, mono):
         y = self.y_rest.copy()
-        y[:self.nd] = x
-        y[self.nd:] = 0.0
+        y[: self.nd] = x
+        y[self.nd :] = 0.0
         opts = self.opts
         hist = self.hist.copy()
         if self.origin is not None and self.P.nj:
-            hist[self.P.nj] = self.origin(x)   # Jenkins forces held, relative to this start's compression
-        y1, out, h_last = advance(self.P, hist, y, 0.0, self.period, opts.rtol, self.atol, self.h,
-                                  self.period / 4.0, self.stops, t_out=self.t_out if record else None,
-                                  max_steps=opts.max_steps, method=opts.method, stats=self.stats, mono=mono)
+            hist[self.P.nj] = self.origin(x)  # Jenkins forces held, relative to this start's compression
+        y1, out, h_last = advance(
+            self.P,
+            hist,
+            y,
+            0.0,
+            self.period,
+            opts.rtol,
+            self.atol,
+            self.h,
+            self.period / 4.0,
+            self.stops,
+            t_out=self.t_out if record else None,
+            max_steps=opts.max_steps,
+            method=opts.method,
+            stats=self.stats,
+            mono=mono,
+        )
         with self._lock:
             self.count += 1
             if keep_step:
@@ -174,6 +196,7 @@ class PeriodMap:
             xp = x.copy()
             xp[j] += FD_STEP * sc[j]
             return (self(xp, keep_step=False)[0][:nd] - fx) / FD_STEP / sc
+
         if _threads["n"] > 1:
             with ThreadPoolExecutor(min(_threads["n"], nd)) as pool:
                 cols = list(pool.map(column, range(nd)))
@@ -206,8 +229,9 @@ class _Constraints:
         #: the rows the residual is measured on (not replaced by a conservation row)
         self.keep = np.array([k for k in range(self.nd) if k not in skip], int)
         #: the states that must stay positive (every chamber's mass and energy)
-        self.positive = np.concatenate([np.r_[np.arange(m.start, m.stop), np.arange(u.start, u.stop)]
-                                        for m, u, _ in self.groups])
+        self.positive = np.concatenate(
+            [np.r_[np.arange(m.start, m.stop), np.arange(u.start, u.stop)] for m, u, _ in self.groups]
+        )
 
     def residual(self, x, fx):
         """Scaled residual :math:`(\\Phi(x) - x)/s` and its largest entry outside the replaced rows."""
@@ -231,8 +255,9 @@ class _Constraints:
         return a, b
 
 
-def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, stats=None, origin=None,
-                          struts=None):
+def periodic_steady_state(
+    P, hist, y_rest, period, stops, scales, opts, t_out, x_guess=None, stats=None, origin=None, struts=None
+):
     """Newton shooting on the one-period map (:class:`PeriodMap`) with its variational Jacobian.
 
     Parameters
@@ -265,8 +290,13 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
         struts = ((lay["mass"], lay["energy"], P.heat_exchange == 0.0),)
     struts = tuple(struts)
     phi = PeriodMap(P, hist, y_rest, period, stops, opts.atol * scales, opts, t_out, stats, origin)
-    con = _Constraints(struts, nd, tuple(y_rest[m].sum() for m, _, _ in struts),
-                       tuple(y_rest[u].sum() for _, u, _ in struts), scales[:nd])
+    con = _Constraints(
+        struts,
+        nd,
+        tuple(y_rest[m].sum() for m, _, _ in struts),
+        tuple(y_rest[u].sum() for _, u, _ in struts),
+        scales[:nd],
+    )
     x = y_rest[:nd].copy() if x_guess is None else np.array(x_guess, float)
     if x_guess is None:
         for _ in range(opts.warmup_cycles):
@@ -278,8 +308,17 @@ def periodic_steady_state(P, hist, y_rest, period, stops, scales, opts, t_out, x
     r, res = con.residual(x, y_end[:nd])
     x, res, it, jac, y_end, out = _newton(phi, con, x, r, res, y_end, out, jac, opts)
     drift = float(sum(y_end[u].sum() - x[u].sum() for _, u, adiabatic in struts if adiabatic))
-    return ShootingResult(x=x, converged=res <= opts.shooting_tol, residual=res, iterations=it,
-                          energy_drift=drift, jacobian=jac, y_end=y_end, out=out, periods=phi.count)
+    return ShootingResult(
+        x=x,
+        converged=res <= opts.shooting_tol,
+        residual=res,
+        iterations=it,
+        energy_drift=drift,
+        jacobian=jac,
+        y_end=y_end,
+        out=out,
+        periods=phi.count,
+    )
 
 
 def _newton(phi, con, x, r, res, y_end, out, jac, opts):
@@ -297,7 +336,7 @@ def _newton(phi, con, x, r, res, y_end, out, jac, opts):
     failure on that one too is the integration noise floor and ends the iteration.
     """
     nd, sc, positive = con.nd, con.sc, con.positive
-    finite_difference = False     # jac is the finite-difference Jacobian at the current x
+    finite_difference = False  # jac is the finite-difference Jacobian at the current x
     it = 0
     while it < opts.max_newton:
         a, b = con.system(jac, r, x)
@@ -310,7 +349,7 @@ def _newton(phi, con, x, r, res, y_end, out, jac, opts):
         it += 1
         accepted = False
         lam = 1.0
-        polish = res <= opts.shooting_tol      # converged; one full step toward the estimated state, if it helps
+        polish = res <= opts.shooting_tol  # converged; one full step toward the estimated state, if it helps
         for _ in range(0 if dx_s is None else 1 if polish else 5):
             xn = x + lam * dx_s * sc
             if np.all(xn[positive] > 0):
@@ -322,7 +361,7 @@ def _newton(phi, con, x, r, res, y_end, out, jac, opts):
             lam *= 0.5
         if not accepted:
             if finite_difference or polish:
-                break            # no gain from polishing, or none even on a finite-difference Jacobian: the noise floor
+                break  # no gain from polishing, or none even on a finite-difference Jacobian: the noise floor
             jac, finite_difference = phi.jacobian(x, y_end[:nd], sc), True
             continue
         x, r, res, y_end, out, jac, finite_difference = xn, rn, resn, yn, outn, jn, False

@@ -1,4 +1,5 @@
 """Thin Python layer over the compiled integrator: rest state, tolerances, one call per interval."""
+
 from __future__ import annotations
 
 import threading
@@ -46,8 +47,8 @@ def rest_state(model, P: KernelParams) -> np.ndarray:
     m = model.initial_masses()
     y[lay["mass"]] = m
     y[lay["energy"]] = m * model.gas.cv * model.initial_temperature
-    y[lay["wall"]] = model.initial_temperature       # walls that store heat start at the gas's temperature
-    y[lay["control"]] = [c.off_area for c in model.controls]     # controlled valves at their off area
+    y[lay["wall"]] = model.initial_temperature  # walls that store heat start at the gas's temperature
+    y[lay["control"]] = [c.off_area for c in model.controls]  # controlled valves at their off area
     return y
 
 
@@ -69,16 +70,33 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     s[lay["energy"]] = u.sum() / P.n
     branches = sum(abs(c) for c, _ in model.primitives.maxwell) * length_scale
     s[lay["maxwell"]] = max(abs(model.static_force(0.0)), branches, 1.0)
-    s[lay["heat"]] = model.initial_temperature         # temperatures [K]
+    s[lay["heat"]] = model.initial_temperature  # temperatures [K]
     s[lay["wall"]] = model.initial_temperature
-    s[lay["control"]] = [max(c.on_area, c.off_area) for c in model.controls]   # valve areas [m^2]
-    s[lay["mechanics"]] = P.mechanics.scales(length_scale)   # positions [m], velocities [m/s]
-    s[lay["n_dynamic"]:] = u.sum()
+    s[lay["control"]] = [max(c.on_area, c.off_area) for c in model.controls]  # valve areas [m^2]
+    s[lay["mechanics"]] = P.mechanics.scales(length_scale)  # positions [m], velocities [m/s]
+    s[lay["n_dynamic"] :] = u.sum()
     return s
 
 
-def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_steps=2_000_000, stats=None,
-            mono=None, switches=True, method="auto", n_outputs=None):
+def advance(
+    P,
+    hist,
+    y0,
+    t0,
+    t1,
+    rtol,
+    atol,
+    h0,
+    hmax,
+    tstops,
+    t_out=None,
+    max_steps=2_000_000,
+    stats=None,
+    mono=None,
+    switches=True,
+    method="auto",
+    n_outputs=None,
+):
     r"""Integrate from t0 to t1; returns (y1, out, h_last). Raises :class:`IntegrationError` on failure.
 
     ``mono``: an ``(n_dynamic, n_dynamic)`` array, multiplied in place by the linearized flow
@@ -95,14 +113,30 @@ def advance(P, hist, y0, t0, t1, rtol, atol, h0, hmax, tstops, t_out=None, max_s
         mono = np.zeros((0, 0))
     columns = output_count(P) if n_outputs is None else int(n_outputs)
     out = np.empty((len(t_out), columns))
-    status, y, h, acc, rej, nfev = integrate(P, hist, y0, float(t0), float(t1), float(rtol), atol, float(h0),
-                                             float(hmax), int(P.i[SYS_N_DYNAMIC]), np.asarray(tstops, float),
-                                             np.asarray(t_out, float), out, int(max_steps), mono,
-                                             METHODS[DEFAULT_METHOD if method == "auto" else method], True,
-                                             bool(switches))
+    status, y, h, acc, rej, nfev = integrate(
+        P,
+        hist,
+        y0,
+        float(t0),
+        float(t1),
+        float(rtol),
+        atol,
+        float(h0),
+        float(hmax),
+        int(P.i[SYS_N_DYNAMIC]),
+        np.asarray(tstops, float),
+        np.asarray(t_out, float),
+        out,
+        int(max_steps),
+        mono,
+        METHODS[DEFAULT_METHOD if method == "auto" else method],
+        True,
+        bool(switches),
+    )
     if stats is not None:
         stats.add(acc, rej, nfev)
     if status != OK:
-        raise IntegrationError(f"integration stopped at the interval [{t0:.6g}, {t1:.6g}] s: "
-                               f"{_STATUS.get(status, status)}")
+        raise IntegrationError(
+            f"integration stopped at the interval [{t0:.6g}, {t1:.6g}] s: {_STATUS.get(status, status)}"
+        )
     return y, out, h

@@ -26,6 +26,7 @@ References
 .. [2] M. Valasek et al., "Extended ground-hook -- new concept of semi-active control of truck's
    suspension", Vehicle System Dynamics 27 (1997), pp. 289-303.
 """
+
 from __future__ import annotations
 
 import math
@@ -34,8 +35,16 @@ from typing import ClassVar
 
 from .kinds import add_kind, check_kind
 
-__all__ = ["Controller", "Skyhook", "Groundhook", "Hybrid", "CONTROL_KINDS", "register_control_kind",
-           "unregister_control_kind", "switching_signal"]
+__all__ = [
+    "Controller",
+    "Skyhook",
+    "Groundhook",
+    "Hybrid",
+    "CONTROL_KINDS",
+    "register_control_kind",
+    "unregister_control_kind",
+    "switching_signal",
+]
 
 
 def _positive(key: str, value) -> float:
@@ -71,8 +80,9 @@ class Controller:
 
     def __post_init__(self):
         if isinstance(self.valve, bool) or not isinstance(self.valve, int) or self.valve < 0:
-            raise ValueError(f"control valve = {self.valve!r}: expected the index of an orifice valve (an integer "
-                             ">= 0)")
+            raise ValueError(
+                f"control valve = {self.valve!r}: expected the index of an orifice valve (an integer >= 0)"
+            )
         for key in ("on_area", "off_area", "time_constant"):
             object.__setattr__(self, key, _positive(key, getattr(self, key)))
 

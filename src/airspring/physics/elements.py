@@ -28,6 +28,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 6.
 """
+
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
@@ -38,10 +39,29 @@ import numpy as np
 from .._jit import compiled
 from .kinds import add_kind, check_kind
 
-__all__ = ["Primitives", "LinearElement", "Element", "Spring", "Jenkins", "Coulomb", "Masing", "Maxwell",
-           "COULOMB_PRESLIP", "ELEMENT_KINDS", "register_element_kind", "unregister_element_kind", "combine",
-           "linearize", "maxwell_storage_stiffness", "maxwell_loss_stiffness", "jenkins_dissipation",
-           "jenkins_dynamic_stiffness", "jenkins_force", "jenkins_stiffness", "maxwell_branch_update"]
+__all__ = [
+    "Primitives",
+    "LinearElement",
+    "Element",
+    "Spring",
+    "Jenkins",
+    "Coulomb",
+    "Masing",
+    "Maxwell",
+    "COULOMB_PRESLIP",
+    "ELEMENT_KINDS",
+    "register_element_kind",
+    "unregister_element_kind",
+    "combine",
+    "linearize",
+    "maxwell_storage_stiffness",
+    "maxwell_loss_stiffness",
+    "jenkins_dissipation",
+    "jenkins_dynamic_stiffness",
+    "jenkins_force",
+    "jenkins_stiffness",
+    "maxwell_branch_update",
+]
 
 
 @dataclass(frozen=True)
@@ -56,9 +76,13 @@ class Primitives:
     damper_tables: tuple = ()
 
     def __add__(self, other: "Primitives") -> "Primitives":
-        return Primitives(self.stiffness + other.stiffness, self.jenkins + other.jenkins,
-                          self.maxwell + other.maxwell, self.damping + other.damping,
-                          self.damper_tables + other.damper_tables)
+        return Primitives(
+            self.stiffness + other.stiffness,
+            self.jenkins + other.jenkins,
+            self.maxwell + other.maxwell,
+            self.damping + other.damping,
+            self.damper_tables + other.damper_tables,
+        )
 
     @property
     def damping_slope(self) -> float:
@@ -92,8 +116,9 @@ class LinearElement:
     damping: float = 0.0
 
     def __add__(self, other: "LinearElement") -> "LinearElement":
-        return LinearElement(self.stiffness + other.stiffness, self.branches + other.branches,
-                             self.damping + other.damping)
+        return LinearElement(
+            self.stiffness + other.stiffness, self.branches + other.branches, self.damping + other.damping
+        )
 
     def complex_stiffness(self, frequency):
         """:math:`K_{el}` [N/m] at ``frequency`` [Hz] (scalar or array).
@@ -129,16 +154,19 @@ class Element(ABC):
         """Small-amplitude contribution to :math:`K(f)`: springs and stuck Jenkins elements as a stiffness,
         Maxwell branches as relaxation branches (from :meth:`primitives`; a kind may know better)."""
         p = self.primitives()
-        return LinearElement(float(p.stiffness + sum(k for k, _ in p.jenkins)), tuple(p.maxwell),
-                             float(getattr(p, "damping_slope", 0.0)))   # dampers: where primitives carry them
+        return LinearElement(
+            float(p.stiffness + sum(k for k, _ in p.jenkins)), tuple(p.maxwell), float(getattr(p, "damping_slope", 0.0))
+        )  # dampers: where primitives carry them
 
 
 def _check(kind, key, values, allow_zero=False):
     arr = np.atleast_1d(np.asarray(values, dtype=float))
     ok = (arr >= 0) if allow_zero else (arr > 0)
     if arr.size == 0 or not np.all(np.isfinite(arr) & ok):
-        raise ValueError(f"element {kind}: {key} = {arr.tolist()}; expected "
-                         f"{'non-negative' if allow_zero else 'positive'} finite values")
+        raise ValueError(
+            f"element {kind}: {key} = {arr.tolist()}; expected "
+            f"{'non-negative' if allow_zero else 'positive'} finite values"
+        )
     return arr
 
 
@@ -227,8 +255,10 @@ class Masing(Element):
         k = _check(self.kind, "stiffness", self.stiffness)
         f = _check(self.kind, "slip_force", self.slip_force, allow_zero=True)
         if k.size != f.size:
-            raise ValueError(f"element masing: {k.size} stiffness values but {f.size} slip_force values; "
-                             "expected lists of equal length")
+            raise ValueError(
+                f"element masing: {k.size} stiffness values but {f.size} slip_force values; "
+                "expected lists of equal length"
+            )
         object.__setattr__(self, "stiffness", tuple(k.tolist()))
         object.__setattr__(self, "slip_force", tuple(f.tolist()))
 
@@ -265,25 +295,33 @@ class Maxwell(Element):
         c = _check(self.kind, "stiffness", self.stiffness, allow_zero=True)
         tau = _check(self.kind, "relaxation_time", self.relaxation_time)
         if c.size != tau.size:
-            raise ValueError(f"element maxwell: {c.size} stiffness values but {tau.size} relaxation_time values; "
-                             "expected lists of equal length")
+            raise ValueError(
+                f"element maxwell: {c.size} stiffness values but {tau.size} relaxation_time values; "
+                "expected lists of equal length"
+            )
         _check(self.kind, "elastic_stiffness", self.elastic_stiffness, allow_zero=True)
         object.__setattr__(self, "stiffness", tuple(c.tolist()))
         object.__setattr__(self, "relaxation_time", tuple(tau.tolist()))
 
     def primitives(self):
-        return Primitives(stiffness=float(self.elastic_stiffness),
-                          maxwell=tuple(zip(self.stiffness, self.relaxation_time)))
+        return Primitives(
+            stiffness=float(self.elastic_stiffness), maxwell=tuple(zip(self.stiffness, self.relaxation_time))
+        )
 
     def storage_stiffness(self, frequency):
         """:math:`K'` [N/m] at ``frequency`` [Hz]."""
-        return maxwell_storage_stiffness(2 * np.pi * np.asarray(frequency, float), self.elastic_stiffness,
-                                         np.array(self.stiffness), np.array(self.relaxation_time))
+        return maxwell_storage_stiffness(
+            2 * np.pi * np.asarray(frequency, float),
+            self.elastic_stiffness,
+            np.array(self.stiffness),
+            np.array(self.relaxation_time),
+        )
 
     def loss_stiffness(self, frequency):
         """:math:`K''` [N/m] at ``frequency`` [Hz]."""
-        return maxwell_loss_stiffness(2 * np.pi * np.asarray(frequency, float),
-                                      np.array(self.stiffness), np.array(self.relaxation_time))
+        return maxwell_loss_stiffness(
+            2 * np.pi * np.asarray(frequency, float), np.array(self.stiffness), np.array(self.relaxation_time)
+        )
 
 
 @dataclass(frozen=True)
@@ -314,17 +352,21 @@ class Damper(Element):
         v = np.asarray(self.velocity, float).ravel()
         f = np.asarray(self.force, float).ravel()
         if v.size != f.size:
-            raise ValueError(f"element damper: {v.size} velocity values but {f.size} force values; "
-                             "expected lists of equal length")
+            raise ValueError(
+                f"element damper: {v.size} velocity values but {f.size} force values; expected lists of equal length"
+            )
         if v.size:
             if v.size < 2 or not np.all(np.isfinite(v) & np.isfinite(f)) or np.any(np.diff(v) <= 0):
-                raise ValueError(f"element damper: velocity = {v.tolist()}; expected at least 2 finite, "
-                                 "strictly increasing velocities")
-            if v[0] >= 0:       # one-sided: odd-symmetric
+                raise ValueError(
+                    f"element damper: velocity = {v.tolist()}; expected at least 2 finite, "
+                    "strictly increasing velocities"
+                )
+            if v[0] >= 0:  # one-sided: odd-symmetric
                 v, f = _odd(v, f)
             if np.any(f * v < 0):
-                raise ValueError(f"element damper: force = {f.tolist()} N against "
-                                 "velocity: expected a dissipative table (F v >= 0)")
+                raise ValueError(
+                    f"element damper: force = {f.tolist()} N against velocity: expected a dissipative table (F v >= 0)"
+                )
         object.__setattr__(self, "velocity", tuple(v.tolist()))
         object.__setattr__(self, "force", tuple(f.tolist()))
 
@@ -337,8 +379,9 @@ def _odd(v, f):
     """An odd-symmetric table from one over v >= 0 (a point at v = 0 must carry F = 0)."""
     if v[0] == 0.0:
         if f[0] != 0.0:
-            raise ValueError(f"element damper: force {f[0]} N at zero velocity; expected 0 for a one-sided "
-                             "(odd-symmetric) table")
+            raise ValueError(
+                f"element damper: force {f[0]} N at zero velocity; expected 0 for a one-sided (odd-symmetric) table"
+            )
         v, f = v[1:], f[1:]
     return np.concatenate((-v[::-1], [0.0], v)), np.concatenate((-f[::-1], [0.0], f))
 
@@ -427,7 +470,7 @@ def maxwell_loss_stiffness(omega, stiffness, tau):
     r"""Loss stiffness :math:`K''(\omega)` [N/m] of a generalized Maxwell model; ``omega`` [rad/s]."""
     w = np.asarray(omega, float)[..., None]
     wt = w * tau
-    return np.sum(stiffness * wt / (1 + wt ** 2), axis=-1)
+    return np.sum(stiffness * wt / (1 + wt**2), axis=-1)
 
 
 def jenkins_dissipation(amplitude, stiffness, slip_force):

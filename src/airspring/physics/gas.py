@@ -9,6 +9,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 2.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -40,8 +41,10 @@ class Gas:
 
     def __post_init__(self):
         if not 1.0 < self.kappa <= KAPPA_MAX:
-            raise ValueError(f"gas.kappa = {self.kappa}: expected a ratio of heat capacities 1 < kappa <= 5/3 "
-                             "(an ideal gas: 5/3 monatomic, 7/5 diatomic like air, towards 1 for many atoms)")
+            raise ValueError(
+                f"gas.kappa = {self.kappa}: expected a ratio of heat capacities 1 < kappa <= 5/3 "
+                "(an ideal gas: 5/3 monatomic, 7/5 diatomic like air, towards 1 for many atoms)"
+            )
         if not 0.0 < self.gas_constant < math.inf:
             raise ValueError(f"gas.gas_constant = {self.gas_constant} J/(kg*K): expected a finite value > 0")
 

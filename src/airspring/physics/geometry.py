@@ -15,6 +15,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 2.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -161,6 +162,7 @@ def table_integral(buf, oz, ov, oc, n, x):
 def _is_number(value) -> bool:
     """A real number (not a bool): what a length, an area or a volume can be given as."""
     import numbers
+
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
@@ -201,12 +203,16 @@ class Chamber:
             if _is_number(value):
                 object.__setattr__(self, key, AreaTable.constant(float(value)))
             elif not isinstance(value, AreaTable):
-                raise TypeError(f"chamber {self.name!r}: {key} = {value!r}: expected an AreaTable or a number "
-                                f"[m^2] (a constant area), got {type(value).__name__}")
+                raise TypeError(
+                    f"chamber {self.name!r}: {key} = {value!r}: expected an AreaTable or a number "
+                    f"[m^2] (a constant area), got {type(value).__name__}"
+                )
         for key in ("volume", "wall_area"):
             if not _is_number(getattr(self, key)):
-                raise TypeError(f"chamber {self.name!r}: {key} = {getattr(self, key)!r}: expected a number "
-                                f"[{'m^3' if key == 'volume' else 'm^2'}], got {type(getattr(self, key)).__name__}")
+                raise TypeError(
+                    f"chamber {self.name!r}: {key} = {getattr(self, key)!r}: expected a number "
+                    f"[{'m^3' if key == 'volume' else 'm^2'}], got {type(getattr(self, key)).__name__}"
+                )
         if not 0 < self.volume < np.inf:
             raise ValueError(f"chamber {self.name!r}: volume = {self.volume} m^3; expected a finite value > 0")
         if not 0 <= self.wall_area < np.inf:

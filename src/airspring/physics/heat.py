@@ -42,6 +42,7 @@ References
 .. [2] P. F. Pelz, J. Buttenbender, "The dynamic stiffness of an air-spring", ISMA 2004.
 .. [3] docs/model.md of this repository, section 3.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -56,10 +57,24 @@ import numpy as np
 from .._jit import compiled
 from .kinds import add_kind, check_kind
 
-__all__ = ["wall_heat_flow", "CONSTANT", "CONDUCTION", "HEAT_LAWS", "GEOMETRIES", "HeatTransfer",
-           "ConstantHeatTransfer", "ConductionHeatTransfer", "Wall", "HEAT_KINDS", "register_heat_kind",
-           "unregister_heat_kind", "mean_temperature_response", "conduction_admittance",
-           "conduction_realization", "REALIZATION_RANGE"]
+__all__ = [
+    "wall_heat_flow",
+    "CONSTANT",
+    "CONDUCTION",
+    "HEAT_LAWS",
+    "GEOMETRIES",
+    "HeatTransfer",
+    "ConstantHeatTransfer",
+    "ConductionHeatTransfer",
+    "Wall",
+    "HEAT_KINDS",
+    "register_heat_kind",
+    "unregister_heat_kind",
+    "mean_temperature_response",
+    "conduction_admittance",
+    "conduction_realization",
+    "REALIZATION_RANGE",
+]
 
 #: kernel heat laws (:func:`airspring.numerics.kernels.gas_rhs` dispatches on them)
 CONSTANT, CONDUCTION = 0, 1
@@ -112,6 +127,7 @@ def mean_temperature_response(sigma, geometry: str):
         :math:`G` [-]: 1 at :math:`\sigma = 0` (isothermal), :math:`\to 0` as :math:`|\sigma| \to \infty` (adiabatic).
     """
     from scipy.special import ive
+
     s = np.asarray(sigma, complex)
     x = np.sqrt(np.where(s == 0, 1.0, s))
     if geometry == "slab":
@@ -142,8 +158,9 @@ def _nusselt_at(sigma, geometry):
     return sigma * g / (1.0 - g)
 
 
-def conduction_admittance(s, conductivity: float, geometry: str, volume: float, wall_area: float, mass: float,
-                          cp: float):
+def conduction_admittance(
+    s, conductivity: float, geometry: str, volume: float, wall_area: float, mass: float, cp: float
+):
     r"""Exact :math:`H(s) = s\, m c_p\, G/(1-G)` [W/K] of the conduction law (module docstring).
 
     Parameters
@@ -167,8 +184,8 @@ def conduction_admittance(s, conductivity: float, geometry: str, volume: float, 
     """
     cg, _ = GEOMETRIES[geometry]
     ell = cg * volume / wall_area
-    rate = conductivity * volume / (mass * cp * ell * ell)          # a / l^2 [1/s]
-    g = conductivity * volume / (ell * ell)                          # [W/K]
+    rate = conductivity * volume / (mass * cp * ell * ell)  # a / l^2 [1/s]
+    g = conductivity * volume / (ell * ell)  # [W/K]
     return g * _nusselt(np.asarray(s, complex) / rate, geometry)
 
 
@@ -189,6 +206,7 @@ def conduction_realization(geometry: str) -> tuple:
         :math:`\hat h_0`, the poles :math:`\nu_j` and the residues :math:`k_j` [-].
     """
     from scipy.optimize import nnls
+
     h0 = GEOMETRIES[geometry][1]
     top = 30.0 * REALIZATION_RANGE
     y = np.logspace(-3.0, np.log10(top), 600)
@@ -203,6 +221,7 @@ def conduction_realization(geometry: str) -> tuple:
 
 
 # -- the kinds ------------------------------------------------------------------------------------------------
+
 
 class HeatTransfer(ABC):
     """Base of the heat-transfer kinds: the law of the heat flow from a chamber's wall into its gas.
@@ -267,8 +286,11 @@ class ConstantHeatTransfer(HeatTransfer):
         _positive("constant heat transfer", "coefficient", self.coefficient, allow_zero=True)
 
     def admittance(self, s, volume, wall_area, mass, cp):
-        return np.full(np.shape(s), self.coefficient * wall_area, complex) if np.ndim(s) else \
-            complex(self.coefficient * wall_area)
+        return (
+            np.full(np.shape(s), self.coefficient * wall_area, complex)
+            if np.ndim(s)
+            else complex(self.coefficient * wall_area)
+        )
 
     def kernel_parameters(self) -> dict:
         return {"coefficient": self.coefficient}
@@ -299,8 +321,10 @@ class ConductionHeatTransfer(HeatTransfer):
         if self.geometry not in GEOMETRIES:
             close = difflib.get_close_matches(str(self.geometry), GEOMETRIES, n=1)
             hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ValueError(f"geometry = {self.geometry!r}: expected one of {', '.join(GEOMETRIES)}{hint} "
-                             "(heat transfer by conduction)")
+            raise ValueError(
+                f"geometry = {self.geometry!r}: expected one of {', '.join(GEOMETRIES)}{hint} "
+                "(heat transfer by conduction)"
+            )
 
     def admittance(self, s, volume, wall_area, mass, cp):
         if wall_area == 0.0:
@@ -375,8 +399,10 @@ def register_heat_kind(cls: type[HeatTransfer], replace: bool = False) -> type[H
     """
     check_kind(cls, HeatTransfer, "heat-transfer")
     if cls.code not in HEAT_LAWS:
-        raise TypeError(f"heat-transfer kind {cls.kind!r}: code = {cls.code!r}; expected a kernel law, one of "
-                        f"{', '.join(f'{c} ({n})' for c, n in HEAT_LAWS.items())}")
+        raise TypeError(
+            f"heat-transfer kind {cls.kind!r}: code = {cls.code!r}; expected a kernel law, one of "
+            f"{', '.join(f'{c} ({n})' for c, n in HEAT_LAWS.items())}"
+        )
     add_kind(HEAT_KINDS, cls, "heat-transfer", replace)
     return cls
 

@@ -41,6 +41,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904.
 .. [2] docs/model.md of this repository, section 4.
 """
+
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
@@ -55,31 +56,94 @@ from .gas import critical_pressure_ratio
 from .kinds import add_kind, check_kind
 
 #: Layout of the per-valve parameter vector the kernels read.
-PARAMETER_LAYOUT = ("area", "discharge_coefficient", "laminar_pressure_ratio", "conductance",
-                    "opening_pressure", "area_resilience", "max_area", "leak_area")
+PARAMETER_LAYOUT = (
+    "area",
+    "discharge_coefficient",
+    "laminar_pressure_ratio",
+    "conductance",
+    "opening_pressure",
+    "area_resilience",
+    "max_area",
+    "leak_area",
+)
 N_VALVE_PARAMETERS = len(PARAMETER_LAYOUT)
 #: the slot of each parameter in the vector (:data:`PARAMETER_LAYOUT`)
-AREA, DISCHARGE_COEFFICIENT, LAMINAR_PRESSURE_RATIO, CONDUCTANCE, OPENING_PRESSURE, AREA_RESILIENCE, MAX_AREA, \
-    LEAK_AREA = (PARAMETER_LAYOUT.index(name) for name in (
-        "area", "discharge_coefficient", "laminar_pressure_ratio", "conductance", "opening_pressure",
-        "area_resilience", "max_area", "leak_area"))
+(
+    AREA,
+    DISCHARGE_COEFFICIENT,
+    LAMINAR_PRESSURE_RATIO,
+    CONDUCTANCE,
+    OPENING_PRESSURE,
+    AREA_RESILIENCE,
+    MAX_AREA,
+    LEAK_AREA,
+) = (
+    PARAMETER_LAYOUT.index(name)
+    for name in (
+        "area",
+        "discharge_coefficient",
+        "laminar_pressure_ratio",
+        "conductance",
+        "opening_pressure",
+        "area_resilience",
+        "max_area",
+        "leak_area",
+    )
+)
 
 ORIFICE, LINEAR, PRESSURE_LIMITING = 0, 1, 2
 #: The valve laws of the compiled kernels: ``code`` -> name. A kind maps itself onto one of them.
 KERNEL_LAWS = {ORIFICE: "orifice", LINEAR: "linear", PRESSURE_LIMITING: "pressure_limiting"}
 
-__all__ = ["PARAMETER_LAYOUT", "N_VALVE_PARAMETERS", "law_parameters", "AREA", "DISCHARGE_COEFFICIENT",
-           "LAMINAR_PRESSURE_RATIO", "CONDUCTANCE", "OPENING_PRESSURE", "AREA_RESILIENCE", "MAX_AREA", "LEAK_AREA", "ORIFICE", "LINEAR", "PRESSURE_LIMITING", "KERNEL_LAWS",
-           "outflow_function", "psi_given_critical", "orifice_mass_flow", "pressure_limiting_area",
-           "valve_mass_flow", "valve_mass_flow_fast", "valve_mass_flow_partials", "law_conductance",
-           "law_first_harmonic_conductance", "DescribingFunctionRangeError", "Valve", "OrificeValve",
-           "LinearValve", "PressureLimitingValve", "VALVE_KINDS", "register_valve_kind", "unregister_valve_kind",
-           "check_value", "check_orifice_coefficients"]
+__all__ = [
+    "PARAMETER_LAYOUT",
+    "N_VALVE_PARAMETERS",
+    "law_parameters",
+    "AREA",
+    "DISCHARGE_COEFFICIENT",
+    "LAMINAR_PRESSURE_RATIO",
+    "CONDUCTANCE",
+    "OPENING_PRESSURE",
+    "AREA_RESILIENCE",
+    "MAX_AREA",
+    "LEAK_AREA",
+    "ORIFICE",
+    "LINEAR",
+    "PRESSURE_LIMITING",
+    "KERNEL_LAWS",
+    "outflow_function",
+    "psi_given_critical",
+    "orifice_mass_flow",
+    "pressure_limiting_area",
+    "valve_mass_flow",
+    "valve_mass_flow_fast",
+    "valve_mass_flow_partials",
+    "law_conductance",
+    "law_first_harmonic_conductance",
+    "DescribingFunctionRangeError",
+    "Valve",
+    "OrificeValve",
+    "LinearValve",
+    "PressureLimitingValve",
+    "VALVE_KINDS",
+    "register_valve_kind",
+    "unregister_valve_kind",
+    "check_value",
+    "check_orifice_coefficients",
+]
 
 
-def law_parameters(*, area: float = 0.0, discharge_coefficient: float = 1.0, laminar_pressure_ratio: float = 0.999,
-                   conductance: float = 0.0, opening_pressure: float = 0.0, area_resilience: float = 0.0,
-                   max_area: float = 0.0, leak_area: float = 0.0) -> np.ndarray:
+def law_parameters(
+    *,
+    area: float = 0.0,
+    discharge_coefficient: float = 1.0,
+    laminar_pressure_ratio: float = 0.999,
+    conductance: float = 0.0,
+    opening_pressure: float = 0.0,
+    area_resilience: float = 0.0,
+    max_area: float = 0.0,
+    leak_area: float = 0.0,
+) -> np.ndarray:
     r"""The parameter vector of a kernel law (:data:`PARAMETER_LAYOUT`), built by keyword, SI.
 
     Parameters
@@ -99,10 +163,16 @@ def law_parameters(*, area: float = 0.0, discharge_coefficient: float = 1.0, lam
     >>> law_parameters(area=4e-6)[AREA], law_parameters(conductance=2e-8)[CONDUCTANCE]
     (np.float64(4e-06), np.float64(2e-08))
     """
-    given = {"area": area, "discharge_coefficient": discharge_coefficient,
-             "laminar_pressure_ratio": laminar_pressure_ratio, "conductance": conductance,
-             "opening_pressure": opening_pressure, "area_resilience": area_resilience, "max_area": max_area,
-             "leak_area": leak_area}
+    given = {
+        "area": area,
+        "discharge_coefficient": discharge_coefficient,
+        "laminar_pressure_ratio": laminar_pressure_ratio,
+        "conductance": conductance,
+        "opening_pressure": opening_pressure,
+        "area_resilience": area_resilience,
+        "max_area": max_area,
+        "leak_area": leak_area,
+    }
     return np.array([float(given[name]) for name in PARAMETER_LAYOUT])
 
 
@@ -129,7 +199,7 @@ def psi_given_critical(pi, kappa, pic):
     """:func:`outflow_function` with the critical ratio :math:`\\pi^*` given (one power instead of three)."""
     if pi < pic:
         pi = pic
-    a = pi ** (1.0 / kappa)                      # pi^(2/k) = a^2, pi^((k+1)/k) = pi a
+    a = pi ** (1.0 / kappa)  # pi^(2/k) = a^2, pi^((k+1)/k) = pi a
     arg = a * (a - pi)
     if arg < 0.0:
         arg = 0.0
@@ -169,7 +239,9 @@ def orifice_mass_flow(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_l
         :math:`\dot m \ge 0` [kg/s] from upstream to downstream.
     """
     pic = critical_pressure_ratio(kappa)
-    return _orifice(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_given_critical(pi_lam, kappa, pic))
+    return _orifice(
+        p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_lam, pic, psi_given_critical(pi_lam, kappa, pic)
+    )
 
 
 @compiled(inline="always")
@@ -206,8 +278,23 @@ def pressure_limiting_area(dp, opening_pressure, area_resilience, max_area, leak
 
 
 @compiled
-def valve_mass_flow(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
-                    leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant):
+def valve_mass_flow(
+    code,
+    area,
+    alpha,
+    pi_lam,
+    conductance,
+    opening_pressure,
+    area_resilience,
+    max_area,
+    leak_area,
+    p_i,
+    t_i,
+    p_j,
+    t_j,
+    kappa,
+    gas_constant,
+):
     r"""Signed mass flow [kg/s] from chamber i to chamber j through one valve.
 
     Upstream is the chamber at the higher pressure (eqs. (11), (15), (16)).
@@ -230,14 +317,47 @@ def valve_mass_flow(code, area, alpha, pi_lam, conductance, opening_pressure, ar
     kappa, gas_constant : float
     """
     pic = critical_pressure_ratio(kappa)
-    return valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience,
-                                max_area, leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic,
-                                psi_given_critical(pi_lam, kappa, pic))
+    return valve_mass_flow_fast(
+        code,
+        area,
+        alpha,
+        pi_lam,
+        conductance,
+        opening_pressure,
+        area_resilience,
+        max_area,
+        leak_area,
+        p_i,
+        t_i,
+        p_j,
+        t_j,
+        kappa,
+        gas_constant,
+        pic,
+        psi_given_critical(pi_lam, kappa, pic),
+    )
 
 
 @compiled(inline="always")
-def valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
-                         leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic, psi_lam):
+def valve_mass_flow_fast(
+    code,
+    area,
+    alpha,
+    pi_lam,
+    conductance,
+    opening_pressure,
+    area_resilience,
+    max_area,
+    leak_area,
+    p_i,
+    t_i,
+    p_j,
+    t_j,
+    kappa,
+    gas_constant,
+    pic,
+    psi_lam,
+):
     r""":func:`valve_mass_flow` with :math:`\pi^*` and :math:`\psi(\pi_{lam})` given (the kernels' hot path)."""
     if code == LINEAR:
         return conductance * (p_i - p_j)
@@ -251,6 +371,7 @@ def valve_mass_flow_fast(code, area, alpha, pi_lam, conductance, opening_pressur
 
 
 # -- the kernel's valve laws, evaluated from Python ---------------------------------------------
+
 
 def _law_area_at_rest(code, par):
     """Open area [m^2] of an orifice-type law at Delta p = 0 (pressure-limiting: eq. (23) at 0)."""
@@ -291,9 +412,16 @@ def law_conductance(code: int, parameters, gas, pressure: float, temperature: fl
     if code == LINEAR:
         return float(par[CONDUCTANCE])
     pil = par[LAMINAR_PRESSURE_RATIO]
-    mdot = orifice_mass_flow(pressure, temperature, pressure * pil, _law_area_at_rest(code, par),
-                             par[DISCHARGE_COEFFICIENT],
-                             gas.kappa, gas.gas_constant, pil)
+    mdot = orifice_mass_flow(
+        pressure,
+        temperature,
+        pressure * pil,
+        _law_area_at_rest(code, par),
+        par[DISCHARGE_COEFFICIENT],
+        gas.kappa,
+        gas.gas_constant,
+        pil,
+    )
     return float(mdot / ((1.0 - pil) * pressure))
 
 
@@ -321,8 +449,9 @@ def _law_kinks(code, par, pressure, kappa):
     return kinks
 
 
-def law_first_harmonic_conductance(code: int, parameters, gas, pressure: float, temperature: float,
-                                   dp_amplitude: float) -> float:
+def law_first_harmonic_conductance(
+    code: int, parameters, gas, pressure: float, temperature: float, dp_amplitude: float
+) -> float:
     r"""Describing-function conductance [kg/(s Pa)] of a kernel law at a pressure-difference amplitude [Pa].
 
     .. math:: G_{eq}(\hat{\Delta p}) = \frac{1}{\pi\hat{\Delta p}}\int_0^{2\pi}
@@ -354,23 +483,32 @@ def law_first_harmonic_conductance(code: int, parameters, gas, pressure: float, 
         raise DescribingFunctionRangeError(
             f"pressure-difference amplitude {dp_amplitude:.6g} Pa across the valve is at least 2 p0 = "
             f"{2 * pressure:.6g} Pa: a sinusoidal pressure difference about p0 would drive a chamber pressure "
-            "below zero, so the valve has no describing function (linear theory) there", dp_amplitude, 2 * pressure)
+            "below zero, so the valve has no describing function (linear theory) there",
+            dp_amplitude,
+            2 * pressure,
+        )
     from scipy import integrate
+
     kappa, r, pil = gas.kappa, gas.gas_constant, par[LAMINAR_PRESSURE_RATIO]
     pts = [math.asin(k / dp_amplitude) for k in _law_kinks(code, par, pressure, kappa) if 0 < k < dp_amplitude]
 
     def integrand(th):
         dp = dp_amplitude * math.sin(th)
-        a = pressure_limiting_area(dp, par[OPENING_PRESSURE], par[AREA_RESILIENCE], par[MAX_AREA], par[LEAK_AREA]) \
-            if code == PRESSURE_LIMITING else par[AREA]
-        return orifice_mass_flow(pressure + dp / 2, temperature, pressure - dp / 2, a, par[DISCHARGE_COEFFICIENT], kappa, r,
-                                 pil) * math.sin(th)
+        a = (
+            pressure_limiting_area(dp, par[OPENING_PRESSURE], par[AREA_RESILIENCE], par[MAX_AREA], par[LEAK_AREA])
+            if code == PRESSURE_LIMITING
+            else par[AREA]
+        )
+        return orifice_mass_flow(
+            pressure + dp / 2, temperature, pressure - dp / 2, a, par[DISCHARGE_COEFFICIENT], kappa, r, pil
+        ) * math.sin(th)
 
     val, _ = integrate.quad(integrand, 0.0, math.pi / 2, points=pts or None, epsabs=0.0, epsrel=1e-12, limit=400)
     return float(4.0 * val / (math.pi * dp_amplitude))
 
 
 # -- the kinds -----------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class Valve(ABC):
@@ -420,8 +558,9 @@ class Valve(ABC):
 
     def first_harmonic_conductance(self, gas, pressure: float, temperature: float, dp_amplitude: float) -> float:
         """Describing-function conductance [kg/(s Pa)] at ``dp_amplitude`` [Pa] (:func:`law_first_harmonic_conductance`)."""
-        return law_first_harmonic_conductance(self.code, self.rest_parameters(), gas, pressure, temperature,
-                                              dp_amplitude)
+        return law_first_harmonic_conductance(
+            self.code, self.rest_parameters(), gas, pressure, temperature, dp_amplitude
+        )
 
     def check_gas(self, gas) -> None:
         r"""Raise ValueError if the valve does not suit ``gas``: a laminar pressure ratio at or below the
@@ -430,8 +569,10 @@ class Valve(ABC):
             return
         pil, pic = float(self.parameters()[LAMINAR_PRESSURE_RATIO]), critical_pressure_ratio(gas.kappa)
         if not pic < pil < 1.0:
-            raise ValueError(f"valve laminar_pressure_ratio = {pil}: expected a ratio between the critical ratio "
-                             f"({pic:.4f} for kappa = {gas.kappa:g}) and 1")
+            raise ValueError(
+                f"valve laminar_pressure_ratio = {pil}: expected a ratio between the critical ratio "
+                f"({pic:.4f} for kappa = {gas.kappa:g}) and 1"
+            )
 
     def with_area(self, area: float) -> "Valve":
         """This valve with its open area set to ``area`` [m^2] (kinds with :attr:`sized_by_area`)."""
@@ -462,8 +603,12 @@ class OrificeValve(Valve):
     schedule: tuple | None = None
     code: ClassVar[int] = ORIFICE
     kind: ClassVar[str] = "orifice"
-    units: ClassVar[dict] = {"area": "m^2", "discharge_coefficient": "", "laminar_pressure_ratio": "",
-                             "schedule": {"time": "s", "area": "m^2"}}
+    units: ClassVar[dict] = {
+        "area": "m^2",
+        "discharge_coefficient": "",
+        "laminar_pressure_ratio": "",
+        "schedule": {"time": "s", "area": "m^2"},
+    }
     optional: ClassVar[tuple] = ("discharge_coefficient", "laminar_pressure_ratio", "schedule")
     sized_by_area: ClassVar[bool] = True
 
@@ -472,8 +617,11 @@ class OrificeValve(Valve):
         check_orifice_coefficients(self.discharge_coefficient, self.laminar_pressure_ratio)
 
     def parameters(self):
-        return law_parameters(area=self.area, discharge_coefficient=self.discharge_coefficient,
-                              laminar_pressure_ratio=self.laminar_pressure_ratio)
+        return law_parameters(
+            area=self.area,
+            discharge_coefficient=self.discharge_coefficient,
+            laminar_pressure_ratio=self.laminar_pressure_ratio,
+        )
 
     def area_schedule(self):
         return self.schedule
@@ -531,8 +679,14 @@ class PressureLimitingValve(Valve):
     laminar_pressure_ratio: float = 0.999
     code: ClassVar[int] = PRESSURE_LIMITING
     kind: ClassVar[str] = "pressure_limiting"
-    units: ClassVar[dict] = {"opening_pressure": "Pa", "area_resilience": "m^2/Pa", "max_area": "m^2",
-                             "leak_area": "m^2", "discharge_coefficient": "", "laminar_pressure_ratio": ""}
+    units: ClassVar[dict] = {
+        "opening_pressure": "Pa",
+        "area_resilience": "m^2/Pa",
+        "max_area": "m^2",
+        "leak_area": "m^2",
+        "discharge_coefficient": "",
+        "laminar_pressure_ratio": "",
+    }
     optional: ClassVar[tuple] = ("discharge_coefficient", "laminar_pressure_ratio", "leak_area")
 
     def __post_init__(self):
@@ -541,20 +695,26 @@ class PressureLimitingValve(Valve):
         check_orifice_coefficients(self.discharge_coefficient, self.laminar_pressure_ratio)
 
     def parameters(self):
-        return law_parameters(discharge_coefficient=self.discharge_coefficient,
-                              laminar_pressure_ratio=self.laminar_pressure_ratio,
-                              opening_pressure=self.opening_pressure, area_resilience=self.area_resilience,
-                              max_area=self.max_area, leak_area=self.leak_area)
+        return law_parameters(
+            discharge_coefficient=self.discharge_coefficient,
+            laminar_pressure_ratio=self.laminar_pressure_ratio,
+            opening_pressure=self.opening_pressure,
+            area_resilience=self.area_resilience,
+            max_area=self.max_area,
+            leak_area=self.leak_area,
+        )
 
 
 # -- validation helpers of the kinds --------------------------------------------------------------
+
 
 def check_value(key: str, value: float, allow_zero: bool = False) -> float:
     """Raise ValueError unless ``value`` is finite and positive (non-negative with ``allow_zero``)."""
     ok = value >= 0 if allow_zero else value > 0
     if not (np.isfinite(value) and ok):
-        raise ValueError(f"valve {key} = {value}: expected a {'non-negative' if allow_zero else 'positive'} "
-                         "finite value")
+        raise ValueError(
+            f"valve {key} = {value}: expected a {'non-negative' if allow_zero else 'positive'} finite value"
+        )
     return float(value)
 
 
@@ -569,12 +729,16 @@ def check_orifice_coefficients(discharge_coefficient: float, laminar_pressure_ra
     """
     check_value("discharge_coefficient", discharge_coefficient)
     if discharge_coefficient > 1.0:
-        raise ValueError(f"valve discharge_coefficient = {discharge_coefficient}: expected a value in (0, 1]; a "
-                         "discharge coefficient above 1 is not physical (the jet's vena contracta is never wider "
-                         "than the opening)")
+        raise ValueError(
+            f"valve discharge_coefficient = {discharge_coefficient}: expected a value in (0, 1]; a "
+            "discharge coefficient above 1 is not physical (the jet's vena contracta is never wider "
+            "than the opening)"
+        )
     if not (np.isfinite(laminar_pressure_ratio) and 0.0 < laminar_pressure_ratio < 1.0):
-        raise ValueError(f"valve laminar_pressure_ratio = {laminar_pressure_ratio}: expected a ratio between the "
-                         "critical ratio of the gas and 1")
+        raise ValueError(
+            f"valve laminar_pressure_ratio = {laminar_pressure_ratio}: expected a ratio between the "
+            "critical ratio of the gas and 1"
+        )
 
 
 # -- the registry ---------------------------------------------------------------------------------
@@ -610,8 +774,10 @@ def register_valve_kind(cls: type[Valve], replace: bool = False) -> type[Valve]:
     """
     check_kind(cls, Valve, "valve", skip=("between",))
     if cls.code not in KERNEL_LAWS:
-        raise TypeError(f"valve kind {cls.kind!r}: code = {cls.code!r}; expected a kernel law, one of "
-                        f"{', '.join(f'{c} ({n})' for c, n in KERNEL_LAWS.items())}")
+        raise TypeError(
+            f"valve kind {cls.kind!r}: code = {cls.code!r}; expected a kernel law, one of "
+            f"{', '.join(f'{c} ({n})' for c, n in KERNEL_LAWS.items())}"
+        )
     add_kind(VALVE_KINDS, cls, "valve", replace)
     return cls
 
@@ -646,8 +812,25 @@ def _orifice_partials(p_up, t_up, p_down, area, alpha, kappa, gas_constant, pi_l
 
 
 @compiled(inline="always")
-def valve_mass_flow_partials(code, area, alpha, pi_lam, conductance, opening_pressure, area_resilience, max_area,
-                             leak_area, p_i, t_i, p_j, t_j, kappa, gas_constant, pic, psi_lam):
+def valve_mass_flow_partials(
+    code,
+    area,
+    alpha,
+    pi_lam,
+    conductance,
+    opening_pressure,
+    area_resilience,
+    max_area,
+    leak_area,
+    p_i,
+    t_i,
+    p_j,
+    t_j,
+    kappa,
+    gas_constant,
+    pic,
+    psi_lam,
+):
     r""":func:`valve_mass_flow_fast` and its partial derivatives, for the analytic Jacobian of the kernels.
 
     Returns

@@ -15,16 +15,37 @@ One sub-package for what puts the LFD into a car (the interfaces' layer below th
 The names of :mod:`~airspring.vehicle.dynamics` (``ride``, ``response``, ``RideResult``, ...) are also
 available here, imported on first use.
 """
+
 #: public name -> the module of this package that defines it (imported on first use)
 _EXPORTS = {
-    "QuarterCar": ".car", "settled_masses": ".car", "MIN_VOLUME_FRACTION": ".car",
+    "QuarterCar": ".car",
+    "settled_masses": ".car",
+    "MIN_VOLUME_FRACTION": ".car",
     "STANDARD_GRAVITY": "..physics.constants",
-    "load_quarter_car": ".config", "load_full_car": ".config", "load_vehicle": ".config",
-    "FullCar": ".full_car", "Axle": ".full_car",
-    **{name: ".dynamics" for name in (
-        "ride", "RideResult", "response", "ResponseResult", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD",
-        "ride_solver", "RESPONSE_SHOOTING_TOL", "first_harmonic", "linear_response", "RESPONSE_COLUMNS",
-        "RideStopped", "MAX_RIDE_SAMPLES")},
+    "load_quarter_car": ".config",
+    "load_full_car": ".config",
+    "load_vehicle": ".config",
+    "FullCar": ".full_car",
+    "Axle": ".full_car",
+    **{
+        name: ".dynamics"
+        for name in (
+            "ride",
+            "RideResult",
+            "response",
+            "ResponseResult",
+            "RIDE_OUTPUT_RATE",
+            "RIDE_RTOL",
+            "RIDE_METHOD",
+            "ride_solver",
+            "RESPONSE_SHOOTING_TOL",
+            "first_harmonic",
+            "linear_response",
+            "RESPONSE_COLUMNS",
+            "RideStopped",
+            "MAX_RIDE_SAMPLES",
+        )
+    },
 }
 
 __all__ = list(_EXPORTS)

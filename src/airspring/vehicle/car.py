@@ -5,6 +5,7 @@ r"""The quarter car as a model: the LFD between a body and a wheel on a tire (do
 (:func:`~airspring.vehicle.dynamics.ride`, :func:`~airspring.vehicle.dynamics.response`) live in
 :mod:`airspring.vehicle.dynamics`, the configuration reader in :mod:`airspring.vehicle.config`.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
@@ -63,7 +64,7 @@ class QuarterCar:
     gravity: float = STANDARD_GRAVITY
 
     def __post_init__(self):
-        for p in parameters.QUARTER_CAR:           # the declared bounds
+        for p in parameters.QUARTER_CAR:  # the declared bounds
             object.__setattr__(self, p.key, p.check(getattr(self, p.key)))
 
     @classmethod
@@ -95,8 +96,9 @@ class QuarterCar:
         lfd = self.lfd
         m = settled_masses(lfd, z)
         t0, r = lfd.initial_temperature, lfd.gas.gas_constant
-        f = sum((mi * r * t0 / c.volume_at(z) - lfd.ambient_pressure) * c.bearing_area(z)
-                for mi, c in zip(m, lfd.chambers))
+        f = sum(
+            (mi * r * t0 / c.volume_at(z) - lfd.ambient_pressure) * c.bearing_area(z) for mi, c in zip(m, lfd.chambers)
+        )
         return float(f + lfd.primitives.stiffness * z)
 
     @property
@@ -113,10 +115,17 @@ class QuarterCar:
 
     def pack(self, road_excitation):
         """The compiled model of this car on a road excitation (height [m] over time [s])."""
-        return pack(self.lfd, road_excitation, mode=QUARTER_CAR, body_mass=self.body_mass,
-                    wheel_mass=self.wheel_mass, tire_stiffness=self.tire_stiffness,
-                    tire_damping=self.tire_damping, gravity=self.gravity,
-                    static_compression=self.equilibrium_compression)
+        return pack(
+            self.lfd,
+            road_excitation,
+            mode=QUARTER_CAR,
+            body_mass=self.body_mass,
+            wheel_mass=self.wheel_mass,
+            tire_stiffness=self.tire_stiffness,
+            tire_damping=self.tire_damping,
+            gravity=self.gravity,
+            static_compression=self.equilibrium_compression,
+        )
 
 
 def settled_masses(lfd, z: float) -> np.ndarray:
@@ -129,6 +138,7 @@ def settled_masses(lfd, z: float) -> np.ndarray:
     """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
+
     n = lfd.n_chambers
     ij = np.array([v.between for v in lfd.valves], int).reshape(-1, 2)
     graph = coo_matrix((np.ones(len(ij)), (ij[:, 0], ij[:, 1])), shape=(n, n))
@@ -144,11 +154,12 @@ def settled_masses(lfd, z: float) -> np.ndarray:
 
 def _equilibrium(car) -> float:
     from scipy.optimize import brentq
+
     w = car.body_weight
     if car.static_force(0.0) == w:
         return 0.0
     lo, hi = _volume_limits(car.lfd)
-    g = lambda z: car.static_force(z) - w   # noqa: E731
+    g = lambda z: car.static_force(z) - w  # noqa: E731
     pts = np.linspace(lo, hi, 201)
     vals = np.array([g(z) for z in pts])
     k0 = int(np.argmin(np.abs(pts)))
@@ -161,7 +172,8 @@ def _equilibrium(car) -> float:
             f"{lo * 1e3:.3g} mm .. {hi * 1e3:.3g} mm that keep {MIN_VOLUME_FRACTION:.0%} of every chamber volume, "
             f"but the body weighs {w:.4g} N; expected a pressure near "
             f"{car.lfd.pressure_for_load(w, car.lfd.bearing_area(0.0), car.lfd.ambient_pressure) / 1e5:.4g} bar "
-            "(or leave the pressure out to level the LFD)")
+            "(or leave the pressure out to level the LFD)"
+        )
     k = min(cands, key=lambda k: abs(k - k0))
     return float(brentq(g, pts[k], pts[k + 1], xtol=1e-15, rtol=1e-14))
 
@@ -169,10 +181,13 @@ def _equilibrium(car) -> float:
 def _volume_limits(lfd):
     """Compressions [m] between which every chamber keeps MIN_VOLUME_FRACTION of its volume at z = 0."""
     from scipy.optimize import brentq
+
     lo, hi = -1.0, 1.0
     for c in lfd.chambers:
+
         def f(z, c=c):
             return c.volume_at(z) - MIN_VOLUME_FRACTION * c.volume
+
         for sgn in (1.0, -1.0):
             edge = sgn * 1.0
             if f(edge) < 0:
@@ -186,8 +201,10 @@ def _volume_limits(lfd):
 
 def require_car(car, name: str = "car"):
     """``car`` if it is a :class:`QuarterCar`; else a TypeError naming ``name``."""
-    hint = ("read a configuration with a [vehicle] table with airspring.load_quarter_car(path)"
-            if isinstance(car, (str, bytes)) or hasattr(car, "__fspath__") else
-            "an LFD alone is no car: put it in one with airspring.QuarterCar(lfd, body_mass=..., ...) or "
-            "load_quarter_car(path)")
+    hint = (
+        "read a configuration with a [vehicle] table with airspring.load_quarter_car(path)"
+        if isinstance(car, (str, bytes)) or hasattr(car, "__fspath__")
+        else "an LFD alone is no car: put it in one with airspring.QuarterCar(lfd, body_mass=..., ...) or "
+        "load_quarter_car(path)"
+    )
     return require_instance(car, name, QuarterCar, "a QuarterCar (airspring.QuarterCar)", hint)

@@ -35,6 +35,7 @@ References
 .. [2] ISO 8041-1:2017, Human response to vibration -- Measuring instrumentation, Table 4
    (the same filter parameters) and Annex B (the design-goal weighting factors).
 """
+
 from __future__ import annotations
 
 import difflib
@@ -72,15 +73,17 @@ class Weighting:
         descending powers of :math:`p`, and the frequency [Hz] that characterizes the factor
         (where the digital filter is prewarped)."""
         w1, w2, w3, w4 = (2 * np.pi * f for f in (self.f1, self.f2, self.f3, self.f4))
-        out = [([1.0, 0.0, 0.0], [1.0, np.sqrt(2) * w1, w1 ** 2], self.f1),        # H_h
-               ([w2 ** 2], [1.0, np.sqrt(2) * w2, w2 ** 2], self.f2),              # H_l
-               # H_t = (w4^2 / w3) (p + w3) / (p^2 + w4/Q4 p + w4^2)
-               ([w4 ** 2 / w3, w4 ** 2], [1.0, w4 / self.q4, w4 ** 2], self.f4)]
+        out = [
+            ([1.0, 0.0, 0.0], [1.0, np.sqrt(2) * w1, w1**2], self.f1),  # H_h
+            ([w2**2], [1.0, np.sqrt(2) * w2, w2**2], self.f2),  # H_l
+            # H_t = (w4^2 / w3) (p + w3) / (p^2 + w4/Q4 p + w4^2)
+            ([w4**2 / w3, w4**2], [1.0, w4 / self.q4, w4**2], self.f4),
+        ]
         if self.f5 is not None:
             # H_s (w5/w6)^2 = (p^2 + w5/Q5 p + w5^2) / (p^2 + w6/Q6 p + w6^2)
-            f6, q5, q6 = cast(float, self.f6), cast(float, self.q5), cast(float, self.q6)   # given with f5
+            f6, q5, q6 = cast(float, self.f6), cast(float, self.q5), cast(float, self.q6)  # given with f5
             w5, w6 = 2 * np.pi * self.f5, 2 * np.pi * f6
-            out.append(([1.0, w5 / q5, w5 ** 2], [1.0, w6 / q6, w6 ** 2], float(np.sqrt(self.f5 * f6))))
+            out.append(([1.0, w5 / q5, w5**2], [1.0, w6 / q6, w6**2], float(np.sqrt(self.f5 * f6))))
         return out
 
     def analog(self) -> tuple[np.ndarray, np.ndarray]:
@@ -105,8 +108,9 @@ def _get(name: str) -> Weighting:
     except (KeyError, TypeError):
         close = difflib.get_close_matches(str(name), WEIGHTINGS, n=1, cutoff=0.3)
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise ValueError(f"unknown frequency weighting {name!r}: expected one of "
-                         f"{', '.join(map(repr, WEIGHTINGS))}{hint}") from None
+        raise ValueError(
+            f"unknown frequency weighting {name!r}: expected one of {', '.join(map(repr, WEIGHTINGS))}{hint}"
+        ) from None
 
 
 def weighting(name: str, frequency_hz: npt.ArrayLike) -> np.ndarray:
@@ -177,6 +181,7 @@ def weighting_filter(name: str, fs: float) -> np.ndarray:
     1.054
     """
     from scipy import signal
+
     w = _get(name)
     if not (np.isfinite(fs) and fs > 0):
         raise ValueError(f"fs = {fs}: expected a positive sampling rate [Hz]")
@@ -228,11 +233,12 @@ def weighted_rms(signal_values: npt.ArrayLike, fs: float, name: str = "Wk") -> f
     1.05
     """
     from scipy import signal
+
     a = np.asarray(signal_values, float)
     if a.ndim != 1 or a.size < 2 or not np.all(np.isfinite(a)):
         raise ValueError("weighted_rms: expected a 1-D array of finite acceleration samples")
     y = signal.sosfilt(weighting_filter(name, fs), a)
-    return float(np.sqrt(np.mean(y ** 2)))
+    return float(np.sqrt(np.mean(y**2)))
 
 
 def psd(signal_values, fs: float, *, segment_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -261,8 +267,10 @@ def psd(signal_values, fs: float, *, segment_s: float | None = None) -> tuple[np
     1.0
     """
     from scipy import signal
+
     x = np.asarray(signal_values, float)
     n = x.size if segment_s is None else int(round(segment_s * fs))
     nperseg = max(8, min(x.size, n if segment_s is not None else x.size // 8))
-    return signal.welch(x, fs=fs, window="hann", nperseg=nperseg, noverlap=nperseg // 2,
-                        detrend="constant", scaling="density")
+    return signal.welch(
+        x, fs=fs, window="hann", nperseg=nperseg, noverlap=nperseg // 2, detrend="constant", scaling="density"
+    )

@@ -23,6 +23,7 @@ the LFD's configuration itself as the table ``[vehicle.front.lfd]``: :func:`inli
 its corner's static body load unless that file gives a pressure. The keys, their units,
 defaults and bounds are declared once in :mod:`airspring.vehicle.parameters`.
 """
+
 from __future__ import annotations
 
 import os
@@ -39,9 +40,22 @@ if TYPE_CHECKING:
     from .car import QuarterCar
     from .full_car import FullCar
 
-__all__ = ["VEHICLE_KEYS", "vehicle_parameters", "body_weight", "load_config", "build_lfd", "load_quarter_car",
-           "build_quarter_car", "load_full_car", "build_full_car", "load_vehicle", "vehicle_kind",
-           "vehicle_kind_of", "inline_lfds", "build_vehicle"]
+__all__ = [
+    "VEHICLE_KEYS",
+    "vehicle_parameters",
+    "body_weight",
+    "load_config",
+    "build_lfd",
+    "load_quarter_car",
+    "build_quarter_car",
+    "load_full_car",
+    "build_full_car",
+    "load_vehicle",
+    "vehicle_kind",
+    "vehicle_kind_of",
+    "inline_lfds",
+    "build_vehicle",
+]
 
 #: the keys of a quarter car's ``[vehicle]`` table
 VEHICLE_KEYS = tuple(p.key for p in parameters.QUARTER_CAR)
@@ -60,18 +74,18 @@ def _read(table: dict, p: parameters.Parameter, where: str) -> float:
         return p.check(value)
     except ValueError:
         sign = "positive" if p.bound == ">0" else "non-negative"
-        raise ConfigError(f"expected a {sign} {describe(p.unit).split(' ', 1)[1]}", key=full,
-                          value=table[p.key]) from None
-
-
+        raise ConfigError(
+            f"expected a {sign} {describe(p.unit).split(' ', 1)[1]}", key=full, value=table[p.key]
+        ) from None
 
 
 def vehicle_kind(data: dict) -> str:
     """``"quarter"`` or ``"full"``: the ``kind`` of the ``[vehicle]`` table (default quarter)."""
     kind = section(data, "vehicle").get("kind", "quarter")
     if kind not in VEHICLE_KINDS:
-        raise ConfigError(f"unknown vehicle kind; expected one of {', '.join(VEHICLE_KINDS)}", key="vehicle.kind",
-                          value=kind)
+        raise ConfigError(
+            f"unknown vehicle kind; expected one of {', '.join(VEHICLE_KINDS)}", key="vehicle.kind", value=kind
+        )
     return kind
 
 
@@ -105,9 +119,12 @@ def build_lfd(data: dict, source: str = "<dict>"):
         except ConfigError as exc:
             raise exc.with_source(source) from None
         if full:
-            raise ConfigError("a full car: its LFDs are the files of vehicle.front.lfd and vehicle.rear.lfd; give one "
-                              "of those to this command, or the car to airspring vehicle ride / response",
-                              key="vehicle.kind", value="full").with_source(source)
+            raise ConfigError(
+                "a full car: its LFDs are the files of vehicle.front.lfd and vehicle.rear.lfd; give one "
+                "of those to this command, or the car to airspring vehicle ride / response",
+                key="vehicle.kind",
+                value="full",
+            ).with_source(source)
     if not _levels(data):
         return build_model(data, source=source)
     try:
@@ -117,9 +134,10 @@ def build_lfd(data: dict, source: str = "<dict>"):
     try:
         return build_model(data, source=source, static_load=load)
     except ConfigError as exc:
-        if exc.key == "initial.pressure":       # the body cannot be carried: name what sets its weight
-            raise ConfigError(exc.reason, key="vehicle.body_mass",
-                              value=data["vehicle"].get("body_mass")).with_source(source) from exc
+        if exc.key == "initial.pressure":  # the body cannot be carried: name what sets its weight
+            raise ConfigError(exc.reason, key="vehicle.body_mass", value=data["vehicle"].get("body_mass")).with_source(
+                source
+            ) from exc
         raise
 
 
@@ -155,12 +173,19 @@ def _named(data, path):
 def build_quarter_car(data: dict, source: str = "<dict>"):
     """A :class:`~airspring.vehicle.car.QuarterCar` from a parsed configuration with a ``[vehicle]`` table."""
     from .car import QuarterCar
+
     if "vehicle" not in data:
-        raise ConfigError("missing required section; expected a [vehicle] table (body_mass, wheel_mass, "
-                          "tire_stiffness)", key="vehicle").with_source(source)
+        raise ConfigError(
+            "missing required section; expected a [vehicle] table (body_mass, wheel_mass, tire_stiffness)",
+            key="vehicle",
+        ).with_source(source)
     if vehicle_kind(data) != "quarter":
-        raise ConfigError("a full car: expected a quarter car's [vehicle] table here (the command or function "
-                          "for a full car takes it)", key="vehicle.kind", value="full").with_source(source)
+        raise ConfigError(
+            "a full car: expected a quarter car's [vehicle] table here (the command or function "
+            "for a full car takes it)",
+            key="vehicle.kind",
+            value="full",
+        ).with_source(source)
     lfd = build_lfd(data, source=source)
     try:
         params = vehicle_parameters(data)
@@ -172,8 +197,7 @@ def build_quarter_car(data: dict, source: str = "<dict>"):
     except ValueError as exc:
         init = data.get("initial", {})
         key = "initial.load" if "load" in init else "initial.pressure"
-        raise ConfigError(str(exc), key=key, value=init.get("load", init.get("pressure"))).with_source(source) \
-            from exc
+        raise ConfigError(str(exc), key=key, value=init.get("load", init.get("pressure"))).with_source(source) from exc
     return car
 
 
@@ -223,6 +247,7 @@ def inline_lfds(data: dict, base=None, source: str = "<dict>") -> dict:
     quarter car's configuration is returned as it is.
     """
     import copy
+
     if not isinstance(data, dict) or "vehicle" not in data:
         return data
     try:
@@ -247,18 +272,26 @@ def build_full_car(data: dict, source: str = "<dict>", base=None):
     working directory).
     """
     from .full_car import Axle, FullCar
+
     base = Path(base) if base is not None else Path.cwd()
     try:
         if vehicle_kind(data) != "full":
-            raise ConfigError('expected a full car ([vehicle] kind = "full")', key="vehicle.kind",
-                              value=section(data, "vehicle").get("kind", "quarter"))
+            raise ConfigError(
+                'expected a full car ([vehicle] kind = "full")',
+                key="vehicle.kind",
+                value=section(data, "vehicle").get("kind", "quarter"),
+            )
         veh = section(data, "vehicle")
         check_keys(veh, ("kind", "front", "rear", *(p.key for p in parameters.FULL_CAR)), "vehicle")
         body = {p.key: _read(veh, p, "vehicle") for p in parameters.FULL_CAR}
         L, a = body["wheelbase"], body["cg_to_front_axle"]
         if not a < L:
-            raise ConfigError(f"the centre of gravity must lie between the axles: expected 0 < cg_to_front_axle < "
-                              f"wheelbase = {L:g} m", key="vehicle.cg_to_front_axle", value=veh["cg_to_front_axle"])
+            raise ConfigError(
+                f"the centre of gravity must lie between the axles: expected 0 < cg_to_front_axle < "
+                f"wheelbase = {L:g} m",
+                key="vehicle.cg_to_front_axle",
+                value=veh["cg_to_front_axle"],
+            )
         weight = body["body_mass"] * body["gravity"]
         loads = {"front": weight * (L - a) / L / 2, "rear": weight * a / L / 2}
         axles = {}
@@ -266,8 +299,10 @@ def build_full_car(data: dict, source: str = "<dict>", base=None):
             path = f"vehicle.{where}"
             table = section(veh, where)
             if not table:
-                raise ConfigError("missing required section; expected the axle's table (lfd, wheel_mass, "
-                                  "tire_stiffness, track)", key=path)
+                raise ConfigError(
+                    "missing required section; expected the axle's table (lfd, wheel_mass, tire_stiffness, track)",
+                    key=path,
+                )
             check_keys(table, ("lfd", *(p.key for p in parameters.AXLE)), path)
             values = {p.key: _read(table, p, path) for p in parameters.AXLE}
             lfd = _axle_lfd(table, path, base, loads[where], source)

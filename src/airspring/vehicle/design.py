@@ -13,6 +13,7 @@ read in: :func:`~airspring.vehicle.config.inline_lfds`) and ``vehicle.front.tire
 Unknown sections, keys, indices or chamber names, and bounds of the wrong dimension, raise a
 :class:`~airspring.io.errors.ConfigError` that names the path and suggests the closest name.
 """
+
 from __future__ import annotations
 
 import copy
@@ -24,15 +25,27 @@ from ..io.errors import ConfigError, did_you_mean
 from ..io.quantities import describe, format_quantity, parse_quantity, to_unit
 from . import parameters
 
-__all__ = ["DesignVariable", "VEHICLE_UNITS", "parse_path", "unit_of", "get_value", "set_value", "parse_vary",
-           "column_name"]
+__all__ = [
+    "DesignVariable",
+    "VEHICLE_UNITS",
+    "parse_path",
+    "unit_of",
+    "get_value",
+    "set_value",
+    "parse_vary",
+    "column_name",
+]
 
 #: SI units of the ``[vehicle]`` keys (:data:`airspring.vehicle.parameters.UNITS`)
 VEHICLE_UNITS = parameters.UNITS
 #: keys a section may hold even when the file leaves them out (defaults)
-_SECTION_KEYS = {"gas": ("kappa", "gas_constant"), "ambient": ("pressure", "temperature"),
-                 "initial": ("pressure", "temperature", "load"), "heat_transfer": ("coefficient",),
-                 "vehicle": tuple(p.key for p in parameters.QUARTER_CAR)}
+_SECTION_KEYS = {
+    "gas": ("kappa", "gas_constant"),
+    "ambient": ("pressure", "temperature"),
+    "initial": ("pressure", "temperature", "load"),
+    "heat_transfer": ("coefficient",),
+    "vehicle": tuple(p.key for p in parameters.QUARTER_CAR),
+}
 _EXTRA_UNITS = {"damping": "N*s/m"}
 _SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[([^\[\]]+)\])?$")
 
@@ -44,8 +57,10 @@ def parse_path(path: str) -> list[tuple[str, str | None]]:
     for part in parts:
         m = _SEGMENT.match(part.strip())
         if not m:
-            raise ConfigError("expected a configuration path like valve[0].area, chamber[lower].volume "
-                              "or vehicle.tire_damping", key=str(path))
+            raise ConfigError(
+                "expected a configuration path like valve[0].area, chamber[lower].volume or vehicle.tire_damping",
+                key=str(path),
+            )
         out.append((m.group(1), m.group(2)))
     return out
 
@@ -57,8 +72,11 @@ def _axle_root(data, path: str) -> tuple:
     head = segments[0]
     full = isinstance(data, dict) and isinstance(data.get("vehicle"), dict) and data["vehicle"].get("kind") == "full"
     if full and head[0] not in ("front", "rear", "vehicle"):
-        raise ConfigError("a full car's path starts with front. or rear. (a value of that axle's LFD, e.g. "
-                          f"front.{path}) or vehicle. (e.g. vehicle.front.tire_damping)", key=str(path))
+        raise ConfigError(
+            "a full car's path starts with front. or rear. (a value of that axle's LFD, e.g. "
+            f"front.{path}) or vehicle. (e.g. vehicle.front.tire_damping)",
+            key=str(path),
+        )
     if not (full and head in (("front", None), ("rear", None)) and len(segments) > 1):
         return data, segments
     axle = data["vehicle"].get(head[0])
@@ -66,22 +84,27 @@ def _axle_root(data, path: str) -> tuple:
         raise ConfigError(f"the full car has no vehicle.{head[0]}.lfd", key=str(path))
     lfd = axle["lfd"]
     if not isinstance(lfd, dict):
-        raise ConfigError(f"vehicle.{head[0]}.lfd is the file {lfd!r}: a design varies the LFD's configuration "
-                          "read in (airspring.vehicle.config.inline_lfds)", key=str(path))
+        raise ConfigError(
+            f"vehicle.{head[0]}.lfd is the file {lfd!r}: a design varies the LFD's configuration "
+            "read in (airspring.vehicle.config.inline_lfds)",
+            key=str(path),
+        )
     return lfd, segments[1:]
 
 
 def unit_of(path: str) -> str:
     """The SI unit of the quantity at ``path`` (``""`` for a plain number)."""
     from ..io.config import quantity_units
+
     segments = parse_path(path)
     key = segments[-1][0]
     if segments[0][0] in ("front", "rear") and len(segments) > 1:
-        segments = segments[1:]          # a full car's axle: a path in its LFD's configuration
+        segments = segments[1:]  # a full car's axle: a path in its LFD's configuration
     if segments[0][0] == "vehicle" and key in VEHICLE_UNITS:
         return VEHICLE_UNITS[key]
     # the format's unit table: the sections' keys and those of every registered kind (controllers' too)
     from ..physics.control import CONTROL_KINDS
+
     units = {**_EXTRA_UNITS, **quantity_units()}
     if segments[0][0] == "control":
         units.update((k, u) for cls in CONTROL_KINDS.values() for k, u in cls.units.items() if k != "valve")
@@ -98,13 +121,19 @@ def _index(node, name, index, where, path):
     if re.fullmatch(r"[+-]?\d+", index.strip()):
         k = int(index)
         if not 0 <= k < len(tables):
-            raise ConfigError(f"index {k} out of range: the configuration has {len(tables)} [[{name}]] "
-                              f"table(s), indices 0..{len(tables) - 1}", key=path)
+            raise ConfigError(
+                f"index {k} out of range: the configuration has {len(tables)} [[{name}]] "
+                f"table(s), indices 0..{len(tables) - 1}",
+                key=path,
+            )
         return tables[k]
     names = [t.get("name") for t in tables if isinstance(t, dict)]
     if index not in names:
-        raise ConfigError(f"no [[{name}]] named {index!r}{did_you_mean(index, [n for n in names if n])} "
-                          f"(names: {', '.join(map(str, names))})", key=path)
+        raise ConfigError(
+            f"no [[{name}]] named {index!r}{did_you_mean(index, [n for n in names if n])} "
+            f"(names: {', '.join(map(str, names))})",
+            key=path,
+        )
     return tables[names.index(index)]
 
 
@@ -115,10 +144,10 @@ def _allowed_keys(table: dict, section: str, full: str = "") -> list[str]:
     from ..physics.control import CONTROL_KINDS
     from ..physics.elements import ELEMENT_KINDS
     from ..physics.valves import VALVE_KINDS
+
     keys = list(table)
     if full:
-        return list(dict.fromkeys(keys + [p.key for p in (parameters.FULL_CAR if full == "body" else
-                                                          parameters.AXLE)]))
+        return list(dict.fromkeys(keys + [p.key for p in (parameters.FULL_CAR if full == "body" else parameters.AXLE)]))
     keys += list(_SECTION_KEYS.get(section, ()))
     registries: dict[str, dict] = {"valve": VALVE_KINDS, "element": ELEMENT_KINDS, "control": CONTROL_KINDS}
     registry = registries.get(section)
@@ -156,8 +185,7 @@ def _locate(data: dict, path: str, create: bool = False) -> tuple[dict, str]:
         raise ConfigError("the last part of a path names a key, not a table", key=path)
     allowed = _allowed_keys(node, section or key, _full_table(root, node, segments))
     if key not in allowed:
-        raise ConfigError(f"unknown key{did_you_mean(key, allowed)} (this table has: {', '.join(allowed)})",
-                          key=path)
+        raise ConfigError(f"unknown key{did_you_mean(key, allowed)} (this table has: {', '.join(allowed)})", key=path)
     return node, key
 
 
@@ -225,6 +253,7 @@ def column_name(path: str, unit: str) -> str:
 
 def _unit_text(text: str) -> str:
     from ..io.quantities import _NUMBER
+
     m = _NUMBER.match(text)
     return m.group(2) if m else ""
 
@@ -264,6 +293,6 @@ def parse_vary(text: str, data: dict) -> DesignVariable:
     shown = _unit_text(parts[1].strip()) or _unit_text(parts[0].strip()) or unit
     try:
         to_unit(1.0, shown) if shown else None
-    except Exception:   # a unit pint reads but cannot convert to (offset units): show SI
+    except Exception:  # a unit pint reads but cannot convert to (offset units): show SI
         shown = unit
     return DesignVariable(path, float(low), float(high), shown)

@@ -15,6 +15,7 @@ References
    systems by means of small excitations", ISMA 2012, pp. 3891-3904 (section 3: the temperature rise).
 .. [2] ISO 2631-1:1997 (the W_k weighting).
 """
+
 from __future__ import annotations
 
 import math
@@ -98,34 +99,48 @@ class DriveResult(TemperatureBound):
     @property
     def validity(self) -> str:
         """Why not valid (empty when valid)."""
-        parts = [TemperatureBound.validity.fget(self)] + [self.collapsed]    # type: ignore[attr-defined]
+        parts = [TemperatureBound.validity.fget(self)] + [self.collapsed]  # type: ignore[attr-defined]
         return "; ".join(p for p in parts if p)
 
     def to_pandas(self):
         """``duty.csv``: time_min, time_s, body_accel_wk_rms_m_s2, wheel_load_ratio_rms, ride_height_mm,
         stroke_dynamic_rms_mm, t_mean_<chamber>_k, and t_wall_<chamber>_k of the walls that store heat."""
         import pandas as pd
-        d = {"time_min": self.time / 60.0, "time_s": self.time, "body_accel_wk_rms_m_s2": self.body_accel_wk_rms,
-             "wheel_load_ratio_rms": self.wheel_load_ratio_rms, "ride_height_mm": self.ride_height * 1e3,
-             "stroke_dynamic_rms_mm": self.stroke_dynamic_rms * 1e3}
+
+        d = {
+            "time_min": self.time / 60.0,
+            "time_s": self.time,
+            "body_accel_wk_rms_m_s2": self.body_accel_wk_rms,
+            "wheel_load_ratio_rms": self.wheel_load_ratio_rms,
+            "ride_height_mm": self.ride_height * 1e3,
+            "stroke_dynamic_rms_mm": self.stroke_dynamic_rms * 1e3,
+        }
         return pd.DataFrame({**d, **self.temperature_columns()})
 
     def summary(self) -> dict:
         """The first and the last window and the final thermal state, in engineering units."""
         frame = self.to_pandas()
         first, last = frame.iloc[0].to_dict(), frame.iloc[-1].to_dict()
-        return {"speed_km_h": self.speed * 3.6, "duration_s": self.duration, "windows": len(frame),
-                "first_window": {k: float(v) for k, v in first.items()},
-                "final_window": {k: float(v) for k, v in last.items()},
-                "final_thermal_state": {k: float(v) for k, v in last.items() if k.startswith("t_")},
-                "ride_height_change_mm": float(last["ride_height_mm"] - first["ride_height_mm"]),
-                "valid": self.valid, "validity": self.validity, "max_temperature_crossed_at_s": self.crossed_at,
-                "chamber_emptied_at_s": self.collapsed_at,
-                "steps": self.steps, "seconds": self.seconds}
+        return {
+            "speed_km_h": self.speed * 3.6,
+            "duration_s": self.duration,
+            "windows": len(frame),
+            "first_window": {k: float(v) for k, v in first.items()},
+            "final_window": {k: float(v) for k, v in last.items()},
+            "final_thermal_state": {k: float(v) for k, v in last.items() if k.startswith("t_")},
+            "ride_height_change_mm": float(last["ride_height_mm"] - first["ride_height_mm"]),
+            "valid": self.valid,
+            "validity": self.validity,
+            "max_temperature_crossed_at_s": self.crossed_at,
+            "chamber_emptied_at_s": self.collapsed_at,
+            "steps": self.steps,
+            "seconds": self.seconds,
+        }
 
     def plot(self, path=None, title=None):
         """Temperatures, ride height, comfort and road holding over the drive (``duty.png``)."""
         from ..plotting import _finish, new_figure, plot_temperatures
+
         fig, (a1, a2) = new_figure(1, 2, figsize=(10, 4))
         minutes = self.time / 60.0
         plot_temperatures(a1, self)
@@ -142,9 +157,17 @@ class DriveResult(TemperatureBound):
         return _finish(fig, path)
 
 
-def drive(car: QuarterCar, road: Road, speed: float, duration: float, *, every: float = 60.0,
-          fs: float = DRIVE_OUTPUT_RATE, max_temperature: float = MAX_TEMPERATURE,
-          progress: bool = False) -> DriveResult:
+def drive(
+    car: QuarterCar,
+    road: Road,
+    speed: float,
+    duration: float,
+    *,
+    every: float = 60.0,
+    fs: float = DRIVE_OUTPUT_RATE,
+    max_temperature: float = MAX_TEMPERATURE,
+    progress: bool = False,
+) -> DriveResult:
     r"""Drive ``car`` over ``road`` at ``speed`` for ``duration`` from static equilibrium, window by window.
 
     Parameters
@@ -173,6 +196,7 @@ def drive(car: QuarterCar, road: Road, speed: float, duration: float, *, every: 
 
     from .comfort import weighting_filter
     from .dynamics import ride
+
     require_car(car)
     for name, value in (("speed", speed), ("duration", duration), ("every", every), ("fs", fs)):
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
@@ -182,7 +206,7 @@ def drive(car: QuarterCar, road: Road, speed: float, duration: float, *, every: 
     n_win = int(math.floor(duration / every + 1e-9))
     t_end = n_win * every
     r = ride(car, repeated(road, speed * t_end), speed, fs=fs, progress=progress, chunks=max(40, n_win))
-    assert r.temperature is not None and r.wall_temperature is not None    # ride() fills them
+    assert r.temperature is not None and r.wall_temperature is not None  # ride() fills them
     per = int(round(every * r.fs))
     wk = sosfilt(weighting_filter("Wk", r.fs), r.body_accel)
     sl = [slice(k * per + 1, (k + 1) * per + 1) for k in range(n_win)]
@@ -191,16 +215,25 @@ def drive(car: QuarterCar, road: Road, speed: float, duration: float, *, every: 
     hot = np.flatnonzero(mean_t.max(axis=1) > max_temperature)
     time = np.array([(k + 1) * every for k in range(n_win)])
     collapsed, collapsed_at = _collapsed(car, r.stroke + car.equilibrium_compression, sl, time)
-    return DriveResult(time=time, body_accel_wk_rms=np.array([np.sqrt(np.mean(wk[s] ** 2)) for s in sl]),
-                       wheel_load_ratio_rms=np.array([np.std(r.wheel_load[s]) / static for s in sl]),
-                       ride_height=np.array([-np.mean(r.stroke[s]) for s in sl]),
-                       stroke_dynamic_rms=np.array([np.std(r.stroke[s]) for s in sl]), mean_temperature=mean_t,
-                       wall_temperature=np.array([r.wall_temperature[s].mean(axis=0) for s in sl]),
-                       chamber_names=car.lfd.chamber_names, walls=car.lfd.wall_chambers, speed=float(speed),
-                       duration=float(t_end), max_temperature=float(max_temperature),
-                       crossed_at=float(time[hot[0]]) if hot.size else None, collapsed=collapsed,
-                       collapsed_at=collapsed_at, steps=r.steps,
-                       seconds=r.seconds)
+    return DriveResult(
+        time=time,
+        body_accel_wk_rms=np.array([np.sqrt(np.mean(wk[s] ** 2)) for s in sl]),
+        wheel_load_ratio_rms=np.array([np.std(r.wheel_load[s]) / static for s in sl]),
+        ride_height=np.array([-np.mean(r.stroke[s]) for s in sl]),
+        stroke_dynamic_rms=np.array([np.std(r.stroke[s]) for s in sl]),
+        mean_temperature=mean_t,
+        wall_temperature=np.array([r.wall_temperature[s].mean(axis=0) for s in sl]),
+        chamber_names=car.lfd.chamber_names,
+        walls=car.lfd.wall_chambers,
+        speed=float(speed),
+        duration=float(t_end),
+        max_temperature=float(max_temperature),
+        crossed_at=float(time[hot[0]]) if hot.size else None,
+        collapsed=collapsed,
+        collapsed_at=collapsed_at,
+        steps=r.steps,
+        seconds=r.seconds,
+    )
 
 
 #: a chamber below this share of its volume at z = 0 has left the model's range (its pressure is unbounded)
@@ -214,7 +247,9 @@ def _collapsed(car, z, windows, time) -> tuple[str, float | None]:
         lo, hi = float(np.min(z[s])), float(np.max(z[s]))
         for c in car.lfd.chambers:
             if c.min_volume(lo, hi) < COLLAPSE_SHARE * c.volume:
-                return (f"chamber {c.name!r} down to less than {COLLAPSE_SHARE:.0%} of its volume in the window "
-                        f"ending at t = {time[k]:.4g} s (compression {lo * 1e3:.4g} .. {hi * 1e3:.4g} mm): the "
-                        "drive left the model's range there (a real strut meets its stop)"), float(time[k])
+                return (
+                    f"chamber {c.name!r} down to less than {COLLAPSE_SHARE:.0%} of its volume in the window "
+                    f"ending at t = {time[k]:.4g} s (compression {lo * 1e3:.4g} .. {hi * 1e3:.4g} mm): the "
+                    "drive left the model's range there (a real strut meets its stop)"
+                ), float(time[k])
     return "", None

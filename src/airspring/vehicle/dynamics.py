@@ -24,6 +24,7 @@ References
 docs/model.md, section 11 "The vehicle"; M. Mitschke, H. Wallentowitz, *Dynamik der Kraftfahrzeuge*,
 Springer (the two-mass quarter-car model).
 """
+
 from __future__ import annotations
 
 import time as _time
@@ -52,9 +53,27 @@ if TYPE_CHECKING:
 
     from .road import Road
 
-__all__ = ["QuarterCar", "load_quarter_car", "settled_masses", "ride", "RideResult", "response", "ResponseResult",
-           "STANDARD_GRAVITY", "RIDE_OUTPUT_RATE", "RIDE_RTOL", "RIDE_METHOD", "ride_solver", "RESPONSE_SHOOTING_TOL",
-           "first_harmonic", "linear_response", "RESPONSE_COLUMNS", "RideStopped", "MAX_RIDE_SAMPLES", "response_table"]
+__all__ = [
+    "QuarterCar",
+    "load_quarter_car",
+    "settled_masses",
+    "ride",
+    "RideResult",
+    "response",
+    "ResponseResult",
+    "STANDARD_GRAVITY",
+    "RIDE_OUTPUT_RATE",
+    "RIDE_RTOL",
+    "RIDE_METHOD",
+    "ride_solver",
+    "RESPONSE_SHOOTING_TOL",
+    "first_harmonic",
+    "linear_response",
+    "RESPONSE_COLUMNS",
+    "RideStopped",
+    "MAX_RIDE_SAMPLES",
+    "response_table",
+]
 
 #: relative tolerance of a ride: the comfort and road-holding numbers agree with rtol = 1e-9 to ~1e-5
 #: (benchmarks/bench_vehicle.py prints the deviation); the rig's 1e-8 is for characteristics
@@ -94,6 +113,7 @@ def load_quarter_car(path) -> QuarterCar:
     (600.0, 55.0, 8.355, 6423.4)
     """
     from .config import load_quarter_car as _load
+
     return _load(path)
 
 
@@ -172,10 +192,17 @@ class RideResult:
         """``time_s, road_mm, body_mm, wheel_mm, stroke_mm, body_accel_m_s2, wheel_load_n, tire_contact``, then per
         controlled valve ``k`` its area and commanded area ``valve<k>_area_mm2``, ``valve<k>_command_mm2``."""
         import pandas as pd
-        cols = {"time_s": self.time, "road_mm": self.road * 1e3, "body_mm": self.body * 1e3,
-                "wheel_mm": self.wheel * 1e3, "stroke_mm": self.stroke * 1e3,
-                "body_accel_m_s2": self.body_accel, "wheel_load_n": self.wheel_load,
-                "tire_contact": self.tire_contact.astype(int)}
+
+        cols = {
+            "time_s": self.time,
+            "road_mm": self.road * 1e3,
+            "body_mm": self.body * 1e3,
+            "wheel_mm": self.wheel * 1e3,
+            "stroke_mm": self.stroke * 1e3,
+            "body_accel_m_s2": self.body_accel,
+            "wheel_load_n": self.wheel_load,
+            "tire_contact": self.tire_contact.astype(int),
+        }
         for j, k in enumerate(self.controlled_valves):
             cols[f"valve{k}_area_mm2"] = self.valve_area[:, j] * 1e6
             cols[f"valve{k}_command_mm2"] = self.valve_command[:, j] * 1e6
@@ -194,18 +221,24 @@ class RideResult:
         mean), ``lift_off_fraction`` (of the samples), ``energy_residual_rel`` (energy balance closure).
         """
         from .comfort import weighted_rms
+
         e = self.energy
-        return {"speed_km_h": self.speed * 3.6, "duration_s": float(self.time[-1] - self.time[0]),
-                "body_accel_rms_m_s2": float(np.sqrt(np.mean(self.body_accel ** 2))),
-                "body_accel_wk_rms_m_s2": weighted_rms(self.body_accel, self.fs, "Wk"),
-                "wheel_load_ratio_rms": float(np.std(self.wheel_load) / self.static_wheel_load),
-                "stroke_rms_mm": float(np.sqrt(np.mean(self.stroke ** 2)) * 1e3),
-                "stroke_mean_drift_mm": float(np.mean(self.stroke) * 1e3),
-                "stroke_dynamic_rms_mm": float(np.std(self.stroke) * 1e3),
-                "lift_off_fraction": float(np.mean(~self.tire_contact)),
-                "energy_residual_rel": float(e.get("residual_j", np.nan) / max(abs(e.get("road_work_j", 0.0)), 1e-300)),
-                "steps": self.steps, "rejected": self.rejected, "rhs_evaluations": self.rhs_evaluations,
-                "seconds": self.seconds}
+        return {
+            "speed_km_h": self.speed * 3.6,
+            "duration_s": float(self.time[-1] - self.time[0]),
+            "body_accel_rms_m_s2": float(np.sqrt(np.mean(self.body_accel**2))),
+            "body_accel_wk_rms_m_s2": weighted_rms(self.body_accel, self.fs, "Wk"),
+            "wheel_load_ratio_rms": float(np.std(self.wheel_load) / self.static_wheel_load),
+            "stroke_rms_mm": float(np.sqrt(np.mean(self.stroke**2)) * 1e3),
+            "stroke_mean_drift_mm": float(np.mean(self.stroke) * 1e3),
+            "stroke_dynamic_rms_mm": float(np.std(self.stroke) * 1e3),
+            "lift_off_fraction": float(np.mean(~self.tire_contact)),
+            "energy_residual_rel": float(e.get("residual_j", np.nan) / max(abs(e.get("road_work_j", 0.0)), 1e-300)),
+            "steps": self.steps,
+            "rejected": self.rejected,
+            "rhs_evaluations": self.rhs_evaluations,
+            "seconds": self.seconds,
+        }
 
     def energy_balance(self) -> dict:
         r"""The energy balance of the ride [J] (exact up to the integration error):
@@ -226,6 +259,7 @@ class RideResult:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
         from scipy import signal
+
         fs = self.fs
         nper = int(min(len(self.time), max(256, 2 ** int(np.log2(max(len(self.time) // 8, 2))))))
         fa, pa = signal.welch(self.body_accel, fs=fs, nperseg=nper)
@@ -277,9 +311,17 @@ def _road_excitation(road, speed):
     return exc, duration
 
 
-def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | None = None,
-         fs: float = RIDE_OUTPUT_RATE, progress: bool = False, rtol: float | None = None,
-         chunks: int = 40) -> RideResult:
+def ride(
+    car: QuarterCar,
+    road: Road,
+    speed: float,
+    *,
+    t_out: npt.ArrayLike | None = None,
+    fs: float = RIDE_OUTPUT_RATE,
+    progress: bool = False,
+    rtol: float | None = None,
+    chunks: int = 40,
+) -> RideResult:
     r"""Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 
     Parameters
@@ -324,9 +366,11 @@ def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | No
         fs = real_number(fs, "fs", "Hz", minimum=0.0)
         n_out = duration * fs + 1
         if n_out > MAX_RIDE_SAMPLES:
-            raise ValueError(f"fs = {fs:g} Hz over the {duration:.6g} s of the ride: {n_out:.4g} output samples, "
-                             f"more than the bound {MAX_RIDE_SAMPLES:.3g} (MAX_RIDE_SAMPLES); lower fs or shorten "
-                             f"the road")
+            raise ValueError(
+                f"fs = {fs:g} Hz over the {duration:.6g} s of the ride: {n_out:.4g} output samples, "
+                f"more than the bound {MAX_RIDE_SAMPLES:.3g} (MAX_RIDE_SAMPLES); lower fs or shorten "
+                f"the road"
+            )
         t_out = np.arange(int(np.floor(duration * fs)) + 1) / fs
     t_out = np.asarray(t_out, float)
     if t_out.ndim != 1 or len(t_out) < 2 or np.any(np.diff(t_out) <= 0) or t_out[0] < 0:
@@ -347,7 +391,7 @@ def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | No
     stats = Stats()
     t_end = float(t_out[-1])
     edges = np.linspace(0.0, t_end, max(1, int(chunks)) + 1)
-    first = np.searchsorted(t_out, edges, side="right")    # t_out[:first[k]] <= edges[k]
+    first = np.searchsorted(t_out, edges, side="right")  # t_out[:first[k]] <= edges[k]
     first[0] = 0
     # the steps land on the road's breakpoints (a spline's knots: its third derivative jumps there), not on
     # its turning points: those are no turning points of the stroke (which are not known in advance); the
@@ -365,10 +409,23 @@ def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | No
             st = stops[(stops > a) & (stops <= b)]
             saved_y, saved_hist = y.copy(), hist.copy()
             try:
-                y, out[first[k]:first[k + 1]], h = advance(P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
-                                                           t_out=t_out[first[k]:first[k + 1]],
-                                                           max_steps=opts.max_steps, method=opts.method, stats=stats)
-            except IntegrationError as exc:      # find the last output sample it reaches, one sample at a time
+                y, out[first[k] : first[k + 1]], h = advance(
+                    P,
+                    hist,
+                    y,
+                    a,
+                    b,
+                    rtol,
+                    atol,
+                    h,
+                    MAX_STEP,
+                    st,
+                    t_out=t_out[first[k] : first[k + 1]],
+                    max_steps=opts.max_steps,
+                    method=opts.method,
+                    stats=stats,
+                )
+            except IntegrationError as exc:  # find the last output sample it reaches, one sample at a time
                 hist[:] = saved_hist
                 rows, y, t_reached, h, failed = _sample_by_sample(run, saved_y, a, first[k], first[k + 1], h)
                 if failed:
@@ -380,19 +437,37 @@ def ride(car: QuarterCar, road: Road, speed: float, *, t_out: npt.ArrayLike | No
     secs = _time.perf_counter() - t0
     n = len(t_out) if stopped is None else stopped[1]
     cols = output_fields(out[:n], P.n, P.mode, P.n_control)
-    result = None if n < 2 else RideResult(
-        time=t_out[:n], road=cols["road"], body=cols["body"], wheel=cols["wheel"],
-        stroke=cols["z"] - z_eq, body_accel=cols["body_accel"], wheel_load=cols["tire_force"],
-        tire_contact=cols["tire_contact"] > 0.5, static_wheel_load=car.static_wheel_load,
-        speed=float(speed), energy=_energy(car, lay, y0, y, cols, z_eq), steps=stats.accepted,
-        rejected=stats.rejected, rhs_evaluations=stats.rhs_evaluations, seconds=secs,
-        temperature=cols["temperature"], wall_temperature=cols["wall_temperature"],
-        valve_area=cols.get("valve_area"), valve_command=cols.get("valve_command"),
-        controlled_valves=tuple(c.valve for c in car.lfd.controls), body_velocity=cols["body_velocity"],
-        wheel_velocity=cols["wheel_velocity"])
+    result = (
+        None
+        if n < 2
+        else RideResult(
+            time=t_out[:n],
+            road=cols["road"],
+            body=cols["body"],
+            wheel=cols["wheel"],
+            stroke=cols["z"] - z_eq,
+            body_accel=cols["body_accel"],
+            wheel_load=cols["tire_force"],
+            tire_contact=cols["tire_contact"] > 0.5,
+            static_wheel_load=car.static_wheel_load,
+            speed=float(speed),
+            energy=_energy(car, lay, y0, y, cols, z_eq),
+            steps=stats.accepted,
+            rejected=stats.rejected,
+            rhs_evaluations=stats.rhs_evaluations,
+            seconds=secs,
+            temperature=cols["temperature"],
+            wall_temperature=cols["wall_temperature"],
+            valve_area=cols.get("valve_area"),
+            valve_command=cols.get("valve_command"),
+            controlled_valves=tuple(c.valve for c in car.lfd.controls),
+            body_velocity=cols["body_velocity"],
+            wheel_velocity=cols["wheel_velocity"],
+        )
+    )
     if stopped is not None:
         raise _stopped(car, stopped, cols, z_eq, t_end, result)
-    assert result is not None     # not stopped: every one of the >= 2 instants of t_out (checked above) is computed
+    assert result is not None  # not stopped: every one of the >= 2 instants of t_out (checked above) is computed
     return result
 
 
@@ -407,10 +482,22 @@ def _sample_by_sample(run, y, a, lo, hi, h):
     for i in [i for i in range(lo, hi) if t_out[i] > a]:
         st = run["stops"][(run["stops"] > t_prev) & (run["stops"] <= t_out[i])]
         try:
-            y_new, out[start:i + 1], h = advance(P, run["hist"], y.copy(), t_prev, t_out[i], run["rtol"], run["atol"],
-                                                 h, MAX_STEP, st, t_out=t_out[start:i + 1],
-                                                 max_steps=run["opts"].max_steps, method=run["opts"].method,
-                                                 stats=run["stats"])
+            y_new, out[start : i + 1], h = advance(
+                P,
+                run["hist"],
+                y.copy(),
+                t_prev,
+                t_out[i],
+                run["rtol"],
+                run["atol"],
+                h,
+                MAX_STEP,
+                st,
+                t_out=t_out[start : i + 1],
+                max_steps=run["opts"].max_steps,
+                method=run["opts"].method,
+                stats=run["stats"],
+            )
         except IntegrationError:
             return start, y, t_prev, h, True
         y, start, t_prev = y_new, i + 1, float(t_out[i])
@@ -423,12 +510,20 @@ def _stopped(car, stopped, cols, z_eq, t_end, result) -> RideStopped:
     z = float(cols["z"][-1]) if rows else z_eq
     left = [(c.volume_at(z) / c.volume, c.name) for c in car.lfd.chambers]
     frac, name = min(left)
-    why = (f"chamber {name!r} is down to {frac * 100:.3g} % of its volume there: a chamber volume vanishes "
-           f"(reduce the road's height or the speed, or enlarge the chamber)" if frac < 0.05 else
-           f"the emptiest chamber, {name!r}, still has {frac * 100:.3g} % of its volume")
-    return RideStopped(f"the ride stopped at t = {t_reached:.6g} s of {t_end:.6g} s ({exc}): stroke "
-                       f"{(z - z_eq) * 1e3:.4g} mm from equilibrium (compression {z * 1e3:.4g} mm) at the last "
-                       f"output sample; {why}", t_reached, z - z_eq, result)
+    why = (
+        f"chamber {name!r} is down to {frac * 100:.3g} % of its volume there: a chamber volume vanishes "
+        f"(reduce the road's height or the speed, or enlarge the chamber)"
+        if frac < 0.05
+        else f"the emptiest chamber, {name!r}, still has {frac * 100:.3g} % of its volume"
+    )
+    return RideStopped(
+        f"the ride stopped at t = {t_reached:.6g} s of {t_end:.6g} s ({exc}): stroke "
+        f"{(z - z_eq) * 1e3:.4g} mm from equilibrium (compression {z * 1e3:.4g} mm) at the last "
+        f"output sample; {why}",
+        t_reached,
+        z - z_eq,
+        result,
+    )
 
 
 def _rest(car, P, z_eq):
@@ -446,21 +541,38 @@ def _energy(car, lay, y0, y1, cols, z_eq) -> dict:
     M, m, g = car.body_mass, car.wheel_mass, car.gravity
     xb0, vb0, xw0, vw0 = y0[lay["mechanics"]]
     xb1, vb1, xw1, vw1 = y1[lay["mechanics"]]
-    kin = 0.5 * M * (vb1 ** 2 - vb0 ** 2) + 0.5 * m * (vw1 ** 2 - vw0 ** 2)
+    kin = 0.5 * M * (vb1**2 - vb0**2) + 0.5 * m * (vw1**2 - vw0**2)
     grav = g * (M * (xb1 - xb0) + m * (xw1 - xw0))
     w_road, w_tire = float(y1[lay["w_road"]]), float(y1[lay["w_tire"]])
     w_gas, w_el = float(y1[lay["w_gas"]]), float(y1[lay["w_elements"]])
     du = float(y1[lay["energy"]].sum() - y0[lay["energy"]].sum())
-    return {"road_work_j": w_road, "kinetic_j": float(kin), "gravity_j": float(grav), "tire_work_j": w_tire,
-            "lfd_work_j": w_gas + w_el, "gas_work_j": w_gas, "elements_work_j": w_el,
-            "gas_energy_change_j": du, "heat_in_j": float(y1[lay["q_in"]]), "volume_work_j": float(y1[lay["w_pv"]]),
-            "residual_j": float(w_road - (kin + grav + w_tire + w_gas + w_el))}
+    return {
+        "road_work_j": w_road,
+        "kinetic_j": float(kin),
+        "gravity_j": float(grav),
+        "tire_work_j": w_tire,
+        "lfd_work_j": w_gas + w_el,
+        "gas_work_j": w_gas,
+        "elements_work_j": w_el,
+        "gas_energy_change_j": du,
+        "heat_in_j": float(y1[lay["q_in"]]),
+        "volume_work_j": float(y1[lay["w_pv"]]),
+        "residual_j": float(w_road - (kin + grav + w_tire + w_gas + w_el)),
+    }
 
 
 # -- harmonic road response ---------------------------------------------------------------------------
 #: the columns every response table starts with
-RESPONSE_COLUMNS = ("road_amplitude_mm", "frequency_hz", "body_gain", "wheel_gain", "stroke_gain",
-                    "wheel_load_ratio", "body_accel_m_s2", "converged")
+RESPONSE_COLUMNS = (
+    "road_amplitude_mm",
+    "frequency_hz",
+    "body_gain",
+    "wheel_gain",
+    "stroke_gain",
+    "wheel_load_ratio",
+    "body_accel_m_s2",
+    "converged",
+)
 #: convergence of the periodic state: largest residual of the period map relative to the state scales
 #: (positions: the road amplitude). Measured on 2 x 13 points (0.3 and 1 mm, 0.5-30 Hz) against rtol
 #: 1e-10: at 1e-6 the first harmonics scatter by up to 1.2e-5 with where Newton stops (the body moves
@@ -514,21 +626,33 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
     if P.nj and x_guess is None:
         # Jenkins histories near their periodic loop: run the warm-up cycles once with the histories
         nw = max(opts.warmup_cycles, 2)
-        y_w, _, _ = advance(P, hist, y_rest, 0.0, nw * T, opts.rtol, atol, T / 50, T / 4, exc.stops(0.0, nw * T),
-                            stats=stats, method=opts.method)
-        x_guess = y_w[:lay["n_dynamic"]]
+        y_w, _, _ = advance(
+            P,
+            hist,
+            y_rest,
+            0.0,
+            nw * T,
+            opts.rtol,
+            atol,
+            T / 50,
+            T / 4,
+            exc.stops(0.0, nw * T),
+            stats=stats,
+            method=opts.method,
+        )
+        x_guess = y_w[: lay["n_dynamic"]]
     sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, x_guess, stats, origin)
     if not sh.converged and x_guess is not None and not P.nj:
         sh = periodic_steady_state(P, hist, y_rest, T, stops, scales, opts, t_out, stats=stats, origin=origin)
     hist_ok = True
-    for _ in range(JENKINS_PASSES if P.nj else 0):   # the Jenkins forces at t = 0 must be those at t = T
+    for _ in range(JENKINS_PASSES if P.nj else 0):  # the Jenkins forces at t = 0 must be those at t = T
         h_end = hist.copy()
         h_end[P.nj] = origin(sh.x)
         y = y_rest.copy()
-        y[:lay["n_dynamic"]] = sh.x
+        y[: lay["n_dynamic"]] = sh.x
         advance(P, h_end, y, 0.0, T, opts.rtol, atol, T / 50, T / 4, stops, stats=stats, method=opts.method)
-        scale = max(1.0, float(np.max(np.abs(h_end[:P.nj]))))
-        hist_ok = bool(np.max(np.abs(h_end[:P.nj] - hist[:P.nj])) <= JENKINS_TOL * scale)
+        scale = max(1.0, float(np.max(np.abs(h_end[: P.nj]))))
+        hist_ok = bool(np.max(np.abs(h_end[: P.nj] - hist[: P.nj])) <= JENKINS_TOL * scale)
         if hist_ok and sh.converged:
             break
         hist = h_end
@@ -546,21 +670,35 @@ def _response_point(car, amplitude, f, x_guess=None, warmup=None, max_temperatur
         validity = validity.replace("not a periodic state", "the Jenkins histories do not repeat after a period")
     elif sh.converged and not balance.ok:
         validity = validity.replace("not a periodic state", balance.text())
-    row = {"road_amplitude_mm": amplitude * 1e3, "frequency_hz": float(f),
-           "body_gain": abs(fb) / amplitude, "wheel_gain": abs(fw) / amplitude, "stroke_gain": abs(fz) / amplitude,
-           "wheel_load_ratio": abs(ft) / g, "body_accel_m_s2": abs(fa), "converged": converged,
-           "valid": valid, "validity": validity,
-           **{f"t_mean_{name}_k": float(t) for name, t in zip(lfd.chamber_names, cols["temperature"].mean(axis=0))},
-           "wd_lfd_j": float(sh.y_end[P.layout["w_gas"]] + sh.y_end[P.layout["w_elements"]]),
-           "body_phase_deg": float(np.degrees(np.angle(fb / -1j))),
-           "stroke_amplitude_mm": abs(fz) * 1e3,
-           "wheel_load_min_n": float(cols["tire_force"].min()),
-           "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
-           "jenkins_repeat": hist_ok,
-           "floquet_multiplier": (float(np.abs(floquet_multipliers(sh.jacobian, P.n, P.heat_exchange == 0.0)).max())
-                                  if converged else float("nan")),
-           "residual": sh.residual, **balance.summary(),
-           "iterations": sh.iterations, "periods": sh.periods, "steps": stats.accepted}
+    row = {
+        "road_amplitude_mm": amplitude * 1e3,
+        "frequency_hz": float(f),
+        "body_gain": abs(fb) / amplitude,
+        "wheel_gain": abs(fw) / amplitude,
+        "stroke_gain": abs(fz) / amplitude,
+        "wheel_load_ratio": abs(ft) / g,
+        "body_accel_m_s2": abs(fa),
+        "converged": converged,
+        "valid": valid,
+        "validity": validity,
+        **{f"t_mean_{name}_k": float(t) for name, t in zip(lfd.chamber_names, cols["temperature"].mean(axis=0))},
+        "wd_lfd_j": float(sh.y_end[P.layout["w_gas"]] + sh.y_end[P.layout["w_elements"]]),
+        "body_phase_deg": float(np.degrees(np.angle(fb / -1j))),
+        "stroke_amplitude_mm": abs(fz) * 1e3,
+        "wheel_load_min_n": float(cols["tire_force"].min()),
+        "lift_off": bool(np.any(cols["tire_contact"] < 0.5)),
+        "jenkins_repeat": hist_ok,
+        "floquet_multiplier": (
+            float(np.abs(floquet_multipliers(sh.jacobian, P.n, P.heat_exchange == 0.0)).max())
+            if converged
+            else float("nan")
+        ),
+        "residual": sh.residual,
+        **balance.summary(),
+        "iterations": sh.iterations,
+        "periods": sh.periods,
+        "steps": stats.accepted,
+    }
     return row, (sh.x.copy() if converged else None)
 
 
@@ -569,15 +707,22 @@ def _validity(lfd, P, sh, cols, converged, max_temperature) -> tuple[bool, str]:
     checks of the rig (:func:`~airspring.analysis.thermal.check_validity`: positive temperatures, pressures and
     masses, the LFD dissipating, a mean gas temperature below ``max_temperature`` [K])."""
     from ..analysis.thermal import check_validity, wd_roundoff
+
     lay = P.layout
     wd_gas, wd_el = float(sh.y_end[lay["w_gas"]]), float(sh.y_end[lay["w_elements"]])
     stroke = 0.5 * float(np.ptp(cols["z"]))
     force = float(np.max(np.abs(cols["force"])))
-    ok, why = check_validity(lfd, temperature=cols["temperature"], pressure=cols["pressure"],
-                             mean_temperature=cols["temperature"].mean(axis=0),
-                             masses=(sh.x[lay["mass"]], sh.y_end[lay["mass"]]),
-                             wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
-                             roundoff=wd_roundoff(stroke, force), periodic=True, max_temperature=max_temperature)
+    ok, why = check_validity(
+        lfd,
+        temperature=cols["temperature"],
+        pressure=cols["pressure"],
+        mean_temperature=cols["temperature"].mean(axis=0),
+        masses=(sh.x[lay["mass"]], sh.y_end[lay["mass"]]),
+        wd_parts={"": wd_gas + wd_el, "_gas": wd_gas, "_bellows": wd_el},
+        roundoff=wd_roundoff(stroke, force),
+        periodic=True,
+        max_temperature=max_temperature,
+    )
     if not converged:
         return False, "not converged: not a periodic state" + (f"; {why}" if why else "")
     return bool(ok), why
@@ -598,8 +743,19 @@ def _warm(car):
     exc = Harmonic(1e-4, 1.0)
     P = car.pack(exc)
     y = _rest(car, P, car.equilibrium_compression)
-    advance(P, np.zeros(P.nj + 1), y, 0.0, 1e-3, 1e-6, 1e-6 * state_scales(car.lfd, P), 1e-4, 1e-3, np.zeros(0),
-            t_out=np.array([0.0, 1e-3]))
+    advance(
+        P,
+        np.zeros(P.nj + 1),
+        y,
+        0.0,
+        1e-3,
+        1e-6,
+        1e-6 * state_scales(car.lfd, P),
+        1e-4,
+        1e-3,
+        np.zeros(0),
+        t_out=np.array([0.0, 1e-3]),
+    )
 
 
 def _response_solve(car, amplitude, warmup, max_temperature, f, x_guess):
@@ -611,9 +767,13 @@ def _response_chain(car, amplitude, frequencies, warmup, max_temperature=MAX_TEM
     from functools import partial
 
     from ..analysis.sweep import warm_chain
-    return warm_chain(partial(_response_solve, car, amplitude, warmup, max_temperature), frequencies,
-                      2 * car.lfd.n_chambers,
-                      partial(_response_base, amplitude))
+
+    return warm_chain(
+        partial(_response_solve, car, amplitude, warmup, max_temperature),
+        frequencies,
+        2 * car.lfd.n_chambers,
+        partial(_response_base, amplitude),
+    )
 
 
 def _response_base(amplitude, f):
@@ -642,16 +802,20 @@ class ResponseResult:
     def summary(self) -> dict:
         """Per road amplitude: the largest wheel-load ratio and body gain and their frequencies; convergence."""
         out: dict[str, int | dict[str, float]] = {
-            "points": int(len(self.table)), "converged": int(self.table["converged"].sum()),
-            "valid": int(self.table["valid"].sum())}
+            "points": int(len(self.table)),
+            "converged": int(self.table["converged"].sum()),
+            "valid": int(self.table["valid"].sum()),
+        }
         for a, g in self.table.groupby("road_amplitude_mm", sort=False):
             g = g[g["valid"]]
             if len(g):
                 k, b = g["wheel_load_ratio"].idxmax(), g["body_gain"].idxmax()
-                out[f"{a:g}mm"] = {"wheel_load_ratio_max": float(g.loc[k, "wheel_load_ratio"]),
-                                   "wheel_load_ratio_max_hz": float(g.loc[k, "frequency_hz"]),
-                                   "body_gain_max": float(g.loc[b, "body_gain"]),
-                                   "body_gain_max_hz": float(g.loc[b, "frequency_hz"])}
+                out[f"{a:g}mm"] = {
+                    "wheel_load_ratio_max": float(g.loc[k, "wheel_load_ratio"]),
+                    "wheel_load_ratio_max_hz": float(g.loc[k, "frequency_hz"]),
+                    "body_gain_max": float(g.loc[b, "body_gain"]),
+                    "body_gain_max_hz": float(g.loc[b, "frequency_hz"]),
+                }
         return out
 
     def plot(self, path=None, title=None):
@@ -662,14 +826,19 @@ class ResponseResult:
         """
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
+
         fig = Figure(figsize=(9, 7))
         FigureCanvasAgg(fig)
         axes = fig.subplots(2, 2, sharex=True).ravel()
-        keys = (("body_gain", "body / road"), ("wheel_gain", "wheel / road"), ("stroke_gain", "stroke / road"),
-                ("wheel_load_ratio", "dynamic wheel load / static"))
+        keys = (
+            ("body_gain", "body / road"),
+            ("wheel_gain", "wheel / road"),
+            ("stroke_gain", "stroke / road"),
+            ("wheel_load_ratio", "dynamic wheel load / static"),
+        )
         for a, g in self.table.groupby("road_amplitude_mm", sort=False):
             for ax, (key, _) in zip(axes, keys):
-                line, = ax.loglog(g["frequency_hz"], g[key], "-", label=f"road {a:g} mm")
+                (line,) = ax.loglog(g["frequency_hz"], g[key], "-", label=f"road {a:g} mm")
                 bad = ~g["converged"].astype(bool)
                 if bad.any():
                     ax.loglog(g["frequency_hz"][bad], g[key][bad], "o", mfc="none", color=line.get_color())
@@ -686,9 +855,18 @@ class ResponseResult:
         return fig
 
 
-def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence[float], *, cycles: int | None = None,
-             executor: Executor | str | None = None, workers: int | None = None, progress: bool = True,
-             max_temperature: float = MAX_TEMPERATURE, direction: str = "up") -> ResponseResult:
+def response(
+    car: QuarterCar,
+    amplitudes: Sequence[float],
+    frequencies: Sequence[float],
+    *,
+    cycles: int | None = None,
+    executor: Executor | str | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+    max_temperature: float = MAX_TEMPERATURE,
+    direction: str = "up",
+) -> ResponseResult:
     r"""Periodic steady state of the whole quarter car under :math:`u = a\sin 2\pi f t` for every a, f.
 
     Gas, thermal balance, bellows elements and mechanics together, by Newton shooting on the
@@ -747,6 +925,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     """
 
     from ..analysis.sweep import _chunks, default_workers, run_tasks
+
     require_car(car)
     freqs = positive_numbers(frequencies, "frequencies", "Hz")
     amps = positive_numbers(amplitudes, "amplitudes", "m")
@@ -754,7 +933,7 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
         whole_number(cycles, "cycles", 0)
     workers = optional_workers(workers)
     max_temperature = temperature_bound(max_temperature)
-    _ = car.equilibrium_compression   # raises early if the LFD cannot carry the body
+    _ = car.equilibrium_compression  # raises early if the LFD cannot carry the body
     if direction not in ("up", "down"):
         raise ValueError(f"direction = {direction!r}: expected 'up' or 'down'")
     sorted_f = sorted(freqs, reverse=direction == "down")
@@ -765,16 +944,37 @@ def response(car: QuarterCar, amplitudes: Sequence[float], frequencies: Sequence
     tasks = [(car, a, list(c), cycles, max_temperature) for a in amps for c in _chunks(sorted_f, per)]
 
     def failed(task, exc):
-        return [{"road_amplitude_mm": task[1] * 1e3, "frequency_hz": f, "converged": False, "valid": False,
-                 "validity": "the point failed (see error)", "error": f"{type(exc).__name__}: {exc}"}
-                for f in task[2]]
-    why = no_periodic_state(car.lfd, instead="a ride in time over a sine road (airspring road sine, then "
-                                             "airspring vehicle ride; airspring.vehicle.ride)")
-    if why:   # no periodic state to look for: every point says so, none is shot
+        return [
+            {
+                "road_amplitude_mm": task[1] * 1e3,
+                "frequency_hz": f,
+                "converged": False,
+                "valid": False,
+                "validity": "the point failed (see error)",
+                "error": f"{type(exc).__name__}: {exc}",
+            }
+            for f in task[2]
+        ]
+
+    why = no_periodic_state(
+        car.lfd,
+        instead="a ride in time over a sine road (airspring road sine, then "
+        "airspring vehicle ride; airspring.vehicle.ride)",
+    )
+    if why:  # no periodic state to look for: every point says so, none is shot
         results = [failed(t, NoPeriodicState(why)) for t in tasks]
     else:
-        results = run_tasks(_response_chain, tasks, lambda t: len(t[2]), failed, executor=executor,
-                            workers=workers, progress=progress, warm=lambda: _warm(car), label="response")
+        results = run_tasks(
+            _response_chain,
+            tasks,
+            lambda t: len(t[2]),
+            failed,
+            executor=executor,
+            workers=workers,
+            progress=progress,
+            warm=lambda: _warm(car),
+            label="response",
+        )
     return ResponseResult(response_table(results, RESPONSE_COLUMNS, amps, freqs))
 
 
@@ -782,6 +982,7 @@ def response_table(results, columns, amplitudes, frequencies):
     """The rows of every chain of a response as one table: ``columns`` first (NaN where no row has one), the
     rows by road amplitude [m] and frequency [Hz] in the order given, ``converged`` a bool."""
     import pandas as pd
+
     df = pd.DataFrame([r for chain in results for r in chain])
     for col in columns:
         if col not in df:
@@ -808,12 +1009,13 @@ def linear_response(car: QuarterCar, frequencies) -> dict:
     (:math:`X_w - X_b`), ``tire_force`` [N/m] (:math:`k_t^*(U - X_w)`), and ``frequency``.
     """
     from ..analysis.linear import complex_stiffness
+
     f = np.atleast_1d(np.asarray(frequencies, float))
     w = 2 * np.pi * f
     K = np.asarray(complex_stiffness(car.lfd, f, car.equilibrium_compression))
     M, m = car.body_mass, car.wheel_mass
     kt = car.tire_stiffness + 1j * w * car.tire_damping
-    body_per_wheel = K / (K - w ** 2 * M)
-    xw = kt / (kt - w ** 2 * m - w ** 2 * M * body_per_wheel)
+    body_per_wheel = K / (K - w**2 * M)
+    xw = kt / (kt - w**2 * m - w**2 * M * body_per_wheel)
     xb = body_per_wheel * xw
     return {"frequency": f, "body": xb, "wheel": xw, "stroke": xw - xb, "tire_force": kt * (1 - xw)}

@@ -17,6 +17,7 @@ References
 ----------
 Mitschke & Wallentowitz, *Dynamik der Kraftfahrzeuge*, the full-vehicle vertical dynamics model; docs/model.md.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -120,8 +121,10 @@ class FullCar:
         for p in parameters.FULL_CAR:
             object.__setattr__(self, p.key, p.check(getattr(self, p.key)))
         if not self.cg_to_front_axle < self.wheelbase:
-            raise ValueError(f"cg_to_front_axle = {self.cg_to_front_axle} m: the centre of gravity must lie between "
-                             f"the axles (0 < cg_to_front_axle < wheelbase = {self.wheelbase} m)")
+            raise ValueError(
+                f"cg_to_front_axle = {self.cg_to_front_axle} m: the centre of gravity must lie between "
+                f"the axles (0 < cg_to_front_axle < wheelbase = {self.wheelbase} m)"
+            )
 
     @property
     def a(self) -> float:
@@ -153,13 +156,17 @@ class FullCar:
 
     def check_equilibrium(self) -> None:
         """ValueError unless each LFD carries its corner's load at z = 0 (it is levelled on it)."""
-        for where, axle, load in (("front", self.front, self.corner_loads[0]),
-                                  ("rear", self.rear, self.corner_loads[1])):
+        for where, axle, load in (
+            ("front", self.front, self.corner_loads[0]),
+            ("rear", self.rear, self.corner_loads[1]),
+        ):
             force = axle.lfd.static_force(0.0)
             if not abs(force - load) <= LEVEL_RTOL * load:
-                raise ValueError(f"vehicle.{where}.lfd: the LFD carries {force:.6g} N at z = 0, its corner's static "
-                                 f"body load is {load:.6g} N: the full car levels each LFD on its corner (leave the "
-                                 "initial pressure out of its file); a car on given pressures is not supported")
+                raise ValueError(
+                    f"vehicle.{where}.lfd: the LFD carries {force:.6g} N at z = 0, its corner's static "
+                    f"body load is {load:.6g} N: the full car levels each LFD on its corner (leave the "
+                    "initial pressure out of its file); a car on given pressures is not supported"
+                )
 
     def strut_kinematics(self) -> np.ndarray:
         """:math:`G` (4 x 7): each strut's compression :math:`z = x_{wheel} - x_{corner}` in the coordinates."""
@@ -180,22 +187,30 @@ class FullCar:
         K = np.zeros((7, 7))
         for axle, (left, right) in ((self.front, (0, 1)), (self.rear, (2, 3))):
             d = G[left] - G[right]
-            K += axle.anti_roll_stiffness * np.outer(d, d)      # the bar: energy k (z_l - z_r)^2 / 2
+            K += axle.anti_roll_stiffness * np.outer(d, d)  # the bar: energy k (z_l - z_r)^2 / 2
         mf, mr = self.front.wheel_mass, self.rear.wheel_mass
         axles = (self.front, self.front, self.rear, self.rear)
         return Multibody(
-            dofs=DOFS, mass=np.array([self.body_mass, self.pitch_inertia, self.roll_inertia, mf, mf, mr, mr]), struts=G,
-            contacts=np.hstack([np.zeros((4, 3)), np.eye(4)]), preload=self.static_wheel_loads,
+            dofs=DOFS,
+            mass=np.array([self.body_mass, self.pitch_inertia, self.roll_inertia, mf, mf, mr, mr]),
+            struts=G,
+            contacts=np.hstack([np.zeros((4, 3)), np.eye(4)]),
+            preload=self.static_wheel_loads,
             contact_stiffness=np.array([a.tire_stiffness for a in axles]),
             contact_damping=np.array([a.tire_damping for a in axles]),
-            stiffness=K, load=np.array([-self.body_mass * g, 0.0, 0.0, -mf * g, -mf * g, -mr * g, -mr * g]),
-            track=np.array([0, right_track, 0, right_track]), delay=np.array([0.0, 0.0, delay, delay]),
+            stiffness=K,
+            load=np.array([-self.body_mass * g, 0.0, 0.0, -mf * g, -mf * g, -mr * g, -mr * g]),
+            track=np.array([0, right_track, 0, right_track]),
+            delay=np.array([0.0, 0.0, delay, delay]),
             sign=np.array([1.0, right_sign, 1.0, right_sign]),
             lengths=np.array([1.0, self.wheelbase / 2, self.front.track / 2, 1.0, 1.0, 1.0, 1.0]),
-            contact_names=CORNERS, strut_names=CORNERS)
+            contact_names=CORNERS,
+            strut_names=CORNERS,
+        )
 
     def pack(self, excitation, delay: float = 0.0, right_sign: float = 1.0, right_track: int = 1):
         """The packed :class:`~airspring.numerics.kernels.System` of this car on a road excitation (the left track
         first; :meth:`multibody` for the other arguments)."""
-        return pack_system(self.lfds, excitation,
-                           spec(MULTIBODY).block(system=self.multibody(delay, right_sign, right_track)))
+        return pack_system(
+            self.lfds, excitation, spec(MULTIBODY).block(system=self.multibody(delay, right_sign, right_track))
+        )

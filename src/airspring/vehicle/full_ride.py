@@ -10,6 +10,7 @@ and roll accelerations weighted by W_e, and the total vibration value
 axis factors :math:`k_z = 1`, :math:`k_{rx} = 0.63` m/rad, :math:`k_{ry} = 0.40` m/rad (ISO 2631-1:1997,
 8.2.3 and Table 1).
 """
+
 from __future__ import annotations
 
 import time as _time
@@ -66,13 +67,21 @@ class FullRideResult:
         awp = weighted_rms(o["pitch_accel"], fs, "We")
         awr = weighted_rms(o["roll_accel"], fs, "We")
         k = AXIS_FACTORS
-        out = {"speed_km_h": self.speed * 3.6, "duration_s": float(self.time[-1] - self.time[0]),
-               "seat_x_m": float(self.seat[0]), "seat_y_m": float(self.seat[1]),
-               "heave_accel_rms_m_s2": _rms(o["heave_accel"]), "pitch_accel_rms_rad_s2": _rms(o["pitch_accel"]),
-               "roll_accel_rms_rad_s2": _rms(o["roll_accel"]), "seat_accel_wk_rms_m_s2": awz,
-               "pitch_accel_we_rms_rad_s2": awp, "roll_accel_we_rms_rad_s2": awr,
-               "total_vibration_value_m_s2": float(np.sqrt((k["z"] * awz) ** 2 + (k["roll"] * awr) ** 2
-                                                           + (k["pitch"] * awp) ** 2))}
+        out = {
+            "speed_km_h": self.speed * 3.6,
+            "duration_s": float(self.time[-1] - self.time[0]),
+            "seat_x_m": float(self.seat[0]),
+            "seat_y_m": float(self.seat[1]),
+            "heave_accel_rms_m_s2": _rms(o["heave_accel"]),
+            "pitch_accel_rms_rad_s2": _rms(o["pitch_accel"]),
+            "roll_accel_rms_rad_s2": _rms(o["roll_accel"]),
+            "seat_accel_wk_rms_m_s2": awz,
+            "pitch_accel_we_rms_rad_s2": awp,
+            "roll_accel_we_rms_rad_s2": awr,
+            "total_vibration_value_m_s2": float(
+                np.sqrt((k["z"] * awz) ** 2 + (k["roll"] * awr) ** 2 + (k["pitch"] * awp) ** 2)
+            ),
+        }
         contact = np.ones_like(self.time, dtype=bool)
         for s, c in enumerate(CORNERS):
             ft = o[f"tire_force.{c}"]
@@ -91,12 +100,14 @@ class FullRideResult:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
         from scipy import signal
+
         o, fs = self.outputs, self.fs
         nper = int(min(len(self.time), max(256, 2 ** int(np.log2(max(len(self.time) // 8, 2))))))
 
         def psd(x):
             f, p = signal.welch(x, fs=fs, nperseg=nper)
             return f[1:], p[1:]
+
         fig = Figure(figsize=(8, 8))
         FigureCanvasAgg(fig)
         ax1, ax2, ax3 = fig.subplots(3, 1, sharex=True)
@@ -122,11 +133,18 @@ class FullRideResult:
     def to_pandas(self):
         """The time series with units in the column names."""
         import pandas as pd
+
         o = self.outputs
-        cols = {"time_s": self.time, "heave_mm": o["heave"] * 1e3, "pitch_mrad": o["pitch"] * 1e3,
-                "roll_mrad": o["roll"] * 1e3, "heave_accel_m_s2": o["heave_accel"],
-                "pitch_accel_rad_s2": o["pitch_accel"], "roll_accel_rad_s2": o["roll_accel"],
-                "seat_accel_m_s2": self.seat_acceleration()}
+        cols = {
+            "time_s": self.time,
+            "heave_mm": o["heave"] * 1e3,
+            "pitch_mrad": o["pitch"] * 1e3,
+            "roll_mrad": o["roll"] * 1e3,
+            "heave_accel_m_s2": o["heave_accel"],
+            "pitch_accel_rad_s2": o["pitch_accel"],
+            "roll_accel_rad_s2": o["roll_accel"],
+            "seat_accel_m_s2": self.seat_acceleration(),
+        }
         for s, c in enumerate(CORNERS):
             cols[f"road_{c}_mm"] = o[f"road.{c}"] * 1e3
             cols[f"stroke_{c}_mm"] = o[f"strut{s}.z"] * 1e3
@@ -149,17 +167,32 @@ def _road_excitation(car: FullCar, road, speed: float, tracks=None):
     """(excitation, delay, right track index): a one-track road, or ``tracks = "parallel"``, drives both sides
     alike."""
     if tracks not in RIDE_TRACKS:
-        opposite = "; a one-track road's right side cannot be the opposite of its left: a ride follows the road " \
-                   "(a two-track road gives the right track)" if tracks == "opposite" else ""
-        raise ValueError(f"tracks = {tracks!r}: expected 'parallel' (both sides on the left track) or None (the "
-                         f"road's own tracks){opposite}")
+        opposite = (
+            "; a one-track road's right side cannot be the opposite of its left: a ride follows the road "
+            "(a two-track road gives the right track)"
+            if tracks == "opposite"
+            else ""
+        )
+        raise ValueError(
+            f"tracks = {tracks!r}: expected 'parallel' (both sides on the left track) or None (the "
+            f"road's own tracks){opposite}"
+        )
     exc = road.excitation(speed)
     two = getattr(exc, "tracks", None) is not None and len(exc.tracks) > 1
     return exc, car.wheelbase / speed, (1 if two and tracks is None else 0)
 
 
-def full_ride(car: FullCar, road, speed: float, *, fs: float = 1000.0, seat=(0.0, 0.0), rtol: float | None = None,
-              chunks: int = 40, tracks: str | None = None) -> FullRideResult:
+def full_ride(
+    car: FullCar,
+    road,
+    speed: float,
+    *,
+    fs: float = 1000.0,
+    seat=(0.0, 0.0),
+    rtol: float | None = None,
+    chunks: int = 40,
+    tracks: str | None = None,
+) -> FullRideResult:
     """Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 
     Parameters
@@ -208,15 +241,38 @@ def full_ride(car: FullCar, road, speed: float, *, fs: float = 1000.0, seat=(0.0
     first[0] = 0
     out = np.empty((len(t_out), sysm.n_outputs))
     stats, h = Stats(), min(1e-3, t_end / 100)
-    opts = ride_solver(car.front.lfd.solver)      # the quarter car's rule: Rodas5P unless the file names one
+    opts = ride_solver(car.front.lfd.solver)  # the quarter car's rule: Rodas5P unless the file names one
     t0 = _time.perf_counter()
     for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
         st = stops[(stops > a) & (stops <= b)]
-        y, out[first[k]:first[k + 1]], h = advance(sysm.P, hist, y, a, b, rtol, atol, h, MAX_STEP, st,
-                                                   t_out=t_out[first[k]:first[k + 1]], max_steps=opts.max_steps,
-                                                   method=opts.method, stats=stats, n_outputs=sysm.n_outputs)
+        y, out[first[k] : first[k + 1]], h = advance(
+            sysm.P,
+            hist,
+            y,
+            a,
+            b,
+            rtol,
+            atol,
+            h,
+            MAX_STEP,
+            st,
+            t_out=t_out[first[k] : first[k + 1]],
+            max_steps=opts.max_steps,
+            method=opts.method,
+            stats=stats,
+            n_outputs=sysm.n_outputs,
+        )
     secs = _time.perf_counter() - t0
     cols = {name: out[:, j] for j, name in enumerate(sysm.output_names())}
-    return FullRideResult(time=t_out, outputs=cols, static_wheel_loads=car.static_wheel_loads, speed=float(speed),
-                          seat=tuple(float(v) for v in seat), steps=stats.accepted, rejected=stats.rejected,
-                          rhs_evaluations=stats.rhs_evaluations, seconds=secs, name=car.name)
+    return FullRideResult(
+        time=t_out,
+        outputs=cols,
+        static_wheel_loads=car.static_wheel_loads,
+        speed=float(speed),
+        seat=tuple(float(v) for v in seat),
+        steps=stats.accepted,
+        rejected=stats.rejected,
+        rhs_evaluations=stats.rhs_evaluations,
+        seconds=secs,
+        name=car.name,
+    )

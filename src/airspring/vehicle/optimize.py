@@ -36,6 +36,7 @@ References
    IEEE Access 8, 2020).
 .. [2] docs/model.md, "Quarter car"; the paper, Figure 1 and section 5.
 """
+
 from __future__ import annotations
 
 import time as _time
@@ -54,9 +55,22 @@ if TYPE_CHECKING:
 
     from .road import Road
 
-__all__ = ["Objective", "OBJECTIVES", "FULL_OBJECTIVES", "objectives_of", "DEFAULT_OBJECTIVES", "JUDDER_BAND_HZ",
-           "JUDDER_RESIDUAL_TOL", "evaluate_design", "optimize", "configurations", "evaluate_designs",
-           "OptimizationResult", "non_dominated", "knee_index"]
+__all__ = [
+    "Objective",
+    "OBJECTIVES",
+    "FULL_OBJECTIVES",
+    "objectives_of",
+    "DEFAULT_OBJECTIVES",
+    "JUDDER_BAND_HZ",
+    "JUDDER_RESIDUAL_TOL",
+    "evaluate_design",
+    "optimize",
+    "configurations",
+    "evaluate_designs",
+    "OptimizationResult",
+    "non_dominated",
+    "knee_index",
+]
 
 #: the band of the judder objective [Hz] (the wheel-hop resonance and around it)
 JUDDER_BAND_HZ = (5.0, 30.0)
@@ -83,7 +97,7 @@ class Objective:
     name: str
     column: str
     label: str
-    needs: str          # "ride" or "judder"
+    needs: str  # "ride" or "judder"
     summary_key: str = ""
     keys: tuple = ()
 
@@ -104,14 +118,31 @@ def _judder_usable(table):
     return table["converged"].astype(bool) | (np.asarray(residual, float) <= JUDDER_RESIDUAL_TOL)
 
 
-OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
-    Objective("comfort", "comfort_wk_rms_m_s2", "comfort: W_k weighted body acceleration rms [m/s²]", "ride",
-              "body_accel_wk_rms_m_s2"),
-    Objective("road_holding", "road_holding_wheel_load_ratio_rms",
-              "road holding: wheel-load ratio rms on the road [-]", "ride", "wheel_load_ratio_rms"),
-    Objective("judder", "judder_wheel_load_ratio_max",
-              "judder: largest wheel-load ratio 5-30 Hz, small harmonic road [-]", "judder"),
-)}
+OBJECTIVES: dict[str, Objective] = {
+    o.name: o
+    for o in (
+        Objective(
+            "comfort",
+            "comfort_wk_rms_m_s2",
+            "comfort: W_k weighted body acceleration rms [m/s²]",
+            "ride",
+            "body_accel_wk_rms_m_s2",
+        ),
+        Objective(
+            "road_holding",
+            "road_holding_wheel_load_ratio_rms",
+            "road holding: wheel-load ratio rms on the road [-]",
+            "ride",
+            "wheel_load_ratio_rms",
+        ),
+        Objective(
+            "judder",
+            "judder_wheel_load_ratio_max",
+            "judder: largest wheel-load ratio 5-30 Hz, small harmonic road [-]",
+            "judder",
+        ),
+    )
+}
 
 
 def _corners(prefix, where=("fl", "fr", "rl", "rr")):
@@ -122,18 +153,45 @@ _AXLES = {"": ("fl", "fr", "rl", "rr"), "_front": ("fl", "fr"), "_rear": ("rl", 
 #: the objectives of a full car (:func:`optimize` of a ``kind = "full"`` configuration): the comfort at the seat
 #: point (ISO 2631-1 W_k of its vertical acceleration; the total vibration value), and road holding and judder
 #: as the largest of the car's four corners, or of one axle's two
-FULL_OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
-    Objective("comfort", "comfort_seat_wk_rms_m_s2", "comfort: W_k weighted seat acceleration rms [m/s²]",
-              "ride", "seat_accel_wk_rms_m_s2"),
-    Objective("total_vibration", "total_vibration_value_m_s2",
-              "comfort: ISO 2631-1 total vibration value at the seat [m/s²]", "ride", "total_vibration_value_m_s2"),
-    *(Objective(f"road_holding{axle}", f"road_holding{axle}_wheel_load_ratio_rms_max",
-                f"road holding{axle.replace('_', ' ')}: largest corner wheel-load ratio rms [-]", "ride",
-                keys=_corners("wheel_load_ratio_rms_", where)) for axle, where in _AXLES.items()),
-    *(Objective(f"judder{axle}", f"judder{axle}_wheel_load_ratio_max",
+FULL_OBJECTIVES: dict[str, Objective] = {
+    o.name: o
+    for o in (
+        Objective(
+            "comfort",
+            "comfort_seat_wk_rms_m_s2",
+            "comfort: W_k weighted seat acceleration rms [m/s²]",
+            "ride",
+            "seat_accel_wk_rms_m_s2",
+        ),
+        Objective(
+            "total_vibration",
+            "total_vibration_value_m_s2",
+            "comfort: ISO 2631-1 total vibration value at the seat [m/s²]",
+            "ride",
+            "total_vibration_value_m_s2",
+        ),
+        *(
+            Objective(
+                f"road_holding{axle}",
+                f"road_holding{axle}_wheel_load_ratio_rms_max",
+                f"road holding{axle.replace('_', ' ')}: largest corner wheel-load ratio rms [-]",
+                "ride",
+                keys=_corners("wheel_load_ratio_rms_", where),
+            )
+            for axle, where in _AXLES.items()
+        ),
+        *(
+            Objective(
+                f"judder{axle}",
+                f"judder{axle}_wheel_load_ratio_max",
                 f"judder{axle.replace('_', ' ')}: largest corner wheel-load ratio 5-30 Hz, small road [-]",
-                "judder", keys=_corners("wheel_load_ratio_", where)) for axle, where in _AXLES.items()),
-)}
+                "judder",
+                keys=_corners("wheel_load_ratio_", where),
+            )
+            for axle, where in _AXLES.items()
+        ),
+    )
+}
 
 
 def objectives_of(kind: str) -> dict:
@@ -146,24 +204,37 @@ def _objectives(names, kind: str = "quarter") -> list[Objective]:
     out = []
     for n in names:
         if n not in table:
-            raise ValueError(f"unknown objective {n!r}{did_you_mean(n, table)}; expected one of "
-                             f"{', '.join(table)}" + (" (a full car's)" if kind == "full" else ""))
+            raise ValueError(
+                f"unknown objective {n!r}{did_you_mean(n, table)}; expected one of "
+                f"{', '.join(table)}" + (" (a full car's)" if kind == "full" else "")
+            )
         if table[n] in out:
             raise ValueError(f"objective {n!r} is given twice")
         out.append(table[n])
     if len(out) < 2:
-        raise ValueError(f"objectives {list(names)}: a design search needs at least two objectives "
-                         f"(one of {', '.join(table)} against another)")
+        raise ValueError(
+            f"objectives {list(names)}: a design search needs at least two objectives "
+            f"(one of {', '.join(table)} against another)"
+        )
     return out
 
 
 def _kind(data) -> str:
     from .config import vehicle_kind
+
     return vehicle_kind(data) if isinstance(data, dict) and "vehicle" in data else "quarter"
 
 
-def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: float, judder_amplitude: float,
-                    judder_frequencies: Sequence[float], source: str = "<design>", seat=(0.0, 0.0)) -> dict:
+def evaluate_design(
+    data: dict,
+    objective_names: Sequence[str],
+    road,
+    speed: float,
+    judder_amplitude: float,
+    judder_frequencies: Sequence[float],
+    source: str = "<design>",
+    seat=(0.0, 0.0),
+) -> dict:
     """Evaluate one configuration: the objective values, ``valid`` and a ``note`` (never raises for the design).
 
     Parameters
@@ -186,6 +257,7 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
     from .config import build_vehicle
     from .dynamics import ride
     from .full_ride import full_ride
+
     kind = _kind(data)
     objectives = [objectives_of(kind)[n] for n in objective_names]
     row: dict[str, Any] = {o.column: np.nan for o in objectives}
@@ -203,8 +275,9 @@ def evaluate_design(data: dict, objective_names: Sequence[str], road, speed: flo
             row["judder_residual_max"] = float(np.nanmax(table["residual"])) if "residual" in table else np.nan
             bad = int((~_judder_usable(table)).sum())
             if bad:
-                notes.append(f"{bad} of {len(table)} judder points did not converge (residual above "
-                             f"{JUDDER_RESIDUAL_TOL:g})")
+                notes.append(
+                    f"{bad} of {len(table)} judder points did not converge (residual above {JUDDER_RESIDUAL_TOL:g})"
+                )
         for o in objectives:
             row[o.column] = o.value(summary, table)
         valid = not notes and all(np.isfinite(row[o.column]) for o in objectives)
@@ -228,6 +301,7 @@ def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS
     from .dynamics import response
     from .full_car import FullCar
     from .full_response import full_response
+
     if isinstance(car, FullCar):
         groups = (_corners("wheel_load_ratio_", ("fl", "fr")), _corners("wheel_load_ratio_", ("rl", "rr")))
 
@@ -238,6 +312,7 @@ def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS
 
         def respond(freqs):
             return response(car, [amplitude], freqs, workers=1, progress=False).table
+
     table = respond(sorted(frequencies))
     for _ in range(refinements):
         ok = table[_judder_usable(table)].sort_values("frequency_hz")
@@ -257,11 +332,18 @@ def _judder_response(car, amplitude, frequencies, refinements=JUDDER_REFINEMENTS
 def _evaluate_chunk(designs, objective_names, road, speed, amplitude, freqs, seat=(0.0, 0.0)):
     """Worker: evaluate a list of (index, configuration) -> rows (a task of the sweep executors)."""
     import multiprocessing
+
     if multiprocessing.current_process().name != "MainProcess":
         from ..numerics.shooting import set_jacobian_threads
+
         set_jacobian_threads(1)
-    return [{"design": k, **evaluate_design(d, objective_names, road, speed, amplitude, freqs,
-                                            source=f"<design {k}>", seat=seat)} for k, d in designs]
+    return [
+        {
+            "design": k,
+            **evaluate_design(d, objective_names, road, speed, amplitude, freqs, source=f"<design {k}>", seat=seat),
+        }
+        for k, d in designs
+    ]
 
 
 def configurations(base: dict, variables: Sequence[DesignVariable], X, first: int = 0) -> list[tuple[int, dict]]:
@@ -275,8 +357,9 @@ def configurations(base: dict, variables: Sequence[DesignVariable], X, first: in
     return designs
 
 
-def evaluate_designs(worker, designs, args, *, executor=None, workers=1, progress=True, label="designs",
-                     parts=None, warm=None) -> list[dict]:
+def evaluate_designs(
+    worker, designs, args, *, executor=None, workers=1, progress=True, label="designs", parts=None, warm=None
+) -> list[dict]:
     """The rows of ``worker(chunk, *args)`` over every ``(index, configuration)`` of ``designs``, by index.
 
     The designs are dealt into ``parts`` chunks (default one per worker, one per design on an
@@ -285,6 +368,7 @@ def evaluate_designs(worker, designs, args, *, executor=None, workers=1, progres
     ``valid = False`` and the reason in ``note``. ``warm()``, when given, runs here before a local pool starts.
     """
     from ..analysis.sweep import run_tasks
+
     if parts is None:
         parts = workers if executor is None or isinstance(executor, str) else len(designs)
     parts = max(1, min(len(designs), int(parts)))
@@ -292,8 +376,18 @@ def evaluate_designs(worker, designs, args, *, executor=None, workers=1, progres
 
     def failed(task, exc):
         return [{"design": k, "valid": False, "note": f"{type(exc).__name__}: {exc}"} for k, _ in task[0]]
-    results = run_tasks(worker, tasks, lambda t: len(t[0]), failed, executor=executor, workers=workers,
-                        progress=progress, label=label, warm=warm)
+
+    results = run_tasks(
+        worker,
+        tasks,
+        lambda t: len(t[0]),
+        failed,
+        executor=executor,
+        workers=workers,
+        progress=progress,
+        label=label,
+        warm=warm,
+    )
     return sorted((r for chunk in results for r in chunk), key=lambda r: r["design"])
 
 
@@ -357,8 +451,7 @@ class OptimizationResult:
     def to_pandas(self):
         """The Pareto set (:attr:`pareto`): varied values with units, objectives, one row per design."""
         p = self.pareto
-        return p[["design", "generation"] + [v.column for v in self.variables] +
-                 [o.column for o in self.objectives]]
+        return p[["design", "generation"] + [v.column for v in self.variables] + [o.column for o in self.objectives]]
 
     def chosen(self) -> dict:
         """``{"best_<objective>": row, ..., "knee": row}`` of the Pareto set."""
@@ -382,6 +475,7 @@ class OptimizationResult:
     def to_toml(self, row: dict) -> str:
         """TOML text of a design (accepted by ``airspring vehicle response``), with its objectives."""
         from ..io.quantities import format_toml
+
         lines = [f"# airspring vehicle optimize: design {int(row['design'])} (generation {int(row['generation'])})"]
         lines += [f"#   {v.path} = {row[v.column]:.6g} {v.unit}" for v in self.variables]
         lines += [f"#   {o.name}: {o.column} = {row[o.column]:.6g}" for o in self.objectives]
@@ -390,12 +484,21 @@ class OptimizationResult:
     def summary(self) -> dict:
         p = self.pareto
         ev = self.evaluations
-        return {"designs_evaluated": int(len(ev)), "valid": int(ev["valid"].sum()), "pareto_designs": int(len(p)),
-                "seconds": self.seconds, "objectives": [o.name for o in self.objectives],
-                "start": {k: self.start.get(k) for k in [o.column for o in self.objectives] + ["valid", "note"]},
-                "chosen": {name: {c: r[c] for c in [v.column for v in self.variables] +
-                                  [o.column for o in self.objectives] + ["design"]}
-                           for name, r in self.chosen().items()}}
+        return {
+            "designs_evaluated": int(len(ev)),
+            "valid": int(ev["valid"].sum()),
+            "pareto_designs": int(len(p)),
+            "seconds": self.seconds,
+            "objectives": [o.name for o in self.objectives],
+            "start": {k: self.start.get(k) for k in [o.column for o in self.objectives] + ["valid", "note"]},
+            "chosen": {
+                name: {
+                    c: r[c]
+                    for c in [v.column for v in self.variables] + [o.column for o in self.objectives] + ["design"]
+                }
+                for name, r in self.chosen().items()
+            },
+        }
 
     def plot(self, path=None, title=None):
         """The conflict diagram (the paper's Figure 1): the first objective against each other one.
@@ -405,6 +508,7 @@ class OptimizationResult:
         """
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
+
         first, others = self.objectives[0], self.objectives[1:]
         fig = Figure(figsize=(6.5 * len(others), 5.2))
         FigureCanvasAgg(fig)
@@ -416,13 +520,17 @@ class OptimizationResult:
             q = p.sort_values(first.column)
             ax.plot(q[first.column], q[o.column], "-o", color="C0", ms=5, label="Pareto set")
             if self.start.get("valid"):
-                ax.plot(self.start[first.column], self.start[o.column], "*", color="C3", ms=15,
-                        label="starting design")
+                ax.plot(self.start[first.column], self.start[o.column], "*", color="C3", ms=15, label="starting design")
             for name, r in chosen.items():
                 marker = "D" if name == "knee" else "s"
                 ax.plot(r[first.column], r[o.column], marker, mfc="none", mec="k", ms=9)
-                ax.annotate(name.replace("_", " "), (r[first.column], r[o.column]), textcoords="offset points",
-                            xytext=(6, 6), fontsize=8)
+                ax.annotate(
+                    name.replace("_", " "),
+                    (r[first.column], r[o.column]),
+                    textcoords="offset points",
+                    xytext=(6, 6),
+                    fontsize=8,
+                )
             ax.set_xlabel(first.label, fontsize=9)
             ax.set_ylabel(o.label, fontsize=9)
             ax.grid(True, alpha=0.3)
@@ -443,11 +551,24 @@ def _start_vector(base: dict, variables) -> np.ndarray:
     return np.array(x, float)
 
 
-def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed: float, *,
-             objectives: Sequence[str] = DEFAULT_OBJECTIVES, population: int = 12, generations: int = 5,
-             judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None, seed: int = 1,
-             executor: Executor | str | None = None, workers: int | None = None, progress: bool = True,
-             source: str = "<config>", seat: tuple[float, float] = (0.0, 0.0)) -> OptimizationResult:
+def optimize(
+    base: dict,
+    variables: Sequence[DesignVariable],
+    road: Road,
+    speed: float,
+    *,
+    objectives: Sequence[str] = DEFAULT_OBJECTIVES,
+    population: int = 12,
+    generations: int = 5,
+    judder_amplitude: float = 3e-4,
+    judder_frequencies: Sequence[float] | None = None,
+    seed: int = 1,
+    executor: Executor | str | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+    source: str = "<config>",
+    seat: tuple[float, float] = (0.0, 0.0),
+) -> OptimizationResult:
     r"""Search the Pareto set of a quarter car's or a full car's design by NSGA-II (pymoo).
 
     Parameters
@@ -502,6 +623,7 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed:
     from pymoo.optimize import minimize
 
     from .config import inline_lfds
+
     base = inline_lfds(base, source=source)
     objs = _objectives(objectives, _kind(base))
     variables = list(variables)
@@ -510,18 +632,34 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed:
     if not (np.isfinite(speed) and speed > 0):
         raise ValueError(f"speed = {speed} m/s: expected a positive speed")
     if int(population) < 2 or int(generations) < 1:
-        raise ValueError(f"population = {population}, generations = {generations}: expected a population of at "
-                         f"least 2 and at least one generation")
+        raise ValueError(
+            f"population = {population}, generations = {generations}: expected a population of at "
+            f"least 2 and at least one generation"
+        )
     if not (np.isfinite(judder_amplitude) and judder_amplitude > 0):
         raise ValueError(f"judder amplitude = {judder_amplitude} m: expected a positive amplitude")
-    freqs = list(np.geomspace(*JUDDER_BAND_HZ, JUDDER_POINTS)) if judder_frequencies is None else \
-        [float(f) for f in judder_frequencies]
-    for v in variables:     # every bound must give a configuration that builds (clear error up front)
+    freqs = (
+        list(np.geomspace(*JUDDER_BAND_HZ, JUDDER_POINTS))
+        if judder_frequencies is None
+        else [float(f) for f in judder_frequencies]
+    )
+    for v in variables:  # every bound must give a configuration that builds (clear error up front)
         _check_bounds(base, v, source)
     names = [o.name for o in objs]
     xl, xu = np.array([v.low for v in variables]), np.array([v.high for v in variables])
-    runner = _Runner(base, variables, names, road, float(speed), float(judder_amplitude), freqs,
-                     executor, workers, progress, tuple(float(c) for c in seat))
+    runner = _Runner(
+        base,
+        variables,
+        names,
+        road,
+        float(speed),
+        float(judder_amplitude),
+        freqs,
+        executor,
+        workers,
+        progress,
+        tuple(float(c) for c in seat),
+    )
     t0 = _time.perf_counter()
 
     class _Problem(Problem):
@@ -535,6 +673,7 @@ def optimize(base: dict, variables: Sequence[DesignVariable], road: Road, speed:
             out["G"] = np.array([[0.0 if r["valid"] else 1.0] for r in rows])
 
     from scipy.stats import qmc
+
     # the first generation: the starting design and a Latin hypercube over the bounds (seeded)
     X0 = xl + (xu - xl) * qmc.LatinHypercube(d=len(variables), seed=int(seed)).random(int(population))
     X0[0] = _start_vector(base, variables)
@@ -548,13 +687,16 @@ def _check_bounds(base, v, source, build=None):
     else a ConfigError naming ``--vary PATH``."""
     from ..io.errors import ConfigError
     from .config import build_vehicle
+
     build = build or build_vehicle
     for label, value in (("LOW", v.low), ("HIGH", v.high)):
         try:
             build(set_value(base, v.path, value), source)
         except ConfigError as exc:
-            raise ConfigError(f"the bound {label} = {v.display(value):g} {v.unit} gives an invalid configuration: "
-                              f"{exc.reason}", key=f"--vary {v.path}") from exc
+            raise ConfigError(
+                f"the bound {label} = {v.display(value):g} {v.unit} gives an invalid configuration: {exc.reason}",
+                key=f"--vary {v.path}",
+            ) from exc
 
 
 class _Runner:
@@ -562,6 +704,7 @@ class _Runner:
 
     def __init__(self, base, variables, names, road, speed, amplitude, freqs, executor, workers, progress, seat):
         from ..analysis.sweep import default_workers
+
         self.base, self.variables, self.names = base, variables, names
         self.road, self.speed, self.amplitude, self.freqs = road, speed, amplitude, freqs
         self.executor, self.workers = executor, workers or default_workers()
@@ -572,10 +715,15 @@ class _Runner:
         first = len(self.x)
         designs = configurations(self.base, self.variables, X, first)
         self.x += [np.array(x, float) for x in X]
-        rows = evaluate_designs(_evaluate_chunk, designs, (self.names, self.road, self.speed, self.amplitude,
-                                                          self.freqs, self.seat),
-                                executor=self.executor, workers=self.workers, progress=self.progress,
-                                label=f"generation {self.generation + 1}")
+        rows = evaluate_designs(
+            _evaluate_chunk,
+            designs,
+            (self.names, self.road, self.speed, self.amplitude, self.freqs, self.seat),
+            executor=self.executor,
+            workers=self.workers,
+            progress=self.progress,
+            label=f"generation {self.generation + 1}",
+        )
         for r in rows:
             r["generation"] = self.generation
         self.rows += rows
@@ -584,6 +732,7 @@ class _Runner:
 
     def result(self, objs, seconds) -> OptimizationResult:
         import pandas as pd
+
         x = np.array(self.x)
         frame = pd.DataFrame(self.rows)
         for k, v in enumerate(self.variables):

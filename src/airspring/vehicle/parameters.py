@@ -4,6 +4,7 @@ The configuration reader (:mod:`airspring.vehicle.config`), the design variables
 (:mod:`airspring.vehicle.design`) and the quarter car's checks (:class:`~airspring.vehicle.car.QuarterCar`)
 all derive from :data:`QUARTER_CAR`.
 """
+
 from __future__ import annotations
 
 import math
@@ -21,7 +22,7 @@ class Parameter:
     key: str
     unit: str
     default: float | None
-    bound: str          # ">0" or ">=0"
+    bound: str  # ">0" or ">=0"
     doc: str
 
     def check(self, value: float) -> float:
@@ -46,8 +47,9 @@ QUARTER_CAR = (
 FULL_CAR = (
     Parameter("body_mass", "kg", None, ">0", "sprung mass of the whole body"),
     Parameter("pitch_inertia", "kg*m^2", None, ">0", "body's moment of inertia about the lateral axis through its CG"),
-    Parameter("roll_inertia", "kg*m^2", None, ">0",
-              "body's moment of inertia about the longitudinal axis through its CG"),
+    Parameter(
+        "roll_inertia", "kg*m^2", None, ">0", "body's moment of inertia about the longitudinal axis through its CG"
+    ),
     Parameter("wheelbase", "m", None, ">0", "distance of the axles"),
     Parameter("cg_to_front_axle", "m", None, ">0", "distance of the centre of gravity behind the front axle"),
     Parameter("gravity", "m/s^2", STANDARD_GRAVITY, ">0", "acceleration of gravity"),
@@ -58,8 +60,13 @@ AXLE = (
     Parameter("tire_stiffness", "N/m", None, ">0", "vertical tire stiffness"),
     Parameter("tire_damping", "N*s/m", 0.0, ">=0", "vertical tire damping"),
     Parameter("track", "m", None, ">0", "distance of the left and right wheels"),
-    Parameter("anti_roll_stiffness", "N/m", 0.0, ">=0",
-              "anti-roll bar: adds k (s_left - s_right) to the left strut force, subtracts it on the right"),
+    Parameter(
+        "anti_roll_stiffness",
+        "N/m",
+        0.0,
+        ">=0",
+        "anti-roll bar: adds k (s_left - s_right) to the left strut force, subtracts it on the right",
+    ),
 )
 #: key -> SI unit (every vehicle key; a key has one unit wherever it appears)
 UNITS = {p.key: p.unit for p in (*QUARTER_CAR, *FULL_CAR, *AXLE)}

@@ -41,6 +41,7 @@ References
    paths based on PSD and coherence function", Mechanical Systems and Signal Processing 60-61,
    2015 (a common part in both tracks and an independent perturbation of each).
 """
+
 from __future__ import annotations
 
 import numbers
@@ -58,14 +59,33 @@ from ..io.errors import did_you_mean
 if TYPE_CHECKING:
     from ..excitation import Harmonic, Sampled, Tracks
 
-__all__ = ["ISO8608_CLASSES", "ISO8608_N0", "Road", "SampledRoad", "SineRoad", "iso8608_psd", "iso8608",
-           "isotropic_coherence", "sine", "bump", "read_road", "write_road", "ROAD_COLUMNS", "TRACK_COLUMNS",
-           "TRACK_NAMES", "DEFAULT_TRACK_WIDTH", "MAX_GAP_STEPS", "MAX_ROAD_SAMPLES", "require_road", "repeated"]
+__all__ = [
+    "ISO8608_CLASSES",
+    "ISO8608_N0",
+    "Road",
+    "SampledRoad",
+    "SineRoad",
+    "iso8608_psd",
+    "iso8608",
+    "isotropic_coherence",
+    "sine",
+    "bump",
+    "read_road",
+    "write_road",
+    "ROAD_COLUMNS",
+    "TRACK_COLUMNS",
+    "TRACK_NAMES",
+    "DEFAULT_TRACK_WIDTH",
+    "MAX_GAP_STEPS",
+    "MAX_ROAD_SAMPLES",
+    "require_road",
+    "repeated",
+]
 
 #: reference spatial frequency of ISO 8608 [cycles/m]
 ISO8608_N0 = 0.1
 #: the geometric mean G_d(n0) [m^3] of each ISO 8608 class (x4 per class)
-ISO8608_CLASSES: dict[str, float] = {c: 16e-6 * 4.0 ** k for k, c in enumerate("ABCDEFGH")}
+ISO8608_CLASSES: dict[str, float] = {c: 16e-6 * 4.0**k for k, c in enumerate("ABCDEFGH")}
 #: the columns of a road file of one track
 ROAD_COLUMNS = ("distance_m", "height_mm")
 #: the tracks of a two-track road, in order (looking in the direction of travel)
@@ -87,8 +107,10 @@ MAX_ROAD_SAMPLES = 20_000_000
 def _check_samples(n: float, what: str) -> None:
     """A ValueError when a road of ``n`` samples would exceed :data:`MAX_ROAD_SAMPLES` (``what`` names the inputs)."""
     if not n <= MAX_ROAD_SAMPLES:
-        raise ValueError(f"{what}: {n:.4g} samples, more than the bound {MAX_ROAD_SAMPLES:.3g} (MAX_ROAD_SAMPLES); "
-                         f"expected a shorter road or a longer step")
+        raise ValueError(
+            f"{what}: {n:.4g} samples, more than the bound {MAX_ROAD_SAMPLES:.3g} (MAX_ROAD_SAMPLES); "
+            f"expected a shorter road or a longer step"
+        )
 
 
 class Road(ABC):
@@ -129,6 +151,7 @@ class Road(ABC):
     def to_pandas(self):
         """The profile as a DataFrame: ``distance_m, height_mm`` (one track) or ``distance_m, left_mm, right_mm``."""
         import pandas as pd
+
         x, h = self.samples()
         if np.ndim(h) == 1:
             return pd.DataFrame({"distance_m": x, "height_mm": h * 1e3})
@@ -161,7 +184,7 @@ class SampledRoad(Road):
     elevation: np.ndarray
     name: str = "sampled road"
     track_width: float | None = None
-    _spline: Any = field(init=False, repr=False, compare=False)   # scipy's CubicSpline
+    _spline: Any = field(init=False, repr=False, compare=False)  # scipy's CubicSpline
 
     def __post_init__(self):
         x = np.asarray(self.distance, float)
@@ -169,29 +192,35 @@ class SampledRoad(Road):
         if h.ndim == 2 and h.shape[0] == 1:
             h = h[0]
         if x.ndim != 1 or h.ndim not in (1, 2) or h.shape[-1] != x.size or x.size < 4:
-            raise ValueError(f"{self.name}: expected a 1-D distance array and heights of the same length, one row "
-                             "per track (>= 4 samples)")
+            raise ValueError(
+                f"{self.name}: expected a 1-D distance array and heights of the same length, one row "
+                "per track (>= 4 samples)"
+            )
         if h.ndim == 2 and h.shape[0] != len(TRACK_NAMES):
             raise ValueError(f"{self.name}: {h.shape[0]} tracks: expected 1 or {len(TRACK_NAMES)} (left, right)")
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(h))):
             raise ValueError(f"{self.name}: distances and heights must be finite")
         if np.any(np.diff(x) <= 0):
             raise ValueError(f"{self.name}: distance must be strictly increasing")
-        if self.track_width is not None and not (h.ndim == 2 and np.isfinite(self.track_width)
-                                                 and self.track_width > 0):
-            raise ValueError(f"{self.name}: track_width = {self.track_width:g} m: expected a positive width, "
-                             "and only for a road of two tracks")
+        if self.track_width is not None and not (
+            h.ndim == 2 and np.isfinite(self.track_width) and self.track_width > 0
+        ):
+            raise ValueError(
+                f"{self.name}: track_width = {self.track_width:g} m: expected a positive width, "
+                "and only for a road of two tracks"
+            )
         from scipy.interpolate import CubicSpline
+
         object.__setattr__(self, "distance", x - x[0])
         object.__setattr__(self, "elevation", h)
         object.__setattr__(self, "_spline", CubicSpline(x - x[0], h, axis=h.ndim - 1))
 
     @property
-    def length(self) -> float:   # type: ignore[override]  # Road declares it; a sampled road derives it
+    def length(self) -> float:  # type: ignore[override]  # Road declares it; a sampled road derives it
         return float(self.distance[-1])
 
     @property
-    def n_tracks(self) -> int:   # type: ignore[override]  # Road's default 1; derived from the samples here
+    def n_tracks(self) -> int:  # type: ignore[override]  # Road's default 1; derived from the samples here
         """Number of tracks: 1, or 2 (left, right)."""
         return 1 if self.elevation.ndim == 1 else self.elevation.shape[0]
 
@@ -224,6 +253,7 @@ class SampledRoad(Road):
         One track: ``Sampled(time, height)``; two: ``Tracks(time, [left, right])`` [s, m].
         """
         from ..excitation import Sampled, Tracks  # (on use: the road module loads without the compiled code)
+
         time = self.distance / _speed(speed_m_s)
         if self.n_tracks == 1:
             return Sampled(time, self.elevation)
@@ -264,6 +294,7 @@ class SineRoad(Road):
     def excitation(self, speed_m_s: float) -> "Harmonic":
         r""":math:`u(t) = a \sin(2\pi (v/\lambda) t)` [m]: a harmonic of frequency :math:`v/\lambda` [Hz]."""
         from ..excitation import Harmonic
+
         return Harmonic(self.amplitude, _speed(speed_m_s) / self.wavelength)
 
 
@@ -298,8 +329,10 @@ def iso8608_psd(road_class: str, n) -> np.ndarray:
 def _class_value(road_class) -> float:
     key = str(road_class).strip().upper()
     if key not in ISO8608_CLASSES:
-        raise ValueError(f"road class {road_class!r}: expected one of {', '.join(ISO8608_CLASSES)}"
-                         f"{did_you_mean(str(road_class), ISO8608_CLASSES)}")
+        raise ValueError(
+            f"road class {road_class!r}: expected one of {', '.join(ISO8608_CLASSES)}"
+            f"{did_you_mean(str(road_class), ISO8608_CLASSES)}"
+        )
     return ISO8608_CLASSES[key]
 
 
@@ -352,15 +385,23 @@ def isotropic_coherence(n, track_width: float = DEFAULT_TRACK_WIDTH) -> np.ndarr
     if not (np.isfinite(track_width) and track_width > 0):
         raise ValueError(f"track_width = {track_width:g} m: expected a positive width")
     from scipy.special import k1e
+
     beta = 2 * np.pi * np.abs(np.asarray(n, float)) * track_width
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        rho = beta * k1e(beta) * np.exp(-beta)         # k1e(b) = exp(b) K_1(b): no overflow of K_1 near 0
+        rho = beta * k1e(beta) * np.exp(-beta)  # k1e(b) = exp(b) K_1(b): no overflow of K_1 near 0
     return np.where(beta > 0, rho, 1.0)
 
 
-def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None = None,
-            band: tuple[float, float] = (0.01, 10.0), *, tracks: int = 1,
-            track_width: float = DEFAULT_TRACK_WIDTH) -> SampledRoad:
+def iso8608(
+    road_class: str,
+    length: float,
+    step: float = 0.05,
+    seed: int | None = None,
+    band: tuple[float, float] = (0.01, 10.0),
+    *,
+    tracks: int = 1,
+    track_width: float = DEFAULT_TRACK_WIDTH,
+) -> SampledRoad:
     r"""A random road profile of an ISO 8608 class (one track, or a left and a right track).
 
     The profile is a sum of harmonics of random phase (ISO 8608 Annex B) on the frequency grid
@@ -448,7 +489,7 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
     n = k * dn
     inside = (n >= lo) & (n <= hi) & (k > 0)
     if n_samples % 2 == 0:
-        inside[-1] = False                    # the Nyquist bin carries no phase
+        inside[-1] = False  # the Nyquist bin carries no phase
     rng = np.random.default_rng(seed)
     phase = rng.uniform(0.0, 2 * np.pi, size=n.size)
     amplitude = np.zeros(n.size)
@@ -460,11 +501,15 @@ def iso8608(road_class: str, length: float, step: float = 0.05, seed: int | None
     label = f"ISO 8608 class {str(road_class).strip().upper()}" + ("" if seed is None else f", seed {seed}")
     if tracks == 1:
         return SampledRoad(x, h, name=label)
-    own = rng.uniform(0.0, 2 * np.pi, size=n.size)   # after the left phases: the left track is the 1-track road
+    own = rng.uniform(0.0, 2 * np.pi, size=n.size)  # after the left phases: the left track is the 1-track road
     rho = isotropic_coherence(n, track_width)
-    right = np.fft.irfft(spectrum * (rho + np.sqrt(1 - rho ** 2) * np.exp(1j * (own - phase))), n=n_samples)
-    return SampledRoad(x, np.vstack((h, right)), name=f"{label}, two tracks {track_width:g} m apart (isotropic)",
-                       track_width=float(track_width))
+    right = np.fft.irfft(spectrum * (rho + np.sqrt(1 - rho**2) * np.exp(1j * (own - phase))), n=n_samples)
+    return SampledRoad(
+        x,
+        np.vstack((h, right)),
+        name=f"{label}, two tracks {track_width:g} m apart (isotropic)",
+        track_width=float(track_width),
+    )
 
 
 def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
@@ -484,8 +529,9 @@ def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
     return SineRoad(float(wavelength), float(amplitude), float(length))
 
 
-def bump(length: float, height: float, *, start: float = 5.0, run_out: float = 20.0,
-         step: float | None = None) -> SampledRoad:
+def bump(
+    length: float, height: float, *, start: float = 5.0, run_out: float = 20.0, step: float | None = None
+) -> SampledRoad:
     r"""A single :math:`1-\cos` obstacle on a flat road.
 
     .. math::
@@ -519,22 +565,27 @@ def bump(length: float, height: float, *, start: float = 5.0, run_out: float = 2
     """
     for key, v in (("length", length), ("start", start + 1.0), ("run_out", run_out + 1.0)):
         if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"bump: {key} = {v if key == 'length' else v - 1.0} m: expected a "
-                             f"{'positive' if key == 'length' else 'non-negative'} length")
+            raise ValueError(
+                f"bump: {key} = {v if key == 'length' else v - 1.0} m: expected a "
+                f"{'positive' if key == 'length' else 'non-negative'} length"
+            )
     if not (np.isfinite(height) and height != 0):
         raise ValueError(f"bump: height = {height} m: expected a nonzero height")
     step = length / 40 if step is None else float(step)
     if not (np.isfinite(step) and 0 < step <= length / 4):
         raise ValueError(f"bump: step = {step} m: expected a positive step of at most length/4")
-    _check_samples((start + length + run_out) / step + 1,
-                   f"bump: start + length + run_out = {start + length + run_out:g} m at step = {step:g} m")
+    _check_samples(
+        (start + length + run_out) / step + 1,
+        f"bump: start + length + run_out = {start + length + run_out:g} m at step = {step:g} m",
+    )
     before = np.arange(0.0, start, step) if start > 0 else np.zeros(0)
     over = start + np.linspace(0.0, length, int(np.ceil(length / step)) + 1)
     n_after = int(np.ceil(run_out / step))
     after = start + length + np.linspace(0.0, run_out, n_after + 1)[1:] if n_after else np.zeros(0)
     x = np.concatenate((before[before < start], over, after))
-    h = np.where((x >= start) & (x <= start + length),
-                 0.5 * height * (1 - np.cos(2 * np.pi * (x - start) / length)), 0.0)
+    h = np.where(
+        (x >= start) & (x <= start + length), 0.5 * height * (1 - np.cos(2 * np.pi * (x - start) / length)), 0.0
+    )
     return SampledRoad(x, h, name=f"1-cos bump {length:g} m x {height * 1e3:g} mm")
 
 
@@ -567,6 +618,7 @@ def read_road(path: str | os.PathLike[str]) -> SampledRoad:
     4.0
     """
     from ..io.records import RecordError, _read_table
+
     path = Path(path)
     try:
         head = path.read_bytes()[:65536]
@@ -576,18 +628,21 @@ def read_road(path: str | os.PathLike[str]) -> SampledRoad:
         if b"\x00" in head:
             raise UnicodeDecodeError("utf-8", head, 0, 1, "NUL byte")
         import codecs
+
         codecs.getincrementaldecoder("utf-8")().decode(head, final=len(head) < 65536)
     except UnicodeDecodeError:
-        raise RecordError(f"{path}: not a text CSV file (binary content); expected the columns "
-                          f"{', '.join(ROAD_COLUMNS)}") from None
+        raise RecordError(
+            f"{path}: not a text CSV file (binary content); expected the columns {', '.join(ROAD_COLUMNS)}"
+        ) from None
     columns = _road_columns(path, head)
     cols, _ = _read_table(path, columns, min_rows=4)
     x = cols["distance_m"]
     bad = np.flatnonzero(np.diff(x) <= 0)
     if bad.size:
         r = int(bad[0]) + 2
-        raise RecordError(f"{path}: distance_m not strictly increasing at row {r} "
-                          f"({x[r - 2]:.9g} m, then {x[r - 1]:.9g} m)")
+        raise RecordError(
+            f"{path}: distance_m not strictly increasing at row {r} ({x[r - 2]:.9g} m, then {x[r - 1]:.9g} m)"
+        )
     _check_gaps(path, x)
     heights = np.vstack([cols[c] for c in columns[1:]]) * 1e-3
     return SampledRoad(x, heights, name=path.name)
@@ -598,6 +653,7 @@ def _road_columns(path, head: bytes) -> tuple:
     import csv
 
     from ..io.records import RecordError
+
     names = []
     for line in head.decode("utf-8-sig", errors="ignore").splitlines():
         if line.strip() and not line.strip().startswith("#"):
@@ -605,23 +661,28 @@ def _road_columns(path, head: bytes) -> tuple:
             break
     two = [c for c in TRACK_COLUMNS[1:] if c in names]
     if two and ROAD_COLUMNS[1] in names:
-        raise RecordError(f"{path}: both {ROAD_COLUMNS[1]} and {', '.join(two)}: expected the columns "
-                          f"{', '.join(ROAD_COLUMNS)} (one track) or {', '.join(TRACK_COLUMNS)} (two tracks)")
+        raise RecordError(
+            f"{path}: both {ROAD_COLUMNS[1]} and {', '.join(two)}: expected the columns "
+            f"{', '.join(ROAD_COLUMNS)} (one track) or {', '.join(TRACK_COLUMNS)} (two tracks)"
+        )
     return TRACK_COLUMNS if two else ROAD_COLUMNS
 
 
 def _check_gaps(path, x) -> None:
     """Refuse a step of ``distance_m`` longer than :data:`MAX_GAP_STEPS` median steps (a RecordError)."""
     from ..io.records import RecordError
+
     steps = np.diff(x)
     median = float(np.median(steps))
     k = int(np.argmax(steps))
     if steps[k] > MAX_GAP_STEPS * median:
-        raise RecordError(f"{path}: a gap of {steps[k]:.6g} m between distance_m = {x[k]:.9g} m and "
-                          f"{x[k + 1]:.9g} m (rows {k + 1} and {k + 2}), {steps[k] / median:.3g} times the median "
-                          f"step of {median:.6g} m; expected no step longer than {MAX_GAP_STEPS:g} median steps: the "
-                          "spline would bridge the gap with a road no sample supports (resample the profile, or "
-                          "split it where data are missing)")
+        raise RecordError(
+            f"{path}: a gap of {steps[k]:.6g} m between distance_m = {x[k]:.9g} m and "
+            f"{x[k + 1]:.9g} m (rows {k + 1} and {k + 2}), {steps[k] / median:.3g} times the median "
+            f"step of {median:.6g} m; expected no step longer than {MAX_GAP_STEPS:g} median steps: the "
+            "spline would bridge the gap with a road no sample supports (resample the profile, or "
+            "split it where data are missing)"
+        )
 
 
 def write_road(road: Road, path: str | os.PathLike[str], header: str | None = None) -> None:
@@ -647,10 +708,15 @@ def write_road(road: Road, path: str | os.PathLike[str], header: str | None = No
 def require_road(road, name: str = "road"):
     """``road`` if it has ``excitation(speed)`` and ``length``; else a TypeError naming ``name``."""
     if not (callable(getattr(road, "excitation", None)) and hasattr(road, "length")):
-        hint = ("read a road file with airspring.read_road(path)" if isinstance(road, (str, bytes)) or
-                hasattr(road, "__fspath__") else "the roads of airspring.vehicle.road: iso8608, sine, bump, read_road")
-        raise TypeError(f"{name} = {shown(road)}: expected a road (an object with .excitation(speed) and .length), "
-                        f"got {type(road).__name__} ({hint})")
+        hint = (
+            "read a road file with airspring.read_road(path)"
+            if isinstance(road, (str, bytes)) or hasattr(road, "__fspath__")
+            else "the roads of airspring.vehicle.road: iso8608, sine, bump, read_road"
+        )
+        raise TypeError(
+            f"{name} = {shown(road)}: expected a road (an object with .excitation(speed) and .length), "
+            f"got {type(road).__name__} ({hint})"
+        )
     return road
 
 
@@ -688,12 +754,12 @@ def repeated(road: Road, length: float) -> SampledRoad:
     dist, elev = np.concatenate(xs), np.concatenate(hs, axis=1)
     keep = dist <= length + 1e-12 * length
     dist, elev = dist[keep], elev[:, keep]
-    if dist[-1] < length:                       # close exactly at the length asked for
+    if dist[-1] < length:  # close exactly at the length asked for
         dist = np.append(dist, length)
-        elev = np.concatenate([elev, [[float(np.interp(length, np.concatenate(xs), row))]
-                                      for row in np.concatenate(hs, axis=1)]], axis=1)
+        elev = np.concatenate(
+            [elev, [[float(np.interp(length, np.concatenate(xs), row))] for row in np.concatenate(hs, axis=1)]], axis=1
+        )
     name = f"{getattr(road, 'name', 'road')}, repeated to {length:g} m"
     if len(elev) == 1:
         return SampledRoad(dist, elev[0], name=name)
     return SampledRoad(dist, elev, name=name, track_width=road.track_width)
-

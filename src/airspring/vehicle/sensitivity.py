@@ -38,6 +38,7 @@ References
    J. Open Source Softw. 2 (2017) 97; T. Iwanaga, W. Usher, J. Herman, Socio-Environmental
    Systems Modelling 4 (2022) 18155.
 """
+
 from __future__ import annotations
 
 import time as _time
@@ -58,9 +59,21 @@ if TYPE_CHECKING:
 
     from .road import Road
 
-__all__ = ["Metric", "METRICS", "DEFAULT_METRICS", "CONF_LEVEL", "RESAMPLES", "INDEX_COLUMNS", "MAX_SAMPLES",
-           "check_samples",
-           "saltelli_sample", "sobol_indices", "SensitivityResult", "prepare", "sensitivity"]
+__all__ = [
+    "Metric",
+    "METRICS",
+    "DEFAULT_METRICS",
+    "CONF_LEVEL",
+    "RESAMPLES",
+    "INDEX_COLUMNS",
+    "MAX_SAMPLES",
+    "check_samples",
+    "saltelli_sample",
+    "sobol_indices",
+    "SensitivityResult",
+    "prepare",
+    "sensitivity",
+]
 
 #: confidence level of the bootstrap intervals, and the number of bootstrap resamples
 CONF_LEVEL, RESAMPLES = 0.95, 1000
@@ -90,16 +103,19 @@ class Metric:
         return self.needs in ("ride", "judder")
 
 
-METRICS: dict[str, Metric] = {m.name: m for m in (
-    Metric("cdyn", "cdyn_n_per_mm", "c_dyn [N/mm]", "rig"),
-    Metric("cdyn_gas", "cdyn_gas_n_per_mm", "c_dyn of the gas [N/mm]", "rig"),
-    Metric("wd", "wd_j", "W_d [J]", "rig"),
-    Metric("wd_gas", "wd_gas_j", "W_d of the gas [J]", "rig"),
-    Metric("loss_angle", "loss_angle_deg", "loss angle [deg]", "rig"),
-    Metric("c0", "c0_n_per_mm", "c_0, valves open (eq. 1) [N/mm]", "linear"),
-    Metric("c_inf", "c_inf_n_per_mm", "c_inf, valves closed (eq. 5) [N/mm]", "linear"),
-    *(Metric(o.name, o.column, o.label, o.needs) for o in OBJECTIVES.values()),
-)}
+METRICS: dict[str, Metric] = {
+    m.name: m
+    for m in (
+        Metric("cdyn", "cdyn_n_per_mm", "c_dyn [N/mm]", "rig"),
+        Metric("cdyn_gas", "cdyn_gas_n_per_mm", "c_dyn of the gas [N/mm]", "rig"),
+        Metric("wd", "wd_j", "W_d [J]", "rig"),
+        Metric("wd_gas", "wd_gas_j", "W_d of the gas [J]", "rig"),
+        Metric("loss_angle", "loss_angle_deg", "loss angle [deg]", "rig"),
+        Metric("c0", "c0_n_per_mm", "c_0, valves open (eq. 1) [N/mm]", "linear"),
+        Metric("c_inf", "c_inf_n_per_mm", "c_inf, valves closed (eq. 5) [N/mm]", "linear"),
+        *(Metric(o.name, o.column, o.label, o.needs) for o in OBJECTIVES.values()),
+    )
+}
 DEFAULT_METRICS = ("cdyn", "wd", "loss_angle")
 
 
@@ -119,21 +135,29 @@ def _metrics(names) -> list[Metric]:
 def check_samples(samples) -> int:
     """``samples`` (the base sample size N) as an int: a power of two >= 2, else a ValueError saying why."""
     import numbers
+
     if isinstance(samples, bool) or not isinstance(samples, numbers.Integral):
         raise ValueError(f"samples = {samples!r}: expected a whole number, a power of two >= 2 (the base sample size)")
     n = int(samples)
     if n < 2 or n & (n - 1):
-        raise ValueError(f"samples = {n}: expected a power of two >= 2 (2, 4, 8, ..., 1024): the base sample size of "
-                         f"SALib's Sobol' sampling, whose balance properties hold for N = 2^m")
+        raise ValueError(
+            f"samples = {n}: expected a power of two >= 2 (2, 4, 8, ..., 1024): the base sample size of "
+            f"SALib's Sobol' sampling, whose balance properties hold for N = 2^m"
+        )
     if n > MAX_SAMPLES:
-        raise ValueError(f"samples = {n}: expected at most {MAX_SAMPLES} (2^20): N x (D + 2) evaluations, each a "
-                         f"model to build and solve")
+        raise ValueError(
+            f"samples = {n}: expected at most {MAX_SAMPLES} (2^20): N x (D + 2) evaluations, each a "
+            f"model to build and solve"
+        )
     return n
 
 
 def _problem(variables) -> dict:
-    return {"num_vars": len(variables), "names": [v.path for v in variables],
-            "bounds": [[v.low, v.high] for v in variables]}
+    return {
+        "num_vars": len(variables),
+        "names": [v.path for v in variables],
+        "bounds": [[v.low, v.high] for v in variables],
+    }
 
 
 def saltelli_sample(variables: Sequence[DesignVariable], samples: int, seed: int = 1) -> np.ndarray:
@@ -143,8 +167,8 @@ def saltelli_sample(variables: Sequence[DesignVariable], samples: int, seed: int
     second-order indices off.
     """
     from SALib.sample import sobol as sobol_sample
-    return sobol_sample.sample(_problem(variables), check_samples(samples), calc_second_order=False,
-                               seed=int(seed))
+
+    return sobol_sample.sample(_problem(variables), check_samples(samples), calc_second_order=False, seed=int(seed))
 
 
 def sobol_indices(variables: Sequence[DesignVariable], Y, seed: int = 1, conf_level: float = CONF_LEVEL) -> dict:
@@ -155,13 +179,21 @@ def sobol_indices(variables: Sequence[DesignVariable], Y, seed: int = 1, conf_le
     variance has no indices (a ValueError).
     """
     from SALib.analyze import sobol as sobol_analyze
+
     Y = np.asarray(Y, float)
     if not np.all(np.isfinite(Y)):
         raise ValueError(f"{int((~np.isfinite(Y)).sum())} of {len(Y)} values are not finite: no indices")
     if not np.var(Y) > 0:
         raise ValueError("the metric does not vary over the bounds: its variance is 0, no indices")
-    res = sobol_analyze.analyze(_problem(variables), Y, calc_second_order=False, num_resamples=RESAMPLES,
-                                conf_level=conf_level, print_to_console=False, seed=int(seed))
+    res = sobol_analyze.analyze(
+        _problem(variables),
+        Y,
+        calc_second_order=False,
+        num_resamples=RESAMPLES,
+        conf_level=conf_level,
+        print_to_console=False,
+        seed=int(seed),
+    )
     return {k: np.asarray(res[k], float) for k in ("S1", "S1_conf", "ST", "ST_conf")}
 
 
@@ -184,6 +216,7 @@ class _Plan:
 def _rig_model(data, source, plan):
     """The LFD of ``data``, its stroke checked against the plan's amplitude (ValueError naming it)."""
     from .config import build_lfd
+
     model = build_lfd(data, source)
     if plan.amplitude is not None:
         model.check_stroke(-plan.amplitude, plan.amplitude)
@@ -192,6 +225,7 @@ def _rig_model(data, source, plan):
 
 def _car(data, source):
     from .config import build_quarter_car
+
     return build_quarter_car(data, source)
 
 
@@ -201,11 +235,14 @@ def _evaluate_one(k, data, plan: _Plan) -> dict:
     from ..analysis.linear import c0, c_inf
     from ..analysis.sweep import POINT_ERRORS
     from .optimize import evaluate_design
+
     row, notes, source = {"design": k}, [], f"<evaluation {k}>"
     t0 = _time.perf_counter()
+
     def failed(exc, *kinds):
         row.update({f"ok_{k}": False for k in kinds})
         notes.append(f"{type(exc).__name__}: {' '.join(str(exc).split())}")
+
     model = None
     if plan.needs(("rig", "linear")):
         try:
@@ -216,7 +253,7 @@ def _evaluate_one(k, data, plan: _Plan) -> dict:
         row.update(c0_n_per_mm=c0(model) * 1e-3, c_inf_n_per_mm=c_inf(model) * 1e-3, ok_linear=True)
     if model is not None and plan.needs(("rig",)):
         try:
-            assert plan.amplitude is not None and plan.frequency is not None    # prepare() checked them
+            assert plan.amplitude is not None and plan.frequency is not None  # prepare() checked them
             s = characterize(model, plan.amplitude, plan.frequency).summary()
         except POINT_ERRORS as exc:
             failed(exc, "rig")
@@ -224,14 +261,23 @@ def _evaluate_one(k, data, plan: _Plan) -> dict:
             row.update({m.column: s[m.column] for m in METRICS.values() if m.needs == "rig"})
             row.update(converged=s["converged"], valid=s["valid"], ok_rig=bool(s["converged"] and s["valid"]))
             if not row["ok_rig"]:
-                notes.append("rig: " + "; ".join([w for w, bad in (("not converged", not s["converged"]),
-                                                                    (s["validity"], not s["valid"])) if bad]))
+                notes.append(
+                    "rig: "
+                    + "; ".join(
+                        [
+                            w
+                            for w, bad in (("not converged", not s["converged"]), (s["validity"], not s["valid"]))
+                            if bad
+                        ]
+                    )
+                )
     if plan.needs(("ride", "judder")):
         names = [m for m in plan.metrics if METRICS[m].vehicle]
         # a quarter car's judder needs no speed (prepare() asks for one where a ride or a full car needs it)
         speed = float("nan") if plan.speed is None else plan.speed
-        r = evaluate_design(data, names, plan.road, speed, plan.judder_amplitude, plan.judder_frequencies,
-                            source=source)
+        r = evaluate_design(
+            data, names, plan.road, speed, plan.judder_amplitude, plan.judder_frequencies, source=source
+        )
         r.pop("seconds", None)
         valid, note = r.pop("valid"), r.pop("note")
         row.update(r, ok_vehicle=bool(valid))
@@ -244,8 +290,10 @@ def _evaluate_one(k, data, plan: _Plan) -> dict:
 def _evaluate_chunk(designs, plan):
     """Worker: evaluate a list of (index, configuration) -> rows (a task of the sweep executors)."""
     import multiprocessing
+
     if multiprocessing.current_process().name != "MainProcess":
         from ..numerics.shooting import set_jacobian_threads
+
         set_jacobian_threads(1)
     return [_evaluate_one(k, d, plan) for k, d in designs]
 
@@ -302,19 +350,32 @@ class SensitivityResult:
 
     def summary(self) -> dict:
         """The record of the study (JSON-ready): the problem, the counts, the indices."""
-        return {"method": "Sobol' indices (SALib: Saltelli sampling, second order off; bootstrap intervals)",
-                "samples": self.samples, "evaluations": int(len(self.evaluations)),
-                "evaluations_rule": "samples * (parameters + 2)", "seed": self.seed, "conf_level": CONF_LEVEL,
-                "resamples": RESAMPLES, "seconds": self.seconds, **self.settings,
-                "parameters": [{"path": v.path, "low": v.display(v.low), "high": v.display(v.high), "unit": v.unit}
-                               for v in self.variables],
-                "metrics": [m.name for m in self.metrics], "not_ok": dict(self.not_ok), "notes": dict(self.notes),
-                "ok": self.ok, "indices": self.indices.to_dict(orient="records")}
+        return {
+            "method": "Sobol' indices (SALib: Saltelli sampling, second order off; bootstrap intervals)",
+            "samples": self.samples,
+            "evaluations": int(len(self.evaluations)),
+            "evaluations_rule": "samples * (parameters + 2)",
+            "seed": self.seed,
+            "conf_level": CONF_LEVEL,
+            "resamples": RESAMPLES,
+            "seconds": self.seconds,
+            **self.settings,
+            "parameters": [
+                {"path": v.path, "low": v.display(v.low), "high": v.display(v.high), "unit": v.unit}
+                for v in self.variables
+            ],
+            "metrics": [m.name for m in self.metrics],
+            "not_ok": dict(self.not_ok),
+            "notes": dict(self.notes),
+            "ok": self.ok,
+            "indices": self.indices.to_dict(orient="records"),
+        }
 
     def plot(self, path=None, title=None):
         """The indices as bars with their confidence intervals: one panel per metric, S1 and ST per parameter."""
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
+
         n, d = len(self.metrics), len(self.variables)
         fig = Figure(figsize=(max(5.0, 1.1 * d + 2.5), 2.9 * n + 0.6))
         FigureCanvasAgg(fig)
@@ -323,8 +384,15 @@ class SensitivityResult:
         for ax, m in zip(axes, self.metrics):
             t = self.indices[self.indices["metric"] == m.name]
             for off, key, color in ((-0.2, "S1", "C0"), (0.2, "ST", "C1")):
-                ax.bar(x + off, t[key], 0.38, yerr=t[f"{key}_conf"], capsize=3, color=color,
-                       label={"S1": "first order S1", "ST": "total ST"}[key])
+                ax.bar(
+                    x + off,
+                    t[key],
+                    0.38,
+                    yerr=t[f"{key}_conf"],
+                    capsize=3,
+                    color=color,
+                    label={"S1": "first order S1", "ST": "total ST"}[key],
+                )
             ax.set_xticks(x, [v.path for v in self.variables], fontsize=8)
             ax.set_ylabel("index [-]")
             ax.axhline(0.0, color="k", lw=0.6)
@@ -334,8 +402,12 @@ class SensitivityResult:
             ax.set_title(label, fontsize=9)
             ax.grid(True, axis="y", alpha=0.3)
             ax.legend(fontsize=8)
-        fig.suptitle(title or f"Sobol' indices, N = {self.samples} ({len(self.evaluations)} evaluations), "
-                     f"{int(CONF_LEVEL * 100)} % intervals", fontsize=10)
+        fig.suptitle(
+            title
+            or f"Sobol' indices, N = {self.samples} ({len(self.evaluations)} evaluations), "
+            f"{int(CONF_LEVEL * 100)} % intervals",
+            fontsize=10,
+        )
         fig.tight_layout()
         if path is not None:
             fig.savefig(path, dpi=120)
@@ -348,6 +420,7 @@ def _config(config, source):
         return config, source
     from ..io.quantities import load_toml
     from .config import _named
+
     return _named(load_toml(config), config), str(config)
 
 
@@ -369,34 +442,44 @@ def _plan(data, metrics, amplitude, frequency, road, speed, judder_amplitude, ju
     """The checked inputs of the evaluations (ValueError naming what is wrong or missing)."""
     from ..io.arguments import real_number
     from .config import vehicle_kind
+
     names = tuple(m.name for m in metrics)
     rig = any(m.needs == "rig" for m in metrics)
     if rig:
         amplitude = real_number(amplitude, "amplitude", "m", minimum=0.0) if amplitude is not None else None
         frequency = real_number(frequency, "frequency", "Hz", minimum=0.0) if frequency is not None else None
         if amplitude is None or frequency is None:
-            raise ValueError(f"the rig metrics ({', '.join(m.name for m in metrics if m.needs == 'rig')}) need an "
-                             f"amplitude and a frequency")
+            raise ValueError(
+                f"the rig metrics ({', '.join(m.name for m in metrics if m.needs == 'rig')}) need an "
+                f"amplitude and a frequency"
+            )
     vehicle = [m.name for m in metrics if m.vehicle]
     if vehicle:
         if not isinstance(data, dict) or "vehicle" not in data or vehicle_kind(data) != "quarter":
             what = "a full car" if isinstance(data, dict) and "vehicle" in data else "an LFD without a [vehicle] table"
-            raise ConfigError(f"the vehicle metric {vehicle[0]!r} needs a quarter car's configuration (a [vehicle] "
-                              f"table); this one is {what}", source=source)
+            raise ConfigError(
+                f"the vehicle metric {vehicle[0]!r} needs a quarter car's configuration (a [vehicle] "
+                f"table); this one is {what}",
+                source=source,
+            )
         if any(OBJECTIVES[n].needs == "ride" for n in vehicle):
             if road is None or speed is None:
                 ride = ", ".join(n for n in vehicle if OBJECTIVES[n].needs == "ride")
                 raise ValueError(f"the vehicle metrics of a ride ({ride}) need a road and a speed")
             speed = real_number(speed, "speed", "m/s", minimum=0.0)
         judder_amplitude = real_number(judder_amplitude, "judder_amplitude", "m", minimum=0.0)
-    freqs = tuple(float(f) for f in (np.geomspace(*JUDDER_BAND_HZ, JUDDER_POINTS) if judder_frequencies is None
-                                     else judder_frequencies))
-    return _Plan(names, amplitude if rig else None, frequency if rig else None, road, speed,
-                 float(judder_amplitude), freqs)
+    freqs = tuple(
+        float(f)
+        for f in (np.geomspace(*JUDDER_BAND_HZ, JUDDER_POINTS) if judder_frequencies is None else judder_frequencies)
+    )
+    return _Plan(
+        names, amplitude if rig else None, frequency if rig else None, road, speed, float(judder_amplitude), freqs
+    )
 
 
 def _builder(plan: _Plan):
     """``build(data, source)`` that raises a ConfigError where a configuration cannot be evaluated."""
+
     def build(data, source):
         if plan.needs(("rig", "linear")):
             try:
@@ -407,34 +490,58 @@ def _builder(plan: _Plan):
                 raise ConfigError(" ".join(str(exc).split())) from exc
         if plan.needs(("ride", "judder")):
             _car(data, source)
+
     return build
 
 
-def prepare(config, vary, metrics, amplitude=None, frequency=None, road=None, speed=None, judder_amplitude=3e-4,
-            judder_frequencies=None, source="<config>"):
+def prepare(
+    config,
+    vary,
+    metrics,
+    amplitude=None,
+    frequency=None,
+    road=None,
+    speed=None,
+    judder_amplitude=3e-4,
+    judder_frequencies=None,
+    source="<config>",
+):
     """The checked inputs of :func:`sensitivity` -> ``(data, source, variables, plan)``, before any evaluation.
 
     Raises a ConfigError (or ValueError) for a configuration, a varied value or a bound that cannot
     be evaluated: every bound of every variable builds (and, for the rig, admits the amplitude).
     """
     from .optimize import _check_bounds
+
     metric_list = _metrics([m.name if isinstance(m, Metric) else m for m in metrics])
     data, source = _config(config, source)
     variables = _variables(vary, data)
     plan = _plan(data, metric_list, amplitude, frequency, road, speed, judder_amplitude, judder_frequencies, source)
     build = _builder(plan)
     build(data, source)
-    for v in variables:       # every bound must give a configuration that can be evaluated (clear error up front)
+    for v in variables:  # every bound must give a configuration that can be evaluated (clear error up front)
         _check_bounds(data, v, source, build)
     return data, source, variables, plan
 
 
-def sensitivity(config: str | os.PathLike[str] | dict, vary: Sequence[str | DesignVariable], *,
-                metrics: Sequence[str] = DEFAULT_METRICS, amplitude: float | None = None,
-                frequency: float | None = None, road: Road | None = None, speed: float | None = None,
-                judder_amplitude: float = 3e-4, judder_frequencies: Sequence[float] | None = None,
-                samples: int = 64, seed: int = 1, executor: Executor | str | None = None, workers: int | None = None,
-                progress: bool = True, source: str = "<config>") -> SensitivityResult:
+def sensitivity(
+    config: str | os.PathLike[str] | dict,
+    vary: Sequence[str | DesignVariable],
+    *,
+    metrics: Sequence[str] = DEFAULT_METRICS,
+    amplitude: float | None = None,
+    frequency: float | None = None,
+    road: Road | None = None,
+    speed: float | None = None,
+    judder_amplitude: float = 3e-4,
+    judder_frequencies: Sequence[float] | None = None,
+    samples: int = 64,
+    seed: int = 1,
+    executor: Executor | str | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+    source: str = "<config>",
+) -> SensitivityResult:
     r"""Sobol' first-order and total indices of ``metrics`` over configuration values varied uniformly together.
 
     Parameters
@@ -482,6 +589,7 @@ def sensitivity(config: str | os.PathLike[str] | dict, vary: Sequence[str | Desi
 
     from ..analysis.sweep import default_workers
     from ..io.arguments import optional_workers
+
     t0 = _time.perf_counter()
     metric_list = _metrics(metrics)
     n = check_samples(samples)
@@ -489,17 +597,28 @@ def sensitivity(config: str | os.PathLike[str] | dict, vary: Sequence[str | Desi
     if seed < 0:
         raise ValueError(f"seed = {seed}: expected a non-negative integer")
     workers = optional_workers(workers) or default_workers()
-    data, source, variables, plan = prepare(config, vary, metric_list, amplitude, frequency, road, speed,
-                                            judder_amplitude, judder_frequencies, source)
+    data, source, variables, plan = prepare(
+        config, vary, metric_list, amplitude, frequency, road, speed, judder_amplitude, judder_frequencies, source
+    )
     X = saltelli_sample(variables, n, seed)
     designs = configurations(data, variables, X)
     parts = max(workers, -(-len(designs) // CHUNK)) if executor is None else len(designs)
     warm = None
-    if plan.needs(("rig",)):        # the compiled kernels loaded here before the local workers fork (they inherit them)
+    if plan.needs(("rig",)):  # the compiled kernels loaded here before the local workers fork (they inherit them)
         from ..analysis.sweep import _warm_compiled_code
+
         warm = lambda: _warm_compiled_code(_rig_model(data, source, plan))  # noqa: E731
-    rows = evaluate_designs(_evaluate_chunk, designs, (plan,), executor=executor, workers=workers, progress=progress,
-                            label="sensitivity", parts=parts, warm=warm)
+    rows = evaluate_designs(
+        _evaluate_chunk,
+        designs,
+        (plan,),
+        executor=executor,
+        workers=workers,
+        progress=progress,
+        label="sensitivity",
+        parts=parts,
+        warm=warm,
+    )
     ev = pd.DataFrame(rows)
     for k, v in enumerate(variables):
         ev.insert(1 + k, v.column, [v.display(x) for x in X[:, k]])
@@ -511,22 +630,38 @@ def sensitivity(config: str | os.PathLike[str] | dict, vary: Sequence[str | Desi
     records, notes, not_ok = [], {}, {}
     for m in metric_list:
         y = ev[m.column].to_numpy(float)
-        usable = ev[_ok_column(m)].eq(1).to_numpy() & np.isfinite(y)      # True (or 1.0), not NaN
+        usable = ev[_ok_column(m)].eq(1).to_numpy() & np.isfinite(y)  # True (or 1.0), not NaN
         not_ok[m.name] = int((~usable).sum())
         idx = {k: np.full(len(variables), np.nan) for k in ("S1", "S1_conf", "ST", "ST_conf")}
         if not_ok[m.name]:
-            notes[m.name] = (f"{not_ok[m.name]} of {len(y)} evaluations did not converge, are not physically valid "
-                             f"or failed (see evaluations: note)")
+            notes[m.name] = (
+                f"{not_ok[m.name]} of {len(y)} evaluations did not converge, are not physically valid "
+                f"or failed (see evaluations: note)"
+            )
         else:
             try:
                 idx = sobol_indices(variables, y, seed)
             except ValueError as exc:
                 notes[m.name] = str(exc)
-        records += [{"metric": m.name, "parameter": v.path, **{k: float(idx[k][j]) for k in idx}}
-                    for j, v in enumerate(variables)]
-    settings = {"amplitude_mm": None if plan.amplitude is None else plan.amplitude * 1e3,
-                "frequency_hz": plan.frequency,
-                "speed_m_s": plan.speed if any(METRICS[m].needs == "ride" for m in plan.metrics) else None,
-                "judder_amplitude_mm": plan.judder_amplitude * 1e3 if "judder" in plan.metrics else None}
-    return SensitivityResult(variables, metric_list, pd.DataFrame(records, columns=list(INDEX_COLUMNS)), ev, n, seed,
-                             notes, not_ok, settings, _time.perf_counter() - t0)
+        records += [
+            {"metric": m.name, "parameter": v.path, **{k: float(idx[k][j]) for k in idx}}
+            for j, v in enumerate(variables)
+        ]
+    settings = {
+        "amplitude_mm": None if plan.amplitude is None else plan.amplitude * 1e3,
+        "frequency_hz": plan.frequency,
+        "speed_m_s": plan.speed if any(METRICS[m].needs == "ride" for m in plan.metrics) else None,
+        "judder_amplitude_mm": plan.judder_amplitude * 1e3 if "judder" in plan.metrics else None,
+    }
+    return SensitivityResult(
+        variables,
+        metric_list,
+        pd.DataFrame(records, columns=list(INDEX_COLUMNS)),
+        ev,
+        n,
+        seed,
+        notes,
+        not_ok,
+        settings,
+        _time.perf_counter() - t0,
+    )

@@ -46,6 +46,7 @@ regenerates the dispatcher (a test checks it is current). A new *vehicle* (a hal
 bogie) needs no code: it is a :class:`~airspring.numerics.mechanics.multibody.Multibody` built
 from outside the package (docs/kinds.md).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -60,17 +61,34 @@ __all__ = ["MechanicsSpec", "MechanicsBlock", "MODULES", "MECHANICS", "spec", "g
 #: the mechanics modules, in the order of their codes
 MODULES = (prescribed, mass_on_base, quarter_car, multibody)
 #: compiled entry points every mechanics module provides (dispatched on the mode)
-FUNCTIONS = {"compression": "s, t, y, f, ip", "rhs": "t, y, f, ip, dydt", "add_force": "s, force, f, ip, dydt",
-             "finish": "t, y, f, ip, dydt", "force_partial": "s, c, dF, f, ip, jac",
-             "force_rate": "s, dFdt, f, ip, fx", "signs": "t, y, f, ip, sgn", "output": "t, y, f, ip, row, k",
-             "analytic": "ip", "compression_gradient": "s, k, t, y, f, ip", "compression_rate": "s, t, y, f, ip",
-             "own_jacobian": "t, y, f, ip, jac", "own_time_partial": "t, y, f, ip, fx",
-             "turning_floor": "s, atol, f, ip", "velocities": "s, t, y, f, ip"}
+FUNCTIONS = {
+    "compression": "s, t, y, f, ip",
+    "rhs": "t, y, f, ip, dydt",
+    "add_force": "s, force, f, ip, dydt",
+    "finish": "t, y, f, ip, dydt",
+    "force_partial": "s, c, dF, f, ip, jac",
+    "force_rate": "s, dFdt, f, ip, fx",
+    "signs": "t, y, f, ip, sgn",
+    "output": "t, y, f, ip, row, k",
+    "analytic": "ip",
+    "compression_gradient": "s, k, t, y, f, ip",
+    "compression_rate": "s, t, y, f, ip",
+    "own_jacobian": "t, y, f, ip, jac",
+    "own_time_partial": "t, y, f, ip, fx",
+    "turning_floor": "s, atol, f, ip",
+    "velocities": "s, t, y, f, ip",
+}
 #: entry points a mechanics module may leave out: the default is in ``_defaults`` (``analytic`` is generated:
 #: whether the module gives ``compression_gradient``)
-OPTIONAL = ("compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor",
-            "velocities")
-VELOCITY_SCALE_FREQUENCY = 10.0   # [Hz]: a velocity's scale is that of a motion of the length scale at 10 Hz
+OPTIONAL = (
+    "compression_gradient",
+    "compression_rate",
+    "own_jacobian",
+    "own_time_partial",
+    "turning_floor",
+    "velocities",
+)
+VELOCITY_SCALE_FREQUENCY = 10.0  # [Hz]: a velocity's scale is that of a motion of the length scale at 10 Hz
 
 
 @dataclass(frozen=True)
@@ -95,8 +113,9 @@ class MechanicsSpec:
         """The float block [SI] from keyword parameters (defaults filled in, validated)."""
         unknown = set(given) - set(self.floats)
         if unknown:
-            raise TypeError(f"mechanics {self.name!r}: unknown parameters {sorted(unknown)}; "
-                            f"expected {list(self.floats)}")
+            raise TypeError(
+                f"mechanics {self.name!r}: unknown parameters {sorted(unknown)}; expected {list(self.floats)}"
+            )
         params = {**self.defaults, **{k: float(v) for k, v in given.items()}}
         missing = [k for k in self.floats if k not in params]
         if missing:
@@ -112,8 +131,15 @@ class MechanicsSpec:
         """This mechanics with its parameters: what :func:`~airspring.numerics.kernels.pack_system` lays out."""
         if hasattr(self.module, "build"):
             return self.module.build(self, **given)
-        return MechanicsBlock(self, self.states, self.quadratures, self.outputs, self.struts,
-                              self.parameters(**given), np.zeros(0, np.int64))
+        return MechanicsBlock(
+            self,
+            self.states,
+            self.quadratures,
+            self.outputs,
+            self.struts,
+            self.parameters(**given),
+            np.zeros(0, np.int64),
+        )
 
 
 def _scales(kinds, factors, length_scale) -> np.ndarray:
@@ -137,10 +163,15 @@ class MechanicsBlock:
 
     def __post_init__(self):
         factor = np.ones(len(self.states)) if self.scales_factor is None else self.scales_factor
-        for key, value in (("states", tuple(self.states)), ("quadratures", tuple(self.quadratures)),
-                           ("outputs", tuple(self.outputs)), ("struts", int(self.struts)),
-                           ("floats", np.asarray(self.floats, float)), ("ints", np.asarray(self.ints, np.int64)),
-                           ("scales_factor", np.asarray(factor, float))):
+        for key, value in (
+            ("states", tuple(self.states)),
+            ("quadratures", tuple(self.quadratures)),
+            ("outputs", tuple(self.outputs)),
+            ("struts", int(self.struts)),
+            ("floats", np.asarray(self.floats, float)),
+            ("ints", np.asarray(self.ints, np.int64)),
+            ("scales_factor", np.asarray(factor, float)),
+        ):
             object.__setattr__(self, key, value)
 
     def scales(self, length_scale: float) -> np.ndarray:
@@ -150,10 +181,21 @@ class MechanicsBlock:
 
 def _spec(mod) -> MechanicsSpec:
     if hasattr(mod, "compression_gradient") != hasattr(mod, "compression_rate"):
-        raise TypeError(f"mechanics {mod.NAME!r}: give both compression_gradient and compression_rate "
-                        "(an analytic Jacobian) or neither (finite differences)")
-    return MechanicsSpec(mod.NAME, mod.CODE, tuple(mod.STATES), tuple(mod.FLOATS), dict(mod.DEFAULTS),
-                         tuple(mod.QUADRATURES), tuple(mod.OUTPUTS), int(mod.STRUTS), mod)
+        raise TypeError(
+            f"mechanics {mod.NAME!r}: give both compression_gradient and compression_rate "
+            "(an analytic Jacobian) or neither (finite differences)"
+        )
+    return MechanicsSpec(
+        mod.NAME,
+        mod.CODE,
+        tuple(mod.STATES),
+        tuple(mod.FLOATS),
+        dict(mod.DEFAULTS),
+        tuple(mod.QUADRATURES),
+        tuple(mod.OUTPUTS),
+        int(mod.STRUTS),
+        mod,
+    )
 
 
 #: code -> MechanicsSpec
@@ -184,9 +226,13 @@ def _call(mod, fn, args) -> str:
 
 def generate_dispatcher() -> str:
     """Source of ``_dispatch.py``: one compiled function per entry point, an ``if`` chain on the mode."""
-    lines = ['"""Generated by airspring.numerics.mechanics.generate_dispatcher from MODULES: do not edit;',
-             'run ``python -m airspring.numerics.mechanics`` after adding a mechanics."""',
-             "from ..._jit import compiled", "from .._slots import SYS_MODE", "from . import _defaults"]
+    lines = [
+        '"""Generated by airspring.numerics.mechanics.generate_dispatcher from MODULES: do not edit;',
+        'run ``python -m airspring.numerics.mechanics`` after adding a mechanics."""',
+        "from ..._jit import compiled",
+        "from .._slots import SYS_MODE",
+        "from . import _defaults",
+    ]
     lines += [f"from . import {m.__name__.rsplit('.', 1)[1]}" for m in MODULES]
     lines += ["", "__all__ = [" + ", ".join(f'"{fn}"' for fn in FUNCTIONS) + "]"]
     for fn, args in FUNCTIONS.items():

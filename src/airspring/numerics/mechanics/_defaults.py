@@ -4,11 +4,18 @@ A mechanics module that does not define one of these gets it in the generated di
 without ``compression_gradient`` and ``compression_rate`` has its Jacobian columns and
 :math:`\\partial f/\\partial t` differenced (they are never called then).
 """
+
 from ..._jit import compiled
 from ..header import mechanics_offsets
 
-__all__ = ["compression_gradient", "compression_rate", "own_jacobian", "own_time_partial", "turning_floor",
-           "velocities"]
+__all__ = [
+    "compression_gradient",
+    "compression_rate",
+    "own_jacobian",
+    "own_time_partial",
+    "turning_floor",
+    "velocities",
+]
 
 
 @compiled(inline="always")

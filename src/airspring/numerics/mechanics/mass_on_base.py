@@ -11,6 +11,7 @@ References
 ----------
 docs/model.md, section 11 "The vehicle".
 """
+
 from __future__ import annotations
 
 from ..._jit import compiled

@@ -33,6 +33,7 @@ References
 docs/model.md, section 11 "The vehicle"; Mitschke & Wallentowitz, *Dynamik der Kraftfahrzeuge*, ch. on the
 full-vehicle vertical dynamics model.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -40,15 +41,45 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..._jit import compiled
-from .._slots import (MB_CONTACT_DAMPING, MB_CONTACT_KINEMATICS, MB_CONTACT_STIFFNESS, MB_CONTACTS, MB_DAMPING,
-                      MB_DELAY, MB_DOFS, MB_LOAD, MB_MASS, MB_PRELOAD, MB_SIGN, MB_STATIC_COMPRESSION,
-                      MB_STIFFNESS, MB_STRUT_KINEMATICS, MB_TRACK, MB_SIZE, SO_FORCE, SYS_MECH_INTS,
-                      SYS_STRUTS)
+from .._slots import (
+    MB_CONTACT_DAMPING,
+    MB_CONTACT_KINEMATICS,
+    MB_CONTACT_STIFFNESS,
+    MB_CONTACTS,
+    MB_DAMPING,
+    MB_DELAY,
+    MB_DOFS,
+    MB_LOAD,
+    MB_MASS,
+    MB_PRELOAD,
+    MB_SIGN,
+    MB_STATIC_COMPRESSION,
+    MB_STIFFNESS,
+    MB_STRUT_KINEMATICS,
+    MB_TRACK,
+    MB_SIZE,
+    SO_FORCE,
+    SYS_MECH_INTS,
+    SYS_STRUTS,
+)
 from ..blocks import MULTIBODY as _RECORD
 from ..header import mechanics_offsets, strut_output, track_excitation, track_excitation_acceleration
 
-__all__ = ["NAME", "CODE", "STATES", "FLOATS", "DEFAULTS", "QUADRATURES", "OUTPUTS", "STRUTS", "Multibody",
-           "validate", "build", "contact_force", "output_count"]
+__all__ = [
+    "NAME",
+    "CODE",
+    "STATES",
+    "FLOATS",
+    "DEFAULTS",
+    "QUADRATURES",
+    "OUTPUTS",
+    "STRUTS",
+    "Multibody",
+    "validate",
+    "build",
+    "contact_force",
+    "output_count",
+]
 
 NAME = "multibody"
 CODE = 3
@@ -116,13 +147,22 @@ class Multibody:
         G = np.atleast_2d(np.asarray(self.struts, float))
         H = np.atleast_2d(np.asarray(self.contacts, float))
         ns, nc = G.shape[0], H.shape[0]
-        defaults = {"contact_damping": np.zeros(nc), "stiffness": np.zeros((n, n)), "damping": np.zeros((n, n)),
-                    "load": np.zeros(n), "static_compression": np.zeros(ns), "track": np.zeros(nc, int),
-                    "delay": np.zeros(nc), "sign": np.ones(nc), "lengths": np.ones(n)}
+        defaults = {
+            "contact_damping": np.zeros(nc),
+            "stiffness": np.zeros((n, n)),
+            "damping": np.zeros((n, n)),
+            "load": np.zeros(n),
+            "static_compression": np.zeros(ns),
+            "track": np.zeros(nc, int),
+            "delay": np.zeros(nc),
+            "sign": np.ones(nc),
+            "lengths": np.ones(n),
+        }
         for key, value in defaults.items():
             given = getattr(self, key)
-            object.__setattr__(self, key, np.asarray(value if given is None else given,
-                                                     int if key == "track" else float))
+            object.__setattr__(
+                self, key, np.asarray(value if given is None else given, int if key == "track" else float)
+            )
         object.__setattr__(self, "dofs", tuple(self.dofs))
         object.__setattr__(self, "struts", G)
         object.__setattr__(self, "contacts", H)
@@ -152,9 +192,22 @@ def validate(params: dict) -> None:
     """Shapes and signs of a :class:`Multibody` (ValueError naming the field)."""
     mb = params["system"]
     n, ns, nc = mb.n, mb.struts.shape[0], mb.contacts.shape[0]
-    shapes = {"mass": (n,), "struts": (ns, n), "contacts": (nc, n), "preload": (nc,), "contact_stiffness": (nc,),
-              "contact_damping": (nc,), "stiffness": (n, n), "damping": (n, n), "load": (n,),
-              "static_compression": (ns,), "track": (nc,), "delay": (nc,), "sign": (nc,), "lengths": (n,)}
+    shapes = {
+        "mass": (n,),
+        "struts": (ns, n),
+        "contacts": (nc, n),
+        "preload": (nc,),
+        "contact_stiffness": (nc,),
+        "contact_damping": (nc,),
+        "stiffness": (n, n),
+        "damping": (n, n),
+        "load": (n,),
+        "static_compression": (ns,),
+        "track": (nc,),
+        "delay": (nc,),
+        "sign": (nc,),
+        "lengths": (n,),
+    }
     for key, shape in shapes.items():
         if np.shape(getattr(mb, key)) != shape:
             raise ValueError(f"multibody {key}: shape {np.shape(getattr(mb, key))}, expected {shape}")
@@ -174,12 +227,22 @@ def build(spec, system: Multibody):
     """The :class:`~airspring.numerics.mechanics.MechanicsBlock` of a :class:`Multibody`: its named states,
     outputs, struts, and its float and integer blocks (:data:`~airspring.numerics.blocks.MULTIBODY`)."""
     from . import MechanicsBlock
+
     validate({"system": system})
-    arrays = {MB_MASS: system.mass, MB_LOAD: system.load, MB_STIFFNESS: system.stiffness, MB_DAMPING: system.damping,
-              MB_STRUT_KINEMATICS: system.struts, MB_STATIC_COMPRESSION: system.static_compression,
-              MB_CONTACT_KINEMATICS: system.contacts, MB_PRELOAD: system.preload,
-              MB_CONTACT_STIFFNESS: system.contact_stiffness, MB_CONTACT_DAMPING: system.contact_damping,
-              MB_DELAY: system.delay, MB_SIGN: system.sign}
+    arrays = {
+        MB_MASS: system.mass,
+        MB_LOAD: system.load,
+        MB_STIFFNESS: system.stiffness,
+        MB_DAMPING: system.damping,
+        MB_STRUT_KINEMATICS: system.struts,
+        MB_STATIC_COMPRESSION: system.static_compression,
+        MB_CONTACT_KINEMATICS: system.contacts,
+        MB_PRELOAD: system.preload,
+        MB_CONTACT_STIFFNESS: system.contact_stiffness,
+        MB_CONTACT_DAMPING: system.contact_damping,
+        MB_DELAY: system.delay,
+        MB_SIGN: system.sign,
+    }
     ints = np.zeros(MB_SIZE + len(system.track), np.int64)
     ints[MB_DOFS], ints[MB_CONTACTS] = system.n, system.contacts.shape[0]
     floats, pos = [], 0
@@ -188,12 +251,20 @@ def build(spec, system: Multibody):
         values = np.asarray(values, float).ravel()
         floats.append(values)
         pos += len(values)
-    ints[MB_TRACK] = MB_SIZE       # relative to the integer block
+    ints[MB_TRACK] = MB_SIZE  # relative to the integer block
     ints[MB_SIZE:] = system.track
     assert _RECORD.size == MB_SIZE
     scales = np.concatenate([1.0 / system.lengths, 1.0 / system.lengths])
-    return MechanicsBlock(spec, system.states(), QUADRATURES, system.outputs(), system.struts.shape[0],
-                          np.concatenate(floats), ints, scales)
+    return MechanicsBlock(
+        spec,
+        system.states(),
+        QUADRATURES,
+        system.outputs(),
+        system.struts.shape[0],
+        np.concatenate(floats),
+        ints,
+        scales,
+    )
 
 
 def output_count(ip) -> int:
@@ -231,7 +302,11 @@ def contact_force(k, t, y, f, ip):
     for j in range(n):
         d -= f[oh + j] * y[im + j]
         ddot -= f[oh + j] * y[im + n + j]
-    ft = f[_at(ip, MB_PRELOAD) + k] + f[_at(ip, MB_CONTACT_STIFFNESS) + k] * d + f[_at(ip, MB_CONTACT_DAMPING) + k] * ddot
+    ft = (
+        f[_at(ip, MB_PRELOAD) + k]
+        + f[_at(ip, MB_CONTACT_STIFFNESS) + k] * d
+        + f[_at(ip, MB_CONTACT_DAMPING) + k] * ddot
+    )
     return (ft if ft > 0.0 else 0.0), w, wdot, ddot
 
 
@@ -395,12 +470,12 @@ def own_jacobian(t, y, f, ip, jac):
     for k in range(nc):
         ft, _, wdot, ddot = contact_force(k, t, y, f, ip)
         for j in range(n):
-            jac[iq + W_TIRE, im + n + j] -= ft * f[oh + k * n + j]        # W_tire' = F_k (w_k' - H_k v)
+            jac[iq + W_TIRE, im + n + j] -= ft * f[oh + k * n + j]  # W_tire' = F_k (w_k' - H_k v)
         if ft <= 0.0:
             continue
         kt, ct = f[okt + k], f[oct_ + k]
         for j in range(n):
-            fx_, fv = -kt * f[oh + k * n + j], -ct * f[oh + k * n + j]   # dF_k/dx_j, dF_k/dv_j
+            fx_, fv = -kt * f[oh + k * n + j], -ct * f[oh + k * n + j]  # dF_k/dx_j, dF_k/dv_j
             for d in range(n):
                 hk = f[oh + k * n + d] / f[om + d]
                 jac[im + n + d, im + j] += hk * fx_
@@ -421,9 +496,13 @@ def own_time_partial(t, y, f, ip, fx):
     for k in range(nc):
         ft, _, wdot, ddot = contact_force(k, t, y, f, ip)
         wacc = f[_at(ip, MB_SIGN) + k] * track_excitation_acceleration(
-            ip[ii + ip[ii + MB_TRACK] + k], t - f[_at(ip, MB_DELAY) + k], f, ip)
-        dft = (f[_at(ip, MB_CONTACT_STIFFNESS) + k] * wdot + f[_at(ip, MB_CONTACT_DAMPING) + k] * wacc) \
-            if ft > 0.0 else 0.0
+            ip[ii + ip[ii + MB_TRACK] + k], t - f[_at(ip, MB_DELAY) + k], f, ip
+        )
+        dft = (
+            (f[_at(ip, MB_CONTACT_STIFFNESS) + k] * wdot + f[_at(ip, MB_CONTACT_DAMPING) + k] * wacc)
+            if ft > 0.0
+            else 0.0
+        )
         for d in range(n):
             fx[im + n + d] += f[oh + k * n + d] * dft / f[om + d]
         fx[iq + W_ROAD] += dft * wdot + ft * wacc

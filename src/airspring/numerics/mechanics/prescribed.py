@@ -3,6 +3,7 @@ r"""Prescribed mechanics: the excitation is the compression itself, :math:`z = u
 No mechanical states, parameters, quadratures or outputs; one strut. See
 :mod:`airspring.numerics.mechanics` for the contract every mechanics module implements.
 """
+
 from __future__ import annotations
 
 from ..._jit import compiled

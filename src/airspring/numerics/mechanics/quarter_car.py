@@ -24,6 +24,7 @@ References
 docs/model.md, section 11 "The vehicle"; Mitschke & Wallentowitz, *Dynamik der Kraftfahrzeuge*, ch. on the
 two-mass vehicle model.
 """
+
 from __future__ import annotations
 
 from ..._jit import compiled
@@ -31,8 +32,19 @@ from ...physics.constants import STANDARD_GRAVITY
 from ..blocks import STRUT_OUTPUT
 from ..header import excitation, excitation_acceleration, mechanics_offsets, strut_output
 
-__all__ = ["NAME", "CODE", "STATES", "FLOATS", "DEFAULTS", "QUADRATURES", "OUTPUTS", "STRUTS", "validate",
-           "tire_force", "velocities"]
+__all__ = [
+    "NAME",
+    "CODE",
+    "STATES",
+    "FLOATS",
+    "DEFAULTS",
+    "QUADRATURES",
+    "OUTPUTS",
+    "STRUTS",
+    "validate",
+    "tire_force",
+    "velocities",
+]
 
 NAME = "quarter_car"
 CODE = 2
@@ -63,8 +75,11 @@ def tire_force(t, y, f, ip):
     r"""Tire force [N] :math:`F_t = \max(0, (M+m)g + k_t(u - x_w) + c_t(\dot u - v_w))` and the road rate [m/s]."""
     u, udot = excitation(t, f, ip)
     im, _, fo, _ = mechanics_offsets(ip)
-    ft = ((f[fo + BODY_MASS] + f[fo + WHEEL_MASS]) * f[fo + GRAVITY] + f[fo + TIRE_K] * (u - y[im + WHEEL])
-          + f[fo + TIRE_C] * (udot - y[im + WHEEL_V]))
+    ft = (
+        (f[fo + BODY_MASS] + f[fo + WHEEL_MASS]) * f[fo + GRAVITY]
+        + f[fo + TIRE_K] * (u - y[im + WHEEL])
+        + f[fo + TIRE_C] * (udot - y[im + WHEEL_V])
+    )
     return (ft if ft > 0.0 else 0.0), u, udot
 
 
@@ -182,7 +197,7 @@ def own_jacobian(t, y, f, ip, jac):
     jac[im + WHEEL, im + WHEEL_V] += 1.0
     ft, _, udot = tire_force(t, y, f, ip)
     slip = udot - y[im + WHEEL_V]
-    jac[iq + W_TIRE, im + WHEEL_V] -= ft        # W_tire' = F_t (udot - v_w)
+    jac[iq + W_TIRE, im + WHEEL_V] -= ft  # W_tire' = F_t (udot - v_w)
     if ft > 0.0:
         kt, ct, m = f[fo + TIRE_K], f[fo + TIRE_C], f[fo + WHEEL_MASS]
         jac[im + WHEEL_V, im + WHEEL] -= kt / m
