@@ -121,3 +121,26 @@ def test_a_drive_that_empties_a_chamber_says_so():
     z[15] = -0.124  # 0.8 % left of the lower chamber
     text, at = _collapsed(car, z, windows, np.array([1.0, 2.0]))
     assert "chamber 'lower' down to less than 2%" in text and "t = 2 s" in text and at == 2.0
+
+
+def test_a_ride_says_where_a_chamber_emptied():
+    """The ride's own check (every ride, not only a long drive): the first output instant at which a chamber's
+    volume V(z) = V_0 - int A dz falls below 2 % of V_0. The reference lower chamber (1.5 L, empty at 125 mm of
+    extension) keeps 0.8 % at z = -124 mm and 20 % at -10 mm, so only the instant with -124 mm is flagged."""
+    from airspring.vehicle.dynamics import COLLAPSE_SHARE, chamber_emptied
+
+    lfd = asp.load_quarter_car("examples/quarter_car.toml").lfd
+    lower = lfd.chambers[1]
+    t = np.arange(6) * 0.5
+    z = np.full(6, -0.01)
+    assert chamber_emptied(lfd, z, t) == ("", None)
+    z[3:5] = -0.124
+    assert lower.volume_at(-0.124) / lower.volume < COLLAPSE_SHARE < lower.volume_at(-0.01) / lower.volume
+    text, at = chamber_emptied(lfd, z, t)
+    assert at == 1.5 and "chamber 'lower' down to less than 2%" in text and "t = 1.5 s" in text
+
+
+def test_an_ordinary_ride_is_valid():
+    car = asp.load_quarter_car("examples/quarter_car.toml")
+    r = asp.ride(car, sine(2.0, 0.005, 20.0), 10.0)
+    assert r.valid and r.emptied == "" and r.emptied_at is None

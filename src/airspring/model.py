@@ -219,9 +219,8 @@ class LFD:
         out = np.zeros(self.n_chambers)
         for i, c in enumerate(self.chambers):
             g = self.heat_law(i).steady_conductance(c.volume, c.wall_area)
-            if c.wall is not None and g > 0:
-                go = c.wall.outer_conductance(c.wall_area)
-                g = g * go / (g + go)
+            if c.wall is not None:
+                g = c.wall.in_series(g, c.wall_area)
             out[i] = g
         return out
 

@@ -470,9 +470,8 @@ def _exact_admittances(model, s, z=0.0) -> np.ndarray:
     for i, c in enumerate(model.chambers):
         mass = p[i] * vz[i] / (gas.gas_constant * t0)
         y = complex(model.heat_law(i).admittance(s, vz[i], c.wall_area, mass, gas.kappa * gas.cv))
-        if c.wall is not None and y != 0:
-            outer = c.wall.heat_capacity * s + c.wall.outer_conductance(c.wall_area)
-            y = y * outer / (outer + y)
+        if c.wall is not None:
+            y = c.wall.in_series(y, c.wall_area, s)
         out[i] = y
     return out
 

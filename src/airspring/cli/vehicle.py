@@ -414,7 +414,9 @@ def ride(
     With --out DIR: ride.csv (time series), summary.json and ride_psd.png (Welch PSDs of the
     body acceleration and the wheel load). Exit status 3 when the ride stopped before the end of
     the road (a chamber volume vanished): the time and stroke where it stopped are printed, and
-    the ride up to there is written (summary.json: ``complete`` false, ``stopped_at_s``).
+    the ride up to there is written (summary.json: ``complete`` false, ``stopped_at_s``). Exit status 3 too
+    when a chamber went below 2 % of its volume on the way (summary.json: ``valid`` false,
+    ``chamber_emptied_at_s``): the ride left the model's range there.
     """
     if duration is not None or every is not None:
         return _drive(config, road, speed, seat, tracks, duration, every, out)
@@ -465,6 +467,8 @@ def ride(
             "speed_km_h": float(speed),
             "complete": stopped is None,
             "stopped_at_s": None if stopped is None else stopped.time,
+            "valid": r.valid,
+            "chamber_emptied_at_s": r.emptied_at,
             **s,
             "static_wheel_load_n": car.static_wheel_load,
             "equilibrium_compression_mm": car.equilibrium_compression * 1e3,
@@ -472,6 +476,8 @@ def ride(
         }
         title = f"{car.lfd.name} on {Path(road).name} at {num(speed)} km/h"
         _print_ride(s, title, stopped)
+        if r.emptied:
+            note(f"warning: not valid: {r.emptied}")
         if out is not None:
             df = r.to_pandas()
             files = write_outputs(
@@ -483,7 +489,7 @@ def ride(
                 },
             )
             note("wrote " + ", ".join(map(str, files)))
-    if stopped is not None:
+    if stopped is not None or r.emptied:
         raise typer.Exit(NOT_OK_EXIT)
 
 

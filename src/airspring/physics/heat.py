@@ -369,6 +369,34 @@ class Wall:
         """:math:`h_o A_o` [W/K]."""
         return self.outer_coefficient * (wall_area if self.outer_area is None else self.outer_area)
 
+    def in_series(self, admittance, wall_area: float, s=0.0):
+        r"""The gas-to-ambient admittance through this wall [W/K]: the gas law's ``admittance``
+        :math:`Y` in series with the wall, :math:`Y (C_W s + h_o A_o)/(C_W s + h_o A_o + Y)`.
+
+        At :math:`s = 0` the wall's capacity drops out and the steady conductances add in series;
+        a zero ``admittance`` (no heat path) stays zero.
+
+        Parameters
+        ----------
+        admittance : float or complex
+            :math:`Y` [W/K], the gas law's heat admittance at ``s``.
+        wall_area : float
+            The chamber's wall area [m^2] (the outer area unless ``outer_area`` is set).
+        s : float or complex
+            Laplace variable [1/s]; 0 for the steady conductance.
+
+        Examples
+        --------
+        >>> Wall(heat_capacity=100.0, outer_coefficient=10.0).in_series(2.0, wall_area=0.1)   # 2 W/K with 1 W/K
+        0.6666666666666666
+        """
+        if admittance == 0:
+            return admittance
+        outer = self.outer_conductance(wall_area)
+        if s != 0:
+            outer = self.heat_capacity * s + outer
+        return admittance * outer / (outer + admittance)
+
 
 HEAT_KINDS: dict[str, type[HeatTransfer]] = {}
 

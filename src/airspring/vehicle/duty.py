@@ -25,9 +25,10 @@ import numpy as np
 
 from ..analysis.thermal import MAX_TEMPERATURE, TemperatureBound
 from .car import QuarterCar, require_car
+from .dynamics import COLLAPSE_SHARE
 from .road import Road, repeated
 
-__all__ = ["DriveResult", "drive", "DRIVE_OUTPUT_RATE", "COLLAPSE_SHARE"]
+__all__ = ["DriveResult", "drive", "DRIVE_OUTPUT_RATE"]
 
 #: output rate of a long drive [Hz]: the ride's (its W_k weighting is accurate to 1 % below f_s/20)
 DRIVE_OUTPUT_RATE = 500.0
@@ -234,10 +235,6 @@ def drive(
         steps=r.steps,
         seconds=r.seconds,
     )
-
-
-#: a chamber below this share of its volume at z = 0 has left the model's range (its pressure is unbounded)
-COLLAPSE_SHARE = 0.02
 
 
 def _collapsed(car, z, windows, time) -> tuple[str, float | None]:

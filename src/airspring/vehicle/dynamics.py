@@ -66,6 +66,8 @@ __all__ = [
     "RIDE_RTOL",
     "RIDE_METHOD",
     "ride_solver",
+    "COLLAPSE_SHARE",
+    "chamber_emptied",
     "RESPONSE_SHOOTING_TOL",
     "first_harmonic",
     "linear_response",
@@ -158,6 +160,11 @@ class RideResult:
         The indices of the valves those columns belong to.
     body_velocity, wheel_velocity : ndarray, optional
         [m/s], upward positive (what a valve controller measures).
+    emptied : str
+        ``""``, or where a chamber went below :data:`COLLAPSE_SHARE` of its volume (:func:`chamber_emptied`): the
+        ride left the model's range there and is not physically valid.
+    emptied_at : float or None
+        The first output instant [s] that happened at (None: never).
     """
 
     time: np.ndarray = field(repr=False)
@@ -182,6 +189,13 @@ class RideResult:
     controlled_valves: tuple = ()
     body_velocity: np.ndarray | None = field(default=None, repr=False)
     wheel_velocity: np.ndarray | None = field(default=None, repr=False)
+    emptied: str = ""
+    emptied_at: float | None = None
+
+    @property
+    def valid(self) -> bool:
+        """Whether every chamber kept more than :data:`COLLAPSE_SHARE` of its volume over the ride."""
+        return not self.emptied
 
     @property
     def fs(self) -> float:
@@ -437,6 +451,7 @@ def ride(
     secs = _time.perf_counter() - t0
     n = len(t_out) if stopped is None else stopped[1]
     cols = output_fields(out[:n], P.n, P.mode, P.n_control)
+    emptied, emptied_at = chamber_emptied(lfd, cols["z"], t_out[:n])
     result = (
         None
         if n < 2
@@ -463,12 +478,52 @@ def ride(
             controlled_valves=tuple(c.valve for c in car.lfd.controls),
             body_velocity=cols["body_velocity"],
             wheel_velocity=cols["wheel_velocity"],
+            emptied=emptied,
+            emptied_at=emptied_at,
         )
     )
     if stopped is not None:
         raise _stopped(car, stopped, cols, z_eq, t_end, result)
     assert result is not None  # not stopped: every one of the >= 2 instants of t_out (checked above) is computed
     return result
+
+
+#: a chamber below this share of its volume at z = 0 has left the model's range (its pressure is unbounded)
+COLLAPSE_SHARE = 0.02
+
+
+def chamber_emptied(lfd, z, time) -> tuple[str, float | None]:
+    """Where a chamber's volume first fell below :data:`COLLAPSE_SHARE` of its volume at z = 0.
+
+    Parameters
+    ----------
+    lfd : LFD
+        The strut.
+    z : ndarray
+        Its compression [m] at the instants ``time``.
+    time : ndarray
+        [s].
+
+    Returns
+    -------
+    message : str
+        ``""`` when no chamber did, else which chamber, when and at what compression.
+    time : float or None
+        The first instant [s] it did (None: never).
+    """
+    z = np.asarray(z, float)
+    first, name = None, ""
+    for c in lfd.chambers:
+        low = np.flatnonzero(c.volume_at(z) < COLLAPSE_SHARE * c.volume)
+        if low.size and (first is None or low[0] < first):
+            first, name = int(low[0]), c.name
+    if first is None:
+        return "", None
+    return (
+        f"chamber {name!r} down to less than {COLLAPSE_SHARE:.0%} of its volume at t = {time[first]:.6g} s "
+        f"(compression {z[first] * 1e3:.4g} mm): the ride left the model's range there (a real strut meets its "
+        "stop)"
+    ), float(time[first])
 
 
 def _sample_by_sample(run, y, a, lo, hi, h):
