@@ -98,8 +98,10 @@ def test_cli_drive_writes_its_duty_and_names_bad_options(tmp_path, cli):
         bad = cli("vehicle", "ride", cfg, "--road", road, "--speed", 50, *args, "--out", tmp_path / "bad")
         assert bad.exit_code == 2 and what in bad.stderr and bad.stderr.count("error:") == 1, (args, bad.stderr)
         assert not (tmp_path / "bad").exists()
-    full = cli("vehicle", "ride", "examples/full_car.toml", "--road", road, "--speed", 50, "--duration", 1)
-    assert full.exit_code == 2 and "quarter car" in full.stderr
+    full = cli(
+        "vehicle", "ride", "examples/full_car.toml", "--road", road, "--speed", 50, "--duration", 1, "--tracks", "x"
+    )
+    assert full.exit_code == 2 and "--tracks" in full.stderr and full.stderr.count("error:") == 1
 
 
 def test_a_drive_that_empties_a_chamber_says_so():
@@ -144,3 +146,97 @@ def test_an_ordinary_ride_is_valid():
     car = asp.load_quarter_car("examples/quarter_car.toml")
     r = asp.ride(car, sine(2.0, 0.005, 20.0), 10.0)
     assert r.valid and r.emptied == "" and r.emptied_at is None
+
+
+# -- the full car's long drive ----------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def hot_full_drive():
+    from airspring.vehicle.full_duty import full_drive
+
+    car = asp.load_full_car("examples/full_car.toml")
+    return car, full_drive(car, asp.iso8608("C", 200.0, seed=1), 100 / 3.6, 40.0, every=20.0)
+
+
+def test_a_decoupled_full_car_drives_as_its_front_quarter_car():
+    """At pitch inertia M a b and without anti-roll bars the body is two point masses at the axles, and with both
+    tracks alike each front corner is a quarter car of body mass M b / (2 L) on the front LFD, wheel and tire
+    (exact; tests/test_full_car.py checks the ride). So the long drives agree window by window: the heating, the
+    ride height and the wheel load, to the two integrations' own errors (rtol 1e-6: 1.8e-5 of the range on the
+    ride; measured 4.5e-5 relative on the window means, 2e-4 asserted). The full ride's output grid ends one sample
+    before the quarter car's (at t_end, not on it), so the last window lacks one sample of 10 000 (measured
+    9.7e-5): it is compared to 1e-3 (one sample's share of a mean square, at up to 10x the mean)."""
+    from airspring.vehicle.car import QuarterCar
+    from airspring.vehicle.full_car import FullCar
+    from airspring.vehicle.full_duty import full_drive
+
+    car = asp.load_full_car("examples/full_car.toml")
+    a, b, M, L = car.a, car.b, car.body_mass, car.wheelbase
+    dec = FullCar(
+        body_mass=M,
+        pitch_inertia=M * a * b,
+        roll_inertia=car.roll_inertia,
+        wheelbase=L,
+        cg_to_front_axle=a,
+        front=_axle(car.front, anti_roll_stiffness=0.0),
+        rear=_axle(car.rear, anti_roll_stiffness=0.0),
+    )
+    qc = QuarterCar(
+        dec.front.lfd,
+        body_mass=M * b / (2 * L),
+        wheel_mass=dec.front.wheel_mass,
+        tire_stiffness=dec.front.tire_stiffness,
+        tire_damping=dec.front.tire_damping,
+    )
+    road, v = asp.iso8608("C", 200.0, seed=1), 100 / 3.6
+    full = full_drive(dec, road, v, 60.0, every=20.0)
+    quarter = drive(qc, road, v, 60.0, every=20.0)
+    assert quarter.mean_temperature[-1].min() - qc.lfd.initial_temperature > 5  # the gas heats
+    n = len(qc.lfd.chambers)
+    pairs = (
+        (full.ride_height[:, 0], quarter.ride_height),
+        (full.wheel_load_ratio_rms[:, 0], quarter.wheel_load_ratio_rms),
+        (full.stroke_dynamic_rms[:, 0], quarter.stroke_dynamic_rms),
+        (full.mean_temperature[:, :n] - 273.15, quarter.mean_temperature - 273.15),
+    )
+    for got, want in pairs:
+        assert got[:-1] == pytest.approx(want[:-1], rel=2e-4)
+        assert got[-1] == pytest.approx(want[-1], rel=1e-3)
+
+
+def _axle(axle, **kw):
+    import dataclasses
+
+    return dataclasses.replace(axle, **kw)
+
+
+def test_full_drive_columns_and_symmetry(hot_full_drive):
+    """A one-track road drives both sides alike: the left and right corners of an axle give the same figures
+    (their struts see the same road; to the integration's tolerance, 1e-6 relative)."""
+    car, r = hot_full_drive
+    frame = r.to_pandas()
+    assert list(frame["time_s"]) == [20.0, 40.0] and r.valid and r.collapsed == ""
+    assert {"seat_accel_wk_rms_m_s2", "ride_height_fl_mm", "t_mean_rr_upper_k"} <= set(frame.columns)
+    assert np.all(r.total_vibration_value >= r.seat_accel_wk_rms)  # a root-sum-square that contains it
+    for left, right in ((0, 1), (2, 3)):
+        assert r.ride_height[:, left] == pytest.approx(r.ride_height[:, right], rel=1e-6)
+    s = r.summary()
+    assert s["windows"] == 2 and set(s["ride_height_change_mm"]) == {"fl", "fr", "rl", "rr"}
+
+
+def test_cli_full_drive_writes_its_duty(tmp_path, cli):
+    road = tmp_path / "road.csv"
+    assert cli("road", "sine", "--wavelength", 3, "--amplitude", 5, "--length", 60, "--out", road).exit_code == 0
+    out = tmp_path / "o"
+    r = cli("vehicle", "ride", "examples/full_car.toml", "--road", road, "--speed", 50, "--duration", 0.5,
+            "--every", 15, "--seat", "0.3,0.2", "--out", out)  # fmt: skip
+    assert r.exit_code == 0, r.stderr
+    import json
+
+    import pandas as pd
+
+    frame = pd.read_csv(out / "duty.csv")
+    assert list(frame["time_s"]) == [15.0, 30.0] and (out / "duty.png").exists()
+    s = json.loads((out / "summary.json").read_text())
+    assert s["seat_x_m"] == 0.3 and s["seat_y_m"] == 0.2 and s["valid"] is True

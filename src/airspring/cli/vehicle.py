@@ -402,10 +402,12 @@ def ride(
 ):
     """A ride over a road profile from static equilibrium: comfort (ISO 2631-1 W_k) and road holding.
 
-    With --duration MIN a long drive instead (a quarter car): per window of --every S seconds the
+    With --duration MIN a long drive instead: per window of --every S seconds the
     W_k rms, the wheel-load ratio rms, the ride height change, the dynamic stroke and the mean gas
     (and wall) temperatures, in duty.csv, duty.png and summary.json (the final thermal state); exit
     status 3 when a mean gas temperature exceeds 150 degC on the way (the time it did is printed).
+    A full car's long drive gives the seat's W_k rms and total vibration value (--seat) and, per
+    corner, the wheel-load ratio, the ride height change and the temperatures of each chamber.
 
     A full car ([vehicle] kind = "full") rides on both tracks of the road (a one-track road drives
     both sides alike), the rear wheels a wheelbase later; its summary gives heave, pitch and roll
@@ -534,7 +536,7 @@ def _drive(config, road, speed, seat, tracks, duration, every, out):
         from ..vehicle.config import vehicle_kind_of
 
         if vehicle_kind_of(config) == "full":
-            fail(f'--duration: a long drive is for a quarter car; {config} is a full car ([vehicle] kind = "full")')
+            return _drive_full(config, road, profile, speed, v, seat, tracks, minutes, window, out)
         for name, value in (("--seat", seat), ("--tracks", tracks)):
             if value is not None:
                 fail(f'{name} {value}: for a full car ([vehicle] kind = "full"); {config} is a quarter car')
@@ -583,6 +585,63 @@ def _drive(config, road, speed, seat, tracks, duration, every, out):
                 },
             )
             note("wrote " + ", ".join(map(str, files)))
+    if not r.valid:
+        note(f"warning: not valid: {r.validity}")
+        raise typer.Exit(NOT_OK_EXIT)
+
+
+def _drive_full(config, road, profile, speed, v, seat, tracks, minutes, window, out):
+    """``vehicle ride --duration`` of a full car (:func:`~airspring.vehicle.full_duty.full_drive`): per window the
+    seat's comfort, and per corner the wheel-load ratio, the ride height change and the temperatures."""
+    from ..vehicle.config import load_full_car
+    from ..vehicle.full_car import CORNERS
+    from ..vehicle.full_duty import full_drive
+
+    car = load_full_car(config)
+    tracks = _ride_tracks(tracks, road, profile)
+    note(f"driving the full car {num(minutes)} min at {num(speed)} km/h on {road} (repeated back and forth) ...")
+    try:
+        r = full_drive(
+            car, profile, v, minutes * 60.0, every=window, seat=seat_point(seat), tracks=tracks, progress=True
+        )
+    except RuntimeError as exc:  # the integration could not go on (a chamber emptied): nothing to show
+        print(f"no result: {integration_text(exc, car.front.lfd.solver)}", file=sys.stderr)
+        raise typer.Exit(NOT_OK_EXIT) from None
+    frame = r.to_pandas()
+    summary = {"config": str(config), "road": str(road), **r.summary()}
+    picks = sorted({0, len(frame) // 2, len(frame) - 1})
+    heights = [f"ride_height_{c}_mm" for c in CORNERS]
+    console().print(
+        table(
+            f"{car.name}: {num(minutes)} min at {num(speed)} km/h",
+            ["t min", "seat W_k rms m/s^2", *(f"ride height {c} mm" for c in CORNERS), "max t_mean K"],
+            [
+                [
+                    num(frame["time_min"][k], 4),
+                    num(frame["seat_accel_wk_rms_m_s2"][k], 4),
+                    *(num(frame[h][k], 4) for h in heights),
+                    num(float(r.mean_temperature[k].max()), 5),
+                ]
+                for k in picks
+            ],
+            right=tuple(range(6 + 1)),
+        )
+    )
+    console().print(
+        f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC)"
+        if r.valid
+        else f"valid: NO ({r.validity})"
+    )
+    if out is not None:
+        files = write_outputs(
+            out,
+            {
+                "duty.csv": lambda p: frame.to_csv(p, index=False),
+                "duty.png": lambda p: r.plot(p, title=f"{car.name}: {num(minutes)} min at {num(speed)} km/h"),
+                "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
+            },
+        )
+        note("wrote " + ", ".join(map(str, files)))
     if not r.valid:
         note(f"warning: not valid: {r.validity}")
         raise typer.Exit(NOT_OK_EXIT)

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..analysis.progress import ProgressBar
 from ..numerics.solve import Stats, advance
 from .comfort import weighted_rms
 from .dynamics import MAX_STEP, RIDE_RTOL, ride_solver
@@ -192,6 +193,7 @@ def full_ride(
     rtol: float | None = None,
     chunks: int = 40,
     tracks: str | None = None,
+    progress: bool = False,
 ) -> FullRideResult:
     """Ride ``car`` over ``road`` at ``speed`` [m/s] from static equilibrium.
 
@@ -215,6 +217,8 @@ def full_ride(
         None: the road's own tracks (a one-track road drives both sides alike); ``"parallel"``: both sides on
         the road's left track. An opposite right track is a harmonic road's (:func:`~airspring.vehicle.
         full_response.full_response`): a ValueError here.
+    progress : bool
+        A progress bar on stderr (a terminal only), one step per chunk.
     """
     require_road(road)
     if not (np.isfinite(speed) and speed > 0):
@@ -243,25 +247,30 @@ def full_ride(
     stats, h = Stats(), min(1e-3, t_end / 100)
     opts = ride_solver(car.front.lfd.solver)  # the quarter car's rule: Rodas5P unless the file names one
     t0 = _time.perf_counter()
-    for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
-        st = stops[(stops > a) & (stops <= b)]
-        y, out[first[k] : first[k + 1]], h = advance(
-            sysm.P,
-            hist,
-            y,
-            a,
-            b,
-            rtol,
-            atol,
-            h,
-            MAX_STEP,
-            st,
-            t_out=t_out[first[k] : first[k + 1]],
-            max_steps=opts.max_steps,
-            method=opts.method,
-            stats=stats,
-            n_outputs=sysm.n_outputs,
-        )
+    bar = ProgressBar(progress, len(edges) - 1, "ride")
+    try:
+        for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+            st = stops[(stops > a) & (stops <= b)]
+            y, out[first[k] : first[k + 1]], h = advance(
+                sysm.P,
+                hist,
+                y,
+                a,
+                b,
+                rtol,
+                atol,
+                h,
+                MAX_STEP,
+                st,
+                t_out=t_out[first[k] : first[k + 1]],
+                max_steps=opts.max_steps,
+                method=opts.method,
+                stats=stats,
+                n_outputs=sysm.n_outputs,
+            )
+            bar.advance(1)
+    finally:
+        bar.close()
     secs = _time.perf_counter() - t0
     cols = {name: out[:, j] for j, name in enumerate(sysm.output_names())}
     return FullRideResult(
