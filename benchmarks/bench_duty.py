@@ -1,5 +1,5 @@
-"""The duty of long runs: a 30-minute rig run at 3 Hz and a 30-minute drive on an ISO 8608 class C road at
-100 km/h, each timed (CPU seconds of this process, one core) and summarised.
+"""The duty of long runs: a 30-minute rig run at 3 Hz and 30-minute drives (quarter cars, the full car) on an ISO
+8608 class C road at 100 km/h, each timed (CPU seconds of this process, one core) and summarised.
 
     python benchmarks/bench_duty.py [--minutes 30]
 
@@ -57,7 +57,25 @@ def main(argv=None) -> int:
             f"ride height +{d.ride_height[k] * 1e3:.1f} mm, W_k {d.body_accel_wk_rms[0]:.2f} -> "
             f"{d.body_accel_wk_rms[k]:.2f} m/s^2 | {'no: ' + d.validity if not d.valid else 'yes'} |"
         )
+    _full_car(road, seconds, args.minutes)
     return 0
+
+
+def _full_car(road, seconds, minutes):
+    """The full car's drive on the same road (one track: both sides alike): the front and the rear corner."""
+    from airspring.vehicle.full_duty import full_drive
+
+    car = asp.load_full_car(ROOT / "examples" / "full_car.toml")
+    full_drive(car, road, 100 / 3.6, 2.0, every=1.0)  # compile before timing
+    d, t = _cpu(lambda: full_drive(car, road, 100 / 3.6, seconds, every=60.0))
+    k = len(d.time) - 1
+    gas = ", ".join(f"{x - 273.15:.1f}" for x in (d.mean_temperature[k, 0], d.mean_temperature[k, 4]))
+    print(
+        f"| full car, full_car.toml, class C, 100 km/h, {minutes:g} min | {t:.2f} | {d.steps} | "
+        f"{gas} (front, rear upper) | held at 20 | ride height front +{d.ride_height[k, 0] * 1e3:.1f}, rear "
+        f"+{d.ride_height[k, 2] * 1e3:.1f} mm, seat W_k {d.seat_accel_wk_rms[0]:.2f} -> {d.seat_accel_wk_rms[k]:.2f} "
+        f"m/s^2 | {'no: ' + d.validity if not d.valid else 'yes'} |"
+    )
 
 
 if __name__ == "__main__":
