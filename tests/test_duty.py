@@ -1,72 +1,35 @@
 """The duty of a long run from rest: against an independent brute-force program, and the periodic state.
 
-The independent program integrates the chamber equations (docs/model.md, section 3) of two chambers joined by a
-linear valve, with walls that store heat, by scipy's Radau from rest: nothing of airspring's packing, kernels
-or integrator is shared.
+The independent program (benchmarks/baseline_duty.py, which also runs it over 30 minutes) integrates the
+chamber equations (docs/model.md, section 3) of two chambers joined by a linear valve, with walls that store
+heat, by scipy's Radau from rest: nothing of airspring's packing, kernels or integrator is shared.
 """
+
+import importlib.util
+from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 import airspring as asp
 from airspring.analysis.duty import duty
-from airspring.model import LFD
-from airspring.physics.geometry import Chamber
-from airspring.physics.heat import Wall
-from airspring.physics.valves import LinearValve
 
-V1, V2, A1, A2, AW, P0, T0 = 1.5e-3, 1.5e-3, 0.02, -0.012, 0.08, 9e5, 293.15
-H, G, C1, C2, HO = 20.0, 8e-8, 150.0, 90.0, 10.0
+ROOT = Path(__file__).resolve().parents[1]
 
 
-def _model():
-    ch = [Chamber("upper", V1, A1, A1, AW, wall=Wall(C1, HO)), Chamber("lower", V2, A2, A2, AW, wall=Wall(C2, HO))]
-    return LFD(
-        chambers=ch,
-        valves=[LinearValve(between=("upper", "lower"), conductance=G)],
-        initial_pressure=P0,
-        ambient_pressure=1e5,
-        initial_temperature=T0,
-        ambient_temperature=T0,
-        heat_transfer_coefficient=H,
+def _program():
+    """benchmarks/baseline_duty.py: the brute-force program (it imports no airspring but in ``model()``)."""
+    spec = importlib.util.spec_from_file_location(
+        "airspring_benchmark_baseline_duty", ROOT / "benchmarks" / "baseline_duty.py"
     )
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
 
 
-def _brute_force(amplitude, frequency, t_end, t_eval):
-    """m_i, U_i, T_W,i of the two chambers from rest (plain numpy, Radau, rtol 1e-10)."""
-    R, kappa = 287.05, 1.4
-    cv = R / (kappa - 1)
-    cp = kappa * cv
-    w = 2 * np.pi * frequency
-    area, vol, cap = np.array([A1, A2]), np.array([V1, V2]), np.array([C1, C2])
-
-    def rhs(t, x):
-        m, u, tw = x[:2], x[2:4], x[4:]
-        z, zdot = amplitude * np.sin(w * t), amplitude * w * np.cos(w * t)
-        v = vol - area * z
-        p, temp = (kappa - 1) * u / v, u / (m * cv)
-        md = G * (p[0] - p[1])  # from upper to lower
-        tup = temp[0] if md >= 0 else temp[1]
-        q = H * AW * (tw - temp)
-        dm = np.array([-md, md])
-        du = p * area * zdot + cp * tup * dm + q
-        dtw = (-q - HO * AW * (tw - T0)) / cap
-        return np.concatenate((dm, du, dtw))
-
-    m0 = P0 * vol / (R * T0)
-    sol = solve_ivp(
-        rhs,
-        (0.0, t_end),
-        np.concatenate((m0, m0 * cv * T0, [T0, T0])),
-        method="Radau",
-        rtol=1e-10,
-        atol=np.concatenate((m0 * 1e-12, m0 * cv * T0 * 1e-12, [1e-9, 1e-9])),
-        t_eval=t_eval,
-        max_step=1 / (20 * frequency),
-    )
-    m, u, tw = sol.y[:2], sol.y[2:4], sol.y[4:]
-    return u / (m * cv), tw
+PROGRAM = _program()
+T0 = PROGRAM.T0
+_model = PROGRAM.model
 
 
 def test_a_long_run_matches_an_independent_brute_force_program():
@@ -75,12 +38,8 @@ def test_a_long_run_matches_an_independent_brute_force_program():
     the brute-force program at the same 64 sampling instants (measured 3e-7 K: both integrate to rtol 1e-8 or
     better, while the gas warms by 5.7 K and the walls by 1.8 and 2.5 K)."""
     a, f, t_end = 3e-3, 2.0, 60.0
-    r = duty(_model(), a, f, t_end, every=10.0, samples=64)
-    T = 1 / f
-    instants = np.concatenate([t - T + np.arange(64) * T / 64 for t in r.time])
-    temp, tw = _brute_force(a, f, t_end, instants)
-    gas = temp.reshape(2, len(r.time), 64).mean(axis=2).T
-    wall = tw.reshape(2, len(r.time), 64).mean(axis=2).T
+    r = duty(_model(), a, f, t_end, every=10.0, samples=PROGRAM.SAMPLES)
+    gas, wall = PROGRAM.cycle_means(a, f, t_end, r.time)
     assert gas[-1].min() - T0 > 5.0 and wall[-1].min() - T0 > 1.5  # a real warming, not a flat line
     np.testing.assert_allclose(r.mean_temperature, gas, atol=1e-4)
     np.testing.assert_allclose(r.wall_temperature, wall, atol=1e-4)
