@@ -16,24 +16,9 @@ from numpydoc.docscrape import NumpyDocString
 
 import airspring
 
-#: public callable -> parameters its docstring does not document yet. The model's parts (valves, elements)
-#: live in the physics layer, the configuration writer in io/config.py: their docstrings are their owners'.
-#: The results' classes (built by the library, read by the user) are to get an Attributes section each.
-UNDOCUMENTED = {
-    "Valve": {"between"},
-    "LinearValve": {"between"},
-    "OrificeValve": {"between"},
-    "PressureLimitingValve": {"between"},
-    "register_valve_kind": {"replace"},
-    "register_element_kind": {"replace"},
-    "Coulomb": {"slip_force", "stiffness"},
-    "Damper": {"damping", "velocity", "force"},
-    "Jenkins": {"stiffness", "slip_force"},
-    "Masing": {"stiffness", "slip_force"},
-    "Maxwell": {"stiffness", "relaxation_time", "elastic_stiffness"},
-    "Spring": {"stiffness"},
-    "model_to_toml": {"model"},
-}
+#: public callable -> parameters its docstring does not document yet (none today: a gap found is listed here,
+#: and the test fails once it is documented, so that the entry goes with the gap).
+UNDOCUMENTED: dict[str, set[str]] = {}
 
 NAMES = sorted(n for n in airspring.__all__ if callable(getattr(airspring, n)))
 

@@ -35,6 +35,13 @@ class Harmonic:
         :math:`f` [Hz], > 0.
     offset : float
         Static compression :math:`z_{off}` [m] about which it oscillates.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> h = asp.Harmonic(1e-3, 2.0)                        # 1 mm at 2 Hz
+    >>> h.period, round(float(h.at(0.125)), 9)             # [s], z at a quarter period [m]
+    (0.5, 0.001)
     """
 
     amplitude: float
@@ -90,6 +97,15 @@ class Sampled:
         Strictly increasing instants [s] (>= 4 samples).
     displacement : ndarray
         Compression [m] at those instants. Held constant outside the record.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> t = np.linspace(0.0, 1.0, 11)
+    >>> s = asp.Sampled(t, 1e-3 * t ** 2)                  # a parabola: the spline reproduces it
+    >>> round(float(s.at(0.55)), 9), round(float(s.at(2.0)), 9)   # [m], held beyond the record
+    (0.0003025, 0.001)
     """
 
     time: np.ndarray

@@ -57,6 +57,17 @@ class SolverOptions:
         The Rosenbrock method (:mod:`airspring.numerics.rosenbrock`): ``"rodas4"``, ``"rodas5p"``
         or ``"auto"`` (the default): Rodas4, but Rodas5P for a ride of the quarter car, whose rough
         road makes the higher order pay (:data:`airspring.vehicle.RIDE_METHOD`, docs/engine.md).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> model.solver.rtol, model.solver.method
+    (1e-08, 'auto')
+    >>> loose = model.replace(solver=asp.SolverOptions(rtol=1e-6))
+    >>> r, rl = asp.characterize(model, 1e-3, 2.0), asp.characterize(loose, 1e-3, 2.0)
+    >>> r.converged, rl.converged, abs(rl.cdyn / r.cdyn - 1) < 1e-4, rl.steps < r.steps
+    (True, True, True, True)
     """
 
     rtol: float = 1e-8
@@ -105,6 +116,16 @@ class LFD:
     controls : sequence of Controller
         Semi-active control of orifice valves (:mod:`airspring.physics.control`): at most one controller per
         valve; its area becomes a state driven by the controller (on a mechanics with a body, a vehicle).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> area = asp.AreaTable.constant(0.02)                # 200 cm^2 [m^2]
+    >>> lfd = asp.LFD(chambers=[asp.Chamber("a", 1.5e-3, area, area)], initial_pressure=9e5)   # 1.5 L at 9 bar
+    >>> round(lfd.static_force(0.0), 6)                    # (p0 - pa) A_T [N]: 8 bar on 200 cm^2
+    16000.0
+    >>> round(float(lfd.initial_masses()[0]) * 1e3, 3)     # p0 V / (R T0) [g]
+    16.043
     """
 
     chambers: Sequence[Chamber]

@@ -207,10 +207,29 @@ def build_model(data: dict, source: str = "<dict>", static_load: float | None = 
         The load [N] the LFD carries at z = 0 where ``[initial]`` gives neither a pressure nor a load:
         it is levelled on it (the body a vehicle puts on it: :mod:`airspring.vehicle.config`).
 
+    Returns
+    -------
+    LFD
+        The model, SI inside ([Pa], [K], [m^3], [m^2]).
+
     Raises
     ------
     ConfigError
         For every invalid input, naming ``source``, the key path, the value and the expectation.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> data = {"initial": {"pressure": "9 bar"},
+    ...         "chamber": [{"name": "a", "volume": "1.5 L", "displacement_area": "200 cm^2",
+    ...                      "bearing_area": "200 cm^2"}]}
+    >>> lfd = asp.build_model(data)
+    >>> lfd.initial_pressure, lfd.chambers[0].volume, round(lfd.static_force(), 6)   # [Pa], [m^3], (p0 - pa) A_T [N]
+    (900000.0, 0.0015, 16000.0)
+    >>> asp.build_model({"chamber": []}, source="mine.toml")       # an error names the file, key and expectation
+    Traceback (most recent call last):
+        ...
+    airspring.io.errors.ConfigError: mine.toml: chamber: missing required section; expected at least one [[chamber]]
     """
     try:
         return _build(data, static_load)
@@ -695,7 +714,29 @@ def _chamber_out(c) -> dict:
 
 
 def model_to_toml(model: LFD) -> str:
-    """TOML text of ``model``; ``build_model(tomllib.loads(model_to_toml(m)))`` reproduces every SI value."""
+    """TOML text of ``model``; ``build_model(tomllib.loads(model_to_toml(m)))`` reproduces every SI value.
+
+    Parameters
+    ----------
+    model : LFD
+        The model to write (its values SI: [Pa], [K], [m^3], [m^2], ...).
+
+    Returns
+    -------
+    str
+        A configuration file's text: every quantity written with its SI unit (``"900000.0 Pa"``),
+        pressures absolute.
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> text = asp.model_to_toml(model)
+    >>> again = asp.build_model(tomllib.loads(text))
+    >>> again.initial_pressure, again.valves[0].area, again == model     # [Pa], [m^2]: the round trip
+    (900000.0, 4e-06, True)
+    """
     return f"# airspring model {model.name!r}: SI units, absolute pressures.\n" + format_toml(model_to_dict(model))
 
 

@@ -68,6 +68,13 @@ class Controller:
         :math:`A_{off}` [m^2], the command otherwise (and the area at static equilibrium).
     time_constant : float
         :math:`\\tau` [s] of the actuator's first-order lag.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> sky = asp.Skyhook(valve=0, on_area=8e-6, off_area=1e-6)
+    >>> isinstance(sky, asp.Controller), sky.command(0.2, -0.1), sky.command(0.2, 0.3)   # m^2 at v_b, v_w [m/s]
+    (True, 8e-06, 1e-06)
     """
 
     valve: int = 0
@@ -117,7 +124,17 @@ def switching_signal(weights, v_body: float, v_wheel: float) -> float:
 
 @dataclass(frozen=True)
 class Skyhook(Controller):
-    r"""On/off skyhook: on while :math:`v_b (v_b - v_w) > 0`."""
+    r"""On/off skyhook: on while :math:`v_b (v_b - v_w) > 0`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> sky = asp.Skyhook(on_area=8e-6, off_area=1e-6)
+    >>> sky.weights()                                      # s = v_b^2 - v_b v_w = v_b (v_b - v_w)
+    (1.0, -1.0, 0.0)
+    >>> sky.command(0.2, 0.1), sky.command(0.2, 0.3)      # v_b (v_b - v_w) > 0: on, < 0: off [m^2]
+    (8e-06, 1e-06)
+    """
 
     kind: ClassVar[str] = "skyhook"
 
@@ -127,7 +144,17 @@ class Skyhook(Controller):
 
 @dataclass(frozen=True)
 class Groundhook(Controller):
-    r"""On/off groundhook: on while :math:`v_w (v_b - v_w) < 0`."""
+    r"""On/off groundhook: on while :math:`v_w (v_b - v_w) < 0`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> gh = asp.Groundhook(on_area=8e-6, off_area=1e-6)
+    >>> gh.weights()                                       # s = -v_b v_w + v_w^2 = -v_w (v_b - v_w)
+    (0.0, -1.0, 1.0)
+    >>> gh.command(0.0, 0.3), gh.command(0.5, 0.3)        # [m^2] at v_b, v_w [m/s]
+    (8e-06, 1e-06)
+    """
 
     kind: ClassVar[str] = "groundhook"
 
@@ -143,6 +170,16 @@ class Hybrid(Controller):
     ----------
     weight : float
         :math:`\alpha` in [0, 1]: 1 is the skyhook, 0 the groundhook (default 0.5).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> hy = asp.Hybrid(on_area=8e-6, off_area=1e-6, weight=1.0)   # alpha = 1: the skyhook
+    >>> hy.weights() == asp.Skyhook(on_area=8e-6, off_area=1e-6).weights()
+    True
+    >>> gh = asp.Hybrid(on_area=8e-6, off_area=1e-6, weight=0.0)                # alpha = 0: the groundhook
+    >>> gh.weights() == asp.Groundhook(on_area=8e-6, off_area=1e-6).weights()
+    True
     """
 
     weight: float = 0.5
@@ -175,6 +212,23 @@ def register_control_kind(cls: type[Controller], replace: bool = False) -> type[
     ----------
     replace : bool
         Whether ``cls`` (the kind's class) may take a name another class holds.
+
+    Examples
+    --------
+    >>> from dataclasses import dataclass
+    >>> from typing import ClassVar
+    >>> import airspring as asp
+    >>> from airspring.physics.control import unregister_control_kind
+    >>> @dataclass(frozen=True)
+    ... class BodyOnly(asp.Controller):                   # on while the body moves up
+    ...     kind: ClassVar[str] = "body_only_doc"
+    ...     def weights(self):
+    ...         return (1.0, 0.0, 0.0)
+    >>> asp.register_control_kind(BodyOnly) is BodyOnly
+    True
+    >>> BodyOnly(on_area=8e-6, off_area=1e-6).command(0.1, 5.0)   # [m^2]
+    8e-06
+    >>> unregister_control_kind("body_only_doc")
     """
     check_kind(cls, Controller, "control")
     if cls.weights is Controller.weights:

@@ -141,6 +141,14 @@ class Element(ABC):
 
     A kind carries ``kind`` (its configuration name), ``units`` (the SI unit of each field, ``""``
     for a plain number), :meth:`primitives` (how the kernels integrate it) and :meth:`linearized`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> issubclass(asp.Spring, asp.Element), asp.Spring(1e4).kind
+    (True, 'spring')
+    >>> asp.Spring(1e4).linearized().complex_stiffness(1.0)        # K(f) [N/m] at 1 Hz
+    (10000+0j)
     """
 
     kind: ClassVar[str]
@@ -172,7 +180,21 @@ def _check(kind, key, values, allow_zero=False):
 
 @dataclass(frozen=True)
 class Spring(Element):
-    """Linear spring, :math:`F = k z`. ``stiffness`` [N/m]."""
+    """Linear spring, :math:`F = k z`.
+
+    Parameters
+    ----------
+    stiffness : float
+        :math:`k` [N/m], >= 0.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> r = asp.characterize(model.replace(elements=(asp.Spring(1e4),)), 1e-3, 1.0)
+    >>> round(r.cdyn_elements, 6), round(r.wd_elements, 9)       # k [N/m]; a spring dissipates nothing [J]
+    (10000.0, 0.0)
+    """
 
     stiffness: float
     kind: ClassVar[str] = "spring"
@@ -192,6 +214,13 @@ class Jenkins(Element):
     It sticks truly (no velocity regularization); it slips once the spring force reaches
     :math:`\pm F_s`. Closed forms for a harmonic amplitude :math:`a > F_s/k` (docs/model.md, section 6):
     :math:`W_d = 4F_s(a - F_s/k)`, :math:`c_{dyn} = F_s/a`.
+
+    Parameters
+    ----------
+    stiffness : float
+        :math:`k` [N/m], > 0, of the spring in series with the slider.
+    slip_force : float
+        :math:`F_s` [N], >= 0, the force at which the slider slips.
 
     Examples
     --------
@@ -223,8 +252,21 @@ COULOMB_PRESLIP = 1e-5
 class Coulomb(Element):
     r"""Coulomb friction :math:`\pm F_c` (Figure 7), as a Jenkins element with an elastic pre-slip.
 
-    ``slip_force`` [N]; ``stiffness`` [N/m] defaults to :math:`F_c / 10\,\mu m`
-    (:data:`COULOMB_PRESLIP`), stiff enough to look rigid-plastic, finite so it sticks truly.
+    Parameters
+    ----------
+    slip_force : float
+        :math:`F_c` [N], > 0.
+    stiffness : float, optional
+        Pre-slip stiffness [N/m], > 0; None (the default): :math:`F_c / 10\,\mu m`
+        (:data:`COULOMB_PRESLIP`), stiff enough to look rigid-plastic, finite so it sticks truly.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> r = asp.characterize(model.replace(elements=(asp.Coulomb(20.0),)), 1e-3, 1.0)
+    >>> round(r.cdyn_elements, 6), round(r.wd_elements, 6)       # F_c/a [N/m]; 4 F_c (a - 10 um) [J]
+    (20000.0, 0.0792)
     """
 
     slip_force: float
@@ -244,7 +286,24 @@ class Coulomb(Element):
 
 @dataclass(frozen=True)
 class Masing(Element):
-    """Masing model: Jenkins elements in parallel (amplitude-dependent hysteresis), lists of equal length."""
+    """Masing model: Jenkins elements in parallel (amplitude-dependent hysteresis), lists of equal length.
+
+    Parameters
+    ----------
+    stiffness : sequence of float
+        :math:`k_j` [N/m], > 0, of each Jenkins element.
+    slip_force : sequence of float
+        :math:`F_{s,j}` [N], >= 0, of each Jenkins element (as many as ``stiffness``).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> masing = asp.Masing(stiffness=(2e5, 1e5), slip_force=(10.0, 20.0))
+    >>> r = asp.characterize(model.replace(elements=(masing,)), 1e-3, 1.0)
+    >>> round(r.cdyn_elements, 6), round(r.wd_elements, 6)       # sum F_s/a [N/m]; sum 4 F_s (a - F_s/k) [J]
+    (30000.0, 0.102)
+    """
 
     stiffness: tuple
     slip_force: tuple
@@ -274,8 +333,14 @@ class Maxwell(Element):
         K'(\omega) = c_e + \sum_k c_k \frac{\omega^2\tau_k^2}{1+\omega^2\tau_k^2}, \qquad
         K''(\omega) = \sum_k c_k \frac{\omega\tau_k}{1+\omega^2\tau_k^2}
 
-    ``stiffness`` [N/m] and ``relaxation_time`` [s] are lists of equal length;
-    ``elastic_stiffness`` :math:`c_e` [N/m] defaults to 0.
+    Parameters
+    ----------
+    stiffness : sequence of float
+        Branch stiffnesses :math:`c_k` [N/m], >= 0.
+    relaxation_time : sequence of float
+        Relaxation times :math:`\tau_k` [s], > 0 (as many as ``stiffness``).
+    elastic_stiffness : float
+        :math:`c_e` [N/m], >= 0, default 0.
 
     Examples
     --------
@@ -328,17 +393,34 @@ class Maxwell(Element):
 class Damper(Element):
     r"""Viscous damper: :math:`F = c\,\dot z + F_d(\dot z)` [N], positive when it resists compression.
 
-    ``damping`` :math:`c` [N s/m] (default 0), and optionally a force-velocity table
-    ``velocity`` [m/s], ``force`` [N] interpolated linearly and held beyond its ends. A table
-    over :math:`\dot z \ge 0` only is taken odd-symmetric, :math:`F_d(-v) = -F_d(v)`; otherwise it
+    A table over :math:`\dot z \ge 0` only is taken odd-symmetric, :math:`F_d(-v) = -F_d(v)`; otherwise it
     must span both signs. Dissipative: :math:`F_d(v)\,v \ge 0`.
 
     Closed form for a linear damper under :math:`z = \hat z\sin\omega t`:
     :math:`W_d = \pi c\,\omega\,\hat z^2` per cycle; complex stiffness :math:`i\omega c`.
 
+    Parameters
+    ----------
+    damping : float
+        :math:`c` [N s/m], >= 0, default 0.
+    velocity : sequence of float
+        Velocities :math:`\dot z` [m/s] of the force-velocity table :math:`F_d`, strictly increasing;
+        empty (the default): no table.
+    force : sequence of float
+        :math:`F_d` [N] at those velocities (as many), interpolated linearly and held beyond the ends.
+
     References
     ----------
     docs/model.md, section 6 "Bellows elements".
+
+    Examples
+    --------
+    >>> import math
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> r = asp.characterize(model.replace(elements=(asp.Damper(100.0),)), 1e-3, 1.0)
+    >>> round(r.wd_elements / (math.pi * 100.0 * 2 * math.pi * 1.0 * 1e-3 ** 2), 4)   # W_d / (pi c omega a^2)
+    1.0
     """
 
     damping: float = 0.0
@@ -401,6 +483,12 @@ def register_element_kind(cls: type[Element], replace: bool = False) -> type[Ele
     A name another class holds is refused unless ``replace``.
 
     Checks that ``cls`` is a dataclass subclass of :class:`Element` with a unit for every field.
+
+    Parameters
+    ----------
+    replace : bool
+        Whether ``cls`` (the kind's class) may take a name another class holds (default False: a
+        ValueError naming both).
 
     Examples
     --------

@@ -34,6 +34,13 @@ class Gas:
         Ratio of heat capacities :math:`\kappa = c_p/c_v` [-], default 1.4 (air).
     gas_constant : float
         Specific gas constant :math:`R` [J/(kg K)], default 287.05 (dry air).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> air = asp.Gas()
+    >>> round(air.speed_of_sound(293.15), 1), round(air.density(1e5, 293.15), 4)   # m/s, kg/m^3
+    (343.2, 1.1884)
     """
 
     kappa: float = 1.4

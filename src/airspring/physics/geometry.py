@@ -37,6 +37,13 @@ class AreaTable:
         Strictly increasing knots [m]; a single knot means a constant area.
     value : sequence of float
         Area at the knots [m^2], same length as ``z``.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> a = asp.AreaTable([0.0, 0.1], [0.02, 0.03])      # 200 cm^2 at z = 0, 300 cm^2 at 100 mm
+    >>> round(float(a.integral(0.1)), 6), round(a.slope(0.05), 6)  # m^3 (trapezoid), m
+    (0.0025, 0.1)
     """
 
     z: np.ndarray
@@ -187,6 +194,14 @@ class Chamber:
         This chamber's heat-transfer law (:mod:`airspring.physics.heat`); None: the LFD's.
     wall : Wall, optional
         A wall that stores heat (its temperature a state); None: the wall is held at the ambient temperature.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> area = asp.AreaTable.constant(0.02)                # 200 cm^2 [m^2]
+    >>> c = asp.Chamber("upper", volume=1.5e-3, displacement_area=area, bearing_area=area)
+    >>> round(float(c.volume_at(0.01)) * 1e3, 6)          # V0 - A z [L]: 1.5 L - 200 cm^2 * 10 mm
+    1.3
     """
 
     name: str

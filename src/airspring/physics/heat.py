@@ -231,6 +231,14 @@ class HeatTransfer(ABC):
     :meth:`kernel_parameters` (what the kernel reads), :meth:`admittance` (the exact small-signal
     :math:`H(s)`, for the linear theory) and :meth:`steady_conductance`. A kind's parameters are its
     dataclass fields (see each kind).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> [issubclass(k, asp.HeatTransfer) for k in (asp.ConstantHeatTransfer, asp.ConductionHeatTransfer)]
+    [True, True]
+    >>> round(asp.ConstantHeatTransfer(20.0).steady_conductance(1e-3, 0.05), 6)   # H(0) = h A_W [W/K]
+    1.0
     """
 
     code: ClassVar[int]
@@ -275,6 +283,13 @@ class ConstantHeatTransfer(HeatTransfer):
     ----------
     coefficient : float
         :math:`h` [W/(m^2 K)], >= 0.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> h = asp.ConstantHeatTransfer(20.0)
+    >>> round(h.steady_conductance(1.5e-3, 0.08), 6)      # h A_W [W/K]
+    1.6
     """
 
     coefficient: float = 0.0
@@ -308,6 +323,14 @@ class ConductionHeatTransfer(HeatTransfer):
     geometry : {"slab", "cylinder", "sphere"}
         Shape whose length follows from the chamber: slab half-width :math:`V/A_W`, cylinder radius
         :math:`2V/A_W`, sphere radius :math:`3V/A_W`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> law = asp.ConductionHeatTransfer(0.026)            # still air [W/(m K)]
+    >>> h0 = law.steady_conductance(1.5e-3, 0.08)           # H(0) [W/K] of 1.5 L with 800 cm^2 of wall
+    >>> round(h0, 3), round(h0 / (0.026 * 0.08 ** 2 / 1.5e-3), 6)   # slab of half-width V/A_W: 3 lambda A_W^2 / V
+    (0.333, 3.0)
     """
 
     conductivity: float
@@ -353,6 +376,15 @@ class Wall:
         :math:`h_o` [W/(m^2 K)], > 0: from the wall to the ambient.
     outer_area : float, optional
         :math:`A_o` [m^2]; the chamber's wall area by default (None).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> wall = asp.Wall(heat_capacity=500.0, outer_coefficient=10.0)
+    >>> wall.outer_conductance(0.08)                       # h_o A_o [W/K], A_o: the chamber's wall area
+    0.8
+    >>> round(wall.in_series(1.6, 0.08), 6)                # steady: 1.6 W/K and 0.8 W/K in series [W/K]
+    0.533333
     """
 
     heat_capacity: float

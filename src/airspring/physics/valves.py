@@ -520,6 +520,20 @@ class Valve(ABC):
     ``optional`` (keys the configuration may leave out; by default those with a default), ``code`` and :meth:`parameters` (the
     kernel law it maps onto), and the linearizations :meth:`small_signal_conductance` and
     :meth:`first_harmonic_conductance` (from the law unless the kind knows better).
+
+    Parameters
+    ----------
+    between : tuple of (str or int)
+        The two chambers it joins, ``(i, j)``: names (as in the configuration) or indices [-]; the
+        mass flow [kg/s] is positive from ``i`` to ``j``.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> v = model.valves[0]
+    >>> isinstance(v, asp.Valve), v.between, v.nonlinear   # chamber indices once the model is built
+    (True, (0, 1), True)
     """
 
     between: tuple
@@ -595,6 +609,15 @@ class OrificeValve(Valve):
     schedule : tuple of ndarray, optional
         Continuously variable valve (Figure 6b, eq. (22)): times [s] and areas [m^2],
         interpolated linearly, held beyond the ends. Replaces ``area`` when given.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> v = asp.OrificeValve(("upper", "lower"), area=4e-6)
+    >>> g = v.small_signal_conductance(asp.Gas(), 9e5, 293.15)          # laminar branch at dp = 0 [kg/(s Pa)]
+    >>> g2 = asp.OrificeValve(("upper", "lower"), area=8e-6).small_signal_conductance(asp.Gas(), 9e5, 293.15)
+    >>> f"{g:.3e}", round(g2 / g, 9)                       # proportional to the area
+    ('6.163e-07', 2.0)
     """
 
     area: float = 0.0
@@ -638,6 +661,13 @@ class LinearValve(Valve):
     ----------
     conductance : float
         :math:`G` [kg/(s Pa)] = [m s].
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> v = asp.LinearValve(("upper", "lower"), conductance=1e-8)
+    >>> v.small_signal_conductance(asp.Gas(), 9e5, 293.15), v.nonlinear   # G [kg/(s Pa)] at any pressure
+    (1e-08, False)
     """
 
     conductance: float = 0.0
@@ -669,6 +699,21 @@ class PressureLimitingValve(Valve):
         Always-open area [m^2], default 0.
     discharge_coefficient, laminar_pressure_ratio : float
         As for :class:`OrificeValve`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> from airspring.physics.valves import pressure_limiting_area
+    >>> v = asp.PressureLimitingValve(
+    ...     ("upper", "lower"), opening_pressure=1e5, area_resilience=1e-10, max_area=8e-6, leak_area=1e-6
+    ... )
+    >>> law = (v.opening_pressure, v.area_resilience, v.max_area, v.leak_area)
+    >>> [float(pressure_limiting_area(dp, *law)) for dp in (0.0, 1.5e5, 1e6)]   # eq. (23): leak, opening, open [m^2]
+    [1e-06, 6e-06, 9e-06]
+    >>> leak = asp.OrificeValve(("upper", "lower"), area=1e-6)            # closed at rest: the leak's orifice
+    >>> gas = asp.Gas()
+    >>> round(v.small_signal_conductance(gas, 9e5, 293.15) / leak.small_signal_conductance(gas, 9e5, 293.15), 9)
+    1.0
     """
 
     opening_pressure: float = 0.0
@@ -754,6 +799,12 @@ def register_valve_kind(cls: type[Valve], replace: bool = False) -> type[Valve]:
 
     Checks what the configuration and the kernels need: a dataclass subclass of :class:`Valve`, a
     kernel law ``code`` of :data:`KERNEL_LAWS`, and a unit in ``units`` for every field but ``between``.
+
+    Parameters
+    ----------
+    replace : bool
+        Whether ``cls`` (the kind's class) may take a name another class holds (default False: a
+        ValueError naming both).
 
     Examples
     --------
