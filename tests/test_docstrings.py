@@ -6,6 +6,10 @@ compared with the names its docstring documents in a numpydoc ``Parameters`` sec
 ``a, b : float`` documents both and ``**kw`` is documented as ``**kw``. Every public callable also carries
 type hints (PEP 484) on its parameters and, a function, on its result. The names listed in ``UNDOCUMENTED``
 are known gaps; the test fails when one of them is documented, so that the entry goes with the gap.
+
+Every public callable also has an ``Examples`` section with at least one ``>>>`` line: the examples run as
+doctests (``pytest --doctest-modules``), so what they show is checked. ``NO_EXAMPLE`` lists known gaps the
+same way as ``UNDOCUMENTED``.
 """
 
 import inspect
@@ -19,6 +23,9 @@ import airspring
 #: public callable -> parameters its docstring does not document yet (none today: a gap found is listed here,
 #: and the test fails once it is documented, so that the entry goes with the gap).
 UNDOCUMENTED: dict[str, set[str]] = {}
+
+#: public callables without an ``Examples`` section yet (none today); the test fails once one gains an example.
+NO_EXAMPLE: set[str] = set()
 
 NAMES = sorted(n for n in airspring.__all__ if callable(getattr(airspring, n)))
 
@@ -78,6 +85,51 @@ def test_every_parameter_has_a_type_hint(name):
     assert not bare, f"{name}: parameters without a type hint: {bare}"
     if not inspect.isclass(obj):
         assert inspect.signature(obj).return_annotation is not inspect.Signature.empty, f"{name}: no return hint"
+
+
+def _examples(obj) -> str:
+    """The text of the docstring's ``Examples`` section (empty if it has none)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        return "\n".join(NumpyDocString(inspect.getdoc(obj) or "")["Examples"])
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_every_callable_has_an_example(name):
+    has = any(line.lstrip().startswith(">>> ") for line in _examples(getattr(airspring, name)).splitlines())
+    if name in NO_EXAMPLE:
+        assert not has, f"{name}: now has an example, remove it from NO_EXAMPLE"
+    else:
+        assert has, f"{name}: no Examples section with a '>>>' line in its docstring"
+
+
+def test_the_example_check_sees_a_missing_example():
+    def f(a: float) -> float:
+        """Double.
+
+        Parameters
+        ----------
+        a : float
+            [m].
+
+        Notes
+        -----
+        >>> f(1.0)  # an example outside the Examples section does not count
+        2.0
+        """
+        return 2 * a
+
+    def g(a: float) -> float:
+        """Double.
+
+        Examples
+        --------
+        >>> g(1.0)  # [m]
+        2.0
+        """
+        return 2 * a
+
+    assert ">>>" not in _examples(f) and _examples(g).startswith(">>> g(1.0)")
 
 
 def test_the_check_sees_a_missing_parameter():

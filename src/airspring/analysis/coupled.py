@@ -57,6 +57,16 @@ class CoupledResult(HistoryResult):
         Rejected steps and right-hand-side evaluations of the integrator.
     seconds : float
         Wall time of the integration [s].
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> r = asp.mass_on_base(model, asp.Harmonic(1e-3, 1.0), 2.0)
+    >>> round(r.weight, 6) == round(model.static_force(), 6), round(r.weight / r.mass, 5)   # [N], g [m/s^2]
+    (True, 9.80665)
+    >>> float(r.base.max()) <= 1e-3 + 1e-12, len(r.x) == len(r.time)                      # u [m], x [m]
+    (True, True)
     """
 
     base: np.ndarray | None = field(default=None, repr=False)

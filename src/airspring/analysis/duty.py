@@ -68,6 +68,14 @@ class DutyResult(TemperatureBound):
         End of the first cycle whose mean gas temperature exceeded the bound [s] (None: never).
     steps : int
         Accepted integrator steps.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> d = asp.duty(asp.load_config("examples/lfd_2chamber.toml"), 1e-3, 2.0, 5.0)
+    >>> bool(np.allclose(d.power, d.wd * d.frequency)), d.mean_temperature.shape   # P = W_d f [W]; cycles, chambers
+    (True, (10, 2))
     """
 
     amplitude: float
@@ -173,6 +181,17 @@ def duty(
     Returns
     -------
     DutyResult
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> d = asp.duty(model, 1e-3, 2.0, 5.0)                 # 10 cycles of 1 mm at 2 Hz from rest
+    >>> len(d.cycle), float(d.time[-1]), d.crossed_at       # cycles, [s], never above the bound
+    (10, 5.0, None)
+    >>> r = asp.characterize(model, 1e-3, 2.0)              # the periodic steady state it approaches
+    >>> round(float(d.cdyn[-1] / r.cdyn), 2), round(float(d.power[-1]), 3)   # -, [W]
+    (1.0, 0.87)
     """
     require_model(model)
     _check(duration, frequency, every, samples)

@@ -120,6 +120,16 @@ class HarmonicResult(HistoryResult):
         the last cycle, for information).
     time, z, force, ... : ndarray
         As :class:`~airspring.analysis.history.HistoryResult`, over one period.
+
+    Examples
+    --------
+    >>> import math
+    >>> import airspring as asp
+    >>> r = asp.characterize(asp.load_config("examples/lfd_2chamber.toml"), 1e-3, 2.0)
+    >>> r.converged, r.valid, r.protocol
+    (True, True, 'periodic')
+    >>> round(r.cdyn * 1e-3, 1), round(r.wd, 4), round(abs(r.wd_loop / r.wd - 1), 4)   # N/mm, J, loop check
+    (175.6, 0.4349, 0.0)
     """
 
     amplitude: float

@@ -67,6 +67,16 @@ class HistoryResult:
         Wall temperature [K] per chamber (the ambient where the wall is held there).
     walls : tuple of int
         The chambers whose wall stores heat (their temperatures are states, and columns of :meth:`to_pandas`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> h = asp.simulate(asp.load_config("examples/lfd_2chamber.toml"), asp.Harmonic(1e-3, 2.0))
+    >>> h.pressure.shape, h.chamber_names                    # instants x chambers [Pa]
+    ((2001, 2), ['upper', 'lower'])
+    >>> bool(np.allclose(h.force, h.force_gas + h.force_elements))   # the total force [N]
+    True
     """
 
     time: np.ndarray = field(repr=False)

@@ -219,6 +219,17 @@ class Zener:
         Relaxation time [s] (``inf`` for a closed valve).
     f0 : float
         Tuning frequency :math:`1/(2\pi\tau)` [Hz], where the dissipated energy is largest.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> z = asp.zener(asp.load_config("examples/lfd_2chamber.toml"))
+    >>> round(z.f0 * 2 * np.pi * z.tau, 9)                  # f0 = 1/(2 pi tau)
+    1.0
+    >>> k = z.stiffness(np.array([0.0, 1e6]))                # K(f) [N/m]: c0 at rest, c_inf at high frequency
+    >>> round(float(k[0].real / z.c0), 9), round(float(k[1].real / z.c_inf), 6)
+    (1.0, 1.0)
     """
 
     c0: float
@@ -318,6 +329,15 @@ class StateSpace:
     E : float
         Feedthrough of the input's rate [N s/m] (the viscous dampers with a displacement input, 0
         otherwise).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> A, B, C, D = asp.state_space(model)                 # unpacks as its four matrices
+    >>> round(float(D[0, 0]) / asp.c_inf(model), 9)         # D: the instantaneous stiffness c_inf [N/m]
+    1.0
     """
 
     A: np.ndarray
@@ -517,6 +537,16 @@ def state_space(
         Displacement input only: project onto range(M) (:func:`_reduce`), which removes the zero
         eigenvalues of mass conservation and the unobservable adiabatic temperatures; the
         states are then combinations of the scaled physical ones (named ``mode[k]``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> ss = asp.state_space(model, minimal=True)
+    >>> k = ss.transfer([1.0, 15.41])                        # K(f) [N/m] at 1 Hz and at f0
+    >>> np.allclose(k, asp.complex_stiffness(model, [1.0, 15.41]), rtol=1e-9), len(ss.states)
+    (True, 3)
     """
     require_model(model)
     m, b, c, d, labels, scale = _system(model, z, elements)
@@ -709,6 +739,15 @@ def equivalent_conductance(valve: Valve | int, model: LFD, amplitude: float, fre
     -------
     float
         :math:`G_{eq}` [kg/(s Pa)].
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> g_small = model.valves[0].small_signal_conductance(model.gas, 9e5, 293.15)    # at dp = 0 [kg/(s Pa)]
+    >>> g1, g3 = (asp.equivalent_conductance(0, model, a, 2.0) for a in (1e-3, 3e-3))   # [kg/(s Pa)]
+    >>> f"{g1:.3e}", bool(g3 < g1 < g_small)                # a turbulent orifice passes less per Pa at larger dp
+    ('2.100e-07', True)
     """
     if not isinstance(valve, (int, np.integer)):
         names = model.chamber_names

@@ -200,6 +200,13 @@ class RecordAnalysis:
     notes : tuple of str
         Sanity notes (not errors), e.g. a displacement or force that looks off by 1000
         (:func:`sanity_notes`).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> a = asp.analyze_record(asp.read_record("tests/data/rig/a1mm_f2hz.csv"))
+    >>> round(a.force_noise, 1), round(a.samples_per_cycle, 1)      # [N] (the records' noise: 2 N), samples
+    (2.0, 200.0)
     """
 
     name: str
@@ -717,6 +724,15 @@ def analyze_record(
     RecordError
         Naming the file: no periodic excitation (no dominant spectral line, or less than one
         full cycle), fewer than ``min_samples_per_cycle`` samples per cycle.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> a = asp.analyze_record(asp.read_record("tests/data/rig/a1mm_f2hz.csv"))   # synthetic record
+    >>> round(a.frequency, 4), round(a.amplitude * 1e3, 3), len(a.loops), a.synthetic, a.drift   # Hz, mm
+    (2.0, 1.0, 3, True, False)
+    >>> round(a.cdyn_record * 1e-3, 1), round(a.cdyn_se * 1e-3, 2)     # c_dyn and its standard error [N/mm]
+    (274.9, 0.23)
     """
     name = str(record.path) if record.path is not None else record.name
     t, z, force = (np.asarray(a, float) for a in (record.time, record.displacement, record.force))
@@ -879,6 +895,20 @@ def analyze_directory(path: str | os.PathLike[str], pattern: str = "*.csv", **op
     RecordError
         No matching file, or a record that cannot be read or analyzed (the first one; see
         :func:`analyze_directory_partial` to analyze the good ones and collect the bad ones).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> t = asp.analyze_directory("tests/data/rig", pattern="a1mm_*.csv")   # 7 synthetic records
+    >>> print(t[["frequency_hz", "amplitude_mm", "cdyn_n_per_mm", "wd_j"]].round(2).to_string(index=False))
+     frequency_hz  amplitude_mm  cdyn_n_per_mm  wd_j
+              0.1           1.0          91.44  0.13
+              0.3           1.0          93.33  0.15
+              1.0           1.0         135.18  0.31
+              2.0           1.0         274.91  0.64
+              5.0           1.0         466.08  0.70
+             10.0           1.0         514.06  0.47
+             15.0           1.0         524.13  0.36
     """
     path = Path(path)
     files = sorted(path.glob(pattern))

@@ -119,6 +119,15 @@ def displacement_volume(model: LFD, amplitude: float, kind: str = "valve", beari
         ``"sum"``: :math:`\hat z\sum_i|A_i|`, the literal reading of (21).
     bearing : bool
         Use the bearing areas :math:`A_{T,i}` (:math:`\Delta V_T`).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> round(asp.displacement_volume(model, 1e-3) * 1e6, 6)               # a |A_1 V_2 - A_2 V_1| / V [cm^3]
+    16.0
+    >>> round(asp.displacement_volume(model, 1e-3, kind="sum") * 1e6, 6)   # a (|A_1| + |A_2|) [cm^3]
+    32.0
     """
     v, a, at = _geometry(model)
     a = at if bearing else a
@@ -151,6 +160,16 @@ def wd_max_law(model: LFD, amplitude: float) -> float:
         Any number of chambers (two: eq. (20); others: the Zener bound).
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> w1, w2 = asp.wd_max_law(model, 1e-3), asp.wd_max_law(model, 2e-3)    # [J]
+    >>> round(w1, 4), round(w2 / w1, 9)                     # W_d,max ~ Delta V^2: twice the amplitude, four times
+    (0.6756, 4.0)
+    >>> round(asp.tuning_point(model, 1e-3).wd / w1, 2)     # the computed largest W_d against the law
+    0.98
     """
     if model.n_chambers != 2:
         return float(0.5 * np.pi * (c_inf(model) - c0(model)) * amplitude**2)
@@ -195,6 +214,14 @@ def tuning_frequency_law(model: LFD, amplitude: float) -> float:
         A two-chamber model with orifice valves.
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> f1, f2 = asp.tuning_frequency_law(model, 1e-3), asp.tuning_frequency_law(model, 2e-3)   # [Hz]
+    >>> round(f1, 3), round(f2 / f1, 9)                     # f0 ~ 1/sqrt(Delta V): twice the amplitude, 1/sqrt(2)
+    (3.733, 0.707106781)
     """
     alpha_area = sum(p[1] * p[0] for p in _law_parameters(model, ORIFICE))  # alpha A_b
     dv = displacement_volume(model, amplitude)

@@ -131,6 +131,16 @@ class SweepResult:
     group : str
         The column whose values get one curve each in :meth:`plot`: the amplitude (Figure 6a) or,
         for :func:`valve_area_sweep`, the valve area (Figure 6b).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> s = asp.sweep(model, [1e-3], [1.0, 10.0], workers=1, progress=False)
+    >>> s.ok, s.group, len(s.table)
+    (True, 'amplitude_mm', 2)
+    >>> s.table["wd_j"].round(3).tolist()                   # [J]
+    [0.141, 0.394]
     """
 
     table: pd.DataFrame
@@ -212,6 +222,16 @@ def valve_area_sweep(
         [Hz].
     **kw
         As :func:`sweep`.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> s = asp.valve_area_sweep(model, [2e-6, 8e-6], 1e-3, [3.0], workers=1, progress=False)
+    >>> print(s.table[["valve_area_mm2", "cdyn_n_per_mm", "wd_j", "converged"]].round(3).to_string(index=False))
+     valve_area_mm2  cdyn_n_per_mm  wd_j  converged
+                2.0        399.628 0.571       True
+                8.0        116.446 0.287       True
     """
     require_model(model)
     areas = positive_numbers(areas, "areas", "m^2")

@@ -76,6 +76,13 @@ class ThermalBalance:
         The thermal time constant at the equilibrium, in cycles.
     max_temperature : float
         Largest plausible mean gas temperature [K].
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> b = asp.thermal_balance(asp.load_config("examples/lfd_2chamber.toml"), 5e-3, 1.0)
+    >>> b.case, b.plausible, bool(293.15 < b.equilibrium_temperature < b.max_temperature)   # [K]
+    ('converging', True, True)
     """
 
     case: str

@@ -37,6 +37,17 @@ class TuningPoint:
         Every point evaluated converged and the bracket closed.
     evaluations : int
         Points characterized.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> model = asp.load_config("examples/lfd_2chamber.toml")
+    >>> t = asp.tuning_point(model, 1e-3)
+    >>> r = asp.characterize(model, 1e-3, t.frequency)      # the maximum: W_d at f [Hz] and at f +- 10 %
+    >>> t.converged, all(asp.characterize(model, 1e-3, t.frequency * s).wd < t.wd for s in (0.9, 1.1))
+    (True, True)
+    >>> round(r.wd, 3) == round(t.wd, 3)
+    True
     """
 
     frequency: float

@@ -220,6 +220,22 @@ class CalibrationResult:
         The fitted parameters that ended on their bound.
     noise_ratio : float
         RMS of the residuals over the records' standard errors (NaN: none given).
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import airspring as asp
+    >>> bellows = (asp.Spring(8e3), asp.Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
+    ...            asp.Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0)))          # tests/data/truth.toml
+    >>> ref = asp.load_config("examples/lfd_2chamber.toml")
+    >>> valve = dataclasses.replace(ref.valves[0], discharge_coefficient=0.7)                  # the starting guess
+    >>> start = ref.replace(valves=(valve,), elements=bellows, heat_transfer_coefficient=12.0)
+    >>> records = asp.analyze_directory("tests/data/rig", pattern="a1mm_f[125]hz.csv")   # 3 synthetic records
+    >>> c = asp.calibrate(start, records, ["discharge_coefficient"])
+    >>> c.names, bool(c.model.valves[0].discharge_coefficient == c.values[0]), len(c.table)
+    (['discharge_coefficient'], True, 3)
+    >>> c.table[["frequency_hz", "cdyn_error_pct", "wd_error_pct"]].abs().max().round(1).tolist()   # Hz, %, %
+    [5.0, 0.1, 0.1]
     """
 
     names: list
@@ -524,6 +540,22 @@ def calibrate(
     ----------
     The paper, section 4 (calibration against rig records, Figure 8); docs/model.md, sections 6-8;
     docs/bellows.md (the method and its numbers).
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import airspring as asp
+    >>> bellows = (asp.Spring(8e3), asp.Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
+    ...            asp.Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0)))          # tests/data/truth.toml
+    >>> ref = asp.load_config("examples/lfd_2chamber.toml")
+    >>> valve = dataclasses.replace(ref.valves[0], discharge_coefficient=0.7)                  # the starting guess
+    >>> start = ref.replace(valves=(valve,), elements=bellows, heat_transfer_coefficient=12.0)
+    >>> records = asp.analyze_directory("tests/data/rig", pattern="a1mm_f[125]hz.csv")   # 3 synthetic records
+    >>> c = asp.calibrate(start, records, ["discharge_coefficient"])
+    >>> c.converged, round(float(c.values[0]), 3), c.at_bound        # truth: alpha = 0.85 (tests/data/truth.toml)
+    (True, 0.851, ())
+    >>> round(float(c.ci_high[0] - c.ci_low[0]), 4)                   # width of its 95 % interval [-]
+    0.0015
     """
     from scipy.optimize import least_squares
 

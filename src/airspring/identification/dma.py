@@ -108,6 +108,14 @@ class MaxwellFit:
         What the fit had to decide that the user should know (e.g. branches limited by the data).
     candidates : tuple of (branches, chi2, AICc)
         The models of the backward elimination (empty for an explicit grid).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> from airspring.identification.dma import fit_maxwell_record
+    >>> fit = fit_maxwell_record(asp.read_dma("tests/data/dma/bellows_dma.csv"))   # synthetic DMA
+    >>> fit.n_branches, round(fit.elastic_stiffness * 1e-3, 1), round(fit.noise_ratio, 1)   # -, N/mm (truth 8), -
+    (4, 8.0, 1.0)
     """
 
     maxwell: Maxwell

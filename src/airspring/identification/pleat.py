@@ -200,6 +200,16 @@ class MasingFit:
         Force noise estimated from the records [N] (1 sigma).
     loops : list
         Per record: ``(name, compression [m], measured force [N], the fitted model)`` (for the plot).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> from airspring.identification.dma import fit_maxwell_record
+    >>> mx = fit_maxwell_record(asp.read_dma("tests/data/dma/bellows_dma.csv")).maxwell
+    >>> pleats = [f"tests/data/pleat/a{a}mm_f0.5hz.csv" for a in ("0.2", "1", "3")]   # synthetic pleat tests
+    >>> fit = asp.fit_masing(pleats, maxwell=mx)
+    >>> float(fit.table["cdyn_error_pct"].abs().max()) < 1.0, round(fit.residual_rms / fit.noise, 1)
+    (True, 1.1)
     """
 
     masing: Masing | None
@@ -323,6 +333,16 @@ def fit_masing(
     Returns
     -------
     MasingFit
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> from airspring.identification.dma import fit_maxwell_record
+    >>> mx = fit_maxwell_record(asp.read_dma("tests/data/dma/bellows_dma.csv")).maxwell
+    >>> pleats = [f"tests/data/pleat/a{a}mm_f0.5hz.csv" for a in ("0.2", "1", "3")]   # synthetic pleat tests
+    >>> fit = asp.fit_masing(pleats, maxwell=mx)
+    >>> round(sum(fit.masing.slip_force), 1), round(fit.noise, 2)   # total slip force [N] (truth 60), noise [N] (0.5)
+    (59.9, 0.52)
     """
     recs = _as_records(records)
     analyses = [analyze_record(r, **analysis_options) for r in recs]

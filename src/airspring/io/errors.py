@@ -51,6 +51,15 @@ class ConfigError(ValueError):
     ----------
     reason, key, value, source
         As passed; ``value`` is :data:`None` when none was given.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> e = asp.ConfigError("expected a positive volume", key="chamber[0].volume", value="-1 L", source="my.toml")
+    >>> str(e)
+    'my.toml: chamber[0].volume = "-1 L": expected a positive volume'
+    >>> e.key, e.value
+    ('chamber[0].volume', '-1 L')
     """
 
     def __init__(self, reason: str, *, key: str | None = None, value: Any = _MISSING, source: str | None = None):

@@ -201,6 +201,14 @@ def read_record(path: str | os.PathLike[str]) -> Record:
     RecordError
         Missing column (names the missing and the found ones), NaN or non-numeric value
         (names the row), fewer than 3 rows, time not strictly increasing.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> rec = asp.read_record("tests/data/rig/a1mm_f2hz.csv")      # synthetic: 3 cycles, 200 samples each
+    >>> dt = float(rec.time[1] - rec.time[0])
+    >>> len(rec.time), round(float(rec.displacement.max()) * 1e3, 2), round(dt * 1e3, 4)   # samples, mm, ms
+    (600, 1.0, 2.5)
     """
     path = Path(path)
     cols, header = _read_table(path, RECORD_COLUMNS)
@@ -246,6 +254,15 @@ def read_dma(path: str | os.PathLike[str]) -> DmaRecord:
     RecordError
         Missing column, NaN or non-numeric value, fewer than 3 rows, a frequency or storage
         stiffness that is not positive, a loss angle outside [0, 90) deg, repeated frequencies.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> dma = asp.read_dma("tests/data/dma/bellows_dma.csv")      # synthetic DMA table
+    >>> f, k, delta = float(dma.frequency[0]), float(dma.storage_stiffness[0]), float(np.degrees(dma.loss_angle[0]))
+    >>> f, round(k, 1), round(delta, 4)                                     # Hz, N/m (the file: 9.2615 N/mm), deg
+    (0.1, 9261.5, 8.5814)
     """
     path = Path(path)
     cols, header = _read_table(path, DMA_COLUMNS)

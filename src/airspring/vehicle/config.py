@@ -208,6 +208,15 @@ def load_quarter_car(path: str | os.PathLike[str]) -> QuarterCar:
     ----------
     path : str or os.PathLike
         The TOML file, with a ``[vehicle]`` table.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> car = asp.load_quarter_car("examples/quarter_car.toml")
+    >>> car.body_mass, car.wheel_mass, round(car.static_wheel_load)       # kg, kg, (M + m) g [N]
+    (600.0, 55.0, 6423)
+    >>> round(car.lfd.static_force(car.equilibrium_compression) / (car.body_mass * car.gravity), 6)   # levelled
+    1.0
     """
     return build_quarter_car(_named(load_toml(path), path), source=str(path))
 
@@ -333,6 +342,13 @@ def load_full_car(path: str | os.PathLike[str]) -> FullCar:
     ----------
     path : str or os.PathLike
         The TOML file, with ``[vehicle] kind = "full"``.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> car = asp.load_full_car("examples/full_car.toml")
+    >>> round(2 * sum(car.corner_loads) / car.gravity, 1), car.multibody().dofs[:3]   # the body mass [kg]
+    (1700.0, ('heave', 'pitch', 'roll'))
     """
     path = Path(path)
     return build_full_car(_named(load_toml(path), path), source=str(path), base=path.parent)
@@ -355,6 +371,12 @@ def load_vehicle(path: str | os.PathLike[str]) -> QuarterCar | FullCar:
     ----------
     path : str or os.PathLike
         The TOML file, with a ``[vehicle]`` table of either kind.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> [type(asp.load_vehicle(f"examples/{name}.toml")).__name__ for name in ("quarter_car", "full_car")]
+    ['QuarterCar', 'FullCar']
     """
     data = _named(load_toml(path), path)
     try:

@@ -226,6 +226,14 @@ class DesignVariable:
         Bounds [SI].
     unit : str
         The unit the bounds were written in (columns and plots show values in it).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> from airspring.io.quantities import load_toml
+    >>> v = asp.parse_vary("valve[0].area=2mm^2:12mm^2", load_toml("examples/quarter_car.toml"))
+    >>> isinstance(v, asp.DesignVariable), v.path, (v.low, v.high), v.unit      # bounds in SI [m^2]
+    (True, 'valve[0].area', (2e-06, 1.2e-05), 'mm^2')
     """
 
     path: str

@@ -72,6 +72,15 @@ class DriveResult(TemperatureBound):
         Accepted integrator steps.
     seconds : float
         Wall time of the integration [s].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> car = asp.load_quarter_car("examples/quarter_car.toml")
+    >>> d = asp.drive(car, asp.iso8608("B", 100.0, seed=1), 20.0, 4.0, every=2.0)
+    >>> d.mean_temperature.shape, bool(np.all(np.abs(d.mean_temperature - 293.15) < 5.0))   # windows x chambers [K]
+    ((2, 2), True)
     """
 
     time: np.ndarray = field(repr=False)
@@ -192,6 +201,16 @@ def drive(
     Returns
     -------
     DriveResult
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> car = asp.load_quarter_car("examples/quarter_car.toml")
+    >>> d = asp.drive(car, asp.iso8608("B", 100.0, seed=1), 20.0, 4.0, every=2.0)   # 4 s at 20 m/s, 2 windows
+    >>> d.time.tolist(), d.valid, d.crossed_at
+    ([2.0, 4.0], True, None)
+    >>> [round(float(x), 3) for x in d.body_accel_wk_rms]                  # W_k weighted [m/s^2]
+    [1.362, 2.167]
     """
     from scipy.signal import sosfilt
 

@@ -165,6 +165,17 @@ class RideResult:
         ride left the model's range there and is not physically valid.
     emptied_at : float or None
         The first output instant [s] that happened at (None: never).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import airspring as asp
+    >>> car = asp.load_quarter_car("examples/quarter_car.toml")
+    >>> r = asp.ride(car, asp.bump(0.5, 0.02, start=1.0, run_out=4.0), 10.0)   # 20 mm bump at 10 m/s
+    >>> r.valid, round(r.static_wheel_load), bool(np.allclose(r.stroke, r.wheel - r.body))   # -, N, m
+    (True, 6423, True)
+    >>> round(float(r.wheel_load.max() / r.static_wheel_load), 2)        # peak tire force over the static load
+    1.63
     """
 
     time: np.ndarray = field(repr=False)
@@ -308,6 +319,19 @@ class RideStopped(RuntimeError):
         The stroke from equilibrium there [m] (at the last output sample).
     result : RideResult or None
         The ride up to ``time`` (None when fewer than two output samples were reached).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> car = asp.load_quarter_car("examples/quarter_car_optimized.toml")
+    >>> try:
+    ...     asp.ride(car, asp.bump(0.5, 0.5), 30 / 3.6)                 # a 0.5 m high bump at 30 km/h
+    ... except asp.RideStopped as e:
+    ...     stopped = e
+    >>> "a chamber volume vanishes" in str(stopped), bool(stopped.result.time[-1] <= stopped.time)   # the ride so far
+    (True, True)
+    >>> bool(stopped.stroke == stopped.result.stroke[-1])                # [m], at the last output sample
+    True
     """
 
     def __init__(self, message: str, time: float, stroke: float, result: RideResult | None):
@@ -843,6 +867,14 @@ class ResponseResult:
     ----------
     table : pandas.DataFrame
         The columns of :func:`response` (its Returns).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> car = asp.load_quarter_car("examples/quarter_car.toml")
+    >>> r = asp.response(car, [1e-3], [0.5, 1.0, 12.0], workers=1, progress=False)
+    >>> r.all_converged, r.table["body_gain"].round(2).tolist()    # |x_b / u| [-]: body mode, isolated at 12 Hz
+    (True, [1.25, 1.43, 0.09])
     """
 
     table: pd.DataFrame

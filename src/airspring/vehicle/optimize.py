@@ -430,6 +430,17 @@ class OptimizationResult:
         Wall time of the search [s].
     x_si : ndarray, optional
         The varied values [SI] of every evaluated design, one row per ``design`` (:meth:`config`).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> from airspring.io.quantities import load_toml
+    >>> base = load_toml("examples/quarter_car.toml")
+    >>> area = asp.parse_vary("valve[0].area=2mm^2:12mm^2", base)
+    >>> r = asp.optimize(base, [area], asp.iso8608("B", 20.0, seed=1), 20.0, population=4, generations=2,
+    ...                  judder_frequencies=[8, 12, 16], workers=1, progress=False)    # the smallest search
+    >>> len(r.evaluations), len(r.pareto) >= 1, bool(r.evaluations["valve[0].area_mm2"].between(2, 12).all())
+    (8, True, True)
     """
 
     variables: list

@@ -118,6 +118,15 @@ class Road(ABC):
 
     Subclasses define ``length`` [m], :meth:`height` and :meth:`excitation`; a road of several
     tracks also ``n_tracks`` and ``track_width`` [m].
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> road = asp.iso8608("B", 100.0, seed=1)                            # ISO 8608 class B, 100 m
+    >>> isinstance(road, asp.Road), road.length, road.n_tracks
+    (True, 100.0, 1)
+    >>> round(road.duration(20.0), 6)                                      # at 20 m/s [s]
+    5.0
     """
 
     length: float
@@ -698,6 +707,19 @@ def write_road(road: Road, path: str | os.PathLike[str], header: str | None = No
         The CSV file written.
     header : str, optional
         Comment text (one ``#`` line per line; default the road's name).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import airspring as asp
+    >>> p = os.path.join(tempfile.mkdtemp(), "bump.csv")
+    >>> road = asp.bump(0.5, 0.02, start=1.0, run_out=1.0)             # 20 mm high, 0.5 m long [m]
+    >>> asp.write_road(road, p)
+    >>> open(p).read().splitlines()[1]                                    # the header, then the columns
+    'distance_m,height_mm'
+    >>> back = asp.read_road(p)
+    >>> back.length, round(float(back.height(1.25)), 6)                   # [m], the crest [m]
+    (2.5, 0.02)
     """
     frame = road.to_pandas()
     text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "") or "").splitlines())

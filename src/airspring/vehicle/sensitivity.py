@@ -326,6 +326,21 @@ class SensitivityResult:
         What was evaluated (amplitude, frequency, speed, ...), for the record.
     seconds : float
         Wall time.
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> vary = ["initial.pressure=8bar:10bar", "valve[0].area=2mm^2:8mm^2"]
+    >>> r = asp.sensitivity("examples/lfd_2chamber.toml", vary, metrics=["c_inf"], samples=8, workers=1,
+    ...                     progress=False)
+    >>> r.ok, len(r.evaluations), r.samples                     # N (D + 2) evaluations of N = 8
+    (True, 32, 8)
+    >>> ev = r.evaluations
+    >>> ratio = ev["c_inf_n_per_mm"] / ev["initial.pressure_bar"]             # [N/mm per bar]
+    >>> round(float(ratio.std() / ratio.mean()), 12)                          # c_inf ~ p0 (eq. (5)), no valve in it
+    0.0
+    >>> list(r.indices.columns)
+    ['metric', 'parameter', 'S1', 'S1_conf', 'ST', 'ST_conf']
     """
 
     variables: list
