@@ -7,7 +7,8 @@ compared with the names its docstring documents in a numpydoc ``Parameters`` sec
 type hints (PEP 484) on its parameters and, a function, on its result. The names listed in ``UNDOCUMENTED``
 are known gaps; the test fails when one of them is documented, so that the entry goes with the gap.
 
-Every public callable also has an ``Examples`` section with at least one ``>>>`` line: the examples run as
+Every public function returning something documents it in a ``Returns`` section; every public callable
+also has an ``Examples`` section with at least one ``>>>`` line: the examples run as
 doctests (``pytest --doctest-modules``), so what they show is checked. ``NO_EXAMPLE`` lists known gaps the
 same way as ``UNDOCUMENTED``.
 """
@@ -101,6 +102,17 @@ def test_every_callable_has_an_example(name):
         assert not has, f"{name}: now has an example, remove it from NO_EXAMPLE"
     else:
         assert has, f"{name}: no Examples section with a '>>>' line in its docstring"
+
+
+@pytest.mark.parametrize("name", [n for n in NAMES if not inspect.isclass(getattr(airspring, n))])
+def test_every_function_documents_what_it_returns(name):
+    obj = getattr(airspring, name)
+    if inspect.signature(obj).return_annotation in (None, "None"):
+        return  # a function returning nothing has nothing to document
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        doc = NumpyDocString(inspect.getdoc(obj) or "")
+    assert doc["Returns"] or doc["Yields"], f"{name}: no Returns section in its docstring"
 
 
 def test_the_example_check_sees_a_missing_example():

@@ -108,6 +108,12 @@ def mass_on_base(
     weight : float, optional
         [N]; default the static force at z = 0.
 
+    Returns
+    -------
+    CoupledResult
+        The histories of the LFD's forces [N], pressures [Pa] and temperatures [K], the base and the mass's
+        displacements [m].
+
     Examples
     --------
     >>> import airspring as asp

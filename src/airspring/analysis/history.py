@@ -115,6 +115,11 @@ def simulate(model: LFD, excitation: Excitation, t_out: npt.ArrayLike | None = N
         first sample, a ``Harmonic`` one at t = 0); default the samples of a ``Sampled``
         excitation, or 200 per period over 10 periods of a ``Harmonic`` one.
 
+    Returns
+    -------
+    HistoryResult
+        The histories of the forces [N], pressures [Pa] and temperatures [K].
+
     Examples
     --------
     >>> import airspring as asp

@@ -295,6 +295,11 @@ def zener(model: LFD, conductance: float | None = None) -> Zener:
     conductance : float, optional
         Override of :math:`G` [kg/(s Pa)], e.g. :func:`equivalent_conductance`.
 
+    Returns
+    -------
+    Zener
+        Its :math:`c_0`, :math:`c_\infty` [N/m], :math:`\tau` [s] and :math:`f_0` [Hz].
+
     Examples
     --------
     >>> import airspring as asp
@@ -538,6 +543,11 @@ def state_space(
         eigenvalues of mass conservation and the unobservable adiabatic temperatures; the
         states are then combinations of the scaled physical ones (named ``mode[k]``).
 
+    Returns
+    -------
+    StateSpace
+        The matrices A, B, C, D (SI; the output the force [N]) and the states' names.
+
     Examples
     --------
     >>> import numpy as np
@@ -631,6 +641,11 @@ def relaxation_frequencies(model: LFD, z: float = 0.0, *, elements: bool = False
         Compression [m] of the operating point (default 0).
     elements : bool
         Include the Maxwell branches of the bellows (default False: the gas alone).
+
+    Returns
+    -------
+    ndarray
+        The relaxation frequencies [Hz], ascending.
 
     Examples
     --------
@@ -797,6 +812,11 @@ def equivalent_tuning_frequency(model: LFD, amplitude: float) -> float:
         A two-chamber model with nonlinear valves.
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
+
+    Returns
+    -------
+    float
+        :math:`f_0` [Hz].
 
     Raises
     ------

@@ -719,6 +719,12 @@ def analyze_record(
     min_line_fraction : float
         Share of the displacement variance the excitation sine must explain.
 
+    Returns
+    -------
+    RecordAnalysis
+        The excitation's sine fit, the per-cycle loops (c_dyn [N/m], W_d [J]) and the record's c_dyn with its
+        standard error (SI).
+
     Raises
     ------
     RecordError

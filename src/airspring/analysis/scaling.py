@@ -120,6 +120,11 @@ def displacement_volume(model: LFD, amplitude: float, kind: str = "valve", beari
     bearing : bool
         Use the bearing areas :math:`A_{T,i}` (:math:`\Delta V_T`).
 
+    Returns
+    -------
+    float
+        :math:`\Delta V` [m^3].
+
     Examples
     --------
     >>> import airspring as asp
@@ -160,6 +165,11 @@ def wd_max_law(model: LFD, amplitude: float) -> float:
         Any number of chambers (two: eq. (20); others: the Zener bound).
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
+
+    Returns
+    -------
+    float
+        :math:`W_{d,max}` [J] of eq. (20).
 
     Examples
     --------
@@ -214,6 +224,11 @@ def tuning_frequency_law(model: LFD, amplitude: float) -> float:
         A two-chamber model with orifice valves.
     amplitude : float
         Compression amplitude :math:`\hat z` [m].
+
+    Returns
+    -------
+    float
+        :math:`f_0` [Hz] of eq. (22).
 
     Examples
     --------

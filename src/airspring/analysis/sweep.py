@@ -223,6 +223,11 @@ def valve_area_sweep(
     **kw
         As :func:`sweep`.
 
+    Returns
+    -------
+    SweepResult
+        One row per valve area and frequency (:func:`sweep`'s columns, with ``valve_area_mm2``).
+
     Examples
     --------
     >>> import airspring as asp

@@ -209,6 +209,11 @@ def thermal_balance(
     max_temperature : float
         Upper bound of a plausible mean gas temperature [K].
 
+    Returns
+    -------
+    ThermalBalance
+        The estimated equilibrium temperature [K], the powers [W] and which case it is.
+
     Examples
     --------
     >>> import airspring as asp

@@ -86,6 +86,11 @@ def tuning_point(
     **kw
         Passed to :func:`~airspring.analysis.harmonic.characterize`.
 
+    Returns
+    -------
+    TuningPoint
+        The frequency [Hz] of the largest W_d, that W_d [J] and c_dyn [N/m] there, and whether the search converged.
+
     Examples
     --------
     >>> import airspring as asp

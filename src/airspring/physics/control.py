@@ -213,6 +213,11 @@ def register_control_kind(cls: type[Controller], replace: bool = False) -> type[
     replace : bool
         Whether ``cls`` (the kind's class) may take a name another class holds.
 
+    Returns
+    -------
+    type
+        ``cls`` itself (so that it works as a decorator).
+
     Examples
     --------
     >>> from dataclasses import dataclass

@@ -421,6 +421,9 @@ class Damper(Element):
     >>> r = asp.characterize(model.replace(elements=(asp.Damper(100.0),)), 1e-3, 1.0)
     >>> round(r.wd_elements / (math.pi * 100.0 * 2 * math.pi * 1.0 * 1e-3 ** 2), 4)   # W_d / (pi c omega a^2)
     1.0
+    >>> table = asp.Damper(velocity=(0.0, 0.5), force=(0.0, 40.0))          # one-sided: taken odd-symmetric
+    >>> table.velocity, table.force                                          # [m/s], [N]
+    ((-0.5, 0.0, 0.5), (-40.0, 0.0, 40.0))
     """
 
     damping: float = 0.0
@@ -489,6 +492,11 @@ def register_element_kind(cls: type[Element], replace: bool = False) -> type[Ele
     replace : bool
         Whether ``cls`` (the kind's class) may take a name another class holds (default False: a
         ValueError naming both).
+
+    Returns
+    -------
+    type
+        ``cls`` itself (so that it works as a decorator).
 
     Examples
     --------

@@ -806,6 +806,11 @@ def register_valve_kind(cls: type[Valve], replace: bool = False) -> type[Valve]:
         Whether ``cls`` (the kind's class) may take a name another class holds (default False: a
         ValueError naming both).
 
+    Returns
+    -------
+    type
+        ``cls`` itself (so that it works as a decorator).
+
     Examples
     --------
     >>> import math

@@ -209,6 +209,11 @@ def load_quarter_car(path: str | os.PathLike[str]) -> QuarterCar:
     path : str or os.PathLike
         The TOML file, with a ``[vehicle]`` table.
 
+    Returns
+    -------
+    QuarterCar
+        The quarter car, SI inside ([kg], [N/m], [m]), levelled at static equilibrium.
+
     Examples
     --------
     >>> import airspring as asp
@@ -343,6 +348,11 @@ def load_full_car(path: str | os.PathLike[str]) -> FullCar:
     path : str or os.PathLike
         The TOML file, with ``[vehicle] kind = "full"``.
 
+    Returns
+    -------
+    FullCar
+        The full car, SI inside ([kg], [N/m], [m]).
+
     Examples
     --------
     >>> import airspring as asp
@@ -371,6 +381,11 @@ def load_vehicle(path: str | os.PathLike[str]) -> QuarterCar | FullCar:
     ----------
     path : str or os.PathLike
         The TOML file, with a ``[vehicle]`` table of either kind.
+
+    Returns
+    -------
+    QuarterCar or FullCar
+        The vehicle, SI inside.
 
     Examples
     --------

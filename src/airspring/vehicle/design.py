@@ -279,6 +279,11 @@ def parse_vary(text: str, data: dict) -> DesignVariable:
     data : dict
         The parsed configuration the path must name a value of.
 
+    Returns
+    -------
+    DesignVariable
+        The path and its bounds [SI], with the unit they were written in.
+
     Examples
     --------
     >>> cfg = {"valve": [{"between": ["a", "b"], "kind": "orifice", "area": "4 mm^2"}]}

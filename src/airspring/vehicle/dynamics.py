@@ -384,6 +384,12 @@ def ride(
     chunks : int
         Calls of the compiled integrator the ride is split into (the progress bar's steps).
 
+    Returns
+    -------
+    RideResult
+        The histories (SI) of the road, body and wheel [m], the body's acceleration [m/s^2] and the tire force [N],
+        with the integrator's effort.
+
     Examples
     --------
     >>> import numpy as np

@@ -529,6 +529,11 @@ def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
     wavelength, amplitude, length : float
         :math:`\lambda`, :math:`a` and the road's length [m], each > 0 (:class:`SineRoad`).
 
+    Returns
+    -------
+    SineRoad
+        The road profile (heights [m] over distance [m]).
+
     Examples
     --------
     >>> road = sine(wavelength=2.0, amplitude=0.001, length=100.0)
@@ -611,6 +616,11 @@ def read_road(path: str | os.PathLike[str]) -> SampledRoad:
     ----------
     path : str or os.PathLike
         The CSV file.
+
+    Returns
+    -------
+    SampledRoad
+        The profile: distance [m] and height [m] per track, interpolated between the samples.
 
     Raises
     ------
@@ -710,12 +720,13 @@ def write_road(road: Road, path: str | os.PathLike[str], header: str | None = No
 
     Examples
     --------
-    >>> import os, tempfile
+    >>> import tempfile
+    >>> from pathlib import Path
     >>> import airspring as asp
-    >>> p = os.path.join(tempfile.mkdtemp(), "bump.csv")
+    >>> p = Path(tempfile.mkdtemp()) / "bump.csv"
     >>> road = asp.bump(0.5, 0.02, start=1.0, run_out=1.0)             # 20 mm high, 0.5 m long [m]
     >>> asp.write_road(road, p)
-    >>> open(p).read().splitlines()[1]                                    # the header, then the columns
+    >>> Path(p).read_text().splitlines()[1]                               # the header, then the columns
     'distance_m,height_mm'
     >>> back = asp.read_road(p)
     >>> back.length, round(float(back.height(1.25)), 6)                   # [m], the crest [m]
