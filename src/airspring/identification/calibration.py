@@ -223,19 +223,18 @@ class CalibrationResult:
 
     Examples
     --------
-    >>> import dataclasses
     >>> import airspring as asp
-    >>> bellows = (asp.Spring(8e3), asp.Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
-    ...            asp.Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0)))          # tests/data/truth.toml
-    >>> ref = asp.load_config("examples/lfd_2chamber.toml")
-    >>> valve = dataclasses.replace(ref.valves[0], discharge_coefficient=0.7)                  # the starting guess
-    >>> start = ref.replace(valves=(valve,), elements=bellows, heat_transfer_coefficient=12.0)
-    >>> records = asp.analyze_directory("tests/data/rig", pattern="a1mm_f[125]hz.csv")   # 3 synthetic records
-    >>> c = asp.calibrate(start, records, ["discharge_coefficient"])
-    >>> c.names, bool(c.model.valves[0].discharge_coefficient == c.values[0]), len(c.table)
-    (['discharge_coefficient'], True, 3)
-    >>> c.table[["frequency_hz", "cdyn_error_pct", "wd_error_pct"]].abs().max().round(1).tolist()   # Hz, %, %
-    [5.0, 0.1, 0.1]
+    >>> from airspring.io.config import merge_fragment
+    >>> from airspring.io.quantities import load_toml
+    >>> truth = {k: v for k, v in load_toml("tests/data/truth.toml").items() if k != "noise"}
+    >>> data = merge_fragment(merge_fragment(load_toml("examples/lfd_2chamber.toml"), truth),
+    ...                       {"valve": {"discharge_coefficient": 0.6}})     # the generating model, alpha from 0.6
+    >>> records = asp.analyze_directory("tests/data/rig", pattern="a2mm_f*.csv")         # 7 synthetic records
+    >>> c = asp.calibrate(asp.build_model(data), records, ["discharge_coefficient"], fmin=0.8, fmax=6.0)
+    >>> c.table["fitted"].tolist()                                   # 1, 2 and 5 Hz fitted; the others shown
+    [False, False, True, True, True, False, False]
+    >>> round(float(c.values[0]), 3), bool(c.model.valves[0].discharge_coefficient == c.values[0])
+    (0.85, True)
     """
 
     names: list

@@ -204,12 +204,13 @@ class MasingFit:
     Examples
     --------
     >>> import airspring as asp
-    >>> from airspring.identification.dma import fit_maxwell_record
-    >>> mx = fit_maxwell_record(asp.read_dma("tests/data/dma/bellows_dma.csv")).maxwell
-    >>> pleats = [f"tests/data/pleat/a{a}mm_f0.5hz.csv" for a in ("0.2", "1", "3")]   # synthetic pleat tests
-    >>> fit = asp.fit_masing(pleats, maxwell=mx)
-    >>> float(fit.table["cdyn_error_pct"].abs().max()) < 1.0, round(fit.residual_rms / fit.noise, 1)
-    (True, 1.1)
+    >>> records = [asp.read_record(f"tests/data/pleat/a{a}mm_f0.5hz.csv") for a in ("0.5", "2")]   # synthetic
+    >>> fit = asp.fit_masing(records)              # no Maxwell model subtracted: the spring takes its part
+    >>> fit.maxwell is None, fit.table["amplitude_mm"].round(2).tolist()
+    (True, [0.5, 2.0])
+    >>> k = fit.quasi_static_cdyn([0.5e-3, 2e-3])                  # c_dyn of the fitted elements [N/m]
+    >>> bool(k[0] > k[1] > fit.spring_stiffness)                   # softening with the amplitude, towards the spring
+    True
     """
 
     masing: Masing | None

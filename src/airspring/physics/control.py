@@ -211,12 +211,14 @@ def register_control_kind(cls: type[Controller], replace: bool = False) -> type[
     Parameters
     ----------
     replace : bool
-        Whether ``cls`` (the kind's class) may take a name another class holds.
+        Whether ``cls`` may take a controller kind name that another class holds in :data:`CONTROL_KINDS`
+        (default False: a ValueError naming the holder).
 
     Returns
     -------
-    type
-        ``cls`` itself (so that it works as a decorator).
+    type of Controller
+        ``cls`` itself, now in :data:`CONTROL_KINDS` (a configuration's ``[[control]] kind`` can name it), so that
+        the function works as a class decorator.
 
     Examples
     --------

@@ -490,13 +490,14 @@ def register_element_kind(cls: type[Element], replace: bool = False) -> type[Ele
     Parameters
     ----------
     replace : bool
-        Whether ``cls`` (the kind's class) may take a name another class holds (default False: a
-        ValueError naming both).
+        Whether ``cls`` may take a element kind name that another class holds in :data:`ELEMENT_KINDS`
+        (default False: a ValueError naming the holder).
 
     Returns
     -------
-    type
-        ``cls`` itself (so that it works as a decorator).
+    type of Element
+        ``cls`` itself, now in :data:`ELEMENT_KINDS` (a configuration's ``[[element]] kind`` or ``[bellows]`` key can name it), so that
+        the function works as a class decorator.
 
     Examples
     --------

@@ -803,13 +803,14 @@ def register_valve_kind(cls: type[Valve], replace: bool = False) -> type[Valve]:
     Parameters
     ----------
     replace : bool
-        Whether ``cls`` (the kind's class) may take a name another class holds (default False: a
-        ValueError naming both).
+        Whether ``cls`` may take a valve kind name that another class holds in :data:`VALVE_KINDS`
+        (default False: a ValueError naming the holder).
 
     Returns
     -------
-    type
-        ``cls`` itself (so that it works as a decorator).
+    type of Valve
+        ``cls`` itself, now in :data:`VALVE_KINDS` (a configuration's ``[[valve]] kind`` can name it), so that
+        the function works as a class decorator.
 
     Examples
     --------
