@@ -220,6 +220,21 @@ class CalibrationResult:
         The fitted parameters that ended on their bound.
     noise_ratio : float
         RMS of the residuals over the records' standard errors (NaN: none given).
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> from airspring.io.config import merge_fragment
+    >>> from airspring.io.quantities import load_toml
+    >>> truth = {k: v for k, v in load_toml("tests/data/truth.toml").items() if k != "noise"}
+    >>> data = merge_fragment(merge_fragment(load_toml("examples/lfd_2chamber.toml"), truth),
+    ...                       {"valve": {"discharge_coefficient": 0.6}})     # the generating model, alpha from 0.6
+    >>> records = asp.analyze_directory("tests/data/rig", pattern="a2mm_f*.csv")         # 7 synthetic records
+    >>> c = asp.calibrate(asp.build_model(data), records, ["discharge_coefficient"], fmin=0.8, fmax=6.0)
+    >>> c.table["fitted"].tolist()                                   # 1, 2 and 5 Hz fitted; the others shown
+    [False, False, True, True, True, False, False]
+    >>> round(float(c.values[0]), 3), bool(c.model.valves[0].discharge_coefficient == c.values[0])
+    (0.85, True)
     """
 
     names: list
@@ -524,6 +539,22 @@ def calibrate(
     ----------
     The paper, section 4 (calibration against rig records, Figure 8); docs/model.md, sections 6-8;
     docs/bellows.md (the method and its numbers).
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import airspring as asp
+    >>> bellows = (asp.Spring(8e3), asp.Masing((2e5, 6e4, 1.5e4), (15.0, 25.0, 20.0)),
+    ...            asp.Maxwell((6e3, 4e3, 3e3, 2e3), (0.002, 0.02, 0.2, 2.0)))          # tests/data/truth.toml
+    >>> ref = asp.load_config("examples/lfd_2chamber.toml")
+    >>> valve = dataclasses.replace(ref.valves[0], discharge_coefficient=0.7)                  # the starting guess
+    >>> start = ref.replace(valves=(valve,), elements=bellows, heat_transfer_coefficient=12.0)
+    >>> records = asp.analyze_directory("tests/data/rig", pattern="a1mm_f[125]hz.csv")   # 3 synthetic records
+    >>> c = asp.calibrate(start, records, ["discharge_coefficient"])
+    >>> c.converged, round(float(c.values[0]), 3), c.at_bound        # truth: alpha = 0.85 (tests/data/truth.toml)
+    (True, 0.851, ())
+    >>> round(float(c.ci_high[0] - c.ci_low[0]), 4)                   # width of its 95 % interval [-]
+    0.0015
     """
     from scipy.optimize import least_squares
 

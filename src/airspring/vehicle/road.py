@@ -118,6 +118,15 @@ class Road(ABC):
 
     Subclasses define ``length`` [m], :meth:`height` and :meth:`excitation`; a road of several
     tracks also ``n_tracks`` and ``track_width`` [m].
+
+    Examples
+    --------
+    >>> import airspring as asp
+    >>> road = asp.iso8608("B", 100.0, seed=1)                            # ISO 8608 class B, 100 m
+    >>> isinstance(road, asp.Road), road.length, road.n_tracks
+    (True, 100.0, 1)
+    >>> round(road.duration(20.0), 6)                                      # at 20 m/s [s]
+    5.0
     """
 
     length: float
@@ -520,6 +529,11 @@ def sine(wavelength: float, amplitude: float, length: float) -> SineRoad:
     wavelength, amplitude, length : float
         :math:`\lambda`, :math:`a` and the road's length [m], each > 0 (:class:`SineRoad`).
 
+    Returns
+    -------
+    SineRoad
+        The road profile (heights [m] over distance [m]).
+
     Examples
     --------
     >>> road = sine(wavelength=2.0, amplitude=0.001, length=100.0)
@@ -602,6 +616,11 @@ def read_road(path: str | os.PathLike[str]) -> SampledRoad:
     ----------
     path : str or os.PathLike
         The CSV file.
+
+    Returns
+    -------
+    SampledRoad
+        The profile: distance [m] and height [m] per track, interpolated between the samples.
 
     Raises
     ------
@@ -698,6 +717,20 @@ def write_road(road: Road, path: str | os.PathLike[str], header: str | None = No
         The CSV file written.
     header : str, optional
         Comment text (one ``#`` line per line; default the road's name).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import airspring as asp
+    >>> p = Path(tempfile.mkdtemp()) / "bump.csv"
+    >>> road = asp.bump(0.5, 0.02, start=1.0, run_out=1.0)             # 20 mm high, 0.5 m long [m]
+    >>> asp.write_road(road, p)
+    >>> Path(p).read_text().splitlines()[1]                               # the header, then the columns
+    'distance_m,height_mm'
+    >>> back = asp.read_road(p)
+    >>> back.length, round(float(back.height(1.25)), 6)                   # [m], the crest [m]
+    (2.5, 0.02)
     """
     frame = road.to_pandas()
     text = "".join(f"# {line}\n" for line in (header or getattr(road, "name", "") or "").splitlines())
