@@ -27,6 +27,7 @@ from .physics.elements import Element, Primitives, combine
 from .physics.gas import Gas
 from .physics.geometry import Chamber
 from .physics.heat import CONSTANT, ConstantHeatTransfer, HeatTransfer
+from .physics.level import LevelControl
 from .physics.valves import ORIFICE, Valve
 
 __all__ = ["SolverOptions", "LFD", "METHOD_NAMES"]
@@ -105,6 +106,9 @@ class LFD:
     controls : sequence of Controller
         Semi-active control of orifice valves (:mod:`airspring.physics.control`): at most one controller per
         valve; its area becomes a state driven by the controller (on a mechanics with a body, a vehicle).
+    level_control : LevelControl, optional
+        A level controller that feeds and bleeds one chamber to hold the ride height
+        (:mod:`airspring.physics.level`; on a mechanics with a body, a vehicle).
     """
 
     chambers: Sequence[Chamber]
@@ -120,6 +124,7 @@ class LFD:
     solver: SolverOptions = field(default_factory=SolverOptions)
     heat_transfer: HeatTransfer | None = None
     controls: Sequence[Controller] = ()
+    level_control: LevelControl | None = None
 
     def __post_init__(self):
         chambers = tuple(self.chambers)
@@ -154,6 +159,13 @@ class LFD:
                 f"heat_transfer = {self.heat_transfer!r}: expected a HeatTransfer (airspring.physics.heat) or None"
             )
         object.__setattr__(self, "controls", self._check_controls(tuple(self.controls)))
+        lc = self.level_control
+        if lc is not None and not isinstance(lc, LevelControl):
+            raise TypeError(f"level_control = {lc!r}: expected a LevelControl (airspring.physics.level) or None")
+        if lc is not None and not lc.chamber < len(chambers):
+            raise ValueError(
+                f"level_control chamber = {lc.chamber}: expected a chamber's index, 0 to {len(chambers) - 1}"
+            )
 
     def _check_controls(self, controls: tuple) -> tuple:
         """Each controller drives its own orifice valve (with a fixed area: no schedule)."""

@@ -121,7 +121,7 @@ DEFAULT_AMPLITUDES_MM = (1.0, 2.0, 3.0)
 
 def load_model(config: Path, rig: bool = False):
     """The LFD of ``config``; ``rig``: for the test rig, whose prescribed stroke measures no body, so a
-    ``[control]`` table is refused (ConfigError naming it)."""
+    ``[control]`` or ``[level_control]`` table is refused (ConfigError naming it)."""
     from ..io.errors import ConfigError
     from ..vehicle.config import load_config
 
@@ -132,6 +132,12 @@ def load_model(config: Path, rig: bool = False):
             "rig's prescribed stroke does not have; expected a vehicle command (airspring vehicle ride "
             "or response) or no [control] table",
             key="control",
+        )
+    if rig and model.level_control is not None:
+        raise ConfigError(
+            f"{config}: a level controller holds the height of a body, which the rig's prescribed stroke does not "
+            "have; expected a vehicle command (airspring vehicle ride) or no [level_control] table",
+            key="level_control",
         )
     return model
 

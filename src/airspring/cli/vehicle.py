@@ -544,7 +544,7 @@ def _drive(config, road, speed, seat, tracks, duration, every, out):
         frame = r.to_pandas()
         summary = {"config": str(config), "road": str(road), **r.summary()}
         picks = sorted({0, len(frame) // 2, len(frame) - 1})
-        cols = [c for c in frame.columns if c.startswith("t_")]
+        cols = [c for c in frame.columns if c.startswith("t_") or c == "air_mass_g"]
         console().print(
             table(
                 f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h",

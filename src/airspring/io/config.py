@@ -4,7 +4,8 @@ The format is that of ``examples/lfd_2chamber.toml``: top-level ``name``; sectio
 ``ambient``, ``initial``, ``heat_transfer``, ``solver``; arrays of tables ``[[chamber]]``,
 ``[[valve]]`` and ``[[element]]`` (or a ``[bellows]`` table whose keys are element kinds, as in
 ``truth.toml``); a ``[control]`` table, or an array of them ``[[control]]``, drives orifice valves'
-areas (:data:`~airspring.physics.control.CONTROL_KINDS`). Every quantity carries its unit and is parsed to SI once, here
+areas (:data:`~airspring.physics.control.CONTROL_KINDS`); a ``[level_control]`` table feeds and bleeds a chamber
+to hold the ride height (:mod:`airspring.physics.level`). Every quantity carries its unit and is parsed to SI once, here
 (:func:`~airspring.io.quantities.parse_quantity`); ``nan`` and ``inf`` are rejected with the key
 named. Valve and element kinds come from the registries
 :data:`~airspring.physics.valves.VALVE_KINDS` and :data:`~airspring.physics.elements.ELEMENT_KINDS`:
@@ -32,6 +33,7 @@ from ..physics.elements import ELEMENT_KINDS
 from ..physics.gas import Gas
 from ..physics.geometry import AreaTable, Chamber
 from ..physics.heat import HEAT_KINDS, Wall
+from ..physics.level import LEVEL_UNITS, LevelControl
 from ..physics.valves import ORIFICE, VALVE_KINDS
 from .errors import (
     ConfigError,
@@ -93,7 +95,10 @@ SECTIONS = (
     "solver",
     "vehicle",
     "control",
+    "level_control",
 )
+#: keys of the ``[level_control]`` table (its quantities' units: :data:`~airspring.physics.level.LEVEL_UNITS`)
+LEVEL_KEYS = ("height", "dead_band", "fill_rate", "bleed_rate", "delay", "chamber")
 CHAMBER_KEYS = (
     "name",
     "volume",
@@ -243,6 +248,7 @@ def _build(data, static_load=None) -> LFD:
     p0, t0 = _initial(data, chambers, p_a, t_a, static_load)
     solver = _solver(section(data, "solver"))
     controls = _controls(data, valves)
+    level = _level_control(data, chambers)
     return _make(
         LFD,
         "",
@@ -258,7 +264,39 @@ def _build(data, static_load=None) -> LFD:
         name=name,
         solver=solver,
         controls=controls,
+        level_control=level,
     )
+
+
+def _level_control(data, chambers) -> LevelControl | None:
+    """The ``[level_control]`` table's controller (None without one); ``chamber`` names the chamber it feeds,
+    by default the one with the largest bearing area at z = 0 (the bellows' main volume, which carries the body)."""
+    if "level_control" not in data:
+        return None
+    table = section(data, "level_control")
+    check_keys(table, LEVEL_KEYS, "level_control")
+    kwargs = {}
+    for key, unit in LEVEL_UNITS.items():
+        path = f"level_control.{key}"
+        if key not in table:
+            if key in ("fill_rate", "bleed_rate", "delay"):
+                raise ConfigError(f"missing required key; expected a {describe(unit)}", key=path)
+            continue
+        kwargs[key] = value = parse_quantity(table[key], unit, path)
+        if key != "height" and not (value >= 0.0 if key == "dead_band" else value > 0.0):
+            bound = ">= 0" if key == "dead_band" else "> 0"
+            raise ConfigError(f"expected {describe(unit)}, {bound}", key=path, value=table[key])
+    names = [c.name for c in chambers]
+    if "chamber" in table:
+        name = require_string(table, "chamber", "level_control")
+        if name not in names:
+            raise ConfigError(
+                f"unknown chamber{did_you_mean(name, names)} ({one_of(names)})", key="level_control.chamber", value=name
+            )
+        index = names.index(name)
+    else:
+        index = int(np.argmax([c.bearing_area(0.0) for c in chambers]))
+    return _make(LevelControl, "level_control", chamber=index, **kwargs)
 
 
 def _controls(data, valves) -> list:
@@ -670,6 +708,10 @@ def model_to_dict(model: LFD) -> dict:
             }
             for c in model.controls
         ]
+    lc = model.level_control
+    if lc is not None:
+        out["level_control"] = {key: f"{getattr(lc, key)!r} {unit}" for key, unit in LEVEL_UNITS.items()}
+        out["level_control"]["chamber"] = model.chambers[lc.chamber].name
     return out
 
 

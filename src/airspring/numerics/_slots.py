@@ -83,7 +83,12 @@ ST_CONTROL_PARAMETERS = 50  # f index of the controllers' blocks (CONTROL_SIZE e
 ST_CONTROL_SWITCHES = 51  # index of the strut's first controller switching function
 ST_CONTROL_STATES = 52  # index of the strut's first controlled valve area in y [m^2]
 ST_STATES_END = 53  # index past the strut's last state in y
-ST_SIZE = 54
+ST_LEVEL = 54  # number of level controllers, 0 or 1 (airspring.physics.level)
+ST_LEVEL_PARAMETERS = 55  # f index of the level controller's block (LEVEL)
+ST_LEVEL_CHAMBER = 56  # the chamber the level controller feeds and bleeds
+ST_LEVEL_SWITCHES = 57  # index of the level controller's switching functions (fill, then bleed)
+ST_LEVEL_STATES = 58  # index of the level controller's states in y (LEVEL_STATES; before states_end)
+ST_SIZE = 59
 
 # strut floats (f[ip[sh + ST_FLOATS]:])
 SF_KAPPA = 0  # ratio of heat capacities [-]
@@ -166,6 +171,20 @@ MB_SIGN = 13  # road input signs, +1 or -1 (contacts)
 MB_TRACK = 14  # ip index of the contacts' road tracks (contacts)
 MB_SIZE = 15
 
+# level controller (f[ip[sh + ST_LEVEL_PARAMETERS]:])
+LC_HEIGHT = 0  # target extension -z [m]
+LC_DEAD_BAND = 1  # half-width of the band around it [m]
+LC_FILL_RATE = 2  # mass flow fed below the band [kg/s]
+LC_BLEED_RATE = 3  # mass flow bled above the band [kg/s]
+LC_DELAY = 4  # time constant of the height signal's first-order lag [s]
+LC_SIZE = 5
+
+# level controller states (y[ip[sh + ST_LEVEL_STATES]:])
+LS_HEIGHT = 0  # filtered extension -z [m]
+LS_AIR_FED = 1  # net air mass fed into the chamber [kg]
+LS_ENTHALPY_FED = 2  # net enthalpy fed with it [J]
+LS_SIZE = 3
+
 __all__ = [
     "SYS_STRUTS",
     "SYS_STRUT_HEADERS",
@@ -244,6 +263,11 @@ __all__ = [
     "ST_CONTROL_SWITCHES",
     "ST_CONTROL_STATES",
     "ST_STATES_END",
+    "ST_LEVEL",
+    "ST_LEVEL_PARAMETERS",
+    "ST_LEVEL_CHAMBER",
+    "ST_LEVEL_SWITCHES",
+    "ST_LEVEL_STATES",
     "ST_SIZE",
     "SF_KAPPA",
     "SF_GAS_CONSTANT",
@@ -310,4 +334,14 @@ __all__ = [
     "MB_SIGN",
     "MB_TRACK",
     "MB_SIZE",
+    "LC_HEIGHT",
+    "LC_DEAD_BAND",
+    "LC_FILL_RATE",
+    "LC_BLEED_RATE",
+    "LC_DELAY",
+    "LC_SIZE",
+    "LS_HEIGHT",
+    "LS_AIR_FED",
+    "LS_ENTHALPY_FED",
+    "LS_SIZE",
 ]

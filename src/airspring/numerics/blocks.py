@@ -32,7 +32,8 @@ The records:
 * :data:`CONTROL` -- one valve controller (:mod:`airspring.physics.control`);
 * :data:`STRUT_OUTPUT` -- the fixed output columns of a strut (then its pressures and temperatures, then its
   controlled valves' areas and commands);
-* :data:`VALVE_SWITCHES` -- the switching functions of one valve (a controller has one: its signal).
+* :data:`VALVE_SWITCHES` -- the switching functions of one valve (a controller has one: its signal);
+* :data:`LEVEL`, :data:`LEVEL_STATES` -- a level controller (:mod:`airspring.physics.level`) and its states.
 """
 
 from __future__ import annotations
@@ -55,6 +56,8 @@ __all__ = [
     "STRUT_OUTPUT",
     "VALVE_SWITCHES",
     "MULTIBODY",
+    "LEVEL",
+    "LEVEL_STATES",
     "RECORDS",
     "generate_slots",
     "SLOTS",
@@ -181,6 +184,11 @@ STRUT = Record(
         ("control_switches", "index of the strut's first controller switching function"),
         ("control_states", "index of the strut's first controlled valve area in y [m^2]"),
         ("states_end", "index past the strut's last state in y"),
+        ("level", "number of level controllers, 0 or 1 (airspring.physics.level)"),
+        ("level_parameters", "f index of the level controller's block (LEVEL)"),
+        ("level_chamber", "the chamber the level controller feeds and bleeds"),
+        ("level_switches", "index of the level controller's switching functions (fill, then bleed)"),
+        ("level_states", "index of the level controller's states in y (LEVEL_STATES; before states_end)"),
     ),
 )
 
@@ -248,6 +256,30 @@ STRUT_QUADRATURES = Record(
     ),
 )
 
+#: the level controller's block (:mod:`airspring.physics.level`)
+LEVEL = Record(
+    "level controller (f[ip[sh + ST_LEVEL_PARAMETERS]:])",
+    "LC_",
+    (
+        ("height", "target extension -z [m]"),
+        ("dead_band", "half-width of the band around it [m]"),
+        ("fill_rate", "mass flow fed below the band [kg/s]"),
+        ("bleed_rate", "mass flow bled above the band [kg/s]"),
+        ("delay", "time constant of the height signal's first-order lag [s]"),
+    ),
+)
+
+#: the level controller's states (:data:`STRUT` ``level_states``)
+LEVEL_STATES = Record(
+    "level controller states (y[ip[sh + ST_LEVEL_STATES]:])",
+    "LS_",
+    (
+        ("height", "filtered extension -z [m]"),
+        ("air_fed", "net air mass fed into the chamber [kg]"),
+        ("enthalpy_fed", "net enthalpy fed with it [J]"),
+    ),
+)
+
 STRUT_OUTPUT = Record(
     "strut outputs (row[ip[sh + ST_OUTPUTS]:])",
     "SO_",
@@ -311,6 +343,8 @@ RECORDS = (
     STRUT_OUTPUT,
     VALVE_SWITCHES,
     MULTIBODY,
+    LEVEL,
+    LEVEL_STATES,
 )
 
 
@@ -328,7 +362,7 @@ def generate_slots() -> str:
             names.append(rec.constant(name))
         lines.append(f"{rec.prefix}SIZE = {rec.size}")
         names.append(f"{rec.prefix}SIZE")
-    lines += ["", "__all__ = [" + ", ".join(f'"{n}"' for n in names) + "]"]
+    lines += ["", "__all__ = ["] + [f'    "{n}",' for n in names] + ["]"]  # as ruff formats it
     return "\n".join(lines) + "\n"
 
 

@@ -185,11 +185,29 @@ from ._slots import (
     CT_W_BB,
     CT_W_BW,
     CT_W_WW,
+    ST_LEVEL,
+    ST_LEVEL_PARAMETERS,
+    ST_LEVEL_CHAMBER,
+    ST_LEVEL_SWITCHES,
+    ST_LEVEL_STATES,
+    LC_HEIGHT,
+    LC_DEAD_BAND,
+    LC_FILL_RATE,
+    LC_BLEED_RATE,
+    LC_DELAY,
+    LS_HEIGHT,
+    LS_AIR_FED,
+    LS_ENTHALPY_FED,
+    LS_SIZE,
 )
 from .header import HARMONIC, SAMPLED, excitation, excitation_acceleration, strut_header  # noqa: F401
 from .mechanics import _dispatch as mech
 
 __all__ = [
+    "LEVEL_OUTPUTS",
+    "level_flows",
+    "level_rhs",
+    "level_scales",
     "KernelParams",
     "System",
     "StrutLayout",
@@ -233,6 +251,9 @@ N_QUADRATURES = blocks.STRUT_QUADRATURES.size
 OUTPUT_FIXED = blocks.STRUT_OUTPUT.names[:SO_PRESSURE]
 #: switching functions per valve (:func:`system_switches`, :data:`~airspring.numerics.blocks.VALVE_SWITCHES`)
 N_SWITCHES = VS_SIZE
+#: output columns of a strut's level controller (:mod:`airspring.physics.level`): its filtered height [m], its
+#: commanded net mass flow [kg/s], the strut's air mass [kg], the net air mass and enthalpy fed [kg, J]
+LEVEL_OUTPUTS = ("level_height", "level_flow", "air_mass", "air_fed", "enthalpy_fed")
 
 #: How the compressions are obtained (:mod:`airspring.numerics.mechanics`): prescribed by the excitation,
 #: from a mass carried by the LFD whose base follows the excitation (``z = u - x``), a quarter car on a road
@@ -298,18 +319,23 @@ class KernelParams(NamedTuple):
     @property
     def n_control(self) -> int:
         """Controlled valve areas that are states in the first strut (:mod:`airspring.physics.control`)."""
-        return self._strut(ST_STATES_END) - self._strut(ST_CONTROL_STATES)
+        return self._strut(ST_LEVEL_STATES) - self._strut(ST_CONTROL_STATES)
+
+    @property
+    def n_level(self) -> int:
+        """Level controllers of the first strut, 0 or 1 (:mod:`airspring.physics.level`)."""
+        return self._strut(ST_LEVEL)
 
     @property
     def layout(self) -> dict:
         """Index ranges of the state vector (:func:`layout`)."""
         self._one_strut("layout")
-        return layout(self.n, self.nq, self.mode, self.n_heat, self.n_walls, self.n_control)
+        return layout(self.n, self.nq, self.mode, self.n_heat, self.n_walls, self.n_control, self.n_level)
 
     @property
     def n_outputs(self) -> int:
         self._one_strut("n_outputs")
-        return n_outputs(self.n, self.mode, self.n_control)
+        return n_outputs(self.n, self.mode, self.n_control, self.n_level)
 
     @property
     def heat_exchange(self) -> float:
@@ -346,6 +372,7 @@ class StrutLayout:
     nh: int = 0  # heat-law states (airspring.physics.heat)
     nw: int = 0  # wall temperatures that are states
     nc: int = 0  # controlled valve areas (airspring.physics.control)
+    nl: int = 0  # level controllers, 0 or 1 (airspring.physics.level)
 
     @property
     def mass(self) -> slice:
@@ -369,7 +396,12 @@ class StrutLayout:
 
     @property
     def control(self) -> slice:
-        return slice(self.wall.stop, self.states.stop)
+        return slice(self.wall.stop, self.wall.stop + self.nc)
+
+    @property
+    def level(self) -> slice:
+        """The level controller's states (:data:`~airspring.numerics.blocks.LEVEL_STATES`)."""
+        return slice(self.control.stop, self.states.stop)
 
 
 @dataclass(frozen=True)
@@ -378,7 +410,8 @@ class System:
 
     Built by :func:`pack_system`. ``layout`` names every span of the state vector: per strut ``s``
     ``strut<s>.mass``, ``.energy``, ``.maxwell``, ``.heat`` (the heat-law states [K]), ``.wall`` (the wall
-    temperatures that are states [K]), ``.control`` (the controlled valves' areas [m^2]), ``.w_pv``, ``.q_in``, ``.w_gas``, ``.w_elements``; the
+    temperatures that are states [K]), ``.control`` (the controlled valves' areas [m^2]), ``.level`` (a level
+    controller's filtered height [m], air mass [kg] and enthalpy [J] fed), ``.w_pv``, ``.q_in``, ``.w_gas``, ``.w_elements``; the
     mechanical states ``mechanics.<name>`` and quadratures by name; ``mechanics``, ``n_dynamic`` and ``size``.
     """
 
@@ -402,6 +435,7 @@ class System:
                     f"strut{s}.heat": st.heat,
                     f"strut{s}.wall": st.wall,
                     f"strut{s}.control": st.control,
+                    f"strut{s}.level": st.level,
                 }
             )
             for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
@@ -428,6 +462,8 @@ class System:
             names += [f"strut{s}.wall_temperature.{c.name}" for c in model.chambers]
             names += [f"strut{s}.valve_area.{c.valve}" for c in model.controls]
             names += [f"strut{s}.valve_command.{c.valve}" for c in model.controls]
+            if model.level_control is not None:
+                names += [f"strut{s}.{name}" for name in LEVEL_OUTPUTS]
         return names + list(self.mechanics.outputs)
 
     def history(self, z0) -> np.ndarray:
@@ -447,6 +483,7 @@ class System:
             y[st.energy] = m * model.gas.cv * model.initial_temperature
             y[st.wall] = model.initial_temperature
             y[st.control] = [c.off_area for c in model.controls]
+            y[st.level] = 0.0  # the filtered height at z = 0, nothing fed yet
         return y
 
     def scales(self, length_scale: float = 1e-3) -> np.ndarray:
@@ -463,6 +500,7 @@ class System:
             s[st.heat] = model.initial_temperature
             s[st.wall] = model.initial_temperature
             s[st.control] = [max(c.on_area, c.off_area) for c in model.controls]
+            s[st.level] = level_scales(model, length_scale)
             energy += u.sum()
         lay = self.layout
         s[lay["mechanics"]] = self.mechanics.scales(length_scale)
@@ -470,17 +508,26 @@ class System:
         return s
 
 
-def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc: int = 0) -> dict:
+def level_scales(model, length_scale: float) -> list:
+    """Typical magnitudes of the level controller's states: ``length_scale`` [m], the air mass [kg] and its
+    internal energy [J] (none without a controller)."""
+    if model.level_control is None:
+        return []
+    m = model.initial_masses()
+    return [length_scale, float(m.sum()), float((m * model.gas.cv * model.initial_temperature).sum())]
+
+
+def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc: int = 0, nl: int = 0) -> dict:
     """Index ranges of the state vector of a one-strut system on the fixed mechanics ``mode``.
 
     ``mass``, ``energy``, ``maxwell``, ``heat`` (``nh`` heat-law states), ``wall`` (``nw`` wall
-    temperatures), ``control`` (``nc`` controlled valve areas), ``mechanics`` (slices), ``n_dynamic`` (the states the
-    right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
+    temperatures), ``control`` (``nc`` controlled valve areas), ``level`` (``nl`` level controllers'
+    states), ``mechanics`` (slices), ``n_dynamic`` (the states the right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
     then one index per quadrature of the mechanics (by its name) and every mechanical state by its
     name (``mechanics.<name>``), and ``size``.
     """
     sp = _mechanics.spec(mode)
-    m0 = 2 * n + nq + nh + nw + nc
+    m0 = 2 * n + nq + nh + nw + nc + LS_SIZE * nl
     q0 = m0 + sp.n_states
     out = {
         "mass": slice(0, n),
@@ -488,7 +535,8 @@ def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc
         "maxwell": slice(2 * n, 2 * n + nq),
         "heat": slice(2 * n + nq, 2 * n + nq + nh),
         "wall": slice(2 * n + nq + nh, 2 * n + nq + nh + nw),
-        "control": slice(2 * n + nq + nh + nw, m0),
+        "control": slice(2 * n + nq + nh + nw, 2 * n + nq + nh + nw + nc),
+        "level": slice(2 * n + nq + nh + nw + nc, m0),
         "mechanics": slice(m0, q0),
         "n_dynamic": q0,
     }
@@ -607,6 +655,7 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
     )
     for slot, values in floats.items():
         hdr[slot] = fa.add(values)
+    _pack_level(model, fa, hdr)
     ints = {
         ST_DISPLACEMENT_KNOTS: [len(t.z) for t in d],
         ST_BEARING_KNOTS: [len(t.z) for t in b],
@@ -625,6 +674,23 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
     hdr[ST_HEAT_STRIDE] = heat["stride"]
     hdr[ST_CONTROLS] = len(model.controls)
     return heat["n_heat"], heat["n_walls"]
+
+
+def _pack_level(model, fa: _Arena, hdr: np.ndarray) -> None:
+    """The level controller's block (:data:`~airspring.numerics.blocks.LEVEL`) and header entries (none: 0)."""
+    lc = model.level_control
+    if lc is None:
+        return
+    block = np.zeros(blocks.LEVEL.size)
+    block[[LC_HEIGHT, LC_DEAD_BAND, LC_FILL_RATE, LC_BLEED_RATE, LC_DELAY]] = (
+        lc.height,
+        lc.dead_band,
+        lc.fill_rate,
+        lc.bleed_rate,
+        lc.delay,
+    )
+    hdr[ST_LEVEL_PARAMETERS] = fa.add(block)
+    hdr[ST_LEVEL], hdr[ST_LEVEL_CHAMBER] = 1, lc.chamber
 
 
 def _control_blocks(model) -> np.ndarray:
@@ -695,6 +761,12 @@ def pack_system(models, excitation, mechanics) -> System:
             "expected a vehicle (a quarter car) for a valve controller: drop the [control] table "
             "to run this LFD on the rig"
         )
+    if any(getattr(mo, "level_control", None) is not None for mo in models) and not mechanics.states:
+        raise ValueError(
+            f"level_control: the {mechanics.spec.name!r} mechanics prescribes the stroke, so it has no body whose "
+            "height a level controller could hold; expected a vehicle: drop the [level_control] table to run "
+            "this LFD on the rig"
+        )
     if len(models) != mechanics.struts:
         raise ValueError(
             f"mechanics {mechanics.spec.name!r} carries {mechanics.struts} strut(s); {len(models)} LFD model(s) given"
@@ -721,22 +793,24 @@ def pack_system(models, excitation, mechanics) -> System:
         (len(mo.chambers), len(mo.primitives.maxwell), len(mo.primitives.jenkins), len(mo.valves)) for mo in models
     ]
     ncs = [len(mo.controls) for mo in models]
-    n_dyn = sum(2 * n + nq + nh + nw + nc for (n, nq, _, _), (nh, nw), nc in zip(sizes, thermal, ncs)) + len(
-        mechanics.states
-    )
+    nls = [int(getattr(mo, "level_control", None) is not None) for mo in models]
+    n_dyn = sum(
+        2 * n + nq + nh + nw + nc + LS_SIZE * nl for (n, nq, _, _), (nh, nw), nc, nl in zip(sizes, thermal, ncs, nls)
+    ) + len(mechanics.states)
     q0 = n_dyn
-    for hdr, (n, nq, nj, nv), (nh, nw), nc in zip(headers, sizes, thermal, ncs):
-        end = pos + 2 * n + nq + nh + nw + nc
+    for hdr, (n, nq, nj, nv), (nh, nw), nc, nl in zip(headers, sizes, thermal, ncs, nls):
+        end = pos + 2 * n + nq + nh + nw + nc + LS_SIZE * nl
         hdr[ST_MASS], hdr[ST_ENERGY], hdr[ST_MAXWELL_FORCE] = pos, pos + n, pos + 2 * n
         hdr[ST_HEAT_STATES], hdr[ST_WALL_STATES], hdr[ST_STATES_END] = pos + 2 * n + nq, pos + 2 * n + nq + nh, end
-        hdr[ST_CONTROL_STATES] = end - nc
+        hdr[ST_CONTROL_STATES] = end - nc - LS_SIZE * nl
+        hdr[ST_LEVEL_STATES] = end - LS_SIZE * nl
         hdr[ST_QUADRATURES], hdr[ST_HISTORY], hdr[ST_OUTPUTS], hdr[ST_SWITCHES] = q0, hpos, opos, sw
-        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw, nc))
+        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw, nc, nl))
         pos, q0, hpos, opos, sw = (
             end,
             q0 + N_QUADRATURES,
             hpos + nj + 1,
-            opos + SO_PRESSURE + 3 * n + 2 * nc,
+            opos + SO_PRESSURE + 3 * n + 2 * nc + len(LEVEL_OUTPUTS) * nl,
             sw + N_SWITCHES * nv,
         )
     sys_hdr[SYS_VALVE_SWITCHES] = sw
@@ -746,6 +820,9 @@ def pack_system(models, excitation, mechanics) -> System:
     for hdr, nc in zip(headers, ncs):
         hdr[ST_CONTROL_SWITCHES] = sw
         sw += nc
+    for hdr, nl in zip(headers, nls):
+        hdr[ST_LEVEL_SWITCHES] = sw
+        sw += 2 * nl
     sys_hdr[SYS_SWITCHES], sys_hdr[SYS_JENKINS] = sw, sum(nj for _, _, nj, _ in sizes)
     sys_hdr[SYS_MECH_STATES], sys_hdr[SYS_N_DYNAMIC] = pos, n_dyn
     sys_hdr[SYS_MECH_QUADRATURES], sys_hdr[SYS_MECH_OUTPUTS] = q0, opos
@@ -1201,6 +1278,7 @@ def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
     i0 = ip[sh + ST_CONTROL_STATES]
     for c in range(ip[sh + ST_CONTROLS]):
         jac[i0 + c, i0 + c] = -1.0 / f[ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE + CT_TIME_CONSTANT]
+    level_partials(y, f, ip, sh, jac, gz)
     gz[iq + SQ_W_PV], gzd[iq + SQ_W_PV] = wz, wzd
     gz[iq + SQ_Q_IN], gzd[iq + SQ_Q_IN] = qz, 0.0
     gz[iq + SQ_W_GAS], gzd[iq + SQ_W_GAS] = fz * zdot, force
@@ -1351,6 +1429,65 @@ def control_rhs(s, t, y, f, ip, sh, dydt):
         dydt[i0 + c] = (cmd - y[i0 + c]) / f[o + CT_TIME_CONSTANT]
 
 
+@compiled(inline="always")
+def level_switches(y, f, ip, sh):
+    r"""The level controller's switching functions [m]: :math:`h_t - b - h_f` (it fills while positive) and
+    :math:`h_f - h_t - b` (it bleeds while positive)."""
+    o = ip[sh + ST_LEVEL_PARAMETERS]
+    e = y[ip[sh + ST_LEVEL_STATES] + LS_HEIGHT]
+    return (f[o + LC_HEIGHT] - f[o + LC_DEAD_BAND]) - e, e - (f[o + LC_HEIGHT] + f[o + LC_DEAD_BAND])
+
+
+@compiled(inline="always")
+def level_flows(y, f, ip, sh):
+    """The commanded fill and bleed mass flows [kg/s] of the strut's level controller (:func:`level_switches`)."""
+    o = ip[sh + ST_LEVEL_PARAMETERS]
+    g_fill, g_bleed = level_switches(y, f, ip, sh)
+    return (f[o + LC_FILL_RATE] if g_fill > 0.0 else 0.0), (f[o + LC_BLEED_RATE] if g_bleed > 0.0 else 0.0)
+
+
+@compiled(inline="always")
+def level_rhs(y, z, f, ip, sh, dydt):
+    r"""The level controller (:mod:`airspring.physics.level`), after :func:`gas_rhs`: its chamber's mass and energy gain
+    :math:`\dot m_{fill} - \dot m_{bleed}` and :math:`c_p(\dot m_{fill} T_a - \dot m_{bleed} T_i)`; the filtered height
+    :math:`\dot h_f = (-z - h_f)/\tau`; the air mass and the enthalpy fed integrate the same flows."""
+    if ip[sh + ST_LEVEL] == 0:
+        return
+    fo, o, r = ip[sh + ST_FLOATS], ip[sh + ST_LEVEL_PARAMETERS], ip[sh + ST_LEVEL_CHAMBER]
+    cv = f[fo + SF_GAS_CONSTANT] / (f[fo + SF_KAPPA] - 1.0)
+    fill, bleed = level_flows(y, f, ip, sh)
+    h = f[fo + SF_KAPPA] * cv * (fill * f[fo + SF_AMBIENT_TEMPERATURE] - bleed * chamber_temperature(y, ip, sh, r, cv))
+    dydt[ip[sh + ST_MASS] + r] += fill - bleed
+    dydt[ip[sh + ST_ENERGY] + r] += h
+    i0 = ip[sh + ST_LEVEL_STATES]
+    dydt[i0 + LS_HEIGHT] = (-z - y[i0 + LS_HEIGHT]) / f[o + LC_DELAY]
+    dydt[i0 + LS_AIR_FED] = fill - bleed
+    dydt[i0 + LS_ENTHALPY_FED] = h
+
+
+@compiled(inline="always")
+def level_partials(y, f, ip, sh, jac, gz):
+    r"""The level controller's partials for :func:`gas_jacobian`: the bled enthalpy
+    :math:`-\dot m_{bleed} c_p T_i` by :math:`U_i` (:math:`-\dot m_{bleed}\kappa/m_i`) and :math:`m_i`
+    (:math:`\dot m_{bleed}\kappa T_i/m_i`), in the chamber's energy row and the enthalpy fed; the lag's
+    :math:`-1/\tau` by :math:`h_f` and by :math:`z`. The flows are piecewise constant (switched)."""
+    if ip[sh + ST_LEVEL] == 0:
+        return
+    fo, o, r = ip[sh + ST_FLOATS], ip[sh + ST_LEVEL_PARAMETERS], ip[sh + ST_LEVEL_CHAMBER]
+    kappa = f[fo + SF_KAPPA]
+    cv = f[fo + SF_GAS_CONSTANT] / (kappa - 1.0)
+    im, ie, i0 = ip[sh + ST_MASS] + r, ip[sh + ST_ENERGY] + r, ip[sh + ST_LEVEL_STATES]
+    _, bleed = level_flows(y, f, ip, sh)
+    du = -bleed * kappa / y[im]
+    dm = bleed * kappa * chamber_temperature(y, ip, sh, r, cv) / y[im]
+    jac[ie, ie] += du
+    jac[ie, im] += dm
+    jac[i0 + LS_ENTHALPY_FED, ie] += du
+    jac[i0 + LS_ENTHALPY_FED, im] += dm
+    jac[i0 + LS_HEIGHT, i0 + LS_HEIGHT] = -1.0 / f[o + LC_DELAY]
+    gz[i0 + LS_HEIGHT] = -1.0 / f[o + LC_DELAY]
+
+
 # -- the system: every strut on the mechanics ---------------------------------------------------------------------
 
 
@@ -1381,6 +1518,7 @@ def system_rhs(t, y, P, hist, dydt):
         dydt[iq + SQ_W_GAS] = fg * zdot
         dydt[iq + SQ_W_ELEMENTS] = fe * zdot
         control_rhs(s, t, y, f, ip, sh, dydt)
+        level_rhs(y, z, f, ip, sh, dydt)
     mech.finish(t, y, f, ip, dydt)
 
 
@@ -1606,6 +1744,8 @@ def switch_floors(P, rtol, atol, floor):
         v = mech.turning_floor(s, atol, f, ip)
         for c in range(ip[sh + ST_CONTROLS]):
             floor[ip[sh + ST_CONTROL_SWITCHES] + c] = 10.0 * v * v / rtol
+        for k in range(2 * ip[sh + ST_LEVEL]):  # the filtered height's: ten times its absolute tolerance
+            floor[ip[sh + ST_LEVEL_SWITCHES] + k] = 10.0 * atol[ip[sh + ST_LEVEL_STATES] + LS_HEIGHT]
 
 
 @compiled(inline="always")
@@ -1666,6 +1806,8 @@ def system_switches(t, y, P, hist, g):
         jc = ip[sh + ST_CONTROL_SWITCHES]
         for c in range(ip[sh + ST_CONTROLS]):
             g[jc + c] = control_signal(s, c, t, y, f, ip, sh)
+        if ip[sh + ST_LEVEL] == 1:
+            g[ip[sh + ST_LEVEL_SWITCHES]], g[ip[sh + ST_LEVEL_SWITCHES] + 1] = level_switches(y, f, ip, sh)
         j = ip[sh + ST_FRICTION_SWITCHES]
         if j < 0:
             continue
@@ -1701,18 +1843,19 @@ def output_count(P: KernelParams) -> int:
     return int(P.i[SYS_MECH_OUTPUTS]) + int(own)
 
 
-def n_outputs(n: int, mode: int = PRESCRIBED, nc: int = 0) -> int:
+def n_outputs(n: int, mode: int = PRESCRIBED, nc: int = 0, nl: int = 0) -> int:
     """Columns of a :func:`system_output` row of a one-strut system: the fixed ones, p, T and the wall's T per
-    chamber, area and command per controlled valve (``nc``), the mechanics' outputs."""
-    return len(OUTPUT_FIXED) + 3 * n + 2 * nc + len(_mechanics.spec(mode).outputs)
+    chamber, area and command per controlled valve (``nc``), :data:`LEVEL_OUTPUTS` per level controller (``nl``),
+    the mechanics' outputs."""
+    return len(OUTPUT_FIXED) + 3 * n + 2 * nc + len(LEVEL_OUTPUTS) * nl + len(_mechanics.spec(mode).outputs)
 
 
-def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED, nc: int = 0) -> dict:
+def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED, nc: int = 0, nl: int = 0) -> dict:
     """The columns of :func:`system_output` rows of a one-strut system by name: z, force, force_gas,
     force_elements [SI], pressure, temperature and wall_temperature (one column per chamber; the ambient where
     the wall is held there); zdot as well; then the outputs of the mechanics (e.g. ``body``, ``tire_force`` of
     the quarter car) under their names; with ``nc`` controlled valves ``valve_area`` and ``valve_command`` [m^2]
-    (one column per controlled valve)."""
+    (one column per controlled valve); with a level controller (``nl`` = 1) the :data:`LEVEL_OUTPUTS`."""
     k = len(OUTPUT_FIXED)
     fields = {name: out[:, j] for j, name in enumerate(OUTPUT_FIXED)}
     fields["pressure"] = out[:, k : k + n]
@@ -1721,9 +1864,24 @@ def output_fields(out: np.ndarray, n: int, mode: int = PRESCRIBED, nc: int = 0) 
     if nc:
         fields["valve_area"] = out[:, k + 3 * n : k + 3 * n + nc]
         fields["valve_command"] = out[:, k + 3 * n + nc : k + 3 * n + 2 * nc]
+    k0 = k + 3 * n + 2 * nc
+    for j, name in enumerate(LEVEL_OUTPUTS[: len(LEVEL_OUTPUTS) * nl]):
+        fields[name] = out[:, k0 + j]
     for j, name in enumerate(_mechanics.spec(mode).outputs):
-        fields[name] = out[:, k + 3 * n + 2 * nc + j]
+        fields[name] = out[:, k0 + len(LEVEL_OUTPUTS) * nl + j]
     return fields
+
+
+@compiled(inline="always")
+def _level_output(y, f, ip, sh, row, k):
+    """The level controller's :data:`LEVEL_OUTPUTS` into ``row[k:]``."""
+    i0, im = ip[sh + ST_LEVEL_STATES], ip[sh + ST_MASS]
+    fill, bleed = level_flows(y, f, ip, sh)
+    mass = 0.0
+    for r in range(ip[sh + ST_CHAMBERS]):
+        mass += y[im + r]
+    row[k], row[k + 1], row[k + 2] = y[i0 + LS_HEIGHT], fill - bleed, mass
+    row[k + 3], row[k + 4] = y[i0 + LS_AIR_FED], y[i0 + LS_ENTHALPY_FED]
 
 
 @compiled(kernel=True)
@@ -1753,4 +1911,6 @@ def system_output(t, y, P, hist, row):
             row[k + SO_PRESSURE + 3 * n + c] = y[i0 + c]
             on = control_signal(s, c, t, y, f, ip, sh) > 0.0
             row[k + SO_PRESSURE + 3 * n + nc + c] = f[o + CT_ON_AREA] if on else f[o + CT_OFF_AREA]
+        if ip[sh + ST_LEVEL] == 1:
+            _level_output(y, f, ip, sh, row, k + SO_PRESSURE + 3 * n + 2 * nc)
     mech.output(t, y, f, ip, row, ip[SYS_MECH_OUTPUTS])

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._slots import SYS_N_DYNAMIC
-from .kernels import KernelParams, output_count
+from .kernels import KernelParams, level_scales, output_count
 from .rosenbrock import METHODS, OK, integrate
 
 __all__ = ["IntegrationError", "Stats", "rest_state", "state_scales", "advance", "DEFAULT_METHOD"]
@@ -49,6 +49,7 @@ def rest_state(model, P: KernelParams) -> np.ndarray:
     y[lay["energy"]] = m * model.gas.cv * model.initial_temperature
     y[lay["wall"]] = model.initial_temperature  # walls that store heat start at the gas's temperature
     y[lay["control"]] = [c.off_area for c in model.controls]  # controlled valves at their off area
+    y[lay["level"]] = 0.0  # a level controller's filtered height at z = 0, nothing fed yet
     return y
 
 
@@ -60,7 +61,8 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     so that their absolute tolerance matches the precision of the total force. Mechanical
     states as the mechanics declares them (:meth:`~airspring.numerics.mechanics.MechanicsSpec.scales`):
     positions ``length_scale``, velocities that at 10 Hz. Heat-law states and wall temperatures [K]: the
-    initial temperature. Controlled valve areas: the larger of their on and off areas. Quadratures: the internal energy.
+    initial temperature. Controlled valve areas: the larger of their on and off areas. A level controller's
+    states: :func:`~airspring.numerics.kernels.level_scales`. Quadratures: the internal energy.
     """
     lay = P.layout
     s = np.empty(lay["size"])
@@ -73,6 +75,7 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     s[lay["heat"]] = model.initial_temperature  # temperatures [K]
     s[lay["wall"]] = model.initial_temperature
     s[lay["control"]] = [max(c.on_area, c.off_area) for c in model.controls]  # valve areas [m^2]
+    s[lay["level"]] = level_scales(model, length_scale)  # a level controller's height, air mass, enthalpy
     s[lay["mechanics"]] = P.mechanics.scales(length_scale)  # positions [m], velocities [m/s]
     s[lay["n_dynamic"] :] = u.sum()
     return s

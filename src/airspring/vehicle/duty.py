@@ -7,7 +7,8 @@ seconds from static equilibrium (:func:`~airspring.vehicle.dynamics.ride`, the r
 forth by :func:`~airspring.vehicle.road.repeated`) and reports per window of ``every`` seconds: the
 comfort (ISO 2631-1 W_k weighted body acceleration rms), the road holding (wheel-load ratio rms),
 the ride height change (the body's mean position over the wheel's, :math:`-\bar s`), the dynamic
-stroke, and the mean gas and wall temperatures per chamber.
+stroke, and the mean gas and wall temperatures per chamber; with a level controller
+(:mod:`airspring.physics.level`) the air mass and the air it fed.
 
 References
 ----------
@@ -67,6 +68,11 @@ class DriveResult(TemperatureBound):
         has left its physical range there, and the windows from then on are no physical state.
     collapsed_at : float or None
         The end of that window [s] (None: never).
+    air_mass : float
+        The LFD's air mass at the start [kg].
+    level_air_mass, level_air_fed : ndarray or None
+        With a level controller: the mean air mass in each window and the net air mass fed by the end of it
+        [kg] (None without one: the LFD is closed, its air mass ``air_mass`` throughout).
     steps : int
         Accepted integrator steps.
     seconds : float
@@ -88,6 +94,9 @@ class DriveResult(TemperatureBound):
     crossed_at: float | None = None
     collapsed: str = ""
     collapsed_at: float | None = None
+    air_mass: float = float("nan")
+    level_air_mass: np.ndarray | None = field(default=None, repr=False)
+    level_air_fed: np.ndarray | None = field(default=None, repr=False)
     steps: int = 0
     seconds: float = 0.0
 
@@ -104,7 +113,8 @@ class DriveResult(TemperatureBound):
 
     def to_pandas(self):
         """``duty.csv``: time_min, time_s, body_accel_wk_rms_m_s2, wheel_load_ratio_rms, ride_height_mm,
-        stroke_dynamic_rms_mm, t_mean_<chamber>_k, and t_wall_<chamber>_k of the walls that store heat."""
+        stroke_dynamic_rms_mm, t_mean_<chamber>_k, and t_wall_<chamber>_k of the walls that store heat; with a level
+        controller air_mass_g (the window's mean) and air_fed_g (by its end)."""
         import pandas as pd
 
         d = {
@@ -115,6 +125,8 @@ class DriveResult(TemperatureBound):
             "ride_height_mm": self.ride_height * 1e3,
             "stroke_dynamic_rms_mm": self.stroke_dynamic_rms * 1e3,
         }
+        if self.level_air_mass is not None and self.level_air_fed is not None:
+            d.update(air_mass_g=self.level_air_mass * 1e3, air_fed_g=self.level_air_fed * 1e3)
         return pd.DataFrame({**d, **self.temperature_columns()})
 
     def summary(self) -> dict:
@@ -129,6 +141,9 @@ class DriveResult(TemperatureBound):
             "final_window": {k: float(v) for k, v in last.items()},
             "final_thermal_state": {k: float(v) for k, v in last.items() if k.startswith("t_")},
             "ride_height_change_mm": float(last["ride_height_mm"] - first["ride_height_mm"]),
+            "air_mass_start_g": self.air_mass * 1e3,
+            "air_mass_final_g": float(last.get("air_mass_g", self.air_mass * 1e3)),
+            "level_control": self.level_air_mass is not None,
             "valid": self.valid,
             "validity": self.validity,
             "max_temperature_crossed_at_s": self.crossed_at,
@@ -231,6 +246,9 @@ def drive(
         crossed_at=float(time[hot[0]]) if hot.size else None,
         collapsed=collapsed,
         collapsed_at=collapsed_at,
+        air_mass=float(car.lfd.initial_masses().sum()),
+        level_air_mass=None if r.air_mass is None else np.array([np.mean(r.air_mass[s]) for s in sl]),
+        level_air_fed=None if r.air_fed is None else np.array([r.air_fed[s][-1] for s in sl]),
         steps=r.steps,
         seconds=r.seconds,
     )

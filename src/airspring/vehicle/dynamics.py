@@ -158,6 +158,12 @@ class RideResult:
         The indices of the valves those columns belong to.
     body_velocity, wheel_velocity : ndarray, optional
         [m/s], upward positive (what a valve controller measures).
+    air_mass : ndarray, optional
+        The LFD's air mass [kg] per output instant (a level controller's, :mod:`airspring.physics.level`;
+        None without one: the LFD is closed, its air mass that at the start).
+    level_height, level_flow, air_fed : ndarray, optional
+        A level controller's filtered height [m], its commanded net mass flow [kg/s] (fill positive) and the
+        net air mass it fed [kg] per output instant.
     """
 
     time: np.ndarray = field(repr=False)
@@ -182,6 +188,10 @@ class RideResult:
     controlled_valves: tuple = ()
     body_velocity: np.ndarray | None = field(default=None, repr=False)
     wheel_velocity: np.ndarray | None = field(default=None, repr=False)
+    air_mass: np.ndarray | None = field(default=None, repr=False)
+    level_height: np.ndarray | None = field(default=None, repr=False)
+    level_flow: np.ndarray | None = field(default=None, repr=False)
+    air_fed: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def fs(self) -> float:
@@ -190,7 +200,9 @@ class RideResult:
 
     def to_pandas(self):
         """``time_s, road_mm, body_mm, wheel_mm, stroke_mm, body_accel_m_s2, wheel_load_n, tire_contact``, then per
-        controlled valve ``k`` its area and commanded area ``valve<k>_area_mm2``, ``valve<k>_command_mm2``."""
+        controlled valve ``k`` its area and commanded area ``valve<k>_area_mm2``, ``valve<k>_command_mm2``; with a
+        level controller ``level_height_mm`` (its filtered height), ``level_flow_g_s`` (its net mass flow, fill
+        positive), ``air_mass_g`` and ``air_fed_g``."""
         import pandas as pd
 
         cols = {
@@ -206,6 +218,11 @@ class RideResult:
         for j, k in enumerate(self.controlled_valves):
             cols[f"valve{k}_area_mm2"] = self.valve_area[:, j] * 1e6
             cols[f"valve{k}_command_mm2"] = self.valve_command[:, j] * 1e6
+        if self.air_mass is not None:
+            cols["level_height_mm"] = self.level_height * 1e3
+            cols["level_flow_g_s"] = self.level_flow * 1e3
+            cols["air_mass_g"] = self.air_mass * 1e3
+            cols["air_fed_g"] = self.air_fed * 1e3
         return pd.DataFrame(cols)
 
     def summary(self) -> dict:
@@ -218,7 +235,9 @@ class RideResult:
         :math:`\sqrt{\bar s^2 + \sigma_s^2}`), ``stroke_mean_drift_mm`` (:math:`\bar s`, the mean
         stroke from equilibrium: where the gas heats over the ride, the body lifts),
         ``stroke_dynamic_rms_mm`` (:math:`\sigma_s`, the standard deviation of the stroke about its
-        mean), ``lift_off_fraction`` (of the samples), ``energy_residual_rel`` (energy balance closure).
+        mean), ``lift_off_fraction`` (of the samples), ``energy_residual_rel`` (energy balance closure); with a
+        level controller ``air_mass_start_g``, ``air_mass_end_g`` (the LFD's air mass at the first and the last
+        instant).
         """
         from .comfort import weighted_rms
 
@@ -238,6 +257,14 @@ class RideResult:
             "rejected": self.rejected,
             "rhs_evaluations": self.rhs_evaluations,
             "seconds": self.seconds,
+            **(
+                {}
+                if self.air_mass is None
+                else {
+                    "air_mass_start_g": float(self.air_mass[0] * 1e3),
+                    "air_mass_end_g": float(self.air_mass[-1] * 1e3),
+                }
+            ),
         }
 
     def energy_balance(self) -> dict:
@@ -250,7 +277,9 @@ class RideResult:
         plus its damping); ``lfd_work_j`` :math:`\int F\dot z\,dt` split into ``gas_work_j``
         (:math:`= \Delta U + p_a\Delta V - Q_{in}` when bearing and displacement areas agree) and
         ``elements_work_j``; ``gas_energy_change_j`` :math:`\Delta U`, ``heat_in_j`` :math:`Q_{in}`;
-        ``residual_j`` the left side minus the right side.
+        ``residual_j`` the left side minus the right side. With a level controller ``enthalpy_in_j``, the
+        enthalpy :math:`H_{fed}` its air carried in (then :math:`\Delta U = W_{pV} + Q_{in} + H_{fed}`), and
+        ``air_fed_kg``.
         """
         return dict(self.energy)
 
@@ -436,7 +465,7 @@ def ride(
         bar.close()
     secs = _time.perf_counter() - t0
     n = len(t_out) if stopped is None else stopped[1]
-    cols = output_fields(out[:n], P.n, P.mode, P.n_control)
+    cols = output_fields(out[:n], P.n, P.mode, P.n_control, P.n_level)
     result = (
         None
         if n < 2
@@ -463,6 +492,10 @@ def ride(
             controlled_valves=tuple(c.valve for c in car.lfd.controls),
             body_velocity=cols["body_velocity"],
             wheel_velocity=cols["wheel_velocity"],
+            air_mass=cols.get("air_mass"),
+            level_height=cols.get("level_height"),
+            level_flow=cols.get("level_flow"),
+            air_fed=cols.get("air_fed"),
         )
     )
     if stopped is not None:
@@ -533,6 +566,8 @@ def _rest(car, P, z_eq):
     m = settled_masses(car.lfd, z_eq)
     y[lay["mass"]] = m
     y[lay["energy"]] = m * car.lfd.gas.cv * car.lfd.initial_temperature
+    if car.lfd.level_control is not None:
+        y[lay["level"].start] = -z_eq  # the level controller's filtered height, settled at the static equilibrium
     return y
 
 
@@ -558,6 +593,20 @@ def _energy(car, lay, y0, y1, cols, z_eq) -> dict:
         "heat_in_j": float(y1[lay["q_in"]]),
         "volume_work_j": float(y1[lay["w_pv"]]),
         "residual_j": float(w_road - (kin + grav + w_tire + w_gas + w_el)),
+        **_level_energy(lay, y1),
+    }
+
+
+def _level_energy(lay, y1) -> dict:
+    """A level controller's enthalpy and air mass fed [J, kg] (none without one)."""
+    level = lay["level"]
+    if level.stop == level.start:
+        return {}
+    from ..numerics.blocks import LEVEL_STATES
+
+    return {
+        "enthalpy_in_j": float(y1[level.start + LEVEL_STATES.index("enthalpy_fed")]),
+        "air_fed_kg": float(y1[level.start + LEVEL_STATES.index("air_fed")]),
     }
 
 
@@ -927,6 +976,11 @@ def response(
     from ..analysis.sweep import _chunks, default_workers, run_tasks
 
     require_car(car)
+    if car.lfd.level_control is not None:
+        raise ValueError(
+            "level_control: a level controller integrates the air it feeds and bleeds, so the car has no periodic "
+            "state to shoot; expected a ride (airspring.ride, airspring.drive) or no [level_control] table"
+        )
     freqs = positive_numbers(frequencies, "frequencies", "Hz")
     amps = positive_numbers(amplitudes, "amplitudes", "m")
     if cycles is not None:

@@ -299,6 +299,11 @@ def full_response(
         raise ValueError(f"speed = {speed} m/s: expected a positive speed")
     if direction not in ("up", "down"):
         raise ValueError(f"direction = {direction!r}: expected 'up' or 'down'")
+    if any(axle.lfd.level_control is not None for axle in (car.front, car.rear)):
+        raise ValueError(
+            "level_control: a level controller integrates the air it feeds and bleeds, so the car has no periodic "
+            "state to shoot; expected a ride or no [level_control] table"
+        )
     amps = [float(a) for a in amplitudes]
     freqs = [float(f) for f in frequencies]
     for name, values in (("amplitudes", amps), ("frequencies", freqs)):
