@@ -64,11 +64,19 @@ def register(app: typer.Typer) -> None:
     app.add_typer(group, name="vehicle")
 
 
-def _load_car(config: Path):
-    """The quarter car of ``config``; reports its static equilibrium on stderr."""
+def _load_car(config: Path, periodic: bool = False):
+    """The quarter car of ``config``; reports its static equilibrium on stderr. ``periodic``: for a periodic
+    response, which a level controller has not (ConfigError naming ``level_control``)."""
+    from ..io.errors import ConfigError
     from ..vehicle.config import load_quarter_car
 
     car = load_quarter_car(config)
+    if periodic and car.lfd.level_control is not None:
+        raise ConfigError(
+            f"{config}: a level controller integrates the air it feeds and bleeds, so the car has no periodic "
+            "state; expected airspring vehicle ride (with --duration for a long drive) or no [level_control] table",
+            key="level_control",
+        )
     z = car.equilibrium_compression
     note(
         f"static equilibrium: compression {num(z * 1e3, 4)} mm, p0 = {num(car.lfd.initial_pressure * 1e-5, 5)} bar"
@@ -168,7 +176,7 @@ def response(
         n_workers = workers_option(workers, scheduler)
         kind = executor_option(executor, scheduler)
         check_out_dir(out, ("response.csv", "response.png"))
-        car = _load_car(config)
+        car = _load_car(config, periodic=True)
         executor = dask_executor(stack, scheduler) or kind
         from ..vehicle.dynamics import response as run_response
 

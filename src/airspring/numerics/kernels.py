@@ -1469,7 +1469,7 @@ def level_rhs(y, z, f, ip, sh, dydt):
 def level_partials(y, f, ip, sh, jac, gz):
     r"""The level controller's partials for :func:`gas_jacobian`: the bled enthalpy
     :math:`-\dot m_{bleed} c_p T_i` by :math:`U_i` (:math:`-\dot m_{bleed}\kappa/m_i`) and :math:`m_i`
-    (:math:`\dot m_{bleed}\kappa T_i/m_i`), in the chamber's energy row and the enthalpy fed; the lag's
+    (:math:`\dot m_{bleed} c_p T_i/m_i`), in the chamber's energy row and the enthalpy fed; the lag's
     :math:`-1/\tau` by :math:`h_f` and by :math:`z`. The flows are piecewise constant (switched)."""
     if ip[sh + ST_LEVEL] == 0:
         return
@@ -1479,7 +1479,7 @@ def level_partials(y, f, ip, sh, jac, gz):
     im, ie, i0 = ip[sh + ST_MASS] + r, ip[sh + ST_ENERGY] + r, ip[sh + ST_LEVEL_STATES]
     _, bleed = level_flows(y, f, ip, sh)
     du = -bleed * kappa / y[im]
-    dm = bleed * kappa * chamber_temperature(y, ip, sh, r, cv) / y[im]
+    dm = bleed * kappa * cv * chamber_temperature(y, ip, sh, r, cv) / y[im]
     jac[ie, ie] += du
     jac[ie, im] += dm
     jac[i0 + LS_ENTHALPY_FED, ie] += du
