@@ -291,7 +291,8 @@ def configuration_markdown() -> str:
         "outer_coefficient": (
             _unit(units["outer_coefficient"]),
             "`heat_transfer.outer_coefficient`",
-            "with `wall_heat_capacity`: from the wall to the ambient",
+            "with `wall_heat_capacity`: from the wall to the ambient; a quantity, or a table "
+            "`{ speed = [...], coefficient = [...] }` over the driving speed (as in `[heat_transfer]`)",
         ),
         "outer_area": (
             _unit(units["outer_area"]),
@@ -366,8 +367,39 @@ def configuration_markdown() -> str:
         "Tolerances of the time integration and the periodic steady state (plain numbers, no units).",
         "",
     ] + _table(rows, ("key", "type", "default", "meaning"))
+    lines += _level()
     lines += _vehicle(parameters)
     return "\n".join(lines) + "\n"
+
+
+def _level() -> list[str]:
+    """``[level_control]``: its keys from :data:`~airspring.physics.level.LEVEL_UNITS` and the class's parameters."""
+    from airspring.physics.level import LEVEL_UNITS, LevelControl
+
+    doc = _parameters(LevelControl)
+    defaults = {"height": "`0`", "dead_band": "`0`"}
+    rows = [
+        (f"`{key}`", _unit(unit), defaults.get(key, "required"), _rst_to_myst(doc.get(key, "")))
+        for key, unit in LEVEL_UNITS.items()
+    ]
+    rows.append(
+        (
+            "`chamber`",
+            "– (a string)",
+            "the chamber with the largest bearing area at z = 0",
+            "the name of the chamber it feeds and bleeds (by default the bellows' main volume, which carries the body)",
+        )
+    )
+    return [
+        "## `[level_control]`",
+        "",
+        "A level controller ([vehicle](../vehicle.md), the duty of a long drive): it holds the ride height, the "
+        "LFD's extension `-z` filtered by a first-order lag of time constant `delay`, within `height ± dead_band` "
+        "by feeding air at the ambient temperature below the band and bleeding it at the chamber's temperature "
+        "above it, at constant mass flows. For a vehicle (a body); the rig commands and the periodic responses "
+        "refuse it.",
+        "",
+    ] + _table(rows)
 
 
 def _heat(units) -> list[str]:
@@ -389,7 +421,11 @@ def _heat(units) -> list[str]:
                 "`outer_coefficient`",
                 _unit(units["outer_coefficient"]),
                 "required with a wall that stores heat",
-                "from such a wall (`wall_heat_capacity` of a chamber) to the ambient, over its area",
+                "from such a wall (`wall_heat_capacity` of a chamber) to the ambient, over its area; or a table "
+                '`{ speed = ["0 km/h", "100 km/h"], coefficient = ["10 W/(m^2 K)", "40 W/(m^2 K)"] }` '
+                "that follows the driving speed (speeds [`m/s`] >= 0, increasing): a ride or drive at its "
+                "constant speed takes the linear interpolation there (the end values beyond the table), where "
+                "there is no speed (the rig, the periodic responses) the value at 0",
             ),
         ]
     )

@@ -203,6 +203,20 @@ class LFD:
             raise ValueError(f"valve between: unknown chamber {b!r} (chambers: {names}){hint}")
         return names.index(b)
 
+    def at_speed(self, speed: float) -> "LFD":
+        """This LFD with every wall's outer coefficient at the driving speed ``speed`` [m/s]
+        (:meth:`~airspring.physics.heat.Wall.at_speed`; itself where no wall has a speed table).
+
+        Parameters
+        ----------
+        speed : float
+            [m/s].
+        """
+        if not any(c.wall is not None and c.wall.outer_speeds for c in self.chambers):
+            return self
+        chambers = [c if c.wall is None else replace(c, wall=c.wall.at_speed(speed)) for c in self.chambers]
+        return replace(self, chambers=chambers)
+
     # -- derived quantities ------------------------------------------------------------------
     @property
     def n_chambers(self) -> int:

@@ -447,9 +447,35 @@ def _wall(t, path, heat) -> Wall | None:
         Wall,
         path,
         heat_capacity=_qty(t, "wall_heat_capacity", path, bound=">0"),
-        outer_coefficient=_qty(where, "outer_coefficient", origin, bound=">0"),
+        **_outer_coefficient(where, origin),
         outer_area=_qty(t, "outer_area", path, None, bound=">0") if "outer_area" in t else None,
     )
+
+
+#: the keys and units of an outer coefficient that follows the driving speed
+OUTER_TABLE_UNITS = {"speed": "m/s", "coefficient": "W/(m^2*K)"}
+
+
+def _outer_coefficient(table, origin) -> dict:
+    """``outer_coefficient``: a quantity, or a table ``{speed = [...], coefficient = [...]}`` over the driving speed
+    (:class:`~airspring.physics.heat.Wall`'s ``outer_speeds``, ``outer_coefficients``)."""
+    raw, path = table["outer_coefficient"], f"{origin}.outer_coefficient"
+    if not isinstance(raw, dict):
+        return {"outer_coefficient": _qty(table, "outer_coefficient", origin, bound=">0")}
+    check_keys(raw, tuple(OUTER_TABLE_UNITS), path)
+    speeds, coefficients = parse_quantity_lists(raw, tuple(OUTER_TABLE_UNITS), OUTER_TABLE_UNITS, path)
+    if speeds[0] < 0.0 or any(b <= a for a, b in zip(speeds, speeds[1:])):
+        raise ConfigError("expected speeds >= 0, strictly increasing", key=f"{path}.speed", value=raw["speed"])
+    for j, h in enumerate(coefficients):
+        if not 0.0 < h < math.inf:
+            raise ConfigError(
+                "expected a finite coefficient > 0", key=f"{path}.coefficient[{j}]", value=raw["coefficient"][j]
+            )
+    return {
+        "outer_coefficient": coefficients[0],
+        "outer_speeds": tuple(speeds),
+        "outer_coefficients": tuple(coefficients),
+    }
 
 
 def _chambers(data, heat=None) -> list[Chamber]:
@@ -731,6 +757,11 @@ def _chamber_out(c) -> dict:
         out["heat_transfer"] = _law_out(c.heat_transfer)
     if c.wall is not None:
         out.update(wall_heat_capacity=c.wall.heat_capacity, outer_coefficient=c.wall.outer_coefficient)
+        if c.wall.outer_speeds:
+            out["outer_coefficient"] = {
+                "speed": [f"{v!r} m/s" for v in c.wall.outer_speeds],
+                "coefficient": [f"{h!r} W/(m^2*K)" for h in c.wall.outer_coefficients],
+            }
         if c.wall.outer_area is not None:
             out["outer_area"] = c.wall.outer_area
     return out

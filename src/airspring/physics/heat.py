@@ -353,17 +353,71 @@ class Wall:
         :math:`h_o` [W/(m^2 K)], > 0: from the wall to the ambient.
     outer_area : float, optional
         :math:`A_o` [m^2]; the chamber's wall area by default (None).
+    outer_speeds, outer_coefficients : tuple of float, optional
+        A table of :math:`h_o` [W/(m^2 K)] over the driving speed [m/s] (speeds >= 0, strictly increasing; one
+        coefficient > 0 each): the air stream of a drive cools the wall the better the faster it drives. A drive
+        at constant speed takes the table's linear interpolation at its speed (:meth:`at_speed`; beyond the
+        table its end values); ``outer_coefficient`` is then the value at rest (0 m/s), the one used where there
+        is no speed (the rig, the periodic response).
     """
 
     heat_capacity: float
     outer_coefficient: float
     outer_area: float | None = None
+    outer_speeds: tuple = ()
+    outer_coefficients: tuple = ()
 
     def __post_init__(self):
         _positive("wall", "wall_heat_capacity", self.heat_capacity)
+        if self.outer_speeds or self.outer_coefficients:
+            self._check_table()
+            object.__setattr__(self, "outer_coefficient", self.coefficient_at(0.0))
         _positive("wall", "outer_coefficient", self.outer_coefficient)
         if self.outer_area is not None:
             _positive("wall", "outer_area", self.outer_area)
+
+    def _check_table(self):
+        v = tuple(float(x) for x in self.outer_speeds)
+        h = tuple(float(x) for x in self.outer_coefficients)
+        if len(v) != len(h) or not v:
+            raise ValueError(
+                f"outer_coefficient = {{speed = {list(v)}, coefficient = {list(h)}}}: expected as many coefficients "
+                "as speeds, at least one (wall)"
+            )
+        if not (np.all(np.isfinite(v)) and v[0] >= 0.0 and np.all(np.diff(v) > 0.0)):
+            raise ValueError(f"outer_coefficient = {{speed = {list(v)}}}: expected speeds >= 0, strictly increasing")
+        if not all(0.0 < x < np.inf for x in h):
+            raise ValueError(f"outer_coefficient = {{coefficient = {list(h)}}}: expected finite coefficients > 0")
+        object.__setattr__(self, "outer_speeds", v)
+        object.__setattr__(self, "outer_coefficients", h)
+
+    def coefficient_at(self, speed: float) -> float:
+        """:math:`h_o` [W/(m^2 K)] at the driving speed ``speed`` [m/s] (the table's linear interpolation, its end
+        values beyond it; ``outer_coefficient`` without a table).
+
+        Parameters
+        ----------
+        speed : float
+            [m/s].
+        """
+        if not self.outer_speeds:
+            return float(self.outer_coefficient)
+        return float(np.interp(speed, self.outer_speeds, self.outer_coefficients))
+
+    def at_speed(self, speed: float) -> "Wall":
+        """This wall with the constant outer coefficient of the driving speed ``speed`` [m/s] (itself without a
+        table).
+
+        Parameters
+        ----------
+        speed : float
+            [m/s].
+        """
+        if not self.outer_speeds:
+            return self
+        return dataclasses.replace(
+            self, outer_coefficient=self.coefficient_at(speed), outer_speeds=(), outer_coefficients=()
+        )
 
     def outer_conductance(self, wall_area: float) -> float:
         """:math:`h_o A_o` [W/K]."""

@@ -391,6 +391,7 @@ def ride(
     """
     require_car(car)
     exc, duration = _road_excitation(road, speed)
+    car = car.replace(lfd=car.lfd.at_speed(speed))  # walls cooled by the air stream of this speed
     if t_out is None:
         fs = real_number(fs, "fs", "Hz", minimum=0.0)
         n_out = duration * fs + 1

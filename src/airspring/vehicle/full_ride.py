@@ -14,7 +14,7 @@ axis factors :math:`k_z = 1`, :math:`k_{rx} = 0.63` m/rad, :math:`k_{ry} = 0.40`
 from __future__ import annotations
 
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -222,6 +222,7 @@ def full_ride(
     if not (np.isfinite(fs) and fs > 0):
         raise ValueError(f"fs = {fs} Hz: expected a positive output rate")
     exc, delay, right = _road_excitation(car, road, float(speed), tracks)
+    car = _at_speed(car, float(speed))
     sysm = car.pack(exc, delay=delay, right_track=right)
     duration = float(road.length) / speed
     t_out = np.arange(0.0, duration, 1.0 / fs)
@@ -276,3 +277,11 @@ def full_ride(
         seconds=secs,
         name=car.name,
     )
+
+
+def _at_speed(car, speed: float):
+    """The car with its walls' outer coefficients at the driving speed [m/s] (:meth:`~airspring.model.LFD.at_speed`)."""
+    front, rear = car.front.lfd.at_speed(speed), car.rear.lfd.at_speed(speed)
+    if front is car.front.lfd and rear is car.rear.lfd:
+        return car
+    return replace(car, front=replace(car.front, lfd=front), rear=replace(car.rear, lfd=rear))
