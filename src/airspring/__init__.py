@@ -63,6 +63,7 @@ _EXPORTS = {
     "Groundhook": ".physics.control",
     "Hybrid": ".physics.control",
     "register_control_kind": ".physics.control",
+    "LevelControl": ".physics.level",
     "Harmonic": ".excitation",
     "Hermite": ".excitation",
     "Sampled": ".excitation",
