@@ -17,6 +17,7 @@ import airspring as asp
 from airspring.excitation import Sampled
 from airspring.physics.level import LevelControl
 from airspring.vehicle.car import settled_masses
+from test_control import _bad
 
 ROOT = Path(__file__).resolve().parents[1]
 CAR = ROOT / "examples" / "quarter_car.toml"
@@ -206,16 +207,6 @@ def test_the_table_is_read_in_units_and_written_back(tmp_path):
     from airspring.io.config import model_to_dict
 
     assert model_to_dict(car.lfd)["level_control"]["chamber"] == "upper"
-
-
-def _bad(cli, tmp_path, *args, match):
-    out = tmp_path / "out"
-    r = cli(*args, "--out", out)
-    assert r.exit_code == 2, (r.stdout, r.stderr)
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in r.stderr, r.stderr
-    assert match in lines[0], lines[0]
-    assert not out.exists()
 
 
 @pytest.fixture

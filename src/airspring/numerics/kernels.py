@@ -207,6 +207,8 @@ __all__ = [
     "LEVEL_OUTPUTS",
     "level_flows",
     "level_rhs",
+    "level_partials",
+    "level_switches",
     "level_scales",
     "KernelParams",
     "System",
