@@ -27,6 +27,7 @@ from .physics.elements import Element, Primitives, combine
 from .physics.gas import Gas
 from .physics.geometry import Chamber
 from .physics.heat import CONSTANT, ConstantHeatTransfer, HeatTransfer
+from .physics.level import LevelControl
 from .physics.valves import ORIFICE, Valve
 
 __all__ = ["SolverOptions", "LFD", "METHOD_NAMES"]
@@ -116,6 +117,9 @@ class LFD:
     controls : sequence of Controller
         Semi-active control of orifice valves (:mod:`airspring.physics.control`): at most one controller per
         valve; its area becomes a state driven by the controller (on a mechanics with a body, a vehicle).
+    level_control : LevelControl, optional
+        A level controller that feeds and bleeds one chamber to hold the ride height
+        (:mod:`airspring.physics.level`; on a mechanics with a body, a vehicle).
 
     Examples
     --------
@@ -141,6 +145,7 @@ class LFD:
     solver: SolverOptions = field(default_factory=SolverOptions)
     heat_transfer: HeatTransfer | None = None
     controls: Sequence[Controller] = ()
+    level_control: LevelControl | None = None
 
     def __post_init__(self):
         chambers = tuple(self.chambers)
@@ -175,6 +180,13 @@ class LFD:
                 f"heat_transfer = {self.heat_transfer!r}: expected a HeatTransfer (airspring.physics.heat) or None"
             )
         object.__setattr__(self, "controls", self._check_controls(tuple(self.controls)))
+        lc = self.level_control
+        if lc is not None and not isinstance(lc, LevelControl):
+            raise TypeError(f"level_control = {lc!r}: expected a LevelControl (airspring.physics.level) or None")
+        if lc is not None and not lc.chamber < len(chambers):
+            raise ValueError(
+                f"level_control chamber = {lc.chamber}: expected a chamber's index, 0 to {len(chambers) - 1}"
+            )
 
     def _check_controls(self, controls: tuple) -> tuple:
         """Each controller drives its own orifice valve (with a fixed area: no schedule)."""
@@ -211,6 +223,20 @@ class LFD:
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise ValueError(f"valve between: unknown chamber {b!r} (chambers: {names}){hint}")
         return names.index(b)
+
+    def at_speed(self, speed: float) -> "LFD":
+        """This LFD with every wall's outer coefficient at the driving speed ``speed`` [m/s]
+        (:meth:`~airspring.physics.heat.Wall.at_speed`; itself where no wall has a speed table).
+
+        Parameters
+        ----------
+        speed : float
+            [m/s].
+        """
+        if not any(c.wall is not None and c.wall.outer_speeds for c in self.chambers):
+            return self
+        chambers = [c if c.wall is None else replace(c, wall=c.wall.at_speed(speed)) for c in self.chambers]
+        return replace(self, chambers=chambers)
 
     # -- derived quantities ------------------------------------------------------------------
     @property
