@@ -649,3 +649,113 @@ def test_an_fmu_of_the_conduction_law_is_refused_naming_it(tmp_path, cli):
     r = cli("fmu", "examples/lfd_2chamber_conduction.toml", "--out", out)
     assert r.exit_code == 2 and r.stderr.count("error:") == 1 and "'conduction'" in r.stderr, r.stderr
     assert not out.exists()
+
+
+# -- a valve's area as an input ---------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def area_fmu_path(model, tmp_path_factory):
+    """The FMU of the model with valve 0's area as an input ``valve0_area``."""
+    from airspring.fmu import build_fmu
+
+    return build_fmu(model, tmp_path_factory.mktemp("fmu_area") / "lfd_area.fmu", area_inputs=(0,))
+
+
+def _run_with_area(fmu_path, t, area, dt):
+    from fmpy import simulate_fmu
+
+    z, zdot = _harmonic_input(t)
+    sig = np.array(
+        list(zip(t, z, zdot, area)), dtype=[("time", float), ("z", float), ("zdot", float), ("valve0_area", float)]
+    )
+    return simulate_fmu(
+        str(fmu_path), stop_time=float(t[-1]), step_size=dt, output_interval=dt, input=sig, output=["F", "mdot_0"]
+    )
+
+
+def test_the_area_input_is_declared_in_m2_with_the_configured_start(area_fmu_path):
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(area_fmu_path)) == []
+    v = {x.name: x for x in read_model_description(str(area_fmu_path)).modelVariables}
+    assert (v["valve0_area"].causality, v["valve0_area"].unit, float(v["valve0_area"].start)) == ("input", "m2", 4e-6)
+    assert "m2" in v["valve0_area"].description
+    assert "valve_0_area" not in v  # the input replaces the tunable parameter of the same area
+
+
+def test_the_area_input_held_at_the_configured_area_is_the_fmu_without_it(area_fmu_path, fmu_path):
+    """FMPy sets every input every step; an unchanged area changes nothing: bit for bit the FMU without the input."""
+    dt = 1e-3
+    t = np.arange(0, 0.2 + dt / 2, dt)
+    held = _run_with_area(area_fmu_path, t, np.full_like(t, 4e-6), dt)
+    plain = _run_fmu(fmu_path, t, *_harmonic_input(t), dt, output=("F", "mdot_0"))
+    assert np.array_equal(held["F"], plain["F"]) and np.array_equal(held["mdot_0"], plain["mdot_0"])
+
+
+def test_a_step_of_the_area_input_gives_the_library_run_with_that_area(area_fmu_path, model):
+    """The host closes the valve to 0.5 mm^2 at 100 ms (the input at a communication point holds over the step
+    that starts there). Reference: the library's one integration of the model whose valve follows that area
+    (an area schedule stepping from 4 to 0.5 mm^2 over 1 us at 100 ms: the ramp's width moves the flow by
+    ~1e-5 of a step's). Bound: the harmonic FMU test's 0.1 % of the force range at 1 ms (the FMU's prediction
+    error of the motion; measured 3.5e-6); the step itself moves the force by 27 % of its range."""
+    dt, t1, a0, a1 = 1e-3, 0.1, 4e-6, 0.5e-6
+    t = np.arange(0, 0.3 + dt / 2, dt)
+    r = _run_with_area(area_fmu_path, t, np.where(t < t1 - dt / 2, a0, a1), dt)
+    valve = model.valves[0]
+    stepped = model.replace(valves=[valve.__class__(between=valve.between, schedule=((t1, t1 + 1e-6), (a0, a1)))])
+    ref = simulate(stepped, Harmonic(A, F_HZ), t_out=t)
+    plain = simulate(model, Harmonic(A, F_HZ), t_out=t)
+    assert np.abs(r["F"] - ref.force).max() < 1e-3 * np.ptp(ref.force)
+    assert np.abs(ref.force - plain.force).max() > 20 * 1e-3 * np.ptp(ref.force)  # the step is seen, not noise
+    before = t < t1 - dt / 2
+    assert np.abs(r["F"][before] - plain.force[before]).max() < 1e-3 * np.ptp(ref.force)
+
+
+@pytest.mark.parametrize(
+    "index, base, what",
+    [("3", None, "expected 0, the LFD's only valve"), ("0", "linear", "valve 0 is a 'linear' valve")],
+)
+def test_a_bad_area_input_is_refused(cli, config_path, tmp_path, index, base, what):
+    """An index out of range or a valve that is no orifice: one error line naming --area-input, exit 2, no file."""
+    path = config_path
+    if base == "linear":
+        path = tmp_path / "linear.toml"
+        path.write_text(
+            config_path.read_text().replace(
+                'kind = "orifice"\narea = "4 mm^2"', 'kind = "linear"\nconductance = "1e-8 kg/(s*Pa)"'
+            ),
+            encoding="utf-8",
+        )
+    out = tmp_path / "o" / "x.fmu"
+    res = cli("fmu", path, "--area-input", index, "--out", out)
+    lines = res.stderr.strip().splitlines()
+    assert res.exit_code == 2 and len(lines) == 1, res.stderr
+    assert lines[0].startswith(f"error: --area-input {index}: ") and what in lines[0], lines[0]
+    assert not out.exists()
+
+
+def test_build_fmu_refuses_a_bad_area_input(model, tmp_path):
+    from airspring.fmu import build_fmu
+
+    with pytest.raises(ValueError, match="area_inputs: 1: expected 0"):
+        build_fmu(model, tmp_path / "x.fmu", area_inputs=(1,))
+    assert not (tmp_path / "x.fmu").exists()
+
+
+def test_fmu3_takes_the_area_input(model, tmp_path):
+    """FMI 3.0: the same input, and held at the configured area the same force as the FMI 2.0 FMU without it
+    (the same arithmetic; both run through FMPy)."""
+    from fmpy import read_model_description
+
+    from airspring.fmu import build_fmu
+
+    path = build_fmu(model, tmp_path / "a3.fmu", fmi=3, area_inputs=(0,))
+    v = {x.name: x for x in read_model_description(str(path)).modelVariables}
+    assert (v["valve0_area"].causality, v["valve0_area"].unit, float(v["valve0_area"].start)) == ("input", "m2", 4e-6)
+    dt = 1e-3
+    t = np.arange(0, 0.1 + dt / 2, dt)
+    r = _run_with_area(path, t, np.full_like(t, 4e-6), dt)
+    ref = simulate(model, Harmonic(A, F_HZ), t_out=t)
+    assert np.abs(r["F"] - ref.force).max() < 1e-3 * np.ptp(ref.force)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Optional
 
 import typer
 
@@ -40,12 +40,21 @@ def fmu(
             show_default=True,
         ),
     ] = "compression",
+    area_input: Annotated[
+        Optional[list[int]],
+        _opt(
+            "--area-input",
+            metavar="K",
+            help="Make the open area of orifice valve K (its index) an input valveK_area [m^2], for a host's "
+            "controller; repeatable. Its start value is the configured area.",
+        ),
+    ] = None,
 ):
     """Build an FMI co-simulation FMU of the LFD: inputs z [m], zdot [m/s] (or the two attachments); outputs F [N].
 
     The FMU runs in a Python with airspring installed (docs/fmu.md). Tunable parameters: valve
     areas and discharge coefficients, heat-transfer coefficient; before initialization also the
-    initial pressure or the levelled load.
+    initial pressure or the levelled load. With --area-input K the area of orifice valve K is an input.
     """
     with user_errors():
         if fmi not in (2, 3):
@@ -58,6 +67,12 @@ def fmu(
             fail(f"--out {out}: expected a file name ending in .fmu")
         check_out_file(out, "lfd.fmu")
         model = load_model(config, rig=True)
+        from ..fmu.core import area_input_problem
+
+        for k in area_input or ():
+            problem = area_input_problem(model, k)
+            if problem:
+                fail(f"--area-input {k}: {problem}")
         import importlib.util
 
         from ..fmu import FMI_VERSIONS, build_fmu
@@ -66,5 +81,5 @@ def fmu(
         if importlib.util.find_spec(package) is None:
             fail(f"--fmi {fmi} needs the package {package}; install it with: pip install 'airspring[fmu]'")
         note(f"building the FMU of {model.name!r} ...")
-        path = build_fmu(model, out, fmi=fmi, inputs=inputs)
+        path = build_fmu(model, out, fmi=fmi, inputs=inputs, area_inputs=tuple(area_input or ()))
         note(f"wrote {path}")

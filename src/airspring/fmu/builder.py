@@ -17,7 +17,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from .core import CONFIG_RESOURCE, INPUT_KINDS
+from .core import CONFIG_RESOURCE, INPUT_KINDS, area_input_problem
 
 __all__ = ["build_fmu", "MODEL_IDENTIFIER", "FMI_VERSIONS"]
 
@@ -36,7 +36,7 @@ class _Version:
     base: str
     options: tuple
 
-    def script(self, inputs: str) -> str:
+    def script(self, inputs: str, area_inputs: tuple = ()) -> str:
         return (
             f'"""airspring LFD force element ({self.label} co-simulation, built by {self.package})."""\n'
             f"from {self.package} import {self.base}\n"
@@ -45,7 +45,7 @@ class _Version:
             f"pin_module(__name__)\n\n\n"
             f"class {MODEL_IDENTIFIER}({self.slave.rsplit('.', 1)[1]}, {self.base}):\n"
             f'    """The LFD of resources/{CONFIG_RESOURCE}."""\n\n'
-            f"    inputs = {inputs!r}\n"
+            f"    inputs = {inputs!r}\n" + (f"    area_inputs = {tuple(area_inputs)!r}\n" if area_inputs else "")
         )
 
     def build(self, script: Path, folder: Path, project_files: list) -> Path:
@@ -86,7 +86,7 @@ FMI_VERSIONS = {
 }
 
 
-def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
+def build_fmu(model, out, fmi: int = 2, inputs: str = "compression", area_inputs=()) -> Path:
     """Write the co-simulation FMU of ``model`` to ``out`` (a ``.fmu`` path); returns the path.
 
     Parameters
@@ -101,6 +101,9 @@ def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
     inputs : str
         ``"compression"``: inputs ``z``, ``zdot``; ``"attachments"``: the displacements and
         velocities of the two attachments (:data:`~airspring.fmu.core.INPUT_KINDS`).
+    area_inputs : sequence of int
+        Orifice valves (indices) whose open area is an input ``valve<k>_area`` [m^2] (a host's controller
+        drives it; its start value is the configured area).
 
     Examples
     --------
@@ -116,6 +119,11 @@ def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
         raise ValueError(f"fmi = {fmi}: expected one of {sorted(FMI_VERSIONS)} (FMI 2.0 or 3.0 co-simulation)")
     if inputs not in INPUT_KINDS:
         raise ValueError(f"inputs = {inputs!r}: expected one of {sorted(INPUT_KINDS)}")
+    area_inputs = tuple(dict.fromkeys(area_inputs))  # each valve once, in the order given
+    for k in area_inputs:
+        problem = area_input_problem(model, k)
+        if problem:
+            raise ValueError(f"area_inputs: {k!r}: {problem}")
     other = sorted({model.heat_law(i).kind for i in range(model.n_chambers)} - {"constant"})
     if other:  # the runtime loads no scipy (a C host): the conduction law's realization is fitted with it
         raise ValueError(
@@ -134,8 +142,9 @@ def build_fmu(model, out, fmi: int = 2, inputs: str = "compression") -> Path:
         res.mkdir()
         # the module name says all the script says: a process caches modules by name, and a host may
         # load FMUs of different versions or input kinds side by side (the configuration is a resource)
-        script = src / f"{version.module}_{inputs}.py"
-        script.write_text(version.script(inputs), encoding="utf-8")
+        areas = "".join(f"_area{k}" for k in area_inputs)
+        script = src / f"{version.module}_{inputs}{areas}.py"
+        script.write_text(version.script(inputs, area_inputs), encoding="utf-8")
         (res / CONFIG_RESOURCE).write_text(model_to_toml(model), encoding="utf-8")
         try:
             built = version.build(script, tmp / "fmu", [res / CONFIG_RESOURCE])

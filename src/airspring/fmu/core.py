@@ -23,7 +23,11 @@ Variables (SI; signs of docs/model.md: ``z > 0`` compresses the spring, ``F > 0`
   [1], per linear valve ``valve_<k>_conductance`` [kg/(s.Pa)], per pressure-limiting valve its
   discharge coefficient, ``heat_transfer_coefficient`` [W/(m2.K)] (tunable: they may change
   between steps), ``initial_pressure`` [Pa], or ``load`` [N] with ``level_to_load`` (fixed:
-  before initialization only).
+  before initialization only);
+* with ``area_inputs`` (``airspring fmu --area-input K``): per listed orifice valve ``K`` the input
+  ``valve<K>_area`` [m2], its open area :math:`A_b` as a host's controller drives it (held over each
+  communication step, FMI semantics; its start value is the configured area, and it replaces the
+  tunable parameter ``valve_<K>_area``).
 
 A parameter out of range raises ValueError naming it: pythonfmu logs the exception and returns
 an error status (``fmi2Fatal`` / ``fmi3Fatal`` -- the builders turn every
@@ -43,7 +47,16 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
-__all__ = ["LFDCore", "Variable", "CONFIG_RESOURCE", "UNITS", "INPUT_KINDS", "pin_module", "scipy_hidden"]
+__all__ = [
+    "LFDCore",
+    "Variable",
+    "CONFIG_RESOURCE",
+    "UNITS",
+    "INPUT_KINDS",
+    "pin_module",
+    "scipy_hidden",
+    "area_input_problem",
+]
 
 #: name of the configuration file in the FMU's resources
 CONFIG_RESOURCE = "lfd.toml"
@@ -209,10 +222,34 @@ INPUT_KINDS = {
 }
 
 
+def area_input_problem(model, k) -> str | None:
+    """What keeps valve ``k`` of ``model`` from having its area as an FMU input (None: nothing).
+
+    Parameters
+    ----------
+    model : LFD
+        The configured LFD.
+    k : int
+        The valve's index (0-based, in the configuration's valve order).
+    """
+    n = len(model.valves)
+    if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < n:
+        if n == 0:
+            return "expected a valve index; the LFD has no valve"
+        return "expected 0, the LFD's only valve" if n == 1 else f"expected a valve index from 0 to {n - 1}"
+    valve = model.valves[k]
+    if valve.kind != "orifice":
+        return f"valve {k} is a {valve.kind!r} valve; expected an orifice valve (its area is the input)"
+    if valve.area_schedule() is not None:
+        return f"valve {k} follows an area schedule; expected an orifice valve with a fixed area"
+    return None
+
+
 class LFDCore(ABC):
     """The LFD behind an FMU: call :meth:`_setup` from the slave's ``__init__``, then declare :meth:`_variables`.
 
-    The class attribute ``inputs`` (a key of :data:`INPUT_KINDS`) says how the host gives the motion.
+    The class attribute ``inputs`` (a key of :data:`INPUT_KINDS`) says how the host gives the motion,
+    ``area_inputs`` (valve indices) which orifice valves' areas are inputs.
     """
 
     #: what the FMU says of itself in modelDescription.xml (both FMI versions)
@@ -220,6 +257,7 @@ class LFDCore(ABC):
     description = "Air spring air damper (LFD) force element: z, zdot in; force and observables out"
 
     inputs = "compression"
+    area_inputs: tuple = ()
 
     def _setup(self, resources) -> None:
         pin_module(type(self).__module__)
@@ -233,13 +271,40 @@ class LFDCore(ABC):
         self._dirty, self._t0, self.level_to_load = False, 0.0, False
         names, variables, self._compression = INPUT_KINDS[self.inputs]
         self._inputs = dict.fromkeys(names, 0.0)
+        for k in self.area_inputs:
+            problem = area_input_problem(self._base, k)
+            if problem:
+                raise ValueError(f"area input {k}: {problem}")
+        self._areas = {int(k): float(self._base.valves[k].area) for k in self.area_inputs}
         self._out = self._fe.output
-        self._vars = variables(self) + self._io_variables() + self._parameter_variables()
+        self._vars = variables(self) + self._area_variables() + self._io_variables() + self._parameter_variables()
 
     def _variables(self) -> list[Variable]:
         return self._vars
 
     # -- variables -----------------------------------------------------------------------------
+    def _area_variables(self) -> list[Variable]:
+        return [
+            Variable(
+                f"valve{k}_area",
+                "m2",
+                f"open area A_b [m2] of valve {k} (orifice), driven by the host (a controller): held over each "
+                "communication step; start: the configured area",
+                "input",
+                lambda k=k: self._areas[k],
+                lambda x, k=k: self._set_area(k, x),
+            )
+            for k in self._areas
+        ]
+
+    def _set_area(self, k, x):
+        x = float(x)
+        if not (math.isfinite(x) and x >= 0):
+            raise ValueError(f"input valve{k}_area = {x:g} m2: expected a finite area >= 0; the value is not taken")
+        if x != self._areas[k]:  # the host sets every input every step: an unchanged area changes nothing
+            self._areas[k] = x
+            self._dirty = True
+
     def _io_variables(self) -> list[Variable]:
         m = self._base
         v = [
@@ -313,7 +378,8 @@ class LFDCore(ABC):
                 ("discharge_coefficient", "1", "discharge coefficient alpha", _positive),
                 ("conductance", "kg/(s.Pa)", "conductance G", _nonneg),
             ):
-                if hasattr(valve, field) and not (field == "area" and valve.area_schedule() is not None):
+                driven = field == "area" and (valve.area_schedule() is not None or k in self._areas)
+                if hasattr(valve, field) and not driven:
                     v.append(
                         self._parameter(
                             f"valve_{k}_{field}",
@@ -385,6 +451,8 @@ class LFDCore(ABC):
                 for f in ("area", "discharge_coefficient", "conductance")
                 if f"valve_{k}_{f}" in p
             }
+            if k in self._areas:
+                changes["area"] = self._areas[k]
             valves.append(replace(v, **changes))
         p0 = p["initial_pressure"]
         if self.level_to_load:
@@ -429,13 +497,17 @@ class LFDCore(ABC):
             "params": dict(self._params),
             "level_to_load": bool(self.level_to_load),
             "inputs": dict(self._inputs),
+            "areas": {str(k): a for k, a in self._areas.items()},
             "dirty": self._dirty,
         }
 
     def _set_fmu_state(self, state):
         params = dict(state["params"])
-        changed = params != self._params or bool(state["level_to_load"]) != bool(self.level_to_load)
-        self._params, self.level_to_load = params, bool(state["level_to_load"])
+        areas = {int(k): float(a) for k, a in state.get("areas", {}).items()}
+        changed = (
+            params != self._params or areas != self._areas or bool(state["level_to_load"]) != bool(self.level_to_load)
+        )
+        self._params, self._areas, self.level_to_load = params, areas, bool(state["level_to_load"])
         self._inputs, self._dirty = {k: float(x) for k, x in state["inputs"].items()}, bool(state["dirty"])
         if changed:
             self._fe.set_model(self._model())
