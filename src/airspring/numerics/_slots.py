@@ -164,7 +164,9 @@ MB_CONTACT_DAMPING = 11  # [N s/m] (contacts)
 MB_DELAY = 12  # road input delays [s] (contacts)
 MB_SIGN = 13  # road input signs, +1 or -1 (contacts)
 MB_TRACK = 14  # ip index of the contacts' road tracks (contacts)
-MB_SIZE = 15
+MB_STRUT_BODY = 15  # v_b,s = B_s . v, the body point's velocity at each strut: B row-major (struts x n); -1: none
+MB_STRUT_WHEEL = 16  # v_w,s = W_s . v, the wheel point's velocity at each strut: W row-major (struts x n); -1: none
+MB_SIZE = 17
 
 __all__ = [
     "SYS_STRUTS",
@@ -309,5 +311,7 @@ __all__ = [
     "MB_DELAY",
     "MB_SIGN",
     "MB_TRACK",
+    "MB_STRUT_BODY",
+    "MB_STRUT_WHEEL",
     "MB_SIZE",
 ]

@@ -296,6 +296,11 @@ MULTIBODY = Record(
         ("delay", "road input delays [s] (contacts)"),
         ("sign", "road input signs, +1 or -1 (contacts)"),
         ("track", "ip index of the contacts' road tracks (contacts)"),
+        ("strut_body", "v_b,s = B_s . v, the body point's velocity at each strut: B row-major (struts x n); -1: none"),
+        (
+            "strut_wheel",
+            "v_w,s = W_s . v, the wheel point's velocity at each strut: W row-major (struts x n); -1: none",
+        ),
     ),
 )
 
@@ -328,7 +333,7 @@ def generate_slots() -> str:
             names.append(rec.constant(name))
         lines.append(f"{rec.prefix}SIZE = {rec.size}")
         names.append(f"{rec.prefix}SIZE")
-    lines += ["", "__all__ = [" + ", ".join(f'"{n}"' for n in names) + "]"]
+    lines += ["", "__all__ = [", *(f'    "{n}",' for n in names), "]"]  # as ruff formats it
     return "\n".join(lines) + "\n"
 
 

@@ -689,11 +689,14 @@ def pack_system(models, excitation, mechanics) -> System:
     <airspring.numerics.mechanics.MechanicsSpec.block>`).
     """
     models = tuple(models)
-    if any(getattr(mo, "controls", ()) for mo in models) and not hasattr(mechanics.spec.module, "velocities"):
+    module = mechanics.spec.module
+    if any(getattr(mo, "controls", ()) for mo in models) and not (
+        hasattr(module, "velocities") and getattr(module, "measures_velocities", lambda block: True)(mechanics)
+    ):
         raise ValueError(
             f"control: the {mechanics.spec.name!r} mechanics measures no body and wheel velocities; "
-            "expected a vehicle (a quarter car) for a valve controller: drop the [control] table "
-            "to run this LFD on the rig"
+            "expected a vehicle (a quarter car, or a multibody with strut_body and strut_wheel) for a valve "
+            "controller: drop the [control] table to run this LFD on the rig"
         )
     if len(models) != mechanics.struts:
         raise ValueError(

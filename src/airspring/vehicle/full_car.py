@@ -5,10 +5,12 @@ roll :math:`\varphi` (left side up), and the four wheels' heights. The body's co
 :math:`x + a\theta \pm (t_f/2)\varphi` at the front axle (a distance :math:`a` ahead of the centre of
 gravity) and :math:`x - b\theta \pm (t_r/2)\varphi` at the rear (:math:`b = L - a`), left ``+``. Each
 corner's strut is compressed by :math:`z = x_{wheel} - x_{corner}` and pushes back with its LFD's force;
-an anti-roll bar of stiffness :math:`k` adds :math:`k(z_{left} - z_{right})` to the left strut's force
-and subtracts it on the right. Each LFD is levelled on its corner's static body load,
-:math:`Mgb/(2L)` at the front and :math:`Mga/(2L)` at the rear, so that the car rests at zero. The
-tires lift off; the rear wheels meet the road a wheelbase later.
+a valve controller of a corner's LFD (:mod:`airspring.physics.control`) switches on that corner's body
+point's and wheel's velocities, :math:`\dot x_{corner}` and :math:`\dot x_{wheel}` (one controller per
+corner, each axle's LFD file giving its ``[control]``); an anti-roll bar of stiffness :math:`k` adds
+:math:`k(z_{left} - z_{right})` to the left strut's force and subtracts it on the right. Each LFD is
+levelled on its corner's static body load, :math:`Mgb/(2L)` at the front and :math:`Mga/(2L)` at the
+rear, so that the car rests at zero. The tires lift off; the rear wheels meet the road a wheelbase later.
 
 The car is a :class:`~airspring.numerics.mechanics.multibody.Multibody` (:meth:`FullCar.multibody`): the
 kernels that run it are those of every multibody vehicle (docs/kinds.md).
@@ -206,6 +208,8 @@ class FullCar:
             lengths=np.array([1.0, self.wheelbase / 2, self.front.track / 2, 1.0, 1.0, 1.0, 1.0]),
             contact_names=CORNERS,
             strut_names=CORNERS,
+            strut_body=-np.hstack([G[:, :3], np.zeros((4, 4))]),  # the corner x + lever theta + half phi
+            strut_wheel=np.hstack([np.zeros((4, 3)), np.eye(4)]),
         )
 
     def pack(self, excitation, delay: float = 0.0, right_sign: float = 1.0, right_track: int = 1):

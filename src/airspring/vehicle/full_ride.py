@@ -35,7 +35,10 @@ class FullRideResult:
     """The time series of a full-car ride (SI) and its summary.
 
     ``outputs``: every output column of the packed system by name (``heave``, ``pitch_accel``,
-    ``strut2.z``, ``tire_force.rr``, ``road.fl``, ...; :meth:`~airspring.numerics.kernels.System.output_names`).
+    ``strut2.z``, ``tire_force.rr``, ``road.fl``, ...; :meth:`~airspring.numerics.kernels.System.output_names`),
+    with a controlled valve ``k`` of a corner's LFD its area and command ``strut<s>.valve_area.<k>``,
+    ``strut<s>.valve_command.<k>`` [m^2] (:meth:`to_pandas`: ``valve<k>_area_<corner>_mm2``,
+    ``valve<k>_command_<corner>_mm2``).
     """
 
     time: np.ndarray
@@ -151,7 +154,20 @@ class FullRideResult:
             cols[f"lfd_force_{c}_n"] = o[f"strut{s}.force"]
             cols[f"tire_force_{c}_n"] = o[f"tire_force.{c}"]
             cols[f"tire_contact_{c}"] = o[f"tire_contact.{c}"] > 0.5
+        for s, c in enumerate(CORNERS):
+            for k, what in self.controlled_valves(s):
+                cols[f"valve{k}_{what}_{c}_mm2"] = o[f"strut{s}.valve_{what}.{k}"] * 1e6
         return pd.DataFrame(cols)
+
+    def controlled_valves(self, strut: int) -> list:
+        """``(valve, what)`` of the controlled valves of strut ``strut`` (corner order), ``what`` ``area`` (the
+        valve's area) or ``command`` (its controller's command), as in the outputs ``strut<s>.valve_<what>.<valve>``
+        [m^2]."""
+        out = []
+        for what in ("area", "command"):
+            prefix = f"strut{strut}.valve_{what}."
+            out += [(int(name[len(prefix) :]), what) for name in self.outputs if name.startswith(prefix)]
+        return sorted(out)
 
 
 def _rms(x) -> float:

@@ -187,5 +187,5 @@ def velocities(s, t, y, f, ip):
     if mode == 2:
         return quarter_car.velocities(s, t, y, f, ip)
     if mode == 3:
-        return _defaults.velocities(s, t, y, f, ip)
+        return multibody.velocities(s, t, y, f, ip)
     return _defaults.velocities(s, t, y, f, ip)

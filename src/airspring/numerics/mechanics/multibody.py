@@ -25,7 +25,10 @@ on principal axes. Three quadratures close the energy balance: the work of the r
 .. math:: W_{road} = \Delta\big(\tfrac12 v^T M v + \tfrac12 x^T K x - Q_0\cdot x\big) + \sum_s (W_{gas,s} + W_{el,s})
           + W_{tire} + W_{damp}
 
-exactly. Only the compiled kernels are fixed; any vehicle of this form is a :class:`Multibody` built
+exactly. A valve controller (:mod:`airspring.physics.control`) at strut :math:`s` measures the velocities
+of the two points the strut joins, :math:`v_{b,s} = B_s\cdot v` (the body's) and :math:`v_{w,s} = W_s\cdot v`
+(the wheel's), upward positive (:func:`velocities`); a :class:`Multibody` without :math:`B` and :math:`W`
+measures none and refuses a controller. Only the compiled kernels are fixed; any vehicle of this form is a :class:`Multibody` built
 in Python (docs/kinds.md).
 
 References
@@ -55,7 +58,9 @@ from .._slots import (
     MB_SIGN,
     MB_STATIC_COMPRESSION,
     MB_STIFFNESS,
+    MB_STRUT_BODY,
     MB_STRUT_KINEMATICS,
+    MB_STRUT_WHEEL,
     MB_TRACK,
     MB_SIZE,
     SO_FORCE,
@@ -79,6 +84,8 @@ __all__ = [
     "build",
     "contact_force",
     "output_count",
+    "measures_velocities",
+    "velocities",
 ]
 
 NAME = "multibody"
@@ -122,6 +129,10 @@ class Multibody:
         translation, e.g. the half wheelbase for a pitch angle).
     contact_names, strut_names : tuple of str, optional
         Names in the outputs (default ``contact<k>``, ``strut<s>``).
+    strut_body, strut_wheel : array (n_struts, n), optional
+        :math:`B`, :math:`W`: the velocities [m/s] of the body point and of the wheel point each strut joins,
+        :math:`v_{b,s} = B_s\\cdot v`, :math:`v_{w,s} = W_s\\cdot v`, upward positive (what a valve controller
+        measures; both or neither; default none: no controller).
     """
 
     dofs: tuple
@@ -141,6 +152,8 @@ class Multibody:
     lengths: np.ndarray = None
     contact_names: tuple = None
     strut_names: tuple = field(default=None)
+    strut_body: np.ndarray = None
+    strut_wheel: np.ndarray = None
 
     def __post_init__(self):
         n = len(self.dofs)
@@ -168,6 +181,9 @@ class Multibody:
         object.__setattr__(self, "contacts", H)
         for key in ("mass", "preload", "contact_stiffness"):
             object.__setattr__(self, key, np.asarray(getattr(self, key), float))
+        for key in ("strut_body", "strut_wheel"):
+            if getattr(self, key) is not None:
+                object.__setattr__(self, key, np.atleast_2d(np.asarray(getattr(self, key), float)))
         if self.contact_names is None:
             object.__setattr__(self, "contact_names", tuple(f"contact{k}" for k in range(nc)))
         if self.strut_names is None:
@@ -221,6 +237,12 @@ def validate(params: dict) -> None:
         raise ValueError(f"multibody sign = {mb.sign}: expected +1 or -1 per contact")
     if ns < 1:
         raise ValueError("multibody struts: expected at least one strut")
+    if (mb.strut_body is None) != (mb.strut_wheel is None):
+        raise ValueError("multibody strut_body, strut_wheel: expected both (the measured velocities) or neither")
+    for key in ("strut_body", "strut_wheel"):
+        value = getattr(mb, key)
+        if value is not None and (np.shape(value) != (ns, n) or not np.all(np.isfinite(value))):
+            raise ValueError(f"multibody {key}: shape {np.shape(value)}, expected finite values of shape {(ns, n)}")
 
 
 def build(spec, system: Multibody):
@@ -251,6 +273,11 @@ def build(spec, system: Multibody):
         values = np.asarray(values, float).ravel()
         floats.append(values)
         pos += len(values)
+    for slot, values in ((MB_STRUT_BODY, system.strut_body), (MB_STRUT_WHEEL, system.strut_wheel)):
+        ints[slot] = -1 if values is None else pos
+        if values is not None:
+            floats.append(np.asarray(values, float).ravel())
+            pos += values.size
     ints[MB_TRACK] = MB_SIZE  # relative to the integer block
     ints[MB_SIZE:] = system.track
     assert _RECORD.size == MB_SIZE
@@ -265,6 +292,12 @@ def build(spec, system: Multibody):
         ints,
         scales,
     )
+
+
+def measures_velocities(block) -> bool:
+    """Whether the multibody of ``block`` (its :class:`~airspring.numerics.mechanics.MechanicsBlock`) measures the
+    body's and the wheel's velocities at its struts (:class:`Multibody` ``strut_body`` and ``strut_wheel``)."""
+    return int(block.ints[MB_STRUT_BODY]) >= 0
 
 
 def output_count(ip) -> int:
@@ -519,3 +552,18 @@ def turning_floor(s, atol, f, ip):
     for d in range(n):
         acc += abs(f[og + d]) * atol[im + n + d]
     return acc
+
+
+@compiled
+def velocities(s, t, y, f, ip):
+    """The velocities [m/s] of the body point and of the wheel point strut ``s`` joins, :math:`(B_s\\cdot v,
+    W_s\\cdot v)`, upward positive (a valve controller's input; :func:`measures_velocities` says whether given)."""
+    im, _, _, _ = mechanics_offsets(ip)
+    n, _ = _sizes(ip)
+    ob, ow = _at(ip, MB_STRUT_BODY) + s * n, _at(ip, MB_STRUT_WHEEL) + s * n
+    vb = 0.0
+    vw = 0.0
+    for j in range(n):
+        vb += f[ob + j] * y[im + n + j]
+        vw += f[ow + j] * y[im + n + j]
+    return vb, vw
