@@ -42,3 +42,15 @@ def _compile_notice_said():
 
     _notice._state["said"] = True
     yield
+
+
+@pytest.fixture
+def road_csv(tmp_path):
+    """A synthetic road: a 1 - cos bump of 5 mm over 20 m (distance_m, height_mm)."""
+    import numpy as np
+
+    x = np.arange(0.0, 20.0, 0.05)
+    h = 2.5 * (1 - np.cos(2 * np.pi * np.clip((x - 5) / 0.8, 0, 1)))
+    p = tmp_path / "road.csv"
+    p.write_text("distance_m,height_mm\n" + "".join(f"{a:.3f},{b:.5f}\n" for a, b in zip(x, h)))
+    return p

@@ -32,16 +32,6 @@ def car():
     return asp.load_quarter_car(CAR)
 
 
-@pytest.fixture
-def road_csv(tmp_path):
-    """A synthetic road: a 1 - cos bump of 5 mm over 20 m (distance_m, height_mm)."""
-    x = np.arange(0.0, 20.0, 0.05)
-    h = 2.5 * (1 - np.cos(2 * np.pi * np.clip((x - 5) / 0.8, 0, 1)))
-    p = tmp_path / "road.csv"
-    p.write_text("distance_m,height_mm\n" + "".join(f"{a:.3f},{b:.5f}\n" for a, b in zip(x, h)))
-    return p
-
-
 @pytest.fixture(scope="module")
 def road():
     return asp.iso8608("B", 60.0, seed=3)

@@ -52,27 +52,36 @@ def test_with_pitch_inertia_m_a_b_the_front_corner_is_a_quarter_car():
     )
     road = iso8608("B", 60.0, seed=5)
     speed = 15.0
-    r = full_ride(dec, road, speed, rtol=1e-8)
-    qc = QuarterCar(
-        dec.front.lfd,
-        body_mass=M * b / (2 * car.wheelbase),
-        wheel_mass=dec.front.wheel_mass,
-        tire_stiffness=dec.front.tire_stiffness,
-        tire_damping=dec.front.tire_damping,
-    )
-    from airspring.vehicle.dynamics import ride
-
-    q = ride(qc, road, speed, rtol=1e-8)
+    r, q, corner, n = front_corner_rides(dec, road, speed)
     o = r.outputs
-    corner = o["heave"] + a * o["pitch"] + dec.front.track / 2 * o["roll"]
-    n = min(len(q.time), len(r.time))
-    assert np.allclose(q.time[:n], r.time[:n])
     assert np.ptp(q.body) > 5e-3  # the road moves the body (m)
     # measured at rtol 1e-8: the body corner within 8.0e-8 of its range, the tire force within 1.1e-7 of its range
     # (1.8e-5 and 3.1e-5 at rtol 1e-6: the two integrations' own errors); 1e-6 asserted
     assert np.max(np.abs(corner[:n] - q.body[:n])) < 1e-6 * np.ptp(q.body)
     assert np.max(np.abs(o["tire_force.fl"][:n] - q.wheel_load[:n])) < 1e-6 * np.ptp(q.wheel_load)
     assert np.max(np.abs(o["roll"])) < 1e-12  # both tracks alike: no roll
+
+
+def front_corner_rides(dec, road, speed, rtol=1e-8):
+    """The ride of a decoupled full car (pitch inertia M a b, no anti-roll bars) and of the quarter car of its
+    front corner (body mass M b / (2 L), the front LFD, wheel and tire) on ``road`` at ``speed`` -> (full ride,
+    quarter-car ride, the front-left body corner's height [m], the number of common samples)."""
+    from airspring.vehicle.dynamics import ride
+
+    r = full_ride(dec, road, speed, rtol=rtol)
+    qc = QuarterCar(
+        dec.front.lfd,
+        body_mass=dec.body_mass * dec.b / (2 * dec.wheelbase),
+        wheel_mass=dec.front.wheel_mass,
+        tire_stiffness=dec.front.tire_stiffness,
+        tire_damping=dec.front.tire_damping,
+    )
+    q = ride(qc, road, speed, rtol=rtol)
+    o = r.outputs
+    corner = o["heave"] + dec.a * o["pitch"] + dec.front.track / 2 * o["roll"]
+    n = min(len(q.time), len(r.time))
+    assert np.allclose(q.time[:n], r.time[:n])
+    return r, q, corner, n
 
 
 def _replace(axle, **kw):

@@ -12,12 +12,11 @@ from airspring.numerics.kernels import MULTIBODY, pack_system
 from airspring.numerics.mechanics import spec
 from airspring.numerics.mechanics.multibody import Multibody
 from airspring.physics.control import Skyhook
-from airspring.vehicle.car import QuarterCar
 from airspring.vehicle.config import load_full_car
-from airspring.vehicle.dynamics import ride
 from airspring.vehicle.full_car import CORNERS
 from airspring.vehicle.full_ride import full_ride
 from airspring.vehicle.road import iso8608
+from test_full_car import front_corner_rides
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "full_car.toml"
@@ -82,19 +81,8 @@ def test_the_decoupled_front_corner_is_the_controlled_quarter_car(car):
     dec = dataclasses.replace(_every_corner(car, sky, anti_roll_stiffness=0.0), pitch_inertia=M * a * b)
     road = iso8608("B", 60.0, seed=5)
     speed = 15.0
-    r = full_ride(dec, road, speed, rtol=1e-8)
-    qc = QuarterCar(
-        dec.front.lfd,
-        body_mass=M * b / (2 * car.wheelbase),
-        wheel_mass=dec.front.wheel_mass,
-        tire_stiffness=dec.front.tire_stiffness,
-        tire_damping=dec.front.tire_damping,
-    )
-    q = ride(qc, road, speed, rtol=1e-8)
+    r, q, corner, n = front_corner_rides(dec, road, speed)
     o = r.outputs
-    corner = o["heave"] + a * o["pitch"] + dec.front.track / 2 * o["roll"]
-    n = min(len(q.time), len(r.time))
-    assert np.allclose(q.time[:n], r.time[:n])
     assert 0.2 < np.mean(q.valve_command[:, 0] == ON) < 0.8  # the skyhook switches back and forth
     assert np.max(np.abs(corner[:n] - q.body[:n])) < 1e-6 * np.ptp(q.body)
     assert np.max(np.abs(o["tire_force.fl"][:n] - q.wheel_load[:n])) < 1e-6 * np.ptp(q.wheel_load)
@@ -164,16 +152,6 @@ def _car_files(tmp_path, front=SKYHOOK, rear=SKYHOOK):
         p = tmp_path / name
         p.write_text(p.read_text() + extra)
     return tmp_path / "full_car.toml"
-
-
-@pytest.fixture
-def road_csv(tmp_path):
-    """A synthetic road: a 1 - cos bump of 5 mm over 20 m (distance_m, height_mm)."""
-    x = np.arange(0.0, 20.0, 0.05)
-    h = 2.5 * (1 - np.cos(2 * np.pi * np.clip((x - 5) / 0.8, 0, 1)))
-    p = tmp_path / "road.csv"
-    p.write_text("distance_m,height_mm\n" + "".join(f"{a:.3f},{b:.5f}\n" for a, b in zip(x, h)))
-    return p
 
 
 def test_the_full_car_ride_csv_carries_each_corners_valve_area(cli, tmp_path, road_csv):
