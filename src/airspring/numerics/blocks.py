@@ -328,6 +328,11 @@ MULTIBODY = Record(
         ("delay", "road input delays [s] (contacts)"),
         ("sign", "road input signs, +1 or -1 (contacts)"),
         ("track", "ip index of the contacts' road tracks (contacts)"),
+        ("strut_body", "v_b,s = B_s . v, the body point's velocity at each strut: B row-major (struts x n); -1: none"),
+        (
+            "strut_wheel",
+            "v_w,s = W_s . v, the wheel point's velocity at each strut: W row-major (struts x n); -1: none",
+        ),
     ),
 )
 
