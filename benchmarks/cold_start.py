@@ -11,6 +11,13 @@ whole-process wall time is measured from outside (interpreter start to exit).
 
     python benchmarks/cold_start.py            # 1 cold + 3 warm runs
     python benchmarks/cold_start.py --warm 5 --json out.json
+
+``--readme``: the README's main job instead (``airspring sweep examples/lfd_2chamber.toml -a 1 -a 2
+-a 3 --fmin 0.01 --fmax 100 --points 41``, the output in a temporary folder), as its own process with
+an empty compile cache, once per ``--tree`` (default this one): CPU time (user + system, from
+``os.wait4``) and wall time, and whether stderr said that the kernels compile.
+
+    python benchmarks/cold_start.py --readme --tree BEFORE_TREE --tree .
 """
 
 from __future__ import annotations
@@ -57,6 +64,48 @@ def run_child(cache_dir):
     return out
 
 
+README_JOB = ["sweep", "examples/lfd_2chamber.toml", "-a", "1", "-a", "2", "-a", "3"]
+README_JOB += ["--fmin", "0.01", "--fmax", "100", "--points", "41"]
+
+
+def run_readme_job(tree: Path) -> dict:
+    """The README's main job of ``tree`` in a fresh process with an empty compile cache -> CPU, wall, notice."""
+    with tempfile.TemporaryDirectory(prefix="numba-cache-") as cache, tempfile.TemporaryDirectory() as out:
+        env = {**os.environ, "PYTHONPATH": str(tree / "src"), "NUMBA_CACHE_DIR": cache, "PYTHONWARNINGS": "ignore"}
+        t0 = time.perf_counter()
+        cmd = [sys.executable, "-m", "airspring", *README_JOB, "--out", out]
+        p = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        stderr = p.stderr.read()
+        _, status, usage = os.wait4(p.pid, 0)
+        wall = time.perf_counter() - t0
+        if os.waitstatus_to_exitcode(status) != 0:
+            raise RuntimeError(f"{tree}: {stderr[-3000:]}")
+        return {
+            "tree": str(tree),
+            "cpu_s": usage.ru_utime + usage.ru_stime,
+            "user_s": usage.ru_utime,
+            "system_s": usage.ru_stime,
+            "wall_s": wall,
+            "notice": "compiling the kernels" in stderr,
+        }
+
+
+def readme(trees: list[Path], json_path: Path | None) -> int:
+    cores, load = len(os.sched_getaffinity(0)), os.getloadavg()[0]
+    print(f"# README main job, empty compile cache; {cores} cores, load {load:.2f}")
+    print(f"{'tree':<40} {'CPU s':>8} {'user s':>8} {'sys s':>8} {'wall s':>8}  notice")
+    rows = []
+    for tree in trees:
+        r = run_readme_job(tree)
+        rows.append(r)
+        times = f"{r['cpu_s']:8.1f} {r['user_s']:8.1f} {r['system_s']:8.1f} {r['wall_s']:8.1f}"
+        print(f"{str(tree)[-40:]:<40} {times}  {r['notice']}")
+    print(f"# load at the end {os.getloadavg()[0]:.2f}")
+    if json_path:
+        json_path.write_text(json.dumps(rows, indent=2))
+    return 0
+
+
 def cache_size(path: Path) -> tuple[int, int]:
     files = [f for f in path.rglob("*") if f.is_file()]
     return len(files), sum(f.stat().st_size for f in files)
@@ -66,7 +115,11 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--warm", type=int, default=3, help="warm-cache runs")
     ap.add_argument("--json", type=Path, default=None)
+    ap.add_argument("--readme", action="store_true", help="the README's main job, one cold process per --tree")
+    ap.add_argument("--tree", type=Path, action="append", help="source tree of --readme (repeatable)")
     args = ap.parse_args(argv)
+    if args.readme:
+        return readme([t.resolve() for t in (args.tree or [ROOT])], args.json)
     print(
         f"# numba cold start: one characterize() in a fresh process; {len(os.sched_getaffinity(0))} cores, "
         f"load {os.getloadavg()[0]:.2f}"

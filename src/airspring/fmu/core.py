@@ -43,6 +43,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
+from .._startup import modules_hidden
+
 __all__ = ["LFDCore", "Variable", "CONFIG_RESOURCE", "UNITS", "INPUT_KINDS", "pin_module", "scipy_hidden"]
 
 #: name of the configuration file in the FMU's resources
@@ -93,19 +95,12 @@ def scipy_hidden():
     installed"); afterwards scipy is importable again, on demand. Where scipy is already loaded (a Python
     host such as FMPy) nothing changes.
     """
-    if "scipy" in sys.modules:
-        yield
-        return
-    sys.modules["scipy"] = None
-    try:
+    with modules_hidden("scipy"):
         try:
             import numba.np.arraymath  # noqa: F401  (numba's BLAS probe runs on this import)
         except ImportError:
             pass
         yield
-    finally:
-        if "scipy" in sys.modules and sys.modules["scipy"] is None:
-            del sys.modules["scipy"]
 
 
 def _ident(name: str) -> str:

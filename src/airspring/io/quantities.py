@@ -79,11 +79,15 @@ def unit_registry():
 
     pint's own cache of the parsed unit definitions (in the user cache directory) makes the
     build about ten times faster after the first time; where it cannot be written the
-    registry is built without it.
+    registry is built without it. pint is imported with dask hidden (:func:`airspring._startup.modules_hidden`;
+    its dask-array wrappers serve no quantity here, and importing ``dask.base`` costs ~0.13 s).
     """
     global _REGISTRY
     if _REGISTRY is None:
-        import pint
+        from .._startup import modules_hidden
+
+        with modules_hidden("dask"):
+            import pint
 
         try:
             _REGISTRY = pint.UnitRegistry(non_int_type=Decimal, cache_folder=":auto:")

@@ -7,9 +7,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._slots import SYS_N_DYNAMIC
+from ._entry import integrator
+from ._slots import SYS_MODE, SYS_N_DYNAMIC
 from .kernels import KernelParams, output_count
-from .rosenbrock import METHODS, OK, integrate
+from .rosenbrock import METHODS, OK
 
 __all__ = ["IntegrationError", "Stats", "rest_state", "state_scales", "advance", "DEFAULT_METHOD"]
 
@@ -113,6 +114,8 @@ def advance(
         mono = np.zeros((0, 0))
     columns = output_count(P) if n_outputs is None else int(n_outputs)
     out = np.empty((len(t_out), columns))
+    method = DEFAULT_METHOD if method == "auto" else method
+    integrate = integrator(int(P.i[SYS_MODE]), method)  # compiled for this mechanics and method only
     status, y, h, acc, rej, nfev = integrate(
         P,
         hist,
@@ -129,7 +132,7 @@ def advance(
         out,
         int(max_steps),
         mono,
-        METHODS[DEFAULT_METHOD if method == "auto" else method],
+        METHODS[method],
         True,
         bool(switches),
     )

@@ -51,12 +51,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 
+from ..._jit import compiled
 from . import _defaults, mass_on_base, multibody, prescribed, quarter_car
 
-__all__ = ["MechanicsSpec", "MechanicsBlock", "MODULES", "MECHANICS", "spec", "generate_dispatcher"]
+__all__ = [
+    "MechanicsSpec",
+    "MechanicsBlock",
+    "MODULES",
+    "MECHANICS",
+    "spec",
+    "generate_dispatcher",
+    "dispatch_namespace",
+]
 
 #: the mechanics modules, in the order of their codes
 MODULES = (prescribed, mass_on_base, quarter_car, multibody)
@@ -244,3 +254,29 @@ def generate_dispatcher() -> str:
 
 
 DISPATCHER = Path(__file__).with_name("_dispatch.py")
+
+
+@compiled(inline="always")
+def _analytic(ip):
+    return True
+
+
+@compiled(inline="always")
+def _differenced(ip):
+    return False
+
+
+def dispatch_namespace(mod) -> ModuleType:
+    """The dispatcher of one mechanics module alone: a namespace with the attributes of ``_dispatch.py``, each
+    the module's own entry point or the default, by the generator's rule (:func:`generate_dispatcher`).
+
+    In place of ``_dispatch`` in a copy of the compiled kernels (:mod:`airspring.numerics._entry`), it
+    compiles that mechanics only, with no ``if`` chain on the mode.
+    """
+    ns = ModuleType(f"{__name__}._dispatch[{mod.NAME}]")
+    for fn in FUNCTIONS:
+        if fn == "analytic":
+            setattr(ns, fn, _analytic if hasattr(mod, "compression_gradient") else _differenced)
+        else:
+            setattr(ns, fn, getattr(mod if hasattr(mod, fn) or fn not in OPTIONAL else _defaults, fn))
+    return ns
