@@ -404,7 +404,7 @@ def test_kernels_cached_reads_this_trees_fresh_index(monkeypatch, tmp_path):
     folder = os.path.dirname(os.path.abspath(source))
     sub = tmp_path / f"numerics_{hashlib.sha1(folder.encode()).hexdigest()}"
     sub.mkdir()
-    index = sub / f"rosenbrock.integrate-213.py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+    index = sub / f"rosenbrock.integrate__prescribed_rodas4-213.py{sys.version_info[0]}{sys.version_info[1]}.nbi"
     st = os.stat(source)
     _index(index, (st.st_mtime + 1.0, st.st_size), {"sig": "data"})
     assert _jit.kernels_cached() is False  # written for another version of the source: stale

@@ -83,3 +83,48 @@ def test_the_namespace_of_one_mechanics_follows_the_generated_dispatchers_rule()
 def test_an_unknown_method_is_refused_by_name():
     with pytest.raises(ValueError, match="method 'rodas9'"):
         _entry.integrator(PRESCRIBED, "rodas9")
+
+
+def test_inlining_with_shared_scope_copies_gives_the_python_numbers():
+    # numba's inliner copies a callee's blocks with one memo per scope (airspring._jit): a helper with branches
+    # and loops inlined twice into one function must still compute what Python computes (exact: the same
+    # IEEE operations in the same order)
+    import numba
+
+    from airspring import _jit
+
+    assert _jit._SHARED_SCOPE_COPIES
+
+    @numba.njit(inline="always")
+    def helper(x, k):
+        acc = 0.0
+        for i in range(k):
+            acc = acc * 0.5 + x if x > 0.0 else acc - x * i
+        return acc
+
+    @numba.njit
+    def twice(a):
+        s = 0.0
+        for v in a:
+            s += helper(v, 3) - helper(v + 1.0, 4)
+        return s
+
+    a = np.linspace(-2.0, 3.0, 11)
+    assert twice(a) == twice.py_func(a)
+
+
+def test_modules_hidden_hides_only_while_inside():
+    import importlib.util
+    import sys
+
+    from airspring._startup import modules_hidden
+
+    name = "tabnanny"  # a standard-library module nothing here imports
+    sys.modules.pop(name, None)
+    with modules_hidden(name, "numpy"):
+        assert importlib.util.find_spec(name) is None  # pint's and numba's probes take it as not installed
+        with pytest.raises(ImportError):
+            __import__(name)
+        assert sys.modules["numpy"] is np  # one already imported stays
+    assert importlib.util.find_spec(name) is not None
+    assert __import__(name).__name__ == name

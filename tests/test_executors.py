@@ -169,7 +169,7 @@ def test_an_unknown_executor_option_is_one_error_line(cli, command):
 
 @pytest.mark.slow
 def test_a_first_run_says_once_that_the_kernels_compile():
-    # an empty compile cache: `airspring harmonic` compiles the integrator (a minute or more) and says so once,
+    # an empty compile cache: `airspring harmonic` compiles the integrator (about a minute) and says so once,
     # on stderr, before its result; the same command again (cache filled) says nothing
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
     cmd = [
@@ -189,6 +189,6 @@ def test_a_first_run_says_once_that_the_kernels_compile():
         again = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=300)
     assert first.returncode == 0 and again.returncode == 0, first.stderr + again.stderr
     said = [ln for ln in first.stderr.splitlines() if ln.startswith("compiling the kernels")]
-    assert said == ["compiling the kernels (first run after install or upgrade, about 120 s) ..."], first.stderr
+    assert said == ["compiling the kernels (first run after install or upgrade, about 60 s) ..."], first.stderr
     assert "compiling" not in again.stderr
     assert first.stdout == again.stdout  # the same result from the compiled and the cached code

@@ -17,6 +17,13 @@ version): ``$XDG_CACHE_HOME/airspring/numba-<hash>`` (``~/.cache`` by default). 
 Threads. Every compiled function releases the GIL while it runs (``nogil``): the integrator's entry
 points run in parallel on Python threads (a sweep's chains on a thread pool, no process start-up).
 
+Inlining. numba inlines an ``inline="always"`` function by deep-copying its IR block by block, and
+each block's copy copies the function's whole variable scope again (every block of a function
+shares one scope): the cost grows with blocks times variables, a quarter of the compile of an
+entry point that inlines the kernel helpers. :func:`_share_scope_copies` gives the blocks of one
+such copy one shared copy of their scope, as a freshly built IR has (numba's inliner, where its
+internals are as expected; elsewhere numba is left as it is).
+
 Compile notice. numba's compile event (it fires when numba really compiles, not when it loads from
 the cache) is reported to :mod:`airspring._notice`, which says once per process, on stderr, that the
 kernels are compiling (the command line turns it on).
@@ -34,7 +41,11 @@ import numba
 from numba import njit
 from numba.core import event
 
-from . import _notice
+from . import _notice, _startup
+
+if _startup.COMMAND_LINE:  # numba's BLAS probe without scipy.linalg (the kernels use no BLAS; airspring._startup)
+    with _startup.modules_hidden("scipy.linalg"):
+        import numba.np.arraymath  # noqa: F401
 
 __all__ = ["compiled", "kernels_cached"]
 
@@ -71,6 +82,59 @@ def _use_source_keyed_cache() -> None:
 _use_source_keyed_cache()
 
 
+def _share_scope_copies() -> bool:
+    """Make numba's inliner copy the blocks of one IR with one memo (one copy of their shared scope).
+
+    ``InlineWorker.inline_ir`` copies the callee's IR twice with ``copy.deepcopy`` per block; within
+    that call, this module's stand-in for ``copy`` gives the blocks that share a scope one memo, so the
+    scope (and every variable in it) is copied once per IR instead of once per block. The copies are
+    the same IR (blocks, statements, variables), the compiled code the same. Returns whether it was
+    installed (numba's internals as expected).
+    """
+    import copy
+    import threading
+
+    try:
+        from numba.core import inline_closurecall as inliner
+        from numba.core import ir
+    except ImportError:  # another numba layout: leave it alone
+        return False
+    worker = getattr(inliner, "InlineWorker", None)
+    if worker is None or getattr(inliner, "copy", None) is not copy or not hasattr(worker, "inline_ir"):
+        return False
+    state = threading.local()
+
+    class _Copy:
+        """``copy`` as numba's inliner sees it: ``deepcopy`` of a block within ``inline_ir`` shares a memo."""
+
+        def __getattr__(self, name):
+            return getattr(copy, name)
+
+        @staticmethod
+        def deepcopy(x, memo=None):
+            memos = getattr(state, "memos", None)
+            if memo is None and memos is not None and isinstance(x, ir.Block):
+                memo = memos.setdefault(id(x.scope), {})
+            return copy.deepcopy(x, memo)
+
+    original = worker.inline_ir
+
+    def inline_ir(self, *args, **kwargs):
+        outer = getattr(state, "memos", None)
+        state.memos = {}
+        try:
+            return original(self, *args, **kwargs)
+        finally:
+            state.memos = outer
+
+    inliner.copy = _Copy()
+    worker.inline_ir = inline_ir
+    return True
+
+
+_SHARED_SCOPE_COPIES = _share_scope_copies()
+
+
 class _CompileListener(event.Listener):
     """numba's ``numba:compile`` event -> :mod:`airspring._notice` (a real compilation, nested ones inside it)."""
 
@@ -83,8 +147,9 @@ class _CompileListener(event.Listener):
 
 event.register("numba:compile", _CompileListener())
 
-#: the function whose cached code says whether the kernels are compiled: (module file, qualified name)
-_PROBE = (Path("numerics") / "rosenbrock.py", "integrate")
+#: the function whose cached code says whether the kernels are compiled: (module file, qualified name); the
+#: integrator's entry point of the rig (:func:`airspring.numerics._entry.integrator`, prescribed mechanics, Rodas4)
+_PROBE = (Path("numerics") / "rosenbrock.py", "integrate__prescribed_rodas4")
 
 
 def kernels_cached() -> bool | None:

@@ -17,9 +17,9 @@ import threading
 
 __all__ = ["COLD_COMPILE_S", "GRACE_S", "NOTICE", "enable", "compile_started", "compile_ended", "say"]
 
-#: wall time of a first run with an empty compile cache [s]: one ``airspring harmonic`` or the README's
-#: sweep on the 2-core development machine (benchmarks/README.md, cold start)
-COLD_COMPILE_S = 120
+#: time of a first run with an empty compile cache [s]: the README's sweep on the 2-core development machine
+#: took 59 s of CPU (its wall time where the machine is not shared with other work; benchmarks/README.md, first run)
+COLD_COMPILE_S = 60
 #: a compilation that runs longer than this [s] is announced
 GRACE_S = 2.0
 #: what is said, once per process
