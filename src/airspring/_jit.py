@@ -41,11 +41,7 @@ import numba
 from numba import njit
 from numba.core import event
 
-from . import _notice, _startup
-
-if _startup.COMMAND_LINE:  # numba's BLAS probe without scipy.linalg (the kernels use no BLAS; airspring._startup)
-    with _startup.modules_hidden("scipy.linalg"):
-        import numba.np.arraymath  # noqa: F401
+from . import _notice
 
 __all__ = ["compiled", "kernels_cached"]
 
@@ -127,7 +123,7 @@ def _share_scope_copies() -> bool:
         finally:
             state.memos = outer
 
-    inliner.copy = _Copy()
+    inliner.copy = _Copy()  # type: ignore[assignment]  # the module as the inliner uses it
     worker.inline_ir = inline_ir
     return True
 

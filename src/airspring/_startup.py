@@ -1,14 +1,11 @@
-"""Start-up choices of a process: optional imports that libraries make on their own, kept out where unused.
+"""Optional imports that libraries make on their own when they are imported, kept out where unused.
 
-Two libraries import more than airspring uses from them when they are imported: pint imports
-``dask.base`` whenever dask is installed (for its dask-array wrappers; ~0.13 s), and numba probes
-``scipy.linalg.cython_blas`` for its ``np.dot`` the first time it compiles or loads a function (it
-imports ``scipy.linalg``, ~0.2-0.4 s; the kernels use no BLAS). :func:`modules_hidden` hides such a
-module while the library is imported; the library then takes it as not installed. The unit registry
-hides dask from pint in every process (:func:`airspring.io.quantities.unit_registry`); numba's probe
-runs without scipy only where :data:`COMMAND_LINE` is set (the ``airspring`` command, which runs no
-one else's numba code), since in a user's process it would leave numba without ``np.dot``.
-This module loads nothing.
+pint imports ``dask.base`` whenever dask is installed (for its dask-array wrappers; ~0.13 s), and
+numba probes ``scipy.linalg.cython_blas`` for its ``np.dot`` (it imports ``scipy.linalg``; the kernels
+use no BLAS). :func:`modules_hidden` hides such a module while the library is imported; the library
+then takes it as not installed. The unit registry hides dask from pint
+(:func:`airspring.io.quantities.unit_registry`); the FMU's runtime hides scipy from numba's probe
+(:func:`airspring.fmu.core.scipy_hidden`). This module loads nothing.
 """
 
 from __future__ import annotations
@@ -16,10 +13,7 @@ from __future__ import annotations
 import contextlib
 import sys
 
-__all__ = ["COMMAND_LINE", "modules_hidden"]
-
-#: set by the command line at its start: :mod:`airspring._jit` runs numba's BLAS probe with scipy hidden
-COMMAND_LINE = False
+__all__ = ["modules_hidden"]
 
 
 @contextlib.contextmanager

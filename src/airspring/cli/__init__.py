@@ -53,10 +53,9 @@ def main(
     ] = False,
 ):
     """Thermo-fluid-dynamic simulation of air spring air damping systems (LFD)."""
-    from .. import _notice, _startup
+    from .. import _notice
 
     _notice.enable()  # a first run's compilation of the kernels is said on stderr, once
-    _startup.COMMAND_LINE = True  # numba's BLAS probe runs without scipy.linalg (no one else's numba code here)
 
 
 # the sub-command modules, each with ``register(app)``; imported here, none imports this package back
