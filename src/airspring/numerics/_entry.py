@@ -11,7 +11,8 @@ by the rule of the dispatcher's generator, :func:`airspring.numerics.mechanics.d
 and the other method's stage function by one that is never called (the method is fixed by the entry
 point). Functions that do not depend on the mechanics (the valve laws, the LU decomposition, ...) are
 shared. Each copy is compiled on its first call and cached to disk under its own name (the original's
-qualified name with the mechanics and method appended), keyed like the rest on the source files
+qualified name with the mechanics appended, and the method where the copy depends on it:
+``integrate__prescribed_rodas4``, ``system_rhs__prescribed``), keyed like the rest on the source files
 (:mod:`airspring._jit`).
 """
 
