@@ -244,7 +244,8 @@ def _windows(car: FullCar, r, every: float, n_win: int, max_temperature: float) 
 
     z = np.column_stack([o[f"strut{s}.z"] for s in range(len(CORNERS))])
     loads = np.column_stack([o[f"tire_force.{c}"] for c in CORNERS])
-    names, gas, wall, walls = [], [], [], []
+    names: list[str] = []
+    gas, wall, walls = [], [], []
     for s, (c, lfd) in enumerate(zip(CORNERS, car.lfds)):
         for i, ch in enumerate(lfd.chambers):
             if i in lfd.wall_chambers:
@@ -258,7 +259,7 @@ def _windows(car: FullCar, r, every: float, n_win: int, max_temperature: float) 
     collapsed, collapsed_at = "", None
     for s, (c, lfd) in enumerate(zip(CORNERS, car.lfds)):
         text, at = chamber_emptied(lfd, z[:, s], r.time)
-        if text and (collapsed_at is None or at < collapsed_at):
+        if at is not None and (collapsed_at is None or at < collapsed_at):
             collapsed, collapsed_at = f"corner {c}: {text}", at
     return FullDriveResult(
         time=ends,
