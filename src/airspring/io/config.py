@@ -662,15 +662,19 @@ def model_to_dict(model: LFD) -> dict:
             {
                 "kind": c.kind,
                 "valve": c.valve,
-                **{
-                    f.name: f"{getattr(c, f.name)!r} {c.units[f.name]}".strip()
-                    for f in dataclasses.fields(c)
-                    if f.name != "valve"
-                },
+                **{f.name: _control_value_out(c, f.name) for f in dataclasses.fields(c) if f.name != "valve"},
             }
             for c in model.controls
         ]
     return out
+
+
+def _control_value_out(c, name: str):
+    """A controller's field as a quantity string in its SI unit (a tuple, e.g. a band, as a list of them)."""
+    value = getattr(c, name)
+    if isinstance(value, tuple):
+        return [f"{v!r} {c.units[name]}".strip() for v in value]
+    return f"{value!r} {c.units[name]}".strip()
 
 
 def _law_out(law) -> dict:

@@ -83,7 +83,10 @@ ST_CONTROL_PARAMETERS = 50  # f index of the controllers' blocks (CONTROL_SIZE e
 ST_CONTROL_SWITCHES = 51  # index of the strut's first controller switching function
 ST_CONTROL_STATES = 52  # index of the strut's first controlled valve area in y [m^2]
 ST_STATES_END = 53  # index past the strut's last state in y
-ST_SIZE = 54
+ST_CONTROL_FILTERS = 54  # index of the strut's first controller filter state in y (after the valve areas)
+ST_CONTROL_FILTER_OFFSET = 55  # ip index of the controllers' first filter states counted from control_filters (-1: none), their section coefficients at the same offsets from control_filter_coefficients
+ST_CONTROL_FILTER_COEFFICIENTS = 56  # f index of the filters' section coefficients (a_j, b_j per section)
+ST_SIZE = 57
 
 # strut floats (f[ip[sh + ST_FLOATS]:])
 SF_KAPPA = 0  # ratio of heat capacities [-]
@@ -123,7 +126,11 @@ CT_TIME_CONSTANT = 2  # the actuator's first-order lag tau [s]
 CT_W_BB = 3  # the signal's weight of v_b^2 [-]
 CT_W_BW = 4  # the signal's weight of v_b v_w [-]
 CT_W_WW = 5  # the signal's weight of v_w^2 [-]
-CT_SIZE = 6
+CT_SECTIONS = 6  # second-order sections of the stroke rate's band-pass (0: no filter)
+CT_SECTION_GAIN = 7  # each section's gain g [rad/s]
+CT_THRESHOLD = 8  # the band-passed stroke rate's amplitude at which the signal 2e - A_th^2 changes sign [m/s]
+CT_ENVELOPE_TIME = 9  # lag of the mean-square envelope e [s]
+CT_SIZE = 10
 
 # strut quadratures (y[ip[sh + ST_QUADRATURES]:])
 SQ_W_PV = 0  # work done on the gas by the volume change [J]
@@ -244,6 +251,9 @@ __all__ = [
     "ST_CONTROL_SWITCHES",
     "ST_CONTROL_STATES",
     "ST_STATES_END",
+    "ST_CONTROL_FILTERS",
+    "ST_CONTROL_FILTER_OFFSET",
+    "ST_CONTROL_FILTER_COEFFICIENTS",
     "ST_SIZE",
     "SF_KAPPA",
     "SF_GAS_CONSTANT",
@@ -276,6 +286,10 @@ __all__ = [
     "CT_W_BB",
     "CT_W_BW",
     "CT_W_WW",
+    "CT_SECTIONS",
+    "CT_SECTION_GAIN",
+    "CT_THRESHOLD",
+    "CT_ENVELOPE_TIME",
     "CT_SIZE",
     "SQ_W_PV",
     "SQ_Q_IN",

@@ -29,7 +29,8 @@ The records:
 * :data:`VALVE` -- one valve's parameter block (the law's keywords of
   :data:`airspring.physics.valves.PARAMETER_LAYOUT`, then :math:`\psi(\pi_{lam})`);
 * :data:`HEAT` -- one chamber's heat-transfer law and wall (:mod:`airspring.physics.heat`);
-* :data:`CONTROL` -- one valve controller (:mod:`airspring.physics.control`);
+* :data:`CONTROL` -- one valve controller (:mod:`airspring.physics.control`), with the band-pass of a
+  frequency-selective one;
 * :data:`STRUT_OUTPUT` -- the fixed output columns of a strut (then its pressures and temperatures, then its
   controlled valves' areas and commands);
 * :data:`VALVE_SWITCHES` -- the switching functions of one valve (a controller has one: its signal).
@@ -181,6 +182,13 @@ STRUT = Record(
         ("control_switches", "index of the strut's first controller switching function"),
         ("control_states", "index of the strut's first controlled valve area in y [m^2]"),
         ("states_end", "index past the strut's last state in y"),
+        ("control_filters", "index of the strut's first controller filter state in y (after the valve areas)"),
+        (
+            "control_filter_offset",
+            "ip index of the controllers' first filter states counted from control_filters (-1: none), "
+            "their section coefficients at the same offsets from control_filter_coefficients",
+        ),
+        ("control_filter_coefficients", "f index of the filters' section coefficients (a_j, b_j per section)"),
     ),
 )
 
@@ -232,6 +240,10 @@ CONTROL = Record(
         ("w_bb", "the signal's weight of v_b^2 [-]"),
         ("w_bw", "the signal's weight of v_b v_w [-]"),
         ("w_ww", "the signal's weight of v_w^2 [-]"),
+        ("sections", "second-order sections of the stroke rate's band-pass (0: no filter)"),
+        ("section_gain", "each section's gain g [rad/s]"),
+        ("threshold", "the band-passed stroke rate's amplitude at which the signal 2e - A_th^2 changes sign [m/s]"),
+        ("envelope_time", "lag of the mean-square envelope e [s]"),
     ),
 )
 
@@ -328,7 +340,7 @@ def generate_slots() -> str:
             names.append(rec.constant(name))
         lines.append(f"{rec.prefix}SIZE = {rec.size}")
         names.append(f"{rec.prefix}SIZE")
-    lines += ["", "__all__ = [" + ", ".join(f'"{n}"' for n in names) + "]"]
+    lines += ["", "__all__ = [", *(f'    "{n}",' for n in names), "]"]  # as ruff format writes it
     return "\n".join(lines) + "\n"
 
 

@@ -185,6 +185,13 @@ from ._slots import (
     CT_W_BB,
     CT_W_BW,
     CT_W_WW,
+    CT_SECTIONS,
+    CT_SECTION_GAIN,
+    CT_THRESHOLD,
+    CT_ENVELOPE_TIME,
+    ST_CONTROL_FILTERS,
+    ST_CONTROL_FILTER_OFFSET,
+    ST_CONTROL_FILTER_COEFFICIENTS,
 )
 from .header import HARMONIC, SAMPLED, excitation, excitation_acceleration, strut_header  # noqa: F401
 from .mechanics import _dispatch as mech
@@ -225,6 +232,10 @@ __all__ = [
     "wall_temperature",
     "control_rhs",
     "control_signal",
+    "control_filter_rhs",
+    "control_filter_partials",
+    "filter_states",
+    "filter_scales",
 ]
 
 #: number of quadrature states of a strut (the mechanics may add its own)
@@ -298,13 +309,18 @@ class KernelParams(NamedTuple):
     @property
     def n_control(self) -> int:
         """Controlled valve areas that are states in the first strut (:mod:`airspring.physics.control`)."""
-        return self._strut(ST_STATES_END) - self._strut(ST_CONTROL_STATES)
+        return self._strut(ST_CONTROL_FILTERS) - self._strut(ST_CONTROL_STATES)
+
+    @property
+    def n_filter(self) -> int:
+        """Filter states of the first strut's frequency-selective controllers (band-pass sections, envelopes)."""
+        return self._strut(ST_STATES_END) - self._strut(ST_CONTROL_FILTERS)
 
     @property
     def layout(self) -> dict:
         """Index ranges of the state vector (:func:`layout`)."""
         self._one_strut("layout")
-        return layout(self.n, self.nq, self.mode, self.n_heat, self.n_walls, self.n_control)
+        return layout(self.n, self.nq, self.mode, self.n_heat, self.n_walls, self.n_control, self.n_filter)
 
     @property
     def n_outputs(self) -> int:
@@ -346,6 +362,7 @@ class StrutLayout:
     nh: int = 0  # heat-law states (airspring.physics.heat)
     nw: int = 0  # wall temperatures that are states
     nc: int = 0  # controlled valve areas (airspring.physics.control)
+    nf: int = 0  # their band-pass filters' states (a frequency-selective controller's)
 
     @property
     def mass(self) -> slice:
@@ -369,7 +386,11 @@ class StrutLayout:
 
     @property
     def control(self) -> slice:
-        return slice(self.wall.stop, self.states.stop)
+        return slice(self.wall.stop, self.wall.stop + self.nc)
+
+    @property
+    def filter(self) -> slice:
+        return slice(self.control.stop, self.states.stop)
 
 
 @dataclass(frozen=True)
@@ -402,6 +423,7 @@ class System:
                     f"strut{s}.heat": st.heat,
                     f"strut{s}.wall": st.wall,
                     f"strut{s}.control": st.control,
+                    f"strut{s}.filter": st.filter,
                 }
             )
             for k, name in enumerate(blocks.STRUT_QUADRATURES.names):
@@ -463,6 +485,7 @@ class System:
             s[st.heat] = model.initial_temperature
             s[st.wall] = model.initial_temperature
             s[st.control] = [max(c.on_area, c.off_area) for c in model.controls]
+            s[st.filter] = filter_scales(model)
             energy += u.sum()
         lay = self.layout
         s[lay["mechanics"]] = self.mechanics.scales(length_scale)
@@ -470,17 +493,18 @@ class System:
         return s
 
 
-def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc: int = 0) -> dict:
+def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc: int = 0, nf: int = 0) -> dict:
     """Index ranges of the state vector of a one-strut system on the fixed mechanics ``mode``.
 
     ``mass``, ``energy``, ``maxwell``, ``heat`` (``nh`` heat-law states), ``wall`` (``nw`` wall
-    temperatures), ``control`` (``nc`` controlled valve areas), ``mechanics`` (slices), ``n_dynamic`` (the states the
+    temperatures), ``control`` (``nc`` controlled valve areas), ``filter`` (``nf`` states of their band-pass
+    filters), ``mechanics`` (slices), ``n_dynamic`` (the states the
     right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
     then one index per quadrature of the mechanics (by its name) and every mechanical state by its
     name (``mechanics.<name>``), and ``size``.
     """
     sp = _mechanics.spec(mode)
-    m0 = 2 * n + nq + nh + nw + nc
+    m0 = 2 * n + nq + nh + nw + nc + nf
     q0 = m0 + sp.n_states
     out = {
         "mass": slice(0, n),
@@ -488,7 +512,8 @@ def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc
         "maxwell": slice(2 * n, 2 * n + nq),
         "heat": slice(2 * n + nq, 2 * n + nq + nh),
         "wall": slice(2 * n + nq + nh, 2 * n + nq + nh + nw),
-        "control": slice(2 * n + nq + nh + nw, m0),
+        "control": slice(2 * n + nq + nh + nw, m0 - nf),
+        "filter": slice(m0 - nf, m0),
         "mechanics": slice(m0, q0),
         "n_dynamic": q0,
     }
@@ -603,6 +628,7 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
             ST_HEAT_POLES: heat["poles"],
             ST_HEAT_RESIDUES: heat["residues"],
             ST_CONTROL_PARAMETERS: controls,
+            ST_CONTROL_FILTER_COEFFICIENTS: _filter_coefficients(model),
         }
     )
     for slot, values in floats.items():
@@ -619,6 +645,7 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
         ST_HEAT_STATE: heat["state"],
         ST_WALL_STATE: heat["wall"],
         ST_VALVE_CONTROL: _valve_controls(model),
+        ST_CONTROL_FILTER_OFFSET: _filter_offsets(model),
     }
     for slot, values in ints.items():
         hdr[slot] = ia.add(values)
@@ -633,7 +660,48 @@ def _control_blocks(model) -> np.ndarray:
     for c, ctl in enumerate(model.controls):
         out[c, [CT_ON_AREA, CT_OFF_AREA, CT_TIME_CONSTANT]] = ctl.on_area, ctl.off_area, ctl.time_constant
         out[c, [CT_W_BB, CT_W_BW, CT_W_WW]] = ctl.weights()
+        bp = ctl.filter()
+        if bp is not None:
+            out[c, [CT_SECTIONS, CT_SECTION_GAIN, CT_THRESHOLD, CT_ENVELOPE_TIME]] = (
+                len(bp.sections),
+                bp.gain,
+                bp.threshold,
+                bp.envelope_time,
+            )
     return out
+
+
+def _filters(model) -> list:
+    """Each controller's band-pass (:class:`~airspring.physics.control.BandPass`), None for one without."""
+    return [ctl.filter() for ctl in model.controls]
+
+
+def _filter_offsets(model) -> list:
+    """Per controller the offset of its first filter state from the strut's first (-1: none)."""
+    out, at = [], 0
+    for bp in _filters(model):
+        out.append(at if bp is not None else -1)
+        at += bp.states if bp is not None else 0
+    return out
+
+
+def filter_states(model) -> int:
+    """Number of filter states of the LFD's controllers (two per band-pass section and an envelope each)."""
+    return sum(bp.states for bp in _filters(model) if bp is not None)
+
+
+def _filter_coefficients(model) -> list:
+    """The sections' (a_j, b_j) at the offsets of their states (the envelope's place holds 0)."""
+    out = []
+    for bp in _filters(model):
+        if bp is not None:
+            out += [x for ab in bp.sections for x in ab] + [0.0]
+    return out
+
+
+def filter_scales(model) -> list:
+    """Typical magnitudes of the filter states (:meth:`~airspring.physics.control.BandPass.scales`)."""
+    return [x for bp in _filters(model) if bp is not None for x in bp.scales()]
 
 
 def _valve_controls(model) -> list:
@@ -721,17 +789,19 @@ def pack_system(models, excitation, mechanics) -> System:
         (len(mo.chambers), len(mo.primitives.maxwell), len(mo.primitives.jenkins), len(mo.valves)) for mo in models
     ]
     ncs = [len(mo.controls) for mo in models]
+    nfs = [filter_states(mo) for mo in models]
     n_dyn = sum(2 * n + nq + nh + nw + nc for (n, nq, _, _), (nh, nw), nc in zip(sizes, thermal, ncs)) + len(
         mechanics.states
     )
+    n_dyn += sum(nfs)
     q0 = n_dyn
-    for hdr, (n, nq, nj, nv), (nh, nw), nc in zip(headers, sizes, thermal, ncs):
-        end = pos + 2 * n + nq + nh + nw + nc
+    for hdr, (n, nq, nj, nv), (nh, nw), nc, nf in zip(headers, sizes, thermal, ncs, nfs):
+        end = pos + 2 * n + nq + nh + nw + nc + nf
         hdr[ST_MASS], hdr[ST_ENERGY], hdr[ST_MAXWELL_FORCE] = pos, pos + n, pos + 2 * n
         hdr[ST_HEAT_STATES], hdr[ST_WALL_STATES], hdr[ST_STATES_END] = pos + 2 * n + nq, pos + 2 * n + nq + nh, end
-        hdr[ST_CONTROL_STATES] = end - nc
+        hdr[ST_CONTROL_STATES], hdr[ST_CONTROL_FILTERS] = end - nf - nc, end - nf
         hdr[ST_QUADRATURES], hdr[ST_HISTORY], hdr[ST_OUTPUTS], hdr[ST_SWITCHES] = q0, hpos, opos, sw
-        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw, nc))
+        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw, nc, nf))
         pos, q0, hpos, opos, sw = (
             end,
             q0 + N_QUADRATURES,
@@ -1201,6 +1271,7 @@ def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
     i0 = ip[sh + ST_CONTROL_STATES]
     for c in range(ip[sh + ST_CONTROLS]):
         jac[i0 + c, i0 + c] = -1.0 / f[ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE + CT_TIME_CONSTANT]
+    control_filter_partials(y, f, ip, sh, jac, gzd)
     gz[iq + SQ_W_PV], gzd[iq + SQ_W_PV] = wz, wzd
     gz[iq + SQ_Q_IN], gzd[iq + SQ_Q_IN] = qz, 0.0
     gz[iq + SQ_W_GAS], gzd[iq + SQ_W_GAS] = fz * zdot, force
@@ -1337,7 +1408,63 @@ def control_signal(s, c, t, y, f, ip, sh):
     (:mod:`airspring.physics.control`), from the body and wheel velocities the mechanics measures."""
     vb, vw = mech.velocities(s, t, y, f, ip)
     o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
-    return f[o + CT_W_BB] * vb * vb + f[o + CT_W_BW] * vb * vw + f[o + CT_W_WW] * vw * vw
+    g = f[o + CT_W_BB] * vb * vb + f[o + CT_W_BW] * vb * vw + f[o + CT_W_WW] * vw * vw
+    ns = int(f[o + CT_SECTIONS])
+    if ns > 0:
+        e = ip[sh + ST_CONTROL_FILTERS] + ip[ip[sh + ST_CONTROL_FILTER_OFFSET] + c] + 2 * ns
+        g += 2.0 * y[e] - f[o + CT_THRESHOLD] * f[o + CT_THRESHOLD]
+    return g
+
+
+@compiled(inline="always")
+def control_filter_rhs(zdot, y, f, ip, sh, dydt):
+    r"""A frequency-selective controller's band-pass of the stroke rate ``zdot`` [m/s] and its envelope
+    (:class:`~airspring.physics.control.BandPass`): per section :math:`\dot w_1 = w_2`,
+    :math:`\dot w_2 = g u - a_j w_2 - b_j w_1` (``u`` the previous section's :math:`w_2`, the first's
+    :math:`\dot z`), then :math:`\dot e = (w_2^2 - e)/\tau_e`."""
+    for c in range(ip[sh + ST_CONTROLS]):
+        o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
+        ns = int(f[o + CT_SECTIONS])
+        if ns == 0:
+            continue
+        off = ip[ip[sh + ST_CONTROL_FILTER_OFFSET] + c]
+        i0 = ip[sh + ST_CONTROL_FILTERS] + off
+        k0 = ip[sh + ST_CONTROL_FILTER_COEFFICIENTS] + off
+        g = f[o + CT_SECTION_GAIN]
+        u = zdot
+        for j in range(ns):
+            w1, w2 = y[i0 + 2 * j], y[i0 + 2 * j + 1]
+            dydt[i0 + 2 * j] = w2
+            dydt[i0 + 2 * j + 1] = g * u - f[k0 + 2 * j] * w2 - f[k0 + 2 * j + 1] * w1
+            u = w2
+        dydt[i0 + 2 * ns] = (u * u - y[i0 + 2 * ns]) / f[o + CT_ENVELOPE_TIME]
+
+
+@compiled(inline="always")
+def control_filter_partials(y, f, ip, sh, jac, gzd):
+    """The filter states' columns of :func:`control_filter_rhs` into ``jac`` (the columns cleared before) and
+    their partials by the stroke rate into ``gzd`` (the first section's input)."""
+    for c in range(ip[sh + ST_CONTROLS]):
+        o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
+        ns = int(f[o + CT_SECTIONS])
+        if ns == 0:
+            continue
+        off = ip[ip[sh + ST_CONTROL_FILTER_OFFSET] + c]
+        i0 = ip[sh + ST_CONTROL_FILTERS] + off
+        k0 = ip[sh + ST_CONTROL_FILTER_COEFFICIENTS] + off
+        g = f[o + CT_SECTION_GAIN]
+        gzd[i0 + 1] = g
+        for j in range(ns):
+            r = i0 + 2 * j
+            jac[r, r + 1] = 1.0
+            jac[r + 1, r] = -f[k0 + 2 * j + 1]
+            jac[r + 1, r + 1] = -f[k0 + 2 * j]
+            if j > 0:
+                jac[r + 1, r - 1] = g
+        e = i0 + 2 * ns
+        tau = f[o + CT_ENVELOPE_TIME]
+        jac[e, e - 1] = 2.0 * y[e - 1] / tau
+        jac[e, e] = -1.0 / tau
 
 
 @compiled(inline="always")
@@ -1381,6 +1508,7 @@ def system_rhs(t, y, P, hist, dydt):
         dydt[iq + SQ_W_GAS] = fg * zdot
         dydt[iq + SQ_W_ELEMENTS] = fe * zdot
         control_rhs(s, t, y, f, ip, sh, dydt)
+        control_filter_rhs(zdot, y, f, ip, sh, dydt)
     mech.finish(t, y, f, ip, dydt)
 
 
@@ -1606,6 +1734,9 @@ def switch_floors(P, rtol, atol, floor):
         v = mech.turning_floor(s, atol, f, ip)
         for c in range(ip[sh + ST_CONTROLS]):
             floor[ip[sh + ST_CONTROL_SWITCHES] + c] = 10.0 * v * v / rtol
+            th = f[ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE + CT_THRESHOLD]
+            if th > 0.0:  # a frequency-selective one: its signal's scale is the threshold squared
+                floor[ip[sh + ST_CONTROL_SWITCHES] + c] = 10.0 * rtol * th * th
 
 
 @compiled(inline="always")

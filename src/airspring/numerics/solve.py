@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._slots import SYS_N_DYNAMIC
-from .kernels import KernelParams, output_count
+from .kernels import KernelParams, filter_scales, output_count
 from .rosenbrock import METHODS, OK, integrate
 
 __all__ = ["IntegrationError", "Stats", "rest_state", "state_scales", "advance", "DEFAULT_METHOD"]
@@ -73,6 +73,7 @@ def state_scales(model, P: KernelParams, length_scale: float = 1e-3) -> np.ndarr
     s[lay["heat"]] = model.initial_temperature  # temperatures [K]
     s[lay["wall"]] = model.initial_temperature
     s[lay["control"]] = [max(c.on_area, c.off_area) for c in model.controls]  # valve areas [m^2]
+    s[lay["filter"]] = filter_scales(model)  # band-pass states: the threshold [m/s] and what it sets
     s[lay["mechanics"]] = P.mechanics.scales(length_scale)  # positions [m], velocities [m/s]
     s[lay["n_dynamic"] :] = u.sum()
     return s
