@@ -4,7 +4,8 @@ Targets (compiled code cached): the sweep under 1 s on two cores (``workers=2``)
 under 0.3 s. The plain scipy peer of the same quarter car is ``benchmarks/baseline_vehicle.py``
 (``bench_vehicle_peer.py`` runs both); this file is the airspring side. Also measured: a force-coupled ride
 with friction (Jenkins/Masing) elements against the same ride without them (the target: it costs about
-what it costs without them).
+what it costs without them), and the ride with a controlled valve (skyhook, frequency-selective) against the
+passive one (the target: 1.5x its time).
 
     python benchmarks/bench_vehicle.py [--repeat 3] [--json out.json]
 
@@ -68,6 +69,32 @@ def timed(fn, repeat):
     return out, min(times), statistics.median(times)
 
 
+def _controlled_rides(car, road, speed, passive_s, passive, repeat) -> dict:
+    """The same ride with a controlled valve (on/off skyhook 1.5 / 40 mm^2, tau 10 ms; frequency-selective 4 / 20
+    mm^2 on 12-25 Hz at 0.02 m/s) against the passive one: time, steps and rejected steps (the target: 1.5x)."""
+    from airspring.physics.control import FrequencySelective, Skyhook
+    from airspring.vehicle import ride
+
+    out = {}
+    kinds = {
+        "skyhook": Skyhook(valve=0, on_area=1.5e-6, off_area=40e-6, time_constant=0.01),
+        "frequency_selective": FrequencySelective(
+            valve=0, on_area=20e-6, off_area=4e-6, time_constant=0.01, band=(12.0, 25.0), threshold=0.02
+        ),
+    }
+    for name, ctl in kinds.items():
+        c = car.replace(lfd=car.lfd.replace(controls=(ctl,)))
+        ride(c, road, speed)
+        rc, bc, _ = timed(lambda c=c: ride(c, road, speed), repeat)
+        out.update({f"ride_{name}_s": bc, f"ride_{name}_steps": rc.steps, f"ride_{name}_ratio": bc / passive_s})
+        print(
+            f"the same ride with a {name} valve: best {bc:.3f} s (CPU {CPU['last']:.3f} s), {rc.steps} steps, "
+            f"{rc.rejected} rejected (passive {passive.steps}, {passive.rejected}): {bc / passive_s:.2f}x the "
+            f"passive ride's time (target 1.5x: {'MET' if bc < 1.5 * passive_s else 'MISSED'})"
+        )
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=int, default=3)
@@ -112,6 +139,8 @@ def main(argv=None) -> int:
         f"{rf.steps} steps, {rf.rejected} rejected "
         f"({bf / best:.2f}x the ride without in time, {effort:.2f}x in right-hand sides)"
     )
+
+    res.update(_controlled_rides(car, road, speed, best, r, args.repeat))
 
     amps, freqs = [0.3e-3, 1e-3], np.geomspace(0.5, 30.0, 13)
     response(car, amps, freqs, workers=1, progress=False)
