@@ -18,6 +18,7 @@ from airspring.physics.control import (
     register_control_kind,
     unregister_control_kind,
 )
+from test_control import _bad
 
 ROOT = Path(__file__).resolve().parents[1]
 CAR = ROOT / "examples" / "quarter_car.toml"
@@ -228,16 +229,6 @@ def test_the_table_is_read_in_units_and_written_back(tmp_path):
 
     (out,) = model_to_dict(car.lfd)["control"]
     assert out["band"] == ["8.0 Hz", "20.0 Hz"] and out["threshold"] == "0.05 m/s"
-
-
-def _bad(cli, tmp_path, *args, match):
-    out = tmp_path / "out"
-    r = cli(*args, "--out", out)
-    assert r.exit_code == 2, (r.stdout, r.stderr)
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in r.stderr, r.stderr
-    assert match in lines[0], lines[0]
-    assert not out.exists()
 
 
 @pytest.mark.parametrize(

@@ -1417,20 +1417,26 @@ def control_signal(s, c, t, y, f, ip, sh):
 
 
 @compiled(inline="always")
+def _control_filter(f, ip, sh, c):
+    """Where controller ``c``'s band-pass is: (its block in ``f``, its sections (0: none), its first state in y,
+    its first section coefficient in ``f``, the sections' gain)."""
+    o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
+    ns = int(f[o + CT_SECTIONS])
+    off = ip[ip[sh + ST_CONTROL_FILTER_OFFSET] + c]
+    i0 = ip[sh + ST_CONTROL_FILTERS] + off
+    return o, ns, i0, ip[sh + ST_CONTROL_FILTER_COEFFICIENTS] + off, f[o + CT_SECTION_GAIN]
+
+
+@compiled(inline="always")
 def control_filter_rhs(zdot, y, f, ip, sh, dydt):
     r"""A frequency-selective controller's band-pass of the stroke rate ``zdot`` [m/s] and its envelope
     (:class:`~airspring.physics.control.BandPass`): per section :math:`\dot w_1 = w_2`,
     :math:`\dot w_2 = g u - a_j w_2 - b_j w_1` (``u`` the previous section's :math:`w_2`, the first's
     :math:`\dot z`), then :math:`\dot e = (w_2^2 - e)/\tau_e`."""
     for c in range(ip[sh + ST_CONTROLS]):
-        o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
-        ns = int(f[o + CT_SECTIONS])
+        o, ns, i0, k0, g = _control_filter(f, ip, sh, c)
         if ns == 0:
             continue
-        off = ip[ip[sh + ST_CONTROL_FILTER_OFFSET] + c]
-        i0 = ip[sh + ST_CONTROL_FILTERS] + off
-        k0 = ip[sh + ST_CONTROL_FILTER_COEFFICIENTS] + off
-        g = f[o + CT_SECTION_GAIN]
         u = zdot
         for j in range(ns):
             w1, w2 = y[i0 + 2 * j], y[i0 + 2 * j + 1]
@@ -1445,14 +1451,9 @@ def control_filter_partials(y, f, ip, sh, jac, gzd):
     """The filter states' columns of :func:`control_filter_rhs` into ``jac`` (the columns cleared before) and
     their partials by the stroke rate into ``gzd`` (the first section's input)."""
     for c in range(ip[sh + ST_CONTROLS]):
-        o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
-        ns = int(f[o + CT_SECTIONS])
+        o, ns, i0, k0, g = _control_filter(f, ip, sh, c)
         if ns == 0:
             continue
-        off = ip[ip[sh + ST_CONTROL_FILTER_OFFSET] + c]
-        i0 = ip[sh + ST_CONTROL_FILTERS] + off
-        k0 = ip[sh + ST_CONTROL_FILTER_COEFFICIENTS] + off
-        g = f[o + CT_SECTION_GAIN]
         gzd[i0 + 1] = g
         for j in range(ns):
             r = i0 + 2 * j
