@@ -164,7 +164,7 @@ def test_the_jacobian_of_the_filter_states_matches_finite_differences():
     from airspring.excitation import Harmonic
     from airspring.numerics.kernels import pack
     from helpers_models import reference
-    from test_jacobian import MODES, _assert_columns_close, _derivatives, _state
+    from test_jacobian import MODES, _assert_analytic_jacobian, _state
 
     model = reference().replace(controls=(_fs(on_area=1.5e-6, off_area=40e-6, order=3),))
     P = pack(model, Harmonic(2e-3, 3.0), **MODES["quarter_car"])
@@ -173,12 +173,7 @@ def test_the_jacobian_of_the_filter_states_matches_finite_differences():
     y[lay["mechanics"]] = [1e-3, -0.05, 3e-3, 0.12]
     y[lay["control"]] = 7e-6
     y[lay["filter"]] = [1e-4, 0.03, -2e-4, -0.02, 3e-5, 0.04, 1e-3]
-    hist = np.zeros(P.nj + 1)
-    ja, fa, used = _derivatives(model, P, y, hist, 0.03, True)
-    jf, ff, _ = _derivatives(model, P, y, hist, 0.03, False)
-    assert used == 0
-    _assert_columns_close(P, ja, jf, 2e-5)
-    assert np.max(np.abs(fa - ff)) < 2e-5 * np.abs(ff).max()
+    _assert_analytic_jacobian(model, P, y, np.zeros(P.nj + 1))
 
 
 @dataclass(frozen=True)

@@ -76,6 +76,17 @@ def _assert_columns_close(P, ja, jf, tol):
     assert worst < tol, worst
 
 
+def _assert_analytic_jacobian(model, P, y, hist, tol=2e-5):
+    """Every column and df/dt of the analytic derivatives within ``tol`` of forward differences, no right-hand side
+    used (forward differences with step 1.5e-8 relative: error ~1e-7 of the column scale)."""
+    ja, fa, used = _derivatives(model, P, y, hist, 0.03, True)
+    jf, ff, _ = _derivatives(model, P, y, hist, 0.03, False)
+    assert used == 0
+    _assert_columns_close(P, ja, jf, tol)
+    assert np.max(np.abs(fa - ff)) < tol * np.abs(ff).max()
+    return ja
+
+
 @pytest.mark.parametrize("valve", list(VALVES))
 @pytest.mark.parametrize("dp_ratio", [-0.6, -0.2, -2e-4, 1e-4, 0.05, 0.9], ids=lambda x: f"dp{x}")
 @pytest.mark.parametrize("mode", list(MODES))
