@@ -29,7 +29,8 @@ The records:
 * :data:`VALVE` -- one valve's parameter block (the law's keywords of
   :data:`airspring.physics.valves.PARAMETER_LAYOUT`, then :math:`\psi(\pi_{lam})`);
 * :data:`HEAT` -- one chamber's heat-transfer law and wall (:mod:`airspring.physics.heat`);
-* :data:`CONTROL` -- one valve controller (:mod:`airspring.physics.control`);
+* :data:`CONTROL` -- one valve controller (:mod:`airspring.physics.control`), with the band-pass of a
+  frequency-selective one;
 * :data:`STRUT_OUTPUT` -- the fixed output columns of a strut (then its pressures and temperatures, then its
   controlled valves' areas and commands);
 * :data:`VALVE_SWITCHES` -- the switching functions of one valve (a controller has one: its signal);
@@ -189,6 +190,13 @@ STRUT = Record(
         ("level_chamber", "the chamber the level controller feeds and bleeds"),
         ("level_switches", "index of the level controller's switching functions (fill, then bleed)"),
         ("level_states", "index of the level controller's states in y (LEVEL_STATES; before states_end)"),
+        ("control_filters", "index of the strut's first controller filter state in y (after the valve areas)"),
+        (
+            "control_filter_offset",
+            "ip index of the controllers' first filter states counted from control_filters (-1: none), "
+            "their section coefficients at the same offsets from control_filter_coefficients",
+        ),
+        ("control_filter_coefficients", "f index of the filters' section coefficients (a_j, b_j per section)"),
     ),
 )
 
@@ -240,6 +248,10 @@ CONTROL = Record(
         ("w_bb", "the signal's weight of v_b^2 [-]"),
         ("w_bw", "the signal's weight of v_b v_w [-]"),
         ("w_ww", "the signal's weight of v_w^2 [-]"),
+        ("sections", "second-order sections of the stroke rate's band-pass (0: no filter)"),
+        ("section_gain", "each section's gain g [rad/s]"),
+        ("threshold", "the band-passed stroke rate's amplitude at which the signal 2e - A_th^2 changes sign [m/s]"),
+        ("envelope_time", "lag of the mean-square envelope e [s]"),
     ),
 )
 

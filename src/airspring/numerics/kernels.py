@@ -199,6 +199,13 @@ from ._slots import (
     LS_AIR_FED,
     LS_ENTHALPY_FED,
     LS_SIZE,
+    CT_SECTIONS,
+    CT_SECTION_GAIN,
+    CT_THRESHOLD,
+    CT_ENVELOPE_TIME,
+    ST_CONTROL_FILTERS,
+    ST_CONTROL_FILTER_OFFSET,
+    ST_CONTROL_FILTER_COEFFICIENTS,
 )
 from .header import HARMONIC, SAMPLED, excitation, excitation_acceleration, strut_header  # noqa: F401
 from .mechanics import _dispatch as mech
@@ -245,6 +252,10 @@ __all__ = [
     "wall_temperature",
     "control_rhs",
     "control_signal",
+    "control_filter_rhs",
+    "control_filter_partials",
+    "filter_states",
+    "filter_scales",
 ]
 
 #: number of quadrature states of a strut (the mechanics may add its own)
@@ -321,7 +332,12 @@ class KernelParams(NamedTuple):
     @property
     def n_control(self) -> int:
         """Controlled valve areas that are states in the first strut (:mod:`airspring.physics.control`)."""
-        return self._strut(ST_LEVEL_STATES) - self._strut(ST_CONTROL_STATES)
+        return self._strut(ST_CONTROL_FILTERS) - self._strut(ST_CONTROL_STATES)
+
+    @property
+    def n_filter(self) -> int:
+        """Filter states of the first strut's frequency-selective controllers (band-pass sections, envelopes)."""
+        return self._strut(ST_LEVEL_STATES) - self._strut(ST_CONTROL_FILTERS)
 
     @property
     def n_level(self) -> int:
@@ -332,7 +348,9 @@ class KernelParams(NamedTuple):
     def layout(self) -> dict:
         """Index ranges of the state vector (:func:`layout`)."""
         self._one_strut("layout")
-        return layout(self.n, self.nq, self.mode, self.n_heat, self.n_walls, self.n_control, self.n_level)
+        return layout(
+            self.n, self.nq, self.mode, self.n_heat, self.n_walls, self.n_control, nf=self.n_filter, nl=self.n_level
+        )
 
     @property
     def n_outputs(self) -> int:
@@ -374,6 +392,7 @@ class StrutLayout:
     nh: int = 0  # heat-law states (airspring.physics.heat)
     nw: int = 0  # wall temperatures that are states
     nc: int = 0  # controlled valve areas (airspring.physics.control)
+    nf: int = 0  # their band-pass filters' states (a frequency-selective controller's)
     nl: int = 0  # level controllers, 0 or 1 (airspring.physics.level)
 
     @property
@@ -399,6 +418,11 @@ class StrutLayout:
     @property
     def control(self) -> slice:
         return slice(self.wall.stop, self.wall.stop + self.nc)
+
+    @property
+    def filter(self) -> slice:
+        """The band-pass filter states of its frequency-selective controllers."""
+        return slice(self.control.stop, self.control.stop + self.nf)
 
     @property
     def level(self) -> slice:
@@ -437,6 +461,7 @@ class System:
                     f"strut{s}.heat": st.heat,
                     f"strut{s}.wall": st.wall,
                     f"strut{s}.control": st.control,
+                    f"strut{s}.filter": st.filter,
                     f"strut{s}.level": st.level,
                 }
             )
@@ -502,6 +527,7 @@ class System:
             s[st.heat] = model.initial_temperature
             s[st.wall] = model.initial_temperature
             s[st.control] = [max(c.on_area, c.off_area) for c in model.controls]
+            s[st.filter] = filter_scales(model)
             s[st.level] = level_scales(model, length_scale)
             energy += u.sum()
         lay = self.layout
@@ -519,17 +545,20 @@ def level_scales(model, length_scale: float) -> list:
     return [length_scale, float(m.sum()), float((m * model.gas.cv * model.initial_temperature).sum())]
 
 
-def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc: int = 0, nl: int = 0) -> dict:
+def layout(
+    n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc: int = 0, nf: int = 0, nl: int = 0
+) -> dict:
     """Index ranges of the state vector of a one-strut system on the fixed mechanics ``mode``.
 
     ``mass``, ``energy``, ``maxwell``, ``heat`` (``nh`` heat-law states), ``wall`` (``nw`` wall
-    temperatures), ``control`` (``nc`` controlled valve areas), ``level`` (``nl`` level controllers'
-    states), ``mechanics`` (slices), ``n_dynamic`` (the states the right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
+    temperatures), ``control`` (``nc`` controlled valve areas), ``filter`` (``nf`` states of their band-pass
+    filters), ``level`` (``nl`` level controllers' states), ``mechanics`` (slices), ``n_dynamic`` (the states
+    the right-hand side depends on), the LFD quadratures ``w_pv``, ``q_in``, ``w_gas``, ``w_elements``,
     then one index per quadrature of the mechanics (by its name) and every mechanical state by its
     name (``mechanics.<name>``), and ``size``.
     """
     sp = _mechanics.spec(mode)
-    m0 = 2 * n + nq + nh + nw + nc + LS_SIZE * nl
+    m0 = 2 * n + nq + nh + nw + nc + nf + LS_SIZE * nl
     q0 = m0 + sp.n_states
     out = {
         "mass": slice(0, n),
@@ -538,7 +567,8 @@ def layout(n: int, nq: int, mode: int = PRESCRIBED, nh: int = 0, nw: int = 0, nc
         "heat": slice(2 * n + nq, 2 * n + nq + nh),
         "wall": slice(2 * n + nq + nh, 2 * n + nq + nh + nw),
         "control": slice(2 * n + nq + nh + nw, 2 * n + nq + nh + nw + nc),
-        "level": slice(2 * n + nq + nh + nw + nc, m0),
+        "filter": slice(2 * n + nq + nh + nw + nc, 2 * n + nq + nh + nw + nc + nf),
+        "level": slice(2 * n + nq + nh + nw + nc + nf, m0),
         "mechanics": slice(m0, q0),
         "n_dynamic": q0,
     }
@@ -653,6 +683,7 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
             ST_HEAT_POLES: heat["poles"],
             ST_HEAT_RESIDUES: heat["residues"],
             ST_CONTROL_PARAMETERS: controls,
+            ST_CONTROL_FILTER_COEFFICIENTS: _filter_coefficients(model),
         }
     )
     for slot, values in floats.items():
@@ -670,6 +701,7 @@ def _pack_strut(model, fa: _Arena, ia: _Arena, hdr: np.ndarray) -> tuple:
         ST_HEAT_STATE: heat["state"],
         ST_WALL_STATE: heat["wall"],
         ST_VALVE_CONTROL: _valve_controls(model),
+        ST_CONTROL_FILTER_OFFSET: _filter_offsets(model),
     }
     for slot, values in ints.items():
         hdr[slot] = ia.add(values)
@@ -701,7 +733,48 @@ def _control_blocks(model) -> np.ndarray:
     for c, ctl in enumerate(model.controls):
         out[c, [CT_ON_AREA, CT_OFF_AREA, CT_TIME_CONSTANT]] = ctl.on_area, ctl.off_area, ctl.time_constant
         out[c, [CT_W_BB, CT_W_BW, CT_W_WW]] = ctl.weights()
+        bp = ctl.filter()
+        if bp is not None:
+            out[c, [CT_SECTIONS, CT_SECTION_GAIN, CT_THRESHOLD, CT_ENVELOPE_TIME]] = (
+                len(bp.sections),
+                bp.gain,
+                bp.threshold,
+                bp.envelope_time,
+            )
     return out
+
+
+def _filters(model) -> list:
+    """Each controller's band-pass (:class:`~airspring.physics.control.BandPass`), None for one without."""
+    return [ctl.filter() for ctl in model.controls]
+
+
+def _filter_offsets(model) -> list:
+    """Per controller the offset of its first filter state from the strut's first (-1: none)."""
+    out, at = [], 0
+    for bp in _filters(model):
+        out.append(at if bp is not None else -1)
+        at += bp.states if bp is not None else 0
+    return out
+
+
+def filter_states(model) -> int:
+    """Number of filter states of the LFD's controllers (two per band-pass section and an envelope each)."""
+    return sum(bp.states for bp in _filters(model) if bp is not None)
+
+
+def _filter_coefficients(model) -> list:
+    """The sections' (a_j, b_j) at the offsets of their states (the envelope's place holds 0)."""
+    out = []
+    for bp in _filters(model):
+        if bp is not None:
+            out += [x for ab in bp.sections for x in ab] + [0.0]
+    return out
+
+
+def filter_scales(model) -> list:
+    """Typical magnitudes of the filter states (:meth:`~airspring.physics.control.BandPass.scales`)."""
+    return [x for bp in _filters(model) if bp is not None for x in bp.scales()]
 
 
 def _valve_controls(model) -> list:
@@ -798,19 +871,24 @@ def pack_system(models, excitation, mechanics) -> System:
         (len(mo.chambers), len(mo.primitives.maxwell), len(mo.primitives.jenkins), len(mo.valves)) for mo in models
     ]
     ncs = [len(mo.controls) for mo in models]
+    nfs = [filter_states(mo) for mo in models]
     nls = [int(getattr(mo, "level_control", None) is not None) for mo in models]
     n_dyn = sum(
-        2 * n + nq + nh + nw + nc + LS_SIZE * nl for (n, nq, _, _), (nh, nw), nc, nl in zip(sizes, thermal, ncs, nls)
+        2 * n + nq + nh + nw + nc + nf + LS_SIZE * nl
+        for (n, nq, _, _), (nh, nw), nc, nf, nl in zip(sizes, thermal, ncs, nfs, nls)
     ) + len(mechanics.states)
     q0 = n_dyn
-    for hdr, (n, nq, nj, nv), (nh, nw), nc, nl in zip(headers, sizes, thermal, ncs, nls):
-        end = pos + 2 * n + nq + nh + nw + nc + LS_SIZE * nl
+    for hdr, (n, nq, nj, nv), (nh, nw), nc, nf, nl in zip(headers, sizes, thermal, ncs, nfs, nls):
+        end = pos + 2 * n + nq + nh + nw + nc + nf + LS_SIZE * nl
         hdr[ST_MASS], hdr[ST_ENERGY], hdr[ST_MAXWELL_FORCE] = pos, pos + n, pos + 2 * n
         hdr[ST_HEAT_STATES], hdr[ST_WALL_STATES], hdr[ST_STATES_END] = pos + 2 * n + nq, pos + 2 * n + nq + nh, end
-        hdr[ST_CONTROL_STATES] = end - nc - LS_SIZE * nl
+        hdr[ST_CONTROL_STATES] = end - LS_SIZE * nl - nf - nc
+        hdr[ST_CONTROL_FILTERS] = end - LS_SIZE * nl - nf
         hdr[ST_LEVEL_STATES] = end - LS_SIZE * nl
         hdr[ST_QUADRATURES], hdr[ST_HISTORY], hdr[ST_OUTPUTS], hdr[ST_SWITCHES] = q0, hpos, opos, sw
-        struts.append(StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw, nc, nl))
+        struts.append(
+            StrutLayout(n, nq, nj, nv, slice(pos, end), q0, slice(hpos, hpos + nj + 1), opos, nh, nw, nc, nf=nf, nl=nl)
+        )
         pos, q0, hpos, opos, sw = (
             end,
             q0 + N_QUADRATURES,
@@ -1284,6 +1362,7 @@ def gas_jacobian(t, y, z, zdot, f, ip, sh, jac, gz, gzd):
     for c in range(ip[sh + ST_CONTROLS]):
         jac[i0 + c, i0 + c] = -1.0 / f[ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE + CT_TIME_CONSTANT]
     level_partials(y, f, ip, sh, jac, gz)
+    control_filter_partials(y, f, ip, sh, jac, gzd)
     gz[iq + SQ_W_PV], gzd[iq + SQ_W_PV] = wz, wzd
     gz[iq + SQ_Q_IN], gzd[iq + SQ_Q_IN] = qz, 0.0
     gz[iq + SQ_W_GAS], gzd[iq + SQ_W_GAS] = fz * zdot, force
@@ -1420,7 +1499,64 @@ def control_signal(s, c, t, y, f, ip, sh):
     (:mod:`airspring.physics.control`), from the body and wheel velocities the mechanics measures."""
     vb, vw = mech.velocities(s, t, y, f, ip)
     o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
-    return f[o + CT_W_BB] * vb * vb + f[o + CT_W_BW] * vb * vw + f[o + CT_W_WW] * vw * vw
+    g = f[o + CT_W_BB] * vb * vb + f[o + CT_W_BW] * vb * vw + f[o + CT_W_WW] * vw * vw
+    ns = int(f[o + CT_SECTIONS])
+    if ns > 0:
+        e = ip[sh + ST_CONTROL_FILTERS] + ip[ip[sh + ST_CONTROL_FILTER_OFFSET] + c] + 2 * ns
+        g += 2.0 * y[e] - f[o + CT_THRESHOLD] * f[o + CT_THRESHOLD]
+    return g
+
+
+@compiled(inline="always")
+def _control_filter(f, ip, sh, c):
+    """Where controller ``c``'s band-pass is: (its block in ``f``, its sections (0: none), its first state in y,
+    its first section coefficient in ``f``, the sections' gain)."""
+    o = ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE
+    ns = int(f[o + CT_SECTIONS])
+    off = ip[ip[sh + ST_CONTROL_FILTER_OFFSET] + c]
+    i0 = ip[sh + ST_CONTROL_FILTERS] + off
+    return o, ns, i0, ip[sh + ST_CONTROL_FILTER_COEFFICIENTS] + off, f[o + CT_SECTION_GAIN]
+
+
+@compiled(inline="always")
+def control_filter_rhs(zdot, y, f, ip, sh, dydt):
+    r"""A frequency-selective controller's band-pass of the stroke rate ``zdot`` [m/s] and its envelope
+    (:class:`~airspring.physics.control.BandPass`): per section :math:`\dot w_1 = w_2`,
+    :math:`\dot w_2 = g u - a_j w_2 - b_j w_1` (``u`` the previous section's :math:`w_2`, the first's
+    :math:`\dot z`), then :math:`\dot e = (w_2^2 - e)/\tau_e`."""
+    for c in range(ip[sh + ST_CONTROLS]):
+        o, ns, i0, k0, g = _control_filter(f, ip, sh, c)
+        if ns == 0:
+            continue
+        u = zdot
+        for j in range(ns):
+            w1, w2 = y[i0 + 2 * j], y[i0 + 2 * j + 1]
+            dydt[i0 + 2 * j] = w2
+            dydt[i0 + 2 * j + 1] = g * u - f[k0 + 2 * j] * w2 - f[k0 + 2 * j + 1] * w1
+            u = w2
+        dydt[i0 + 2 * ns] = (u * u - y[i0 + 2 * ns]) / f[o + CT_ENVELOPE_TIME]
+
+
+@compiled(inline="always")
+def control_filter_partials(y, f, ip, sh, jac, gzd):
+    """The filter states' columns of :func:`control_filter_rhs` into ``jac`` (the columns cleared before) and
+    their partials by the stroke rate into ``gzd`` (the first section's input)."""
+    for c in range(ip[sh + ST_CONTROLS]):
+        o, ns, i0, k0, g = _control_filter(f, ip, sh, c)
+        if ns == 0:
+            continue
+        gzd[i0 + 1] = g
+        for j in range(ns):
+            r = i0 + 2 * j
+            jac[r, r + 1] = 1.0
+            jac[r + 1, r] = -f[k0 + 2 * j + 1]
+            jac[r + 1, r + 1] = -f[k0 + 2 * j]
+            if j > 0:
+                jac[r + 1, r - 1] = g
+        e = i0 + 2 * ns
+        tau = f[o + CT_ENVELOPE_TIME]
+        jac[e, e - 1] = 2.0 * y[e - 1] / tau
+        jac[e, e] = -1.0 / tau
 
 
 @compiled(inline="always")
@@ -1524,6 +1660,7 @@ def system_rhs(t, y, P, hist, dydt):
         dydt[iq + SQ_W_ELEMENTS] = fe * zdot
         control_rhs(s, t, y, f, ip, sh, dydt)
         level_rhs(y, z, f, ip, sh, dydt)
+        control_filter_rhs(zdot, y, f, ip, sh, dydt)
     mech.finish(t, y, f, ip, dydt)
 
 
@@ -1749,6 +1886,9 @@ def switch_floors(P, rtol, atol, floor):
         v = mech.turning_floor(s, atol, f, ip)
         for c in range(ip[sh + ST_CONTROLS]):
             floor[ip[sh + ST_CONTROL_SWITCHES] + c] = 10.0 * v * v / rtol
+            th = f[ip[sh + ST_CONTROL_PARAMETERS] + c * CT_SIZE + CT_THRESHOLD]
+            if th > 0.0:  # a frequency-selective one: its signal's scale is the threshold squared
+                floor[ip[sh + ST_CONTROL_SWITCHES] + c] = 10.0 * rtol * th * th
         for k in range(2 * ip[sh + ST_LEVEL]):  # the filtered height's: ten times its absolute tolerance
             floor[ip[sh + ST_LEVEL_SWITCHES] + k] = 10.0 * atol[ip[sh + ST_LEVEL_STATES] + LS_HEIGHT]
 
