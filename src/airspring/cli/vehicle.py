@@ -578,21 +578,27 @@ def _drive(config, road, speed, seat, tracks, duration, every, out):
                 right=tuple(range(4 + len(cols))),
             )
         )
-        console().print(
-            f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC)"
-            if r.valid
-            else f"valid: NO ({r.validity})"
+        _report_drive(r, frame, summary, out, f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h")
+
+
+def _report_drive(r, frame, summary, out, title):
+    """A long drive's validity line, its files (duty.csv, duty.png, summary.json) and exit status 3 when not
+    valid (the warning names why)."""
+    console().print(
+        f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC)"
+        if r.valid
+        else f"valid: NO ({r.validity})"
+    )
+    if out is not None:
+        files = write_outputs(
+            out,
+            {
+                "duty.csv": lambda p: frame.to_csv(p, index=False),
+                "duty.png": lambda p: r.plot(p, title=title),
+                "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
+            },
         )
-        if out is not None:
-            files = write_outputs(
-                out,
-                {
-                    "duty.csv": lambda p: frame.to_csv(p, index=False),
-                    "duty.png": lambda p: r.plot(p, title=f"{car.lfd.name}: {num(minutes)} min at {num(speed)} km/h"),
-                    "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
-                },
-            )
-            note("wrote " + ", ".join(map(str, files)))
+        note("wrote " + ", ".join(map(str, files)))
     if not r.valid:
         note(f"warning: not valid: {r.validity}")
         raise typer.Exit(NOT_OK_EXIT)
@@ -635,24 +641,7 @@ def _drive_full(config, road, profile, speed, v, seat, tracks, minutes, window, 
             right=tuple(range(6 + 1)),
         )
     )
-    console().print(
-        f"valid: yes (mean gas temperatures below {num(r.max_temperature - 273.15, 4)} degC)"
-        if r.valid
-        else f"valid: NO ({r.validity})"
-    )
-    if out is not None:
-        files = write_outputs(
-            out,
-            {
-                "duty.csv": lambda p: frame.to_csv(p, index=False),
-                "duty.png": lambda p: r.plot(p, title=f"{car.name}: {num(minutes)} min at {num(speed)} km/h"),
-                "summary.json": lambda p: p.write_text(dumps(summary) + "\n", encoding="utf-8"),
-            },
-        )
-        note("wrote " + ", ".join(map(str, files)))
-    if not r.valid:
-        note(f"warning: not valid: {r.validity}")
-        raise typer.Exit(NOT_OK_EXIT)
+    _report_drive(r, frame, summary, out, f"{car.name}: {num(minutes)} min at {num(speed)} km/h")
 
 
 def _ride_full(config, road, profile, speed, v, seat, tracks, out):

@@ -29,14 +29,53 @@ from .car import QuarterCar, require_car
 from .dynamics import COLLAPSE_SHARE
 from .road import Road, repeated
 
-__all__ = ["DriveResult", "drive", "DRIVE_OUTPUT_RATE"]
+__all__ = ["DriveWindows", "DriveResult", "drive", "DRIVE_OUTPUT_RATE"]
 
 #: output rate of a long drive [Hz]: the ride's (its W_k weighting is accurate to 1 % below f_s/20)
 DRIVE_OUTPUT_RATE = 500.0
 
 
+class DriveWindows(TemperatureBound):
+    """What the long drives of a quarter car and a full car report alike: their validity (a temperature bound
+    crossed, a chamber emptied: ``collapsed``, ``collapsed_at`` [s]) and the summary of their windows; the
+    annotations are the dataclass fields of the results that use it."""
+
+    collapsed: str
+    collapsed_at: float | None
+    steps: int
+    seconds: float
+
+    @property
+    def valid(self) -> bool:
+        """Neither a temperature bound crossed nor a chamber's volume vanished."""
+        return self.crossed_at is None and not self.collapsed
+
+    @property
+    def validity(self) -> str:
+        """Why not valid (empty when valid)."""
+        parts = [TemperatureBound.validity.fget(self), self.collapsed]  # type: ignore[attr-defined]
+        return "; ".join(p for p in parts if p)
+
+    def window_summary(self, frame) -> dict:
+        """The first and last rows of ``frame`` (the result's ``to_pandas()``), the final thermal state (its
+        ``t_`` columns), the validity and the integrator's effort."""
+        first, last = frame.iloc[0].to_dict(), frame.iloc[-1].to_dict()
+        return {
+            "windows": len(frame),
+            "first_window": {k: float(v) for k, v in first.items()},
+            "final_window": {k: float(v) for k, v in last.items()},
+            "final_thermal_state": {k: float(v) for k, v in last.items() if k.startswith("t_")},
+            "valid": self.valid,
+            "validity": self.validity,
+            "max_temperature_crossed_at_s": self.crossed_at,
+            "chamber_emptied_at_s": self.collapsed_at,
+            "steps": self.steps,
+            "seconds": self.seconds,
+        }
+
+
 @dataclass
-class DriveResult(TemperatureBound):
+class DriveResult(DriveWindows):
     """Per window of a long drive (SI arrays of equal length, one entry per window).
 
     Attributes
@@ -110,17 +149,6 @@ class DriveResult(TemperatureBound):
     steps: int = 0
     seconds: float = 0.0
 
-    @property
-    def valid(self) -> bool:
-        """Neither a temperature bound crossed nor a chamber's volume vanished."""
-        return self.crossed_at is None and not self.collapsed
-
-    @property
-    def validity(self) -> str:
-        """Why not valid (empty when valid)."""
-        parts = [TemperatureBound.validity.fget(self)] + [self.collapsed]  # type: ignore[attr-defined]
-        return "; ".join(p for p in parts if p)
-
     def to_pandas(self):
         """``duty.csv``: time_min, time_s, body_accel_wk_rms_m_s2, wheel_load_ratio_rms, ride_height_mm,
         stroke_dynamic_rms_mm, t_mean_<chamber>_k, and t_wall_<chamber>_k of the walls that store heat; with a level
@@ -146,20 +174,11 @@ class DriveResult(TemperatureBound):
         return {
             "speed_km_h": self.speed * 3.6,
             "duration_s": self.duration,
-            "windows": len(frame),
-            "first_window": {k: float(v) for k, v in first.items()},
-            "final_window": {k: float(v) for k, v in last.items()},
-            "final_thermal_state": {k: float(v) for k, v in last.items() if k.startswith("t_")},
+            **self.window_summary(frame),
             "ride_height_change_mm": float(last["ride_height_mm"] - first["ride_height_mm"]),
             "air_mass_start_g": self.air_mass * 1e3,
             "air_mass_final_g": float(last.get("air_mass_g", self.air_mass * 1e3)),
             "level_control": self.level_air_mass is not None,
-            "valid": self.valid,
-            "validity": self.validity,
-            "max_temperature_crossed_at_s": self.crossed_at,
-            "chamber_emptied_at_s": self.collapsed_at,
-            "steps": self.steps,
-            "seconds": self.seconds,
         }
 
     def plot(self, path=None, title=None):

@@ -17,7 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..analysis.thermal import MAX_TEMPERATURE, TemperatureBound
+from ..analysis.thermal import MAX_TEMPERATURE
+from .duty import DriveWindows
 from .dynamics import chamber_emptied
 from .full_car import CORNERS, FullCar
 from .full_ride import AXIS_FACTORS, full_ride
@@ -27,7 +28,7 @@ __all__ = ["FullDriveResult", "full_drive"]
 
 
 @dataclass
-class FullDriveResult(TemperatureBound):
+class FullDriveResult(DriveWindows):
     """Per window of a full car's long drive (SI arrays, one row per window; per corner a column per corner in
     :data:`~airspring.vehicle.full_car.CORNERS` order).
 
@@ -93,17 +94,6 @@ class FullDriveResult(TemperatureBound):
     steps: int = 0
     seconds: float = 0.0
 
-    @property
-    def valid(self) -> bool:
-        """Neither a temperature bound crossed nor a chamber's volume vanished."""
-        return self.crossed_at is None and not self.collapsed
-
-    @property
-    def validity(self) -> str:
-        """Why not valid (empty when valid)."""
-        parts = [TemperatureBound.validity.fget(self), self.collapsed]  # type: ignore[attr-defined]
-        return "; ".join(p for p in parts if p)
-
     def to_pandas(self):
         """``duty.csv``: time_min, time_s, seat_accel_wk_rms_m_s2, total_vibration_value_m_s2, per corner
         wheel_load_ratio_rms_<c>, ride_height_<c>_mm, stroke_dynamic_rms_<c>_mm, then t_mean_<c>_<chamber>_k and
@@ -131,19 +121,10 @@ class FullDriveResult(TemperatureBound):
             "duration_s": self.duration,
             "seat_x_m": float(self.seat[0]),
             "seat_y_m": float(self.seat[1]),
-            "windows": len(frame),
-            "first_window": {k: float(v) for k, v in first.items()},
-            "final_window": {k: float(v) for k, v in last.items()},
-            "final_thermal_state": {k: float(v) for k, v in last.items() if k.startswith("t_")},
+            **self.window_summary(frame),
             "ride_height_change_mm": {
                 c: float(last[f"ride_height_{c}_mm"] - first[f"ride_height_{c}_mm"]) for c in CORNERS
             },
-            "valid": self.valid,
-            "validity": self.validity,
-            "max_temperature_crossed_at_s": self.crossed_at,
-            "chamber_emptied_at_s": self.collapsed_at,
-            "steps": self.steps,
-            "seconds": self.seconds,
         }
 
     def plot(self, path=None, title=None):
