@@ -19,6 +19,11 @@ positive), then one force per Maxwell branch [N]. Compression ``z = x_w - x_b``.
 
 Without a pressure in ``[initial]`` the LFD is levelled: p_0 = p_a + M g / sum A_T,i.
 
+A ``[control]`` table (``skyhook`` or ``groundhook``) drives one orifice valve's area ``A`` [m^2], one more
+state after the Maxwell forces: ``dA/dt = (A_cmd - A) / tau``, ``A_cmd`` the on area while the switching
+signal is positive (skyhook ``v_b (v_b - v_w)``, groundhook ``-v_w (v_b - v_w)``), else the off area; the ride
+starts at the off area. The switches are left to LSODA's step control (no event location).
+
 Usage::
 
     python benchmarks/baseline_vehicle.py response --config examples/quarter_car.toml
@@ -72,9 +77,29 @@ def load_config(path) -> dict:
         ct=_q(veh.get("tire_damping", 0.0)),
         g=_q(veh.get("gravity", G_STANDARD)),
     )
-    cfg = load_lfd(raw, vehicle["M"] * vehicle["g"])
+    cfg = load_lfd({k: v for k, v in raw.items() if k != "control"}, vehicle["M"] * vehicle["g"])
     cfg.update(vehicle)
+    cfg["control"] = _control(raw.get("control"))
     return cfg
+
+
+#: the switching signal of each controller kind the peer knows, from (v_b, v_w) [m/s]
+SIGNALS = {"skyhook": lambda vb, vw: vb * (vb - vw), "groundhook": lambda vb, vw: -vw * (vb - vw)}
+
+
+def _control(table):
+    """The ``[control]`` table (SI) or None."""
+    if table is None:
+        return None
+    if table["kind"] not in SIGNALS:
+        raise NotImplementedError(f"the peer has no {table['kind']!r} controller (skyhook, groundhook)")
+    return dict(
+        kind=table["kind"],
+        valve=int(table["valve"]),
+        on=_q(table["on_area"]),
+        off=_q(table["off_area"]),
+        tau=_q(table["time_constant"]),
+    )
 
 
 def load_lfd(raw: dict, load: float) -> dict:
@@ -150,13 +175,14 @@ def _toml_dump(data: dict, prefix: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
-def make_strut(cfg: dict, ig: int = 0, iq: int | None = None):
+def make_strut(cfg: dict, ig: int = 0, iq: int | None = None, ia: int | None = None):
     """One LFD as a strut of a vehicle: ``force(y, z, zdot)`` and ``derivs(y, z, zdot, p)``.
 
     Its chamber states ``m_1..m_n, U_1..U_n`` are ``y[ig:ig + 2n]``, its Maxwell branch forces
     ``y[iq:iq + nq]`` (default right after the chambers). ``force`` returns the strut force
     F(z, zdot) [N] (gas + bellows) and the pressures [Pa]; ``derivs`` the time derivatives of the
     chamber states and of the branch forces (two lists) at compression ``z`` [m] and rate ``zdot`` [m/s].
+    With ``ia``, the controlled valve's area [m^2] is ``y[ia]`` (``cfg["control"]``), not its configured one.
     """
     kappa, R = cfg["kappa"], cfg["R"]
     cv, cp = R / (kappa - 1.0), kappa * R / (kappa - 1.0)
@@ -182,6 +208,9 @@ def make_strut(cfg: dict, ig: int = 0, iq: int | None = None):
         )
         for v in cfg["valves"]
     ]
+    ctrl = cfg.get("control")
+    kv = ctrl["valve"] if ctrl is not None and ia is not None else -1
+    per_area = cfg["valves"][kv]["alpha"] * math.sqrt(2.0 / R) if kv >= 0 else 0.0
     iU = ig + n
 
     def force(y, z, zdot):
@@ -195,7 +224,9 @@ def make_strut(cfg: dict, ig: int = 0, iq: int | None = None):
         T = [y[iU + k] / (y[ig + k] * cv) for k in range(n)]
         dm = [0.0] * n
         dU = [p[k] * A[k] * zdot + hAW[k] * (T_a - T[k]) for k in range(n)]
-        for i, j, cA, pl, slope in valves:
+        for k, (i, j, cA, pl, slope) in enumerate(valves):
+            if k == kv:
+                cA = per_area * y[ia]
             u_, d_ = (i, j) if p[i] >= p[j] else (j, i)
             r = p[d_] / p[u_]
             psi = slope * (1.0 - r) if r >= pl else (math.sqrt(kk * (r**e1 - r**e2)) if r > pi_star else psi_star)
@@ -216,7 +247,9 @@ def make_rhs(cfg: dict, road):
     M, m, kt, ct, g = cfg["M"], cfg["m"], cfg["kt"], cfg["ct"], cfg["g"]
     W = (M + m) * g
     ib = 2 * n
-    lfd, strut_derivs = make_strut(cfg, 0, ib + 4)
+    ctrl = cfg.get("control")
+    ia = ib + 4 + len(cfg["maxwell_c"]) if ctrl is not None else None
+    lfd, strut_derivs = make_strut(cfg, 0, ib + 4, ia)
 
     def rhs(t, y):
         xb, vb, xw, vw = y[ib], y[ib + 1], y[ib + 2], y[ib + 3]
@@ -226,7 +259,11 @@ def make_rhs(cfg: dict, road):
         dgas, dq = strut_derivs(y, z, zdot, p)
         ft = W + kt * (u - xw) + ct * (udot - vw)
         ft = ft if ft > 0.0 else 0.0
-        return dgas + [vb, F / M - g, vw, (ft - F) / m - g] + dq
+        out = dgas + [vb, F / M - g, vw, (ft - F) / m - g] + dq
+        if ctrl is not None:
+            command = ctrl["on"] if SIGNALS[ctrl["kind"]](vb, vw) > 0.0 else ctrl["off"]
+            out.append((command - y[ia]) / ctrl["tau"])
+        return out
 
     def outputs(t, Y):
         """Body accel [m/s^2], tire force [N], stroke [m], body, wheel [m], road [m] at times t."""
@@ -251,6 +288,9 @@ def rest_state(cfg: dict) -> tuple[np.ndarray, np.ndarray]:
     nq = len(cfg["maxwell_c"])
     y = np.concatenate([y_gas, np.zeros(4 + nq)])
     s = np.concatenate([s_gas, [1e-3, 1e-2, 1e-3, 1e-2], np.full(nq, 10.0)])
+    ctrl = cfg.get("control")
+    if ctrl is not None:  # the controlled area, from the off area
+        y, s = np.append(y, ctrl["off"]), np.append(s, max(ctrl["on"], ctrl["off"]))
     return y, s
 
 

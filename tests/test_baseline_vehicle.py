@@ -68,3 +68,31 @@ def test_ride_agrees_with_the_peer(peer):
     assert np.max(np.abs(r.wheel_load - ft)) < 1e-5 * W
     assert np.max(np.abs(r.body_accel - acc)) < 1e-4 * np.ptp(acc)
     assert np.max(np.abs(r.stroke - z)) < 1e-4 * np.ptp(z)
+
+
+SKYHOOK = (
+    '\n[control]\nkind = "skyhook"\nvalve = 0\non_area = "1.5 mm^2"\noff_area = "40 mm^2"\ntime_constant = "10 ms"\n'
+)
+
+
+def test_skyhook_ride_agrees_with_the_peer(peer, tmp_path):
+    """The on/off skyhook car against the peer's own controller (its area a state of LSODA's, the switches left
+    to its step control): the same road, 2 s at 54 km/h (synthetic). Measured: the rms of the body acceleration,
+    the wheel-load change and the stroke within 4e-6 of the peer's, the histories within 1.1e-5 of their range
+    (the peer at rtol 1e-8); asserted 1e-4 and 1e-4. The valve does switch: both areas are reached."""
+    from airspring.vehicle import load_quarter_car, ride
+    from airspring.vehicle.road import iso8608
+
+    path = tmp_path / "skyhook.toml"
+    path.write_text(EXAMPLE.read_text() + SKYHOOK)
+    cfg, car = peer.load_config(path), load_quarter_car(path)
+    v, road = 15.0, iso8608("B", 30.0, seed=4)
+    r = ride(car, road, v)
+    (t, acc, ft, z, xb, xw, u), _ = peer.ride(cfg, road.distance / v, road.elevation, rtol=1e-8, fs=1000.0)
+    assert np.allclose(t, r.time)
+    area = r.valve_area[:, 0]
+    assert area.min() < 2e-6 and area.max() > 39e-6  # on (1.5 mm^2) and off (40 mm^2) both reached
+    W = car.static_wheel_load
+    for ours, theirs in ((r.body_accel, acc), (r.wheel_load - W, ft - W), (r.stroke, z)):
+        assert np.sqrt(np.mean(ours**2)) == pytest.approx(np.sqrt(np.mean(theirs**2)), rel=1e-4)
+        assert np.max(np.abs(ours - theirs)) < 1e-4 * np.ptp(theirs)
