@@ -16,6 +16,7 @@ LAYERS = {
     "_jit": 0,
     "_exports": 0,
     "_notice": 0,
+    "_startup": 0,
     "physics": 1,
     "numerics": 2,
     "excitation": 2,

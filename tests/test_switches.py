@@ -100,8 +100,13 @@ def test_a_friction_car_lands_on_the_turning_points_of_the_stroke(monkeypatch):
         return np.max(np.abs(ride(car, road, speed=10.0, t_out=t).body - ref)) / 1e-3
 
     landed = body_error()
-    integrate = solve.integrate
-    monkeypatch.setattr(solve, "integrate", lambda *a: integrate(*a[:-2], True, False))
+    integrator = solve.integrator
+
+    def straddling(mode, method):  # the integrator of that mechanics and method, told not to land on switches
+        integrate = integrator(mode, method)
+        return lambda *a: integrate(*a[:-2], True, False)
+
+    monkeypatch.setattr(solve, "integrator", straddling)
     straddled = body_error()
     assert landed < 4e-6
     assert straddled > 100 * landed

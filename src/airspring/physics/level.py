@@ -62,6 +62,12 @@ class LevelControl:
         :math:`b` [m], >= 0: the band's half-width.
     chamber : int
         Index of the chamber it feeds and bleeds.
+
+    Examples
+    --------
+    >>> lc = LevelControl(fill_rate=5e-4, bleed_rate=1e-3, delay=3.0, height=0.0, dead_band=0.005)
+    >>> lc.flows(-0.006), lc.flows(0.0), lc.flows(0.006)   # [kg/s]: below, inside and above the +-5 mm band
+    ((0.0005, 0.0), (0.0, 0.0), (0.0, 0.001))
     """
 
     fill_rate: float
