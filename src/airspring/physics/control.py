@@ -33,6 +33,7 @@ References
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -61,7 +62,7 @@ def _positive(key: str, value) -> float:
 
 
 @dataclass(frozen=True)
-class Controller:
+class Controller(ABC):
     """Base of the controller kinds: drives the area of valve ``valve`` (its index in the LFD).
 
     Parameters
@@ -99,9 +100,9 @@ class Controller:
         for key in ("on_area", "off_area", "time_constant"):
             object.__setattr__(self, key, _positive(key, getattr(self, key)))
 
+    @abstractmethod
     def weights(self) -> tuple:
         """:math:`(w_{bb}, w_{bw}, w_{ww})` of the switching signal (module docstring)."""
-        raise NotImplementedError
 
     def filter(self) -> BandPass | None:
         """The band-pass of the stroke rate whose envelope the signal adds (:class:`FrequencySelective`); None
